@@ -1,0 +1,110 @@
+//! Axis and angle (l, m, n, θ) of SPEC.md §2.
+
+use crate::error::{check_finite, check_unit};
+use crate::{Matrix3, Quaternion, Real, Rotation3, RotationError, Vec3};
+
+/// A rotation through θ (radians, right-hand rule) about the unit axis
+/// (l, m, n). Active reading. (l, m, n, θ) and (−l, −m, −n, −θ) are the same
+/// rotation. Conversions *to* this form return θ in [0, π], and at θ = 0 the
+/// axis +Z (the axis is arbitrary there).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct AxisAngle<T> {
+    axis: Vec3<T>,
+    angle: T,
+}
+
+impl<T: Real> AxisAngle<T> {
+    /// Checked constructor: finite, axis unit within [`Real::TOLERANCE`]
+    /// (renormalised when accepted).
+    ///
+    /// # Errors
+    /// [`RotationError::NonFinite`] or [`RotationError::NotUnit`].
+    pub fn try_new(axis: Vec3<T>, angle: T) -> Result<Self, RotationError> {
+        check_finite("axis-angle", &[axis.x, axis.y, axis.z, angle])?;
+        let n = axis.norm();
+        check_unit("axis", n, T::TOLERANCE)?;
+        Ok(Self {
+            axis: axis / n,
+            angle,
+        })
+    }
+
+    /// Normalising constructor: any finite non-zero axis.
+    ///
+    /// # Errors
+    /// [`RotationError::NonFinite`] or [`RotationError::Zero`].
+    pub fn try_from_unnormalized(axis: Vec3<T>, angle: T) -> Result<Self, RotationError> {
+        check_finite("axis-angle", &[axis.x, axis.y, axis.z, angle])?;
+        let axis = axis
+            .try_normalize()
+            .ok_or(RotationError::Zero { what: "axis" })?;
+        Ok(Self { axis, angle })
+    }
+
+    /// The unit axis (l, m, n).
+    #[must_use]
+    pub const fn axis(&self) -> Vec3<T> {
+        self.axis
+    }
+    /// The angle θ in radians.
+    #[must_use]
+    pub const fn angle(&self) -> T {
+        self.angle
+    }
+
+    /// From a quaternion: θ = 2 atan2(|(λ, μ, ν)|, ρ) in [0, π], accurate at
+    /// every angle; axis +Z when θ = 0.
+    #[must_use]
+    pub fn from_quaternion(q: &Quaternion<T>) -> Self {
+        let q = q.canonical();
+        let v = q.vector();
+        let s = v.norm();
+        match v.try_normalize() {
+            Some(axis) if s > T::ZERO => Self {
+                axis,
+                angle: T::TWO * s.atan2(q.rho()),
+            },
+            _ => Self {
+                axis: Vec3::Z,
+                angle: T::ZERO,
+            },
+        }
+    }
+
+    /// The quaternion (l s, m s, n s, c), s = sin θ/2, c = cos θ/2.
+    #[must_use]
+    pub fn to_quaternion(&self) -> Quaternion<T> {
+        Quaternion::from_unit_axis_angle(self.axis, self.angle)
+    }
+
+    /// The matrix by SPEC.md §2:
+    /// `R_IJ = (1 − cos θ) l_I l_J + δ_IJ cos θ − ε_IJk l_k sin θ`.
+    #[must_use]
+    pub fn to_rotation(&self) -> Rotation3<T> {
+        let (s, c) = self.angle.sin_cos();
+        let (l, m, n) = (self.axis.x, self.axis.y, self.axis.z);
+        let t = T::ONE - c;
+        Rotation3::from_matrix_unchecked(Matrix3::from_rows([
+            [t * l * l + c, t * l * m - n * s, t * n * l + m * s],
+            [t * l * m + n * s, t * m * m + c, t * m * n - l * s],
+            [t * n * l - m * s, t * m * n + l * s, t * n * n + c],
+        ]))
+    }
+
+    /// Rotates `d` by Rodrigues' formula `d cos θ + (a × d) sin θ + a (a·d)(1 − cos θ)`.
+    #[must_use]
+    pub fn rotate(&self, d: Vec3<T>) -> Vec3<T> {
+        let (s, c) = self.angle.sin_cos();
+        let a = self.axis;
+        d * c + a.cross(d) * s + a * (a.dot(d) * (T::ONE - c))
+    }
+
+    /// The inverse: same axis, angle negated (the passive reading).
+    #[must_use]
+    pub fn inverse(&self) -> Self {
+        Self {
+            axis: self.axis,
+            angle: -self.angle,
+        }
+    }
+}

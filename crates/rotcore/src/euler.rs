@@ -1,0 +1,442 @@
+//! Products of primitive rotations (SPEC.md §3): all twelve Euler and
+//! Tait–Bryan sequences, read with fixed (extrinsic) or moving (intrinsic)
+//! axes, their closed-form factorisation, and gimbal lock.
+
+use crate::error::check_finite;
+use crate::{Quaternion, Real, Rotation3, RotationError, Vec3};
+use core::fmt;
+use core::str::FromStr;
+
+/// A reference axis.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum Axis {
+    /// X.
+    X,
+    /// Y.
+    Y,
+    /// Z.
+    Z,
+}
+
+impl Axis {
+    /// 0, 1 or 2.
+    #[must_use]
+    pub const fn index(self) -> usize {
+        match self {
+            Self::X => 0,
+            Self::Y => 1,
+            Self::Z => 2,
+        }
+    }
+    /// The axis of index 0, 1 or 2.
+    #[must_use]
+    pub const fn from_index(i: usize) -> Option<Self> {
+        match i {
+            0 => Some(Self::X),
+            1 => Some(Self::Y),
+            2 => Some(Self::Z),
+            _ => None,
+        }
+    }
+    /// The unit vector.
+    #[must_use]
+    pub fn unit<T: Real>(self) -> Vec3<T> {
+        Vec3::unit(self.index())
+    }
+    /// The primitive rotation about this axis.
+    #[must_use]
+    pub fn rotation<T: Real>(self, angle: T) -> Rotation3<T> {
+        Rotation3::about_reference_axis(self.index(), angle)
+    }
+    /// The primitive rotation's quaternion.
+    #[must_use]
+    pub fn quaternion<T: Real>(self, angle: T) -> Quaternion<T> {
+        Quaternion::from_unit_axis_angle(self.unit(), angle)
+    }
+    const fn letter(self) -> char {
+        match self {
+            Self::X => 'x',
+            Self::Y => 'y',
+            Self::Z => 'z',
+        }
+    }
+}
+
+/// Whether the axes of a sequence stay fixed or move with the object.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum Frame {
+    /// Fixed (laboratory) axes: angles listed in the order applied;
+    /// "xyz" with (a, b, c) is `R = Rz(c) Ry(b) Rx(a)`.
+    Extrinsic,
+    /// Moving (body) axes: "XYZ" with (a, b, c) is `R = Rx(a) Ry(b) Rz(c)`,
+    /// the same as extrinsic "zyx" with (c, b, a).
+    Intrinsic,
+}
+
+/// One of the twelve axis sequences (letters in the order they are read).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+#[allow(clippy::upper_case_acronyms, missing_docs)]
+pub enum EulerSequence {
+    XYZ,
+    XZY,
+    YXZ,
+    YZX,
+    ZXY,
+    ZYX,
+    XYX,
+    XZX,
+    YXY,
+    YZY,
+    ZXZ,
+    ZYZ,
+}
+
+impl EulerSequence {
+    /// All twelve sequences: six Tait–Bryan then six proper Euler.
+    pub const ALL: [Self; 12] = [
+        Self::XYZ,
+        Self::XZY,
+        Self::YXZ,
+        Self::YZX,
+        Self::ZXY,
+        Self::ZYX,
+        Self::XYX,
+        Self::XZX,
+        Self::YXY,
+        Self::YZY,
+        Self::ZXZ,
+        Self::ZYZ,
+    ];
+
+    /// The three axes in reading order.
+    #[must_use]
+    pub const fn axes(self) -> [Axis; 3] {
+        use Axis::{X, Y, Z};
+        match self {
+            Self::XYZ => [X, Y, Z],
+            Self::XZY => [X, Z, Y],
+            Self::YXZ => [Y, X, Z],
+            Self::YZX => [Y, Z, X],
+            Self::ZXY => [Z, X, Y],
+            Self::ZYX => [Z, Y, X],
+            Self::XYX => [X, Y, X],
+            Self::XZX => [X, Z, X],
+            Self::YXY => [Y, X, Y],
+            Self::YZY => [Y, Z, Y],
+            Self::ZXZ => [Z, X, Z],
+            Self::ZYZ => [Z, Y, Z],
+        }
+    }
+    /// The sequence with these axes, if valid (consecutive axes differ).
+    #[must_use]
+    pub fn from_axes(axes: [Axis; 3]) -> Option<Self> {
+        Self::ALL.into_iter().find(|s| s.axes() == axes)
+    }
+    /// The sequence read backwards (intrinsic ↔ extrinsic equivalence).
+    #[must_use]
+    pub fn reversed(self) -> Self {
+        let [a, b, c] = self.axes();
+        Self::from_axes([c, b, a]).unwrap_or(self)
+    }
+    /// `true` for the six proper Euler sequences (first axis = last axis).
+    #[must_use]
+    pub const fn is_proper_euler(self) -> bool {
+        let a = self.axes();
+        a[0].index() == a[2].index()
+    }
+}
+
+impl fmt::Display for EulerSequence {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        for a in self.axes() {
+            write!(f, "{}", a.letter().to_ascii_uppercase())?;
+        }
+        Ok(())
+    }
+}
+
+/// Parses three letters of x/y/z: lower case for extrinsic, upper case for
+/// intrinsic (the scipy convention), e.g. `"zyz"` or `"ZYX"`.
+impl FromStr for EulerAngleSpec {
+    type Err = RotationError;
+    fn from_str(s: &str) -> Result<Self, RotationError> {
+        let bad = RotationError::Unreachable {
+            reason: "an Euler sequence is three letters of x, y, z, all lower case \
+                     (extrinsic) or all upper case (intrinsic), consecutive letters different",
+        };
+        let chars: Vec3Chars = s.chars().collect::<Vec3Chars>();
+        let Some(c) = chars.0 else { return Err(bad) };
+        let frame = if c.iter().all(char::is_ascii_lowercase) {
+            Frame::Extrinsic
+        } else if c.iter().all(char::is_ascii_uppercase) {
+            Frame::Intrinsic
+        } else {
+            return Err(bad);
+        };
+        let mut axes = [Axis::X; 3];
+        for (a, ch) in axes.iter_mut().zip(c) {
+            *a = match ch.to_ascii_lowercase() {
+                'x' => Axis::X,
+                'y' => Axis::Y,
+                'z' => Axis::Z,
+                _ => return Err(bad),
+            };
+        }
+        let sequence = EulerSequence::from_axes(axes).ok_or(bad)?;
+        Ok(Self { sequence, frame })
+    }
+}
+
+/// Collects exactly three characters.
+struct Vec3Chars(Option<[char; 3]>);
+impl FromIterator<char> for Vec3Chars {
+    fn from_iter<I: IntoIterator<Item = char>>(it: I) -> Self {
+        let mut it = it.into_iter();
+        let (a, b, c) = (it.next(), it.next(), it.next());
+        match (a, b, c, it.next()) {
+            (Some(a), Some(b), Some(c), None) => Self(Some([a, b, c])),
+            _ => Self(None),
+        }
+    }
+}
+
+/// A sequence together with its reading (extrinsic or intrinsic).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub struct EulerAngleSpec {
+    /// The axis sequence.
+    pub sequence: EulerSequence,
+    /// Fixed or moving axes.
+    pub frame: Frame,
+}
+
+impl fmt::Display for EulerAngleSpec {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        for a in self.sequence.axes() {
+            let c = a.letter();
+            let c = match self.frame {
+                Frame::Extrinsic => c,
+                Frame::Intrinsic => c.to_ascii_uppercase(),
+            };
+            write!(f, "{c}")?;
+        }
+        Ok(())
+    }
+}
+
+impl EulerAngleSpec {
+    /// Builds a spec.
+    #[must_use]
+    pub const fn new(sequence: EulerSequence, frame: Frame) -> Self {
+        Self { sequence, frame }
+    }
+    /// The equivalent extrinsic axis order (first applied first).
+    fn extrinsic_axes(self) -> [Axis; 3] {
+        match self.frame {
+            Frame::Extrinsic => self.sequence.axes(),
+            Frame::Intrinsic => self.sequence.reversed().axes(),
+        }
+    }
+}
+
+/// Three angles (radians) for a sequence, listed in the order the letters
+/// are read.
+///
+/// Factorisations return, for Tait–Bryan sequences, the first and third
+/// angles in (−π, π] and the middle one in [−π/2, π/2]; for proper Euler
+/// sequences the middle one in [0, π]. [`EulerAngles::alternative`] gives the
+/// other solution.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct EulerAngles<T> {
+    /// Sequence and reading.
+    pub spec: EulerAngleSpec,
+    /// The angles in reading order.
+    pub angles: [T; 3],
+}
+
+/// Which combination of the first and third angles is determinate at gimbal
+/// lock.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum LockedCombination {
+    /// `angles[0] + angles[2]`.
+    Sum,
+    /// `angles[2] − angles[0]`.
+    Difference,
+}
+
+/// Gimbal lock: the first and third axes coincide (up to sign), so only a
+/// sum or difference of their angles is determinate.
+///
+/// Convention: the angle of the rotation **applied first** is set to 0 (the
+/// first listed angle for extrinsic, the third for intrinsic), and the whole
+/// determinate combination is carried by the other.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct GimbalLock<T> {
+    /// Which combination is determinate.
+    pub combination: LockedCombination,
+    /// Its value, in (−π, π].
+    pub value: T,
+}
+
+/// The result of factorising a rotation into a sequence.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct EulerFactorization<T> {
+    /// One solution (ranges as documented on [`EulerAngles`]).
+    pub angles: EulerAngles<T>,
+    /// `Some` at gimbal lock.
+    pub gimbal_lock: Option<GimbalLock<T>>,
+    /// Distance from the singular configuration: |cos| of the middle angle
+    /// for Tait–Bryan, |sin| for proper Euler sequences.
+    pub distance_to_lock: T,
+}
+
+/// A middle-angle |cos| (Tait–Bryan) or |sin| (proper Euler) at or below
+/// `16 ε` is gimbal lock: rounding of a locked matrix stays below it.
+fn lock_tolerance<T: Real>() -> T {
+    T::from_u32(16) * T::EPSILON
+}
+
+/// Levi-Civita symbol ε_ijk for indices in 0..3.
+pub(crate) fn levi_civita(i: usize, j: usize, k: usize) -> i32 {
+    let (i, j, k) = (i as i32, j as i32, k as i32);
+    (i - j) * (j - k) * (k - i) / 2
+}
+
+/// Angle of a matrix that is a rotation about reference axis `k`.
+fn angle_about<T: Real>(m: &crate::Matrix3<T>, k: usize) -> T {
+    let (a, b) = ((k + 1) % 3, (k + 2) % 3);
+    (m.m[b][a] - m.m[a][b]).atan2(m.m[a][a] + m.m[b][b])
+}
+
+impl<T: Real> EulerAngles<T> {
+    /// Checked constructor (finite angles).
+    ///
+    /// # Errors
+    /// [`RotationError::NonFinite`].
+    pub fn try_new(spec: EulerAngleSpec, angles: [T; 3]) -> Result<Self, RotationError> {
+        check_finite("Euler angles", &angles)?;
+        Ok(Self { spec, angles })
+    }
+
+    /// The extrinsic (first applied, second, third) axes and angles.
+    fn applied(&self) -> [(Axis, T); 3] {
+        let axes = self.spec.extrinsic_axes();
+        let a = match self.spec.frame {
+            Frame::Extrinsic => self.angles,
+            Frame::Intrinsic => [self.angles[2], self.angles[1], self.angles[0]],
+        };
+        [(axes[0], a[0]), (axes[1], a[1]), (axes[2], a[2])]
+    }
+
+    /// The product of the three primitive matrices.
+    #[must_use]
+    pub fn to_rotation(&self) -> Rotation3<T> {
+        let [(a1, t1), (a2, t2), (a3, t3)] = self.applied();
+        a3.rotation(t3) * a2.rotation(t2) * a1.rotation(t1)
+    }
+
+    /// The product of the three primitive quaternions.
+    #[must_use]
+    pub fn to_quaternion(&self) -> Quaternion<T> {
+        let [(a1, t1), (a2, t2), (a3, t3)] = self.applied();
+        a3.quaternion(t3) * a2.quaternion(t2) * a1.quaternion(t1)
+    }
+
+    /// Rotates a vector by the three primitives in turn.
+    #[must_use]
+    pub fn rotate(&self, v: Vec3<T>) -> Vec3<T> {
+        self.applied()
+            .iter()
+            .fold(v, |v, (a, t)| a.rotation(*t).rotate(v))
+    }
+
+    /// The other solution: (a + π, π − b, c + π) for Tait–Bryan sequences,
+    /// (a + π, −b, c + π) for proper Euler sequences, wrapped to (−π, π].
+    #[must_use]
+    pub fn alternative(&self) -> Self {
+        let [a, b, c] = self.angles;
+        let b2 = if self.spec.sequence.is_proper_euler() {
+            -b
+        } else {
+            T::PI - b
+        };
+        Self {
+            spec: self.spec,
+            angles: [
+                (a + T::PI).wrap_angle(),
+                b2.wrap_angle(),
+                (c + T::PI).wrap_angle(),
+            ],
+        }
+    }
+
+    /// Closed-form factorisation of `r` into `spec`. The first (applied)
+    /// angle and the middle angle come from matrix elements; the last from
+    /// the residual rotation, so the product reproduces `r` to rounding even
+    /// near gimbal lock. At lock see [`GimbalLock`] for the convention.
+    #[must_use]
+    pub fn from_rotation(spec: EulerAngleSpec, r: &Rotation3<T>) -> EulerFactorization<T> {
+        let [ai, aj, ak] = spec.extrinsic_axes();
+        let (i, j, k) = (ai.index(), aj.index(), ak.index());
+        let m = r.matrix();
+        let proper = i == k;
+        let (first, middle, distance) = if proper {
+            let other = 3 - i - j;
+            let e = T::from_f64(f64::from(levi_civita(i, j, other)));
+            let s = m.m[i][j].hypot(m.m[i][other]);
+            let b = s.atan2(m.m[i][i]);
+            let a = if s <= lock_tolerance() {
+                T::ZERO
+            } else {
+                m.m[i][j].atan2(e * m.m[i][other])
+            };
+            (a, b, s)
+        } else {
+            let e = T::from_f64(f64::from(levi_civita(i, j, k)));
+            let c = m.m[k][j].hypot(m.m[k][k]);
+            let b = (-e * m.m[k][i]).atan2(c);
+            let a = if c <= lock_tolerance() {
+                T::ZERO
+            } else {
+                (e * m.m[k][j]).atan2(m.m[k][k])
+            };
+            (a, b, c)
+        };
+        let partial = aj.rotation(middle) * ai.rotation(first);
+        let residual = r.matrix().mul_mat(&partial.matrix().transpose());
+        let last = angle_about(&residual, k);
+        let angles = match spec.frame {
+            Frame::Extrinsic => [first, middle, last],
+            Frame::Intrinsic => [last, middle, first],
+        };
+        let gimbal_lock = (distance <= lock_tolerance()).then(|| {
+            // Proper: b = 0 → sum, b = π → difference. Tait–Bryan: the sign
+            // of sin b and the handedness of the axes decide.
+            let sum = if proper {
+                middle < T::FRAC_PI_2
+            } else {
+                let e = levi_civita(i, j, k);
+                (e > 0) == (middle < T::ZERO)
+            };
+            let (combination, value) = if sum {
+                (LockedCombination::Sum, angles[0] + angles[2])
+            } else {
+                (LockedCombination::Difference, angles[2] - angles[0])
+            };
+            GimbalLock {
+                combination,
+                value: value.wrap_angle(),
+            }
+        });
+        EulerFactorization {
+            angles: Self { spec, angles },
+            gimbal_lock,
+            distance_to_lock: distance,
+        }
+    }
+
+    /// Factorisation of a quaternion (through its matrix).
+    #[must_use]
+    pub fn from_quaternion(spec: EulerAngleSpec, q: &Quaternion<T>) -> EulerFactorization<T> {
+        Self::from_rotation(spec, &q.to_rotation())
+    }
+}

@@ -1,0 +1,184 @@
+//! The rotation (Gibbs, Rodrigues) vector r = (l, m, n) tan(θ/2) of
+//! SPEC.md §5, with its composition laws for two and three rotations.
+
+use crate::error::check_finite;
+use crate::{Matrix3, Quaternion, Real, Rotation3, RotationError, Vec3};
+
+/// A rotation as r = (u, v, w) = (l, m, n) tan(θ/2). Active reading.
+///
+/// Every rotation except a half-turn (θ = π, r infinite) has one. Conversions
+/// that would produce a half-turn return [`RotationError::HalfTurn`] (with the
+/// axis), and the composition laws return [`GibbsComposition::HalfTurn`].
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct GibbsVector<T> {
+    r: Vec3<T>,
+}
+
+/// The result of composing rotation vectors: finite, or a half-turn
+/// (denominator zero to rounding) carried by its unit axis.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum GibbsComposition<T> {
+    /// An ordinary result.
+    Finite(GibbsVector<T>),
+    /// A half-turn about this unit axis (r at infinity).
+    HalfTurn(Vec3<T>),
+}
+
+impl<T: Real> GibbsComposition<T> {
+    /// The quaternion of the result (a half-turn has ρ = 0).
+    #[must_use]
+    pub fn to_quaternion(&self) -> Quaternion<T> {
+        match self {
+            Self::Finite(g) => g.to_quaternion(),
+            Self::HalfTurn(a) => Quaternion::from_parts_normalized(*a, T::ZERO),
+        }
+    }
+    /// The finite result.
+    ///
+    /// # Errors
+    /// [`RotationError::HalfTurn`].
+    pub fn finite(self) -> Result<GibbsVector<T>, RotationError> {
+        match self {
+            Self::Finite(g) => Ok(g),
+            Self::HalfTurn(a) => Err(RotationError::HalfTurn {
+                axis: a.cast::<f64>().to_array(),
+            }),
+        }
+    }
+}
+
+impl<T: Real> GibbsVector<T> {
+    /// The null rotation r = 0.
+    pub const IDENTITY: Self = Self { r: Vec3::ZERO };
+
+    /// Checked constructor (any length, finite).
+    ///
+    /// # Errors
+    /// [`RotationError::NonFinite`].
+    pub fn try_new(r: Vec3<T>) -> Result<Self, RotationError> {
+        check_finite("rotation (Gibbs) vector", &r.to_array())?;
+        Ok(Self { r })
+    }
+    /// The vector r.
+    #[must_use]
+    pub const fn vector(&self) -> Vec3<T> {
+        self.r
+    }
+    /// t² = r·r = tan²(θ/2).
+    #[must_use]
+    pub fn t_squared(&self) -> T {
+        self.r.norm_squared()
+    }
+
+    /// From a quaternion: r = (λ, μ, ν)/ρ.
+    ///
+    /// # Errors
+    /// [`RotationError::HalfTurn`] when ρ = 0 (or r overflows).
+    pub fn try_from_quaternion(q: &Quaternion<T>) -> Result<Self, RotationError> {
+        let r = q.vector() / q.rho();
+        if r.is_finite() {
+            Ok(Self { r })
+        } else {
+            Err(RotationError::HalfTurn {
+                axis: q
+                    .vector()
+                    .try_normalize()
+                    .unwrap_or(Vec3::Z)
+                    .cast::<f64>()
+                    .to_array(),
+            })
+        }
+    }
+    /// (r, 1) / sqrt(1 + t²), computed without overflow for large r.
+    #[must_use]
+    pub fn to_quaternion(&self) -> Quaternion<T> {
+        let big = self.r.max_abs();
+        if big > T::ONE {
+            // Divide through by the largest component first.
+            let v = self.r / big;
+            Quaternion::from_parts_normalized(v, big.recip())
+        } else {
+            Quaternion::from_parts_normalized(self.r, T::ONE)
+        }
+    }
+    /// The matrix of SPEC.md §5:
+    /// `R_IJ = [δ_IJ (1 − u_k u_k) + 2 (u_I u_J − ε_IJl u_l)] / (1 + t²)`.
+    #[must_use]
+    pub fn to_rotation(&self) -> Rotation3<T> {
+        let r = self.r;
+        let t2 = r.norm_squared();
+        if !(T::ONE + t2).is_finite() || t2 > T::EPSILON.recip() {
+            return self.to_quaternion().to_rotation();
+        }
+        let d = T::ONE + t2;
+        let diag = T::ONE - t2;
+        let two = T::TWO;
+        let (u, v, w) = (r.x, r.y, r.z);
+        Rotation3::from_matrix_unchecked(
+            Matrix3::from_rows([
+                [diag + two * u * u, two * (u * v - w), two * (u * w + v)],
+                [two * (v * u + w), diag + two * v * v, two * (v * w - u)],
+                [two * (w * u - v), two * (w * v + u), diag + two * w * w],
+            ])
+            .scale(d.recip()),
+        )
+    }
+    /// Rotates `d` directly: `R d = d + 2/(1 + t²) (r × d + r × (r × d))`.
+    #[must_use]
+    pub fn rotate(&self, d: Vec3<T>) -> Vec3<T> {
+        let rd = self.r.cross(d);
+        d + (rd + self.r.cross(rd)) * (T::TWO / (T::ONE + self.t_squared()))
+    }
+    /// The inverse (−r).
+    #[must_use]
+    pub fn inverse(&self) -> Self {
+        Self { r: -self.r }
+    }
+
+    /// Composition, `self` (r1) first, then `r2`:
+    /// `r = (r2 + r1 + r2 × r1) / (1 − r2·r1)`.
+    ///
+    /// When the denominator is zero to rounding (|1 − r2·r1| ≤ 4ε(1 + |r2·r1|))
+    /// the result is a half-turn and is returned as such, never as inf/NaN.
+    #[must_use]
+    pub fn then(&self, r2: &Self) -> GibbsComposition<T> {
+        let (a, b) = (self.r, r2.r);
+        let dot = b.dot(a);
+        let num = b + a + b.cross(a);
+        let den = T::ONE - dot;
+        finish(num, den, T::ONE + dot.abs())
+    }
+
+    /// Composition of three, `self` (r1) first, then `r2`, then `r3`
+    /// (SPEC.md §5, three-rotation formula). Half-turn handling as
+    /// [`GibbsVector::then`].
+    #[must_use]
+    pub fn then2(&self, r2: &Self, r3: &Self) -> GibbsComposition<T> {
+        let (r1, r2, r3) = (self.r, r2.r, r3.r);
+        let num = r3 * (T::ONE - r1.dot(r2))
+            + r2 * (T::ONE + r3.dot(r1))
+            + r1 * (T::ONE - r3.dot(r2))
+            + r3.cross(r2)
+            + r3.cross(r1)
+            + r2.cross(r1);
+        let triple = r3.dot(r2.cross(r1));
+        let den = T::ONE - r1.dot(r2) - r2.dot(r3) - r3.dot(r1) - triple;
+        let scale = T::ONE + r1.dot(r2).abs() + r2.dot(r3).abs() + r3.dot(r1).abs() + triple.abs();
+        finish(num, den, scale)
+    }
+}
+
+/// `num / den`, or a half-turn when `den` is zero within rounding of terms of
+/// size `scale`.
+fn finish<T: Real>(num: Vec3<T>, den: T, scale: T) -> GibbsComposition<T> {
+    let four = T::TWO * T::TWO;
+    if den.abs() <= four * T::EPSILON * scale {
+        return GibbsComposition::HalfTurn(num.try_normalize().unwrap_or(Vec3::Z));
+    }
+    let r = num / den;
+    if r.is_finite() {
+        GibbsComposition::Finite(GibbsVector { r })
+    } else {
+        GibbsComposition::HalfTurn(num.try_normalize().unwrap_or(Vec3::Z))
+    }
+}

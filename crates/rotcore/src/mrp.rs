@@ -1,0 +1,56 @@
+//! Modified Rodrigues parameters σ = axis · tan(θ/4).
+
+use crate::error::check_finite;
+use crate::{Quaternion, Real, RotationError, Vec3};
+
+/// A rotation as the modified Rodrigues parameters σ = (l, m, n) tan(θ/4).
+///
+/// Finite for every rotation except a full turn; σ and its *shadow*
+/// −σ/|σ|² are the same rotation. Conversions to this form return |σ| ≤ 1
+/// (θ in [0, π]).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Mrp<T> {
+    s: Vec3<T>,
+}
+
+impl<T: Real> Mrp<T> {
+    /// Checked constructor (finite).
+    ///
+    /// # Errors
+    /// [`RotationError::NonFinite`].
+    pub fn try_new(s: Vec3<T>) -> Result<Self, RotationError> {
+        check_finite("modified Rodrigues parameters", &s.to_array())?;
+        Ok(Self { s })
+    }
+    /// The vector σ.
+    #[must_use]
+    pub const fn vector(&self) -> Vec3<T> {
+        self.s
+    }
+    /// The shadow set −σ/|σ|² (same rotation); `None` for σ = 0.
+    #[must_use]
+    pub fn shadow(&self) -> Option<Self> {
+        let n2 = self.s.norm_squared();
+        (n2 > T::ZERO).then(|| Self { s: -self.s / n2 })
+    }
+    /// q = (2σ, 1 − σ²) / (1 + σ²).
+    #[must_use]
+    pub fn to_quaternion(&self) -> Quaternion<T> {
+        let n2 = self.s.norm_squared();
+        let d = T::ONE + n2;
+        Quaternion::from_parts_normalized(self.s * (T::TWO / d), (T::ONE - n2) / d)
+    }
+    /// σ = (λ, μ, ν) / (1 + ρ) from the canonical quaternion (ρ ≥ 0): |σ| ≤ 1.
+    #[must_use]
+    pub fn from_quaternion(q: &Quaternion<T>) -> Self {
+        let q = q.canonical();
+        Self {
+            s: q.vector() / (T::ONE + q.rho()),
+        }
+    }
+    /// The inverse rotation (−σ).
+    #[must_use]
+    pub fn inverse(&self) -> Self {
+        Self { s: -self.s }
+    }
+}

@@ -1,0 +1,316 @@
+//! The four parameters (λ, μ, ν, ρ) of SPEC.md §6: Euler–Rodrigues parameters,
+//! i.e. the unit quaternion. This is the hub every other form converts through.
+
+use crate::error::{check_finite, check_unit};
+use crate::{Matrix3, Real, RotationError, Vec3};
+use core::ops::Mul;
+
+/// A rotation as the unit quaternion (λ, μ, ν, ρ) = (l s, m s, n s, c) with
+/// s = sin(θ/2), c = cos(θ/2) (SPEC.md §6).
+///
+/// * Storage order is **scalar last**: (λ, μ, ν) is the vector part, ρ the scalar.
+/// * **Active** reading: [`Quaternion::rotate`] turns the vector, axes fixed
+///   (`v' = q v q̄`). The passive reading is [`Quaternion::inverse`].
+/// * **Product order**: `q2 * q1` applies `q1` first, like the matrix product
+///   `R2 R1`.
+/// * `q` and `−q` are the same rotation; [`Quaternion::canonical`] picks ρ ≥ 0.
+///
+/// The value is always unit (to rounding): constructors check or normalise.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Quaternion<T> {
+    v: Vec3<T>,
+    w: T,
+}
+
+impl<T: Real> Default for Quaternion<T> {
+    fn default() -> Self {
+        Self::IDENTITY
+    }
+}
+
+impl<T: Real> Quaternion<T> {
+    /// The null rotation (0, 0, 0, 1).
+    pub const IDENTITY: Self = Self {
+        v: Vec3::ZERO,
+        w: T::ONE,
+    };
+
+    /// Checked constructor from (λ, μ, ν, ρ): finite and unit within
+    /// [`Real::TOLERANCE`]; the accepted value is renormalised.
+    ///
+    /// # Errors
+    /// [`RotationError::NonFinite`] or [`RotationError::NotUnit`].
+    pub fn try_new(lambda: T, mu: T, nu: T, rho: T) -> Result<Self, RotationError> {
+        Self::try_new_with_tolerance(lambda, mu, nu, rho, T::TOLERANCE)
+    }
+
+    /// As [`Quaternion::try_new`] with an explicit tolerance on `|norm − 1|`.
+    ///
+    /// # Errors
+    /// [`RotationError::NonFinite`] or [`RotationError::NotUnit`].
+    pub fn try_new_with_tolerance(
+        lambda: T,
+        mu: T,
+        nu: T,
+        rho: T,
+        tolerance: T,
+    ) -> Result<Self, RotationError> {
+        check_finite("quaternion", &[lambda, mu, nu, rho])?;
+        let n = norm4(lambda, mu, nu, rho);
+        check_unit("quaternion", n, tolerance)?;
+        Ok(Self::from_raw(Vec3::new(lambda, mu, nu) / n, rho / n))
+    }
+
+    /// Normalising constructor: any finite non-zero 4-vector, scaled to unit.
+    ///
+    /// # Errors
+    /// [`RotationError::NonFinite`] or [`RotationError::Zero`].
+    pub fn try_normalize(lambda: T, mu: T, nu: T, rho: T) -> Result<Self, RotationError> {
+        check_finite("quaternion", &[lambda, mu, nu, rho])?;
+        let n = norm4(lambda, mu, nu, rho);
+        if n > T::ZERO && n.is_finite() {
+            Ok(Self::from_raw(Vec3::new(lambda, mu, nu) / n, rho / n))
+        } else {
+            Err(RotationError::Zero { what: "quaternion" })
+        }
+    }
+
+    /// Checked constructor from `[λ, μ, ν, ρ]`.
+    ///
+    /// # Errors
+    /// As [`Quaternion::try_new`].
+    pub fn try_from_array(a: [T; 4]) -> Result<Self, RotationError> {
+        Self::try_new(a[0], a[1], a[2], a[3])
+    }
+
+    /// Builds from parts that the caller guarantees form a unit quaternion.
+    #[must_use]
+    #[inline]
+    pub(crate) const fn from_raw(v: Vec3<T>, w: T) -> Self {
+        Self { v, w }
+    }
+
+    /// Builds from a vector part and scalar part that are unit to rounding,
+    /// renormalising (for internal conversions whose output is unit by
+    /// construction).
+    #[must_use]
+    pub(crate) fn from_parts_normalized(v: Vec3<T>, w: T) -> Self {
+        let n = (v.norm_squared() + w * w).sqrt();
+        Self::from_raw(v / n, w / n)
+    }
+
+    /// The rotation through `angle` (radians, right-hand rule) about the unit
+    /// `axis`; the axis is trusted to be unit (see [`crate::AxisAngle`] for
+    /// the checked form).
+    #[must_use]
+    pub fn from_unit_axis_angle(axis: Vec3<T>, angle: T) -> Self {
+        let (s, c) = (angle * T::HALF).sin_cos();
+        Self::from_parts_normalized(axis * s, c)
+    }
+
+    /// λ (= l sin θ/2).
+    #[must_use]
+    pub const fn lambda(&self) -> T {
+        self.v.x
+    }
+    /// μ (= m sin θ/2).
+    #[must_use]
+    pub const fn mu(&self) -> T {
+        self.v.y
+    }
+    /// ν (= n sin θ/2).
+    #[must_use]
+    pub const fn nu(&self) -> T {
+        self.v.z
+    }
+    /// ρ (= cos θ/2), the scalar part.
+    #[must_use]
+    pub const fn rho(&self) -> T {
+        self.w
+    }
+    /// The vector part (λ, μ, ν).
+    #[must_use]
+    pub const fn vector(&self) -> Vec3<T> {
+        self.v
+    }
+    /// `[λ, μ, ν, ρ]`, scalar last.
+    #[must_use]
+    pub const fn to_array(&self) -> [T; 4] {
+        [self.v.x, self.v.y, self.v.z, self.w]
+    }
+
+    /// The same rotation with ρ ≥ 0 (for ρ = 0, the first non-zero vector
+    /// component is made positive), so that equal rotations compare equal.
+    #[must_use]
+    pub fn canonical(&self) -> Self {
+        let flip = if self.w == T::ZERO {
+            let first = [self.v.x, self.v.y, self.v.z]
+                .into_iter()
+                .find(|c| *c != T::ZERO)
+                .unwrap_or(T::ZERO);
+            first < T::ZERO
+        } else {
+            self.w < T::ZERO
+        };
+        if flip {
+            Self::from_raw(-self.v, -self.w)
+        } else {
+            *self
+        }
+    }
+
+    /// The conjugate, which is the inverse rotation (the passive reading).
+    #[must_use]
+    pub fn inverse(&self) -> Self {
+        Self::from_raw(-self.v, self.w)
+    }
+
+    /// Dot product of the two 4-vectors (|dot| = cos of half the angle between).
+    #[must_use]
+    pub fn dot(&self, o: &Self) -> T {
+        self.v.dot(o.v) + self.w * o.w
+    }
+
+    /// Rotation angle θ in [0, π] (accurate at every angle: `atan2`).
+    #[must_use]
+    pub fn angle(&self) -> T {
+        T::TWO * self.v.norm().atan2(self.w.abs())
+    }
+
+    /// Angle in [0, π] of the rotation `o · self⁻¹` taking `self` to `o`.
+    #[must_use]
+    pub fn angle_to(&self, o: &Self) -> T {
+        (*o * self.inverse()).angle()
+    }
+
+    /// Hamilton product `self · o`: the rotation `o` followed by `self`.
+    #[must_use]
+    #[inline]
+    pub fn compose(&self, o: &Self) -> Self {
+        let (a, b) = (self.v, o.v);
+        Self::from_raw(b * self.w + a * o.w + a.cross(b), self.w * o.w - a.dot(b))
+    }
+
+    /// Rotates `d` actively: `d + 2ρ (u × d) + 2 u × (u × d)` with u = (λ, μ, ν).
+    #[must_use]
+    #[inline]
+    pub fn rotate(&self, d: Vec3<T>) -> Vec3<T> {
+        let t = self.v.cross(d) * T::TWO;
+        d + t * self.w + self.v.cross(t)
+    }
+
+    /// The 3×3 matrix of SPEC.md §6.
+    #[must_use]
+    pub fn to_matrix(&self) -> Matrix3<T> {
+        let (l, m, n, r) = (self.v.x, self.v.y, self.v.z, self.w);
+        let two = T::TWO;
+        let (ll, mm, nn, rr) = (l * l, m * m, n * n, r * r);
+        Matrix3::from_rows([
+            [
+                ll - mm - nn + rr,
+                two * (l * m - n * r),
+                two * (l * n + m * r),
+            ],
+            [
+                two * (l * m + n * r),
+                -ll + mm - nn + rr,
+                two * (m * n - l * r),
+            ],
+            [
+                two * (l * n - m * r),
+                two * (m * n + l * r),
+                -ll - mm + nn + rr,
+            ],
+        ])
+    }
+
+    /// Quaternion of a matrix that is orthogonal and proper to rounding
+    /// (Shepperd's method: accurate at every angle, including θ = π).
+    ///
+    /// The result is normalised and canonical (ρ ≥ 0).
+    #[must_use]
+    pub fn from_orthonormal_matrix(a: &Matrix3<T>) -> Self {
+        let m = &a.m;
+        let tr = a.trace();
+        let quarter = T::HALF * T::HALF;
+        let (v, w) = if tr >= m[0][0] && tr >= m[1][1] && tr >= m[2][2] {
+            let w = (T::ONE + tr).max(T::ZERO).sqrt() * T::HALF;
+            let k = quarter / w;
+            (
+                Vec3::new(
+                    (m[2][1] - m[1][2]) * k,
+                    (m[0][2] - m[2][0]) * k,
+                    (m[1][0] - m[0][1]) * k,
+                ),
+                w,
+            )
+        } else if m[0][0] >= m[1][1] && m[0][0] >= m[2][2] {
+            let x = (T::ONE + m[0][0] - m[1][1] - m[2][2]).max(T::ZERO).sqrt() * T::HALF;
+            let k = quarter / x;
+            (
+                Vec3::new(x, (m[0][1] + m[1][0]) * k, (m[0][2] + m[2][0]) * k),
+                (m[2][1] - m[1][2]) * k,
+            )
+        } else if m[1][1] >= m[2][2] {
+            let y = (T::ONE - m[0][0] + m[1][1] - m[2][2]).max(T::ZERO).sqrt() * T::HALF;
+            let k = quarter / y;
+            (
+                Vec3::new((m[0][1] + m[1][0]) * k, y, (m[1][2] + m[2][1]) * k),
+                (m[0][2] - m[2][0]) * k,
+            )
+        } else {
+            let z = (T::ONE - m[0][0] - m[1][1] + m[2][2]).max(T::ZERO).sqrt() * T::HALF;
+            let k = quarter / z;
+            (
+                Vec3::new((m[0][2] + m[2][0]) * k, (m[1][2] + m[2][1]) * k, z),
+                (m[1][0] - m[0][1]) * k,
+            )
+        };
+        Self::from_parts_normalized(v, w).canonical()
+    }
+
+    /// Converts to another scalar type (renormalised there).
+    #[must_use]
+    pub fn cast<U: Real>(&self) -> Quaternion<U> {
+        Quaternion::from_parts_normalized(self.v.cast(), U::from_f64(self.w.to_f64()))
+    }
+
+    /// `true` when both represent the same rotation within `tol` on the
+    /// 4-vector (up to the sign of q).
+    #[must_use]
+    pub fn approx_eq(&self, o: &Self, tol: T) -> bool {
+        let d = self.to_array();
+        let e = o.to_array();
+        let plus = (0..4).all(|i| (d[i] - e[i]).abs() <= tol);
+        let minus = (0..4).all(|i| (d[i] + e[i]).abs() <= tol);
+        plus || minus
+    }
+}
+
+impl<T: Real> Mul for Quaternion<T> {
+    type Output = Self;
+    /// `q2 * q1`: apply `q1` first, then `q2`.
+    #[inline]
+    fn mul(self, o: Self) -> Self {
+        self.compose(&o)
+    }
+}
+
+impl<T: Real> Mul<Vec3<T>> for Quaternion<T> {
+    type Output = Vec3<T>;
+    #[inline]
+    fn mul(self, v: Vec3<T>) -> Vec3<T> {
+        self.rotate(v)
+    }
+}
+
+impl<T: Real> TryFrom<[T; 4]> for Quaternion<T> {
+    type Error = RotationError;
+    fn try_from(a: [T; 4]) -> Result<Self, RotationError> {
+        Self::try_from_array(a)
+    }
+}
+
+fn norm4<T: Real>(a: T, b: T, c: T, d: T) -> T {
+    a.hypot(b).hypot(c.hypot(d))
+}

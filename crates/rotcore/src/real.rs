@@ -1,0 +1,245 @@
+//! The scalar trait that makes every form generic over `f32` and `f64`.
+//!
+//! All math goes through this trait so that the crate builds with the
+//! standard library (`std` feature) or with `libm` (`no_std`).
+
+use core::fmt::{Debug, Display};
+use core::ops::{Add, AddAssign, Div, DivAssign, Mul, MulAssign, Neg, Sub, SubAssign};
+
+/// A floating-point scalar: implemented for `f32` and `f64`.
+pub trait Real:
+    Copy
+    + PartialOrd
+    + PartialEq
+    + Debug
+    + Display
+    + Default
+    + Send
+    + Sync
+    + 'static
+    + Add<Output = Self>
+    + Sub<Output = Self>
+    + Mul<Output = Self>
+    + Div<Output = Self>
+    + Neg<Output = Self>
+    + AddAssign
+    + SubAssign
+    + MulAssign
+    + DivAssign
+{
+    /// 0.
+    const ZERO: Self;
+    /// 1.
+    const ONE: Self;
+    /// 2.
+    const TWO: Self;
+    /// 1/2.
+    const HALF: Self;
+    /// π.
+    const PI: Self;
+    /// π/2.
+    const FRAC_PI_2: Self;
+    /// 2π.
+    const TAU: Self;
+    /// Machine epsilon (the gap between 1 and the next value).
+    const EPSILON: Self;
+    /// Default tolerance for unit-norm and orthogonality checks of user data:
+    /// `1e-5` for `f32`, `1e-9` for `f64` (values printed with ten significant
+    /// digits pass in `f64`).
+    const TOLERANCE: Self;
+    /// Name of the type (`"f32"` or `"f64"`), for messages.
+    const NAME: &'static str;
+
+    /// Converts from `f64` (rounding to nearest).
+    #[must_use]
+    fn from_f64(v: f64) -> Self;
+    /// Converts to `f64` (exact).
+    #[must_use]
+    fn to_f64(self) -> f64;
+    /// Square root.
+    #[must_use]
+    fn sqrt(self) -> Self;
+    /// Sine.
+    #[must_use]
+    fn sin(self) -> Self;
+    /// Cosine.
+    #[must_use]
+    fn cos(self) -> Self;
+    /// Tangent.
+    #[must_use]
+    fn tan(self) -> Self;
+    /// Four-quadrant arctangent of `self / x`.
+    #[must_use]
+    fn atan2(self, x: Self) -> Self;
+    /// Arctangent.
+    #[must_use]
+    fn atan(self) -> Self;
+    /// Absolute value.
+    #[must_use]
+    fn abs(self) -> Self;
+    /// `sqrt(self² + other²)` without undue overflow.
+    #[must_use]
+    fn hypot(self, other: Self) -> Self;
+    /// `true` unless NaN or infinite.
+    #[must_use]
+    fn is_finite(self) -> bool;
+    /// The larger of two values (NaN-ignoring as `f64::max`).
+    #[must_use]
+    fn max(self, other: Self) -> Self;
+    /// The smaller of two values.
+    #[must_use]
+    fn min(self, other: Self) -> Self;
+    /// Round half away from zero.
+    #[must_use]
+    fn round(self) -> Self;
+    /// `true` when the sign bit is set (so `-0.0` counts as negative).
+    #[must_use]
+    fn is_sign_negative(self) -> bool;
+
+    /// Sine and cosine together.
+    #[must_use]
+    fn sin_cos(self) -> (Self, Self) {
+        (self.sin(), self.cos())
+    }
+    /// `1 / self`.
+    #[must_use]
+    fn recip(self) -> Self {
+        Self::ONE / self
+    }
+    /// Builds a small integer constant.
+    #[must_use]
+    fn from_u32(v: u32) -> Self {
+        Self::from_f64(f64::from(v))
+    }
+    /// `self` reduced to (−π, π].
+    #[must_use]
+    fn wrap_angle(self) -> Self {
+        let mut a = self;
+        if a > Self::PI || a <= -Self::PI {
+            a -= Self::TAU * (a / Self::TAU).round();
+            if a <= -Self::PI {
+                a += Self::TAU;
+            } else if a > Self::PI {
+                a -= Self::TAU;
+            }
+        }
+        a
+    }
+}
+
+macro_rules! impl_real {
+    ($t:ident, $tol:expr, $sqrt:ident, $sin:ident, $cos:ident, $tan:ident, $atan2:ident,
+     $atan:ident, $fabs:ident, $hypot:ident, $round:ident) => {
+        impl Real for $t {
+            const ZERO: Self = 0.0;
+            const ONE: Self = 1.0;
+            const TWO: Self = 2.0;
+            const HALF: Self = 0.5;
+            const PI: Self = core::$t::consts::PI;
+            const FRAC_PI_2: Self = core::$t::consts::FRAC_PI_2;
+            const TAU: Self = core::$t::consts::TAU;
+            const EPSILON: Self = $t::EPSILON;
+            const TOLERANCE: Self = $tol;
+            const NAME: &'static str = stringify!($t);
+
+            #[inline]
+            #[allow(clippy::cast_possible_truncation)]
+            fn from_f64(v: f64) -> Self {
+                v as $t
+            }
+            #[inline]
+            fn to_f64(self) -> f64 {
+                f64::from(self)
+            }
+            #[inline]
+            fn sqrt(self) -> Self {
+                math::$sqrt(self)
+            }
+            #[inline]
+            fn sin(self) -> Self {
+                math::$sin(self)
+            }
+            #[inline]
+            fn cos(self) -> Self {
+                math::$cos(self)
+            }
+            #[inline]
+            fn tan(self) -> Self {
+                math::$tan(self)
+            }
+            #[inline]
+            fn atan2(self, x: Self) -> Self {
+                math::$atan2(self, x)
+            }
+            #[inline]
+            fn atan(self) -> Self {
+                math::$atan(self)
+            }
+            #[inline]
+            fn abs(self) -> Self {
+                math::$fabs(self)
+            }
+            #[inline]
+            fn hypot(self, other: Self) -> Self {
+                math::$hypot(self, other)
+            }
+            #[inline]
+            fn is_finite(self) -> bool {
+                $t::is_finite(self)
+            }
+            #[inline]
+            fn max(self, other: Self) -> Self {
+                $t::max(self, other)
+            }
+            #[inline]
+            fn min(self, other: Self) -> Self {
+                $t::min(self, other)
+            }
+            #[inline]
+            fn round(self) -> Self {
+                math::$round(self)
+            }
+            #[inline]
+            fn is_sign_negative(self) -> bool {
+                $t::is_sign_negative(self)
+            }
+        }
+    };
+}
+
+impl_real!(f32, 1e-5, sqrtf, sinf, cosf, tanf, atan2f, atanf, fabsf, hypotf, roundf);
+impl_real!(f64, 1e-9, sqrt, sin, cos, tan, atan2, atan, fabs, hypot, round);
+
+/// The math backend: `std` when enabled, otherwise `libm`.
+#[allow(clippy::inline_always)]
+mod math {
+    #[cfg(feature = "std")]
+    macro_rules! std_fns {
+        ($($name:ident: $t:ident => $m:ident ($($a:ident),*);)*) => {
+            $(#[inline(always)] pub(super) fn $name($($a: $t),*) -> $t { std_fn!($t, $m, $($a),*) })*
+        };
+    }
+    #[cfg(feature = "std")]
+    macro_rules! std_fn {
+        ($t:ident, $m:ident, $x:ident) => {
+            $x.$m()
+        };
+        ($t:ident, $m:ident, $x:ident, $y:ident) => {
+            $x.$m($y)
+        };
+    }
+    #[cfg(feature = "std")]
+    std_fns! {
+        sqrtf: f32 => sqrt(x); sinf: f32 => sin(x); cosf: f32 => cos(x); tanf: f32 => tan(x);
+        atan2f: f32 => atan2(y, x); atanf: f32 => atan(x); fabsf: f32 => abs(x);
+        hypotf: f32 => hypot(x, y); roundf: f32 => round(x);
+        sqrt: f64 => sqrt(x); sin: f64 => sin(x); cos: f64 => cos(x); tan: f64 => tan(x);
+        atan2: f64 => atan2(y, x); atan: f64 => atan(x); fabs: f64 => abs(x);
+        hypot: f64 => hypot(x, y); round: f64 => round(x);
+    }
+    #[cfg(not(feature = "std"))]
+    pub(super) use libm::{
+        atan, atan2, atan2f, atanf, cos, cosf, fabs, fabsf, hypot, hypotf, round, roundf, sin,
+        sinf, sqrt, sqrtf, tan, tanf,
+    };
+}

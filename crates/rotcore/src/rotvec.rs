@@ -1,0 +1,67 @@
+//! The rotation vector θ·axis (exponential map), the form of the power series
+//! (SPEC.md §7) and of many external tools.
+
+use crate::error::check_finite;
+use crate::{Quaternion, Real, RotationError, Vec3};
+
+/// A rotation as the vector along the axis whose length is the angle in
+/// radians (right-hand rule, active). Conversions to this form return
+/// |θ| in [0, π].
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct RotationVector<T> {
+    v: Vec3<T>,
+}
+
+impl<T: Real> RotationVector<T> {
+    /// Checked constructor (any length; finite).
+    ///
+    /// # Errors
+    /// [`RotationError::NonFinite`].
+    pub fn try_new(v: Vec3<T>) -> Result<Self, RotationError> {
+        check_finite("rotation vector", &v.to_array())?;
+        Ok(Self { v })
+    }
+    /// The vector θ·axis.
+    #[must_use]
+    pub const fn vector(&self) -> Vec3<T> {
+        self.v
+    }
+    /// The angle |θ|.
+    #[must_use]
+    pub fn angle(&self) -> T {
+        self.v.norm()
+    }
+    /// The exponential map: q = (sin(θ/2)/θ · v, cos(θ/2)).
+    #[must_use]
+    pub fn to_quaternion(&self) -> Quaternion<T> {
+        let theta = self.v.norm();
+        let half = theta * T::HALF;
+        let (s, c) = half.sin_cos();
+        // sin(θ/2)/θ is accurate for every θ > 0 (both factors carry
+        // relative error only); θ = 0 is the identity.
+        let k = if theta > T::ZERO { s / theta } else { T::HALF };
+        Quaternion::from_parts_normalized(self.v * k, c)
+    }
+    /// The logarithm map of a quaternion, |θ| in [0, π].
+    #[must_use]
+    pub fn from_quaternion(q: &Quaternion<T>) -> Self {
+        let q = q.canonical();
+        let u = q.vector();
+        let s = u.norm();
+        let theta = T::TWO * s.atan2(q.rho());
+        // θ / sin(θ/2): atan2 keeps relative accuracy for tiny s; s = 0 is
+        // the identity.
+        let k = if s > T::ZERO { theta / s } else { T::TWO };
+        Self { v: u * k }
+    }
+    /// The inverse rotation (−v).
+    #[must_use]
+    pub fn inverse(&self) -> Self {
+        Self { v: -self.v }
+    }
+    /// Rotates `d` by the power series of SPEC.md §7 (see [`crate::series`]).
+    #[must_use]
+    pub fn rotate(&self, d: Vec3<T>) -> Vec3<T> {
+        crate::series::rotate_by_series(self.v, d).value
+    }
+}

@@ -1,0 +1,65 @@
+//! Rotation without matrices: the power series of SPEC.md §7.
+//!
+//! `d = Σ d_n`, `d_n = (θ⃗ × d_(n−1)) / n`, `d_0 = d`.
+//!
+//! **Stopping rule**: the sum stops after the first term whose length is at
+//! most ε·|d| (ε the machine epsilon of the scalar type), or after
+//! [`MAX_TERMS`] terms.
+//!
+//! **Large angles**: θ⃗ is first reduced to the equivalent vector with
+//! |θ| ≤ π (θ − 2πk along the same axis, exact in the rotation). The terms
+//! are then bounded by |d| πⁿ/n!, whose largest value is 5.17 |d| (n = 3),
+//! so the accumulated rounding error is at most about N·e^|θ|·ε|d| ≤
+//! 23·N·ε|d| for N terms (N ≤ 30 in f64, ≤ 17 in f32), and the truncation
+//! error is below ε|d|. In practice the error measured over random inputs
+//! is under 16 ε|d| (`tests/series.rs`). The angle reduction itself adds an
+//! error of order ε·|θ| (rounding of θ − 2πk) for very large inputs.
+
+use crate::{Real, Vec3};
+
+/// Upper bound on the number of terms (never reached after the reduction:
+/// πⁿ/n! < 2⁻⁵³ for n ≥ 33).
+pub const MAX_TERMS: u32 = 40;
+
+/// The result of a power-series rotation.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SeriesResult<T> {
+    /// The rotated vector.
+    pub value: Vec3<T>,
+    /// Number of terms summed after d_0.
+    pub terms: u32,
+}
+
+/// Reduces θ⃗ to the equivalent rotation vector with |θ| ≤ π.
+#[must_use]
+pub fn reduce_rotation_vector<T: Real>(theta: Vec3<T>) -> Vec3<T> {
+    let angle = theta.norm();
+    if angle <= T::PI || angle == T::ZERO {
+        return theta;
+    }
+    let reduced = angle.wrap_angle();
+    theta * (reduced / angle)
+}
+
+/// Rotates `d` by the rotation vector `theta` (axis × angle in radians)
+/// through the power series, after reducing |θ| to ≤ π.
+#[must_use]
+pub fn rotate_by_series<T: Real>(theta: Vec3<T>, d: Vec3<T>) -> SeriesResult<T> {
+    let theta = reduce_rotation_vector(theta);
+    let stop = T::EPSILON * d.norm();
+    let mut term = d;
+    let mut sum = d;
+    let mut n = 0;
+    while n < MAX_TERMS {
+        n += 1;
+        term = theta.cross(term) / T::from_u32(n);
+        sum += term;
+        if term.norm() <= stop {
+            break;
+        }
+    }
+    SeriesResult {
+        value: sum,
+        terms: n,
+    }
+}
