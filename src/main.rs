@@ -1,1 +1,3 @@
+//! The `rot` command-line tool.
+
 fn main() {}

@@ -295,8 +295,8 @@ fn lock_tolerance<T: Real>() -> T {
     T::from_u32(16) * T::EPSILON
 }
 
-/// Levi-Civita symbol ε_ijk for indices in 0..3.
-pub(crate) fn levi_civita(i: usize, j: usize, k: usize) -> i32 {
+/// Levi-Civita symbol ε_ijk = (i−j)(j−k)(k−i)/2 for indices in 0..3.
+pub fn levi_civita(i: usize, j: usize, k: usize) -> i32 {
     let (i, j, k) = (i as i32, j as i32, k as i32);
     (i - j) * (j - k) * (k - i) / 2
 }

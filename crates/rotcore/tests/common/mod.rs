@@ -1,0 +1,75 @@
+//! Shared test helpers: random inputs from f64 seeds, cast to the scalar under
+//! test, and the written-down tolerances.
+#![allow(dead_code)]
+
+use proptest::prelude::*;
+use rotcore::{Matrix3, Quaternion, Real, Rotation3, Vec3};
+
+/// `k` machine epsilons of `T`.
+pub fn eps<T: Real>(k: f64) -> f64 {
+    k * T::EPSILON.to_f64()
+}
+
+/// Four numbers whose normalisation is a uniformly spread unit quaternion.
+pub fn quat_seed() -> impl Strategy<Value = [f64; 4]> {
+    prop::array::uniform4(-1.0f64..1.0)
+        .prop_filter("not tiny", |a| a.iter().map(|x| x * x).sum::<f64>() > 0.01)
+}
+
+/// A vector with components in `[-r, r]`.
+pub fn vec_seed(r: f64) -> impl Strategy<Value = [f64; 3]> {
+    prop::array::uniform3(-r..r)
+}
+
+/// The quaternion of a seed, normalised in f64 then cast to `T`.
+pub fn quat<T: Real>(a: [f64; 4]) -> Quaternion<T> {
+    let n = a.iter().map(|x| x * x).sum::<f64>().sqrt();
+    Quaternion::try_normalize(
+        T::from_f64(a[0] / n),
+        T::from_f64(a[1] / n),
+        T::from_f64(a[2] / n),
+        T::from_f64(a[3] / n),
+    )
+    .unwrap()
+}
+
+/// A vector cast to `T`.
+pub fn vec3<T: Real>(a: [f64; 3]) -> Vec3<T> {
+    Vec3::new(T::from_f64(a[0]), T::from_f64(a[1]), T::from_f64(a[2]))
+}
+
+/// Largest element difference of two matrices, in f64.
+pub fn mat_diff<T: Real>(a: &Rotation3<T>, b: &Rotation3<T>) -> f64 {
+    a.matrix().max_abs_diff(b.matrix()).to_f64()
+}
+
+/// Largest element difference of two general matrices, in f64.
+pub fn raw_diff<T: Real>(a: &Matrix3<T>, b: &Matrix3<T>) -> f64 {
+    a.max_abs_diff(b).to_f64()
+}
+
+/// Largest component difference of two vectors, in f64.
+pub fn vec_diff<T: Real>(a: Vec3<T>, b: Vec3<T>) -> f64 {
+    (a - b).max_abs().to_f64()
+}
+
+/// Angle difference wrapped to (−π, π], in f64.
+pub fn angle_diff(a: f64, b: f64) -> f64 {
+    let mut d = (a - b) % std::f64::consts::TAU;
+    if d > std::f64::consts::PI {
+        d -= std::f64::consts::TAU;
+    }
+    if d <= -std::f64::consts::PI {
+        d += std::f64::consts::TAU;
+    }
+    d.abs()
+}
+
+/// Runs a generic check for both scalar types.
+#[macro_export]
+macro_rules! both {
+    ($f:ident ( $($a:expr),* )) => {{
+        $f::<f32>($($a),*)?;
+        $f::<f64>($($a),*)?;
+    }};
+}
