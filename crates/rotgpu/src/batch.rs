@@ -1,0 +1,454 @@
+//! The data path of a GPU batch, in one place:
+//! **upload → dispatch → download** (and [`crate::verify`] for the check).
+//!
+//! Points are split into chunks of at most [`GpuContext::chunk_points`]
+//! (one storage binding; sized from `device.limits()`). Two buffer slots
+//! alternate: while the GPU works on chunk k + 1, the CPU copies chunk k out
+//! of its staging buffer. Slot buffers are created on first use, kept in the
+//! context and reused by later calls (grown only when a larger chunk comes).
+
+use crate::context::{GpuContext, Kernel, POINT_BYTES, WORKGROUP_SIZE};
+use crate::transform::GpuTransform;
+use crate::GpuError;
+use rotcore::RigidTransform;
+use std::sync::mpsc;
+use wgpu::util::DeviceExt;
+
+/// One set of chunk buffers.
+pub(crate) struct Slot {
+    cap: usize,
+    params: wgpu::Buffer,
+    input: wgpu::Buffer,
+    output: wgpu::Buffer,
+    staging: wgpu::Buffer,
+    groups: wgpu::Buffer,
+}
+
+/// The two alternating slots of a context.
+#[derive(Default)]
+pub(crate) struct Slots {
+    slots: [Option<Slot>; 2],
+}
+
+impl Slots {
+    fn ensure(&mut self, device: &wgpu::Device, s: usize, cap: usize) -> &Slot {
+        let fits = self.slots[s].as_ref().is_some_and(|slot| slot.cap >= cap);
+        if !fits {
+            self.slots[s] = Some(Slot::new(device, cap));
+        }
+        self.slots[s].as_ref().expect("slot was just created")
+    }
+}
+
+impl Slot {
+    fn new(device: &wgpu::Device, cap: usize) -> Self {
+        let bytes = cap as u64 * POINT_BYTES;
+        let buf = |label: &str, size: u64, usage: wgpu::BufferUsages| {
+            device.create_buffer(&wgpu::BufferDescriptor {
+                label: Some(label),
+                size,
+                usage,
+                mapped_at_creation: false,
+            })
+        };
+        use wgpu::BufferUsages as U;
+        Self {
+            cap,
+            params: buf("params", 16, U::UNIFORM | U::COPY_DST),
+            input: buf("input", bytes, U::STORAGE | U::COPY_DST),
+            output: buf("output", bytes, U::STORAGE | U::COPY_SRC),
+            staging: buf("staging", bytes, U::MAP_READ | U::COPY_DST),
+            groups: buf("groups", cap as u64 * 4, U::STORAGE | U::COPY_DST),
+        }
+    }
+}
+
+/// One chunk of work: input points, optional group indices, where the
+/// result goes, and which transform applies (when not grouped).
+struct Job<'a> {
+    input: &'a [[f32; 3]],
+    groups: Option<&'a [u32]>,
+    output: &'a mut [[f32; 3]],
+    transform_index: u32,
+}
+
+/// A chunk in flight: its staging buffer is being mapped.
+struct Pending<'a> {
+    slot: usize,
+    output: &'a mut [[f32; 3]],
+    bytes: u64,
+    done: mpsc::Receiver<Result<(), wgpu::BufferAsyncError>>,
+    submission: wgpu::SubmissionIndex,
+}
+
+/// Workgroup counts (x, y) of a 2-D dispatch covering `n` points.
+fn dispatch_size(n: usize, max_row: u32, limit: u32) -> Result<(u32, u32), GpuError> {
+    let groups = n.div_ceil(WORKGROUP_SIZE as usize) as u64;
+    let gx = groups.min(u64::from(max_row)).max(1);
+    let gy = groups.div_ceil(gx);
+    if gy > u64::from(limit) {
+        return Err(GpuError::TooLarge {
+            what: "workgroup rows of one dispatch",
+            requested: gy,
+            limit: u64::from(limit),
+        });
+    }
+    #[allow(clippy::cast_possible_truncation)]
+    Ok((gx as u32, gy as u32))
+}
+
+impl GpuContext {
+    /// `output[i] = R input[i] + t` for one rigid transform (active reading;
+    /// pass `t.inverse()` for the passive one).
+    ///
+    /// # Errors
+    /// [`GpuError::LengthMismatch`] when the slices differ in length;
+    /// device errors.
+    pub fn transform(
+        &self,
+        input: &[[f32; 3]],
+        output: &mut [[f32; 3]],
+        transform: &RigidTransform<f64>,
+        kernel: Kernel,
+    ) -> Result<(), GpuError> {
+        check_len("output", input.len(), output.len())?;
+        let cp = self.chunk_points;
+        let jobs = input
+            .chunks(cp)
+            .zip(output.chunks_mut(cp))
+            .map(|(i, o)| Job {
+                input: i,
+                groups: None,
+                output: o,
+                transform_index: 0,
+            });
+        self.run(&[GpuTransform::from_rigid(transform)], jobs, kernel)
+    }
+
+    /// Ensemble: every transform applied to every point; `output` holds
+    /// `transforms.len()` blocks of `input.len()` points, block m for
+    /// transform m (rotation searches).
+    ///
+    /// # Errors
+    /// [`GpuError::LengthMismatch`], [`GpuError::TooLarge`] (sizes are checked
+    /// before any allocation); device errors.
+    pub fn transform_ensemble(
+        &self,
+        input: &[[f32; 3]],
+        transforms: &[RigidTransform<f64>],
+        output: &mut [[f32; 3]],
+        kernel: Kernel,
+    ) -> Result<(), GpuError> {
+        let total = ensemble_len(input.len(), transforms.len())?;
+        check_len("ensemble output", total, output.len())?;
+        let packed = self.pack(transforms)?;
+        if input.is_empty() {
+            return Ok(());
+        }
+        let cp = self.chunk_points;
+        let jobs = output
+            .chunks_mut(input.len())
+            .enumerate()
+            .flat_map(|(m, block)| {
+                input
+                    .chunks(cp)
+                    .zip(block.chunks_mut(cp))
+                    .map(move |(i, o)| Job {
+                        input: i,
+                        groups: None,
+                        output: o,
+                        #[allow(clippy::cast_possible_truncation)]
+                        transform_index: m as u32,
+                    })
+            });
+        self.run(&packed, jobs, kernel)
+    }
+
+    /// Grouped: point i moves by `transforms[groups[i]]` (N points in K
+    /// rigid groups, e.g. chains).
+    ///
+    /// # Errors
+    /// [`GpuError::LengthMismatch`], [`GpuError::GroupOutOfRange`],
+    /// [`GpuError::TooLarge`]; device errors.
+    pub fn transform_grouped(
+        &self,
+        input: &[[f32; 3]],
+        groups: &[u32],
+        transforms: &[RigidTransform<f64>],
+        output: &mut [[f32; 3]],
+        kernel: Kernel,
+    ) -> Result<(), GpuError> {
+        check_len("groups", input.len(), groups.len())?;
+        check_len("output", input.len(), output.len())?;
+        check_groups(groups, transforms.len())?;
+        let packed = self.pack(transforms)?;
+        let cp = self.chunk_points;
+        let jobs = input
+            .chunks(cp)
+            .zip(groups.chunks(cp))
+            .zip(output.chunks_mut(cp))
+            .map(|((i, g), o)| Job {
+                input: i,
+                groups: Some(g),
+                output: o,
+                transform_index: 0,
+            });
+        self.run(&packed, jobs, kernel)
+    }
+
+    /// Packs transforms, checking they fit one storage binding.
+    fn pack(&self, transforms: &[RigidTransform<f64>]) -> Result<Vec<GpuTransform>, GpuError> {
+        let bytes = transforms.len() as u64 * size_of::<GpuTransform>() as u64;
+        let limit = self.limits().max_storage_buffer_binding_size;
+        if bytes > limit {
+            return Err(GpuError::TooLarge {
+                what: "transforms buffer (bytes)",
+                requested: bytes,
+                limit,
+            });
+        }
+        Ok(transforms.iter().map(GpuTransform::from_rigid).collect())
+    }
+
+    /// Runs the jobs through the two slots: upload, dispatch, copy to
+    /// staging, map; the previous chunk of the same slot is copied out first.
+    fn run<'a>(
+        &self,
+        transforms: &[GpuTransform],
+        jobs: impl Iterator<Item = Job<'a>>,
+        kernel: Kernel,
+    ) -> Result<(), GpuError> {
+        if transforms.is_empty() {
+            return Ok(());
+        }
+        let tbuf = self
+            .device
+            .create_buffer_init(&wgpu::util::BufferInitDescriptor {
+                label: Some("transforms"),
+                contents: bytemuck::cast_slice(transforms),
+                usage: wgpu::BufferUsages::STORAGE,
+            });
+        let mut slots = self
+            .slots
+            .lock()
+            .map_err(|_| GpuError::Device("buffer pool lock poisoned".into()))?;
+        let mut pending: [Option<Pending<'a>>; 2] = [None, None];
+        let mut result = Ok(());
+        for (k, job) in jobs.enumerate() {
+            let s = k % 2;
+            if let Some(p) = pending[s].take() {
+                result = self.finish(&slots, p);
+                if result.is_err() {
+                    break;
+                }
+            }
+            match self.submit(&mut slots, s, &tbuf, job, kernel) {
+                Ok(p) => pending[s] = p,
+                Err(e) => {
+                    result = Err(e);
+                    break;
+                }
+            }
+        }
+        // Drain what is still in flight; after an earlier error, still unmap.
+        for p in pending.into_iter().flatten() {
+            let r = self.finish(&slots, p);
+            if result.is_ok() {
+                result = r;
+            }
+        }
+        result
+    }
+
+    fn submit<'a>(
+        &self,
+        slots: &mut Slots,
+        s: usize,
+        tbuf: &wgpu::Buffer,
+        job: Job<'a>,
+        kernel: Kernel,
+    ) -> Result<Option<Pending<'a>>, GpuError> {
+        let n = job.input.len();
+        if n == 0 {
+            return Ok(None);
+        }
+        let (gx, gy) = dispatch_size(
+            n,
+            self.max_row_groups,
+            self.limits().max_compute_workgroups_per_dimension,
+        )?;
+        // Capacity: this chunk rounded up to a workgroup, never above the chunk limit.
+        let wg = WORKGROUP_SIZE as usize;
+        let cap = n.div_ceil(wg) * wg;
+        let slot = slots.ensure(&self.device, s, cap);
+        let bytes = n as u64 * POINT_BYTES;
+        self.queue
+            .write_buffer(&slot.input, 0, bytemuck::cast_slice(job.input));
+        let grouped = u32::from(job.groups.is_some());
+        if let Some(g) = job.groups {
+            self.queue
+                .write_buffer(&slot.groups, 0, bytemuck::cast_slice(g));
+        }
+        #[allow(clippy::cast_possible_truncation)]
+        let params = [n as u32, job.transform_index, grouped, gx * WORKGROUP_SIZE];
+        self.queue
+            .write_buffer(&slot.params, 0, bytemuck::cast_slice(&params));
+        let bind = self.device.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: Some("transform"),
+            layout: &self.layout,
+            entries: &[
+                entry(0, &slot.params),
+                entry(1, tbuf),
+                entry(2, &slot.input),
+                entry(3, &slot.output),
+                entry(4, &slot.groups),
+            ],
+        });
+        let mut enc = self
+            .device
+            .create_command_encoder(&wgpu::CommandEncoderDescriptor { label: None });
+        {
+            let mut pass = enc.begin_compute_pass(&wgpu::ComputePassDescriptor {
+                label: Some("transform"),
+                timestamp_writes: None,
+            });
+            pass.set_pipeline(self.pipeline(kernel));
+            pass.set_bind_group(0, &bind, &[]);
+            pass.dispatch_workgroups(gx, gy, 1);
+        }
+        enc.copy_buffer_to_buffer(&slot.output, 0, &slot.staging, 0, bytes);
+        let submission = self.queue.submit(Some(enc.finish()));
+        let (tx, done) = mpsc::channel();
+        slot.staging
+            .slice(..bytes)
+            .map_async(wgpu::MapMode::Read, move |r| {
+                let _ = tx.send(r);
+            });
+        Ok(Some(Pending {
+            slot: s,
+            output: job.output,
+            bytes,
+            done,
+            submission,
+        }))
+    }
+
+    /// Waits for a chunk, copies it out and unmaps its staging buffer.
+    fn finish(&self, slots: &Slots, p: Pending<'_>) -> Result<(), GpuError> {
+        let slot = slots.slots[p.slot]
+            .as_ref()
+            .ok_or_else(|| GpuError::Device("missing buffer slot".into()))?;
+        self.device
+            .poll(wgpu::PollType::Wait {
+                submission_index: Some(p.submission),
+                timeout: None,
+            })
+            .map_err(|e| GpuError::Device(e.to_string()))?;
+        let mapped = p
+            .done
+            .recv()
+            .map_err(|e| GpuError::Device(e.to_string()))
+            .and_then(|r| r.map_err(|e| GpuError::Device(e.to_string())));
+        mapped?;
+        let copied = slot
+            .staging
+            .slice(..p.bytes)
+            .get_mapped_range()
+            .map(|view| {
+                bytemuck::cast_slice_mut::<[f32; 3], u8>(p.output).copy_from_slice(&view);
+            })
+            .map_err(|e| GpuError::Device(e.to_string()));
+        slot.staging.unmap();
+        copied
+    }
+}
+
+/// Length of an ensemble output, checked against overflow of the index
+/// space before anything is allocated.
+///
+/// # Errors
+/// [`GpuError::TooLarge`].
+pub fn ensemble_len(points: usize, transforms: usize) -> Result<usize, GpuError> {
+    let limit = isize::MAX as u64 / POINT_BYTES;
+    points
+        .checked_mul(transforms)
+        .filter(|t| (*t as u64) <= limit)
+        .ok_or(GpuError::TooLarge {
+            what: "ensemble output points",
+            requested: (points as u64).saturating_mul(transforms as u64),
+            limit,
+        })
+}
+
+/// Allocates a zeroed result of `len` points, reporting failure instead of
+/// aborting.
+///
+/// # Errors
+/// [`GpuError::OutOfHostMemory`].
+pub fn try_alloc_points(len: usize) -> Result<Vec<[f32; 3]>, GpuError> {
+    let mut v = Vec::new();
+    v.try_reserve_exact(len)
+        .map_err(|_| GpuError::OutOfHostMemory {
+            bytes: len as u64 * POINT_BYTES,
+        })?;
+    v.resize(len, [0.0; 3]);
+    Ok(v)
+}
+
+pub(crate) fn check_len(what: &'static str, expected: usize, got: usize) -> Result<(), GpuError> {
+    if expected == got {
+        Ok(())
+    } else {
+        Err(GpuError::LengthMismatch {
+            what,
+            expected,
+            got,
+        })
+    }
+}
+
+pub(crate) fn check_groups(groups: &[u32], k: usize) -> Result<(), GpuError> {
+    match groups.iter().position(|g| *g as usize >= k) {
+        None => Ok(()),
+        Some(point) => Err(GpuError::GroupOutOfRange {
+            point,
+            index: groups[point],
+            groups: k,
+        }),
+    }
+}
+
+fn entry(binding: u32, buffer: &wgpu::Buffer) -> wgpu::BindGroupEntry<'_> {
+    wgpu::BindGroupEntry {
+        binding,
+        resource: buffer.as_entire_binding(),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn dispatch_goes_two_dimensional_past_the_row_limit() {
+        assert_eq!(dispatch_size(1, 65535, 65535).unwrap(), (1, 1));
+        assert_eq!(dispatch_size(256, 65535, 65535).unwrap(), (1, 1));
+        assert_eq!(dispatch_size(257, 65535, 65535).unwrap(), (2, 1));
+        let n = 65536 * 256;
+        assert_eq!(dispatch_size(n, 65535, 65535).unwrap(), (65535, 2));
+        assert!(dispatch_size(n, 1, 65535).is_err());
+    }
+
+    #[test]
+    fn ensemble_size_is_checked_before_allocation() {
+        assert_eq!(ensemble_len(10, 3).unwrap(), 30);
+        assert!(matches!(
+            ensemble_len(usize::MAX / 2, 3),
+            Err(GpuError::TooLarge { .. })
+        ));
+        assert!(matches!(
+            ensemble_len(1 << 40, 1 << 30),
+            Err(GpuError::TooLarge { .. })
+        ));
+    }
+}

@@ -1,0 +1,177 @@
+//! The CPU path: the fallback when there is no GPU and the fast reference
+//! every GPU result is checked against. All cores through rayon; the matrix
+//! is copied into each task by value so the compiler keeps it in registers.
+
+use crate::batch::{check_groups, check_len, ensemble_len};
+use crate::transform::GpuTransform;
+use crate::GpuError;
+use rayon::prelude::*;
+use rotcore::RigidTransform;
+
+/// Points per rayon task: large enough to amortise scheduling, small enough
+/// to balance two to many cores.
+const TASK_POINTS: usize = 1 << 14;
+
+/// A 3×4 affine matrix in f32, held by value.
+#[derive(Clone, Copy)]
+struct Affine {
+    r: [[f32; 4]; 3],
+}
+
+impl Affine {
+    fn new(t: &RigidTransform<f64>) -> Self {
+        Self {
+            r: GpuTransform::from_rigid(t).rows,
+        }
+    }
+    /// `out = R p + t` over a slice; written as straight-line code on locals.
+    #[inline]
+    fn apply_slice(self, input: &[[f32; 3]], out: &mut [[f32; 3]]) {
+        let [[a, b, c, tx], [d, e, f, ty], [g, h, i, tz]] = self.r;
+        for (o, p) in out.iter_mut().zip(input) {
+            let [x, y, z] = *p;
+            *o = [
+                a * x + b * y + c * z + tx,
+                d * x + e * y + f * z + ty,
+                g * x + h * y + i * z + tz,
+            ];
+        }
+    }
+}
+
+/// `output[i] = R input[i] + t` on all cores (f32, matrix formed once in f64).
+///
+/// # Errors
+/// [`GpuError::LengthMismatch`].
+pub fn transform(
+    input: &[[f32; 3]],
+    output: &mut [[f32; 3]],
+    transform: &RigidTransform<f64>,
+) -> Result<(), GpuError> {
+    check_len("output", input.len(), output.len())?;
+    let m = Affine::new(transform);
+    output
+        .par_chunks_mut(TASK_POINTS)
+        .zip(input.par_chunks(TASK_POINTS))
+        .for_each(move |(o, i)| m.apply_slice(i, o));
+    Ok(())
+}
+
+/// Ensemble on the CPU: block m of `output` is `transforms[m]` applied to
+/// every input point.
+///
+/// # Errors
+/// [`GpuError::LengthMismatch`], [`GpuError::TooLarge`].
+pub fn transform_ensemble(
+    input: &[[f32; 3]],
+    transforms: &[RigidTransform<f64>],
+    output: &mut [[f32; 3]],
+) -> Result<(), GpuError> {
+    check_len(
+        "ensemble output",
+        ensemble_len(input.len(), transforms.len())?,
+        output.len(),
+    )?;
+    if input.is_empty() {
+        return Ok(());
+    }
+    for (block, t) in output.chunks_mut(input.len()).zip(transforms) {
+        transform(input, block, t)?;
+    }
+    Ok(())
+}
+
+/// Grouped on the CPU: point i moves by `transforms[groups[i]]`.
+///
+/// # Errors
+/// [`GpuError::LengthMismatch`], [`GpuError::GroupOutOfRange`].
+pub fn transform_grouped(
+    input: &[[f32; 3]],
+    groups: &[u32],
+    transforms: &[RigidTransform<f64>],
+    output: &mut [[f32; 3]],
+) -> Result<(), GpuError> {
+    check_len("groups", input.len(), groups.len())?;
+    check_len("output", input.len(), output.len())?;
+    check_groups(groups, transforms.len())?;
+    let mats: Vec<Affine> = transforms.iter().map(Affine::new).collect();
+    output
+        .par_chunks_mut(TASK_POINTS)
+        .zip(input.par_chunks(TASK_POINTS))
+        .zip(groups.par_chunks(TASK_POINTS))
+        .for_each(|((o, i), g)| {
+            for ((o, p), g) in o.iter_mut().zip(i).zip(g) {
+                mats[*g as usize].apply_slice(core::slice::from_ref(p), core::slice::from_mut(o));
+            }
+        });
+    Ok(())
+}
+
+/// The f64 reference: `R p + t` in f64 from the f32 input, on all cores.
+#[must_use]
+pub fn reference_f64(input: &[[f32; 3]], transform: &RigidTransform<f64>) -> Vec<[f64; 3]> {
+    input
+        .par_iter()
+        .map(|p| crate::transform::reference_point(transform, *p))
+        .collect()
+}
+
+/// f64 coordinates rotated in f32 about an f64 origin: `p = c + o`, the f32
+/// offsets `o` are transformed by `rotate32` (R only, no translation) and
+/// `R c + t` is added back in f64. The error is that of f32 on the offsets
+/// (≈ 4 ε32 Σ|R_ij||o_j| plus the rounding of o to f32, ε32/2 |o|), not on
+/// the absolute coordinates.
+///
+/// # Errors
+/// [`GpuError::LengthMismatch`] or whatever `rotate32` returns.
+pub fn transform_f64_centred(
+    input: &[[f64; 3]],
+    output: &mut [[f64; 3]],
+    transform: &RigidTransform<f64>,
+    rotate32: impl FnOnce(&[[f32; 3]], &mut [[f32; 3]], &RigidTransform<f64>) -> Result<(), GpuError>,
+) -> Result<(), GpuError> {
+    check_len("output", input.len(), output.len())?;
+    if input.is_empty() {
+        return Ok(());
+    }
+    let c = centroid(input);
+    #[allow(clippy::cast_possible_truncation)]
+    let offsets: Vec<[f32; 3]> = input
+        .par_iter()
+        .map(|p| {
+            [
+                (p[0] - c[0]) as f32,
+                (p[1] - c[1]) as f32,
+                (p[2] - c[2]) as f32,
+            ]
+        })
+        .collect();
+    let mut rotated = crate::batch::try_alloc_points(input.len())?;
+    let rotation_only = RigidTransform::from_rotation(transform.rotation);
+    rotate32(&offsets, &mut rotated, &rotation_only)?;
+    let origin = transform
+        .transform_point(rotcore::Vec3::from_array(c))
+        .to_array();
+    output
+        .par_iter_mut()
+        .zip(rotated.par_iter())
+        .for_each(|(o, r)| {
+            *o = [
+                f64::from(r[0]) + origin[0],
+                f64::from(r[1]) + origin[1],
+                f64::from(r[2]) + origin[2],
+            ];
+        });
+    Ok(())
+}
+
+/// Mean of the points (pairwise through rayon's reduction).
+fn centroid(input: &[[f64; 3]]) -> [f64; 3] {
+    let s = input
+        .par_iter()
+        .fold(|| [0.0; 3], |a, p| [a[0] + p[0], a[1] + p[1], a[2] + p[2]])
+        .reduce(|| [0.0; 3], |a, b| [a[0] + b[0], a[1] + b[1], a[2] + b[2]]);
+    #[allow(clippy::cast_precision_loss)]
+    let n = input.len() as f64;
+    [s[0] / n, s[1] / n, s[2] / n]
+}

@@ -1,0 +1,80 @@
+//! The typed error of the GPU and CPU batch paths.
+
+use thiserror::Error;
+
+/// What went wrong in a batch transform.
+#[derive(Debug, Error)]
+#[non_exhaustive]
+pub enum GpuError {
+    /// No adapter could be found.
+    #[error(
+        "no GPU adapter found (backends: {backends}). On Linux without a GPU, install Mesa's \
+         CPU Vulkan driver (lavapipe): `apt-get install mesa-vulkan-drivers`; or choose the CPU \
+         path explicitly (Device::Cpu)"
+    )]
+    NoAdapter {
+        /// The backends that were searched.
+        backends: String,
+    },
+    /// `WGPU_ADAPTER_NAME` named an adapter that is not present.
+    #[error("WGPU_ADAPTER_NAME={wanted:?} matches no adapter; available: {available:?}")]
+    AdapterNotFound {
+        /// The requested name (substring, case-insensitive).
+        wanted: String,
+        /// Names of the adapters that were found.
+        available: Vec<String>,
+    },
+    /// The adapter refused to create a device.
+    #[error("could not create a device on {adapter}: {message}")]
+    RequestDevice {
+        /// Adapter name.
+        adapter: String,
+        /// The driver's message.
+        message: String,
+    },
+    /// A request larger than the device or the address space allows; checked
+    /// before anything is allocated.
+    #[error("{what}: {requested} exceeds the limit of {limit}")]
+    TooLarge {
+        /// What was too large.
+        what: &'static str,
+        /// The requested amount.
+        requested: u64,
+        /// The limit.
+        limit: u64,
+    },
+    /// Input and output lengths do not match.
+    #[error("{what}: expected {expected} elements, got {got}")]
+    LengthMismatch {
+        /// Which slice.
+        what: &'static str,
+        /// Expected length.
+        expected: usize,
+        /// Actual length.
+        got: usize,
+    },
+    /// A group index names no transform.
+    #[error(
+        "group index {index} at point {point} is out of range (there are {groups} transforms)"
+    )]
+    GroupOutOfRange {
+        /// The point.
+        point: usize,
+        /// Its group index.
+        index: u32,
+        /// How many transforms were given.
+        groups: usize,
+    },
+    /// Host memory for the result could not be reserved.
+    #[error("could not reserve {bytes} bytes of host memory for the result")]
+    OutOfHostMemory {
+        /// Bytes requested.
+        bytes: u64,
+    },
+    /// Mapping or polling the device failed.
+    #[error("device error: {0}")]
+    Device(String),
+    /// The GPU path was requested but this context is CPU-only.
+    #[error("the GPU path was requested but no GPU context is available: {0}")]
+    GpuUnavailable(String),
+}

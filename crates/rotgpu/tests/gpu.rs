@@ -1,0 +1,348 @@
+//! GPU results against the f64 CPU reference, on whatever adapter is found
+//! (lavapipe in CI). With `CI` set, no adapter is a failure; elsewhere the
+//! tests skip with a printed reason.
+
+use rotcore::{Quaternion, RigidTransform, Vec3};
+use rotgpu::verify::{compare, Bound};
+use rotgpu::{cpu, GpuContext, GpuError, Kernel};
+use std::sync::OnceLock;
+
+fn context(chunk: Option<usize>, row_groups: Option<u32>) -> Option<GpuContext> {
+    match GpuContext::new() {
+        Ok(mut c) => {
+            eprintln!(
+                "adapter: {} ({:?})",
+                c.adapter_name(),
+                c.adapter_info().backend
+            );
+            if let Some(n) = chunk {
+                c = c.with_chunk_points(n);
+            }
+            if let Some(g) = row_groups {
+                c = c.with_max_row_groups(g);
+            }
+            Some(c)
+        }
+        Err(e) => {
+            assert!(
+                std::env::var_os("CI").is_none(),
+                "CI is set but no GPU adapter was found: {e}"
+            );
+            eprintln!("skipping GPU test: {e}");
+            None
+        }
+    }
+}
+
+fn shared() -> Option<&'static GpuContext> {
+    static CTX: OnceLock<Option<GpuContext>> = OnceLock::new();
+    CTX.get_or_init(|| context(None, None)).as_ref()
+}
+
+/// Small chunks (1024 points) and short dispatch rows (2 workgroups), so the
+/// multi-chunk and 2-D paths run on small arrays.
+fn small_chunks() -> Option<&'static GpuContext> {
+    static CTX: OnceLock<Option<GpuContext>> = OnceLock::new();
+    CTX.get_or_init(|| context(Some(1024), Some(2))).as_ref()
+}
+
+/// Deterministic pseudo-random numbers (SplitMix64).
+struct Rng(u64);
+impl Rng {
+    fn next_f64(&mut self) -> f64 {
+        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
+        let mut z = self.0;
+        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+        z ^= z >> 31;
+        (z >> 11) as f64 / (1u64 << 53) as f64
+    }
+    fn range(&mut self, r: f64) -> f64 {
+        (self.next_f64() * 2.0 - 1.0) * r
+    }
+    #[allow(clippy::cast_possible_truncation)]
+    fn points(&mut self, n: usize, r: f64) -> Vec<[f32; 3]> {
+        (0..n)
+            .map(|_| {
+                [
+                    self.range(r) as f32,
+                    self.range(r) as f32,
+                    self.range(r) as f32,
+                ]
+            })
+            .collect()
+    }
+    fn rotation(&mut self) -> Quaternion<f64> {
+        loop {
+            let a = [
+                self.range(1.0),
+                self.range(1.0),
+                self.range(1.0),
+                self.range(1.0),
+            ];
+            if let Ok(q) = Quaternion::try_normalize(a[0], a[1], a[2], a[3]) {
+                return q;
+            }
+        }
+    }
+    fn rigid(&mut self) -> RigidTransform<f64> {
+        let q = self.rotation();
+        RigidTransform::new(
+            q,
+            Vec3::new(self.range(50.0), self.range(50.0), self.range(50.0)),
+        )
+    }
+}
+
+fn bound_of(kernel: Kernel) -> Bound {
+    match kernel {
+        Kernel::Matrix => Bound::Matrix,
+        Kernel::DiamondSS => Bound::Homogeneous,
+    }
+}
+
+/// Transforms on the GPU and asserts the bound against the f64 reference.
+fn check(ctx: &GpuContext, input: &[[f32; 3]], t: &RigidTransform<f64>, kernel: Kernel) {
+    let mut out = vec![[f32::NAN; 3]; input.len()];
+    ctx.transform(input, &mut out, t, kernel).unwrap();
+    let r = compare(input, &out, t, bound_of(kernel));
+    assert!(
+        r.within_bound(),
+        "{kernel:?}, N = {}: max error {:e}, {} ulp, {:.2} of the bound",
+        input.len(),
+        r.max_abs,
+        r.max_ulp,
+        r.max_bound_ratio
+    );
+}
+
+fn half_turns() -> Vec<Quaternion<f64>> {
+    [
+        [1.0, 0.0, 0.0],
+        [0.0, 1.0, 0.0],
+        [0.0, 0.0, 1.0],
+        [1.0, 1.0, 0.0],
+        [1.0, 1.0, 1.0],
+    ]
+    .iter()
+    .map(|a| Quaternion::try_normalize(a[0], a[1], a[2], 0.0).unwrap())
+    .collect()
+}
+
+#[test]
+fn sizes_around_workgroup_edges_both_kernels() {
+    let Some(ctx) = shared() else { return };
+    let mut rng = Rng(1);
+    for n in [0usize, 1, 63, 64, 65, 255, 256, 257, 1000] {
+        let input = rng.points(n, 1000.0);
+        for kernel in [Kernel::Matrix, Kernel::DiamondSS] {
+            check(ctx, &input, &RigidTransform::IDENTITY, kernel);
+            for q in half_turns() {
+                check(ctx, &input, &RigidTransform::from_rotation(q), kernel);
+            }
+            let t = rng.rigid();
+            check(ctx, &input, &t, kernel);
+            check(ctx, &input, &t.inverse(), kernel);
+        }
+    }
+}
+
+#[test]
+fn identity_leaves_points_exactly() {
+    let Some(ctx) = shared() else { return };
+    let input = Rng(7).points(4097, 1000.0);
+    let mut out = vec![[0.0f32; 3]; input.len()];
+    ctx.transform(&input, &mut out, &RigidTransform::IDENTITY, Kernel::Matrix)
+        .unwrap();
+    assert_eq!(out, input);
+}
+
+#[test]
+fn chunk_boundaries_and_two_dimensional_dispatch() {
+    let Some(ctx) = small_chunks() else { return };
+    assert_eq!(ctx.chunk_points(), 1024);
+    let mut rng = Rng(2);
+    // 1023..1025 around one chunk, 2047..2049 around two, and five chunks
+    // (both slots reused twice). Rows of 2 workgroups make each 1024-point
+    // chunk a 2 × 2 dispatch.
+    for n in [1023usize, 1024, 1025, 2047, 2048, 2049, 5 * 1024 + 17] {
+        let input = rng.points(n, 1000.0);
+        for kernel in [Kernel::Matrix, Kernel::DiamondSS] {
+            let t = rng.rigid();
+            check(ctx, &input, &t, kernel);
+        }
+    }
+}
+
+#[test]
+fn a_million_random_points_within_1000_angstrom() {
+    let Some(ctx) = shared() else { return };
+    let mut rng = Rng(3);
+    let input = rng.points(1_000_000, 1000.0);
+    for kernel in [Kernel::Matrix, Kernel::DiamondSS] {
+        let t = rng.rigid();
+        let r = ctx.verify(&input, &t, kernel).unwrap();
+        eprintln!(
+            "{kernel:?}: max {:.3e} Å, p99 {:.3e} Å, max {} ulp, p99 {} ulp, {:.2} of bound",
+            r.max_abs, r.p99_abs, r.max_ulp, r.p99_ulp, r.max_bound_ratio
+        );
+        assert!(r.within_bound());
+        assert_eq!(r.points, input.len());
+        // And the CPU fast path meets the same bound as the matrix kernel.
+        let mut cpu_out = vec![[0.0f32; 3]; input.len()];
+        cpu::transform(&input, &mut cpu_out, &t).unwrap();
+        assert!(compare(&input, &cpu_out, &t, Bound::Matrix).within_bound());
+    }
+}
+
+#[test]
+fn ensemble_of_rotations() {
+    let Some(ctx) = small_chunks() else { return };
+    let mut rng = Rng(4);
+    let input = rng.points(1500, 500.0);
+    let transforms: Vec<_> = (0..5).map(|_| rng.rigid()).collect();
+    let mut out = vec![[0.0f32; 3]; input.len() * transforms.len()];
+    ctx.transform_ensemble(&input, &transforms, &mut out, Kernel::Matrix)
+        .unwrap();
+    let mut cpu_out = vec![[0.0f32; 3]; out.len()];
+    cpu::transform_ensemble(&input, &transforms, &mut cpu_out).unwrap();
+    for (m, t) in transforms.iter().enumerate() {
+        let block = &out[m * input.len()..(m + 1) * input.len()];
+        assert!(
+            compare(&input, block, t, Bound::Matrix).within_bound(),
+            "block {m}"
+        );
+        let cblock = &cpu_out[m * input.len()..(m + 1) * input.len()];
+        assert!(
+            compare(&input, cblock, t, Bound::Matrix).within_bound(),
+            "cpu block {m}"
+        );
+    }
+    // Wrong output length is an error, not a panic.
+    let mut short = vec![[0.0f32; 3]; 10];
+    assert!(matches!(
+        ctx.transform_ensemble(&input, &transforms, &mut short, Kernel::Matrix),
+        Err(GpuError::LengthMismatch { .. })
+    ));
+}
+
+#[test]
+fn grouped_rigid_bodies() {
+    let Some(ctx) = small_chunks() else { return };
+    let mut rng = Rng(5);
+    let n = 3000;
+    let input = rng.points(n, 800.0);
+    let transforms: Vec<_> = (0..7).map(|_| rng.rigid()).collect();
+    // Chains: contiguous runs of one group, with a few stray points.
+    #[allow(clippy::cast_possible_truncation)]
+    let groups: Vec<u32> = (0..n)
+        .map(|i| ((i / 431 + usize::from(i % 97 == 0)) % 7) as u32)
+        .collect();
+    for kernel in [Kernel::Matrix, Kernel::DiamondSS] {
+        let mut out = vec![[0.0f32; 3]; n];
+        ctx.transform_grouped(&input, &groups, &transforms, &mut out, kernel)
+            .unwrap();
+        for (i, (p, o)) in input.iter().zip(&out).enumerate() {
+            let t = &transforms[groups[i] as usize];
+            let r = compare(
+                std::slice::from_ref(p),
+                std::slice::from_ref(o),
+                t,
+                bound_of(kernel),
+            );
+            assert!(r.within_bound(), "point {i}");
+        }
+    }
+    let mut cpu_out = vec![[0.0f32; 3]; n];
+    cpu::transform_grouped(&input, &groups, &transforms, &mut cpu_out).unwrap();
+    let mut bad = groups.clone();
+    bad[17] = 7;
+    let mut out = vec![[0.0f32; 3]; n];
+    match ctx.transform_grouped(&input, &bad, &transforms, &mut out, Kernel::Matrix) {
+        Err(GpuError::GroupOutOfRange {
+            point: 17,
+            index: 7,
+            groups: 7,
+        }) => {}
+        other => panic!("expected GroupOutOfRange, got {other:?}"),
+    }
+}
+
+#[test]
+fn f64_coordinates_through_centred_offsets() {
+    if shared().is_none() {
+        return;
+    }
+    let rotator = rotgpu::Rotator::from_context(GpuContext::new().unwrap());
+    let mut rng = Rng(6);
+    // A 50 Å molecule far from the origin (10^4 Å): absolute f32 would lose
+    // about 1e-3 Å there; offsets from the centroid keep f32's error on 50 Å.
+    let far = [1.0e4, -2.0e4, 3.0e4];
+    let input: Vec<[f64; 3]> = (0..100_000)
+        .map(|_| {
+            [
+                far[0] + rng.range(50.0),
+                far[1] + rng.range(50.0),
+                far[2] + rng.range(50.0),
+            ]
+        })
+        .collect();
+    let t = rng.rigid();
+    let mut out = vec![[0.0f64; 3]; input.len()];
+    rotator.transform_f64(&input, &mut out, &t).unwrap();
+    let mut max_err = 0.0f64;
+    for (p, o) in input.iter().zip(&out) {
+        let want = t.transform_point(Vec3::from_array(*p)).to_array();
+        for i in 0..3 {
+            max_err = max_err.max((o[i] - want[i]).abs());
+        }
+    }
+    // Bound: 5 ε32 · ‖offset‖₁ with ‖offset‖₁ ≤ 3 · 50 √3 (offsets within the
+    // box's diagonal after rotation) plus f64 rounding of 10^4.
+    let bound = 5.0 * f64::from(f32::EPSILON) * 3.0 * 50.0 * 3f64.sqrt() + 1e-9;
+    eprintln!("f64 via centred f32 offsets: max error {max_err:.3e} Å (bound {bound:.3e})");
+    assert!(max_err <= bound, "{max_err} > {bound}");
+    // Absolute f32 is much worse at this distance: the centring matters.
+    #[allow(clippy::cast_possible_truncation)]
+    let input32: Vec<[f32; 3]> = input.iter().map(|p| p.map(|x| x as f32)).collect();
+    let mut out32 = vec![[0.0f32; 3]; input.len()];
+    rotator.transform(&input32, &mut out32, &t).unwrap();
+    let abs_err = input
+        .iter()
+        .zip(&out32)
+        .map(|(p, o)| {
+            let want = t.transform_point(Vec3::from_array(*p)).to_array();
+            (0..3)
+                .map(|i| (f64::from(o[i]) - want[i]).abs())
+                .fold(0.0, f64::max)
+        })
+        .fold(0.0, f64::max);
+    eprintln!("absolute f32 at 3·10^4 Å: max error {abs_err:.3e} Å");
+    assert!(abs_err > 10.0 * max_err);
+}
+
+#[test]
+fn too_large_requests_are_clean_errors() {
+    let Some(ctx) = shared() else { return };
+    let input = vec![[0.0f32; 3]; 4];
+    // M·N beyond the address space: refused before any allocation.
+    assert!(matches!(
+        rotgpu::batch::ensemble_len(usize::MAX / 4, 8),
+        Err(GpuError::TooLarge { .. })
+    ));
+    // More transforms than one storage binding holds.
+    let limit = ctx.limits().max_storage_buffer_binding_size;
+    let too_many = usize::try_from(limit / 64 + 1).unwrap();
+    let groups = vec![0u32; 4];
+    let transforms = vec![RigidTransform::IDENTITY; too_many];
+    let mut out = vec![[0.0f32; 3]; 4];
+    match ctx.transform_grouped(&input, &groups, &transforms, &mut out, Kernel::Matrix) {
+        Err(GpuError::TooLarge { what, .. }) => assert!(what.contains("transforms")),
+        other => panic!("expected TooLarge, got {other:?}"),
+    }
+    // A huge host allocation is reported, not aborted.
+    assert!(matches!(
+        rotgpu::batch::try_alloc_points(usize::MAX / 16),
+        Err(GpuError::OutOfHostMemory { .. })
+    ));
+}

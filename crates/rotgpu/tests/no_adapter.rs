@@ -1,0 +1,35 @@
+//! Device-selection errors are typed, never panics. This file is its own
+//! process, so the environment it sets does not leak into other tests.
+
+use rotgpu::{Device, GpuContext, GpuError, Rotator};
+
+#[test]
+fn missing_adapter_gives_typed_errors_and_an_explicit_cpu_fallback() {
+    // An adapter name that matches nothing.
+    std::env::set_var("WGPU_ADAPTER_NAME", "no-such-adapter-xyz");
+    match GpuContext::new() {
+        Err(GpuError::AdapterNotFound { wanted, .. }) => assert_eq!(wanted, "no-such-adapter-xyz"),
+        other => panic!("expected AdapterNotFound, got {other:?}"),
+    }
+    std::env::remove_var("WGPU_ADAPTER_NAME");
+    // A backend this platform lacks: no adapter at all.
+    std::env::set_var("WGPU_BACKEND", "dx12");
+    let err = GpuContext::new().unwrap_err();
+    assert!(matches!(err, GpuError::NoAdapter { .. }), "{err:?}");
+    let msg = err.to_string();
+    assert!(msg.contains("mesa-vulkan-drivers"), "{msg}");
+    // Gpu is an error; Auto falls back to the CPU and says why; Cpu is the CPU.
+    assert!(Rotator::new(Device::Gpu).is_err());
+    let auto = Rotator::new(Device::Auto).unwrap();
+    assert!(auto.gpu().is_none());
+    assert!(auto.cpu_reason().unwrap().contains("no GPU adapter"));
+    let input = vec![[1.0f32, 2.0, 3.0]; 10];
+    let mut out = vec![[0.0f32; 3]; 10];
+    let q =
+        rotcore::Quaternion::from_unit_axis_angle(rotcore::Vec3::Z, std::f64::consts::FRAC_PI_2);
+    auto.transform(&input, &mut out, &rotcore::RigidTransform::from_rotation(q))
+        .unwrap();
+    assert!((out[0][0] + 2.0).abs() < 1e-5 && (out[0][1] - 1.0).abs() < 1e-5);
+    assert!(Rotator::new(Device::Cpu).unwrap().gpu().is_none());
+    std::env::remove_var("WGPU_BACKEND");
+}
