@@ -304,26 +304,10 @@ impl GpuContext {
                 entry(4, &slot.groups),
             ],
         });
-        let mut enc = self
-            .device
-            .create_command_encoder(&wgpu::CommandEncoderDescriptor { label: None });
-        {
-            let mut pass = enc.begin_compute_pass(&wgpu::ComputePassDescriptor {
-                label: Some("transform"),
-                timestamp_writes: None,
-            });
-            pass.set_pipeline(self.pipeline(kernel));
-            pass.set_bind_group(0, &bind, &[]);
-            pass.dispatch_workgroups(gx, gy, 1);
-        }
+        let mut enc = self.encode_dispatch(&bind, gx, gy, kernel);
         enc.copy_buffer_to_buffer(&slot.output, 0, &slot.staging, 0, bytes);
         let submission = self.queue.submit(Some(enc.finish()));
-        let (tx, done) = mpsc::channel();
-        slot.staging
-            .slice(..bytes)
-            .map_async(wgpu::MapMode::Read, move |r| {
-                let _ = tx.send(r);
-            });
+        let done = map_read(&slot.staging, bytes);
         Ok(Some(Pending {
             slot: s,
             output: job.output,
@@ -333,34 +317,77 @@ impl GpuContext {
         }))
     }
 
+    /// A command encoder holding one dispatch of `kernel`.
+    fn encode_dispatch(
+        &self,
+        bind: &wgpu::BindGroup,
+        gx: u32,
+        gy: u32,
+        kernel: Kernel,
+    ) -> wgpu::CommandEncoder {
+        let mut enc = self
+            .device
+            .create_command_encoder(&wgpu::CommandEncoderDescriptor { label: None });
+        {
+            let mut pass = enc.begin_compute_pass(&wgpu::ComputePassDescriptor {
+                label: Some("transform"),
+                timestamp_writes: None,
+            });
+            pass.set_pipeline(self.pipeline(kernel));
+            pass.set_bind_group(0, bind, &[]);
+            pass.dispatch_workgroups(gx, gy, 1);
+        }
+        enc
+    }
+
     /// Waits for a chunk, copies it out and unmaps its staging buffer.
     fn finish(&self, slots: &Slots, p: Pending<'_>) -> Result<(), GpuError> {
         let slot = slots.slots[p.slot]
             .as_ref()
             .ok_or_else(|| GpuError::Device("missing buffer slot".into()))?;
+        self.read_back(&slot.staging, p.bytes, p.submission, &p.done, p.output)
+    }
+
+    /// Waits for `submission` and the mapping of `staging`, copies `bytes`
+    /// into `output` and unmaps.
+    fn read_back(
+        &self,
+        staging: &wgpu::Buffer,
+        bytes: u64,
+        submission: wgpu::SubmissionIndex,
+        done: &mpsc::Receiver<Result<(), wgpu::BufferAsyncError>>,
+        output: &mut [[f32; 3]],
+    ) -> Result<(), GpuError> {
+        let dev = |e: &dyn std::fmt::Display| GpuError::Device(e.to_string());
         self.device
             .poll(wgpu::PollType::Wait {
-                submission_index: Some(p.submission),
+                submission_index: Some(submission),
                 timeout: None,
             })
-            .map_err(|e| GpuError::Device(e.to_string()))?;
-        let mapped = p
-            .done
-            .recv()
-            .map_err(|e| GpuError::Device(e.to_string()))
-            .and_then(|r| r.map_err(|e| GpuError::Device(e.to_string())));
-        mapped?;
-        let copied = slot
-            .staging
-            .slice(..p.bytes)
+            .map_err(|e| dev(&e))?;
+        done.recv().map_err(|e| dev(&e))?.map_err(|e| dev(&e))?;
+        let copied = staging
+            .slice(..bytes)
             .get_mapped_range()
-            .map(|view| {
-                bytemuck::cast_slice_mut::<[f32; 3], u8>(p.output).copy_from_slice(&view);
-            })
-            .map_err(|e| GpuError::Device(e.to_string()));
-        slot.staging.unmap();
+            .map(|view| bytemuck::cast_slice_mut::<[f32; 3], u8>(output).copy_from_slice(&view))
+            .map_err(|e| dev(&e));
+        staging.unmap();
         copied
     }
+}
+
+/// Starts mapping the first `bytes` of `staging` for reading.
+fn map_read(
+    staging: &wgpu::Buffer,
+    bytes: u64,
+) -> mpsc::Receiver<Result<(), wgpu::BufferAsyncError>> {
+    let (tx, done) = mpsc::channel();
+    staging
+        .slice(..bytes)
+        .map_async(wgpu::MapMode::Read, move |r| {
+            let _ = tx.send(r);
+        });
+    done
 }
 
 /// Length of an ensemble output, checked against overflow of the index
@@ -450,5 +477,153 @@ mod tests {
             ensemble_len(1 << 40, 1 << 30),
             Err(GpuError::TooLarge { .. })
         ));
+    }
+}
+
+/// Points kept on the device for repeated dispatches (trajectory frames,
+/// kernel-only timing): one chunk at most.
+pub struct Resident {
+    n: usize,
+    gx: u32,
+    gy: u32,
+    output: wgpu::Buffer,
+    staging: wgpu::Buffer,
+    bind: wgpu::BindGroup,
+    transforms: wgpu::Buffer,
+}
+
+impl Resident {
+    /// Number of points.
+    #[must_use]
+    pub const fn len(&self) -> usize {
+        self.n
+    }
+    /// `true` when there are no points.
+    #[must_use]
+    pub const fn is_empty(&self) -> bool {
+        self.n == 0
+    }
+}
+
+impl GpuContext {
+    /// Uploads `input` (at most one chunk) with a transform, for
+    /// [`GpuContext::dispatch_resident`].
+    ///
+    /// # Errors
+    /// [`GpuError::TooLarge`] above [`GpuContext::chunk_points`].
+    pub fn upload_resident(
+        &self,
+        input: &[[f32; 3]],
+        transform: &RigidTransform<f64>,
+    ) -> Result<Resident, GpuError> {
+        let n = input.len();
+        if n > self.chunk_points {
+            return Err(GpuError::TooLarge {
+                what: "resident points (one chunk)",
+                requested: n as u64,
+                limit: self.chunk_points as u64,
+            });
+        }
+        let (gx, gy) = dispatch_size(
+            n.max(1),
+            self.max_row_groups,
+            self.limits().max_compute_workgroups_per_dimension,
+        )?;
+        use wgpu::BufferUsages as U;
+        let init = |label: &str, contents: &[u8], usage| {
+            self.device
+                .create_buffer_init(&wgpu::util::BufferInitDescriptor {
+                    label: Some(label),
+                    contents,
+                    usage,
+                })
+        };
+        let bytes = (n.max(1) as u64) * POINT_BYTES;
+        #[allow(clippy::cast_possible_truncation)]
+        let params = [n as u32, 0, 0, gx * WORKGROUP_SIZE];
+        let params = init("params", bytemuck::cast_slice(&params), U::UNIFORM);
+        let transforms = init(
+            "transforms",
+            bytemuck::bytes_of(&GpuTransform::from_rigid(transform)),
+            U::STORAGE | U::COPY_DST,
+        );
+        let pad = [[0.0f32; 3]];
+        let src = if n == 0 { &pad[..] } else { input };
+        let input = init("input", bytemuck::cast_slice(src), U::STORAGE);
+        let groups = init("groups", &[0u8; 4], U::STORAGE);
+        let mk = |label, usage| {
+            self.device.create_buffer(&wgpu::BufferDescriptor {
+                label: Some(label),
+                size: bytes,
+                usage,
+                mapped_at_creation: false,
+            })
+        };
+        let output = mk("output", U::STORAGE | U::COPY_SRC);
+        let staging = mk("staging", U::MAP_READ | U::COPY_DST);
+        let bind = self.device.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: Some("resident"),
+            layout: &self.layout,
+            entries: &[
+                entry(0, &params),
+                entry(1, &transforms),
+                entry(2, &input),
+                entry(3, &output),
+                entry(4, &groups),
+            ],
+        });
+        Ok(Resident {
+            n,
+            gx,
+            gy,
+            output,
+            staging,
+            bind,
+            transforms,
+        })
+    }
+
+    /// Replaces the transform of resident points (no re-upload of points).
+    pub fn set_resident_transform(&self, r: &Resident, transform: &RigidTransform<f64>) {
+        self.queue.write_buffer(
+            &r.transforms,
+            0,
+            bytemuck::bytes_of(&GpuTransform::from_rigid(transform)),
+        );
+    }
+
+    /// Runs the kernel on resident points and waits for it to finish.
+    ///
+    /// # Errors
+    /// Device errors.
+    pub fn dispatch_resident(&self, r: &Resident, kernel: Kernel) -> Result<(), GpuError> {
+        let enc = self.encode_dispatch(&r.bind, r.gx, r.gy, kernel);
+        let idx = self.queue.submit(Some(enc.finish()));
+        self.device
+            .poll(wgpu::PollType::Wait {
+                submission_index: Some(idx),
+                timeout: None,
+            })
+            .map_err(|e| GpuError::Device(e.to_string()))?;
+        Ok(())
+    }
+
+    /// Downloads the last result of resident points into `output`.
+    ///
+    /// # Errors
+    /// [`GpuError::LengthMismatch`]; device errors.
+    pub fn download_resident(&self, r: &Resident, output: &mut [[f32; 3]]) -> Result<(), GpuError> {
+        check_len("output", r.n, output.len())?;
+        if r.n == 0 {
+            return Ok(());
+        }
+        let bytes = r.n as u64 * POINT_BYTES;
+        let mut enc = self
+            .device
+            .create_command_encoder(&wgpu::CommandEncoderDescriptor { label: None });
+        enc.copy_buffer_to_buffer(&r.output, 0, &r.staging, 0, bytes);
+        let submission = self.queue.submit(Some(enc.finish()));
+        let done = map_read(&r.staging, bytes);
+        self.read_back(&r.staging, bytes, submission, &done, output)
     }
 }

@@ -346,3 +346,26 @@ fn too_large_requests_are_clean_errors() {
         Err(GpuError::OutOfHostMemory { .. })
     ));
 }
+
+#[test]
+fn resident_points_redispatch_with_new_transforms() {
+    let Some(ctx) = shared() else { return };
+    let mut rng = Rng(8);
+    let input = rng.points(10_000, 1000.0);
+    let t1 = rng.rigid();
+    let res = ctx.upload_resident(&input, &t1).unwrap();
+    assert_eq!(res.len(), input.len());
+    let mut out = vec![[0.0f32; 3]; input.len()];
+    for kernel in [Kernel::Matrix, Kernel::DiamondSS] {
+        ctx.dispatch_resident(&res, kernel).unwrap();
+        ctx.download_resident(&res, &mut out).unwrap();
+        assert!(compare(&input, &out, &t1, bound_of(kernel)).within_bound());
+    }
+    let t2 = rng.rigid();
+    ctx.set_resident_transform(&res, &t2);
+    ctx.dispatch_resident(&res, Kernel::Matrix).unwrap();
+    ctx.download_resident(&res, &mut out).unwrap();
+    assert!(compare(&input, &out, &t2, Bound::Matrix).within_bound());
+    let big = vec![[0.0f32; 3]; ctx.chunk_points() + 1];
+    assert!(matches!(ctx.upload_resident(&big, &t1), Err(GpuError::TooLarge { .. })));
+}
