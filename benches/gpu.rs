@@ -8,6 +8,8 @@
 //!
 //! `cargo bench --bench gpu` (set `ROT_BENCH_MAX=1000000` to skip 10^7).
 
+#![allow(missing_docs)] // criterion_group! generates an undocumented fn
+
 use criterion::{black_box, criterion_group, criterion_main, BenchmarkId, Criterion, Throughput};
 use rayon::prelude::*;
 use rotcore::{Quaternion, RigidTransform, Vec3};
@@ -37,14 +39,21 @@ fn sizes() -> Vec<usize> {
         .ok()
         .and_then(|v| v.parse().ok())
         .unwrap_or(10_000_000);
-    [100_000, 1_000_000, 10_000_000].into_iter().filter(|n| *n <= max).collect()
+    [100_000, 1_000_000, 10_000_000]
+        .into_iter()
+        .filter(|n| *n <= max)
+        .collect()
 }
 
 fn bench(c: &mut Criterion) {
     let t = transform();
     let gpu = match GpuContext::new() {
         Ok(g) => {
-            eprintln!("GPU adapter: {} ({:?})", g.adapter_name(), g.adapter_info().backend);
+            eprintln!(
+                "GPU adapter: {} ({:?})",
+                g.adapter_name(),
+                g.adapter_info().backend
+            );
             Some(g)
         }
         Err(e) => {
@@ -53,7 +62,10 @@ fn bench(c: &mut Criterion) {
         }
     };
     let mut group = c.benchmark_group("bulk_transform");
-    group.sample_size(10).warm_up_time(Duration::from_millis(500)).measurement_time(Duration::from_secs(3));
+    group
+        .sample_size(10)
+        .warm_up_time(Duration::from_millis(500))
+        .measurement_time(Duration::from_secs(3));
     for n in sizes() {
         let input = points(n);
         let mut out = vec![[0.0f32; 3]; n];
@@ -72,7 +84,11 @@ fn bench(c: &mut Criterion) {
             t.rotation.nu() as f32,
             t.rotation.rho() as f32,
         );
-        let gt = glam::Vec3::new(t.translation.x as f32, t.translation.y as f32, t.translation.z as f32);
+        let gt = glam::Vec3::new(
+            t.translation.x as f32,
+            t.translation.y as f32,
+            t.translation.z as f32,
+        );
         group.bench_with_input(BenchmarkId::new("glam_quat_naive", n), &n, |b, _| {
             b.iter(|| {
                 for (o, p) in out.iter_mut().zip(&input) {
@@ -100,7 +116,8 @@ fn bench(c: &mut Criterion) {
             }
             group.bench_with_input(BenchmarkId::new("gpu_end_to_end", n), &n, |b, _| {
                 b.iter(|| {
-                    g.transform(black_box(&input), &mut out, &t, Kernel::Matrix).expect("gpu");
+                    g.transform(black_box(&input), &mut out, &t, Kernel::Matrix)
+                        .expect("gpu");
                     black_box(&out);
                 });
             });

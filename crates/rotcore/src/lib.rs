@@ -41,6 +41,7 @@
 //! assert!((y - Vec3::Y).norm() < 1e-15);
 //! ```
 #![no_std]
+#![forbid(unsafe_code)]
 #![cfg_attr(docsrs, feature(doc_cfg))]
 
 #[cfg(not(any(feature = "std", feature = "libm")))]

@@ -7,7 +7,7 @@
 //! of its staging buffer. Slot buffers are created on first use, kept in the
 //! context and reused by later calls (grown only when a larger chunk comes).
 
-use crate::context::{GpuContext, Kernel, POINT_BYTES, WORKGROUP_SIZE};
+use crate::context::{GpuContext, Kernel, POINTS_PER_THREAD, POINT_BYTES, WORKGROUP_SIZE};
 use crate::transform::GpuTransform;
 use crate::GpuError;
 use rotcore::RigidTransform;
@@ -83,7 +83,7 @@ struct Pending<'a> {
 
 /// Workgroup counts (x, y) of a 2-D dispatch covering `n` points.
 fn dispatch_size(n: usize, max_row: u32, limit: u32) -> Result<(u32, u32), GpuError> {
-    let groups = n.div_ceil(WORKGROUP_SIZE as usize) as u64;
+    let groups = n.div_ceil(POINTS_PER_THREAD * WORKGROUP_SIZE as usize) as u64;
     let gx = groups.min(u64::from(max_row)).max(1);
     let gy = groups.div_ceil(gx);
     if gy > u64::from(limit) {
@@ -452,34 +452,6 @@ fn entry(binding: u32, buffer: &wgpu::Buffer) -> wgpu::BindGroupEntry<'_> {
     }
 }
 
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn dispatch_goes_two_dimensional_past_the_row_limit() {
-        assert_eq!(dispatch_size(1, 65535, 65535).unwrap(), (1, 1));
-        assert_eq!(dispatch_size(256, 65535, 65535).unwrap(), (1, 1));
-        assert_eq!(dispatch_size(257, 65535, 65535).unwrap(), (2, 1));
-        let n = 65536 * 256;
-        assert_eq!(dispatch_size(n, 65535, 65535).unwrap(), (65535, 2));
-        assert!(dispatch_size(n, 1, 65535).is_err());
-    }
-
-    #[test]
-    fn ensemble_size_is_checked_before_allocation() {
-        assert_eq!(ensemble_len(10, 3).unwrap(), 30);
-        assert!(matches!(
-            ensemble_len(usize::MAX / 2, 3),
-            Err(GpuError::TooLarge { .. })
-        ));
-        assert!(matches!(
-            ensemble_len(1 << 40, 1 << 30),
-            Err(GpuError::TooLarge { .. })
-        ));
-    }
-}
-
 /// Points kept on the device for repeated dispatches (trajectory frames,
 /// kernel-only timing): one chunk at most.
 pub struct Resident {
@@ -538,7 +510,9 @@ impl GpuContext {
                     usage,
                 })
         };
-        let bytes = (n.max(1) as u64) * POINT_BYTES;
+        // Whole quads: the shader binds the points as vec4s.
+        let padded = n.max(1).next_multiple_of(POINTS_PER_THREAD);
+        let bytes = padded as u64 * POINT_BYTES;
         #[allow(clippy::cast_possible_truncation)]
         let params = [n as u32, 0, 0, gx * WORKGROUP_SIZE];
         let params = init("params", bytemuck::cast_slice(&params), U::UNIFORM);
@@ -547,9 +521,9 @@ impl GpuContext {
             bytemuck::bytes_of(&GpuTransform::from_rigid(transform)),
             U::STORAGE | U::COPY_DST,
         );
-        let pad = [[0.0f32; 3]];
-        let src = if n == 0 { &pad[..] } else { input };
-        let input = init("input", bytemuck::cast_slice(src), U::STORAGE);
+        let mut src = input.to_vec();
+        src.resize(padded, [0.0; 3]);
+        let input = init("input", bytemuck::cast_slice(&src), U::STORAGE);
         let groups = init("groups", &[0u8; 4], U::STORAGE);
         let mk = |label, usage| {
             self.device.create_buffer(&wgpu::BufferDescriptor {
@@ -625,5 +599,35 @@ impl GpuContext {
         let submission = self.queue.submit(Some(enc.finish()));
         let done = map_read(&r.staging, bytes);
         self.read_back(&r.staging, bytes, submission, &done, output)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn dispatch_goes_two_dimensional_past_the_row_limit() {
+        let per_group = POINTS_PER_THREAD * WORKGROUP_SIZE as usize;
+        assert_eq!(dispatch_size(1, 65535, 65535).unwrap(), (1, 1));
+        assert_eq!(dispatch_size(per_group, 65535, 65535).unwrap(), (1, 1));
+        assert_eq!(dispatch_size(per_group + 1, 65535, 65535).unwrap(), (2, 1));
+        assert_eq!(dispatch_size(5 * per_group, 2, 65535).unwrap(), (2, 3));
+        let n = 65536 * per_group;
+        assert_eq!(dispatch_size(n, 65535, 65535).unwrap(), (65535, 2));
+        assert!(dispatch_size(n, 1, 65535).is_err());
+    }
+
+    #[test]
+    fn ensemble_size_is_checked_before_allocation() {
+        assert_eq!(ensemble_len(10, 3).unwrap(), 30);
+        assert!(matches!(
+            ensemble_len(usize::MAX / 2, 3),
+            Err(GpuError::TooLarge { .. })
+        ));
+        assert!(matches!(
+            ensemble_len(1 << 40, 1 << 30),
+            Err(GpuError::TooLarge { .. })
+        ));
     }
 }

@@ -22,8 +22,11 @@ pub enum Kernel {
 /// The WGSL source of the transform kernels.
 pub const TRANSFORM_WGSL: &str = include_str!("shaders/transform.wgsl");
 
-/// Points per workgroup (the shaders' `@workgroup_size`).
+/// Invocations per workgroup (the shaders' `@workgroup_size`).
 pub const WORKGROUP_SIZE: u32 = 256;
+
+/// Points one invocation moves (three vec4 loads hold four packed points).
+pub const POINTS_PER_THREAD: usize = 4;
 
 /// Bytes of one packed xyz f32 point.
 pub const POINT_BYTES: u64 = 12;

@@ -24,18 +24,10 @@ impl Affine {
             r: GpuTransform::from_rigid(t).rows,
         }
     }
-    /// `out = R p + t` over a slice; written as straight-line code on locals.
+    /// `out = R p + t` over a slice (the matrix is a copy, held in registers).
     #[inline]
-    fn apply_slice(self, input: &[[f32; 3]], out: &mut [[f32; 3]]) {
-        let [[a, b, c, tx], [d, e, f, ty], [g, h, i, tz]] = self.r;
-        for (o, p) in out.iter_mut().zip(input) {
-            let [x, y, z] = *p;
-            *o = [
-                a * x + b * y + c * z + tx,
-                d * x + e * y + f * z + ty,
-                g * x + h * y + i * z + tz,
-            ];
-        }
+    fn apply_slice(self, input: &[[f32; 3]], out: &mut [[f32; 3]], stream: bool) {
+        crate::stream::apply(self.r, input, out, stream);
     }
 }
 
@@ -50,10 +42,11 @@ pub fn transform(
 ) -> Result<(), GpuError> {
     check_len("output", input.len(), output.len())?;
     let m = Affine::new(transform);
+    let stream = output.len() * 12 >= crate::stream::STREAM_BYTES;
     output
         .par_chunks_mut(TASK_POINTS)
         .zip(input.par_chunks(TASK_POINTS))
-        .for_each(move |(o, i)| m.apply_slice(i, o));
+        .for_each(move |(o, i)| m.apply_slice(i, o, stream));
     Ok(())
 }
 
@@ -101,7 +94,11 @@ pub fn transform_grouped(
         .zip(groups.par_chunks(TASK_POINTS))
         .for_each(|((o, i), g)| {
             for ((o, p), g) in o.iter_mut().zip(i).zip(g) {
-                mats[*g as usize].apply_slice(core::slice::from_ref(p), core::slice::from_mut(o));
+                mats[*g as usize].apply_slice(
+                    core::slice::from_ref(p),
+                    core::slice::from_mut(o),
+                    false,
+                );
             }
         });
     Ok(())

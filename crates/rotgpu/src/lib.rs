@@ -31,6 +31,7 @@ pub mod context;
 pub mod cpu;
 mod error;
 pub mod rotator;
+pub mod stream;
 pub mod transform;
 pub mod verify;
 

@@ -39,11 +39,15 @@ fn shared() -> Option<&'static GpuContext> {
     CTX.get_or_init(|| context(None, None)).as_ref()
 }
 
-/// Small chunks (1024 points) and short dispatch rows (2 workgroups), so the
-/// multi-chunk and 2-D paths run on small arrays.
+/// Points per chunk in the small-chunk context.
+const SMALL_CHUNK: usize = 4096;
+
+/// Small chunks (4096 points = 4 workgroups of 1024) and dispatch rows of 2
+/// workgroups, so the multi-chunk and 2-D paths run on small arrays.
 fn small_chunks() -> Option<&'static GpuContext> {
     static CTX: OnceLock<Option<GpuContext>> = OnceLock::new();
-    CTX.get_or_init(|| context(Some(1024), Some(2))).as_ref()
+    CTX.get_or_init(|| context(Some(SMALL_CHUNK), Some(2)))
+        .as_ref()
 }
 
 /// Deterministic pseudo-random numbers (SplitMix64).
@@ -160,12 +164,12 @@ fn identity_leaves_points_exactly() {
 #[test]
 fn chunk_boundaries_and_two_dimensional_dispatch() {
     let Some(ctx) = small_chunks() else { return };
-    assert_eq!(ctx.chunk_points(), 1024);
+    assert_eq!(ctx.chunk_points(), SMALL_CHUNK);
     let mut rng = Rng(2);
-    // 1023..1025 around one chunk, 2047..2049 around two, and five chunks
-    // (both slots reused twice). Rows of 2 workgroups make each 1024-point
-    // chunk a 2 × 2 dispatch.
-    for n in [1023usize, 1024, 1025, 2047, 2048, 2049, 5 * 1024 + 17] {
+    // Around one chunk, around two, and five chunks (both slots reused
+    // twice). Rows of 2 workgroups make each full chunk a 2 × 2 dispatch.
+    let c = SMALL_CHUNK;
+    for n in [c - 1, c, c + 1, 2 * c - 1, 2 * c, 2 * c + 1, 5 * c + 17] {
         let input = rng.points(n, 1000.0);
         for kernel in [Kernel::Matrix, Kernel::DiamondSS] {
             let t = rng.rigid();
@@ -199,7 +203,7 @@ fn a_million_random_points_within_1000_angstrom() {
 fn ensemble_of_rotations() {
     let Some(ctx) = small_chunks() else { return };
     let mut rng = Rng(4);
-    let input = rng.points(1500, 500.0);
+    let input = rng.points(SMALL_CHUNK + 1500, 500.0);
     let transforms: Vec<_> = (0..5).map(|_| rng.rigid()).collect();
     let mut out = vec![[0.0f32; 3]; input.len() * transforms.len()];
     ctx.transform_ensemble(&input, &transforms, &mut out, Kernel::Matrix)
@@ -230,7 +234,7 @@ fn ensemble_of_rotations() {
 fn grouped_rigid_bodies() {
     let Some(ctx) = small_chunks() else { return };
     let mut rng = Rng(5);
-    let n = 3000;
+    let n = 3 * SMALL_CHUNK + 5;
     let input = rng.points(n, 800.0);
     let transforms: Vec<_> = (0..7).map(|_| rng.rigid()).collect();
     // Chains: contiguous runs of one group, with a few stray points.
@@ -367,5 +371,8 @@ fn resident_points_redispatch_with_new_transforms() {
     ctx.download_resident(&res, &mut out).unwrap();
     assert!(compare(&input, &out, &t2, Bound::Matrix).within_bound());
     let big = vec![[0.0f32; 3]; ctx.chunk_points() + 1];
-    assert!(matches!(ctx.upload_resident(&big, &t1), Err(GpuError::TooLarge { .. })));
+    assert!(matches!(
+        ctx.upload_resident(&big, &t1),
+        Err(GpuError::TooLarge { .. })
+    ));
 }

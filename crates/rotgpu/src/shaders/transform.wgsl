@@ -30,8 +30,8 @@ struct Params {
 
 @group(0) @binding(0) var<uniform> params: Params;
 @group(0) @binding(1) var<storage, read> transforms: array<Transform>;
-@group(0) @binding(2) var<storage, read> input: array<f32>;
-@group(0) @binding(3) var<storage, read_write> output: array<f32>;
+@group(0) @binding(2) var<storage, read> input: array<vec4<f32>>;
+@group(0) @binding(3) var<storage, read_write> output: array<vec4<f32>>;
 @group(0) @binding(4) var<storage, read> groups: array<u32>;
 
 fn point_index(gid: vec3<u32>) -> u32 {
@@ -59,31 +59,71 @@ fn diamond_s(q: vec4<f32>, x: vec4<f32>) -> vec4<f32> {
     );
 }
 
-@compute @workgroup_size(256)
-fn transform_matrix(@builtin(global_invocation_id) gid: vec3<u32>) {
-    let i = point_index(gid);
-    if (i >= params.count) {
+// Each invocation moves four points: three vec4 loads hold
+// x0 y0 z0 x1 | y1 z1 x2 y2 | z2 x3 y3 z3. A final partial quad is
+// handled component by component.
+
+fn load_point(j: u32) -> vec3<f32> {
+    let f = 3u * j;
+    return vec3<f32>(input[f / 4u][f % 4u], input[(f + 1u) / 4u][(f + 1u) % 4u], input[(f + 2u) / 4u][(f + 2u) % 4u]);
+}
+
+fn store_point(j: u32, v: vec3<f32>) {
+    let f = 3u * j;
+    output[f / 4u][f % 4u] = v.x;
+    output[(f + 1u) / 4u][(f + 1u) % 4u] = v.y;
+    output[(f + 2u) / 4u][(f + 2u) % 4u] = v.z;
+}
+
+fn apply_matrix(t: Transform, p: vec3<f32>) -> vec3<f32> {
+    let h = vec4<f32>(p, 1.0);
+    return vec3<f32>(dot(t.row0, h), dot(t.row1, h), dot(t.row2, h));
+}
+
+fn apply_ss(t: Transform, p: vec3<f32>) -> vec3<f32> {
+    let y = diamond_s(t.q, diamond_s(t.q, vec4<f32>(p, 1.0)));
+    return y.xyz + vec3<f32>(t.row0.w, t.row1.w, t.row2.w);
+}
+
+fn apply(t: Transform, p: vec3<f32>, ss: bool) -> vec3<f32> {
+    if (ss) {
+        return apply_ss(t, p);
+    }
+    return apply_matrix(t, p);
+}
+
+fn run(gid: vec3<u32>, ss: bool) {
+    let quad = point_index(gid);
+    let first = 4u * quad;
+    if (first >= params.count) {
         return;
     }
-    let t = transform_of(i);
-    let b = 3u * i;
-    let p = vec4<f32>(input[b], input[b + 1u], input[b + 2u], 1.0);
-    output[b] = dot(t.row0, p);
-    output[b + 1u] = dot(t.row1, p);
-    output[b + 2u] = dot(t.row2, p);
+    if (first + 4u <= params.count && params.grouped == 0u) {
+        let t = transforms[params.transform_index];
+        let a = input[3u * quad];
+        let b = input[3u * quad + 1u];
+        let c = input[3u * quad + 2u];
+        let p0 = apply(t, a.xyz, ss);
+        let p1 = apply(t, vec3<f32>(a.w, b.xy), ss);
+        let p2 = apply(t, vec3<f32>(b.zw, c.x), ss);
+        let p3 = apply(t, c.yzw, ss);
+        output[3u * quad] = vec4<f32>(p0, p1.x);
+        output[3u * quad + 1u] = vec4<f32>(p1.yz, p2.xy);
+        output[3u * quad + 2u] = vec4<f32>(p2.z, p3);
+        return;
+    }
+    let last = min(first + 4u, params.count);
+    for (var j = first; j < last; j = j + 1u) {
+        store_point(j, apply(transform_of(j), load_point(j), ss));
+    }
+}
+
+@compute @workgroup_size(256)
+fn transform_matrix(@builtin(global_invocation_id) gid: vec3<u32>) {
+    run(gid, false);
 }
 
 @compute @workgroup_size(256)
 fn transform_ss(@builtin(global_invocation_id) gid: vec3<u32>) {
-    let i = point_index(gid);
-    if (i >= params.count) {
-        return;
-    }
-    let t = transform_of(i);
-    let b = 3u * i;
-    let p = vec4<f32>(input[b], input[b + 1u], input[b + 2u], 1.0);
-    let y = diamond_s(t.q, diamond_s(t.q, p));
-    output[b] = y.x + t.row0.w;
-    output[b + 1u] = y.y + t.row1.w;
-    output[b + 2u] = y.z + t.row2.w;
+    run(gid, true);
 }
