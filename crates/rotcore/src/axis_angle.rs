@@ -20,9 +20,21 @@ impl<T: Real> AxisAngle<T> {
     /// # Errors
     /// [`RotationError::NonFinite`] or [`RotationError::NotUnit`].
     pub fn try_new(axis: Vec3<T>, angle: T) -> Result<Self, RotationError> {
+        Self::try_new_with_tolerance(axis, angle, T::TOLERANCE)
+    }
+
+    /// As [`AxisAngle::try_new`] with an explicit tolerance on `|‖axis‖ − 1|`.
+    ///
+    /// # Errors
+    /// [`RotationError::NonFinite`] or [`RotationError::NotUnit`].
+    pub fn try_new_with_tolerance(
+        axis: Vec3<T>,
+        angle: T,
+        tolerance: T,
+    ) -> Result<Self, RotationError> {
         check_finite("axis-angle", &[axis.x, axis.y, axis.z, angle])?;
         let n = axis.norm();
-        check_unit("axis", n, T::TOLERANCE)?;
+        check_unit("axis", n, tolerance)?;
         Ok(Self {
             axis: axis / n,
             angle,

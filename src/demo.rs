@@ -1,0 +1,152 @@
+//! `rot demo`: the main job on an embedded default — a synthetic structure
+//! rotated on the GPU (lavapipe when there is no GPU) and on the CPU, the
+//! two checked against each other and the f64 reference.
+
+use rotcore::{Quaternion, RigidTransform, Vec3};
+use rotgpu::verify::{compare, Bound};
+use rotgpu::{cpu, Device, Kernel, Rotator};
+use std::time::Instant;
+
+/// Seeded synthetic atoms: a globular cloud of radius ~100 Å.
+pub fn synthetic_atoms(n: usize, seed: u64) -> Vec<[f32; 3]> {
+    let mut s = seed | 1;
+    let mut next = move || {
+        s ^= s << 13;
+        s ^= s >> 7;
+        s ^= s << 17;
+        #[allow(clippy::cast_precision_loss)]
+        let u = (s >> 11) as f64 / (1u64 << 53) as f64;
+        u * 2.0 - 1.0
+    };
+    (0..n)
+        .map(|_| loop {
+            let p = [next(), next(), next()];
+            if p.iter().map(|x| x * x).sum::<f64>() <= 1.0 {
+                #[allow(clippy::cast_possible_truncation)]
+                return p.map(|x| (x * 100.0) as f32);
+            }
+        })
+        .collect()
+}
+
+fn rate(n: usize, secs: f64) -> String {
+    #[allow(clippy::cast_precision_loss)]
+    let r = n as f64 / secs / 1e6;
+    format!("{r:.1} M atoms/s")
+}
+
+/// Runs the demo and prints the table. Returns the exit status.
+pub fn run(atoms: usize, seed: u64, device: Device) -> i32 {
+    let t0 = Instant::now();
+    let input = synthetic_atoms(atoms, seed);
+    let q = Quaternion::try_normalize(0.3, -0.5, 0.7, 0.4).expect("non-zero");
+    let t = RigidTransform::new(q, Vec3::new(12.5, -3.0, 40.0));
+    println!(
+        "rot demo: {atoms} synthetic atoms (seed {seed}), generated in {:.2} s",
+        t0.elapsed().as_secs_f64()
+    );
+
+    let mut cpu_out = vec![[0.0f32; 3]; atoms];
+    // Warm the pages once, then time.
+    let _ = cpu::transform(&input, &mut cpu_out, &t);
+    let c0 = Instant::now();
+    if let Err(e) = cpu::transform(&input, &mut cpu_out, &t) {
+        eprintln!("error: {e}");
+        return 1;
+    }
+    let cpu_s = c0.elapsed().as_secs_f64();
+    let cpu_report = compare(&input, &cpu_out, &t, Bound::Matrix);
+
+    let rotator = match Rotator::new(device) {
+        Ok(r) => r,
+        Err(e) => {
+            eprintln!("error: {e}");
+            return 1;
+        }
+    };
+    println!();
+    println!("{:<34} {}", "device", rotator.describe());
+    println!("{:<34} {atoms}", "atoms");
+    println!(
+        "{:<34} {:.4} s  ({})",
+        "CPU (all cores) time",
+        cpu_s,
+        rate(atoms, cpu_s)
+    );
+    println!(
+        "{:<34} {:.3e} Å  (max {:.2} of the bound)",
+        "CPU max error vs f64", cpu_report.max_abs, cpu_report.max_bound_ratio
+    );
+    let Some(gpu) = rotator.gpu() else {
+        println!(
+            "{:<34} none: {}",
+            "GPU",
+            rotator.cpu_reason().unwrap_or("not chosen")
+        );
+        return 0;
+    };
+    let mut ok = cpu_report.within_bound();
+    for kernel in [Kernel::Matrix, Kernel::DiamondSS] {
+        let name = match kernel {
+            Kernel::Matrix => "S·S once, matrix kernel",
+            Kernel::DiamondSS => "S applied twice per atom",
+        };
+        let mut out = vec![[0.0f32; 3]; atoms];
+        let _ = gpu.transform(&input, &mut out, &t, kernel);
+        let g0 = Instant::now();
+        if let Err(e) = gpu.transform(&input, &mut out, &t, kernel) {
+            eprintln!("error: {e}");
+            return 1;
+        }
+        let e2e = g0.elapsed().as_secs_f64();
+        let kernel_s = if atoms <= gpu.chunk_points() && atoms > 0 {
+            gpu.upload_resident(&input, &t).ok().and_then(|res| {
+                gpu.dispatch_resident(&res, kernel).ok()?;
+                let k0 = Instant::now();
+                gpu.dispatch_resident(&res, kernel).ok()?;
+                Some(k0.elapsed().as_secs_f64())
+            })
+        } else {
+            None
+        };
+        let bound = if kernel == Kernel::Matrix {
+            Bound::Matrix
+        } else {
+            Bound::Homogeneous
+        };
+        let r = compare(&input, &out, &t, bound);
+        let vs_cpu = out
+            .iter()
+            .zip(&cpu_out)
+            .map(|(a, b)| (0..3).map(|i| (a[i] - b[i]).abs()).fold(0.0f32, f32::max))
+            .fold(0.0f32, f32::max);
+        println!("{name}:");
+        if let Some(k) = kernel_s {
+            println!(
+                "  {:<32} {:.4} s  ({})",
+                "GPU kernel time",
+                k,
+                rate(atoms, k)
+            );
+        }
+        println!(
+            "  {:<32} {:.4} s  ({})",
+            "GPU end to end (up+run+down)",
+            e2e,
+            rate(atoms, e2e)
+        );
+        println!(
+            "  {:<32} {:.3e} Å, p99 {:.3e} Å  ({:.2} of the bound)",
+            "GPU max error vs f64", r.max_abs, r.p99_abs, r.max_bound_ratio
+        );
+        println!("  {:<32} {vs_cpu:.3e} Å", "GPU vs CPU max difference");
+        ok &= r.within_bound();
+    }
+    if ok {
+        println!("\nGPU and CPU agree with the f64 reference within the documented bound.");
+        0
+    } else {
+        println!("\nDISAGREEMENT: a result exceeds the documented bound.");
+        1
+    }
+}

@@ -1,0 +1,316 @@
+//! The rotation forms of the command line: parsing numbers into a rotation
+//! and writing a rotation back in any form.
+
+use rotcore::{
+    AxisAngle, Diffractometer, EulerAngleSpec, EulerAngles, GibbsVector, LockedCombination,
+    Matrix3, Mrp, Pqr, Quaternion, Rotation3, RotationError, RotationVector, Sign, Vec3,
+};
+use std::fmt::Write as _;
+
+/// Tolerance of the tool's checks: unit norms and orthogonality to 1e-6.
+pub const TOLERANCE: f64 = 1e-6;
+
+/// A rotation form named on the command line.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Form {
+    /// 9 numbers, row-major.
+    Matrix,
+    /// λ μ ν ρ.
+    Quat,
+    /// l m n θ.
+    AxisAngle,
+    /// θ · axis.
+    RotVec,
+    /// tan(θ/2) · axis.
+    Gibbs,
+    /// tan(θ/4) · axis.
+    Mrp,
+    /// Three angles of a sequence.
+    Euler(EulerAngleSpec),
+    /// ω χ φ.
+    Diffractometer,
+    /// p q r and the signs of P Q R S.
+    Pqr,
+}
+
+impl std::str::FromStr for Form {
+    type Err = String;
+    fn from_str(s: &str) -> Result<Self, String> {
+        Ok(match s {
+            "matrix" => Self::Matrix,
+            "quat" => Self::Quat,
+            "axis-angle" => Self::AxisAngle,
+            "rotvec" => Self::RotVec,
+            "gibbs" => Self::Gibbs,
+            "mrp" => Self::Mrp,
+            "diffractometer" => Self::Diffractometer,
+            "pqr" => Self::Pqr,
+            _ => {
+                if let Some(seq) = s.strip_prefix("euler:") {
+                    Self::Euler(
+                        seq.parse()
+                            .map_err(|e: RotationError| format!("{s}: {e}"))?,
+                    )
+                } else {
+                    return Err(format!(
+                        "unknown form {s:?}: expected matrix, quat, axis-angle, rotvec, gibbs, mrp, \
+                         euler:SEQ, diffractometer or pqr"
+                    ));
+                }
+            }
+        })
+    }
+}
+
+impl std::fmt::Display for Form {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Self::Matrix => write!(f, "matrix"),
+            Self::Quat => write!(f, "quat"),
+            Self::AxisAngle => write!(f, "axis-angle"),
+            Self::RotVec => write!(f, "rotvec"),
+            Self::Gibbs => write!(f, "gibbs"),
+            Self::Mrp => write!(f, "mrp"),
+            Self::Euler(spec) => write!(f, "euler:{spec}"),
+            Self::Diffractometer => write!(f, "diffractometer"),
+            Self::Pqr => write!(f, "pqr"),
+        }
+    }
+}
+
+impl Form {
+    /// How many numbers the form reads (pqr also reads a sign word).
+    pub const fn arity(self) -> usize {
+        match self {
+            Self::Matrix => 9,
+            Self::Quat | Self::AxisAngle => 4,
+            _ => 3,
+        }
+    }
+}
+
+/// What parsing a rotation may report besides the rotation.
+#[derive(Debug, Default)]
+pub struct Notes {
+    /// A gimbal-lock message for the output, if any.
+    pub gimbal: Option<String>,
+}
+
+/// Options that change how numbers are read and written.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct Options {
+    /// Angles in degrees.
+    pub degrees: bool,
+    /// Project non-orthogonal matrices to the nearest rotation.
+    pub orthonormalize: bool,
+}
+
+impl Options {
+    fn angle_in(self, x: f64) -> f64 {
+        if self.degrees {
+            x.to_radians()
+        } else {
+            x
+        }
+    }
+    fn angle_out(self, x: f64) -> f64 {
+        if self.degrees {
+            x.to_degrees()
+        } else {
+            x
+        }
+    }
+}
+
+/// Splits a line into tokens (spaces, tabs or commas).
+pub fn tokens(line: &str) -> impl Iterator<Item = &str> {
+    line.split(|c: char| c.is_whitespace() || c == ',')
+        .filter(|t| !t.is_empty())
+}
+
+fn numbers(toks: &[&str]) -> Result<Vec<f64>, String> {
+    toks.iter()
+        .map(|t| {
+            let v: f64 = t.parse().map_err(|_| format!("{t:?} is not a number"))?;
+            if v.is_finite() {
+                Ok(v)
+            } else {
+                Err(format!("{t:?} is not finite"))
+            }
+        })
+        .collect()
+}
+
+/// Reads a rotation of `form` from its tokens.
+///
+/// # Errors
+/// A message saying what was wrong (count, number syntax, rotcore's checks).
+pub fn parse(form: Form, toks: &[&str], opt: Options) -> Result<Quaternion<f64>, String> {
+    let want = form.arity() + usize::from(form == Form::Pqr);
+    if toks.len() != want {
+        return Err(format!(
+            "expected {want} values for {form}, found {}",
+            toks.len()
+        ));
+    }
+    let (num_toks, sign_tok) = if form == Form::Pqr {
+        (&toks[..3], Some(toks[3]))
+    } else {
+        (toks, None)
+    };
+    let v = numbers(num_toks)?;
+    let e = |e: RotationError| e.to_string();
+    let v3 = |i: usize| Vec3::new(v[i], v[i + 1], v[i + 2]);
+    Ok(match form {
+        Form::Matrix => {
+            let m = Matrix3::from_row_major(v.clone().try_into().expect("nine numbers"));
+            let r = if opt.orthonormalize {
+                Rotation3::try_nearest(&m).map_err(e)?
+            } else {
+                Rotation3::try_from_matrix_with_tolerance(m, TOLERANCE).map_err(e)?
+            };
+            r.to_quaternion()
+        }
+        Form::Quat => {
+            Quaternion::try_new_with_tolerance(v[0], v[1], v[2], v[3], TOLERANCE).map_err(e)?
+        }
+        Form::AxisAngle => AxisAngle::try_new_with_tolerance(v3(0), opt.angle_in(v[3]), TOLERANCE)
+            .map_err(e)?
+            .to_quaternion(),
+        Form::RotVec => {
+            let r = v3(0);
+            let scale = if opt.degrees { 1f64.to_radians() } else { 1.0 };
+            RotationVector::try_new(r * scale)
+                .map_err(e)?
+                .to_quaternion()
+        }
+        Form::Gibbs => GibbsVector::try_new(v3(0)).map_err(e)?.to_quaternion(),
+        Form::Mrp => Mrp::try_new(v3(0)).map_err(e)?.to_quaternion(),
+        Form::Euler(spec) => {
+            EulerAngles::try_new(spec, [v[0], v[1], v[2]].map(|a| opt.angle_in(a)))
+                .map_err(e)?
+                .to_quaternion()
+        }
+        Form::Diffractometer => {
+            Diffractometer::try_new(opt.angle_in(v[0]), opt.angle_in(v[1]), opt.angle_in(v[2]))
+                .map_err(e)?
+                .to_quaternion()
+        }
+        Form::Pqr => {
+            let signs = parse_signs(sign_tok.unwrap_or_default())?;
+            Pqr::try_new(v[0], v[1], v[2], signs)
+                .map_err(e)?
+                .to_quaternion()
+        }
+    })
+}
+
+/// Parses the sign word of the pqr form: four of `+`/`-` for P, Q, R, S.
+fn parse_signs(s: &str) -> Result<[Sign; 4], String> {
+    let chars: Vec<char> = s.chars().collect();
+    let bad = || format!("{s:?}: the pqr sign word is four of + or - (signs of P, Q, R, S)");
+    if chars.len() != 4 {
+        return Err(bad());
+    }
+    let mut out = [Sign::Plus; 4];
+    for (o, c) in out.iter_mut().zip(chars) {
+        *o = Sign::from_char(c).ok_or_else(bad)?;
+    }
+    Ok(out)
+}
+
+/// Writes a rotation in `form`: numbers separated by single spaces, each
+/// the shortest text that reads back as the same f64.
+///
+/// # Errors
+/// When the form cannot hold the rotation (a half-turn as a Gibbs vector).
+pub fn format(
+    form: Form,
+    q: &Quaternion<f64>,
+    opt: Options,
+    notes: &mut Notes,
+) -> Result<String, String> {
+    let e = |e: RotationError| e.to_string();
+    let q = q.canonical();
+    let mut out: Vec<f64> = Vec::new();
+    let mut suffix = None;
+    match form {
+        Form::Matrix => out.extend(q.to_matrix().to_row_major()),
+        Form::Quat => out.extend(q.to_array()),
+        Form::AxisAngle => {
+            let a = AxisAngle::from_quaternion(&q);
+            out.extend(a.axis().to_array());
+            out.push(opt.angle_out(a.angle()));
+        }
+        Form::RotVec => {
+            let r = RotationVector::from_quaternion(&q).vector();
+            let scale = if opt.degrees { 1f64.to_degrees() } else { 1.0 };
+            out.extend((r * scale).to_array());
+        }
+        Form::Gibbs => out.extend(
+            GibbsVector::try_from_quaternion(&q)
+                .map_err(e)?
+                .vector()
+                .to_array(),
+        ),
+        Form::Mrp => out.extend(Mrp::from_quaternion(&q).vector().to_array()),
+        Form::Euler(spec) => {
+            let f = EulerAngles::from_quaternion(spec, &q);
+            out.extend(f.angles.angles.map(|a| opt.angle_out(a)));
+            if let Some(lock) = f.gimbal_lock {
+                let name = match lock.combination {
+                    LockedCombination::Sum => "first + third",
+                    LockedCombination::Difference => "third - first",
+                };
+                let zero = match spec.frame {
+                    rotcore::Frame::Extrinsic => "first",
+                    rotcore::Frame::Intrinsic => "third",
+                };
+                notes.gimbal = Some(format!(
+                    "gimbal lock in {spec}: only {name} = {} is determinate; the {zero} angle \
+                     (applied first) is set to 0",
+                    fmt_num(opt.angle_out(lock.value))
+                ));
+            }
+        }
+        Form::Diffractometer => {
+            let f = Diffractometer::from_rotation(&q.to_rotation());
+            out.extend([f.angles.omega, f.angles.chi, f.angles.phi].map(|a| opt.angle_out(a)));
+            if f.gimbal_lock.is_some() {
+                let which = if f.angles.chi.abs() < 1.0 {
+                    "omega + phi"
+                } else {
+                    "phi - omega"
+                };
+                notes.gimbal = Some(format!(
+                    "gimbal lock (chi = {}): the omega and phi axes coincide; only {which} is \
+                     determinate and phi is set to 0",
+                    fmt_num(opt.angle_out(f.angles.chi))
+                ));
+            }
+        }
+        Form::Pqr => {
+            let p = Pqr::from_quaternion(&q);
+            out.extend(p.diagonal().to_array());
+            suffix = Some(p.signs().iter().map(|s| s.to_char()).collect::<String>());
+        }
+    }
+    let mut s = String::new();
+    for (i, x) in out.iter().enumerate() {
+        if i > 0 {
+            s.push(' ');
+        }
+        let _ = write!(s, "{}", fmt_num(*x));
+    }
+    if let Some(w) = suffix {
+        s.push(' ');
+        s.push_str(&w);
+    }
+    Ok(s)
+}
+
+/// The shortest text that reads back as the same f64 (no `-0`).
+pub fn fmt_num(x: f64) -> String {
+    let x = if x == 0.0 { 0.0 } else { x };
+    format!("{x}")
+}

@@ -1,0 +1,315 @@
+//! `rot transform`: rotate the coordinates of a structure file and leave
+//! every other byte as it was.
+//!
+//! Each format module finds its *edits* — byte ranges of the input holding
+//! coordinates, anisotropic tensors and crystal-frame numbers — and the
+//! new text for each is written in place; nothing else is touched.
+
+pub mod cif;
+pub mod pdb;
+pub mod xyz;
+
+use rotcore::{Matrix3, Quaternion, RigidTransform, Vec3};
+use std::io::{Read, Write};
+use std::path::{Path, PathBuf};
+
+/// Structure file formats.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Format {
+    /// PDB (fixed columns).
+    Pdb,
+    /// mmCIF / PDBx.
+    Cif,
+    /// Plain XYZ (count, comment, then `element x y z` lines).
+    Xyz,
+}
+
+impl std::str::FromStr for Format {
+    type Err = String;
+    fn from_str(s: &str) -> Result<Self, String> {
+        match s {
+            "pdb" | "ent" => Ok(Self::Pdb),
+            "cif" | "mmcif" => Ok(Self::Cif),
+            "xyz" => Ok(Self::Xyz),
+            _ => Err(format!("unknown format {s:?}: expected pdb, cif or xyz")),
+        }
+    }
+}
+
+impl Format {
+    /// From the file name: `.pdb`/`.ent`, `.cif`/`.mmcif`, `.xyz`, each
+    /// optionally followed by `.gz`.
+    pub fn from_path(p: &Path) -> Option<Self> {
+        let name = p.file_name()?.to_str()?.to_ascii_lowercase();
+        let name = name.strip_suffix(".gz").unwrap_or(&name);
+        name.rsplit_once('.').and_then(|(_, ext)| ext.parse().ok())
+    }
+}
+
+/// One replacement of `input[start..end]` by `text`.
+#[derive(Debug, Clone)]
+pub struct Edit {
+    /// Byte offset where the replaced text starts.
+    pub start: usize,
+    /// Byte offset after it.
+    pub end: usize,
+    /// New text.
+    pub text: String,
+}
+
+/// What a format module hands back: atom positions, tensors and the edits
+/// that write new values once they are known.
+pub trait Parsed {
+    /// Atom positions in file order.
+    fn positions(&self) -> &[[f64; 3]];
+    /// Builds the edits for new positions, the rotation matrix R of the
+    /// final transform and its translation (x' = R x + t).
+    ///
+    /// # Errors
+    /// When a new value does not fit its field.
+    fn edits(&self, new: &[[f64; 3]], r: &Matrix3<f64>, t: Vec3<f64>) -> Result<Vec<Edit>, String>;
+}
+
+/// Where the rotation is centred.
+#[derive(Clone, Copy, Debug)]
+pub enum About {
+    /// The origin.
+    Origin,
+    /// The centroid of the atoms.
+    Centroid,
+    /// A given point.
+    Point(Vec3<f64>),
+}
+
+/// A transform request.
+pub struct Job {
+    /// Input path.
+    pub input: PathBuf,
+    /// Output path.
+    pub output: PathBuf,
+    /// Format (None: from the input's extension).
+    pub format: Option<Format>,
+    /// The rotation.
+    pub rotation: Quaternion<f64>,
+    /// Centre of rotation.
+    pub about: About,
+    /// Translation applied after the rotation.
+    pub translate: Vec3<f64>,
+    /// Apply the inverse (passive reading).
+    pub inverse: bool,
+    /// Where to run.
+    pub device: rotgpu::Device,
+}
+
+/// What was done.
+pub struct Summary {
+    /// Atoms moved.
+    pub atoms: usize,
+    /// The device description.
+    pub device: String,
+    /// Seconds taken.
+    pub seconds: f64,
+}
+
+fn is_gz(p: &Path) -> bool {
+    p.extension().is_some_and(|e| e.eq_ignore_ascii_case("gz"))
+}
+
+fn read_text(p: &Path) -> Result<String, String> {
+    let raw = std::fs::read(p).map_err(|e| format!("{}: {e}", p.display()))?;
+    let bytes = if is_gz(p) {
+        let mut s = Vec::new();
+        flate2::read::MultiGzDecoder::new(&raw[..])
+            .read_to_end(&mut s)
+            .map_err(|e| format!("{}: not valid gzip: {e}", p.display()))?;
+        s
+    } else {
+        raw
+    };
+    String::from_utf8(bytes).map_err(|_| format!("{}: not UTF-8 text", p.display()))
+}
+
+/// Writes to a temporary file beside `p`, then renames it into place, so a
+/// failure never leaves a half-written output.
+fn write_atomically(p: &Path, text: &str) -> Result<(), String> {
+    let dir = p
+        .parent()
+        .filter(|d| !d.as_os_str().is_empty())
+        .unwrap_or(Path::new("."));
+    let name = p
+        .file_name()
+        .ok_or_else(|| format!("{}: not a file name", p.display()))?;
+    let tmp = dir.join(format!(
+        ".{}.rot-tmp-{}",
+        name.to_string_lossy(),
+        std::process::id()
+    ));
+    let result = (|| -> std::io::Result<()> {
+        let f = std::fs::File::create(&tmp)?;
+        let mut w = std::io::BufWriter::new(f);
+        if is_gz(p) {
+            let mut gz = flate2::write::GzEncoder::new(&mut w, flate2::Compression::default());
+            gz.write_all(text.as_bytes())?;
+            gz.finish()?;
+        } else {
+            w.write_all(text.as_bytes())?;
+        }
+        w.into_inner()
+            .map_err(std::io::IntoInnerError::into_error)?
+            .sync_all()?;
+        std::fs::rename(&tmp, p)
+    })();
+    result.map_err(|e| {
+        let _ = std::fs::remove_file(&tmp);
+        format!("{}: {e}", p.display())
+    })
+}
+
+fn same_file(a: &Path, b: &Path) -> bool {
+    match (a.canonicalize(), b.canonicalize()) {
+        (Ok(x), Ok(y)) => x == y,
+        _ => false,
+    }
+}
+
+/// The rigid transform of a job: rotation about the centre, then the
+/// translation; inverted for the passive reading.
+pub fn job_transform(job: &Job, positions: &[[f64; 3]]) -> RigidTransform<f64> {
+    let centre = match job.about {
+        About::Origin => Vec3::ZERO,
+        About::Point(p) => p,
+        About::Centroid => {
+            let n = positions.len().max(1);
+            #[allow(clippy::cast_precision_loss)]
+            let s = positions
+                .iter()
+                .fold(Vec3::ZERO, |a, p| a + Vec3::from_array(*p))
+                / n as f64;
+            s
+        }
+    };
+    let t = RigidTransform::rotation_about(job.rotation, centre);
+    let t = RigidTransform::new(t.rotation, t.translation + job.translate);
+    if job.inverse {
+        t.inverse()
+    } else {
+        t
+    }
+}
+
+/// Runs a transform job.
+///
+/// # Errors
+/// A message for the user: unreadable input, a bad record, refusal to
+/// overwrite the input, a value that does not fit its field, I/O errors.
+pub fn run(job: &Job) -> Result<Summary, String> {
+    let start = std::time::Instant::now();
+    if same_file(&job.input, &job.output) {
+        return Err(format!(
+            "refusing to overwrite the input file {}",
+            job.input.display()
+        ));
+    }
+    let format = job
+        .format
+        .or_else(|| Format::from_path(&job.input))
+        .ok_or_else(|| {
+            format!(
+                "{}: cannot tell the format from the name; use --format",
+                job.input.display()
+            )
+        })?;
+    let text = read_text(&job.input)?;
+    let parsed: Box<dyn Parsed> = match format {
+        Format::Pdb => Box::new(pdb::parse(&text)?),
+        Format::Cif => Box::new(cif::parse(&text)?),
+        Format::Xyz => Box::new(xyz::parse(&text)?),
+    };
+    let positions = parsed.positions();
+    let t = job_transform(job, positions);
+    let rotator = rotgpu::Rotator::new(job.device).map_err(|e| e.to_string())?;
+    let mut new = vec![[0.0f64; 3]; positions.len()];
+    let bar = progress(positions.len());
+    rotator
+        .transform_f64(positions, &mut new, &t)
+        .map_err(|e| e.to_string())?;
+    bar.inc(positions.len() as u64 / 2);
+    let edits = parsed.edits(&new, &t.rotation.to_matrix(), t.translation)?;
+    let out = apply_edits(&text, edits)?;
+    bar.finish_and_clear();
+    write_atomically(&job.output, &out)?;
+    Ok(Summary {
+        atoms: positions.len(),
+        device: rotator.describe(),
+        seconds: start.elapsed().as_secs_f64(),
+    })
+}
+
+fn progress(atoms: usize) -> indicatif::ProgressBar {
+    if atoms < 200_000 {
+        return indicatif::ProgressBar::hidden();
+    }
+    let bar = indicatif::ProgressBar::new(atoms as u64);
+    bar.set_style(
+        indicatif::ProgressStyle::with_template("{spinner} {msg} [{bar:40}] {pos}/{len} atoms")
+            .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
+    );
+    bar.set_message("transforming");
+    bar
+}
+
+/// Applies non-overlapping edits to `text`.
+///
+/// # Errors
+/// On overlapping edits (a bug in a format module).
+pub fn apply_edits(text: &str, mut edits: Vec<Edit>) -> Result<String, String> {
+    edits.sort_by_key(|e| e.start);
+    let mut out = String::with_capacity(text.len() + text.len() / 16);
+    let mut at = 0;
+    for e in edits {
+        if e.start < at {
+            return Err(format!(
+                "internal error: overlapping edits at byte {}",
+                e.start
+            ));
+        }
+        out.push_str(&text[at..e.start]);
+        out.push_str(&e.text);
+        at = e.end;
+    }
+    out.push_str(&text[at..]);
+    Ok(out)
+}
+
+/// `R U Rᵀ` for a symmetric tensor given as (U11, U22, U33, U12, U13, U23).
+pub fn rotate_tensor(r: &Matrix3<f64>, u: [f64; 6]) -> [f64; 6] {
+    let m = Matrix3::from_rows([[u[0], u[3], u[4]], [u[3], u[1], u[5]], [u[4], u[5], u[2]]]);
+    let p = r.mul_mat(&m).mul_mat(&r.transpose());
+    [
+        p.m[0][0], p.m[1][1], p.m[2][2], p.m[0][1], p.m[0][2], p.m[1][2],
+    ]
+}
+
+/// New crystal-frame matrix and vector so that fractional coordinates are
+/// kept: `S' = S Rᵀ`, `u' = u − S Rᵀ t` for `x' = R x + t`.
+pub fn reframe(
+    s: &Matrix3<f64>,
+    u: Vec3<f64>,
+    r: &Matrix3<f64>,
+    t: Vec3<f64>,
+) -> (Matrix3<f64>, Vec3<f64>) {
+    let s2 = s.mul_mat(&r.transpose());
+    (s2, u - s2.mul_vec(t))
+}
+
+/// Formats `x` right-aligned in `width` with `decimals` places (never
+/// `-0.000`), or `None` if it needs more than `width` characters.
+pub fn fixed(x: f64, width: usize, decimals: usize) -> Option<String> {
+    let s = format!("{x:.decimals$}");
+    let s = if s.starts_with('-') && s[1..].chars().all(|c| c == '0' || c == '.') {
+        s[1..].to_owned()
+    } else {
+        s
+    };
+    (s.len() <= width).then(|| format!("{s:>width$}"))
+}
