@@ -239,10 +239,7 @@ fn decimals(s: &str) -> usize {
 /// text takes the token's width plus the spaces after it, leaving at least
 /// one space where there was one.
 fn edit(tok: Tok, decimals: usize, x: f64) -> Edit {
-    let s = super::fixed(x, usize::MAX, decimals)
-        .unwrap_or_default()
-        .trim_start()
-        .to_owned();
+    let s = super::decimal(x, decimals);
     let width = tok.end - tok.start;
     let room = width + tok.pad;
     let keep_space = usize::from(tok.pad > 0);

@@ -302,14 +302,17 @@ pub fn reframe(
     (s2, u - s2.mul_vec(t))
 }
 
-/// Formats `x` right-aligned in `width` with `decimals` places (never
-/// `-0.000`), or `None` if it needs more than `width` characters.
-pub fn fixed(x: f64, width: usize, decimals: usize) -> Option<String> {
+/// `x` with `decimals` places, never `-0.000`.
+pub fn decimal(x: f64, decimals: usize) -> String {
     let s = format!("{x:.decimals$}");
-    let s = if s.starts_with('-') && s[1..].chars().all(|c| c == '0' || c == '.') {
-        s[1..].to_owned()
-    } else {
-        s
-    };
+    match s.strip_prefix('-') {
+        Some(rest) if rest.chars().all(|c| c == '0' || c == '.') => rest.to_owned(),
+        _ => s,
+    }
+}
+
+/// [`decimal`] right-aligned in `width`, or `None` if it does not fit.
+pub fn fixed(x: f64, width: usize, decimals: usize) -> Option<String> {
+    let s = decimal(x, decimals);
     (s.len() <= width).then(|| format!("{s:>width$}"))
 }

@@ -84,12 +84,7 @@ impl Parsed for Xyz {
             .iter()
             .zip(&self.spans)
             .map(|(p, (start, end, dec, sep))| {
-                let num = |k: usize| {
-                    super::fixed(p[k], usize::MAX, dec[k].max(3))
-                        .unwrap_or_default()
-                        .trim_start()
-                        .to_owned()
-                };
+                let num = |k: usize| super::decimal(p[k], dec[k].max(3));
                 Edit {
                     start: *start,
                     end: *end,
