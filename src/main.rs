@@ -3,6 +3,7 @@
 
 mod convert;
 mod demo;
+mod factorize;
 mod forms;
 mod structure;
 
@@ -73,6 +74,29 @@ enum Command {
         /// pdb, cif or xyz (default: from the file name).
         #[arg(long)]
         format: Option<structure::Format>,
+    },
+    /// Goniometer angles reaching target rotations read from standard input.
+    ///
+    /// Prints every solution, one per line (a blank line between targets):
+    /// ω χ φ for `--geometry euler`, ω_κ κ φ_κ for `--geometry kappa`, and
+    /// θ1 θ2 θ3 (a1 applied first) for `--axes`. Exit status 1 when a
+    /// target is unreachable.
+    Factorize {
+        /// Form of the input lines (as for convert).
+        #[arg(long, default_value = "quat")]
+        from: Form,
+        /// A preset: euler or kappa.
+        #[arg(long)]
+        geometry: Option<String>,
+        /// Kappa tilt α in degrees.
+        #[arg(long, default_value_t = 50.0)]
+        alpha: f64,
+        /// Three axes x,y,z;x,y,z;x,y,z, the first applied first (nearest the crystal).
+        #[arg(long, allow_hyphen_values = true)]
+        axes: Option<String>,
+        /// Angles in degrees, input and output.
+        #[arg(long)]
+        degrees: bool,
     },
     /// Rotate a synthetic structure on the GPU and the CPU and check them.
     Demo {
@@ -195,6 +219,41 @@ fn main() -> ExitCode {
                 Err(e) => {
                     eprintln!("error: {e}");
                     ExitCode::from(2)
+                }
+            }
+        }
+        Command::Factorize {
+            from,
+            geometry,
+            alpha,
+            axes,
+            degrees,
+        } => {
+            let opt = Options {
+                degrees,
+                orthonormalize: false,
+            };
+            let g =
+                match factorize::Geometry::from_args(geometry.as_deref(), axes.as_deref(), alpha) {
+                    Ok(g) => g,
+                    Err(e) => {
+                        eprintln!("error: {e}");
+                        return ExitCode::from(2);
+                    }
+                };
+            let mut out = std::io::BufWriter::new(std::io::stdout().lock());
+            match factorize::run(
+                &g,
+                from,
+                opt,
+                std::io::stdin().lock(),
+                &mut out,
+                &mut std::io::stderr().lock(),
+            ) {
+                Ok(code) => ExitCode::from(u8::try_from(code).unwrap_or(1)),
+                Err(e) => {
+                    eprintln!("error: {e}");
+                    ExitCode::from(1)
                 }
             }
         }

@@ -9,12 +9,22 @@ fn demo_reports_agreement() {
         .output()
         .expect("rot runs");
     let stdout = String::from_utf8_lossy(&out.stdout);
-    assert!(out.status.success(), "{stdout}\n{}", String::from_utf8_lossy(&out.stderr));
-    assert!(stdout.contains("atoms                              100000"), "{stdout}");
+    assert!(
+        out.status.success(),
+        "{stdout}\n{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert!(
+        stdout.contains("atoms                              100000"),
+        "{stdout}"
+    );
     assert!(stdout.contains("CPU (all cores) time"), "{stdout}");
     if stdout.contains("GPU                                none:") {
         // No adapter: allowed outside CI only (the CPU path still ran).
-        assert!(std::env::var_os("CI").is_none(), "CI is set but the demo found no GPU:\n{stdout}");
+        assert!(
+            std::env::var_os("CI").is_none(),
+            "CI is set but the demo found no GPU:\n{stdout}"
+        );
     } else {
         assert!(stdout.contains("GPU end to end"), "{stdout}");
         assert!(stdout.contains("agree with the f64 reference"), "{stdout}");

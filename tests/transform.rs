@@ -9,10 +9,16 @@ use std::process::Command;
 fn rot(args: &[&str]) -> (i32, String) {
     let out = Command::new(env!("CARGO_BIN_EXE_rot"))
         .args(args)
-        .env("WGPU_BACKEND", std::env::var("WGPU_BACKEND").unwrap_or_else(|_| "vulkan".into()))
+        .env(
+            "WGPU_BACKEND",
+            std::env::var("WGPU_BACKEND").unwrap_or_else(|_| "vulkan".into()),
+        )
         .output()
         .expect("rot runs");
-    (out.status.code().unwrap_or(-1), String::from_utf8_lossy(&out.stderr).into_owned())
+    (
+        out.status.code().unwrap_or(-1),
+        String::from_utf8_lossy(&out.stderr).into_owned(),
+    )
 }
 
 fn tmpdir(name: &str) -> PathBuf {
@@ -55,11 +61,21 @@ fn transform() -> RigidTransform<f64> {
     let axis = Vec3::new(0.6, 0.0, 0.8);
     let q = Quaternion::from_unit_axis_angle(axis, 40f64.to_radians());
     let about = RigidTransform::rotation_about(q, Vec3::new(1.0, 2.0, 3.0));
-    RigidTransform::new(about.rotation, about.translation + Vec3::new(5.0, -6.0, 7.0))
+    RigidTransform::new(
+        about.rotation,
+        about.translation + Vec3::new(5.0, -6.0, 7.0),
+    )
 }
 
 const ARGS: [&str; 8] = [
-    "--rotation", "axis-angle:0.6,0,0.8,40", "--degrees", "--about", "1,2,3", "--translate", "5,-6,7", "--device=cpu",
+    "--rotation",
+    "axis-angle:0.6,0,0.8,40",
+    "--degrees",
+    "--about",
+    "1,2,3",
+    "--translate",
+    "5,-6,7",
+    "--device=cpu",
 ];
 
 fn coords(line: &str) -> [f64; 3] {
@@ -68,7 +84,11 @@ fn coords(line: &str) -> [f64; 3] {
 
 fn frame(text: &str, rec: &str) -> (Matrix3<f64>, Vec3<f64>) {
     let rows: Vec<&str> = (1..=3)
-        .map(|i| text.lines().find(|l| l.starts_with(&format!("{rec}{i}"))).unwrap())
+        .map(|i| {
+            text.lines()
+                .find(|l| l.starts_with(&format!("{rec}{i}")))
+                .unwrap()
+        })
         .collect();
     let m = Matrix3::from_rows(core::array::from_fn(|i| {
         core::array::from_fn(|j| rows[i][10 + 10 * j..20 + 10 * j].trim().parse().unwrap())
@@ -105,13 +125,25 @@ fn check_pdb(input: &str, output: &str, t: &RigidTransform<f64>) {
         } else if rec == "ANISOU" {
             assert_eq!(a[..28], b[..28]);
             assert_eq!(a[70..], b[70..]);
-            let read = |l: &str| -> [f64; 6] { core::array::from_fn(|k| l[28 + 7 * k..35 + 7 * k].trim().parse::<f64>().unwrap() * 1e-4) };
+            let read = |l: &str| -> [f64; 6] {
+                core::array::from_fn(|k| {
+                    l[28 + 7 * k..35 + 7 * k].trim().parse::<f64>().unwrap() * 1e-4
+                })
+            };
             let (u, u2) = (read(a), read(b));
-            let m = Matrix3::from_rows([[u[0], u[3], u[4]], [u[3], u[1], u[5]], [u[4], u[5], u[2]]]);
+            let m =
+                Matrix3::from_rows([[u[0], u[3], u[4]], [u[3], u[1], u[5]], [u[4], u[5], u[2]]]);
             let w = r.mul_mat(&m).mul_mat(&r.transpose());
-            let want = [w.m[0][0], w.m[1][1], w.m[2][2], w.m[0][1], w.m[0][2], w.m[1][2]];
+            let want = [
+                w.m[0][0], w.m[1][1], w.m[2][2], w.m[0][1], w.m[0][2], w.m[1][2],
+            ];
             for k in 0..6 {
-                assert!((u2[k] - want[k]).abs() <= 0.5e-4 + 1e-9, "U{k}: {} vs {}", u2[k], want[k]);
+                assert!(
+                    (u2[k] - want[k]).abs() <= 0.5e-4 + 1e-9,
+                    "U{k}: {} vs {}",
+                    u2[k],
+                    want[k]
+                );
             }
             // The trace (isotropic part) is invariant.
             assert!(((u2[0] + u2[1] + u2[2]) - (u[0] + u[1] + u[2])).abs() < 2e-4);
@@ -129,7 +161,12 @@ fn pdb_coordinates_tensors_and_crystal_frame() {
     let d = tmpdir("pdb");
     let (inp, out) = (d.join("in.pdb"), d.join("out.pdb"));
     std::fs::write(&inp, PDB).unwrap();
-    let mut args = vec!["transform", inp.to_str().unwrap(), "-o", out.to_str().unwrap()];
+    let mut args = vec![
+        "transform",
+        inp.to_str().unwrap(),
+        "-o",
+        out.to_str().unwrap(),
+    ];
     args.extend(ARGS);
     let (code, err) = rot(&args);
     assert_eq!(code, 0, "{err}");
@@ -138,7 +175,13 @@ fn pdb_coordinates_tensors_and_crystal_frame() {
     check_pdb(PDB, &output, &transform());
     // The inverse brings the coordinates back (to the 3-decimal rounding).
     let back = d.join("back.pdb");
-    let mut args = vec!["transform", out.to_str().unwrap(), "-o", back.to_str().unwrap(), "--inverse"];
+    let mut args = vec![
+        "transform",
+        out.to_str().unwrap(),
+        "-o",
+        back.to_str().unwrap(),
+        "--inverse",
+    ];
     args.extend(ARGS);
     assert_eq!(rot(&args).0, 0);
     let back = std::fs::read_to_string(&back).unwrap();
@@ -158,12 +201,19 @@ fn gzip_in_and_out() {
     let mut gz = flate2::write::GzEncoder::new(Vec::new(), flate2::Compression::default());
     gz.write_all(PDB.as_bytes()).unwrap();
     std::fs::write(&inp, gz.finish().unwrap()).unwrap();
-    let mut args = vec!["transform", inp.to_str().unwrap(), "-o", out.to_str().unwrap()];
+    let mut args = vec![
+        "transform",
+        inp.to_str().unwrap(),
+        "-o",
+        out.to_str().unwrap(),
+    ];
     args.extend(ARGS);
     let (code, err) = rot(&args);
     assert_eq!(code, 0, "{err}");
     let mut text = String::new();
-    flate2::read::GzDecoder::new(std::fs::File::open(&out).unwrap()).read_to_string(&mut text).unwrap();
+    flate2::read::GzDecoder::new(std::fs::File::open(&out).unwrap())
+        .read_to_string(&mut text)
+        .unwrap();
     check_pdb(PDB, &text, &transform());
 }
 
@@ -172,7 +222,12 @@ fn refuses_to_overwrite_input_and_leaves_nothing_after_a_failure() {
     let d = tmpdir("refuse");
     let inp = d.join("in.pdb");
     std::fs::write(&inp, PDB).unwrap();
-    let mut args = vec!["transform", inp.to_str().unwrap(), "-o", inp.to_str().unwrap()];
+    let mut args = vec![
+        "transform",
+        inp.to_str().unwrap(),
+        "-o",
+        inp.to_str().unwrap(),
+    ];
     args.extend(ARGS);
     let (code, err) = rot(&args);
     assert_eq!(code, 2);
@@ -182,7 +237,12 @@ fn refuses_to_overwrite_input_and_leaves_nothing_after_a_failure() {
     let bad = PDB.replace("  11.639", "  11.6x9");
     let (binp, bout) = (d.join("bad.pdb"), d.join("bad-out.pdb"));
     std::fs::write(&binp, bad).unwrap();
-    let mut args = vec!["transform", binp.to_str().unwrap(), "-o", bout.to_str().unwrap()];
+    let mut args = vec![
+        "transform",
+        binp.to_str().unwrap(),
+        "-o",
+        bout.to_str().unwrap(),
+    ];
     args.extend(ARGS);
     let (code, err) = rot(&args);
     assert_eq!(code, 2);
@@ -191,13 +251,27 @@ fn refuses_to_overwrite_input_and_leaves_nothing_after_a_failure() {
     // A coordinate that no longer fits %8.3f: error, and an existing output
     // file is left as it was.
     std::fs::write(&bout, "previous\n").unwrap();
-    let mut args = vec!["transform", inp.to_str().unwrap(), "-o", bout.to_str().unwrap(), "--rotation", "quat:0,0,0,1", "--translate", "99999,0,0", "--device=cpu"];
+    let mut args = vec![
+        "transform",
+        inp.to_str().unwrap(),
+        "-o",
+        bout.to_str().unwrap(),
+        "--rotation",
+        "quat:0,0,0,1",
+        "--translate",
+        "99999,0,0",
+        "--device=cpu",
+    ];
     let (code, err) = rot(&args);
     assert_eq!(code, 2, "{err}");
     assert!(err.contains("does not fit"), "{err}");
     assert_eq!(std::fs::read_to_string(&bout).unwrap(), "previous\n");
     args.clear();
-    let leftovers: Vec<_> = std::fs::read_dir(&d).unwrap().filter_map(Result::ok).filter(|e| e.file_name().to_string_lossy().contains("rot-tmp")).collect();
+    let leftovers: Vec<_> = std::fs::read_dir(&d)
+        .unwrap()
+        .filter_map(Result::ok)
+        .filter(|e| e.file_name().to_string_lossy().contains("rot-tmp"))
+        .collect();
     assert!(leftovers.is_empty());
 }
 
@@ -256,7 +330,12 @@ fn mmcif_coordinates_tensors_and_fractional_frame() {
     let d = tmpdir("cif");
     let (inp, out) = (d.join("in.cif"), d.join("out.cif"));
     std::fs::write(&inp, CIF).unwrap();
-    let mut args = vec!["transform", inp.to_str().unwrap(), "-o", out.to_str().unwrap()];
+    let mut args = vec![
+        "transform",
+        inp.to_str().unwrap(),
+        "-o",
+        out.to_str().unwrap(),
+    ];
     args.extend(ARGS);
     let (code, err) = rot(&args);
     assert_eq!(code, 0, "{err}");
@@ -267,9 +346,30 @@ fn mmcif_coordinates_tensors_and_fractional_frame() {
     assert_eq!(CIF.lines().count(), output.lines().count());
     let num = |l: &str, k: usize| -> f64 { l.split_whitespace().nth(k).unwrap().parse().unwrap() };
     let read_frame = |text: &str| {
-        let get = |tag: &str| -> f64 { text.lines().find(|l| l.starts_with(tag)).unwrap().split_whitespace().nth(1).unwrap().parse().unwrap() };
-        let s = Matrix3::from_rows(core::array::from_fn(|i| core::array::from_fn(|j| get(&format!("_atom_sites.fract_transf_matrix[{}][{}]", i + 1, j + 1)))));
-        let u = Vec3::new(get("_atom_sites.fract_transf_vector[1]"), get("_atom_sites.fract_transf_vector[2]"), get("_atom_sites.fract_transf_vector[3]"));
+        let get = |tag: &str| -> f64 {
+            text.lines()
+                .find(|l| l.starts_with(tag))
+                .unwrap()
+                .split_whitespace()
+                .nth(1)
+                .unwrap()
+                .parse()
+                .unwrap()
+        };
+        let s = Matrix3::from_rows(core::array::from_fn(|i| {
+            core::array::from_fn(|j| {
+                get(&format!(
+                    "_atom_sites.fract_transf_matrix[{}][{}]",
+                    i + 1,
+                    j + 1
+                ))
+            })
+        }));
+        let u = Vec3::new(
+            get("_atom_sites.fract_transf_vector[1]"),
+            get("_atom_sites.fract_transf_vector[2]"),
+            get("_atom_sites.fract_transf_vector[3]"),
+        );
         (s, u)
     };
     let (s_in, u_in) = read_frame(CIF);
@@ -278,7 +378,10 @@ fn mmcif_coordinates_tensors_and_fractional_frame() {
         if a.starts_with("ATOM") || a.starts_with("HETATM") {
             let p = Vec3::new(num(a, 5), num(a, 6), num(a, 7));
             let q = Vec3::new(num(b, 5), num(b, 6), num(b, 7));
-            assert!((q - t.transform_point(p)).max_abs() <= 0.0005 + 1e-9, "{a}\n{b}");
+            assert!(
+                (q - t.transform_point(p)).max_abs() <= 0.0005 + 1e-9,
+                "{a}\n{b}"
+            );
             // Other columns unchanged, columns stay aligned where the new value fits.
             for k in [0, 1, 2, 3, 4, 8, 9] {
                 assert_eq!(a.split_whitespace().nth(k), b.split_whitespace().nth(k));
@@ -289,10 +392,16 @@ fn mmcif_coordinates_tensors_and_fractional_frame() {
         } else if a.starts_with("1 0.2406") {
             let u: [f64; 6] = core::array::from_fn(|k| num(a, k + 1));
             let u2: [f64; 6] = core::array::from_fn(|k| num(b, k + 1));
-            let m = Matrix3::from_rows([[u[0], u[3], u[4]], [u[3], u[1], u[5]], [u[4], u[5], u[2]]]);
+            let m =
+                Matrix3::from_rows([[u[0], u[3], u[4]], [u[3], u[1], u[5]], [u[4], u[5], u[2]]]);
             let w = r.mul_mat(&m).mul_mat(&r.transpose());
-            let want = [w.m[0][0], w.m[1][1], w.m[2][2], w.m[0][1], w.m[0][2], w.m[1][2]];
-            assert!((0..6).all(|k| (u2[k] - want[k]).abs() <= 0.5e-4 + 1e-12), "{b}");
+            let want = [
+                w.m[0][0], w.m[1][1], w.m[2][2], w.m[0][1], w.m[0][2], w.m[1][2],
+            ];
+            assert!(
+                (0..6).all(|k| (u2[k] - want[k]).abs() <= 0.5e-4 + 1e-12),
+                "{b}"
+            );
         } else if a.starts_with("_atom_sites.fract_transf") {
             assert_eq!(a.split_whitespace().next(), b.split_whitespace().next());
         } else {
@@ -307,7 +416,12 @@ fn xyz_frames() {
     let xyz = "3\nwater\nO 0.000 0.000 0.117\nH 0.000 0.757 -0.467\nH 0.000 -0.757 -0.467\n2\nsecond frame\nC 1.0000 2.0000 3.0000\nC -1.0000 -2.0000 -3.0000\n";
     let (inp, out) = (d.join("w.xyz"), d.join("o.xyz"));
     std::fs::write(&inp, xyz).unwrap();
-    let mut args = vec!["transform", inp.to_str().unwrap(), "-o", out.to_str().unwrap()];
+    let mut args = vec![
+        "transform",
+        inp.to_str().unwrap(),
+        "-o",
+        out.to_str().unwrap(),
+    ];
     args.extend(ARGS);
     let (code, err) = rot(&args);
     assert_eq!(code, 0, "{err}");
@@ -318,11 +432,22 @@ fn xyz_frames() {
         let fb: Vec<&str> = b.split_whitespace().collect();
         if fa.len() == 4 {
             assert_eq!(fa[0], fb[0]);
-            let p = Vec3::new(fa[1].parse().unwrap(), fa[2].parse().unwrap(), fa[3].parse().unwrap());
-            let q = Vec3::new(fb[1].parse().unwrap(), fb[2].parse().unwrap(), fb[3].parse().unwrap());
+            let p = Vec3::new(
+                fa[1].parse().unwrap(),
+                fa[2].parse().unwrap(),
+                fa[3].parse().unwrap(),
+            );
+            let q = Vec3::new(
+                fb[1].parse().unwrap(),
+                fb[2].parse().unwrap(),
+                fb[3].parse().unwrap(),
+            );
             assert!((q - t.transform_point(p)).max_abs() <= 0.0005 + 1e-9);
             // Same number of decimals as the input.
-            assert_eq!(fa[1].split('.').nth(1).unwrap().len(), fb[1].split('.').nth(1).unwrap().len());
+            assert_eq!(
+                fa[1].split('.').nth(1).unwrap().len(),
+                fb[1].split('.').nth(1).unwrap().len()
+            );
         } else {
             assert_eq!(a, b);
         }
@@ -335,13 +460,25 @@ fn format_from_name_or_flag() {
     let inp = d.join("structure.dat");
     std::fs::write(&inp, PDB).unwrap();
     let out = d.join("o.dat");
-    let base = ["transform", inp.to_str().unwrap(), "-o", out.to_str().unwrap(), "--rotation", "quat:0,0,0,1", "--device=cpu"];
+    let base = [
+        "transform",
+        inp.to_str().unwrap(),
+        "-o",
+        out.to_str().unwrap(),
+        "--rotation",
+        "quat:0,0,0,1",
+        "--device=cpu",
+    ];
     let (code, err) = rot(&base);
     assert_eq!(code, 2);
     assert!(err.contains("--format"), "{err}");
     let mut args = base.to_vec();
     args.extend(["--format", "pdb"]);
     assert_eq!(rot(&args).0, 0);
-    assert_eq!(std::fs::read_to_string(&out).unwrap(), PDB, "identity keeps every byte");
+    assert_eq!(
+        std::fs::read_to_string(&out).unwrap(),
+        PDB,
+        "identity keeps every byte"
+    );
     let _ = Path::new("");
 }

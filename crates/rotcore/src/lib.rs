@@ -29,6 +29,7 @@
 //! | modified Rodrigues parameters | [`Mrp`] | `mrp` |
 //! | rigid transform / 4×4 | [`RigidTransform`] | `rigid` |
 //! | power series | [`series::rotate_by_series`] | `series` |
+//! | factorisation about designated axes | [`ThreeAxes`], [`TwoAxes`], [`Kappa`] | `goniometer` |
 //!
 //! ```
 //! use rotcore::{AxisAngle, GibbsVector, RotationForm, Vec3};
@@ -59,6 +60,7 @@ pub mod form;
 pub mod gibbs;
 #[cfg(feature = "glam")]
 pub mod glam_interop;
+pub mod goniometer;
 pub mod matrix3;
 pub mod matrix4;
 pub mod mrp;
@@ -83,6 +85,7 @@ pub use euler::{
 };
 pub use form::RotationForm;
 pub use gibbs::{GibbsComposition, GibbsVector};
+pub use goniometer::{AxisSolution, Kappa, ThreeAxes, TwoAxes};
 pub use matrix3::Matrix3;
 pub use matrix4::Matrix4;
 pub use mrp::Mrp;

@@ -1,0 +1,270 @@
+//! Factorisation about designated axes: random targets and axis sets,
+//! unreachable targets, families, kappa ↔ Euler, Newton, Euler sequences.
+//!
+//! Tolerance: a solution reproduces its target to `1e4 ε` in matrix
+//! elements. The closed form loses accuracy as 1/ρ where ρ = √(A² + B²)
+//! (axes close to parallel) and through acos near the edge of reach; the
+//! axes drawn here keep consecutive axes ≥ 0.3 rad apart (ρ ≳ 0.1), where
+//! measured errors stay near 100 ε.
+
+mod common;
+use common::*;
+use proptest::prelude::*;
+use rotcore::goniometer::{rotation_about, solve_with_known, AxisSolution};
+use rotcore::*;
+
+fn same_angles(a: [f64; 3], b: [f64; 3], tol: f64) -> bool {
+    (0..3).all(|i| angle_diff(a[i], b[i]) <= tol)
+}
+
+fn axis_seed() -> impl Strategy<Value = [[f64; 3]; 3]> {
+    prop::array::uniform3(vec_seed(1.0)).prop_filter("separated, non-zero axes", |a| {
+        let v: Vec<Vec3<f64>> = a.iter().map(|x| Vec3::from_array(*x)).collect();
+        v.iter().all(|x| x.norm() > 0.2)
+            && [(0, 1), (1, 2)].iter().all(|&(i, j)| {
+                let c = v[i].dot(v[j]) / (v[i].norm() * v[j].norm());
+                c.abs() < 0.3f64.cos()
+            })
+    })
+}
+
+fn check_random<T: Real>(axes: [[f64; 3]; 3], angles: [f64; 3]) -> Result<(), TestCaseError> {
+    let g = ThreeAxes::try_new(vec3::<T>(axes[0]), vec3::<T>(axes[1]), vec3::<T>(axes[2])).unwrap();
+    let th = angles.map(T::from_f64);
+    let target = g.compose(th);
+    let tol = eps::<T>(1e4);
+    let sol = g.solve(&target);
+    prop_assert!(
+        sol.is_ok(),
+        "a product of the axes must be reachable: {sol:?}"
+    );
+    let sol = sol.unwrap();
+    let (triples, n) = sol.triples();
+    for t in &triples[..n] {
+        prop_assert!(
+            mat_diff(&g.compose(*t), &target) <= tol,
+            "{}: solution {t:?} off by {}",
+            T::NAME,
+            mat_diff(&g.compose(*t), &target)
+        );
+    }
+    match sol {
+        AxisSolution::Family { .. } => {}
+        _ => {
+            let input = th.map(|x| x.to_f64().rem_euclid(std::f64::consts::TAU));
+            let found = triples[..n]
+                .iter()
+                .any(|t| same_angles(t.map(|x| x.to_f64()), input, tol.sqrt()));
+            prop_assert!(found, "input {input:?} not among {triples:?}");
+        }
+    }
+    // Newton from the identity start converges to one of the closed-form
+    // solutions.
+    let newton = g.solve_newton(&target, [T::ZERO; 3], 200);
+    prop_assert!(newton.is_ok(), "{}: {newton:?}", T::NAME);
+    if let Ok(nt) = newton {
+        prop_assert!(mat_diff(&g.compose(nt), &target) <= tol);
+        if !matches!(sol, AxisSolution::Family { .. }) {
+            let found = triples[..n]
+                .iter()
+                .any(|t| same_angles(t.map(|x| x.to_f64()), nt.map(|x| x.to_f64()), tol.sqrt()));
+            prop_assert!(found, "Newton {nt:?} not among {triples:?}");
+        }
+    }
+    Ok(())
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(256))]
+
+    #[test]
+    fn random_axes_and_angles_are_always_found(axes in axis_seed(), angles in prop::array::uniform3(-3.1f64..3.1)) {
+        both!(check_random(axes, angles));
+    }
+
+    #[test]
+    fn newton_converges_for_reachable_targets_of_orthogonal_axes(angles in prop::array::uniform3(-3.0f64..3.0)) {
+        // Davenport axes z, x, z: reach every rotation.
+        let g = ThreeAxes::try_new(Vec3::<f64>::Z, Vec3::X, Vec3::Z).unwrap();
+        let target = g.compose(angles);
+        let nt = g.solve_newton(&target, [0.0; 3], 200);
+        prop_assert!(nt.is_ok(), "{nt:?}");
+        prop_assert!(mat_diff(&g.compose(nt.unwrap()), &target) <= 1e-12);
+    }
+
+    #[test]
+    fn euler_sequences_agree_with_the_general_solver(seed in quat_seed()) {
+        fn check<T: Real>(seed: [f64; 4]) -> Result<(), TestCaseError> {
+            let r = quat::<T>(seed).to_rotation();
+            for seq in EulerSequence::ALL {
+                let [i, j, k] = seq.axes();
+                let g = ThreeAxes::try_new(i.unit::<T>(), j.unit(), k.unit()).unwrap();
+                let spec = EulerAngleSpec::new(seq, Frame::Extrinsic);
+                let f = EulerAngles::from_rotation(spec, &r);
+                let sol = g.solve(&r).unwrap();
+                let (t, n) = sol.triples();
+                let tol = eps::<T>(1e4).sqrt();
+                for e in [f.angles, f.angles.alternative()] {
+                    let e = e.angles.map(|x| x.to_f64());
+                    prop_assert!(t[..n].iter().any(|s| same_angles(s.map(|x| x.to_f64()), e, tol)),
+                        "{seq}: Euler {e:?} not among {t:?}");
+                }
+            }
+            Ok(())
+        }
+        both!(check(seed));
+    }
+
+    #[test]
+    fn kappa_and_euler_round_trip(om in -3.0f64..3.0, ka in -2.9f64..2.9, ph in -3.0f64..3.0) {
+        let k = Kappa::try_new(50f64.to_radians()).unwrap();
+        let r = k.to_rotation(om, ka, ph);
+        for d in k.to_euler(om, ka, ph) {
+            prop_assert!(mat_diff(&d.to_rotation(), &r) <= 1e-12);
+            prop_assert!(d.chi.abs() <= 100f64.to_radians() + 1e-12);
+            let sol = k.from_euler(&d).unwrap();
+            let (t, n) = sol.triples();
+            prop_assert!(t[..n].iter().all(|s| mat_diff(&k.axes().compose(*s), &r) <= 1e-11));
+            prop_assert!(t[..n].iter().any(|s| same_angles(*s, [ph, ka, om], 1e-6)), "{t:?}");
+        }
+    }
+
+    #[test]
+    fn two_axes_found_or_refused(a in -3.0f64..3.0, b in -3.0f64..3.0, seed in quat_seed()) {
+        let g = TwoAxes::try_new(Vec3::new(0.0, 0.6, 0.8), Vec3::new(1.0, 0.0, 0.2)).unwrap();
+        let t = g.compose([a, b]);
+        let s = g.solve(&t, 1e-9).unwrap();
+        prop_assert!(same_angles([s[0], s[1], 0.0], [a, b, 0.0], 1e-9));
+        // A generic rotation is not a product of two fixed-axis rotations.
+        let r = quat::<f64>(seed).to_rotation();
+        let a1 = Vec3::new(0.0, 0.6, 0.8);
+        let a2 = Vec3::new(1.0, 0.0, 0.2).try_normalize().unwrap();
+        let reachable = (a2.dot(r.rotate(a1)) - a2.dot(a1)).abs() <= 1e-9;
+        prop_assert_eq!(g.solve(&r, 1e-9).is_ok(), reachable);
+    }
+
+    #[test]
+    fn four_axes_with_one_angle_given(angles in prop::array::uniform4(-3.0f64..3.0)) {
+        let axes = [Vec3::new(0.0, 0.0, 1.0), Vec3::new(0.0, 0.6, 0.8), Vec3::new(1.0, 0.0, 0.0), Vec3::new(0.0, 0.0, 1.0)];
+        let target = (0..4).fold(Rotation3::IDENTITY, |acc, i| rotation_about(axes[i], angles[i]) * acc);
+        for known in 0..4 {
+            let given: Vec<Option<f64>> = (0..4).map(|i| (i == known).then_some(angles[i])).collect();
+            let (sol, idx) = solve_with_known(&axes, &given, &target).unwrap();
+            let (t, n) = sol.triples();
+            for s in &t[..n] {
+                let mut all = given.clone();
+                for (slot, v) in idx.iter().zip(s) { all[*slot] = Some(*v); }
+                let r = (0..4).fold(Rotation3::IDENTITY, |acc, i| rotation_about(axes[i], all[i].unwrap()) * acc);
+                prop_assert!(mat_diff(&r, &target) <= 1e-11);
+            }
+        }
+    }
+}
+
+#[test]
+fn unreachable_targets_are_reported() {
+    // a1 = a3 = Z, a2 tilted 20° from Z: only tilts of Z up to 40° are reachable.
+    let t = 20f64.to_radians();
+    let g = ThreeAxes::try_new(Vec3::Z, Vec3::new(t.sin(), 0.0, t.cos()), Vec3::Z).unwrap();
+    let target = Rotation3::about_x(60f64.to_radians());
+    assert!(matches!(
+        g.solve(&target),
+        Err(RotationError::Unreachable { .. })
+    ));
+    assert!(matches!(
+        g.solve_newton(&target, [0.0; 3], 50),
+        Err(RotationError::NoConvergence { .. })
+    ));
+    let ok = Rotation3::about_x(35f64.to_radians());
+    assert!(g.solve(&ok).is_ok());
+    // Kappa at α = 50° reaches |χ| ≤ 100° only.
+    let k = Kappa::try_new(50f64.to_radians()).unwrap();
+    let far = Diffractometer::try_new(0.0, 120f64.to_radians(), 0.0).unwrap();
+    assert!(matches!(
+        k.from_euler(&far),
+        Err(RotationError::Unreachable { .. })
+    ));
+    // Parallel consecutive axes cannot be separated.
+    assert!(ThreeAxes::try_new(Vec3::<f64>::Z, Vec3::Z, Vec3::X).is_err());
+    assert!(ThreeAxes::try_new(Vec3::<f64>::Z, Vec3::ZERO, Vec3::X).is_err());
+}
+
+#[test]
+fn aligned_first_and_third_axes_give_a_family() {
+    let g = ThreeAxes::try_new(Vec3::Z, Vec3::X, Vec3::Z).unwrap();
+    let target = Rotation3::about_z(0.7);
+    match g.solve(&target).unwrap() {
+        AxisSolution::Family {
+            theta2,
+            combination,
+            value,
+            example,
+        } => {
+            assert!(theta2.abs() < 1e-12);
+            assert_eq!(combination, LockedCombination::Sum);
+            assert!((value - 0.7).abs() < 1e-12);
+            assert!(mat_diff(&g.compose(example), &target) < 1e-12);
+        }
+        other => panic!("expected a family, got {other:?}"),
+    }
+    // Half-turn about X in between: θ3 − θ1 is determinate.
+    let target = Rotation3::about_z(0.4)
+        * Rotation3::about_x(std::f64::consts::PI)
+        * Rotation3::about_z(0.1);
+    match g.solve(&target).unwrap() {
+        AxisSolution::Family {
+            combination,
+            value,
+            example,
+            ..
+        } => {
+            assert_eq!(combination, LockedCombination::Difference);
+            assert!((value - 0.3).abs() < 1e-9, "{value}");
+            assert!(mat_diff(&g.compose(example), &target) < 1e-12);
+        }
+        other => panic!("expected a family, got {other:?}"),
+    }
+}
+
+#[test]
+fn kappa_reaching_chi_90_matches_the_textbook_relations() {
+    // Independent derivation (kappa axis tilted by α from ω, φ = ω axis at
+    // κ = 0; quaternion of R(k, κ) matched to Rz Ry Rz):
+    //   sin(χ/2) = sin α sin(κ/2),  δ = atan(cos α tan(κ/2)),
+    //   ω = ω_κ + δ,  φ = φ_κ + δ.
+    let alpha = 50f64.to_radians();
+    let k = Kappa::try_new(alpha).unwrap();
+    let chi = 90f64.to_radians();
+    let kappa = 2.0 * ((chi / 2.0).sin() / alpha.sin()).asin();
+    assert!(
+        (kappa.to_degrees() - 134.76).abs() < 0.01,
+        "{}",
+        kappa.to_degrees()
+    );
+    let delta = (alpha.cos() * (kappa / 2.0).tan()).atan();
+    let (omega, phi) = (10f64.to_radians(), -25f64.to_radians());
+    let want_a = [phi - delta, kappa, omega - delta];
+    // The second: −κ, reached through the alternative Euler setting.
+    let want_b = [
+        phi + delta + std::f64::consts::PI,
+        -kappa,
+        omega + delta + std::f64::consts::PI,
+    ];
+    let d = Diffractometer::try_new(omega, chi, phi).unwrap();
+    let sol = k.from_euler(&d).unwrap();
+    let (t, n) = sol.triples();
+    assert_eq!(n, 2);
+    assert!(
+        t.iter().any(|s| same_angles(*s, want_a, 1e-12)),
+        "{t:?} vs {want_a:?}"
+    );
+    assert!(
+        t.iter().any(|s| same_angles(*s, want_b, 1e-12)),
+        "{t:?} vs {want_b:?}"
+    );
+    // And back: the kappa setting gives χ = 90° (or its alternative −90°).
+    let e = k.to_euler(want_a[2], want_a[1], want_a[0]);
+    assert!(e
+        .iter()
+        .any(|d| (d.chi - chi).abs() < 1e-12 && angle_diff(d.omega, omega) < 1e-12));
+}

@@ -1,0 +1,166 @@
+//! `rot factorize` end to end.
+
+use std::io::Write;
+use std::process::{Command, Stdio};
+
+fn rot(args: &[&str], stdin: &str) -> (i32, String, String) {
+    let mut child = Command::new(env!("CARGO_BIN_EXE_rot"))
+        .args(args)
+        .stdin(Stdio::piped())
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .expect("rot runs");
+    child
+        .stdin
+        .take()
+        .unwrap()
+        .write_all(stdin.as_bytes())
+        .unwrap();
+    let out = child.wait_with_output().unwrap();
+    (
+        out.status.code().unwrap_or(-1),
+        String::from_utf8(out.stdout).unwrap(),
+        String::from_utf8(out.stderr).unwrap(),
+    )
+}
+
+fn nums(l: &str) -> Vec<f64> {
+    l.split_whitespace().map(|t| t.parse().unwrap()).collect()
+}
+
+#[test]
+fn euler_geometry_gives_both_settings() {
+    let (code, out, err) = rot(
+        &[
+            "factorize",
+            "--from",
+            "diffractometer",
+            "--geometry",
+            "euler",
+            "--degrees",
+        ],
+        "30 45 60\n",
+    );
+    assert_eq!(code, 0, "{err}");
+    let lines: Vec<Vec<f64>> = out.lines().map(nums).collect();
+    assert_eq!(lines.len(), 2);
+    assert!(
+        lines.iter().any(|v| (v[0] - 30.0).abs() < 1e-9
+            && (v[1] - 45.0).abs() < 1e-9
+            && (v[2] - 60.0).abs() < 1e-9),
+        "{out}"
+    );
+    assert!(lines.iter().any(|v| (v[1] + 45.0).abs() < 1e-9), "{out}");
+}
+
+#[test]
+fn kappa_geometry_and_reach() {
+    // χ = 90° is reachable at α = 50°: two kappa settings, κ = ±134.76°.
+    let (code, out, err) = rot(
+        &[
+            "factorize",
+            "--from",
+            "diffractometer",
+            "--geometry",
+            "kappa",
+            "--alpha",
+            "50",
+            "--degrees",
+        ],
+        "0 90 0\n",
+    );
+    assert_eq!(code, 0, "{err}");
+    let lines: Vec<Vec<f64>> = out.lines().map(nums).collect();
+    assert_eq!(lines.len(), 2);
+    let k = rotcore::Kappa::try_new(50f64.to_radians()).unwrap();
+    let want = rotcore::Diffractometer::try_new(0.0, 90f64.to_radians(), 0.0)
+        .unwrap()
+        .to_rotation();
+    for v in &lines {
+        assert!((v[1].abs() - 134.7559).abs() < 1e-3, "{out}");
+        // Each printed setting (ω_κ κ φ_κ) reaches the target.
+        let r = k.to_rotation(v[0].to_radians(), v[1].to_radians(), v[2].to_radians());
+        assert!(r.matrix().max_abs_diff(want.matrix()) < 1e-12, "{v:?}");
+    }
+    // χ = 120° is not (|χ| ≤ 2α = 100°): exit 1 with the reason.
+    let (code, out, err) = rot(
+        &[
+            "factorize",
+            "--from",
+            "diffractometer",
+            "--geometry",
+            "kappa",
+            "--alpha",
+            "50",
+            "--degrees",
+        ],
+        "0 120 0\n",
+    );
+    assert_eq!(code, 1);
+    assert!(out.is_empty());
+    assert!(err.contains("exceeds twice the kappa tilt"), "{err}");
+}
+
+#[test]
+fn explicit_axes_solutions_reproduce_the_target() {
+    use rotcore::goniometer::rotation_about;
+    use rotcore::Vec3;
+    let axes = "0,0,1;0,0.6,0.8;1,0,0";
+    let a = [
+        Vec3::new(0.0, 0.0, 1.0),
+        Vec3::new(0.0, 0.6, 0.8),
+        Vec3::new(1.0, 0.0, 0.0),
+    ];
+    let target = rotation_about(a[2], 0.4) * rotation_about(a[1], 1.1) * rotation_about(a[0], -0.7);
+    let text: Vec<String> = target
+        .matrix()
+        .to_row_major()
+        .iter()
+        .map(|x| format!("{x}"))
+        .collect();
+    let (code, out, err) = rot(
+        &["factorize", "--from", "matrix", "--axes", axes],
+        &format!("{}\n", text.join(" ")),
+    );
+    assert_eq!(code, 0, "{err}");
+    assert_eq!(out.lines().count(), 2, "{out}");
+    for l in out.lines() {
+        let t = nums(l);
+        let r =
+            rotation_about(a[2], t[2]) * rotation_about(a[1], t[1]) * rotation_about(a[0], t[0]);
+        assert!(r.matrix().max_abs_diff(target.matrix()) < 1e-12, "{l}");
+    }
+    // Unreachable: a1 = a3 = z, a2 tilted 20° from z; a 60° tilt of z.
+    let (code, _, err) = rot(
+        &[
+            "factorize",
+            "--from",
+            "axis-angle",
+            "--degrees",
+            "--axes",
+            "0,0,1;0.3420201433256687,0,0.9396926207859084;0,0,1",
+        ],
+        "1 0 0 60\n",
+    );
+    assert_eq!(code, 1);
+    assert!(err.contains("no solution"), "{err}");
+    // A family: a1 = a3 = z, a2 = x, target about z.
+    let (code, out, err) = rot(
+        &[
+            "factorize",
+            "--from",
+            "axis-angle",
+            "--degrees",
+            "--axes",
+            "0,0,1;1,0,0;0,0,1",
+        ],
+        "0 0 1 40\n",
+    );
+    assert_eq!(code, 0, "{err}");
+    assert_eq!(out.lines().count(), 1);
+    assert!(
+        err.contains("one-parameter family") && err.contains("theta1 + theta3 = 40"),
+        "{err}"
+    );
+}
