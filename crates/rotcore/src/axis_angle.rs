@@ -71,15 +71,16 @@ impl<T: Real> AxisAngle<T> {
         let q = q.canonical();
         let v = q.vector();
         let s = v.norm();
-        match v.try_normalize() {
-            Some(axis) if s > T::ZERO => Self {
-                axis,
+        if s > T::ZERO {
+            Self {
+                axis: v / s,
                 angle: T::TWO * s.atan2(q.rho()),
-            },
-            _ => Self {
+            }
+        } else {
+            Self {
                 axis: Vec3::Z,
                 angle: T::ZERO,
-            },
+            }
         }
     }
 

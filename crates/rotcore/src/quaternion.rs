@@ -101,11 +101,12 @@ impl<T: Real> Quaternion<T> {
 
     /// The rotation through `angle` (radians, right-hand rule) about the unit
     /// `axis`; the axis is trusted to be unit (see [`crate::AxisAngle`] for
-    /// the checked form).
+    /// the checked form), so the result is unit to rounding.
     #[must_use]
+    #[inline]
     pub fn from_unit_axis_angle(axis: Vec3<T>, angle: T) -> Self {
         let (s, c) = (angle * T::HALF).sin_cos();
-        Self::from_parts_normalized(axis * s, c)
+        Self::from_raw(axis * s, c)
     }
 
     /// λ (= l sin θ/2).

@@ -43,6 +43,8 @@ pub trait Real:
     const TAU: Self;
     /// Machine epsilon (the gap between 1 and the next value).
     const EPSILON: Self;
+    /// Smallest positive normal value.
+    const MIN_POSITIVE: Self;
     /// Default tolerance for unit-norm and orthogonality checks of user data:
     /// `1e-5` for `f32`, `1e-9` for `f64` (values printed with ten significant
     /// digits pass in `f64`).
@@ -139,6 +141,7 @@ macro_rules! impl_real {
             const FRAC_PI_2: Self = core::$t::consts::FRAC_PI_2;
             const TAU: Self = core::$t::consts::TAU;
             const EPSILON: Self = $t::EPSILON;
+            const MIN_POSITIVE: Self = $t::MIN_POSITIVE;
             const TOLERANCE: Self = $tol;
             const NAME: &'static str = stringify!($t);
 

@@ -40,7 +40,8 @@ impl<T: Real> RotationVector<T> {
         // sin(θ/2)/θ is accurate for every θ > 0 (both factors carry
         // relative error only); θ = 0 is the identity.
         let k = if theta > T::ZERO { s / theta } else { T::HALF };
-        Quaternion::from_parts_normalized(self.v * k, c)
+        // |v| k = sin(θ/2): unit to rounding without renormalising.
+        Quaternion::from_raw(self.v * k, c)
     }
     /// The logarithm map of a quaternion, |θ| in [0, π].
     #[must_use]

@@ -74,11 +74,17 @@ impl<T: Real> Vec3<T> {
     pub fn norm_squared(self) -> T {
         self.dot(self)
     }
-    /// Euclidean length (computed without overflow for large components).
+    /// Euclidean length: `sqrt(x² + y² + z²)`, falling back to `hypot`
+    /// (no overflow or underflow) when the squares leave the normal range.
     #[must_use]
     #[inline]
     pub fn norm(self) -> T {
-        self.x.hypot(self.y).hypot(self.z)
+        let n2 = self.norm_squared();
+        if n2.is_finite() && n2 >= T::MIN_POSITIVE / T::EPSILON {
+            n2.sqrt()
+        } else {
+            self.x.hypot(self.y).hypot(self.z)
+        }
     }
     /// Largest absolute component.
     #[must_use]
