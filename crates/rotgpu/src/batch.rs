@@ -17,6 +17,8 @@ use wgpu::util::DeviceExt;
 /// One set of chunk buffers.
 pub(crate) struct Slot {
     cap: usize,
+    /// Input and output are mapped directly (no staging copy).
+    mapped: bool,
     params: wgpu::Buffer,
     input: wgpu::Buffer,
     output: wgpu::Buffer,
@@ -31,17 +33,19 @@ pub(crate) struct Slots {
 }
 
 impl Slots {
-    fn ensure(&mut self, device: &wgpu::Device, s: usize, cap: usize) -> &Slot {
-        let fits = self.slots[s].as_ref().is_some_and(|slot| slot.cap >= cap);
+    fn ensure(&mut self, device: &wgpu::Device, s: usize, cap: usize, mapped: bool) -> &Slot {
+        let fits = self.slots[s]
+            .as_ref()
+            .is_some_and(|slot| slot.cap >= cap && slot.mapped == mapped);
         if !fits {
-            self.slots[s] = Some(Slot::new(device, cap));
+            self.slots[s] = Some(Slot::new(device, cap, mapped));
         }
         self.slots[s].as_ref().expect("slot was just created")
     }
 }
 
 impl Slot {
-    fn new(device: &wgpu::Device, cap: usize) -> Self {
+    fn new(device: &wgpu::Device, cap: usize, mapped: bool) -> Self {
         let bytes = cap as u64 * POINT_BYTES;
         let buf = |label: &str, size: u64, usage: wgpu::BufferUsages| {
             device.create_buffer(&wgpu::BufferDescriptor {
@@ -52,12 +56,18 @@ impl Slot {
             })
         };
         use wgpu::BufferUsages as U;
+        let (input_use, output_use, staging_bytes) = if mapped {
+            (U::STORAGE | U::MAP_WRITE, U::STORAGE | U::MAP_READ, 4)
+        } else {
+            (U::STORAGE | U::COPY_DST, U::STORAGE | U::COPY_SRC, bytes)
+        };
         Self {
             cap,
+            mapped,
             params: buf("params", 16, U::UNIFORM | U::COPY_DST),
-            input: buf("input", bytes, U::STORAGE | U::COPY_DST),
-            output: buf("output", bytes, U::STORAGE | U::COPY_SRC),
-            staging: buf("staging", bytes, U::MAP_READ | U::COPY_DST),
+            input: buf("input", bytes, input_use),
+            output: buf("output", bytes, output_use),
+            staging: buf("staging", staging_bytes, U::MAP_READ | U::COPY_DST),
             groups: buf("groups", cap as u64 * 4, U::STORAGE | U::COPY_DST),
         }
     }
@@ -280,10 +290,14 @@ impl GpuContext {
         // Capacity: this chunk rounded up to a workgroup, never above the chunk limit.
         let wg = WORKGROUP_SIZE as usize;
         let cap = n.div_ceil(wg) * wg;
-        let slot = slots.ensure(&self.device, s, cap);
+        let slot = slots.ensure(&self.device, s, cap, self.mapped_io);
         let bytes = n as u64 * POINT_BYTES;
-        self.queue
-            .write_buffer(&slot.input, 0, bytemuck::cast_slice(job.input));
+        if slot.mapped {
+            self.write_mapped(&slot.input, bytes, bytemuck::cast_slice(job.input))?;
+        } else {
+            self.queue
+                .write_buffer(&slot.input, 0, bytemuck::cast_slice(job.input));
+        }
         let grouped = u32::from(job.groups.is_some());
         if let Some(g) = job.groups {
             self.queue
@@ -305,9 +319,14 @@ impl GpuContext {
             ],
         });
         let mut enc = self.encode_dispatch(&bind, gx, gy, kernel);
-        enc.copy_buffer_to_buffer(&slot.output, 0, &slot.staging, 0, bytes);
+        let readback = if slot.mapped {
+            &slot.output
+        } else {
+            enc.copy_buffer_to_buffer(&slot.output, 0, &slot.staging, 0, bytes);
+            &slot.staging
+        };
         let submission = self.queue.submit(Some(enc.finish()));
-        let done = map_read(&slot.staging, bytes);
+        let done = map_read(readback, bytes);
         Ok(Some(Pending {
             slot: s,
             output: job.output,
@@ -345,7 +364,12 @@ impl GpuContext {
         let slot = slots.slots[p.slot]
             .as_ref()
             .ok_or_else(|| GpuError::Device("missing buffer slot".into()))?;
-        self.read_back(&slot.staging, p.bytes, p.submission, &p.done, p.output)
+        let readback = if slot.mapped {
+            &slot.output
+        } else {
+            &slot.staging
+        };
+        self.read_back(readback, p.bytes, p.submission, &p.done, p.output)
     }
 
     /// Waits for `submission` and the mapping of `staging`, copies `bytes`
@@ -372,6 +396,42 @@ impl GpuContext {
             .map(|view| bytemuck::cast_slice_mut::<[f32; 3], u8>(output).copy_from_slice(&view))
             .map_err(|e| dev(&e));
         staging.unmap();
+        copied
+    }
+}
+
+impl GpuContext {
+    /// Copies `data` into an idle `MAP_WRITE` storage buffer through a
+    /// mapping (its previous use has completed: the chunk that used it was
+    /// read back before this one was queued).
+    fn write_mapped(&self, buffer: &wgpu::Buffer, bytes: u64, data: &[u8]) -> Result<(), GpuError> {
+        let dev = |e: &dyn std::fmt::Display| GpuError::Device(e.to_string());
+        let (tx, done) = mpsc::channel();
+        buffer
+            .slice(..bytes)
+            .map_async(wgpu::MapMode::Write, move |r| {
+                let _ = tx.send(r);
+            });
+        let deadline = std::time::Instant::now() + std::time::Duration::from_secs(60);
+        let mapped = loop {
+            self.device
+                .poll(wgpu::PollType::Poll)
+                .map_err(|e| dev(&e))?;
+            match done.try_recv() {
+                Ok(r) => break r.map_err(|e| dev(&e)),
+                Err(mpsc::TryRecvError::Empty) if std::time::Instant::now() < deadline => {
+                    std::thread::yield_now();
+                }
+                Err(e) => break Err(dev(&e)),
+            }
+        };
+        mapped?;
+        let copied = buffer
+            .slice(..bytes)
+            .get_mapped_range_mut()
+            .map(|mut view| view.copy_from_slice(data))
+            .map_err(|e| dev(&e));
+        buffer.unmap();
         copied
     }
 }

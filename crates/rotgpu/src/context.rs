@@ -43,6 +43,10 @@ pub struct GpuContext {
     pub(crate) chunk_points: usize,
     pub(crate) max_row_groups: u32,
     pub(crate) slots: Mutex<crate::batch::Slots>,
+    /// Map the storage buffers themselves (host-visible memory: CPU and
+    /// integrated adapters with `MAPPABLE_PRIMARY_BUFFERS`) instead of
+    /// copying through staging buffers.
+    pub(crate) mapped_io: bool,
 }
 
 impl std::fmt::Debug for GpuContext {
@@ -102,10 +106,22 @@ impl GpuContext {
                 })?
         };
         let info = adapter.get_info();
+        // On memory the CPU can see (lavapipe, integrated GPUs) the storage
+        // buffers can be mapped directly, saving a copy each way.
+        let unified = matches!(
+            info.device_type,
+            wgpu::DeviceType::Cpu | wgpu::DeviceType::IntegratedGpu
+        );
+        let mappable = wgpu::Features::MAPPABLE_PRIMARY_BUFFERS;
+        let required_features = if unified && adapter.features().contains(mappable) {
+            mappable
+        } else {
+            wgpu::Features::empty()
+        };
         let (device, queue) = adapter
             .request_device(&wgpu::DeviceDescriptor {
                 label: Some("rotgpu"),
-                required_features: wgpu::Features::empty(),
+                required_features,
                 required_limits: adapter.limits(),
                 experimental_features: wgpu::ExperimentalFeatures::disabled(),
                 memory_hints: wgpu::MemoryHints::Performance,
@@ -157,6 +173,13 @@ impl GpuContext {
         let pipeline_ss = pipeline("transform_ss");
         let chunk_points = max_chunk_points(&limits);
         let max_row_groups = limits.max_compute_workgroups_per_dimension;
+        let mapped_io = device
+            .features()
+            .contains(wgpu::Features::MAPPABLE_PRIMARY_BUFFERS)
+            && matches!(
+                info.device_type,
+                wgpu::DeviceType::Cpu | wgpu::DeviceType::IntegratedGpu
+            );
         Self {
             device,
             queue,
@@ -168,6 +191,7 @@ impl GpuContext {
             chunk_points,
             max_row_groups,
             slots: Mutex::new(crate::batch::Slots::default()),
+            mapped_io,
         }
     }
 
@@ -188,6 +212,20 @@ impl GpuContext {
     pub fn with_max_row_groups(mut self, groups: u32) -> Self {
         self.max_row_groups = groups.clamp(1, self.limits.max_compute_workgroups_per_dimension);
         self
+    }
+
+    /// Uses staging buffers even where the storage buffers could be mapped
+    /// (to compare the two transfer paths).
+    #[must_use]
+    pub const fn with_staging_transfers(mut self) -> Self {
+        self.mapped_io = false;
+        self
+    }
+
+    /// `true` when batches map the storage buffers directly.
+    #[must_use]
+    pub const fn maps_storage_buffers(&self) -> bool {
+        self.mapped_io
     }
 
     /// The adapter's name (e.g. `llvmpipe (LLVM 15.0.6, 256 bits)`).

@@ -50,6 +50,14 @@ fn small_chunks() -> Option<&'static GpuContext> {
         .as_ref()
 }
 
+/// As [`small_chunks`], always through staging buffers (the path of
+/// discrete GPUs), so both transfer paths run wherever the tests run.
+fn small_chunks_staging() -> Option<&'static GpuContext> {
+    static CTX: OnceLock<Option<GpuContext>> = OnceLock::new();
+    CTX.get_or_init(|| context(Some(SMALL_CHUNK), Some(2)).map(GpuContext::with_staging_transfers))
+        .as_ref()
+}
+
 /// Deterministic pseudo-random numbers (SplitMix64).
 struct Rng(u64);
 impl Rng {
@@ -163,7 +171,20 @@ fn identity_leaves_points_exactly() {
 
 #[test]
 fn chunk_boundaries_and_two_dimensional_dispatch() {
-    let Some(ctx) = small_chunks() else { return };
+    let (Some(mapped), Some(staged)) = (small_chunks(), small_chunks_staging()) else {
+        return;
+    };
+    eprintln!(
+        "direct mapping of storage buffers: {}",
+        mapped.maps_storage_buffers()
+    );
+    assert!(!staged.maps_storage_buffers());
+    for ctx in [mapped, staged] {
+        chunk_boundaries(ctx);
+    }
+}
+
+fn chunk_boundaries(ctx: &GpuContext) {
     assert_eq!(ctx.chunk_points(), SMALL_CHUNK);
     let mut rng = Rng(2);
     // Around one chunk, around two, and five chunks (both slots reused
