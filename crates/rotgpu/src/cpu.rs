@@ -93,12 +93,14 @@ pub fn transform_grouped(
         .zip(input.par_chunks(TASK_POINTS))
         .zip(groups.par_chunks(TASK_POINTS))
         .for_each(|((o, i), g)| {
-            for ((o, p), g) in o.iter_mut().zip(i).zip(g) {
-                mats[*g as usize].apply_slice(
-                    core::slice::from_ref(p),
-                    core::slice::from_mut(o),
-                    false,
-                );
+            // Runs of one group (chains are contiguous) go through the
+            // vector kernel together.
+            let mut s = 0;
+            while s < g.len() {
+                let k = g[s];
+                let e = s + g[s..].iter().position(|x| *x != k).unwrap_or(g.len() - s);
+                mats[k as usize].apply_slice(&i[s..e], &mut o[s..e], false);
+                s = e;
             }
         });
     Ok(())

@@ -280,6 +280,16 @@ fn grouped_rigid_bodies() {
     }
     let mut cpu_out = vec![[0.0f32; 3]; n];
     cpu::transform_grouped(&input, &groups, &transforms, &mut cpu_out).unwrap();
+    for (i, (p, o)) in input.iter().zip(&cpu_out).enumerate() {
+        let t = &transforms[groups[i] as usize];
+        let r = compare(
+            std::slice::from_ref(p),
+            std::slice::from_ref(o),
+            t,
+            Bound::Matrix,
+        );
+        assert!(r.within_bound(), "cpu point {i}");
+    }
     let mut bad = groups.clone();
     bad[17] = 7;
     let mut out = vec![[0.0f32; 3]; n];
