@@ -370,9 +370,10 @@ impl<T: Real> EulerAngles<T> {
     }
 
     /// Closed-form factorisation of `r` into `spec`. The first (applied)
-    /// angle and the middle angle come from matrix elements; the last from
-    /// the residual rotation, so the product reproduces `r` to rounding even
-    /// near gimbal lock. At lock see [`GimbalLock`] for the convention.
+    /// angle and the middle angle come from matrix elements; the last too
+    /// when the middle angle is more than 30° from lock, otherwise from the
+    /// residual rotation, so the product reproduces `r` to rounding even
+    /// next to gimbal lock. At lock see [`GimbalLock`] for the convention.
     #[must_use]
     pub fn from_rotation(spec: EulerAngleSpec, r: &Rotation3<T>) -> EulerFactorization<T> {
         let [ai, aj, ak] = spec.extrinsic_axes();
@@ -401,9 +402,23 @@ impl<T: Real> EulerAngles<T> {
             };
             (a, b, c)
         };
-        let partial = aj.rotation(middle) * ai.rotation(first);
-        let residual = r.matrix().mul_mat(&partial.matrix().transpose());
-        let last = angle_about(&residual, k);
+        // Well away from lock the last angle has a direct, well-conditioned
+        // formula; nearer, it comes from the residual rotation so that the
+        // product stays exact to rounding.
+        let last = if distance >= T::HALF {
+            if proper {
+                let other = 3 - i - j;
+                let e = T::from_f64(f64::from(levi_civita(i, j, other)));
+                m.m[j][i].atan2(-e * m.m[other][i])
+            } else {
+                let e = T::from_f64(f64::from(levi_civita(i, j, k)));
+                (e * m.m[j][i]).atan2(m.m[i][i])
+            }
+        } else {
+            let partial = aj.rotation(middle) * ai.rotation(first);
+            let residual = r.matrix().mul_mat(&partial.matrix().transpose());
+            angle_about(&residual, k)
+        };
         let angles = match spec.frame {
             Frame::Extrinsic => [first, middle, last],
             Frame::Intrinsic => [last, middle, first],

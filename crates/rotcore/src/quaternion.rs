@@ -95,8 +95,8 @@ impl<T: Real> Quaternion<T> {
     /// construction).
     #[must_use]
     pub(crate) fn from_parts_normalized(v: Vec3<T>, w: T) -> Self {
-        let n = (v.norm_squared() + w * w).sqrt();
-        Self::from_raw(v / n, w / n)
+        let k = (v.norm_squared() + w * w).sqrt().recip();
+        Self::from_raw(v * k, w * k)
     }
 
     /// The rotation through `angle` (radians, right-hand rule) about the unit
