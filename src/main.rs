@@ -123,39 +123,49 @@ fn parse_vec3(s: &str, what: &str) -> Result<Vec3<f64>, String> {
     }
 }
 
-#[allow(clippy::too_many_arguments)]
-fn run_transform(
+/// The options of `rot transform`.
+struct TransformArgs {
     input: PathBuf,
     output: PathBuf,
-    rotation: &str,
-    opt: Options,
-    about: Option<&str>,
-    translate: Option<&str>,
+    rotation: String,
+    degrees: bool,
+    about: Option<String>,
+    translate: Option<String>,
     inverse: bool,
     device: rotgpu::Device,
     format: Option<structure::Format>,
-) -> Result<(), String> {
-    let (form, values) = rotation
+}
+
+fn run_transform(a: TransformArgs) -> Result<(), String> {
+    let opt = Options {
+        degrees: a.degrees,
+        orthonormalize: false,
+    };
+    let (form, values) = a
+        .rotation
         .rsplit_once(':')
-        .ok_or_else(|| format!("--rotation {rotation:?}: expected FORM:v1,v2,..."))?;
+        .ok_or_else(|| format!("--rotation {:?}: expected FORM:v1,v2,...", a.rotation))?;
     let form: Form = form.parse()?;
     let toks: Vec<&str> = forms::tokens(values).collect();
     let q = forms::parse(form, &toks, opt).map_err(|e| format!("--rotation: {e}"))?;
-    let about = match about {
+    let about = match a.about.as_deref() {
         None => structure::About::Origin,
         Some("centroid") => structure::About::Centroid,
         Some(p) => structure::About::Point(parse_vec3(p, "--about")?),
     };
-    let translate = translate.map_or(Ok(Vec3::ZERO), |t| parse_vec3(t, "--translate"))?;
+    let translate = a
+        .translate
+        .as_deref()
+        .map_or(Ok(Vec3::ZERO), |t| parse_vec3(t, "--translate"))?;
     let job = structure::Job {
-        input,
-        output,
-        format,
+        input: a.input,
+        output: a.output,
+        format: a.format,
         rotation: q,
         about,
         translate,
-        inverse,
-        device,
+        inverse: a.inverse,
+        device: a.device,
     };
     let s = structure::run(&job)?;
     eprintln!(
@@ -200,21 +210,18 @@ fn main() -> ExitCode {
             device,
             format,
         } => {
-            let opt = Options {
-                degrees,
-                orthonormalize: false,
-            };
-            match run_transform(
+            let args = TransformArgs {
                 input,
                 output,
-                &rotation,
-                opt,
-                about.as_deref(),
-                translate.as_deref(),
+                rotation,
+                degrees,
+                about,
+                translate,
                 inverse,
                 device,
                 format,
-            ) {
+            };
+            match run_transform(args) {
                 Ok(()) => ExitCode::SUCCESS,
                 Err(e) => {
                     eprintln!("error: {e}");

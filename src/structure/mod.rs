@@ -227,13 +227,19 @@ pub fn run(job: &Job) -> Result<Summary, String> {
     };
     let positions = parsed.positions();
     let t = job_transform(job, positions);
-    let rotator = rotgpu::Rotator::new(job.device).map_err(|e| e.to_string())?;
-    let mut new = vec![[0.0f64; 3]; positions.len()];
     let bar = progress(positions.len());
+    bar.set_message("setting up the device");
+    let rotator = rotgpu::Rotator::new(job.device).map_err(|e| e.to_string())?;
+    bar.set_message(format!(
+        "rotating {} atoms on {}",
+        positions.len(),
+        rotator.describe()
+    ));
+    let mut new = vec![[0.0f64; 3]; positions.len()];
     rotator
         .transform_f64(positions, &mut new, &t)
         .map_err(|e| e.to_string())?;
-    bar.inc(positions.len() as u64 / 2);
+    bar.set_message("writing the new coordinates");
     let edits = parsed.edits(&new, &t.rotation.to_matrix(), t.translation)?;
     let out = apply_edits(&text, edits)?;
     bar.finish_and_clear();
@@ -245,16 +251,18 @@ pub fn run(job: &Job) -> Result<Summary, String> {
     })
 }
 
+/// A spinner with the current stage for large inputs (hidden for small
+/// ones, and by indicatif when standard error is not a terminal).
 fn progress(atoms: usize) -> indicatif::ProgressBar {
     if atoms < 200_000 {
         return indicatif::ProgressBar::hidden();
     }
-    let bar = indicatif::ProgressBar::new(atoms as u64);
+    let bar = indicatif::ProgressBar::new_spinner();
     bar.set_style(
-        indicatif::ProgressStyle::with_template("{spinner} {msg} [{bar:40}] {pos}/{len} atoms")
-            .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
+        indicatif::ProgressStyle::with_template("{spinner} [{elapsed_precise}] {msg}")
+            .unwrap_or_else(|_| indicatif::ProgressStyle::default_spinner()),
     );
-    bar.set_message("transforming");
+    bar.enable_steady_tick(std::time::Duration::from_millis(100));
     bar
 }
 
