@@ -16,17 +16,9 @@ use std::time::Duration;
 const BATCH: usize = 1024;
 
 fn seeds() -> Vec<[f64; 4]> {
-    let mut s = 0x9E37_79B9_7F4A_7C15u64;
-    let mut next = move || {
-        s ^= s << 13;
-        s ^= s >> 7;
-        s ^= s << 17;
-        #[allow(clippy::cast_precision_loss)]
-        let u = (s >> 11) as f64 / (1u64 << 53) as f64;
-        u * 2.0 - 1.0
-    };
+    let mut r = rotgpu::synthetic::Xorshift::new(0x9E37_79B9_7F4A_7C15);
     (0..BATCH)
-        .map(|_| [next(), next(), next(), next()])
+        .map(|_| [r.symmetric(), r.symmetric(), r.symmetric(), r.symmetric()])
         .collect()
 }
 

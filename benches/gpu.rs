@@ -17,16 +17,7 @@ use rotgpu::{cpu, GpuContext, Kernel};
 use std::time::Duration;
 
 fn points(n: usize) -> Vec<[f32; 3]> {
-    let mut s = 0x1234_5678_u64;
-    let mut next = move || {
-        s ^= s << 13;
-        s ^= s >> 7;
-        s ^= s << 17;
-        #[allow(clippy::cast_precision_loss)]
-        let u = (s >> 40) as f32 / (1u64 << 24) as f32;
-        u * 2000.0 - 1000.0
-    };
-    (0..n).map(|_| [next(), next(), next()]).collect()
+    rotgpu::synthetic::cube(n, 1000.0, 0x1234_5678)
 }
 
 fn transform() -> RigidTransform<f64> {

@@ -7,28 +7,6 @@ use rotgpu::verify::{compare, Bound};
 use rotgpu::{cpu, Device, Kernel, Rotator};
 use std::time::Instant;
 
-/// Seeded synthetic atoms: a globular cloud of radius ~100 Å.
-pub fn synthetic_atoms(n: usize, seed: u64) -> Vec<[f32; 3]> {
-    let mut s = seed | 1;
-    let mut next = move || {
-        s ^= s << 13;
-        s ^= s >> 7;
-        s ^= s << 17;
-        #[allow(clippy::cast_precision_loss)]
-        let u = (s >> 11) as f64 / (1u64 << 53) as f64;
-        u * 2.0 - 1.0
-    };
-    (0..n)
-        .map(|_| loop {
-            let p = [next(), next(), next()];
-            if p.iter().map(|x| x * x).sum::<f64>() <= 1.0 {
-                #[allow(clippy::cast_possible_truncation)]
-                return p.map(|x| (x * 100.0) as f32);
-            }
-        })
-        .collect()
-}
-
 fn rate(n: usize, secs: f64) -> String {
     #[allow(clippy::cast_precision_loss)]
     let r = n as f64 / secs / 1e6;
@@ -38,7 +16,7 @@ fn rate(n: usize, secs: f64) -> String {
 /// Runs the demo and prints the table. Returns the exit status.
 pub fn run(atoms: usize, seed: u64, device: Device) -> i32 {
     let t0 = Instant::now();
-    let input = synthetic_atoms(atoms, seed);
+    let input = rotgpu::synthetic::globule(atoms, 100.0, seed);
     let q = Quaternion::try_normalize(0.3, -0.5, 0.7, 0.4).expect("non-zero");
     let t = RigidTransform::new(q, Vec3::new(12.5, -3.0, 40.0));
     println!(

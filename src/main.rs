@@ -175,6 +175,17 @@ fn run_transform(a: TransformArgs) -> Result<(), String> {
     Ok(())
 }
 
+/// The exit status of a subcommand that reports one, or 1 on an I/O error.
+fn status(r: std::io::Result<i32>) -> ExitCode {
+    match r {
+        Ok(code) => ExitCode::from(u8::try_from(code).unwrap_or(1)),
+        Err(e) => {
+            eprintln!("error: {e}");
+            ExitCode::from(1)
+        }
+    }
+}
+
 fn main() -> ExitCode {
     let cli = Cli::parse();
     match cli.command {
@@ -191,13 +202,7 @@ fn main() -> ExitCode {
             let stdin = std::io::stdin().lock();
             let mut out = std::io::BufWriter::new(std::io::stdout().lock());
             let mut err = std::io::stderr().lock();
-            match convert::run(from, to, opt, stdin, &mut out, &mut err) {
-                Ok(code) => ExitCode::from(u8::try_from(code).unwrap_or(1)),
-                Err(e) => {
-                    eprintln!("error: {e}");
-                    ExitCode::from(1)
-                }
-            }
+            status(convert::run(from, to, opt, stdin, &mut out, &mut err))
         }
         Command::Transform {
             input,
@@ -249,20 +254,14 @@ fn main() -> ExitCode {
                     }
                 };
             let mut out = std::io::BufWriter::new(std::io::stdout().lock());
-            match factorize::run(
+            status(factorize::run(
                 &g,
                 from,
                 opt,
                 std::io::stdin().lock(),
                 &mut out,
                 &mut std::io::stderr().lock(),
-            ) {
-                Ok(code) => ExitCode::from(u8::try_from(code).unwrap_or(1)),
-                Err(e) => {
-                    eprintln!("error: {e}");
-                    ExitCode::from(1)
-                }
-            }
+            ))
         }
         Command::Demo {
             atoms,

@@ -32,6 +32,7 @@ pub mod cpu;
 mod error;
 pub mod rotator;
 pub mod stream;
+pub mod synthetic;
 pub mod transform;
 pub mod verify;
 
