@@ -382,6 +382,24 @@ impl GpuContext {
         done: &mpsc::Receiver<Result<(), wgpu::BufferAsyncError>>,
         output: &mut [[f32; 3]],
     ) -> Result<(), GpuError> {
+        self.read_back_bytes(
+            staging,
+            bytes,
+            submission,
+            done,
+            bytemuck::cast_slice_mut(output),
+        )
+    }
+
+    /// [`GpuContext::read_back`] into raw bytes.
+    pub(crate) fn read_back_bytes(
+        &self,
+        staging: &wgpu::Buffer,
+        bytes: u64,
+        submission: wgpu::SubmissionIndex,
+        done: &mpsc::Receiver<Result<(), wgpu::BufferAsyncError>>,
+        output: &mut [u8],
+    ) -> Result<(), GpuError> {
         let dev = |e: &dyn std::fmt::Display| GpuError::Device(e.to_string());
         self.device
             .poll(wgpu::PollType::Wait {
@@ -393,7 +411,7 @@ impl GpuContext {
         let copied = staging
             .slice(..bytes)
             .get_mapped_range()
-            .map(|view| bytemuck::cast_slice_mut::<[f32; 3], u8>(output).copy_from_slice(&view))
+            .map(|view| output.copy_from_slice(&view))
             .map_err(|e| dev(&e));
         staging.unmap();
         copied
@@ -437,7 +455,7 @@ impl GpuContext {
 }
 
 /// Starts mapping the first `bytes` of `staging` for reading.
-fn map_read(
+pub(crate) fn map_read(
     staging: &wgpu::Buffer,
     bytes: u64,
 ) -> mpsc::Receiver<Result<(), wgpu::BufferAsyncError>> {

@@ -47,6 +47,8 @@ pub struct GpuContext {
     /// integrated adapters with `MAPPABLE_PRIMARY_BUFFERS`) instead of
     /// copying through staging buffers.
     pub(crate) mapped_io: bool,
+    /// The f64 kernel, on devices with `SHADER_F64`.
+    pub(crate) f64_pipeline: Option<crate::f64_kernel::F64Pipeline>,
 }
 
 impl std::fmt::Debug for GpuContext {
@@ -113,11 +115,14 @@ impl GpuContext {
             wgpu::DeviceType::Cpu | wgpu::DeviceType::IntegratedGpu
         );
         let mappable = wgpu::Features::MAPPABLE_PRIMARY_BUFFERS;
-        let required_features = if unified && adapter.features().contains(mappable) {
+        let mut required_features = if unified && adapter.features().contains(mappable) {
             mappable
         } else {
             wgpu::Features::empty()
         };
+        if adapter.features().contains(wgpu::Features::SHADER_F64) {
+            required_features |= wgpu::Features::SHADER_F64;
+        }
         let (device, queue) = adapter
             .request_device(&wgpu::DeviceDescriptor {
                 label: Some("rotgpu"),
@@ -173,6 +178,10 @@ impl GpuContext {
         let pipeline_ss = pipeline("transform_ss");
         let chunk_points = max_chunk_points(&limits);
         let max_row_groups = limits.max_compute_workgroups_per_dimension;
+        let f64_pipeline = device
+            .features()
+            .contains(wgpu::Features::SHADER_F64)
+            .then(|| crate::f64_kernel::F64Pipeline::new(&device));
         let mapped_io = device
             .features()
             .contains(wgpu::Features::MAPPABLE_PRIMARY_BUFFERS)
@@ -192,6 +201,7 @@ impl GpuContext {
             max_row_groups,
             slots: Mutex::new(crate::batch::Slots::default()),
             mapped_io,
+            f64_pipeline,
         }
     }
 

@@ -8,7 +8,9 @@
 //!   pipelines (created once).
 //! * [`batch`]: the data path — upload → dispatch → download — in chunks
 //!   sized from the device limits, double-buffered.
-//! * [`cpu`]: the fast CPU path (fallback and reference) and the f64 paths.
+//! * [`cpu`]: the fast CPU path (fallback and reference) and f64 through
+//!   centred f32 offsets.
+//! * [`f64_kernel`]: f64 coordinates on devices with `SHADER_F64`.
 //! * [`verify`]: the error bound and the comparison report.
 //! * [`rotator`]: the explicit device choice (`Auto` / `Cpu` / `Gpu`).
 //!
@@ -30,6 +32,7 @@ pub mod batch;
 pub mod context;
 pub mod cpu;
 mod error;
+pub mod f64_kernel;
 pub mod rotator;
 pub mod stream;
 pub mod synthetic;

@@ -113,8 +113,10 @@ impl Rotator {
             None => cpu::transform(input, output, t),
         }
     }
-    /// f64 coordinates through f32 offsets from their centroid (see
-    /// [`cpu::transform_f64_centred`]).
+    /// f64 coordinates: on a GPU with `SHADER_F64`, in f64 on the device
+    /// (error ≈ 4 ε64 of the coordinates); otherwise through f32 offsets from
+    /// the centroid ([`cpu::transform_f64_centred`]; error ≈ 5 ε32 of the
+    /// structure's extent, not of its distance from the origin).
     ///
     /// # Errors
     /// As [`Rotator::transform`].
@@ -124,6 +126,9 @@ impl Rotator {
         output: &mut [[f64; 3]],
         t: &RigidTransform<f64>,
     ) -> Result<(), GpuError> {
-        cpu::transform_f64_centred(input, output, t, |i, o, r| self.transform(i, o, r))
+        match &self.gpu {
+            Some(g) if g.has_f64() => g.transform_f64(input, output, t),
+            _ => cpu::transform_f64_centred(input, output, t, |i, o, r| self.transform(i, o, r)),
+        }
     }
 }

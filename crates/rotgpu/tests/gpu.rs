@@ -305,10 +305,7 @@ fn grouped_rigid_bodies() {
 
 #[test]
 fn f64_coordinates_through_centred_offsets() {
-    if shared().is_none() {
-        return;
-    }
-    let rotator = rotgpu::Rotator::from_context(GpuContext::new().unwrap());
+    let Some(ctx) = shared() else { return };
     let mut rng = Rng(6);
     // A 50 Å molecule far from the origin (10^4 Å): absolute f32 would lose
     // about 1e-3 Å there; offsets from the centroid keep f32's error on 50 Å.
@@ -324,7 +321,10 @@ fn f64_coordinates_through_centred_offsets() {
         .collect();
     let t = rng.rigid();
     let mut out = vec![[0.0f64; 3]; input.len()];
-    rotator.transform_f64(&input, &mut out, &t).unwrap();
+    cpu::transform_f64_centred(&input, &mut out, &t, |i, o, r| {
+        ctx.transform(i, o, r, Kernel::Matrix)
+    })
+    .unwrap();
     let mut max_err = 0.0f64;
     for (p, o) in input.iter().zip(&out) {
         let want = t.transform_point(Vec3::from_array(*p)).to_array();
@@ -341,7 +341,8 @@ fn f64_coordinates_through_centred_offsets() {
     #[allow(clippy::cast_possible_truncation)]
     let input32: Vec<[f32; 3]> = input.iter().map(|p| p.map(|x| x as f32)).collect();
     let mut out32 = vec![[0.0f32; 3]; input.len()];
-    rotator.transform(&input32, &mut out32, &t).unwrap();
+    ctx.transform(&input32, &mut out32, &t, Kernel::Matrix)
+        .unwrap();
     let abs_err = input
         .iter()
         .zip(&out32)
@@ -406,4 +407,47 @@ fn resident_points_redispatch_with_new_transforms() {
         ctx.upload_resident(&big, &t1),
         Err(GpuError::TooLarge { .. })
     ));
+}
+
+#[test]
+fn f64_shader_against_the_f64_reference() {
+    let Some(ctx) = small_chunks() else { return };
+    if !ctx.has_f64() {
+        assert!(
+            std::env::var_os("CI").is_none(),
+            "lavapipe in CI has SHADER_F64"
+        );
+        eprintln!("skipping: {} has no SHADER_F64", ctx.adapter_name());
+        return;
+    }
+    let mut rng = Rng(9);
+    let t = rng.rigid();
+    let r = t.rotation.to_matrix();
+    let tr = t.translation.to_array();
+    // Several chunks (4096 points each) and an offset far from the origin.
+    let input: Vec<[f64; 3]> = (0..3 * SMALL_CHUNK + 7)
+        .map(|_| {
+            [
+                1.0e4 + rng.range(50.0),
+                -2.0e4 + rng.range(50.0),
+                3.0e4 + rng.range(50.0),
+            ]
+        })
+        .collect();
+    let mut out = vec![[0.0f64; 3]; input.len()];
+    ctx.transform_f64(&input, &mut out, &t).unwrap();
+    let mut worst = 0.0f64;
+    for (p, o) in input.iter().zip(&out) {
+        let want = t.transform_point(Vec3::from_array(*p)).to_array();
+        for i in 0..3 {
+            // The f64 analogue of the matrix bound: 4 ε64 (|t_i| + Σ|R_ij||p_j|).
+            let bound = 4.0
+                * f64::EPSILON
+                * (tr[i].abs() + (0..3).map(|j| r.m[i][j].abs() * p[j].abs()).sum::<f64>());
+            let e = (o[i] - want[i]).abs();
+            assert!(e <= bound, "{e} > {bound}");
+            worst = worst.max(e);
+        }
+    }
+    eprintln!("f64 shader at 3·10^4 Å: max error {worst:.3e} Å");
 }

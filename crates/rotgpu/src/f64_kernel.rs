@@ -1,0 +1,222 @@
+//! f64 coordinates on the GPU itself, where the adapter has `SHADER_F64`
+//! (lavapipe does): upload → dispatch → download of packed f64 xyz, in
+//! chunks of one storage binding. The alternative that needs no f64 on the
+//! device is [`crate::cpu::transform_f64_centred`].
+
+use crate::context::{GpuContext, WORKGROUP_SIZE};
+use crate::GpuError;
+use rotcore::RigidTransform;
+use wgpu::util::DeviceExt;
+
+/// The WGSL source of the f64 kernel.
+pub const TRANSFORM_F64_WGSL: &str = include_str!("shaders/transform_f64.wgsl");
+
+/// Bytes of one packed xyz f64 point.
+const POINT64_BYTES: u64 = 24;
+
+/// The pipeline and layout of the f64 kernel.
+pub(crate) struct F64Pipeline {
+    layout: wgpu::BindGroupLayout,
+    pipeline: wgpu::ComputePipeline,
+}
+
+impl F64Pipeline {
+    pub(crate) fn new(device: &wgpu::Device) -> Self {
+        let entry = |binding, ty| wgpu::BindGroupLayoutEntry {
+            binding,
+            visibility: wgpu::ShaderStages::COMPUTE,
+            ty: wgpu::BindingType::Buffer {
+                ty,
+                has_dynamic_offset: false,
+                min_binding_size: None,
+            },
+            count: None,
+        };
+        let layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+            label: Some("rotgpu transform f64"),
+            entries: &[
+                entry(0, wgpu::BufferBindingType::Uniform),
+                entry(1, wgpu::BufferBindingType::Storage { read_only: true }),
+                entry(2, wgpu::BufferBindingType::Storage { read_only: true }),
+                entry(3, wgpu::BufferBindingType::Storage { read_only: false }),
+            ],
+        });
+        let pl = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+            label: Some("rotgpu transform f64"),
+            bind_group_layouts: &[Some(&layout)],
+            immediate_size: 0,
+        });
+        let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
+            label: Some("transform_f64.wgsl"),
+            source: wgpu::ShaderSource::Wgsl(TRANSFORM_F64_WGSL.into()),
+        });
+        let pipeline = device.create_compute_pipeline(&wgpu::ComputePipelineDescriptor {
+            label: Some("transform_f64"),
+            layout: Some(&pl),
+            module: &module,
+            entry_point: Some("transform_f64"),
+            compilation_options: wgpu::PipelineCompilationOptions::default(),
+            cache: None,
+        });
+        Self { layout, pipeline }
+    }
+}
+
+impl GpuContext {
+    /// `true` when the device runs the f64 kernel (`SHADER_F64`).
+    #[must_use]
+    pub const fn has_f64(&self) -> bool {
+        self.f64_pipeline.is_some()
+    }
+
+    /// `output[i] = R input[i] + t` in f64 on the GPU.
+    ///
+    /// # Errors
+    /// [`GpuError::GpuUnavailable`] without `SHADER_F64`;
+    /// [`GpuError::LengthMismatch`]; device errors.
+    pub fn transform_f64(
+        &self,
+        input: &[[f64; 3]],
+        output: &mut [[f64; 3]],
+        transform: &RigidTransform<f64>,
+    ) -> Result<(), GpuError> {
+        crate::batch::check_len("output", input.len(), output.len())?;
+        let Some(f64p) = &self.f64_pipeline else {
+            return Err(GpuError::GpuUnavailable(format!(
+                "{} lacks SHADER_F64; use the centred f32 path (Rotator::transform_f64)",
+                self.adapter_name()
+            )));
+        };
+        if input.is_empty() {
+            return Ok(());
+        }
+        let r = transform.rotation.to_matrix();
+        let t = transform.translation.to_array();
+        let rows: [[f64; 4]; 3] = core::array::from_fn(|i| [r.m[i][0], r.m[i][1], r.m[i][2], t[i]]);
+        let tbuf = self
+            .device
+            .create_buffer_init(&wgpu::util::BufferInitDescriptor {
+                label: Some("transform f64"),
+                contents: bytemuck::cast_slice(&rows),
+                usage: wgpu::BufferUsages::STORAGE,
+            });
+        let limits = self.limits();
+        let wg = WORKGROUP_SIZE as usize;
+        let max_points = usize::try_from(
+            limits
+                .max_storage_buffer_binding_size
+                .min(limits.max_buffer_size)
+                / POINT64_BYTES,
+        )
+        .unwrap_or(usize::MAX);
+        let chunk = (max_points / wg).max(1) * wg;
+        let chunk = chunk
+            .min(self.chunk_points)
+            .min(input.len().next_multiple_of(wg));
+        let bytes = chunk as u64 * POINT64_BYTES;
+        use wgpu::BufferUsages as U;
+        let mk = |label, usage| {
+            self.device.create_buffer(&wgpu::BufferDescriptor {
+                label: Some(label),
+                size: bytes,
+                usage,
+                mapped_at_creation: false,
+            })
+        };
+        let inb = mk("input f64", U::STORAGE | U::COPY_DST);
+        let outb = mk("output f64", U::STORAGE | U::COPY_SRC);
+        let staging = mk("staging f64", U::MAP_READ | U::COPY_DST);
+        let params = self.device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some("params f64"),
+            size: 16,
+            usage: U::UNIFORM | U::COPY_DST,
+            mapped_at_creation: false,
+        });
+        let bind = self.device.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: Some("transform f64"),
+            layout: &f64p.layout,
+            entries: &[
+                wgpu::BindGroupEntry {
+                    binding: 0,
+                    resource: params.as_entire_binding(),
+                },
+                wgpu::BindGroupEntry {
+                    binding: 1,
+                    resource: tbuf.as_entire_binding(),
+                },
+                wgpu::BindGroupEntry {
+                    binding: 2,
+                    resource: inb.as_entire_binding(),
+                },
+                wgpu::BindGroupEntry {
+                    binding: 3,
+                    resource: outb.as_entire_binding(),
+                },
+            ],
+        });
+        for (src, dst) in input.chunks(chunk).zip(output.chunks_mut(chunk)) {
+            let n = src.len();
+            let groups = n.div_ceil(wg) as u64;
+            let gx = groups.min(u64::from(self.max_row_groups)).max(1);
+            let gy = groups.div_ceil(gx);
+            #[allow(clippy::cast_possible_truncation)]
+            let (gx, gy) = (gx as u32, gy as u32);
+            #[allow(clippy::cast_possible_truncation)]
+            let p = [n as u32, gx * WORKGROUP_SIZE, 0, 0];
+            self.queue
+                .write_buffer(&params, 0, bytemuck::cast_slice(&p));
+            self.queue.write_buffer(&inb, 0, bytemuck::cast_slice(src));
+            let mut enc = self
+                .device
+                .create_command_encoder(&wgpu::CommandEncoderDescriptor { label: None });
+            {
+                let mut pass = enc.begin_compute_pass(&wgpu::ComputePassDescriptor {
+                    label: Some("transform f64"),
+                    timestamp_writes: None,
+                });
+                pass.set_pipeline(&f64p.pipeline);
+                pass.set_bind_group(0, &bind, &[]);
+                pass.dispatch_workgroups(gx, gy, 1);
+            }
+            let len = n as u64 * POINT64_BYTES;
+            enc.copy_buffer_to_buffer(&outb, 0, &staging, 0, len);
+            let submission = self.queue.submit(Some(enc.finish()));
+            let done = crate::batch::map_read(&staging, len);
+            self.read_back_bytes(
+                &staging,
+                len,
+                submission,
+                &done,
+                bytemuck::cast_slice_mut(dst),
+            )?;
+        }
+        Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::TRANSFORM_F64_WGSL;
+    use wgpu::naga;
+
+    /// Validates the f64 shader with exactly the capability it needs.
+    #[test]
+    fn f64_shader_validates_with_float64_only() {
+        let module = naga::front::wgsl::parse_str(TRANSFORM_F64_WGSL).expect("WGSL parses");
+        naga::valid::Validator::new(
+            naga::valid::ValidationFlags::all(),
+            naga::valid::Capabilities::FLOAT64,
+        )
+        .validate(&module)
+        .expect("validates with FLOAT64");
+        assert!(
+            naga::valid::Validator::new(
+                naga::valid::ValidationFlags::all(),
+                naga::valid::Capabilities::empty()
+            )
+            .validate(&module)
+            .is_err(),
+            "f64 must need the FLOAT64 capability"
+        );
+    }
+}
