@@ -91,9 +91,15 @@ struct Pending<'a> {
     submission: wgpu::SubmissionIndex,
 }
 
-/// Workgroup counts (x, y) of a 2-D dispatch covering `n` points.
-fn dispatch_size(n: usize, max_row: u32, limit: u32) -> Result<(u32, u32), GpuError> {
-    let groups = n.div_ceil(POINTS_PER_THREAD * WORKGROUP_SIZE as usize) as u64;
+/// Workgroup counts (x, y) of a 2-D dispatch covering `n` points at
+/// `per_thread` points an invocation.
+pub(crate) fn dispatch_size(
+    n: usize,
+    per_thread: usize,
+    max_row: u32,
+    limit: u32,
+) -> Result<(u32, u32), GpuError> {
+    let groups = n.div_ceil(per_thread * WORKGROUP_SIZE as usize) as u64;
     let gx = groups.min(u64::from(max_row)).max(1);
     let gy = groups.div_ceil(gx);
     if gy > u64::from(limit) {
@@ -284,6 +290,7 @@ impl GpuContext {
         }
         let (gx, gy) = dispatch_size(
             n,
+            POINTS_PER_THREAD,
             self.max_row_groups,
             self.limits().max_compute_workgroups_per_dimension,
         )?;
@@ -318,7 +325,7 @@ impl GpuContext {
                 entry(4, &slot.groups),
             ],
         });
-        let mut enc = self.encode_dispatch(&bind, gx, gy, kernel);
+        let mut enc = self.encode_dispatch(self.pipeline(kernel), &bind, gx, gy);
         let readback = if slot.mapped {
             &slot.output
         } else {
@@ -336,13 +343,13 @@ impl GpuContext {
         }))
     }
 
-    /// A command encoder holding one dispatch of `kernel`.
-    fn encode_dispatch(
+    /// A command encoder holding one dispatch of `pipeline`.
+    pub(crate) fn encode_dispatch(
         &self,
+        pipeline: &wgpu::ComputePipeline,
         bind: &wgpu::BindGroup,
         gx: u32,
         gy: u32,
-        kernel: Kernel,
     ) -> wgpu::CommandEncoder {
         let mut enc = self
             .device
@@ -352,7 +359,7 @@ impl GpuContext {
                 label: Some("transform"),
                 timestamp_writes: None,
             });
-            pass.set_pipeline(self.pipeline(kernel));
+            pass.set_pipeline(pipeline);
             pass.set_bind_group(0, bind, &[]);
             pass.dispatch_workgroups(gx, gy, 1);
         }
@@ -576,6 +583,7 @@ impl GpuContext {
         }
         let (gx, gy) = dispatch_size(
             n.max(1),
+            POINTS_PER_THREAD,
             self.max_row_groups,
             self.limits().max_compute_workgroups_per_dimension,
         )?;
@@ -649,7 +657,7 @@ impl GpuContext {
     /// # Errors
     /// Device errors.
     pub fn dispatch_resident(&self, r: &Resident, kernel: Kernel) -> Result<(), GpuError> {
-        let enc = self.encode_dispatch(&r.bind, r.gx, r.gy, kernel);
+        let enc = self.encode_dispatch(self.pipeline(kernel), &r.bind, r.gx, r.gy);
         let idx = self.queue.submit(Some(enc.finish()));
         self.device
             .poll(wgpu::PollType::Wait {
@@ -687,13 +695,28 @@ mod tests {
     #[test]
     fn dispatch_goes_two_dimensional_past_the_row_limit() {
         let per_group = POINTS_PER_THREAD * WORKGROUP_SIZE as usize;
-        assert_eq!(dispatch_size(1, 65535, 65535).unwrap(), (1, 1));
-        assert_eq!(dispatch_size(per_group, 65535, 65535).unwrap(), (1, 1));
-        assert_eq!(dispatch_size(per_group + 1, 65535, 65535).unwrap(), (2, 1));
-        assert_eq!(dispatch_size(5 * per_group, 2, 65535).unwrap(), (2, 3));
+        assert_eq!(
+            dispatch_size(1, POINTS_PER_THREAD, 65535, 65535).unwrap(),
+            (1, 1)
+        );
+        assert_eq!(
+            dispatch_size(per_group, POINTS_PER_THREAD, 65535, 65535).unwrap(),
+            (1, 1)
+        );
+        assert_eq!(
+            dispatch_size(per_group + 1, POINTS_PER_THREAD, 65535, 65535).unwrap(),
+            (2, 1)
+        );
+        assert_eq!(
+            dispatch_size(5 * per_group, POINTS_PER_THREAD, 2, 65535).unwrap(),
+            (2, 3)
+        );
         let n = 65536 * per_group;
-        assert_eq!(dispatch_size(n, 65535, 65535).unwrap(), (65535, 2));
-        assert!(dispatch_size(n, 1, 65535).is_err());
+        assert_eq!(
+            dispatch_size(n, POINTS_PER_THREAD, 65535, 65535).unwrap(),
+            (65535, 2)
+        );
+        assert!(dispatch_size(n, POINTS_PER_THREAD, 1, 65535).is_err());
     }
 
     #[test]

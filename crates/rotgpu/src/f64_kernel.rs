@@ -22,42 +22,19 @@ pub(crate) struct F64Pipeline {
 
 impl F64Pipeline {
     pub(crate) fn new(device: &wgpu::Device) -> Self {
-        let entry = |binding, ty| wgpu::BindGroupLayoutEntry {
-            binding,
-            visibility: wgpu::ShaderStages::COMPUTE,
-            ty: wgpu::BindingType::Buffer {
-                ty,
-                has_dynamic_offset: false,
-                min_binding_size: None,
-            },
-            count: None,
-        };
-        let layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
-            label: Some("rotgpu transform f64"),
-            entries: &[
-                entry(0, wgpu::BufferBindingType::Uniform),
-                entry(1, wgpu::BufferBindingType::Storage { read_only: true }),
-                entry(2, wgpu::BufferBindingType::Storage { read_only: true }),
-                entry(3, wgpu::BufferBindingType::Storage { read_only: false }),
+        use wgpu::BufferBindingType as B;
+        let (layout, [pipeline]) = crate::context::build_pipelines(
+            device,
+            "transform_f64.wgsl",
+            TRANSFORM_F64_WGSL,
+            &[
+                B::Uniform,
+                B::Storage { read_only: true },
+                B::Storage { read_only: true },
+                B::Storage { read_only: false },
             ],
-        });
-        let pl = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
-            label: Some("rotgpu transform f64"),
-            bind_group_layouts: &[Some(&layout)],
-            immediate_size: 0,
-        });
-        let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
-            label: Some("transform_f64.wgsl"),
-            source: wgpu::ShaderSource::Wgsl(TRANSFORM_F64_WGSL.into()),
-        });
-        let pipeline = device.create_compute_pipeline(&wgpu::ComputePipelineDescriptor {
-            label: Some("transform_f64"),
-            layout: Some(&pl),
-            module: &module,
-            entry_point: Some("transform_f64"),
-            compilation_options: wgpu::PipelineCompilationOptions::default(),
-            cache: None,
-        });
+            ["transform_f64"],
+        );
         Self { layout, pipeline }
     }
 }
@@ -156,28 +133,18 @@ impl GpuContext {
         });
         for (src, dst) in input.chunks(chunk).zip(output.chunks_mut(chunk)) {
             let n = src.len();
-            let groups = n.div_ceil(wg) as u64;
-            let gx = groups.min(u64::from(self.max_row_groups)).max(1);
-            let gy = groups.div_ceil(gx);
-            #[allow(clippy::cast_possible_truncation)]
-            let (gx, gy) = (gx as u32, gy as u32);
+            let (gx, gy) = crate::batch::dispatch_size(
+                n,
+                1,
+                self.max_row_groups,
+                self.limits().max_compute_workgroups_per_dimension,
+            )?;
             #[allow(clippy::cast_possible_truncation)]
             let p = [n as u32, gx * WORKGROUP_SIZE, 0, 0];
             self.queue
                 .write_buffer(&params, 0, bytemuck::cast_slice(&p));
             self.queue.write_buffer(&inb, 0, bytemuck::cast_slice(src));
-            let mut enc = self
-                .device
-                .create_command_encoder(&wgpu::CommandEncoderDescriptor { label: None });
-            {
-                let mut pass = enc.begin_compute_pass(&wgpu::ComputePassDescriptor {
-                    label: Some("transform f64"),
-                    timestamp_writes: None,
-                });
-                pass.set_pipeline(&f64p.pipeline);
-                pass.set_bind_group(0, &bind, &[]);
-                pass.dispatch_workgroups(gx, gy, 1);
-            }
+            let mut enc = self.encode_dispatch(&f64p.pipeline, &bind, gx, gy);
             let len = n as u64 * POINT64_BYTES;
             enc.copy_buffer_to_buffer(&outb, 0, &staging, 0, len);
             let submission = self.queue.submit(Some(enc.finish()));
