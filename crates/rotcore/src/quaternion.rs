@@ -200,28 +200,21 @@ impl<T: Real> Quaternion<T> {
         d + t * self.w + self.v.cross(t)
     }
 
-    /// The 3×3 matrix of SPEC.md §6.
+    /// The 3×3 matrix of SPEC.md §6. Its diagonal `λ² − μ² − ν² + ρ²` is
+    /// evaluated as `1 − 2(μ² + ν²)`, equal for the unit quaternions this
+    /// type holds and cheaper (nine products).
     #[must_use]
     pub fn to_matrix(&self) -> Matrix3<T> {
         let (l, m, n, r) = (self.v.x, self.v.y, self.v.z, self.w);
-        let two = T::TWO;
-        let (ll, mm, nn, rr) = (l * l, m * m, n * n, r * r);
+        let (l2, m2, n2) = (l + l, m + m, n + n);
+        let (ll, lm, ln) = (l * l2, l * m2, l * n2);
+        let (mm, mn, nn) = (m * m2, m * n2, n * n2);
+        let (rl, rm, rn) = (r * l2, r * m2, r * n2);
+        let one = T::ONE;
         Matrix3::from_rows([
-            [
-                ll - mm - nn + rr,
-                two * (l * m - n * r),
-                two * (l * n + m * r),
-            ],
-            [
-                two * (l * m + n * r),
-                -ll + mm - nn + rr,
-                two * (m * n - l * r),
-            ],
-            [
-                two * (l * n - m * r),
-                two * (m * n + l * r),
-                -ll - mm + nn + rr,
-            ],
+            [one - (mm + nn), lm - rn, ln + rm],
+            [lm + rn, one - (ll + nn), mn - rl],
+            [ln - rm, mn + rl, one - (ll + mm)],
         ])
     }
 
