@@ -42,9 +42,15 @@ pub fn apply_portable(r: Rows, input: &[[f32; 3]], out: &mut [[f32; 3]]) {
 pub fn apply(r: Rows, input: &[[f32; 3]], out: &mut [[f32; 3]], stream: bool) {
     #[cfg(target_arch = "x86_64")]
     {
-        // SAFETY: SSE is part of the x86-64 baseline, so the CPU has the
-        // one target feature `sse::apply` is compiled with.
-        unsafe { sse::apply(r, input, out, stream) };
+        if std::is_x86_feature_detected!("avx2") && std::is_x86_feature_detected!("fma") {
+            // SAFETY: the CPU has AVX2 and FMA (detected just above), the
+            // features `avx2::apply` is compiled with.
+            unsafe { avx2::apply(r, input, out, stream) };
+        } else {
+            // SAFETY: SSE is part of the x86-64 baseline, so the CPU has the
+            // one target feature `sse::apply` is compiled with.
+            unsafe { sse::apply(r, input, out, stream) };
+        }
     }
     #[cfg(not(target_arch = "x86_64"))]
     {
@@ -180,11 +186,154 @@ mod sse {
     }
 }
 
+/// Eight points (three 32-byte vectors) per step with AVX2 and FMA, chosen
+/// at run time. Output vector v, lane L holds float `8v + L`: point
+/// `(8v + L) / 3`, row `(8v + L) % 3`. Each coordinate broadcast gathers
+/// its floats with one lane permute per input vector it draws on (15 in
+/// all) and immediate blends (6), then three fused multiply-adds per vector.
+#[cfg(target_arch = "x86_64")]
+mod avx2 {
+    use super::{one, Rows};
+    use core::arch::x86_64::{
+        __m256, __m256i, _mm256_blend_ps, _mm256_fmadd_ps, _mm256_loadu_ps,
+        _mm256_permutevar8x32_ps, _mm256_setr_epi32, _mm256_setr_ps, _mm256_storeu_ps,
+        _mm256_stream_ps, _mm_sfence,
+    };
+
+    /// Coefficients `[v][j]` (j = 3: translation) in each vector's row pattern.
+    struct Coeffs {
+        c: [[__m256; 4]; 3],
+        idx: [__m256i; 15],
+    }
+
+    impl Coeffs {
+        #[target_feature(enable = "avx2,fma")]
+        fn new(r: &Rows) -> Self {
+            let lane = |v: usize, j: usize| {
+                let e: [f32; 8] = core::array::from_fn(|l| r[(8 * v + l) % 3][j]);
+                _mm256_setr_ps(e[0], e[1], e[2], e[3], e[4], e[5], e[6], e[7])
+            };
+            let i = |a: [i32; 8]| _mm256_setr_epi32(a[0], a[1], a[2], a[3], a[4], a[5], a[6], a[7]);
+            Self {
+                c: core::array::from_fn(|v| core::array::from_fn(|j| lane(v, j))),
+                // Lane permutes, in the order `oct` uses them (unused lanes 0).
+                idx: [
+                    i([0, 0, 0, 3, 3, 3, 6, 6]), // v0 x: a
+                    i([1, 1, 1, 4, 4, 4, 7, 7]), // v0 y: a
+                    i([2, 2, 2, 5, 5, 5, 0, 0]), // v0 z: a (lanes 0-5)
+                    i([0, 0, 0, 0, 0, 0, 0, 0]), // v0 z: b (lanes 6-7)
+                    i([6, 0, 0, 0, 0, 0, 0, 0]), // v1 x: a (lane 0)
+                    i([0, 1, 1, 1, 4, 4, 4, 7]), // v1 x: b (lanes 1-7)
+                    i([7, 0, 0, 0, 0, 0, 0, 0]), // v1 y: a (lane 0)
+                    i([0, 2, 2, 2, 5, 5, 5, 0]), // v1 y: b (lanes 1-6)
+                    i([0, 0, 0, 0, 0, 0, 0, 0]), // v1 y: c (lane 7)
+                    i([0, 3, 3, 3, 6, 6, 6, 0]), // v1 z: b (lanes 0-6)
+                    i([0, 0, 0, 0, 0, 0, 0, 1]), // v1 z: c (lane 7)
+                    i([7, 7, 0, 0, 0, 0, 0, 0]), // v2 x: b (lanes 0-1)
+                    i([0, 0, 2, 2, 2, 5, 5, 5]), // v2 x: c (lanes 2-7)
+                    i([0, 0, 3, 3, 3, 6, 6, 6]), // v2 y: c
+                    i([1, 1, 4, 4, 4, 7, 7, 7]), // v2 z: c
+                ],
+            }
+        }
+
+        /// Moves eight points held in `a`, `b`, `c`.
+        #[inline]
+        #[target_feature(enable = "avx2,fma")]
+        fn oct(&self, a: __m256, b: __m256, c: __m256) -> [__m256; 3] {
+            let p = |v: __m256, k: usize| _mm256_permutevar8x32_ps(v, self.idx[k]);
+            let x0 = p(a, 0);
+            let y0 = p(a, 1);
+            let z0 = _mm256_blend_ps::<0b1100_0000>(p(a, 2), p(b, 3));
+            let x1 = _mm256_blend_ps::<0b1111_1110>(p(a, 4), p(b, 5));
+            let y1 = _mm256_blend_ps::<0b1000_0000>(
+                _mm256_blend_ps::<0b0111_1110>(p(a, 6), p(b, 7)),
+                p(c, 8),
+            );
+            let z1 = _mm256_blend_ps::<0b1000_0000>(p(b, 9), p(c, 10));
+            let x2 = _mm256_blend_ps::<0b1111_1100>(p(b, 11), p(c, 12));
+            let y2 = p(c, 13);
+            let z2 = p(c, 14);
+            let row = |k: &[__m256; 4], x, y, z| {
+                _mm256_fmadd_ps(
+                    k[2],
+                    z,
+                    _mm256_fmadd_ps(k[1], y, _mm256_fmadd_ps(k[0], x, k[3])),
+                )
+            };
+            [
+                row(&self.c[0], x0, y0, z0),
+                row(&self.c[1], x1, y1, z1),
+                row(&self.c[2], x2, y2, z2),
+            ]
+        }
+    }
+
+    #[target_feature(enable = "avx2,fma")]
+    pub(super) fn apply(r: Rows, input: &[[f32; 3]], out: &mut [[f32; 3]], stream: bool) {
+        let n = input.len().min(out.len());
+        let k = Coeffs::new(&r);
+        // Streaming stores need 32-byte alignment: ordinary stores until the
+        // output is aligned (12-byte points reach every residue of 4 mod 32
+        // within eight points).
+        let mut start = 0;
+        if stream {
+            while start < n && !(out[start..].as_ptr() as usize).is_multiple_of(32) {
+                out[start] = one(&r, input[start]);
+                start += 1;
+            }
+        }
+        let body = (n - start) / 8 * 8;
+        let src = &input[start..start + body];
+        let dst = &mut out[start..start + body];
+        for (p, o) in src.chunks_exact(8).zip(dst.chunks_exact_mut(8)) {
+            let s = bytemuck::cast_slice::<[f32; 3], f32>(p).as_ptr();
+            let d = bytemuck::cast_slice_mut::<[f32; 3], f32>(o).as_mut_ptr();
+            // SAFETY: `p` is eight points = 24 readable f32s at `s`; the
+            // unaligned 32-byte loads at offsets 0, 8, 16 stay inside it.
+            let (a, b, c) = unsafe {
+                (
+                    _mm256_loadu_ps(s),
+                    _mm256_loadu_ps(s.add(8)),
+                    _mm256_loadu_ps(s.add(16)),
+                )
+            };
+            let [oa, ob, oc] = k.oct(a, b, c);
+            if stream {
+                // SAFETY: `o` is 24 writable f32s at `d`; the head loop
+                // aligned `out[start..]` to 32 bytes and each step advances
+                // 96 bytes, so `d`, `d + 8`, `d + 16` are 32-byte aligned and
+                // the three stores cover exactly `o`.
+                unsafe {
+                    _mm256_stream_ps(d, oa);
+                    _mm256_stream_ps(d.add(8), ob);
+                    _mm256_stream_ps(d.add(16), oc);
+                }
+            } else {
+                // SAFETY: as above, without the alignment requirement.
+                unsafe {
+                    _mm256_storeu_ps(d, oa);
+                    _mm256_storeu_ps(d.add(8), ob);
+                    _mm256_storeu_ps(d.add(16), oc);
+                }
+            }
+        }
+        if stream {
+            // Orders the streaming stores before later stores (and the join).
+            _mm_sfence();
+        }
+        for j in start + body..n {
+            out[j] = one(&r, input[j]);
+        }
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
 
     #[test]
+    #[allow(unsafe_code)]
     fn vector_and_portable_paths_agree_at_every_alignment() {
         let r: Rows = [
             [0.3, -0.9, 0.1, 1.5],
@@ -196,19 +345,39 @@ mod tests {
             .map(|i| [i as f32, -(i as f32) * 0.5, 7.0 - i as f32])
             .collect();
         for start in 0..4 {
-            for len in [0usize, 1, 3, 4, 5, 8, 17, 99] {
+            for len in [0usize, 1, 3, 4, 5, 7, 8, 9, 16, 17, 23, 99] {
                 let src = &input[start..start + len];
                 let mut want = vec![[0.0f32; 3]; len];
                 apply_portable(r, src, &mut want);
                 for stream in [false, true] {
                     let mut got = vec![[0.0f32; 3]; len + 4];
                     apply(r, src, &mut got[start..start + len], stream);
-                    // Same operations in the same order: bit-identical.
-                    assert_eq!(
-                        &got[start..start + len],
-                        &want[..],
-                        "start {start}, len {len}, stream {stream}"
-                    );
+                    // The SSE path rounds exactly as the portable loop; the
+                    // AVX2 path fuses multiply-adds, so it may differ by the
+                    // rounding of the three products and the translation.
+                    for (g, (w, p)) in got[start..start + len].iter().zip(want.iter().zip(src)) {
+                        for i in 0..3 {
+                            let scale =
+                                r[i][3].abs() + (0..3).map(|j| (r[i][j] * p[j]).abs()).sum::<f32>();
+                            assert!(
+                                (g[i] - w[i]).abs() <= 2.0 * f32::EPSILON * scale,
+                                "start {start}, len {len}, stream {stream}"
+                            );
+                        }
+                    }
+                }
+                #[cfg(target_arch = "x86_64")]
+                {
+                    for stream in [false, true] {
+                        let mut sse_out = vec![[0.0f32; 3]; len + 4];
+                        // SAFETY: SSE is part of the x86-64 baseline.
+                        unsafe { sse::apply(r, src, &mut sse_out[start..start + len], stream) };
+                        assert_eq!(
+                            &sse_out[start..start + len],
+                            &want[..],
+                            "SSE rounds as the portable loop"
+                        );
+                    }
                 }
             }
         }
