@@ -3,7 +3,7 @@
 //! rotate, fractional coordinates are kept, failures leave nothing behind.
 
 use rotcore::{Matrix3, Quaternion, RigidTransform, Vec3};
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 use std::process::Command;
 
 fn rot(args: &[&str]) -> (i32, String) {
@@ -251,7 +251,7 @@ fn refuses_to_overwrite_input_and_leaves_nothing_after_a_failure() {
     // A coordinate that no longer fits %8.3f: error, and an existing output
     // file is left as it was.
     std::fs::write(&bout, "previous\n").unwrap();
-    let mut args = vec![
+    let args = vec![
         "transform",
         inp.to_str().unwrap(),
         "-o",
@@ -266,7 +266,6 @@ fn refuses_to_overwrite_input_and_leaves_nothing_after_a_failure() {
     assert_eq!(code, 2, "{err}");
     assert!(err.contains("does not fit"), "{err}");
     assert_eq!(std::fs::read_to_string(&bout).unwrap(), "previous\n");
-    args.clear();
     let leftovers: Vec<_> = std::fs::read_dir(&d)
         .unwrap()
         .filter_map(Result::ok)
@@ -480,5 +479,4 @@ fn format_from_name_or_flag() {
         PDB,
         "identity keeps every byte"
     );
-    let _ = Path::new("");
 }

@@ -51,6 +51,11 @@ pub enum RotationError {
         /// The axis of the half-turn (unit).
         axis: [f64; 3],
     },
+    /// Text that does not name an Euler sequence.
+    InvalidSequence {
+        /// What a sequence looks like.
+        reason: &'static str,
+    },
     /// An angle triple that cannot be solved (e.g. the target is unreachable).
     Unreachable {
         /// Why, in words.
@@ -96,6 +101,7 @@ impl fmt::Display for RotationError {
                 "the rotation is a half-turn about ({}, {}, {}); its rotation (Gibbs) vector is infinite",
                 axis[0], axis[1], axis[2]
             ),
+            Self::InvalidSequence { reason } => write!(f, "not an Euler sequence: {reason}"),
             Self::Unreachable { reason } => write!(f, "no solution: {reason}"),
             Self::NoConvergence { iterations, residual } => write!(
                 f,

@@ -160,7 +160,7 @@ impl fmt::Display for EulerSequence {
 impl FromStr for EulerAngleSpec {
     type Err = RotationError;
     fn from_str(s: &str) -> Result<Self, RotationError> {
-        let bad = RotationError::Unreachable {
+        let bad = RotationError::InvalidSequence {
             reason: "an Euler sequence is three letters of x, y, z, all lower case \
                      (extrinsic) or all upper case (intrinsic), consecutive letters different",
         };
