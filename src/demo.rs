@@ -15,6 +15,20 @@ fn rate(n: usize, secs: f64) -> String {
 
 /// Runs the demo and prints the table. Returns the exit status.
 pub fn run(atoms: usize, seed: u64, device: Device) -> i32 {
+    // The demo holds four copies of the atoms (input, CPU, GPU and f64
+    // reference work): refuse cleanly rather than abort if they cannot fit.
+    let mut probe: Vec<[f32; 3]> = Vec::new();
+    if atoms
+        .checked_mul(4)
+        .is_none_or(|n| probe.try_reserve_exact(n).is_err())
+    {
+        eprintln!(
+            "error: not enough memory for {atoms} atoms (the demo needs about {} bytes)",
+            atoms.saturating_mul(48)
+        );
+        return 1;
+    }
+    drop(probe);
     let t0 = Instant::now();
     let input = rotgpu::synthetic::globule(atoms, 100.0, seed);
     let q = Quaternion::try_normalize(0.3, -0.5, 0.7, 0.4).expect("non-zero");

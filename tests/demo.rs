@@ -30,3 +30,14 @@ fn demo_reports_agreement() {
         assert!(stdout.contains("agree with the f64 reference"), "{stdout}");
     }
 }
+
+#[test]
+fn demo_refuses_an_impossible_size_cleanly() {
+    let out = Command::new(env!("CARGO_BIN_EXE_rot"))
+        .args(["demo", "--atoms", "100000000000000"])
+        .output()
+        .expect("rot runs");
+    assert_eq!(out.status.code(), Some(1));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.contains("not enough memory"), "{err}");
+}
