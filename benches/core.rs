@@ -8,8 +8,8 @@ use criterion::{
     black_box, criterion_group, criterion_main, BenchmarkGroup, Criterion, Throughput,
 };
 use rotcore::{
-    t_chain, AxisAngle, DiamondS, EulerAngleSpec, EulerAngles, EulerSequence, Frame, GibbsVector,
-    Mrp, Pqr, Quaternion, Real, Rotation3, RotationVector, Vec3,
+    t_chain, AxisAngle, DiamondS, DiamondT, Diffractometer, EulerAngleSpec, EulerAngles,
+    EulerSequence, Frame, GibbsVector, Mrp, Pqr, Quaternion, Real, Rotation3, RotationVector, Vec3,
 };
 use std::time::Duration;
 
@@ -99,6 +99,36 @@ fn forms<T: Real>(c: &mut Criterion) {
         RotationVector::from_quaternion,
     );
     run(&mut g, "mrp_to_quat", &mrp, Mrp::to_quaternion);
+    run(&mut g, "quat_to_mrp", &q, Mrp::from_quaternion);
+    run(&mut g, "gibbs_to_quat", &gibbs, GibbsVector::to_quaternion);
+    run(&mut g, "pqr_to_quat", &pqr, Pqr::to_quaternion);
+    run(&mut g, "matrix_to_axis_angle", &m, Rotation3::to_axis_angle);
+    run(&mut g, "matrix_to_euler", &m, |m| {
+        EulerAngles::from_rotation(spec, m)
+    });
+    run(&mut g, "euler_to_matrix", &eul, EulerAngles::to_rotation);
+    let dif: Vec<Diffractometer<T>> = m
+        .iter()
+        .map(|m| Diffractometer::from_rotation(m).angles)
+        .collect();
+    run(
+        &mut g,
+        "diffractometer_to_matrix",
+        &dif,
+        Diffractometer::to_rotation,
+    );
+    run(
+        &mut g,
+        "matrix_to_diffractometer",
+        &m,
+        Diffractometer::from_rotation,
+    );
+    run(&mut g, "quat_to_s_matrix", &q, |q| {
+        DiamondS::from_quaternion(*q).matrix()
+    });
+    run(&mut g, "quat_to_t_matrix", &q, |q| {
+        DiamondT::from_quaternion(*q).matrix()
+    });
     run(&mut g, "compose_quat", &pairs, |(a, b)| *a * *b);
     run(&mut g, "compose_matrix", &pairs, |(a, b)| {
         a.to_rotation() * b.to_rotation()
