@@ -187,6 +187,15 @@ macro_rules! glam_baseline {
             run(&mut g, "quat_to_euler", &q, |q| {
                 q.to_euler(glam::EulerRot::ZYX)
             });
+            run(&mut g, "matrix_to_axis_angle", &m, |m| {
+                <$quat>::from_mat3(m).to_axis_angle()
+            });
+            run(&mut g, "matrix_to_euler", &m, |m| {
+                <$quat>::from_mat3(m).to_euler(glam::EulerRot::ZYX)
+            });
+            run(&mut g, "euler_to_matrix", &eul, |(a, b, c)| {
+                <$mat>::from_euler(glam::EulerRot::ZYX, *a, *b, *c)
+            });
             run(&mut g, "rotvec_to_quat", &q, |q| {
                 <$quat>::from_scaled_axis(q.xyz())
             });
