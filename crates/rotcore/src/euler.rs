@@ -327,11 +327,12 @@ impl<T: Real> EulerAngles<T> {
         [(axes[0], a[0]), (axes[1], a[1]), (axes[2], a[2])]
     }
 
-    /// The product of the three primitive matrices.
+    /// The product of the three primitive rotations as a matrix (formed
+    /// through the quaternion product: fewer operations than two 3×3
+    /// products, same accuracy).
     #[must_use]
     pub fn to_rotation(&self) -> Rotation3<T> {
-        let [(a1, t1), (a2, t2), (a3, t3)] = self.applied();
-        a3.rotation(t3) * a2.rotation(t2) * a1.rotation(t1)
+        self.to_quaternion().to_rotation()
     }
 
     /// The product of the three primitive quaternions.
