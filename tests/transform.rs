@@ -3,7 +3,7 @@
 //! rotate, fractional coordinates are kept, failures leave nothing behind.
 
 use rotcore::{Matrix3, Quaternion, RigidTransform, Vec3};
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::process::Command;
 
 fn rot(args: &[&str]) -> (i32, String) {
@@ -19,6 +19,22 @@ fn rot(args: &[&str]) -> (i32, String) {
         out.status.code().unwrap_or(-1),
         String::from_utf8_lossy(&out.stderr).into_owned(),
     )
+}
+
+/// The arguments of `rot transform IN -o OUT EXTRA… ARGS…`.
+fn job(input: &Path, output: &Path, extra: &[&str]) -> Vec<String> {
+    let mut v = vec![
+        "transform".to_owned(),
+        input.display().to_string(),
+        "-o".to_owned(),
+        output.display().to_string(),
+    ];
+    v.extend(extra.iter().chain(&ARGS).map(|s| (*s).to_owned()));
+    v
+}
+
+fn strs(v: &[String]) -> Vec<&str> {
+    v.iter().map(String::as_str).collect()
 }
 
 fn tmpdir(name: &str) -> PathBuf {
@@ -161,29 +177,16 @@ fn pdb_coordinates_tensors_and_crystal_frame() {
     let d = tmpdir("pdb");
     let (inp, out) = (d.join("in.pdb"), d.join("out.pdb"));
     std::fs::write(&inp, PDB).unwrap();
-    let mut args = vec![
-        "transform",
-        inp.to_str().unwrap(),
-        "-o",
-        out.to_str().unwrap(),
-    ];
-    args.extend(ARGS);
-    let (code, err) = rot(&args);
+    let args = job(&inp, &out, &[]);
+    let (code, err) = rot(&strs(&args));
     assert_eq!(code, 0, "{err}");
     assert!(err.contains("6 atoms transformed on cpu"), "{err}");
     let output = std::fs::read_to_string(&out).unwrap();
     check_pdb(PDB, &output, &transform());
     // The inverse brings the coordinates back (to the 3-decimal rounding).
     let back = d.join("back.pdb");
-    let mut args = vec![
-        "transform",
-        out.to_str().unwrap(),
-        "-o",
-        back.to_str().unwrap(),
-        "--inverse",
-    ];
-    args.extend(ARGS);
-    assert_eq!(rot(&args).0, 0);
+    let args = job(&out, &back, &["--inverse"]);
+    assert_eq!(rot(&strs(&args)).0, 0);
     let back = std::fs::read_to_string(&back).unwrap();
     for (a, b) in PDB.lines().zip(back.lines()) {
         if a.starts_with("ATOM") || a.starts_with("HETATM") {
@@ -201,14 +204,8 @@ fn gzip_in_and_out() {
     let mut gz = flate2::write::GzEncoder::new(Vec::new(), flate2::Compression::default());
     gz.write_all(PDB.as_bytes()).unwrap();
     std::fs::write(&inp, gz.finish().unwrap()).unwrap();
-    let mut args = vec![
-        "transform",
-        inp.to_str().unwrap(),
-        "-o",
-        out.to_str().unwrap(),
-    ];
-    args.extend(ARGS);
-    let (code, err) = rot(&args);
+    let args = job(&inp, &out, &[]);
+    let (code, err) = rot(&strs(&args));
     assert_eq!(code, 0, "{err}");
     let mut text = String::new();
     flate2::read::GzDecoder::new(std::fs::File::open(&out).unwrap())
@@ -222,14 +219,8 @@ fn refuses_to_overwrite_input_and_leaves_nothing_after_a_failure() {
     let d = tmpdir("refuse");
     let inp = d.join("in.pdb");
     std::fs::write(&inp, PDB).unwrap();
-    let mut args = vec![
-        "transform",
-        inp.to_str().unwrap(),
-        "-o",
-        inp.to_str().unwrap(),
-    ];
-    args.extend(ARGS);
-    let (code, err) = rot(&args);
+    let args = job(&inp, &inp, &[]);
+    let (code, err) = rot(&strs(&args));
     assert_eq!(code, 2);
     assert!(err.contains("refusing to overwrite"), "{err}");
     assert_eq!(std::fs::read_to_string(&inp).unwrap(), PDB);
@@ -237,14 +228,8 @@ fn refuses_to_overwrite_input_and_leaves_nothing_after_a_failure() {
     let bad = PDB.replace("  11.639", "  11.6x9");
     let (binp, bout) = (d.join("bad.pdb"), d.join("bad-out.pdb"));
     std::fs::write(&binp, bad).unwrap();
-    let mut args = vec![
-        "transform",
-        binp.to_str().unwrap(),
-        "-o",
-        bout.to_str().unwrap(),
-    ];
-    args.extend(ARGS);
-    let (code, err) = rot(&args);
+    let args = job(&binp, &bout, &[]);
+    let (code, err) = rot(&strs(&args));
     assert_eq!(code, 2);
     assert!(err.contains("line 14"), "{err}");
     assert!(!bout.exists());
@@ -329,14 +314,8 @@ fn mmcif_coordinates_tensors_and_fractional_frame() {
     let d = tmpdir("cif");
     let (inp, out) = (d.join("in.cif"), d.join("out.cif"));
     std::fs::write(&inp, CIF).unwrap();
-    let mut args = vec![
-        "transform",
-        inp.to_str().unwrap(),
-        "-o",
-        out.to_str().unwrap(),
-    ];
-    args.extend(ARGS);
-    let (code, err) = rot(&args);
+    let args = job(&inp, &out, &[]);
+    let (code, err) = rot(&strs(&args));
     assert_eq!(code, 0, "{err}");
     assert!(err.contains("5 atoms"), "{err}");
     let output = std::fs::read_to_string(&out).unwrap();
@@ -415,14 +394,8 @@ fn xyz_frames() {
     let xyz = "3\nwater\nO 0.000 0.000 0.117\nH 0.000 0.757 -0.467\nH 0.000 -0.757 -0.467\n2\nsecond frame\nC 1.0000 2.0000 3.0000\nC -1.0000 -2.0000 -3.0000\n";
     let (inp, out) = (d.join("w.xyz"), d.join("o.xyz"));
     std::fs::write(&inp, xyz).unwrap();
-    let mut args = vec![
-        "transform",
-        inp.to_str().unwrap(),
-        "-o",
-        out.to_str().unwrap(),
-    ];
-    args.extend(ARGS);
-    let (code, err) = rot(&args);
+    let args = job(&inp, &out, &[]);
+    let (code, err) = rot(&strs(&args));
     assert_eq!(code, 0, "{err}");
     let output = std::fs::read_to_string(&out).unwrap();
     let t = transform();
