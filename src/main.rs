@@ -47,34 +47,7 @@ enum Command {
         orthonormalize: bool,
     },
     /// Rotate a PDB, mmCIF or XYZ file (optionally .gz); every other byte is kept.
-    Transform {
-        /// Input structure file.
-        input: PathBuf,
-        /// Output file (never the input).
-        #[arg(short, long)]
-        output: PathBuf,
-        /// The rotation as FORM:v1,v2,... (e.g. axis-angle:0,0,1,90 with --degrees).
-        #[arg(long)]
-        rotation: String,
-        /// Angles in degrees.
-        #[arg(long)]
-        degrees: bool,
-        /// Centre of rotation: `centroid` or `x,y,z` (default: the origin).
-        #[arg(long)]
-        about: Option<String>,
-        /// Translation x,y,z applied after the rotation.
-        #[arg(long)]
-        translate: Option<String>,
-        /// Apply the inverse transform (the passive reading).
-        #[arg(long)]
-        inverse: bool,
-        /// auto, gpu or cpu.
-        #[arg(long, default_value = "auto")]
-        device: rotgpu::Device,
-        /// pdb, cif or xyz (default: from the file name).
-        #[arg(long)]
-        format: Option<structure::Format>,
-    },
+    Transform(TransformArgs),
     /// Goniometer angles reaching target rotations read from standard input.
     ///
     /// Prints every solution, one per line (a blank line between targets):
@@ -124,15 +97,33 @@ fn parse_vec3(s: &str, what: &str) -> Result<Vec3<f64>, String> {
 }
 
 /// The options of `rot transform`.
+#[derive(clap::Args)]
 struct TransformArgs {
+    /// Input structure file.
     input: PathBuf,
+    /// Output file (never the input).
+    #[arg(short, long)]
     output: PathBuf,
+    /// The rotation as FORM:v1,v2,... (e.g. axis-angle:0,0,1,90 with --degrees).
+    #[arg(long)]
     rotation: String,
+    /// Angles in degrees.
+    #[arg(long)]
     degrees: bool,
+    /// Centre of rotation: `centroid` or `x,y,z` (default: the origin).
+    #[arg(long)]
     about: Option<String>,
+    /// Translation x,y,z applied after the rotation.
+    #[arg(long)]
     translate: Option<String>,
+    /// Apply the inverse transform (the passive reading).
+    #[arg(long)]
     inverse: bool,
+    /// auto, gpu or cpu.
+    #[arg(long, default_value = "auto")]
     device: rotgpu::Device,
+    /// pdb, cif or xyz (default: from the file name).
+    #[arg(long)]
     format: Option<structure::Format>,
 }
 
@@ -204,36 +195,13 @@ fn main() -> ExitCode {
             let mut err = std::io::stderr().lock();
             status(convert::run(from, to, opt, stdin, &mut out, &mut err))
         }
-        Command::Transform {
-            input,
-            output,
-            rotation,
-            degrees,
-            about,
-            translate,
-            inverse,
-            device,
-            format,
-        } => {
-            let args = TransformArgs {
-                input,
-                output,
-                rotation,
-                degrees,
-                about,
-                translate,
-                inverse,
-                device,
-                format,
-            };
-            match run_transform(args) {
-                Ok(()) => ExitCode::SUCCESS,
-                Err(e) => {
-                    eprintln!("error: {e}");
-                    ExitCode::from(2)
-                }
+        Command::Transform(args) => match run_transform(args) {
+            Ok(()) => ExitCode::SUCCESS,
+            Err(e) => {
+                eprintln!("error: {e}");
+                ExitCode::from(2)
             }
-        }
+        },
         Command::Factorize {
             from,
             geometry,
