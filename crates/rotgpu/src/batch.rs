@@ -30,9 +30,37 @@ pub(crate) struct Slot {
 #[derive(Default)]
 pub(crate) struct Slots {
     slots: [Option<Slot>; 2],
+    /// The transforms of the current call (grown, never shrunk).
+    transforms: Option<wgpu::Buffer>,
 }
 
 impl Slots {
+    /// A storage buffer holding `data`, reusing the previous one when it is
+    /// large enough (every earlier call has finished with it: `run` drains
+    /// its chunks before returning, and the queue orders the write).
+    fn transforms(
+        &mut self,
+        device: &wgpu::Device,
+        queue: &wgpu::Queue,
+        data: &[u8],
+    ) -> &wgpu::Buffer {
+        let need = (data.len() as u64).max(64);
+        if self.transforms.as_ref().is_none_or(|b| b.size() < need) {
+            self.transforms = Some(device.create_buffer(&wgpu::BufferDescriptor {
+                label: Some("transforms"),
+                size: need.next_power_of_two(),
+                usage: wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_DST,
+                mapped_at_creation: false,
+            }));
+        }
+        let buffer = self
+            .transforms
+            .as_ref()
+            .expect("transforms buffer was just ensured");
+        queue.write_buffer(buffer, 0, data);
+        buffer
+    }
+
     fn ensure(&mut self, device: &wgpu::Device, s: usize, cap: usize, mapped: bool) -> &Slot {
         let fits = self.slots[s]
             .as_ref()
@@ -237,17 +265,13 @@ impl GpuContext {
         if transforms.is_empty() {
             return Ok(());
         }
-        let tbuf = self
-            .device
-            .create_buffer_init(&wgpu::util::BufferInitDescriptor {
-                label: Some("transforms"),
-                contents: bytemuck::cast_slice(transforms),
-                usage: wgpu::BufferUsages::STORAGE,
-            });
         let mut slots = self
             .slots
             .lock()
             .map_err(|_| GpuError::Device("buffer pool lock poisoned".into()))?;
+        let tbuf = slots
+            .transforms(&self.device, &self.queue, bytemuck::cast_slice(transforms))
+            .clone();
         let mut pending: [Option<Pending<'a>>; 2] = [None, None];
         let mut result = Ok(());
         for (k, job) in jobs.enumerate() {
