@@ -46,12 +46,12 @@ impl Slots {
     ) -> &wgpu::Buffer {
         let need = (data.len() as u64).max(64);
         if self.transforms.as_ref().is_none_or(|b| b.size() < need) {
-            self.transforms = Some(device.create_buffer(&wgpu::BufferDescriptor {
-                label: Some("transforms"),
-                size: need.next_power_of_two(),
-                usage: wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_DST,
-                mapped_at_creation: false,
-            }));
+            self.transforms = Some(crate::context::buffer(
+                device,
+                "transforms",
+                need.next_power_of_two(),
+                wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_DST,
+            ));
         }
         let buffer = self
             .transforms
@@ -75,14 +75,8 @@ impl Slots {
 impl Slot {
     fn new(device: &wgpu::Device, cap: usize, mapped: bool) -> Self {
         let bytes = cap as u64 * POINT_BYTES;
-        let buf = |label: &str, size: u64, usage: wgpu::BufferUsages| {
-            device.create_buffer(&wgpu::BufferDescriptor {
-                label: Some(label),
-                size,
-                usage,
-                mapped_at_creation: false,
-            })
-        };
+        let buf =
+            |label: &str, size: u64, usage| crate::context::buffer(device, label, size, usage);
         use wgpu::BufferUsages as U;
         let (input_use, output_use, staging_bytes) = if mapped {
             (U::STORAGE | U::MAP_WRITE, U::STORAGE | U::MAP_READ, 4)
@@ -338,17 +332,12 @@ impl GpuContext {
         let params = [n as u32, job.transform_index, grouped, gx * WORKGROUP_SIZE];
         self.queue
             .write_buffer(&slot.params, 0, bytemuck::cast_slice(&params));
-        let bind = self.device.create_bind_group(&wgpu::BindGroupDescriptor {
-            label: Some("transform"),
-            layout: &self.layout,
-            entries: &[
-                entry(0, &slot.params),
-                entry(1, tbuf),
-                entry(2, &slot.input),
-                entry(3, &slot.output),
-                entry(4, &slot.groups),
-            ],
-        });
+        let bind = crate::context::bind_buffers(
+            &self.device,
+            &self.layout,
+            "transform",
+            &[&slot.params, tbuf, &slot.input, &slot.output, &slot.groups],
+        );
         let mut enc = self.encode_dispatch(self.pipeline(kernel), &bind, gx, gy);
         let readback = if slot.mapped {
             &slot.output
@@ -554,13 +543,6 @@ pub(crate) fn check_groups(groups: &[u32], k: usize) -> Result<(), GpuError> {
     }
 }
 
-fn entry(binding: u32, buffer: &wgpu::Buffer) -> wgpu::BindGroupEntry<'_> {
-    wgpu::BindGroupEntry {
-        binding,
-        resource: buffer.as_entire_binding(),
-    }
-}
-
 /// Points kept on the device for repeated dispatches (trajectory frames,
 /// kernel-only timing): one chunk at most.
 pub struct Resident {
@@ -635,27 +617,16 @@ impl GpuContext {
         src.resize(padded, [0.0; 3]);
         let input = init("input", bytemuck::cast_slice(&src), U::STORAGE);
         let groups = init("groups", &[0u8; 4], U::STORAGE);
-        let mk = |label, usage| {
-            self.device.create_buffer(&wgpu::BufferDescriptor {
-                label: Some(label),
-                size: bytes,
-                usage,
-                mapped_at_creation: false,
-            })
-        };
-        let output = mk("output", U::STORAGE | U::COPY_SRC);
-        let staging = mk("staging", U::MAP_READ | U::COPY_DST);
-        let bind = self.device.create_bind_group(&wgpu::BindGroupDescriptor {
-            label: Some("resident"),
-            layout: &self.layout,
-            entries: &[
-                entry(0, &params),
-                entry(1, &transforms),
-                entry(2, &input),
-                entry(3, &output),
-                entry(4, &groups),
-            ],
-        });
+        let output =
+            crate::context::buffer(&self.device, "output", bytes, U::STORAGE | U::COPY_SRC);
+        let staging =
+            crate::context::buffer(&self.device, "staging", bytes, U::MAP_READ | U::COPY_DST);
+        let bind = crate::context::bind_buffers(
+            &self.device,
+            &self.layout,
+            "resident",
+            &[&params, &transforms, &input, &output, &groups],
+        );
         Ok(Resident {
             n,
             gx,

@@ -259,16 +259,58 @@ impl GpuContext {
     }
 }
 
-/// Largest whole-workgroup chunk whose packed points fit one storage binding
-/// and one buffer.
+/// Largest whole-workgroup chunk whose packed f32 points fit one storage
+/// binding and one buffer.
 #[must_use]
 pub fn max_chunk_points(limits: &wgpu::Limits) -> usize {
+    chunk_limit(limits, POINT_BYTES)
+}
+
+/// Largest whole-workgroup count of `point_bytes`-byte points that fits one
+/// storage binding and one buffer.
+pub(crate) fn chunk_limit(limits: &wgpu::Limits, point_bytes: u64) -> usize {
     let bytes = limits
         .max_storage_buffer_binding_size
         .min(limits.max_buffer_size);
-    let points = bytes / POINT_BYTES;
+    let points = bytes / point_bytes;
     let wg = u64::from(WORKGROUP_SIZE);
     usize::try_from((points / wg).max(1) * wg).unwrap_or(usize::MAX)
+}
+
+/// An uninitialised buffer of `size` bytes.
+pub(crate) fn buffer(
+    device: &wgpu::Device,
+    label: &str,
+    size: u64,
+    usage: wgpu::BufferUsages,
+) -> wgpu::Buffer {
+    device.create_buffer(&wgpu::BufferDescriptor {
+        label: Some(label),
+        size,
+        usage,
+        mapped_at_creation: false,
+    })
+}
+
+/// A bind group binding `buffers[i]`, whole, at binding `i`.
+pub(crate) fn bind_buffers(
+    device: &wgpu::Device,
+    layout: &wgpu::BindGroupLayout,
+    label: &str,
+    buffers: &[&wgpu::Buffer],
+) -> wgpu::BindGroup {
+    let entries: Vec<wgpu::BindGroupEntry<'_>> = (0u32..)
+        .zip(buffers)
+        .map(|(binding, b)| wgpu::BindGroupEntry {
+            binding,
+            resource: b.as_entire_binding(),
+        })
+        .collect();
+    device.create_bind_group(&wgpu::BindGroupDescriptor {
+        label: Some(label),
+        layout,
+        entries: &entries,
+    })
 }
 
 /// A bind-group layout whose binding `i` is a buffer of type `bindings[i]`,

@@ -77,60 +77,28 @@ impl GpuContext {
                 contents: bytemuck::cast_slice(&rows),
                 usage: wgpu::BufferUsages::STORAGE,
             });
-        let limits = self.limits();
         let wg = WORKGROUP_SIZE as usize;
-        let max_points = usize::try_from(
-            limits
-                .max_storage_buffer_binding_size
-                .min(limits.max_buffer_size)
-                / POINT64_BYTES,
-        )
-        .unwrap_or(usize::MAX);
-        let chunk = (max_points / wg).max(1) * wg;
-        let chunk = chunk
+        let chunk = crate::context::chunk_limit(self.limits(), POINT64_BYTES)
             .min(self.chunk_points)
             .min(input.len().next_multiple_of(wg));
         let bytes = chunk as u64 * POINT64_BYTES;
+        use crate::context::buffer;
         use wgpu::BufferUsages as U;
-        let mk = |label, usage| {
-            self.device.create_buffer(&wgpu::BufferDescriptor {
-                label: Some(label),
-                size: bytes,
-                usage,
-                mapped_at_creation: false,
-            })
-        };
-        let inb = mk("input f64", U::STORAGE | U::COPY_DST);
-        let outb = mk("output f64", U::STORAGE | U::COPY_SRC);
-        let staging = mk("staging f64", U::MAP_READ | U::COPY_DST);
-        let params = self.device.create_buffer(&wgpu::BufferDescriptor {
-            label: Some("params f64"),
-            size: 16,
-            usage: U::UNIFORM | U::COPY_DST,
-            mapped_at_creation: false,
-        });
-        let bind = self.device.create_bind_group(&wgpu::BindGroupDescriptor {
-            label: Some("transform f64"),
-            layout: &f64p.layout,
-            entries: &[
-                wgpu::BindGroupEntry {
-                    binding: 0,
-                    resource: params.as_entire_binding(),
-                },
-                wgpu::BindGroupEntry {
-                    binding: 1,
-                    resource: tbuf.as_entire_binding(),
-                },
-                wgpu::BindGroupEntry {
-                    binding: 2,
-                    resource: inb.as_entire_binding(),
-                },
-                wgpu::BindGroupEntry {
-                    binding: 3,
-                    resource: outb.as_entire_binding(),
-                },
-            ],
-        });
+        let inb = buffer(&self.device, "input f64", bytes, U::STORAGE | U::COPY_DST);
+        let outb = buffer(&self.device, "output f64", bytes, U::STORAGE | U::COPY_SRC);
+        let staging = buffer(
+            &self.device,
+            "staging f64",
+            bytes,
+            U::MAP_READ | U::COPY_DST,
+        );
+        let params = buffer(&self.device, "params f64", 16, U::UNIFORM | U::COPY_DST);
+        let bind = crate::context::bind_buffers(
+            &self.device,
+            &f64p.layout,
+            "transform f64",
+            &[&params, &tbuf, &inb, &outb],
+        );
         for (src, dst) in input.chunks(chunk).zip(output.chunks_mut(chunk)) {
             let n = src.len();
             let (gx, gy) = crate::batch::dispatch_size(
