@@ -31,6 +31,38 @@ fn one(r: &Rows, p: [f32; 3]) -> [f32; 3] {
     ]
 }
 
+/// The loop shared by the vector kernels: a scalar head (only when
+/// streaming: until the output is `align`-byte aligned; 12-byte points
+/// reach every residue of 4 within `align / 4` points), whole blocks of
+/// `B` points through `step`, then a scalar tail.
+#[cfg(target_arch = "x86_64")]
+#[inline(always)]
+fn drive<const B: usize>(
+    r: &Rows,
+    input: &[[f32; 3]],
+    out: &mut [[f32; 3]],
+    stream: bool,
+    align: usize,
+    mut step: impl FnMut(&[[f32; 3]; B], &mut [[f32; 3]; B]),
+) {
+    let n = input.len().min(out.len());
+    let mut start = 0;
+    if stream {
+        while start < n && !(out[start..].as_ptr() as usize).is_multiple_of(align) {
+            out[start] = one(r, input[start]);
+            start += 1;
+        }
+    }
+    let (src, src_tail) = input[start..n].as_chunks::<B>();
+    let (dst, dst_tail) = out[start..n].as_chunks_mut::<B>();
+    for (p, o) in src.iter().zip(dst) {
+        step(p, o);
+    }
+    for (o, p) in dst_tail.iter_mut().zip(src_tail) {
+        *o = one(r, *p);
+    }
+}
+
 /// Portable loop with ordinary stores.
 pub fn apply_portable(r: Rows, input: &[[f32; 3]], out: &mut [[f32; 3]]) {
     for (o, p) in out.iter_mut().zip(input) {
@@ -61,7 +93,7 @@ pub fn apply(r: Rows, input: &[[f32; 3]], out: &mut [[f32; 3]], stream: bool) {
 
 #[cfg(target_arch = "x86_64")]
 mod sse {
-    use super::{one, Rows};
+    use super::{drive, Rows};
     use core::arch::x86_64::{
         __m128, _mm_add_ps, _mm_loadu_ps, _mm_mul_ps, _mm_set_ps, _mm_sfence, _mm_shuffle_ps,
         _mm_storeu_ps, _mm_stream_ps,
@@ -128,24 +160,10 @@ mod sse {
 
     #[target_feature(enable = "sse")]
     pub(super) fn apply(r: Rows, input: &[[f32; 3]], out: &mut [[f32; 3]], stream: bool) {
-        let n = input.len().min(out.len());
         let k = Coeffs::new(&r);
-        // Streaming stores need 16-byte alignment: ordinary stores until the
-        // output is aligned (12-byte points reach every residue of 4 within
-        // four points).
-        let mut start = 0;
-        if stream {
-            while start < n && !(out[start..].as_ptr() as usize).is_multiple_of(16) {
-                out[start] = one(&r, input[start]);
-                start += 1;
-            }
-        }
-        let body = (n - start) / 4 * 4;
-        let src = &input[start..start + body];
-        let dst = &mut out[start..start + body];
-        for (p, o) in src.chunks_exact(4).zip(dst.chunks_exact_mut(4)) {
-            let s = bytemuck::cast_slice::<[f32; 3], f32>(p).as_ptr();
-            let d = bytemuck::cast_slice_mut::<[f32; 3], f32>(o).as_mut_ptr();
+        drive::<4>(&r, input, out, stream, 16, |p, o| {
+            let s = bytemuck::cast_ref::<[[f32; 3]; 4], [f32; 12]>(p).as_ptr();
+            let d = bytemuck::cast_mut::<[[f32; 3]; 4], [f32; 12]>(o).as_mut_ptr();
             // SAFETY: `p` is four points = 12 readable f32s at `s`, so the
             // unaligned 16-byte loads at offsets 0, 4 and 8 stay inside it.
             let (a, b, c) = unsafe {
@@ -157,10 +175,10 @@ mod sse {
             };
             let [oa, ob, oc] = k.quad(a, b, c);
             if stream {
-                // SAFETY: `o` is 12 writable f32s at `d`; the head loop
-                // aligned `out[start..]` to 16 bytes and each chunk advances
-                // 48 bytes, so `d`, `d + 4`, `d + 8` are 16-byte aligned and
-                // the three stores cover exactly `o`.
+                // SAFETY: `o` is 12 writable f32s at `d`; `drive` aligned the
+                // output to 16 bytes and each block advances 48 bytes, so
+                // `d`, `d + 4`, `d + 8` are aligned and the three stores
+                // cover exactly `o`.
                 unsafe {
                     _mm_stream_ps(d, oa);
                     _mm_stream_ps(d.add(4), ob);
@@ -174,14 +192,11 @@ mod sse {
                     _mm_storeu_ps(d.add(8), oc);
                 }
             }
-        }
+        });
         if stream {
             // The fence orders this thread's streaming stores before its later
             // stores (and before the rayon join that hands the output over).
             _mm_sfence();
-        }
-        for j in start + body..n {
-            out[j] = one(&r, input[j]);
         }
     }
 }
@@ -193,7 +208,7 @@ mod sse {
 /// all) and immediate blends (6), then three fused multiply-adds per vector.
 #[cfg(target_arch = "x86_64")]
 mod avx2 {
-    use super::{one, Rows};
+    use super::{drive, Rows};
     use core::arch::x86_64::{
         __m256, __m256i, _mm256_blend_ps, _mm256_fmadd_ps, _mm256_loadu_ps,
         _mm256_permutevar8x32_ps, _mm256_setr_epi32, _mm256_setr_ps, _mm256_storeu_ps,
@@ -271,24 +286,10 @@ mod avx2 {
 
     #[target_feature(enable = "avx2,fma")]
     pub(super) fn apply(r: Rows, input: &[[f32; 3]], out: &mut [[f32; 3]], stream: bool) {
-        let n = input.len().min(out.len());
         let k = Coeffs::new(&r);
-        // Streaming stores need 32-byte alignment: ordinary stores until the
-        // output is aligned (12-byte points reach every residue of 4 mod 32
-        // within eight points).
-        let mut start = 0;
-        if stream {
-            while start < n && !(out[start..].as_ptr() as usize).is_multiple_of(32) {
-                out[start] = one(&r, input[start]);
-                start += 1;
-            }
-        }
-        let body = (n - start) / 8 * 8;
-        let src = &input[start..start + body];
-        let dst = &mut out[start..start + body];
-        for (p, o) in src.chunks_exact(8).zip(dst.chunks_exact_mut(8)) {
-            let s = bytemuck::cast_slice::<[f32; 3], f32>(p).as_ptr();
-            let d = bytemuck::cast_slice_mut::<[f32; 3], f32>(o).as_mut_ptr();
+        drive::<8>(&r, input, out, stream, 32, |p, o| {
+            let s = bytemuck::cast_ref::<[[f32; 3]; 8], [f32; 24]>(p).as_ptr();
+            let d = bytemuck::cast_mut::<[[f32; 3]; 8], [f32; 24]>(o).as_mut_ptr();
             // SAFETY: `p` is eight points = 24 readable f32s at `s`; the
             // unaligned 32-byte loads at offsets 0, 8, 16 stay inside it.
             let (a, b, c) = unsafe {
@@ -300,10 +301,10 @@ mod avx2 {
             };
             let [oa, ob, oc] = k.oct(a, b, c);
             if stream {
-                // SAFETY: `o` is 24 writable f32s at `d`; the head loop
-                // aligned `out[start..]` to 32 bytes and each step advances
-                // 96 bytes, so `d`, `d + 8`, `d + 16` are 32-byte aligned and
-                // the three stores cover exactly `o`.
+                // SAFETY: `o` is 24 writable f32s at `d`; `drive` aligned the
+                // output to 32 bytes and each block advances 96 bytes, so
+                // `d`, `d + 8`, `d + 16` are aligned and the three stores
+                // cover exactly `o`.
                 unsafe {
                     _mm256_stream_ps(d, oa);
                     _mm256_stream_ps(d.add(8), ob);
@@ -317,13 +318,10 @@ mod avx2 {
                     _mm256_storeu_ps(d.add(16), oc);
                 }
             }
-        }
+        });
         if stream {
             // Orders the streaming stores before later stores (and the join).
             _mm_sfence();
-        }
-        for j in start + body..n {
-            out[j] = one(&r, input[j]);
         }
     }
 }
