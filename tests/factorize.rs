@@ -32,22 +32,22 @@ fn euler_geometry_gives_both_settings() {
     assert!(lines.iter().any(|v| (v[1] + 45.0).abs() < 1e-9), "{out}");
 }
 
+/// Kappa geometry at α = 50°, diffractometer targets in degrees.
+const KAPPA50: [&str; 8] = [
+    "factorize",
+    "--from",
+    "diffractometer",
+    "--geometry",
+    "kappa",
+    "--alpha",
+    "50",
+    "--degrees",
+];
+
 #[test]
 fn kappa_geometry_and_reach() {
     // χ = 90° is reachable at α = 50°: two kappa settings, κ = ±134.76°.
-    let (code, out, err) = rot(
-        &[
-            "factorize",
-            "--from",
-            "diffractometer",
-            "--geometry",
-            "kappa",
-            "--alpha",
-            "50",
-            "--degrees",
-        ],
-        "0 90 0\n",
-    );
+    let (code, out, err) = rot(&KAPPA50, "0 90 0\n");
     assert_eq!(code, 0, "{err}");
     let lines: Vec<Vec<f64>> = out.lines().map(nums).collect();
     assert_eq!(lines.len(), 2);
@@ -62,19 +62,7 @@ fn kappa_geometry_and_reach() {
         assert!(r.matrix().max_abs_diff(want.matrix()) < 1e-12, "{v:?}");
     }
     // χ = 120° is not (|χ| ≤ 2α = 100°): exit 1 with the reason.
-    let (code, out, err) = rot(
-        &[
-            "factorize",
-            "--from",
-            "diffractometer",
-            "--geometry",
-            "kappa",
-            "--alpha",
-            "50",
-            "--degrees",
-        ],
-        "0 120 0\n",
-    );
+    let (code, out, err) = rot(&KAPPA50, "0 120 0\n");
     assert_eq!(code, 1);
     assert!(out.is_empty());
     assert!(err.contains("exceeds twice the kappa tilt"), "{err}");
