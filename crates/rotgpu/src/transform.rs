@@ -37,13 +37,6 @@ impl GpuTransform {
     pub fn from_rotation(q: &Quaternion<f64>) -> Self {
         Self::from_rigid(&RigidTransform::from_rotation(*q))
     }
-    /// Applies the matrix form to one point in f32 (what the matrix kernel does).
-    #[must_use]
-    #[inline]
-    pub fn apply(&self, p: [f32; 3]) -> [f32; 3] {
-        let r = &self.rows;
-        core::array::from_fn(|i| r[i][0] * p[0] + r[i][1] * p[1] + r[i][2] * p[2] + r[i][3])
-    }
 }
 
 /// The f64 reference of one point: `R p + t` in f64 from the f32 input.
