@@ -54,6 +54,7 @@ extern crate std;
 pub mod axis_angle;
 pub mod diamond;
 pub mod diffractometer;
+pub mod distance;
 pub mod error;
 pub mod euler;
 pub mod form;
@@ -61,13 +62,17 @@ pub mod gibbs;
 #[cfg(feature = "glam")]
 pub mod glam_interop;
 pub mod goniometer;
+pub mod interpolate;
 pub mod matrix3;
 pub mod matrix4;
+pub mod mean;
 pub mod mrp;
 pub mod nearest;
 pub mod orthogonal;
+pub mod power;
 pub mod pqr;
 pub mod quaternion;
+pub mod random;
 pub mod real;
 pub mod rigid;
 pub mod rotation;
@@ -78,6 +83,7 @@ pub mod vector;
 pub use axis_angle::AxisAngle;
 pub use diamond::{t_chain, DiamondS, DiamondT};
 pub use diffractometer::{Diffractometer, DiffractometerFactorization};
+pub use distance::{chordal_distance, geodesic_distance, quaternion_distance, RotationMetric};
 pub use error::RotationError;
 pub use euler::{
     Axis, EulerAngleSpec, EulerAngles, EulerFactorization, EulerSequence, Frame, GimbalLock,
@@ -86,12 +92,17 @@ pub use euler::{
 pub use form::RotationForm;
 pub use gibbs::{GibbsComposition, GibbsVector};
 pub use goniometer::{AxisSolution, Kappa, ThreeAxes, TwoAxes};
+pub use interpolate::{InterpolationError, Slerp};
 pub use matrix3::Matrix3;
 pub use matrix4::Matrix4;
+pub use mean::{chordal_mean, geodesic_mean, ChordalMean, Mean, MeanError};
 pub use mrp::Mrp;
 pub use orthogonal::{Handedness, Orthogonal3};
 pub use pqr::{Pqr, Sign};
 pub use quaternion::Quaternion;
+#[cfg(feature = "rand")]
+pub use random::RandSource;
+pub use random::{random_rotations, UniformSource};
 pub use real::Real;
 pub use rigid::RigidTransform;
 pub use rotation::Rotation3;

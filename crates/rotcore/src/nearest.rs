@@ -43,7 +43,7 @@ pub fn nearest_rotation_quaternion<T: Real>(m: &Matrix3<T>) -> Quaternion<T> {
 /// Diagonalises the symmetric matrix `a` in place (eigenvalues on the
 /// diagonal), accumulating the eigenvectors as the columns of `v`.
 #[allow(clippy::needless_range_loop)]
-fn jacobi_eigen4<T: Real>(a: &mut [[T; 4]; 4], v: &mut [[T; 4]; 4]) {
+pub(crate) fn jacobi_eigen4<T: Real>(a: &mut [[T; 4]; 4], v: &mut [[T; 4]; 4]) {
     for _sweep in 0..50 {
         let mut off = T::ZERO;
         let mut scale = T::ZERO;

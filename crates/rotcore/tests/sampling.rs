@@ -1,0 +1,523 @@
+//! Random rotations, distances, powers, slerp and means, in f32 and f64.
+//!
+//! Tolerances (written as multiples of the machine epsilon ε of the type
+//! under test): angles and distances 64 ε (they pass through a product of
+//! two quaternions and an `atan2`); powers, slerp and means 256 ε (a
+//! logarithm, an exponential and up to three products). The statistical
+//! tests use 10⁵ samples from a fixed-seed generator and the
+//! Kolmogorov–Smirnov critical value at α = 10⁻³, 1.95/√n.
+
+mod common;
+use common::*;
+use proptest::prelude::*;
+use rotcore::*;
+use std::f64::consts::PI;
+
+/// SplitMix64 (Steele, Lea & Flood 2014): a fixed, documented generator.
+struct SplitMix(u64);
+impl SplitMix {
+    fn next_f64(&mut self) -> f64 {
+        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
+        let mut z = self.0;
+        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+        z ^= z >> 31;
+        (z >> 11) as f64 / (1u64 << 53) as f64
+    }
+}
+
+/// Kolmogorov–Smirnov statistic of `x` against the continuous CDF `cdf`.
+fn ks(mut x: Vec<f64>, cdf: impl Fn(f64) -> f64) -> f64 {
+    x.sort_by(|a, b| a.partial_cmp(b).unwrap());
+    let n = x.len() as f64;
+    x.iter()
+        .enumerate()
+        .map(|(i, &v)| {
+            let f = cdf(v);
+            (f - i as f64 / n).abs().max(((i + 1) as f64 / n - f).abs())
+        })
+        .fold(0.0, f64::max)
+}
+
+const N: usize = 100_000;
+
+fn ks_critical() -> f64 {
+    1.95 / (N as f64).sqrt()
+}
+
+/// CDF of the rotation angle of a uniform rotation: density (1 − cos θ)/π.
+fn angle_cdf(t: f64) -> f64 {
+    (t - t.sin()) / PI
+}
+
+fn uniformity<T: Real>() {
+    let mut g = SplitMix(0x5EED);
+    let mut src = || T::from_f64(g.next_f64());
+    let qs: Vec<Quaternion<T>> = (0..N).map(|_| Quaternion::random(&mut src)).collect();
+    let angles: Vec<f64> = qs.iter().map(|q| q.magnitude().to_f64()).collect();
+    let d = ks(angles, angle_cdf);
+    assert!(d < ks_critical(), "{}: angle KS {d}", T::NAME);
+    // Axis uniform on S²: z uniform on [−1, 1], azimuth uniform on (−π, π].
+    let axes: Vec<Vec3<f64>> = qs
+        .iter()
+        .map(|q| q.vector().cast::<f64>().try_normalize().unwrap())
+        .collect();
+    let d = ks(axes.iter().map(|a| a.z).collect(), |z| (z + 1.0) / 2.0);
+    assert!(d < ks_critical(), "{}: axis z KS {d}", T::NAME);
+    let d = ks(axes.iter().map(|a| a.y.atan2(a.x)).collect(), |p| {
+        (p + PI) / (2.0 * PI)
+    });
+    assert!(d < ks_critical(), "{}: axis azimuth KS {d}", T::NAME);
+    // A rotated fixed vector is uniform on S² too.
+    let d = ks(
+        qs.iter()
+            .map(|q| q.rotate(Vec3::X).cast::<f64>().y)
+            .collect(),
+        |z| (z + 1.0) / 2.0,
+    );
+    assert!(d < ks_critical(), "{}: image of X KS {d}", T::NAME);
+}
+
+#[test]
+fn random_rotations_are_uniform_ks() {
+    uniformity::<f32>();
+    uniformity::<f64>();
+}
+
+#[test]
+fn uniform_euler_angles_are_not_uniform_rotations() {
+    // The check above has the power to see the classic bias.
+    let mut g = SplitMix(7);
+    let spec = EulerAngleSpec::new(EulerSequence::ZYZ, Frame::Extrinsic);
+    let angles: Vec<f64> = (0..N)
+        .map(|_| {
+            let a = [g.next_f64(), g.next_f64(), g.next_f64()].map(|u| (u * 2.0 - 1.0) * PI);
+            let e = EulerAngles::try_new(spec, [a[0], a[1] / 2.0 + PI / 2.0, a[2]]).unwrap();
+            e.magnitude()
+        })
+        .collect();
+    let d = ks(angles, angle_cdf);
+    assert!(
+        d > 10.0 * ks_critical(),
+        "Euler sampling KS {d} should be large"
+    );
+}
+
+#[test]
+fn random_from_a_sloppy_source_is_unit() {
+    let mut k = -3.7_f64;
+    let mut src = || {
+        k += 1.3;
+        k
+    };
+    for _ in 0..20 {
+        let q = Quaternion::random(&mut src);
+        let n: f64 = q.to_array().iter().map(|x| x * x).sum();
+        assert!((n - 1.0).abs() < 1e-15);
+    }
+    let q = Quaternion::from_uniforms(f64::NAN, f64::INFINITY, 1.0);
+    assert!(q.to_array().iter().all(|x| x.is_finite()));
+}
+
+fn metric<T: Real>(
+    a: [f64; 4],
+    b: [f64; 4],
+    c: [f64; 4],
+    g: [f64; 4],
+) -> Result<(), TestCaseError> {
+    let (a, b, c, g) = (quat::<T>(a), quat::<T>(b), quat::<T>(c), quat::<T>(g));
+    let tol = eps::<T>(64.0);
+    let dab = a.angle_between(&b).to_f64();
+    prop_assert_eq!(dab, b.angle_between(&a).to_f64());
+    prop_assert!(a.angle_between(&a).to_f64() <= tol);
+    prop_assert!((0.0..=PI).contains(&dab));
+    let (dbc, dac) = (b.angle_between(&c).to_f64(), a.angle_between(&c).to_f64());
+    prop_assert!(dac <= dab + dbc + tol, "triangle {dac} > {dab} + {dbc}");
+    // Invariance under left and right multiplication.
+    let l = (g * a).angle_between(&(g * b)).to_f64();
+    let r = (a * g).angle_between(&(b * g)).to_f64();
+    prop_assert!(
+        (l - dab).abs() <= tol && (r - dab).abs() <= tol,
+        "{l} {r} {dab}"
+    );
+    // Against the f64 reference: angle of b a⁻¹ from its matrix trace.
+    let (a64, b64) = (a.cast::<f64>(), b.cast::<f64>());
+    let rel = (b64 * a64.inverse()).to_rotation();
+    let reference = 2.0 * (rel.to_quaternion().vector().norm()).atan2(rel.to_quaternion().rho());
+    prop_assert!((dab - reference).abs() <= tol, "{dab} vs {reference}");
+    // Chordal distances agree with the matrices and with the angle.
+    let fro = {
+        let (ma, mb) = (a64.to_matrix(), b64.to_matrix());
+        let mut s = 0.0;
+        for i in 0..3 {
+            for j in 0..3 {
+                s += (ma.m[i][j] - mb.m[i][j]).powi(2);
+            }
+        }
+        s.sqrt()
+    };
+    prop_assert!((a.chordal_distance_to(&b).to_f64() - fro).abs() <= tol * 4.0);
+    prop_assert!(
+        (quaternion_distance(&a, &b).to_f64() - 2.0 * (reference / 4.0).sin()).abs() <= tol
+    );
+    prop_assert!(a.approx_eq_angle(&b, T::from_f64(dab + tol)));
+    prop_assert!(dab <= tol || !a.approx_eq_angle(&b, T::from_f64(dab * 0.5)));
+    // The same rotation in another form compares equal.
+    let aa: AxisAngle<T> = a.convert().unwrap();
+    prop_assert!(aa.approx_eq_angle(&a, T::from_f64(tol)));
+    prop_assert!((aa.magnitude().to_f64() - a.magnitude().to_f64()).abs() <= tol);
+    Ok(())
+}
+
+/// Small angles: the distance keeps its relative accuracy (an acos would not).
+fn tiny_and_half_turn<T: Real>(axis: [f64; 3], k: usize) -> Result<(), TestCaseError> {
+    let Some(n) = Vec3::from_array(axis).try_normalize() else {
+        return Ok(());
+    };
+    let n = n.cast::<T>();
+    let theta = [1e-3, 1e-5, 3e-4, 1.0][k];
+    let a = Quaternion::exp(n * T::from_f64(0.7));
+    let b = a * Quaternion::exp(n * T::from_f64(theta));
+    let d = a.angle_between(&b).to_f64();
+    let actual = b.cast::<f64>().angle_between(&a.cast::<f64>());
+    prop_assert!(
+        (d - actual).abs() <= 8.0 * T::EPSILON.to_f64() * (1.0 + actual),
+        "{d} vs {actual}"
+    );
+    // Near a half-turn apart.
+    let c = a * Quaternion::exp(n * T::from_f64(PI - theta));
+    let d = a.angle_between(&c).to_f64();
+    let actual = c.cast::<f64>().angle_between(&a.cast::<f64>());
+    prop_assert!((d - actual).abs() <= eps::<T>(16.0), "{d} vs {actual}");
+    prop_assert!(d <= PI);
+    Ok(())
+}
+
+fn powers<T: Real>(q: [f64; 4], a: f64, b: f64, n: i32) -> Result<(), TestCaseError> {
+    let q = quat::<T>(q);
+    let tol = eps::<T>(256.0);
+    let (ta, tb) = (T::from_f64(a), T::from_f64(b));
+    let lhs = q.powf(ta) * q.powf(tb);
+    let rhs = q.powf(ta + tb);
+    prop_assert!(lhs.angle_between(&rhs).to_f64() <= tol * (1.0 + a.abs() + b.abs()));
+    prop_assert!(q.powf(T::ONE).angle_between(&q).to_f64() <= tol);
+    prop_assert!(q.powf(T::ZERO).magnitude().to_f64() <= tol);
+    prop_assert!(q.powf(-T::ONE).angle_between(&q.inverse()).to_f64() <= tol);
+    // Integer powers by squaring agree with repeated products.
+    let mut p = Quaternion::IDENTITY;
+    let base = if n < 0 { q.inverse() } else { q };
+    for _ in 0..n.unsigned_abs() {
+        p = p * base;
+    }
+    let err = q.powi(n).angle_between(&p).to_f64();
+    prop_assert!(
+        err <= tol * (1.0 + f64::from(n.unsigned_abs())),
+        "powi {n}: {err}"
+    );
+    // exp ∘ log is the identity; log has |θ| ≤ π.
+    let l = q.log();
+    prop_assert!(l.norm().to_f64() <= PI + tol);
+    prop_assert!(Quaternion::exp(l).angle_between(&q).to_f64() <= tol);
+    // exp applied to a vector is the power series of SPEC.md §7.
+    let d = Vec3::new(T::ONE, -T::HALF, T::from_f64(0.25));
+    let series = rotcore::series::rotate_by_series(l, d).value;
+    prop_assert!(vec_diff(series, Quaternion::exp(l).rotate(d)) <= tol);
+    Ok(())
+}
+
+fn slerps<T: Real>(a: [f64; 4], b: [f64; 4], t: f64) -> Result<(), TestCaseError> {
+    let (a, b) = (quat::<T>(a), quat::<T>(b));
+    let tol = eps::<T>(256.0);
+    prop_assert!(a.slerp(&b, T::ZERO).angle_between(&a).to_f64() <= tol);
+    prop_assert!(a.slerp(&b, T::ONE).angle_between(&b).to_f64() <= tol);
+    // Constant angular rate along the shortest arc.
+    let d = a.angle_between(&b).to_f64();
+    let m = a.slerp(&b, T::from_f64(t));
+    prop_assert!(
+        (a.angle_between(&m).to_f64() - t * d).abs() <= tol,
+        "{t} {d}"
+    );
+    prop_assert!((m.angle_between(&b).to_f64() - (1.0 - t) * d).abs() <= tol);
+    // Same relative axis: m a⁻¹ is a power of b a⁻¹.
+    let rel = b * a.inverse();
+    let expected = rel.powf(T::from_f64(t)) * a;
+    prop_assert!(m.angle_between(&expected).to_f64() <= tol);
+    // The sign of either end does not matter.
+    let neg = Quaternion::try_new(-b.lambda(), -b.mu(), -b.nu(), -b.rho()).unwrap();
+    prop_assert!(a.slerp(&neg, T::from_f64(t)).angle_between(&m).to_f64() <= tol);
+    Ok(())
+}
+
+fn means<T: Real>(
+    qs: Vec<[f64; 3]>,
+    g: [f64; 4],
+    spread: f64,
+    shift: usize,
+) -> Result<(), TestCaseError> {
+    let tol = eps::<T>(256.0);
+    let g = quat::<T>(g);
+    // Rotations scattered within `spread` of g.
+    let qs: Vec<Quaternion<T>> = qs
+        .iter()
+        .map(|s| {
+            let v = Vec3::new(s[0], s[1], s[2]).cast::<T>() * T::from_f64(spread);
+            g * Quaternion::exp(v)
+        })
+        .collect();
+    let weights: Vec<T> = (0..qs.len()).map(|i| T::from_f64(0.5 + i as f64)).collect();
+    let m = chordal_mean(&qs, Some(&weights)).unwrap();
+    // Invariant under relabelling.
+    let mut rq = qs.clone();
+    let mut rw = weights.clone();
+    rq.rotate_left(shift % qs.len());
+    rw.rotate_left(shift % qs.len());
+    let m2 = chordal_mean(&rq, Some(&rw)).unwrap();
+    prop_assert!(m.rotation.angle_between(&m2.rotation).to_f64() <= tol);
+    // Equivariant under left and right multiplication.
+    let left: Vec<_> = qs.iter().map(|q| g * *q).collect();
+    let ml = chordal_mean(&left, Some(&weights)).unwrap();
+    prop_assert!(ml.rotation.angle_between(&(g * m.rotation)).to_f64() <= tol * 4.0);
+    // It minimises Σ w ‖R − Rᵢ‖²: nudging it in any direction costs more.
+    let cost = |r: &Quaternion<T>| -> f64 {
+        qs.iter()
+            .zip(&weights)
+            .map(|(q, w)| w.to_f64() * r.chordal_distance_to(q).to_f64().powi(2))
+            .sum()
+    };
+    let c0 = cost(&m.rotation);
+    for axis in [Vec3::X, Vec3::Y, Vec3::Z] {
+        for s in [1.0, -1.0] {
+            let nudged = m.rotation * Quaternion::exp(axis * T::from_f64(s * 1e-2));
+            prop_assert!(cost(&nudged) >= c0, "{} < {c0}", cost(&nudged));
+        }
+    }
+    // The geodesic mean zeroes the weighted sum of logarithms.
+    let k = geodesic_mean(&qs, Some(&weights), T::from_f64(eps::<T>(64.0)), 100).unwrap();
+    let mut grad = Vec3::<f64>::ZERO;
+    for (q, w) in qs.iter().zip(&weights) {
+        grad += (k.rotation.inverse() * *q).log().cast::<f64>() * w.to_f64();
+    }
+    prop_assert!(
+        grad.norm() <= tol * 64.0 * qs.len() as f64,
+        "gradient {grad:?}"
+    );
+    // A rotation repeated is its own mean, whatever the quaternion signs.
+    let rep: Vec<_> = (0..5)
+        .map(|i| {
+            if i % 2 == 0 {
+                qs[0]
+            } else {
+                Quaternion::try_new(-qs[0].lambda(), -qs[0].mu(), -qs[0].nu(), -qs[0].rho())
+                    .unwrap()
+            }
+        })
+        .collect();
+    let mr = chordal_mean(&rep, None).unwrap();
+    prop_assert!(mr.rotation.angle_between(&qs[0]).to_f64() <= tol);
+    prop_assert!((mr.gap.to_f64() - 1.0).abs() <= tol);
+    let kr = geodesic_mean(&rep, None, T::from_f64(eps::<T>(64.0)), 10).unwrap();
+    prop_assert!(kr.rotation.angle_between(&qs[0]).to_f64() <= tol);
+    Ok(())
+}
+
+proptest! {
+    #[test]
+    fn distance_is_an_invariant_metric(a in quat_seed(), b in quat_seed(), c in quat_seed(), g in quat_seed()) {
+        both!(metric(a, b, c, g));
+    }
+
+    #[test]
+    fn distance_is_accurate_at_zero_and_pi(axis in vec_seed(1.0), k in 0usize..4) {
+        both!(tiny_and_half_turn(axis, k));
+    }
+
+    #[test]
+    fn powers_compose(q in quat_seed(), a in -3.0f64..3.0, b in -3.0f64..3.0, n in -40i32..40) {
+        both!(powers(q, a, b, n));
+    }
+
+    #[test]
+    fn slerp_has_exact_ends_and_constant_rate(a in quat_seed(), b in quat_seed(), t in 0.0f64..1.0) {
+        both!(slerps(a, b, t));
+    }
+
+    #[test]
+    fn means_are_invariant_and_optimal(
+        qs in prop::collection::vec(vec_seed(1.0), 2..12),
+        g in quat_seed(),
+        spread in 0.01f64..1.0,
+        shift in 0usize..12,
+    ) {
+        both!(means(qs.clone(), g, spread, shift));
+    }
+}
+
+#[test]
+fn slerp_is_stable_for_tiny_and_antipodal_pairs() {
+    let a = Quaternion::exp(Vec3::new(0.3, -0.2, 0.9_f64));
+    for theta in [1e-300, 1e-20, 1e-9, PI - 1e-9, PI] {
+        let b = a * Quaternion::exp(Vec3::new(0.0, 0.0, theta));
+        let m = a.slerp(&b, 0.5);
+        let d = a.angle_between(&m);
+        assert!(
+            (d - theta / 2.0).abs() <= 1e-15 * (1.0 + theta),
+            "{theta}: {d}"
+        );
+        assert!(m.to_array().iter().all(|x| x.is_finite()));
+    }
+    let a = Quaternion::exp(Vec3::new(0.3, -0.2, 0.9_f32));
+    let b = a * Quaternion::exp(Vec3::new(0.0, 0.0, 1e-30_f32));
+    assert!(a.slerp(&b, 0.5).angle_between(&a) <= 1e-6);
+}
+
+#[test]
+fn ambiguous_means_are_reported() {
+    // The identity and a half-turn: every rotation about X by an angle in
+    // [0, π]... has the same cost; the mean is not unique.
+    let q = [
+        Quaternion::IDENTITY,
+        Quaternion::exp(Vec3::new(PI, 0.0, 0.0_f64)),
+    ];
+    assert!(matches!(
+        chordal_mean(&q, None),
+        Err(MeanError::Ambiguous { .. })
+    ));
+    // Unequal weights make it determinate again.
+    let m = chordal_mean(&q, Some(&[2.0, 1.0])).unwrap();
+    assert!(m.rotation.magnitude() < 1e-15);
+    // Four rotations spread evenly: a uniform spread is ambiguous too.
+    let t: Vec<Quaternion<f64>> = [Vec3::X, Vec3::Y, Vec3::Z]
+        .iter()
+        .map(|a| Quaternion::exp(*a * PI))
+        .chain([Quaternion::IDENTITY])
+        .collect();
+    assert!(matches!(
+        chordal_mean(&t, None),
+        Err(MeanError::Ambiguous { .. })
+    ));
+    assert!(matches!(
+        geodesic_mean(&t, None, 1e-12, 50),
+        Err(MeanError::Ambiguous { .. })
+    ));
+}
+
+#[test]
+fn mean_input_errors() {
+    let q = [Quaternion::<f64>::IDENTITY; 2];
+    assert_eq!(chordal_mean::<f64>(&[], None), Err(MeanError::Empty));
+    assert_eq!(chordal_mean(&q, Some(&[0.0, 0.0])), Err(MeanError::Empty));
+    assert!(matches!(
+        chordal_mean(&q, Some(&[1.0])),
+        Err(MeanError::LengthMismatch { .. })
+    ));
+    assert!(matches!(
+        chordal_mean(&q, Some(&[1.0, -1.0])),
+        Err(MeanError::BadWeight { index: 1, .. })
+    ));
+    assert!(matches!(
+        chordal_mean(&q, Some(&[f64::NAN, 1.0])),
+        Err(MeanError::BadWeight { index: 0, .. })
+    ));
+}
+
+#[test]
+fn keyframe_slerp_follows_scipy_semantics() {
+    let times = [0.0, 1.0, 1.5, 4.0_f64];
+    let keys: Vec<Quaternion<f64>> = [
+        [0.0, 0.0, 0.0],
+        [0.0, 0.0, 1.0],
+        [0.5, 0.0, 1.0],
+        [0.0, 2.0, 0.0],
+    ]
+    .iter()
+    .map(|v| Quaternion::exp(Vec3::from_array(*v)))
+    .collect();
+    let s = Slerp::try_new(&times, &keys).unwrap();
+    for (t, k) in times.iter().zip(&keys) {
+        assert!(s.at(*t).unwrap().angle_between(k) < 1e-15, "at {t}");
+    }
+    let m = s.at(2.75).unwrap();
+    assert!(m.angle_between(&keys[2].slerp(&keys[3], 0.5)) < 1e-15);
+    assert!(matches!(
+        s.at(-0.1),
+        Err(InterpolationError::OutOfRange { .. })
+    ));
+    assert!(matches!(
+        s.at(f64::NAN),
+        Err(InterpolationError::OutOfRange { .. })
+    ));
+    assert!(matches!(
+        Slerp::try_new(&[0.0, 0.0], &keys[..2]),
+        Err(InterpolationError::NotIncreasing { index: 1 })
+    ));
+    assert!(matches!(
+        Slerp::try_new(&[0.0], &keys[..1]),
+        Err(InterpolationError::TooFewKeyframes { .. })
+    ));
+    assert!(matches!(
+        Slerp::try_new(&times[..3], &keys),
+        Err(InterpolationError::LengthMismatch { .. })
+    ));
+}
+
+fn screw<T: Real>(w: [f64; 3], v: [f64; 3], t: f64) -> Result<(), TestCaseError> {
+    let (w, v) = (vec3::<T>(w), vec3::<T>(v));
+    let tol = eps::<T>(256.0) * (1.0 + v.norm().to_f64());
+    let x = RigidTransform::exp(w, v);
+    let (w2, v2) = x.log();
+    prop_assert!(
+        vec_diff(w, w2) <= tol && vec_diff(v, v2) <= tol,
+        "{w2:?} {v2:?}"
+    );
+    // exp agrees with the f64 matrix exponential of the 4×4 twist (series).
+    let (w64, v64) = (w.cast::<f64>(), v.cast::<f64>());
+    let mut term = [[0.0f64; 4]; 4];
+    let xi = [
+        [0.0, -w64.z, w64.y, v64.x],
+        [w64.z, 0.0, -w64.x, v64.y],
+        [-w64.y, w64.x, 0.0, v64.z],
+        [0.0, 0.0, 0.0, 0.0],
+    ];
+    let mut sum = [[0.0f64; 4]; 4];
+    for i in 0..4 {
+        term[i][i] = 1.0;
+        sum[i][i] = 1.0;
+    }
+    for n in 1..60 {
+        let mut next = [[0.0f64; 4]; 4];
+        for i in 0..4 {
+            for j in 0..4 {
+                next[i][j] = (0..4).map(|k| term[i][k] * xi[k][j]).sum::<f64>() / f64::from(n);
+            }
+        }
+        term = next;
+        for i in 0..4 {
+            for j in 0..4 {
+                sum[i][j] += term[i][j];
+            }
+        }
+    }
+    let tr = x.translation.cast::<f64>();
+    prop_assert!((tr - Vec3::new(sum[0][3], sum[1][3], sum[2][3])).max_abs() <= tol * 4.0);
+    // Screw interpolation: ends exact, constant twist in between.
+    let a = RigidTransform::new(
+        Quaternion::exp(vec3::<T>([0.3, 0.1, -0.2])),
+        vec3([1.0, 2.0, 3.0]),
+    );
+    let b = a * x;
+    let tt = T::from_f64(t);
+    let m = a.interpolate(&b, tt);
+    let expected = a * RigidTransform::exp(w * tt, v * tt);
+    prop_assert!(m.rotation.angle_between(&expected.rotation).to_f64() <= tol);
+    prop_assert!(vec_diff(m.translation, expected.translation) <= tol * 8.0);
+    let end = a.interpolate(&b, T::ONE);
+    prop_assert!(vec_diff(end.translation, b.translation) <= tol * 8.0);
+    Ok(())
+}
+
+proptest! {
+    #[test]
+    fn screw_motion_exp_log_and_interpolation(w in vec_seed(1.8), v in vec_seed(3.0), t in 0.0f64..1.0) {
+        both!(screw(w, v, t));
+    }
+}
