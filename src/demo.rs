@@ -7,6 +7,42 @@ use rotgpu::verify::{compare, Bound};
 use rotgpu::{cpu, Device, Kernel, Rotator};
 use std::time::Instant;
 
+/// The options of `rot demo`.
+#[derive(clap::Args)]
+#[command(after_help = "\
+Examples:
+  rot demo --atoms 100000 --device cpu
+  rot demo --atoms 1000000 --seed 7
+
+Exit status: 0 when every result is within the documented bound, 1 on a
+device failure, a disagreement or too little memory, 2 for bad usage.")]
+pub struct Args {
+    /// Number of atoms.
+    #[arg(long, default_value_t = 10_000_000)]
+    atoms: usize,
+    /// Seed of the synthetic structure.
+    #[arg(long, default_value_t = 1)]
+    seed: u64,
+    /// auto, gpu or cpu.
+    #[arg(long, default_value = "auto")]
+    device: Device,
+}
+
+impl Args {
+    /// Runs the demo.
+    ///
+    /// # Errors
+    /// Status 1 (already reported) on a failure or a disagreement.
+    pub fn run(&self) -> crate::error::Result {
+        match run(self.atoms, self.seed, self.device) {
+            0 => Ok(()),
+            code => Err(crate::error::Error::reported(
+                u8::try_from(code).unwrap_or(1),
+            )),
+        }
+    }
+}
+
 fn rate(n: usize, secs: f64) -> String {
     #[allow(clippy::cast_precision_loss)]
     let r = n as f64 / secs / 1e6;

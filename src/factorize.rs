@@ -1,9 +1,68 @@
 //! `rot factorize`: goniometer angles that reach a target orientation.
 
+use crate::error::{self, Error};
 use crate::forms::{self, fmt_num, Form, Options};
+use crate::lines::{self, OnError};
 use rotcore::goniometer::AxisSolution;
 use rotcore::{Diffractometer, Kappa, LockedCombination, Quaternion, ThreeAxes, Vec3};
 use std::io::{BufRead, Write};
+
+/// The options of `rot factorize`.
+#[derive(clap::Args)]
+#[command(after_help = "\
+Examples:
+  echo '0 90 0' | rot factorize --from diffractometer --geometry kappa --alpha 50 --degrees
+      -57.045164673286884 134.75592738362357 -57.04516467328689
+      -122.95483532671314 -134.75592738362357 -122.95483532671314
+  echo '0 0 1 40' | rot factorize --from axis-angle --degrees --axes '0,0,1;1,0,0;0,0,1'
+      0 0 40
+
+Each target's solutions form one group; groups are separated by a blank line
+and a target without a solution leaves its group empty.
+Exit status: 0 success, 1 I/O failure, 2 bad input or usage, or a target
+that no setting reaches (each reported as `line N: …`; later lines are
+still solved).")]
+pub struct Args {
+    /// Form of the input lines (as for convert).
+    #[arg(long, default_value = "quat")]
+    from: Form,
+    /// A preset: euler or kappa.
+    #[arg(long)]
+    geometry: Option<String>,
+    /// Kappa tilt α in degrees.
+    #[arg(long, default_value_t = 50.0, allow_hyphen_values = true)]
+    alpha: f64,
+    /// Three axes x,y,z;x,y,z;x,y,z, the first applied first (nearest the crystal).
+    #[arg(long, allow_hyphen_values = true)]
+    axes: Option<String>,
+    /// Angles in degrees, input and output.
+    #[arg(long)]
+    degrees: bool,
+}
+
+impl Args {
+    /// Runs `rot factorize` on the standard streams.
+    ///
+    /// # Errors
+    /// Status 2 for bad options, bad or unreachable lines; 1 on I/O errors.
+    pub fn run(&self) -> error::Result {
+        let opt = Options {
+            degrees: self.degrees,
+            orthonormalize: false,
+        };
+        let g = Geometry::from_args(self.geometry.as_deref(), self.axes.as_deref(), self.alpha)
+            .map_err(Error::input)?;
+        let mut out = std::io::BufWriter::new(std::io::stdout().lock());
+        run(
+            &g,
+            self.from,
+            opt,
+            std::io::stdin().lock(),
+            &mut out,
+            &mut std::io::stderr().lock(),
+        )
+    }
+}
 
 /// The axes to factorise about.
 pub enum Geometry {
@@ -33,18 +92,7 @@ impl Geometry {
             (None, Some(a)) => {
                 let v: Vec<Vec3<f64>> = a
                     .split(';')
-                    .map(|s| {
-                        let n: Vec<f64> = forms::tokens(s)
-                            .map(|t| {
-                                t.parse::<f64>()
-                                    .map_err(|_| format!("--axes: {t:?} is not a number"))
-                            })
-                            .collect::<Result<_, _>>()?;
-                        match n[..] {
-                            [x, y, z] => Ok(Vec3::new(x, y, z)),
-                            _ => Err(format!("--axes: {s:?} is not three numbers")),
-                        }
-                    })
+                    .map(|s| forms::parse_vec3(s, "--axes"))
                     .collect::<Result<_, _>>()?;
                 match v[..] {
                     [a1, a2, a3] => ThreeAxes::try_new(a1, a2, a3)
@@ -128,8 +176,14 @@ fn render(
     (lines, note)
 }
 
-/// Factorises every target line; returns the exit status (1 when a target
-/// is unreachable, 2 for a bad line).
+/// Factorises every target line, going on after a line without a solution:
+/// each target's solutions form one group, groups are separated by a blank
+/// line, and a target that fails leaves its group empty (so the k-th group
+/// always answers the k-th target).
+///
+/// # Errors
+/// As [`lines::drive`]: status 2 at the end when any line was bad or
+/// unreachable (each reported as `line N: …`).
 pub fn run(
     geometry: &Geometry,
     from: Form,
@@ -137,43 +191,19 @@ pub fn run(
     input: impl BufRead,
     out: &mut impl Write,
     err: &mut impl Write,
-) -> std::io::Result<i32> {
+) -> error::Result {
     let mut first = true;
-    for (i, line) in input.lines().enumerate() {
-        let line = line?;
-        let t = line.trim();
-        if t.is_empty() || t.starts_with('#') {
-            continue;
+    lines::drive(input, out, err, OnError::Continue, |line, out| {
+        if !first {
+            writeln!(out)?;
         }
-        let toks: Vec<&str> = forms::tokens(t).collect();
-        let q = match forms::parse(from, &toks, opt) {
-            Ok(q) => q,
-            Err(e) => {
-                out.flush()?;
-                writeln!(err, "line {}: {e}", i + 1)?;
-                return Ok(2);
-            }
-        };
-        match geometry.solve(&q, opt) {
-            Ok((lines, note)) => {
-                if !first {
-                    writeln!(out)?;
-                }
-                first = false;
-                for l in lines {
-                    writeln!(out, "{l}")?;
-                }
-                if let Some(n) = note {
-                    writeln!(err, "line {}: {n}", i + 1)?;
-                }
-            }
-            Err(e) => {
-                out.flush()?;
-                writeln!(err, "line {}: {e}", i + 1)?;
-                return Ok(1);
-            }
+        first = false;
+        let toks: Vec<&str> = forms::tokens(line).collect();
+        let q = forms::parse(from, &toks, opt)?;
+        let (lines, note) = geometry.solve(&q, opt)?;
+        for l in lines {
+            writeln!(out, "{l}")?;
         }
-    }
-    out.flush()?;
-    Ok(0)
+        Ok(note)
+    })
 }

@@ -108,7 +108,8 @@ pub struct Options {
 impl Options {
     fn angle_in(self, x: f64) -> f64 {
         if self.degrees {
-            x.to_radians()
+            // Reduced first, so that 360 is exactly the identity.
+            (x % 360.0).to_radians()
         } else {
             x
         }
@@ -128,17 +129,46 @@ pub fn tokens(line: &str) -> impl Iterator<Item = &str> {
         .filter(|t| !t.is_empty())
 }
 
+/// A token for a message: quoted, and shortened when long (a 1 MB token
+/// is not echoed whole).
+pub fn show(t: &str) -> String {
+    const MAX: usize = 40;
+    if t.len() <= MAX {
+        return format!("{t:?}");
+    }
+    let mut end = MAX;
+    while !t.is_char_boundary(end) {
+        end -= 1;
+    }
+    format!("{:?}… ({} bytes)", &t[..end], t.len())
+}
+
+/// One number token: finite, or a message naming it.
+pub fn number(t: &str) -> Result<f64, String> {
+    let v: f64 = t
+        .parse()
+        .map_err(|_| format!("{} is not a number", show(t)))?;
+    if v.is_finite() {
+        Ok(v)
+    } else {
+        Err(format!("{} is not finite", show(t)))
+    }
+}
+
 fn numbers(toks: &[&str]) -> Result<Vec<f64>, String> {
-    toks.iter()
-        .map(|t| {
-            let v: f64 = t.parse().map_err(|_| format!("{t:?} is not a number"))?;
-            if v.is_finite() {
-                Ok(v)
-            } else {
-                Err(format!("{t:?} is not finite"))
-            }
-        })
-        .collect()
+    toks.iter().map(|t| number(t)).collect()
+}
+
+/// Three finite numbers `x,y,z` (commas or spaces) of the option `what`.
+///
+/// # Errors
+/// A message naming the option and what was wrong.
+pub fn parse_vec3(s: &str, what: &str) -> Result<Vec3<f64>, String> {
+    let v = numbers(&tokens(s).collect::<Vec<_>>()).map_err(|e| format!("{what}: {e}"))?;
+    match v[..] {
+        [x, y, z] => Ok(Vec3::new(x, y, z)),
+        _ => Err(format!("{what} {}: expected three numbers x,y,z", show(s))),
+    }
 }
 
 /// Reads a rotation of `form` from its tokens.
@@ -165,7 +195,7 @@ pub fn parse(form: Form, toks: &[&str], opt: Options) -> Result<Quaternion<f64>,
         Form::Matrix => {
             let m = Matrix3::from_row_major(v.clone().try_into().expect("nine numbers"));
             let r = if opt.orthonormalize {
-                Rotation3::try_nearest(&m).map_err(e)?
+                nearest(&m)?
             } else {
                 Rotation3::try_from_matrix_with_tolerance(m, TOLERANCE).map_err(e)?
             };
@@ -179,7 +209,18 @@ pub fn parse(form: Form, toks: &[&str], opt: Options) -> Result<Quaternion<f64>,
             .to_quaternion(),
         Form::RotVec => {
             let r = v3(0);
-            let scale = if opt.degrees { 1f64.to_radians() } else { 1.0 };
+            let scale = if opt.degrees {
+                // Whole turns removed first, as for the other angles.
+                let len = r.norm();
+                let reduced = if len >= 360.0 {
+                    (len % 360.0) / len
+                } else {
+                    1.0
+                };
+                reduced * 1f64.to_radians()
+            } else {
+                1.0
+            };
             RotationVector::try_new(r * scale)
                 .map_err(e)?
                 .to_quaternion()
@@ -203,6 +244,41 @@ pub fn parse(form: Form, toks: &[&str], opt: Options) -> Result<Quaternion<f64>,
                 .to_quaternion()
         }
     })
+}
+
+/// How far from orthogonal (max |MᵀM − I|) `--orthonormalize` accepts: the
+/// rounding of matrices written with two or more decimals, not a
+/// matrix that is something else.
+pub const ORTHONORMALIZE_LIMIT: f64 = 1e-2;
+
+/// The rotation nearest to `m`, for a matrix that is a proper rotation up to
+/// the rounding of its digits; an improper, singular or clearly
+/// non-orthogonal matrix is refused with the measured numbers.
+///
+/// # Errors
+/// A message with the determinant or the deviation.
+pub fn nearest(m: &Matrix3<f64>) -> Result<Rotation3<f64>, String> {
+    let det = m.determinant();
+    let dev = m.orthogonality_deviation();
+    if !det.is_finite() || !dev.is_finite() {
+        return Err("matrix elements must be finite".into());
+    }
+    if det <= 0.0 {
+        return Err(format!(
+            "--orthonormalize refuses a matrix with determinant {} (improper or singular: \
+             no rotation is near it)",
+            fmt_msg(det)
+        ));
+    }
+    if dev > ORTHONORMALIZE_LIMIT {
+        return Err(format!(
+            "--orthonormalize refuses a matrix this far from orthogonal: max |MᵀM − I| = {} \
+             (limit {ORTHONORMALIZE_LIMIT}; it fixes the rounding of written digits, not a \
+             different matrix)",
+            fmt_msg(dev)
+        ));
+    }
+    Rotation3::try_nearest(m).map_err(|e| e.to_string())
 }
 
 /// Parses the sign word of the pqr form: four of `+`/`-` for P, Q, R, S.
@@ -313,4 +389,15 @@ pub fn format(
 pub fn fmt_num(x: f64) -> String {
     let x = if x == 0.0 { 0.0 } else { x };
     format!("{x}")
+}
+
+/// A number for a message: plain when moderate, with an exponent when very
+/// large or small (`1.5e300`, not three hundred digits).
+pub fn fmt_msg(x: f64) -> String {
+    let a = x.abs();
+    if x == 0.0 || !x.is_finite() || (1e-4..1e9).contains(&a) {
+        fmt_num(x)
+    } else {
+        format!("{x:e}")
+    }
 }

@@ -61,9 +61,9 @@ fn kappa_geometry_and_reach() {
         let r = k.to_rotation(v[0].to_radians(), v[1].to_radians(), v[2].to_radians());
         assert!(r.matrix().max_abs_diff(want.matrix()) < 1e-12, "{v:?}");
     }
-    // χ = 120° is not (|χ| ≤ 2α = 100°): exit 1 with the reason.
+    // χ = 120° is not (|χ| ≤ 2α = 100°): exit 2 (bad input) with the reason.
     let (code, out, err) = rot(&KAPPA50, "0 120 0\n");
-    assert_eq!(code, 1);
+    assert_eq!(code, 2);
     assert!(out.is_empty());
     assert!(err.contains("exceeds twice the kappa tilt"), "{err}");
 }
@@ -109,7 +109,7 @@ fn explicit_axes_solutions_reproduce_the_target() {
         ],
         "1 0 0 60\n",
     );
-    assert_eq!(code, 1);
+    assert_eq!(code, 2);
     assert!(err.contains("no solution"), "{err}");
     // A family: a1 = a3 = z, a2 = x, target about z.
     let (code, out, err) = rot(

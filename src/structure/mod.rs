@@ -9,6 +9,7 @@ pub mod cif;
 pub mod pdb;
 pub mod xyz;
 
+use crate::error::Error;
 use rotcore::{Matrix3, Quaternion, RigidTransform, Vec3};
 use std::io::{Read, Write};
 use std::path::{Path, PathBuf};
@@ -115,30 +116,30 @@ fn is_gz(p: &Path) -> bool {
     p.extension().is_some_and(|e| e.eq_ignore_ascii_case("gz"))
 }
 
-fn read_text(p: &Path) -> Result<String, String> {
-    let raw = std::fs::read(p).map_err(|e| format!("{}: {e}", p.display()))?;
+fn read_text(p: &Path) -> Result<String, Error> {
+    let raw = std::fs::read(p).map_err(|e| Error::io(format!("{}: {e}", p.display())))?;
     let bytes = if is_gz(p) {
         let mut s = Vec::new();
         flate2::read::MultiGzDecoder::new(&raw[..])
             .read_to_end(&mut s)
-            .map_err(|e| format!("{}: not valid gzip: {e}", p.display()))?;
+            .map_err(|e| Error::input(format!("{}: not valid gzip: {e}", p.display())))?;
         s
     } else {
         raw
     };
-    String::from_utf8(bytes).map_err(|_| format!("{}: not UTF-8 text", p.display()))
+    String::from_utf8(bytes).map_err(|_| Error::input(format!("{}: not UTF-8 text", p.display())))
 }
 
 /// Writes to a temporary file beside `p`, then renames it into place, so a
 /// failure never leaves a half-written output.
-fn write_atomically(p: &Path, text: &str) -> Result<(), String> {
+fn write_atomically(p: &Path, text: &str) -> Result<(), Error> {
     let dir = p
         .parent()
         .filter(|d| !d.as_os_str().is_empty())
         .unwrap_or(Path::new("."));
     let name = p
         .file_name()
-        .ok_or_else(|| format!("{}: not a file name", p.display()))?;
+        .ok_or_else(|| Error::input(format!("{}: not a file name", p.display())))?;
     let tmp = dir.join(format!(
         ".{}.rot-tmp-{}",
         name.to_string_lossy(),
@@ -161,7 +162,7 @@ fn write_atomically(p: &Path, text: &str) -> Result<(), String> {
     })();
     result.map_err(|e| {
         let _ = std::fs::remove_file(&tmp);
-        format!("{}: {e}", p.display())
+        Error::io(format!("{}: {e}", p.display()))
     })
 }
 
@@ -202,34 +203,35 @@ pub fn job_transform(job: &Job, positions: &[[f64; 3]]) -> RigidTransform<f64> {
 /// # Errors
 /// A message for the user: unreadable input, a bad record, refusal to
 /// overwrite the input, a value that does not fit its field, I/O errors.
-pub fn run(job: &Job) -> Result<Summary, String> {
+pub fn run(job: &Job) -> Result<Summary, Error> {
     let start = std::time::Instant::now();
     if same_file(&job.input, &job.output) {
-        return Err(format!(
+        return Err(Error::input(format!(
             "refusing to overwrite the input file {}",
             job.input.display()
-        ));
+        )));
     }
     let format = job
         .format
         .or_else(|| Format::from_path(&job.input))
         .ok_or_else(|| {
-            format!(
+            Error::input(format!(
                 "{}: cannot tell the format from the name; use --format",
                 job.input.display()
-            )
+            ))
         })?;
     let text = read_text(&job.input)?;
+    let in_file = |e: String| Error::input(format!("{}: {e}", job.input.display()));
     let parsed: Box<dyn Parsed> = match format {
-        Format::Pdb => Box::new(pdb::parse(&text)?),
-        Format::Cif => Box::new(cif::parse(&text)?),
-        Format::Xyz => Box::new(xyz::parse(&text)?),
+        Format::Pdb => Box::new(pdb::parse(&text).map_err(in_file)?),
+        Format::Cif => Box::new(cif::parse(&text).map_err(in_file)?),
+        Format::Xyz => Box::new(xyz::parse(&text).map_err(in_file)?),
     };
     let positions = parsed.positions();
     let t = job_transform(job, positions);
     let bar = progress(positions.len());
     bar.set_message("setting up the device");
-    let rotator = rotgpu::Rotator::new(job.device).map_err(|e| e.to_string())?;
+    let rotator = rotgpu::Rotator::new(job.device).map_err(|e| Error::io(e.to_string()))?;
     bar.set_message(format!(
         "rotating {} atoms on {}",
         positions.len(),
@@ -238,10 +240,12 @@ pub fn run(job: &Job) -> Result<Summary, String> {
     let mut new = vec![[0.0f64; 3]; positions.len()];
     rotator
         .transform_f64(positions, &mut new, &t)
-        .map_err(|e| e.to_string())?;
+        .map_err(|e| Error::io(e.to_string()))?;
     bar.set_message("writing the new coordinates");
-    let edits = parsed.edits(&new, &t.rotation.to_matrix(), t.translation)?;
-    let out = apply_edits(&text, edits)?;
+    let edits = parsed
+        .edits(&new, &t.rotation.to_matrix(), t.translation)
+        .map_err(in_file)?;
+    let out = apply_edits(&text, edits).map_err(Error::io)?;
     bar.finish_and_clear();
     write_atomically(&job.output, &out)?;
     Ok(Summary {
