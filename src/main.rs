@@ -7,10 +7,14 @@
 
 mod convert;
 mod demo;
+mod distance;
 mod error;
 mod factorize;
 mod forms;
 mod lines;
+mod mean;
+mod random;
+mod slerp;
 mod structure;
 mod transform;
 
@@ -51,6 +55,14 @@ enum Command {
     /// ω χ φ for `--geometry euler`, ω_κ κ φ_κ for `--geometry kappa`, and
     /// θ1 θ2 θ3 (a1 applied first) for `--axes`.
     Factorize(factorize::Args),
+    /// Uniform random rotations (Shoemake's method), one per line.
+    Random(random::Args),
+    /// The chordal L2 mean of the rotations read from standard input.
+    Mean(mean::Args),
+    /// Rotations at given times from keyframes `t v1 v2 ...` (scipy Slerp).
+    Slerp(slerp::Args),
+    /// The angle between the two rotations on each input line.
+    Distance(distance::Args),
     /// Rotate a synthetic structure on the GPU and the CPU and check them.
     Demo(demo::Args),
 }
@@ -61,6 +73,10 @@ impl Command {
             Self::Convert(a) => a.run(),
             Self::Transform(a) => a.run(),
             Self::Factorize(a) => a.run(),
+            Self::Random(a) => a.run(),
+            Self::Mean(a) => a.run(),
+            Self::Slerp(a) => a.run(),
+            Self::Distance(a) => a.run(),
             Self::Demo(a) => a.run(),
         }
     }
