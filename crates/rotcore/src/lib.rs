@@ -80,6 +80,14 @@ pub mod rotvec;
 pub mod series;
 pub mod vector;
 
+mod cell;
+mod fraction;
+mod group;
+mod symelement;
+mod symerror;
+mod symop;
+mod symop_parse;
+
 pub use axis_angle::AxisAngle;
 pub use diamond::{t_chain, DiamondS, DiamondT};
 pub use diffractometer::{Diffractometer, DiffractometerFactorization};
@@ -108,3 +116,12 @@ pub use rigid::RigidTransform;
 pub use rotation::Rotation3;
 pub use rotvec::RotationVector;
 pub use vector::Vec3;
+
+pub use cell::{CartesianOp, UnitCell};
+pub use fraction::Fraction;
+pub use group::{
+    CrystalSystem, PointGroup, SymOpGroup, MAX_POINT_GROUP_ORDER, MAX_SPACE_GROUP_ORDER,
+};
+pub use symelement::{Element, OperatorInfo, RotationType, Sense, Symbol};
+pub use symerror::SymmetryError;
+pub use symop::{SeitzPair, SymOp, TRANSLATION_DENOMINATOR};

@@ -1,0 +1,711 @@
+//! Symmetry operators against International Tables Vol. A: every general
+//! position of one space group per crystal system (plus P 31 2 1,
+//! P 61 2 2, I 41/a, F d -3 m, R -3 in hexagonal axes), written down from the
+//! tables. For each: the triplet round-trips, the closure has the tabulated
+//! order, the classification agrees with what follows from R and t by hand
+//! (type from trace and determinant, axis in the null space of Rp − I, w
+//! from the sum Σ Rᵏ t, the element fixed by (R, t − w)), op · op⁻¹ = 1,
+//! and the Cartesian form is orthogonal for a cell of the system.
+
+use rotcore::{
+    CrystalSystem, Element, Fraction, RotationType, Sense, SymOp, SymOpGroup, SymmetryError,
+    UnitCell, Vec3,
+};
+
+struct Group {
+    name: &'static str,
+    /// Centring vectors (besides 0,0,0).
+    centring: &'static [&'static str],
+    /// The coordinate triplets of the general position, ITA order.
+    ops: &'static [&'static str],
+    /// Order modulo integer translations (multiplicity of the general position).
+    order: usize,
+    point_group: &'static str,
+    system: CrystalSystem,
+    cell: [f64; 6],
+}
+
+const P_1BAR: Group = Group {
+    name: "P -1",
+    centring: &[],
+    ops: &["x,y,z", "-x,-y,-z"],
+    order: 2,
+    point_group: "-1",
+    system: CrystalSystem::Triclinic,
+    cell: [31.2, 41.7, 52.3, 77.1, 83.4, 69.9],
+};
+
+const P_21C: Group = Group {
+    name: "P 1 21/c 1",
+    centring: &[],
+    ops: &["x,y,z", "-x,y+1/2,-z+1/2", "-x,-y,-z", "x,-y+1/2,z+1/2"],
+    order: 4,
+    point_group: "2/m",
+    system: CrystalSystem::Monoclinic,
+    cell: [40.0, 50.0, 60.0, 90.0, 103.5, 90.0],
+};
+
+const PNMA: Group = Group {
+    name: "P n m a",
+    centring: &[],
+    ops: &[
+        "x,y,z",
+        "-x+1/2,-y,z+1/2",
+        "-x,y+1/2,-z",
+        "x+1/2,-y+1/2,-z+1/2",
+        "-x,-y,-z",
+        "x+1/2,y,-z+1/2",
+        "x,-y+1/2,z",
+        "-x+1/2,y+1/2,z+1/2",
+    ],
+    order: 8,
+    point_group: "mmm",
+    system: CrystalSystem::Orthorhombic,
+    cell: [10.0, 20.0, 30.0, 90.0, 90.0, 90.0],
+};
+
+const P212121: Group = Group {
+    name: "P 21 21 21",
+    centring: &[],
+    ops: &[
+        "x,y,z",
+        "-x+1/2,-y,z+1/2",
+        "-x,y+1/2,-z+1/2",
+        "x+1/2,-y+1/2,-z",
+    ],
+    order: 4,
+    point_group: "222",
+    system: CrystalSystem::Orthorhombic,
+    cell: [51.2, 62.3, 73.4, 90.0, 90.0, 90.0],
+};
+
+const I41A: Group = Group {
+    name: "I 41/a (origin choice 2)",
+    centring: &["x+1/2,y+1/2,z+1/2"],
+    ops: &[
+        "x,y,z",
+        "-x+1/2,-y,z+1/2",
+        "-y+3/4,x+1/4,z+1/4",
+        "y+3/4,-x+3/4,z+3/4",
+        "-x,-y,-z",
+        "x+1/2,y,-z+1/2",
+        "y+1/4,-x+3/4,-z+3/4",
+        "-y+1/4,x+1/4,-z+1/4",
+    ],
+    order: 16,
+    point_group: "4/m",
+    system: CrystalSystem::Tetragonal,
+    cell: [60.0, 60.0, 90.0, 90.0, 90.0, 90.0],
+};
+
+const P3121: Group = Group {
+    name: "P 31 2 1",
+    centring: &[],
+    ops: &[
+        "x,y,z",
+        "-y,x-y,z+1/3",
+        "-x+y,-x,z+2/3",
+        "y,x,-z",
+        "x-y,-y,-z+2/3",
+        "-x,-x+y,-z+1/3",
+    ],
+    order: 6,
+    point_group: "32",
+    system: CrystalSystem::Trigonal,
+    cell: [65.0, 65.0, 80.0, 90.0, 90.0, 120.0],
+};
+
+const R3BAR: Group = Group {
+    name: "R -3 (hexagonal axes)",
+    centring: &["x+2/3,y+1/3,z+1/3", "x+1/3,y+2/3,z+2/3"],
+    ops: &[
+        "x,y,z",
+        "-y,x-y,z",
+        "-x+y,-x,z",
+        "-x,-y,-z",
+        "y,-x+y,-z",
+        "x-y,x,-z",
+    ],
+    order: 18,
+    point_group: "-3",
+    system: CrystalSystem::Trigonal,
+    cell: [100.0, 100.0, 45.0, 90.0, 90.0, 120.0],
+};
+
+const P6122: Group = Group {
+    name: "P 61 2 2",
+    centring: &[],
+    ops: &[
+        "x,y,z",
+        "-y,x-y,z+1/3",
+        "-x+y,-x,z+2/3",
+        "-x,-y,z+1/2",
+        "y,-x+y,z+5/6",
+        "x-y,x,z+1/6",
+        "y,x,-z+1/3",
+        "x-y,-y,-z",
+        "-x,-x+y,-z+2/3",
+        "-y,-x,-z+5/6",
+        "-x+y,y,-z+1/2",
+        "x,x-y,-z+1/6",
+    ],
+    order: 12,
+    point_group: "622",
+    system: CrystalSystem::Hexagonal,
+    cell: [90.0, 90.0, 120.0, 90.0, 90.0, 120.0],
+};
+
+const FD3M: Group = Group {
+    name: "F d -3 m (origin choice 2)",
+    centring: &["x,y+1/2,z+1/2", "x+1/2,y,z+1/2", "x+1/2,y+1/2,z"],
+    ops: &[
+        "x,y,z",
+        "-x+3/4,-y+1/4,z+1/2",
+        "-x+1/4,y+1/2,-z+3/4",
+        "x+1/2,-y+3/4,-z+1/4",
+        "z,x,y",
+        "z+1/2,-x+3/4,-y+1/4",
+        "-z+3/4,-x+1/4,y+1/2",
+        "-z+1/4,x+1/2,-y+3/4",
+        "y,z,x",
+        "-y+1/4,z+1/2,-x+3/4",
+        "y+1/2,-z+3/4,-x+1/4",
+        "-y+3/4,-z+1/4,x+1/2",
+        "y+3/4,x+1/4,-z+1/2",
+        "-y,-x,-z",
+        "y+1/4,-x+1/2,z+3/4",
+        "-y+1/2,x+3/4,z+1/4",
+        "x+3/4,z+1/4,-y+1/2",
+        "-x+1/2,z+3/4,y+1/4",
+        "-x,-z,-y",
+        "x+1/4,-z+1/2,y+3/4",
+        "z+3/4,y+1/4,-x+1/2",
+        "z+1/4,-y+1/2,x+3/4",
+        "-z+1/2,y+3/4,x+1/4",
+        "-z,-y,-x",
+        "-x,-y,-z",
+        "x+1/4,y+3/4,-z+1/2",
+        "x+3/4,-y+1/2,z+1/4",
+        "-x+1/2,y+1/4,z+3/4",
+        "-z,-x,-y",
+        "-z+1/2,x+1/4,y+3/4",
+        "z+1/4,x+3/4,-y+1/2",
+        "z+3/4,-x+1/2,y+1/4",
+        "-y,-z,-x",
+        "y+3/4,-z+1/2,x+1/4",
+        "-y+1/2,z+1/4,x+3/4",
+        "y+1/4,z+3/4,-x+1/2",
+        "-y+1/4,-x+3/4,z+1/2",
+        "y,x,z",
+        "-y+3/4,x+1/2,-z+1/4",
+        "y+1/2,-x+1/4,-z+3/4",
+        "-x+1/4,-z+3/4,y+1/2",
+        "x+1/2,-z+1/4,-y+3/4",
+        "x,z,y",
+        "-x+3/4,z+1/2,-y+1/4",
+        "-z+1/4,-y+3/4,x+1/2",
+        "-z+3/4,y+1/2,-x+1/4",
+        "z+1/2,-y+1/4,-x+3/4",
+        "z,y,x",
+    ],
+    order: 192,
+    point_group: "m-3m",
+    system: CrystalSystem::Cubic,
+    cell: [110.0, 110.0, 110.0, 90.0, 90.0, 90.0],
+};
+
+const GROUPS: [&Group; 9] = [
+    &P_1BAR, &P_21C, &PNMA, &P212121, &I41A, &P3121, &R3BAR, &P6122, &FD3M,
+];
+
+fn op(s: &str) -> SymOp {
+    s.parse().unwrap_or_else(|e| panic!("{s}: {e}"))
+}
+
+/// The listed operators times the centring vectors.
+fn full_list(g: &Group) -> Vec<SymOp> {
+    let mut v = Vec::new();
+    for c in std::iter::once("x,y,z").chain(g.centring.iter().copied()) {
+        for s in g.ops {
+            v.push((op(c) * op(s)).reduced());
+        }
+    }
+    v
+}
+
+type M = [[i64; 3]; 3];
+
+fn rot(o: &SymOp) -> M {
+    o.rotation().map(|r| r.map(i64::from))
+}
+fn mul(a: &M, b: &M) -> M {
+    let mut m = [[0; 3]; 3];
+    for i in 0..3 {
+        for j in 0..3 {
+            m[i][j] = (0..3).map(|k| a[i][k] * b[k][j]).sum();
+        }
+    }
+    m
+}
+fn mulv(a: &M, v: [f64; 3]) -> [f64; 3] {
+    [0, 1, 2].map(|i| (0..3).map(|k| a[i][k] as f64 * v[k]).sum())
+}
+fn det(m: &M) -> i64 {
+    m[0][0] * (m[1][1] * m[2][2] - m[1][2] * m[2][1])
+        - m[0][1] * (m[1][0] * m[2][2] - m[1][2] * m[2][0])
+        + m[0][2] * (m[1][0] * m[2][1] - m[1][1] * m[2][0])
+}
+const ID: M = [[1, 0, 0], [0, 1, 0], [0, 0, 1]];
+
+fn fv(f: [Fraction; 3]) -> [f64; 3] {
+    f.map(Fraction::to_f64)
+}
+
+#[test]
+fn every_listed_triplet_round_trips() {
+    for g in GROUPS {
+        for s in g.ops.iter().chain(g.centring) {
+            let o = op(s);
+            assert_eq!(o.to_string(), *s, "{}", g.name);
+            // Upper case, spaces, translation first; and the (R|t) form.
+            let shouty = s.to_uppercase().replace(',', " , ");
+            assert_eq!(op(&shouty), o, "{}: {shouty}", g.name);
+            assert_eq!(op(&o.seitz().to_string()), o, "{}", g.name);
+            let m = o.to_matrix4::<f64>();
+            let flat: Vec<String> = m.m.iter().flatten().map(|v| format!("{v}")).collect();
+            assert_eq!(op(&flat.join(" ")), o, "{}: 4x4", g.name);
+        }
+    }
+}
+
+#[test]
+fn closure_gives_the_tabulated_order_and_point_group() {
+    for g in GROUPS {
+        let list = full_list(g);
+        let grp =
+            SymOpGroup::<192>::try_from_ops(&list).unwrap_or_else(|e| panic!("{}: {e}", g.name));
+        assert_eq!(grp.order(), g.order, "{}", g.name);
+        // Generated from the listed operators and centrings: the same set.
+        let gens: Vec<SymOp> = g.ops.iter().chain(g.centring).map(|s| op(s)).collect();
+        let closed = SymOpGroup::<192>::generate(&gens).unwrap();
+        assert_eq!(closed.order(), g.order, "{}", g.name);
+        assert!(list.iter().all(|o| closed.contains(o)), "{}", g.name);
+        assert_eq!(closed.centring_translations().count(), 1 + g.centring.len());
+        let pg = closed.point_group();
+        assert_eq!(pg.order(), g.ops.len(), "{}", g.name);
+        assert_eq!(pg.name(), Some(g.point_group), "{}", g.name);
+        assert_eq!(pg.crystal_system(), Some(g.system), "{}", g.name);
+        assert_eq!(
+            closed.is_centrosymmetric(),
+            g.point_group.starts_with('-')
+                || g.point_group.contains('/')
+                || g.point_group.starts_with('m'),
+            "{}",
+            g.name
+        );
+    }
+}
+
+#[test]
+fn a_bound_below_the_order_is_an_error() {
+    let gens: Vec<SymOp> = FD3M.ops.iter().map(|s| op(s)).collect();
+    assert_eq!(
+        SymOpGroup::<192>::generate_with_limit(&gens, 100).unwrap_err(),
+        SymmetryError::TooLarge { limit: 100 }
+    );
+    // A translation that is not a lattice vector generates an infinite set
+    // unless it has finite order modulo the lattice: 1/24 steps give 24.
+    let g = SymOpGroup::<192>::generate(&[op("x+1/24,y,z")]).unwrap();
+    assert_eq!(g.order(), 24);
+}
+
+#[test]
+fn subsets_that_are_not_groups_are_refused() {
+    let ops: Vec<SymOp> = P6122.ops[..5].iter().map(|s| op(s)).collect();
+    assert!(matches!(
+        SymOpGroup::<192>::try_from_ops(&ops),
+        Err(SymmetryError::NotClosed { .. })
+    ));
+    assert_eq!(
+        SymOpGroup::<192>::try_from_ops(&[]).unwrap_err(),
+        SymmetryError::Empty
+    );
+}
+
+/// Type from the table of (det, trace), written out independently here.
+fn expected_type(d: i64, tr: i64) -> RotationType {
+    match (d, tr) {
+        (1, 3) => RotationType::One,
+        (1, -1) => RotationType::Two,
+        (1, 0) => RotationType::Three,
+        (1, 1) => RotationType::Four,
+        (1, 2) => RotationType::Six,
+        (-1, -3) => RotationType::Inversion,
+        (-1, 1) => RotationType::Mirror,
+        (-1, 0) => RotationType::MinusThree,
+        (-1, -1) => RotationType::MinusFour,
+        (-1, -2) => RotationType::MinusSix,
+        _ => panic!("not crystallographic"),
+    }
+}
+
+#[test]
+fn classification_follows_from_r_and_t() {
+    for g in GROUPS {
+        for o in full_list(g) {
+            let info = o.classify();
+            let r = rot(&o);
+            let d = det(&r);
+            let tr = r[0][0] + r[1][1] + r[2][2];
+            assert_eq!(info.rotation_type, expected_type(d, tr), "{} {o}", g.name);
+            let n = info.rotation_type.order();
+            // Rⁿ = I and no smaller power is.
+            let mut p = ID;
+            for k in 1..=n {
+                p = mul(&p, &r);
+                assert_eq!(p == ID, k == n, "{} {o}: R^{k}", g.name);
+            }
+            // Axis: Rp u = u, primitive, first nonzero positive.
+            let u = info.axis.map(i64::from);
+            if n > 2 || matches!(info.rotation_type, RotationType::Two | RotationType::Mirror) {
+                assert_ne!(u, [0; 3], "{} {o}", g.name);
+                let rpu: Vec<i64> = (0..3)
+                    .map(|i| d * (0..3).map(|k| r[i][k] * u[k]).sum::<i64>())
+                    .collect();
+                assert_eq!(rpu, u.to_vec(), "{} {o}: axis", g.name);
+                let gcd = u.iter().fold(0i64, |a, &b| num_gcd(a, b.abs()));
+                assert_eq!(gcd, 1, "{} {o}", g.name);
+                assert!(u.iter().find(|c| **c != 0).is_some_and(|c| *c > 0));
+            } else {
+                assert_eq!(u, [0; 3]);
+            }
+            // Sense: sign of det[u, x, Rp x] with x off the axis, here the
+            // cross product of u with a basis vector.
+            if matches!(n, 3 | 4 | 6) {
+                let e = if u[0] == 0 && u[1] == 0 {
+                    [1, 0, 0]
+                } else {
+                    [0, 0, 1]
+                };
+                let x = cross(u, e);
+                let rpx: [i64; 3] =
+                    [0, 1, 2].map(|i| d * (0..3).map(|k| r[i][k] * x[k]).sum::<i64>());
+                let s: i64 = cross(x, rpx).iter().zip(u).map(|(a, b)| a * b).sum();
+                let want = if s > 0 {
+                    Sense::Positive
+                } else {
+                    Sense::Negative
+                };
+                assert_eq!(info.sense, Some(want), "{} {o}", g.name);
+            } else {
+                assert_eq!(info.sense, None);
+            }
+            // w = (1/n) Σ Rᵏ t in floating point.
+            let t = o.translation_f64();
+            let mut sum = [0.0; 3];
+            let mut p = ID;
+            for _ in 0..n {
+                let v = mulv(&p, t);
+                for i in 0..3 {
+                    sum[i] += v[i];
+                }
+                p = mul(&p, &r);
+            }
+            let w = fv(info.intrinsic);
+            for i in 0..3 {
+                assert!(
+                    (w[i] - sum[i] / f64::from(n)).abs() < 1e-12,
+                    "{} {o}: w",
+                    g.name
+                );
+                assert!((fv(info.location)[i] - (t[i] - w[i])).abs() < 1e-12);
+            }
+            // (R, t)ⁿ is the pure translation n·w.
+            let pw = o.pow(n as i32);
+            assert!(pw.is_translation());
+            for i in 0..3 {
+                assert!((pw.translation_f64()[i] - f64::from(n) * w[i]).abs() < 1e-12);
+            }
+            // The element is fixed by (R, t − w).
+            let loc = fv(info.location);
+            let fixed = |x: [f64; 3]| {
+                let y = mulv(&r, x);
+                (0..3).all(|i| (y[i] + loc[i] - x[i]).abs() < 1e-12)
+            };
+            match info.element {
+                Element::None => assert!(o.is_translation()),
+                Element::Point(p) => assert!(fixed(fv(p))),
+                Element::Line { point, direction } => {
+                    // Every point of the axis is fixed.
+                    let p = fv(point);
+                    let q = [0, 1, 2].map(|i| p[i] + 0.37 * f64::from(direction[i]));
+                    assert!(fixed(p) && fixed(q), "{} {o}: {}", g.name, info.symbol());
+                    assert!(info.rotation_type.is_proper());
+                    assert_eq!(direction, info.axis);
+                }
+                Element::LineAndPoint { point, direction } => {
+                    // Only the inversion point is fixed; the axis runs through it.
+                    assert!(fixed(fv(point)), "{} {o}: {}", g.name, info.symbol());
+                    assert!(!info.rotation_type.is_proper());
+                    assert_eq!(direction, info.axis);
+                }
+                Element::Plane { normal, offset } => {
+                    // Three points of the plane (two directions in it).
+                    let h = normal.map(f64::from);
+                    let k = (0..3).rev().find(|&i| normal[i] != 0).unwrap();
+                    let mut base = [0.0; 3];
+                    base[k] = offset.to_f64() / h[k];
+                    assert!(fixed(base), "{} {o}", g.name);
+                    for j in (0..3).filter(|&j| j != k) {
+                        let mut p = base;
+                        p[j] += 0.41;
+                        p[k] -= 0.41 * h[j] / h[k];
+                        assert!(fixed(p), "{} {o}: {}", g.name, info.symbol());
+                    }
+                }
+            }
+            // Composition with the inverse is the identity (exactly, not
+            // only modulo the lattice), both ways.
+            assert!((o * o.inverse()).is_identity());
+            assert!((o.inverse() * o).is_identity());
+            assert!(o.pow(-1) == o.inverse());
+        }
+    }
+}
+
+fn num_gcd(a: i64, b: i64) -> i64 {
+    if b == 0 {
+        a
+    } else {
+        num_gcd(b, a % b)
+    }
+}
+fn cross(a: [i64; 3], b: [i64; 3]) -> [i64; 3] {
+    [
+        a[1] * b[2] - a[2] * b[1],
+        a[2] * b[0] - a[0] * b[2],
+        a[0] * b[1] - a[1] * b[0],
+    ]
+}
+
+/// ITA symbols worked out by hand from R and t (see the derivation notes in
+/// each line: w from the sum, the element from (I − R) x = t − w).
+#[test]
+fn symbols_match_hand_derivations() {
+    let cases = [
+        // P 31 2 1
+        ("-y,x-y,z+1/3", "3+(0,0,1/3) 0,0,z"),
+        ("-x+y,-x,z+2/3", "3-(0,0,2/3) 0,0,z"),
+        ("y,x,-z", "2 x,x,0"),
+        ("x-y,-y,-z+2/3", "2 x,0,1/3"),
+        ("-x,-x+y,-z+1/3", "2 0,y,1/6"),
+        // P 61 2 2
+        ("-x,-y,z+1/2", "2(0,0,1/2) 0,0,z"),
+        ("y,-x+y,z+5/6", "6-(0,0,5/6) 0,0,z"),
+        ("x-y,x,z+1/6", "6+(0,0,1/6) 0,0,z"),
+        ("y,x,-z+1/3", "2 x,x,1/6"),
+        ("x-y,-y,-z", "2 x,0,0"),
+        ("-x,-x+y,-z+2/3", "2 0,y,1/3"),
+        ("-y,-x,-z+5/6", "2 x,-x,5/12"),
+        ("-x+y,y,-z+1/2", "2 x,2x,1/4"),
+        ("x,x-y,-z+1/6", "2 2x,x,1/12"),
+        // P n m a
+        ("-x+1/2,-y,z+1/2", "2(0,0,1/2) 1/4,0,z"),
+        ("-x,y+1/2,-z", "2(0,1/2,0) 0,y,0"),
+        ("x+1/2,-y+1/2,-z+1/2", "2(1/2,0,0) x,1/4,1/4"),
+        ("-x,-y,-z", "-1 0,0,0"),
+        ("x+1/2,y,-z+1/2", "a x,y,1/4"),
+        ("x,-y+1/2,z", "m x,1/4,z"),
+        ("-x+1/2,y+1/2,z+1/2", "n(0,1/2,1/2) 1/4,y,z"),
+        // P 21/c
+        ("-x,y+1/2,-z+1/2", "2(0,1/2,0) 0,y,1/4"),
+        ("x,-y+1/2,z+1/2", "c x,1/4,z"),
+        // I 41/a (origin 2)
+        ("-y+3/4,x+1/4,z+1/4", "4+(0,0,1/4) 1/4,1/2,z"),
+        ("x+1/2,y,-z+1/2", "a x,y,1/4"),
+        ("x+1/2,y+1/2,z+1/2", "t(1/2,1/2,1/2)"),
+        // R -3
+        ("y,-x+y,-z", "-3+ 0,0,z; 0,0,0"),
+        ("x-y,x,-z", "-3- 0,0,z; 0,0,0"),
+        ("-y+2/3,x-y+1/3,z+1/3", "3+(0,0,1/3) 1/3,1/3,z"),
+        // F d -3 m (origin 2)
+        ("z,x,y", "3+ x,x,x"),
+        ("-y,-x,-z", "2 x,-x,0"),
+        ("y,x,z", "m x,x,z"),
+        ("-x+3/4,-y+1/4,z+1/2", "2(0,0,1/2) 3/8,1/8,z"),
+        ("y+3/4,x+1/4,-z+1/2", "2(1/2,1/2,0) x,x-1/4,1/4"),
+        ("x+1/4,y+3/4,-z+1/2", "d(1/4,3/4,0) x,y,1/4"),
+        ("y+1/4,-x+1/2,z+3/4", "4-(0,0,3/4) 3/8,1/8,z"),
+        ("-z,-x,-y", "-3+ x,x,x; 0,0,0"),
+        ("-y+3/4,x+1/2,-z+1/4", "-4- 1/8,5/8,z; 1/8,5/8,1/8"),
+        ("x,y,z", "1"),
+    ];
+    for (s, want) in cases {
+        assert_eq!(op(s).classify().symbol().to_string(), want, "{s}");
+    }
+}
+
+#[test]
+fn cartesian_forms_are_orthogonal_for_the_cell() {
+    for g in GROUPS {
+        let [a, b, c, al, be, ga] = g.cell;
+        let cell = UnitCell::try_new(a, b, c, al, be, ga).unwrap();
+        // O⁻¹ O = I and the columns of O have the edge lengths.
+        let o = cell.orthogonalisation();
+        let prod = cell.fractionalisation().mul_mat(o);
+        assert!(prod.max_abs_diff(&rotcore::Matrix3::IDENTITY) < 1e-13);
+        for (j, len) in [a, b, c].iter().enumerate() {
+            assert!((o.col(j).norm() - len).abs() < 1e-10);
+        }
+        // Angle between b and c is α, etc.
+        let ang = |i: usize, j: usize| o.col(i).dot(o.col(j)) / (o.col(i).norm() * o.col(j).norm());
+        assert!((ang(1, 2) - al.to_radians().cos()).abs() < 1e-12);
+        assert!((ang(0, 2) - be.to_radians().cos()).abs() < 1e-12);
+        assert!((ang(0, 1) - ga.to_radians().cos()).abs() < 1e-12);
+        for s in full_list(g) {
+            let co = cell
+                .cartesian_op(&s)
+                .unwrap_or_else(|e| panic!("{} {s}: {e}", g.name));
+            assert!(
+                co.matrix.orthogonality_deviation() < 1e-12,
+                "{} {s}",
+                g.name
+            );
+            assert!((co.matrix.determinant() - f64::from(s.determinant())).abs() < 1e-12);
+            // Same point through fractional coordinates.
+            let p = Vec3::new(3.1, -7.2, 11.5);
+            let f = cell.to_fractional(p);
+            let f2 = s.apply([f.x, f.y, f.z]);
+            let want = cell.to_cartesian(Vec3::new(f2[0], f2[1], f2[2]));
+            assert!((co.transform_point(p) - want).norm() < 1e-10);
+            // Back to the fractional operator.
+            assert_eq!(cell.fractional_op(&co.matrix, co.translation).unwrap(), s);
+            // Proper operators become rigid transforms; improper ones refuse.
+            match co.to_rigid() {
+                Ok(rt) => {
+                    assert!(s.is_proper());
+                    assert!((rt.transform_point(p) - want).norm() < 1e-10);
+                }
+                Err(e) => {
+                    assert!(!s.is_proper());
+                    assert_eq!(e, SymmetryError::Improper);
+                }
+            }
+        }
+    }
+}
+
+#[test]
+fn operators_of_another_system_are_not_isometries_of_the_cell() {
+    let ortho = UnitCell::try_new(10.0, 20.0, 30.0, 90.0, 90.0, 90.0).unwrap();
+    let hex = UnitCell::try_new(50.0, 50.0, 70.0, 90.0, 90.0, 120.0).unwrap();
+    for s in ["-y,x,z", "z,x,y"] {
+        assert!(matches!(
+            ortho.cartesian_op(&op(s)),
+            Err(SymmetryError::NotIsometry { .. })
+        ));
+    }
+    assert!(matches!(
+        hex.cartesian_op(&op("-y,x,z")),
+        Err(SymmetryError::NotIsometry { .. })
+    ));
+    assert!(hex.cartesian_op(&op("-y,x-y,z")).is_ok());
+}
+
+#[test]
+fn bad_cells_are_refused() {
+    for p in [
+        [0.0, 1.0, 1.0, 90.0, 90.0, 90.0],
+        [1.0, 1.0, f64::NAN, 90.0, 90.0, 90.0],
+        [1.0, 1.0, 1.0, 180.0, 90.0, 90.0],
+        [1.0, 1.0, 1.0, 120.0, 120.0, 120.0],
+    ] {
+        assert!(matches!(
+            UnitCell::try_new(p[0], p[1], p[2], p[3], p[4], p[5]),
+            Err(SymmetryError::Cell { .. })
+        ));
+    }
+}
+
+#[test]
+fn bad_operator_text_gives_typed_errors() {
+    let syntax = |s: &str, pos: usize| match SymOp::parse(s) {
+        Err(SymmetryError::Syntax { position, .. }) => assert_eq!(position, pos, "{s}"),
+        other => panic!("{s}: {other:?}"),
+    };
+    syntax("x,y", 3);
+    syntax("x,y,z,x", 6);
+    syntax("x,,z", 2);
+    syntax("x,y+q,z", 4);
+    syntax("x y,y,z", 2);
+    syntax("x,y,z+1/", 8);
+    assert_eq!(
+        SymOp::parse("x,y,z+1/5"),
+        Err(SymmetryError::Translation { value: 0.2 })
+    );
+    assert!(matches!(
+        SymOp::parse("x,y,z+0.33"),
+        Err(SymmetryError::Translation { .. })
+    ));
+    assert_eq!(
+        SymOp::parse("x,y,z+0.3333").unwrap().to_string(),
+        "x,y,z+1/3"
+    );
+    assert_eq!(
+        SymOp::parse("2x,y,z"),
+        Err(SymmetryError::Determinant { determinant: 2 })
+    );
+    assert_eq!(
+        SymOp::parse("x,y,x"),
+        Err(SymmetryError::Determinant { determinant: 0 })
+    );
+    assert!(matches!(
+        SymOp::parse("x+y,y,z"),
+        Err(SymmetryError::InfiniteOrder { .. })
+    ));
+    assert!(matches!(
+        SymOp::parse("1/2x,y,z"),
+        Err(SymmetryError::NonIntegerRotation { .. })
+    ));
+    assert_eq!(
+        SymOp::parse("1 0 0 0  0 1 0 0  0 0 1 0  0 0 1 1"),
+        Err(SymmetryError::BottomRow)
+    );
+    assert!(matches!(
+        SymOp::parse("0.5 0 0 0 0 1 0 0 0 0 1 0"),
+        Err(SymmetryError::NonIntegerRotation { .. })
+    ));
+    assert!(SymOp::parse("").is_err());
+    assert!(SymOp::parse("(1 0 0; 0 1 0; 0 0 1 | 0 0)").is_err());
+}
+
+#[test]
+fn other_spellings_read_the_same() {
+    let want = op("-x+1/2,y,-z+1/4");
+    for s in [
+        "1/2-x, y, 1/4-z",
+        "-X+1/2,+Y,-Z+0.25",
+        " -x + 1/2 , y , -z + 6/24 ",
+        "(-1 0 0; 0 1 0; 0 0 -1 | 1/2 0 1/4)",
+        "{-x,y,-z | 1/2,0,1/4}",
+        "[[-1,0,0,0.5],[0,1,0,0],[0,0,-1,0.25],[0,0,0,1]]",
+        "-1 0 0 1/2 0 1 0 0 0 0 -1 1/4",
+        "-1*x+1/2,y,-1*z+1/4",
+    ] {
+        assert_eq!(op(s), want, "{s}");
+    }
+}
+
+#[test]
+fn reduction_power_and_lattice_parts() {
+    let o = op("-y+1,x-y-2,z+4/3");
+    assert_eq!(o.reduced().to_string(), "-y,x-y,z+1/3");
+    assert_eq!(o.lattice_part(), [1, -2, 1]);
+    assert!(o.eq_mod_lattice(&op("-y,x-y,z+1/3")));
+    let s = op("-y,x-y,z+1/3");
+    assert_eq!(s.pow(3).to_string(), "x,y,z+1");
+    assert_eq!(s.pow(-2), s.inverse() * s.inverse());
+    assert_eq!(s.pow(0), SymOp::IDENTITY);
+    assert!(s.pow(3).is_lattice_translation() && !s.pow(3).is_identity());
+    assert_eq!(s.rotation_order(), 3);
+}
