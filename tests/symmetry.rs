@@ -423,8 +423,8 @@ fn classification_follows_from_r_and_t() {
             // (R, t)ⁿ is the pure translation n·w.
             let pw = o.pow(n as i32);
             assert!(pw.is_translation());
-            for i in 0..3 {
-                assert!((pw.translation_f64()[i] - f64::from(n) * w[i]).abs() < 1e-12);
+            for (tp, wi) in pw.translation_f64().iter().zip(w) {
+                assert!((tp - f64::from(n) * wi).abs() < 1e-12);
             }
             // The element is fixed by (R, t − w).
             let loc = fv(info.location);
