@@ -2,7 +2,7 @@
 //!
 //! rotcore has no random-number generator of its own: a [`UniformSource`]
 //! (any `FnMut() -> T` closure returning numbers in `[0, 1)`, or with the
-//! `rand` feature a [`RandSource`] around any `rand_core::Rng`) supplies
+//! `rand` feature a `RandSource` around any `rand_core::Rng`) supplies
 //! three uniforms per rotation.
 //!
 //! **Shoemake's method.** With `u1, u2, u3` uniform in `[0, 1)`,
