@@ -29,6 +29,7 @@
 //! | modified Rodrigues parameters | [`Mrp`] | `mrp` |
 //! | rigid transform / 4×4 | [`RigidTransform`] | `rigid` |
 //! | power series | [`series::rotate_by_series`] | `series` |
+//! | superposition of paired point sets (QCP) | [`superpose`], [`Superposition`] | `superpose` |
 //! | factorisation about designated axes | [`ThreeAxes`], [`TwoAxes`], [`Kappa`] | `goniometer` |
 //!
 //! ```
@@ -78,6 +79,7 @@ pub mod rigid;
 pub mod rotation;
 pub mod rotvec;
 pub mod series;
+mod superpose;
 pub mod vector;
 
 mod cell;
@@ -115,6 +117,10 @@ pub use real::Real;
 pub use rigid::RigidTransform;
 pub use rotation::Rotation3;
 pub use rotvec::RotationVector;
+pub use superpose::{
+    rmsd_with, superpose, superpose_trimmed, superposed_rmsd, Correlation, KeySolution, Point3,
+    Solver, SuperposeError, Superposition, Trim,
+};
 pub use vector::Vec3;
 
 pub use cell::{CartesianOp, UnitCell};

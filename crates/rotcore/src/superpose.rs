@@ -1,0 +1,823 @@
+//! Least-squares superposition of paired point sets: the best proper
+//! rotation and translation, and the RMSD after the fit. The method and
+//! its accuracy are documented on [`superpose`].
+
+use crate::{Matrix3, Quaternion, Real, RigidTransform, Rotation3, Vec3};
+use core::fmt;
+
+/// A point given as `[x, y, z]` or [`Vec3`], in `f32` or `f64`.
+pub trait Point3: Copy {
+    /// The scalar type of the coordinates.
+    type Scalar: Real;
+    /// The coordinates in `f64` (exact for `f32` and `f64`).
+    fn xyz(&self) -> [f64; 3];
+}
+
+impl<T: Real> Point3 for [T; 3] {
+    type Scalar = T;
+    #[inline]
+    fn xyz(&self) -> [f64; 3] {
+        [self[0].to_f64(), self[1].to_f64(), self[2].to_f64()]
+    }
+}
+
+impl<T: Real> Point3 for Vec3<T> {
+    type Scalar = T;
+    #[inline]
+    fn xyz(&self) -> [f64; 3] {
+        [self.x.to_f64(), self.y.to_f64(), self.z.to_f64()]
+    }
+}
+
+/// What was wrong with the input of a superposition.
+#[derive(Clone, Copy, Debug, PartialEq)]
+#[non_exhaustive]
+pub enum SuperposeError {
+    /// Two inputs that pair element by element have different lengths.
+    LengthMismatch {
+        /// Which input is the odd one out (`"fixed"`, `"weights"`, `"kept"`).
+        what: &'static str,
+        /// The length of the moving set.
+        expected: usize,
+        /// The length of `what`.
+        found: usize,
+    },
+    /// No points at all.
+    Empty,
+    /// A weight is negative (or NaN).
+    NegativeWeight {
+        /// Its index.
+        index: usize,
+        /// Its value.
+        weight: f64,
+    },
+    /// Every weight is zero, so there is nothing to fit.
+    ZeroWeight,
+    /// A coordinate or weight is NaN or infinite.
+    NonFinite {
+        /// Which input (`"moving"`, `"fixed"`, `"weights"`).
+        what: &'static str,
+        /// The index of the offending point or weight.
+        index: usize,
+    },
+    /// A trimming cutoff that is not a positive finite number.
+    BadCutoff {
+        /// The cutoff given.
+        cutoff: f64,
+    },
+}
+
+impl fmt::Display for SuperposeError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match *self {
+            Self::LengthMismatch {
+                what,
+                expected,
+                found,
+            } => write!(
+                f,
+                "{what} has {found} entries but the moving set has {expected} points; \
+                 they must pair one to one"
+            ),
+            Self::Empty => write!(f, "no points to superpose"),
+            Self::NegativeWeight { index, weight } => {
+                write!(f, "weight {index} is {weight}; weights must be >= 0")
+            }
+            Self::ZeroWeight => write!(f, "every weight is zero; there is nothing to fit"),
+            Self::NonFinite { what, index } => {
+                write!(f, "{what} entry {index} contains a NaN or infinite value")
+            }
+            Self::BadCutoff { cutoff } => write!(
+                f,
+                "trimming cutoff {cutoff} must be a positive finite multiple of the RMSD"
+            ),
+        }
+    }
+}
+
+impl core::error::Error for SuperposeError {}
+
+/// Which eigen-solver produced the fit.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Solver {
+    /// Newton on the characteristic polynomial, rotation from the adjugate (QCP).
+    Qcp,
+    /// The Jacobi eigen-solver (degenerate or ill-conditioned key matrix).
+    Jacobi,
+    /// Nothing to rotate: every centred point is at its centroid (e.g. one
+    /// point); the rotation is the identity.
+    Trivial,
+}
+
+/// The result of [`superpose`]: `transform` takes the moving set onto the
+/// fixed one, `R·moving + t ≈ fixed` (active reading).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Superposition<T> {
+    /// The best proper rotation R and the translation t = ȳ − R x̄.
+    pub transform: RigidTransform<T>,
+    /// The weighted RMSD after the fit, √(Σ wᵢ |R xᵢ + t − yᵢ|² / W).
+    pub rmsd: T,
+    /// W = Σ wᵢ over the pairs fitted (their number when unweighted).
+    pub weight_sum: T,
+    /// The number of pairs fitted (all of them, or those kept by trimming).
+    pub count: usize,
+    /// The sign of det M (−1, 0 or +1): −1 means that a reflection would
+    /// have fitted better than any proper rotation (a mirror image).
+    pub det_sign: i8,
+    /// Which solver found the rotation.
+    pub solver: Solver,
+}
+
+impl<T: Real> Superposition<T> {
+    /// The rotation as a matrix.
+    #[must_use]
+    pub fn rotation(&self) -> Rotation3<T> {
+        self.transform.rotation.to_rotation()
+    }
+}
+
+/// The centred second moments of a weighted pair of point sets: everything
+/// the fit needs. [`superpose`] builds it from points; batch code that
+/// precentres its sets and forms the sums itself (SIMD, GPU) solves it
+/// with [`Correlation::fit`] or [`Correlation::msd`].
+///
+/// ```
+/// use rotcore::{Correlation, Solver};
+/// // Two centred sets, the second the first turned 180° about Z:
+/// // M = Σ x yᵀ = diag(-2, -2, 0) for x = ±(1, 0, 0), ±(0, 1, 0).
+/// let c = Correlation { m: [[-2.0, 0.0, 0.0], [0.0, -2.0, 0.0], [0.0, 0.0, 0.0]], inner: 8.0, weight_sum: 4.0 };
+/// let s = c.fit();
+/// assert_eq!(s.solver, Solver::Qcp);
+/// assert!(s.msd < 1e-12);
+/// assert!((s.rotation.angle() - core::f64::consts::PI).abs() < 1e-7);
+/// ```
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Correlation {
+    /// M = Σ wᵢ (xᵢ − x̄)(yᵢ − ȳ)ᵀ, `m[a][b]` = Σ wᵢ x̃ᵢₐ ỹᵢ_b (x moving, y fixed).
+    pub m: [[f64; 3]; 3],
+    /// G = Σ wᵢ |xᵢ − x̄|² + Σ wᵢ |yᵢ − ȳ|².
+    pub inner: f64,
+    /// W = Σ wᵢ.
+    pub weight_sum: f64,
+}
+
+/// A solved key matrix: the rotation (moving onto fixed, about the
+/// centroids), λ₁ and the mean-square deviation after the fit.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct KeySolution {
+    /// The best proper rotation (canonical, ρ ≥ 0).
+    pub rotation: Quaternion<f64>,
+    /// The largest eigenvalue of the key matrix, Σ wᵢ ỹᵢ·R x̃ᵢ.
+    pub lambda: f64,
+    /// (G − 2λ₁)/W, clamped at 0.
+    pub msd: f64,
+    /// Which solver found it.
+    pub solver: Solver,
+}
+
+/// Newton steps after which λ₁ is taken to be a (near) double root: simple
+/// roots converge quadratically from G/2 in well under this many.
+const NEWTON_STEPS: u32 = 24;
+
+impl Correlation {
+    /// The sign of det M: 0 when |det M| is at rounding level against
+    /// ‖M‖³ (planar or collinear sets, which have no handedness).
+    #[must_use]
+    pub fn det_sign(&self) -> i8 {
+        let d = det3(&self.m);
+        let frob: f64 = self.m.iter().flatten().map(|e| e * e).sum();
+        if d.abs() <= 1e-12 * frob * frob.sqrt() {
+            0
+        } else if d > 0.0 {
+            1
+        } else if d < 0.0 {
+            -1
+        } else {
+            0
+        }
+    }
+
+    /// The key matrix K(M) in Theobald's order (ρ, λ, μ, ν): scalar first.
+    fn key(&self) -> [[f64; 4]; 4] {
+        let s = &self.m;
+        let (xx, xy, xz) = (s[0][0], s[0][1], s[0][2]);
+        let (yx, yy, yz) = (s[1][0], s[1][1], s[1][2]);
+        let (zx, zy, zz) = (s[2][0], s[2][1], s[2][2]);
+        [
+            [xx + yy + zz, yz - zy, zx - xz, xy - yx],
+            [yz - zy, xx - yy - zz, xy + yx, zx + xz],
+            [zx - xz, xy + yx, -xx + yy - zz, yz + zy],
+            [xy - yx, zx + xz, yz + zy, -xx - yy + zz],
+        ]
+    }
+
+    /// λ₁ by Newton on the characteristic polynomial, or `None` when it does
+    /// not settle within [`NEWTON_STEPS`] (a near double root).
+    fn newton(&self, key: &[[f64; 4]; 4]) -> Option<f64> {
+        let frob: f64 = self.m.iter().flatten().map(|e| e * e).sum();
+        let c2 = -2.0 * frob;
+        let c1 = -8.0 * det3(&self.m);
+        let c0 = det4(key);
+        let mut l = 0.5 * self.inner;
+        for _ in 0..NEWTON_STEPS {
+            let l2 = l * l;
+            let p = (l2 + c2) * l2 + c1 * l + c0;
+            let dp = (4.0 * l2 + 2.0 * c2) * l + c1;
+            let step = p / dp;
+            if !step.is_finite() {
+                return None;
+            }
+            l -= step;
+            if step.abs() <= 1e-9 * l.abs() {
+                // Quadratic convergence: one more step reaches rounding level.
+                let l2 = l * l;
+                let p = (l2 + c2) * l2 + c1 * l + c0;
+                let dp = (4.0 * l2 + 2.0 * c2) * l + c1;
+                let last = p / dp;
+                return Some(if last.is_finite() { l - last } else { l });
+            }
+        }
+        None
+    }
+
+    fn msd_of(&self, lambda: f64) -> f64 {
+        ((self.inner - 2.0 * lambda) / self.weight_sum).max(0.0)
+    }
+
+    /// Whether every centred point sits on its centroid (nothing to rotate).
+    fn is_trivial(&self) -> bool {
+        self.inner <= 0.0 || self.m.iter().flatten().all(|e| *e == 0.0)
+    }
+
+    /// The best rotation, λ₁ and the mean-square deviation (QCP with the
+    /// Jacobi fallback; see [`superpose`]).
+    #[must_use]
+    pub fn fit(&self) -> KeySolution {
+        if self.is_trivial() {
+            return KeySolution {
+                rotation: Quaternion::IDENTITY,
+                lambda: 0.0,
+                msd: self.msd_of(0.0),
+                solver: Solver::Trivial,
+            };
+        }
+        let key = self.key();
+        if let Some(lambda) = self.newton(&key) {
+            if let Some(rotation) = adjugate_eigenvector(&key, lambda, 0.5 * self.inner) {
+                return KeySolution {
+                    rotation,
+                    lambda,
+                    msd: self.msd_of(lambda),
+                    solver: Solver::Qcp,
+                };
+            }
+        }
+        self.fit_jacobi()
+    }
+
+    /// The fit by the Jacobi eigen-solver alone (the fallback of [`Self::fit`]).
+    #[must_use]
+    pub fn fit_jacobi(&self) -> KeySolution {
+        // The rotation maximising tr(Rᵀ A) for A = Mᵀ = Σ w ỹ x̃ᵀ is the
+        // proper rotation nearest to A.
+        let a = Matrix3::from_rows(self.m).transpose();
+        let rotation = match Rotation3::try_nearest(&a) {
+            Ok(r) => r.to_quaternion().canonical(),
+            Err(_) => Quaternion::IDENTITY,
+        };
+        let r = rotation.to_matrix();
+        let lambda: f64 = (0..3)
+            .flat_map(|i| (0..3).map(move |j| r.m[i][j] * a.m[i][j]))
+            .sum();
+        KeySolution {
+            rotation,
+            lambda,
+            msd: self.msd_of(lambda),
+            solver: Solver::Jacobi,
+        }
+    }
+
+    /// The mean-square deviation after the fit without the rotation (the
+    /// RMSD-only path: λ₁ alone), and whether it can be trusted as it
+    /// stands — `false` when it lies within reach of the rounding noise of
+    /// G − 2λ₁ (see [`superpose`]) and should be recomputed from the points.
+    #[must_use]
+    pub fn msd(&self) -> (f64, bool) {
+        if self.is_trivial() {
+            return (self.msd_of(0.0), true);
+        }
+        let key = self.key();
+        let msd = match self.newton(&key) {
+            Some(lambda) => self.msd_of(lambda),
+            None => self.fit_jacobi().msd,
+        };
+        (msd, !self.near_noise(msd))
+    }
+
+    /// `true` when `msd` is below 10⁸ times the rounding noise of G − 2λ₁.
+    fn near_noise(&self, msd: f64) -> bool {
+        msd * self.weight_sum < 1e8 * 16.0 * f64::EPSILON * self.inner
+    }
+}
+
+/// The eigenvector of the simple eigenvalue `lambda` of the symmetric
+/// `key` (order ρ, λ, μ, ν) as the largest column of adj(key − λI), or
+/// `None` when every column is small against `scale³` (a double root).
+fn adjugate_eigenvector(key: &[[f64; 4]; 4], lambda: f64, scale: f64) -> Option<Quaternion<f64>> {
+    let mut b = *key;
+    for (i, row) in b.iter_mut().enumerate() {
+        row[i] -= lambda;
+    }
+    let mut best = [0.0; 4];
+    let mut best_norm = 0.0;
+    for j in 0..4 {
+        // Column j of the adjugate = the cofactors of row j (b is symmetric).
+        let col: [f64; 4] = core::array::from_fn(|i| cofactor(&b, j, i));
+        let n: f64 = col.iter().map(|c| c * c).sum();
+        if n > best_norm {
+            best_norm = n;
+            best = col;
+        }
+    }
+    let s3 = scale * scale * scale;
+    if !(best_norm.is_finite() && best_norm.sqrt() > 1e-7 * s3) {
+        return None;
+    }
+    let k = best_norm.sqrt().recip();
+    let q = Quaternion::from_parts_normalized(
+        Vec3::new(best[1] * k, best[2] * k, best[3] * k),
+        best[0] * k,
+    );
+    Some(q.canonical())
+}
+
+fn det3(m: &[[f64; 3]; 3]) -> f64 {
+    m[0][0] * (m[1][1] * m[2][2] - m[1][2] * m[2][1])
+        - m[0][1] * (m[1][0] * m[2][2] - m[1][2] * m[2][0])
+        + m[0][2] * (m[1][0] * m[2][1] - m[1][1] * m[2][0])
+}
+
+/// The (i, j) cofactor of a 4×4 matrix.
+fn cofactor(b: &[[f64; 4]; 4], i: usize, j: usize) -> f64 {
+    let rows: [usize; 3] = core::array::from_fn(|k| if k < i { k } else { k + 1 });
+    let cols: [usize; 3] = core::array::from_fn(|k| if k < j { k } else { k + 1 });
+    let minor: [[f64; 3]; 3] =
+        core::array::from_fn(|r| core::array::from_fn(|c| b[rows[r]][cols[c]]));
+    let d = det3(&minor);
+    if (i + j).is_multiple_of(2) {
+        d
+    } else {
+        -d
+    }
+}
+
+fn det4(b: &[[f64; 4]; 4]) -> f64 {
+    (0..4).map(|j| b[0][j] * cofactor(b, 0, j)).sum()
+}
+
+/// Weighted sums about the first pair, then centred (one pass).
+struct Accumulator {
+    x0: [f64; 3],
+    y0: [f64; 3],
+    w: f64,
+    sx: [f64; 3],
+    sy: [f64; 3],
+    sxx: f64,
+    syy: f64,
+    sxy: [[f64; 3]; 3],
+    count: usize,
+}
+
+impl Accumulator {
+    fn new(x0: [f64; 3], y0: [f64; 3]) -> Self {
+        Self {
+            x0,
+            y0,
+            w: 0.0,
+            sx: [0.0; 3],
+            sy: [0.0; 3],
+            sxx: 0.0,
+            syy: 0.0,
+            sxy: [[0.0; 3]; 3],
+            count: 0,
+        }
+    }
+
+    #[inline]
+    #[allow(clippy::needless_range_loop)]
+    fn add(&mut self, x: [f64; 3], y: [f64; 3], w: f64) {
+        let dx: [f64; 3] = core::array::from_fn(|k| x[k] - self.x0[k]);
+        let dy: [f64; 3] = core::array::from_fn(|k| y[k] - self.y0[k]);
+        self.w += w;
+        self.count += 1;
+        for a in 0..3 {
+            self.sx[a] += w * dx[a];
+            self.sy[a] += w * dy[a];
+            self.sxx += w * dx[a] * dx[a];
+            self.syy += w * dy[a] * dy[a];
+            for b in 0..3 {
+                self.sxy[a][b] += w * dx[a] * dy[b];
+            }
+        }
+    }
+
+    /// The centred moments and the two centroids.
+    fn finish(&self) -> (Correlation, [f64; 3], [f64; 3]) {
+        let w = self.w;
+        let mx: [f64; 3] = core::array::from_fn(|k| self.sx[k] / w);
+        let my: [f64; 3] = core::array::from_fn(|k| self.sy[k] / w);
+        let m =
+            core::array::from_fn(|a| core::array::from_fn(|b| self.sxy[a][b] - self.sx[a] * my[b]));
+        let gx = (self.sxx - (0..3).map(|k| self.sx[k] * mx[k]).sum::<f64>()).max(0.0);
+        let gy = (self.syy - (0..3).map(|k| self.sy[k] * my[k]).sum::<f64>()).max(0.0);
+        let cx = core::array::from_fn(|k| self.x0[k] + mx[k]);
+        let cy = core::array::from_fn(|k| self.y0[k] + my[k]);
+        (
+            Correlation {
+                m,
+                inner: gx + gy,
+                weight_sum: w,
+            },
+            cx,
+            cy,
+        )
+    }
+}
+
+/// Checks lengths, finiteness and weights.
+fn validate<P: Point3>(
+    moving: &[P],
+    fixed: &[P],
+    weights: Option<&[P::Scalar]>,
+) -> Result<(), SuperposeError> {
+    if fixed.len() != moving.len() {
+        return Err(SuperposeError::LengthMismatch {
+            what: "fixed",
+            expected: moving.len(),
+            found: fixed.len(),
+        });
+    }
+    if moving.is_empty() {
+        return Err(SuperposeError::Empty);
+    }
+    for (what, set) in [("moving", moving), ("fixed", fixed)] {
+        if let Some(index) = set
+            .iter()
+            .position(|p| !p.xyz().iter().all(|c| c.is_finite()))
+        {
+            return Err(SuperposeError::NonFinite { what, index });
+        }
+    }
+    if let Some(w) = weights {
+        if w.len() != moving.len() {
+            return Err(SuperposeError::LengthMismatch {
+                what: "weights",
+                expected: moving.len(),
+                found: w.len(),
+            });
+        }
+        for (index, v) in w.iter().enumerate() {
+            let v = v.to_f64();
+            if v.is_infinite() {
+                return Err(SuperposeError::NonFinite {
+                    what: "weights",
+                    index,
+                });
+            }
+            if v.is_nan() || v < 0.0 {
+                return Err(SuperposeError::NegativeWeight { index, weight: v });
+            }
+        }
+    }
+    Ok(())
+}
+
+#[inline]
+fn weight<T: Real>(weights: Option<&[T]>, i: usize) -> f64 {
+    weights.map_or(1.0, |w| w[i].to_f64())
+}
+
+/// A fit in f64: the solution plus the centroids.
+struct Fit {
+    corr: Correlation,
+    solution: KeySolution,
+    cx: [f64; 3],
+    cy: [f64; 3],
+    count: usize,
+}
+
+impl Fit {
+    fn translation(&self) -> Vec3<f64> {
+        Vec3::from_array(self.cy) - self.solution.rotation.rotate(Vec3::from_array(self.cx))
+    }
+    fn into_superposition<T: Real>(self, msd: f64) -> Superposition<T> {
+        let t = self.translation();
+        Superposition {
+            transform: RigidTransform::new(self.solution.rotation.cast(), t.cast()),
+            rmsd: T::from_f64(msd.sqrt()),
+            weight_sum: T::from_f64(self.corr.weight_sum),
+            count: self.count,
+            det_sign: self.corr.det_sign(),
+            solver: self.solution.solver,
+        }
+    }
+}
+
+/// Accumulates over the pairs with `mask[i]` (all when `None`); `None` when
+/// the selected weights sum to zero.
+fn correlate<P: Point3>(
+    moving: &[P],
+    fixed: &[P],
+    weights: Option<&[P::Scalar]>,
+    mask: Option<&[bool]>,
+) -> Option<(Correlation, [f64; 3], [f64; 3], usize)> {
+    let used = |i: usize| mask.is_none_or(|m| m[i]);
+    let first = (0..moving.len()).find(|&i| used(i))?;
+    let mut acc = Accumulator::new(moving[first].xyz(), fixed[first].xyz());
+    for (i, (x, y)) in moving.iter().zip(fixed).enumerate() {
+        if used(i) {
+            acc.add(x.xyz(), y.xyz(), weight(weights, i));
+        }
+    }
+    if acc.w <= 0.0 {
+        return None;
+    }
+    let (c, cx, cy) = acc.finish();
+    Some((c, cx, cy, acc.count))
+}
+
+fn fit_masked<P: Point3>(
+    moving: &[P],
+    fixed: &[P],
+    weights: Option<&[P::Scalar]>,
+    mask: Option<&[bool]>,
+) -> Result<(Fit, f64), SuperposeError> {
+    let (corr, cx, cy, count) =
+        correlate(moving, fixed, weights, mask).ok_or(SuperposeError::ZeroWeight)?;
+    let solution = corr.fit();
+    let fit = Fit {
+        corr,
+        solution,
+        cx,
+        cy,
+        count,
+    };
+    let msd = if corr.near_noise(solution.msd) {
+        direct_msd(&fit, moving, fixed, weights, mask)
+    } else {
+        solution.msd
+    };
+    Ok((fit, msd))
+}
+
+/// Σ wᵢ |R(xᵢ − x̄) − (yᵢ − ȳ)|² / W, evaluated from the points.
+fn direct_msd<P: Point3>(
+    fit: &Fit,
+    moving: &[P],
+    fixed: &[P],
+    weights: Option<&[P::Scalar]>,
+    mask: Option<&[bool]>,
+) -> f64 {
+    let r = fit.solution.rotation.to_matrix();
+    let (cx, cy) = (Vec3::from_array(fit.cx), Vec3::from_array(fit.cy));
+    let mut s = 0.0;
+    for (i, (x, y)) in moving.iter().zip(fixed).enumerate() {
+        if mask.is_none_or(|m| m[i]) {
+            let d = r.mul_vec(Vec3::from_array(x.xyz()) - cx) - (Vec3::from_array(y.xyz()) - cy);
+            s += weight(weights, i) * d.norm_squared();
+        }
+    }
+    s / fit.corr.weight_sum
+}
+
+/// The best proper rigid transform taking `moving` onto `fixed` (pairs
+/// matched by index), minimising Σ wᵢ |R xᵢ + t − yᵢ|²; `weights` `None`
+/// weighs every pair 1.
+///
+/// ## Method
+/// For pairs (xᵢ moving, yᵢ fixed) with weights wᵢ ≥ 0, both sets are
+/// centred on their weighted centroids x̄, ȳ and the correlation matrix
+/// M = Σ wᵢ (xᵢ − x̄)(yᵢ − ȳ)ᵀ and the inner products
+/// G = Σ wᵢ |xᵢ − x̄|² + Σ wᵢ |yᵢ − ȳ|² are formed, in `f64` whatever the
+/// scalar type of the points (one pass; the sums are taken about the first
+/// pair, so coordinates far from the origin lose no digits). The rotation
+/// that maximises Σ wᵢ (yᵢ − ȳ)·R(xᵢ − x̄) is the eigenvector of the largest
+/// eigenvalue λ₁ of the symmetric traceless 4×4 *key matrix* K(M) of
+/// Diamond (1988, Acta Cryst. A44, 211) and Horn (1987), read as
+/// (λ, μ, ν, ρ) of SPEC.md §6, and the weighted mean-square deviation after
+/// the fit is (G − 2λ₁)/W with W = Σ wᵢ.
+///
+/// λ₁ is found as in QCP (Theobald 2005, Acta Cryst. A61, 478): Newton's
+/// method on the characteristic polynomial
+/// P(λ) = λ⁴ − 2‖M‖²_F λ² − 8 det(M) λ + det K, started at G/2, an upper
+/// bound of λ₁ above which P is convex, so the iteration descends
+/// monotonically and quadratically onto λ₁. The eigenvector is the
+/// largest column of the adjugate of K − λ₁I (Liu, Agrafiotis & Theobald
+/// 2010, J. Comput. Chem. 31, 1561): the eigenvector scaled by the product
+/// of the gaps to the other eigenvalues.
+///
+/// Where that product (nearly) vanishes — λ₁ is a double root, as for
+/// collinear sets, where the rotation about the line is not determined —
+/// or Newton does not settle within a few steps, the cyclic Jacobi
+/// eigen-solver of [`Rotation3::try_nearest`] (unconditionally convergent)
+/// takes over and λ₁ is evaluated as tr(Rᵀ Mᵀ). [`Superposition::solver`]
+/// says which path was taken.
+///
+/// ## Accuracy
+/// The rotation is accurate to a few ulps of `f64` times the conditioning
+/// of the fit (the inverse of the relative eigenvalue gap). The RMSD from
+/// λ₁ carries an absolute error of about 16 ε G/W in the *mean square*
+/// (ε = 2⁻⁵²), harmless unless the fit is nearly perfect; when the mean
+/// square falls below 10⁸ times that noise floor the RMSD is recomputed
+/// directly as √(Σ wᵢ |R xᵢ + t − yᵢ|² / W), so that identical sets give an
+/// RMSD at rounding level rather than √ε × their size. Against an
+/// independent SVD (Kabsch) reference the RMSD agrees to 1e-9 Å or better
+/// on protein-sized sets (tests/superpose.rs), for `f32` input too (the
+/// sums are in `f64`).
+///
+/// Mirror images get the best *proper* rotation; the sign of det M is
+/// reported ([`Superposition::det_sign`]) so that a caller can tell that a
+/// reflection would have fitted better.
+///
+/// ```
+/// use rotcore::{superpose, Quaternion, Vec3};
+/// let moving = [[0.0_f64, 0.0, 0.0], [1.0, 0.0, 0.0], [0.0, 2.0, 0.0], [0.0, 0.0, 3.0]];
+/// // The fixed set is `moving` turned 90° about Z and shifted.
+/// let q = Quaternion::from_unit_axis_angle(Vec3::Z, core::f64::consts::FRAC_PI_2);
+/// let shift = Vec3::new(5.0, 0.0, 0.0);
+/// let fixed = moving.map(|p| (q.rotate(Vec3::from_array(p)) + shift).to_array());
+/// let fit = superpose(&moving, &fixed, None).unwrap();
+/// assert!(fit.rmsd < 1e-12);
+/// assert!(fit.transform.rotation.angle_to(&q) < 1e-12);
+/// assert!((fit.transform.translation - shift).norm() < 1e-12);
+/// assert_eq!(fit.count, 4);
+///
+/// // A mirror image: the best proper rotation cannot reach it, and det M < 0 says so.
+/// let a = [[1.0_f32, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0], [0.0, 0.0, 0.0]];
+/// let b = a.map(|p| [p[0], p[1], -p[2]]);
+/// let fit = superpose(&a, &b, Some(&[1.0, 1.0, 2.0, 1.0])).unwrap();
+/// assert_eq!(fit.det_sign, -1);
+/// assert!(fit.rmsd > 0.1);
+/// assert_eq!(fit.weight_sum, 5.0);
+/// ```
+///
+/// # Errors
+/// [`SuperposeError::LengthMismatch`], [`SuperposeError::Empty`],
+/// [`SuperposeError::NonFinite`], [`SuperposeError::NegativeWeight`],
+/// [`SuperposeError::ZeroWeight`].
+pub fn superpose<P: Point3>(
+    moving: &[P],
+    fixed: &[P],
+    weights: Option<&[P::Scalar]>,
+) -> Result<Superposition<P::Scalar>, SuperposeError> {
+    validate(moving, fixed, weights)?;
+    let (fit, msd) = fit_masked(moving, fixed, weights, None)?;
+    Ok(fit.into_superposition(msd))
+}
+
+/// The weighted RMSD after the best superposition, without forming the
+/// rotation (λ₁ by Newton only; the rotation is formed only when the fit
+/// is so close that the RMSD must be recomputed from the points).
+///
+/// ```
+/// use rotcore::{superpose, superposed_rmsd};
+/// let a = [[0.0_f64, 0.0, 0.0], [1.5, 0.0, 0.0], [1.5, 1.5, 0.0], [1.5, 1.5, 1.5]];
+/// let b = [[0.1, 0.0, 0.0], [1.4, 0.1, 0.0], [1.6, 1.5, 0.1], [1.5, 1.4, 1.6]];
+/// let r = superposed_rmsd(&a, &b, None).unwrap();
+/// assert!((r - superpose(&a, &b, None).unwrap().rmsd).abs() < 1e-12);
+/// ```
+///
+/// # Errors
+/// As [`superpose`].
+pub fn superposed_rmsd<P: Point3>(
+    moving: &[P],
+    fixed: &[P],
+    weights: Option<&[P::Scalar]>,
+) -> Result<P::Scalar, SuperposeError> {
+    validate(moving, fixed, weights)?;
+    let (corr, ..) = correlate(moving, fixed, weights, None).ok_or(SuperposeError::ZeroWeight)?;
+    let (msd, trusted) = corr.msd();
+    if trusted {
+        return Ok(P::Scalar::from_f64(msd.sqrt()));
+    }
+    let (_, msd) = fit_masked(moving, fixed, weights, None)?;
+    Ok(P::Scalar::from_f64(msd.sqrt()))
+}
+
+/// The weighted RMSD between `transform` applied to `a` and `b`, with no
+/// fitting: score a fit made on one subset (say Cα) on another (all heavy
+/// atoms). Accumulated in `f64`.
+///
+/// ```
+/// use rotcore::{rmsd_with, superpose};
+/// let ca_moving = [[0.0_f64, 0.0, 0.0], [3.8, 0.0, 0.0], [3.8, 3.8, 0.0]];
+/// let ca_fixed = [[1.0, 0.0, 0.0], [4.8, 0.0, 0.0], [4.8, 3.8, 0.0]];
+/// let fit = superpose(&ca_moving, &ca_fixed, None).unwrap();
+/// let heavy_moving = [[0.0, 0.0, 0.0], [1.0, 1.0, 1.0]];
+/// let heavy_fixed = [[1.0, 0.0, 0.0], [2.0, 1.0, 1.5]];
+/// let r = rmsd_with(&fit.transform, &heavy_moving, &heavy_fixed, None).unwrap();
+/// assert!((r - (0.25_f64 / 2.0).sqrt()).abs() < 1e-12);
+/// ```
+///
+/// # Errors
+/// As [`superpose`].
+pub fn rmsd_with<P: Point3>(
+    transform: &RigidTransform<P::Scalar>,
+    a: &[P],
+    b: &[P],
+    weights: Option<&[P::Scalar]>,
+) -> Result<P::Scalar, SuperposeError> {
+    validate(a, b, weights)?;
+    let r = transform.rotation.cast::<f64>().to_matrix();
+    let t = transform.translation.cast::<f64>();
+    let (mut s, mut w) = (0.0, 0.0);
+    for (i, (x, y)) in a.iter().zip(b).enumerate() {
+        let wi = weight(weights, i);
+        let d = r.mul_vec(Vec3::from_array(x.xyz())) + t - Vec3::from_array(y.xyz());
+        s += wi * d.norm_squared();
+        w += wi;
+    }
+    if w <= 0.0 {
+        return Err(SuperposeError::ZeroWeight);
+    }
+    Ok(P::Scalar::from_f64((s / w).sqrt()))
+}
+
+/// Iterative outlier rejection (as in gemmi): fit, keep the pairs within
+/// `cutoff × RMSD` of their partners, refit on those, up to `cycles` times
+/// or until no pair is dropped.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Trim {
+    /// The distance limit as a multiple of the current RMSD (gemmi uses 2).
+    pub cutoff: f64,
+    /// The number of trimming cycles (0: a plain fit).
+    pub cycles: u32,
+}
+
+/// [`superpose`] with iterative outlier rejection ([`Trim`]). On return
+/// `kept[i]` says whether pair `i` is in the final fit, and
+/// [`Superposition::count`] is the number kept. A cycle whose survivors
+/// would weigh nothing is not made.
+///
+/// ```
+/// use rotcore::{superpose_trimmed, Trim};
+/// let fixed: Vec<[f64; 3]> =
+///     (0..20).map(|i| [f64::from(i), f64::from(i * i % 7), 0.5]).collect();
+/// let mut moving = fixed.clone();
+/// moving[3][2] += 10.0; // one outlier
+/// let mut kept = vec![false; 20];
+/// let trim = Trim { cutoff: 2.0, cycles: 3 };
+/// let fit = superpose_trimmed(&moving, &fixed, None, trim, &mut kept).unwrap();
+/// assert_eq!(fit.count, 19);
+/// assert!(!kept[3]);
+/// assert!(fit.rmsd < 1e-9);
+/// ```
+///
+/// # Errors
+/// As [`superpose`]; [`SuperposeError::LengthMismatch`] for `kept`,
+/// [`SuperposeError::BadCutoff`].
+pub fn superpose_trimmed<P: Point3>(
+    moving: &[P],
+    fixed: &[P],
+    weights: Option<&[P::Scalar]>,
+    trim: Trim,
+    kept: &mut [bool],
+) -> Result<Superposition<P::Scalar>, SuperposeError> {
+    validate(moving, fixed, weights)?;
+    if kept.len() != moving.len() {
+        return Err(SuperposeError::LengthMismatch {
+            what: "kept",
+            expected: moving.len(),
+            found: kept.len(),
+        });
+    }
+    if !(trim.cutoff.is_finite() && trim.cutoff > 0.0) {
+        return Err(SuperposeError::BadCutoff {
+            cutoff: trim.cutoff,
+        });
+    }
+    kept.fill(true);
+    let (mut fit, mut msd) = fit_masked(moving, fixed, weights, None)?;
+    for _ in 0..trim.cycles {
+        let limit = trim.cutoff * trim.cutoff * msd;
+        let r = fit.solution.rotation.to_matrix();
+        let t = fit.translation();
+        let within = |i: usize| {
+            let d =
+                r.mul_vec(Vec3::from_array(moving[i].xyz())) + t - Vec3::from_array(fixed[i].xyz());
+            d.norm_squared() <= limit
+        };
+        let (keep_count, keep_weight) = (0..moving.len())
+            .filter(|&i| kept[i] && within(i))
+            .fold((0, 0.0), |(n, w), i| (n + 1, w + weight(weights, i)));
+        // Stop when nothing is dropped, or when the survivors would weigh nothing.
+        if keep_count == fit.count || keep_weight <= 0.0 {
+            break;
+        }
+        for (i, k) in kept.iter_mut().enumerate() {
+            *k = *k && within(i);
+        }
+        (fit, msd) = fit_masked(moving, fixed, weights, Some(kept))?;
+    }
+    Ok(fit.into_superposition(msd))
+}
