@@ -8,8 +8,8 @@
 //!   pipelines (created once).
 //! * [`batch`]: the data path — upload → dispatch → download — in chunks
 //!   sized from the device limits, double-buffered.
-//! * [`cpu`]: the fast CPU path (fallback and reference) and f64 through
-//!   centred f32 offsets.
+//! * [`cpu`]: the fast CPU path (fallback and reference), f32 and f64, each
+//!   in SIMD registers at memory speed.
 //! * [`f64_kernel`]: f64 coordinates on devices with `SHADER_F64`.
 //! * [`verify`]: the error bound and the comparison report.
 //! * [`rotator`]: the explicit device choice (`Auto` / `Cpu` / `Gpu`).
@@ -34,7 +34,6 @@ pub mod cpu;
 mod error;
 pub mod f64_kernel;
 pub mod rotator;
-pub mod stream;
 pub mod synthetic;
 pub mod transform;
 pub mod verify;

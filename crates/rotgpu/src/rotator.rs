@@ -113,10 +113,13 @@ impl Rotator {
             None => cpu::transform(input, output, t),
         }
     }
-    /// f64 coordinates: on a GPU with `SHADER_F64`, in f64 on the device
-    /// (error ≈ 4 ε64 of the coordinates); otherwise through f32 offsets from
-    /// the centroid ([`cpu::transform_f64_centred`]; error ≈ 5 ε32 of the
-    /// structure's extent, not of its distance from the origin).
+    /// f64 coordinates. On the CPU, in f64 at memory speed
+    /// ([`cpu::transform_f64`]: the identity is exact and every product
+    /// correctly rounded); on a GPU with `SHADER_F64`, in f64 on the device
+    /// (error ≈ 4 ε64 of the coordinates); on a GPU without it, through f32
+    /// offsets from the centroid ([`cpu::transform_f64_centred`]; error ≈
+    /// 5 ε32 of the structure's extent, not of its distance from the
+    /// origin) — [`Rotator::f64_is_exact`] tells the three apart.
     ///
     /// # Errors
     /// As [`Rotator::transform`].
@@ -127,8 +130,20 @@ impl Rotator {
         t: &RigidTransform<f64>,
     ) -> Result<(), GpuError> {
         match &self.gpu {
+            None => cpu::transform_f64(input, output, t),
             Some(g) if g.has_f64() => g.transform_f64(input, output, t),
-            _ => cpu::transform_f64_centred(input, output, t, |i, o, r| self.transform(i, o, r)),
+            Some(g) => cpu::transform_f64_centred(input, output, t, |i, o, r| {
+                g.transform(i, o, r, self.kernel)
+            }),
         }
+    }
+
+    /// `false` when [`Rotator::transform_f64`] rounds through f32 (a GPU
+    /// without `SHADER_F64`): such results carry f32's error on the
+    /// structure's extent and should not be written to files that promise
+    /// f64 precision.
+    #[must_use]
+    pub fn f64_is_exact(&self) -> bool {
+        self.gpu.as_ref().is_none_or(GpuContext::has_f64)
     }
 }

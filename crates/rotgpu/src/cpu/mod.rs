@@ -1,12 +1,57 @@
 //! The CPU path: the fallback when there is no GPU and the fast reference
 //! every GPU result is checked against. All cores through rayon; the matrix
 //! is copied into each task by value so the compiler keeps it in registers.
+//!
+//! * [`simd_f32`]: packed f32 points (12 bytes) in vector registers.
+//! * [`simd_f64`]: packed f64 points (24 bytes), computed in f64 throughout.
+//!
+//! Both stream their stores past the cache for outputs of at least
+//! [`STREAM_BYTES`] and share one head/body/tail driver ([`drive`]).
+
+pub mod simd_f32;
+pub mod simd_f64;
 
 use crate::batch::{check_groups, check_len, ensemble_len};
 use crate::transform::GpuTransform;
 use crate::GpuError;
 use rayon::prelude::*;
 use rotcore::RigidTransform;
+
+/// Outputs at least this large (bytes) bypass the cache with streaming
+/// stores: they would evict the input and be written back anyway.
+pub const STREAM_BYTES: usize = 8 << 20;
+
+/// The loop shared by the vector kernels: a scalar head (only when
+/// streaming: until the output is `align`-byte aligned; 12- and 24-byte
+/// points reach every residue of the element size within `align / 4`
+/// points), whole blocks of `B` points through `step`, then a scalar tail.
+#[cfg(target_arch = "x86_64")]
+#[inline(always)]
+fn drive<T: Copy, const B: usize>(
+    one: impl Fn([T; 3]) -> [T; 3],
+    input: &[[T; 3]],
+    out: &mut [[T; 3]],
+    stream: bool,
+    align: usize,
+    mut step: impl FnMut(&[[T; 3]; B], &mut [[T; 3]; B]),
+) {
+    let n = input.len().min(out.len());
+    let mut start = 0;
+    if stream {
+        while start < n && !(out[start..].as_ptr() as usize).is_multiple_of(align) {
+            out[start] = one(input[start]);
+            start += 1;
+        }
+    }
+    let (src, src_tail) = input[start..n].as_chunks::<B>();
+    let (dst, dst_tail) = out[start..n].as_chunks_mut::<B>();
+    for (p, o) in src.iter().zip(dst) {
+        step(p, o);
+    }
+    for (o, p) in dst_tail.iter_mut().zip(src_tail) {
+        *o = one(*p);
+    }
+}
 
 /// Points per rayon task: large enough to amortise scheduling, small enough
 /// to balance two to many cores.
@@ -27,7 +72,7 @@ impl Affine {
     /// `out = R p + t` over a slice (the matrix is a copy, held in registers).
     #[inline]
     fn apply_slice(self, input: &[[f32; 3]], out: &mut [[f32; 3]], stream: bool) {
-        crate::stream::apply(self.r, input, out, stream);
+        simd_f32::apply(self.r, input, out, stream);
     }
 }
 
@@ -42,7 +87,7 @@ pub fn transform(
 ) -> Result<(), GpuError> {
     check_len("output", input.len(), output.len())?;
     let m = Affine::new(transform);
-    let stream = output.len() * 12 >= crate::stream::STREAM_BYTES;
+    let stream = output.len() * 12 >= STREAM_BYTES;
     output
         .par_chunks_mut(TASK_POINTS)
         .zip(input.par_chunks(TASK_POINTS))
@@ -113,6 +158,44 @@ pub fn reference_f64(input: &[[f32; 3]], transform: &RigidTransform<f64>) -> Vec
         .par_iter()
         .map(|p| crate::transform::reference_point(transform, *p))
         .collect()
+}
+
+/// `output[i] = R input[i] + t` in f64 on all cores: the matrix formed once
+/// in f64, each component `((R_i0 x + R_i1 y) + R_i2 z) + t_i` with
+/// correctly rounded f64 products and sums (the same on every instruction
+/// set, [`simd_f64`]), so the error is at most `3 ε64 (|t_i| + Σ_j |R_ij||p_j|)`
+/// beyond the rounding of R itself. The identity transform copies the
+/// input, bit for bit (signed zeros and all).
+///
+/// # Errors
+/// [`GpuError::LengthMismatch`].
+pub fn transform_f64(
+    input: &[[f64; 3]],
+    output: &mut [[f64; 3]],
+    transform: &RigidTransform<f64>,
+) -> Result<(), GpuError> {
+    check_len("output", input.len(), output.len())?;
+    let r = transform.rotation.to_matrix().m;
+    let t = transform.translation.to_array();
+    let rows: simd_f64::Rows64 = core::array::from_fn(|i| [r[i][0], r[i][1], r[i][2], t[i]]);
+    let identity: simd_f64::Rows64 = [
+        [1.0, 0.0, 0.0, 0.0],
+        [0.0, 1.0, 0.0, 0.0],
+        [0.0, 0.0, 1.0, 0.0],
+    ];
+    if rows == identity {
+        output
+            .par_chunks_mut(TASK_POINTS)
+            .zip(input.par_chunks(TASK_POINTS))
+            .for_each(|(o, i)| o.copy_from_slice(i));
+        return Ok(());
+    }
+    let stream = output.len() * 24 >= STREAM_BYTES;
+    output
+        .par_chunks_mut(TASK_POINTS)
+        .zip(input.par_chunks(TASK_POINTS))
+        .for_each(move |(o, i)| simd_f64::apply(&rows, i, o, stream));
+    Ok(())
 }
 
 /// f64 coordinates rotated in f32 about an f64 origin: `p = c + o`, the f32

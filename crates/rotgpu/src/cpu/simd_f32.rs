@@ -9,58 +9,22 @@
 //! input coordinates with one or two shuffles. SSE is part of the x86-64
 //! baseline, so no run-time detection is needed.
 //!
-//! This is the only module with `unsafe` code: the unaligned loads and the
-//! (streaming) stores, each with its safety argument. Other targets use the
-//! portable loop.
+//! With [`super::simd_f64`], the only modules with `unsafe` code: the
+//! unaligned loads and the (streaming) stores, each with its safety
+//! argument. Other targets use the portable loop.
 #![allow(unsafe_code)]
-
-/// Outputs at least this large (bytes) bypass the cache with streaming
-/// stores: they would evict the input and be written back anyway.
-pub const STREAM_BYTES: usize = 8 << 20;
 
 /// A 3×4 affine matrix (rows, translation last) in f32.
 pub type Rows = [[f32; 4]; 3];
 
 #[inline(always)]
-fn one(r: &Rows, p: [f32; 3]) -> [f32; 3] {
+pub(super) fn one(r: &Rows, p: [f32; 3]) -> [f32; 3] {
     let [x, y, z] = p;
     [
         r[0][0] * x + r[0][1] * y + r[0][2] * z + r[0][3],
         r[1][0] * x + r[1][1] * y + r[1][2] * z + r[1][3],
         r[2][0] * x + r[2][1] * y + r[2][2] * z + r[2][3],
     ]
-}
-
-/// The loop shared by the vector kernels: a scalar head (only when
-/// streaming: until the output is `align`-byte aligned; 12-byte points
-/// reach every residue of 4 within `align / 4` points), whole blocks of
-/// `B` points through `step`, then a scalar tail.
-#[cfg(target_arch = "x86_64")]
-#[inline(always)]
-fn drive<const B: usize>(
-    r: &Rows,
-    input: &[[f32; 3]],
-    out: &mut [[f32; 3]],
-    stream: bool,
-    align: usize,
-    mut step: impl FnMut(&[[f32; 3]; B], &mut [[f32; 3]; B]),
-) {
-    let n = input.len().min(out.len());
-    let mut start = 0;
-    if stream {
-        while start < n && !(out[start..].as_ptr() as usize).is_multiple_of(align) {
-            out[start] = one(r, input[start]);
-            start += 1;
-        }
-    }
-    let (src, src_tail) = input[start..n].as_chunks::<B>();
-    let (dst, dst_tail) = out[start..n].as_chunks_mut::<B>();
-    for (p, o) in src.iter().zip(dst) {
-        step(p, o);
-    }
-    for (o, p) in dst_tail.iter_mut().zip(src_tail) {
-        *o = one(r, *p);
-    }
 }
 
 /// Portable loop with ordinary stores.
@@ -93,7 +57,8 @@ pub fn apply(r: Rows, input: &[[f32; 3]], out: &mut [[f32; 3]], stream: bool) {
 
 #[cfg(target_arch = "x86_64")]
 mod sse {
-    use super::{drive, Rows};
+    use super::{one, Rows};
+    use crate::cpu::drive;
     use core::arch::x86_64::{
         __m128, _mm_add_ps, _mm_loadu_ps, _mm_mul_ps, _mm_set_ps, _mm_sfence, _mm_shuffle_ps,
         _mm_storeu_ps, _mm_stream_ps,
@@ -161,38 +126,45 @@ mod sse {
     #[target_feature(enable = "sse")]
     pub(super) fn apply(r: Rows, input: &[[f32; 3]], out: &mut [[f32; 3]], stream: bool) {
         let k = Coeffs::new(&r);
-        drive::<4>(&r, input, out, stream, 16, |p, o| {
-            let s = bytemuck::cast_ref::<[[f32; 3]; 4], [f32; 12]>(p).as_ptr();
-            let d = bytemuck::cast_mut::<[[f32; 3]; 4], [f32; 12]>(o).as_mut_ptr();
-            // SAFETY: `p` is four points = 12 readable f32s at `s`, so the
-            // unaligned 16-byte loads at offsets 0, 4 and 8 stay inside it.
-            let (a, b, c) = unsafe {
-                (
-                    _mm_loadu_ps(s),
-                    _mm_loadu_ps(s.add(4)),
-                    _mm_loadu_ps(s.add(8)),
-                )
-            };
-            let [oa, ob, oc] = k.quad(a, b, c);
-            if stream {
-                // SAFETY: `o` is 12 writable f32s at `d`; `drive` aligned the
-                // output to 16 bytes and each block advances 48 bytes, so
-                // `d`, `d + 4`, `d + 8` are aligned and the three stores
-                // cover exactly `o`.
-                unsafe {
-                    _mm_stream_ps(d, oa);
-                    _mm_stream_ps(d.add(4), ob);
-                    _mm_stream_ps(d.add(8), oc);
+        drive::<f32, 4>(
+            |p| one(&r, p),
+            input,
+            out,
+            stream,
+            16,
+            |p, o| {
+                let s = bytemuck::cast_ref::<[[f32; 3]; 4], [f32; 12]>(p).as_ptr();
+                let d = bytemuck::cast_mut::<[[f32; 3]; 4], [f32; 12]>(o).as_mut_ptr();
+                // SAFETY: `p` is four points = 12 readable f32s at `s`, so the
+                // unaligned 16-byte loads at offsets 0, 4 and 8 stay inside it.
+                let (a, b, c) = unsafe {
+                    (
+                        _mm_loadu_ps(s),
+                        _mm_loadu_ps(s.add(4)),
+                        _mm_loadu_ps(s.add(8)),
+                    )
+                };
+                let [oa, ob, oc] = k.quad(a, b, c);
+                if stream {
+                    // SAFETY: `o` is 12 writable f32s at `d`; `drive` aligned the
+                    // output to 16 bytes and each block advances 48 bytes, so
+                    // `d`, `d + 4`, `d + 8` are aligned and the three stores
+                    // cover exactly `o`.
+                    unsafe {
+                        _mm_stream_ps(d, oa);
+                        _mm_stream_ps(d.add(4), ob);
+                        _mm_stream_ps(d.add(8), oc);
+                    }
+                } else {
+                    // SAFETY: as above, without the alignment requirement.
+                    unsafe {
+                        _mm_storeu_ps(d, oa);
+                        _mm_storeu_ps(d.add(4), ob);
+                        _mm_storeu_ps(d.add(8), oc);
+                    }
                 }
-            } else {
-                // SAFETY: as above, without the alignment requirement.
-                unsafe {
-                    _mm_storeu_ps(d, oa);
-                    _mm_storeu_ps(d.add(4), ob);
-                    _mm_storeu_ps(d.add(8), oc);
-                }
-            }
-        });
+            },
+        );
         if stream {
             // The fence orders this thread's streaming stores before its later
             // stores (and before the rayon join that hands the output over).
@@ -208,7 +180,8 @@ mod sse {
 /// all) and immediate blends (6), then three fused multiply-adds per vector.
 #[cfg(target_arch = "x86_64")]
 mod avx2 {
-    use super::{drive, Rows};
+    use super::{one, Rows};
+    use crate::cpu::drive;
     use core::arch::x86_64::{
         __m256, __m256i, _mm256_blend_ps, _mm256_fmadd_ps, _mm256_loadu_ps,
         _mm256_permutevar8x32_ps, _mm256_setr_epi32, _mm256_setr_ps, _mm256_storeu_ps,
@@ -287,38 +260,45 @@ mod avx2 {
     #[target_feature(enable = "avx2,fma")]
     pub(super) fn apply(r: Rows, input: &[[f32; 3]], out: &mut [[f32; 3]], stream: bool) {
         let k = Coeffs::new(&r);
-        drive::<8>(&r, input, out, stream, 32, |p, o| {
-            let s = bytemuck::cast_ref::<[[f32; 3]; 8], [f32; 24]>(p).as_ptr();
-            let d = bytemuck::cast_mut::<[[f32; 3]; 8], [f32; 24]>(o).as_mut_ptr();
-            // SAFETY: `p` is eight points = 24 readable f32s at `s`; the
-            // unaligned 32-byte loads at offsets 0, 8, 16 stay inside it.
-            let (a, b, c) = unsafe {
-                (
-                    _mm256_loadu_ps(s),
-                    _mm256_loadu_ps(s.add(8)),
-                    _mm256_loadu_ps(s.add(16)),
-                )
-            };
-            let [oa, ob, oc] = k.oct(a, b, c);
-            if stream {
-                // SAFETY: `o` is 24 writable f32s at `d`; `drive` aligned the
-                // output to 32 bytes and each block advances 96 bytes, so
-                // `d`, `d + 8`, `d + 16` are aligned and the three stores
-                // cover exactly `o`.
-                unsafe {
-                    _mm256_stream_ps(d, oa);
-                    _mm256_stream_ps(d.add(8), ob);
-                    _mm256_stream_ps(d.add(16), oc);
+        drive::<f32, 8>(
+            |p| one(&r, p),
+            input,
+            out,
+            stream,
+            32,
+            |p, o| {
+                let s = bytemuck::cast_ref::<[[f32; 3]; 8], [f32; 24]>(p).as_ptr();
+                let d = bytemuck::cast_mut::<[[f32; 3]; 8], [f32; 24]>(o).as_mut_ptr();
+                // SAFETY: `p` is eight points = 24 readable f32s at `s`; the
+                // unaligned 32-byte loads at offsets 0, 8, 16 stay inside it.
+                let (a, b, c) = unsafe {
+                    (
+                        _mm256_loadu_ps(s),
+                        _mm256_loadu_ps(s.add(8)),
+                        _mm256_loadu_ps(s.add(16)),
+                    )
+                };
+                let [oa, ob, oc] = k.oct(a, b, c);
+                if stream {
+                    // SAFETY: `o` is 24 writable f32s at `d`; `drive` aligned the
+                    // output to 32 bytes and each block advances 96 bytes, so
+                    // `d`, `d + 8`, `d + 16` are aligned and the three stores
+                    // cover exactly `o`.
+                    unsafe {
+                        _mm256_stream_ps(d, oa);
+                        _mm256_stream_ps(d.add(8), ob);
+                        _mm256_stream_ps(d.add(16), oc);
+                    }
+                } else {
+                    // SAFETY: as above, without the alignment requirement.
+                    unsafe {
+                        _mm256_storeu_ps(d, oa);
+                        _mm256_storeu_ps(d.add(8), ob);
+                        _mm256_storeu_ps(d.add(16), oc);
+                    }
                 }
-            } else {
-                // SAFETY: as above, without the alignment requirement.
-                unsafe {
-                    _mm256_storeu_ps(d, oa);
-                    _mm256_storeu_ps(d.add(8), ob);
-                    _mm256_storeu_ps(d.add(16), oc);
-                }
-            }
-        });
+            },
+        );
         if stream {
             // Orders the streaming stores before later stores (and the join).
             _mm_sfence();
