@@ -6,7 +6,7 @@
 //! * [`simd_f64`]: packed f64 points (24 bytes), computed in f64 throughout.
 //!
 //! Both stream their stores past the cache for outputs of at least
-//! [`STREAM_BYTES`] and share one head/body/tail driver ([`drive`]).
+//! [`STREAM_BYTES`] and share one head/body/tail driver (`drive`).
 
 pub mod simd_f32;
 pub mod simd_f64;
