@@ -1,48 +1,81 @@
 //! mmCIF: `_atom_site.Cartn_x/y/z`, `_atom_site_anisotrop.U[i][j]` (or
-//! `B[i][j]`) and `_atom_sites.fract_transf_matrix[i][j]` / `_vector[i]`.
+//! `B[i][j]`), and in every data block `_atom_sites.fract_transf_matrix[i][j]`
+//! / `_vector[i]` and `_atom_sites.Cartn_transf_matrix[i][j]` / `_vector[i]`.
 //! A small tokenizer (quotes, `;` text fields, comments) finds the value
-//! tokens; each is rewritten in its own place with the same number of
-//! decimals, padded to keep the columns aligned.
+//! tokens; each is rewritten in its own place, padded to keep the columns
+//! aligned. Coordinates are written with the most decimals any of the
+//! atom's three had, and at least 3; tensor elements with at least 4.
 
-use super::{reframe, rotate_tensor, Edit, Parsed};
+use super::{finite, reframe, rotate_tensor, AtomRef, Edit, Parsed};
 use rotcore::{Matrix3, Vec3};
 
-/// A value token: byte range and the run of spaces after it.
+/// A value token: byte range, the run of spaces after it and its line.
 #[derive(Clone, Copy, Debug)]
 struct Tok {
     start: usize,
     end: usize,
     /// Spaces (not newlines) after the token.
     pad: usize,
+    /// Line number (from 1).
+    line: usize,
 }
-
-/// A value token and its number of decimals.
-type Slot = (Tok, usize);
 
 /// A parsed mmCIF file.
 pub struct Cif {
     positions: Vec<[f64; 3]>,
-    coords: Vec<[Slot; 3]>,
-    aniso: Vec<([Slot; 6], [f64; 6])>,
-    frame: Option<Frame>,
+    /// The three coordinate tokens of each atom and the decimals to write.
+    coords: Vec<([Tok; 3], usize)>,
+    /// The six tensor tokens, the decimals to write, and U11..U23.
+    aniso: Vec<([Tok; 6], usize, [f64; 6])>,
+    /// The crystal frames of every data block.
+    frames: Vec<CrystalFrame>,
 }
 
-struct Frame {
-    s: Matrix3<f64>,
-    u: Vec3<f64>,
-    s_tok: [[Option<(Tok, usize)>; 3]; 3],
-    u_tok: [Option<(Tok, usize)>; 3],
+/// Which matrix a [`CrystalFrame`] holds.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum FrameKind {
+    /// `fract_transf`: fractional = S x + u.
+    Fractional,
+    /// `Cartn_transf`: x = C f + c.
+    Cartesian,
 }
 
-fn tokenize(text: &str) -> Vec<(Tok, &str)> {
+/// One `_atom_sites` matrix and vector of a data block, with their tokens.
+#[derive(Clone, Copy)]
+struct CrystalFrame {
+    kind: FrameKind,
+    m: Matrix3<f64>,
+    v: Vec3<f64>,
+    m_tok: [[Option<(Tok, usize)>; 3]; 3],
+    v_tok: [Option<(Tok, usize)>; 3],
+}
+
+impl CrystalFrame {
+    const fn new(kind: FrameKind) -> Self {
+        Self {
+            kind,
+            m: Matrix3::IDENTITY,
+            v: Vec3::ZERO,
+            m_tok: [[None; 3]; 3],
+            v_tok: [None; 3],
+        }
+    }
+    fn complete(&self) -> bool {
+        self.m_tok.iter().flatten().all(Option::is_some)
+    }
+}
+
+fn tokenize(text: &str) -> Result<Vec<(Tok, &str)>, String> {
     let b = text.as_bytes();
     let mut out = Vec::new();
     let mut i = 0;
+    let mut line = 1;
     let mut line_start = true;
     while i < b.len() {
         let c = b[i];
         if c == b'\n' {
             line_start = true;
+            line += 1;
             i += 1;
             continue;
         }
@@ -52,9 +85,15 @@ fn tokenize(text: &str) -> Vec<(Tok, &str)> {
             continue;
         }
         let start = i;
+        let first_line = line;
         if line_start && c == b';' {
             // Text field: up to a line that starts with ';'.
-            i = text[i + 1..].find("\n;").map_or(b.len(), |k| i + 1 + k + 2);
+            let close = text[i + 1..]
+                .find("\n;")
+                .ok_or_else(|| format!("line {line}: a text field (;) that is never closed"))?;
+            let end = i + 1 + close + 2;
+            line += text[i..end].matches('\n').count();
+            i = end;
         } else if c == b'#' {
             while i < b.len() && b[i] != b'\n' {
                 i += 1;
@@ -69,6 +108,10 @@ fn tokenize(text: &str) -> Vec<(Tok, &str)> {
                 j += 1;
             }
             i = (j + 1).min(b.len());
+            if b.get(i - 1) == Some(&b'\n') {
+                // An unterminated quote ends at the line end, which is kept.
+                i -= 1;
+            }
         } else {
             while i < b.len() && !b[i].is_ascii_whitespace() {
                 i += 1;
@@ -79,9 +122,17 @@ fn tokenize(text: &str) -> Vec<(Tok, &str)> {
         while i + pad < b.len() && (b[i + pad] == b' ' || b[i + pad] == b'\t') {
             pad += 1;
         }
-        out.push((Tok { start, end: i, pad }, &text[start..i]));
+        out.push((
+            Tok {
+                start,
+                end: i,
+                pad,
+                line: first_line,
+            },
+            &text[start..i],
+        ));
     }
-    out
+    Ok(out)
 }
 
 fn is_reserved(t: &str) -> bool {
@@ -93,35 +144,71 @@ fn is_reserved(t: &str) -> bool {
         || l == "stop_"
 }
 
+/// The value of a numeric token (a standard uncertainty `(n)` ignored).
 fn number(t: &str) -> Option<f64> {
     let core = t.split('(').next()?;
     core.parse().ok()
 }
 
+/// A finite number from token `t`, or a message naming its line.
+fn value(tok: Tok, t: &str, what: &str) -> Result<f64, String> {
+    let x = number(t).ok_or_else(|| {
+        format!(
+            "line {}: {what} {} is not a number",
+            tok.line,
+            crate::forms::show(t)
+        )
+    })?;
+    finite(x).map_err(|()| {
+        format!(
+            "line {}: {what} {} is not a finite number",
+            tok.line,
+            crate::forms::show(t)
+        )
+    })
+}
+
 const ANISO: [&str; 6] = ["[1][1]", "[2][2]", "[3][3]", "[1][2]", "[1][3]", "[2][3]"];
+
+/// The `[i][j]` (or `[i]`) indices at the end of a tag, each 1..=3.
+fn indices(rest: &str) -> Vec<usize> {
+    rest.trim_end_matches(']')
+        .split("][")
+        .filter_map(|d| d.parse().ok())
+        .filter(|d| (1..=3).contains(d))
+        .collect()
+}
 
 /// Finds every value the transform changes.
 ///
 /// # Errors
-/// A message for malformed loops or non-numeric coordinates.
+/// A message naming the line for malformed loops, an incomplete or
+/// non-looped atom table, non-numeric or non-finite values, an unclosed
+/// text field.
 pub fn parse(text: &str) -> Result<Cif, String> {
-    let toks = tokenize(text);
-    let line_of = |pos: usize| text[..pos].matches('\n').count() + 1;
+    let toks = tokenize(text)?;
     let mut cif = Cif {
         positions: Vec::new(),
         coords: Vec::new(),
         aniso: Vec::new(),
-        frame: None,
+        frames: Vec::new(),
     };
-    let mut frame = Frame {
-        s: Matrix3::IDENTITY,
-        u: Vec3::ZERO,
-        s_tok: [[None; 3]; 3],
-        u_tok: [None; 3],
-    };
+    let mut block = [
+        CrystalFrame::new(FrameKind::Fractional),
+        CrystalFrame::new(FrameKind::Cartesian),
+    ];
     let mut k = 0;
     while k < toks.len() {
-        let (_, t) = toks[k];
+        let (tok, t) = toks[k];
+        if t.len() >= 5 && t[..5].eq_ignore_ascii_case("data_") {
+            cif.frames.extend(block.iter().filter(|f| f.complete()));
+            block = [
+                CrystalFrame::new(FrameKind::Fractional),
+                CrystalFrame::new(FrameKind::Cartesian),
+            ];
+            k += 1;
+            continue;
+        }
         if t.eq_ignore_ascii_case("loop_") {
             let mut tags = Vec::new();
             k += 1;
@@ -137,83 +224,39 @@ pub fn parse(text: &str) -> Result<Cif, String> {
             if tags.is_empty() {
                 continue;
             }
+            let head_line = toks[vstart - tags.len()].0.line;
             if !values.len().is_multiple_of(tags.len()) {
                 return Err(format!(
-                    "line {}: loop has {} values for {} tags",
-                    line_of(toks[vstart.min(toks.len() - 1)].0.start),
+                    "line {head_line}: loop has {} values for {} tags",
                     values.len(),
                     tags.len()
                 ));
             }
-            let col = |name: &str| tags.iter().position(|t| t == name);
-            if let (Some(x), Some(y), Some(z)) = (
-                col("_atom_site.cartn_x"),
-                col("_atom_site.cartn_y"),
-                col("_atom_site.cartn_z"),
-            ) {
-                for row in values.chunks(tags.len()) {
-                    let mut p = [0.0; 3];
-                    let mut tk = [(row[0].0, 0usize); 3];
-                    for (i, c) in [x, y, z].into_iter().enumerate() {
-                        let (tok, s) = row[c];
-                        p[i] = number(s).ok_or_else(|| {
-                            format!(
-                                "line {}: coordinate {s:?} is not a number",
-                                line_of(tok.start)
-                            )
-                        })?;
-                        tk[i] = (tok, decimals(s));
-                    }
-                    cif.positions.push(p);
-                    cif.coords.push(tk);
-                }
-            }
-            let aniso_cols: Option<Vec<usize>> = ANISO
-                .iter()
-                .map(|s| {
-                    col(&format!("_atom_site_anisotrop.u{s}"))
-                        .or_else(|| col(&format!("_atom_site_anisotrop.b{s}")))
-                })
-                .collect();
-            if let Some(cols) = aniso_cols {
-                for row in values.chunks(tags.len()) {
-                    let mut u = [0.0; 6];
-                    let mut tk = [(row[0].0, 0usize); 6];
-                    for (i, c) in cols.iter().enumerate() {
-                        let (tok, s) = row[*c];
-                        u[i] = number(s).ok_or_else(|| {
-                            format!(
-                                "line {}: tensor element {s:?} is not a number",
-                                line_of(tok.start)
-                            )
-                        })?;
-                        tk[i] = (tok, decimals(s));
-                    }
-                    cif.aniso.push((tk, u));
-                }
-            }
+            loop_values(&mut cif, &tags, values, head_line)?;
             continue;
         }
-        if t.starts_with('_') && k + 1 < toks.len() {
+        if t.starts_with('_') {
             let tag = t.to_ascii_lowercase();
-            let (vtok, v) = toks[k + 1];
-            if let Some(rest) = tag.strip_prefix("_atom_sites.fract_transf_matrix[") {
-                let ij: Vec<usize> = rest
-                    .trim_end_matches(']')
-                    .split("][")
-                    .filter_map(|d| d.parse().ok())
-                    .collect();
-                if let [i @ 1..=3, j @ 1..=3] = ij[..] {
-                    if let Some(x) = number(v) {
-                        frame.s.m[i - 1][j - 1] = x;
-                        frame.s_tok[i - 1][j - 1] = Some((vtok, decimals(v)));
+            if tag.starts_with("_atom_site.cartn_") {
+                return Err(format!(
+                    "line {}: {t} is not in a loop; the atom table (_atom_site) must be looped",
+                    tok.line
+                ));
+            }
+            let Some(&(vtok, v)) = toks.get(k + 1) else {
+                break;
+            };
+            for (f, name) in block.iter_mut().zip(["fract_transf", "cartn_transf"]) {
+                if let Some(rest) = tag.strip_prefix(&format!("_atom_sites.{name}_matrix[")) {
+                    if let [i, j] = indices(rest)[..] {
+                        f.m.m[i - 1][j - 1] = value(vtok, v, t)?;
+                        f.m_tok[i - 1][j - 1] = Some((vtok, decimals(v)));
                     }
-                }
-            } else if let Some(rest) = tag.strip_prefix("_atom_sites.fract_transf_vector[") {
-                if let Ok(i @ 1..=3) = rest.trim_end_matches(']').parse::<usize>() {
-                    if let Some(x) = number(v) {
-                        frame.u[i - 1] = x;
-                        frame.u_tok[i - 1] = Some((vtok, decimals(v)));
+                } else if let Some(rest) = tag.strip_prefix(&format!("_atom_sites.{name}_vector["))
+                {
+                    if let [i] = indices(rest)[..] {
+                        f.v[i - 1] = value(vtok, v, t)?;
+                        f.v_tok[i - 1] = Some((vtok, decimals(v)));
                     }
                 }
             }
@@ -222,17 +265,88 @@ pub fn parse(text: &str) -> Result<Cif, String> {
         }
         k += 1;
     }
-    if frame.s_tok.iter().flatten().all(Option::is_some) {
-        cif.frame = Some(frame);
-    }
+    cif.frames.extend(block.iter().filter(|f| f.complete()));
     Ok(cif)
 }
 
+/// Reads the coordinates and tensors of one loop.
+fn loop_values(
+    cif: &mut Cif,
+    tags: &[String],
+    values: &[(Tok, &str)],
+    head_line: usize,
+) -> Result<(), String> {
+    let col = |name: &str| tags.iter().position(|t| t == name);
+    let xyz = ["x", "y", "z"].map(|c| col(&format!("_atom_site.cartn_{c}")));
+    if tags.iter().any(|t| t.starts_with("_atom_site.")) {
+        if let Some(c) = xyz.iter().position(Option::is_none) {
+            return Err(format!(
+                "line {head_line}: the _atom_site loop has no _atom_site.Cartn_{} column",
+                ["x", "y", "z"][c]
+            ));
+        }
+    }
+    if let [Some(x), Some(y), Some(z)] = xyz {
+        cif.positions.reserve(values.len() / tags.len());
+        for row in values.chunks(tags.len()) {
+            let mut p = [0.0; 3];
+            let mut tk = [row[0].0; 3];
+            let mut dec = 3;
+            for (i, c) in [x, y, z].into_iter().enumerate() {
+                let (tok, s) = row[c];
+                p[i] = value(tok, s, "coordinate")?;
+                tk[i] = tok;
+                dec = dec.max(decimals(s));
+            }
+            cif.positions.push(p);
+            cif.coords.push((tk, dec));
+        }
+    }
+    let aniso: Vec<Option<usize>> = ANISO
+        .iter()
+        .map(|s| {
+            col(&format!("_atom_site_anisotrop.u{s}"))
+                .or_else(|| col(&format!("_atom_site_anisotrop.b{s}")))
+        })
+        .collect();
+    let present = aniso.iter().filter(|c| c.is_some()).count();
+    if present > 0 && present < 6 {
+        return Err(format!(
+            "line {head_line}: the _atom_site_anisotrop loop has {present} of the six tensor \
+             elements U[i][j] (or B[i][j]); all six are needed to rotate it"
+        ));
+    }
+    if present == 6 {
+        let cols: Vec<usize> = aniso.into_iter().flatten().collect();
+        for row in values.chunks(tags.len()) {
+            let mut u = [0.0; 6];
+            let mut tk = [row[0].0; 6];
+            let mut dec = 4;
+            for (i, c) in cols.iter().enumerate() {
+                let (tok, s) = row[*c];
+                u[i] = value(tok, s, "tensor element")?;
+                tk[i] = tok;
+                dec = dec.max(decimals(s));
+            }
+            cif.aniso.push((tk, dec, u));
+        }
+    }
+    Ok(())
+}
+
+/// The decimal places a number token is written with: digits after the
+/// point, less the exponent (`1.5e1` has 0, `25E-3` has 3).
 fn decimals(s: &str) -> usize {
     let core = s.split('(').next().unwrap_or(s);
-    core.split_once('.').map_or(0, |(_, d)| {
+    let (mantissa, exp) = match core.find(['e', 'E']) {
+        Some(i) => (&core[..i], core[i + 1..].parse::<i64>().unwrap_or(0)),
+        None => (core, 0),
+    };
+    let digits = mantissa.split_once('.').map_or(0, |(_, d)| {
         d.chars().take_while(char::is_ascii_digit).count()
-    })
+    });
+    let d = i64::try_from(digits).unwrap_or(0) - exp;
+    usize::try_from(d.clamp(0, 30)).unwrap_or(0)
 }
 
 /// Rewrites one token with `decimals` places, keeping the column: the new
@@ -260,32 +374,56 @@ impl Parsed for Cif {
         &self.positions
     }
 
+    fn atom(&self, i: usize) -> AtomRef {
+        AtomRef {
+            line: self.coords[i].0[0].line,
+            name: String::new(),
+        }
+    }
+
     fn edits(&self, new: &[[f64; 3]], r: &Matrix3<f64>, t: Vec3<f64>) -> Result<Vec<Edit>, String> {
         let mut edits = Vec::with_capacity(3 * new.len());
-        for (p, toks) in new.iter().zip(&self.coords) {
+        for (p, (toks, dec)) in new.iter().zip(&self.coords) {
             for i in 0..3 {
-                edits.push(edit(toks[i].0, toks[i].1, p[i]));
+                edits.push(edit(toks[i], *dec, p[i]));
             }
         }
-        for (toks, u) in &self.aniso {
+        for (toks, dec, u) in &self.aniso {
             let u2 = rotate_tensor(r, *u);
             for i in 0..6 {
-                edits.push(edit(toks[i].0, toks[i].1, u2[i]));
+                edits.push(edit(toks[i], *dec, u2[i]));
             }
         }
-        if let Some(f) = &self.frame {
-            let (s2, u2) = reframe(&f.s, f.u, r, t);
+        for f in &self.frames {
+            let (m2, v2) = match f.kind {
+                FrameKind::Fractional => reframe(&f.m, f.v, r, t),
+                FrameKind::Cartesian => (r.mul_mat(&f.m), r.mul_vec(f.v) + t),
+            };
+            let vec_dec = if f.kind == FrameKind::Fractional {
+                5
+            } else {
+                3
+            };
             for i in 0..3 {
                 for j in 0..3 {
-                    if let Some((tok, d)) = f.s_tok[i][j] {
-                        edits.push(edit(tok, d.max(6), s2.m[i][j]));
+                    if let Some((tok, d)) = f.m_tok[i][j] {
+                        let x = finite(m2.m[i][j]).map_err(|()| non_finite(tok))?;
+                        edits.push(edit(tok, d.max(6), x));
                     }
                 }
-                if let Some((tok, d)) = f.u_tok[i] {
-                    edits.push(edit(tok, d.max(5), u2[i]));
+                if let Some((tok, d)) = f.v_tok[i] {
+                    let x = finite(v2[i]).map_err(|()| non_finite(tok))?;
+                    edits.push(edit(tok, d.max(vec_dec), x));
                 }
             }
         }
         Ok(edits)
     }
+}
+
+fn non_finite(tok: Tok) -> String {
+    format!(
+        "line {}: the new crystal-frame value is not finite",
+        tok.line
+    )
 }

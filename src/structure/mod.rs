@@ -58,11 +58,45 @@ pub struct Edit {
     pub text: String,
 }
 
+/// Where an atom is, for messages: its line and (where the format has one)
+/// its name.
+#[derive(Clone, Debug)]
+pub struct AtomRef {
+    /// Line number (from 1).
+    pub line: usize,
+    /// Atom name or element; may be empty.
+    pub name: String,
+}
+
+impl std::fmt::Display for AtomRef {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        if self.name.is_empty() {
+            write!(f, "line {}", self.line)
+        } else {
+            write!(f, "line {} (atom {})", self.line, self.name)
+        }
+    }
+}
+
+/// `Ok(x)` for a finite number.
+///
+/// # Errors
+/// `Err(())` for NaN and ±∞.
+pub fn finite(x: f64) -> Result<f64, ()> {
+    if x.is_finite() {
+        Ok(x)
+    } else {
+        Err(())
+    }
+}
+
 /// What a format module hands back: atom positions, tensors and the edits
 /// that write new values once they are known.
 pub trait Parsed {
     /// Atom positions in file order.
     fn positions(&self) -> &[[f64; 3]];
+    /// The line (and name) of atom `i`, for messages.
+    fn atom(&self, i: usize) -> AtomRef;
     /// Builds the edits for new positions, the rotation matrix R of the
     /// final transform and its translation (x' = R x + t).
     ///
@@ -228,19 +262,61 @@ pub fn run(job: &Job) -> Result<Summary, Error> {
         Format::Xyz => Box::new(xyz::parse(&text).map_err(in_file)?),
     };
     let positions = parsed.positions();
+    let file = job.input.display();
+    if positions.is_empty() {
+        return Err(Error::input(format!(
+            "{file}: no atoms found (no {} coordinates; is --format right?)",
+            match format {
+                Format::Pdb => "ATOM/HETATM",
+                Format::Cif => "_atom_site.Cartn_x/y/z",
+                Format::Xyz => "XYZ",
+            }
+        )));
+    }
     let t = job_transform(job, positions);
+    if !(t.rotation.to_array().iter().all(|x| x.is_finite())
+        && t.translation.to_array().iter().all(|x| x.is_finite()))
+    {
+        return Err(Error::input(format!(
+            "{file}: the transform is not finite (--about or --translate overflows f64)"
+        )));
+    }
     let bar = progress(positions.len());
     bar.set_message("setting up the device");
     let rotator = rotgpu::Rotator::new(job.device).map_err(|e| Error::io(e.to_string()))?;
-    bar.set_message(format!(
-        "rotating {} atoms on {}",
-        positions.len(),
-        rotator.describe()
-    ));
-    let mut new = vec![[0.0f64; 3]; positions.len()];
-    rotator
-        .transform_f64(positions, &mut new, &t)
-        .map_err(|e| Error::io(e.to_string()))?;
+    let mut new = try_zeroed(positions.len()).map_err(|e| Error::io(format!("{file}: {e}")))?;
+    let device = match rotator.gpu() {
+        Some(g) if g.has_f64() => {
+            bar.set_message(format!(
+                "rotating {} atoms on {}",
+                positions.len(),
+                rotator.describe()
+            ));
+            g.transform_f64(positions, &mut new, &t)
+                .map_err(|e| Error::io(e.to_string()))?;
+            format!("{} in f64", rotator.describe())
+        }
+        gpu => {
+            bar.set_message(format!(
+                "rotating {} atoms on the CPU in f64",
+                positions.len()
+            ));
+            transform_f64_cpu(positions, &mut new, &t);
+            match gpu {
+                Some(_) => format!(
+                    "cpu in f64 ({} lacks SHADER_F64; files are not rotated in f32)",
+                    rotator.describe()
+                ),
+                None => "cpu in f64".to_owned(),
+            }
+        }
+    };
+    if let Some(i) = new.iter().position(|p| !p.iter().all(|x| x.is_finite())) {
+        return Err(Error::input(format!(
+            "{file}: {}: the rotated coordinates are not finite",
+            parsed.atom(i)
+        )));
+    }
     bar.set_message("writing the new coordinates");
     let edits = parsed
         .edits(&new, &t.rotation.to_matrix(), t.translation)
@@ -250,9 +326,38 @@ pub fn run(job: &Job) -> Result<Summary, Error> {
     write_atomically(&job.output, &out)?;
     Ok(Summary {
         atoms: positions.len(),
-        device: rotator.describe(),
+        device,
         seconds: start.elapsed().as_secs_f64(),
     })
+}
+
+/// A zeroed buffer of `n` points, or a message when memory is short.
+fn try_zeroed(n: usize) -> Result<Vec<[f64; 3]>, String> {
+    let mut v = Vec::new();
+    v.try_reserve_exact(n).map_err(|_| {
+        format!(
+            "not enough memory for {n} atoms ({} bytes)",
+            n.saturating_mul(24)
+        )
+    })?;
+    v.resize(n, [0.0; 3]);
+    Ok(v)
+}
+
+/// `output[i] = R input[i] + t` in f64 on all cores: the same arithmetic
+/// for every point, so the identity is exact and each result is within a
+/// few ulps of the exact rotated coordinate.
+pub fn transform_f64_cpu(input: &[[f64; 3]], output: &mut [[f64; 3]], t: &RigidTransform<f64>) {
+    use rayon::prelude::*;
+    let r = t.rotation.to_matrix().m;
+    let tr = t.translation.to_array();
+    output
+        .par_iter_mut()
+        .zip(input.par_iter())
+        .with_min_len(4096)
+        .for_each(|(o, p)| {
+            *o = core::array::from_fn(|i| r[i][0] * p[0] + r[i][1] * p[1] + r[i][2] * p[2] + tr[i]);
+        });
 }
 
 /// A spinner with the current stage for large inputs (hidden for small
@@ -282,6 +387,12 @@ pub fn apply_edits(text: &str, mut edits: Vec<Edit>) -> Result<String, String> {
         if e.start < at {
             return Err(format!(
                 "internal error: overlapping edits at byte {}",
+                e.start
+            ));
+        }
+        if text[e.start..e.end].contains(['\n', '\r']) {
+            return Err(format!(
+                "internal error: an edit at byte {} would cover a line ending",
                 e.start
             ));
         }
@@ -325,6 +436,9 @@ pub fn decimal(x: f64, decimals: usize) -> String {
 
 /// [`decimal`] right-aligned in `width`, or `None` if it does not fit.
 pub fn fixed(x: f64, width: usize, decimals: usize) -> Option<String> {
+    if !x.is_finite() {
+        return None;
+    }
     let s = decimal(x, decimals);
     (s.len() <= width).then(|| format!("{s:>width$}"))
 }

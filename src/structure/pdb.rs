@@ -1,7 +1,13 @@
 //! PDB: coordinates (ATOM/HETATM columns 31–54, %8.3f), ANISOU (columns
 //! 29–70, U × 10⁴ as integers), SCALEn and ORIGXn (columns 11–55).
+//!
+//! Records are recognised the way common readers do: `ATOM` by its first
+//! four columns (so six-digit and hybrid-36 serials that spill into column
+//! 6 are still atoms), `HETATM` by six, case-insensitively. A record too
+//! short to hold the fields it needs is an error: an edit never reaches a
+//! line ending.
 
-use super::{fixed, reframe, rotate_tensor, Edit, Parsed};
+use super::{finite, fixed, reframe, rotate_tensor, AtomRef, Edit, Parsed};
 use rotcore::{Matrix3, Vec3};
 
 /// A parsed PDB file: where each value sits.
@@ -9,66 +15,112 @@ pub struct Pdb {
     positions: Vec<[f64; 3]>,
     /// Byte offset of column 31 of each atom line.
     atom_at: Vec<usize>,
-    /// (byte offset of column 29, U11..U23) of each ANISOU record.
-    anisou: Vec<(usize, [f64; 6])>,
-    /// SCALE1..3 and ORIGX1..3: (byte offset of column 11 of each row, rows).
-    frames: Vec<Frame>,
+    /// Line number and atom name (columns 13–16) of each atom.
+    atoms: Vec<AtomRef>,
+    /// (byte offset of column 29, line number, U11..U23) of each ANISOU record.
+    anisou: Vec<(usize, usize, [f64; 6])>,
+    /// SCALE1..3 and ORIGX1..3.
+    frames: [CrystalRows; 2],
 }
 
-struct Frame {
-    rows: [Option<(usize, [f64; 4])>; 3],
+/// The three SCALEn or ORIGXn records: (byte offset of column 11, line
+/// number, S_n1 S_n2 S_n3 U_n) of each row present.
+#[derive(Default)]
+struct CrystalRows {
+    rows: [Option<(usize, usize, [f64; 4])>; 3],
 }
 
-fn field(line: &str, a: usize, b: usize, n: usize, what: &str) -> Result<f64, String> {
-    let s = line
-        .get(a..b)
-        .ok_or_else(|| format!("line {n}: {what} record too short"))?;
-    s.trim().parse().map_err(|_| {
+/// The line without its ending (LF or CRLF).
+fn body(line: &str) -> &str {
+    let l = line.strip_suffix('\n').unwrap_or(line);
+    l.strip_suffix('\r').unwrap_or(l)
+}
+
+/// Checks that `body` holds columns 1..=`last` as plain text.
+fn needs(body: &str, last: usize, n: usize, what: &str, fields: &str) -> Result<(), String> {
+    if body.len() < last {
+        return Err(format!(
+            "line {n}: {what} record ends at column {}; {fields} need columns up to {last}",
+            body.len()
+        ));
+    }
+    if !body.is_char_boundary(last) || !body[..last].is_ascii() {
+        return Err(format!(
+            "line {n}: {what} record has non-ASCII text within columns 1-{last}"
+        ));
+    }
+    Ok(())
+}
+
+fn field(body: &str, a: usize, b: usize, n: usize, what: &str) -> Result<f64, String> {
+    let s = &body[a..b];
+    let v: f64 = s.trim().parse().map_err(|_| {
         format!(
-            "line {n}: {what} field {:?} (columns {}-{}) is not a number",
-            s,
-            a + 1,
-            b
+            "line {n}: {what} field {s:?} (columns {}-{b}) is not a number",
+            a + 1
+        )
+    })?;
+    finite(v).map_err(|()| {
+        format!(
+            "line {n}: {what} field {s:?} (columns {}-{b}) is not a finite number",
+            a + 1
         )
     })
+}
+
+/// Is this line an ATOM or HETATM record?
+fn is_atom(line: &str) -> bool {
+    let b = line.as_bytes();
+    (b.len() >= 4 && b[..4].eq_ignore_ascii_case(b"ATOM"))
+        || (b.len() >= 6 && b[..6].eq_ignore_ascii_case(b"HETATM"))
 }
 
 /// Finds every value the transform changes.
 ///
 /// # Errors
-/// A message naming the line of a malformed record.
+/// A message naming the line of a malformed or short record.
 pub fn parse(text: &str) -> Result<Pdb, String> {
     let mut pdb = Pdb {
         positions: Vec::new(),
         atom_at: Vec::new(),
+        atoms: Vec::new(),
         anisou: Vec::new(),
-        frames: vec![Frame { rows: [None; 3] }, Frame { rows: [None; 3] }],
+        frames: Default::default(),
     };
     let mut offset = 0;
     for (i, line) in text.split_inclusive('\n').enumerate() {
         let n = i + 1;
-        let rec = line.get(..6).unwrap_or(line);
-        if rec == "ATOM  " || rec == "HETATM" {
+        let b = body(line);
+        let head = b.get(..6).unwrap_or(b).to_ascii_uppercase();
+        if is_atom(b) {
+            needs(b, 54, n, "ATOM/HETATM", "the coordinates (columns 31-54)")?;
             let p = [
-                field(line, 30, 38, n, "ATOM")?,
-                field(line, 38, 46, n, "ATOM")?,
-                field(line, 46, 54, n, "ATOM")?,
+                field(b, 30, 38, n, "x")?,
+                field(b, 38, 46, n, "y")?,
+                field(b, 46, 54, n, "z")?,
             ];
             pdb.positions.push(p);
             pdb.atom_at.push(offset + 30);
-        } else if rec == "ANISOU" {
+            pdb.atoms.push(AtomRef {
+                line: n,
+                name: b[12..16].trim().to_owned(),
+            });
+        } else if head == "ANISOU" {
+            needs(b, 70, n, "ANISOU", "the six U values (columns 29-70)")?;
             let mut u = [0.0; 6];
             for (k, v) in u.iter_mut().enumerate() {
-                *v = field(line, 28 + 7 * k, 35 + 7 * k, n, "ANISOU")? * 1e-4;
+                *v = field(b, 28 + 7 * k, 35 + 7 * k, n, "ANISOU")? * 1e-4;
             }
-            pdb.anisou.push((offset + 28, u));
-        } else if let Some((which, row)) = frame_record(rec) {
+            pdb.anisou.push((offset + 28, n, u));
+        } else if let Some((which, row)) = frame_record(&head) {
+            let what = head.trim();
+            needs(b, 55, n, what, "the matrix and vector (columns 11-55)")?;
             let mut v = [0.0; 4];
             for (k, x) in v.iter_mut().take(3).enumerate() {
-                *x = field(line, 10 + 10 * k, 20 + 10 * k, n, rec.trim())?;
+                *x = field(b, 10 + 10 * k, 20 + 10 * k, n, what)?;
             }
-            v[3] = field(line, 45, 55, n, rec.trim())?;
-            pdb.frames[which].rows[row] = Some((offset + 10, v));
+            v[3] = field(b, 45, 55, n, what)?;
+            pdb.frames[which].rows[row] = Some((offset + 10, n, v));
         }
         offset += line.len();
     }
@@ -95,14 +147,20 @@ impl Parsed for Pdb {
         &self.positions
     }
 
+    fn atom(&self, i: usize) -> AtomRef {
+        self.atoms[i].clone()
+    }
+
     fn edits(&self, new: &[[f64; 3]], r: &Matrix3<f64>, t: Vec3<f64>) -> Result<Vec<Edit>, String> {
         let mut edits = Vec::with_capacity(new.len() + self.anisou.len() + 6);
-        for (p, at) in new.iter().zip(&self.atom_at) {
+        for (k, (p, at)) in new.iter().zip(&self.atom_at).enumerate() {
             let mut s = String::with_capacity(24);
             for x in p {
                 s.push_str(&fixed(*x, 8, 3).ok_or_else(|| {
                     format!(
-                        "coordinate {x:.3} does not fit the PDB %8.3f field; write mmCIF instead"
+                        "{}: coordinate {} does not fit the PDB %8.3f field; write mmCIF instead",
+                        self.atoms[k],
+                        crate::forms::fmt_msg(*x)
                     )
                 })?);
             }
@@ -112,16 +170,16 @@ impl Parsed for Pdb {
                 text: s,
             });
         }
-        for (at, u) in &self.anisou {
+        for (at, n, u) in &self.anisou {
             let u2 = rotate_tensor(r, *u);
             let mut s = String::with_capacity(42);
             for v in u2 {
-                #[allow(clippy::cast_possible_truncation)]
-                let k = (v * 1e4).round() as i64;
-                let f = format!("{k:>7}");
-                if f.len() > 7 {
-                    return Err(format!("ANISOU value {k} does not fit its 7 columns"));
-                }
+                let f = fixed(v * 1e4, 7, 0).ok_or_else(|| {
+                    format!(
+                        "line {n}: ANISOU value {} does not fit its 7 columns",
+                        crate::forms::fmt_msg(v * 1e4)
+                    )
+                })?;
                 s.push_str(&f);
             }
             edits.push(Edit {
@@ -136,19 +194,24 @@ impl Parsed for Pdb {
                 continue; // absent (or incomplete) records are left alone
             }
             let s = Matrix3::from_rows(core::array::from_fn(|i| {
-                [rows[i].1[0], rows[i].1[1], rows[i].1[2]]
+                [rows[i].2[0], rows[i].2[1], rows[i].2[2]]
             }));
-            let u = Vec3::new(rows[0].1[3], rows[1].1[3], rows[2].1[3]);
+            let u = Vec3::new(rows[0].2[3], rows[1].2[3], rows[2].2[3]);
             let (s2, u2) = reframe(&s, u, r, t);
-            for (i, (at, _)) in rows.iter().enumerate() {
+            for (i, (at, n, _)) in rows.iter().enumerate() {
+                let too_large = |x: f64| {
+                    format!(
+                        "line {n}: SCALE/ORIGX value {} does not fit its 10 columns",
+                        crate::forms::fmt_msg(x)
+                    )
+                };
                 let mut text = String::with_capacity(45);
                 for j in 0..3 {
-                    text.push_str(
-                        &fixed(s2.m[i][j], 10, 6).ok_or("SCALE/ORIGX element too large")?,
-                    );
+                    let x = s2.m[i][j];
+                    text.push_str(&fixed(x, 10, 6).ok_or_else(|| too_large(x))?);
                 }
                 text.push_str("     ");
-                text.push_str(&fixed(u2[i], 10, 5).ok_or("SCALE/ORIGX vector too large")?);
+                text.push_str(&fixed(u2[i], 10, 5).ok_or_else(|| too_large(u2[i]))?);
                 edits.push(Edit {
                     start: *at,
                     end: at + 45,

@@ -1,13 +1,24 @@
 //! Plain XYZ: a count line, a comment line, then `element x y z` lines.
+//! The three numbers are rewritten with the most decimals any of them had,
+//! and at least 3, separated as the first two were.
 
-use super::{Edit, Parsed};
+use super::{finite, AtomRef, Edit, Parsed};
 use rotcore::{Matrix3, Vec3};
+
+/// Where one atom's numbers sit.
+struct Span {
+    start: usize,
+    end: usize,
+    decimals: usize,
+    sep: String,
+    line: usize,
+}
 
 /// A parsed XYZ file.
 pub struct Xyz {
     positions: Vec<[f64; 3]>,
-    /// Byte range of the three numbers of each atom line and their decimals.
-    spans: Vec<(usize, usize, [usize; 3], String)>,
+    spans: Vec<Span>,
+    names: Vec<String>,
 }
 
 /// Reads every frame of a (possibly multi-frame) XYZ file.
@@ -18,6 +29,7 @@ pub fn parse(text: &str) -> Result<Xyz, String> {
     let mut xyz = Xyz {
         positions: Vec::new(),
         spans: Vec::new(),
+        names: Vec::new(),
     };
     let lines: Vec<(usize, &str)> = text
         .split_inclusive('\n')
@@ -34,9 +46,13 @@ pub fn parse(text: &str) -> Result<Xyz, String> {
             i += 1;
             continue;
         }
-        let count: usize = head
-            .parse()
-            .map_err(|_| format!("line {}: expected the atom count, found {head:?}", i + 1))?;
+        let count: usize = head.parse().map_err(|_| {
+            format!(
+                "line {}: expected the atom count, found {}",
+                i + 1,
+                crate::forms::show(head)
+            )
+        })?;
         i += 2;
         for _ in 0..count {
             let (at, line) = *lines
@@ -44,26 +60,40 @@ pub fn parse(text: &str) -> Result<Xyz, String> {
                 .ok_or_else(|| format!("line {}: file ends inside a frame", i + 1))?;
             let body = line.trim_end_matches(['\n', '\r']);
             let fields: Vec<(usize, &str)> = body
-                .split_whitespace()
+                .split_ascii_whitespace()
                 .map(|f| (f.as_ptr() as usize - body.as_ptr() as usize, f))
                 .collect();
             if fields.len() < 4 {
                 return Err(format!("line {}: expected `element x y z`", i + 1));
             }
             let mut p = [0.0; 3];
-            let mut dec = [0; 3];
+            let mut decimals = 3;
             for k in 0..3 {
                 let f = fields[k + 1].1;
-                p[k] = f
-                    .parse()
-                    .map_err(|_| format!("line {}: {f:?} is not a number", i + 1))?;
-                dec[k] = f.split_once('.').map_or(0, |(_, d)| d.len());
+                let v: f64 = f.parse().map_err(|_| {
+                    format!("line {}: {} is not a number", i + 1, crate::forms::show(f))
+                })?;
+                p[k] = finite(v).map_err(|()| {
+                    format!(
+                        "line {}: {} is not a finite number",
+                        i + 1,
+                        crate::forms::show(f)
+                    )
+                })?;
+                decimals = decimals.max(f.split_once('.').map_or(0, |(_, d)| d.len()));
             }
             let start = at + fields[1].0;
             let end = at + fields[3].0 + fields[3].1.len();
             let sep = body[fields[1].0 + fields[1].1.len()..fields[2].0].to_owned();
             xyz.positions.push(p);
-            xyz.spans.push((start, end, dec, sep));
+            xyz.names.push(fields[0].1.to_owned());
+            xyz.spans.push(Span {
+                start,
+                end,
+                decimals,
+                sep,
+                line: i + 1,
+            });
             i += 1;
         }
     }
@@ -74,6 +104,14 @@ impl Parsed for Xyz {
     fn positions(&self) -> &[[f64; 3]] {
         &self.positions
     }
+
+    fn atom(&self, i: usize) -> AtomRef {
+        AtomRef {
+            line: self.spans[i].line,
+            name: self.names[i].clone(),
+        }
+    }
+
     fn edits(
         &self,
         new: &[[f64; 3]],
@@ -83,11 +121,12 @@ impl Parsed for Xyz {
         Ok(new
             .iter()
             .zip(&self.spans)
-            .map(|(p, (start, end, dec, sep))| {
-                let num = |k: usize| super::decimal(p[k], dec[k].max(3));
+            .map(|(p, s)| {
+                let num = |k: usize| super::decimal(p[k], s.decimals);
+                let sep = &s.sep;
                 Edit {
-                    start: *start,
-                    end: *end,
+                    start: s.start,
+                    end: s.end,
                     text: format!("{}{sep}{}{sep}{}", num(0), num(1), num(2)),
                 }
             })
