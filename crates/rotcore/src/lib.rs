@@ -63,6 +63,7 @@ pub mod gibbs;
 #[cfg(feature = "glam")]
 pub mod glam_interop;
 pub mod goniometer;
+pub mod grid;
 pub mod interpolate;
 pub mod matrix3;
 pub mod matrix4;
@@ -102,6 +103,7 @@ pub use euler::{
 pub use form::RotationForm;
 pub use gibbs::{GibbsComposition, GibbsVector};
 pub use goniometer::{AxisSolution, Kappa, ThreeAxes, TwoAxes};
+pub use grid::HopfGrid;
 pub use interpolate::{InterpolationError, Slerp};
 pub use matrix3::Matrix3;
 pub use matrix4::Matrix4;
