@@ -52,6 +52,7 @@ compile_error!("rotcore needs a math backend: enable the `std` (default) or the 
 #[cfg(feature = "std")]
 extern crate std;
 
+mod align_vectors;
 pub mod axis_angle;
 pub mod diamond;
 pub mod diffractometer;
@@ -65,6 +66,7 @@ pub mod glam_interop;
 pub mod goniometer;
 pub mod grid;
 pub mod interpolate;
+pub mod jacobian;
 pub mod matrix3;
 pub mod matrix4;
 pub mod mean;
@@ -91,6 +93,7 @@ mod symerror;
 mod symop;
 mod symop_parse;
 
+pub use align_vectors::{align_vectors, AlignError, Alignment};
 pub use axis_angle::AxisAngle;
 pub use diamond::{t_chain, DiamondS, DiamondT};
 pub use diffractometer::{Diffractometer, DiffractometerFactorization};

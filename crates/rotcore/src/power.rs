@@ -96,7 +96,7 @@ impl<T: Real> Quaternion<T> {
 }
 
 /// `(B, C)` of `V = I + B[ω]× + C[ω]×²` for angle `theta`.
-fn v_coefficients<T: Real>(theta: T) -> (T, T) {
+pub(crate) fn v_coefficients<T: Real>(theta: T) -> (T, T) {
     let t2 = theta * theta;
     let quarter = T::HALF * T::HALF;
     // B = (1 − cos θ)/θ² = ½ (sin(θ/2)/(θ/2))², accurate at every θ.
@@ -116,7 +116,7 @@ fn v_coefficients<T: Real>(theta: T) -> (T, T) {
 }
 
 /// `D` of `V⁻¹ = I − ½[ω]× + D[ω]×²` for angle `theta ∈ [0, π]`.
-fn v_inverse_coefficient<T: Real>(theta: T) -> T {
+pub(crate) fn v_inverse_coefficient<T: Real>(theta: T) -> T {
     let t2 = theta * theta;
     if theta < T::HALF * T::HALF {
         // (1 − (θ/2) cot(θ/2))/θ² = 1/12 + θ²/720 + θ⁴/30240 + θ⁶/1209600 + …
