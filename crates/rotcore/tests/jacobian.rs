@@ -42,8 +42,9 @@ proptest! {
     }
 
     #[test]
-    fn left_and_right_jacobians(phi in vec_seed(2.0), k in 0usize..3, scale_pow in 0i32..4) {
-        // Scales down to 1e-9 exercise the series branch.
+    fn left_and_right_jacobians(phi in vec_seed(1.7), k in 0usize..3, scale_pow in 0i32..4) {
+        // |φ| < π (where log is the inverse of exp); scales down to 1e-9
+        // exercise the series branch.
         let phi = Vec3::from_array(phi) * 10f64.powi(-3 * scale_pow);
         let e = Vec3::<f64>::unit(k);
         // exp(φ + h e) exp(φ)⁻¹ ≈ exp(h J_l e): the derivative at h = 0 is [J_l e]×.
