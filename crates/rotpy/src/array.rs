@@ -1,0 +1,127 @@
+//! numpy arrays in and out: shape checks with scipy's messages, rows as fixed
+//! arrays, and output arrays filled in place on all cores with the GIL
+//! released.
+
+use numpy::ndarray::IxDyn;
+use numpy::{PyArrayDyn, PyArrayMethods, PyReadonlyArrayDyn, PyUntypedArrayMethods};
+use pyo3::exceptions::PyValueError;
+use pyo3::prelude::*;
+use rayon::prelude::*;
+
+/// Below this many rows a loop on one core beats spreading the work.
+const PAR_MIN: usize = 1 << 13;
+
+/// `obj` as a C-contiguous float64 array (a copy only when it is not one).
+pub fn f64_array<'py>(obj: &Bound<'py, PyAny>) -> PyResult<PyReadonlyArrayDyn<'py, f64>> {
+    let np = obj.py().import("numpy")?;
+    let a = np.getattr("ascontiguousarray")?.call1((obj, "float64"))?;
+    a.extract()
+}
+
+/// The rows of a `(K,)` (single) or `(N, K)` (stack) input, with scipy's
+/// shape message naming the argument.
+pub fn rows<const K: usize>(obj: &Bound<'_, PyAny>, name: &str) -> PyResult<(Vec<[f64; K]>, bool)> {
+    let a = f64_array(obj)?;
+    let shape = a.shape().to_vec();
+    let single = match shape.as_slice() {
+        [k] if *k == K => true,
+        [_, k] if *k == K => false,
+        _ => {
+            return Err(PyValueError::new_err(format!(
+                "Expected `{name}` to have shape ({K},) or (N, {K}), got {}",
+                shape_text(&shape)
+            )))
+        }
+    };
+    Ok((to_rows(a.as_slice()?), single))
+}
+
+/// The 3×3 matrices of a `(3, 3)` or `(N, 3, 3)` input.
+pub fn matrices(obj: &Bound<'_, PyAny>, name: &str) -> PyResult<(Vec<[f64; 9]>, bool)> {
+    let a = f64_array(obj)?;
+    let shape = a.shape().to_vec();
+    let single = match shape.as_slice() {
+        [3, 3] => true,
+        [_, 3, 3] => false,
+        _ => {
+            return Err(PyValueError::new_err(format!(
+                "Expected `{name}` to have shape (3, 3) or (N, 3, 3), got {}",
+                shape_text(&shape)
+            )))
+        }
+    };
+    Ok((to_rows(a.as_slice()?), single))
+}
+
+/// Copies a flat slice into rows of `K`.
+pub fn to_rows<const K: usize>(s: &[f64]) -> Vec<[f64; K]> {
+    let (r, _) = s.as_chunks::<K>();
+    r.to_vec()
+}
+
+/// numpy's text for a shape: `(3,)`, `(2, 4)`.
+pub fn shape_text(shape: &[usize]) -> String {
+    match shape {
+        [n] => format!("({n},)"),
+        _ => format!(
+            "({})",
+            shape
+                .iter()
+                .map(ToString::to_string)
+                .collect::<Vec<_>>()
+                .join(", ")
+        ),
+    }
+}
+
+/// A new float64 array of `shape` whose rows of `K` are `f(i)`, filled on
+/// all cores with the GIL released.
+pub fn fill<'py, const K: usize>(
+    py: Python<'py>,
+    shape: &[usize],
+    f: impl Fn(usize) -> [f64; K] + Sync + Send,
+) -> PyResult<Bound<'py, PyAny>> {
+    let out = PyArrayDyn::<f64>::zeros(py, IxDyn(shape), false);
+    {
+        let mut rw = out.readwrite();
+        let s = rw.as_slice_mut()?;
+        let (rows, _) = s.as_chunks_mut::<K>();
+        py.detach(|| {
+            if rows.len() >= PAR_MIN {
+                rows.par_iter_mut().enumerate().for_each(|(i, r)| *r = f(i));
+            } else {
+                rows.iter_mut().enumerate().for_each(|(i, r)| *r = f(i));
+            }
+        });
+    }
+    Ok(out.into_any())
+}
+
+/// `f` over `input` on all cores (one core for short inputs).
+pub fn map<I: Sync, O: Send>(input: &[I], f: impl Fn(&I) -> O + Sync + Send) -> Vec<O> {
+    if input.len() >= PAR_MIN {
+        input.par_iter().map(f).collect()
+    } else {
+        input.iter().map(f).collect()
+    }
+}
+
+/// A fallible `f` over `input`; the first failure is reported with its index.
+pub fn try_map<I: Sync, O: Send, E: Send>(
+    input: &[I],
+    f: impl Fn(&I) -> Result<O, E> + Sync + Send,
+) -> Result<Vec<O>, (usize, E)> {
+    if input.len() >= PAR_MIN {
+        input
+            .par_iter()
+            .enumerate()
+            .map(|(i, x)| f(x).map_err(|e| (i, e)))
+            .collect()
+    } else {
+        input
+            .iter()
+            .enumerate()
+            .map(|(i, x)| f(x).map_err(|e| (i, e)))
+            .collect()
+    }
+}
