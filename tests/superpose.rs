@@ -545,3 +545,147 @@ fn bad_input_gets_typed_errors() {
         "{e}"
     );
 }
+
+// ---- Batch paths (rotgpu::superpose_cpu) against pairwise rotcore fits ----
+
+/// F frames of N atoms: one structure, each frame turned, shifted and jiggled.
+fn trajectory(rng: &mut Rng, frames: usize, atoms: usize, noise: f64) -> Vec<[f32; 3]> {
+    let base: Vec<[f64; 3]> = (0..atoms).map(|_| rng.point(20.0)).collect();
+    let mut out = Vec::with_capacity(frames * atoms);
+    for _ in 0..frames {
+        let q = rng.rotation();
+        let t = Vec3::from_array(rng.point(40.0));
+        let amp = noise * (0.2 + rng.uniform().abs());
+        for p in &base {
+            let e = rng.point(amp);
+            let y = q.rotate(Vec3::from_array(*p)) + t;
+            #[allow(clippy::cast_possible_truncation)]
+            out.push([
+                (y.x + e[0]) as f32,
+                (y.y + e[1]) as f32,
+                (y.z + e[2]) as f32,
+            ]);
+        }
+    }
+    out
+}
+
+#[test]
+fn trajectory_fits_match_pairwise_fits() {
+    use rotgpu::superpose_cpu::{align_trajectory, fit_trajectory};
+    let mut rng = Rng(20);
+    let (f, n) = (12, 1337);
+    let frames = trajectory(&mut rng, f, n, 1.0);
+    let reference = frames[3 * n..4 * n].to_vec();
+    let w: Vec<f32> = (0..n)
+        .map(|i| {
+            if i % 5 == 0 {
+                0.0
+            } else {
+                1.0 + (i % 3) as f32
+            }
+        })
+        .collect();
+    let mut worst: f64 = 0.0;
+    for weights in [None, Some(&w[..])] {
+        let fits = fit_trajectory(&frames, n, &reference, weights).unwrap();
+        let mut moved = frames.clone();
+        let aligned = align_trajectory(&mut moved, n, &reference, weights).unwrap();
+        assert_eq!(fits, aligned);
+        for (k, fit) in fits.iter().enumerate() {
+            let frame = &frames[k * n..(k + 1) * n];
+            let pair = superpose(frame, &reference, weights).unwrap();
+            let d = (fit.rmsd - f64::from(pair.rmsd)).abs();
+            worst = worst.max(d);
+            assert!(d < 1e-4, "frame {k}: {} vs {}", fit.rmsd, pair.rmsd);
+            assert!(
+                fit.transform
+                    .rotation
+                    .angle_to(&pair.transform.rotation.cast())
+                    < 1e-4
+            );
+            // The moved frame sits on the reference with the fitted RMSD.
+            let after = rmsd_with(
+                &RigidTransform::IDENTITY,
+                &moved[k * n..(k + 1) * n],
+                &reference,
+                weights,
+            )
+            .unwrap();
+            assert!((f64::from(after) - fit.rmsd).abs() < 1e-4, "frame {k}");
+        }
+        assert!(
+            fits[3].rmsd < 1e-5,
+            "the reference onto itself: {}",
+            fits[3].rmsd
+        );
+    }
+    println!("largest |trajectory RMSD - pairwise f64 fit|: {worst:e} Å");
+}
+
+#[test]
+fn rmsd_matrix_matches_pairwise_fits() {
+    use rotgpu::superpose_cpu::rmsd_matrix;
+    let mut rng = Rng(21);
+    let (f, n) = (9, 3341);
+    let mut frames = trajectory(&mut rng, f, n, 2.0);
+    // Frame 8 repeats frame 2 exactly: their RMSD is zero to rounding.
+    let copy = frames[2 * n..3 * n].to_vec();
+    frames[8 * n..].copy_from_slice(&copy);
+    let w: Vec<f32> = (0..n).map(|i| 1.0 + (i % 7) as f32).collect();
+    let mut worst: f64 = 0.0;
+    for weights in [None, Some(&w[..])] {
+        let m = rmsd_matrix(&frames, n, weights).unwrap();
+        assert_eq!(m.frames(), f);
+        for i in 0..f {
+            assert_eq!(m.get(i, i), 0.0);
+            for j in 0..f {
+                assert_eq!(m.get(i, j), m.get(j, i));
+                if i < j {
+                    let (a, b) = (&frames[i * n..(i + 1) * n], &frames[j * n..(j + 1) * n]);
+                    let r = f64::from(superposed_rmsd(a, b, weights).unwrap());
+                    let d = (m.get(i, j) - r).abs();
+                    worst = worst.max(d);
+                    assert!(d < 1e-4, "({i}, {j}): {} vs {r}", m.get(i, j));
+                }
+            }
+        }
+        assert!(m.get(2, 8) < 1e-5, "{}", m.get(2, 8));
+    }
+    println!("largest |matrix RMSD - pairwise f64 fit|: {worst:e} Å");
+}
+
+#[test]
+fn batch_errors_name_the_problem() {
+    use rotgpu::superpose_cpu::{fit_trajectory, rmsd_matrix, BatchError};
+    let frames = vec![[0.0f32; 3]; 10];
+    assert_eq!(
+        rmsd_matrix(&frames, 3, None),
+        Err(BatchError::Shape {
+            coords: 10,
+            atoms: 3
+        })
+    );
+    assert_eq!(
+        fit_trajectory(&frames, 5, &frames[..4], None),
+        Err(BatchError::Input(SuperposeError::LengthMismatch {
+            what: "reference",
+            expected: 5,
+            found: 4
+        }))
+    );
+    let mut bad = frames.clone();
+    bad[7][1] = f32::NAN;
+    assert_eq!(
+        rmsd_matrix(&bad, 5, None),
+        Err(BatchError::NonFinite { frame: 1, atom: 2 })
+    );
+    assert_eq!(
+        rmsd_matrix(&frames, 5, Some(&[0.0; 5])),
+        Err(BatchError::Input(SuperposeError::ZeroWeight))
+    );
+    assert!(matches!(
+        rmsd_matrix(&frames, 0, None),
+        Err(BatchError::Input(SuperposeError::Empty))
+    ));
+}

@@ -314,8 +314,11 @@ impl Correlation {
         (msd, !self.near_noise(msd))
     }
 
-    /// `true` when `msd` is below 10⁸ times the rounding noise of G − 2λ₁.
-    fn near_noise(&self, msd: f64) -> bool {
+    /// `true` when `msd` (from λ₁) is below 10⁸ times the rounding noise of
+    /// G − 2λ₁, so that it should be recomputed from the points as
+    /// Σ wᵢ |R x̃ᵢ − ỹᵢ|² / W (see [`superpose`]).
+    #[must_use]
+    pub fn near_noise(&self, msd: f64) -> bool {
         msd * self.weight_sum < 1e8 * 16.0 * f64::EPSILON * self.inner
     }
 }

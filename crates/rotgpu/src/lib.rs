@@ -12,6 +12,8 @@
 //!   in SIMD registers at memory speed.
 //! * [`f64_kernel`]: f64 coordinates on devices with `SHADER_F64`.
 //! * [`verify`]: the error bound and the comparison report.
+//! * [`superpose_cpu`]: trajectory alignment and the all-pairs RMSD matrix
+//!   on the CPU (rayon, AVX2).
 //! * [`rotator`]: the explicit device choice (`Auto` / `Cpu` / `Gpu`).
 //!
 //! ```no_run
@@ -34,6 +36,7 @@ pub mod cpu;
 mod error;
 pub mod f64_kernel;
 pub mod rotator;
+pub mod superpose_cpu;
 pub mod synthetic;
 pub mod transform;
 pub mod verify;
