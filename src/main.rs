@@ -5,6 +5,7 @@
 //! `clap::Args`) and its `Args::run`; adding one is a module, a variant of
 //! [`Command`] and a line of [`Command::run`].
 
+mod assemble;
 mod convert;
 mod demo;
 mod distance;
@@ -16,6 +17,7 @@ mod mean;
 mod random;
 mod slerp;
 mod structure;
+mod symop;
 mod transform;
 
 use clap::{Parser, Subcommand};
@@ -65,6 +67,10 @@ enum Command {
     Distance(distance::Args),
     /// Rotate a synthetic structure on the GPU and the CPU and check them.
     Demo(demo::Args),
+    /// Symmetry operators: normalised triplet, Seitz matrix, ITA type, axis, sense, screw/glide part, symbol.
+    Symop(symop::Args),
+    /// Build a biological assembly or the unit-cell contents from the operators of a PDB/mmCIF file.
+    Assemble(assemble::Args),
 }
 
 impl Command {
@@ -78,6 +84,8 @@ impl Command {
             Self::Slerp(a) => a.run(),
             Self::Distance(a) => a.run(),
             Self::Demo(a) => a.run(),
+            Self::Symop(a) => a.run(),
+            Self::Assemble(a) => a.run(),
         }
     }
 }

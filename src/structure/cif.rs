@@ -11,9 +11,11 @@ use rotcore::{Matrix3, Vec3};
 
 /// A value token: byte range, the run of spaces after it and its line.
 #[derive(Clone, Copy, Debug)]
-struct Tok {
-    start: usize,
-    end: usize,
+pub struct Tok {
+    /// Byte offset of the token.
+    pub start: usize,
+    /// Byte offset after it.
+    pub end: usize,
     /// Spaces (not newlines) after the token.
     pad: usize,
     /// Line number (from 1).
@@ -65,7 +67,12 @@ impl CrystalFrame {
     }
 }
 
-fn tokenize(text: &str) -> Result<Vec<(Tok, &str)>, String> {
+/// The tokens of a CIF text (quotes and `;` text fields included in each
+/// token's range; comments dropped).
+///
+/// # Errors
+/// A message for an unterminated quote or text field.
+pub fn tokenize(text: &str) -> Result<Vec<(Tok, &str)>, String> {
     let b = text.as_bytes();
     let mut out = Vec::new();
     let mut i = 0;

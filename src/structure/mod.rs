@@ -164,9 +164,11 @@ fn read_text(p: &Path) -> Result<String, Error> {
     String::from_utf8(bytes).map_err(|_| Error::input(format!("{}: not UTF-8 text", p.display())))
 }
 
-/// Writes to a temporary file beside `p`, then renames it into place, so a
-/// failure never leaves a half-written output.
-fn write_atomically(p: &Path, text: &str) -> Result<(), Error> {
+/// The temporary file beside `p` that is renamed to `p` once written.
+///
+/// # Errors
+/// Status 2 when `p` names no file.
+pub fn temp_path(p: &Path) -> Result<PathBuf, Error> {
     let dir = p
         .parent()
         .filter(|d| !d.as_os_str().is_empty())
@@ -174,11 +176,17 @@ fn write_atomically(p: &Path, text: &str) -> Result<(), Error> {
     let name = p
         .file_name()
         .ok_or_else(|| Error::input(format!("{}: not a file name", p.display())))?;
-    let tmp = dir.join(format!(
+    Ok(dir.join(format!(
         ".{}.rot-tmp-{}",
         name.to_string_lossy(),
         std::process::id()
-    ));
+    )))
+}
+
+/// Writes to a temporary file beside `p`, then renames it into place, so a
+/// failure never leaves a half-written output.
+fn write_atomically(p: &Path, text: &str) -> Result<(), Error> {
+    let tmp = temp_path(p)?;
     let result = (|| -> std::io::Result<()> {
         let f = std::fs::File::create(&tmp)?;
         let mut w = std::io::BufWriter::new(f);
@@ -198,6 +206,31 @@ fn write_atomically(p: &Path, text: &str) -> Result<(), Error> {
         let _ = std::fs::remove_file(&tmp);
         Error::io(format!("{}: {e}", p.display()))
     })
+}
+
+/// Reads the input of a job that writes `output`: refuses to overwrite
+/// it, and tells its format (`format`, else the name).
+///
+/// # Errors
+/// Status 2 for the same file or an unknown format; read errors.
+pub fn open_input(
+    input: &Path,
+    output: &Path,
+    format: Option<Format>,
+) -> Result<(Format, String), Error> {
+    if same_file(input, output) {
+        return Err(Error::input(format!(
+            "refusing to overwrite the input file {}",
+            input.display()
+        )));
+    }
+    let format = format.or_else(|| Format::from_path(input)).ok_or_else(|| {
+        Error::input(format!(
+            "{}: cannot tell the format from the name; use --format",
+            input.display()
+        ))
+    })?;
+    Ok((format, read_text(input)?))
 }
 
 fn same_file(a: &Path, b: &Path) -> bool {
@@ -239,22 +272,7 @@ pub fn job_transform(job: &Job, positions: &[[f64; 3]]) -> RigidTransform<f64> {
 /// overwrite the input, a value that does not fit its field, I/O errors.
 pub fn run(job: &Job) -> Result<Summary, Error> {
     let start = std::time::Instant::now();
-    if same_file(&job.input, &job.output) {
-        return Err(Error::input(format!(
-            "refusing to overwrite the input file {}",
-            job.input.display()
-        )));
-    }
-    let format = job
-        .format
-        .or_else(|| Format::from_path(&job.input))
-        .ok_or_else(|| {
-            Error::input(format!(
-                "{}: cannot tell the format from the name; use --format",
-                job.input.display()
-            ))
-        })?;
-    let text = read_text(&job.input)?;
+    let (format, text) = open_input(&job.input, &job.output, job.format)?;
     let in_file = |e: String| Error::input(format!("{}: {e}", job.input.display()));
     let parsed: Box<dyn Parsed> = match format {
         Format::Pdb => Box::new(pdb::parse(&text).map_err(in_file)?),

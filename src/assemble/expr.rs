@@ -1,0 +1,205 @@
+//! Operator expressions of `_pdbx_struct_assembly_gen.oper_expression`
+//! (`1`, `1,2,5`, `(1-60)`, `(1,2)(3,4)`, `(X0)(1-10,21-25)`) and operator
+//! files for `--ops`.
+
+use super::Operator;
+use rotcore::{Matrix3, SymOp, UnitCell, Vec3};
+
+/// The operator ids of each parenthesised group, ranges expanded.
+///
+/// # Errors
+/// A message for unbalanced parentheses, empty groups or bad ranges.
+pub fn parse_expression(s: &str) -> Result<Vec<Vec<String>>, String> {
+    let s = s.trim();
+    let bad = |why: &str| format!("operator expression {s:?}: {why}");
+    let mut groups = Vec::new();
+    if !s.contains('(') {
+        groups.push(expand_list(s).map_err(|e| bad(&e))?);
+        return Ok(groups);
+    }
+    let mut rest = s;
+    while !rest.is_empty() {
+        let r = rest.trim_start();
+        let Some(inner) = r.strip_prefix('(') else {
+            return Err(bad("expected '('"));
+        };
+        let close = inner.find(')').ok_or_else(|| bad("missing ')'"))?;
+        groups.push(expand_list(&inner[..close]).map_err(|e| bad(&e))?);
+        rest = inner[close + 1..].trim_start();
+    }
+    Ok(groups)
+}
+
+/// `1,2,5-7` → 1 2 5 6 7 (ranges only between integers).
+fn expand_list(s: &str) -> Result<Vec<String>, String> {
+    let mut out = Vec::new();
+    for item in s.split(',') {
+        let item = item.trim();
+        if item.is_empty() {
+            return Err("empty operator id".into());
+        }
+        match item.split_once('-') {
+            Some((a, b)) if !a.trim().is_empty() => {
+                let (a, b) = (a.trim(), b.trim());
+                let (x, y) = match (a.parse::<u64>(), b.parse::<u64>()) {
+                    (Ok(x), Ok(y)) if x <= y => (x, y),
+                    _ => return Err(format!("bad range {item:?}")),
+                };
+                if y - x > 1_000_000 {
+                    return Err(format!("range {item:?} is too long"));
+                }
+                out.extend((x..=y).map(|v| v.to_string()));
+            }
+            _ => out.push(item.to_owned()),
+        }
+    }
+    Ok(out)
+}
+
+/// Every combination of one operator per group, composed as a matrix
+/// product (the right-most group is applied first).
+///
+/// # Errors
+/// An id that is not in `table`.
+pub fn combine(groups: &[Vec<String>], table: &[Operator]) -> Result<Vec<Operator>, String> {
+    let find = |id: &str| {
+        table
+            .iter()
+            .find(|o| o.name == id)
+            .ok_or_else(|| format!("operator {id:?} is not in _pdbx_struct_oper_list"))
+    };
+    let mut acc: Vec<Operator> = vec![super::Operator {
+        name: String::new(),
+        matrix: Matrix3::IDENTITY,
+        translation: Vec3::ZERO,
+    }];
+    for g in groups {
+        let ops: Vec<&Operator> = g.iter().map(|id| find(id)).collect::<Result<_, _>>()?;
+        let mut next = Vec::with_capacity(acc.len() * ops.len());
+        for a in &acc {
+            for o in &ops {
+                let mut c = a.compose(o);
+                c.name = if a.name.is_empty() {
+                    o.name.clone()
+                } else {
+                    format!("{}x{}", a.name, o.name)
+                };
+                next.push(c);
+            }
+        }
+        acc = next;
+    }
+    Ok(acc)
+}
+
+/// An operator file: one per line, an xyz triplet (fractional; needs the
+/// cell) or 12 numbers `r11 r12 r13 t1 … r31 r32 r33 t3` (Cartesian).
+/// Blank lines and `#` comments are skipped.
+///
+/// # Errors
+/// `line N: …` for the first bad line.
+pub fn read_ops_file(text: &str, cell: Option<&UnitCell<f64>>) -> Result<Vec<Operator>, String> {
+    let mut ops = Vec::new();
+    for (n, line) in text.lines().enumerate() {
+        let line = line.split('#').next().unwrap_or("").trim();
+        if line.is_empty() {
+            continue;
+        }
+        let at = |e: String| format!("line {}: {e}", n + 1);
+        let has_var = line.bytes().any(|b| b"xyzXYZ".contains(&b));
+        let op = if has_var {
+            let s: SymOp = line
+                .parse()
+                .map_err(|e: rotcore::SymmetryError| at(e.to_string()))?;
+            let cell = cell.ok_or_else(|| {
+                at("an xyz operator needs the unit cell of the structure (CRYST1 or _cell)".into())
+            })?;
+            let c = cell.cartesian_op(&s).map_err(|e| at(e.to_string()))?;
+            Operator {
+                name: s.to_string(),
+                matrix: c.matrix,
+                translation: c.translation,
+            }
+        } else {
+            let v: Vec<f64> = line
+                .split(|c: char| c.is_whitespace() || c == ',')
+                .filter(|t| !t.is_empty())
+                .map(|t| {
+                    t.parse::<f64>()
+                        .map_err(|_| at(format!("{t:?} is not a number")))
+                })
+                .collect::<Result<_, _>>()?;
+            if v.len() != 12 {
+                return Err(at(format!(
+                    "expected an xyz triplet or 12 numbers (3 rows of r r r t), found {}",
+                    v.len()
+                )));
+            }
+            Operator {
+                name: (ops.len() + 1).to_string(),
+                matrix: Matrix3::from_rows([
+                    [v[0], v[1], v[2]],
+                    [v[4], v[5], v[6]],
+                    [v[8], v[9], v[10]],
+                ]),
+                translation: Vec3::new(v[3], v[7], v[11]),
+            }
+        };
+        super::check_operator(&op).map_err(|e| at(e.to_string()))?;
+        ops.push(op);
+    }
+    if ops.is_empty() {
+        return Err("no operators".into());
+    }
+    Ok(ops)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn expressions_expand() {
+        assert_eq!(parse_expression("1").unwrap(), vec![vec!["1"]]);
+        assert_eq!(
+            parse_expression("1,2,5").unwrap(),
+            vec![vec!["1", "2", "5"]]
+        );
+        assert_eq!(
+            parse_expression("(1-3)").unwrap(),
+            vec![vec!["1", "2", "3"]]
+        );
+        assert_eq!(
+            parse_expression("(1,2)(3-4)").unwrap(),
+            vec![vec!["1", "2"], vec!["3", "4"]]
+        );
+        assert_eq!(
+            parse_expression("(X0)(1-2,5)").unwrap(),
+            vec![vec!["X0"], vec!["1", "2", "5"]]
+        );
+        assert!(parse_expression("(1-").is_err());
+        assert!(parse_expression("(3-1)").is_err());
+        assert!(parse_expression("1,,2").is_err());
+    }
+
+    #[test]
+    fn combinations_apply_the_right_most_first() {
+        let op = |name: &str, t: f64, rz: bool| Operator {
+            name: name.into(),
+            matrix: if rz {
+                Matrix3::from_rows([[0.0, -1.0, 0.0], [1.0, 0.0, 0.0], [0.0, 0.0, 1.0]])
+            } else {
+                Matrix3::IDENTITY
+            },
+            translation: Vec3::new(t, 0.0, 0.0),
+        };
+        let table = [op("1", 0.0, true), op("2", 5.0, false)];
+        let c = combine(&[vec!["1".into()], vec!["2".into()]], &table).unwrap();
+        assert_eq!(c.len(), 1);
+        assert_eq!(c[0].name, "1x2");
+        // Translate by 5 along x first, then a quarter turn: (5,0,0) → (0,5,0).
+        let p = c[0].matrix.mul_vec(Vec3::ZERO) + c[0].translation;
+        assert!((p - Vec3::new(0.0, 5.0, 0.0)).norm() < 1e-12);
+        assert!(combine(&[vec!["9".into()]], &table).is_err());
+    }
+}
