@@ -9,7 +9,8 @@ use criterion::{
 };
 use rotcore::{
     t_chain, AxisAngle, DiamondS, DiamondT, Diffractometer, EulerAngleSpec, EulerAngles,
-    EulerSequence, Frame, GibbsVector, Mrp, Pqr, Quaternion, Real, Rotation3, RotationVector, Vec3,
+    EulerFrame, EulerSequence, GibbsVector, Mrp, Pqr, Quaternion, Real, Rotation3, RotationVector,
+    Vec3,
 };
 use std::time::Duration;
 
@@ -26,7 +27,7 @@ fn quats<T: Real>() -> Vec<Quaternion<T>> {
     seeds()
         .iter()
         .map(|a| {
-            Quaternion::try_normalize(
+            Quaternion::try_from_unnormalized(
                 T::from_f64(a[0]),
                 T::from_f64(a[1]),
                 T::from_f64(a[2]),
@@ -61,10 +62,10 @@ fn forms<T: Real>(c: &mut Criterion) {
         .iter()
         .map(|q| GibbsVector::try_from_quaternion(q).unwrap())
         .collect();
-    let spec = EulerAngleSpec::new(EulerSequence::ZYX, Frame::Intrinsic);
+    let spec = EulerAngleSpec::new(EulerSequence::ZYX, EulerFrame::Intrinsic);
     let eul: Vec<EulerAngles<T>> = q
         .iter()
-        .map(|q| EulerAngles::from_quaternion(spec, q).angles)
+        .map(|q| EulerAngles::factorize_quaternion(spec, q).angles)
         .collect();
     let pqr: Vec<Pqr<T>> = q.iter().map(Pqr::from_quaternion).collect();
     let rv: Vec<RotationVector<T>> = q.iter().map(RotationVector::from_quaternion).collect();
@@ -87,7 +88,7 @@ fn forms<T: Real>(c: &mut Criterion) {
     });
     run(&mut g, "euler_to_quat", &eul, EulerAngles::to_quaternion);
     run(&mut g, "quat_to_euler", &q, |q| {
-        EulerAngles::from_quaternion(spec, q)
+        EulerAngles::factorize_quaternion(spec, q)
     });
     run(&mut g, "pqr_to_matrix", &pqr, Pqr::to_rotation);
     run(&mut g, "quat_to_pqr", &q, Pqr::from_quaternion);
@@ -104,12 +105,12 @@ fn forms<T: Real>(c: &mut Criterion) {
     run(&mut g, "pqr_to_quat", &pqr, Pqr::to_quaternion);
     run(&mut g, "matrix_to_axis_angle", &m, Rotation3::to_axis_angle);
     run(&mut g, "matrix_to_euler", &m, |m| {
-        EulerAngles::from_rotation(spec, m)
+        EulerAngles::factorize(spec, m)
     });
     run(&mut g, "euler_to_matrix", &eul, EulerAngles::to_rotation);
     let dif: Vec<Diffractometer<T>> = m
         .iter()
-        .map(|m| Diffractometer::from_rotation(m).angles)
+        .map(|m| Diffractometer::factorize(m).angles)
         .collect();
     run(
         &mut g,
@@ -121,7 +122,7 @@ fn forms<T: Real>(c: &mut Criterion) {
         &mut g,
         "matrix_to_diffractometer",
         &m,
-        Diffractometer::from_rotation,
+        Diffractometer::factorize,
     );
     run(&mut g, "quat_to_s_matrix", &q, |q| {
         DiamondS::from_quaternion(*q).matrix()
@@ -135,7 +136,7 @@ fn forms<T: Real>(c: &mut Criterion) {
     });
     let gp: Vec<_> = gibbs.iter().zip(gibbs.iter().rev()).collect();
     run(&mut g, "compose_gibbs2", &gp, |(a, b)| a.then(b));
-    run(&mut g, "compose_gibbs3", &gp, |(a, b)| a.then2(b, a));
+    run(&mut g, "compose_gibbs3", &gp, |(a, b)| a.then_pair(b, a));
     run(&mut g, "compose_t_chain3", &pairs, |(a, b)| {
         t_chain(&[*a, *b, *a])
     });

@@ -28,7 +28,7 @@ fn points(n: usize) -> Vec<[f32; 3]> {
 }
 
 fn transform() -> RigidTransform<f64> {
-    let q = Quaternion::try_normalize(0.3, -0.5, 0.7, 0.4).expect("non-zero");
+    let q = Quaternion::try_from_unnormalized(0.3, -0.5, 0.7, 0.4).expect("non-zero");
     RigidTransform::new(q, Vec3::new(1.5, -2.0, 3.0))
 }
 

@@ -38,7 +38,7 @@ fn trajectory() -> Vec<[f32; 3]> {
         .collect();
     let mut out = Vec::with_capacity(FRAMES * ATOMS);
     for _ in 0..FRAMES {
-        let q = Quaternion::try_normalize(r.symmetric(), r.symmetric(), r.symmetric(), 1.0)
+        let q = Quaternion::try_from_unnormalized(r.symmetric(), r.symmetric(), r.symmetric(), 1.0)
             .expect("non-zero");
         let t = Vec3::new(
             30.0 * r.symmetric(),

@@ -67,7 +67,7 @@ pub fn run(atoms: usize, seed: u64, device: Device) -> i32 {
     drop(probe);
     let t0 = Instant::now();
     let input = rotgpu::synthetic::globule(atoms, 100.0, seed);
-    let q = Quaternion::try_normalize(0.3, -0.5, 0.7, 0.4).expect("non-zero");
+    let q = Quaternion::try_from_unnormalized(0.3, -0.5, 0.7, 0.4).expect("non-zero");
     let t = RigidTransform::new(q, Vec3::new(12.5, -3.0, 40.0));
     println!(
         "rot demo: {atoms} synthetic atoms (seed {seed}), generated in {:.2} s",

@@ -3,7 +3,7 @@
 use crate::error::{self, Error};
 use crate::forms::{self, fmt_num, Form, Options};
 use crate::lines::{self, OnError};
-use rotcore::goniometer::AxisSolution;
+use rotcore::AxisSolution;
 use rotcore::{Diffractometer, Kappa, LockedCombination, Quaternion, ThreeAxes, Vec3};
 use std::io::{BufRead, Write};
 
@@ -120,7 +120,7 @@ impl Geometry {
         let line = |v: [f64; 3]| v.map(|x| fmt_num(ang(x))).join(" ");
         match self {
             Self::Euler => {
-                let f = Diffractometer::from_rotation(&r);
+                let f = Diffractometer::factorize(&r);
                 let d = f.angles;
                 let a = d.alternative();
                 let note = f.gimbal_lock.map(|_| "gimbal lock: the omega and phi axes coincide (chi = 0 or 180); phi is set to 0 and only omega + phi (chi = 0) or phi - omega (chi = 180) is determinate".to_owned());
@@ -131,8 +131,8 @@ impl Geometry {
                 Ok((out, note))
             }
             Self::Kappa(k) => {
-                let d = Diffractometer::from_rotation(&r).angles;
-                let sol = k.from_euler(&d).map_err(|e| e.to_string())?;
+                let d = Diffractometer::factorize(&r).angles;
+                let sol = k.kappa_settings(&d).map_err(|e| e.to_string())?;
                 Ok(render(
                     &sol,
                     |t| line([t[2], t[1], t[0]]),

@@ -331,7 +331,7 @@ pub fn format(
         ),
         Form::Mrp => out.extend(Mrp::from_quaternion(&q).vector().to_array()),
         Form::Euler(spec) => {
-            let f = EulerAngles::from_quaternion(spec, &q);
+            let f = EulerAngles::factorize_quaternion(spec, &q);
             out.extend(f.angles.angles.map(|a| opt.angle_out(a)));
             if let Some(lock) = f.gimbal_lock {
                 let name = match lock.combination {
@@ -339,8 +339,8 @@ pub fn format(
                     LockedCombination::Difference => "third - first",
                 };
                 let zero = match spec.frame {
-                    rotcore::Frame::Extrinsic => "first",
-                    rotcore::Frame::Intrinsic => "third",
+                    rotcore::EulerFrame::Extrinsic => "first",
+                    rotcore::EulerFrame::Intrinsic => "third",
                 };
                 notes.gimbal = Some(format!(
                     "gimbal lock in {spec}: only {name} = {} is determinate; the {zero} angle \
@@ -350,7 +350,7 @@ pub fn format(
             }
         }
         Form::Diffractometer => {
-            let f = Diffractometer::from_rotation(&q.to_rotation());
+            let f = Diffractometer::factorize(&q.to_rotation());
             out.extend([f.angles.omega, f.angles.chi, f.angles.phi].map(|a| opt.angle_out(a)));
             if f.gimbal_lock.is_some() {
                 let which = if f.angles.chi.abs() < 1.0 {

@@ -58,7 +58,7 @@ fn kappa_geometry_and_reach() {
     for v in &lines {
         assert!((v[1].abs() - 134.7559).abs() < 1e-3, "{out}");
         // Each printed setting (ω_κ κ φ_κ) reaches the target.
-        let r = k.to_rotation(v[0].to_radians(), v[1].to_radians(), v[2].to_radians());
+        let r = k.rotation_at(v[0].to_radians(), v[1].to_radians(), v[2].to_radians());
         assert!(r.matrix().max_abs_diff(want.matrix()) < 1e-12, "{v:?}");
     }
     // χ = 120° is not (|χ| ≤ 2α = 100°): exit 2 (bad input) with the reason.
@@ -70,7 +70,7 @@ fn kappa_geometry_and_reach() {
 
 #[test]
 fn explicit_axes_solutions_reproduce_the_target() {
-    use rotcore::goniometer::rotation_about;
+    use rotcore::goniometer::rotation_about_axis;
     use rotcore::Vec3;
     let axes = "0,0,1;0,0.6,0.8;1,0,0";
     let a = [
@@ -78,7 +78,9 @@ fn explicit_axes_solutions_reproduce_the_target() {
         Vec3::new(0.0, 0.6, 0.8),
         Vec3::new(1.0, 0.0, 0.0),
     ];
-    let target = rotation_about(a[2], 0.4) * rotation_about(a[1], 1.1) * rotation_about(a[0], -0.7);
+    let target = rotation_about_axis(a[2], 0.4)
+        * rotation_about_axis(a[1], 1.1)
+        * rotation_about_axis(a[0], -0.7);
     let text: Vec<String> = target
         .matrix()
         .to_row_major()
@@ -93,8 +95,9 @@ fn explicit_axes_solutions_reproduce_the_target() {
     assert_eq!(out.lines().count(), 2, "{out}");
     for l in out.lines() {
         let t = nums(l);
-        let r =
-            rotation_about(a[2], t[2]) * rotation_about(a[1], t[1]) * rotation_about(a[0], t[0]);
+        let r = rotation_about_axis(a[2], t[2])
+            * rotation_about_axis(a[1], t[1])
+            * rotation_about_axis(a[0], t[0]);
         assert!(r.matrix().max_abs_diff(target.matrix()) < 1e-12, "{l}");
     }
     // Unreachable: a1 = a3 = z, a2 tilted 20° from z; a 60° tilt of z.

@@ -32,7 +32,7 @@ impl Rng {
         ]
     }
     fn rotation(&mut self) -> Quaternion<f64> {
-        Quaternion::try_normalize(
+        Quaternion::try_from_unnormalized(
             self.uniform(),
             self.uniform(),
             self.uniform(),
@@ -402,8 +402,10 @@ fn half_turns_are_recovered() {
         Vec3::new(1.0, -2.0, 3.0),
     ];
     for axis in axes {
-        let q =
-            Quaternion::from_unit_axis_angle(axis.try_normalize().unwrap(), core::f64::consts::PI);
+        let q = Quaternion::from_axis_angle_unchecked(
+            axis.try_normalize().unwrap(),
+            core::f64::consts::PI,
+        );
         let (moving, fixed) = make_pair(&mut rng, 80, &q, Vec3::new(0.5, 0.5, 0.5), 0.0);
         let fit = superpose(&moving, &fixed, None).unwrap();
         assert!(fit.transform.rotation.angle_to(&q) < 1e-12, "axis {axis:?}");

@@ -75,8 +75,8 @@ END
 fn transform() -> RigidTransform<f64> {
     // --rotation axis-angle:0.6,0,0.8,40 --degrees --about 1,2,3 --translate 5,-6,7
     let axis = Vec3::new(0.6, 0.0, 0.8);
-    let q = Quaternion::from_unit_axis_angle(axis, 40f64.to_radians());
-    let about = RigidTransform::rotation_about(q, Vec3::new(1.0, 2.0, 3.0));
+    let q = Quaternion::from_axis_angle_unchecked(axis, 40f64.to_radians());
+    let about = RigidTransform::rotation_about_point(q, Vec3::new(1.0, 2.0, 3.0));
     RigidTransform::new(
         about.rotation,
         about.translation + Vec3::new(5.0, -6.0, 7.0),

@@ -256,7 +256,7 @@ pub fn job_transform(job: &Job, positions: &[[f64; 3]]) -> RigidTransform<f64> {
             s
         }
     };
-    let t = RigidTransform::rotation_about(job.rotation, centre);
+    let t = RigidTransform::rotation_about_point(job.rotation, centre);
     let t = RigidTransform::new(t.rotation, t.translation + job.translate);
     if job.inverse {
         t.inverse()

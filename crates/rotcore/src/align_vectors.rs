@@ -109,9 +109,9 @@ fn arc(b: Vec3<f64>, a: Vec3<f64>) -> Quaternion<f64> {
     let v = b.cross(a);
     if c < -1.0 + 1e-12 && v.norm() < 1e-6 {
         let p = b.any_perpendicular();
-        return Quaternion::from_unit_axis_angle(p, core::f64::consts::PI);
+        return Quaternion::from_axis_angle_unchecked(p, core::f64::consts::PI);
     }
-    Quaternion::try_normalize(v.x, v.y, v.z, 1.0 + c).unwrap_or(Quaternion::IDENTITY)
+    Quaternion::try_from_unnormalized(v.x, v.y, v.z, 1.0 + c).unwrap_or(Quaternion::IDENTITY)
 }
 
 /// The inverse of a symmetric 3×3 matrix, or `None` when it is singular
@@ -201,7 +201,10 @@ pub fn align_vectors<T: Real>(
         } else {
             sn.atan2(cs)
         };
-        (Quaternion::from_unit_axis_angle(ap, theta) * first, None)
+        (
+            Quaternion::from_axis_angle_unchecked(ap, theta) * first,
+            None,
+        )
     } else {
         let mut m = [[0.0; 3]; 3];
         for i in 0..n {

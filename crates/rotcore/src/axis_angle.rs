@@ -87,7 +87,7 @@ impl<T: Real> AxisAngle<T> {
     /// The quaternion (l s, m s, n s, c), s = sin θ/2, c = cos θ/2.
     #[must_use]
     pub fn to_quaternion(&self) -> Quaternion<T> {
-        Quaternion::from_unit_axis_angle(self.axis, self.angle)
+        Quaternion::from_axis_angle_unchecked(self.axis, self.angle)
     }
 
     /// The matrix by SPEC.md §2:

@@ -1,7 +1,7 @@
 //! Four-circle diffractometer angles (ω, χ, φ) of SPEC.md §3.
 
 use crate::error::check_finite;
-use crate::euler::{EulerAngleSpec, EulerAngles, EulerSequence, Frame, GimbalLock};
+use crate::euler::{EulerAngleSpec, EulerAngles, EulerFrame, EulerSequence, GimbalLock};
 use crate::{Quaternion, Real, Rotation3, RotationError};
 
 /// Eulerian-cradle angles: `R = Rz(−ω) Ry(χ) Rz(−φ)` (φ nearest the crystal,
@@ -40,7 +40,7 @@ impl<T: Real> Diffractometer<T> {
         Ok(Self { omega, chi, phi })
     }
     fn spec() -> EulerAngleSpec {
-        EulerAngleSpec::new(EulerSequence::ZYZ, Frame::Extrinsic)
+        EulerAngleSpec::new(EulerSequence::ZYZ, EulerFrame::Extrinsic)
     }
     /// As extrinsic ZYZ angles (θ1, θ2, θ3) = (−φ, χ, −ω).
     #[must_use]
@@ -71,8 +71,8 @@ impl<T: Real> Diffractometer<T> {
     }
     /// Factorises a rotation (closed form, SPEC.md §3).
     #[must_use]
-    pub fn from_rotation(r: &Rotation3<T>) -> DiffractometerFactorization<T> {
-        let f = EulerAngles::from_rotation(Self::spec(), r);
+    pub fn factorize(r: &Rotation3<T>) -> DiffractometerFactorization<T> {
+        let f = EulerAngles::factorize(Self::spec(), r);
         let [t1, t2, t3] = f.angles.angles;
         DiffractometerFactorization {
             angles: Self {

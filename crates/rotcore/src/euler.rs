@@ -51,7 +51,7 @@ impl Axis {
     /// The primitive rotation's quaternion.
     #[must_use]
     pub fn quaternion<T: Real>(self, angle: T) -> Quaternion<T> {
-        Quaternion::from_unit_axis_angle(self.unit(), angle)
+        Quaternion::from_axis_angle_unchecked(self.unit(), angle)
     }
     const fn letter(self) -> char {
         match self {
@@ -64,7 +64,7 @@ impl Axis {
 
 /// Whether the axes of a sequence stay fixed or move with the object.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
-pub enum Frame {
+pub enum EulerFrame {
     /// Fixed (laboratory) axes: angles listed in the order applied;
     /// "xyz" with (a, b, c) is `R = Rz(c) Ry(b) Rx(a)`.
     Extrinsic,
@@ -167,9 +167,9 @@ impl FromStr for EulerAngleSpec {
         let chars: Vec3Chars = s.chars().collect::<Vec3Chars>();
         let Some(c) = chars.0 else { return Err(bad) };
         let frame = if c.iter().all(char::is_ascii_lowercase) {
-            Frame::Extrinsic
+            EulerFrame::Extrinsic
         } else if c.iter().all(char::is_ascii_uppercase) {
-            Frame::Intrinsic
+            EulerFrame::Intrinsic
         } else {
             return Err(bad);
         };
@@ -206,7 +206,7 @@ pub struct EulerAngleSpec {
     /// The axis sequence.
     pub sequence: EulerSequence,
     /// Fixed or moving axes.
-    pub frame: Frame,
+    pub frame: EulerFrame,
 }
 
 impl fmt::Display for EulerAngleSpec {
@@ -214,8 +214,8 @@ impl fmt::Display for EulerAngleSpec {
         for a in self.sequence.axes() {
             let c = a.letter();
             let c = match self.frame {
-                Frame::Extrinsic => c,
-                Frame::Intrinsic => c.to_ascii_uppercase(),
+                EulerFrame::Extrinsic => c,
+                EulerFrame::Intrinsic => c.to_ascii_uppercase(),
             };
             write!(f, "{c}")?;
         }
@@ -226,14 +226,14 @@ impl fmt::Display for EulerAngleSpec {
 impl EulerAngleSpec {
     /// Builds a spec.
     #[must_use]
-    pub const fn new(sequence: EulerSequence, frame: Frame) -> Self {
+    pub const fn new(sequence: EulerSequence, frame: EulerFrame) -> Self {
         Self { sequence, frame }
     }
     /// The equivalent extrinsic axis order (first applied first).
     fn extrinsic_axes(self) -> [Axis; 3] {
         match self.frame {
-            Frame::Extrinsic => self.sequence.axes(),
-            Frame::Intrinsic => self.sequence.reversed().axes(),
+            EulerFrame::Extrinsic => self.sequence.axes(),
+            EulerFrame::Intrinsic => self.sequence.reversed().axes(),
         }
     }
 }
@@ -301,12 +301,6 @@ pub fn levi_civita(i: usize, j: usize, k: usize) -> i32 {
     (i - j) * (j - k) * (k - i) / 2
 }
 
-/// Angle of a matrix that is a rotation about reference axis `k`.
-fn angle_about<T: Real>(m: &crate::Matrix3<T>, k: usize) -> T {
-    let (a, b) = ((k + 1) % 3, (k + 2) % 3);
-    (m.m[b][a] - m.m[a][b]).atan2(m.m[a][a] + m.m[b][b])
-}
-
 impl<T: Real> EulerAngles<T> {
     /// Checked constructor (finite angles).
     ///
@@ -321,8 +315,8 @@ impl<T: Real> EulerAngles<T> {
     fn applied(&self) -> [(Axis, T); 3] {
         let axes = self.spec.extrinsic_axes();
         let a = match self.spec.frame {
-            Frame::Extrinsic => self.angles,
-            Frame::Intrinsic => [self.angles[2], self.angles[1], self.angles[0]],
+            EulerFrame::Extrinsic => self.angles,
+            EulerFrame::Intrinsic => [self.angles[2], self.angles[1], self.angles[0]],
         };
         [(axes[0], a[0]), (axes[1], a[1]), (axes[2], a[2])]
     }
@@ -376,7 +370,7 @@ impl<T: Real> EulerAngles<T> {
     /// residual rotation, so the product reproduces `r` to rounding even
     /// next to gimbal lock. At lock see [`GimbalLock`] for the convention.
     #[must_use]
-    pub fn from_rotation(spec: EulerAngleSpec, r: &Rotation3<T>) -> EulerFactorization<T> {
+    pub fn factorize(spec: EulerAngleSpec, r: &Rotation3<T>) -> EulerFactorization<T> {
         let [ai, aj, ak] = spec.extrinsic_axes();
         let (i, j, k) = (ai.index(), aj.index(), ak.index());
         let m = r.matrix();
@@ -418,11 +412,11 @@ impl<T: Real> EulerAngles<T> {
         } else {
             let partial = aj.rotation(middle) * ai.rotation(first);
             let residual = r.matrix().mul_mat(&partial.matrix().transpose());
-            angle_about(&residual, k)
+            residual.angle_about(ak.unit())
         };
         let angles = match spec.frame {
-            Frame::Extrinsic => [first, middle, last],
-            Frame::Intrinsic => [last, middle, first],
+            EulerFrame::Extrinsic => [first, middle, last],
+            EulerFrame::Intrinsic => [last, middle, first],
         };
         let gimbal_lock = (distance <= lock_tolerance()).then(|| {
             // Proper: b = 0 → sum, b = π → difference. Tait–Bryan: the sign
@@ -450,9 +444,10 @@ impl<T: Real> EulerAngles<T> {
         }
     }
 
-    /// Factorisation of a quaternion (through its matrix).
+    /// Factorisation of a quaternion (through its matrix), as
+    /// [`EulerAngles::factorize`].
     #[must_use]
-    pub fn from_quaternion(spec: EulerAngleSpec, q: &Quaternion<T>) -> EulerFactorization<T> {
-        Self::from_rotation(spec, &q.to_rotation())
+    pub fn factorize_quaternion(spec: EulerAngleSpec, q: &Quaternion<T>) -> EulerFactorization<T> {
+        Self::factorize(spec, &q.to_rotation())
     }
 }

@@ -134,7 +134,7 @@ impl<T: Real> RotationForm<T> for Diffractometer<T> {
         Diffractometer::to_quaternion(self)
     }
     fn try_from_quaternion(q: &Quaternion<T>) -> Result<Self, RotationError> {
-        Ok(Self::from_rotation(&q.to_rotation()).angles)
+        Ok(Self::factorize(&q.to_rotation()).angles)
     }
     fn to_rotation(&self) -> Rotation3<T> {
         Diffractometer::to_rotation(self)
@@ -146,10 +146,11 @@ impl<T: Real> RotationForm<T> for crate::EulerAngles<T> {
         crate::EulerAngles::to_quaternion(self)
     }
     /// Factorises into the ZYZ extrinsic sequence (use
-    /// [`crate::EulerAngles::from_rotation`] to choose another).
+    /// [`crate::EulerAngles::factorize`] to choose another).
     fn try_from_quaternion(q: &Quaternion<T>) -> Result<Self, RotationError> {
-        let spec = crate::EulerAngleSpec::new(crate::EulerSequence::ZYZ, crate::Frame::Extrinsic);
-        Ok(Self::from_quaternion(spec, q).angles)
+        let spec =
+            crate::EulerAngleSpec::new(crate::EulerSequence::ZYZ, crate::EulerFrame::Extrinsic);
+        Ok(Self::factorize_quaternion(spec, q).angles)
     }
     fn to_rotation(&self) -> Rotation3<T> {
         crate::EulerAngles::to_rotation(self)

@@ -153,7 +153,7 @@ impl<T: Real> GibbsVector<T> {
     /// (SPEC.md §5, three-rotation formula). Half-turn handling as
     /// [`GibbsVector::then`].
     #[must_use]
-    pub fn then2(&self, r2: &Self, r3: &Self) -> GibbsComposition<T> {
+    pub fn then_pair(&self, r2: &Self, r3: &Self) -> GibbsComposition<T> {
         let (r1, r2, r3) = (self.r, r2.r, r3.r);
         let num = r3 * (T::ONE - r1.dot(r2))
             + r2 * (T::ONE + r3.dot(r1))

@@ -25,7 +25,9 @@
 //! (`tests/jacobian.rs`).
 
 use crate::power::{v_coefficients, v_inverse_coefficient};
-use crate::{Diffractometer, EulerAngles, Frame, Matrix3, Real, RotationVector, ThreeAxes, Vec3};
+use crate::{
+    Diffractometer, EulerAngles, EulerFrame, Matrix3, Real, RotationVector, ThreeAxes, Vec3,
+};
 
 /// The cross-product matrix `[v]×`, with `[v]× x = v × x`.
 #[must_use]
@@ -49,7 +51,7 @@ pub fn cross_matrix<T: Real>(v: Vec3<T>) -> Matrix3<T> {
 /// ```
 #[must_use]
 pub fn rotation_derivative_about<T: Real>(axis: Vec3<T>, angle: T) -> Matrix3<T> {
-    let r = crate::goniometer::rotation_about(axis, angle);
+    let r = crate::goniometer::rotation_about_axis(axis, angle);
     cross_matrix(axis).mul_mat(r.matrix())
 }
 
@@ -114,7 +116,7 @@ pub fn axis_chain_derivatives<T: Real>(axes: &[Vec3<T>], angles: &[T], out: &mut
     let n = axes.len().min(angles.len()).min(out.len());
     let mut r = Matrix3::IDENTITY;
     for k in 0..n {
-        r = crate::goniometer::rotation_about(axes[k], angles[k])
+        r = crate::goniometer::rotation_about_axis(axes[k], angles[k])
             .matrix()
             .mul_mat(&r);
     }
@@ -122,12 +124,12 @@ pub fn axis_chain_derivatives<T: Real>(axes: &[Vec3<T>], angles: &[T], out: &mut
     let mut left = Matrix3::IDENTITY;
     for k in (0..n).rev() {
         out[k] = cross_matrix(left.mul_vec(axes[k])).mul_mat(&r);
-        left = left.mul_mat(crate::goniometer::rotation_about(axes[k], angles[k]).matrix());
+        left = left.mul_mat(crate::goniometer::rotation_about_axis(axes[k], angles[k]).matrix());
     }
 }
 
 impl<T: Real> ThreeAxes<T> {
-    /// `[dR/dθ1, dR/dθ2, dR/dθ3]` of [`ThreeAxes::compose`].
+    /// `[dR/dθ1, dR/dθ2, dR/dθ3]` of [`ThreeAxes::rotation_at`].
     #[must_use]
     pub fn derivatives(&self, angles: [T; 3]) -> [Matrix3<T>; 3] {
         let mut out = [Matrix3::IDENTITY; 3];
@@ -140,9 +142,9 @@ impl<T: Real> EulerAngles<T> {
     /// `dR/d(angles[k])` for each angle in reading order, for either frame.
     ///
     /// ```
-    /// use rotcore::{EulerAngleSpec, EulerAngles, EulerSequence, Frame};
+    /// use rotcore::{EulerAngleSpec, EulerAngles, EulerFrame, EulerSequence};
     /// let e = EulerAngles::try_new(
-    ///     EulerAngleSpec::new(EulerSequence::ZYZ, Frame::Intrinsic), [0.1, 0.2, 0.3_f64]).unwrap();
+    ///     EulerAngleSpec::new(EulerSequence::ZYZ, EulerFrame::Intrinsic), [0.1, 0.2, 0.3_f64]).unwrap();
     /// let d = e.derivatives();
     /// assert_eq!(d.len(), 3);
     /// ```
@@ -152,9 +154,9 @@ impl<T: Real> EulerAngles<T> {
         let mut out = [Matrix3::IDENTITY; 3];
         match self.spec.frame {
             // Extrinsic: the letters are applied in reading order.
-            Frame::Extrinsic => axis_chain_derivatives(&axes, &self.angles, &mut out),
+            EulerFrame::Extrinsic => axis_chain_derivatives(&axes, &self.angles, &mut out),
             // Intrinsic: R = A₀ A₁ A₂, the last letter applied first.
-            Frame::Intrinsic => {
+            EulerFrame::Intrinsic => {
                 let rev_axes = [axes[2], axes[1], axes[0]];
                 let a = self.angles;
                 let mut rev = [Matrix3::IDENTITY; 3];

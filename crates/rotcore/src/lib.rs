@@ -13,24 +13,48 @@
 //! * **Product order**: `R2 * R1` (and `q2 * q1`) applies `R1` first.
 //! * Quaternions are stored **scalar last**: (λ, μ, ν, ρ).
 //!
-//! ## One form per module
-//! | form | type | module |
-//! |---|---|---|
-//! | proper rotation matrix | [`Rotation3`] | `rotation` |
-//! | orthogonal matrix (±) | [`Orthogonal3`] | `orthogonal` |
-//! | axis–angle (l, m, n, θ) | [`AxisAngle`] | `axis_angle` |
-//! | primitive products, 12 sequences | [`EulerAngles`] | `euler` |
-//! | diffractometer (ω, χ, φ) | [`Diffractometer`] | `diffractometer` |
-//! | diagonal form (p, q, r) | [`Pqr`] | `pqr` |
-//! | rotation (Gibbs) vector | [`GibbsVector`] | `gibbs` |
-//! | (λ, μ, ν, ρ) | [`Quaternion`] | `quaternion` |
-//! | Diamond's S and T | [`DiamondS`], [`DiamondT`] | `diamond` |
-//! | rotation vector θ·axis | [`RotationVector`] | `rotvec` |
-//! | modified Rodrigues parameters | [`Mrp`] | `mrp` |
-//! | rigid transform / 4×4 | [`RigidTransform`] | `rigid` |
-//! | power series | [`series::rotate_by_series`] | `series` |
-//! | superposition of paired point sets (QCP) | [`superpose`], [`Superposition`] | `superpose` |
-//! | factorisation about designated axes | [`ThreeAxes`], [`TwoAxes`], [`Kappa`] | `goniometer` |
+//! ## Where each concept lives
+//! Every type is at the crate root (one path per type); a module is public
+//! only where free functions whose subject is the module are its API
+//! ([`goniometer`], [`series`]).
+//!
+//! | concept | items |
+//! |---|---|
+//! | proper rotation matrix | [`Rotation3`] |
+//! | orthogonal matrix (±), inversion split | [`Orthogonal3`], [`Handedness`] |
+//! | axis–angle (l, m, n, θ) | [`AxisAngle`] |
+//! | primitive products, 12 sequences, gimbal lock | [`EulerAngles`], [`EulerAngleSpec`], [`EulerSequence`], [`EulerFrame`], [`Axis`], [`EulerFactorization`], [`GimbalLock`], [`LockedCombination`] |
+//! | diffractometer (ω, χ, φ) | [`Diffractometer`], [`DiffractometerFactorization`] |
+//! | diagonal form (p, q, r) | [`Pqr`], [`Sign`] |
+//! | rotation (Gibbs) vector and its composition laws | [`GibbsVector`], [`GibbsComposition`] |
+//! | (λ, μ, ν, ρ), the hub of every conversion | [`Quaternion`] |
+//! | Diamond's S and T | [`DiamondS`], [`DiamondT`], [`t_chain`] |
+//! | rotation vector θ·axis | [`RotationVector`] |
+//! | modified Rodrigues parameters | [`Mrp`] |
+//! | rigid transform, `[R \| t]` rows, 4×4 | [`RigidTransform`], [`Matrix4`] |
+//! | power series (no matrix) | [`series`] |
+//! | factorisation about designated axes | [`ThreeAxes`], [`TwoAxes`], [`Kappa`], [`AxisSolution`], [`goniometer`] |
+//! | distances, means, interpolation, uniform sampling | [`geodesic_distance`], [`chordal_distance`], [`RotationMetric`], [`geodesic_mean`], [`chordal_mean`], [`Slerp`], [`random_rotations`], [`UniformSource`] |
+//! | superposition of paired point sets (QCP) | [`superpose`], [`Superposition`] |
+//! | any form ↔ any form | [`RotationForm`] |
+//! | small linear algebra, scalar trait, errors | [`Vec3`], [`Matrix3`], [`Real`], [`RotationError`], [`levi_civita`] |
+//!
+//! ## Naming vocabulary (one word, one meaning)
+//! * `from_*` builds `Self` from input that cannot be invalid; `try_*`
+//!   builds `Self` from input that is checked and returns
+//!   `Result<Self, RotationError>`; `*_unchecked` trusts the caller with the
+//!   invariant. `try_new` checks that the input already satisfies the
+//!   invariant (e.g. unit norm); `try_from_unnormalized` normalises it.
+//! * `to_*` converts `self` to another form.
+//! * `factorize` splits a rotation into angles about given axes and returns
+//!   a factorisation result (both solutions, gimbal lock), never `Self`
+//!   alone; `solve` does the same for designated goniometer axes.
+//! * `rotation_at(angles)` is the rotation an axis set produces at a setting.
+//! * **Composition order is in the name**: `a.then(&b)` applies `a` first,
+//!   then `b`; `b.after(&a)` is the same product. Both equal `b * a`: the
+//!   operator reads like the matrix product, `R2 * R1` applies `R1` first.
+//! * `rotate` turns a vector actively; `inverse` is the passive reading.
+//! * `…_about_axis` takes a direction, `…_about_point` a centre.
 //!
 //! ```
 //! use rotcore::{AxisAngle, GibbsVector, RotationForm, Vec3};
@@ -53,37 +77,38 @@ compile_error!("rotcore needs a math backend: enable the `std` (default) or the 
 extern crate std;
 
 mod align_vectors;
-pub mod axis_angle;
-pub mod diamond;
-pub mod diffractometer;
+mod axes;
+mod axis_angle;
+mod diamond;
+mod diffractometer;
 pub mod distance;
-pub mod error;
-pub mod euler;
-pub mod form;
-pub mod gibbs;
+mod error;
+mod euler;
+mod form;
+mod gibbs;
 #[cfg(feature = "glam")]
-pub mod glam_interop;
+mod glam_interop;
 pub mod goniometer;
 pub mod grid;
 pub mod interpolate;
 pub mod jacobian;
-pub mod matrix3;
-pub mod matrix4;
+mod matrix3;
+mod matrix4;
 pub mod mean;
-pub mod mrp;
-pub mod nearest;
-pub mod orthogonal;
+mod mrp;
+mod nearest;
+mod orthogonal;
 pub mod power;
-pub mod pqr;
-pub mod quaternion;
+mod pqr;
+mod quaternion;
 pub mod random;
-pub mod real;
-pub mod rigid;
-pub mod rotation;
-pub mod rotvec;
+mod real;
+mod rigid;
+mod rotation;
+mod rotvec;
 pub mod series;
 mod superpose;
-pub mod vector;
+mod vector;
 
 mod cell;
 mod fraction;
@@ -94,24 +119,25 @@ mod symop;
 mod symop_parse;
 
 pub use align_vectors::{align_vectors, AlignError, Alignment};
+pub use axes::{AxisSolution, Kappa, ThreeAxes, TwoAxes};
 pub use axis_angle::AxisAngle;
 pub use diamond::{t_chain, DiamondS, DiamondT};
 pub use diffractometer::{Diffractometer, DiffractometerFactorization};
 pub use distance::{chordal_distance, geodesic_distance, quaternion_distance, RotationMetric};
 pub use error::RotationError;
 pub use euler::{
-    Axis, EulerAngleSpec, EulerAngles, EulerFactorization, EulerSequence, Frame, GimbalLock,
-    LockedCombination,
+    levi_civita, Axis, EulerAngleSpec, EulerAngles, EulerFactorization, EulerFrame, EulerSequence,
+    GimbalLock, LockedCombination,
 };
 pub use form::RotationForm;
 pub use gibbs::{GibbsComposition, GibbsVector};
-pub use goniometer::{AxisSolution, Kappa, ThreeAxes, TwoAxes};
 pub use grid::HopfGrid;
 pub use interpolate::{InterpolationError, Slerp};
 pub use matrix3::Matrix3;
 pub use matrix4::Matrix4;
 pub use mean::{chordal_mean, geodesic_mean, ChordalMean, Mean, MeanError};
 pub use mrp::Mrp;
+pub use nearest::nearest_rotation_quaternion;
 pub use orthogonal::{Handedness, Orthogonal3};
 pub use pqr::{Pqr, Sign};
 pub use quaternion::Quaternion;

@@ -131,6 +131,17 @@ impl<T: Real> Matrix3<T> {
         }
         d
     }
+    /// The angle of the matrix taken as a rotation about the unit `axis`:
+    /// `atan2(a · vee(M − Mᵀ), tr M − aᵀ M a)`. The cosine term is the trace
+    /// of the block acting in the plane normal to the axis, so for a
+    /// reference axis it reads only that 2×2 block.
+    #[must_use]
+    pub(crate) fn angle_about(&self, axis: Vec3<T>) -> T {
+        let a = &self.m;
+        let vee = Vec3::new(a[2][1] - a[1][2], a[0][2] - a[2][0], a[1][0] - a[0][1]);
+        axis.dot(vee)
+            .atan2(self.trace() - axis.dot(self.mul_vec(axis)))
+    }
     /// Converts every element to another scalar type.
     #[must_use]
     pub fn cast<U: Real>(&self) -> Matrix3<U> {

@@ -1,6 +1,6 @@
 //! A general 4×4 matrix (row-major) acting on homogeneous column 4-vectors.
 
-use crate::{Matrix3, Real, Vec3};
+use crate::{Matrix3, Real};
 use core::ops::Mul;
 
 /// A 4×4 matrix stored row-major, acting on column vectors `(x, y, z, w)`.
@@ -25,14 +25,14 @@ impl<T: Real> Matrix4<T> {
     pub const fn from_rows(m: [[T; 4]; 4]) -> Self {
         Self { m }
     }
-    /// The block matrix `diag(R, 1)` with translation `t` in the last column.
+    /// The homogeneous matrix with the three affine rows `[A | t]` on top of
+    /// `(0, 0, 0, 1)` (see [`crate::RigidTransform::to_rows`]).
     #[must_use]
-    pub fn from_rotation_translation(r: &Matrix3<T>, t: Vec3<T>) -> Self {
-        let a = &r.m;
+    pub const fn from_affine_rows(rows: [[T; 4]; 3]) -> Self {
         Self::from_rows([
-            [a[0][0], a[0][1], a[0][2], t.x],
-            [a[1][0], a[1][1], a[1][2], t.y],
-            [a[2][0], a[2][1], a[2][2], t.z],
+            rows[0],
+            rows[1],
+            rows[2],
             [T::ZERO, T::ZERO, T::ZERO, T::ONE],
         ])
     }

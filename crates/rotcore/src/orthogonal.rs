@@ -120,9 +120,15 @@ impl<T: Real> Orthogonal3<T> {
             handedness: self.handedness,
         }
     }
-    /// `self · o`; handedness multiplies like the sign of the determinant.
+    /// `next · self`: `self` is applied first, then `next`.
     #[must_use]
-    pub fn compose(&self, o: &Self) -> Self {
+    pub fn then(&self, next: &Self) -> Self {
+        next.after(self)
+    }
+    /// `self · o`: `o` is applied first, then `self`; handedness multiplies
+    /// like the sign of the determinant.
+    #[must_use]
+    pub fn after(&self, o: &Self) -> Self {
         let handedness = if self.handedness == o.handedness {
             Handedness::Proper
         } else {

@@ -65,7 +65,7 @@ impl<T: Real> Quaternion<T> {
     ///
     /// # Errors
     /// [`RotationError::NonFinite`] or [`RotationError::Zero`].
-    pub fn try_normalize(lambda: T, mu: T, nu: T, rho: T) -> Result<Self, RotationError> {
+    pub fn try_from_unnormalized(lambda: T, mu: T, nu: T, rho: T) -> Result<Self, RotationError> {
         check_finite("quaternion", &[lambda, mu, nu, rho])?;
         let n = norm4(lambda, mu, nu, rho);
         if n > T::ZERO && n.is_finite() {
@@ -99,14 +99,24 @@ impl<T: Real> Quaternion<T> {
         Self::from_raw(v * k, w * k)
     }
 
-    /// The rotation through `angle` (radians, right-hand rule) about the unit
-    /// `axis`; the axis is trusted to be unit (see [`crate::AxisAngle`] for
-    /// the checked form), so the result is unit to rounding.
+    /// The rotation through `angle` (radians, right-hand rule) about `axis`,
+    /// which the caller guarantees to be unit (a reference axis, or one
+    /// already normalised); [`Quaternion::try_from_axis_angle`] is the
+    /// checked form.
     #[must_use]
     #[inline]
-    pub fn from_unit_axis_angle(axis: Vec3<T>, angle: T) -> Self {
+    pub fn from_axis_angle_unchecked(axis: Vec3<T>, angle: T) -> Self {
         let (s, c) = (angle * T::HALF).sin_cos();
         Self::from_raw(axis * s, c)
+    }
+
+    /// The rotation through `angle` (radians, right-hand rule) about `axis`,
+    /// normalised here.
+    ///
+    /// # Errors
+    /// [`RotationError::NonFinite`] or [`RotationError::Zero`] (zero axis).
+    pub fn try_from_axis_angle(axis: Vec3<T>, angle: T) -> Result<Self, RotationError> {
+        crate::AxisAngle::try_from_unnormalized(axis, angle).map(|a| a.to_quaternion())
     }
 
     /// λ (= l sin θ/2).
@@ -184,12 +194,20 @@ impl<T: Real> Quaternion<T> {
         (*o * self.inverse()).angle()
     }
 
-    /// Hamilton product `self · o`: the rotation `o` followed by `self`.
+    /// Hamilton product `self · o` = `self * o`: `o` is applied first, then
+    /// `self`.
     #[must_use]
     #[inline]
-    pub fn compose(&self, o: &Self) -> Self {
+    pub fn after(&self, o: &Self) -> Self {
         let (a, b) = (self.v, o.v);
         Self::from_raw(b * self.w + a * o.w + a.cross(b), self.w * o.w - a.dot(b))
+    }
+
+    /// `next · self` = `next * self`: `self` is applied first, then `next`.
+    #[must_use]
+    #[inline]
+    pub fn then(&self, next: &Self) -> Self {
+        next.after(self)
     }
 
     /// Rotates `d` actively: `d + 2ρ (u × d) + 2 u × (u × d)` with u = (λ, μ, ν).
@@ -286,7 +304,7 @@ impl<T: Real> Mul for Quaternion<T> {
     /// `q2 * q1`: apply `q1` first, then `q2`.
     #[inline]
     fn mul(self, o: Self) -> Self {
-        self.compose(&o)
+        self.after(&o)
     }
 }
 

@@ -42,7 +42,7 @@ impl<T: Real> RigidTransform<T> {
     }
     /// Rotation about the point `centre`: `p ↦ R (p − c) + c`.
     #[must_use]
-    pub fn rotation_about(rotation: Quaternion<T>, centre: Vec3<T>) -> Self {
+    pub fn rotation_about_point(rotation: Quaternion<T>, centre: Vec3<T>) -> Self {
         Self::new(rotation, centre - rotation.rotate(centre))
     }
     /// Applies the transform to a point.
@@ -62,24 +62,38 @@ impl<T: Real> RigidTransform<T> {
         let r = self.rotation.inverse();
         Self::new(r, -r.rotate(self.translation))
     }
-    /// `self · o`: `o` first.
+    /// `next · self` = `next * self`: `self` is applied first, then `next`.
     #[must_use]
-    pub fn compose(&self, o: &Self) -> Self {
+    pub fn then(&self, next: &Self) -> Self {
+        next.after(self)
+    }
+    /// `self · o` = `self * o`: `o` is applied first, then `self`.
+    #[must_use]
+    pub fn after(&self, o: &Self) -> Self {
         Self::new(
             self.rotation * o.rotation,
             self.rotation.rotate(o.translation) + self.translation,
         )
     }
+    /// The three rows `[R | t]` of the affine map: `rows[i] = [R_i0, R_i1,
+    /// R_i2, t_i]`. This is the one packing every consumer (the 4×4 form,
+    /// the GPU records) is built from.
+    #[must_use]
+    pub fn to_rows(&self) -> [[T; 4]; 3] {
+        let r = self.rotation.to_matrix();
+        let t = self.translation.to_array();
+        core::array::from_fn(|i| [r.m[i][0], r.m[i][1], r.m[i][2], t[i]])
+    }
     /// The homogeneous 4×4 matrix [[R, t], [0, 1]].
     #[must_use]
     pub fn to_matrix4(&self) -> Matrix4<T> {
-        Matrix4::from_rotation_translation(&self.rotation.to_matrix(), self.translation)
+        Matrix4::from_affine_rows(self.to_rows())
     }
 }
 
 impl<T: Real> Mul for RigidTransform<T> {
     type Output = Self;
     fn mul(self, o: Self) -> Self {
-        self.compose(&o)
+        self.after(&o)
     }
 }

@@ -129,12 +129,17 @@ impl<T: Real> Rotation3<T> {
             m: self.m.transpose(),
         }
     }
-    /// `self · o`: `o` first, then `self`.
+    /// `self · o` = `self * o`: `o` is applied first, then `self`.
     #[must_use]
-    pub fn compose(&self, o: &Self) -> Self {
+    pub fn after(&self, o: &Self) -> Self {
         Self {
             m: self.m.mul_mat(&o.m),
         }
+    }
+    /// `next · self` = `next * self`: `self` is applied first, then `next`.
+    #[must_use]
+    pub fn then(&self, next: &Self) -> Self {
+        next.after(self)
     }
     /// Rotates a vector: `R v`.
     #[must_use]
@@ -179,7 +184,7 @@ impl<T: Real> Quaternion<T> {
 impl<T: Real> Mul for Rotation3<T> {
     type Output = Self;
     fn mul(self, o: Self) -> Self {
-        self.compose(&o)
+        self.after(&o)
     }
 }
 impl<T: Real> Mul<Vec3<T>> for Rotation3<T> {

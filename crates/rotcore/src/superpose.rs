@@ -646,7 +646,7 @@ fn direct_msd<P: Point3>(
 /// use rotcore::{superpose, Quaternion, Vec3};
 /// let moving = [[0.0_f64, 0.0, 0.0], [1.0, 0.0, 0.0], [0.0, 2.0, 0.0], [0.0, 0.0, 3.0]];
 /// // The fixed set is `moving` turned 90° about Z and shifted.
-/// let q = Quaternion::from_unit_axis_angle(Vec3::Z, core::f64::consts::FRAC_PI_2);
+/// let q = Quaternion::from_axis_angle_unchecked(Vec3::Z, core::f64::consts::FRAC_PI_2);
 /// let shift = Vec3::new(5.0, 0.0, 0.0);
 /// let fixed = moving.map(|p| (q.rotate(Vec3::from_array(p)) + shift).to_array());
 /// let fit = superpose(&moving, &fixed, None).unwrap();

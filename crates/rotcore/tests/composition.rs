@@ -79,7 +79,7 @@ proptest! {
             let scale3 = 1.0 + n(&g1) * n(&g2) + n(&g2) * n(&g3) + n(&g3) * n(&g1)
                 + n(&g1) * n(&g2) * n(&g3);
             let tol3 = eps::<T>(32.0) * (scale3 / den3).max(1.0);
-            let got3 = g1.then2(&g2, &g3).to_quaternion().to_rotation();
+            let got3 = g1.then_pair(&g2, &g3).to_quaternion().to_rotation();
             prop_assert!(mat_diff(&got3, &m3) <= tol3, "three: {} > {tol3}", mat_diff(&got3, &m3));
             Ok(())
         }
@@ -92,8 +92,8 @@ proptest! {
             let a = angles.map(T::from_f64);
             for seq in EulerSequence::ALL {
                 let [x1, x2, x3] = seq.axes();
-                let ext = EulerAngles::try_new(EulerAngleSpec::new(seq, Frame::Extrinsic), a).unwrap();
-                let int = EulerAngles::try_new(EulerAngleSpec::new(seq, Frame::Intrinsic), a).unwrap();
+                let ext = EulerAngles::try_new(EulerAngleSpec::new(seq, EulerFrame::Extrinsic), a).unwrap();
+                let int = EulerAngles::try_new(EulerAngleSpec::new(seq, EulerFrame::Intrinsic), a).unwrap();
                 let m_ext = x3.rotation(a[2]) * x2.rotation(a[1]) * x1.rotation(a[0]);
                 let m_int = x1.rotation(a[0]) * x2.rotation(a[1]) * x3.rotation(a[2]);
                 let tol = eps::<T>(32.0);
@@ -116,7 +116,7 @@ proptest! {
             let r = q.to_rotation();
             let tol = eps::<T>(16.0);
             // S² = diag(R, 1).
-            let want = Matrix4::from_rotation_translation(r.matrix(), Vec3::ZERO);
+            let want = RigidTransform::from_rotation(q).to_matrix4();
             prop_assert!((s * s).max_abs_diff(&want).to_f64() <= tol, "S^2");
             prop_assert!((s.determinant().to_f64() + 1.0).abs() <= tol, "det S = -1");
             prop_assert!((t.determinant().to_f64() - 1.0).abs() <= tol, "det T = +1");

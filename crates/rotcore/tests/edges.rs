@@ -68,7 +68,7 @@ proptest! {
     fn gimbal_lock_in_every_sequence(a in -3.1f64..3.1, c in -3.1f64..3.1, k in 0usize..2) {
         fn check<T: Real>(a: f64, c: f64, k: usize) -> Result<(), TestCaseError> {
             for seq in EulerSequence::ALL {
-                for frame in [Frame::Extrinsic, Frame::Intrinsic] {
+                for frame in [EulerFrame::Extrinsic, EulerFrame::Intrinsic] {
                     let spec = EulerAngleSpec::new(seq, frame);
                     let b = if seq.is_proper_euler() {
                         [0.0, std::f64::consts::PI][k]
@@ -77,7 +77,7 @@ proptest! {
                     };
                     let input = EulerAngles::try_new(spec, [a, b, c].map(T::from_f64)).unwrap();
                     let r = input.to_rotation();
-                    let f = EulerAngles::from_rotation(spec, &r);
+                    let f = EulerAngles::factorize(spec, &r);
                     let lock = f.gimbal_lock;
                     prop_assert!(lock.is_some(), "{spec} at b = {b}: lock not reported");
                     let lock = lock.unwrap();
@@ -91,7 +91,7 @@ proptest! {
                     prop_assert!(angle_diff(lock.value.to_f64(), want) <= eps::<T>(64.0) * 8.0,
                         "{spec}: {:?} {} vs {want}", lock.combination, lock.value);
                     // The documented choice: the angle applied first is 0.
-                    let first_applied = match frame { Frame::Extrinsic => 0, Frame::Intrinsic => 2 };
+                    let first_applied = match frame { EulerFrame::Extrinsic => 0, EulerFrame::Intrinsic => 2 };
                     prop_assert_eq!(f.angles.angles[first_applied], T::ZERO);
                     prop_assert!(f.angles.angles.iter().all(|x| x.is_finite()));
                     prop_assert!(mat_diff(&f.angles.to_rotation(), &r) <= eps::<T>(32.0));
@@ -107,9 +107,9 @@ proptest! {
         fn check<T: Real>(seed: [f64; 4]) -> Result<(), TestCaseError> {
             let r = quat::<T>(seed).to_rotation();
             for seq in EulerSequence::ALL {
-                for frame in [Frame::Extrinsic, Frame::Intrinsic] {
+                for frame in [EulerFrame::Extrinsic, EulerFrame::Intrinsic] {
                     let spec = EulerAngleSpec::new(seq, frame);
-                    let f = EulerAngles::from_rotation(spec, &r);
+                    let f = EulerAngles::factorize(spec, &r);
                     let [x, y, z] = f.angles.angles.map(|v| v.to_f64());
                     let pi = std::f64::consts::PI;
                     prop_assert!(x > -pi - 1e-6 && x <= pi + 1e-6 && z > -pi - 1e-6 && z <= pi + 1e-6);
@@ -125,7 +125,7 @@ proptest! {
                     prop_assert!(mat_diff(&f.angles.alternative().to_rotation(), &r) <= tol, "{spec} alt");
                 }
             }
-            let d = Diffractometer::from_rotation(&r);
+            let d = Diffractometer::factorize(&r);
             prop_assert!(mat_diff(&d.angles.to_rotation(), &r) <= eps::<T>(32.0));
             prop_assert!(mat_diff(&d.angles.alternative().to_rotation(), &r) <= eps::<T>(32.0));
             Ok(())
@@ -183,8 +183,8 @@ fn worked_examples() {
         let r = Rotation3::about_z(t3) * Rotation3::about_y(t2) * Rotation3::about_z(t1);
         assert!((r.element(0, 2) - t3.cos() * t2.sin()).abs().to_f64() <= tol);
         assert!((r.element(2, 0) + t2.sin() * t1.cos()).abs().to_f64() <= tol);
-        let f = EulerAngles::from_rotation(
-            EulerAngleSpec::new(EulerSequence::ZYZ, Frame::Extrinsic),
+        let f = EulerAngles::factorize(
+            EulerAngleSpec::new(EulerSequence::ZYZ, EulerFrame::Extrinsic),
             &r,
         );
         for (got, want) in f.angles.angles.iter().zip([t1, t2, t3]) {
@@ -194,7 +194,7 @@ fn worked_examples() {
         let d = Diffractometer::try_new(t3, t2, t1).unwrap();
         let want = Rotation3::about_z(-t3) * Rotation3::about_y(t2) * Rotation3::about_z(-t1);
         assert!(mat_diff(&d.to_rotation(), &want) <= tol);
-        let back = Diffractometer::from_rotation(&want).angles;
+        let back = Diffractometer::factorize(&want).angles;
         assert!((back.omega - t3).abs().to_f64() <= eps::<T>(32.0));
         assert!((back.chi - t2).abs().to_f64() <= eps::<T>(32.0));
         assert!((back.phi - t1).abs().to_f64() <= eps::<T>(32.0));
@@ -262,7 +262,7 @@ fn gibbs_composition_to_a_half_turn() {
             .approx_eq(&want, T::from_f64(eps::<T>(8.0))));
         assert!((axis.norm() - T::ONE).abs().to_f64() <= eps::<T>(4.0));
         // Three rotations whose product is a half-turn: r1, r2 then identity.
-        let c3 = r1.then2(&r2, &GibbsVector::IDENTITY);
+        let c3 = r1.then_pair(&r2, &GibbsVector::IDENTITY);
         assert!(matches!(c3, GibbsComposition::HalfTurn(_)));
     }
     check::<f32>();

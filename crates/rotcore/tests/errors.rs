@@ -16,7 +16,7 @@ fn non_finite_inputs_are_rejected_everywhere() {
         let is_nf = |e: RotationError| matches!(e, RotationError::NonFinite { .. });
         assert!(is_nf(Quaternion::try_new(nan, z, z, one).unwrap_err()));
         assert!(is_nf(
-            Quaternion::try_normalize(inf, z, z, one).unwrap_err()
+            Quaternion::try_from_unnormalized(inf, z, z, one).unwrap_err()
         ));
         assert!(is_nf(
             AxisAngle::try_new(Vec3::new(one, z, z), nan).unwrap_err()
@@ -37,7 +37,7 @@ fn non_finite_inputs_are_rejected_everywhere() {
         ));
         assert!(is_nf(Mrp::try_new(Vec3::new(nan, z, z)).unwrap_err()));
         assert!(is_nf(Pqr::try_new(nan, z, z, [Sign::Plus; 4]).unwrap_err()));
-        let spec = EulerAngleSpec::new(EulerSequence::ZYZ, Frame::Extrinsic);
+        let spec = EulerAngleSpec::new(EulerSequence::ZYZ, EulerFrame::Extrinsic);
         assert!(is_nf(EulerAngles::try_new(spec, [z, inf, z]).unwrap_err()));
         assert!(is_nf(Diffractometer::try_new(z, z, nan).unwrap_err()));
     }
@@ -63,10 +63,10 @@ fn non_unit_quaternions_and_axes_report_their_norm() {
             Quaternion::try_new(f(0.0), f(0.0), f(0.0), T::ONE + T::TOLERANCE * f(0.5)).unwrap();
         assert_eq!(q.rho(), T::ONE);
         // The normalising constructor accepts any non-zero 4-vector.
-        let q = Quaternion::try_normalize(f(0.0), f(0.0), f(3.0), f(4.0)).unwrap();
+        let q = Quaternion::try_from_unnormalized(f(0.0), f(0.0), f(3.0), f(4.0)).unwrap();
         assert!((q.nu().to_f64() - 0.6).abs() <= eps::<T>(2.0));
         assert!(matches!(
-            Quaternion::try_normalize(f(0.0), f(0.0), f(0.0), f(0.0)),
+            Quaternion::try_from_unnormalized(f(0.0), f(0.0), f(0.0), f(0.0)),
             Err(RotationError::Zero { .. })
         ));
         assert!(matches!(
@@ -125,7 +125,7 @@ fn non_orthogonal_and_improper_matrices() {
         let vol = o.transform(u).dot(o.transform(v).cross(o.transform(w)));
         assert!((vol + T::ONE).abs().to_f64() <= eps::<T>(8.0));
         // A reflection (det −1) composed with itself is proper.
-        assert_eq!(o.compose(&o).handedness(), Handedness::Proper);
+        assert_eq!(o.after(&o).handedness(), Handedness::Proper);
         assert!(matches!(
             o.try_into_proper(),
             Err(RotationError::Improper { .. })

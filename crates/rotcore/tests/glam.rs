@@ -5,7 +5,7 @@ use rotcore::{Matrix3, Quaternion, Rotation3, Vec3};
 
 #[test]
 fn quaternions_and_matrices_agree_with_glam() {
-    let q = Quaternion::try_normalize(0.3f32, -0.5, 0.7, 0.4).unwrap();
+    let q = Quaternion::try_from_unnormalized(0.3f32, -0.5, 0.7, 0.4).unwrap();
     let g: glam::Quat = q.into();
     let v = Vec3::new(1.5f32, -2.0, 0.25);
     let a = q.rotate(v);

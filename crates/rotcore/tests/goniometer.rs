@@ -10,7 +10,7 @@
 mod common;
 use common::*;
 use proptest::prelude::*;
-use rotcore::goniometer::{rotation_about, solve_with_known, AxisSolution};
+use rotcore::goniometer::{rotation_about_axis, solve_with_known};
 use rotcore::*;
 
 fn same_angles(a: [f64; 3], b: [f64; 3], tol: f64) -> bool {
@@ -31,7 +31,7 @@ fn axis_seed() -> impl Strategy<Value = [[f64; 3]; 3]> {
 fn check_random<T: Real>(axes: [[f64; 3]; 3], angles: [f64; 3]) -> Result<(), TestCaseError> {
     let g = ThreeAxes::try_new(vec3::<T>(axes[0]), vec3::<T>(axes[1]), vec3::<T>(axes[2])).unwrap();
     let th = angles.map(T::from_f64);
-    let target = g.compose(th);
+    let target = g.rotation_at(th);
     let tol = eps::<T>(1e4);
     let sol = g.solve(&target);
     prop_assert!(
@@ -42,10 +42,10 @@ fn check_random<T: Real>(axes: [[f64; 3]; 3], angles: [f64; 3]) -> Result<(), Te
     let (triples, n) = sol.triples();
     for t in &triples[..n] {
         prop_assert!(
-            mat_diff(&g.compose(*t), &target) <= tol,
+            mat_diff(&g.rotation_at(*t), &target) <= tol,
             "{}: solution {t:?} off by {}",
             T::NAME,
-            mat_diff(&g.compose(*t), &target)
+            mat_diff(&g.rotation_at(*t), &target)
         );
     }
     match sol {
@@ -63,7 +63,7 @@ fn check_random<T: Real>(axes: [[f64; 3]; 3], angles: [f64; 3]) -> Result<(), Te
     let newton = g.solve_newton(&target, [T::ZERO; 3], 200);
     prop_assert!(newton.is_ok(), "{}: {newton:?}", T::NAME);
     if let Ok(nt) = newton {
-        prop_assert!(mat_diff(&g.compose(nt), &target) <= tol);
+        prop_assert!(mat_diff(&g.rotation_at(nt), &target) <= tol);
         if !matches!(sol, AxisSolution::Family { .. }) {
             let found = triples[..n]
                 .iter()
@@ -86,10 +86,10 @@ proptest! {
     fn newton_converges_for_reachable_targets_of_orthogonal_axes(angles in prop::array::uniform3(-3.0f64..3.0)) {
         // Davenport axes z, x, z: reach every rotation.
         let g = ThreeAxes::try_new(Vec3::<f64>::Z, Vec3::X, Vec3::Z).unwrap();
-        let target = g.compose(angles);
+        let target = g.rotation_at(angles);
         let nt = g.solve_newton(&target, [0.0; 3], 200);
         prop_assert!(nt.is_ok(), "{nt:?}");
-        prop_assert!(mat_diff(&g.compose(nt.unwrap()), &target) <= 1e-12);
+        prop_assert!(mat_diff(&g.rotation_at(nt.unwrap()), &target) <= 1e-12);
     }
 
     #[test]
@@ -99,8 +99,8 @@ proptest! {
             for seq in EulerSequence::ALL {
                 let [i, j, k] = seq.axes();
                 let g = ThreeAxes::try_new(i.unit::<T>(), j.unit(), k.unit()).unwrap();
-                let spec = EulerAngleSpec::new(seq, Frame::Extrinsic);
-                let f = EulerAngles::from_rotation(spec, &r);
+                let spec = EulerAngleSpec::new(seq, EulerFrame::Extrinsic);
+                let f = EulerAngles::factorize(spec, &r);
                 let sol = g.solve(&r).unwrap();
                 let (t, n) = sol.triples();
                 let tol = eps::<T>(1e4).sqrt();
@@ -118,13 +118,13 @@ proptest! {
     #[test]
     fn kappa_and_euler_round_trip(om in -3.0f64..3.0, ka in -2.9f64..2.9, ph in -3.0f64..3.0) {
         let k = Kappa::try_new(50f64.to_radians()).unwrap();
-        let r = k.to_rotation(om, ka, ph);
-        for d in k.to_euler(om, ka, ph) {
+        let r = k.rotation_at(om, ka, ph);
+        for d in k.eulerian_settings(om, ka, ph) {
             prop_assert!(mat_diff(&d.to_rotation(), &r) <= 1e-12);
             prop_assert!(d.chi.abs() <= 100f64.to_radians() + 1e-12);
-            let sol = k.from_euler(&d).unwrap();
+            let sol = k.kappa_settings(&d).unwrap();
             let (t, n) = sol.triples();
-            prop_assert!(t[..n].iter().all(|s| mat_diff(&k.axes().compose(*s), &r) <= 1e-11));
+            prop_assert!(t[..n].iter().all(|s| mat_diff(&k.axes().rotation_at(*s), &r) <= 1e-11));
             prop_assert!(t[..n].iter().any(|s| same_angles(*s, [ph, ka, om], 1e-6)), "{t:?}");
         }
     }
@@ -132,7 +132,7 @@ proptest! {
     #[test]
     fn two_axes_found_or_refused(a in -3.0f64..3.0, b in -3.0f64..3.0, seed in quat_seed()) {
         let g = TwoAxes::try_new(Vec3::new(0.0, 0.6, 0.8), Vec3::new(1.0, 0.0, 0.2)).unwrap();
-        let t = g.compose([a, b]);
+        let t = g.rotation_at([a, b]);
         let s = g.solve(&t, 1e-9).unwrap();
         prop_assert!(same_angles([s[0], s[1], 0.0], [a, b, 0.0], 1e-9));
         // A generic rotation is not a product of two fixed-axis rotations.
@@ -146,7 +146,7 @@ proptest! {
     #[test]
     fn four_axes_with_one_angle_given(angles in prop::array::uniform4(-3.0f64..3.0)) {
         let axes = [Vec3::new(0.0, 0.0, 1.0), Vec3::new(0.0, 0.6, 0.8), Vec3::new(1.0, 0.0, 0.0), Vec3::new(0.0, 0.0, 1.0)];
-        let target = (0..4).fold(Rotation3::IDENTITY, |acc, i| rotation_about(axes[i], angles[i]) * acc);
+        let target = (0..4).fold(Rotation3::IDENTITY, |acc, i| rotation_about_axis(axes[i], angles[i]) * acc);
         for known in 0..4 {
             let given: Vec<Option<f64>> = (0..4).map(|i| (i == known).then_some(angles[i])).collect();
             let (sol, idx) = solve_with_known(&axes, &given, &target).unwrap();
@@ -154,7 +154,7 @@ proptest! {
             for s in &t[..n] {
                 let mut all = given.clone();
                 for (slot, v) in idx.iter().zip(s) { all[*slot] = Some(*v); }
-                let r = (0..4).fold(Rotation3::IDENTITY, |acc, i| rotation_about(axes[i], all[i].unwrap()) * acc);
+                let r = (0..4).fold(Rotation3::IDENTITY, |acc, i| rotation_about_axis(axes[i], all[i].unwrap()) * acc);
                 prop_assert!(mat_diff(&r, &target) <= 1e-11);
             }
         }
@@ -181,7 +181,7 @@ fn unreachable_targets_are_reported() {
     let k = Kappa::try_new(50f64.to_radians()).unwrap();
     let far = Diffractometer::try_new(0.0, 120f64.to_radians(), 0.0).unwrap();
     assert!(matches!(
-        k.from_euler(&far),
+        k.kappa_settings(&far),
         Err(RotationError::Unreachable { .. })
     ));
     // Parallel consecutive axes cannot be separated.
@@ -203,7 +203,7 @@ fn aligned_first_and_third_axes_give_a_family() {
             assert!(theta2.abs() < 1e-12);
             assert_eq!(combination, LockedCombination::Sum);
             assert!((value - 0.7).abs() < 1e-12);
-            assert!(mat_diff(&g.compose(example), &target) < 1e-12);
+            assert!(mat_diff(&g.rotation_at(example), &target) < 1e-12);
         }
         other => panic!("expected a family, got {other:?}"),
     }
@@ -220,7 +220,7 @@ fn aligned_first_and_third_axes_give_a_family() {
         } => {
             assert_eq!(combination, LockedCombination::Difference);
             assert!((value - 0.3).abs() < 1e-9, "{value}");
-            assert!(mat_diff(&g.compose(example), &target) < 1e-12);
+            assert!(mat_diff(&g.rotation_at(example), &target) < 1e-12);
         }
         other => panic!("expected a family, got {other:?}"),
     }
@@ -251,7 +251,7 @@ fn kappa_reaching_chi_90_matches_the_textbook_relations() {
         omega + delta + std::f64::consts::PI,
     ];
     let d = Diffractometer::try_new(omega, chi, phi).unwrap();
-    let sol = k.from_euler(&d).unwrap();
+    let sol = k.kappa_settings(&d).unwrap();
     let (t, n) = sol.triples();
     assert_eq!(n, 2);
     assert!(
@@ -263,7 +263,7 @@ fn kappa_reaching_chi_90_matches_the_textbook_relations() {
         "{t:?} vs {want_b:?}"
     );
     // And back: the kappa setting gives χ = 90° (or its alternative −90°).
-    let e = k.to_euler(want_a[2], want_a[1], want_a[0]);
+    let e = k.eulerian_settings(want_a[2], want_a[1], want_a[0]);
     assert!(e
         .iter()
         .any(|d| (d.chi - chi).abs() < 1e-12 && angle_diff(d.omega, omega) < 1e-12));

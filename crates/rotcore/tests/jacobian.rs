@@ -35,7 +35,7 @@ proptest! {
     #[test]
     fn derivative_about_an_axis(axis in vec_seed(1.0), angle in -7.0f64..7.0) {
         let Some(n) = Vec3::from_array(axis).try_normalize() else { return Ok(()) };
-        let fd = central(|h| *goniometer::rotation_about(n, angle + h).matrix());
+        let fd = central(|h| *goniometer::rotation_about_axis(n, angle + h).matrix());
         prop_assert!(rotation_derivative_about(n, angle).max_abs_diff(&fd) < TOL);
         let d32 = rotation_derivative_about(n.cast::<f32>(), angle as f32).cast::<f64>();
         prop_assert!(d32.max_abs_diff(&rotation_derivative_about(n, angle)) < eps::<f32>(64.0) * (1.0 + angle.abs()));
@@ -76,7 +76,7 @@ proptest! {
             EulerSequence::ZXY, EulerSequence::ZYX, EulerSequence::XYX, EulerSequence::XZX,
             EulerSequence::YXY, EulerSequence::YZY, EulerSequence::ZXZ, EulerSequence::ZYZ,
         ];
-        let frame = if intrinsic { Frame::Intrinsic } else { Frame::Extrinsic };
+        let frame = if intrinsic { EulerFrame::Intrinsic } else { EulerFrame::Extrinsic };
         let spec = EulerAngleSpec::new(sequences[seq], frame);
         let e = EulerAngles::try_new(spec, a).unwrap();
         let d = e.derivatives();
@@ -109,7 +109,7 @@ proptest! {
             let fd = central(|h| {
                 let mut b = a;
                 b[k] += h;
-                *g.compose(b).matrix()
+                *g.rotation_at(b).matrix()
             });
             prop_assert!(d[k].max_abs_diff(&fd) < TOL, "axis {k}");
         }
@@ -157,7 +157,7 @@ fn axis_chain_of_four_axes() {
     let angles = [0.3, -1.1, 2.0, 0.7];
     let compose = |t: [f64; 4]| {
         (0..4).fold(Matrix3::IDENTITY, |m, k| {
-            goniometer::rotation_about(axes[k], t[k])
+            goniometer::rotation_about_axis(axes[k], t[k])
                 .matrix()
                 .mul_mat(&m)
         })

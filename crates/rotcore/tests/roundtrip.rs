@@ -45,7 +45,7 @@ fn all_forms() -> Vec<Form> {
         Form::T,
     ];
     for s in EulerSequence::ALL {
-        for f in [Frame::Extrinsic, Frame::Intrinsic] {
+        for f in [EulerFrame::Extrinsic, EulerFrame::Intrinsic] {
             v.push(Form::Euler(EulerAngleSpec::new(s, f)));
         }
     }
@@ -92,11 +92,11 @@ fn through<T: Real>(form: Form, q: &Quaternion<T>) -> (Quaternion<T>, Rotation3<
             (back, back.to_rotation(), 1.0)
         }
         Form::Diffractometer => {
-            let d = Diffractometer::from_rotation(&q.to_rotation()).angles;
+            let d = Diffractometer::factorize(&q.to_rotation()).angles;
             (d.to_quaternion(), d.to_rotation(), 1.0)
         }
         Form::Euler(spec) => {
-            let e = EulerAngles::from_quaternion(spec, q).angles;
+            let e = EulerAngles::factorize_quaternion(spec, q).angles;
             (e.to_quaternion(), e.to_rotation(), 1.0)
         }
         Form::S => {
@@ -184,8 +184,8 @@ proptest! {
             let g = GibbsVector::try_from_quaternion(&q).unwrap_or(GibbsVector::IDENTITY);
             let g_want = if q.rho() == T::ZERO { d } else { want };
             let rv = RotationVector::from_quaternion(&q);
-            let e = EulerAngles::from_quaternion(
-                EulerAngleSpec::new(EulerSequence::XYZ, Frame::Intrinsic), &q).angles;
+            let e = EulerAngles::factorize_quaternion(
+                EulerAngleSpec::new(EulerSequence::XYZ, EulerFrame::Intrinsic), &q).angles;
             let s = DiamondS::from_quaternion(q).apply_twice([d.x, d.y, d.z, T::ONE]);
             let got = [
                 ("quaternion", q.rotate(d)),
@@ -221,7 +221,7 @@ proptest! {
                     let mut e = (T::ONE - c) * l[i] * l[j];
                     if i == j { e += c; }
                     for k in 0..3 {
-                        e -= T::from_f64(f64::from(euler::levi_civita(i, j, k))) * l[k] * s;
+                        e -= T::from_f64(f64::from(levi_civita(i, j, k))) * l[k] * s;
                     }
                     m[i][j] = e;
                 }
@@ -243,14 +243,14 @@ fn levi_civita_identity() {
             for l in 0..3 {
                 for m in 0..3 {
                     let lhs: i32 = (0..3)
-                        .map(|i| euler::levi_civita(i, j, k) * euler::levi_civita(i, l, m))
+                        .map(|i| levi_civita(i, j, k) * levi_civita(i, l, m))
                         .sum();
                     assert_eq!(lhs, d(j, l) * d(k, m) - d(j, m) * d(k, l));
                 }
             }
         }
     }
-    assert_eq!(euler::levi_civita(0, 1, 2), 1);
-    assert_eq!(euler::levi_civita(1, 0, 2), -1);
-    assert_eq!(euler::levi_civita(0, 0, 2), 0);
+    assert_eq!(levi_civita(0, 1, 2), 1);
+    assert_eq!(levi_civita(1, 0, 2), -1);
+    assert_eq!(levi_civita(0, 0, 2), 0);
 }

@@ -88,7 +88,7 @@ fn random_rotations_are_uniform_ks() {
 fn uniform_euler_angles_are_not_uniform_rotations() {
     // The check above has the power to see the classic bias.
     let mut g = SplitMix(7);
-    let spec = EulerAngleSpec::new(EulerSequence::ZYZ, Frame::Extrinsic);
+    let spec = EulerAngleSpec::new(EulerSequence::ZYZ, EulerFrame::Extrinsic);
     let angles: Vec<f64> = (0..N)
         .map(|_| {
             let a = [g.next_f64(), g.next_f64(), g.next_f64()].map(|u| (u * 2.0 - 1.0) * PI);

@@ -67,9 +67,7 @@ impl GpuContext {
         if input.is_empty() {
             return Ok(());
         }
-        let r = transform.rotation.to_matrix();
-        let t = transform.translation.to_array();
-        let rows: [[f64; 4]; 3] = core::array::from_fn(|i| [r.m[i][0], r.m[i][1], r.m[i][2], t[i]]);
+        let rows = transform.to_rows();
         let tbuf = self
             .device
             .create_buffer_init(&wgpu::util::BufferInitDescriptor {

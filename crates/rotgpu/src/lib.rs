@@ -20,7 +20,7 @@
 //! use rotcore::{Quaternion, RigidTransform, Vec3};
 //! use rotgpu::{GpuContext, Kernel};
 //! let ctx = GpuContext::new()?;
-//! let q = Quaternion::from_unit_axis_angle(Vec3::Z, 0.5);
+//! let q = Quaternion::from_axis_angle_unchecked(Vec3::Z, 0.5);
 //! let t = RigidTransform::new(q, Vec3::new(1.0, 0.0, 0.0));
 //! let points = vec![[1.0f32, 2.0, 3.0]; 1000];
 //! let mut out = vec![[0.0f32; 3]; 1000];

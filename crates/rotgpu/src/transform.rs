@@ -22,14 +22,11 @@ impl GpuTransform {
     /// Packs an f64 rigid transform.
     #[must_use]
     pub fn from_rigid(t: &RigidTransform<f64>) -> Self {
-        let q = t.rotation;
-        let r = q.to_matrix();
         #[allow(clippy::cast_possible_truncation)]
         let f = |x: f64| x as f32;
-        let tr = t.translation.to_array();
         Self {
-            q: q.to_array().map(f),
-            rows: core::array::from_fn(|i| [f(r.m[i][0]), f(r.m[i][1]), f(r.m[i][2]), f(tr[i])]),
+            q: t.rotation.to_array().map(f),
+            rows: t.to_rows().map(|row| row.map(f)),
         }
     }
     /// A pure rotation.

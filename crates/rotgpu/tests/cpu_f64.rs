@@ -22,9 +22,12 @@ impl Rng {
     }
     fn rigid(&mut self) -> RigidTransform<f64> {
         let q = loop {
-            if let Ok(q) =
-                Quaternion::try_normalize(self.unit(), self.unit(), self.unit(), self.unit())
-            {
+            if let Ok(q) = Quaternion::try_from_unnormalized(
+                self.unit(),
+                self.unit(),
+                self.unit(),
+                self.unit(),
+            ) {
                 break q;
             }
         };
@@ -120,7 +123,10 @@ fn a_quarter_turn_and_back_keeps_every_six_decimal_line() {
     // of a six-decimal file on such a round trip.
     let mut rng = Rng(3);
     let input = rng.six_decimals(20_000, 150.0, 40.0);
-    let q = Quaternion::from_unit_axis_angle(Vec3::new(0.0, 0.0, 1.0), std::f64::consts::FRAC_PI_2);
+    let q = Quaternion::from_axis_angle_unchecked(
+        Vec3::new(0.0, 0.0, 1.0),
+        std::f64::consts::FRAC_PI_2,
+    );
     let there = RigidTransform::from_rotation(q);
     let back = there.inverse();
     let rot = Rotator::new(Device::Cpu).unwrap();

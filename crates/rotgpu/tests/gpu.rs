@@ -92,7 +92,7 @@ impl Rng {
                 self.range(1.0),
                 self.range(1.0),
             ];
-            if let Ok(q) = Quaternion::try_normalize(a[0], a[1], a[2], a[3]) {
+            if let Ok(q) = Quaternion::try_from_unnormalized(a[0], a[1], a[2], a[3]) {
                 return q;
             }
         }
@@ -137,7 +137,7 @@ fn half_turns() -> Vec<Quaternion<f64>> {
         [1.0, 1.0, 1.0],
     ]
     .iter()
-    .map(|a| Quaternion::try_normalize(a[0], a[1], a[2], 0.0).unwrap())
+    .map(|a| Quaternion::try_from_unnormalized(a[0], a[1], a[2], 0.0).unwrap())
     .collect()
 }
 

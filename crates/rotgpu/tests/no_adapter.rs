@@ -25,8 +25,10 @@ fn missing_adapter_gives_typed_errors_and_an_explicit_cpu_fallback() {
     assert!(auto.cpu_reason().unwrap().contains("no GPU adapter"));
     let input = vec![[1.0f32, 2.0, 3.0]; 10];
     let mut out = vec![[0.0f32; 3]; 10];
-    let q =
-        rotcore::Quaternion::from_unit_axis_angle(rotcore::Vec3::Z, std::f64::consts::FRAC_PI_2);
+    let q = rotcore::Quaternion::from_axis_angle_unchecked(
+        rotcore::Vec3::Z,
+        std::f64::consts::FRAC_PI_2,
+    );
     auto.transform(&input, &mut out, &rotcore::RigidTransform::from_rotation(q))
         .unwrap();
     assert!((out[0][0] + 2.0).abs() < 1e-5 && (out[0][1] - 1.0).abs() < 1e-5);

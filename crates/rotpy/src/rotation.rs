@@ -10,7 +10,7 @@ use pyo3::exceptions::{PyIndexError, PyTypeError, PyValueError};
 use pyo3::prelude::*;
 use pyo3::types::{PySlice, PyTuple};
 use rotcore::{
-    Axis, EulerAngleSpec, EulerAngles, Frame, LockedCombination, Matrix3, Mrp, Quaternion,
+    Axis, EulerAngleSpec, EulerAngles, EulerFrame, LockedCombination, Matrix3, Mrp, Quaternion,
     RotationError, RotationVector, Vec3,
 };
 
@@ -68,7 +68,7 @@ fn pick<T>(s: &[T], i: usize) -> &T {
 /// Parses scipy's Euler sequence: 1 to 3 letters of x/y/z, all lower case
 /// (extrinsic) or all upper case (intrinsic), consecutive letters different.
 /// Returns the axes in reading order and the frame.
-fn parse_seq(seq: &str) -> PyResult<(Vec<Axis>, Frame)> {
+fn parse_seq(seq: &str) -> PyResult<(Vec<Axis>, EulerFrame)> {
     let n = seq.chars().count();
     if n == 0 || n > 3 {
         return Err(PyValueError::new_err(format!(
@@ -76,9 +76,9 @@ fn parse_seq(seq: &str) -> PyResult<(Vec<Axis>, Frame)> {
         )));
     }
     let frame = if seq.chars().all(|c| "xyz".contains(c)) {
-        Frame::Extrinsic
+        EulerFrame::Extrinsic
     } else if seq.chars().all(|c| "XYZ".contains(c)) {
-        Frame::Intrinsic
+        EulerFrame::Intrinsic
     } else {
         return Err(PyValueError::new_err(format!(
             "Expected axes from `seq` to be from ['x', 'y', 'z'] or ['X', 'Y', 'Z'], got {seq}"
@@ -213,7 +213,7 @@ impl Rotation {
                 } else {
                     *a
                 };
-                Quaternion::try_normalize(x, y, z, w)
+                Quaternion::try_from_unnormalized(x, y, z, w)
             },
             "Found a zero-norm or non-finite quaternion in `quat`",
         )
@@ -255,7 +255,7 @@ impl Rotation {
             Ok(if orthogonal {
                 Quaternion::from_orthonormal_matrix(&m)
             } else {
-                rotcore::nearest::nearest_rotation_quaternion(&m)
+                rotcore::nearest_rotation_quaternion(&m)
             })
         })
         .map_err(|(i, e)| PyValueError::new_err(format!("Rotation matrix {i} {e}.")))?;
@@ -334,8 +334,8 @@ impl Rotation {
             let mut q = Quaternion::IDENTITY;
             let mut step = |i: usize| q = axes[i].quaternion(r[i] * k) * q;
             match frame {
-                Frame::Extrinsic => (0..n).for_each(&mut step),
-                Frame::Intrinsic => (0..n).rev().for_each(&mut step),
+                EulerFrame::Extrinsic => (0..n).for_each(&mut step),
+                EulerFrame::Intrinsic => (0..n).rev().for_each(&mut step),
             }
             Ok(q)
         })
@@ -507,7 +507,7 @@ impl Rotation {
         let (a, b) = (self.q.as_slice(), o.q.as_slice());
         let q = py.detach(|| {
             let idx: Vec<usize> = (0..n).collect();
-            map(&idx, |&i| pick(a, i).compose(pick(b, i)))
+            map(&idx, |&i| pick(a, i).after(pick(b, i)))
         });
         Ok(Self::new(q, self.single && o.single)
             .into_pyobject(py)?
@@ -760,7 +760,7 @@ pub fn power(q: &Quaternion<f64>, n: f64) -> Quaternion<f64> {
 /// rotcore's factorisation with scipy's lock convention: at lock the third
 /// listed angle is 0 and the first carries the determinate combination.
 pub fn scipy_euler(spec: EulerAngleSpec, q: &Quaternion<f64>) -> ([f64; 3], bool) {
-    let f = EulerAngles::from_quaternion(spec, q);
+    let f = EulerAngles::factorize_quaternion(spec, q);
     let mut a = f.angles.angles;
     if let Some(lock) = f.gimbal_lock {
         // rotcore zeroes the angle applied first; scipy always the third.
@@ -777,8 +777,10 @@ pub fn scipy_euler(spec: EulerAngleSpec, q: &Quaternion<f64>) -> ([f64; 3], bool
 #[pyfunction]
 pub fn _rotation_from_state(quat: &Bound<'_, PyAny>, single: bool) -> PyResult<Rotation> {
     let (q, _) = rows::<4>(quat, "quat")?;
-    let q = try_map(&q, |a| Quaternion::try_normalize(a[0], a[1], a[2], a[3]))
-        .map_err(|e| value_error("Corrupt pickled rotation", e))?;
+    let q = try_map(&q, |a| {
+        Quaternion::try_from_unnormalized(a[0], a[1], a[2], a[3])
+    })
+    .map_err(|e| value_error("Corrupt pickled rotation", e))?;
     Ok(Rotation::new(q, single))
 }
 

@@ -24,7 +24,7 @@ pub fn vec_seed(r: f64) -> impl Strategy<Value = [f64; 3]> {
 /// The quaternion of a seed, normalised in f64 then cast to `T`.
 pub fn quat<T: Real>(a: [f64; 4]) -> Quaternion<T> {
     let n = a.iter().map(|x| x * x).sum::<f64>().sqrt();
-    Quaternion::try_normalize(
+    Quaternion::try_from_unnormalized(
         T::from_f64(a[0] / n),
         T::from_f64(a[1] / n),
         T::from_f64(a[2] / n),
