@@ -305,8 +305,9 @@ impl Sink {
             });
         }
         let tmp = structure::temp_path(p)?;
-        let f = std::fs::File::create(&tmp)
-            .map_err(|e| Error::io(format!("{}: {e}", tmp.display())))?;
+        let dest = tmp.as_deref().unwrap_or(p);
+        let f = std::fs::File::create(dest)
+            .map_err(|e| Error::io(format!("{}: {e}", dest.display())))?;
         let buf = std::io::BufWriter::with_capacity(1 << 20, f);
         let w: Box<dyn Write> = if p.extension().is_some_and(|e| e.eq_ignore_ascii_case("gz")) {
             Box::new(flate2::write::GzEncoder::new(
@@ -318,7 +319,7 @@ impl Sink {
         };
         Ok(Self {
             w,
-            tmp: Some((tmp, p.to_owned())),
+            tmp: tmp.map(|t| (t, p.to_owned())),
         })
     }
     /// Flushes and renames into place.

@@ -496,3 +496,51 @@ fn symop_json_has_the_fixed_keys() {
     assert_eq!(code, 2);
     assert!(err.contains("byte 4"), "{err}");
 }
+
+/// `-o /dev/null` once replaced /dev/null by a regular file (the output
+/// was written beside it and renamed over it). Outputs that exist and are
+/// not regular files are now written in place; a FIFO stands in for
+/// /dev/null here so that a regression cannot damage the test machine.
+#[cfg(unix)]
+#[test]
+fn outputs_that_are_not_regular_files_are_written_in_place() {
+    use std::os::unix::fs::FileTypeExt;
+    let dir = tmpdir("fifo");
+    let input = dir.join("in.pdb");
+    std::fs::write(&input, pdb_file()).unwrap();
+    for (k, cmd) in [
+        vec!["assemble"],
+        vec![
+            "transform",
+            "--rotation",
+            "axis-angle:0,0,1,90",
+            "--degrees",
+        ],
+    ]
+    .into_iter()
+    .enumerate()
+    {
+        let fifo = dir.join(format!("out{k}.pdb"));
+        let made = std::process::Command::new("mkfifo")
+            .arg(&fifo)
+            .status()
+            .unwrap();
+        assert!(made.success());
+        let reader = {
+            let fifo = fifo.clone();
+            std::thread::spawn(move || std::fs::read_to_string(fifo).unwrap())
+        };
+        let mut args = cmd.clone();
+        args.extend([input.to_str().unwrap(), "-o", fifo.to_str().unwrap()]);
+        let (code, _, err) = rot(&args, "");
+        assert_eq!(code, 0, "{cmd:?}: {err}");
+        // Checked before waiting for the reader, which a replaced FIFO
+        // would leave blocked.
+        assert!(
+            std::fs::metadata(&fifo).unwrap().file_type().is_fifo(),
+            "{cmd:?}: the FIFO was replaced"
+        );
+        let text = reader.join().unwrap();
+        assert!(text.contains("ATOM  "), "{cmd:?}");
+    }
+}
