@@ -179,7 +179,7 @@ impl Names {
 }
 
 /// One copy: an operator applied to one chain.
-pub struct Copy {
+pub struct CopyPlan {
     /// Index into the operator list.
     pub op: usize,
     /// The input chain.
@@ -193,7 +193,7 @@ pub struct Copy {
 /// Everything a writer needs.
 pub struct Placed<'a> {
     /// The copies in output order.
-    pub copies: &'a [Copy],
+    pub copies: &'a [CopyPlan],
     /// The operators.
     pub ops: &'a [Operator],
     /// Per input chain: its atoms (source indices).
@@ -532,7 +532,7 @@ impl Args {
         // New chain IDs: one label chain per copy; one author chain per
         // (operator, author chain).
         let mut auth_names = std::collections::HashMap::new();
-        let copies: Vec<Copy> = plan
+        let copies: Vec<CopyPlan> = plan
             .iter()
             .enumerate()
             .map(|(k, &(op, chain))| {
@@ -543,7 +543,7 @@ impl Args {
                     .entry((op, auth_chain))
                     .or_insert_with(|| chain_id(n))
                     .clone();
-                Copy {
+                CopyPlan {
                     op,
                     chain,
                     label: chain_id(k),

@@ -555,8 +555,18 @@ fn gpu_assembly_matches_the_cpu() {
     let run = |out: &str, device: &str| {
         let o = dir.join(out);
         let r = std::process::Command::new(env!("CARGO_BIN_EXE_rot"))
-            .args(["assemble", input.to_str().unwrap(), "-o", o.to_str().unwrap(), "--device", device])
-            .env("WGPU_BACKEND", std::env::var("WGPU_BACKEND").unwrap_or_else(|_| "vulkan".into()))
+            .args([
+                "assemble",
+                input.to_str().unwrap(),
+                "-o",
+                o.to_str().unwrap(),
+                "--device",
+                device,
+            ])
+            .env(
+                "WGPU_BACKEND",
+                std::env::var("WGPU_BACKEND").unwrap_or_else(|_| "vulkan".into()),
+            )
             .output()
             .unwrap();
         let err = String::from_utf8_lossy(&r.stderr).into_owned();
@@ -570,6 +580,9 @@ fn gpu_assembly_matches_the_cpu() {
     assert_eq!(g.len(), c.len());
     for (a, b) in g.iter().zip(&c) {
         assert_eq!((&a.0, &a.1), (&b.0, &b.1));
-        assert!((0..3).all(|i| (a.2[i] - b.2[i]).abs() <= 1.5e-3), "{a:?} vs {b:?}");
+        assert!(
+            (0..3).all(|i| (a.2[i] - b.2[i]).abs() <= 1.5e-3),
+            "{a:?} vs {b:?}"
+        );
     }
 }
