@@ -69,9 +69,10 @@ pub struct Args {
     /// The unit cell from the space-group operators of the file.
     #[arg(long, conflicts_with = "assembly")]
     symmetry: bool,
-    /// cpu or gpu (auto: the GPU when there is one).
+    /// auto, cpu or gpu (auto: a hardware GPU where the job favours it,
+    /// never a software adapter; the device that ran is printed).
     #[arg(long, default_value = "cpu")]
-    device: rotgpu::Device,
+    device: rotgpu::DeviceChoice,
     /// Format of the input: pdb or cif (default: from its name).
     #[arg(long)]
     format: Option<Format>,
@@ -179,7 +180,7 @@ impl Names {
 }
 
 /// One copy: an operator applied to one chain.
-pub struct CopyPlan {
+pub struct Copy {
     /// Index into the operator list.
     pub op: usize,
     /// The input chain.
@@ -193,7 +194,7 @@ pub struct CopyPlan {
 /// Everything a writer needs.
 pub struct Placed<'a> {
     /// The copies in output order.
-    pub copies: &'a [CopyPlan],
+    pub copies: &'a [Copy],
     /// The operators.
     pub ops: &'a [Operator],
     /// Per input chain: its atoms (source indices).
@@ -305,9 +306,8 @@ impl Sink {
             });
         }
         let tmp = structure::temp_path(p)?;
-        let dest = tmp.as_deref().unwrap_or(p);
-        let f = std::fs::File::create(dest)
-            .map_err(|e| Error::io(format!("{}: {e}", dest.display())))?;
+        let f = std::fs::File::create(&tmp)
+            .map_err(|e| Error::io(format!("{}: {e}", tmp.display())))?;
         let buf = std::io::BufWriter::with_capacity(1 << 20, f);
         let w: Box<dyn Write> = if p.extension().is_some_and(|e| e.eq_ignore_ascii_case("gz")) {
             Box::new(flate2::write::GzEncoder::new(
@@ -319,7 +319,7 @@ impl Sink {
         };
         Ok(Self {
             w,
-            tmp: tmp.map(|t| (t, p.to_owned())),
+            tmp: Some((tmp, p.to_owned())),
         })
     }
     /// Flushes and renames into place.
@@ -462,13 +462,9 @@ fn rotate_grouped(
     transforms: &[RigidTransform<f64>],
     output: &mut [[f32; 3]],
 ) -> Result<()> {
-    let r = match rotator.gpu() {
-        Some(ctx) => {
-            ctx.transform_grouped(input, groups, transforms, output, rotgpu::Kernel::Matrix)
-        }
-        None => rotgpu::cpu::transform_grouped(input, groups, transforms, output),
-    };
-    r.map_err(|e| Error::io(e.to_string()))
+    rotator
+        .transform_grouped(input, groups, transforms, output)
+        .map_err(|e| Error::io(e.to_string()))
 }
 
 /// Seconds since `t`, restarting it.
@@ -532,7 +528,7 @@ impl Args {
         // New chain IDs: one label chain per copy; one author chain per
         // (operator, author chain).
         let mut auth_names = std::collections::HashMap::new();
-        let copies: Vec<CopyPlan> = plan
+        let copies: Vec<Copy> = plan
             .iter()
             .enumerate()
             .map(|(k, &(op, chain))| {
@@ -543,7 +539,7 @@ impl Args {
                     .entry((op, auth_chain))
                     .or_insert_with(|| chain_id(n))
                     .clone();
-                CopyPlan {
+                Copy {
                     op,
                     chain,
                     label: chain_id(k),
@@ -665,7 +661,7 @@ impl Args {
              (read {t_read:.3} s, layout {t_layout:.3} s, device {t_device:.3} s, \
              rotate {t_rotate:.3} s, format+write {t_write:.3} s)",
             copies.len(),
-            rotator.describe(),
+            rotator.describe_for(rotgpu::Workload::Grouped),
             start.elapsed().as_secs_f64(),
         );
         Ok(())

@@ -3,8 +3,7 @@
 //! two checked against each other and the f64 reference.
 
 use rotcore::{Quaternion, RigidTransform, Vec3};
-use rotgpu::verify::{compare, Bound};
-use rotgpu::{cpu, Device, Kernel, Rotator};
+use rotgpu::{compare, DeviceChoice, GpuContext, Kernel, Rotator};
 use std::time::Instant;
 
 /// The options of `rot demo`.
@@ -25,7 +24,7 @@ pub struct Args {
     seed: u64,
     /// auto, gpu or cpu.
     #[arg(long, default_value = "auto")]
-    device: Device,
+    device: DeviceChoice,
 }
 
 impl Args {
@@ -50,7 +49,7 @@ fn rate(n: usize, secs: f64) -> String {
 }
 
 /// Runs the demo and prints the table. Returns the exit status.
-pub fn run(atoms: usize, seed: u64, device: Device) -> i32 {
+pub fn run(atoms: usize, seed: u64, device: DeviceChoice) -> i32 {
     // The demo holds four copies of the atoms (input, CPU, GPU and f64
     // reference work): refuse cleanly rather than abort if they cannot fit.
     let mut probe: Vec<[f32; 3]> = Vec::new();
@@ -75,15 +74,18 @@ pub fn run(atoms: usize, seed: u64, device: Device) -> i32 {
     );
 
     let mut cpu_out = vec![[0.0f32; 3]; atoms];
+    let Ok(cpu) = Rotator::new(DeviceChoice::Cpu) else {
+        return 1;
+    };
     // Warm the pages once, then time.
-    let _ = cpu::transform(&input, &mut cpu_out, &t);
+    let _ = cpu.transform(&input, &t, &mut cpu_out);
     let c0 = Instant::now();
-    if let Err(e) = cpu::transform(&input, &mut cpu_out, &t) {
+    if let Err(e) = cpu.transform(&input, &t, &mut cpu_out) {
         eprintln!("error: {e}");
         return 1;
     }
     let cpu_s = c0.elapsed().as_secs_f64();
-    let cpu_report = compare(&input, &cpu_out, &t, Bound::Matrix);
+    let cpu_report = compare(&input, &cpu_out, &t, rotgpu::Bound::Matrix);
 
     let rotator = match Rotator::new(device) {
         Ok(r) => r,
@@ -105,12 +107,14 @@ pub fn run(atoms: usize, seed: u64, device: Device) -> i32 {
         "{:<34} {:.3e} Å  (max {:.2} of the bound)",
         "CPU max error vs f64", cpu_report.max_abs, cpu_report.max_bound_ratio
     );
-    let Some(gpu) = rotator.gpu() else {
-        println!(
-            "{:<34} none: {}",
-            "GPU",
-            rotator.cpu_reason().unwrap_or("not chosen")
-        );
+    // The demo runs the GPU beside the CPU whenever an adapter exists (a
+    // software one too), unless the CPU was chosen: the table compares them.
+    let gpu = match device {
+        DeviceChoice::Cpu => None,
+        _ => GpuContext::new().ok(),
+    };
+    let Some(gpu) = gpu else {
+        println!("{:<34} none: {}", "GPU", rotator.describe());
         return 0;
     };
     let mut ok = cpu_report.within_bound();
@@ -120,29 +124,28 @@ pub fn run(atoms: usize, seed: u64, device: Device) -> i32 {
             Kernel::DiamondSS => "S applied twice per atom",
         };
         let mut out = vec![[0.0f32; 3]; atoms];
-        let _ = gpu.transform(&input, &mut out, &t, kernel);
+        let Ok(ctx) = GpuContext::new() else {
+            return 1;
+        };
+        let on_gpu = Rotator::from_context(ctx).with_kernel(kernel);
+        let _ = on_gpu.transform(&input, &t, &mut out);
         let g0 = Instant::now();
-        if let Err(e) = gpu.transform(&input, &mut out, &t, kernel) {
+        if let Err(e) = on_gpu.transform(&input, &t, &mut out) {
             eprintln!("error: {e}");
             return 1;
         }
         let e2e = g0.elapsed().as_secs_f64();
-        let kernel_s = if atoms <= gpu.chunk_points() && atoms > 0 {
-            gpu.upload_resident(&input, &t).ok().and_then(|res| {
-                gpu.dispatch_resident(&res, kernel).ok()?;
+        // The kernel alone on resident points (one pass of the matrix form).
+        let kernel_s = (kernel == Kernel::Matrix && atoms > 0)
+            .then(|| {
+                let mut res = gpu.upload(&input).ok()?;
+                res.transform(&t);
                 let k0 = Instant::now();
-                gpu.dispatch_resident(&res, kernel).ok()?;
+                res.apply().ok()?;
                 Some(k0.elapsed().as_secs_f64())
             })
-        } else {
-            None
-        };
-        let bound = if kernel == Kernel::Matrix {
-            Bound::Matrix
-        } else {
-            Bound::Homogeneous
-        };
-        let r = compare(&input, &out, &t, bound);
+            .flatten();
+        let r = compare(&input, &out, &t, kernel.bound());
         let vs_cpu = out
             .iter()
             .zip(&cpu_out)

@@ -46,7 +46,7 @@ pub struct Args {
     inverse: bool,
     /// auto, gpu or cpu (files are computed in f64: on a GPU only when it has SHADER_F64).
     #[arg(long, default_value = "auto")]
-    device: rotgpu::Device,
+    device: rotgpu::DeviceChoice,
     /// pdb, cif or xyz (default: from the file name).
     #[arg(long)]
     format: Option<structure::Format>,

@@ -133,7 +133,7 @@ pub struct Job {
     /// Apply the inverse (passive reading).
     pub inverse: bool,
     /// Where to run.
-    pub device: rotgpu::Device,
+    pub device: rotgpu::DeviceChoice,
 }
 
 /// What was done.
@@ -164,21 +164,11 @@ fn read_text(p: &Path) -> Result<String, Error> {
     String::from_utf8(bytes).map_err(|_| Error::input(format!("{}: not UTF-8 text", p.display())))
 }
 
-/// The temporary file beside `p` that is renamed to `p` once written, or
-/// `None` when `p` exists and is not a regular file (`/dev/null`, a FIFO, a
-/// terminal): those are written in place, never replaced by a rename.
+/// The temporary file beside `p` that is renamed to `p` once written.
 ///
 /// # Errors
-/// Status 2 when `p` names no file or is a directory.
-pub fn temp_path(p: &Path) -> Result<Option<PathBuf>, Error> {
-    if let Ok(m) = std::fs::metadata(p) {
-        if m.is_dir() {
-            return Err(Error::input(format!("{}: is a directory", p.display())));
-        }
-        if !m.is_file() {
-            return Ok(None);
-        }
-    }
+/// Status 2 when `p` names no file.
+pub fn temp_path(p: &Path) -> Result<PathBuf, Error> {
     let dir = p
         .parent()
         .filter(|d| !d.as_os_str().is_empty())
@@ -186,20 +176,19 @@ pub fn temp_path(p: &Path) -> Result<Option<PathBuf>, Error> {
     let name = p
         .file_name()
         .ok_or_else(|| Error::input(format!("{}: not a file name", p.display())))?;
-    Ok(Some(dir.join(format!(
+    Ok(dir.join(format!(
         ".{}.rot-tmp-{}",
         name.to_string_lossy(),
         std::process::id()
-    ))))
+    )))
 }
 
 /// Writes to a temporary file beside `p`, then renames it into place, so a
 /// failure never leaves a half-written output.
 fn write_atomically(p: &Path, text: &str) -> Result<(), Error> {
     let tmp = temp_path(p)?;
-    let dest = tmp.as_deref().unwrap_or(p);
     let result = (|| -> std::io::Result<()> {
-        let f = std::fs::File::create(dest)?;
+        let f = std::fs::File::create(&tmp)?;
         let mut w = std::io::BufWriter::new(f);
         if is_gz(p) {
             let mut gz = flate2::write::GzEncoder::new(&mut w, flate2::Compression::default());
@@ -208,21 +197,13 @@ fn write_atomically(p: &Path, text: &str) -> Result<(), Error> {
         } else {
             w.write_all(text.as_bytes())?;
         }
-        let f = w
-            .into_inner()
-            .map_err(std::io::IntoInnerError::into_error)?;
-        match &tmp {
-            Some(t) => {
-                f.sync_all()?;
-                std::fs::rename(t, p)
-            }
-            None => Ok(()),
-        }
+        w.into_inner()
+            .map_err(std::io::IntoInnerError::into_error)?
+            .sync_all()?;
+        std::fs::rename(&tmp, p)
     })();
     result.map_err(|e| {
-        if let Some(t) = &tmp {
-            let _ = std::fs::remove_file(t);
-        }
+        let _ = std::fs::remove_file(&tmp);
         Error::io(format!("{}: {e}", p.display()))
     })
 }
@@ -322,31 +303,31 @@ pub fn run(job: &Job) -> Result<Summary, Error> {
     bar.set_message("setting up the device");
     let rotator = rotgpu::Rotator::new(job.device).map_err(|e| Error::io(e.to_string()))?;
     let mut new = try_zeroed(positions.len()).map_err(|e| Error::io(format!("{file}: {e}")))?;
-    let device = match rotator.gpu() {
-        Some(g) if g.has_f64() => {
-            bar.set_message(format!(
-                "rotating {} atoms on {}",
-                positions.len(),
-                rotator.describe()
-            ));
-            g.transform_f64(positions, &mut new, &t)
-                .map_err(|e| Error::io(e.to_string()))?;
-            format!("{} in f64", rotator.describe())
-        }
-        gpu => {
-            bar.set_message(format!(
-                "rotating {} atoms on the CPU in f64",
-                positions.len()
-            ));
-            transform_f64_cpu(positions, &mut new, &t);
-            match gpu {
-                Some(_) => format!(
-                    "cpu in f64 ({} lacks SHADER_F64; files are not rotated in f32)",
-                    rotator.describe()
-                ),
-                None => "cpu in f64".to_owned(),
-            }
-        }
+    // Files are f64 data: a GPU without SHADER_F64 would round through
+    // f32, so such a device leaves the job to the CPU path (also f64).
+    let (runner, device) = if rotator.f64_is_exact() {
+        let on = rotator.describe_for(rotgpu::Workload::Transform);
+        (rotator, on)
+    } else {
+        let why = format!(
+            "{} lacks SHADER_F64; files are not rotated in f32",
+            rotator.describe()
+        );
+        let cpu = rotgpu::Rotator::new(rotgpu::DeviceChoice::Cpu)
+            .map_err(|e| Error::io(e.to_string()))?;
+        (cpu, format!("cpu ({why})"))
+    };
+    bar.set_message(format!(
+        "rotating {} atoms on {device} in f64",
+        positions.len()
+    ));
+    runner
+        .transform_f64(positions, &t, &mut new)
+        .map_err(|e| Error::io(e.to_string()))?;
+    let device = if device == "cpu" {
+        format!("cpu in f64 ({})", runner.describe())
+    } else {
+        format!("{device} in f64")
     };
     if let Some(i) = new.iter().position(|p| !p.iter().all(|x| x.is_finite())) {
         return Err(Error::input(format!(
@@ -379,22 +360,6 @@ fn try_zeroed(n: usize) -> Result<Vec<[f64; 3]>, String> {
     })?;
     v.resize(n, [0.0; 3]);
     Ok(v)
-}
-
-/// `output[i] = R input[i] + t` in f64 on all cores: the same arithmetic
-/// for every point, so the identity is exact and each result is within a
-/// few ulps of the exact rotated coordinate.
-pub fn transform_f64_cpu(input: &[[f64; 3]], output: &mut [[f64; 3]], t: &RigidTransform<f64>) {
-    use rayon::prelude::*;
-    let r = t.rotation.to_matrix().m;
-    let tr = t.translation.to_array();
-    output
-        .par_iter_mut()
-        .zip(input.par_iter())
-        .with_min_len(4096)
-        .for_each(|(o, p)| {
-            *o = core::array::from_fn(|i| r[i][0] * p[0] + r[i][1] * p[1] + r[i][2] * p[2] + tr[i]);
-        });
 }
 
 /// A spinner with the current stage for large inputs (hidden for small

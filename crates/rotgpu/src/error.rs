@@ -10,7 +10,7 @@ pub enum GpuError {
     #[error(
         "no GPU adapter found (backends: {backends}). On Linux without a GPU, install Mesa's \
          CPU Vulkan driver (lavapipe): `apt-get install mesa-vulkan-drivers`; or choose the CPU \
-         path explicitly (Device::Cpu)"
+         path explicitly (DeviceChoice::Cpu)"
     )]
     NoAdapter {
         /// The backends that were searched.
@@ -77,4 +77,14 @@ pub enum GpuError {
     /// The GPU path was requested but this context is CPU-only.
     #[error("the GPU path was requested but no GPU context is available: {0}")]
     GpuUnavailable(String),
+    /// A caller's device buffer cannot be used as coordinates.
+    #[error("unusable device buffer: {0}")]
+    InvalidBuffer(String),
+    /// A batch superposition on the CPU path refused its input.
+    #[error(transparent)]
+    Batch(#[from] crate::superpose_cpu::BatchError),
+    /// A superposition input is unusable (non-finite coordinates, a
+    /// reference of the wrong length, no atoms).
+    #[error("superposition input: {0}")]
+    Superpose(String),
 }

@@ -1,70 +1,58 @@
-//! # rotgpu — bulk rotation of atom arrays on the GPU, checked on the CPU
+//! # rotgpu — bulk rotation of atom arrays on the GPU and the CPU, checked
 //!
-//! Rotates packed xyz coordinates (`&[[f32; 3]]`, 12 bytes a point) by the
-//! homogeneous S·S transform of SPEC.md §6 in WGSL compute shaders on wgpu,
-//! and proves results against an f64 CPU reference.
+//! [`Rotator`] is the one entry point for bulk work: single, in-place,
+//! grouped, ensemble and f64 transforms, symmetry/assembly expansion,
+//! trajectory alignment and all-pairs RMSD matrices — on the device the
+//! caller chose ([`DeviceChoice`]), or with `Auto` on the faster one for
+//! each job's shape ([`Workload`]), saying which and why
+//! ([`Rotator::describe`]). Every method takes its inputs first and its
+//! output last. Transforms are active (`p ↦ R p + t`, docs/SPEC.md).
 //!
-//! * [`context`]: finding an adapter or taking the caller's device; the
-//!   pipelines (created once).
-//! * [`batch`]: the data path — upload → dispatch → download — in chunks
-//!   sized from the device limits, double-buffered.
-//! * [`cpu`]: the fast CPU path (fallback and reference), f32 and f64, each
-//!   in SIMD registers at memory speed.
-//! * [`f64_kernel`]: f64 coordinates on devices with `SHADER_F64`.
-//! * [`verify`]: the error bound and the comparison report.
-//! * [`superpose_cpu`]: trajectory alignment and the all-pairs RMSD matrix
-//!   on the CPU (rayon, AVX2).
-//! * [`rotator`]: the explicit device choice (`Auto` / `Cpu` / `Gpu`).
+//! Where each concept lives:
 //!
-//! ```no_run
+//! * the CPU path (`cpu/`): packed f32 and f64 points in SIMD registers at
+//!   memory speed (AVX2 detected at run time, SSE2 baseline), streaming
+//!   stores past the cache, all cores through rayon;
+//! * the GPU path (`gpu/`): [`GpuContext`] (an adapter found from the
+//!   environment, or a caller's device), one file per job — host points
+//!   streamed in chunks, [`DeviceCoords`] kept resident (chained
+//!   transforms composed on the host, expansion, alignment), the RMSD
+//!   matrix by tiles — WGSL shaders validated by naga;
+//! * verification ([`compare`], [`Report`], [`Bound`]): every result
+//!   against an f64 reference under a stated bound; each [`Kernel`] names
+//!   its bound ([`Kernel::bound`]);
+//! * [`superpose_cpu`]: weighted batch superposition on the CPU (the CPU
+//!   path of [`Rotator::fit_trajectory`] and [`Rotator::rmsd_matrix`]),
+//!   its [`superpose_cpu::FrameFit`] and [`superpose_cpu::RmsdMatrix`];
+//! * [`AffineRows`]: the `[R | t]` rows both paths apply.
+//!
+//! ```
 //! use rotcore::{Quaternion, RigidTransform, Vec3};
-//! use rotgpu::{GpuContext, Kernel};
-//! let ctx = GpuContext::new()?;
-//! let q = Quaternion::from_axis_angle_unchecked(Vec3::Z, 0.5);
-//! let t = RigidTransform::new(q, Vec3::new(1.0, 0.0, 0.0));
-//! let points = vec![[1.0f32, 2.0, 3.0]; 1000];
-//! let mut out = vec![[0.0f32; 3]; 1000];
-//! ctx.transform(&points, &mut out, &t, Kernel::Matrix)?;
-//! let report = ctx.verify(&points, &t, Kernel::Matrix)?;
-//! assert!(report.within_bound());
+//! use rotgpu::{DeviceChoice, Rotator};
+//! let rot = Rotator::new(DeviceChoice::Auto)?;  // lavapipe alone: the CPU
+//! println!("{}", rot.describe());               // what was chosen, and why
+//! let t = RigidTransform::new(Quaternion::from_axis_angle_unchecked(Vec3::Z, 0.5), Vec3::X);
+//! let atoms = vec![[1.0f32, 2.0, 3.0]; 1000];
+//! let mut out = vec![[0.0f32; 3]; atoms.len()];
+//! rot.transform(&atoms, &t, &mut out)?;
+//! assert!(rot.verify(&atoms, &t)?.within_bound());
 //! # Ok::<(), rotgpu::GpuError>(())
 //! ```
 
-pub mod batch;
-pub mod context;
-pub mod cpu;
+mod affine;
+mod checks;
+mod cpu;
 mod error;
-pub mod f64_kernel;
-pub mod rotator;
+mod gpu;
+mod rotator;
 pub mod superpose_cpu;
+#[cfg(feature = "synthetic")]
 pub mod synthetic;
-pub mod transform;
-pub mod verify;
+mod verify;
 
-pub use context::{GpuContext, Kernel};
+pub use affine::{affine_rows, AffineRows};
+pub use checks::try_alloc_points;
 pub use error::GpuError;
-pub use rotator::{Device, Rotator};
-pub use transform::GpuTransform;
-pub use verify::{Bound, Report};
-
-impl GpuContext {
-    /// Runs `kernel` on `input` and compares with the f64 reference under
-    /// the kernel's bound ([`verify`]).
-    ///
-    /// # Errors
-    /// As [`GpuContext::transform`].
-    pub fn verify(
-        &self,
-        input: &[[f32; 3]],
-        t: &rotcore::RigidTransform<f64>,
-        kernel: Kernel,
-    ) -> Result<Report, GpuError> {
-        let mut out = batch::try_alloc_points(input.len())?;
-        self.transform(input, &mut out, t, kernel)?;
-        let bound = match kernel {
-            Kernel::Matrix => Bound::Matrix,
-            Kernel::DiamondSS => Bound::Homogeneous,
-        };
-        Ok(verify::compare(input, &out, t, bound))
-    }
-}
+pub use gpu::{DeviceCoords, GpuContext, Kernel};
+pub use rotator::{DeviceChoice, Rotator, Workload};
+pub use verify::{compare, ulp_distance, Bound, Report, EPS32};

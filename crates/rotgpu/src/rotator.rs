@@ -1,22 +1,33 @@
-//! Choosing the device: GPU, CPU, or the GPU when there is one — always the
-//! caller's explicit choice.
+//! [`Rotator`]: the crate's one entry point for bulk work, on the device
+//! the caller chose — or, with [`DeviceChoice::Auto`], on the faster one
+//! for each job's shape, saying which and why.
+//!
+//! Every method takes its inputs first and its output last.
 
+use crate::affine::{affine_rows, AffineRows};
+use crate::checks::{check_len, frame_count};
+use crate::superpose_cpu::{self, FrameFit, RmsdMatrix};
+use crate::verify::{compare, Report};
 use crate::{cpu, GpuContext, GpuError, Kernel};
 use rotcore::RigidTransform;
 
-/// Where a batch runs.
+/// Where bulk work runs (named apart from `wgpu::Device`).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
-pub enum Device {
-    /// The GPU if an adapter is found, otherwise the CPU (the reason is kept).
+pub enum DeviceChoice {
+    /// The faster path for each job: a hardware GPU for the jobs whose
+    /// shape favours it ([`Workload::favours_gpu`]), the CPU otherwise. A
+    /// software adapter (lavapipe/llvmpipe, SwiftShader, WARP: it runs on
+    /// the same cores) is never chosen over the CPU path, unless
+    /// `WGPU_ADAPTER_NAME` names it.
     #[default]
     Auto,
     /// The CPU path only.
     Cpu,
-    /// The GPU only: no adapter is an error.
+    /// The GPU for every job, whatever the adapter: no adapter is an error.
     Gpu,
 }
 
-impl core::str::FromStr for Device {
+impl core::str::FromStr for DeviceChoice {
     type Err = String;
     fn from_str(s: &str) -> Result<Self, String> {
         match s {
@@ -28,12 +39,57 @@ impl core::str::FromStr for Device {
     }
 }
 
-/// A batch transformer on the chosen device.
+/// The shape of a job, for [`DeviceChoice::Auto`]'s choice.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum Workload {
+    /// One transform of host points (single, in place, f32 or f64).
+    Transform,
+    /// Per-point transforms of host points (rigid groups).
+    Grouped,
+    /// M transforms × N points (rotation searches).
+    Ensemble,
+    /// K operators × N atoms (symmetry or assembly expansion).
+    Expand,
+    /// F frames × N atoms onto a reference.
+    Align,
+    /// All F² pairs of F frames.
+    RmsdMatrix,
+}
+
+impl Workload {
+    /// `true` where a GPU pays: work or output large against the bytes
+    /// moved across the host↔device link. One pass over host points is
+    /// bound by that link (PCIe 4/5 ×16: 25–50 GB/s each way, 24 bytes a
+    /// point: 1–2 G points/s), below what the host's cores stream.
+    #[must_use]
+    pub const fn favours_gpu(self) -> bool {
+        !matches!(self, Self::Transform | Self::Grouped)
+    }
+}
+
+/// Bulk work on the chosen device: single, in-place, grouped, ensemble
+/// and f64 transforms, expansion, trajectory alignment, RMSD matrices.
+///
+/// ```
+/// use rotcore::{Quaternion, RigidTransform, Vec3};
+/// use rotgpu::{DeviceChoice, Rotator};
+/// let rot = Rotator::new(DeviceChoice::Cpu)?;
+/// let quarter = Quaternion::from_axis_angle_unchecked(Vec3::Z, std::f64::consts::FRAC_PI_2);
+/// let t = RigidTransform::new(quarter, Vec3::new(0.0, 0.0, 1.0));
+/// let atoms = [[1.0f32, 0.0, 0.0]; 8];
+/// let mut out = [[0.0f32; 3]; 8];
+/// rot.transform(&atoms, &t, &mut out)?; // inputs first, output last
+/// assert!((out[0][1] - 1.0).abs() < 1e-6 && (out[0][2] - 1.0).abs() < 1e-6);
+/// # Ok::<(), rotgpu::GpuError>(())
+/// ```
 #[derive(Debug)]
 pub struct Rotator {
     gpu: Option<GpuContext>,
-    /// Why the GPU is not used, when it is not.
-    cpu_reason: Option<String>,
+    choice: DeviceChoice,
+    /// The adapter was named by `WGPU_ADAPTER_NAME`: use it for every job.
+    named: bool,
+    /// Why the device is what it is.
+    reason: String,
     kernel: Kernel,
 }
 
@@ -41,99 +97,249 @@ impl Rotator {
     /// Sets up the chosen device.
     ///
     /// # Errors
-    /// With [`Device::Gpu`], whatever [`GpuContext::new`] returns.
-    pub fn new(device: Device) -> Result<Self, GpuError> {
-        match device {
-            Device::Cpu => Ok(Self::cpu("the CPU was chosen")),
-            Device::Gpu => Ok(Self::from_context(GpuContext::new()?)),
-            Device::Auto => Ok(match GpuContext::new() {
-                Ok(ctx) => Self::from_context(ctx),
-                Err(e) => Self::cpu(&e.to_string()),
-            }),
-        }
+    /// With [`DeviceChoice::Gpu`], whatever [`GpuContext::new`] returns.
+    pub fn new(choice: DeviceChoice) -> Result<Self, GpuError> {
+        let named = std::env::var_os("WGPU_ADAPTER_NAME").is_some();
+        let (gpu, reason) = match choice {
+            DeviceChoice::Cpu => (None, "the CPU was chosen".to_owned()),
+            DeviceChoice::Gpu => {
+                let g = GpuContext::new()?;
+                let why = format!("the GPU was chosen ({})", kind(&g));
+                (Some(g), why)
+            }
+            DeviceChoice::Auto => match GpuContext::new() {
+                Err(e) => (None, format!("no usable GPU: {e}")),
+                Ok(g) if g.is_software() && !named => {
+                    let why = format!(
+                        "the only adapter, {}, is a software rasteriser on these same cores, \
+                         slower than the CPU path (choose gpu, or set WGPU_ADAPTER_NAME, to use it)",
+                        g.adapter_name()
+                    );
+                    (None, why)
+                }
+                Ok(g) if named => {
+                    let why = format!("WGPU_ADAPTER_NAME chose {}", kind(&g));
+                    (Some(g), why)
+                }
+                Ok(g) => {
+                    let why = format!(
+                        "{} for ensembles, expansion, alignment and RMSD matrices; the CPU for \
+                         single and grouped transforms of host memory (bound by the host-device link)",
+                        kind(&g)
+                    );
+                    (Some(g), why)
+                }
+            },
+        };
+        Ok(Self {
+            gpu,
+            choice,
+            named,
+            reason,
+            kernel: Kernel::default(),
+        })
     }
-    /// A GPU rotator over an existing context.
+
+    /// A rotator that runs every job on an existing context (a caller's
+    /// device, [`GpuContext::from_device`]).
     #[must_use]
     pub fn from_context(ctx: GpuContext) -> Self {
+        let reason = format!("a caller's device ({})", kind(&ctx));
         Self {
             gpu: Some(ctx),
-            cpu_reason: None,
+            choice: DeviceChoice::Gpu,
+            named: false,
+            reason,
             kernel: Kernel::default(),
         }
     }
-    fn cpu(reason: &str) -> Self {
-        Self {
-            gpu: None,
-            cpu_reason: Some(reason.to_owned()),
-            kernel: Kernel::default(),
-        }
-    }
-    /// Selects the GPU kernel.
+
+    /// Selects the GPU kernel of the f32 transforms.
     #[must_use]
     pub const fn with_kernel(mut self, kernel: Kernel) -> Self {
         self.kernel = kernel;
         self
     }
-    /// The GPU context, when the GPU is used.
+
+    /// The GPU context, when one is held (jobs may still run on the CPU
+    /// under [`DeviceChoice::Auto`]: see [`Rotator::device_for`]).
     #[must_use]
     pub const fn gpu(&self) -> Option<&GpuContext> {
         self.gpu.as_ref()
     }
-    /// Why the CPU is used, when it is.
+
+    /// The device a job of this shape runs on: `Some(gpu)` or `None` (CPU).
     #[must_use]
-    pub fn cpu_reason(&self) -> Option<&str> {
-        self.cpu_reason.as_deref()
+    pub fn device_for(&self, w: Workload) -> Option<&GpuContext> {
+        let g = self.gpu.as_ref()?;
+        match self.choice {
+            DeviceChoice::Cpu => None,
+            DeviceChoice::Gpu => Some(g),
+            DeviceChoice::Auto => (self.named || w.favours_gpu()).then_some(g),
+        }
     }
-    /// `"gpu: <adapter>"` or `"cpu"`.
+
+    /// What was chosen and why, e.g. `cpu (auto: the only adapter,
+    /// llvmpipe (...), is a software rasteriser ...)`.
     #[must_use]
     pub fn describe(&self) -> String {
-        self.gpu.as_ref().map_or_else(
+        let choice = match self.choice {
+            DeviceChoice::Auto => "auto",
+            DeviceChoice::Cpu => "cpu",
+            DeviceChoice::Gpu => "gpu",
+        };
+        let device = self.gpu.as_ref().map_or_else(
             || "cpu".to_owned(),
-            |g| {
-                format!(
-                    "gpu: {} ({:?})",
-                    g.adapter_name(),
-                    g.adapter_info().device_type
-                )
-            },
-        )
+            |g| format!("gpu: {}", g.adapter_name()),
+        );
+        format!("{device} ({choice}: {})", self.reason)
     }
-    /// `output[i] = R input[i] + t` on the chosen device.
+
+    /// Where a job of this shape runs, in words: `cpu` or `gpu: <adapter>`,
+    /// with the f64 precision where it matters.
+    #[must_use]
+    pub fn describe_for(&self, w: Workload) -> String {
+        match self.device_for(w) {
+            None => "cpu".to_owned(),
+            Some(g) if g.has_f64() => format!("gpu: {}", g.adapter_name()),
+            Some(g) => format!("gpu: {} (f64 through f32 offsets)", g.adapter_name()),
+        }
+    }
+
+    /// `output[i] = R input[i] + t` (active reading; pass `t.inverse()` for
+    /// the passive one), f32.
     ///
     /// # Errors
-    /// As [`GpuContext::transform`] / [`cpu::transform`].
+    /// [`GpuError::LengthMismatch`]; device errors.
     pub fn transform(
         &self,
         input: &[[f32; 3]],
-        output: &mut [[f32; 3]],
         t: &RigidTransform<f64>,
+        output: &mut [[f32; 3]],
     ) -> Result<(), GpuError> {
-        match &self.gpu {
-            Some(g) => g.transform(input, output, t, self.kernel),
-            None => cpu::transform(input, output, t),
+        match self.device_for(Workload::Transform) {
+            Some(g) => g.stream_one(input, t, output, self.kernel),
+            None => cpu::transform(input, &affine_rows(t), output),
         }
     }
-    /// f64 coordinates. On the CPU, in f64 at memory speed
-    /// ([`cpu::transform_f64`]: the identity is exact and every product
-    /// correctly rounded); on a GPU with `SHADER_F64`, in f64 on the device
-    /// (error ≈ 4 ε64 of the coordinates); on a GPU without it, through f32
-    /// offsets from the centroid ([`cpu::transform_f64_centred`]; error ≈
-    /// 5 ε32 of the structure's extent, not of its distance from the
-    /// origin) — [`Rotator::f64_is_exact`] tells the three apart.
+
+    /// `points[i] = R points[i] + t` in place.
+    ///
+    /// # Errors
+    /// Device errors.
+    pub fn transform_in_place(
+        &self,
+        points: &mut [[f32; 3]],
+        t: &RigidTransform<f64>,
+    ) -> Result<(), GpuError> {
+        match self.device_for(Workload::Transform) {
+            Some(g) => {
+                // Chunk by chunk through a copy of one chunk.
+                let mut aside = Vec::new();
+                for chunk in points.chunks_mut(g.chunk_points()) {
+                    aside.clear();
+                    aside.extend_from_slice(chunk);
+                    g.stream_one(&aside, t, chunk, self.kernel)?;
+                }
+                Ok(())
+            }
+            None => {
+                cpu::transform_in_place(points, &affine_rows(t));
+                Ok(())
+            }
+        }
+    }
+
+    /// Grouped: point i moves by `transforms[groups[i]]` (N points in K
+    /// rigid groups, e.g. chains).
+    ///
+    /// # Errors
+    /// [`GpuError::LengthMismatch`], [`GpuError::GroupOutOfRange`],
+    /// [`GpuError::TooLarge`]; device errors.
+    pub fn transform_grouped(
+        &self,
+        input: &[[f32; 3]],
+        groups: &[u32],
+        transforms: &[RigidTransform<f64>],
+        output: &mut [[f32; 3]],
+    ) -> Result<(), GpuError> {
+        match self.device_for(Workload::Grouped) {
+            Some(g) => g.stream_grouped(input, groups, transforms, output, self.kernel),
+            None => cpu::transform_grouped(input, groups, transforms, output),
+        }
+    }
+
+    /// Ensemble: every transform applied to every point; `output` holds
+    /// `transforms.len()` blocks of `input.len()` points, block m for
+    /// transform m (rotation searches).
+    ///
+    /// # Errors
+    /// [`GpuError::LengthMismatch`], [`GpuError::TooLarge`] (sizes are
+    /// checked before any allocation); device errors.
+    pub fn transform_ensemble(
+        &self,
+        input: &[[f32; 3]],
+        transforms: &[RigidTransform<f64>],
+        output: &mut [[f32; 3]],
+    ) -> Result<(), GpuError> {
+        let rows: Vec<AffineRows> = transforms.iter().map(affine_rows).collect();
+        match self.device_for(Workload::Ensemble) {
+            Some(g) => {
+                let quats: Vec<[f64; 4]> =
+                    transforms.iter().map(|t| t.rotation.to_array()).collect();
+                g.stream_ensemble(input, &rows, Some(&quats), output, self.kernel)
+            }
+            None => cpu::transform_ensemble(input, &rows, output),
+        }
+    }
+
+    /// Expansion: block k of `output` (K blocks of `input.len()` points) is
+    /// operator k applied to the input — symmetry mates or the copies of
+    /// a biological assembly. Operators are `[R | t]` rows of any affine
+    /// map (improper R too; [`crate::affine_rows`] packs a rigid
+    /// transform). On the device, use [`crate::DeviceCoords::expand`] to
+    /// keep the copies there.
+    ///
+    /// # Errors
+    /// As [`Rotator::transform_ensemble`].
+    pub fn expand(
+        &self,
+        input: &[[f32; 3]],
+        operators: &[AffineRows],
+        output: &mut [[f32; 3]],
+    ) -> Result<(), GpuError> {
+        match self.device_for(Workload::Expand) {
+            Some(g) => g.stream_ensemble(input, operators, None, output, Kernel::Matrix),
+            None => cpu::transform_ensemble(input, operators, output),
+        }
+    }
+
+    /// f64 coordinates. On the CPU, in f64 at memory speed (the identity
+    /// is exact and every product correctly rounded); on a GPU with
+    /// `SHADER_F64`, in f64 on the device (error ≈ 4 ε64 of the
+    /// coordinates); on a GPU without it, through f32 offsets from the
+    /// centroid (error ≈ 5 ε32 of the structure's extent, not of its
+    /// distance from the origin) — [`Rotator::f64_is_exact`] tells.
     ///
     /// # Errors
     /// As [`Rotator::transform`].
     pub fn transform_f64(
         &self,
         input: &[[f64; 3]],
-        output: &mut [[f64; 3]],
         t: &RigidTransform<f64>,
+        output: &mut [[f64; 3]],
     ) -> Result<(), GpuError> {
-        match &self.gpu {
-            None => cpu::transform_f64(input, output, t),
-            Some(g) if g.has_f64() => g.transform_f64(input, output, t),
-            Some(g) => cpu::transform_f64_centred(input, output, t, |i, o, r| {
-                g.transform(i, o, r, self.kernel)
+        match self.device_for(Workload::Transform) {
+            None => cpu::transform_f64(input, &affine_rows(t), output),
+            Some(g) if g.has_f64() => g.stream_f64(input, &affine_rows(t), output),
+            // The offsets move by R alone; R c + t is added back in f64.
+            Some(g) => cpu::transform_f64_centred(input, t, output, |i, o| {
+                g.stream_one(
+                    i,
+                    &RigidTransform::from_rotation(t.rotation),
+                    o,
+                    self.kernel,
+                )
             }),
         }
     }
@@ -144,6 +350,87 @@ impl Rotator {
     /// f64 precision.
     #[must_use]
     pub fn f64_is_exact(&self) -> bool {
-        self.gpu.as_ref().is_none_or(GpuContext::has_f64)
+        self.device_for(Workload::Transform)
+            .is_none_or(GpuContext::has_f64)
     }
+
+    /// Superposes each of the F frames of `frames` (F × `atoms` points,
+    /// frame after frame) onto `reference`; the frames are left as they
+    /// are. Unweighted (weighted fits: [`superpose_cpu::fit_trajectory`]).
+    ///
+    /// # Errors
+    /// [`GpuError::LengthMismatch`], [`GpuError::Superpose`]; device errors.
+    pub fn fit_trajectory(
+        &self,
+        frames: &[[f32; 3]],
+        atoms: usize,
+        reference: &[[f32; 3]],
+    ) -> Result<Vec<FrameFit>, GpuError> {
+        frame_count(frames.len(), atoms)?;
+        check_len("reference", atoms, reference.len())?;
+        match self.device_for(Workload::Align) {
+            Some(g) => g.fit_frames(&mut g.upload(frames)?, atoms, reference),
+            None => Ok(superpose_cpu::fit_trajectory(
+                frames, atoms, reference, None,
+            )?),
+        }
+    }
+
+    /// [`Rotator::fit_trajectory`], then every frame moved onto the
+    /// reference in place.
+    ///
+    /// # Errors
+    /// As [`Rotator::fit_trajectory`]; on error no frame is moved.
+    pub fn align_trajectory(
+        &self,
+        frames: &mut [[f32; 3]],
+        atoms: usize,
+        reference: &[[f32; 3]],
+    ) -> Result<Vec<FrameFit>, GpuError> {
+        frame_count(frames.len(), atoms)?;
+        check_len("reference", atoms, reference.len())?;
+        match self.device_for(Workload::Align) {
+            Some(g) => {
+                let mut coords = g.upload(frames)?;
+                let fits = g.align_frames(&mut coords, atoms, reference)?;
+                coords.download_into(frames)?;
+                Ok(fits)
+            }
+            None => Ok(superpose_cpu::align_trajectory(
+                frames, atoms, reference, None,
+            )?),
+        }
+    }
+
+    /// The all-pairs RMSD matrix (after superposition) of the F frames in
+    /// `frames` (F × `atoms` points).
+    ///
+    /// # Errors
+    /// [`GpuError::LengthMismatch`], [`GpuError::Superpose`]; device errors.
+    pub fn rmsd_matrix(&self, frames: &[[f32; 3]], atoms: usize) -> Result<RmsdMatrix, GpuError> {
+        match self.device_for(Workload::RmsdMatrix) {
+            Some(g) => g.rmsd_matrix(frames, atoms),
+            None => Ok(superpose_cpu::rmsd_matrix(frames, atoms, None)?),
+        }
+    }
+
+    /// Runs [`Rotator::transform`] on `input` and compares the result with
+    /// the f64 reference under the bound of the path that ran.
+    ///
+    /// # Errors
+    /// As [`Rotator::transform`].
+    pub fn verify(&self, input: &[[f32; 3]], t: &RigidTransform<f64>) -> Result<Report, GpuError> {
+        let mut out = crate::try_alloc_points(input.len())?;
+        self.transform(input, t, &mut out)?;
+        let bound = match self.device_for(Workload::Transform) {
+            Some(_) => self.kernel.bound(),
+            None => crate::Bound::Matrix,
+        };
+        Ok(compare(input, &out, t, bound))
+    }
+}
+
+/// `adapter (DeviceType)`.
+fn kind(g: &GpuContext) -> String {
+    format!("{} ({:?})", g.adapter_name(), g.adapter_info().device_type)
 }

@@ -88,6 +88,11 @@ pub struct RmsdMatrix {
 }
 
 impl RmsdMatrix {
+    /// A matrix from its F² row-major values (symmetric, zero diagonal).
+    pub(crate) fn from_values(frames: usize, values: Vec<f64>) -> Self {
+        debug_assert_eq!(values.len(), frames * frames);
+        Self { frames, values }
+    }
     /// The number of frames F.
     #[must_use]
     pub fn frames(&self) -> usize {
@@ -476,7 +481,7 @@ pub fn fit_trajectory(
 }
 
 /// [`fit_trajectory`], then each frame is moved onto the reference in
-/// place (`R p + t` in f32 through the CPU kernel of [`crate::cpu::simd_f32`]).
+/// place (`R p + t` in f32 through the f32 CPU kernel).
 ///
 /// # Errors
 /// As [`fit_trajectory`]; on error no frame is moved.
@@ -493,7 +498,7 @@ pub fn align_trajectory(
             let fit = fit_frame(&centre(f, &w), &reference, w.sum);
             scratch.clear();
             scratch.extend_from_slice(f);
-            let rows = crate::GpuTransform::from_rigid(&fit.transform).rows;
+            let rows = crate::affine::round_rows(&fit.transform.to_rows());
             crate::cpu::simd_f32::apply(rows, scratch, f, false);
             fit
         })

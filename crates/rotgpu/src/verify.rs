@@ -16,7 +16,7 @@
 //! `Σ|R_ij||p_j|` of one row: it is held to
 //! `8 ε32 (|t_i| + ‖p‖₁)` instead ([`Bound::Homogeneous`]).
 
-use crate::transform::reference_point;
+use crate::affine::reference_point;
 use rotcore::RigidTransform;
 
 /// Machine epsilon of f32, as f64.
@@ -59,10 +59,18 @@ pub struct Report {
     pub max_abs: f64,
     /// 99th percentile of the per-point largest absolute error.
     pub p99_abs: f64,
-    /// Largest difference in f32 ulps from the reference rounded to f32.
-    pub max_ulp: u64,
-    /// 99th percentile of the per-point largest ulp difference.
-    pub p99_ulp: u64,
+    /// Largest difference in f32 ulps from the reference rounded to f32,
+    /// over the components where an ulp means something: those not
+    /// dominated by cancellation (|reference| at least 1/8 of the bound's
+    /// scale `|t_i| + Σ_j |R_ij||p_j|`). Near-zero components — where one
+    /// ulp is tiny against the error the bound allows — are judged by
+    /// `max_bound_ratio` alone. `None` when no component qualifies.
+    pub max_ulp: Option<u64>,
+    /// 99th percentile of the per-point largest ulp difference (same
+    /// components as `max_ulp`).
+    pub p99_ulp: Option<u64>,
+    /// How many components the ulp figures cover.
+    pub ulp_components: usize,
     /// Largest error divided by its bound (≤ 1 means within the bound).
     pub max_bound_ratio: f64,
     /// The bound used.
@@ -107,24 +115,35 @@ pub fn compare(
     use rayon::prelude::*;
     let r = t.rotation.to_matrix().m;
     let tr = t.translation.to_array();
-    let per_point: Vec<(f64, u64, f64)> = input
+    let per_point: Vec<(f64, Option<u64>, f64, usize)> = input
         .par_iter()
         .zip(result.par_iter())
         .map(|(p, g)| {
             let want = reference_point(t, *p);
             let mut abs = 0.0f64;
-            let mut ulp = 0u64;
+            let mut ulp: Option<u64> = None;
+            let mut counted = 0;
             let mut ratio = 0.0f64;
             for i in 0..3 {
                 let e = (f64::from(g[i]) - want[i]).abs();
-                abs = abs.max(e);
-                #[allow(clippy::cast_possible_truncation)]
-                let w32 = want[i] as f32;
-                ulp = ulp.max(if g[i].is_finite() {
-                    ulp_distance(g[i], w32)
+                // NaN-aware: a NaN result is an infinite error.
+                abs = if e.is_nan() {
+                    f64::INFINITY
                 } else {
-                    u64::MAX
-                });
+                    abs.max(e)
+                };
+                let scale = Bound::Matrix.component(&r, &tr, *p, i) / (4.0 * EPS32);
+                if want[i].abs() >= scale / 8.0 {
+                    #[allow(clippy::cast_possible_truncation)]
+                    let w32 = want[i] as f32;
+                    let d = if g[i].is_finite() {
+                        ulp_distance(g[i], w32)
+                    } else {
+                        u64::MAX
+                    };
+                    ulp = Some(ulp.map_or(d, |u| u.max(d)));
+                    counted += 1;
+                }
                 let b = bound.component(&r, &tr, *p, i);
                 let q = if e == 0.0 {
                     0.0
@@ -135,7 +154,7 @@ pub fn compare(
                 };
                 ratio = ratio.max(if g[i].is_nan() { f64::INFINITY } else { q });
             }
-            (abs, ulp, ratio)
+            (abs, ulp, ratio, counted)
         })
         .collect();
     let n = per_point.len();
@@ -144,23 +163,28 @@ pub fn compare(
             points: 0,
             max_abs: 0.0,
             p99_abs: 0.0,
-            max_ulp: 0,
-            p99_ulp: 0,
+            max_ulp: None,
+            p99_ulp: None,
+            ulp_components: 0,
             max_bound_ratio: 0.0,
             bound,
         };
     }
     let mut abs: Vec<f64> = per_point.iter().map(|x| x.0).collect();
-    let mut ulps: Vec<u64> = per_point.iter().map(|x| x.1).collect();
+    let mut ulps: Vec<u64> = per_point.iter().filter_map(|x| x.1).collect();
     let k = (n * 99 / 100).min(n - 1);
     let p99_abs = *abs.select_nth_unstable_by(k, f64::total_cmp).1;
-    let p99_ulp = *ulps.select_nth_unstable(k).1;
+    let p99_ulp = (!ulps.is_empty()).then(|| {
+        let k = (ulps.len() * 99 / 100).min(ulps.len() - 1);
+        *ulps.select_nth_unstable(k).1
+    });
     Report {
         points: n,
         max_abs: per_point.iter().map(|x| x.0).fold(0.0, f64::max),
         p99_abs,
-        max_ulp: per_point.iter().map(|x| x.1).max().unwrap_or(0),
+        max_ulp: per_point.iter().filter_map(|x| x.1).max(),
         p99_ulp,
+        ulp_components: per_point.iter().map(|x| x.3).sum(),
         max_bound_ratio: per_point.iter().map(|x| x.2).fold(0.0, f64::max),
         bound,
     }

@@ -5,7 +5,7 @@
 //! multi-task path too. No GPU needed.
 
 use rotcore::{Quaternion, RigidTransform, Vec3};
-use rotgpu::{cpu, Device, Rotator};
+use rotgpu::{DeviceChoice, Rotator};
 
 /// Deterministic pseudo-random numbers (SplitMix64).
 struct Rng(u64);
@@ -69,6 +69,10 @@ fn exact_row(r: [f64; 4], p: [f64; 3]) -> f64 {
     hi + lo
 }
 
+fn cpu() -> Rotator {
+    Rotator::new(DeviceChoice::Cpu).unwrap()
+}
+
 fn rows(t: &RigidTransform<f64>) -> [[f64; 4]; 3] {
     let r = t.rotation.to_matrix().m;
     let tr = t.translation.to_array();
@@ -82,9 +86,9 @@ fn identity_is_bit_exact_including_signed_zeros() {
     input[3] = [-0.0, 0.0, -0.0];
     input[7] = [1e-300, -1e300, 5e-324];
     let mut out = vec![[f64::NAN; 3]; input.len()];
-    Rotator::new(Device::Cpu)
+    Rotator::new(DeviceChoice::Cpu)
         .unwrap()
-        .transform_f64(&input, &mut out, &RigidTransform::IDENTITY)
+        .transform_f64(&input, &RigidTransform::IDENTITY, &mut out)
         .unwrap();
     let bits =
         |v: &[[f64; 3]]| -> Vec<[u64; 3]> { v.iter().map(|p| p.map(f64::to_bits)).collect() };
@@ -102,7 +106,7 @@ fn every_component_is_the_correctly_rounded_f64_evaluation() {
         let t = rng.rigid();
         let m = rows(&t);
         let mut out = vec![[f64::NAN; 3]; n];
-        cpu::transform_f64(&input, &mut out, &t).unwrap();
+        cpu().transform_f64(&input, &t, &mut out).unwrap();
         for (p, o) in input.iter().zip(&out) {
             for i in 0..3 {
                 let r = m[i];
@@ -129,11 +133,11 @@ fn a_quarter_turn_and_back_keeps_every_six_decimal_line() {
     );
     let there = RigidTransform::from_rotation(q);
     let back = there.inverse();
-    let rot = Rotator::new(Device::Cpu).unwrap();
+    let rot = cpu();
     let mut mid = vec![[0.0; 3]; input.len()];
     let mut out = vec![[0.0; 3]; input.len()];
-    rot.transform_f64(&input, &mut mid, &there).unwrap();
-    rot.transform_f64(&mid, &mut out, &back).unwrap();
+    rot.transform_f64(&input, &there, &mut mid).unwrap();
+    rot.transform_f64(&mid, &back, &mut out).unwrap();
     let line = |p: &[f64; 3]| format!("{:.6} {:.6} {:.6}", p[0], p[1], p[2]);
     let changed = input
         .iter()
@@ -149,7 +153,7 @@ fn lengths_are_checked() {
     let input = vec![[1.0f64; 3]; 4];
     let mut out = vec![[0.0f64; 3]; 3];
     assert!(matches!(
-        cpu::transform_f64(&input, &mut out, &RigidTransform::IDENTITY),
+        cpu().transform_f64(&input, &RigidTransform::IDENTITY, &mut out),
         Err(rotgpu::GpuError::LengthMismatch { .. })
     ));
 }

@@ -8,11 +8,11 @@
 //! Both stream their stores past the cache for outputs of at least
 //! [`STREAM_BYTES`] and share one head/body/tail driver (`drive`).
 
-pub mod simd_f32;
-pub mod simd_f64;
+pub(crate) mod simd_f32;
+pub(crate) mod simd_f64;
 
-use crate::batch::{check_groups, check_len, ensemble_len};
-use crate::transform::GpuTransform;
+use crate::affine::{affine_rows, round_rows, AffineRows, Rows32, IDENTITY};
+use crate::checks::{check_groups, check_len, ensemble_len};
 use crate::GpuError;
 use rayon::prelude::*;
 use rotcore::RigidTransform;
@@ -57,73 +57,68 @@ fn drive<T: Copy, const B: usize>(
 /// to balance two to many cores.
 const TASK_POINTS: usize = 1 << 14;
 
-/// A 3×4 affine matrix in f32, held by value.
-#[derive(Clone, Copy)]
-struct Affine {
-    r: [[f32; 4]; 3],
-}
+/// Points copied aside at a time by the in-place transform (12 KB: stays in
+/// the first-level cache).
+const IN_PLACE_BLOCK: usize = 1024;
 
-impl Affine {
-    fn new(t: &RigidTransform<f64>) -> Self {
-        Self {
-            r: GpuTransform::from_rigid(t).rows,
-        }
-    }
-    /// `out = R p + t` over a slice (the matrix is a copy, held in registers).
-    #[inline]
-    fn apply_slice(self, input: &[[f32; 3]], out: &mut [[f32; 3]], stream: bool) {
-        simd_f32::apply(self.r, input, out, stream);
-    }
+/// `output[i] = R input[i] + t` over a task's slice (the rows are a copy,
+/// held in registers).
+fn apply_rows(r: Rows32, input: &[[f32; 3]], out: &mut [[f32; 3]], stream: bool) {
+    simd_f32::apply(r, input, out, stream);
 }
 
 /// `output[i] = R input[i] + t` on all cores (f32, matrix formed once in f64).
-///
-/// # Errors
-/// [`GpuError::LengthMismatch`].
-pub fn transform(
+pub(crate) fn transform(
     input: &[[f32; 3]],
+    rows: &AffineRows,
     output: &mut [[f32; 3]],
-    transform: &RigidTransform<f64>,
 ) -> Result<(), GpuError> {
     check_len("output", input.len(), output.len())?;
-    let m = Affine::new(transform);
+    let m = round_rows(rows);
     let stream = output.len() * 12 >= STREAM_BYTES;
     output
         .par_chunks_mut(TASK_POINTS)
         .zip(input.par_chunks(TASK_POINTS))
-        .for_each(move |(o, i)| m.apply_slice(i, o, stream));
+        .for_each(move |(o, i)| apply_rows(m, i, o, stream));
     Ok(())
 }
 
-/// Ensemble on the CPU: block m of `output` is `transforms[m]` applied to
-/// every input point.
-///
-/// # Errors
-/// [`GpuError::LengthMismatch`], [`GpuError::TooLarge`].
-pub fn transform_ensemble(
+/// `points[i] = R points[i] + t` in place: each block is copied aside (in
+/// cache) and transformed back into its place.
+pub(crate) fn transform_in_place(points: &mut [[f32; 3]], rows: &AffineRows) {
+    let m = round_rows(rows);
+    points.par_chunks_mut(TASK_POINTS).for_each(move |task| {
+        let mut aside = [[0.0f32; 3]; IN_PLACE_BLOCK];
+        for block in task.chunks_mut(IN_PLACE_BLOCK) {
+            let src = &mut aside[..block.len()];
+            src.copy_from_slice(block);
+            apply_rows(m, src, block, false);
+        }
+    });
+}
+
+/// Ensemble: block m of `output` is `ops[m]` applied to every input point.
+pub(crate) fn transform_ensemble(
     input: &[[f32; 3]],
-    transforms: &[RigidTransform<f64>],
+    ops: &[AffineRows],
     output: &mut [[f32; 3]],
 ) -> Result<(), GpuError> {
     check_len(
         "ensemble output",
-        ensemble_len(input.len(), transforms.len())?,
+        ensemble_len(input.len(), ops.len())?,
         output.len(),
     )?;
     if input.is_empty() {
         return Ok(());
     }
-    for (block, t) in output.chunks_mut(input.len()).zip(transforms) {
-        transform(input, block, t)?;
+    for (block, t) in output.chunks_mut(input.len()).zip(ops) {
+        transform(input, t, block)?;
     }
     Ok(())
 }
 
-/// Grouped on the CPU: point i moves by `transforms[groups[i]]`.
-///
-/// # Errors
-/// [`GpuError::LengthMismatch`], [`GpuError::GroupOutOfRange`].
-pub fn transform_grouped(
+/// Grouped: point i moves by `transforms[groups[i]]`.
+pub(crate) fn transform_grouped(
     input: &[[f32; 3]],
     groups: &[u32],
     transforms: &[RigidTransform<f64>],
@@ -132,7 +127,10 @@ pub fn transform_grouped(
     check_len("groups", input.len(), groups.len())?;
     check_len("output", input.len(), output.len())?;
     check_groups(groups, transforms.len())?;
-    let mats: Vec<Affine> = transforms.iter().map(Affine::new).collect();
+    let mats: Vec<Rows32> = transforms
+        .iter()
+        .map(|t| round_rows(&affine_rows(t)))
+        .collect();
     output
         .par_chunks_mut(TASK_POINTS)
         .zip(input.par_chunks(TASK_POINTS))
@@ -144,46 +142,27 @@ pub fn transform_grouped(
             while s < g.len() {
                 let k = g[s];
                 let e = s + g[s..].iter().position(|x| *x != k).unwrap_or(g.len() - s);
-                mats[k as usize].apply_slice(&i[s..e], &mut o[s..e], false);
+                apply_rows(mats[k as usize], &i[s..e], &mut o[s..e], false);
                 s = e;
             }
         });
     Ok(())
 }
 
-/// The f64 reference: `R p + t` in f64 from the f32 input, on all cores.
-#[must_use]
-pub fn reference_f64(input: &[[f32; 3]], transform: &RigidTransform<f64>) -> Vec<[f64; 3]> {
-    input
-        .par_iter()
-        .map(|p| crate::transform::reference_point(transform, *p))
-        .collect()
-}
-
 /// `output[i] = R input[i] + t` in f64 on all cores: the matrix formed once
 /// in f64, each component `((R_i0 x + R_i1 y) + R_i2 z) + t_i` with
 /// correctly rounded f64 products and sums (the same on every instruction
-/// set, [`simd_f64`]), so the error is at most `3 ε64 (|t_i| + Σ_j |R_ij||p_j|)`
+/// set, `simd_f64`), so the error is at most `3 ε64 (|t_i| + Σ_j |R_ij||p_j|)`
 /// beyond the rounding of R itself. The identity transform copies the
 /// input, bit for bit (signed zeros and all).
-///
-/// # Errors
-/// [`GpuError::LengthMismatch`].
-pub fn transform_f64(
+pub(crate) fn transform_f64(
     input: &[[f64; 3]],
+    rows: &AffineRows,
     output: &mut [[f64; 3]],
-    transform: &RigidTransform<f64>,
 ) -> Result<(), GpuError> {
     check_len("output", input.len(), output.len())?;
-    let r = transform.rotation.to_matrix().m;
-    let t = transform.translation.to_array();
-    let rows: simd_f64::Rows64 = core::array::from_fn(|i| [r[i][0], r[i][1], r[i][2], t[i]]);
-    let identity: simd_f64::Rows64 = [
-        [1.0, 0.0, 0.0, 0.0],
-        [0.0, 1.0, 0.0, 0.0],
-        [0.0, 0.0, 1.0, 0.0],
-    ];
-    if rows == identity {
+    let rows = *rows;
+    if rows == IDENTITY {
         output
             .par_chunks_mut(TASK_POINTS)
             .zip(input.par_chunks(TASK_POINTS))
@@ -199,18 +178,16 @@ pub fn transform_f64(
 }
 
 /// f64 coordinates rotated in f32 about an f64 origin: `p = c + o`, the f32
-/// offsets `o` are transformed by `rotate32` (R only, no translation) and
+/// offsets `o` are rotated by `rotate32` (R only, no translation) and
 /// `R c + t` is added back in f64. The error is that of f32 on the offsets
 /// (≈ 4 ε32 Σ|R_ij||o_j| plus the rounding of o to f32, ε32/2 |o|), not on
 /// the absolute coordinates.
 ///
-/// # Errors
-/// [`GpuError::LengthMismatch`] or whatever `rotate32` returns.
-pub fn transform_f64_centred(
+pub(crate) fn transform_f64_centred(
     input: &[[f64; 3]],
-    output: &mut [[f64; 3]],
     transform: &RigidTransform<f64>,
-    rotate32: impl FnOnce(&[[f32; 3]], &mut [[f32; 3]], &RigidTransform<f64>) -> Result<(), GpuError>,
+    output: &mut [[f64; 3]],
+    rotate32: impl FnOnce(&[[f32; 3]], &mut [[f32; 3]]) -> Result<(), GpuError>,
 ) -> Result<(), GpuError> {
     check_len("output", input.len(), output.len())?;
     if input.is_empty() {
@@ -228,9 +205,8 @@ pub fn transform_f64_centred(
             ]
         })
         .collect();
-    let mut rotated = crate::batch::try_alloc_points(input.len())?;
-    let rotation_only = RigidTransform::from_rotation(transform.rotation);
-    rotate32(&offsets, &mut rotated, &rotation_only)?;
+    let mut rotated = crate::checks::try_alloc_points(input.len())?;
+    rotate32(&offsets, &mut rotated)?;
     let origin = transform
         .transform_point(rotcore::Vec3::from_array(c))
         .to_array();

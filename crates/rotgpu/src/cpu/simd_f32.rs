@@ -14,8 +14,7 @@
 //! argument. Other targets use the portable loop.
 #![allow(unsafe_code)]
 
-/// A 3×4 affine matrix (rows, translation last) in f32.
-pub type Rows = [[f32; 4]; 3];
+use crate::affine::Rows32 as Rows;
 
 #[inline(always)]
 pub(super) fn one(r: &Rows, p: [f32; 3]) -> [f32; 3] {
@@ -28,14 +27,15 @@ pub(super) fn one(r: &Rows, p: [f32; 3]) -> [f32; 3] {
 }
 
 /// Portable loop with ordinary stores.
-pub fn apply_portable(r: Rows, input: &[[f32; 3]], out: &mut [[f32; 3]]) {
+#[cfg(any(test, not(target_arch = "x86_64")))]
+pub(crate) fn apply_portable(r: Rows, input: &[[f32; 3]], out: &mut [[f32; 3]]) {
     for (o, p) in out.iter_mut().zip(input) {
         *o = one(&r, *p);
     }
 }
 
 /// `out = R p + t`, with streaming stores when `stream` (x86-64).
-pub fn apply(r: Rows, input: &[[f32; 3]], out: &mut [[f32; 3]], stream: bool) {
+pub(crate) fn apply(r: Rows, input: &[[f32; 3]], out: &mut [[f32; 3]], stream: bool) {
     #[cfg(target_arch = "x86_64")]
     {
         if std::is_x86_feature_detected!("avx2") && std::is_x86_feature_detected!("fma") {

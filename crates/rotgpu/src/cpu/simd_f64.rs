@@ -19,8 +19,7 @@
 //! the (streaming) stores, each with its safety argument.
 #![allow(unsafe_code)]
 
-/// A 3×4 affine matrix (rows, translation last) in f64.
-pub type Rows64 = [[f64; 4]; 3];
+use crate::affine::AffineRows as Rows64;
 
 #[inline(always)]
 pub(super) fn one(r: &Rows64, p: [f64; 3]) -> [f64; 3] {
@@ -33,14 +32,15 @@ pub(super) fn one(r: &Rows64, p: [f64; 3]) -> [f64; 3] {
 }
 
 /// Portable loop with ordinary stores (the rounding every path reproduces).
-pub fn apply_portable(r: &Rows64, input: &[[f64; 3]], out: &mut [[f64; 3]]) {
+#[cfg(any(test, not(target_arch = "x86_64")))]
+pub(crate) fn apply_portable(r: &Rows64, input: &[[f64; 3]], out: &mut [[f64; 3]]) {
     for (o, p) in out.iter_mut().zip(input) {
         *o = one(r, *p);
     }
 }
 
 /// `out = R p + t`, with streaming stores when `stream` (x86-64).
-pub fn apply(r: &Rows64, input: &[[f64; 3]], out: &mut [[f64; 3]], stream: bool) {
+pub(crate) fn apply(r: &Rows64, input: &[[f64; 3]], out: &mut [[f64; 3]], stream: bool) {
     #[cfg(target_arch = "x86_64")]
     {
         if std::is_x86_feature_detected!("avx2") {

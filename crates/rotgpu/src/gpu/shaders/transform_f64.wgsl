@@ -1,6 +1,7 @@
 // Rigid transform of packed xyz points in f64 (24 bytes a point), for
 // adapters with SHADER_F64: p -> R p + t with R formed once (S·S) in f64.
-// One point per invocation; 2-D dispatch as in transform.wgsl.
+// One point per invocation; the bindings, parameters and 2-D dispatch of
+// transform.wgsl (one transform for the chunk, or one per point by group).
 
 struct Transform64 {
     // Rows of R with the translation in the fourth lane.
@@ -10,16 +11,21 @@ struct Transform64 {
 }
 
 struct Params {
+    // Points in this dispatch.
     count: u32,
+    // Transform used by every point when `grouped` is 0.
+    transform_index: u32,
+    // 1: the transform of point i is transforms[groups[i]].
+    grouped: u32,
+    // Threads in one row of the 2-D dispatch.
     row_threads: u32,
-    pad0: u32,
-    pad1: u32,
 }
 
 @group(0) @binding(0) var<uniform> params: Params;
-@group(0) @binding(1) var<storage, read> transform: Transform64;
+@group(0) @binding(1) var<storage, read> transforms: array<Transform64>;
 @group(0) @binding(2) var<storage, read> input: array<f64>;
 @group(0) @binding(3) var<storage, read_write> output: array<f64>;
+@group(0) @binding(4) var<storage, read> groups: array<u32>;
 
 @compute @workgroup_size(256)
 fn transform_f64(@builtin(global_invocation_id) gid: vec3<u32>) {
@@ -27,9 +33,14 @@ fn transform_f64(@builtin(global_invocation_id) gid: vec3<u32>) {
     if (i >= params.count) {
         return;
     }
+    var k = params.transform_index;
+    if (params.grouped == 1u) {
+        k = groups[i];
+    }
+    let t = transforms[k];
     let b = 3u * i;
     let p = vec4<f64>(input[b], input[b + 1u], input[b + 2u], 1.0lf);
-    output[b] = dot(transform.row0, p);
-    output[b + 1u] = dot(transform.row1, p);
-    output[b + 2u] = dot(transform.row2, p);
+    output[b] = dot(t.row0, p);
+    output[b + 1u] = dot(t.row1, p);
+    output[b + 2u] = dot(t.row2, p);
 }

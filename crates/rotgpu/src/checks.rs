@@ -1,0 +1,96 @@
+//! Argument checks and fallible allocation shared by the CPU and GPU paths
+//! (so neither imports the other's data path).
+
+use crate::GpuError;
+
+/// Bytes of one packed xyz f32 point.
+pub(crate) const POINT_BYTES: u64 = 12;
+
+/// Length of an ensemble output, checked against overflow of the index
+/// space before anything is allocated.
+pub(crate) fn ensemble_len(points: usize, transforms: usize) -> Result<usize, GpuError> {
+    let limit = isize::MAX as u64 / POINT_BYTES;
+    points
+        .checked_mul(transforms)
+        .filter(|t| (*t as u64) <= limit)
+        .ok_or(GpuError::TooLarge {
+            what: "ensemble output points",
+            requested: (points as u64).saturating_mul(transforms as u64),
+            limit,
+        })
+}
+
+/// Allocates a zeroed result of `len` f32 points, reporting failure
+/// instead of aborting.
+///
+/// # Errors
+/// [`GpuError::OutOfHostMemory`].
+pub fn try_alloc_points(len: usize) -> Result<Vec<[f32; 3]>, GpuError> {
+    let mut v = Vec::new();
+    v.try_reserve_exact(len)
+        .map_err(|_| GpuError::OutOfHostMemory {
+            bytes: len as u64 * POINT_BYTES,
+        })?;
+    v.resize(len, [0.0; 3]);
+    Ok(v)
+}
+
+pub(crate) fn check_len(what: &'static str, expected: usize, got: usize) -> Result<(), GpuError> {
+    if expected == got {
+        Ok(())
+    } else {
+        Err(GpuError::LengthMismatch {
+            what,
+            expected,
+            got,
+        })
+    }
+}
+
+pub(crate) fn check_groups(groups: &[u32], k: usize) -> Result<(), GpuError> {
+    match groups.iter().position(|g| *g as usize >= k) {
+        None => Ok(()),
+        Some(point) => Err(GpuError::GroupOutOfRange {
+            point,
+            index: groups[point],
+            groups: k,
+        }),
+    }
+}
+
+/// The number of whole frames of `atoms` atoms in `points` points.
+pub(crate) fn frame_count(points: usize, atoms: usize) -> Result<usize, GpuError> {
+    if atoms == 0 || !points.is_multiple_of(atoms) {
+        return Err(GpuError::LengthMismatch {
+            what: "frames (points a whole multiple of the atoms per frame)",
+            expected: points.next_multiple_of(atoms.max(1)),
+            got: points,
+        });
+    }
+    Ok(points / atoms)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn ensemble_size_is_checked_before_allocation() {
+        assert_eq!(ensemble_len(10, 3).unwrap(), 30);
+        assert!(matches!(
+            ensemble_len(usize::MAX / 2, 3),
+            Err(GpuError::TooLarge { .. })
+        ));
+        assert!(matches!(
+            ensemble_len(1 << 40, 1 << 30),
+            Err(GpuError::TooLarge { .. })
+        ));
+    }
+
+    #[test]
+    fn frames_must_be_whole() {
+        assert_eq!(frame_count(12, 4).unwrap(), 3);
+        assert!(frame_count(13, 4).is_err());
+        assert!(frame_count(12, 0).is_err());
+    }
+}

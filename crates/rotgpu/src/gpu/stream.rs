@@ -1,0 +1,331 @@
+//! Host points through the device: **upload → dispatch → download**, in
+//! chunks of at most one storage binding (sized from `device.limits()`).
+//! Two chunk-buffer sets alternate: while the device works on chunk k + 1,
+//! the host copies chunk k out. The buffers are kept in the context and
+//! reused by later calls. f32 points (`transform.wgsl`, four points an
+//! invocation) and f64 points (`transform_f64.wgsl`, `SHADER_F64`) share
+//! this one path.
+
+use super::buffers::{bind_buffers, ChunkPool, ShaderTransform, WORKGROUP_SIZE};
+use super::{GpuContext, Kernel, POINT64_BYTES, POINTS_PER_THREAD, POINT_BYTES};
+use crate::affine::{affine_rows, AffineRows};
+use crate::checks::{check_groups, check_len, ensemble_len};
+use crate::GpuError;
+use bytemuck::Pod;
+use rotcore::RigidTransform;
+use std::sync::{mpsc, Mutex};
+
+/// One chunk of work: input points, optional group indices, where the
+/// result goes, and which transform applies (when not grouped).
+struct Chunk<'a, P> {
+    input: &'a [P],
+    groups: Option<&'a [u32]>,
+    output: &'a mut [P],
+    transform_index: u32,
+}
+
+/// A chunk in flight: its result is being mapped for reading.
+struct InFlight<'a, P> {
+    set: usize,
+    output: &'a mut [P],
+    bytes: u64,
+    done: mpsc::Receiver<Result<(), wgpu::BufferAsyncError>>,
+    submission: wgpu::SubmissionIndex,
+}
+
+/// What a stream job runs: the pipeline, its pool, the point layout.
+struct Path<'a> {
+    pipeline: &'a wgpu::ComputePipeline,
+    layout: &'a wgpu::BindGroupLayout,
+    pool: &'a Mutex<ChunkPool>,
+    point_bytes: u64,
+    per_thread: usize,
+    chunk_points: usize,
+}
+
+impl GpuContext {
+    fn path32(&self, kernel: Kernel) -> Path<'_> {
+        let s = &self.pipelines.stream;
+        Path {
+            pipeline: &s.pipelines[usize::from(kernel == Kernel::DiamondSS)],
+            layout: &s.layout,
+            pool: &self.pool,
+            point_bytes: POINT_BYTES,
+            per_thread: POINTS_PER_THREAD,
+            chunk_points: self.chunk_points,
+        }
+    }
+
+    fn path64(&self) -> Result<Path<'_>, GpuError> {
+        let s = self.pipelines.stream_f64.as_ref().ok_or_else(|| {
+            GpuError::GpuUnavailable(format!(
+                "{} lacks SHADER_F64 (f64 work runs on the CPU, or through f32 offsets)",
+                self.adapter_name()
+            ))
+        })?;
+        // The same bytes per chunk as f32: half the points.
+        let wg = WORKGROUP_SIZE as usize;
+        let chunk = (self.chunk_points / 2 / wg).max(1) * wg;
+        Ok(Path {
+            pipeline: &s.pipelines[0],
+            layout: &s.layout,
+            pool: &self.pool_f64,
+            point_bytes: POINT64_BYTES,
+            per_thread: 1,
+            chunk_points: chunk,
+        })
+    }
+
+    /// `output[i] = R input[i] + t` for one operator (rows of `[R | t]`).
+    pub(crate) fn stream_one(
+        &self,
+        input: &[[f32; 3]],
+        t: &RigidTransform<f64>,
+        output: &mut [[f32; 3]],
+        kernel: Kernel,
+    ) -> Result<(), GpuError> {
+        check_len("output", input.len(), output.len())?;
+        let packed = [shader_transform(t)];
+        let path = self.path32(kernel);
+        let chunks = chunked(input, output, path.chunk_points, 0);
+        self.run(&path, bytemuck::cast_slice(&packed), chunks)
+    }
+
+    /// Ensemble: block m of `output` is `ops[m]` applied to every input
+    /// point. The S·S kernel needs rigid transforms (`q`); the matrix
+    /// kernel takes any operator rows.
+    pub(crate) fn stream_ensemble(
+        &self,
+        input: &[[f32; 3]],
+        ops: &[AffineRows],
+        quats: Option<&[[f64; 4]]>,
+        output: &mut [[f32; 3]],
+        kernel: Kernel,
+    ) -> Result<(), GpuError> {
+        check_len(
+            "ensemble output",
+            ensemble_len(input.len(), ops.len())?,
+            output.len(),
+        )?;
+        let packed = self.pack(ops, quats)?;
+        if input.is_empty() {
+            return Ok(());
+        }
+        let path = self.path32(kernel);
+        let cp = path.chunk_points;
+        let chunks = output
+            .chunks_mut(input.len())
+            .enumerate()
+            .flat_map(|(m, block)| {
+                #[allow(clippy::cast_possible_truncation)]
+                chunked(input, block, cp, m as u32)
+            });
+        self.run(&path, bytemuck::cast_slice(&packed), chunks)
+    }
+
+    /// Grouped: point i moves by `transforms[groups[i]]`.
+    pub(crate) fn stream_grouped(
+        &self,
+        input: &[[f32; 3]],
+        groups: &[u32],
+        transforms: &[RigidTransform<f64>],
+        output: &mut [[f32; 3]],
+        kernel: Kernel,
+    ) -> Result<(), GpuError> {
+        check_len("groups", input.len(), groups.len())?;
+        check_len("output", input.len(), output.len())?;
+        check_groups(groups, transforms.len())?;
+        let rows: Vec<AffineRows> = transforms.iter().map(affine_rows).collect();
+        let quats: Vec<[f64; 4]> = transforms.iter().map(|t| t.rotation.to_array()).collect();
+        let packed = self.pack(&rows, Some(&quats))?;
+        let path = self.path32(kernel);
+        let cp = path.chunk_points;
+        let chunks = input
+            .chunks(cp)
+            .zip(groups.chunks(cp))
+            .zip(output.chunks_mut(cp))
+            .map(|((i, g), o)| Chunk {
+                input: i,
+                groups: Some(g),
+                output: o,
+                transform_index: 0,
+            });
+        self.run(&path, bytemuck::cast_slice(&packed), chunks)
+    }
+
+    /// `output[i] = R input[i] + t` in f64 on the device (`SHADER_F64`).
+    pub(crate) fn stream_f64(
+        &self,
+        input: &[[f64; 3]],
+        rows: &AffineRows,
+        output: &mut [[f64; 3]],
+    ) -> Result<(), GpuError> {
+        check_len("output", input.len(), output.len())?;
+        let path = self.path64()?;
+        let chunks = chunked(input, output, path.chunk_points, 0);
+        self.run(&path, bytemuck::cast_slice(rows), chunks)
+    }
+
+    /// Packs operators, checking they fit one storage binding.
+    fn pack(
+        &self,
+        ops: &[AffineRows],
+        quats: Option<&[[f64; 4]]>,
+    ) -> Result<Vec<ShaderTransform>, GpuError> {
+        let bytes = ops.len() as u64 * size_of::<ShaderTransform>() as u64;
+        let limit = self.limits.max_storage_buffer_binding_size;
+        if bytes > limit {
+            return Err(GpuError::TooLarge {
+                what: "transforms buffer (bytes)",
+                requested: bytes,
+                limit,
+            });
+        }
+        Ok(ops
+            .iter()
+            .enumerate()
+            .map(|(k, r)| ShaderTransform::new(r, quats.map(|q| q[k])))
+            .collect())
+    }
+
+    /// Runs the chunks through the two buffer sets: upload, dispatch, copy
+    /// to staging, map; the previous chunk of the same set is copied out
+    /// first.
+    fn run<'a, P: Pod>(
+        &self,
+        path: &Path<'_>,
+        transforms: &[u8],
+        chunks: impl Iterator<Item = Chunk<'a, P>>,
+    ) -> Result<(), GpuError> {
+        let mut pool = path
+            .pool
+            .lock()
+            .map_err(|_| GpuError::Device("buffer pool lock poisoned".into()))?;
+        let tbuf = pool.transforms(&self.device, &self.queue, transforms);
+        let mut in_flight: [Option<InFlight<'a, P>>; 2] = [None, None];
+        let mut result = Ok(());
+        for (k, chunk) in chunks.enumerate() {
+            let s = k % 2;
+            if let Some(p) = in_flight[s].take() {
+                result = self.finish(&pool, p);
+                if result.is_err() {
+                    break;
+                }
+            }
+            match self.submit(path, &mut pool, s, &tbuf, chunk) {
+                Ok(p) => in_flight[s] = p,
+                Err(e) => {
+                    result = Err(e);
+                    break;
+                }
+            }
+        }
+        // Drain what is still in flight; after an earlier error, still unmap.
+        for p in in_flight.into_iter().flatten() {
+            let r = self.finish(&pool, p);
+            if result.is_ok() {
+                result = r;
+            }
+        }
+        result
+    }
+
+    /// Upload and dispatch one chunk; start mapping its result.
+    fn submit<'a, P: Pod>(
+        &self,
+        path: &Path<'_>,
+        pool: &mut ChunkPool,
+        s: usize,
+        tbuf: &wgpu::Buffer,
+        chunk: Chunk<'a, P>,
+    ) -> Result<Option<InFlight<'a, P>>, GpuError> {
+        let n = chunk.input.len();
+        if n == 0 {
+            return Ok(None);
+        }
+        let (gx, gy) = self.dispatch_size(n, path.per_thread)?;
+        // Capacity: this chunk rounded up to a workgroup (never above the
+        // chunk limit), so the vec4 loads of a last partial quad stay inside.
+        let wg = WORKGROUP_SIZE as usize;
+        let bufs = pool.ensure(&self.device, s, n.div_ceil(wg) * wg, self.mapped_io);
+        let bytes = n as u64 * path.point_bytes;
+        // Upload.
+        if bufs.mapped {
+            self.write_mapped(&bufs.input, bytemuck::cast_slice(chunk.input))?;
+        } else {
+            self.queue
+                .write_buffer(&bufs.input, 0, bytemuck::cast_slice(chunk.input));
+        }
+        let grouped = u32::from(chunk.groups.is_some());
+        if let Some(g) = chunk.groups {
+            self.queue
+                .write_buffer(&bufs.groups, 0, bytemuck::cast_slice(g));
+        }
+        #[allow(clippy::cast_possible_truncation)]
+        let params = [
+            n as u32,
+            chunk.transform_index,
+            grouped,
+            gx * WORKGROUP_SIZE,
+        ];
+        self.queue
+            .write_buffer(&bufs.params, 0, bytemuck::cast_slice(&params));
+        // Dispatch, then copy the result where the host can map it.
+        let bind = bind_buffers(
+            &self.device,
+            path.layout,
+            "transform",
+            &[&bufs.params, tbuf, &bufs.input, &bufs.output, &bufs.groups],
+        );
+        let mut enc = self.encode_dispatch(path.pipeline, &bind, (gx, gy));
+        if !bufs.mapped {
+            enc.copy_buffer_to_buffer(&bufs.output, 0, &bufs.staging, 0, bytes);
+        }
+        let submission = self.queue.submit(Some(enc.finish()));
+        let done = super::buffers::map_read(bufs.readback(), bytes);
+        Ok(Some(InFlight {
+            set: s,
+            output: chunk.output,
+            bytes,
+            done,
+            submission,
+        }))
+    }
+
+    /// Download: waits for a chunk, copies it out and unmaps.
+    fn finish<P: Pod>(&self, pool: &ChunkPool, p: InFlight<'_, P>) -> Result<(), GpuError> {
+        let bufs = pool
+            .get(p.set)
+            .ok_or_else(|| GpuError::Device("missing chunk buffers".into()))?;
+        self.read_back(
+            bufs.readback(),
+            p.bytes,
+            p.submission,
+            &p.done,
+            bytemuck::cast_slice_mut(p.output),
+        )
+    }
+}
+
+/// Pairs `input` and `output` chunk by chunk, all with one transform.
+fn chunked<'a, P>(
+    input: &'a [P],
+    output: &'a mut [P],
+    chunk_points: usize,
+    transform_index: u32,
+) -> impl Iterator<Item = Chunk<'a, P>> {
+    input
+        .chunks(chunk_points)
+        .zip(output.chunks_mut(chunk_points))
+        .map(move |(i, o)| Chunk {
+            input: i,
+            groups: None,
+            output: o,
+            transform_index,
+        })
+}
+
+/// The shader record of a rigid transform (rows and quaternion).
+pub(crate) fn shader_transform(t: &RigidTransform<f64>) -> ShaderTransform {
+    ShaderTransform::new(&affine_rows(t), Some(t.rotation.to_array()))
+}

@@ -1,0 +1,427 @@
+//! The device jobs against their CPU references, on whatever adapter is
+//! found (lavapipe in CI; with `CI` set, no adapter is a failure):
+//! Auto's choice, resident coordinates (chained transforms, a caller's
+//! buffer), symmetry expansion, trajectory alignment, the RMSD matrix.
+
+use rotcore::{Quaternion, RigidTransform, Vec3};
+use rotgpu::{
+    affine_rows, compare, AffineRows, Bound, DeviceChoice, GpuContext, GpuError, Rotator, Workload,
+};
+use std::sync::OnceLock;
+
+fn ctx() -> Option<&'static GpuContext> {
+    static CTX: OnceLock<Option<GpuContext>> = OnceLock::new();
+    CTX.get_or_init(|| match GpuContext::new() {
+        Ok(c) => Some(c),
+        Err(e) => {
+            assert!(
+                std::env::var_os("CI").is_none(),
+                "CI is set but no adapter: {e}"
+            );
+            eprintln!("skipping GPU test: {e}");
+            None
+        }
+    })
+    .as_ref()
+}
+
+fn gpu() -> Option<Rotator> {
+    ctx()?;
+    Some(Rotator::new(DeviceChoice::Gpu).expect("an adapter was found"))
+}
+
+fn cpu() -> Rotator {
+    Rotator::new(DeviceChoice::Cpu).unwrap()
+}
+
+/// SplitMix64.
+struct Rng(u64);
+impl Rng {
+    fn unit(&mut self) -> f64 {
+        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
+        let mut z = self.0;
+        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+        z ^= z >> 31;
+        #[allow(clippy::cast_precision_loss)]
+        let u = (z >> 11) as f64 / (1u64 << 53) as f64;
+        2.0 * u - 1.0
+    }
+    #[allow(clippy::cast_possible_truncation)]
+    fn points(&mut self, n: usize, r: f64) -> Vec<[f32; 3]> {
+        (0..n)
+            .map(|_| [0; 3].map(|_| (r * self.unit()) as f32))
+            .collect()
+    }
+    fn rigid(&mut self, shift: f64) -> RigidTransform<f64> {
+        let q = loop {
+            if let Ok(q) = Quaternion::try_from_unnormalized(
+                self.unit(),
+                self.unit(),
+                self.unit(),
+                self.unit(),
+            ) {
+                break q;
+            }
+        };
+        RigidTransform::new(
+            q,
+            Vec3::new(
+                shift * self.unit(),
+                shift * self.unit(),
+                shift * self.unit(),
+            ),
+        )
+    }
+    /// A protein-like chain: a random walk of 3.8 Å steps that keeps
+    /// turning back (so it stays globular), centred near `at`.
+    #[allow(clippy::cast_possible_truncation)]
+    fn chain(&mut self, n: usize, at: [f64; 3]) -> Vec<[f32; 3]> {
+        let mut p = at;
+        let mut out = Vec::with_capacity(n);
+        for _ in 0..n {
+            let d = loop {
+                let d = [self.unit(), self.unit(), self.unit()];
+                let l = (d[0] * d[0] + d[1] * d[1] + d[2] * d[2]).sqrt();
+                if l > 0.1 && l <= 1.0 {
+                    break d.map(|x| 3.8 * x / l);
+                }
+            };
+            // Pull back towards `at` (radius of gyration ~ 20 Å).
+            for k in 0..3 {
+                p[k] += d[k] - 0.02 * (p[k] - at[k]);
+            }
+            out.push(p.map(|x| x as f32));
+        }
+        out
+    }
+}
+
+fn moved(points: &[[f32; 3]], t: &RigidTransform<f64>, noise: f64, rng: &mut Rng) -> Vec<[f32; 3]> {
+    #[allow(clippy::cast_possible_truncation)]
+    points
+        .iter()
+        .map(|p| {
+            let q = t.transform_point(Vec3::new(f64::from(p[0]), f64::from(p[1]), f64::from(p[2])));
+            [q.x, q.y, q.z].map(|x| (x + noise * rng.unit()) as f32)
+        })
+        .collect()
+}
+
+#[test]
+fn auto_never_picks_a_software_adapter_and_gpu_still_uses_it() {
+    let Some(c) = ctx() else { return };
+    let named = std::env::var_os("WGPU_ADAPTER_NAME").is_some();
+    let auto = Rotator::new(DeviceChoice::Auto).unwrap();
+    eprintln!("auto: {}", auto.describe());
+    if c.is_software() && !named {
+        // lavapipe in CI: Auto runs every job on the CPU and says why.
+        assert!(auto.gpu().is_none());
+        assert!(
+            auto.describe().starts_with("cpu (auto:"),
+            "{}",
+            auto.describe()
+        );
+        assert!(auto.describe().contains("software"), "{}", auto.describe());
+        for w in [
+            Workload::Transform,
+            Workload::Ensemble,
+            Workload::Align,
+            Workload::RmsdMatrix,
+        ] {
+            assert_eq!(auto.describe_for(w), "cpu");
+        }
+    } else if !c.is_software() {
+        // A real GPU: the link-bound single transform stays on the CPU,
+        // the jobs that favour the device go there.
+        assert!(auto.device_for(Workload::Transform).is_none() || named);
+        assert!(auto.device_for(Workload::RmsdMatrix).is_some());
+    }
+    let gpu = Rotator::new(DeviceChoice::Gpu).unwrap();
+    assert!(gpu.device_for(Workload::Transform).is_some());
+    assert!(gpu.describe().starts_with("gpu: "), "{}", gpu.describe());
+}
+
+#[test]
+fn resident_chains_compose_on_the_host_and_round_trip() {
+    let Some(c) = ctx() else { return };
+    let mut rng = Rng(11);
+    let input = rng.points(10_007, 500.0);
+    let mut coords = c.upload(&input).unwrap();
+    assert_eq!(coords.len(), input.len());
+    // Untouched: the download is the upload, bit for bit.
+    assert_eq!(coords.download().unwrap(), input);
+    // Ten transforms, one pass: the composed transform's bound holds.
+    let ts: Vec<_> = (0..10).map(|_| rng.rigid(20.0)).collect();
+    let mut total = RigidTransform::IDENTITY;
+    for t in &ts {
+        coords.transform(t);
+        total = RigidTransform::new(
+            t.rotation * total.rotation,
+            t.rotation.rotate(total.translation) + t.translation,
+        );
+    }
+    let out = coords.download().unwrap();
+    let r = compare(&input, &out, &total, Bound::Matrix);
+    assert!(r.within_bound(), "{:.2} of the bound", r.max_bound_ratio);
+    // Applied on the device, then transformed back by the inverse.
+    coords.apply().unwrap();
+    assert_eq!(coords.download().unwrap(), out);
+    coords.transform(&total.inverse());
+    let back = coords.download().unwrap();
+    let worst = back
+        .iter()
+        .zip(&input)
+        .flat_map(|(a, b)| (0..3).map(move |k| (a[k] - b[k]).abs()))
+        .fold(0.0f32, f32::max);
+    assert!(worst < 2e-3, "round trip off by {worst} Å");
+    // Too many points for one binding is refused before allocating.
+    let limit = c
+        .limits()
+        .max_storage_buffer_binding_size
+        .min(c.limits().max_buffer_size);
+    let n = usize::try_from(limit / 12 + 1).unwrap();
+    let buf = c.device().create_buffer(&wgpu::BufferDescriptor {
+        label: None,
+        size: 16,
+        usage: wgpu::BufferUsages::STORAGE,
+        mapped_at_creation: false,
+    });
+    assert!(matches!(
+        c.coords_from_buffer(buf, n),
+        Err(GpuError::InvalidBuffer(_) | GpuError::TooLarge { .. })
+    ));
+}
+
+#[test]
+fn a_callers_buffer_is_used_without_a_copy() {
+    let Some(c) = ctx() else { return };
+    let mut rng = Rng(12);
+    let input = rng.points(3001, 100.0);
+    // A buffer as a renderer would own it, filled through the queue.
+    let buf = c.device().create_buffer(&wgpu::BufferDescriptor {
+        label: Some("renderer atoms"),
+        size: (input.len() * 12) as u64,
+        usage: wgpu::BufferUsages::STORAGE
+            | wgpu::BufferUsages::COPY_SRC
+            | wgpu::BufferUsages::COPY_DST,
+        mapped_at_creation: false,
+    });
+    c.queue()
+        .write_buffer(&buf, 0, bytemuck::cast_slice(&input));
+    let id = buf.clone();
+    let mut coords = c.coords_from_buffer(buf, input.len()).unwrap();
+    assert_eq!(coords.buffer(), &id, "the caller's buffer itself");
+    let t = rng.rigid(10.0);
+    coords.transform(&t);
+    let out = coords.download().unwrap();
+    assert!(compare(&input, &out, &t, Bound::Matrix).within_bound());
+    // Unusable buffers are typed errors.
+    let small = c.device().create_buffer(&wgpu::BufferDescriptor {
+        label: None,
+        size: 16,
+        usage: wgpu::BufferUsages::STORAGE,
+        mapped_at_creation: false,
+    });
+    assert!(matches!(
+        c.coords_from_buffer(small, 100),
+        Err(GpuError::InvalidBuffer(_))
+    ));
+    let uniform = c.device().create_buffer(&wgpu::BufferDescriptor {
+        label: None,
+        size: 1200,
+        usage: wgpu::BufferUsages::UNIFORM,
+        mapped_at_creation: false,
+    });
+    assert!(matches!(
+        c.coords_from_buffer(uniform, 100),
+        Err(GpuError::InvalidBuffer(_))
+    ));
+}
+
+/// Operators with translations and an improper one (an inversion centre).
+fn operators(rng: &mut Rng, k: usize) -> Vec<AffineRows> {
+    let mut ops: Vec<AffineRows> = (0..k).map(|_| affine_rows(&rng.rigid(60.0))).collect();
+    ops[0] = affine_rows(&RigidTransform::IDENTITY);
+    if k > 2 {
+        ops[2] = [
+            [-1.0, 0.0, 0.0, 12.5],
+            [0.0, -1.0, 0.0, -3.0],
+            [0.0, 0.0, -1.0, 7.25],
+        ];
+    }
+    ops
+}
+
+#[test]
+fn symmetry_expansion_on_the_device_matches_the_cpu() {
+    let (Some(c), Some(gpu)) = (ctx(), gpu()) else {
+        return;
+    };
+    let mut rng = Rng(13);
+    // N not a multiple of the workgroup, K operators with translations.
+    let input = rng.points(1999, 40.0);
+    let ops = operators(&mut rng, 60);
+    let mut want = vec![[0.0f32; 3]; input.len() * ops.len()];
+    cpu().expand(&input, &ops, &mut want).unwrap();
+    let mut got = vec![[0.0f32; 3]; want.len()];
+    gpu.expand(&input, &ops, &mut got).unwrap();
+    // Resident: K·N copies kept on the device, downloaded on request.
+    let resident = c.upload(&input).unwrap().expand(&ops).unwrap();
+    assert_eq!(resident.len(), want.len());
+    let kept = resident.download().unwrap();
+    for (k, op) in ops.iter().enumerate() {
+        let block = k * input.len()..(k + 1) * input.len();
+        for (i, p) in input.iter().enumerate() {
+            for a in 0..3 {
+                let exact = op[a][3] + (0..3).map(|b| op[a][b] * f64::from(p[b])).sum::<f64>();
+                let scale = op[a][3].abs()
+                    + (0..3)
+                        .map(|b| (op[a][b] * f64::from(p[b])).abs())
+                        .sum::<f64>();
+                let bound = 4.0 * f64::from(f32::EPSILON) * scale;
+                for (name, v) in [("cpu", &want), ("gpu", &got), ("resident", &kept)] {
+                    let e = (f64::from(v[block.start + i][a]) - exact).abs();
+                    assert!(e <= bound, "{name} op {k} atom {i}: {e:e} > {bound:e}");
+                }
+            }
+        }
+    }
+}
+
+#[test]
+fn trajectory_alignment_on_the_device_matches_the_cpu() {
+    let (Some(c), Some(gpu)) = (ctx(), gpu()) else {
+        return;
+    };
+    let mut rng = Rng(14);
+    // A 3,000-atom protein-like chain far from the origin, and frames that
+    // are it moved rigidly with 0.5 Å of noise (frame 0: exactly it, moved).
+    // 3,000 atoms = one full and one partial workgroup per frame.
+    let atoms = 3000;
+    let reference = rng.chain(atoms, [40.0, -25.0, 60.0]);
+    let frames: Vec<[f32; 3]> = (0..24)
+        .flat_map(|f| {
+            let t = rng.rigid(200.0);
+            moved(&reference, &t, if f == 0 { 0.0 } else { 0.5 }, &mut rng)
+        })
+        .collect();
+    let want = cpu().fit_trajectory(&frames, atoms, &reference).unwrap();
+    let got = gpu.fit_trajectory(&frames, atoms, &reference).unwrap();
+    assert_eq!(got.len(), want.len());
+    // G/N of a frame: Σ|x̃|² + Σ|ỹ|² over N.
+    let g_over_n: f64 = 2.0
+        * reference
+            .iter()
+            .map(|p| p.iter().map(|x| f64::from(*x).powi(2)).sum::<f64>())
+            .sum::<f64>()
+        / atoms as f64;
+    let msd_bound = 40.0 * f64::from(f32::EPSILON) * g_over_n;
+    for (f, (g, w)) in got.iter().zip(&want).enumerate() {
+        let dmsd = (g.rmsd * g.rmsd - w.rmsd * w.rmsd).abs();
+        assert!(
+            dmsd <= msd_bound + 1e-9,
+            "frame {f}: msd off by {dmsd:e} (bound {msd_bound:e})"
+        );
+        let angle = g.transform.rotation.angle_to(&w.transform.rotation);
+        assert!(angle < 1e-5, "frame {f}: rotations differ by {angle:e} rad");
+        let dt = (g.transform.translation - w.transform.translation).norm();
+        assert!(dt < 5e-3, "frame {f}: translations differ by {dt:e} Å");
+    }
+    eprintln!(
+        "alignment: rmsd {:.4} Å (gpu) vs {:.4} Å (cpu), msd bound {msd_bound:.2e} Å²",
+        got[5].rmsd, want[5].rmsd
+    );
+    // Aligned in one pass on the device: every frame lands on the reference.
+    let mut aligned = frames.clone();
+    let fits = gpu
+        .align_trajectory(&mut aligned, atoms, &reference)
+        .unwrap();
+    let mut resident = c.upload(&frames).unwrap();
+    let fits2 = c.align_frames(&mut resident, atoms, &reference).unwrap();
+    assert_eq!(fits, fits2);
+    assert_eq!(resident.download().unwrap(), aligned);
+    for (f, frame) in aligned.chunks(atoms).enumerate() {
+        let s: f64 = frame
+            .iter()
+            .zip(&reference)
+            .map(|(a, b)| {
+                (0..3)
+                    .map(|k| (f64::from(a[k]) - f64::from(b[k])).powi(2))
+                    .sum::<f64>()
+            })
+            .sum();
+        let rmsd = (s / atoms as f64).sqrt();
+        assert!(
+            (rmsd - fits[f].rmsd).abs() < 2e-3,
+            "frame {f}: moved rmsd {rmsd} vs fit {}",
+            fits[f].rmsd
+        );
+    }
+    // Shape errors are typed.
+    assert!(matches!(
+        gpu.fit_trajectory(&frames[..atoms + 1], atoms, &reference),
+        Err(GpuError::LengthMismatch { .. })
+    ));
+    assert!(matches!(
+        gpu.fit_trajectory(&frames, atoms, &reference[1..]),
+        Err(GpuError::LengthMismatch { .. })
+    ));
+}
+
+#[test]
+fn rmsd_matrices_of_2_to_257_frames_match_the_cpu() {
+    let Some(gpu) = gpu() else { return };
+    let mut rng = Rng(15);
+    let atoms = 214;
+    let base = rng.chain(atoms, [10.0, 20.0, -30.0]);
+    // Tile edges ± 1 (16 frames a tile edge).
+    for f in [2usize, 15, 16, 17, 33, 257] {
+        let frames: Vec<[f32; 3]> = (0..f)
+            .flat_map(|k| {
+                let t = rng.rigid(50.0);
+                // Frames 0 and 1 are the base moved rigidly: an RMSD of ~0.
+                let noise = if k <= 1 { 0.0 } else { 0.3 + 0.01 * k as f64 };
+                moved(&base, &t, noise, &mut rng)
+            })
+            .collect();
+        let want = cpu().rmsd_matrix(&frames, atoms).unwrap();
+        let got = gpu.rmsd_matrix(&frames, atoms).unwrap();
+        assert_eq!(got.frames(), f);
+        let g: Vec<f64> = frames
+            .chunks(atoms)
+            .map(|fr| {
+                let c: [f64; 3] = core::array::from_fn(|k| {
+                    fr.iter().map(|p| f64::from(p[k])).sum::<f64>() / atoms as f64
+                });
+                fr.iter()
+                    .map(|p| {
+                        (0..3)
+                            .map(|k| (f64::from(p[k]) - c[k]).powi(2))
+                            .sum::<f64>()
+                    })
+                    .sum()
+            })
+            .collect();
+        let rounds = 32.0 + atoms as f64 / 32.0;
+        let mut worst = 0.0f64;
+        for i in 0..f {
+            assert_eq!(got.get(i, i), 0.0);
+            for j in 0..f {
+                let (a, b) = (got.get(i, j), want.get(i, j));
+                assert_eq!(a, got.get(j, i), "symmetric");
+                let bound = 2.0 * rounds * f64::from(f32::EPSILON) * (g[i] + g[j]) / atoms as f64;
+                let dmsd = (a * a - b * b).abs();
+                assert!(
+                    dmsd <= bound,
+                    "F {f}, ({i}, {j}): {a} vs {b} (msd off by {dmsd:e} > {bound:e})"
+                );
+                worst = worst.max((a - b).abs());
+            }
+        }
+        // The near-identical pair is rescored from its points, not left at
+        // the noise floor of G − 2λ₁.
+        assert!(got.get(0, 1) < 1e-3, "identical frames: {}", got.get(0, 1));
+        eprintln!("rmsd matrix, F = {f}: worst |Δrmsd| {worst:.2e} Å");
+    }
+}
