@@ -12,11 +12,14 @@ mod distance;
 mod error;
 mod factorize;
 mod forms;
+mod heatmap;
 mod lines;
 mod mean;
 mod random;
+mod rmsd_matrix;
 mod slerp;
 mod structure;
+mod superpose;
 mod symop;
 mod transform;
 
@@ -65,6 +68,10 @@ enum Command {
     Slerp(slerp::Args),
     /// The angle between the two rotations on each input line.
     Distance(distance::Args),
+    /// Superpose one structure onto another (or every model of an ensemble onto one).
+    Superpose(superpose::Args),
+    /// The all-pairs RMSD matrix of the models of a file (text, CSV, JSON, PNG heat map).
+    RmsdMatrix(rmsd_matrix::Args),
     /// Rotate a synthetic structure on the GPU and the CPU and check them.
     Demo(demo::Args),
     /// Symmetry operators: normalised triplet, Seitz matrix, ITA type, axis, sense, screw/glide part, symbol.
@@ -83,6 +90,8 @@ impl Command {
             Self::Mean(a) => a.run(),
             Self::Slerp(a) => a.run(),
             Self::Distance(a) => a.run(),
+            Self::Superpose(a) => a.run(),
+            Self::RmsdMatrix(a) => a.run(),
             Self::Demo(a) => a.run(),
             Self::Symop(a) => a.run(),
             Self::Assemble(a) => a.run(),

@@ -2,6 +2,8 @@
 //! singular value decomposition of nalgebra (centroids, H = Σ w x̃ ỹᵀ,
 //! R = V diag(1, 1, sign det(V Uᵀ)) Uᵀ, RMSD evaluated point by point).
 
+mod common;
+
 use nalgebra::{Matrix3 as NMatrix3, Vector3};
 use rotcore::{
     rmsd_with, superpose, superpose_trimmed, superposed_rmsd, Correlation, Quaternion,
@@ -690,4 +692,457 @@ fn batch_errors_name_the_problem() {
         rmsd_matrix(&frames, 0, None),
         Err(BatchError::Input(SuperposeError::Empty))
     ));
+}
+
+// ---- The `rot` commands end to end on multi-model, multi-chain files ----
+
+mod cli {
+    use super::{kabsch, Rng};
+    use rotcore::{Quaternion, Vec3};
+    use std::path::{Path, PathBuf};
+
+    fn rot(args: &[&str]) -> (i32, String, String) {
+        super::common::rot(args, "")
+    }
+
+    fn tmpdir(name: &str) -> PathBuf {
+        let d = std::env::temp_dir().join(format!("rot-superpose-{name}-{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&d);
+        std::fs::create_dir_all(&d).unwrap();
+        d
+    }
+
+    const NAMES: [(&str, &str); 6] = [
+        ("N", "N"),
+        ("CA", "C"),
+        ("C", "C"),
+        ("O", "O"),
+        ("CB", "C"),
+        ("H", "H"),
+    ];
+
+    /// One atom: (chain, resnum, name, element, xyz).
+    type Rec = (char, i32, &'static str, &'static str, [f64; 3]);
+
+    /// A two-chain "protein": chain A 12 residues, chain B 8.
+    fn protein(rng: &mut Rng) -> Vec<Rec> {
+        let mut out = Vec::new();
+        for (chain, len) in [('A', 12), ('B', 8)] {
+            for r in 1..=len {
+                for (name, el) in NAMES {
+                    let base = [
+                        f64::from(r) * 3.8,
+                        if chain == 'A' { 0.0 } else { 10.0 },
+                        0.0,
+                    ];
+                    let e = rng.point(1.5);
+                    out.push((
+                        chain,
+                        r,
+                        name,
+                        el,
+                        [base[0] + e[0], base[1] + e[1], base[2] + e[2]],
+                    ));
+                }
+            }
+        }
+        out
+    }
+
+    /// `q x + t` plus noise for every atom.
+    fn moved(
+        atoms: &[Rec],
+        rng: &mut Rng,
+        q: &Quaternion<f64>,
+        t: Vec3<f64>,
+        noise: f64,
+    ) -> Vec<Rec> {
+        atoms
+            .iter()
+            .map(|&(c, r, n, e, p)| {
+                let y = q.rotate(Vec3::from_array(p)) + t;
+                let d = rng.point(noise);
+                (c, r, n, e, [y.x + d[0], y.y + d[1], y.z + d[2]])
+            })
+            .collect()
+    }
+
+    fn pdb_line(serial: usize, rec: &Rec) -> String {
+        let (c, r, n, e, p) = rec;
+        let name = if n.len() < 4 {
+            format!(" {n:<3}")
+        } else {
+            (*n).to_owned()
+        };
+        format!(
+            "ATOM  {serial:>5} {name} ALA {c}{r:>4}    {:>8.3}{:>8.3}{:>8.3}  1.00 10.00          {e:>2}  \n",
+            p[0], p[1], p[2]
+        )
+    }
+
+    fn pdb(models: &[Vec<Rec>]) -> String {
+        let mut s = String::from("HEADER    SUPERPOSE TEST\nREMARK   1 KEPT AS IT IS\n");
+        for (k, m) in models.iter().enumerate() {
+            if models.len() > 1 {
+                s.push_str(&format!("MODEL     {:>4}\n", k + 1));
+            }
+            for (i, a) in m.iter().enumerate() {
+                s.push_str(&pdb_line(i + 1, a));
+            }
+            s.push_str("TER\n");
+            if models.len() > 1 {
+                s.push_str("ENDMDL\n");
+            }
+        }
+        s.push_str("END\n");
+        s
+    }
+
+    fn cif(models: &[Vec<Rec>]) -> String {
+        let mut s = String::from(
+            "data_test\nloop_\n_atom_site.group_PDB\n_atom_site.id\n_atom_site.type_symbol\n\
+             _atom_site.label_atom_id\n_atom_site.label_alt_id\n_atom_site.label_comp_id\n\
+             _atom_site.label_asym_id\n_atom_site.label_seq_id\n_atom_site.pdbx_PDB_ins_code\n\
+             _atom_site.Cartn_x\n_atom_site.Cartn_y\n_atom_site.Cartn_z\n\
+             _atom_site.auth_seq_id\n_atom_site.auth_asym_id\n_atom_site.pdbx_PDB_model_num\n",
+        );
+        let mut id = 1;
+        for (k, m) in models.iter().enumerate() {
+            for (c, r, n, e, p) in m {
+                s.push_str(&format!(
+                    "ATOM {id} {e} {n} . ALA {c} {r} ? {:.3} {:.3} {:.3} {r} {c} {}\n",
+                    p[0],
+                    p[1],
+                    p[2],
+                    k + 1
+                ));
+                id += 1;
+            }
+        }
+        s
+    }
+
+    /// The atoms named `name` (all when None), as f64 at the written precision.
+    fn select(atoms: &[Rec], names: Option<&[&str]>) -> Vec<[f64; 3]> {
+        atoms
+            .iter()
+            .filter(|a| names.is_none_or(|n| n.contains(&a.2)))
+            .map(|a| a.4.map(|x| (x * 1000.0).round() / 1000.0))
+            .collect()
+    }
+
+    fn json_number(s: &str, key: &str) -> f64 {
+        let i = s
+            .find(&format!("\"{key}\": "))
+            .unwrap_or_else(|| panic!("{key} in {s}"));
+        let rest = &s[i + key.len() + 4..];
+        let end = rest.find([',', '}', ']']).unwrap();
+        rest[..end].trim().parse().unwrap()
+    }
+
+    fn write(d: &Path, name: &str, text: &str) -> String {
+        let p = d.join(name);
+        std::fs::write(&p, text).unwrap();
+        p.display().to_string()
+    }
+
+    #[test]
+    fn pair_fit_matches_the_reference_and_writes_the_moved_file() {
+        let d = tmpdir("pair");
+        let mut rng = Rng(40);
+        let a = protein(&mut rng);
+        let q = rng.rotation();
+        let b = moved(&a, &mut rng, &q, Vec3::new(5.0, -3.0, 12.0), 0.4);
+        // MOVING has two models (the second one displaced); FIXED one.
+        let a2 = moved(
+            &a,
+            &mut rng,
+            &Quaternion::IDENTITY,
+            Vec3::new(1.0, 0.0, 0.0),
+            0.0,
+        );
+        let mp = write(&d, "moving.pdb", &pdb(&[a.clone(), a2]));
+        let fp = write(&d, "fixed.cif", &cif(std::slice::from_ref(&b)));
+        let (ma, fb) = (select(&a, Some(&["CA"])), select(&b, Some(&["CA"])));
+        let (_, _, want) = kabsch(&ma, &fb, None);
+        let out = d.join("moved.pdb").display().to_string();
+        let (code, stdout, stderr) = rot(&["superpose", &mp, &fp, "--json", "-o", &out]);
+        assert_eq!(code, 0, "{stderr}");
+        let rmsd = json_number(&stdout, "rmsd");
+        assert!((rmsd - want).abs() < 1e-9, "{rmsd} vs {want}");
+        assert_eq!(json_number(&stdout, "atoms"), 20.0);
+        assert_eq!(json_number(&stdout, "kept"), 20.0);
+        assert!(stdout.contains("\"rotation\": {\"quat\": [") && stdout.contains("\"matrix\": [["));
+        assert!(stdout.contains("\"translation\": ["));
+        // The moved file: CA of model 1 lands on FIXED with that RMSD; every
+        // line but the coordinates is kept.
+        let text = std::fs::read_to_string(&out).unwrap();
+        let orig = std::fs::read_to_string(&mp).unwrap();
+        assert_eq!(text.lines().count(), orig.lines().count());
+        let mut moved_ca = Vec::new();
+        let mut in_model_1 = true;
+        for (l, o) in text.lines().zip(orig.lines()) {
+            if l.starts_with("ATOM") {
+                assert_eq!(&l[..30], &o[..30]);
+                assert_eq!(&l[54..], &o[54..]);
+                if in_model_1 && &l[12..16] == " CA " {
+                    let f = |a: usize| l[a..a + 8].trim().parse::<f64>().unwrap();
+                    moved_ca.push([f(30), f(38), f(46)]);
+                }
+            } else {
+                assert_eq!(l, o);
+                if l.starts_with("ENDMDL") {
+                    in_model_1 = false;
+                }
+            }
+        }
+        let s: f64 = moved_ca
+            .iter()
+            .zip(&fb)
+            .map(|(x, y)| (0..3).map(|k| (x[k] - y[k]).powi(2)).sum::<f64>())
+            .sum();
+        assert!(((s / 20.0).sqrt() - want).abs() < 2e-3);
+
+        // Text output names the RMSD, the atoms and the transform.
+        let (code, stdout, _) = rot(&["superpose", &mp, &fp]);
+        assert_eq!(code, 0);
+        assert!(
+            stdout.contains(&format!("RMSD {want:.4} Å over 20 atoms")),
+            "{stdout}"
+        );
+        assert!(stdout.contains("quaternion (λ μ ν ρ)"));
+
+        // Fit on CA, score on heavy atoms: the reference transform applied to heavy atoms.
+        let (code, stdout, stderr) = rot(&[
+            "superpose",
+            &mp,
+            &fp,
+            "--fit-on",
+            "ca",
+            "--score-on",
+            "heavy",
+            "--json",
+        ]);
+        assert_eq!(code, 0, "{stderr}");
+        let (r, t, _) = kabsch(&ma, &fb, None);
+        let heavy = ["N", "CA", "C", "O", "CB"];
+        let (ha, hb) = (select(&a, Some(&heavy)), select(&b, Some(&heavy)));
+        let want_heavy = super::ref_rmsd(&r, &t, &ha, &hb, None);
+        assert!((json_number(&stdout, "rmsd") - want_heavy).abs() < 1e-9);
+        assert_eq!(json_number(&stdout, "atoms"), 100.0);
+
+        // Mass weights over the backbone.
+        let (code, stdout, _) = rot(&[
+            "superpose",
+            &mp,
+            &fp,
+            "--select",
+            "backbone",
+            "--weights",
+            "mass",
+            "--json",
+        ]);
+        assert_eq!(code, 0);
+        let bb = ["N", "CA", "C", "O"];
+        let mass = |n: &str| match n {
+            "N" => 14.007,
+            "O" => 15.999,
+            _ => 12.011,
+        };
+        let w: Vec<f64> = a
+            .iter()
+            .filter(|x| bb.contains(&x.2))
+            .map(|x| mass(x.2))
+            .collect();
+        let (_, _, want_bb) = kabsch(&select(&a, Some(&bb)), &select(&b, Some(&bb)), Some(&w));
+        assert!((json_number(&stdout, "rmsd") - want_bb).abs() < 1e-9);
+
+        // The second model of MOVING is the first shifted: same RMSD.
+        let (code, stdout, _) = rot(&["superpose", &mp, &fp, "--model-moving", "2", "--json"]);
+        assert_eq!(code, 0);
+        assert!((json_number(&stdout, "rmsd") - want).abs() < 1e-9);
+        let (code, _, stderr) = rot(&["superpose", &mp, &fp, "--model-moving", "7"]);
+        assert_eq!(code, 2);
+        assert!(
+            stderr.contains("no model 7") && stderr.contains("models 1, 2"),
+            "{stderr}"
+        );
+    }
+
+    #[test]
+    fn trimming_reports_the_kept_atoms() {
+        let d = tmpdir("trim");
+        let mut rng = Rng(41);
+        let a = protein(&mut rng);
+        let q = rng.rotation();
+        let mut b = moved(&a, &mut rng, &q, Vec3::new(0.0, 2.0, 0.0), 0.2);
+        for atom in b.iter_mut().filter(|x| x.2 == "CA" && x.1 % 5 == 0) {
+            atom.4[0] += 9.0;
+        }
+        let mp = write(&d, "a.pdb", &pdb(std::slice::from_ref(&a)));
+        let fp = write(&d, "b.pdb", &pdb(&[b.clone()]));
+        let (code, stdout, stderr) = rot(&[
+            "superpose",
+            &mp,
+            &fp,
+            "--trim",
+            "2",
+            "--cycles",
+            "5",
+            "--json",
+        ]);
+        assert_eq!(code, 0, "{stderr}");
+        let kept = json_number(&stdout, "kept");
+        assert_eq!(kept, json_number(&stdout, "atoms"));
+        assert_eq!(kept, 17.0, "{stdout}"); // A/5, A/10 and B/5 are gone
+        let (ma, fb) = (select(&a, Some(&["CA"])), select(&b, Some(&["CA"])));
+        let (_, _, plain) = kabsch(&ma, &fb, None);
+        assert!(json_number(&stdout, "rmsd") < plain / 3.0);
+        let (code, _, stderr) = rot(&["superpose", &mp, &fp, "--cycles", "3"]);
+        assert_eq!(code, 2, "--cycles needs --trim: {stderr}");
+    }
+
+    #[test]
+    fn ensemble_and_matrix_match_pairwise_fits() {
+        let d = tmpdir("ensemble");
+        let mut rng = Rng(42);
+        let a = protein(&mut rng);
+        let models: Vec<Vec<_>> = (0..5)
+            .map(|k| {
+                let q = rng.rotation();
+                moved(
+                    &a,
+                    &mut rng,
+                    &q,
+                    Vec3::new(f64::from(k) * 3.0, 1.0, -2.0),
+                    0.3 + 0.2 * f64::from(k),
+                )
+            })
+            .collect();
+        for (name, text) in [("ens.pdb", pdb(&models)), ("ens.cif", cif(&models))] {
+            let p = write(&d, name, &text);
+            let (code, stdout, stderr) =
+                rot(&["superpose", "--ensemble", &p, "--reference", "2", "--json"]);
+            assert_eq!(code, 0, "{stderr}");
+            assert!(
+                stdout.starts_with("{\"reference\": 2, \"models\": [{\"model\": 1, \"rmsd\": "),
+                "{stdout}"
+            );
+            let reference = select(&models[1], Some(&["CA"]));
+            for (k, m) in models.iter().enumerate() {
+                let (_, _, want) = kabsch(&select(m, Some(&["CA"])), &reference, None);
+                let key = format!("{{\"model\": {}, \"rmsd\": ", k + 1);
+                let at = stdout.find(&key).unwrap() + key.len();
+                let got: f64 = stdout[at..].split(',').next().unwrap().parse().unwrap();
+                assert!(
+                    (got - want).abs() < 1e-4,
+                    "model {}: {got} vs {want}",
+                    k + 1
+                );
+            }
+            assert!(stdout.contains("\"atoms\": 20}"));
+            // -o: every model moved onto model 2.
+            let out = d.join(format!("aligned-{name}")).display().to_string();
+            let (code, _, stderr) = rot(&[
+                "superpose",
+                "--ensemble",
+                &p,
+                "--reference",
+                "2",
+                "-o",
+                &out,
+            ]);
+            assert_eq!(code, 0, "{stderr}");
+            let (code, stdout, _) = rot(&["rmsd-matrix", &out, "--json"]);
+            assert_eq!(code, 0);
+            assert!(stdout.starts_with("{\"models\": [1, 2, 3, 4, 5], \"atoms\": 20, \"rmsd\": [["));
+            // The all-pairs matrix against pairwise reference fits.
+            let (code, stdout, stderr) = rot(&["rmsd-matrix", &p, "--json", "--select", "heavy"]);
+            assert_eq!(code, 0, "{stderr}");
+            let rows = &stdout[stdout.find("\"rmsd\": [").unwrap() + 9..];
+            let heavy = ["N", "CA", "C", "O", "CB"];
+            for (i, row) in rows.split("], [").enumerate().take(5) {
+                let vals: Vec<f64> = row
+                    .trim_matches(|c| c == '[' || c == ']' || c == '}' || c == '\n')
+                    .split(", ")
+                    .map(|v| v.parse().unwrap())
+                    .collect();
+                assert_eq!(vals.len(), 5);
+                for (j, v) in vals.iter().enumerate() {
+                    let (_, _, want) = kabsch(
+                        &select(&models[i], Some(&heavy)),
+                        &select(&models[j], Some(&heavy)),
+                        None,
+                    );
+                    assert!((v - want).abs() < 1e-4, "({i}, {j}) {v} vs {want}");
+                }
+            }
+        }
+        // CSV and PNG.
+        let p = write(&d, "ens2.pdb", &pdb(&models));
+        let (csv, png) = (d.join("m.csv"), d.join("m.png"));
+        let (code, stdout, stderr) = rot(&[
+            "rmsd-matrix",
+            &p,
+            "--csv",
+            &csv.display().to_string(),
+            "--png",
+            &png.display().to_string(),
+        ]);
+        assert_eq!(code, 0, "{stderr}");
+        assert!(stdout.contains("5 models"));
+        let text = std::fs::read_to_string(&csv).unwrap();
+        assert_eq!(text.lines().next(), Some("model,1,2,3,4,5"));
+        assert_eq!(text.lines().count(), 6);
+        let bytes = std::fs::read(&png).unwrap();
+        assert_eq!(&bytes[..8], b"\x89PNG\r\n\x1a\n");
+        let (code, _, stderr) = rot(&["rmsd-matrix", &p, "--device", "gpu"]);
+        assert_eq!(code, 1);
+        assert!(stderr.contains("no GPU version"), "{stderr}");
+        let (code, _, _) = rot(&["rmsd-matrix", &p, "--device", "cpu"]);
+        assert_eq!(code, 0);
+    }
+
+    #[test]
+    fn mismatched_atom_sets_are_errors_naming_what_is_missing() {
+        let d = tmpdir("mismatch");
+        let mut rng = Rng(43);
+        let a = protein(&mut rng);
+        let other: Vec<_> = a
+            .iter()
+            .map(|&(c, r, n, e, p)| (if c == 'A' { 'Y' } else { 'Z' }, r, n, e, p))
+            .collect();
+        let mp = write(&d, "a.pdb", &pdb(std::slice::from_ref(&a)));
+        let fp = write(&d, "z.pdb", &pdb(&[other]));
+        let (code, _, stderr) = rot(&["superpose", &mp, &fp]);
+        assert_eq!(code, 2);
+        assert!(
+            stderr.contains("no fit atoms (ca) pair up")
+                && stderr.contains("A/1 CA")
+                && stderr.contains("Y/1 CA"),
+            "{stderr}"
+        );
+        // A duplicate atom (same altloc) is ambiguous.
+        let mut dup = a.clone();
+        dup.push(a[1]);
+        let dp = write(&d, "dup.pdb", &pdb(&[dup]));
+        let (code, _, stderr) = rot(&["superpose", &dp, &mp]);
+        assert_eq!(code, 2);
+        assert!(stderr.contains("A/1 CA appears twice"), "{stderr}");
+        // Partly paired: a warning names the unpaired, the fit goes on.
+        let fewer: Vec<_> = a.iter().filter(|x| x.0 == 'A').copied().collect();
+        let fewer_path = write(&d, "fewer.pdb", &pdb(&[fewer]));
+        let (code, stdout, stderr) = rot(&["superpose", &mp, &fewer_path, "--json"]);
+        assert_eq!(code, 0);
+        assert!(
+            stderr.contains("8 of") && stderr.contains("B/1 CA"),
+            "{stderr}"
+        );
+        assert_eq!(json_number(&stdout, "atoms"), 12.0);
+        let (code, _, stderr) = rot(&["superpose", &mp]);
+        assert_eq!(code, 2, "{stderr}");
+        let (code, _, stderr) = rot(&["superpose", "--ensemble", &mp, "--device", "gpu"]);
+        assert_eq!(code, 1);
+        assert!(stderr.contains("no GPU version"), "{stderr}");
+    }
 }

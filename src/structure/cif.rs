@@ -19,7 +19,7 @@ pub struct Tok {
     /// Spaces (not newlines) after the token.
     pad: usize,
     /// Line number (from 1).
-    line: usize,
+    pub(crate) line: usize,
 }
 
 /// A parsed mmCIF file.
@@ -142,7 +142,7 @@ pub fn tokenize(text: &str) -> Result<Vec<(Tok, &str)>, String> {
     Ok(out)
 }
 
-fn is_reserved(t: &str) -> bool {
+pub(crate) fn is_reserved(t: &str) -> bool {
     let l = t.to_ascii_lowercase();
     l == "loop_"
         || l.starts_with("data_")

@@ -5,6 +5,7 @@
 //! coordinates, anisotropic tensors and crystal-frame numbers — and the
 //! new text for each is written in place; nothing else is touched.
 
+pub mod atoms;
 pub mod cif;
 pub mod pdb;
 pub mod xyz;
@@ -150,7 +151,7 @@ fn is_gz(p: &Path) -> bool {
     p.extension().is_some_and(|e| e.eq_ignore_ascii_case("gz"))
 }
 
-fn read_text(p: &Path) -> Result<String, Error> {
+pub(crate) fn read_text(p: &Path) -> Result<String, Error> {
     let raw = std::fs::read(p).map_err(|e| Error::io(format!("{}: {e}", p.display())))?;
     let bytes = if is_gz(p) {
         let mut s = Vec::new();
@@ -185,7 +186,7 @@ pub fn temp_path(p: &Path) -> Result<PathBuf, Error> {
 
 /// Writes to a temporary file beside `p`, then renames it into place, so a
 /// failure never leaves a half-written output.
-fn write_atomically(p: &Path, text: &str) -> Result<(), Error> {
+pub(crate) fn write_atomically(p: &Path, text: &str) -> Result<(), Error> {
     let tmp = temp_path(p)?;
     let result = (|| -> std::io::Result<()> {
         let f = std::fs::File::create(&tmp)?;
@@ -233,7 +234,7 @@ pub fn open_input(
     Ok((format, read_text(input)?))
 }
 
-fn same_file(a: &Path, b: &Path) -> bool {
+pub(crate) fn same_file(a: &Path, b: &Path) -> bool {
     match (a.canonicalize(), b.canonicalize()) {
         (Ok(x), Ok(y)) => x == y,
         _ => false,

@@ -547,6 +547,20 @@ pub fn rmsd_matrix(
     atoms: usize,
     weights: Option<&[f32]>,
 ) -> Result<RmsdMatrix, BatchError> {
+    rmsd_matrix_with_progress(frames, atoms, weights, |_| ())
+}
+
+/// [`rmsd_matrix`], calling `progress(pairs)` from the worker threads as
+/// each row of `pairs` pairs is done (for a progress bar).
+///
+/// # Errors
+/// As [`rmsd_matrix`].
+pub fn rmsd_matrix_with_progress(
+    frames: &[[f32; 3]],
+    atoms: usize,
+    weights: Option<&[f32]>,
+    progress: impl Fn(usize) + Sync,
+) -> Result<RmsdMatrix, BatchError> {
     let f = check_shape(frames.len(), atoms)?;
     check_finite(frames, atoms)?;
     let w = check_weights(atoms, weights)?;
@@ -569,6 +583,7 @@ pub fn rmsd_matrix(
                         pair_msd(a, b, &corr, None).sqrt()
                     })
                     .collect();
+                progress(values.len());
                 (i, values)
             };
             let other = f - 1 - i;

@@ -1,0 +1,711 @@
+//! `rot superpose`: the least-squares fit of one structure onto another
+//! (atoms paired by chain, residue number, insertion code and name), or of
+//! every model of an ensemble onto one of them.
+
+use crate::error::{Error, Result};
+use crate::structure::atoms::{self, Atom, Selection};
+use crate::structure::{self, Format};
+use rotcore::{RigidTransform, Trim, Vec3};
+use std::fmt::Write as _;
+use std::path::{Path, PathBuf};
+
+/// The options of `rot superpose`.
+#[derive(clap::Args)]
+#[command(after_help = "\
+Examples:
+  rot superpose model.pdb target.cif                  # Cα fit, RMSD and transform
+  rot superpose a.pdb b.pdb --fit-on ca --score-on heavy --json
+  rot superpose a.cif.gz b.cif.gz --trim 2 --cycles 5 -o a_on_b.cif.gz
+  rot superpose --ensemble nmr.pdb --reference 1 -o aligned.pdb
+
+Atoms are paired by (chain, residue number, insertion code, atom name); the
+first alternate location is used. The transform is active: x' = R x + t
+takes MOVING onto FIXED. -o writes MOVING (or every model of the ensemble)
+moved, every other byte kept; with --ensemble the anisotropic tensors and
+the crystal frame are left as they are, since each model moves differently.
+Exit status: 0 success, 1 I/O failure, 2 bad input or usage.")]
+pub struct Args {
+    /// The structure to move (PDB or mmCIF, optionally .gz).
+    #[arg(required_unless_present = "ensemble", conflicts_with = "ensemble")]
+    moving: Option<PathBuf>,
+    /// The structure to fit onto.
+    #[arg(required_unless_present = "ensemble")]
+    fixed: Option<PathBuf>,
+    /// Fit every model of this multi-model file onto model --reference.
+    #[arg(long, value_name = "FILE")]
+    ensemble: Option<PathBuf>,
+    /// The model the ensemble is fitted onto.
+    #[arg(long, default_value_t = 1, requires = "ensemble", value_name = "K")]
+    reference: i64,
+    /// Write the moved structure here (never an input).
+    #[arg(short, long, value_name = "OUT")]
+    output: Option<PathBuf>,
+    /// The atoms to fit and score on.
+    #[arg(long, value_enum, default_value = "ca", value_name = "SEL")]
+    select: Selection,
+    /// The atoms to fit on (default: --select).
+    #[arg(long, value_enum, value_name = "SEL", conflicts_with = "ensemble")]
+    fit_on: Option<Selection>,
+    /// The atoms to score the RMSD on (default: the fit atoms).
+    #[arg(long, value_enum, value_name = "SEL", conflicts_with = "ensemble")]
+    score_on: Option<Selection>,
+    /// Weights of the fit and the RMSD.
+    #[arg(long, value_enum, default_value = "none")]
+    weights: WeightKind,
+    /// Drop pairs farther apart than CUTOFF × RMSD and refit (gemmi style).
+    #[arg(long, value_name = "CUTOFF", conflicts_with = "ensemble")]
+    trim: Option<f64>,
+    /// Trimming cycles (with --trim).
+    #[arg(long, value_name = "N", requires = "trim")]
+    cycles: Option<u32>,
+    /// The model of MOVING to fit (default: the first).
+    #[arg(long, value_name = "K", conflicts_with = "ensemble")]
+    model_moving: Option<i64>,
+    /// The model of FIXED to fit onto (default: the first).
+    #[arg(long, value_name = "K", conflicts_with = "ensemble")]
+    model_fixed: Option<i64>,
+    /// One JSON object on standard output instead of text.
+    #[arg(long)]
+    json: bool,
+    /// auto, cpu or gpu for --ensemble (the fit runs on the CPU until a
+    /// device version exists; gpu then says so).
+    #[arg(long, default_value = "auto", requires = "ensemble")]
+    device: rotgpu::Device,
+    /// pdb or cif (default: from each file name).
+    #[arg(long)]
+    format: Option<Format>,
+}
+
+/// The weights of a fit.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+pub enum WeightKind {
+    /// Every atom weighs 1.
+    None,
+    /// Atomic masses.
+    Mass,
+}
+
+/// A structure file read for pairing.
+pub struct Loaded {
+    /// The path, for messages.
+    pub path: PathBuf,
+    /// Its format.
+    pub format: Format,
+    /// The text.
+    pub text: String,
+    /// Every atom record.
+    pub atoms: Vec<Atom>,
+}
+
+/// Reads `path` (format from the name unless given).
+///
+/// # Errors
+/// Status 1 for an unreadable file, 2 for a bad record or no atoms.
+pub fn load(path: &Path, format: Option<Format>) -> Result<Loaded> {
+    let format = format.or_else(|| Format::from_path(path)).ok_or_else(|| {
+        Error::input(format!(
+            "{}: cannot tell the format from the name; use --format pdb or --format cif",
+            path.display()
+        ))
+    })?;
+    let text = structure::read_text(path)?;
+    let atoms =
+        atoms::read(&text, format).map_err(|e| Error::input(format!("{}: {e}", path.display())))?;
+    if atoms.is_empty() {
+        return Err(Error::input(format!(
+            "{}: no atoms found (no ATOM/HETATM records or _atom_site loop)",
+            path.display()
+        )));
+    }
+    Ok(Loaded {
+        path: path.to_owned(),
+        format,
+        text,
+        atoms,
+    })
+}
+
+impl Loaded {
+    /// `model`, or the first model when `None`; an error lists the models there are.
+    ///
+    /// # Errors
+    /// Status 2 when the file has no such model.
+    pub fn model(&self, model: Option<i64>) -> Result<i64> {
+        let models = atoms::models(&self.atoms);
+        match model {
+            None => Ok(models[0]),
+            Some(k) if models.contains(&k) => Ok(k),
+            Some(k) => Err(Error::input(format!(
+                "{}: no model {k}; the file has model{} {}",
+                self.path.display(),
+                if models.len() == 1 { "" } else { "s" },
+                list(&models)
+            ))),
+        }
+    }
+}
+
+fn list(models: &[i64]) -> String {
+    if models.len() <= 12 {
+        models
+            .iter()
+            .map(ToString::to_string)
+            .collect::<Vec<_>>()
+            .join(", ")
+    } else {
+        format!(
+            "{}..{} ({} in all)",
+            models[0],
+            models[models.len() - 1],
+            models.len()
+        )
+    }
+}
+
+/// The weight of an atom.
+///
+/// # Errors
+/// Status 2 for an element with no mass in the table.
+pub fn weight_of(a: &Atom, kind: WeightKind, path: &Path) -> Result<f64> {
+    match kind {
+        WeightKind::None => Ok(1.0),
+        WeightKind::Mass => atoms::mass(&a.element).ok_or_else(|| {
+            Error::input(format!(
+                "{}: line {}: no mass for element {:?} of atom {}; use --weights none",
+                path.display(),
+                a.line,
+                a.element,
+                a.name
+            ))
+        }),
+    }
+}
+
+/// Paired atoms of two models under one selection: (moving, fixed) refs.
+struct Pairs<'a> {
+    moving: Vec<&'a Atom>,
+    fixed: Vec<&'a Atom>,
+}
+
+/// Pairs the selected atoms of two models by key, in MOVING's order.
+fn pair<'a>(
+    m: &'a Loaded,
+    mm: i64,
+    f: &'a Loaded,
+    fm: i64,
+    sel: Selection,
+    role: &str,
+) -> Result<Pairs<'a>> {
+    let (ml, _) = atoms::index_model(&m.atoms, mm, sel)
+        .map_err(|e| Error::input(format!("{}: {e}", m.path.display())))?;
+    let (fl, fmap) = atoms::index_model(&f.atoms, fm, sel)
+        .map_err(|e| Error::input(format!("{}: {e}", f.path.display())))?;
+    let mut out = Pairs {
+        moving: Vec::new(),
+        fixed: Vec::new(),
+    };
+    let mut missing = Vec::new();
+    let mut found = vec![false; fl.len()];
+    for a in &ml {
+        match fmap.get(&a.key()) {
+            Some(&j) => {
+                out.moving.push(a);
+                out.fixed.push(fl[j]);
+                found[j] = true;
+            }
+            None => missing.push(atoms::describe(&a.key())),
+        }
+    }
+    let extra: Vec<String> = fl
+        .iter()
+        .zip(&found)
+        .filter(|(_, f)| !**f)
+        .map(|(a, _)| atoms::describe(&a.key()))
+        .collect();
+    let sample = |v: &[String]| {
+        let mut s = v.iter().take(5).cloned().collect::<Vec<_>>().join(", ");
+        if v.len() > 5 {
+            let _ = write!(s, ", ... ({} in all)", v.len());
+        }
+        s
+    };
+    if out.moving.is_empty() {
+        return Err(Error::input(format!(
+            "no {role} atoms ({}) pair up: {} model {mm} has {} ({}), {} model {fm} has {} ({}); \
+             atoms are paired by chain, residue number, insertion code and name",
+            sel.name(),
+            m.path.display(),
+            ml.len(),
+            if ml.is_empty() {
+                "none".to_owned()
+            } else {
+                sample(&missing)
+            },
+            f.path.display(),
+            fl.len(),
+            if fl.is_empty() {
+                "none".to_owned()
+            } else {
+                sample(&extra)
+            },
+        )));
+    }
+    if !missing.is_empty() || !extra.is_empty() {
+        eprintln!(
+            "warning: {} {role} atoms paired; {} of {} have no partner ({}), {} of {} have none ({})",
+            out.moving.len(),
+            missing.len(),
+            m.path.display(),
+            sample(&missing),
+            extra.len(),
+            f.path.display(),
+            sample(&extra)
+        );
+    }
+    Ok(out)
+}
+
+/// The rotation matrix of `t` in rows.
+fn matrix(t: &RigidTransform<f64>) -> [[f64; 3]; 3] {
+    t.rotation.to_matrix().m
+}
+
+/// A JSON array of numbers.
+pub fn json_array(v: &[f64]) -> String {
+    let items: Vec<String> = v.iter().map(|x| json_number(*x)).collect();
+    format!("[{}]", items.join(", "))
+}
+
+/// A finite number as JSON (shortest round-trip digits).
+pub fn json_number(x: f64) -> String {
+    if x == 0.0 {
+        "0".to_owned() // also for -0
+    } else {
+        format!("{x}")
+    }
+}
+
+impl Args {
+    /// Runs `rot superpose`.
+    ///
+    /// # Errors
+    /// Status 2 for bad options or input, 1 for I/O failures.
+    pub fn run(&self) -> Result {
+        match &self.ensemble {
+            Some(path) => self.run_ensemble(path),
+            None => self.run_pair(),
+        }
+    }
+
+    fn run_pair(&self) -> Result {
+        let (Some(mp), Some(fp)) = (&self.moving, &self.fixed) else {
+            return Err(Error::input("give MOVING and FIXED, or --ensemble FILE"));
+        };
+        if let Some(out) = &self.output {
+            for p in [mp, fp] {
+                if structure::same_file(p, out) {
+                    return Err(Error::input(format!(
+                        "refusing to overwrite the input file {}",
+                        p.display()
+                    )));
+                }
+            }
+        }
+        let m = load(mp, self.format)?;
+        let f = load(fp, self.format)?;
+        let (mm, fm) = (m.model(self.model_moving)?, f.model(self.model_fixed)?);
+        let fit_sel = self.fit_on.unwrap_or(self.select);
+        let score_sel = self.score_on.unwrap_or(fit_sel);
+        let fit_pairs = pair(&m, mm, &f, fm, fit_sel, "fit")?;
+        let xyz = |v: &[&Atom]| -> Vec<[f64; 3]> { v.iter().map(|a| a.xyz).collect() };
+        let (fx, fy) = (xyz(&fit_pairs.moving), xyz(&fit_pairs.fixed));
+        let w: Vec<f64> = fit_pairs
+            .moving
+            .iter()
+            .map(|a| weight_of(a, self.weights, &m.path))
+            .collect::<Result<_>>()?;
+        let weights = (self.weights == WeightKind::Mass).then_some(&w[..]);
+        let bad = |e: rotcore::SuperposeError| Error::input(format!("cannot fit: {e}"));
+        let (fit, kept) = match self.trim {
+            None => (
+                rotcore::superpose(&fx, &fy, weights).map_err(bad)?,
+                fx.len(),
+            ),
+            Some(cutoff) => {
+                let trim = Trim {
+                    cutoff,
+                    cycles: self.cycles.unwrap_or(5),
+                };
+                let mut mask = vec![true; fx.len()];
+                let fit =
+                    rotcore::superpose_trimmed(&fx, &fy, weights, trim, &mut mask).map_err(bad)?;
+                (fit, fit.count)
+            }
+        };
+        let (rmsd, atoms) = if self.trim.is_some() || score_sel == fit_sel {
+            (fit.rmsd, fit.count)
+        } else {
+            let sp = pair(&m, mm, &f, fm, score_sel, "score")?;
+            let (sx, sy) = (xyz(&sp.moving), xyz(&sp.fixed));
+            let sw: Vec<f64> = sp
+                .moving
+                .iter()
+                .map(|a| weight_of(a, self.weights, &m.path))
+                .collect::<Result<_>>()?;
+            let sweights = (self.weights == WeightKind::Mass).then_some(&sw[..]);
+            let r = rotcore::rmsd_with(&fit.transform, &sx, &sy, sweights)
+                .map_err(|e| Error::input(format!("cannot score: {e}")))?;
+            (r, sx.len())
+        };
+        let t = fit.transform;
+        if let Some(out) = &self.output {
+            let job = structure::Job {
+                input: mp.clone(),
+                output: out.clone(),
+                format: Some(m.format),
+                rotation: t.rotation,
+                about: structure::About::Origin,
+                translate: t.translation,
+                inverse: false,
+                device: rotgpu::Device::Cpu,
+            };
+            structure::run(&job)?;
+        }
+        let q = t.rotation.to_array();
+        let r = matrix(&t);
+        let tr = t.translation.to_array();
+        let mut s = String::new();
+        if self.json {
+            let _ = writeln!(
+                s,
+                "{{\"rmsd\": {}, \"atoms\": {atoms}, \"rotation\": {{\"quat\": {}, \"matrix\": [{}, {}, {}]}}, \
+                 \"translation\": {}, \"kept\": {kept}}}",
+                json_number(rmsd),
+                json_array(&q),
+                json_array(&r[0]),
+                json_array(&r[1]),
+                json_array(&r[2]),
+                json_array(&tr)
+            );
+        } else {
+            let how = if self.trim.is_some() {
+                format!(
+                    "{} {} atoms kept of {} after trimming",
+                    kept,
+                    fit_sel.name(),
+                    fx.len()
+                )
+            } else if score_sel == fit_sel {
+                format!("{} atoms, fitted on the same", fit_sel.name())
+            } else {
+                format!(
+                    "{} atoms, fitted on {} {} atoms",
+                    score_sel.name(),
+                    fx.len(),
+                    fit_sel.name()
+                )
+            };
+            let _ = writeln!(s, "RMSD {rmsd:.4} Å over {atoms} atoms ({how})");
+            if fit.det_sign < 0 {
+                let _ = writeln!(
+                    s,
+                    "note: det M < 0: a mirror image would fit better than any proper rotation"
+                );
+            }
+            let _ = writeln!(
+                s,
+                "transform x' = R x + t, taking {} onto {}:",
+                mp.display(),
+                fp.display()
+            );
+            for row in &r {
+                let _ = writeln!(s, "  R  {:12.8} {:12.8} {:12.8}", row[0], row[1], row[2]);
+            }
+            let _ = writeln!(s, "  t  {:12.6} {:12.6} {:12.6} Å", tr[0], tr[1], tr[2]);
+            let _ = writeln!(
+                s,
+                "  quaternion (λ μ ν ρ)  {:.10} {:.10} {:.10} {:.10}",
+                q[0], q[1], q[2], q[3]
+            );
+            let aa = t.rotation.to_rotation().to_axis_angle();
+            let axis = aa.axis();
+            let _ = writeln!(
+                s,
+                "  rotation  {:.6}° about ({:.6}, {:.6}, {:.6})",
+                aa.angle().to_degrees(),
+                axis.x,
+                axis.y,
+                axis.z
+            );
+            if let Some(out) = &self.output {
+                let _ = writeln!(s, "wrote {} moved onto {}", out.display(), fp.display());
+            }
+        }
+        print_out(&s)
+    }
+
+    fn run_ensemble(&self, path: &Path) -> Result {
+        if self.device == rotgpu::Device::Gpu {
+            return Err(Error::io(
+                "--device gpu: ensemble superposition has no GPU version yet; use --device cpu or auto",
+            ));
+        }
+        if let Some(out) = &self.output {
+            if structure::same_file(path, out) {
+                return Err(Error::input(format!(
+                    "refusing to overwrite the input file {}",
+                    path.display()
+                )));
+            }
+        }
+        let e = load(path, self.format)?;
+        let reference = e.model(Some(self.reference))?;
+        let ens = Ensemble::new(&e, reference, self.select, self.weights)?;
+        let fits = ens.fit()?;
+        if let Some(out) = &self.output {
+            write_models(&e, &ens.models, &fits, out)?;
+        }
+        let mut s = String::new();
+        if self.json {
+            let items: Vec<String> = ens
+                .models
+                .iter()
+                .zip(&fits)
+                .map(|(k, f)| {
+                    format!(
+                        "{{\"model\": {k}, \"rmsd\": {}, \"atoms\": {}}}",
+                        json_number(f.rmsd),
+                        ens.atoms
+                    )
+                })
+                .collect();
+            let _ = writeln!(
+                s,
+                "{{\"reference\": {reference}, \"models\": [{}]}}",
+                items.join(", ")
+            );
+        } else {
+            let _ = writeln!(
+                s,
+                "{} models onto model {reference} over {} {} atoms",
+                ens.models.len(),
+                ens.atoms,
+                self.select.name()
+            );
+            let _ = writeln!(s, "model  RMSD/Å");
+            for (k, f) in ens.models.iter().zip(&fits) {
+                let _ = writeln!(s, "{k:>5}  {:.4}", f.rmsd);
+            }
+            if let Some(out) = &self.output {
+                let _ = writeln!(s, "wrote {} with every model aligned", out.display());
+            }
+        }
+        print_out(&s)
+    }
+}
+
+fn print_out(s: &str) -> Result {
+    use std::io::Write;
+    let mut o = std::io::stdout().lock();
+    o.write_all(s.as_bytes())?;
+    o.flush()?;
+    Ok(())
+}
+
+/// The selected atoms common to every model of an ensemble, as F × N f32
+/// coordinates relative to the reference's centroid (so that f32 keeps
+/// its digits far from the origin).
+pub struct Ensemble {
+    /// The model numbers, in file order.
+    pub models: Vec<i64>,
+    /// Atoms per model.
+    pub atoms: usize,
+    /// F × N coordinates minus `origin`.
+    pub coords: Vec<[f32; 3]>,
+    /// The shift taken off every coordinate.
+    pub origin: [f64; 3],
+    /// The reference model's index in `models`.
+    pub reference: usize,
+    /// Per-atom weights (None: unweighted).
+    pub weights: Option<Vec<f32>>,
+}
+
+impl Ensemble {
+    /// Pairs every model with `reference` under `sel`.
+    ///
+    /// # Errors
+    /// Status 2 for duplicates, no common atoms, or an element without a mass.
+    pub fn new(e: &Loaded, reference: i64, sel: Selection, kind: WeightKind) -> Result<Self> {
+        let file = e.path.display();
+        let models = atoms::models(&e.atoms);
+        let in_file = |x: String| Error::input(format!("{file}: {x}"));
+        let (rl, _) = atoms::index_model(&e.atoms, reference, sel).map_err(in_file)?;
+        let maps: Vec<_> = models
+            .iter()
+            .map(|&k| atoms::index_model(&e.atoms, k, sel).map_err(in_file))
+            .collect::<Result<_>>()?;
+        // The reference's atoms that every model has.
+        let common: Vec<&Atom> = rl
+            .iter()
+            .copied()
+            .filter(|a| {
+                let key = a.key();
+                maps.iter().all(|(_, m)| m.contains_key(&key))
+            })
+            .collect();
+        if common.is_empty() {
+            return Err(Error::input(format!(
+                "{file}: no {} atoms of model {reference} are present in every model \
+                 (model {reference} has {}); atoms are paired by chain, residue number, \
+                 insertion code and name",
+                sel.name(),
+                rl.len()
+            )));
+        }
+        if common.len() < rl.len() {
+            let gone: Vec<String> = rl
+                .iter()
+                .filter(|a| !common.iter().any(|c| std::ptr::eq(*c, **a)))
+                .take(5)
+                .map(|a| atoms::describe(&a.key()))
+                .collect();
+            eprintln!(
+                "warning: {} of the {} {} atoms of model {reference} are missing from some models \
+                 (e.g. {}); fitting on the {} common to all",
+                rl.len() - common.len(),
+                rl.len(),
+                sel.name(),
+                gone.join(", "),
+                common.len()
+            );
+        }
+        #[allow(clippy::cast_precision_loss)]
+        let n = common.len() as f64;
+        let origin = common.iter().fold([0.0; 3], |s, a| {
+            [
+                s[0] + a.xyz[0] / n,
+                s[1] + a.xyz[1] / n,
+                s[2] + a.xyz[2] / n,
+            ]
+        });
+        let mut coords = Vec::with_capacity(models.len() * common.len());
+        for (list, map) in &maps {
+            for a in &common {
+                let b = list[map[&a.key()]];
+                #[allow(clippy::cast_possible_truncation)]
+                coords.push([
+                    (b.xyz[0] - origin[0]) as f32,
+                    (b.xyz[1] - origin[1]) as f32,
+                    (b.xyz[2] - origin[2]) as f32,
+                ]);
+            }
+        }
+        let weights = match kind {
+            WeightKind::None => None,
+            #[allow(clippy::cast_possible_truncation)]
+            WeightKind::Mass => Some(
+                common
+                    .iter()
+                    .map(|a| weight_of(a, kind, &e.path).map(|w| w as f32))
+                    .collect::<Result<Vec<f32>>>()?,
+            ),
+        };
+        Ok(Self {
+            reference: models.iter().position(|k| *k == reference).unwrap_or(0),
+            models,
+            atoms: common.len(),
+            coords,
+            origin,
+            weights,
+        })
+    }
+
+    /// Fits every model onto the reference (chunks of models, with a
+    /// progress bar for long ensembles); transforms in file coordinates.
+    ///
+    /// # Errors
+    /// Status 2 for a failed fit.
+    pub fn fit(&self) -> Result<Vec<rotgpu::superpose_cpu::FrameFit>> {
+        let n = self.atoms;
+        let reference = &self.coords[self.reference * n..(self.reference + 1) * n];
+        let bar = progress_bar(
+            self.models.len() as u64,
+            self.models.len() * n >= 5_000_000,
+            "models",
+        );
+        let mut fits = Vec::with_capacity(self.models.len());
+        for chunk in self.coords.chunks(64 * n) {
+            let part =
+                rotgpu::superpose_cpu::fit_trajectory(chunk, n, reference, self.weights.as_deref())
+                    .map_err(|e| Error::input(format!("cannot fit: {e}")))?;
+            bar.inc(part.len() as u64);
+            fits.extend(part);
+        }
+        bar.finish_and_clear();
+        // Undo the shift: R (x − o) + t' ≈ y − o  ⇒  R x + (t' + o − R o) ≈ y.
+        let o = Vec3::from_array(self.origin);
+        for f in &mut fits {
+            let t = f.transform;
+            f.transform = RigidTransform::new(t.rotation, t.translation + o - t.rotation.rotate(o));
+        }
+        Ok(fits)
+    }
+}
+
+/// A bar on standard error for long work (indicatif hides it when standard
+/// error is not a terminal).
+pub fn progress_bar(len: u64, long: bool, what: &str) -> indicatif::ProgressBar {
+    if !long {
+        return indicatif::ProgressBar::hidden();
+    }
+    let bar = indicatif::ProgressBar::new(len);
+    bar.set_style(
+        indicatif::ProgressStyle::with_template(&format!(
+            "{{bar:40}} {{pos}}/{{len}} {what} [{{elapsed_precise}}, {{eta}} left]"
+        ))
+        .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
+    );
+    bar
+}
+
+/// Writes every model of `e` moved by its own fit, every other byte kept.
+fn write_models(
+    e: &Loaded,
+    models: &[i64],
+    fits: &[rotgpu::superpose_cpu::FrameFit],
+    out: &Path,
+) -> Result {
+    let parsed: Box<dyn structure::Parsed> = match e.format {
+        Format::Pdb => Box::new(
+            structure::pdb::parse(&e.text)
+                .map_err(|x| Error::input(format!("{}: {x}", e.path.display())))?,
+        ),
+        Format::Cif => Box::new(
+            structure::cif::parse(&e.text)
+                .map_err(|x| Error::input(format!("{}: {x}", e.path.display())))?,
+        ),
+        Format::Xyz => return Err(Error::input("XYZ files cannot be paired")),
+    };
+    let positions = parsed.positions();
+    if positions.len() != e.atoms.len() || e.atoms.iter().any(|a| positions[a.index] != a.xyz) {
+        return Err(Error::io(format!(
+            "{}: internal error: the atom reader and the coordinate editor disagree",
+            e.path.display()
+        )));
+    }
+    let by_model: std::collections::HashMap<i64, RigidTransform<f64>> = models
+        .iter()
+        .copied()
+        .zip(fits.iter().map(|f| f.transform))
+        .collect();
+    let mut new = positions.to_vec();
+    for a in &e.atoms {
+        let t = by_model[&a.model];
+        new[a.index] = t.transform_point(Vec3::from_array(a.xyz)).to_array();
+    }
+    let edits = parsed
+        .edits(&new, &rotcore::Matrix3::IDENTITY, Vec3::ZERO)
+        .map_err(|x| Error::input(format!("{}: {x}", e.path.display())))?;
+    let text = structure::apply_edits(&e.text, edits).map_err(Error::io)?;
+    structure::write_atomically(out, &text)
+}
