@@ -61,6 +61,12 @@ pub enum RotationError {
         /// Why, in words.
         reason: &'static str,
     },
+    /// A 4×4 matrix taken as a rigid transform whose last row is not
+    /// (0, 0, 0, 1).
+    NotRigid {
+        /// Largest absolute deviation of the last row from (0, 0, 0, 1).
+        deviation: f64,
+    },
     /// An iterative solver did not converge.
     NoConvergence {
         /// Iterations done.
@@ -103,6 +109,10 @@ impl fmt::Display for RotationError {
             ),
             Self::InvalidSequence { reason } => write!(f, "not an Euler sequence: {reason}"),
             Self::Unreachable { reason } => write!(f, "no solution: {reason}"),
+            Self::NotRigid { deviation } => write!(
+                f,
+                "4x4 matrix is not a rigid transform: its last row differs from (0, 0, 0, 1) by {deviation:e}"
+            ),
             Self::NoConvergence { iterations, residual } => write!(
                 f,
                 "iteration did not converge after {iterations} steps (residual {residual:e})"

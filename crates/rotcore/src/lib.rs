@@ -67,7 +67,10 @@
 //! assert!((y - Vec3::Y).norm() < 1e-15);
 //! ```
 #![no_std]
-#![forbid(unsafe_code)]
+// `unsafe` is forbidden except for the `bytemuck` feature's marker impls
+// (src/interop/bytemuck.rs, each with its safety argument).
+#![cfg_attr(not(feature = "bytemuck"), forbid(unsafe_code))]
+#![cfg_attr(feature = "bytemuck", deny(unsafe_code))]
 #![cfg_attr(docsrs, feature(doc_cfg))]
 
 #[cfg(not(any(feature = "std", feature = "libm")))]
@@ -79,6 +82,7 @@ extern crate std;
 mod align_vectors;
 mod axes;
 mod axis_angle;
+mod degrees;
 mod diamond;
 mod diffractometer;
 pub mod distance;
@@ -86,10 +90,9 @@ mod error;
 mod euler;
 mod form;
 mod gibbs;
-#[cfg(feature = "glam")]
-mod glam_interop;
 pub mod goniometer;
 pub mod grid;
+mod interop;
 pub mod interpolate;
 pub mod jacobian;
 mod matrix3;
@@ -108,6 +111,7 @@ mod rotation;
 mod rotvec;
 pub mod series;
 mod superpose;
+mod text;
 mod vector;
 
 mod cell;

@@ -8,6 +8,7 @@ use core::ops::Mul;
 /// It carries no promise of orthogonality; [`crate::Rotation3`] and
 /// [`crate::Orthogonal3`] are the checked forms.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
+#[repr(C)]
 pub struct Matrix3<T> {
     /// Rows.
     pub m: [[T; 3]; 3],

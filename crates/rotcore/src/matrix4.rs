@@ -5,6 +5,7 @@ use core::ops::Mul;
 
 /// A 4×4 matrix stored row-major, acting on column vectors `(x, y, z, w)`.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
+#[repr(C)]
 pub struct Matrix4<T> {
     /// Rows.
     pub m: [[T; 4]; 4],

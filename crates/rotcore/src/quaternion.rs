@@ -17,6 +17,7 @@ use core::ops::Mul;
 ///
 /// The value is always unit (to rounding): constructors check or normalise.
 #[derive(Clone, Copy, Debug, PartialEq)]
+#[repr(C)]
 pub struct Quaternion<T> {
     v: Vec3<T>,
     w: T,

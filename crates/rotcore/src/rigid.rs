@@ -8,6 +8,7 @@ use core::ops::Mul;
 /// `b * a` applies `a` first. [`RigidTransform::inverse`] is the passive
 /// reading, `p ↦ Rᵀ (p − t)`.
 #[derive(Clone, Copy, Debug, PartialEq)]
+#[repr(C)]
 pub struct RigidTransform<T> {
     /// The rotation.
     pub rotation: Quaternion<T>,

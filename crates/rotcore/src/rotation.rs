@@ -11,6 +11,7 @@ use core::ops::Mul;
 /// ones (SPEC.md §1). `R2 * R1` applies `R1` first. The passive reading of the
 /// same physical rotation is [`Rotation3::inverse`] (the transpose).
 #[derive(Clone, Copy, Debug, PartialEq)]
+#[repr(C)]
 pub struct Rotation3<T> {
     m: Matrix3<T>,
 }

@@ -5,6 +5,7 @@ use core::ops::{Add, AddAssign, Div, Index, IndexMut, Mul, Neg, Sub, SubAssign};
 
 /// A column 3-vector `(x, y, z)` in the right-handed Cartesian frame of SPEC.md.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
+#[repr(C)]
 pub struct Vec3<T> {
     /// X component.
     pub x: T,
