@@ -180,7 +180,7 @@ impl Names {
 }
 
 /// One copy: an operator applied to one chain.
-pub struct Copy {
+pub struct CopyPlan {
     /// Index into the operator list.
     pub op: usize,
     /// The input chain.
@@ -194,7 +194,7 @@ pub struct Copy {
 /// Everything a writer needs.
 pub struct Placed<'a> {
     /// The copies in output order.
-    pub copies: &'a [Copy],
+    pub copies: &'a [CopyPlan],
     /// The operators.
     pub ops: &'a [Operator],
     /// Per input chain: its atoms (source indices).
@@ -306,8 +306,9 @@ impl Sink {
             });
         }
         let tmp = structure::temp_path(p)?;
-        let f = std::fs::File::create(&tmp)
-            .map_err(|e| Error::io(format!("{}: {e}", tmp.display())))?;
+        let dest = tmp.as_deref().unwrap_or(p);
+        let f = std::fs::File::create(dest)
+            .map_err(|e| Error::io(format!("{}: {e}", dest.display())))?;
         let buf = std::io::BufWriter::with_capacity(1 << 20, f);
         let w: Box<dyn Write> = if p.extension().is_some_and(|e| e.eq_ignore_ascii_case("gz")) {
             Box::new(flate2::write::GzEncoder::new(
@@ -319,7 +320,7 @@ impl Sink {
         };
         Ok(Self {
             w,
-            tmp: Some((tmp, p.to_owned())),
+            tmp: tmp.map(|t| (t, p.to_owned())),
         })
     }
     /// Flushes and renames into place.
@@ -528,7 +529,7 @@ impl Args {
         // New chain IDs: one label chain per copy; one author chain per
         // (operator, author chain).
         let mut auth_names = std::collections::HashMap::new();
-        let copies: Vec<Copy> = plan
+        let copies: Vec<CopyPlan> = plan
             .iter()
             .enumerate()
             .map(|(k, &(op, chain))| {
@@ -539,7 +540,7 @@ impl Args {
                     .entry((op, auth_chain))
                     .or_insert_with(|| chain_id(n))
                     .clone();
-                Copy {
+                CopyPlan {
                     op,
                     chain,
                     label: chain_id(k),

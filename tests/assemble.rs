@@ -496,3 +496,93 @@ fn symop_json_has_the_fixed_keys() {
     assert_eq!(code, 2);
     assert!(err.contains("byte 4"), "{err}");
 }
+
+/// `-o /dev/null` once replaced /dev/null by a regular file (the output
+/// was written beside it and renamed over it). Outputs that exist and are
+/// not regular files are now written in place; a FIFO stands in for
+/// /dev/null here so that a regression cannot damage the test machine.
+#[cfg(unix)]
+#[test]
+fn outputs_that_are_not_regular_files_are_written_in_place() {
+    use std::os::unix::fs::FileTypeExt;
+    let dir = tmpdir("fifo");
+    let input = dir.join("in.pdb");
+    std::fs::write(&input, pdb_file()).unwrap();
+    for (k, cmd) in [
+        vec!["assemble"],
+        vec![
+            "transform",
+            "--rotation",
+            "axis-angle:0,0,1,90",
+            "--degrees",
+        ],
+    ]
+    .into_iter()
+    .enumerate()
+    {
+        let fifo = dir.join(format!("out{k}.pdb"));
+        let made = std::process::Command::new("mkfifo")
+            .arg(&fifo)
+            .status()
+            .unwrap();
+        assert!(made.success());
+        let reader = {
+            let fifo = fifo.clone();
+            std::thread::spawn(move || std::fs::read_to_string(fifo).unwrap())
+        };
+        let mut args = cmd.clone();
+        args.extend([input.to_str().unwrap(), "-o", fifo.to_str().unwrap()]);
+        let (code, _, err) = rot(&args, "");
+        assert_eq!(code, 0, "{cmd:?}: {err}");
+        // Checked before waiting for the reader, which a replaced FIFO
+        // would leave blocked.
+        assert!(
+            std::fs::metadata(&fifo).unwrap().file_type().is_fifo(),
+            "{cmd:?}: the FIFO was replaced"
+        );
+        let text = reader.join().unwrap();
+        assert!(text.contains("ATOM  "), "{cmd:?}");
+    }
+}
+
+/// `--device gpu` (lavapipe under CI, where a missing adapter fails this
+/// test) writes the same assembly as the CPU.
+#[test]
+fn gpu_assembly_matches_the_cpu() {
+    let dir = tmpdir("gpu");
+    let input = dir.join("in.cif");
+    std::fs::write(&input, cif_file("(1-5)", "1,3")).unwrap();
+    let run = |out: &str, device: &str| {
+        let o = dir.join(out);
+        let r = std::process::Command::new(env!("CARGO_BIN_EXE_rot"))
+            .args([
+                "assemble",
+                input.to_str().unwrap(),
+                "-o",
+                o.to_str().unwrap(),
+                "--device",
+                device,
+            ])
+            .env(
+                "WGPU_BACKEND",
+                std::env::var("WGPU_BACKEND").unwrap_or_else(|_| "vulkan".into()),
+            )
+            .output()
+            .unwrap();
+        let err = String::from_utf8_lossy(&r.stderr).into_owned();
+        assert_eq!(r.status.code(), Some(0), "{device}: {err}");
+        (std::fs::read_to_string(o).unwrap(), err)
+    };
+    let (gpu, err) = run("gpu.cif", "gpu");
+    assert!(err.contains("on gpu"), "{err}");
+    let (cpu, _) = run("cpu.cif", "cpu");
+    let (g, c) = (read_cif(&gpu), read_cif(&cpu));
+    assert_eq!(g.len(), c.len());
+    for (a, b) in g.iter().zip(&c) {
+        assert_eq!((&a.0, &a.1), (&b.0, &b.1));
+        assert!(
+            (0..3).all(|i| (a.2[i] - b.2[i]).abs() <= 1.5e-3),
+            "{a:?} vs {b:?}"
+        );
+    }
+}

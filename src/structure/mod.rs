@@ -165,11 +165,21 @@ pub(crate) fn read_text(p: &Path) -> Result<String, Error> {
     String::from_utf8(bytes).map_err(|_| Error::input(format!("{}: not UTF-8 text", p.display())))
 }
 
-/// The temporary file beside `p` that is renamed to `p` once written.
+/// The temporary file beside `p` that is renamed to `p` once written, or
+/// `None` when `p` exists and is not a regular file (`/dev/null`, a FIFO, a
+/// terminal): those are written in place, never replaced by a rename.
 ///
 /// # Errors
-/// Status 2 when `p` names no file.
-pub fn temp_path(p: &Path) -> Result<PathBuf, Error> {
+/// Status 2 when `p` names no file or is a directory.
+pub fn temp_path(p: &Path) -> Result<Option<PathBuf>, Error> {
+    if let Ok(m) = std::fs::metadata(p) {
+        if m.is_dir() {
+            return Err(Error::input(format!("{}: is a directory", p.display())));
+        }
+        if !m.is_file() {
+            return Ok(None);
+        }
+    }
     let dir = p
         .parent()
         .filter(|d| !d.as_os_str().is_empty())
@@ -177,19 +187,20 @@ pub fn temp_path(p: &Path) -> Result<PathBuf, Error> {
     let name = p
         .file_name()
         .ok_or_else(|| Error::input(format!("{}: not a file name", p.display())))?;
-    Ok(dir.join(format!(
+    Ok(Some(dir.join(format!(
         ".{}.rot-tmp-{}",
         name.to_string_lossy(),
         std::process::id()
-    )))
+    ))))
 }
 
 /// Writes to a temporary file beside `p`, then renames it into place, so a
 /// failure never leaves a half-written output.
 pub(crate) fn write_atomically(p: &Path, text: &str) -> Result<(), Error> {
     let tmp = temp_path(p)?;
+    let dest = tmp.as_deref().unwrap_or(p);
     let result = (|| -> std::io::Result<()> {
-        let f = std::fs::File::create(&tmp)?;
+        let f = std::fs::File::create(dest)?;
         let mut w = std::io::BufWriter::new(f);
         if is_gz(p) {
             let mut gz = flate2::write::GzEncoder::new(&mut w, flate2::Compression::default());
@@ -198,13 +209,21 @@ pub(crate) fn write_atomically(p: &Path, text: &str) -> Result<(), Error> {
         } else {
             w.write_all(text.as_bytes())?;
         }
-        w.into_inner()
-            .map_err(std::io::IntoInnerError::into_error)?
-            .sync_all()?;
-        std::fs::rename(&tmp, p)
+        let f = w
+            .into_inner()
+            .map_err(std::io::IntoInnerError::into_error)?;
+        match &tmp {
+            Some(t) => {
+                f.sync_all()?;
+                std::fs::rename(t, p)
+            }
+            None => Ok(()),
+        }
     })();
     result.map_err(|e| {
-        let _ = std::fs::remove_file(&tmp);
+        if let Some(t) = &tmp {
+            let _ = std::fs::remove_file(t);
+        }
         Error::io(format!("{}: {e}", p.display()))
     })
 }
