@@ -43,7 +43,7 @@ pub struct Args {
     /// auto, cpu or gpu (the matrix runs on the CPU until a device version
     /// exists; gpu then says so).
     #[arg(long, default_value = "auto")]
-    device: rotgpu::Device,
+    device: rotgpu::DeviceChoice,
     /// pdb or cif (default: from the file name).
     #[arg(long)]
     format: Option<Format>,
@@ -55,7 +55,7 @@ impl Args {
     /// # Errors
     /// Status 2 for bad options or input, 1 for I/O failures.
     pub fn run(&self) -> Result {
-        if self.device == rotgpu::Device::Gpu {
+        if self.device == rotgpu::DeviceChoice::Gpu {
             return Err(Error::io(
                 "--device gpu: the RMSD matrix has no GPU version yet; use --device cpu or auto",
             ));

@@ -70,7 +70,7 @@ pub struct Args {
     /// auto, cpu or gpu for --ensemble (the fit runs on the CPU until a
     /// device version exists; gpu then says so).
     #[arg(long, default_value = "auto", requires = "ensemble")]
-    device: rotgpu::Device,
+    device: rotgpu::DeviceChoice,
     /// pdb or cif (default: from each file name).
     #[arg(long)]
     format: Option<Format>,
@@ -367,7 +367,7 @@ impl Args {
                 about: structure::About::Origin,
                 translate: t.translation,
                 inverse: false,
-                device: rotgpu::Device::Cpu,
+                device: rotgpu::DeviceChoice::Cpu,
             };
             structure::run(&job)?;
         }
@@ -445,7 +445,7 @@ impl Args {
     }
 
     fn run_ensemble(&self, path: &Path) -> Result {
-        if self.device == rotgpu::Device::Gpu {
+        if self.device == rotgpu::DeviceChoice::Gpu {
             return Err(Error::io(
                 "--device gpu: ensemble superposition has no GPU version yet; use --device cpu or auto",
             ));
