@@ -79,6 +79,9 @@ compile_error!("rotcore needs a math backend: enable the `std` (default) or the 
 #[cfg(feature = "std")]
 extern crate std;
 
+#[cfg(feature = "alloc")]
+extern crate alloc;
+
 mod align_vectors;
 mod axes;
 mod axis_angle;
@@ -110,6 +113,8 @@ mod rigid;
 mod rotation;
 mod rotvec;
 pub mod series;
+#[cfg(feature = "alloc")]
+mod spline;
 mod superpose;
 mod text;
 mod vector;
@@ -152,6 +157,8 @@ pub use real::Real;
 pub use rigid::RigidTransform;
 pub use rotation::Rotation3;
 pub use rotvec::RotationVector;
+#[cfg(feature = "alloc")]
+pub use spline::{RotationSpline, SplineSample};
 pub use superpose::{
     rmsd_with, superpose, superpose_trimmed, superposed_rmsd, Correlation, KeySolution, Point3,
     Solver, SuperposeError, Superposition, Trim,

@@ -1,0 +1,286 @@
+//! A C² rotation spline through keyframes (scipy's `RotationSpline`):
+//! cubic in the rotation vector on each interval, with angular rate and
+//! angular acceleration continuous at every keyframe.
+//!
+//! **Form.** On `[tᵢ, tᵢ₊₁]`, with `τ = t − tᵢ`,
+//! `R(t) = Rᵢ exp(Θᵢ(τ))`, `Θᵢ(τ) = aᵢ τ³ + bᵢ τ² + ωᵢ τ`, and
+//! `Θᵢ(Δᵢ) = θᵢ = log(Rᵢ⁻¹ Rᵢ₊₁)`, so the spline passes through every
+//! keyframe. The body angular rate is `J_r(Θ) Θ̇` (right Jacobian,
+//! [`crate::jacobian`]), so `ωᵢ` is the body rate at keyframe `i`.
+//!
+//! **Conditions.** Rate continuity at `tᵢ₊₁` gives
+//! `Θ̇ᵢ(Δᵢ) = J_r(θᵢ)⁻¹ ωᵢ₊₁`, which with the end values fixes `aᵢ`, `bᵢ`
+//! (cubic Hermite). Acceleration continuity at each interior keyframe `k`
+//! and zero angular acceleration at both ends (the natural spline) read
+//!
+//! ```text
+//! (2/Δₖ₋₁) J_r(θₖ₋₁) ωₖ₋₁ + (4/Δₖ₋₁ + 4/Δₖ) ωₖ + (2/Δₖ) J_r(θₖ)⁻¹ ωₖ₊₁
+//!     = 6 θₖ₋₁/Δₖ₋₁² + 6 θₖ/Δₖ² − Nₖ₋₁
+//! ```
+//!
+//! (terms with a missing interval dropped at the ends), where
+//! `N = (d/dt J_r(Θ)) Θ̇` at the end of the previous interval is the only
+//! non-linear term. As scipy does, the block-tridiagonal system is solved
+//! (block Thomas algorithm, 3×3 blocks) with `N` from the previous
+//! solution, until the rates change by less than 8 ε relative (usually
+//! in fewer than ten passes).
+//!
+//! Needs the `alloc` feature (on with `std`).
+
+use crate::interpolate::{check_keyframes, locate, InterpolationError};
+use crate::jacobian::{right_jacobian, right_jacobian_inverse};
+use crate::{Matrix3, Quaternion, Real, Vec3};
+use alloc::vec::Vec;
+
+/// Passes of the non-linear solve at most.
+const MAX_PASSES: u32 = 50;
+
+/// One interval: `R(τ) = start · exp(a τ³ + b τ² + w τ)`.
+#[derive(Clone, Copy, Debug)]
+struct Segment<T> {
+    start: Quaternion<T>,
+    a: Vec3<T>,
+    b: Vec3<T>,
+    w: Vec3<T>,
+}
+
+/// The value, angular rate and angular acceleration of a spline at a time.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SplineSample<T> {
+    /// The rotation.
+    pub rotation: Quaternion<T>,
+    /// Angular velocity in the fixed (space) frame: `Ṙ = [ω]× R`.
+    pub angular_rate: Vec3<T>,
+    /// Angular acceleration `dω/dt` in the fixed frame.
+    pub angular_acceleration: Vec3<T>,
+}
+
+/// A C² spline through rotations at increasing times (see the module
+/// documentation).
+///
+/// ```
+/// use rotcore::{Quaternion, RotationMetric, RotationSpline, Vec3};
+/// let times = [0.0, 1.0, 2.5, 4.0_f64];
+/// let keys = [Vec3::new(0.0, 0.0, 0.0), Vec3::new(0.0, 0.0, 1.0),
+///             Vec3::new(1.0, 0.5, 1.0), Vec3::new(0.0, 2.0, 0.0)]
+///     .map(Quaternion::exp);
+/// let s = RotationSpline::try_new(&times, &keys).unwrap();
+/// assert!(s.at(2.5).unwrap().rotation.angle_between(&keys[2]) < 1e-14);
+/// let mid = s.at(1.7).unwrap();
+/// assert!(mid.angular_rate.norm() > 0.0);
+/// assert!(s.at(4.5).is_err());
+/// ```
+#[derive(Clone, Debug)]
+pub struct RotationSpline<T> {
+    times: Vec<T>,
+    segments: Vec<Segment<T>>,
+    end: Quaternion<T>,
+    passes: u32,
+}
+
+/// `(B₁, C₁) = (B′/θ, C′/θ)` for `B = (1 − cos θ)/θ²`, `C = (θ − sin θ)/θ³`
+/// (the derivatives of the Jacobian coefficients), by their series below 1.
+fn coefficient_slopes<T: Real>(theta: T) -> (T, T) {
+    if theta < T::ONE {
+        // B₁ = Σₖ≥₁ (−1)ᵏ 2k θ^(2k−2)/(2k+2)!,  C₁ = Σₖ≥₁ (−1)ᵏ 2k θ^(2k−2)/(2k+3)!
+        let t2 = theta.to_f64() * theta.to_f64();
+        let (mut b1, mut c1) = (0.0, 0.0);
+        let mut pow = 1.0;
+        let mut fact = 24.0; // (2k+2)! for k = 1
+        for k in 1..12u32 {
+            let kf = f64::from(k);
+            let sign = if k % 2 == 1 { -1.0 } else { 1.0 };
+            let fact3 = fact * (2.0 * kf + 3.0);
+            b1 += sign * 2.0 * kf * pow / fact;
+            c1 += sign * 2.0 * kf * pow / fact3;
+            pow *= t2;
+            fact = fact3 * (2.0 * kf + 4.0);
+        }
+        (T::from_f64(b1), T::from_f64(c1))
+    } else {
+        let (s, c) = theta.sin_cos();
+        let t2 = theta * theta;
+        let t3 = t2 * theta;
+        let three = T::from_u32(3);
+        let b1 = (s / t2 - T::TWO * (T::ONE - c) / t3) / theta;
+        let c1 = ((T::ONE - c) / t3 - three * (theta - s) / (t3 * theta)) / theta;
+        (b1, c1)
+    }
+}
+
+/// `N = (d/dt J_r(Θ)) Θ̇` for `J_r = I − B[Θ]× + C[Θ]×²`:
+/// `−Ḃ Θ × v + Ċ Θ × (Θ × v) + C v × (Θ × v)` with `v = Θ̇`.
+fn jacobian_rate_term<T: Real>(big: Vec3<T>, v: Vec3<T>) -> Vec3<T> {
+    let theta = big.norm();
+    let (b1, c1) = coefficient_slopes(theta);
+    let (_, c) = crate::power::v_coefficients(theta);
+    let d = big.dot(v);
+    let tv = big.cross(v);
+    -(tv * (b1 * d)) + big.cross(tv) * (c1 * d) + v.cross(tv) * c
+}
+
+/// General 3×3 inverse (the caller guarantees it is regular).
+fn inverse3<T: Real>(m: &Matrix3<T>) -> Matrix3<T> {
+    let a = &m.m;
+    let mut r = [[T::ZERO; 3]; 3];
+    let det = m.determinant();
+    for (i, row) in r.iter_mut().enumerate() {
+        for (j, e) in row.iter_mut().enumerate() {
+            let (r0, r1) = ((j + 1) % 3, (j + 2) % 3);
+            let (c0, c1) = ((i + 1) % 3, (i + 2) % 3);
+            *e = (a[r0][c0] * a[r1][c1] - a[r0][c1] * a[r1][c0]) / det;
+        }
+    }
+    Matrix3::from_rows(r)
+}
+
+fn add(a: &Matrix3<f64>, b: &Matrix3<f64>) -> Matrix3<f64> {
+    let mut r = *a;
+    for i in 0..3 {
+        for j in 0..3 {
+            r.m[i][j] += b.m[i][j];
+        }
+    }
+    r
+}
+
+impl<T: Real> RotationSpline<T> {
+    /// Builds the spline through `rotations` at strictly increasing `times`
+    /// (at least two keyframes).
+    ///
+    /// # Errors
+    /// As [`crate::Slerp::try_new`].
+    #[allow(clippy::too_many_lines, clippy::many_single_char_names)]
+    pub fn try_new(times: &[T], rotations: &[Quaternion<T>]) -> Result<Self, InterpolationError> {
+        check_keyframes(times, rotations.len(), 2)?;
+        let n = times.len();
+        // Everything is solved in f64 and stored in T.
+        let q: Vec<Quaternion<f64>> = rotations.iter().map(Quaternion::cast).collect();
+        let dt: Vec<f64> = times.windows(2).map(|w| (w[1] - w[0]).to_f64()).collect();
+        let theta: Vec<Vec3<f64>> = q
+            .windows(2)
+            .map(|w| (w[0].inverse() * w[1]).log())
+            .collect();
+        let jr: Vec<Matrix3<f64>> = theta.iter().map(|t| right_jacobian(*t)).collect();
+        let jr_inv: Vec<Matrix3<f64>> = theta.iter().map(|t| right_jacobian_inverse(*t)).collect();
+        let mut w = alloc::vec![Vec3::<f64>::ZERO; n];
+        let mut nonlinear = alloc::vec![Vec3::<f64>::ZERO; n - 1];
+        let mut passes = 0;
+        // Block rows: L ω_{k−1} + D ω_k + U ω_{k+1} = rhs.
+        let mut diag_inv = alloc::vec![Matrix3::<f64>::IDENTITY; n];
+        let mut rhs = alloc::vec![Vec3::<f64>::ZERO; n];
+        while passes < MAX_PASSES {
+            passes += 1;
+            // Forward elimination (block Thomas).
+            let lower = |k: usize| jr[k - 1].scale(2.0 / dt[k - 1]);
+            let upper = |k: usize| jr_inv[k].scale(2.0 / dt[k]);
+            let mut c_prime: Vec<Matrix3<f64>> = Vec::with_capacity(n);
+            for k in 0..n {
+                let mut d = 0.0;
+                let mut r = Vec3::ZERO;
+                if k >= 1 {
+                    d += 4.0 / dt[k - 1];
+                    r += theta[k - 1] * (6.0 / (dt[k - 1] * dt[k - 1])) - nonlinear[k - 1];
+                }
+                if k + 1 < n {
+                    d += 4.0 / dt[k];
+                    r += theta[k] * (6.0 / (dt[k] * dt[k]));
+                }
+                let mut dm = Matrix3::IDENTITY.scale(d);
+                if k >= 1 {
+                    let l = lower(k);
+                    dm = add(&dm, &l.mul_mat(&c_prime[k - 1]).scale(-1.0));
+                    r -= l.mul_vec(rhs[k - 1]);
+                }
+                let inv = inverse3(&dm);
+                diag_inv[k] = inv;
+                rhs[k] = inv.mul_vec(r);
+                c_prime.push(if k + 1 < n {
+                    inv.mul_mat(&upper(k))
+                } else {
+                    Matrix3::IDENTITY
+                });
+            }
+            // Back substitution.
+            let mut new_w = alloc::vec![Vec3::<f64>::ZERO; n];
+            new_w[n - 1] = rhs[n - 1];
+            for k in (0..n - 1).rev() {
+                new_w[k] = rhs[k] - c_prime[k].mul_vec(new_w[k + 1]);
+            }
+            let change = new_w
+                .iter()
+                .zip(&w)
+                .map(|(a, b)| (*a - *b).max_abs())
+                .fold(0.0, f64::max);
+            let scale = new_w.iter().map(|v| v.max_abs()).fold(0.0, f64::max);
+            w = new_w;
+            for i in 0..n - 1 {
+                let e = jr_inv[i].mul_vec(w[i + 1]);
+                nonlinear[i] = jacobian_rate_term(theta[i], e);
+            }
+            if change <= 8.0 * f64::EPSILON * scale.max(f64::MIN_POSITIVE)
+                || passes > 1 && change == 0.0
+            {
+                break;
+            }
+        }
+        let segments = (0..n - 1)
+            .map(|i| {
+                let d = dt[i];
+                let e = jr_inv[i].mul_vec(w[i + 1]);
+                let b = (theta[i] * (3.0 / d) - w[i] * 2.0 - e) / d;
+                let a = (e + w[i] - theta[i] * (2.0 / d)) / (d * d);
+                Segment {
+                    start: rotations[i],
+                    a: a.cast(),
+                    b: b.cast(),
+                    w: w[i].cast(),
+                }
+            })
+            .collect();
+        Ok(Self {
+            times: times.to_vec(),
+            segments,
+            end: rotations[n - 1],
+            passes,
+        })
+    }
+
+    /// The keyframe times.
+    #[must_use]
+    pub fn times(&self) -> &[T] {
+        &self.times
+    }
+
+    /// Passes of the non-linear solve that building took.
+    #[must_use]
+    pub const fn passes(&self) -> u32 {
+        self.passes
+    }
+
+    /// Rotation, angular rate and angular acceleration at time `t`.
+    ///
+    /// # Errors
+    /// [`InterpolationError::OutOfRange`] outside the keyframe times.
+    pub fn at(&self, t: T) -> Result<SplineSample<T>, InterpolationError> {
+        let (i, _) = locate(&self.times, t)?;
+        let s = &self.segments[i];
+        let tau = t - self.times[i];
+        let three = T::from_u32(3);
+        let big = ((s.a * tau + s.b) * tau + s.w) * tau;
+        let rate = (s.a * (three * tau) + s.b * T::TWO) * tau + s.w;
+        let accel = s.a * (three * T::TWO * tau) + s.b * T::TWO;
+        let rotation = if t == self.times[self.times.len() - 1] {
+            self.end
+        } else {
+            s.start * Quaternion::exp(big)
+        };
+        let body_rate = right_jacobian(big).mul_vec(rate);
+        let body_accel = right_jacobian(big).mul_vec(accel) + jacobian_rate_term(big, rate);
+        Ok(SplineSample {
+            rotation,
+            angular_rate: rotation.rotate(body_rate),
+            angular_acceleration: rotation.rotate(body_accel),
+        })
+    }
+}

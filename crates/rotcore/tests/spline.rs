@@ -1,0 +1,141 @@
+//! The C² rotation spline: through every keyframe, angular rate and
+//! acceleration continuous at the keyframes and consistent with finite
+//! differences of the rotation, zero acceleration at the ends, f32 and f64.
+
+mod common;
+use common::*;
+use proptest::prelude::*;
+use rotcore::*;
+
+/// Keyframes: increasing times with gaps in [0.3, 2], rotations a random
+/// walk with steps of up to `step` radians.
+fn keyframes<T: Real>(gaps: &[f64], steps: &[[f64; 3]], step: f64) -> (Vec<T>, Vec<Quaternion<T>>) {
+    let mut t = 0.0;
+    let mut q = Quaternion::<f64>::IDENTITY;
+    let mut times = vec![T::ZERO];
+    let mut keys = vec![q.cast::<T>()];
+    for (g, s) in gaps.iter().zip(steps) {
+        t += g;
+        q = q * Quaternion::exp(Vec3::from_array(*s) * step);
+        times.push(T::from_f64(t));
+        keys.push(q.cast::<T>());
+    }
+    (times, keys)
+}
+
+/// Space angular velocity from central differences of R(t): Ṙ Rᵀ = [ω]×.
+fn fd_rate(s: &RotationSpline<f64>, t: f64, h: f64) -> Vec3<f64> {
+    let (p, m) = (s.at(t + h).unwrap().rotation, s.at(t - h).unwrap().rotation);
+    // R(t+h) R(t−h)ᵀ ≈ exp(2h ω).
+    (p * m.inverse()).log() / (2.0 * h)
+}
+
+fn spline_props<T: Real>(
+    gaps: Vec<f64>,
+    steps: Vec<[f64; 3]>,
+    step: f64,
+) -> Result<(), TestCaseError> {
+    let (times, keys) = keyframes::<T>(&gaps, &steps, step);
+    let s = RotationSpline::try_new(&times, &keys).unwrap();
+    let tol = eps::<T>(1024.0);
+    for (t, k) in times.iter().zip(&keys) {
+        let d = s.at(*t).unwrap().rotation.angle_between(k).to_f64();
+        prop_assert!(d <= tol, "{}: keyframe off by {d}", T::NAME);
+    }
+    // Ends: natural spline.
+    let scale = 1.0 + s.at(times[0]).unwrap().angular_rate.norm().to_f64();
+    for t in [times[0], times[times.len() - 1]] {
+        let a = s.at(t).unwrap().angular_acceleration.norm().to_f64();
+        prop_assert!(
+            a <= tol * 64.0 * scale * scale,
+            "{}: end acceleration {a}",
+            T::NAME
+        );
+    }
+    prop_assert!(s.passes() < 50);
+    Ok(())
+}
+
+proptest! {
+    #[test]
+    fn spline_passes_through_keyframes(gaps in prop::collection::vec(0.3f64..2.0, 1..8), steps in prop::collection::vec(vec_seed(1.0), 8), step in 0.01f64..1.7) {
+        both!(spline_props(gaps.clone(), steps.clone(), step));
+    }
+
+    #[test]
+    fn rate_and_acceleration_are_continuous_and_consistent(gaps in prop::collection::vec(0.3f64..2.0, 2..7), steps in prop::collection::vec(vec_seed(1.0), 7), step in 0.05f64..1.7) {
+        let (times, keys) = keyframes::<f64>(&gaps, &steps, step);
+        let s = RotationSpline::try_new(&times, &keys).unwrap();
+        let h = 1e-6;
+        for (k, tk) in times.iter().enumerate().take(times.len() - 1).skip(1) {
+            let (l, r) = (s.at(tk - h).unwrap(), s.at(tk + h).unwrap());
+            // Jumps would be O(1); smooth functions change by O(h).
+            prop_assert!((l.angular_rate - r.angular_rate).norm() < 1e-4, "rate jump at {k}");
+            prop_assert!((l.angular_acceleration - r.angular_acceleration).norm() < 1e-3, "acceleration jump at {k}: {:?} {:?}", l.angular_acceleration, r.angular_acceleration);
+        }
+        // Rate = derivative of the rotation, acceleration = derivative of
+        // the rate, inside intervals.
+        for i in 0..times.len() - 1 {
+            for f in [0.2, 0.5, 0.9] {
+                let t = times[i] + f * (times[i + 1] - times[i]);
+                let x = s.at(t).unwrap();
+                let fd = fd_rate(&s, t, 1e-5);
+                prop_assert!((x.angular_rate - fd).norm() < 1e-7 * (1.0 + fd.norm()), "rate {:?} vs {fd:?}", x.angular_rate);
+                let h = 1e-5;
+                let fda = (s.at(t + h).unwrap().angular_rate - s.at(t - h).unwrap().angular_rate) / (2.0 * h);
+                prop_assert!((x.angular_acceleration - fda).norm() < 1e-6 * (1.0 + fda.norm()), "acceleration {:?} vs {fda:?}", x.angular_acceleration);
+            }
+        }
+    }
+}
+
+#[test]
+fn rotation_about_one_axis_is_the_natural_cubic_spline() {
+    // Keyframes about a fixed axis: the spline is the scalar natural cubic
+    // spline of the angle (J_r acts as the identity on the axis).
+    let times = [0.0, 1.0, 2.0, 4.0_f64];
+    let angles = [0.0, 0.5, 0.3, 1.5];
+    let keys = angles.map(|a| Quaternion::exp(Vec3::new(0.0, 0.0, a)));
+    let s = RotationSpline::try_new(&times, &keys).unwrap();
+    // Natural cubic spline second derivatives M: tridiagonal in M1, M2.
+    // h = [1, 1, 2]; 2(h0+h1) M1 + h1 M2 = 6((y2−y1)/h1 − (y1−y0)/h0),
+    // h1 M1 + 2(h1+h2) M2 = 6((y3−y2)/h2 − (y2−y1)/h1).
+    let (r1, r2) = (
+        6.0 * ((0.3 - 0.5) / 1.0 - 0.5),
+        6.0 * ((1.5 - 0.3) / 2.0 - (0.3 - 0.5)),
+    );
+    let det = 4.0 * 6.0 - 1.0;
+    let m1 = (r1 * 6.0 - r2) / det;
+    let m2 = (4.0 * r2 - r1) / det;
+    let value = |t: f64| {
+        // Segment 1 (t in [1, 2]).
+        let (a, b) = (2.0 - t, t - 1.0);
+        a * 0.5 + b * 0.3 + ((a * a * a - a) * m1 + (b * b * b - b) * m2) / 6.0
+    };
+    for t in [1.2, 1.5, 1.9] {
+        let got = s.at(t).unwrap().rotation.log();
+        assert!(
+            (got.z - value(t)).abs() < 1e-12 && got.x.abs() < 1e-15,
+            "{t}: {got:?}"
+        );
+    }
+    assert!(s.passes() <= 2);
+}
+
+#[test]
+fn spline_errors() {
+    let q = [Quaternion::<f64>::IDENTITY; 2];
+    assert!(matches!(
+        RotationSpline::try_new(&[0.0], &q[..1]),
+        Err(InterpolationError::TooFewKeyframes { .. })
+    ));
+    assert!(matches!(
+        RotationSpline::try_new(&[1.0, 0.0], &q),
+        Err(InterpolationError::NotIncreasing { index: 1 })
+    ));
+    let s = RotationSpline::try_new(&[0.0, 1.0], &q).unwrap();
+    assert!(matches!(
+        s.at(1.5),
+        Err(InterpolationError::OutOfRange { .. })
+    ));
+}
