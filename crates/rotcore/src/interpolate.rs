@@ -68,6 +68,13 @@ pub enum InterpolationError {
         /// The last keyframe time.
         last: f64,
     },
+    /// The non-linear solve of a spline did not settle.
+    NoConvergence {
+        /// Passes made.
+        passes: u32,
+        /// Relative change of the rates in the last pass.
+        change: f64,
+    },
 }
 
 impl fmt::Display for InterpolationError {
@@ -89,6 +96,11 @@ impl fmt::Display for InterpolationError {
                     "time {time} is outside the keyframe range [{first}, {last}]"
                 )
             }
+            Self::NoConvergence { passes, change } => write!(
+                f,
+                "the spline's rates did not settle after {passes} passes (last change {change:e}); \
+                 the keyframes turn too fast for a smooth spline"
+            ),
         }
     }
 }

@@ -22,8 +22,14 @@
 //! `N = (d/dt J_r(Θ)) Θ̇` at the end of the previous interval is the only
 //! non-linear term. As scipy does, the block-tridiagonal system is solved
 //! (block Thomas algorithm, 3×3 blocks) with `N` from the previous
-//! solution, until the rates change by less than 8 ε relative (usually
-//! in fewer than ten passes).
+//! solution (damped: the step halves when the change grows and regrows
+//! while it shrinks), until the rates change by less than 16 ε relative.
+//! The iteration contracts linearly: a few passes for gentle motion, up to a
+//! hundred or so for turns of several radians between close keyframes;
+//! when it has not settled to 10⁻¹⁰ after 400 passes (violent motion,
+//! turns near π between keyframes) building fails with
+//! [`InterpolationError::NoConvergence`] rather than return a spline that
+//! is not C².
 //!
 //! Needs the `alloc` feature (on with `std`).
 
@@ -33,7 +39,7 @@ use crate::{Matrix3, Quaternion, Real, Vec3};
 use alloc::vec::Vec;
 
 /// Passes of the non-linear solve at most.
-const MAX_PASSES: u32 = 50;
+const MAX_PASSES: u32 = 400;
 
 /// One interval: `R(τ) = start · exp(a τ³ + b τ² + w τ)`.
 #[derive(Clone, Copy, Debug)]
@@ -149,7 +155,8 @@ impl<T: Real> RotationSpline<T> {
     /// (at least two keyframes).
     ///
     /// # Errors
-    /// As [`crate::Slerp::try_new`].
+    /// As [`crate::Slerp::try_new`], and
+    /// [`InterpolationError::NoConvergence`].
     #[allow(clippy::too_many_lines, clippy::many_single_char_names)]
     pub fn try_new(times: &[T], rotations: &[Quaternion<T>]) -> Result<Self, InterpolationError> {
         check_keyframes(times, rotations.len(), 2)?;
@@ -166,6 +173,8 @@ impl<T: Real> RotationSpline<T> {
         let mut w = alloc::vec![Vec3::<f64>::ZERO; n];
         let mut nonlinear = alloc::vec![Vec3::<f64>::ZERO; n - 1];
         let mut passes = 0;
+        let mut last_change = f64::INFINITY;
+        let mut relax = 1.0;
         // Block rows: L ω_{k−1} + D ω_k + U ω_{k+1} = rhs.
         let mut diag_inv = alloc::vec![Matrix3::<f64>::IDENTITY; n];
         let mut rhs = alloc::vec![Vec3::<f64>::ZERO; n];
@@ -213,16 +222,32 @@ impl<T: Real> RotationSpline<T> {
                 .map(|(a, b)| (*a - *b).max_abs())
                 .fold(0.0, f64::max);
             let scale = new_w.iter().map(|v| v.max_abs()).fold(0.0, f64::max);
-            w = new_w;
+            // Damped update: the step is halved whenever the change grows
+            // (the plain fixed point can oscillate for fast turns) and
+            // regrows while it shrinks.
+            if passes > 1 && change * relax > last_change * scale {
+                relax = (relax * 0.5).max(1.0 / 64.0);
+            } else {
+                relax = (relax * 1.25).min(1.0);
+            }
+            for (old, new) in w.iter_mut().zip(&new_w) {
+                *old += (*new - *old) * relax;
+            }
+            let change = change * relax;
             for i in 0..n - 1 {
                 let e = jr_inv[i].mul_vec(w[i + 1]);
                 nonlinear[i] = jacobian_rate_term(theta[i], e);
             }
-            if change <= 8.0 * f64::EPSILON * scale.max(f64::MIN_POSITIVE)
-                || passes > 1 && change == 0.0
-            {
+            last_change = change / scale.max(f64::MIN_POSITIVE);
+            if last_change <= 16.0 * f64::EPSILON {
                 break;
             }
+        }
+        if last_change > 1e-10 {
+            return Err(InterpolationError::NoConvergence {
+                passes,
+                change: last_change,
+            });
         }
         let segments = (0..n - 1)
             .map(|i| {

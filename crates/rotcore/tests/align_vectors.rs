@@ -33,13 +33,12 @@ fn exact<T: Real>(c: [f64; 4], bs: Vec<[f64; 3]>) -> Result<(), TestCaseError> {
         .iter()
         .map(|v| v.cast::<f64>().try_normalize().unwrap().cross(n0).norm())
         .fold(0.0, f64::max);
+    // The error grows as the directions close up (conditioning 1/spread²).
     if spread > 0.2 {
-        prop_assert!(
-            fit.rotation.angle_between(&c).to_f64() < eps::<T>(512.0),
-            "{}",
-            fit.rotation.angle_between(&c)
-        );
-        prop_assert!(fit.rssd.to_f64() < eps::<T>(512.0));
+        let tol = eps::<T>(256.0) / (spread * spread);
+        let err = fit.rotation.angle_between(&c).to_f64();
+        prop_assert!(err < tol, "{err} > {tol} at spread {spread}");
+        prop_assert!(fit.rssd.to_f64() < tol);
     }
     Ok(())
 }
