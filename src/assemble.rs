@@ -103,7 +103,7 @@ impl Operator {
         }
     }
     /// `self · o` (`o` first).
-    pub fn compose(&self, o: &Self) -> Self {
+    pub fn after(&self, o: &Self) -> Self {
         Self {
             name: format!("{}x{}", self.name, o.name),
             matrix: self.matrix.mul_mat(&o.matrix),

@@ -78,7 +78,7 @@ pub fn combine(groups: &[Vec<String>], table: &[Operator]) -> Result<Vec<Operato
         let mut next = Vec::with_capacity(acc.len() * ops.len());
         for a in &acc {
             for o in &ops {
-                let mut c = a.compose(o);
+                let mut c = a.after(o);
                 c.name = if a.name.is_empty() {
                     o.name.clone()
                 } else {

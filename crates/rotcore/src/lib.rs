@@ -36,6 +36,7 @@
 //! | factorisation about designated axes | [`ThreeAxes`], [`TwoAxes`], [`Kappa`], [`AxisSolution`], [`goniometer`] |
 //! | distances, means, interpolation, uniform sampling | [`geodesic_distance`], [`chordal_distance`], [`RotationMetric`], [`geodesic_mean`], [`chordal_mean`], [`Slerp`], [`random_rotations`], [`UniformSource`] |
 //! | superposition of paired point sets (QCP) | [`superpose`], [`Superposition`] |
+//! | crystallographic symmetry operators (R, t), ITA classification, unit cells, groups | [`SymOp`], [`OperatorInfo`], [`RotationType`], [`Sense`], [`Element`], [`Fraction`], [`UnitCell`], [`CartesianOp`], [`SymOpGroup`], [`PointGroup`], [`CrystalSystem`], [`SymmetryError`] |
 //! | any form ↔ any form | [`RotationForm`] |
 //! | small linear algebra, scalar trait, errors | [`Vec3`], [`Matrix3`], [`Real`], [`RotationError`], [`levi_civita`] |
 //!

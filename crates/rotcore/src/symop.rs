@@ -291,14 +291,28 @@ impl SymOp {
         self.is_translation() && self.t.iter().all(|v| v % DEN == 0)
     }
 
-    /// `self · o`: `o` first, `(R₁, t₁)(R₂, t₂) = (R₁R₂, R₁t₂ + t₁)`.
+    /// `self · o`: `o` first, then `self`;
+    /// `(R₁, t₁)(R₂, t₂) = (R₁R₂, R₁t₂ + t₁)`. The same as `self * o`.
     #[must_use]
-    pub fn compose(&self, o: &Self) -> Self {
+    pub fn after(&self, o: &Self) -> Self {
         let rt = mat_vec(&self.r, &o.t);
         Self {
             r: mat_mul(&self.r, &o.r),
             t: [0, 1, 2].map(|i| rt[i] + self.t[i]),
         }
+    }
+    /// `self` first, then `next`: `next · self`.
+    ///
+    /// ```
+    /// use rotcore::SymOp;
+    /// let a: SymOp = "-y,x,z".parse().unwrap();
+    /// let b: SymOp = "x+1/2,y,z".parse().unwrap();
+    /// assert_eq!(a.then(&b).to_string(), "-y+1/2,x,z");
+    /// assert_eq!(a.then(&b), b * a);
+    /// ```
+    #[must_use]
+    pub fn then(&self, next: &Self) -> Self {
+        next.after(self)
     }
     /// The inverse `(R⁻¹, −R⁻¹t)`.
     ///
@@ -400,7 +414,7 @@ impl Mul for SymOp {
     type Output = Self;
     /// `b * a` applies `a` first.
     fn mul(self, o: Self) -> Self {
-        self.compose(&o)
+        self.after(&o)
     }
 }
 
