@@ -68,7 +68,7 @@ impl Args {
 pub enum Geometry {
     /// Three axes a1 (first, nearest the crystal), a2, a3.
     Axes(ThreeAxes<f64>),
-    /// Eulerian cradle ω, χ, φ (SPEC.md §3); solutions printed as ω χ φ.
+    /// Eulerian cradle ω, χ, φ (docs/SPEC.md §3); solutions printed as ω χ φ.
     Euler,
     /// Kappa with tilt α; solutions printed as ω_κ κ φ_κ.
     Kappa(Kappa<f64>),

@@ -63,7 +63,7 @@ const FORMS: [&str; 13] = [
     "euler:yxy",
 ];
 
-/// Edge cases of SPEC.md §8 that every form holds (no half-turn: Gibbs
+/// Edge cases of docs/SPEC.md §8 that every form holds (no half-turn: Gibbs
 /// cannot): identity, tiny angle, near π, gimbal-locked Euler settings.
 fn edge_quats() -> Vec<[f64; 4]> {
     let h = std::f64::consts::FRAC_1_SQRT_2;
@@ -98,7 +98,7 @@ fn every_form_to_every_other_and_back() {
             let (code, back, err) = rot(&["convert", "--from", b, "--to", "quat"], &out);
             assert_eq!(code, 0, "{b} -> quat: {err}");
             // pqr loses accuracy where a component of q is tiny (its
-            // conditioning, SPEC.md §4); everything else is near f64 rounding.
+            // conditioning, docs/SPEC.md §4); everything else is near f64 rounding.
             let tol = if *a == "pqr" || b == "pqr" {
                 1e-7
             } else {

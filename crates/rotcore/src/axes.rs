@@ -19,6 +19,22 @@ fn turn_about<T: Real>(axis: Vec3<T>, from: Vec3<T>, to: Vec3<T>) -> Option<T> {
     Some(axis.dot(f.cross(t)).atan2(f.dot(t)))
 }
 /// The solutions of a three-axis factorisation.
+///
+/// # Examples
+///
+/// ```
+/// use rotcore::{AxisSolution, ThreeAxes, Vec3};
+/// // Z, X, Z axes (proper Euler): at θ2 = 0 the first and third axes line up.
+/// let axes = ThreeAxes::try_new(Vec3::Z, Vec3::X, Vec3::Z)?;
+/// match axes.solve(&axes.rotation_at([0.4_f64, 0.0, 0.5]))? {
+///     AxisSolution::Family { theta2, value, .. } => {
+///         assert!(theta2.abs() < 1e-15);
+///         assert!((value - 0.9).abs() < 1e-14); // only θ1 + θ3 is determinate
+///     }
+///     other => panic!("expected a family, got {other:?}"),
+/// }
+/// # Ok::<(), rotcore::RotationError>(())
+/// ```
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum AxisSolution<T> {
     /// Two distinct angle triples (θ1, θ2, θ3).
@@ -54,6 +70,23 @@ impl<T: Real> AxisSolution<T> {
 }
 
 /// Three designated axes (a goniometer), `a1` applied first.
+///
+/// # Examples
+///
+/// ```
+/// use rotcore::{ThreeAxes, Vec3};
+/// // a1 turns first: R = R(a3, θ3) R(a2, θ2) R(a1, θ1); axes need not be
+/// // orthogonal (they are normalised here).
+/// let axes = ThreeAxes::try_new(Vec3::Z, Vec3::new(0.0, 1.0, 1.0), Vec3::X)?;
+/// let target = axes.rotation_at([0.3_f64, -0.4, 1.1]);
+/// let (triples, n) = axes.solve(&target)?.triples();
+/// assert_eq!(n, 2);
+/// for t in &triples[..n] {
+///     assert!(axes.rotation_at(*t).matrix().max_abs_diff(target.matrix()) < 1e-14);
+/// }
+/// assert!(triples.iter().any(|t| (t[0] - 0.3).abs() < 1e-12 && (t[1] + 0.4).abs() < 1e-12));
+/// # Ok::<(), rotcore::RotationError>(())
+/// ```
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct ThreeAxes<T> {
     axes: [Vec3<T>; 3],
@@ -248,6 +281,19 @@ impl<T: Real> ThreeAxes<T> {
 }
 
 /// Two designated axes, `a1` first: `R = R(a2, θ2) R(a1, θ1)`.
+///
+/// # Examples
+///
+/// ```
+/// use rotcore::{Rotation3, TwoAxes, Vec3};
+/// // R = R(a2, θ2) R(a1, θ1), a1 first.
+/// let two = TwoAxes::try_new(Vec3::X, Vec3::Z)?;
+/// let [a, b] = two.solve(&two.rotation_at([0.2_f64, -0.7]), 1e-12)?;
+/// assert!((a - 0.2).abs() < 1e-12 && (b + 0.7).abs() < 1e-12);
+/// // Not every rotation is a product about two given axes.
+/// assert!(two.solve(&Rotation3::about_y(0.5), 1e-9).is_err());
+/// # Ok::<(), rotcore::RotationError>(())
+/// ```
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct TwoAxes<T> {
     axes: [Vec3<T>; 2],
@@ -302,10 +348,32 @@ impl<T: Real> TwoAxes<T> {
         Ok(angles)
     }
 }
-/// Kappa goniometer: ω (about −Z, as the Eulerian ω of SPEC.md §3), κ about
+/// Kappa goniometer: ω (about −Z, as the Eulerian ω of docs/SPEC.md §3), κ about
 /// an axis tilted by α from the ω axis towards +Y, and φ (about −Z at
 /// κ = 0). `R = R(−Z, ω_κ) R(k, κ) R(−Z, φ_κ)`. The Eulerian χ it reaches
 /// satisfies |χ| ≤ 2α.
+///
+/// # Examples
+///
+/// ```
+/// use rotcore::{Diffractometer, Kappa};
+/// // α = 50°: reaches Eulerian χ up to 100°.
+/// let kappa = Kappa::try_new(50f64.to_radians())?;
+/// let target = Diffractometer::try_from_degrees(0.0, 90.0, 0.0)?;
+/// let (triples, n) = kappa.kappa_settings(&target)?.triples();
+/// assert_eq!(n, 2);
+/// // Triples come in application order (φ_κ, κ, ω_κ); one of them is
+/// // (ω_κ, κ, φ_κ) = (−57.045°, 134.756°, −57.045°) (docs/SPEC.md §9).
+/// let has = |t: &[f64; 3]| (t[1].to_degrees() - 134.755_924).abs() < 1e-5;
+/// assert!(triples.iter().any(has));
+/// for [phi, k, omega] in triples {
+///     let r = kappa.rotation_at(omega, k, phi);
+///     assert!(r.matrix().max_abs_diff(target.to_rotation().matrix()) < 1e-14);
+/// }
+/// // χ beyond 2α cannot be reached.
+/// assert!(kappa.kappa_settings(&Diffractometer::try_from_degrees(0.0, 120.0, 0.0)?).is_err());
+/// # Ok::<(), rotcore::RotationError>(())
+/// ```
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Kappa<T> {
     alpha: T,

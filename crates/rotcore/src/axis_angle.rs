@@ -1,4 +1,4 @@
-//! Axis and angle (l, m, n, θ) of SPEC.md §2.
+//! Axis and angle (l, m, n, θ) of docs/SPEC.md §2.
 
 use crate::error::{check_finite, check_unit};
 use crate::{Matrix3, Quaternion, Real, Rotation3, RotationError, Vec3};
@@ -7,6 +7,22 @@ use crate::{Matrix3, Quaternion, Real, Rotation3, RotationError, Vec3};
 /// (l, m, n). Active reading. (l, m, n, θ) and (−l, −m, −n, −θ) are the same
 /// rotation. Conversions *to* this form return θ in [0, π], and at θ = 0 the
 /// axis +Z (the axis is arbitrary there).
+///
+/// # Examples
+///
+/// ```
+/// use rotcore::{AxisAngle, Vec3};
+/// // 120° about [111] (normalised by this constructor) is the cyclic
+/// // permutation X → Y → Z → X (docs/SPEC.md §2).
+/// let a = AxisAngle::try_from_unnormalized(Vec3::new(1.0, 1.0, 1.0), 120f64.to_radians())?;
+/// let m = a.to_rotation();
+/// assert!((m.element(1, 0) - 1.0).abs() < 1e-15); // column 0 = image of X = Y
+/// assert!((a.rotate(Vec3::Y) - Vec3::Z).norm() < 1e-15);
+/// // (l, m, n, θ) and (−l, −m, −n, −θ) are the same rotation.
+/// let b = AxisAngle::try_new(-a.axis(), -a.angle())?;
+/// assert!(b.to_quaternion().approx_eq(&a.to_quaternion(), 1e-15));
+/// # Ok::<(), rotcore::RotationError>(())
+/// ```
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct AxisAngle<T> {
     axis: Vec3<T>,
@@ -66,6 +82,18 @@ impl<T: Real> AxisAngle<T> {
 
     /// From a quaternion: θ = 2 atan2(|(λ, μ, ν)|, ρ) in [0, π], accurate at
     /// every angle; axis +Z when θ = 0.
+    ///
+    /// # Examples
+    ///
+    /// ```
+    /// use rotcore::{AxisAngle, Quaternion, Vec3};
+    /// // Angles come back in [0, π]: 270° about Z is 90° about −Z.
+    /// let q = Quaternion::try_from_axis_angle(Vec3::Z, 270f64.to_radians())?;
+    /// let a = AxisAngle::from_quaternion(&q);
+    /// assert!((a.angle() - 90f64.to_radians()).abs() < 1e-14);
+    /// assert!((a.axis() + Vec3::Z).norm() < 1e-15);
+    /// # Ok::<(), rotcore::RotationError>(())
+    /// ```
     #[must_use]
     pub fn from_quaternion(q: &Quaternion<T>) -> Self {
         let q = q.canonical();
@@ -90,7 +118,7 @@ impl<T: Real> AxisAngle<T> {
         Quaternion::from_axis_angle_unchecked(self.axis, self.angle)
     }
 
-    /// The matrix by SPEC.md §2:
+    /// The matrix by docs/SPEC.md §2:
     /// `R_IJ = (1 − cos θ) l_I l_J + δ_IJ cos θ − ε_IJk l_k sin θ`.
     #[must_use]
     pub fn to_rotation(&self) -> Rotation3<T> {

@@ -1,4 +1,4 @@
-//! Diamond's 4×4 matrices S and T (SPEC.md §6): S·S is the homogeneous
+//! Diamond's 4×4 matrices S and T (docs/SPEC.md §6): S·S is the homogeneous
 //! rotation, T is left multiplication by the quaternion and chains rotations.
 
 use crate::{Matrix4, Quaternion, Real};
@@ -8,6 +8,22 @@ use crate::{Matrix4, Quaternion, Real};
 /// In quaternion terms S x = q · x̄, so S S x = q x q̄: applying S twice to the
 /// homogeneous point (x, y, z, w) rotates (x, y, z) actively and keeps w.
 /// This is the form the GPU path implements.
+///
+/// # Examples
+///
+/// ```
+/// use rotcore::{DiamondS, Quaternion, Vec3};
+/// // S applied twice to (x, y, z, 1) rotates the point: S² = diag(R, 1).
+/// let q = Quaternion::try_from_axis_angle(Vec3::new(1.0, 2.0, 2.0), 0.5_f64)?;
+/// let s = DiamondS::from_quaternion(q);
+/// let p = s.apply_twice([1.0, 2.0, 3.0, 1.0]);
+/// let want = q.rotate(Vec3::new(1.0, 2.0, 3.0));
+/// assert!((Vec3::new(p[0], p[1], p[2]) - want).norm() < 1e-14);
+/// assert!((p[3] - 1.0).abs() < 1e-15);
+/// // S itself is improper (det −1); only its square is a rotation.
+/// assert!((s.matrix().determinant() + 1.0).abs() < 1e-14);
+/// # Ok::<(), rotcore::RotationError>(())
+/// ```
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct DiamondS<T> {
     q: Quaternion<T>,
@@ -17,6 +33,22 @@ pub struct DiamondS<T> {
 ///
 /// For rotations 1, 2, …, n applied in that order,
 /// `T_n … T_1 (0, 0, 0, 1)ᵀ` is the combined (λ, μ, ν, ρ) ([`t_chain`]).
+///
+/// # Examples
+///
+/// ```
+/// use rotcore::{t_chain, DiamondT, Quaternion, Vec3};
+/// // T is left multiplication by q: rotation 1, then 2, is T2 T1 (0, 0, 0, 1).
+/// let q1 = Quaternion::try_from_axis_angle(Vec3::X, 90f64.to_radians())?;
+/// let q2 = Quaternion::try_from_axis_angle(Vec3::Y, 90f64.to_radians())?;
+/// let t1 = DiamondT::from_quaternion(q1);
+/// let t2 = DiamondT::from_quaternion(q2);
+/// let q = Quaternion::try_from_array(t2.apply(t1.apply([0.0, 0.0, 0.0, 1.0])))?;
+/// assert!(q.approx_eq(&(q2 * q1), 1e-15));
+/// // docs/SPEC.md §6: (0.5, 0.5, −0.5, 0.5), 120° about (1, 1, −1)/√3.
+/// assert!(t_chain(&[q1, q2]).approx_eq(&Quaternion::try_new(0.5, 0.5, -0.5, 0.5)?, 1e-15));
+/// # Ok::<(), rotcore::RotationError>(())
+/// ```
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct DiamondT<T> {
     q: Quaternion<T>,
@@ -33,7 +65,7 @@ impl<T: Real> DiamondS<T> {
     pub const fn quaternion(&self) -> Quaternion<T> {
         self.q
     }
-    /// The 4×4 matrix of SPEC.md §6 (entries ±λ, ±μ, ±ν, ±ρ).
+    /// The 4×4 matrix of docs/SPEC.md §6 (entries ±λ, ±μ, ±ν, ±ρ).
     #[must_use]
     pub fn matrix(&self) -> Matrix4<T> {
         let [l, m, n, r] = self.q.to_array();
@@ -70,7 +102,7 @@ impl<T: Real> DiamondT<T> {
     pub const fn quaternion(&self) -> Quaternion<T> {
         self.q
     }
-    /// The 4×4 matrix of SPEC.md §6.
+    /// The 4×4 matrix of docs/SPEC.md §6.
     #[must_use]
     pub fn matrix(&self) -> Matrix4<T> {
         let [l, m, n, r] = self.q.to_array();
@@ -87,6 +119,20 @@ impl<T: Real> DiamondT<T> {
 /// Combined rotation of `rotations` applied in slice order (first element
 /// first) by the T chain `T_n … T_1 (0, 0, 0, 1)ᵀ`. The result is
 /// renormalised once at the end.
+///
+/// # Examples
+///
+/// ```
+/// use rotcore::{t_chain, Quaternion, Vec3};
+/// // Slice order is application order: the first element turns first.
+/// let qs = [
+///     Quaternion::try_from_axis_angle(Vec3::Z, 0.3_f64)?,
+///     Quaternion::try_from_axis_angle(Vec3::X, -1.2)?,
+///     Quaternion::try_from_axis_angle(Vec3::Y, 2.0)?,
+/// ];
+/// assert!(t_chain(&qs).approx_eq(&(qs[2] * qs[1] * qs[0]), 1e-15));
+/// # Ok::<(), rotcore::RotationError>(())
+/// ```
 #[must_use]
 pub fn t_chain<T: Real>(rotations: &[Quaternion<T>]) -> Quaternion<T> {
     let p = rotations

@@ -1,4 +1,4 @@
-//! Four-circle diffractometer angles (ω, χ, φ) of SPEC.md §3.
+//! Four-circle diffractometer angles (ω, χ, φ) of docs/SPEC.md §3.
 
 use crate::error::check_finite;
 use crate::euler::{EulerAngleSpec, EulerAngles, EulerFrame, EulerSequence, GimbalLock};
@@ -11,6 +11,22 @@ use crate::{Quaternion, Real, Rotation3, RotationError};
 /// [`Diffractometer::alternative`] gives (ω + π, −χ, φ + π). At χ = 0 the ω
 /// and φ axes coincide: only ω + φ is determinate and φ is set to 0; at
 /// χ = π only φ − ω is, and again φ = 0.
+///
+/// # Examples
+///
+/// ```
+/// use rotcore::{Diffractometer, Rotation3};
+/// // R = Rz(−ω) Ry(χ) Rz(−φ): φ turns first (it is nearest the crystal).
+/// let d = Diffractometer::try_new(0.3_f64, 0.4, 0.5)?;
+/// let want = Rotation3::about_z(-0.3) * Rotation3::about_y(0.4) * Rotation3::about_z(-0.5);
+/// assert!(d.to_rotation().matrix().max_abs_diff(want.matrix()) < 1e-15);
+/// let f = Diffractometer::factorize(&want);
+/// assert!((f.angles.omega - 0.3).abs() < 1e-14 && (f.angles.phi - 0.5).abs() < 1e-14);
+/// // The other solution (ω + π, −χ, φ + π) is the same rotation.
+/// let alt = f.angles.alternative();
+/// assert!(alt.to_rotation().matrix().max_abs_diff(want.matrix()) < 1e-14);
+/// # Ok::<(), rotcore::RotationError>(())
+/// ```
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Diffractometer<T> {
     /// ω (radians).
@@ -22,6 +38,16 @@ pub struct Diffractometer<T> {
 }
 
 /// A factorised diffractometer setting and its lock status.
+///
+/// # Examples
+///
+/// ```
+/// use rotcore::{Diffractometer, Rotation3};
+/// // χ = 0: the ω and φ axes coincide and only ω + φ is determinate.
+/// let f = Diffractometer::factorize(&Rotation3::about_z(-0.9_f64));
+/// assert!(f.gimbal_lock.is_some());
+/// assert!((f.angles.omega + f.angles.phi - 0.9).abs() < 1e-15);
+/// ```
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct DiffractometerFactorization<T> {
     /// One solution.
@@ -69,7 +95,7 @@ impl<T: Real> Diffractometer<T> {
             phi: (self.phi + T::PI).wrap_angle(),
         }
     }
-    /// Factorises a rotation (closed form, SPEC.md §3).
+    /// Factorises a rotation (closed form, docs/SPEC.md §3).
     #[must_use]
     pub fn factorize(r: &Rotation3<T>) -> DiffractometerFactorization<T> {
         let f = EulerAngles::factorize(Self::spec(), r);

@@ -5,6 +5,19 @@ use core::fmt;
 /// What was wrong with the input of a checked constructor or conversion.
 ///
 /// Numbers are reported as `f64` whatever the scalar type of the form.
+///
+/// # Examples
+///
+/// ```
+/// use rotcore::{Quaternion, RotationError};
+/// match Quaternion::try_new(1.0_f64, 1.0, 0.0, 0.0) {
+///     Err(RotationError::NotUnit { norm, .. }) => assert!((norm - 2f64.sqrt()).abs() < 1e-15),
+///     other => panic!("{other:?}"),
+/// }
+/// // The message says what was wrong.
+/// let e = Quaternion::try_new(f64::NAN, 0.0, 0.0, 1.0).unwrap_err();
+/// assert!(e.to_string().contains("NaN"));
+/// ```
 #[derive(Clone, Copy, Debug, PartialEq)]
 #[non_exhaustive]
 pub enum RotationError {

@@ -1,4 +1,4 @@
-//! Products of primitive rotations (SPEC.md §3): all twelve Euler and
+//! Products of primitive rotations (docs/SPEC.md §3): all twelve Euler and
 //! Tait–Bryan sequences, read with fixed (extrinsic) or moving (intrinsic)
 //! axes, their closed-form factorisation, and gimbal lock.
 
@@ -8,6 +8,16 @@ use core::fmt;
 use core::str::FromStr;
 
 /// A reference axis.
+///
+/// # Examples
+///
+/// ```
+/// use rotcore::{Axis, Vec3};
+/// // The primitive rotation about a reference axis, right-hand rule.
+/// let r = Axis::X.rotation(90f64.to_radians());
+/// assert!((r.rotate(Vec3::Y) - Vec3::Z).norm() < 1e-15);
+/// assert_eq!(Axis::from_index(2), Some(Axis::Z));
+/// ```
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub enum Axis {
     /// X.
@@ -63,6 +73,21 @@ impl Axis {
 }
 
 /// Whether the axes of a sequence stay fixed or move with the object.
+///
+/// # Examples
+///
+/// ```
+/// use rotcore::{EulerAngles, EulerFrame, Rotation3};
+/// // Intrinsic "XYZ" (a, b, c) = Rx(a) Ry(b) Rz(c) = extrinsic "zyx" (c, b, a).
+/// let (a, b, c) = (0.3_f64, -0.2, 1.1);
+/// let int = EulerAngles::try_new("XYZ".parse()?, [a, b, c])?;
+/// let ext = EulerAngles::try_new("zyx".parse()?, [c, b, a])?;
+/// assert_eq!(int.spec.frame, EulerFrame::Intrinsic);
+/// let want = Rotation3::about_x(a) * Rotation3::about_y(b) * Rotation3::about_z(c);
+/// assert!(int.to_rotation().matrix().max_abs_diff(want.matrix()) < 1e-15);
+/// assert!(ext.to_rotation().matrix().max_abs_diff(want.matrix()) < 1e-15);
+/// # Ok::<(), rotcore::RotationError>(())
+/// ```
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub enum EulerFrame {
     /// Fixed (laboratory) axes: angles listed in the order applied;
@@ -74,6 +99,16 @@ pub enum EulerFrame {
 }
 
 /// One of the twelve axis sequences (letters in the order they are read).
+///
+/// # Examples
+///
+/// ```
+/// use rotcore::EulerSequence;
+/// assert_eq!(EulerSequence::ALL.len(), 12);
+/// assert_eq!("zxz".parse::<EulerSequence>()?, EulerSequence::ZXZ); // either case
+/// assert_eq!(EulerSequence::ZXZ.to_string(), "ZXZ");
+/// # Ok::<(), rotcore::RotationError>(())
+/// ```
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 #[allow(clippy::upper_case_acronyms, missing_docs)]
 pub enum EulerSequence {
@@ -201,6 +236,19 @@ impl FromIterator<char> for Vec3Chars {
 }
 
 /// A sequence together with its reading (extrinsic or intrinsic).
+///
+/// # Examples
+///
+/// ```
+/// use rotcore::{EulerAngleSpec, EulerFrame, EulerSequence};
+/// // The case picks the reading, as in scipy: lower extrinsic, upper intrinsic.
+/// let s: EulerAngleSpec = "zyx".parse()?;
+/// assert_eq!(s, EulerAngleSpec::new(EulerSequence::ZYX, EulerFrame::Extrinsic));
+/// assert_eq!("ZYX".parse::<EulerAngleSpec>()?.frame, EulerFrame::Intrinsic);
+/// assert_eq!(s.to_string(), "zyx");
+/// assert!("zYx".parse::<EulerAngleSpec>().is_err());
+/// # Ok::<(), rotcore::RotationError>(())
+/// ```
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub struct EulerAngleSpec {
     /// The axis sequence.
@@ -245,6 +293,23 @@ impl EulerAngleSpec {
 /// angles in (−π, π] and the middle one in [−π/2, π/2]; for proper Euler
 /// sequences the middle one in [0, π]. [`EulerAngles::alternative`] gives the
 /// other solution.
+///
+/// # Examples
+///
+/// ```
+/// use rotcore::{EulerAngleSpec, EulerAngles, EulerFrame, EulerSequence, Rotation3};
+/// let (a, b, c) = (0.1_f64, 0.2, 0.3);
+/// // Extrinsic "xyz" (fixed axes, lower case): angles in the order applied,
+/// // R = Rz(c) Ry(b) Rx(a).
+/// let want = Rotation3::about_z(c) * Rotation3::about_y(b) * Rotation3::about_x(a);
+/// let ext = EulerAngles::try_new("xyz".parse()?, [a, b, c])?;
+/// assert!(ext.to_rotation().matrix().max_abs_diff(want.matrix()) < 1e-15);
+/// // Intrinsic "ZYX" (moving axes, upper case) with (c, b, a): the same matrix.
+/// let spec = EulerAngleSpec::new(EulerSequence::ZYX, EulerFrame::Intrinsic);
+/// let int = EulerAngles::try_new(spec, [c, b, a])?;
+/// assert!(int.to_rotation().matrix().max_abs_diff(want.matrix()) < 1e-15);
+/// # Ok::<(), rotcore::RotationError>(())
+/// ```
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct EulerAngles<T> {
     /// Sequence and reading.
@@ -269,6 +334,20 @@ pub enum LockedCombination {
 /// Convention: the angle of the rotation **applied first** is set to 0 (the
 /// first listed angle for extrinsic, the third for intrinsic), and the whole
 /// determinate combination is carried by the other.
+///
+/// # Examples
+///
+/// ```
+/// use rotcore::{EulerAngles, LockedCombination, Rotation3};
+/// // Tait–Bryan "zyx" locks at a middle angle of ±90°.
+/// let r = Rotation3::about_x(0.2_f64) * Rotation3::about_y(90f64.to_radians()) * Rotation3::about_z(0.5);
+/// let f = EulerAngles::factorize("zyx".parse()?, &r);
+/// let lock = f.gimbal_lock.expect("middle angle is 90°");
+/// // The member returned still reproduces the rotation.
+/// assert!(f.angles.to_rotation().matrix().max_abs_diff(r.matrix()) < 1e-14);
+/// assert!(matches!(lock.combination, LockedCombination::Sum | LockedCombination::Difference));
+/// # Ok::<(), rotcore::RotationError>(())
+/// ```
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct GimbalLock<T> {
     /// Which combination is determinate.
@@ -296,6 +375,16 @@ fn lock_tolerance<T: Real>() -> T {
 }
 
 /// Levi-Civita symbol ε_ijk = (i−j)(j−k)(k−i)/2 for indices in 0..3.
+///
+/// # Examples
+///
+/// ```
+/// use rotcore::levi_civita;
+/// // Indices 0, 1, 2 for X, Y, Z.
+/// assert_eq!(levi_civita(0, 1, 2), 1);
+/// assert_eq!(levi_civita(1, 0, 2), -1);
+/// assert_eq!(levi_civita(0, 0, 2), 0);
+/// ```
 pub fn levi_civita(i: usize, j: usize, k: usize) -> i32 {
     let (i, j, k) = (i as i32, j as i32, k as i32);
     (i - j) * (j - k) * (k - i) / 2
@@ -369,6 +458,24 @@ impl<T: Real> EulerAngles<T> {
     /// when the middle angle is more than 30° from lock, otherwise from the
     /// residual rotation, so the product reproduces `r` to rounding even
     /// next to gimbal lock. At lock see [`GimbalLock`] for the convention.
+    ///
+    /// # Examples
+    ///
+    /// ```
+    /// use rotcore::{EulerAngles, LockedCombination, Rotation3};
+    /// // Extrinsic "zyz": R = Rz(θ3) Ry(θ2) Rz(θ1), angles listed [θ1, θ2, θ3].
+    /// let spec = "zyz".parse()?;
+    /// let r = Rotation3::about_z(0.3_f64) * Rotation3::about_y(0.4) * Rotation3::about_z(0.5);
+    /// let f: rotcore::EulerFactorization<f64> = EulerAngles::factorize(spec, &r);
+    /// let [t1, t2, t3] = f.angles.angles;
+    /// assert!((t1 - 0.5).abs() < 1e-14 && (t2 - 0.4).abs() < 1e-14 && (t3 - 0.3).abs() < 1e-14);
+    /// assert!(f.gimbal_lock.is_none());
+    /// // At θ2 = 0 only θ1 + θ3 is determinate: reported, never NaN.
+    /// let lock = EulerAngles::factorize(spec, &Rotation3::about_z(0.7_f64)).gimbal_lock.unwrap();
+    /// assert_eq!(lock.combination, LockedCombination::Sum);
+    /// assert!((lock.value - 0.7).abs() < 1e-15);
+    /// # Ok::<(), rotcore::RotationError>(())
+    /// ```
     #[must_use]
     pub fn factorize(spec: EulerAngleSpec, r: &Rotation3<T>) -> EulerFactorization<T> {
         let [ai, aj, ak] = spec.extrinsic_axes();

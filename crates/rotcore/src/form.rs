@@ -11,6 +11,20 @@ use crate::{
 /// `to_quaternion` and `try_from_quaternion` make every form convertible to
 /// every other ([`RotationForm::convert`]); forms with a direct formula to
 /// the matrix or to a rotated vector override the defaults.
+///
+/// # Examples
+///
+/// ```
+/// use rotcore::{GibbsVector, Mrp, RotationForm, Vec3};
+/// // Any form converts to any other (through the quaternion).
+/// fn angle_of<F: RotationForm<f64>>(f: &F) -> f64 {
+///     f.to_quaternion().angle()
+/// }
+/// let g = GibbsVector::try_new(Vec3::new(1.0, 1.0, 1.0))?;
+/// let m: Mrp<f64> = g.convert()?;
+/// assert!((angle_of(&m) - 120f64.to_radians()).abs() < 1e-14);
+/// # Ok::<(), rotcore::RotationError>(())
+/// ```
 pub trait RotationForm<T: Real>: Sized {
     /// The unit quaternion (λ, μ, ν, ρ).
     #[must_use]

@@ -1,5 +1,5 @@
 //! The rotation (Gibbs, Rodrigues) vector r = (l, m, n) tan(θ/2) of
-//! SPEC.md §5, with its composition laws for two and three rotations.
+//! docs/SPEC.md §5, with its composition laws for two and three rotations.
 
 use crate::error::check_finite;
 use crate::{Matrix3, Quaternion, Real, Rotation3, RotationError, Vec3};
@@ -9,6 +9,22 @@ use crate::{Matrix3, Quaternion, Real, Rotation3, RotationError, Vec3};
 /// Every rotation except a half-turn (θ = π, r infinite) has one. Conversions
 /// that would produce a half-turn return [`RotationError::HalfTurn`] (with the
 /// axis), and the composition laws return [`GibbsComposition::HalfTurn`].
+///
+/// # Examples
+///
+/// ```
+/// use rotcore::{GibbsComposition, GibbsVector, Vec3};
+/// // r = axis · tan(θ/2): (1, 0, 0) is 90° about X.
+/// let r1 = GibbsVector::try_new(Vec3::new(1.0_f64, 0.0, 0.0))?;
+/// assert!((r1.rotate(Vec3::Y) - Vec3::Z).norm() < 1e-15);
+/// // r1 first, then r2: (r2 + r1 + r2 × r1) / (1 − r2 · r1) = (1, 1, −1).
+/// let r2 = GibbsVector::try_new(Vec3::new(0.0, 1.0, 0.0))?;
+/// let r = r1.then(&r2).finite()?;
+/// assert!((r.vector() - Vec3::new(1.0, 1.0, -1.0)).norm() < 1e-15);
+/// // 90° then 90° about X is a half-turn: r is infinite, and that is a value.
+/// assert!(matches!(r1.then(&r1), GibbsComposition::HalfTurn(_)));
+/// # Ok::<(), rotcore::RotationError>(())
+/// ```
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct GibbsVector<T> {
     r: Vec3<T>,
@@ -16,6 +32,21 @@ pub struct GibbsVector<T> {
 
 /// The result of composing rotation vectors: finite, or a half-turn
 /// (denominator zero to rounding) carried by its unit axis.
+///
+/// # Examples
+///
+/// ```
+/// use rotcore::{GibbsComposition, GibbsVector, RotationError, Vec3};
+/// let r = GibbsVector::try_new(Vec3::new(0.0_f64, 0.0, 1.0))?; // 90° about Z
+/// match r.then(&r) {
+///     GibbsComposition::HalfTurn(axis) => assert!((axis - Vec3::Z).norm() < 1e-15),
+///     GibbsComposition::Finite(g) => panic!("180° has no finite Gibbs vector: {g:?}"),
+/// }
+/// assert!(matches!(r.then(&r).finite(), Err(RotationError::HalfTurn { .. })));
+/// // The quaternion exists either way.
+/// assert!((r.then(&r).to_quaternion().angle() - std::f64::consts::PI).abs() < 1e-15);
+/// # Ok::<(), RotationError>(())
+/// ```
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum GibbsComposition<T> {
     /// An ordinary result.
@@ -101,7 +132,7 @@ impl<T: Real> GibbsVector<T> {
             Quaternion::from_parts_normalized(self.r, T::ONE)
         }
     }
-    /// The matrix of SPEC.md §5:
+    /// The matrix of docs/SPEC.md §5:
     /// `R_IJ = [δ_IJ (1 − u_k u_k) + 2 (u_I u_J − ε_IJl u_l)] / (1 + t²)`.
     #[must_use]
     pub fn to_rotation(&self) -> Rotation3<T> {
@@ -150,8 +181,21 @@ impl<T: Real> GibbsVector<T> {
     }
 
     /// Composition of three, `self` (r1) first, then `r2`, then `r3`
-    /// (SPEC.md §5, three-rotation formula). Half-turn handling as
+    /// (docs/SPEC.md §5, three-rotation formula). Half-turn handling as
     /// [`GibbsVector::then`].
+    ///
+    /// # Examples
+    ///
+    /// ```
+    /// use rotcore::{GibbsVector, Vec3};
+    /// // r1, then r2, then r3 (docs/SPEC.md §5): (1/3, 1, −1/3).
+    /// let r1 = GibbsVector::try_new(Vec3::new(1.0_f64, 0.0, 0.0))?;
+    /// let r2 = GibbsVector::try_new(Vec3::new(0.0, 1.0, 0.0))?;
+    /// let r3 = GibbsVector::try_new(Vec3::new(0.0, 0.0, 0.5))?;
+    /// let r = r1.then_pair(&r2, &r3).finite()?;
+    /// assert!((r.vector() - Vec3::new(1.0 / 3.0, 1.0, -1.0 / 3.0)).norm() < 1e-15);
+    /// # Ok::<(), rotcore::RotationError>(())
+    /// ```
     #[must_use]
     pub fn then_pair(&self, r2: &Self, r3: &Self) -> GibbsComposition<T> {
         let (r1, r2, r3) = (self.r, r2.r, r3.r);

@@ -1,5 +1,5 @@
 //! Factorisation of a rotation into rotations about designated axes
-//! (SPEC.md §3 and §6, Diamond 1990): goniometer angles.
+//! (docs/SPEC.md §3 and §6, Diamond 1990): goniometer angles.
 //!
 //! Axes are unit vectors in the laboratory frame at the zero setting; `a1`
 //! is applied first (nearest the crystal), so the product is

@@ -1,7 +1,7 @@
 //! # rotcore — every rotation form of ITC Vol. B §3.3.1.2
 //!
 //! A `no_std` library of 3-D rotations in `f32` and `f64`, following the
-//! project's specification (`SPEC.md`, after R. Diamond, International Tables
+//! project's specification (`docs/SPEC.md`, after R. Diamond, International Tables
 //! for Crystallography Vol. B §3.3.1.2).
 //!
 //! ## Conventions (binding on every type)
@@ -57,9 +57,56 @@
 //! * `rotate` turns a vector actively; `inverse` is the passive reading.
 //! * `…_about_axis` takes a direction, `…_about_point` a centre.
 //!
+//! ## The model in one page
+//! * **A rotation is a value with an invariant.** Every form holds a proper
+//!   rotation (unit quaternion, orthogonal matrix with det +1, unit axis, …).
+//!   Values built from user data go through a `try_*` constructor that
+//!   checks finiteness, unit norm or orthogonality within
+//!   [`Real::TOLERANCE`] (`1e-5` for `f32`, `1e-9` for `f64`) and returns a
+//!   [`RotationError`] saying what was wrong; a `try_from_unnormalized`
+//!   constructor normalises on purpose instead. Nothing returns NaN for bad
+//!   input, and nothing panics on user data.
+//! * **One hub.** Every form converts to and from the unit quaternion
+//!   ([`RotationForm`]), so `a.convert::<B>()` works between any two forms;
+//!   where a form has a direct formula (axis–angle, Gibbs vector, (p, q, r)
+//!   → matrix; primitive products) it is used. Matrix → quaternion is
+//!   Shepperd's method, accurate at every angle including θ = π.
+//! * **Degenerate cases are values.** Gimbal lock ([`GimbalLock`]), the
+//!   infinite Gibbs vector of a half-turn ([`GibbsComposition::HalfTurn`]),
+//!   one-parameter families and unreachable targets of a goniometer
+//!   ([`AxisSolution`], [`RotationError::Unreachable`]) are returned, not
+//!   hidden.
+//! * **Active, column vectors, `R2 * R1` applies `R1` first,** scalar-last
+//!   quaternions: the conventions above, with the worked numbers of every
+//!   formula, are `docs/SPEC.md` in the source repository; each type's page
+//!   shows the convention that matters for it in an example.
+//! * **Radians everywhere**, except functions whose name says degrees
+//!   (`AxisAngle::try_from_degrees`, `EulerAngles::try_from_degrees`,
+//!   `Rotation3::try_from_euler_degrees`, `Diffractometer::try_from_degrees`
+//!   and their `…_degrees` accessors). `Display` prints angles in degrees
+//!   and matrices as aligned rows; a precision applies to every number
+//!   (`format!("{:.4}", r)`).
+//! * **`f32` and `f64`** through one generic [`Real`] trait; `cast` moves a
+//!   value between them (re-projected onto the rotations of the target type).
+//!
+//! ## Features
+//! | feature | what it adds |
+//! |---|---|
+//! | `std` (default) | the standard library's math |
+//! | `libm` | math from `libm`, for `no_std` (`--no-default-features --features libm`) |
+//! | `glam` | `From`/`TryFrom` with `Vec3`, `Vec3A`, `Mat3`, `Mat4`, `Quat`, `Affine3A` and their `D…` twins |
+//! | `nalgebra` | `From`/`TryFrom` with `Vector3`, `Point3`, `Matrix3`, `Matrix4`, `UnitQuaternion`, `Rotation3`, `Isometry3` |
+//! | `mint` | `From`/`TryFrom` with mint's vectors, row and column matrices, quaternions |
+//! | `serde` | `Serialize`/`Deserialize` for every form (`no_std`); reading checks the invariant |
+//! | `bytemuck` | `Pod`/`Zeroable` for [`Vec3`], [`Matrix3`], [`Matrix4`]; `NoUninit` for the rotation types |
+//! | `rand` | any `rand_core` generator as the source of uniform random rotations |
+//!
+//! Conversions into rotcore's rotation types are `TryFrom` (the other
+//! crate's value is checked like user input); conversions out are `From`.
+//!
 //! ```
 //! use rotcore::{AxisAngle, GibbsVector, RotationForm, Vec3};
-//! // r = (1, 1, 1) is 120° about [111] (SPEC.md §5).
+//! // r = (1, 1, 1) is 120° about [111] (docs/SPEC.md §5).
 //! let g = GibbsVector::try_new(Vec3::new(1.0_f64, 1.0, 1.0)).unwrap();
 //! let aa: AxisAngle<f64> = g.convert().unwrap();
 //! assert!((aa.angle() - 120f64.to_radians()).abs() < 1e-14);

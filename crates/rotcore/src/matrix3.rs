@@ -7,6 +7,18 @@ use core::ops::Mul;
 ///
 /// It carries no promise of orthogonality; [`crate::Rotation3`] and
 /// [`crate::Orthogonal3`] are the checked forms.
+///
+/// # Examples
+///
+/// ```
+/// use rotcore::{Matrix3, Vec3};
+/// // Stored by rows, acting on column vectors: v' = M v.
+/// let m = Matrix3::from_rows([[0.0_f64, -1.0, 0.0], [1.0, 0.0, 0.0], [0.0, 0.0, 1.0]]);
+/// assert_eq!(m.mul_vec(Vec3::X), Vec3::Y);
+/// assert_eq!(m.col(0), Vec3::Y); // column J is the image of axis J
+/// assert_eq!(m.row(0), Vec3::new(0.0, -1.0, 0.0));
+/// assert_eq!(m.determinant(), 1.0);
+/// ```
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 #[repr(C)]
 pub struct Matrix3<T> {

@@ -4,6 +4,17 @@ use crate::{Matrix3, Real};
 use core::ops::Mul;
 
 /// A 4×4 matrix stored row-major, acting on column vectors `(x, y, z, w)`.
+///
+/// # Examples
+///
+/// ```
+/// use rotcore::{Quaternion, RigidTransform, Vec3};
+/// // Homogeneous: the point (x, y, z, 1) is rotated, then translated.
+/// let t = RigidTransform::new(Quaternion::<f64>::IDENTITY, Vec3::new(1.0, 2.0, 3.0));
+/// let m = t.to_matrix4();
+/// assert_eq!(m.mul_vec4([1.0, 1.0, 1.0, 1.0]), [2.0, 3.0, 4.0, 1.0]);
+/// assert_eq!(m.mul_vec4([1.0, 1.0, 1.0, 0.0]), [1.0, 1.0, 1.0, 0.0]); // a direction
+/// ```
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 #[repr(C)]
 pub struct Matrix4<T> {

@@ -8,6 +8,19 @@ use crate::{Quaternion, Real, RotationError, Vec3};
 /// Finite for every rotation except a full turn; σ and its *shadow*
 /// −σ/|σ|² are the same rotation. Conversions to this form return |σ| ≤ 1
 /// (θ in [0, π]).
+///
+/// # Examples
+///
+/// ```
+/// use rotcore::{Mrp, Quaternion, Vec3};
+/// // σ = axis · tan(θ/4): 90° about Z is (0, 0, tan 22.5°).
+/// let q = Quaternion::try_from_axis_angle(Vec3::Z, 90f64.to_radians())?;
+/// let s = Mrp::from_quaternion(&q);
+/// assert!((s.vector().z - 22.5f64.to_radians().tan()).abs() < 1e-15);
+/// // The shadow set −σ/|σ|² is the same rotation.
+/// assert!(s.shadow().unwrap().to_quaternion().approx_eq(&q, 1e-15));
+/// # Ok::<(), rotcore::RotationError>(())
+/// ```
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Mrp<T> {
     s: Vec3<T>,

@@ -1,4 +1,4 @@
-//! Orthogonal matrices, proper or improper (SPEC.md §1): an improper matrix
+//! Orthogonal matrices, proper or improper (docs/SPEC.md §1): an improper matrix
 //! splits into a proper rotation times the inversion through the origin.
 
 use crate::error::check_finite;
@@ -18,6 +18,22 @@ pub enum Handedness {
 /// Active reading as [`Rotation3`]. An improper matrix `M` is `R · (−I)`
 /// with `R = −M` proper; [`Orthogonal3::split`] returns that pair.
 /// Volumes transform as `V' = det(M) V`.
+///
+/// # Examples
+///
+/// ```
+/// use rotcore::{Handedness, Matrix3, Orthogonal3, Rotation3};
+/// // The mirror through the xy plane: orthogonal, improper (det −1) ...
+/// let m = Matrix3::from_rows([[1.0_f64, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, -1.0]]);
+/// let o = Orthogonal3::try_from_matrix(m)?;
+/// assert_eq!(o.handedness(), Handedness::Improper);
+/// assert!(Rotation3::try_from_matrix(m).is_err());
+/// // ... = a half-turn about Z times the inversion −I.
+/// let (r, h) = o.split();
+/// assert_eq!(h, Handedness::Improper);
+/// assert!(r.matrix().max_abs_diff(Rotation3::about_z(std::f64::consts::PI).matrix()) < 1e-15);
+/// # Ok::<(), rotcore::RotationError>(())
+/// ```
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Orthogonal3<T> {
     m: Matrix3<T>,

@@ -1,9 +1,18 @@
-//! The diagonal form (p, q, r) with its sign choice (SPEC.md §4).
+//! The diagonal form (p, q, r) with its sign choice (docs/SPEC.md §4).
 
 use crate::error::check_finite;
 use crate::{Matrix3, Quaternion, Real, Rotation3, RotationError, Vec3};
 
 /// The sign of one of P, Q, R, S.
+///
+/// # Examples
+///
+/// ```
+/// use rotcore::Sign;
+/// assert_eq!(Sign::of(-0.0_f64), Sign::Minus); // the sign bit counts
+/// assert_eq!(Sign::from_char('+'), Some(Sign::Plus));
+/// assert_eq!(Sign::Minus.value::<f32>(), -1.0);
+/// ```
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Default)]
 pub enum Sign {
     /// Non-negative.
@@ -51,7 +60,7 @@ impl Sign {
 }
 
 /// A rotation as its diagonal (p, q, r) plus the signs of (P, Q, R, S), the
-/// signs of l, m, n and sin θ (SPEC.md §4). P, Q, R, S = 2λ, 2μ, 2ν, 2ρ.
+/// signs of l, m, n and sin θ (docs/SPEC.md §4). P, Q, R, S = 2λ, 2μ, 2ν, 2ρ.
 ///
 /// Real (P, Q, R, S) confine (p, q, r) to the tetrahedron with vertices
 /// (1,1,1), (1,−1,−1), (−1,1,−1), (−1,−1,1); points outside are rejected.
@@ -59,6 +68,21 @@ impl Sign {
 /// to this form return S ≥ 0. The form is ill-conditioned where a radicand is
 /// near zero (a component of q near 0, e.g. near the identity): there a
 /// rounding error δ in p, q, r becomes an error of order √δ in the rotation.
+///
+/// # Examples
+///
+/// ```
+/// use rotcore::{Pqr, Quaternion, RotationError, Sign};
+/// // 120° about [111]: diagonal (0, 0, 0), P = Q = R = S = 1 (docs/SPEC.md §4).
+/// let p = Pqr::try_new(0.0_f64, 0.0, 0.0, [Sign::Plus; 4])?;
+/// assert!(p.to_quaternion().approx_eq(&Quaternion::try_new(0.5, 0.5, 0.5, 0.5)?, 1e-15));
+/// // Outside the tetrahedron no rotation has that diagonal.
+/// assert!(matches!(
+///     Pqr::try_new(1.0, 1.0, -1.0, [Sign::Plus; 4]),
+///     Err(RotationError::OutsideTetrahedron { .. })
+/// ));
+/// # Ok::<(), RotationError>(())
+/// ```
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Pqr<T> {
     diag: Vec3<T>,
@@ -132,7 +156,7 @@ impl<T: Real> Pqr<T> {
             signs: q.to_array().map(Sign::of),
         }
     }
-    /// The matrix M of SPEC.md §4 built from P, Q, R, S.
+    /// The matrix M of docs/SPEC.md §4 built from P, Q, R, S.
     #[must_use]
     pub fn to_rotation(&self) -> Rotation3<T> {
         let [pp, qq, rr, ss] = self.pqrs();

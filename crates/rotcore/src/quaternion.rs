@@ -1,4 +1,4 @@
-//! The four parameters (λ, μ, ν, ρ) of SPEC.md §6: Euler–Rodrigues parameters,
+//! The four parameters (λ, μ, ν, ρ) of docs/SPEC.md §6: Euler–Rodrigues parameters,
 //! i.e. the unit quaternion. This is the hub every other form converts through.
 
 use crate::error::{check_finite, check_unit};
@@ -6,7 +6,7 @@ use crate::{Matrix3, Real, RotationError, Vec3};
 use core::ops::Mul;
 
 /// A rotation as the unit quaternion (λ, μ, ν, ρ) = (l s, m s, n s, c) with
-/// s = sin(θ/2), c = cos(θ/2) (SPEC.md §6).
+/// s = sin(θ/2), c = cos(θ/2) (docs/SPEC.md §6).
 ///
 /// * Storage order is **scalar last**: (λ, μ, ν) is the vector part, ρ the scalar.
 /// * **Active** reading: [`Quaternion::rotate`] turns the vector, axes fixed
@@ -16,6 +16,25 @@ use core::ops::Mul;
 /// * `q` and `−q` are the same rotation; [`Quaternion::canonical`] picks ρ ≥ 0.
 ///
 /// The value is always unit (to rounding): constructors check or normalise.
+///
+/// # Examples
+///
+/// ```
+/// use rotcore::{Quaternion, Vec3};
+/// // Scalar last: (λ, μ, ν, ρ) = (axis · sin θ/2, cos θ/2). 90° about Z:
+/// let h = 0.5f64.sqrt();
+/// let qz = Quaternion::try_new(0.0, 0.0, h, h)?;
+/// assert!((qz.rotate(Vec3::X) - Vec3::Y).norm() < 1e-15); // active
+/// assert!((qz.to_array()[3] - h).abs() < 1e-15); // ρ, the scalar, is last
+/// // `qz * qx` applies qx first (like R2 R1); `qx.then(&qz)` is the same.
+/// let qx = Quaternion::try_from_axis_angle(Vec3::X, 90f64.to_radians())?;
+/// assert_eq!(qx.then(&qz), qz * qx);
+/// let v = Vec3::new(1.0, 2.0, 3.0);
+/// assert!(((qz * qx).rotate(v) - qz.rotate(qx.rotate(v))).norm() < 1e-14);
+/// // q and −q are the same rotation; `canonical` picks ρ ≥ 0.
+/// assert_eq!(Quaternion::try_new(0.0, 0.0, -h, -h)?.canonical(), qz);
+/// # Ok::<(), rotcore::RotationError>(())
+/// ```
 #[derive(Clone, Copy, Debug, PartialEq)]
 #[repr(C)]
 pub struct Quaternion<T> {
@@ -41,6 +60,17 @@ impl<T: Real> Quaternion<T> {
     ///
     /// # Errors
     /// [`RotationError::NonFinite`] or [`RotationError::NotUnit`].
+    ///
+    /// # Examples
+    ///
+    /// ```
+    /// use rotcore::Quaternion;
+    /// assert!(Quaternion::try_new(0.0_f64, 0.0, 0.0, 2.0).is_err()); // not unit
+    /// // Normalising on purpose is a different constructor:
+    /// let q = Quaternion::try_from_unnormalized(0.0_f64, 0.0, 0.0, 2.0)?;
+    /// assert_eq!(q, Quaternion::IDENTITY);
+    /// # Ok::<(), rotcore::RotationError>(())
+    /// ```
     pub fn try_new(lambda: T, mu: T, nu: T, rho: T) -> Result<Self, RotationError> {
         Self::try_new_with_tolerance(lambda, mu, nu, rho, T::TOLERANCE)
     }
@@ -190,6 +220,16 @@ impl<T: Real> Quaternion<T> {
     }
 
     /// Angle in [0, π] of the rotation `o · self⁻¹` taking `self` to `o`.
+    ///
+    /// # Examples
+    ///
+    /// ```
+    /// use rotcore::{Quaternion, Vec3};
+    /// let a = Quaternion::try_from_axis_angle(Vec3::Z, 0.25_f64)?;
+    /// let b = Quaternion::try_from_axis_angle(Vec3::Z, 1.0)?;
+    /// assert!((a.angle_to(&b) - 0.75).abs() < 1e-15);
+    /// # Ok::<(), rotcore::RotationError>(())
+    /// ```
     #[must_use]
     pub fn angle_to(&self, o: &Self) -> T {
         (*o * self.inverse()).angle()
@@ -219,7 +259,7 @@ impl<T: Real> Quaternion<T> {
         d + t * self.w + self.v.cross(t)
     }
 
-    /// The 3×3 matrix of SPEC.md §6. Its diagonal `λ² − μ² − ν² + ρ²` is
+    /// The 3×3 matrix of docs/SPEC.md §6. Its diagonal `λ² − μ² − ν² + ρ²` is
     /// evaluated as `1 − 2(μ² + ν²)`, equal for the unit quaternions this
     /// type holds and cheaper (nine products).
     #[must_use]
@@ -241,6 +281,17 @@ impl<T: Real> Quaternion<T> {
     /// (Shepperd's method: accurate at every angle, including θ = π).
     ///
     /// The result is normalised and canonical (ρ ≥ 0).
+    ///
+    /// # Examples
+    ///
+    /// ```
+    /// use rotcore::{Quaternion, Rotation3};
+    /// // Next to a half-turn, where the antisymmetric part of R is tiny.
+    /// let theta = std::f64::consts::PI - 1e-9;
+    /// let q = Quaternion::from_orthonormal_matrix(Rotation3::about_y(theta).matrix());
+    /// assert!((q.angle() - theta).abs() < 1e-14);
+    /// assert!(q.rho() >= 0.0);
+    /// ```
     #[must_use]
     pub fn from_orthonormal_matrix(a: &Matrix3<T>) -> Self {
         let m = &a.m;

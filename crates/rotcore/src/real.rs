@@ -7,6 +7,19 @@ use core::fmt::{Debug, Display};
 use core::ops::{Add, AddAssign, Div, DivAssign, Mul, MulAssign, Neg, Sub, SubAssign};
 
 /// A floating-point scalar: implemented for `f32` and `f64`.
+///
+/// # Examples
+///
+/// ```
+/// use rotcore::{Quaternion, Real, Vec3};
+/// // One generic function serves f32 and f64.
+/// fn quarter_turn<T: Real>() -> Quaternion<T> {
+///     Quaternion::from_axis_angle_unchecked(Vec3::Z, T::FRAC_PI_2)
+/// }
+/// let a = quarter_turn::<f32>().rotate(Vec3::X);
+/// let b = quarter_turn::<f64>().rotate(Vec3::X);
+/// assert!((a.cast::<f64>() - b).norm() < 1e-7);
+/// ```
 pub trait Real:
     Copy
     + PartialOrd

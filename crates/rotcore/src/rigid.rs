@@ -7,6 +7,26 @@ use core::ops::Mul;
 ///
 /// `b * a` applies `a` first. [`RigidTransform::inverse`] is the passive
 /// reading, `p ↦ Rᵀ (p − t)`.
+///
+/// # Examples
+///
+/// ```
+/// use rotcore::{Quaternion, RigidTransform, Vec3};
+/// // p ↦ R p + t: the rotation first, then the translation.
+/// let q = Quaternion::try_from_axis_angle(Vec3::Z, 90f64.to_radians())?;
+/// let a = RigidTransform::new(q, Vec3::new(1.0, 0.0, 0.0));
+/// assert!((a.transform_point(Vec3::X) - Vec3::new(1.0, 1.0, 0.0)).norm() < 1e-15);
+/// assert!((a.transform_vector(Vec3::X) - Vec3::Y).norm() < 1e-15); // not translated
+/// // `a.then(&b)` applies a first; it is the product b * a.
+/// let b = RigidTransform::new(Quaternion::IDENTITY, Vec3::new(0.0, 0.0, 5.0));
+/// let p = Vec3::new(0.5, -1.0, 2.0);
+/// assert!((a.then(&b).transform_point(p) - b.transform_point(a.transform_point(p))).norm() < 1e-14);
+/// // Turning about a centre keeps the centre where it is.
+/// let c = Vec3::new(3.0, 4.0, 5.0);
+/// let about = RigidTransform::rotation_about_point(q, c);
+/// assert!((about.transform_point(c) - c).norm() < 1e-14);
+/// # Ok::<(), rotcore::RotationError>(())
+/// ```
 #[derive(Clone, Copy, Debug, PartialEq)]
 #[repr(C)]
 pub struct RigidTransform<T> {

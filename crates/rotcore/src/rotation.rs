@@ -1,4 +1,4 @@
-//! The proper rotation matrix (SPEC.md §1–2): construction, checks,
+//! The proper rotation matrix (docs/SPEC.md §1–2): construction, checks,
 //! conversion, composition and vector rotation.
 
 use crate::error::check_finite;
@@ -7,9 +7,16 @@ use crate::{AxisAngle, Matrix3, Quaternion, Real, RotationError, Vec3};
 use core::ops::Mul;
 
 /// A proper orthogonal 3×3 matrix (det = +1), **active**: `v' = R v` turns
-/// the object with the axes fixed. Rows are the new axes expressed on the old
-/// ones (SPEC.md §1). `R2 * R1` applies `R1` first. The passive reading of the
-/// same physical rotation is [`Rotation3::inverse`] (the transpose).
+/// the object with the axes fixed (docs/SPEC.md, Conventions and §1).
+///
+/// * Column J is the image `R e_J` of the J-th axis; element `(I, J)` is its
+///   I-th component, the cosine between the fixed axis I and the rotated
+///   axis J. Row I holds the I-th components of the three rotated axes.
+/// * `R2 * R1` applies `R1` first; `r1.then(&r2)` is the same product.
+/// * The passive reading — the axes turned by `R`, the object fixed — is
+///   [`Rotation3::inverse`] (the transpose): it maps a point's coordinates
+///   on the fixed axes to its coordinates on the turned ones, whose rows are
+///   the turned axes written on the fixed ones.
 #[derive(Clone, Copy, Debug, PartialEq)]
 #[repr(C)]
 pub struct Rotation3<T> {
@@ -34,6 +41,24 @@ impl<T: Real> Rotation3<T> {
     /// # Errors
     /// [`RotationError::NonFinite`], [`RotationError::NotOrthogonal`] (with
     /// the deviation) or [`RotationError::Improper`].
+    ///
+    /// # Examples
+    ///
+    /// ```
+    /// use rotcore::{Matrix3, Rotation3, RotationError};
+    /// let m = Matrix3::from_rows([[0.0, -1.0, 0.0], [1.0, 0.0, 0.0], [0.0, 0.0, 1.0]]);
+    /// let r = Rotation3::try_from_matrix(m)?; // 90° about Z
+    /// assert!((r.to_axis_angle().angle() - 90f64.to_radians()).abs() < 1e-15);
+    /// assert!(matches!(
+    ///     Rotation3::try_from_matrix(m.scale(2.0)),
+    ///     Err(RotationError::NotOrthogonal { .. })
+    /// ));
+    /// assert!(matches!(
+    ///     Rotation3::try_from_matrix(m.scale(-1.0)), // orthogonal, det −1
+    ///     Err(RotationError::Improper { .. })
+    /// ));
+    /// # Ok::<(), RotationError>(())
+    /// ```
     pub fn try_from_matrix(m: Matrix3<T>) -> Result<Self, RotationError> {
         Self::try_from_matrix_with_tolerance(m, T::TOLERANCE)
     }
@@ -71,6 +96,18 @@ impl<T: Real> Rotation3<T> {
     /// # Errors
     /// [`RotationError::NonFinite`]; [`RotationError::Zero`] for a matrix of
     /// all zeros.
+    ///
+    /// # Examples
+    ///
+    /// ```
+    /// use rotcore::{Matrix3, Rotation3};
+    /// // A rotation read with too few digits, or measured with noise.
+    /// let noisy = Matrix3::from_rows([[1.0, 0.01, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 0.99]]);
+    /// assert!(Rotation3::try_from_matrix(noisy).is_err());
+    /// let r = Rotation3::try_nearest(&noisy)?;
+    /// assert!(r.matrix().orthogonality_deviation() < 1e-15);
+    /// # Ok::<(), rotcore::RotationError>(())
+    /// ```
     pub fn try_nearest(m: &Matrix3<T>) -> Result<Self, RotationError> {
         check_finite("matrix", &m.to_row_major())?;
         if m.m.iter().flatten().all(|e| *e == T::ZERO) {
@@ -80,10 +117,20 @@ impl<T: Real> Rotation3<T> {
     }
 
     /// Primitive rotation through `angle` about reference axis `axis`
-    /// (0 = X, 1 = Y, 2 = Z), the Rx, Ry, Rz of SPEC.md §3.
+    /// (0 = X, 1 = Y, 2 = Z), the Rx, Ry, Rz of docs/SPEC.md §3.
     ///
     /// # Panics
     /// If `axis > 2`.
+    ///
+    /// # Examples
+    ///
+    /// ```
+    /// use rotcore::{Rotation3, Vec3};
+    /// // Rx, Ry, Rz of docs/SPEC.md §3, right-hand rule: Ry(90°) takes Z to X.
+    /// let ry = Rotation3::about_reference_axis(1, 90f64.to_radians());
+    /// assert_eq!(ry, Rotation3::about_y(90f64.to_radians()));
+    /// assert!((ry.rotate(Vec3::Z) - Vec3::X).norm() < 1e-15);
+    /// ```
     #[must_use]
     pub fn about_reference_axis(axis: usize, angle: T) -> Self {
         assert!(axis < 3, "reference axis index must be 0, 1 or 2");
@@ -118,12 +165,15 @@ impl<T: Real> Rotation3<T> {
     pub const fn matrix(&self) -> &Matrix3<T> {
         &self.m
     }
-    /// Element `a_IJ`: the cosine between new axis I and old axis J.
+    /// Element `(I, J)` (0-based row I, column J): the I-th component of
+    /// the image of axis J, i.e. the cosine between fixed axis I and rotated
+    /// axis J (active reading; the passive one is the transpose).
     #[must_use]
     pub const fn element(&self, i: usize, j: usize) -> T {
         self.m.m[i][j]
     }
-    /// The inverse = transpose (the passive reading).
+    /// The inverse rotation, the transpose. Read passively it is the same
+    /// physical rotation: coordinates on the fixed axes → on the turned axes.
     #[must_use]
     pub fn inverse(&self) -> Self {
         Self {
@@ -159,8 +209,17 @@ impl<T: Real> Rotation3<T> {
     pub fn to_axis_angle(&self) -> AxisAngle<T> {
         AxisAngle::from_quaternion(&self.to_quaternion())
     }
-    /// The axial vector `v_I = ε_Ijk a_jk = −2 sin θ (l, m, n)` of SPEC.md §2
+    /// The axial vector `v_I = ε_Ijk a_jk = −2 sin θ (l, m, n)` of docs/SPEC.md §2
     /// (tiny near θ = 0 and θ = π, which is why conversions do not use it alone).
+    ///
+    /// # Examples
+    ///
+    /// ```
+    /// use rotcore::{Rotation3, Vec3};
+    /// // −2 sin θ (l, m, n): for 30° about Z, (0, 0, −1).
+    /// let v = Rotation3::about_z(30f64.to_radians()).axial_vector();
+    /// assert!((v - Vec3::new(0.0, 0.0, -1.0)).norm() < 1e-15);
+    /// ```
     #[must_use]
     pub fn axial_vector(&self) -> Vec3<T> {
         let a = &self.m.m;
@@ -175,7 +234,7 @@ impl<T: Real> Rotation3<T> {
 }
 
 impl<T: Real> Quaternion<T> {
-    /// The rotation matrix of SPEC.md §6.
+    /// The rotation matrix of docs/SPEC.md §6.
     #[must_use]
     pub fn to_rotation(&self) -> Rotation3<T> {
         Rotation3::from_matrix_unchecked(self.to_matrix())

@@ -1,5 +1,5 @@
 //! The rotation vector θ·axis (exponential map), the form of the power series
-//! (SPEC.md §7) and of many external tools.
+//! (docs/SPEC.md §7) and of many external tools.
 
 use crate::error::check_finite;
 use crate::{Quaternion, Real, RotationError, Vec3};
@@ -7,6 +7,20 @@ use crate::{Quaternion, Real, RotationError, Vec3};
 /// A rotation as the vector along the axis whose length is the angle in
 /// radians (right-hand rule, active). Conversions to this form return
 /// |θ| in [0, π].
+///
+/// # Examples
+///
+/// ```
+/// use rotcore::{Quaternion, RotationVector, Vec3};
+/// // θ · axis in radians (scipy's rotvec): a quarter turn about Z.
+/// let v = RotationVector::try_new(Vec3::new(0.0, 0.0, std::f64::consts::FRAC_PI_2))?;
+/// assert!((v.rotate(Vec3::X) - Vec3::Y).norm() < 1e-15);
+/// // Conversions return |θ| ≤ π: 270° about Z comes back as 90° about −Z.
+/// let q = Quaternion::try_from_axis_angle(Vec3::Z, 270f64.to_radians())?;
+/// let back = RotationVector::from_quaternion(&q).vector();
+/// assert!((back - Vec3::new(0.0, 0.0, -std::f64::consts::FRAC_PI_2)).norm() < 1e-14);
+/// # Ok::<(), rotcore::RotationError>(())
+/// ```
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct RotationVector<T> {
     v: Vec3<T>,
@@ -60,7 +74,7 @@ impl<T: Real> RotationVector<T> {
     pub fn inverse(&self) -> Self {
         Self { v: -self.v }
     }
-    /// Rotates `d` by the power series of SPEC.md §7 (see [`crate::series`]).
+    /// Rotates `d` by the power series of docs/SPEC.md §7 (see [`crate::series`]).
     #[must_use]
     pub fn rotate(&self, d: Vec3<T>) -> Vec3<T> {
         crate::series::rotate_by_series(self.v, d).value

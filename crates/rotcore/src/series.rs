@@ -1,4 +1,4 @@
-//! Rotation without matrices: the power series of SPEC.md §7.
+//! Rotation without matrices: the power series of docs/SPEC.md §7.
 //!
 //! `d = Σ d_n`, `d_n = (θ⃗ × d_(n−1)) / n`, `d_0 = d`.
 //!
@@ -11,8 +11,9 @@
 //! are then bounded by |d| πⁿ/n!, whose largest value is 5.17 |d| (n = 3),
 //! so the accumulated rounding error is at most about N·e^|θ|·ε|d| ≤
 //! 23·N·ε|d| for N terms (N ≤ 30 in f64, ≤ 17 in f32), and the truncation
-//! error is below ε|d|. In practice the error measured over random inputs
-//! is under 16 ε|d| (`tests/series.rs`). The angle reduction itself adds an
+//! error is below ε|d|. The property test
+//! `power_series_is_accurate_at_large_angles` (`tests/edges.rs`) holds
+//! random inputs to that bound in f32 and f64. The angle reduction itself adds an
 //! error of order ε·|θ| (rounding of θ − 2πk) for very large inputs.
 
 use crate::{Real, Vec3};

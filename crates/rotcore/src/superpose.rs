@@ -607,7 +607,7 @@ fn direct_msd<P: Point3>(
 /// that maximises Σ wᵢ (yᵢ − ȳ)·R(xᵢ − x̄) is the eigenvector of the largest
 /// eigenvalue λ₁ of the symmetric traceless 4×4 *key matrix* K(M) of
 /// Diamond (1988, Acta Cryst. A44, 211) and Horn (1987), read as
-/// (λ, μ, ν, ρ) of SPEC.md §6, and the weighted mean-square deviation after
+/// (λ, μ, ν, ρ) of docs/SPEC.md §6, and the weighted mean-square deviation after
 /// the fit is (G − 2λ₁)/W with W = Σ wᵢ.
 ///
 /// λ₁ is found as in QCP (Theobald 2005, Acta Cryst. A61, 478): Newton's

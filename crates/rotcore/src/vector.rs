@@ -3,7 +3,18 @@
 use crate::Real;
 use core::ops::{Add, AddAssign, Div, Index, IndexMut, Mul, Neg, Sub, SubAssign};
 
-/// A column 3-vector `(x, y, z)` in the right-handed Cartesian frame of SPEC.md.
+/// A column 3-vector `(x, y, z)` in the right-handed Cartesian frame of docs/SPEC.md.
+///
+/// # Examples
+///
+/// ```
+/// use rotcore::Vec3;
+/// // Right-handed axes: X × Y = Z.
+/// assert_eq!(Vec3::<f64>::X.cross(Vec3::Y), Vec3::Z);
+/// let v = Vec3::new(3.0_f64, 4.0, 0.0);
+/// assert_eq!(v.norm(), 5.0);
+/// assert_eq!(v.to_array(), [3.0, 4.0, 0.0]);
+/// ```
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 #[repr(C)]
 pub struct Vec3<T> {

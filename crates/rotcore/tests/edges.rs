@@ -1,4 +1,4 @@
-//! The edge cases of SPEC.md §8 and the worked examples, for f32 and f64.
+//! The edge cases of docs/SPEC.md §8 and the worked examples, for f32 and f64.
 
 mod common;
 use common::*;
@@ -178,7 +178,7 @@ fn worked_examples() {
         assert!(vec_diff(g.rotate(Vec3::Y), Vec3::Z) <= tol);
         // Positive angle is the right-hand rule: Rz(90°) takes X to Y.
         assert!(vec_diff(Rotation3::about_z(T::FRAC_PI_2).rotate(Vec3::X), Vec3::Y) <= tol);
-        // SPEC.md §3: Rz(θ3) Ry(θ2) Rz(θ1), element a13 = c3 s2.
+        // docs/SPEC.md §3: Rz(θ3) Ry(θ2) Rz(θ1), element a13 = c3 s2.
         let (t1, t2, t3) = (T::from_f64(0.3), T::from_f64(0.7), T::from_f64(-1.1));
         let r = Rotation3::about_z(t3) * Rotation3::about_y(t2) * Rotation3::about_z(t1);
         assert!((r.element(0, 2) - t3.cos() * t2.sin()).abs().to_f64() <= tol);

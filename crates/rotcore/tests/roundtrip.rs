@@ -9,7 +9,7 @@
 //!   32 ε (≈ 4 ε per step, two conversions and two matrix builds).
 //! * (p, q, r): P = √(1 + p − q − r) amplifies an error δ ≈ 4 ε in the
 //!   radicand to δ / (2P); the matrix error is bounded by
-//!   32 ε / min(|P|, |Q|, |R|, |S|) (SPEC.md §4: the form suits substantial
+//!   32 ε / min(|P|, |Q|, |R|, |S|) (docs/SPEC.md §4: the form suits substantial
 //!   rotations only).
 
 mod common;

@@ -218,7 +218,7 @@ fn powers<T: Real>(q: [f64; 4], a: f64, b: f64, n: i32) -> Result<(), TestCaseEr
     let l = q.log();
     prop_assert!(l.norm().to_f64() <= PI + tol);
     prop_assert!(Quaternion::exp(l).angle_between(&q).to_f64() <= tol);
-    // exp applied to a vector is the power series of SPEC.md §7.
+    // exp applied to a vector is the power series of docs/SPEC.md §7.
     let d = Vec3::new(T::ONE, -T::HALF, T::from_f64(0.25));
     let series = rotcore::series::rotate_by_series(l, d).value;
     prop_assert!(vec_diff(series, Quaternion::exp(l).rotate(d)) <= tol);

@@ -12,7 +12,7 @@ pub type AffineRows = [[f64; 4]; 3];
 /// apply).
 pub(crate) type Rows32 = [[f32; 4]; 3];
 
-/// The rows of a rigid transform: R formed once (S·S, SPEC.md §6) in f64.
+/// The rows of a rigid transform: R formed once (S·S, docs/SPEC.md §6) in f64.
 #[must_use]
 pub fn affine_rows(t: &RigidTransform<f64>) -> AffineRows {
     t.to_rows()

@@ -50,7 +50,7 @@ pub enum Kernel {
     /// (9 multiply-adds a point). The default: it measured faster.
     #[default]
     Matrix,
-    /// Diamond's S applied twice to (x, y, z, 1) per point (SPEC.md §6).
+    /// Diamond's S applied twice to (x, y, z, 1) per point (docs/SPEC.md §6).
     DiamondSS,
 }
 

@@ -4,7 +4,7 @@
 //   * `transform_matrix`: R = S·S formed once per dispatch (on the CPU, in
 //     f64, rounded to f32) and applied as a 3x4 matrix: 9 multiply-adds.
 //   * `transform_ss`: Diamond's S applied twice to (x, y, z, 1), as in
-//     SPEC.md §6 (S entries are ±λ, ±μ, ±ν, ±ρ): 32 multiply-adds.
+//     docs/SPEC.md §6 (S entries are ±λ, ±μ, ±ν, ±ρ): 32 multiply-adds.
 // Points are addressed through a 2-D dispatch so that more than 65535
 // workgroups can run: index = gid.x + gid.y * row_threads.
 
@@ -45,7 +45,7 @@ fn transform_of(i: u32) -> Transform {
     return transforms[params.transform_index];
 }
 
-// S x for S of q (SPEC.md §6), x homogeneous.
+// S x for S of q (docs/SPEC.md §6), x homogeneous.
 fn diamond_s(q: vec4<f32>, x: vec4<f32>) -> vec4<f32> {
     let l = q.x;
     let m = q.y;
