@@ -13,8 +13,11 @@ const PAR_MIN: usize = 1 << 13;
 
 /// `obj` as a C-contiguous float64 array (a copy only when it is not one).
 pub fn f64_array<'py>(obj: &Bound<'py, PyAny>) -> PyResult<PyReadonlyArrayDyn<'py, f64>> {
-    let np = obj.py().import("numpy")?;
-    let a = np.getattr("ascontiguousarray")?.call1((obj, "float64"))?;
+    let py = obj.py();
+    let np = py.import("numpy")?;
+    // C-contiguous and aligned (buffers unpickled by Dask may not be);
+    // `require` keeps scalars 0-d, unlike `ascontiguousarray`.
+    let a = np.getattr("require")?.call1((obj, "float64", "CA"))?;
     a.extract()
 }
 

@@ -3,6 +3,8 @@
 //! arrays. Built by maturin from `python/pyproject.toml`.
 
 mod array;
+mod bulk;
+mod forms;
 mod rotation;
 
 use pyo3::prelude::*;
@@ -12,5 +14,14 @@ use pyo3::prelude::*;
 fn _rot(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<rotation::Rotation>()?;
     m.add_function(wrap_pyfunction!(rotation::_rotation_from_state, m)?)?;
+    m.add_function(wrap_pyfunction!(bulk::transform, m)?)?;
+    m.add_function(wrap_pyfunction!(bulk::superpose, m)?)?;
+    m.add_function(wrap_pyfunction!(bulk::align, m)?)?;
+    m.add_function(wrap_pyfunction!(bulk::rmsd_matrix, m)?)?;
+    m.add_function(wrap_pyfunction!(bulk::_rmsd_to, m)?)?;
+    m.add_function(wrap_pyfunction!(bulk::_rmsd_cross, m)?)?;
+    m.add_function(wrap_pyfunction!(forms::compose_gibbs, m)?)?;
+    m.add_function(wrap_pyfunction!(forms::factorize, m)?)?;
+    m.add_function(wrap_pyfunction!(forms::kappa_axes, m)?)?;
     Ok(())
 }

@@ -5,13 +5,15 @@
 //! moves arrays and applies scipy's shape rules, messages and conventions.
 
 use crate::array::{self, fill, map, matrices, rows, shape_text, try_map};
+use core::f64::consts::{FRAC_PI_2, PI, TAU};
 use numpy::{PyReadonlyArrayDyn, PyUntypedArrayMethods};
 use pyo3::exceptions::{PyIndexError, PyTypeError, PyValueError};
 use pyo3::prelude::*;
 use pyo3::types::{PySlice, PyTuple};
 use rotcore::{
-    Axis, EulerAngleSpec, EulerAngles, EulerFrame, LockedCombination, Matrix3, Mrp, Quaternion,
-    RotationError, RotationVector, Vec3,
+    chordal_mean, Axis, AxisAngle, AxisSolution, DiamondS, DiamondT, Diffractometer,
+    EulerAngleSpec, EulerAngles, EulerFrame, GibbsVector, LockedCombination, Matrix3, Mrp, Pqr,
+    Quaternion, RotationError, RotationVector, ThreeAxes, Vec3,
 };
 
 /// A rotation, or a stack of rotations, in three dimensions — a stand-in for
@@ -111,6 +113,11 @@ fn euler_spec(seq: &str) -> PyResult<EulerAngleSpec> {
 }
 
 impl Rotation {
+    /// From an `(4,)`/`(N, 4)` array of scalar-last quaternions (normalised).
+    pub(crate) fn from_quat_rows(quat: &Bound<'_, PyAny>) -> PyResult<Self> {
+        Self::from_quat(quat, false)
+    }
+
     pub(crate) fn new(q: Vec<Quaternion<f64>>, single: bool) -> Self {
         Self { q, single }
     }
@@ -343,6 +350,381 @@ impl Rotation {
         Ok(Self::new(q, single))
     }
 
+    // ---- Davenport angles (scipy) ------------------------------------------
+
+    /// Initialise from Davenport angles about arbitrary ``axes``.
+    ///
+    /// ``axes``: ``(3,)`` or ``(k, 3)`` with k = 1..3 (normalised here); the
+    /// second axis must be orthogonal to the first and third. ``order``:
+    /// ``"extrinsic"``/``"e"`` (fixed axes, ``axes[0]`` applied first) or
+    /// ``"intrinsic"``/``"i"`` (moving axes). ``angles``: ``(k,)`` or
+    /// ``(N, k)`` (a float for one axis).
+    #[staticmethod]
+    #[pyo3(signature = (axes, order, angles, degrees = false))]
+    fn from_davenport(
+        axes: &Bound<'_, PyAny>,
+        order: &str,
+        angles: &Bound<'_, PyAny>,
+        degrees: bool,
+    ) -> PyResult<Self> {
+        let extrinsic = parse_order(order)?;
+        let axes = davenport_axes(axes, false)?;
+        let k = axes.len();
+        let a = array::f64_array(angles)?;
+        let shape = a.shape().to_vec();
+        let single = match shape.as_slice() {
+            [] if k == 1 => true,
+            [n] if *n == k => true,
+            [_, n] if *n == k => false,
+            _ => {
+                return Err(PyValueError::new_err(format!(
+                    "Expected `angles` to have shape ({k},) or (N, {k}) for {k} axes, got {}.",
+                    shape_text(&shape)
+                )))
+            }
+        };
+        let u = unit(degrees);
+        let rows: Vec<&[f64]> = a.as_slice()?.chunks_exact(k).collect();
+        let q = try_map(&rows, |r| {
+            if r.iter().any(|x| !x.is_finite()) {
+                return Err(RotationError::NonFinite { what: "angles" });
+            }
+            let mut q = Quaternion::IDENTITY;
+            let mut step =
+                |i: usize| q = Quaternion::from_axis_angle_unchecked(axes[i], r[i] * u) * q;
+            if extrinsic {
+                (0..k).for_each(&mut step);
+            } else {
+                (0..k).rev().for_each(&mut step);
+            }
+            Ok(q)
+        })
+        .map_err(|e| value_error("Invalid Davenport angles", e))?;
+        Ok(Self::new(q, single))
+    }
+
+    /// Davenport angles about three ``axes`` (rules as ``from_davenport``),
+    /// with scipy's choice of solution: the middle angle in
+    /// ``[-λ, π - λ]`` (λ the angle from the first to the third axis about
+    /// the second; mirrored for λ < 0) and scipy's gimbal-lock convention.
+    #[pyo3(signature = (axes, order, degrees = false, *, suppress_warnings = false, return_lock = false))]
+    fn as_davenport<'py>(
+        &self,
+        py: Python<'py>,
+        axes: &Bound<'py, PyAny>,
+        order: &str,
+        degrees: bool,
+        suppress_warnings: bool,
+        return_lock: bool,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        let extrinsic = parse_order(order)?;
+        let axes = davenport_axes(axes, true)?;
+        let applied = if extrinsic {
+            [axes[0], axes[1], axes[2]]
+        } else {
+            [axes[2], axes[1], axes[0]]
+        };
+        let three = ThreeAxes::try_new(applied[0], applied[1], applied[2])
+            .map_err(|e| PyValueError::new_err(e.to_string()))?;
+        // scipy's λ and the centre of its middle-angle interval.
+        let (n1, n2, n3) = (applied[0], applied[1], applied[2]);
+        let lambda = n3.dot(n1.cross(n2)).atan2(n3.dot(n1));
+        let centre = if lambda >= 0.0 {
+            FRAC_PI_2 - lambda
+        } else {
+            -FRAC_PI_2 - lambda
+        };
+        let k = 1.0 / unit(degrees);
+        let sol = try_map(&self.q, |q| {
+            three
+                .solve(&q.to_rotation())
+                .map(|s| scipy_davenport(&s, centre, extrinsic))
+        })
+        .map_err(|e| value_error("Cannot factorise", e))?;
+        let angles = fill(py, &self.out_shape(&[3]), |i| sol[i].0.map(|a| a * k))?;
+        let locked: Vec<bool> = sol.iter().map(|x| x.1).collect();
+        self.finish_angles(py, angles, locked, suppress_warnings, return_lock)
+    }
+
+    // ---- sampling, means, alignment (rotcore) -------------------------------
+
+    /// Uniformly distributed random rotation(s): ``num=None`` gives one,
+    /// an int a stack. ``rng`` is a ``numpy.random.Generator``, a seed, or
+    /// ``None`` (fresh entropy); ``random_state`` is scipy's old name for it.
+    /// Three uniforms per rotation are drawn from ``rng`` and mapped by
+    /// Shoemake's method (rotcore), so a seed reproduces a stack here, but
+    /// not scipy's stack for the same seed (scipy draws four normals).
+    #[staticmethod]
+    #[pyo3(signature = (num = None, rng = None, *, random_state = None))]
+    fn random(
+        py: Python<'_>,
+        num: Option<usize>,
+        rng: Option<&Bound<'_, PyAny>>,
+        random_state: Option<&Bound<'_, PyAny>>,
+    ) -> PyResult<Self> {
+        let np = py.import("numpy")?;
+        let src = rng.or(random_state);
+        let gen = match src {
+            Some(g) if g.hasattr("random")? && !g.is_instance_of::<pyo3::types::PyInt>() => {
+                g.clone()
+            }
+            Some(seed) => np.getattr("random")?.call_method1("default_rng", (seed,))?,
+            None => np.getattr("random")?.call_method0("default_rng")?,
+        };
+        let n = num.unwrap_or(1);
+        let u = gen.call_method1("random", ((n, 3),))?;
+        let (u, _) = rows::<3>(&u, "uniforms")?;
+        let q = map(&u, |u| Quaternion::from_uniforms(u[0], u[1], u[2]));
+        Ok(Self::new(q, num.is_none()))
+    }
+
+    /// The chordal L2 mean (scipy's: the rotation minimising
+    /// ``Σ wᵢ ‖R - Rᵢ‖_F²``), weights optional and non-negative. A mean that
+    /// is not unique (e.g. the identity and a half-turn) is a ``ValueError``.
+    #[pyo3(signature = (weights = None))]
+    fn mean(&self, weights: Option<&Bound<'_, PyAny>>) -> PyResult<Self> {
+        let w = match weights {
+            Some(w) => {
+                let a = array::f64_array(w)?;
+                if a.ndim() != 1 || a.len() != self.q.len() {
+                    return Err(PyValueError::new_err(format!(
+                        "Expected `weights` to have shape ({},), got {}.",
+                        self.q.len(),
+                        shape_text(a.shape())
+                    )));
+                }
+                Some(a.as_slice()?.to_vec())
+            }
+            None => None,
+        };
+        let m = chordal_mean(&self.q, w.as_deref())
+            .map_err(|e| PyValueError::new_err(e.to_string()))?;
+        Ok(Self::new(vec![m.rotation], true))
+    }
+
+    /// The rotation ``C`` best taking ``b`` onto ``a`` (``a ≈ C b``, Wahba's
+    /// problem, minimising ``½ Σ wᵢ ‖aᵢ − C bᵢ‖²`` with the vectors as given,
+    /// as scipy), and the root sum of squared distances ``rssd``.
+    /// One weight may be ``inf`` (a primary vector, aligned exactly). With
+    /// ``return_sensitivity=True`` also scipy's 3×3 sensitivity matrix.
+    #[staticmethod]
+    #[pyo3(signature = (a, b, weights = None, return_sensitivity = false))]
+    fn align_vectors<'py>(
+        py: Python<'py>,
+        a: &Bound<'py, PyAny>,
+        b: &Bound<'py, PyAny>,
+        weights: Option<&Bound<'py, PyAny>>,
+        return_sensitivity: bool,
+    ) -> PyResult<Bound<'py, PyTuple>> {
+        let (a, _) = rows::<3>(a, "a")?;
+        let (b, _) = rows::<3>(b, "b")?;
+        if a.len() != b.len() {
+            return Err(PyValueError::new_err(format!(
+                "Expected inputs `a` and `b` to have same shapes, got ({}, 3) and ({}, 3).",
+                a.len(),
+                b.len()
+            )));
+        }
+        let w: Vec<f64> = match weights {
+            Some(w) => array::f64_array(w)?.as_slice()?.to_vec(),
+            None => vec![1.0; a.len()],
+        };
+        if w.len() != a.len() {
+            return Err(PyValueError::new_err(format!(
+                "Expected `weights` to have shape ({},), got ({},).",
+                a.len(),
+                w.len()
+            )));
+        }
+        // scipy fits the vectors as given (lengths count): rotcore fits
+        // directions, so each pair's weight carries |a||b|, which gives the
+        // same maximiser of Σ wᵢ aᵢ·C bᵢ. Zero vectors drop out of the fit.
+        let mut va = Vec::with_capacity(a.len());
+        let mut vb = Vec::with_capacity(a.len());
+        let mut wd = Vec::with_capacity(a.len());
+        for ((p, q), wi) in a.iter().zip(&b).zip(&w) {
+            let (p, q) = (v3(*p), v3(*q));
+            let scale = p.norm() * q.norm();
+            if scale > 0.0 || !scale.is_finite() {
+                va.push(p);
+                vb.push(q);
+                wd.push(if wi.is_infinite() { *wi } else { wi * scale });
+            }
+        }
+        // One pair leaves a turn about it free: scipy takes the shortest
+        // arc, rotcore's primary-vector path.
+        if wd.len() == 1 {
+            wd[0] = f64::INFINITY;
+        }
+        let fit = rotcore::align_vectors(&va, &vb, Some(&wd))
+            .map_err(|e| PyValueError::new_err(e.to_string()))?;
+        // scipy's rssd: √(Σ wᵢ ‖aᵢ − C bᵢ‖²) over the finite weights.
+        let m = fit.rotation.to_matrix();
+        let rss: f64 = a
+            .iter()
+            .zip(&b)
+            .zip(&w)
+            .filter(|(_, wi)| wi.is_finite())
+            .map(|((p, q), wi)| wi * (v3(*p) - m.mul_vec(v3(*q))).norm_squared())
+            .sum();
+        let rssd = rss.max(0.0).sqrt();
+        let mean = |x: &[f64]| x.iter().sum::<f64>() / x.len() as f64;
+        let sens_scale = mean(&w) / mean(&wd);
+        let r = Bound::new(py, Self::new(vec![fit.rotation], true))?.into_any();
+        let rssd = rssd.into_pyobject(py)?.into_any();
+        if !return_sensitivity {
+            return PyTuple::new(py, [r, rssd]);
+        }
+        let Some(s) = fit.sensitivity else {
+            return Err(PyValueError::new_err(
+                "the sensitivity matrix is undefined: the vectors are all parallel, or a \
+                 primary (infinite-weight) vector was given",
+            ));
+        };
+        let m = s.scale(sens_scale).m;
+        let sens = fill(py, &[3, 3], |_| {
+            [
+                m[0][0], m[0][1], m[0][2], m[1][0], m[1][1], m[1][2], m[2][0], m[2][1], m[2][2],
+            ]
+        })?;
+        PyTuple::new(py, [r, rssd, sens])
+    }
+
+    // ---- forms scipy lacks (rotcore) ----------------------------------------
+
+    /// Initialise from rotation (Gibbs) vectors ``r = axis·tan(θ/2)``,
+    /// ``(3,)`` or ``(N, 3)`` (ITC B §3.3.1.2; half-turns are not
+    /// representable).
+    #[staticmethod]
+    fn from_gibbs(gibbs: &Bound<'_, PyAny>) -> PyResult<Self> {
+        let (v, single) = rows::<3>(gibbs, "gibbs")?;
+        let q = try_map(&v, |a| Ok(GibbsVector::try_new(v3(*a))?.to_quaternion()))
+            .map_err(|e| value_error("Invalid Gibbs vector", e))?;
+        Ok(Self::new(q, single))
+    }
+
+    /// Rotation (Gibbs) vectors ``axis·tan(θ/2)``; a half-turn (θ = π) has
+    /// none and is a ``ValueError`` naming its index and axis.
+    fn as_gibbs<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        let g = try_map(&self.q, GibbsVector::try_from_quaternion)
+            .map_err(|e| value_error("No Gibbs vector", e))?;
+        fill(py, &self.out_shape(&[3]), |i| g[i].vector().to_array())
+    }
+
+    /// Initialise from an axis (``(3,)`` or ``(N, 3)``, normalised here) and
+    /// an angle (float or ``(N,)``), right-hand rule.
+    #[staticmethod]
+    #[pyo3(signature = (axis, angle, degrees = false))]
+    fn from_axis_angle(
+        axis: &Bound<'_, PyAny>,
+        angle: &Bound<'_, PyAny>,
+        degrees: bool,
+    ) -> PyResult<Self> {
+        let (ax, s1) = rows::<3>(axis, "axis")?;
+        let ang = array::f64_array(angle)?;
+        let s2 = ang.ndim() == 0;
+        if ang.ndim() > 1 {
+            return Err(PyValueError::new_err(format!(
+                "Expected `angle` to be a float or of shape (N,), got {}.",
+                shape_text(ang.shape())
+            )));
+        }
+        let ang = ang.as_slice()?.to_vec();
+        let n = broadcast(ax.len(), ang.len()).ok_or_else(|| {
+            PyValueError::new_err(format!(
+                "Cannot broadcast {} axes to {} angles.",
+                ax.len(),
+                ang.len()
+            ))
+        })?;
+        let u = unit(degrees);
+        let idx: Vec<usize> = (0..n).collect();
+        let q = try_map(&idx, |&i| {
+            Ok(
+                AxisAngle::try_from_unnormalized(v3(*pick(&ax, i)), pick(&ang, i) * u)?
+                    .to_quaternion(),
+            )
+        })
+        .map_err(|e| value_error("Invalid axis-angle", e))?;
+        Ok(Self::new(q, s1 && s2))
+    }
+
+    /// ``(axis, angle)``: unit axes ``(3,)``/``(N, 3)`` and angles in
+    /// [0, π] (float or ``(N,)``). The identity has axis ``(0, 0, 1)``.
+    #[pyo3(signature = (degrees = false))]
+    fn as_axis_angle<'py>(&self, py: Python<'py>, degrees: bool) -> PyResult<Bound<'py, PyTuple>> {
+        let k = 1.0 / unit(degrees);
+        let aa = map(&self.q, |q| AxisAngle::from_quaternion(&q.canonical()));
+        let axis = fill(py, &self.out_shape(&[3]), |i| aa[i].axis().to_array())?;
+        let angle = self.per_rotation_scalar(py, |q| {
+            AxisAngle::from_quaternion(&q.canonical()).angle() * k
+        })?;
+        PyTuple::new(py, [axis, angle])
+    }
+
+    /// Initialise from four-circle diffractometer angles ``(ω, χ, φ)``,
+    /// ``(3,)`` or ``(N, 3)``: ``R = Rz(-ω) Ry(χ) Rz(-φ)`` (φ nearest the
+    /// crystal, applied first; ITC B §3.3.1.2).
+    #[staticmethod]
+    #[pyo3(signature = (angles, degrees = false))]
+    fn from_diffractometer(angles: &Bound<'_, PyAny>, degrees: bool) -> PyResult<Self> {
+        let (a, single) = rows::<3>(angles, "angles")?;
+        let u = unit(degrees);
+        let q = try_map(&a, |a| {
+            Ok(Diffractometer::try_new(a[0] * u, a[1] * u, a[2] * u)?.to_quaternion())
+        })
+        .map_err(|e| value_error("Invalid diffractometer angles", e))?;
+        Ok(Self::new(q, single))
+    }
+
+    /// Diffractometer angles ``(ω, χ, φ)`` with χ in [0, π]; at χ = 0 or π
+    /// φ is set to 0 (only ω ± φ is determinate; ``return_lock=True``
+    /// returns ``(angles, locked)`` as ``as_euler`` does).
+    #[pyo3(signature = (degrees = false, *, return_lock = false))]
+    fn as_diffractometer<'py>(
+        &self,
+        py: Python<'py>,
+        degrees: bool,
+        return_lock: bool,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        let k = 1.0 / unit(degrees);
+        let f = map(&self.q, |q| Diffractometer::factorize(&q.to_rotation()));
+        let angles = fill(py, &self.out_shape(&[3]), |i| {
+            let d = f[i].angles;
+            [d.omega * k, d.chi * k, d.phi * k]
+        })?;
+        let locked: Vec<bool> = f.iter().map(|x| x.gimbal_lock.is_some()).collect();
+        self.finish_angles(py, angles, locked, true, return_lock)
+    }
+
+    /// The diagonal form ``(p, q, r)``: the diagonal of the matrix, with the
+    /// signs of ``(P, Q, R, S)`` (S ≥ 0) that fix the rotation, as
+    /// ``(pqr, signs)``: ``(3,)``/``(N, 3)`` and ``(4,)``/``(N, 4)`` of ±1.
+    fn as_pqr<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyTuple>> {
+        let f = map(&self.q, Pqr::from_quaternion);
+        let d = fill(py, &self.out_shape(&[3]), |i| f[i].diagonal().to_array())?;
+        let s = fill(py, &self.out_shape(&[4]), |i| {
+            f[i].signs().map(|s| s.value::<f64>())
+        })?;
+        PyTuple::new(py, [d, s])
+    }
+
+    /// Diamond's S matrices (4×4, orthogonal, det -1, ``S @ S`` =
+    /// ``diag(R, 1)``), ``(4, 4)`` or ``(N, 4, 4)``.
+    fn as_diamond_s<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        self.per_rotation(py, &[4, 4], |q| {
+            flat4(&DiamondS::from_quaternion(*q).matrix().m)
+        })
+    }
+
+    /// Diamond's T matrices (4×4, orthogonal, det +1, ``T(q) p = q·p``),
+    /// ``(4, 4)`` or ``(N, 4, 4)``.
+    fn as_diamond_t<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        self.per_rotation(py, &[4, 4], |q| {
+            flat4(&DiamondT::from_quaternion(*q).matrix().m)
+        })
+    }
+
     /// The identity rotation (``num=None``) or a stack of ``num`` of them.
     #[staticmethod]
     #[pyo3(signature = (num = None))]
@@ -423,27 +805,7 @@ impl Rotation {
         let f = map(&self.q, |q| scipy_euler(spec, q));
         let angles = fill(py, &self.out_shape(&[3]), |i| f[i].0.map(|a| a * k))?;
         let locked: Vec<bool> = f.iter().map(|x| x.1).collect();
-        if return_lock {
-            let lock = if self.single {
-                locked[0].into_pyobject(py)?.to_owned().into_any()
-            } else {
-                numpy::PyArray1::from_vec(py, locked).into_any()
-            };
-            return Ok(PyTuple::new(py, [angles, lock])?.into_any());
-        }
-        if !suppress_warnings && locked.iter().any(|x| *x) {
-            let warn = py.import("warnings")?;
-            warn.call_method1(
-                "warn",
-                (
-                    "Gimbal lock detected. Setting third angle to zero since it is not \
-                     possible to uniquely determine all angles.",
-                    py.get_type::<pyo3::exceptions::PyUserWarning>(),
-                    2,
-                ),
-            )?;
-        }
-        Ok(angles)
+        self.finish_angles(py, angles, locked, suppress_warnings, return_lock)
     }
 
     /// Applies the rotation(s) to ``vectors`` (``(3,)`` or ``(N, 3)``),
@@ -526,7 +888,7 @@ impl Rotation {
         let n: f64 = n
             .extract()
             .map_err(|_| PyTypeError::new_err("Array exponent must be a scalar"))?;
-        let q = map(&self.q, |q| power(q, n));
+        let q = map(&self.q, |q| q.powf(n));
         Ok(Self::new(q, self.single))
     }
 
@@ -717,6 +1079,39 @@ impl Rotation {
 }
 
 impl Rotation {
+    /// Angles out: with `return_lock`, `(angles, locked)`; otherwise scipy's
+    /// gimbal-lock warning unless suppressed.
+    fn finish_angles<'py>(
+        &self,
+        py: Python<'py>,
+        angles: Bound<'py, PyAny>,
+        locked: Vec<bool>,
+        suppress_warnings: bool,
+        return_lock: bool,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        if return_lock {
+            let lock = if self.single {
+                locked[0].into_pyobject(py)?.to_owned().into_any()
+            } else {
+                numpy::PyArray1::from_vec(py, locked).into_any()
+            };
+            return Ok(PyTuple::new(py, [angles, lock])?.into_any());
+        }
+        if !suppress_warnings && locked.iter().any(|x| *x) {
+            let warn = py.import("warnings")?;
+            warn.call_method1(
+                "warn",
+                (
+                    "Gimbal lock detected. Setting third angle to zero since it is not \
+                     possible to uniquely determine all angles.",
+                    py.get_type::<pyo3::exceptions::PyUserWarning>(),
+                    3,
+                ),
+            )?;
+        }
+        Ok(angles)
+    }
+
     /// Indices selected by an int, a slice, an int array or a bool mask.
     fn indices(&self, py: Python<'_>, index: &Bound<'_, PyAny>) -> PyResult<(Vec<usize>, bool)> {
         let n = self.q.len();
@@ -751,12 +1146,6 @@ impl Rotation {
     }
 }
 
-/// `q ** n` through the rotation vector (n θ about the same axis).
-pub fn power(q: &Quaternion<f64>, n: f64) -> Quaternion<f64> {
-    let v = RotationVector::from_quaternion(q).vector() * n;
-    RotationVector::try_new(v).map_or(Quaternion::IDENTITY, |r| r.to_quaternion())
-}
-
 /// rotcore's factorisation with scipy's lock convention: at lock the third
 /// listed angle is 0 and the first carries the determinate combination.
 pub fn scipy_euler(spec: EulerAngleSpec, q: &Quaternion<f64>) -> ([f64; 3], bool) {
@@ -771,6 +1160,87 @@ pub fn scipy_euler(spec: EulerAngleSpec, q: &Quaternion<f64>) -> ([f64; 3], bool
         a[2] = 0.0;
     }
     (a, f.gimbal_lock.is_some())
+}
+
+/// Row-major 16 values of a 4×4 matrix.
+fn flat4(m: &[[f64; 4]; 4]) -> [f64; 16] {
+    let mut out = [0.0; 16];
+    for (o, v) in out.iter_mut().zip(m.iter().flatten()) {
+        *o = *v;
+    }
+    out
+}
+
+/// scipy's `order` argument: `true` for extrinsic.
+fn parse_order(order: &str) -> PyResult<bool> {
+    match order {
+        "e" | "extrinsic" => Ok(true),
+        "i" | "intrinsic" => Ok(false),
+        _ => Err(PyValueError::new_err(format!(
+            "order should be 'e'/'extrinsic' for extrinsic sequences or 'i'/'intrinsic' for \
+             intrinsic sequences, got {order}"
+        ))),
+    }
+}
+
+/// Davenport axes: `(3,)` or `(k, 3)`, k ≤ 3 (exactly 3 with `three`),
+/// normalised; consecutive axes orthogonal (scipy's rule, to 1e-7).
+fn davenport_axes(axes: &Bound<'_, PyAny>, three: bool) -> PyResult<Vec<Vec3<f64>>> {
+    let (a, _) = rows::<3>(axes, "axes")?;
+    if a.is_empty() || a.len() > 3 || (three && a.len() != 3) {
+        return Err(PyValueError::new_err(format!(
+            "Expected `axes` to have shape {}, got ({}, 3).",
+            if three {
+                "(3, 3)"
+            } else {
+                "(3,) or (k, 3) with k = 1, 2 or 3"
+            },
+            a.len()
+        )));
+    }
+    let v: Vec<Vec3<f64>> = a
+        .iter()
+        .map(|x| v3(*x).try_normalize())
+        .collect::<Option<_>>()
+        .ok_or_else(|| PyValueError::new_err("Davenport axes must be finite and non-zero"))?;
+    if v.windows(2).any(|w| w[0].dot(w[1]).abs() > 1e-7) {
+        return Err(PyValueError::new_err(
+            "Consecutive axes must be orthogonal.",
+        ));
+    }
+    Ok(v)
+}
+
+/// rotcore's three-axis solutions (θ in application order) as scipy's
+/// Davenport angles (listed order): the solution whose middle angle lies in
+/// scipy's interval (centred on `centre`), wrapped to [−π, π); at lock the
+/// third listed angle is 0.
+fn scipy_davenport(s: &AxisSolution<f64>, centre: f64, extrinsic: bool) -> ([f64; 3], bool) {
+    let listed = |t: [f64; 3]| if extrinsic { t } else { [t[2], t[1], t[0]] };
+    let wrap = |a: f64| (a + PI).rem_euclid(TAU) - PI;
+    let (t, locked) = match *s {
+        AxisSolution::Two([a, b]) => {
+            let off = |t: [f64; 3]| (t[1] - centre + PI).rem_euclid(TAU) - PI;
+            (if off(a).abs() <= off(b).abs() { a } else { b }, false)
+        }
+        AxisSolution::One(a) => (a, false),
+        AxisSolution::Family {
+            theta2,
+            combination,
+            value,
+            ..
+        } => {
+            // Applied order (θ1, θ2, θ3); the listed third is θ3
+            // (extrinsic) or θ1 (intrinsic), set to 0.
+            let t = match (extrinsic, combination) {
+                (true, LockedCombination::Sum) => [value, theta2, 0.0],
+                (true, LockedCombination::Difference) => [-value, theta2, 0.0],
+                (false, _) => [0.0, theta2, value],
+            };
+            (t, true)
+        }
+    };
+    (listed(t).map(wrap), locked)
 }
 
 /// Rebuilds a pickled rotation.

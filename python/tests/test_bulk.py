@@ -1,0 +1,147 @@
+"""rot.transform, superpose, align and rmsd_matrix against numpy references
+(matrix products in float64, Kabsch by SVD)."""
+
+import numpy as np
+import pytest
+from scipy.spatial.transform import Rotation as SR
+
+import rot
+from rot import Rotation as R
+
+
+def kabsch(moving, fixed, w=None):
+    """Reference: weighted Kabsch by numpy's SVD → (R, t, rmsd)."""
+    w = np.ones(len(moving)) if w is None else np.asarray(w, float)
+    cm = (w[:, None] * moving).sum(0) / w.sum()
+    cf = (w[:, None] * fixed).sum(0) / w.sum()
+    h = ((moving - cm) * w[:, None]).T @ (fixed - cf)
+    u, _, vt = np.linalg.svd(h)
+    d = np.sign(np.linalg.det(vt.T @ u.T))
+    r = vt.T @ np.diag([1, 1, d]) @ u.T
+    t = cf - r @ cm
+    rmsd = np.sqrt((w * ((moving @ r.T + t - fixed) ** 2).sum(1)).sum() / w.sum())
+    return r, t, rmsd
+
+
+@pytest.fixture
+def cloud(rng):
+    return rng.normal(scale=20, size=(5000, 3)) + [100, -50, 30]
+
+
+@pytest.mark.parametrize("dtype", [np.float32, np.float64])
+@pytest.mark.parametrize("device", ["cpu", "auto"])
+def test_transform_matches_numpy(cloud, rng, dtype, device):
+    pts = cloud.astype(dtype)
+    r = R.random(rng=rng)
+    t = np.array([1.5, -2.0, 3.0])
+    got = rot.transform(pts, r, t, device=device)
+    assert got.dtype == dtype and got.shape == pts.shape
+    want = pts.astype(np.float64) @ r.as_matrix().T + t
+    # f32: a few ulps of the coordinates' size; f64: a few ulps too.
+    eps = np.finfo(dtype).eps
+    scale = np.abs(pts).sum(axis=1, keepdims=True) + np.abs(t)
+    assert (np.abs(got - want) <= 4 * eps * scale).all()
+
+
+def test_transform_gpu_matches_numpy(cloud, rng):
+    """The GPU path (lavapipe under CI): f32 within rotgpu's bound."""
+    pts = cloud.astype(np.float32)
+    r = R.random(rng=rng)
+    got = rot.transform(pts, r, [1.0, 2.0, 3.0], device="gpu")
+    want = pts.astype(np.float64) @ r.as_matrix().T + [1.0, 2.0, 3.0]
+    scale = np.abs(pts).sum(axis=1, keepdims=True) + 3
+    assert (np.abs(got - want) <= 4 * np.finfo(np.float32).eps * scale).all()
+
+
+def test_transform_out_in_place_and_frames(cloud, rng):
+    pts = np.ascontiguousarray(cloud)
+    r = R.random(rng=rng)
+    out = np.empty_like(pts)
+    res = rot.transform(pts, r, out=out)
+    assert res is out
+    np.testing.assert_allclose(out, pts @ r.as_matrix().T, atol=1e-12)
+    # In place: out is the input.
+    work = pts.copy()
+    assert rot.transform(work, r, out=work) is work
+    np.testing.assert_allclose(work, out, atol=0)
+    # (F, N, 3) with one rotation and translation per frame.
+    frames = np.stack([pts[:100]] * 4)
+    rs = R.random(4, rng=rng)
+    ts = rng.normal(size=(4, 3))
+    got = rot.transform(frames, rs, ts)
+    for f in range(4):
+        np.testing.assert_allclose(got[f], frames[f] @ rs[f].as_matrix().T + ts[f], atol=1e-12)
+    # One rotation for all frames; a scipy Rotation is accepted too.
+    got = rot.transform(frames, SR.from_quat(rs[1].as_quat()))
+    np.testing.assert_allclose(got[3], frames[3] @ rs[1].as_matrix().T, atol=1e-12)
+
+
+def test_transform_converts_or_refuses(cloud, rng):
+    r = R.random(rng=rng)
+    # Non-contiguous float64 and integer input are converted once.
+    strided = np.asfortranarray(cloud)
+    np.testing.assert_allclose(rot.transform(strided, r), cloud @ r.as_matrix().T, atol=1e-12)
+    ints = np.arange(30).reshape(10, 3)
+    assert rot.transform(ints, r).dtype == np.float64
+    with pytest.raises(ValueError, match=r"\(N, 3\)"):
+        rot.transform(np.zeros((10, 4)), r)
+    with pytest.raises(ValueError, match="float32"):
+        rot.transform(cloud.astype(np.float32), r, out=np.empty((5000, 3)))
+    with pytest.raises(ValueError, match="C-contiguous"):
+        rot.transform(cloud, r, out=np.empty((3, 5000)).T)
+    with pytest.raises(ValueError, match="frames"):
+        rot.transform(np.zeros((4, 10, 3)), R.random(3, rng=rng))
+    with pytest.raises(ValueError, match="device"):
+        rot.transform(cloud, r, device="tpu")
+    with pytest.raises(TypeError):
+        rot.transform(cloud, "not a rotation")
+
+
+def test_superpose_matches_kabsch(cloud, rng):
+    r0 = R.random(rng=rng)
+    fixed = r0.apply(cloud) + [4, 5, 6] + rng.normal(scale=0.5, size=cloud.shape)
+    w = rng.uniform(0.5, 2, size=len(cloud))
+    for weights in (None, w):
+        rr, t, rmsd = rot.superpose(cloud, fixed, weights)
+        m, tt, rm = kabsch(cloud, fixed, weights)
+        np.testing.assert_allclose(rr.as_matrix(), m, atol=1e-10)
+        np.testing.assert_allclose(t, tt, atol=1e-8)
+        assert abs(rmsd - rm) < 1e-10
+        # R·moving + t ≈ fixed
+        np.testing.assert_allclose(rr.apply(cloud) + t, fixed, atol=5)
+    with pytest.raises(ValueError):
+        rot.superpose(cloud, fixed[:10])
+    with pytest.raises(ValueError, match="weight"):
+        rot.superpose(cloud, fixed, -w)
+
+
+@pytest.mark.parametrize("dtype", [np.float32, np.float64])
+def test_align_and_rmsd_matrix(rng, dtype):
+    base = rng.normal(scale=10, size=(300, 3))
+    frames = np.stack(
+        [SR.random(rng=rng).apply(base + rng.normal(scale=0.3, size=base.shape)) + rng.normal(size=3) for _ in range(12)]
+    ).astype(dtype)
+    aligned, rmsds = rot.align(frames)
+    assert aligned.dtype == dtype and aligned.shape == frames.shape and rmsds.shape == (12,)
+    f64 = frames.astype(np.float64)
+    for k in range(12):
+        m, t, rm = kabsch(f64[k], f64[0])
+        tol = 1e-10 if dtype == np.float64 else 1e-3
+        np.testing.assert_allclose(aligned[k], f64[k] @ m.T + t, atol=tol)
+        assert abs(rmsds[k] - rm) < 1e-9
+    assert rmsds[0] < 1e-9
+    # reference as an array and as a negative index
+    a2, r2 = rot.align(frames, f64[3])
+    a3, r3 = rot.align(frames, -9)
+    np.testing.assert_allclose(r2, r3, atol=1e-12)
+    mat = rot.rmsd_matrix(frames)
+    assert mat.shape == (12, 12)
+    np.testing.assert_allclose(mat, mat.T, atol=0)
+    np.testing.assert_allclose(np.diag(mat), 0, atol=1e-6)
+    for i, j in [(0, 5), (3, 11), (7, 2)]:
+        assert abs(mat[i, j] - kabsch(f64[i], f64[j])[2]) < 1e-9
+    np.testing.assert_allclose(mat[:, 0], rmsds, atol=1e-9)
+    with pytest.raises(ValueError):
+        rot.align(frames, 12)
+    with pytest.raises(ValueError):
+        rot.align(frames[0])

@@ -1,0 +1,109 @@
+"""Davenport angles, random, mean and align_vectors against scipy."""
+
+import warnings
+
+import numpy as np
+import pytest
+from scipy.spatial.transform import Rotation as SR
+
+from rot import Rotation as R
+from conftest import TOL, same_rotation_quat
+
+DAVENPORT_AXES = [
+    np.eye(3),
+    np.eye(3)[[2, 1, 2]],
+    np.array([[0, 0, 1], [1, 0, 0], [0, 0.6, 0.8]]),
+    np.array([[0, 0, 1], [1, 0, 0], [0, -0.6, 0.8]]),
+    np.array([[0, 0, 1], [1, 0, 0], [0, 0.6, -0.8]]),
+    np.array([[1, 1, 0], [-1, 1, 0], [0.3, 0.3, 1]]),  # not unit: normalised
+]
+
+
+@pytest.mark.parametrize("order", ["extrinsic", "intrinsic", "e", "i"])
+@pytest.mark.parametrize("k", range(len(DAVENPORT_AXES)))
+def test_davenport_matches_scipy(quats, rng, order, k):
+    axes = DAVENPORT_AXES[k]
+    r, s = R.from_quat(quats[:-37]), SR.from_quat(quats[:-37])  # not the edge set
+    np.testing.assert_allclose(r.as_davenport(axes, order), s.as_davenport(axes, order), atol=1e-10, rtol=0)
+    ang = rng.uniform(-np.pi, np.pi, size=(50, 3))
+    np.testing.assert_allclose(
+        R.from_davenport(axes, order, ang).as_quat(), SR.from_davenport(axes, order, ang).as_quat(), atol=TOL, rtol=0
+    )
+
+
+@pytest.mark.parametrize("order", ["extrinsic", "intrinsic"])
+def test_davenport_lock_matches_scipy(order):
+    axes = DAVENPORT_AXES[2]
+    lam = np.arctan2(np.cross(axes[0], axes[1]) @ axes[2], axes[0] @ axes[2])
+    mid = -lam if order == "extrinsic" else lam - np.pi
+    ang = np.array([[0.3, mid, 0.5], [1.0, mid, -0.4]])
+    s = SR.from_davenport(axes, order, ang)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        want = s.as_davenport(axes, order)
+    got, locked = R.from_davenport(axes, order, ang).as_davenport(axes, order, return_lock=True)
+    assert locked.all()
+    # rotcore's three-axis solver takes the middle angle through an arccos,
+    # good to ~√ε (2e-8 here) exactly at lock; scipy's atan2 form is exact.
+    np.testing.assert_allclose(got, want, atol=1e-7, rtol=0)
+
+
+def test_davenport_fewer_axes_and_errors():
+    for axes, ang in [([0, 0, 2], 1.0), ([[0, 0, 1], [0, 1, 0]], [[1.0, 2.0]])]:
+        r, s = R.from_davenport(axes, "e", ang), SR.from_davenport(axes, "e", ang)
+        assert r.single == s.single
+        np.testing.assert_allclose(r.as_quat(), s.as_quat(), atol=TOL)
+    with pytest.raises(ValueError, match="orthogonal"):
+        R.from_davenport([[0, 0, 1], [0, 1, 1]], "e", [1.0, 2.0])
+    with pytest.raises(ValueError, match="order"):
+        R.from_davenport([[0, 0, 1], [0, 1, 0]], "foo", [1.0, 2.0])
+
+
+def test_random_is_uniform_and_seeded():
+    a = R.random(20000, rng=7)
+    b = R.random(20000, rng=np.random.default_rng(7))
+    np.testing.assert_array_equal(a.as_quat(), b.as_quat())
+    assert R.random().single and len(R.random(3)) == 3
+    # Haar measure: the angle has density (1 − cos θ)/π, mean π/2 + 2/π.
+    theta = a.magnitude()
+    assert abs(theta.mean() - (np.pi / 2 + 2 / np.pi)) < 0.02
+    # Uniform directions of any fixed vector: mean ≈ 0, second moment I/3.
+    v = a.apply([0.0, 0.0, 1.0])
+    assert np.abs(v.mean(axis=0)).max() < 0.02
+    np.testing.assert_allclose(v.T @ v / len(v), np.eye(3) / 3, atol=0.02)
+
+
+def test_mean_matches_scipy(quats, rng):
+    r, s = R.from_quat(quats), SR.from_quat(quats)
+    # A cluster (a well-determined mean) and a weighted spread.
+    c = SR.from_rotvec(rng.normal(scale=0.3, size=(100, 3))) * s[0]
+    assert same_rotation_quat(R.from_quat(c.as_quat()).mean().as_quat(), c.mean().as_quat())
+    w = rng.uniform(0, 2, size=len(quats))
+    assert same_rotation_quat(r.mean(w).as_quat(), s.mean(w).as_quat())
+    assert r.mean().single
+    with pytest.raises(ValueError, match="not unique"):
+        R.from_quat([[0, 0, 0, 1], [1, 0, 0, 0]]).mean()
+    with pytest.raises(ValueError):
+        r.mean(w[:3])
+
+
+def test_align_vectors_matches_scipy(rng):
+    c = SR.random(rng=rng)
+    b = rng.normal(size=(30, 3)) * 3
+    a = c.apply(b) + rng.normal(scale=0.1, size=(30, 3))
+    w = rng.uniform(0.1, 2, size=30)
+    for weights in (None, w):
+        x = R.align_vectors(a, b, weights, return_sensitivity=True)
+        y = SR.align_vectors(a, b, weights, return_sensitivity=True)
+        assert same_rotation_quat(x[0].as_quat(), y[0].as_quat())
+        assert abs(x[1] - y[1]) < 1e-12
+        np.testing.assert_allclose(x[2], y[2], atol=1e-12, rtol=1e-10)
+    w[4] = np.inf  # a primary vector
+    x, y = R.align_vectors(a, b, w), SR.align_vectors(a, b, w)
+    assert same_rotation_quat(x[0].as_quat(), y[0].as_quat(), 1e-10)
+    assert abs(x[1] - y[1]) < 1e-9
+    # One pair: the shortest arc, as scipy.
+    x, y = R.align_vectors(a[0], b[0]), SR.align_vectors(a[0], b[0])
+    assert same_rotation_quat(x[0].as_quat(), y[0].as_quat())
+    with pytest.raises(ValueError):
+        R.align_vectors(a, b[:3])
