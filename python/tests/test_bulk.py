@@ -126,10 +126,12 @@ def test_align_and_rmsd_matrix(rng, dtype):
     f64 = frames.astype(np.float64)
     for k in range(12):
         m, t, rm = kabsch(f64[k], f64[0])
+        # float32 runs through rotgpu's batch (f32 sums in f64 blocks).
         tol = 1e-10 if dtype == np.float64 else 1e-3
+        rtol = 1e-9 if dtype == np.float64 else 1e-4
         np.testing.assert_allclose(aligned[k], f64[k] @ m.T + t, atol=tol)
-        assert abs(rmsds[k] - rm) < 1e-9
-    assert rmsds[0] < 1e-9
+        assert abs(rmsds[k] - rm) < rtol
+    assert rmsds[0] < rtol
     # reference as an array and as a negative index
     a2, r2 = rot.align(frames, f64[3])
     a3, r3 = rot.align(frames, -9)
@@ -139,8 +141,8 @@ def test_align_and_rmsd_matrix(rng, dtype):
     np.testing.assert_allclose(mat, mat.T, atol=0)
     np.testing.assert_allclose(np.diag(mat), 0, atol=1e-6)
     for i, j in [(0, 5), (3, 11), (7, 2)]:
-        assert abs(mat[i, j] - kabsch(f64[i], f64[j])[2]) < 1e-9
-    np.testing.assert_allclose(mat[:, 0], rmsds, atol=1e-9)
+        assert abs(mat[i, j] - kabsch(f64[i], f64[j])[2]) < rtol
+    np.testing.assert_allclose(mat[:, 0], rmsds, atol=rtol)
     with pytest.raises(ValueError):
         rot.align(frames, 12)
     with pytest.raises(ValueError):

@@ -51,7 +51,10 @@ def test_rmsd_matrix_on_cluster_matches_in_process(client, frames):
     m = rd.rmsd_matrix(d)
     assert m.shape == (30, 30) and m.chunks == (d.chunks[0], d.chunks[0])
     got = client.compute(m, sync=True)
-    np.testing.assert_allclose(got, rot.rmsd_matrix(frames), atol=1e-9)
+    # Blocks run rotcore's f64 fit; the float32 in-process matrix rotgpu's
+    # f32 batch (agreeing to ~1e-5 Å).
+    np.testing.assert_allclose(got, rot.rmsd_matrix(frames.astype(np.float64)), atol=1e-9)
+    np.testing.assert_allclose(got, rot.rmsd_matrix(frames), atol=1e-4)
 
 
 def test_reference_array_and_rechunk(client, frames):

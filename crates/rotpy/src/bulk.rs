@@ -15,7 +15,7 @@ use pyo3::prelude::*;
 use pyo3::types::PyTuple;
 use rayon::prelude::*;
 use rotcore::{superpose as fit, superposed_rmsd, Quaternion, RigidTransform, Vec3};
-use rotgpu::{Device, Rotator};
+use rotgpu::{superpose_cpu, Device, Rotator};
 use std::sync::OnceLock;
 
 /// One rotator per device choice, built on first use and kept.
@@ -349,25 +349,33 @@ pub fn align<'py>(
         }
     };
     let rmsds = numpy::PyArray1::<f64>::zeros(py, nf, false);
-    let out;
-    if arr.dtype().is_equiv_to(&numpy::dtype::<f32>(py)) {
-        let a = arr.cast::<PyArrayDyn<f32>>()?.readonly();
+    let out = if arr.dtype().is_equiv_to(&numpy::dtype::<f32>(py)) {
+        // float32 (MD trajectories): rotgpu's batch — frames centred once
+        // in f64, f32 correlation sums in f64 blocks, one QCP each, moved
+        // in place by the f32 kernel.
         let o = PyArrayDyn::<f32>::zeros(py, IxDyn(&shape), false);
         {
+            let a = arr.cast::<PyArrayDyn<f32>>()?.readonly();
             let mut rw = o.readwrite();
             let mut rr = rmsds.readwrite();
-            align_frames(
-                py,
-                a.as_slice()?,
-                rw.as_slice_mut()?,
-                rr.as_slice_mut()?,
-                n,
-                &reference,
-                w.as_deref(),
-                |i, o, t| rotgpu::cpu::transform(i, o, t),
-            )?;
+            let dst = rw.as_slice_mut()?;
+            dst.copy_from_slice(a.as_slice()?);
+            #[allow(clippy::cast_possible_truncation)]
+            let ref32: Vec<[f32; 3]> = reference.iter().map(|p| p.map(|c| c as f32)).collect();
+            #[allow(clippy::cast_possible_truncation)]
+            let w32: Option<Vec<f32>> = w.map(|w| w.iter().map(|x| *x as f32).collect());
+            let r = rr.as_slice_mut()?;
+            py.detach(|| {
+                let (pts, _) = dst.as_chunks_mut::<3>();
+                let fits = superpose_cpu::align_trajectory(pts, n, &ref32, w32.as_deref())?;
+                for (r, f) in r.iter_mut().zip(fits) {
+                    *r = f.rmsd;
+                }
+                Ok::<(), superpose_cpu::BatchError>(())
+            })
+            .map_err(|e| PyValueError::new_err(e.to_string()))?;
         }
-        out = o.into_any();
+        o.into_any()
     } else {
         let a = arr.cast::<PyArrayDyn<f64>>()?.readonly();
         let o = PyArrayDyn::<f64>::zeros(py, IxDyn(&shape), false);
@@ -382,11 +390,11 @@ pub fn align<'py>(
                 n,
                 &reference,
                 w.as_deref(),
-                |i, o, t| rotgpu::cpu::transform_f64(i, o, t),
+                rotgpu::cpu::transform_f64,
             )?;
         }
-        out = o.into_any();
-    }
+        o.into_any()
+    };
     PyTuple::new(py, [out, rmsds.into_any()])
 }
 
@@ -432,48 +440,62 @@ pub fn rmsd_matrix<'py>(
     py: Python<'py>,
     frames: &Bound<'py, PyAny>,
 ) -> PyResult<Bound<'py, PyAny>> {
-    let (a, nf, n, single) = frames64(frames, "frames")?;
-    if single {
+    let arr = coords(frames)?;
+    let shape = arr.shape().to_vec();
+    let [nf, n, 3] = shape[..] else {
         return Err(PyValueError::new_err(format!(
             "`frames` must have shape (F, N, 3), got {}",
-            crate::array::shape_text(a.shape())
+            crate::array::shape_text(&shape)
         )));
-    }
+    };
     if n == 0 {
         return Err(PyValueError::new_err("frames have no points"));
     }
-    let (pts, _) = a.as_slice()?.as_chunks::<3>();
     let out = numpy::PyArray2::<f64>::zeros(py, [nf, nf], false);
     {
         let mut rw = out.readwrite();
         let m = rw.as_slice_mut()?;
-        py.detach(|| {
-            let f: Vec<&[[f64; 3]]> = pts.chunks(n).collect();
-            // Row i holds the pairs (i, j > i); the lower half mirrors them.
-            let upper: Result<Vec<Vec<f64>>, String> = (0..nf)
-                .into_par_iter()
-                .map(|i| {
-                    (i + 1..nf)
-                        .map(|j| {
-                            superposed_rmsd(f[i], f[j], None)
-                                .map_err(|e| format!("frames {i} and {j}: {e}"))
-                        })
-                        .collect()
-                })
-                .collect();
-            let upper = upper?;
-            for (i, row) in upper.iter().enumerate() {
-                for (k, r) in row.iter().enumerate() {
-                    let j = i + 1 + k;
-                    m[i * nf + j] = *r;
-                    m[j * nf + i] = *r;
-                }
-            }
-            Ok::<(), String>(())
-        })
-        .map_err(PyValueError::new_err)?;
+        if arr.dtype().is_equiv_to(&numpy::dtype::<f32>(py)) {
+            // float32: rotgpu's batch (each frame centred once, λ₁ by QCP).
+            let a = arr.cast::<PyArrayDyn<f32>>()?.readonly();
+            let (pts, _) = a.as_slice()?.as_chunks::<3>();
+            let r = py
+                .detach(|| superpose_cpu::rmsd_matrix(pts, n, None))
+                .map_err(|e| PyValueError::new_err(e.to_string()))?;
+            m.copy_from_slice(r.as_slice());
+        } else {
+            let a = arr.cast::<PyArrayDyn<f64>>()?.readonly();
+            let (pts, _) = a.as_slice()?.as_chunks::<3>();
+            py.detach(|| pairwise_f64(pts, nf, n, m))
+                .map_err(PyValueError::new_err)?;
+        }
     }
     Ok(out.into_any())
+}
+
+/// The f64 all-pairs matrix through rotcore's RMSD-only superposition.
+fn pairwise_f64(pts: &[[f64; 3]], nf: usize, n: usize, m: &mut [f64]) -> Result<(), String> {
+    let f: Vec<&[[f64; 3]]> = pts.chunks(n).collect();
+    // Row i holds the pairs (i, j > i); the lower half mirrors them.
+    let upper: Vec<Vec<f64>> = (0..nf)
+        .into_par_iter()
+        .map(|i| {
+            (i + 1..nf)
+                .map(|j| {
+                    superposed_rmsd(f[i], f[j], None)
+                        .map_err(|e| format!("frames {i} and {j}: {e}"))
+                })
+                .collect()
+        })
+        .collect::<Result<_, _>>()?;
+    for (i, row) in upper.iter().enumerate() {
+        for (k, r) in row.iter().enumerate() {
+            let j = i + 1 + k;
+            m[i * nf + j] = *r;
+            m[j * nf + i] = *r;
+        }
+    }
+    Ok(())
 }
 
 /// RMSD of each frame to `reference` after superposition (rotcore's
@@ -486,7 +508,8 @@ pub fn _rmsd_to<'py>(
     reference: &Bound<'py, PyAny>,
     weights: Option<&Bound<'py, PyAny>>,
 ) -> PyResult<Bound<'py, PyAny>> {
-    let (a, nf, n, _) = frames64(frames, "frames")?;
+    let arr = coords(frames)?;
+    let (_, n, _) = coord_shape(arr.shape(), "frames")?;
     let (r, _, n2, single) = frames64(reference, "reference")?;
     if !single || n2 != n || n == 0 {
         return Err(PyValueError::new_err(format!(
@@ -495,18 +518,33 @@ pub fn _rmsd_to<'py>(
         )));
     }
     let w = weights_vec(weights, n)?;
-    let (pts, _) = a.as_slice()?.as_chunks::<3>();
     let (rf, _) = r.as_slice()?.as_chunks::<3>();
-    let out: Result<Vec<f64>, String> = py.detach(|| {
-        pts.par_chunks(n)
-            .enumerate()
-            .map(|(k, f)| {
-                superposed_rmsd(f, rf, w.as_deref()).map_err(|e| format!("frame {k}: {e}"))
-            })
-            .collect()
-    });
+    let out: Result<Vec<f64>, String> = if arr.dtype().is_equiv_to(&numpy::dtype::<f32>(py)) {
+        // float32: the same batch fit as `align`, so the RMSDs agree.
+        let a = arr.cast::<PyArrayDyn<f32>>()?.readonly();
+        let (pts, _) = a.as_slice()?.as_chunks::<3>();
+        #[allow(clippy::cast_possible_truncation)]
+        let ref32: Vec<[f32; 3]> = rf.iter().map(|p| p.map(|c| c as f32)).collect();
+        #[allow(clippy::cast_possible_truncation)]
+        let w32: Option<Vec<f32>> = w.map(|w| w.iter().map(|x| *x as f32).collect());
+        py.detach(|| {
+            superpose_cpu::fit_trajectory(pts, n, &ref32, w32.as_deref())
+                .map(|f| f.iter().map(|x| x.rmsd).collect())
+                .map_err(|e| e.to_string())
+        })
+    } else {
+        let a = arr.cast::<PyArrayDyn<f64>>()?.readonly();
+        let (pts, _) = a.as_slice()?.as_chunks::<3>();
+        py.detach(|| {
+            pts.par_chunks(n)
+                .enumerate()
+                .map(|(k, f)| {
+                    superposed_rmsd(f, rf, w.as_deref()).map_err(|e| format!("frame {k}: {e}"))
+                })
+                .collect()
+        })
+    };
     let out = out.map_err(PyValueError::new_err)?;
-    debug_assert_eq!(out.len(), nf);
     Ok(numpy::PyArray1::from_vec(py, out).into_any())
 }
 
