@@ -15,32 +15,26 @@ use pyo3::prelude::*;
 use pyo3::types::PyTuple;
 use rayon::prelude::*;
 use rotcore::{superpose as fit, superposed_rmsd, Quaternion, RigidTransform, Vec3};
-use rotgpu::{superpose_cpu, Device, Rotator};
+use rotgpu::{superpose_cpu, DeviceChoice, Rotator};
 use std::sync::OnceLock;
 
-/// One rotator per device choice, built on first use and kept.
+/// One rotator per device choice, built on first use and kept. `auto` is
+/// rotgpu's: a hardware GPU where the job's shape favours it, never a
+/// software rasteriser (lavapipe) over the CPU path.
 fn rotator(device: &str) -> PyResult<&'static Rotator> {
     static CPU: OnceLock<Rotator> = OnceLock::new();
+    static AUTO: OnceLock<Rotator> = OnceLock::new();
     static GPU: OnceLock<Result<Rotator, String>> = OnceLock::new();
-    let cpu = || CPU.get_or_init(|| Rotator::new(Device::Cpu).expect("the CPU rotator"));
-    let gpu = || {
-        GPU.get_or_init(|| Rotator::new(Device::Gpu).map_err(|e| e.to_string()))
-            .as_ref()
-    };
     match device {
-        "cpu" => Ok(cpu()),
-        "gpu" => gpu().map_err(|e| PyRuntimeError::new_err(format!("no GPU: {e}"))),
-        // A software Vulkan device (lavapipe) is slower than the CPU path
-        // itself: "auto" takes only a hardware GPU.
-        "auto" => Ok(match gpu() {
-            Ok(g)
-                if g.gpu()
-                    .is_some_and(|c| c.adapter_info().device_type != wgpu::DeviceType::Cpu) =>
-            {
-                g
-            }
-            _ => cpu(),
-        }),
+        "cpu" => Ok(CPU.get_or_init(|| {
+            Rotator::new(DeviceChoice::Cpu).expect("the CPU rotator needs no device")
+        })),
+        "auto" => Ok(AUTO
+            .get_or_init(|| Rotator::new(DeviceChoice::Auto).expect("auto falls back to the CPU"))),
+        "gpu" => GPU
+            .get_or_init(|| Rotator::new(DeviceChoice::Gpu).map_err(|e| e.to_string()))
+            .as_ref()
+            .map_err(|e| PyRuntimeError::new_err(format!("no GPU: {e}"))),
         _ => Err(PyValueError::new_err(format!(
             "unknown device {device:?}: expected 'auto', 'cpu' or 'gpu'"
         ))),
@@ -144,8 +138,10 @@ fn run<T: Element + Copy + Send + Sync>(
 /// (non-contiguous, other dtypes) is converted once (other dtypes to
 /// float64). The GIL is released while it runs. ``rotation``: a
 /// ``rot.Rotation`` (or anything with scipy's ``as_quat``). ``device``:
-/// ``"cpu"`` (rotgpu's SIMD path on all cores), ``"gpu"`` (wgpu), or
-/// ``"auto"`` (a hardware GPU if present, else the CPU).
+/// ``"cpu"`` (rotgpu's SIMD path on all cores), ``"gpu"`` (wgpu, any
+/// adapter), or ``"auto"`` (rotgpu's choice: a one-pass transform of host
+/// memory is bound by the host-device link, so it stays on the CPU; a
+/// software rasteriser such as lavapipe is never preferred).
 #[pyfunction]
 #[pyo3(signature = (points, rotation, translation = None, *, out = None, device = "auto"))]
 pub fn transform<'py>(
@@ -218,7 +214,7 @@ pub fn transform<'py>(
         };
         let mut rw = o.readwrite();
         run(py, input, rw.as_slice_mut()?, n, &ts, |i, o, t| {
-            rot.transform(i, o, t)
+            rot.transform(i, t, o)
         })?;
     } else {
         let o = out.cast::<PyArrayDyn<f64>>()?;
@@ -233,7 +229,7 @@ pub fn transform<'py>(
         };
         let mut rw = o.readwrite();
         run(py, input, rw.as_slice_mut()?, n, &ts, |i, o, t| {
-            rot.transform_f64(i, o, t)
+            rot.transform_f64(i, t, o)
         })?;
     }
     Ok(out.into_any())
@@ -365,18 +361,27 @@ pub fn align<'py>(
             #[allow(clippy::cast_possible_truncation)]
             let w32: Option<Vec<f32>> = w.map(|w| w.iter().map(|x| *x as f32).collect());
             let r = rr.as_slice_mut()?;
+            let auto = rotator("auto")?;
             py.detach(|| {
                 let (pts, _) = dst.as_chunks_mut::<3>();
-                let fits = superpose_cpu::align_trajectory(pts, n, &ref32, w32.as_deref())?;
+                // Unweighted on the device auto chooses; weighted on the CPU.
+                let fits = match &w32 {
+                    None => auto
+                        .align_trajectory(pts, n, &ref32)
+                        .map_err(|e| e.to_string()),
+                    Some(w) => superpose_cpu::align_trajectory(pts, n, &ref32, Some(w))
+                        .map_err(|e| e.to_string()),
+                }?;
                 for (r, f) in r.iter_mut().zip(fits) {
                     *r = f.rmsd;
                 }
-                Ok::<(), superpose_cpu::BatchError>(())
+                Ok::<(), String>(())
             })
-            .map_err(|e| PyValueError::new_err(e.to_string()))?;
+            .map_err(PyValueError::new_err)?;
         }
         o.into_any()
     } else {
+        let cpu = rotator("cpu")?;
         let a = arr.cast::<PyArrayDyn<f64>>()?.readonly();
         let o = PyArrayDyn::<f64>::zeros(py, IxDyn(&shape), false);
         {
@@ -390,7 +395,7 @@ pub fn align<'py>(
                 n,
                 &reference,
                 w.as_deref(),
-                rotgpu::cpu::transform_f64,
+                |i, o, t| cpu.transform_f64(i, t, o),
             )?;
         }
         o.into_any()
@@ -459,8 +464,9 @@ pub fn rmsd_matrix<'py>(
             // float32: rotgpu's batch (each frame centred once, λ₁ by QCP).
             let a = arr.cast::<PyArrayDyn<f32>>()?.readonly();
             let (pts, _) = a.as_slice()?.as_chunks::<3>();
+            let auto = rotator("auto")?;
             let r = py
-                .detach(|| superpose_cpu::rmsd_matrix(pts, n, None))
+                .detach(|| auto.rmsd_matrix(pts, n))
                 .map_err(|e| PyValueError::new_err(e.to_string()))?;
             m.copy_from_slice(r.as_slice());
         } else {
@@ -527,10 +533,16 @@ pub fn _rmsd_to<'py>(
         let ref32: Vec<[f32; 3]> = rf.iter().map(|p| p.map(|c| c as f32)).collect();
         #[allow(clippy::cast_possible_truncation)]
         let w32: Option<Vec<f32>> = w.map(|w| w.iter().map(|x| *x as f32).collect());
+        let auto = rotator("auto")?;
         py.detach(|| {
-            superpose_cpu::fit_trajectory(pts, n, &ref32, w32.as_deref())
-                .map(|f| f.iter().map(|x| x.rmsd).collect())
-                .map_err(|e| e.to_string())
+            let fits = match &w32 {
+                None => auto
+                    .fit_trajectory(pts, n, &ref32)
+                    .map_err(|e| e.to_string()),
+                Some(w) => superpose_cpu::fit_trajectory(pts, n, &ref32, Some(w))
+                    .map_err(|e| e.to_string()),
+            }?;
+            Ok(fits.iter().map(|x| x.rmsd).collect())
         })
     } else {
         let a = arr.cast::<PyArrayDyn<f64>>()?.readonly();

@@ -197,8 +197,11 @@ def transform(
     float64). The GIL is released while it runs. ``rotation``: a
     ``rot.Rotation`` (or anything with scipy's ``as_quat``).
     ``device``: ``"cpu"`` (rotgpu's SIMD path on all cores), ``"gpu"``
-    (wgpu; f32 on the device, f64 on devices with SHADER_F64), ``"auto"``
-    (a hardware GPU if present, else the CPU)."""
+    (wgpu, any adapter; f64 in f64 on devices with SHADER_F64), ``"auto"``
+    (rotgpu's choice: a one-pass transform of host memory is bound by the
+    host-device link, so it stays on the CPU; a software rasteriser such as
+    lavapipe is never preferred). ``align``/``rmsd_matrix`` on float32 use
+    a hardware GPU under ``auto`` when one is present."""
 
 def superpose(moving: ArrayLike, fixed: ArrayLike, weights: Optional[ArrayLike] = None) -> Tuple[Rotation, F64, float]:
     """Least-squares rigid fit of ``(N, 3)`` ``moving`` onto ``fixed``:
