@@ -593,3 +593,32 @@ pub fn _rmsd_cross<'py>(
         .reshape([fa, fb])?
         .into_any())
 }
+
+/// The benchmark's baseline: the best of `reps` wall times (seconds) of
+/// rotgpu's CPU transform of `points` (float32, copied once into Rust
+/// memory) into a Rust-owned output — the Rust path with no Python in it.
+#[pyfunction]
+pub fn _rust_transform_seconds(
+    py: Python<'_>,
+    points: &Bound<'_, PyAny>,
+    rotation: PyRef<'_, Rotation>,
+    reps: usize,
+) -> PyResult<f64> {
+    let arr = coords(points)?;
+    let a = arr.cast::<PyArrayDyn<f32>>()?.readonly();
+    let input: Vec<[f32; 3]> = a.as_slice()?.as_chunks::<3>().0.to_vec();
+    let t = RigidTransform::new(rotation.q[0], Vec3::new(1.0, 2.0, 3.0));
+    let cpu = rotator("cpu")?;
+    py.detach(|| {
+        let mut out = vec![[0f32; 3]; input.len()];
+        let mut best = f64::INFINITY;
+        for _ in 0..reps.max(1) {
+            let start = std::time::Instant::now();
+            cpu.transform(&input, &t, &mut out)
+                .map_err(|e| PyRuntimeError::new_err(e.to_string()))?;
+            best = best.min(start.elapsed().as_secs_f64());
+        }
+        std::hint::black_box(&out);
+        Ok(best)
+    })
+}
