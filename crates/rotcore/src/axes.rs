@@ -4,6 +4,7 @@
 
 use crate::euler::LockedCombination;
 use crate::goniometer::rotation_about_axis;
+use crate::real::at_most;
 use crate::{Diffractometer, Matrix3, Real, Rotation3, RotationError, Vec3};
 
 /// The signed angle about unit `axis` that turns `from` into `to`
@@ -91,6 +92,9 @@ impl<T: Real> AxisSolution<T> {
 pub struct ThreeAxes<T> {
     axes: [Vec3<T>; 3],
 }
+
+/// Upper bound on the damping increases tried within one Newton iteration.
+const MAX_DAMPING_STEPS: u32 = 32;
 
 /// Checks and normalises axes; consecutive axes must not be parallel.
 fn unit_axes<T: Real, const N: usize>(axes: [Vec3<T>; N]) -> Result<[Vec3<T>; N], RotationError> {
@@ -237,7 +241,10 @@ impl<T: Real> ThreeAxes<T> {
             let jt = j.transpose();
             let g = jt.mul_vec(e);
             let jtj = jt.mul_mat(&j);
-            loop {
+            // Damping grows tenfold per rejected step from at least 1e-15 to
+            // 1e8: 23 tries; the cap also holds when λ is NaN.
+            let mut stepped = false;
+            for _ in 0..MAX_DAMPING_STEPS {
                 let mut a = jtj;
                 for k in 0..3 {
                     a.m[k][k] += lambda;
@@ -262,15 +269,20 @@ impl<T: Real> ThreeAxes<T> {
                     th = trial;
                     e = e2;
                     lambda = (lambda * T::from_f64(0.1)).max(T::from_f64(1e-15));
+                    stepped = true;
                     break;
                 }
                 lambda *= T::from_u32(10);
-                if lambda > lambda_max {
-                    return Err(RotationError::NoConvergence {
-                        iterations: it,
-                        residual: residual.to_f64(),
-                    });
+                if !at_most(lambda, lambda_max) {
+                    break;
                 }
+            }
+            if !stepped {
+                // No step lowered |e|: unreachable target or a stationary point.
+                return Err(RotationError::NoConvergence {
+                    iterations: it,
+                    residual: residual.to_f64(),
+                });
             }
         }
         Err(RotationError::NoConvergence {

@@ -103,7 +103,9 @@ impl fmt::Display for RotationError {
             Self::NotOrthogonal { deviation, tolerance } => write!(
                 f,
                 "matrix is not orthogonal: max |M^T M - I| = {deviation:e} exceeds {tolerance:e}; \
-                 project it with the nearest-rotation constructor if it is a noisy rotation"
+                 a matrix written with few decimals is accepted by Rotation3::try_from_rounded \
+                 (tolerance from its digits), and Rotation3::try_nearest projects any matrix \
+                 to the nearest rotation"
             ),
             Self::Improper { determinant } => write!(
                 f,

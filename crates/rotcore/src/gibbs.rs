@@ -103,22 +103,24 @@ impl<T: Real> GibbsVector<T> {
 
     /// From a quaternion: r = (λ, μ, ν)/ρ.
     ///
+    /// A |ρ| at or below [`GibbsVector::half_turn_threshold`] (4 ε) is a
+    /// half-turn: ρ there is rounding noise (a half-turn built from `π`
+    /// has ρ = cos(π/2) ≈ 6e-17 in f64), and dividing by it would give a
+    /// vector of 1e16 whose direction and size are noise too.
+    ///
     /// # Errors
-    /// [`RotationError::HalfTurn`] when ρ = 0 (or r overflows).
+    /// [`RotationError::HalfTurn`] (with the canonical axis, first non-zero
+    /// component positive) when |ρ| ≤ 4 ε.
     pub fn try_from_quaternion(q: &Quaternion<T>) -> Result<Self, RotationError> {
-        let r = q.vector() / q.rho();
-        if r.is_finite() {
-            Ok(Self { r })
-        } else {
-            Err(RotationError::HalfTurn {
-                axis: q
-                    .vector()
-                    .try_normalize()
-                    .unwrap_or(Vec3::Z)
-                    .cast::<f64>()
-                    .to_array(),
-            })
+        match composition_of(q) {
+            GibbsComposition::Finite(g) => Ok(g),
+            h @ GibbsComposition::HalfTurn(_) => h.finite(),
         }
+    }
+    /// The |ρ| at or below which a quaternion is taken as a half-turn: 4 ε.
+    #[must_use]
+    pub fn half_turn_threshold() -> T {
+        T::TWO * T::TWO * T::EPSILON
     }
     /// (r, 1) / sqrt(1 + t²), computed without overflow for large r.
     #[must_use]
@@ -157,6 +159,10 @@ impl<T: Real> GibbsVector<T> {
     /// Rotates `d` directly: `R d = d + 2/(1 + t²) (r × d + r × (r × d))`.
     #[must_use]
     pub fn rotate(&self, d: Vec3<T>) -> Vec3<T> {
+        if self.r.max_abs() > large::<T>() {
+            // t² and r × (r × d) would overflow or lose the rotation.
+            return self.to_quaternion().rotate(d);
+        }
         let rd = self.r.cross(d);
         d + (rd + self.r.cross(rd)) * (T::TWO / (T::ONE + self.t_squared()))
     }
@@ -173,6 +179,9 @@ impl<T: Real> GibbsVector<T> {
     /// the result is a half-turn and is returned as such, never as inf/NaN.
     #[must_use]
     pub fn then(&self, r2: &Self) -> GibbsComposition<T> {
+        if self.r.max_abs().max(r2.r.max_abs()) > large::<T>() {
+            return composition_of(&(r2.to_quaternion() * self.to_quaternion()));
+        }
         let (a, b) = (self.r, r2.r);
         let dot = b.dot(a);
         let num = b + a + b.cross(a);
@@ -198,6 +207,10 @@ impl<T: Real> GibbsVector<T> {
     /// ```
     #[must_use]
     pub fn then_pair(&self, r2: &Self, r3: &Self) -> GibbsComposition<T> {
+        if self.r.max_abs().max(r2.r.max_abs()).max(r3.r.max_abs()) > large::<T>() {
+            let q = r3.to_quaternion() * r2.to_quaternion() * self.to_quaternion();
+            return composition_of(&q);
+        }
         let (r1, r2, r3) = (self.r, r2.r, r3.r);
         let num = r3 * (T::ONE - r1.dot(r2))
             + r2 * (T::ONE + r3.dot(r1))
@@ -212,17 +225,51 @@ impl<T: Real> GibbsVector<T> {
     }
 }
 
+/// Components above 1/√ε: products of two of them lose the sum they are
+/// added to and products of three overflow sooner, so the composition laws
+/// and the direct rotation go through the quaternion there.
+fn large<T: Real>() -> T {
+    T::EPSILON.sqrt().recip()
+}
+
+/// The Gibbs vector of a unit quaternion, or a half-turn when |ρ| is at or
+/// below the threshold (axis made canonical).
+fn composition_of<T: Real>(q: &Quaternion<T>) -> GibbsComposition<T> {
+    if q.rho().abs() <= GibbsVector::<T>::half_turn_threshold() {
+        return half_turn(q.vector());
+    }
+    let r = q.vector() / q.rho();
+    if r.is_finite() {
+        GibbsComposition::Finite(GibbsVector { r })
+    } else {
+        half_turn(q.vector())
+    }
+}
+
+/// The half-turn about the direction of `v`, with the axis made canonical
+/// (first non-zero component positive): the axes ±a are the same
+/// half-turn, and the sign of a rounding-level ρ must not choose between
+/// them.
+fn half_turn<T: Real>(v: Vec3<T>) -> GibbsComposition<T> {
+    let a = v.try_normalize().unwrap_or(Vec3::Z);
+    let first = [a.x, a.y, a.z]
+        .into_iter()
+        .find(|c| *c != T::ZERO)
+        .unwrap_or(T::ONE);
+    GibbsComposition::HalfTurn(if first < T::ZERO { -a } else { a })
+}
+
 /// `num / den`, or a half-turn when `den` is zero within rounding of terms of
 /// size `scale`.
 fn finish<T: Real>(num: Vec3<T>, den: T, scale: T) -> GibbsComposition<T> {
     let four = T::TWO * T::TWO;
     if den.abs() <= four * T::EPSILON * scale {
-        return GibbsComposition::HalfTurn(num.try_normalize().unwrap_or(Vec3::Z));
+        return half_turn(num);
     }
     let r = num / den;
     if r.is_finite() {
         GibbsComposition::Finite(GibbsVector { r })
     } else {
-        GibbsComposition::HalfTurn(num.try_normalize().unwrap_or(Vec3::Z))
+        half_turn(num)
     }
 }

@@ -120,29 +120,23 @@ impl<T: Real> Matrix3<T> {
     pub fn is_finite(&self) -> bool {
         self.m.iter().flatten().all(|e| e.is_finite())
     }
-    /// Largest absolute element of `Mᵀ M − I`: how far the matrix is from orthogonal.
+    /// Largest absolute element of `Mᵀ M − I`: how far the matrix is from
+    /// orthogonal. NaN when any element is NaN (never 0 for a NaN matrix).
     #[must_use]
     pub fn orthogonality_deviation(&self) -> T {
         let p = self.transpose().mul_mat(self);
-        let mut d = T::ZERO;
-        for i in 0..3 {
-            for j in 0..3 {
-                let target = if i == j { T::ONE } else { T::ZERO };
-                d = d.max((p.m[i][j] - target).abs());
-            }
-        }
-        d
+        (p - Self::IDENTITY).max_abs()
     }
-    /// Largest absolute element of `self − o`.
+    /// Largest absolute element of `self − o`; NaN when any difference is
+    /// NaN, so a comparison `diff <= tol` fails for a NaN matrix.
     #[must_use]
     pub fn max_abs_diff(&self, o: &Self) -> T {
-        let mut d = T::ZERO;
-        for i in 0..3 {
-            for j in 0..3 {
-                d = d.max((self.m[i][j] - o.m[i][j]).abs());
-            }
-        }
-        d
+        (*self - *o).max_abs()
+    }
+    /// Largest absolute element, NaN-propagating.
+    #[must_use]
+    pub fn max_abs(&self) -> T {
+        crate::real::max_abs_nan(self.m.iter().flatten().copied())
     }
     /// The angle of the matrix taken as a rotation about the unit `axis`:
     /// `atan2(a · vee(M − Mᵀ), tr M − aᵀ M a)`. The cosine term is the trace
@@ -162,6 +156,14 @@ impl<T: Real> Matrix3<T> {
     }
 }
 
+impl<T: Real> core::ops::Sub for Matrix3<T> {
+    type Output = Self;
+    fn sub(self, o: Self) -> Self {
+        Self::from_rows(core::array::from_fn(|i| {
+            core::array::from_fn(|j| self.m[i][j] - o.m[i][j])
+        }))
+    }
+}
 impl<T: Real> Mul for Matrix3<T> {
     type Output = Self;
     fn mul(self, o: Self) -> Self {

@@ -102,16 +102,16 @@ impl<T: Real> Matrix4<T> {
         };
         m[0][0] * minor(0) - m[0][1] * minor(1) + m[0][2] * minor(2) - m[0][3] * minor(3)
     }
-    /// Largest absolute element of `self − o`.
+    /// Largest absolute element of `self − o`; NaN when any difference is NaN.
     #[must_use]
     pub fn max_abs_diff(&self, o: &Self) -> T {
-        let mut d = T::ZERO;
-        for i in 0..4 {
-            for j in 0..4 {
-                d = d.max((self.m[i][j] - o.m[i][j]).abs());
-            }
-        }
-        d
+        crate::real::max_abs_nan(
+            self.m
+                .iter()
+                .flatten()
+                .zip(o.m.iter().flatten())
+                .map(|(a, b)| *a - *b),
+        )
     }
 }
 

@@ -40,18 +40,30 @@ impl<T: Real> Mrp<T> {
     pub const fn vector(&self) -> Vec3<T> {
         self.s
     }
-    /// The shadow set −σ/|σ|² (same rotation); `None` for σ = 0.
+    /// The shadow set −σ/|σ|² (same rotation), computed as −(σ/|σ|)/|σ| so
+    /// that it neither overflows nor underflows in the square; `None` for
+    /// σ = 0 or when the shadow is too large for the scalar type.
     #[must_use]
     pub fn shadow(&self) -> Option<Self> {
-        let n2 = self.s.norm_squared();
-        (n2 > T::ZERO).then(|| Self { s: -self.s / n2 })
+        let n = self.s.norm();
+        let s = -(self.s / n) / n;
+        (n > T::ZERO && s.is_finite()).then_some(Self { s })
     }
-    /// q = (2σ, 1 − σ²) / (1 + σ²).
+    /// q = (2σ, 1 − σ²) / (1 + σ²). For |σ| > 1 the shadow set is used
+    /// instead (q of the shadow is −q, the same rotation), so σ² never
+    /// overflows: as |σ| → ∞ the rotation tends to the full turn, the
+    /// identity, and σ = 1e200 gives it to rounding.
     #[must_use]
     pub fn to_quaternion(&self) -> Quaternion<T> {
-        let n2 = self.s.norm_squared();
+        let n = self.s.norm();
+        let s = if n > T::ONE {
+            -(self.s / n) / n
+        } else {
+            self.s
+        };
+        let n2 = s.norm_squared();
         let d = T::ONE + n2;
-        Quaternion::from_parts_normalized(self.s * (T::TWO / d), (T::ONE - n2) / d)
+        Quaternion::from_parts_normalized(s * (T::TWO / d), (T::ONE - n2) / d)
     }
     /// σ = (λ, μ, ν) / (1 + ρ) from the canonical quaternion (ρ ≥ 0): |σ| ≤ 1.
     #[must_use]

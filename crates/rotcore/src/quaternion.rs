@@ -98,12 +98,15 @@ impl<T: Real> Quaternion<T> {
     /// [`RotationError::NonFinite`] or [`RotationError::Zero`].
     pub fn try_from_unnormalized(lambda: T, mu: T, nu: T, rho: T) -> Result<Self, RotationError> {
         check_finite("quaternion", &[lambda, mu, nu, rho])?;
-        let n = norm4(lambda, mu, nu, rho);
-        if n > T::ZERO && n.is_finite() {
-            Ok(Self::from_raw(Vec3::new(lambda, mu, nu) / n, rho / n))
-        } else {
-            Err(RotationError::Zero { what: "quaternion" })
+        // Divide by the largest component first: the norm of four
+        // components near the top of the range overflows.
+        let big = lambda.abs().max(mu.abs()).max(nu.abs()).max(rho.abs());
+        if crate::real::at_most(big, T::ZERO) {
+            return Err(RotationError::Zero { what: "quaternion" });
         }
+        let (l, m, n, r) = (lambda / big, mu / big, nu / big, rho / big);
+        let k = norm4(l, m, n, r);
+        Ok(Self::from_raw(Vec3::new(l, m, n) / k, r / k))
     }
 
     /// Checked constructor from `[λ, μ, ν, ρ]`.
@@ -137,6 +140,10 @@ impl<T: Real> Quaternion<T> {
     #[must_use]
     #[inline]
     pub fn from_axis_angle_unchecked(axis: Vec3<T>, angle: T) -> Self {
+        debug_assert!(
+            (axis.norm() - T::ONE).abs() <= T::TOLERANCE,
+            "from_axis_angle_unchecked needs a unit axis; use try_from_axis_angle"
+        );
         let (s, c) = (angle * T::HALF).sin_cos();
         Self::from_raw(axis * s, c)
     }
@@ -252,6 +259,11 @@ impl<T: Real> Quaternion<T> {
     }
 
     /// Rotates `d` actively: `d + 2ρ (u × d) + 2 u × (u × d)` with u = (λ, μ, ν).
+    ///
+    /// Error: at most 4 ε |d| per component (measured ≤ 3.4 ε |d| in f64
+    /// against exact rational arithmetic, as for the matrix product `R d`),
+    /// so a chain of transforms errs in proportion to the sizes of the
+    /// vectors it passes through, not by a fixed number of ε.
     #[must_use]
     #[inline]
     pub fn rotate(&self, d: Vec3<T>) -> Vec3<T> {
@@ -280,7 +292,10 @@ impl<T: Real> Quaternion<T> {
     /// Quaternion of a matrix that is orthogonal and proper to rounding
     /// (Shepperd's method: accurate at every angle, including θ = π).
     ///
-    /// The result is normalised and canonical (ρ ≥ 0).
+    /// The result is normalised and canonical (ρ ≥ 0). The matrix is trusted
+    /// (finite, orthogonal, proper); check one with
+    /// [`crate::Rotation3::try_from_matrix`] or project it with
+    /// [`crate::Rotation3::try_nearest`] first.
     ///
     /// # Examples
     ///
@@ -294,6 +309,10 @@ impl<T: Real> Quaternion<T> {
     /// ```
     #[must_use]
     pub fn from_orthonormal_matrix(a: &Matrix3<T>) -> Self {
+        debug_assert!(
+            a.is_finite(),
+            "from_orthonormal_matrix needs a finite matrix"
+        );
         let m = &a.m;
         let tr = a.trace();
         let quarter = T::HALF * T::HALF;

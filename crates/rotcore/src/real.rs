@@ -4,7 +4,7 @@
 //! standard library (`std` feature) or with `libm` (`no_std`).
 
 use core::fmt::{Debug, Display};
-use core::ops::{Add, AddAssign, Div, DivAssign, Mul, MulAssign, Neg, Sub, SubAssign};
+use core::ops::{Add, AddAssign, Div, DivAssign, Mul, MulAssign, Neg, Rem, Sub, SubAssign};
 
 /// A floating-point scalar: implemented for `f32` and `f64`.
 ///
@@ -34,6 +34,7 @@ pub trait Real:
     + Sub<Output = Self>
     + Mul<Output = Self>
     + Div<Output = Self>
+    + Rem<Output = Self>
     + Neg<Output = Self>
     + AddAssign
     + SubAssign
@@ -126,12 +127,14 @@ pub trait Real:
     fn from_u32(v: u32) -> Self {
         Self::from_f64(f64::from(v))
     }
-    /// `self` reduced to (−π, π].
+    /// `self` reduced to (−π, π]. The remainder by 2π is exact (IEEE
+    /// `fmod`), so the reduction is right for angles of any size, 1e300
+    /// included (where `a − 2π·round(a/2π)` would lose every digit).
     #[must_use]
     fn wrap_angle(self) -> Self {
         let mut a = self;
         if a > Self::PI || a <= -Self::PI {
-            a -= Self::TAU * (a / Self::TAU).round();
+            a = a % Self::TAU;
             if a <= -Self::PI {
                 a += Self::TAU;
             } else if a > Self::PI {
@@ -258,4 +261,25 @@ mod math {
         atan, atan2, atan2f, atanf, cos, cosf, fabs, fabsf, hypot, hypotf, round, roundf, sin,
         sinf, sqrt, sqrtf, tan, tanf,
     };
+}
+
+/// `x ≤ limit`, false when either is NaN: validations written as
+/// `if !at_most(x, limit) { reject }` reject NaN.
+#[inline]
+pub(crate) fn at_most<T: PartialOrd>(x: T, limit: T) -> bool {
+    x <= limit
+}
+
+/// The largest `|x|` of `values`, or NaN as soon as one is NaN (`f64::max`
+/// drops NaN, which would let a NaN result compare as "no difference").
+pub(crate) fn max_abs_nan<T: Real>(values: impl IntoIterator<Item = T>) -> T {
+    let mut d = T::ZERO;
+    for x in values {
+        let a = x.abs();
+        if a.partial_cmp(&a).is_none() {
+            return a;
+        }
+        d = d.max(a);
+    }
+    d
 }

@@ -75,6 +75,39 @@ impl<T: Real> Rotation3<T> {
         o.try_into_proper()
     }
 
+    /// A matrix read from text with `decimals` digits after the decimal
+    /// point (a PDB `BIOMT`/`MTRIX` record has 6, `SCALE` 6, an mmCIF value
+    /// as many as it shows): accepted when it is orthogonal to the precision
+    /// of those digits, then projected to the nearest rotation (so the value
+    /// held is exactly orthogonal to rounding).
+    ///
+    /// Each element is within `h = ½·10^−decimals` of the true rotation's,
+    /// so every element of `MᵀM − I` is within `2√3 h + 3h²`; the tolerance is
+    /// [`Rotation3::rounded_tolerance`] `= 4h + 3h²` (never below
+    /// [`Real::TOLERANCE`]). [`Matrix3::orthogonality_deviation`] reports how
+    /// far a matrix is, so a caller can say by how much it was projected.
+    ///
+    /// # Errors
+    /// [`RotationError::NonFinite`], [`RotationError::NotOrthogonal`] (the
+    /// matrix is not a rounded rotation), or [`RotationError::Improper`].
+    pub fn try_from_rounded(m: Matrix3<T>, decimals: u32) -> Result<Self, RotationError> {
+        let o = crate::Orthogonal3::try_from_matrix_with_tolerance(
+            m,
+            Self::rounded_tolerance(decimals),
+        )?;
+        let proper = o.try_into_proper()?;
+        Self::try_nearest(proper.matrix())
+    }
+
+    /// The orthogonality tolerance of [`Rotation3::try_from_rounded`] for
+    /// `decimals` digits: `4h + 3h²` with `h = ½·10^−decimals`, at least
+    /// [`Real::TOLERANCE`].
+    #[must_use]
+    pub fn rounded_tolerance(decimals: u32) -> T {
+        let h = (0..decimals.min(400)).fold(0.5f64, |h, _| h / 10.0);
+        T::from_f64(4.0 * h + 3.0 * h * h).max(T::TOLERANCE)
+    }
+
     /// Checked constructor from nine numbers, row-major.
     ///
     /// # Errors

@@ -27,12 +27,14 @@ pub struct RotationVector<T> {
 }
 
 impl<T: Real> RotationVector<T> {
-    /// Checked constructor (any length; finite).
+    /// Checked constructor (any length whose angle |v| is finite: three
+    /// components of 1e300 are accepted, three of 1.7e308 are not).
     ///
     /// # Errors
     /// [`RotationError::NonFinite`].
     pub fn try_new(v: Vec3<T>) -> Result<Self, RotationError> {
         check_finite("rotation vector", &v.to_array())?;
+        check_finite("rotation vector angle |v|", &[v.norm()])?;
         Ok(Self { v })
     }
     /// The vector θ·axis.

@@ -13,8 +13,11 @@
 //! 23·N·ε|d| for N terms (N ≤ 30 in f64, ≤ 17 in f32), and the truncation
 //! error is below ε|d|. The property test
 //! `power_series_is_accurate_at_large_angles` (`tests/edges.rs`) holds
-//! random inputs to that bound in f32 and f64. The angle reduction itself adds an
-//! error of order ε·|θ| (rounding of θ − 2πk) for very large inputs.
+//! random inputs to that bound in f32 and f64. The reduction goes through
+//! the unit quaternion (sin and cos of θ/2, whose argument reduction uses π
+//! to full precision) and back, so it adds an error of a few ε however
+//! large |θ| is (1e300 included, `tests/defects.rs`), where θ − 2πk with
+//! the rounded 2π would be off by k times the rounding of 2π.
 
 use crate::{Real, Vec3};
 
@@ -31,15 +34,24 @@ pub struct SeriesResult<T> {
     pub terms: u32,
 }
 
-/// Reduces θ⃗ to the equivalent rotation vector with |θ| ≤ π.
+/// Reduces θ⃗ to the equivalent rotation vector with |θ| ≤ π (unchanged
+/// when it already is; otherwise through the quaternion, see the module
+/// documentation).
 #[must_use]
 pub fn reduce_rotation_vector<T: Real>(theta: Vec3<T>) -> Vec3<T> {
     let angle = theta.norm();
-    if angle <= T::PI || angle == T::ZERO {
+    if crate::real::at_most(angle, T::PI) || !angle.is_finite() {
         return theta;
     }
-    let reduced = angle.wrap_angle();
-    theta * (reduced / angle)
+    let (s, c) = (angle * T::HALF).sin_cos();
+    let q = crate::Quaternion::try_from_unnormalized(
+        theta.x / angle * s,
+        theta.y / angle * s,
+        theta.z / angle * s,
+        c,
+    )
+    .unwrap_or(crate::Quaternion::IDENTITY);
+    crate::RotationVector::from_quaternion(&q).vector()
 }
 
 /// Rotates `d` by the rotation vector `theta` (axis × angle in radians)
@@ -50,17 +62,15 @@ pub fn rotate_by_series<T: Real>(theta: Vec3<T>, d: Vec3<T>) -> SeriesResult<T> 
     let stop = T::EPSILON * d.norm();
     let mut term = d;
     let mut sum = d;
-    let mut n = 0;
-    while n < MAX_TERMS {
-        n += 1;
+    let mut terms = MAX_TERMS;
+    // A counted loop: the bound holds whatever the stopping test does.
+    for n in 1..=MAX_TERMS {
         term = theta.cross(term) / T::from_u32(n);
         sum += term;
         if term.norm() <= stop {
+            terms = n;
             break;
         }
     }
-    SeriesResult {
-        value: sum,
-        terms: n,
-    }
+    SeriesResult { value: sum, terms }
 }

@@ -111,12 +111,17 @@ impl<T: Real> Vec3<T> {
     /// The unit vector along `self`, or `None` for a zero or non-finite vector.
     #[must_use]
     pub fn try_normalize(self) -> Option<Self> {
-        let n = self.norm();
-        if n > T::ZERO && n.is_finite() {
-            Some(self / n)
-        } else {
-            None
+        if !self.is_finite() {
+            return None;
         }
+        // Dividing by the largest component first keeps the norm finite for
+        // components near the top of the range (three of 1.7e308).
+        let big = self.max_abs();
+        if crate::real::at_most(big, T::ZERO) {
+            return None;
+        }
+        let v = self / big;
+        Some(v / v.norm())
     }
     /// `true` when every component is finite.
     #[must_use]

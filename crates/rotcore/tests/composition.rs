@@ -12,6 +12,27 @@ use common::*;
 use proptest::prelude::*;
 use rotcore::*;
 
+fn check_round_trip<T: Real>(a: [f64; 4], b: [f64; 4]) -> Result<(), TestCaseError> {
+    for (q, t) in [
+        (quat::<T>(a), [1.0, -2.0, 3.0]),
+        (quat::<T>(b), [-40.0, 25.0, 7.5]),
+    ] {
+        let ra = RigidTransform::new(q, vec3::<T>(t));
+        for p in [[3.0, 1.0, -7.0], [120.5, -80.25, 33.0], [1e-3, 2e-3, 0.0]] {
+            let p = vec3::<T>(p);
+            let back = ra.inverse().transform_point(ra.transform_point(p));
+            let size = p.norm().to_f64() + ra.translation.norm().to_f64();
+            prop_assert!(
+                vec_diff(back, p) <= eps::<T>(10.0) * size,
+                "{}: {} ε for |p| + |t| = {size}",
+                T::NAME,
+                vec_diff(back, p) / eps::<T>(1.0)
+            );
+        }
+    }
+    Ok(())
+}
+
 proptest! {
     #![proptest_config(ProptestConfig::with_cases(256))]
 
@@ -39,12 +60,24 @@ proptest! {
             let lhs = (rb * ra).to_matrix4();
             let rhs = rb.to_matrix4() * ra.to_matrix4();
             prop_assert!(lhs.max_abs_diff(&rhs).to_f64() <= eps::<T>(64.0));
+            // Round trip: each rotation errs by ≤ 4 ε |d| (documented on
+            // Quaternion::rotate), each sum by ½ ε of its size; with the
+            // inverse's translation −Rᵀt that is ≈ ε (9|p| + 9.5|t|). An
+            // absolute 64 ε does not scale with |p| and |t| and failed for
+            // q1 ≈ (0.833, 0.522, 0.108, −0.086) (72 ε).
             let p = vec3::<T>([3.0, 1.0, -7.0]);
             let back = ra.inverse().transform_point(ra.transform_point(p));
-            prop_assert!(vec_diff(back, p) <= eps::<T>(64.0));
+            let size = p.norm().to_f64() + ra.translation.norm().to_f64();
+            prop_assert!(vec_diff(back, p) <= eps::<T>(10.0) * size);
             Ok(())
         }
         both!(check(a, b, c));
+    }
+
+    #[test]
+    fn rigid_round_trip_of_the_reported_rotation(b in quat_seed()) {
+        let a = [0.833, 0.522, 0.108, -0.086];
+        both!(check_round_trip(a, b));
     }
 
     #[test]

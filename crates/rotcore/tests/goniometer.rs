@@ -28,6 +28,34 @@ fn axis_seed() -> impl Strategy<Value = [[f64; 3]; 3]> {
     })
 }
 
+/// Whether triples `a` and `b` are the same solution up to its conditioning:
+/// every point of the segment between them (angles taken the short way
+/// round) reproduces `target` within `tol`. Near the edge of reach θ1 and
+/// θ3 are ill-determined (only θ3 ± θ1 is sharp): the flat valley of
+/// equivalent triples then holds both, while two distinct solutions are
+/// separated by a ridge the segment crosses.
+fn same_solution<T: Real>(
+    g: &ThreeAxes<T>,
+    a: [f64; 3],
+    b: [f64; 3],
+    target: &Rotation3<T>,
+    tol: f64,
+) -> bool {
+    let step: [f64; 3] = core::array::from_fn(|i| {
+        let d = (b[i] - a[i]).rem_euclid(std::f64::consts::TAU);
+        if d > std::f64::consts::PI {
+            d - std::f64::consts::TAU
+        } else {
+            d
+        }
+    });
+    (0..=8).all(|k| {
+        let f = f64::from(k) / 8.0;
+        let t: [T; 3] = core::array::from_fn(|i| T::from_f64(a[i] + f * step[i]));
+        mat_diff(&g.rotation_at(t), target) <= tol
+    })
+}
+
 fn check_random<T: Real>(axes: [[f64; 3]; 3], angles: [f64; 3]) -> Result<(), TestCaseError> {
     let g = ThreeAxes::try_new(vec3::<T>(axes[0]), vec3::<T>(axes[1]), vec3::<T>(axes[2])).unwrap();
     let th = angles.map(T::from_f64);
@@ -51,10 +79,14 @@ fn check_random<T: Real>(axes: [[f64; 3]; 3], angles: [f64; 3]) -> Result<(), Te
     match sol {
         AxisSolution::Family { .. } => {}
         _ => {
+            // The angles are only as well determined as the problem allows:
+            // equal within √tol, or joined by a segment of triples that all
+            // reproduce the target (see `same_solution`).
             let input = th.map(|x| x.to_f64().rem_euclid(std::f64::consts::TAU));
-            let found = triples[..n]
-                .iter()
-                .any(|t| same_angles(t.map(|x| x.to_f64()), input, tol.sqrt()));
+            let found = triples[..n].iter().any(|t| {
+                let t = t.map(|x| x.to_f64());
+                same_angles(t, input, tol.sqrt()) || same_solution(&g, t, input, &target, tol)
+            });
             prop_assert!(found, "input {input:?} not among {triples:?}");
         }
     }
@@ -65,9 +97,11 @@ fn check_random<T: Real>(axes: [[f64; 3]; 3], angles: [f64; 3]) -> Result<(), Te
     if let Ok(nt) = newton {
         prop_assert!(mat_diff(&g.rotation_at(nt), &target) <= tol);
         if !matches!(sol, AxisSolution::Family { .. }) {
-            let found = triples[..n]
-                .iter()
-                .any(|t| same_angles(t.map(|x| x.to_f64()), nt.map(|x| x.to_f64()), tol.sqrt()));
+            let nt = nt.map(|x| x.to_f64());
+            let found = triples[..n].iter().any(|t| {
+                let t = t.map(|x| x.to_f64());
+                same_angles(t, nt, tol.sqrt()) || same_solution(&g, t, nt, &target, tol)
+            });
             prop_assert!(found, "Newton {nt:?} not among {triples:?}");
         }
     }
@@ -79,6 +113,34 @@ proptest! {
 
     #[test]
     fn random_axes_and_angles_are_always_found(axes in axis_seed(), angles in prop::array::uniform3(-3.1f64..3.1)) {
+        both!(check_random(axes, angles));
+    }
+
+    #[test]
+    fn near_the_edge_of_reach_inputs_are_found_within_their_conditioning(seed in 0u32..4) {
+        // Axes found by a search where the input [0, 1.2165, 0] (and others)
+        // lie next to the edge of reach: in f32 the returned triples differ
+        // from the input by up to 0.36 rad in θ1 and θ3 while reproducing
+        // the target to 30–500 ε.
+        let cases = [
+            ([[0.9436005264650589, 0.30422809424873787, 0.44438819590935696],
+              [0.9179748626328352, -0.8442463046933686, -0.3269030153141115],
+              [0.26897302938192125, -0.5195143611504309, 0.7985430878646267]],
+             [0.0, 1.2165, 0.0]),
+            ([[-0.8299852577203333, 0.7627801484507335, -0.032966135065578106],
+              [0.77755859590748, 0.9818677999858456, 0.8901151764534492],
+              [-0.021157794580250133, -0.9565583720287136, 0.9793536757208816]],
+             [-1.284527063369751, -1.0692784786224365, 0.9240818023681641]),
+            ([[0.22207915435974757, -0.04866184848992927, -0.0846611047008361],
+              [0.5433329816965613, 0.13963246642031013, 0.029311573562093907],
+              [-0.9479335313505894, -0.5398759892822651, 0.602702241484429]],
+             [2.2295563220977783, 1.233214020729065, -1.5627920627593994]),
+            ([[0.6639558555597971, -0.7578569271995925, 0.7442631679175724],
+              [0.9931125204219993, -0.5083590741709747, -0.4627510549549507],
+              [0.6844709807079286, -0.03068923652903366, 0.5157920592181662]],
+             [2.246117115020752, -0.7212910652160645, -2.139270305633545]),
+        ];
+        let (axes, angles) = cases[seed as usize];
         both!(check_random(axes, angles));
     }
 
