@@ -4,7 +4,7 @@
 use crate::error::{Error, Result};
 use crate::structure::atoms::Selection;
 use crate::structure::Format;
-use crate::superpose::{json_array, load, progress_bar, Ensemble, WeightKind};
+use crate::superpose::{device, json_array, load, progress_bar, Ensemble, WeightKind};
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
@@ -40,8 +40,8 @@ pub struct Args {
     /// Draw a heat map (PNG) here.
     #[arg(long, value_name = "OUT")]
     png: Option<PathBuf>,
-    /// auto, cpu or gpu (the matrix runs on the CPU until a device version
-    /// exists; gpu then says so).
+    /// auto, cpu or gpu (auto: a hardware GPU where the job favours it,
+    /// else the CPU).
     #[arg(long, default_value = "auto")]
     device: rotgpu::DeviceChoice,
     /// pdb or cif (default: from the file name).
@@ -55,11 +55,6 @@ impl Args {
     /// # Errors
     /// Status 2 for bad options or input, 1 for I/O failures.
     pub fn run(&self) -> Result {
-        if self.device == rotgpu::DeviceChoice::Gpu {
-            return Err(Error::io(
-                "--device gpu: the RMSD matrix has no GPU version yet; use --device cpu or auto",
-            ));
-        }
         for out in self.csv.iter().chain(&self.png) {
             if crate::structure::same_file(&self.input, out) {
                 return Err(Error::input(format!(
@@ -79,15 +74,29 @@ impl Args {
             );
         }
         let pairs = f * f.saturating_sub(1) / 2;
-        let bar = progress_bar(pairs as u64, pairs * ens.atoms >= 200_000_000, "pairs");
-        let m = rotgpu::superpose_cpu::rmsd_matrix_with_progress(
-            &ens.coords,
-            ens.atoms,
-            ens.weights.as_deref(),
-            |n| bar.inc(n as u64),
-        )
-        .map_err(|x| Error::input(format!("{}: {x}", self.input.display())))?;
-        bar.finish_and_clear();
+        let rotator = device(self.device, self.weights)?;
+        let on_gpu = rotator
+            .as_ref()
+            .and_then(|r| r.device_for(rotgpu::Workload::RmsdMatrix))
+            .is_some();
+        let m = match &rotator {
+            Some(r) if on_gpu => r
+                .rmsd_matrix(&ens.coords, ens.atoms)
+                .map_err(|x| Error::io(format!("{}: {x}", self.input.display())))?,
+            _ => {
+                let long = pairs * ens.atoms >= 200_000_000;
+                let bar = progress_bar(pairs as u64, long, "pairs");
+                let m = rotgpu::superpose_cpu::rmsd_matrix_with_progress(
+                    &ens.coords,
+                    ens.atoms,
+                    ens.weights.as_deref(),
+                    |n| bar.inc(n as u64),
+                )
+                .map_err(|x| Error::input(format!("{}: {x}", self.input.display())))?;
+                bar.finish_and_clear();
+                m
+            }
+        };
         if let Some(p) = &self.csv {
             let mut s = String::from("model");
             for k in &ens.models {

@@ -67,8 +67,8 @@ pub struct Args {
     /// One JSON object on standard output instead of text.
     #[arg(long)]
     json: bool,
-    /// auto, cpu or gpu for --ensemble (the fit runs on the CPU until a
-    /// device version exists; gpu then says so).
+    /// auto, cpu or gpu for --ensemble (auto: a hardware GPU where the job
+    /// favours it, else the CPU).
     #[arg(long, default_value = "auto", requires = "ensemble")]
     device: rotgpu::DeviceChoice,
     /// pdb or cif (default: from each file name).
@@ -445,11 +445,6 @@ impl Args {
     }
 
     fn run_ensemble(&self, path: &Path) -> Result {
-        if self.device == rotgpu::DeviceChoice::Gpu {
-            return Err(Error::io(
-                "--device gpu: ensemble superposition has no GPU version yet; use --device cpu or auto",
-            ));
-        }
         if let Some(out) = &self.output {
             if structure::same_file(path, out) {
                 return Err(Error::input(format!(
@@ -461,7 +456,8 @@ impl Args {
         let e = load(path, self.format)?;
         let reference = e.model(Some(self.reference))?;
         let ens = Ensemble::new(&e, reference, self.select, self.weights)?;
-        let fits = ens.fit()?;
+        let rotator = device(self.device, self.weights)?;
+        let fits = ens.fit(rotator.as_ref())?;
         if let Some(out) = &self.output {
             write_models(&e, &ens.models, &fits, out)?;
         }
@@ -621,11 +617,15 @@ impl Ensemble {
     }
 
     /// Fits every model onto the reference (chunks of models, with a
-    /// progress bar for long ensembles); transforms in file coordinates.
+    /// progress bar for long ensembles) through `rotator` (the CPU batch
+    /// path when `None`); transforms in file coordinates.
     ///
     /// # Errors
-    /// Status 2 for a failed fit.
-    pub fn fit(&self) -> Result<Vec<rotgpu::superpose_cpu::FrameFit>> {
+    /// Status 2 for a failed fit, 1 for a device failure.
+    pub fn fit(
+        &self,
+        rotator: Option<&rotgpu::Rotator>,
+    ) -> Result<Vec<rotgpu::superpose_cpu::FrameFit>> {
         let n = self.atoms;
         let reference = &self.coords[self.reference * n..(self.reference + 1) * n];
         let bar = progress_bar(
@@ -635,9 +635,18 @@ impl Ensemble {
         );
         let mut fits = Vec::with_capacity(self.models.len());
         for chunk in self.coords.chunks(64 * n) {
-            let part =
-                rotgpu::superpose_cpu::fit_trajectory(chunk, n, reference, self.weights.as_deref())
-                    .map_err(|e| Error::input(format!("cannot fit: {e}")))?;
+            let part = match rotator {
+                Some(r) => r
+                    .fit_trajectory(chunk, n, reference)
+                    .map_err(|e| Error::io(format!("cannot fit: {e}")))?,
+                None => rotgpu::superpose_cpu::fit_trajectory(
+                    chunk,
+                    n,
+                    reference,
+                    self.weights.as_deref(),
+                )
+                .map_err(|e| Error::input(format!("cannot fit: {e}")))?,
+            };
             bar.inc(part.len() as u64);
             fits.extend(part);
         }
@@ -649,6 +658,36 @@ impl Ensemble {
             f.transform = RigidTransform::new(t.rotation, t.translation + o - t.rotation.rotate(o));
         }
         Ok(fits)
+    }
+}
+
+/// The device for a batch job: `None` (the CPU batch path, which alone
+/// takes weights) for `--device cpu` and for weighted fits under `auto`,
+/// otherwise a [`rotgpu::Rotator`], which sends the job to a GPU where one
+/// pays and to the CPU otherwise.
+///
+/// # Errors
+/// Status 1 when `gpu` was asked for and no GPU is usable; status 2 for
+/// `gpu` with mass weights.
+pub fn device(
+    choice: rotgpu::DeviceChoice,
+    weights: WeightKind,
+) -> Result<Option<rotgpu::Rotator>> {
+    match (choice, weights) {
+        (rotgpu::DeviceChoice::Cpu, _) | (rotgpu::DeviceChoice::Auto, WeightKind::Mass) => Ok(None),
+        (rotgpu::DeviceChoice::Gpu, WeightKind::Mass) => Err(Error::input(
+            "--device gpu: weighted fits run on the CPU only; use --device cpu or --weights none",
+        )),
+        (c, WeightKind::None) => rotgpu::Rotator::new(c).map(Some).map_err(|e| {
+            Error::io(format!(
+                "--device {}: {e}",
+                if c == rotgpu::DeviceChoice::Gpu {
+                    "gpu"
+                } else {
+                    "auto"
+                }
+            ))
+        }),
     }
 }
 

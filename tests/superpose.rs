@@ -1041,6 +1041,36 @@ mod cli {
                 );
             }
             assert!(stdout.contains("\"atoms\": 20}"));
+            let (code, gpu, stderr) = rot(&[
+                "superpose",
+                "--ensemble",
+                &p,
+                "--reference",
+                "2",
+                "--json",
+                "--device",
+                "gpu",
+            ]);
+            if code == 0 {
+                // The device path sums in f32 on the device (no f64 rescoring of
+                // near-perfect fits), so it is held to 1e-2 Å here.
+                for k in 1..=5 {
+                    let key = format!("{{\"model\": {k}, \"rmsd\": ");
+                    let get = |s: &str| -> f64 {
+                        let at = s.find(&key).unwrap() + key.len();
+                        s[at..].split(',').next().unwrap().parse().unwrap()
+                    };
+                    assert!(
+                        (get(&gpu) - get(&stdout)).abs() < 1e-2,
+                        "model {k}: {gpu} vs {stdout}"
+                    );
+                }
+            } else {
+                assert!(
+                    stderr.contains("--device gpu") && std::env::var("CI").is_err(),
+                    "{stderr}"
+                );
+            }
             // -o: every model moved onto model 2.
             let out = d.join(format!("aligned-{name}")).display().to_string();
             let (code, _, stderr) = rot(&[
@@ -1096,11 +1126,37 @@ mod cli {
         assert_eq!(text.lines().count(), 6);
         let bytes = std::fs::read(&png).unwrap();
         assert_eq!(&bytes[..8], b"\x89PNG\r\n\x1a\n");
-        let (code, _, stderr) = rot(&["rmsd-matrix", &p, "--device", "gpu"]);
-        assert_eq!(code, 1);
-        assert!(stderr.contains("no GPU version"), "{stderr}");
-        let (code, _, _) = rot(&["rmsd-matrix", &p, "--device", "cpu"]);
+        // Every device gives the same matrix (to the f32 sums); without a
+        // GPU, --device gpu is an error that says so (and fails under CI).
+        let (code, cpu, _) = rot(&["rmsd-matrix", &p, "--device", "cpu", "--json"]);
         assert_eq!(code, 0);
+        let numbers = |s: &str| -> Vec<f64> {
+            s[s.find("\"rmsd\"").unwrap()..]
+                .split(|c: char| !(c.is_ascii_digit() || c == '.' || c == 'e' || c == '-'))
+                .filter_map(|t| t.parse().ok())
+                .collect()
+        };
+        for dev in ["auto", "gpu"] {
+            let (code, out, stderr) = rot(&["rmsd-matrix", &p, "--device", dev, "--json"]);
+            if code == 0 {
+                let (a, b) = (numbers(&cpu), numbers(&out));
+                assert_eq!(a.len(), 25);
+                assert_eq!(a.len(), b.len());
+                for (x, y) in a.iter().zip(&b) {
+                    assert!((x - y).abs() < 1e-4, "{dev}: {x} vs {y}");
+                }
+            } else {
+                assert_eq!(code, 1, "{stderr}");
+                assert!(stderr.contains("--device gpu"), "{stderr}");
+                assert!(std::env::var("CI").is_err(), "no GPU under CI: {stderr}");
+            }
+        }
+        let (code, _, stderr) = rot(&["rmsd-matrix", &p, "--device", "gpu", "--weights", "mass"]);
+        assert_eq!(code, 2);
+        assert!(
+            stderr.contains("weighted fits run on the CPU only"),
+            "{stderr}"
+        );
     }
 
     #[test]
@@ -1141,8 +1197,19 @@ mod cli {
         assert_eq!(json_number(&stdout, "atoms"), 12.0);
         let (code, _, stderr) = rot(&["superpose", &mp]);
         assert_eq!(code, 2, "{stderr}");
-        let (code, _, stderr) = rot(&["superpose", "--ensemble", &mp, "--device", "gpu"]);
-        assert_eq!(code, 1);
-        assert!(stderr.contains("no GPU version"), "{stderr}");
+        let (code, _, stderr) = rot(&[
+            "superpose",
+            "--ensemble",
+            &mp,
+            "--device",
+            "gpu",
+            "--weights",
+            "mass",
+        ]);
+        assert_eq!(code, 2);
+        assert!(
+            stderr.contains("weighted fits run on the CPU only"),
+            "{stderr}"
+        );
     }
 }

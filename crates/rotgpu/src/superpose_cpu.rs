@@ -276,29 +276,93 @@ fn check_finite(frames: &[[f32; 3]], atoms: usize) -> Result<(), BatchError> {
     }
 }
 
-/// Centres one set: the centroid in f64, then √w (x − x̄) rounded to f32.
-fn centre(points: &[[f32; 3]], w: &Weights) -> CentredSet {
-    let wt = |i: usize| w.sqrt.as_ref().map_or(1.0, |s| s[i] * s[i]);
+/// The (weighted) centroid in f64: eight points a step into independent
+/// partial sums when unweighted, so the adds overlap.
+fn centroid(points: &[[f32; 3]], w: &Weights) -> [f64; 3] {
     let mut c = [0.0f64; 3];
-    for (i, p) in points.iter().enumerate() {
-        let wi = wt(i);
-        for k in 0..3 {
-            c[k] += wi * f64::from(p[k]);
+    match &w.sqrt {
+        None => {
+            let (chunks, tail) = points.as_chunks::<8>();
+            let mut acc = [[0.0f64; 8]; 3];
+            for chunk in chunks {
+                for (l, p) in chunk.iter().enumerate() {
+                    for k in 0..3 {
+                        acc[k][l] += f64::from(p[k]);
+                    }
+                }
+            }
+            for (k, a) in acc.iter().enumerate() {
+                c[k] = a.iter().sum::<f64>();
+            }
+            for p in tail {
+                for k in 0..3 {
+                    c[k] += f64::from(p[k]);
+                }
+            }
+        }
+        Some(s) => {
+            for (p, si) in points.iter().zip(s) {
+                for k in 0..3 {
+                    c[k] += si * si * f64::from(p[k]);
+                }
+            }
         }
     }
-    let c = c.map(|s| s / w.sum);
+    c.map(|v| v / w.sum)
+}
+
+/// Σ v² in f64, eight lanes of partial sums (vectorisable).
+fn sum_squares(v: &[f32]) -> f64 {
+    let (chunks, tail) = v.as_chunks::<8>();
+    let mut acc = [0.0f64; 8];
+    for chunk in chunks {
+        for (a, x) in acc.iter_mut().zip(chunk) {
+            *a += f64::from(*x) * f64::from(*x);
+        }
+    }
+    acc.iter().sum::<f64>()
+        + tail
+            .iter()
+            .map(|x| f64::from(*x) * f64::from(*x))
+            .sum::<f64>()
+}
+
+/// Centres one set: the centroid x̄ in f64, then √w (x − x̄) in f32 with x̄
+/// rounded to f32. The rounding of x̄ shifts every point of the set by the
+/// same δ, which leaves M = Σ x̃ ỹᵀ unchanged (Σ ỹ = 0 for the partner) and
+/// adds only W δ² to the inner product.
+fn centre(points: &[[f32; 3]], w: &Weights) -> CentredSet {
+    let c = centroid(points, w);
+    #[allow(clippy::cast_possible_truncation)]
+    let c32 = c.map(|v| v as f32);
     let padded = points.len().next_multiple_of(8);
     let mut xyz = vec![0.0f32; 3 * padded];
-    let mut inner = 0.0;
-    for (i, p) in points.iter().enumerate() {
-        let s = w.sqrt.as_ref().map_or(1.0, |s| s[i]);
-        for k in 0..3 {
-            #[allow(clippy::cast_possible_truncation)]
-            let v = (s * (f64::from(p[k]) - c[k])) as f32;
-            xyz[k * padded + i] = v;
-            inner += f64::from(v) * f64::from(v);
+    {
+        let (xs, rest) = xyz.split_at_mut(padded);
+        let (ys, zs) = rest.split_at_mut(padded);
+        let dst = xs.iter_mut().zip(ys.iter_mut()).zip(zs.iter_mut());
+        match &w.sqrt {
+            None => {
+                for (((x, y), z), p) in dst.zip(points) {
+                    *x = p[0] - c32[0];
+                    *y = p[1] - c32[1];
+                    *z = p[2] - c32[2];
+                }
+            }
+            Some(s) => {
+                for ((((x, y), z), p), si) in dst.zip(points).zip(s) {
+                    #[allow(clippy::cast_possible_truncation)]
+                    let si = *si as f32;
+                    *x = si * (p[0] - c32[0]);
+                    *y = si * (p[1] - c32[1]);
+                    *z = si * (p[2] - c32[2]);
+                }
+            }
         }
     }
+    let inner = (0..3)
+        .map(|k| sum_squares(&xyz[k * padded..(k + 1) * padded]))
+        .sum();
     CentredSet {
         xyz,
         atoms: points.len(),
