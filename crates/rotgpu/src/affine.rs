@@ -13,6 +13,18 @@ pub type AffineRows = [[f64; 4]; 3];
 pub(crate) type Rows32 = [[f32; 4]; 3];
 
 /// The rows of a rigid transform: R formed once (S·S, docs/SPEC.md §6) in f64.
+///
+/// # Examples
+///
+/// ```
+/// use rotcore::{Quaternion, RigidTransform, Vec3};
+/// use rotgpu::affine_rows;
+/// // rows[i] = [R_i0, R_i1, R_i2, t_i]: 90° about Z, then shift by (5, 0, 0).
+/// let q = Quaternion::from_axis_angle_unchecked(Vec3::Z, std::f64::consts::FRAC_PI_2);
+/// let rows = affine_rows(&RigidTransform::new(q, Vec3::new(5.0, 0.0, 0.0)));
+/// assert!((rows[1][0] - 1.0).abs() < 1e-15); // column 0 = image of X = Y
+/// assert_eq!(rows[0][3], 5.0);
+/// ```
 #[must_use]
 pub fn affine_rows(t: &RigidTransform<f64>) -> AffineRows {
     t.to_rows()

@@ -25,6 +25,16 @@ pub(crate) fn ensemble_len(points: usize, transforms: usize) -> Result<usize, Gp
 ///
 /// # Errors
 /// [`GpuError::OutOfHostMemory`].
+///
+/// # Examples
+///
+/// ```
+/// use rotgpu::{try_alloc_points, GpuError};
+/// assert_eq!(try_alloc_points(1000)?.len(), 1000);
+/// // A size that cannot be allocated is an error, not an abort.
+/// assert!(try_alloc_points(usize::MAX / 8).is_err());
+/// # Ok::<(), GpuError>(())
+/// ```
 pub fn try_alloc_points(len: usize) -> Result<Vec<[f32; 3]>, GpuError> {
     let mut v = Vec::new();
     v.try_reserve_exact(len)

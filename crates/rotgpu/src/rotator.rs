@@ -12,6 +12,20 @@ use crate::{cpu, GpuContext, GpuError, Kernel};
 use rotcore::RigidTransform;
 
 /// Where bulk work runs (named apart from `wgpu::Device`).
+///
+/// # Examples
+///
+/// ```
+/// use rotgpu::{DeviceChoice, Rotator, Workload};
+/// // `Cpu` always works; `Gpu` is an error without an adapter; `Auto` picks
+/// // per job and says which (a software adapter never wins over the CPU).
+/// let rot = Rotator::new(DeviceChoice::Cpu)?;
+/// assert!(rot.device_for(Workload::Ensemble).is_none());
+/// assert!(rot.describe().starts_with("cpu"));
+/// let auto = Rotator::new(DeviceChoice::Auto)?;
+/// println!("{}", auto.describe_for(Workload::Ensemble));
+/// # Ok::<(), rotgpu::GpuError>(())
+/// ```
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
 pub enum DeviceChoice {
     /// The faster path for each job: a hardware GPU for the jobs whose
@@ -40,6 +54,16 @@ impl core::str::FromStr for DeviceChoice {
 }
 
 /// The shape of a job, for [`DeviceChoice::Auto`]'s choice.
+///
+/// # Examples
+///
+/// ```
+/// use rotgpu::Workload;
+/// // One pass over host points is bound by the host↔device link ...
+/// assert!(!Workload::Transform.favours_gpu());
+/// // ... while M transforms × N points do M× the work per byte moved.
+/// assert!(Workload::Ensemble.favours_gpu());
+/// ```
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub enum Workload {
     /// One transform of host points (single, in place, f32 or f64).
@@ -227,6 +251,20 @@ impl Rotator {
     ///
     /// # Errors
     /// Device errors.
+    ///
+    /// # Examples
+    ///
+    /// ```
+    /// use rotcore::{Quaternion, RigidTransform, Vec3};
+    /// use rotgpu::{DeviceChoice, Rotator};
+    /// let rot = Rotator::new(DeviceChoice::Cpu)?;
+    /// // A shift only: every point moves by (1, 2, 3).
+    /// let t = RigidTransform::new(Quaternion::IDENTITY, Vec3::new(1.0, 2.0, 3.0));
+    /// let mut points = vec![[0.5f32, 0.0, -1.0]; 100];
+    /// rot.transform_in_place(&mut points, &t)?;
+    /// assert_eq!(points[99], [1.5, 2.0, 2.0]);
+    /// # Ok::<(), rotgpu::GpuError>(())
+    /// ```
     pub fn transform_in_place(
         &self,
         points: &mut [[f32; 3]],
@@ -256,6 +294,32 @@ impl Rotator {
     /// # Errors
     /// [`GpuError::LengthMismatch`], [`GpuError::GroupOutOfRange`],
     /// [`GpuError::TooLarge`]; device errors.
+    ///
+    /// # Examples
+    ///
+    /// ```
+    /// use rotcore::{Quaternion, RigidTransform, Vec3};
+    /// use rotgpu::{DeviceChoice, GpuError, Rotator};
+    /// let rot = Rotator::new(DeviceChoice::Cpu)?;
+    /// // Two chains: chain 0 stays, chain 1 is lifted by 10 Å along Z.
+    /// let transforms = [
+    ///     RigidTransform::IDENTITY,
+    ///     RigidTransform::new(Quaternion::IDENTITY, Vec3::new(0.0, 0.0, 10.0)),
+    /// ];
+    /// let atoms = [[1.0f32, 1.0, 1.0]; 4];
+    /// let groups = [0u32, 0, 1, 1];
+    /// let mut out = [[0.0f32; 3]; 4];
+    /// rot.transform_grouped(&atoms, &groups, &transforms, &mut out)?;
+    /// assert_eq!(out[1], [1.0, 1.0, 1.0]);
+    /// assert_eq!(out[2], [1.0, 1.0, 11.0]);
+    /// // A group index with no transform is an error, not a wild read.
+    /// let bad = [0u32, 0, 1, 2];
+    /// assert!(matches!(
+    ///     rot.transform_grouped(&atoms, &bad, &transforms, &mut out),
+    ///     Err(GpuError::GroupOutOfRange { .. })
+    /// ));
+    /// # Ok::<(), rotgpu::GpuError>(())
+    /// ```
     pub fn transform_grouped(
         &self,
         input: &[[f32; 3]],
@@ -276,6 +340,24 @@ impl Rotator {
     /// # Errors
     /// [`GpuError::LengthMismatch`], [`GpuError::TooLarge`] (sizes are
     /// checked before any allocation); device errors.
+    ///
+    /// # Examples
+    ///
+    /// ```
+    /// use rotcore::{Quaternion, RigidTransform, Vec3};
+    /// use rotgpu::{DeviceChoice, Rotator};
+    /// let rot = Rotator::new(DeviceChoice::Cpu)?;
+    /// // Three trial rotations about Z of a two-atom probe: 3 blocks of 2 points.
+    /// let trials: Vec<RigidTransform<f64>> = (0..3)
+    ///     .map(|k| RigidTransform::from_rotation(Quaternion::from_axis_angle_unchecked(Vec3::Z, 0.5 * k as f64)))
+    ///     .collect();
+    /// let probe = [[1.0f32, 0.0, 0.0], [0.0, 2.0, 0.0]];
+    /// let mut out = vec![[0.0f32; 3]; trials.len() * probe.len()];
+    /// rot.transform_ensemble(&probe, &trials, &mut out)?;
+    /// assert_eq!(&out[..2], &probe); // block 0: the identity
+    /// assert!((out[4][0] - 1.0f32.cos()).abs() < 1e-6); // block 2, atom 0: turned by 1 rad
+    /// # Ok::<(), rotgpu::GpuError>(())
+    /// ```
     pub fn transform_ensemble(
         &self,
         input: &[[f32; 3]],
@@ -302,6 +384,21 @@ impl Rotator {
     ///
     /// # Errors
     /// As [`Rotator::transform_ensemble`].
+    ///
+    /// # Examples
+    ///
+    /// ```
+    /// use rotgpu::{DeviceChoice, Rotator};
+    /// let rot = Rotator::new(DeviceChoice::Cpu)?;
+    /// // A 2-fold axis along Z through the origin, as [R | t] rows, and the identity.
+    /// let identity = [[1.0, 0.0, 0.0, 0.0], [0.0, 1.0, 0.0, 0.0], [0.0, 0.0, 1.0, 0.0]];
+    /// let two_fold = [[-1.0, 0.0, 0.0, 0.0], [0.0, -1.0, 0.0, 0.0], [0.0, 0.0, 1.0, 0.0]];
+    /// let asu = [[1.0f32, 2.0, 3.0]];
+    /// let mut cell = [[0.0f32; 3]; 2];
+    /// rot.expand(&asu, &[identity, two_fold], &mut cell)?;
+    /// assert_eq!(cell, [[1.0, 2.0, 3.0], [-1.0, -2.0, 3.0]]);
+    /// # Ok::<(), rotgpu::GpuError>(())
+    /// ```
     pub fn expand(
         &self,
         input: &[[f32; 3]],
@@ -323,6 +420,21 @@ impl Rotator {
     ///
     /// # Errors
     /// As [`Rotator::transform`].
+    ///
+    /// # Examples
+    ///
+    /// ```
+    /// use rotcore::{Quaternion, RigidTransform, Vec3};
+    /// use rotgpu::{DeviceChoice, Rotator};
+    /// let rot = Rotator::new(DeviceChoice::Cpu)?;
+    /// // Far from the origin f32 would lose the last digits; the CPU path is f64.
+    /// let t = RigidTransform::new(Quaternion::IDENTITY, Vec3::new(0.001, 0.0, 0.0));
+    /// let mut out = [[0.0f64; 3]; 1];
+    /// rot.transform_f64(&[[123_456.789, 0.0, 0.0]], &t, &mut out)?;
+    /// assert_eq!(out[0][0], 123_456.789 + 0.001);
+    /// assert!(rot.f64_is_exact());
+    /// # Ok::<(), rotgpu::GpuError>(())
+    /// ```
     pub fn transform_f64(
         &self,
         input: &[[f64; 3]],
@@ -419,6 +531,19 @@ impl Rotator {
     ///
     /// # Errors
     /// As [`Rotator::transform`].
+    ///
+    /// # Examples
+    ///
+    /// ```
+    /// use rotcore::{Quaternion, RigidTransform, Vec3};
+    /// use rotgpu::{DeviceChoice, Rotator};
+    /// let rot = Rotator::new(DeviceChoice::Cpu)?;
+    /// let t = RigidTransform::new(Quaternion::from_axis_angle_unchecked(Vec3::X, 1.0), Vec3::Y);
+    /// let atoms: Vec<[f32; 3]> = (0..1000).map(|i| [i as f32, 0.5, -2.0]).collect();
+    /// let report = rot.verify(&atoms, &t)?;
+    /// assert!(report.within_bound(), "{report:?}");
+    /// # Ok::<(), rotgpu::GpuError>(())
+    /// ```
     pub fn verify(&self, input: &[[f32; 3]], t: &RigidTransform<f64>) -> Result<Report, GpuError> {
         let mut out = crate::try_alloc_points(input.len())?;
         self.transform(input, t, &mut out)?;

@@ -87,6 +87,14 @@ impl Report {
 
 /// Distance in ulps between two finite f32 values (through the ordered
 /// integer representation).
+///
+/// # Examples
+///
+/// ```
+/// use rotgpu::ulp_distance;
+/// assert_eq!(ulp_distance(1.0, 1.0 + f32::EPSILON), 1);
+/// assert_eq!(ulp_distance(-0.0, 0.0), 0);
+/// ```
 #[must_use]
 pub fn ulp_distance(a: f32, b: f32) -> u64 {
     fn key(x: f32) -> i64 {
@@ -104,6 +112,23 @@ pub fn ulp_distance(a: f32, b: f32) -> u64 {
 ///
 /// # Panics
 /// If `result` and `input` differ in length.
+///
+/// # Examples
+///
+/// ```
+/// use rotcore::{Quaternion, RigidTransform, Vec3};
+/// use rotgpu::{compare, Bound, DeviceChoice, Rotator};
+/// let t = RigidTransform::new(Quaternion::from_axis_angle_unchecked(Vec3::Z, 0.3), Vec3::X);
+/// let atoms = vec![[10.0f32, -3.0, 2.0]; 64];
+/// let mut out = vec![[0.0f32; 3]; atoms.len()];
+/// Rotator::new(DeviceChoice::Cpu)?.transform(&atoms, &t, &mut out)?;
+/// assert!(compare(&atoms, &out, &t, Bound::Matrix).within_bound());
+/// // One coordinate off by 1e-3 Å is far outside 4 ε32 of the point.
+/// out[7][1] += 1e-3;
+/// let report = compare(&atoms, &out, &t, Bound::Matrix);
+/// assert!(!report.within_bound() && report.max_abs > 9e-4);
+/// # Ok::<(), rotgpu::GpuError>(())
+/// ```
 #[must_use]
 pub fn compare(
     input: &[[f32; 3]],

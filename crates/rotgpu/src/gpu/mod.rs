@@ -44,6 +44,15 @@ mod wgsl {
 }
 
 /// Which kernel computes `R p + t`.
+///
+/// # Examples
+///
+/// ```
+/// use rotgpu::{Bound, Kernel};
+/// // Each kernel names the bound its results are held to.
+/// assert_eq!(Kernel::Matrix.bound(), Bound::Matrix);
+/// assert_eq!(Kernel::DiamondSS.bound(), Bound::Homogeneous);
+/// ```
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
 pub enum Kernel {
     /// R = S·S formed once per dispatch in f64, applied as a 3×4 matrix
