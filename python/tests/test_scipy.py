@@ -253,6 +253,8 @@ def test_error_messages_name_the_problem():
         R.identity(3)[3]
     with pytest.raises(TypeError):
         R()
+    # scipy's constructor: Rotation(quat) is from_quat(quat).
+    assert R([0, 0, 1, 1]) == R.from_quat([0, 0, 1, 1])
 
 
 def test_readme_example():

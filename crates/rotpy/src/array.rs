@@ -114,17 +114,15 @@ pub fn try_map<I: Sync, O: Send, E: Send>(
     input: &[I],
     f: impl Fn(&I) -> Result<O, E> + Sync + Send,
 ) -> Result<Vec<O>, (usize, E)> {
-    if input.len() >= PAR_MIN {
-        input
-            .par_iter()
-            .enumerate()
-            .map(|(i, x)| f(x).map_err(|e| (i, e)))
-            .collect()
+    // An indexed parallel collect, then one pass for the first error
+    // (rayon's collect into `Result` goes through linked lists: slow).
+    let all: Vec<Result<O, E>> = if input.len() >= PAR_MIN {
+        input.par_iter().map(f).collect()
     } else {
-        input
-            .iter()
-            .enumerate()
-            .map(|(i, x)| f(x).map_err(|e| (i, e)))
-            .collect()
-    }
+        input.iter().map(f).collect()
+    };
+    all.into_iter()
+        .enumerate()
+        .map(|(i, r)| r.map_err(|e| (i, e)))
+        .collect()
 }

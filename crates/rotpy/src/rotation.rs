@@ -22,8 +22,8 @@ use rotcore::{
 /// Conventions (scipy's): **active** rotations (``apply`` turns the vectors,
 /// axes fixed); quaternions **scalar last** ``(x, y, z, w)`` unless
 /// ``scalar_first=True``; ``p * q`` is the rotation that applies ``q`` first,
-/// then ``p``. Build one with a ``from_*`` constructor; never call
-/// ``Rotation()`` directly.
+/// then ``p``. Build one with a ``from_*`` constructor, ``identity`` or
+/// ``random`` (``Rotation(quat)`` is ``from_quat(quat)``, as in scipy).
 #[pyclass(module = "rot", name = "Rotation", sequence)]
 #[derive(Clone, Debug)]
 pub struct Rotation {
@@ -186,12 +186,19 @@ impl Rotation {
 
 #[pymethods]
 impl Rotation {
+    /// ``Rotation(quat)`` as scipy's constructor: ``from_quat(quat,
+    /// scalar_first=...)`` (``normalize`` and ``copy`` are accepted; the
+    /// quaternions are always normalised and copied).
     #[new]
-    fn py_new() -> PyResult<Self> {
-        Err(PyTypeError::new_err(
-            "build a Rotation with a constructor: Rotation.from_quat, from_matrix, \
-             from_rotvec, from_euler, identity, ...",
-        ))
+    #[pyo3(signature = (quat, normalize = true, copy = true, *, scalar_first = false))]
+    fn py_new(
+        quat: &Bound<'_, PyAny>,
+        normalize: bool,
+        copy: bool,
+        scalar_first: bool,
+    ) -> PyResult<Self> {
+        let _ = (normalize, copy);
+        Self::from_quat(quat, scalar_first)
     }
 
     /// Initialise from quaternions.

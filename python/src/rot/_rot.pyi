@@ -21,7 +21,8 @@ class Rotation:
     ``scipy.spatial.transform.Rotation`` (scipy 1.17 names, arguments and
     conventions), held as rotcore unit quaternions and vectorised in Rust.
 
-    Build one with a ``from_*`` constructor, ``identity`` or ``random``.
+    Build one with a ``from_*`` constructor, ``identity`` or ``random``
+    (``Rotation(quat)`` is ``from_quat``).
     A *single* rotation comes from 1-D input (``(4,)`` quaternion, ``(3, 3)``
     matrix, ...); a *stack* from 2-D input, even of length 1.
 
@@ -32,6 +33,9 @@ class Rotation:
     rotations to rounding; gimbal lock is reported only at rounding level
     (scipy: within 1e-7 rad), and can be returned as a value.
     """
+
+    def __init__(self, quat: ArrayLike, normalize: bool = True, copy: bool = True, *, scalar_first: bool = False) -> None:
+        """scipy's constructor: ``Rotation(quat)`` is ``from_quat(quat)``."""
 
     # ---- constructors (scipy) --------------------------------------------
     @staticmethod
