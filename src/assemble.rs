@@ -348,7 +348,7 @@ impl Sink {
 /// The source records of the input, for the writer.
 enum Source<'a> {
     Pdb(pdb::Source<'a>),
-    Cif(cif::Source<'a>),
+    Cif(Box<cif::Source<'a>>),
 }
 
 fn read_model<'a>(text: &'a str, format: Format, name: &str) -> Result<(Model, Source<'a>)> {
@@ -359,7 +359,7 @@ fn read_model<'a>(text: &'a str, format: Format, name: &str) -> Result<(Model, S
         }
         Format::Cif => {
             let (m, s) = cif::read(text).map_err(|e| Error::input(format!("{name}: {e}")))?;
-            Ok((m, Source::Cif(s)))
+            Ok((m, Source::Cif(Box::new(s))))
         }
         Format::Xyz => Err(Error::input(format!(
             "{name}: XYZ files have no chains or operators; use PDB or mmCIF"

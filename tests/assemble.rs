@@ -586,3 +586,39 @@ fn gpu_assembly_matches_the_cpu() {
         );
     }
 }
+
+/// mmCIF anisotropic tensors follow their atoms: one row per copied atom,
+/// the new id and chains, and U' = M U Mᵀ (a quarter turn about z swaps
+/// U11 and U22 and turns U12 → −U12, U13 → −U23, U23 → U13).
+#[test]
+fn anisotropic_tensors_are_copied_and_rotated() {
+    let dir = tmpdir("aniso");
+    let cif = format!(
+        "{}#\nloop_\n_atom_site_anisotrop.id\n_atom_site_anisotrop.type_symbol\n\
+         _atom_site_anisotrop.pdbx_label_asym_id\n_atom_site_anisotrop.U[1][1]\n_atom_site_anisotrop.U[2][2]\n\
+         _atom_site_anisotrop.U[3][3]\n_atom_site_anisotrop.U[1][2]\n_atom_site_anisotrop.U[1][3]\n\
+         _atom_site_anisotrop.U[2][3]\n2 C A 0.1000 0.2000 0.3000 0.0100 0.0200 0.0300\n#\n",
+        cif_file("1,2", "1")
+    );
+    let (code, out, err) = assemble(&dir, &cif, "in.cif", "out.cif", &[]);
+    assert_eq!(code, 0, "{err}");
+    let rows: Vec<Vec<&str>> = out
+        .lines()
+        .skip_while(|l| !l.starts_with("_atom_site_anisotrop.U[2][3]"))
+        .skip(1)
+        .take_while(|l| !l.starts_with('#'))
+        .map(|l| l.split_whitespace().collect())
+        .collect();
+    // Atom 2 is the second atom of chain A: serial 2 in copy 1 (chain A),
+    // serial 2 + 7 in copy 2 (chain C: A and B of operator 1, then A of 2).
+    assert_eq!(rows.len(), 2, "{out}");
+    assert_eq!(
+        rows[0],
+        ["2", "C", "A", "0.1000", "0.2000", "0.3000", "0.0100", "0.0200", "0.0300"]
+    );
+    assert_eq!(
+        rows[1],
+        ["9", "C", "C", "0.2000", "0.1000", "0.3000", "-0.0100", "-0.0300", "0.0200"]
+    );
+    assert!(!err.contains("anisotrop"), "{err}");
+}

@@ -3,8 +3,8 @@
 //! atoms (first model), `_pdbx_struct_assembly_gen` +
 //! `_pdbx_struct_oper_list`, `_space_group_symop.operation_xyz` /
 //! `_symmetry_equiv.pos_as_xyz` with `_cell`; writers that replace the
-//! `_atom_site` loop by the copies (every other category kept) or build one
-//! from PDB records.
+//! `_atom_site` loop (and `_atom_site_anisotrop`, tensors rotated) by the
+//! copies (every other category kept) or build one from PDB records.
 
 use super::pdb;
 use super::{expr, fixed3, write_copies, Assembly, Model, Names, Operator, Part, Placed};
@@ -217,6 +217,65 @@ pub struct Source<'a> {
     cols: [Option<usize>; 6],
     /// Loops left out of the output.
     removed: Vec<(usize, usize)>,
+    /// The `_atom_site_anisotrop` loop, written again for the copies.
+    aniso: Option<Aniso>,
+}
+
+/// The `_atom_site_anisotrop` loop: which of its rows belongs to each atom
+/// (by `id`), and the columns that change.
+struct Aniso {
+    table: usize,
+    /// Per source atom: its anisotrop row.
+    row_of: Vec<Option<u32>>,
+    id: usize,
+    /// U11, U22, U33, U12, U13, U23 (or the B equivalents).
+    u: [usize; 6],
+    label: Option<usize>,
+    auth: Option<usize>,
+}
+
+const TENSOR: [&str; 6] = ["[1][1]", "[2][2]", "[3][3]", "[1][2]", "[1][3]", "[2][3]"];
+
+/// Finds the anisotrop loop and matches its rows to the atoms.
+fn aniso_of(doc: &Doc<'_>, atom_site: usize, rows: &[u32], id_col: Option<usize>) -> Option<Aniso> {
+    let table = doc
+        .tables
+        .iter()
+        .position(|t| t.is_loop && t.tags.iter().any(|x| x == "_atom_site_anisotrop.id"))?;
+    let t = &doc.tables[table];
+    let col = |n: &str| {
+        t.tags
+            .iter()
+            .position(|x| *x == format!("_atom_site_anisotrop.{n}"))
+    };
+    let u = ["u", "b"].iter().find_map(|letter| {
+        let c: Option<Vec<usize>> = TENSOR
+            .iter()
+            .map(|e| col(&format!("{letter}{e}")))
+            .collect();
+        c.map(|c| [c[0], c[1], c[2], c[3], c[4], c[5]])
+    })?;
+    let id = col("id")?;
+    let by_id: std::collections::HashMap<&str, u32> = (0..t.rows())
+        .filter_map(|r| doc.get(t, r, id).map(|v| (v, r as u32)))
+        .collect();
+    let a = &doc.tables[atom_site];
+    let id_col = id_col?;
+    let row_of = rows
+        .iter()
+        .map(|&r| {
+            doc.get(a, r as usize, id_col)
+                .and_then(|v| by_id.get(v).copied())
+        })
+        .collect();
+    Some(Aniso {
+        table,
+        row_of,
+        id,
+        u,
+        label: col("pdbx_label_asym_id"),
+        auth: col("pdbx_auth_asym_id"),
+    })
 }
 
 fn cell_of(doc: &Doc<'_>) -> std::result::Result<Option<UnitCell<f64>>, String> {
@@ -432,16 +491,17 @@ pub fn read(text: &str) -> std::result::Result<(Model, Source<'_>), String> {
     let assemblies = assemblies(&doc)?;
     let symmetry = symmetry(&doc, cell.as_ref());
     let mut removed = Vec::new();
-    if let Some(a) = doc.tables.iter().find(|t| {
+    let aniso = aniso_of(&doc, atom_site, &rows, col("id"));
+    if let Some(a) = &aniso {
+        removed.push(doc.tables[a.table].span);
+    } else if doc.tables.iter().any(|t| {
         t.tags
             .iter()
             .any(|x| x.starts_with("_atom_site_anisotrop."))
     }) {
-        if a.is_loop {
-            removed.push(a.span);
-        }
         notes.push(
-            "_atom_site_anisotrop is not carried to the assembly (its atom ids change)".to_owned(),
+            "_atom_site_anisotrop (not a loop keyed by id with U or B columns) is kept as it is"
+                .to_owned(),
         );
     }
     let cols = [col("id"), Some(cx), Some(cy), Some(cz), label, auth];
@@ -463,6 +523,7 @@ pub fn read(text: &str) -> std::result::Result<(Model, Source<'_>), String> {
             rows,
             cols,
             removed,
+            aniso,
         },
     ))
 }
@@ -555,10 +616,74 @@ pub fn write(
                 0
             }
         });
+    if let Some(a) = &src.aniso {
+        write_aniso(src, a, placed, &serial_start, out, bar)?;
+    }
     write_between(out, text, rest, text.len(), &removed)?;
     if !text.ends_with('\n') {
         out.write_all(b"\n")?;
     }
+    Ok(())
+}
+
+/// The anisotrop loop for the copies: new ids and chains, `U' = M U Mᵀ`.
+fn write_aniso(
+    src: &Source<'_>,
+    a: &Aniso,
+    placed: &Placed<'_>,
+    serial_start: &[usize],
+    out: &mut dyn Write,
+    bar: &indicatif::ProgressBar,
+) -> Result<()> {
+    let doc = &src.doc;
+    let t = &doc.tables[a.table];
+    out.write_all(b"#\nloop_\n")?;
+    for &tag in &t.tag_toks {
+        out.write_all(doc.raw(tag).as_bytes())?;
+        out.write_all(b"\n")?;
+    }
+    let ncol = t.tags.len();
+    write_copies(placed, out, &indicatif::ProgressBar::hidden(), |k, buf| {
+        let copy = &placed.copies[k];
+        let m = placed.matrix(k);
+        for (j, &atom) in placed.atoms(k).iter().enumerate() {
+            let Some(row) = a.row_of[atom as usize] else {
+                continue;
+            };
+            let row = row as usize;
+            let mut u = [0.0; 6];
+            for (e, &c) in u.iter_mut().zip(&a.u) {
+                let v = doc.get(t, row, c).unwrap_or("?");
+                *e = v
+                    .split('(')
+                    .next()
+                    .and_then(|x| x.parse::<f64>().ok())
+                    .ok_or_else(|| {
+                        Error::input(format!("_atom_site_anisotrop: {v:?} is not a number"))
+                    })?;
+            }
+            let r = crate::structure::rotate_tensor(m, u);
+            for c in 0..ncol {
+                if c > 0 {
+                    buf.push(b' ');
+                }
+                if c == a.id {
+                    buf.extend_from_slice((serial_start[k] + j).to_string().as_bytes());
+                } else if let Some(e) = a.u.iter().position(|x| *x == c) {
+                    buf.extend_from_slice(crate::structure::decimal(r[e], 4).as_bytes());
+                } else if Some(c) == a.label {
+                    buf.extend_from_slice(copy.label.as_bytes());
+                } else if Some(c) == a.auth {
+                    buf.extend_from_slice(copy.auth.as_bytes());
+                } else {
+                    buf.extend_from_slice(doc.raw(t.values[row * ncol + c]).as_bytes());
+                }
+            }
+            buf.push(b'\n');
+        }
+        Ok(())
+    })?;
+    bar.tick();
     Ok(())
 }
 
