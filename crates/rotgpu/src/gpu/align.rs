@@ -11,7 +11,10 @@
 //!    M = Σ(x − x₀)yᵀ − d (Σy)ᵀ and Σ|x − x̄|² = Σ|x − x₀|² − N|d|²).
 //! 4. **Solve** each frame's 4×4 key matrix on the host with rotcore's QCP
 //!    ([`rotcore::Correlation::fit`]): F small problems.
-//! 5. Optionally **move** all frames onto the reference in one pass.
+//! 5. **Check**: a fit so close that G − 2λ₁ is within reach of the f32
+//!    sums' rounding (msd·N ≤ 1600 ε32 G) is rescored from its points in
+//!    f64 (one frame downloaded), as the CPU path does.
+//! 6. Optionally **move** all frames onto the reference in one pass.
 //!
 //! **Error bound.** Each device sum adds at most 8 terms in order and then
 //! 256 partial sums as a binary tree: at most 16 roundings, whatever N is,
@@ -156,10 +159,27 @@ impl GpuContext {
         let mut sums = vec![0.0f32; f * groups * RECORD];
         self.download_bytes(&partials, bytemuck::cast_slice_mut(&mut sums))?;
         // 4. Add them in f64 and solve each frame on the host.
-        Ok(sums
+        let solved: Vec<(FrameFit, Option<[f64; 3]>)> = sums
             .par_chunks(groups * RECORD)
             .map(|records| solve_frame(records, atoms, &reference))
-            .collect())
+            .collect();
+        // 5. Check: a fit so close that G − 2λ₁ is within reach of the f32
+        // sums' rounding is rescored from its points in f64.
+        let mut fits = Vec::with_capacity(f);
+        let mut frame = vec![[0.0f32; 3]; atoms];
+        for (k, (mut fit, centroid)) in solved.into_iter().enumerate() {
+            if let Some(c) = centroid {
+                let offset = (k * atoms * 12) as u64;
+                self.download_range(
+                    frames.buffer(),
+                    offset,
+                    bytemuck::cast_slice_mut(&mut frame),
+                )?;
+                fit.rmsd = rescore(&frame, c, &fit.transform.rotation, &reference.centred);
+            }
+            fits.push(fit);
+        }
+        Ok(fits)
     }
 
     /// [`GpuContext::fit_frames`], then every frame moved onto the
@@ -182,8 +202,40 @@ impl GpuContext {
     }
 }
 
-/// One frame's fit from its workgroups' records (13 sums, x₀).
-fn solve_frame(records: &[f32], atoms: usize, reference: &Reference) -> FrameFit {
+/// The RMSD of `frame` about its centroid `c`, turned by `q`, against the
+/// centred reference, summed in f64.
+fn rescore(
+    frame: &[[f32; 3]],
+    c: [f64; 3],
+    q: &rotcore::Quaternion<f64>,
+    reference: &[[f32; 3]],
+) -> f64 {
+    let r = q.to_matrix().m;
+    let s: f64 = frame
+        .iter()
+        .zip(reference)
+        .map(|(x, y)| {
+            let d: [f64; 3] = core::array::from_fn(|k| f64::from(x[k]) - c[k]);
+            (0..3)
+                .map(|a| {
+                    let v = r[a][0] * d[0] + r[a][1] * d[1] + r[a][2] * d[2] - f64::from(y[a]);
+                    v * v
+                })
+                .sum::<f64>()
+        })
+        .sum();
+    #[allow(clippy::cast_precision_loss)]
+    let n = frame.len().max(1) as f64;
+    (s / n).sqrt()
+}
+
+/// One frame's fit from its workgroups' records (13 sums, x₀), and its
+/// centroid when the fit must be rescored from the points.
+fn solve_frame(
+    records: &[f32],
+    atoms: usize,
+    reference: &Reference,
+) -> (FrameFit, Option<[f64; 3]>) {
     let mut s = [0.0f64; 13];
     for r in records.chunks(RECORD) {
         for (acc, v) in s.iter_mut().zip(r) {
@@ -197,18 +249,22 @@ fn solve_frame(records: &[f32], atoms: usize, reference: &Reference) -> FrameFit
     let m: [[f64; 3]; 3] =
         core::array::from_fn(|a| core::array::from_fn(|b| s[3 * a + b] - d[a] * reference.sum[b]));
     let gx = (s[9] - n * (d[0] * d[0] + d[1] * d[1] + d[2] * d[2])).max(0.0);
+    let inner = gx + reference.inner;
     let key = Correlation {
         m,
-        inner: gx + reference.inner,
+        inner,
         weight_sum: n,
     }
     .fit();
+    // The f32 sums carry ~16 roundings of 2⁻²⁴: trust λ₁ only well above.
+    let near_noise = key.msd * n <= 100.0 * 16.0 * f64::from(f32::EPSILON) * inner;
     // R (x − x̄) + ȳ: t = ȳ − R x̄ with x̄ = x₀ + d.
     let centroid = Vec3::from_array(core::array::from_fn(|k| x0[k] + d[k]));
     let moved = key.rotation.rotate(centroid);
     let t = Vec3::from_array(reference.centroid) - moved;
-    FrameFit {
+    let fit = FrameFit {
         transform: RigidTransform::new(key.rotation, t),
         rmsd: key.msd.sqrt(),
-    }
+    };
+    (fit, near_noise.then(|| centroid.to_array()))
 }

@@ -428,6 +428,17 @@ impl GpuContext {
     /// Copies `bytes` of `src` (a storage buffer with `COPY_SRC`) into a
     /// fresh staging buffer and reads them back.
     fn download_bytes(&self, src: &wgpu::Buffer, output: &mut [u8]) -> Result<(), GpuError> {
+        self.download_range(src, 0, output)
+    }
+
+    /// [`GpuContext::download_bytes`] from byte `offset` of `src` (a
+    /// multiple of 4, as is `output.len()`).
+    fn download_range(
+        &self,
+        src: &wgpu::Buffer,
+        offset: u64,
+        output: &mut [u8],
+    ) -> Result<(), GpuError> {
         let bytes = output.len() as u64;
         if bytes == 0 {
             return Ok(());
@@ -441,7 +452,7 @@ impl GpuContext {
         let mut enc = self
             .device
             .create_command_encoder(&wgpu::CommandEncoderDescriptor { label: None });
-        enc.copy_buffer_to_buffer(src, 0, &staging, 0, bytes);
+        enc.copy_buffer_to_buffer(src, offset, &staging, 0, bytes);
         let submission = self.queue.submit(Some(enc.finish()));
         let done = buffers::map_read(&staging, bytes);
         self.read_back(&staging, bytes, submission, &done, output)
