@@ -11,7 +11,9 @@ use std::io::{BufRead, Write};
 #[command(after_help = "\
 Examples:
   echo '0 0 1 10 0 0 1 40' | rot distance --from axis-angle --degrees
-      30
+      29.999999999999993
+  echo '0 0 0 1 1 0 0 0' | rot distance --from quat
+      3.141592653589793
 
 The angle (in [0, 180] degrees or [0, pi] radians) of the rotation that takes
 the first to the second, accurate at 0 and at 180 degrees. Exit status: 0

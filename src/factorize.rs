@@ -162,7 +162,17 @@ fn render(
     sum: &str,
     diff: &str,
 ) -> (Vec<String>, Option<String>) {
-    let (t, n) = sol.triples();
+    let (t, mut n) = sol.triples();
+    // At the edge of reach the two solutions meet: one line and a note,
+    // never the same setting twice.
+    let same_angle = |a: f64, b: f64| {
+        let d = (a - b).rem_euclid(std::f64::consts::TAU);
+        d.min(std::f64::consts::TAU - d) < 1e-9
+    };
+    let coincide = n == 2 && (0..3).all(|k| same_angle(t[0][k], t[1][k]));
+    if coincide {
+        n = 1;
+    }
     let lines = t[..n].iter().map(|s| line(*s)).collect();
     let note = match sol {
         AxisSolution::Family { combination, value, .. } => Some(format!(
@@ -171,6 +181,7 @@ fn render(
             fmt_num(ang(*value))
         )),
         AxisSolution::One(_) => Some("the two solutions coincide (the target is at the edge of reach)".to_owned()),
+        AxisSolution::Two(_) if coincide => Some("the two solutions coincide (the target is at the edge of reach)".to_owned()),
         AxisSolution::Two(_) => None,
     };
     (lines, note)

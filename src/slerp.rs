@@ -13,6 +13,8 @@ Examples:
   printf '0 0 0 1 0\\n2 0 0 1 90\\n' | rot slerp --from axis-angle --degrees --at 0.5,1
       0 0 1 22.5
       0 0 1 45.00000000000001
+  printf '0 0 0 0 1\\n1 0 0 1 0\\n' | rot slerp --from quat --at 0.5
+      0 0 0.7071067811865475 0.7071067811865476
 
 Each keyframe line is `t v1 v2 ...`: the time, then the rotation; times
 increase strictly. Between keyframes the rotation turns at constant rate

@@ -362,3 +362,66 @@ fn bad_lines_stop_with_status_2_and_say_what_is_wrong() {
     assert_ne!(code, 0);
     assert!(err.contains("Euler sequence"), "{err}");
 }
+
+#[test]
+fn orthonormalize_refuses_improper_singular_and_far_matrices() {
+    let args = [
+        "convert",
+        "--from",
+        "matrix",
+        "--to",
+        "quat",
+        "--orthonormalize",
+    ];
+    for (m, why) in [
+        ("1 0 0 0 1 0 0 0 -1", "determinant -1"),
+        ("1 0 0 0 1 0 0 0 0", "determinant 0"),
+        (
+            "2 0 0 0 1 0 0 0 1",
+            "far from orthogonal: max |MᵀM − I| = 3",
+        ),
+        ("0.9 0.1 0 -0.1 0.9 0 0 0 1", "far from orthogonal"),
+    ] {
+        let (code, out, err) = rot(&args, &format!("{m}\n"));
+        assert_eq!(code, 2, "{m}: {out}");
+        assert!(err.contains(why), "{m}: {err}");
+    }
+    // A 5-decimal MTRIX-style matrix (a 30° turn about z) is projected.
+    let (c, s) = (30f64.to_radians().cos(), 30f64.to_radians().sin());
+    let m = format!("{c:.5} {:.5} 0 {s:.5} {c:.5} 0 0 0 1", -s);
+    let (code, out, err) = rot(&args, &format!("{m}\n"));
+    assert_eq!(code, 0, "{err}");
+    let q = quats(&out)[0];
+    let want = [0.0, 0.0, 15f64.to_radians().sin(), 15f64.to_radians().cos()];
+    assert!(same(q, want, 1e-5), "{q:?}");
+}
+
+#[test]
+fn transform_takes_orthonormalize_for_a_few_decimal_matrix() {
+    let d = std::env::temp_dir().join(format!("rot-ortho-{}", std::process::id()));
+    std::fs::create_dir_all(&d).unwrap();
+    let inp = d.join("in.xyz");
+    std::fs::write(&inp, "1\nx\nC 10.000 0.000 0.000\n").unwrap();
+    let m = "matrix:0.86603,-0.5,0,0.5,0.86603,0,0,0,1";
+    let base = [
+        "transform",
+        inp.to_str().unwrap(),
+        "-o",
+        "-",
+        "--device=cpu",
+        "--rotation",
+        m,
+    ];
+    let (code, _, err) = rot(&base, "");
+    assert_eq!(
+        code, 2,
+        "without --orthonormalize the 5-decimal matrix is refused"
+    );
+    assert!(err.contains("orthogonal"), "{err}");
+    let mut with = base.to_vec();
+    with.push("--orthonormalize");
+    let (code, out, err) = rot(&with, "");
+    assert_eq!(code, 0, "{err}");
+    assert_eq!(out.lines().nth(2).unwrap(), "C 8.660 5.000 0.000");
+    let _ = std::fs::remove_dir_all(&d);
+}

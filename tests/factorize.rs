@@ -133,3 +133,37 @@ fn explicit_axes_solutions_reproduce_the_target() {
         "{err}"
     );
 }
+
+#[test]
+fn unreachable_lines_are_reported_and_later_lines_still_solved() {
+    // χ = 120° is out of reach at α = 50°; the lines around it are not.
+    let (code, out, err) = rot(&KAPPA50, "0 90 0\n0 120 0\n# comment\n0 60 0\n");
+    assert_eq!(code, 2, "{err}");
+    let groups: Vec<&str> = out.split("\n\n").collect();
+    assert_eq!(groups.len(), 3, "{out:?}");
+    assert_eq!(groups[0].lines().count(), 2);
+    assert_eq!(
+        groups[1], "",
+        "the unreachable target leaves its group empty"
+    );
+    assert_eq!(groups[2].lines().count(), 2);
+    assert!(
+        err.contains("line 2: ") && err.contains("exceeds twice the kappa tilt"),
+        "{err}"
+    );
+    assert!(
+        !err.contains("line 1:") && !err.contains("line 4:"),
+        "{err}"
+    );
+}
+
+#[test]
+fn at_the_edge_of_reach_one_solution_and_a_note() {
+    // χ = 2α exactly: the two kappa settings are one.
+    let (code, out, err) = rot(&KAPPA50, "0 100 0\n");
+    assert_eq!(code, 0, "{err}");
+    assert_eq!(out.lines().count(), 1, "{out}");
+    assert!(err.contains("coincide"), "{err}");
+    let v = nums(out.lines().next().unwrap());
+    assert!((v[1].abs() - 180.0).abs() < 1e-9, "{v:?}");
+}

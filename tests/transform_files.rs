@@ -427,3 +427,98 @@ fn finding_no_atoms_or_a_malformed_atom_table_is_an_error() {
         "no atoms",
     );
 }
+
+#[test]
+fn cartn_transf_operators_uncertainties_tabs_and_padded_gzip() {
+    let d = tmpdir("rare");
+    // Cartn_transf is the inverse of fract_transf and stays so: C' = R C.
+    let mut cif = String::from("data_T\n_cell.length_a\t50.000(3)\n");
+    for (name, diag) in [
+        ("fract", ["0.020000", "0.016667", "0.014286"]),
+        ("Cartn", ["50.0000", "60.0000", "70.0000"]),
+    ] {
+        for i in 1..=3 {
+            for j in 1..=3 {
+                let v = if i == j { diag[i - 1] } else { "0.000000" };
+                cif += &format!("_atom_sites.{name}_transf_matrix[{i}][{j}] {v}\n");
+            }
+        }
+        for i in 1..=3 {
+            cif += &format!("_atom_sites.{name}_transf_vector[{i}] 0.00000\n");
+        }
+    }
+    cif += "loop_\n_pdbx_struct_oper_list.id\n_pdbx_struct_oper_list.matrix[1][1]\n1 1.0\n";
+    cif += "loop_\n_atom_site.id\n_atom_site.Cartn_x\n_atom_site.Cartn_y\n_atom_site.Cartn_z\n_atom_site.occupancy\n";
+    cif += "1\t1.000\t2.000\t3.000\t0.5(1)\n";
+    let (code, out, err) = transform(&d, "frames.cif", &cif, &HALF_TURN_Z);
+    assert_eq!(code, 0, "{err}");
+    let out = out.unwrap();
+    let value = |tag: &str| -> f64 {
+        out.lines()
+            .find(|l| l.starts_with(tag))
+            .and_then(|l| l.split_whitespace().nth(1))
+            .unwrap()
+            .parse()
+            .unwrap()
+    };
+    assert_eq!(
+        value("_atom_sites.Cartn_transf_matrix[1][1]"),
+        -50.0,
+        "{out}"
+    );
+    assert_eq!(
+        value("_atom_sites.Cartn_transf_matrix[2][2]"),
+        -60.0,
+        "{out}"
+    );
+    assert_eq!(
+        value("_atom_sites.Cartn_transf_matrix[3][3]"),
+        70.0,
+        "{out}"
+    );
+    assert_eq!(
+        value("_atom_sites.fract_transf_matrix[1][1]"),
+        -0.02,
+        "{out}"
+    );
+    // Non-coordinate values, their uncertainties and the tabs are kept.
+    assert!(out.contains("_cell.length_a\t50.000(3)\n"), "{out}");
+    assert!(
+        out.contains("1\t-1.000\t-2.000\t3.000\t0.5(1)\n"),
+        "{out:?}"
+    );
+    assert!(
+        err.contains("_pdbx_struct_oper_list") && err.contains("left untouched"),
+        "{err}"
+    );
+    // PDB MTRIX and BIOMT are named in the same warning.
+    let pdb = format!(
+        "REMARK 350   BIOMT1   1  1.000000  0.000000  0.000000        0.00000\n\
+         MTRIX1   1  1.000000  0.000000  0.000000        0.00000    1\n{ATOM1}\n"
+    );
+    let (code, _, err) = transform(&d, "ops.pdb", &pdb, &HALF_TURN_Z);
+    assert_eq!(code, 0, "{err}");
+    assert!(
+        err.contains("MTRIXn (from line 2)") && err.contains("BIOMTn (from line 1)"),
+        "{err}"
+    );
+    // gzip with trailing zero padding is read as gzip reads it.
+    use std::io::Write;
+    let mut gz = flate2::write::GzEncoder::new(Vec::new(), flate2::Compression::default());
+    gz.write_all(format!("{ATOM1}\n").as_bytes()).unwrap();
+    let mut bytes = gz.finish().unwrap();
+    bytes.extend_from_slice(&[0u8; 512]);
+    let inp = d.join("padded.pdb.gz");
+    std::fs::write(&inp, bytes).unwrap();
+    let (code, stdout, err) = rot(&[
+        "transform",
+        inp.to_str().unwrap(),
+        "-o",
+        "-",
+        "--device=cpu",
+        "--rotation",
+        "quat:0,0,1,0",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    assert!(stdout.contains(" -11.104  -6.134  -6.504"), "{stdout}");
+}

@@ -31,6 +31,8 @@ pub struct Cif {
     aniso: Vec<([Tok; 6], usize, [f64; 6])>,
     /// The crystal frames of every data block.
     frames: Vec<CrystalFrame>,
+    /// Operator categories left untouched, with their first line.
+    operators: Vec<(String, usize)>,
 }
 
 /// Which matrix a [`CrystalFrame`] holds.
@@ -125,8 +127,9 @@ pub fn tokenize(text: &str) -> Result<Vec<(Tok, &str)>, String> {
             }
         }
         line_start = false;
+        // Spaces only: a tab after a value is kept as it is.
         let mut pad = 0;
-        while i + pad < b.len() && (b[i + pad] == b' ' || b[i + pad] == b'\t') {
+        while i + pad < b.len() && b[i + pad] == b' ' {
             pad += 1;
         }
         out.push((
@@ -199,6 +202,7 @@ pub fn parse(text: &str) -> Result<Cif, String> {
         coords: Vec::new(),
         aniso: Vec::new(),
         frames: Vec::new(),
+        operators: Vec::new(),
     };
     let mut block = [
         CrystalFrame::new(FrameKind::Fractional),
@@ -240,6 +244,7 @@ pub fn parse(text: &str) -> Result<Cif, String> {
                 ));
             }
             loop_values(&mut cif, &tags, values, head_line)?;
+            note_operators(&mut cif, &tags, head_line);
             continue;
         }
         if t.starts_with('_') {
@@ -250,6 +255,7 @@ pub fn parse(text: &str) -> Result<Cif, String> {
                     tok.line
                 ));
             }
+            note_operators(&mut cif, std::slice::from_ref(&tag), tok.line);
             let Some(&(vtok, v)) = toks.get(k + 1) else {
                 break;
             };
@@ -274,6 +280,20 @@ pub fn parse(text: &str) -> Result<Cif, String> {
     }
     cif.frames.extend(block.iter().filter(|f| f.complete()));
     Ok(cif)
+}
+
+/// Records an operator category (NCS or assembly) that is not rewritten.
+fn note_operators(cif: &mut Cif, tags: &[String], line: usize) {
+    for cat in ["_pdbx_struct_oper_list.", "_struct_ncs_oper."] {
+        let name = cat.trim_end_matches('.');
+        if tags
+            .iter()
+            .any(|t| t.starts_with(cat) && t.contains("matrix"))
+            && !cif.operators.iter().any(|(w, _)| w == name)
+        {
+            cif.operators.push((name.to_owned(), line));
+        }
+    }
 }
 
 /// Reads the coordinates and tensors of one loop.
@@ -386,6 +406,10 @@ impl Parsed for Cif {
             line: self.coords[i].0[0].line,
             name: String::new(),
         }
+    }
+
+    fn untouched(&self) -> Vec<(String, usize)> {
+        self.operators.clone()
     }
 
     fn edits(&self, new: &[[f64; 3]], r: &Matrix3<f64>, t: Vec3<f64>) -> Result<Vec<Edit>, String> {

@@ -7,12 +7,24 @@
 
 pub mod atoms;
 pub mod cif;
+pub mod io;
 pub mod pdb;
 pub mod xyz;
 
+pub use io::temp_path;
+pub(crate) use io::read_text;
+
+/// Writes `text` to `p` through a temporary file and a rename (see
+/// [`io::write_output`]).
+///
+/// # Errors
+/// As [`io::write_output`].
+pub(crate) fn write_atomically(p: &Path, text: &str) -> Result<(), Error> {
+    io::write_output(p, text, None)
+}
+
 use crate::error::Error;
 use rotcore::{Matrix3, Quaternion, RigidTransform, Vec3};
-use std::io::{Read, Write};
 use std::path::{Path, PathBuf};
 
 /// Structure file formats.
@@ -98,6 +110,11 @@ pub trait Parsed {
     fn positions(&self) -> &[[f64; 3]];
     /// The line (and name) of atom `i`, for messages.
     fn atom(&self, i: usize) -> AtomRef;
+    /// Operators the file holds that are left as they were (MTRIX, BIOMT,
+    /// `_pdbx_struct_oper_list`), with their first line, for a warning.
+    fn untouched(&self) -> Vec<(String, usize)> {
+        Vec::new()
+    }
     /// Builds the edits for new positions, the rotation matrix R of the
     /// final transform and its translation (x' = R x + t).
     ///
@@ -147,87 +164,6 @@ pub struct Summary {
     pub seconds: f64,
 }
 
-fn is_gz(p: &Path) -> bool {
-    p.extension().is_some_and(|e| e.eq_ignore_ascii_case("gz"))
-}
-
-pub(crate) fn read_text(p: &Path) -> Result<String, Error> {
-    let raw = std::fs::read(p).map_err(|e| Error::io(format!("{}: {e}", p.display())))?;
-    let bytes = if is_gz(p) {
-        let mut s = Vec::new();
-        flate2::read::MultiGzDecoder::new(&raw[..])
-            .read_to_end(&mut s)
-            .map_err(|e| Error::input(format!("{}: not valid gzip: {e}", p.display())))?;
-        s
-    } else {
-        raw
-    };
-    String::from_utf8(bytes).map_err(|_| Error::input(format!("{}: not UTF-8 text", p.display())))
-}
-
-/// The temporary file beside `p` that is renamed to `p` once written, or
-/// `None` when `p` exists and is not a regular file (`/dev/null`, a FIFO, a
-/// terminal): those are written in place, never replaced by a rename.
-///
-/// # Errors
-/// Status 2 when `p` names no file or is a directory.
-pub fn temp_path(p: &Path) -> Result<Option<PathBuf>, Error> {
-    if let Ok(m) = std::fs::metadata(p) {
-        if m.is_dir() {
-            return Err(Error::input(format!("{}: is a directory", p.display())));
-        }
-        if !m.is_file() {
-            return Ok(None);
-        }
-    }
-    let dir = p
-        .parent()
-        .filter(|d| !d.as_os_str().is_empty())
-        .unwrap_or(Path::new("."));
-    let name = p
-        .file_name()
-        .ok_or_else(|| Error::input(format!("{}: not a file name", p.display())))?;
-    Ok(Some(dir.join(format!(
-        ".{}.rot-tmp-{}",
-        name.to_string_lossy(),
-        std::process::id()
-    ))))
-}
-
-/// Writes to a temporary file beside `p`, then renames it into place, so a
-/// failure never leaves a half-written output.
-pub(crate) fn write_atomically(p: &Path, text: &str) -> Result<(), Error> {
-    let tmp = temp_path(p)?;
-    let dest = tmp.as_deref().unwrap_or(p);
-    let result = (|| -> std::io::Result<()> {
-        let f = std::fs::File::create(dest)?;
-        let mut w = std::io::BufWriter::new(f);
-        if is_gz(p) {
-            let mut gz = flate2::write::GzEncoder::new(&mut w, flate2::Compression::default());
-            gz.write_all(text.as_bytes())?;
-            gz.finish()?;
-        } else {
-            w.write_all(text.as_bytes())?;
-        }
-        let f = w
-            .into_inner()
-            .map_err(std::io::IntoInnerError::into_error)?;
-        match &tmp {
-            Some(t) => {
-                f.sync_all()?;
-                std::fs::rename(t, p)
-            }
-            None => Ok(()),
-        }
-    })();
-    result.map_err(|e| {
-        if let Some(t) = &tmp {
-            let _ = std::fs::remove_file(t);
-        }
-        Error::io(format!("{}: {e}", p.display()))
-    })
-}
-
 /// Reads the input of a job that writes `output`: refuses to overwrite
 /// it, and tells its format (`format`, else the name).
 ///
@@ -247,13 +183,20 @@ pub fn open_input(
     let format = format.or_else(|| Format::from_path(input)).ok_or_else(|| {
         Error::input(format!(
             "{}: cannot tell the format from the name; use --format",
-            input.display()
+            if io::is_std(input) {
+                "standard input".into()
+            } else {
+                input.display().to_string()
+            }
         ))
     })?;
-    Ok((format, read_text(input)?))
+    Ok((format, io::read_text(input)?))
 }
 
 pub(crate) fn same_file(a: &Path, b: &Path) -> bool {
+    if io::is_std(a) || io::is_std(b) {
+        return false;
+    }
     match (a.canonicalize(), b.canonicalize()) {
         (Ok(x), Ok(y)) => x == y,
         _ => false,
@@ -293,11 +236,13 @@ pub fn job_transform(job: &Job, positions: &[[f64; 3]]) -> RigidTransform<f64> {
 pub fn run(job: &Job) -> Result<Summary, Error> {
     let start = std::time::Instant::now();
     let (format, text) = open_input(&job.input, &job.output, job.format)?;
+    // A byte-order mark is kept but not parsed: edits are offset past it.
+    let bom = if text.starts_with('\u{feff}') { 3 } else { 0 };
     let in_file = |e: String| Error::input(format!("{}: {e}", job.input.display()));
     let parsed: Box<dyn Parsed> = match format {
-        Format::Pdb => Box::new(pdb::parse(&text).map_err(in_file)?),
-        Format::Cif => Box::new(cif::parse(&text).map_err(in_file)?),
-        Format::Xyz => Box::new(xyz::parse(&text).map_err(in_file)?),
+        Format::Pdb => Box::new(pdb::parse(&text[bom..]).map_err(in_file)?),
+        Format::Cif => Box::new(cif::parse(&text[bom..]).map_err(in_file)?),
+        Format::Xyz => Box::new(xyz::parse(&text[bom..]).map_err(in_file)?),
     };
     let positions = parsed.positions();
     let file = job.input.display();
@@ -356,12 +301,22 @@ pub fn run(job: &Job) -> Result<Summary, Error> {
         )));
     }
     bar.set_message("writing the new coordinates");
-    let edits = parsed
+    let mut edits = parsed
         .edits(&new, &t.rotation.to_matrix(), t.translation)
         .map_err(in_file)?;
+    for e in &mut edits {
+        e.start += bom;
+        e.end += bom;
+    }
     let out = apply_edits(&text, edits).map_err(Error::io)?;
     bar.finish_and_clear();
-    write_atomically(&job.output, &out)?;
+    for (what, line) in parsed.untouched() {
+        eprintln!(
+            "warning: {file}: {what} (from line {line}) left untouched: these operators map \
+             the input's frame, not the rotated one (M' = R M Rᵀ, m' = R m + t − M' t)"
+        );
+    }
+    io::write_output(&job.output, &out, Some(&job.input))?;
     Ok(Summary {
         atoms: positions.len(),
         device,

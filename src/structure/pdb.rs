@@ -21,6 +21,8 @@ pub struct Pdb {
     anisou: Vec<(usize, usize, [f64; 6])>,
     /// SCALE1..3 and ORIGX1..3.
     frames: [CrystalRows; 2],
+    /// First line of MTRIXn and of REMARK 350 BIOMTn records, if any.
+    operators: [Option<usize>; 2],
 }
 
 /// The three SCALEn or ORIGXn records: (byte offset of column 11, line
@@ -86,6 +88,7 @@ pub fn parse(text: &str) -> Result<Pdb, String> {
         atoms: Vec::new(),
         anisou: Vec::new(),
         frames: Default::default(),
+        operators: [None; 2],
     };
     let mut offset = 0;
     for (i, line) in text.split_inclusive('\n').enumerate() {
@@ -112,6 +115,11 @@ pub fn parse(text: &str) -> Result<Pdb, String> {
                 *v = field(b, 28 + 7 * k, 35 + 7 * k, n, "ANISOU")? * 1e-4;
             }
             pdb.anisou.push((offset + 28, n, u));
+        } else if head.starts_with("MTRIX") {
+            pdb.operators[0].get_or_insert(n);
+        } else if head.starts_with("REMARK") && b.get(6..10) == Some(" 350") && b.contains("BIOMT")
+        {
+            pdb.operators[1].get_or_insert(n);
         } else if let Some((which, row)) = frame_record(&head) {
             let what = head.trim();
             needs(b, 55, n, what, "the matrix and vector (columns 11-55)")?;
@@ -149,6 +157,14 @@ impl Parsed for Pdb {
 
     fn atom(&self, i: usize) -> AtomRef {
         self.atoms[i].clone()
+    }
+
+    fn untouched(&self) -> Vec<(String, usize)> {
+        ["MTRIXn", "REMARK 350 BIOMTn"]
+            .iter()
+            .zip(self.operators)
+            .filter_map(|(w, l)| Some(((*w).to_owned(), l?)))
+            .collect()
     }
 
     fn edits(&self, new: &[[f64; 3]], r: &Matrix3<f64>, t: Vec3<f64>) -> Result<Vec<Edit>, String> {
