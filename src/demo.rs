@@ -50,16 +50,23 @@ fn rate(n: usize, secs: f64) -> String {
 
 /// Runs the demo and prints the table. Returns the exit status.
 pub fn run(atoms: usize, seed: u64, device: DeviceChoice) -> i32 {
-    // The demo holds four copies of the atoms (input, CPU, GPU and f64
-    // reference work): refuse cleanly rather than abort if they cannot fit.
-    let mut probe: Vec<[f32; 3]> = Vec::new();
-    if atoms
-        .checked_mul(4)
-        .is_none_or(|n| probe.try_reserve_exact(n).is_err())
-    {
+    // Measured peak use: 64 B per atom on the CPU (input, output and the
+    // per-point error report) and about 155 B with the GPU (its input and
+    // output buffers and the second kernel's output). Refuse cleanly, with
+    // the estimate, rather than abort when that much cannot be had.
+    let per_atom: usize = if device == DeviceChoice::Cpu { 64 } else { 160 };
+    let need = atoms.checked_mul(per_atom);
+    let mut probe: Vec<u8> = Vec::new();
+    if need.is_none_or(|n| probe.try_reserve_exact(n).is_err()) {
         eprintln!(
-            "error: not enough memory for {atoms} atoms (the demo needs about {} bytes)",
-            atoms.saturating_mul(48)
+            "error: not enough memory for {atoms} atoms (the demo needs about {} bytes, \
+             {per_atom} per atom{})",
+            need.map_or_else(|| "more than usize::MAX".to_owned(), |n| n.to_string()),
+            if device == DeviceChoice::Cpu {
+                ""
+            } else {
+                " with the GPU"
+            }
         );
         return 1;
     }

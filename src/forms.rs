@@ -176,6 +176,21 @@ pub fn parse_vec3(s: &str, what: &str) -> Result<Vec3<f64>, String> {
 /// # Errors
 /// A message saying what was wrong (count, number syntax, rotcore's checks).
 pub fn parse(form: Form, toks: &[&str], opt: Options) -> Result<Quaternion<f64>, String> {
+    let q = parse_unchecked(form, toks, opt)?;
+    // Never a silent NaN: a conversion that overflowed is an error.
+    let a = q.to_array();
+    let n: f64 = a.iter().map(|x| x * x).sum();
+    if a.iter().all(|x| x.is_finite()) && (n - 1.0).abs() <= 1e-9 {
+        Ok(q)
+    } else {
+        Err(format!(
+            "the {form} values overflow f64 in the conversion (got {})",
+            a.map(fmt_msg).join(" ")
+        ))
+    }
+}
+
+fn parse_unchecked(form: Form, toks: &[&str], opt: Options) -> Result<Quaternion<f64>, String> {
     let want = form.arity() + usize::from(form == Form::Pqr);
     if toks.len() != want {
         return Err(format!(

@@ -41,3 +41,22 @@ fn demo_refuses_an_impossible_size_cleanly() {
     let err = String::from_utf8_lossy(&out.stderr);
     assert!(err.contains("not enough memory"), "{err}");
 }
+
+#[test]
+fn demo_and_transform_refuse_cleanly_under_a_memory_limit() {
+    // 20 million atoms need about 1.3 GB on the CPU: more than the limit.
+    let bin = env!("CARGO_BIN_EXE_rot");
+    let out = Command::new("sh")
+        .args([
+            "-c",
+            &format!("ulimit -v 1200000; exec '{bin}' demo --atoms 20000000 --device cpu"),
+        ])
+        .output()
+        .expect("sh runs");
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(1), "{err}");
+    assert!(
+        err.contains("not enough memory") && err.contains("64 per atom"),
+        "{err}"
+    );
+}

@@ -139,14 +139,15 @@ fn unreachable_lines_are_reported_and_later_lines_still_solved() {
     // χ = 120° is out of reach at α = 50°; the lines around it are not.
     let (code, out, err) = rot(&KAPPA50, "0 90 0\n0 120 0\n# comment\n0 60 0\n");
     assert_eq!(code, 2, "{err}");
-    let groups: Vec<&str> = out.split("\n\n").collect();
+    let lines: Vec<&str> = out.lines().collect();
+    let groups: Vec<&[&str]> = lines.split(|l| l.is_empty()).collect();
     assert_eq!(groups.len(), 3, "{out:?}");
-    assert_eq!(groups[0].lines().count(), 2);
-    assert_eq!(
-        groups[1], "",
+    assert_eq!(groups[0].len(), 2);
+    assert!(
+        groups[1].is_empty(),
         "the unreachable target leaves its group empty"
     );
-    assert_eq!(groups[2].lines().count(), 2);
+    assert_eq!(groups[2].len(), 2);
     assert!(
         err.contains("line 2: ") && err.contains("exceeds twice the kappa tilt"),
         "{err}"

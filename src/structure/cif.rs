@@ -211,7 +211,10 @@ pub fn parse(text: &str) -> Result<Cif, String> {
     let mut k = 0;
     while k < toks.len() {
         let (tok, t) = toks[k];
-        if t.len() >= 5 && t[..5].eq_ignore_ascii_case("data_") {
+        if t.as_bytes()
+            .get(..5)
+            .is_some_and(|p| p.eq_ignore_ascii_case(b"data_"))
+        {
             cif.frames.extend(block.iter().filter(|f| f.complete()));
             block = [
                 CrystalFrame::new(FrameKind::Fractional),

@@ -36,6 +36,18 @@ fn gunzip(raw: &[u8]) -> std::io::Result<Vec<u8>> {
     Ok(out)
 }
 
+/// The bytes of a file, allocated fallibly: a file too large for memory is
+/// an error, not an abort.
+fn read_file(p: &Path) -> std::io::Result<Vec<u8>> {
+    let mut f = std::fs::File::open(p)?;
+    let len = f.metadata().map_or(0, |m| m.len());
+    let mut v = Vec::new();
+    v.try_reserve_exact(usize::try_from(len).unwrap_or(usize::MAX))
+        .map_err(|_| std::io::Error::other(format!("not enough memory to read {len} bytes")))?;
+    f.read_to_end(&mut v)?;
+    Ok(v)
+}
+
 /// The text of the input and the length of a byte-order mark at its start.
 ///
 /// # Errors
@@ -51,7 +63,7 @@ pub fn read_text(p: &Path) -> Result<String, Error> {
             .map_err(|e| Error::io(format!("standard input: {e}")))?;
         v
     } else {
-        std::fs::read(p).map_err(|e| Error::io(format!("{name}: {e}")))?
+        read_file(p).map_err(|e| Error::io(format!("{name}: {e}")))?
     };
     let bytes = if raw.starts_with(&[0x1f, 0x8b]) {
         gunzip(&raw).map_err(|e| Error::input(format!("{name}: not valid gzip: {e}")))?

@@ -56,6 +56,12 @@ fn needs(body: &str, last: usize, n: usize, what: &str, fields: &str) -> Result<
 
 fn field(body: &str, a: usize, b: usize, n: usize, what: &str) -> Result<f64, String> {
     let s = &body[a..b];
+    if s.contains('\r') {
+        return Err(format!(
+            "line {n}: {what} field {s:?} (columns {}-{b}) holds a carriage return",
+            a + 1
+        ));
+    }
     let v: f64 = s.trim().parse().map_err(|_| {
         format!(
             "line {n}: {what} field {s:?} (columns {}-{b}) is not a number",

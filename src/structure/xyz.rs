@@ -58,7 +58,11 @@ pub fn parse(text: &str) -> Result<Xyz, String> {
             let (at, line) = *lines
                 .get(i)
                 .ok_or_else(|| format!("line {}: file ends inside a frame", i + 1))?;
-            let body = line.trim_end_matches(['\n', '\r']);
+            let body = line.strip_suffix('\n').unwrap_or(line);
+            let body = body.strip_suffix('\r').unwrap_or(body);
+            if body.contains(['\r', '\n']) {
+                return Err(format!("line {}: a carriage return inside the line", i + 1));
+            }
             let fields: Vec<(usize, &str)> = body
                 .split_ascii_whitespace()
                 .map(|f| (f.as_ptr() as usize - body.as_ptr() as usize, f))
