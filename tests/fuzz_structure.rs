@@ -16,7 +16,7 @@
 //! `ROT_FUZZ_CASES` sets the number of cases (default 20,000, a few
 //! seconds); `ROT_FUZZ_SEED` the seed. A failing case is printed escaped.
 
-#![allow(dead_code, clippy::all, missing_docs)]
+#![allow(dead_code, unused_imports, clippy::all, missing_docs)]
 
 #[path = "../src/error.rs"]
 mod error;
@@ -190,7 +190,7 @@ fn parse(format: Format, text: &str) -> Result<Box<dyn Parsed>, String> {
 }
 
 fn transform() -> RigidTransform<f64> {
-    let q = Quaternion::try_normalize(0.3, -0.5, 0.7, 0.4).unwrap();
+    let q = Quaternion::try_from_unnormalized(0.3, -0.5, 0.7, 0.4).unwrap();
     RigidTransform::new(q, Vec3::new(1.5, -2.0, 0.25))
 }
 
