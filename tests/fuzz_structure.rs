@@ -209,8 +209,10 @@ fn check_structure(format: Format, text: &str) -> Result<(), String> {
         return Err("a non-finite coordinate was accepted".into());
     }
     let t = transform();
-    let mut new = vec![[0.0; 3]; pos.len()];
-    rotgpu::cpu::transform_f64(pos, &mut new, &t).map_err(|e| e.to_string())?;
+    let mut new = vec![[0.0f64; 3]; pos.len()];
+    let cpu = rotgpu::Rotator::new(rotgpu::DeviceChoice::Cpu).map_err(|e| e.to_string())?;
+    cpu.transform_f64(pos, &t, &mut new)
+        .map_err(|e| e.to_string())?;
     if new.iter().flatten().any(|x| !x.is_finite()) {
         return Ok(()); // refused by the tool: "not finite"
     }

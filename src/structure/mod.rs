@@ -11,8 +11,8 @@ pub mod io;
 pub mod pdb;
 pub mod xyz;
 
-pub use io::temp_path;
 pub(crate) use io::read_text;
+pub use io::temp_path;
 
 /// Writes `text` to `p` through a temporary file and a rename (see
 /// [`io::write_output`]).
