@@ -247,8 +247,8 @@ impl<T: Real> Quaternion<T> {
     #[must_use]
     #[inline]
     pub fn after(&self, o: &Self) -> Self {
-        let (a, b) = (self.v, o.v);
-        Self::from_raw(b * self.w + a * o.w + a.cross(b), self.w * o.w - a.dot(b))
+        let [x, y, z, w] = T::quaternion_product(self.to_array(), o.to_array());
+        Self::from_raw(Vec3::new(x, y, z), w)
     }
 
     /// `next · self` = `next * self`: `self` is applied first, then `next`.
@@ -308,48 +308,62 @@ impl<T: Real> Quaternion<T> {
     /// assert!(q.rho() >= 0.0);
     /// ```
     #[must_use]
+    #[inline]
     pub fn from_orthonormal_matrix(a: &Matrix3<T>) -> Self {
         debug_assert!(
             a.is_finite(),
             "from_orthonormal_matrix needs a finite matrix"
         );
+        // Shepperd's choice of the largest component in Day's branch order
+        // (two comparisons): t = 4 × (that component)² ≥ 1, so nothing
+        // cancels in it and every other component is a sum or difference
+        // of off-diagonal elements scaled by 1/(2√t).
         let m = &a.m;
-        let tr = a.trace();
-        let quarter = T::HALF * T::HALF;
-        let (v, w) = if tr >= m[0][0] && tr >= m[1][1] && tr >= m[2][2] {
-            let w = (T::ONE + tr).max(T::ZERO).sqrt() * T::HALF;
-            let k = quarter / w;
+        let one = T::ONE;
+        let (t, [x, y, z, w]) = if m[2][2] < T::ZERO {
+            if m[0][0] > m[1][1] {
+                let t = one + m[0][0] - m[1][1] - m[2][2];
+                (
+                    t,
+                    [t, m[0][1] + m[1][0], m[2][0] + m[0][2], m[2][1] - m[1][2]],
+                )
+            } else {
+                let t = one - m[0][0] + m[1][1] - m[2][2];
+                (
+                    t,
+                    [m[0][1] + m[1][0], t, m[1][2] + m[2][1], m[0][2] - m[2][0]],
+                )
+            }
+        } else if m[0][0] < -m[1][1] {
+            let t = one - m[0][0] - m[1][1] + m[2][2];
             (
-                Vec3::new(
-                    (m[2][1] - m[1][2]) * k,
-                    (m[0][2] - m[2][0]) * k,
-                    (m[1][0] - m[0][1]) * k,
-                ),
-                w,
-            )
-        } else if m[0][0] >= m[1][1] && m[0][0] >= m[2][2] {
-            let x = (T::ONE + m[0][0] - m[1][1] - m[2][2]).max(T::ZERO).sqrt() * T::HALF;
-            let k = quarter / x;
-            (
-                Vec3::new(x, (m[0][1] + m[1][0]) * k, (m[0][2] + m[2][0]) * k),
-                (m[2][1] - m[1][2]) * k,
-            )
-        } else if m[1][1] >= m[2][2] {
-            let y = (T::ONE - m[0][0] + m[1][1] - m[2][2]).max(T::ZERO).sqrt() * T::HALF;
-            let k = quarter / y;
-            (
-                Vec3::new((m[0][1] + m[1][0]) * k, y, (m[1][2] + m[2][1]) * k),
-                (m[0][2] - m[2][0]) * k,
+                t,
+                [m[2][0] + m[0][2], m[1][2] + m[2][1], t, m[1][0] - m[0][1]],
             )
         } else {
-            let z = (T::ONE - m[0][0] - m[1][1] + m[2][2]).max(T::ZERO).sqrt() * T::HALF;
-            let k = quarter / z;
+            let t = one + m[0][0] + m[1][1] + m[2][2];
             (
-                Vec3::new((m[0][2] + m[2][0]) * k, (m[1][2] + m[2][1]) * k, z),
-                (m[1][0] - m[0][1]) * k,
+                t,
+                [m[2][1] - m[1][2], m[0][2] - m[2][0], m[1][0] - m[0][1], t],
             )
         };
-        Self::from_parts_normalized(v, w).canonical()
+        // ρ ≥ 0 folded into the scale (a sign, not a branch on the data).
+        let k = T::HALF / t.sqrt();
+        let k = if w < T::ZERO { -k } else { k };
+        let (v, w) = (Vec3::new(x * k, y * k, z * k), w * k);
+        // Unit to a few ε for an orthonormal input: renormalise only when
+        // the input's deviation shows in the norm.
+        let n2 = v.norm_squared() + w * w;
+        let q = if (n2 - one).abs() <= T::from_u32(8) * T::EPSILON {
+            Self::from_raw(v, w)
+        } else {
+            Self::from_parts_normalized(v, w)
+        };
+        if w == T::ZERO {
+            q.canonical()
+        } else {
+            q
+        }
     }
 
     /// Converts to another scalar type (renormalised there).

@@ -127,6 +127,27 @@ pub trait Real:
     fn from_u32(v: u32) -> Self {
         Self::from_f64(f64::from(v))
     }
+    /// The Hamilton product of quaternions stored `[x, y, z, w]` (scalar
+    /// last): `a · b`, written lane by lane so that the compiler can
+    /// vectorise it.
+    #[doc(hidden)]
+    #[must_use]
+    #[inline]
+    fn quaternion_product(a: [Self; 4], b: [Self; 4]) -> [Self; 4] {
+        let [ax, ay, az, aw] = a;
+        let [bx, by, bz, bw] = b;
+        // Four lane vectors with the Hamilton signs: the compiler turns
+        // them into shuffles and sign flips of one vector.
+        let (p, m) = (Self::ONE, -Self::ONE);
+        let (s1, s2, s3) = ([p, m, p, m], [p, p, m, m], [m, p, p, m]);
+        let b1 = [bw, bz, by, bx];
+        let b2 = [bz, bw, bx, by];
+        let b3 = [by, bx, bw, bz];
+        core::array::from_fn(|i| {
+            (aw * b[i] + ax * b1[i] * s1[i]) + (ay * b2[i] * s2[i] + az * b3[i] * s3[i])
+        })
+    }
+
     /// `self` reduced to (−π, π]. The remainder by 2π is exact (IEEE
     /// `fmod`), so the reduction is right for angles of any size, 1e300
     /// included (where `a − 2π·round(a/2π)` would lose every digit).

@@ -234,6 +234,7 @@ impl<T: Real> Rotation3<T> {
     /// The unit quaternion (λ, μ, ν, ρ) with ρ ≥ 0, by Shepperd's method
     /// (accurate at θ = π and near it).
     #[must_use]
+    #[inline]
     pub fn to_quaternion(&self) -> Quaternion<T> {
         Quaternion::from_orthonormal_matrix(&self.m)
     }
