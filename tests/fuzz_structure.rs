@@ -195,7 +195,7 @@ fn transform() -> RigidTransform<f64> {
 }
 
 /// The property for one structure text; `Err` describes a violation.
-fn check_structure(format: Format, text: &str) -> Result<(), String> {
+fn check_structure(cpu: &rotgpu::Rotator, format: Format, text: &str) -> Result<(), String> {
     let parsed = match parse(format, text) {
         Ok(p) => p,
         Err(msg) if msg.is_empty() => return Err("an empty error message".into()),
@@ -210,7 +210,6 @@ fn check_structure(format: Format, text: &str) -> Result<(), String> {
     }
     let t = transform();
     let mut new = vec![[0.0f64; 3]; pos.len()];
-    let cpu = rotgpu::Rotator::new(rotgpu::DeviceChoice::Cpu).map_err(|e| e.to_string())?;
     cpu.transform_f64(pos, &t, &mut new)
         .map_err(|e| e.to_string())?;
     if new.iter().flatten().any(|x| !x.is_finite()) {
@@ -326,8 +325,10 @@ fn fuzz_readers_and_the_line_parser() {
         .and_then(|s| s.parse().ok())
         .unwrap_or(0x5EED_F00D);
     let mut rng = Rng(seed | 1);
+    let cpu = rotgpu::Rotator::new(rotgpu::DeviceChoice::Cpu).expect("the CPU path");
     let seeds = [(Format::Pdb, PDB), (Format::Cif, CIF), (Format::Xyz, XYZ)];
     let mut accepted = [0usize; 3];
+    let trace = std::env::var_os("ROT_FUZZ_TRACE").is_some();
     for case in 0..cases {
         let (result, what) = if case % 4 == 3 {
             let base = LINES[rng.below(LINES.len())];
@@ -344,7 +345,12 @@ fn fuzz_readers_and_the_line_parser() {
             let Ok(text) = String::from_utf8(bytes) else {
                 continue; // the tool refuses non-UTF-8 before parsing
             };
-            let r = std::panic::catch_unwind(|| check_structure(format, &text));
+            if trace {
+                eprintln!("case {case}: {format:?} {text:?}");
+            }
+            let r = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
+                check_structure(&cpu, format, &text)
+            }));
             if matches!(r, Ok(Ok(())))
                 && parse(format, &text).is_ok_and(|p| !p.positions().is_empty())
             {
@@ -363,4 +369,28 @@ fn fuzz_readers_and_the_line_parser() {
     if cases >= 1000 {
         assert!(accepted.iter().all(|a| *a * 20 > cases / 4), "{accepted:?}");
     }
+}
+
+/// Cases the fuzzer found, kept: each once looped, panicked or wrote a
+/// line ending.
+#[test]
+fn found_cases_stay_fixed() {
+    let cpu = rotgpu::Rotator::new(rotgpu::DeviceChoice::Cpu).expect("the CPU path");
+    let form_feed = format!("{}\u{c}\n", CIF); // a form feed once made an empty token forever
+    let multibyte = CIF.replace(
+        "_atom_sites.fract_transf_matrix[1][2]",
+        "_atoém_sites.fract_transf_matrix[1][2]",
+    );
+    let cr_pdb = PDB.replace("  -5.147", "  \r5.147");
+    let cr_xyz = XYZ.replace("O -1.5", "O \r1.5");
+    for (format, text) in [
+        (Format::Cif, form_feed),
+        (Format::Cif, multibyte),
+        (Format::Pdb, cr_pdb),
+        (Format::Xyz, cr_xyz),
+    ] {
+        check_structure(&cpu, format, &text)
+            .unwrap_or_else(|e| panic!("{format:?}: {e}\n{text:?}"));
+    }
+    check_line("91e210 0 0").unwrap();
 }

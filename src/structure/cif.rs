@@ -69,6 +69,12 @@ impl CrystalFrame {
     }
 }
 
+/// Whitespace between tokens on a line (every ASCII space character but
+/// the newline, so a form feed can never start an empty token).
+const fn is_space(c: u8) -> bool {
+    matches!(c, b' ' | b'\t' | b'\r' | 0x0b | 0x0c)
+}
+
 /// The tokens of a CIF text (quotes and `;` text fields included in each
 /// token's range; comments dropped).
 ///
@@ -88,7 +94,7 @@ pub fn tokenize(text: &str) -> Result<Vec<(Tok, &str)>, String> {
             i += 1;
             continue;
         }
-        if c == b' ' || c == b'\t' || c == b'\r' {
+        if is_space(c) {
             line_start = false;
             i += 1;
             continue;
@@ -122,7 +128,7 @@ pub fn tokenize(text: &str) -> Result<Vec<(Tok, &str)>, String> {
                 i -= 1;
             }
         } else {
-            while i < b.len() && !b[i].is_ascii_whitespace() {
+            while i < b.len() && !is_space(b[i]) && b[i] != b'\n' {
                 i += 1;
             }
         }
