@@ -50,7 +50,7 @@ timeout "$limit" "$bin" --bench --noplot 2>&1 | tee "$out/bench.txt" || {
 # Median throughput per entry, and its ratio to the group's baseline of the
 # same size (copy / copy_f64; cpu for rmsd_matrix).
 awk '
-  /^[a-z_0-9]+\/[a-z_0-9]+\/[0-9x]+$/ { name = $0; next }
+  /^[a-z_0-9]+\/[a-z_0-9]+\/[0-9x]+/ { name = $1; next }
   /thrpt:/ && name != "" {
     v = $4; u = $5
     if (u ~ /^K/) v *= 1e3; else if (u ~ /^M/) v *= 1e6; else if (u ~ /^G/) v *= 1e9

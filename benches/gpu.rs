@@ -180,7 +180,8 @@ fn bench_f64(c: &mut Criterion) {
         [r[0][2], r[1][2], r[2][2]],
     ]);
     let gt = glam::DVec3::from_array(t.translation.to_array());
-    for n in sizes().into_iter().filter(|n| *n >= 1_000_000) {
+    let quick = env_flag("ROT_BENCH_QUICK");
+    for n in sizes().into_iter().filter(|n| quick || *n >= 1_000_000) {
         let input: Vec<[f64; 3]> = points(n).iter().map(|p| p.map(f64::from)).collect();
         let mut out = vec![[0.0f64; 3]; n];
         group.throughput(Throughput::Elements(n as u64));
