@@ -3,8 +3,8 @@
 //!
 //! * **Geodesic distance** (the angle of `b a⁻¹`, in `[0, π]`): with unit
 //!   quaternions `a`, `b` signed so that `a·b ≥ 0`,
-//!   `θ = 4 atan2(|a − b|, |a + b|)`. Both arguments of `atan2` keep their
-//!   relative accuracy, so the angle is accurate to a few ulps at 0, at π
+//!   `θ = 4 atan(|a − b| / |a + b|)`. Both lengths keep their relative
+//!   accuracy, so the angle is accurate to a few ulps at 0, at π
 //!   and everywhere between (an `acos` of the dot product loses half the
 //!   digits near 0). The formula is symmetric to the bit: `d(a, b) = d(b, a)`.
 //! * **Chordal distance** `‖R_a − R_b‖_F = 2√2 sin(θ/2) = √2 |a − b| |a + b|`.
@@ -26,40 +26,41 @@
 
 use crate::{Quaternion, Real, RotationForm};
 
-/// `(|a − b|, |a + b|)` for `a`, `b` signed so that `a·b ≥ 0`.
-fn half_chords<T: Real>(a: &Quaternion<T>, b: &Quaternion<T>) -> (T, T) {
+/// `(|a − b|², |a + b|²)` for `a`, `b` signed so that `a·b ≥ 0`; the
+/// second is `4 − |a − b|²` (both unit), in `[2, 4]`, so no accuracy is
+/// lost there, while the first is summed from the differences and keeps
+/// its relative accuracy for nearby rotations.
+#[inline]
+fn half_chords_squared<T: Real>(a: &Quaternion<T>, b: &Quaternion<T>) -> (T, T) {
     let (x, y) = (a.to_array(), b.to_array());
     let flip = if a.dot(b) < T::ZERO { -T::ONE } else { T::ONE };
-    let (mut d, mut s) = (T::ZERO, T::ZERO);
-    for i in 0..4 {
-        let yi = y[i] * flip;
-        d += (x[i] - yi) * (x[i] - yi);
-        s += (x[i] + yi) * (x[i] + yi);
-    }
-    (d.sqrt(), s.sqrt())
+    let d = |i: usize| x[i] - y[i] * flip;
+    let d2 = d(0) * d(0) + d(1) * d(1) + d(2) * d(2) + d(3) * d(3);
+    (d2, (T::TWO * T::TWO - d2).max(T::ZERO))
 }
 
 /// The geodesic distance: the angle in `[0, π]` of the rotation taking `a`
-/// to `b` (`4 atan2(|a − b|, |a + b|)`, accurate at 0 and π).
+/// to `b`, `4 atan(|a − b| / |a + b|)` (accurate at 0 and π).
 #[must_use]
+#[inline]
 pub fn geodesic_distance<T: Real>(a: &Quaternion<T>, b: &Quaternion<T>) -> T {
-    let (d, s) = half_chords(a, b);
-    T::TWO * T::TWO * d.atan2(s)
+    let (d2, s2) = half_chords_squared(a, b);
+    T::TWO * T::TWO * (d2 / s2).sqrt().atan()
 }
 
 /// The chordal (Frobenius) distance of the matrices, `‖R_a − R_b‖_F =
 /// 2√2 sin(θ/2)`, in `[0, 2√2]`.
 #[must_use]
 pub fn chordal_distance<T: Real>(a: &Quaternion<T>, b: &Quaternion<T>) -> T {
-    let (d, s) = half_chords(a, b);
-    T::TWO.sqrt() * d * s
+    let (d2, s2) = half_chords_squared(a, b);
+    (T::TWO * d2 * s2).sqrt()
 }
 
 /// The chordal distance of the quaternions up to sign,
 /// `min(|a − b|, |a + b|) = 2 sin(θ/4)`, in `[0, √2]`.
 #[must_use]
 pub fn quaternion_distance<T: Real>(a: &Quaternion<T>, b: &Quaternion<T>) -> T {
-    half_chords(a, b).0
+    half_chords_squared(a, b).0.sqrt()
 }
 
 /// Distances and comparisons available on every rotation form (blanket

@@ -1,18 +1,19 @@
 //! Interpolation of rotations: slerp between two, and the keyframe
 //! interpolator [`Slerp`] (scipy's `Slerp` semantics).
 //!
-//! **slerp.** `a.slerp(&b, t) = a · (a⁻¹ b)^t` with the power on the
-//! shortest-arc branch ([`Quaternion::powf`]): constant angular rate, the
-//! end points exactly `a` (t = 0) and `b` (t = 1, up to the sign of the
-//! quaternion and rounding). The half-angle comes from `atan2(|u|, ρ)` of
-//! the relative rotation and the weight from `sin(t φ)/|u|`, so it stays
-//! accurate for tiny angles (no `1/sin φ` blow-up and no switch to a linear
-//! fallback) and for rotations near a half-turn apart (no `acos` of a dot
-//! product near 0). Exactly antipodal rotations (a half-turn apart) have two
-//! shortest arcs; the one about the relative rotation's canonical axis is
+//! **slerp.** `a.slerp(&b, t) = a · (a⁻¹ b)^t` on the shortest-arc branch
+//! ([`Quaternion::powf`]): constant angular rate, the end points `a`
+//! (t = 0) and `b` (t = 1, up to the sign of the quaternion and rounding).
+//! It is evaluated on the great circle of S³ through `a` and `b` (with
+//! `b` signed so that `a·b ≥ 0`): with `u = b − (a·b) a` (length sin φ)
+//! and `φ = atan2(|u|, a·b)`, `q(t) = a cos(tφ) + u sin(tφ)/|u|` — one
+//! `sin_cos`, no `acos` of a dot product (inaccurate near 0 and 1), no
+//! `1/sin φ` blow-up and no switch to linear interpolation for tiny
+//! angles: the error stays a few ε at every angle. Rotations a half-turn
+//! apart (φ = π/2) have two shortest arcs; the one towards `b` as given is
 //! taken.
 
-use crate::{Quaternion, Real};
+use crate::{Quaternion, Real, Vec3};
 use core::fmt;
 
 impl<T: Real> Quaternion<T> {
@@ -29,8 +30,25 @@ impl<T: Real> Quaternion<T> {
     /// assert!((a.angle_between(&m) - 0.25 * d).abs() < 1e-15);
     /// ```
     #[must_use]
+    #[inline]
     pub fn slerp(&self, other: &Self, t: T) -> Self {
-        *self * (self.inverse() * *other).powf(t)
+        let (a, mut b) = (self.to_array(), other.to_array());
+        let mut d = self.dot(other);
+        if d < T::ZERO {
+            b = b.map(|x| -x);
+            d = -d;
+        }
+        // u = b − (a·b) a: the direction of travel, |u| = sin φ.
+        let u = [0, 1, 2, 3].map(|i| b[i] - d * a[i]);
+        let s = (u[0] * u[0] + u[1] * u[1] + u[2] * u[2] + u[3] * u[3]).sqrt();
+        if s == T::ZERO {
+            return *self;
+        }
+        let phi = s.atan2(d);
+        let (sn, c) = (t * phi).sin_cos();
+        let k = sn / s;
+        let q = [0, 1, 2, 3].map(|i| a[i] * c + u[i] * k);
+        Self::from_raw(Vec3::new(q[0], q[1], q[2]), q[3])
     }
 }
 

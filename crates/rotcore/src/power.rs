@@ -71,7 +71,8 @@ impl<T: Real> Quaternion<T> {
         let (sn, c) = (t * half).sin_cos();
         // sin(t·half)/s → t/ρ as s → 0, both factors accurate.
         let k = if s > T::ZERO { sn / s } else { t };
-        Self::from_parts_normalized(u * k, c)
+        // |u k|² + c² = sin² + cos²: unit to rounding.
+        Self::from_raw(u * k, c)
     }
 
     /// `q^n` by repeated squaring (exact composition: products only,
