@@ -13,13 +13,18 @@ pub fn rot(args: &[&str], stdin: &str) -> (i32, String, String) {
         .stderr(Stdio::piped())
         .spawn()
         .expect("rot runs");
-    child
-        .stdin
-        .take()
-        .expect("piped")
-        .write_all(stdin.as_bytes())
-        .expect("stdin written");
+    // Written from a thread so that a large input cannot deadlock against a
+    // full stdout pipe. A child that stops reading early (a usage error, a bad
+    // line it refuses before the rest) closes the pipe: that broken pipe is the
+    // child's choice, not a test failure; any other write error is.
+    let mut input = child.stdin.take().expect("piped");
+    let data = stdin.as_bytes().to_vec();
+    let writer = std::thread::spawn(move || match input.write_all(&data) {
+        Err(e) if e.kind() != std::io::ErrorKind::BrokenPipe => Err(e),
+        _ => Ok(()),
+    });
     let out = child.wait_with_output().expect("rot finishes");
+    writer.join().expect("stdin writer").expect("stdin written");
     (
         out.status.code().unwrap_or(-1),
         String::from_utf8(out.stdout).expect("UTF-8 output"),
