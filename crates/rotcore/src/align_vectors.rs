@@ -105,13 +105,25 @@ fn unit64<T: Real>(v: Vec3<T>, index: usize) -> Result<Vec3<f64>, AlignError> {
 /// The shortest-arc rotation taking unit `b` onto unit `a` (a half-turn
 /// about a perpendicular axis when they are opposite).
 fn arc(b: Vec3<f64>, a: Vec3<f64>) -> Quaternion<f64> {
+    // θ = atan2(|b × a|, b·a) and the axis (b × a)/|b × a|: unlike the
+    // half-vector form (b × a, 1 + b·a), whose scalar loses every digit as
+    // the pair turns antiparallel, this keeps `R b = a` to a few ε at every
+    // angle (an axis error within the plane ⊥ b moves the image only by
+    // that error times sin θ = |b × a|).
     let c = b.dot(a);
     let v = b.cross(a);
-    if c < -1.0 + 1e-12 && v.norm() < 1e-6 {
-        let p = b.any_perpendicular();
-        return Quaternion::from_axis_angle_unchecked(p, core::f64::consts::PI);
+    let s = v.norm();
+    if s == 0.0 {
+        return if c >= 0.0 {
+            Quaternion::IDENTITY
+        } else {
+            Quaternion::from_axis_angle_unchecked(b.any_perpendicular(), core::f64::consts::PI)
+        };
     }
-    Quaternion::try_from_unnormalized(v.x, v.y, v.z, 1.0 + c).unwrap_or(Quaternion::IDENTITY)
+    let half = 0.5 * s.atan2(c);
+    let k = half.sin() / s;
+    Quaternion::try_from_unnormalized(v.x * k, v.y * k, v.z * k, half.cos())
+        .unwrap_or(Quaternion::IDENTITY)
 }
 
 /// The inverse of a symmetric 3×3 matrix, or `None` when it is singular
