@@ -45,8 +45,10 @@ mod glam_tests {
             prop_assert!(back.approx_eq(&q, 4.0 * f64::EPSILON));
             let back = Quaternion::<f64>::try_from(glam::DMat3::from(q)).unwrap();
             prop_assert!(back.approx_eq(&q, 16.0 * f64::EPSILON));
+            // The checked quaternion is renormalised (|Δq| ≤ 1.5 ε), and each
+            // matrix element moves by at most 4|Δq|: 8 ε.
             let back = Rotation3::<f64>::try_from(glam::DQuat::from(q)).unwrap();
-            prop_assert!(back.matrix().max_abs_diff(&q.to_matrix()) <= 4.0 * f64::EPSILON);
+            prop_assert!(back.matrix().max_abs_diff(&q.to_matrix()) <= 8.0 * f64::EPSILON);
             for back in [
                 RigidTransform::<f64>::try_from(glam::DAffine3::from(rt)).unwrap(),
                 RigidTransform::<f64>::try_from(glam::DMat4::from(rt)).unwrap(),
