@@ -11,7 +11,7 @@ use std::io::{BufRead, Write};
 #[command(after_help = "\
 Examples:
   echo '0 0 1 10 0 0 1 40' | rot distance --from axis-angle --degrees
-      29.999999999999993
+      29.999999999999996
   echo '0 0 0 1 1 0 0 0' | rot distance --from quat
       3.141592653589793
 
