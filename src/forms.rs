@@ -87,6 +87,12 @@ impl Form {
             _ => 3,
         }
     }
+
+    /// How many tokens one rotation of this form takes on a line: its
+    /// numbers, and for pqr the sign word.
+    pub const fn tokens_per_rotation(self) -> usize {
+        self.arity() + if matches!(self, Self::Pqr) { 1 } else { 0 }
+    }
 }
 
 /// What parsing a rotation may report besides the rotation.
@@ -191,7 +197,7 @@ pub fn parse(form: Form, toks: &[&str], opt: Options) -> Result<Quaternion<f64>,
 }
 
 fn parse_unchecked(form: Form, toks: &[&str], opt: Options) -> Result<Quaternion<f64>, String> {
-    let want = form.arity() + usize::from(form == Form::Pqr);
+    let want = form.tokens_per_rotation();
     if toks.len() != want {
         return Err(format!(
             "expected {want} values for {form}, found {}",

@@ -37,6 +37,26 @@ impl From<String> for Fail {
     }
 }
 
+/// Runs `f` on locked standard input, buffered standard output and
+/// standard error: the streams every line-reading subcommand works on.
+///
+/// # Errors
+/// Whatever `f` returns.
+pub fn on_std_streams(
+    f: impl FnOnce(
+        std::io::StdinLock<'static>,
+        &mut std::io::BufWriter<std::io::StdoutLock<'static>>,
+        &mut std::io::StderrLock<'static>,
+    ) -> Result,
+) -> Result {
+    let mut out = std::io::BufWriter::new(std::io::stdout().lock());
+    f(
+        std::io::stdin().lock(),
+        &mut out,
+        &mut std::io::stderr().lock(),
+    )
+}
+
 /// Runs `each(text, out)` on every non-blank, non-comment line of `input`
 /// (trimmed; a UTF-8 byte-order mark at the start is skipped). `each`
 /// writes its output and returns an optional note for standard error.

@@ -41,13 +41,7 @@ impl Args {
     /// # Errors
     /// As [`run`].
     pub fn run(&self) -> Result {
-        let mut out = std::io::BufWriter::new(std::io::stdout().lock());
-        run(
-            self,
-            std::io::stdin().lock(),
-            &mut out,
-            &mut std::io::stderr().lock(),
-        )
+        lines::on_std_streams(|input, out, err| run(self, input, out, err))
     }
 }
 
@@ -60,7 +54,7 @@ pub fn run(a: &Args, input: impl BufRead, out: &mut impl Write, err: &mut impl W
         degrees: a.degrees,
         orthonormalize: false,
     };
-    let width = a.from.arity() + usize::from(a.from == Form::Pqr);
+    let width = a.from.tokens_per_rotation();
     let mut acc = ChordalMean::new();
     lines::drive(input, out, err, OnError::Stop, |line, _| {
         let toks: Vec<&str> = forms::tokens(line).collect();
