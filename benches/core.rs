@@ -38,13 +38,18 @@ fn quats<T: Real>() -> Vec<Quaternion<T>> {
         .collect()
 }
 
-/// Benchmarks `f` over the batch.
+/// Benchmarks `f` over the batch, each result stored into an output
+/// array as a caller's loop would (a result passed to `black_box` by value
+/// is also loaded back, one scalar per field, which costs a four-field
+/// struct (rotcore) more than one SIMD register (glam) and is no part of
+/// either conversion).
 fn run<I, O>(g: &mut BenchmarkGroup<'_, WallTime>, name: &str, input: &[I], f: impl Fn(&I) -> O) {
+    let mut out: Vec<O> = Vec::with_capacity(input.len());
     g.bench_function(name, |b| {
         b.iter(|| {
-            for x in input {
-                black_box(f(black_box(x)));
-            }
+            out.clear();
+            out.extend(input.iter().map(|x| f(black_box(x))));
+            black_box(&mut out);
         });
     });
 }

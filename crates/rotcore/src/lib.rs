@@ -115,10 +115,10 @@
 //! assert!((y - Vec3::Y).norm() < 1e-15);
 //! ```
 #![no_std]
-// `unsafe` is forbidden except for the `bytemuck` feature's marker impls
-// (src/interop/bytemuck.rs, each with its safety argument).
-#![cfg_attr(not(feature = "bytemuck"), forbid(unsafe_code))]
-#![cfg_attr(feature = "bytemuck", deny(unsafe_code))]
+// `unsafe` is denied except in two modules, each block with its safety
+// argument: src/sse.rs (the f32 quaternion product in SSE registers) and
+// the `bytemuck` feature's marker impls (src/interop/bytemuck.rs).
+#![deny(unsafe_code)]
 #![cfg_attr(docsrs, feature(doc_cfg))]
 
 #[cfg(not(any(feature = "std", feature = "libm")))]
@@ -163,6 +163,8 @@ mod rotvec;
 pub mod series;
 #[cfg(feature = "alloc")]
 mod spline;
+#[cfg(all(target_arch = "x86_64", target_feature = "sse"))]
+mod sse;
 mod superpose;
 mod text;
 mod vector;

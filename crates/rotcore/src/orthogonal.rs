@@ -42,6 +42,9 @@ pub struct Orthogonal3<T> {
 
 impl<T: Real> Orthogonal3<T> {
     /// Checked constructor: finite and orthogonal within [`Real::TOLERANCE`].
+    /// A matrix further than 16 ε from orthogonal (e.g. one read from text)
+    /// is replaced by the nearest orthogonal matrix of its determinant's
+    /// sign, so the value held is orthogonal to rounding.
     ///
     /// # Errors
     /// [`RotationError::NonFinite`] or [`RotationError::NotOrthogonal`].
@@ -67,10 +70,21 @@ impl<T: Real> Orthogonal3<T> {
                 tolerance: tolerance.to_f64(),
             });
         }
-        let handedness = if m.determinant() > T::ZERO {
-            Handedness::Proper
+        let (handedness, sign) = if m.determinant() > T::ZERO {
+            (Handedness::Proper, T::ONE)
         } else {
-            Handedness::Improper
+            (Handedness::Improper, -T::ONE)
+        };
+        // A matrix that is orthogonal only to the tolerance is held as the
+        // nearest orthogonal matrix of its handedness, so that every
+        // `Orthogonal3` and `Rotation3` is orthogonal to rounding and the
+        // conversions that trust it (`to_quaternion`) are exact to a few ε.
+        let m = if deviation > T::from_u32(16) * T::EPSILON {
+            crate::nearest_rotation_quaternion(&m.scale(sign))
+                .to_matrix()
+                .scale(sign)
+        } else {
+            m
         };
         Ok(Self { m, handedness })
     }

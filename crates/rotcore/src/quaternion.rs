@@ -292,8 +292,10 @@ impl<T: Real> Quaternion<T> {
     /// Quaternion of a matrix that is orthogonal and proper to rounding
     /// (Shepperd's method: accurate at every angle, including θ = π).
     ///
-    /// The result is normalised and canonical (ρ ≥ 0). The matrix is trusted
-    /// (finite, orthogonal, proper); check one with
+    /// The result is canonical (ρ ≥ 0), and unit to a few ε plus half the
+    /// matrix's orthogonality deviation: the matrix is trusted (finite,
+    /// orthogonal to rounding, proper), as every [`crate::Rotation3`] is.
+    /// Check another with
     /// [`crate::Rotation3::try_from_matrix`] or project it with
     /// [`crate::Rotation3::try_nearest`] first.
     ///
@@ -347,23 +349,40 @@ impl<T: Real> Quaternion<T> {
                 [m[2][1] - m[1][2], m[0][2] - m[2][0], m[1][0] - m[0][1], t],
             )
         };
-        // ρ ≥ 0 folded into the scale (a sign, not a branch on the data).
-        let k = T::HALF / t.sqrt();
-        let k = if w < T::ZERO { -k } else { k };
-        let (v, w) = (Vec3::new(x * k, y * k, z * k), w * k);
-        // Unit to a few ε for an orthonormal input: renormalise only when
-        // the input's deviation shows in the norm.
-        let n2 = v.norm_squared() + w * w;
-        let q = if (n2 - one).abs() <= T::from_u32(8) * T::EPSILON {
-            Self::from_raw(v, w)
-        } else {
-            Self::from_parts_normalized(v, w)
-        };
+        // Shepperd's scale 1/(2√t), carrying the sign that makes ρ ≥ 0 (a
+        // sign-bit copy, not a branch on the data). The result is unit to a
+        // few ε because the matrix is orthogonal to rounding; one that is
+        // orthogonal only to a tolerance is projected when a `Rotation3` is
+        // built from it, once, not here at every conversion.
+        let k = (T::HALF / t.sqrt()).copysign(w);
+        let q = Self::from_raw(Vec3::new(x * k, y * k, z * k), w * k);
         if w == T::ZERO {
             q.canonical()
         } else {
             q
         }
+    }
+
+    /// The same rotation rescaled to unit norm: for a quaternion that has
+    /// been through a long chain of products (each adds a few ε of norm
+    /// drift) or came from a matrix orthogonal only to a tolerance.
+    ///
+    /// # Examples
+    ///
+    /// ```
+    /// use rotcore::{Quaternion, Vec3};
+    /// let step = Quaternion::try_from_axis_angle(Vec3::new(1.0_f32, 2.0, 3.0), 0.1)?;
+    /// let mut q = Quaternion::IDENTITY;
+    /// for _ in 0..100_000 {
+    ///     q = q.then(&step);
+    /// }
+    /// let norm = |q: &Quaternion<f32>| q.dot(q).sqrt();
+    /// assert!((norm(&q.renormalized()) - 1.0).abs() <= f32::EPSILON);
+    /// # Ok::<(), rotcore::RotationError>(())
+    /// ```
+    #[must_use]
+    pub fn renormalized(&self) -> Self {
+        Self::from_parts_normalized(self.v, self.w)
     }
 
     /// Converts to another scalar type (renormalised there).

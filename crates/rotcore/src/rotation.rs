@@ -36,7 +36,10 @@ impl<T: Real> Rotation3<T> {
     };
 
     /// Checked constructor: finite, orthogonal within [`Real::TOLERANCE`]
-    /// (max |MᵀM − I|) and proper.
+    /// (max |MᵀM − I|) and proper. A matrix further than 16 ε from
+    /// orthogonal is replaced by the nearest rotation, so every `Rotation3`
+    /// is orthogonal to rounding (and [`Rotation3::to_quaternion`] unit to a
+    /// few ε).
     ///
     /// # Errors
     /// [`RotationError::NonFinite`], [`RotationError::NotOrthogonal`] (with
@@ -116,7 +119,8 @@ impl<T: Real> Rotation3<T> {
         Self::try_from_matrix(Matrix3::from_row_major(a))
     }
 
-    /// Wraps a matrix the caller guarantees to be a proper rotation.
+    /// Wraps a matrix the caller guarantees to be a proper rotation,
+    /// orthogonal to rounding (conversions from it trust that).
     #[must_use]
     pub const fn from_matrix_unchecked(m: Matrix3<T>) -> Self {
         Self { m }

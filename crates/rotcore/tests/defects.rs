@@ -688,3 +688,61 @@ fn quaternion_rotation_error_is_within_its_documented_bound() {
     }
     assert!(worst <= 4.0, "worst {worst} ε|d|");
 }
+
+// ---- matrices orthogonal only to the tolerance ------------------------------
+
+/// A matrix accepted for being orthogonal to `TOLERANCE` (not to rounding)
+/// is held projected, so the conversions that trust a `Rotation3`
+/// (Shepperd's quaternion, with no renormalisation) give unit results.
+/// Before, `try_from_matrix` kept the matrix as given and its quaternion
+/// was off unit by about half the deviation.
+#[test]
+fn matrices_orthogonal_to_the_tolerance_are_held_projected() {
+    fn check<T: Real>(dev: f64) {
+        let mut s = 0x5EED_0F0F_u64;
+        let mut next = move || {
+            s ^= s << 13;
+            s ^= s >> 7;
+            s ^= s << 17;
+            s
+        };
+        let mut unit = move || next();
+        for k in 0..200 {
+            let seed = [0, 1, 2, 3].map(|_| (unit() >> 11) as f64 / (1u64 << 52) as f64 - 1.0);
+            let r = quat::<f64>(seed).to_matrix();
+            // Off orthogonal by about `dev` (one element perturbed), still
+            // within the tolerance.
+            let mut a = r.m;
+            a[k % 3][(k / 3) % 3] += dev;
+            let m = Matrix3::from_rows(a.map(|row| row.map(T::from_f64)));
+            let dev_in = m.orthogonality_deviation().to_f64();
+            assert!(dev_in > 16.0 * T::EPSILON.to_f64(), "{dev_in}");
+            let rot = Rotation3::try_from_matrix(m).expect("within the tolerance");
+            let held = rot.matrix().orthogonality_deviation().to_f64();
+            // A quaternion's own matrix is off by up to 10 ε, so a held
+            // matrix is at most 16 ε off (the projection threshold).
+            assert!(
+                held <= 16.0 * T::EPSILON.to_f64(),
+                "{}: held {held}",
+                T::NAME
+            );
+            // Still the same rotation to about the perturbation.
+            let back = rot.matrix().m.map(|row| row.map(Real::to_f64));
+            let far = (0..3)
+                .flat_map(|i| (0..3).map(move |j| (i, j)))
+                .map(|(i, j)| (back[i][j] - r.m[i][j]).abs())
+                .fold(0.0, f64::max);
+            assert!(far <= 2.0 * dev + 64.0 * T::EPSILON.to_f64(), "{far}");
+            let p = rot.to_quaternion().to_array().map(Real::to_f64);
+            let norm = p.iter().map(|x| x * x).sum::<f64>().sqrt();
+            assert!((norm - 1.0).abs() <= 12.0 * T::EPSILON.to_f64(), "{norm}");
+            // The improper twin is held projected as well, still improper.
+            let o = Orthogonal3::try_from_matrix(m.scale(-T::ONE)).expect("orthogonal");
+            assert_eq!(o.handedness(), Handedness::Improper);
+            let held = o.matrix().orthogonality_deviation().to_f64();
+            assert!(held <= 16.0 * T::EPSILON.to_f64(), "improper: held {held}");
+        }
+    }
+    check::<f64>(4e-10);
+    check::<f32>(4e-6);
+}

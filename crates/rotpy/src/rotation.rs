@@ -267,7 +267,9 @@ impl Rotation {
                 })
             });
             Ok(if orthogonal {
-                Quaternion::from_orthonormal_matrix(&m)
+                // Orthogonal only to scipy's 1e-5: the quaternion is
+                // rescaled to unit.
+                Quaternion::from_orthonormal_matrix(&m).renormalized()
             } else {
                 rotcore::nearest_rotation_quaternion(&m)
             })
