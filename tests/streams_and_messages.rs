@@ -298,3 +298,61 @@ fn no_mesa_runtime_dir_noise() {
     assert_eq!(code, 0, "{err}");
     assert!(!err.contains("XDG_RUNTIME_DIR"), "{err}");
 }
+
+/// SIGTERM while the output is being written: the handler removes the
+/// temporary file beside the target, writes nothing to the target, and the
+/// status is 130. The output is gzip-compressed so that writing takes long
+/// enough to be interrupted; the test waits until the temporary file exists.
+#[test]
+fn sigterm_while_writing_removes_the_temporary_file() {
+    use std::fmt::Write as _;
+    let d = tmpdir("sigterm");
+    let inp = d.join("big.pdb");
+    let mut pdb = String::with_capacity(400_000 * 81);
+    for i in 0..400_000u32 {
+        let x = f64::from(i % 1000) * 0.137 - 60.0;
+        let y = f64::from((i / 1000) % 1000) * 0.071 - 30.0;
+        let z = f64::from(i % 777) * 0.113 - 40.0;
+        writeln!(
+            pdb,
+            "ATOM  {:>5}  CA  ALA A{:>4}    {x:8.3}{y:8.3}{z:8.3}  1.00  0.00           C  ",
+            i % 100_000,
+            i % 10_000
+        )
+        .unwrap();
+    }
+    std::fs::write(&inp, pdb).unwrap();
+    let out = d.join("out.pdb.gz");
+    let mut child = Command::new(env!("CARGO_BIN_EXE_rot"))
+        .args(transform_args(
+            inp.to_str().unwrap(),
+            out.to_str().unwrap(),
+            &[],
+        ))
+        .stdin(Stdio::null())
+        .stdout(Stdio::null())
+        .stderr(Stdio::piped())
+        .spawn()
+        .expect("rot runs");
+    let tmp = d.join(format!(".out.pdb.gz.rot-tmp-{}", child.id()));
+    let start = std::time::Instant::now();
+    while !tmp.exists() {
+        if let Some(status) = child.try_wait().unwrap() {
+            panic!("rot ended ({status}) before its temporary file was seen");
+        }
+        assert!(start.elapsed().as_secs() < 120, "no temporary file");
+        std::thread::sleep(std::time::Duration::from_millis(1));
+    }
+    let killed = Command::new("kill")
+        .args(["-TERM", &child.id().to_string()])
+        .status()
+        .expect("kill runs");
+    assert!(killed.success());
+    let result = child.wait_with_output().unwrap();
+    let err = String::from_utf8_lossy(&result.stderr);
+    assert_eq!(result.status.code(), Some(130), "{err}");
+    assert!(err.contains("interrupted"), "{err}");
+    assert!(!tmp.exists(), "temporary file left behind");
+    assert!(!out.exists(), "an output was written");
+    let _ = std::fs::remove_dir_all(&d);
+}
