@@ -322,32 +322,38 @@ impl<T: Real> Quaternion<T> {
         // of off-diagonal elements scaled by 1/(2√t).
         let m = &a.m;
         let one = T::ONE;
+        // t in two levels of adds (1 ∓ m22 beside m00 ∓ m11), the same
+        // differences deciding the branch.
         let (t, [x, y, z, w]) = if m[2][2] < T::ZERO {
-            if m[0][0] > m[1][1] {
-                let t = one + m[0][0] - m[1][1] - m[2][2];
+            let (c, d) = (one - m[2][2], m[0][0] - m[1][1]);
+            if d > T::ZERO {
+                let t = c + d;
                 (
                     t,
                     [t, m[0][1] + m[1][0], m[2][0] + m[0][2], m[2][1] - m[1][2]],
                 )
             } else {
-                let t = one - m[0][0] + m[1][1] - m[2][2];
+                let t = c - d;
                 (
                     t,
                     [m[0][1] + m[1][0], t, m[1][2] + m[2][1], m[0][2] - m[2][0]],
                 )
             }
-        } else if m[0][0] < -m[1][1] {
-            let t = one - m[0][0] - m[1][1] + m[2][2];
-            (
-                t,
-                [m[2][0] + m[0][2], m[1][2] + m[2][1], t, m[1][0] - m[0][1]],
-            )
         } else {
-            let t = one + m[0][0] + m[1][1] + m[2][2];
-            (
-                t,
-                [m[2][1] - m[1][2], m[0][2] - m[2][0], m[1][0] - m[0][1], t],
-            )
+            let (c, e) = (one + m[2][2], m[0][0] + m[1][1]);
+            if e < T::ZERO {
+                let t = c - e;
+                (
+                    t,
+                    [m[2][0] + m[0][2], m[1][2] + m[2][1], t, m[1][0] - m[0][1]],
+                )
+            } else {
+                let t = c + e;
+                (
+                    t,
+                    [m[2][1] - m[1][2], m[0][2] - m[2][0], m[1][0] - m[0][1], t],
+                )
+            }
         };
         // Shepperd's scale 1/(2√t), carrying the sign that makes ρ ≥ 0 (a
         // sign-bit copy, not a branch on the data). The result is unit to a

@@ -2,6 +2,28 @@
 //! (so neither imports the other's data path).
 
 use crate::GpuError;
+use rotcore::RigidTransform;
+
+/// Every transform is rigid: its quaternion unit to 1e-9 (what rotcore's
+/// f64 constructors guarantee; one from an `_unchecked` constructor with a
+/// non-unit axis would scale every point) and every component finite.
+pub(crate) fn check_rigid(transforms: &[RigidTransform<f64>]) -> Result<(), GpuError> {
+    for (index, t) in transforms.iter().enumerate() {
+        let q = t.rotation.to_array();
+        let translation = t.translation.to_array();
+        let n2: f64 = q.iter().map(|c| c * c).sum();
+        // Written so that NaN fails.
+        let unit = (n2 - 1.0).abs() <= 1e-9;
+        if !unit || !translation.iter().all(|c| c.is_finite()) {
+            return Err(GpuError::NotRigid {
+                index,
+                norm: n2.sqrt(),
+                translation,
+            });
+        }
+    }
+    Ok(())
+}
 
 /// Bytes of one packed xyz f32 point.
 pub(crate) const POINT_BYTES: u64 = 12;

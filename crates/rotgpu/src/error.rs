@@ -87,4 +87,19 @@ pub enum GpuError {
     /// reference of the wrong length, no atoms).
     #[error("superposition input: {0}")]
     Superpose(String),
+    /// A transform is not rigid: its quaternion is not unit (it would
+    /// scale every point) or a component is not finite.
+    #[error(
+        "transform {index} is not rigid: quaternion norm {norm}, translation {translation:?} \
+         (build the rotation with a checked constructor such as \
+         Quaternion::try_from_axis_angle)"
+    )]
+    NotRigid {
+        /// Which transform (0 for a single one).
+        index: usize,
+        /// The norm of its quaternion.
+        norm: f64,
+        /// Its translation.
+        translation: [f64; 3],
+    },
 }

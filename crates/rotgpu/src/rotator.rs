@@ -234,13 +234,15 @@ impl Rotator {
     /// the passive one), f32.
     ///
     /// # Errors
-    /// [`GpuError::LengthMismatch`]; device errors.
+    /// [`GpuError::LengthMismatch`], [`GpuError::NotRigid`] (a non-unit
+    /// quaternion or a non-finite component); device errors.
     pub fn transform(
         &self,
         input: &[[f32; 3]],
         t: &RigidTransform<f64>,
         output: &mut [[f32; 3]],
     ) -> Result<(), GpuError> {
+        crate::checks::check_rigid(core::slice::from_ref(t))?;
         match self.device_for(Workload::Transform) {
             Some(g) => g.stream_one(input, t, output, self.kernel),
             None => cpu::transform(input, &affine_rows(t), output),
@@ -250,7 +252,7 @@ impl Rotator {
     /// `points[i] = R points[i] + t` in place.
     ///
     /// # Errors
-    /// Device errors.
+    /// [`GpuError::NotRigid`]; device errors.
     ///
     /// # Examples
     ///
@@ -270,6 +272,7 @@ impl Rotator {
         points: &mut [[f32; 3]],
         t: &RigidTransform<f64>,
     ) -> Result<(), GpuError> {
+        crate::checks::check_rigid(core::slice::from_ref(t))?;
         match self.device_for(Workload::Transform) {
             Some(g) => {
                 // Chunk by chunk through a copy of one chunk.
@@ -293,7 +296,7 @@ impl Rotator {
     ///
     /// # Errors
     /// [`GpuError::LengthMismatch`], [`GpuError::GroupOutOfRange`],
-    /// [`GpuError::TooLarge`]; device errors.
+    /// [`GpuError::TooLarge`], [`GpuError::NotRigid`]; device errors.
     ///
     /// # Examples
     ///
@@ -327,6 +330,7 @@ impl Rotator {
         transforms: &[RigidTransform<f64>],
         output: &mut [[f32; 3]],
     ) -> Result<(), GpuError> {
+        crate::checks::check_rigid(transforms)?;
         match self.device_for(Workload::Grouped) {
             Some(g) => g.stream_grouped(input, groups, transforms, output, self.kernel),
             None => cpu::transform_grouped(input, groups, transforms, output),
@@ -339,7 +343,8 @@ impl Rotator {
     ///
     /// # Errors
     /// [`GpuError::LengthMismatch`], [`GpuError::TooLarge`] (sizes are
-    /// checked before any allocation); device errors.
+    /// checked before any allocation), [`GpuError::NotRigid`]; device
+    /// errors.
     ///
     /// # Examples
     ///
@@ -364,6 +369,7 @@ impl Rotator {
         transforms: &[RigidTransform<f64>],
         output: &mut [[f32; 3]],
     ) -> Result<(), GpuError> {
+        crate::checks::check_rigid(transforms)?;
         let rows: Vec<AffineRows> = transforms.iter().map(affine_rows).collect();
         match self.device_for(Workload::Ensemble) {
             Some(g) => {
@@ -441,6 +447,7 @@ impl Rotator {
         t: &RigidTransform<f64>,
         output: &mut [[f64; 3]],
     ) -> Result<(), GpuError> {
+        crate::checks::check_rigid(core::slice::from_ref(t))?;
         match self.device_for(Workload::Transform) {
             None => cpu::transform_f64(input, &affine_rows(t), output),
             Some(g) if g.has_f64() => g.stream_f64(input, &affine_rows(t), output),

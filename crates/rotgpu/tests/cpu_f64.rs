@@ -157,3 +157,55 @@ fn lengths_are_checked() {
         Err(rotgpu::GpuError::LengthMismatch { .. })
     ));
 }
+
+/// A quaternion that is not unit (here from a matrix that is not
+/// orthogonal, which `from_orthonormal_matrix` trusts; in release builds
+/// also `from_axis_angle_unchecked` with a non-unit axis) would scale every
+/// point: every entry point refuses it, and a non-finite translation,
+/// instead of writing a wrong result.
+#[test]
+fn non_rigid_transforms_are_refused() {
+    use rotcore::Matrix3;
+    use rotgpu::GpuError;
+    let rot = Rotator::new(DeviceChoice::Cpu).unwrap();
+    let twice = Matrix3::from_rows([[2.0_f64, 0.0, 0.0], [0.0, 2.0, 0.0], [0.0, 0.0, 2.0]]);
+    let scaled = Quaternion::from_orthonormal_matrix(&twice);
+    let norm = scaled.dot(&scaled).sqrt();
+    assert!((norm - 1.0).abs() > 0.1, "{norm}");
+    let bad = [
+        RigidTransform::new(scaled, Vec3::ZERO),
+        RigidTransform::new(Quaternion::IDENTITY, Vec3::new(f64::NAN, 0.0, 0.0)),
+    ];
+    let good = RigidTransform::new(Quaternion::IDENTITY, Vec3::new(1.0, 0.0, 0.0));
+    let pts = [[1.0f32, 2.0, 3.0]; 4];
+    let pts64 = [[1.0f64, 2.0, 3.0]; 4];
+    for t in &bad {
+        let mut out = [[0.0f32; 3]; 4];
+        let mut out64 = [[0.0f64; 3]; 4];
+        let mut inplace = pts;
+        let not_rigid = |r: Result<(), GpuError>| matches!(r, Err(GpuError::NotRigid { .. }));
+        assert!(not_rigid(rot.transform(&pts, t, &mut out)));
+        assert!(not_rigid(rot.transform_in_place(&mut inplace, t)));
+        assert!(not_rigid(rot.transform_f64(&pts64, t, &mut out64)));
+        let mut out2 = [[0.0f32; 3]; 4];
+        let r = rot.transform_grouped(&pts, &[0, 0, 1, 1], &[good, *t], &mut out2);
+        match r {
+            Err(GpuError::NotRigid { index, .. }) => assert_eq!(index, 1),
+            other => panic!("{other:?}"),
+        }
+        let mut out8 = [[0.0f32; 3]; 8];
+        assert!(not_rigid(rot.transform_ensemble(
+            &pts,
+            &[good, *t],
+            &mut out8
+        )));
+        assert!(matches!(
+            rot.verify(&pts, t),
+            Err(GpuError::NotRigid { .. })
+        ));
+        assert_eq!(inplace, pts, "nothing moved");
+    }
+    let mut out = [[0.0f32; 3]; 4];
+    rot.transform(&pts, &good, &mut out).unwrap();
+    assert_eq!(out[0], [2.0, 2.0, 3.0]);
+}
