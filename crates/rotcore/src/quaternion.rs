@@ -56,7 +56,8 @@ impl<T: Real> Quaternion<T> {
     };
 
     /// Checked constructor from (λ, μ, ν, ρ): finite and unit within
-    /// [`Real::TOLERANCE`]; the accepted value is renormalised.
+    /// [`Real::TOLERANCE`]; the accepted value is renormalised (kept as
+    /// given when it is unit to 4 ε already).
     ///
     /// # Errors
     /// [`RotationError::NonFinite`] or [`RotationError::NotUnit`].
@@ -87,9 +88,17 @@ impl<T: Real> Quaternion<T> {
         tolerance: T,
     ) -> Result<Self, RotationError> {
         check_finite("quaternion", &[lambda, mu, nu, rho])?;
-        let n = norm4(lambda, mu, nu, rho);
+        // A sum of squares that overflows or underflows is far from unit.
+        let n2 = (lambda * lambda + mu * mu) + (nu * nu + rho * rho);
+        let n = n2.sqrt();
         check_unit("quaternion", n, tolerance)?;
-        Ok(Self::from_raw(Vec3::new(lambda, mu, nu) / n, rho / n))
+        if (n2 - T::ONE).abs() <= T::from_u32(4) * T::EPSILON {
+            // Unit to rounding already: kept bit for bit (so a quaternion
+            // read back from its own components is the same value).
+            Ok(Self::from_raw(Vec3::new(lambda, mu, nu), rho))
+        } else {
+            Ok(Self::from_raw(Vec3::new(lambda, mu, nu) / n, rho / n))
+        }
     }
 
     /// Normalising constructor: any finite non-zero 4-vector, scaled to unit.
@@ -433,6 +442,13 @@ impl<T: Real> TryFrom<[T; 4]> for Quaternion<T> {
     }
 }
 
+/// `sqrt(a² + b² + c² + d²)`, through `hypot` (no overflow or underflow)
+/// only when the sum of squares leaves the normal range.
 fn norm4<T: Real>(a: T, b: T, c: T, d: T) -> T {
-    a.hypot(b).hypot(c.hypot(d))
+    let n2 = (a * a + b * b) + (c * c + d * d);
+    if n2.is_finite() && n2 >= T::MIN_POSITIVE / T::EPSILON {
+        n2.sqrt()
+    } else {
+        a.hypot(b).hypot(c.hypot(d))
+    }
 }
