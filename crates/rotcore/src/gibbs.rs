@@ -138,11 +138,12 @@ impl<T: Real> GibbsVector<T> {
     /// `R_IJ = [δ_IJ (1 − u_k u_k) + 2 (u_I u_J − ε_IJl u_l)] / (1 + t²)`.
     #[must_use]
     pub fn to_rotation(&self) -> Rotation3<T> {
-        let r = self.r;
-        let t2 = r.norm_squared();
-        if !(T::ONE + t2).is_finite() || t2 > T::EPSILON.recip() {
+        if self.r.max_abs() > large::<T>() {
+            // t² would overflow (and 1 − t² lose the 1): through the quaternion.
             return self.to_quaternion().to_rotation();
         }
+        let r = self.r;
+        let t2 = r.norm_squared();
         let d = T::ONE + t2;
         let diag = T::ONE - t2;
         let two = T::TWO;

@@ -98,10 +98,19 @@ impl<T: Real> Vec3<T> {
             self.x.hypot(self.y).hypot(self.z)
         }
     }
-    /// Largest absolute component.
+    /// Largest absolute component; NaN when a component is NaN (so that
+    /// `v.max_abs() <= tol` fails for a NaN vector).
+    ///
+    /// # Examples
+    ///
+    /// ```
+    /// use rotcore::Vec3;
+    /// assert_eq!(Vec3::new(1.0, -3.0, 2.0).max_abs(), 3.0);
+    /// assert!(Vec3::new(0.0, f64::NAN, 1.0).max_abs().is_nan());
+    /// ```
     #[must_use]
     pub fn max_abs(self) -> T {
-        self.x.abs().max(self.y.abs()).max(self.z.abs())
+        crate::real::max_abs_nan([self.x, self.y, self.z])
     }
     /// Sum of absolute components.
     #[must_use]

@@ -746,3 +746,50 @@ fn matrices_orthogonal_to_the_tolerance_are_held_projected() {
     check::<f64>(4e-10);
     check::<f32>(4e-6);
 }
+
+/// The half-turn test of the composition laws at its edge: |1 − r2·r1| ≤
+/// 4ε(1 + |r2·r1|). Two rotations about X with tan(θ1/2) = 2 and
+/// tan(θ2/2) = ½(1 − kε) compose to a half-turn perturbed by kε: the
+/// denominator is exactly kε and the scale about 2, so k = 6 is a half-turn
+/// and k = 12 is not (earlier tests used a denominator of exactly 0, which
+/// any threshold passes).
+#[test]
+fn composition_half_turn_threshold_is_scaled_at_its_edge() {
+    let a = GibbsVector::try_new(Vec3::new(2.0f64, 0.0, 0.0)).unwrap();
+    let b = |k: f64| GibbsVector::try_new(Vec3::new(0.5 * (1.0 - k * EPS), 0.0, 0.0)).unwrap();
+    assert_eq!(
+        1.0 - b(6.0).vector().x * 2.0,
+        6.0 * EPS,
+        "the denominator is exact"
+    );
+    assert!(matches!(a.then(&b(6.0)), GibbsComposition::HalfTurn(_)));
+    assert!(matches!(b(6.0).then(&a), GibbsComposition::HalfTurn(_)));
+    match a.then(&b(12.0)) {
+        GibbsComposition::Finite(g) => {
+            // r = (r1 + r2)/(1 − r1·r2) = 2.5 / 12ε along X.
+            let want = (2.0 + 0.5 * (1.0 - 12.0 * EPS)) / (12.0 * EPS);
+            assert!((g.vector().x / want - 1.0).abs() <= 1e-3, "{g:?}");
+        }
+        h @ GibbsComposition::HalfTurn(_) => panic!("12 ε is above the threshold: {h:?}"),
+    }
+    // Three rotations: an identity third (r3 = 0) leaves the same
+    // denominator 1 − r1·r2 and a scale of 1 + |r1·r2|.
+    let zero = GibbsVector::try_new(Vec3::ZERO).unwrap();
+    assert!(matches!(
+        a.then_pair(&b(6.0), &zero),
+        GibbsComposition::HalfTurn(_)
+    ));
+    assert!(matches!(
+        a.then_pair(&b(12.0), &zero),
+        GibbsComposition::Finite(_)
+    ));
+    // And r3 carrying the near-cancellation: r1 = 0, r2 = a, r3 = b.
+    assert!(matches!(
+        zero.then_pair(&a, &b(6.0)),
+        GibbsComposition::HalfTurn(_)
+    ));
+    assert!(matches!(
+        zero.then_pair(&a, &b(12.0)),
+        GibbsComposition::Finite(_)
+    ));
+}
