@@ -61,9 +61,10 @@ impl<T: Real> Mrp<T> {
         } else {
             self.s
         };
+        // (2σ, 1 − σ²) has norm 1 + σ² exactly; the renormalisation
+        // divides by it.
         let n2 = s.norm_squared();
-        let d = T::ONE + n2;
-        Quaternion::from_parts_normalized(s * (T::TWO / d), (T::ONE - n2) / d)
+        Quaternion::from_parts_normalized(s * T::TWO, T::ONE - n2)
     }
     /// σ = (λ, μ, ν) / (1 + ρ) from the canonical quaternion (ρ ≥ 0): |σ| ≤ 1.
     #[must_use]

@@ -741,6 +741,18 @@ fn matrices_orthogonal_to_the_tolerance_are_held_projected() {
             assert_eq!(o.handedness(), Handedness::Improper);
             let held = o.matrix().orthogonality_deviation().to_f64();
             assert!(held <= 16.0 * T::EPSILON.to_f64(), "improper: held {held}");
+            // ... and is −R: the nearest matrix of the same handedness.
+            let det = o.matrix().determinant().to_f64();
+            assert!((det + 1.0).abs() <= 64.0 * T::EPSILON.to_f64(), "det {det}");
+            let back = o.matrix().m.map(|row| row.map(Real::to_f64));
+            let far = (0..3)
+                .flat_map(|i| (0..3).map(move |j| (i, j)))
+                .map(|(i, j)| (back[i][j] + r.m[i][j]).abs())
+                .fold(0.0, f64::max);
+            assert!(
+                far <= 2.0 * dev + 64.0 * T::EPSILON.to_f64(),
+                "improper: {far}"
+            );
         }
     }
     check::<f64>(4e-10);
@@ -792,4 +804,38 @@ fn composition_half_turn_threshold_is_scaled_at_its_edge() {
         zero.then_pair(&a, &b(12.0)),
         GibbsComposition::Finite(_)
     ));
+}
+
+/// Matrix3's operators and predicates against element-wise references.
+#[test]
+fn matrix3_product_operator_and_finiteness() {
+    let a = Matrix3::from_rows([[1.0f64, 2.0, -3.0], [0.5, -1.0, 4.0], [2.0, 0.25, 1.0]]);
+    let b = Matrix3::from_rows([[-2.0f64, 1.0, 0.0], [3.0, 0.5, -1.0], [1.0, 1.0, 2.0]]);
+    let p = a * b;
+    for i in 0..3 {
+        for j in 0..3 {
+            let want: f64 = (0..3).map(|k| a.m[i][k] * b.m[k][j]).sum();
+            assert_eq!(p.m[i][j], want, "({i}, {j})");
+        }
+    }
+    assert!(a.is_finite());
+    for bad in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
+        let mut m = a;
+        m.m[2][1] = bad;
+        assert!(!m.is_finite(), "{bad}");
+    }
+}
+
+/// `Orthogonal3::from_rotation` with the inversion is −R, and splits back.
+#[test]
+fn improper_from_rotation_is_minus_r() {
+    let r = Rotation3::about_z(0.7f64) * Rotation3::about_x(-1.2);
+    let o = Orthogonal3::from_rotation(&r, Handedness::Improper);
+    assert_eq!(o.handedness(), Handedness::Improper);
+    assert_eq!(o.matrix(), &r.matrix().scale(-1.0));
+    assert_eq!(o.determinant(), -1.0);
+    let (back, h) = o.split();
+    assert_eq!((back, h), (r, Handedness::Improper));
+    let p = Orthogonal3::from_rotation(&r, Handedness::Proper);
+    assert_eq!(p.matrix(), r.matrix());
 }
