@@ -111,21 +111,15 @@ pub trait Real:
     /// `true` when the sign bit is set (so `-0.0` counts as negative).
     #[must_use]
     fn is_sign_negative(self) -> bool;
+    /// The magnitude of `self` with the sign bit of `sign` (IEEE
+    /// `copySign`: `(2.0).copysign(-0.0)` is `-2.0`).
+    #[must_use]
+    fn copysign(self, sign: Self) -> Self;
 
     /// Sine and cosine together.
     #[must_use]
     fn sin_cos(self) -> (Self, Self) {
         (self.sin(), self.cos())
-    }
-    /// The magnitude of `self` with the sign bit of `sign` (IEEE
-    /// `copySign`: `(2.0).copysign(-0.0)` is `-2.0`).
-    #[must_use]
-    fn copysign(self, sign: Self) -> Self {
-        if sign.is_sign_negative() {
-            -self.abs()
-        } else {
-            self.abs()
-        }
     }
     /// `1 / self`.
     #[must_use]

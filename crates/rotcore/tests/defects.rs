@@ -839,3 +839,50 @@ fn improper_from_rotation_is_minus_r() {
     let p = Orthogonal3::from_rotation(&r, Handedness::Proper);
     assert_eq!(p.matrix(), r.matrix());
 }
+
+/// Mutation survivors among the small public functions (their doctests do
+/// not run under the mutation tool's test runner): `renormalized`,
+/// `Real::copysign`, `RotationVector::angle` and the zero rotation vector,
+/// and the canonical sign of an exact half-turn from a matrix.
+#[test]
+fn renormalized_copysign_rotvec_angle_and_half_turn_sign() {
+    // A quaternion that drifted off unit through products.
+    let step = Quaternion::try_from_axis_angle(Vec3::new(1.0_f32, 2.0, 3.0), 0.1).unwrap();
+    let mut q = Quaternion::IDENTITY;
+    for _ in 0..100_000 {
+        q = q.then(&step);
+    }
+    let norm = |q: &Quaternion<f32>| q.to_array().iter().map(|c| c * c).sum::<f32>().sqrt();
+    assert!(
+        (norm(&q) - 1.0).abs() > 8.0 * f32::EPSILON,
+        "drifted: {}",
+        norm(&q)
+    );
+    let r = q.renormalized();
+    assert!((norm(&r) - 1.0).abs() <= f32::EPSILON, "{}", norm(&r));
+    assert!(r.approx_eq(&q, 1e-3), "same rotation: {r:?} vs {q:?}");
+    // copysign: the sign bit, zeros included.
+    for (x, s, want) in [
+        (2.0f64, -0.0, -2.0),
+        (-2.0, 0.0, 2.0),
+        (-3.0, -1.0, -3.0),
+        (0.0, -5.0, -0.0),
+    ] {
+        let got = Real::copysign(x, s);
+        assert_eq!(got.to_bits(), f64::to_bits(want), "{x} {s}");
+    }
+    assert_eq!(Real::copysign(1.5f32, -0.0).to_bits(), (-1.5f32).to_bits());
+    // RotationVector: the angle is |v|; the zero vector is the identity.
+    let v = RotationVector::try_new(Vec3::new(0.3f64, -0.4, 1.2)).unwrap();
+    assert_eq!(v.angle(), 1.3);
+    let z = RotationVector::try_new(Vec3::<f64>::ZERO).unwrap();
+    assert_eq!(z.angle(), 0.0);
+    assert_eq!(z.to_quaternion(), Quaternion::IDENTITY);
+    // An exact half-turn (ρ = 0) about (−0.6, 0.8, 0) from its symmetric
+    // matrix: canonical, first non-zero component positive.
+    let m = Matrix3::from_rows([[-0.28f64, -0.96, 0.0], [-0.96, 0.28, 0.0], [0.0, 0.0, -1.0]]);
+    let h = Quaternion::from_orthonormal_matrix(&m);
+    assert_eq!(h.rho(), 0.0);
+    assert!(h.lambda() > 0.0 && h.mu() < 0.0, "{h:?}");
+    assert!((h.lambda() - 0.6).abs() <= 4.0 * EPS && (h.mu() + 0.8).abs() <= 4.0 * EPS);
+}
