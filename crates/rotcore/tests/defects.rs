@@ -886,3 +886,23 @@ fn renormalized_copysign_rotvec_angle_and_half_turn_sign() {
     assert!(h.lambda() > 0.0 && h.mu() < 0.0, "{h:?}");
     assert!((h.lambda() - 0.6).abs() <= 4.0 * EPS && (h.mu() + 0.8).abs() <= 4.0 * EPS);
 }
+
+/// `series::reduce_rotation_vector` leaves a vector with |θ| ≤ π unchanged,
+/// bit for bit, as documented (a mutant sending it through the quaternion
+/// changed its last bits and survived), and reduces a longer one.
+#[test]
+fn reduce_rotation_vector_keeps_short_vectors_exactly() {
+    use rotcore::series::reduce_rotation_vector;
+    for v in [
+        Vec3::new(0.3f64, -1.1, 2.0),
+        Vec3::new(1e-9, 2e-9, -3e-9),
+        Vec3::new(0.0, 0.0, core::f64::consts::PI),
+        Vec3::new(-1.234_567, 0.765_432_1, 1.1),
+    ] {
+        assert!(v.norm() <= core::f64::consts::PI);
+        assert_eq!(reduce_rotation_vector(v), v);
+    }
+    // 3π/2 about Z is −π/2 about Z.
+    let r = reduce_rotation_vector(Vec3::new(0.0, 0.0, 1.5 * core::f64::consts::PI));
+    assert!(vec_diff(r, Vec3::new(0.0, 0.0, -core::f64::consts::FRAC_PI_2)) <= 8.0 * EPS, "{r:?}");
+}
