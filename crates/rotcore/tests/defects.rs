@@ -904,5 +904,8 @@ fn reduce_rotation_vector_keeps_short_vectors_exactly() {
     }
     // 3π/2 about Z is −π/2 about Z.
     let r = reduce_rotation_vector(Vec3::new(0.0, 0.0, 1.5 * core::f64::consts::PI));
-    assert!(vec_diff(r, Vec3::new(0.0, 0.0, -core::f64::consts::FRAC_PI_2)) <= 8.0 * EPS, "{r:?}");
+    assert!(
+        vec_diff(r, Vec3::new(0.0, 0.0, -core::f64::consts::FRAC_PI_2)) <= 8.0 * EPS,
+        "{r:?}"
+    );
 }
