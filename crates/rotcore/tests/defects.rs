@@ -128,6 +128,13 @@ fn gibbs_vectors_of_huge_length_are_near_half_turns() {
         let got3 = a.then_pair(&b, &small).to_quaternion();
         assert!(got3.approx_eq(&want3, 16.0 * EPS), "{got3:?} vs {want3:?}");
     }
+    // Two huge vectors in one three-rotation composition: their dot
+    // product would overflow in the direct formula.
+    for (a, b) in [(g, big), (big, g)] {
+        let want3 = small.to_quaternion() * b.to_quaternion() * a.to_quaternion();
+        let got3 = a.then_pair(&b, &small).to_quaternion();
+        assert!(got3.approx_eq(&want3, 16.0 * EPS), "{got3:?} vs {want3:?}");
+    }
     // Two half-turns about the same axis: the identity, finite.
     let id = g.then(&g).finite().unwrap();
     assert!(id.vector().norm() <= 4.0 * EPS, "{id:?}");
@@ -793,6 +800,15 @@ fn composition_half_turn_threshold_is_scaled_at_its_edge() {
     ));
     assert!(matches!(
         a.then_pair(&b(12.0), &zero),
+        GibbsComposition::Finite(_)
+    ));
+    // r1 and r3 carrying it with r2 = 0: the scale's |r3·r1| term.
+    assert!(matches!(
+        a.then_pair(&zero, &b(6.0)),
+        GibbsComposition::HalfTurn(_)
+    ));
+    assert!(matches!(
+        a.then_pair(&zero, &b(12.0)),
         GibbsComposition::Finite(_)
     ));
     // And r3 carrying the near-cancellation: r1 = 0, r2 = a, r3 = b.
