@@ -263,7 +263,7 @@ fn half_turn<T: Real>(v: Vec3<T>) -> GibbsComposition<T> {
 /// `num / den`, or a half-turn when `den` is zero within rounding of terms of
 /// size `scale`.
 fn finish<T: Real>(num: Vec3<T>, den: T, scale: T) -> GibbsComposition<T> {
-    let four = T::TWO * T::TWO;
+    let four = T::from_u32(4);
     if den.abs() <= four * T::EPSILON * scale {
         return half_turn(num);
     }
