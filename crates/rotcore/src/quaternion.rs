@@ -114,7 +114,8 @@ impl<T: Real> Quaternion<T> {
             return Err(RotationError::Zero { what: "quaternion" });
         }
         let (l, m, n, r) = (lambda / big, mu / big, nu / big, rho / big);
-        let k = norm4(l, m, n, r);
+        // The largest is ±1 now: the sum of squares is in [1, 4].
+        let k = ((l * l + m * m) + (n * n + r * r)).sqrt();
         Ok(Self::from_raw(Vec3::new(l, m, n) / k, r / k))
     }
 
@@ -439,16 +440,5 @@ impl<T: Real> TryFrom<[T; 4]> for Quaternion<T> {
     type Error = RotationError;
     fn try_from(a: [T; 4]) -> Result<Self, RotationError> {
         Self::try_from_array(a)
-    }
-}
-
-/// `sqrt(a² + b² + c² + d²)`, through `hypot` (no overflow or underflow)
-/// only when the sum of squares leaves the normal range.
-fn norm4<T: Real>(a: T, b: T, c: T, d: T) -> T {
-    let n2 = (a * a + b * b) + (c * c + d * d);
-    if n2.is_finite() && n2 >= T::MIN_POSITIVE / T::EPSILON {
-        n2.sqrt()
-    } else {
-        a.hypot(b).hypot(c.hypot(d))
     }
 }
