@@ -925,3 +925,31 @@ fn reduce_rotation_vector_keeps_short_vectors_exactly() {
         "{r:?}"
     );
 }
+
+/// Vec3 helpers no other test pinned (mutation survivors): `sum_abs`,
+/// `any_perpendicular` (unit and perpendicular for every direction,
+/// including each reference axis), the array conversions.
+#[test]
+fn vec3_helpers() {
+    assert_eq!(Vec3::new(1.5f64, -2.0, 0.25).sum_abs(), 3.75);
+    assert_eq!(Vec3::new(-3.0f64, 0.0, 0.0).sum_abs(), 3.0);
+    for v in [
+        Vec3::X,
+        Vec3::Y,
+        Vec3::Z,
+        -Vec3::Z,
+        Vec3::new(1.0f64, 1.0, 1.0),
+        Vec3::new(1e-3, -2.0, 5.0),
+        Vec3::new(7.0, 1e-9, -1e-9),
+        Vec3::new(0.0, 3.0, -3.0),
+    ] {
+        let p = v.any_perpendicular();
+        assert!((p.norm() - 1.0).abs() <= 4.0 * EPS, "{v:?} → {p:?}");
+        assert!(p.dot(v).abs() <= 4.0 * EPS * v.norm(), "{v:?} → {p:?}");
+    }
+    let a = [1.0f64, -2.0, 3.5];
+    let v: Vec3<f64> = a.into();
+    assert_eq!((v.x, v.y, v.z), (1.0, -2.0, 3.5));
+    let back: [f64; 3] = v.into();
+    assert_eq!(back, a);
+}
