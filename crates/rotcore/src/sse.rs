@@ -89,7 +89,7 @@ mod tests {
             // Mantissas of every size, signs and exponents in ±2^±20.
             let u = (s >> 11) as f64 / (1u64 << 53) as f64;
             let e = ((s & 0x3F) as i32) - 20;
-            ((u * 2.0 - 1.0) * libm_free_pow2(e)) as f32
+            ((u * 2.0 - 1.0) * pow2(e)) as f32
         };
         for _ in 0..100_000 {
             let a = [next(), next(), next(), next()];
@@ -108,7 +108,7 @@ mod tests {
         }
     }
 
-    fn libm_free_pow2(e: i32) -> f64 {
+    fn pow2(e: i32) -> f64 {
         f64::from_bits(((1023 + i64::from(e)) as u64) << 52)
     }
 }

@@ -734,11 +734,8 @@ fn matrices_orthogonal_to_the_tolerance_are_held_projected() {
                 T::NAME
             );
             // Still the same rotation to about the perturbation.
-            let back = rot.matrix().m.map(|row| row.map(Real::to_f64));
-            let far = (0..3)
-                .flat_map(|i| (0..3).map(move |j| (i, j)))
-                .map(|(i, j)| (back[i][j] - r.m[i][j]).abs())
-                .fold(0.0, f64::max);
+            let as_f64 = |m: &Matrix3<T>| Matrix3::from_rows(m.m.map(|row| row.map(Real::to_f64)));
+            let far = raw_diff(&as_f64(rot.matrix()), &r);
             assert!(far <= 2.0 * dev + 64.0 * T::EPSILON.to_f64(), "{far}");
             let p = rot.to_quaternion().to_array().map(Real::to_f64);
             let norm = p.iter().map(|x| x * x).sum::<f64>().sqrt();
@@ -751,11 +748,7 @@ fn matrices_orthogonal_to_the_tolerance_are_held_projected() {
             // ... and is −R: the nearest matrix of the same handedness.
             let det = o.matrix().determinant().to_f64();
             assert!((det + 1.0).abs() <= 64.0 * T::EPSILON.to_f64(), "det {det}");
-            let back = o.matrix().m.map(|row| row.map(Real::to_f64));
-            let far = (0..3)
-                .flat_map(|i| (0..3).map(move |j| (i, j)))
-                .map(|(i, j)| (back[i][j] + r.m[i][j]).abs())
-                .fold(0.0, f64::max);
+            let far = raw_diff(&as_f64(o.matrix()), &r.scale(-1.0));
             assert!(
                 far <= 2.0 * dev + 64.0 * T::EPSILON.to_f64(),
                 "improper: {far}"

@@ -9,16 +9,14 @@ use rotcore::RigidTransform;
 /// non-unit axis would scale every point) and every component finite.
 pub(crate) fn check_rigid(transforms: &[RigidTransform<f64>]) -> Result<(), GpuError> {
     for (index, t) in transforms.iter().enumerate() {
-        let q = t.rotation.to_array();
-        let translation = t.translation.to_array();
-        let n2: f64 = q.iter().map(|c| c * c).sum();
+        let n2 = t.rotation.dot(&t.rotation);
         // Written so that NaN fails.
         let unit = (n2 - 1.0).abs() <= 1e-9;
-        if !unit || !translation.iter().all(|c| c.is_finite()) {
+        if !unit || !t.translation.is_finite() {
             return Err(GpuError::NotRigid {
                 index,
                 norm: n2.sqrt(),
-                translation,
+                translation: t.translation.to_array(),
             });
         }
     }

@@ -7,35 +7,15 @@
 use rotcore::{Quaternion, RigidTransform, Vec3};
 use rotgpu::{DeviceChoice, Rotator};
 
-/// Deterministic pseudo-random numbers (SplitMix64).
-struct Rng(u64);
-impl Rng {
-    fn unit(&mut self) -> f64 {
-        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        z ^= z >> 31;
-        #[allow(clippy::cast_precision_loss)]
-        let u = (z >> 11) as f64 / (1u64 << 53) as f64;
-        u * 2.0 - 1.0
-    }
-    fn rigid(&mut self) -> RigidTransform<f64> {
-        let q = loop {
-            if let Ok(q) = Quaternion::try_from_unnormalized(
-                self.unit(),
-                self.unit(),
-                self.unit(),
-                self.unit(),
-            ) {
-                break q;
-            }
-        };
-        RigidTransform::new(
-            q,
-            Vec3::new(50.0 * self.unit(), 50.0 * self.unit(), 50.0 * self.unit()),
-        )
-    }
+mod common;
+use common::Rng;
+
+/// Inputs built from the shared [`Rng`].
+trait FileInputs {
+    fn six_decimals(&mut self, n: usize, c: f64, r: f64) -> Vec<[f64; 3]>;
+}
+
+impl FileInputs for Rng {
     /// Six-decimal coordinates (as a structure file holds them) around `c`.
     fn six_decimals(&mut self, n: usize, c: f64, r: f64) -> Vec<[f64; 3]> {
         (0..n)
@@ -103,7 +83,7 @@ fn every_component_is_the_correctly_rounded_f64_evaluation() {
     // vector widths.
     for n in [0usize, 1, 2, 3, 5, 8, 13, 1000, 400_003] {
         let input = rng.six_decimals(n, -3.0e4, 60.0);
-        let t = rng.rigid();
+        let t = rng.rigid(50.0);
         let m = rows(&t);
         let mut out = vec![[f64::NAN; 3]; n];
         cpu().transform_f64(&input, &t, &mut out).unwrap();

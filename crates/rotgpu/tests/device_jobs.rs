@@ -3,7 +3,7 @@
 //! Auto's choice, resident coordinates (chained transforms, a caller's
 //! buffer), symmetry expansion, trajectory alignment, the RMSD matrix.
 
-use rotcore::{Quaternion, RigidTransform, Vec3};
+use rotcore::{RigidTransform, Vec3};
 use rotgpu::{
     affine_rows, compare, AffineRows, Bound, DeviceChoice, GpuContext, GpuError, Rotator, Workload,
 };
@@ -34,44 +34,21 @@ fn cpu() -> Rotator {
     Rotator::new(DeviceChoice::Cpu).unwrap()
 }
 
-/// SplitMix64.
-struct Rng(u64);
-impl Rng {
-    fn unit(&mut self) -> f64 {
-        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        z ^= z >> 31;
-        #[allow(clippy::cast_precision_loss)]
-        let u = (z >> 11) as f64 / (1u64 << 53) as f64;
-        2.0 * u - 1.0
-    }
+mod common;
+use common::Rng;
+
+/// Inputs built from the shared [`Rng`].
+trait JobInputs {
+    fn points(&mut self, n: usize, r: f64) -> Vec<[f32; 3]>;
+    fn chain(&mut self, n: usize, at: [f64; 3]) -> Vec<[f32; 3]>;
+}
+
+impl JobInputs for Rng {
     #[allow(clippy::cast_possible_truncation)]
     fn points(&mut self, n: usize, r: f64) -> Vec<[f32; 3]> {
         (0..n)
             .map(|_| [0; 3].map(|_| (r * self.unit()) as f32))
             .collect()
-    }
-    fn rigid(&mut self, shift: f64) -> RigidTransform<f64> {
-        let q = loop {
-            if let Ok(q) = Quaternion::try_from_unnormalized(
-                self.unit(),
-                self.unit(),
-                self.unit(),
-                self.unit(),
-            ) {
-                break q;
-            }
-        };
-        RigidTransform::new(
-            q,
-            Vec3::new(
-                shift * self.unit(),
-                shift * self.unit(),
-                shift * self.unit(),
-            ),
-        )
     }
     /// A protein-like chain: a random walk of 3.8 Å steps that keeps
     /// turning back (so it stays globular), centred near `at`.
