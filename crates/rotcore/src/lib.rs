@@ -130,96 +130,65 @@ extern crate std;
 #[cfg(feature = "alloc")]
 extern crate alloc;
 
-mod align_vectors;
-mod axes;
-mod axis_angle;
-mod degrees;
-mod diamond;
-mod diffractometer;
-mod distance;
 mod error;
-mod euler;
-mod form;
-mod gibbs;
-pub mod goniometer;
-mod grid;
 mod interop;
-mod interpolate;
-pub mod jacobian;
-mod matrix3;
-mod matrix4;
-mod mean;
-mod mrp;
-mod nearest;
-mod orthogonal;
-mod power;
-mod pqr;
-mod quaternion;
-mod random;
-mod real;
-mod rigid;
-mod rotation;
-mod rotvec;
-pub mod series;
-#[cfg(feature = "alloc")]
-mod spline;
-#[cfg(all(target_arch = "x86_64", target_feature = "sse"))]
-mod sse;
-mod superpose;
-mod text;
-mod vector;
 
-mod cell;
-mod fraction;
-mod group;
-mod symelement;
-mod symerror;
-mod symop;
-mod symop_parse;
+mod compose;
+mod fit;
+mod forms;
+pub mod goniometer;
+mod linalg;
+mod sampling;
+mod symmetry;
 
-pub use align_vectors::{align_vectors, AlignError, Alignment};
-pub use axes::{AxisSolution, Kappa, ThreeAxes, TwoAxes};
-pub use axis_angle::AxisAngle;
-pub use diamond::{t_chain, DiamondS, DiamondT};
-pub use diffractometer::{Diffractometer, DiffractometerFactorization};
-pub use distance::{chordal_distance, geodesic_distance, quaternion_distance, RotationMetric};
+pub use compose::series;
+pub use sampling::jacobian;
+
 pub use error::RotationError;
-pub use euler::{
-    levi_civita, Axis, EulerAngleSpec, EulerAngles, EulerFactorization, EulerFrame, EulerSequence,
-    GimbalLock, LockedCombination,
-};
-pub use form::RotationForm;
-pub use gibbs::{GibbsComposition, GibbsVector};
-pub use grid::HopfGrid;
-pub use interpolate::{InterpolationError, Slerp};
-pub use matrix3::Matrix3;
-pub use matrix4::Matrix4;
-pub use mean::{chordal_mean, geodesic_mean, ChordalMean, Mean, MeanError};
-pub use mrp::Mrp;
-pub use nearest::nearest_rotation_quaternion;
-pub use orthogonal::{Handedness, Orthogonal3};
-pub use pqr::{Pqr, Sign};
-pub use quaternion::Quaternion;
-#[cfg(feature = "rand")]
-pub use random::RandSource;
-pub use random::{random_rotations, UniformSource};
-pub use real::Real;
-pub use rigid::RigidTransform;
-pub use rotation::Rotation3;
-pub use rotvec::RotationVector;
-#[cfg(feature = "alloc")]
-pub use spline::{RotationSpline, SplineSample};
-pub use superpose::{
+pub use fit::align_vectors::{align_vectors, AlignError, Alignment};
+pub use fit::superpose::{
     rmsd_with, superpose, superpose_trimmed, superposed_rmsd, Correlation, KeySolution, Point3,
     Solver, SuperposeError, Superposition, Trim,
 };
-pub use vector::Vec3;
+pub use forms::axis_angle::AxisAngle;
+pub use forms::diamond::{t_chain, DiamondS, DiamondT};
+pub use forms::diffractometer::{Diffractometer, DiffractometerFactorization};
+pub use forms::euler::{
+    levi_civita, Axis, EulerAngleSpec, EulerAngles, EulerFactorization, EulerFrame, EulerSequence,
+    GimbalLock, LockedCombination,
+};
+pub use forms::form::RotationForm;
+pub use forms::gibbs::{GibbsComposition, GibbsVector};
+pub use forms::mrp::Mrp;
+pub use forms::orthogonal::{Handedness, Orthogonal3};
+pub use forms::pqr::{Pqr, Sign};
+pub use forms::quaternion::Quaternion;
+pub use forms::rigid::RigidTransform;
+pub use forms::rotation::Rotation3;
+pub use forms::rotvec::RotationVector;
+pub use goniometer::axes::{AxisSolution, Kappa, ThreeAxes, TwoAxes};
+pub use linalg::matrix3::Matrix3;
+pub use linalg::matrix4::Matrix4;
+pub use linalg::nearest::nearest_rotation_quaternion;
+pub use linalg::real::Real;
+pub use linalg::vector::Vec3;
+pub use sampling::distance::{
+    chordal_distance, geodesic_distance, quaternion_distance, RotationMetric,
+};
+pub use sampling::grid::HopfGrid;
+pub use sampling::interpolate::{InterpolationError, Slerp};
+pub use sampling::mean::{chordal_mean, geodesic_mean, ChordalMean, Mean, MeanError};
+#[cfg(feature = "rand")]
+pub use sampling::random::RandSource;
+pub use sampling::random::{random_rotations, UniformSource};
+#[cfg(feature = "alloc")]
+pub use sampling::spline::{RotationSpline, SplineSample};
 
-pub use cell::{CartesianOp, UnitCell};
-pub use fraction::Fraction;
-pub use group::{
+pub use symmetry::cell::{CartesianOp, UnitCell};
+pub use symmetry::fraction::Fraction;
+pub use symmetry::group::{
     CrystalSystem, PointGroup, SymOpGroup, MAX_POINT_GROUP_ORDER, MAX_SPACE_GROUP_ORDER,
 };
-pub use symelement::{Element, OperatorInfo, RotationType, Sense, Symbol};
-pub use symerror::SymmetryError;
-pub use symop::{SeitzPair, SymOp, TRANSLATION_DENOMINATOR};
+pub use symmetry::symelement::{Element, OperatorInfo, RotationType, Sense, Symbol};
+pub use symmetry::symerror::SymmetryError;
+pub use symmetry::symop::{SeitzPair, SymOp, TRANSLATION_DENOMINATOR};

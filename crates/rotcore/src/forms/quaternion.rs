@@ -110,7 +110,7 @@ impl<T: Real> Quaternion<T> {
         // Divide by the largest component first: the norm of four
         // components near the top of the range overflows.
         let big = lambda.abs().max(mu.abs()).max(nu.abs()).max(rho.abs());
-        if crate::real::at_most(big, T::ZERO) {
+        if crate::linalg::real::at_most(big, T::ZERO) {
             return Err(RotationError::Zero { what: "quaternion" });
         }
         let (l, m, n, r) = (lambda / big, mu / big, nu / big, rho / big);

@@ -24,7 +24,7 @@
 //! assert!((m.rotation.magnitude() - 0.2).abs() < 1e-15);
 //! ```
 
-use crate::nearest::jacobi_eigen4;
+use crate::linalg::nearest::jacobi_eigen4;
 use crate::{Quaternion, Real, Vec3};
 use core::fmt;
 

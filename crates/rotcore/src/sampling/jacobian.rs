@@ -24,7 +24,7 @@
 //! All derivatives are tested against central finite differences in f64
 //! (`tests/jacobian.rs`).
 
-use crate::power::{v_coefficients, v_inverse_coefficient};
+use crate::compose::power::{v_coefficients, v_inverse_coefficient};
 use crate::{
     Diffractometer, EulerAngles, EulerFrame, Matrix3, Real, RotationVector, ThreeAxes, Vec3,
 };

@@ -32,7 +32,7 @@
 //! assert!(fit.sensitivity.is_some());
 //! ```
 
-use crate::superpose::Correlation;
+use crate::fit::superpose::Correlation;
 use crate::{Matrix3, Quaternion, Real, Vec3};
 use core::fmt;
 

@@ -4,7 +4,7 @@
 //! angle, radians) to `(sin(θ/2) θ⃗/θ, cos(θ/2))`; [`Quaternion::log`] is
 //! its inverse on the principal branch, `|θ⃗| ≤ π`. Applied to a vector `d`,
 //! `exp(θ⃗)` is exactly the sum of the power series of docs/SPEC.md §7,
-//! `d + θ⃗ × d + θ⃗ × (θ⃗ × d)/2! + …` ([`crate::series`]), summed in closed
+//! `d + θ⃗ × d + θ⃗ × (θ⃗ × d)/2! + …` ([`crate::compose::series`]), summed in closed
 //! form: the series is the matrix exponential of the cross-product matrix
 //! `[θ⃗]×`, and its even and odd terms collapse to Rodrigues' formula
 //! `I + sin θ [n]× + (1 − cos θ)[n]×²`.

@@ -2,7 +2,7 @@
 //! conversion, composition and vector rotation.
 
 use crate::error::check_finite;
-use crate::nearest::nearest_rotation_quaternion;
+use crate::linalg::nearest::nearest_rotation_quaternion;
 use crate::{AxisAngle, Matrix3, Quaternion, Real, RotationError, Vec3};
 use core::ops::Mul;
 

@@ -8,7 +8,7 @@
 //! 1/24 (every translation of the space-group tables is a multiple of 1/12
 //! or 1/24, e.g. the 1/8 of `F d -3 m`).
 
-use crate::fraction::{gcd, Fraction};
+use crate::symmetry::fraction::{gcd, Fraction};
 use crate::{Matrix4, Real, SymmetryError};
 use core::fmt;
 use core::ops::Mul;
@@ -227,7 +227,7 @@ impl SymOp {
     /// [`SymmetryError::Syntax`] with the byte offset, or the errors of
     /// [`SymOp::try_from_parts`] and [`SymOp::try_from_seitz`].
     pub fn parse(text: &str) -> Result<Self, SymmetryError> {
-        crate::symop_parse::parse(text)
+        crate::symmetry::symop_parse::parse(text)
     }
 
     /// The rotation part `R` (row-major, crystal basis).

@@ -105,7 +105,7 @@ impl<T: Real> Matrix4<T> {
     /// Largest absolute element of `self − o`; NaN when any difference is NaN.
     #[must_use]
     pub fn max_abs_diff(&self, o: &Self) -> T {
-        crate::real::max_abs_nan(
+        crate::linalg::real::max_abs_nan(
             self.m
                 .iter()
                 .flatten()

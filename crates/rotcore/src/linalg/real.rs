@@ -279,7 +279,7 @@ impl_real!(
     #[cfg(all(target_arch = "x86_64", target_feature = "sse"))]
     #[inline]
     fn quaternion_product(a: [f32; 4], b: [f32; 4]) -> [f32; 4] {
-        crate::sse::quaternion_product(a, b)
+        crate::linalg::sse::quaternion_product(a, b)
     }
 );
 impl_real!(f64, 1e-9, sqrt, sin, cos, tan, atan2, atan, fabs, hypot, round);

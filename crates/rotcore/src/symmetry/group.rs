@@ -2,7 +2,7 @@
 //! set of generators (with a size bound), the group test, the point group
 //! and its crystal class. Fixed-capacity storage, no allocation.
 
-use crate::symop::mat_mul;
+use crate::symmetry::symop::mat_mul;
 use crate::{RotationType, SymOp, SymmetryError};
 
 /// The largest order of a space group modulo integer translations
@@ -264,8 +264,8 @@ impl PointGroup {
     pub fn type_counts(&self) -> [u8; 10] {
         let mut c = [0u8; 10];
         for r in self.rotations() {
-            let d = crate::symop::det(r);
-            let k = match RotationType::from_det_trace(d, crate::symop::trace(r)) {
+            let d = crate::symmetry::symop::det(r);
+            let k = match RotationType::from_det_trace(d, crate::symmetry::symop::trace(r)) {
                 Some(RotationType::MinusSix) => 0,
                 Some(RotationType::MinusFour) => 1,
                 Some(RotationType::MinusThree) => 2,

@@ -6,7 +6,7 @@
 //! `R(t) = Rᵢ exp(Θᵢ(τ))`, `Θᵢ(τ) = aᵢ τ³ + bᵢ τ² + ωᵢ τ`, and
 //! `Θᵢ(Δᵢ) = θᵢ = log(Rᵢ⁻¹ Rᵢ₊₁)`, so the spline passes through every
 //! keyframe. The body angular rate is `J_r(Θ) Θ̇` (right Jacobian,
-//! [`crate::jacobian`]), so `ωᵢ` is the body rate at keyframe `i`.
+//! [`crate::sampling::jacobian`]), so `ωᵢ` is the body rate at keyframe `i`.
 //!
 //! **Conditions.** Rate continuity at `tᵢ₊₁` gives
 //! `Θ̇ᵢ(Δᵢ) = J_r(θᵢ)⁻¹ ωᵢ₊₁`, which with the end values fixes `aᵢ`, `bᵢ`
@@ -33,8 +33,8 @@
 //!
 //! Needs the `alloc` feature (on with `std`).
 
-use crate::interpolate::{check_keyframes, locate, InterpolationError};
-use crate::jacobian::{right_jacobian, right_jacobian_inverse};
+use crate::sampling::interpolate::{check_keyframes, locate, InterpolationError};
+use crate::sampling::jacobian::{right_jacobian, right_jacobian_inverse};
 use crate::{Matrix3, Quaternion, Real, Vec3};
 use alloc::vec::Vec;
 
@@ -119,7 +119,7 @@ fn coefficient_slopes<T: Real>(theta: T) -> (T, T) {
 fn jacobian_rate_term<T: Real>(big: Vec3<T>, v: Vec3<T>) -> Vec3<T> {
     let theta = big.norm();
     let (b1, c1) = coefficient_slopes(theta);
-    let (_, c) = crate::power::v_coefficients(theta);
+    let (_, c) = crate::compose::power::v_coefficients(theta);
     let d = big.dot(v);
     let tv = big.cross(v);
     -(tv * (b1 * d)) + big.cross(tv) * (c1 * d) + v.cross(tv) * c

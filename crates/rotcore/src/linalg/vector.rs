@@ -110,7 +110,7 @@ impl<T: Real> Vec3<T> {
     /// ```
     #[must_use]
     pub fn max_abs(self) -> T {
-        crate::real::max_abs_nan([self.x, self.y, self.z])
+        crate::linalg::real::max_abs_nan([self.x, self.y, self.z])
     }
     /// Sum of absolute components.
     #[must_use]
@@ -126,7 +126,7 @@ impl<T: Real> Vec3<T> {
         // Dividing by the largest component first keeps the norm finite for
         // components near the top of the range (three of 1.7e308).
         let big = self.max_abs();
-        if crate::real::at_most(big, T::ZERO) {
+        if crate::linalg::real::at_most(big, T::ZERO) {
             return None;
         }
         let v = self / big;

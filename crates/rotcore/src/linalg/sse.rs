@@ -103,7 +103,7 @@ mod tests {
                     "lane {i}: {a:?} · {b:?}"
                 );
             }
-            let portable = crate::real::portable_quaternion_product(a, b);
+            let portable = crate::linalg::real::portable_quaternion_product(a, b);
             assert_eq!(got.map(f32::to_bits), portable.map(f32::to_bits));
         }
     }

@@ -76,9 +76,9 @@ impl<T: Real> RotationVector<T> {
     pub fn inverse(&self) -> Self {
         Self { v: -self.v }
     }
-    /// Rotates `d` by the power series of docs/SPEC.md §7 (see [`crate::series`]).
+    /// Rotates `d` by the power series of docs/SPEC.md §7 (see [`crate::compose::series`]).
     #[must_use]
     pub fn rotate(&self, d: Vec3<T>) -> Vec3<T> {
-        crate::series::rotate_by_series(self.v, d).value
+        crate::compose::series::rotate_by_series(self.v, d).value
     }
 }

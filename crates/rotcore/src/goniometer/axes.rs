@@ -2,9 +2,9 @@
 //! two axes, and the kappa geometry. The free functions of the same subject
 //! live in [`crate::goniometer`].
 
-use crate::euler::LockedCombination;
+use crate::forms::euler::LockedCombination;
 use crate::goniometer::rotation_about_axis;
-use crate::real::at_most;
+use crate::linalg::real::at_most;
 use crate::{Diffractometer, Matrix3, Real, Rotation3, RotationError, Vec3};
 
 /// The signed angle about unit `axis` that turns `from` into `to`

@@ -4,7 +4,7 @@
 
 use crate::{Fraction, SymOp, SymmetryError};
 
-const DEN: i64 = crate::symop::TRANSLATION_DENOMINATOR as i64;
+const DEN: i64 = crate::symmetry::symop::TRANSLATION_DENOMINATOR as i64;
 
 fn syntax(position: usize, reason: &'static str) -> SymmetryError {
     SymmetryError::Syntax { position, reason }

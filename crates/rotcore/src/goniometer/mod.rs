@@ -21,6 +21,8 @@
 //! [`AxisSolution`]) are at the crate root; this module holds the free
 //! functions.
 
+pub(crate) mod axes;
+
 use crate::{AxisAngle, AxisSolution, Real, Rotation3, RotationError, ThreeAxes, Vec3};
 
 /// A rotation through `angle` about `axis` (normalised here; a zero or

@@ -104,7 +104,7 @@ impl<T: Real> Pqr<T> {
         };
         let rad = this.radicands();
         let worst = rad.iter().fold(rad[0], |a, b| a.min(*b));
-        if !crate::real::at_most(-T::TOLERANCE, worst) {
+        if !crate::linalg::real::at_most(-T::TOLERANCE, worst) {
             return Err(RotationError::OutsideTetrahedron {
                 pqr: [p.to_f64(), q.to_f64(), r.to_f64()],
                 worst: worst.to_f64(),

@@ -136,7 +136,7 @@ impl<T: Real> Matrix3<T> {
     /// Largest absolute element, NaN-propagating.
     #[must_use]
     pub fn max_abs(&self) -> T {
-        crate::real::max_abs_nan(self.m.iter().flatten().copied())
+        crate::linalg::real::max_abs_nan(self.m.iter().flatten().copied())
     }
     /// The angle of the matrix taken as a rotation about the unit `axis`:
     /// `atan2(a · vee(M − Mᵀ), tr M − aᵀ M a)`. The cosine term is the trace

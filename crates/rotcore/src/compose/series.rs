@@ -40,7 +40,7 @@ pub struct SeriesResult<T> {
 #[must_use]
 pub fn reduce_rotation_vector<T: Real>(theta: Vec3<T>) -> Vec3<T> {
     let angle = theta.norm();
-    if crate::real::at_most(angle, T::PI) || !angle.is_finite() {
+    if crate::linalg::real::at_most(angle, T::PI) || !angle.is_finite() {
         return theta;
     }
     let (s, c) = (angle * T::HALF).sin_cos();

@@ -64,7 +64,7 @@ impl<T: Real> Orthogonal3<T> {
         check_finite("matrix", &m.to_row_major())?;
         let deviation = m.orthogonality_deviation();
         // Written so that a NaN deviation is rejected too.
-        if !crate::real::at_most(deviation, tolerance) {
+        if !crate::linalg::real::at_most(deviation, tolerance) {
             return Err(RotationError::NotOrthogonal {
                 deviation: deviation.to_f64(),
                 tolerance: tolerance.to_f64(),

@@ -1,7 +1,7 @@
 //! Four-circle diffractometer angles (ω, χ, φ) of docs/SPEC.md §3.
 
 use crate::error::check_finite;
-use crate::euler::{EulerAngleSpec, EulerAngles, EulerFrame, EulerSequence, GimbalLock};
+use crate::forms::euler::{EulerAngleSpec, EulerAngles, EulerFrame, EulerSequence, GimbalLock};
 use crate::{Quaternion, Real, Rotation3, RotationError};
 
 /// Eulerian-cradle angles: `R = Rz(−ω) Ry(χ) Rz(−φ)` (φ nearest the crystal,

@@ -27,8 +27,8 @@
 //! assert_eq!(m.classify().symbol().to_string(), "m x,0,z");
 //! ```
 
-use crate::fraction::Fraction;
-use crate::symop::{det, mat_mul, mat_vec, primitive_vector, trace};
+use crate::symmetry::fraction::Fraction;
+use crate::symmetry::symop::{det, mat_mul, mat_vec, primitive_vector, trace};
 use crate::SymOp;
 use core::fmt;
 
@@ -314,7 +314,7 @@ impl SymOp {
             }
             p = mat_mul(&p, &r);
         }
-        let den = i64::from(crate::symop::TRANSLATION_DENOMINATOR) * i64::from(n);
+        let den = i64::from(crate::symmetry::symop::TRANSLATION_DENOMINATOR) * i64::from(n);
         let intrinsic = sum.map(|s| Fraction::new(s, den));
         let tt = self.translation();
         let location = [0, 1, 2].map(|i| tt[i] - intrinsic[i]);

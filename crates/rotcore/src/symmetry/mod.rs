@@ -1,0 +1,9 @@
+//! Crystallographic symmetry: operators, their parsing and classification, fractions, unit cells, groups, errors.
+
+pub(crate) mod cell;
+pub(crate) mod fraction;
+pub(crate) mod group;
+pub(crate) mod symelement;
+pub(crate) mod symerror;
+pub(crate) mod symop;
+pub(crate) mod symop_parse;
