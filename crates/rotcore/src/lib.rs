@@ -36,7 +36,7 @@
 //! | factorisation about designated axes | [`ThreeAxes`], [`TwoAxes`], [`Kappa`], [`AxisSolution`], [`goniometer`] |
 //! | distances, means, interpolation, uniform sampling | [`geodesic_distance`], [`chordal_distance`], [`RotationMetric`], [`geodesic_mean`], [`chordal_mean`], [`Slerp`], [`random_rotations`], [`UniformSource`] |
 //! | superposition of paired point sets (QCP) | [`superpose`], [`Superposition`] |
-//! | crystallographic symmetry operators (R, t), ITA classification, unit cells, groups | [`SymOp`], [`OperatorInfo`], [`RotationType`], [`Sense`], [`Element`], [`Fraction`], [`UnitCell`], [`CartesianOp`], [`SymOpGroup`], [`PointGroup`], [`CrystalSystem`], [`SymmetryError`] |
+//! | crystallographic symmetry operators (R, t), ITA classification, unit cells, groups | [`SymOp`], [`OperatorInfo`], [`RotationType`], [`Sense`], [`Element`], [`Fraction`], [`UnitCell`], [`CartesianOp`], [`SymOpGroup`], [`PointGroup`], [`CrystalSystem`], [`SpaceGroup`], [`SettingPreference`], [`SymmetryError`] |
 //! | any form ↔ any form | [`RotationForm`] |
 //! | small linear algebra, scalar trait, errors | [`Vec3`], [`Matrix3`], [`Real`], [`RotationError`], [`levi_civita`] |
 //!
@@ -189,6 +189,7 @@ pub use symmetry::fraction::Fraction;
 pub use symmetry::group::{
     CrystalSystem, PointGroup, SymOpGroup, MAX_POINT_GROUP_ORDER, MAX_SPACE_GROUP_ORDER,
 };
+pub use symmetry::spacegroup::{SettingPreference, SpaceGroup};
 pub use symmetry::symelement::{Element, OperatorInfo, RotationType, Sense, Symbol};
 pub use symmetry::symerror::SymmetryError;
 pub use symmetry::symop::{SeitzPair, SymOp, TRANSLATION_DENOMINATOR};

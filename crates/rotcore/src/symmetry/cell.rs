@@ -71,6 +71,16 @@ impl<T: Real> CartesianOp<T> {
     }
 }
 
+/// ⌊x⌋ from `round` (which [`Real`] has on both math back ends).
+fn floor<T: Real>(x: T) -> T {
+    let r = x.round();
+    if r > x {
+        r - T::ONE
+    } else {
+        r
+    }
+}
+
 impl<T: Real> UnitCell<T> {
     /// The default tolerance of [`UnitCell::cartesian_op`] on
     /// max |MᵀM − I|: 1e-3, loose enough for cell parameters rounded as in
@@ -176,6 +186,44 @@ impl<T: Real> UnitCell<T> {
     #[must_use]
     pub fn to_fractional(&self, cart: Vec3<T>) -> Vec3<T> {
         self.o_inv.mul_vec(cart)
+    }
+
+    /// The lattice translation `n` (integer components, fractional units)
+    /// that brings the Cartesian point `cart` into the cell:
+    /// `O⁻¹ cart + n ∈ [0, 1)³`, i.e. `n = −⌊O⁻¹ cart⌋`. Used to move a copy
+    /// whose centroid is `cart` into the unit cell (up to rounding a
+    /// component just below 0 may land on exactly 1). `None` for a point
+    /// that is not finite.
+    ///
+    /// ```
+    /// use rotcore::{UnitCell, Vec3};
+    /// let cell = UnitCell::try_new(10.0_f64, 20.0, 30.0, 90.0, 90.0, 90.0).unwrap();
+    /// let n = cell.lattice_translation_into_cell(Vec3::new(-5.0, 45.0, 10.0)).unwrap();
+    /// assert_eq!(n, Vec3::new(1.0, -2.0, 0.0));
+    /// assert!(cell.lattice_translation_into_cell(Vec3::new(f64::NAN, 0.0, 0.0)).is_none());
+    /// ```
+    #[must_use]
+    pub fn lattice_translation_into_cell(&self, cart: Vec3<T>) -> Option<Vec3<T>> {
+        let f = self.to_fractional(cart);
+        let n = Vec3::new(-floor(f.x), -floor(f.y), -floor(f.z));
+        n.is_finite().then_some(n)
+    }
+
+    /// The Cartesian shift `O n` of [`UnitCell::lattice_translation_into_cell`]:
+    /// `cart + shift` lies in the unit cell.
+    ///
+    /// ```
+    /// use rotcore::{UnitCell, Vec3};
+    /// let cell = UnitCell::try_new(50.0_f64, 50.0, 70.0, 90.0, 90.0, 120.0).unwrap();
+    /// let p = Vec3::new(-30.0, 80.0, -1.0);
+    /// let moved = p + cell.shift_into_cell(p).unwrap();
+    /// let f = cell.to_fractional(moved);
+    /// assert!([f.x, f.y, f.z].iter().all(|v| (0.0..1.0).contains(v)));
+    /// ```
+    #[must_use]
+    pub fn shift_into_cell(&self, cart: Vec3<T>) -> Option<Vec3<T>> {
+        self.lattice_translation_into_cell(cart)
+            .map(|n| self.to_cartesian(n))
     }
 
     /// The operator on Cartesian coordinates, checked to be an isometry

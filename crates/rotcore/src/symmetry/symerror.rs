@@ -70,6 +70,16 @@ pub enum SymmetryError {
     },
     /// An empty set where at least one operator is needed.
     Empty,
+    /// Text that is not a Hall symbol.
+    Hall {
+        /// Byte offset in the text where reading stopped.
+        position: usize,
+        /// What was expected there.
+        reason: &'static str,
+    },
+    /// A space-group symbol (H-M, Hall or number) that names none of the
+    /// tabulated settings.
+    UnknownSpaceGroup,
 }
 
 impl fmt::Display for SymmetryError {
@@ -119,6 +129,18 @@ impl fmt::Display for SymmetryError {
                 "not a group: the product of operators {first} and {second} is not in the set"
             ),
             Self::Empty => write!(f, "no operators"),
+            Self::Hall { position, reason } => {
+                write!(
+                    f,
+                    "cannot read the Hall symbol at byte {position}: {reason}"
+                )
+            }
+            Self::UnknownSpaceGroup => write!(
+                f,
+                "unknown space group: not a Hermann-Mauguin symbol (e.g. P 1 21/c 1, P21/c, \
+                 R 3:H, F d -3 m:1), a Hall symbol (e.g. -P 2ybc) or a number 1-230 of a \
+                 tabulated setting"
+            ),
         }
     }
 }

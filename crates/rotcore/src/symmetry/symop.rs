@@ -151,6 +151,11 @@ fn integer_from_f64(v: f64) -> Result<i32, SymmetryError> {
 impl SymOp {
     /// The identity `x,y,z`.
     pub const IDENTITY: Self = Self { r: I3, t: [0; 3] };
+    /// The inversion `-x,-y,-z`.
+    pub const INVERSION: Self = Self {
+        r: [[-1, 0, 0], [0, -1, 0], [0, 0, -1]],
+        t: [0; 3],
+    };
 
     /// Builds from an integer rotation part and a translation.
     ///

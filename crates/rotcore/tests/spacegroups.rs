@@ -1,0 +1,240 @@
+//! Space groups against gemmi: every one of the 564 settings' operators
+//! (rotcore expands the Hall symbol; gemmi's own expansion is in
+//! `data/spacegroups.txt`, written by `data/spacegroups.py`), and gemmi's
+//! `find_spacegroup_by_name` answer for ~2,700 spellings. Also the
+//! "into the cell" arithmetic of `UnitCell`.
+
+mod common;
+
+use common::vec_seed;
+use proptest::prelude::*;
+use rotcore::{SpaceGroup, SymOp, SymOpGroup, SymmetryError, UnitCell, Vec3};
+
+const DATA: &str = include_str!("data/spacegroups.txt");
+
+/// One `S` line: a setting as gemmi has it.
+struct Setting<'a> {
+    number: u8,
+    ccp4: u16,
+    hm: &'a str,
+    ext: Option<char>,
+    qualifier: &'a str,
+    hall: &'a str,
+    /// gemmi's operators, sym_ops × cen_ops, reduced modulo the lattice.
+    ops: Vec<SymOp>,
+}
+
+fn settings() -> Vec<Setting<'static>> {
+    DATA.lines()
+        .filter_map(|l| l.strip_prefix("S|"))
+        .map(|l| {
+            let f: Vec<&str> = l.split('|').collect();
+            let sym: Vec<SymOp> = f[6].split(' ').map(|t| t.parse().unwrap()).collect();
+            let mut ops = Vec::new();
+            for c in f[7].split(';') {
+                let c: Vec<i32> = c.split(',').map(|v| v.parse().unwrap()).collect();
+                let centring = SymOp::IDENTITY.with_translation_24ths([c[0], c[1], c[2]]);
+                ops.extend(sym.iter().map(|s| (centring * *s).reduced()));
+            }
+            Setting {
+                number: f[0].parse().unwrap(),
+                ccp4: f[1].parse().unwrap(),
+                hm: f[2],
+                ext: f[3].chars().next(),
+                qualifier: f[4],
+                hall: f[5],
+                ops,
+            }
+        })
+        .collect()
+}
+
+/// The same operators modulo the lattice (both reduced, no duplicates).
+fn assert_same_ops(ours: &SymOpGroup, gemmi: &[SymOp], what: &str) {
+    let mut distinct = gemmi.to_vec();
+    distinct.sort_by_key(|o| (o.rotation(), o.translation_24ths()));
+    distinct.dedup();
+    assert_eq!(
+        distinct.len(),
+        gemmi.len(),
+        "{what}: gemmi lists duplicates"
+    );
+    assert_eq!(ours.order(), gemmi.len(), "{what}: order");
+    for op in gemmi {
+        assert!(ours.contains(op), "{what}: {op} missing");
+    }
+}
+
+#[test]
+fn every_setting_has_gemmis_operators() {
+    let table = settings();
+    assert_eq!(table.len(), 564);
+    assert_eq!(SpaceGroup::settings().count(), table.len());
+    let mut numbers = [false; 231];
+    for (sg, g) in SpaceGroup::settings().zip(&table) {
+        let what = format!("{sg} ({})", g.hall);
+        assert_eq!(
+            (sg.number(), sg.ccp4_number(), sg.hm(), sg.extension()),
+            (g.number, g.ccp4, g.hm, g.ext),
+            "{what}"
+        );
+        assert_eq!((sg.qualifier(), sg.hall()), (g.qualifier, g.hall), "{what}");
+        let ops = sg.operators();
+        assert_same_ops(&ops, &g.ops, &what);
+        // A group: closed under composition modulo the lattice.
+        SymOpGroup::<192>::try_from_ops(ops.ops()).unwrap();
+        assert!(ops.ops()[0].is_identity());
+        numbers[usize::from(g.number)] = true;
+    }
+    assert!(numbers[1..].iter().all(|&seen| seen), "all 230 groups");
+}
+
+#[test]
+fn hall_symbols_resolve_to_their_operators() {
+    for g in settings() {
+        let by_hall = SpaceGroup::from_hall(g.hall).unwrap();
+        assert_same_ops(&by_hall.operators(), &g.ops, g.hall);
+        let forced = SpaceGroup::from_symbol(&format!("Hall: {}", g.hall)).unwrap();
+        assert_eq!(forced, by_hall);
+        // Other spellings: `=` for `"`, doubled spaces.
+        let respelt = g.hall.replace('"', "=").replace(' ', "  ");
+        assert_eq!(SpaceGroup::from_hall(&respelt).unwrap(), by_hall);
+    }
+}
+
+#[test]
+fn hall_symbols_not_tabulated_are_matched_by_operators() {
+    // P 61 2 2 with the origin moved along c by 1/12 twice over.
+    let sg = SpaceGroup::from_hall("P 61 2 (0 0 -1)").unwrap();
+    assert_eq!(sg.to_string(), "P 61 2 2");
+    // The reference P 21/c written with the inversion last.
+    assert_eq!(
+        SpaceGroup::from_hall("P 2ybc -1").unwrap().hm(),
+        "P 1 21/c 1"
+    );
+    assert!(matches!(
+        SpaceGroup::from_hall("P 7"),
+        Err(SymmetryError::Hall { position: 2, .. })
+    ));
+    assert!(matches!(
+        SpaceGroup::from_hall("Q 2"),
+        Err(SymmetryError::Hall { position: 0, .. })
+    ));
+    assert!(SpaceGroup::from_hall("P 2 (0 0 1").is_err());
+    assert!(SpaceGroup::from_hall("P").is_err());
+}
+
+#[test]
+fn symbols_resolve_as_gemmis_find_spacegroup_by_name() {
+    let all: Vec<SpaceGroup> = SpaceGroup::settings().collect();
+    let mut checked = 0;
+    for line in DATA.lines().filter_map(|l| l.strip_prefix("Q|")) {
+        let f: Vec<&str> = line.split('|').collect();
+        let (query, alpha, gamma): (&str, f64, f64) =
+            (f[0], f[1].parse().unwrap(), f[2].parse().unwrap());
+        let expected: i64 = f[3].parse().unwrap();
+        let found = if alpha == 0.0 {
+            SpaceGroup::from_symbol(query)
+        } else {
+            let cell = UnitCell::try_new(50.0, 50.0, 50.0, alpha, alpha, gamma).unwrap();
+            SpaceGroup::from_symbol_for_cell(query, &cell)
+        };
+        match usize::try_from(expected) {
+            Ok(i) => assert_eq!(found, Ok(all[i]), "{query:?} ({alpha}, {gamma})"),
+            // Beyond gemmi: full symbols (checked below) and Hall symbols.
+            Err(_) if query.contains('/') => {}
+            Err(_) => assert_eq!(found, Err(SymmetryError::UnknownSpaceGroup), "{query:?}"),
+        }
+        checked += 1;
+    }
+    assert!(checked > 2000, "{checked} queries");
+}
+
+#[test]
+fn bare_symbols_mean_origin_choice_1_and_hexagonal_axes() {
+    for sg in SpaceGroup::settings() {
+        if let Some(e @ ('1' | 'H')) = sg.extension() {
+            assert_eq!(SpaceGroup::from_symbol(sg.hm()).unwrap(), sg, "{sg} ({e})");
+        }
+    }
+}
+
+#[test]
+fn full_symbols_reduce_to_the_short_ones() {
+    // ITA Vol. A, Table 4.3.2.1 (full → short).
+    for (full, short) in [
+        ("P 21/b 21/c 21/a", "P b c a"),
+        ("P 2/m 2/m 2/m", "P m m m"),
+        ("P 21/m 21/m 2/n", "P m m n:1"),
+        ("C 2/m 2/c 21/a", "C m c a"),
+        ("P 4/m 2/m 2/m", "P 4/m m m"),
+        ("I 41/a 2/m 2/d", "I 41/a m d:1"),
+        ("P 6/m 2/c 2/c", "P 6/m c c"),
+        ("P 63/m 2/m 2/c", "P 63/m m c"),
+        ("P -3 2/m 1", "P -3 m 1"),
+        ("R -3 2/c", "R -3 c:H"),
+        ("F 4/m -3 2/m", "F m -3 m"),
+        ("F 41/d -3 2/m", "F d -3 m:1"),
+        ("I 41/a -3 2/d", "I a -3 d"),
+    ] {
+        let sg = SpaceGroup::from_symbol(full).unwrap();
+        assert_eq!(sg.to_string(), short, "{full}");
+        assert_eq!(sg, SpaceGroup::from_symbol(short).unwrap());
+    }
+}
+
+#[test]
+fn numbers_give_the_reference_setting() {
+    let table = settings();
+    for n in 1..=230_u32 {
+        let sg = SpaceGroup::from_number(n).unwrap();
+        let first = table.iter().position(|g| u32::from(g.number) == n).unwrap();
+        assert_eq!(sg, SpaceGroup::settings().nth(first).unwrap());
+        assert_eq!(SpaceGroup::from_symbol(&n.to_string()), Ok(sg));
+    }
+    assert!(SpaceGroup::from_number(0).is_err());
+    assert!(SpaceGroup::from_number(231).is_err());
+}
+
+fn triclinic() -> UnitCell<f64> {
+    UnitCell::try_new(31.0, 47.0, 53.0, 71.0, 83.0, 101.0).unwrap()
+}
+
+proptest! {
+    /// `p + shift_into_cell(p)` has fractional coordinates in [0, 1), and
+    /// the shift is a whole lattice vector.
+    #[test]
+    fn shift_into_cell_lands_in_the_cell(p in vec_seed(500.0)) {
+        let cell = triclinic();
+        let p = Vec3::new(p[0], p[1], p[2]);
+        let n = cell.lattice_translation_into_cell(p).unwrap();
+        for v in [n.x, n.y, n.z] {
+            prop_assert_eq!(v, v.round());
+        }
+        // The reference: floor of the fractional coordinates, in f64.
+        let f = cell.to_fractional(p);
+        prop_assert_eq!(n, Vec3::new(-f.x.floor(), -f.y.floor(), -f.z.floor()));
+        let moved = cell.to_fractional(p + cell.shift_into_cell(p).unwrap());
+        for v in [moved.x, moved.y, moved.z] {
+            prop_assert!((-1e-9..1.0 + 1e-9).contains(&v), "{}", v);
+        }
+    }
+}
+
+#[test]
+fn shift_into_cell_refuses_non_finite_points() {
+    let cell = triclinic();
+    for p in [
+        Vec3::new(f64::NAN, 0.0, 0.0),
+        Vec3::new(0.0, f64::INFINITY, 0.0),
+    ] {
+        assert!(cell.lattice_translation_into_cell(p).is_none());
+        assert!(cell.shift_into_cell(p).is_none());
+    }
+    // f32 cells too.
+    let c32 = UnitCell::try_new(10.0_f32, 10.0, 10.0, 90.0, 90.0, 90.0).unwrap();
+    assert_eq!(
+        c32.lattice_translation_into_cell(Vec3::new(-0.5, 10.0, 25.0)),
+        Some(Vec3::new(1.0, -1.0, -2.0))
+    );
+}
