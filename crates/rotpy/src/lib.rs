@@ -6,6 +6,7 @@ mod array;
 mod bulk;
 mod forms;
 mod rotation;
+mod symmetry;
 
 use pyo3::prelude::*;
 
@@ -24,5 +25,8 @@ fn _rot(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(forms::compose_gibbs, m)?)?;
     m.add_function(wrap_pyfunction!(forms::factorize, m)?)?;
     m.add_function(wrap_pyfunction!(forms::kappa_axes, m)?)?;
+    m.add_class::<symmetry::SymOp>()?;
+    m.add_class::<symmetry::UnitCell>()?;
+    m.add_function(wrap_pyfunction!(symmetry::space_group, m)?)?;
     Ok(())
 }

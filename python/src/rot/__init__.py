@@ -12,6 +12,9 @@ Tables for Crystallography Vol. B §3.3.1.2, after R. Diamond) and ``rotgpu``
   place, GIL released, CPU or GPU.
 * :func:`superpose`, :func:`align`, :func:`rmsd_matrix` — least-squares
   superposition of coordinate sets and trajectories.
+* :class:`SymOp`, :func:`space_group`, :class:`UnitCell` — crystallographic
+  symmetry operators (exact), the operators of the 564 space-group settings
+  of cctbx/gemmi by H-M or Hall symbol, and unit-cell orthogonalisation.
 * :mod:`rot.goniometer` — factorisation about designated axes.
 * :mod:`rot.dask` — the same on Dask arrays (laptop, LocalCluster, cluster).
 
@@ -21,9 +24,12 @@ Conventions: active rotations, right-handed axes, quaternions scalar last
 
 from ._rot import (
     Rotation,
+    SymOp,
+    UnitCell,
     align,
     compose_gibbs,
     rmsd_matrix,
+    space_group,
     superpose,
     transform,
 )
@@ -31,10 +37,13 @@ from . import goniometer
 
 __all__ = [
     "Rotation",
+    "SymOp",
+    "UnitCell",
     "align",
     "compose_gibbs",
     "goniometer",
     "rmsd_matrix",
+    "space_group",
     "superpose",
     "transform",
 ]

@@ -232,3 +232,71 @@ def factorize(rotation: Rotation, axes: ArrayLike, degrees: bool = False, *, ret
 
 def kappa_axes(alpha: float, degrees: bool = True) -> F64:
     """Axes ``(φ, κ, ω)`` of a kappa goniometer of tilt ``alpha``."""
+
+# ---- crystallographic symmetry (rotcore's exact operators) ---------------
+I64 = npt.NDArray[np.int64]
+
+class SymOp:
+    """A symmetry operator ``x' = R x + t`` on fractional coordinates, exact
+    (integer ``R`` of det ±1 and finite order, ``t`` in multiples of 1/24).
+
+    ``SymOp("-y,x-y,z+1/3")`` reads an xyz triplet, a ``(R|t)`` pair or a
+    12/16-number Seitz matrix (``ValueError`` otherwise). ``a * b`` applies
+    ``b`` first (the Seitz product, not reduced modulo the lattice);
+    ``==``/``hash`` compare ``R`` and ``t`` exactly."""
+
+    def __init__(self, text: str) -> None: ...
+    @property
+    def rotation(self) -> I64:
+        """``R``, int64 ``(3, 3)``."""
+    @property
+    def translation(self) -> F64:
+        """``t``, float64 ``(3,)`` (fractions of the cell edges)."""
+    def triplet(self) -> str:
+        """The normalised xyz triplet, e.g. ``-y,x-y,z+1/3``."""
+    def seitz(self) -> F64:
+        """The 4×4 Seitz matrix ``[[R, t], [0, 0, 0, 1]]``, as ``gemmi.Op.seitz()``."""
+    def classify(self) -> dict:
+        """The fields of ``rot symop --json``: ``triplet``, ``rotation``,
+        ``translation``, ``type``, ``axis``, ``sense``, ``intrinsic``,
+        ``location``, ``symbol`` (translations as floats)."""
+    def inv(self) -> "SymOp":
+        """The inverse."""
+    def reduced(self) -> "SymOp":
+        """The translation reduced to [0, 1)."""
+    def equals_mod_lattice(self, other: "SymOp") -> bool:
+        """Equality modulo lattice translations."""
+    def __mul__(self, other: "SymOp") -> "SymOp": ...
+    def __pow__(self, k: int, modulo: None = None) -> "SymOp": ...
+    def __eq__(self, other: object) -> bool: ...
+    def __hash__(self) -> int: ...
+
+def space_group(symbol: str) -> list[SymOp]:
+    """Every operator (modulo lattice translations, centring included,
+    identity first) of a space group given by H-M symbol (full or short,
+    ``:1``/``:2``, ``:H``/``:R``), Hall symbol (``Hall:`` forces it) or
+    number. A bare symbol means gemmi's and cctbx's setting: origin choice 1,
+    hexagonal axes. ``ValueError`` for an unknown symbol."""
+
+class UnitCell:
+    """A unit cell ``(a, b, c, alpha, beta, gamma)`` (Å, degrees), PDB
+    orthogonalisation: ``a`` along X, ``b`` in XY, ``c*`` along Z."""
+
+    def __init__(self, a: float, b: float, c: float, alpha: float, beta: float, gamma: float) -> None: ...
+    @property
+    def parameters(self) -> Tuple[float, float, float, float, float, float]: ...
+    @property
+    def volume(self) -> float: ...
+    @property
+    def orthogonalization_matrix(self) -> F64:
+        """``O`` (3×3): fractional → Cartesian."""
+    @property
+    def fractionalization_matrix(self) -> F64:
+        """``O⁻¹`` (3×3): Cartesian → fractional."""
+    def fractionalize(self, xyz: ArrayLike) -> F64:
+        """Cartesian → fractional, ``(N, 3)`` or ``(3,)``."""
+    def orthogonalize(self, frac: ArrayLike) -> F64:
+        """Fractional → Cartesian, ``(N, 3)`` or ``(3,)``."""
+    def cartesian(self, op: SymOp) -> F64:
+        """``(O R O⁻¹, O t)`` as a 4×4 float64 matrix; ``ValueError`` if
+        ``op`` is not a symmetry of this cell."""
