@@ -218,3 +218,24 @@ def test_stub_lists_every_public_method():
         stub = {n.name for n in classes[cls.__name__].body if isinstance(n, ast.FunctionDef)}
         public = {n for n in dir(cls) if not n.startswith("_")}
         assert public <= stub, public - stub
+
+
+BAD_TEXT = ["", " ", "\x00", "é", "x" * 10_000, "P " + "2 " * 1000, "(" * 50, "-" * 30, "Hall:", "1e400"]
+
+
+def test_bad_input_raises_value_error_never_a_panic():
+    for text in BAD_TEXT:
+        for f in (rot.SymOp, rot.space_group):
+            try:
+                f(text)
+            except ValueError:
+                pass
+    op = rot.SymOp("-y,x-y,z+1/3")
+    for k in [2**70, -(2**70), 1.5, "2"]:
+        with pytest.raises((ValueError, TypeError)):
+            op ** k
+    with pytest.raises(ValueError):
+        rot.SymOp("x+1000000,y,z") ** (2**40)
+    with pytest.raises(TypeError):
+        op * 2
+    assert op != "x,y,z"

@@ -151,6 +151,13 @@ fn symbols_resolve_as_gemmis_find_spacegroup_by_name() {
 }
 
 #[test]
+fn every_extended_symbol_names_its_setting() {
+    for sg in SpaceGroup::settings() {
+        assert_eq!(SpaceGroup::from_symbol(&sg.to_string()), Ok(sg), "{sg}");
+    }
+}
+
+#[test]
 fn bare_symbols_mean_origin_choice_1_and_hexagonal_axes() {
     for sg in SpaceGroup::settings() {
         if let Some(e @ ('1' | 'H')) = sg.extension() {
@@ -237,4 +244,24 @@ fn shift_into_cell_refuses_non_finite_points() {
         c32.lattice_translation_into_cell(Vec3::new(-0.5, 10.0, 25.0)),
         Some(Vec3::new(1.0, -1.0, -2.0))
     );
+}
+
+proptest! {
+    /// Any text, and text made of symbol characters, gives a setting or an
+    /// error, never a panic; a found setting's symbol reads back to it.
+    #[test]
+    fn any_text_is_read_or_refused(
+        text in any::<String>(),
+        symbol in "[-PABCIRFHpa-z0-9 /:'\"*()=^]{0,24}",
+    ) {
+        for s in [text.as_str(), symbol.as_str()] {
+            if let Ok(sg) = SpaceGroup::from_symbol(s) {
+                let again = SpaceGroup::from_symbol(&sg.to_string()).unwrap();
+                let (a, b) = (again.operators(), sg.operators());
+                prop_assert_eq!(a.ops(), b.ops());
+            }
+            let _ = SpaceGroup::from_hall(s);
+            let _ = SymOpGroup::<192>::from_hall(s);
+        }
+    }
 }
