@@ -600,9 +600,9 @@ impl Args {
                     let cc = atoms.iter().fold(Vec3::ZERO, |s, &i| {
                         s + Vec3::from_array(model.coords[i as usize])
                     }) / atoms.len().max(1) as f64;
-                    let f = cell.to_fractional(op.apply(cc));
-                    let lattice = Vec3::new(-f.x.floor(), -f.y.floor(), -f.z.floor());
-                    shift += cell.to_cartesian(lattice);
+                    if let Some(into_cell) = cell.shift_into_cell(op.apply(cc)) {
+                        shift += into_cell;
+                    }
                 }
             }
             shifts.push(shift);
