@@ -1,0 +1,283 @@
+//! The front door: the format from the extension, one reader and one writer
+//! type over every format, frame selection, and writing through a temporary
+//! file that becomes the output only when every frame is in.
+
+use std::fs::File;
+use std::io::BufWriter;
+use std::path::{Path, PathBuf};
+
+use crate::dcd::{ByteOrder, DcdReader, DcdWriter};
+use crate::error::{Result, TrajError};
+use crate::frame::Frame;
+use crate::range::FrameRange;
+use crate::xtc::{XtcReader, XtcWriter};
+
+/// A trajectory format.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Format {
+    /// GROMACS XTC (compressed, nm, ps).
+    Xtc,
+    /// CHARMM / NAMD / LAMMPS DCD.
+    Dcd,
+}
+
+impl Format {
+    /// The format named by `path`'s extension (any case); an unknown one is
+    /// [`TrajError::UnknownFormat`].
+    ///
+    /// ```
+    /// use rottraj::Format;
+    /// assert_eq!(Format::from_path("run.XTC").unwrap(), Format::Xtc);
+    /// assert!(Format::from_path("run.nc").is_err());
+    /// ```
+    pub fn from_path(path: impl AsRef<Path>) -> Result<Self> {
+        let path = path.as_ref();
+        let ext = path.extension().and_then(|e| e.to_str()).map(str::to_ascii_lowercase);
+        match ext.as_deref() {
+            Some("xtc") => Ok(Self::Xtc),
+            Some("dcd") => Ok(Self::Dcd),
+            _ => Err(TrajError::UnknownFormat {
+                path: path.to_path_buf(),
+            }),
+        }
+    }
+}
+
+/// Opens the trajectory at `path`, its format chosen by the extension.
+///
+/// ```no_run
+/// use rottraj::{Frame, FrameRange};
+/// let mut traj = rottraj::open("md.xtc")?;
+/// let mut frame = Frame::default();
+/// let mut sel = traj.select(FrameRange::new(Some(10), None, Some(5))?);
+/// while let Some(i) = sel.next_frame(&mut frame)? {
+///     println!("frame {i} at {} ps", frame.time);
+/// }
+/// # Ok::<(), rottraj::TrajError>(())
+/// ```
+pub fn open(path: impl AsRef<Path>) -> Result<Reader> {
+    let path = path.as_ref();
+    Ok(match Format::from_path(path)? {
+        Format::Xtc => Reader::Xtc(XtcReader::open(path)?),
+        Format::Dcd => Reader::Dcd(DcdReader::open(path)?),
+    })
+}
+
+/// A trajectory being read, whatever its format.
+pub enum Reader {
+    /// An XTC file.
+    Xtc(XtcReader),
+    /// A DCD file.
+    Dcd(DcdReader),
+}
+
+impl Reader {
+    /// The format read.
+    pub fn format(&self) -> Format {
+        match self {
+            Self::Xtc(_) => Format::Xtc,
+            Self::Dcd(_) => Format::Dcd,
+        }
+    }
+
+    /// The number of atoms of every frame.
+    pub fn n_atoms(&self) -> usize {
+        match self {
+            Self::Xtc(r) => r.n_atoms(),
+            Self::Dcd(r) => r.n_atoms(),
+        }
+    }
+
+    /// The path read.
+    pub fn path(&self) -> &Path {
+        match self {
+            Self::Xtc(r) => r.path(),
+            Self::Dcd(r) => r.path(),
+        }
+    }
+
+    /// The frame the next [`Reader::read_frame`] reads.
+    pub fn position(&self) -> usize {
+        match self {
+            Self::Xtc(r) => r.position(),
+            Self::Dcd(r) => r.position(),
+        }
+    }
+
+    /// Reads the next frame into `frame`, reusing its buffer; `false` at
+    /// the end of the file, an error naming the frame for damage or NaN.
+    pub fn read_frame(&mut self, frame: &mut Frame) -> Result<bool> {
+        match self {
+            Self::Xtc(r) => r.read_frame(frame),
+            Self::Dcd(r) => r.read_frame(frame),
+        }
+    }
+
+    /// Moves to frame `index`; `false` when the file has fewer frames.
+    /// DCD seeks directly; XTC skips headers the first time, then seeks.
+    pub fn seek(&mut self, index: usize) -> Result<bool> {
+        match self {
+            Self::Xtc(r) => r.seek(index),
+            Self::Dcd(r) => r.seek(index),
+        }
+    }
+
+    /// The number of frames (for XTC a pass over the headers, once).
+    pub fn n_frames(&mut self) -> Result<usize> {
+        match self {
+            Self::Xtc(r) => r.n_frames(),
+            Self::Dcd(r) => r.n_frames(),
+        }
+    }
+
+    /// The frames of `range`, read one at a time by
+    /// [`Selection::next_frame`].
+    pub fn select(&mut self, range: FrameRange) -> Selection<'_> {
+        Selection {
+            reader: self,
+            range,
+            k: 0,
+        }
+    }
+}
+
+/// The frames of a [`FrameRange`], streamed into one reused [`Frame`].
+pub struct Selection<'r> {
+    reader: &'r mut Reader,
+    range: FrameRange,
+    k: usize,
+}
+
+impl Selection<'_> {
+    /// Reads the next selected frame into `frame`; its frame number, or
+    /// `None` once the selection (or the file) ends.
+    pub fn next_frame(&mut self, frame: &mut Frame) -> Result<Option<usize>> {
+        let Some(idx) = self.range.nth(self.k) else {
+            return Ok(None);
+        };
+        if self.reader.position() != idx && !self.reader.seek(idx)? {
+            return Ok(None);
+        }
+        if !self.reader.read_frame(frame)? {
+            return Ok(None);
+        }
+        self.k += 1;
+        Ok(Some(idx))
+    }
+}
+
+/// How [`create_with`] writes.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct WriteOptions {
+    /// XTC precision in 1/nm (GROMACS' default 1000: 0.001 nm).
+    pub xtc_precision: f32,
+    /// DCD byte order.
+    pub byte_order: ByteOrder,
+}
+
+impl Default for WriteOptions {
+    fn default() -> Self {
+        Self {
+            xtc_precision: 1000.0,
+            byte_order: ByteOrder::Little,
+        }
+    }
+}
+
+/// Creates a trajectory at `path`, its format chosen by the extension, with
+/// the default [`WriteOptions`].
+///
+/// ```
+/// let path = std::env::temp_dir().join("rottraj-doc-create.dcd");
+/// let mut w = rottraj::create(&path)?;
+/// w.write_frame(&rottraj::Frame::new(vec![[1.0, 2.0, 3.0]]))?;
+/// w.finish()?;
+/// assert_eq!(rottraj::open(&path)?.n_frames()?, 1);
+/// # std::fs::remove_file(&path).unwrap();
+/// # Ok::<(), rottraj::TrajError>(())
+/// ```
+pub fn create(path: impl AsRef<Path>) -> Result<Writer> {
+    create_with(path, WriteOptions::default())
+}
+
+/// Creates a trajectory at `path` with `options`. Frames go to a temporary
+/// file beside it, renamed to `path` by [`Writer::finish`]; a writer dropped
+/// before that (an error on the way) removes it, so a failed job leaves no
+/// shorter file behind.
+pub fn create_with(path: impl AsRef<Path>, options: WriteOptions) -> Result<Writer> {
+    let path = path.as_ref().to_path_buf();
+    let format = Format::from_path(&path)?;
+    let name = path.file_name().map_or_else(Default::default, |n| n.to_string_lossy());
+    let temp = path.with_file_name(format!(".{name}.{}.partial", std::process::id()));
+    let file = File::create(&temp).map_err(|e| TrajError::io(&path, e))?;
+    let sink = BufWriter::with_capacity(1 << 20, file);
+    let inner = match format {
+        Format::Xtc => Sink::Xtc(XtcWriter::new(sink, &path, options.xtc_precision)),
+        Format::Dcd => Sink::Dcd(DcdWriter::new(sink, &path, options.byte_order)),
+    };
+    Ok(Writer {
+        inner: Some(inner),
+        path,
+        temp,
+    })
+}
+
+enum Sink {
+    Xtc(XtcWriter<BufWriter<File>>),
+    Dcd(DcdWriter<BufWriter<File>>),
+}
+
+/// A trajectory being written, whatever its format.
+pub struct Writer {
+    inner: Option<Sink>,
+    path: PathBuf,
+    temp: PathBuf,
+}
+
+impl Writer {
+    /// Appends `frame`.
+    pub fn write_frame(&mut self, frame: &Frame) -> Result<()> {
+        match self.inner.as_mut() {
+            Some(Sink::Xtc(w)) => w.write_frame(frame),
+            Some(Sink::Dcd(w)) => w.write_frame(frame),
+            None => unreachable!("a finished writer is consumed"),
+        }
+    }
+
+    /// The number of frames written.
+    pub fn frames(&self) -> usize {
+        match self.inner.as_ref() {
+            Some(Sink::Xtc(w)) => w.frames(),
+            Some(Sink::Dcd(w)) => w.frames(),
+            None => 0,
+        }
+    }
+
+    /// The file being written.
+    pub fn path(&self) -> &Path {
+        &self.path
+    }
+
+    /// Completes the file and moves it to its path.
+    pub fn finish(mut self) -> Result<()> {
+        let sink = match self.inner.take() {
+            Some(Sink::Xtc(w)) => w.into_inner()?,
+            Some(Sink::Dcd(w)) => w.finish()?,
+            None => unreachable!("a finished writer is consumed"),
+        };
+        let file = sink
+            .into_inner()
+            .map_err(|e| TrajError::io(&self.path, e.into_error()))?;
+        file.sync_all().map_err(|e| TrajError::io(&self.path, e))?;
+        std::fs::rename(&self.temp, &self.path).map_err(|e| TrajError::io(&self.path, e))
+    }
+}
+
+impl Drop for Writer {
+    fn drop(&mut self) {
+        if self.inner.take().is_some() {
+            // Unfinished: the partial file is not an output.
+            let _ = std::fs::remove_file(&self.temp);
+        }
+    }
+}

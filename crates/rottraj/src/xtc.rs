@@ -1,0 +1,460 @@
+//! GROMACS XTC through the `molly` crate's codec. This file frames molly's
+//! decoder and encoder: it reads and checks every header and block length
+//! itself (so a damaged file is an error naming the frame, never a panic or a
+//! short read), converts nm ↔ Å, and keeps the frame offsets it has passed
+//! for random access.
+
+use std::io::Write;
+use std::panic::{catch_unwind, AssertUnwindSafe};
+use std::path::{Path, PathBuf};
+
+use molly::buffer::UnBuffered;
+use molly::selection::AtomSelection;
+use molly::Magic;
+
+use crate::error::{Result, TrajError};
+use crate::frame::{check_finite, Cell, Frame};
+use crate::source::{Fill, Source};
+
+/// Bytes of a frame header: magic, natoms, step, time, box (9), natoms.
+const HEADER: usize = 56;
+/// Bytes before the compressed data: precision, minint, maxint, smallidx.
+const PRELUDE: usize = 4 + 28;
+/// Frames of at most this many atoms store plain floats.
+const PLAIN_MAX: usize = 9;
+/// nm → Å.
+const NM: f32 = 10.0;
+/// The largest |coordinate × precision| GROMACS encodes (its `MAXABS`
+/// halved, so that every difference of two fits an `i32`).
+const MAX_INT: f64 = (i32::MAX / 2 - 2) as f64;
+
+/// One frame's header, checked.
+struct Header {
+    magic: Magic,
+    natoms: usize,
+    step: u32,
+    time: f32,
+    boxvec: [f32; 9],
+}
+
+/// Big-endian 32-bit word `i` of `b`.
+fn word(b: &[u8], i: usize) -> [u8; 4] {
+    [b[4 * i], b[4 * i + 1], b[4 * i + 2], b[4 * i + 3]]
+}
+
+impl Header {
+    fn parse(b: &[u8; HEADER]) -> std::result::Result<Self, String> {
+        let magic = Magic::try_from(i32::from_be_bytes(word(b, 0)))?;
+        let natoms = u32::from_be_bytes(word(b, 1)) as usize;
+        let again = u32::from_be_bytes(word(b, 13)) as usize;
+        if natoms != again {
+            return Err(format!("atom counts {natoms} and {again} differ"));
+        }
+        let boxvec = std::array::from_fn(|i| f32::from_be_bytes(word(b, 4 + i)));
+        Ok(Self {
+            magic,
+            natoms,
+            step: u32::from_be_bytes(word(b, 2)),
+            time: f32::from_be_bytes(word(b, 3)),
+            boxvec,
+        })
+    }
+}
+
+/// A streaming XTC reader: one frame's bytes in memory at a time.
+pub struct XtcReader {
+    src: Source,
+    n_atoms: usize,
+    /// `offsets[i]`: where frame `i` starts, for every frame reached so far.
+    offsets: Vec<u64>,
+    /// The frame that starts at the source's position.
+    next: usize,
+    /// The frame count, once the end has been reached.
+    n_frames: Option<usize>,
+    raw: Vec<u8>,
+    scratch: Vec<u8>,
+}
+
+impl XtcReader {
+    /// Opens `path` and reads the first header (the atom count).
+    ///
+    /// ```no_run
+    /// let mut r = rottraj::XtcReader::open("md.xtc")?;
+    /// let mut frame = rottraj::Frame::default();
+    /// while r.read_frame(&mut frame)? {
+    ///     println!("{} ps: {} atoms", frame.time, frame.n_atoms());
+    /// }
+    /// # Ok::<(), rottraj::TrajError>(())
+    /// ```
+    pub fn open(path: impl AsRef<Path>) -> Result<Self> {
+        let src = Source::open(path.as_ref())?;
+        if src.len() < HEADER as u64 {
+            return Err(bad_header(src.path(), "the file is shorter than one frame header"));
+        }
+        let mut this = Self {
+            src,
+            n_atoms: 0,
+            offsets: vec![0],
+            next: 0,
+            n_frames: None,
+            raw: Vec::new(),
+            scratch: Vec::new(),
+        };
+        this.n_atoms = match this.header(0) {
+            Ok(h) => h.map_or(0, |h| h.natoms),
+            Err(TrajError::Corrupt { detail, .. }) => return Err(bad_header(this.path(), &detail)),
+            Err(e) => return Err(e),
+        };
+        this.src.seek_to(0)?;
+        Ok(this)
+    }
+
+    /// The number of atoms of every frame.
+    pub fn n_atoms(&self) -> usize {
+        self.n_atoms
+    }
+
+    /// The path read.
+    pub fn path(&self) -> &Path {
+        self.src.path()
+    }
+
+    /// The frame the next [`XtcReader::read_frame`] reads.
+    pub fn position(&self) -> usize {
+        self.next
+    }
+
+    /// Reads the next frame into `frame` (its buffers reused); `false` at
+    /// the end of the file. A file that ends inside a frame, a damaged frame
+    /// or a NaN coordinate is an error naming the frame.
+    pub fn read_frame(&mut self, frame: &mut Frame) -> Result<bool> {
+        let idx = self.next;
+        let Some(h) = self.header(idx)? else {
+            return Ok(false);
+        };
+        frame.positions.resize(h.natoms, [f32::NAN; 3]);
+        if h.natoms <= PLAIN_MAX {
+            self.read_plain(idx, frame)?;
+        } else {
+            let (precision, nbytes) = self.read_prelude(idx, &h)?;
+            self.read_compressed(idx, &h, precision, nbytes, frame)?;
+        }
+        for p in &mut frame.positions {
+            *p = p.map(|x| x * NM);
+        }
+        check_finite(self.src.path(), idx, &frame.positions)?;
+        let v = h.boxvec.map(|x| x * NM);
+        frame.cell = Cell::nonzero([[v[0], v[1], v[2]], [v[3], v[4], v[5]], [v[6], v[7], v[8]]]);
+        frame.time = f64::from(h.time);
+        frame.step = i64::from(h.step);
+        self.passed(idx);
+        Ok(true)
+    }
+
+    /// Moves to frame `index` (the next one read); `false` when the file
+    /// has fewer frames. Frames before it are skipped by their headers, not
+    /// decoded, and their offsets kept, so going back is one seek.
+    pub fn seek(&mut self, index: usize) -> Result<bool> {
+        let known = self.offsets.len() - 1;
+        let from = index.min(known);
+        self.src.seek_to(self.offsets[from])?;
+        self.next = from;
+        while self.next < index {
+            if !self.skip_frame()? {
+                return Ok(false);
+            }
+        }
+        Ok(true)
+    }
+
+    /// The number of frames (every header visited once, then kept), the
+    /// reading position left as it was.
+    pub fn n_frames(&mut self) -> Result<usize> {
+        if let Some(n) = self.n_frames {
+            return Ok(n);
+        }
+        let here = self.next;
+        self.seek(usize::MAX)?;
+        self.seek(here)?;
+        Ok(self.n_frames.unwrap_or(self.next))
+    }
+
+    /// Skips the next frame; `false` at the end of the file.
+    fn skip_frame(&mut self) -> Result<bool> {
+        let idx = self.next;
+        let Some(h) = self.header(idx)? else {
+            return Ok(false);
+        };
+        let rest = if h.natoms <= PLAIN_MAX {
+            12 * h.natoms as u64
+        } else {
+            let (_, nbytes) = self.read_prelude(idx, &h)?;
+            padded(nbytes) as u64
+        };
+        let end = self.src.pos() + rest;
+        if end > self.src.len() {
+            return Err(self.truncated(idx, "the file ends inside the coordinates"));
+        }
+        self.src.seek_to(end)?;
+        self.passed(idx);
+        Ok(true)
+    }
+
+    /// Notes that frame `idx` was passed and the next one starts here.
+    fn passed(&mut self, idx: usize) {
+        self.next = idx + 1;
+        if self.offsets.len() == idx + 1 {
+            self.offsets.push(self.src.pos());
+        }
+    }
+
+    /// Reads frame `idx`'s header; `None` at a clean end of file.
+    fn header(&mut self, idx: usize) -> Result<Option<Header>> {
+        let mut b = [0u8; HEADER];
+        match self.src.fill(&mut b)? {
+            Fill::Full => {}
+            Fill::Eof => {
+                self.n_frames = Some(idx);
+                return Ok(None);
+            }
+            Fill::Short(_) => return Err(self.truncated(idx, "the file ends inside the header")),
+        }
+        let h = Header::parse(&b).map_err(|d| self.corrupt(idx, d))?;
+        if idx > 0 && h.natoms != self.n_atoms {
+            return Err(TrajError::AtomCount {
+                path: self.src.path().to_path_buf(),
+                frame: idx,
+                expected: self.n_atoms,
+                found: h.natoms,
+            });
+        }
+        Ok(Some(h))
+    }
+
+    /// Reads the plain floats (nm) of a frame of at most 9 atoms.
+    fn read_plain(&mut self, idx: usize, frame: &mut Frame) -> Result<()> {
+        self.raw.resize(12 * frame.n_atoms(), 0);
+        if self.src.fill(&mut self.raw)? != Fill::Full {
+            return Err(self.truncated(idx, "the file ends inside the coordinates"));
+        }
+        for (x, b) in frame.flat_mut().iter_mut().zip(self.raw.chunks_exact(4)) {
+            *x = f32::from_be_bytes([b[0], b[1], b[2], b[3]]);
+        }
+        Ok(())
+    }
+
+    /// Reads and checks precision, integer bounds, first run size and the
+    /// compressed length into `raw`; returns (precision, compressed bytes).
+    fn read_prelude(&mut self, idx: usize, h: &Header) -> Result<(f32, usize)> {
+        let wide = h.magic == Magic::Xtc2023;
+        self.raw.resize(PRELUDE + if wide { 8 } else { 4 }, 0);
+        if self.src.fill(&mut self.raw)? != Fill::Full {
+            return Err(self.truncated(idx, "the file ends inside the coordinate block header"));
+        }
+        let r = &self.raw;
+        let int = |i: usize| i64::from(i32::from_be_bytes(word(r, i)));
+        let precision = f32::from_be_bytes(word(r, 0));
+        let nbytes = if wide {
+            u64::from_be_bytes(std::array::from_fn(|i| r[PRELUDE + i]))
+        } else {
+            u64::from(u32::from_be_bytes(word(r, 8)))
+        };
+        let smallidx = u32::from_be_bytes(word(r, 7)) as usize;
+        let problem = if !(precision.is_finite() && precision > 0.0) {
+            Some(format!("precision {precision}"))
+        } else if (1..4).any(|i| int(i + 3) < int(i) || int(i + 3) - int(i) >= i64::from(i32::MAX))
+        {
+            Some("integer bounds out of order or too far apart".to_string())
+        } else if !(molly::reader::FIRSTIDX..molly::reader::MAGICINTS.len()).contains(&smallidx) {
+            Some(format!("run size index {smallidx}"))
+        } else if nbytes > 16 * h.natoms as u64 + 64 {
+            Some(format!("{nbytes} compressed bytes for {} atoms", h.natoms))
+        } else {
+            None
+        };
+        match problem {
+            Some(d) => Err(self.corrupt(idx, d)),
+            None => Ok((precision, nbytes as usize)),
+        }
+    }
+
+    /// Reads `nbytes` compressed bytes after the prelude in `raw` and
+    /// decodes them with molly into `frame` (nm).
+    fn read_compressed(
+        &mut self,
+        idx: usize,
+        h: &Header,
+        precision: f32,
+        nbytes: usize,
+        frame: &mut Frame,
+    ) -> Result<()> {
+        if self.src.pos() + padded(nbytes) as u64 > self.src.len() {
+            return Err(self.truncated(idx, "the file ends inside the compressed coordinates"));
+        }
+        let start = self.raw.len();
+        self.raw.resize(start + padded(nbytes), 0);
+        if self.src.fill(&mut self.raw[start..])? != Fill::Full {
+            return Err(self.truncated(idx, "the file ends inside the compressed coordinates"));
+        }
+        let out = frame.flat_mut();
+        // NaN marks what the decoder did not reach.
+        out.fill(f32::NAN);
+        let (natoms, magic) = (h.natoms, h.magic);
+        let (raw, scratch) = (&self.raw[4..], &mut self.scratch);
+        // molly asserts on some impossible bit streams; such a panic is
+        // this frame's corruption, not the program's.
+        let run = catch_unwind(AssertUnwindSafe(|| {
+            let mut bytes: &[u8] = raw;
+            molly::reader::read_compressed_positions::<UnBuffered<'_>, &[u8]>(
+                &mut bytes,
+                natoms,
+                out,
+                precision,
+                scratch,
+                &AtomSelection::All,
+                magic,
+            )
+        }));
+        let detail = match run {
+            Ok(Ok(_)) if out.iter().all(|x| !x.is_nan()) => return Ok(()),
+            Ok(Ok(_)) => "the compressed coordinates end before the last atom".to_string(),
+            Ok(Err(e)) => e.to_string(),
+            Err(_) => "the compressed coordinates do not decode".to_string(),
+        };
+        Err(self.corrupt(idx, detail))
+    }
+
+    fn truncated(&self, frame: usize, detail: &str) -> TrajError {
+        TrajError::Truncated {
+            path: self.src.path().to_path_buf(),
+            frame,
+            detail: detail.to_string(),
+        }
+    }
+
+    fn corrupt(&self, frame: usize, detail: String) -> TrajError {
+        TrajError::Corrupt {
+            path: self.src.path().to_path_buf(),
+            frame,
+            detail,
+        }
+    }
+}
+
+/// `n` rounded up to XDR's 4-byte words.
+fn padded(n: usize) -> usize {
+    n.div_ceil(4) * 4
+}
+
+fn bad_header(path: &Path, detail: &str) -> TrajError {
+    TrajError::BadHeader {
+        path: path.to_path_buf(),
+        format: "XTC",
+        detail: detail.to_string(),
+    }
+}
+
+/// An XTC writer over any byte sink (molly's encoder, GROMACS' format 1995).
+pub struct XtcWriter<W: Write> {
+    inner: molly::XTCWriter<W>,
+    path: PathBuf,
+    n_atoms: Option<usize>,
+    frames: usize,
+    /// molly's frame, reused: positions in nm.
+    buf: molly::Frame,
+}
+
+impl<W: Write> XtcWriter<W> {
+    /// A writer of frames to `sink` with `precision` (1/nm; GROMACS'
+    /// default is 1000, i.e. 0.001 nm); `path` names the file in errors.
+    ///
+    /// ```
+    /// let mut w = rottraj::XtcWriter::new(Vec::new(), "mem.xtc", 1000.0);
+    /// w.write_frame(&rottraj::Frame::new(vec![[1.0, 2.0, 3.0]; 20]))?;
+    /// assert!(!w.into_inner()?.is_empty());
+    /// # Ok::<(), rottraj::TrajError>(())
+    /// ```
+    pub fn new(sink: W, path: impl AsRef<Path>, precision: f32) -> Self {
+        Self {
+            inner: molly::XTCWriter::new(sink),
+            path: path.as_ref().to_path_buf(),
+            n_atoms: None,
+            frames: 0,
+            buf: molly::Frame {
+                precision,
+                ..molly::Frame::default()
+            },
+        }
+    }
+
+    /// Appends `frame`: its positions (Å), cell, time and step.
+    pub fn write_frame(&mut self, frame: &Frame) -> Result<()> {
+        let idx = self.frames;
+        self.check(idx, frame)?;
+        let b = &mut self.buf;
+        b.positions.clear();
+        b.positions.extend(frame.flat().iter().map(|x| x / NM));
+        let v = frame.cell.map_or([[0.0; 3]; 3], |c| c.vectors);
+        b.boxvec = std::array::from_fn(|i| v[i / 3][i % 3] / NM);
+        b.time = frame.time as f32;
+        b.step = frame.step as u32;
+        self.inner
+            .write_frame(&self.buf)
+            .map_err(|e| TrajError::io(&self.path, e))?;
+        self.frames += 1;
+        Ok(())
+    }
+
+    /// Checks that `frame` fits the format and the frames before it.
+    fn check(&mut self, idx: usize, frame: &Frame) -> Result<()> {
+        let n = frame.n_atoms();
+        let expected = *self.n_atoms.get_or_insert(n);
+        if n != expected {
+            return Err(TrajError::AtomCount {
+                path: self.path.clone(),
+                frame: idx,
+                expected,
+                found: n,
+            });
+        }
+        check_finite(&self.path, idx, &frame.positions)?;
+        let limit = MAX_INT / f64::from(self.buf.precision) * f64::from(NM);
+        let unwritable = |detail: String| TrajError::Unwritable {
+            path: self.path.clone(),
+            frame: idx,
+            detail,
+        };
+        if n > molly::XTC_1995_MAX_NATOMS {
+            return Err(unwritable(format!("{n} atoms is more than XTC stores")));
+        }
+        if let Some(atom) = frame.flat().iter().position(|x| f64::from(x.abs()) > limit) {
+            return Err(unwritable(format!(
+                "atom {} lies {:.3e} Å out, past XTC's range of {limit:.3e} Å at precision {}",
+                atom / 3,
+                frame.flat()[atom],
+                self.buf.precision
+            )));
+        }
+        if u32::try_from(frame.step).is_err() || !frame.time.is_finite() {
+            return Err(unwritable(format!(
+                "step {} or time {} outside XTC's unsigned 32-bit step and finite time",
+                frame.step, frame.time
+            )));
+        }
+        Ok(())
+    }
+
+    /// The number of frames written.
+    pub fn frames(&self) -> usize {
+        self.frames
+    }
+
+    /// Flushes and returns the sink.
+    pub fn into_inner(mut self) -> Result<W> {
+        self.inner
+            .file
+            .flush()
+            .map_err(|e| TrajError::io(&self.path, e))?;
+        Ok(self.inner.file)
+    }
+}
