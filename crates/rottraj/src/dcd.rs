@@ -187,7 +187,8 @@ impl DcdReader {
         let n = l.n_atoms;
         frame.positions.resize(n, [0.0; 3]);
         for axis in 0..3 {
-            let rec = record(&self.raw, &mut at, 4 * n, l.order).map_err(|d| self.corrupt(idx, d))?;
+            let rec =
+                record(&self.raw, &mut at, 4 * n, l.order).map_err(|d| self.corrupt(idx, d))?;
             for (p, b) in frame.positions.iter_mut().zip(rec.chunks_exact(4)) {
                 p[axis] = l.order.f32(b);
             }
@@ -263,7 +264,11 @@ fn unit_cell(raw: [f64; 6]) -> Option<Cell> {
         return Some(Cell::from_lengths_angles(lengths, deg));
     }
     if raw.iter().any(|&x| x < 0.0) || angles.iter().any(|&a| a > 180.0) {
-        let v = [[raw[0], raw[1], raw[3]], [raw[1], raw[2], raw[4]], [raw[3], raw[4], raw[5]]];
+        let v = [
+            [raw[0], raw[1], raw[3]],
+            [raw[1], raw[2], raw[4]],
+            [raw[3], raw[4], raw[5]],
+        ];
         return Some(Cell {
             vectors: v.map(|r| r.map(|x| x as f32)),
         });
@@ -281,9 +286,14 @@ fn read_header(src: &mut Source) -> Result<Layout> {
     };
     let mut first = [0u8; 92];
     if src.fill(&mut first)? != Fill::Full {
-        return Err(bad("the file is shorter than the first header record".into()));
+        return Err(bad(
+            "the file is shorter than the first header record".into()
+        ));
     }
-    let order = match (i32::from_le_bytes([first[0], first[1], first[2], first[3]]), &first[4..8]) {
+    let order = match (
+        i32::from_le_bytes([first[0], first[1], first[2], first[3]]),
+        &first[4..8],
+    ) {
         (84, b"CORD") => ByteOrder::Little,
         (_, b"CORD") if i32::from_be_bytes([first[0], first[1], first[2], first[3]]) == 84 => {
             ByteOrder::Big
@@ -314,7 +324,11 @@ fn read_header(src: &mut Source) -> Result<Layout> {
     }
     // LAMMPS' dump dcd writes its time step in its own time unit (fs for
     // `units real`, as MDAnalysis' LAMMPS reader assumes); CHARMM and NAMD in AKMA.
-    let unit = if title.contains("LAMMPS") { 1e-3 } else { AKMA_PS };
+    let unit = if title.contains("LAMMPS") {
+        1e-3
+    } else {
+        AKMA_PS
+    };
     Ok(Layout {
         order,
         n_atoms,
@@ -399,7 +413,9 @@ impl TimeAxis {
     fn fit(t0: f64, s0: i64, t1: f64, s1: i64) -> std::result::Result<(i64, i64, f64), String> {
         let dt = t1 - t0;
         if dt.is_nan() || dt <= 0.0 {
-            return Err(format!("DCD stores increasing times; {t1} ps follows {t0} ps"));
+            return Err(format!(
+                "DCD stores increasing times; {t1} ps follows {t0} ps"
+            ));
         }
         let rounded = |delta_ps: f64| f64::from((delta_ps / AKMA_PS) as f32) * AKMA_PS;
         let ds = s1 - s0;
@@ -412,7 +428,9 @@ impl TimeAxis {
         let delta = rounded(dt);
         let istart = (t0 / delta).round();
         if (t0 - istart * delta).abs() > 1e-3 * dt || istart.abs() > f64::from(i32::MAX) {
-            return Err(format!("the first time {t0} ps is no whole multiple of the spacing {dt} ps"));
+            return Err(format!(
+                "the first time {t0} ps is no whole multiple of the spacing {dt} ps"
+            ));
         }
         Ok((istart as i64, 1, delta))
     }
@@ -472,7 +490,12 @@ impl<W: Write + Seek> DcdWriter<W> {
         let expected = *self.n_atoms.get_or_insert(n);
         if n != expected {
             let path = self.path.clone();
-            return Err(TrajError::AtomCount { path, frame: idx, expected, found: n });
+            return Err(TrajError::AtomCount {
+                path,
+                frame: idx,
+                expected,
+                found: n,
+            });
         }
         check_finite(&self.path, idx, &frame.positions)?;
         self.times
@@ -499,10 +522,19 @@ impl<W: Write + Seek> DcdWriter<W> {
     /// Appends the cell and x, y, z records of `frame` to `buf`.
     fn frame_bytes(&mut self, frame: &Frame) {
         let (o, b) = (self.order, &mut self.buf);
-        let (len, ang) = frame.cell.map_or(([0.0; 3], [90.0; 3]), |c| c.lengths_angles());
+        let (len, ang) = frame
+            .cell
+            .map_or(([0.0; 3], [90.0; 3]), |c| c.lengths_angles());
         let cos = |deg: f64| (90.0 - deg).to_radians().sin();
         o.put_i32(b, 48);
-        for v in [len[0], cos(ang[2]), len[1], cos(ang[1]), cos(ang[0]), len[2]] {
+        for v in [
+            len[0],
+            cos(ang[2]),
+            len[1],
+            cos(ang[1]),
+            cos(ang[0]),
+            len[2],
+        ] {
             o.put_f64(b, v);
         }
         o.put_i32(b, 48);
@@ -531,7 +563,10 @@ impl<W: Write + Seek> DcdWriter<W> {
         b.extend(b"CORD");
         ic.iter().for_each(|&v| o.put_i32(&mut b, v));
         o.put_i32(&mut b, 84);
-        let title = format!("{:<80}{:<80}", "REMARKS Created by rottraj", "REMARKS (rot)");
+        let title = format!(
+            "{:<80}{:<80}",
+            "REMARKS Created by rottraj", "REMARKS (rot)"
+        );
         o.put_i32(&mut b, 164);
         o.put_i32(&mut b, 2);
         b.extend(title.as_bytes());

@@ -67,7 +67,13 @@ impl Cell {
     /// assert_eq!(c.vectors, [[10.0, 0.0, 0.0], [0.0, 20.0, 0.0], [0.0, 0.0, 30.0]]);
     /// ```
     pub fn from_lengths_angles(lengths: [f64; 3], angles: [f64; 3]) -> Self {
-        let cos = |deg: f64| if deg == 90.0 { 0.0 } else { deg.to_radians().cos() };
+        let cos = |deg: f64| {
+            if deg == 90.0 {
+                0.0
+            } else {
+                deg.to_radians().cos()
+            }
+        };
         let (ca, cb, cg) = (cos(angles[0]), cos(angles[1]), cos(angles[2]));
         let sg = if angles[2] == 90.0 {
             1.0

@@ -32,7 +32,10 @@ impl Format {
     /// ```
     pub fn from_path(path: impl AsRef<Path>) -> Result<Self> {
         let path = path.as_ref();
-        let ext = path.extension().and_then(|e| e.to_str()).map(str::to_ascii_lowercase);
+        let ext = path
+            .extension()
+            .and_then(|e| e.to_str())
+            .map(str::to_ascii_lowercase);
         match ext.as_deref() {
             Some("xtc") => Ok(Self::Xtc),
             Some("dcd") => Ok(Self::Dcd),
@@ -207,7 +210,9 @@ pub fn create(path: impl AsRef<Path>) -> Result<Writer> {
 pub fn create_with(path: impl AsRef<Path>, options: WriteOptions) -> Result<Writer> {
     let path = path.as_ref().to_path_buf();
     let format = Format::from_path(&path)?;
-    let name = path.file_name().map_or_else(Default::default, |n| n.to_string_lossy());
+    let name = path
+        .file_name()
+        .map_or_else(Default::default, |n| n.to_string_lossy());
     let temp = path.with_file_name(format!(".{name}.{}.partial", std::process::id()));
     let file = File::create(&temp).map_err(|e| TrajError::io(&path, e))?;
     let sink = BufWriter::with_capacity(1 << 20, file);

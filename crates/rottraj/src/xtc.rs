@@ -89,7 +89,10 @@ impl XtcReader {
     pub fn open(path: impl AsRef<Path>) -> Result<Self> {
         let src = Source::open(path.as_ref())?;
         if src.len() < HEADER as u64 {
-            return Err(bad_header(src.path(), "the file is shorter than one frame header"));
+            return Err(bad_header(
+                src.path(),
+                "the file is shorter than one frame header",
+            ));
         }
         let mut this = Self {
             src,

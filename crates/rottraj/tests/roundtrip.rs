@@ -1,0 +1,392 @@
+//! rottraj against itself and against the formats' byte layouts: round
+//! trips, `range` semantics, random access, and every kind of damaged input
+//! as an error naming the file and the frame. (MDAnalysis as the reference:
+//! tests/mdanalysis.rs.)
+
+mod common;
+
+use std::io::Cursor;
+use std::path::Path;
+
+use common::{chain, max_diff, read_range, read_until_error, temp_dir, write_all};
+use rottraj::{ByteOrder, DcdWriter, Frame, FrameRange, TrajError, XtcWriter};
+
+/// The bytes of each frame written alone by rottraj's XTC writer.
+fn xtc_frame_bytes(frames: &[Frame]) -> Vec<Vec<u8>> {
+    frames
+        .iter()
+        .map(|f| {
+            let mut w = XtcWriter::new(Vec::new(), "mem.xtc", 1000.0);
+            w.write_frame(f).unwrap();
+            w.into_inner().unwrap()
+        })
+        .collect()
+}
+
+#[test]
+fn xtc_round_trip_keeps_positions_to_half_the_precision_and_the_rest_exactly() {
+    let dir = temp_dir("xtc-rt");
+    let frames = chain(7, 500, 1);
+    let path = dir.join("a.xtc");
+    write_all(&path, &frames);
+    let (back, err) = read_until_error(&path);
+    assert!(err.is_none(), "{err:?}");
+    assert_eq!(back.len(), frames.len());
+    for (a, b) in frames.iter().zip(&back) {
+        // 0.001 nm precision: rounding to 0.005 Å, plus f32 nm ↔ Å.
+        assert!(max_diff(a, b) <= 0.005 + 1e-4, "{}", max_diff(a, b));
+        assert_eq!((a.time, a.step), (b.time, b.step));
+        let (ca, cb) = (a.cell.unwrap().vectors, b.cell.unwrap().vectors);
+        for (x, y) in ca.iter().flatten().zip(cb.iter().flatten()) {
+            assert!((x - y).abs() <= 1e-5 * x.abs().max(1.0));
+        }
+    }
+}
+
+#[test]
+fn xtc_frames_of_at_most_nine_atoms_are_plain_floats() {
+    let dir = temp_dir("xtc-small");
+    for n in [0, 1, 9] {
+        let frames = chain(3, n, 2);
+        let path = dir.join(format!("s{n}.xtc"));
+        write_all(&path, &frames);
+        let (back, err) = read_until_error(&path);
+        assert!(err.is_none());
+        for (a, b) in frames.iter().zip(&back) {
+            // nm ↔ Å in f32 only.
+            assert!(max_diff(a, b) <= 1e-5, "{n}: {}", max_diff(a, b));
+        }
+        assert_eq!(back.len(), 3);
+    }
+}
+
+#[test]
+fn dcd_round_trip_in_both_byte_orders_is_exact_for_positions() {
+    let dir = temp_dir("dcd-rt");
+    let frames = chain(6, 300, 3);
+    for order in [ByteOrder::Little, ByteOrder::Big] {
+        let path = dir.join(format!("{order:?}.dcd"));
+        let opts = rottraj::WriteOptions {
+            byte_order: order,
+            ..Default::default()
+        };
+        let mut w = rottraj::create_with(&path, opts).unwrap();
+        frames.iter().for_each(|f| w.write_frame(f).unwrap());
+        w.finish().unwrap();
+        let r = rottraj::DcdReader::open(&path).unwrap();
+        assert_eq!(r.byte_order(), order);
+        let (back, err) = read_until_error(&path);
+        assert!(err.is_none(), "{err:?}");
+        assert_eq!(back.len(), frames.len());
+        for (a, b) in frames.iter().zip(&back) {
+            assert_eq!(a.positions, b.positions);
+            assert!(
+                (a.time - b.time).abs() <= 1e-6 * a.time.max(1.0),
+                "{} {}",
+                a.time,
+                b.time
+            );
+            assert_eq!(a.step, b.step);
+            let ((la, aa), (lb, ab)) = (
+                a.cell.unwrap().lengths_angles(),
+                b.cell.unwrap().lengths_angles(),
+            );
+            for k in 0..3 {
+                assert!((la[k] - lb[k]).abs() < 1e-4 && (aa[k] - ab[k]).abs() < 1e-3);
+            }
+        }
+    }
+}
+
+#[test]
+fn selections_follow_python_range_and_random_access_goes_both_ways() {
+    let dir = temp_dir("select");
+    let frames = chain(17, 40, 4);
+    for ext in ["xtc", "dcd"] {
+        let path = dir.join(format!("s.{ext}"));
+        write_all(&path, &frames);
+        let all = read_range(&path, FrameRange::ALL).unwrap();
+        assert_eq!(all.len(), 17);
+        for (start, stop, step) in [
+            (0, None, 1),
+            (3, Some(11), 4),
+            (16, None, 1),
+            (5, Some(400), 5),
+            (20, None, 1),
+            (4, Some(4), 1),
+        ] {
+            let range = FrameRange::new(Some(start), stop, Some(step)).unwrap();
+            let want: Vec<usize> = range.indices(17).collect();
+            let got = read_range(&path, range).unwrap();
+            assert_eq!(
+                got.iter().map(|g| g.0).collect::<Vec<_>>(),
+                want,
+                "{ext} {range:?}"
+            );
+            for (i, f) in &got {
+                assert_eq!(f, &all[*i].1);
+            }
+        }
+        let mut r = rottraj::open(&path).unwrap();
+        let mut f = Frame::default();
+        for i in [12, 2, 16, 0, 9] {
+            assert!(r.seek(i).unwrap());
+            assert!(r.read_frame(&mut f).unwrap());
+            assert_eq!(f, all[i].1, "{ext} seek {i}");
+        }
+        assert!(!r.seek(17).unwrap() || !r.read_frame(&mut f).unwrap());
+        assert_eq!(r.n_frames().unwrap(), 17);
+    }
+    assert!(FrameRange::new(None, None, Some(0)).is_err());
+    assert!(FrameRange::new(Some(-1), None, None).is_err());
+}
+
+/// `bytes` cut to `len` at `path`.
+fn cut(path: &Path, bytes: &[u8], len: usize) {
+    std::fs::write(path, &bytes[..len]).unwrap();
+}
+
+#[test]
+fn a_truncated_xtc_is_an_error_naming_the_first_damaged_frame() {
+    let dir = temp_dir("xtc-cut");
+    let frames = chain(6, 200, 5);
+    let parts = xtc_frame_bytes(&frames);
+    let whole: Vec<u8> = parts.concat();
+    let start_of = |k: usize| parts[..k].iter().map(Vec::len).sum::<usize>();
+    let path = dir.join("cut.xtc");
+    // Inside frame 4's header, its block header, its compressed data, its last byte.
+    for into in [10, 60, 90, parts[4].len() - 1] {
+        cut(&path, &whole, start_of(4) + into);
+        let (read, err) = read_until_error(&path);
+        assert_eq!(read.len(), 4, "cut {into} into frame 4");
+        match err {
+            Some(TrajError::Truncated {
+                frame: 4, ref path, ..
+            }) => assert!(path.ends_with("cut.xtc")),
+            other => panic!("cut {into}: {other:?}"),
+        }
+        let msg = err.unwrap().to_string();
+        assert!(msg.contains("cut.xtc") && msg.contains("frame 4"), "{msg}");
+        assert!(matches!(
+            rottraj::open(&path).unwrap().n_frames(),
+            Err(TrajError::Truncated { frame: 4, .. })
+        ));
+        let sel = read_range(&path, FrameRange::new(Some(1), None, Some(3)).unwrap());
+        assert!(
+            matches!(sel, Err(TrajError::Truncated { frame: 4, .. })),
+            "{sel:?}"
+        );
+    }
+    cut(&path, &whole, 20);
+    assert!(matches!(
+        rottraj::open(&path),
+        Err(TrajError::BadHeader { .. })
+    ));
+}
+
+#[test]
+fn a_damaged_xtc_header_or_block_is_an_error_naming_the_frame() {
+    let dir = temp_dir("xtc-bad");
+    let frames = chain(5, 100, 6);
+    let parts = xtc_frame_bytes(&frames);
+    let at = parts[..3].iter().map(Vec::len).sum::<usize>();
+    let path = dir.join("bad.xtc");
+    let cases: [(usize, [u8; 4], &str); 4] = [
+        (0, [0, 0, 7, 0xcc], "magic"),
+        (4, 101u32.to_be_bytes(), "atom count"),
+        (56 + 28, [0, 0, 0, 3], "run size index"),
+        (56 + 32, [0x40, 0, 0, 0], "compressed bytes"),
+    ];
+    for (offset, word, what) in cases {
+        let mut bytes = parts.concat();
+        bytes[at + offset..at + offset + 4].copy_from_slice(&word);
+        std::fs::write(&path, &bytes).unwrap();
+        let (read, err) = read_until_error(&path);
+        assert_eq!(read.len(), 3, "{what}");
+        assert_eq!(
+            err.as_ref().and_then(TrajError::frame),
+            Some(3),
+            "{what}: {err:?}"
+        );
+    }
+    // Both counts changed: a frame of another size.
+    let mut bytes = parts.concat();
+    bytes[at + 4..at + 8].copy_from_slice(&101u32.to_be_bytes());
+    bytes[at + 52..at + 56].copy_from_slice(&101u32.to_be_bytes());
+    std::fs::write(&path, &bytes).unwrap();
+    let (_, err) = read_until_error(&path);
+    assert!(
+        matches!(
+            err,
+            Some(TrajError::AtomCount {
+                frame: 3,
+                expected: 100,
+                found: 101,
+                ..
+            })
+        ),
+        "{err:?}"
+    );
+}
+
+#[test]
+fn random_damage_to_xtc_bytes_never_panics() {
+    let dir = temp_dir("xtc-fuzz");
+    let parts = xtc_frame_bytes(&chain(3, 300, 7));
+    let whole = parts.concat();
+    let path = dir.join("fuzz.xtc");
+    let mut s = 0x2545_F491_4F6C_DD1Du64;
+    for _ in 0..300 {
+        s ^= s << 13;
+        s ^= s >> 7;
+        s ^= s << 17;
+        let mut bytes = whole.clone();
+        let i = (s % bytes.len() as u64) as usize;
+        bytes[i] ^= (s >> 40) as u8 | 1;
+        std::fs::write(&path, &bytes).unwrap();
+        // Ok (a flip the format cannot see) or a typed error; never a panic.
+        let _ = read_until_error(&path);
+    }
+}
+
+/// A DCD of `frames` as bytes.
+fn dcd_bytes(frames: &[Frame]) -> Vec<u8> {
+    let mut w = DcdWriter::new(Cursor::new(Vec::new()), "mem.dcd", ByteOrder::Little);
+    frames.iter().for_each(|f| w.write_frame(f).unwrap());
+    w.finish().unwrap().into_inner()
+}
+
+#[test]
+fn a_truncated_dcd_and_a_nan_in_a_dcd_are_errors_naming_the_frame() {
+    let dir = temp_dir("dcd-bad");
+    let n = 50;
+    let bytes = dcd_bytes(&chain(4, n, 8));
+    let frame_len = 56 + 3 * (8 + 4 * n);
+    let header = bytes.len() - 4 * frame_len;
+    let path = dir.join("bad.dcd");
+    // Cut inside frame 2, and at its start (the header still counts 4 frames).
+    for len in [header + 2 * frame_len + 100, header + 2 * frame_len] {
+        cut(&path, &bytes, len);
+        let (read, err) = read_until_error(&path);
+        assert_eq!(read.len(), 2);
+        assert!(
+            matches!(err, Some(TrajError::Truncated { frame: 2, .. })),
+            "{err:?}"
+        );
+        assert!(matches!(
+            rottraj::open(&path).unwrap().n_frames(),
+            Err(TrajError::Truncated { frame: 2, .. })
+        ));
+    }
+    // y of atom 7 in frame 2 set to NaN.
+    let mut nan = bytes.clone();
+    let at = header + 2 * frame_len + 56 + (8 + 4 * n) + 4 + 4 * 7;
+    nan[at..at + 4].copy_from_slice(&f32::NAN.to_le_bytes());
+    std::fs::write(&path, &nan).unwrap();
+    let (read, err) = read_until_error(&path);
+    assert_eq!(read.len(), 2);
+    assert!(
+        matches!(
+            err,
+            Some(TrajError::NonFinite {
+                frame: 2,
+                atom: 7,
+                ..
+            })
+        ),
+        "{err:?}"
+    );
+    // A broken record marker in frame 1.
+    let mut bad = bytes.clone();
+    bad[header + frame_len + 56] = 9;
+    std::fs::write(&path, &bad).unwrap();
+    let (_, err) = read_until_error(&path);
+    assert!(
+        matches!(err, Some(TrajError::Corrupt { frame: 1, .. })),
+        "{err:?}"
+    );
+}
+
+#[test]
+fn dcd_headers_with_fixed_atoms_or_no_cord_are_refused_with_a_message() {
+    let dir = temp_dir("dcd-head");
+    let bytes = dcd_bytes(&chain(2, 10, 9));
+    let path = dir.join("fixed.dcd");
+    let mut fixed = bytes.clone();
+    // Control word 8 (fixed atoms) = 3.
+    fixed[8 + 4 * 8..8 + 4 * 9].copy_from_slice(&3i32.to_le_bytes());
+    std::fs::write(&path, &fixed).unwrap();
+    let err = rottraj::open(&path).err().unwrap();
+    assert!(matches!(err, TrajError::Unsupported { .. }));
+    assert!(
+        err.to_string().contains("3 of the 10 atoms are fixed"),
+        "{err}"
+    );
+    let mut junk = bytes;
+    junk[4..8].copy_from_slice(b"XXXX");
+    std::fs::write(&path, &junk).unwrap();
+    assert!(matches!(
+        rottraj::open(&path),
+        Err(TrajError::BadHeader { format: "DCD", .. })
+    ));
+}
+
+#[test]
+fn unknown_extensions_are_refused_for_reading_and_writing() {
+    let dir = temp_dir("ext");
+    let path = dir.join("traj.nc");
+    std::fs::write(&path, b"x").unwrap();
+    assert!(matches!(
+        rottraj::open(&path),
+        Err(TrajError::UnknownFormat { .. })
+    ));
+    assert!(matches!(
+        rottraj::create(dir.join("out.trj")),
+        Err(TrajError::UnknownFormat { .. })
+    ));
+    assert!(rottraj::open(dir.join("missing.xtc"))
+        .err()
+        .unwrap()
+        .to_string()
+        .contains("missing.xtc"));
+}
+
+#[test]
+fn writers_refuse_what_the_format_cannot_hold_and_leave_no_file() {
+    let dir = temp_dir("refuse");
+    let good = chain(3, 20, 10);
+    let mut nan = good[1].clone();
+    nan.positions[5][2] = f32::NAN;
+    let mut fewer = good[1].clone();
+    fewer.positions.pop();
+    let mut far = good[1].clone();
+    far.positions[3][0] = 2e7;
+    let mut late = good[2].clone();
+    late.time += 1.0;
+    let cases: [(&str, &Frame, &str); 5] = [
+        ("xtc", &nan, "non-finite"),
+        ("dcd", &fewer, "atoms"),
+        ("xtc", &far, "range"),
+        ("dcd", &nan, "non-finite"),
+        ("dcd", &late, "evenly spaced"),
+    ];
+    for (ext, bad, what) in cases {
+        let path = dir.join(format!("out.{ext}"));
+        let mut w = rottraj::create(&path).unwrap();
+        w.write_frame(&good[0]).unwrap();
+        w.write_frame(&good[1]).unwrap();
+        let err = w
+            .write_frame(bad)
+            .err()
+            .unwrap_or_else(|| panic!("{what} accepted"));
+        assert!(
+            err.to_string().contains(what) && err.frame() == Some(2),
+            "{what}: {err}"
+        );
+        drop(w);
+        assert!(
+            std::fs::read_dir(&dir).unwrap().next().is_none(),
+            "{what}: a file was left"
+        );
+    }
+}
