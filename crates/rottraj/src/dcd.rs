@@ -145,15 +145,22 @@ impl DcdReader {
         self.layout.order
     }
 
-    /// The number of frames; a file that ends inside a frame, or holds
-    /// fewer whole frames than its header counts, is an error naming the
-    /// first missing frame.
+    /// The number of frames; a file that ends inside a frame is an error
+    /// naming that frame.
     pub fn n_frames(&self) -> Result<usize> {
         let rest = (self.src.len() - self.header_len) % self.layout.frame_len();
-        if rest != 0 || self.layout.nset > self.complete {
+        if rest != 0 {
             return Err(self.truncated(self.complete));
         }
         Ok(self.complete)
+    }
+
+    /// The frame count the header states. CHARMM writes the count it plans
+    /// before the run (and a stopped run leaves it), so the file's whole
+    /// frames count, as in VMD and MDAnalysis; a caller may warn on a
+    /// difference.
+    pub fn header_frames(&self) -> usize {
+        self.layout.nset
     }
 
     /// Moves to frame `index`; `false` when the file has fewer whole frames.
@@ -174,7 +181,7 @@ impl DcdReader {
         self.raw.resize(self.layout.frame_len() as usize, 0);
         match self.src.fill(&mut self.raw)? {
             Fill::Full => {}
-            Fill::Eof if self.layout.nset <= idx => return Ok(false),
+            Fill::Eof => return Ok(false),
             _ => return Err(self.truncated(idx)),
         }
         let l = &self.layout;
@@ -201,24 +208,14 @@ impl DcdReader {
     }
 
     fn truncated(&self, frame: usize) -> TrajError {
-        let have = self.src.len() - self.header_len;
-        let whole = self.complete as u64 * self.layout.frame_len();
-        let detail = if have > whole {
-            format!(
-                "the file ends {} bytes into it; a frame is {} bytes",
-                have - whole,
-                self.layout.frame_len()
-            )
-        } else {
-            format!(
-                "the header counts {} frames, the file holds {}",
-                self.layout.nset, self.complete
-            )
-        };
+        let rest = (self.src.len() - self.header_len) % self.layout.frame_len();
         TrajError::Truncated {
             path: self.src.path().to_path_buf(),
             frame,
-            detail,
+            detail: format!(
+                "the file ends {rest} bytes into it; a frame is {} bytes",
+                self.layout.frame_len()
+            ),
         }
     }
 
@@ -341,25 +338,26 @@ fn read_header(src: &mut Source) -> Result<Layout> {
     })
 }
 
-/// Reads the title record; returns its text.
+/// Reads the title record; returns its text. As VMD's dcdplugin: the
+/// record's length is 4 + 80·k, and NTITLE lines of 80 characters follow
+/// (some writers' length and NTITLE disagree, so the closing length is not
+/// held against the file; the atom-count record after it is checked).
 fn read_title(src: &mut Source, order: ByteOrder) -> std::result::Result<String, String> {
-    let mut len = [0u8; 4];
     let short = || "the file ends inside the title record".to_string();
-    if src.fill(&mut len).map_err(|e| e.to_string())? != Fill::Full {
+    let mut head = [0u8; 8];
+    if src.fill(&mut head).map_err(|e| e.to_string())? != Fill::Full {
         return Err(short());
     }
-    let n = order.i32(&len);
-    if !(4..=1 << 20).contains(&n) {
-        return Err(format!("title record of {n} bytes"));
+    let (len, ntitle) = (order.i32(&head), order.i32(&head[4..]));
+    if len < 4 || (len - 4) % 80 != 0 || !(0..=1 << 14).contains(&ntitle) {
+        return Err(format!("title record of {len} bytes and {ntitle} lines"));
     }
-    let mut body = vec![0u8; n as usize + 4];
+    let mut body = vec![0u8; 80 * ntitle as usize + 4];
     if src.fill(&mut body).map_err(|e| e.to_string())? != Fill::Full {
         return Err(short());
     }
-    if order.i32(&body[n as usize..]) != n {
-        return Err("the title record's closing length differs".into());
-    }
-    Ok(String::from_utf8_lossy(&body[4..n as usize]).into_owned())
+    body.truncate(80 * ntitle as usize);
+    Ok(String::from_utf8_lossy(&body).into_owned())
 }
 
 /// Reads the atom-count record.

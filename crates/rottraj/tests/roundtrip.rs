@@ -264,20 +264,27 @@ fn a_truncated_dcd_and_a_nan_in_a_dcd_are_errors_naming_the_frame() {
     let frame_len = 56 + 3 * (8 + 4 * n);
     let header = bytes.len() - 4 * frame_len;
     let path = dir.join("bad.dcd");
-    // Cut inside frame 2, and at its start (the header still counts 4 frames).
-    for len in [header + 2 * frame_len + 100, header + 2 * frame_len] {
-        cut(&path, &bytes, len);
-        let (read, err) = read_until_error(&path);
-        assert_eq!(read.len(), 2);
-        assert!(
-            matches!(err, Some(TrajError::Truncated { frame: 2, .. })),
-            "{err:?}"
-        );
-        assert!(matches!(
-            rottraj::open(&path).unwrap().n_frames(),
-            Err(TrajError::Truncated { frame: 2, .. })
-        ));
-    }
+    // Cut inside frame 2.
+    cut(&path, &bytes, header + 2 * frame_len + 100);
+    let (read, err) = read_until_error(&path);
+    assert_eq!(read.len(), 2);
+    assert!(
+        matches!(err, Some(TrajError::Truncated { frame: 2, .. })),
+        "{err:?}"
+    );
+    let mut r = rottraj::open(&path).unwrap();
+    assert!(matches!(
+        r.n_frames(),
+        Err(TrajError::Truncated { frame: 2, .. })
+    ));
+    assert!(matches!(
+        r.seek(3),
+        Err(TrajError::Truncated { frame: 2, .. })
+    ));
+    // Cut at its start: whole frames, the header's count kept for callers.
+    cut(&path, &bytes, header + 2 * frame_len);
+    assert_eq!(read_until_error(&path).0.len(), 2);
+    assert_eq!(rottraj::DcdReader::open(&path).unwrap().header_frames(), 4);
     // y of atom 7 in frame 2 set to NaN.
     let mut nan = bytes.clone();
     let at = header + 2 * frame_len + 56 + (8 + 4 * n) + 4 + 4 * 7;
