@@ -6,6 +6,7 @@ mod array;
 mod bulk;
 mod forms;
 mod rotation;
+mod trajectory;
 
 use pyo3::prelude::*;
 
@@ -24,5 +25,9 @@ fn _rot(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(forms::compose_gibbs, m)?)?;
     m.add_function(wrap_pyfunction!(forms::factorize, m)?)?;
     m.add_function(wrap_pyfunction!(forms::kappa_axes, m)?)?;
+    m.add_function(wrap_pyfunction!(trajectory::read_xtc, m)?)?;
+    m.add_function(wrap_pyfunction!(trajectory::write_xtc, m)?)?;
+    m.add_function(wrap_pyfunction!(trajectory::read_dcd, m)?)?;
+    m.add_function(wrap_pyfunction!(trajectory::write_dcd, m)?)?;
     Ok(())
 }

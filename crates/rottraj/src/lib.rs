@@ -49,6 +49,8 @@ mod xtc;
 pub use dcd::{ByteOrder, DcdReader, DcdWriter, AKMA_PS};
 pub use error::{Result, TrajError};
 pub use frame::{Cell, Frame};
-pub use open::{create, create_with, open, Format, Reader, Selection, WriteOptions, Writer};
+pub use open::{
+    create, create_as, create_with, open, open_as, Format, Reader, Selection, WriteOptions, Writer,
+};
 pub use range::FrameRange;
 pub use xtc::{XtcReader, XtcWriter};

@@ -60,7 +60,18 @@ impl Format {
 /// ```
 pub fn open(path: impl AsRef<Path>) -> Result<Reader> {
     let path = path.as_ref();
-    Ok(match Format::from_path(path)? {
+    open_as(path, Format::from_path(path)?)
+}
+
+/// Opens the trajectory at `path` as `format`, whatever its extension.
+///
+/// ```no_run
+/// let traj = rottraj::open_as("frames.bin", rottraj::Format::Dcd)?;
+/// # Ok::<(), rottraj::TrajError>(())
+/// ```
+pub fn open_as(path: impl AsRef<Path>, format: Format) -> Result<Reader> {
+    let path = path.as_ref();
+    Ok(match format {
         Format::Xtc => Reader::Xtc(XtcReader::open(path)?),
         Format::Dcd => Reader::Dcd(DcdReader::open(path)?),
     })
@@ -208,8 +219,23 @@ pub fn create(path: impl AsRef<Path>) -> Result<Writer> {
 /// before that (an error on the way) removes it, so a failed job leaves no
 /// shorter file behind.
 pub fn create_with(path: impl AsRef<Path>, options: WriteOptions) -> Result<Writer> {
+    let path = path.as_ref();
+    create_as(path, Format::from_path(path)?, options)
+}
+
+/// Creates a trajectory at `path` in `format`, whatever its extension, as
+/// [`create_with`] does.
+///
+/// ```
+/// use rottraj::{Format, WriteOptions};
+/// let path = std::env::temp_dir().join("rottraj-doc-create-as.bin");
+/// let w = rottraj::create_as(&path, Format::Xtc, WriteOptions::default())?;
+/// w.finish()?;
+/// # std::fs::remove_file(&path).unwrap();
+/// # Ok::<(), rottraj::TrajError>(())
+/// ```
+pub fn create_as(path: impl AsRef<Path>, format: Format, options: WriteOptions) -> Result<Writer> {
     let path = path.as_ref().to_path_buf();
-    let format = Format::from_path(&path)?;
     let name = path
         .file_name()
         .map_or_else(Default::default, |n| n.to_string_lossy());

@@ -12,6 +12,9 @@ Tables for Crystallography Vol. B §3.3.1.2, after R. Diamond) and ``rotgpu``
   place, GIL released, CPU or GPU.
 * :func:`superpose`, :func:`align`, :func:`rmsd_matrix` — least-squares
   superposition of coordinate sets and trajectories.
+* :func:`read_xtc`, :func:`write_xtc`, :func:`read_dcd`, :func:`write_dcd`
+  — MD trajectories as ``(F, N, 3)`` float32 Å frames and times in ps
+  (Rust readers, no MDAnalysis needed).
 * :mod:`rot.goniometer` — factorisation about designated axes.
 * :mod:`rot.dask` — the same on Dask arrays (laptop, LocalCluster, cluster).
 
@@ -23,9 +26,13 @@ from ._rot import (
     Rotation,
     align,
     compose_gibbs,
+    read_dcd,
+    read_xtc,
     rmsd_matrix,
     superpose,
     transform,
+    write_dcd,
+    write_xtc,
 )
 from . import goniometer
 
@@ -34,7 +41,11 @@ __all__ = [
     "align",
     "compose_gibbs",
     "goniometer",
+    "read_dcd",
+    "read_xtc",
     "rmsd_matrix",
     "superpose",
     "transform",
+    "write_dcd",
+    "write_xtc",
 ]

@@ -7,6 +7,7 @@ right-handed axes, column vectors ``v' = R v``; quaternions **scalar last**
 ``degrees=True``. Arrays are float64 unless stated.
 """
 
+import os
 from typing import Any, Iterable, Literal, Optional, Sequence, Tuple, Union, overload
 
 import numpy as np
@@ -232,3 +233,24 @@ def factorize(rotation: Rotation, axes: ArrayLike, degrees: bool = False, *, ret
 
 def kappa_axes(alpha: float, degrees: bool = True) -> F64:
     """Axes ``(φ, κ, ω)`` of a kappa goniometer of tilt ``alpha``."""
+
+def read_xtc(path: Union[str, "os.PathLike[str]"], start: Optional[int] = None, stop: Optional[int] = None, step: Optional[int] = None) -> Tuple[npt.NDArray[np.float32], F64]:
+    """Frames ``range(start, stop, step)`` (frame numbers from 0; ``stop``
+    past the end reads to the end) of the GROMACS XTC file ``path``:
+    ``(frames, times)``, frames ``(F, N, 3)`` float32 in Å, times ``(F,)``
+    in ps. A truncated or damaged file or a NaN is a ``ValueError`` naming
+    the frame (never a shorter array); a missing file an ``OSError``."""
+
+def write_xtc(path: Union[str, "os.PathLike[str]"], frames: ArrayLike, times: Optional[ArrayLike] = None) -> None:
+    """Writes ``frames`` ``(F, N, 3)`` in Å (converted to float32) as an XTC
+    file at GROMACS' precision 0.001 nm, frame ``i`` at ``times[i]`` ps
+    (default ``i``) and step ``i``. Nothing is left at ``path`` on error."""
+
+def read_dcd(path: Union[str, "os.PathLike[str]"], start: Optional[int] = None, stop: Optional[int] = None, step: Optional[int] = None) -> Tuple[npt.NDArray[np.float32], F64]:
+    """As :func:`read_xtc` for a CHARMM, NAMD or LAMMPS DCD file (either byte
+    order; times in ps from the header's AKMA, or fs for LAMMPS)."""
+
+def write_dcd(path: Union[str, "os.PathLike[str]"], frames: ArrayLike, times: Optional[ArrayLike] = None) -> None:
+    """As :func:`write_xtc` for a DCD file (CHARMM/NAMD layout, exact
+    float32 positions); the times must be evenly spaced, as DCD stores
+    them."""

@@ -1,0 +1,165 @@
+//! Trajectory files through rottraj: `read_xtc` / `write_xtc` and the DCD
+//! twins, numpy arrays of frames (F, N, 3) float32 Å and times in ps, the GIL
+//! released while the file is read or written.
+
+use std::path::PathBuf;
+
+use numpy::{PyArray1, PyArray3, PyArrayMethods, PyReadonlyArray3, PyUntypedArrayMethods};
+use pyo3::exceptions::PyValueError;
+use pyo3::prelude::*;
+use rottraj::{Format, Frame, FrameRange, TrajError, WriteOptions};
+
+use crate::array::{f64_array, shape_text};
+
+/// A rottraj error as Python's: `OSError` (its errno subclass) for the
+/// operating system's refusals, `ValueError` for bad data; the message names
+/// the file and the frame.
+fn py_error(e: TrajError) -> PyErr {
+    let message = e.to_string();
+    match e {
+        TrajError::Io { source, .. } => std::io::Error::new(source.kind(), message).into(),
+        _ => PyValueError::new_err(message),
+    }
+}
+
+/// Frames `range` of `path` read as `format`: flat positions, atom count,
+/// times.
+fn read_frames(
+    path: &PathBuf,
+    format: Format,
+    range: FrameRange,
+) -> rottraj::Result<(Vec<f32>, usize, Vec<f64>)> {
+    let mut reader = rottraj::open_as(path, format)?;
+    let n_atoms = reader.n_atoms();
+    let (mut flat, mut times) = (Vec::new(), Vec::new());
+    let mut frame = Frame::default();
+    let mut selection = reader.select(range);
+    while selection.next_frame(&mut frame)?.is_some() {
+        flat.extend_from_slice(frame.flat());
+        times.push(frame.time);
+    }
+    Ok((flat, n_atoms, times))
+}
+
+type Frames<'py> = (Bound<'py, PyArray3<f32>>, Bound<'py, PyArray1<f64>>);
+
+/// The shared body of `read_xtc` and `read_dcd`.
+fn read(
+    py: Python<'_>,
+    path: PathBuf,
+    format: Format,
+    range: (Option<i64>, Option<i64>, Option<i64>),
+) -> PyResult<Frames<'_>> {
+    let range = FrameRange::new(range.0, range.1, range.2).map_err(py_error)?;
+    let (flat, n_atoms, times) = py
+        .detach(|| read_frames(&path, format, range))
+        .map_err(py_error)?;
+    let frames = PyArray1::from_vec(py, flat).reshape([times.len(), n_atoms, 3])?;
+    Ok((frames, PyArray1::from_vec(py, times)))
+}
+
+/// `frames` as a C-contiguous float32 (F, N, 3) array.
+fn frames_array<'py>(frames: &Bound<'py, PyAny>) -> PyResult<PyReadonlyArray3<'py, f32>> {
+    let np = frames.py().import("numpy")?;
+    let a = np.getattr("require")?.call1((frames, "float32", "CA"))?;
+    let shape: Vec<usize> = a.getattr("shape")?.extract()?;
+    match shape.as_slice() {
+        [_, _, 3] => a.extract(),
+        _ => Err(PyValueError::new_err(format!(
+            "Expected `frames` to have shape (F, N, 3), got {}",
+            shape_text(&shape)
+        ))),
+    }
+}
+
+/// The shared body of `write_xtc` and `write_dcd`: frame `i` at `times[i]`
+/// ps (default `i`), step `i`.
+fn write(
+    path: PathBuf,
+    format: Format,
+    frames: &Bound<'_, PyAny>,
+    times: Option<&Bound<'_, PyAny>>,
+) -> PyResult<()> {
+    let frames = frames_array(frames)?;
+    let (f, n) = (frames.shape()[0], frames.shape()[1]);
+    let times: Vec<f64> = match times {
+        None => (0..f).map(|i| i as f64).collect(),
+        Some(t) => {
+            let t = f64_array(t)?;
+            if t.shape() != [f] {
+                return Err(PyValueError::new_err(format!(
+                    "Expected `times` to have shape ({f},), got {}",
+                    shape_text(t.shape())
+                )));
+            }
+            t.as_slice()?.to_vec()
+        }
+    };
+    let flat = frames.as_slice()?;
+    let py = frames.py();
+    py.detach(|| {
+        let mut w = rottraj::create_as(&path, format, WriteOptions::default())?;
+        let mut frame = Frame::default();
+        for (i, &time) in times.iter().enumerate() {
+            let xyz = &flat[3 * n * i..3 * n * (i + 1)];
+            frame.positions.clear();
+            frame
+                .positions
+                .extend(xyz.chunks_exact(3).map(|p| [p[0], p[1], p[2]]));
+            (frame.time, frame.step) = (time, i as i64);
+            w.write_frame(&frame)?;
+        }
+        w.finish()
+    })
+    .map_err(py_error)
+}
+
+/// Frames `range(start, stop, step)` of the XTC file `path`: (frames (F, N,
+/// 3) float32 Å, times (F,) ps).
+#[pyfunction]
+#[pyo3(signature = (path, start=None, stop=None, step=None))]
+pub fn read_xtc(
+    py: Python<'_>,
+    path: PathBuf,
+    start: Option<i64>,
+    stop: Option<i64>,
+    step: Option<i64>,
+) -> PyResult<Frames<'_>> {
+    read(py, path, Format::Xtc, (start, stop, step))
+}
+
+/// Frames `range(start, stop, step)` of the DCD file `path` (CHARMM, NAMD or
+/// LAMMPS, either byte order).
+#[pyfunction]
+#[pyo3(signature = (path, start=None, stop=None, step=None))]
+pub fn read_dcd(
+    py: Python<'_>,
+    path: PathBuf,
+    start: Option<i64>,
+    stop: Option<i64>,
+    step: Option<i64>,
+) -> PyResult<Frames<'_>> {
+    read(py, path, Format::Dcd, (start, stop, step))
+}
+
+/// Writes `frames` (F, N, 3) Å as the XTC file `path` (precision 0.001 nm).
+#[pyfunction]
+#[pyo3(signature = (path, frames, times=None))]
+pub fn write_xtc(
+    path: PathBuf,
+    frames: &Bound<'_, PyAny>,
+    times: Option<&Bound<'_, PyAny>>,
+) -> PyResult<()> {
+    write(path, Format::Xtc, frames, times)
+}
+
+/// Writes `frames` (F, N, 3) Å as the DCD file `path` (evenly spaced times).
+#[pyfunction]
+#[pyo3(signature = (path, frames, times=None))]
+pub fn write_dcd(
+    path: PathBuf,
+    frames: &Bound<'_, PyAny>,
+    times: Option<&Bound<'_, PyAny>>,
+) -> PyResult<()> {
+    write(path, Format::Dcd, frames, times)
+}

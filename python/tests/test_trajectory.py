@@ -1,0 +1,150 @@
+"""rot.read_xtc / write_xtc / read_dcd / write_dcd against MDAnalysis."""
+
+import os
+import pathlib
+import warnings
+
+import numpy as np
+import pytest
+
+import rot
+
+mda = pytest.importorskip("MDAnalysis")
+from MDAnalysis.coordinates.DCD import DCDReader, DCDWriter  # noqa: E402
+from MDAnalysis.coordinates.XTC import XTCReader, XTCWriter  # noqa: E402
+
+warnings.filterwarnings("ignore", category=DeprecationWarning)
+
+# XTC stores 0.001 nm: rounding moves a coordinate at most 0.005 Å (+ f32).
+XTC_TOL = 0.005 + 1e-4
+
+
+def chain(rng, frames, atoms):
+    step = rng.normal(size=(atoms, 3))
+    step *= 1.5 / np.linalg.norm(step, axis=1, keepdims=True)
+    base = 30.0 + np.cumsum(step, axis=0)
+    return (base + rng.normal(scale=0.3, size=(frames, atoms, 3))).astype(np.float32)
+
+
+def mda_frames(path):
+    r = (XTCReader if str(path).endswith(".xtc") else DCDReader)(str(path))
+    pos = np.array([ts.positions.copy() for ts in r], dtype=np.float32)
+    times = np.array([ts.time for ts in r])
+    return pos.reshape(len(times), r.n_atoms, 3), times
+
+
+def mda_write(path, frames, dt):
+    u = mda.Universe.empty(frames.shape[1], trajectory=True)
+    xtc = str(path).endswith(".xtc")
+    w = XTCWriter(str(path), frames.shape[1]) if xtc else DCDWriter(str(path), frames.shape[1], dt=dt)
+    for i, f in enumerate(frames):
+        u.trajectory.ts.positions = f
+        u.trajectory.ts.dimensions = [60.0, 61.0, 62.0, 90.0, 90.0, 90.0]
+        u.trajectory.ts.time = dt * i
+        w.write(u)
+    w.close()
+
+
+def data_file(name):
+    d = os.environ.get("ROT_MDA_DATA")
+    if not d or not (pathlib.Path(d) / name).is_file():
+        if os.environ.get("CI"):
+            pytest.fail("ROT_MDA_DATA must name mdanalysistests' data directory under CI")
+        pytest.skip("ROT_MDA_DATA not set")
+    return pathlib.Path(d) / name
+
+
+@pytest.mark.parametrize("ext", ["xtc", "dcd"])
+def test_rot_writes_what_mdanalysis_reads(tmp_path, rng, ext):
+    frames = chain(rng, 8, 1500)
+    times = 4.0 * np.arange(8) + 100.0
+    path = tmp_path / f"rot.{ext}"
+    getattr(rot, f"write_{ext}")(path, frames, times)
+    theirs, their_times = mda_frames(path)
+    tol = XTC_TOL if ext == "xtc" else 0.0
+    assert theirs.shape == frames.shape
+    assert np.abs(theirs - frames).max() <= tol
+    np.testing.assert_allclose(their_times, times, rtol=1e-6)
+
+
+@pytest.mark.parametrize("ext", ["xtc", "dcd"])
+def test_rot_reads_what_mdanalysis_writes_as_mdanalysis_reads_it(tmp_path, rng, ext):
+    frames = chain(rng, 10, 1200)
+    path = tmp_path / f"mda.{ext}"
+    mda_write(path, frames, 2.0)
+    theirs, their_times = mda_frames(path)
+    ours, times = getattr(rot, f"read_{ext}")(str(path))
+    assert ours.dtype == np.float32 and ours.shape == (10, 1200, 3)
+    np.testing.assert_array_equal(ours, theirs)
+    np.testing.assert_allclose(times, their_times, rtol=1e-6, atol=1e-9)
+    part, part_times = getattr(rot, f"read_{ext}")(path, start=1, stop=9, step=3)
+    np.testing.assert_array_equal(part, theirs[1:9:3])
+    np.testing.assert_allclose(part_times, their_times[1:9:3], rtol=1e-6, atol=1e-9)
+    past, _ = getattr(rot, f"read_{ext}")(path, start=7, stop=1000)
+    np.testing.assert_array_equal(past, theirs[7:])
+
+
+def test_a_real_xtc_reads_bit_for_bit_as_in_mdanalysis():
+    path = data_file("adk_oplsaa.xtc")
+    theirs, their_times = mda_frames(path)
+    ours, times = rot.read_xtc(path)
+    np.testing.assert_array_equal(ours, theirs)
+    np.testing.assert_array_equal(times, their_times)
+
+
+def test_a_real_namd_dcd_reads_as_in_mdanalysis():
+    path = data_file("adk_gbis_tmd-fast1_NAMD.dcd")
+    theirs, their_times = mda_frames(path)
+    ours, times = rot.read_dcd(path, step=7)
+    np.testing.assert_array_equal(ours, theirs[::7])
+    np.testing.assert_allclose(times, their_times[::7], rtol=1e-9)
+
+
+def test_a_truncated_file_is_a_value_error_naming_the_frame(tmp_path, rng):
+    frames = chain(rng, 6, 400)
+    path = tmp_path / "a.xtc"
+    rot.write_xtc(path, frames)
+    data = path.read_bytes()
+    cut = tmp_path / "cut.xtc"
+    cut.write_bytes(data[: len(data) * 5 // 6 + 40])
+    with pytest.raises(ValueError, match=r"cut\.xtc: frame 5 is truncated"):
+        rot.read_xtc(cut)
+    # The frames before the damage are there for a selection that stops before it.
+    np.testing.assert_array_equal(rot.read_xtc(cut, stop=5)[0], rot.read_xtc(path, stop=5)[0])
+    dcd = tmp_path / "cut.dcd"
+    rot.write_dcd(tmp_path / "b.dcd", frames)
+    dcd.write_bytes((tmp_path / "b.dcd").read_bytes()[:-10])
+    with pytest.raises(ValueError, match="frame 5"):
+        rot.read_dcd(dcd)
+
+
+def test_bad_input_is_a_clear_error_and_leaves_no_file(tmp_path, rng):
+    frames = chain(rng, 3, 20)
+    with pytest.raises(FileNotFoundError, match="missing.xtc"):
+        rot.read_xtc(tmp_path / "missing.xtc")
+    with pytest.raises(ValueError, match="step"):
+        rot.read_xtc(tmp_path / "missing.xtc", step=0)
+    bad = frames.copy()
+    bad[2, 7, 1] = np.nan
+    with pytest.raises(ValueError, match="frame 2: atom 7 has a non-finite"):
+        rot.write_xtc(tmp_path / "nan.xtc", bad)
+    with pytest.raises(ValueError, match=r"shape \(F, N, 3\)"):
+        rot.write_xtc(tmp_path / "flat.xtc", frames[0])
+    with pytest.raises(ValueError, match=r"`times` to have shape \(3,\)"):
+        rot.write_dcd(tmp_path / "t.dcd", frames, [0.0, 1.0])
+    with pytest.raises(ValueError, match="evenly spaced"):
+        rot.write_dcd(tmp_path / "uneven.dcd", frames, [0.0, 1.0, 3.0])
+    assert list(tmp_path.iterdir()) == []
+    # A non-XTC file named .xtc.
+    junk = tmp_path / "junk.xtc"
+    junk.write_bytes(b"\0" * 100)
+    with pytest.raises(ValueError, match="junk.xtc: not a valid XTC header"):
+        rot.read_xtc(junk)
+
+
+def test_float64_frames_are_written_as_float32(tmp_path, rng):
+    frames = chain(rng, 2, 30).astype(np.float64)
+    rot.write_dcd(tmp_path / "d.dcd", frames)
+    back, times = rot.read_dcd(tmp_path / "d.dcd")
+    np.testing.assert_array_equal(back, frames.astype(np.float32))
+    np.testing.assert_allclose(times, [0.0, 1.0], atol=1e-6)
