@@ -31,7 +31,11 @@ fn read_frames(
 ) -> rottraj::Result<(Vec<f32>, usize, Vec<f64>)> {
     let mut reader = rottraj::open_as(path, format)?;
     let n_atoms = reader.n_atoms();
-    let (mut flat, mut times) = (Vec::new(), Vec::new());
+    // Sized up front when the count is known (a damaged file past the
+    // selection still reads; the error, if reached, comes from the frame).
+    let count = reader.n_frames().map_or(0, |n| range.indices(n).count());
+    let mut flat = Vec::with_capacity(count * 3 * n_atoms);
+    let mut times = Vec::with_capacity(count);
     let mut frame = Frame::default();
     let mut selection = reader.select(range);
     while selection.next_frame(&mut frame)?.is_some() {

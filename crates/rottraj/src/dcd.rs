@@ -193,11 +193,16 @@ impl DcdReader {
         }
         let n = l.n_atoms;
         frame.positions.resize(n, [0.0; 3]);
+        let decode = match l.order {
+            ByteOrder::Little => f32::from_le_bytes,
+            ByteOrder::Big => f32::from_be_bytes,
+        };
         for axis in 0..3 {
             let rec =
                 record(&self.raw, &mut at, 4 * n, l.order).map_err(|d| self.corrupt(idx, d))?;
-            for (p, b) in frame.positions.iter_mut().zip(rec.chunks_exact(4)) {
-                p[axis] = l.order.f32(b);
+            let (words, _) = rec.as_chunks::<4>();
+            for (p, &w) in frame.positions.iter_mut().zip(words) {
+                p[axis] = decode(w);
             }
         }
         check_finite(self.src.path(), idx, &frame.positions)?;
@@ -537,11 +542,14 @@ impl<W: Write + Seek> DcdWriter<W> {
         }
         o.put_i32(b, 48);
         let n4 = 4 * frame.n_atoms() as i32;
+        let encode = match o {
+            ByteOrder::Little => f32::to_le_bytes,
+            ByteOrder::Big => f32::to_be_bytes,
+        };
+        b.reserve(3 * (8 + 4 * frame.n_atoms()));
         for axis in 0..3 {
             o.put_i32(b, n4);
-            for p in &frame.positions {
-                o.put_i32(b, p[axis].to_bits() as i32);
-            }
+            b.extend(frame.positions.iter().flat_map(|p| encode(p[axis])));
             o.put_i32(b, n4);
         }
     }
