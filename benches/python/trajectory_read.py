@@ -23,19 +23,11 @@ import warnings
 import numpy as np
 
 import rot
+from bench import best  # the same best-of-n timer as the other benchmarks
 
 warnings.filterwarnings("ignore")
 from MDAnalysis.coordinates.DCD import DCDReader  # noqa: E402
 from MDAnalysis.coordinates.XTC import XTCReader  # noqa: E402
-
-
-def best(f, reps):
-    t = float("inf")
-    for _ in range(reps):
-        s = time.perf_counter()
-        f()
-        t = min(t, time.perf_counter() - s)
-    return t
 
 
 def mda_all(path):

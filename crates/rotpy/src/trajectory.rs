@@ -118,52 +118,46 @@ fn write(
     .map_err(py_error)
 }
 
-/// Frames `range(start, stop, step)` of the XTC file `path`: (frames (F, N,
-/// 3) float32 Å, times (F,) ps).
-#[pyfunction]
-#[pyo3(signature = (path, start=None, stop=None, step=None))]
-pub fn read_xtc(
-    py: Python<'_>,
-    path: PathBuf,
-    start: Option<i64>,
-    stop: Option<i64>,
-    step: Option<i64>,
-) -> PyResult<Frames<'_>> {
-    read(py, path, Format::Xtc, (start, stop, step))
+/// The reader and writer functions of one format.
+macro_rules! format_functions {
+    ($format:expr, $read:ident, $write:ident, $what:literal, $how:literal) => {
+        #[doc = concat!("Frames `range(start, stop, step)` of the ", $what, " file `path`: (frames (F, N, 3) float32 Å, times (F,) ps).")]
+        #[pyfunction]
+        #[pyo3(signature = (path, start=None, stop=None, step=None))]
+        pub fn $read(
+            py: Python<'_>,
+            path: PathBuf,
+            start: Option<i64>,
+            stop: Option<i64>,
+            step: Option<i64>,
+        ) -> PyResult<Frames<'_>> {
+            read(py, path, $format, (start, stop, step))
+        }
+
+        #[doc = concat!("Writes `frames` (F, N, 3) Å as the ", $what, " file `path` (", $how, ").")]
+        #[pyfunction]
+        #[pyo3(signature = (path, frames, times=None))]
+        pub fn $write(
+            path: PathBuf,
+            frames: &Bound<'_, PyAny>,
+            times: Option<&Bound<'_, PyAny>>,
+        ) -> PyResult<()> {
+            write(path, $format, frames, times)
+        }
+    };
 }
 
-/// Frames `range(start, stop, step)` of the DCD file `path` (CHARMM, NAMD or
-/// LAMMPS, either byte order).
-#[pyfunction]
-#[pyo3(signature = (path, start=None, stop=None, step=None))]
-pub fn read_dcd(
-    py: Python<'_>,
-    path: PathBuf,
-    start: Option<i64>,
-    stop: Option<i64>,
-    step: Option<i64>,
-) -> PyResult<Frames<'_>> {
-    read(py, path, Format::Dcd, (start, stop, step))
-}
-
-/// Writes `frames` (F, N, 3) Å as the XTC file `path` (precision 0.001 nm).
-#[pyfunction]
-#[pyo3(signature = (path, frames, times=None))]
-pub fn write_xtc(
-    path: PathBuf,
-    frames: &Bound<'_, PyAny>,
-    times: Option<&Bound<'_, PyAny>>,
-) -> PyResult<()> {
-    write(path, Format::Xtc, frames, times)
-}
-
-/// Writes `frames` (F, N, 3) Å as the DCD file `path` (evenly spaced times).
-#[pyfunction]
-#[pyo3(signature = (path, frames, times=None))]
-pub fn write_dcd(
-    path: PathBuf,
-    frames: &Bound<'_, PyAny>,
-    times: Option<&Bound<'_, PyAny>>,
-) -> PyResult<()> {
-    write(path, Format::Dcd, frames, times)
-}
+format_functions!(
+    Format::Xtc,
+    read_xtc,
+    write_xtc,
+    "XTC",
+    "precision 0.001 nm"
+);
+format_functions!(
+    Format::Dcd,
+    read_dcd,
+    write_dcd,
+    "DCD",
+    "evenly spaced times"
+);

@@ -12,36 +12,13 @@ use std::io::Cursor;
 use std::path::{Path, PathBuf};
 
 use criterion::{criterion_group, criterion_main, Criterion, Throughput};
-use rottraj::{ByteOrder, Cell, DcdWriter, Frame, XtcWriter};
+use rottraj::{ByteOrder, DcdWriter, Frame, XtcWriter};
+
+#[path = "../tests/common/mod.rs"]
+mod common;
 
 const FRAMES: usize = 20;
 const ATOMS: usize = 47_681;
-
-/// A seeded chain of 1.5 Å steps, drifting from frame to frame.
-fn frames() -> Vec<Frame> {
-    let mut s = 0x9E37_79B9_7F4A_7C15u64;
-    let mut unit = move || {
-        s ^= s << 13;
-        s ^= s >> 7;
-        s ^= s << 17;
-        (s >> 40) as f32 / (1u64 << 24) as f32 - 0.5
-    };
-    let mut p = [40.0f32; 3];
-    let base: Vec<[f32; 3]> = (0..ATOMS)
-        .map(|_| {
-            p = p.map(|x| x + 1.5 * unit());
-            p
-        })
-        .collect();
-    (0..FRAMES)
-        .map(|i| Frame {
-            positions: base.iter().map(|q| q.map(|x| x + 0.6 * unit())).collect(),
-            cell: Some(Cell::from_lengths_angles([80.0; 3], [60.0, 60.0, 90.0])),
-            time: 10.0 * i as f64,
-            step: 5000 * i as i64,
-        })
-        .collect()
-}
 
 /// Reads every frame of `path` into one buffer.
 fn read_all(path: &Path) -> usize {
@@ -54,19 +31,13 @@ fn read_all(path: &Path) -> usize {
     n
 }
 
-fn write_file(path: &Path, frames: &[Frame]) {
-    let mut w = rottraj::create(path).unwrap();
-    frames.iter().for_each(|f| w.write_frame(f).unwrap());
-    w.finish().unwrap();
-}
-
 fn throughput(c: &mut Criterion) {
-    let frames = frames();
+    let frames = common::chain(FRAMES, ATOMS, 14);
     let dir = std::env::temp_dir().join(format!("rottraj-bench-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     let (xtc, dcd) = (dir.join("b.xtc"), dir.join("b.dcd"));
-    write_file(&xtc, &frames);
-    write_file(&dcd, &frames);
+    common::write_all(&xtc, &frames);
+    common::write_all(&dcd, &frames);
 
     let mut g = c.benchmark_group("trajectory_20x47681");
     g.sample_size(10);
@@ -98,7 +69,7 @@ fn throughput(c: &mut Criterion) {
         })
     });
     g.bench_function("xtc_write_file", |b| {
-        b.iter(|| write_file(&dir.join("w.xtc"), &frames))
+        b.iter(|| common::write_all(&dir.join("w.xtc"), &frames))
     });
     g.finish();
 

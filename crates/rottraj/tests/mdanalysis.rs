@@ -11,7 +11,7 @@ mod common;
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
-use common::{chain, read_range, read_until_error, temp_dir, write_all};
+use common::{chain, read_range, read_until_error, temp_dir, write_all, write_in};
 use rottraj::{ByteOrder, Frame, FrameRange};
 
 /// What MDAnalysis read: positions, times, steps, dimensions per frame.
@@ -273,13 +273,7 @@ fn files_written_by_rottraj_read_in_mdanalysis_as_written() {
         ("big.dcd", ByteOrder::Big),
     ] {
         let path = dir.join(name);
-        let opts = rottraj::WriteOptions {
-            byte_order: order,
-            ..Default::default()
-        };
-        let mut w = rottraj::create_with(&path, opts).unwrap();
-        frames.iter().for_each(|f| w.write_frame(f).unwrap());
-        w.finish().unwrap();
+        write_in(&path, &frames, order);
         let mut reference = mda_read(&path, false);
         if order == ByteOrder::Big {
             // MDAnalysis 2.11 reads a big-endian CHARMM time step swapped

@@ -8,7 +8,7 @@ mod common;
 use std::io::Cursor;
 use std::path::Path;
 
-use common::{chain, max_diff, read_range, read_until_error, temp_dir, write_all};
+use common::{chain, max_diff, read_range, read_until_error, temp_dir, write_all, write_in};
 use rottraj::{ByteOrder, DcdWriter, Frame, FrameRange, TrajError, XtcWriter};
 
 /// The bytes of each frame written alone by rottraj's XTC writer.
@@ -66,13 +66,7 @@ fn dcd_round_trip_in_both_byte_orders_is_exact_for_positions() {
     let frames = chain(6, 300, 3);
     for order in [ByteOrder::Little, ByteOrder::Big] {
         let path = dir.join(format!("{order:?}.dcd"));
-        let opts = rottraj::WriteOptions {
-            byte_order: order,
-            ..Default::default()
-        };
-        let mut w = rottraj::create_with(&path, opts).unwrap();
-        frames.iter().for_each(|f| w.write_frame(f).unwrap());
-        w.finish().unwrap();
+        write_in(&path, &frames, order);
         let r = rottraj::DcdReader::open(&path).unwrap();
         assert_eq!(r.byte_order(), order);
         let (back, err) = read_until_error(&path);

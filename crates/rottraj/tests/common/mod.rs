@@ -4,7 +4,7 @@
 
 use std::path::{Path, PathBuf};
 
-use rottraj::{Cell, Frame, FrameRange, TrajError};
+use rottraj::{ByteOrder, Cell, Frame, FrameRange, TrajError};
 
 /// A fresh empty directory under the system temp dir.
 pub fn temp_dir(name: &str) -> PathBuf {
@@ -53,7 +53,16 @@ pub fn chain(frames: usize, atoms: usize, seed: u64) -> Vec<Frame> {
 
 /// Writes `frames` to `path` (format by extension).
 pub fn write_all(path: &Path, frames: &[Frame]) {
-    let mut w = rottraj::create(path).unwrap();
+    write_in(path, frames, ByteOrder::Little);
+}
+
+/// Writes `frames` to `path` (format by extension; DCD in byte `order`).
+pub fn write_in(path: &Path, frames: &[Frame], order: ByteOrder) {
+    let opts = rottraj::WriteOptions {
+        byte_order: order,
+        ..Default::default()
+    };
+    let mut w = rottraj::create_with(path, opts).unwrap();
     for f in frames {
         w.write_frame(f).unwrap();
     }
