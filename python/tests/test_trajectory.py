@@ -148,3 +148,12 @@ def test_float64_frames_are_written_as_float32(tmp_path, rng):
     back, times = rot.read_dcd(tmp_path / "d.dcd")
     np.testing.assert_array_equal(back, frames.astype(np.float32))
     np.testing.assert_allclose(times, [0.0, 1.0], atol=1e-6)
+
+
+@pytest.mark.parametrize("ext", ["xtc", "dcd"])
+def test_frames_of_no_atoms_keep_their_count_and_times(tmp_path, ext):
+    path = tmp_path / f"empty.{ext}"
+    getattr(rot, f"write_{ext}")(path, np.zeros((3, 0, 3), np.float32), [5.0, 6.0, 7.0])
+    frames, times = getattr(rot, f"read_{ext}")(path)
+    assert frames.shape == (3, 0, 3)
+    np.testing.assert_allclose(times, [5.0, 6.0, 7.0], rtol=1e-6)

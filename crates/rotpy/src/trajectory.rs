@@ -22,32 +22,28 @@ fn py_error(e: TrajError) -> PyErr {
     }
 }
 
-/// Frames `range` of `path` read as `format`: flat positions, atom count,
-/// times.
-fn read_frames(
-    path: &PathBuf,
-    format: Format,
-    range: FrameRange,
-) -> rottraj::Result<(Vec<f32>, usize, Vec<f64>)> {
-    let mut reader = rottraj::open_as(path, format)?;
-    let n_atoms = reader.n_atoms();
-    // Sized up front when the count is known (a damaged file past the
-    // selection still reads; the error, if reached, comes from the frame).
-    let count = reader.n_frames().map_or(0, |n| range.indices(n).count());
-    let mut flat = Vec::with_capacity(count * 3 * n_atoms);
-    let mut times = Vec::with_capacity(count);
+/// Appends the frames of `selection` to `out` (frame after frame) and
+/// their times to `times`.
+fn fill(
+    selection: &mut rottraj::Selection<'_>,
+    out: &mut Vec<f32>,
+    times: &mut Vec<f64>,
+) -> rottraj::Result<()> {
     let mut frame = Frame::default();
-    let mut selection = reader.select(range);
     while selection.next_frame(&mut frame)?.is_some() {
-        flat.extend_from_slice(frame.flat());
+        out.extend_from_slice(frame.flat());
         times.push(frame.time);
     }
-    Ok((flat, n_atoms, times))
+    Ok(())
 }
 
 type Frames<'py> = (Bound<'py, PyArray3<f32>>, Bound<'py, PyArray1<f64>>);
 
-/// The shared body of `read_xtc` and `read_dcd`.
+/// The shared body of `read_xtc` and `read_dcd`. When the frame count is
+/// known the frames go straight into a numpy-allocated array (numpy's
+/// allocator asks for huge pages; page faults on a fresh Rust buffer cost
+/// more than the reading); else (a damaged file, read until the damage if
+/// the selection reaches it) into a growing buffer.
 fn read(
     py: Python<'_>,
     path: PathBuf,
@@ -55,10 +51,47 @@ fn read(
     range: (Option<i64>, Option<i64>, Option<i64>),
 ) -> PyResult<Frames<'_>> {
     let range = FrameRange::new(range.0, range.1, range.2).map_err(py_error)?;
-    let (flat, n_atoms, times) = py
-        .detach(|| read_frames(&path, format, range))
+    let (mut reader, count) = py
+        .detach(|| {
+            let mut r = rottraj::open_as(&path, format)?;
+            let count = r.n_frames().ok().map(|n| range.indices(n).count());
+            Ok((r, count))
+        })
         .map_err(py_error)?;
-    let frames = PyArray1::from_vec(py, flat).reshape([times.len(), n_atoms, 3])?;
+    let n = reader.n_atoms();
+    let mut times = Vec::with_capacity(count.unwrap_or(0));
+    // (Frames of no atoms take the growing buffer: no chunks to fill.)
+    let Some(count) = count.filter(|_| n > 0) else {
+        let mut flat = Vec::new();
+        py.detach(|| fill(&mut reader.select(range), &mut flat, &mut times))
+            .map_err(py_error)?;
+        let frames = PyArray1::from_vec(py, flat).reshape([times.len(), n, 3])?;
+        return Ok((frames, PyArray1::from_vec(py, times)));
+    };
+    let frames = PyArray3::<f32>::zeros(py, [count, n, 3], false);
+    let mut view = frames.readwrite();
+    let out = view.as_slice_mut()?;
+    py.detach(|| {
+        let mut selection = reader.select(range);
+        let mut frame = Frame::default();
+        for chunk in out.chunks_exact_mut(3 * n) {
+            if selection.next_frame(&mut frame)?.is_none() {
+                break;
+            }
+            chunk.copy_from_slice(frame.flat());
+            times.push(frame.time);
+        }
+        Ok(())
+    })
+    .map_err(py_error)?;
+    drop(view);
+    if times.len() != count {
+        return Err(PyValueError::new_err(format!(
+            "{}: {} frames read of the {count} counted",
+            path.display(),
+            times.len()
+        )));
+    }
     Ok((frames, PyArray1::from_vec(py, times)))
 }
 
