@@ -7,6 +7,7 @@ mod bulk;
 mod forms;
 mod rotation;
 mod symmetry;
+mod trajectory;
 
 use pyo3::prelude::*;
 
@@ -28,5 +29,9 @@ fn _rot(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<symmetry::SymOp>()?;
     m.add_class::<symmetry::UnitCell>()?;
     m.add_function(wrap_pyfunction!(symmetry::space_group, m)?)?;
+    m.add_function(wrap_pyfunction!(trajectory::read_xtc, m)?)?;
+    m.add_function(wrap_pyfunction!(trajectory::write_xtc, m)?)?;
+    m.add_function(wrap_pyfunction!(trajectory::read_dcd, m)?)?;
+    m.add_function(wrap_pyfunction!(trajectory::write_dcd, m)?)?;
     Ok(())
 }

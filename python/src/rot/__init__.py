@@ -15,6 +15,9 @@ Tables for Crystallography Vol. B §3.3.1.2, after R. Diamond) and ``rotgpu``
 * :class:`SymOp`, :func:`space_group`, :class:`UnitCell` — crystallographic
   symmetry operators (exact), the operators of the 564 space-group settings
   of cctbx/gemmi by H-M or Hall symbol, and unit-cell orthogonalisation.
+* :func:`read_xtc`, :func:`write_xtc`, :func:`read_dcd`, :func:`write_dcd`
+  — MD trajectories as ``(F, N, 3)`` float32 Å frames and times in ps
+  (Rust readers, no MDAnalysis needed).
 * :mod:`rot.goniometer` — factorisation about designated axes.
 * :mod:`rot.dask` — the same on Dask arrays (laptop, LocalCluster, cluster).
 
@@ -28,10 +31,14 @@ from ._rot import (
     UnitCell,
     align,
     compose_gibbs,
+    read_dcd,
+    read_xtc,
     rmsd_matrix,
     space_group,
     superpose,
     transform,
+    write_dcd,
+    write_xtc,
 )
 from . import goniometer
 
@@ -42,8 +49,12 @@ __all__ = [
     "align",
     "compose_gibbs",
     "goniometer",
+    "read_dcd",
+    "read_xtc",
     "rmsd_matrix",
     "space_group",
     "superpose",
     "transform",
+    "write_dcd",
+    "write_xtc",
 ]
