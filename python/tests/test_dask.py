@@ -69,6 +69,6 @@ def test_rotations_pickle_cheaply_to_workers(client):
     r = R.random(1000, rng=3)
     assert len(pickle.dumps(r)) < 40_000
     fut = client.submit(lambda x: x.as_quat(), r)
-    # Unpickling renormalises: equal to rounding (and `==` holds).
-    np.testing.assert_allclose(fut.result(), r.as_quat(), atol=4e-16, rtol=0)
-    assert (client.submit(lambda x: x, r).result() == r).all()
+    # Pickling is bit-exact.
+    np.testing.assert_array_equal(fut.result(), r.as_quat())
+    np.testing.assert_array_equal(client.submit(lambda x: x, r).result().as_quat(), r.as_quat())

@@ -191,12 +191,15 @@ def test_equality_and_pickle(quats):
     r = R.from_quat(quats)
     back = pickle.loads(pickle.dumps(r))
     assert isinstance(back, R) and not back.single
-    assert (back == r).all()
-    assert back[0] == r[0]
-    assert r[0] != r[1]
-    assert (R.from_quat(-quats) == r).all()  # q and -q: the same rotation
+    # Pickling is bit-exact; `==` is identity (scipy's), values compare
+    # with approx_equal.
+    np.testing.assert_array_equal(back.as_quat(), r.as_quat())
+    assert back != r and r == r
+    assert r[0].approx_equal(back[0]) and not r[0].approx_equal(r[1])
+    assert R.from_quat(-quats).approx_equal(r).all()  # q and -q: the same rotation
     one = pickle.loads(pickle.dumps(r[3]))
-    assert one.single and one == r[3]
+    assert one.single
+    np.testing.assert_array_equal(one.as_quat(), r[3].as_quat())
     # A stack pickles as its quaternions: about 32 bytes a rotation.
     assert len(pickle.dumps(R.identity(10_000))) < 33 * 10_000 + 1000
 
@@ -254,7 +257,7 @@ def test_error_messages_name_the_problem():
     with pytest.raises(TypeError):
         R()
     # scipy's constructor: Rotation(quat) is from_quat(quat).
-    assert R([0, 0, 1, 1]) == R.from_quat([0, 0, 1, 1])
+    np.testing.assert_array_equal(R([0, 0, 1, 1]).as_quat(), R.from_quat([0, 0, 1, 1]).as_quat())
 
 
 def test_readme_example():

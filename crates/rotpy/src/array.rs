@@ -39,23 +39,6 @@ pub fn rows<const K: usize>(obj: &Bound<'_, PyAny>, name: &str) -> PyResult<(Vec
     Ok((to_rows(a.as_slice()?), single))
 }
 
-/// The 3×3 matrices of a `(3, 3)` or `(N, 3, 3)` input.
-pub fn matrices(obj: &Bound<'_, PyAny>, name: &str) -> PyResult<(Vec<[f64; 9]>, bool)> {
-    let a = f64_array(obj)?;
-    let shape = a.shape().to_vec();
-    let single = match shape.as_slice() {
-        [3, 3] => true,
-        [_, 3, 3] => false,
-        _ => {
-            return Err(PyValueError::new_err(format!(
-                "Expected `{name}` to have shape (3, 3) or (N, 3, 3), got {}",
-                shape_text(&shape)
-            )))
-        }
-    };
-    Ok((to_rows(a.as_slice()?), single))
-}
-
 /// Copies a flat slice into rows of `K`.
 pub fn to_rows<const K: usize>(s: &[f64]) -> Vec<[f64; K]> {
     let (r, _) = s.as_chunks::<K>();
@@ -89,7 +72,7 @@ pub fn fill<'py, const K: usize>(
         let mut rw = out.readwrite();
         let s = rw.as_slice_mut()?;
         let (rows, _) = s.as_chunks_mut::<K>();
-        py.detach(|| {
+        crate::fork::detach(py, || {
             if rows.len() >= PAR_MIN {
                 rows.par_iter_mut().enumerate().for_each(|(i, r)| *r = f(i));
             } else {
@@ -103,7 +86,7 @@ pub fn fill<'py, const K: usize>(
 /// `f` over `input` on all cores (one core for short inputs).
 pub fn map<I: Sync, O: Send>(input: &[I], f: impl Fn(&I) -> O + Sync + Send) -> Vec<O> {
     if input.len() >= PAR_MIN {
-        input.par_iter().map(f).collect()
+        crate::fork::install(|| input.par_iter().map(f).collect())
     } else {
         input.iter().map(f).collect()
     }
@@ -117,7 +100,7 @@ pub fn try_map<I: Sync, O: Send, E: Send>(
     // An indexed parallel collect, then one pass for the first error
     // (rayon's collect into `Result` goes through linked lists: slow).
     let all: Vec<Result<O, E>> = if input.len() >= PAR_MIN {
-        input.par_iter().map(f).collect()
+        crate::fork::install(|| input.par_iter().map(f).collect())
     } else {
         input.iter().map(f).collect()
     };
@@ -125,4 +108,53 @@ pub fn try_map<I: Sync, O: Send, E: Send>(
         .enumerate()
         .map(|(i, r)| r.map_err(|e| (i, e)))
         .collect()
+}
+
+/// numpy's borrow checker refusing an array (in use elsewhere, or read-only)
+/// as a `ValueError`.
+pub fn borrow_error(e: numpy::BorrowError) -> PyErr {
+    PyValueError::new_err(format!("cannot use the array: {e}"))
+}
+
+/// Checks that `out` can receive the result computed from `input`: it must
+/// be writeable, and share no memory with `input` unless it is the very
+/// same memory (in place; the caller then copies the input first).
+/// Returns whether it is in place.
+pub fn check_out(out: &Bound<'_, PyAny>, input: &Bound<'_, PyAny>) -> PyResult<bool> {
+    if !out
+        .getattr("flags")?
+        .getattr("writeable")?
+        .extract::<bool>()?
+    {
+        return Err(PyValueError::new_err("`out` is read-only"));
+    }
+    if out.is(input) {
+        return Ok(true);
+    }
+    let np = out.py().import("numpy")?;
+    if !np
+        .call_method1("may_share_memory", (out, input))?
+        .extract::<bool>()?
+    {
+        return Ok(false);
+    }
+    let layout = |a: &Bound<'_, PyAny>| -> PyResult<(usize, Vec<isize>, Vec<usize>)> {
+        let data: usize = a
+            .getattr("__array_interface__")?
+            .get_item("data")?
+            .get_item(0)?
+            .extract()?;
+        Ok((
+            data,
+            a.getattr("strides")?.extract()?,
+            a.getattr("shape")?.extract()?,
+        ))
+    };
+    if layout(out)? == layout(input)? {
+        return Ok(true);
+    }
+    Err(PyValueError::new_err(
+        "`out` overlaps the input without being the same memory: give the input itself \
+         (in place) or a separate array",
+    ))
 }

@@ -29,10 +29,15 @@ fn rotator(device: &str) -> PyResult<&'static Rotator> {
         "cpu" => Ok(CPU.get_or_init(|| {
             Rotator::new(DeviceChoice::Cpu).expect("the CPU rotator needs no device")
         })),
-        "auto" => Ok(AUTO
-            .get_or_init(|| Rotator::new(DeviceChoice::Auto).expect("auto falls back to the CPU"))),
+        // The probes (the only code that may find a GPU) run quietly.
+        "auto" => Ok(AUTO.get_or_init(|| {
+            crate::fork::quietly(|| Rotator::new(DeviceChoice::Auto))
+                .unwrap_or_else(|_| Rotator::new(DeviceChoice::Cpu).expect("CPU needs no device"))
+        })),
         "gpu" => GPU
-            .get_or_init(|| Rotator::new(DeviceChoice::Gpu).map_err(|e| e.to_string()))
+            .get_or_init(|| {
+                crate::fork::quietly(|| Rotator::new(DeviceChoice::Gpu)).map_err(|e| e.to_string())
+            })
             .as_ref()
             .map_err(|e| PyRuntimeError::new_err(format!("no GPU: {e}"))),
         _ => Err(PyValueError::new_err(format!(
@@ -115,7 +120,7 @@ fn run<T: Element + Copy + Send + Sync>(
         + Sync
         + Send,
 ) -> PyResult<()> {
-    py.detach(|| {
+    crate::fork::detach(py, || {
         let (inp, _) = input.as_chunks::<3>();
         let (out, _) = output.as_chunks_mut::<3>();
         if n == 0 {
@@ -152,7 +157,14 @@ pub fn transform<'py>(
     out: Option<&Bound<'py, PyAny>>,
     device: &str,
 ) -> PyResult<Bound<'py, PyAny>> {
-    let rot = rotator(device)?;
+    // A one-pass transform of host memory runs on the CPU under `auto`
+    // (rotgpu's `Workload::Transform`) unless an adapter is named: no probe.
+    let named = std::env::var_os("WGPU_ADAPTER_NAME").is_some();
+    let rot = rotator(if device == "auto" && !named {
+        "cpu"
+    } else {
+        device
+    })?;
     let arr = coords(points)?;
     let shape = arr.shape().to_vec();
     let (frames, n, _) = coord_shape(&shape, "points")?;
@@ -199,20 +211,29 @@ pub fn transform<'py>(
             }
         }
     };
-    // In place (out is points): the input is copied once first.
-    let aliased = out.is(&arr);
+    // In place (out is points, or a view of the same memory): the input
+    // is copied once first. A read-only or partly overlapping `out` is a
+    // ValueError (numpy's borrow checker would panic on it).
+    let aliased = crate::array::check_out(&out.clone().into_any(), &arr.clone().into_any())?;
     if is_f32 {
         let o = out.cast::<PyArrayDyn<f32>>()?;
         let src: Vec<f32>;
         let ro;
         let input: &[f32] = if aliased {
-            src = o.readonly().as_slice()?.to_vec();
+            src = o
+                .try_readonly()
+                .map_err(crate::array::borrow_error)?
+                .as_slice()?
+                .to_vec();
             &src
         } else {
-            ro = arr.cast::<PyArrayDyn<f32>>()?.readonly();
+            ro = arr
+                .cast::<PyArrayDyn<f32>>()?
+                .try_readonly()
+                .map_err(crate::array::borrow_error)?;
             ro.as_slice()?
         };
-        let mut rw = o.readwrite();
+        let mut rw = o.try_readwrite().map_err(crate::array::borrow_error)?;
         run(py, input, rw.as_slice_mut()?, n, &ts, |i, o, t| {
             rot.transform(i, t, o)
         })?;
@@ -221,13 +242,20 @@ pub fn transform<'py>(
         let src: Vec<f64>;
         let ro;
         let input: &[f64] = if aliased {
-            src = o.readonly().as_slice()?.to_vec();
+            src = o
+                .try_readonly()
+                .map_err(crate::array::borrow_error)?
+                .as_slice()?
+                .to_vec();
             &src
         } else {
-            ro = arr.cast::<PyArrayDyn<f64>>()?.readonly();
+            ro = arr
+                .cast::<PyArrayDyn<f64>>()?
+                .try_readonly()
+                .map_err(crate::array::borrow_error)?;
             ro.as_slice()?
         };
-        let mut rw = o.readwrite();
+        let mut rw = o.try_readwrite().map_err(crate::array::borrow_error)?;
         run(py, input, rw.as_slice_mut()?, n, &ts, |i, o, t| {
             rot.transform_f64(i, t, o)
         })?;
@@ -286,7 +314,7 @@ pub fn superpose<'py>(
     let w = weights_vec(weights, n)?;
     let (a, _) = m.as_slice()?.as_chunks::<3>();
     let (b, _) = f.as_slice()?.as_chunks::<3>();
-    let s = py.detach(|| fit(a, b, w.as_deref())).map_err(fit_error)?;
+    let s = crate::fork::detach(py, || fit(a, b, w.as_deref())).map_err(fit_error)?;
     let r = Bound::new(py, Rotation::new(vec![s.transform.rotation], true))?.into_any();
     let t = numpy::PyArray1::from_vec(py, s.transform.translation.to_array().to_vec()).into_any();
     let rmsd = s.rmsd.into_pyobject(py)?.into_any();
@@ -362,7 +390,7 @@ pub fn align<'py>(
             let w32: Option<Vec<f32>> = w.map(|w| w.iter().map(|x| *x as f32).collect());
             let r = rr.as_slice_mut()?;
             let auto = rotator("auto")?;
-            py.detach(|| {
+            crate::fork::detach(py, || {
                 let (pts, _) = dst.as_chunks_mut::<3>();
                 // Unweighted on the device auto chooses; weighted on the CPU.
                 let fits = match &w32 {
@@ -421,7 +449,7 @@ fn align_frames<T: rotcore::Real + Element>(
     if n == 0 {
         return Err(PyValueError::new_err("frames have no points"));
     }
-    py.detach(|| {
+    crate::fork::detach(py, || {
         let (inp, _) = input.as_chunks::<3>();
         let (out, _) = output.as_chunks_mut::<3>();
         inp.par_chunks(n)
@@ -465,14 +493,13 @@ pub fn rmsd_matrix<'py>(
             let a = arr.cast::<PyArrayDyn<f32>>()?.readonly();
             let (pts, _) = a.as_slice()?.as_chunks::<3>();
             let auto = rotator("auto")?;
-            let r = py
-                .detach(|| auto.rmsd_matrix(pts, n))
+            let r = crate::fork::detach(py, || auto.rmsd_matrix(pts, n))
                 .map_err(|e| PyValueError::new_err(e.to_string()))?;
             m.copy_from_slice(r.as_slice());
         } else {
             let a = arr.cast::<PyArrayDyn<f64>>()?.readonly();
             let (pts, _) = a.as_slice()?.as_chunks::<3>();
-            py.detach(|| pairwise_f64(pts, nf, n, m))
+            crate::fork::detach(py, || pairwise_f64(pts, nf, n, m))
                 .map_err(PyValueError::new_err)?;
         }
     }
@@ -534,7 +561,7 @@ pub fn _rmsd_to<'py>(
         #[allow(clippy::cast_possible_truncation)]
         let w32: Option<Vec<f32>> = w.map(|w| w.iter().map(|x| *x as f32).collect());
         let auto = rotator("auto")?;
-        py.detach(|| {
+        crate::fork::detach(py, || {
             let fits = match &w32 {
                 None => auto
                     .fit_trajectory(pts, n, &ref32)
@@ -547,7 +574,7 @@ pub fn _rmsd_to<'py>(
     } else {
         let a = arr.cast::<PyArrayDyn<f64>>()?.readonly();
         let (pts, _) = a.as_slice()?.as_chunks::<3>();
-        py.detach(|| {
+        crate::fork::detach(py, || {
             pts.par_chunks(n)
                 .enumerate()
                 .map(|(k, f)| {
@@ -577,7 +604,7 @@ pub fn _rmsd_cross<'py>(
     }
     let (pa, _) = a.as_slice()?.as_chunks::<3>();
     let (pb, _) = b.as_slice()?.as_chunks::<3>();
-    let out: Result<Vec<f64>, String> = py.detach(|| {
+    let out: Result<Vec<f64>, String> = crate::fork::detach(py, || {
         let fb_: Vec<&[[f64; 3]]> = pb.chunks(n).collect();
         (0..fa * fb)
             .into_par_iter()
@@ -609,7 +636,7 @@ pub fn _rust_transform_seconds(
     let input: Vec<[f32; 3]> = a.as_slice()?.as_chunks::<3>().0.to_vec();
     let t = RigidTransform::new(rotation.q[0], Vec3::new(1.0, 2.0, 3.0));
     let cpu = rotator("cpu")?;
-    py.detach(|| {
+    crate::fork::detach(py, || {
         let mut out = vec![[0f32; 3]; input.len()];
         let mut best = f64::INFINITY;
         for _ in 0..reps.max(1) {

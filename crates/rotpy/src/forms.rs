@@ -80,7 +80,7 @@ pub fn factorize<'py>(
             Ok(arr)
         }
     };
-    if rotation.single {
+    if rotation.is_single() {
         one(&sols[0])
     } else {
         let list = PyList::empty(py);

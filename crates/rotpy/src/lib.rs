@@ -4,8 +4,10 @@
 
 mod array;
 mod bulk;
+mod fork;
 mod forms;
 mod rotation;
+mod shape;
 
 use pyo3::prelude::*;
 

@@ -4,9 +4,13 @@
 //! (scalar last, like scipy). Every conversion is rotcore's; this file only
 //! moves arrays and applies scipy's shape rules, messages and conventions.
 
-use crate::array::{self, fill, map, matrices, rows, shape_text, try_map};
+use crate::array::{self, fill, map, rows, shape_text, try_map};
+use crate::shape::{
+    broadcast_or_err, broadcast_shapes, dims, matrix_stack, shape_arg, stack, Pick,
+};
 use core::f64::consts::{FRAC_PI_2, PI, TAU};
-use numpy::{PyReadonlyArrayDyn, PyUntypedArrayMethods};
+use numpy::ndarray::IxDyn;
+use numpy::{PyArrayMethods, PyReadonlyArrayDyn, PyUntypedArrayMethods};
 use pyo3::exceptions::{PyIndexError, PyTypeError, PyValueError};
 use pyo3::prelude::*;
 use pyo3::types::{PySlice, PyTuple};
@@ -28,7 +32,8 @@ use rotcore::{
 #[derive(Clone, Debug)]
 pub struct Rotation {
     pub(crate) q: Vec<Quaternion<f64>>,
-    pub(crate) single: bool,
+    /// The stack's shape, row-major over `q`; `()` for a single rotation.
+    pub(crate) shape: Vec<usize>,
 }
 
 /// A rotcore error as a Python `ValueError`, naming the offending row.
@@ -47,24 +52,6 @@ fn unit(degrees: bool) -> f64 {
 
 fn v3(a: [f64; 3]) -> Vec3<f64> {
     Vec3::new(a[0], a[1], a[2])
-}
-
-/// The length of a broadcast of two stacks, scipy's rule (1 stretches).
-fn broadcast(n1: usize, n2: usize) -> Option<usize> {
-    match (n1, n2) {
-        _ if n1 == n2 => Some(n1),
-        (1, n) | (n, 1) => Some(n),
-        _ => None,
-    }
-}
-
-/// Element `i` of a broadcast (a length-1 slice stretches).
-fn pick<T>(s: &[T], i: usize) -> &T {
-    if s.len() == 1 {
-        &s[0]
-    } else {
-        &s[i]
-    }
 }
 
 /// Parses scipy's Euler sequence: 1 to 3 letters of x/y/z, all lower case
@@ -118,19 +105,59 @@ impl Rotation {
         Self::from_quat(quat, false)
     }
 
+    /// A single rotation (`single`) or a 1-D stack.
     pub(crate) fn new(q: Vec<Quaternion<f64>>, single: bool) -> Self {
-        Self { q, single }
+        let shape = if single { Vec::new() } else { vec![q.len()] };
+        Self { q, shape }
+    }
+
+    /// A stack of `shape` (row-major over `q`).
+    pub(crate) fn with_shape(q: Vec<Quaternion<f64>>, shape: Vec<usize>) -> Self {
+        debug_assert_eq!(q.len(), shape.iter().product::<usize>());
+        Self { q, shape }
+    }
+
+    /// `true` for a single rotation (shape `()`).
+    pub(crate) fn is_single(&self) -> bool {
+        self.shape.is_empty()
     }
 
     /// Result shape for per-rotation rows of `tail` dims.
     fn out_shape(&self, tail: &[usize]) -> Vec<usize> {
-        let mut s = if self.single {
-            Vec::new()
-        } else {
-            vec![self.q.len()]
-        };
+        let mut s = self.shape.clone();
         s.extend_from_slice(tail);
         s
+    }
+
+    /// A rot or scipy `Rotation` (anything with scipy's `as_quat`) as a
+    /// rot `Rotation`.
+    pub(crate) fn coerce(obj: &Bound<'_, PyAny>) -> PyResult<Self> {
+        if let Ok(r) = obj.extract::<PyRef<'_, Rotation>>() {
+            return Ok(r.clone());
+        }
+        if obj.hasattr("as_quat").unwrap_or(false) && obj.hasattr("single").unwrap_or(false) {
+            let q = obj.call_method0("as_quat")?;
+            return Self::from_quat(&q, false);
+        }
+        Err(PyTypeError::new_err(format!(
+            "expected a Rotation (rot's or scipy's), got {}",
+            obj.get_type().name()?
+        )))
+    }
+
+    /// `f(a, b)` over the broadcast of two stacks (scipy's, i.e. numpy's,
+    /// rules), shaped as the broadcast.
+    fn zip_with(
+        &self,
+        o: &Self,
+        f: impl Fn(&Quaternion<f64>, &Quaternion<f64>) -> Quaternion<f64> + Sync + Send,
+    ) -> PyResult<Self> {
+        let shape = broadcast_or_err(&self.shape, &o.shape, "rotations")?;
+        let (pa, pb) = (Pick::new(&self.shape, &shape), Pick::new(&o.shape, &shape));
+        let n: usize = shape.iter().product();
+        let idx: Vec<usize> = (0..n).collect();
+        let q = map(&idx, |&i| f(&self.q[pa.at(i)], &o.q[pb.at(i)]));
+        Ok(Self::with_shape(q, shape))
     }
 
     /// One row of `K` per rotation.
@@ -151,7 +178,7 @@ impl Rotation {
         f: impl Fn(&Quaternion<f64>) -> f64 + Sync + Send,
     ) -> PyResult<Bound<'py, PyAny>> {
         let a = self.per_rotation(py, &[], |q| [f(q)])?;
-        if self.single {
+        if self.is_single() {
             a.call_method0("item")
         } else {
             Ok(a)
@@ -160,27 +187,12 @@ impl Rotation {
 
     fn from_quats(
         q: Vec<[f64; 4]>,
-        single: bool,
+        shape: Vec<usize>,
         f: impl Fn(&[f64; 4]) -> Result<Quaternion<f64>, RotationError> + Sync + Send,
         what: &str,
     ) -> PyResult<Self> {
         let q = try_map(&q, f).map_err(|e| value_error(what, e))?;
-        Ok(Self::new(q, single))
-    }
-
-    /// Self's quaternions broadcast against `n` others.
-    fn broadcast_with(&self, other_len: usize, what: &str) -> PyResult<usize> {
-        broadcast(self.q.len(), other_len).ok_or_else(|| {
-            PyValueError::new_err(format!(
-                "Cannot broadcast {} rotations to {other_len} {what}.",
-                self.q.len()
-            ))
-        })
-    }
-
-    /// The rotation `i` of a broadcast.
-    fn at(&self, i: usize) -> &Quaternion<f64> {
-        pick(&self.q, i)
+        Ok(Self::with_shape(q, shape))
     }
 }
 
@@ -210,17 +222,10 @@ impl Rotation {
     #[staticmethod]
     #[pyo3(signature = (quat, *, scalar_first = false))]
     fn from_quat(quat: &Bound<'_, PyAny>, scalar_first: bool) -> PyResult<Self> {
-        let (q, single) = rows::<4>(quat, "quat").map_err(|_| {
-            let shape = array::f64_array(quat)
-                .map(|a| shape_text(a.shape()))
-                .unwrap_or_default();
-            PyValueError::new_err(format!(
-                "Expected `quat` to have shape (4,) or (N, 4), got {shape}."
-            ))
-        })?;
+        let (q, shape) = stack::<4>(quat, "quat")?;
         Self::from_quats(
             q,
-            single,
+            shape,
             |a| {
                 let [x, y, z, w] = if scalar_first {
                     [a[1], a[2], a[3], a[0]]
@@ -244,7 +249,7 @@ impl Rotation {
     #[pyo3(signature = (matrix, *, assume_valid = false))]
     fn from_matrix(matrix: &Bound<'_, PyAny>, assume_valid: bool) -> PyResult<Self> {
         let _ = assume_valid;
-        let (m, single) = matrices(matrix, "matrix")?;
+        let (m, shape) = matrix_stack(matrix, "matrix")?;
         let q = try_map(&m, |a| {
             let m =
                 Matrix3::from_rows([[a[0], a[1], a[2]], [a[3], a[4], a[5]], [a[6], a[7], a[8]]]);
@@ -275,7 +280,7 @@ impl Rotation {
             })
         })
         .map_err(|(i, e)| PyValueError::new_err(format!("Rotation matrix {i} {e}.")))?;
-        Ok(Self::new(q, single))
+        Ok(Self::with_shape(q, shape))
     }
 
     /// Initialise from rotation vectors θ·axis, ``(3,)`` or ``(N, 3)``
@@ -283,26 +288,23 @@ impl Rotation {
     #[staticmethod]
     #[pyo3(signature = (rotvec, degrees = false))]
     fn from_rotvec(rotvec: &Bound<'_, PyAny>, degrees: bool) -> PyResult<Self> {
-        let (v, single) = rows::<3>(rotvec, "rotvec")?;
+        let (v, shape) = stack::<3>(rotvec, "rotvec")?;
         let k = unit(degrees);
-        Self::from_quats(
-            v.iter()
-                .map(|a| [a[0] * k, a[1] * k, a[2] * k, 0.0])
-                .collect(),
-            single,
-            |a| Ok(RotationVector::try_new(Vec3::new(a[0], a[1], a[2]))?.to_quaternion()),
-            "Invalid rotation vector",
-        )
+        let q = try_map(&v, |a| {
+            Ok(RotationVector::try_new(Vec3::new(a[0] * k, a[1] * k, a[2] * k))?.to_quaternion())
+        })
+        .map_err(|e| value_error("Invalid rotation vector", e))?;
+        Ok(Self::with_shape(q, shape))
     }
 
     /// Initialise from modified Rodrigues parameters ``axis·tan(θ/4)``,
     /// ``(3,)`` or ``(N, 3)``.
     #[staticmethod]
     fn from_mrp(mrp: &Bound<'_, PyAny>) -> PyResult<Self> {
-        let (v, single) = rows::<3>(mrp, "mrp")?;
+        let (v, shape) = stack::<3>(mrp, "mrp")?;
         let q = try_map(&v, |a| Ok(Mrp::try_new(v3(*a))?.to_quaternion()))
             .map_err(|e| value_error("Invalid MRP", e))?;
-        Ok(Self::new(q, single))
+        Ok(Self::with_shape(q, shape))
     }
 
     /// Initialise from Euler angles.
@@ -325,13 +327,12 @@ impl Rotation {
         let a = array::f64_array(angles)?;
         let n = axes.len();
         let shape = a.shape().to_vec();
-        let single = match shape.as_slice() {
-            [] if n == 1 => true,
-            [k] if *k == n => true,
-            [_, k] if *k == n => false,
+        let out: Vec<usize> = match shape.split_last() {
+            None if n == 1 => Vec::new(),
+            Some((&k, head)) if k == n => head.to_vec(),
             _ => {
                 return Err(PyValueError::new_err(format!(
-                    "Expected `angles` to have shape ({n},) or (N, {n}) for seq {seq:?}, got {}.",
+                    "Expected `angles` to have shape (..., {n}) for seq {seq:?}, got {}.",
                     shape_text(&shape)
                 )))
             }
@@ -356,7 +357,7 @@ impl Rotation {
             Ok(q)
         })
         .map_err(|e| value_error("Invalid Euler angles", e))?;
-        Ok(Self::new(q, single))
+        Ok(Self::with_shape(q, out))
     }
 
     // ---- Davenport angles (scipy) ------------------------------------------
@@ -381,13 +382,12 @@ impl Rotation {
         let k = axes.len();
         let a = array::f64_array(angles)?;
         let shape = a.shape().to_vec();
-        let single = match shape.as_slice() {
-            [] if k == 1 => true,
-            [n] if *n == k => true,
-            [_, n] if *n == k => false,
+        let out: Vec<usize> = match shape.split_last() {
+            None if k == 1 => Vec::new(),
+            Some((&n, head)) if n == k => head.to_vec(),
             _ => {
                 return Err(PyValueError::new_err(format!(
-                    "Expected `angles` to have shape ({k},) or (N, {k}) for {k} axes, got {}.",
+                    "Expected `angles` to have shape (..., {k}) for {k} axes, got {}.",
                     shape_text(&shape)
                 )))
             }
@@ -409,7 +409,7 @@ impl Rotation {
             Ok(q)
         })
         .map_err(|e| value_error("Invalid Davenport angles", e))?;
-        Ok(Self::new(q, single))
+        Ok(Self::with_shape(q, out))
     }
 
     /// Davenport angles about three ``axes`` (rules as ``from_davenport``),
@@ -464,15 +464,16 @@ impl Rotation {
     /// Shoemake's method (rotcore), so a seed reproduces a stack here, but
     /// not scipy's stack for the same seed (scipy draws four normals).
     #[staticmethod]
-    #[pyo3(signature = (num = None, rng = None, *, random_state = None))]
+    #[pyo3(signature = (num = None, rng = None, *, shape = None, random_state = None))]
     fn random(
         py: Python<'_>,
-        num: Option<usize>,
+        num: Option<i64>,
         rng: Option<&Bound<'_, PyAny>>,
+        shape: Option<&Bound<'_, PyAny>>,
         random_state: Option<&Bound<'_, PyAny>>,
     ) -> PyResult<Self> {
         let np = py.import("numpy")?;
-        let src = rng.or(random_state);
+        let src = rng.or(random_state).filter(|g| !g.is_none());
         let gen = match src {
             Some(g) if g.hasattr("random")? && !g.is_instance_of::<pyo3::types::PyInt>() => {
                 g.clone()
@@ -480,25 +481,32 @@ impl Rotation {
             Some(seed) => np.getattr("random")?.call_method1("default_rng", (seed,))?,
             None => np.getattr("random")?.call_method0("default_rng")?,
         };
-        let n = num.unwrap_or(1);
+        let shape = num_or_shape(num, shape)?;
+        let n: usize = shape.iter().product();
         let u = gen.call_method1("random", ((n, 3),))?;
-        let (u, _) = rows::<3>(&u, "uniforms")?;
-        let q = map(&u, |u| Quaternion::from_uniforms(u[0], u[1], u[2]));
-        Ok(Self::new(q, num.is_none()))
+        let u = array::f64_array(&u)?;
+        let (u, _) = u.as_slice()?.as_chunks::<3>();
+        let q = map(u, |u| Quaternion::from_uniforms(u[0], u[1], u[2]));
+        Ok(Self::with_shape(q, shape))
     }
 
     /// The chordal L2 mean (scipy's: the rotation minimising
     /// ``Σ wᵢ ‖R - Rᵢ‖_F²``), weights optional and non-negative. A mean that
     /// is not unique (e.g. the identity and a half-turn) is a ``ValueError``.
-    #[pyo3(signature = (weights = None))]
-    fn mean(&self, weights: Option<&Bound<'_, PyAny>>) -> PyResult<Self> {
-        let w = match weights {
+    #[pyo3(signature = (weights = None, axis = None))]
+    fn mean(
+        &self,
+        py: Python<'_>,
+        weights: Option<&Bound<'_, PyAny>>,
+        axis: Option<&Bound<'_, PyAny>>,
+    ) -> PyResult<Self> {
+        let w = match weights.filter(|w| !w.is_none()) {
             Some(w) => {
                 let a = array::f64_array(w)?;
-                if a.ndim() != 1 || a.len() != self.q.len() {
+                if a.shape() != self.shape.as_slice() && !(self.is_single() && a.shape() == [1]) {
                     return Err(PyValueError::new_err(format!(
-                        "Expected `weights` to have shape ({},), got {}.",
-                        self.q.len(),
+                        "Expected `weights` to have shape {}, got {}.",
+                        shape_text(&self.shape),
                         shape_text(a.shape())
                     )));
                 }
@@ -506,9 +514,15 @@ impl Rotation {
             }
             None => None,
         };
-        let m = chordal_mean(&self.q, w.as_deref())
-            .map_err(|e| PyValueError::new_err(e.to_string()))?;
-        Ok(Self::new(vec![m.rotation], true))
+        // Groups of rotations to average (numpy's reduction over `axis`).
+        let (groups, shape) = reduction_groups(py, &self.shape, axis)?;
+        let means = try_map(&groups, |g| {
+            let q: Vec<Quaternion<f64>> = g.iter().map(|&i| self.q[i]).collect();
+            let wg: Option<Vec<f64>> = w.as_ref().map(|w| g.iter().map(|&i| w[i]).collect());
+            chordal_mean(&q, wg.as_deref()).map(|m| m.rotation)
+        })
+        .map_err(|(_, e)| PyValueError::new_err(e.to_string()))?;
+        Ok(Self::with_shape(means, shape))
     }
 
     /// The rotation ``C`` best taking ``b`` onto ``a`` (``a ≈ C b``, Wahba's
@@ -606,10 +620,10 @@ impl Rotation {
     /// representable).
     #[staticmethod]
     fn from_gibbs(gibbs: &Bound<'_, PyAny>) -> PyResult<Self> {
-        let (v, single) = rows::<3>(gibbs, "gibbs")?;
+        let (v, shape) = stack::<3>(gibbs, "gibbs")?;
         let q = try_map(&v, |a| Ok(GibbsVector::try_new(v3(*a))?.to_quaternion()))
             .map_err(|e| value_error("Invalid Gibbs vector", e))?;
-        Ok(Self::new(q, single))
+        Ok(Self::with_shape(q, shape))
     }
 
     /// Rotation (Gibbs) vectors ``axis·tan(θ/2)``; a half-turn (θ = π) has
@@ -629,33 +643,22 @@ impl Rotation {
         angle: &Bound<'_, PyAny>,
         degrees: bool,
     ) -> PyResult<Self> {
-        let (ax, s1) = rows::<3>(axis, "axis")?;
+        let (ax, sa) = stack::<3>(axis, "axis")?;
         let ang = array::f64_array(angle)?;
-        let s2 = ang.ndim() == 0;
-        if ang.ndim() > 1 {
-            return Err(PyValueError::new_err(format!(
-                "Expected `angle` to be a float or of shape (N,), got {}.",
-                shape_text(ang.shape())
-            )));
-        }
+        let sb = ang.shape().to_vec();
         let ang = ang.as_slice()?.to_vec();
-        let n = broadcast(ax.len(), ang.len()).ok_or_else(|| {
-            PyValueError::new_err(format!(
-                "Cannot broadcast {} axes to {} angles.",
-                ax.len(),
-                ang.len()
-            ))
-        })?;
+        let shape = broadcast_or_err(&sa, &sb, "axes")?;
+        let (pa, pb) = (Pick::new(&sa, &shape), Pick::new(&sb, &shape));
         let u = unit(degrees);
-        let idx: Vec<usize> = (0..n).collect();
+        let idx: Vec<usize> = (0..shape.iter().product()).collect();
         let q = try_map(&idx, |&i| {
             Ok(
-                AxisAngle::try_from_unnormalized(v3(*pick(&ax, i)), pick(&ang, i) * u)?
+                AxisAngle::try_from_unnormalized(v3(ax[pa.at(i)]), ang[pb.at(i)] * u)?
                     .to_quaternion(),
             )
         })
         .map_err(|e| value_error("Invalid axis-angle", e))?;
-        Ok(Self::new(q, s1 && s2))
+        Ok(Self::with_shape(q, shape))
     }
 
     /// ``(axis, angle)``: unit axes ``(3,)``/``(N, 3)`` and angles in
@@ -677,13 +680,13 @@ impl Rotation {
     #[staticmethod]
     #[pyo3(signature = (angles, degrees = false))]
     fn from_diffractometer(angles: &Bound<'_, PyAny>, degrees: bool) -> PyResult<Self> {
-        let (a, single) = rows::<3>(angles, "angles")?;
+        let (a, shape) = stack::<3>(angles, "angles")?;
         let u = unit(degrees);
         let q = try_map(&a, |a| {
             Ok(Diffractometer::try_new(a[0] * u, a[1] * u, a[2] * u)?.to_quaternion())
         })
         .map_err(|e| value_error("Invalid diffractometer angles", e))?;
-        Ok(Self::new(q, single))
+        Ok(Self::with_shape(q, shape))
     }
 
     /// Diffractometer angles ``(ω, χ, φ)`` with χ in [0, π]; at χ = 0 or π
@@ -734,11 +737,14 @@ impl Rotation {
         })
     }
 
-    /// The identity rotation (``num=None``) or a stack of ``num`` of them.
+    /// The identity rotation (``num=None``), a stack of ``num`` of them, or
+    /// of ``shape``.
     #[staticmethod]
-    #[pyo3(signature = (num = None))]
-    fn identity(num: Option<usize>) -> Self {
-        Self::new(vec![Quaternion::IDENTITY; num.unwrap_or(1)], num.is_none())
+    #[pyo3(signature = (num = None, *, shape = None))]
+    fn identity(num: Option<i64>, shape: Option<&Bound<'_, PyAny>>) -> PyResult<Self> {
+        let shape = num_or_shape(num, shape)?;
+        let n = shape.iter().product();
+        Ok(Self::with_shape(vec![Quaternion::IDENTITY; n], shape))
     }
 
     /// Quaternions, ``(4,)`` or ``(N, 4)``, scalar last unless
@@ -827,63 +833,41 @@ impl Rotation {
         vectors: &Bound<'py, PyAny>,
         inverse: bool,
     ) -> PyResult<Bound<'py, PyAny>> {
-        let a = array::f64_array(vectors)?;
-        let shape = a.shape().to_vec();
-        let vsingle = match shape.as_slice() {
-            [3] => true,
-            [_, 3] => false,
-            _ => {
-                return Err(PyValueError::new_err(format!(
-                    "Expected input of shape (..., 3), got {}.",
-                    shape_text(&shape)
-                )))
-            }
-        };
-        let v = array::to_rows::<3>(a.as_slice()?);
-        let n = self.broadcast_with(v.len(), "vectors")?;
+        let (v, vshape) = stack::<3>(vectors, "vectors").map_err(|_| {
+            let shape = array::f64_array(vectors)
+                .map(|a| shape_text(a.shape()))
+                .unwrap_or_default();
+            PyValueError::new_err(format!("Expected input of shape (..., 3), got {shape}."))
+        })?;
+        let shape = broadcast_or_err(&self.shape, &vshape, "rotations")?;
         // One matrix per rotation: cheaper than the quaternion sandwich
         // whenever a rotation meets more than one vector.
         let m = map(&self.q, |q| {
             let q = if inverse { q.inverse() } else { *q };
             q.to_matrix()
         });
-        let single = self.single && vsingle;
-        let shape: Vec<usize> = if single { vec![3] } else { vec![n, 3] };
-        fill(py, &shape, |i| {
-            let r = if m.len() == 1 { &m[0] } else { &m[i] };
-            let p = if v.len() == 1 { v[0] } else { v[i] };
-            r.mul_vec(v3(p)).to_array()
+        let (pr, pv) = (Pick::new(&self.shape, &shape), Pick::new(&vshape, &shape));
+        let mut out = shape;
+        out.push(3);
+        fill(py, &out, |i| {
+            m[pr.at(i)].mul_vec(v3(v[pv.at(i)])).to_array()
         })
     }
 
     /// The inverse rotation(s).
     fn inv(&self) -> Self {
-        Self::new(map(&self.q, Quaternion::inverse), self.single)
+        Self::with_shape(map(&self.q, Quaternion::inverse), self.shape.clone())
     }
 
     /// ``p * q``: the rotation that applies ``q`` first, then ``p`` (scipy's
     /// order, the matrix product ``P Q``). Stacks broadcast (1 stretches).
     fn __mul__(&self, other: &Bound<'_, PyAny>) -> PyResult<Py<PyAny>> {
         let py = other.py();
-        let Ok(o) = other.extract::<PyRef<'_, Rotation>>() else {
+        let Ok(o) = Self::coerce(other) else {
             return Ok(py.NotImplemented());
         };
-        let n = broadcast(self.q.len(), o.q.len()).ok_or_else(|| {
-            PyValueError::new_err(format!(
-                "Cannot broadcast ({},) rotations in first to ({},) rotations in second object.",
-                self.q.len(),
-                o.q.len()
-            ))
-        })?;
-        let (a, b) = (self.q.as_slice(), o.q.as_slice());
-        let q = py.detach(|| {
-            let idx: Vec<usize> = (0..n).collect();
-            map(&idx, |&i| pick(a, i).after(pick(b, i)))
-        });
-        Ok(Self::new(q, self.single && o.single)
-            .into_pyobject(py)?
-            .into_any()
-            .unbind())
+        let r = py.detach(|| self.zip_with(&o, |a, b| a.after(b)))?;
+        Ok(r.into_pyobject(py)?.into_any().unbind())
     }
 
     /// ``r ** n``: the rotation through n times the angle about the same axis
@@ -898,7 +882,7 @@ impl Rotation {
             .extract()
             .map_err(|_| PyTypeError::new_err("Array exponent must be a scalar"))?;
         let q = map(&self.q, |q| q.powf(n));
-        Ok(Self::new(q, self.single))
+        Ok(Self::with_shape(q, self.shape.clone()))
     }
 
     /// The rotation angle(s) in radians, in [0, π].
@@ -912,139 +896,145 @@ impl Rotation {
     fn approx_equal<'py>(
         &self,
         py: Python<'py>,
-        other: PyRef<'py, Rotation>,
+        other: &Bound<'py, PyAny>,
         atol: Option<f64>,
         degrees: bool,
     ) -> PyResult<Bound<'py, PyAny>> {
+        let other = Self::coerce(other)?;
         let tol = atol.map_or(1e-8, |t| t * unit(degrees));
-        let n = broadcast(self.q.len(), other.q.len()).ok_or_else(|| {
-            PyValueError::new_err(format!(
-                "Cannot broadcast ({},) rotations in first to ({},) rotations in second object.",
-                self.q.len(),
-                other.q.len()
-            ))
-        })?;
+        let shape = broadcast_or_err(&self.shape, &other.shape, "rotations")?;
+        let (pa, pb) = (
+            Pick::new(&self.shape, &shape),
+            Pick::new(&other.shape, &shape),
+        );
+        let n: usize = shape.iter().product();
         let eq: Vec<bool> = (0..n)
-            .map(|i| self.at(i).angle_to(other.at(i)) < tol)
+            .map(|i| self.q[pa.at(i)].angle_to(&other.q[pb.at(i)]) < tol)
             .collect();
-        if self.single && other.single {
-            Ok(eq[0].into_pyobject(py)?.to_owned().into_any())
-        } else {
-            Ok(numpy::PyArray1::from_vec(py, eq).into_any())
-        }
+        bools(py, eq, &shape)
     }
 
-    /// Equality to rounding (quaternions within 4 ε of each other, up to
-    /// sign), element-wise like numpy: a bool for two single rotations, else a bool array. Use
-    /// ``approx_equal`` for a tolerance.
-    fn __eq__<'py>(&self, py: Python<'py>, other: &Bound<'py, PyAny>) -> PyResult<Py<PyAny>> {
-        let Ok(o) = other.extract::<PyRef<'_, Rotation>>() else {
-            return Ok(py.NotImplemented());
-        };
-        let Some(n) = broadcast(self.q.len(), o.q.len()) else {
-            return Ok(false.into_pyobject(py)?.to_owned().into_any().unbind());
-        };
-        let eq: Vec<bool> = (0..n)
-            .map(|i| {
-                let (a, b) = (self.at(i).to_array(), o.at(i).to_array());
-                let tol = 4.0 * f64::EPSILON;
-                a.iter().zip(&b).all(|(x, y)| (x - y).abs() <= tol)
-                    || a.iter().zip(&b).all(|(x, y)| (x + y).abs() <= tol)
-            })
-            .collect();
-        if self.single && o.single {
-            Ok(eq[0].into_pyobject(py)?.to_owned().into_any().unbind())
-        } else {
-            Ok(numpy::PyArray1::from_vec(py, eq).into_any().unbind())
-        }
-    }
-
-    fn __ne__<'py>(&self, py: Python<'py>, other: &Bound<'py, PyAny>) -> PyResult<Py<PyAny>> {
-        let eq = self.__eq__(py, other)?;
-        let eq = eq.bind(py);
-        if eq.is(py.NotImplemented()) {
-            return Ok(eq.clone().unbind());
-        }
-        let np = py.import("numpy")?;
-        Ok(np.call_method1("logical_not", (eq,))?.unbind())
+    /// Always ``True`` (scipy's: a rotation, or a stack, even empty, is a value).
+    fn __bool__(&self) -> bool {
+        true
     }
 
     /// ``True`` for a single rotation, ``False`` for a stack (even of one).
     #[getter]
     fn single(&self) -> bool {
-        self.single
+        self.is_single()
     }
 
-    /// ``()`` for a single rotation, ``(N,)`` for a stack.
+    /// ``()`` for a single rotation, the stack's shape otherwise.
     #[getter]
     fn shape<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyTuple>> {
-        if self.single {
-            Ok(PyTuple::empty(py))
-        } else {
-            PyTuple::new(py, [self.q.len()])
+        PyTuple::new(py, &self.shape)
+    }
+
+    /// The rotations along the first axis (scipy's iteration).
+    fn __iter__<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        if self.is_single() {
+            return Err(PyTypeError::new_err("Single rotation is not iterable."));
         }
+        let inner = self.shape[1..].to_vec();
+        let k: usize = inner.iter().product();
+        let items = (0..self.shape[0])
+            .map(|i| Self::with_shape(self.q[i * k..(i + 1) * k].to_vec(), inner.clone()))
+            .map(|r| Bound::new(py, r))
+            .collect::<PyResult<Vec<_>>>()?;
+        pyo3::types::PyList::new(py, items)?
+            .try_iter()
+            .map(Bound::into_any)
     }
 
     fn __len__(&self) -> PyResult<usize> {
-        if self.single {
-            return Err(PyTypeError::new_err("Single rotation has no len()."));
-        }
-        Ok(self.q.len())
+        self.shape
+            .first()
+            .copied()
+            .ok_or_else(|| PyTypeError::new_err("Single rotation has no len()."))
     }
 
-    /// An int gives a single rotation; a slice, an integer array or a
-    /// boolean mask gives a stack.
+    /// numpy's indexing on the stack: an int, a slice, an int array, a
+    /// bool mask, a tuple, ``...`` or ``None``.
     fn __getitem__(&self, py: Python<'_>, index: &Bound<'_, PyAny>) -> PyResult<Self> {
-        if self.single {
+        if self.is_single() {
             return Err(PyTypeError::new_err(
                 "Single rotation is not subscriptable.",
             ));
         }
-        let (idx, single) = self.indices(py, index)?;
-        Ok(Self::new(idx.iter().map(|&i| self.q[i]).collect(), single))
+        let (idx, shape) = self.indices(py, index)?;
+        Ok(Self::with_shape(
+            idx.iter().map(|&i| self.q[i]).collect(),
+            shape,
+        ))
     }
 
-    /// Replaces the rotations at ``index`` with ``value`` (broadcast).
+    /// Replaces the rotations at ``index`` with ``value`` (broadcast);
+    /// ``value`` may be this very object (``r[:] = r``).
     fn __setitem__(
-        &mut self,
-        py: Python<'_>,
+        slf: &Bound<'_, Self>,
         index: &Bound<'_, PyAny>,
-        value: PyRef<'_, Rotation>,
+        value: &Bound<'_, PyAny>,
     ) -> PyResult<()> {
-        if self.single {
-            return Err(PyTypeError::new_err(
-                "Single rotation is not subscriptable.",
-            ));
-        }
-        let (idx, _) = self.indices(py, index)?;
-        if value.q.len() != 1 && value.q.len() != idx.len() {
+        let value = Self::coerce(value)?;
+        let py = slf.py();
+        let (idx, shape) = {
+            let me = slf.borrow();
+            if me.is_single() {
+                return Err(PyTypeError::new_err(
+                    "Single rotation is not subscriptable.",
+                ));
+            }
+            me.indices(py, index)?
+        };
+        if broadcast_shapes(&value.shape, &shape).as_deref() != Some(shape.as_slice()) {
             return Err(PyValueError::new_err(format!(
-                "Cannot set {} rotations from {}.",
-                idx.len(),
-                value.q.len()
+                "Cannot set rotations of shape {} from shape {}.",
+                shape_text(&shape),
+                shape_text(&value.shape)
             )));
         }
+        let pick = Pick::new(&value.shape, &shape);
+        let mut me = slf.borrow_mut();
         for (k, &i) in idx.iter().enumerate() {
-            self.q[i] = *value.at(k);
+            me.q[i] = value.q[pick.at(k)];
         }
         Ok(())
     }
 
-    /// Joins rotations (single or stacks) into one stack.
+    /// Joins rotations along the first axis (singles count as one); a
+    /// lone ``Rotation`` is copied.
     #[staticmethod]
     fn concatenate(rotations: &Bound<'_, PyAny>) -> PyResult<Self> {
-        if let Ok(r) = rotations.extract::<PyRef<'_, Rotation>>() {
-            return Ok(Self::new(r.q.clone(), false));
+        if rotations.is_instance_of::<Rotation>() {
+            return Self::coerce(rotations);
         }
         let mut q = Vec::new();
+        let mut shape: Option<Vec<usize>> = None;
         for r in rotations.try_iter()? {
-            let r = r?;
-            let r = r
-                .extract::<PyRef<'_, Rotation>>()
+            let r = Self::coerce(&r?)
                 .map_err(|_| PyTypeError::new_err("input must contain Rotation objects only"))?;
+            let s = if r.is_single() {
+                vec![1]
+            } else {
+                r.shape.clone()
+            };
+            match &mut shape {
+                None => shape = Some(s),
+                Some(t) if t[1..] == s[1..] => t[0] += s[0],
+                Some(t) => {
+                    return Err(PyValueError::new_err(format!(
+                        "Cannot concatenate rotations of shapes {} and {}.",
+                        shape_text(t),
+                        shape_text(&s)
+                    )))
+                }
+            }
             q.extend_from_slice(&r.q);
         }
-        Ok(Self::new(q, false))
+        let shape = shape
+            .ok_or_else(|| PyValueError::new_err("need at least one Rotation to concatenate"))?;
+        Ok(Self::with_shape(q, shape))
     }
 
     fn __repr__(&self, py: Python<'_>) -> PyResult<String> {
@@ -1069,7 +1059,7 @@ impl Rotation {
                 f,
                 PyTuple::new(
                     py,
-                    [q, self.single.into_pyobject(py)?.to_owned().into_any()],
+                    [q, self.is_single().into_pyobject(py)?.to_owned().into_any()],
                 )?
                 .into_any(),
             ],
@@ -1099,11 +1089,7 @@ impl Rotation {
         return_lock: bool,
     ) -> PyResult<Bound<'py, PyAny>> {
         if return_lock {
-            let lock = if self.single {
-                locked[0].into_pyobject(py)?.to_owned().into_any()
-            } else {
-                numpy::PyArray1::from_vec(py, locked).into_any()
-            };
+            let lock = bools(py, locked, &self.shape)?;
             return Ok(PyTuple::new(py, [angles, lock])?.into_any());
         }
         if !suppress_warnings && locked.iter().any(|x| *x) {
@@ -1121,38 +1107,120 @@ impl Rotation {
         Ok(angles)
     }
 
-    /// Indices selected by an int, a slice, an int array or a bool mask.
-    fn indices(&self, py: Python<'_>, index: &Bound<'_, PyAny>) -> PyResult<(Vec<usize>, bool)> {
-        let n = self.q.len();
-        if let Ok(i) = index.extract::<isize>() {
-            let j = if i < 0 { i + n as isize } else { i };
-            if j < 0 || j >= n as isize {
-                return Err(PyIndexError::new_err(format!(
-                    "index {i} is out of bounds for axis 0 with size {n}"
-                )));
+    /// The flat indices numpy's indexing selects, and their shape.
+    fn indices(
+        &self,
+        py: Python<'_>,
+        index: &Bound<'_, PyAny>,
+    ) -> PyResult<(Vec<usize>, Vec<usize>)> {
+        let n = self.shape[0];
+        let one_d = self.shape.len() == 1;
+        // Fast paths on 1-D stacks: an int (not a bool) and a slice.
+        if one_d && !index.is_instance_of::<pyo3::types::PyBool>() {
+            if let Ok(i) = index.extract::<isize>() {
+                let j = if i < 0 { i + n as isize } else { i };
+                if j < 0 || j >= n as isize {
+                    return Err(PyIndexError::new_err(format!(
+                        "index {i} is out of bounds for axis 0 with size {n}"
+                    )));
+                }
+                return Ok((vec![j as usize], Vec::new()));
             }
-            return Ok((vec![j as usize], true));
+            if let Ok(s) = index.cast::<PySlice>() {
+                let ind = s.indices(n as isize)?;
+                let idx: Vec<usize> = (0..ind.slicelength)
+                    .map(|k| (ind.start + k as isize * ind.step) as usize)
+                    .collect();
+                let len = idx.len();
+                return Ok((idx, vec![len]));
+            }
         }
-        if let Ok(s) = index.cast::<PySlice>() {
-            let ind = s.indices(n as isize)?;
-            let idx = (0..ind.slicelength)
-                .map(|k| (ind.start + k as isize * ind.step) as usize)
-                .collect();
-            return Ok((idx, false));
-        }
-        // An array index: numpy decides (ints, negatives, bool masks).
+        // Anything else: numpy decides on an array of the flat indices.
         let np = py.import("numpy")?;
-        let all = np.call_method1("arange", (n,))?;
+        let all = np
+            .call_method1("arange", (self.q.len(),))?
+            .call_method1("reshape", (PyTuple::new(py, &self.shape)?,))?;
         let sel = all.get_item(index)?;
         let sel: PyReadonlyArrayDyn<'_, i64> = np
             .call_method1("ascontiguousarray", (sel, "int64"))?
             .extract()?;
-        let single = sel.ndim() == 0;
-        Ok((
-            sel.as_slice()?.iter().map(|&i| i as usize).collect(),
-            single,
-        ))
+        let shape = sel.shape().to_vec();
+        Ok((sel.as_slice()?.iter().map(|&i| i as usize).collect(), shape))
     }
+}
+
+/// `shape` from scipy's `num` (an int: a 1-D stack) or `shape` (an int or
+/// a tuple); neither: a single element.
+fn num_or_shape(num: Option<i64>, shape: Option<&Bound<'_, PyAny>>) -> PyResult<Vec<usize>> {
+    match (num, shape.filter(|s| !s.is_none())) {
+        (Some(_), Some(_)) => Err(PyValueError::new_err(
+            "Only one of `num` or `shape` can be specified.",
+        )),
+        (Some(n), None) => dims(&[n]),
+        (None, Some(s)) => shape_arg(s),
+        (None, None) => Ok(Vec::new()),
+    }
+}
+
+/// Booleans shaped as `shape`: a Python bool for `()`, else an array.
+fn bools<'py>(py: Python<'py>, v: Vec<bool>, shape: &[usize]) -> PyResult<Bound<'py, PyAny>> {
+    if shape.is_empty() {
+        return Ok(v[0].into_pyobject(py)?.to_owned().into_any());
+    }
+    Ok(numpy::PyArray1::from_vec(py, v)
+        .reshape(IxDyn(shape))?
+        .into_any())
+}
+
+/// The flat-index groups a reduction over `axis` (None: all axes; an int
+/// or a tuple, negatives counted from the end) averages, and the shape of
+/// the result (numpy's).
+fn reduction_groups(
+    py: Python<'_>,
+    shape: &[usize],
+    axis: Option<&Bound<'_, PyAny>>,
+) -> PyResult<(Vec<Vec<usize>>, Vec<usize>)> {
+    let n: usize = shape.iter().product();
+    let axis = axis.filter(|a| !a.is_none());
+    let Some(axis) = axis.filter(|_| !shape.is_empty()) else {
+        return Ok((vec![(0..n).collect()], Vec::new()));
+    };
+    let nd = shape.len() as i64;
+    let axes: Vec<i64> = match axis.extract::<i64>() {
+        Ok(a) => vec![a],
+        Err(_) => axis.extract()?,
+    };
+    let mut red = Vec::new();
+    for a in axes {
+        let b = if a < 0 { a + nd } else { a };
+        if !(0..nd).contains(&b) || red.contains(&(b as usize)) {
+            return Err(PyValueError::new_err(format!(
+                "axis {a} is out of bounds or repeated for a stack of {nd} dimensions"
+            )));
+        }
+        red.push(b as usize);
+    }
+    let keep: Vec<usize> = (0..shape.len()).filter(|d| !red.contains(d)).collect();
+    let np = py.import("numpy")?;
+    let idx = np
+        .call_method1("arange", (n,))?
+        .call_method1("reshape", (PyTuple::new(py, shape)?,))?
+        .call_method1(
+            "transpose",
+            (PyTuple::new(py, [keep.clone(), red.clone()].concat())?,),
+        )?;
+    let out: Vec<usize> = keep.iter().map(|&d| shape[d]).collect();
+    let m: usize = red.iter().map(|&d| shape[d]).product();
+    let flat: PyReadonlyArrayDyn<'_, i64> = np
+        .call_method1("ascontiguousarray", (idx, "int64"))?
+        .extract()?;
+    let flat: Vec<usize> = flat.as_slice()?.iter().map(|&i| i as usize).collect();
+    let groups = if m == 0 {
+        vec![Vec::new(); out.iter().product()]
+    } else {
+        flat.chunks(m).map(<[usize]>::to_vec).collect()
+    };
+    Ok((groups, out))
 }
 
 /// rotcore's factorisation with scipy's lock convention: at lock the third
@@ -1255,12 +1323,14 @@ fn scipy_davenport(s: &AxisSolution<f64>, centre: f64, extrinsic: bool) -> ([f64
 /// Rebuilds a pickled rotation.
 #[pyfunction]
 pub fn _rotation_from_state(quat: &Bound<'_, PyAny>, single: bool) -> PyResult<Rotation> {
-    let (q, _) = rows::<4>(quat, "quat")?;
-    let q = try_map(&q, |a| {
-        Quaternion::try_from_unnormalized(a[0], a[1], a[2], a[3])
-    })
-    .map_err(|e| value_error("Corrupt pickled rotation", e))?;
-    Ok(Rotation::new(q, single))
+    let (q, mut shape) = stack::<4>(quat, "quat")?;
+    // Unit to rounding already: `try_new` keeps them bit for bit.
+    let q = try_map(&q, |a| Quaternion::try_new(a[0], a[1], a[2], a[3]))
+        .map_err(|e| value_error("Corrupt pickled rotation", e))?;
+    if single && q.len() == 1 {
+        shape.clear();
+    }
+    Ok(Rotation::with_shape(q, shape))
 }
 
 use pyo3::exceptions::PyNotImplementedError;

@@ -1,0 +1,152 @@
+//! N-d stacks: numpy's shape rules for `Rotation` and `RigidTransform`.
+//!
+//! A stack is held flat (row-major) with its shape beside it; `()` is a
+//! single element. Inputs are `(..., K)` arrays, and two stacks combine by
+//! numpy's broadcasting, resolved here to one source index per output
+//! element (no copies of the elements themselves).
+
+use crate::array::{f64_array, shape_text, to_rows};
+use numpy::PyUntypedArrayMethods;
+use pyo3::exceptions::PyValueError;
+use pyo3::prelude::*;
+
+/// The rows of a `(..., K)` input and the stack shape in front of them
+/// (`()` for a single `(K,)`). `what` is scipy's shape text, e.g. `(4,)`.
+pub fn stack<const K: usize>(
+    obj: &Bound<'_, PyAny>,
+    name: &str,
+) -> PyResult<(Vec<[f64; K]>, Vec<usize>)> {
+    let a = f64_array(obj)?;
+    let shape = a.shape().to_vec();
+    match shape.split_last() {
+        Some((&k, head)) if k == K => Ok((to_rows(a.as_slice()?), head.to_vec())),
+        _ => Err(PyValueError::new_err(format!(
+            "Expected `{name}` to have shape (..., {K}), got {}.",
+            shape_text(&shape)
+        ))),
+    }
+}
+
+/// The 3×3 matrices of a `(..., 3, 3)` input and the stack shape.
+pub fn matrix_stack(obj: &Bound<'_, PyAny>, name: &str) -> PyResult<(Vec<[f64; 9]>, Vec<usize>)> {
+    let a = f64_array(obj)?;
+    let shape = a.shape().to_vec();
+    let n = shape.len();
+    if n < 2 || shape[n - 2..] != [3, 3] {
+        return Err(PyValueError::new_err(format!(
+            "Expected `{name}` to have shape (..., 3, 3), got {}.",
+            shape_text(&shape)
+        )));
+    }
+    Ok((to_rows(a.as_slice()?), shape[..n - 2].to_vec()))
+}
+
+/// numpy's broadcast of two shapes, or `None` when they do not broadcast.
+pub fn broadcast_shapes(a: &[usize], b: &[usize]) -> Option<Vec<usize>> {
+    let n = a.len().max(b.len());
+    let dim = |s: &[usize], i: usize| {
+        let k = n - s.len();
+        if i < k {
+            1
+        } else {
+            s[i - k]
+        }
+    };
+    (0..n)
+        .map(|i| match (dim(a, i), dim(b, i)) {
+            (x, y) if x == y => Some(x),
+            (1, y) => Some(y),
+            (x, 1) => Some(x),
+            _ => None,
+        })
+        .collect()
+}
+
+/// Broadcast of two shapes, or scipy's ValueError naming them.
+pub fn broadcast_or_err(a: &[usize], b: &[usize], what: &str) -> PyResult<Vec<usize>> {
+    broadcast_shapes(a, b).ok_or_else(|| {
+        PyValueError::new_err(format!(
+            "Cannot broadcast {} {what} to {}.",
+            shape_text(a),
+            shape_text(b)
+        ))
+    })
+}
+
+/// Where element `i` of a broadcast output comes from in one input.
+pub enum Pick {
+    /// The input has the output's shape.
+    Same,
+    /// The input has one element.
+    One,
+    /// Anything else: one source index per output element.
+    Map(Vec<usize>),
+}
+
+impl Pick {
+    /// The source of `src` (a shape that broadcasts to `out`).
+    pub fn new(src: &[usize], out: &[usize]) -> Self {
+        let len: usize = src.iter().product();
+        if src == out {
+            return Self::Same;
+        }
+        if len == 1 {
+            return Self::One;
+        }
+        // Row-major strides of `src` aligned right, 0 where it stretches.
+        let k = out.len() - src.len();
+        let mut strides = vec![0usize; out.len()];
+        let mut step = 1;
+        for i in (0..src.len()).rev() {
+            if src[i] != 1 {
+                strides[k + i] = step;
+            }
+            step *= src[i];
+        }
+        let total: usize = out.iter().product();
+        let mut map = Vec::with_capacity(total);
+        let mut idx = vec![0usize; out.len()];
+        for _ in 0..total {
+            map.push(idx.iter().zip(&strides).map(|(a, b)| a * b).sum());
+            for d in (0..out.len()).rev() {
+                idx[d] += 1;
+                if idx[d] < out[d] {
+                    break;
+                }
+                idx[d] = 0;
+            }
+        }
+        Self::Map(map)
+    }
+
+    /// The source index of output element `i`.
+    pub fn at(&self, i: usize) -> usize {
+        match self {
+            Self::Same => i,
+            Self::One => 0,
+            Self::Map(m) => m[i],
+        }
+    }
+}
+
+/// A shape argument (`int` or a tuple of ints) as a shape.
+pub fn shape_arg(obj: &Bound<'_, PyAny>) -> PyResult<Vec<usize>> {
+    if let Ok(n) = obj.extract::<i64>() {
+        return dims(&[n]);
+    }
+    let v: Vec<i64> = obj
+        .extract()
+        .map_err(|_| PyValueError::new_err("`shape` must be an int or a tuple of ints"))?;
+    dims(&v)
+}
+
+/// Non-negative dimensions, else a ValueError.
+pub fn dims(v: &[i64]) -> PyResult<Vec<usize>> {
+    v.iter()
+        .map(|&n| {
+            usize::try_from(n).map_err(|_| {
+                PyValueError::new_err(format!("negative dimensions are not allowed, got {n}"))
+            })
+        })
+        .collect()
+}
