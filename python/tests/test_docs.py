@@ -17,9 +17,7 @@ def stub_names():
             top.add(node.name)
         if isinstance(node, ast.ClassDef) and node.name == "Rotation":
             for n in node.body:
-                if isinstance(n, ast.FunctionDef) and ast.get_docstring(n) is not None or (
-                    isinstance(n, ast.FunctionDef) and n.name == "__ne__"
-                ):
+                if isinstance(n, ast.FunctionDef) and ast.get_docstring(n) is not None:
                     methods.add(n.name)
     return top, methods
 
@@ -32,7 +30,7 @@ def test_stub_is_installed_and_covers_every_public_name():
             assert name in top, name
     public = {n for n in dir(rot.Rotation) if not n.startswith("_")}
     assert public <= methods, public - methods
-    for dunder in ("__mul__", "__pow__", "__getitem__", "__len__", "__eq__", "__reduce__"):
+    for dunder in ("__mul__", "__pow__", "__getitem__", "__len__", "__bool__", "__iter__", "__reduce__"):
         assert dunder in methods
 
 

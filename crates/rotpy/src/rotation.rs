@@ -8,16 +8,16 @@ use crate::array::{self, fill, map, rows, shape_text, try_map};
 use crate::shape::{
     broadcast_or_err, broadcast_shapes, dims, matrix_stack, shape_arg, stack, Pick,
 };
-use core::f64::consts::{FRAC_PI_2, PI, TAU};
+use core::f64::consts::{PI, TAU};
 use numpy::ndarray::IxDyn;
 use numpy::{PyArrayMethods, PyReadonlyArrayDyn, PyUntypedArrayMethods};
-use pyo3::exceptions::{PyIndexError, PyTypeError, PyValueError};
+use pyo3::exceptions::{PyIndexError, PyMemoryError, PyTypeError, PyValueError};
 use pyo3::prelude::*;
 use pyo3::types::{PySlice, PyTuple};
 use rotcore::{
-    chordal_mean, Axis, AxisAngle, AxisSolution, DiamondS, DiamondT, Diffractometer,
-    EulerAngleSpec, EulerAngles, EulerFrame, GibbsVector, LockedCombination, Matrix3, Mrp, Pqr,
-    Quaternion, RotationError, RotationVector, ThreeAxes, Vec3,
+    chordal_mean, Axis, AxisAngle, DiamondS, DiamondT, Diffractometer, EulerAngleSpec, EulerAngles,
+    EulerFrame, GibbsVector, LockedCombination, Matrix3, Mrp, Pqr, Quaternion, RotationError,
+    RotationVector, Vec3,
 };
 
 /// A rotation, or a stack of rotations, in three dimensions — a stand-in for
@@ -428,28 +428,9 @@ impl Rotation {
     ) -> PyResult<Bound<'py, PyAny>> {
         let extrinsic = parse_order(order)?;
         let axes = davenport_axes(axes, true)?;
-        let applied = if extrinsic {
-            [axes[0], axes[1], axes[2]]
-        } else {
-            [axes[2], axes[1], axes[0]]
-        };
-        let three = ThreeAxes::try_new(applied[0], applied[1], applied[2])
-            .map_err(|e| PyValueError::new_err(e.to_string()))?;
-        // scipy's λ and the centre of its middle-angle interval.
-        let (n1, n2, n3) = (applied[0], applied[1], applied[2]);
-        let lambda = n3.dot(n1.cross(n2)).atan2(n3.dot(n1));
-        let centre = if lambda >= 0.0 {
-            FRAC_PI_2 - lambda
-        } else {
-            -FRAC_PI_2 - lambda
-        };
+        let axes = [axes[0], axes[1], axes[2]];
         let k = 1.0 / unit(degrees);
-        let sol = try_map(&self.q, |q| {
-            three
-                .solve(&q.to_rotation())
-                .map(|s| scipy_davenport(&s, centre, extrinsic))
-        })
-        .map_err(|e| value_error("Cannot factorise", e))?;
+        let sol = map(&self.q, |q| scipy_davenport(q, &axes, extrinsic));
         let angles = fill(py, &self.out_shape(&[3]), |i| sol[i].0.map(|a| a * k))?;
         let locked: Vec<bool> = sol.iter().map(|x| x.1).collect();
         self.finish_angles(py, angles, locked, suppress_warnings, return_lock)
@@ -744,7 +725,11 @@ impl Rotation {
     fn identity(num: Option<i64>, shape: Option<&Bound<'_, PyAny>>) -> PyResult<Self> {
         let shape = num_or_shape(num, shape)?;
         let n = shape.iter().product();
-        Ok(Self::with_shape(vec![Quaternion::IDENTITY; n], shape))
+        let mut q = Vec::new();
+        q.try_reserve_exact(n)
+            .map_err(|e| PyMemoryError::new_err(format!("{n} rotations: {e}")))?;
+        q.resize(n, Quaternion::IDENTITY);
+        Ok(Self::with_shape(q, shape))
     }
 
     /// Quaternions, ``(4,)`` or ``(N, 4)``, scalar last unless
@@ -852,6 +837,24 @@ impl Rotation {
         fill(py, &out, |i| {
             m[pr.at(i)].mul_vec(v3(v[pv.at(i)])).to_array()
         })
+    }
+
+    /// A ``scipy.spatial.transform.Rotation`` (or anything with its
+    /// ``as_quat``) as a rot ``Rotation``, quaternions bit for bit.
+    #[staticmethod]
+    fn from_scipy(rotation: &Bound<'_, PyAny>) -> PyResult<Self> {
+        let q = rotation.call_method0("as_quat")?;
+        let single = rotation.getattr("single")?.extract::<bool>()?;
+        _rotation_from_state(&q, single)
+    }
+
+    /// The same rotation(s) as a ``scipy.spatial.transform.Rotation``,
+    /// quaternions bit for bit (scipy is imported only here).
+    fn to_scipy<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        let cls = py.import("scipy.spatial.transform")?.getattr("Rotation")?;
+        let kw = pyo3::types::PyDict::new(py);
+        kw.set_item("normalize", false)?;
+        cls.call((self.as_quat(py, false, false)?,), Some(&kw))
     }
 
     /// The inverse rotation(s).
@@ -1152,14 +1155,21 @@ impl Rotation {
 /// `shape` from scipy's `num` (an int: a 1-D stack) or `shape` (an int or
 /// a tuple); neither: a single element.
 fn num_or_shape(num: Option<i64>, shape: Option<&Bound<'_, PyAny>>) -> PyResult<Vec<usize>> {
-    match (num, shape.filter(|s| !s.is_none())) {
+    let shape = match (num, shape.filter(|s| !s.is_none())) {
         (Some(_), Some(_)) => Err(PyValueError::new_err(
             "Only one of `num` or `shape` can be specified.",
         )),
         (Some(n), None) => dims(&[n]),
         (None, Some(s)) => shape_arg(s),
         (None, None) => Ok(Vec::new()),
-    }
+    }?;
+    // 32 bytes a rotation must be addressable.
+    shape
+        .iter()
+        .try_fold(32usize, |a, &b| a.checked_mul(b))
+        .filter(|&b| isize::try_from(b).is_ok())
+        .ok_or_else(|| PyValueError::new_err(format!("shape {shape:?} is too large")))?;
+    Ok(shape)
 }
 
 /// Booleans shaped as `shape`: a Python bool for `()`, else an array.
@@ -1288,36 +1298,55 @@ fn davenport_axes(axes: &Bound<'_, PyAny>, three: bool) -> PyResult<Vec<Vec3<f64
     Ok(v)
 }
 
-/// rotcore's three-axis solutions (θ in application order) as scipy's
-/// Davenport angles (listed order): the solution whose middle angle lies in
-/// scipy's interval (centred on `centre`), wrapped to [−π, π); at lock the
-/// third listed angle is 0.
-fn scipy_davenport(s: &AxisSolution<f64>, centre: f64, extrinsic: bool) -> ([f64; 3], bool) {
-    let listed = |t: [f64; 3]| if extrinsic { t } else { [t[2], t[1], t[0]] };
-    let wrap = |a: f64| (a + PI).rem_euclid(TAU) - PI;
-    let (t, locked) = match *s {
-        AxisSolution::Two([a, b]) => {
-            let off = |t: [f64; 3]| (t[1] - centre + PI).rem_euclid(TAU) - PI;
-            (if off(a).abs() <= off(b).abs() { a } else { b }, false)
-        }
-        AxisSolution::One(a) => (a, false),
-        AxisSolution::Family {
-            theta2,
-            combination,
-            value,
-            ..
-        } => {
-            // Applied order (θ1, θ2, θ3); the listed third is θ3
-            // (extrinsic) or θ1 (intrinsic), set to 0.
-            let t = match (extrinsic, combination) {
-                (true, LockedCombination::Sum) => [value, theta2, 0.0],
-                (true, LockedCombination::Difference) => [-value, theta2, 0.0],
-                (false, _) => [0.0, theta2, value],
-            };
-            (t, true)
-        }
+/// scipy's Davenport angles (listed order) of `q` about `axes`, straight
+/// from the quaternion (Bernardes & Viollet 2022, scipy's algorithm), so
+/// exact at and near gimbal lock as `as_euler` is; and whether it is
+/// locked. The lock is reported at rounding level only (the middle
+/// angle's half-sine or half-cosine below 16 ε; scipy: 1e-7 rad); there
+/// the third listed angle is 0, as scipy sets it.
+fn scipy_davenport(
+    q: &Quaternion<f64>,
+    axes: &[Vec3<f64>; 3],
+    extrinsic: bool,
+) -> ([f64; 3], bool) {
+    let (n1, mut n2, n3) = if extrinsic {
+        (axes[0], axes[1], axes[2])
+    } else {
+        (axes[2], axes[1], axes[0])
     };
-    (listed(t).map(wrap), locked)
+    let mut nc = n1.cross(n2);
+    let mut lamb = n3.dot(nc).atan2(n3.dot(n1));
+    // The alternative set for λ < 0 (scipy's, compatible with as_euler).
+    let flip = lamb < 0.0;
+    if flip {
+        n2 = n2 * -1.0;
+        nc = nc * -1.0;
+        lamb = -lamb;
+    }
+    let qt = Quaternion::from_axis_angle_unchecked(n2, lamb).after(q);
+    let [x, y, z, w] = qt.to_array();
+    let v = Vec3::new(x, y, z);
+    let (a, b, c, d) = (w, v.dot(n1), v.dot(n2), v.dot(nc));
+    let (half_sum, half_diff) = (b.atan2(a), d.atan2(c));
+    let (cd, ab) = (c.hypot(d), a.hypot(b));
+    let tol = 16.0 * f64::EPSILON;
+    let (near0, near_pi) = (cd <= tol, ab <= tol);
+    let mut ang = [0.0; 3];
+    ang[1] = 2.0 * cd.atan2(ab) - lamb;
+    if near0 {
+        ang[0] = 2.0 * half_sum;
+    } else if near_pi {
+        ang[0] = 2.0 * half_diff * if extrinsic { -1.0 } else { 1.0 };
+    } else {
+        let (first, third) = if extrinsic { (0, 2) } else { (2, 0) };
+        ang[first] = half_sum - half_diff;
+        ang[third] = half_sum + half_diff;
+    }
+    let mut ang = ang.map(|t| (t + PI).rem_euclid(TAU) - PI);
+    if flip {
+        ang[1] = -ang[1];
+    }
+    (ang, near0 || near_pi)
 }
 
 /// Rebuilds a pickled rotation.

@@ -7,7 +7,7 @@ right-handed axes, column vectors ``v' = R v``; quaternions **scalar last**
 ``degrees=True``. Arrays are float64 unless stated.
 """
 
-from typing import Any, Iterable, Literal, Optional, Sequence, Tuple, Union, overload
+from typing import Any, Iterable, Iterator, Literal, Optional, Sequence, Tuple, Union, overload
 
 import numpy as np
 import numpy.typing as npt
@@ -26,11 +26,10 @@ class Rotation:
     A *single* rotation comes from 1-D input (``(4,)`` quaternion, ``(3, 3)``
     matrix, ...); a *stack* from 2-D input, even of length 1.
 
-    Differences from scipy, all documented where they arise: stacks are
-    1-D (no N-d ``shape``); ``random`` draws from the same Generator but
+    Stacks are N-d (``shape``), combined by numpy's broadcasting, as
+    scipy 1.17. Differences from scipy, all documented where they arise: ``random`` draws from the same Generator but
     with Shoemake's method, so a seed gives other rotations than scipy's;
-    ``from_matrix`` stores the canonical quaternion (w ≥ 0); ``==`` compares
-    rotations to rounding; gimbal lock is reported only at rounding level
+    ``from_matrix`` stores the canonical quaternion (w ≥ 0); gimbal lock is reported only at rounding level
     (scipy: within 1e-7 rad), and can be returned as a value.
     """
 
@@ -75,10 +74,12 @@ class Rotation:
         """From angles about 1–3 arbitrary ``axes`` (rows, normalised; the
         second orthogonal to the first and third). ``order`` as scipy."""
     @staticmethod
-    def identity(num: Optional[int] = None) -> "Rotation":
-        """The identity (``num=None``), or a stack of ``num`` identities."""
+    def identity(num: Optional[int] = None, *, shape: Union[int, Tuple[int, ...], None] = None) -> "Rotation":
+        """The identity (``num=None``), or a stack of ``num`` (or ``shape``) identities."""
     @staticmethod
-    def random(num: Optional[int] = None, rng: Any = None, *, random_state: Any = None) -> "Rotation":
+    def random(
+        num: Optional[int] = None, rng: Any = None, *, shape: Union[int, Tuple[int, ...], None] = None, random_state: Any = None
+    ) -> "Rotation":
         """Uniform (Haar) random rotation(s). ``rng``: a numpy Generator, a
         seed or None. Three uniforms per rotation from ``rng``, mapped by
         Shoemake's method (rotcore)."""
@@ -92,7 +93,13 @@ class Rotation:
         shortest arc."""
     @staticmethod
     def concatenate(rotations: Union["Rotation", Iterable["Rotation"]]) -> "Rotation":
-        """One stack from single rotations and stacks."""
+        """One stack from single rotations and stacks, along the first axis
+        (a lone ``Rotation`` is copied, shape kept)."""
+    @staticmethod
+    def from_scipy(rotation: Any) -> "Rotation":
+        """From a ``scipy.spatial.transform.Rotation``, bit for bit."""
+    def to_scipy(self) -> Any:
+        """As a ``scipy.spatial.transform.Rotation``, bit for bit."""
 
     # ---- constructors scipy lacks ------------------------------------------
     @staticmethod
@@ -160,20 +167,24 @@ class Rotation:
         """Rotation angle(s) in [0, π]: a float or ``(N,)``."""
     def approx_equal(self, other: "Rotation", atol: Optional[float] = None, degrees: bool = False) -> Any:
         """Same rotation within ``atol`` (default 1e-8 rad)."""
-    def mean(self, weights: Optional[ArrayLike] = None) -> "Rotation":
-        """Chordal L2 mean (scipy's); a non-unique mean is a ``ValueError``."""
+    def mean(self, weights: Optional[ArrayLike] = None, axis: Union[int, Tuple[int, ...], None] = None) -> "Rotation":
+        """Chordal L2 mean (scipy's) over ``axis`` (None: all); a non-unique
+        mean is a ``ValueError``."""
     def __mul__(self, other: "Rotation") -> "Rotation":
         """``p * q``: ``q`` first, then ``p``; stacks broadcast."""
     def __pow__(self, n: float, modulus: None = None) -> "Rotation":
         """``n`` times the angle about the same axis (shortest arc)."""
-    def __eq__(self, other: object) -> Any:
-        """Equal to rounding (4 ε on the quaternion, up to sign), element-wise."""
-    def __ne__(self, other: object) -> Any: ...
+    def __bool__(self) -> bool:
+        """Always ``True`` (scipy's), for stacks too, even empty ones."""
+    def __iter__(self) -> Iterator["Rotation"]:
+        """The rotations along the first axis (``TypeError`` for a single one)."""
     def __len__(self) -> int:
         """Stack length (``TypeError`` for a single rotation)."""
     def __getitem__(self, index: Any) -> "Rotation":
-        """int → single; slice, int array or bool mask → stack."""
-    def __setitem__(self, index: Any, value: "Rotation") -> None: ...
+        """numpy's indexing: an int on a 1-D stack → single; slices, int
+        arrays, bool masks, ``None`` → stacks."""
+    def __setitem__(self, index: Any, value: "Rotation") -> None:
+        """Replaces rotations at ``index`` (``value`` broadcast; may be ``self``)."""
     def __reduce__(self) -> Any:
         """Pickles as the ``(N, 4)`` quaternions (32 bytes a rotation)."""
     @property
@@ -181,7 +192,7 @@ class Rotation:
         """True for a single rotation."""
     @property
     def shape(self) -> Tuple[int, ...]:
-        """``()`` or ``(N,)``."""
+        """``()`` for a single rotation, else the stack's shape."""
 
 def transform(
     points: Coords,

@@ -1,0 +1,139 @@
+"""Every public function and method on bad input: a ValueError or
+TypeError (or IndexError, ...), never pyo3's PanicException (a
+BaseException that slips past ``except Exception``)."""
+
+import inspect
+import itertools
+import warnings
+
+import numpy as np
+import pytest
+
+import rot
+from rot import Rotation as R
+
+BAD = [
+    None,
+    "xyz",
+    -1,
+    0,
+    2**70,
+    2**62,
+    1.5,
+    True,
+    np.nan,
+    [],
+    np.zeros(0),
+    np.zeros((0, 3)),
+    np.zeros((0, 4)),
+    np.zeros((2, 0, 3)),
+    np.zeros((2, 5)),
+    np.full((2, 3), np.nan),
+    np.full((2, 4), np.inf),
+    np.zeros((2, 4)),
+    np.zeros((3, 3)),
+    np.ones((2, 3, 3)) * 1e308,
+    np.ones((4,), dtype=complex),
+    np.ones((7, 3), dtype=np.float32)[::2],
+    np.ones((2, 3, 4)),
+    [[1, 2, 3], [4, 5]],
+    object(),
+]
+
+
+def _readonly(shape, dtype=np.float64):
+    a = np.ones(shape, dtype)
+    a.flags.writeable = False
+    return a
+
+
+def _call(f, *args, **kw):
+    try:
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore")
+            f(*args, **kw)
+    except Exception:
+        pass
+    except BaseException as e:  # PanicException derives from BaseException
+        pytest.fail(f"{getattr(f, '__name__', f)}{args!r:.200} raised {type(e).__name__}: {e}")
+
+
+def _public(obj):
+    for name in dir(obj):
+        if name.startswith("_") and name not in ("__getitem__", "__setitem__", "__mul__", "__pow__", "__iter__", "__len__"):
+            continue
+        a = getattr(obj, name)
+        if callable(a):
+            yield name, a
+
+
+def _nargs(f):
+    try:
+        sig = inspect.signature(f)
+    except (TypeError, ValueError):
+        return 2
+    return sum(
+        p.default is inspect.Parameter.empty and p.kind in (p.POSITIONAL_ONLY, p.POSITIONAL_OR_KEYWORD)
+        for p in sig.parameters.values()
+    )
+
+
+def test_module_functions_on_bad_input():
+    for name, f in _public(rot):
+        if inspect.ismodule(f) or inspect.isclass(f):
+            continue
+        n = max(_nargs(f), 1)
+        for args in itertools.product(BAD[:12], repeat=min(n, 2)):
+            _call(f, *args, *([R.identity()] * (n - 2)))
+        for b in BAD:
+            _call(f, b, R.identity())
+            _call(f, np.ones((5, 3)), b)
+
+
+@pytest.mark.parametrize("r", [R.identity(), R.random(3, rng=0), R.identity(0), R.random(shape=(2, 2), rng=1)])
+def test_rotation_methods_on_bad_input(r):
+    for name, f in _public(r):
+        n = _nargs(f)
+        _call(f)
+        for b in BAD:
+            _call(f, *([b] * max(n, 1)))
+            _call(f, b, b, b)
+            _call(f, "zyz", b)
+            _call(f, np.eye(3), "e", b)
+    for b in BAD:
+        _call(r.__getitem__, b)
+        _call(r.__setitem__, b, R.identity())
+        _call(r.__setitem__, slice(None), b)
+
+
+def test_constructors_on_bad_input():
+    for name, f in _public(R):
+        if not name.startswith(("from_", "identity", "random", "align", "concatenate", "create", "reduce")):
+            continue
+        for b in BAD:
+            _call(f, b)
+            _call(f, b, b)
+            _call(f, "xyz", b)
+            _call(f, np.eye(3), "e", b)
+            _call(f, num=b)
+            _call(f, shape=b)
+
+
+def test_transform_out_overlap_and_readonly_are_value_errors():
+    p = np.random.default_rng(0).random((100, 3))
+    r = R.random(rng=0)
+    want = r.apply(p)
+    # The same memory through a view: in place, as out=p.
+    q = p.copy()
+    got = rot.transform(q, r, out=q[:])
+    np.testing.assert_allclose(got, want, atol=1e-12)
+    np.testing.assert_allclose(q, want, atol=1e-12)
+    # Partly overlapping: a ValueError.
+    big = np.zeros((101, 3))
+    big[:100] = p
+    with pytest.raises(ValueError):
+        rot.transform(big[:100], r, out=big[1:])
+    with pytest.raises(ValueError):
+        rot.transform(p, r, out=_readonly((100, 3)))
+    with pytest.raises(ValueError):
+        rot.transform(p.astype(np.float32), r, out=_readonly((100, 3), np.float32))

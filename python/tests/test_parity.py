@@ -1,0 +1,205 @@
+"""scipy 1.17 parity: dunders, N-d stacks, Davenport at gimbal lock,
+bit-exact pickles, scipy Rotations accepted, against scipy as reference."""
+
+import pickle
+import warnings
+
+import numpy as np
+import pytest
+from scipy.spatial.transform import Rotation as SR
+
+import rot
+from rot import Rotation as R
+
+from conftest import TOL, same_rotation_quat
+
+
+def both(name, *args, **kw):
+    return getattr(R, name)(*args, **kw), getattr(SR, name)(*args, **kw)
+
+
+# ---- dunders ---------------------------------------------------------------
+
+
+def test_bool_is_always_true_like_scipy():
+    for r, s in [both("identity"), both("identity", 0), both("identity", 3)]:
+        assert bool(r) is True and bool(s) is True
+
+
+def test_equality_is_identity_and_rotations_hash():
+    a, b = R.identity(), R.identity()
+    assert a == a and a != b and (SR.identity() != SR.identity())
+    assert len({a, b, a}) == 2
+    assert [b, a].index(a) == 1 and a in [b, a] and R.identity() not in [a, b]
+    assert hash(a) == hash(a)
+
+
+def test_iteration_yields_first_axis_like_scipy():
+    q = np.random.default_rng(1).normal(size=(5, 4))
+    r, s = R.from_quat(q), SR.from_quat(q)
+    got = [x.as_quat() for x in r]
+    want = [x.as_quat() for x in s]
+    np.testing.assert_allclose(got, want, atol=TOL)
+    assert all(x.single for x in r)
+    with pytest.raises(TypeError):
+        iter(R.identity())
+    q3 = np.random.default_rng(2).normal(size=(2, 3, 4))
+    assert [x.shape for x in R.from_quat(q3)] == [x.shape for x in SR.from_quat(q3)] == [(3,), (3,)]
+
+
+@pytest.mark.parametrize(
+    "index",
+    [True, False, 1, -1, slice(1, 4), [0, 2], np.array([True, False, True, False, True]), None],
+)
+def test_indexing_as_numpy_like_scipy(index):
+    q = np.random.default_rng(3).normal(size=(5, 4))
+    r, s = R.from_quat(q), SR.from_quat(q)
+    got, want = r[index], s[index]
+    assert got.shape == want.shape and got.single == want.single
+    np.testing.assert_allclose(got.as_quat(), want.as_quat(), atol=TOL)
+
+
+def test_setitem_from_itself_and_nd():
+    q = np.random.default_rng(4).normal(size=(6, 4))
+    r = R.from_quat(q)
+    before = r.as_quat()
+    r[:] = r
+    np.testing.assert_array_equal(r.as_quat(), before)
+    r[::-1] = r  # reads the whole value before writing
+    np.testing.assert_array_equal(r.as_quat(), before[::-1])
+    r2, s2 = R.from_quat(q.reshape(2, 3, 4)), SR.from_quat(q.reshape(2, 3, 4))
+    r2[0] = R.identity()
+    s2[0] = SR.identity()
+    np.testing.assert_allclose(r2.as_quat(), s2.as_quat(), atol=TOL)
+
+
+# ---- N-d stacks --------------------------------------------------------------
+
+SHAPES = [(2, 3), (1, 4), (2, 1, 3)]
+
+
+@pytest.mark.parametrize("shape", SHAPES)
+def test_nd_constructors_and_accessors(shape):
+    rng = np.random.default_rng(5)
+    q = rng.normal(size=(*shape, 4))
+    r, s = R.from_quat(q), SR.from_quat(q)
+    assert r.shape == s.shape == shape and len(r) == len(s)
+    for m in ["as_quat", "as_matrix", "as_rotvec", "as_mrp", "magnitude"]:
+        np.testing.assert_allclose(getattr(r, m)(), getattr(s, m)(), atol=1e-12, err_msg=m)
+    np.testing.assert_allclose(r.as_euler("zyx"), s.as_euler("zyx"), atol=1e-10)
+    np.testing.assert_allclose(r.as_davenport(np.eye(3), "e"), s.as_davenport(np.eye(3), "e"), atol=1e-10)
+    for ctor, arg in [
+        ("from_matrix", s.as_matrix()),
+        ("from_rotvec", s.as_rotvec()),
+        ("from_mrp", s.as_mrp()),
+    ]:
+        x, y = getattr(R, ctor)(arg), getattr(SR, ctor)(arg)
+        assert x.shape == y.shape
+        assert same_rotation_quat(x.as_quat().reshape(-1, 4), y.as_quat().reshape(-1, 4), 1e-12)
+    e = rng.uniform(-1, 1, size=(*shape, 3))
+    x, y = R.from_euler("xyz", e), SR.from_euler("xyz", e)
+    assert x.shape == y.shape
+    np.testing.assert_allclose(x.as_quat(), y.as_quat(), atol=TOL)
+    assert r.inv().shape == shape and (r ** 0.5).shape == shape
+
+
+def test_nd_identity_random_and_mean():
+    assert R.identity(shape=(2, 3)).shape == SR.identity(shape=(2, 3)).shape == (2, 3)
+    assert R.identity(shape=4).shape == (4,)
+    assert R.random(shape=(3, 2), rng=0).shape == (3, 2)
+    r = R.random(shape=(4, 5), rng=1)
+    s = SR.from_quat(r.as_quat())
+    for axis in [None, 0, 1, -1, (0, 1)]:
+        a, b = r.mean(axis=axis), s.mean(axis=axis)
+        assert a.shape == b.shape
+        assert same_rotation_quat(a.as_quat().reshape(-1, 4), b.as_quat().reshape(-1, 4), 1e-10)
+    w = np.random.default_rng(2).random((4, 5))
+    assert same_rotation_quat(r.mean(w, axis=0).as_quat(), s.mean(w, axis=0).as_quat(), 1e-10)
+
+
+@pytest.mark.parametrize("rs, vs", [((2, 3), (3, 3)), ((2, 1), (4, 3)), ((), (2, 5, 3)), ((3,), (3,)), ((4, 1), (1, 3))])
+def test_nd_apply_and_compose_broadcast_like_scipy(rs, vs):
+    rng = np.random.default_rng(6)
+    q = rng.normal(size=(*rs, 4))
+    v = rng.normal(size=vs)
+    r, s = R.from_quat(q), SR.from_quat(q)
+    np.testing.assert_allclose(r.apply(v), s.apply(v), atol=1e-12)
+    np.testing.assert_allclose(r.apply(v, inverse=True), s.apply(v, inverse=True), atol=1e-12)
+    q2 = rng.normal(size=(*vs[:-1], 4))
+    a, b = r * R.from_quat(q2), s * SR.from_quat(q2)
+    assert a.shape == b.shape
+    np.testing.assert_allclose(a.as_matrix(), b.as_matrix(), atol=1e-12)
+    np.testing.assert_array_equal(r.approx_equal(R.from_quat(q2)), s.approx_equal(SR.from_quat(q2)))
+
+
+def test_concatenate_like_scipy():
+    a, b = R.random(shape=(2, 3), rng=0), R.random(shape=(1, 3), rng=1)
+    sa, sb = SR.from_quat(a.as_quat()), SR.from_quat(b.as_quat())
+    np.testing.assert_allclose(R.concatenate([a, b]).as_quat(), SR.concatenate([sa, sb]).as_quat(), atol=0)
+    one = R.identity()
+    assert R.concatenate(one).single == SR.concatenate(SR.identity()).single
+    assert R.concatenate([one, R.identity(2)]).shape == (3,)
+
+
+# ---- precision -------------------------------------------------------------
+
+
+@pytest.mark.parametrize("order", ["extrinsic", "intrinsic"])
+@pytest.mark.parametrize("offset", [0.0, 1e-15, 1e-12, 1e-9, 1e-7, 1e-5])
+@pytest.mark.parametrize("which", [0, 1])
+def test_davenport_exact_at_and_near_lock(order, offset, which):
+    axes = np.array([[0, 0, 1], [1, 0, 0], [0, 0.6, 0.8]])
+    lam = np.arctan2(np.cross(axes[0], axes[1]) @ axes[2], axes[0] @ axes[2])
+    mid = (-lam if order == "extrinsic" else lam - np.pi) + which * np.pi
+    ang = np.array([[0.3, mid + offset, 0.5], [1.0, mid - offset, -0.4], [-2.0, mid + offset, 2.5]])
+    r = R.from_davenport(axes, order, ang)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        got = r.as_davenport(axes, order)
+    back = R.from_davenport(axes, order, got)
+    assert np.abs(back.as_matrix() - r.as_matrix()).max() <= 1e-14
+    assert np.abs(back.as_quat(canonical=True) - r.as_quat(canonical=True)).max() <= 1e-14
+    if offset == 0.0:
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore")
+            want = SR.from_quat(r.as_quat()).as_davenport(axes, order)
+        np.testing.assert_allclose(got, want, atol=1e-12, rtol=0)
+
+
+def test_euler_and_davenport_agree_at_lock():
+    r = R.from_euler("zxz", [[0.4, 0.0, 0.2], [0.4, np.pi, 0.2]])
+    e = r.as_euler("zxz", suppress_warnings=True)
+    d = r.as_davenport(np.eye(3)[[2, 0, 2]], "e", suppress_warnings=True)
+    wrap = lambda a: (a + np.pi) % (2 * np.pi) - np.pi  # noqa: E731
+    np.testing.assert_allclose(wrap(d), wrap(e), atol=1e-15)
+
+
+def test_pickle_is_bit_exact():
+    rng = np.random.default_rng(7)
+    q = rng.normal(size=(1000, 4))
+    q /= np.linalg.norm(q, axis=1, keepdims=True)
+    for r in [R.from_quat(q), R.from_quat(q[3]), R.from_quat(q.reshape(10, 100, 4)), R.random(50, rng=1)]:
+        back = pickle.loads(pickle.dumps(r))
+        assert back.shape == r.shape and back.single == r.single
+        np.testing.assert_array_equal(back.as_quat(), r.as_quat())
+
+
+# ---- scipy Rotation objects --------------------------------------------------
+
+
+def test_scipy_rotations_accepted_and_converted():
+    s = SR.random(4, rng=3)
+    r = R.from_scipy(s)
+    np.testing.assert_array_equal(r.as_quat(), s.as_quat())
+    t = r.to_scipy()
+    assert isinstance(t, SR)
+    np.testing.assert_array_equal(t.as_quat(), r.as_quat())
+    assert R.from_scipy(SR.identity()).single
+    np.testing.assert_allclose((r * s).as_matrix(), (s * s).as_matrix(), atol=1e-12)
+    assert r.approx_equal(s).all()
+    p = np.random.default_rng(0).random((10, 3))
+    np.testing.assert_allclose(rot.transform(p, s[0]), s[0].apply(p), atol=1e-12)
+    x = R.identity(4)
+    x[1] = s[1]
+    np.testing.assert_allclose(x[1].as_quat(), s[1].as_quat(), atol=0)
+    assert R.concatenate([s[0], r[1]]).shape == (2,)
