@@ -6,6 +6,8 @@ mod array;
 mod bulk;
 mod fork;
 mod forms;
+mod groups;
+mod interp;
 mod rotation;
 mod shape;
 
@@ -15,6 +17,8 @@ use pyo3::prelude::*;
 #[pymodule]
 fn _rot(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<rotation::Rotation>()?;
+    m.add_class::<interp::Slerp>()?;
+    m.add_class::<interp::RotationSpline>()?;
     m.add_function(wrap_pyfunction!(rotation::_rotation_from_state, m)?)?;
     m.add_function(wrap_pyfunction!(bulk::transform, m)?)?;
     m.add_function(wrap_pyfunction!(bulk::superpose, m)?)?;

@@ -857,6 +857,69 @@ impl Rotation {
         cls.call((self.as_quat(py, false, false)?,), Some(&kw))
     }
 
+    /// scipy's rotation group ``group``: ``"I"``, ``"O"``, ``"T"``,
+    /// ``"Cn"`` or ``"Dn"`` (n ≥ 1; the n-fold axis is ``axis``).
+    #[staticmethod]
+    #[pyo3(signature = (group, axis = "Z"))]
+    fn create_group(group: &str, axis: &str) -> PyResult<Self> {
+        Ok(Self::new(crate::groups::group(group, axis)?, false))
+    }
+
+    /// Reduces each rotation ``p`` by the groups ``left`` and ``right``
+    /// (stacks, either may be None): the smallest-angle ``l * p * r``;
+    /// with ``return_indices`` also the indices of ``l`` and ``r`` (None
+    /// for a missing side).
+    #[pyo3(signature = (left = None, right = None, return_indices = false))]
+    fn reduce<'py>(
+        &self,
+        py: Python<'py>,
+        left: Option<&Bound<'py, PyAny>>,
+        right: Option<&Bound<'py, PyAny>>,
+        return_indices: bool,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        let side = |s: Option<&Bound<'py, PyAny>>| -> PyResult<Option<Vec<Quaternion<f64>>>> {
+            match s.filter(|s| !s.is_none()) {
+                Some(s) => {
+                    let r = Self::coerce(s)?;
+                    if r.q.is_empty() {
+                        return Err(PyValueError::new_err("cannot reduce by an empty group"));
+                    }
+                    Ok(Some(r.q))
+                }
+                None => Ok(None),
+            }
+        };
+        let (l, r) = (side(left)?, side(right)?);
+        let one = [Quaternion::IDENTITY];
+        let (ls, rs) = (l.as_deref().unwrap_or(&one), r.as_deref().unwrap_or(&one));
+        let red = map(&self.q, |p| crate::groups::reduce(p, ls, rs));
+        let rot = Bound::new(
+            py,
+            Self::with_shape(red.iter().map(|x| x.0).collect(), self.shape.clone()),
+        )?
+        .into_any();
+        if !return_indices {
+            return Ok(rot);
+        }
+        let idx = |present: bool,
+                   k: fn(&(Quaternion<f64>, usize, usize)) -> usize|
+         -> PyResult<Bound<'py, PyAny>> {
+            if !present {
+                return Ok(py.None().into_bound(py));
+            }
+            let v: Vec<i64> = red.iter().map(|x| k(x) as i64).collect();
+            let a = numpy::PyArray1::from_vec(py, v).into_any();
+            if self.is_single() {
+                a.get_item(0)
+            } else {
+                Ok(a)
+            }
+        };
+        let li = idx(l.is_some(), |x| x.1)?;
+        let ri = idx(r.is_some(), |x| x.2)?;
+        Ok(PyTuple::new(py, [rot, li, ri])?.into_any())
+    }
+
     /// The inverse rotation(s).
     fn inv(&self) -> Self {
         Self::with_shape(map(&self.q, Quaternion::inverse), self.shape.clone())

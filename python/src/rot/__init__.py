@@ -8,6 +8,7 @@ Tables for Crystallography Vol. B §3.3.1.2, after R. Diamond) and ``rotgpu``
   (same names, arguments and conventions) plus the forms scipy lacks
   (Gibbs vector, axis–angle, diffractometer ω/χ/φ, (p, q, r), Diamond's S
   and T).
+* :class:`Slerp`, :class:`RotationSpline` — scipy's interpolators.
 * :func:`transform` — ``R·p + t`` on float32/float64 coordinate arrays in
   place, GIL released, CPU or GPU.
 * :func:`superpose`, :func:`align`, :func:`rmsd_matrix` — least-squares
@@ -21,6 +22,8 @@ Conventions: active rotations, right-handed axes, quaternions scalar last
 
 from ._rot import (
     Rotation,
+    RotationSpline,
+    Slerp,
     align,
     compose_gibbs,
     rmsd_matrix,
@@ -31,6 +34,8 @@ from . import goniometer
 
 __all__ = [
     "Rotation",
+    "RotationSpline",
+    "Slerp",
     "align",
     "compose_gibbs",
     "goniometer",
