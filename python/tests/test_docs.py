@@ -13,7 +13,7 @@ def stub_names():
     tree = ast.parse(STUB.read_text())
     top, methods = set(), set()
     for node in tree.body:
-        if isinstance(node, ast.FunctionDef):
+        if isinstance(node, (ast.FunctionDef, ast.ClassDef)):
             top.add(node.name)
         if isinstance(node, ast.ClassDef) and node.name == "Rotation":
             for n in node.body:

@@ -8,6 +8,7 @@ mod fork;
 mod forms;
 mod groups;
 mod interp;
+mod rigid;
 mod rotation;
 mod shape;
 
@@ -18,6 +19,7 @@ use pyo3::prelude::*;
 fn _rot(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<rotation::Rotation>()?;
     m.add_class::<interp::Slerp>()?;
+    m.add_class::<rigid::RigidTransform>()?;
     m.add_class::<interp::RotationSpline>()?;
     m.add_function(wrap_pyfunction!(rotation::_rotation_from_state, m)?)?;
     m.add_function(wrap_pyfunction!(bulk::transform, m)?)?;

@@ -11,9 +11,9 @@ use crate::shape::{
 use core::f64::consts::{PI, TAU};
 use numpy::ndarray::IxDyn;
 use numpy::{PyArrayMethods, PyReadonlyArrayDyn, PyUntypedArrayMethods};
-use pyo3::exceptions::{PyIndexError, PyMemoryError, PyTypeError, PyValueError};
+use pyo3::exceptions::{PyMemoryError, PyTypeError, PyValueError};
 use pyo3::prelude::*;
-use pyo3::types::{PySlice, PyTuple};
+use pyo3::types::PyTuple;
 use rotcore::{
     chordal_mean, Axis, AxisAngle, DiamondS, DiamondT, Diffractometer, EulerAngleSpec, EulerAngles,
     EulerFrame, GibbsVector, LockedCombination, Matrix3, Mrp, Pqr, Quaternion, RotationError,
@@ -247,7 +247,7 @@ impl Rotation {
     /// ``assume_valid`` is accepted for compatibility and changes nothing.
     #[staticmethod]
     #[pyo3(signature = (matrix, *, assume_valid = false))]
-    fn from_matrix(matrix: &Bound<'_, PyAny>, assume_valid: bool) -> PyResult<Self> {
+    pub(crate) fn from_matrix(matrix: &Bound<'_, PyAny>, assume_valid: bool) -> PyResult<Self> {
         let _ = assume_valid;
         let (m, shape) = matrix_stack(matrix, "matrix")?;
         let q = try_map(&m, |a| {
@@ -722,7 +722,7 @@ impl Rotation {
     /// of ``shape``.
     #[staticmethod]
     #[pyo3(signature = (num = None, *, shape = None))]
-    fn identity(num: Option<i64>, shape: Option<&Bound<'_, PyAny>>) -> PyResult<Self> {
+    pub(crate) fn identity(num: Option<i64>, shape: Option<&Bound<'_, PyAny>>) -> PyResult<Self> {
         let shape = num_or_shape(num, shape)?;
         let n = shape.iter().product();
         let mut q = Vec::new();
@@ -1179,39 +1179,7 @@ impl Rotation {
         py: Python<'_>,
         index: &Bound<'_, PyAny>,
     ) -> PyResult<(Vec<usize>, Vec<usize>)> {
-        let n = self.shape[0];
-        let one_d = self.shape.len() == 1;
-        // Fast paths on 1-D stacks: an int (not a bool) and a slice.
-        if one_d && !index.is_instance_of::<pyo3::types::PyBool>() {
-            if let Ok(i) = index.extract::<isize>() {
-                let j = if i < 0 { i + n as isize } else { i };
-                if j < 0 || j >= n as isize {
-                    return Err(PyIndexError::new_err(format!(
-                        "index {i} is out of bounds for axis 0 with size {n}"
-                    )));
-                }
-                return Ok((vec![j as usize], Vec::new()));
-            }
-            if let Ok(s) = index.cast::<PySlice>() {
-                let ind = s.indices(n as isize)?;
-                let idx: Vec<usize> = (0..ind.slicelength)
-                    .map(|k| (ind.start + k as isize * ind.step) as usize)
-                    .collect();
-                let len = idx.len();
-                return Ok((idx, vec![len]));
-            }
-        }
-        // Anything else: numpy decides on an array of the flat indices.
-        let np = py.import("numpy")?;
-        let all = np
-            .call_method1("arange", (self.q.len(),))?
-            .call_method1("reshape", (PyTuple::new(py, &self.shape)?,))?;
-        let sel = all.get_item(index)?;
-        let sel: PyReadonlyArrayDyn<'_, i64> = np
-            .call_method1("ascontiguousarray", (sel, "int64"))?
-            .extract()?;
-        let shape = sel.shape().to_vec();
-        Ok((sel.as_slice()?.iter().map(|&i| i as usize).collect(), shape))
+        crate::shape::indices(py, &self.shape, index)
     }
 }
 

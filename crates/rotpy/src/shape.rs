@@ -6,9 +6,11 @@
 //! element (no copies of the elements themselves).
 
 use crate::array::{f64_array, shape_text, to_rows};
+use numpy::PyReadonlyArrayDyn;
 use numpy::PyUntypedArrayMethods;
-use pyo3::exceptions::PyValueError;
+use pyo3::exceptions::{PyIndexError, PyValueError};
 use pyo3::prelude::*;
+use pyo3::types::{PySlice, PyTuple};
 
 /// The rows of a `(..., K)` input and the stack shape in front of them
 /// (`()` for a single `(K,)`). `what` is scipy's shape text, e.g. `(4,)`.
@@ -149,4 +151,45 @@ pub fn dims(v: &[i64]) -> PyResult<Vec<usize>> {
             })
         })
         .collect()
+}
+
+/// The flat indices numpy's indexing selects, and their shape.
+pub fn indices(
+    py: Python<'_>,
+    shape: &[usize],
+    index: &Bound<'_, PyAny>,
+) -> PyResult<(Vec<usize>, Vec<usize>)> {
+    let n = shape[0];
+    let one_d = shape.len() == 1;
+    // Fast paths on 1-D stacks: an int (not a bool) and a slice.
+    if one_d && !index.is_instance_of::<pyo3::types::PyBool>() {
+        if let Ok(i) = index.extract::<isize>() {
+            let j = if i < 0 { i + n as isize } else { i };
+            if j < 0 || j >= n as isize {
+                return Err(PyIndexError::new_err(format!(
+                    "index {i} is out of bounds for axis 0 with size {n}"
+                )));
+            }
+            return Ok((vec![j as usize], Vec::new()));
+        }
+        if let Ok(s) = index.cast::<PySlice>() {
+            let ind = s.indices(n as isize)?;
+            let idx: Vec<usize> = (0..ind.slicelength)
+                .map(|k| (ind.start + k as isize * ind.step) as usize)
+                .collect();
+            let len = idx.len();
+            return Ok((idx, vec![len]));
+        }
+    }
+    // Anything else: numpy decides on an array of the flat indices.
+    let np = py.import("numpy")?;
+    let all = np
+        .call_method1("arange", (shape.iter().product::<usize>(),))?
+        .call_method1("reshape", (PyTuple::new(py, shape)?,))?;
+    let sel = all.get_item(index)?;
+    let sel: PyReadonlyArrayDyn<'_, i64> = np
+        .call_method1("ascontiguousarray", (sel, "int64"))?
+        .extract()?;
+    let shape = sel.shape().to_vec();
+    Ok((sel.as_slice()?.iter().map(|&i| i as usize).collect(), shape))
 }

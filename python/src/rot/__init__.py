@@ -8,6 +8,7 @@ Tables for Crystallography Vol. B §3.3.1.2, after R. Diamond) and ``rotgpu``
   (same names, arguments and conventions) plus the forms scipy lacks
   (Gibbs vector, axis–angle, diffractometer ω/χ/φ, (p, q, r), Diamond's S
   and T).
+* :class:`RigidTransform` — scipy's rigid transforms (``R x + t``).
 * :class:`Slerp`, :class:`RotationSpline` — scipy's interpolators.
 * :func:`transform` — ``R·p + t`` on float32/float64 coordinate arrays in
   place, GIL released, CPU or GPU.
@@ -21,6 +22,7 @@ Conventions: active rotations, right-handed axes, quaternions scalar last
 """
 
 from ._rot import (
+    RigidTransform,
     Rotation,
     RotationSpline,
     Slerp,
@@ -33,6 +35,7 @@ from ._rot import (
 from . import goniometer
 
 __all__ = [
+    "RigidTransform",
     "Rotation",
     "RotationSpline",
     "Slerp",

@@ -101,6 +101,15 @@ class Rotation:
     def to_scipy(self) -> Any:
         """As a ``scipy.spatial.transform.Rotation``, bit for bit."""
 
+    @staticmethod
+    def create_group(group: str, axis: str = "Z") -> "Rotation":
+        """scipy's rotation groups: ``"I"``, ``"O"``, ``"T"``, ``"Cn"``, ``"Dn"``
+        (the n-fold axis ``axis``)."""
+    def reduce(self, left: Any = None, right: Any = None, return_indices: bool = False) -> Any:
+        """The smallest-angle ``l * p * r`` over the groups ``left`` and
+        ``right``; with ``return_indices`` also the indices (None for a
+        missing side)."""
+
     # ---- constructors scipy lacks ------------------------------------------
     @staticmethod
     def from_gibbs(gibbs: ArrayLike) -> "Rotation":
@@ -193,6 +202,106 @@ class Rotation:
     @property
     def shape(self) -> Tuple[int, ...]:
         """``()`` for a single rotation, else the stack's shape."""
+
+class RigidTransform:
+    """A rigid transform ``x ↦ R x + t`` or an N-d stack — a stand-in for
+    ``scipy.spatial.transform.RigidTransform``; ``a * b`` applies ``b`` first."""
+
+    @staticmethod
+    def from_matrix(matrix: ArrayLike) -> "RigidTransform":
+        """From ``(..., 4, 4)`` homogeneous matrices (last row ``[0, 0, 0, 1]``)."""
+    @staticmethod
+    def from_rotation(rotation: Any) -> "RigidTransform":
+        """A pure rotation (rot's or scipy's ``Rotation``)."""
+    @staticmethod
+    def from_translation(translation: ArrayLike) -> "RigidTransform":
+        """A pure translation ``(..., 3)``."""
+    @staticmethod
+    def from_components(translation: ArrayLike, rotation: Any) -> "RigidTransform":
+        """``R x + t`` from ``translation`` and ``rotation`` (broadcast)."""
+    @staticmethod
+    def from_exp_coords(exp_coords: ArrayLike) -> "RigidTransform":
+        """From exponential coordinates ``(..., 6)`` (rotation vector first)."""
+    @staticmethod
+    def from_dual_quat(dual_quat: ArrayLike, *, scalar_first: bool = False) -> "RigidTransform":
+        """From unit dual quaternions ``(..., 8)`` (real part first)."""
+    @staticmethod
+    def identity(num: Optional[int] = None, *, shape: Union[int, Tuple[int, ...], None] = None) -> "RigidTransform":
+        """The identity, or a stack of ``num`` (or ``shape``)."""
+    @staticmethod
+    def concatenate(transforms: Any) -> "RigidTransform":
+        """One stack along the first axis."""
+    def as_matrix(self) -> F64:
+        """``(..., 4, 4)`` homogeneous matrices."""
+    def as_components(self) -> Tuple[F64, Rotation]:
+        """``(translation, rotation)``."""
+    def as_exp_coords(self) -> F64:
+        """Exponential coordinates ``(..., 6)``."""
+    def as_dual_quat(self, *, scalar_first: bool = False) -> F64:
+        """Unit dual quaternions ``(..., 8)`` (scipy's sign)."""
+    def apply(self, vector: ArrayLike, inverse: bool = False) -> F64:
+        """``R x + t`` (broadcast); ``inverse`` applies the inverse."""
+    def inv(self) -> "RigidTransform":
+        """The inverse transform(s)."""
+    def mean(self, weights: Optional[ArrayLike] = None, axis: Union[int, Tuple[int, ...], None] = None) -> "RigidTransform":
+        """Chordal mean of the rotations, mean of the translations."""
+    def __mul__(self, other: "RigidTransform") -> "RigidTransform":
+        """``a * b``: ``b`` first."""
+    def __pow__(self, n: float, modulus: None = None) -> "RigidTransform":
+        """``n`` times along the screw motion."""
+    def __bool__(self) -> bool:
+        """Always ``True``."""
+    def __len__(self) -> int:
+        """Length of the first axis."""
+    def __iter__(self) -> Iterator["RigidTransform"]:
+        """The transforms along the first axis."""
+    def __getitem__(self, index: Any) -> "RigidTransform":
+        """numpy's indexing."""
+    def __setitem__(self, index: Any, value: "RigidTransform") -> None:
+        """Replaces transforms at ``index``."""
+    def __reduce__(self) -> Any:
+        """Pickles exactly (translations and quaternions)."""
+    @property
+    def rotation(self) -> Rotation:
+        """The rotation part."""
+    @property
+    def translation(self) -> F64:
+        """The translation part ``(..., 3)``."""
+    @property
+    def single(self) -> bool:
+        """True for a single transform."""
+    @property
+    def shape(self) -> Tuple[int, ...]:
+        """The stack's shape (``()`` single)."""
+
+class Slerp:
+    """scipy's ``Slerp``: piecewise shortest-arc interpolation."""
+
+    def __init__(self, times: ArrayLike, rotations: Any) -> None:
+        """Keyframe ``times`` (1-D, increasing) and as many ``rotations``."""
+    def __call__(self, times: ArrayLike) -> Rotation:
+        """The rotations at ``times`` (shape of ``times``)."""
+    @property
+    def times(self) -> F64:
+        """The keyframe times."""
+    @property
+    def rotations(self) -> Rotation:
+        """The keyframe rotations."""
+
+class RotationSpline:
+    """A C² rotation spline through keyframes (rotcore's; natural end
+    conditions, see the README for the difference from scipy's)."""
+
+    def __init__(self, times: ArrayLike, rotations: Any) -> None:
+        """Keyframe ``times`` (1-D, increasing) and as many ``rotations``."""
+    def __call__(self, times: ArrayLike, order: int = 0) -> Any:
+        """Rotations (0), angular rates (1) or accelerations (2) at ``times``."""
+    @property
+    def times(self) -> F64:
+        """The keyframe times."""
+    @property
+    def rotations(self) -> Rotation:
+        """The keyframe rotations."""
 
 def transform(
     points: Coords,
