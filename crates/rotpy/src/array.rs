@@ -97,17 +97,29 @@ pub fn try_map<I: Sync, O: Send, E: Send>(
     input: &[I],
     f: impl Fn(&I) -> Result<O, E> + Sync + Send,
 ) -> Result<Vec<O>, (usize, E)> {
-    // An indexed parallel collect, then one pass for the first error
-    // (rayon's collect into `Result` goes through linked lists: slow).
-    let all: Vec<Result<O, E>> = if input.len() >= PAR_MIN {
-        crate::fork::install(|| input.par_iter().map(f).collect())
-    } else {
-        input.iter().map(f).collect()
+    let at = |base: usize, c: &[I]| -> Result<Vec<O>, (usize, E)> {
+        c.iter()
+            .enumerate()
+            .map(|(j, x)| f(x).map_err(|e| (base + j, e)))
+            .collect()
     };
-    all.into_iter()
-        .enumerate()
-        .map(|(i, r)| r.map_err(|e| (i, e)))
-        .collect()
+    if input.len() < PAR_MIN {
+        return at(0, input);
+    }
+    // Blocks of rows in parallel, each straight into its own vector (no
+    // per-row `Result` kept), then joined in order.
+    let blocks: Vec<Result<Vec<O>, (usize, E)>> = crate::fork::install(|| {
+        input
+            .par_chunks(PAR_MIN)
+            .enumerate()
+            .map(|(k, c)| at(k * PAR_MIN, c))
+            .collect()
+    });
+    let mut out = Vec::with_capacity(input.len());
+    for b in blocks {
+        out.extend(b?);
+    }
+    Ok(out)
 }
 
 /// numpy's borrow checker refusing an array (in use elsewhere, or read-only)
