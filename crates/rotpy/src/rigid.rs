@@ -125,6 +125,7 @@ impl RigidTransform {
     #[staticmethod]
     fn from_translation(translation: &Bound<'_, PyAny>) -> PyResult<Self> {
         let (v, shape) = stack::<3>(translation, "translation")?;
+        let v = &*v;
         Ok(Self::with_shape(
             map(&v, |t| {
                 Rigid::new(Quaternion::IDENTITY, Vec3::from_array(*t))
@@ -141,6 +142,7 @@ impl RigidTransform {
         rotation: &Bound<'_, PyAny>,
     ) -> PyResult<Self> {
         let (v, vs) = stack::<3>(translation, "translation")?;
+        let v = &*v;
         let r = Rotation::coerce(rotation)?;
         let shape = broadcast_or_err(&vs, &r.shape, "translations")?;
         let (pv, pr) = (Pick::new(&vs, &shape), Pick::new(&r.shape, &shape));
@@ -156,6 +158,7 @@ impl RigidTransform {
     #[staticmethod]
     fn from_exp_coords(exp_coords: &Bound<'_, PyAny>) -> PyResult<Self> {
         let (v, shape) = stack::<6>(exp_coords, "exp_coords")?;
+        let v = &*v;
         if v.iter().flatten().any(|x| !x.is_finite()) {
             return Err(PyValueError::new_err("`exp_coords` must be finite"));
         }
@@ -171,6 +174,7 @@ impl RigidTransform {
     #[pyo3(signature = (dual_quat, *, scalar_first = false))]
     fn from_dual_quat(dual_quat: &Bound<'_, PyAny>, scalar_first: bool) -> PyResult<Self> {
         let (v, shape) = stack::<8>(dual_quat, "dual_quat")?;
+        let v = &*v;
         let last = |a: &[f64]| {
             if scalar_first {
                 [a[1], a[2], a[3], a[0]]
@@ -306,6 +310,7 @@ impl RigidTransform {
         inverse: bool,
     ) -> PyResult<Bound<'py, PyAny>> {
         let (v, vs) = stack::<3>(vector, "vector")?;
+        let v = &*v;
         let shape = broadcast_or_err(&self.shape, &vs, "transforms")?;
         let t = if inverse {
             map(&self.t, Rigid::inverse)
@@ -494,9 +499,10 @@ impl RigidTransform {
         }
         let tm = np.call_method("average", (t,), Some(&kw))?;
         let (tv, _) = stack::<3>(&tm, "translation")?;
+        let tv = &*tv;
         let out =
             rm.q.iter()
-                .zip(&tv)
+                .zip(tv)
                 .map(|(q, v)| Rigid::new(*q, Vec3::from_array(*v)))
                 .collect();
         Ok(Self::with_shape(out, rm.shape))

@@ -186,12 +186,12 @@ impl Rotation {
     }
 
     fn from_quats(
-        q: Vec<[f64; 4]>,
+        q: &[[f64; 4]],
         shape: Vec<usize>,
         f: impl Fn(&[f64; 4]) -> Result<Quaternion<f64>, RotationError> + Sync + Send,
         what: &str,
     ) -> PyResult<Self> {
-        let q = try_map(&q, f).map_err(|e| value_error(what, e))?;
+        let q = try_map(q, f).map_err(|e| value_error(what, e))?;
         Ok(Self::with_shape(q, shape))
     }
 }
@@ -223,6 +223,7 @@ impl Rotation {
     #[pyo3(signature = (quat, *, scalar_first = false))]
     fn from_quat(quat: &Bound<'_, PyAny>, scalar_first: bool) -> PyResult<Self> {
         let (q, shape) = stack::<4>(quat, "quat")?;
+        let q = &*q;
         Self::from_quats(
             q,
             shape,
@@ -289,6 +290,7 @@ impl Rotation {
     #[pyo3(signature = (rotvec, degrees = false))]
     fn from_rotvec(rotvec: &Bound<'_, PyAny>, degrees: bool) -> PyResult<Self> {
         let (v, shape) = stack::<3>(rotvec, "rotvec")?;
+        let v = &*v;
         let k = unit(degrees);
         let q = try_map(&v, |a| {
             Ok(RotationVector::try_new(Vec3::new(a[0] * k, a[1] * k, a[2] * k))?.to_quaternion())
@@ -302,6 +304,7 @@ impl Rotation {
     #[staticmethod]
     fn from_mrp(mrp: &Bound<'_, PyAny>) -> PyResult<Self> {
         let (v, shape) = stack::<3>(mrp, "mrp")?;
+        let v = &*v;
         let q = try_map(&v, |a| Ok(Mrp::try_new(v3(*a))?.to_quaternion()))
             .map_err(|e| value_error("Invalid MRP", e))?;
         Ok(Self::with_shape(q, shape))
@@ -602,6 +605,7 @@ impl Rotation {
     #[staticmethod]
     fn from_gibbs(gibbs: &Bound<'_, PyAny>) -> PyResult<Self> {
         let (v, shape) = stack::<3>(gibbs, "gibbs")?;
+        let v = &*v;
         let q = try_map(&v, |a| Ok(GibbsVector::try_new(v3(*a))?.to_quaternion()))
             .map_err(|e| value_error("Invalid Gibbs vector", e))?;
         Ok(Self::with_shape(q, shape))
@@ -625,6 +629,7 @@ impl Rotation {
         degrees: bool,
     ) -> PyResult<Self> {
         let (ax, sa) = stack::<3>(axis, "axis")?;
+        let ax = &*ax;
         let ang = array::f64_array(angle)?;
         let sb = ang.shape().to_vec();
         let ang = ang.as_slice()?.to_vec();
@@ -662,6 +667,7 @@ impl Rotation {
     #[pyo3(signature = (angles, degrees = false))]
     fn from_diffractometer(angles: &Bound<'_, PyAny>, degrees: bool) -> PyResult<Self> {
         let (a, shape) = stack::<3>(angles, "angles")?;
+        let a = &*a;
         let u = unit(degrees);
         let q = try_map(&a, |a| {
             Ok(Diffractometer::try_new(a[0] * u, a[1] * u, a[2] * u)?.to_quaternion())
@@ -742,6 +748,13 @@ impl Rotation {
         canonical: bool,
         scalar_first: bool,
     ) -> PyResult<Bound<'py, PyAny>> {
+        if !canonical && !scalar_first {
+            // rotcore's layout is scipy's (x, y, z, w): one copy.
+            let flat: &[f64] = bytemuck::cast_slice(&self.q);
+            return numpy::PyArray1::from_slice(py, flat)
+                .reshape(IxDyn(&self.out_shape(&[4])))
+                .map(Bound::into_any);
+        }
         self.per_rotation(py, &[4], |q| {
             let q = if canonical { q.canonical() } else { *q };
             let [x, y, z, w] = q.to_array();
@@ -824,6 +837,7 @@ impl Rotation {
                 .unwrap_or_default();
             PyValueError::new_err(format!("Expected input of shape (..., 3), got {shape}."))
         })?;
+        let v = &*v;
         let shape = broadcast_or_err(&self.shape, &vshape, "rotations")?;
         // One matrix per rotation: cheaper than the quaternion sandwich
         // whenever a rotation meets more than one vector.
@@ -1384,6 +1398,7 @@ fn scipy_davenport(
 #[pyfunction]
 pub fn _rotation_from_state(quat: &Bound<'_, PyAny>, single: bool) -> PyResult<Rotation> {
     let (q, mut shape) = stack::<4>(quat, "quat")?;
+    let q = &*q;
     // Unit to rounding already: `try_new` keeps them bit for bit.
     let q = try_map(&q, |a| Quaternion::try_new(a[0], a[1], a[2], a[3]))
         .map_err(|e| value_error("Corrupt pickled rotation", e))?;

@@ -12,16 +12,33 @@ use pyo3::exceptions::{PyIndexError, PyValueError};
 use pyo3::prelude::*;
 use pyo3::types::{PySlice, PyTuple};
 
+/// The rows of an input array, borrowed in place from numpy (C-contiguous
+/// float64; a copy only when the input was not one).
+pub struct Rows<'py, const K: usize> {
+    arr: PyReadonlyArrayDyn<'py, f64>,
+}
+
+impl<const K: usize> core::ops::Deref for Rows<'_, K> {
+    type Target = [[f64; K]];
+    fn deref(&self) -> &[[f64; K]] {
+        // `f64_array` returns C-contiguous arrays: `as_slice` succeeds.
+        self.arr.as_slice().unwrap_or(&[]).as_chunks::<K>().0
+    }
+}
+
 /// The rows of a `(..., K)` input and the stack shape in front of them
-/// (`()` for a single `(K,)`). `what` is scipy's shape text, e.g. `(4,)`.
-pub fn stack<const K: usize>(
-    obj: &Bound<'_, PyAny>,
+/// (`()` for a single `(K,)`).
+pub fn stack<'py, const K: usize>(
+    obj: &Bound<'py, PyAny>,
     name: &str,
-) -> PyResult<(Vec<[f64; K]>, Vec<usize>)> {
+) -> PyResult<(Rows<'py, K>, Vec<usize>)> {
     let a = f64_array(obj)?;
     let shape = a.shape().to_vec();
     match shape.split_last() {
-        Some((&k, head)) if k == K => Ok((to_rows(a.as_slice()?), head.to_vec())),
+        Some((&k, head)) if k == K => {
+            a.as_slice()?;
+            Ok((Rows { arr: a }, head.to_vec()))
+        }
         _ => Err(PyValueError::new_err(format!(
             "Expected `{name}` to have shape (..., {K}), got {}.",
             shape_text(&shape)
