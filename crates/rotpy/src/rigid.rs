@@ -127,7 +127,7 @@ impl RigidTransform {
         let (v, shape) = stack::<3>(translation, "translation")?;
         let v = &*v;
         Ok(Self::with_shape(
-            map(&v, |t| {
+            map(v, |t| {
                 Rigid::new(Quaternion::IDENTITY, Vec3::from_array(*t))
             }),
             shape,
@@ -162,7 +162,7 @@ impl RigidTransform {
         if v.iter().flatten().any(|x| !x.is_finite()) {
             return Err(PyValueError::new_err("`exp_coords` must be finite"));
         }
-        let t = map(&v, |e| {
+        let t = map(v, |e| {
             Rigid::exp(Vec3::new(e[0], e[1], e[2]), Vec3::new(e[3], e[4], e[5]))
         });
         Ok(Self::with_shape(t, shape))
@@ -182,7 +182,7 @@ impl RigidTransform {
                 [a[0], a[1], a[2], a[3]]
             }
         };
-        let t = try_map(&v, |d| {
+        let t = try_map(v, |d| {
             let (r, e) = (last(&d[..4]), last(&d[4..]));
             let q = Quaternion::try_from_unnormalized(r[0], r[1], r[2], r[3])?;
             let n = r.iter().map(|x| x * x).sum::<f64>().sqrt();
@@ -211,28 +211,11 @@ impl RigidTransform {
         if transforms.is_instance_of::<Self>() {
             return Self::coerce(transforms);
         }
-        let mut t = Vec::new();
-        let mut shape: Option<Vec<usize>> = None;
-        for x in transforms.try_iter()? {
+        let parts = transforms.try_iter()?.map(|x| {
             let x = Self::coerce(&x?)?;
-            let s = if x.shape.is_empty() {
-                vec![1]
-            } else {
-                x.shape.clone()
-            };
-            match &mut shape {
-                None => shape = Some(s),
-                Some(u) if u[1..] == s[1..] => u[0] += s[0],
-                Some(_) => {
-                    return Err(PyValueError::new_err(
-                        "Cannot concatenate transforms of different shapes.",
-                    ))
-                }
-            }
-            t.extend_from_slice(&x.t);
-        }
-        let shape =
-            shape.ok_or_else(|| PyValueError::new_err("need at least one RigidTransform"))?;
+            Ok((x.t, x.shape))
+        });
+        let (t, shape) = crate::shape::concat(parts, "transforms")?;
         Ok(Self::with_shape(t, shape))
     }
 
@@ -425,19 +408,8 @@ impl RigidTransform {
             }
             indices(slf.py(), &me.shape, index)?
         };
-        let pick = match crate::shape::broadcast_shapes(&value.shape, &shape) {
-            Some(s) if s == shape => Pick::new(&value.shape, &shape),
-            _ => {
-                return Err(PyValueError::new_err(
-                    "Cannot broadcast the value to the index.",
-                ))
-            }
-        };
         let mut me = slf.borrow_mut();
-        for (k, &i) in idx.iter().enumerate() {
-            me.t[i] = value.t[pick.at(k)];
-        }
-        Ok(())
+        crate::shape::assign(&mut me.t, &idx, &shape, &value.t, &value.shape)
     }
 
     /// The transforms along the first axis.
@@ -445,15 +417,9 @@ impl RigidTransform {
         if self.shape.is_empty() {
             return Err(PyTypeError::new_err("Single transform is not iterable."));
         }
-        let inner = self.shape[1..].to_vec();
-        let k: usize = inner.iter().product();
-        let items = (0..self.shape[0])
-            .map(|i| {
-                Bound::new(
-                    py,
-                    Self::with_shape(self.t[i * k..(i + 1) * k].to_vec(), inner.clone()),
-                )
-            })
+        let items = crate::shape::first_axis(&self.t, &self.shape)
+            .into_iter()
+            .map(|(t, s)| Bound::new(py, Self::with_shape(t, s)))
             .collect::<PyResult<Vec<_>>>()?;
         pyo3::types::PyList::new(py, items)?
             .try_iter()

@@ -5,9 +5,7 @@
 //! moves arrays and applies scipy's shape rules, messages and conventions.
 
 use crate::array::{self, fill, map, rows, shape_text, try_map};
-use crate::shape::{
-    broadcast_or_err, broadcast_shapes, dims, matrix_stack, shape_arg, stack, Pick,
-};
+use crate::shape::{broadcast_or_err, dims, matrix_stack, shape_arg, stack, Pick};
 use core::f64::consts::{PI, TAU};
 use numpy::ndarray::IxDyn;
 use numpy::{PyArrayMethods, PyReadonlyArrayDyn, PyUntypedArrayMethods};
@@ -292,7 +290,7 @@ impl Rotation {
         let (v, shape) = stack::<3>(rotvec, "rotvec")?;
         let v = &*v;
         let k = unit(degrees);
-        let q = try_map(&v, |a| {
+        let q = try_map(v, |a| {
             Ok(RotationVector::try_new(Vec3::new(a[0] * k, a[1] * k, a[2] * k))?.to_quaternion())
         })
         .map_err(|e| value_error("Invalid rotation vector", e))?;
@@ -305,7 +303,7 @@ impl Rotation {
     fn from_mrp(mrp: &Bound<'_, PyAny>) -> PyResult<Self> {
         let (v, shape) = stack::<3>(mrp, "mrp")?;
         let v = &*v;
-        let q = try_map(&v, |a| Ok(Mrp::try_new(v3(*a))?.to_quaternion()))
+        let q = try_map(v, |a| Ok(Mrp::try_new(v3(*a))?.to_quaternion()))
             .map_err(|e| value_error("Invalid MRP", e))?;
         Ok(Self::with_shape(q, shape))
     }
@@ -606,7 +604,7 @@ impl Rotation {
     fn from_gibbs(gibbs: &Bound<'_, PyAny>) -> PyResult<Self> {
         let (v, shape) = stack::<3>(gibbs, "gibbs")?;
         let v = &*v;
-        let q = try_map(&v, |a| Ok(GibbsVector::try_new(v3(*a))?.to_quaternion()))
+        let q = try_map(v, |a| Ok(GibbsVector::try_new(v3(*a))?.to_quaternion()))
             .map_err(|e| value_error("Invalid Gibbs vector", e))?;
         Ok(Self::with_shape(q, shape))
     }
@@ -669,7 +667,7 @@ impl Rotation {
         let (a, shape) = stack::<3>(angles, "angles")?;
         let a = &*a;
         let u = unit(degrees);
-        let q = try_map(&a, |a| {
+        let q = try_map(a, |a| {
             Ok(Diffractometer::try_new(a[0] * u, a[1] * u, a[2] * u)?.to_quaternion())
         })
         .map_err(|e| value_error("Invalid diffractometer angles", e))?;
@@ -1016,11 +1014,9 @@ impl Rotation {
         if self.is_single() {
             return Err(PyTypeError::new_err("Single rotation is not iterable."));
         }
-        let inner = self.shape[1..].to_vec();
-        let k: usize = inner.iter().product();
-        let items = (0..self.shape[0])
-            .map(|i| Self::with_shape(self.q[i * k..(i + 1) * k].to_vec(), inner.clone()))
-            .map(|r| Bound::new(py, r))
+        let items = crate::shape::first_axis(&self.q, &self.shape)
+            .into_iter()
+            .map(|(q, s)| Bound::new(py, Self::with_shape(q, s)))
             .collect::<PyResult<Vec<_>>>()?;
         pyo3::types::PyList::new(py, items)?
             .try_iter()
@@ -1067,19 +1063,8 @@ impl Rotation {
             }
             me.indices(py, index)?
         };
-        if broadcast_shapes(&value.shape, &shape).as_deref() != Some(shape.as_slice()) {
-            return Err(PyValueError::new_err(format!(
-                "Cannot set rotations of shape {} from shape {}.",
-                shape_text(&shape),
-                shape_text(&value.shape)
-            )));
-        }
-        let pick = Pick::new(&value.shape, &shape);
         let mut me = slf.borrow_mut();
-        for (k, &i) in idx.iter().enumerate() {
-            me.q[i] = value.q[pick.at(k)];
-        }
-        Ok(())
+        crate::shape::assign(&mut me.q, &idx, &shape, &value.q, &value.shape)
     }
 
     /// Joins rotations along the first axis (singles count as one); a
@@ -1089,31 +1074,12 @@ impl Rotation {
         if rotations.is_instance_of::<Rotation>() {
             return Self::coerce(rotations);
         }
-        let mut q = Vec::new();
-        let mut shape: Option<Vec<usize>> = None;
-        for r in rotations.try_iter()? {
+        let parts = rotations.try_iter()?.map(|r| {
             let r = Self::coerce(&r?)
                 .map_err(|_| PyTypeError::new_err("input must contain Rotation objects only"))?;
-            let s = if r.is_single() {
-                vec![1]
-            } else {
-                r.shape.clone()
-            };
-            match &mut shape {
-                None => shape = Some(s),
-                Some(t) if t[1..] == s[1..] => t[0] += s[0],
-                Some(t) => {
-                    return Err(PyValueError::new_err(format!(
-                        "Cannot concatenate rotations of shapes {} and {}.",
-                        shape_text(t),
-                        shape_text(&s)
-                    )))
-                }
-            }
-            q.extend_from_slice(&r.q);
-        }
-        let shape = shape
-            .ok_or_else(|| PyValueError::new_err("need at least one Rotation to concatenate"))?;
+            Ok((r.q, r.shape))
+        });
+        let (q, shape) = crate::shape::concat(parts, "rotations")?;
         Ok(Self::with_shape(q, shape))
     }
 
@@ -1400,7 +1366,7 @@ pub fn _rotation_from_state(quat: &Bound<'_, PyAny>, single: bool) -> PyResult<R
     let (q, mut shape) = stack::<4>(quat, "quat")?;
     let q = &*q;
     // Unit to rounding already: `try_new` keeps them bit for bit.
-    let q = try_map(&q, |a| Quaternion::try_new(a[0], a[1], a[2], a[3]))
+    let q = try_map(q, |a| Quaternion::try_new(a[0], a[1], a[2], a[3]))
         .map_err(|e| value_error("Corrupt pickled rotation", e))?;
     if single && q.len() == 1 {
         shape.clear();

@@ -210,3 +210,64 @@ pub fn indices(
     let shape = sel.shape().to_vec();
     Ok((sel.as_slice()?.iter().map(|&i| i as usize).collect(), shape))
 }
+
+/// Joins stacks (elements, shape) along the first axis, a single element
+/// counting as a stack of one; the trailing shapes must agree.
+pub fn concat<T: Clone>(
+    parts: impl IntoIterator<Item = PyResult<(Vec<T>, Vec<usize>)>>,
+    what: &str,
+) -> PyResult<(Vec<T>, Vec<usize>)> {
+    let mut all = Vec::new();
+    let mut shape: Option<Vec<usize>> = None;
+    for p in parts {
+        let (items, s) = p?;
+        let s = if s.is_empty() { vec![1] } else { s };
+        match &mut shape {
+            None => shape = Some(s),
+            Some(t) if t[1..] == s[1..] => t[0] += s[0],
+            Some(t) => {
+                return Err(PyValueError::new_err(format!(
+                    "Cannot concatenate {what} of shapes {} and {}.",
+                    shape_text(t),
+                    shape_text(&s)
+                )))
+            }
+        }
+        all.extend_from_slice(&items);
+    }
+    let shape =
+        shape.ok_or_else(|| PyValueError::new_err(format!("need at least one of the {what}")))?;
+    Ok((all, shape))
+}
+
+/// The sub-stacks along the first axis (scipy's iteration).
+pub fn first_axis<T: Clone>(items: &[T], shape: &[usize]) -> Vec<(Vec<T>, Vec<usize>)> {
+    let inner = shape.get(1..).unwrap_or_default().to_vec();
+    let k: usize = inner.iter().product();
+    (0..shape.first().copied().unwrap_or(0))
+        .map(|i| (items[i * k..(i + 1) * k].to_vec(), inner.clone()))
+        .collect()
+}
+
+/// Writes `src` (of `src_shape`, broadcast to `shape`) at the flat
+/// indices `idx` of `dst` (`shape` is the indexed selection's).
+pub fn assign<T: Copy>(
+    dst: &mut [T],
+    idx: &[usize],
+    shape: &[usize],
+    src: &[T],
+    src_shape: &[usize],
+) -> PyResult<()> {
+    if broadcast_shapes(src_shape, shape).as_deref() != Some(shape) {
+        return Err(PyValueError::new_err(format!(
+            "Cannot set elements of shape {} from shape {}.",
+            shape_text(shape),
+            shape_text(src_shape)
+        )));
+    }
+    let pick = Pick::new(src_shape, shape);
+    for (k, &i) in idx.iter().enumerate() {
+        dst[i] = src[pick.at(k)];
+    }
+    Ok(())
+}
