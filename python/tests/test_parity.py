@@ -203,3 +203,9 @@ def test_scipy_rotations_accepted_and_converted():
     x[1] = s[1]
     np.testing.assert_allclose(x[1].as_quat(), s[1].as_quat(), atol=0)
     assert R.concatenate([s[0], r[1]]).shape == (2,)
+
+
+def test_goniometer_factorize_takes_a_scipy_rotation():
+    s = SR.from_euler("zyz", [0.3, 0.4, 0.5])
+    axes = np.eye(3)[[2, 1, 2]]
+    np.testing.assert_array_equal(rot.goniometer.factorize(s, axes), rot.goniometer.factorize(R.from_scipy(s), axes))

@@ -46,11 +46,12 @@ pub fn compose_gibbs<'py>(
 #[pyo3(signature = (rotation, axes, degrees = false, *, return_lock = false))]
 pub fn factorize<'py>(
     py: Python<'py>,
-    rotation: PyRef<'py, Rotation>,
+    rotation: &Bound<'py, PyAny>,
     axes: &Bound<'py, PyAny>,
     degrees: bool,
     return_lock: bool,
 ) -> PyResult<Bound<'py, PyAny>> {
+    let rotation = Rotation::coerce(rotation)?;
     let (ax, _) = rows::<3>(axes, "axes")?;
     if ax.len() != 3 {
         return Err(PyValueError::new_err(format!(
