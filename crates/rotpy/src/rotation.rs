@@ -4,16 +4,18 @@
 //! (scalar last, like scipy). Every conversion is rotcore's; this file only
 //! moves arrays and applies scipy's shape rules, messages and conventions.
 
-use crate::array::{self, fill, map, matrices, rows, shape_text, try_map};
-use core::f64::consts::{FRAC_PI_2, PI, TAU};
-use numpy::{PyReadonlyArrayDyn, PyUntypedArrayMethods};
-use pyo3::exceptions::{PyIndexError, PyTypeError, PyValueError};
+use crate::array::{self, fill, map, rows, shape_text, try_map};
+use crate::shape::{broadcast_or_err, dims, matrix_stack, shape_arg, stack, Pick};
+use core::f64::consts::{PI, TAU};
+use numpy::ndarray::IxDyn;
+use numpy::{PyArrayMethods, PyReadonlyArrayDyn, PyUntypedArrayMethods};
+use pyo3::exceptions::{PyMemoryError, PyTypeError, PyValueError};
 use pyo3::prelude::*;
-use pyo3::types::{PySlice, PyTuple};
+use pyo3::types::PyTuple;
 use rotcore::{
-    chordal_mean, Axis, AxisAngle, AxisSolution, DiamondS, DiamondT, Diffractometer,
-    EulerAngleSpec, EulerAngles, EulerFrame, GibbsVector, LockedCombination, Matrix3, Mrp, Pqr,
-    Quaternion, RotationError, RotationVector, ThreeAxes, Vec3,
+    chordal_mean, Axis, AxisAngle, DiamondS, DiamondT, Diffractometer, EulerAngleSpec, EulerAngles,
+    EulerFrame, GibbsVector, LockedCombination, Matrix3, Mrp, Pqr, Quaternion, RotationError,
+    RotationVector, Vec3,
 };
 
 /// A rotation, or a stack of rotations, in three dimensions — a stand-in for
@@ -28,7 +30,8 @@ use rotcore::{
 #[derive(Clone, Debug)]
 pub struct Rotation {
     pub(crate) q: Vec<Quaternion<f64>>,
-    pub(crate) single: bool,
+    /// The stack's shape, row-major over `q`; `()` for a single rotation.
+    pub(crate) shape: Vec<usize>,
 }
 
 /// A rotcore error as a Python `ValueError`, naming the offending row.
@@ -47,24 +50,6 @@ fn unit(degrees: bool) -> f64 {
 
 fn v3(a: [f64; 3]) -> Vec3<f64> {
     Vec3::new(a[0], a[1], a[2])
-}
-
-/// The length of a broadcast of two stacks, scipy's rule (1 stretches).
-fn broadcast(n1: usize, n2: usize) -> Option<usize> {
-    match (n1, n2) {
-        _ if n1 == n2 => Some(n1),
-        (1, n) | (n, 1) => Some(n),
-        _ => None,
-    }
-}
-
-/// Element `i` of a broadcast (a length-1 slice stretches).
-fn pick<T>(s: &[T], i: usize) -> &T {
-    if s.len() == 1 {
-        &s[0]
-    } else {
-        &s[i]
-    }
 }
 
 /// Parses scipy's Euler sequence: 1 to 3 letters of x/y/z, all lower case
@@ -118,19 +103,59 @@ impl Rotation {
         Self::from_quat(quat, false)
     }
 
+    /// A single rotation (`single`) or a 1-D stack.
     pub(crate) fn new(q: Vec<Quaternion<f64>>, single: bool) -> Self {
-        Self { q, single }
+        let shape = if single { Vec::new() } else { vec![q.len()] };
+        Self { q, shape }
+    }
+
+    /// A stack of `shape` (row-major over `q`).
+    pub(crate) fn with_shape(q: Vec<Quaternion<f64>>, shape: Vec<usize>) -> Self {
+        debug_assert_eq!(q.len(), shape.iter().product::<usize>());
+        Self { q, shape }
+    }
+
+    /// `true` for a single rotation (shape `()`).
+    pub(crate) fn is_single(&self) -> bool {
+        self.shape.is_empty()
     }
 
     /// Result shape for per-rotation rows of `tail` dims.
     fn out_shape(&self, tail: &[usize]) -> Vec<usize> {
-        let mut s = if self.single {
-            Vec::new()
-        } else {
-            vec![self.q.len()]
-        };
+        let mut s = self.shape.clone();
         s.extend_from_slice(tail);
         s
+    }
+
+    /// A rot or scipy `Rotation` (anything with scipy's `as_quat`) as a
+    /// rot `Rotation`.
+    pub(crate) fn coerce(obj: &Bound<'_, PyAny>) -> PyResult<Self> {
+        if let Ok(r) = obj.extract::<PyRef<'_, Rotation>>() {
+            return Ok(r.clone());
+        }
+        if obj.hasattr("as_quat").unwrap_or(false) && obj.hasattr("single").unwrap_or(false) {
+            let q = obj.call_method0("as_quat")?;
+            return Self::from_quat(&q, false);
+        }
+        Err(PyTypeError::new_err(format!(
+            "expected a Rotation (rot's or scipy's), got {}",
+            obj.get_type().name()?
+        )))
+    }
+
+    /// `f(a, b)` over the broadcast of two stacks (scipy's, i.e. numpy's,
+    /// rules), shaped as the broadcast.
+    fn zip_with(
+        &self,
+        o: &Self,
+        f: impl Fn(&Quaternion<f64>, &Quaternion<f64>) -> Quaternion<f64> + Sync + Send,
+    ) -> PyResult<Self> {
+        let shape = broadcast_or_err(&self.shape, &o.shape, "rotations")?;
+        let (pa, pb) = (Pick::new(&self.shape, &shape), Pick::new(&o.shape, &shape));
+        let n: usize = shape.iter().product();
+        let idx: Vec<usize> = (0..n).collect();
+        let q = map(&idx, |&i| f(&self.q[pa.at(i)], &o.q[pb.at(i)]));
+        Ok(Self::with_shape(q, shape))
     }
 
     /// One row of `K` per rotation.
@@ -151,7 +176,7 @@ impl Rotation {
         f: impl Fn(&Quaternion<f64>) -> f64 + Sync + Send,
     ) -> PyResult<Bound<'py, PyAny>> {
         let a = self.per_rotation(py, &[], |q| [f(q)])?;
-        if self.single {
+        if self.is_single() {
             a.call_method0("item")
         } else {
             Ok(a)
@@ -159,28 +184,13 @@ impl Rotation {
     }
 
     fn from_quats(
-        q: Vec<[f64; 4]>,
-        single: bool,
+        q: &[[f64; 4]],
+        shape: Vec<usize>,
         f: impl Fn(&[f64; 4]) -> Result<Quaternion<f64>, RotationError> + Sync + Send,
         what: &str,
     ) -> PyResult<Self> {
-        let q = try_map(&q, f).map_err(|e| value_error(what, e))?;
-        Ok(Self::new(q, single))
-    }
-
-    /// Self's quaternions broadcast against `n` others.
-    fn broadcast_with(&self, other_len: usize, what: &str) -> PyResult<usize> {
-        broadcast(self.q.len(), other_len).ok_or_else(|| {
-            PyValueError::new_err(format!(
-                "Cannot broadcast {} rotations to {other_len} {what}.",
-                self.q.len()
-            ))
-        })
-    }
-
-    /// The rotation `i` of a broadcast.
-    fn at(&self, i: usize) -> &Quaternion<f64> {
-        pick(&self.q, i)
+        let q = try_map(q, f).map_err(|e| value_error(what, e))?;
+        Ok(Self::with_shape(q, shape))
     }
 }
 
@@ -210,17 +220,11 @@ impl Rotation {
     #[staticmethod]
     #[pyo3(signature = (quat, *, scalar_first = false))]
     fn from_quat(quat: &Bound<'_, PyAny>, scalar_first: bool) -> PyResult<Self> {
-        let (q, single) = rows::<4>(quat, "quat").map_err(|_| {
-            let shape = array::f64_array(quat)
-                .map(|a| shape_text(a.shape()))
-                .unwrap_or_default();
-            PyValueError::new_err(format!(
-                "Expected `quat` to have shape (4,) or (N, 4), got {shape}."
-            ))
-        })?;
+        let (q, shape) = stack::<4>(quat, "quat")?;
+        let q = &*q;
         Self::from_quats(
             q,
-            single,
+            shape,
             |a| {
                 let [x, y, z, w] = if scalar_first {
                     [a[1], a[2], a[3], a[0]]
@@ -242,9 +246,9 @@ impl Rotation {
     /// ``assume_valid`` is accepted for compatibility and changes nothing.
     #[staticmethod]
     #[pyo3(signature = (matrix, *, assume_valid = false))]
-    fn from_matrix(matrix: &Bound<'_, PyAny>, assume_valid: bool) -> PyResult<Self> {
+    pub(crate) fn from_matrix(matrix: &Bound<'_, PyAny>, assume_valid: bool) -> PyResult<Self> {
         let _ = assume_valid;
-        let (m, single) = matrices(matrix, "matrix")?;
+        let (m, shape) = matrix_stack(matrix, "matrix")?;
         let q = try_map(&m, |a| {
             let m =
                 Matrix3::from_rows([[a[0], a[1], a[2]], [a[3], a[4], a[5]], [a[6], a[7], a[8]]]);
@@ -275,7 +279,7 @@ impl Rotation {
             })
         })
         .map_err(|(i, e)| PyValueError::new_err(format!("Rotation matrix {i} {e}.")))?;
-        Ok(Self::new(q, single))
+        Ok(Self::with_shape(q, shape))
     }
 
     /// Initialise from rotation vectors θ·axis, ``(3,)`` or ``(N, 3)``
@@ -283,26 +287,25 @@ impl Rotation {
     #[staticmethod]
     #[pyo3(signature = (rotvec, degrees = false))]
     fn from_rotvec(rotvec: &Bound<'_, PyAny>, degrees: bool) -> PyResult<Self> {
-        let (v, single) = rows::<3>(rotvec, "rotvec")?;
+        let (v, shape) = stack::<3>(rotvec, "rotvec")?;
+        let v = &*v;
         let k = unit(degrees);
-        Self::from_quats(
-            v.iter()
-                .map(|a| [a[0] * k, a[1] * k, a[2] * k, 0.0])
-                .collect(),
-            single,
-            |a| Ok(RotationVector::try_new(Vec3::new(a[0], a[1], a[2]))?.to_quaternion()),
-            "Invalid rotation vector",
-        )
+        let q = try_map(v, |a| {
+            Ok(RotationVector::try_new(Vec3::new(a[0] * k, a[1] * k, a[2] * k))?.to_quaternion())
+        })
+        .map_err(|e| value_error("Invalid rotation vector", e))?;
+        Ok(Self::with_shape(q, shape))
     }
 
     /// Initialise from modified Rodrigues parameters ``axis·tan(θ/4)``,
     /// ``(3,)`` or ``(N, 3)``.
     #[staticmethod]
     fn from_mrp(mrp: &Bound<'_, PyAny>) -> PyResult<Self> {
-        let (v, single) = rows::<3>(mrp, "mrp")?;
-        let q = try_map(&v, |a| Ok(Mrp::try_new(v3(*a))?.to_quaternion()))
+        let (v, shape) = stack::<3>(mrp, "mrp")?;
+        let v = &*v;
+        let q = try_map(v, |a| Ok(Mrp::try_new(v3(*a))?.to_quaternion()))
             .map_err(|e| value_error("Invalid MRP", e))?;
-        Ok(Self::new(q, single))
+        Ok(Self::with_shape(q, shape))
     }
 
     /// Initialise from Euler angles.
@@ -325,13 +328,12 @@ impl Rotation {
         let a = array::f64_array(angles)?;
         let n = axes.len();
         let shape = a.shape().to_vec();
-        let single = match shape.as_slice() {
-            [] if n == 1 => true,
-            [k] if *k == n => true,
-            [_, k] if *k == n => false,
+        let out: Vec<usize> = match shape.split_last() {
+            None if n == 1 => Vec::new(),
+            Some((&k, head)) if k == n => head.to_vec(),
             _ => {
                 return Err(PyValueError::new_err(format!(
-                    "Expected `angles` to have shape ({n},) or (N, {n}) for seq {seq:?}, got {}.",
+                    "Expected `angles` to have shape (..., {n}) for seq {seq:?}, got {}.",
                     shape_text(&shape)
                 )))
             }
@@ -356,7 +358,7 @@ impl Rotation {
             Ok(q)
         })
         .map_err(|e| value_error("Invalid Euler angles", e))?;
-        Ok(Self::new(q, single))
+        Ok(Self::with_shape(q, out))
     }
 
     // ---- Davenport angles (scipy) ------------------------------------------
@@ -381,13 +383,12 @@ impl Rotation {
         let k = axes.len();
         let a = array::f64_array(angles)?;
         let shape = a.shape().to_vec();
-        let single = match shape.as_slice() {
-            [] if k == 1 => true,
-            [n] if *n == k => true,
-            [_, n] if *n == k => false,
+        let out: Vec<usize> = match shape.split_last() {
+            None if k == 1 => Vec::new(),
+            Some((&n, head)) if n == k => head.to_vec(),
             _ => {
                 return Err(PyValueError::new_err(format!(
-                    "Expected `angles` to have shape ({k},) or (N, {k}) for {k} axes, got {}.",
+                    "Expected `angles` to have shape (..., {k}) for {k} axes, got {}.",
                     shape_text(&shape)
                 )))
             }
@@ -409,7 +410,7 @@ impl Rotation {
             Ok(q)
         })
         .map_err(|e| value_error("Invalid Davenport angles", e))?;
-        Ok(Self::new(q, single))
+        Ok(Self::with_shape(q, out))
     }
 
     /// Davenport angles about three ``axes`` (rules as ``from_davenport``),
@@ -428,28 +429,9 @@ impl Rotation {
     ) -> PyResult<Bound<'py, PyAny>> {
         let extrinsic = parse_order(order)?;
         let axes = davenport_axes(axes, true)?;
-        let applied = if extrinsic {
-            [axes[0], axes[1], axes[2]]
-        } else {
-            [axes[2], axes[1], axes[0]]
-        };
-        let three = ThreeAxes::try_new(applied[0], applied[1], applied[2])
-            .map_err(|e| PyValueError::new_err(e.to_string()))?;
-        // scipy's λ and the centre of its middle-angle interval.
-        let (n1, n2, n3) = (applied[0], applied[1], applied[2]);
-        let lambda = n3.dot(n1.cross(n2)).atan2(n3.dot(n1));
-        let centre = if lambda >= 0.0 {
-            FRAC_PI_2 - lambda
-        } else {
-            -FRAC_PI_2 - lambda
-        };
+        let axes = [axes[0], axes[1], axes[2]];
         let k = 1.0 / unit(degrees);
-        let sol = try_map(&self.q, |q| {
-            three
-                .solve(&q.to_rotation())
-                .map(|s| scipy_davenport(&s, centre, extrinsic))
-        })
-        .map_err(|e| value_error("Cannot factorise", e))?;
+        let sol = map(&self.q, |q| scipy_davenport(q, &axes, extrinsic));
         let angles = fill(py, &self.out_shape(&[3]), |i| sol[i].0.map(|a| a * k))?;
         let locked: Vec<bool> = sol.iter().map(|x| x.1).collect();
         self.finish_angles(py, angles, locked, suppress_warnings, return_lock)
@@ -464,15 +446,16 @@ impl Rotation {
     /// Shoemake's method (rotcore), so a seed reproduces a stack here, but
     /// not scipy's stack for the same seed (scipy draws four normals).
     #[staticmethod]
-    #[pyo3(signature = (num = None, rng = None, *, random_state = None))]
+    #[pyo3(signature = (num = None, rng = None, *, shape = None, random_state = None))]
     fn random(
         py: Python<'_>,
-        num: Option<usize>,
+        num: Option<i64>,
         rng: Option<&Bound<'_, PyAny>>,
+        shape: Option<&Bound<'_, PyAny>>,
         random_state: Option<&Bound<'_, PyAny>>,
     ) -> PyResult<Self> {
         let np = py.import("numpy")?;
-        let src = rng.or(random_state);
+        let src = rng.or(random_state).filter(|g| !g.is_none());
         let gen = match src {
             Some(g) if g.hasattr("random")? && !g.is_instance_of::<pyo3::types::PyInt>() => {
                 g.clone()
@@ -480,25 +463,32 @@ impl Rotation {
             Some(seed) => np.getattr("random")?.call_method1("default_rng", (seed,))?,
             None => np.getattr("random")?.call_method0("default_rng")?,
         };
-        let n = num.unwrap_or(1);
+        let shape = num_or_shape(num, shape)?;
+        let n: usize = shape.iter().product();
         let u = gen.call_method1("random", ((n, 3),))?;
-        let (u, _) = rows::<3>(&u, "uniforms")?;
-        let q = map(&u, |u| Quaternion::from_uniforms(u[0], u[1], u[2]));
-        Ok(Self::new(q, num.is_none()))
+        let u = array::f64_array(&u)?;
+        let (u, _) = u.as_slice()?.as_chunks::<3>();
+        let q = map(u, |u| Quaternion::from_uniforms(u[0], u[1], u[2]));
+        Ok(Self::with_shape(q, shape))
     }
 
     /// The chordal L2 mean (scipy's: the rotation minimising
     /// ``Σ wᵢ ‖R - Rᵢ‖_F²``), weights optional and non-negative. A mean that
     /// is not unique (e.g. the identity and a half-turn) is a ``ValueError``.
-    #[pyo3(signature = (weights = None))]
-    fn mean(&self, weights: Option<&Bound<'_, PyAny>>) -> PyResult<Self> {
-        let w = match weights {
+    #[pyo3(signature = (weights = None, axis = None))]
+    fn mean(
+        &self,
+        py: Python<'_>,
+        weights: Option<&Bound<'_, PyAny>>,
+        axis: Option<&Bound<'_, PyAny>>,
+    ) -> PyResult<Self> {
+        let w = match weights.filter(|w| !w.is_none()) {
             Some(w) => {
                 let a = array::f64_array(w)?;
-                if a.ndim() != 1 || a.len() != self.q.len() {
+                if a.shape() != self.shape.as_slice() && !(self.is_single() && a.shape() == [1]) {
                     return Err(PyValueError::new_err(format!(
-                        "Expected `weights` to have shape ({},), got {}.",
-                        self.q.len(),
+                        "Expected `weights` to have shape {}, got {}.",
+                        shape_text(&self.shape),
                         shape_text(a.shape())
                     )));
                 }
@@ -506,9 +496,15 @@ impl Rotation {
             }
             None => None,
         };
-        let m = chordal_mean(&self.q, w.as_deref())
-            .map_err(|e| PyValueError::new_err(e.to_string()))?;
-        Ok(Self::new(vec![m.rotation], true))
+        // Groups of rotations to average (numpy's reduction over `axis`).
+        let (groups, shape) = reduction_groups(py, &self.shape, axis)?;
+        let means = try_map(&groups, |g| {
+            let q: Vec<Quaternion<f64>> = g.iter().map(|&i| self.q[i]).collect();
+            let wg: Option<Vec<f64>> = w.as_ref().map(|w| g.iter().map(|&i| w[i]).collect());
+            chordal_mean(&q, wg.as_deref()).map(|m| m.rotation)
+        })
+        .map_err(|(_, e)| PyValueError::new_err(e.to_string()))?;
+        Ok(Self::with_shape(means, shape))
     }
 
     /// The rotation ``C`` best taking ``b`` onto ``a`` (``a ≈ C b``, Wahba's
@@ -606,10 +602,11 @@ impl Rotation {
     /// representable).
     #[staticmethod]
     fn from_gibbs(gibbs: &Bound<'_, PyAny>) -> PyResult<Self> {
-        let (v, single) = rows::<3>(gibbs, "gibbs")?;
-        let q = try_map(&v, |a| Ok(GibbsVector::try_new(v3(*a))?.to_quaternion()))
+        let (v, shape) = stack::<3>(gibbs, "gibbs")?;
+        let v = &*v;
+        let q = try_map(v, |a| Ok(GibbsVector::try_new(v3(*a))?.to_quaternion()))
             .map_err(|e| value_error("Invalid Gibbs vector", e))?;
-        Ok(Self::new(q, single))
+        Ok(Self::with_shape(q, shape))
     }
 
     /// Rotation (Gibbs) vectors ``axis·tan(θ/2)``; a half-turn (θ = π) has
@@ -629,33 +626,23 @@ impl Rotation {
         angle: &Bound<'_, PyAny>,
         degrees: bool,
     ) -> PyResult<Self> {
-        let (ax, s1) = rows::<3>(axis, "axis")?;
+        let (ax, sa) = stack::<3>(axis, "axis")?;
+        let ax = &*ax;
         let ang = array::f64_array(angle)?;
-        let s2 = ang.ndim() == 0;
-        if ang.ndim() > 1 {
-            return Err(PyValueError::new_err(format!(
-                "Expected `angle` to be a float or of shape (N,), got {}.",
-                shape_text(ang.shape())
-            )));
-        }
+        let sb = ang.shape().to_vec();
         let ang = ang.as_slice()?.to_vec();
-        let n = broadcast(ax.len(), ang.len()).ok_or_else(|| {
-            PyValueError::new_err(format!(
-                "Cannot broadcast {} axes to {} angles.",
-                ax.len(),
-                ang.len()
-            ))
-        })?;
+        let shape = broadcast_or_err(&sa, &sb, "axes")?;
+        let (pa, pb) = (Pick::new(&sa, &shape), Pick::new(&sb, &shape));
         let u = unit(degrees);
-        let idx: Vec<usize> = (0..n).collect();
+        let idx: Vec<usize> = (0..shape.iter().product()).collect();
         let q = try_map(&idx, |&i| {
             Ok(
-                AxisAngle::try_from_unnormalized(v3(*pick(&ax, i)), pick(&ang, i) * u)?
+                AxisAngle::try_from_unnormalized(v3(ax[pa.at(i)]), ang[pb.at(i)] * u)?
                     .to_quaternion(),
             )
         })
         .map_err(|e| value_error("Invalid axis-angle", e))?;
-        Ok(Self::new(q, s1 && s2))
+        Ok(Self::with_shape(q, shape))
     }
 
     /// ``(axis, angle)``: unit axes ``(3,)``/``(N, 3)`` and angles in
@@ -677,13 +664,14 @@ impl Rotation {
     #[staticmethod]
     #[pyo3(signature = (angles, degrees = false))]
     fn from_diffractometer(angles: &Bound<'_, PyAny>, degrees: bool) -> PyResult<Self> {
-        let (a, single) = rows::<3>(angles, "angles")?;
+        let (a, shape) = stack::<3>(angles, "angles")?;
+        let a = &*a;
         let u = unit(degrees);
-        let q = try_map(&a, |a| {
+        let q = try_map(a, |a| {
             Ok(Diffractometer::try_new(a[0] * u, a[1] * u, a[2] * u)?.to_quaternion())
         })
         .map_err(|e| value_error("Invalid diffractometer angles", e))?;
-        Ok(Self::new(q, single))
+        Ok(Self::with_shape(q, shape))
     }
 
     /// Diffractometer angles ``(ω, χ, φ)`` with χ in [0, π]; at χ = 0 or π
@@ -734,11 +722,18 @@ impl Rotation {
         })
     }
 
-    /// The identity rotation (``num=None``) or a stack of ``num`` of them.
+    /// The identity rotation (``num=None``), a stack of ``num`` of them, or
+    /// of ``shape``.
     #[staticmethod]
-    #[pyo3(signature = (num = None))]
-    fn identity(num: Option<usize>) -> Self {
-        Self::new(vec![Quaternion::IDENTITY; num.unwrap_or(1)], num.is_none())
+    #[pyo3(signature = (num = None, *, shape = None))]
+    pub(crate) fn identity(num: Option<i64>, shape: Option<&Bound<'_, PyAny>>) -> PyResult<Self> {
+        let shape = num_or_shape(num, shape)?;
+        let n = shape.iter().product();
+        let mut q = Vec::new();
+        q.try_reserve_exact(n)
+            .map_err(|e| PyMemoryError::new_err(format!("{n} rotations: {e}")))?;
+        q.resize(n, Quaternion::IDENTITY);
+        Ok(Self::with_shape(q, shape))
     }
 
     /// Quaternions, ``(4,)`` or ``(N, 4)``, scalar last unless
@@ -751,6 +746,13 @@ impl Rotation {
         canonical: bool,
         scalar_first: bool,
     ) -> PyResult<Bound<'py, PyAny>> {
+        if !canonical && !scalar_first {
+            // rotcore's layout is scipy's (x, y, z, w): one copy.
+            let flat: &[f64] = bytemuck::cast_slice(&self.q);
+            return numpy::PyArray1::from_slice(py, flat)
+                .reshape(IxDyn(&self.out_shape(&[4])))
+                .map(Bound::into_any);
+        }
         self.per_rotation(py, &[4], |q| {
             let q = if canonical { q.canonical() } else { *q };
             let [x, y, z, w] = q.to_array();
@@ -827,63 +829,123 @@ impl Rotation {
         vectors: &Bound<'py, PyAny>,
         inverse: bool,
     ) -> PyResult<Bound<'py, PyAny>> {
-        let a = array::f64_array(vectors)?;
-        let shape = a.shape().to_vec();
-        let vsingle = match shape.as_slice() {
-            [3] => true,
-            [_, 3] => false,
-            _ => {
-                return Err(PyValueError::new_err(format!(
-                    "Expected input of shape (..., 3), got {}.",
-                    shape_text(&shape)
-                )))
-            }
-        };
-        let v = array::to_rows::<3>(a.as_slice()?);
-        let n = self.broadcast_with(v.len(), "vectors")?;
+        let (v, vshape) = stack::<3>(vectors, "vectors").map_err(|_| {
+            let shape = array::f64_array(vectors)
+                .map(|a| shape_text(a.shape()))
+                .unwrap_or_default();
+            PyValueError::new_err(format!("Expected input of shape (..., 3), got {shape}."))
+        })?;
+        let v = &*v;
+        let shape = broadcast_or_err(&self.shape, &vshape, "rotations")?;
         // One matrix per rotation: cheaper than the quaternion sandwich
         // whenever a rotation meets more than one vector.
         let m = map(&self.q, |q| {
             let q = if inverse { q.inverse() } else { *q };
             q.to_matrix()
         });
-        let single = self.single && vsingle;
-        let shape: Vec<usize> = if single { vec![3] } else { vec![n, 3] };
-        fill(py, &shape, |i| {
-            let r = if m.len() == 1 { &m[0] } else { &m[i] };
-            let p = if v.len() == 1 { v[0] } else { v[i] };
-            r.mul_vec(v3(p)).to_array()
+        let (pr, pv) = (Pick::new(&self.shape, &shape), Pick::new(&vshape, &shape));
+        let mut out = shape;
+        out.push(3);
+        fill(py, &out, |i| {
+            m[pr.at(i)].mul_vec(v3(v[pv.at(i)])).to_array()
         })
+    }
+
+    /// A ``scipy.spatial.transform.Rotation`` (or anything with its
+    /// ``as_quat``) as a rot ``Rotation``, quaternions bit for bit.
+    #[staticmethod]
+    fn from_scipy(rotation: &Bound<'_, PyAny>) -> PyResult<Self> {
+        let q = rotation.call_method0("as_quat")?;
+        let single = rotation.getattr("single")?.extract::<bool>()?;
+        _rotation_from_state(&q, single)
+    }
+
+    /// The same rotation(s) as a ``scipy.spatial.transform.Rotation``,
+    /// quaternions bit for bit (scipy is imported only here).
+    fn to_scipy<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        let cls = py.import("scipy.spatial.transform")?.getattr("Rotation")?;
+        let kw = pyo3::types::PyDict::new(py);
+        kw.set_item("normalize", false)?;
+        cls.call((self.as_quat(py, false, false)?,), Some(&kw))
+    }
+
+    /// scipy's rotation group ``group``: ``"I"``, ``"O"``, ``"T"``,
+    /// ``"Cn"`` or ``"Dn"`` (n ≥ 1; the n-fold axis is ``axis``).
+    #[staticmethod]
+    #[pyo3(signature = (group, axis = "Z"))]
+    fn create_group(group: &str, axis: &str) -> PyResult<Self> {
+        Ok(Self::new(crate::groups::group(group, axis)?, false))
+    }
+
+    /// Reduces each rotation ``p`` by the groups ``left`` and ``right``
+    /// (stacks, either may be None): the smallest-angle ``l * p * r``;
+    /// with ``return_indices`` also the indices of ``l`` and ``r`` (None
+    /// for a missing side).
+    #[pyo3(signature = (left = None, right = None, return_indices = false))]
+    fn reduce<'py>(
+        &self,
+        py: Python<'py>,
+        left: Option<&Bound<'py, PyAny>>,
+        right: Option<&Bound<'py, PyAny>>,
+        return_indices: bool,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        let side = |s: Option<&Bound<'py, PyAny>>| -> PyResult<Option<Vec<Quaternion<f64>>>> {
+            match s.filter(|s| !s.is_none()) {
+                Some(s) => {
+                    let r = Self::coerce(s)?;
+                    if r.q.is_empty() {
+                        return Err(PyValueError::new_err("cannot reduce by an empty group"));
+                    }
+                    Ok(Some(r.q))
+                }
+                None => Ok(None),
+            }
+        };
+        let (l, r) = (side(left)?, side(right)?);
+        let one = [Quaternion::IDENTITY];
+        let (ls, rs) = (l.as_deref().unwrap_or(&one), r.as_deref().unwrap_or(&one));
+        let red = map(&self.q, |p| crate::groups::reduce(p, ls, rs));
+        let rot = Bound::new(
+            py,
+            Self::with_shape(red.iter().map(|x| x.0).collect(), self.shape.clone()),
+        )?
+        .into_any();
+        if !return_indices {
+            return Ok(rot);
+        }
+        let idx = |present: bool,
+                   k: fn(&(Quaternion<f64>, usize, usize)) -> usize|
+         -> PyResult<Bound<'py, PyAny>> {
+            if !present {
+                return Ok(py.None().into_bound(py));
+            }
+            let v: Vec<i64> = red.iter().map(|x| k(x) as i64).collect();
+            let a = numpy::PyArray1::from_vec(py, v).into_any();
+            if self.is_single() {
+                a.get_item(0)
+            } else {
+                Ok(a)
+            }
+        };
+        let li = idx(l.is_some(), |x| x.1)?;
+        let ri = idx(r.is_some(), |x| x.2)?;
+        Ok(PyTuple::new(py, [rot, li, ri])?.into_any())
     }
 
     /// The inverse rotation(s).
     fn inv(&self) -> Self {
-        Self::new(map(&self.q, Quaternion::inverse), self.single)
+        Self::with_shape(map(&self.q, Quaternion::inverse), self.shape.clone())
     }
 
     /// ``p * q``: the rotation that applies ``q`` first, then ``p`` (scipy's
     /// order, the matrix product ``P Q``). Stacks broadcast (1 stretches).
     fn __mul__(&self, other: &Bound<'_, PyAny>) -> PyResult<Py<PyAny>> {
         let py = other.py();
-        let Ok(o) = other.extract::<PyRef<'_, Rotation>>() else {
+        let Ok(o) = Self::coerce(other) else {
             return Ok(py.NotImplemented());
         };
-        let n = broadcast(self.q.len(), o.q.len()).ok_or_else(|| {
-            PyValueError::new_err(format!(
-                "Cannot broadcast ({},) rotations in first to ({},) rotations in second object.",
-                self.q.len(),
-                o.q.len()
-            ))
-        })?;
-        let (a, b) = (self.q.as_slice(), o.q.as_slice());
-        let q = py.detach(|| {
-            let idx: Vec<usize> = (0..n).collect();
-            map(&idx, |&i| pick(a, i).after(pick(b, i)))
-        });
-        Ok(Self::new(q, self.single && o.single)
-            .into_pyobject(py)?
-            .into_any()
-            .unbind())
+        let r = py.detach(|| self.zip_with(&o, |a, b| a.after(b)))?;
+        Ok(r.into_pyobject(py)?.into_any().unbind())
     }
 
     /// ``r ** n``: the rotation through n times the angle about the same axis
@@ -898,7 +960,7 @@ impl Rotation {
             .extract()
             .map_err(|_| PyTypeError::new_err("Array exponent must be a scalar"))?;
         let q = map(&self.q, |q| q.powf(n));
-        Ok(Self::new(q, self.single))
+        Ok(Self::with_shape(q, self.shape.clone()))
     }
 
     /// The rotation angle(s) in radians, in [0, π].
@@ -912,139 +974,113 @@ impl Rotation {
     fn approx_equal<'py>(
         &self,
         py: Python<'py>,
-        other: PyRef<'py, Rotation>,
+        other: &Bound<'py, PyAny>,
         atol: Option<f64>,
         degrees: bool,
     ) -> PyResult<Bound<'py, PyAny>> {
+        let other = Self::coerce(other)?;
         let tol = atol.map_or(1e-8, |t| t * unit(degrees));
-        let n = broadcast(self.q.len(), other.q.len()).ok_or_else(|| {
-            PyValueError::new_err(format!(
-                "Cannot broadcast ({},) rotations in first to ({},) rotations in second object.",
-                self.q.len(),
-                other.q.len()
-            ))
-        })?;
+        let shape = broadcast_or_err(&self.shape, &other.shape, "rotations")?;
+        let (pa, pb) = (
+            Pick::new(&self.shape, &shape),
+            Pick::new(&other.shape, &shape),
+        );
+        let n: usize = shape.iter().product();
         let eq: Vec<bool> = (0..n)
-            .map(|i| self.at(i).angle_to(other.at(i)) < tol)
+            .map(|i| self.q[pa.at(i)].angle_to(&other.q[pb.at(i)]) < tol)
             .collect();
-        if self.single && other.single {
-            Ok(eq[0].into_pyobject(py)?.to_owned().into_any())
-        } else {
-            Ok(numpy::PyArray1::from_vec(py, eq).into_any())
-        }
+        bools(py, eq, &shape)
     }
 
-    /// Equality to rounding (quaternions within 4 ε of each other, up to
-    /// sign), element-wise like numpy: a bool for two single rotations, else a bool array. Use
-    /// ``approx_equal`` for a tolerance.
-    fn __eq__<'py>(&self, py: Python<'py>, other: &Bound<'py, PyAny>) -> PyResult<Py<PyAny>> {
-        let Ok(o) = other.extract::<PyRef<'_, Rotation>>() else {
-            return Ok(py.NotImplemented());
-        };
-        let Some(n) = broadcast(self.q.len(), o.q.len()) else {
-            return Ok(false.into_pyobject(py)?.to_owned().into_any().unbind());
-        };
-        let eq: Vec<bool> = (0..n)
-            .map(|i| {
-                let (a, b) = (self.at(i).to_array(), o.at(i).to_array());
-                let tol = 4.0 * f64::EPSILON;
-                a.iter().zip(&b).all(|(x, y)| (x - y).abs() <= tol)
-                    || a.iter().zip(&b).all(|(x, y)| (x + y).abs() <= tol)
-            })
-            .collect();
-        if self.single && o.single {
-            Ok(eq[0].into_pyobject(py)?.to_owned().into_any().unbind())
-        } else {
-            Ok(numpy::PyArray1::from_vec(py, eq).into_any().unbind())
-        }
-    }
-
-    fn __ne__<'py>(&self, py: Python<'py>, other: &Bound<'py, PyAny>) -> PyResult<Py<PyAny>> {
-        let eq = self.__eq__(py, other)?;
-        let eq = eq.bind(py);
-        if eq.is(py.NotImplemented()) {
-            return Ok(eq.clone().unbind());
-        }
-        let np = py.import("numpy")?;
-        Ok(np.call_method1("logical_not", (eq,))?.unbind())
+    /// Always ``True`` (scipy's: a rotation, or a stack, even empty, is a value).
+    fn __bool__(&self) -> bool {
+        true
     }
 
     /// ``True`` for a single rotation, ``False`` for a stack (even of one).
     #[getter]
     fn single(&self) -> bool {
-        self.single
+        self.is_single()
     }
 
-    /// ``()`` for a single rotation, ``(N,)`` for a stack.
+    /// ``()`` for a single rotation, the stack's shape otherwise.
     #[getter]
     fn shape<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyTuple>> {
-        if self.single {
-            Ok(PyTuple::empty(py))
-        } else {
-            PyTuple::new(py, [self.q.len()])
+        PyTuple::new(py, &self.shape)
+    }
+
+    /// The rotations along the first axis (scipy's iteration).
+    fn __iter__<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        if self.is_single() {
+            return Err(PyTypeError::new_err("Single rotation is not iterable."));
         }
+        let items = crate::shape::first_axis(&self.q, &self.shape)
+            .into_iter()
+            .map(|(q, s)| Bound::new(py, Self::with_shape(q, s)))
+            .collect::<PyResult<Vec<_>>>()?;
+        pyo3::types::PyList::new(py, items)?
+            .try_iter()
+            .map(Bound::into_any)
     }
 
     fn __len__(&self) -> PyResult<usize> {
-        if self.single {
-            return Err(PyTypeError::new_err("Single rotation has no len()."));
-        }
-        Ok(self.q.len())
+        self.shape
+            .first()
+            .copied()
+            .ok_or_else(|| PyTypeError::new_err("Single rotation has no len()."))
     }
 
-    /// An int gives a single rotation; a slice, an integer array or a
-    /// boolean mask gives a stack.
+    /// numpy's indexing on the stack: an int, a slice, an int array, a
+    /// bool mask, a tuple, ``...`` or ``None``.
     fn __getitem__(&self, py: Python<'_>, index: &Bound<'_, PyAny>) -> PyResult<Self> {
-        if self.single {
+        if self.is_single() {
             return Err(PyTypeError::new_err(
                 "Single rotation is not subscriptable.",
             ));
         }
-        let (idx, single) = self.indices(py, index)?;
-        Ok(Self::new(idx.iter().map(|&i| self.q[i]).collect(), single))
+        let (idx, shape) = self.indices(py, index)?;
+        Ok(Self::with_shape(
+            idx.iter().map(|&i| self.q[i]).collect(),
+            shape,
+        ))
     }
 
-    /// Replaces the rotations at ``index`` with ``value`` (broadcast).
+    /// Replaces the rotations at ``index`` with ``value`` (broadcast);
+    /// ``value`` may be this very object (``r[:] = r``).
     fn __setitem__(
-        &mut self,
-        py: Python<'_>,
+        slf: &Bound<'_, Self>,
         index: &Bound<'_, PyAny>,
-        value: PyRef<'_, Rotation>,
+        value: &Bound<'_, PyAny>,
     ) -> PyResult<()> {
-        if self.single {
-            return Err(PyTypeError::new_err(
-                "Single rotation is not subscriptable.",
-            ));
-        }
-        let (idx, _) = self.indices(py, index)?;
-        if value.q.len() != 1 && value.q.len() != idx.len() {
-            return Err(PyValueError::new_err(format!(
-                "Cannot set {} rotations from {}.",
-                idx.len(),
-                value.q.len()
-            )));
-        }
-        for (k, &i) in idx.iter().enumerate() {
-            self.q[i] = *value.at(k);
-        }
-        Ok(())
+        let value = Self::coerce(value)?;
+        let py = slf.py();
+        let (idx, shape) = {
+            let me = slf.borrow();
+            if me.is_single() {
+                return Err(PyTypeError::new_err(
+                    "Single rotation is not subscriptable.",
+                ));
+            }
+            me.indices(py, index)?
+        };
+        let mut me = slf.borrow_mut();
+        crate::shape::assign(&mut me.q, &idx, &shape, &value.q, &value.shape)
     }
 
-    /// Joins rotations (single or stacks) into one stack.
+    /// Joins rotations along the first axis (singles count as one); a
+    /// lone ``Rotation`` is copied.
     #[staticmethod]
     fn concatenate(rotations: &Bound<'_, PyAny>) -> PyResult<Self> {
-        if let Ok(r) = rotations.extract::<PyRef<'_, Rotation>>() {
-            return Ok(Self::new(r.q.clone(), false));
+        if rotations.is_instance_of::<Rotation>() {
+            return Self::coerce(rotations);
         }
-        let mut q = Vec::new();
-        for r in rotations.try_iter()? {
-            let r = r?;
-            let r = r
-                .extract::<PyRef<'_, Rotation>>()
+        let parts = rotations.try_iter()?.map(|r| {
+            let r = Self::coerce(&r?)
                 .map_err(|_| PyTypeError::new_err("input must contain Rotation objects only"))?;
-            q.extend_from_slice(&r.q);
-        }
-        Ok(Self::new(q, false))
+            Ok((r.q, r.shape))
+        });
+        let (q, shape) = crate::shape::concat(parts, "rotations")?;
+        Ok(Self::with_shape(q, shape))
     }
 
     fn __repr__(&self, py: Python<'_>) -> PyResult<String> {
@@ -1069,7 +1105,7 @@ impl Rotation {
                 f,
                 PyTuple::new(
                     py,
-                    [q, self.single.into_pyobject(py)?.to_owned().into_any()],
+                    [q, self.is_single().into_pyobject(py)?.to_owned().into_any()],
                 )?
                 .into_any(),
             ],
@@ -1099,11 +1135,7 @@ impl Rotation {
         return_lock: bool,
     ) -> PyResult<Bound<'py, PyAny>> {
         if return_lock {
-            let lock = if self.single {
-                locked[0].into_pyobject(py)?.to_owned().into_any()
-            } else {
-                numpy::PyArray1::from_vec(py, locked).into_any()
-            };
+            let lock = bools(py, locked, &self.shape)?;
             return Ok(PyTuple::new(py, [angles, lock])?.into_any());
         }
         if !suppress_warnings && locked.iter().any(|x| *x) {
@@ -1121,38 +1153,95 @@ impl Rotation {
         Ok(angles)
     }
 
-    /// Indices selected by an int, a slice, an int array or a bool mask.
-    fn indices(&self, py: Python<'_>, index: &Bound<'_, PyAny>) -> PyResult<(Vec<usize>, bool)> {
-        let n = self.q.len();
-        if let Ok(i) = index.extract::<isize>() {
-            let j = if i < 0 { i + n as isize } else { i };
-            if j < 0 || j >= n as isize {
-                return Err(PyIndexError::new_err(format!(
-                    "index {i} is out of bounds for axis 0 with size {n}"
-                )));
-            }
-            return Ok((vec![j as usize], true));
-        }
-        if let Ok(s) = index.cast::<PySlice>() {
-            let ind = s.indices(n as isize)?;
-            let idx = (0..ind.slicelength)
-                .map(|k| (ind.start + k as isize * ind.step) as usize)
-                .collect();
-            return Ok((idx, false));
-        }
-        // An array index: numpy decides (ints, negatives, bool masks).
-        let np = py.import("numpy")?;
-        let all = np.call_method1("arange", (n,))?;
-        let sel = all.get_item(index)?;
-        let sel: PyReadonlyArrayDyn<'_, i64> = np
-            .call_method1("ascontiguousarray", (sel, "int64"))?
-            .extract()?;
-        let single = sel.ndim() == 0;
-        Ok((
-            sel.as_slice()?.iter().map(|&i| i as usize).collect(),
-            single,
-        ))
+    /// The flat indices numpy's indexing selects, and their shape.
+    fn indices(
+        &self,
+        py: Python<'_>,
+        index: &Bound<'_, PyAny>,
+    ) -> PyResult<(Vec<usize>, Vec<usize>)> {
+        crate::shape::indices(py, &self.shape, index)
     }
+}
+
+/// `shape` from scipy's `num` (an int: a 1-D stack) or `shape` (an int or
+/// a tuple); neither: a single element.
+fn num_or_shape(num: Option<i64>, shape: Option<&Bound<'_, PyAny>>) -> PyResult<Vec<usize>> {
+    let shape = match (num, shape.filter(|s| !s.is_none())) {
+        (Some(_), Some(_)) => Err(PyValueError::new_err(
+            "Only one of `num` or `shape` can be specified.",
+        )),
+        (Some(n), None) => dims(&[n]),
+        (None, Some(s)) => shape_arg(s),
+        (None, None) => Ok(Vec::new()),
+    }?;
+    // 32 bytes a rotation must be addressable.
+    shape
+        .iter()
+        .try_fold(32usize, |a, &b| a.checked_mul(b))
+        .filter(|&b| isize::try_from(b).is_ok())
+        .ok_or_else(|| PyValueError::new_err(format!("shape {shape:?} is too large")))?;
+    Ok(shape)
+}
+
+/// Booleans shaped as `shape`: a Python bool for `()`, else an array.
+fn bools<'py>(py: Python<'py>, v: Vec<bool>, shape: &[usize]) -> PyResult<Bound<'py, PyAny>> {
+    if shape.is_empty() {
+        return Ok(v[0].into_pyobject(py)?.to_owned().into_any());
+    }
+    Ok(numpy::PyArray1::from_vec(py, v)
+        .reshape(IxDyn(shape))?
+        .into_any())
+}
+
+/// The flat-index groups a reduction over `axis` (None: all axes; an int
+/// or a tuple, negatives counted from the end) averages, and the shape of
+/// the result (numpy's).
+fn reduction_groups(
+    py: Python<'_>,
+    shape: &[usize],
+    axis: Option<&Bound<'_, PyAny>>,
+) -> PyResult<(Vec<Vec<usize>>, Vec<usize>)> {
+    let n: usize = shape.iter().product();
+    let axis = axis.filter(|a| !a.is_none());
+    let Some(axis) = axis.filter(|_| !shape.is_empty()) else {
+        return Ok((vec![(0..n).collect()], Vec::new()));
+    };
+    let nd = shape.len() as i64;
+    let axes: Vec<i64> = match axis.extract::<i64>() {
+        Ok(a) => vec![a],
+        Err(_) => axis.extract()?,
+    };
+    let mut red = Vec::new();
+    for a in axes {
+        let b = if a < 0 { a + nd } else { a };
+        if !(0..nd).contains(&b) || red.contains(&(b as usize)) {
+            return Err(PyValueError::new_err(format!(
+                "axis {a} is out of bounds or repeated for a stack of {nd} dimensions"
+            )));
+        }
+        red.push(b as usize);
+    }
+    let keep: Vec<usize> = (0..shape.len()).filter(|d| !red.contains(d)).collect();
+    let np = py.import("numpy")?;
+    let idx = np
+        .call_method1("arange", (n,))?
+        .call_method1("reshape", (PyTuple::new(py, shape)?,))?
+        .call_method1(
+            "transpose",
+            (PyTuple::new(py, [keep.clone(), red.clone()].concat())?,),
+        )?;
+    let out: Vec<usize> = keep.iter().map(|&d| shape[d]).collect();
+    let m: usize = red.iter().map(|&d| shape[d]).product();
+    let flat: PyReadonlyArrayDyn<'_, i64> = np
+        .call_method1("ascontiguousarray", (idx, "int64"))?
+        .extract()?;
+    let flat: Vec<usize> = flat.as_slice()?.iter().map(|&i| i as usize).collect();
+    let groups = if m == 0 {
+        vec![Vec::new(); out.iter().product()]
+    } else {
+        flat.chunks(m).map(<[usize]>::to_vec).collect()
+    };
+    Ok((groups, out))
 }
 
 /// rotcore's factorisation with scipy's lock convention: at lock the third
@@ -1220,47 +1309,69 @@ fn davenport_axes(axes: &Bound<'_, PyAny>, three: bool) -> PyResult<Vec<Vec3<f64
     Ok(v)
 }
 
-/// rotcore's three-axis solutions (θ in application order) as scipy's
-/// Davenport angles (listed order): the solution whose middle angle lies in
-/// scipy's interval (centred on `centre`), wrapped to [−π, π); at lock the
-/// third listed angle is 0.
-fn scipy_davenport(s: &AxisSolution<f64>, centre: f64, extrinsic: bool) -> ([f64; 3], bool) {
-    let listed = |t: [f64; 3]| if extrinsic { t } else { [t[2], t[1], t[0]] };
-    let wrap = |a: f64| (a + PI).rem_euclid(TAU) - PI;
-    let (t, locked) = match *s {
-        AxisSolution::Two([a, b]) => {
-            let off = |t: [f64; 3]| (t[1] - centre + PI).rem_euclid(TAU) - PI;
-            (if off(a).abs() <= off(b).abs() { a } else { b }, false)
-        }
-        AxisSolution::One(a) => (a, false),
-        AxisSolution::Family {
-            theta2,
-            combination,
-            value,
-            ..
-        } => {
-            // Applied order (θ1, θ2, θ3); the listed third is θ3
-            // (extrinsic) or θ1 (intrinsic), set to 0.
-            let t = match (extrinsic, combination) {
-                (true, LockedCombination::Sum) => [value, theta2, 0.0],
-                (true, LockedCombination::Difference) => [-value, theta2, 0.0],
-                (false, _) => [0.0, theta2, value],
-            };
-            (t, true)
-        }
+/// scipy's Davenport angles (listed order) of `q` about `axes`, straight
+/// from the quaternion (Bernardes & Viollet 2022, scipy's algorithm), so
+/// exact at and near gimbal lock as `as_euler` is; and whether it is
+/// locked. The lock is reported at rounding level only (the middle
+/// angle's half-sine or half-cosine below 16 ε; scipy: 1e-7 rad); there
+/// the third listed angle is 0, as scipy sets it.
+fn scipy_davenport(
+    q: &Quaternion<f64>,
+    axes: &[Vec3<f64>; 3],
+    extrinsic: bool,
+) -> ([f64; 3], bool) {
+    let (n1, mut n2, n3) = if extrinsic {
+        (axes[0], axes[1], axes[2])
+    } else {
+        (axes[2], axes[1], axes[0])
     };
-    (listed(t).map(wrap), locked)
+    let mut nc = n1.cross(n2);
+    let mut lamb = n3.dot(nc).atan2(n3.dot(n1));
+    // The alternative set for λ < 0 (scipy's, compatible with as_euler).
+    let flip = lamb < 0.0;
+    if flip {
+        n2 = n2 * -1.0;
+        nc = nc * -1.0;
+        lamb = -lamb;
+    }
+    let qt = Quaternion::from_axis_angle_unchecked(n2, lamb).after(q);
+    let [x, y, z, w] = qt.to_array();
+    let v = Vec3::new(x, y, z);
+    let (a, b, c, d) = (w, v.dot(n1), v.dot(n2), v.dot(nc));
+    let (half_sum, half_diff) = (b.atan2(a), d.atan2(c));
+    let (cd, ab) = (c.hypot(d), a.hypot(b));
+    let tol = 16.0 * f64::EPSILON;
+    let (near0, near_pi) = (cd <= tol, ab <= tol);
+    let mut ang = [0.0; 3];
+    ang[1] = 2.0 * cd.atan2(ab) - lamb;
+    if near0 {
+        ang[0] = 2.0 * half_sum;
+    } else if near_pi {
+        ang[0] = 2.0 * half_diff * if extrinsic { -1.0 } else { 1.0 };
+    } else {
+        let (first, third) = if extrinsic { (0, 2) } else { (2, 0) };
+        ang[first] = half_sum - half_diff;
+        ang[third] = half_sum + half_diff;
+    }
+    let mut ang = ang.map(|t| (t + PI).rem_euclid(TAU) - PI);
+    if flip {
+        ang[1] = -ang[1];
+    }
+    (ang, near0 || near_pi)
 }
 
 /// Rebuilds a pickled rotation.
 #[pyfunction]
 pub fn _rotation_from_state(quat: &Bound<'_, PyAny>, single: bool) -> PyResult<Rotation> {
-    let (q, _) = rows::<4>(quat, "quat")?;
-    let q = try_map(&q, |a| {
-        Quaternion::try_from_unnormalized(a[0], a[1], a[2], a[3])
-    })
-    .map_err(|e| value_error("Corrupt pickled rotation", e))?;
-    Ok(Rotation::new(q, single))
+    let (q, mut shape) = stack::<4>(quat, "quat")?;
+    let q = &*q;
+    // Unit to rounding already: `try_new` keeps them bit for bit.
+    let q = try_map(q, |a| Quaternion::try_new(a[0], a[1], a[2], a[3]))
+        .map_err(|e| value_error("Corrupt pickled rotation", e))?;
+    if single && q.len() == 1 {
+        shape.clear();
+    }
+    Ok(Rotation::with_shape(q, shape))
 }
 
 use pyo3::exceptions::PyNotImplementedError;

@@ -9,6 +9,7 @@ right-handed axes, column vectors ``v' = R v``; quaternions **scalar last**
 
 import os
 from typing import Any, Iterable, Literal, Optional, Sequence, Tuple, Union, overload
+from typing import Any, Iterable, Iterator, Literal, Optional, Sequence, Tuple, Union, overload
 
 import numpy as np
 import numpy.typing as npt
@@ -27,11 +28,10 @@ class Rotation:
     A *single* rotation comes from 1-D input (``(4,)`` quaternion, ``(3, 3)``
     matrix, ...); a *stack* from 2-D input, even of length 1.
 
-    Differences from scipy, all documented where they arise: stacks are
-    1-D (no N-d ``shape``); ``random`` draws from the same Generator but
+    Stacks are N-d (``shape``), combined by numpy's broadcasting, as
+    scipy 1.17. Differences from scipy, all documented where they arise: ``random`` draws from the same Generator but
     with Shoemake's method, so a seed gives other rotations than scipy's;
-    ``from_matrix`` stores the canonical quaternion (w ≥ 0); ``==`` compares
-    rotations to rounding; gimbal lock is reported only at rounding level
+    ``from_matrix`` stores the canonical quaternion (w ≥ 0); gimbal lock is reported only at rounding level
     (scipy: within 1e-7 rad), and can be returned as a value.
     """
 
@@ -76,10 +76,12 @@ class Rotation:
         """From angles about 1–3 arbitrary ``axes`` (rows, normalised; the
         second orthogonal to the first and third). ``order`` as scipy."""
     @staticmethod
-    def identity(num: Optional[int] = None) -> "Rotation":
-        """The identity (``num=None``), or a stack of ``num`` identities."""
+    def identity(num: Optional[int] = None, *, shape: Union[int, Tuple[int, ...], None] = None) -> "Rotation":
+        """The identity (``num=None``), or a stack of ``num`` (or ``shape``) identities."""
     @staticmethod
-    def random(num: Optional[int] = None, rng: Any = None, *, random_state: Any = None) -> "Rotation":
+    def random(
+        num: Optional[int] = None, rng: Any = None, *, shape: Union[int, Tuple[int, ...], None] = None, random_state: Any = None
+    ) -> "Rotation":
         """Uniform (Haar) random rotation(s). ``rng``: a numpy Generator, a
         seed or None. Three uniforms per rotation from ``rng``, mapped by
         Shoemake's method (rotcore)."""
@@ -93,7 +95,22 @@ class Rotation:
         shortest arc."""
     @staticmethod
     def concatenate(rotations: Union["Rotation", Iterable["Rotation"]]) -> "Rotation":
-        """One stack from single rotations and stacks."""
+        """One stack from single rotations and stacks, along the first axis
+        (a lone ``Rotation`` is copied, shape kept)."""
+    @staticmethod
+    def from_scipy(rotation: Any) -> "Rotation":
+        """From a ``scipy.spatial.transform.Rotation``, bit for bit."""
+    def to_scipy(self) -> Any:
+        """As a ``scipy.spatial.transform.Rotation``, bit for bit."""
+
+    @staticmethod
+    def create_group(group: str, axis: str = "Z") -> "Rotation":
+        """scipy's rotation groups: ``"I"``, ``"O"``, ``"T"``, ``"Cn"``, ``"Dn"``
+        (the n-fold axis ``axis``)."""
+    def reduce(self, left: Any = None, right: Any = None, return_indices: bool = False) -> Any:
+        """The smallest-angle ``l * p * r`` over the groups ``left`` and
+        ``right``; with ``return_indices`` also the indices (None for a
+        missing side)."""
 
     # ---- constructors scipy lacks ------------------------------------------
     @staticmethod
@@ -161,20 +178,24 @@ class Rotation:
         """Rotation angle(s) in [0, π]: a float or ``(N,)``."""
     def approx_equal(self, other: "Rotation", atol: Optional[float] = None, degrees: bool = False) -> Any:
         """Same rotation within ``atol`` (default 1e-8 rad)."""
-    def mean(self, weights: Optional[ArrayLike] = None) -> "Rotation":
-        """Chordal L2 mean (scipy's); a non-unique mean is a ``ValueError``."""
+    def mean(self, weights: Optional[ArrayLike] = None, axis: Union[int, Tuple[int, ...], None] = None) -> "Rotation":
+        """Chordal L2 mean (scipy's) over ``axis`` (None: all); a non-unique
+        mean is a ``ValueError``."""
     def __mul__(self, other: "Rotation") -> "Rotation":
         """``p * q``: ``q`` first, then ``p``; stacks broadcast."""
     def __pow__(self, n: float, modulus: None = None) -> "Rotation":
         """``n`` times the angle about the same axis (shortest arc)."""
-    def __eq__(self, other: object) -> Any:
-        """Equal to rounding (4 ε on the quaternion, up to sign), element-wise."""
-    def __ne__(self, other: object) -> Any: ...
+    def __bool__(self) -> bool:
+        """Always ``True`` (scipy's), for stacks too, even empty ones."""
+    def __iter__(self) -> Iterator["Rotation"]:
+        """The rotations along the first axis (``TypeError`` for a single one)."""
     def __len__(self) -> int:
         """Stack length (``TypeError`` for a single rotation)."""
     def __getitem__(self, index: Any) -> "Rotation":
-        """int → single; slice, int array or bool mask → stack."""
-    def __setitem__(self, index: Any, value: "Rotation") -> None: ...
+        """numpy's indexing: an int on a 1-D stack → single; slices, int
+        arrays, bool masks, ``None`` → stacks."""
+    def __setitem__(self, index: Any, value: "Rotation") -> None:
+        """Replaces rotations at ``index`` (``value`` broadcast; may be ``self``)."""
     def __reduce__(self) -> Any:
         """Pickles as the ``(N, 4)`` quaternions (32 bytes a rotation)."""
     @property
@@ -182,7 +203,107 @@ class Rotation:
         """True for a single rotation."""
     @property
     def shape(self) -> Tuple[int, ...]:
-        """``()`` or ``(N,)``."""
+        """``()`` for a single rotation, else the stack's shape."""
+
+class RigidTransform:
+    """A rigid transform ``x ↦ R x + t`` or an N-d stack — a stand-in for
+    ``scipy.spatial.transform.RigidTransform``; ``a * b`` applies ``b`` first."""
+
+    @staticmethod
+    def from_matrix(matrix: ArrayLike) -> "RigidTransform":
+        """From ``(..., 4, 4)`` homogeneous matrices (last row ``[0, 0, 0, 1]``)."""
+    @staticmethod
+    def from_rotation(rotation: Any) -> "RigidTransform":
+        """A pure rotation (rot's or scipy's ``Rotation``)."""
+    @staticmethod
+    def from_translation(translation: ArrayLike) -> "RigidTransform":
+        """A pure translation ``(..., 3)``."""
+    @staticmethod
+    def from_components(translation: ArrayLike, rotation: Any) -> "RigidTransform":
+        """``R x + t`` from ``translation`` and ``rotation`` (broadcast)."""
+    @staticmethod
+    def from_exp_coords(exp_coords: ArrayLike) -> "RigidTransform":
+        """From exponential coordinates ``(..., 6)`` (rotation vector first)."""
+    @staticmethod
+    def from_dual_quat(dual_quat: ArrayLike, *, scalar_first: bool = False) -> "RigidTransform":
+        """From unit dual quaternions ``(..., 8)`` (real part first)."""
+    @staticmethod
+    def identity(num: Optional[int] = None, *, shape: Union[int, Tuple[int, ...], None] = None) -> "RigidTransform":
+        """The identity, or a stack of ``num`` (or ``shape``)."""
+    @staticmethod
+    def concatenate(transforms: Any) -> "RigidTransform":
+        """One stack along the first axis."""
+    def as_matrix(self) -> F64:
+        """``(..., 4, 4)`` homogeneous matrices."""
+    def as_components(self) -> Tuple[F64, Rotation]:
+        """``(translation, rotation)``."""
+    def as_exp_coords(self) -> F64:
+        """Exponential coordinates ``(..., 6)``."""
+    def as_dual_quat(self, *, scalar_first: bool = False) -> F64:
+        """Unit dual quaternions ``(..., 8)`` (scipy's sign)."""
+    def apply(self, vector: ArrayLike, inverse: bool = False) -> F64:
+        """``R x + t`` (broadcast); ``inverse`` applies the inverse."""
+    def inv(self) -> "RigidTransform":
+        """The inverse transform(s)."""
+    def mean(self, weights: Optional[ArrayLike] = None, axis: Union[int, Tuple[int, ...], None] = None) -> "RigidTransform":
+        """Chordal mean of the rotations, mean of the translations."""
+    def __mul__(self, other: "RigidTransform") -> "RigidTransform":
+        """``a * b``: ``b`` first."""
+    def __pow__(self, n: float, modulus: None = None) -> "RigidTransform":
+        """``n`` times along the screw motion."""
+    def __bool__(self) -> bool:
+        """Always ``True``."""
+    def __len__(self) -> int:
+        """Length of the first axis."""
+    def __iter__(self) -> Iterator["RigidTransform"]:
+        """The transforms along the first axis."""
+    def __getitem__(self, index: Any) -> "RigidTransform":
+        """numpy's indexing."""
+    def __setitem__(self, index: Any, value: "RigidTransform") -> None:
+        """Replaces transforms at ``index``."""
+    def __reduce__(self) -> Any:
+        """Pickles exactly (translations and quaternions)."""
+    @property
+    def rotation(self) -> Rotation:
+        """The rotation part."""
+    @property
+    def translation(self) -> F64:
+        """The translation part ``(..., 3)``."""
+    @property
+    def single(self) -> bool:
+        """True for a single transform."""
+    @property
+    def shape(self) -> Tuple[int, ...]:
+        """The stack's shape (``()`` single)."""
+
+class Slerp:
+    """scipy's ``Slerp``: piecewise shortest-arc interpolation."""
+
+    def __init__(self, times: ArrayLike, rotations: Any) -> None:
+        """Keyframe ``times`` (1-D, increasing) and as many ``rotations``."""
+    def __call__(self, times: ArrayLike) -> Rotation:
+        """The rotations at ``times`` (shape of ``times``)."""
+    @property
+    def times(self) -> F64:
+        """The keyframe times."""
+    @property
+    def rotations(self) -> Rotation:
+        """The keyframe rotations."""
+
+class RotationSpline:
+    """A C² rotation spline through keyframes (rotcore's; natural end
+    conditions, see the README for the difference from scipy's)."""
+
+    def __init__(self, times: ArrayLike, rotations: Any) -> None:
+        """Keyframe ``times`` (1-D, increasing) and as many ``rotations``."""
+    def __call__(self, times: ArrayLike, order: int = 0) -> Any:
+        """Rotations (0), angular rates (1) or accelerations (2) at ``times``."""
+    @property
+    def times(self) -> F64:
+        """The keyframe times."""
+    @property
+    def rotations(self) -> Rotation:
+        """The keyframe rotations."""
 
 def transform(
     points: Coords,
