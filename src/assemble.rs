@@ -20,11 +20,12 @@ mod expr;
 mod pdb;
 
 use crate::error::{Error, Result};
+use crate::output::Outputs;
 use crate::structure::{self, Format};
 use rayon::prelude::*;
 use rotcore::{Matrix3, RigidTransform, Rotation3, UnitCell, Vec3};
 use std::io::Write;
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 use std::time::Instant;
 
 /// The options of `rot assemble`.
@@ -287,64 +288,6 @@ pub fn check_operator(op: &Operator) -> Result<()> {
     Ok(())
 }
 
-/// A write destination: a temporary file renamed into place, or standard
-/// output; gzip when the name ends in `.gz`.
-struct Sink {
-    w: Box<dyn Write>,
-    tmp: Option<(PathBuf, PathBuf)>,
-}
-
-impl Sink {
-    fn create(p: &Path) -> Result<Self> {
-        if p.as_os_str() == "-" {
-            return Ok(Self {
-                w: Box::new(std::io::BufWriter::with_capacity(
-                    1 << 20,
-                    std::io::stdout(),
-                )),
-                tmp: None,
-            });
-        }
-        let tmp = structure::temp_path(p)?;
-        let dest = tmp.as_deref().unwrap_or(p);
-        let f = std::fs::File::create(dest)
-            .map_err(|e| Error::io(format!("{}: {e}", dest.display())))?;
-        let buf = std::io::BufWriter::with_capacity(1 << 20, f);
-        let w: Box<dyn Write> = if p.extension().is_some_and(|e| e.eq_ignore_ascii_case("gz")) {
-            Box::new(flate2::write::GzEncoder::new(
-                buf,
-                flate2::Compression::fast(),
-            ))
-        } else {
-            Box::new(buf)
-        };
-        Ok(Self {
-            w,
-            tmp: tmp.map(|t| (t, p.to_owned())),
-        })
-    }
-    /// Flushes and renames into place.
-    fn finish(mut self) -> Result<()> {
-        let r = self.w.flush();
-        drop(self.w);
-        if let Some((tmp, dest)) = self.tmp.take() {
-            let r = r.and_then(|()| std::fs::rename(&tmp, &dest));
-            if let Err(e) = r {
-                let _ = std::fs::remove_file(&tmp);
-                return Err(Error::io(format!("{}: {e}", dest.display())));
-            }
-            Ok(())
-        } else {
-            r.map_err(Error::from)
-        }
-    }
-    fn abandon(self) {
-        if let Some((tmp, _)) = &self.tmp {
-            let _ = std::fs::remove_file(tmp);
-        }
-    }
-}
-
 /// The source records of the input, for the writer.
 enum Source<'a> {
     Pdb(pdb::Source<'a>),
@@ -484,9 +427,13 @@ impl Args {
     pub fn run(&self) -> Result {
         let start = Instant::now();
         let mut clock = Instant::now();
-        let (in_format, text) = structure::open_input(&self.input, &self.output, self.format)?;
-        let name = self.input.display().to_string();
-        let (model, source) = read_model(&text, in_format, &name)?;
+        let mut outputs = Outputs::new(&[&self.input]);
+        outputs.set_gzip_level(flate2::Compression::fast());
+        let slot = outputs.open(&self.output, None)?;
+        let input = structure::Input::load(&self.input, self.format)?;
+        let (text, in_format) = (&input.text, input.format);
+        let name = structure::shown(&self.input);
+        let (model, source) = read_model(text, in_format, &name)?;
         let (what, parts, pack) = select_parts(&model, self)?;
         let out_format = output_format(self, in_format)?;
         let t_read = lap(&mut clock);
@@ -638,20 +585,16 @@ impl Args {
             shifts: &shifts,
         };
         bar.set_message("writing");
-        let mut sink = Sink::create(&self.output)?;
-        let written = match (&source, out_format) {
-            (Source::Pdb(s), Format::Pdb) => pdb::write(s, &placed, &mut sink.w, &bar),
-            (Source::Pdb(s), _) => cif::write_from_pdb(s, &model, &placed, &mut sink.w, &bar),
-            (Source::Cif(s), Format::Cif) => cif::write(s, &placed, &mut sink.w, &bar),
+        let w = outputs.writer(slot);
+        match (&source, out_format) {
+            (Source::Pdb(s), Format::Pdb) => pdb::write(s, &placed, w, &bar),
+            (Source::Pdb(s), _) => cif::write_from_pdb(s, &model, &placed, w, &bar),
+            (Source::Cif(s), Format::Cif) => cif::write(s, &placed, w, &bar),
             (Source::Cif(_), _) => Err(Error::input(
                 "writing PDB from mmCIF input is not supported; write mmCIF (.cif)",
             )),
-        };
-        if let Err(e) = written {
-            sink.abandon();
-            return Err(e);
-        }
-        sink.finish()?;
+        }?;
+        outputs.commit()?;
         bar.finish_and_clear();
         let t_write = lap(&mut clock);
         for n in &model.notes {

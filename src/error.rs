@@ -6,10 +6,12 @@
 //! |---|---|
 //! | 0 | success |
 //! | 1 | I/O or device failure (unreadable file, full disk, GPU error) |
-//! | 2 | bad input or usage (a bad line or record, a bad option, a target no setting reaches) |
+//! | 2 | bad input or usage (a bad line or record, a bad option, a target no setting reaches, an output that is an input, a directory or another output of the run) |
+//! | 130 | SIGINT (every temporary file removed, nothing written) |
+//! | 141 | the reader of standard output went away (`rot … \| head -1`): quiet, as Unix tools killed by SIGPIPE |
+//! | 143 | SIGTERM (as SIGINT) |
 //!
-//! A broken pipe on standard output (`rot … | head -1`) ends quietly with
-//! status 141, as Unix tools killed by SIGPIPE do.
+//! The signal statuses are set by [`crate::output::install_signal_handlers`].
 
 use std::fmt;
 use std::process::ExitCode;

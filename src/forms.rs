@@ -177,6 +177,24 @@ pub fn parse_vec3(s: &str, what: &str) -> Result<Vec3<f64>, String> {
     }
 }
 
+/// Reads a rotation written `FORM:v1,v2,...` (the `--rotation` syntax):
+/// FORM is any form `rot convert` reads, `euler:SEQ` included (the values
+/// follow the last colon).
+///
+/// # Errors
+/// A message for a missing colon, an unknown form or bad values.
+///
+/// # Examples
+/// `parse_spec("euler:zyx:30,40,50", opt)` with `opt.degrees` set.
+pub fn parse_spec(spec: &str, opt: Options) -> Result<Quaternion<f64>, String> {
+    let (form, values) = spec
+        .rsplit_once(':')
+        .ok_or_else(|| format!("{}: expected FORM:v1,v2,...", show(spec)))?;
+    let form: Form = form.parse()?;
+    let toks: Vec<&str> = tokens(values).collect();
+    parse(form, &toks, opt)
+}
+
 /// Reads a rotation of `form` from its tokens.
 ///
 /// # Errors

@@ -15,6 +15,7 @@ mod forms;
 mod heatmap;
 mod lines;
 mod mean;
+mod output;
 mod random;
 mod rmsd_matrix;
 mod slerp;
@@ -34,7 +35,8 @@ use std::process::ExitCode;
     version,
     about,
     after_help = "Exit status (every subcommand): 0 success, 1 I/O or device failure, \
-                  2 bad input or usage; 141 when the reader of standard output goes away."
+                  2 bad input or usage, 130 SIGINT, 143 SIGTERM (temporary files removed); \
+                  141 when the reader of standard output goes away."
 )]
 struct Cli {
     #[command(subcommand)]
@@ -123,6 +125,7 @@ fn private_runtime_dir() {
 
 fn main() -> ExitCode {
     private_runtime_dir();
+    output::install_signal_handlers();
     let cli = Cli::parse();
     match cli.command.run() {
         Ok(()) => ExitCode::SUCCESS,

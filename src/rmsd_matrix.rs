@@ -2,11 +2,12 @@
 //! the models of one file, as text, CSV, JSON or a heat map.
 
 use crate::error::{Error, Result};
+use crate::output::Outputs;
 use crate::structure::atoms::Selection;
 use crate::structure::Format;
 use crate::superpose::{device, json_array, load, progress_bar, Ensemble, WeightKind};
 use std::fmt::Write as _;
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 
 /// The options of `rot rmsd-matrix`.
 #[derive(clap::Args)]
@@ -20,7 +21,9 @@ Every pair of models is superposed on the selected atoms common to all models
 (paired by chain, residue number, insertion code and name) and the RMSD after
 the fit, in Å, is reported. --json prints {\"models\": [k, ...], \"atoms\": n,
 \"rmsd\": [[...], ...]}; --csv writes a header row of model numbers and one row
-per model; --png draws a heat map with a colour bar.
+per model; --png draws a heat map with a colour bar. `-` writes standard
+output (then the report goes to standard error); no two outputs may name
+the same file, and none is written unless all succeed.
 Exit status: 0 success, 1 I/O failure, 2 bad input or usage.")]
 pub struct Args {
     /// The multi-model file (PDB or mmCIF, optionally .gz).
@@ -55,14 +58,17 @@ impl Args {
     /// # Errors
     /// Status 2 for bad options or input, 1 for I/O failures.
     pub fn run(&self) -> Result {
-        for out in self.csv.iter().chain(&self.png) {
-            if crate::structure::same_file(&self.input, out) {
-                return Err(Error::input(format!(
-                    "refusing to overwrite the input file {}",
-                    self.input.display()
-                )));
-            }
-        }
+        let mut outputs = Outputs::new(&[&self.input]);
+        let csv = self
+            .csv
+            .as_ref()
+            .map(|p| outputs.open(p, None))
+            .transpose()?;
+        let png = self
+            .png
+            .as_ref()
+            .map(|p| outputs.open(p, None))
+            .transpose()?;
         let e = load(&self.input, self.format)?;
         let first = e.model(None)?;
         let ens = Ensemble::new(&e, first, self.select, self.weights)?;
@@ -97,7 +103,7 @@ impl Args {
                 m
             }
         };
-        if let Some(p) = &self.csv {
+        if let Some(slot) = csv {
             let mut s = String::from("model");
             for k in &ens.models {
                 let _ = write!(s, ",{k}");
@@ -110,12 +116,12 @@ impl Args {
                 }
                 s.push('\n');
             }
-            crate::structure::write_atomically(p, &s)?;
+            outputs.write(slot, s.as_bytes())?;
         }
-        if let Some(p) = &self.png {
+        if let (Some(slot), Some(p)) = (png, &self.png) {
             let png = crate::heatmap::draw(&m, &ens.models)
                 .map_err(|x| Error::io(format!("{}: {x}", p.display())))?;
-            write_bytes(p, &png)?;
+            outputs.write(slot, &png)?;
         }
         let mut s = String::new();
         if self.json {
@@ -162,25 +168,7 @@ impl Args {
                     .map_or(String::new(), |p| format!("; drew {}", p.display())),
             );
         }
-        use std::io::Write;
-        let mut o = std::io::stdout().lock();
-        o.write_all(s.as_bytes())?;
-        o.flush()?;
-        Ok(())
+        outputs.report(&s);
+        outputs.commit()
     }
-}
-
-/// Writes bytes through a temporary file and a rename.
-fn write_bytes(p: &Path, bytes: &[u8]) -> Result {
-    let dir = p
-        .parent()
-        .filter(|d| !d.as_os_str().is_empty())
-        .unwrap_or(Path::new("."));
-    let tmp = dir.join(format!(".rot-png-{}", std::process::id()));
-    std::fs::write(&tmp, bytes)
-        .and_then(|()| std::fs::rename(&tmp, p))
-        .map_err(|e| {
-            let _ = std::fs::remove_file(&tmp);
-            Error::io(format!("{}: {e}", p.display()))
-        })
 }

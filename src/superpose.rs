@@ -3,6 +3,7 @@
 //! every model of an ensemble onto one of them.
 
 use crate::error::{Error, Result};
+use crate::output::Outputs;
 use crate::structure::atoms::{self, Atom, Selection};
 use crate::structure::{self, Format};
 use rotcore::{RigidTransform, Trim, Vec3};
@@ -71,9 +72,11 @@ pub struct Args {
     /// favours it, else the CPU).
     #[arg(long, default_value = "auto", requires = "ensemble")]
     device: rotgpu::DeviceChoice,
-    /// pdb or cif (default: from each file name).
-    #[arg(long)]
-    format: Option<Format>,
+    /// pdb or cif: once for every input whose name does not tell its
+    /// format (standard input, another extension), or once per input in
+    /// order (MOVING then FIXED), e.g. `--format pdb --format cif`.
+    #[arg(long, value_name = "FMT", action = clap::ArgAction::Append)]
+    format: Vec<Format>,
 }
 
 /// The weights of a fit.
@@ -87,14 +90,33 @@ pub enum WeightKind {
 
 /// A structure file read for pairing.
 pub struct Loaded {
+    /// The file, read once.
+    pub input: structure::Input,
     /// The path, for messages.
     pub path: PathBuf,
-    /// Its format.
-    pub format: Format,
-    /// The text.
-    pub text: String,
     /// Every atom record.
     pub atoms: Vec<Atom>,
+}
+
+/// The format given for input `k` of `n` by repeated `--format` values:
+/// one value per input, or one for the inputs whose name does not tell.
+///
+/// # Errors
+/// Status 2 for more values than inputs.
+pub fn format_for(given: &[Format], k: usize, n: usize, path: &Path) -> Result<Option<Format>> {
+    match given {
+        [] => Ok(None),
+        [f] if n > 1 => Ok(Format::from_path(path)
+            .filter(|_| !structure::io::is_std(path))
+            .or(Some(*f))),
+        v if v.len() == n => Ok(Some(v[k])),
+        [f] => Ok(Some(*f)),
+        v => Err(Error::input(format!(
+            "--format given {} times for {n} input{}: give it once, or once per input",
+            v.len(),
+            if n == 1 { "" } else { "s" }
+        ))),
+    }
 }
 
 /// Reads `path` (format from the name unless given).
@@ -102,25 +124,14 @@ pub struct Loaded {
 /// # Errors
 /// Status 1 for an unreadable file, 2 for a bad record or no atoms.
 pub fn load(path: &Path, format: Option<Format>) -> Result<Loaded> {
-    let format = format.or_else(|| Format::from_path(path)).ok_or_else(|| {
-        Error::input(format!(
-            "{}: cannot tell the format from the name; use --format pdb or --format cif",
-            path.display()
-        ))
-    })?;
-    let text = structure::read_text(path)?;
-    let atoms =
-        atoms::read(&text, format).map_err(|e| Error::input(format!("{}: {e}", path.display())))?;
+    let input = structure::Input::load(path, format)?;
+    let atoms = atoms::read(&input.text, input.format).map_err(|e| input.error(e))?;
     if atoms.is_empty() {
-        return Err(Error::input(format!(
-            "{}: no atoms found (no ATOM/HETATM records or _atom_site loop)",
-            path.display()
-        )));
+        return Err(input.error("no atoms found (no ATOM/HETATM records or _atom_site loop)"));
     }
     Ok(Loaded {
         path: path.to_owned(),
-        format,
-        text,
+        input,
         atoms,
     })
 }
@@ -301,18 +312,20 @@ impl Args {
         let (Some(mp), Some(fp)) = (&self.moving, &self.fixed) else {
             return Err(Error::input("give MOVING and FIXED, or --ensemble FILE"));
         };
-        if let Some(out) = &self.output {
-            for p in [mp, fp] {
-                if structure::same_file(p, out) {
-                    return Err(Error::input(format!(
-                        "refusing to overwrite the input file {}",
-                        p.display()
-                    )));
-                }
-            }
-        }
-        let m = load(mp, self.format)?;
-        let f = load(fp, self.format)?;
+        let mut outputs = Outputs::new(&[mp, fp]);
+        let slot = self
+            .output
+            .as_ref()
+            .map(|o| outputs.open(o, Some(mp)))
+            .transpose()?;
+        let m = load(mp, format_for(&self.format, 0, 2, mp)?)?;
+        let f = if structure::io::is_std(fp) && structure::io::is_std(mp) {
+            return Err(Error::input(
+                "MOVING and FIXED are both standard input, which is read once",
+            ));
+        } else {
+            load(fp, format_for(&self.format, 1, 2, fp)?)?
+        };
         let (mm, fm) = (m.model(self.model_moving)?, f.model(self.model_fixed)?);
         let fit_sel = self.fit_on.unwrap_or(self.select);
         let score_sel = self.score_on.unwrap_or(fit_sel);
@@ -358,18 +371,19 @@ impl Args {
             (r, sx.len())
         };
         let t = fit.transform;
-        if let Some(out) = &self.output {
+        if let (Some(out), Some(slot)) = (&self.output, slot) {
             let job = structure::Job {
                 input: mp.clone(),
                 output: out.clone(),
-                format: Some(m.format),
+                format: Some(m.input.format),
                 rotation: t.rotation,
                 about: structure::About::Origin,
                 translate: t.translation,
                 inverse: false,
                 device: rotgpu::DeviceChoice::Cpu,
             };
-            structure::run(&job)?;
+            let (text, _) = structure::transform(&m.input, &job)?;
+            outputs.write(slot, text.as_bytes())?;
         }
         let q = t.rotation.to_array();
         let r = matrix(&t);
@@ -441,25 +455,25 @@ impl Args {
                 let _ = writeln!(s, "wrote {} moved onto {}", out.display(), fp.display());
             }
         }
-        print_out(&s)
+        outputs.report(&s);
+        outputs.commit()
     }
 
     fn run_ensemble(&self, path: &Path) -> Result {
-        if let Some(out) = &self.output {
-            if structure::same_file(path, out) {
-                return Err(Error::input(format!(
-                    "refusing to overwrite the input file {}",
-                    path.display()
-                )));
-            }
-        }
-        let e = load(path, self.format)?;
+        let mut outputs = Outputs::new(&[path]);
+        let slot = self
+            .output
+            .as_ref()
+            .map(|o| outputs.open(o, Some(path)))
+            .transpose()?;
+        let e = load(path, format_for(&self.format, 0, 1, path)?)?;
         let reference = e.model(Some(self.reference))?;
         let ens = Ensemble::new(&e, reference, self.select, self.weights)?;
         let rotator = device(self.device, self.weights)?;
         let fits = ens.fit(rotator.as_ref())?;
-        if let Some(out) = &self.output {
-            write_models(&e, &ens.models, &fits, out)?;
+        if let Some(slot) = slot {
+            let text = write_models(&e, &ens.models, &fits)?;
+            outputs.write(slot, text.as_bytes())?;
         }
         let mut s = String::new();
         if self.json {
@@ -496,16 +510,9 @@ impl Args {
                 let _ = writeln!(s, "wrote {} with every model aligned", out.display());
             }
         }
-        print_out(&s)
+        outputs.report(&s);
+        outputs.commit()
     }
-}
-
-fn print_out(s: &str) -> Result {
-    use std::io::Write;
-    let mut o = std::io::stdout().lock();
-    o.write_all(s.as_bytes())?;
-    o.flush()?;
-    Ok(())
 }
 
 /// The selected atoms common to every model of an ensemble, as F × N f32
@@ -707,24 +714,17 @@ pub fn progress_bar(len: u64, long: bool, what: &str) -> indicatif::ProgressBar 
     bar
 }
 
-/// Writes every model of `e` moved by its own fit, every other byte kept.
+/// The text of `e` with every model moved by its own fit, every other
+/// byte kept.
 fn write_models(
     e: &Loaded,
     models: &[i64],
     fits: &[rotgpu::superpose_cpu::FrameFit],
-    out: &Path,
-) -> Result {
-    let parsed: Box<dyn structure::Parsed> = match e.format {
-        Format::Pdb => Box::new(
-            structure::pdb::parse(&e.text)
-                .map_err(|x| Error::input(format!("{}: {x}", e.path.display())))?,
-        ),
-        Format::Cif => Box::new(
-            structure::cif::parse(&e.text)
-                .map_err(|x| Error::input(format!("{}: {x}", e.path.display())))?,
-        ),
-        Format::Xyz => return Err(Error::input("XYZ files cannot be paired")),
-    };
+) -> Result<String> {
+    if e.input.format == Format::Xyz {
+        return Err(Error::input("XYZ files cannot be paired"));
+    }
+    let parsed = e.input.parse()?;
     let positions = parsed.positions();
     if positions.len() != e.atoms.len() || e.atoms.iter().any(|a| positions[a.index] != a.xyz) {
         return Err(Error::io(format!(
@@ -742,9 +742,10 @@ fn write_models(
         let t = by_model[&a.model];
         new[a.index] = t.transform_point(Vec3::from_array(a.xyz)).to_array();
     }
-    let edits = parsed
-        .edits(&new, &rotcore::Matrix3::IDENTITY, Vec3::ZERO)
-        .map_err(|x| Error::input(format!("{}: {x}", e.path.display())))?;
-    let text = structure::apply_edits(&e.text, edits).map_err(Error::io)?;
-    structure::write_atomically(out, &text)
+    e.input.rewrite(
+        parsed.as_ref(),
+        &new,
+        &rotcore::Matrix3::IDENTITY,
+        Vec3::ZERO,
+    )
 }

@@ -2,7 +2,7 @@
 //! options and how they become a [`structure::Job`]).
 
 use crate::error::{Error, Result};
-use crate::forms::{self, Form, Options};
+use crate::forms::{self, Options};
 use crate::structure;
 use rotcore::Vec3;
 use std::path::PathBuf;
@@ -26,7 +26,8 @@ pub struct Args {
     /// Output file (never the input; `-`: standard output).
     #[arg(short, long)]
     output: PathBuf,
-    /// The rotation as FORM:v1,v2,... (e.g. axis-angle:0,0,1,90 with --degrees).
+    /// The rotation as FORM:v1,v2,..., FORM any form `rot convert` reads
+    /// (e.g. axis-angle:0,0,1,90 or euler:zyx:30,40,50 with --degrees).
     #[arg(long, allow_hyphen_values = true)]
     rotation: String,
     /// Angles in degrees (reduced modulo 360).
@@ -62,18 +63,8 @@ impl Args {
             degrees: self.degrees,
             orthonormalize: self.orthonormalize,
         };
-        let (form, values) = self.rotation.split_once(':').ok_or_else(|| {
-            Error::input(format!(
-                "--rotation {}: expected FORM:v1,v2,...",
-                forms::show(&self.rotation)
-            ))
-        })?;
-        let form: Form = form
-            .parse()
+        let q = forms::parse_spec(&self.rotation, opt)
             .map_err(|e| Error::input(format!("--rotation: {e}")))?;
-        let toks: Vec<&str> = forms::tokens(values).collect();
-        let q =
-            forms::parse(form, &toks, opt).map_err(|e| Error::input(format!("--rotation: {e}")))?;
         let about = match self.about.as_deref() {
             None => structure::About::Origin,
             Some("centroid") => structure::About::Centroid,

@@ -22,6 +22,8 @@
 mod error;
 #[path = "../src/forms.rs"]
 mod forms;
+#[path = "../src/output.rs"]
+mod output;
 #[path = "../src/structure/mod.rs"]
 mod structure;
 

@@ -301,7 +301,7 @@ fn no_mesa_runtime_dir_noise() {
 
 /// SIGTERM while the output is being written: the handler removes the
 /// temporary file beside the target, writes nothing to the target, and the
-/// status is 130. The output is gzip-compressed so that writing takes long
+/// status is 143 (128 + SIGTERM; SIGINT's 130 before). The output is gzip-compressed so that writing takes long
 /// enough to be interrupted; the test waits until the temporary file exists.
 #[test]
 fn sigterm_while_writing_removes_the_temporary_file() {
@@ -350,7 +350,7 @@ fn sigterm_while_writing_removes_the_temporary_file() {
     assert!(killed.success());
     let result = child.wait_with_output().unwrap();
     let err = String::from_utf8_lossy(&result.stderr);
-    assert_eq!(result.status.code(), Some(130), "{err}");
+    assert_eq!(result.status.code(), Some(143), "{err}");
     assert!(err.contains("interrupted"), "{err}");
     assert!(!tmp.exists(), "temporary file left behind");
     assert!(!out.exists(), "an output was written");

@@ -387,8 +387,12 @@ fn decimals(s: &str) -> usize {
 
 /// Rewrites one token with `decimals` places, keeping the column: the new
 /// text takes the token's width plus the spaces after it, leaving at least
-/// one space where there was one.
-fn edit(tok: Tok, decimals: usize, x: f64) -> Edit {
+/// one space where there was one. A value equal to `old` keeps its text
+/// (`-0.000`, `1.5`, `2.00e0` stay as written).
+fn edit(tok: Tok, decimals: usize, x: f64, old: f64) -> Option<Edit> {
+    if x == old {
+        return None;
+    }
     let s = super::decimal(x, decimals);
     let width = tok.end - tok.start;
     let room = width + tok.pad;
@@ -398,11 +402,11 @@ fn edit(tok: Tok, decimals: usize, x: f64) -> Edit {
     } else {
         format!("{s}{}", " ".repeat(keep_space))
     };
-    Edit {
+    Some(Edit {
         start: tok.start,
         end: tok.end + tok.pad,
         text,
-    }
+    })
 }
 
 impl Parsed for Cif {
@@ -423,15 +427,15 @@ impl Parsed for Cif {
 
     fn edits(&self, new: &[[f64; 3]], r: &Matrix3<f64>, t: Vec3<f64>) -> Result<Vec<Edit>, String> {
         let mut edits = Vec::with_capacity(3 * new.len());
-        for (p, (toks, dec)) in new.iter().zip(&self.coords) {
+        for ((p, (toks, dec)), old) in new.iter().zip(&self.coords).zip(&self.positions) {
             for i in 0..3 {
-                edits.push(edit(toks[i], *dec, p[i]));
+                edits.extend(edit(toks[i], *dec, p[i], old[i]));
             }
         }
         for (toks, dec, u) in &self.aniso {
             let u2 = rotate_tensor(r, *u);
             for i in 0..6 {
-                edits.push(edit(toks[i], *dec, u2[i]));
+                edits.extend(edit(toks[i], *dec, u2[i], u[i]));
             }
         }
         for f in &self.frames {
@@ -448,12 +452,12 @@ impl Parsed for Cif {
                 for j in 0..3 {
                     if let Some((tok, d)) = f.m_tok[i][j] {
                         let x = finite(m2.m[i][j]).map_err(|()| non_finite(tok))?;
-                        edits.push(edit(tok, d.max(6), x));
+                        edits.extend(edit(tok, d.max(6), x, f.m.m[i][j]));
                     }
                 }
                 if let Some((tok, d)) = f.v_tok[i] {
                     let x = finite(v2[i]).map_err(|()| non_finite(tok))?;
-                    edits.push(edit(tok, d.max(vec_dec), x));
+                    edits.extend(edit(tok, d.max(vec_dec), x, f.v[i]));
                 }
             }
         }

@@ -11,19 +11,8 @@ pub mod io;
 pub mod pdb;
 pub mod xyz;
 
-pub(crate) use io::read_text;
-pub use io::temp_path;
-
-/// Writes `text` to `p` through a temporary file and a rename (see
-/// [`io::write_output`]).
-///
-/// # Errors
-/// As [`io::write_output`].
-pub(crate) fn write_atomically(p: &Path, text: &str) -> Result<(), Error> {
-    io::write_output(p, text, None)
-}
-
 use crate::error::Error;
+use crate::output::Outputs;
 use rotcore::{Matrix3, Quaternion, RigidTransform, Vec3};
 use std::path::{Path, PathBuf};
 
@@ -164,42 +153,100 @@ pub struct Summary {
     pub seconds: f64,
 }
 
-/// Reads the input of a job that writes `output`: refuses to overwrite
-/// it, and tells its format (`format`, else the name).
-///
-/// # Errors
-/// Status 2 for the same file or an unknown format; read errors.
-pub fn open_input(
-    input: &Path,
-    output: &Path,
-    format: Option<Format>,
-) -> Result<(Format, String), Error> {
-    if same_file(input, output) {
-        return Err(Error::input(format!(
-            "refusing to overwrite the input file {}",
-            input.display()
-        )));
-    }
-    let format = format.or_else(|| Format::from_path(input)).ok_or_else(|| {
-        Error::input(format!(
-            "{}: cannot tell the format from the name; use --format",
-            if io::is_std(input) {
-                "standard input".into()
-            } else {
-                input.display().to_string()
-            }
-        ))
-    })?;
-    Ok((format, io::read_text(input)?))
+/// A structure file read once: its path, format and text.
+pub struct Input {
+    /// The path (`-`: standard input).
+    pub path: PathBuf,
+    /// Its format.
+    pub format: Format,
+    /// The text.
+    pub text: String,
 }
 
-pub(crate) fn same_file(a: &Path, b: &Path) -> bool {
-    if io::is_std(a) || io::is_std(b) {
-        return false;
+/// The format of `path`: `format` when given, else from the name.
+///
+/// # Errors
+/// Status 2 when neither tells it.
+pub fn format_of(path: &Path, format: Option<Format>) -> Result<Format, Error> {
+    format.or_else(|| Format::from_path(path)).ok_or_else(|| {
+        Error::input(format!(
+            "{}: cannot tell the format from the name; use --format",
+            shown(path)
+        ))
+    })
+}
+
+/// `standard input` for `-`, else the path.
+pub fn shown(path: &Path) -> String {
+    if io::is_std(path) {
+        "standard input".into()
+    } else {
+        path.display().to_string()
     }
-    match (a.canonicalize(), b.canonicalize()) {
-        (Ok(x), Ok(y)) => x == y,
-        _ => false,
+}
+
+impl Input {
+    /// Reads `path` (`-`: standard input, read once), its format from
+    /// `format` or the name.
+    ///
+    /// # Errors
+    /// Status 2 for an unknown format, bad gzip or non-UTF-8 text; 1 when
+    /// it cannot be read.
+    pub fn load(path: &Path, format: Option<Format>) -> Result<Self, Error> {
+        let format = format_of(path, format)?;
+        Ok(Self {
+            path: path.to_owned(),
+            format,
+            text: io::read_text(path)?,
+        })
+    }
+
+    /// The length of a UTF-8 byte-order mark at the start (kept, not parsed).
+    fn bom(&self) -> usize {
+        if self.text.starts_with('\u{feff}') {
+            3
+        } else {
+            0
+        }
+    }
+
+    /// A message about this file.
+    pub fn error(&self, e: impl std::fmt::Display) -> Error {
+        Error::input(format!("{}: {e}", shown(&self.path)))
+    }
+
+    /// The format module's reading: positions and the edits to write them.
+    ///
+    /// # Errors
+    /// Status 2 naming the line of a bad record.
+    pub fn parse(&self) -> Result<Box<dyn Parsed>, Error> {
+        let t = &self.text[self.bom()..];
+        Ok(match self.format {
+            Format::Pdb => Box::new(pdb::parse(t).map_err(|e| self.error(e))?),
+            Format::Cif => Box::new(cif::parse(t).map_err(|e| self.error(e))?),
+            Format::Xyz => Box::new(xyz::parse(t).map_err(|e| self.error(e))?),
+        })
+    }
+
+    /// The text with the positions `new`, the rotation matrix `r` and
+    /// translation `t` of the transform written in place.
+    ///
+    /// # Errors
+    /// Status 2 for a value that does not fit its field.
+    pub fn rewrite(
+        &self,
+        parsed: &dyn Parsed,
+        new: &[[f64; 3]],
+        r: &Matrix3<f64>,
+        t: Vec3<f64>,
+    ) -> Result<String, Error> {
+        let bom = self.bom();
+        let mut edits = parsed.edits(new, r, t).map_err(|e| self.error(e))?;
+        for e in &mut edits {
+            e.start += bom;
+            e.end += bom;
+        }
+        apply_edits(&self.text, edits).map_err(Error::io)
     }
 }
 
@@ -228,28 +275,64 @@ pub fn job_transform(job: &Job, positions: &[[f64; 3]]) -> RigidTransform<f64> {
     }
 }
 
-/// Runs a transform job.
+/// Runs a transform job: opens the output (refusing the input), reads the
+/// input once, transforms it, commits.
 ///
 /// # Errors
 /// A message for the user: unreadable input, a bad record, refusal to
 /// overwrite the input, a value that does not fit its field, I/O errors.
 pub fn run(job: &Job) -> Result<Summary, Error> {
     let start = std::time::Instant::now();
-    let (format, text) = open_input(&job.input, &job.output, job.format)?;
-    // A byte-order mark is kept but not parsed: edits are offset past it.
-    let bom = if text.starts_with('\u{feff}') { 3 } else { 0 };
-    let in_file = |e: String| Error::input(format!("{}: {e}", job.input.display()));
-    let parsed: Box<dyn Parsed> = match format {
-        Format::Pdb => Box::new(pdb::parse(&text[bom..]).map_err(in_file)?),
-        Format::Cif => Box::new(cif::parse(&text[bom..]).map_err(in_file)?),
-        Format::Xyz => Box::new(xyz::parse(&text[bom..]).map_err(in_file)?),
-    };
+    let mut outputs = Outputs::new(&[&job.input]);
+    let slot = outputs.open(&job.output, Some(&job.input))?;
+    let input = Input::load(&job.input, job.format)?;
+    let (text, mut summary) = transform(&input, job)?;
+    outputs.write(slot, text.as_bytes())?;
+    outputs.commit()?;
+    summary.seconds = start.elapsed().as_secs_f64();
+    Ok(summary)
+}
+
+/// The device for a file job in f64 and its description: `choice`'s
+/// device when it computes f64 exactly, else the CPU (also f64).
+///
+/// # Errors
+/// Status 1 when the device cannot be set up.
+pub fn f64_device(choice: rotgpu::DeviceChoice) -> Result<(rotgpu::Rotator, String), Error> {
+    let dev = |e: rotgpu::GpuError| Error::io(e.to_string());
+    let rotator = rotgpu::Rotator::new(choice).map_err(dev)?;
+    // Files are f64 data: a GPU without SHADER_F64 would round through
+    // f32, so such a device leaves the job to the CPU path (also f64).
+    if rotator.f64_is_exact() {
+        let on = rotator.describe_for(rotgpu::Workload::Transform);
+        let on = if on == "cpu" {
+            format!("cpu in f64 ({})", rotator.describe())
+        } else {
+            format!("{on} in f64")
+        };
+        return Ok((rotator, on));
+    }
+    let why = format!(
+        "{} lacks SHADER_F64; files are not rotated in f32",
+        rotator.describe()
+    );
+    let cpu = rotgpu::Rotator::new(rotgpu::DeviceChoice::Cpu).map_err(dev)?;
+    Ok((cpu, format!("cpu ({why}) in f64")))
+}
+
+/// Transforms a read input as `job` says (its input path is not read
+/// again): the new text and what was done.
+///
+/// # Errors
+/// As [`run`].
+pub fn transform(input: &Input, job: &Job) -> Result<(String, Summary), Error> {
+    let parsed = input.parse()?;
     let positions = parsed.positions();
-    let file = job.input.display();
+    let file = shown(&input.path);
     if positions.is_empty() {
-        return Err(Error::input(format!(
-            "{file}: no atoms found (no {} coordinates; is --format right?)",
-            match format {
+        return Err(input.error(format!(
+            "no atoms found (no {} coordinates; is --format right?)",
+            match input.format {
                 Format::Pdb => "ATOM/HETATM",
                 Format::Cif => "_atom_site.Cartn_x/y/z",
                 Format::Xyz => "XYZ",
@@ -260,55 +343,31 @@ pub fn run(job: &Job) -> Result<Summary, Error> {
     if !(t.rotation.to_array().iter().all(|x| x.is_finite())
         && t.translation.to_array().iter().all(|x| x.is_finite()))
     {
-        return Err(Error::input(format!(
-            "{file}: the transform is not finite (--about or --translate overflows f64)"
-        )));
+        return Err(
+            input.error("the transform is not finite (--about or --translate overflows f64)")
+        );
     }
     let bar = progress(positions.len());
     bar.set_message("setting up the device");
-    let rotator = rotgpu::Rotator::new(job.device).map_err(|e| Error::io(e.to_string()))?;
+    let (runner, device) = f64_device(job.device)?;
     let mut new = try_zeroed(positions.len()).map_err(|e| Error::io(format!("{file}: {e}")))?;
-    // Files are f64 data: a GPU without SHADER_F64 would round through
-    // f32, so such a device leaves the job to the CPU path (also f64).
-    let (runner, device) = if rotator.f64_is_exact() {
-        let on = rotator.describe_for(rotgpu::Workload::Transform);
-        (rotator, on)
-    } else {
-        let why = format!(
-            "{} lacks SHADER_F64; files are not rotated in f32",
-            rotator.describe()
-        );
-        let cpu = rotgpu::Rotator::new(rotgpu::DeviceChoice::Cpu)
-            .map_err(|e| Error::io(e.to_string()))?;
-        (cpu, format!("cpu ({why})"))
-    };
-    bar.set_message(format!(
-        "rotating {} atoms on {device} in f64",
-        positions.len()
-    ));
+    bar.set_message(format!("rotating {} atoms on {device}", positions.len()));
     runner
         .transform_f64(positions, &t, &mut new)
         .map_err(|e| Error::io(e.to_string()))?;
-    let device = if device == "cpu" {
-        format!("cpu in f64 ({})", runner.describe())
-    } else {
-        format!("{device} in f64")
-    };
     if let Some(i) = new.iter().position(|p| !p.iter().all(|x| x.is_finite())) {
-        return Err(Error::input(format!(
-            "{file}: {}: the rotated coordinates are not finite",
+        return Err(input.error(format!(
+            "{}: the rotated coordinates are not finite",
             parsed.atom(i)
         )));
     }
     bar.set_message("writing the new coordinates");
-    let mut edits = parsed
-        .edits(&new, &t.rotation.to_matrix(), t.translation)
-        .map_err(in_file)?;
-    for e in &mut edits {
-        e.start += bom;
-        e.end += bom;
-    }
-    let out = apply_edits(&text, edits).map_err(Error::io)?;
+    let out = input.rewrite(
+        parsed.as_ref(),
+        &new,
+        &t.rotation.to_matrix(),
+        t.translation,
+    )?;
     bar.finish_and_clear();
     for (what, line) in parsed.untouched() {
         eprintln!(
@@ -316,12 +375,12 @@ pub fn run(job: &Job) -> Result<Summary, Error> {
              the input's frame, not the rotated one (M' = R M Rᵀ, m' = R m + t − M' t)"
         );
     }
-    io::write_output(&job.output, &out, Some(&job.input))?;
-    Ok(Summary {
+    let summary = Summary {
         atoms: positions.len(),
         device,
-        seconds: start.elapsed().as_secs_f64(),
-    })
+        seconds: 0.0,
+    };
+    Ok((out, summary))
 }
 
 /// A zeroed buffer of `n` points, or a message when memory is short.

@@ -176,39 +176,44 @@ impl Parsed for Pdb {
     fn edits(&self, new: &[[f64; 3]], r: &Matrix3<f64>, t: Vec3<f64>) -> Result<Vec<Edit>, String> {
         let mut edits = Vec::with_capacity(new.len() + self.anisou.len() + 6);
         for (k, (p, at)) in new.iter().zip(&self.atom_at).enumerate() {
-            let mut s = String::with_capacity(24);
-            for x in p {
-                s.push_str(&fixed(*x, 8, 3).ok_or_else(|| {
+            for (i, x) in p.iter().enumerate() {
+                if *x == self.positions[k][i] {
+                    continue; // an unchanged value keeps its text (and sign)
+                }
+                let text = fixed(*x, 8, 3).ok_or_else(|| {
                     format!(
                         "{}: coordinate {} does not fit the PDB %8.3f field; write mmCIF instead",
                         self.atoms[k],
                         crate::forms::fmt_msg(*x)
                     )
-                })?);
+                })?;
+                let start = at + 8 * i;
+                edits.push(Edit {
+                    start,
+                    end: start + 8,
+                    text,
+                });
             }
-            edits.push(Edit {
-                start: *at,
-                end: at + 24,
-                text: s,
-            });
         }
         for (at, n, u) in &self.anisou {
             let u2 = rotate_tensor(r, *u);
-            let mut s = String::with_capacity(42);
-            for v in u2 {
-                let f = fixed(v * 1e4, 7, 0).ok_or_else(|| {
+            for (i, v) in u2.iter().enumerate() {
+                if *v == u[i] {
+                    continue;
+                }
+                let text = fixed(v * 1e4, 7, 0).ok_or_else(|| {
                     format!(
                         "line {n}: ANISOU value {} does not fit its 7 columns",
                         crate::forms::fmt_msg(v * 1e4)
                     )
                 })?;
-                s.push_str(&f);
+                let start = at + 7 * i;
+                edits.push(Edit {
+                    start,
+                    end: start + 7,
+                    text,
+                });
             }
-            edits.push(Edit {
-                start: *at,
-                end: at + 42,
-                text: s,
-            });
         }
         for frame in &self.frames {
             let rows: Vec<_> = frame.rows.iter().flatten().collect();
@@ -220,7 +225,11 @@ impl Parsed for Pdb {
             }));
             let u = Vec3::new(rows[0].2[3], rows[1].2[3], rows[2].2[3]);
             let (s2, u2) = reframe(&s, u, r, t);
-            for (i, (at, n, _)) in rows.iter().enumerate() {
+            for (i, (at, n, old)) in rows.iter().enumerate() {
+                let new_row = [s2.m[i][0], s2.m[i][1], s2.m[i][2], u2[i]];
+                if new_row == *old {
+                    continue; // an unchanged row keeps its text
+                }
                 let too_large = |x: f64| {
                     format!(
                         "line {n}: SCALE/ORIGX value {} does not fit its 10 columns",

@@ -125,7 +125,9 @@ impl Parsed for Xyz {
         Ok(new
             .iter()
             .zip(&self.spans)
-            .map(|(p, s)| {
+            .zip(&self.positions)
+            .filter(|((p, _), old)| p != old) // unchanged: the text stays
+            .map(|((p, s), _)| {
                 let num = |k: usize| super::decimal(p[k], s.decimals);
                 let sep = &s.sep;
                 Edit {

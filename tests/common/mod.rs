@@ -31,3 +31,128 @@ pub fn rot(args: &[&str], stdin: &str) -> (i32, String, String) {
         String::from_utf8(out.stderr).expect("UTF-8 errors"),
     )
 }
+
+/// Runs `rot` with `args` in directory `dir` with `stdin`; returns
+/// (status, stdout bytes, stderr).
+pub fn rot_in(dir: &std::path::Path, args: &[&str], stdin: &[u8]) -> (i32, Vec<u8>, String) {
+    let mut child = Command::new(env!("CARGO_BIN_EXE_rot"))
+        .args(args)
+        .current_dir(dir)
+        .stdin(Stdio::piped())
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .expect("rot runs");
+    let mut input = child.stdin.take().expect("piped");
+    let data = stdin.to_vec();
+    let writer = std::thread::spawn(move || match input.write_all(&data) {
+        Err(e) if e.kind() != std::io::ErrorKind::BrokenPipe => Err(e),
+        _ => Ok(()),
+    });
+    let out = child.wait_with_output().expect("rot finishes");
+    writer.join().expect("stdin writer").expect("stdin written");
+    (
+        out.status.code().unwrap_or(-1),
+        out.stdout,
+        String::from_utf8(out.stderr).expect("UTF-8 errors"),
+    )
+}
+
+/// A fresh empty directory under the system's temporary directory.
+pub fn fresh_dir(name: &str) -> std::path::PathBuf {
+    let d = std::env::temp_dir().join(format!("rot-{name}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    std::fs::create_dir_all(&d).expect("temporary directory");
+    d
+}
+
+/// One PDB ATOM/HETATM record (80 columns).
+#[allow(clippy::too_many_arguments)]
+pub fn pdb_atom(
+    record: &str,
+    serial: usize,
+    name: &str,
+    resname: &str,
+    chain: &str,
+    resseq: i64,
+    xyz: [f64; 3],
+    element: &str,
+) -> String {
+    // Names of one-letter elements start in column 14.
+    let name = if name.len() < 4 && element.len() == 1 {
+        format!(" {name:<3}")
+    } else {
+        format!("{name:<4}")
+    };
+    format!(
+        "{record:<6}{serial:>5} {name} {resname:>3} {chain}{resseq:>4}    {:8.3}{:8.3}{:8.3}  1.00 20.00          {element:>2}  \n",
+        xyz[0], xyz[1], xyz[2]
+    )
+}
+
+/// A small protein as PDB: `models` models of chain A, `residues` residues
+/// of N CA C O CB each (model k displaced by `shift(k, atom)`), then
+/// HETATM waters (HOH O) and a ligand whose atoms are named N, CA, C and
+/// O; MODEL/ENDMDL records when `models > 1`.
+pub fn protein_pdb(
+    models: usize,
+    residues: usize,
+    shift: impl Fn(usize, usize) -> [f64; 3],
+) -> String {
+    const NAMES: [(&str, &str); 5] = [("N", "N"), ("CA", "C"), ("C", "C"), ("O", "O"), ("CB", "C")];
+    let mut s =
+        String::from("CRYST1   60.000   60.000   60.000  90.00  90.00  90.00 P 1           1\n");
+    for m in 0..models {
+        if models > 1 {
+            s += &format!("MODEL     {:>4}\n", m + 1);
+        }
+        let mut serial = 1;
+        let mut atom = 0;
+        for r in 0..residues {
+            #[allow(clippy::cast_precision_loss)]
+            let t = r as f64;
+            for (k, (name, el)) in NAMES.iter().enumerate() {
+                #[allow(clippy::cast_precision_loss)]
+                let a = t * 1.7 + k as f64 * 0.35;
+                let base = [
+                    8.0 * a.cos() + 0.3 * k as f64,
+                    8.0 * a.sin(),
+                    1.5 * t + 0.2 * k as f64,
+                ];
+                let d = shift(m, atom);
+                let p = [base[0] + d[0], base[1] + d[1], base[2] + d[2]];
+                let resname = ["ALA", "GLY", "SER", "LEU"][r % 4];
+                s += &pdb_atom("ATOM", serial, name, resname, "A", 1 + r as i64, p, el);
+                serial += 1;
+                atom += 1;
+            }
+        }
+        s += "TER\n";
+        let het: [(&str, &str, &str, i64); 6] = [
+            ("O", "HOH", "O", 301),
+            ("O", "HOH", "O", 302),
+            ("N", "LIG", "N", 401),
+            ("CA", "LIG", "C", 401),
+            ("C", "LIG", "C", 401),
+            ("O", "LIG", "O", 401),
+        ];
+        for (i, (name, resname, el, resseq)) in het.iter().enumerate() {
+            #[allow(clippy::cast_precision_loss)]
+            let base = [
+                20.0 + 1.1 * i as f64,
+                -3.0 + 0.7 * i as f64,
+                5.0 - 0.4 * i as f64,
+            ];
+            let d = shift(m, atom);
+            let p = [base[0] + d[0], base[1] + d[1], base[2] + d[2]];
+            s += &pdb_atom("HETATM", serial, name, resname, "A", *resseq, p, el);
+            serial += 1;
+            atom += 1;
+        }
+        if models > 1 {
+            s += "ENDMDL\n";
+        }
+    }
+    s += "END\n";
+    s
+}
