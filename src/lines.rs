@@ -57,6 +57,27 @@ pub fn on_std_streams(
     )
 }
 
+/// The non-blank, non-comment lines of `input`, trimmed, read the way
+/// [`drive`] reads them (a byte-order mark skipped).
+///
+/// # Errors
+/// Status 2 naming the line of bytes that are not UTF-8; I/O errors.
+pub fn read_lines(input: impl BufRead) -> Result<Vec<String>> {
+    let mut lines = Vec::new();
+    let mut sink = std::io::sink();
+    let mut err = Vec::new();
+    let r = drive(input, &mut sink, &mut err, OnError::Stop, |t, _| {
+        lines.push(t.to_owned());
+        Ok(None)
+    });
+    match r {
+        Err(_) if !err.is_empty() => Err(Error::input(
+            String::from_utf8_lossy(&err).trim_end().to_owned(),
+        )),
+        r => r.map(|()| lines),
+    }
+}
+
 /// Runs `each(text, out)` on every non-blank, non-comment line of `input`
 /// (trimmed; a UTF-8 byte-order mark at the start is skipped). `each`
 /// writes its output and returns an optional note for standard error.

@@ -56,6 +56,11 @@ pub struct Args {
     /// Drop pairs farther apart than CUTOFF × RMSD and refit (gemmi style).
     #[arg(long, value_name = "CUTOFF", conflicts_with = "ensemble")]
     trim: Option<f64>,
+    /// Fit fewer than 3 pairs, collinear ones or a --trim that keeps fewer
+    /// than 3 anyway (the rotation about the line, or all of it, is then
+    /// arbitrary).
+    #[arg(long)]
+    allow_degenerate: bool,
     /// Trimming cycles (with --trim).
     #[arg(long, value_name = "N", requires = "trim")]
     cycles: Option<u32>,
@@ -261,6 +266,7 @@ fn pair<'a>(
             },
         )));
     }
+    warn_residue_names(&out, role);
     if !missing.is_empty() || !extra.is_empty() {
         eprintln!(
             "warning: {} {role} atoms paired; {} of {} have no partner ({}), {} of {} have none ({})",
@@ -274,6 +280,83 @@ fn pair<'a>(
         );
     }
     Ok(out)
+}
+
+/// Refuses a fit set that does not determine a rotation: fewer than 3
+/// points, or points on one line (their spread off the line through the
+/// centroid and the farthest point below 1e-3 of their spread).
+fn determined(p: &[[f64; 3]], sel: Selection, path: &Path) -> Result<()> {
+    let n = p.len();
+    let why = if n < 3 {
+        format!(
+            "only {n} paired {} atom{}",
+            sel.name(),
+            if n == 1 { "" } else { "s" }
+        )
+    } else if collinear(p) {
+        format!(
+            "the {n} paired {} atoms of {} are (nearly) collinear",
+            sel.name(),
+            path.display()
+        )
+    } else {
+        return Ok(());
+    };
+    Err(Error::input(format!(
+        "cannot fit: {why}; a rigid fit needs at least 3 atoms not on one line, else the \
+         rotation is arbitrary (--allow-degenerate fits anyway)"
+    )))
+}
+
+/// Whether the points lie on one line to 1e-3 of their extent (RMS).
+fn collinear(p: &[[f64; 3]]) -> bool {
+    #[allow(clippy::cast_precision_loss)]
+    let n = p.len() as f64;
+    let c = p.iter().fold(Vec3::ZERO, |s, x| s + Vec3::from_array(*x)) / n;
+    let d: Vec<Vec3<f64>> = p.iter().map(|x| Vec3::from_array(*x) - c).collect();
+    let far = d
+        .iter()
+        .copied()
+        .max_by(|a, b| a.dot(*a).total_cmp(&b.dot(*b)))
+        .unwrap_or(Vec3::ZERO);
+    let total: f64 = d.iter().map(|v| v.dot(*v)).sum();
+    if total == 0.0 {
+        return true;
+    }
+    let u = far / far.dot(far).sqrt();
+    let off: f64 = d
+        .iter()
+        .map(|v| (*v - u * v.dot(u)).dot(*v - u * v.dot(u)))
+        .sum();
+    off <= 1e-6 * total
+}
+
+/// Warns about paired atoms whose residue names differ (VAL against ILE
+/// `CG1`): the pairing by chain, number and name matched different
+/// residues.
+fn warn_residue_names(p: &Pairs<'_>, role: &str) {
+    let odd: Vec<String> = p
+        .moving
+        .iter()
+        .zip(&p.fixed)
+        .filter(|(a, b)| a.resname != b.resname)
+        .map(|(a, b)| {
+            format!(
+                "{} {} vs {}",
+                atoms::describe(&a.key()),
+                a.resname,
+                b.resname
+            )
+        })
+        .collect();
+    if !odd.is_empty() {
+        let more = if odd.len() > 5 { ", ..." } else { "" };
+        eprintln!(
+            "warning: {} paired atoms have different residue names ({role} atoms; {}{more})",
+            odd.len(),
+            odd[..odd.len().min(5)].join(", ")
+        );
+    }
 }
 
 /// The rotation matrix of `t` in rows.
@@ -338,6 +421,9 @@ impl Args {
             .map(|a| weight_of(a, self.weights, &m.path))
             .collect::<Result<_>>()?;
         let weights = (self.weights == WeightKind::Mass).then_some(&w[..]);
+        if !self.allow_degenerate {
+            determined(&fx, fit_sel, mp).and(determined(&fy, fit_sel, fp))?;
+        }
         let bad = |e: rotcore::SuperposeError| Error::input(format!("cannot fit: {e}"));
         let (fit, kept) = match self.trim {
             None => (
@@ -352,6 +438,14 @@ impl Args {
                 let mut mask = vec![true; fx.len()];
                 let fit =
                     rotcore::superpose_trimmed(&fx, &fy, weights, trim, &mut mask).map_err(bad)?;
+                if fit.count < 3 && !self.allow_degenerate {
+                    return Err(Error::input(format!(
+                        "cannot fit: --trim {cutoff} keeps {} of {} pairs; a rigid fit needs at \
+                         least 3 (raise the cutoff, or --allow-degenerate)",
+                        fit.count,
+                        fx.len()
+                    )));
+                }
                 (fit, fit.count)
             }
         };

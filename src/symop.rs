@@ -4,7 +4,7 @@
 use crate::error::{Error, Result};
 use rotcore::{Fraction, SymOp, SymOpGroup};
 use std::fmt::Write as _;
-use std::io::{BufRead, Write};
+use std::io::Write;
 
 /// The options of `rot symop`.
 #[derive(clap::Args)]
@@ -64,13 +64,7 @@ impl Args {
             .cloned()
             .collect();
         let texts: Vec<String> = if operators.is_empty() {
-            std::io::stdin()
-                .lock()
-                .lines()
-                .collect::<std::io::Result<Vec<_>>>()?
-                .into_iter()
-                .filter(|l| !l.trim().is_empty() && !l.trim_start().starts_with('#'))
-                .collect()
+            crate::lines::read_lines(std::io::stdin().lock())?
         } else {
             operators
         };

@@ -156,3 +156,42 @@ pub fn protein_pdb(
     s += "END\n";
     s
 }
+
+/// The atoms of a PDB text written as an mmCIF `_atom_site` loop (the
+/// same model numbers, names, residues and coordinates, 3 decimals).
+pub fn pdb_to_cif(pdb: &str) -> String {
+    let mut s = String::from(
+        "data_test\n#\nloop_\n_atom_site.group_PDB\n_atom_site.id\n_atom_site.type_symbol\n\
+         _atom_site.label_atom_id\n_atom_site.label_alt_id\n_atom_site.label_comp_id\n\
+         _atom_site.label_asym_id\n_atom_site.label_seq_id\n_atom_site.pdbx_PDB_ins_code\n\
+         _atom_site.Cartn_x\n_atom_site.Cartn_y\n_atom_site.Cartn_z\n_atom_site.occupancy\n\
+         _atom_site.B_iso_or_equiv\n_atom_site.auth_seq_id\n_atom_site.auth_asym_id\n\
+         _atom_site.pdbx_PDB_model_num\n",
+    );
+    let mut model = 1;
+    for l in pdb.lines() {
+        if let Some(m) = l.strip_prefix("MODEL") {
+            model = m.trim().parse().expect("model number");
+        }
+        let record = l.get(..6).unwrap_or("").trim();
+        if record != "ATOM" && record != "HETATM" {
+            continue;
+        }
+        let c = |a: usize, b: usize| l[a..b].trim();
+        s += &format!(
+            "{record} {} {} {} . {} {} {} ? {} {} {} 1.00 20.00 {} {} {model}\n",
+            c(6, 11),
+            c(76, 78),
+            c(12, 16),
+            c(17, 20),
+            c(21, 22),
+            c(22, 26),
+            c(30, 38),
+            c(38, 46),
+            c(46, 54),
+            c(22, 26),
+            c(21, 22),
+        );
+    }
+    s + "#\n"
+}
