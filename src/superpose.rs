@@ -101,6 +101,8 @@ pub struct Loaded {
     pub path: PathBuf,
     /// Every atom record.
     pub atoms: Vec<Atom>,
+    /// The format reader's result the atoms came from (for writing).
+    parsed: Box<dyn structure::Parsed>,
 }
 
 /// The format given for input `k` of `n` by repeated `--format` values:
@@ -130,7 +132,13 @@ pub fn format_for(given: &[Format], k: usize, n: usize, path: &Path) -> Result<O
 /// Status 1 for an unreadable file, 2 for a bad record or no atoms.
 pub fn load(path: &Path, format: Option<Format>) -> Result<Loaded> {
     let input = structure::Input::load(path, format)?;
-    let atoms = atoms::read(&input.text, input.format).map_err(|e| input.error(e))?;
+    if input.format == Format::Xyz {
+        return Err(input.error(
+            "XYZ files have no chain, residue or atom names to pair atoms by; use PDB or mmCIF",
+        ));
+    }
+    let parsed = input.parse()?;
+    let atoms = parsed.atoms().to_vec();
     if atoms.is_empty() {
         return Err(input.error("no atoms found (no ATOM/HETATM records or _atom_site loop)"));
     }
@@ -138,6 +146,7 @@ pub fn load(path: &Path, format: Option<Format>) -> Result<Loaded> {
         path: path.to_owned(),
         input,
         atoms,
+        parsed,
     })
 }
 
@@ -815,17 +824,9 @@ fn write_models(
     models: &[i64],
     fits: &[rotgpu::superpose_cpu::FrameFit],
 ) -> Result<String> {
-    if e.input.format == Format::Xyz {
-        return Err(Error::input("XYZ files cannot be paired"));
-    }
-    let parsed = e.input.parse()?;
+    // The atoms and the edits come from one reading of the file.
+    let parsed = &e.parsed;
     let positions = parsed.positions();
-    if positions.len() != e.atoms.len() || e.atoms.iter().any(|a| positions[a.index] != a.xyz) {
-        return Err(Error::io(format!(
-            "{}: internal error: the atom reader and the coordinate editor disagree",
-            e.path.display()
-        )));
-    }
     let by_model: std::collections::HashMap<i64, RigidTransform<f64>> = models
         .iter()
         .copied()

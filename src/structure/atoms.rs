@@ -1,14 +1,19 @@
 //! Atoms with their identities, for pairing two structures (or the models
-//! of one) atom by atom: model, chain, residue number, insertion code, atom
-//! name, alternate location and element, read from PDB or mmCIF in the
-//! same order as the coordinate edits of [`super::pdb`] and [`super::cif`],
-//! so that `index` addresses the file's coordinates.
+//! of one) atom by atom: model, record type, chain, residue number,
+//! insertion code, atom name, alternate location and element. They are
+//! read by the one reader of each format ([`super::pdb::parse`],
+//! [`super::cif::parse`]) in the same pass as the coordinates it edits, so
+//! `index` addresses the file's coordinates.
 //!
 //! mmCIF uses the author's chain, residue number and atom name
 //! (`auth_asym_id`, `auth_seq_id`, `auth_atom_id`) where present, as the
 //! PDB format does, and the label items otherwise.
+//!
+//! Selections: `ca` and `backbone` take polymer atoms only — ATOM records
+//! (PDB columns 1–4, mmCIF `_atom_site.group_PDB`), or, where the file
+//! does not say, the standard amino-acid residues and MSE — so that waters
+//! and ligands with atoms named N, CA, C or O are never counted.
 
-use super::{cif, Format};
 use std::collections::HashMap;
 
 /// One atom record.
@@ -36,6 +41,9 @@ pub struct Atom {
     pub index: usize,
     /// Line number, for messages.
     pub line: usize,
+    /// A polymer atom: an ATOM record, or a standard residue where the
+    /// file has no record type.
+    pub polymer: bool,
 }
 
 /// The identity atoms are paired by: (chain, residue number, insertion
@@ -64,12 +72,30 @@ pub fn describe(k: &Key) -> String {
     format!("{chain}/{}{} {}", k.1, k.2, k.3)
 }
 
+/// The standard amino acids (and selenomethionine, written HETATM in PDB
+/// files but part of the chain).
+const STANDARD: [&str; 21] = [
+    "ALA", "ARG", "ASN", "ASP", "CYS", "GLN", "GLU", "GLY", "HIS", "ILE", "LEU", "LYS", "MET",
+    "PHE", "PRO", "SER", "THR", "TRP", "TYR", "VAL", "MSE",
+];
+
+/// Whether an atom of residue `resname` belongs to the polymer: `record`
+/// is `ATOM`, or `HETATM` of a standard residue (MSE), or (no record type
+/// in the file: `None`) a standard residue.
+pub fn is_polymer(record: Option<&str>, resname: &str) -> bool {
+    let standard = STANDARD.iter().any(|r| resname.eq_ignore_ascii_case(r));
+    match record {
+        Some(r) if r.eq_ignore_ascii_case("ATOM") => true,
+        _ => standard,
+    }
+}
+
 /// Which atoms take part: `ca`, `backbone` (N CA C O), `heavy` (no H/D), `all`.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
 pub enum Selection {
-    /// Cα atoms (name CA, element C).
+    /// Cα atoms (name CA, element C) of the polymer.
     Ca,
-    /// N, CA, C and O.
+    /// N, CA, C and O of the polymer (not waters or ligands).
     Backbone,
     /// Every atom but hydrogen and deuterium.
     Heavy,
@@ -81,9 +107,10 @@ impl Selection {
     /// Whether `a` is selected.
     pub fn contains(self, a: &Atom) -> bool {
         match self {
-            Self::Ca => a.name == "CA" && a.element == "C",
+            Self::Ca => a.polymer && a.name == "CA" && a.element == "C",
             Self::Backbone => {
-                matches!(a.name.as_str(), "N" | "CA" | "C" | "O")
+                a.polymer
+                    && matches!(a.name.as_str(), "N" | "CA" | "C" | "O")
                     && !a.is_hydrogen()
                     && a.element != "CA"
             }
@@ -105,7 +132,7 @@ impl Selection {
 /// The element from a PDB atom name (columns 13–16) when columns 77–78 are
 /// blank: a name starting in column 13 has a two-letter element, one
 /// starting in column 14 a one-letter element.
-fn element_from_name(raw: &str, resname: &str) -> String {
+pub fn element_from_name(raw: &str, resname: &str) -> String {
     let b = raw.as_bytes();
     let letters: String = raw.chars().filter(char::is_ascii_alphabetic).collect();
     if letters.is_empty() {
@@ -123,181 +150,6 @@ fn element_from_name(raw: &str, resname: &str) -> String {
         two
     } else {
         first
-    }
-}
-
-fn column(b: &str, from: usize, to: usize) -> &str {
-    b.get(from..to.min(b.len())).unwrap_or("").trim()
-}
-
-/// Reads the atoms of a PDB file.
-fn pdb_atoms(text: &str) -> Result<Vec<Atom>, String> {
-    let mut out = Vec::new();
-    let mut model = 1;
-    let mut index = 0;
-    for (i, line) in text.split_inclusive('\n').enumerate() {
-        let n = i + 1;
-        let b = line.trim_end_matches(['\n', '\r']);
-        let u = b.as_bytes();
-        if u.len() >= 5
-            && u[..5].eq_ignore_ascii_case(b"MODEL")
-            && u.get(5).is_none_or(|c| *c == b' ')
-        {
-            let field = column(b, 6, 80);
-            model = field.parse().map_err(|_| {
-                format!("line {n}: MODEL record with serial {field:?}, not a number")
-            })?;
-            continue;
-        }
-        let is_atom = (u.len() >= 4 && u[..4].eq_ignore_ascii_case(b"ATOM"))
-            || (u.len() >= 6 && u[..6].eq_ignore_ascii_case(b"HETATM"));
-        if !is_atom {
-            continue;
-        }
-        if b.len() < 54 || !b.is_char_boundary(54) || !b[..54].is_ascii() {
-            return Err(format!(
-                "line {n}: ATOM/HETATM record too short for its coordinates"
-            ));
-        }
-        let num = |a: usize, z: usize, what: &str| -> Result<f64, String> {
-            let s = &b[a..z];
-            s.trim()
-                .parse::<f64>()
-                .ok()
-                .filter(|v| v.is_finite())
-                .ok_or_else(|| format!("line {n}: {what} {s:?} is not a finite number"))
-        };
-        let xyz = [num(30, 38, "x")?, num(38, 46, "y")?, num(46, 54, "z")?];
-        let resname = column(b, 17, 20).to_owned();
-        let element = match column(b, 76, 78) {
-            "" => element_from_name(&b[12..16], &resname),
-            e => e.to_ascii_uppercase(),
-        };
-        out.push(Atom {
-            model,
-            chain: column(b, 21, 22).to_owned(),
-            resnum: column(b, 22, 26).to_owned(),
-            icode: column(b, 26, 27).to_owned(),
-            name: column(b, 12, 16).to_owned(),
-            altloc: column(b, 16, 17).to_owned(),
-            resname,
-            element,
-            xyz,
-            index,
-            line: n,
-        });
-        index += 1;
-    }
-    Ok(out)
-}
-
-/// A CIF value without its quotes; `.` and `?` are empty.
-fn unquote(v: &str) -> &str {
-    let b = v.as_bytes();
-    if b.len() >= 2 && (b[0] == b'\'' || b[0] == b'"') && b[b.len() - 1] == b[0] {
-        &v[1..v.len() - 1]
-    } else if v == "." || v == "?" {
-        ""
-    } else {
-        v
-    }
-}
-
-/// Reads the atoms of the `_atom_site` loops of an mmCIF file.
-fn cif_atoms(text: &str) -> Result<Vec<Atom>, String> {
-    let toks = cif::tokenize(text)?;
-    let mut out = Vec::new();
-    let mut k = 0;
-    while k < toks.len() {
-        if !toks[k].1.eq_ignore_ascii_case("loop_") {
-            k += 1;
-            continue;
-        }
-        k += 1;
-        let mut tags = Vec::new();
-        while k < toks.len() && toks[k].1.starts_with('_') {
-            tags.push(toks[k].1.to_ascii_lowercase());
-            k += 1;
-        }
-        let start = k;
-        while k < toks.len() && !toks[k].1.starts_with('_') && !cif::is_reserved(toks[k].1) {
-            k += 1;
-        }
-        let col = |name: &str| tags.iter().position(|t| t == &format!("_atom_site.{name}"));
-        let (Some(x), Some(y), Some(z)) = (col("cartn_x"), col("cartn_y"), col("cartn_z")) else {
-            continue;
-        };
-        let pick = |names: &[&str]| names.iter().find_map(|n| col(n));
-        let chain = pick(&["auth_asym_id", "label_asym_id"]);
-        let resnum = pick(&["auth_seq_id", "label_seq_id"]);
-        let name = pick(&["auth_atom_id", "label_atom_id"]);
-        let resname = pick(&["auth_comp_id", "label_comp_id"]);
-        let icode = col("pdbx_pdb_ins_code");
-        let altloc = col("label_alt_id");
-        let element = col("type_symbol");
-        let model = col("pdbx_pdb_model_num");
-        let values = &toks[start..k];
-        if tags.is_empty() || !values.len().is_multiple_of(tags.len()) {
-            return Err("the _atom_site loop has a partial row".to_owned());
-        }
-        for row in values.chunks(tags.len()) {
-            let line = row[0].0.line;
-            let get = |c: Option<usize>| c.map_or("", |c| unquote(row[c].1)).to_owned();
-            let num = |c: usize| -> Result<f64, String> {
-                let s = row[c].1.split('(').next().unwrap_or("");
-                s.parse::<f64>()
-                    .ok()
-                    .filter(|v| v.is_finite())
-                    .ok_or_else(|| {
-                        format!(
-                            "line {line}: coordinate {:?} is not a finite number",
-                            row[c].1
-                        )
-                    })
-            };
-            let model = match model {
-                None => 1,
-                Some(c) => unquote(row[c].1).parse().map_err(|_| {
-                    format!("line {line}: model number {:?} is not a number", row[c].1)
-                })?,
-            };
-            let resname = get(resname);
-            let name = get(name);
-            let element = match get(element) {
-                e if e.is_empty() => element_from_name(&format!(" {name}"), &resname),
-                e => e.to_ascii_uppercase(),
-            };
-            out.push(Atom {
-                model,
-                chain: get(chain),
-                resnum: get(resnum),
-                icode: get(icode),
-                name,
-                altloc: get(altloc),
-                resname,
-                element,
-                xyz: [num(x)?, num(y)?, num(z)?],
-                index: out.len(),
-                line,
-            });
-        }
-    }
-    Ok(out)
-}
-
-/// Reads every atom of a PDB or mmCIF text.
-///
-/// # Errors
-/// A message naming the line of a malformed record; XYZ files carry no
-/// atom identities and are refused.
-pub fn read(text: &str, format: Format) -> Result<Vec<Atom>, String> {
-    match format {
-        Format::Pdb => pdb_atoms(text),
-        Format::Cif => cif_atoms(text),
-        Format::Xyz => Err(
-            "XYZ files have no chain, residue or atom names to pair atoms by; use PDB or mmCIF"
-                .to_owned(),
-        ),
     }
 }
 

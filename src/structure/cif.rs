@@ -6,6 +6,7 @@
 //! aligned. Coordinates are written with the most decimals any of the
 //! atom's three had, and at least 3; tensor elements with at least 4.
 
+use super::atoms::{element_from_name, is_polymer, Atom};
 use super::{finite, reframe, rotate_tensor, AtomRef, Edit, Parsed};
 use rotcore::{Matrix3, Vec3};
 
@@ -27,6 +28,8 @@ pub struct Cif {
     positions: Vec<[f64; 3]>,
     /// The three coordinate tokens of each atom and the decimals to write.
     coords: Vec<([Tok; 3], usize)>,
+    /// The identity of each atom.
+    idents: Vec<Atom>,
     /// The six tensor tokens, the decimals to write, and U11..U23.
     aniso: Vec<([Tok; 6], usize, [f64; 6])>,
     /// The crystal frames of every data block.
@@ -206,6 +209,7 @@ pub fn parse(text: &str) -> Result<Cif, String> {
     let mut cif = Cif {
         positions: Vec::new(),
         coords: Vec::new(),
+        idents: Vec::new(),
         aniso: Vec::new(),
         frames: Vec::new(),
         operators: Vec::new(),
@@ -323,6 +327,7 @@ fn loop_values(
         }
     }
     if let [Some(x), Some(y), Some(z)] = xyz {
+        let ident = Columns::new(&col);
         cif.positions.reserve(values.len() / tags.len());
         for row in values.chunks(tags.len()) {
             let mut p = [0.0; 3];
@@ -334,6 +339,8 @@ fn loop_values(
                 tk[i] = tok;
                 dec = dec.max(decimals(s));
             }
+            let atom = ident.atom(row, p, cif.positions.len())?;
+            cif.idents.push(atom);
             cif.positions.push(p);
             cif.coords.push((tk, dec));
         }
@@ -368,6 +375,82 @@ fn loop_values(
         }
     }
     Ok(())
+}
+
+/// A CIF value without its quotes; `.` and `?` are empty.
+fn unquote(v: &str) -> &str {
+    let b = v.as_bytes();
+    if b.len() >= 2 && (b[0] == b'\'' || b[0] == b'"') && b[b.len() - 1] == b[0] {
+        &v[1..v.len() - 1]
+    } else if v == "." || v == "?" {
+        ""
+    } else {
+        v
+    }
+}
+
+/// The identity columns of an `_atom_site` loop: the author's items where
+/// present, else the label items.
+struct Columns {
+    chain: Option<usize>,
+    resnum: Option<usize>,
+    name: Option<usize>,
+    resname: Option<usize>,
+    icode: Option<usize>,
+    altloc: Option<usize>,
+    element: Option<usize>,
+    model: Option<usize>,
+    record: Option<usize>,
+}
+
+impl Columns {
+    fn new(col: &dyn Fn(&str) -> Option<usize>) -> Self {
+        let item = |n: &str| col(&format!("_atom_site.{n}"));
+        let pick = |a: &str, b: &str| item(a).or_else(|| item(b));
+        Self {
+            chain: pick("auth_asym_id", "label_asym_id"),
+            resnum: pick("auth_seq_id", "label_seq_id"),
+            name: pick("auth_atom_id", "label_atom_id"),
+            resname: pick("auth_comp_id", "label_comp_id"),
+            icode: item("pdbx_pdb_ins_code"),
+            altloc: item("label_alt_id"),
+            element: item("type_symbol"),
+            model: item("pdbx_pdb_model_num"),
+            record: item("group_pdb"),
+        }
+    }
+
+    /// The atom of one row.
+    fn atom(&self, row: &[(Tok, &str)], xyz: [f64; 3], index: usize) -> Result<Atom, String> {
+        let line = row[0].0.line;
+        let get = |c: Option<usize>| c.map_or("", |c| unquote(row[c].1)).to_owned();
+        let model = match self.model {
+            None => 1,
+            Some(c) => unquote(row[c].1)
+                .parse()
+                .map_err(|_| format!("line {line}: model number {:?} is not a number", row[c].1))?,
+        };
+        let (resname, name) = (get(self.resname), get(self.name));
+        let element = match get(self.element) {
+            e if e.is_empty() => element_from_name(&format!(" {name}"), &resname),
+            e => e.to_ascii_uppercase(),
+        };
+        let record = self.record.map(|c| unquote(row[c].1));
+        Ok(Atom {
+            model,
+            chain: get(self.chain),
+            resnum: get(self.resnum),
+            icode: get(self.icode),
+            altloc: get(self.altloc),
+            polymer: is_polymer(record, &resname),
+            name,
+            resname,
+            element,
+            xyz,
+            index,
+            line,
+        })
+    }
 }
 
 /// The decimal places a number token is written with: digits after the
@@ -419,6 +502,10 @@ impl Parsed for Cif {
             line: self.coords[i].0[0].line,
             name: String::new(),
         }
+    }
+
+    fn atoms(&self) -> &[Atom] {
+        &self.idents
     }
 
     fn untouched(&self) -> Vec<(String, usize)> {

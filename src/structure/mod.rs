@@ -99,6 +99,11 @@ pub trait Parsed {
     fn positions(&self) -> &[[f64; 3]];
     /// The line (and name) of atom `i`, for messages.
     fn atom(&self, i: usize) -> AtomRef;
+    /// The identities of the atoms, in the order of [`Self::positions`]
+    /// (none for formats without them: XYZ).
+    fn atoms(&self) -> &[atoms::Atom] {
+        &[]
+    }
     /// Operators the file holds that are left as they were (MTRIX, BIOMT,
     /// `_pdbx_struct_oper_list`), with their first line, for a warning.
     fn untouched(&self) -> Vec<(String, usize)> {

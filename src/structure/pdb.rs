@@ -7,6 +7,7 @@
 //! short to hold the fields it needs is an error: an edit never reaches a
 //! line ending.
 
+use super::atoms::{element_from_name, is_polymer, Atom};
 use super::{finite, fixed, reframe, rotate_tensor, AtomRef, Edit, Parsed};
 use rotcore::{Matrix3, Vec3};
 
@@ -17,6 +18,8 @@ pub struct Pdb {
     atom_at: Vec<usize>,
     /// Line number and atom name (columns 13–16) of each atom.
     atoms: Vec<AtomRef>,
+    /// The identity of each atom (model, chain, residue, name, ...).
+    idents: Vec<Atom>,
     /// (byte offset of column 29, line number, U11..U23) of each ANISOU record.
     anisou: Vec<(usize, usize, [f64; 6])>,
     /// SCALE1..3 and ORIGX1..3.
@@ -92,22 +95,28 @@ pub fn parse(text: &str) -> Result<Pdb, String> {
         positions: Vec::new(),
         atom_at: Vec::new(),
         atoms: Vec::new(),
+        idents: Vec::new(),
         anisou: Vec::new(),
         frames: Default::default(),
         operators: [None; 2],
     };
     let mut offset = 0;
+    let mut model = 1;
     for (i, line) in text.split_inclusive('\n').enumerate() {
         let n = i + 1;
         let b = body(line);
         let head = b.get(..6).unwrap_or(b).to_ascii_uppercase();
-        if is_atom(b) {
+        if head.starts_with("MODEL") && b.as_bytes().get(5).is_none_or(|c| *c == b' ') {
+            model = model_number(b, n, model)?;
+        } else if is_atom(b) {
             needs(b, 54, n, "ATOM/HETATM", "the coordinates (columns 31-54)")?;
             let p = [
                 field(b, 30, 38, n, "x")?,
                 field(b, 38, 46, n, "y")?,
                 field(b, 46, 54, n, "z")?,
             ];
+            pdb.idents
+                .push(identity(b, model, p, pdb.positions.len(), n));
             pdb.positions.push(p);
             pdb.atom_at.push(offset + 30);
             pdb.atoms.push(AtomRef {
@@ -141,6 +150,50 @@ pub fn parse(text: &str) -> Result<Pdb, String> {
     Ok(pdb)
 }
 
+/// The serial of a MODEL record (blank: the one after `previous`).
+fn model_number(b: &str, n: usize, previous: i64) -> Result<i64, String> {
+    let field = column(b, 6, 80);
+    if field.is_empty() {
+        return Ok(previous + 1);
+    }
+    field
+        .parse()
+        .map_err(|_| format!("line {n}: MODEL record with serial {field:?}, not a number"))
+}
+
+/// Columns `from..to` (0-based, clipped to the line), trimmed.
+fn column(b: &str, from: usize, to: usize) -> &str {
+    b.get(from..to.min(b.len())).unwrap_or("").trim()
+}
+
+/// The identity of the atom on line `n` (columns 1–54 checked ASCII).
+fn identity(b: &str, model: i64, xyz: [f64; 3], index: usize, n: usize) -> Atom {
+    let resname = column(b, 17, 20).to_owned();
+    let element = match column(b, 76, 78) {
+        "" => element_from_name(&b[12..16], &resname),
+        e => e.to_ascii_uppercase(),
+    };
+    let record = if b[..4].eq_ignore_ascii_case("ATOM") {
+        "ATOM"
+    } else {
+        "HETATM"
+    };
+    Atom {
+        model,
+        chain: column(b, 21, 22).to_owned(),
+        resnum: column(b, 22, 26).to_owned(),
+        icode: column(b, 26, 27).to_owned(),
+        name: column(b, 12, 16).to_owned(),
+        altloc: column(b, 16, 17).to_owned(),
+        polymer: is_polymer(Some(record), &resname),
+        resname,
+        element,
+        xyz,
+        index,
+        line: n,
+    }
+}
+
 fn frame_record(rec: &str) -> Option<(usize, usize)> {
     let which = match rec.get(..5)? {
         "SCALE" => 0,
@@ -163,6 +216,10 @@ impl Parsed for Pdb {
 
     fn atom(&self, i: usize) -> AtomRef {
         self.atoms[i].clone()
+    }
+
+    fn atoms(&self) -> &[Atom] {
+        &self.idents
     }
 
     fn untouched(&self) -> Vec<(String, usize)> {

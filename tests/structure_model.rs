@@ -1,0 +1,128 @@
+//! The one structure reader and its selections: `ca` and `backbone` are
+//! polymer atoms only (ATOM records, mmCIF `group_PDB`, else standard
+//! residues), so waters and ligands whose atoms are named N, CA, C or O
+//! never enter a fit. The reference is the construction: the files differ
+//! only in their HETATM waters and ligand, so the polymer RMSD is 0.
+
+mod common;
+
+use common::{fresh_dir, pdb_to_cif, protein_pdb, rot_in};
+use std::path::Path;
+
+fn s(p: &Path) -> &str {
+    p.to_str().unwrap()
+}
+
+const RESIDUES: usize = 10;
+
+/// The protein, and a copy whose waters and ligand (the last 6 atoms of
+/// each model) are moved by several Å.
+fn waters_moved() -> (String, String) {
+    let still = protein_pdb(1, RESIDUES, |_, _| [0.0; 3]);
+    let moved = protein_pdb(1, RESIDUES, |_, a| {
+        if a >= RESIDUES * 5 {
+            [4.0, -3.0, 2.5]
+        } else {
+            [0.0; 3]
+        }
+    });
+    (still, moved)
+}
+
+fn json_number(json: &str, key: &str) -> f64 {
+    let at = json.find(&format!("\"{key}\": ")).expect(key) + key.len() + 4;
+    let end = json[at..].find([',', '}']).unwrap() + at;
+    json[at..end].trim().parse().unwrap()
+}
+
+#[test]
+fn backbone_and_ca_leave_out_waters_and_ligands() {
+    let d = fresh_dir("model-sel");
+    let (still, moved) = waters_moved();
+    for (ext, conv) in [("pdb", false), ("cif", true)] {
+        let (a, b) = (d.join(format!("a.{ext}")), d.join(format!("b.{ext}")));
+        let text = |t: &str| if conv { pdb_to_cif(t) } else { t.to_owned() };
+        std::fs::write(&a, text(&moved)).unwrap();
+        std::fs::write(&b, text(&still)).unwrap();
+        for (sel, per_residue) in [("backbone", 4), ("ca", 1)] {
+            let args = ["superpose", s(&a), s(&b), "--select", sel, "--json"];
+            let (code, out, err) = rot_in(&d, &args, b"");
+            assert_eq!(code, 0, "{ext} {sel}: {err}");
+            let json = String::from_utf8(out).unwrap();
+            assert_eq!(
+                json_number(&json, "atoms"),
+                (RESIDUES * per_residue) as f64,
+                "{json}"
+            );
+            assert!(json_number(&json, "rmsd") < 1e-6, "{ext} {sel}: {json}");
+        }
+        // `all` does count them.
+        let (code, out, err) = rot_in(
+            &d,
+            &["superpose", s(&a), s(&b), "--select", "all", "--json"],
+            b"",
+        );
+        assert_eq!(code, 0, "{err}");
+        let json = String::from_utf8(out).unwrap();
+        assert!(json_number(&json, "rmsd") > 0.1, "{json}");
+    }
+}
+
+#[test]
+fn rmsd_matrix_backbone_ignores_moving_waters() {
+    let d = fresh_dir("model-matrix");
+    let models = protein_pdb(3, RESIDUES, |m, a| {
+        if a >= RESIDUES * 5 {
+            [m as f64 * 2.0, 1.0, -(m as f64)]
+        } else {
+            [0.0; 3]
+        }
+    });
+    let p = d.join("ens.pdb");
+    std::fs::write(&p, &models).unwrap();
+    let (code, out, err) = rot_in(
+        &d,
+        &["rmsd-matrix", s(&p), "--select", "backbone", "--json"],
+        b"",
+    );
+    assert_eq!(code, 0, "{err}");
+    let json = String::from_utf8(out).unwrap();
+    assert_eq!(json_number(&json, "atoms"), (RESIDUES * 4) as f64, "{json}");
+    let rows = &json[json.find("\"rmsd\"").unwrap()..];
+    let worst = rows
+        .split(|c: char| !(c.is_ascii_digit() || c == '.' || c == 'e' || c == '-'))
+        .filter_map(|t| t.parse::<f64>().ok())
+        .fold(0.0f64, f64::max);
+    assert!(worst < 1e-4, "{json}");
+}
+
+#[test]
+fn without_a_record_type_standard_residues_are_the_polymer() {
+    let d = fresh_dir("model-norecord");
+    let (still, moved) = waters_moved();
+    // mmCIF without _atom_site.group_PDB: the residue name decides.
+    let strip = |t: &str| {
+        let cif = pdb_to_cif(t);
+        let mut out = String::new();
+        for l in cif.lines() {
+            if l == "_atom_site.group_PDB" {
+                continue;
+            }
+            match l.split_once(' ') {
+                Some((r, rest)) if r == "ATOM" || r == "HETATM" => out += rest,
+                _ => out += l,
+            }
+            out.push('\n');
+        }
+        out
+    };
+    let (a, b) = (d.join("a.cif"), d.join("b.cif"));
+    std::fs::write(&a, strip(&moved)).unwrap();
+    std::fs::write(&b, strip(&still)).unwrap();
+    let args = ["superpose", s(&a), s(&b), "--select", "backbone", "--json"];
+    let (code, out, err) = rot_in(&d, &args, b"");
+    assert_eq!(code, 0, "{err}");
+    let json = String::from_utf8(out).unwrap();
+    assert_eq!(json_number(&json, "atoms"), (RESIDUES * 4) as f64, "{json}");
+    assert!(json_number(&json, "rmsd") < 1e-6, "{json}");
+}
