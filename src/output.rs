@@ -208,6 +208,14 @@ impl Outputs {
         Ok(Slot(self.items.len() - 1))
     }
 
+    /// [`Self::open`] for an optional output.
+    ///
+    /// # Errors
+    /// As [`Self::open`].
+    pub fn open_if(&mut self, p: Option<&PathBuf>, like: Option<&Path>) -> Result<Option<Slot>> {
+        p.map(|p| self.open(p, like)).transpose()
+    }
+
     fn refuse_clash(&self, p: &Path, id: Option<&PathBuf>) -> Result<()> {
         if let Some(id) = id {
             if let Some((input, _)) = self.inputs.iter().find(|(_, i)| i == id) {

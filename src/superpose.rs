@@ -405,11 +405,7 @@ impl Args {
             return Err(Error::input("give MOVING and FIXED, or --ensemble FILE"));
         };
         let mut outputs = Outputs::new(&[mp, fp]);
-        let slot = self
-            .output
-            .as_ref()
-            .map(|o| outputs.open(o, Some(mp)))
-            .transpose()?;
+        let slot = outputs.open_if(self.output.as_ref(), Some(mp))?;
         let m = load(mp, format_for(&self.format, 0, 2, mp)?)?;
         let f = if structure::io::is_std(fp) && structure::io::is_std(mp) {
             return Err(Error::input(
@@ -564,11 +560,7 @@ impl Args {
 
     fn run_ensemble(&self, path: &Path) -> Result {
         let mut outputs = Outputs::new(&[path]);
-        let slot = self
-            .output
-            .as_ref()
-            .map(|o| outputs.open(o, Some(path)))
-            .transpose()?;
+        let slot = outputs.open_if(self.output.as_ref(), Some(path))?;
         let e = load(path, format_for(&self.format, 0, 1, path)?)?;
         let reference = e.model(Some(self.reference))?;
         let ens = Ensemble::new(&e, reference, self.select, self.weights)?;

@@ -12,6 +12,14 @@ fn s(p: &Path) -> &str {
     p.to_str().unwrap()
 }
 
+/// `rot transform INP -o OUT --rotation SPEC` with `extra`.
+fn transform(d: &Path, inp: &Path, out: &Path, spec: &str, extra: &[&str]) -> (i32, String) {
+    let mut args = vec!["transform", s(inp), "-o", s(out), "--rotation", spec];
+    args.extend(extra);
+    let (code, _, err) = rot_in(d, &args, b"");
+    (code, err)
+}
+
 fn coords(pdb: &str) -> Vec<[f64; 3]> {
     pdb.lines()
         .filter(|l| l.starts_with("ATOM") || l.starts_with("HETATM"))
@@ -46,16 +54,7 @@ fn transform_reads_euler_and_every_convert_form() {
         let r: Vec<f64> = m.split_whitespace().map(|t| t.parse().unwrap()).collect();
         let out = d.join("out.pdb");
         let spec = format!("{form}:{values}");
-        let args = [
-            "transform",
-            s(&inp),
-            "-o",
-            s(&out),
-            "--rotation",
-            &spec,
-            "--degrees",
-        ];
-        let (code, _, err) = rot_in(&d, &args, b"");
+        let (code, err) = transform(&d, &inp, &out, &spec, &["--degrees"]);
         assert_eq!(code, 0, "{spec}: {err}");
         let got = coords(&std::fs::read_to_string(&out).unwrap());
         // Atom j is 10 e_j, so its image is 10 × column j of R.
@@ -157,15 +156,7 @@ ATOM 2 C CA ALA A 1 1.23456 -0.0 3
         let inp = d.join(name);
         std::fs::write(&inp, text).unwrap();
         let out = d.join(format!("out-{name}"));
-        let args = [
-            "transform",
-            s(&inp),
-            "-o",
-            s(&out),
-            "--rotation",
-            "quat:0,0,0,1",
-        ];
-        let (code, _, err) = rot_in(&d, &args, b"");
+        let (code, err) = transform(&d, &inp, &out, "quat:0,0,0,1", &[]);
         assert_eq!(code, 0, "{name}: {err}");
         assert_eq!(std::fs::read_to_string(&out).unwrap(), text, "{name}");
     }

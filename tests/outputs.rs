@@ -7,10 +7,10 @@
 
 mod common;
 
-use common::{fresh_dir, protein_pdb, rot_in};
+use common::{fresh_dir, interrupt, protein_pdb, rot_in};
 use std::os::unix::fs::FileTypeExt;
 use std::path::{Path, PathBuf};
-use std::process::{Command, Stdio};
+use std::process::Command;
 
 const PNG_MAGIC: &[u8] = b"\x89PNG\r\n\x1a\n";
 
@@ -265,38 +265,6 @@ fn big_assembly_input(d: &Path) -> PathBuf {
     let p = d.join("big.pdb");
     std::fs::write(&p, s).unwrap();
     p
-}
-
-/// Starts `rot args`, waits for `tmp` to appear, sends `signal`; returns
-/// (status, stderr).
-fn interrupt(args: &[&str], tmp: &dyn Fn(u32) -> PathBuf, signal: &str) -> (Option<i32>, String) {
-    let mut child = Command::new(env!("CARGO_BIN_EXE_rot"))
-        .args(args)
-        .stdin(Stdio::null())
-        .stdout(Stdio::null())
-        .stderr(Stdio::piped())
-        .spawn()
-        .expect("rot runs");
-    let tmp = tmp(child.id());
-    let start = std::time::Instant::now();
-    while !tmp.exists() {
-        if let Some(status) = child.try_wait().unwrap() {
-            panic!("rot ended ({status}) before its temporary file was seen");
-        }
-        assert!(start.elapsed().as_secs() < 120, "no temporary file");
-        std::thread::sleep(std::time::Duration::from_millis(1));
-    }
-    let killed = Command::new("kill")
-        .args([signal, &child.id().to_string()])
-        .status()
-        .unwrap();
-    assert!(killed.success());
-    let out = child.wait_with_output().unwrap();
-    assert!(!tmp.exists(), "temporary file left behind");
-    (
-        out.status.code(),
-        String::from_utf8_lossy(&out.stderr).into_owned(),
-    )
 }
 
 #[test]

@@ -3,6 +3,8 @@
 //! byte-order marks, long tokens, negative option values, whole turns and
 //! the Mesa runtime-directory noise.
 
+mod common;
+
 use std::io::{BufRead, BufReader, Write};
 use std::path::PathBuf;
 use std::process::{Command, Stdio};
@@ -323,36 +325,11 @@ fn sigterm_while_writing_removes_the_temporary_file() {
     }
     std::fs::write(&inp, pdb).unwrap();
     let out = d.join("out.pdb.gz");
-    let mut child = Command::new(env!("CARGO_BIN_EXE_rot"))
-        .args(transform_args(
-            inp.to_str().unwrap(),
-            out.to_str().unwrap(),
-            &[],
-        ))
-        .stdin(Stdio::null())
-        .stdout(Stdio::null())
-        .stderr(Stdio::piped())
-        .spawn()
-        .expect("rot runs");
-    let tmp = d.join(format!(".out.pdb.gz.rot-tmp-{}", child.id()));
-    let start = std::time::Instant::now();
-    while !tmp.exists() {
-        if let Some(status) = child.try_wait().unwrap() {
-            panic!("rot ended ({status}) before its temporary file was seen");
-        }
-        assert!(start.elapsed().as_secs() < 120, "no temporary file");
-        std::thread::sleep(std::time::Duration::from_millis(1));
-    }
-    let killed = Command::new("kill")
-        .args(["-TERM", &child.id().to_string()])
-        .status()
-        .expect("kill runs");
-    assert!(killed.success());
-    let result = child.wait_with_output().unwrap();
-    let err = String::from_utf8_lossy(&result.stderr);
-    assert_eq!(result.status.code(), Some(143), "{err}");
+    let args = transform_args(inp.to_str().unwrap(), out.to_str().unwrap(), &[]);
+    let tmp = |pid: u32| d.join(format!(".out.pdb.gz.rot-tmp-{pid}"));
+    let (code, err) = common::interrupt(&args, &tmp, "-TERM");
+    assert_eq!(code, Some(143), "{err}");
     assert!(err.contains("interrupted"), "{err}");
-    assert!(!tmp.exists(), "temporary file left behind");
     assert!(!out.exists(), "an output was written");
     let _ = std::fs::remove_dir_all(&d);
 }

@@ -6,7 +6,22 @@ use std::process::{Command, Stdio};
 
 /// Runs `rot` with `args` and `stdin`; returns (status, stdout, stderr).
 pub fn rot(args: &[&str], stdin: &str) -> (i32, String, String) {
-    let mut child = Command::new(env!("CARGO_BIN_EXE_rot"))
+    let (code, out, err) = run(None, args, stdin.as_bytes());
+    (code, String::from_utf8(out).expect("UTF-8 output"), err)
+}
+
+/// Runs `rot` with `args` in directory `dir` with `stdin`; returns
+/// (status, stdout bytes, stderr).
+pub fn rot_in(dir: &std::path::Path, args: &[&str], stdin: &[u8]) -> (i32, Vec<u8>, String) {
+    run(Some(dir), args, stdin)
+}
+
+fn run(dir: Option<&std::path::Path>, args: &[&str], stdin: &[u8]) -> (i32, Vec<u8>, String) {
+    let mut cmd = Command::new(env!("CARGO_BIN_EXE_rot"));
+    if let Some(d) = dir {
+        cmd.current_dir(d);
+    }
+    let mut child = cmd
         .args(args)
         .stdin(Stdio::piped())
         .stdout(Stdio::piped())
@@ -17,32 +32,6 @@ pub fn rot(args: &[&str], stdin: &str) -> (i32, String, String) {
     // full stdout pipe. A child that stops reading early (a usage error, a bad
     // line it refuses before the rest) closes the pipe: that broken pipe is the
     // child's choice, not a test failure; any other write error is.
-    let mut input = child.stdin.take().expect("piped");
-    let data = stdin.as_bytes().to_vec();
-    let writer = std::thread::spawn(move || match input.write_all(&data) {
-        Err(e) if e.kind() != std::io::ErrorKind::BrokenPipe => Err(e),
-        _ => Ok(()),
-    });
-    let out = child.wait_with_output().expect("rot finishes");
-    writer.join().expect("stdin writer").expect("stdin written");
-    (
-        out.status.code().unwrap_or(-1),
-        String::from_utf8(out.stdout).expect("UTF-8 output"),
-        String::from_utf8(out.stderr).expect("UTF-8 errors"),
-    )
-}
-
-/// Runs `rot` with `args` in directory `dir` with `stdin`; returns
-/// (status, stdout bytes, stderr).
-pub fn rot_in(dir: &std::path::Path, args: &[&str], stdin: &[u8]) -> (i32, Vec<u8>, String) {
-    let mut child = Command::new(env!("CARGO_BIN_EXE_rot"))
-        .args(args)
-        .current_dir(dir)
-        .stdin(Stdio::piped())
-        .stdout(Stdio::piped())
-        .stderr(Stdio::piped())
-        .spawn()
-        .expect("rot runs");
     let mut input = child.stdin.take().expect("piped");
     let data = stdin.to_vec();
     let writer = std::thread::spawn(move || match input.write_all(&data) {
@@ -55,6 +44,43 @@ pub fn rot_in(dir: &std::path::Path, args: &[&str], stdin: &[u8]) -> (i32, Vec<u
         out.status.code().unwrap_or(-1),
         out.stdout,
         String::from_utf8(out.stderr).expect("UTF-8 errors"),
+    )
+}
+
+/// Starts `rot args` (standard streams closed but standard error), waits
+/// until the file `tmp(pid)` exists, sends `signal` (`-TERM`, `-INT`) and
+/// checks that the file is gone; returns (status, stderr).
+pub fn interrupt(
+    args: &[&str],
+    tmp: &dyn Fn(u32) -> std::path::PathBuf,
+    signal: &str,
+) -> (Option<i32>, String) {
+    let mut child = Command::new(env!("CARGO_BIN_EXE_rot"))
+        .args(args)
+        .stdin(Stdio::null())
+        .stdout(Stdio::null())
+        .stderr(Stdio::piped())
+        .spawn()
+        .expect("rot runs");
+    let tmp = tmp(child.id());
+    let start = std::time::Instant::now();
+    while !tmp.exists() {
+        if let Some(status) = child.try_wait().expect("status") {
+            panic!("rot ended ({status}) before its temporary file was seen");
+        }
+        assert!(start.elapsed().as_secs() < 120, "no temporary file");
+        std::thread::sleep(std::time::Duration::from_millis(1));
+    }
+    let killed = Command::new("kill")
+        .args([signal, &child.id().to_string()])
+        .status()
+        .expect("kill runs");
+    assert!(killed.success());
+    let out = child.wait_with_output().expect("rot finishes");
+    assert!(!tmp.exists(), "temporary file left behind");
+    (
+        out.status.code(),
+        String::from_utf8_lossy(&out.stderr).into_owned(),
     )
 }
 
