@@ -8,6 +8,7 @@
 mod assemble;
 mod convert;
 mod demo;
+mod device;
 mod distance;
 mod error;
 mod factorize;

@@ -1,11 +1,12 @@
 //! `rot rmsd-matrix`: the all-pairs RMSD matrix (after superposition) of
 //! the models of one file, as text, CSV, JSON or a heat map.
 
+use crate::device::{self, progress_bar};
 use crate::error::{Error, Result};
 use crate::output::Outputs;
 use crate::structure::atoms::Selection;
 use crate::structure::Format;
-use crate::superpose::{device, json_array, load, progress_bar, Ensemble, WeightKind};
+use crate::superpose::{json_array, load, Ensemble, WeightKind};
 use std::fmt::Write as _;
 use std::path::PathBuf;
 
@@ -80,11 +81,18 @@ impl Args {
             );
         }
         let pairs = f * f.saturating_sub(1) / 2;
-        let rotator = device(self.device, self.weights)?;
+        let rotator = device::batch(self.device, self.weights == WeightKind::Mass)?;
         let on_gpu = rotator
             .as_ref()
             .and_then(|r| r.device_for(rotgpu::Workload::RmsdMatrix))
             .is_some();
+        eprintln!(
+            "{pairs} pairs of {f} models on {}",
+            device::describe(
+                rotator.as_ref().filter(|_| on_gpu),
+                rotgpu::Workload::RmsdMatrix
+            )
+        );
         let m = match &rotator {
             Some(r) if on_gpu => r
                 .rmsd_matrix(&ens.coords, ens.atoms)

@@ -564,7 +564,12 @@ impl Args {
         let e = load(path, format_for(&self.format, 0, 1, path)?)?;
         let reference = e.model(Some(self.reference))?;
         let ens = Ensemble::new(&e, reference, self.select, self.weights)?;
-        let rotator = device(self.device, self.weights)?;
+        let rotator = crate::device::batch(self.device, self.weights == WeightKind::Mass)?;
+        eprintln!(
+            "{} models fitted on {}",
+            ens.models.len(),
+            crate::device::describe(rotator.as_ref(), rotgpu::Workload::Align)
+        );
         let fits = ens.fit(rotator.as_ref())?;
         if let Some(slot) = slot {
             let text = write_models(&e, &ens.models, &fits)?;
@@ -730,7 +735,7 @@ impl Ensemble {
     ) -> Result<Vec<rotgpu::superpose_cpu::FrameFit>> {
         let n = self.atoms;
         let reference = &self.coords[self.reference * n..(self.reference + 1) * n];
-        let bar = progress_bar(
+        let bar = crate::device::progress_bar(
             self.models.len() as u64,
             self.models.len() * n >= 5_000_000,
             "models",
@@ -761,52 +766,6 @@ impl Ensemble {
         }
         Ok(fits)
     }
-}
-
-/// The device for a batch job: `None` (the CPU batch path, which alone
-/// takes weights) for `--device cpu` and for weighted fits under `auto`,
-/// otherwise a [`rotgpu::Rotator`], which sends the job to a GPU where one
-/// pays and to the CPU otherwise.
-///
-/// # Errors
-/// Status 1 when `gpu` was asked for and no GPU is usable; status 2 for
-/// `gpu` with mass weights.
-pub fn device(
-    choice: rotgpu::DeviceChoice,
-    weights: WeightKind,
-) -> Result<Option<rotgpu::Rotator>> {
-    match (choice, weights) {
-        (rotgpu::DeviceChoice::Cpu, _) | (rotgpu::DeviceChoice::Auto, WeightKind::Mass) => Ok(None),
-        (rotgpu::DeviceChoice::Gpu, WeightKind::Mass) => Err(Error::input(
-            "--device gpu: weighted fits run on the CPU only; use --device cpu or --weights none",
-        )),
-        (c, WeightKind::None) => rotgpu::Rotator::new(c).map(Some).map_err(|e| {
-            Error::io(format!(
-                "--device {}: {e}",
-                if c == rotgpu::DeviceChoice::Gpu {
-                    "gpu"
-                } else {
-                    "auto"
-                }
-            ))
-        }),
-    }
-}
-
-/// A bar on standard error for long work (indicatif hides it when standard
-/// error is not a terminal).
-pub fn progress_bar(len: u64, long: bool, what: &str) -> indicatif::ProgressBar {
-    if !long {
-        return indicatif::ProgressBar::hidden();
-    }
-    let bar = indicatif::ProgressBar::new(len);
-    bar.set_style(
-        indicatif::ProgressStyle::with_template(&format!(
-            "{{bar:40}} {{pos}}/{{len}} {what} [{{elapsed_precise}}, {{eta}} left]"
-        ))
-        .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
-    );
-    bar
 }
 
 /// The text of `e` with every model moved by its own fit, every other

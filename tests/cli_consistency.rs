@@ -179,3 +179,32 @@ fn non_utf8_standard_input_is_status_2_with_its_line() {
         assert!(err.contains("UTF-8"), "{args:?}: {err}");
     }
 }
+
+#[test]
+fn every_device_using_command_names_its_device_on_stderr() {
+    let d = fresh_dir("cli-device");
+    #[allow(clippy::cast_precision_loss)]
+    let ens = protein_pdb(3, 6, |m, a| [0.01 * (m * a) as f64, 0.0, 0.0]);
+    let p = d.join("ens.pdb");
+    std::fs::write(&p, ens).unwrap();
+    let runs: [(&[&str], &str); 3] = [
+        (
+            &["rmsd-matrix", s(&p), "--device", "cpu"],
+            "pairs of 3 models on cpu",
+        ),
+        (
+            &["superpose", "--ensemble", s(&p), "--device", "cpu"],
+            "3 models fitted on cpu",
+        ),
+        (
+            &["superpose", "--ensemble", s(&p), "--weights", "mass"],
+            "3 models fitted on cpu",
+        ),
+    ];
+    for (args, line) in runs {
+        let (code, out, err) = rot_in(&d, args, b"");
+        assert_eq!(code, 0, "{args:?}: {err}");
+        assert!(err.contains(line), "{args:?}: {err}");
+        assert!(!String::from_utf8(out).unwrap().contains(line), "{args:?}");
+    }
+}

@@ -18,6 +18,8 @@
 
 #![allow(dead_code, unused_imports, clippy::all, missing_docs)]
 
+#[path = "../src/device.rs"]
+mod device;
 #[path = "../src/error.rs"]
 mod error;
 #[path = "../src/forms.rs"]

@@ -298,33 +298,6 @@ pub fn run(job: &Job) -> Result<Summary, Error> {
     Ok(summary)
 }
 
-/// The device for a file job in f64 and its description: `choice`'s
-/// device when it computes f64 exactly, else the CPU (also f64).
-///
-/// # Errors
-/// Status 1 when the device cannot be set up.
-pub fn f64_device(choice: rotgpu::DeviceChoice) -> Result<(rotgpu::Rotator, String), Error> {
-    let dev = |e: rotgpu::GpuError| Error::io(e.to_string());
-    let rotator = rotgpu::Rotator::new(choice).map_err(dev)?;
-    // Files are f64 data: a GPU without SHADER_F64 would round through
-    // f32, so such a device leaves the job to the CPU path (also f64).
-    if rotator.f64_is_exact() {
-        let on = rotator.describe_for(rotgpu::Workload::Transform);
-        let on = if on == "cpu" {
-            format!("cpu in f64 ({})", rotator.describe())
-        } else {
-            format!("{on} in f64")
-        };
-        return Ok((rotator, on));
-    }
-    let why = format!(
-        "{} lacks SHADER_F64; files are not rotated in f32",
-        rotator.describe()
-    );
-    let cpu = rotgpu::Rotator::new(rotgpu::DeviceChoice::Cpu).map_err(dev)?;
-    Ok((cpu, format!("cpu ({why}) in f64")))
-}
-
 /// Transforms a read input as `job` says (its input path is not read
 /// again): the new text and what was done.
 ///
@@ -354,7 +327,7 @@ pub fn transform(input: &Input, job: &Job) -> Result<(String, Summary), Error> {
     }
     let bar = progress(positions.len());
     bar.set_message("setting up the device");
-    let (runner, device) = f64_device(job.device)?;
+    let (runner, device) = crate::device::f64_files(job.device)?;
     let mut new = try_zeroed(positions.len()).map_err(|e| Error::io(format!("{file}: {e}")))?;
     bar.set_message(format!("rotating {} atoms on {device}", positions.len()));
     runner

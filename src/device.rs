@@ -1,0 +1,81 @@
+//! The device choice of every device-using command, in one place: which
+//! `rotgpu::Rotator` a job runs on, the line that says so on standard
+//! error, and the progress bars of long jobs.
+
+use crate::error::{Error, Result};
+
+/// What `rotator` (None: the CPU batch path) runs workload `w` on, for
+/// the stderr line of a command.
+pub fn describe(rotator: Option<&rotgpu::Rotator>, w: rotgpu::Workload) -> String {
+    rotator.map_or_else(|| "cpu (batch path)".to_owned(), |r| r.describe_for(w))
+}
+
+/// The device for a batch job: `None` (the CPU batch path, which alone
+/// takes weights) for `--device cpu` and for weighted fits under `auto`,
+/// otherwise a [`rotgpu::Rotator`], which sends the job to a GPU where one
+/// pays and to the CPU otherwise.
+///
+/// # Errors
+/// Status 1 when `gpu` was asked for and no GPU is usable; status 2 for
+/// `gpu` with mass weights.
+pub fn batch(choice: rotgpu::DeviceChoice, weighted: bool) -> Result<Option<rotgpu::Rotator>> {
+    match (choice, weighted) {
+        (rotgpu::DeviceChoice::Cpu, _) | (rotgpu::DeviceChoice::Auto, true) => Ok(None),
+        (rotgpu::DeviceChoice::Gpu, true) => Err(Error::input(
+            "--device gpu: weighted fits run on the CPU only; use --device cpu or --weights none",
+        )),
+        (c, false) => rotgpu::Rotator::new(c).map(Some).map_err(|e| {
+            Error::io(format!(
+                "--device {}: {e}",
+                if c == rotgpu::DeviceChoice::Gpu {
+                    "gpu"
+                } else {
+                    "auto"
+                }
+            ))
+        }),
+    }
+}
+
+/// A bar on standard error for long work (indicatif hides it when standard
+/// error is not a terminal).
+pub fn progress_bar(len: u64, long: bool, what: &str) -> indicatif::ProgressBar {
+    if !long {
+        return indicatif::ProgressBar::hidden();
+    }
+    let bar = indicatif::ProgressBar::new(len);
+    bar.set_style(
+        indicatif::ProgressStyle::with_template(&format!(
+            "{{bar:40}} {{pos}}/{{len}} {what} [{{elapsed_precise}}, {{eta}} left]"
+        ))
+        .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
+    );
+    bar
+}
+
+/// The device for a file job in f64 and its description: `choice`'s
+/// device when it computes f64 exactly, else the CPU (also f64).
+///
+/// # Errors
+/// Status 1 when the device cannot be set up.
+pub fn f64_files(choice: rotgpu::DeviceChoice) -> Result<(rotgpu::Rotator, String)> {
+    let dev = |e: rotgpu::GpuError| Error::io(e.to_string());
+    let rotator = rotgpu::Rotator::new(choice).map_err(dev)?;
+    // Files are f64 data: a GPU without SHADER_F64 would round through
+    // f32, so such a device leaves the job to the CPU path (also f64).
+    if rotator.f64_is_exact() {
+        let on = rotator.describe_for(rotgpu::Workload::Transform);
+        let on = if on == "cpu" {
+            format!("cpu in f64 ({})", rotator.describe())
+        } else {
+            format!("{on} in f64")
+        };
+        return Ok((rotator, on));
+    }
+    let why = format!(
+        "{} lacks SHADER_F64; files are not rotated in f32",
+        rotator.describe()
+    );
+    let cpu = rotgpu::Rotator::new(rotgpu::DeviceChoice::Cpu).map_err(dev)?;
+    Ok((cpu, format!("cpu ({why}) in f64")))
+}
