@@ -368,6 +368,83 @@ fn warn_residue_names(p: &Pairs<'_>, role: &str) {
     }
 }
 
+/// The result of a pair fit, for the report.
+struct PairFit {
+    rmsd: f64,
+    atoms: usize,
+    kept: usize,
+    fitted: usize,
+    fit_sel: Selection,
+    score_sel: Selection,
+    fit: rotcore::Superposition<f64>,
+}
+
+impl PairFit {
+    /// The JSON report (fixed keys).
+    fn json(&self) -> String {
+        let t = self.fit.transform;
+        let r = matrix(&t);
+        format!(
+            "{{\"rmsd\": {}, \"atoms\": {}, \"rotation\": {{\"quat\": {}, \"matrix\": [{}, {}, {}]}}, \
+             \"translation\": {}, \"kept\": {}}}\n",
+            json_number(self.rmsd),
+            self.atoms,
+            json_array(&t.rotation.to_array()),
+            json_array(&r[0]),
+            json_array(&r[1]),
+            json_array(&r[2]),
+            json_array(&t.translation.to_array()),
+            self.kept
+        )
+    }
+}
+
+/// `R`, `t`, the quaternion and the axis and angle of `t`, as text.
+fn transform_text(t: &RigidTransform<f64>) -> String {
+    let (q, r, tr) = (t.rotation.to_array(), matrix(t), t.translation.to_array());
+    let mut s = String::new();
+    for row in &r {
+        let _ = writeln!(s, "  R  {:12.8} {:12.8} {:12.8}", row[0], row[1], row[2]);
+    }
+    let _ = writeln!(s, "  t  {:12.6} {:12.6} {:12.6} Å", tr[0], tr[1], tr[2]);
+    let _ = writeln!(
+        s,
+        "  quaternion (λ μ ν ρ)  {:.10} {:.10} {:.10} {:.10}",
+        q[0], q[1], q[2], q[3]
+    );
+    let aa = t.rotation.to_rotation().to_axis_angle();
+    let axis = aa.axis();
+    let _ = writeln!(
+        s,
+        "  rotation  {:.6}° about ({:.6}, {:.6}, {:.6})",
+        aa.angle().to_degrees(),
+        axis.x,
+        axis.y,
+        axis.z
+    );
+    s
+}
+
+/// The coordinates of paired atoms.
+fn xyz(v: &[&Atom]) -> Vec<[f64; 3]> {
+    v.iter().map(|a| a.xyz).collect()
+}
+
+/// MOVING's text moved by `t` (on the CPU, in f64), every other byte kept.
+fn moved_text(m: &Loaded, t: &RigidTransform<f64>, out: &Path) -> Result<String> {
+    let job = structure::Job {
+        input: m.path.clone(),
+        output: out.to_owned(),
+        format: Some(m.input.format),
+        rotation: t.rotation,
+        about: structure::About::Origin,
+        translate: t.translation,
+        inverse: false,
+        device: rotgpu::DeviceChoice::Cpu,
+    };
+    structure::transform(&m.input, &job).map(|(text, _)| text)
+}
+
 /// The rotation matrix of `t` in rows.
 fn matrix(t: &RigidTransform<f64>) -> [[f64; 3]; 3] {
     t.rotation.to_matrix().m
@@ -414,148 +491,131 @@ impl Args {
         } else {
             load(fp, format_for(&self.format, 1, 2, fp)?)?
         };
+        let fit = self.fit_pair(&m, &f)?;
+        if let (Some(out), Some(slot)) = (&self.output, slot) {
+            let text = moved_text(&m, &fit.fit.transform, out)?;
+            outputs.write(slot, text.as_bytes())?;
+        }
+        let report = if self.json {
+            fit.json()
+        } else {
+            self.pair_text(&fit, mp, fp)
+        };
+        outputs.report(&report);
+        outputs.commit()
+    }
+
+    /// The weights of the atoms of `atoms` (None when unweighted).
+    fn weights_of(&self, atoms: &[&Atom], path: &Path) -> Result<Option<Vec<f64>>> {
+        if self.weights == WeightKind::None {
+            return Ok(None);
+        }
+        let w = atoms.iter().map(|a| weight_of(a, self.weights, path));
+        w.collect::<Result<_>>().map(Some)
+    }
+
+    /// Pairs, checks, fits (trimmed when asked) and scores MOVING onto
+    /// FIXED; prints nothing but warnings.
+    fn fit_pair(&self, m: &Loaded, f: &Loaded) -> Result<PairFit> {
         let (mm, fm) = (m.model(self.model_moving)?, f.model(self.model_fixed)?);
         let fit_sel = self.fit_on.unwrap_or(self.select);
         let score_sel = self.score_on.unwrap_or(fit_sel);
-        let fit_pairs = pair(&m, mm, &f, fm, fit_sel, "fit")?;
-        let xyz = |v: &[&Atom]| -> Vec<[f64; 3]> { v.iter().map(|a| a.xyz).collect() };
+        let fit_pairs = pair(m, mm, f, fm, fit_sel, "fit")?;
         let (fx, fy) = (xyz(&fit_pairs.moving), xyz(&fit_pairs.fixed));
-        let w: Vec<f64> = fit_pairs
-            .moving
-            .iter()
-            .map(|a| weight_of(a, self.weights, &m.path))
-            .collect::<Result<_>>()?;
-        let weights = (self.weights == WeightKind::Mass).then_some(&w[..]);
+        let w = self.weights_of(&fit_pairs.moving, &m.path)?;
         if !self.allow_degenerate {
-            determined(&fx, fit_sel, mp).and(determined(&fy, fit_sel, fp))?;
+            determined(&fx, fit_sel, &m.path).and(determined(&fy, fit_sel, &f.path))?;
         }
-        let bad = |e: rotcore::SuperposeError| Error::input(format!("cannot fit: {e}"));
-        let (fit, kept) = match self.trim {
-            None => (
-                rotcore::superpose(&fx, &fy, weights).map_err(bad)?,
-                fx.len(),
-            ),
-            Some(cutoff) => {
-                let trim = Trim {
-                    cutoff,
-                    cycles: self.cycles.unwrap_or(5),
-                };
-                let mut mask = vec![true; fx.len()];
-                let fit =
-                    rotcore::superpose_trimmed(&fx, &fy, weights, trim, &mut mask).map_err(bad)?;
-                if fit.count < 3 && !self.allow_degenerate {
-                    return Err(Error::input(format!(
-                        "cannot fit: --trim {cutoff} keeps {} of {} pairs; a rigid fit needs at \
-                         least 3 (raise the cutoff, or --allow-degenerate)",
-                        fit.count,
-                        fx.len()
-                    )));
-                }
-                (fit, fit.count)
-            }
+        let fit = self.fit_set(&fx, &fy, w.as_deref())?;
+        let kept = if self.trim.is_some() {
+            fit.count
+        } else {
+            fx.len()
         };
         let (rmsd, atoms) = if self.trim.is_some() || score_sel == fit_sel {
             (fit.rmsd, fit.count)
         } else {
-            let sp = pair(&m, mm, &f, fm, score_sel, "score")?;
+            let sp = pair(m, mm, f, fm, score_sel, "score")?;
             let (sx, sy) = (xyz(&sp.moving), xyz(&sp.fixed));
-            let sw: Vec<f64> = sp
-                .moving
-                .iter()
-                .map(|a| weight_of(a, self.weights, &m.path))
-                .collect::<Result<_>>()?;
-            let sweights = (self.weights == WeightKind::Mass).then_some(&sw[..]);
-            let r = rotcore::rmsd_with(&fit.transform, &sx, &sy, sweights)
+            let sw = self.weights_of(&sp.moving, &m.path)?;
+            let r = rotcore::rmsd_with(&fit.transform, &sx, &sy, sw.as_deref())
                 .map_err(|e| Error::input(format!("cannot score: {e}")))?;
             (r, sx.len())
         };
-        let t = fit.transform;
-        if let (Some(out), Some(slot)) = (&self.output, slot) {
-            let job = structure::Job {
-                input: mp.clone(),
-                output: out.clone(),
-                format: Some(m.input.format),
-                rotation: t.rotation,
-                about: structure::About::Origin,
-                translate: t.translation,
-                inverse: false,
-                device: rotgpu::DeviceChoice::Cpu,
-            };
-            let (text, _) = structure::transform(&m.input, &job)?;
-            outputs.write(slot, text.as_bytes())?;
+        Ok(PairFit {
+            rmsd,
+            atoms,
+            kept,
+            fitted: fx.len(),
+            fit_sel,
+            score_sel,
+            fit,
+        })
+    }
+
+    /// The fit of the paired points, trimmed when `--trim` is given.
+    fn fit_set(
+        &self,
+        fx: &[[f64; 3]],
+        fy: &[[f64; 3]],
+        weights: Option<&[f64]>,
+    ) -> Result<rotcore::Superposition<f64>> {
+        let bad = |e: rotcore::SuperposeError| Error::input(format!("cannot fit: {e}"));
+        let Some(cutoff) = self.trim else {
+            return rotcore::superpose(fx, fy, weights).map_err(bad);
+        };
+        let trim = Trim {
+            cutoff,
+            cycles: self.cycles.unwrap_or(5),
+        };
+        let mut mask = vec![true; fx.len()];
+        let fit = rotcore::superpose_trimmed(fx, fy, weights, trim, &mut mask).map_err(bad)?;
+        if fit.count < 3 && !self.allow_degenerate {
+            return Err(Error::input(format!(
+                "cannot fit: --trim {cutoff} keeps {} of {} pairs; a rigid fit needs at \
+                 least 3 (raise the cutoff, or --allow-degenerate)",
+                fit.count,
+                fx.len()
+            )));
         }
-        let q = t.rotation.to_array();
-        let r = matrix(&t);
-        let tr = t.translation.to_array();
-        let mut s = String::new();
-        if self.json {
-            let _ = writeln!(
-                s,
-                "{{\"rmsd\": {}, \"atoms\": {atoms}, \"rotation\": {{\"quat\": {}, \"matrix\": [{}, {}, {}]}}, \
-                 \"translation\": {}, \"kept\": {kept}}}",
-                json_number(rmsd),
-                json_array(&q),
-                json_array(&r[0]),
-                json_array(&r[1]),
-                json_array(&r[2]),
-                json_array(&tr)
-            );
+        Ok(fit)
+    }
+
+    /// The text report of a pair fit.
+    fn pair_text(&self, p: &PairFit, mp: &Path, fp: &Path) -> String {
+        let (fit_sel, score_sel) = (p.fit_sel, p.score_sel);
+        let how = if self.trim.is_some() {
+            format!(
+                "{} {} atoms kept of {} after trimming",
+                p.kept,
+                fit_sel.name(),
+                p.fitted
+            )
+        } else if score_sel == fit_sel {
+            format!("{} atoms, fitted on the same", fit_sel.name())
         } else {
-            let how = if self.trim.is_some() {
-                format!(
-                    "{} {} atoms kept of {} after trimming",
-                    kept,
-                    fit_sel.name(),
-                    fx.len()
-                )
-            } else if score_sel == fit_sel {
-                format!("{} atoms, fitted on the same", fit_sel.name())
-            } else {
-                format!(
-                    "{} atoms, fitted on {} {} atoms",
-                    score_sel.name(),
-                    fx.len(),
-                    fit_sel.name()
-                )
-            };
-            let _ = writeln!(s, "RMSD {rmsd:.4} Å over {atoms} atoms ({how})");
-            if fit.det_sign < 0 {
-                let _ = writeln!(
-                    s,
-                    "note: det M < 0: a mirror image would fit better than any proper rotation"
-                );
-            }
-            let _ = writeln!(
-                s,
-                "transform x' = R x + t, taking {} onto {}:",
-                mp.display(),
-                fp.display()
-            );
-            for row in &r {
-                let _ = writeln!(s, "  R  {:12.8} {:12.8} {:12.8}", row[0], row[1], row[2]);
-            }
-            let _ = writeln!(s, "  t  {:12.6} {:12.6} {:12.6} Å", tr[0], tr[1], tr[2]);
-            let _ = writeln!(
-                s,
-                "  quaternion (λ μ ν ρ)  {:.10} {:.10} {:.10} {:.10}",
-                q[0], q[1], q[2], q[3]
-            );
-            let aa = t.rotation.to_rotation().to_axis_angle();
-            let axis = aa.axis();
-            let _ = writeln!(
-                s,
-                "  rotation  {:.6}° about ({:.6}, {:.6}, {:.6})",
-                aa.angle().to_degrees(),
-                axis.x,
-                axis.y,
-                axis.z
-            );
-            if let Some(out) = &self.output {
-                let _ = writeln!(s, "wrote {} moved onto {}", out.display(), fp.display());
-            }
+            format!(
+                "{} atoms, fitted on {} {} atoms",
+                score_sel.name(),
+                p.fitted,
+                fit_sel.name()
+            )
+        };
+        let mut s = format!("RMSD {:.4} Å over {} atoms ({how})\n", p.rmsd, p.atoms);
+        if p.fit.det_sign < 0 {
+            s += "note: det M < 0: a mirror image would fit better than any proper rotation\n";
         }
-        outputs.report(&s);
-        outputs.commit()
+        let _ = writeln!(
+            s,
+            "transform x' = R x + t, taking {} onto {}:",
+            mp.display(),
+            fp.display()
+        );
+        s += &transform_text(&p.fit.transform);
+        if let Some(out) = &self.output {
+            let _ = writeln!(s, "wrote {} moved onto {}", out.display(), fp.display());
+        }
+        s
     }
 
     fn run_ensemble(&self, path: &Path) -> Result {
