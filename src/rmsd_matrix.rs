@@ -7,6 +7,7 @@ use crate::output::Outputs;
 use crate::structure::atoms::Selection;
 use crate::structure::Format;
 use crate::superpose::{json_array, load, Ensemble, WeightKind};
+use rotgpu::superpose_cpu::RmsdMatrix;
 use std::fmt::Write as _;
 use std::path::PathBuf;
 
@@ -59,124 +60,129 @@ impl Args {
     /// # Errors
     /// Status 2 for bad options or input, 1 for I/O failures.
     pub fn run(&self) -> Result {
+        // Parse: the outputs (refused before any work when they clash),
+        // the ensemble.
         let mut outputs = Outputs::new(&[&self.input]);
-        let csv = self
-            .csv
-            .as_ref()
-            .map(|p| outputs.open(p, None))
-            .transpose()?;
-        let png = self
-            .png
-            .as_ref()
-            .map(|p| outputs.open(p, None))
-            .transpose()?;
+        let csv = outputs.open_if(self.csv.as_ref(), None)?;
+        let png = outputs.open_if(self.png.as_ref(), None)?;
         let e = load(&self.input, self.format)?;
         let first = e.model(None)?;
         let ens = Ensemble::new(&e, first, self.select, self.weights)?;
-        let f = ens.models.len();
-        if f < 2 {
+        if ens.models.len() < 2 {
             eprintln!(
                 "warning: {} has one model; the matrix is 1 × 1",
                 self.input.display()
             );
         }
-        let pairs = f * f.saturating_sub(1) / 2;
-        let rotator = device::batch(self.device, self.weights == WeightKind::Mass)?;
-        let on_gpu = rotator
-            .as_ref()
-            .and_then(|r| r.device_for(rotgpu::Workload::RmsdMatrix))
-            .is_some();
-        eprintln!(
-            "{pairs} pairs of {f} models on {}",
-            device::describe(
-                rotator.as_ref().filter(|_| on_gpu),
-                rotgpu::Workload::RmsdMatrix
-            )
-        );
-        let m = match &rotator {
-            Some(r) if on_gpu => r
-                .rmsd_matrix(&ens.coords, ens.atoms)
-                .map_err(|x| Error::io(format!("{}: {x}", self.input.display())))?,
-            _ => {
-                let long = pairs * ens.atoms >= 200_000_000;
-                let bar = progress_bar(pairs as u64, long, "pairs");
-                let m = rotgpu::superpose_cpu::rmsd_matrix_with_progress(
-                    &ens.coords,
-                    ens.atoms,
-                    ens.weights.as_deref(),
-                    |n| bar.inc(n as u64),
-                )
-                .map_err(|x| Error::input(format!("{}: {x}", self.input.display())))?;
-                bar.finish_and_clear();
-                m
-            }
-        };
+        // Compute.
+        let m = self.matrix(&ens)?;
+        // Report and write.
         if let Some(slot) = csv {
-            let mut s = String::from("model");
-            for k in &ens.models {
-                let _ = write!(s, ",{k}");
-            }
-            s.push('\n');
-            for (i, k) in ens.models.iter().enumerate() {
-                let _ = write!(s, "{k}");
-                for v in m.row(i) {
-                    let _ = write!(s, ",{v:.6}");
-                }
-                s.push('\n');
-            }
-            outputs.write(slot, s.as_bytes())?;
+            outputs.write(slot, csv_text(&m, &ens.models).as_bytes())?;
         }
         if let (Some(slot), Some(p)) = (png, &self.png) {
             let png = crate::heatmap::draw(&m, &ens.models)
                 .map_err(|x| Error::io(format!("{}: {x}", p.display())))?;
             outputs.write(slot, &png)?;
         }
-        let mut s = String::new();
+        outputs.report(&self.report(&m, &ens));
+        outputs.commit()
+    }
+
+    /// The matrix on the chosen device (its line on stderr), with a
+    /// progress bar for long CPU runs.
+    fn matrix(&self, ens: &Ensemble) -> Result<RmsdMatrix> {
+        let f = ens.models.len();
+        let pairs = f * f.saturating_sub(1) / 2;
+        let rotator = device::batch(self.device, self.weights == WeightKind::Mass)?;
+        let gpu = rotator
+            .as_ref()
+            .filter(|r| r.device_for(rotgpu::Workload::RmsdMatrix).is_some());
+        eprintln!(
+            "{pairs} pairs of {f} models on {}",
+            device::describe(gpu, rotgpu::Workload::RmsdMatrix)
+        );
+        let file = self.input.display();
+        if let Some(r) = gpu {
+            return r
+                .rmsd_matrix(&ens.coords, ens.atoms)
+                .map_err(|x| Error::io(format!("{file}: {x}")));
+        }
+        let long = pairs * ens.atoms >= 200_000_000;
+        let bar = progress_bar(pairs as u64, long, "pairs");
+        let m = rotgpu::superpose_cpu::rmsd_matrix_with_progress(
+            &ens.coords,
+            ens.atoms,
+            ens.weights.as_deref(),
+            |n| bar.inc(n as u64),
+        )
+        .map_err(|x| Error::input(format!("{file}: {x}")))?;
+        bar.finish_and_clear();
+        Ok(m)
+    }
+
+    /// The report: JSON, the table, or a summary when the matrix went to
+    /// files.
+    fn report(&self, m: &RmsdMatrix, ens: &Ensemble) -> String {
+        let f = ens.models.len();
         if self.json {
             let rows: Vec<String> = (0..f).map(|i| json_array(m.row(i))).collect();
             let numbers: Vec<String> = ens.models.iter().map(ToString::to_string).collect();
-            let _ = writeln!(
-                s,
-                "{{\"models\": [{}], \"atoms\": {}, \"rmsd\": [{}]}}",
+            return format!(
+                "{{\"models\": [{}], \"atoms\": {}, \"rmsd\": [{}]}}\n",
                 numbers.join(", "),
                 ens.atoms,
                 rows.join(", ")
             );
-        } else if self.csv.is_none() && self.png.is_none() {
-            let _ = writeln!(
-                s,
-                "RMSD/Å after superposition on {} {} atoms, {f} models",
-                ens.atoms,
-                self.select.name()
-            );
-            let _ = write!(s, "{:>6}", "model");
-            for k in &ens.models {
-                let _ = write!(s, " {k:>7}");
-            }
-            s.push('\n');
-            for (i, k) in ens.models.iter().enumerate() {
-                let _ = write!(s, "{k:>6}");
-                for v in m.row(i) {
-                    let _ = write!(s, " {v:>7.3}");
-                }
-                s.push('\n');
-            }
-        } else {
-            let _ = writeln!(
-                s,
-                "{f} models, {} {} atoms, largest RMSD {:.3} Å{}{}",
+        }
+        if self.csv.is_some() || self.png.is_some() {
+            let shown = |p: &Option<PathBuf>, verb: &str| {
+                p.as_ref()
+                    .map_or(String::new(), |p| format!("; {verb} {}", p.display()))
+            };
+            return format!(
+                "{f} models, {} {} atoms, largest RMSD {:.3} Å{}{}\n",
                 ens.atoms,
                 self.select.name(),
                 m.max(),
-                self.csv
-                    .as_ref()
-                    .map_or(String::new(), |p| format!("; wrote {}", p.display())),
-                self.png
-                    .as_ref()
-                    .map_or(String::new(), |p| format!("; drew {}", p.display())),
+                shown(&self.csv, "wrote"),
+                shown(&self.png, "drew"),
             );
         }
-        outputs.report(&s);
-        outputs.commit()
+        let mut s = format!(
+            "RMSD/Å after superposition on {} {} atoms, {f} models\n",
+            ens.atoms,
+            self.select.name()
+        );
+        let _ = write!(s, "{:>6}", "model");
+        for k in &ens.models {
+            let _ = write!(s, " {k:>7}");
+        }
+        s.push('\n');
+        for (i, k) in ens.models.iter().enumerate() {
+            let _ = write!(s, "{k:>6}");
+            for v in m.row(i) {
+                let _ = write!(s, " {v:>7.3}");
+            }
+            s.push('\n');
+        }
+        s
     }
+}
+
+/// The matrix as CSV: a header row of model numbers, one row per model.
+fn csv_text(m: &RmsdMatrix, models: &[i64]) -> String {
+    let mut s = String::from("model");
+    for k in models {
+        let _ = write!(s, ",{k}");
+    }
+    s.push('\n');
+    for (i, k) in models.iter().enumerate() {
+        let _ = write!(s, "{k}");
+        for v in m.row(i) {
+            let _ = write!(s, ",{v:.6}");
+        }
+        s.push('\n');
+    }
+    s
 }
