@@ -383,21 +383,6 @@ fn output_format(a: &Args, input: Format) -> Result<Format> {
     }
 }
 
-fn progress(atoms: usize) -> indicatif::ProgressBar {
-    if atoms < 500_000 {
-        return indicatif::ProgressBar::hidden();
-    }
-    let bar = indicatif::ProgressBar::new(atoms as u64);
-    bar.set_style(
-        indicatif::ProgressStyle::with_template(
-            "{spinner} [{elapsed_precise}] {msg} {wide_bar} {pos}/{len} atoms",
-        )
-        .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
-    );
-    bar.enable_steady_tick(std::time::Duration::from_millis(100));
-    bar
-}
-
 /// Rotates every copy through the grouped bulk path.
 fn rotate_grouped(
     rotator: &rotgpu::Rotator,
@@ -516,7 +501,7 @@ impl Args {
             .fold(Vec3::ZERO, |s, p| s + Vec3::from_array(*p))
             / n_in as f64;
         let total: usize = copies.iter().map(|c| members[c.chain as usize].len()).sum();
-        let bar = progress(total);
+        let bar = crate::device::atom_bar(total);
         bar.set_message("rotating");
         let mut offsets = Vec::with_capacity(copies.len());
         let mut input: Vec<[f32; 3]> = Vec::new();

@@ -79,3 +79,34 @@ pub fn f64_files(choice: rotgpu::DeviceChoice) -> Result<(rotgpu::Rotator, Strin
     let cpu = rotgpu::Rotator::new(rotgpu::DeviceChoice::Cpu).map_err(dev)?;
     Ok((cpu, format!("cpu ({why}) in f64")))
 }
+
+/// A spinner with the current stage for large inputs (hidden for small
+/// ones, and by indicatif when standard error is not a terminal).
+pub fn spinner(atoms: usize) -> indicatif::ProgressBar {
+    if atoms < 200_000 {
+        return indicatif::ProgressBar::hidden();
+    }
+    let bar = indicatif::ProgressBar::new_spinner();
+    bar.set_style(
+        indicatif::ProgressStyle::with_template("{spinner} [{elapsed_precise}] {msg}")
+            .unwrap_or_else(|_| indicatif::ProgressStyle::default_spinner()),
+    );
+    bar.enable_steady_tick(std::time::Duration::from_millis(100));
+    bar
+}
+
+/// A bar of atoms written, with the stage, for large assemblies.
+pub fn atom_bar(atoms: usize) -> indicatif::ProgressBar {
+    if atoms < 500_000 {
+        return indicatif::ProgressBar::hidden();
+    }
+    let bar = indicatif::ProgressBar::new(atoms as u64);
+    bar.set_style(
+        indicatif::ProgressStyle::with_template(
+            "{spinner} [{elapsed_precise}] {msg} {wide_bar} {pos}/{len} atoms",
+        )
+        .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
+    );
+    bar.enable_steady_tick(std::time::Duration::from_millis(100));
+    bar
+}

@@ -325,7 +325,7 @@ pub fn transform(input: &Input, job: &Job) -> Result<(String, Summary), Error> {
             input.error("the transform is not finite (--about or --translate overflows f64)")
         );
     }
-    let bar = progress(positions.len());
+    let bar = crate::device::spinner(positions.len());
     bar.set_message("setting up the device");
     let (runner, device) = crate::device::f64_files(job.device)?;
     let mut new = try_zeroed(positions.len()).map_err(|e| Error::io(format!("{file}: {e}")))?;
@@ -372,21 +372,6 @@ fn try_zeroed(n: usize) -> Result<Vec<[f64; 3]>, String> {
     })?;
     v.resize(n, [0.0; 3]);
     Ok(v)
-}
-
-/// A spinner with the current stage for large inputs (hidden for small
-/// ones, and by indicatif when standard error is not a terminal).
-fn progress(atoms: usize) -> indicatif::ProgressBar {
-    if atoms < 200_000 {
-        return indicatif::ProgressBar::hidden();
-    }
-    let bar = indicatif::ProgressBar::new_spinner();
-    bar.set_style(
-        indicatif::ProgressStyle::with_template("{spinner} [{elapsed_precise}] {msg}")
-            .unwrap_or_else(|_| indicatif::ProgressStyle::default_spinner()),
-    );
-    bar.enable_steady_tick(std::time::Duration::from_millis(100));
-    bar
 }
 
 /// Applies non-overlapping edits to `text`.
