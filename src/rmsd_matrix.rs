@@ -1,12 +1,15 @@
 //! `rot rmsd-matrix`: the all-pairs RMSD matrix (after superposition) of
 //! the models of one file, as text, CSV, JSON or a heat map.
 
+use crate::device::{self, progress_bar};
 use crate::error::{Error, Result};
+use crate::output::Outputs;
 use crate::structure::atoms::Selection;
 use crate::structure::Format;
-use crate::superpose::{device, json_array, load, progress_bar, Ensemble, WeightKind};
+use crate::superpose::{json_array, load, Ensemble, WeightKind};
+use rotgpu::superpose_cpu::RmsdMatrix;
 use std::fmt::Write as _;
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 
 /// The options of `rot rmsd-matrix`.
 #[derive(clap::Args)]
@@ -20,7 +23,9 @@ Every pair of models is superposed on the selected atoms common to all models
 (paired by chain, residue number, insertion code and name) and the RMSD after
 the fit, in Å, is reported. --json prints {\"models\": [k, ...], \"atoms\": n,
 \"rmsd\": [[...], ...]}; --csv writes a header row of model numbers and one row
-per model; --png draws a heat map with a colour bar.
+per model; --png draws a heat map with a colour bar. `-` writes standard
+output (then the report goes to standard error); no two outputs may name
+the same file, and none is written unless all succeed.
 Exit status: 0 success, 1 I/O failure, 2 bad input or usage.")]
 pub struct Args {
     /// The multi-model file (PDB or mmCIF, optionally .gz).
@@ -55,132 +60,129 @@ impl Args {
     /// # Errors
     /// Status 2 for bad options or input, 1 for I/O failures.
     pub fn run(&self) -> Result {
-        for out in self.csv.iter().chain(&self.png) {
-            if crate::structure::same_file(&self.input, out) {
-                return Err(Error::input(format!(
-                    "refusing to overwrite the input file {}",
-                    self.input.display()
-                )));
-            }
-        }
+        // Parse: the outputs (refused before any work when they clash),
+        // the ensemble.
+        let mut outputs = Outputs::new(&[&self.input]);
+        let csv = outputs.open_if(self.csv.as_ref(), None)?;
+        let png = outputs.open_if(self.png.as_ref(), None)?;
         let e = load(&self.input, self.format)?;
         let first = e.model(None)?;
         let ens = Ensemble::new(&e, first, self.select, self.weights)?;
-        let f = ens.models.len();
-        if f < 2 {
+        if ens.models.len() < 2 {
             eprintln!(
                 "warning: {} has one model; the matrix is 1 × 1",
                 self.input.display()
             );
         }
-        let pairs = f * f.saturating_sub(1) / 2;
-        let rotator = device(self.device, self.weights)?;
-        let on_gpu = rotator
-            .as_ref()
-            .and_then(|r| r.device_for(rotgpu::Workload::RmsdMatrix))
-            .is_some();
-        let m = match &rotator {
-            Some(r) if on_gpu => r
-                .rmsd_matrix(&ens.coords, ens.atoms)
-                .map_err(|x| Error::io(format!("{}: {x}", self.input.display())))?,
-            _ => {
-                let long = pairs * ens.atoms >= 200_000_000;
-                let bar = progress_bar(pairs as u64, long, "pairs");
-                let m = rotgpu::superpose_cpu::rmsd_matrix_with_progress(
-                    &ens.coords,
-                    ens.atoms,
-                    ens.weights.as_deref(),
-                    |n| bar.inc(n as u64),
-                )
-                .map_err(|x| Error::input(format!("{}: {x}", self.input.display())))?;
-                bar.finish_and_clear();
-                m
-            }
-        };
-        if let Some(p) = &self.csv {
-            let mut s = String::from("model");
-            for k in &ens.models {
-                let _ = write!(s, ",{k}");
-            }
-            s.push('\n');
-            for (i, k) in ens.models.iter().enumerate() {
-                let _ = write!(s, "{k}");
-                for v in m.row(i) {
-                    let _ = write!(s, ",{v:.6}");
-                }
-                s.push('\n');
-            }
-            crate::structure::write_atomically(p, &s)?;
+        // Compute.
+        let m = self.matrix(&ens)?;
+        // Report and write.
+        if let Some(slot) = csv {
+            outputs.write(slot, csv_text(&m, &ens.models).as_bytes())?;
         }
-        if let Some(p) = &self.png {
+        if let (Some(slot), Some(p)) = (png, &self.png) {
             let png = crate::heatmap::draw(&m, &ens.models)
                 .map_err(|x| Error::io(format!("{}: {x}", p.display())))?;
-            write_bytes(p, &png)?;
+            outputs.write(slot, &png)?;
         }
-        let mut s = String::new();
+        outputs.report(&self.report(&m, &ens));
+        outputs.commit()
+    }
+
+    /// The matrix on the chosen device (its line on stderr), with a
+    /// progress bar for long CPU runs.
+    fn matrix(&self, ens: &Ensemble) -> Result<RmsdMatrix> {
+        let f = ens.models.len();
+        let pairs = f * f.saturating_sub(1) / 2;
+        let rotator = device::batch(self.device, self.weights == WeightKind::Mass)?;
+        let gpu = rotator
+            .as_ref()
+            .filter(|r| r.device_for(rotgpu::Workload::RmsdMatrix).is_some());
+        eprintln!(
+            "{pairs} pairs of {f} models on {}",
+            device::describe(gpu, rotgpu::Workload::RmsdMatrix)
+        );
+        let file = self.input.display();
+        if let Some(r) = gpu {
+            return r
+                .rmsd_matrix(&ens.coords, ens.atoms)
+                .map_err(|x| Error::io(format!("{file}: {x}")));
+        }
+        let long = pairs * ens.atoms >= 200_000_000;
+        let bar = progress_bar(pairs as u64, long, "pairs");
+        let m = rotgpu::superpose_cpu::rmsd_matrix_with_progress(
+            &ens.coords,
+            ens.atoms,
+            ens.weights.as_deref(),
+            |n| bar.inc(n as u64),
+        )
+        .map_err(|x| Error::input(format!("{file}: {x}")))?;
+        bar.finish_and_clear();
+        Ok(m)
+    }
+
+    /// The report: JSON, the table, or a summary when the matrix went to
+    /// files.
+    fn report(&self, m: &RmsdMatrix, ens: &Ensemble) -> String {
+        let f = ens.models.len();
         if self.json {
             let rows: Vec<String> = (0..f).map(|i| json_array(m.row(i))).collect();
             let numbers: Vec<String> = ens.models.iter().map(ToString::to_string).collect();
-            let _ = writeln!(
-                s,
-                "{{\"models\": [{}], \"atoms\": {}, \"rmsd\": [{}]}}",
+            return format!(
+                "{{\"models\": [{}], \"atoms\": {}, \"rmsd\": [{}]}}\n",
                 numbers.join(", "),
                 ens.atoms,
                 rows.join(", ")
             );
-        } else if self.csv.is_none() && self.png.is_none() {
-            let _ = writeln!(
-                s,
-                "RMSD/Å after superposition on {} {} atoms, {f} models",
-                ens.atoms,
-                self.select.name()
-            );
-            let _ = write!(s, "{:>6}", "model");
-            for k in &ens.models {
-                let _ = write!(s, " {k:>7}");
-            }
-            s.push('\n');
-            for (i, k) in ens.models.iter().enumerate() {
-                let _ = write!(s, "{k:>6}");
-                for v in m.row(i) {
-                    let _ = write!(s, " {v:>7.3}");
-                }
-                s.push('\n');
-            }
-        } else {
-            let _ = writeln!(
-                s,
-                "{f} models, {} {} atoms, largest RMSD {:.3} Å{}{}",
+        }
+        if self.csv.is_some() || self.png.is_some() {
+            let shown = |p: &Option<PathBuf>, verb: &str| {
+                p.as_ref()
+                    .map_or(String::new(), |p| format!("; {verb} {}", p.display()))
+            };
+            return format!(
+                "{f} models, {} {} atoms, largest RMSD {:.3} Å{}{}\n",
                 ens.atoms,
                 self.select.name(),
                 m.max(),
-                self.csv
-                    .as_ref()
-                    .map_or(String::new(), |p| format!("; wrote {}", p.display())),
-                self.png
-                    .as_ref()
-                    .map_or(String::new(), |p| format!("; drew {}", p.display())),
+                shown(&self.csv, "wrote"),
+                shown(&self.png, "drew"),
             );
         }
-        use std::io::Write;
-        let mut o = std::io::stdout().lock();
-        o.write_all(s.as_bytes())?;
-        o.flush()?;
-        Ok(())
+        let mut s = format!(
+            "RMSD/Å after superposition on {} {} atoms, {f} models\n",
+            ens.atoms,
+            self.select.name()
+        );
+        let _ = write!(s, "{:>6}", "model");
+        for k in &ens.models {
+            let _ = write!(s, " {k:>7}");
+        }
+        s.push('\n');
+        for (i, k) in ens.models.iter().enumerate() {
+            let _ = write!(s, "{k:>6}");
+            for v in m.row(i) {
+                let _ = write!(s, " {v:>7.3}");
+            }
+            s.push('\n');
+        }
+        s
     }
 }
 
-/// Writes bytes through a temporary file and a rename.
-fn write_bytes(p: &Path, bytes: &[u8]) -> Result {
-    let dir = p
-        .parent()
-        .filter(|d| !d.as_os_str().is_empty())
-        .unwrap_or(Path::new("."));
-    let tmp = dir.join(format!(".rot-png-{}", std::process::id()));
-    std::fs::write(&tmp, bytes)
-        .and_then(|()| std::fs::rename(&tmp, p))
-        .map_err(|e| {
-            let _ = std::fs::remove_file(&tmp);
-            Error::io(format!("{}: {e}", p.display()))
-        })
+/// The matrix as CSV: a header row of model numbers, one row per model.
+fn csv_text(m: &RmsdMatrix, models: &[i64]) -> String {
+    let mut s = String::from("model");
+    for k in models {
+        let _ = write!(s, ",{k}");
+    }
+    s.push('\n');
+    for (i, k) in models.iter().enumerate() {
+        let _ = write!(s, "{k}");
+        for v in m.row(i) {
+            let _ = write!(s, ",{v:.6}");
+        }
+        s.push('\n');
+    }
+    s
 }

@@ -3,6 +3,7 @@
 //! every model of an ensemble onto one of them.
 
 use crate::error::{Error, Result};
+use crate::output::Outputs;
 use crate::structure::atoms::{self, Atom, Selection};
 use crate::structure::{self, Format};
 use rotcore::{RigidTransform, Trim, Vec3};
@@ -55,6 +56,11 @@ pub struct Args {
     /// Drop pairs farther apart than CUTOFF × RMSD and refit (gemmi style).
     #[arg(long, value_name = "CUTOFF", conflicts_with = "ensemble")]
     trim: Option<f64>,
+    /// Fit fewer than 3 pairs, collinear ones or a --trim that keeps fewer
+    /// than 3 anyway (the rotation about the line, or all of it, is then
+    /// arbitrary).
+    #[arg(long)]
+    allow_degenerate: bool,
     /// Trimming cycles (with --trim).
     #[arg(long, value_name = "N", requires = "trim")]
     cycles: Option<u32>,
@@ -71,9 +77,11 @@ pub struct Args {
     /// favours it, else the CPU).
     #[arg(long, default_value = "auto", requires = "ensemble")]
     device: rotgpu::DeviceChoice,
-    /// pdb or cif (default: from each file name).
-    #[arg(long)]
-    format: Option<Format>,
+    /// pdb or cif: once for every input whose name does not tell its
+    /// format (standard input, another extension), or once per input in
+    /// order (MOVING then FIXED), e.g. `--format pdb --format cif`.
+    #[arg(long, value_name = "FMT", action = clap::ArgAction::Append)]
+    format: Vec<Format>,
 }
 
 /// The weights of a fit.
@@ -87,14 +95,35 @@ pub enum WeightKind {
 
 /// A structure file read for pairing.
 pub struct Loaded {
+    /// The file, read once.
+    pub input: structure::Input,
     /// The path, for messages.
     pub path: PathBuf,
-    /// Its format.
-    pub format: Format,
-    /// The text.
-    pub text: String,
     /// Every atom record.
     pub atoms: Vec<Atom>,
+    /// The format reader's result the atoms came from (for writing).
+    parsed: Box<dyn structure::Parsed>,
+}
+
+/// The format given for input `k` of `n` by repeated `--format` values:
+/// one value per input, or one for the inputs whose name does not tell.
+///
+/// # Errors
+/// Status 2 for more values than inputs.
+pub fn format_for(given: &[Format], k: usize, n: usize, path: &Path) -> Result<Option<Format>> {
+    match given {
+        [] => Ok(None),
+        [f] if n > 1 => Ok(Format::from_path(path)
+            .filter(|_| !structure::io::is_std(path))
+            .or(Some(*f))),
+        v if v.len() == n => Ok(Some(v[k])),
+        [f] => Ok(Some(*f)),
+        v => Err(Error::input(format!(
+            "--format given {} times for {n} input{}: give it once, or once per input",
+            v.len(),
+            if n == 1 { "" } else { "s" }
+        ))),
+    }
 }
 
 /// Reads `path` (format from the name unless given).
@@ -102,26 +131,22 @@ pub struct Loaded {
 /// # Errors
 /// Status 1 for an unreadable file, 2 for a bad record or no atoms.
 pub fn load(path: &Path, format: Option<Format>) -> Result<Loaded> {
-    let format = format.or_else(|| Format::from_path(path)).ok_or_else(|| {
-        Error::input(format!(
-            "{}: cannot tell the format from the name; use --format pdb or --format cif",
-            path.display()
-        ))
-    })?;
-    let text = structure::read_text(path)?;
-    let atoms =
-        atoms::read(&text, format).map_err(|e| Error::input(format!("{}: {e}", path.display())))?;
+    let input = structure::Input::load(path, format)?;
+    if input.format == Format::Xyz {
+        return Err(input.error(
+            "XYZ files have no chain, residue or atom names to pair atoms by; use PDB or mmCIF",
+        ));
+    }
+    let parsed = input.parse()?;
+    let atoms = parsed.atoms().to_vec();
     if atoms.is_empty() {
-        return Err(Error::input(format!(
-            "{}: no atoms found (no ATOM/HETATM records or _atom_site loop)",
-            path.display()
-        )));
+        return Err(input.error("no atoms found (no ATOM/HETATM records or _atom_site loop)"));
     }
     Ok(Loaded {
         path: path.to_owned(),
-        format,
-        text,
+        input,
         atoms,
+        parsed,
     })
 }
 
@@ -250,6 +275,7 @@ fn pair<'a>(
             },
         )));
     }
+    warn_residue_names(&out, role);
     if !missing.is_empty() || !extra.is_empty() {
         eprintln!(
             "warning: {} {role} atoms paired; {} of {} have no partner ({}), {} of {} have none ({})",
@@ -263,6 +289,160 @@ fn pair<'a>(
         );
     }
     Ok(out)
+}
+
+/// Refuses a fit set that does not determine a rotation: fewer than 3
+/// points, or points on one line (their spread off the line through the
+/// centroid and the farthest point below 1e-3 of their spread).
+fn determined(p: &[[f64; 3]], sel: Selection, path: &Path) -> Result<()> {
+    let n = p.len();
+    let why = if n < 3 {
+        format!(
+            "only {n} paired {} atom{}",
+            sel.name(),
+            if n == 1 { "" } else { "s" }
+        )
+    } else if collinear(p) {
+        format!(
+            "the {n} paired {} atoms of {} are (nearly) collinear",
+            sel.name(),
+            path.display()
+        )
+    } else {
+        return Ok(());
+    };
+    Err(Error::input(format!(
+        "cannot fit: {why}; a rigid fit needs at least 3 atoms not on one line, else the \
+         rotation is arbitrary (--allow-degenerate fits anyway)"
+    )))
+}
+
+/// Whether the points lie on one line to 1e-3 of their extent (RMS).
+fn collinear(p: &[[f64; 3]]) -> bool {
+    #[allow(clippy::cast_precision_loss)]
+    let n = p.len() as f64;
+    let c = p.iter().fold(Vec3::ZERO, |s, x| s + Vec3::from_array(*x)) / n;
+    let d: Vec<Vec3<f64>> = p.iter().map(|x| Vec3::from_array(*x) - c).collect();
+    let far = d
+        .iter()
+        .copied()
+        .max_by(|a, b| a.dot(*a).total_cmp(&b.dot(*b)))
+        .unwrap_or(Vec3::ZERO);
+    let total: f64 = d.iter().map(|v| v.dot(*v)).sum();
+    if total == 0.0 {
+        return true;
+    }
+    let u = far / far.dot(far).sqrt();
+    let off: f64 = d
+        .iter()
+        .map(|v| (*v - u * v.dot(u)).dot(*v - u * v.dot(u)))
+        .sum();
+    off <= 1e-6 * total
+}
+
+/// Warns about paired atoms whose residue names differ (VAL against ILE
+/// `CG1`): the pairing by chain, number and name matched different
+/// residues.
+fn warn_residue_names(p: &Pairs<'_>, role: &str) {
+    let odd: Vec<String> = p
+        .moving
+        .iter()
+        .zip(&p.fixed)
+        .filter(|(a, b)| a.resname != b.resname)
+        .map(|(a, b)| {
+            format!(
+                "{} {} vs {}",
+                atoms::describe(&a.key()),
+                a.resname,
+                b.resname
+            )
+        })
+        .collect();
+    if !odd.is_empty() {
+        let more = if odd.len() > 5 { ", ..." } else { "" };
+        eprintln!(
+            "warning: {} paired atoms have different residue names ({role} atoms; {}{more})",
+            odd.len(),
+            odd[..odd.len().min(5)].join(", ")
+        );
+    }
+}
+
+/// The result of a pair fit, for the report.
+struct PairFit {
+    rmsd: f64,
+    atoms: usize,
+    kept: usize,
+    fitted: usize,
+    fit_sel: Selection,
+    score_sel: Selection,
+    fit: rotcore::Superposition<f64>,
+}
+
+impl PairFit {
+    /// The JSON report (fixed keys).
+    fn json(&self) -> String {
+        let t = self.fit.transform;
+        let r = matrix(&t);
+        format!(
+            "{{\"rmsd\": {}, \"atoms\": {}, \"rotation\": {{\"quat\": {}, \"matrix\": [{}, {}, {}]}}, \
+             \"translation\": {}, \"kept\": {}}}\n",
+            json_number(self.rmsd),
+            self.atoms,
+            json_array(&t.rotation.to_array()),
+            json_array(&r[0]),
+            json_array(&r[1]),
+            json_array(&r[2]),
+            json_array(&t.translation.to_array()),
+            self.kept
+        )
+    }
+}
+
+/// `R`, `t`, the quaternion and the axis and angle of `t`, as text.
+fn transform_text(t: &RigidTransform<f64>) -> String {
+    let (q, r, tr) = (t.rotation.to_array(), matrix(t), t.translation.to_array());
+    let mut s = String::new();
+    for row in &r {
+        let _ = writeln!(s, "  R  {:12.8} {:12.8} {:12.8}", row[0], row[1], row[2]);
+    }
+    let _ = writeln!(s, "  t  {:12.6} {:12.6} {:12.6} Å", tr[0], tr[1], tr[2]);
+    let _ = writeln!(
+        s,
+        "  quaternion (λ μ ν ρ)  {:.10} {:.10} {:.10} {:.10}",
+        q[0], q[1], q[2], q[3]
+    );
+    let aa = t.rotation.to_rotation().to_axis_angle();
+    let axis = aa.axis();
+    let _ = writeln!(
+        s,
+        "  rotation  {:.6}° about ({:.6}, {:.6}, {:.6})",
+        aa.angle().to_degrees(),
+        axis.x,
+        axis.y,
+        axis.z
+    );
+    s
+}
+
+/// The coordinates of paired atoms.
+fn xyz(v: &[&Atom]) -> Vec<[f64; 3]> {
+    v.iter().map(|a| a.xyz).collect()
+}
+
+/// MOVING's text moved by `t` (on the CPU, in f64), every other byte kept.
+fn moved_text(m: &Loaded, t: &RigidTransform<f64>, out: &Path) -> Result<String> {
+    let job = structure::Job {
+        input: m.path.clone(),
+        output: out.to_owned(),
+        format: Some(m.input.format),
+        rotation: t.rotation,
+        about: structure::About::Origin,
+        translate: t.translation,
+        inverse: false,
+        device: rotgpu::DeviceChoice::Cpu,
+    };
+    structure::transform(&m.input, &job).map(|(text, _)| text)
 }
 
 /// The rotation matrix of `t` in rows.
@@ -301,165 +481,159 @@ impl Args {
         let (Some(mp), Some(fp)) = (&self.moving, &self.fixed) else {
             return Err(Error::input("give MOVING and FIXED, or --ensemble FILE"));
         };
-        if let Some(out) = &self.output {
-            for p in [mp, fp] {
-                if structure::same_file(p, out) {
-                    return Err(Error::input(format!(
-                        "refusing to overwrite the input file {}",
-                        p.display()
-                    )));
-                }
-            }
+        let mut outputs = Outputs::new(&[mp, fp]);
+        let slot = outputs.open_if(self.output.as_ref(), Some(mp))?;
+        let m = load(mp, format_for(&self.format, 0, 2, mp)?)?;
+        let f = if structure::io::is_std(fp) && structure::io::is_std(mp) {
+            return Err(Error::input(
+                "MOVING and FIXED are both standard input, which is read once",
+            ));
+        } else {
+            load(fp, format_for(&self.format, 1, 2, fp)?)?
+        };
+        let fit = self.fit_pair(&m, &f)?;
+        if let (Some(out), Some(slot)) = (&self.output, slot) {
+            let text = moved_text(&m, &fit.fit.transform, out)?;
+            outputs.write(slot, text.as_bytes())?;
         }
-        let m = load(mp, self.format)?;
-        let f = load(fp, self.format)?;
+        let report = if self.json {
+            fit.json()
+        } else {
+            self.pair_text(&fit, mp, fp)
+        };
+        outputs.report(&report);
+        outputs.commit()
+    }
+
+    /// The weights of the atoms of `atoms` (None when unweighted).
+    fn weights_of(&self, atoms: &[&Atom], path: &Path) -> Result<Option<Vec<f64>>> {
+        if self.weights == WeightKind::None {
+            return Ok(None);
+        }
+        let w = atoms.iter().map(|a| weight_of(a, self.weights, path));
+        w.collect::<Result<_>>().map(Some)
+    }
+
+    /// Pairs, checks, fits (trimmed when asked) and scores MOVING onto
+    /// FIXED; prints nothing but warnings.
+    fn fit_pair(&self, m: &Loaded, f: &Loaded) -> Result<PairFit> {
         let (mm, fm) = (m.model(self.model_moving)?, f.model(self.model_fixed)?);
         let fit_sel = self.fit_on.unwrap_or(self.select);
         let score_sel = self.score_on.unwrap_or(fit_sel);
-        let fit_pairs = pair(&m, mm, &f, fm, fit_sel, "fit")?;
-        let xyz = |v: &[&Atom]| -> Vec<[f64; 3]> { v.iter().map(|a| a.xyz).collect() };
+        let fit_pairs = pair(m, mm, f, fm, fit_sel, "fit")?;
         let (fx, fy) = (xyz(&fit_pairs.moving), xyz(&fit_pairs.fixed));
-        let w: Vec<f64> = fit_pairs
-            .moving
-            .iter()
-            .map(|a| weight_of(a, self.weights, &m.path))
-            .collect::<Result<_>>()?;
-        let weights = (self.weights == WeightKind::Mass).then_some(&w[..]);
-        let bad = |e: rotcore::SuperposeError| Error::input(format!("cannot fit: {e}"));
-        let (fit, kept) = match self.trim {
-            None => (
-                rotcore::superpose(&fx, &fy, weights).map_err(bad)?,
-                fx.len(),
-            ),
-            Some(cutoff) => {
-                let trim = Trim {
-                    cutoff,
-                    cycles: self.cycles.unwrap_or(5),
-                };
-                let mut mask = vec![true; fx.len()];
-                let fit =
-                    rotcore::superpose_trimmed(&fx, &fy, weights, trim, &mut mask).map_err(bad)?;
-                (fit, fit.count)
-            }
+        let w = self.weights_of(&fit_pairs.moving, &m.path)?;
+        if !self.allow_degenerate {
+            determined(&fx, fit_sel, &m.path).and(determined(&fy, fit_sel, &f.path))?;
+        }
+        let fit = self.fit_set(&fx, &fy, w.as_deref())?;
+        let kept = if self.trim.is_some() {
+            fit.count
+        } else {
+            fx.len()
         };
         let (rmsd, atoms) = if self.trim.is_some() || score_sel == fit_sel {
             (fit.rmsd, fit.count)
         } else {
-            let sp = pair(&m, mm, &f, fm, score_sel, "score")?;
+            let sp = pair(m, mm, f, fm, score_sel, "score")?;
             let (sx, sy) = (xyz(&sp.moving), xyz(&sp.fixed));
-            let sw: Vec<f64> = sp
-                .moving
-                .iter()
-                .map(|a| weight_of(a, self.weights, &m.path))
-                .collect::<Result<_>>()?;
-            let sweights = (self.weights == WeightKind::Mass).then_some(&sw[..]);
-            let r = rotcore::rmsd_with(&fit.transform, &sx, &sy, sweights)
+            let sw = self.weights_of(&sp.moving, &m.path)?;
+            let r = rotcore::rmsd_with(&fit.transform, &sx, &sy, sw.as_deref())
                 .map_err(|e| Error::input(format!("cannot score: {e}")))?;
             (r, sx.len())
         };
-        let t = fit.transform;
-        if let Some(out) = &self.output {
-            let job = structure::Job {
-                input: mp.clone(),
-                output: out.clone(),
-                format: Some(m.format),
-                rotation: t.rotation,
-                about: structure::About::Origin,
-                translate: t.translation,
-                inverse: false,
-                device: rotgpu::DeviceChoice::Cpu,
-            };
-            structure::run(&job)?;
+        Ok(PairFit {
+            rmsd,
+            atoms,
+            kept,
+            fitted: fx.len(),
+            fit_sel,
+            score_sel,
+            fit,
+        })
+    }
+
+    /// The fit of the paired points, trimmed when `--trim` is given.
+    fn fit_set(
+        &self,
+        fx: &[[f64; 3]],
+        fy: &[[f64; 3]],
+        weights: Option<&[f64]>,
+    ) -> Result<rotcore::Superposition<f64>> {
+        let bad = |e: rotcore::SuperposeError| Error::input(format!("cannot fit: {e}"));
+        let Some(cutoff) = self.trim else {
+            return rotcore::superpose(fx, fy, weights).map_err(bad);
+        };
+        let trim = Trim {
+            cutoff,
+            cycles: self.cycles.unwrap_or(5),
+        };
+        let mut mask = vec![true; fx.len()];
+        let fit = rotcore::superpose_trimmed(fx, fy, weights, trim, &mut mask).map_err(bad)?;
+        if fit.count < 3 && !self.allow_degenerate {
+            return Err(Error::input(format!(
+                "cannot fit: --trim {cutoff} keeps {} of {} pairs; a rigid fit needs at \
+                 least 3 (raise the cutoff, or --allow-degenerate)",
+                fit.count,
+                fx.len()
+            )));
         }
-        let q = t.rotation.to_array();
-        let r = matrix(&t);
-        let tr = t.translation.to_array();
-        let mut s = String::new();
-        if self.json {
-            let _ = writeln!(
-                s,
-                "{{\"rmsd\": {}, \"atoms\": {atoms}, \"rotation\": {{\"quat\": {}, \"matrix\": [{}, {}, {}]}}, \
-                 \"translation\": {}, \"kept\": {kept}}}",
-                json_number(rmsd),
-                json_array(&q),
-                json_array(&r[0]),
-                json_array(&r[1]),
-                json_array(&r[2]),
-                json_array(&tr)
-            );
+        Ok(fit)
+    }
+
+    /// The text report of a pair fit.
+    fn pair_text(&self, p: &PairFit, mp: &Path, fp: &Path) -> String {
+        let (fit_sel, score_sel) = (p.fit_sel, p.score_sel);
+        let how = if self.trim.is_some() {
+            format!(
+                "{} {} atoms kept of {} after trimming",
+                p.kept,
+                fit_sel.name(),
+                p.fitted
+            )
+        } else if score_sel == fit_sel {
+            format!("{} atoms, fitted on the same", fit_sel.name())
         } else {
-            let how = if self.trim.is_some() {
-                format!(
-                    "{} {} atoms kept of {} after trimming",
-                    kept,
-                    fit_sel.name(),
-                    fx.len()
-                )
-            } else if score_sel == fit_sel {
-                format!("{} atoms, fitted on the same", fit_sel.name())
-            } else {
-                format!(
-                    "{} atoms, fitted on {} {} atoms",
-                    score_sel.name(),
-                    fx.len(),
-                    fit_sel.name()
-                )
-            };
-            let _ = writeln!(s, "RMSD {rmsd:.4} Å over {atoms} atoms ({how})");
-            if fit.det_sign < 0 {
-                let _ = writeln!(
-                    s,
-                    "note: det M < 0: a mirror image would fit better than any proper rotation"
-                );
-            }
-            let _ = writeln!(
-                s,
-                "transform x' = R x + t, taking {} onto {}:",
-                mp.display(),
-                fp.display()
-            );
-            for row in &r {
-                let _ = writeln!(s, "  R  {:12.8} {:12.8} {:12.8}", row[0], row[1], row[2]);
-            }
-            let _ = writeln!(s, "  t  {:12.6} {:12.6} {:12.6} Å", tr[0], tr[1], tr[2]);
-            let _ = writeln!(
-                s,
-                "  quaternion (λ μ ν ρ)  {:.10} {:.10} {:.10} {:.10}",
-                q[0], q[1], q[2], q[3]
-            );
-            let aa = t.rotation.to_rotation().to_axis_angle();
-            let axis = aa.axis();
-            let _ = writeln!(
-                s,
-                "  rotation  {:.6}° about ({:.6}, {:.6}, {:.6})",
-                aa.angle().to_degrees(),
-                axis.x,
-                axis.y,
-                axis.z
-            );
-            if let Some(out) = &self.output {
-                let _ = writeln!(s, "wrote {} moved onto {}", out.display(), fp.display());
-            }
+            format!(
+                "{} atoms, fitted on {} {} atoms",
+                score_sel.name(),
+                p.fitted,
+                fit_sel.name()
+            )
+        };
+        let mut s = format!("RMSD {:.4} Å over {} atoms ({how})\n", p.rmsd, p.atoms);
+        if p.fit.det_sign < 0 {
+            s += "note: det M < 0: a mirror image would fit better than any proper rotation\n";
         }
-        print_out(&s)
+        let _ = writeln!(
+            s,
+            "transform x' = R x + t, taking {} onto {}:",
+            mp.display(),
+            fp.display()
+        );
+        s += &transform_text(&p.fit.transform);
+        if let Some(out) = &self.output {
+            let _ = writeln!(s, "wrote {} moved onto {}", out.display(), fp.display());
+        }
+        s
     }
 
     fn run_ensemble(&self, path: &Path) -> Result {
-        if let Some(out) = &self.output {
-            if structure::same_file(path, out) {
-                return Err(Error::input(format!(
-                    "refusing to overwrite the input file {}",
-                    path.display()
-                )));
-            }
-        }
-        let e = load(path, self.format)?;
+        let mut outputs = Outputs::new(&[path]);
+        let slot = outputs.open_if(self.output.as_ref(), Some(path))?;
+        let e = load(path, format_for(&self.format, 0, 1, path)?)?;
         let reference = e.model(Some(self.reference))?;
         let ens = Ensemble::new(&e, reference, self.select, self.weights)?;
-        let rotator = device(self.device, self.weights)?;
+        let rotator = crate::device::batch(self.device, self.weights == WeightKind::Mass)?;
+        eprintln!(
+            "{} models fitted on {}",
+            ens.models.len(),
+            crate::device::describe(rotator.as_ref(), rotgpu::Workload::Align)
+        );
         let fits = ens.fit(rotator.as_ref())?;
-        if let Some(out) = &self.output {
-            write_models(&e, &ens.models, &fits, out)?;
+        if let Some(slot) = slot {
+            let text = write_models(&e, &ens.models, &fits)?;
+            outputs.write(slot, text.as_bytes())?;
         }
         let mut s = String::new();
         if self.json {
@@ -496,16 +670,9 @@ impl Args {
                 let _ = writeln!(s, "wrote {} with every model aligned", out.display());
             }
         }
-        print_out(&s)
+        outputs.report(&s);
+        outputs.commit()
     }
-}
-
-fn print_out(s: &str) -> Result {
-    use std::io::Write;
-    let mut o = std::io::stdout().lock();
-    o.write_all(s.as_bytes())?;
-    o.flush()?;
-    Ok(())
 }
 
 /// The selected atoms common to every model of an ensemble, as F × N f32
@@ -628,7 +795,7 @@ impl Ensemble {
     ) -> Result<Vec<rotgpu::superpose_cpu::FrameFit>> {
         let n = self.atoms;
         let reference = &self.coords[self.reference * n..(self.reference + 1) * n];
-        let bar = progress_bar(
+        let bar = crate::device::progress_bar(
             self.models.len() as u64,
             self.models.len() * n >= 5_000_000,
             "models",
@@ -661,77 +828,16 @@ impl Ensemble {
     }
 }
 
-/// The device for a batch job: `None` (the CPU batch path, which alone
-/// takes weights) for `--device cpu` and for weighted fits under `auto`,
-/// otherwise a [`rotgpu::Rotator`], which sends the job to a GPU where one
-/// pays and to the CPU otherwise.
-///
-/// # Errors
-/// Status 1 when `gpu` was asked for and no GPU is usable; status 2 for
-/// `gpu` with mass weights.
-pub fn device(
-    choice: rotgpu::DeviceChoice,
-    weights: WeightKind,
-) -> Result<Option<rotgpu::Rotator>> {
-    match (choice, weights) {
-        (rotgpu::DeviceChoice::Cpu, _) | (rotgpu::DeviceChoice::Auto, WeightKind::Mass) => Ok(None),
-        (rotgpu::DeviceChoice::Gpu, WeightKind::Mass) => Err(Error::input(
-            "--device gpu: weighted fits run on the CPU only; use --device cpu or --weights none",
-        )),
-        (c, WeightKind::None) => rotgpu::Rotator::new(c).map(Some).map_err(|e| {
-            Error::io(format!(
-                "--device {}: {e}",
-                if c == rotgpu::DeviceChoice::Gpu {
-                    "gpu"
-                } else {
-                    "auto"
-                }
-            ))
-        }),
-    }
-}
-
-/// A bar on standard error for long work (indicatif hides it when standard
-/// error is not a terminal).
-pub fn progress_bar(len: u64, long: bool, what: &str) -> indicatif::ProgressBar {
-    if !long {
-        return indicatif::ProgressBar::hidden();
-    }
-    let bar = indicatif::ProgressBar::new(len);
-    bar.set_style(
-        indicatif::ProgressStyle::with_template(&format!(
-            "{{bar:40}} {{pos}}/{{len}} {what} [{{elapsed_precise}}, {{eta}} left]"
-        ))
-        .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
-    );
-    bar
-}
-
-/// Writes every model of `e` moved by its own fit, every other byte kept.
+/// The text of `e` with every model moved by its own fit, every other
+/// byte kept.
 fn write_models(
     e: &Loaded,
     models: &[i64],
     fits: &[rotgpu::superpose_cpu::FrameFit],
-    out: &Path,
-) -> Result {
-    let parsed: Box<dyn structure::Parsed> = match e.format {
-        Format::Pdb => Box::new(
-            structure::pdb::parse(&e.text)
-                .map_err(|x| Error::input(format!("{}: {x}", e.path.display())))?,
-        ),
-        Format::Cif => Box::new(
-            structure::cif::parse(&e.text)
-                .map_err(|x| Error::input(format!("{}: {x}", e.path.display())))?,
-        ),
-        Format::Xyz => return Err(Error::input("XYZ files cannot be paired")),
-    };
+) -> Result<String> {
+    // The atoms and the edits come from one reading of the file.
+    let parsed = &e.parsed;
     let positions = parsed.positions();
-    if positions.len() != e.atoms.len() || e.atoms.iter().any(|a| positions[a.index] != a.xyz) {
-        return Err(Error::io(format!(
-            "{}: internal error: the atom reader and the coordinate editor disagree",
-            e.path.display()
-        )));
-    }
     let by_model: std::collections::HashMap<i64, RigidTransform<f64>> = models
         .iter()
         .copied()
@@ -742,9 +848,10 @@ fn write_models(
         let t = by_model[&a.model];
         new[a.index] = t.transform_point(Vec3::from_array(a.xyz)).to_array();
     }
-    let edits = parsed
-        .edits(&new, &rotcore::Matrix3::IDENTITY, Vec3::ZERO)
-        .map_err(|x| Error::input(format!("{}: {x}", e.path.display())))?;
-    let text = structure::apply_edits(&e.text, edits).map_err(Error::io)?;
-    structure::write_atomically(out, &text)
+    e.input.rewrite(
+        parsed.as_ref(),
+        &new,
+        &rotcore::Matrix3::IDENTITY,
+        Vec3::ZERO,
+    )
 }

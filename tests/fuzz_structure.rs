@@ -18,10 +18,14 @@
 
 #![allow(dead_code, unused_imports, clippy::all, missing_docs)]
 
+#[path = "../src/device.rs"]
+mod device;
 #[path = "../src/error.rs"]
 mod error;
 #[path = "../src/forms.rs"]
 mod forms;
+#[path = "../src/output.rs"]
+mod output;
 #[path = "../src/structure/mod.rs"]
 mod structure;
 
