@@ -661,36 +661,38 @@ fn rmsd_matrix_matches_pairwise_fits() {
 
 #[test]
 fn batch_errors_name_the_problem() {
-    use rotgpu::superpose_cpu::{fit_trajectory, rmsd_matrix, BatchError};
+    use rotgpu::superpose_cpu::{fit_trajectory, rmsd_matrix};
+    use rotgpu::GpuError;
     let frames = vec![[0.0f32; 3]; 10];
-    assert_eq!(
+    assert!(matches!(
         rmsd_matrix(&frames, 3, None),
-        Err(BatchError::Shape {
-            coords: 10,
-            atoms: 3
-        })
-    );
-    assert_eq!(
+        Err(GpuError::LengthMismatch { got: 10, .. })
+    ));
+    assert!(matches!(
         fit_trajectory(&frames, 5, &frames[..4], None),
-        Err(BatchError::Input(SuperposeError::LengthMismatch {
+        Err(GpuError::LengthMismatch {
             what: "reference",
             expected: 5,
-            found: 4
-        }))
-    );
+            got: 4
+        })
+    ));
     let mut bad = frames.clone();
     bad[7][1] = f32::NAN;
-    assert_eq!(
+    assert!(matches!(
         rmsd_matrix(&bad, 5, None),
-        Err(BatchError::NonFinite { frame: 1, atom: 2 })
-    );
-    assert_eq!(
+        Err(GpuError::NonFinite {
+            frame: 1,
+            atom: 2,
+            ..
+        })
+    ));
+    assert!(matches!(
         rmsd_matrix(&frames, 5, Some(&[0.0; 5])),
-        Err(BatchError::Input(SuperposeError::ZeroWeight))
-    );
+        Err(GpuError::Superpose(SuperposeError::ZeroWeight))
+    ));
     assert!(matches!(
         rmsd_matrix(&frames, 0, None),
-        Err(BatchError::Input(SuperposeError::Empty))
+        Err(GpuError::Superpose(SuperposeError::Empty))
     ));
 }
 

@@ -52,17 +52,50 @@ pub(crate) fn ensemble_len(points: usize, transforms: usize) -> Result<usize, Gp
 /// use rotgpu::{try_alloc_points, GpuError};
 /// assert_eq!(try_alloc_points(1000)?.len(), 1000);
 /// // A size that cannot be allocated is an error, not an abort.
-/// assert!(try_alloc_points(usize::MAX / 8).is_err());
+/// // More bytes than the address space holds: reported, never wrapped.
+/// assert!(matches!(try_alloc_points(usize::MAX / 8), Err(GpuError::TooLarge { .. })));
+/// assert!(try_alloc_points(isize::MAX as usize / 16).is_err());
 /// # Ok::<(), GpuError>(())
 /// ```
 pub fn try_alloc_points(len: usize) -> Result<Vec<[f32; 3]>, GpuError> {
+    let bytes = checked_bytes("result points (bytes)", &[len], POINT_BYTES)?;
     let mut v = Vec::new();
     v.try_reserve_exact(len)
-        .map_err(|_| GpuError::OutOfHostMemory {
-            bytes: len as u64 * POINT_BYTES,
-        })?;
+        .map_err(|_| GpuError::OutOfHostMemory { bytes })?;
     v.resize(len, [0.0; 3]);
     Ok(v)
+}
+
+/// The product of `factors` times `unit` bytes, checked: every size
+/// computation of the crate goes through it, so an overflow is a
+/// [`GpuError::TooLarge`] (the saturated request against the limit
+/// `isize::MAX`, the most one allocation or buffer may hold), never a
+/// panic or a wrapped count.
+pub(crate) fn checked_bytes(
+    what: &'static str,
+    factors: &[usize],
+    unit: u64,
+) -> Result<u64, GpuError> {
+    let limit = isize::MAX as u64;
+    let mut total = unit;
+    let mut saturated = unit;
+    let mut ok = true;
+    for f in factors {
+        saturated = saturated.saturating_mul(*f as u64);
+        match total.checked_mul(*f as u64) {
+            Some(t) if ok => total = t,
+            _ => ok = false,
+        }
+    }
+    if ok && total <= limit {
+        Ok(total)
+    } else {
+        Err(GpuError::TooLarge {
+            what,
+            requested: saturated,
+            limit,
+        })
+    }
 }
 
 pub(crate) fn check_len(what: &'static str, expected: usize, got: usize) -> Result<(), GpuError> {
@@ -113,6 +146,22 @@ mod tests {
         ));
         assert!(matches!(
             ensemble_len(1 << 40, 1 << 30),
+            Err(GpuError::TooLarge { .. })
+        ));
+    }
+
+    #[test]
+    fn size_computations_report_overflow() {
+        assert_eq!(checked_bytes("x", &[3, 4], 12).unwrap(), 144);
+        for factors in [&[usize::MAX, 2][..], &[usize::MAX / 8], &[1 << 40, 1 << 30]] {
+            assert!(matches!(
+                checked_bytes("x", factors, 12),
+                Err(GpuError::TooLarge { requested, .. }) if requested > isize::MAX as u64
+            ));
+        }
+        // Overflows, debug and release alike: a typed error, no panic.
+        assert!(matches!(
+            try_alloc_points(usize::MAX / 8),
             Err(GpuError::TooLarge { .. })
         ));
     }

@@ -80,13 +80,28 @@ pub enum GpuError {
     /// A caller's device buffer cannot be used as coordinates.
     #[error("unusable device buffer: {0}")]
     InvalidBuffer(String),
-    /// A batch superposition on the CPU path refused its input.
-    #[error(transparent)]
-    Batch(#[from] crate::superpose_cpu::BatchError),
-    /// A superposition input is unusable (non-finite coordinates, a
-    /// reference of the wrong length, no atoms).
+    /// A superposition input is unusable: no atoms, or bad weights (wrong
+    /// length, negative, NaN or infinite, all zero).
     #[error("superposition input: {0}")]
-    Superpose(String),
+    Superpose(#[from] rotcore::SuperposeError),
+    /// A coordinate of a superposition input is NaN or infinite (checked on
+    /// every device before any work).
+    #[error("{what}: frame {frame}, atom {atom} has a NaN or infinite coordinate")]
+    NonFinite {
+        /// Which input (`"frames"`, `"reference"`, `"points"`).
+        what: &'static str,
+        /// The frame (from 0; 0 for a single set).
+        frame: usize,
+        /// The atom within the frame (from 0).
+        atom: usize,
+    },
+    /// The GPU was chosen for a job it does not run (weighted or f64
+    /// superposition); choose the CPU or `Auto`, which routes it there.
+    #[error("{job} runs on the CPU only: choose DeviceChoice::Cpu or Auto")]
+    GpuUnsupported {
+        /// The job.
+        job: &'static str,
+    },
     /// A transform is not rigid: its quaternion is not unit (it would
     /// scale every point) or a component is not finite.
     #[error(

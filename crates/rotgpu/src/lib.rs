@@ -21,9 +21,11 @@
 //! * verification ([`compare`], [`Report`], [`Bound`]): every result
 //!   against an f64 reference under a stated bound; each [`Kernel`] names
 //!   its bound ([`Kernel::bound`]);
-//! * [`superpose_cpu`]: weighted batch superposition on the CPU (the CPU
-//!   path of [`Rotator::fit_trajectory`] and [`Rotator::rmsd_matrix`]),
-//!   its [`superpose_cpu::FrameFit`] and [`superpose_cpu::RmsdMatrix`];
+//! * `superpose/`: batch superposition — the input checks every device
+//!   runs, [`CentredSet`], the one rescore and trust rule, the CPU kernels
+//!   and the results ([`FrameFit`], [`RmsdMatrix`]); the GPU jobs import
+//!   from it. [`Rotator`] routes it (device, weights, element type) once;
+//!   [`superpose_cpu`] keeps the former CPU functions as aliases;
 //! * [`AffineRows`]: the `[R | t]` rows both paths apply.
 //!
 //! ```
@@ -45,6 +47,7 @@ mod cpu;
 mod error;
 mod gpu;
 mod rotator;
+mod superpose;
 pub mod superpose_cpu;
 #[cfg(feature = "synthetic")]
 pub mod synthetic;
@@ -54,5 +57,6 @@ pub use affine::{affine_rows, AffineRows};
 pub use checks::try_alloc_points;
 pub use error::GpuError;
 pub use gpu::{DeviceCoords, GpuContext, Kernel};
-pub use rotator::{DeviceChoice, Rotator, Workload};
+pub use rotator::{DeviceChoice, DeviceChoiceError, Rotator, Workload};
+pub use superpose::{CentredSet, Element, FitOptions, FrameFit, RmsdMatrix};
 pub use verify::{compare, ulp_distance, Bound, Report, EPS32};

@@ -5,8 +5,9 @@
 //! Every method takes its inputs first and its output last.
 
 use crate::affine::{affine_rows, AffineRows};
-use crate::checks::{check_len, frame_count};
-use crate::superpose_cpu::{self, FrameFit, RmsdMatrix};
+use crate::superpose::{
+    self, cpu as kernels, CentredSet, Element, FitOptions, FrameFit, RmsdMatrix,
+};
 use crate::verify::{compare, Report};
 use crate::{cpu, GpuContext, GpuError, Kernel};
 use rotcore::RigidTransform;
@@ -41,14 +42,32 @@ pub enum DeviceChoice {
     Gpu,
 }
 
+/// A device name that is not `auto`, `cpu` or `gpu`.
+///
+/// ```
+/// use rotgpu::{DeviceChoice, DeviceChoiceError};
+/// assert_eq!("gpu".parse::<DeviceChoice>(), Ok(DeviceChoice::Gpu));
+/// let e: DeviceChoiceError = "tpu".parse::<DeviceChoice>().unwrap_err();
+/// assert_eq!(e.given, "tpu");
+/// assert_eq!(e.to_string(), "unknown device \"tpu\": expected auto, gpu or cpu");
+/// ```
+#[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
+#[error("unknown device {given:?}: expected auto, gpu or cpu")]
+pub struct DeviceChoiceError {
+    /// The name given.
+    pub given: String,
+}
+
 impl core::str::FromStr for DeviceChoice {
-    type Err = String;
-    fn from_str(s: &str) -> Result<Self, String> {
+    type Err = DeviceChoiceError;
+    fn from_str(s: &str) -> Result<Self, DeviceChoiceError> {
         match s {
             "auto" => Ok(Self::Auto),
             "cpu" => Ok(Self::Cpu),
             "gpu" => Ok(Self::Gpu),
-            _ => Err(format!("unknown device {s:?}: expected auto, gpu or cpu")),
+            _ => Err(DeviceChoiceError {
+                given: s.to_owned(),
+            }),
         }
     }
 }
@@ -162,6 +181,23 @@ impl Rotator {
             reason,
             kernel: Kernel::default(),
         })
+    }
+
+    /// The CPU path for every job (needs no device, cannot fail).
+    ///
+    /// ```
+    /// let rot = rotgpu::Rotator::cpu();
+    /// assert!(rot.gpu().is_none());
+    /// ```
+    #[must_use]
+    pub fn cpu() -> Self {
+        Self {
+            gpu: None,
+            choice: DeviceChoice::Cpu,
+            named: false,
+            reason: "the CPU was chosen".to_owned(),
+            kernel: Kernel::default(),
+        }
     }
 
     /// A rotator that runs every job on an existing context (a caller's
@@ -473,63 +509,251 @@ impl Rotator {
             .is_none_or(GpuContext::has_f64)
     }
 
+    /// Where a superposition job runs, decided once for every entry point:
+    /// the GPU takes unweighted f32 jobs of a shape it is chosen for;
+    /// weighted or f64 jobs run on the CPU under `Auto` and are an error
+    /// ([`GpuError::GpuUnsupported`]) under an explicit `Gpu`.
+    fn superpose_device<T: Element>(
+        &self,
+        w: Workload,
+        options: &FitOptions<'_, T>,
+    ) -> Result<Option<&GpuContext>, GpuError> {
+        let Some(g) = self.device_for(w) else {
+            return Ok(None);
+        };
+        let job = match (T::IS_F32, options.weights().is_some()) {
+            (true, false) => return Ok(Some(g)),
+            (_, true) => "weighted superposition",
+            (false, false) => "f64 superposition",
+        };
+        if self.choice == DeviceChoice::Gpu {
+            Err(GpuError::GpuUnsupported { job })
+        } else {
+            Ok(None)
+        }
+    }
+
     /// Superposes each of the F frames of `frames` (F × `atoms` points,
-    /// frame after frame) onto `reference`; the frames are left as they
-    /// are. Unweighted (weighted fits: [`superpose_cpu::fit_trajectory`]).
+    /// frame after frame, f32 or f64) onto `reference`; the frames are left
+    /// as they are. Unweighted ([`Rotator::fit_trajectory_with`] takes
+    /// weights and a progress callback).
     ///
     /// # Errors
-    /// [`GpuError::LengthMismatch`], [`GpuError::Superpose`]; device errors.
-    pub fn fit_trajectory(
+    /// As [`Rotator::fit_trajectory_with`].
+    pub fn fit_trajectory<T: Element>(
         &self,
-        frames: &[[f32; 3]],
+        frames: &[[T; 3]],
         atoms: usize,
-        reference: &[[f32; 3]],
+        reference: &[[T; 3]],
     ) -> Result<Vec<FrameFit>, GpuError> {
-        frame_count(frames.len(), atoms)?;
-        check_len("reference", atoms, reference.len())?;
-        match self.device_for(Workload::Align) {
-            Some(g) => g.fit_frames(&mut g.upload(frames)?, atoms, reference),
-            None => Ok(superpose_cpu::fit_trajectory(
-                frames, atoms, reference, None,
-            )?),
+        self.fit_trajectory_with(frames, atoms, reference, &FitOptions::new())
+    }
+
+    /// [`Rotator::fit_trajectory`] with `options` (weights, progress). The
+    /// same checks on every device, before any work.
+    ///
+    /// # Errors
+    /// [`GpuError::LengthMismatch`] (ragged frames, a reference of the
+    /// wrong length), [`GpuError::NonFinite`] (frame and atom named),
+    /// [`GpuError::Superpose`] (no atoms, bad weights),
+    /// [`GpuError::GpuUnsupported`]; device errors.
+    ///
+    /// # Examples
+    ///
+    /// ```
+    /// use rotgpu::{DeviceChoice, FitOptions, GpuError, Rotator};
+    /// let rot = Rotator::new(DeviceChoice::Auto)?;
+    /// let reference = [[0.0f32, 0.0, 0.0], [1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]];
+    /// let mut frames = reference.to_vec();
+    /// frames.extend(reference.map(|p| [p[0] + 2.0, p[1], p[2]]));
+    /// let fits = rot.fit_trajectory_with(&frames, 4, &reference, &FitOptions::new())?;
+    /// assert!((fits[1].transform.translation.x + 2.0).abs() < 1e-6);
+    /// // A NaN in any frame is named, on every device.
+    /// frames[6][1] = f32::NAN;
+    /// assert!(matches!(
+    ///     rot.fit_trajectory(&frames, 4, &reference),
+    ///     Err(GpuError::NonFinite { frame: 1, atom: 2, .. })
+    /// ));
+    /// # Ok::<(), rotgpu::GpuError>(())
+    /// ```
+    pub fn fit_trajectory_with<T: Element>(
+        &self,
+        frames: &[[T; 3]],
+        atoms: usize,
+        reference: &[[T; 3]],
+        options: &FitOptions<'_, T>,
+    ) -> Result<Vec<FrameFit>, GpuError> {
+        let (f, w) = superpose::check_fit(frames, atoms, reference, options.weights())?;
+        match self.superpose_device(Workload::Align, options)? {
+            Some(g) => {
+                let (frames, reference) = f32_pair(frames, reference)?;
+                let fits = g.fit_frames(&mut g.upload(frames)?, atoms, reference)?;
+                (options.progress())(f);
+                Ok(fits)
+            }
+            None => {
+                let reference = CentredSet::centre(reference, &w);
+                Ok(kernels::fit_trajectory(
+                    frames,
+                    atoms,
+                    &reference,
+                    &w,
+                    options.progress(),
+                ))
+            }
         }
     }
 
     /// [`Rotator::fit_trajectory`], then every frame moved onto the
-    /// reference in place.
+    /// reference in place (in its own type).
     ///
     /// # Errors
-    /// As [`Rotator::fit_trajectory`]; on error no frame is moved.
-    pub fn align_trajectory(
+    /// As [`Rotator::fit_trajectory_with`]; on error no frame is moved.
+    pub fn align_trajectory<T: Element>(
         &self,
-        frames: &mut [[f32; 3]],
+        frames: &mut [[T; 3]],
         atoms: usize,
-        reference: &[[f32; 3]],
+        reference: &[[T; 3]],
     ) -> Result<Vec<FrameFit>, GpuError> {
-        frame_count(frames.len(), atoms)?;
-        check_len("reference", atoms, reference.len())?;
-        match self.device_for(Workload::Align) {
+        self.align_trajectory_with(frames, atoms, reference, &FitOptions::new())
+    }
+
+    /// [`Rotator::align_trajectory`] with `options` (weights, progress).
+    ///
+    /// # Errors
+    /// As [`Rotator::fit_trajectory_with`]; on error no frame is moved.
+    pub fn align_trajectory_with<T: Element>(
+        &self,
+        frames: &mut [[T; 3]],
+        atoms: usize,
+        reference: &[[T; 3]],
+        options: &FitOptions<'_, T>,
+    ) -> Result<Vec<FrameFit>, GpuError> {
+        let (f, w) = superpose::check_fit(frames, atoms, reference, options.weights())?;
+        match self.superpose_device(Workload::Align, options)? {
             Some(g) => {
-                let mut coords = g.upload(frames)?;
+                let (points, reference) = f32_pair(frames, reference)?;
+                let mut coords = g.upload(points)?;
                 let fits = g.align_frames(&mut coords, atoms, reference)?;
-                coords.download_into(frames)?;
+                let out = T::as_f32_mut(frames).ok_or(GpuError::GpuUnsupported {
+                    job: "f64 superposition",
+                })?;
+                coords.download_into(out)?;
+                (options.progress())(f);
                 Ok(fits)
             }
-            None => Ok(superpose_cpu::align_trajectory(
-                frames, atoms, reference, None,
-            )?),
+            None => {
+                let reference = CentredSet::centre(reference, &w);
+                let progress = options.progress();
+                Ok(kernels::align_trajectory(
+                    frames, atoms, &reference, &w, progress,
+                ))
+            }
+        }
+    }
+
+    /// The RMSD of each frame onto `reference` after the fit, no
+    /// coordinates moved and no rotation formed where λ₁ suffices (what
+    /// `mdtraj.rmsd` computes).
+    ///
+    /// # Errors
+    /// As [`Rotator::fit_trajectory_with`].
+    pub fn rmsd_to_reference<T: Element>(
+        &self,
+        frames: &[[T; 3]],
+        atoms: usize,
+        reference: &[[T; 3]],
+    ) -> Result<Vec<f64>, GpuError> {
+        self.rmsd_to_reference_with(frames, atoms, reference, &FitOptions::new())
+    }
+
+    /// [`Rotator::rmsd_to_reference`] with `options` (weights, progress).
+    ///
+    /// # Errors
+    /// As [`Rotator::fit_trajectory_with`].
+    pub fn rmsd_to_reference_with<T: Element>(
+        &self,
+        frames: &[[T; 3]],
+        atoms: usize,
+        reference: &[[T; 3]],
+        options: &FitOptions<'_, T>,
+    ) -> Result<Vec<f64>, GpuError> {
+        let (f, w) = superpose::check_fit(frames, atoms, reference, options.weights())?;
+        match self.superpose_device(Workload::Align, options)? {
+            Some(g) => {
+                let (frames, reference) = f32_pair(frames, reference)?;
+                let fits = g.fit_frames(&mut g.upload(frames)?, atoms, reference)?;
+                (options.progress())(f);
+                Ok(fits.iter().map(|x| x.rmsd).collect())
+            }
+            None => {
+                let reference = CentredSet::centre(reference, &w);
+                let progress = options.progress();
+                Ok(kernels::rmsd_to_reference(
+                    frames, atoms, &reference, &w, progress,
+                ))
+            }
         }
     }
 
     /// The all-pairs RMSD matrix (after superposition) of the F frames in
-    /// `frames` (F × `atoms` points).
+    /// `frames` (F × `atoms` points, f32 or f64), unweighted.
     ///
     /// # Errors
-    /// [`GpuError::LengthMismatch`], [`GpuError::Superpose`]; device errors.
-    pub fn rmsd_matrix(&self, frames: &[[f32; 3]], atoms: usize) -> Result<RmsdMatrix, GpuError> {
-        match self.device_for(Workload::RmsdMatrix) {
-            Some(g) => g.rmsd_matrix(frames, atoms),
-            None => Ok(superpose_cpu::rmsd_matrix(frames, atoms, None)?),
+    /// As [`Rotator::rmsd_matrix_with`].
+    pub fn rmsd_matrix<T: Element>(
+        &self,
+        frames: &[[T; 3]],
+        atoms: usize,
+    ) -> Result<RmsdMatrix, GpuError> {
+        self.rmsd_matrix_with(frames, atoms, &FitOptions::new())
+    }
+
+    /// [`Rotator::rmsd_matrix`] with `options` (weights; progress in pairs).
+    ///
+    /// # Errors
+    /// [`GpuError::LengthMismatch`], [`GpuError::NonFinite`],
+    /// [`GpuError::Superpose`], [`GpuError::GpuUnsupported`],
+    /// [`GpuError::TooLarge`]; device errors.
+    ///
+    /// # Examples
+    ///
+    /// ```
+    /// use rotgpu::{DeviceChoice, FitOptions, Rotator};
+    /// let a = [[0.0f64, 0.0, 0.0], [1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]];
+    /// let mut frames = a.to_vec();
+    /// frames.extend(a.map(|p| [p[1], -p[0], p[2] + 5.0])); // turned and shifted
+    /// frames.extend(a.map(|p| [p[0] * 1.1, p[1], p[2]]));  // stretched
+    /// let m = Rotator::cpu().rmsd_matrix_with(&frames, 4, &FitOptions::new())?;
+    /// assert!(m.get(0, 1) < 1e-6 && m.get(0, 2) > 0.01);
+    /// assert_eq!(m.get(2, 0), m.get(0, 2));
+    /// # Ok::<(), rotgpu::GpuError>(())
+    /// ```
+    pub fn rmsd_matrix_with<T: Element>(
+        &self,
+        frames: &[[T; 3]],
+        atoms: usize,
+        options: &FitOptions<'_, T>,
+    ) -> Result<RmsdMatrix, GpuError> {
+        let f = superpose::check_frames("frames", frames, atoms)?;
+        let w = superpose::Weights::new(atoms, options.weights())?;
+        match self.superpose_device(Workload::RmsdMatrix, options)? {
+            Some(g) => {
+                let points = T::as_f32(frames).ok_or(GpuError::GpuUnsupported {
+                    job: "f64 superposition",
+                })?;
+                let m = g.rmsd_matrix(points, atoms)?;
+                (options.progress())(f * f.saturating_sub(1) / 2);
+                Ok(m)
+            }
+            None => {
+                use rayon::prelude::*;
+                let sets: Vec<CentredSet> = frames
+                    .par_chunks(atoms)
+                    .map(|c| CentredSet::centre(c, &w))
+                    .collect();
+                Ok(kernels::rmsd_matrix(&sets, options.progress()))
+            }
         }
     }
 
@@ -565,4 +789,22 @@ impl Rotator {
 /// `adapter (DeviceType)`.
 fn kind(g: &GpuContext) -> String {
     format!("{} ({:?})", g.adapter_name(), g.adapter_info().device_type)
+}
+
+/// Packed f32 points.
+type Points32<'a> = &'a [[f32; 3]];
+
+/// The frames and reference of a job routed to the GPU, as f32 (only f32
+/// jobs are routed there: [`Rotator::superpose_device`]).
+fn f32_pair<'a, T: Element>(
+    frames: &'a [[T; 3]],
+    reference: &'a [[T; 3]],
+) -> Result<(Points32<'a>, Points32<'a>), GpuError> {
+    let unsupported = GpuError::GpuUnsupported {
+        job: "f64 superposition",
+    };
+    match (T::as_f32(frames), T::as_f32(reference)) {
+        (Some(f), Some(r)) => Ok((f, r)),
+        _ => Err(unsupported),
+    }
 }

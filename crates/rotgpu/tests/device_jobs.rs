@@ -35,12 +35,11 @@ fn cpu() -> Rotator {
 }
 
 mod common;
-use common::Rng;
+use common::{moved, Rng};
 
 /// Inputs built from the shared [`Rng`].
 trait JobInputs {
     fn points(&mut self, n: usize, r: f64) -> Vec<[f32; 3]>;
-    fn chain(&mut self, n: usize, at: [f64; 3]) -> Vec<[f32; 3]>;
 }
 
 impl JobInputs for Rng {
@@ -50,39 +49,6 @@ impl JobInputs for Rng {
             .map(|_| [0; 3].map(|_| (r * self.unit()) as f32))
             .collect()
     }
-    /// A protein-like chain: a random walk of 3.8 Å steps that keeps
-    /// turning back (so it stays globular), centred near `at`.
-    #[allow(clippy::cast_possible_truncation)]
-    fn chain(&mut self, n: usize, at: [f64; 3]) -> Vec<[f32; 3]> {
-        let mut p = at;
-        let mut out = Vec::with_capacity(n);
-        for _ in 0..n {
-            let d = loop {
-                let d = [self.unit(), self.unit(), self.unit()];
-                let l = (d[0] * d[0] + d[1] * d[1] + d[2] * d[2]).sqrt();
-                if l > 0.1 && l <= 1.0 {
-                    break d.map(|x| 3.8 * x / l);
-                }
-            };
-            // Pull back towards `at` (radius of gyration ~ 20 Å).
-            for k in 0..3 {
-                p[k] += d[k] - 0.02 * (p[k] - at[k]);
-            }
-            out.push(p.map(|x| x as f32));
-        }
-        out
-    }
-}
-
-fn moved(points: &[[f32; 3]], t: &RigidTransform<f64>, noise: f64, rng: &mut Rng) -> Vec<[f32; 3]> {
-    #[allow(clippy::cast_possible_truncation)]
-    points
-        .iter()
-        .map(|p| {
-            let q = t.transform_point(Vec3::new(f64::from(p[0]), f64::from(p[1]), f64::from(p[2])));
-            [q.x, q.y, q.z].map(|x| (x + noise * rng.unit()) as f32)
-        })
-        .collect()
 }
 
 #[test]
@@ -400,5 +366,103 @@ fn rmsd_matrices_of_2_to_257_frames_match_the_cpu() {
         // the noise floor of G − 2λ₁.
         assert!(got.get(0, 1) < 1e-3, "identical frames: {}", got.get(0, 1));
         eprintln!("rmsd matrix, F = {f}: worst |Δrmsd| {worst:.2e} Å");
+    }
+}
+
+#[test]
+fn a_nan_frame_is_named_on_the_device_as_on_the_cpu() {
+    let (Some(c), Some(gpu)) = (ctx(), gpu()) else {
+        return;
+    };
+    let mut rng = Rng(16);
+    let atoms = 2500;
+    let reference = rng.chain(atoms, [5.0, 5.0, 5.0]);
+    let mut frames: Vec<[f32; 3]> = (0..6)
+        .flat_map(|_| moved(&reference, &rng.rigid(20.0), 0.2, &mut rng))
+        .collect();
+    frames[3 * atoms + 2100][2] = f32::NAN;
+    frames[4 * atoms + 7][0] = f32::INFINITY;
+    let named = |r: Result<usize, GpuError>| match r {
+        Err(GpuError::NonFinite { frame, atom, .. }) => (frame, atom),
+        other => panic!("expected NonFinite, got {other:?}"),
+    };
+    // Rotator: the same check, before any work, on each device and job.
+    for rot in [&cpu(), &gpu] {
+        let n = |x| named(x);
+        assert_eq!(
+            n(rot
+                .fit_trajectory(&frames, atoms, &reference)
+                .map(|f| f.len())),
+            (3, 2100)
+        );
+        assert_eq!(
+            n(rot
+                .rmsd_to_reference(&frames, atoms, &reference)
+                .map(|f| f.len())),
+            (3, 2100)
+        );
+        assert_eq!(
+            n(rot.rmsd_matrix(&frames, atoms).map(|m| m.frames())),
+            (3, 2100)
+        );
+        let mut moved_frames = frames.clone();
+        assert_eq!(
+            n(rot
+                .align_trajectory(&mut moved_frames, atoms, &reference)
+                .map(|f| f.len())),
+            (3, 2100)
+        );
+        let bits =
+            |v: &[[f32; 3]]| -> Vec<u32> { v.iter().flatten().map(|x| x.to_bits()).collect() };
+        assert_eq!(
+            bits(&moved_frames),
+            bits(&frames),
+            "no frame moved on error"
+        );
+    }
+    // Resident coordinates: the device sums find the frame, the host the atom.
+    let mut resident = c.upload(&frames).unwrap();
+    assert_eq!(
+        named(
+            c.fit_frames(&mut resident, atoms, &reference)
+                .map(|f| f.len())
+        ),
+        (3, 2100)
+    );
+    assert_eq!(
+        named(c.rmsd_matrix(&frames, atoms).map(|m| m.frames())),
+        (3, 2100)
+    );
+}
+
+#[test]
+fn weighted_or_f64_jobs_are_routed_once() {
+    let Some(gpu) = gpu() else { return };
+    let mut rng = Rng(17);
+    let atoms = 300;
+    let reference = rng.chain(atoms, [0.0; 3]);
+    let frames: Vec<[f32; 3]> = (0..4)
+        .flat_map(|_| moved(&reference, &rng.rigid(5.0), 0.3, &mut rng))
+        .collect();
+    let weights = vec![2.0f32; atoms];
+    let options = rotgpu::FitOptions::new().with_weights(Some(&weights));
+    // An explicit GPU refuses what it does not run ...
+    assert!(matches!(
+        gpu.fit_trajectory_with(&frames, atoms, &reference, &options),
+        Err(GpuError::GpuUnsupported { .. })
+    ));
+    let frames64: Vec<[f64; 3]> = frames.iter().map(|p| p.map(f64::from)).collect();
+    let reference64: Vec<[f64; 3]> = reference.iter().map(|p| p.map(f64::from)).collect();
+    assert!(matches!(
+        gpu.rmsd_matrix(&frames64, atoms),
+        Err(GpuError::GpuUnsupported { .. })
+    ));
+    // ... and the unweighted f32 job there agrees with the CPU's f64 route.
+    let on_gpu = gpu.rmsd_to_reference(&frames, atoms, &reference).unwrap();
+    let on_cpu = cpu()
+        .rmsd_to_reference(&frames64, atoms, &reference64)
+        .unwrap();
+    for (g, c) in on_gpu.iter().zip(&on_cpu) {
+        assert!((g - c).abs() < 1e-4, "{g} vs {c}");
     }
 }

@@ -360,10 +360,15 @@ fn too_large_requests_are_clean_errors() {
         Err(GpuError::TooLarge { what, .. }) => assert!(what.contains("transforms")),
         other => panic!("expected TooLarge, got {other:?}"),
     }
-    // A huge host allocation is reported, not aborted.
+    // A huge host allocation is reported, not aborted; one past the
+    // address space is reported before it is tried, its size unwrapped.
+    assert!(matches!(
+        rotgpu::try_alloc_points(isize::MAX as usize / 16),
+        Err(GpuError::OutOfHostMemory { bytes }) if bytes == (isize::MAX as u64 / 16) * 12
+    ));
     assert!(matches!(
         rotgpu::try_alloc_points(usize::MAX / 16),
-        Err(GpuError::OutOfHostMemory { .. })
+        Err(GpuError::TooLarge { requested, .. }) if requested == (usize::MAX as u64 / 16).saturating_mul(12)
     ));
 }
 

@@ -315,11 +315,87 @@ impl Correlation {
     }
 
     /// `true` when `msd` (from λ₁) is below 10⁸ times the rounding noise of
-    /// G − 2λ₁, so that it should be recomputed from the points as
-    /// Σ wᵢ |R x̃ᵢ − ỹᵢ|² / W (see [`superpose`]).
+    /// G − 2λ₁ in f64 sums, so that it should be recomputed from the points
+    /// as Σ wᵢ |R x̃ᵢ − ỹᵢ|² / W (see [`superpose`]): the rule
+    /// [`Correlation::trusts`] under [`Rounding::F64`].
     #[must_use]
     pub fn near_noise(&self, msd: f64) -> bool {
-        msd * self.weight_sum < 1e8 * 16.0 * f64::EPSILON * self.inner
+        !self.trusts(msd, Rounding::F64)
+    }
+
+    /// Whether `msd` (from λ₁ of these sums) can stand, under the rounding
+    /// model of the sums: `true` when msd·W ≥ margin · k · u · G (see
+    /// [`Rounding`] for the bound this guarantees). The one trust rule of
+    /// every superposition path (f64 sums here, f32 SIMD or GPU sums in
+    /// rotgpu); a fit it does not trust is rescored from its points.
+    ///
+    /// ```
+    /// use rotcore::{Correlation, Rounding};
+    /// // Identical sets: G − 2λ₁ = 0, nothing to trust in the rounding.
+    /// let c = Correlation { m: [[2.0, 0.0, 0.0], [0.0, 2.0, 0.0], [0.0, 0.0, 0.0]], inner: 8.0, weight_sum: 4.0 };
+    /// assert!(!c.trusts(c.fit().msd, Rounding::F64));
+    /// assert!(c.trusts(1.0, Rounding::F64));
+    /// assert!(!c.trusts(1e-4, Rounding::f32_sums(64.0)));
+    /// ```
+    #[must_use]
+    pub fn trusts(&self, msd: f64, rounding: Rounding) -> bool {
+        msd * self.weight_sum >= rounding.margin * rounding.noise() * self.inner
+    }
+}
+
+/// The rounding model of a set of correlation sums, the parameter of the
+/// trust rule [`Correlation::trusts`].
+///
+/// **Bound.** If every element of M and each of the inner products carries
+/// at most `roundings` = k roundings of relative size `unit` = u (so
+/// |ΔMₐ_b| ≤ k u Σ wᵢ |x̃ᵢₐ||ỹᵢ_b| ≤ k u G/2), then λ₁ — an eigenvalue of
+/// the key matrix, whose elements are sums of three Mₐ_b — moves by at
+/// most 3 k u G/2 and G by k u G, so the mean square (G − 2λ₁)/W is off by
+/// at most δ = 4 k u G/W. A fit is trusted only where msd ≥ margin · k u
+/// G/W, so a trusted mean square is within 4/margin of its own value
+/// (the RMSD within 2/margin); below, the RMSD is recomputed from the
+/// points in f64, exact to the rounding of the points themselves.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Rounding {
+    /// The unit roundoff of the sums (ε of their type).
+    pub unit: f64,
+    /// The most roundings any one sum carries.
+    pub roundings: f64,
+    /// How far above the noise δ/4 a mean square must lie to stand.
+    pub margin: f64,
+}
+
+impl Rounding {
+    /// Sums in f64 (rotcore's own fits): 16 roundings of ε64, margin 10⁸
+    /// (a trusted RMSD within 2·10⁻⁸ of itself).
+    pub const F64: Self = Self {
+        unit: f64::EPSILON,
+        roundings: 16.0,
+        margin: 1e8,
+    };
+
+    /// Sums of f32 products carrying at most `roundings` roundings of ε32
+    /// each (SIMD lanes, GPU reductions), margin 100 (a trusted RMSD within
+    /// 2 % of itself — noise far below the f32 coordinates' own rounding).
+    ///
+    /// ```
+    /// use rotcore::Rounding;
+    /// let r = Rounding::f32_sums(16.0);
+    /// assert_eq!(r.noise(), 16.0 * f64::from(f32::EPSILON));
+    /// ```
+    #[must_use]
+    pub fn f32_sums(roundings: f64) -> Self {
+        Self {
+            unit: f64::from(f32::EPSILON),
+            roundings,
+            margin: 100.0,
+        }
+    }
+
+    /// k·u: the relative rounding of one sum.
+    #[must_use]
+    pub fn noise(self) -> f64 {
+        self.roundings * self.unit
     }
 }
 

@@ -11,9 +11,11 @@
 //!    M = Σ(x − x₀)yᵀ − d (Σy)ᵀ and Σ|x − x̄|² = Σ|x − x₀|² − N|d|²).
 //! 4. **Solve** each frame's 4×4 key matrix on the host with rotcore's QCP
 //!    ([`rotcore::Correlation::fit`]): F small problems.
-//! 5. **Check**: a fit so close that G − 2λ₁ is within reach of the f32
-//!    sums' rounding (msd·N ≤ 1600 ε32 G) is rescored from its points in
-//!    f64 (one frame downloaded), as the CPU path does.
+//! 5. **Check**: a frame whose sums are not finite is downloaded and its
+//!    first NaN or infinite coordinate named ([`GpuError::NonFinite`], as
+//!    on the CPU); a fit the trust rule of `crate::superpose` does not let
+//!    stand is rescored from its points in f64 (one frame downloaded and
+//!    centred as a [`CentredSet`]), with the CPU path's one rescore.
 //! 6. Optionally **move** all frames onto the reference in one pass.
 //!
 //! **Error bound.** Each device sum adds at most 8 terms in order and then
@@ -26,66 +28,36 @@
 use super::buffers::{bind_buffers, buffer, buffer_init, WORKGROUP_SIZE};
 use super::{DeviceCoords, GpuContext};
 use crate::affine::{affine_rows, AffineRows};
-use crate::checks::{check_len, frame_count};
-use crate::superpose_cpu::FrameFit;
+use crate::checks::{checked_bytes, frame_count};
+use crate::superpose::{
+    check_frames, frame_fit, rescore, trusted_msd, CentredSet, FrameFit, Weights,
+};
 use crate::GpuError;
 use rayon::prelude::*;
-use rotcore::{Correlation, RigidTransform, Vec3};
+use rotcore::{Correlation, Rounding};
 
 /// Atoms one workgroup of `align.wgsl` sums (8 per invocation).
 const ATOMS_PER_GROUP: usize = 8 * WORKGROUP_SIZE as usize;
 /// Floats of one workgroup's record: 13 sums and x₀.
 const RECORD: usize = 16;
 
-/// The reference centred in f64 and rounded to f32, with what the host
-/// needs of it: its centroid, Σ y and Σ |y|² of the rounded values.
-struct Reference {
-    centred: Vec<[f32; 3]>,
-    centroid: [f64; 3],
-    sum: [f64; 3],
-    inner: f64,
-}
+/// The rounding model of the device sums (at most 17 roundings, about x₀;
+/// the sums about x₀ are at most 4× the centred ones for x₀ in the set's
+/// core, hence 68).
+const ROUNDING: Rounding = Rounding {
+    unit: f32::EPSILON as f64,
+    roundings: 68.0,
+    margin: 100.0,
+};
 
-impl Reference {
-    fn new(reference: &[[f32; 3]]) -> Result<Self, GpuError> {
-        if let Some(i) = reference
-            .iter()
-            .position(|p| !p.iter().all(|c| c.is_finite()))
-        {
-            return Err(GpuError::Superpose(format!(
-                "reference atom {i} is not finite"
-            )));
-        }
-        #[allow(clippy::cast_precision_loss)]
-        let n = reference.len().max(1) as f64;
-        let mut c = [0.0f64; 3];
-        for p in reference {
-            for k in 0..3 {
-                c[k] += f64::from(p[k]);
-            }
-        }
-        let c = c.map(|s| s / n);
-        #[allow(clippy::cast_possible_truncation)]
-        let centred: Vec<[f32; 3]> = reference
-            .iter()
-            .map(|p| core::array::from_fn(|k| (f64::from(p[k]) - c[k]) as f32))
-            .collect();
-        let mut sum = [0.0f64; 3];
-        let mut inner = 0.0;
-        for y in &centred {
-            for k in 0..3 {
-                let v = f64::from(y[k]);
-                sum[k] += v;
-                inner += v * v;
-            }
-        }
-        Ok(Self {
-            centred,
-            centroid: c,
-            sum,
-            inner,
-        })
-    }
+/// What one frame's sums gave.
+enum Solved {
+    /// A fit the trust rule lets stand.
+    Fit(FrameFit),
+    /// A fit to rescore from the frame's points in f64.
+    Rescore(rotcore::KeySolution),
+    /// A NaN or infinite sum: the frame has a non-finite coordinate.
+    NonFinite,
 }
 
 impl GpuContext {
@@ -95,8 +67,9 @@ impl GpuContext {
     ///
     /// # Errors
     /// [`GpuError::LengthMismatch`] for a ragged trajectory or a reference
-    /// of the wrong length; [`GpuError::Superpose`] for a non-finite
-    /// reference; [`GpuError::TooLarge`]; device errors.
+    /// of the wrong length; [`GpuError::NonFinite`] for a NaN or infinite
+    /// coordinate in the reference or any frame (frame and atom named);
+    /// [`GpuError::TooLarge`]; device errors.
     pub fn fit_frames(
         &self,
         frames: &mut DeviceCoords<'_>,
@@ -104,9 +77,11 @@ impl GpuContext {
         reference: &[[f32; 3]],
     ) -> Result<Vec<FrameFit>, GpuError> {
         let f = frame_count(frames.len(), atoms)?;
-        check_len("reference", atoms, reference.len())?;
+        crate::checks::check_len("reference", atoms, reference.len())?;
+        check_frames("reference", reference, atoms)?;
         frames.apply()?;
-        let reference = Reference::new(reference)?;
+        let w = Weights::new::<f32>(atoms, None)?;
+        let reference = CentredSet::centre(reference, &w);
         if f == 0 {
             return Ok(Vec::new());
         }
@@ -132,13 +107,17 @@ impl GpuContext {
             bytemuck::cast_slice(&params),
             U::UNIFORM,
         );
+        let mut packed = vec![[0.0f32; 3]; atoms];
+        reference.write_points(&mut packed);
         let refbuf = buffer_init(
             &self.device,
             "reference",
-            bytemuck::cast_slice(&reference.centred),
+            bytemuck::cast_slice(&packed),
             U::STORAGE,
         );
-        let partial_bytes = (f * groups * RECORD * 4) as u64;
+        // Checked here, so the float count below cannot overflow.
+        let partial_bytes =
+            checked_bytes("alignment partial sums (bytes)", &[f, groups, RECORD], 4)?;
         let partials = buffer(
             &self.device,
             "partials",
@@ -159,24 +138,51 @@ impl GpuContext {
         let mut sums = vec![0.0f32; f * groups * RECORD];
         self.download_bytes(&partials, bytemuck::cast_slice_mut(&mut sums))?;
         // 4. Add them in f64 and solve each frame on the host.
-        let solved: Vec<(FrameFit, Option<[f64; 3]>)> = sums
+        let solved: Vec<(Solved, [f64; 3])> = sums
             .par_chunks(groups * RECORD)
             .map(|records| solve_frame(records, atoms, &reference))
             .collect();
-        // 5. Check: a fit so close that G − 2λ₁ is within reach of the f32
-        // sums' rounding is rescored from its points in f64.
+        // 5. Check: a non-finite frame is named (frame and atom, as on the
+        // CPU); a fit the trust rule does not let stand is rescored from
+        // its points in f64 (one frame downloaded, centred as the CPU does).
         let mut fits = Vec::with_capacity(f);
         let mut frame = vec![[0.0f32; 3]; atoms];
-        for (k, (mut fit, centroid)) in solved.into_iter().enumerate() {
-            if let Some(c) = centroid {
-                let offset = (k * atoms * 12) as u64;
-                self.download_range(
-                    frames.buffer(),
-                    offset,
-                    bytemuck::cast_slice_mut(&mut frame),
-                )?;
-                fit.rmsd = rescore(&frame, c, &fit.transform.rotation, &reference.centred);
-            }
+        for (k, (solved, centroid)) in solved.into_iter().enumerate() {
+            let fit = match solved {
+                Solved::Fit(fit) => fit,
+                other => {
+                    let offset = checked_bytes("frame offset (bytes)", &[k, atoms], 12)?;
+                    self.download_range(
+                        frames.buffer(),
+                        offset,
+                        bytemuck::cast_slice_mut(&mut frame),
+                    )?;
+                    if let Err(GpuError::NonFinite { atom, .. }) =
+                        check_frames("frames", &frame, atoms)
+                    {
+                        return Err(GpuError::NonFinite {
+                            what: "frames",
+                            frame: k,
+                            atom,
+                        });
+                    }
+                    let Solved::Rescore(s) = other else {
+                        // Non-finite sums of finite points: an overflow.
+                        return Err(GpuError::NonFinite {
+                            what: "frame sums",
+                            frame: k,
+                            atom: 0,
+                        });
+                    };
+                    let set = CentredSet::centre(&frame, &w);
+                    frame_fit(
+                        &s,
+                        centroid,
+                        reference.centroid(),
+                        rescore(&set, &reference, &s.rotation),
+                    )
+                }
+            };
             fits.push(fit);
         }
         Ok(fits)
@@ -202,40 +208,9 @@ impl GpuContext {
     }
 }
 
-/// The RMSD of `frame` about its centroid `c`, turned by `q`, against the
-/// centred reference, summed in f64.
-fn rescore(
-    frame: &[[f32; 3]],
-    c: [f64; 3],
-    q: &rotcore::Quaternion<f64>,
-    reference: &[[f32; 3]],
-) -> f64 {
-    let r = q.to_matrix().m;
-    let s: f64 = frame
-        .iter()
-        .zip(reference)
-        .map(|(x, y)| {
-            let d: [f64; 3] = core::array::from_fn(|k| f64::from(x[k]) - c[k]);
-            (0..3)
-                .map(|a| {
-                    let v = r[a][0] * d[0] + r[a][1] * d[1] + r[a][2] * d[2] - f64::from(y[a]);
-                    v * v
-                })
-                .sum::<f64>()
-        })
-        .sum();
-    #[allow(clippy::cast_precision_loss)]
-    let n = frame.len().max(1) as f64;
-    (s / n).sqrt()
-}
-
-/// One frame's fit from its workgroups' records (13 sums, x₀), and its
-/// centroid when the fit must be rescored from the points.
-fn solve_frame(
-    records: &[f32],
-    atoms: usize,
-    reference: &Reference,
-) -> (FrameFit, Option<[f64; 3]>) {
+/// One frame's solution from its workgroups' records (13 sums, x₀), and
+/// its centroid.
+fn solve_frame(records: &[f32], atoms: usize, reference: &CentredSet) -> (Solved, [f64; 3]) {
     let mut s = [0.0f64; 13];
     for r in records.chunks(RECORD) {
         for (acc, v) in s.iter_mut().zip(r) {
@@ -246,25 +221,24 @@ fn solve_frame(
     #[allow(clippy::cast_precision_loss)]
     let n = atoms as f64;
     let d: [f64; 3] = core::array::from_fn(|k| s[10 + k] / n);
-    let m: [[f64; 3]; 3] =
-        core::array::from_fn(|a| core::array::from_fn(|b| s[3 * a + b] - d[a] * reference.sum[b]));
-    let gx = (s[9] - n * (d[0] * d[0] + d[1] * d[1] + d[2] * d[2])).max(0.0);
-    let inner = gx + reference.inner;
-    let key = Correlation {
-        m,
-        inner,
-        weight_sum: n,
+    // x̄ = x₀ + d; the frame's centroid.
+    let centroid = core::array::from_fn(|k| x0[k] + d[k]);
+    if !s.iter().chain(&x0).all(|v| v.is_finite()) {
+        return (Solved::NonFinite, centroid);
     }
-    .fit();
-    // The f32 sums carry ~16 roundings of 2⁻²⁴: trust λ₁ only well above.
-    let near_noise = key.msd * n <= 100.0 * 16.0 * f64::from(f32::EPSILON) * inner;
-    // R (x − x̄) + ȳ: t = ȳ − R x̄ with x̄ = x₀ + d.
-    let centroid = Vec3::from_array(core::array::from_fn(|k| x0[k] + d[k]));
-    let moved = key.rotation.rotate(centroid);
-    let t = Vec3::from_array(reference.centroid) - moved;
-    let fit = FrameFit {
-        transform: RigidTransform::new(key.rotation, t),
-        rmsd: key.msd.sqrt(),
+    let ysum = reference.sum();
+    let m: [[f64; 3]; 3] =
+        core::array::from_fn(|a| core::array::from_fn(|b| s[3 * a + b] - d[a] * ysum[b]));
+    let gx = (s[9] - n * (d[0] * d[0] + d[1] * d[1] + d[2] * d[2])).max(0.0);
+    let corr = Correlation {
+        m,
+        inner: gx + reference.inner(),
+        weight_sum: n,
     };
-    (fit, near_noise.then(|| centroid.to_array()))
+    let key = corr.fit();
+    let solved = match trusted_msd(&key, &corr, ROUNDING) {
+        Some(msd) => Solved::Fit(frame_fit(&key, centroid, reference.centroid(), msd)),
+        None => Solved::Rescore(key),
+    };
+    (solved, centroid)
 }

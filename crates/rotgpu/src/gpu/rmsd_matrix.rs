@@ -9,9 +9,10 @@
 //!    correlation matrices fit one storage binding.
 //! 3. **Download** the band's M_ij (9 floats a pair).
 //! 4. **Solve** λ₁ of each pair's key matrix on the host with rotcore's QCP
-//!    ([`rotcore::Correlation::msd`]), in parallel; pairs so close that
-//!    G − 2λ₁ is within reach of the f32 sums' rounding are rescored from
-//!    their points in f64 under the fitted rotation.
+//!    ([`rotcore::Correlation::msd`]), in parallel; pairs the trust rule of
+//!    `crate::superpose` does not let stand (rounding model: 32 + N/32
+//!    roundings of ε32) are rescored from their centred sets in f64 with
+//!    the CPU path's one rescore.
 //!
 //! **Error bound.** Each element of M_ij carries at most 32 + N/32
 //! roundings (blocks of 32 atoms summed in order, block sums added in
@@ -21,52 +22,19 @@
 
 use super::buffers::{bind_buffers, binding_bytes, buffer, buffer_init};
 use super::GpuContext;
-use crate::checks::frame_count;
-use crate::superpose_cpu::RmsdMatrix;
+use crate::checks::checked_bytes;
+use crate::superpose::{check_frames, score_pair, CentredSet, RmsdMatrix, Weights};
 use crate::GpuError;
 use rayon::prelude::*;
-use rotcore::Correlation;
+use rotcore::Rounding;
 
 /// Frames per tile edge (the shader's `TILE`).
 const TILE: usize = 16;
 
-/// Frames centred in f64, rounded once, with their inner products.
-fn centre_frames(frames: &[[f32; 3]], atoms: usize) -> Result<(Vec<[f32; 3]>, Vec<f64>), GpuError> {
-    if let Some(i) = frames.iter().position(|p| !p.iter().all(|c| c.is_finite())) {
-        return Err(GpuError::Superpose(format!(
-            "frame {} atom {} is not finite",
-            i / atoms,
-            i % atoms
-        )));
-    }
-    #[allow(clippy::cast_precision_loss)]
-    let n = atoms as f64;
-    let per_frame: Vec<(Vec<[f32; 3]>, f64)> = frames
-        .par_chunks(atoms)
-        .map(|fr| {
-            let mut c = [0.0f64; 3];
-            for p in fr {
-                for k in 0..3 {
-                    c[k] += f64::from(p[k]);
-                }
-            }
-            let c = c.map(|s| s / n);
-            #[allow(clippy::cast_possible_truncation)]
-            let centred: Vec<[f32; 3]> = fr
-                .iter()
-                .map(|p| core::array::from_fn(|k| (f64::from(p[k]) - c[k]) as f32))
-                .collect();
-            let g = centred
-                .iter()
-                .flatten()
-                .map(|v| f64::from(*v) * f64::from(*v))
-                .sum();
-            (centred, g)
-        })
-        .collect();
-    let inner = per_frame.iter().map(|x| x.1).collect();
-    let centred = per_frame.into_iter().flat_map(|x| x.0).collect();
-    Ok((centred, inner))
+/// The rounding model of the device sums for frames of `atoms` atoms.
+#[allow(clippy::cast_precision_loss)]
+fn rounding(atoms: usize) -> Rounding {
+    Rounding::f32_sums(32.0 + (atoms / 32) as f64)
 }
 
 impl GpuContext {
@@ -75,19 +43,27 @@ impl GpuContext {
     ///
     /// # Errors
     /// [`GpuError::LengthMismatch`] for a ragged input;
-    /// [`GpuError::Superpose`] for non-finite coordinates;
+    /// [`GpuError::NonFinite`] naming the first non-finite frame and atom;
     /// [`GpuError::TooLarge`] when one tile row of results exceeds a
     /// binding; device errors.
     pub fn rmsd_matrix(&self, frames: &[[f32; 3]], atoms: usize) -> Result<RmsdMatrix, GpuError> {
-        let f = frame_count(frames.len(), atoms)?;
-        let (centred, inner) = centre_frames(frames, atoms)?;
-        let mut values = vec![0.0f64; f * f];
+        let f = check_frames("frames", frames, atoms)?;
+        let w = Weights::new::<f32>(atoms, None)?;
+        let sets: Vec<CentredSet> = frames
+            .par_chunks(atoms)
+            .map(|fr| CentredSet::centre(fr, &w))
+            .collect();
+        let mut values = vec![0.0f64; checked_bytes("matrix entries", &[f, f], 1)? as usize];
         if f < 2 {
-            return Ok(RmsdMatrix::from_values(f, values));
+            return Ok(RmsdMatrix::from_upper(f, values));
+        }
+        let mut centred = vec![[0.0f32; 3]; f * atoms];
+        for (set, out) in sets.iter().zip(centred.chunks_mut(atoms)) {
+            set.write_points(out);
         }
         let tiles = f.div_ceil(TILE);
         // Rows of tiles per band: as many as one binding of results holds.
-        let row_bytes = (TILE * f * 9 * 4) as u64;
+        let row_bytes = checked_bytes("one tile row of pair sums (bytes)", &[TILE, f, 9], 4)?;
         let band = usize::try_from(binding_bytes(&self.limits) / row_bytes)
             .unwrap_or(usize::MAX)
             .min(tiles);
@@ -114,7 +90,7 @@ impl GpuContext {
             bytemuck::cast_slice(&centred),
             U::STORAGE,
         );
-        let out_bytes = (band * TILE * f * 9 * 4) as u64;
+        let out_bytes = checked_bytes("pair sums (bytes)", &[band, TILE, f, 9], 4)?;
         let pairs = buffer(
             &self.device,
             "pair sums",
@@ -157,69 +133,17 @@ impl GpuContext {
                 .for_each(|(r, (out, m))| {
                     let i = first + r;
                     for j in i + 1..f {
-                        out[j] = pair_rmsd(&m[9 * j..9 * j + 9], inner[i] + inner[j], atoms)
-                            .unwrap_or_else(|rotation| rescore(&centred, atoms, i, j, &rotation));
+                        out[j] = pair_rmsd(&m[9 * j..9 * j + 9], &sets[i], &sets[j]);
                     }
                 });
         }
-        // The lower triangle mirrors the upper.
-        for i in 0..f {
-            for j in 0..i {
-                values[i * f + j] = values[j * f + i];
-            }
-        }
-        Ok(RmsdMatrix::from_values(f, values))
+        Ok(RmsdMatrix::from_upper(f, values))
     }
 }
 
-/// RMSD of one pair from its correlation sums, or — for a fit so close
-/// that G − 2λ₁ is within reach of the sums' rounding — the fitted
-/// rotation, so that the pair is rescored from its points.
-fn pair_rmsd(m: &[f32], inner: f64, atoms: usize) -> Result<f64, rotcore::Quaternion<f64>> {
-    #[allow(clippy::cast_precision_loss)]
-    let c = Correlation {
-        m: core::array::from_fn(|a| core::array::from_fn(|b| f64::from(m[3 * a + b]))),
-        inner,
-        weight_sum: atoms as f64,
-    };
-    // The f32 sums carry ~2⁻²⁴ relative error (rotcore's test is for f64
-    // sums): trust λ₁ only well above that noise.
-    let (msd, _) = c.msd();
-    #[allow(clippy::cast_precision_loss)]
-    let noise = 1e3 * f64::from(f32::EPSILON) * inner / atoms as f64;
-    if msd > noise {
-        Ok(msd.sqrt())
-    } else {
-        Err(c.fit().rotation)
-    }
-}
-
-/// The RMSD of frames i and j (centred) under `rotation` of i onto j,
-/// summed from the points in f64.
-fn rescore(
-    centred: &[[f32; 3]],
-    atoms: usize,
-    i: usize,
-    j: usize,
-    rotation: &rotcore::Quaternion<f64>,
-) -> f64 {
-    let r = rotation.to_matrix().m;
-    let x = &centred[i * atoms..(i + 1) * atoms];
-    let y = &centred[j * atoms..(j + 1) * atoms];
-    let s: f64 = x
-        .iter()
-        .zip(y)
-        .map(|(p, q)| {
-            (0..3)
-                .map(|a| {
-                    let v: f64 =
-                        (0..3).map(|b| r[a][b] * f64::from(p[b])).sum::<f64>() - f64::from(q[a]);
-                    v * v
-                })
-                .sum::<f64>()
-        })
-        .sum();
-    #[allow(clippy::cast_precision_loss)]
-    let n = atoms as f64;
-    (s / n).sqrt()
+/// The RMSD of one pair from its device sums (the subsystem's one score:
+/// rescored from the two sets in f64 where the trust rule says so).
+fn pair_rmsd(m: &[f32], a: &CentredSet, b: &CentredSet) -> f64 {
+    let m = core::array::from_fn(|p| core::array::from_fn(|q| f64::from(m[3 * p + q])));
+    score_pair(a, b, &a.correlation(b, m), rounding(a.len())).sqrt()
 }

@@ -1,0 +1,212 @@
+//! [`CentredSet`]: a point set centred once in f64 and rounded once to
+//! f32, the form every device fits; the one rescore of near-perfect fits;
+//! the rounding models of the trust rule.
+
+use super::input::{Element, Weights};
+use super::FrameFit;
+use crate::GpuError;
+use rotcore::{Correlation, KeySolution, Quaternion, RigidTransform, Rounding, Vec3};
+
+/// A point set centred once on its (weighted) centroid, √w folded in,
+/// held as padded x, y, z arrays of `f32` with its inner product in `f64`:
+/// the form in which pairs are fitted. Build it once per set and fit or
+/// score it against many others.
+///
+/// ```
+/// use rotgpu::CentredSet;
+/// let a = [[0.0f32, 0.0, 0.0], [1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]];
+/// let b = a.map(|p| [-p[1] + 3.0, p[0], p[2]]); // 90° about Z, shifted
+/// let (ca, cb) = (CentredSet::new(&a, None)?, CentredSet::new(&b, None)?);
+/// assert!(ca.rmsd(&cb) < 1e-6);
+/// let fit = ca.fit(&cb);
+/// assert!((fit.transform.rotation.angle() - core::f64::consts::FRAC_PI_2).abs() < 1e-6);
+/// # Ok::<(), rotgpu::GpuError>(())
+/// ```
+#[derive(Clone, Debug)]
+pub struct CentredSet {
+    /// x, y, z, each `padded` long (zeros past the atoms).
+    xyz: Vec<f32>,
+    atoms: usize,
+    padded: usize,
+    weight_sum: f64,
+    centroid: [f64; 3],
+    /// Σ w |x̃|² in f64 (from the stored f32 values).
+    inner: f64,
+}
+
+impl CentredSet {
+    /// Centres `points` (weighted by `weights`, one per point, when given).
+    ///
+    /// # Errors
+    /// [`rotcore::SuperposeError`] (as [`GpuError::Superpose`]) for no
+    /// points or bad weights, [`GpuError::NonFinite`] for a NaN or
+    /// infinite coordinate.
+    pub fn new<T: Element>(points: &[[T; 3]], weights: Option<&[T]>) -> Result<Self, GpuError> {
+        super::input::check_frames("points", points, points.len())?;
+        let w = Weights::new(points.len(), weights)?;
+        Ok(Self::centre(points, &w))
+    }
+
+    /// Centres one checked set: the centroid x̄ in f64, then √w (x − x̄)
+    /// formed in f64 and rounded once to f32.
+    pub(crate) fn centre<T: Element>(points: &[[T; 3]], w: &Weights) -> Self {
+        let c = centroid(points, w);
+        let padded = points.len().next_multiple_of(8);
+        let mut xyz = vec![0.0f32; 3 * padded];
+        for (i, p) in points.iter().enumerate() {
+            let s = w.sqrt_at(i);
+            for k in 0..3 {
+                #[allow(clippy::cast_possible_truncation)]
+                let v = (s * (p[k].to_f64() - c[k])) as f32;
+                xyz[k * padded + i] = v;
+            }
+        }
+        let inner = xyz.iter().map(|v| f64::from(*v) * f64::from(*v)).sum();
+        Self {
+            xyz,
+            atoms: points.len(),
+            padded,
+            weight_sum: w.sum,
+            centroid: c,
+            inner,
+        }
+    }
+
+    /// The number of points.
+    #[must_use]
+    pub fn len(&self) -> usize {
+        self.atoms
+    }
+    /// `true` for a set of no points (never built by [`CentredSet::new`]).
+    #[must_use]
+    pub fn is_empty(&self) -> bool {
+        self.atoms == 0
+    }
+    /// The (weighted) centroid.
+    #[must_use]
+    pub fn centroid(&self) -> [f64; 3] {
+        self.centroid
+    }
+    /// Σ wᵢ |x̃ᵢ|² of the stored values.
+    #[must_use]
+    pub fn inner(&self) -> f64 {
+        self.inner
+    }
+    /// The best transform of `self` onto `onto` and the RMSD after it.
+    ///
+    /// # Panics
+    /// If the sets differ in length.
+    #[must_use]
+    pub fn fit(&self, onto: &Self) -> FrameFit {
+        assert_eq!(self.atoms, onto.atoms, "sets of different lengths");
+        let corr = self.correlation(onto, super::cpu::cross(self, onto));
+        fit_pair(self, onto, &corr, super::cpu::ROUNDING)
+    }
+    /// The RMSD after the best superposition (no rotation formed).
+    ///
+    /// # Panics
+    /// If the sets differ in length.
+    #[must_use]
+    pub fn rmsd(&self, other: &Self) -> f64 {
+        assert_eq!(self.atoms, other.atoms, "sets of different lengths");
+        let corr = self.correlation(other, super::cpu::cross(self, other));
+        score_pair(self, other, &corr, super::cpu::ROUNDING).sqrt()
+    }
+
+    /// The correlation of `self` (moving) onto `onto` from its sums `m`.
+    pub(crate) fn correlation(&self, onto: &Self, m: [[f64; 3]; 3]) -> Correlation {
+        Correlation {
+            m,
+            inner: self.inner + onto.inner,
+            weight_sum: self.weight_sum,
+        }
+    }
+    /// Axis `k` (0 x, 1 y, 2 z), padded with zeros.
+    pub(crate) fn axis(&self, k: usize) -> &[f32] {
+        &self.xyz[k * self.padded..(k + 1) * self.padded]
+    }
+    /// The stored values as packed points (the GPU jobs' layout).
+    pub(crate) fn write_points(&self, out: &mut [[f32; 3]]) {
+        for (i, p) in out.iter_mut().enumerate().take(self.atoms) {
+            *p = [0, 1, 2].map(|k| self.xyz[k * self.padded + i]);
+        }
+    }
+    /// Σ x̃ of the stored values (zero up to their rounding).
+    pub(crate) fn sum(&self) -> [f64; 3] {
+        [0, 1, 2].map(|k| self.axis(k).iter().map(|v| f64::from(*v)).sum())
+    }
+}
+
+/// The (weighted) centroid in f64, four partial sums a coordinate so the
+/// adds overlap.
+fn centroid<T: Element>(points: &[[T; 3]], w: &Weights) -> [f64; 3] {
+    let mut acc = [[0.0f64; 4]; 3];
+    for (i, p) in points.iter().enumerate() {
+        let s = w.sqrt_at(i);
+        let wi = s * s;
+        for k in 0..3 {
+            acc[k][i % 4] += wi * p[k].to_f64();
+        }
+    }
+    acc.map(|a| (a[0] + a[1] + a[2] + a[3]) / w.sum)
+}
+
+/// The one rescore of a near-perfect fit: Σ |R x̃ − ỹ|² / W from the two
+/// centred sets in f64, under the fitted rotation `q` of `a` onto `b`.
+pub(crate) fn rescore(a: &CentredSet, b: &CentredSet, q: &Quaternion<f64>) -> f64 {
+    let r = q.to_matrix().m;
+    let (ax, bx) = ([0, 1, 2].map(|k| a.axis(k)), [0, 1, 2].map(|k| b.axis(k)));
+    let mut s = 0.0;
+    for i in 0..a.padded.min(b.padded) {
+        let x = [0, 1, 2].map(|k| f64::from(ax[k][i]));
+        for (k, row) in r.iter().enumerate() {
+            let d = row[0] * x[0] + row[1] * x[1] + row[2] * x[2] - f64::from(bx[k][i]);
+            s += d * d;
+        }
+    }
+    (s / a.weight_sum).max(0.0)
+}
+
+/// The mean square after the fit of `a` onto `b` from their sums (λ₁
+/// alone), rescored from the points when the trust rule under `rounding`
+/// does not let it stand.
+pub(crate) fn score_pair(
+    a: &CentredSet,
+    b: &CentredSet,
+    corr: &Correlation,
+    rounding: Rounding,
+) -> f64 {
+    let (msd, _) = corr.msd();
+    if corr.trusts(msd, rounding) {
+        msd
+    } else {
+        rescore(a, b, &corr.fit().rotation)
+    }
+}
+
+/// The fit of `a` onto `b` from their sums: the rotation, the translation
+/// between the centroids, and the RMSD (rescored as in [`score_pair`]).
+pub(crate) fn fit_pair(
+    a: &CentredSet,
+    b: &CentredSet,
+    corr: &Correlation,
+    rounding: Rounding,
+) -> FrameFit {
+    let s = corr.fit();
+    let msd = trusted_msd(&s, corr, rounding).unwrap_or_else(|| rescore(a, b, &s.rotation));
+    frame_fit(&s, a.centroid, b.centroid, msd)
+}
+
+/// `Some(msd)` of a solution when the trust rule lets it stand.
+pub(crate) fn trusted_msd(s: &KeySolution, corr: &Correlation, rounding: Rounding) -> Option<f64> {
+    corr.trusts(s.msd, rounding).then_some(s.msd)
+}
+
+/// The fit of a frame about centroid `from` onto a reference about `onto`.
+pub(crate) fn frame_fit(s: &KeySolution, from: [f64; 3], onto: [f64; 3], msd: f64) -> FrameFit {
+    let t = Vec3::from_array(onto) - s.rotation.rotate(Vec3::from_array(from));
+    FrameFit {
+        transform: RigidTransform::new(s.rotation, t),
+        rmsd: msd.sqrt(),
+    }
+}

@@ -1,0 +1,155 @@
+//! The input checks every device runs before a batch superposition, and
+//! the coordinate types it takes ([`Element`]: f32 and f64).
+
+use crate::affine::AffineRows;
+use crate::checks::frame_count;
+use crate::GpuError;
+use rotcore::{Real, SuperposeError};
+
+mod sealed {
+    pub trait Sealed {}
+    impl Sealed for f32 {}
+    impl Sealed for f64 {}
+}
+
+/// A coordinate type of the batch superposition jobs: `f32` or `f64`.
+/// Either is centred in f64 and rounded once to f32 for the correlation
+/// sums; aligned frames are moved in their own type.
+pub trait Element: Real + Send + Sync + sealed::Sealed + 'static {
+    /// `true` for f32 (the type the GPU jobs take).
+    const IS_F32: bool;
+    /// Moves `points` by `rows` in place with this type's CPU kernel.
+    fn move_in_place(rows: &AffineRows, points: &mut [[Self; 3]]);
+    /// The points as f32 when `Self` is f32.
+    fn as_f32(points: &[[Self; 3]]) -> Option<&[[f32; 3]]>;
+    /// The points as mutable f32 when `Self` is f32.
+    fn as_f32_mut(points: &mut [[Self; 3]]) -> Option<&mut [[f32; 3]]>;
+}
+
+/// Points moved at a time in place (a copy of them stays in L1).
+const MOVE_BLOCK: usize = 512;
+
+impl Element for f32 {
+    const IS_F32: bool = true;
+    fn move_in_place(rows: &AffineRows, points: &mut [[f32; 3]]) {
+        let r = crate::affine::round_rows(rows);
+        let mut aside = [[0.0f32; 3]; MOVE_BLOCK];
+        for block in points.chunks_mut(MOVE_BLOCK) {
+            let src = &mut aside[..block.len()];
+            src.copy_from_slice(block);
+            crate::cpu::simd_f32::apply(r, src, block, false);
+        }
+    }
+    fn as_f32(points: &[[f32; 3]]) -> Option<&[[f32; 3]]> {
+        Some(points)
+    }
+    fn as_f32_mut(points: &mut [[f32; 3]]) -> Option<&mut [[f32; 3]]> {
+        Some(points)
+    }
+}
+
+impl Element for f64 {
+    const IS_F32: bool = false;
+    fn move_in_place(rows: &AffineRows, points: &mut [[f64; 3]]) {
+        let mut aside = [[0.0f64; 3]; MOVE_BLOCK];
+        for block in points.chunks_mut(MOVE_BLOCK) {
+            let src = &mut aside[..block.len()];
+            src.copy_from_slice(block);
+            crate::cpu::simd_f64::apply(rows, src, block, false);
+        }
+    }
+    fn as_f32(_: &[[f64; 3]]) -> Option<&[[f32; 3]]> {
+        None
+    }
+    fn as_f32_mut(_: &mut [[f64; 3]]) -> Option<&mut [[f32; 3]]> {
+        None
+    }
+}
+
+/// Validated weights: √w (none when unweighted) and W = Σ w.
+#[derive(Clone, Debug)]
+pub(crate) struct Weights {
+    pub(crate) sqrt: Option<Vec<f64>>,
+    pub(crate) sum: f64,
+}
+
+impl Weights {
+    /// Checks `w` (one per atom, finite, ≥ 0, not all zero); `None` weighs
+    /// every atom 1.
+    pub(crate) fn new<T: Element>(atoms: usize, w: Option<&[T]>) -> Result<Self, GpuError> {
+        let Some(w) = w else {
+            #[allow(clippy::cast_precision_loss)]
+            return Ok(Self {
+                sqrt: None,
+                sum: atoms as f64,
+            });
+        };
+        if w.len() != atoms {
+            return Err(SuperposeError::LengthMismatch {
+                what: "weights",
+                expected: atoms,
+                found: w.len(),
+            }
+            .into());
+        }
+        for (index, v) in w.iter().map(|v| v.to_f64()).enumerate() {
+            if v.is_infinite() {
+                let what = "weights";
+                return Err(SuperposeError::NonFinite { what, index }.into());
+            }
+            if v.is_nan() || v < 0.0 {
+                return Err(SuperposeError::NegativeWeight { index, weight: v }.into());
+            }
+        }
+        let sum: f64 = w.iter().map(|v| v.to_f64()).sum();
+        if sum <= 0.0 {
+            return Err(SuperposeError::ZeroWeight.into());
+        }
+        Ok(Self {
+            sqrt: Some(w.iter().map(|v| v.to_f64().sqrt()).collect()),
+            sum,
+        })
+    }
+    /// √wᵢ (1 when unweighted).
+    #[inline]
+    pub(crate) fn sqrt_at(&self, i: usize) -> f64 {
+        self.sqrt.as_ref().map_or(1.0, |s| s[i])
+    }
+}
+
+/// The number of frames of `atoms` atoms in `frames`, every coordinate
+/// finite: [`SuperposeError::Empty`] for no atoms,
+/// [`GpuError::LengthMismatch`] for a ragged input, [`GpuError::NonFinite`]
+/// naming the first bad frame and atom.
+pub(crate) fn check_frames<T: Element>(
+    what: &'static str,
+    frames: &[[T; 3]],
+    atoms: usize,
+) -> Result<usize, GpuError> {
+    if atoms == 0 {
+        return Err(SuperposeError::Empty.into());
+    }
+    let f = frame_count(frames.len(), atoms)?;
+    match frames.iter().position(|p| !p.iter().all(|c| c.is_finite())) {
+        None => Ok(f),
+        Some(i) => Err(GpuError::NonFinite {
+            what,
+            frame: i / atoms,
+            atom: i % atoms,
+        }),
+    }
+}
+
+/// The checks of a fit onto a reference: whole frames, a finite reference
+/// of `atoms` points, valid weights. Returns the frame count and weights.
+pub(crate) fn check_fit<T: Element>(
+    frames: &[[T; 3]],
+    atoms: usize,
+    reference: &[[T; 3]],
+    weights: Option<&[T]>,
+) -> Result<(usize, Weights), GpuError> {
+    let f = check_frames("frames", frames, atoms)?;
+    crate::checks::check_len("reference", atoms, reference.len())?;
+    check_frames("reference", reference, atoms)?;
+    Ok((f, Weights::new(atoms, weights)?))
+}

@@ -1,0 +1,237 @@
+//! The CPU superposition jobs of `Rotator` against rotcore's f64 fit of
+//! the same coordinates (itself tested against an SVD in the workspace
+//! tests): f32 and f64 entry points, weights, the progress callback, the
+//! input checks, and the trust rule on near-perfect fits.
+
+use rotcore::{superpose, RigidTransform};
+use rotgpu::{FitOptions, GpuError, Rotator};
+use std::sync::atomic::{AtomicUsize, Ordering};
+
+mod common;
+use common::{moved, Rng};
+
+/// rotcore's f64 fit of `frame` onto `reference`.
+fn f64_fit(
+    frame: &[[f32; 3]],
+    reference: &[[f32; 3]],
+    w: Option<&[f32]>,
+) -> (RigidTransform<f64>, f64) {
+    let a: Vec<[f64; 3]> = frame.iter().map(|p| p.map(f64::from)).collect();
+    let b: Vec<[f64; 3]> = reference.iter().map(|p| p.map(f64::from)).collect();
+    let w: Option<Vec<f64>> = w.map(|w| w.iter().map(|x| f64::from(*x)).collect());
+    let s = superpose(&a, &b, w.as_deref()).unwrap();
+    (s.transform, s.rmsd)
+}
+
+fn trajectory(
+    rng: &mut Rng,
+    atoms: usize,
+    frames: usize,
+    at: [f64; 3],
+) -> (Vec<[f32; 3]>, Vec<[f32; 3]>) {
+    let reference = rng.chain(atoms, at);
+    let frames = (0..frames)
+        .flat_map(|k| {
+            let t = rng.rigid(30.0);
+            moved(
+                &reference,
+                &t,
+                if k == 0 { 0.0 } else { 0.1 * k as f64 },
+                rng,
+            )
+        })
+        .collect();
+    (frames, reference)
+}
+
+#[test]
+fn fits_match_the_f64_fit_for_f32_and_f64_input_weighted_or_not() {
+    let mut rng = Rng(31);
+    let atoms = 1500;
+    // Far from the origin: the centring in f64 keeps the digits.
+    let (frames, reference) = trajectory(&mut rng, atoms, 8, [3e3, -2e3, 1e3]);
+    let weights: Vec<f32> = (0..atoms).map(|i| 1.0 + (i % 7) as f32).collect();
+    let frames64: Vec<[f64; 3]> = frames.iter().map(|p| p.map(f64::from)).collect();
+    let reference64: Vec<[f64; 3]> = reference.iter().map(|p| p.map(f64::from)).collect();
+    let weights64: Vec<f64> = weights.iter().map(|x| f64::from(*x)).collect();
+    let cpu = Rotator::cpu();
+    for w in [None, Some(&weights[..])] {
+        let w64 = w.map(|_| &weights64[..]);
+        let fits = cpu
+            .fit_trajectory_with(
+                &frames,
+                atoms,
+                &reference,
+                &FitOptions::new().with_weights(w),
+            )
+            .unwrap();
+        let fits64 = cpu
+            .fit_trajectory_with(
+                &frames64,
+                atoms,
+                &reference64,
+                &FitOptions::new().with_weights(w64),
+            )
+            .unwrap();
+        let rmsd = cpu
+            .rmsd_to_reference_with(
+                &frames,
+                atoms,
+                &reference,
+                &FitOptions::new().with_weights(w),
+            )
+            .unwrap();
+        for (k, frame) in frames.chunks(atoms).enumerate() {
+            let (t, want) = f64_fit(frame, &reference, w);
+            for fit in [&fits[k], &fits64[k]] {
+                assert!(
+                    (fit.rmsd - want).abs() < 2e-5,
+                    "frame {k}: {} vs {want}",
+                    fit.rmsd
+                );
+                assert!(fit.transform.rotation.angle_to(&t.rotation) < 1e-5);
+                assert!((fit.transform.translation - t.translation).norm() < 5e-2);
+            }
+            assert!(
+                (rmsd[k] - want).abs() < 2e-5,
+                "frame {k}: {} vs {want}",
+                rmsd[k]
+            );
+        }
+        // Aligned in place, each in its own type: every frame lands on the
+        // reference with the fit's RMSD.
+        let mut a32 = frames.clone();
+        let mut a64 = frames64.clone();
+        cpu.align_trajectory_with(
+            &mut a32,
+            atoms,
+            &reference,
+            &FitOptions::new().with_weights(w),
+        )
+        .unwrap();
+        cpu.align_trajectory_with(
+            &mut a64,
+            atoms,
+            &reference64,
+            &FitOptions::new().with_weights(w64),
+        )
+        .unwrap();
+        for k in 0..frames.len() / atoms {
+            let frame = &a64[k * atoms..(k + 1) * atoms];
+            let s: f64 = frame
+                .iter()
+                .zip(&reference64)
+                .enumerate()
+                .map(|(i, (p, q))| {
+                    let wi = w64.map_or(1.0, |w| w[i]);
+                    wi * (0..3).map(|c| (p[c] - q[c]).powi(2)).sum::<f64>()
+                })
+                .sum();
+            let wsum = w64.map_or(atoms as f64, |w| w.iter().sum());
+            assert!(((s / wsum).sqrt() - fits64[k].rmsd).abs() < 1e-6);
+            let d32 = (f64::from(a32[k * atoms][0]) - frame[0][0]).abs();
+            assert!(d32 < 2e-3, "f32 and f64 alignments differ by {d32}");
+        }
+    }
+}
+
+#[test]
+fn near_perfect_fits_of_large_sets_are_rescored_under_their_rounding_model() {
+    // 200,000 atoms turned, with 0 to 0.06 Å of noise: the f32 block sums'
+    // noise in G − 2λ₁ reaches ~1e-3 Å², as large as these mean squares.
+    // Trusted under the f64 rule (the one the CPU path applied to its f32
+    // sums), such RMSDs were off by 3e-5 Å; under the sums' own
+    // rounding model they are rescored and agree with the f64 fit.
+    let mut rng = Rng(32);
+    let atoms = 200_000;
+    #[allow(clippy::cast_possible_truncation)]
+    let reference: Vec<[f32; 3]> = (0..atoms)
+        .map(|_| [0; 3].map(|_| (40.0 * rng.unit()) as f32))
+        .collect();
+    let frames: Vec<[f32; 3]> = [0.0, 0.01, 0.03, 0.05, 0.07]
+        .iter()
+        .flat_map(|noise| moved(&reference, &rng.rigid(10.0), *noise, &mut rng))
+        .collect();
+    let cpu = Rotator::cpu();
+    let fits = cpu.fit_trajectory(&frames, atoms, &reference).unwrap();
+    let rmsd = cpu.rmsd_to_reference(&frames, atoms, &reference).unwrap();
+    let m = cpu.rmsd_matrix(&frames, atoms).unwrap();
+    let mut worst = 0.0f64;
+    for (k, frame) in frames.chunks(atoms).enumerate() {
+        let (_, want) = f64_fit(frame, &reference, None);
+        worst = worst
+            .max((fits[k].rmsd - want).abs())
+            .max((rmsd[k] - want).abs());
+        for j in 0..k {
+            let (_, pair) = f64_fit(frame, &frames[j * atoms..(j + 1) * atoms], None);
+            worst = worst.max((m.get(k, j) - pair).abs());
+        }
+    }
+    assert!(
+        worst < 5e-6,
+        "largest error against the f64 fit: {worst:e} Å"
+    );
+}
+
+#[test]
+fn progress_counts_every_frame_and_pair() {
+    let mut rng = Rng(33);
+    let (frames, reference) = trajectory(&mut rng, 100, 9, [0.0; 3]);
+    let done = AtomicUsize::new(0);
+    let count = |n: usize| {
+        done.fetch_add(n, Ordering::Relaxed);
+    };
+    let options = FitOptions::new().with_progress(&count);
+    let cpu = Rotator::cpu();
+    cpu.fit_trajectory_with(&frames, 100, &reference, &options)
+        .unwrap();
+    assert_eq!(done.swap(0, Ordering::Relaxed), 9);
+    let m = cpu.rmsd_matrix_with(&frames, 100, &options).unwrap();
+    assert_eq!(done.swap(0, Ordering::Relaxed), 36);
+    // The matrix against pairwise f64 fits.
+    for i in 0..9 {
+        for j in 0..9 {
+            let (_, want) = f64_fit(&frames[i * 100..][..100], &frames[j * 100..][..100], None);
+            assert!((m.get(i, j) - want).abs() < 2e-5);
+        }
+    }
+}
+
+#[test]
+fn every_job_checks_its_input_the_same_way() {
+    let cpu = Rotator::cpu();
+    let frames = vec![[1.0f64, 2.0, 3.0]; 12];
+    let reference = vec![[0.0f64; 3]; 4];
+    let bad_w = [1.0, -1.0, 1.0, 1.0];
+    let options = FitOptions::new().with_weights(Some(&bad_w));
+    assert!(matches!(
+        cpu.fit_trajectory_with(&frames, 4, &reference, &options),
+        Err(GpuError::Superpose(
+            rotcore::SuperposeError::NegativeWeight { index: 1, .. }
+        ))
+    ));
+    assert!(matches!(
+        cpu.rmsd_matrix_with(&frames, 4, &options),
+        Err(GpuError::Superpose(
+            rotcore::SuperposeError::NegativeWeight { index: 1, .. }
+        ))
+    ));
+    assert!(matches!(
+        cpu.rmsd_to_reference(&frames, 5, &reference),
+        Err(GpuError::LengthMismatch { .. })
+    ));
+    let mut bad = reference.clone();
+    bad[3][0] = f64::NAN;
+    assert!(matches!(
+        cpu.rmsd_to_reference(&frames, 4, &bad),
+        Err(GpuError::NonFinite {
+            what: "reference",
+            frame: 0,
+            atom: 3
+        })
+    ));
+    assert!(matches!(
+        cpu.rmsd_matrix(&frames[..0], 0),
+        Err(GpuError::Superpose(rotcore::SuperposeError::Empty))
+    ));
+}
