@@ -533,6 +533,39 @@ impl Rotator {
         }
     }
 
+    /// The data path of a job scoring every frame against the reference
+    /// (fits or RMSDs): the checks, the device decided once, then the
+    /// device's fits (turned into `R` by `from_fits`) or the CPU kernel.
+    fn per_frame<T: Element, R>(
+        &self,
+        frames: &[[T; 3]],
+        atoms: usize,
+        reference: &[[T; 3]],
+        options: &FitOptions<'_, T>,
+        from_fits: impl FnOnce(Vec<FrameFit>) -> R,
+        cpu: impl FnOnce(
+            &[[T; 3]],
+            usize,
+            &CentredSet,
+            &superpose::Weights,
+            superpose::Progress<'_>,
+        ) -> R,
+    ) -> Result<R, GpuError> {
+        let (f, w) = superpose::check_fit(frames, atoms, reference, options.weights())?;
+        match self.superpose_device(Workload::Align, options)? {
+            Some(g) => {
+                let (frames, reference) = f32_pair(frames, reference)?;
+                let fits = g.fit_frames(&mut g.upload(frames)?, atoms, reference)?;
+                (options.progress())(f);
+                Ok(from_fits(fits))
+            }
+            None => {
+                let reference = CentredSet::centre(reference, &w);
+                Ok(cpu(frames, atoms, &reference, &w, options.progress()))
+            }
+        }
+    }
+
     /// Superposes each of the F frames of `frames` (F × `atoms` points,
     /// frame after frame, f32 or f64) onto `reference`; the frames are left
     /// as they are. Unweighted ([`Rotator::fit_trajectory_with`] takes
@@ -583,25 +616,14 @@ impl Rotator {
         reference: &[[T; 3]],
         options: &FitOptions<'_, T>,
     ) -> Result<Vec<FrameFit>, GpuError> {
-        let (f, w) = superpose::check_fit(frames, atoms, reference, options.weights())?;
-        match self.superpose_device(Workload::Align, options)? {
-            Some(g) => {
-                let (frames, reference) = f32_pair(frames, reference)?;
-                let fits = g.fit_frames(&mut g.upload(frames)?, atoms, reference)?;
-                (options.progress())(f);
-                Ok(fits)
-            }
-            None => {
-                let reference = CentredSet::centre(reference, &w);
-                Ok(kernels::fit_trajectory(
-                    frames,
-                    atoms,
-                    &reference,
-                    &w,
-                    options.progress(),
-                ))
-            }
-        }
+        self.per_frame(
+            frames,
+            atoms,
+            reference,
+            options,
+            |x| x,
+            kernels::fit_trajectory,
+        )
     }
 
     /// [`Rotator::fit_trajectory`], then every frame moved onto the
@@ -678,22 +700,15 @@ impl Rotator {
         reference: &[[T; 3]],
         options: &FitOptions<'_, T>,
     ) -> Result<Vec<f64>, GpuError> {
-        let (f, w) = superpose::check_fit(frames, atoms, reference, options.weights())?;
-        match self.superpose_device(Workload::Align, options)? {
-            Some(g) => {
-                let (frames, reference) = f32_pair(frames, reference)?;
-                let fits = g.fit_frames(&mut g.upload(frames)?, atoms, reference)?;
-                (options.progress())(f);
-                Ok(fits.iter().map(|x| x.rmsd).collect())
-            }
-            None => {
-                let reference = CentredSet::centre(reference, &w);
-                let progress = options.progress();
-                Ok(kernels::rmsd_to_reference(
-                    frames, atoms, &reference, &w, progress,
-                ))
-            }
-        }
+        let rmsds = |fits: Vec<FrameFit>| fits.iter().map(|x| x.rmsd).collect();
+        self.per_frame(
+            frames,
+            atoms,
+            reference,
+            options,
+            rmsds,
+            kernels::rmsd_to_reference,
+        )
     }
 
     /// The all-pairs RMSD matrix (after superposition) of the F frames in

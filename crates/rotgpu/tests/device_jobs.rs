@@ -3,7 +3,7 @@
 //! Auto's choice, resident coordinates (chained transforms, a caller's
 //! buffer), symmetry expansion, trajectory alignment, the RMSD matrix.
 
-use rotcore::{RigidTransform, Vec3};
+use rotcore::RigidTransform;
 use rotgpu::{
     affine_rows, compare, AffineRows, Bound, DeviceChoice, GpuContext, GpuError, Rotator, Workload,
 };

@@ -124,8 +124,25 @@ fn fit_frame<T: Element>(frame: &[[T; 3]], reference: &CentredSet, w: &Weights) 
     fit_pair(&f, reference, &corr, ROUNDING)
 }
 
-/// Fits every frame (F × `atoms` points) onto `reference`, frames in
-/// parallel; `progress(k)` as each run of k frames is done.
+/// `job` on every frame (F × `atoms` points), frames in parallel, with
+/// `progress(1)` as each is done.
+fn each_frame<T: Element, R: Send>(
+    frames: &[[T; 3]],
+    atoms: usize,
+    progress: Progress<'_>,
+    job: impl Fn(&[[T; 3]]) -> R + Sync,
+) -> Vec<R> {
+    frames
+        .par_chunks(atoms)
+        .map(|f| {
+            let r = job(f);
+            progress(1);
+            r
+        })
+        .collect()
+}
+
+/// Fits every frame (F × `atoms` points) onto `reference`.
 pub(crate) fn fit_trajectory<T: Element>(
     frames: &[[T; 3]],
     atoms: usize,
@@ -133,14 +150,7 @@ pub(crate) fn fit_trajectory<T: Element>(
     w: &Weights,
     progress: Progress<'_>,
 ) -> Vec<FrameFit> {
-    frames
-        .par_chunks(atoms)
-        .map(|f| {
-            let fit = fit_frame(f, reference, w);
-            progress(1);
-            fit
-        })
-        .collect()
+    each_frame(frames, atoms, progress, |f| fit_frame(f, reference, w))
 }
 
 /// [`fit_trajectory`], each frame then moved onto the reference in place
@@ -172,15 +182,11 @@ pub(crate) fn rmsd_to_reference<T: Element>(
     w: &Weights,
     progress: Progress<'_>,
 ) -> Vec<f64> {
-    frames
-        .par_chunks(atoms)
-        .map(|f| {
-            let f = CentredSet::centre(f, w);
-            let corr = f.correlation(reference, cross(&f, reference));
-            progress(1);
-            score_pair(&f, reference, &corr, ROUNDING).sqrt()
-        })
-        .collect()
+    each_frame(frames, atoms, progress, |f| {
+        let f = CentredSet::centre(f, w);
+        let corr = f.correlation(reference, cross(&f, reference));
+        score_pair(&f, reference, &corr, ROUNDING).sqrt()
+    })
 }
 
 /// The all-pairs RMSD matrix of `sets` (one QCP eigenvalue per pair of
