@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # The GPU benchmarks and the CPU baselines of benches/gpu.rs in one go, for
 # a machine with a real GPU: bulk transforms (f32, f64), expansion (60
-# operators × 10^5 atoms), alignment (1,000 frames × 3,341 atoms), the RMSD
+# operators × 10^5 atoms), alignment and RMSDs to a reference (1,000 frames
+# × 3,341 atoms: align, rmsd_to_reference), the RMSD
 # matrix (1,000 × 1,000 frames of 214 atoms) — each on the CPU and on the
 # device, beside the copy roofline and glam, in one criterion run. About
 # 3–4 minutes of benchmarks after the build; a hard limit keeps it under 8.

@@ -356,6 +356,12 @@ fn bench_jobs(c: &mut Criterion) {
                     .expect("align")
             });
         });
+        group.bench_function(BenchmarkId::new("cpu_rmsd", &id), |b| {
+            b.iter(|| {
+                cpu.rmsd_to_reference(&traj, atoms, &reference)
+                    .expect("rmsd")
+            });
+        });
     }
     if let (Some(ctx), Some(g)) = (&ctx, &gpu) {
         let mut res = ctx.upload(&traj).expect("upload");
@@ -371,6 +377,9 @@ fn bench_jobs(c: &mut Criterion) {
                 g.align_trajectory(&mut moved, atoms, &reference)
                     .expect("align")
             });
+        });
+        group.bench_function(BenchmarkId::new("gpu_rmsd", &id), |b| {
+            b.iter(|| g.rmsd_to_reference(&traj, atoms, &reference).expect("rmsd"));
         });
     }
     group.finish();

@@ -7,8 +7,9 @@
 //!   SVD, the RMSD from the moved points — one thread.
 //!
 //! Groups: `pair_fit` (atoms/s, one pair), `trajectory` (atoms/s, 98
-//! frames onto frame 0; `align` moves the coordinates), `rmsd_matrix`
-//! (atom-pairs/s: pairs × atoms).
+//! frames onto frame 0 through `Rotator::cpu()`: `fit`, `rmsd_to_reference`
+//! (λ₁ only), `align` (moves the coordinates), `fit_f64` (f64 input, f64
+//! sums)), `rmsd_matrix` (atom-pairs/s: pairs × atoms).
 //!
 //! `cargo bench --bench superpose -- --warm-up-time 1 --measurement-time 3`
 
@@ -18,8 +19,8 @@ use criterion::{black_box, criterion_group, criterion_main, Criterion, Throughpu
 use nalgebra::{Matrix3, Vector3};
 use rayon::prelude::*;
 use rotcore::{superpose, superposed_rmsd, Quaternion, Vec3};
-use rotgpu::superpose_cpu::{align_trajectory, fit_trajectory, rmsd_matrix, CentredSet};
 use rotgpu::synthetic::Xorshift;
+use rotgpu::{CentredSet, Rotator};
 use std::time::Duration;
 
 const FRAMES: usize = 98;
@@ -143,12 +144,33 @@ fn bench(c: &mut Criterion) {
                 .sum::<f64>()
         });
     });
+    let cpu = Rotator::cpu();
     g.bench_function("fit", |t| {
-        t.iter(|| fit_trajectory(black_box(&frames), ATOMS, &reference, None).expect("fits"));
+        t.iter(|| {
+            cpu.fit_trajectory(black_box(&frames), ATOMS, &reference)
+                .expect("fits")
+        });
+    });
+    g.bench_function("rmsd_to_reference", |t| {
+        t.iter(|| {
+            cpu.rmsd_to_reference(black_box(&frames), ATOMS, &reference)
+                .expect("rmsds")
+        });
     });
     let mut moved = frames.clone();
     g.bench_function("align", |t| {
-        t.iter(|| align_trajectory(black_box(&mut moved), ATOMS, &reference, None).expect("fits"));
+        t.iter(|| {
+            cpu.align_trajectory(black_box(&mut moved), ATOMS, &reference)
+                .expect("fits")
+        });
+    });
+    let frames64: Vec<[f64; 3]> = frames.iter().map(|p| p.map(f64::from)).collect();
+    let reference64: Vec<[f64; 3]> = reference.iter().map(|p| p.map(f64::from)).collect();
+    g.bench_function("fit_f64", |t| {
+        t.iter(|| {
+            cpu.fit_trajectory(black_box(&frames64), ATOMS, &reference64)
+                .expect("fits")
+        });
     });
     g.finish();
 
@@ -188,7 +210,7 @@ fn bench(c: &mut Criterion) {
         });
     });
     g.bench_function("rmsd_matrix", |t| {
-        t.iter(|| rmsd_matrix(black_box(&frames), ATOMS, None).expect("matrix"));
+        t.iter(|| cpu.rmsd_matrix(black_box(&frames), ATOMS).expect("matrix"));
     });
     g.finish();
 }

@@ -147,3 +147,70 @@ def test_align_and_rmsd_matrix(rng, dtype):
         rot.align(frames, 12)
     with pytest.raises(ValueError):
         rot.align(frames[0])
+
+
+def _trajectory(rng, frames=10, atoms=400, dtype=np.float64):
+    base = rng.normal(scale=10, size=(atoms, 3)) + [50, -20, 300]
+    return np.stack(
+        [SR.random(rng=rng).apply(base + rng.normal(scale=0.2 * k, size=base.shape)) + rng.normal(size=3) for k in range(frames)]
+    ).astype(dtype)
+
+
+@pytest.mark.parametrize("dtype", [np.float32, np.float64])
+def test_rmsd_matches_svd_without_moving_anything(rng, dtype):
+    frames = _trajectory(rng, dtype=dtype)
+    before = frames.copy()
+    w = rng.uniform(0.5, 2, size=frames.shape[1])
+    f64 = frames.astype(np.float64)
+    tol = 1e-9 if dtype == np.float64 else 2e-5
+    for weights in (None, w):
+        for reference in (0, 4, -1, f64[2]):
+            got = rot.rmsd(frames, reference, weights)
+            ref = f64[reference] if isinstance(reference, int) else reference
+            want = [kabsch(f64[k], ref, weights)[2] for k in range(len(frames))]
+            assert got.shape == (len(frames),) and got.dtype == np.float64
+            np.testing.assert_allclose(got, want, atol=tol)
+            # the same numbers as align's, which does move the frames
+            np.testing.assert_allclose(rot.align(frames, reference, weights)[1], got, atol=tol)
+    np.testing.assert_array_equal(frames, before)
+    assert rot.rmsd(frames, device="cpu")[0] < tol
+
+
+def test_bulk_device_is_keyword_only_and_checked(rng):
+    frames = _trajectory(rng, frames=4, atoms=50)
+    for f in (rot.align, rot.rmsd):
+        with pytest.raises(TypeError):
+            f(frames, 0, None, "cpu")
+        with pytest.raises(ValueError, match="unknown device"):
+            f(frames, device="tpu")
+    with pytest.raises(TypeError):
+        rot.rmsd_matrix(frames, None, "cpu")
+    with pytest.raises(TypeError):
+        rot.superpose(frames[0], frames[1], None, "cpu")
+    np.testing.assert_allclose(rot.rmsd_matrix(frames, device="cpu"), rot.rmsd_matrix(frames), atol=0)
+    assert rot.superpose(frames[0], frames[1], device="cpu")[2] == rot.superpose(frames[0], frames[1])[2]
+
+
+@pytest.mark.parametrize("dtype", [np.float32, np.float64])
+def test_bad_frames_are_named(rng, dtype):
+    frames = _trajectory(rng, frames=5, atoms=60, dtype=dtype)
+    frames[3, 17, 1] = np.nan
+    for call in (lambda: rot.align(frames), lambda: rot.rmsd(frames), lambda: rot.rmsd_matrix(frames)):
+        with pytest.raises(ValueError, match="frame 3, atom 17"):
+            call()
+    with pytest.raises(ValueError, match="weight"):
+        rot.rmsd(frames[:3], 0, -np.ones(60))
+    with pytest.raises(ValueError, match="weights"):
+        rot.rmsd(frames[:3], 0, np.ones(59))
+
+
+@pytest.mark.parametrize("dtype", [np.float32, np.float64])
+def test_weighted_rmsd_matrix_matches_svd(rng, dtype):
+    frames = _trajectory(rng, frames=7, atoms=120, dtype=dtype)
+    w = rng.uniform(0.5, 2, size=120)
+    f64 = frames.astype(np.float64)
+    m = rot.rmsd_matrix(frames, w)
+    tol = 1e-9 if dtype == np.float64 else 2e-5
+    for i in range(7):
+        for j in range(7):
+            assert abs(m[i, j] - kabsch(f64[i], f64[j], w)[2]) < tol

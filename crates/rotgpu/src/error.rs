@@ -73,13 +73,18 @@ pub enum GpuError {
     },
     /// Mapping or polling the device failed.
     #[error("device error: {0}")]
-    Device(String),
-    /// The GPU path was requested but this context is CPU-only.
-    #[error("the GPU path was requested but no GPU context is available: {0}")]
-    GpuUnavailable(String),
+    Device(#[from] DeviceFailure),
+    /// The adapter lacks a feature the job needs.
+    #[error("{adapter} lacks {feature} (f64 work runs on the CPU, or through f32 offsets)")]
+    GpuUnavailable {
+        /// The adapter.
+        adapter: String,
+        /// The missing feature.
+        feature: &'static str,
+    },
     /// A caller's device buffer cannot be used as coordinates.
     #[error("unusable device buffer: {0}")]
-    InvalidBuffer(String),
+    InvalidBuffer(BufferProblem),
     /// A superposition input is unusable: no atoms, or bad weights (wrong
     /// length, negative, NaN or infinite, all zero).
     #[error("superposition input: {0}")]
@@ -116,5 +121,60 @@ pub enum GpuError {
         norm: f64,
         /// Its translation.
         translation: [f64; 3],
+    },
+}
+
+/// How waiting for or reading from the device failed.
+#[derive(Debug, Error)]
+#[non_exhaustive]
+pub enum DeviceFailure {
+    /// Waiting for submitted work failed (device lost, timeout).
+    #[error("waiting for the device: {0}")]
+    Poll(#[from] wgpu::PollError),
+    /// The device refused to map a buffer.
+    #[error("mapping a buffer: {0}")]
+    Map(#[from] wgpu::BufferAsyncError),
+    /// A mapped buffer's range could not be viewed.
+    #[error("viewing a mapped buffer: {0}")]
+    MapRange(#[from] wgpu::MapRangeError),
+    /// The device dropped a mapping's callback without calling it.
+    #[error("the device dropped a buffer mapping without completing it")]
+    MappingDropped,
+    /// A mapping did not complete within the deadline.
+    #[error("a buffer mapping did not complete within {seconds} s")]
+    MappingTimeout {
+        /// The deadline.
+        seconds: u64,
+    },
+    /// Another thread panicked while holding the chunk-buffer pool.
+    #[error("the chunk-buffer pool was poisoned by a panic in another thread")]
+    PoolPoisoned,
+    /// A chunk's buffers were missing from the pool (an internal error).
+    #[error("the buffers of chunk set {set} are missing from the pool")]
+    MissingChunkBuffers {
+        /// The set index.
+        set: usize,
+    },
+}
+
+/// Why a caller's buffer cannot hold coordinates.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Error)]
+#[non_exhaustive]
+pub enum BufferProblem {
+    /// The buffer lacks a usage the job needs.
+    #[error("the buffer lacks {needed:?} usage (it has {has:?})")]
+    MissingUsage {
+        /// The usage needed.
+        needed: wgpu::BufferUsages,
+        /// The buffer's usages.
+        has: wgpu::BufferUsages,
+    },
+    /// The buffer is smaller than the points it should hold.
+    #[error("{size} bytes cannot hold {points} points of 12 bytes")]
+    TooSmall {
+        /// The buffer's size in bytes.
+        size: u64,
+        /// The points asked for.
+        points: usize,
     },
 }

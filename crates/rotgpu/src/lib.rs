@@ -55,7 +55,7 @@ mod verify;
 
 pub use affine::{affine_rows, AffineRows};
 pub use checks::try_alloc_points;
-pub use error::GpuError;
+pub use error::{BufferProblem, DeviceFailure, GpuError};
 pub use gpu::{DeviceCoords, GpuContext, Kernel};
 pub use rotator::{DeviceChoice, DeviceChoiceError, Rotator, Workload};
 pub use superpose::{CentredSet, Element, FitOptions, FrameFit, RmsdMatrix};

@@ -132,7 +132,7 @@ fn resident_chains_compose_on_the_host_and_round_trip() {
     });
     assert!(matches!(
         c.coords_from_buffer(buf, n),
-        Err(GpuError::InvalidBuffer(_) | GpuError::TooLarge { .. })
+        Err(GpuError::InvalidBuffer { .. } | GpuError::TooLarge { .. })
     ));
 }
 
@@ -168,7 +168,7 @@ fn a_callers_buffer_is_used_without_a_copy() {
     });
     assert!(matches!(
         c.coords_from_buffer(small, 100),
-        Err(GpuError::InvalidBuffer(_))
+        Err(GpuError::InvalidBuffer { .. })
     ));
     let uniform = c.device().create_buffer(&wgpu::BufferDescriptor {
         label: None,
@@ -178,7 +178,7 @@ fn a_callers_buffer_is_used_without_a_copy() {
     });
     assert!(matches!(
         c.coords_from_buffer(uniform, 100),
-        Err(GpuError::InvalidBuffer(_))
+        Err(GpuError::InvalidBuffer { .. })
     ));
 }
 

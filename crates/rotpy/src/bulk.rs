@@ -1,11 +1,13 @@
-//! Bulk arrays: `rot.transform` through rotgpu's `Rotator`, and the
-//! superposition paths (`superpose`, `align`, `rmsd_matrix`) through
-//! rotcore's `superpose`. Coordinates are read in place from C-contiguous
+//! Bulk arrays: `rot.transform` and the trajectory superpositions
+//! (`align`, `rmsd`, `rmsd_matrix`) through rotgpu's `Rotator`, one
+//! generic path over the element type (float32, float64); `superpose` of
+//! one pair through rotcore's f64 fit. Coordinates are read in place from C-contiguous
 //! float32/float64 numpy arrays and written in place into the output, with
 //! the GIL released.
 
 use crate::rotation::Rotation;
 use numpy::ndarray::IxDyn;
+use numpy::IntoPyArray;
 use numpy::{
     Element, PyArrayDescrMethods, PyArrayDyn, PyArrayMethods, PyReadonlyArrayDyn, PyUntypedArray,
     PyUntypedArrayMethods,
@@ -14,8 +16,8 @@ use pyo3::exceptions::{PyRuntimeError, PyTypeError, PyValueError};
 use pyo3::prelude::*;
 use pyo3::types::PyTuple;
 use rayon::prelude::*;
-use rotcore::{superpose as fit, superposed_rmsd, Quaternion, RigidTransform, Vec3};
-use rotgpu::{superpose_cpu, DeviceChoice, Rotator};
+use rotcore::{superpose as fit, Quaternion, RigidTransform, Vec3};
+use rotgpu::{DeviceChoice, Rotator};
 use std::sync::OnceLock;
 
 /// One rotator per device choice, built on first use and kept. `auto` is
@@ -245,18 +247,108 @@ fn frames64<'py>(
     Ok((a, f, n, single))
 }
 
-fn weights_vec(weights: Option<&Bound<'_, PyAny>>, n: usize) -> PyResult<Option<Vec<f64>>> {
+/// A rotgpu error as Python's: bad input is a `ValueError`, a device
+/// failure a `RuntimeError`.
+fn gpu_error(e: rotgpu::GpuError) -> PyErr {
+    use rotgpu::GpuError as G;
+    match e {
+        G::NonFinite { .. } | G::Superpose(_) | G::LengthMismatch { .. } => {
+            PyValueError::new_err(e.to_string())
+        }
+        _ => PyRuntimeError::new_err(e.to_string()),
+    }
+}
+
+/// `obj` as a C-contiguous array of `T` (converted once when it is not).
+fn typed<'py, T: Element>(obj: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyArrayDyn<T>>> {
+    let np = obj.py().import("numpy")?;
+    let dtype = numpy::dtype::<T>(obj.py());
+    Ok(np
+        .getattr("require")?
+        .call1((obj, dtype, "CA"))?
+        .cast_into::<PyArrayDyn<T>>()?)
+}
+
+/// `(F, N)` of `(F, N, 3)` frames.
+fn frames_shape<T: Element>(frames: &Bound<'_, PyArrayDyn<T>>) -> PyResult<(usize, usize)> {
+    match frames.shape()[..] {
+        [nf, n, 3] => Ok((nf, n)),
+        _ => Err(PyValueError::new_err(format!(
+            "`frames` must have shape (F, N, 3), got {}",
+            crate::array::shape_text(frames.shape())
+        ))),
+    }
+}
+
+/// The reference of a trajectory job in the frames' type: a frame index
+/// (default 0, negative from the end) or an `(N, 3)` array.
+fn reference_of<T: Element + Copy>(
+    frames: &Bound<'_, PyArrayDyn<T>>,
+    reference: Option<&Bound<'_, PyAny>>,
+) -> PyResult<Vec<[T; 3]>> {
+    let (nf, n) = frames_shape(frames)?;
+    if let Some(r) = reference.filter(|r| !r.is_none() && r.extract::<isize>().is_err()) {
+        let a = typed::<T>(r)?;
+        if a.shape() != [n, 3] {
+            return Err(PyValueError::new_err(format!(
+                "`reference` must be a frame index or an array of shape ({n}, 3), got {}",
+                crate::array::shape_text(a.shape())
+            )));
+        }
+        return Ok(a.readonly().as_slice()?.as_chunks::<3>().0.to_vec());
+    }
+    let i = match reference.filter(|r| !r.is_none()) {
+        Some(r) => r.extract::<isize>()?,
+        None => 0,
+    };
+    let j = if i < 0 {
+        i.checked_add_unsigned(nf)
+    } else {
+        Some(i)
+    };
+    let j = j
+        .and_then(|j| usize::try_from(j).ok())
+        .filter(|j| *j < nf)
+        .ok_or_else(|| {
+            PyValueError::new_err(format!(
+                "reference frame {i} is out of range for {nf} frames"
+            ))
+        })?;
+    let all = frames.readonly();
+    let (pts, _) = all.as_slice()?.as_chunks::<3>();
+    Ok(pts[j * n..(j + 1) * n].to_vec())
+}
+
+/// Per-atom weights `(N,)` in the frames' type, if given.
+fn weights_of<T: Element + Copy>(
+    weights: Option<&Bound<'_, PyAny>>,
+    n: usize,
+) -> PyResult<Option<Vec<T>>> {
     let Some(w) = weights.filter(|w| !w.is_none()) else {
         return Ok(None);
     };
-    let a = crate::array::f64_array(w)?;
+    let a = typed::<T>(w)?;
     if a.shape() != [n] {
         return Err(PyValueError::new_err(format!(
             "`weights` must have shape ({n},), got {}",
             crate::array::shape_text(a.shape())
         )));
     }
-    Ok(Some(a.as_slice()?.to_vec()))
+    Ok(Some(a.readonly().as_slice()?.to_vec()))
+}
+
+/// Calls `$body` with `$t` the element type of the C-contiguous array
+/// `$arr` (float32 or float64): the one generic path of the bulk jobs.
+macro_rules! by_dtype {
+    ($arr:expr, $t:ident => $body:expr) => {{
+        if $arr.dtype().is_equiv_to(&numpy::dtype::<f32>($arr.py())) {
+            type $t = f32;
+            $body
+        } else {
+            type $t = f64;
+            $body
+        }
+    }};
 }
 
 fn fit_error(e: rotcore::SuperposeError) -> PyErr {
@@ -265,15 +357,18 @@ fn fit_error(e: rotcore::SuperposeError) -> PyErr {
 
 /// Least-squares rigid fit of ``(N, 3)`` ``moving`` onto ``fixed``:
 /// ``(rotation, translation, rmsd)`` with ``R·moving + t ≈ fixed``
-/// (rotcore's QCP superposition; the best proper rotation).
+/// (rotcore's QCP superposition in f64; the best proper rotation). One
+/// pair is one pass on the CPU on every ``device`` (checked all the same).
 #[pyfunction]
-#[pyo3(signature = (moving, fixed, weights = None))]
+#[pyo3(signature = (moving, fixed, weights = None, *, device = "auto"))]
 pub fn superpose<'py>(
     py: Python<'py>,
     moving: &Bound<'py, PyAny>,
     fixed: &Bound<'py, PyAny>,
     weights: Option<&Bound<'py, PyAny>>,
+    device: &str,
 ) -> PyResult<Bound<'py, PyTuple>> {
+    rotator(device)?;
     let (m, _, n, s1) = frames64(moving, "moving")?;
     let (f, _, n2, s2) = frames64(fixed, "fixed")?;
     if !s1 || !s2 || n != n2 {
@@ -283,7 +378,7 @@ pub fn superpose<'py>(
             crate::array::shape_text(f.shape())
         )));
     }
-    let w = weights_vec(weights, n)?;
+    let w = weights_of::<f64>(weights, n)?;
     let (a, _) = m.as_slice()?.as_chunks::<3>();
     let (b, _) = f.as_slice()?.as_chunks::<3>();
     let s = py.detach(|| fit(a, b, w.as_deref())).map_err(fit_error)?;
@@ -295,217 +390,111 @@ pub fn superpose<'py>(
 
 /// Superposes every frame of ``(F, N, 3)`` ``frames`` on ``reference`` (a
 /// frame index, default 0, or an ``(N, 3)`` array): ``(aligned_frames,
-/// rmsds)``, aligned in the input's dtype, frames in parallel.
+/// rmsds)``, aligned in the input's dtype (float32 or float64; others
+/// are converted to float64), frames in parallel, the GIL released.
+/// ``device``: as for :func:`transform` (``"auto"``: a hardware GPU for
+/// unweighted float32 trajectories, the CPU otherwise).
 #[pyfunction]
-#[pyo3(signature = (frames, reference = None, weights = None), text_signature = "(frames, reference=0, weights=None)")]
+#[pyo3(signature = (frames, reference = None, weights = None, *, device = "auto"), text_signature = "(frames, reference=0, weights=None, *, device='auto')")]
 pub fn align<'py>(
     py: Python<'py>,
     frames: &Bound<'py, PyAny>,
     reference: Option<&Bound<'py, PyAny>>,
     weights: Option<&Bound<'py, PyAny>>,
+    device: &str,
 ) -> PyResult<Bound<'py, PyTuple>> {
+    let rot = rotator(device)?;
     let arr = coords(frames)?;
-    let shape = arr.shape().to_vec();
-    let [nf, n, 3] = shape[..] else {
-        return Err(PyValueError::new_err(format!(
-            "`frames` must have shape (F, N, 3), got {}",
-            crate::array::shape_text(&shape)
-        )));
-    };
-    let w = weights_vec(weights, n)?;
-    // The reference: a frame index (default 0) or an (N, 3) array, in f64.
-    let reference: Vec<[f64; 3]> = match reference.filter(|r| !r.is_none()) {
-        Some(r) if r.extract::<isize>().is_ok() => {
-            let i = r.extract::<isize>()?;
-            let j = if i < 0 { i + nf as isize } else { i };
-            if j < 0 || j >= nf as isize {
-                return Err(PyValueError::new_err(format!(
-                    "reference frame {i} is out of range for {nf} frames"
-                )));
-            }
-            let f = crate::array::f64_array(&arr.get_item(j as usize)?)?;
-            f.as_slice()?.as_chunks::<3>().0.to_vec()
-        }
-        Some(r) => {
-            let (f, _, n2, single) = frames64(r, "reference")?;
-            if !single || n2 != n {
-                return Err(PyValueError::new_err(format!(
-                    "`reference` must be a frame index or an array of shape ({n}, 3), got {}",
-                    crate::array::shape_text(f.shape())
-                )));
-            }
-            f.as_slice()?.as_chunks::<3>().0.to_vec()
-        }
-        None => {
-            if nf == 0 {
-                return Err(PyValueError::new_err("no frames to align"));
-            }
-            let f = crate::array::f64_array(&arr.get_item(0)?)?;
-            f.as_slice()?.as_chunks::<3>().0.to_vec()
-        }
-    };
-    let rmsds = numpy::PyArray1::<f64>::zeros(py, nf, false);
-    let out = if arr.dtype().is_equiv_to(&numpy::dtype::<f32>(py)) {
-        // float32 (MD trajectories): rotgpu's batch — frames centred once
-        // in f64, f32 correlation sums in f64 blocks, one QCP each, moved
-        // in place by the f32 kernel.
-        let o = PyArrayDyn::<f32>::zeros(py, IxDyn(&shape), false);
-        {
-            let a = arr.cast::<PyArrayDyn<f32>>()?.readonly();
-            let mut rw = o.readwrite();
-            let mut rr = rmsds.readwrite();
-            let dst = rw.as_slice_mut()?;
-            dst.copy_from_slice(a.as_slice()?);
-            #[allow(clippy::cast_possible_truncation)]
-            let ref32: Vec<[f32; 3]> = reference.iter().map(|p| p.map(|c| c as f32)).collect();
-            #[allow(clippy::cast_possible_truncation)]
-            let w32: Option<Vec<f32>> = w.map(|w| w.iter().map(|x| *x as f32).collect());
-            let r = rr.as_slice_mut()?;
-            let auto = rotator("auto")?;
-            py.detach(|| {
-                let (pts, _) = dst.as_chunks_mut::<3>();
-                // Unweighted on the device auto chooses; weighted on the CPU.
-                let fits = match &w32 {
-                    None => auto
-                        .align_trajectory(pts, n, &ref32)
-                        .map_err(|e| e.to_string()),
-                    Some(w) => superpose_cpu::align_trajectory(pts, n, &ref32, Some(w))
-                        .map_err(|e| e.to_string()),
-                }?;
-                for (r, f) in r.iter_mut().zip(fits) {
-                    *r = f.rmsd;
-                }
-                Ok::<(), String>(())
-            })
-            .map_err(PyValueError::new_err)?;
-        }
-        o.into_any()
-    } else {
-        let cpu = rotator("cpu")?;
-        let a = arr.cast::<PyArrayDyn<f64>>()?.readonly();
-        let o = PyArrayDyn::<f64>::zeros(py, IxDyn(&shape), false);
-        {
-            let mut rw = o.readwrite();
-            let mut rr = rmsds.readwrite();
-            align_frames(
-                py,
-                a.as_slice()?,
-                rw.as_slice_mut()?,
-                rr.as_slice_mut()?,
-                n,
-                &reference,
-                w.as_deref(),
-                |i, o, t| cpu.transform_f64(i, t, o),
-            )?;
-        }
-        o.into_any()
-    };
-    PyTuple::new(py, [out, rmsds.into_any()])
+    by_dtype!(arr, T => {
+        let input = arr.cast::<PyArrayDyn<T>>()?;
+        let (_, n) = frames_shape(input)?;
+        let (reference, w) = (reference_of(input, reference)?, weights_of::<T>(weights, n)?);
+        // The output starts as a copy of the frames, aligned in place.
+        let out = input.to_owned_array().into_pyarray(py);
+        let fits = {
+            let mut rw = out.readwrite();
+            let (pts, _) = rw.as_slice_mut()?.as_chunks_mut::<3>();
+            let options = rotgpu::FitOptions::new().with_weights(w.as_deref());
+            py.detach(|| rot.align_trajectory_with(pts, n, &reference, &options))
+                .map_err(gpu_error)?
+        };
+        let rmsds: Vec<f64> = fits.iter().map(|f| f.rmsd).collect();
+        PyTuple::new(py, [out.into_any(), numpy::PyArray1::from_vec(py, rmsds).into_any()])
+    })
 }
 
-/// Fits each frame on `reference` (rotcore) and writes the moved frame
-/// (rotgpu's CPU path) and its RMSD, frames in parallel.
-#[allow(clippy::too_many_arguments)]
-fn align_frames<T: rotcore::Real + Element>(
-    py: Python<'_>,
-    input: &[T],
-    output: &mut [T],
-    rmsds: &mut [f64],
-    n: usize,
-    reference: &[[f64; 3]],
-    weights: Option<&[f64]>,
-    apply: impl Fn(&[[T; 3]], &mut [[T; 3]], &RigidTransform<f64>) -> Result<(), rotgpu::GpuError>
-        + Sync
-        + Send,
-) -> PyResult<()> {
-    if n == 0 {
-        return Err(PyValueError::new_err("frames have no points"));
-    }
-    py.detach(|| {
-        let (inp, _) = input.as_chunks::<3>();
-        let (out, _) = output.as_chunks_mut::<3>();
-        inp.par_chunks(n)
-            .zip(out.par_chunks_mut(n))
-            .zip(rmsds.par_iter_mut())
-            .enumerate()
-            .try_for_each(|(k, ((i, o), r))| {
-                let frame: Vec<[f64; 3]> = i.iter().map(|p| p.map(T::to_f64)).collect();
-                let s = fit(&frame, reference, weights).map_err(|e| format!("frame {k}: {e}"))?;
-                *r = s.rmsd;
-                apply(i, o, &s.transform).map_err(|e| e.to_string())
-            })
+/// The RMSD of every frame of ``(F, N, 3)`` ``frames`` to ``reference``
+/// (a frame index, default 0, or an ``(N, 3)`` array) after the best
+/// superposition, no coordinates moved (what ``mdtraj.rmsd`` computes):
+/// ``(F,)`` float64. ``weights``: ``(N,)``, ≥ 0. ``device`` as for
+/// :func:`align`.
+#[pyfunction]
+#[pyo3(signature = (frames, reference = None, weights = None, *, device = "auto"), text_signature = "(frames, reference=0, weights=None, *, device='auto')")]
+pub fn rmsd<'py>(
+    py: Python<'py>,
+    frames: &Bound<'py, PyAny>,
+    reference: Option<&Bound<'py, PyAny>>,
+    weights: Option<&Bound<'py, PyAny>>,
+    device: &str,
+) -> PyResult<Bound<'py, PyAny>> {
+    let rot = rotator(device)?;
+    rmsd_on(py, rot, frames, reference, weights)
+}
+
+/// [`rmsd`] on `rot`: the generic path shared with the Dask blocks.
+fn rmsd_on<'py>(
+    py: Python<'py>,
+    rot: &Rotator,
+    frames: &Bound<'py, PyAny>,
+    reference: Option<&Bound<'py, PyAny>>,
+    weights: Option<&Bound<'py, PyAny>>,
+) -> PyResult<Bound<'py, PyAny>> {
+    let arr = coords(frames)?;
+    by_dtype!(arr, T => {
+        let input = arr.cast::<PyArrayDyn<T>>()?;
+        let (_, n) = frames_shape(input)?;
+        let (reference, w) = (reference_of(input, reference)?, weights_of::<T>(weights, n)?);
+        let ro = input.readonly();
+        let (pts, _) = ro.as_slice()?.as_chunks::<3>();
+        let options = rotgpu::FitOptions::new().with_weights(w.as_deref());
+        let r = py
+            .detach(|| rot.rmsd_to_reference_with(pts, n, &reference, &options))
+            .map_err(gpu_error)?;
+        Ok(numpy::PyArray1::from_vec(py, r).into_any())
     })
-    .map_err(PyValueError::new_err)
 }
 
 /// The ``(F, F)`` symmetric matrix of RMSDs after optimal superposition of
-/// every pair of frames (rotcore's RMSD-only path), pairs in parallel.
+/// every pair of frames of ``(F, N, 3)`` ``frames`` (float32 or float64,
+/// each in its own type; ``weights`` ``(N,)``), pairs in parallel, the GIL
+/// released. ``device`` as for :func:`align`.
 #[pyfunction]
+#[pyo3(signature = (frames, weights = None, *, device = "auto"))]
 pub fn rmsd_matrix<'py>(
     py: Python<'py>,
     frames: &Bound<'py, PyAny>,
+    weights: Option<&Bound<'py, PyAny>>,
+    device: &str,
 ) -> PyResult<Bound<'py, PyAny>> {
+    let rot = rotator(device)?;
     let arr = coords(frames)?;
-    let shape = arr.shape().to_vec();
-    let [nf, n, 3] = shape[..] else {
-        return Err(PyValueError::new_err(format!(
-            "`frames` must have shape (F, N, 3), got {}",
-            crate::array::shape_text(&shape)
-        )));
-    };
-    if n == 0 {
-        return Err(PyValueError::new_err("frames have no points"));
-    }
-    let out = numpy::PyArray2::<f64>::zeros(py, [nf, nf], false);
-    {
-        let mut rw = out.readwrite();
-        let m = rw.as_slice_mut()?;
-        if arr.dtype().is_equiv_to(&numpy::dtype::<f32>(py)) {
-            // float32: rotgpu's batch (each frame centred once, λ₁ by QCP).
-            let a = arr.cast::<PyArrayDyn<f32>>()?.readonly();
-            let (pts, _) = a.as_slice()?.as_chunks::<3>();
-            let auto = rotator("auto")?;
-            let r = py
-                .detach(|| auto.rmsd_matrix(pts, n))
-                .map_err(|e| PyValueError::new_err(e.to_string()))?;
-            m.copy_from_slice(r.as_slice());
-        } else {
-            let a = arr.cast::<PyArrayDyn<f64>>()?.readonly();
-            let (pts, _) = a.as_slice()?.as_chunks::<3>();
-            py.detach(|| pairwise_f64(pts, nf, n, m))
-                .map_err(PyValueError::new_err)?;
-        }
-    }
-    Ok(out.into_any())
+    by_dtype!(arr, T => {
+        let input = arr.cast::<PyArrayDyn<T>>()?;
+        let (_, n) = frames_shape(input)?;
+        let w = weights_of::<T>(weights, n)?;
+        let ro = input.readonly();
+        let (pts, _) = ro.as_slice()?.as_chunks::<3>();
+        let options = rotgpu::FitOptions::new().with_weights(w.as_deref());
+        let m = py
+            .detach(|| rot.rmsd_matrix_with(pts, n, &options))
+            .map_err(gpu_error)?;
+        let f = m.frames();
+        Ok(numpy::PyArray1::from_slice(py, m.as_slice()).reshape([f, f])?.into_any())
+    })
 }
 
-/// The f64 all-pairs matrix through rotcore's RMSD-only superposition.
-fn pairwise_f64(pts: &[[f64; 3]], nf: usize, n: usize, m: &mut [f64]) -> Result<(), String> {
-    let f: Vec<&[[f64; 3]]> = pts.chunks(n).collect();
-    // Row i holds the pairs (i, j > i); the lower half mirrors them.
-    let upper: Vec<Vec<f64>> = (0..nf)
-        .into_par_iter()
-        .map(|i| {
-            (i + 1..nf)
-                .map(|j| {
-                    superposed_rmsd(f[i], f[j], None)
-                        .map_err(|e| format!("frames {i} and {j}: {e}"))
-                })
-                .collect()
-        })
-        .collect::<Result<_, _>>()?;
-    for (i, row) in upper.iter().enumerate() {
-        for (k, r) in row.iter().enumerate() {
-            let j = i + 1 + k;
-            m[i * nf + j] = *r;
-            m[j * nf + i] = *r;
-        }
-    }
-    Ok(())
-}
-
-/// RMSD of each frame to `reference` after superposition (rotcore's
-/// RMSD-only path: no rotation formed) — the Dask rmsds' block function.
+/// RMSD of each frame to `reference` after superposition — the Dask
+/// rmsds' block function (the CPU path of [`rmsd`]).
 #[pyfunction]
 #[pyo3(signature = (frames, reference, weights = None))]
 pub fn _rmsd_to<'py>(
@@ -514,54 +503,12 @@ pub fn _rmsd_to<'py>(
     reference: &Bound<'py, PyAny>,
     weights: Option<&Bound<'py, PyAny>>,
 ) -> PyResult<Bound<'py, PyAny>> {
-    let arr = coords(frames)?;
-    let (_, n, _) = coord_shape(arr.shape(), "frames")?;
-    let (r, _, n2, single) = frames64(reference, "reference")?;
-    if !single || n2 != n || n == 0 {
-        return Err(PyValueError::new_err(format!(
-            "`reference` must have shape ({n}, 3) with N > 0, got {}",
-            crate::array::shape_text(r.shape())
-        )));
-    }
-    let w = weights_vec(weights, n)?;
-    let (rf, _) = r.as_slice()?.as_chunks::<3>();
-    let out: Result<Vec<f64>, String> = if arr.dtype().is_equiv_to(&numpy::dtype::<f32>(py)) {
-        // float32: the same batch fit as `align`, so the RMSDs agree.
-        let a = arr.cast::<PyArrayDyn<f32>>()?.readonly();
-        let (pts, _) = a.as_slice()?.as_chunks::<3>();
-        #[allow(clippy::cast_possible_truncation)]
-        let ref32: Vec<[f32; 3]> = rf.iter().map(|p| p.map(|c| c as f32)).collect();
-        #[allow(clippy::cast_possible_truncation)]
-        let w32: Option<Vec<f32>> = w.map(|w| w.iter().map(|x| *x as f32).collect());
-        let auto = rotator("auto")?;
-        py.detach(|| {
-            let fits = match &w32 {
-                None => auto
-                    .fit_trajectory(pts, n, &ref32)
-                    .map_err(|e| e.to_string()),
-                Some(w) => superpose_cpu::fit_trajectory(pts, n, &ref32, Some(w))
-                    .map_err(|e| e.to_string()),
-            }?;
-            Ok(fits.iter().map(|x| x.rmsd).collect())
-        })
-    } else {
-        let a = arr.cast::<PyArrayDyn<f64>>()?.readonly();
-        let (pts, _) = a.as_slice()?.as_chunks::<3>();
-        py.detach(|| {
-            pts.par_chunks(n)
-                .enumerate()
-                .map(|(k, f)| {
-                    superposed_rmsd(f, rf, w.as_deref()).map_err(|e| format!("frame {k}: {e}"))
-                })
-                .collect()
-        })
-    };
-    let out = out.map_err(PyValueError::new_err)?;
-    Ok(numpy::PyArray1::from_vec(py, out).into_any())
+    rmsd_on(py, rotator("cpu")?, frames, Some(reference), weights)
 }
 
 /// The `(Fa, Fb)` superposed RMSDs between the frames of `a` and of `b`
-/// — the Dask rmsd_matrix's block function.
+/// — the Dask rmsd_matrix's block function: each frame centred once
+/// ([`rotgpu::CentredSet`]), each pair scored by the subsystem's one path.
 #[pyfunction]
 pub fn _rmsd_cross<'py>(
     py: Python<'py>,
@@ -577,18 +524,22 @@ pub fn _rmsd_cross<'py>(
     }
     let (pa, _) = a.as_slice()?.as_chunks::<3>();
     let (pb, _) = b.as_slice()?.as_chunks::<3>();
-    let out: Result<Vec<f64>, String> = py.detach(|| {
-        let fb_: Vec<&[[f64; 3]]> = pb.chunks(n).collect();
-        (0..fa * fb)
-            .into_par_iter()
-            .map(|k| {
-                let (i, j) = (k / fb, k % fb);
-                superposed_rmsd(&pa[i * n..(i + 1) * n], fb_[j], None)
-                    .map_err(|e| format!("frames {i} and {j}: {e}"))
-            })
+    let centre = |p: &[[f64; 3]]| -> Result<Vec<rotgpu::CentredSet>, rotgpu::GpuError> {
+        p.par_chunks(n)
+            .map(|f| rotgpu::CentredSet::new(f, None))
             .collect()
-    });
-    let out = out.map_err(PyValueError::new_err)?;
+    };
+    let out: Vec<f64> = py
+        .detach(|| {
+            let (sa, sb) = (centre(pa)?, centre(pb)?);
+            Ok::<_, rotgpu::GpuError>(
+                (0..fa * fb)
+                    .into_par_iter()
+                    .map(|k| sa[k / fb].rmsd(&sb[k % fb]))
+                    .collect(),
+            )
+        })
+        .map_err(gpu_error)?;
     Ok(numpy::PyArray1::from_vec(py, out)
         .reshape([fa, fb])?
         .into_any())

@@ -17,6 +17,7 @@ fn _rot(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(bulk::transform, m)?)?;
     m.add_function(wrap_pyfunction!(bulk::superpose, m)?)?;
     m.add_function(wrap_pyfunction!(bulk::align, m)?)?;
+    m.add_function(wrap_pyfunction!(bulk::rmsd, m)?)?;
     m.add_function(wrap_pyfunction!(bulk::rmsd_matrix, m)?)?;
     m.add_function(wrap_pyfunction!(bulk::_rmsd_to, m)?)?;
     m.add_function(wrap_pyfunction!(bulk::_rmsd_cross, m)?)?;

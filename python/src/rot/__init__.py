@@ -10,8 +10,8 @@ Tables for Crystallography Vol. B §3.3.1.2, after R. Diamond) and ``rotgpu``
   and T).
 * :func:`transform` — ``R·p + t`` on float32/float64 coordinate arrays in
   place, GIL released, CPU or GPU.
-* :func:`superpose`, :func:`align`, :func:`rmsd_matrix` — least-squares
-  superposition of coordinate sets and trajectories.
+* :func:`superpose`, :func:`align`, :func:`rmsd`, :func:`rmsd_matrix` —
+  least-squares superposition of coordinate sets and trajectories.
 * :mod:`rot.goniometer` — factorisation about designated axes.
 * :mod:`rot.dask` — the same on Dask arrays (laptop, LocalCluster, cluster).
 
@@ -23,6 +23,7 @@ from ._rot import (
     Rotation,
     align,
     compose_gibbs,
+    rmsd,
     rmsd_matrix,
     superpose,
     transform,
@@ -34,6 +35,7 @@ __all__ = [
     "align",
     "compose_gibbs",
     "goniometer",
+    "rmsd",
     "rmsd_matrix",
     "superpose",
     "transform",

@@ -207,19 +207,32 @@ def transform(
     lavapipe is never preferred). ``align``/``rmsd_matrix`` on float32 use
     a hardware GPU under ``auto`` when one is present."""
 
-def superpose(moving: ArrayLike, fixed: ArrayLike, weights: Optional[ArrayLike] = None) -> Tuple[Rotation, F64, float]:
+def superpose(
+    moving: ArrayLike, fixed: ArrayLike, weights: Optional[ArrayLike] = None, *, device: str = "auto"
+) -> Tuple[Rotation, F64, float]:
     """Least-squares rigid fit of ``(N, 3)`` ``moving`` onto ``fixed``:
     ``(rotation, translation, rmsd)`` with ``R·moving + t ≈ fixed`` (rotcore's
-    QCP superposition; best proper rotation)."""
+    QCP superposition in f64; best proper rotation). One pair runs on the CPU
+    on every ``device``."""
 
-def align(frames: Coords, reference: Union[int, ArrayLike] = 0, weights: Optional[ArrayLike] = None) -> Tuple[Coords, F64]:
+def align(
+    frames: Coords, reference: Union[int, ArrayLike] = 0, weights: Optional[ArrayLike] = None, *, device: str = "auto"
+) -> Tuple[Coords, F64]:
     """Superpose every frame of ``(F, N, 3)`` on ``reference`` (a frame index
     or an ``(N, 3)`` array): ``(aligned_frames, rmsds)``, aligned in the
-    input's dtype, frames in parallel."""
+    input's dtype, frames in parallel. ``device``: ``"auto"`` (a hardware
+    GPU for unweighted float32 trajectories, the CPU otherwise), ``"cpu"``,
+    ``"gpu"``."""
 
-def rmsd_matrix(frames: Coords) -> F64:
+def rmsd(
+    frames: Coords, reference: Union[int, ArrayLike] = 0, weights: Optional[ArrayLike] = None, *, device: str = "auto"
+) -> F64:
+    """The ``(F,)`` RMSDs of every frame of ``(F, N, 3)`` to ``reference``
+    after the best superposition, no coordinates moved (``mdtraj.rmsd``)."""
+
+def rmsd_matrix(frames: Coords, weights: Optional[ArrayLike] = None, *, device: str = "auto") -> F64:
     """The ``(F, F)`` symmetric matrix of RMSDs after optimal superposition
-    of every pair of frames (rotcore's RMSD-only path)."""
+    of every pair of frames."""
 
 def compose_gibbs(r1: ArrayLike, r2: ArrayLike) -> F64:
     """Gibbs composition, ``r1`` first: ``(r1 + r2 + r2 × r1)/(1 − r2·r1)``;

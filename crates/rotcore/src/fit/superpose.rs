@@ -454,6 +454,9 @@ fn det4(b: &[[f64; 4]; 4]) -> f64 {
     (0..4).map(|j| b[0][j] * cofactor(b, 0, j)).sum()
 }
 
+/// Pairs a step of the unweighted pass ([`Accumulator::add_all`]).
+const LANES: usize = 4;
+
 /// Weighted sums about the first pair, then centred (one pass).
 struct Accumulator {
     x0: [f64; 3],
@@ -497,6 +500,55 @@ impl Accumulator {
             for b in 0..3 {
                 self.sxy[a][b] += w * dx[a] * dy[b];
             }
+        }
+    }
+
+    /// Every pair with weight 1, in the same single pass as [`Self::add`]:
+    /// [`LANES`] pairs a step into independent partial sums (so the
+    /// compiler keeps them in vector registers), added into `self` at the
+    /// end.
+    #[allow(clippy::needless_range_loop)]
+    fn add_all<P: Point3>(&mut self, moving: &[P], fixed: &[P]) {
+        let (xs, x_tail) = moving.as_chunks::<LANES>();
+        let (ys, y_tail) = fixed.as_chunks::<LANES>();
+        let mut sx = [[0.0f64; LANES]; 3];
+        let mut sy = [[0.0f64; LANES]; 3];
+        let mut sxx = [0.0f64; LANES];
+        let mut syy = [0.0f64; LANES];
+        let mut sxy = [[[0.0f64; LANES]; 3]; 3];
+        for (xc, yc) in xs.iter().zip(ys) {
+            let dx: [[f64; LANES]; 3] =
+                core::array::from_fn(|k| core::array::from_fn(|l| xc[l].xyz()[k] - self.x0[k]));
+            let dy: [[f64; LANES]; 3] =
+                core::array::from_fn(|k| core::array::from_fn(|l| yc[l].xyz()[k] - self.y0[k]));
+            for l in 0..LANES {
+                for a in 0..3 {
+                    sx[a][l] += dx[a][l];
+                    sy[a][l] += dy[a][l];
+                    sxx[l] += dx[a][l] * dx[a][l];
+                    syy[l] += dy[a][l] * dy[a][l];
+                    for b in 0..3 {
+                        sxy[a][b][l] += dx[a][l] * dy[b][l];
+                    }
+                }
+            }
+        }
+        let fold = |v: &[f64; LANES]| (v[0] + v[1]) + (v[2] + v[3]);
+        for a in 0..3 {
+            self.sx[a] += fold(&sx[a]);
+            self.sy[a] += fold(&sy[a]);
+            for b in 0..3 {
+                self.sxy[a][b] += fold(&sxy[a][b]);
+            }
+        }
+        self.sxx += fold(&sxx);
+        self.syy += fold(&syy);
+        #[allow(clippy::cast_precision_loss)]
+        let n = (xs.len() * LANES) as f64;
+        self.w += n;
+        self.count += xs.len() * LANES;
+        for (x, y) in x_tail.iter().zip(y_tail) {
+            self.add(x.xyz(), y.xyz(), 1.0);
         }
     }
 
@@ -613,9 +665,13 @@ fn correlate<P: Point3>(
     let used = |i: usize| mask.is_none_or(|m| m[i]);
     let first = (0..moving.len()).find(|&i| used(i))?;
     let mut acc = Accumulator::new(moving[first].xyz(), fixed[first].xyz());
-    for (i, (x, y)) in moving.iter().zip(fixed).enumerate() {
-        if used(i) {
-            acc.add(x.xyz(), y.xyz(), weight(weights, i));
+    if weights.is_none() && mask.is_none() {
+        acc.add_all(moving, fixed);
+    } else {
+        for (i, (x, y)) in moving.iter().zip(fixed).enumerate() {
+            if used(i) {
+                acc.add(x.xyz(), y.xyz(), weight(weights, i));
+            }
         }
     }
     if acc.w <= 0.0 {

@@ -24,7 +24,7 @@ mod stream;
 pub use resident::DeviceCoords;
 
 use crate::verify::Bound;
-use crate::GpuError;
+use crate::{DeviceFailure, GpuError};
 use buffers::{build_shader, chunk_limit, uniform_then_storage, ChunkPool, Shader, WORKGROUP_SIZE};
 use std::sync::{mpsc, Mutex};
 
@@ -400,7 +400,7 @@ impl GpuContext {
                 timeout: None,
             })
             .map(|_| ())
-            .map_err(|e| GpuError::Device(e.to_string()))
+            .map_err(|e| DeviceFailure::from(e).into())
     }
 
     /// Waits for `submission` and the mapping of `buffer`, copies `bytes`
@@ -413,14 +413,15 @@ impl GpuContext {
         done: &mpsc::Receiver<Result<(), wgpu::BufferAsyncError>>,
         output: &mut [u8],
     ) -> Result<(), GpuError> {
-        let dev = |e: &dyn std::fmt::Display| GpuError::Device(e.to_string());
         self.wait(submission)?;
-        done.recv().map_err(|e| dev(&e))?.map_err(|e| dev(&e))?;
+        done.recv()
+            .map_err(|_| DeviceFailure::MappingDropped)?
+            .map_err(DeviceFailure::from)?;
         let copied = buffer
             .slice(..bytes)
             .get_mapped_range()
             .map(|view| output.copy_from_slice(&view))
-            .map_err(|e| dev(&e));
+            .map_err(|e| DeviceFailure::from(e).into());
         buffer.unmap();
         copied
     }
@@ -462,7 +463,7 @@ impl GpuContext {
     /// mapping (its previous use has completed: the chunk that used it was
     /// read back before this one was queued).
     fn write_mapped(&self, buffer: &wgpu::Buffer, data: &[u8]) -> Result<(), GpuError> {
-        let dev = |e: &dyn std::fmt::Display| GpuError::Device(e.to_string());
+        const DEADLINE_S: u64 = 60;
         let bytes = data.len() as u64;
         let (tx, done) = mpsc::channel();
         buffer
@@ -470,17 +471,22 @@ impl GpuContext {
             .map_async(wgpu::MapMode::Write, move |r| {
                 let _ = tx.send(r);
             });
-        let deadline = std::time::Instant::now() + std::time::Duration::from_secs(60);
+        let deadline = std::time::Instant::now() + std::time::Duration::from_secs(DEADLINE_S);
         let mapped = loop {
             self.device
                 .poll(wgpu::PollType::Poll)
-                .map_err(|e| dev(&e))?;
+                .map_err(DeviceFailure::from)?;
             match done.try_recv() {
-                Ok(r) => break r.map_err(|e| dev(&e)),
+                Ok(r) => break r.map_err(DeviceFailure::from),
                 Err(mpsc::TryRecvError::Empty) if std::time::Instant::now() < deadline => {
                     std::thread::yield_now();
                 }
-                Err(e) => break Err(dev(&e)),
+                Err(mpsc::TryRecvError::Empty) => {
+                    break Err(DeviceFailure::MappingTimeout {
+                        seconds: DEADLINE_S,
+                    })
+                }
+                Err(mpsc::TryRecvError::Disconnected) => break Err(DeviceFailure::MappingDropped),
             }
         };
         mapped?;
@@ -488,7 +494,7 @@ impl GpuContext {
             .slice(..bytes)
             .get_mapped_range_mut()
             .map(|mut view| view.copy_from_slice(data))
-            .map_err(|e| dev(&e));
+            .map_err(|e| DeviceFailure::from(e).into());
         buffer.unmap();
         copied
     }

@@ -9,8 +9,8 @@ use super::buffers::{
 };
 use super::{GpuContext, POINT_BYTES};
 use crate::affine::{affine_rows, compose_rows, AffineRows, IDENTITY};
-use crate::checks::ensemble_len;
-use crate::GpuError;
+use crate::checks::{checked_bytes, ensemble_len};
+use crate::{BufferProblem, GpuError};
 use rotcore::RigidTransform;
 
 /// A set of packed f32 xyz points on the device (12 bytes a point, one
@@ -55,7 +55,7 @@ impl GpuContext {
     /// # Errors
     /// [`GpuError::TooLarge`] beyond one storage binding.
     pub fn upload(&self, points: &[[f32; 3]]) -> Result<DeviceCoords<'_>, GpuError> {
-        let bytes = points.len() as u64 * POINT_BYTES;
+        let bytes = checked_bytes("resident coordinates (bytes)", &[points.len()], POINT_BYTES)?;
         check_binding(&self.limits, "resident coordinates (bytes)", bytes)?;
         // A non-empty buffer even for no points (a binding must have a size).
         let data: &[u8] = if points.is_empty() {
@@ -84,18 +84,18 @@ impl GpuContext {
         buffer: wgpu::Buffer,
         len: usize,
     ) -> Result<DeviceCoords<'_>, GpuError> {
-        let bytes = len as u64 * POINT_BYTES;
+        let bytes = checked_bytes("resident coordinates (bytes)", &[len], POINT_BYTES)?;
         if !buffer.usage().contains(wgpu::BufferUsages::STORAGE) {
-            return Err(GpuError::InvalidBuffer(format!(
-                "the buffer lacks STORAGE usage ({:?})",
-                buffer.usage()
-            )));
+            return Err(GpuError::InvalidBuffer(BufferProblem::MissingUsage {
+                needed: wgpu::BufferUsages::STORAGE,
+                has: buffer.usage(),
+            }));
         }
         if buffer.size() < bytes.max(4) {
-            return Err(GpuError::InvalidBuffer(format!(
-                "{} bytes cannot hold {len} points of 12 bytes",
-                buffer.size()
-            )));
+            return Err(GpuError::InvalidBuffer(BufferProblem::TooSmall {
+                size: buffer.size(),
+                points: len,
+            }));
         }
         check_binding(&self.limits, "resident coordinates (bytes)", bytes)?;
         Ok(DeviceCoords {
@@ -117,7 +117,7 @@ impl GpuContext {
         per_block_input: bool,
     ) -> Result<wgpu::Buffer, GpuError> {
         let count = ensemble_len(block, ops.len())?;
-        let bytes = count as u64 * POINT_BYTES;
+        let bytes = checked_bytes("expanded coordinates (bytes)", &[count], POINT_BYTES)?;
         check_binding(&self.limits, "expanded coordinates (bytes)", bytes)?;
         let out = buffer(&self.device, "coordinates", bytes.max(16), COORD_USAGE);
         if count == 0 {
@@ -274,9 +274,10 @@ impl<'a> DeviceCoords<'a> {
         crate::checks::check_len("output", self.len, out.len())?;
         if self.pending == IDENTITY {
             if !self.points.usage().contains(wgpu::BufferUsages::COPY_SRC) {
-                return Err(GpuError::InvalidBuffer(
-                    "the buffer lacks COPY_SRC usage".into(),
-                ));
+                return Err(GpuError::InvalidBuffer(BufferProblem::MissingUsage {
+                    needed: wgpu::BufferUsages::COPY_SRC,
+                    has: self.points.usage(),
+                }));
             }
             return self
                 .ctx

@@ -57,12 +57,14 @@ impl GpuContext {
     }
 
     fn path64(&self) -> Result<Path<'_>, GpuError> {
-        let s = self.pipelines.stream_f64.as_ref().ok_or_else(|| {
-            GpuError::GpuUnavailable(format!(
-                "{} lacks SHADER_F64 (f64 work runs on the CPU, or through f32 offsets)",
-                self.adapter_name()
-            ))
-        })?;
+        let s = self
+            .pipelines
+            .stream_f64
+            .as_ref()
+            .ok_or_else(|| GpuError::GpuUnavailable {
+                adapter: self.adapter_name().to_owned(),
+                feature: "SHADER_F64",
+            })?;
         // The same bytes per chunk as f32: half the points.
         let wg = WORKGROUP_SIZE as usize;
         let chunk = (self.chunk_points / 2 / wg).max(1) * wg;
@@ -172,7 +174,11 @@ impl GpuContext {
         ops: &[AffineRows],
         quats: Option<&[[f64; 4]]>,
     ) -> Result<Vec<ShaderTransform>, GpuError> {
-        let bytes = ops.len() as u64 * size_of::<ShaderTransform>() as u64;
+        let bytes = crate::checks::checked_bytes(
+            "transforms buffer (bytes)",
+            &[ops.len()],
+            size_of::<ShaderTransform>() as u64,
+        )?;
         let limit = self.limits.max_storage_buffer_binding_size;
         if bytes > limit {
             return Err(GpuError::TooLarge {
@@ -200,7 +206,7 @@ impl GpuContext {
         let mut pool = path
             .pool
             .lock()
-            .map_err(|_| GpuError::Device("buffer pool lock poisoned".into()))?;
+            .map_err(|_| crate::DeviceFailure::PoolPoisoned)?;
         let tbuf = pool.transforms(&self.device, &self.queue, transforms);
         let mut in_flight: [Option<InFlight<'a, P>>; 2] = [None, None];
         let mut result = Ok(());
@@ -248,7 +254,7 @@ impl GpuContext {
         // chunk limit), so the vec4 loads of a last partial quad stay inside.
         let wg = WORKGROUP_SIZE as usize;
         let bufs = pool.ensure(&self.device, s, n.div_ceil(wg) * wg, self.mapped_io);
-        let bytes = n as u64 * path.point_bytes;
+        let bytes = crate::checks::checked_bytes("chunk (bytes)", &[n], path.point_bytes)?;
         // Upload.
         if bufs.mapped {
             self.write_mapped(&bufs.input, bytemuck::cast_slice(chunk.input))?;
@@ -296,7 +302,7 @@ impl GpuContext {
     fn finish<P: Pod>(&self, pool: &ChunkPool, p: InFlight<'_, P>) -> Result<(), GpuError> {
         let bufs = pool
             .get(p.set)
-            .ok_or_else(|| GpuError::Device("missing chunk buffers".into()))?;
+            .ok_or(crate::DeviceFailure::MissingChunkBuffers { set: p.set })?;
         self.read_back(
             bufs.readback(),
             p.bytes,

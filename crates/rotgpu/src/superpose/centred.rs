@@ -8,8 +8,9 @@ use crate::GpuError;
 use rotcore::{Correlation, KeySolution, Quaternion, RigidTransform, Rounding, Vec3};
 
 /// A point set centred once on its (weighted) centroid, √w folded in,
-/// held as padded x, y, z arrays of `f32` with its inner product in `f64`:
-/// the form in which pairs are fitted. Build it once per set and fit or
+/// held as padded x, y, z arrays in the input's type (f32 input: f32, the
+/// SIMD and GPU sums; f64 input: f64 sums, f64 accuracy) with its inner
+/// product in `f64`: the form in which pairs are fitted. Build it once per set and fit or
 /// score it against many others.
 ///
 /// ```
@@ -25,7 +26,7 @@ use rotcore::{Correlation, KeySolution, Quaternion, RigidTransform, Rounding, Ve
 #[derive(Clone, Debug)]
 pub struct CentredSet {
     /// x, y, z, each `padded` long (zeros past the atoms).
-    xyz: Vec<f32>,
+    xyz: Stored,
     atoms: usize,
     padded: usize,
     weight_sum: f64,
@@ -48,22 +49,20 @@ impl CentredSet {
     }
 
     /// Centres one checked set: the centroid x̄ in f64, then √w (x − x̄)
-    /// formed in f64 and rounded once to f32.
+    /// formed in f64 and rounded once to the input's type.
     pub(crate) fn centre<T: Element>(points: &[[T; 3]], w: &Weights) -> Self {
         let c = centroid(points, w);
         let padded = points.len().next_multiple_of(8);
-        let mut xyz = vec![0.0f32; 3 * padded];
+        let mut xyz = vec![T::from_f64(0.0); 3 * padded];
         for (i, p) in points.iter().enumerate() {
             let s = w.sqrt_at(i);
             for k in 0..3 {
-                #[allow(clippy::cast_possible_truncation)]
-                let v = (s * (p[k].to_f64() - c[k])) as f32;
-                xyz[k * padded + i] = v;
+                xyz[k * padded + i] = T::from_f64(s * (p[k].to_f64() - c[k]));
             }
         }
-        let inner = xyz.iter().map(|v| f64::from(*v) * f64::from(*v)).sum();
+        let inner = xyz.iter().map(|v| v.to_f64() * v.to_f64()).sum();
         Self {
-            xyz,
+            xyz: T::stored(xyz),
             atoms: points.len(),
             padded,
             weight_sum: w.sum,
@@ -99,8 +98,8 @@ impl CentredSet {
     #[must_use]
     pub fn fit(&self, onto: &Self) -> FrameFit {
         assert_eq!(self.atoms, onto.atoms, "sets of different lengths");
-        let corr = self.correlation(onto, super::cpu::cross(self, onto));
-        fit_pair(self, onto, &corr, super::cpu::ROUNDING)
+        let (m, rounding) = super::cpu::cross(self, onto);
+        fit_pair(self, onto, &self.correlation(onto, m), rounding)
     }
     /// The RMSD after the best superposition (no rotation formed).
     ///
@@ -109,8 +108,8 @@ impl CentredSet {
     #[must_use]
     pub fn rmsd(&self, other: &Self) -> f64 {
         assert_eq!(self.atoms, other.atoms, "sets of different lengths");
-        let corr = self.correlation(other, super::cpu::cross(self, other));
-        score_pair(self, other, &corr, super::cpu::ROUNDING).sqrt()
+        let (m, rounding) = super::cpu::cross(self, other);
+        score_pair(self, other, &self.correlation(other, m), rounding).sqrt()
     }
 
     /// The correlation of `self` (moving) onto `onto` from its sums `m`.
@@ -121,20 +120,50 @@ impl CentredSet {
             weight_sum: self.weight_sum,
         }
     }
-    /// Axis `k` (0 x, 1 y, 2 z), padded with zeros.
-    pub(crate) fn axis(&self, k: usize) -> &[f32] {
-        &self.xyz[k * self.padded..(k + 1) * self.padded]
+    /// The stored values.
+    pub(crate) const fn stored(&self) -> &Stored {
+        &self.xyz
     }
-    /// The stored values as packed points (the GPU jobs' layout).
+    /// Value `i` of axis `k` (0 x, 1 y, 2 z), in f64.
+    #[inline]
+    fn value(&self, k: usize, i: usize) -> f64 {
+        match &self.xyz {
+            Stored::F32(v) => f64::from(v[k * self.padded + i]),
+            Stored::F64(v) => v[k * self.padded + i],
+        }
+    }
+    /// All stored values in f64 (x, then y, then z).
+    pub(crate) fn values_f64(&self) -> Vec<f64> {
+        match &self.xyz {
+            Stored::F32(v) => v.iter().map(|x| f64::from(*x)).collect(),
+            Stored::F64(v) => v.clone(),
+        }
+    }
+    /// The atoms padded up to a multiple of eight (zeros past them).
+    pub(crate) const fn padded(&self) -> usize {
+        self.padded
+    }
+    /// The stored values as packed f32 points (the GPU jobs' layout).
     pub(crate) fn write_points(&self, out: &mut [[f32; 3]]) {
         for (i, p) in out.iter_mut().enumerate().take(self.atoms) {
-            *p = [0, 1, 2].map(|k| self.xyz[k * self.padded + i]);
+            #[allow(clippy::cast_possible_truncation)]
+            let v = [0, 1, 2].map(|k| self.value(k, i) as f32);
+            *p = v;
         }
     }
     /// Σ x̃ of the stored values (zero up to their rounding).
     pub(crate) fn sum(&self) -> [f64; 3] {
-        [0, 1, 2].map(|k| self.axis(k).iter().map(|v| f64::from(*v)).sum())
+        [0, 1, 2].map(|k| (0..self.padded).map(|i| self.value(k, i)).sum())
     }
+}
+
+/// The centred values, x then y then z, in the input's type.
+#[derive(Clone, Debug)]
+pub enum Stored {
+    /// From f32 input.
+    F32(Vec<f32>),
+    /// From f64 input.
+    F64(Vec<f64>),
 }
 
 /// The (weighted) centroid in f64, four partial sums a coordinate so the
@@ -155,12 +184,11 @@ fn centroid<T: Element>(points: &[[T; 3]], w: &Weights) -> [f64; 3] {
 /// centred sets in f64, under the fitted rotation `q` of `a` onto `b`.
 pub(crate) fn rescore(a: &CentredSet, b: &CentredSet, q: &Quaternion<f64>) -> f64 {
     let r = q.to_matrix().m;
-    let (ax, bx) = ([0, 1, 2].map(|k| a.axis(k)), [0, 1, 2].map(|k| b.axis(k)));
     let mut s = 0.0;
     for i in 0..a.padded.min(b.padded) {
-        let x = [0, 1, 2].map(|k| f64::from(ax[k][i]));
+        let x = [0, 1, 2].map(|k| a.value(k, i));
         for (k, row) in r.iter().enumerate() {
-            let d = row[0] * x[0] + row[1] * x[1] + row[2] * x[2] - f64::from(bx[k][i]);
+            let d = row[0] * x[0] + row[1] * x[1] + row[2] * x[2] - b.value(k, i);
             s += d * d;
         }
     }

@@ -4,7 +4,7 @@
 //! inputs are checked by the caller ([`crate::Rotator`]).
 #![allow(unsafe_code)]
 
-use super::centred::{fit_pair, score_pair, CentredSet};
+use super::centred::{fit_pair, score_pair, CentredSet, Stored};
 use super::input::{Element, Weights};
 use super::{FrameFit, Progress, RmsdMatrix};
 use crate::affine::affine_rows;
@@ -24,30 +24,79 @@ pub(crate) const ROUNDING: Rounding = Rounding {
     margin: 100.0,
 };
 
-/// M = Σ x̃ ỹᵀ over two centred sets of equal length.
-pub(crate) fn cross(a: &CentredSet, b: &CentredSet) -> [[f64; 3]; 3] {
+/// The rounding model of [`cross_f64`]: each of four lanes adds a
+/// quarter of the (padded) atoms in f64.
+#[allow(clippy::cast_precision_loss)]
+fn rounding_f64(padded: usize) -> Rounding {
+    Rounding {
+        roundings: (padded / 4 + 2) as f64,
+        ..Rounding::F64
+    }
+}
+
+/// M = Σ x̃ ỹᵀ over two centred sets of equal length, and the rounding
+/// model of the sums (f32 sets: [`ROUNDING`]; f64 sets: f64 lanes).
+pub(crate) fn cross(a: &CentredSet, b: &CentredSet) -> ([[f64; 3]; 3], Rounding) {
+    match (a.stored(), b.stored()) {
+        (Stored::F32(x), Stored::F32(y)) => (cross_f32(x, y, a.padded()), ROUNDING),
+        (Stored::F64(x), Stored::F64(y)) => (cross_f64(x, y, a.padded()), rounding_f64(a.padded())),
+        _ => {
+            // Sets of different types: both in f64.
+            let (x, y) = (a.values_f64(), b.values_f64());
+            (cross_f64(&x, &y, a.padded()), rounding_f64(a.padded()))
+        }
+    }
+}
+
+/// The f32 sums: the AVX2 kernel where the CPU has it.
+fn cross_f32(x: &[f32], y: &[f32], padded: usize) -> [[f64; 3]; 3] {
     #[cfg(target_arch = "x86_64")]
     {
         if std::is_x86_feature_detected!("avx2") && std::is_x86_feature_detected!("fma") {
             // SAFETY: the CPU has AVX2 and FMA (detected just above), the
             // features `avx2::cross` is compiled with.
-            return unsafe { avx2::cross(a, b) };
+            return unsafe { avx2::cross(x, y, padded) };
         }
     }
-    cross_portable(a, b)
+    cross_portable(x, y, padded)
+}
+
+/// Axis `k` of a padded x, y, z array.
+fn axis<T>(v: &[T], padded: usize, k: usize) -> &[T] {
+    &v[k * padded..(k + 1) * padded]
 }
 
 /// The portable sums: f32 products, f64 blocks, like the vector kernel.
-fn cross_portable(a: &CentredSet, b: &CentredSet) -> [[f64; 3]; 3] {
+fn cross_portable(x: &[f32], y: &[f32], padded: usize) -> [[f64; 3]; 3] {
     let mut m = [[0.0f64; 3]; 3];
-    let n = a.axis(0).len();
-    for start in (0..n).step_by(BLOCK) {
-        let end = (start + BLOCK).min(n);
+    for start in (0..padded).step_by(BLOCK) {
+        let end = (start + BLOCK).min(padded);
         for (p, row) in m.iter_mut().enumerate() {
             for (q, e) in row.iter_mut().enumerate() {
-                let (x, y) = (&a.axis(p)[start..end], &b.axis(q)[start..end]);
-                *e += f64::from(x.iter().zip(y).map(|(u, v)| u * v).sum::<f32>());
+                let (u, v) = (
+                    &axis(x, padded, p)[start..end],
+                    &axis(y, padded, q)[start..end],
+                );
+                *e += f64::from(u.iter().zip(v).map(|(a, b)| a * b).sum::<f32>());
             }
+        }
+    }
+    m
+}
+
+/// The f64 sums: four independent lanes a sum (vectorised by the compiler).
+fn cross_f64(x: &[f64], y: &[f64], padded: usize) -> [[f64; 3]; 3] {
+    let mut m = [[0.0f64; 3]; 3];
+    for (p, row) in m.iter_mut().enumerate() {
+        for (q, e) in row.iter_mut().enumerate() {
+            let (u, v) = (axis(x, padded, p), axis(y, padded, q));
+            let mut acc = [0.0f64; 4];
+            for (a, b) in u.as_chunks::<4>().0.iter().zip(v.as_chunks::<4>().0) {
+                for l in 0..4 {
+                    acc[l] += a[l] * b[l];
+                }
+            }
+            *e = (acc[0] + acc[1]) + (acc[2] + acc[3]);
         }
     }
     m
@@ -55,7 +104,7 @@ fn cross_portable(a: &CentredSet, b: &CentredSet) -> [[f64; 3]; 3] {
 
 #[cfg(target_arch = "x86_64")]
 mod avx2 {
-    use super::{CentredSet, BLOCK};
+    use super::{axis, BLOCK};
     use core::arch::x86_64::{
         __m256, _mm256_add_pd, _mm256_castps256_ps128, _mm256_cvtps_pd, _mm256_extractf128_ps,
         _mm256_fmadd_ps, _mm256_loadu_ps, _mm256_setzero_ps, _mm256_storeu_pd,
@@ -76,9 +125,9 @@ mod avx2 {
     /// Nine f32 accumulators over eight atoms a step, flushed into f64 every
     /// [`BLOCK`] atoms. The arrays are padded to a multiple of eight.
     #[target_feature(enable = "avx2,fma")]
-    pub(super) fn cross(a: &CentredSet, b: &CentredSet) -> [[f64; 3]; 3] {
-        let [ax, ay, az] = [0, 1, 2].map(|k| a.axis(k).as_chunks::<8>().0);
-        let [bx, by, bz] = [0, 1, 2].map(|k| b.axis(k).as_chunks::<8>().0);
+    pub(super) fn cross(a: &[f32], b: &[f32], padded: usize) -> [[f64; 3]; 3] {
+        let [ax, ay, az] = [0, 1, 2].map(|k| axis(a, padded, k).as_chunks::<8>().0);
+        let [bx, by, bz] = [0, 1, 2].map(|k| axis(b, padded, k).as_chunks::<8>().0);
         let mut m = [[0.0f64; 3]; 3];
         let steps = ax.len();
         let mut s = 0;
@@ -120,8 +169,8 @@ mod avx2 {
 /// The fit of one frame (centred here) onto the centred reference.
 fn fit_frame<T: Element>(frame: &[[T; 3]], reference: &CentredSet, w: &Weights) -> FrameFit {
     let f = CentredSet::centre(frame, w);
-    let corr = f.correlation(reference, cross(&f, reference));
-    fit_pair(&f, reference, &corr, ROUNDING)
+    let (m, rounding) = cross(&f, reference);
+    fit_pair(&f, reference, &f.correlation(reference, m), rounding)
 }
 
 /// `job` on every frame (F × `atoms` points), frames in parallel, with
@@ -184,8 +233,8 @@ pub(crate) fn rmsd_to_reference<T: Element>(
 ) -> Vec<f64> {
     each_frame(frames, atoms, progress, |f| {
         let f = CentredSet::centre(f, w);
-        let corr = f.correlation(reference, cross(&f, reference));
-        score_pair(&f, reference, &corr, ROUNDING).sqrt()
+        let (m, rounding) = cross(&f, reference);
+        score_pair(&f, reference, &f.correlation(reference, m), rounding).sqrt()
     })
 }
 
@@ -198,8 +247,8 @@ pub(crate) fn rmsd_matrix(sets: &[CentredSet], progress: Progress<'_>) -> RmsdMa
         let values: Vec<f64> = sets[i + 1..]
             .iter()
             .map(|b| {
-                let corr = a.correlation(b, cross(a, b));
-                score_pair(a, b, &corr, ROUNDING).sqrt()
+                let (m, rounding) = cross(a, b);
+                score_pair(a, b, &a.correlation(b, m), rounding).sqrt()
             })
             .collect();
         progress(values.len());
@@ -246,7 +295,10 @@ mod tests {
             let w = Weights::new::<f32>(n, None).unwrap();
             let a = CentredSet::centre(&set(n, 1), &w);
             let b = CentredSet::centre(&set(n, 2), &w);
-            let (v, p) = (cross(&a, &b), cross_portable(&a, &b));
+            let (Stored::F32(x), Stored::F32(y)) = (a.stored(), b.stored()) else {
+                panic!("f32 sets")
+            };
+            let (v, p) = (cross(&a, &b).0, cross_portable(x, y, a.padded()));
             let scale = a.inner().max(b.inner());
             for i in 0..3 {
                 for j in 0..3 {

@@ -7,14 +7,27 @@ use crate::GpuError;
 use rotcore::{Real, SuperposeError};
 
 mod sealed {
-    pub trait Sealed {}
-    impl Sealed for f32 {}
-    impl Sealed for f64 {}
+    use super::super::centred::Stored;
+    pub trait Sealed: Sized {
+        /// Centred values of this type, as stored by a `CentredSet`.
+        fn stored(v: Vec<Self>) -> Stored;
+    }
+    impl Sealed for f32 {
+        fn stored(v: Vec<f32>) -> Stored {
+            Stored::F32(v)
+        }
+    }
+    impl Sealed for f64 {
+        fn stored(v: Vec<f64>) -> Stored {
+            Stored::F64(v)
+        }
+    }
 }
 
 /// A coordinate type of the batch superposition jobs: `f32` or `f64`.
-/// Either is centred in f64 and rounded once to f32 for the correlation
-/// sums; aligned frames are moved in their own type.
+/// Either is centred in f64 and rounded once back to its own type for the
+/// correlation sums (f32: SIMD f32 products in f64 blocks; f64: f64
+/// sums); aligned frames are moved in their own type.
 pub trait Element: Real + Send + Sync + sealed::Sealed + 'static {
     /// `true` for f32 (the type the GPU jobs take).
     const IS_F32: bool;
