@@ -8,11 +8,18 @@ Ratios compare numbers taken in this same run, on this machine:
 rot.transform float32 against numpy's ``matmul(pts, R.T, out=)`` and
 against the Rust CPU path with no Python in it (rotgpu's transform on
 Rust-owned memory); float64 against scipy's ``Rotation.apply``; stack
-operations against scipy 1.17. Prints a Markdown table.
+operations against scipy 1.17; the trajectory superpositions (98 frames
+× 3,341 atoms, float32) — ``rot.align``, ``rot.rmsd``, ``rot.rmsd_matrix``
+— against numpy's batched SVD (Kabsch) and, when installed, mdtraj's
+``superpose``/``rmsd`` (OpenMP set passive, as it must be beside other
+threads) and MDAnalysis' qcprot kernel. Prints a Markdown table.
 """
 
 import argparse
+import os
 import time
+
+os.environ.setdefault("OMP_WAIT_POLICY", "PASSIVE")
 
 import numpy as np
 from scipy.spatial.transform import Rotation as SR
@@ -86,6 +93,8 @@ def main():
     ]:
         rows.append((f"Rotation.{name}, {n_rot:.0e}", best(fr, reps), "scipy", best(fs, reps)))
 
+    rows.extend(superposition_rows(rng, reps))
+
     import scipy
 
     print(f"numpy {np.__version__}, scipy {scipy.__version__}; best of {reps}\n")
@@ -96,6 +105,71 @@ def main():
     print()
     print(f"rot.transform f32: {mp / t_rot32:.0f} M points/s; numpy {mp / t_np32:.0f}; Rust path {mp / t_rust32:.0f}")
     print(f"rot.transform f64: {mp / t_rot64:.0f} M points/s; scipy apply {mp / t_sp64:.0f}")
+
+
+def kabsch_batch(frames, ref):
+    """numpy reference: every frame's Kabsch fit onto ``ref`` by batched SVD
+    → RMSDs (float64)."""
+    x = frames - frames.mean(1, keepdims=True)
+    y = ref - ref.mean(0)
+    h = np.einsum("fni,nj->fij", x, y)
+    u, sv, vt = np.linalg.svd(h)
+    d = np.sign(np.linalg.det(u @ vt))
+    sv[:, 2] *= d
+    g = (x**2).sum((1, 2)) + (y**2).sum()
+    return np.sqrt(np.maximum(g - 2 * sv.sum(1), 0) / len(ref))
+
+
+def superposition_rows(rng, reps, frames=98, atoms=3341):
+    base = rng.normal(scale=20, size=(atoms, 3))
+    traj = np.stack(
+        [SR.random(rng=rng).apply(base + rng.normal(scale=0.7, size=base.shape)) + rng.normal(scale=30, size=3) for _ in range(frames)]
+    ).astype(np.float32)
+    traj64 = traj.astype(np.float64)
+    rows = []
+    size = f"{frames}×{atoms}"
+    t_align = best(lambda: rot.align(traj, device="cpu"), reps)
+    t_rmsd = best(lambda: rot.rmsd(traj, device="cpu"), reps)
+    t_mat = best(lambda: rot.rmsd_matrix(traj, device="cpu"), max(2, reps // 2))
+    t_np = best(lambda: kabsch_batch(traj64, traj64[0]), reps)
+    np.testing.assert_allclose(rot.rmsd(traj), kabsch_batch(traj64, traj64[0]), atol=1e-4)
+    rows.append((f"rmsd to frame 0, {size}", t_rmsd, "numpy batched SVD (f64)", t_np))
+    rows.append((f"align (moved), {size}", t_align, "numpy batched SVD (f64, not moved)", t_np))
+    try:
+        import mdtraj
+
+        top = mdtraj.Topology()
+        chain = top.add_chain()
+        for _ in range(atoms):
+            top.add_atom("CA", mdtraj.element.carbon, top.add_residue("ALA", chain))
+        t = mdtraj.Trajectory(traj / 10, top)
+        rows.append((f"rmsd to frame 0, {size}", t_rmsd, "mdtraj.rmsd", best(lambda: mdtraj.rmsd(t, t, 0), reps)))
+        rows.append((f"align (moved), {size}", t_align, "mdtraj superpose", best(lambda: t.superpose(t, 0), reps)))
+
+        def loop():
+            return np.stack([mdtraj.rmsd(t, t, i) for i in range(frames)])
+
+        rows.append((f"rmsd_matrix, {size}", t_mat, "mdtraj.rmsd loop", best(loop, 2)))
+    except ImportError:
+        pass
+    try:
+        from MDAnalysis.lib import qcprot
+
+        a, b = traj64[1] - traj64[1].mean(0), traj64[0] - traj64[0].mean(0)
+        rot_buf = np.empty(9)
+
+        def qcp():
+            for _ in range(100):
+                qcprot.CalcRMSDRotationalMatrix(b, a, atoms, rot_buf, None)
+
+        def ours():
+            for _ in range(100):
+                rot.superpose(a, b)
+
+        rows.append(("superpose f64 ×100, precentred", best(ours, reps), "MDAnalysis qcprot", best(qcp, reps)))
+    except ImportError:
+        pass
+    return rows
 
 
 if __name__ == "__main__":
