@@ -54,10 +54,22 @@ impl CentredSet {
         let c = centroid(points, w);
         let padded = points.len().next_multiple_of(8);
         let mut xyz = vec![T::from_f64(0.0); 3 * padded];
-        for (i, p) in points.iter().enumerate() {
-            let s = w.sqrt_at(i);
-            for k in 0..3 {
-                xyz[k * padded + i] = T::from_f64(s * (p[k].to_f64() - c[k]));
+        {
+            let (xs, rest) = xyz.split_at_mut(padded);
+            let (ys, zs) = rest.split_at_mut(padded);
+            let dst = xs.iter_mut().zip(ys.iter_mut()).zip(zs.iter_mut());
+            let one = |p: &[T; 3], s: f64, k: usize| T::from_f64(s * (p[k].to_f64() - c[k]));
+            match &w.sqrt {
+                None => {
+                    for (((x, y), z), p) in dst.zip(points) {
+                        (*x, *y, *z) = (one(p, 1.0, 0), one(p, 1.0, 1), one(p, 1.0, 2));
+                    }
+                }
+                Some(sq) => {
+                    for ((((x, y), z), p), s) in dst.zip(points).zip(sq) {
+                        (*x, *y, *z) = (one(p, *s, 0), one(p, *s, 1), one(p, *s, 2));
+                    }
+                }
             }
         }
         let inner = xyz.iter().map(|v| v.to_f64() * v.to_f64()).sum();
@@ -166,18 +178,35 @@ pub enum Stored {
     F64(Vec<f64>),
 }
 
-/// The (weighted) centroid in f64, four partial sums a coordinate so the
-/// adds overlap.
+/// The (weighted) centroid in f64, four points a step into independent
+/// partial sums so the adds overlap.
 fn centroid<T: Element>(points: &[[T; 3]], w: &Weights) -> [f64; 3] {
     let mut acc = [[0.0f64; 4]; 3];
-    for (i, p) in points.iter().enumerate() {
-        let s = w.sqrt_at(i);
-        let wi = s * s;
-        for k in 0..3 {
-            acc[k][i % 4] += wi * p[k].to_f64();
+    match &w.sqrt {
+        None => {
+            let (chunks, tail) = points.as_chunks::<4>();
+            for chunk in chunks {
+                for (l, p) in chunk.iter().enumerate() {
+                    for k in 0..3 {
+                        acc[k][l] += p[k].to_f64();
+                    }
+                }
+            }
+            for p in tail {
+                for k in 0..3 {
+                    acc[k][0] += p[k].to_f64();
+                }
+            }
+        }
+        Some(sq) => {
+            for (i, (p, s)) in points.iter().zip(sq).enumerate() {
+                for k in 0..3 {
+                    acc[k][i % 4] += s * s * p[k].to_f64();
+                }
+            }
         }
     }
-    acc.map(|a| (a[0] + a[1] + a[2] + a[3]) / w.sum)
+    acc.map(|a| ((a[0] + a[1]) + (a[2] + a[3])) / w.sum)
 }
 
 /// The one rescore of a near-perfect fit: Σ |R x̃ − ỹ|² / W from the two

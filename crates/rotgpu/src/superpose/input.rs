@@ -123,11 +123,6 @@ impl Weights {
             sum,
         })
     }
-    /// √wᵢ (1 when unweighted).
-    #[inline]
-    pub(crate) fn sqrt_at(&self, i: usize) -> f64 {
-        self.sqrt.as_ref().map_or(1.0, |s| s[i])
-    }
 }
 
 /// The number of frames of `atoms` atoms in `frames`, every coordinate
