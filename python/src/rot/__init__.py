@@ -12,8 +12,8 @@ Tables for Crystallography Vol. B §3.3.1.2, after R. Diamond) and ``rotgpu``
 * :class:`Slerp`, :class:`RotationSpline` — scipy's interpolators.
 * :func:`transform` — ``R·p + t`` on float32/float64 coordinate arrays in
   place, GIL released, CPU or GPU.
-* :func:`superpose`, :func:`align`, :func:`rmsd_matrix` — least-squares
-  superposition of coordinate sets and trajectories.
+* :func:`superpose`, :func:`align`, :func:`rmsd`, :func:`rmsd_matrix` —
+  least-squares superposition of coordinate sets and trajectories.
 * :class:`SymOp`, :func:`space_group`, :class:`UnitCell` — crystallographic
   symmetry operators (exact), the operators of the 564 space-group settings
   of cctbx/gemmi by H-M or Hall symbol, and unit-cell orthogonalisation.
@@ -38,6 +38,7 @@ from ._rot import (
     compose_gibbs,
     read_dcd,
     read_xtc,
+    rmsd,
     rmsd_matrix,
     space_group,
     superpose,
@@ -59,6 +60,7 @@ __all__ = [
     "goniometer",
     "read_dcd",
     "read_xtc",
+    "rmsd",
     "rmsd_matrix",
     "space_group",
     "superpose",
