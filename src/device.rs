@@ -4,36 +4,59 @@
 
 use crate::error::{Error, Result};
 
-/// What `rotator` (None: the CPU batch path) runs workload `w` on, for
-/// the stderr line of a command.
-pub fn describe(rotator: Option<&rotgpu::Rotator>, w: rotgpu::Workload) -> String {
-    rotator.map_or_else(|| "cpu (batch path)".to_owned(), |r| r.describe_for(w))
-}
-
-/// The device for a batch job: `None` (the CPU batch path, which alone
-/// takes weights) for `--device cpu` and for weighted fits under `auto`,
-/// otherwise a [`rotgpu::Rotator`], which sends the job to a GPU where one
-/// pays and to the CPU otherwise.
+/// The rotator of a superposition job (fits, RMSDs, matrices) and the
+/// line that says where workload `w` runs. `rotgpu::Rotator` routes the
+/// job itself (weights and f64 on the CPU); here only the device is set
+/// up: the CPU for `--device cpu` and for weighted fits under `auto` (no
+/// GPU probe), `choice`'s device otherwise.
 ///
 /// # Errors
 /// Status 1 when `gpu` was asked for and no GPU is usable; status 2 for
 /// `gpu` with mass weights.
-pub fn batch(choice: rotgpu::DeviceChoice, weighted: bool) -> Result<Option<rotgpu::Rotator>> {
+pub fn batch(
+    choice: rotgpu::DeviceChoice,
+    weighted: bool,
+    w: rotgpu::Workload,
+) -> Result<(rotgpu::Rotator, String)> {
+    let cpu = || (rotgpu::Rotator::cpu(), "cpu (batch path)".to_owned());
     match (choice, weighted) {
-        (rotgpu::DeviceChoice::Cpu, _) | (rotgpu::DeviceChoice::Auto, true) => Ok(None),
+        (rotgpu::DeviceChoice::Cpu, _) | (rotgpu::DeviceChoice::Auto, true) => Ok(cpu()),
         (rotgpu::DeviceChoice::Gpu, true) => Err(Error::input(
             "--device gpu: weighted fits run on the CPU only; use --device cpu or --weights none",
         )),
-        (c, false) => rotgpu::Rotator::new(c).map(Some).map_err(|e| {
-            Error::io(format!(
-                "--device {}: {e}",
-                if c == rotgpu::DeviceChoice::Gpu {
-                    "gpu"
-                } else {
-                    "auto"
-                }
-            ))
-        }),
+        (c, false) => {
+            let r = rotgpu::Rotator::new(c).map_err(|e| {
+                Error::io(format!(
+                    "--device {}: {e}",
+                    if c == rotgpu::DeviceChoice::Gpu {
+                        "gpu"
+                    } else {
+                        "auto"
+                    }
+                ))
+            })?;
+            if r.device_for(w).is_none() {
+                return Ok(cpu());
+            }
+            let on = r.describe_for(w);
+            Ok((r, on))
+        }
+    }
+}
+
+/// A superposition job's failure as a status: bad data (a non-finite
+/// coordinate, a degenerate fit, mismatched lengths, a job the device
+/// cannot run) is 2, the device or memory 1; the message names `file`.
+pub fn fit_error(file: &std::path::Path, e: &rotgpu::GpuError) -> Error {
+    use rotgpu::GpuError as G;
+    let text = format!("{}: {e}", file.display());
+    match e {
+        G::NonFinite { .. }
+        | G::Superpose(_)
+        | G::LengthMismatch { .. }
+        | G::GpuUnsupported { .. }
+        | G::NotRigid { .. } => Error::input(text),
+        _ => Error::io(text),
     }
 }
 

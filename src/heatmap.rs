@@ -6,7 +6,7 @@
 
 use plotters::prelude::*;
 use plotters::style::colors::colormaps::ViridisRGB;
-use rotgpu::superpose_cpu::RmsdMatrix;
+use rotgpu::RmsdMatrix;
 
 /// 5 × 7 glyphs, one `u8` a row (bit 4 = left column).
 fn glyph(c: char) -> [u8; 7] {

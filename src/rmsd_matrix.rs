@@ -7,7 +7,7 @@ use crate::output::Outputs;
 use crate::structure::atoms::Selection;
 use crate::structure::Format;
 use crate::superpose::{json_array, load, Ensemble, WeightKind};
-use rotgpu::superpose_cpu::RmsdMatrix;
+use rotgpu::RmsdMatrix;
 use std::fmt::Write as _;
 use std::path::PathBuf;
 
@@ -94,29 +94,18 @@ impl Args {
     fn matrix(&self, ens: &Ensemble) -> Result<RmsdMatrix> {
         let f = ens.models.len();
         let pairs = f * f.saturating_sub(1) / 2;
-        let rotator = device::batch(self.device, self.weights == WeightKind::Mass)?;
-        let gpu = rotator
-            .as_ref()
-            .filter(|r| r.device_for(rotgpu::Workload::RmsdMatrix).is_some());
-        eprintln!(
-            "{pairs} pairs of {f} models on {}",
-            device::describe(gpu, rotgpu::Workload::RmsdMatrix)
-        );
-        let file = self.input.display();
-        if let Some(r) = gpu {
-            return r
-                .rmsd_matrix(&ens.coords, ens.atoms)
-                .map_err(|x| Error::io(format!("{file}: {x}")));
-        }
+        let w = rotgpu::Workload::RmsdMatrix;
+        let (rotator, on) = device::batch(self.device, self.weights == WeightKind::Mass, w)?;
+        eprintln!("{pairs} pairs of {f} models on {on}");
         let long = pairs * ens.atoms >= 200_000_000;
         let bar = progress_bar(pairs as u64, long, "pairs");
-        let m = rotgpu::superpose_cpu::rmsd_matrix_with_progress(
-            &ens.coords,
-            ens.atoms,
-            ens.weights.as_deref(),
-            |n| bar.inc(n as u64),
-        )
-        .map_err(|x| Error::input(format!("{file}: {x}")))?;
+        let inc = |n: usize| bar.inc(n as u64);
+        let options = rotgpu::FitOptions::new()
+            .with_weights(ens.weights.as_deref())
+            .with_progress(&inc);
+        let m = rotator
+            .rmsd_matrix_with(&ens.coords, ens.atoms, &options)
+            .map_err(|e| device::fit_error(&self.input, &e))?;
         bar.finish_and_clear();
         Ok(m)
     }

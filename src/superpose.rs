@@ -624,13 +624,10 @@ impl Args {
         let e = load(path, format_for(&self.format, 0, 1, path)?)?;
         let reference = e.model(Some(self.reference))?;
         let ens = Ensemble::new(&e, reference, self.select, self.weights)?;
-        let rotator = crate::device::batch(self.device, self.weights == WeightKind::Mass)?;
-        eprintln!(
-            "{} models fitted on {}",
-            ens.models.len(),
-            crate::device::describe(rotator.as_ref(), rotgpu::Workload::Align)
-        );
-        let fits = ens.fit(rotator.as_ref())?;
+        let w = rotgpu::Workload::Align;
+        let (rotator, on) = crate::device::batch(self.device, self.weights == WeightKind::Mass, w)?;
+        eprintln!("{} models fitted on {on}", ens.models.len());
+        let fits = ens.fit(&rotator, path)?;
         if let Some(slot) = slot {
             let text = write_models(&e, &ens.models, &fits)?;
             outputs.write(slot, text.as_bytes())?;
@@ -783,16 +780,12 @@ impl Ensemble {
         })
     }
 
-    /// Fits every model onto the reference (chunks of models, with a
-    /// progress bar for long ensembles) through `rotator` (the CPU batch
-    /// path when `None`); transforms in file coordinates.
+    /// Fits every model onto the reference through `rotator` (with a
+    /// progress bar for long ensembles); transforms in file coordinates.
     ///
     /// # Errors
     /// Status 2 for a failed fit, 1 for a device failure.
-    pub fn fit(
-        &self,
-        rotator: Option<&rotgpu::Rotator>,
-    ) -> Result<Vec<rotgpu::superpose_cpu::FrameFit>> {
+    pub fn fit(&self, rotator: &rotgpu::Rotator, file: &Path) -> Result<Vec<rotgpu::FrameFit>> {
         let n = self.atoms;
         let reference = &self.coords[self.reference * n..(self.reference + 1) * n];
         let bar = crate::device::progress_bar(
@@ -800,23 +793,13 @@ impl Ensemble {
             self.models.len() * n >= 5_000_000,
             "models",
         );
-        let mut fits = Vec::with_capacity(self.models.len());
-        for chunk in self.coords.chunks(64 * n) {
-            let part = match rotator {
-                Some(r) => r
-                    .fit_trajectory(chunk, n, reference)
-                    .map_err(|e| Error::io(format!("cannot fit: {e}")))?,
-                None => rotgpu::superpose_cpu::fit_trajectory(
-                    chunk,
-                    n,
-                    reference,
-                    self.weights.as_deref(),
-                )
-                .map_err(|e| Error::input(format!("cannot fit: {e}")))?,
-            };
-            bar.inc(part.len() as u64);
-            fits.extend(part);
-        }
+        let inc = |k: usize| bar.inc(k as u64);
+        let options = rotgpu::FitOptions::new()
+            .with_weights(self.weights.as_deref())
+            .with_progress(&inc);
+        let mut fits = rotator
+            .fit_trajectory_with(&self.coords, n, reference, &options)
+            .map_err(|e| crate::device::fit_error(file, &e))?;
         bar.finish_and_clear();
         // Undo the shift: R (x − o) + t' ≈ y − o  ⇒  R x + (t' + o − R o) ≈ y.
         let o = Vec3::from_array(self.origin);
@@ -830,11 +813,7 @@ impl Ensemble {
 
 /// The text of `e` with every model moved by its own fit, every other
 /// byte kept.
-fn write_models(
-    e: &Loaded,
-    models: &[i64],
-    fits: &[rotgpu::superpose_cpu::FrameFit],
-) -> Result<String> {
+fn write_models(e: &Loaded, models: &[i64], fits: &[rotgpu::FrameFit]) -> Result<String> {
     // The atoms and the edits come from one reading of the file.
     let parsed = &e.parsed;
     let positions = parsed.positions();
