@@ -167,3 +167,171 @@ proptest! {
         both!(check(a, p, w));
     }
 }
+
+#[test]
+fn gibbs_vectors_of_huge_length_are_near_half_turns() {
+    // r = 1e200 X is θ = π − 2e-200 about X: the matrix diag(1, −1, −1).
+    let g = GibbsVector::try_new(Vec3::new(1e200f64, 0.0, 0.0)).unwrap();
+    let half = Rotation3::about_x(core::f64::consts::PI);
+    assert!(mat_diff(&g.to_rotation(), &half) <= 4.0 * EPS);
+    let y = g.rotate(Vec3::Y);
+    assert!(vec_diff(y, -Vec3::Y) <= 4.0 * EPS, "{y:?}");
+    // Composition laws: against the quaternion product.
+    let small = GibbsVector::try_new(Vec3::new(0.0, 0.25, -0.5)).unwrap();
+    let big = GibbsVector::try_new(Vec3::new(3e150, -4e150, 1e150)).unwrap();
+    for (a, b) in [(g, small), (small, g), (big, small), (small, big)] {
+        let want = b.to_quaternion() * a.to_quaternion();
+        let got = a.then(&b).to_quaternion();
+        assert!(
+            got.approx_eq(&want, 16.0 * EPS),
+            "{a:?} then {b:?}: {got:?} vs {want:?}"
+        );
+        let want3 = small.to_quaternion() * b.to_quaternion() * a.to_quaternion();
+        let got3 = a.then_pair(&b, &small).to_quaternion();
+        assert!(got3.approx_eq(&want3, 16.0 * EPS), "{got3:?} vs {want3:?}");
+    }
+    // Two huge vectors in one three-rotation composition: their dot
+    // product would overflow in the direct formula.
+    for (a, b) in [(g, big), (big, g)] {
+        let want3 = small.to_quaternion() * b.to_quaternion() * a.to_quaternion();
+        let got3 = a.then_pair(&b, &small).to_quaternion();
+        assert!(got3.approx_eq(&want3, 16.0 * EPS), "{got3:?} vs {want3:?}");
+    }
+    // Two half-turns about the same axis: the identity, finite.
+    let id = g.then(&g).finite().unwrap();
+    assert!(id.vector().norm() <= 4.0 * EPS, "{id:?}");
+}
+
+#[test]
+fn gibbs_guard_agrees_on_both_sides_of_its_threshold() {
+    // The composition switches to quaternions above 1/√ε; just below and
+    // just above, both paths must give the same rotation.
+    let k = EPS.sqrt().recip();
+    let other = GibbsVector::try_new(Vec3::new(0.3, -0.2, 0.1)).unwrap();
+    for f in [0.999, 1.0, 1.001] {
+        let g = GibbsVector::try_new(Vec3::new(k * f, 0.5, 0.0)).unwrap();
+        let want = other.to_quaternion() * g.to_quaternion();
+        let got = g.then(&other).to_quaternion();
+        assert!(got.approx_eq(&want, 64.0 * EPS), "{f}: {got:?} vs {want:?}");
+        let d = Vec3::new(1.0, -1.0, 2.0);
+        assert!(vec_diff(g.rotate(d), g.to_quaternion().rotate(d)) <= 64.0 * EPS);
+    }
+}
+
+#[test]
+fn half_turn_from_pi_is_a_half_turn() {
+    for axis in [Vec3::X, Vec3::new(0.6, 0.0, -0.8), Vec3::new(0.0, 1.0, 0.0)] {
+        let q = Quaternion::from_axis_angle_unchecked(axis, core::f64::consts::PI);
+        assert!(q.rho().abs() > 0.0, "ρ = cos(π/2) is rounding noise, not 0");
+        match GibbsVector::try_from_quaternion(&q) {
+            Err(RotationError::HalfTurn { axis: a }) => {
+                let a = Vec3::from_array(a);
+                assert!(vec_diff(a, axis) <= 2.0 * EPS || vec_diff(a, -axis) <= 2.0 * EPS);
+            }
+            other => panic!("{axis:?}: {other:?}"),
+        }
+    }
+}
+
+#[test]
+fn half_turn_threshold_is_four_epsilon() {
+    let t = GibbsVector::<f64>::half_turn_threshold();
+    assert_eq!(t, 4.0 * EPS);
+    let at = |rho: f64| {
+        let q = Quaternion::try_new((1.0 - rho * rho).sqrt(), 0.0, 0.0, rho).unwrap();
+        assert_eq!(q.rho(), rho);
+        GibbsVector::try_from_quaternion(&q)
+    };
+    assert!(matches!(at(t), Err(RotationError::HalfTurn { .. })));
+    assert!(matches!(at(-t), Err(RotationError::HalfTurn { .. })));
+    let g = at(2.0 * t).unwrap();
+    assert!((g.vector().x * 2.0 * t - 1.0).abs() <= 4.0 * EPS, "{g:?}");
+}
+
+#[test]
+fn half_turn_axes_are_canonical() {
+    // q and −q at ρ = 0 are the same half-turn: one axis, first non-zero
+    // component positive.
+    for v in [[-1.0, 0.0, 0.0], [0.0, -0.6, 0.8], [0.0, 0.6, -0.8]] {
+        let q = Quaternion::try_new(v[0], v[1], v[2], 0.0f64).unwrap();
+        let want = if v.iter().find(|c| **c != 0.0).unwrap() < &0.0 {
+            v.map(|c| -c)
+        } else {
+            v
+        };
+        for q in [q, Quaternion::try_new(-v[0], -v[1], -v[2], 0.0).unwrap()] {
+            match GibbsVector::try_from_quaternion(&q) {
+                Err(RotationError::HalfTurn { axis }) => {
+                    assert!(vec_diff(Vec3::from_array(axis), Vec3::from_array(want)) <= 2.0 * EPS);
+                }
+                other => panic!("{other:?}"),
+            }
+            // Quaternion::canonical follows the same rule at ρ = 0.
+            let c = q.canonical().to_array();
+            assert!(vec_diff(Vec3::new(c[0], c[1], c[2]), Vec3::from_array(want)) <= 2.0 * EPS);
+            assert_eq!(c[3], 0.0);
+        }
+    }
+    // Composition reaching a half-turn reports the canonical axis too.
+    let a = GibbsVector::try_new(Vec3::new(0.0, 0.0, -1.0f64)).unwrap();
+    match a.then(&a) {
+        GibbsComposition::HalfTurn(axis) => assert_eq!(axis, Vec3::Z),
+        other => panic!("{other:?}"),
+    }
+}
+
+/// The half-turn test of the composition laws at its edge: |1 − r2·r1| ≤
+/// 4ε(1 + |r2·r1|). Two rotations about X with tan(θ1/2) = 2 and
+/// tan(θ2/2) = ½(1 − kε) compose to a half-turn perturbed by kε: the
+/// denominator is exactly kε and the scale about 2, so k = 6 is a half-turn
+/// and k = 12 is not (earlier tests used a denominator of exactly 0, which
+/// any threshold passes).
+#[test]
+fn composition_half_turn_threshold_is_scaled_at_its_edge() {
+    let a = GibbsVector::try_new(Vec3::new(2.0f64, 0.0, 0.0)).unwrap();
+    let b = |k: f64| GibbsVector::try_new(Vec3::new(0.5 * (1.0 - k * EPS), 0.0, 0.0)).unwrap();
+    assert_eq!(
+        1.0 - b(6.0).vector().x * 2.0,
+        6.0 * EPS,
+        "the denominator is exact"
+    );
+    assert!(matches!(a.then(&b(6.0)), GibbsComposition::HalfTurn(_)));
+    assert!(matches!(b(6.0).then(&a), GibbsComposition::HalfTurn(_)));
+    match a.then(&b(12.0)) {
+        GibbsComposition::Finite(g) => {
+            // r = (r1 + r2)/(1 − r1·r2) = 2.5 / 12ε along X.
+            let want = (2.0 + 0.5 * (1.0 - 12.0 * EPS)) / (12.0 * EPS);
+            assert!((g.vector().x / want - 1.0).abs() <= 1e-3, "{g:?}");
+        }
+        h @ GibbsComposition::HalfTurn(_) => panic!("12 ε is above the threshold: {h:?}"),
+    }
+    // Three rotations: an identity third (r3 = 0) leaves the same
+    // denominator 1 − r1·r2 and a scale of 1 + |r1·r2|.
+    let zero = GibbsVector::try_new(Vec3::ZERO).unwrap();
+    assert!(matches!(
+        a.then_pair(&b(6.0), &zero),
+        GibbsComposition::HalfTurn(_)
+    ));
+    assert!(matches!(
+        a.then_pair(&b(12.0), &zero),
+        GibbsComposition::Finite(_)
+    ));
+    // r1 and r3 carrying it with r2 = 0: the scale's |r3·r1| term.
+    assert!(matches!(
+        a.then_pair(&zero, &b(6.0)),
+        GibbsComposition::HalfTurn(_)
+    ));
+    assert!(matches!(
+        a.then_pair(&zero, &b(12.0)),
+        GibbsComposition::Finite(_)
+    ));
+    // And r3 carrying the near-cancellation: r1 = 0, r2 = a, r3 = b.
+    assert!(matches!(
+        zero.then_pair(&a, &b(6.0)),
+        GibbsComposition::HalfTurn(_)
+    ));
+    assert!(matches!(
+        zero.then_pair(&a, &b(12.0)),
+        GibbsComposition::Finite(_)
+    ));
+}

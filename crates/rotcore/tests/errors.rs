@@ -181,3 +181,146 @@ proptest! {
         both!(check(seed, frame, s));
     }
 }
+
+/// A rotation rounded to `d` decimals, as a PDB BIOMT/MTRIX record holds it.
+fn rounded(r: &Rotation3<f64>, d: i32) -> Matrix3<f64> {
+    let k = 10f64.powi(d);
+    Matrix3::from_row_major(r.matrix().to_row_major().map(|x| (x * k).round() / k))
+}
+
+#[test]
+fn six_decimal_matrices_are_accepted_by_their_precision() {
+    let q = Quaternion::try_from_unnormalized(0.3, -0.5, 0.7, 0.4).unwrap();
+    let m = rounded(&q.to_rotation(), 6);
+    let dev = m.orthogonality_deviation();
+    assert!(
+        dev > 1e-9,
+        "the rounded matrix must be off by more than 1e-9: {dev:e}"
+    );
+    // The default f64 tolerance rejects it, and the message names the
+    // constructors to use.
+    let err = Rotation3::try_from_matrix(m).unwrap_err();
+    let text = err.to_string();
+    assert!(text.contains("Rotation3::try_from_rounded"), "{text}");
+    assert!(text.contains("Rotation3::try_nearest"), "{text}");
+    // The precision of its digits accepts it, projected to orthogonal.
+    let r = Rotation3::try_from_rounded(m, 6).unwrap();
+    assert!(r.matrix().orthogonality_deviation() <= 8.0 * EPS);
+    assert!(raw_diff(r.matrix(), &m) <= 1e-6);
+    assert!(mat_diff(&r, &q.to_rotation()) <= 1e-6);
+    // 3 decimals: likewise at its own tolerance.
+    let m3 = rounded(&q.to_rotation(), 3);
+    assert!(Rotation3::try_from_rounded(m3, 3).is_ok());
+    assert!(Rotation3::try_from_rounded(m3, 6).is_err());
+    // Really not orthogonal (scaled by 1.001): rejected at 6 decimals.
+    let scaled = q.to_rotation().matrix().scale(1.001);
+    assert!(matches!(
+        Rotation3::try_from_rounded(scaled, 6),
+        Err(RotationError::NotOrthogonal { .. })
+    ));
+    // Improper: rejected.
+    let improper = m.scale(-1.0);
+    assert!(matches!(
+        Rotation3::try_from_rounded(improper, 6),
+        Err(RotationError::Improper { .. })
+    ));
+    // The tolerance: 4h + 3h², never below the type's.
+    let h = 0.5e-6;
+    assert!((Rotation3::<f64>::rounded_tolerance(6) - (4.0 * h + 3.0 * h * h)).abs() <= 1e-20);
+    assert_eq!(Rotation3::<f64>::rounded_tolerance(40), f64::TOLERANCE);
+}
+
+#[test]
+fn validation_rejects_a_nan_tolerance_or_deviation() {
+    // A NaN tolerance accepted everything before (deviation > NaN is false).
+    let id = Matrix3::<f64>::IDENTITY;
+    assert!(Rotation3::try_from_matrix_with_tolerance(id, f64::NAN).is_err());
+    assert!(Orthogonal3::try_from_matrix_with_tolerance(id, f64::NAN).is_err());
+    assert!(Quaternion::try_new_with_tolerance(0.0, 0.0, 0.0, 1.0, f64::NAN).is_err());
+    assert!(AxisAngle::try_new_with_tolerance(Vec3::Z, 1.0, f64::NAN).is_err());
+    // Non-finite input.
+    let mut m = id;
+    m.m[1][1] = f64::INFINITY;
+    assert!(matches!(
+        Rotation3::try_from_matrix(m),
+        Err(RotationError::NonFinite { .. })
+    ));
+    assert!(Rotation3::try_nearest(&m).is_err());
+    assert!(Pqr::try_new(f64::NAN, 0.0, 0.0, [Sign::Plus; 4]).is_err());
+}
+
+#[test]
+fn nearest_rotation_is_never_nan() {
+    for m in [
+        Matrix3::from_row_major([1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 7.0, 8.0, 9.0f64]),
+        Matrix3::from_row_major([1.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0]),
+        Matrix3::from_row_major([1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, -1.0]),
+    ] {
+        let r = Rotation3::try_nearest(&m).unwrap();
+        let d = r.matrix().orthogonality_deviation();
+        assert!(d <= 16.0 * EPS, "{m:?}: {d}");
+        assert!((r.matrix().determinant() - 1.0).abs() <= 16.0 * EPS);
+        assert!(is_unit(&r.to_quaternion()));
+    }
+}
+
+/// A matrix accepted for being orthogonal to `TOLERANCE` (not to rounding)
+/// is held projected, so the conversions that trust a `Rotation3`
+/// (Shepperd's quaternion, with no renormalisation) give unit results.
+/// Before, `try_from_matrix` kept the matrix as given and its quaternion
+/// was off unit by about half the deviation.
+#[test]
+fn matrices_orthogonal_to_the_tolerance_are_held_projected() {
+    fn check<T: Real>(dev: f64) {
+        let mut s = 0x5EED_0F0F_u64;
+        let mut next = move || {
+            s ^= s << 13;
+            s ^= s >> 7;
+            s ^= s << 17;
+            s
+        };
+        let mut unit = move || next();
+        for k in 0..200 {
+            let seed = [0, 1, 2, 3].map(|_| (unit() >> 11) as f64 / (1u64 << 52) as f64 - 1.0);
+            let r = quat::<f64>(seed).to_matrix();
+            // Off orthogonal by about `dev` (one element perturbed), still
+            // within the tolerance.
+            let mut a = r.m;
+            a[k % 3][(k / 3) % 3] += dev;
+            let m = Matrix3::from_rows(a.map(|row| row.map(T::from_f64)));
+            let dev_in = m.orthogonality_deviation().to_f64();
+            assert!(dev_in > 16.0 * T::EPSILON.to_f64(), "{dev_in}");
+            let rot = Rotation3::try_from_matrix(m).expect("within the tolerance");
+            let held = rot.matrix().orthogonality_deviation().to_f64();
+            // A quaternion's own matrix is off by up to 10 ε, so a held
+            // matrix is at most 16 ε off (the projection threshold).
+            assert!(
+                held <= 16.0 * T::EPSILON.to_f64(),
+                "{}: held {held}",
+                T::NAME
+            );
+            // Still the same rotation to about the perturbation.
+            let as_f64 = |m: &Matrix3<T>| Matrix3::from_rows(m.m.map(|row| row.map(Real::to_f64)));
+            let far = raw_diff(&as_f64(rot.matrix()), &r);
+            assert!(far <= 2.0 * dev + 64.0 * T::EPSILON.to_f64(), "{far}");
+            let p = rot.to_quaternion().to_array().map(Real::to_f64);
+            let norm = p.iter().map(|x| x * x).sum::<f64>().sqrt();
+            assert!((norm - 1.0).abs() <= 12.0 * T::EPSILON.to_f64(), "{norm}");
+            // The improper twin is held projected as well, still improper.
+            let o = Orthogonal3::try_from_matrix(m.scale(-T::ONE)).expect("orthogonal");
+            assert_eq!(o.handedness(), Handedness::Improper);
+            let held = o.matrix().orthogonality_deviation().to_f64();
+            assert!(held <= 16.0 * T::EPSILON.to_f64(), "improper: held {held}");
+            // ... and is −R: the nearest matrix of the same handedness.
+            let det = o.matrix().determinant().to_f64();
+            assert!((det + 1.0).abs() <= 64.0 * T::EPSILON.to_f64(), "det {det}");
+            let far = raw_diff(&as_f64(o.matrix()), &r.scale(-1.0));
+            assert!(
+                far <= 2.0 * dev + 64.0 * T::EPSILON.to_f64(),
+                "improper: {far}"
+            );
+        }
+    }
+    check::<f64>(4e-10);
+    check::<f32>(4e-6);
+}

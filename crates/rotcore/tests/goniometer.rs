@@ -330,3 +330,108 @@ fn kappa_reaching_chi_90_matches_the_textbook_relations() {
         .iter()
         .any(|d| (d.chi - chi).abs() < 1e-12 && angle_diff(d.omega, omega) < 1e-12));
 }
+
+#[test]
+fn kappa_reaches_exactly_twice_alpha() {
+    let alpha = 50f64.to_radians();
+    let k = Kappa::try_new(alpha).unwrap();
+    let at = |chi: f64| k.kappa_settings(&Diffractometer::try_new(0.3, chi, -0.2).unwrap());
+    let sol = at(2.0 * alpha).expect("χ = 2α is the edge of reach");
+    let (t, n) = sol.triples();
+    let target = Diffractometer::try_new(0.3, 2.0 * alpha, -0.2)
+        .unwrap()
+        .to_rotation();
+    for s in &t[..n] {
+        assert!(mat_diff(&k.axes().rotation_at(*s), &target) <= 1e-9);
+    }
+    assert!(matches!(
+        at(2.0 * alpha + 1e-9),
+        Err(RotationError::Unreachable { .. })
+    ));
+    assert!(matches!(
+        at(-(2.0 * alpha + 1e-9)),
+        Err(RotationError::Unreachable { .. })
+    ));
+    assert!(at(2.0 * alpha - 1e-3).is_ok());
+}
+
+#[test]
+fn edge_of_reach_gives_one_solution_and_inside_gives_two() {
+    // Axes z, x, z: a3·R(a2, θ2)a1 = cos θ2; θ2 = 0 is the edge (a1 carried
+    // onto a3: the family), so use tilted axes whose edge is a tangency.
+    let g = ThreeAxes::try_new(Vec3::new(0.0, 0.6, 0.8f64), Vec3::X, Vec3::Z).unwrap();
+    let f = |t: f64| {
+        Vec3::Z.dot(goniometer::rotation_about_axis(Vec3::X, t).rotate(Vec3::new(0.0, 0.6, 0.8)))
+    };
+    // a3·R a1 = 0.8 cos t + 0.6 sin t: extreme at t = atan2(0.6, 0.8).
+    let edge = 0.6f64.atan2(0.8);
+    assert!((f(edge) - 1.0).abs() <= 4.0 * EPS);
+    // At the edge: a1 lands on a3 — a family (θ1, θ3 locked).
+    let on = g.solve(&g.rotation_at([0.2, edge, 0.4])).unwrap();
+    assert!(matches!(on, AxisSolution::Family { .. }), "{on:?}");
+    // A tangency without lock: a3 tilted so that the extreme keeps a1 off a3.
+    let a1 = Vec3::new(0.0, 0.6, 0.8f64);
+    let a3 = Vec3::new(0.6, 0.0, 0.8f64);
+    let g = ThreeAxes::try_new(a1, Vec3::X, a3).unwrap();
+    let reach = |t: f64| a3.dot(goniometer::rotation_about_axis(Vec3::X, t).rotate(a1));
+    // 0.8 (0.6 sin t + 0.8 cos t) = 0.64 cos t + 0.48 sin t, extreme 0.8 at
+    // t = atan2(0.48, 0.64): a1 is then 0.8-aligned with a3, no lock.
+    let edge = 0.48f64.atan2(0.64);
+    assert!((reach(edge) - 0.8).abs() <= 4.0 * EPS);
+    let one = g.solve(&g.rotation_at([0.2, edge, 0.4])).unwrap();
+    match one {
+        AxisSolution::One(t) => {
+            assert!(mat_diff(&g.rotation_at(t), &g.rotation_at([0.2, edge, 0.4])) <= 1e-7);
+        }
+        other => panic!("at the edge of reach: {other:?}"),
+    }
+    // Well inside: two distinct solutions, both exact.
+    let target = g.rotation_at([0.2, edge + 0.3, 0.4]);
+    match g.solve(&target).unwrap() {
+        AxisSolution::Two(t) => {
+            assert!((t[0][1] - t[1][1]).abs() > 0.1);
+            for s in t {
+                assert!(mat_diff(&g.rotation_at(s), &target) <= 1e-12);
+            }
+        }
+        other => panic!("inside: {other:?}"),
+    }
+    // Beyond the edge: a target taking a1 onto a3 (a3·R a1 = 1 > 0.8).
+    let far = unreachable_target(a1, a3);
+    assert!(matches!(
+        g.solve(&far),
+        Err(RotationError::Unreachable { .. })
+    ));
+}
+
+/// The rotation taking unit `a1` onto unit `a3`, outside the reach of axes
+/// whose middle axis cannot bring them together.
+fn unreachable_target(a1: Vec3<f64>, a3: Vec3<f64>) -> Rotation3<f64> {
+    Quaternion::try_from_axis_angle(a1.cross(a3), a1.dot(a3).acos())
+        .unwrap()
+        .to_rotation()
+}
+
+#[test]
+fn newton_terminates_on_an_unreachable_target() {
+    // Two parallel-ish outer axes reach only a thin set; Newton must stop
+    // with an error within its caps rather than loop.
+    let a1 = Vec3::new(0.0, 0.6, 0.8f64);
+    let a3 = Vec3::new(0.6, 0.0, 0.8f64);
+    let g = ThreeAxes::try_new(a1, Vec3::X, a3).unwrap();
+    let far = unreachable_target(a1, a3);
+    match g.solve_newton(&far, [0.0; 3], 500) {
+        Err(RotationError::NoConvergence {
+            iterations,
+            residual,
+        }) => {
+            assert!(iterations <= 500);
+            assert!(residual > 1e-3, "{residual}");
+        }
+        other => panic!("{other:?}"),
+    }
+    // And it converges on a reachable one from far away.
+    let target = g.rotation_at([2.0, 0.7, -2.5]);
+    let t = g.solve_newton(&target, [0.0; 3], 500).unwrap();
+    assert!(mat_diff(&g.rotation_at(t), &target) <= 1e-12);
+}

@@ -254,3 +254,303 @@ fn levi_civita_identity() {
     assert_eq!(levi_civita(1, 0, 2), -1);
     assert_eq!(levi_civita(0, 0, 2), 0);
 }
+
+#[test]
+fn mrp_of_huge_length_is_the_identity() {
+    for s in [1e200, -1e200, 1e300, f64::MAX / 2.0] {
+        let m = Mrp::try_new(Vec3::new(s, 0.0, 0.0)).unwrap();
+        let q = m.to_quaternion();
+        assert!(is_unit(&q), "{s}: {q:?}");
+        assert!(q.angle() <= 4.0 * EPS, "{s}: angle {}", q.angle());
+        assert!(mat_diff(&m.to_rotation(), &Rotation3::IDENTITY) <= 4.0 * EPS);
+        // Not a half-turn: the Gibbs vector of the identity is 0.
+        let g: GibbsVector<f64> = m.convert().unwrap();
+        assert!(g.vector().norm() <= 4.0 * EPS, "{s}: {g:?}");
+    }
+    let m = Mrp::try_new(Vec3::new(0.0f32, 3e30, 0.0)).unwrap();
+    assert!(m.to_quaternion().angle() <= 4.0 * f32::EPSILON);
+}
+
+#[test]
+fn large_mrps_are_their_shadow_set() {
+    // σ and −σ/|σ|² are the same rotation; the shadow is computed here by
+    // hand and is small, so its quaternion has no overflow risk.
+    let dir = Vec3::new(0.48f64, -0.6, 0.64); // unit
+    for n in [1.5, 1e3, 1e10, 1e100, 1e300] {
+        let m = Mrp::try_new(dir * n).unwrap();
+        let shadow = Mrp::try_new(-dir * (1.0 / n)).unwrap();
+        let (a, b) = (m.to_quaternion(), shadow.to_quaternion());
+        assert!(a.approx_eq(&b, 4.0 * EPS), "{n}: {a:?} vs {b:?}");
+        let s = m.shadow().unwrap().vector();
+        assert!(vec_diff(s, -dir * (1.0 / n)) <= 4.0 * EPS / n, "{n}: {s:?}");
+    }
+    // A tiny σ has a shadow too large for f64: None, not inf.
+    assert!(Mrp::try_new(Vec3::new(1e-310f64, 0.0, 0.0))
+        .unwrap()
+        .shadow()
+        .is_none());
+    assert!(Mrp::try_new(Vec3::<f64>::ZERO).unwrap().shadow().is_none());
+}
+
+#[test]
+fn rotation_vectors_of_huge_angle_rotate_like_their_quaternion() {
+    for theta in [1e10f64, 1e100, 1e300] {
+        let v = RotationVector::try_new(Vec3::new(0.0, theta, 0.0)).unwrap();
+        let q = v.to_quaternion();
+        assert!(is_unit(&q), "{theta}: {q:?}");
+        let (s, c) = (theta / 2.0).sin_cos();
+        let want = Quaternion::try_new(0.0, s, 0.0, c).unwrap();
+        assert!(q.approx_eq(&want, 4.0 * EPS), "{theta}: {q:?} vs {want:?}");
+        // The power series reduces the angle first; the reduction must be
+        // exact for every size.
+        let d = Vec3::new(1.0, 2.0, -3.0);
+        let by_series = v.rotate(d);
+        assert!(
+            vec_diff(by_series, q.rotate(d)) <= 64.0 * EPS,
+            "{theta}: {by_series:?} vs {:?}",
+            q.rotate(d)
+        );
+    }
+    // |v| overflows: no finite angle.
+    let m = f64::MAX;
+    assert!(matches!(
+        RotationVector::try_new(Vec3::new(m, m, m)),
+        Err(RotationError::NonFinite { .. })
+    ));
+}
+
+#[test]
+fn normalising_constructors_do_not_overflow() {
+    let m = 1.7e308f64;
+    let q = Quaternion::try_from_unnormalized(m, m, -m, m).unwrap();
+    assert_eq!(q.to_array(), [0.5, 0.5, -0.5, 0.5]);
+    let a = AxisAngle::try_from_unnormalized(Vec3::new(m, m, m), 1.0).unwrap();
+    let k = 3f64.sqrt().recip();
+    assert!(vec_diff(a.axis(), Vec3::new(k, k, k)) <= 2.0 * EPS);
+    assert!(Vec3::new(m, -m, m).try_normalize().is_some());
+    // Tiny but non-zero: still a direction.
+    let t = Quaternion::try_from_unnormalized(0.0, 3e-320, 0.0, 4e-320).unwrap();
+    assert!(is_unit(&t), "{t:?}");
+    assert!(matches!(
+        Quaternion::try_from_unnormalized(0.0, 0.0, 0.0, 0.0f64),
+        Err(RotationError::Zero { .. })
+    ));
+}
+
+#[test]
+fn checked_axis_angle_normalises_the_axis() {
+    // The user's input: axis (1, 1, 1), 120°. |q|² must be 1 (not 2.5), and
+    // the rotation takes X to Y.
+    let q =
+        Quaternion::try_from_axis_angle(Vec3::new(1.0f64, 1.0, 1.0), 120f64.to_radians()).unwrap();
+    assert!(is_unit(&q), "{q:?}");
+    assert!(vec_diff(q.rotate(Vec3::X), Vec3::Y) <= 4.0 * EPS);
+    assert!(matches!(
+        Quaternion::try_from_axis_angle(Vec3::<f64>::ZERO, 1.0),
+        Err(RotationError::Zero { .. })
+    ));
+    assert!(matches!(
+        Quaternion::try_from_axis_angle(Vec3::new(f64::NAN, 0.0, 1.0), 1.0),
+        Err(RotationError::NonFinite { .. })
+    ));
+}
+
+#[test]
+fn quaternion_accessors_and_conversions() {
+    let a = quat::<f64>([0.3, -0.5, 0.7, 0.4]);
+    let b = quat::<f64>([-0.1, 0.2, 0.9, -0.3]);
+    let (x, y) = (a.to_array(), b.to_array());
+    let dot: f64 = (0..4).map(|i| x[i] * y[i]).sum();
+    assert!((a.dot(&b) - dot).abs() <= 4.0 * EPS);
+    // angle = 2 acos |ρ| (independent formula, fine away from 0 and π).
+    assert!((a.angle() - 2.0 * a.rho().abs().acos()).abs() <= 1e-14);
+    assert!(a.angle() >= 0.0 && a.angle() <= core::f64::consts::PI);
+    // angle_to: the angle of b · a⁻¹, and via the matrix trace.
+    let rel = (b.to_rotation() * a.to_rotation().inverse())
+        .matrix()
+        .trace();
+    let want = ((rel - 1.0) / 2.0).clamp(-1.0, 1.0).acos();
+    assert!(
+        (a.angle_to(&b) - want).abs() <= 1e-7,
+        "{} vs {want}",
+        a.angle_to(&b)
+    );
+    assert!((a.angle_to(&b) - b.angle_to(&a)).abs() <= 1e-14);
+    assert!(a.angle_to(&a) <= 1e-7);
+    // cast: f64 → f32 → f64 within f32 rounding, unit there.
+    let f: Quaternion<f32> = a.cast();
+    assert!(is_unit(&f));
+    for (c, want) in f.to_array().into_iter().zip(x) {
+        assert!((c.to_f64() - want).abs() <= 2.0 * f64::from(f32::EPSILON));
+    }
+    assert!(f.cast::<f64>().approx_eq(&a, 1e-7));
+    assert!(!f.cast::<f64>().approx_eq(&a, 1e-12));
+    // approx_eq: up to sign, and false for a different rotation.
+    let neg = Quaternion::try_new(-x[0], -x[1], -x[2], -x[3]).unwrap();
+    assert!(a.approx_eq(&neg, 1e-15));
+    assert!(!a.approx_eq(&b, 0.1));
+    let near = Quaternion::try_from_unnormalized(x[0] + 1e-9, x[1], x[2], x[3]).unwrap();
+    assert!(a.approx_eq(&near, 1e-8) && !a.approx_eq(&near, 1e-11));
+    // try_from_array and TryFrom agree with try_new and check unit norm.
+    assert_eq!(
+        Quaternion::try_from_array(x).unwrap(),
+        Quaternion::try_new(x[0], x[1], x[2], x[3]).unwrap()
+    );
+    assert_eq!(Quaternion::try_from(x).unwrap(), a);
+    assert!(matches!(
+        Quaternion::try_from_array([1.0, 1.0, 0.0, 0.0f64]),
+        Err(RotationError::NotUnit { .. })
+    ));
+    assert!(Quaternion::<f64>::try_from([0.0, 0.0, 0.0, f64::NAN]).is_err());
+    // then/after name the order: a.then(&b) = b * a = b.after(&a).
+    assert_eq!(a.then(&b), b * a);
+    assert_eq!(b.after(&a), b * a);
+    assert!(!(a * b).approx_eq(&(b * a), 1e-3));
+}
+
+#[test]
+fn renormalisation_makes_every_component_unit_scaled() {
+    // An input 1e-10 off unit is accepted and scaled: all four components,
+    // not only ρ or ν.
+    let k = 1.0 + 1e-10;
+    let v = [0.5 * k, -0.5 * k, 0.5 * k, 0.5 * k];
+    for q in [
+        Quaternion::try_new_with_tolerance(v[0], v[1], v[2], v[3], 1e-9).unwrap(),
+        Quaternion::try_from_unnormalized(v[0], v[1], v[2], v[3]).unwrap(),
+        Quaternion::try_from_unnormalized(v[0] * 3.0, v[1] * 3.0, v[2] * 3.0, v[3] * 3.0).unwrap(),
+    ] {
+        let a = q.to_array();
+        for (i, want) in [0.5, -0.5, 0.5, 0.5].into_iter().enumerate() {
+            assert!((a[i] - want).abs() <= 2.0 * EPS, "{i}: {a:?}");
+        }
+    }
+    let a = AxisAngle::try_new_with_tolerance(Vec3::new(0.0, 0.6 * k, 0.8 * k), 1.0, 1e-9).unwrap();
+    assert!(vec_diff(a.axis(), Vec3::new(0.0, 0.6, 0.8)) <= 2.0 * EPS);
+}
+
+#[test]
+fn rotation3_constructors_and_conversions() {
+    let q = quat::<f64>([0.3, -0.5, 0.7, 0.4]);
+    let r = q.to_rotation();
+    let rm = r.matrix().to_row_major();
+    assert_eq!(Rotation3::try_from_row_major(rm).unwrap(), r);
+    let mut bad = rm;
+    bad[4] += 1e-3;
+    assert!(Rotation3::try_from_row_major(bad).is_err());
+    assert_eq!(Rotation3::try_from(*r.matrix()).unwrap(), r);
+    assert!(Rotation3::try_from(Matrix3::from_row_major(bad)).is_err());
+    let back: Matrix3<f64> = r.into();
+    assert_eq!(back, *r.matrix());
+    // axial vector v_I = ε_Ijk a_jk = −2 sin θ (l, m, n).
+    let aa = AxisAngle::from_quaternion(&q);
+    let want = aa.axis() * (-2.0 * aa.angle().sin());
+    assert!(
+        vec_diff(r.axial_vector(), want) <= 8.0 * EPS,
+        "{:?} vs {want:?}",
+        r.axial_vector()
+    );
+    // cast: to f32 and back, orthogonal there.
+    let f: Rotation3<f32> = r.cast();
+    assert!(f.matrix().orthogonality_deviation() <= 8.0 * f32::EPSILON);
+    assert!(raw_diff(&f.matrix().cast::<f64>(), r.matrix()) <= 4.0 * f64::from(f32::EPSILON));
+    // then/after.
+    let s = Rotation3::about_x(0.3);
+    assert_eq!(r.then(&s), s * r);
+    assert_eq!(s.after(&r), s * r);
+}
+
+#[test]
+fn inverses_negate_the_rotation() {
+    let d = Vec3::new(0.3, -1.2, 2.0);
+    let aa = AxisAngle::try_new(Vec3::new(0.0, 0.6, 0.8), 0.9f64).unwrap();
+    let inv = aa.inverse();
+    assert!(vec_diff(inv.rotate(aa.rotate(d)), d) <= 8.0 * EPS);
+    assert!(mat_diff(&inv.to_rotation(), &aa.to_rotation().inverse()) <= 4.0 * EPS);
+    assert!(
+        vec_diff(inv.rotate(d), d) > 0.1,
+        "the inverse must not be the rotation"
+    );
+    let g = GibbsVector::try_new(Vec3::new(0.2, -0.7, 1.5f64)).unwrap();
+    assert_eq!(g.inverse().vector(), -g.vector());
+    assert!(mat_diff(&g.inverse().to_rotation(), &g.to_rotation().inverse()) <= 8.0 * EPS);
+    let m = Mrp::try_new(Vec3::new(0.1, 0.2, -0.3f64)).unwrap();
+    assert!(mat_diff(&m.inverse().to_rotation(), &m.to_rotation().inverse()) <= 8.0 * EPS);
+    let v = RotationVector::try_new(Vec3::new(0.1, 2.0, -0.3f64)).unwrap();
+    assert!(mat_diff(&v.inverse().to_rotation(), &v.to_rotation().inverse()) <= 8.0 * EPS);
+}
+
+#[test]
+fn quaternion_rotation_error_is_within_its_documented_bound() {
+    // f32 rotation against the f64 rotation of the same (f32) inputs:
+    // |error| ≤ 4 ε₃₂ |d| per component (documented on Quaternion::rotate).
+    let mut worst = 0.0f64;
+    for i in 0..2000u32 {
+        let s = f64::from(i);
+        let a = [
+            (s * 0.37).sin(),
+            (s * 1.13).cos(),
+            (s * 0.71).sin(),
+            (s * 2.9).cos(),
+        ];
+        let q = quat::<f32>(a);
+        let d = Vec3::new(
+            (s * 0.3).sin() * 50.0,
+            (s * 0.9).cos() * 20.0,
+            (s * 1.7).sin() * 70.0,
+        );
+        let d32 = d.cast::<f32>();
+        let got = q.rotate(d32).cast::<f64>();
+        let want = q.cast::<f64>().rotate(d32.cast::<f64>());
+        // The f64 cast renormalises; the f32 quaternion is unit to ~ε₃₂.
+        let e = vec_diff(got, want) / (d32.cast::<f64>().norm() * f64::from(f32::EPSILON));
+        worst = worst.max(e);
+    }
+    assert!(worst <= 4.0, "worst {worst} ε|d|");
+}
+
+/// Mutation survivors among the small public functions (their doctests do
+/// not run under the mutation tool's test runner): `renormalized`,
+/// `Real::copysign`, `RotationVector::angle` and the zero rotation vector,
+/// and the canonical sign of an exact half-turn from a matrix.
+#[test]
+fn renormalized_copysign_rotvec_angle_and_half_turn_sign() {
+    // A quaternion that drifted off unit through products.
+    let step = Quaternion::try_from_axis_angle(Vec3::new(1.0_f32, 2.0, 3.0), 0.1).unwrap();
+    let mut q = Quaternion::IDENTITY;
+    for _ in 0..100_000 {
+        q = q.then(&step);
+    }
+    let norm = |q: &Quaternion<f32>| q.to_array().iter().map(|c| c * c).sum::<f32>().sqrt();
+    assert!(
+        (norm(&q) - 1.0).abs() > 8.0 * f32::EPSILON,
+        "drifted: {}",
+        norm(&q)
+    );
+    let r = q.renormalized();
+    assert!((norm(&r) - 1.0).abs() <= f32::EPSILON, "{}", norm(&r));
+    assert!(r.approx_eq(&q, 1e-3), "same rotation: {r:?} vs {q:?}");
+    // copysign: the sign bit, zeros included.
+    for (x, s, want) in [
+        (2.0f64, -0.0, -2.0),
+        (-2.0, 0.0, 2.0),
+        (-3.0, -1.0, -3.0),
+        (0.0, -5.0, -0.0),
+    ] {
+        let got = Real::copysign(x, s);
+        assert_eq!(got.to_bits(), f64::to_bits(want), "{x} {s}");
+    }
+    assert_eq!(Real::copysign(1.5f32, -0.0).to_bits(), (-1.5f32).to_bits());
+    // RotationVector: the angle is |v|; the zero vector is the identity.
+    let v = RotationVector::try_new(Vec3::new(0.3f64, -0.4, 1.2)).unwrap();
+    assert_eq!(v.angle(), 1.3);
+    let z = RotationVector::try_new(Vec3::<f64>::ZERO).unwrap();
+    assert_eq!(z.angle(), 0.0);
+    assert_eq!(z.to_quaternion(), Quaternion::IDENTITY);
+    // An exact half-turn (ρ = 0) about (−0.6, 0.8, 0) from its symmetric
+    // matrix: canonical, first non-zero component positive.
+    let m = Matrix3::from_rows([[-0.28f64, -0.96, 0.0], [-0.96, 0.28, 0.0], [0.0, 0.0, -1.0]]);
+    let h = Quaternion::from_orthonormal_matrix(&m);
+    assert_eq!(h.rho(), 0.0);
+    assert!(h.lambda() > 0.0 && h.mu() < 0.0, "{h:?}");
+    assert!((h.lambda() - 0.6).abs() <= 4.0 * EPS && (h.mu() + 0.8).abs() <= 4.0 * EPS);
+}

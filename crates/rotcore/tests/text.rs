@@ -1,9 +1,9 @@
-//! Text forms (`Display`, `FromStr` for `EulerSequence`) and the degrees
-//! constructors.
+//! Text forms (`Display`, `FromStr` for `EulerSequence`), the axis and sign
+//! parsers, and the degrees constructors.
 
 use rotcore::{
-    AxisAngle, Diffractometer, EulerAngleSpec, EulerAngles, EulerSequence, GibbsVector, Matrix4,
-    Pqr, Quaternion, RigidTransform, Rotation3, RotationError, Vec3,
+    Axis, AxisAngle, Diffractometer, EulerAngleSpec, EulerAngles, EulerFrame, EulerSequence,
+    GibbsVector, Matrix4, Pqr, Quaternion, RigidTransform, Rotation3, RotationError, Sign, Vec3,
 };
 
 /// The numbers in a printed value, in order.
@@ -127,4 +127,48 @@ fn degrees_constructors_equal_the_radian_ones() {
         Err(RotationError::Zero { .. })
     ));
     assert!(EulerAngles::try_from_degrees(spec, [f64::NAN, 0.0, 0.0]).is_err());
+}
+
+#[test]
+fn axis_sequence_and_sign_parsers() {
+    assert_eq!(Axis::from_index(0), Some(Axis::X));
+    assert_eq!(Axis::from_index(1), Some(Axis::Y));
+    assert_eq!(Axis::from_index(2), Some(Axis::Z));
+    assert_eq!(Axis::from_index(3), None);
+    for a in [Axis::X, Axis::Y, Axis::Z] {
+        assert_eq!(Axis::from_index(a.index()), Some(a));
+    }
+    for seq in EulerSequence::ALL {
+        for frame in [EulerFrame::Extrinsic, EulerFrame::Intrinsic] {
+            let spec = EulerAngleSpec::new(seq, frame);
+            let text = spec.to_string();
+            let letters: String = seq
+                .axes()
+                .iter()
+                .map(|a| ['x', 'y', 'z'][a.index()])
+                .collect();
+            let want = match frame {
+                EulerFrame::Extrinsic => letters.clone(),
+                EulerFrame::Intrinsic => letters.to_uppercase(),
+            };
+            assert_eq!(text, want);
+            assert_eq!(text.parse::<EulerAngleSpec>().unwrap(), spec);
+            assert_eq!(seq.to_string(), letters.to_uppercase());
+        }
+    }
+    for bad in ["", "xy", "xyzx", "xYz", "xxz", "abc", "zzz", "x y"] {
+        assert!(
+            matches!(
+                bad.parse::<EulerAngleSpec>(),
+                Err(RotationError::InvalidSequence { .. })
+            ),
+            "{bad:?}"
+        );
+    }
+    assert_eq!(Sign::from_char('+'), Some(Sign::Plus));
+    assert_eq!(Sign::from_char('-'), Some(Sign::Minus));
+    assert_eq!(Sign::from_char('x'), None);
+    for s in [Sign::Plus, Sign::Minus] {
+        assert_eq!(Sign::from_char(s.to_char()), Some(s));
+    }
 }

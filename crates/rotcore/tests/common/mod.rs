@@ -5,6 +5,16 @@
 use proptest::prelude::*;
 use rotcore::{Matrix3, Quaternion, Real, Rotation3, Vec3};
 
+/// The machine epsilon of f64.
+pub const EPS: f64 = f64::EPSILON;
+
+/// Whether `q` is finite and unit to 4 ε of `T` (its norm computed in f64).
+pub fn is_unit<T: Real>(q: &Quaternion<T>) -> bool {
+    let a = q.to_array().map(Real::to_f64);
+    a.iter().all(|x| x.is_finite())
+        && (a.iter().map(|x| x * x).sum::<f64>().sqrt() - 1.0).abs() <= 4.0 * T::EPSILON.to_f64()
+}
+
 /// `k` machine epsilons of `T`.
 pub fn eps<T: Real>(k: f64) -> f64 {
     k * T::EPSILON.to_f64()
