@@ -17,18 +17,16 @@ use std::time::Duration;
 
 const BATCH: usize = 1024;
 
-/// SplitMix64 (Steele, Lea & Flood 2014) as the uniform source.
-struct SplitMix(u64);
+/// The workspace's SplitMix64 test generator as the uniform source.
+struct SplitMix(testkit::SplitMix64);
+impl SplitMix {
+    fn new(seed: u64) -> Self {
+        Self(testkit::SplitMix64(seed))
+    }
+}
 impl UniformSource<f64> for SplitMix {
     fn next_uniform(&mut self) -> f64 {
-        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        z ^= z >> 31;
-        #[allow(clippy::cast_precision_loss)]
-        let u = (z >> 11) as f64 / (1u64 << 53) as f64;
-        u
+        self.0.next_f64()
     }
 }
 impl UniformSource<f32> for SplitMix {
@@ -40,7 +38,7 @@ impl UniformSource<f32> for SplitMix {
 }
 
 fn pairs() -> Vec<(Quaternion<f64>, Quaternion<f64>)> {
-    let mut s = SplitMix(7);
+    let mut s = SplitMix::new(7);
     (0..BATCH)
         .map(|_| (Quaternion::random(&mut s), Quaternion::random(&mut s)))
         .collect()
@@ -139,7 +137,7 @@ fn all(c: &mut Criterion) {
     // Random rotations per second.
     let mut g = group(c, "random");
     g.bench_function("rotcore_f64", |b| {
-        let mut s = SplitMix(1);
+        let mut s = SplitMix::new(1);
         b.iter(|| {
             for _ in 0..BATCH {
                 black_box(Quaternion::<f64>::random(&mut s));
@@ -147,7 +145,7 @@ fn all(c: &mut Criterion) {
         });
     });
     g.bench_function("rotcore_f32", |b| {
-        let mut s = SplitMix(1);
+        let mut s = SplitMix::new(1);
         b.iter(|| {
             for _ in 0..BATCH {
                 black_box(Quaternion::<f32>::random(&mut s));

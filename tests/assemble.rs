@@ -6,15 +6,8 @@
 
 mod common;
 
-use common::rot;
-use std::path::{Path, PathBuf};
-
-fn tmpdir(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("rot-asm-{name}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    std::fs::create_dir_all(&d).unwrap();
-    d
-}
+use common::{cif_atoms as read_cif, pdb_atoms as read_pdb, rot, tmpdir};
+use std::path::Path;
 
 /// Chains A (4 atoms), B (3), C (2): (chain, residue, atom name, x, y, z).
 const ATOMS: [(&str, &str, &str, [f64; 3]); 9] = [
@@ -176,64 +169,6 @@ fn expected() -> Vec<(String, [f64; 3])> {
         k += 1;
     }
     v
-}
-
-fn read_pdb(text: &str) -> Vec<(String, [f64; 3])> {
-    text.lines()
-        .filter(|l| l.starts_with("ATOM  ") || l.starts_with("HETATM"))
-        .map(|l| {
-            let f = |a: usize, b: usize| l[a..b].trim().parse::<f64>().unwrap();
-            (l[21..22].to_owned(), [f(30, 38), f(38, 46), f(46, 54)])
-        })
-        .collect()
-}
-
-/// (auth_asym_id, position) of an `_atom_site` loop written by rot (and
-/// the label_asym_id).
-fn read_cif(text: &str) -> Vec<(String, String, [f64; 3])> {
-    let mut tags = Vec::new();
-    let mut rows = Vec::new();
-    let mut in_loop = false;
-    for l in text.lines() {
-        if l.starts_with("_atom_site.") {
-            tags.push(l.trim().to_owned());
-            in_loop = true;
-        } else if in_loop
-            && !l.trim().is_empty()
-            && !l.starts_with('#')
-            && !l.starts_with('_')
-            && !l.starts_with("loop_")
-        {
-            rows.push(l.split_whitespace().map(str::to_owned).collect::<Vec<_>>());
-        } else if in_loop && !tags.is_empty() && !rows.is_empty() {
-            break;
-        }
-    }
-    let col = |n: &str| {
-        tags.iter()
-            .position(|t| t == &format!("_atom_site.{n}"))
-            .unwrap()
-    };
-    let (x, y, z, a, lb) = (
-        col("Cartn_x"),
-        col("Cartn_y"),
-        col("Cartn_z"),
-        col("auth_asym_id"),
-        col("label_asym_id"),
-    );
-    rows.iter()
-        .map(|r| {
-            (
-                r[a].clone(),
-                r[lb].clone(),
-                [
-                    r[x].parse().unwrap(),
-                    r[y].parse().unwrap(),
-                    r[z].parse().unwrap(),
-                ],
-            )
-        })
-        .collect()
 }
 
 fn assemble(
@@ -554,23 +489,15 @@ fn gpu_assembly_matches_the_cpu() {
     std::fs::write(&input, cif_file("(1-5)", "1,3")).unwrap();
     let run = |out: &str, device: &str| {
         let o = dir.join(out);
-        let r = std::process::Command::new(env!("CARGO_BIN_EXE_rot"))
-            .args([
-                "assemble",
-                input.to_str().unwrap(),
-                "-o",
-                o.to_str().unwrap(),
-                "--device",
-                device,
-            ])
-            .env(
-                "WGPU_BACKEND",
-                std::env::var("WGPU_BACKEND").unwrap_or_else(|_| "vulkan".into()),
-            )
-            .output()
-            .unwrap();
-        let err = String::from_utf8_lossy(&r.stderr).into_owned();
-        assert_eq!(r.status.code(), Some(0), "{device}: {err}");
+        let (code, _, err) = common::rot_vulkan(&[
+            "assemble",
+            input.to_str().unwrap(),
+            "-o",
+            o.to_str().unwrap(),
+            "--device",
+            device,
+        ]);
+        assert_eq!(code, 0, "{device}: {err}");
         (std::fs::read_to_string(o).unwrap(), err)
     };
     let (gpu, err) = run("gpu.cif", "gpu");

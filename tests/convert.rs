@@ -21,24 +21,8 @@ fn same(a: [f64; 4], b: [f64; 4], tol: f64) -> bool {
 }
 
 fn random_quats(n: usize, seed: u64) -> Vec<[f64; 4]> {
-    let mut s = seed;
-    let mut next = || {
-        s = s
-            .wrapping_mul(6_364_136_223_846_793_005)
-            .wrapping_add(1_442_695_040_888_963_407);
-        #[allow(clippy::cast_precision_loss)]
-        let u = (s >> 11) as f64 / (1u64 << 53) as f64;
-        u * 2.0 - 1.0
-    };
-    (0..n)
-        .map(|_| loop {
-            let q = [next(), next(), next(), next()];
-            let n = q.iter().map(|x| x * x).sum::<f64>().sqrt();
-            if n > 0.1 {
-                break q.map(|x| x / n);
-            }
-        })
-        .collect()
+    let mut g = common::SplitMix64(seed);
+    (0..n).map(|_| g.unit_quaternion()).collect()
 }
 
 fn lines(qs: &[[f64; 4]]) -> String {

@@ -2,9 +2,12 @@
 
 use std::process::Command;
 
+mod common;
+use common::rot_command;
+
 #[test]
 fn demo_reports_agreement() {
-    let out = Command::new(env!("CARGO_BIN_EXE_rot"))
+    let out = rot_command()
         .args(["demo", "--atoms", "100000"])
         .output()
         .expect("rot runs");
@@ -33,7 +36,7 @@ fn demo_reports_agreement() {
 
 #[test]
 fn demo_refuses_an_impossible_size_cleanly() {
-    let out = Command::new(env!("CARGO_BIN_EXE_rot"))
+    let out = rot_command()
         .args(["demo", "--atoms", "100000000000000"])
         .output()
         .expect("rot runs");

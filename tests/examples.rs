@@ -15,13 +15,12 @@ struct Example {
     output: Vec<String>,
 }
 
+mod common;
+
 fn rot(args: &[&str]) -> String {
-    let out = Command::new(env!("CARGO_BIN_EXE_rot"))
-        .args(args)
-        .output()
-        .expect("rot runs");
-    assert!(out.status.success(), "rot {args:?} fails");
-    String::from_utf8(out.stdout).unwrap()
+    let (code, out, _) = common::rot(args, "");
+    assert_eq!(code, 0, "rot {args:?} fails");
+    out
 }
 
 fn subcommands() -> Vec<String> {

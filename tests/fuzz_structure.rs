@@ -28,19 +28,7 @@ mod structure;
 use rotcore::{Quaternion, RigidTransform, Vec3};
 use structure::{apply_edits, cif, pdb, xyz, Format, Parsed};
 
-struct Rng(u64);
-
-impl Rng {
-    fn next(&mut self) -> u64 {
-        self.0 ^= self.0 << 13;
-        self.0 ^= self.0 >> 7;
-        self.0 ^= self.0 << 17;
-        self.0
-    }
-    fn below(&mut self, n: usize) -> usize {
-        (self.next() % n.max(1) as u64) as usize
-    }
-}
+use testkit::SplitMix64 as Rng;
 
 const PDB: &str = "\
 HEADER    FUZZ SEED                               14-DEC-26   XXXX              

@@ -4,43 +4,14 @@
 //! the Mesa runtime-directory noise.
 
 use std::io::{BufRead, BufReader, Write};
-use std::path::PathBuf;
 use std::process::{Command, Stdio};
 
-fn rot_with(args: &[&str], stdin: &[u8], env_remove: Option<&str>) -> (i32, Vec<u8>, String) {
-    let mut cmd = Command::new(env!("CARGO_BIN_EXE_rot"));
-    cmd.args(args)
-        .stdin(Stdio::piped())
-        .stdout(Stdio::piped())
-        .stderr(Stdio::piped());
-    if let Some(v) = env_remove {
-        cmd.env_remove(v);
-    }
-    let mut child = cmd.spawn().expect("rot runs");
-    let mut input = child.stdin.take().unwrap();
-    let data = stdin.to_vec();
-    let writer = std::thread::spawn(move || {
-        let _ = input.write_all(&data);
-    });
-    let out = child.wait_with_output().unwrap();
-    writer.join().unwrap();
-    (
-        out.status.code().unwrap_or(-1),
-        out.stdout,
-        String::from_utf8_lossy(&out.stderr).into_owned(),
-    )
-}
+mod common;
+use common::{rot_bytes as rot_with, rot_command, tmpdir};
 
 fn rot(args: &[&str], stdin: &str) -> (i32, String, String) {
     let (c, o, e) = rot_with(args, stdin.as_bytes(), None);
     (c, String::from_utf8_lossy(&o).into_owned(), e)
-}
-
-fn tmpdir(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("rot-streams-{name}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    std::fs::create_dir_all(&d).unwrap();
-    d
 }
 
 const PDB: &str = "\
@@ -110,7 +81,7 @@ fn a_symlinked_output_is_written_through_and_permissions_follow_the_input() {
 
 #[test]
 fn a_closed_pipe_ends_quietly() {
-    let mut child = Command::new(env!("CARGO_BIN_EXE_rot"))
+    let mut child = rot_command()
         .args(["convert", "--from", "quat", "--to", "matrix"])
         .stdin(Stdio::piped())
         .stdout(Stdio::piped())
@@ -323,7 +294,7 @@ fn sigterm_while_writing_removes_the_temporary_file() {
     }
     std::fs::write(&inp, pdb).unwrap();
     let out = d.join("out.pdb.gz");
-    let mut child = Command::new(env!("CARGO_BIN_EXE_rot"))
+    let mut child = rot_command()
         .args(transform_args(
             inp.to_str().unwrap(),
             out.to_str().unwrap(),

@@ -1,554 +1,15 @@
-//! Superposition against an independent f64 reference: Kabsch through the
-//! singular value decomposition of nalgebra (centroids, H = Σ w x̃ ỹᵀ,
-//! R = V diag(1, 1, sign det(V Uᵀ)) Uᵀ, RMSD evaluated point by point).
+//! The batch superposition paths (rotgpu's trajectory fit and RMSD matrix)
+//! against pairwise rotcore fits, and `rot superpose` / `rot rmsd-matrix`
+//! end to end against the independent f64 reference `testkit::kabsch`
+//! (nalgebra's SVD). rotcore's own fits are tested in rotcore.
 
 mod common;
 
-use nalgebra::{Matrix3 as NMatrix3, Vector3};
 use rotcore::{
-    rmsd_with, superpose, superpose_trimmed, superposed_rmsd, Correlation, Quaternion,
-    RigidTransform, Solver, SuperposeError, Trim, Vec3,
+    rmsd_with, superpose, superposed_rmsd, Quaternion, RigidTransform, SuperposeError, Vec3,
 };
 
-/// splitmix64: a small reproducible generator for the test data.
-struct Rng(u64);
-
-impl Rng {
-    fn next(&mut self) -> u64 {
-        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        z ^ (z >> 31)
-    }
-    /// Uniform in [-1, 1).
-    #[allow(clippy::cast_precision_loss)]
-    fn uniform(&mut self) -> f64 {
-        (self.next() >> 11) as f64 / (1u64 << 52) as f64 - 1.0
-    }
-    fn point(&mut self, scale: f64) -> [f64; 3] {
-        [
-            scale * self.uniform(),
-            scale * self.uniform(),
-            scale * self.uniform(),
-        ]
-    }
-    fn rotation(&mut self) -> Quaternion<f64> {
-        Quaternion::try_from_unnormalized(
-            self.uniform(),
-            self.uniform(),
-            self.uniform(),
-            self.uniform(),
-        )
-        .expect("non-zero")
-    }
-}
-
-/// The reference fit: (rotation matrix, translation, RMSD).
-fn kabsch(
-    moving: &[[f64; 3]],
-    fixed: &[[f64; 3]],
-    weights: Option<&[f64]>,
-) -> (NMatrix3<f64>, Vector3<f64>, f64) {
-    let w = |i: usize| weights.map_or(1.0, |w| w[i]);
-    let total: f64 = (0..moving.len()).map(w).sum();
-    let v = |p: &[f64; 3]| Vector3::new(p[0], p[1], p[2]);
-    let cx = moving
-        .iter()
-        .enumerate()
-        .fold(Vector3::zeros(), |a, (i, p)| a + v(p) * w(i))
-        / total;
-    let cy = fixed
-        .iter()
-        .enumerate()
-        .fold(Vector3::zeros(), |a, (i, p)| a + v(p) * w(i))
-        / total;
-    let mut h = NMatrix3::zeros();
-    for i in 0..moving.len() {
-        h += (v(&moving[i]) - cx) * (v(&fixed[i]) - cy).transpose() * w(i);
-    }
-    let svd = h.svd(true, true);
-    let (u, vt) = (svd.u.unwrap(), svd.v_t.unwrap());
-    let d = (vt.transpose() * u.transpose()).determinant().signum();
-    let r = vt.transpose() * NMatrix3::from_diagonal(&Vector3::new(1.0, 1.0, d)) * u.transpose();
-    let t = cy - r * cx;
-    (r, t, ref_rmsd(&r, &t, moving, fixed, weights))
-}
-
-fn ref_rmsd(
-    r: &NMatrix3<f64>,
-    t: &Vector3<f64>,
-    moving: &[[f64; 3]],
-    fixed: &[[f64; 3]],
-    weights: Option<&[f64]>,
-) -> f64 {
-    let w = |i: usize| weights.map_or(1.0, |w| w[i]);
-    let v = |p: &[f64; 3]| Vector3::new(p[0], p[1], p[2]);
-    let (mut s, mut total) = (0.0, 0.0);
-    for i in 0..moving.len() {
-        s += w(i) * (r * v(&moving[i]) + t - v(&fixed[i])).norm_squared();
-        total += w(i);
-    }
-    (s / total).sqrt()
-}
-
-fn to_nalgebra(q: &Quaternion<f64>) -> NMatrix3<f64> {
-    let m = q.to_matrix().m;
-    NMatrix3::from_fn(|i, j| m[i][j])
-}
-
-/// `fixed = R moving + t + noise`.
-fn make_pair(
-    rng: &mut Rng,
-    n: usize,
-    q: &Quaternion<f64>,
-    t: Vec3<f64>,
-    noise: f64,
-) -> (Vec<[f64; 3]>, Vec<[f64; 3]>) {
-    let moving: Vec<[f64; 3]> = (0..n).map(|_| rng.point(15.0)).collect();
-    let fixed = moving
-        .iter()
-        .map(|p| {
-            let e = rng.point(noise);
-            let y = q.rotate(Vec3::from_array(*p)) + t;
-            [y.x + e[0], y.y + e[1], y.z + e[2]]
-        })
-        .collect();
-    (moving, fixed)
-}
-
-#[test]
-fn exact_sets_are_recovered_to_rounding() {
-    let mut rng = Rng(1);
-    for n in [3, 4, 10, 100, 1000] {
-        for _ in 0..20 {
-            let q = rng.rotation();
-            let t = Vec3::from_array(rng.point(30.0));
-            let (moving, fixed) = make_pair(&mut rng, n, &q, t, 0.0);
-            let fit = superpose(&moving, &fixed, None).unwrap();
-            assert!(fit.transform.rotation.angle_to(&q) < 1e-12, "n {n}");
-            assert!((fit.transform.translation - t).norm() < 1e-11, "n {n}");
-            assert!(fit.rmsd < 1e-12, "n {n}: {}", fit.rmsd);
-            assert_eq!(fit.count, n);
-            assert_eq!(fit.det_sign, if n == 3 { 0 } else { 1 });
-        }
-    }
-}
-
-#[test]
-fn noisy_sets_match_the_svd_reference() {
-    let mut rng = Rng(2);
-    let mut worst: f64 = 0.0;
-    for n in [4, 25, 300, 3341] {
-        for noise in [0.01, 0.5, 3.0] {
-            let q = rng.rotation();
-            let t = Vec3::from_array(rng.point(30.0));
-            let (moving, fixed) = make_pair(&mut rng, n, &q, t, noise);
-            let (r, tr, rmsd) = kabsch(&moving, &fixed, None);
-            let fit = superpose(&moving, &fixed, None).unwrap();
-            assert_eq!(fit.solver, Solver::Qcp);
-            let d = (fit.rmsd - rmsd).abs();
-            worst = worst.max(d);
-            assert!(d < 1e-9, "n {n} noise {noise}: {} vs {rmsd}", fit.rmsd);
-            assert!((to_nalgebra(&fit.transform.rotation) - r).abs().max() < 1e-9);
-            let tt = fit.transform.translation;
-            assert!((Vector3::new(tt.x, tt.y, tt.z) - tr).norm() < 1e-8);
-            // The RMSD-only path and the RMSD recomputed from the transform agree.
-            let fast = superposed_rmsd(&moving, &fixed, None).unwrap();
-            assert!((fast - rmsd).abs() < 1e-9);
-            let again = rmsd_with(&fit.transform, &moving, &fixed, None).unwrap();
-            assert!((again - rmsd).abs() < 1e-9);
-        }
-    }
-    println!("largest |RMSD - reference| (f64): {worst:e} Å");
-}
-
-#[test]
-fn f32_input_is_summed_in_f64() {
-    let mut rng = Rng(3);
-    let mut worst: f64 = 0.0;
-    for _ in 0..20 {
-        let q = rng.rotation();
-        let t = Vec3::from_array(rng.point(30.0));
-        let (moving, fixed) = make_pair(&mut rng, 500, &q, t, 0.3);
-        #[allow(clippy::cast_possible_truncation)]
-        let f =
-            |v: &[[f64; 3]]| -> Vec<[f32; 3]> { v.iter().map(|p| p.map(|c| c as f32)).collect() };
-        let (m32, f32s) = (f(&moving), f(&fixed));
-        let back =
-            |v: &[[f32; 3]]| -> Vec<[f64; 3]> { v.iter().map(|p| p.map(f64::from)).collect() };
-        let (_, _, rmsd) = kabsch(&back(&m32), &back(&f32s), None);
-        let fit = superpose(&m32, &f32s, None).unwrap();
-        let d = (f64::from(fit.rmsd) - rmsd).abs();
-        worst = worst.max(d);
-        assert!(d < 1e-4, "{} vs {rmsd}", fit.rmsd);
-        let vecs: Vec<Vec3<f32>> = m32.iter().map(|p| Vec3::from_array(*p)).collect();
-        let vecs_fixed: Vec<Vec3<f32>> = f32s.iter().map(|p| Vec3::from_array(*p)).collect();
-        assert_eq!(superpose(&vecs, &vecs_fixed, None).unwrap(), fit);
-    }
-    println!("largest |RMSD - reference| (f32 input): {worst:e} Å");
-}
-
-#[test]
-fn weights_match_the_weighted_reference() {
-    let mut rng = Rng(4);
-    for _ in 0..20 {
-        let q = rng.rotation();
-        let (moving, fixed) = make_pair(&mut rng, 200, &q, Vec3::new(3.0, -2.0, 1.0), 1.0);
-        let w: Vec<f64> = (0..200)
-            .map(|i| {
-                if i % 10 == 0 {
-                    0.0
-                } else {
-                    1.5 + rng.uniform()
-                }
-            })
-            .collect();
-        let (r, _, rmsd) = kabsch(&moving, &fixed, Some(&w));
-        let fit = superpose(&moving, &fixed, Some(&w)).unwrap();
-        assert!((fit.rmsd - rmsd).abs() < 1e-9);
-        assert!((to_nalgebra(&fit.transform.rotation) - r).abs().max() < 1e-9);
-        assert!((fit.weight_sum - w.iter().sum::<f64>()).abs() < 1e-9);
-        // Zero weights drop the pair: the same as leaving it out.
-        let keep: Vec<usize> = (0..200).filter(|i| i % 10 != 0).collect();
-        let sub = |v: &[[f64; 3]]| -> Vec<[f64; 3]> { keep.iter().map(|&i| v[i]).collect() };
-        let ws: Vec<f64> = keep.iter().map(|&i| w[i]).collect();
-        let sub_fit = superpose(&sub(&moving), &sub(&fixed), Some(&ws)).unwrap();
-        assert!((sub_fit.rmsd - fit.rmsd).abs() < 1e-9);
-    }
-}
-
-#[test]
-fn fit_on_a_subset_scored_on_all() {
-    let mut rng = Rng(5);
-    let q = rng.rotation();
-    let (moving, fixed) = make_pair(&mut rng, 400, &q, Vec3::new(1.0, 2.0, 3.0), 0.8);
-    let ca: Vec<usize> = (0..400).step_by(8).collect();
-    let sub = |v: &[[f64; 3]]| -> Vec<[f64; 3]> { ca.iter().map(|&i| v[i]).collect() };
-    let fit = superpose(&sub(&moving), &sub(&fixed), None).unwrap();
-    let (r, t, _) = kabsch(&sub(&moving), &sub(&fixed), None);
-    let reference = ref_rmsd(&r, &t, &moving, &fixed, None);
-    let score = rmsd_with(&fit.transform, &moving, &fixed, None).unwrap();
-    assert!((score - reference).abs() < 1e-9, "{score} vs {reference}");
-    // Scoring on the subset itself gives the fit's RMSD.
-    let own = rmsd_with(&fit.transform, &sub(&moving), &sub(&fixed), None).unwrap();
-    assert!((own - fit.rmsd).abs() < 1e-9);
-}
-
-#[test]
-fn trimming_drops_the_outliers_and_fits_the_rest() {
-    let mut rng = Rng(6);
-    for _ in 0..10 {
-        let q = rng.rotation();
-        let (moving, mut fixed) = make_pair(&mut rng, 300, &q, Vec3::new(1.0, 0.0, -4.0), 0.2);
-        let outliers: Vec<usize> = (0..300).filter(|i| i % 23 == 5).collect();
-        for &i in &outliers {
-            let e = rng.point(1.0);
-            fixed[i] = [
-                fixed[i][0] + 8.0 + e[0],
-                fixed[i][1] - 6.0,
-                fixed[i][2] + 5.0,
-            ];
-        }
-        let mut kept = vec![false; 300];
-        let fit = superpose_trimmed(
-            &moving,
-            &fixed,
-            None,
-            Trim {
-                cutoff: 2.5,
-                cycles: 5,
-            },
-            &mut kept,
-        )
-        .unwrap();
-        for (i, k) in kept.iter().enumerate() {
-            if outliers.contains(&i) {
-                assert!(!k, "outlier {i} kept");
-            }
-        }
-        assert_eq!(fit.count, kept.iter().filter(|k| **k).count());
-        assert!(fit.count >= 300 - outliers.len() - 5, "kept {}", fit.count);
-        // The final fit is the reference fit of the kept pairs.
-        let sel = |v: &[[f64; 3]]| -> Vec<[f64; 3]> {
-            v.iter()
-                .zip(&kept)
-                .filter(|(_, k)| **k)
-                .map(|(p, _)| *p)
-                .collect()
-        };
-        let (_, _, rmsd) = kabsch(&sel(&moving), &sel(&fixed), None);
-        assert!((fit.rmsd - rmsd).abs() < 1e-9);
-        // Zero cycles is the plain fit.
-        let plain = superpose(&moving, &fixed, None).unwrap();
-        let zero = superpose_trimmed(
-            &moving,
-            &fixed,
-            None,
-            Trim {
-                cutoff: 2.5,
-                cycles: 0,
-            },
-            &mut kept,
-        )
-        .unwrap();
-        assert_eq!(plain, zero);
-        assert!(kept.iter().all(|k| *k));
-    }
-}
-
-#[test]
-fn planar_sets_match_the_reference() {
-    let mut rng = Rng(7);
-    for _ in 0..20 {
-        let moving: Vec<[f64; 3]> = (0..50)
-            .map(|_| {
-                let p = rng.point(10.0);
-                [p[0], p[1], 0.0]
-            })
-            .collect();
-        let q = rng.rotation();
-        let fixed: Vec<[f64; 3]> = moving
-            .iter()
-            .map(|p| {
-                let e = rng.point(0.1);
-                let y = q.rotate(Vec3::from_array(*p));
-                [y.x + e[0], y.y + e[1], y.z + e[2]]
-            })
-            .collect();
-        let (_, _, rmsd) = kabsch(&moving, &fixed, None);
-        let fit = superpose(&moving, &fixed, None).unwrap();
-        assert!((fit.rmsd - rmsd).abs() < 1e-9, "{} vs {rmsd}", fit.rmsd);
-        // Exactly planar and exact: the rotation is still determined.
-        let exact: Vec<[f64; 3]> = moving
-            .iter()
-            .map(|p| q.rotate(Vec3::from_array(*p)).to_array())
-            .collect();
-        let fit = superpose(&moving, &exact, None).unwrap();
-        assert!(fit.transform.rotation.angle_to(&q) < 1e-10);
-        assert!(fit.rmsd < 1e-12);
-        assert_eq!(fit.det_sign, 0);
-    }
-}
-
-#[test]
-fn collinear_sets_fall_back_and_still_fit() {
-    let mut rng = Rng(8);
-    for _ in 0..20 {
-        let dir = Vec3::from_array(rng.point(1.0)).try_normalize().unwrap();
-        let moving: Vec<[f64; 3]> = (0..30)
-            .map(|i| (dir * (f64::from(i) * 1.5 - 10.0)).to_array())
-            .collect();
-        let q = rng.rotation();
-        let t = Vec3::from_array(rng.point(20.0));
-        let fixed: Vec<[f64; 3]> = moving
-            .iter()
-            .map(|p| (q.rotate(Vec3::from_array(*p)) + t).to_array())
-            .collect();
-        let fit = superpose(&moving, &fixed, None).unwrap();
-        assert_eq!(fit.solver, Solver::Jacobi);
-        assert!(fit.rmsd < 1e-9, "{}", fit.rmsd);
-        // The rotation about the line is free, but the line maps onto the line.
-        let again = rmsd_with(&fit.transform, &moving, &fixed, None).unwrap();
-        assert!(again < 1e-9);
-        let (_, _, rmsd) = kabsch(&moving, &fixed, None);
-        assert!((fit.rmsd - rmsd).abs() < 1e-9);
-    }
-}
-
-#[test]
-fn identical_and_single_point_sets() {
-    let mut rng = Rng(9);
-    let a: Vec<[f64; 3]> = (0..100).map(|_| rng.point(20.0)).collect();
-    let fit = superpose(&a, &a, None).unwrap();
-    assert!(fit.rmsd < 1e-13, "{}", fit.rmsd);
-    assert!(fit.transform.rotation.angle() < 1e-13);
-    assert!(fit.transform.translation.norm() < 1e-12);
-    assert!(superposed_rmsd(&a, &a, None).unwrap() < 1e-13);
-
-    let fit = superpose(&[[1.0, 2.0, 3.0]], &[[4.0, 4.0, 4.0]], None).unwrap();
-    assert_eq!(fit.solver, Solver::Trivial);
-    assert_eq!(fit.rmsd, 0.0);
-    assert_eq!(fit.transform.rotation, Quaternion::IDENTITY);
-    assert!((fit.transform.translation - Vec3::new(3.0, 2.0, 1.0)).norm() < 1e-15);
-}
-
-#[test]
-fn mirror_images_get_the_best_proper_rotation() {
-    let mut rng = Rng(10);
-    for _ in 0..20 {
-        let moving: Vec<[f64; 3]> = (0..60).map(|_| rng.point(10.0)).collect();
-        let q = rng.rotation();
-        let fixed: Vec<[f64; 3]> = moving
-            .iter()
-            .map(|p| q.rotate(Vec3::new(p[0], p[1], -p[2])).to_array())
-            .collect();
-        let (r, _, rmsd) = kabsch(&moving, &fixed, None);
-        let fit = superpose(&moving, &fixed, None).unwrap();
-        assert_eq!(fit.det_sign, -1);
-        assert!(fit.rmsd > 1.0);
-        assert!((fit.rmsd - rmsd).abs() < 1e-9);
-        assert!((to_nalgebra(&fit.transform.rotation) - r).abs().max() < 1e-8);
-        assert!((fit.rotation().matrix().determinant() - 1.0).abs() < 1e-12);
-    }
-}
-
-#[test]
-fn half_turns_are_recovered() {
-    let mut rng = Rng(11);
-    let axes = [
-        Vec3::X,
-        Vec3::Y,
-        Vec3::Z,
-        Vec3::new(1.0, 1.0, 0.0),
-        Vec3::new(1.0, -2.0, 3.0),
-    ];
-    for axis in axes {
-        let q = Quaternion::from_axis_angle_unchecked(
-            axis.try_normalize().unwrap(),
-            core::f64::consts::PI,
-        );
-        let (moving, fixed) = make_pair(&mut rng, 80, &q, Vec3::new(0.5, 0.5, 0.5), 0.0);
-        let fit = superpose(&moving, &fixed, None).unwrap();
-        assert!(fit.transform.rotation.angle_to(&q) < 1e-12, "axis {axis:?}");
-        assert!(fit.rmsd < 1e-12);
-        let (_, _, rmsd) = kabsch(&moving, &fixed, None);
-        assert!((fit.rmsd - rmsd).abs() < 1e-9);
-    }
-}
-
-#[test]
-fn huge_offsets_lose_no_digits() {
-    let mut rng = Rng(12);
-    for _ in 0..10 {
-        let q = rng.rotation();
-        let offset = Vec3::new(1e4, -1e4, 1e4);
-        let (mut moving, fixed) = make_pair(&mut rng, 500, &q, offset, 0.05);
-        for p in &mut moving {
-            *p = [p[0] - 1e4, p[1] + 1e4, p[2] + 1e4];
-        }
-        let (_, _, rmsd) = kabsch(&moving, &fixed, None);
-        let fit = superpose(&moving, &fixed, None).unwrap();
-        assert!((fit.rmsd - rmsd).abs() < 1e-9, "{} vs {rmsd}", fit.rmsd);
-        assert!(fit.transform.rotation.angle_to(&q) < 1e-3);
-    }
-}
-
-#[test]
-fn qcp_and_jacobi_agree_on_the_key_matrix() {
-    let mut rng = Rng(13);
-    for _ in 0..200 {
-        let m: [[f64; 3]; 3] = [rng.point(50.0), rng.point(50.0), rng.point(50.0)];
-        let frob: f64 = m.iter().flatten().map(|e| e * e).sum();
-        let c = Correlation {
-            m,
-            inner: 2.0 * 3f64.sqrt() * frob.sqrt() + 10.0,
-            weight_sum: 10.0,
-        };
-        let (q, j) = (c.fit(), c.fit_jacobi());
-        assert_eq!(q.solver, Solver::Qcp);
-        assert!((q.lambda - j.lambda).abs() < 1e-10 * j.lambda.abs().max(1.0));
-        assert!(q.rotation.angle_to(&j.rotation) < 1e-7);
-        let (msd, _) = c.msd();
-        assert!((msd - q.msd).abs() < 1e-10 * c.inner);
-    }
-}
-
-#[test]
-fn bad_input_gets_typed_errors() {
-    let a = [[0.0_f64, 0.0, 0.0], [1.0, 0.0, 0.0]];
-    let b = [[0.0_f64, 0.0, 0.0]];
-    assert_eq!(
-        superpose(&a, &b, None),
-        Err(SuperposeError::LengthMismatch {
-            what: "fixed",
-            expected: 2,
-            found: 1
-        })
-    );
-    let empty: [[f64; 3]; 0] = [];
-    assert_eq!(superpose(&empty, &empty, None), Err(SuperposeError::Empty));
-    assert_eq!(
-        superpose(&a, &a, Some(&[1.0, -1.0])),
-        Err(SuperposeError::NegativeWeight {
-            index: 1,
-            weight: -1.0
-        })
-    );
-    assert_eq!(
-        superpose(&a, &a, Some(&[0.0, 0.0])),
-        Err(SuperposeError::ZeroWeight)
-    );
-    assert_eq!(
-        superpose(&a, &a, Some(&[1.0])),
-        Err(SuperposeError::LengthMismatch {
-            what: "weights",
-            expected: 2,
-            found: 1
-        })
-    );
-    let nan = [[0.0, 0.0, 0.0], [f64::NAN, 0.0, 0.0]];
-    assert_eq!(
-        superpose(&a, &nan, None),
-        Err(SuperposeError::NonFinite {
-            what: "fixed",
-            index: 1
-        })
-    );
-    assert_eq!(
-        superposed_rmsd(&nan, &a, None),
-        Err(SuperposeError::NonFinite {
-            what: "moving",
-            index: 1
-        })
-    );
-    assert_eq!(
-        rmsd_with(
-            &RigidTransform::IDENTITY,
-            &a,
-            &a,
-            Some(&[f64::INFINITY, 1.0])
-        ),
-        Err(SuperposeError::NonFinite {
-            what: "weights",
-            index: 0
-        })
-    );
-    let mut kept = [true; 2];
-    assert_eq!(
-        superpose_trimmed(
-            &a,
-            &a,
-            None,
-            Trim {
-                cutoff: -1.0,
-                cycles: 1
-            },
-            &mut kept
-        ),
-        Err(SuperposeError::BadCutoff { cutoff: -1.0 })
-    );
-    let mut short = [true; 1];
-    assert!(matches!(
-        superpose_trimmed(
-            &a,
-            &a,
-            None,
-            Trim {
-                cutoff: 2.0,
-                cycles: 1
-            },
-            &mut short
-        ),
-        Err(SuperposeError::LengthMismatch { what: "kept", .. })
-    ));
-    // Messages name the problem.
-    let e = superpose(&a, &b, None).unwrap_err().to_string();
-    assert!(
-        e.contains("fixed has 1 entries") && e.contains("2 points"),
-        "{e}"
-    );
-}
+use common::SplitMix64 as Rng;
 
 // ---- Batch paths (rotgpu::superpose_cpu) against pairwise rotcore fits ----
 
@@ -557,9 +18,9 @@ fn trajectory(rng: &mut Rng, frames: usize, atoms: usize, noise: f64) -> Vec<[f3
     let base: Vec<[f64; 3]> = (0..atoms).map(|_| rng.point(20.0)).collect();
     let mut out = Vec::with_capacity(frames * atoms);
     for _ in 0..frames {
-        let q = rng.rotation();
+        let q = Quaternion::try_from_array(rng.unit_quaternion()).unwrap();
         let t = Vec3::from_array(rng.point(40.0));
-        let amp = noise * (0.2 + rng.uniform().abs());
+        let amp = noise * (0.2 + rng.unit().abs());
         for p in &base {
             let e = rng.point(amp);
             let y = q.rotate(Vec3::from_array(*p)) + t;
@@ -697,19 +158,14 @@ fn batch_errors_name_the_problem() {
 // ---- The `rot` commands end to end on multi-model, multi-chain files ----
 
 mod cli {
-    use super::{kabsch, Rng};
+    use super::common::tmpdir;
+    use super::Rng;
     use rotcore::{Quaternion, Vec3};
-    use std::path::{Path, PathBuf};
+    use std::path::Path;
+    use testkit::{kabsch, ref_rmsd};
 
     fn rot(args: &[&str]) -> (i32, String, String) {
         super::common::rot(args, "")
-    }
-
-    fn tmpdir(name: &str) -> PathBuf {
-        let d = std::env::temp_dir().join(format!("rot-superpose-{name}-{}", std::process::id()));
-        let _ = std::fs::remove_dir_all(&d);
-        std::fs::create_dir_all(&d).unwrap();
-        d
     }
 
     const NAMES: [(&str, &str); 6] = [
@@ -851,7 +307,7 @@ mod cli {
         let d = tmpdir("pair");
         let mut rng = Rng(40);
         let a = protein(&mut rng);
-        let q = rng.rotation();
+        let q = Quaternion::try_from_array(rng.unit_quaternion()).unwrap();
         let b = moved(&a, &mut rng, &q, Vec3::new(5.0, -3.0, 12.0), 0.4);
         // MOVING has two models (the second one displaced); FIXED one.
         let a2 = moved(
@@ -927,7 +383,7 @@ mod cli {
         let (r, t, _) = kabsch(&ma, &fb, None);
         let heavy = ["N", "CA", "C", "O", "CB"];
         let (ha, hb) = (select(&a, Some(&heavy)), select(&b, Some(&heavy)));
-        let want_heavy = super::ref_rmsd(&r, &t, &ha, &hb, None);
+        let want_heavy = ref_rmsd(&r, &t, &ha, &hb, None);
         assert!((json_number(&stdout, "rmsd") - want_heavy).abs() < 1e-9);
         assert_eq!(json_number(&stdout, "atoms"), 100.0);
 
@@ -974,7 +430,7 @@ mod cli {
         let d = tmpdir("trim");
         let mut rng = Rng(41);
         let a = protein(&mut rng);
-        let q = rng.rotation();
+        let q = Quaternion::try_from_array(rng.unit_quaternion()).unwrap();
         let mut b = moved(&a, &mut rng, &q, Vec3::new(0.0, 2.0, 0.0), 0.2);
         for atom in b.iter_mut().filter(|x| x.2 == "CA" && x.1 % 5 == 0) {
             atom.4[0] += 9.0;
@@ -1009,7 +465,7 @@ mod cli {
         let a = protein(&mut rng);
         let models: Vec<Vec<_>> = (0..5)
             .map(|k| {
-                let q = rng.rotation();
+                let q = Quaternion::try_from_array(rng.unit_quaternion()).unwrap();
                 moved(
                     &a,
                     &mut rng,

@@ -3,22 +3,14 @@
 //! rotate, fractional coordinates are kept, failures leave nothing behind.
 
 use rotcore::{Matrix3, Quaternion, RigidTransform, Vec3};
-use std::path::{Path, PathBuf};
-use std::process::Command;
+use std::path::Path;
+
+mod common;
+use common::tmpdir;
 
 fn rot(args: &[&str]) -> (i32, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_rot"))
-        .args(args)
-        .env(
-            "WGPU_BACKEND",
-            std::env::var("WGPU_BACKEND").unwrap_or_else(|_| "vulkan".into()),
-        )
-        .output()
-        .expect("rot runs");
-    (
-        out.status.code().unwrap_or(-1),
-        String::from_utf8_lossy(&out.stderr).into_owned(),
-    )
+    let (code, _, err) = common::rot_vulkan(args);
+    (code, err)
 }
 
 /// The arguments of `rot transform IN -o OUT EXTRA… ARGS…`.
@@ -35,13 +27,6 @@ fn job(input: &Path, output: &Path, extra: &[&str]) -> Vec<String> {
 
 fn strs(v: &[String]) -> Vec<&str> {
     v.iter().map(String::as_str).collect()
-}
-
-fn tmpdir(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("rot-test-{name}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    std::fs::create_dir_all(&d).unwrap();
-    d
 }
 
 const PDB: &str = "\

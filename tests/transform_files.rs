@@ -2,28 +2,10 @@
 //! short records, six-digit serials, non-finite numbers, f64 precision,
 //! several mmCIF data blocks, decimals, and files without atoms.
 
-use std::path::{Path, PathBuf};
-use std::process::Command;
+use std::path::Path;
 
-/// Runs `rot` with `args`; returns (status, stdout, stderr).
-fn rot(args: &[&str]) -> (i32, String, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_rot"))
-        .args(args)
-        .output()
-        .expect("rot runs");
-    (
-        out.status.code().unwrap_or(-1),
-        String::from_utf8_lossy(&out.stdout).into_owned(),
-        String::from_utf8_lossy(&out.stderr).into_owned(),
-    )
-}
-
-fn tmpdir(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("rot-files-{name}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    std::fs::create_dir_all(&d).unwrap();
-    d
-}
+mod common;
+use common::{rot_vulkan as rot, tmpdir, SplitMix64};
 
 /// Writes `text` to `dir/name`, runs `rot transform` on it with `extra`
 /// (CPU), and returns (status, output text if any, stderr).
@@ -187,17 +169,9 @@ fn non_finite_coordinates_and_results_are_errors() {
 /// Deterministic six-decimal coordinates of a few hundred ångström.
 fn six_decimal_xyz(n: usize) -> String {
     let mut s = format!("{n}\nsix decimals\n");
-    let mut x: u64 = 0x9E37_79B9_7F4A_7C15;
+    let mut g = SplitMix64(0x9E37_79B9_7F4A_7C15);
     for _ in 0..n {
-        let mut v = [0.0; 3];
-        for c in &mut v {
-            x ^= x << 13;
-            x ^= x >> 7;
-            x ^= x << 17;
-            #[allow(clippy::cast_precision_loss)]
-            let u = (x >> 11) as f64 / (1u64 << 53) as f64;
-            *c = (u - 0.5) * 900.0;
-        }
+        let v = g.point(450.0);
         s += &format!("C {:.6} {:.6} {:.6}\n", v[0], v[1], v[2]);
     }
     s

@@ -152,3 +152,29 @@ fn align_errors() {
         Err(AlignError::BadVector { index: 0 })
     );
 }
+
+#[test]
+fn align_errors_say_what_is_wrong() {
+    let text = |e: AlignError| e.to_string();
+    assert_eq!(text(AlignError::Empty), "no vector pairs to align");
+    assert_eq!(
+        text(AlignError::LengthMismatch {
+            a: 3,
+            b: 2,
+            weights: 1
+        }),
+        "3 vectors a, 2 vectors b and 1 weights"
+    );
+    assert_eq!(
+        text(AlignError::BadVector { index: 5 }),
+        "vector pair 5 has a zero or non-finite vector"
+    );
+    assert_eq!(
+        text(AlignError::BadWeight { index: 2 }),
+        "weight 2 is not usable (weights must be non-negative, not all zero; one may be infinite)"
+    );
+    assert_eq!(
+        text(AlignError::SeveralPrimary),
+        "at most one weight may be infinite (the primary vector)"
+    );
+}

@@ -272,16 +272,9 @@ fn nearest_rotation_is_never_nan() {
 #[test]
 fn matrices_orthogonal_to_the_tolerance_are_held_projected() {
     fn check<T: Real>(dev: f64) {
-        let mut s = 0x5EED_0F0F_u64;
-        let mut next = move || {
-            s ^= s << 13;
-            s ^= s >> 7;
-            s ^= s << 17;
-            s
-        };
-        let mut unit = move || next();
+        let mut g = testkit::SplitMix64(0x5EED_0F0F);
         for k in 0..200 {
-            let seed = [0, 1, 2, 3].map(|_| (unit() >> 11) as f64 / (1u64 << 52) as f64 - 1.0);
+            let seed = [0; 4].map(|_| g.unit());
             let r = quat::<f64>(seed).to_matrix();
             // Off orthogonal by about `dev` (one element perturbed), still
             // within the tolerance.

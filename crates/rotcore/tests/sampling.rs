@@ -13,18 +13,7 @@ use proptest::prelude::*;
 use rotcore::*;
 use std::f64::consts::PI;
 
-/// SplitMix64 (Steele, Lea & Flood 2014): a fixed, documented generator.
-struct SplitMix(u64);
-impl SplitMix {
-    fn next_f64(&mut self) -> f64 {
-        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        z ^= z >> 31;
-        (z >> 11) as f64 / (1u64 << 53) as f64
-    }
-}
+use testkit::SplitMix64 as SplitMix;
 
 /// Kolmogorov–Smirnov statistic of `x` against the continuous CDF `cdf`.
 fn ks(mut x: Vec<f64>, cdf: impl Fn(f64) -> f64) -> f64 {
@@ -520,4 +509,27 @@ proptest! {
     fn screw_motion_exp_log_and_interpolation(w in vec_seed(1.8), v in vec_seed(3.0), t in 0.0f64..1.0) {
         both!(screw(w, v, t));
     }
+}
+
+/// At a dot product of exactly 0 (rotations a half-turn apart) both arcs
+/// are equally short; slerp travels towards `other` as given (no sign
+/// flip), so halfway from the identity to (1, 0, 0, 0) is +90° about X.
+#[test]
+fn slerp_at_zero_dot_keeps_the_given_sign() {
+    let a = Quaternion::<f64>::IDENTITY;
+    let b = Quaternion::try_new(1.0, 0.0, 0.0, 0.0).unwrap();
+    assert_eq!(a.dot(&b), 0.0);
+    for t in [0.25, 0.5, 0.75] {
+        let m = a.slerp(&b, t);
+        let want = Quaternion::try_from_axis_angle(Vec3::X, t * PI).unwrap();
+        assert!(m.approx_eq(&want, 1e-12), "{t}: {m:?} vs {want:?}");
+        // Not the other arc (about −X).
+        let other = Quaternion::try_from_axis_angle(-Vec3::X, t * PI).unwrap();
+        assert!(!m.approx_eq(&other, 1e-3));
+    }
+    // A negative dot product is flipped: the shorter arc.
+    let c = Quaternion::try_new(-0.6, 0.0, 0.0, -0.8).unwrap();
+    let m = a.slerp(&c, 1.0);
+    assert!(m.approx_eq(&c, 1e-12));
+    assert!(m.rho() > 0.0, "travelled via −c: {m:?}");
 }

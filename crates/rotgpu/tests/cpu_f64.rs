@@ -8,7 +8,7 @@ use rotcore::{Quaternion, RigidTransform, Vec3};
 use rotgpu::{DeviceChoice, Rotator};
 
 mod common;
-use common::Rng;
+use common::{Inputs, Rng};
 
 /// Inputs built from the shared [`Rng`].
 trait FileInputs {

@@ -35,21 +35,14 @@ fn cpu() -> Rotator {
 }
 
 mod common;
-use common::Rng;
+use common::{Inputs, Rng};
 
 /// Inputs built from the shared [`Rng`].
 trait JobInputs {
-    fn points(&mut self, n: usize, r: f64) -> Vec<[f32; 3]>;
     fn chain(&mut self, n: usize, at: [f64; 3]) -> Vec<[f32; 3]>;
 }
 
 impl JobInputs for Rng {
-    #[allow(clippy::cast_possible_truncation)]
-    fn points(&mut self, n: usize, r: f64) -> Vec<[f32; 3]> {
-        (0..n)
-            .map(|_| [0; 3].map(|_| (r * self.unit()) as f32))
-            .collect()
-    }
     /// A protein-like chain: a random walk of 3.8 Å steps that keeps
     /// turning back (so it stays globular), centred near `at`.
     #[allow(clippy::cast_possible_truncation)]

@@ -6,6 +6,9 @@ use rotcore::{Quaternion, RigidTransform, Vec3};
 use rotgpu::{compare, Bound, DeviceChoice, GpuContext, GpuError, Kernel, Rotator};
 use std::sync::OnceLock;
 
+mod common;
+use common::{Inputs, Rng};
+
 fn context(chunk: Option<usize>, row_groups: Option<u32>) -> Option<GpuContext> {
     match GpuContext::new() {
         Ok(mut c) => {
@@ -66,54 +69,6 @@ fn small_chunks_staging() -> Option<&'static Rotator> {
     .as_ref()
 }
 
-/// Deterministic pseudo-random numbers (SplitMix64).
-struct Rng(u64);
-impl Rng {
-    fn next_f64(&mut self) -> f64 {
-        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        z ^= z >> 31;
-        (z >> 11) as f64 / (1u64 << 53) as f64
-    }
-    fn range(&mut self, r: f64) -> f64 {
-        (self.next_f64() * 2.0 - 1.0) * r
-    }
-    #[allow(clippy::cast_possible_truncation)]
-    fn points(&mut self, n: usize, r: f64) -> Vec<[f32; 3]> {
-        (0..n)
-            .map(|_| {
-                [
-                    self.range(r) as f32,
-                    self.range(r) as f32,
-                    self.range(r) as f32,
-                ]
-            })
-            .collect()
-    }
-    fn rotation(&mut self) -> Quaternion<f64> {
-        loop {
-            let a = [
-                self.range(1.0),
-                self.range(1.0),
-                self.range(1.0),
-                self.range(1.0),
-            ];
-            if let Ok(q) = Quaternion::try_from_unnormalized(a[0], a[1], a[2], a[3]) {
-                return q;
-            }
-        }
-    }
-    fn rigid(&mut self) -> RigidTransform<f64> {
-        let q = self.rotation();
-        RigidTransform::new(
-            q,
-            Vec3::new(self.range(50.0), self.range(50.0), self.range(50.0)),
-        )
-    }
-}
-
 fn bound_of(kernel: Kernel) -> Bound {
     kernel.bound()
 }
@@ -162,7 +117,7 @@ fn sizes_around_workgroup_edges_both_kernels() {
             for q in half_turns() {
                 check(&rot, &input, &RigidTransform::from_rotation(q), kernel);
             }
-            let t = rng.rigid();
+            let t = rng.rigid(50.0);
             check(&rot, &input, &t, kernel);
             check(&rot, &input, &t.inverse(), kernel);
         }
@@ -198,11 +153,11 @@ fn chunk_boundaries_and_two_dimensional_dispatch() {
         let c = SMALL_CHUNK;
         for n in [c - 1, c, c + 1, 2 * c - 1, 2 * c, 2 * c + 1, 5 * c + 17] {
             let input = rng.points(n, 1000.0);
-            check(rot, &input, &rng.rigid(), Kernel::Matrix);
+            check(rot, &input, &rng.rigid(50.0), Kernel::Matrix);
         }
         // In place, across chunks.
         let input = rng.points(3 * c + 5, 1000.0);
-        let t = rng.rigid();
+        let t = rng.rigid(50.0);
         let mut points = input.clone();
         rot.transform_in_place(&mut points, &t).unwrap();
         assert!(compare(&input, &points, &t, Bound::Matrix).within_bound());
@@ -216,7 +171,7 @@ fn a_million_random_points_within_1000_angstrom() {
     let input = rng.points(1_000_000, 1000.0);
     for kernel in [Kernel::Matrix, Kernel::DiamondSS] {
         let rot = Rotator::from_context(context(None, None).unwrap()).with_kernel(kernel);
-        let t = rng.rigid();
+        let t = rng.rigid(50.0);
         let r = rot.verify(&input, &t).unwrap();
         eprintln!(
             "{kernel:?}: max {:.3e} Å, p99 {:.3e} Å, max {:?} ulp, p99 {:?} ulp over {} components, {:.2} of bound",
@@ -238,7 +193,7 @@ fn ensemble_of_rotations() {
     let Some(rot) = small_chunks() else { return };
     let mut rng = Rng(4);
     let input = rng.points(SMALL_CHUNK + 1500, 500.0);
-    let transforms: Vec<_> = (0..5).map(|_| rng.rigid()).collect();
+    let transforms: Vec<_> = (0..5).map(|_| rng.rigid(50.0)).collect();
     let mut out = vec![[0.0f32; 3]; input.len() * transforms.len()];
     rot.transform_ensemble(&input, &transforms, &mut out)
         .unwrap();
@@ -272,7 +227,7 @@ fn grouped_rigid_bodies() {
     let mut rng = Rng(5);
     let n = 3 * SMALL_CHUNK + 5;
     let input = rng.points(n, 800.0);
-    let transforms: Vec<_> = (0..7).map(|_| rng.rigid()).collect();
+    let transforms: Vec<_> = (0..7).map(|_| rng.rigid(50.0)).collect();
     // Chains: contiguous runs of one group, with a few stray points.
     #[allow(clippy::cast_possible_truncation)]
     let groups: Vec<u32> = (0..n)
@@ -326,7 +281,7 @@ fn f64_coordinates_through_centred_offsets_without_shader_f64() {
             ]
         })
         .collect();
-    let t = rng.rigid();
+    let t = rng.rigid(50.0);
     let mut out = vec![[0.0f64; 3]; input.len()];
     rot.transform_f64(&input, &t, &mut out).unwrap();
     let mut max_err = 0.0f64;
@@ -383,7 +338,7 @@ fn f64_shader_pooled_in_chunks_against_the_f64_reference() {
     // Several chunks (2048 f64 points each: the bytes of an f32 chunk) and
     // an offset far from the origin; twice, so the pooled buffers are reused.
     for n in [3 * SMALL_CHUNK + 7, SMALL_CHUNK / 2 - 1] {
-        let t = rng.rigid();
+        let t = rng.rigid(50.0);
         let r = t.rotation.to_matrix();
         let tr = t.translation.to_array();
         let input: Vec<[f64; 3]> = (0..n)

@@ -1,36 +1,43 @@
-//! Helpers shared by rotgpu's integration tests.
+//! Helpers shared by rotgpu's integration tests: the workspace's one
+//! generator, and the inputs they build from it.
 #![allow(dead_code)]
 
 use rotcore::{Quaternion, RigidTransform, Vec3};
+pub use testkit::SplitMix64 as Rng;
 
-/// Deterministic pseudo-random numbers (SplitMix64).
-pub struct Rng(pub u64);
+/// Coordinates and transforms drawn from an [`Rng`].
+pub trait Inputs {
+    /// `n` points with coordinates uniform in [−r, r), as f32.
+    fn points(&mut self, n: usize, r: f64) -> Vec<[f32; 3]>;
+    /// A random rotation (four uniform numbers normalised).
+    fn rotation(&mut self) -> Quaternion<f64>;
+    /// A random rotation with a translation of up to `shift` per axis.
+    fn rigid(&mut self, shift: f64) -> RigidTransform<f64>;
+}
 
-impl Rng {
-    /// Uniform in [−1, 1).
-    pub fn unit(&mut self) -> f64 {
-        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        z ^= z >> 31;
-        #[allow(clippy::cast_precision_loss)]
-        let u = (z >> 11) as f64 / (1u64 << 53) as f64;
-        2.0 * u - 1.0
+impl Inputs for Rng {
+    #[allow(clippy::cast_possible_truncation)]
+    fn points(&mut self, n: usize, r: f64) -> Vec<[f32; 3]> {
+        (0..n)
+            .map(|_| [0; 3].map(|_| (r * self.unit()) as f32))
+            .collect()
     }
 
-    /// A random rotation with a translation of up to `shift` per axis.
-    pub fn rigid(&mut self, shift: f64) -> RigidTransform<f64> {
-        let q = loop {
+    fn rotation(&mut self) -> Quaternion<f64> {
+        loop {
             if let Ok(q) = Quaternion::try_from_unnormalized(
                 self.unit(),
                 self.unit(),
                 self.unit(),
                 self.unit(),
             ) {
-                break q;
+                return q;
             }
-        };
+        }
+    }
+
+    fn rigid(&mut self, shift: f64) -> RigidTransform<f64> {
+        let q = self.rotation();
         RigidTransform::new(
             q,
             Vec3::new(

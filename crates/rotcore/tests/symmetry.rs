@@ -709,3 +709,427 @@ fn reduction_power_and_lattice_parts() {
     assert!(s.pow(3).is_lattice_translation() && !s.pow(3).is_identity());
     assert_eq!(s.rotation_order(), 3);
 }
+
+// ---- Laws of the operator algebra on every listed operator ----------------
+
+/// Every operator of every listed group, each also shifted by a lattice
+/// vector (so that translations outside [0, 1) are exercised).
+fn pool() -> Vec<SymOp> {
+    let mut v = Vec::new();
+    for (k, g) in GROUPS.iter().enumerate() {
+        for (i, o) in full_list(g).into_iter().enumerate() {
+            let shift = [(i + k) % 3, (i * 7 + k) % 5, (i * 3) % 4].map(|s| 24 * (s as i32 - 2));
+            let t = o.translation_24ths();
+            v.push(o);
+            v.push(o.with_translation_24ths([0, 1, 2].map(|j| t[j] + shift[j])));
+        }
+    }
+    v
+}
+
+/// (R x + t) evaluated here in f64 from the integer parts.
+fn apply_ref(o: &SymOp, p: [f64; 3]) -> [f64; 3] {
+    let r = mulv(&rot(o), p);
+    let t = o.translation_24ths();
+    [0, 1, 2].map(|i| r[i] + f64::from(t[i]) / 24.0)
+}
+
+/// The matrix–column text `(r r r; r r r; r r r | t t t)` written here.
+fn seitz_text(o: &SymOp) -> String {
+    let rows: Vec<String> = o
+        .rotation()
+        .iter()
+        .map(|r| format!("{} {} {}", r[0], r[1], r[2]))
+        .collect();
+    let t: Vec<String> = o
+        .translation_24ths()
+        .iter()
+        .map(|&v| {
+            let g = num_gcd(i64::from(v), 24).abs();
+            let (n, d) = (i64::from(v) / g, 24 / g);
+            if d == 1 {
+                n.to_string()
+            } else {
+                format!("{n}/{d}")
+            }
+        })
+        .collect();
+    format!("({} | {})", rows.join("; "), t.join(" "))
+}
+
+proptest::proptest! {
+    #![proptest_config(proptest::prelude::ProptestConfig::with_cases(256))]
+
+    /// op · op⁻¹ = op⁻¹ · op = 1, associativity, `then`/`after`/`*`
+    /// agree, powers are repeated products, reduction keeps the operator
+    /// modulo the lattice, and the accessors agree with the integer parts.
+    #[test]
+    fn group_laws_hold_for_every_listed_operator(
+        i in 0usize..2000, j in 0usize..2000, k in 0usize..2000, e in -7i32..8,
+    ) {
+        let p = pool();
+        let (a, b, c) = (p[i % p.len()], p[j % p.len()], p[k % p.len()]);
+        proptest::prop_assert!((a * a.inverse()).is_identity(), "{a}");
+        proptest::prop_assert!((a.inverse() * a).is_identity(), "{a}");
+        proptest::prop_assert_eq!(a.inverse().inverse(), a);
+        proptest::prop_assert_eq!((a * b) * c, a * (b * c));
+        proptest::prop_assert_eq!(a.then(&b), b * a);
+        proptest::prop_assert_eq!(a.after(&b), a * b);
+        proptest::prop_assert_eq!((a * b).inverse(), b.inverse() * a.inverse());
+        // The product against the integer matrices and columns.
+        let ab = a * b;
+        proptest::prop_assert_eq!(rot(&ab), mul(&rot(&a), &rot(&b)));
+        let x = [0.1, -0.37, 0.71];
+        let want = apply_ref(&a, apply_ref(&b, x));
+        let got = ab.apply(x);
+        for q in 0..3 {
+            proptest::prop_assert!((got[q] - want[q]).abs() < 1e-12);
+        }
+        // Powers.
+        let mut acc = SymOp::IDENTITY;
+        for _ in 0..e.unsigned_abs() {
+            acc = if e < 0 { a.inverse() * acc } else { a * acc };
+        }
+        proptest::prop_assert_eq!(a.pow(e), acc);
+        proptest::prop_assert_eq!(a.pow(e) * a.pow(-e), SymOp::IDENTITY);
+        let n = a.rotation_order();
+        proptest::prop_assert!(a.pow(n as i32).is_translation(), "{a}^{n}");
+        for m in 1..n {
+            proptest::prop_assert!(!a.pow(m as i32).is_translation(), "{a}^{m}");
+        }
+        // det, trace, properness, recomputed from R.
+        let d = det(&rot(&a));
+        proptest::prop_assert_eq!(i64::from(a.determinant()), d);
+        proptest::prop_assert_eq!(i64::from(a.trace()), rot(&a)[0][0] + rot(&a)[1][1] + rot(&a)[2][2]);
+        proptest::prop_assert_eq!(a.is_proper(), d == 1);
+        // Reduction and the lattice part: t = reduced(t) + 24 · lattice.
+        let r = a.reduced();
+        let (t, tr, l) = (a.translation_24ths(), r.translation_24ths(), a.lattice_part());
+        for q in 0..3 {
+            proptest::prop_assert!((0..24).contains(&tr[q]));
+            proptest::prop_assert_eq!(t[q], tr[q] + 24 * l[q]);
+        }
+        proptest::prop_assert_eq!(r.rotation(), a.rotation());
+        proptest::prop_assert!(a.eq_mod_lattice(&r) && r.eq_mod_lattice(&a));
+        proptest::prop_assert_eq!(a.eq_mod_lattice(&b), a.reduced() == b.reduced());
+        // Translation accessors.
+        for q in 0..3 {
+            let f = a.translation()[q];
+            proptest::prop_assert_eq!(f.numerator() * 24, i64::from(t[q]) * f.denominator());
+            proptest::prop_assert_eq!(a.translation_f64()[q], f64::from(t[q]) / 24.0);
+        }
+        // The Seitz matrix and `apply` against R x + t.
+        let m4 = a.to_matrix4::<f64>();
+        let y = apply_ref(&a, x);
+        for q in 0..3 {
+            let row = m4.m[q];
+            let v = row[0] * x[0] + row[1] * x[1] + row[2] * x[2] + row[3];
+            proptest::prop_assert!((v - y[q]).abs() < 1e-12);
+            proptest::prop_assert!((a.apply(x)[q] - y[q]).abs() < 1e-12);
+            proptest::prop_assert!((f64::from(a.apply([0.1f32, -0.37, 0.71])[q]) - y[q]).abs() < 1e-5);
+        }
+        proptest::prop_assert_eq!(m4.m[3], [0.0, 0.0, 0.0, 1.0]);
+        // Lattice translations: exactly R = I with an integer t.
+        let lattice = rot(&a) == ID && t.iter().all(|v| v % 24 == 0);
+        proptest::prop_assert_eq!(a.is_lattice_translation(), lattice);
+        proptest::prop_assert_eq!(a.is_translation(), rot(&a) == ID);
+        proptest::prop_assert_eq!(a.is_identity(), rot(&a) == ID && t == [0; 3]);
+        // Text: the triplet and the (R|t) pair, exactly and read back.
+        proptest::prop_assert_eq!(a.seitz().to_string(), seitz_text(&a));
+        proptest::prop_assert_eq!(op(&a.seitz().to_string()), a);
+        proptest::prop_assert_eq!(op(&a.to_string()), a);
+        // The classification's type from (det, trace).
+        let info = a.classify();
+        proptest::prop_assert_eq!(info.rotation_type, expected_type(d, rot(&a)[0][0] + rot(&a)[1][1] + rot(&a)[2][2]));
+        proptest::prop_assert_eq!(info.rotation_type.order(), n);
+        proptest::prop_assert_eq!(info.rotation_type.is_proper(), d == 1);
+    }
+}
+
+#[test]
+fn rotation_types_have_their_symbol_values() {
+    use RotationType::*;
+    for (t, value, order, det, trace) in [
+        (One, 1, 1, 1, 3),
+        (Two, 2, 2, 1, -1),
+        (Three, 3, 3, 1, 0),
+        (Four, 4, 4, 1, 1),
+        (Six, 6, 6, 1, 2),
+        (Inversion, -1, 2, -1, -3),
+        (Mirror, -2, 2, -1, 1),
+        (MinusThree, -3, 6, -1, 0),
+        (MinusFour, -4, 4, -1, -1),
+        (MinusSix, -6, 6, -1, -2),
+    ] {
+        assert_eq!(t.value(), value, "{t:?}");
+        assert_eq!(t.order(), order, "{t:?}");
+        assert_eq!(t.is_proper(), value > 0, "{t:?}");
+        assert_eq!(RotationType::from_det_trace(det, trace), Some(t));
+    }
+    for (d, tr) in [(1, -2), (1, -3), (-1, 2), (-1, 3), (0, 3), (2, 0), (1, 4)] {
+        assert_eq!(RotationType::from_det_trace(d, tr), None, "({d}, {tr})");
+    }
+    assert_eq!(Sense::Positive.as_str(), "+");
+    assert_eq!(Sense::Negative.as_str(), "-");
+}
+
+#[test]
+fn lattice_translation_needs_the_identity_rotation_and_integers() {
+    assert!(op("x+1,y-2,z").is_lattice_translation());
+    assert!(SymOp::IDENTITY.is_lattice_translation());
+    // A rotation with an integer translation, a centring vector, a
+    // rotation with no translation: not lattice translations.
+    assert!(!op("-x+1,-y,z").is_lattice_translation());
+    assert!(!op("x+1/2,y+1/2,z").is_lattice_translation());
+    assert!(!op("-x,-y,z").is_lattice_translation());
+    assert!(!op("x,y,z+1/3").is_lattice_translation());
+    assert!(op("x+1/2,y+1/2,z").is_translation());
+    assert!(!op("-x,-y,z").is_translation());
+}
+
+#[test]
+fn seitz_pairs_print_exactly() {
+    assert_eq!(
+        op("-y,x-y,z+1/3").seitz().to_string(),
+        "(0 -1 0; 1 -1 0; 0 0 1 | 0 0 1/3)"
+    );
+    assert_eq!(
+        op("x-1/2,-z+5/4,y").seitz().to_string(),
+        "(1 0 0; 0 0 -1; 0 1 0 | -1/2 5/4 0)"
+    );
+    assert_eq!(
+        SymOp::IDENTITY.seitz().to_string(),
+        "(1 0 0; 0 1 0; 0 0 1 | 0 0 0)"
+    );
+    assert_eq!(op("x,2x-y,-z+1").to_string(), "x,2x-y,-z+1");
+    assert_eq!(op("-x,-y,-z").to_string(), "-x,-y,-z");
+    assert_eq!(op("x,y,z-1/4").to_string(), "x,y,z-1/4");
+    assert_eq!(SymOp::default(), SymOp::IDENTITY);
+    assert_eq!(SymOp::IDENTITY.to_string(), "x,y,z");
+}
+
+/// Decimal translations are read as the nearest multiple of 1/24 when
+/// within 5e-4 of it (text with four decimals or more), else refused; the
+/// same for the numbers of a Seitz matrix; rotation entries within 1e-6 of
+/// an integer.
+#[test]
+fn decimal_tolerances_at_their_edges() {
+    let third = "x,y,z+1/3";
+    for ok in [
+        "x,y,z+0.3333",
+        "x,y,z+0.3338",
+        "x,y,z+0.3329",
+        "x,y,z+0.333333",
+    ] {
+        assert_eq!(op(ok).to_string(), third, "{ok}");
+    }
+    for bad in ["x,y,z+0.3339", "x,y,z+0.3327", "x,y,z+0.33"] {
+        assert!(
+            matches!(SymOp::parse(bad), Err(SymmetryError::Translation { .. })),
+            "{bad}"
+        );
+    }
+    let seitz = |t: f64, r: f64| {
+        SymOp::try_from_seitz([
+            [r, 0.0, 0.0, 0.0],
+            [0.0, 1.0, 0.0, 0.0],
+            [0.0, 0.0, 1.0, t],
+            [0.0, 0.0, 0.0, 1.0],
+        ])
+    };
+    let t = 1.0 / 3.0;
+    assert_eq!(seitz(t + 4.9e-4, 1.0).unwrap().to_string(), third);
+    assert_eq!(seitz(t - 4.9e-4, 1.0).unwrap().to_string(), third);
+    assert!(matches!(
+        seitz(t + 5.1e-4, 1.0),
+        Err(SymmetryError::Translation { .. })
+    ));
+    assert!(matches!(
+        seitz(t - 5.1e-4, 1.0),
+        Err(SymmetryError::Translation { .. })
+    ));
+    assert!(matches!(
+        seitz(f64::NAN, 1.0),
+        Err(SymmetryError::Translation { .. })
+    ));
+    assert!(matches!(
+        seitz(1e12, 1.0),
+        Err(SymmetryError::Translation { .. })
+    ));
+    assert_eq!(seitz(0.0, 1.0 + 0.9e-6).unwrap(), SymOp::IDENTITY);
+    assert_eq!(seitz(0.0, 1.0 - 0.9e-6).unwrap(), SymOp::IDENTITY);
+    assert!(matches!(
+        seitz(0.0, 1.0 + 1.1e-6),
+        Err(SymmetryError::NonIntegerRotation { .. })
+    ));
+    assert!(matches!(
+        seitz(0.0, f64::INFINITY),
+        Err(SymmetryError::NonIntegerRotation { .. })
+    ));
+    // Text entries likewise.
+    assert_eq!(op("1.0000009 0 0 0 0 1 0 0 0 0 1 0"), SymOp::IDENTITY);
+    assert!(matches!(
+        SymOp::parse("1.0000011 0 0 0 0 1 0 0 0 0 1 0"),
+        Err(SymmetryError::NonIntegerRotation { .. })
+    ));
+    // Entries up to 1000 are read (a mirror with a large shear), 1001 not.
+    let big = |e: i32| SymOp::try_from_parts([[1, 0, 0], [e, -1, 0], [0, 0, 1]], [0; 3]);
+    let m = big(1000).unwrap();
+    assert!((m * m).is_identity());
+    assert_eq!(op("1 0 0 0 1000 -1 0 0 0 0 1 0"), m);
+    assert!(matches!(
+        big(1001),
+        Err(SymmetryError::InfiniteOrder { .. })
+    ));
+    assert!(matches!(
+        SymOp::parse("1 0 0 0 1001 -1 0 0 0 0 1 0"),
+        Err(SymmetryError::NonIntegerRotation { .. } | SymmetryError::InfiniteOrder { .. })
+    ));
+    // Fractions must be multiples of 1/24 exactly.
+    assert!(SymOp::try_new(
+        ID.map(|r| r.map(|e| e as i32)),
+        [Fraction::new(1, 5), Fraction::ZERO, Fraction::ZERO]
+    )
+    .is_err());
+    assert_eq!(
+        SymOp::try_new(
+            ID.map(|r| r.map(|e| e as i32)),
+            [
+                Fraction::new(1, 8),
+                Fraction::new(-5, 6),
+                Fraction::new(7, 3)
+            ]
+        )
+        .unwrap()
+        .translation_24ths(),
+        [3, -20, 56]
+    );
+}
+
+#[test]
+fn trivial_and_empty_groups() {
+    let g = SymOpGroup::<192>::trivial();
+    assert_eq!(g.order(), 1);
+    assert_eq!(g.ops(), &[SymOp::IDENTITY]);
+    assert!(g.contains(&op("x+1,y,z-3")));
+    assert!(!g.contains(&op("-x,y,z")));
+    assert_eq!(SymOpGroup::<0>::trivial().order(), 0);
+    let e = SymOpGroup::<192>::generate(&[]).unwrap();
+    assert_eq!(e.ops(), &[SymOp::IDENTITY]);
+    assert!(!e.is_centrosymmetric());
+    assert_eq!(e.point_group().order(), 1);
+    assert_eq!(e.point_group().name(), Some("1"));
+    assert_eq!(
+        SymOpGroup::<192>::generate_with_limit(&[], 0).unwrap_err(),
+        SymmetryError::TooLarge { limit: 0 }
+    );
+    assert_eq!(
+        SymOpGroup::<192>::try_from_ops(&[]).unwrap_err(),
+        SymmetryError::Empty
+    );
+    // A limit above N is N.
+    assert!(SymOpGroup::<2>::generate_with_limit(&[op("-x,-y,-z")], 100).is_ok());
+    assert!(SymOpGroup::<2>::generate_with_limit(&[op("-x,-y,z"), op("x,-y,-z")], 100).is_err());
+}
+
+#[test]
+fn the_identity_comes_first() {
+    for g in GROUPS {
+        let mut ops = full_list(g);
+        ops.reverse();
+        let from_ops = SymOpGroup::<192>::try_from_ops(&ops).unwrap();
+        assert!(from_ops.ops()[0].is_identity(), "{}", g.name);
+        assert_eq!(from_ops.order(), ops.len(), "{}", g.name);
+        let generated = SymOpGroup::<192>::generate(&ops[..ops.len().min(4)]).unwrap();
+        assert!(generated.ops()[0].is_identity(), "{}", g.name);
+        // Every element is reduced and listed once.
+        let all = generated.ops();
+        for (i, a) in all.iter().enumerate() {
+            assert_eq!(*a, a.reduced());
+            assert!(!all[..i].contains(a));
+        }
+    }
+}
+
+#[test]
+fn centrosymmetry_is_an_inversion_rotation_part() {
+    let group = |gens: &[&str]| {
+        SymOpGroup::<192>::generate(&gens.iter().map(|s| op(s)).collect::<Vec<_>>()).unwrap()
+    };
+    assert!(group(&["-x,-y,-z"]).is_centrosymmetric());
+    // The inversion centre off the origin still counts.
+    assert!(group(&["-x+1/2,-y,-z+1/4"]).is_centrosymmetric());
+    assert!(group(&["-x,y+1/2,-z+1/2", "-x,-y,-z"]).is_centrosymmetric());
+    assert!(!group(&["-x+1/2,-y,z+1/2", "-x,y+1/2,-z+1/2"]).is_centrosymmetric());
+    // -4 contains no inversion; its square is a 2-fold.
+    assert!(!group(&["y,-x,-z"]).is_centrosymmetric());
+    assert!(!group(&["x,y,-z"]).is_centrosymmetric());
+    // Every listed group: centrosymmetric exactly when −1 is in its point group.
+    for g in GROUPS {
+        let s = SymOpGroup::<192>::try_from_ops(&full_list(g)).unwrap();
+        let inv = [[-1, 0, 0], [0, -1, 0], [0, 0, -1]];
+        assert_eq!(
+            s.is_centrosymmetric(),
+            s.point_group().rotations().contains(&inv),
+            "{}",
+            g.name
+        );
+        let centring = s.centring_translations().count();
+        assert_eq!(centring, g.centring.len() + 1, "{}", g.name);
+    }
+}
+
+#[test]
+fn operator_and_group_errors_say_what_is_wrong() {
+    let text = |e: SymmetryError| e.to_string();
+    assert_eq!(
+        text(SymOp::parse("x,y").unwrap_err()),
+        "cannot read the operator at byte 3: ".to_owned()
+            + match SymOp::parse("x,y").unwrap_err() {
+                SymmetryError::Syntax { reason, .. } => reason,
+                _ => unreachable!(),
+            }
+    );
+    assert_eq!(
+        text(SymOp::parse("x,y,z+1/5").unwrap_err()),
+        "translation 0.2 is not a multiple of 1/24"
+    );
+    assert_eq!(
+        text(SymOp::parse("2x,y,z").unwrap_err()),
+        "rotation part has determinant 2; a symmetry operator needs +1 or -1"
+    );
+    assert_eq!(
+        text(SymOp::parse("x+y,y,z").unwrap_err()),
+        "rotation part (trace 3, determinant 1) has infinite order; it is not a crystallographic rotation"
+    );
+    assert!(text(SymmetryError::NonIntegerRotation { value: 0.5 })
+        .starts_with("rotation part entry 0.5 is not an integer"));
+    assert_eq!(
+        text(SymmetryError::BottomRow),
+        "the last row of a 4x4 Seitz matrix must be 0 0 0 1"
+    );
+    assert_eq!(
+        text(SymmetryError::TooLarge { limit: 4 }),
+        "the operators generate more than 4 operators modulo lattice translations"
+    );
+    assert_eq!(
+        text(SymmetryError::NotClosed {
+            first: 1,
+            second: 2
+        }),
+        "not a group: the product of operators 1 and 2 is not in the set"
+    );
+    assert_eq!(text(SymmetryError::Empty), "no operators");
+    assert!(text(SymmetryError::Improper).starts_with("operator is improper"));
+    assert_eq!(
+        text(SymmetryError::Cell {
+            reason: "a is zero"
+        }),
+        "invalid unit cell: a is zero"
+    );
+    assert!(text(SymmetryError::NotIsometry {
+        deviation: 0.5,
+        tolerance: 1e-6
+    })
+    .contains("deviates from orthogonal by 5e-1 (tolerance 1e-6)"));
+}

@@ -1,0 +1,676 @@
+//! Superposition against an independent f64 reference: Kabsch through the
+//! singular value decomposition of nalgebra (`testkit::kabsch`: centroids,
+//! H = Σ w x̃ ỹᵀ, R = V diag(1, 1, sign det(V Uᵀ)) Uᵀ, RMSD evaluated point
+//! by point).
+
+use rotcore::{
+    rmsd_with, superpose, superpose_trimmed, superposed_rmsd, Correlation, Quaternion,
+    RigidTransform, Solver, SuperposeError, Trim, Vec3,
+};
+use testkit::nalgebra::{Matrix3 as NMatrix3, Vector3};
+use testkit::{kabsch, ref_rmsd, SplitMix64 as Rng};
+
+/// Random rotations from the shared generator.
+trait Rotations {
+    fn rotation(&mut self) -> Quaternion<f64>;
+}
+
+impl Rotations for Rng {
+    fn rotation(&mut self) -> Quaternion<f64> {
+        Quaternion::try_from_unnormalized(self.unit(), self.unit(), self.unit(), self.unit())
+            .expect("non-zero")
+    }
+}
+
+fn to_nalgebra(q: &Quaternion<f64>) -> NMatrix3<f64> {
+    let m = q.to_matrix().m;
+    NMatrix3::from_fn(|i, j| m[i][j])
+}
+
+/// `fixed = R moving + t + noise`.
+fn make_pair(
+    rng: &mut Rng,
+    n: usize,
+    q: &Quaternion<f64>,
+    t: Vec3<f64>,
+    noise: f64,
+) -> (Vec<[f64; 3]>, Vec<[f64; 3]>) {
+    let moving: Vec<[f64; 3]> = (0..n).map(|_| rng.point(15.0)).collect();
+    let fixed = moving
+        .iter()
+        .map(|p| {
+            let e = rng.point(noise);
+            let y = q.rotate(Vec3::from_array(*p)) + t;
+            [y.x + e[0], y.y + e[1], y.z + e[2]]
+        })
+        .collect();
+    (moving, fixed)
+}
+
+#[test]
+fn exact_sets_are_recovered_to_rounding() {
+    let mut rng = Rng(1);
+    for n in [3, 4, 10, 100, 1000] {
+        for _ in 0..20 {
+            let q = rng.rotation();
+            let t = Vec3::from_array(rng.point(30.0));
+            let (moving, fixed) = make_pair(&mut rng, n, &q, t, 0.0);
+            let fit = superpose(&moving, &fixed, None).unwrap();
+            assert!(fit.transform.rotation.angle_to(&q) < 1e-12, "n {n}");
+            assert!((fit.transform.translation - t).norm() < 1e-11, "n {n}");
+            assert!(fit.rmsd < 1e-12, "n {n}: {}", fit.rmsd);
+            assert_eq!(fit.count, n);
+            assert_eq!(fit.det_sign, if n == 3 { 0 } else { 1 });
+        }
+    }
+}
+
+#[test]
+fn noisy_sets_match_the_svd_reference() {
+    let mut rng = Rng(2);
+    let mut worst: f64 = 0.0;
+    for n in [4, 25, 300, 3341] {
+        for noise in [0.01, 0.5, 3.0] {
+            let q = rng.rotation();
+            let t = Vec3::from_array(rng.point(30.0));
+            let (moving, fixed) = make_pair(&mut rng, n, &q, t, noise);
+            let (r, tr, rmsd) = kabsch(&moving, &fixed, None);
+            let fit = superpose(&moving, &fixed, None).unwrap();
+            assert_eq!(fit.solver, Solver::Qcp);
+            let d = (fit.rmsd - rmsd).abs();
+            worst = worst.max(d);
+            assert!(d < 1e-9, "n {n} noise {noise}: {} vs {rmsd}", fit.rmsd);
+            assert!((to_nalgebra(&fit.transform.rotation) - r).abs().max() < 1e-9);
+            let tt = fit.transform.translation;
+            assert!((Vector3::new(tt.x, tt.y, tt.z) - tr).norm() < 1e-8);
+            // The RMSD-only path and the RMSD recomputed from the transform agree.
+            let fast = superposed_rmsd(&moving, &fixed, None).unwrap();
+            assert!((fast - rmsd).abs() < 1e-9);
+            let again = rmsd_with(&fit.transform, &moving, &fixed, None).unwrap();
+            assert!((again - rmsd).abs() < 1e-9);
+        }
+    }
+    println!("largest |RMSD - reference| (f64): {worst:e} Å");
+}
+
+#[test]
+fn f32_input_is_summed_in_f64() {
+    let mut rng = Rng(3);
+    let mut worst: f64 = 0.0;
+    for _ in 0..20 {
+        let q = rng.rotation();
+        let t = Vec3::from_array(rng.point(30.0));
+        let (moving, fixed) = make_pair(&mut rng, 500, &q, t, 0.3);
+        #[allow(clippy::cast_possible_truncation)]
+        let f =
+            |v: &[[f64; 3]]| -> Vec<[f32; 3]> { v.iter().map(|p| p.map(|c| c as f32)).collect() };
+        let (m32, f32s) = (f(&moving), f(&fixed));
+        let back =
+            |v: &[[f32; 3]]| -> Vec<[f64; 3]> { v.iter().map(|p| p.map(f64::from)).collect() };
+        let (_, _, rmsd) = kabsch(&back(&m32), &back(&f32s), None);
+        let fit = superpose(&m32, &f32s, None).unwrap();
+        let d = (f64::from(fit.rmsd) - rmsd).abs();
+        worst = worst.max(d);
+        assert!(d < 1e-4, "{} vs {rmsd}", fit.rmsd);
+        let vecs: Vec<Vec3<f32>> = m32.iter().map(|p| Vec3::from_array(*p)).collect();
+        let vecs_fixed: Vec<Vec3<f32>> = f32s.iter().map(|p| Vec3::from_array(*p)).collect();
+        assert_eq!(superpose(&vecs, &vecs_fixed, None).unwrap(), fit);
+    }
+    println!("largest |RMSD - reference| (f32 input): {worst:e} Å");
+}
+
+#[test]
+fn weights_match_the_weighted_reference() {
+    let mut rng = Rng(4);
+    for _ in 0..20 {
+        let q = rng.rotation();
+        let (moving, fixed) = make_pair(&mut rng, 200, &q, Vec3::new(3.0, -2.0, 1.0), 1.0);
+        let w: Vec<f64> = (0..200)
+            .map(|i| if i % 10 == 0 { 0.0 } else { 1.5 + rng.unit() })
+            .collect();
+        let (r, _, rmsd) = kabsch(&moving, &fixed, Some(&w));
+        let fit = superpose(&moving, &fixed, Some(&w)).unwrap();
+        assert!((fit.rmsd - rmsd).abs() < 1e-9);
+        assert!((to_nalgebra(&fit.transform.rotation) - r).abs().max() < 1e-9);
+        assert!((fit.weight_sum - w.iter().sum::<f64>()).abs() < 1e-9);
+        // Zero weights drop the pair: the same as leaving it out.
+        let keep: Vec<usize> = (0..200).filter(|i| i % 10 != 0).collect();
+        let sub = |v: &[[f64; 3]]| -> Vec<[f64; 3]> { keep.iter().map(|&i| v[i]).collect() };
+        let ws: Vec<f64> = keep.iter().map(|&i| w[i]).collect();
+        let sub_fit = superpose(&sub(&moving), &sub(&fixed), Some(&ws)).unwrap();
+        assert!((sub_fit.rmsd - fit.rmsd).abs() < 1e-9);
+    }
+}
+
+#[test]
+fn fit_on_a_subset_scored_on_all() {
+    let mut rng = Rng(5);
+    let q = rng.rotation();
+    let (moving, fixed) = make_pair(&mut rng, 400, &q, Vec3::new(1.0, 2.0, 3.0), 0.8);
+    let ca: Vec<usize> = (0..400).step_by(8).collect();
+    let sub = |v: &[[f64; 3]]| -> Vec<[f64; 3]> { ca.iter().map(|&i| v[i]).collect() };
+    let fit = superpose(&sub(&moving), &sub(&fixed), None).unwrap();
+    let (r, t, _) = kabsch(&sub(&moving), &sub(&fixed), None);
+    let reference = ref_rmsd(&r, &t, &moving, &fixed, None);
+    let score = rmsd_with(&fit.transform, &moving, &fixed, None).unwrap();
+    assert!((score - reference).abs() < 1e-9, "{score} vs {reference}");
+    // Scoring on the subset itself gives the fit's RMSD.
+    let own = rmsd_with(&fit.transform, &sub(&moving), &sub(&fixed), None).unwrap();
+    assert!((own - fit.rmsd).abs() < 1e-9);
+}
+
+#[test]
+fn trimming_drops_the_outliers_and_fits_the_rest() {
+    let mut rng = Rng(6);
+    for _ in 0..10 {
+        let q = rng.rotation();
+        let (moving, mut fixed) = make_pair(&mut rng, 300, &q, Vec3::new(1.0, 0.0, -4.0), 0.2);
+        let outliers: Vec<usize> = (0..300).filter(|i| i % 23 == 5).collect();
+        for &i in &outliers {
+            let e = rng.point(1.0);
+            fixed[i] = [
+                fixed[i][0] + 8.0 + e[0],
+                fixed[i][1] - 6.0,
+                fixed[i][2] + 5.0,
+            ];
+        }
+        let mut kept = vec![false; 300];
+        let fit = superpose_trimmed(
+            &moving,
+            &fixed,
+            None,
+            Trim {
+                cutoff: 2.5,
+                cycles: 5,
+            },
+            &mut kept,
+        )
+        .unwrap();
+        for (i, k) in kept.iter().enumerate() {
+            if outliers.contains(&i) {
+                assert!(!k, "outlier {i} kept");
+            }
+        }
+        assert_eq!(fit.count, kept.iter().filter(|k| **k).count());
+        assert!(fit.count >= 300 - outliers.len() - 5, "kept {}", fit.count);
+        // The final fit is the reference fit of the kept pairs.
+        let sel = |v: &[[f64; 3]]| -> Vec<[f64; 3]> {
+            v.iter()
+                .zip(&kept)
+                .filter(|(_, k)| **k)
+                .map(|(p, _)| *p)
+                .collect()
+        };
+        let (_, _, rmsd) = kabsch(&sel(&moving), &sel(&fixed), None);
+        assert!((fit.rmsd - rmsd).abs() < 1e-9);
+        // Zero cycles is the plain fit.
+        let plain = superpose(&moving, &fixed, None).unwrap();
+        let zero = superpose_trimmed(
+            &moving,
+            &fixed,
+            None,
+            Trim {
+                cutoff: 2.5,
+                cycles: 0,
+            },
+            &mut kept,
+        )
+        .unwrap();
+        assert_eq!(plain, zero);
+        assert!(kept.iter().all(|k| *k));
+    }
+}
+
+#[test]
+fn planar_sets_match_the_reference() {
+    let mut rng = Rng(7);
+    for _ in 0..20 {
+        let moving: Vec<[f64; 3]> = (0..50)
+            .map(|_| {
+                let p = rng.point(10.0);
+                [p[0], p[1], 0.0]
+            })
+            .collect();
+        let q = rng.rotation();
+        let fixed: Vec<[f64; 3]> = moving
+            .iter()
+            .map(|p| {
+                let e = rng.point(0.1);
+                let y = q.rotate(Vec3::from_array(*p));
+                [y.x + e[0], y.y + e[1], y.z + e[2]]
+            })
+            .collect();
+        let (_, _, rmsd) = kabsch(&moving, &fixed, None);
+        let fit = superpose(&moving, &fixed, None).unwrap();
+        assert!((fit.rmsd - rmsd).abs() < 1e-9, "{} vs {rmsd}", fit.rmsd);
+        // Exactly planar and exact: the rotation is still determined.
+        let exact: Vec<[f64; 3]> = moving
+            .iter()
+            .map(|p| q.rotate(Vec3::from_array(*p)).to_array())
+            .collect();
+        let fit = superpose(&moving, &exact, None).unwrap();
+        assert!(fit.transform.rotation.angle_to(&q) < 1e-10);
+        assert!(fit.rmsd < 1e-12);
+        assert_eq!(fit.det_sign, 0);
+    }
+}
+
+#[test]
+fn collinear_sets_fall_back_and_still_fit() {
+    let mut rng = Rng(8);
+    for _ in 0..20 {
+        let dir = Vec3::from_array(rng.point(1.0)).try_normalize().unwrap();
+        let moving: Vec<[f64; 3]> = (0..30)
+            .map(|i| (dir * (f64::from(i) * 1.5 - 10.0)).to_array())
+            .collect();
+        let q = rng.rotation();
+        let t = Vec3::from_array(rng.point(20.0));
+        let fixed: Vec<[f64; 3]> = moving
+            .iter()
+            .map(|p| (q.rotate(Vec3::from_array(*p)) + t).to_array())
+            .collect();
+        let fit = superpose(&moving, &fixed, None).unwrap();
+        assert_eq!(fit.solver, Solver::Jacobi);
+        assert!(fit.rmsd < 1e-9, "{}", fit.rmsd);
+        // The rotation about the line is free, but the line maps onto the line.
+        let again = rmsd_with(&fit.transform, &moving, &fixed, None).unwrap();
+        assert!(again < 1e-9);
+        let (_, _, rmsd) = kabsch(&moving, &fixed, None);
+        assert!((fit.rmsd - rmsd).abs() < 1e-9);
+    }
+}
+
+#[test]
+fn identical_and_single_point_sets() {
+    let mut rng = Rng(9);
+    let a: Vec<[f64; 3]> = (0..100).map(|_| rng.point(20.0)).collect();
+    let fit = superpose(&a, &a, None).unwrap();
+    assert!(fit.rmsd < 1e-13, "{}", fit.rmsd);
+    assert!(fit.transform.rotation.angle() < 1e-13);
+    assert!(fit.transform.translation.norm() < 1e-12);
+    assert!(superposed_rmsd(&a, &a, None).unwrap() < 1e-13);
+
+    let fit = superpose(&[[1.0, 2.0, 3.0]], &[[4.0, 4.0, 4.0]], None).unwrap();
+    assert_eq!(fit.solver, Solver::Trivial);
+    assert_eq!(fit.rmsd, 0.0);
+    assert_eq!(fit.transform.rotation, Quaternion::IDENTITY);
+    assert!((fit.transform.translation - Vec3::new(3.0, 2.0, 1.0)).norm() < 1e-15);
+}
+
+#[test]
+fn mirror_images_get_the_best_proper_rotation() {
+    let mut rng = Rng(10);
+    for _ in 0..20 {
+        let moving: Vec<[f64; 3]> = (0..60).map(|_| rng.point(10.0)).collect();
+        let q = rng.rotation();
+        let fixed: Vec<[f64; 3]> = moving
+            .iter()
+            .map(|p| q.rotate(Vec3::new(p[0], p[1], -p[2])).to_array())
+            .collect();
+        let (r, _, rmsd) = kabsch(&moving, &fixed, None);
+        let fit = superpose(&moving, &fixed, None).unwrap();
+        assert_eq!(fit.det_sign, -1);
+        assert!(fit.rmsd > 1.0);
+        assert!((fit.rmsd - rmsd).abs() < 1e-9);
+        assert!((to_nalgebra(&fit.transform.rotation) - r).abs().max() < 1e-8);
+        assert!((fit.rotation().matrix().determinant() - 1.0).abs() < 1e-12);
+    }
+}
+
+#[test]
+fn half_turns_are_recovered() {
+    let mut rng = Rng(11);
+    let axes = [
+        Vec3::X,
+        Vec3::Y,
+        Vec3::Z,
+        Vec3::new(1.0, 1.0, 0.0),
+        Vec3::new(1.0, -2.0, 3.0),
+    ];
+    for axis in axes {
+        let q = Quaternion::from_axis_angle_unchecked(
+            axis.try_normalize().unwrap(),
+            core::f64::consts::PI,
+        );
+        let (moving, fixed) = make_pair(&mut rng, 80, &q, Vec3::new(0.5, 0.5, 0.5), 0.0);
+        let fit = superpose(&moving, &fixed, None).unwrap();
+        assert!(fit.transform.rotation.angle_to(&q) < 1e-12, "axis {axis:?}");
+        assert!(fit.rmsd < 1e-12);
+        let (_, _, rmsd) = kabsch(&moving, &fixed, None);
+        assert!((fit.rmsd - rmsd).abs() < 1e-9);
+    }
+}
+
+#[test]
+fn huge_offsets_lose_no_digits() {
+    let mut rng = Rng(12);
+    for _ in 0..10 {
+        let q = rng.rotation();
+        let offset = Vec3::new(1e4, -1e4, 1e4);
+        let (mut moving, fixed) = make_pair(&mut rng, 500, &q, offset, 0.05);
+        for p in &mut moving {
+            *p = [p[0] - 1e4, p[1] + 1e4, p[2] + 1e4];
+        }
+        let (_, _, rmsd) = kabsch(&moving, &fixed, None);
+        let fit = superpose(&moving, &fixed, None).unwrap();
+        assert!((fit.rmsd - rmsd).abs() < 1e-9, "{} vs {rmsd}", fit.rmsd);
+        assert!(fit.transform.rotation.angle_to(&q) < 1e-3);
+    }
+}
+
+#[test]
+fn qcp_and_jacobi_agree_on_the_key_matrix() {
+    let mut rng = Rng(13);
+    for _ in 0..200 {
+        let m: [[f64; 3]; 3] = [rng.point(50.0), rng.point(50.0), rng.point(50.0)];
+        let frob: f64 = m.iter().flatten().map(|e| e * e).sum();
+        let c = Correlation {
+            m,
+            inner: 2.0 * 3f64.sqrt() * frob.sqrt() + 10.0,
+            weight_sum: 10.0,
+        };
+        let (q, j) = (c.fit(), c.fit_jacobi());
+        assert_eq!(q.solver, Solver::Qcp);
+        assert!((q.lambda - j.lambda).abs() < 1e-10 * j.lambda.abs().max(1.0));
+        assert!(q.rotation.angle_to(&j.rotation) < 1e-7);
+        let (msd, _) = c.msd();
+        assert!((msd - q.msd).abs() < 1e-10 * c.inner);
+    }
+}
+
+#[test]
+fn bad_input_gets_typed_errors() {
+    let a = [[0.0_f64, 0.0, 0.0], [1.0, 0.0, 0.0]];
+    let b = [[0.0_f64, 0.0, 0.0]];
+    assert_eq!(
+        superpose(&a, &b, None),
+        Err(SuperposeError::LengthMismatch {
+            what: "fixed",
+            expected: 2,
+            found: 1
+        })
+    );
+    let empty: [[f64; 3]; 0] = [];
+    assert_eq!(superpose(&empty, &empty, None), Err(SuperposeError::Empty));
+    assert_eq!(
+        superpose(&a, &a, Some(&[1.0, -1.0])),
+        Err(SuperposeError::NegativeWeight {
+            index: 1,
+            weight: -1.0
+        })
+    );
+    assert_eq!(
+        superpose(&a, &a, Some(&[0.0, 0.0])),
+        Err(SuperposeError::ZeroWeight)
+    );
+    assert_eq!(
+        superpose(&a, &a, Some(&[1.0])),
+        Err(SuperposeError::LengthMismatch {
+            what: "weights",
+            expected: 2,
+            found: 1
+        })
+    );
+    let nan = [[0.0, 0.0, 0.0], [f64::NAN, 0.0, 0.0]];
+    assert_eq!(
+        superpose(&a, &nan, None),
+        Err(SuperposeError::NonFinite {
+            what: "fixed",
+            index: 1
+        })
+    );
+    assert_eq!(
+        superposed_rmsd(&nan, &a, None),
+        Err(SuperposeError::NonFinite {
+            what: "moving",
+            index: 1
+        })
+    );
+    assert_eq!(
+        rmsd_with(
+            &RigidTransform::IDENTITY,
+            &a,
+            &a,
+            Some(&[f64::INFINITY, 1.0])
+        ),
+        Err(SuperposeError::NonFinite {
+            what: "weights",
+            index: 0
+        })
+    );
+    let mut kept = [true; 2];
+    assert_eq!(
+        superpose_trimmed(
+            &a,
+            &a,
+            None,
+            Trim {
+                cutoff: -1.0,
+                cycles: 1
+            },
+            &mut kept
+        ),
+        Err(SuperposeError::BadCutoff { cutoff: -1.0 })
+    );
+    let mut short = [true; 1];
+    assert!(matches!(
+        superpose_trimmed(
+            &a,
+            &a,
+            None,
+            Trim {
+                cutoff: 2.0,
+                cycles: 1
+            },
+            &mut short
+        ),
+        Err(SuperposeError::LengthMismatch { what: "kept", .. })
+    ));
+    // Messages name the problem.
+    let e = superpose(&a, &b, None).unwrap_err().to_string();
+    assert!(
+        e.contains("fixed has 1 entries") && e.contains("2 points"),
+        "{e}"
+    );
+}
+
+// ---- The correlation-matrix interface against sums formed here -----------
+
+/// M, G and W of a weighted pair, formed here from the points: centroids,
+/// M = Σ w x̃ ỹᵀ, G = Σ w (|x̃|² + |ỹ|²), W = Σ w.
+fn correlation(moving: &[[f64; 3]], fixed: &[[f64; 3]], w: &[f64]) -> Correlation {
+    let total: f64 = w.iter().sum();
+    let centre = |s: &[[f64; 3]]| {
+        [0, 1, 2].map(|a| s.iter().zip(w).map(|(p, w)| w * p[a]).sum::<f64>() / total)
+    };
+    let (cx, cy) = (centre(moving), centre(fixed));
+    let mut m = [[0.0; 3]; 3];
+    let mut inner = 0.0;
+    for ((x, y), w) in moving.iter().zip(fixed).zip(w) {
+        let xt = [0, 1, 2].map(|a| x[a] - cx[a]);
+        let yt = [0, 1, 2].map(|a| y[a] - cy[a]);
+        for a in 0..3 {
+            for b in 0..3 {
+                m[a][b] += w * xt[a] * yt[b];
+            }
+            inner += w * (xt[a] * xt[a] + yt[a] * yt[a]);
+        }
+    }
+    Correlation {
+        m,
+        inner,
+        weight_sum: total,
+    }
+}
+
+#[test]
+fn correlation_solutions_match_the_svd_reference() {
+    let mut rng = Rng(30);
+    for (n, noise) in [(5, 0.3), (40, 1.0), (200, 0.05), (12, 3.0)] {
+        for _ in 0..10 {
+            let q = rng.rotation();
+            let t = Vec3::from_array(rng.point(10.0));
+            let (moving, fixed) = make_pair(&mut rng, n, &q, t, noise);
+            let w: Vec<f64> = (0..n).map(|i| 0.5 + (i % 4) as f64).collect();
+            let c = correlation(&moving, &fixed, &w);
+            let (r, tr, rmsd) = kabsch(&moving, &fixed, Some(&w));
+            let want_msd = rmsd * rmsd;
+            // λ₁ = Σ w ỹ·R x̃ = (G − W·msd)/2 with the reference rotation.
+            let want_lambda = 0.5 * (c.inner - c.weight_sum * want_msd);
+            for (s, solver) in [(c.fit(), Solver::Qcp), (c.fit_jacobi(), Solver::Jacobi)] {
+                assert_eq!(s.solver, solver);
+                assert!(
+                    (s.msd - want_msd).abs() <= 1e-9 * (1.0 + want_msd),
+                    "{solver:?}: {} vs {want_msd}",
+                    s.msd
+                );
+                assert!((s.lambda - want_lambda).abs() <= 1e-9 * c.inner);
+                assert!((to_nalgebra(&s.rotation) - r).abs().max() < 1e-8);
+                assert!(s.rotation.rho() >= 0.0, "canonical");
+            }
+            let (msd, trusted) = c.msd();
+            assert!((msd - want_msd).abs() <= 1e-9 * (1.0 + want_msd));
+            assert!(trusted, "msd {msd} is far above rounding");
+            // The public fit reports the same, and its translation is the
+            // reference's.
+            let fit = superpose(&moving, &fixed, Some(&w)).unwrap();
+            assert!((fit.rmsd - rmsd).abs() < 1e-9);
+            let ft = fit.transform.translation;
+            assert!((Vector3::new(ft.x, ft.y, ft.z) - tr).norm() < 1e-8);
+            assert_eq!(fit.weight_sum, w.iter().sum::<f64>());
+            let m = fit.rotation();
+            let mr = NMatrix3::from_fn(|i, j| m.matrix().m[i][j]);
+            assert!((mr - r).abs().max() < 1e-8);
+            // det_sign is the sign of det M.
+            let det = NMatrix3::from_fn(|i, j| c.m[i][j]).determinant();
+            assert_eq!(c.det_sign(), if det > 0.0 { 1 } else { -1 }, "{det}");
+            assert_eq!(fit.det_sign, c.det_sign());
+        }
+    }
+}
+
+#[test]
+fn det_sign_tells_mirror_images_and_flat_sets() {
+    let mut rng = Rng(31);
+    let moving: Vec<[f64; 3]> = (0..20).map(|_| rng.point(5.0)).collect();
+    let w = vec![1.0; 20];
+    let same = correlation(&moving, &moving, &w);
+    assert_eq!(same.det_sign(), 1);
+    let mirror: Vec<[f64; 3]> = moving.iter().map(|p| [p[0], p[1], -p[2]]).collect();
+    assert_eq!(correlation(&moving, &mirror, &w).det_sign(), -1);
+    let flat: Vec<[f64; 3]> = moving.iter().map(|p| [p[0], p[1], 0.0]).collect();
+    assert_eq!(correlation(&flat, &flat, &w).det_sign(), 0);
+    // Rounding-level det against ‖M‖³: a flat set lifted by 1e-9 is still
+    // flat; lifted by 1e-3 it has a handedness.
+    let lift = |h: f64| -> Vec<[f64; 3]> {
+        flat.iter()
+            .enumerate()
+            .map(|(i, p)| [p[0], p[1], if i % 2 == 0 { h } else { -h }])
+            .collect()
+    };
+    assert_eq!(correlation(&lift(1e-9), &lift(1e-9), &w).det_sign(), 0);
+    assert_eq!(correlation(&lift(1e-3), &lift(1e-3), &w).det_sign(), 1);
+    let zero = Correlation {
+        m: [[0.0; 3]; 3],
+        inner: 0.0,
+        weight_sum: 1.0,
+    };
+    assert_eq!(zero.det_sign(), 0);
+}
+
+#[test]
+fn trivial_and_noise_level_correlations() {
+    // Every point on its centroid: nothing to rotate.
+    let p = vec![[1.0, 2.0, 3.0]; 4];
+    let c = correlation(&p, &p, &[1.0; 4]);
+    let s = c.fit();
+    assert_eq!(s.solver, Solver::Trivial);
+    assert_eq!((s.msd, s.lambda), (0.0, 0.0));
+    assert_eq!(s.rotation, Quaternion::IDENTITY);
+    assert_eq!(c.msd(), (0.0, true));
+    // A zero M but spread points: the msd is G/W.
+    let c = Correlation {
+        m: [[0.0; 3]; 3],
+        inner: 6.0,
+        weight_sum: 2.0,
+    };
+    assert_eq!(c.fit().msd, 3.0);
+    assert_eq!(c.msd(), (3.0, true));
+    // near_noise: below 10⁸ · 16 ε · G / W.
+    let c = Correlation {
+        m: [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]],
+        inner: 10.0,
+        weight_sum: 4.0,
+    };
+    let edge = 1e8 * 16.0 * f64::EPSILON * 10.0 / 4.0;
+    assert!(c.near_noise(0.0));
+    assert!(c.near_noise(edge * 0.99));
+    assert!(!c.near_noise(edge * 1.01));
+    // An exact fit has an msd at rounding level: not trusted as it stands.
+    let mut rng = Rng(32);
+    let q = rng.rotation();
+    let (moving, fixed) = make_pair(&mut rng, 30, &q, Vec3::ZERO, 0.0);
+    let c = correlation(&moving, &fixed, &[1.0; 30]);
+    assert!(!c.msd().1, "{:?}", c.msd());
+    // The documented example: a half-turn about Z, solved exactly.
+    let c = Correlation {
+        m: [[-2.0, 0.0, 0.0], [0.0, -2.0, 0.0], [0.0, 0.0, 0.0]],
+        inner: 8.0,
+        weight_sum: 4.0,
+    };
+    let s = c.fit();
+    assert_eq!(s.solver, Solver::Qcp);
+    assert!(s.msd < 1e-12 && (s.lambda - 4.0).abs() < 1e-12);
+}
+
+#[test]
+fn collinear_correlations_fall_back_to_jacobi() {
+    // M of a set on a line is rank one: λ₁ is a double root, QCP's
+    // adjugate vanishes and the Jacobi solver answers.
+    let line: Vec<[f64; 3]> = (0..10).map(|i| [f64::from(i), 0.0, 0.0]).collect();
+    let turned: Vec<[f64; 3]> = line.iter().map(|p| [0.0, p[0], 0.0]).collect();
+    let c = correlation(&line, &turned, &[1.0; 10]);
+    let s = c.fit();
+    assert_eq!(s.solver, Solver::Jacobi);
+    assert!(s.msd < 1e-12, "{}", s.msd);
+    // The line's direction lands on the other line.
+    let x = s.rotation.rotate(Vec3::new(1.0, 0.0, 0.0));
+    assert!((x - Vec3::new(0.0, 1.0, 0.0)).norm() < 1e-9, "{x:?}");
+    assert!(c.msd().0 < 1e-12);
+}
+
+#[test]
+fn superpose_errors_say_what_is_wrong() {
+    let text = |e: SuperposeError| e.to_string();
+    assert_eq!(
+        text(SuperposeError::LengthMismatch {
+            what: "fixed",
+            expected: 3,
+            found: 2
+        }),
+        "fixed has 2 entries but the moving set has 3 points; they must pair one to one"
+    );
+    assert_eq!(text(SuperposeError::Empty), "no points to superpose");
+    assert_eq!(
+        text(SuperposeError::NegativeWeight {
+            index: 4,
+            weight: -0.5
+        }),
+        "weight 4 is -0.5; weights must be >= 0"
+    );
+    assert_eq!(
+        text(SuperposeError::ZeroWeight),
+        "every weight is zero; there is nothing to fit"
+    );
+    assert_eq!(
+        text(SuperposeError::NonFinite {
+            what: "moving",
+            index: 7
+        }),
+        "moving entry 7 contains a NaN or infinite value"
+    );
+    assert_eq!(
+        text(SuperposeError::BadCutoff { cutoff: -1.0 }),
+        "trimming cutoff -1 must be a positive finite multiple of the RMSD"
+    );
+}
