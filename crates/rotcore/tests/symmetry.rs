@@ -7,6 +7,8 @@
 //! from the sum Σ Rᵏ t, the element fixed by (R, t − w)), op · op⁻¹ = 1,
 //! and the Cartesian form is orthogonal for a cell of the system.
 
+#![allow(clippy::needless_range_loop)] // indices pair parts of one operator
+
 use rotcore::{
     CrystalSystem, Element, Fraction, RotationType, Sense, SymOp, SymOpGroup, SymmetryError,
     UnitCell, Vec3,
