@@ -1135,3 +1135,96 @@ fn operator_and_group_errors_say_what_is_wrong() {
     })
     .contains("deviates from orthogonal by 5e-1 (tolerance 1e-6)"));
 }
+
+#[test]
+fn cell_volume_parameters_and_tolerances() {
+    for g in GROUPS {
+        let [a, b, c, al, be, ga] = g.cell;
+        let cell = UnitCell::try_new(a, b, c, al, be, ga).unwrap();
+        assert_eq!(cell.lengths(), [a, b, c]);
+        assert_eq!(cell.angles(), [al, be, ga]);
+        let (ca, cb, cg) = (
+            al.to_radians().cos(),
+            be.to_radians().cos(),
+            ga.to_radians().cos(),
+        );
+        let v = a * b * c * (1.0 - ca * ca - cb * cb - cg * cg + 2.0 * ca * cb * cg).sqrt();
+        assert!((cell.volume() - v).abs() < 1e-9 * v, "{}", g.name);
+        // V = det O (the triple product of the edges).
+        assert!((cell.orthogonalisation().determinant() - v).abs() < 1e-9 * v);
+    }
+    assert_eq!(UnitCell::<f64>::isometry_tolerance(), 1e-3);
+    let cell = UnitCell::try_new(40.0f64, 50.0, 60.0, 90.0, 90.0, 90.0).unwrap();
+    let two = rotcore::Matrix3::from_rows([[-1.0, 0.0, 0.0], [0.0, -1.0, 0.0], [0.0, 0.0, 1.0]]);
+    let want = op("-x,-y,z+1/2");
+    // O⁻¹ M O integer within 1e-3, O⁻¹ t within 1e-3 of a multiple of 1/24.
+    let with = |e: f64, dt: f64| {
+        let mut m = two;
+        m.m[0][1] = e * 40.0 / 50.0; // (O⁻¹ M O)₀₁ = e
+        cell.fractional_op(&m, Vec3::new(0.0, 0.0, 30.0 + dt * 60.0))
+    };
+    assert_eq!(with(0.0, 0.0).unwrap(), want);
+    assert_eq!(with(0.9e-3, 0.9e-3).unwrap(), want);
+    assert!(matches!(
+        with(1.1e-3, 0.0),
+        Err(SymmetryError::NonIntegerRotation { .. })
+    ));
+    assert!(matches!(
+        with(0.0, 1.1e-3),
+        Err(SymmetryError::Translation { .. })
+    ));
+    assert!(matches!(
+        with(f64::NAN, 0.0),
+        Err(SymmetryError::NonIntegerRotation { .. })
+    ));
+    // The isometry tolerance: a 3-fold of hexagonal axes is not an isometry
+    // of this orthorhombic cell; with a tolerance above its deviation it is
+    // accepted, and a NaN tolerance accepts nothing.
+    let three = op("-y,x-y,z");
+    let dev = match cell.cartesian_op(&three) {
+        Err(SymmetryError::NotIsometry {
+            deviation,
+            tolerance,
+        }) => {
+            assert_eq!(tolerance, 1e-3);
+            deviation
+        }
+        other => panic!("{other:?}"),
+    };
+    assert!(cell
+        .cartesian_op_with_tolerance(&three, dev * 1.001)
+        .is_ok());
+    assert!(cell
+        .cartesian_op_with_tolerance(&three, dev * 0.999)
+        .is_err());
+    assert!(cell
+        .cartesian_op_with_tolerance(&SymOp::IDENTITY, f64::NAN)
+        .is_err());
+    // Each refused cell says why.
+    let reason = |p: [f64; 6]| match UnitCell::try_new(p[0], p[1], p[2], p[3], p[4], p[5]) {
+        Err(SymmetryError::Cell { reason }) => reason,
+        other => panic!("{p:?}: {other:?}"),
+    };
+    assert_eq!(
+        reason([f64::NAN, 1.0, 1.0, 90.0, 90.0, 90.0]),
+        "a parameter is NaN or infinite"
+    );
+    assert_eq!(
+        reason([1.0, 0.0, 1.0, 90.0, 90.0, 90.0]),
+        "edge lengths must be positive"
+    );
+    assert_eq!(
+        reason([1.0, 1.0, 1.0, 90.0, 180.0, 90.0]),
+        "angles must lie strictly between 0 and 180 degrees"
+    );
+    assert_eq!(
+        reason([1.0, 1.0, 1.0, 0.0, 90.0, 90.0]),
+        "angles must lie strictly between 0 and 180 degrees"
+    );
+    assert_eq!(
+        reason([1.0, 1.0, 1.0, 120.0, 120.0, 120.0]),
+        "the angles close no cell (volume zero or imaginary)"
+    );
+    // Just inside: 119.9° three times is a (flat but valid) cell.
+    assert!(UnitCell::try_new(1.0, 1.0, 1.0, 119.9f64, 119.9, 119.9).is_ok());
+}
