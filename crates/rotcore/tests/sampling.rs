@@ -533,3 +533,65 @@ fn slerp_at_zero_dot_keeps_the_given_sign() {
     assert!(m.approx_eq(&c, 1e-12));
     assert!(m.rho() > 0.0, "travelled via −c: {m:?}");
 }
+
+/// Shoemake's map evaluated here: (λ, μ, ν, ρ) = (r1 sin t1, r1 cos t1,
+/// r2 sin t2, r2 cos t2), r1 = √(1 − u1), r2 = √u1, t = 2π u; inputs
+/// outside [0, 1) taken modulo 1, non-finite ones as 0.
+#[test]
+fn from_uniforms_is_shoemakes_map() {
+    let shoemake = |u: [f64; 3]| {
+        let (r1, r2) = ((1.0 - u[0]).sqrt(), u[0].sqrt());
+        let (t1, t2) = (2.0 * PI * u[1], 2.0 * PI * u[2]);
+        [r1 * t1.sin(), r1 * t1.cos(), r2 * t2.sin(), r2 * t2.cos()]
+    };
+    let close = |q: Quaternion<f64>, w: [f64; 4]| {
+        let a = q.to_array();
+        (0..4).all(|i| (a[i] - w[i]).abs() < 1e-12)
+    };
+    let mut g = SplitMix(99);
+    for _ in 0..200 {
+        let u = [g.next_f64(), g.next_f64(), g.next_f64()];
+        let q = Quaternion::<f64>::from_uniforms(u[0], u[1], u[2]);
+        assert!(close(q, shoemake(u)), "{u:?}: {q:?}");
+        // Shifted by whole numbers: the same rotation components.
+        let q2 = Quaternion::<f64>::from_uniforms(u[0] + 3.0, u[1] - 2.0, u[2] + 1.0);
+        assert!(close(q2, shoemake(u)), "{u:?} shifted: {q2:?}");
+    }
+    for (inp, want) in [
+        ([1.25, -0.25, 0.5], [0.25, 0.75, 0.5]),
+        ([1.0, 0.0, -1.0], [0.0, 0.0, 0.0]),
+        (
+            [f64::NAN, f64::INFINITY, f64::NEG_INFINITY],
+            [0.0, 0.0, 0.0],
+        ),
+        ([0.999_999, 0.5, 0.25], [0.999_999, 0.5, 0.25]),
+    ] {
+        let q = Quaternion::<f64>::from_uniforms(inp[0], inp[1], inp[2]);
+        assert!(close(q, shoemake(want)), "{inp:?}: {q:?}");
+    }
+    // f32 as the f64 map of the same inputs.
+    let q = Quaternion::<f32>::from_uniforms(0.3, 0.6, 0.9);
+    let w = shoemake([0.3f32, 0.6, 0.9].map(f64::from));
+    for (a, b) in q.to_array().iter().zip(w) {
+        assert!((f64::from(*a) - b).abs() < 1e-6);
+    }
+}
+
+/// `random` draws three uniforms in order; `random_rotations` repeats it.
+#[test]
+fn random_takes_three_uniforms_in_order() {
+    let mut a = SplitMix(5);
+    let mut b = SplitMix(5);
+    let mut src = || a.next_f64();
+    let it: Vec<Quaternion<f64>> = random_rotations(&mut src).take(5).collect();
+    for q in it {
+        let u = [b.next_f64(), b.next_f64(), b.next_f64()];
+        assert_eq!(q, Quaternion::from_uniforms(u[0], u[1], u[2]));
+    }
+    let mut c = SplitMix(5);
+    let mut src = || c.next_f64();
+    let mut d = SplitMix(5);
+    let first = Quaternion::<f64>::random(&mut src);
+    let u = [d.next_f64(), d.next_f64(), d.next_f64()];
+    assert_eq!(first, Quaternion::from_uniforms(u[0], u[1], u[2]));
+}
