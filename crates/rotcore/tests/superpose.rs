@@ -674,3 +674,37 @@ fn superpose_errors_say_what_is_wrong() {
         "trimming cutoff -1 must be a positive finite multiple of the RMSD"
     );
 }
+
+/// The trimming limit is cutoff² · msd in Å², so the same structure in
+/// other units (×10, msd ×100) drops the same outliers.
+#[test]
+fn trimming_scales_with_the_units() {
+    let mut rng = Rng(33);
+    for scale in [0.1, 10.0] {
+        let q = rng.rotation();
+        let (moving, mut fixed) = make_pair(&mut rng, 200, &q, Vec3::ZERO, 0.2);
+        let outliers: Vec<usize> = (0..200).filter(|i| i % 19 == 3).collect();
+        for &i in &outliers {
+            fixed[i] = [fixed[i][0] + 8.0, fixed[i][1] - 6.0, fixed[i][2] + 5.0];
+        }
+        let s =
+            |v: &[[f64; 3]]| -> Vec<[f64; 3]> { v.iter().map(|p| p.map(|x| x * scale)).collect() };
+        let trim = Trim {
+            cutoff: 2.5,
+            cycles: 5,
+        };
+        let mut kept = vec![false; 200];
+        superpose_trimmed(&moving, &fixed, None, trim, &mut kept).unwrap();
+        let mut scaled = vec![false; 200];
+        let fit = superpose_trimmed(&s(&moving), &s(&fixed), None, trim, &mut scaled).unwrap();
+        assert_eq!(scaled, kept, "×{scale}");
+        for &i in &outliers {
+            assert!(!scaled[i], "×{scale}: outlier {i} kept");
+        }
+        assert!(
+            fit.count >= 200 - outliers.len() - 5,
+            "×{scale}: kept {}",
+            fit.count
+        );
+    }
+}

@@ -1228,3 +1228,77 @@ fn cell_volume_parameters_and_tolerances() {
     // Just inside: 119.9° three times is a (flat but valid) cell.
     assert!(UnitCell::try_new(1.0, 1.0, 1.0, 119.9f64, 119.9, 119.9).is_ok());
 }
+
+// ---- Fraction against integer arithmetic done here -----------------------
+
+proptest::proptest! {
+    /// Each operation equals the cross-multiplied integer result, in lowest
+    /// terms with a positive denominator; order, floor, fract and abs as
+    /// on the rationals.
+    #[test]
+    fn fractions_are_exact_rationals(
+        a in -500i64..500, b in 1i64..60, c in -500i64..500, d in 1i64..60, sb in proptest::bool::ANY,
+    ) {
+        let b = if sb { -b } else { b };
+        let (x, y) = (Fraction::new(a, b), Fraction::new(c, d));
+        // Lowest terms, positive denominator, the same value.
+        proptest::prop_assert!(x.denominator() > 0);
+        proptest::prop_assert_eq!(num_gcd(x.numerator(), x.denominator()).abs(), 1);
+        proptest::prop_assert_eq!(x.numerator() * b, a * x.denominator());
+        let same = |f: Fraction, n: i64, m: i64| f.numerator() * m == n * f.denominator();
+        proptest::prop_assert!(same(x + y, a * d + c * b, b * d));
+        proptest::prop_assert!(same(x - y, a * d - c * b, b * d));
+        proptest::prop_assert!(same(x * y, a * c, b * d));
+        proptest::prop_assert!(same(-x, -a, b));
+        if c != 0 {
+            proptest::prop_assert!(same(x / y, a * d, b * c));
+        }
+        // Order by cross-multiplication with positive denominators.
+        let (an, bn) = if b < 0 { (-a, -b) } else { (a, b) };
+        proptest::prop_assert_eq!(x.cmp(&y), (an * d).cmp(&(c * bn)));
+        proptest::prop_assert_eq!(x < y, an * d < c * bn);
+        // floor ≤ x < floor + 1, fract = x − floor in [0, 1).
+        let fl = x.floor();
+        proptest::prop_assert!(Fraction::from_integer(fl) <= x && x < Fraction::from_integer(fl + 1));
+        proptest::prop_assert_eq!(x.fract(), x - Fraction::from_integer(fl));
+        proptest::prop_assert!(Fraction::ZERO <= x.fract() && x.fract() < Fraction::ONE);
+        proptest::prop_assert_eq!(x.abs(), if x < Fraction::ZERO { -x } else { x });
+        proptest::prop_assert_eq!(x.is_zero(), a == 0);
+        proptest::prop_assert_eq!(x.is_integer(), a % b == 0);
+        proptest::prop_assert_eq!(x.to_f64(), an as f64 / bn as f64 * 1.0);
+        proptest::prop_assert_eq!(Fraction::from(a), Fraction::new(a, 1));
+    }
+}
+
+#[test]
+fn fractions_print_in_lowest_terms() {
+    assert_eq!(Fraction::new(6, -8).to_string(), "-3/4");
+    assert_eq!(Fraction::new(-6, -8).to_string(), "3/4");
+    assert_eq!(Fraction::new(10, 5).to_string(), "2");
+    assert_eq!(Fraction::new(0, -7).to_string(), "0");
+    assert_eq!(Fraction::new(0, -7), Fraction::ZERO);
+    assert_eq!(Fraction::default(), Fraction::ZERO);
+    assert_eq!(Fraction::ONE, Fraction::new(3, 3));
+    assert_eq!(Fraction::new(-7, 4).floor(), -2);
+    assert_eq!(Fraction::new(-7, 4).fract(), Fraction::new(1, 4));
+    assert_eq!(Fraction::new(-7, 4).abs(), Fraction::new(7, 4));
+}
+
+/// Syntax errors inside brackets and after leading spaces are reported at
+/// their byte in the whole text.
+#[test]
+fn syntax_positions_count_brackets_and_leading_spaces() {
+    for s in [
+        "{x,y,z | 0,0,q}",
+        "  {x,y,z | 0,0,q}",
+        "   (1 0 0; 0 1 0; 0 0 1 | 0 0 q)",
+        "  [x,y,q]",
+    ] {
+        match SymOp::parse(s) {
+            Err(SymmetryError::Syntax { position, .. }) => {
+                assert_eq!(position, s.find('q').unwrap(), "{s}");
+            }
+            other => panic!("{s}: {other:?}"),
+        }
+    }
+}
