@@ -1,50 +1,52 @@
-//! Helpers shared by the end-to-end tests of the `rot` binary.
-#![allow(dead_code)]
+//! Helpers shared by the end-to-end tests of the `rot` binary: the
+//! workspace's test kit, and `rot` run through its runner.
+#![allow(dead_code, unused_imports)]
 
-use std::io::Write;
 use std::process::{Command, Stdio};
+pub use testkit::{cif_atoms, lossy, pdb_atoms, run, tmpdir, SplitMix64};
 
-/// Runs `rot` with `args` and `stdin`; returns (status, stdout, stderr).
+/// A command for the `rot` binary under test.
+pub fn rot_command() -> Command {
+    Command::new(env!("CARGO_BIN_EXE_rot"))
+}
+
+/// Runs `rot` with `args` and `stdin`; returns (status, stdout, stderr),
+/// both of which must be UTF-8.
 pub fn rot(args: &[&str], stdin: &str) -> (i32, String, String) {
-    let (code, out, err) = run(None, args, stdin.as_bytes());
-    (code, String::from_utf8(out).expect("UTF-8 output"), err)
+    let (code, out, err) = run(rot_command().args(args), stdin.as_bytes());
+    (
+        code,
+        String::from_utf8(out).expect("UTF-8 output"),
+        String::from_utf8(err).expect("UTF-8 errors"),
+    )
+}
+
+/// Runs `rot` with `args`, bytes on stdin and the variable `env_remove`
+/// unset; returns (status, stdout bytes, stderr text).
+pub fn rot_bytes(args: &[&str], stdin: &[u8], env_remove: Option<&str>) -> (i32, Vec<u8>, String) {
+    let mut cmd = rot_command();
+    cmd.args(args);
+    if let Some(v) = env_remove {
+        cmd.env_remove(v);
+    }
+    let (code, out, err) = run(&mut cmd, stdin);
+    (code, out, lossy(&err))
+}
+
+/// Runs `rot` with `args` and `WGPU_BACKEND` defaulting to Vulkan (the
+/// backend of Mesa's lavapipe in CI); returns (status, stdout, stderr),
+/// invalid UTF-8 replaced.
+pub fn rot_vulkan(args: &[&str]) -> (i32, String, String) {
+    let backend = std::env::var("WGPU_BACKEND").unwrap_or_else(|_| "vulkan".into());
+    let (code, out, err) = run(rot_command().args(args).env("WGPU_BACKEND", backend), b"");
+    (code, lossy(&out), lossy(&err))
 }
 
 /// Runs `rot` with `args` in directory `dir` with `stdin`; returns
 /// (status, stdout bytes, stderr).
 pub fn rot_in(dir: &std::path::Path, args: &[&str], stdin: &[u8]) -> (i32, Vec<u8>, String) {
-    run(Some(dir), args, stdin)
-}
-
-fn run(dir: Option<&std::path::Path>, args: &[&str], stdin: &[u8]) -> (i32, Vec<u8>, String) {
-    let mut cmd = Command::new(env!("CARGO_BIN_EXE_rot"));
-    if let Some(d) = dir {
-        cmd.current_dir(d);
-    }
-    let mut child = cmd
-        .args(args)
-        .stdin(Stdio::piped())
-        .stdout(Stdio::piped())
-        .stderr(Stdio::piped())
-        .spawn()
-        .expect("rot runs");
-    // Written from a thread so that a large input cannot deadlock against a
-    // full stdout pipe. A child that stops reading early (a usage error, a bad
-    // line it refuses before the rest) closes the pipe: that broken pipe is the
-    // child's choice, not a test failure; any other write error is.
-    let mut input = child.stdin.take().expect("piped");
-    let data = stdin.to_vec();
-    let writer = std::thread::spawn(move || match input.write_all(&data) {
-        Err(e) if e.kind() != std::io::ErrorKind::BrokenPipe => Err(e),
-        _ => Ok(()),
-    });
-    let out = child.wait_with_output().expect("rot finishes");
-    writer.join().expect("stdin writer").expect("stdin written");
-    (
-        out.status.code().unwrap_or(-1),
-        out.stdout,
-        String::from_utf8(out.stderr).expect("UTF-8 errors"),
-    )
+    let (code, out, err) = run(rot_command().current_dir(dir).args(args), stdin);
+    (code, out, String::from_utf8(err).expect("UTF-8 errors"))
 }
 
 /// Starts `rot args` (standard streams closed but standard error), waits
@@ -86,10 +88,7 @@ pub fn interrupt(
 
 /// A fresh empty directory under the system's temporary directory.
 pub fn fresh_dir(name: &str) -> std::path::PathBuf {
-    let d = std::env::temp_dir().join(format!("rot-{name}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    std::fs::create_dir_all(&d).expect("temporary directory");
-    d
+    tmpdir(name)
 }
 
 /// One PDB ATOM/HETATM record (80 columns).

@@ -13,18 +13,7 @@ use proptest::prelude::*;
 use rotcore::*;
 use std::f64::consts::PI;
 
-/// SplitMix64 (Steele, Lea & Flood 2014): a fixed, documented generator.
-struct SplitMix(u64);
-impl SplitMix {
-    fn next_f64(&mut self) -> f64 {
-        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        z ^= z >> 31;
-        (z >> 11) as f64 / (1u64 << 53) as f64
-    }
-}
+use testkit::SplitMix64 as SplitMix;
 
 /// Kolmogorov–Smirnov statistic of `x` against the continuous CDF `cdf`.
 fn ks(mut x: Vec<f64>, cdf: impl Fn(f64) -> f64) -> f64 {
@@ -520,4 +509,89 @@ proptest! {
     fn screw_motion_exp_log_and_interpolation(w in vec_seed(1.8), v in vec_seed(3.0), t in 0.0f64..1.0) {
         both!(screw(w, v, t));
     }
+}
+
+/// At a dot product of exactly 0 (rotations a half-turn apart) both arcs
+/// are equally short; slerp travels towards `other` as given (no sign
+/// flip), so halfway from the identity to (1, 0, 0, 0) is +90° about X.
+#[test]
+fn slerp_at_zero_dot_keeps_the_given_sign() {
+    let a = Quaternion::<f64>::IDENTITY;
+    let b = Quaternion::try_new(1.0, 0.0, 0.0, 0.0).unwrap();
+    assert_eq!(a.dot(&b), 0.0);
+    for t in [0.25, 0.5, 0.75] {
+        let m = a.slerp(&b, t);
+        let want = Quaternion::try_from_axis_angle(Vec3::X, t * PI).unwrap();
+        assert!(m.approx_eq(&want, 1e-12), "{t}: {m:?} vs {want:?}");
+        // Not the other arc (about −X).
+        let other = Quaternion::try_from_axis_angle(-Vec3::X, t * PI).unwrap();
+        assert!(!m.approx_eq(&other, 1e-3));
+    }
+    // A negative dot product is flipped: the shorter arc.
+    let c = Quaternion::try_new(-0.6, 0.0, 0.0, -0.8).unwrap();
+    let m = a.slerp(&c, 1.0);
+    assert!(m.approx_eq(&c, 1e-12));
+    assert!(m.rho() > 0.0, "travelled via −c: {m:?}");
+}
+
+/// Shoemake's map evaluated here: (λ, μ, ν, ρ) = (r1 sin t1, r1 cos t1,
+/// r2 sin t2, r2 cos t2), r1 = √(1 − u1), r2 = √u1, t = 2π u; inputs
+/// outside [0, 1) taken modulo 1, non-finite ones as 0.
+#[test]
+fn from_uniforms_is_shoemakes_map() {
+    let shoemake = |u: [f64; 3]| {
+        let (r1, r2) = ((1.0 - u[0]).sqrt(), u[0].sqrt());
+        let (t1, t2) = (2.0 * PI * u[1], 2.0 * PI * u[2]);
+        [r1 * t1.sin(), r1 * t1.cos(), r2 * t2.sin(), r2 * t2.cos()]
+    };
+    let close = |q: Quaternion<f64>, w: [f64; 4]| {
+        let a = q.to_array();
+        (0..4).all(|i| (a[i] - w[i]).abs() < 1e-12)
+    };
+    let mut g = SplitMix(99);
+    for _ in 0..200 {
+        let u = [g.next_f64(), g.next_f64(), g.next_f64()];
+        let q = Quaternion::<f64>::from_uniforms(u[0], u[1], u[2]);
+        assert!(close(q, shoemake(u)), "{u:?}: {q:?}");
+        // Shifted by whole numbers: the same rotation components.
+        let q2 = Quaternion::<f64>::from_uniforms(u[0] + 3.0, u[1] - 2.0, u[2] + 1.0);
+        assert!(close(q2, shoemake(u)), "{u:?} shifted: {q2:?}");
+    }
+    for (inp, want) in [
+        ([1.25, -0.25, 0.5], [0.25, 0.75, 0.5]),
+        ([1.0, 0.0, -1.0], [0.0, 0.0, 0.0]),
+        (
+            [f64::NAN, f64::INFINITY, f64::NEG_INFINITY],
+            [0.0, 0.0, 0.0],
+        ),
+        ([0.999_999, 0.5, 0.25], [0.999_999, 0.5, 0.25]),
+    ] {
+        let q = Quaternion::<f64>::from_uniforms(inp[0], inp[1], inp[2]);
+        assert!(close(q, shoemake(want)), "{inp:?}: {q:?}");
+    }
+    // f32 as the f64 map of the same inputs.
+    let q = Quaternion::<f32>::from_uniforms(0.3, 0.6, 0.9);
+    let w = shoemake([0.3f32, 0.6, 0.9].map(f64::from));
+    for (a, b) in q.to_array().iter().zip(w) {
+        assert!((f64::from(*a) - b).abs() < 1e-6);
+    }
+}
+
+/// `random` draws three uniforms in order; `random_rotations` repeats it.
+#[test]
+fn random_takes_three_uniforms_in_order() {
+    let mut a = SplitMix(5);
+    let mut b = SplitMix(5);
+    let mut src = || a.next_f64();
+    let it: Vec<Quaternion<f64>> = random_rotations(&mut src).take(5).collect();
+    for q in it {
+        let u = [b.next_f64(), b.next_f64(), b.next_f64()];
+        assert_eq!(q, Quaternion::from_uniforms(u[0], u[1], u[2]));
+    }
+    let mut c = SplitMix(5);
+    let mut src = || c.next_f64();
+    let mut d = SplitMix(5);
+    let first = Quaternion::<f64>::random(&mut src);
+    let u = [d.next_f64(), d.next_f64(), d.next_f64()];
+    assert_eq!(first, Quaternion::from_uniforms(u[0], u[1], u[2]));
 }

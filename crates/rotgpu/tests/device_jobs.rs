@@ -35,21 +35,7 @@ fn cpu() -> Rotator {
 }
 
 mod common;
-use common::{moved, Rng};
-
-/// Inputs built from the shared [`Rng`].
-trait JobInputs {
-    fn points(&mut self, n: usize, r: f64) -> Vec<[f32; 3]>;
-}
-
-impl JobInputs for Rng {
-    #[allow(clippy::cast_possible_truncation)]
-    fn points(&mut self, n: usize, r: f64) -> Vec<[f32; 3]> {
-        (0..n)
-            .map(|_| [0; 3].map(|_| (r * self.unit()) as f32))
-            .collect()
-    }
-}
+use common::{moved, Inputs, Rng};
 
 #[test]
 fn auto_never_picks_a_software_adapter_and_gpu_still_uses_it() {

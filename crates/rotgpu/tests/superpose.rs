@@ -8,7 +8,7 @@ use rotgpu::{FitOptions, GpuError, Rotator};
 use std::sync::atomic::{AtomicUsize, Ordering};
 
 mod common;
-use common::{moved, Rng};
+use common::{moved, Inputs, Rng};
 
 /// rotcore's f64 fit of `frame` onto `reference`.
 fn f64_fit(
