@@ -155,6 +155,47 @@ pub struct Model {
     pub notes: Vec<String>,
 }
 
+/// The Cartesian operators of symmetry operators `ops` in `cell`, each
+/// named by its triplet: the one conversion of both readers (an operator
+/// list in the file, or the space group's from its symbol).
+///
+/// # Errors
+/// The operator that `cell` cannot carry (another crystal system).
+pub fn cartesian_operators<'o>(
+    ops: impl IntoIterator<Item = &'o rotcore::SymOp>,
+    cell: &UnitCell<f64>,
+) -> std::result::Result<Vec<Operator>, String> {
+    ops.into_iter()
+        .map(|op| {
+            let co = cell
+                .cartesian_op(op)
+                .map_err(|e| format!("symmetry operator {op}: {e}"))?;
+            Ok(Operator {
+                name: op.to_string(),
+                matrix: co.matrix,
+                translation: co.translation,
+            })
+        })
+        .collect()
+}
+
+/// The operators of the space group named `symbol` (H-M in either setting,
+/// or Hall) in `cell`: what `--symmetry` uses when the file carries only
+/// the symbol (CRYST1 columns 56–66, `_symmetry.space_group_name_H-M`).
+/// A bare symbol means the setting gemmi and cctbx read (origin choice 1;
+/// hexagonal or rhombohedral axes as the cell's angles say).
+///
+/// # Errors
+/// An unknown symbol, or an operator the cell cannot carry.
+pub fn space_group_operators(
+    symbol: &str,
+    cell: &UnitCell<f64>,
+) -> std::result::Result<Vec<Operator>, String> {
+    let sg = rotcore::SpaceGroup::from_symbol_for_cell(symbol, cell)
+        .map_err(|e| format!("space group {symbol:?}: {e}"))?;
+    cartesian_operators(sg.operators().ops(), cell)
+}
+
 /// Interns names in order of first appearance.
 #[derive(Default)]
 pub struct Names {

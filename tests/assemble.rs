@@ -310,10 +310,15 @@ fn unit_cell_from_space_group_operators() {
     );
     let (code, out, err) = assemble(&dir, &cif, "in.cif", "out.cif", &["--symmetry"]);
     assert_eq!(code, 0, "{err}");
-    let got = read_cif(&out);
+    let got: Vec<[f64; 3]> = read_cif(&out).into_iter().map(|a| a.2).collect();
+    check_p212121_cell(&got);
+}
+
+/// `got` is the P 21 21 21 cell of `ATOMS` in a 30 × 40 × 50 Å cell: the
+/// ITA general positions, typed here, each copy shifted by the lattice
+/// vector that puts its chain's centroid in the cell.
+fn check_p212121_cell(got: &[[f64; 3]]) {
     assert_eq!(got.len(), 4 * ATOMS.len());
-    // Each copy: the operator applied, then a lattice shift that puts the
-    // chain's centroid in the cell.
     let cell = [30.0, 40.0, 50.0];
     let ops: [fn([f64; 3]) -> [f64; 3]; 4] = [
         |p| p,
@@ -321,8 +326,9 @@ fn unit_cell_from_space_group_operators() {
         |p| [-p[0], p[1] + 20.0, -p[2] + 25.0],
         |p| [p[0] + 15.0, -p[1] + 20.0, -p[2]],
     ];
-    let mut k = 0;
-    for op in ops {
+    // The copy of every chain under `op`, in the order of `ATOMS`.
+    let copy = |op: fn([f64; 3]) -> [f64; 3]| -> Vec<[f64; 3]> {
+        let mut out = Vec::new();
         for ch in ["A", "B", "C"] {
             let atoms: Vec<[f64; 3]> = ATOMS
                 .iter()
@@ -330,19 +336,51 @@ fn unit_cell_from_space_group_operators() {
                 .map(|a| op(a.3))
                 .collect();
             let n = atoms.len() as f64;
-            let c: Vec<f64> = (0..3)
-                .map(|i| atoms.iter().map(|p| p[i]).sum::<f64>() / n)
-                .collect();
             let shift: Vec<f64> = (0..3)
-                .map(|i| -(c[i] / cell[i]).floor() * cell[i])
+                .map(|i| -(atoms.iter().map(|p| p[i]).sum::<f64>() / n / cell[i]).floor() * cell[i])
                 .collect();
-            for p in atoms {
-                let w = [p[0] + shift[0], p[1] + shift[1], p[2] + shift[2]];
-                assert!(close(got[k].2, w), "{ch}: {:?} vs {w:?}", got[k].2);
-                k += 1;
-            }
+            out.extend(atoms.iter().map(|p| [0, 1, 2].map(|i| p[i] + shift[i])));
         }
+        out
+    };
+    // Each copy in the output is one operator's (in any order), each once.
+    let mut used = [false; 4];
+    for block in got.chunks(ATOMS.len()) {
+        let k = (0..4)
+            .find(|&k| !used[k] && copy(ops[k]).iter().zip(block).all(|(w, g)| close(*g, *w)))
+            .unwrap_or_else(|| panic!("a copy matches no P 21 21 21 operator: {block:?}"));
+        used[k] = true;
     }
+}
+
+#[test]
+fn unit_cell_from_the_space_group_symbol_alone() {
+    let dir = tmpdir("symbol");
+    // mmCIF with `_cell` and the H-M symbol, no operator list (as wwPDB
+    // entries are distributed).
+    let cif = format!(
+        "data_X\n_cell.length_a 30\n_cell.length_b 40\n_cell.length_c 50\n_cell.angle_alpha 90\n\
+         _cell.angle_beta 90\n_cell.angle_gamma 90\n_symmetry.space_group_name_H-M 'P 21 21 21'\n{}",
+        cif_atoms()
+    );
+    let (code, out, err) = assemble(&dir, &cif, "in.cif", "out.cif", &["--symmetry"]);
+    assert_eq!(code, 0, "{err}");
+    let got: Vec<[f64; 3]> = read_cif(&out).into_iter().map(|a| a.2).collect();
+    check_p212121_cell(&got);
+    // PDB with CRYST1 (the symbol in columns 56–66) and no REMARK 290.
+    let pdb = pdb_file().replace(
+        "CRYST1   80.000   90.000  100.000  90.00  90.00  90.00 P 1           1",
+        "CRYST1   30.000   40.000   50.000  90.00  90.00  90.00 P 21 21 21    4",
+    );
+    let (code, out, err) = assemble(&dir, &pdb, "in.pdb", "out.pdb", &["--symmetry"]);
+    assert_eq!(code, 0, "{err}");
+    let got: Vec<[f64; 3]> = read_pdb(&out).into_iter().map(|a| a.1).collect();
+    check_p212121_cell(&got);
+    // An unknown symbol is an error naming it.
+    let bad = cif.replace("'P 21 21 21'", "'P 9 9 9'");
+    let (code, _, err) = assemble(&dir, &bad, "bad.cif", "bad.cif.out", &["--symmetry"]);
+    assert_eq!(code, 2, "{err}");
+    assert!(err.contains("P 9 9 9"), "{err}");
 }
 
 #[test]
@@ -387,7 +425,9 @@ fn operator_files_and_errors() {
     );
     assert_eq!(code, 2);
     assert!(err.contains("no assembly \"7\""), "{err}");
-    let (code, _, err) = assemble(&dir, &pdb_file(), "in.pdb", "bad4.pdb", &["--symmetry"]);
+    // No SMTRY and no space group in CRYST1: nothing to build the cell from.
+    let no_group = pdb_file().replace("P 1           1", "              1");
+    let (code, _, err) = assemble(&dir, &no_group, "in.pdb", "bad4.pdb", &["--symmetry"]);
     assert_eq!(code, 2);
     assert!(err.contains("SMTRY"), "{err}");
     assert!(!dir.join("bad.pdb").exists() && !dir.join("bad4.pdb").exists());

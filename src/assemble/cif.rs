@@ -386,36 +386,51 @@ fn assemblies(doc: &Doc<'_>) -> std::result::Result<Vec<Assembly>, String> {
     Ok(out)
 }
 
+/// The space-group operators: the file's list (`_space_group_symop`,
+/// `_symmetry_equiv`), else the group named by its H-M or Hall symbol.
 fn symmetry(
     doc: &Doc<'_>,
     cell: Option<&UnitCell<f64>>,
 ) -> std::result::Result<Vec<Operator>, String> {
-    let (t, c) = [
+    let list = [
         "_space_group_symop.operation_xyz",
         "_symmetry_equiv.pos_as_xyz",
         "_symmetry_equiv_pos_as_xyz",
         "_space_group_symop_operation_xyz",
     ]
     .iter()
-    .find_map(|tag| doc.find(tag))
-    .ok_or("the file has no _space_group_symop.operation_xyz or _symmetry_equiv.pos_as_xyz")?;
-    let cell = cell.ok_or("the file has no _cell")?;
-    let mut ops = Vec::new();
-    for r in 0..t.rows() {
-        let s = doc.get(t, r, c).unwrap_or("");
-        let op: SymOp = s
-            .parse()
-            .map_err(|e| format!("symmetry operator {s:?}: {e}"))?;
-        let co = cell
-            .cartesian_op(&op)
-            .map_err(|e| format!("symmetry operator {s:?}: {e}"))?;
-        ops.push(Operator {
-            name: op.to_string(),
-            matrix: co.matrix,
-            translation: co.translation,
-        });
-    }
-    Ok(ops)
+    .find_map(|tag| doc.find(tag));
+    let symbol = [
+        "_symmetry.space_group_name_H-M",
+        "_space_group.name_H-M_alt",
+        "_symmetry_space_group_name_H-M",
+        "_space_group.name_Hall",
+        "_symmetry.space_group_name_Hall",
+        "_symmetry_space_group_name_Hall",
+    ]
+    .iter()
+    .find_map(|tag| doc.find(tag).and_then(|(t, c)| doc.get(t, 0, c)))
+    .filter(|s| !s.trim().is_empty());
+    let cell = match (list, symbol, cell) {
+        (None, None, _) => {
+            return Err("the file has no _space_group_symop.operation_xyz, \
+                 _symmetry_equiv.pos_as_xyz or space-group symbol"
+                .to_owned())
+        }
+        (_, _, None) => return Err("the file has no _cell".to_owned()),
+        (_, _, Some(cell)) => cell,
+    };
+    let Some((t, c)) = list else {
+        return crate::assemble::space_group_operators(symbol.unwrap_or_default(), cell);
+    };
+    let ops = (0..t.rows())
+        .map(|r| {
+            let s = doc.get(t, r, c).unwrap_or("");
+            s.parse::<SymOp>()
+                .map_err(|e| format!("symmetry operator {s:?}: {e}"))
+        })
+        .collect::<std::result::Result<Vec<_>, _>>()?;
+    crate::assemble::cartesian_operators(&ops, cell)
 }
 
 /// Reads the file.

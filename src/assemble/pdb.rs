@@ -100,6 +100,7 @@ pub fn read(text: &str) -> std::result::Result<(Model, Source<'_>), String> {
     let mut chain_names = Names::default();
     let mut chain = Vec::new();
     let mut cell = None;
+    let mut space_group = String::new();
     let mut assemblies: Vec<Assembly> = Vec::new();
     let mut biomt = Rows::default();
     let mut smtry = Rows::default();
@@ -142,6 +143,7 @@ pub fn read(text: &str) -> std::result::Result<(Model, Source<'_>), String> {
                     .map(|&(a, b)| number(line, a, b, "CRYST1 value"))
                     .collect::<std::result::Result<_, _>>()
                     .map_err(at)?;
+                space_group = cols(line, 55, 66).trim().to_owned();
                 // 1 1 1 90 90 90 is the PDB's "no cell" placeholder.
                 if v[..3] != [1.0, 1.0, 1.0] {
                     cell = Some(
@@ -209,10 +211,11 @@ pub fn read(text: &str) -> std::result::Result<(Model, Source<'_>), String> {
     for a in &mut assemblies {
         a.parts.retain(|p| !p.ops.is_empty());
     }
-    let symmetry = if symmetry.is_empty() {
-        Err("the file has no REMARK 290 SMTRY records".to_owned())
-    } else {
-        Ok(symmetry)
+    // REMARK 290 SMTRY, else the group named in CRYST1 columns 56–66.
+    let symmetry = match (&cell, symmetry.is_empty(), space_group.is_empty()) {
+        (_, false, _) => Ok(symmetry),
+        (Some(c), true, false) => crate::assemble::space_group_operators(&space_group, c),
+        _ => Err("the file has no REMARK 290 SMTRY records or CRYST1 space group".to_owned()),
     };
     let chains = chain_names.into_vec();
     let model = Model {
