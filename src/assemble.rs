@@ -42,7 +42,9 @@ _pdbx_struct_oper_list (expressions such as 1,2,5 or (1-60) or (1,2)(3,4),
 the right-most applied first), or PDB REMARK 350 BIOMT (--assembly picks
 the assembly or BIOMOLECULE id; default: the first). --symmetry uses the
 space-group operators instead (_space_group_symop.operation_xyz or
-_symmetry_equiv.pos_as_xyz with _cell, or REMARK 290 SMTRY with CRYST1) and
+_symmetry_equiv.pos_as_xyz with _cell, or REMARK 290 SMTRY with CRYST1;
+without a list, those of the space group the file names, by H-M or Hall
+symbol in _symmetry.space_group_name_H-M or CRYST1 columns 56-66) and
 moves each copy by a lattice vector so that its centroid lies in the unit
 cell. --ops FILE reads one operator per line, applied to every chain:
 an xyz triplet (fractional, needs the cell of the file) or 12 numbers
@@ -67,7 +69,8 @@ pub struct Args {
     /// Operators from a file instead of the assembly records.
     #[arg(long, conflicts_with_all = ["symmetry", "assembly"])]
     ops: Option<PathBuf>,
-    /// The unit cell from the space-group operators of the file.
+    /// The unit cell from the space-group operators of the file (its
+    /// operator list, else its space-group symbol).
     #[arg(long, conflicts_with = "assembly")]
     symmetry: bool,
     /// auto, cpu or gpu (auto: a hardware GPU where the job favours it,
