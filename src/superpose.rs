@@ -624,6 +624,13 @@ impl Args {
         let e = load(path, format_for(&self.format, 0, 1, path)?)?;
         let reference = e.model(Some(self.reference))?;
         let ens = Ensemble::new(&e, reference, self.select, self.weights)?;
+        if !self.allow_degenerate {
+            // The reference's fit set decides every model's rotation.
+            let n = ens.atoms;
+            let r = &ens.coords[ens.reference * n..(ens.reference + 1) * n];
+            let p: Vec<[f64; 3]> = r.iter().map(|p| p.map(f64::from)).collect();
+            determined(&p, self.select, path)?;
+        }
         let w = rotgpu::Workload::Align;
         let (rotator, on) = crate::device::batch(self.device, self.weights == WeightKind::Mass, w)?;
         eprintln!("{} models fitted on {on}", ens.models.len());

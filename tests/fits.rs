@@ -156,3 +156,34 @@ fn pairs_with_different_residue_names_are_reported() {
     assert_eq!(code, 0, "{err}");
     assert!(!err.contains("residue names"), "{err}");
 }
+
+#[test]
+fn an_ensemble_whose_fit_set_is_degenerate_is_refused_unless_allowed() {
+    let d = fresh_dir("fits-ensemble");
+    // Two models of two Cα atoms: the rotation about their line is arbitrary.
+    let pts = [[0.0, 1.0, 2.0], [3.8, 1.0, 2.0]];
+    let model = |k: usize, p: &[[f64; 3]]| {
+        format!(
+            "MODEL     {k:4}\n{}ENDMDL\n",
+            ca_file(p, "ALA").trim_end_matches("END\n")
+        )
+    };
+    let moved: Vec<[f64; 3]> = pts.iter().map(|p| [p[1], -p[0], p[2]]).collect();
+    let nmr = d.join("nmr.pdb");
+    std::fs::write(&nmr, model(1, &pts) + &model(2, &moved) + "END\n").unwrap();
+    let out = d.join("aligned.pdb");
+    let (code, _, err) = rot_in(
+        &d,
+        &["superpose", "--ensemble", s(&nmr), "-o", s(&out)],
+        b"",
+    );
+    assert_eq!(code, 2, "{err}");
+    assert!(err.contains("2 paired"), "{err}");
+    assert!(!out.exists(), "an output was written");
+    let (code, _, err) = rot_in(
+        &d,
+        &["superpose", "--ensemble", s(&nmr), "--allow-degenerate"],
+        b"",
+    );
+    assert_eq!(code, 0, "{err}");
+}
