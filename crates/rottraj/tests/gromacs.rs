@@ -1,8 +1,8 @@
 //! rottraj's XTC against GROMACS itself (`gmx`, Debian package `gromacs`):
 //! GROMACS decodes rottraj's file and re-encodes it (`gmx trjconv`), and
 //! rottraj reads GROMACS' file back to the same frames at the same size.
-//! Without `gmx` on the PATH the test says so and passes (GROMACS is an
-//! optional check, not installed by CI).
+//! Without `gmx` on the PATH the test says so and passes, except under CI
+//! (`CI` set), which installs GROMACS and where a missing `gmx` fails.
 
 mod common;
 
@@ -14,6 +14,10 @@ use common::{chain, read_until_error, temp_dir, write_all};
 #[test]
 fn gromacs_reencodes_rottraj_xtc_to_the_same_frames_and_size() {
     if Command::new("gmx").arg("--version").output().is_err() {
+        assert!(
+            std::env::var_os("CI").is_none(),
+            "gmx (GROMACS) is not installed; .ci/run installs it"
+        );
         eprintln!("skipped: gmx (GROMACS) is not installed");
         return;
     }
