@@ -11,7 +11,7 @@ use rotcore::{
 
 use common::SplitMix64 as Rng;
 
-// ---- Batch paths (rotgpu::superpose_cpu) against pairwise rotcore fits ----
+// ---- Batch paths (rotgpu's CPU fits) against pairwise rotcore fits ----
 
 /// F frames of N atoms: one structure, each frame turned, shifted and jiggled.
 fn trajectory(rng: &mut Rng, frames: usize, atoms: usize, noise: f64) -> Vec<[f32; 3]> {
@@ -37,7 +37,7 @@ fn trajectory(rng: &mut Rng, frames: usize, atoms: usize, noise: f64) -> Vec<[f3
 
 #[test]
 fn trajectory_fits_match_pairwise_fits() {
-    use rotgpu::superpose_cpu::{align_trajectory, fit_trajectory};
+    use rotgpu::{FitOptions, Rotator};
     let mut rng = Rng(20);
     let (f, n) = (12, 1337);
     let frames = trajectory(&mut rng, f, n, 1.0);
@@ -53,9 +53,23 @@ fn trajectory_fits_match_pairwise_fits() {
         .collect();
     let mut worst: f64 = 0.0;
     for weights in [None, Some(&w[..])] {
-        let fits = fit_trajectory(&frames, n, &reference, weights).unwrap();
+        let fits = Rotator::cpu()
+            .fit_trajectory_with(
+                &frames,
+                n,
+                &reference,
+                &FitOptions::new().with_weights(weights),
+            )
+            .unwrap();
         let mut moved = frames.clone();
-        let aligned = align_trajectory(&mut moved, n, &reference, weights).unwrap();
+        let aligned = Rotator::cpu()
+            .align_trajectory_with(
+                &mut moved,
+                n,
+                &reference,
+                &FitOptions::new().with_weights(weights),
+            )
+            .unwrap();
         assert_eq!(fits, aligned);
         for (k, fit) in fits.iter().enumerate() {
             let frame = &frames[k * n..(k + 1) * n];
@@ -90,7 +104,7 @@ fn trajectory_fits_match_pairwise_fits() {
 
 #[test]
 fn rmsd_matrix_matches_pairwise_fits() {
-    use rotgpu::superpose_cpu::rmsd_matrix;
+    use rotgpu::{FitOptions, Rotator};
     let mut rng = Rng(21);
     let (f, n) = (9, 3341);
     let mut frames = trajectory(&mut rng, f, n, 2.0);
@@ -100,7 +114,9 @@ fn rmsd_matrix_matches_pairwise_fits() {
     let w: Vec<f32> = (0..n).map(|i| 1.0 + (i % 7) as f32).collect();
     let mut worst: f64 = 0.0;
     for weights in [None, Some(&w[..])] {
-        let m = rmsd_matrix(&frames, n, weights).unwrap();
+        let m = Rotator::cpu()
+            .rmsd_matrix_with(&frames, n, &FitOptions::new().with_weights(weights))
+            .unwrap();
         assert_eq!(m.frames(), f);
         for i in 0..f {
             assert_eq!(m.get(i, i), 0.0);
@@ -122,15 +138,20 @@ fn rmsd_matrix_matches_pairwise_fits() {
 
 #[test]
 fn batch_errors_name_the_problem() {
-    use rotgpu::superpose_cpu::{fit_trajectory, rmsd_matrix};
     use rotgpu::GpuError;
+    use rotgpu::{FitOptions, Rotator};
     let frames = vec![[0.0f32; 3]; 10];
     assert!(matches!(
-        rmsd_matrix(&frames, 3, None),
+        Rotator::cpu().rmsd_matrix_with(&frames, 3, &FitOptions::new().with_weights(None)),
         Err(GpuError::LengthMismatch { got: 10, .. })
     ));
     assert!(matches!(
-        fit_trajectory(&frames, 5, &frames[..4], None),
+        Rotator::cpu().fit_trajectory_with(
+            &frames,
+            5,
+            &frames[..4],
+            &FitOptions::new().with_weights(None)
+        ),
         Err(GpuError::LengthMismatch {
             what: "reference",
             expected: 5,
@@ -140,7 +161,7 @@ fn batch_errors_name_the_problem() {
     let mut bad = frames.clone();
     bad[7][1] = f32::NAN;
     assert!(matches!(
-        rmsd_matrix(&bad, 5, None),
+        Rotator::cpu().rmsd_matrix_with(&bad, 5, &FitOptions::new().with_weights(None)),
         Err(GpuError::NonFinite {
             frame: 1,
             atom: 2,
@@ -148,11 +169,15 @@ fn batch_errors_name_the_problem() {
         })
     ));
     assert!(matches!(
-        rmsd_matrix(&frames, 5, Some(&[0.0; 5])),
+        Rotator::cpu().rmsd_matrix_with(
+            &frames,
+            5,
+            &FitOptions::new().with_weights(Some(&[0.0; 5]))
+        ),
         Err(GpuError::Superpose(SuperposeError::ZeroWeight))
     ));
     assert!(matches!(
-        rmsd_matrix(&frames, 0, None),
+        Rotator::cpu().rmsd_matrix_with(&frames, 0, &FitOptions::new().with_weights(None)),
         Err(GpuError::Superpose(SuperposeError::Empty))
     ));
 }

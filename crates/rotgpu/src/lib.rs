@@ -25,7 +25,6 @@
 //!   runs, [`CentredSet`], the one rescore and trust rule, the CPU kernels
 //!   and the results ([`FrameFit`], [`RmsdMatrix`]); the GPU jobs import
 //!   from it. [`Rotator`] routes it (device, weights, element type) once;
-//!   [`superpose_cpu`] keeps the former CPU functions as aliases;
 //! * [`AffineRows`]: the `[R | t]` rows both paths apply.
 //!
 //! ```
@@ -48,7 +47,6 @@ mod error;
 mod gpu;
 mod rotator;
 mod superpose;
-pub mod superpose_cpu;
 #[cfg(feature = "synthetic")]
 pub mod synthetic;
 mod verify;
