@@ -7,6 +7,7 @@ use numpy::{PyArrayDyn, PyArrayMethods, PyReadonlyArrayDyn, PyUntypedArrayMethod
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use rayon::prelude::*;
+use std::sync::{Mutex, PoisonError};
 
 /// Below this many rows a loop on one core beats spreading the work.
 const PAR_MIN: usize = 1 << 13;
@@ -67,20 +68,39 @@ pub fn fill<'py, const K: usize>(
     shape: &[usize],
     f: impl Fn(usize) -> [f64; K] + Sync + Send,
 ) -> PyResult<Bound<'py, PyAny>> {
+    Ok(fill_with(py, shape, |i| (f(i), ()))?.0)
+}
+
+/// As [`fill`], `f` giving a side value beside each row (returned in row
+/// order; `()` costs nothing): one pass for two results.
+pub fn fill_with<'py, const K: usize, X: Send + Clone + Default>(
+    py: Python<'py>,
+    shape: &[usize],
+    f: impl Fn(usize) -> ([f64; K], X) + Sync + Send,
+) -> PyResult<(Bound<'py, PyAny>, Vec<X>)> {
     let out = PyArrayDyn::<f64>::zeros(py, IxDyn(shape), false);
-    {
+    let side = {
         let mut rw = out.readwrite();
         let s = rw.as_slice_mut()?;
         let (rows, _) = s.as_chunks_mut::<K>();
+        let mut side = vec![X::default(); rows.len()];
         crate::fork::detach(py, || {
+            let one = |(i, (r, x)): (usize, (&mut [f64; K], &mut X))| (*r, *x) = f(i);
             if rows.len() >= PAR_MIN {
-                rows.par_iter_mut().enumerate().for_each(|(i, r)| *r = f(i));
+                rows.par_iter_mut()
+                    .zip(side.par_iter_mut())
+                    .enumerate()
+                    .for_each(one);
             } else {
-                rows.iter_mut().enumerate().for_each(|(i, r)| *r = f(i));
+                rows.iter_mut()
+                    .zip(side.iter_mut())
+                    .enumerate()
+                    .for_each(one);
             }
         });
-    }
-    Ok(out.into_any())
+        side
+    };
+    Ok((out.into_any(), side))
 }
 
 /// `f` over `input` on all cores (one core for short inputs).
@@ -92,34 +112,61 @@ pub fn map<I: Sync, O: Send>(input: &[I], f: impl Fn(&I) -> O + Sync + Send) -> 
     }
 }
 
-/// A fallible `f` over `input`; the first failure is reported with its index.
-pub fn try_map<I: Sync, O: Send, E: Send>(
+/// A fallible `f` over `input`, written straight into the output vector
+/// (on all cores for long inputs); the first failure (lowest index) is
+/// reported with its index. No per-row `Result` is kept: a failed row
+/// holds `O::default()` until the whole input is seen, then the error
+/// is returned instead of the vector.
+pub fn try_map<I: Sync, O: Send + Default, E: Send>(
     input: &[I],
     f: impl Fn(&I) -> Result<O, E> + Sync + Send,
 ) -> Result<Vec<O>, (usize, E)> {
-    let at = |base: usize, c: &[I]| -> Result<Vec<O>, (usize, E)> {
-        c.iter()
-            .enumerate()
-            .map(|(j, x)| f(x).map_err(|e| (base + j, e)))
-            .collect()
+    let first: Mutex<Option<(usize, E)>> = Mutex::new(None);
+    let one = |(i, x): (usize, &I)| {
+        f(x).unwrap_or_else(|e| {
+            let mut slot = first.lock().unwrap_or_else(PoisonError::into_inner);
+            if slot.as_ref().is_none_or(|(j, _)| i < *j) {
+                *slot = Some((i, e));
+            }
+            O::default()
+        })
     };
-    if input.len() < PAR_MIN {
-        return at(0, input);
+    let out: Vec<O> = if input.len() >= PAR_MIN {
+        crate::fork::install(|| input.par_iter().enumerate().map(one).collect())
+    } else {
+        input.iter().enumerate().map(one).collect()
+    };
+    match first.into_inner().unwrap_or_else(PoisonError::into_inner) {
+        Some(e) => Err(e),
+        None => Ok(out),
     }
-    // Blocks of rows in parallel, each straight into its own vector (no
-    // per-row `Result` kept), then joined in order.
-    let blocks: Vec<Result<Vec<O>, (usize, E)>> = crate::fork::install(|| {
-        input
-            .par_chunks(PAR_MIN)
-            .enumerate()
-            .map(|(k, c)| at(k * PAR_MIN, c))
-            .collect()
-    });
-    let mut out = Vec::with_capacity(input.len());
-    for b in blocks {
-        out.extend(b?);
+}
+
+/// A new float64 array of `shape` holding `data` (row-major), copied on
+/// all cores with the GIL released.
+pub fn copy_out<'py>(
+    py: Python<'py>,
+    shape: &[usize],
+    data: &[f64],
+) -> PyResult<Bound<'py, PyAny>> {
+    let out = PyArrayDyn::<f64>::zeros(py, IxDyn(shape), false);
+    {
+        let mut rw = out.readwrite();
+        let s = rw.as_slice_mut()?;
+        crate::fork::detach(py, || {
+            // Blocks of PAR_MIN rows of 4 (256 KiB): large enough that
+            // each is one streaming copy.
+            let block = 4 * PAR_MIN;
+            if s.len() >= 2 * block {
+                s.par_chunks_mut(block)
+                    .zip(data.par_chunks(block))
+                    .for_each(|(o, i)| o.copy_from_slice(i));
+            } else {
+                s.copy_from_slice(data);
+            }
+        });
     }
-    Ok(out)
+    Ok(out.into_any())
 }
 
 /// numpy's borrow checker refusing an array (in use elsewhere, or read-only)

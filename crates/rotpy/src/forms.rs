@@ -33,11 +33,11 @@ pub fn compose_gibbs<'py>(
     let g = try_map(&idx, |&i| {
         let p = GibbsVector::try_new(Vec3::from_array(a[i.min(a.len() - 1)]))?;
         let q = GibbsVector::try_new(Vec3::from_array(b[i.min(b.len() - 1)]))?;
-        p.then(&q).finite()
+        p.then(&q).finite().map(|g| g.vector().to_array())
     })
     .map_err(|e| value_error("Gibbs composition", e))?;
     let shape: Vec<usize> = if s1 && s2 { vec![3] } else { vec![n, 3] };
-    fill(py, &shape, |i| g[i].vector().to_array())
+    fill(py, &shape, |i| g[i])
 }
 
 /// Every angle triple of ``rotation`` about three designated axes; see the
@@ -66,8 +66,13 @@ pub fn factorize<'py>(
     )
     .map_err(|e| PyValueError::new_err(e.to_string()))?;
     let k = if degrees { 1f64.to_degrees() } else { 1.0 };
-    let sols = try_map(&rotation.q, |q| three.solve(&q.to_rotation()))
-        .map_err(|e| value_error("No setting reaches the rotation", e))?;
+    // (`Some` gives the solutions the default `try_map` needs.)
+    let sols: Vec<AxisSolution<f64>> =
+        try_map(&rotation.q, |q| three.solve(&q.to_rotation()).map(Some))
+            .map_err(|e| value_error("No setting reaches the rotation", e))?
+            .into_iter()
+            .flatten()
+            .collect();
     let one = |s: &AxisSolution<f64>| -> PyResult<Bound<'py, PyAny>> {
         let (t, n) = s.triples();
         let arr = fill(py, &[n, 3], |i| t[i].map(|a| a * k))?;

@@ -13,9 +13,8 @@ use pyo3::exceptions::{PyMemoryError, PyTypeError, PyValueError};
 use pyo3::prelude::*;
 use pyo3::types::PyTuple;
 use rotcore::{
-    chordal_mean, Axis, AxisAngle, DiamondS, DiamondT, Diffractometer, EulerAngleSpec, EulerAngles,
-    EulerFrame, GibbsVector, LockedCombination, Matrix3, Mrp, Pqr, Quaternion, RotationError,
-    RotationVector, Vec3,
+    chordal_mean, Axis, AxisAngle, DiamondS, DiamondT, Diffractometer, EulerFrame, GibbsVector,
+    Matrix3, Mrp, Pqr, Quaternion, RotationError, RotationVector, Vec3,
 };
 
 /// A rotation, or a stack of rotations, in three dimensions — a stand-in for
@@ -87,14 +86,22 @@ fn parse_seq(seq: &str) -> PyResult<(Vec<Axis>, EulerFrame)> {
     Ok((axes, frame))
 }
 
-/// A three-letter sequence as rotcore's spec (after [`parse_seq`]'s checks).
-fn euler_spec(seq: &str) -> PyResult<EulerAngleSpec> {
-    parse_seq(seq)?;
-    if seq.chars().count() != 3 {
+/// A three-letter sequence (after [`parse_seq`]'s checks) as the
+/// Davenport factorisation about its coordinate axes.
+fn euler_plan(seq: &str) -> PyResult<Davenport> {
+    let (axes, frame) = parse_seq(seq)?;
+    let [a, b, c] = axes[..] else {
         return Err(PyValueError::new_err(format!("Expected 3 axes, got {seq}")));
-    }
-    seq.parse::<EulerAngleSpec>()
-        .map_err(|e| PyValueError::new_err(e.to_string()))
+    };
+    let unit = |a: Axis| {
+        let mut e = [0.0; 3];
+        e[a.index()] = 1.0;
+        Vec3::from_array(e)
+    };
+    Ok(Davenport::new(
+        &[unit(a), unit(b), unit(c)],
+        frame == EulerFrame::Extrinsic,
+    ))
 }
 
 impl Rotation {
@@ -429,12 +436,8 @@ impl Rotation {
     ) -> PyResult<Bound<'py, PyAny>> {
         let extrinsic = parse_order(order)?;
         let axes = davenport_axes(axes, true)?;
-        let axes = [axes[0], axes[1], axes[2]];
-        let k = 1.0 / unit(degrees);
-        let sol = map(&self.q, |q| scipy_davenport(q, &axes, extrinsic));
-        let angles = fill(py, &self.out_shape(&[3]), |i| sol[i].0.map(|a| a * k))?;
-        let locked: Vec<bool> = sol.iter().map(|x| x.1).collect();
-        self.finish_angles(py, angles, locked, suppress_warnings, return_lock)
+        let plan = Davenport::new(&[axes[0], axes[1], axes[2]], extrinsic);
+        self.davenport_angles(py, &plan, degrees, suppress_warnings, return_lock)
     }
 
     // ---- sampling, means, alignment (rotcore) -------------------------------
@@ -496,6 +499,12 @@ impl Rotation {
             }
             None => None,
         };
+        let mean_error = |e: rotcore::MeanError| PyValueError::new_err(e.to_string());
+        if axis.is_none_or(|a| a.is_none()) || self.is_single() {
+            // All rotations: straight from the stack, nothing gathered.
+            let m = chordal_mean(&self.q, w.as_deref()).map_err(mean_error)?;
+            return Ok(Self::new(vec![m.rotation], true));
+        }
         // Groups of rotations to average (numpy's reduction over `axis`).
         let (groups, shape) = reduction_groups(py, &self.shape, axis)?;
         let means = try_map(&groups, |g| {
@@ -503,7 +512,7 @@ impl Rotation {
             let wg: Option<Vec<f64>> = w.as_ref().map(|w| g.iter().map(|&i| w[i]).collect());
             chordal_mean(&q, wg.as_deref()).map(|m| m.rotation)
         })
-        .map_err(|(_, e)| PyValueError::new_err(e.to_string()))?;
+        .map_err(|(_, e)| mean_error(e))?;
         Ok(Self::with_shape(means, shape))
     }
 
@@ -612,9 +621,11 @@ impl Rotation {
     /// Rotation (Gibbs) vectors ``axis·tan(θ/2)``; a half-turn (θ = π) has
     /// none and is a ``ValueError`` naming its index and axis.
     fn as_gibbs<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
-        let g = try_map(&self.q, GibbsVector::try_from_quaternion)
-            .map_err(|e| value_error("No Gibbs vector", e))?;
-        fill(py, &self.out_shape(&[3]), |i| g[i].vector().to_array())
+        let g = try_map(&self.q, |q| {
+            GibbsVector::try_from_quaternion(q).map(|g| g.vector().to_array())
+        })
+        .map_err(|e| value_error("No Gibbs vector", e))?;
+        fill(py, &self.out_shape(&[3]), |i| g[i])
     }
 
     /// Initialise from an axis (``(3,)`` or ``(N, 3)``, normalised here) and
@@ -747,11 +758,10 @@ impl Rotation {
         scalar_first: bool,
     ) -> PyResult<Bound<'py, PyAny>> {
         if !canonical && !scalar_first {
-            // rotcore's layout is scipy's (x, y, z, w): one copy.
+            // rotcore's layout is scipy's (x, y, z, w): one copy, on all
+            // cores.
             let flat: &[f64] = bytemuck::cast_slice(&self.q);
-            return numpy::PyArray1::from_slice(py, flat)
-                .reshape(IxDyn(&self.out_shape(&[4])))
-                .map(Bound::into_any);
+            return array::copy_out(py, &self.out_shape(&[4]), flat);
         }
         self.per_rotation(py, &[4], |q| {
             let q = if canonical { q.canonical() } else { *q };
@@ -811,12 +821,8 @@ impl Rotation {
         suppress_warnings: bool,
         return_lock: bool,
     ) -> PyResult<Bound<'py, PyAny>> {
-        let spec = euler_spec(seq)?;
-        let k = 1.0 / unit(degrees);
-        let f = map(&self.q, |q| scipy_euler(spec, q));
-        let angles = fill(py, &self.out_shape(&[3]), |i| f[i].0.map(|a| a * k))?;
-        let locked: Vec<bool> = f.iter().map(|x| x.1).collect();
-        self.finish_angles(py, angles, locked, suppress_warnings, return_lock)
+        let plan = euler_plan(seq)?;
+        self.davenport_angles(py, &plan, degrees, suppress_warnings, return_lock)
     }
 
     /// Applies the rotation(s) to ``vectors`` (``(3,)`` or ``(N, 3)``),
@@ -837,15 +843,22 @@ impl Rotation {
         })?;
         let v = &*v;
         let shape = broadcast_or_err(&self.shape, &vshape, "rotations")?;
-        // One matrix per rotation: cheaper than the quaternion sandwich
-        // whenever a rotation meets more than one vector.
-        let m = map(&self.q, |q| {
-            let q = if inverse { q.inverse() } else { *q };
-            q.to_matrix()
-        });
         let (pr, pv) = (Pick::new(&self.shape, &shape), Pick::new(&vshape, &shape));
+        let n: usize = shape.iter().product();
         let mut out = shape;
         out.push(3);
+        let turn = |q: &Quaternion<f64>| if inverse { q.inverse() } else { *q };
+        if 2 * self.q.len() > n {
+            // About one vector per rotation: the quaternion sandwich, in
+            // the same pass (no matrices kept).
+            let q = &self.q;
+            return fill(py, &out, |i| {
+                turn(&q[pr.at(i)]).rotate(v3(v[pv.at(i)])).to_array()
+            });
+        }
+        // One matrix per rotation: cheaper than the quaternion sandwich
+        // when a rotation meets several vectors.
+        let m = map(&self.q, |q| turn(q).to_matrix());
         fill(py, &out, |i| {
             m[pr.at(i)].mul_vec(v3(v[pv.at(i)])).to_array()
         })
@@ -1124,6 +1137,25 @@ impl Rotation {
 }
 
 impl Rotation {
+    /// `as_euler` and `as_davenport`: the angles of every rotation by
+    /// `plan`, in one pass with the lock flags.
+    fn davenport_angles<'py>(
+        &self,
+        py: Python<'py>,
+        plan: &Davenport,
+        degrees: bool,
+        suppress_warnings: bool,
+        return_lock: bool,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        let k = 1.0 / unit(degrees);
+        let q = &self.q;
+        let (angles, locked) = array::fill_with(py, &self.out_shape(&[3]), |i| {
+            let (a, lock) = plan.angles(&q[i]);
+            (a.map(|a| a * k), lock)
+        })?;
+        self.finish_angles(py, angles, locked, suppress_warnings, return_lock)
+    }
+
     /// Angles out: with `return_lock`, `(angles, locked)`; otherwise scipy's
     /// gimbal-lock warning unless suppressed.
     fn finish_angles<'py>(
@@ -1244,22 +1276,6 @@ fn reduction_groups(
     Ok((groups, out))
 }
 
-/// rotcore's factorisation with scipy's lock convention: at lock the third
-/// listed angle is 0 and the first carries the determinate combination.
-pub fn scipy_euler(spec: EulerAngleSpec, q: &Quaternion<f64>) -> ([f64; 3], bool) {
-    let f = EulerAngles::factorize_quaternion(spec, q);
-    let mut a = f.angles.angles;
-    if let Some(lock) = f.gimbal_lock {
-        // rotcore zeroes the angle applied first; scipy always the third.
-        a[0] = match lock.combination {
-            LockedCombination::Sum => lock.value,
-            LockedCombination::Difference => -lock.value,
-        };
-        a[2] = 0.0;
-    }
-    (a, f.gimbal_lock.is_some())
-}
-
 /// Row-major 16 values of a 4×4 matrix.
 fn flat4(m: &[[f64; 4]; 4]) -> [f64; 16] {
     let mut out = [0.0; 16];
@@ -1309,55 +1325,91 @@ fn davenport_axes(axes: &Bound<'_, PyAny>, three: bool) -> PyResult<Vec<Vec3<f64
     Ok(v)
 }
 
-/// scipy's Davenport angles (listed order) of `q` about `axes`, straight
-/// from the quaternion (Bernardes & Viollet 2022, scipy's algorithm), so
-/// exact at and near gimbal lock as `as_euler` is; and whether it is
-/// locked. The lock is reported at rounding level only (the middle
-/// angle's half-sine or half-cosine below 16 ε; scipy: 1e-7 rad); there
-/// the third listed angle is 0, as scipy sets it.
-fn scipy_davenport(
-    q: &Quaternion<f64>,
-    axes: &[Vec3<f64>; 3],
+/// scipy's Davenport factorisation about three axes (Bernardes & Viollet
+/// 2022, scipy's algorithm), prepared once for a whole stack: straight
+/// from the quaternion, so exact at and near gimbal lock. `as_euler` is
+/// the case of coordinate axes.
+struct Davenport {
+    n1: Vec3<f64>,
+    n2: Vec3<f64>,
+    nc: Vec3<f64>,
+    lamb: f64,
+    flip: bool,
+    /// The turn by λ about the (possibly flipped) middle axis.
+    turn: Quaternion<f64>,
     extrinsic: bool,
-) -> ([f64; 3], bool) {
-    let (n1, mut n2, n3) = if extrinsic {
-        (axes[0], axes[1], axes[2])
-    } else {
-        (axes[2], axes[1], axes[0])
-    };
-    let mut nc = n1.cross(n2);
-    let mut lamb = n3.dot(nc).atan2(n3.dot(n1));
-    // The alternative set for λ < 0 (scipy's, compatible with as_euler).
-    let flip = lamb < 0.0;
-    if flip {
-        n2 = n2 * -1.0;
-        nc = nc * -1.0;
-        lamb = -lamb;
+}
+
+impl Davenport {
+    /// The factorisation about `axes` (listed order, the middle one
+    /// orthogonal to the others).
+    fn new(axes: &[Vec3<f64>; 3], extrinsic: bool) -> Self {
+        let (n1, mut n2, n3) = if extrinsic {
+            (axes[0], axes[1], axes[2])
+        } else {
+            (axes[2], axes[1], axes[0])
+        };
+        let mut nc = n1.cross(n2);
+        let mut lamb = n3.dot(nc).atan2(n3.dot(n1));
+        // The alternative set for λ < 0 (scipy's, compatible with as_euler).
+        let flip = lamb < 0.0;
+        if flip {
+            n2 = n2 * -1.0;
+            nc = nc * -1.0;
+            lamb = -lamb;
+        }
+        let turn = Quaternion::from_axis_angle_unchecked(n2, lamb);
+        Self {
+            n1,
+            n2,
+            nc,
+            lamb,
+            flip,
+            turn,
+            extrinsic,
+        }
     }
-    let qt = Quaternion::from_axis_angle_unchecked(n2, lamb).after(q);
-    let [x, y, z, w] = qt.to_array();
-    let v = Vec3::new(x, y, z);
-    let (a, b, c, d) = (w, v.dot(n1), v.dot(n2), v.dot(nc));
-    let (half_sum, half_diff) = (b.atan2(a), d.atan2(c));
-    let (cd, ab) = (c.hypot(d), a.hypot(b));
-    let tol = 16.0 * f64::EPSILON;
-    let (near0, near_pi) = (cd <= tol, ab <= tol);
-    let mut ang = [0.0; 3];
-    ang[1] = 2.0 * cd.atan2(ab) - lamb;
-    if near0 {
-        ang[0] = 2.0 * half_sum;
-    } else if near_pi {
-        ang[0] = 2.0 * half_diff * if extrinsic { -1.0 } else { 1.0 };
-    } else {
-        let (first, third) = if extrinsic { (0, 2) } else { (2, 0) };
-        ang[first] = half_sum - half_diff;
-        ang[third] = half_sum + half_diff;
+
+    /// The angles (listed order) of `q`, and whether it is locked. The
+    /// lock is reported at rounding level only (the middle angle's
+    /// half-sine or half-cosine below 16 ε; scipy: 1e-7 rad); there the
+    /// third listed angle is 0, as scipy sets it.
+    fn angles(&self, q: &Quaternion<f64>) -> ([f64; 3], bool) {
+        let [x, y, z, w] = self.turn.after(q).to_array();
+        let v = Vec3::new(x, y, z);
+        let (a, b, c, d) = (w, v.dot(self.n1), v.dot(self.n2), v.dot(self.nc));
+        let (half_sum, half_diff) = (b.atan2(a), d.atan2(c));
+        // |components| ≤ 1: no overflow, and an underflow below 1e-154
+        // only moves the middle angle by as much.
+        let (cd, ab) = ((c * c + d * d).sqrt(), (a * a + b * b).sqrt());
+        let tol = 16.0 * f64::EPSILON;
+        let (near0, near_pi) = (cd <= tol, ab <= tol);
+        let mut ang = [0.0; 3];
+        ang[1] = 2.0 * cd.atan2(ab) - self.lamb;
+        if near0 {
+            ang[0] = 2.0 * half_sum;
+        } else if near_pi {
+            ang[0] = 2.0 * half_diff * if self.extrinsic { -1.0 } else { 1.0 };
+        } else {
+            let (first, third) = if self.extrinsic { (0, 2) } else { (2, 0) };
+            ang[first] = half_sum - half_diff;
+            ang[third] = half_sum + half_diff;
+        }
+        // Each angle lies in (-2π, 2π): one turn brings it into [-π, π].
+        let mut ang = ang.map(|t| {
+            if t < -PI {
+                t + TAU
+            } else if t > PI {
+                t - TAU
+            } else {
+                t
+            }
+        });
+        if self.flip {
+            ang[1] = -ang[1];
+        }
+        (ang, near0 || near_pi)
     }
-    let mut ang = ang.map(|t| (t + PI).rem_euclid(TAU) - PI);
-    if flip {
-        ang[1] = -ang[1];
-    }
-    (ang, near0 || near_pi)
 }
 
 /// Rebuilds a pickled rotation.

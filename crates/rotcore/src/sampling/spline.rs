@@ -61,6 +61,17 @@ pub struct SplineSample<T> {
     pub angular_acceleration: Vec3<T>,
 }
 
+/// The identity at rest.
+impl<T: Real> Default for SplineSample<T> {
+    fn default() -> Self {
+        Self {
+            rotation: Quaternion::IDENTITY,
+            angular_rate: Vec3::ZERO,
+            angular_acceleration: Vec3::ZERO,
+        }
+    }
+}
+
 /// A C² spline through rotations at increasing times (see the module
 /// documentation).
 ///
