@@ -38,27 +38,35 @@ def test_slerp_matches_scipy():
         rot.Slerp(times[:3], R.from_quat(q))
 
 
-def test_rotation_spline_matches_scipy():
-    # Moderate motion between keyframes (up to ~1 rad), where the C²
-    # solution is unique.
+@pytest.mark.parametrize(
+    "n, gap, step",
+    [(2, 1.0, 0.8), (4, 1.0, 1e-5), (7, 1.0, 0.6), (9, 0.5, 1.5), (12, 2.0, 0.7)],
+)
+def test_rotation_spline_matches_scipy_between_keyframes(n, gap, step):
+    # scipy's end conditions (chord rates at the ends) and its 10-pass
+    # solve, from gentle to fast turns between keyframes and near zero.
+    rng = np.random.default_rng(n)
+    times = np.cumsum(rng.uniform(0.2, 1.0, size=n) * gap)
+    rv = np.cumsum(rng.normal(size=(n, 3)) * step, axis=0)
+    s, ref = rot.RotationSpline(times, R.from_rotvec(rv)), SSpline(times, SR.from_rotvec(rv))
+    t = np.concatenate([times, np.linspace(times[0], times[-1], 201)])
+    assert same_rotation_quat(s(t).as_quat(), ref(t).as_quat(), 1e-10)
+    for order in (1, 2):
+        want = ref(t, order)
+        np.testing.assert_allclose(s(t, order), want, rtol=0, atol=1e-10 * (1 + np.abs(want).max()))
+    # The rate is scipy's body-frame rate: Rᵀ Ṙ = [ω]×.
+    h = 1e-6
+    tm = np.linspace(times[0] + 0.01, times[-1] - 0.01, 23)
+    d = (s(tm - h).inv() * s(tm + h)).as_rotvec() / (2 * h)
+    np.testing.assert_allclose(d, s(tm, 1), atol=1e-6 * (1 + np.abs(d).max()))
+
+
+def test_rotation_spline_shapes_and_errors():
     rng = np.random.default_rng(1)
     times = np.cumsum(rng.uniform(0.5, 1.5, size=7))
     q = SR.from_rotvec(np.cumsum(rng.uniform(-0.6, 0.6, size=(7, 3)), axis=0)).as_quat()
-    s, ref = rot.RotationSpline(times, R.from_quat(q)), SSpline(times, SR.from_quat(q))
-    # Through every keyframe, as scipy's.
-    assert same_rotation_quat(s(times).as_quat(), ref(times).as_quat(), 1e-12)
-    # C²: rate and acceleration continuous across each keyframe (one-sided
-    # finite differences), and the rate is the derivative of the rotation.
-    h = 1e-6
-    for tk in times[1:-1]:
-        np.testing.assert_allclose(s(tk - h, 1), s(tk + h, 1), atol=1e-5)
-        np.testing.assert_allclose(s(tk - h, 2), s(tk + h, 2), atol=1e-4)
-    t = np.linspace(times[0] + 0.01, times[-1] - 0.01, 23)
-    d = (s(t + h) * s(t - h).inv()).as_rotvec() / (2 * h)  # space-frame rate
-    np.testing.assert_allclose(d, s(t, 1), atol=1e-6)
-    np.testing.assert_allclose((s(t + h, 1) - s(t - h, 1)) / (2 * h), s(t, 2), atol=1e-4)
-    # rotcore's natural end conditions (scipy's differ: see the README).
-    np.testing.assert_allclose(s(times[[0, -1]], 2), 0, atol=1e-9)
+    s = rot.RotationSpline(times, R.from_quat(q))
+    t = np.linspace(times[0], times[-1], 23)
     assert s(times[3]).single and s(t.reshape(23, 1)).shape == (23, 1)
     with pytest.raises(ValueError):
         s(t, 3)

@@ -86,8 +86,9 @@ impl Slerp {
     }
 }
 
-/// A C² rotation spline through keyframes (scipy's ``RotationSpline``):
-/// continuous angular rate and acceleration.
+/// A C² rotation spline through keyframes (scipy's ``RotationSpline``,
+/// its end conditions and solve: rotcore's `try_new_scipy`): continuous
+/// angular rate and acceleration, both in the body frame as scipy's.
 ///
 /// >>> s = RotationSpline([0, 1, 2], Rotation.from_rotvec([[0, 0, 0], [0, 0, 1], [0, 1, 1]]))
 /// >>> s(1.0).as_rotvec().round(12)
@@ -105,7 +106,7 @@ impl RotationSpline {
     fn new(times: &Bound<'_, PyAny>, rotations: &Bound<'_, PyAny>) -> PyResult<Self> {
         let (times, rotations) = keyframes(times, rotations)?;
         let spline =
-            rotcore::RotationSpline::try_new(&times, &rotations.q).map_err(interp_error)?;
+            rotcore::RotationSpline::try_new_scipy(&times, &rotations.q).map_err(interp_error)?;
         Ok(Self { spline, rotations })
     }
 
@@ -127,8 +128,17 @@ impl RotationSpline {
                 let q: Vec<Quaternion<f64>> = s.iter().map(|x| x.rotation).collect();
                 Ok(Bound::new(py, Rotation::with_shape(q, shape))?.into_any())
             }
-            1 => fill(py, &out, |i| s[i].angular_rate.to_array()),
-            2 => fill(py, &out, |i| s[i].angular_acceleration.to_array()),
+            // scipy's rates are in the body frame (R⁻¹ times rotcore's).
+            1 => fill(py, &out, |i| {
+                s[i].rotation.inverse().rotate(s[i].angular_rate).to_array()
+            }),
+            2 => fill(py, &out, |i| {
+                let x = &s[i];
+                x.rotation
+                    .inverse()
+                    .rotate(x.angular_acceleration)
+                    .to_array()
+            }),
             _ => Err(PyValueError::new_err(format!(
                 "`order` must be 0, 1 or 2, got {order}"
             ))),

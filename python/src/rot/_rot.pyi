@@ -291,13 +291,16 @@ class Slerp:
         """The keyframe rotations."""
 
 class RotationSpline:
-    """A C² rotation spline through keyframes (rotcore's; natural end
-    conditions, see the README for the difference from scipy's)."""
+    """A C² rotation spline through keyframes: scipy's (its end
+    conditions, chord rates at both ends, and its 10-pass rate solve), so
+    the values match scipy's to rounding; rates and accelerations in the
+    body frame, as scipy's."""
 
     def __init__(self, times: ArrayLike, rotations: Any) -> None:
         """Keyframe ``times`` (1-D, increasing) and as many ``rotations``."""
     def __call__(self, times: ArrayLike, order: int = 0) -> Any:
-        """Rotations (0), angular rates (1) or accelerations (2) at ``times``."""
+        """Rotations (0), body-frame angular rates (1) or accelerations (2)
+        at ``times`` (within the keyframe times)."""
     @property
     def times(self) -> F64:
         """The keyframe times."""

@@ -18,12 +18,16 @@
 //!     = 6 θₖ₋₁/Δₖ₋₁² + 6 θₖ/Δₖ² − Nₖ₋₁
 //! ```
 //!
-//! (terms with a missing interval dropped at the ends), where
+//! (terms with a missing interval dropped at the ends; with
+//! [`RotationSpline::try_new_scipy`] the end rates are instead fixed to
+//! the chord rates `θ/Δ` of the first and last intervals, as scipy's), where
 //! `N = (d/dt J_r(Θ)) Θ̇` at the end of the previous interval is the only
 //! non-linear term. As scipy does, the block-tridiagonal system is solved
 //! (block Thomas algorithm, 3×3 blocks) with `N` from the previous
 //! solution (damped: the step halves when the change grows and regrows
 //! while it shrinks), until the rates change by less than 16 ε relative.
+//! (`try_new_scipy` makes scipy's plain passes instead, at most 10 from
+//! the chord rates, so that its values are scipy's.)
 //! The iteration contracts linearly: a few passes for gentle motion, up to a
 //! hundred or so for turns of several radians between close keyframes;
 //! when it has not settled to 10⁻¹⁰ after 400 passes (violent motion,
@@ -161,41 +165,61 @@ fn add(a: &Matrix3<f64>, b: &Matrix3<f64>) -> Matrix3<f64> {
     r
 }
 
-impl<T: Real> RotationSpline<T> {
-    /// Builds the spline through `rotations` at strictly increasing `times`
-    /// (at least two keyframes).
-    ///
-    /// # Errors
-    /// As [`crate::Slerp::try_new`], and
-    /// [`InterpolationError::NoConvergence`].
-    #[allow(clippy::too_many_lines, clippy::many_single_char_names)]
-    pub fn try_new(times: &[T], rotations: &[Quaternion<T>]) -> Result<Self, InterpolationError> {
-        check_keyframes(times, rotations.len(), 2)?;
-        let n = times.len();
-        // Everything is solved in f64 and stored in T.
-        let q: Vec<Quaternion<f64>> = rotations.iter().map(Quaternion::cast).collect();
-        let dt: Vec<f64> = times.windows(2).map(|w| (w[1] - w[0]).to_f64()).collect();
+/// How the rates at the first and last keyframes are fixed.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Ends {
+    /// Zero angular acceleration at both ends, solved to rounding.
+    Natural,
+    /// scipy's: the chord rates `θ/Δ` of the first and last intervals.
+    Scipy,
+}
+
+/// The keyframe data of the rate equations (all in f64).
+struct System {
+    dt: Vec<f64>,
+    theta: Vec<Vec3<f64>>,
+    jr: Vec<Matrix3<f64>>,
+    jr_inv: Vec<Matrix3<f64>>,
+}
+
+impl System {
+    fn new(q: &[Quaternion<f64>], dt: Vec<f64>) -> Self {
         let theta: Vec<Vec3<f64>> = q
             .windows(2)
             .map(|w| (w[0].inverse() * w[1]).log())
             .collect();
-        let jr: Vec<Matrix3<f64>> = theta.iter().map(|t| right_jacobian(*t)).collect();
-        let jr_inv: Vec<Matrix3<f64>> = theta.iter().map(|t| right_jacobian_inverse(*t)).collect();
-        let mut w = alloc::vec![Vec3::<f64>::ZERO; n];
-        let mut nonlinear = alloc::vec![Vec3::<f64>::ZERO; n - 1];
-        let mut passes = 0;
-        let mut last_change = f64::INFINITY;
-        let mut relax = 1.0;
+        let jr = theta.iter().map(|t| right_jacobian(*t)).collect();
+        let jr_inv = theta.iter().map(|t| right_jacobian_inverse(*t)).collect();
+        Self {
+            dt,
+            theta,
+            jr,
+            jr_inv,
+        }
+    }
+
+    /// The non-linear term `N` at the end of each interval for the rates `w`.
+    fn nonlinear(&self, w: &[Vec3<f64>]) -> Vec<Vec3<f64>> {
+        (0..self.theta.len())
+            .map(|i| jacobian_rate_term(self.theta[i], self.jr_inv[i].mul_vec(w[i + 1])))
+            .collect()
+    }
+
+    /// The rates solving the block-tridiagonal rate equations with `N`
+    /// held at `nonlinear` (block Thomas algorithm). With [`Ends::Scipy`]
+    /// the first and last rows are `ω = w` (the fixed end rates of `w`).
+    fn solve(&self, ends: Ends, nonlinear: &[Vec3<f64>], w: &[Vec3<f64>]) -> Vec<Vec3<f64>> {
+        let (dt, theta, n) = (&self.dt, &self.theta, w.len());
+        let fixed = |k: usize| ends == Ends::Scipy && (k == 0 || k + 1 == n);
         // Block rows: L ω_{k−1} + D ω_k + U ω_{k+1} = rhs.
-        let mut diag_inv = alloc::vec![Matrix3::<f64>::IDENTITY; n];
+        let lower = |k: usize| self.jr[k - 1].scale(2.0 / dt[k - 1]);
+        let upper = |k: usize| self.jr_inv[k].scale(2.0 / dt[k]);
         let mut rhs = alloc::vec![Vec3::<f64>::ZERO; n];
-        while passes < MAX_PASSES {
-            passes += 1;
-            // Forward elimination (block Thomas).
-            let lower = |k: usize| jr[k - 1].scale(2.0 / dt[k - 1]);
-            let upper = |k: usize| jr_inv[k].scale(2.0 / dt[k]);
-            let mut c_prime: Vec<Matrix3<f64>> = Vec::with_capacity(n);
-            for k in 0..n {
+        let mut c_prime: Vec<Matrix3<f64>> = Vec::with_capacity(n);
+        for k in 0..n {
+            let (mut dm, mut r, u) = if fixed(k) {
+                (Matrix3::IDENTITY, w[k], Matrix3::default())
+            } else {
                 let mut d = 0.0;
                 let mut r = Vec3::ZERO;
                 if k >= 1 {
@@ -206,27 +230,39 @@ impl<T: Real> RotationSpline<T> {
                     d += 4.0 / dt[k];
                     r += theta[k] * (6.0 / (dt[k] * dt[k]));
                 }
-                let mut dm = Matrix3::IDENTITY.scale(d);
-                if k >= 1 {
-                    let l = lower(k);
-                    dm = add(&dm, &l.mul_mat(&c_prime[k - 1]).scale(-1.0));
-                    r -= l.mul_vec(rhs[k - 1]);
-                }
-                let inv = inverse3(&dm);
-                diag_inv[k] = inv;
-                rhs[k] = inv.mul_vec(r);
-                c_prime.push(if k + 1 < n {
-                    inv.mul_mat(&upper(k))
+                let u = if k + 1 < n {
+                    upper(k)
                 } else {
-                    Matrix3::IDENTITY
-                });
+                    Matrix3::default()
+                };
+                (Matrix3::IDENTITY.scale(d), r, u)
+            };
+            if k >= 1 && !fixed(k) {
+                let l = lower(k);
+                dm = add(&dm, &l.mul_mat(&c_prime[k - 1]).scale(-1.0));
+                r -= l.mul_vec(rhs[k - 1]);
             }
-            // Back substitution.
-            let mut new_w = alloc::vec![Vec3::<f64>::ZERO; n];
-            new_w[n - 1] = rhs[n - 1];
-            for k in (0..n - 1).rev() {
-                new_w[k] = rhs[k] - c_prime[k].mul_vec(new_w[k + 1]);
-            }
+            let inv = inverse3(&dm);
+            rhs[k] = inv.mul_vec(r);
+            c_prime.push(inv.mul_mat(&u));
+        }
+        // Back substitution.
+        let mut new_w = rhs;
+        for k in (0..n - 1).rev() {
+            new_w[k] = new_w[k] - c_prime[k].mul_vec(new_w[k + 1]);
+        }
+        new_w
+    }
+
+    /// The natural spline's rates: damped passes until they change by
+    /// 16 ε relative; the passes made and the last relative change.
+    fn natural(&self, n: usize) -> (Vec<Vec3<f64>>, u32, f64) {
+        let mut w = alloc::vec![Vec3::<f64>::ZERO; n];
+        let mut nonlinear = alloc::vec![Vec3::<f64>::ZERO; n - 1];
+        let (mut passes, mut last_change, mut relax) = (0, f64::INFINITY, 1.0);
+        while passes < MAX_PASSES {
+            passes += 1;
+            let new_w = self.solve(Ends::Natural, &nonlinear, &w);
             let change = new_w
                 .iter()
                 .zip(&w)
@@ -244,28 +280,111 @@ impl<T: Real> RotationSpline<T> {
             for (old, new) in w.iter_mut().zip(&new_w) {
                 *old += (*new - *old) * relax;
             }
-            let change = change * relax;
-            for i in 0..n - 1 {
-                let e = jr_inv[i].mul_vec(w[i + 1]);
-                nonlinear[i] = jacobian_rate_term(theta[i], e);
-            }
-            last_change = change / scale.max(f64::MIN_POSITIVE);
+            nonlinear = self.nonlinear(&w);
+            last_change = change * relax / scale.max(f64::MIN_POSITIVE);
             if last_change <= 16.0 * f64::EPSILON {
                 break;
             }
         }
-        if last_change > 1e-10 {
-            return Err(InterpolationError::NoConvergence {
-                passes,
-                change: last_change,
-            });
+        (w, passes, last_change)
+    }
+
+    /// scipy's rates: the chord rates to start (and at the ends), then
+    /// plain passes, at most [`SCIPY_PASSES`], until no rate changes by
+    /// more than 1e-9 (1 + |rate|); the passes made.
+    fn scipy(&self, n: usize) -> (Vec<Vec3<f64>>, u32) {
+        let chord = |i: usize| self.theta[i] / self.dt[i];
+        let mut w: Vec<Vec3<f64>> = (0..n).map(|k| chord(k.saturating_sub(1))).collect();
+        w[0] = chord(0);
+        let mut passes = 0;
+        while n > 2 && passes < SCIPY_PASSES {
+            passes += 1;
+            let new_w = self.solve(Ends::Scipy, &self.nonlinear(&w), &w);
+            let settled = new_w
+                .iter()
+                .zip(&w)
+                .all(|(a, b)| (0..3).all(|j| (a[j] - b[j]).abs() < 1e-9 * (1.0 + a[j].abs())));
+            w = new_w;
+            if settled {
+                break;
+            }
         }
+        (w, passes)
+    }
+}
+
+/// scipy's `RotationSpline.MAX_ITER`.
+const SCIPY_PASSES: u32 = 10;
+
+impl<T: Real> RotationSpline<T> {
+    /// Builds the spline through `rotations` at strictly increasing `times`
+    /// (at least two keyframes), with zero angular acceleration at both
+    /// ends (the natural spline).
+    ///
+    /// # Errors
+    /// As [`crate::Slerp::try_new`], and
+    /// [`InterpolationError::NoConvergence`].
+    pub fn try_new(times: &[T], rotations: &[Quaternion<T>]) -> Result<Self, InterpolationError> {
+        Self::build(times, rotations, Ends::Natural)
+    }
+
+    /// As [`RotationSpline::try_new`] with scipy's end conditions and
+    /// solve, so that the values match `scipy.spatial.transform.
+    /// RotationSpline`'s to rounding: the rates at the first and last
+    /// keyframes are the chord rates `θ/Δ` of the first and last intervals
+    /// (not the natural spline's), and the non-linear term is iterated as
+    /// scipy does — at most 10 passes from the chord rates, stopping when
+    /// no rate changes by 1e-9 (1 + |rate|). Fast turns between keyframes
+    /// can leave the rates short of that after 10 passes (the acceleration
+    /// then jumps slightly at the keyframes), exactly as in scipy.
+    ///
+    /// ```
+    /// use rotcore::{Quaternion, RotationSpline, Vec3};
+    /// let times = [0.0, 1.0, 3.0_f64];
+    /// let keys = [Vec3::new(0.0, 0.0, 0.0), Vec3::new(0.0, 0.0, 1.0), Vec3::new(0.0, 0.0, 1.5)]
+    ///     .map(Quaternion::exp);
+    /// let s = RotationSpline::try_new_scipy(&times, &keys).unwrap();
+    /// // The first interval's chord rate, 1 rad per unit time about z.
+    /// assert!((s.at(0.0).unwrap().angular_rate.z - 1.0).abs() < 1e-15);
+    /// ```
+    ///
+    /// # Errors
+    /// As [`crate::Slerp::try_new`].
+    pub fn try_new_scipy(
+        times: &[T],
+        rotations: &[Quaternion<T>],
+    ) -> Result<Self, InterpolationError> {
+        Self::build(times, rotations, Ends::Scipy)
+    }
+
+    /// The rates by `ends`, then one cubic per interval.
+    fn build(
+        times: &[T],
+        rotations: &[Quaternion<T>],
+        ends: Ends,
+    ) -> Result<Self, InterpolationError> {
+        check_keyframes(times, rotations.len(), 2)?;
+        let n = times.len();
+        // Everything is solved in f64 and stored in T.
+        let q: Vec<Quaternion<f64>> = rotations.iter().map(Quaternion::cast).collect();
+        let dt: Vec<f64> = times.windows(2).map(|w| (w[1] - w[0]).to_f64()).collect();
+        let sys = System::new(&q, dt);
+        let (w, passes) = match ends {
+            Ends::Natural => {
+                let (w, passes, change) = sys.natural(n);
+                if change > 1e-10 {
+                    return Err(InterpolationError::NoConvergence { passes, change });
+                }
+                (w, passes)
+            }
+            Ends::Scipy => sys.scipy(n),
+        };
         let segments = (0..n - 1)
             .map(|i| {
-                let d = dt[i];
-                let e = jr_inv[i].mul_vec(w[i + 1]);
-                let b = (theta[i] * (3.0 / d) - w[i] * 2.0 - e) / d;
-                let a = (e + w[i] - theta[i] * (2.0 / d)) / (d * d);
+                let (d, theta) = (sys.dt[i], sys.theta[i]);
+                let e = sys.jr_inv[i].mul_vec(w[i + 1]);
+                let b = (theta * (3.0 / d) - w[i] * 2.0 - e) / d;
+                let a = (e + w[i] - theta * (2.0 / d)) / (d * d);
                 Segment {
                     start: rotations[i],
                     a: a.cast(),
