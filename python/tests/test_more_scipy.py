@@ -107,3 +107,27 @@ def test_align_vectors_matches_scipy(rng):
     assert same_rotation_quat(x[0].as_quat(), y[0].as_quat())
     with pytest.raises(ValueError):
         R.align_vectors(a, b[:3])
+
+
+def test_davenport_axes_per_rotation_match_scipy(rng):
+    # Axes (..., 3, 3): a set per rotation, broadcast against the stack as
+    # scipy's N-d path does (scipy's 1-D path takes one set only: compared
+    # there row by row).
+    sets = np.stack([DAVENPORT_AXES[k % len(DAVENPORT_AXES)] for k in range(8)]).reshape(2, 4, 3, 3)
+    ang = rng.uniform(-np.pi, np.pi, size=(2, 4, 3))
+    for order in ("e", "i"):
+        r, s = R.from_davenport(sets, order, ang), SR.from_davenport(sets, order, ang)
+        assert r.shape == s.shape == (2, 4)
+        assert same_rotation_quat(r.as_quat(), s.as_quat())
+        np.testing.assert_allclose(r.as_davenport(sets, order), s.as_davenport(sets, order), atol=1e-10, rtol=0)
+        # One set for a whole (2, 4) stack, and a (4,) row of sets broadcast.
+        np.testing.assert_allclose(r.as_davenport(sets[1], order), s.as_davenport(sets[1], order), atol=1e-10, rtol=0)
+        flat = R.from_quat(r.as_quat().reshape(8, 4))
+        want = [SR.from_quat(q).as_davenport(a, order) for q, a in zip(flat.as_quat(), sets.reshape(8, 3, 3))]
+        np.testing.assert_allclose(flat.as_davenport(sets.reshape(8, 3, 3), order), want, atol=1e-10, rtol=0)
+        a, locked = r.as_davenport(sets, order, return_lock=True)
+        assert a.shape == (2, 4, 3) and locked.shape == (2, 4)
+    with pytest.raises(ValueError, match="broadcast"):
+        R.from_davenport(sets, "e", ang[:, :3])
+    with pytest.raises(ValueError, match="orthogonal"):
+        R.from_davenport(np.stack([np.eye(3), [[0, 0, 1], [0, 1, 1], [1, 0, 0]]]), "e", np.zeros((2, 3)))

@@ -187,13 +187,25 @@ def test_cartesian_operators_match_gemmi():
                            ("R 3 2:R", CELLS[3])]:
         cell, g = rot.UnitCell(*params), gemmi.UnitCell(*params)
         for op in rot.space_group(symbol):
-            m = cell.cartesian(op)
+            m = cell.cartesian_matrix(op)
             assert m.shape == (4, 4)
             np.testing.assert_array_equal(m[3], [0, 0, 0, 1])
             tr = g.op_as_transform(gemmi.Op(op.triplet()))
             np.testing.assert_allclose(m[:3, :3], np.array(tr.mat.tolist()), atol=1e-12)
             np.testing.assert_allclose(m[:3, 3], np.array(tr.vec.tolist()), atol=1e-10)
             np.testing.assert_allclose(m[:3, :3] @ m[:3, :3].T, np.eye(3), atol=1e-12)
+            # A proper operator is a RigidTransform with gemmi's action on
+            # points; an improper one is refused.
+            pts = np.random.default_rng(0).normal(size=(5, 3)) * 10
+            want = pts @ np.array(tr.mat.tolist()).T + np.array(tr.vec.tolist())
+            if np.linalg.det(m[:3, :3]) > 0:
+                t = cell.cartesian(op)
+                assert isinstance(t, rot.RigidTransform) and t.single
+                np.testing.assert_allclose(t.apply(pts), want, atol=1e-10)
+                np.testing.assert_allclose(t.as_matrix(), m, atol=1e-12)
+            else:
+                with pytest.raises(ValueError, match="cartesian_matrix"):
+                    cell.cartesian(op)
 
 
 def test_unit_cell_errors_are_value_errors():
@@ -204,6 +216,8 @@ def test_unit_cell_errors_are_value_errors():
     cell = rot.UnitCell(*CELLS[0])
     with pytest.raises(ValueError):
         cell.cartesian(rot.SymOp("-y,x,z"))  # a 4-fold of an orthorhombic cell
+    with pytest.raises(ValueError):
+        cell.cartesian_matrix(rot.SymOp("-y,x,z"))
     for bad in [np.zeros((4, 2)), np.zeros((2, 3, 3)), "abc"]:
         with pytest.raises((ValueError, TypeError)):
             cell.fractionalize(bad)

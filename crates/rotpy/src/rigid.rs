@@ -34,6 +34,11 @@ fn hamilton(a: [f64; 4], b: [f64; 4]) -> [f64; 4] {
 }
 
 impl RigidTransform {
+    /// A single transform.
+    pub(crate) fn one(t: Rigid<f64>) -> Self {
+        Self::with_shape(vec![t], Vec::new())
+    }
+
     fn with_shape(t: Vec<Rigid<f64>>, shape: Vec<usize>) -> Self {
         Self { t, shape }
     }

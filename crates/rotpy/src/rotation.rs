@@ -386,11 +386,10 @@ impl Rotation {
         degrees: bool,
     ) -> PyResult<Self> {
         let extrinsic = parse_order(order)?;
-        let axes = davenport_axes(axes, false)?;
-        let k = axes.len();
+        let (sets, k, ashape) = davenport_axes(axes, false)?;
         let a = array::f64_array(angles)?;
         let shape = a.shape().to_vec();
-        let out: Vec<usize> = match shape.split_last() {
+        let head: Vec<usize> = match shape.split_last() {
             None if k == 1 => Vec::new(),
             Some((&n, head)) if n == k => head.to_vec(),
             _ => {
@@ -400,9 +399,14 @@ impl Rotation {
                 )))
             }
         };
+        // One axis set per rotation (numpy's broadcasting) or one for all.
+        let out = broadcast_or_err(&ashape, &head, "axis sets")?;
+        let (pa, pr) = (Pick::new(&ashape, &out), Pick::new(&head, &out));
         let u = unit(degrees);
         let rows: Vec<&[f64]> = a.as_slice()?.chunks_exact(k).collect();
-        let q = try_map(&rows, |r| {
+        let idx: Vec<usize> = (0..out.iter().product()).collect();
+        let q = try_map(&idx, |&i| {
+            let (r, axes) = (rows[pr.at(i)], &sets[pa.at(i)]);
             if r.iter().any(|x| !x.is_finite()) {
                 return Err(RotationError::NonFinite { what: "angles" });
             }
@@ -435,9 +439,12 @@ impl Rotation {
         return_lock: bool,
     ) -> PyResult<Bound<'py, PyAny>> {
         let extrinsic = parse_order(order)?;
-        let axes = davenport_axes(axes, true)?;
-        let plan = Davenport::new(&[axes[0], axes[1], axes[2]], extrinsic);
-        self.davenport_angles(py, &plan, degrees, suppress_warnings, return_lock)
+        let (sets, _, shape) = davenport_axes(axes, true)?;
+        let plans: Vec<Davenport> = sets
+            .iter()
+            .map(|a| Davenport::new(&[a[0], a[1], a[2]], extrinsic))
+            .collect();
+        self.davenport_angles(py, &plans, &shape, degrees, suppress_warnings, return_lock)
     }
 
     // ---- sampling, means, alignment (rotcore) -------------------------------
@@ -702,7 +709,7 @@ impl Rotation {
             [d.omega * k, d.chi * k, d.phi * k]
         })?;
         let locked: Vec<bool> = f.iter().map(|x| x.gimbal_lock.is_some()).collect();
-        self.finish_angles(py, angles, locked, true, return_lock)
+        self.finish_angles(py, angles, locked, &self.shape, true, return_lock)
     }
 
     /// The diagonal form ``(p, q, r)``: the diagonal of the matrix, with the
@@ -822,7 +829,7 @@ impl Rotation {
         return_lock: bool,
     ) -> PyResult<Bound<'py, PyAny>> {
         let plan = euler_plan(seq)?;
-        self.davenport_angles(py, &plan, degrees, suppress_warnings, return_lock)
+        self.davenport_angles(py, &[plan], &[], degrees, suppress_warnings, return_lock)
     }
 
     /// Applies the rotation(s) to ``vectors`` (``(3,)`` or ``(N, 3)``),
@@ -1138,22 +1145,28 @@ impl Rotation {
 
 impl Rotation {
     /// `as_euler` and `as_davenport`: the angles of every rotation by
-    /// `plan`, in one pass with the lock flags.
+    /// `plans` (a stack of `shape`, broadcast against the rotations'), in
+    /// one pass with the lock flags.
     fn davenport_angles<'py>(
         &self,
         py: Python<'py>,
-        plan: &Davenport,
+        plans: &[Davenport],
+        shape: &[usize],
         degrees: bool,
         suppress_warnings: bool,
         return_lock: bool,
     ) -> PyResult<Bound<'py, PyAny>> {
         let k = 1.0 / unit(degrees);
+        let out = broadcast_or_err(&self.shape, shape, "rotations")?;
+        let (pq, pp) = (Pick::new(&self.shape, &out), Pick::new(shape, &out));
         let q = &self.q;
-        let (angles, locked) = array::fill_with(py, &self.out_shape(&[3]), |i| {
-            let (a, lock) = plan.angles(&q[i]);
+        let mut rows = out.clone();
+        rows.push(3);
+        let (angles, locked) = array::fill_with(py, &rows, |i| {
+            let (a, lock) = plans[pp.at(i)].angles(&q[pq.at(i)]);
             (a.map(|a| a * k), lock)
         })?;
-        self.finish_angles(py, angles, locked, suppress_warnings, return_lock)
+        self.finish_angles(py, angles, locked, &out, suppress_warnings, return_lock)
     }
 
     /// Angles out: with `return_lock`, `(angles, locked)`; otherwise scipy's
@@ -1163,11 +1176,12 @@ impl Rotation {
         py: Python<'py>,
         angles: Bound<'py, PyAny>,
         locked: Vec<bool>,
+        shape: &[usize],
         suppress_warnings: bool,
         return_lock: bool,
     ) -> PyResult<Bound<'py, PyAny>> {
         if return_lock {
-            let lock = bools(py, locked, &self.shape)?;
+            let lock = bools(py, locked, shape)?;
             return Ok(PyTuple::new(py, [angles, lock])?.into_any());
         }
         if !suppress_warnings && locked.iter().any(|x| *x) {
@@ -1297,32 +1311,52 @@ fn parse_order(order: &str) -> PyResult<bool> {
     }
 }
 
-/// Davenport axes: `(3,)` or `(k, 3)`, k ≤ 3 (exactly 3 with `three`),
-/// normalised; consecutive axes orthogonal (scipy's rule, to 1e-7).
-fn davenport_axes(axes: &Bound<'_, PyAny>, three: bool) -> PyResult<Vec<Vec3<f64>>> {
-    let (a, _) = rows::<3>(axes, "axes")?;
-    if a.is_empty() || a.len() > 3 || (three && a.len() != 3) {
+/// Davenport axis sets, k axes each, and the sets' stack shape.
+type AxisSets = (Vec<Vec<Vec3<f64>>>, usize, Vec<usize>);
+
+/// Davenport axes: `(3,)` (one axis), `(k, 3)`, or `(..., k, 3)` (a set
+/// per rotation of a stack, broadcast as numpy does), k ≤ 3 (exactly 3
+/// with `three`), normalised; consecutive axes orthogonal (scipy's rule,
+/// to 1e-7). Returns the sets, k and the sets' stack shape.
+fn davenport_axes(axes: &Bound<'_, PyAny>, three: bool) -> PyResult<AxisSets> {
+    let a = array::f64_array(axes)?;
+    let shape = a.shape().to_vec();
+    let (k, head) = match shape.as_slice() {
+        [3] => (1, &[][..]),
+        [rest @ .., k, 3] => (*k, rest),
+        _ => (0, &[][..]),
+    };
+    if k == 0 || k > 3 || (three && k != 3) {
         return Err(PyValueError::new_err(format!(
-            "Expected `axes` to have shape {}, got ({}, 3).",
+            "Expected `axes` to have shape {}, got {}.",
             if three {
-                "(3, 3)"
+                "(..., 3, 3)"
             } else {
-                "(3,) or (k, 3) with k = 1, 2 or 3"
+                "(3,) or (..., k, 3) with k = 1, 2 or 3"
             },
-            a.len()
+            shape_text(&shape)
         )));
     }
-    let v: Vec<Vec3<f64>> = a
-        .iter()
-        .map(|x| v3(*x).try_normalize())
-        .collect::<Option<_>>()
-        .ok_or_else(|| PyValueError::new_err("Davenport axes must be finite and non-zero"))?;
-    if v.windows(2).any(|w| w[0].dot(w[1]).abs() > 1e-7) {
-        return Err(PyValueError::new_err(
-            "Consecutive axes must be orthogonal.",
-        ));
-    }
-    Ok(v)
+    let (rows, _) = a.as_slice()?.as_chunks::<3>();
+    let sets = rows
+        .chunks(k)
+        .map(|set| {
+            let v: Vec<Vec3<f64>> = set
+                .iter()
+                .map(|x| v3(*x).try_normalize())
+                .collect::<Option<_>>()
+                .ok_or_else(|| {
+                    PyValueError::new_err("Davenport axes must be finite and non-zero")
+                })?;
+            if v.windows(2).any(|w| w[0].dot(w[1]).abs() > 1e-7) {
+                return Err(PyValueError::new_err(
+                    "Consecutive axes must be orthogonal.",
+                ));
+            }
+            Ok(v)
+        })
+        .collect::<PyResult<Vec<_>>>()?;
+    Ok((sets, k, head.to_vec()))
 }
 
 /// scipy's Davenport factorisation about three axes (Bernardes & Viollet

@@ -279,11 +279,29 @@ impl UnitCell {
         Self::map_points(frac, move |p| cell.to_cartesian(p))
     }
 
+    /// The operator on Cartesian coordinates, ``x ↦ O R O⁻¹ x + O t``, as a
+    /// ``rot.RigidTransform`` (its rotation the nearest to ``O R O⁻¹``,
+    /// which only rounding keeps from being one). An improper operator
+    /// (det −1: inversion, mirrors, glides) is no rigid transform: a
+    /// ``ValueError`` (``cartesian_matrix`` takes every operator); so is an
+    /// operator that is not a symmetry of this cell (a 4-fold of an
+    /// orthorhombic cell).
+    fn cartesian(&self, op: &SymOp) -> PyResult<crate::rigid::RigidTransform> {
+        let c = self.cell.cartesian_op(&op.op).map_err(value_error)?;
+        let t = c.to_rigid().map_err(|e| {
+            PyValueError::new_err(format!(
+                "{e}: {} is no rigid transform (`cartesian_matrix` gives its 4×4 matrix)",
+                op.op
+            ))
+        })?;
+        Ok(crate::rigid::RigidTransform::one(t))
+    }
+
     /// The operator on Cartesian coordinates, ``(O R O⁻¹, O t)``, as a 4×4
     /// float64 matrix ``[[M, t], [0, 0, 0, 1]]`` (``M`` orthogonal; det −1
     /// for an improper operator). An operator that is not a symmetry of this
-    /// cell (a 4-fold of an orthorhombic cell) is a ``ValueError``.
-    fn cartesian<'py>(&self, py: Python<'py>, op: &SymOp) -> PyResult<Bound<'py, PyAny>> {
+    /// cell is a ``ValueError``.
+    fn cartesian_matrix<'py>(&self, py: Python<'py>, op: &SymOp) -> PyResult<Bound<'py, PyAny>> {
         let c = self.cell.cartesian_op(&op.op).map_err(value_error)?;
         let mut m = Vec::with_capacity(16);
         for (i, row) in c.matrix.m.iter().enumerate() {

@@ -74,7 +74,8 @@ class Rotation:
         axes: ArrayLike, order: Literal["e", "extrinsic", "i", "intrinsic"], angles: Union[float, ArrayLike], degrees: bool = False
     ) -> "Rotation":
         """From angles about 1–3 arbitrary ``axes`` (rows, normalised; the
-        second orthogonal to the first and third). ``order`` as scipy."""
+        second orthogonal to the first and third), ``(k, 3)`` or a set per
+        rotation ``(..., k, 3)`` (broadcast). ``order`` as scipy."""
     @staticmethod
     def identity(num: Optional[int] = None, *, shape: Union[int, Tuple[int, ...], None] = None) -> "Rotation":
         """The identity (``num=None``), or a stack of ``num`` (or ``shape``) identities."""
@@ -150,8 +151,9 @@ class Rotation:
     def as_davenport(
         self, axes: ArrayLike, order: str, degrees: bool = False, *, suppress_warnings: bool = False, return_lock: bool = False
     ) -> Any:
-        """Angles about three ``axes`` with scipy's choice of solution and
-        lock convention; ``return_lock`` as ``as_euler``."""
+        """Angles about three ``axes`` (``(3, 3)`` or a set per rotation
+        ``(..., 3, 3)``, broadcast) with scipy's choice of solution and lock
+        convention; ``return_lock`` as ``as_euler``."""
 
     # ---- conversions scipy lacks -------------------------------------------
     def as_gibbs(self) -> F64:
@@ -435,9 +437,13 @@ class UnitCell:
         """Cartesian → fractional, ``(N, 3)`` or ``(3,)``."""
     def orthogonalize(self, frac: ArrayLike) -> F64:
         """Fractional → Cartesian, ``(N, 3)`` or ``(3,)``."""
-    def cartesian(self, op: SymOp) -> F64:
-        """``(O R O⁻¹, O t)`` as a 4×4 float64 matrix; ``ValueError`` if
-        ``op`` is not a symmetry of this cell."""
+    def cartesian(self, op: SymOp) -> RigidTransform:
+        """``x ↦ O R O⁻¹ x + O t`` as a ``RigidTransform``; ``ValueError``
+        for an improper ``op`` (use ``cartesian_matrix``) or one that is not
+        a symmetry of this cell."""
+    def cartesian_matrix(self, op: SymOp) -> F64:
+        """``(O R O⁻¹, O t)`` as a 4×4 float64 matrix (any ``op``, improper
+        included); ``ValueError`` if ``op`` is not a symmetry of this cell."""
 def read_xtc(path: Union[str, "os.PathLike[str]"], start: Optional[int] = None, stop: Optional[int] = None, step: Optional[int] = None) -> Tuple[npt.NDArray[np.float32], F64]:
     """Frames ``range(start, stop, step)`` (frame numbers from 0; ``stop``
     past the end reads to the end) of the GROMACS XTC file ``path``:
