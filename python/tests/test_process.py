@@ -42,6 +42,27 @@ def test_forked_children_use_their_own_pool():
         assert mx == pytest.approx(_work(seed)[0], abs=1e-12)
 
 
+def _align_on(device):
+    f = _frames(4).astype(np.float32)
+    return rot.align(f, device=device)[1]
+
+
+@pytest.mark.parametrize("device", ["cpu", "auto", "gpu"])
+def test_forked_children_build_their_own_device(device):
+    # The parent's rotator (a GPU device for "gpu", lavapipe here) cannot
+    # be used in a child: each process builds its own.
+    try:
+        want = _align_on(device)
+    except RuntimeError as e:
+        pytest.skip(f"no GPU: {e}")
+    ctx = mp.get_context("fork")
+    with ctx.Pool(2) as pool:
+        out = pool.map_async(_align_on, [device] * 3).get(timeout=120)
+    for got in out:
+        np.testing.assert_allclose(got, want, rtol=0, atol=1e-5)
+    assert np.abs(want).max() < 0.01  # the frames are fitted, not garbage
+
+
 def test_dask_spawn_local_cluster_after_use():
     distributed = pytest.importorskip("distributed")
     f = _frames(0)

@@ -18,15 +18,16 @@ use pyo3::types::PyTuple;
 use rayon::prelude::*;
 use rotcore::{superpose as fit, Quaternion, RigidTransform, Vec3};
 use rotgpu::{DeviceChoice, Rotator};
-use std::sync::OnceLock;
 
-/// One rotator per device choice, built on first use and kept. `auto` is
-/// rotgpu's: a hardware GPU where the job's shape favours it, never a
-/// software rasteriser (lavapipe) over the CPU path.
+/// One rotator per device choice and process, built on first use and kept
+/// (a forked child builds its own: its parent's GPU device is unusable
+/// there). `auto` is rotgpu's: a hardware GPU where the job's shape
+/// favours it, never a software rasteriser (lavapipe) over the CPU path.
 fn rotator(device: &str) -> PyResult<&'static Rotator> {
-    static CPU: OnceLock<Rotator> = OnceLock::new();
-    static AUTO: OnceLock<Rotator> = OnceLock::new();
-    static GPU: OnceLock<Result<Rotator, String>> = OnceLock::new();
+    use crate::fork::PerProcess;
+    static CPU: PerProcess<Rotator> = PerProcess::new();
+    static AUTO: PerProcess<Rotator> = PerProcess::new();
+    static GPU: PerProcess<Result<Rotator, String>> = PerProcess::new();
     match device {
         "cpu" => Ok(CPU.get_or_init(|| {
             Rotator::new(DeviceChoice::Cpu).expect("the CPU rotator needs no device")
