@@ -7,11 +7,18 @@ Both libraries run in this one process, interleaved: each round times
 every operation once with rot and once with scipy (alternating which goes
 first), and the table reports the median over rounds of each time and the
 ratio scipy time / rot time (> 1: rot is faster). Prints a Markdown table.
+OPENBLAS_NUM_THREADS defaults to 1 (see below).
 """
 
 import argparse
+import os
 import statistics
 import time
+
+# scipy's Rotation calls are single-threaded; OpenBLAS's idle threads
+# (numpy's BLAS, loaded with scipy) would otherwise spin beside rot's
+# worker pool on a small machine.
+os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 
 import numpy as np
 from scipy.spatial.transform import Rotation as SR

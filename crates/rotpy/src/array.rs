@@ -6,6 +6,7 @@ use numpy::ndarray::IxDyn;
 use numpy::{PyArrayDyn, PyArrayMethods, PyReadonlyArrayDyn, PyUntypedArrayMethods};
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
+use pyo3::types::PyTuple;
 use rayon::prelude::*;
 use std::sync::{Mutex, PoisonError};
 
@@ -61,6 +62,23 @@ pub fn shape_text(shape: &[usize]) -> String {
     }
 }
 
+/// Values at and above which an output comes from `numpy.empty`.
+const EMPTY_MIN: usize = 1 << 15;
+
+/// A new C-contiguous float64 array of `shape` for the caller to fill
+/// completely. Large ones come from `numpy.empty`: memory that numpy's
+/// allocator hands back from an earlier array is not cleared first (a
+/// whole extra pass over it, as `zeros` must do); small ones are zeros
+/// (cheaper than a call into Python).
+fn fresh<'py>(py: Python<'py>, shape: &[usize]) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
+    if shape.iter().product::<usize>() < EMPTY_MIN {
+        return Ok(PyArrayDyn::<f64>::zeros(py, IxDyn(shape), false));
+    }
+    let np = py.import("numpy")?;
+    let a = np.getattr("empty")?.call1((PyTuple::new(py, shape)?,))?;
+    Ok(a.cast_into::<PyArrayDyn<f64>>()?)
+}
+
 /// A new float64 array of `shape` whose rows of `K` are `f(i)`, filled on
 /// all cores with the GIL released.
 pub fn fill<'py, const K: usize>(
@@ -78,7 +96,7 @@ pub fn fill_with<'py, const K: usize, X: Send + Clone + Default>(
     shape: &[usize],
     f: impl Fn(usize) -> ([f64; K], X) + Sync + Send,
 ) -> PyResult<(Bound<'py, PyAny>, Vec<X>)> {
-    let out = PyArrayDyn::<f64>::zeros(py, IxDyn(shape), false);
+    let out = fresh(py, shape)?;
     let side = {
         let mut rw = out.readwrite();
         let s = rw.as_slice_mut()?;
@@ -142,29 +160,20 @@ pub fn try_map<I: Sync, O: Send + Default, E: Send>(
     }
 }
 
-/// A new float64 array of `shape` holding `data` (row-major), copied on
-/// all cores with the GIL released.
+/// A new float64 array of `shape` holding `data` (row-major): one copy on
+/// the calling thread with the GIL released. A copy is bound by memory,
+/// not by the core: spreading it over the pool gains little on an idle
+/// machine and loses the wake-up of every worker on a busy one.
 pub fn copy_out<'py>(
     py: Python<'py>,
     shape: &[usize],
     data: &[f64],
 ) -> PyResult<Bound<'py, PyAny>> {
-    let out = PyArrayDyn::<f64>::zeros(py, IxDyn(shape), false);
+    let out = fresh(py, shape)?;
     {
         let mut rw = out.readwrite();
         let s = rw.as_slice_mut()?;
-        crate::fork::detach(py, || {
-            // Blocks of PAR_MIN rows of 4 (256 KiB): large enough that
-            // each is one streaming copy.
-            let block = 4 * PAR_MIN;
-            if s.len() >= 2 * block {
-                s.par_chunks_mut(block)
-                    .zip(data.par_chunks(block))
-                    .for_each(|(o, i)| o.copy_from_slice(i));
-            } else {
-                s.copy_from_slice(data);
-            }
-        });
+        py.detach(|| s.copy_from_slice(data));
     }
     Ok(out.into_any())
 }

@@ -765,8 +765,7 @@ impl Rotation {
         scalar_first: bool,
     ) -> PyResult<Bound<'py, PyAny>> {
         if !canonical && !scalar_first {
-            // rotcore's layout is scipy's (x, y, z, w): one copy, on all
-            // cores.
+            // rotcore's layout is scipy's (x, y, z, w): one copy.
             let flat: &[f64] = bytemuck::cast_slice(&self.q);
             return array::copy_out(py, &self.out_shape(&[4]), flat);
         }
