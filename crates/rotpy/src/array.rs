@@ -100,7 +100,13 @@ pub fn fill_with<'py, const K: usize, X: Send + Clone + Default>(
     let side = {
         let mut rw = out.readwrite();
         let s = rw.as_slice_mut()?;
-        let (rows, _) = s.as_chunks_mut::<K>();
+        let (rows, rest) = s.as_chunks_mut::<K>();
+        if !rest.is_empty() {
+            // Every value must be written (`fresh` memory is not cleared).
+            return Err(pyo3::exceptions::PyRuntimeError::new_err(format!(
+                "internal: shape {shape:?} is not made of rows of {K}"
+            )));
+        }
         let mut side = vec![X::default(); rows.len()];
         crate::fork::detach(py, || {
             let one = |(i, (r, x)): (usize, (&mut [f64; K], &mut X))| (*r, *x) = f(i);

@@ -290,7 +290,7 @@ impl System {
     }
 
     /// scipy's rates: the chord rates to start (and at the ends), then
-    /// plain passes, at most [`SCIPY_PASSES`], until no rate changes by
+    /// plain passes, at most `SCIPY_PASSES`, until no rate changes by
     /// more than 1e-9 (1 + |rate|); the passes made.
     fn scipy(&self, n: usize) -> (Vec<Vec3<f64>>, u32) {
         let chord = |i: usize| self.theta[i] / self.dt[i];
