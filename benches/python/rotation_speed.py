@@ -2,12 +2,16 @@
 
     python benches/python/rotation_speed.py              # N = 10^6, 7 rounds
     python benches/python/rotation_speed.py --n 100000 --rounds 3
+    RAYON_NUM_THREADS=1 python benches/python/rotation_speed.py --clock cpu
 
 Both libraries run in this one process, interleaved: each round times
 every operation once with rot and once with scipy (alternating which goes
 first), and the table reports the median over rounds of each time and the
 ratio scipy time / rot time (> 1: rot is faster). Prints a Markdown table.
-OPENBLAS_NUM_THREADS defaults to 1 (see below).
+OPENBLAS_NUM_THREADS defaults to 1 (see below). `--clock cpu` times the
+process's CPU time (all its threads) instead of the wall clock: the work
+each call does, blind to waiting for a core on a busy machine (with
+RAYON_NUM_THREADS=1, one core's work against scipy's one core).
 """
 
 import argparse
@@ -55,17 +59,19 @@ def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--n", type=int, default=10**6)
     ap.add_argument("--rounds", type=int, default=7)
+    ap.add_argument("--clock", choices=["wall", "cpu"], default="wall")
     args = ap.parse_args()
+    clock = time.perf_counter if args.clock == "wall" else time.process_time
     table = cases(args.n, np.random.default_rng(0))
     times = {k: ([], []) for k in table}
     for k in range(args.rounds):
         for name, (f_rot, f_sp) in table.items():
             order = [(0, f_rot), (1, f_sp)] if k % 2 == 0 else [(1, f_sp), (0, f_rot)]
             for which, f in order:
-                t = time.perf_counter()
+                t = clock()
                 f()
-                times[name][which].append(time.perf_counter() - t)
-    print(f"N = {args.n}, median of {args.rounds} interleaved rounds, one process\n")
+                times[name][which].append(clock() - t)
+    print(f"N = {args.n}, median of {args.rounds} interleaved rounds, one process, {args.clock} clock\n")
     print("| operation | rot (ms) | scipy (ms) | scipy / rot |")
     print("|---|---:|---:|---:|")
     for name, (tr, ts) in times.items():
