@@ -140,3 +140,42 @@ fn spline_errors() {
         Err(InterpolationError::OutOfRange { .. })
     ));
 }
+
+#[test]
+fn scipy_spline_has_chord_rates_at_the_ends_and_continuous_rates() {
+    let times = [0.0, 0.7, 1.5, 2.0, 3.1_f64];
+    let steps = [
+        [0.3, -0.2, 0.5],
+        [0.1, 0.4, -0.3],
+        [-0.5, 0.2, 0.1],
+        [0.2, 0.2, 0.6],
+    ];
+    let mut keys = vec![Quaternion::<f64>::IDENTITY];
+    for s in steps {
+        let q = *keys.last().unwrap() * Quaternion::exp(Vec3::from_array(s));
+        keys.push(q);
+    }
+    let s = RotationSpline::try_new_scipy(&times, &keys).unwrap();
+    // End rates (space frame) are the chord rates R θ/Δ of the end intervals.
+    let n = times.len();
+    for (i, k) in [(0, 0), (n - 2, n - 1)] {
+        let theta = (keys[i].inverse() * keys[i + 1]).log() / (times[i + 1] - times[i]);
+        let want = keys[k].rotate(theta);
+        let got = s.at(times[k]).unwrap().angular_rate;
+        assert!((got - want).norm() < 1e-12, "end {k}: {got:?} vs {want:?}");
+    }
+    for (t, k) in times.iter().zip(&keys) {
+        assert!(s.at(*t).unwrap().rotation.angle_between(k) < 1e-14);
+    }
+    // The rate is continuous across the interior keyframes.
+    let h = 1e-9;
+    for tk in &times[1..n - 1] {
+        let (l, r) = (s.at(tk - h).unwrap(), s.at(tk + h).unwrap());
+        assert!((l.angular_rate - r.angular_rate).norm() < 1e-6);
+    }
+    // Two keyframes: the constant-rate turn (slerp).
+    let two = RotationSpline::try_new_scipy(&times[..2], &keys[..2]).unwrap();
+    let mid = two.at(0.35).unwrap().rotation;
+    let want = keys[0].slerp(&keys[1], 0.5);
+    assert!(mid.angle_between(&want) < 1e-14 && two.passes() == 0);
+}
