@@ -23,7 +23,7 @@ use crate::error::{Error, Result};
 use crate::output::Outputs;
 use crate::structure::{self, Format};
 use rayon::prelude::*;
-use rotcore::{Matrix3, RigidTransform, Rotation3, UnitCell, Vec3};
+use rotcore::{CartesianOp, Matrix3, UnitCell, Vec3};
 use std::io::Write;
 use std::path::PathBuf;
 use std::time::Instant;
@@ -82,15 +82,15 @@ pub struct Args {
     format: Option<Format>,
 }
 
-/// A Cartesian operator `p ↦ M p + t`, `M` orthogonal (proper or improper).
+/// A named Cartesian operator `p ↦ M p + t` (`M` orthogonal, proper or
+/// improper): the name it has in the file (`1`, `X0`, `1x2`, an SMTRY
+/// serial, a triplet) and the rotcore operator.
 #[derive(Clone, Debug)]
 pub struct Operator {
-    /// Its name in the file (`1`, `X0`, `1x2`, an SMTRY serial, a triplet).
+    /// Its name in the file.
     pub name: String,
-    /// The matrix.
-    pub matrix: Matrix3<f64>,
-    /// The translation.
-    pub translation: Vec3<f64>,
+    /// The operator, as the file writes it (not projected).
+    pub op: CartesianOp<f64>,
 }
 
 impl Operator {
@@ -98,24 +98,8 @@ impl Operator {
     pub fn from_rows(name: String, m: [[f64; 4]; 3]) -> Self {
         Self {
             name,
-            matrix: Matrix3::from_rows([
-                [m[0][0], m[0][1], m[0][2]],
-                [m[1][0], m[1][1], m[1][2]],
-                [m[2][0], m[2][1], m[2][2]],
-            ]),
-            translation: Vec3::new(m[0][3], m[1][3], m[2][3]),
+            op: CartesianOp::from_rows(m),
         }
-    }
-    /// `self · o` (`o` first).
-    pub fn after(&self, o: &Self) -> Self {
-        Self {
-            name: format!("{}x{}", self.name, o.name),
-            matrix: self.matrix.mul_mat(&o.matrix),
-            translation: self.matrix.mul_vec(o.translation) + self.translation,
-        }
-    }
-    fn apply(&self, p: Vec3<f64>) -> Vec3<f64> {
-        self.matrix.mul_vec(p) + self.translation
     }
 }
 
@@ -175,8 +159,7 @@ pub fn cartesian_operators<'o>(
                 .map_err(|e| format!("symmetry operator {op}: {e}"))?;
             Ok(Operator {
                 name: op.to_string(),
-                matrix: co.matrix,
-                translation: co.translation,
+                op: co,
             })
         })
         .collect()
@@ -236,7 +219,7 @@ pub struct CopyPlan {
     pub auth: String,
 }
 
-/// Everything a writer needs.
+/// Everything a writer needs: the copies and how to place each atom.
 pub struct Placed<'a> {
     /// The copies in output order.
     pub copies: &'a [CopyPlan],
@@ -244,24 +227,25 @@ pub struct Placed<'a> {
     pub ops: &'a [Operator],
     /// Per input chain: its atoms (source indices).
     pub members: &'a [Vec<u32>],
-    /// Per copy: where its atoms start in `rotated`.
-    pub offsets: &'a [usize],
-    /// Rotated offsets from the centroid (f32), all copies.
-    pub rotated: &'a [[f32; 3]],
-    /// Per copy: the f64 translation to add (M c + t + lattice shift).
+    /// The input coordinates (f64, as read).
+    pub coords: &'a [[f64; 3]],
+    /// Per copy: the lattice shift added after its operator (zero unless
+    /// the copies are packed into the cell).
     pub shifts: &'a [Vec3<f64>],
 }
 
 impl Placed<'_> {
-    /// The final position of atom `j` of copy `k`.
+    /// The final position of atom `j` of copy `k`: `M p + t + shift` in
+    /// f64 with the operator as the file writes it (the identity gives
+    /// back `p` exactly).
     pub fn position(&self, k: usize, j: usize) -> [f64; 3] {
-        let r = self.rotated[self.offsets[k] + j];
-        let s = self.shifts[k];
-        [
-            f64::from(r[0]) + s.x,
-            f64::from(r[1]) + s.y,
-            f64::from(r[2]) + s.z,
-        ]
+        let c = &self.copies[k];
+        let p = Vec3::from_array(self.coords[self.atoms(k)[j] as usize]);
+        (self.ops[c.op].op.transform_point(p) + self.shifts[k]).to_array()
+    }
+    /// The input position of atom `j` of copy `k`.
+    pub fn source(&self, k: usize, j: usize) -> [f64; 3] {
+        self.coords[self.atoms(k)[j] as usize]
     }
     /// The atoms of copy `k` (source indices).
     pub fn atoms(&self, k: usize) -> &[u32] {
@@ -280,7 +264,35 @@ impl Placed<'_> {
     }
     /// The matrix of copy `k`.
     pub fn matrix(&self, k: usize) -> &Matrix3<f64> {
-        &self.ops[self.copies[k].op].matrix
+        &self.ops[self.copies[k].op].op.matrix
+    }
+    /// The name of the operator of copy `k`: copies under one name form
+    /// one rigid unit (an mmCIF connection or PDB CONECT between two of
+    /// its chains is carried to the copies).
+    pub fn op_name(&self, k: usize) -> &str {
+        &self.ops[self.copies[k].op].name
+    }
+    /// The distinct operator names in the order of the copies.
+    pub fn op_names(&self) -> Vec<&str> {
+        let mut v: Vec<&str> = Vec::new();
+        for k in 0..self.copies.len() {
+            let n = self.op_name(k);
+            if !v.contains(&n) {
+                v.push(n);
+            }
+        }
+        v
+    }
+}
+
+/// `x` with `decimals` places (correctly rounded from the f64, never
+/// `-0.000`), or the text `old` when `x` equals the value it was read as
+/// (an unchanged coordinate keeps its bytes: `-0.000`, `1.5`, `2.00e0`).
+pub fn coordinate_text<'a>(x: f64, read: f64, old: &'a str, decimals: usize) -> std::borrow::Cow<'a, str> {
+    if x == read && !old.is_empty() {
+        std::borrow::Cow::Borrowed(old)
+    } else {
+        std::borrow::Cow::Owned(structure::decimal(x, decimals))
     }
 }
 
@@ -315,8 +327,8 @@ const OPERATOR_TOLERANCE: f64 = 1e-4;
 /// # Errors
 /// Status 2 with the operator's name.
 pub fn check_operator(op: &Operator) -> Result<()> {
-    let m = &op.matrix;
-    if !m.is_finite() || !op.translation.is_finite() {
+    let m = &op.op.matrix;
+    if !m.is_finite() || !op.op.translation.is_finite() {
         return Err(Error::input(format!(
             "operator {}: non-finite value",
             op.name
@@ -427,216 +439,224 @@ fn output_format(a: &Args, input: Format) -> Result<Format> {
     }
 }
 
-/// Rotates every copy through the grouped bulk path.
-fn rotate_grouped(
-    rotator: &rotgpu::Rotator,
-    input: &[[f32; 3]],
-    groups: &[u32],
-    transforms: &[RigidTransform<f64>],
-    output: &mut [[f32; 3]],
-) -> Result<()> {
-    rotator
-        .transform_grouped(input, groups, transforms, output)
-        .map_err(|e| Error::io(e.to_string()))
+/// A read input and what was asked of it (the parse step).
+struct Job<'a> {
+    model: Model,
+    source: Source<'a>,
+    /// What is assembled, for messages (`assembly 1`, `unit cell (4 operators)`).
+    what: String,
+    parts: Vec<Part>,
+    /// Move each copy by a lattice vector so its centroid lies in the cell.
+    pack: bool,
+    out_format: Format,
 }
 
-/// Seconds since `t`, restarting it.
-fn lap(t: &mut Instant) -> f64 {
-    let s = t.elapsed().as_secs_f64();
-    *t = Instant::now();
-    s
+/// The copies to write (the compute step): operators, copies in output
+/// order, the atoms of each input chain, each copy's lattice shift.
+struct Layout {
+    ops: Vec<Operator>,
+    copies: Vec<CopyPlan>,
+    members: Vec<Vec<u32>>,
+    shifts: Vec<Vec3<f64>>,
+    /// Author chains of the output.
+    n_chains: usize,
+}
+
+impl Layout {
+    fn placed<'a>(&'a self, model: &'a Model) -> Placed<'a> {
+        Placed {
+            copies: &self.copies,
+            ops: &self.ops,
+            members: &self.members,
+            coords: &model.coords,
+            shifts: &self.shifts,
+        }
+    }
+    fn atoms(&self) -> usize {
+        self.copies
+            .iter()
+            .map(|c| self.members[c.chain as usize].len())
+            .sum()
+    }
+}
+
+/// The operators of every part (checked) and the copies they make:
+/// (operator, chain) in part, operator, chain order.
+fn expand_parts(model: &Model, parts: &[Part], what: &str) -> Result<(Vec<Operator>, Vec<(usize, u32)>)> {
+    let mut ops: Vec<Operator> = Vec::new();
+    let mut plan = Vec::new();
+    for part in parts {
+        let chains: Vec<u32> = if part.chains.is_empty() {
+            (0..model.chains.len()).map(|c| c as u32).collect()
+        } else {
+            part.chains
+                .iter()
+                .map(|c| {
+                    model.chains.iter().position(|x| x == c).map(|i| i as u32).ok_or_else(|| {
+                        Error::input(format!("{what}: chain {c:?} is not in the file"))
+                    })
+                })
+                .collect::<Result<_>>()?
+        };
+        for op in &part.ops {
+            check_operator(op)?;
+            ops.push(op.clone());
+            plan.extend(chains.iter().map(|&c| (ops.len() - 1, c)));
+        }
+    }
+    if plan.is_empty() {
+        return Err(Error::input(format!("{what}: no operators")));
+    }
+    Ok((ops, plan))
+}
+
+/// New chain IDs: one label chain per copy; one author chain per
+/// (operator, author chain). Also returns the number of author chains.
+fn name_copies(model: &Model, members: &[Vec<u32>], plan: &[(usize, u32)]) -> (Vec<CopyPlan>, usize) {
+    let mut auth_names = std::collections::HashMap::new();
+    let copies = plan
+        .iter()
+        .enumerate()
+        .map(|(k, &(op, chain))| {
+            let first = members[chain as usize].first().copied();
+            let auth_chain = first.map_or(u32::MAX, |a| model.auth[a as usize]);
+            let n = auth_names.len();
+            let auth = auth_names
+                .entry((op, auth_chain))
+                .or_insert_with(|| chain_id(n))
+                .clone();
+            CopyPlan {
+                op,
+                chain,
+                label: chain_id(k),
+                auth,
+            }
+        })
+        .collect();
+    (copies, auth_names.len())
+}
+
+/// The compute step: the copies, their chains and lattice shifts.
+fn layout(job: &Job<'_>) -> Result<Layout> {
+    let model = &job.model;
+    let (ops, plan) = expand_parts(model, &job.parts, &job.what)?;
+    let mut members: Vec<Vec<u32>> = vec![Vec::new(); model.chains.len()];
+    for (i, &c) in model.chain.iter().enumerate() {
+        members[c as usize].push(i as u32);
+    }
+    let (copies, n_chains) = name_copies(model, &members, &plan);
+    let shifts = copies
+        .iter()
+        .map(|c| match (&model.cell, job.pack) {
+            (Some(cell), true) => {
+                let points = members[c.chain as usize]
+                    .iter()
+                    .map(|&i| Vec3::from_array(model.coords[i as usize]));
+                cell.shift_copy_into_cell(&ops[c.op].op, points).unwrap_or(Vec3::ZERO)
+            }
+            _ => Vec3::ZERO,
+        })
+        .collect();
+    Ok(Layout {
+        ops,
+        copies,
+        members,
+        shifts,
+        n_chains,
+    })
+}
+
+/// The write step: the copies in the output format.
+fn write_output(
+    source: &Source<'_>,
+    format: Format,
+    model: &Model,
+    placed: &Placed<'_>,
+    w: &mut dyn Write,
+    bar: &indicatif::ProgressBar,
+) -> Result<()> {
+    match (source, format) {
+        (Source::Pdb(s), Format::Pdb) => pdb::write(s, placed, w, bar),
+        (Source::Pdb(s), _) => cif::write_from_pdb(s, model, placed, w, bar),
+        (Source::Cif(s), Format::Cif) => cif::write(s, placed, w, bar),
+        (Source::Cif(_), _) => Err(Error::input(
+            "writing PDB from mmCIF input is not supported; write mmCIF (.cif)",
+        )),
+    }
 }
 
 impl Args {
-    /// Runs `rot assemble`.
+    /// Runs `rot assemble`: parse (read the input, pick the operators),
+    /// compute (lay out the copies), write.
     ///
     /// # Errors
-    /// Status 2 for bad input or usage, 1 for I/O and device failures.
-    #[allow(clippy::too_many_lines)]
+    /// Status 2 for bad input or usage, 1 for I/O failures.
     pub fn run(&self) -> Result {
         let start = Instant::now();
-        let mut clock = Instant::now();
         let mut outputs = Outputs::new(&[&self.input]);
         outputs.set_gzip_level(flate2::Compression::fast());
         let slot = outputs.open(&self.output, None)?;
         let input = structure::Input::load(&self.input, self.format)?;
-        let (text, in_format) = (&input.text, input.format);
-        let name = structure::shown(&self.input);
-        let (model, source) = read_model(text, in_format, &name)?;
-        let (what, parts, pack) = select_parts(&model, self)?;
-        let out_format = output_format(self, in_format)?;
-        let t_read = lap(&mut clock);
+        let job = self.parse(&input)?;
+        let layout = layout(&job)?;
+        self.check_chain_count(&job, &layout)?;
+        let total = layout.atoms();
+        let bar = crate::device::atom_bar(total);
+        bar.set_message("writing");
+        let placed = layout.placed(&job.model);
+        let model = &job.model;
+        write_output(&job.source, job.out_format, model, &placed, outputs.writer(slot), &bar)?;
+        outputs.commit()?;
+        bar.finish_and_clear();
+        for n in &model.notes {
+            eprintln!("note: {n}");
+        }
+        if self.device != rotgpu::DeviceChoice::Cpu {
+            eprintln!(
+                "note: --device {}: copies are computed as M x + t in f64 on the CPU \
+                 (the file's operators as written), so that every coordinate is rounded from f64",
+                if self.device == rotgpu::DeviceChoice::Gpu { "gpu" } else { "auto" }
+            );
+        }
+        eprintln!(
+            "{}: {} copies, {} chains, {total} atoms in f64 on the cpu in {:.3} s",
+            job.what,
+            layout.copies.len(),
+            layout.n_chains,
+            start.elapsed().as_secs_f64(),
+        );
+        Ok(())
+    }
 
-        // Copies: operator × chain, in part, operator, chain order.
-        let mut ops: Vec<Operator> = Vec::new();
-        let mut plan: Vec<(usize, u32)> = Vec::new();
-        for part in &parts {
-            let chains: Vec<u32> = if part.chains.is_empty() {
-                (0..model.chains.len()).map(|c| c as u32).collect()
-            } else {
-                let mut v = Vec::new();
-                for c in &part.chains {
-                    match model.chains.iter().position(|x| x == c) {
-                        Some(i) => v.push(i as u32),
-                        None => {
-                            return Err(Error::input(format!(
-                                "{what}: chain {c:?} is not in the file"
-                            )))
-                        }
-                    }
-                }
-                v
-            };
-            for op in &part.ops {
-                check_operator(op)?;
-                ops.push(op.clone());
-                for &c in &chains {
-                    plan.push((ops.len() - 1, c));
-                }
-            }
-        }
-        if plan.is_empty() {
-            return Err(Error::input(format!("{what}: no operators")));
-        }
-        let mut members: Vec<Vec<u32>> = vec![Vec::new(); model.chains.len()];
-        for (i, &c) in model.chain.iter().enumerate() {
-            members[c as usize].push(i as u32);
-        }
-        // New chain IDs: one label chain per copy; one author chain per
-        // (operator, author chain).
-        let mut auth_names = std::collections::HashMap::new();
-        let copies: Vec<CopyPlan> = plan
-            .iter()
-            .enumerate()
-            .map(|(k, &(op, chain))| {
-                let first = members[chain as usize].first().copied();
-                let auth_chain = first.map_or(u32::MAX, |a| model.auth[a as usize]);
-                let n = auth_names.len();
-                let auth = auth_names
-                    .entry((op, auth_chain))
-                    .or_insert_with(|| chain_id(n))
-                    .clone();
-                CopyPlan {
-                    op,
-                    chain,
-                    label: chain_id(k),
-                    auth,
-                }
-            })
-            .collect();
-        let n_chains = auth_names.len();
-        if out_format == Format::Pdb && n_chains > PDB_MAX_CHAINS {
+    /// The parse step: the model of the input and the operators to apply.
+    fn parse<'a>(&self, input: &'a structure::Input) -> Result<Job<'a>> {
+        let name = structure::shown(&self.input);
+        let (model, source) = read_model(&input.text, input.format, &name)?;
+        let (what, parts, pack) = select_parts(&model, self)?;
+        let out_format = output_format(self, input.format)?;
+        Ok(Job {
+            model,
+            source,
+            what,
+            parts,
+            pack,
+            out_format,
+        })
+    }
+
+    /// A PDB file names at most 62 chains.
+    fn check_chain_count(&self, job: &Job<'_>, layout: &Layout) -> Result<()> {
+        let n = layout.n_chains;
+        if job.out_format == Format::Pdb && n > PDB_MAX_CHAINS {
             return Err(Error::input(format!(
-                "{what} has {n_chains} chains but a PDB file can name at most {PDB_MAX_CHAINS} \
+                "{} has {n} chains but a PDB file can name at most {PDB_MAX_CHAINS} \
                  (A-Z, a-z, 0-9); write mmCIF instead (e.g. -o {}.cif)",
+                job.what,
                 self.output
                     .file_stem()
                     .map_or_else(|| "assembly".into(), |s| s.to_string_lossy())
             )));
         }
-
-        // Offsets from the centroid, f32, laid out copy after copy; the
-        // improper copies take the negated offsets.
-        let n_in = model.coords.len().max(1);
-        #[allow(clippy::cast_precision_loss)]
-        let centroid = model
-            .coords
-            .iter()
-            .fold(Vec3::ZERO, |s, p| s + Vec3::from_array(*p))
-            / n_in as f64;
-        let total: usize = copies.iter().map(|c| members[c.chain as usize].len()).sum();
-        let bar = crate::device::atom_bar(total);
-        bar.set_message("rotating");
-        let mut offsets = Vec::with_capacity(copies.len());
-        let mut input: Vec<[f32; 3]> = Vec::new();
-        input
-            .try_reserve_exact(total)
-            .map_err(|_| Error::io(format!("not enough memory for {total} atoms")))?;
-        let mut groups: Vec<u32> = Vec::with_capacity(total);
-        let mut transforms = Vec::with_capacity(copies.len());
-        let mut shifts = Vec::with_capacity(copies.len());
-        for (k, c) in copies.iter().enumerate() {
-            let op = &ops[c.op];
-            let improper = op.matrix.determinant() < 0.0;
-            let proper = if improper {
-                op.matrix.scale(-1.0)
-            } else {
-                op.matrix
-            };
-            let q = Rotation3::try_nearest(&proper)
-                .map_err(|e| Error::input(format!("operator {}: {e}", op.name)))?
-                .to_quaternion();
-            transforms.push(RigidTransform::from_rotation(q));
-            let mut shift = op.apply(centroid);
-            if pack {
-                if let Some(cell) = &model.cell {
-                    // Centroid of this copy's chain in the unit cell.
-                    let atoms = &members[c.chain as usize];
-                    #[allow(clippy::cast_precision_loss)]
-                    let cc = atoms.iter().fold(Vec3::ZERO, |s, &i| {
-                        s + Vec3::from_array(model.coords[i as usize])
-                    }) / atoms.len().max(1) as f64;
-                    if let Some(into_cell) = cell.shift_into_cell(op.apply(cc)) {
-                        shift += into_cell;
-                    }
-                }
-            }
-            shifts.push(shift);
-            offsets.push(input.len());
-            let sign = if improper { -1.0 } else { 1.0 };
-            for &i in &members[c.chain as usize] {
-                let p = model.coords[i as usize];
-                #[allow(clippy::cast_possible_truncation)]
-                input.push([
-                    (sign * (p[0] - centroid.x)) as f32,
-                    (sign * (p[1] - centroid.y)) as f32,
-                    (sign * (p[2] - centroid.z)) as f32,
-                ]);
-            }
-            #[allow(clippy::cast_possible_truncation)]
-            groups.resize(input.len(), k as u32);
-        }
-        let t_layout = lap(&mut clock);
-        let rotator = rotgpu::Rotator::new(self.device).map_err(|e| Error::io(e.to_string()))?;
-        let t_device = lap(&mut clock);
-        let mut rotated = vec![[0.0f32; 3]; total];
-        rotate_grouped(&rotator, &input, &groups, &transforms, &mut rotated)?;
-        drop(input);
-        drop(groups);
-        let t_rotate = lap(&mut clock);
-
-        let placed = Placed {
-            copies: &copies,
-            ops: &ops,
-            members: &members,
-            offsets: &offsets,
-            rotated: &rotated,
-            shifts: &shifts,
-        };
-        bar.set_message("writing");
-        let w = outputs.writer(slot);
-        match (&source, out_format) {
-            (Source::Pdb(s), Format::Pdb) => pdb::write(s, &placed, w, &bar),
-            (Source::Pdb(s), _) => cif::write_from_pdb(s, &model, &placed, w, &bar),
-            (Source::Cif(s), Format::Cif) => cif::write(s, &placed, w, &bar),
-            (Source::Cif(_), _) => Err(Error::input(
-                "writing PDB from mmCIF input is not supported; write mmCIF (.cif)",
-            )),
-        }?;
-        outputs.commit()?;
-        bar.finish_and_clear();
-        let t_write = lap(&mut clock);
-        for n in &model.notes {
-            eprintln!("note: {n}");
-        }
-        eprintln!(
-            "{what}: {} copies, {n_chains} chains, {total} atoms on {} in {:.3} s \
-             (read {t_read:.3} s, layout {t_layout:.3} s, device {t_device:.3} s, \
-             rotate {t_rotate:.3} s, format+write {t_write:.3} s)",
-            copies.len(),
-            rotator.describe_for(rotgpu::Workload::Grouped),
-            start.elapsed().as_secs_f64(),
-        );
         Ok(())
     }
 }
@@ -670,52 +690,4 @@ pub fn write_copies(
         k0 = k1;
     }
     Ok(())
-}
-
-/// `x` with three decimals (rounded half away from zero, never `-0.000`)
-/// written into `tmp`; `None` for a non-finite or huge value.
-pub fn fixed3(x: f64, tmp: &mut [u8; 24]) -> Option<&[u8]> {
-    let scaled = (x * 1000.0).round();
-    if !scaled.is_finite() || scaled.abs() >= 1e15 {
-        return None;
-    }
-    #[allow(clippy::cast_possible_truncation)]
-    let v = scaled as i64;
-    let mut u = v.unsigned_abs();
-    let mut i = tmp.len();
-    for k in 0..4 {
-        i -= 1;
-        if k == 3 {
-            tmp[i] = b'.';
-        } else {
-            tmp[i] = b'0' + (u % 10) as u8;
-            u /= 10;
-        }
-    }
-    loop {
-        i -= 1;
-        tmp[i] = b'0' + (u % 10) as u8;
-        u /= 10;
-        if u == 0 {
-            break;
-        }
-    }
-    if v < 0 {
-        i -= 1;
-        tmp[i] = b'-';
-    }
-    Some(&tmp[i..])
-}
-
-/// [`fixed3`] right-aligned in `width`; `false` if it does not fit.
-pub fn push_fixed3(buf: &mut Vec<u8>, x: f64, width: usize) -> bool {
-    let mut tmp = [0u8; 24];
-    match fixed3(x, &mut tmp) {
-        Some(d) if d.len() <= width => {
-            buf.extend(std::iter::repeat_n(b' ', width - d.len()));
-            buf.extend_from_slice(d);
-            true
-        }
-        _ => false,
-    }
 }

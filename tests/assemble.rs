@@ -520,38 +520,35 @@ fn outputs_that_are_not_regular_files_are_written_in_place() {
     }
 }
 
-/// `--device gpu` (lavapipe under CI, where a missing adapter fails this
-/// test) writes the same assembly as the CPU.
+/// `--device gpu` writes the very bytes of the CPU: the copies are
+/// `M x + t` in f64 with the file's operators whatever the device (it once
+/// rotated f32 offsets on the device, and the last digit differed), and
+/// the device choice is answered with a note.
 #[test]
-fn gpu_assembly_matches_the_cpu() {
+fn the_device_choice_does_not_change_the_bytes() {
     let dir = tmpdir("gpu");
     let input = dir.join("in.cif");
     std::fs::write(&input, cif_file("(1-5)", "1,3")).unwrap();
     let run = |out: &str, device: &str| {
         let o = dir.join(out);
-        let (code, _, err) = common::rot_vulkan(&[
-            "assemble",
-            input.to_str().unwrap(),
-            "-o",
-            o.to_str().unwrap(),
-            "--device",
-            device,
-        ]);
+        let (code, _, err) = rot(
+            &[
+                "assemble",
+                input.to_str().unwrap(),
+                "-o",
+                o.to_str().unwrap(),
+                "--device",
+                device,
+            ],
+            "",
+        );
         assert_eq!(code, 0, "{device}: {err}");
-        (std::fs::read_to_string(o).unwrap(), err)
+        (std::fs::read(o).unwrap(), err)
     };
     let (gpu, err) = run("gpu.cif", "gpu");
-    assert!(err.contains("on gpu"), "{err}");
+    assert!(err.contains("in f64 on the CPU"), "{err}");
     let (cpu, _) = run("cpu.cif", "cpu");
-    let (g, c) = (read_cif(&gpu), read_cif(&cpu));
-    assert_eq!(g.len(), c.len());
-    for (a, b) in g.iter().zip(&c) {
-        assert_eq!((&a.0, &a.1), (&b.0, &b.1));
-        assert!(
-            (0..3).all(|i| (a.2[i] - b.2[i]).abs() <= 1.5e-3),
-            "{a:?} vs {b:?}"
-        );
-    }
+    assert_eq!(gpu, cpu);
 }
 
 /// mmCIF anisotropic tensors follow their atoms: one row per copied atom,

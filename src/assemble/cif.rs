@@ -7,7 +7,8 @@
 //! copies (every other category kept) or build one from PDB records.
 
 use super::pdb;
-use super::{expr, fixed3, write_copies, Assembly, Model, Names, Operator, Part, Placed};
+use super::{coordinate_text, expr, write_copies, Assembly, Model, Names, Operator, Part, Placed};
+use std::collections::HashMap;
 use crate::error::{Error, Result};
 use rotcore::{SymOp, UnitCell};
 use std::io::Write;
@@ -22,7 +23,7 @@ struct Tok {
 /// One category: its tags (lower case) and values, row-major.
 struct Table {
     tags: Vec<String>,
-    /// The tags as written (loops only).
+    /// The tags as written.
     tag_toks: Vec<Tok>,
     values: Vec<Tok>,
     is_loop: bool,
@@ -46,6 +47,9 @@ impl Table {
 struct Doc<'a> {
     text: &'a str,
     tables: Vec<Table>,
+    /// Where the first data block ends (the start of the second, or the
+    /// end of the text).
+    block_end: usize,
 }
 
 fn tokenize(text: &str) -> std::result::Result<Vec<Tok>, String> {
@@ -86,6 +90,7 @@ impl<'a> Doc<'a> {
         let mut doc = Doc {
             text,
             tables: Vec::new(),
+            block_end: text.len(),
         };
         let kind = |r: &str| -> u8 {
             let l = r.as_bytes();
@@ -111,6 +116,7 @@ impl<'a> Doc<'a> {
                 2 if r.get(..5).is_some_and(|p| p.eq_ignore_ascii_case("data_")) => {
                     blocks += 1;
                     if blocks > 1 {
+                        doc.block_end = toks[i].start as usize;
                         break;
                     }
                     i += 1;
@@ -161,6 +167,7 @@ impl<'a> Doc<'a> {
                     match single.iter_mut().find(|(c, _)| *c == cat) {
                         Some((_, t)) => {
                             t.tags.push(tag);
+                            t.tag_toks.push(toks[i]);
                             t.values.push(*v);
                             t.span.1 = span.1;
                         }
@@ -168,7 +175,7 @@ impl<'a> Doc<'a> {
                             cat,
                             Table {
                                 tags: vec![tag],
-                                tag_toks: Vec::new(),
+                                tag_toks: vec![toks[i]],
                                 values: vec![*v],
                                 is_loop: false,
                                 span,
@@ -204,21 +211,6 @@ impl<'a> Doc<'a> {
         let v = self.get(t, 0, c)?;
         v.split('(').next()?.parse().ok()
     }
-}
-
-/// What the writer needs from the input.
-pub struct Source<'a> {
-    doc: Doc<'a>,
-    /// Index of the `_atom_site` table.
-    atom_site: usize,
-    /// Rows of the first model.
-    rows: Vec<u32>,
-    /// Columns to replace: id, x, y, z, label_asym_id, auth_asym_id.
-    cols: [Option<usize>; 6],
-    /// Loops left out of the output.
-    removed: Vec<(usize, usize)>,
-    /// The `_atom_site_anisotrop` loop, written again for the copies.
-    aniso: Option<Aniso>,
 }
 
 /// The `_atom_site_anisotrop` loop: which of its rows belongs to each atom
@@ -505,25 +497,37 @@ pub fn read(text: &str) -> std::result::Result<(Model, Source<'_>), String> {
     let cell = cell_of(&doc)?;
     let assemblies = assemblies(&doc)?;
     let symmetry = symmetry(&doc, cell.as_ref());
-    let mut removed = Vec::new();
     let aniso = aniso_of(&doc, atom_site, &rows, col("id"));
-    if let Some(a) = &aniso {
-        removed.push(doc.tables[a.table].span);
-    } else if doc.tables.iter().any(|t| {
-        t.tags
-            .iter()
-            .any(|x| x.starts_with("_atom_site_anisotrop."))
-    }) {
+    if aniso.is_none()
+        && doc.tables.iter().any(|t| {
+            t.tags
+                .iter()
+                .any(|x| x.starts_with("_atom_site_anisotrop."))
+        })
+    {
         notes.push(
             "_atom_site_anisotrop (not a loop keyed by id with U or B columns) is kept as it is"
                 .to_owned(),
         );
     }
+    let (regions, dropped) = regions(&doc, aniso.is_some());
+    if !dropped.is_empty() {
+        notes.push(format!(
+            "left out (they name the input's chains or assemblies): {}",
+            dropped.join(", ")
+        ));
+    }
     let cols = [col("id"), Some(cx), Some(cy), Some(cz), label, auth];
+    let labels = chains.into_vec();
+    let auth_names = auths.into_vec();
+    let mut chain_auth = vec![String::new(); labels.len()];
+    for (c, a) in chain.iter().zip(&auth_of).rev() {
+        chain_auth[*c as usize].clone_from(&auth_names[*a as usize]);
+    }
     let model = Model {
         coords,
         chain,
-        chains: chains.into_vec(),
+        chains: labels.clone(),
         auth: auth_of,
         cell,
         assemblies,
@@ -537,33 +541,184 @@ pub fn read(text: &str) -> std::result::Result<(Model, Source<'_>), String> {
             atom_site,
             rows,
             cols,
-            removed,
+            regions,
             aniso,
+            labels,
+            chain_auth,
         },
     ))
 }
 
-/// Writes `text[a..b]` without the removed spans.
-fn write_between(
-    out: &mut dyn Write,
-    text: &str,
-    a: usize,
-    b: usize,
-    removed: &[(usize, usize)],
-) -> Result<()> {
-    let mut at = a;
-    for &(s, e) in removed {
-        if s >= at && e <= b {
-            out.write_all(&text.as_bytes()[at..s])?;
-            at = e;
-        }
-    }
-    out.write_all(&text.as_bytes()[at..b])?;
-    Ok(())
+/// What becomes of one category of the input in the output.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Role {
+    /// `_atom_site`: the copies' atoms.
+    AtomSite,
+    /// `_atom_site_anisotrop`: one row per copied atom, tensors rotated.
+    Aniso,
+    /// `_pdbx_struct_assembly`, `_assembly_gen`, `_oper_list`: replaced by
+    /// the output's own assembly 1 (every chain, the identity); the first
+    /// of them is where it is written.
+    Assembly,
+    /// Rows naming chains: written once per operator whose copies hold
+    /// every chain the row names, with the new names (`_struct_asym`,
+    /// the `_pdbx_*_scheme` tables, `_struct_conn`).
+    PerCopy,
+    /// `_entity_poly.pdbx_strand_id` lists: each author chain becomes its
+    /// copies.
+    StrandList,
+    /// About the input's chains or assemblies and not rewritten: left out
+    /// (listed in a note).
+    Drop,
 }
 
-/// Writes the assembly as mmCIF: the input with its `_atom_site` loop
-/// replaced.
+/// The categories written once per operator.
+const PER_COPY: [&str; 5] = [
+    "_struct_asym",
+    "_pdbx_poly_seq_scheme",
+    "_pdbx_nonpoly_scheme",
+    "_pdbx_branch_scheme",
+    "_struct_conn",
+];
+
+/// The assembly categories the output's own assembly replaces.
+const ASSEMBLY: [&str; 3] = [
+    "_pdbx_struct_assembly",
+    "_pdbx_struct_assembly_gen",
+    "_pdbx_struct_oper_list",
+];
+
+/// Which items name a chain: `Some(true)` a label chain (asym), `Some(false)`
+/// an author chain (strand).
+fn chain_item(category: &str, item: &str) -> Option<bool> {
+    if item.contains("auth_asym_id")
+        || item.ends_with("strand_id")
+        || item == "pdb_asym_id"
+        || item == "pdb_chain_id"
+    {
+        Some(false)
+    } else if item.contains("asym_id") || (category == "_struct_asym" && item == "id") {
+        Some(true)
+    } else {
+        None
+    }
+}
+
+/// The category of a table (lower case, `_cat` of `_cat.item`).
+fn category(t: &Table) -> &str {
+    t.tags
+        .first()
+        .and_then(|x| x.split_once('.'))
+        .map_or("", |x| x.0)
+}
+
+/// The role of each table (`None`: copied as it is).
+fn role(t: &Table) -> Option<Role> {
+    let cat = category(t);
+    let names_chains = t
+        .tags
+        .iter()
+        .any(|x| x.split_once('.').is_some_and(|(_, i)| chain_item(cat, i).is_some()));
+    Some(match cat {
+        "_atom_site" => Role::AtomSite,
+        "_atom_site_anisotrop" => Role::Aniso,
+        c if ASSEMBLY.contains(&c) => Role::Assembly,
+        c if c.starts_with("_pdbx_struct_assembly") => Role::Drop,
+        c if PER_COPY.contains(&c) => Role::PerCopy,
+        "_entity_poly" => Role::StrandList,
+        _ if names_chains => Role::Drop,
+        _ => return None,
+    })
+}
+
+/// One category of the input that the output rewrites: its table and the
+/// byte range it takes (through the end of its last line).
+struct Region {
+    table: usize,
+    span: (usize, usize),
+    role: Role,
+}
+
+/// What the writer needs from the input.
+pub struct Source<'a> {
+    doc: Doc<'a>,
+    /// Index of the `_atom_site` table.
+    atom_site: usize,
+    /// Rows of the first model.
+    rows: Vec<u32>,
+    /// Columns to replace: id, x, y, z, label_asym_id, auth_asym_id.
+    cols: [Option<usize>; 6],
+    /// The categories rewritten, in file order.
+    regions: Vec<Region>,
+    /// The `_atom_site_anisotrop` loop, written again for the copies.
+    aniso: Option<Aniso>,
+    /// The label chains of the input.
+    labels: Vec<String>,
+    /// Per label chain: its author chain.
+    chain_auth: Vec<String>,
+}
+
+/// The end of the line at `at` (after its newline) when only spaces
+/// follow `at` on it, else `at`.
+fn line_end(text: &str, at: usize) -> usize {
+    let rest = &text[at..];
+    match rest.find('\n') {
+        Some(k) if rest[..k].trim().is_empty() => at + k + 1,
+        None if rest.trim().is_empty() => text.len(),
+        _ => at,
+    }
+}
+
+/// The regions of the tables the output rewrites, in file order; the
+/// categories left out, for a note.
+fn regions(doc: &Doc<'_>, aniso_ok: bool) -> (Vec<Region>, Vec<String>) {
+    let text = doc.text;
+    let mut out = Vec::new();
+    let mut dropped = Vec::new();
+    for (i, t) in doc.tables.iter().enumerate() {
+        let Some(mut role) = role(t) else { continue };
+        if role == Role::Aniso && !aniso_ok {
+            continue;
+        }
+        if role == Role::Drop || (role == Role::StrandList && t.col("pdbx_strand_id").is_none()) {
+            if role == Role::StrandList {
+                continue;
+            }
+            dropped.push(category(t).to_owned());
+            role = Role::Drop;
+        }
+        let end = line_end(text, t.span.1);
+        out.push(Region {
+            table: i,
+            span: (t.span.0, end),
+            role,
+        });
+    }
+    out.sort_by_key(|r| r.span.0);
+    // A category left out takes the `#` separator line before it with it
+    // (and so do the assembly categories after the first, where the new
+    // one goes), so that assembling the output again gives the same text.
+    let mut first_assembly = true;
+    let mut previous_end = 0;
+    for r in &mut out {
+        let keep = r.role != Role::Drop && (r.role != Role::Assembly || first_assembly);
+        first_assembly &= r.role != Role::Assembly;
+        let before = &text[previous_end..r.span.0];
+        if !keep && before.ends_with('\n') {
+            let line = before[..before.len() - 1].rfind('\n').map_or(0, |k| k + 1);
+            if before[line..].trim() == "#" {
+                r.span.0 = previous_end + line;
+            }
+        }
+        previous_end = r.span.1;
+    }
+    (out, dropped)
+}
+
+/// Writes the assembly as mmCIF: the input with `_atom_site` (and
+/// `_atom_site_anisotrop`) replaced by the copies, the chain-naming
+/// categories rewritten for them, the output's own assembly 1 in place of
+/// the input's assemblies, and every other category kept as it was.
 ///
 /// # Errors
 /// I/O errors.
@@ -573,102 +728,137 @@ pub fn write(
     out: &mut dyn Write,
     bar: &indicatif::ProgressBar,
 ) -> Result<()> {
-    let doc = &src.doc;
-    let t = &doc.tables[src.atom_site];
-    let text = doc.text;
-    let mut removed = src.removed.clone();
-    removed.sort_unstable();
-    write_between(out, text, 0, t.span.0, &removed)?;
-    out.write_all(b"loop_\n")?;
-    for &tag in &t.tag_toks {
-        out.write_all(doc.raw(tag).as_bytes())?;
+    let text = src.doc.text;
+    let mut at = 0;
+    let mut assembly = false;
+    for r in &src.regions {
+        out.write_all(&text.as_bytes()[at..r.span.0])?;
+        at = r.span.1;
+        let t = &src.doc.tables[r.table];
+        match r.role {
+            Role::AtomSite => write_atom_site(src, placed, out, bar)?,
+            Role::Aniso => {
+                if let Some(a) = &src.aniso {
+                    write_aniso(src, a, placed, out)?;
+                }
+            }
+            Role::Assembly if !assembly => {
+                write_assembly(placed, out)?;
+                assembly = true;
+            }
+            Role::PerCopy => write_per_copy(src, t, placed, out)?,
+            Role::StrandList => write_strand_list(src, t, placed, out)?,
+            Role::Assembly | Role::Drop => {}
+        }
+    }
+    let end = src.doc.block_end;
+    out.write_all(&text.as_bytes()[at..end])?;
+    if !text[..end].ends_with('\n') {
         out.write_all(b"\n")?;
     }
+    if !assembly {
+        out.write_all(b"#\n")?;
+        write_assembly(placed, out)?;
+        out.write_all(b"#\n")?;
+    }
+    out.write_all(&text.as_bytes()[end..])?;
+    Ok(())
+}
+
+/// `loop_` and the tags of `t` as written.
+fn loop_header(doc: &Doc<'_>, t: &Table, buf: &mut Vec<u8>) {
+    buf.extend_from_slice(b"loop_\n");
+    for &tag in &t.tag_toks {
+        buf.extend_from_slice(doc.raw(tag).as_bytes());
+        buf.push(b'\n');
+    }
+}
+
+/// One value of a row: a `;` text field on lines of its own.
+fn push_value(buf: &mut Vec<u8>, first: bool, raw: &str) {
+    if raw.starts_with(';') {
+        buf.push(b'\n');
+        buf.extend_from_slice(raw.as_bytes());
+        buf.push(b'\n');
+    } else {
+        if !first && buf.last() != Some(&b'\n') {
+            buf.push(b' ');
+        }
+        buf.extend_from_slice(raw.as_bytes());
+    }
+}
+
+/// The `_atom_site` loop of the copies: new ids, chains and coordinates
+/// (each with the decimals its atom had, at least 3; unchanged values
+/// keep their text).
+fn write_atom_site(
+    src: &Source<'_>,
+    placed: &Placed<'_>,
+    out: &mut dyn Write,
+    bar: &indicatif::ProgressBar,
+) -> Result<()> {
+    let doc = &src.doc;
+    let t = &doc.tables[src.atom_site];
+    let mut head = Vec::new();
+    loop_header(doc, t, &mut head);
+    out.write_all(&head)?;
     let ncol = t.tags.len();
     let [c_id, cx, cy, cz, c_label, c_auth] = src.cols;
+    let xyz = [cx, cy, cz];
     let serial_start = placed.first_serials(0);
     write_copies(placed, out, bar, |k, buf| {
         let copy = &placed.copies[k];
-        let mut tmp = [0u8; 24];
         for (j, &a) in placed.atoms(k).iter().enumerate() {
-            let row = src.rows[a as usize] as usize;
-            let p = placed.position(k, j);
-            for c in 0..ncol {
-                if c > 0 {
-                    buf.push(b' ');
-                }
+            let row = &t.values[src.rows[a as usize] as usize * ncol..][..ncol];
+            let (p, read) = (placed.position(k, j), placed.source(k, j));
+            let raw_xyz = xyz.map(|c| c.map_or("", |c| doc.raw(row[c])));
+            let dec = raw_xyz
+                .iter()
+                .map(|r| crate::structure::cif::decimals(r))
+                .fold(3, usize::max);
+            for (c, tok) in row.iter().enumerate() {
+                let raw = doc.raw(*tok);
                 if Some(c) == c_id {
-                    buf.extend_from_slice((serial_start[k] + j).to_string().as_bytes());
-                } else if let Some(axis) = [cx, cy, cz].iter().position(|x| *x == Some(c)) {
-                    let d = fixed3(p[axis], &mut tmp)
-                        .ok_or_else(|| Error::input("non-finite coordinate"))?;
-                    buf.extend_from_slice(d);
-                } else if Some(c) == c_label {
-                    buf.extend_from_slice(copy.label.as_bytes());
-                } else if Some(c) == c_auth {
-                    buf.extend_from_slice(copy.auth.as_bytes());
-                } else {
-                    let raw = doc.raw(t.values[row * ncol + c]);
-                    if raw.starts_with(';') {
-                        buf.push(b'\n');
-                        buf.extend_from_slice(raw.as_bytes());
-                        buf.push(b'\n');
-                    } else {
-                        buf.extend_from_slice(raw.as_bytes());
+                    push_value(buf, c == 0, &(serial_start[k] + j).to_string());
+                } else if let Some(i) = xyz.iter().position(|x| *x == Some(c)) {
+                    if !p[i].is_finite() {
+                        return Err(Error::input("non-finite coordinate"));
                     }
+                    push_value(buf, c == 0, &coordinate_text(p[i], read[i], raw, dec));
+                } else if Some(c) == c_label {
+                    push_value(buf, c == 0, &copy.label);
+                } else if Some(c) == c_auth {
+                    push_value(buf, c == 0, &copy.auth);
+                } else {
+                    push_value(buf, c == 0, raw);
                 }
             }
             buf.push(b'\n');
         }
         Ok(())
-    })?;
-    // The rows end with a newline already.
-    let rest = t.span.1
-        + text[t.span.1..].find('\n').map_or(0, |k| {
-            if text[t.span.1..t.span.1 + k].trim().is_empty() {
-                k + 1
-            } else {
-                0
-            }
-        });
-    if let Some(a) = &src.aniso {
-        write_aniso(src, a, placed, &serial_start, out, bar)?;
-    }
-    write_between(out, text, rest, text.len(), &removed)?;
-    if !text.ends_with('\n') {
-        out.write_all(b"\n")?;
-    }
-    Ok(())
+    })
 }
 
-/// The anisotrop loop for the copies: new ids and chains, `U' = M U Mᵀ`.
-fn write_aniso(
-    src: &Source<'_>,
-    a: &Aniso,
-    placed: &Placed<'_>,
-    serial_start: &[usize],
-    out: &mut dyn Write,
-    bar: &indicatif::ProgressBar,
-) -> Result<()> {
+/// The anisotrop loop for the copies: new ids and chains, `U' = M U Mᵀ`
+/// (the decimals of the row, at least 4; unchanged values keep their text).
+fn write_aniso(src: &Source<'_>, a: &Aniso, placed: &Placed<'_>, out: &mut dyn Write) -> Result<()> {
     let doc = &src.doc;
     let t = &doc.tables[a.table];
-    out.write_all(b"#\nloop_\n")?;
-    for &tag in &t.tag_toks {
-        out.write_all(doc.raw(tag).as_bytes())?;
-        out.write_all(b"\n")?;
-    }
+    let mut head = Vec::new();
+    loop_header(doc, t, &mut head);
+    out.write_all(&head)?;
     let ncol = t.tags.len();
+    let serial_start = placed.first_serials(0);
     write_copies(placed, out, &indicatif::ProgressBar::hidden(), |k, buf| {
         let copy = &placed.copies[k];
-        let m = placed.matrix(k);
         for (j, &atom) in placed.atoms(k).iter().enumerate() {
             let Some(row) = a.row_of[atom as usize] else {
                 continue;
             };
-            let row = row as usize;
+            let row = &t.values[row as usize * ncol..][..ncol];
+            let raw_u = a.u.map(|c| doc.raw(row[c]));
             let mut u = [0.0; 6];
-            for (e, &c) in u.iter_mut().zip(&a.u) {
-                let v = doc.get(t, row, c).unwrap_or("?");
+            for (e, v) in u.iter_mut().zip(raw_u) {
                 *e = v
                     .split('(')
                     .next()
@@ -677,28 +867,167 @@ fn write_aniso(
                         Error::input(format!("_atom_site_anisotrop: {v:?} is not a number"))
                     })?;
             }
-            let r = crate::structure::rotate_tensor(m, u);
-            for c in 0..ncol {
-                if c > 0 {
-                    buf.push(b' ');
-                }
+            let dec = raw_u
+                .iter()
+                .map(|r| crate::structure::cif::decimals(r))
+                .fold(4, usize::max);
+            let r = crate::structure::rotate_tensor(placed.matrix(k), u);
+            for (c, tok) in row.iter().enumerate() {
+                let raw = doc.raw(*tok);
+                let first = c == 0;
                 if c == a.id {
-                    buf.extend_from_slice((serial_start[k] + j).to_string().as_bytes());
+                    push_value(buf, first, &(serial_start[k] + j).to_string());
                 } else if let Some(e) = a.u.iter().position(|x| *x == c) {
-                    buf.extend_from_slice(crate::structure::decimal(r[e], 4).as_bytes());
+                    push_value(buf, first, &coordinate_text(r[e], u[e], raw, dec));
                 } else if Some(c) == a.label {
-                    buf.extend_from_slice(copy.label.as_bytes());
+                    push_value(buf, first, &copy.label);
                 } else if Some(c) == a.auth {
-                    buf.extend_from_slice(copy.auth.as_bytes());
+                    push_value(buf, first, &copy.auth);
                 } else {
-                    buf.extend_from_slice(doc.raw(t.values[row * ncol + c]).as_bytes());
+                    push_value(buf, first, raw);
                 }
             }
             buf.push(b'\n');
         }
         Ok(())
-    })?;
-    bar.tick();
+    })
+}
+
+/// The output's own assembly: number 1, every chain, the identity — so
+/// that `--assembly 1` of the output gives the output again.
+fn write_assembly(placed: &Placed<'_>, out: &mut dyn Write) -> Result<()> {
+    let mut s = String::from(
+        "_pdbx_struct_assembly.id 1\n\
+         _pdbx_struct_assembly.details 'copies written by rot assemble'\n\
+         _pdbx_struct_assembly.method_details ?\n\
+         _pdbx_struct_assembly.oligomeric_details ?\n\
+         _pdbx_struct_assembly.oligomeric_count ?\n#\nloop_\n\
+         _pdbx_struct_assembly_gen.assembly_id\n_pdbx_struct_assembly_gen.oper_expression\n\
+         _pdbx_struct_assembly_gen.asym_id_list\n",
+    );
+    // Rows of at most 100 chains keep lines well under CIF's 2048 columns.
+    for group in placed.copies.chunks(100) {
+        let labels: Vec<&str> = group.iter().map(|c| c.label.as_str()).collect();
+        s.push_str("1 1 ");
+        s.push_str(&labels.join(","));
+        s.push('\n');
+    }
+    s.push_str("#\nloop_\n_pdbx_struct_oper_list.id\n_pdbx_struct_oper_list.type\n");
+    s.push_str("_pdbx_struct_oper_list.name\n_pdbx_struct_oper_list.symmetry_operation\n");
+    for i in 1..=3 {
+        for j in 1..=3 {
+            s.push_str(&format!("_pdbx_struct_oper_list.matrix[{i}][{j}]\n"));
+        }
+        s.push_str(&format!("_pdbx_struct_oper_list.vector[{i}]\n"));
+    }
+    s.push_str("1 'identity operation' 1_555 x,y,z 1 0 0 0 0 1 0 0 0 0 1 0\n");
+    out.write_all(s.as_bytes())?;
+    Ok(())
+}
+
+/// The chains of the copies under operator `name`: source label chain →
+/// new label chain, source author chain → new author chain.
+fn chain_maps<'p>(
+    src: &'p Source<'_>,
+    placed: &'p Placed<'_>,
+    name: &str,
+) -> (HashMap<&'p str, &'p str>, HashMap<&'p str, &'p str>) {
+    let (mut labels, mut auths) = (HashMap::new(), HashMap::new());
+    for (k, c) in placed.copies.iter().enumerate() {
+        if placed.op_name(k) == name {
+            let chain = c.chain as usize;
+            labels.insert(src.labels[chain].as_str(), c.label.as_str());
+            auths.entry(src.chain_auth[chain].as_str()).or_insert(c.auth.as_str());
+        }
+    }
+    (labels, auths)
+}
+
+/// A table whose rows name chains, written once per operator: a row is
+/// written for the copies of an operator when they hold every chain it
+/// names (its label and author chains renamed; its `id` given the suffix
+/// `_n` for the n-th operator after the first). A row naming a symmetry
+/// mate (`ptnr2_symmetry` other than `1_555`) is left out.
+fn write_per_copy(src: &Source<'_>, t: &Table, placed: &Placed<'_>, out: &mut dyn Write) -> Result<()> {
+    let doc = &src.doc;
+    let cat = category(t);
+    let item = |x: &String| x.split_once('.').map_or("", |p| p.1).to_owned();
+    let kinds: Vec<Option<bool>> = t.tags.iter().map(|x| chain_item(cat, &item(x))).collect();
+    let symmetry: Vec<usize> = (0..t.tags.len()).filter(|&c| item(&t.tags[c]).contains("symmetry")).collect();
+    let id_col = t.col("id").filter(|&c| kinds[c].is_none());
+    let ncol = t.tags.len();
+    let mut buf = Vec::new();
+    loop_header(doc, t, &mut buf);
+    for (n, name) in placed.op_names().into_iter().enumerate() {
+        let (labels, auths) = chain_maps(src, placed, name);
+        for row in t.values.chunks(ncol) {
+            if symmetry.iter().any(|&c| doc.value(row[c]).is_some_and(|v| v != "1_555")) {
+                continue;
+            }
+            let (mut refs, mut held) = (0, true);
+            let new: Vec<String> = row
+                .iter()
+                .zip(&kinds)
+                .map(|(tok, kind)| match (kind, doc.value(*tok)) {
+                    (Some(label), Some(v)) => {
+                        refs += 1;
+                        let map = if *label { &labels } else { &auths };
+                        map.get(v).map_or_else(
+                            || {
+                                held = false;
+                                doc.raw(*tok).to_owned()
+                            },
+                            |x| (*x).to_owned(),
+                        )
+                    }
+                    _ => doc.raw(*tok).to_owned(),
+                })
+                .collect();
+            if !held || (refs == 0 && n > 0) {
+                continue;
+            }
+            for (c, v) in new.iter().enumerate() {
+                match id_col {
+                    Some(i) if i == c && n > 0 => {
+                        let id = doc.value(row[c]).unwrap_or("");
+                        push_value(&mut buf, c == 0, &cif_value(&format!("{id}_{}", n + 1)));
+                    }
+                    _ => push_value(&mut buf, c == 0, v),
+                }
+            }
+            buf.push(b'\n');
+        }
+    }
+    out.write_all(&buf)?;
+    Ok(())
+}
+
+/// `_entity_poly` with each `pdbx_strand_id` list naming the copies of its
+/// author chains (in operator order).
+fn write_strand_list(src: &Source<'_>, t: &Table, placed: &Placed<'_>, out: &mut dyn Write) -> Result<()> {
+    let doc = &src.doc;
+    let col = t.col("pdbx_strand_id");
+    let names = placed.op_names();
+    let maps: Vec<_> = names.iter().map(|n| chain_maps(src, placed, n).1).collect();
+    let mut buf = Vec::new();
+    loop_header(doc, t, &mut buf);
+    for row in t.values.chunks(t.tags.len()) {
+        for (c, tok) in row.iter().enumerate() {
+            if Some(c) != col {
+                push_value(&mut buf, c == 0, doc.raw(*tok));
+                continue;
+            }
+            let list = doc.value(*tok).unwrap_or("");
+            let mut new: Vec<&str> = Vec::new();
+            for m in &maps {
+                new.extend(list.split(',').filter_map(|a| m.get(a.trim()).copied()));
+            }
+            let v = if new.is_empty() { "?".to_owned() } else { cif_value(&new.join(",")) };
+            push_value(&mut buf, c == 0, &v);
+        }
+        buf.push(b'\n');
+    }
+    out.write_all(&buf)?;
     Ok(())
 }
 
@@ -791,7 +1120,6 @@ pub fn write_from_pdb(
     let serial_start = placed.first_serials(0);
     write_copies(placed, out, bar, |k, buf| {
         let copy = &placed.copies[k];
-        let mut tmp = [0u8; 24];
         for (j, &a) in placed.atoms(k).iter().enumerate() {
             let l = src.atoms[a as usize].line;
             let name = cols(l, 12, 16);
@@ -814,11 +1142,13 @@ pub fn write_from_pdb(
                     cif_value(s)
                 }
             };
-            let p = placed.position(k, j);
+            let (p, read) = (placed.position(k, j), placed.source(k, j));
             let mut xyz = String::with_capacity(40);
-            for v in p {
-                let d = fixed3(v, &mut tmp).ok_or_else(|| Error::input("non-finite coordinate"))?;
-                xyz.push_str(std::str::from_utf8(d).unwrap_or("?"));
+            for (i, v) in p.into_iter().enumerate() {
+                if !v.is_finite() {
+                    return Err(Error::input("non-finite coordinate"));
+                }
+                xyz.push_str(&coordinate_text(v, read[i], cols(l, 30 + 8 * i, 38 + 8 * i), 3));
                 xyz.push(' ');
             }
             let res = cif_value(cols(l, 17, 20));
@@ -844,6 +1174,15 @@ pub fn write_from_pdb(
         }
         Ok(())
     })?;
+    writeln!(out, "#\nloop_\n_struct_asym.id")?;
+    for c in placed.copies {
+        writeln!(out, "{}", c.label)?;
+    }
     writeln!(out, "#")?;
+    write_assembly(placed, out)?;
+    writeln!(out, "#")?;
+    if !src.conect.is_empty() {
+        eprintln!("note: CONECT records are not carried to mmCIF output");
+    }
     Ok(())
 }

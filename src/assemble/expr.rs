@@ -3,7 +3,7 @@
 //! files for `--ops`.
 
 use super::Operator;
-use rotcore::{Matrix3, SymOp, UnitCell, Vec3};
+use rotcore::{CartesianOp, Matrix3, SymOp, UnitCell, Vec3};
 
 /// The operator ids of each parenthesised group, ranges expanded.
 ///
@@ -70,21 +70,25 @@ pub fn combine(groups: &[Vec<String>], table: &[Operator]) -> Result<Vec<Operato
     };
     let mut acc: Vec<Operator> = vec![super::Operator {
         name: String::new(),
-        matrix: Matrix3::IDENTITY,
-        translation: Vec3::ZERO,
+        op: CartesianOp {
+            matrix: Matrix3::IDENTITY,
+            translation: Vec3::ZERO,
+        },
     }];
     for g in groups {
         let ops: Vec<&Operator> = g.iter().map(|id| find(id)).collect::<Result<_, _>>()?;
         let mut next = Vec::with_capacity(acc.len() * ops.len());
         for a in &acc {
             for o in &ops {
-                let mut c = a.after(o);
-                c.name = if a.name.is_empty() {
+                let name = if a.name.is_empty() {
                     o.name.clone()
                 } else {
                     format!("{}x{}", a.name, o.name)
                 };
-                next.push(c);
+                next.push(Operator {
+                    name,
+                    op: a.op.after(&o.op),
+                });
             }
         }
         acc = next;
@@ -117,8 +121,7 @@ pub fn read_ops_file(text: &str, cell: Option<&UnitCell<f64>>) -> Result<Vec<Ope
             let c = cell.cartesian_op(&s).map_err(|e| at(e.to_string()))?;
             Operator {
                 name: s.to_string(),
-                matrix: c.matrix,
-                translation: c.translation,
+                op: c,
             }
         } else {
             let v: Vec<f64> = line
@@ -135,15 +138,14 @@ pub fn read_ops_file(text: &str, cell: Option<&UnitCell<f64>>) -> Result<Vec<Ope
                     v.len()
                 )));
             }
-            Operator {
-                name: (ops.len() + 1).to_string(),
-                matrix: Matrix3::from_rows([
-                    [v[0], v[1], v[2]],
-                    [v[4], v[5], v[6]],
-                    [v[8], v[9], v[10]],
-                ]),
-                translation: Vec3::new(v[3], v[7], v[11]),
-            }
+            Operator::from_rows(
+                (ops.len() + 1).to_string(),
+                [
+                    [v[0], v[1], v[2], v[3]],
+                    [v[4], v[5], v[6], v[7]],
+                    [v[8], v[9], v[10], v[11]],
+                ],
+            )
         };
         super::check_operator(&op).map_err(|e| at(e.to_string()))?;
         ops.push(op);
@@ -186,19 +188,21 @@ mod tests {
     fn combinations_apply_the_right_most_first() {
         let op = |name: &str, t: f64, rz: bool| Operator {
             name: name.into(),
-            matrix: if rz {
-                Matrix3::from_rows([[0.0, -1.0, 0.0], [1.0, 0.0, 0.0], [0.0, 0.0, 1.0]])
-            } else {
-                Matrix3::IDENTITY
+            op: CartesianOp {
+                matrix: if rz {
+                    Matrix3::from_rows([[0.0, -1.0, 0.0], [1.0, 0.0, 0.0], [0.0, 0.0, 1.0]])
+                } else {
+                    Matrix3::IDENTITY
+                },
+                translation: Vec3::new(t, 0.0, 0.0),
             },
-            translation: Vec3::new(t, 0.0, 0.0),
         };
         let table = [op("1", 0.0, true), op("2", 5.0, false)];
         let c = combine(&[vec!["1".into()], vec!["2".into()]], &table).unwrap();
         assert_eq!(c.len(), 1);
         assert_eq!(c[0].name, "1x2");
         // Translate by 5 along x first, then a quarter turn: (5,0,0) → (0,5,0).
-        let p = c[0].matrix.mul_vec(Vec3::ZERO) + c[0].translation;
+        let p = c[0].op.transform_point(Vec3::ZERO);
         assert!((p - Vec3::new(0.0, 5.0, 0.0)).norm() < 1e-12);
         assert!(combine(&[vec!["9".into()]], &table).is_err());
     }

@@ -1,9 +1,11 @@
 //! PDB for `rot assemble`: atoms of the first model, REMARK 350 BIOMT
 //! (assemblies), REMARK 290 SMTRY (space-group operators, Cartesian) and
-//! CRYST1; the writer copies each ATOM/HETATM (and ANISOU) record with a
-//! new serial, chain and coordinates.
+//! CRYST1, CONECT; the writer copies each ATOM/HETATM (and ANISOU) record
+//! with a new serial, chain and coordinates, and each CONECT record once per
+//! operator whose copies hold its atoms, with the new serials.
 
-use super::{push_fixed3, write_copies, Assembly, Model, Names, Operator, Part, Placed};
+use super::{write_copies, Assembly, Model, Names, Operator, Part, Placed};
+use crate::structure;
 use crate::error::{Error, Result};
 use rotcore::{Matrix3, UnitCell};
 use std::io::Write;
@@ -22,6 +24,31 @@ pub struct Source<'a> {
     pub header: Vec<&'a str>,
     /// The atoms of the first model.
     pub atoms: Vec<AtomLine<'a>>,
+    /// CONECT records: the atom (index into `atoms`) and those bonded to
+    /// it, as the file lists them (a serial not among the atoms of the
+    /// first model drops that bond).
+    pub conect: Vec<(u32, Vec<u32>)>,
+}
+
+/// The serial fields of a CONECT record (columns 7-11, then 12-31 in
+/// fields of five).
+fn conect_serials(line: &str) -> impl Iterator<Item = &str> {
+    (0..5)
+        .map(move |i| cols(line, 6 + 5 * i, 11 + 5 * i).trim())
+        .filter(|s| !s.is_empty())
+}
+
+/// The CONECT records resolved to atom indices by `serial`.
+fn resolve_conect(lines: &[&str], serial: &std::collections::HashMap<&str, u32>) -> Vec<(u32, Vec<u32>)> {
+    lines
+        .iter()
+        .filter_map(|l| {
+            let mut it = conect_serials(l);
+            let centre = *serial.get(it.next()?)?;
+            let bonded: Vec<u32> = it.filter_map(|s| serial.get(s).copied()).collect();
+            (!bonded.is_empty()).then_some((centre, bonded))
+        })
+        .collect()
 }
 
 fn cols(line: &str, a: usize, b: usize) -> &str {
@@ -108,6 +135,8 @@ pub fn read(text: &str) -> std::result::Result<(Model, Source<'_>), String> {
     let mut models = 0;
     let mut in_first_model = true;
     let mut notes = Vec::new();
+    let mut conect = Vec::new();
+    let mut serial = std::collections::HashMap::new();
     for (n, line) in text.lines().enumerate() {
         let at = |e: String| format!("line {}: {e}", n + 1);
         let rec = cols(line, 0, 6);
@@ -126,6 +155,8 @@ pub fn read(text: &str) -> std::result::Result<(Model, Source<'_>), String> {
                 let x = number(line, 30, 38, "x").map_err(at)?;
                 let y = number(line, 38, 46, "y").map_err(at)?;
                 let z = number(line, 46, 54, "z").map_err(at)?;
+                #[allow(clippy::cast_possible_truncation)]
+                serial.insert(cols(line, 6, 11).trim(), atoms.len() as u32);
                 coords.push([x, y, z]);
                 chain.push(chain_names.get(cols(line, 21, 22)));
                 atoms.push(AtomLine { line, anisou: None });
@@ -137,6 +168,7 @@ pub fn read(text: &str) -> std::result::Result<(Model, Source<'_>), String> {
                     }
                 }
             }
+            "CONECT" if line.is_ascii() => conect.push(line),
             "CRYST1" => {
                 let v: Vec<f64> = [(6, 15), (15, 24), (24, 33), (33, 40), (40, 47), (47, 54)]
                     .iter()
@@ -218,6 +250,7 @@ pub fn read(text: &str) -> std::result::Result<(Model, Source<'_>), String> {
         _ => Err("the file has no REMARK 290 SMTRY records or CRYST1 space group".to_owned()),
     };
     let chains = chain_names.into_vec();
+    let conect = resolve_conect(&conect, &serial);
     let model = Model {
         coords,
         auth: chain.clone(),
@@ -228,7 +261,14 @@ pub fn read(text: &str) -> std::result::Result<(Model, Source<'_>), String> {
         symmetry,
         notes,
     };
-    Ok((model, Source { header, atoms }))
+    Ok((
+        model,
+        Source {
+            header,
+            atoms,
+            conect,
+        },
+    ))
 }
 
 /// Hybrid-36 serial in five columns (decimal up to 99999, then A0000…).
@@ -291,13 +331,20 @@ pub fn write(
             let mid = cols(line, 22, 30);
             buf.extend_from_slice(mid.as_bytes());
             buf.extend(std::iter::repeat_n(b' ', 8 - mid.len()));
-            for v in p {
-                if !push_fixed3(buf, v, 8) {
-                    return Err(Error::input(format!(
-                        "coordinate {v:.3} of copy {} does not fit the 8 PDB columns; write mmCIF",
-                        k + 1
-                    )));
-                }
+            let read = placed.source(k, j);
+            for (i, v) in p.into_iter().enumerate() {
+                let old = cols(line, 30 + 8 * i, 38 + 8 * i);
+                let text = if v == read[i] && old.len() == 8 {
+                    old.to_owned()
+                } else {
+                    structure::fixed(v, 8, 3).ok_or_else(|| {
+                        Error::input(format!(
+                            "coordinate {v:.3} of copy {} does not fit the 8 PDB columns; write mmCIF",
+                            k + 1
+                        ))
+                    })?
+                };
+                buf.extend_from_slice(text.as_bytes());
             }
             buf.extend_from_slice(cols(line, 54, line.len()).as_bytes());
             buf.push(b'\n');
@@ -321,7 +368,59 @@ pub fn write(
         buf.push(b'\n');
         Ok(())
     })?;
+    write_conect(src, placed, &serials, out)?;
     out.write_all(b"END\n")?;
+    Ok(())
+}
+
+/// The CONECT records of every operator: a record is written for the
+/// copies of one operator when they hold its first atom, with the bonded
+/// atoms they hold (new serials, atom `j` of copy `k` being
+/// `serials[k] + j`).
+fn write_conect(
+    src: &Source<'_>,
+    placed: &Placed<'_>,
+    serials: &[usize],
+    out: &mut dyn Write,
+) -> Result<()> {
+    if src.conect.is_empty() {
+        return Ok(());
+    }
+    // Per source atom: its chain and place within it.
+    let mut at = vec![(u32::MAX, 0usize); src.atoms.len()];
+    for (c, m) in placed.members.iter().enumerate() {
+        for (j, &a) in m.iter().enumerate() {
+            #[allow(clippy::cast_possible_truncation)]
+            let c = c as u32;
+            at[a as usize] = (c, j);
+        }
+    }
+    let mut buf = Vec::new();
+    for name in placed.op_names() {
+        let copy_of: std::collections::HashMap<u32, usize> = (0..placed.copies.len())
+            .filter(|&k| placed.op_name(k) == name)
+            .map(|k| (placed.copies[k].chain, k))
+            .collect();
+        let new_serial = |a: u32| {
+            let (c, j) = at[a as usize];
+            copy_of.get(&c).map(|&k| serials[k] + j)
+        };
+        for (centre, bonded) in &src.conect {
+            let Some(s0) = new_serial(*centre) else {
+                continue;
+            };
+            let bonded: Vec<usize> = bonded.iter().filter_map(|&b| new_serial(b)).collect();
+            for group in bonded.chunks(4) {
+                buf.extend_from_slice(b"CONECT");
+                for s in std::iter::once(s0).chain(group.iter().copied()) {
+                    let sn = hy36(s).ok_or_else(|| Error::input("CONECT serial beyond hybrid-36"))?;
+                    buf.extend_from_slice(sn.as_bytes());
+                }
+                buf.push(b'\n');
+            }
+        }
+    }
+    out.write_all(&buf)?;
     Ok(())
 }
 

@@ -455,7 +455,7 @@ impl Columns {
 
 /// The decimal places a number token is written with: digits after the
 /// point, less the exponent (`1.5e1` has 0, `25E-3` has 3).
-fn decimals(s: &str) -> usize {
+pub(crate) fn decimals(s: &str) -> usize {
     let core = s.split('(').next().unwrap_or(s);
     let (mantissa, exp) = match core.find(['e', 'E']) {
         Some(i) => (&core[..i], core[i + 1..].parse::<i64>().unwrap_or(0)),

@@ -52,6 +52,39 @@ pub struct CartesianOp<T> {
 }
 
 impl<T: Real> CartesianOp<T> {
+    /// From three rows `m_i1 m_i2 m_i3 t_i`, as PDB BIOMT/SMTRY records and
+    /// mmCIF `_pdbx_struct_oper_list` write them (the matrix is taken as
+    /// written, not checked or projected).
+    ///
+    /// ```
+    /// use rotcore::{CartesianOp, Vec3};
+    /// let op = CartesianOp::from_rows([[0.0, -1.0, 0.0, 5.0], [1.0, 0.0, 0.0, 0.0], [0.0, 0.0, 1.0, 0.0]]);
+    /// assert_eq!(op.transform_point(Vec3::new(1.0, 0.0, 0.0)), Vec3::new(5.0, 1.0, 0.0));
+    /// ```
+    #[must_use]
+    pub fn from_rows(rows: [[T; 4]; 3]) -> Self {
+        let m = rows.map(|r| [r[0], r[1], r[2]]);
+        Self {
+            matrix: Matrix3::from_rows(m),
+            translation: Vec3::new(rows[0][3], rows[1][3], rows[2][3]),
+        }
+    }
+    /// `self` after `first`: `p ↦ self(first(p))` (`M₁ M₂`, `M₁ t₂ + t₁`).
+    ///
+    /// ```
+    /// use rotcore::{CartesianOp, Vec3};
+    /// let shift = CartesianOp::from_rows([[1.0, 0.0, 0.0, 5.0], [0.0, 1.0, 0.0, 0.0], [0.0, 0.0, 1.0, 0.0]]);
+    /// let turn = CartesianOp::from_rows([[0.0, -1.0, 0.0, 0.0], [1.0, 0.0, 0.0, 0.0], [0.0, 0.0, 1.0, 0.0]]);
+    /// // Shift along x first, then a quarter turn about z.
+    /// assert_eq!(turn.after(&shift).transform_point(Vec3::ZERO), Vec3::new(0.0, 5.0, 0.0));
+    /// ```
+    #[must_use]
+    pub fn after(&self, first: &Self) -> Self {
+        Self {
+            matrix: self.matrix.mul_mat(&first.matrix),
+            translation: self.matrix.mul_vec(first.translation) + self.translation,
+        }
+    }
     /// Applies the operator to a Cartesian point.
     #[must_use]
     pub fn transform_point(&self, p: Vec3<T>) -> Vec3<T> {
@@ -224,6 +257,38 @@ impl<T: Real> UnitCell<T> {
     pub fn shift_into_cell(&self, cart: Vec3<T>) -> Option<Vec3<T>> {
         self.lattice_translation_into_cell(cart)
             .map(|n| self.to_cartesian(n))
+    }
+
+    /// The Cartesian shift (a lattice vector) that puts the centroid of a
+    /// copy — `op` applied to `points` — in the unit cell: how the copies of
+    /// a crystal's contents are packed into one cell. `None` for no points
+    /// or a centroid that is not finite.
+    ///
+    /// ```
+    /// use rotcore::{CartesianOp, UnitCell, Vec3};
+    /// let cell = UnitCell::try_new(10.0_f64, 20.0, 30.0, 90.0, 90.0, 90.0).unwrap();
+    /// let minus_x = CartesianOp::from_rows([[-1.0, 0.0, 0.0, 0.0], [0.0, -1.0, 0.0, 0.0], [0.0, 0.0, 1.0, 0.0]]);
+    /// let chain = [Vec3::new(1.0, 2.0, 3.0), Vec3::new(3.0, 4.0, 5.0)];
+    /// // The copy's centroid (-2, -3, 4) moves by (10, 20, 0) into the cell.
+    /// let s = cell.shift_copy_into_cell(&minus_x, chain.iter().copied()).unwrap();
+    /// assert!((s - Vec3::new(10.0, 20.0, 0.0)).norm() < 1e-12);
+    /// ```
+    #[must_use]
+    pub fn shift_copy_into_cell(
+        &self,
+        op: &CartesianOp<T>,
+        points: impl IntoIterator<Item = Vec3<T>>,
+    ) -> Option<Vec3<T>> {
+        let (mut sum, mut n) = (Vec3::ZERO, 0u32);
+        for p in points {
+            sum = sum + p;
+            n = n.checked_add(1)?;
+        }
+        if n == 0 {
+            return None;
+        }
+        // op is affine: the centroid of the copy is op of the centroid.
+        self.shift_into_cell(op.transform_point(sum / T::from_u32(n)))
     }
 
     /// The operator on Cartesian coordinates, checked to be an isometry
