@@ -266,22 +266,23 @@ impl Placed<'_> {
     pub fn matrix(&self, k: usize) -> &Matrix3<f64> {
         &self.ops[self.copies[k].op].op.matrix
     }
-    /// The name of the operator of copy `k`: copies under one name form
-    /// one rigid unit (an mmCIF connection or PDB CONECT between two of
-    /// its chains is carried to the copies).
-    pub fn op_name(&self, k: usize) -> &str {
-        &self.ops[self.copies[k].op].name
-    }
-    /// The distinct operator names in the order of the copies.
-    pub fn op_names(&self) -> Vec<&str> {
-        let mut v: Vec<&str> = Vec::new();
-        for k in 0..self.copies.len() {
-            let n = self.op_name(k);
-            if !v.contains(&n) {
-                v.push(n);
+    /// The copies grouped by operator (in order of first appearance):
+    /// copies made by equal operators — whatever their names, which PDB
+    /// numbers per chain list — form one rigid unit, so an mmCIF
+    /// connection or PDB CONECT between two of its chains is carried to
+    /// them.
+    pub fn by_operator(&self) -> Vec<Vec<usize>> {
+        let mut groups: Vec<((CartesianOp<f64>, Vec3<f64>), Vec<usize>)> = Vec::new();
+        for (k, c) in self.copies.iter().enumerate() {
+            // The lattice shift too: copies packed into the cell apart are
+            // not one unit.
+            let op = (self.ops[c.op].op, self.shifts[k]);
+            match groups.iter_mut().find(|g| g.0 == op) {
+                Some(g) => g.1.push(k),
+                None => groups.push((op, vec![k])),
             }
         }
-        v
+        groups.into_iter().map(|g| g.1).collect()
     }
 }
 

@@ -586,3 +586,66 @@ fn anisotropic_tensors_are_copied_and_rotated() {
     );
     assert!(!err.contains("anisotrop"), "{err}");
 }
+
+/// CONECT records follow the copies: each record once per operator whose
+/// copies hold its first atom, its bonded atoms those that operator's
+/// copies hold, every serial renumbered as the copy's atoms are (with a
+/// TER after each copy). A bond from chain C to chain A is kept where one
+/// operator makes both copies (operators 1 and 3) and dropped elsewhere.
+/// (CONECT records were dropped.)
+#[test]
+fn conect_records_follow_each_copy() {
+    let dir = tmpdir("conect");
+    // Atoms 1, 2: N, CA of chain A; 8, 9: the waters of chain C.
+    let pdb = pdb_file().replace(
+        "END\n",
+        "CONECT    1    2\nCONECT    2    1    8\nCONECT    8    2    9\nEND\n",
+    );
+    let (code, out, err) = assemble(&dir, &pdb, "in.pdb", "out.pdb", &[]);
+    assert_eq!(code, 0, "{err}");
+    // Copies: operators 1-5 on A (4 atoms) and B (3), then 1 and 3 on C (2).
+    let sizes = [4, 3, 4, 3, 4, 3, 4, 3, 4, 3, 2, 2];
+    let first: Vec<usize> = sizes
+        .iter()
+        .scan(1, |next, n| {
+            let s = *next;
+            *next += n + 1;
+            Some(s)
+        })
+        .collect();
+    let mut want = Vec::new();
+    let line = |serials: &[usize]| {
+        let mut l = String::from("CONECT");
+        for s in serials {
+            l.push_str(&format!("{s:5}"));
+        }
+        l
+    };
+    for op in 0..5 {
+        let a = first[2 * op];
+        let c = match op {
+            0 => Some(first[10]),
+            2 => Some(first[11]),
+            _ => None,
+        };
+        want.push(line(&[a, a + 1]));
+        match c {
+            Some(c) => {
+                want.push(line(&[a + 1, a, c]));
+                want.push(line(&[c, a + 1, c + 1]));
+            }
+            None => want.push(line(&[a + 1, a])),
+        }
+    }
+    let got: Vec<&str> = out.lines().filter(|l| l.starts_with("CONECT")).collect();
+    assert_eq!(got, want);
+    // The serials name the atoms they named: N and CA of a chain-A copy.
+    let serial_name = |s: usize| {
+        out.lines()
+            .find(|l| l.starts_with("ATOM") && l[6..11].trim() == s.to_string())
+            .map(|l| l[12..16].trim().to_owned())
+    };
+    assert_eq!(serial_name(first[4]).as_deref(), Some("N"));
+    assert_eq!(serial_name(first[4] + 1).as_deref(), Some("CA"));
+    assert!(out.ends_with("END\n"));
+}

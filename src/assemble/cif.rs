@@ -898,8 +898,8 @@ fn write_aniso(src: &Source<'_>, a: &Aniso, placed: &Placed<'_>, out: &mut dyn W
 fn write_assembly(placed: &Placed<'_>, out: &mut dyn Write) -> Result<()> {
     let mut s = String::from(
         "_pdbx_struct_assembly.id 1\n\
-         _pdbx_struct_assembly.details 'copies written by rot assemble'\n\
-         _pdbx_struct_assembly.method_details ?\n\
+         _pdbx_struct_assembly.details software_defined_assembly\n\
+         _pdbx_struct_assembly.method_details 'rot assemble'\n\
          _pdbx_struct_assembly.oligomeric_details ?\n\
          _pdbx_struct_assembly.oligomeric_count ?\n#\nloop_\n\
          _pdbx_struct_assembly_gen.assembly_id\n_pdbx_struct_assembly_gen.oper_expression\n\
@@ -925,20 +925,21 @@ fn write_assembly(placed: &Placed<'_>, out: &mut dyn Write) -> Result<()> {
     Ok(())
 }
 
-/// The chains of the copies under operator `name`: source label chain →
-/// new label chain, source author chain → new author chain.
+/// The chains of the copies `group` (those of one operator): source label
+/// chain → new label chain, source author chain → new author chain.
 fn chain_maps<'p>(
     src: &'p Source<'_>,
     placed: &'p Placed<'_>,
-    name: &str,
+    group: &[usize],
 ) -> (HashMap<&'p str, &'p str>, HashMap<&'p str, &'p str>) {
     let (mut labels, mut auths) = (HashMap::new(), HashMap::new());
-    for (k, c) in placed.copies.iter().enumerate() {
-        if placed.op_name(k) == name {
-            let chain = c.chain as usize;
-            labels.insert(src.labels[chain].as_str(), c.label.as_str());
-            auths.entry(src.chain_auth[chain].as_str()).or_insert(c.auth.as_str());
-        }
+    for &k in group {
+        let c = &placed.copies[k];
+        let chain = c.chain as usize;
+        labels.insert(src.labels[chain].as_str(), c.label.as_str());
+        auths
+            .entry(src.chain_auth[chain].as_str())
+            .or_insert(c.auth.as_str());
     }
     (labels, auths)
 }
@@ -958,8 +959,8 @@ fn write_per_copy(src: &Source<'_>, t: &Table, placed: &Placed<'_>, out: &mut dy
     let ncol = t.tags.len();
     let mut buf = Vec::new();
     loop_header(doc, t, &mut buf);
-    for (n, name) in placed.op_names().into_iter().enumerate() {
-        let (labels, auths) = chain_maps(src, placed, name);
+    for (n, group) in placed.by_operator().iter().enumerate() {
+        let (labels, auths) = chain_maps(src, placed, group);
         for row in t.values.chunks(ncol) {
             if symmetry.iter().any(|&c| doc.value(row[c]).is_some_and(|v| v != "1_555")) {
                 continue;
@@ -1007,8 +1008,8 @@ fn write_per_copy(src: &Source<'_>, t: &Table, placed: &Placed<'_>, out: &mut dy
 fn write_strand_list(src: &Source<'_>, t: &Table, placed: &Placed<'_>, out: &mut dyn Write) -> Result<()> {
     let doc = &src.doc;
     let col = t.col("pdbx_strand_id");
-    let names = placed.op_names();
-    let maps: Vec<_> = names.iter().map(|n| chain_maps(src, placed, n).1).collect();
+    let groups = placed.by_operator();
+    let maps: Vec<_> = groups.iter().map(|g| chain_maps(src, placed, g).1).collect();
     let mut buf = Vec::new();
     loop_header(doc, t, &mut buf);
     for row in t.values.chunks(t.tags.len()) {

@@ -396,11 +396,9 @@ fn write_conect(
         }
     }
     let mut buf = Vec::new();
-    for name in placed.op_names() {
-        let copy_of: std::collections::HashMap<u32, usize> = (0..placed.copies.len())
-            .filter(|&k| placed.op_name(k) == name)
-            .map(|k| (placed.copies[k].chain, k))
-            .collect();
+    for group in placed.by_operator() {
+        let copy_of: std::collections::HashMap<u32, usize> =
+            group.iter().map(|&k| (placed.copies[k].chain, k)).collect();
         let new_serial = |a: u32| {
             let (c, j) = at[a as usize];
             copy_of.get(&c).map(|&k| serials[k] + j)
