@@ -272,7 +272,8 @@ impl Placed<'_> {
     /// connection or PDB CONECT between two of its chains is carried to
     /// them.
     pub fn by_operator(&self) -> Vec<Vec<usize>> {
-        let mut groups: Vec<((CartesianOp<f64>, Vec3<f64>), Vec<usize>)> = Vec::new();
+        type Unit = (CartesianOp<f64>, Vec3<f64>);
+        let mut groups: Vec<(Unit, Vec<usize>)> = Vec::new();
         for (k, c) in self.copies.iter().enumerate() {
             // The lattice shift too: copies packed into the cell apart are
             // not one unit.
@@ -289,7 +290,12 @@ impl Placed<'_> {
 /// `x` with `decimals` places (correctly rounded from the f64, never
 /// `-0.000`), or the text `old` when `x` equals the value it was read as
 /// (an unchanged coordinate keeps its bytes: `-0.000`, `1.5`, `2.00e0`).
-pub fn coordinate_text<'a>(x: f64, read: f64, old: &'a str, decimals: usize) -> std::borrow::Cow<'a, str> {
+pub fn coordinate_text<'a>(
+    x: f64,
+    read: f64,
+    old: &'a str,
+    decimals: usize,
+) -> std::borrow::Cow<'a, str> {
     if x == read && !old.is_empty() {
         std::borrow::Cow::Borrowed(old)
     } else {
@@ -481,9 +487,12 @@ impl Layout {
     }
 }
 
+/// A copy to make: (index of its operator, input chain).
+type CopyOf = (usize, u32);
+
 /// The operators of every part (checked) and the copies they make:
 /// (operator, chain) in part, operator, chain order.
-fn expand_parts(model: &Model, parts: &[Part], what: &str) -> Result<(Vec<Operator>, Vec<(usize, u32)>)> {
+fn expand_parts(model: &Model, parts: &[Part], what: &str) -> Result<(Vec<Operator>, Vec<CopyOf>)> {
     let mut ops: Vec<Operator> = Vec::new();
     let mut plan = Vec::new();
     for part in parts {
@@ -493,9 +502,14 @@ fn expand_parts(model: &Model, parts: &[Part], what: &str) -> Result<(Vec<Operat
             part.chains
                 .iter()
                 .map(|c| {
-                    model.chains.iter().position(|x| x == c).map(|i| i as u32).ok_or_else(|| {
-                        Error::input(format!("{what}: chain {c:?} is not in the file"))
-                    })
+                    model
+                        .chains
+                        .iter()
+                        .position(|x| x == c)
+                        .map(|i| i as u32)
+                        .ok_or_else(|| {
+                            Error::input(format!("{what}: chain {c:?} is not in the file"))
+                        })
                 })
                 .collect::<Result<_>>()?
         };
@@ -513,7 +527,11 @@ fn expand_parts(model: &Model, parts: &[Part], what: &str) -> Result<(Vec<Operat
 
 /// New chain IDs: one label chain per copy; one author chain per
 /// (operator, author chain). Also returns the number of author chains.
-fn name_copies(model: &Model, members: &[Vec<u32>], plan: &[(usize, u32)]) -> (Vec<CopyPlan>, usize) {
+fn name_copies(
+    model: &Model,
+    members: &[Vec<u32>],
+    plan: &[(usize, u32)],
+) -> (Vec<CopyPlan>, usize) {
     let mut auth_names = std::collections::HashMap::new();
     let copies = plan
         .iter()
@@ -553,7 +571,8 @@ fn layout(job: &Job<'_>) -> Result<Layout> {
                 let points = members[c.chain as usize]
                     .iter()
                     .map(|&i| Vec3::from_array(model.coords[i as usize]));
-                cell.shift_copy_into_cell(&ops[c.op].op, points).unwrap_or(Vec3::ZERO)
+                cell.shift_copy_into_cell(&ops[c.op].op, points)
+                    .unwrap_or(Vec3::ZERO)
             }
             _ => Vec3::ZERO,
         })
@@ -606,7 +625,14 @@ impl Args {
         bar.set_message("writing");
         let placed = layout.placed(&job.model);
         let model = &job.model;
-        write_output(&job.source, job.out_format, model, &placed, outputs.writer(slot), &bar)?;
+        write_output(
+            &job.source,
+            job.out_format,
+            model,
+            &placed,
+            outputs.writer(slot),
+            &bar,
+        )?;
         outputs.commit()?;
         bar.finish_and_clear();
         for n in &model.notes {
@@ -616,7 +642,11 @@ impl Args {
             eprintln!(
                 "note: --device {}: copies are computed as M x + t in f64 on the CPU \
                  (the file's operators as written), so that every coordinate is rounded from f64",
-                if self.device == rotgpu::DeviceChoice::Gpu { "gpu" } else { "auto" }
+                if self.device == rotgpu::DeviceChoice::Gpu {
+                    "gpu"
+                } else {
+                    "auto"
+                }
             );
         }
         eprintln!(

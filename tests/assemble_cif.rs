@@ -12,7 +12,9 @@ use std::path::{Path, PathBuf};
 use std::process::Command;
 
 fn data(name: &str) -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data").join(name)
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("tests/data")
+        .join(name)
 }
 
 /// Whether python3 with gemmi is there (required under CI).
@@ -55,7 +57,13 @@ fn gemmi_reads_real_assemblies_back() {
     for (input, atoms) in [("1pfe.cif.gz", "684 4"), ("5i55.cif", "4360 20")] {
         let src = data(input);
         let out = dir.join(format!("{input}.out.cif"));
-        let err = assemble(&[src.to_str().unwrap(), "--assembly", "1", "-o", out.to_str().unwrap()]);
+        let err = assemble(&[
+            src.to_str().unwrap(),
+            "--assembly",
+            "1",
+            "-o",
+            out.to_str().unwrap(),
+        ]);
         assert!(err.contains("left out"), "{input}: {err}");
         let check = Command::new("python3")
             .arg(Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/assemble_gemmi.py"))
@@ -70,7 +78,13 @@ fn gemmi_reads_real_assemblies_back() {
         );
         assert_eq!(said.trim(), format!("ok {atoms}"), "{input}");
         let again = dir.join(format!("{input}.again.cif"));
-        assemble(&[out.to_str().unwrap(), "--assembly", "1", "-o", again.to_str().unwrap()]);
+        assemble(&[
+            out.to_str().unwrap(),
+            "--assembly",
+            "1",
+            "-o",
+            again.to_str().unwrap(),
+        ]);
         assert!(
             std::fs::read(&out).unwrap() == std::fs::read(&again).unwrap(),
             "{input}: assembly 1 of the output is not the output"
@@ -98,7 +112,10 @@ fn apply(m: &[[f64; 4]; 3], p: [f64; 3]) -> [f64; 3] {
 /// `x` with `d` decimals, `-0` written as `0`.
 fn text(x: f64, d: usize) -> String {
     let s = format!("{x:.d$}");
-    if s.trim_start_matches('-').bytes().all(|b| b == b'0' || b == b'.') {
+    if s.trim_start_matches('-')
+        .bytes()
+        .all(|b| b == b'0' || b == b'.')
+    {
         s.trim_start_matches('-').to_owned()
     } else {
         s
@@ -145,7 +162,10 @@ fn mmcif_coordinates_keep_their_decimals_and_round_from_f64() {
     }
     cif.push_str("1 1.0000000000 0.0 0.0 0.0 0.0 1.0000000000 0.0 0.0 0.0 0.0 1.0000000000 0.0\n2");
     for r in &m {
-        cif.push_str(&format!(" {:.10} {:.10} {:.10} {:.10}", r[0], r[1], r[2], r[3]));
+        cif.push_str(&format!(
+            " {:.10} {:.10} {:.10} {:.10}",
+            r[0], r[1], r[2], r[3]
+        ));
     }
     cif.push_str("\n#\nloop_\n_atom_site.group_PDB\n_atom_site.id\n_atom_site.label_atom_id\n_atom_site.label_asym_id\n\
                   _atom_site.Cartn_x\n_atom_site.Cartn_y\n_atom_site.Cartn_z\n");
@@ -165,7 +185,12 @@ fn mmcif_coordinates_keep_their_decimals_and_round_from_f64() {
         .collect();
     assert_eq!(rows.len(), 2 * p.len());
     for (i, q) in p.iter().enumerate() {
-        assert_eq!(rows[i][4..7], written(i, q), "identity copy, atom {}", i + 1);
+        assert_eq!(
+            rows[i][4..7],
+            written(i, q),
+            "identity copy, atom {}",
+            i + 1
+        );
         let want = apply(&m, *q).map(|x| text(x, 6));
         assert_eq!(rows[p.len() + i][4..7], want, "turned copy, atom {}", i + 1);
     }
@@ -179,7 +204,8 @@ fn pdb_coordinates_round_from_f64() {
     let dir = tmpdir("asm-pdb-f64");
     let p = positions(3000, 3);
     let m = turn();
-    let mut pdb = String::from("REMARK 350 BIOMOLECULE: 1\nREMARK 350 APPLY THE FOLLOWING TO CHAINS: A\n");
+    let mut pdb =
+        String::from("REMARK 350 BIOMOLECULE: 1\nREMARK 350 APPLY THE FOLLOWING TO CHAINS: A\n");
     for (i, r) in m.iter().enumerate() {
         pdb.push_str(&format!(
             "REMARK 350   BIOMT{}   1{:10.6}{:10.6}{:10.6}{:15.5}\n",
@@ -191,7 +217,16 @@ fn pdb_coordinates_round_from_f64() {
         ));
     }
     for (i, q) in p.iter().enumerate() {
-        pdb.push_str(&common::pdb_atom("ATOM", i + 1, "CA", "ALA", "A", i64::try_from(i % 9999).unwrap() + 1, *q, "C"));
+        pdb.push_str(&common::pdb_atom(
+            "ATOM",
+            i + 1,
+            "CA",
+            "ALA",
+            "A",
+            i64::try_from(i % 9999).unwrap() + 1,
+            *q,
+            "C",
+        ));
     }
     let input = dir.join("in.pdb");
     std::fs::write(&input, &pdb).unwrap();
@@ -203,7 +238,10 @@ fn pdb_coordinates_round_from_f64() {
     let atoms: Vec<&str> = got.lines().filter(|l| l.starts_with("ATOM")).collect();
     assert_eq!(atoms.len(), p.len());
     for (l, q) in atoms.iter().zip(&p) {
-        let want: String = apply(&m6, *q).iter().map(|x| format!("{:>8}", text(*x, 3))).collect();
+        let want: String = apply(&m6, *q)
+            .iter()
+            .map(|x| format!("{:>8}", text(*x, 3)))
+            .collect();
         assert_eq!(&l[30..54], want, "{l}");
     }
 }

@@ -8,9 +8,9 @@
 
 use super::pdb;
 use super::{coordinate_text, expr, write_copies, Assembly, Model, Names, Operator, Part, Placed};
-use std::collections::HashMap;
 use crate::error::{Error, Result};
 use rotcore::{SymOp, UnitCell};
+use std::collections::HashMap;
 use std::io::Write;
 
 /// A token: byte range in the text (quotes and `;` fields included).
@@ -615,10 +615,10 @@ fn category(t: &Table) -> &str {
 /// The role of each table (`None`: copied as it is).
 fn role(t: &Table) -> Option<Role> {
     let cat = category(t);
-    let names_chains = t
-        .tags
-        .iter()
-        .any(|x| x.split_once('.').is_some_and(|(_, i)| chain_item(cat, i).is_some()));
+    let names_chains = t.tags.iter().any(|x| {
+        x.split_once('.')
+            .is_some_and(|(_, i)| chain_item(cat, i).is_some())
+    });
     Some(match cat {
         "_atom_site" => Role::AtomSite,
         "_atom_site_anisotrop" => Role::Aniso,
@@ -841,7 +841,12 @@ fn write_atom_site(
 
 /// The anisotrop loop for the copies: new ids and chains, `U' = M U Mᵀ`
 /// (the decimals of the row, at least 4; unchanged values keep their text).
-fn write_aniso(src: &Source<'_>, a: &Aniso, placed: &Placed<'_>, out: &mut dyn Write) -> Result<()> {
+fn write_aniso(
+    src: &Source<'_>,
+    a: &Aniso,
+    placed: &Placed<'_>,
+    out: &mut dyn Write,
+) -> Result<()> {
     let doc = &src.doc;
     let t = &doc.tables[a.table];
     let mut head = Vec::new();
@@ -949,12 +954,19 @@ fn chain_maps<'p>(
 /// names (its label and author chains renamed; its `id` given the suffix
 /// `_n` for the n-th operator after the first). A row naming a symmetry
 /// mate (`ptnr2_symmetry` other than `1_555`) is left out.
-fn write_per_copy(src: &Source<'_>, t: &Table, placed: &Placed<'_>, out: &mut dyn Write) -> Result<()> {
+fn write_per_copy(
+    src: &Source<'_>,
+    t: &Table,
+    placed: &Placed<'_>,
+    out: &mut dyn Write,
+) -> Result<()> {
     let doc = &src.doc;
     let cat = category(t);
     let item = |x: &String| x.split_once('.').map_or("", |p| p.1).to_owned();
     let kinds: Vec<Option<bool>> = t.tags.iter().map(|x| chain_item(cat, &item(x))).collect();
-    let symmetry: Vec<usize> = (0..t.tags.len()).filter(|&c| item(&t.tags[c]).contains("symmetry")).collect();
+    let symmetry: Vec<usize> = (0..t.tags.len())
+        .filter(|&c| item(&t.tags[c]).contains("symmetry"))
+        .collect();
     let id_col = t.col("id").filter(|&c| kinds[c].is_none());
     let ncol = t.tags.len();
     let mut buf = Vec::new();
@@ -962,7 +974,10 @@ fn write_per_copy(src: &Source<'_>, t: &Table, placed: &Placed<'_>, out: &mut dy
     for (n, group) in placed.by_operator().iter().enumerate() {
         let (labels, auths) = chain_maps(src, placed, group);
         for row in t.values.chunks(ncol) {
-            if symmetry.iter().any(|&c| doc.value(row[c]).is_some_and(|v| v != "1_555")) {
+            if symmetry
+                .iter()
+                .any(|&c| doc.value(row[c]).is_some_and(|v| v != "1_555"))
+            {
                 continue;
             }
             let (mut refs, mut held) = (0, true);
@@ -1005,11 +1020,19 @@ fn write_per_copy(src: &Source<'_>, t: &Table, placed: &Placed<'_>, out: &mut dy
 
 /// `_entity_poly` with each `pdbx_strand_id` list naming the copies of its
 /// author chains (in operator order).
-fn write_strand_list(src: &Source<'_>, t: &Table, placed: &Placed<'_>, out: &mut dyn Write) -> Result<()> {
+fn write_strand_list(
+    src: &Source<'_>,
+    t: &Table,
+    placed: &Placed<'_>,
+    out: &mut dyn Write,
+) -> Result<()> {
     let doc = &src.doc;
     let col = t.col("pdbx_strand_id");
     let groups = placed.by_operator();
-    let maps: Vec<_> = groups.iter().map(|g| chain_maps(src, placed, g).1).collect();
+    let maps: Vec<_> = groups
+        .iter()
+        .map(|g| chain_maps(src, placed, g).1)
+        .collect();
     let mut buf = Vec::new();
     loop_header(doc, t, &mut buf);
     for row in t.values.chunks(t.tags.len()) {
@@ -1023,7 +1046,11 @@ fn write_strand_list(src: &Source<'_>, t: &Table, placed: &Placed<'_>, out: &mut
             for m in &maps {
                 new.extend(list.split(',').filter_map(|a| m.get(a.trim()).copied()));
             }
-            let v = if new.is_empty() { "?".to_owned() } else { cif_value(&new.join(",")) };
+            let v = if new.is_empty() {
+                "?".to_owned()
+            } else {
+                cif_value(&new.join(","))
+            };
             push_value(&mut buf, c == 0, &v);
         }
         buf.push(b'\n');
@@ -1149,7 +1176,12 @@ pub fn write_from_pdb(
                 if !v.is_finite() {
                     return Err(Error::input("non-finite coordinate"));
                 }
-                xyz.push_str(&coordinate_text(v, read[i], cols(l, 30 + 8 * i, 38 + 8 * i), 3));
+                xyz.push_str(&coordinate_text(
+                    v,
+                    read[i],
+                    cols(l, 30 + 8 * i, 38 + 8 * i),
+                    3,
+                ));
                 xyz.push(' ');
             }
             let res = cif_value(cols(l, 17, 20));

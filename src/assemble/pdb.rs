@@ -5,8 +5,8 @@
 //! operator whose copies hold its atoms, with the new serials.
 
 use super::{write_copies, Assembly, Model, Names, Operator, Part, Placed};
-use crate::structure;
 use crate::error::{Error, Result};
+use crate::structure;
 use rotcore::{Matrix3, UnitCell};
 use std::io::Write;
 
@@ -39,7 +39,10 @@ fn conect_serials(line: &str) -> impl Iterator<Item = &str> {
 }
 
 /// The CONECT records resolved to atom indices by `serial`.
-fn resolve_conect(lines: &[&str], serial: &std::collections::HashMap<&str, u32>) -> Vec<(u32, Vec<u32>)> {
+fn resolve_conect(
+    lines: &[&str],
+    serial: &std::collections::HashMap<&str, u32>,
+) -> Vec<(u32, Vec<u32>)> {
     lines
         .iter()
         .filter_map(|l| {
@@ -411,7 +414,8 @@ fn write_conect(
             for group in bonded.chunks(4) {
                 buf.extend_from_slice(b"CONECT");
                 for s in std::iter::once(s0).chain(group.iter().copied()) {
-                    let sn = hy36(s).ok_or_else(|| Error::input("CONECT serial beyond hybrid-36"))?;
+                    let sn =
+                        hy36(s).ok_or_else(|| Error::input("CONECT serial beyond hybrid-36"))?;
                     buf.extend_from_slice(sn.as_bytes());
                 }
                 buf.push(b'\n');

@@ -281,7 +281,7 @@ impl<T: Real> UnitCell<T> {
     ) -> Option<Vec3<T>> {
         let (mut sum, mut n) = (Vec3::ZERO, 0u32);
         for p in points {
-            sum = sum + p;
+            sum += p;
             n = n.checked_add(1)?;
         }
         if n == 0 {
