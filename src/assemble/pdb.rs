@@ -6,7 +6,7 @@
 
 use super::{write_copies, Assembly, Model, Names, Operator, Part, Placed};
 use crate::error::{Error, Result};
-use crate::structure;
+use crate::structure::{self, pdb::Pdb, Parsed};
 use rotcore::{Matrix3, UnitCell};
 use std::io::Write;
 
@@ -118,156 +118,159 @@ fn chain_list(s: &str) -> impl Iterator<Item = String> + '_ {
         .map(str::to_owned)
 }
 
-/// Reads the file.
-///
-/// # Errors
-/// `line N: …` for a bad record.
-#[allow(clippy::too_many_lines)]
-pub fn read(text: &str) -> std::result::Result<(Model, Source<'_>), String> {
-    let mut header = Vec::new();
-    let mut atoms: Vec<AtomLine<'_>> = Vec::new();
-    let mut coords = Vec::new();
-    let mut chain_names = Names::default();
-    let mut chain = Vec::new();
-    let mut cell = None;
-    let mut space_group = String::new();
-    let mut assemblies: Vec<Assembly> = Vec::new();
-    let mut biomt = Rows::default();
-    let mut smtry = Rows::default();
-    let mut symmetry = Vec::new();
-    let mut models = 0;
-    let mut in_first_model = true;
-    let mut notes = Vec::new();
-    let mut conect = Vec::new();
-    let mut serial = std::collections::HashMap::new();
-    for (n, line) in text.lines().enumerate() {
-        let at = |e: String| format!("line {}: {e}", n + 1);
-        let rec = cols(line, 0, 6);
-        match rec {
-            "MODEL " => {
-                models += 1;
-                in_first_model = models == 1;
-                if models == 2 {
-                    notes.push("only the first MODEL is assembled".to_owned());
-                }
+/// What the records besides the atoms say: the cell and space group
+/// (CRYST1), the assemblies (REMARK 350), the space-group operators
+/// (REMARK 290 SMTRY), the CONECT lines.
+#[derive(Default)]
+struct Header<'a> {
+    cell: Option<UnitCell<f64>>,
+    space_group: String,
+    assemblies: Vec<Assembly>,
+    smtry: Vec<Operator>,
+    conect: Vec<&'a str>,
+}
+
+/// CRYST1: the cell (none for the PDB's 1 1 1 90 90 90 placeholder) and
+/// the space-group symbol of columns 56–66.
+fn cryst1(line: &str, h: &mut Header<'_>) -> std::result::Result<(), String> {
+    let v: Vec<f64> = [(6, 15), (15, 24), (24, 33), (33, 40), (40, 47), (47, 54)]
+        .iter()
+        .map(|&(a, b)| number(line, a, b, "CRYST1 value"))
+        .collect::<std::result::Result<_, _>>()?;
+    h.space_group = cols(line, 55, 66).trim().to_owned();
+    if v[..3] != [1.0, 1.0, 1.0] {
+        h.cell = Some(
+            UnitCell::try_new(v[0], v[1], v[2], v[3], v[4], v[5])
+                .map_err(|e| format!("CRYST1: {e}"))?,
+        );
+    }
+    Ok(())
+}
+
+/// One REMARK 350 line: a BIOMOLECULE, its chain lists and BIOMT rows.
+fn remark350(
+    body: &str,
+    assemblies: &mut Vec<Assembly>,
+    biomt: &mut Rows,
+) -> std::result::Result<(), String> {
+    if let Some(id) = body.strip_prefix("BIOMOLECULE:") {
+        assemblies.push(Assembly {
+            id: id.trim().to_owned(),
+            parts: Vec::new(),
+        });
+    } else if let Some(list) = body.strip_prefix("APPLY THE FOLLOWING TO CHAINS:") {
+        let asm = assemblies.last_mut().ok_or("APPLY before BIOMOLECULE")?;
+        asm.parts.push(Part {
+            ops: Vec::new(),
+            chains: chain_list(list).collect(),
+        });
+    } else if let Some(list) = body.strip_prefix("AND CHAINS:") {
+        if let Some(p) = assemblies.last_mut().and_then(|a| a.parts.last_mut()) {
+            p.chains.extend(chain_list(list));
+        }
+    } else if body.starts_with("BIOMT") {
+        let toks: Vec<&str> = body.split_whitespace().collect();
+        if let Some(op) = biomt.add(&toks, "BIOMT")? {
+            let asm = assemblies.last_mut().ok_or("BIOMT before BIOMOLECULE")?;
+            if asm.parts.is_empty() {
+                asm.parts.push(Part {
+                    ops: Vec::new(),
+                    chains: Vec::new(),
+                });
             }
-            "ATOM  " | "HETATM" if in_first_model => {
-                if !line.is_ascii() {
-                    return Err(at("the atom record is not ASCII".into()));
-                }
-                let x = number(line, 30, 38, "x").map_err(at)?;
-                let y = number(line, 38, 46, "y").map_err(at)?;
-                let z = number(line, 46, 54, "z").map_err(at)?;
-                #[allow(clippy::cast_possible_truncation)]
-                serial.insert(cols(line, 6, 11).trim(), atoms.len() as u32);
-                coords.push([x, y, z]);
-                chain.push(chain_names.get(cols(line, 21, 22)));
-                atoms.push(AtomLine { line, anisou: None });
+            if let Some(p) = asm.parts.last_mut() {
+                p.ops.push(op);
             }
-            "ANISOU" if in_first_model => {
-                if let Some(a) = atoms.last_mut() {
-                    if line.is_ascii() && cols(line, 6, 27) == cols(a.line, 6, 27) {
-                        a.anisou = Some(line);
-                    }
-                }
-            }
-            "CONECT" if line.is_ascii() => conect.push(line),
-            "CRYST1" => {
-                let v: Vec<f64> = [(6, 15), (15, 24), (24, 33), (33, 40), (40, 47), (47, 54)]
-                    .iter()
-                    .map(|&(a, b)| number(line, a, b, "CRYST1 value"))
-                    .collect::<std::result::Result<_, _>>()
-                    .map_err(at)?;
-                space_group = cols(line, 55, 66).trim().to_owned();
-                // 1 1 1 90 90 90 is the PDB's "no cell" placeholder.
-                if v[..3] != [1.0, 1.0, 1.0] {
-                    cell = Some(
-                        UnitCell::try_new(v[0], v[1], v[2], v[3], v[4], v[5])
-                            .map_err(|e| at(format!("CRYST1: {e}")))?,
-                    );
-                }
-            }
-            "REMARK" if cols(line, 6, 10) == " 350" => {
-                let body = cols(line, 10, line.len()).trim();
-                if let Some(id) = body.strip_prefix("BIOMOLECULE:") {
-                    assemblies.push(Assembly {
-                        id: id.trim().to_owned(),
-                        parts: Vec::new(),
-                    });
-                } else if let Some(list) = body.strip_prefix("APPLY THE FOLLOWING TO CHAINS:") {
-                    let asm = assemblies
-                        .last_mut()
-                        .ok_or_else(|| at("APPLY before BIOMOLECULE".into()))?;
-                    asm.parts.push(Part {
-                        ops: Vec::new(),
-                        chains: chain_list(list).collect(),
-                    });
-                } else if let Some(list) = body.strip_prefix("AND CHAINS:") {
-                    if let Some(p) = assemblies.last_mut().and_then(|a| a.parts.last_mut()) {
-                        p.chains.extend(chain_list(list));
-                    }
-                } else if body.starts_with("BIOMT") {
-                    let toks: Vec<&str> = body.split_whitespace().collect();
-                    if let Some(op) = biomt.add(&toks, "BIOMT").map_err(at)? {
-                        let asm = assemblies
-                            .last_mut()
-                            .ok_or_else(|| at("BIOMT before BIOMOLECULE".into()))?;
-                        if asm.parts.is_empty() {
-                            asm.parts.push(Part {
-                                ops: Vec::new(),
-                                chains: Vec::new(),
-                            });
-                        }
-                        if let Some(p) = asm.parts.last_mut() {
-                            p.ops.push(op);
-                        }
-                    }
-                }
-            }
-            "REMARK" if cols(line, 6, 10) == " 290" => {
-                let body = cols(line, 10, line.len()).trim();
-                if body.starts_with("SMTRY") {
-                    let toks: Vec<&str> = body.split_whitespace().collect();
-                    if let Some(op) = smtry.add(&toks, "SMTRY").map_err(at)? {
-                        symmetry.push(op);
-                    }
-                }
+        }
+    }
+    Ok(())
+}
+
+/// Interprets the CRYST1, REMARK 350/290 and CONECT lines the reader kept.
+fn header<'a>(text: &'a str, pdb: &Pdb) -> std::result::Result<Header<'a>, String> {
+    let mut h = Header::default();
+    let (mut biomt, mut smtry) = (Rows::default(), Rows::default());
+    for &(n, (a, b)) in &pdb.records.other {
+        let line = &text[a..b];
+        let at = |e: String| format!("line {n}: {e}");
+        let body = cols(line, 10, line.len()).trim();
+        match (cols(line, 0, 6), cols(line, 6, 10)) {
+            ("CONECT", _) => h.conect.push(line),
+            ("CRYST1", _) => cryst1(line, &mut h).map_err(at)?,
+            ("REMARK", " 350") => remark350(body, &mut h.assemblies, &mut biomt).map_err(at)?,
+            ("REMARK", " 290") if body.starts_with("SMTRY") => {
+                let toks: Vec<&str> = body.split_whitespace().collect();
+                h.smtry.extend(smtry.add(&toks, "SMTRY").map_err(at)?);
             }
             _ => {}
         }
-        if atoms.is_empty() && models == 0 && !matches!(rec, "ATOM  " | "HETATM") {
-            header.push(line);
-        }
     }
-    if atoms.is_empty() {
-        return Err("no ATOM or HETATM records".into());
-    }
-    assemblies.retain(|a| a.parts.iter().any(|p| !p.ops.is_empty()));
-    for a in &mut assemblies {
+    h.assemblies
+        .retain(|a| a.parts.iter().any(|p| !p.ops.is_empty()));
+    for a in &mut h.assemblies {
         a.parts.retain(|p| !p.ops.is_empty());
     }
+    Ok(h)
+}
+
+/// Reads the file with the one PDB reader ([`crate::structure::pdb`]):
+/// the atoms of the first model, then what its other records say.
+///
+/// # Errors
+/// `line N: …` for a bad record.
+pub fn read(text: &str) -> std::result::Result<(Model, Source<'_>), String> {
+    let pdb = crate::structure::pdb::parse(text)?;
+    let idents = pdb.atoms();
+    let first_model = idents.first().ok_or("no ATOM or HETATM records")?.model;
+    let rec = &pdb.records;
+    let line = |(a, b): (usize, usize)| &text[a..b];
+    let mut notes = Vec::new();
+    if idents.iter().any(|a| a.model != first_model) {
+        notes.push("only the first MODEL is assembled".to_owned());
+    }
+    let (mut atoms, mut coords, mut chain) = (Vec::new(), Vec::new(), Vec::new());
+    let mut chain_names = Names::default();
+    let mut serial = std::collections::HashMap::new();
+    for (i, id) in idents
+        .iter()
+        .enumerate()
+        .filter(|(_, a)| a.model == first_model)
+    {
+        let l = line(rec.atom_lines[i]);
+        #[allow(clippy::cast_possible_truncation)]
+        serial.insert(cols(l, 6, 11).trim(), atoms.len() as u32);
+        coords.push(pdb.positions()[i]);
+        chain.push(chain_names.get(&id.chain));
+        atoms.push(AtomLine {
+            line: l,
+            anisou: rec.anisou_lines[i].map(line),
+        });
+    }
+    let h = header(text, &pdb)?;
     // REMARK 290 SMTRY, else the group named in CRYST1 columns 56–66.
-    let symmetry = match (&cell, symmetry.is_empty(), space_group.is_empty()) {
-        (_, false, _) => Ok(symmetry),
-        (Some(c), true, false) => crate::assemble::space_group_operators(&space_group, c),
+    let symmetry = match (&h.cell, h.smtry.is_empty(), h.space_group.is_empty()) {
+        (_, false, _) => Ok(h.smtry),
+        (Some(c), true, false) => crate::assemble::space_group_operators(&h.space_group, c),
         _ => Err("the file has no REMARK 290 SMTRY records or CRYST1 space group".to_owned()),
     };
-    let chains = chain_names.into_vec();
-    let conect = resolve_conect(&conect, &serial);
     let model = Model {
         coords,
         auth: chain.clone(),
         chain,
-        chains,
-        cell,
-        assemblies,
+        chains: chain_names.into_vec(),
+        cell: h.cell,
+        assemblies: h.assemblies,
         symmetry,
         notes,
     };
+    let header_lines = text[..rec.header_end.unwrap_or(text.len())]
+        .lines()
+        .collect();
+    let conect = resolve_conect(&h.conect, &serial);
     Ok((
         model,
         Source {
-            header,
+            header: header_lines,
             atoms,
             conect,
         },

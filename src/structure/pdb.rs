@@ -26,6 +26,25 @@ pub struct Pdb {
     frames: [CrystalRows; 2],
     /// First line of MTRIXn and of REMARK 350 BIOMTn records, if any.
     operators: [Option<usize>; 2],
+    /// What `rot assemble` builds copies from, as read.
+    pub(crate) records: Records,
+}
+
+/// The records of a PDB file that describe copies and bonds, kept as
+/// byte ranges of the text (lines without their endings) for `rot
+/// assemble`, which interprets them.
+#[derive(Default)]
+pub(crate) struct Records {
+    /// Each atom's line.
+    pub(crate) atom_lines: Vec<(usize, usize)>,
+    /// Per atom: its ANISOU line (the ANISOU record right after it that
+    /// names the same atom, columns 7–27).
+    pub(crate) anisou_lines: Vec<Option<(usize, usize)>>,
+    /// CRYST1, REMARK 350, REMARK 290 and CONECT lines, in file order,
+    /// with their line numbers.
+    pub(crate) other: Vec<(usize, (usize, usize))>,
+    /// Where the first ATOM/HETATM or MODEL record starts (the header ends).
+    pub(crate) header_end: Option<usize>,
 }
 
 /// The three SCALEn or ORIGXn records: (byte offset of column 11, line
@@ -99,6 +118,7 @@ pub fn parse(text: &str) -> Result<Pdb, String> {
         anisou: Vec::new(),
         frames: Default::default(),
         operators: [None; 2],
+        records: Records::default(),
     };
     let mut offset = 0;
     let mut model = 1;
@@ -106,9 +126,14 @@ pub fn parse(text: &str) -> Result<Pdb, String> {
         let n = i + 1;
         let b = body(line);
         let head = b.get(..6).unwrap_or(b).to_ascii_uppercase();
+        let span = (offset, offset + b.len());
         if head.starts_with("MODEL") && b.as_bytes().get(5).is_none_or(|c| *c == b' ') {
+            pdb.records.header_end.get_or_insert(offset);
             model = model_number(b, n, model)?;
         } else if is_atom(b) {
+            pdb.records.header_end.get_or_insert(offset);
+            pdb.records.atom_lines.push(span);
+            pdb.records.anisou_lines.push(None);
             needs(b, 54, n, "ATOM/HETATM", "the coordinates (columns 31-54)")?;
             let p = [
                 field(b, 30, 38, n, "x")?,
@@ -130,11 +155,23 @@ pub fn parse(text: &str) -> Result<Pdb, String> {
                 *v = field(b, 28 + 7 * k, 35 + 7 * k, n, "ANISOU")? * 1e-4;
             }
             pdb.anisou.push((offset + 28, n, u));
+            if let (Some(&(a, _)), Some(last)) = (
+                pdb.records.atom_lines.last(),
+                pdb.records.anisou_lines.last_mut(),
+            ) {
+                if text.get(a + 6..a + 27) == b.get(6..27) && last.is_none() {
+                    *last = Some(span);
+                }
+            }
+        } else if head == "CRYST1" || head == "CONECT" || head == "REMARK" {
+            if head != "REMARK" || matches!(b.get(6..10), Some(" 350" | " 290")) {
+                pdb.records.other.push((n, span));
+            }
+            if head == "REMARK" && b.get(6..10) == Some(" 350") && b.contains("BIOMT") {
+                pdb.operators[1].get_or_insert(n);
+            }
         } else if head.starts_with("MTRIX") {
             pdb.operators[0].get_or_insert(n);
-        } else if head.starts_with("REMARK") && b.get(6..10) == Some(" 350") && b.contains("BIOMT")
-        {
-            pdb.operators[1].get_or_insert(n);
         } else if let Some((which, row)) = frame_record(&head) {
             let what = head.trim();
             needs(b, 55, n, what, "the matrix and vector (columns 11-55)")?;
