@@ -722,3 +722,41 @@ pub fn write_copies(
     }
     Ok(())
 }
+
+#[cfg(test)]
+mod tests {
+    /// The one decimal formatter against `format!`, which rounds the exact
+    /// binary value (half to even on exact ties): random values, values
+    /// next to halves (`0.0005`, `2.5`), negatives that round to zero.
+    #[test]
+    fn decimals_are_those_of_format() {
+        let mut state = 0x9E37_79B9_7F4A_7C15_u64;
+        let mut next = || {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            state
+        };
+        let mut values = vec![
+            0.0005, 1.0005, 2.5, 0.5, -0.0004, -0.0, 1e14, 123.4565, 9.9995, -2.0005,
+        ];
+        for _ in 0..200_000 {
+            #[allow(clippy::cast_precision_loss)]
+            let u = (next() >> 11) as f64 / (1u64 << 53) as f64;
+            #[allow(clippy::cast_precision_loss)]
+            let k = (next() % 2_000_000) as f64;
+            values.push((u - 0.5) * 2000.0);
+            values.push((k + 0.5) / 1000.0 - 1000.0);
+        }
+        for x in values {
+            for d in [0, 1, 3, 4, 6] {
+                let want = format!("{x:.d$}");
+                let want = match want.strip_prefix('-') {
+                    Some(r) if r.bytes().all(|c| c == b'0' || c == b'.') => r.to_owned(),
+                    _ => want,
+                };
+                assert_eq!(crate::structure::decimal(x, d), want, "{x:e} with {d}");
+            }
+        }
+    }
+}

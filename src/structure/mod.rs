@@ -424,12 +424,56 @@ pub fn reframe(
     (s2, u - s2.mul_vec(t))
 }
 
-/// `x` with `decimals` places, never `-0.000`.
+/// `x` with `decimals` places, never `-0.000`: the f64 correctly rounded,
+/// as `format!("{x:.decimals$}")` writes it.
 pub fn decimal(x: f64, decimals: usize) -> String {
+    let mut b = Vec::with_capacity(24);
+    push_decimal(&mut b, x, decimals);
+    String::from_utf8(b).unwrap_or_default()
+}
+
+/// [`decimal`] appended to `buf`. The digits are written directly when
+/// `|x| 10^decimals` is below 10^15 and not within its rounding error of a
+/// half (where scaling cannot change the rounding); otherwise, and for
+/// ties, through `format!`, which rounds the exact binary value.
+pub fn push_decimal(buf: &mut Vec<u8>, x: f64, decimals: usize) {
+    const POW: [f64; 10] = [1.0, 1e1, 1e2, 1e3, 1e4, 1e5, 1e6, 1e7, 1e8, 1e9];
+    let s = x.abs() * POW.get(decimals).copied().unwrap_or(f64::INFINITY);
+    let frac = s - s.floor();
+    if s < 1e15 && (frac - 0.5).abs() > s * 1e-15 + 1e-12 {
+        #[allow(clippy::cast_possible_truncation, clippy::cast_sign_loss)]
+        let mut v = s.round() as u64;
+        let mut tmp = [0u8; 40];
+        let mut i = tmp.len();
+        for _ in 0..decimals {
+            i -= 1;
+            tmp[i] = b'0' + (v % 10) as u8;
+            v /= 10;
+        }
+        if decimals > 0 {
+            i -= 1;
+            tmp[i] = b'.';
+        }
+        loop {
+            i -= 1;
+            tmp[i] = b'0' + (v % 10) as u8;
+            v /= 10;
+            if v == 0 {
+                break;
+            }
+        }
+        if x < 0.0 && tmp[i..].iter().any(|c| (b'1'..=b'9').contains(c)) {
+            buf.push(b'-');
+        }
+        buf.extend_from_slice(&tmp[i..]);
+        return;
+    }
     let s = format!("{x:.decimals$}");
     match s.strip_prefix('-') {
-        Some(rest) if rest.chars().all(|c| c == '0' || c == '.') => rest.to_owned(),
-        _ => s,
+        Some(rest) if rest.chars().all(|c| c == '0' || c == '.') => {
+            buf.extend_from_slice(rest.as_bytes())
+        }
+        _ => buf.extend_from_slice(s.as_bytes()),
     }
 }
 
@@ -439,5 +483,9 @@ pub fn fixed(x: f64, width: usize, decimals: usize) -> Option<String> {
         return None;
     }
     let s = decimal(x, decimals);
-    (s.len() <= width).then(|| format!("{s:>width$}"))
+    (s.len() <= width).then(|| {
+        let mut t = " ".repeat(width - s.len());
+        t.push_str(&s);
+        t
+    })
 }
