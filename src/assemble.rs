@@ -3,17 +3,15 @@
 //! (space-group operators of the file with its cell) or the copies given by
 //! an operator file, written one chain per copy.
 //!
-//! The data path: the readers (`assemble/pdb.rs`, `assemble/cif.rs`) return
-//! the atoms, their chains and every operator of the file as Cartesian
-//! `(M, t)`; the copies (operator × chain) are laid out one after another
-//! as f32 offsets from the centroid of the input, and all are rotated at
-//! once through rotgpu's grouped path (point i by the rotation of its copy;
-//! CPU by default, `--device gpu`). The large translations `M c + t` are
-//! added in f64 when the coordinates are written, so f32 only carries the
-//! extent of the input. Improper operators (mirror, inversion, from
-//! `--symmetry` of a centrosymmetric group) rotate the negated offsets by
-//! the proper part `−M`. Copies are formatted in parallel and streamed to a
-//! temporary file that is renamed into place.
+//! The data path, parse → compute → write (`Args::run`): the readers
+//! (`assemble/pdb.rs` on the one PDB reader, `assemble/cif.rs`) return the
+//! atoms, their chains and every operator of the file as a named
+//! [`rotcore::CartesianOp`]; `layout` makes the copies (operator × chain)
+//! and, for `--symmetry`, the lattice shift that puts each copy's centroid
+//! in the cell; the writers format copies in parallel, each position
+//! `M x + t` in f64 with the operator as the file writes it, rounded from
+//! f64 to the input's decimals, into the run's output slot (a temporary
+//! file renamed into place).
 
 mod cif;
 mod expr;
@@ -33,7 +31,7 @@ use std::time::Instant;
 #[command(after_help = "\
 Examples:
   rot assemble 1abc.cif -o 1abc-assembly1.cif
-  rot assemble 2xyz.pdb.gz -o capsid.cif --assembly 1 --device gpu
+  rot assemble 2xyz.pdb.gz -o capsid.cif --assembly 1
   rot assemble crystal.cif -o cell.cif --symmetry
   rot assemble model.pdb -o ncs.pdb --ops ops.txt
 
@@ -55,7 +53,12 @@ chains of the input in order within each; new chain IDs A-Z, a-z, 0-9 then
 AA, AB, ... (mmCIF auth_asym_id and label_asym_id). PDB output holds at most
 62 chains: larger assemblies must be written as mmCIF. The output format
 follows the output name (.pdb/.ent or .cif, optionally .gz), else the
-input's. Only the first model is used.
+input's. Only the first model is used. Coordinates are M x + t in f64,
+rounded to the input's decimals. mmCIF output renames the chains in
+_struct_asym, the _pdbx_*_scheme tables, _struct_conn and _entity_poly,
+and carries its own assembly 1 (the identity on every chain); other
+categories naming chains are left out (a note names them). PDB output
+carries CONECT records per copy.
 Exit status: 0 success, 1 I/O or device failure, 2 bad input or usage.")]
 pub struct Args {
     /// Input structure file: PDB or mmCIF (optionally .gz).
@@ -73,8 +76,8 @@ pub struct Args {
     /// operator list, else its space-group symbol).
     #[arg(long, conflicts_with = "assembly")]
     symmetry: bool,
-    /// auto, cpu or gpu (auto: a hardware GPU where the job favours it,
-    /// never a software adapter; the device that ran is printed).
+    /// auto, cpu or gpu: accepted for compatibility; the copies are
+    /// computed in f64 on the CPU whatever the device (a note says so).
     #[arg(long, default_value = "cpu")]
     device: rotgpu::DeviceChoice,
     /// Format of the input: pdb or cif (default: from its name).
