@@ -7,7 +7,9 @@
 //! copies (every other category kept) or build one from PDB records.
 
 use super::pdb;
-use super::{coordinate_text, expr, write_copies, Assembly, Model, Names, Operator, Part, Placed};
+use super::{
+    coordinate_text, expr, write_copies, Assembly, CopyPlan, Model, Names, Operator, Part, Placed,
+};
 use crate::error::{Error, Result};
 use rotcore::{SymOp, UnitCell};
 use std::collections::HashMap;
@@ -40,6 +42,24 @@ impl Table {
         self.tags
             .iter()
             .position(|t| t.split_once('.').map(|x| x.1) == Some(name))
+    }
+}
+
+/// What a token is: a tag, a reserved word (`loop_`, `data_`, …) or a value.
+#[derive(Clone, Copy, PartialEq, Eq)]
+enum Kind {
+    Tag,
+    Reserved,
+    Value,
+}
+
+fn kind(raw: &str) -> Kind {
+    if raw.starts_with('_') {
+        Kind::Tag
+    } else if crate::structure::cif::is_reserved(raw) {
+        Kind::Reserved
+    } else {
+        Kind::Value
     }
 }
 
@@ -92,28 +112,13 @@ impl<'a> Doc<'a> {
             tables: Vec::new(),
             block_end: text.len(),
         };
-        let kind = |r: &str| -> u8 {
-            let l = r.as_bytes();
-            if l.first() == Some(&b'_') {
-                1
-            } else if r.eq_ignore_ascii_case("loop_")
-                || r.get(..5).is_some_and(|p| p.eq_ignore_ascii_case("data_"))
-                || r.get(..5).is_some_and(|p| p.eq_ignore_ascii_case("save_"))
-                || r.eq_ignore_ascii_case("stop_")
-                || r.eq_ignore_ascii_case("global_")
-            {
-                2
-            } else {
-                0
-            }
-        };
         let mut blocks = 0;
         let mut single: Vec<(String, Table)> = Vec::new();
         let mut i = 0;
         while i < toks.len() {
             let r = doc.raw(toks[i]);
             match kind(r) {
-                2 if r.get(..5).is_some_and(|p| p.eq_ignore_ascii_case("data_")) => {
+                Kind::Reserved if r.get(..5).is_some_and(|p| p.eq_ignore_ascii_case("data_")) => {
                     blocks += 1;
                     if blocks > 1 {
                         doc.block_end = toks[i].start as usize;
@@ -121,67 +126,13 @@ impl<'a> Doc<'a> {
                     }
                     i += 1;
                 }
-                2 if r.eq_ignore_ascii_case("loop_") => {
-                    let start = toks[i].start as usize;
-                    i += 1;
-                    let mut tags = Vec::new();
-                    let t0 = i;
-                    while i < toks.len() && kind(doc.raw(toks[i])) == 1 {
-                        tags.push(doc.raw(toks[i]).to_ascii_lowercase());
-                        i += 1;
-                    }
-                    let tag_toks = toks[t0..i].to_vec();
-                    let v0 = i;
-                    while i < toks.len() && kind(doc.raw(toks[i])) == 0 {
-                        i += 1;
-                    }
-                    if tags.is_empty() || (i - v0) % tags.len() != 0 {
-                        return Err(format!(
-                            "loop of {} has {} values, not a multiple of its {} tags",
-                            tags.first().map_or("?", String::as_str),
-                            i - v0,
-                            tags.len()
-                        ));
-                    }
-                    let end = if i > v0 {
-                        toks[i - 1].end as usize
-                    } else {
-                        start
-                    };
-                    doc.tables.push(Table {
-                        tags,
-                        tag_toks,
-                        values: toks[v0..i].to_vec(),
-                        is_loop: true,
-                        span: (start, end),
-                    });
+                Kind::Reserved if r.eq_ignore_ascii_case("loop_") => {
+                    let (table, next) = doc.read_loop(&toks, i)?;
+                    doc.tables.push(table);
+                    i = next;
                 }
-                1 => {
-                    let tag = r.to_ascii_lowercase();
-                    let v = toks
-                        .get(i + 1)
-                        .filter(|t| kind(doc.raw(**t)) == 0)
-                        .ok_or_else(|| format!("{tag} has no value"))?;
-                    let cat = tag.split('.').next().unwrap_or(&tag).to_owned();
-                    let span = (toks[i].start as usize, v.end as usize);
-                    match single.iter_mut().find(|(c, _)| *c == cat) {
-                        Some((_, t)) => {
-                            t.tags.push(tag);
-                            t.tag_toks.push(toks[i]);
-                            t.values.push(*v);
-                            t.span.1 = span.1;
-                        }
-                        None => single.push((
-                            cat,
-                            Table {
-                                tags: vec![tag],
-                                tag_toks: vec![toks[i]],
-                                values: vec![*v],
-                                is_loop: false,
-                                span,
-                            },
-                        )),
-                    }
+                Kind::Tag => {
+                    doc.add_single(&toks, i, &mut single)?;
                     i += 2;
                 }
                 _ => i += 1,
@@ -189,6 +140,80 @@ impl<'a> Doc<'a> {
         }
         doc.tables.extend(single.into_iter().map(|(_, t)| t));
         Ok(doc)
+    }
+
+    /// The loop whose `loop_` is token `i`, and the token after it.
+    fn read_loop(&self, toks: &[Tok], i: usize) -> std::result::Result<(Table, usize), String> {
+        let start = toks[i].start as usize;
+        let t0 = i + 1;
+        let mut i = t0;
+        while i < toks.len() && kind(self.raw(toks[i])) == Kind::Tag {
+            i += 1;
+        }
+        let tags: Vec<String> = toks[t0..i]
+            .iter()
+            .map(|t| self.raw(*t).to_ascii_lowercase())
+            .collect();
+        let v0 = i;
+        while i < toks.len() && kind(self.raw(toks[i])) == Kind::Value {
+            i += 1;
+        }
+        if tags.is_empty() || (i - v0) % tags.len() != 0 {
+            return Err(format!(
+                "loop of {} has {} values, not a multiple of its {} tags",
+                tags.first().map_or("?", String::as_str),
+                i - v0,
+                tags.len()
+            ));
+        }
+        let end = if i > v0 {
+            toks[i - 1].end as usize
+        } else {
+            start
+        };
+        let table = Table {
+            tags,
+            tag_toks: toks[t0..v0].to_vec(),
+            values: toks[v0..i].to_vec(),
+            is_loop: true,
+            span: (start, end),
+        };
+        Ok((table, i))
+    }
+
+    /// The single item whose tag is token `i`, added to its category's table.
+    fn add_single(
+        &self,
+        toks: &[Tok],
+        i: usize,
+        single: &mut Vec<(String, Table)>,
+    ) -> std::result::Result<(), String> {
+        let tag = self.raw(toks[i]).to_ascii_lowercase();
+        let v = toks
+            .get(i + 1)
+            .filter(|t| kind(self.raw(**t)) == Kind::Value)
+            .ok_or_else(|| format!("{tag} has no value"))?;
+        let cat = tag.split('.').next().unwrap_or(&tag).to_owned();
+        let span = (toks[i].start as usize, v.end as usize);
+        match single.iter_mut().find(|(c, _)| *c == cat) {
+            Some((_, t)) => {
+                t.tags.push(tag);
+                t.tag_toks.push(toks[i]);
+                t.values.push(*v);
+                t.span.1 = span.1;
+            }
+            None => single.push((
+                cat,
+                Table {
+                    tags: vec![tag],
+                    tag_toks: vec![toks[i]],
+                    values: vec![*v],
+                    is_loop: false,
+                    span,
+                },
+            )),
+        }
+        Ok(())
     }
 
     /// The table holding `tag` (either `_cat.item` or `_cat_item` spelling)
@@ -425,13 +450,44 @@ fn symmetry(
     crate::assemble::cartesian_operators(&ops, cell)
 }
 
-/// Reads the file.
-///
-/// # Errors
-/// A message for malformed CIF, a missing or bad `_atom_site`, bad
-/// operators.
-pub fn read(text: &str) -> std::result::Result<(Model, Source<'_>), String> {
-    let doc = Doc::parse(text)?;
+/// Per label chain: the author chain of its first atom.
+fn auth_of_chains(n: usize, chain: &[u32], auth_of: &[u32], names: &[String]) -> Vec<String> {
+    let mut out = vec![String::new(); n];
+    for (c, a) in chain.iter().zip(auth_of).rev() {
+        out[*c as usize].clone_from(&names[*a as usize]);
+    }
+    out
+}
+
+/// [`regions`], with notes on what the output leaves out or keeps as it is.
+fn regions_noted(doc: &Doc<'_>, aniso: bool, notes: &mut Vec<String>) -> Vec<Region> {
+    let has_aniso = doc.tables.iter().any(|t| {
+        t.tags
+            .iter()
+            .any(|x| x.starts_with("_atom_site_anisotrop."))
+    });
+    if has_aniso && !aniso {
+        notes.push(
+            "_atom_site_anisotrop (not a loop keyed by id with U or B columns) is kept as it is"
+                .to_owned(),
+        );
+    }
+    let (regions, dropped) = regions(doc, aniso);
+    if !dropped.is_empty() {
+        notes.push(format!(
+            "left out (they name the input's chains or assemblies): {}",
+            dropped.join(", ")
+        ));
+    }
+    regions
+}
+
+/// The `_atom_site` loop and its columns: id, x, y, z, label_asym_id,
+/// auth_asym_id (x, y, z and one of the chains present), and the model
+/// number.
+fn atom_site_columns(
+    doc: &Doc<'_>,
+) -> std::result::Result<(usize, [Option<usize>; 6], Option<usize>), String> {
     let atom_site = doc
         .tables
         .iter()
@@ -442,39 +498,59 @@ pub fn read(text: &str) -> std::result::Result<(Model, Source<'_>), String> {
         return Err("_atom_site must be a loop".into());
     }
     let col = |n: &str| t.tags.iter().position(|x| *x == format!("_atom_site.{n}"));
-    let (cx, cy, cz) = (
-        col("cartn_x").ok_or("no _atom_site.Cartn_x")?,
-        col("cartn_y").ok_or("no _atom_site.Cartn_y")?,
-        col("cartn_z").ok_or("no _atom_site.Cartn_z")?,
-    );
+    for axis in ["x", "y", "z"] {
+        col(&format!("cartn_{axis}")).ok_or_else(|| format!("no _atom_site.Cartn_{axis}"))?;
+    }
     let (label, auth) = (col("label_asym_id"), col("auth_asym_id"));
-    let chain_col = label
-        .or(auth)
-        .ok_or("no _atom_site.label_asym_id or auth_asym_id")?;
-    let auth_col = auth.unwrap_or(chain_col);
-    let model_col = col("pdbx_pdb_model_num");
-    let first_model = model_col.and_then(|m| doc.get(t, 0, m)).map(str::to_owned);
-    let mut coords = Vec::new();
-    let mut rows = Vec::new();
-    let mut chains = Names::default();
-    let mut auths = Names::default();
-    let mut chain = Vec::new();
-    let mut auth_of = Vec::new();
-    let mut notes = Vec::new();
+    if label.or(auth).is_none() {
+        return Err("no _atom_site.label_asym_id or auth_asym_id".into());
+    }
+    let cols = [
+        col("id"),
+        col("cartn_x"),
+        col("cartn_y"),
+        col("cartn_z"),
+        label,
+        auth,
+    ];
+    Ok((atom_site, cols, col("pdbx_pdb_model_num")))
+}
+
+/// The atoms of the first model of `_atom_site` (table `t`): positions,
+/// rows, label and author chains.
+struct AtomRows {
+    coords: Vec<[f64; 3]>,
+    rows: Vec<u32>,
+    chains: Names,
+    auths: Names,
+    chain: Vec<u32>,
+    auth_of: Vec<u32>,
+}
+
+/// Reads the rows of the first model (`model_col` as the first row's).
+fn atom_rows(
+    doc: &Doc<'_>,
+    t: &Table,
+    xyz: [usize; 3],
+    chain_col: usize,
+    auth_col: usize,
+    model_col: Option<usize>,
+) -> std::result::Result<AtomRows, String> {
+    let first_model = model_col.and_then(|m| doc.get(t, 0, m));
+    let mut a = AtomRows {
+        coords: Vec::new(),
+        rows: Vec::new(),
+        chains: Names::default(),
+        auths: Names::default(),
+        chain: Vec::new(),
+        auth_of: Vec::new(),
+    };
     for r in 0..t.rows() {
-        if let Some(m) = model_col {
-            if doc.get(t, r, m).map(str::to_owned) != first_model {
-                if !notes
-                    .iter()
-                    .any(|n: &String| n.starts_with("only the first"))
-                {
-                    notes.push("only the first model is assembled".to_owned());
-                }
-                continue;
-            }
+        if model_col.is_some_and(|m| doc.get(t, r, m) != first_model) {
+            continue;
         }
         let mut p = [0.0; 3];
-        for (k, &c) in [cx, cy, cz].iter().enumerate() {
+        for (k, &c) in xyz.iter().enumerate() {
             let v = doc.get(t, r, c).unwrap_or("?");
             p[k] = v
                 .split('(')
@@ -485,45 +561,58 @@ pub fn read(text: &str) -> std::result::Result<(Model, Source<'_>), String> {
                     format!("_atom_site row {}: coordinate {v:?} is not a number", r + 1)
                 })?;
         }
-        coords.push(p);
-        chain.push(chains.get(doc.get(t, r, chain_col).unwrap_or(".")));
-        auth_of.push(auths.get(doc.get(t, r, auth_col).unwrap_or(".")));
+        a.coords.push(p);
+        a.chain
+            .push(a.chains.get(doc.get(t, r, chain_col).unwrap_or(".")));
+        a.auth_of
+            .push(a.auths.get(doc.get(t, r, auth_col).unwrap_or(".")));
         #[allow(clippy::cast_possible_truncation)]
-        rows.push(r as u32);
+        a.rows.push(r as u32);
     }
-    if coords.is_empty() {
+    if a.coords.is_empty() {
         return Err("_atom_site has no atoms".into());
+    }
+    Ok(a)
+}
+
+/// Reads the file.
+///
+/// # Errors
+/// A message for malformed CIF, a missing or bad `_atom_site`, bad
+/// operators.
+pub fn read(text: &str) -> std::result::Result<(Model, Source<'_>), String> {
+    let doc = Doc::parse(text)?;
+    let (atom_site, cols, model_col) = atom_site_columns(&doc)?;
+    let t = &doc.tables[atom_site];
+    let [id_col, cx, cy, cz, label, auth] = cols;
+    let xyz = [cx, cy, cz].map(|c| c.unwrap_or_default());
+    let chain_col = label.or(auth).unwrap_or_default();
+    let AtomRows {
+        coords,
+        rows,
+        chains,
+        auths,
+        chain,
+        auth_of,
+    } = atom_rows(
+        &doc,
+        t,
+        xyz,
+        chain_col,
+        auth.unwrap_or(chain_col),
+        model_col,
+    )?;
+    let mut notes = Vec::new();
+    if rows.len() < t.rows() {
+        notes.push("only the first model is assembled".to_owned());
     }
     let cell = cell_of(&doc)?;
     let assemblies = assemblies(&doc)?;
     let symmetry = symmetry(&doc, cell.as_ref());
-    let aniso = aniso_of(&doc, atom_site, &rows, col("id"));
-    if aniso.is_none()
-        && doc.tables.iter().any(|t| {
-            t.tags
-                .iter()
-                .any(|x| x.starts_with("_atom_site_anisotrop."))
-        })
-    {
-        notes.push(
-            "_atom_site_anisotrop (not a loop keyed by id with U or B columns) is kept as it is"
-                .to_owned(),
-        );
-    }
-    let (regions, dropped) = regions(&doc, aniso.is_some());
-    if !dropped.is_empty() {
-        notes.push(format!(
-            "left out (they name the input's chains or assemblies): {}",
-            dropped.join(", ")
-        ));
-    }
-    let cols = [col("id"), Some(cx), Some(cy), Some(cz), label, auth];
+    let aniso = aniso_of(&doc, atom_site, &rows, id_col);
+    let regions = regions_noted(&doc, aniso.is_some(), &mut notes);
     let labels = chains.into_vec();
-    let auth_names = auths.into_vec();
-    let mut chain_auth = vec![String::new(); labels.len()];
-    for (c, a) in chain.iter().zip(&auth_of).rev() {
-        chain_auth[*c as usize].clone_from(&auth_names[*a as usize]);
-    }
+    let chain_auth = auth_of_chains(labels.len(), &chain, &auth_of, &auths.into_vec());
     let model = Model {
         coords,
         chain,
@@ -980,28 +1069,9 @@ fn write_per_copy(
             {
                 continue;
             }
-            let (mut refs, mut held) = (0, true);
-            let new: Vec<String> = row
-                .iter()
-                .zip(&kinds)
-                .map(|(tok, kind)| match (kind, doc.value(*tok)) {
-                    (Some(label), Some(v)) => {
-                        refs += 1;
-                        let map = if *label { &labels } else { &auths };
-                        map.get(v).map_or_else(
-                            || {
-                                held = false;
-                                doc.raw(*tok).to_owned()
-                            },
-                            |x| (*x).to_owned(),
-                        )
-                    }
-                    _ => doc.raw(*tok).to_owned(),
-                })
-                .collect();
-            if !held || (refs == 0 && n > 0) {
+            let Some(new) = renamed(doc, row, &kinds, (&labels, &auths), n == 0) else {
                 continue;
-            }
+            };
             for (c, v) in new.iter().enumerate() {
                 match id_col {
                     Some(i) if i == c && n > 0 => {
@@ -1016,6 +1086,31 @@ fn write_per_copy(
     }
     out.write_all(&buf)?;
     Ok(())
+}
+
+/// A row with its chains renamed (`kinds`: which columns name label or
+/// author chains), or `None` when `maps` do not hold every chain it names
+/// (a row naming none is written with the first operator only, `first`).
+fn renamed(
+    doc: &Doc<'_>,
+    row: &[Tok],
+    kinds: &[Option<bool>],
+    maps: (&HashMap<&str, &str>, &HashMap<&str, &str>),
+    first: bool,
+) -> Option<Vec<String>> {
+    let mut refs = 0;
+    let mut new = Vec::with_capacity(row.len());
+    for (tok, kind) in row.iter().zip(kinds) {
+        match (kind, doc.value(*tok)) {
+            (Some(label), Some(v)) => {
+                refs += 1;
+                let map = if *label { maps.0 } else { maps.1 };
+                new.push((*map.get(v)?).to_owned());
+            }
+            _ => new.push(doc.raw(*tok).to_owned()),
+        }
+    }
+    (refs > 0 || first).then_some(new)
 }
 
 /// `_entity_poly` with each `pdbx_strand_id` list naming the copies of its
@@ -1107,17 +1202,8 @@ fn cols(line: &str, a: usize, b: usize) -> &str {
     line.get(a..b.min(line.len())).unwrap_or("").trim()
 }
 
-/// Writes an assembly read from PDB as mmCIF.
-///
-/// # Errors
-/// I/O errors.
-pub fn write_from_pdb(
-    src: &pdb::Source<'_>,
-    model: &Model,
-    placed: &Placed<'_>,
-    out: &mut dyn Write,
-    bar: &indicatif::ProgressBar,
-) -> Result<()> {
+/// The cell and space group of a PDB input, as mmCIF items.
+fn write_pdb_header(src: &pdb::Source<'_>, model: &Model, out: &mut dyn Write) -> Result<()> {
     writeln!(out, "data_assembly\n#")?;
     if let Some(c) = &model.cell {
         let [a, b, cc] = c.lengths();
@@ -1138,6 +1224,78 @@ pub fn write_from_pdb(
             writeln!(out, "_symmetry.space_group_name_H-M {}\n#", cif_value(sg))?;
         }
     }
+    Ok(())
+}
+
+/// One `_atom_site` row (the tags of [`FROM_PDB_TAGS`]) from PDB record
+/// `l`, with its new serial, chains and position (`read`: as read).
+fn pdb_row(l: &str, serial: usize, copy: &CopyPlan, p: [f64; 3], read: [f64; 3]) -> Result<String> {
+    let name = cols(l, 12, 16);
+    let element = match cols(l, 76, 78) {
+        "" => name
+            .trim_start_matches(|c: char| c.is_ascii_digit())
+            .get(..1)
+            .unwrap_or("X"),
+        e => e,
+    };
+    let charge = match cols(l, 78, 80).as_bytes() {
+        [d, b'+'] if d.is_ascii_digit() => (*d as char).to_string(),
+        [d, b'-'] if d.is_ascii_digit() => format!("-{}", *d as char),
+        _ => "?".into(),
+    };
+    let opt = |s: &str| {
+        if s.is_empty() {
+            ".".to_owned()
+        } else {
+            cif_value(s)
+        }
+    };
+    let mut xyz = String::with_capacity(40);
+    for (i, v) in p.into_iter().enumerate() {
+        if !v.is_finite() {
+            return Err(Error::input("non-finite coordinate"));
+        }
+        xyz.push_str(&coordinate_text(
+            v,
+            read[i],
+            cols(l, 30 + 8 * i, 38 + 8 * i),
+            3,
+        ));
+        xyz.push(' ');
+    }
+    let res = cif_value(cols(l, 17, 20));
+    let seq = cif_value(cols(l, 22, 26));
+    Ok(format!(
+        "{} {serial} {} {} {} {res} {} {seq} {} {xyz}{} {} {charge} {seq} {res} {} {} 1 {res}\n",
+        cols(l, 0, 6),
+        cif_value(element),
+        cif_value(name),
+        opt(cols(l, 16, 17)),
+        copy.label,
+        match cols(l, 26, 27) {
+            "" => "?".to_owned(),
+            c => cif_value(c),
+        },
+        cif_value(cols(l, 54, 60)),
+        cif_value(cols(l, 60, 66)),
+        copy.auth,
+        cif_value(name),
+    ))
+}
+
+/// Writes an assembly read from PDB as mmCIF: the cell, the copies'
+/// `_atom_site`, `_struct_asym` and the output's own assembly 1.
+///
+/// # Errors
+/// I/O errors.
+pub fn write_from_pdb(
+    src: &pdb::Source<'_>,
+    model: &Model,
+    placed: &Placed<'_>,
+    out: &mut dyn Write,
+    bar: &indicatif::ProgressBar,
+) -> Result<()> {
+    write_pdb_header(src, model, out)?;
     writeln!(out, "loop_")?;
     for t in FROM_PDB_TAGS {
         writeln!(out, "_atom_site.{t}")?;
@@ -1147,63 +1305,11 @@ pub fn write_from_pdb(
     }
     let serial_start = placed.first_serials(0);
     write_copies(placed, out, bar, |k, buf| {
-        let copy = &placed.copies[k];
         for (j, &a) in placed.atoms(k).iter().enumerate() {
             let l = src.atoms[a as usize].line;
-            let name = cols(l, 12, 16);
-            let element = match cols(l, 76, 78) {
-                "" => name
-                    .trim_start_matches(|c: char| c.is_ascii_digit())
-                    .get(..1)
-                    .unwrap_or("X"),
-                e => e,
-            };
-            let charge = match cols(l, 78, 80).as_bytes() {
-                [d, b'+'] if d.is_ascii_digit() => (*d as char).to_string(),
-                [d, b'-'] if d.is_ascii_digit() => format!("-{}", *d as char),
-                _ => "?".into(),
-            };
-            let opt = |s: &str| {
-                if s.is_empty() {
-                    ".".to_owned()
-                } else {
-                    cif_value(s)
-                }
-            };
             let (p, read) = (placed.position(k, j), placed.source(k, j));
-            let mut xyz = String::with_capacity(40);
-            for (i, v) in p.into_iter().enumerate() {
-                if !v.is_finite() {
-                    return Err(Error::input("non-finite coordinate"));
-                }
-                xyz.push_str(&coordinate_text(
-                    v,
-                    read[i],
-                    cols(l, 30 + 8 * i, 38 + 8 * i),
-                    3,
-                ));
-                xyz.push(' ');
-            }
-            let res = cif_value(cols(l, 17, 20));
-            let seq = cif_value(cols(l, 22, 26));
-            let line = format!(
-                "{} {} {} {} {} {res} {} {seq} {} {xyz}{} {} {charge} {seq} {res} {} {} 1 {res}\n",
-                cols(l, 0, 6),
-                serial_start[k] + j,
-                cif_value(element),
-                cif_value(name),
-                opt(cols(l, 16, 17)),
-                copy.label,
-                match cols(l, 26, 27) {
-                    "" => "?".to_owned(),
-                    c => cif_value(c),
-                },
-                cif_value(cols(l, 54, 60)),
-                cif_value(cols(l, 60, 66)),
-                copy.auth,
-                cif_value(name),
-            );
-            buf.extend_from_slice(line.as_bytes());
+            let row = pdb_row(l, serial_start[k] + j, &placed.copies[k], p, read)?;
+            buf.extend_from_slice(row.as_bytes());
         }
         Ok(())
     })?;

@@ -328,55 +328,75 @@ pub fn write(
             let sn = hy36(serial).ok_or_else(|| {
                 Error::input("more than 87 million atoms: beyond PDB serial numbers; write mmCIF")
             })?;
-            let p = placed.position(k, j);
-            buf.extend_from_slice(&line.as_bytes()[..6]);
-            buf.extend_from_slice(sn.as_bytes());
-            buf.extend_from_slice(cols(line, 11, 21).as_bytes());
-            buf.extend(std::iter::repeat_n(b' ', 10 - cols(line, 11, 21).len()));
-            buf.push(chain);
-            let mid = cols(line, 22, 30);
-            buf.extend_from_slice(mid.as_bytes());
-            buf.extend(std::iter::repeat_n(b' ', 8 - mid.len()));
-            let read = placed.source(k, j);
-            for (i, v) in p.into_iter().enumerate() {
-                let old = cols(line, 30 + 8 * i, 38 + 8 * i);
-                let text = if v == read[i] && old.len() == 8 {
-                    old.to_owned()
-                } else {
-                    structure::fixed(v, 8, 3).ok_or_else(|| {
-                        Error::input(format!(
-                            "coordinate {v:.3} of copy {} does not fit the 8 PDB columns; write mmCIF",
-                            k + 1
-                        ))
-                    })?
-                };
-                buf.extend_from_slice(text.as_bytes());
-            }
-            buf.extend_from_slice(cols(line, 54, line.len()).as_bytes());
-            buf.push(b'\n');
+            let (p, read) = (placed.position(k, j), placed.source(k, j));
+            atom_record(buf, line, &sn, chain, p, read).map_err(|v| {
+                Error::input(format!(
+                    "coordinate {v:.3} of copy {} does not fit the 8 PDB columns; write mmCIF",
+                    k + 1
+                ))
+            })?;
             if let Some(an) = atom.anisou {
                 write_anisou(buf, an, &sn, chain, m)?;
             }
             serial += 1;
             last = line;
         }
-        // TER: serial, residue name, chain, residue number of the last atom.
-        let sn = hy36(serial).unwrap_or_else(|| "*****".into());
-        buf.extend_from_slice(b"TER   ");
-        buf.extend_from_slice(sn.as_bytes());
-        buf.extend_from_slice(b"      ");
-        let res = cols(last, 17, 20);
-        buf.extend_from_slice(res.as_bytes());
-        buf.extend(std::iter::repeat_n(b' ', 3 - res.len()));
-        buf.push(b' ');
-        buf.push(chain);
-        buf.extend_from_slice(cols(last, 22, 27).as_bytes());
-        buf.push(b'\n');
+        ter_record(buf, serial, chain, last);
         Ok(())
     })?;
     write_conect(src, placed, &serials, out)?;
     out.write_all(b"END\n")?;
     Ok(())
+}
+
+/// One ATOM/HETATM record: `line` with serial `sn`, `chain` and position
+/// `p` (`read`: as read; an unchanged coordinate keeps its columns).
+///
+/// # Errors
+/// The coordinate that does not fit its 8 columns.
+fn atom_record(
+    buf: &mut Vec<u8>,
+    line: &str,
+    sn: &str,
+    chain: u8,
+    p: [f64; 3],
+    read: [f64; 3],
+) -> std::result::Result<(), f64> {
+    buf.extend_from_slice(&line.as_bytes()[..6]);
+    buf.extend_from_slice(sn.as_bytes());
+    buf.extend_from_slice(cols(line, 11, 21).as_bytes());
+    buf.extend(std::iter::repeat_n(b' ', 10 - cols(line, 11, 21).len()));
+    buf.push(chain);
+    let mid = cols(line, 22, 30);
+    buf.extend_from_slice(mid.as_bytes());
+    buf.extend(std::iter::repeat_n(b' ', 8 - mid.len()));
+    for (i, v) in p.into_iter().enumerate() {
+        let old = cols(line, 30 + 8 * i, 38 + 8 * i);
+        if v == read[i] && old.len() == 8 {
+            buf.extend_from_slice(old.as_bytes());
+        } else {
+            buf.extend_from_slice(structure::fixed(v, 8, 3).ok_or(v)?.as_bytes());
+        }
+    }
+    buf.extend_from_slice(cols(line, 54, line.len()).as_bytes());
+    buf.push(b'\n');
+    Ok(())
+}
+
+/// TER after a copy: its serial, and the residue name, chain and residue
+/// number of the copy's last atom record `last`.
+fn ter_record(buf: &mut Vec<u8>, serial: usize, chain: u8, last: &str) {
+    let sn = hy36(serial).unwrap_or_else(|| "*****".into());
+    buf.extend_from_slice(b"TER   ");
+    buf.extend_from_slice(sn.as_bytes());
+    buf.extend_from_slice(b"      ");
+    let res = cols(last, 17, 20);
+    buf.extend_from_slice(res.as_bytes());
+    buf.extend(std::iter::repeat_n(b' ', 3 - res.len()));
+    buf.push(b' ');
+    buf.push(chain);
+    buf.extend_from_slice(cols(last, 22, 27).as_bytes());
+    buf.push(b'\n');
 }
 
 /// The CONECT records of every operator: a record is written for the
