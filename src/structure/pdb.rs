@@ -131,38 +131,9 @@ pub fn parse(text: &str) -> Result<Pdb, String> {
             pdb.records.header_end.get_or_insert(offset);
             model = model_number(b, n, model)?;
         } else if is_atom(b) {
-            pdb.records.header_end.get_or_insert(offset);
-            pdb.records.atom_lines.push(span);
-            pdb.records.anisou_lines.push(None);
-            needs(b, 54, n, "ATOM/HETATM", "the coordinates (columns 31-54)")?;
-            let p = [
-                field(b, 30, 38, n, "x")?,
-                field(b, 38, 46, n, "y")?,
-                field(b, 46, 54, n, "z")?,
-            ];
-            pdb.idents
-                .push(identity(b, model, p, pdb.positions.len(), n));
-            pdb.positions.push(p);
-            pdb.atom_at.push(offset + 30);
-            pdb.atoms.push(AtomRef {
-                line: n,
-                name: b[12..16].trim().to_owned(),
-            });
+            pdb.push_atom(b, n, span, model)?;
         } else if head == "ANISOU" {
-            needs(b, 70, n, "ANISOU", "the six U values (columns 29-70)")?;
-            let mut u = [0.0; 6];
-            for (k, v) in u.iter_mut().enumerate() {
-                *v = field(b, 28 + 7 * k, 35 + 7 * k, n, "ANISOU")? * 1e-4;
-            }
-            pdb.anisou.push((offset + 28, n, u));
-            if let (Some(&(a, _)), Some(last)) = (
-                pdb.records.atom_lines.last(),
-                pdb.records.anisou_lines.last_mut(),
-            ) {
-                if text.get(a + 6..a + 27) == b.get(6..27) && last.is_none() {
-                    *last = Some(span);
-                }
-            }
+            pdb.push_anisou(text, b, n, span)?;
         } else if head == "CRYST1" || head == "CONECT" || head == "REMARK" {
             if head != "REMARK" || matches!(b.get(6..10), Some(" 350" | " 290")) {
                 pdb.records.other.push((n, span));
@@ -185,6 +156,61 @@ pub fn parse(text: &str) -> Result<Pdb, String> {
         offset += line.len();
     }
     Ok(pdb)
+}
+
+impl Pdb {
+    /// An ATOM/HETATM record: line `n`, body `b` at `span` of the text.
+    fn push_atom(
+        &mut self,
+        b: &str,
+        n: usize,
+        span: (usize, usize),
+        model: i64,
+    ) -> Result<(), String> {
+        self.records.header_end.get_or_insert(span.0);
+        self.records.atom_lines.push(span);
+        self.records.anisou_lines.push(None);
+        needs(b, 54, n, "ATOM/HETATM", "the coordinates (columns 31-54)")?;
+        let p = [
+            field(b, 30, 38, n, "x")?,
+            field(b, 38, 46, n, "y")?,
+            field(b, 46, 54, n, "z")?,
+        ];
+        self.idents
+            .push(identity(b, model, p, self.positions.len(), n));
+        self.positions.push(p);
+        self.atom_at.push(span.0 + 30);
+        self.atoms.push(AtomRef {
+            line: n,
+            name: b[12..16].trim().to_owned(),
+        });
+        Ok(())
+    }
+
+    /// An ANISOU record, the last atom's when it names the same atom.
+    fn push_anisou(
+        &mut self,
+        text: &str,
+        b: &str,
+        n: usize,
+        span: (usize, usize),
+    ) -> Result<(), String> {
+        needs(b, 70, n, "ANISOU", "the six U values (columns 29-70)")?;
+        let mut u = [0.0; 6];
+        for (k, v) in u.iter_mut().enumerate() {
+            *v = field(b, 28 + 7 * k, 35 + 7 * k, n, "ANISOU")? * 1e-4;
+        }
+        self.anisou.push((span.0 + 28, n, u));
+        if let (Some(&(a, _)), Some(last)) = (
+            self.records.atom_lines.last(),
+            self.records.anisou_lines.last_mut(),
+        ) {
+            if text.get(a + 6..a + 27) == b.get(6..27) && last.is_none() {
+                *last = Some(span);
+            }
+        }
+        Ok(())
+    }
 }
 
 /// The serial of a MODEL record (blank: the one after `previous`).
