@@ -877,6 +877,34 @@ fn push_value(buf: &mut Vec<u8>, first: bool, raw: &str) {
     }
 }
 
+/// One row for atom `serial` of `copy`: `row` as read, with the serial in
+/// column `ids[0]`, the copy's label and author chains in `ids[1]` and
+/// `ids[2]`, and each `(column, text)` of `values`.
+fn push_copy_row(
+    buf: &mut Vec<u8>,
+    doc: &Doc<'_>,
+    row: &[Tok],
+    ids: [Option<usize>; 3],
+    serial: usize,
+    copy: &CopyPlan,
+    values: &[(usize, std::borrow::Cow<'_, str>)],
+) {
+    let serial = serial.to_string();
+    for (c, tok) in row.iter().enumerate() {
+        let text = match ids.iter().position(|x| *x == Some(c)) {
+            Some(0) => serial.as_str(),
+            Some(1) => copy.label.as_str(),
+            Some(_) => copy.auth.as_str(),
+            None => values
+                .iter()
+                .find(|v| v.0 == c)
+                .map_or_else(|| doc.raw(*tok), |v| v.1.as_ref()),
+        };
+        push_value(buf, c == 0, text);
+    }
+    buf.push(b'\n');
+}
+
 /// The `_atom_site` loop of the copies: new ids, chains and coordinates
 /// (each with the decimals its atom had, at least 3; unchanged values
 /// keep their text).
@@ -905,24 +933,17 @@ fn write_atom_site(
                 .iter()
                 .map(|r| crate::structure::cif::decimals(r))
                 .fold(3, usize::max);
-            for (c, tok) in row.iter().enumerate() {
-                let raw = doc.raw(*tok);
-                if Some(c) == c_id {
-                    push_value(buf, c == 0, &(serial_start[k] + j).to_string());
-                } else if let Some(i) = xyz.iter().position(|x| *x == Some(c)) {
-                    if !p[i].is_finite() {
-                        return Err(Error::input("non-finite coordinate"));
-                    }
-                    push_value(buf, c == 0, &coordinate_text(p[i], read[i], raw, dec));
-                } else if Some(c) == c_label {
-                    push_value(buf, c == 0, &copy.label);
-                } else if Some(c) == c_auth {
-                    push_value(buf, c == 0, &copy.auth);
-                } else {
-                    push_value(buf, c == 0, raw);
+            let mut values = Vec::with_capacity(3);
+            for (i, c) in xyz.iter().enumerate() {
+                if !p[i].is_finite() {
+                    return Err(Error::input("non-finite coordinate"));
+                }
+                if let Some(c) = *c {
+                    values.push((c, coordinate_text(p[i], read[i], doc.raw(row[c]), dec)));
                 }
             }
-            buf.push(b'\n');
+            let ids = [c_id, c_label, c_auth];
+            push_copy_row(buf, doc, row, ids, serial_start[k] + j, copy, &values);
         }
         Ok(())
     })
@@ -966,22 +987,11 @@ fn write_aniso(
                 .map(|r| crate::structure::cif::decimals(r))
                 .fold(4, usize::max);
             let r = crate::structure::rotate_tensor(placed.matrix(k), u);
-            for (c, tok) in row.iter().enumerate() {
-                let raw = doc.raw(*tok);
-                let first = c == 0;
-                if c == a.id {
-                    push_value(buf, first, &(serial_start[k] + j).to_string());
-                } else if let Some(e) = a.u.iter().position(|x| *x == c) {
-                    push_value(buf, first, &coordinate_text(r[e], u[e], raw, dec));
-                } else if Some(c) == a.label {
-                    push_value(buf, first, &copy.label);
-                } else if Some(c) == a.auth {
-                    push_value(buf, first, &copy.auth);
-                } else {
-                    push_value(buf, first, raw);
-                }
-            }
-            buf.push(b'\n');
+            let values: Vec<_> = (0..6)
+                .map(|e| (a.u[e], coordinate_text(r[e], u[e], raw_u[e], dec)))
+                .collect();
+            let ids = [Some(a.id), a.label, a.auth];
+            push_copy_row(buf, doc, row, ids, serial_start[k] + j, copy, &values);
         }
         Ok(())
     })
