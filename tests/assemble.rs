@@ -649,3 +649,51 @@ fn conect_records_follow_each_copy() {
     assert_eq!(serial_name(first[4] + 1).as_deref(), Some("CA"));
     assert!(out.ends_with("END\n"));
 }
+
+/// PDB ANISOU records follow their atoms (read by the one PDB reader):
+/// each copy's record has the copy's serial and chain and U' = M U Mᵀ (a
+/// quarter turn about z: U11 ↔ U22, U12 → −U12, U13 → −U23, U23 → U13).
+#[test]
+fn pdb_anisou_records_follow_their_atoms() {
+    let dir = tmpdir("anisou");
+    let atom2 = pdb_atoms().lines().nth(1).unwrap().to_owned();
+    let anisou = format!(
+        "ANISOU{}{:7}{:7}{:7}{:7}{:7}{:7}       C",
+        &atom2[6..28],
+        1000,
+        2000,
+        3000,
+        100,
+        200,
+        300
+    );
+    let mut pdb = String::from(
+        "REMARK 350 BIOMOLECULE: 1\nREMARK 350 APPLY THE FOLLOWING TO CHAINS: A\n\
+         REMARK 350   BIOMT1   1  1.000000  0.000000  0.000000        0.00000\n\
+         REMARK 350   BIOMT2   1  0.000000  1.000000  0.000000        0.00000\n\
+         REMARK 350   BIOMT3   1  0.000000  0.000000  1.000000        0.00000\n\
+         REMARK 350   BIOMT1   2  0.000000 -1.000000  0.000000        0.00000\n\
+         REMARK 350   BIOMT2   2  1.000000  0.000000  0.000000        0.00000\n\
+         REMARK 350   BIOMT3   2  0.000000  0.000000  1.000000        0.00000\n",
+    );
+    for (i, l) in pdb_atoms().lines().enumerate() {
+        pdb.push_str(l);
+        pdb.push('\n');
+        if i == 1 {
+            pdb.push_str(&anisou);
+            pdb.push('\n');
+        }
+    }
+    let (code, out, err) = assemble(&dir, &pdb, "in.pdb", "out.pdb", &[]);
+    assert_eq!(code, 0, "{err}");
+    let rows: Vec<&str> = out.lines().filter(|l| l.starts_with("ANISOU")).collect();
+    assert_eq!(rows.len(), 2, "{out}");
+    // Copy 1 (chain A): serial 2, unchanged; copy 2 (chain B): serial 2 + 4 + 1 (TER).
+    assert_eq!(rows[0], anisou);
+    assert_eq!(&rows[1][6..11], "    7");
+    assert_eq!(&rows[1][21..22], "B");
+    let u: Vec<i64> = (0..6)
+        .map(|i| rows[1][28 + 7 * i..35 + 7 * i].trim().parse().unwrap())
+        .collect();
+    assert_eq!(u, [2000, 1000, 3000, -100, -300, 200]);
+}

@@ -1,6 +1,7 @@
 //! `rot assemble` files read back: real wwPDB entries (tests/data: 1PFE,
 //! P 63 2 2 with anisotropic tensors, connections and nonpolymer schemes;
-//! 5I55, twenty copies of four chains) assembled and read by gemmi, the
+//! 5I55, twenty copies of four chains; 1ORC as PDB, written as mmCIF; the
+//! copies of gemmi's test data) assembled and read by gemmi, the
 //! independent reader (`tests/assemble_gemmi.py` compares with gemmi's own
 //! `make_assembly` and checks every chain-naming category); coordinates
 //! against f64 references to the last written digit.
@@ -41,7 +42,7 @@ fn assemble(args: &[&str]) -> String {
     err
 }
 
-/// 1PFE and 5I55 assembled: gemmi finds the atoms of its own assembly, a
+/// 1PFE, 5I55 and 1ORC (PDB in, mmCIF out) assembled: gemmi finds the atoms of its own assembly, a
 /// `_struct_asym` row per chain, schemes, connections and tensors naming
 /// only chains and atoms that exist, and one assembly (the identity). The
 /// output assembled again is the same file. (The input's `_struct_asym`,
@@ -54,7 +55,11 @@ fn gemmi_reads_real_assemblies_back() {
         return;
     }
     let dir = tmpdir("asm-gemmi");
-    for (input, atoms) in [("1pfe.cif.gz", "684 4"), ("5i55.cif", "4360 20")] {
+    for (input, atoms) in [
+        ("1pfe.cif.gz", "684 4"),
+        ("5i55.cif", "4360 20"),
+        ("1orc.pdb", "559 1"),
+    ] {
         let src = data(input);
         let out = dir.join(format!("{input}.out.cif"));
         let err = assemble(&[
@@ -64,7 +69,10 @@ fn gemmi_reads_real_assemblies_back() {
             "-o",
             out.to_str().unwrap(),
         ]);
-        assert!(err.contains("left out"), "{input}: {err}");
+        assert!(
+            input.ends_with(".pdb") || err.contains("left out"),
+            "{input}: {err}"
+        );
         let check = Command::new("python3")
             .arg(Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/assemble_gemmi.py"))
             .args([src.to_str().unwrap(), "1", out.to_str().unwrap()])
