@@ -158,7 +158,7 @@ impl<'a> Doc<'a> {
         while i < toks.len() && kind(self.raw(toks[i])) == Kind::Value {
             i += 1;
         }
-        if tags.is_empty() || (i - v0) % tags.len() != 0 {
+        if tags.is_empty() || !(i - v0).is_multiple_of(tags.len()) {
             return Err(format!(
                 "loop of {} has {} values, not a multiple of its {} tags",
                 tags.first().map_or("?", String::as_str),
@@ -482,12 +482,14 @@ fn regions_noted(doc: &Doc<'_>, aniso: bool, notes: &mut Vec<String>) -> Vec<Reg
     regions
 }
 
+/// The `_atom_site` table, its columns (id, x, y, z, label_asym_id,
+/// auth_asym_id) and its model-number column.
+type AtomSite = (usize, [Option<usize>; 6], Option<usize>);
+
 /// The `_atom_site` loop and its columns: id, x, y, z, label_asym_id,
 /// auth_asym_id (x, y, z and one of the chains present), and the model
 /// number.
-fn atom_site_columns(
-    doc: &Doc<'_>,
-) -> std::result::Result<(usize, [Option<usize>; 6], Option<usize>), String> {
+fn atom_site_columns(doc: &Doc<'_>) -> std::result::Result<AtomSite, String> {
     let atom_site = doc
         .tables
         .iter()
