@@ -69,10 +69,6 @@ fn gemmi_reads_real_assemblies_back() {
             "-o",
             out.to_str().unwrap(),
         ]);
-        assert!(
-            input.ends_with(".pdb") || err.contains("left out"),
-            "{input}: {err}"
-        );
         let check = Command::new("python3")
             .arg(Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/assemble_gemmi.py"))
             .args([src.to_str().unwrap(), "1", out.to_str().unwrap()])
@@ -85,6 +81,12 @@ fn gemmi_reads_real_assemblies_back() {
             String::from_utf8_lossy(&check.stderr)
         );
         assert_eq!(said.trim(), format!("ok {atoms}"), "{input}");
+        // The categories naming the input's chains that are not rewritten
+        // are named.
+        assert!(
+            input.ends_with(".pdb") || err.contains("left out"),
+            "{input}: {err}"
+        );
         let again = dir.join(format!("{input}.again.cif"));
         assemble(&[
             out.to_str().unwrap(),
