@@ -468,7 +468,7 @@ fn regions_noted(doc: &Doc<'_>, aniso: bool, notes: &mut Vec<String>) -> Vec<Reg
     });
     if has_aniso && !aniso {
         notes.push(
-            "_atom_site_anisotrop (not a loop keyed by id with U or B columns) is kept as it is"
+            "_atom_site_anisotrop is not a loop keyed by id with U or B columns: left out"
                 .to_owned(),
         );
     }
@@ -768,13 +768,12 @@ fn regions(doc: &Doc<'_>, aniso_ok: bool) -> (Vec<Region>, Vec<String>) {
     let mut dropped = Vec::new();
     for (i, t) in doc.tables.iter().enumerate() {
         let Some(mut role) = role(t) else { continue };
-        if role == Role::Aniso && !aniso_ok {
+        if role == Role::StrandList && t.col("pdbx_strand_id").is_none() {
             continue;
         }
-        if role == Role::Drop || (role == Role::StrandList && t.col("pdbx_strand_id").is_none()) {
-            if role == Role::StrandList {
-                continue;
-            }
+        // Tensors that cannot be matched to the atoms would name the
+        // input's ids: left out like the other categories.
+        if role == Role::Drop || (role == Role::Aniso && !aniso_ok) {
             dropped.push(category(t).to_owned());
             role = Role::Drop;
         }
