@@ -520,38 +520,35 @@ fn outputs_that_are_not_regular_files_are_written_in_place() {
     }
 }
 
-/// `--device gpu` (lavapipe under CI, where a missing adapter fails this
-/// test) writes the same assembly as the CPU.
+/// `--device gpu` writes the very bytes of the CPU: the copies are
+/// `M x + t` in f64 with the file's operators whatever the device (it once
+/// rotated f32 offsets on the device, and the last digit differed), and
+/// the device choice is answered with a note.
 #[test]
-fn gpu_assembly_matches_the_cpu() {
+fn the_device_choice_does_not_change_the_bytes() {
     let dir = tmpdir("gpu");
     let input = dir.join("in.cif");
     std::fs::write(&input, cif_file("(1-5)", "1,3")).unwrap();
     let run = |out: &str, device: &str| {
         let o = dir.join(out);
-        let (code, _, err) = common::rot_vulkan(&[
-            "assemble",
-            input.to_str().unwrap(),
-            "-o",
-            o.to_str().unwrap(),
-            "--device",
-            device,
-        ]);
+        let (code, _, err) = rot(
+            &[
+                "assemble",
+                input.to_str().unwrap(),
+                "-o",
+                o.to_str().unwrap(),
+                "--device",
+                device,
+            ],
+            "",
+        );
         assert_eq!(code, 0, "{device}: {err}");
-        (std::fs::read_to_string(o).unwrap(), err)
+        (std::fs::read(o).unwrap(), err)
     };
     let (gpu, err) = run("gpu.cif", "gpu");
-    assert!(err.contains("on gpu"), "{err}");
+    assert!(err.contains("in f64 on the CPU"), "{err}");
     let (cpu, _) = run("cpu.cif", "cpu");
-    let (g, c) = (read_cif(&gpu), read_cif(&cpu));
-    assert_eq!(g.len(), c.len());
-    for (a, b) in g.iter().zip(&c) {
-        assert_eq!((&a.0, &a.1), (&b.0, &b.1));
-        assert!(
-            (0..3).all(|i| (a.2[i] - b.2[i]).abs() <= 1.5e-3),
-            "{a:?} vs {b:?}"
-        );
-    }
+    assert_eq!(gpu, cpu);
 }
 
 /// mmCIF anisotropic tensors follow their atoms: one row per copied atom,
@@ -588,4 +585,115 @@ fn anisotropic_tensors_are_copied_and_rotated() {
         ["9", "C", "C", "0.2000", "0.1000", "0.3000", "-0.0100", "-0.0300", "0.0200"]
     );
     assert!(!err.contains("anisotrop"), "{err}");
+}
+
+/// CONECT records follow the copies: each record once per operator whose
+/// copies hold its first atom, its bonded atoms those that operator's
+/// copies hold, every serial renumbered as the copy's atoms are (with a
+/// TER after each copy). A bond from chain C to chain A is kept where one
+/// operator makes both copies (operators 1 and 3) and dropped elsewhere.
+/// (CONECT records were dropped.)
+#[test]
+fn conect_records_follow_each_copy() {
+    let dir = tmpdir("conect");
+    // Atoms 1, 2: N, CA of chain A; 8, 9: the waters of chain C.
+    let pdb = pdb_file().replace(
+        "END\n",
+        "CONECT    1    2\nCONECT    2    1    8\nCONECT    8    2    9\nEND\n",
+    );
+    let (code, out, err) = assemble(&dir, &pdb, "in.pdb", "out.pdb", &[]);
+    assert_eq!(code, 0, "{err}");
+    // Copies: operators 1-5 on A (4 atoms) and B (3), then 1 and 3 on C (2).
+    let sizes = [4, 3, 4, 3, 4, 3, 4, 3, 4, 3, 2, 2];
+    let first: Vec<usize> = sizes
+        .iter()
+        .scan(1, |next, n| {
+            let s = *next;
+            *next += n + 1;
+            Some(s)
+        })
+        .collect();
+    let mut want = Vec::new();
+    let line = |serials: &[usize]| {
+        let mut l = String::from("CONECT");
+        for s in serials {
+            l.push_str(&format!("{s:5}"));
+        }
+        l
+    };
+    for op in 0..5 {
+        let a = first[2 * op];
+        let c = match op {
+            0 => Some(first[10]),
+            2 => Some(first[11]),
+            _ => None,
+        };
+        want.push(line(&[a, a + 1]));
+        match c {
+            Some(c) => {
+                want.push(line(&[a + 1, a, c]));
+                want.push(line(&[c, a + 1, c + 1]));
+            }
+            None => want.push(line(&[a + 1, a])),
+        }
+    }
+    let got: Vec<&str> = out.lines().filter(|l| l.starts_with("CONECT")).collect();
+    assert_eq!(got, want);
+    // The serials name the atoms they named: N and CA of a chain-A copy.
+    let serial_name = |s: usize| {
+        out.lines()
+            .find(|l| l.starts_with("ATOM") && l[6..11].trim() == s.to_string())
+            .map(|l| l[12..16].trim().to_owned())
+    };
+    assert_eq!(serial_name(first[4]).as_deref(), Some("N"));
+    assert_eq!(serial_name(first[4] + 1).as_deref(), Some("CA"));
+    assert!(out.ends_with("END\n"));
+}
+
+/// PDB ANISOU records follow their atoms (read by the one PDB reader):
+/// each copy's record has the copy's serial and chain and U' = M U Mᵀ (a
+/// quarter turn about z: U11 ↔ U22, U12 → −U12, U13 → −U23, U23 → U13).
+#[test]
+fn pdb_anisou_records_follow_their_atoms() {
+    let dir = tmpdir("anisou");
+    let atom2 = pdb_atoms().lines().nth(1).unwrap().to_owned();
+    let anisou = format!(
+        "ANISOU{}{:7}{:7}{:7}{:7}{:7}{:7}       C",
+        &atom2[6..28],
+        1000,
+        2000,
+        3000,
+        100,
+        200,
+        300
+    );
+    let mut pdb = String::from(
+        "REMARK 350 BIOMOLECULE: 1\nREMARK 350 APPLY THE FOLLOWING TO CHAINS: A\n\
+         REMARK 350   BIOMT1   1  1.000000  0.000000  0.000000        0.00000\n\
+         REMARK 350   BIOMT2   1  0.000000  1.000000  0.000000        0.00000\n\
+         REMARK 350   BIOMT3   1  0.000000  0.000000  1.000000        0.00000\n\
+         REMARK 350   BIOMT1   2  0.000000 -1.000000  0.000000        0.00000\n\
+         REMARK 350   BIOMT2   2  1.000000  0.000000  0.000000        0.00000\n\
+         REMARK 350   BIOMT3   2  0.000000  0.000000  1.000000        0.00000\n",
+    );
+    for (i, l) in pdb_atoms().lines().enumerate() {
+        pdb.push_str(l);
+        pdb.push('\n');
+        if i == 1 {
+            pdb.push_str(&anisou);
+            pdb.push('\n');
+        }
+    }
+    let (code, out, err) = assemble(&dir, &pdb, "in.pdb", "out.pdb", &[]);
+    assert_eq!(code, 0, "{err}");
+    let rows: Vec<&str> = out.lines().filter(|l| l.starts_with("ANISOU")).collect();
+    assert_eq!(rows.len(), 2, "{out}");
+    // Copy 1 (chain A): serial 2, unchanged; copy 2 (chain B): serial 2 + 4 + 1 (TER).
+    assert_eq!(rows[0], anisou);
+    assert_eq!(&rows[1][6..11], "    7");
+    assert_eq!(&rows[1][21..22], "B");
+    let u: Vec<i64> = (0..6)
+        .map(|i| rows[1][28 + 7 * i..35 + 7 * i].trim().parse().unwrap())
+        .collect();
+    assert_eq!(u, [2000, 1000, 3000, -100, -300, 200]);
 }

@@ -7,9 +7,12 @@
 //! copies (every other category kept) or build one from PDB records.
 
 use super::pdb;
-use super::{expr, fixed3, write_copies, Assembly, Model, Names, Operator, Part, Placed};
+use super::{
+    coordinate_text, expr, write_copies, Assembly, CopyPlan, Model, Names, Operator, Part, Placed,
+};
 use crate::error::{Error, Result};
 use rotcore::{SymOp, UnitCell};
+use std::collections::HashMap;
 use std::io::Write;
 
 /// A token: byte range in the text (quotes and `;` fields included).
@@ -22,7 +25,7 @@ struct Tok {
 /// One category: its tags (lower case) and values, row-major.
 struct Table {
     tags: Vec<String>,
-    /// The tags as written (loops only).
+    /// The tags as written.
     tag_toks: Vec<Tok>,
     values: Vec<Tok>,
     is_loop: bool,
@@ -42,10 +45,31 @@ impl Table {
     }
 }
 
+/// What a token is: a tag, a reserved word (`loop_`, `data_`, …) or a value.
+#[derive(Clone, Copy, PartialEq, Eq)]
+enum Kind {
+    Tag,
+    Reserved,
+    Value,
+}
+
+fn kind(raw: &str) -> Kind {
+    if raw.starts_with('_') {
+        Kind::Tag
+    } else if crate::structure::cif::is_reserved(raw) {
+        Kind::Reserved
+    } else {
+        Kind::Value
+    }
+}
+
 /// The tables of the first data block.
 struct Doc<'a> {
     text: &'a str,
     tables: Vec<Table>,
+    /// Where the first data block ends (the start of the second, or the
+    /// end of the text).
+    block_end: usize,
 }
 
 fn tokenize(text: &str) -> std::result::Result<Vec<Tok>, String> {
@@ -86,21 +110,7 @@ impl<'a> Doc<'a> {
         let mut doc = Doc {
             text,
             tables: Vec::new(),
-        };
-        let kind = |r: &str| -> u8 {
-            let l = r.as_bytes();
-            if l.first() == Some(&b'_') {
-                1
-            } else if r.eq_ignore_ascii_case("loop_")
-                || r.get(..5).is_some_and(|p| p.eq_ignore_ascii_case("data_"))
-                || r.get(..5).is_some_and(|p| p.eq_ignore_ascii_case("save_"))
-                || r.eq_ignore_ascii_case("stop_")
-                || r.eq_ignore_ascii_case("global_")
-            {
-                2
-            } else {
-                0
-            }
+            block_end: text.len(),
         };
         let mut blocks = 0;
         let mut single: Vec<(String, Table)> = Vec::new();
@@ -108,73 +118,21 @@ impl<'a> Doc<'a> {
         while i < toks.len() {
             let r = doc.raw(toks[i]);
             match kind(r) {
-                2 if r.get(..5).is_some_and(|p| p.eq_ignore_ascii_case("data_")) => {
+                Kind::Reserved if r.get(..5).is_some_and(|p| p.eq_ignore_ascii_case("data_")) => {
                     blocks += 1;
                     if blocks > 1 {
+                        doc.block_end = toks[i].start as usize;
                         break;
                     }
                     i += 1;
                 }
-                2 if r.eq_ignore_ascii_case("loop_") => {
-                    let start = toks[i].start as usize;
-                    i += 1;
-                    let mut tags = Vec::new();
-                    let t0 = i;
-                    while i < toks.len() && kind(doc.raw(toks[i])) == 1 {
-                        tags.push(doc.raw(toks[i]).to_ascii_lowercase());
-                        i += 1;
-                    }
-                    let tag_toks = toks[t0..i].to_vec();
-                    let v0 = i;
-                    while i < toks.len() && kind(doc.raw(toks[i])) == 0 {
-                        i += 1;
-                    }
-                    if tags.is_empty() || (i - v0) % tags.len() != 0 {
-                        return Err(format!(
-                            "loop of {} has {} values, not a multiple of its {} tags",
-                            tags.first().map_or("?", String::as_str),
-                            i - v0,
-                            tags.len()
-                        ));
-                    }
-                    let end = if i > v0 {
-                        toks[i - 1].end as usize
-                    } else {
-                        start
-                    };
-                    doc.tables.push(Table {
-                        tags,
-                        tag_toks,
-                        values: toks[v0..i].to_vec(),
-                        is_loop: true,
-                        span: (start, end),
-                    });
+                Kind::Reserved if r.eq_ignore_ascii_case("loop_") => {
+                    let (table, next) = doc.read_loop(&toks, i)?;
+                    doc.tables.push(table);
+                    i = next;
                 }
-                1 => {
-                    let tag = r.to_ascii_lowercase();
-                    let v = toks
-                        .get(i + 1)
-                        .filter(|t| kind(doc.raw(**t)) == 0)
-                        .ok_or_else(|| format!("{tag} has no value"))?;
-                    let cat = tag.split('.').next().unwrap_or(&tag).to_owned();
-                    let span = (toks[i].start as usize, v.end as usize);
-                    match single.iter_mut().find(|(c, _)| *c == cat) {
-                        Some((_, t)) => {
-                            t.tags.push(tag);
-                            t.values.push(*v);
-                            t.span.1 = span.1;
-                        }
-                        None => single.push((
-                            cat,
-                            Table {
-                                tags: vec![tag],
-                                tag_toks: Vec::new(),
-                                values: vec![*v],
-                                is_loop: false,
-                                span,
-                            },
-                        )),
-                    }
+                Kind::Tag => {
+                    doc.add_single(&toks, i, &mut single)?;
                     i += 2;
                 }
                 _ => i += 1,
@@ -182,6 +140,80 @@ impl<'a> Doc<'a> {
         }
         doc.tables.extend(single.into_iter().map(|(_, t)| t));
         Ok(doc)
+    }
+
+    /// The loop whose `loop_` is token `i`, and the token after it.
+    fn read_loop(&self, toks: &[Tok], i: usize) -> std::result::Result<(Table, usize), String> {
+        let start = toks[i].start as usize;
+        let t0 = i + 1;
+        let mut i = t0;
+        while i < toks.len() && kind(self.raw(toks[i])) == Kind::Tag {
+            i += 1;
+        }
+        let tags: Vec<String> = toks[t0..i]
+            .iter()
+            .map(|t| self.raw(*t).to_ascii_lowercase())
+            .collect();
+        let v0 = i;
+        while i < toks.len() && kind(self.raw(toks[i])) == Kind::Value {
+            i += 1;
+        }
+        if tags.is_empty() || !(i - v0).is_multiple_of(tags.len()) {
+            return Err(format!(
+                "loop of {} has {} values, not a multiple of its {} tags",
+                tags.first().map_or("?", String::as_str),
+                i - v0,
+                tags.len()
+            ));
+        }
+        let end = if i > v0 {
+            toks[i - 1].end as usize
+        } else {
+            start
+        };
+        let table = Table {
+            tags,
+            tag_toks: toks[t0..v0].to_vec(),
+            values: toks[v0..i].to_vec(),
+            is_loop: true,
+            span: (start, end),
+        };
+        Ok((table, i))
+    }
+
+    /// The single item whose tag is token `i`, added to its category's table.
+    fn add_single(
+        &self,
+        toks: &[Tok],
+        i: usize,
+        single: &mut Vec<(String, Table)>,
+    ) -> std::result::Result<(), String> {
+        let tag = self.raw(toks[i]).to_ascii_lowercase();
+        let v = toks
+            .get(i + 1)
+            .filter(|t| kind(self.raw(**t)) == Kind::Value)
+            .ok_or_else(|| format!("{tag} has no value"))?;
+        let cat = tag.split('.').next().unwrap_or(&tag).to_owned();
+        let span = (toks[i].start as usize, v.end as usize);
+        match single.iter_mut().find(|(c, _)| *c == cat) {
+            Some((_, t)) => {
+                t.tags.push(tag);
+                t.tag_toks.push(toks[i]);
+                t.values.push(*v);
+                t.span.1 = span.1;
+            }
+            None => single.push((
+                cat,
+                Table {
+                    tags: vec![tag],
+                    tag_toks: vec![toks[i]],
+                    values: vec![*v],
+                    is_loop: false,
+                    span,
+                },
+            )),
+        }
+        Ok(())
     }
 
     /// The table holding `tag` (either `_cat.item` or `_cat_item` spelling)
@@ -204,21 +236,6 @@ impl<'a> Doc<'a> {
         let v = self.get(t, 0, c)?;
         v.split('(').next()?.parse().ok()
     }
-}
-
-/// What the writer needs from the input.
-pub struct Source<'a> {
-    doc: Doc<'a>,
-    /// Index of the `_atom_site` table.
-    atom_site: usize,
-    /// Rows of the first model.
-    rows: Vec<u32>,
-    /// Columns to replace: id, x, y, z, label_asym_id, auth_asym_id.
-    cols: [Option<usize>; 6],
-    /// Loops left out of the output.
-    removed: Vec<(usize, usize)>,
-    /// The `_atom_site_anisotrop` loop, written again for the copies.
-    aniso: Option<Aniso>,
 }
 
 /// The `_atom_site_anisotrop` loop: which of its rows belongs to each atom
@@ -433,13 +450,46 @@ fn symmetry(
     crate::assemble::cartesian_operators(&ops, cell)
 }
 
-/// Reads the file.
-///
-/// # Errors
-/// A message for malformed CIF, a missing or bad `_atom_site`, bad
-/// operators.
-pub fn read(text: &str) -> std::result::Result<(Model, Source<'_>), String> {
-    let doc = Doc::parse(text)?;
+/// Per label chain: the author chain of its first atom.
+fn auth_of_chains(n: usize, chain: &[u32], auth_of: &[u32], names: &[String]) -> Vec<String> {
+    let mut out = vec![String::new(); n];
+    for (c, a) in chain.iter().zip(auth_of).rev() {
+        out[*c as usize].clone_from(&names[*a as usize]);
+    }
+    out
+}
+
+/// [`regions`], with notes on what the output leaves out or keeps as it is.
+fn regions_noted(doc: &Doc<'_>, aniso: bool, notes: &mut Vec<String>) -> Vec<Region> {
+    let has_aniso = doc.tables.iter().any(|t| {
+        t.tags
+            .iter()
+            .any(|x| x.starts_with("_atom_site_anisotrop."))
+    });
+    if has_aniso && !aniso {
+        notes.push(
+            "_atom_site_anisotrop is not a loop keyed by id with U or B columns: left out"
+                .to_owned(),
+        );
+    }
+    let (regions, dropped) = regions(doc, aniso);
+    if !dropped.is_empty() {
+        notes.push(format!(
+            "left out (they name the input's chains or assemblies): {}",
+            dropped.join(", ")
+        ));
+    }
+    regions
+}
+
+/// The `_atom_site` table, its columns (id, x, y, z, label_asym_id,
+/// auth_asym_id) and its model-number column.
+type AtomSite = (usize, [Option<usize>; 6], Option<usize>);
+
+/// The `_atom_site` loop and its columns: id, x, y, z, label_asym_id,
+/// auth_asym_id (x, y, z and one of the chains present), and the model
+/// number.
+fn atom_site_columns(doc: &Doc<'_>) -> std::result::Result<AtomSite, String> {
     let atom_site = doc
         .tables
         .iter()
@@ -450,39 +500,59 @@ pub fn read(text: &str) -> std::result::Result<(Model, Source<'_>), String> {
         return Err("_atom_site must be a loop".into());
     }
     let col = |n: &str| t.tags.iter().position(|x| *x == format!("_atom_site.{n}"));
-    let (cx, cy, cz) = (
-        col("cartn_x").ok_or("no _atom_site.Cartn_x")?,
-        col("cartn_y").ok_or("no _atom_site.Cartn_y")?,
-        col("cartn_z").ok_or("no _atom_site.Cartn_z")?,
-    );
+    for axis in ["x", "y", "z"] {
+        col(&format!("cartn_{axis}")).ok_or_else(|| format!("no _atom_site.Cartn_{axis}"))?;
+    }
     let (label, auth) = (col("label_asym_id"), col("auth_asym_id"));
-    let chain_col = label
-        .or(auth)
-        .ok_or("no _atom_site.label_asym_id or auth_asym_id")?;
-    let auth_col = auth.unwrap_or(chain_col);
-    let model_col = col("pdbx_pdb_model_num");
-    let first_model = model_col.and_then(|m| doc.get(t, 0, m)).map(str::to_owned);
-    let mut coords = Vec::new();
-    let mut rows = Vec::new();
-    let mut chains = Names::default();
-    let mut auths = Names::default();
-    let mut chain = Vec::new();
-    let mut auth_of = Vec::new();
-    let mut notes = Vec::new();
+    if label.or(auth).is_none() {
+        return Err("no _atom_site.label_asym_id or auth_asym_id".into());
+    }
+    let cols = [
+        col("id"),
+        col("cartn_x"),
+        col("cartn_y"),
+        col("cartn_z"),
+        label,
+        auth,
+    ];
+    Ok((atom_site, cols, col("pdbx_pdb_model_num")))
+}
+
+/// The atoms of the first model of `_atom_site` (table `t`): positions,
+/// rows, label and author chains.
+struct AtomRows {
+    coords: Vec<[f64; 3]>,
+    rows: Vec<u32>,
+    chains: Names,
+    auths: Names,
+    chain: Vec<u32>,
+    auth_of: Vec<u32>,
+}
+
+/// Reads the rows of the first model (`model_col` as the first row's).
+fn atom_rows(
+    doc: &Doc<'_>,
+    t: &Table,
+    xyz: [usize; 3],
+    chain_col: usize,
+    auth_col: usize,
+    model_col: Option<usize>,
+) -> std::result::Result<AtomRows, String> {
+    let first_model = model_col.and_then(|m| doc.get(t, 0, m));
+    let mut a = AtomRows {
+        coords: Vec::new(),
+        rows: Vec::new(),
+        chains: Names::default(),
+        auths: Names::default(),
+        chain: Vec::new(),
+        auth_of: Vec::new(),
+    };
     for r in 0..t.rows() {
-        if let Some(m) = model_col {
-            if doc.get(t, r, m).map(str::to_owned) != first_model {
-                if !notes
-                    .iter()
-                    .any(|n: &String| n.starts_with("only the first"))
-                {
-                    notes.push("only the first model is assembled".to_owned());
-                }
-                continue;
-            }
+        if model_col.is_some_and(|m| doc.get(t, r, m) != first_model) {
+            continue;
         }
         let mut p = [0.0; 3];
-        for (k, &c) in [cx, cy, cz].iter().enumerate() {
+        for (k, &c) in xyz.iter().enumerate() {
             let v = doc.get(t, r, c).unwrap_or("?");
             p[k] = v
                 .split('(')
@@ -493,37 +563,62 @@ pub fn read(text: &str) -> std::result::Result<(Model, Source<'_>), String> {
                     format!("_atom_site row {}: coordinate {v:?} is not a number", r + 1)
                 })?;
         }
-        coords.push(p);
-        chain.push(chains.get(doc.get(t, r, chain_col).unwrap_or(".")));
-        auth_of.push(auths.get(doc.get(t, r, auth_col).unwrap_or(".")));
+        a.coords.push(p);
+        a.chain
+            .push(a.chains.get(doc.get(t, r, chain_col).unwrap_or(".")));
+        a.auth_of
+            .push(a.auths.get(doc.get(t, r, auth_col).unwrap_or(".")));
         #[allow(clippy::cast_possible_truncation)]
-        rows.push(r as u32);
+        a.rows.push(r as u32);
     }
-    if coords.is_empty() {
+    if a.coords.is_empty() {
         return Err("_atom_site has no atoms".into());
+    }
+    Ok(a)
+}
+
+/// Reads the file.
+///
+/// # Errors
+/// A message for malformed CIF, a missing or bad `_atom_site`, bad
+/// operators.
+pub fn read(text: &str) -> std::result::Result<(Model, Source<'_>), String> {
+    let doc = Doc::parse(text)?;
+    let (atom_site, cols, model_col) = atom_site_columns(&doc)?;
+    let t = &doc.tables[atom_site];
+    let [id_col, cx, cy, cz, label, auth] = cols;
+    let xyz = [cx, cy, cz].map(|c| c.unwrap_or_default());
+    let chain_col = label.or(auth).unwrap_or_default();
+    let AtomRows {
+        coords,
+        rows,
+        chains,
+        auths,
+        chain,
+        auth_of,
+    } = atom_rows(
+        &doc,
+        t,
+        xyz,
+        chain_col,
+        auth.unwrap_or(chain_col),
+        model_col,
+    )?;
+    let mut notes = Vec::new();
+    if rows.len() < t.rows() {
+        notes.push("only the first model is assembled".to_owned());
     }
     let cell = cell_of(&doc)?;
     let assemblies = assemblies(&doc)?;
     let symmetry = symmetry(&doc, cell.as_ref());
-    let mut removed = Vec::new();
-    let aniso = aniso_of(&doc, atom_site, &rows, col("id"));
-    if let Some(a) = &aniso {
-        removed.push(doc.tables[a.table].span);
-    } else if doc.tables.iter().any(|t| {
-        t.tags
-            .iter()
-            .any(|x| x.starts_with("_atom_site_anisotrop."))
-    }) {
-        notes.push(
-            "_atom_site_anisotrop (not a loop keyed by id with U or B columns) is kept as it is"
-                .to_owned(),
-        );
-    }
-    let cols = [col("id"), Some(cx), Some(cy), Some(cz), label, auth];
+    let aniso = aniso_of(&doc, atom_site, &rows, id_col);
+    let regions = regions_noted(&doc, aniso.is_some(), &mut notes);
+    let labels = chains.into_vec();
+    let chain_auth = auth_of_chains(labels.len(), &chain, &auth_of, &auths.into_vec());
     let model = Model {
         coords,
         chain,
-        chains: chains.into_vec(),
+        chains: labels.clone(),
         auth: auth_of,
         cell,
         assemblies,
@@ -537,33 +632,183 @@ pub fn read(text: &str) -> std::result::Result<(Model, Source<'_>), String> {
             atom_site,
             rows,
             cols,
-            removed,
+            regions,
             aniso,
+            labels,
+            chain_auth,
         },
     ))
 }
 
-/// Writes `text[a..b]` without the removed spans.
-fn write_between(
-    out: &mut dyn Write,
-    text: &str,
-    a: usize,
-    b: usize,
-    removed: &[(usize, usize)],
-) -> Result<()> {
-    let mut at = a;
-    for &(s, e) in removed {
-        if s >= at && e <= b {
-            out.write_all(&text.as_bytes()[at..s])?;
-            at = e;
-        }
-    }
-    out.write_all(&text.as_bytes()[at..b])?;
-    Ok(())
+/// What becomes of one category of the input in the output.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Role {
+    /// `_atom_site`: the copies' atoms.
+    AtomSite,
+    /// `_atom_site_anisotrop`: one row per copied atom, tensors rotated.
+    Aniso,
+    /// `_pdbx_struct_assembly`, `_assembly_gen`, `_oper_list`: replaced by
+    /// the output's own assembly 1 (every chain, the identity); the first
+    /// of them is where it is written.
+    Assembly,
+    /// Rows naming chains: written once per operator whose copies hold
+    /// every chain the row names, with the new names (`_struct_asym`,
+    /// the `_pdbx_*_scheme` tables, `_struct_conn`).
+    PerCopy,
+    /// `_entity_poly.pdbx_strand_id` lists: each author chain becomes its
+    /// copies.
+    StrandList,
+    /// About the input's chains or assemblies and not rewritten: left out
+    /// (listed in a note).
+    Drop,
 }
 
-/// Writes the assembly as mmCIF: the input with its `_atom_site` loop
-/// replaced.
+/// The categories written once per operator.
+const PER_COPY: [&str; 5] = [
+    "_struct_asym",
+    "_pdbx_poly_seq_scheme",
+    "_pdbx_nonpoly_scheme",
+    "_pdbx_branch_scheme",
+    "_struct_conn",
+];
+
+/// The assembly categories the output's own assembly replaces.
+const ASSEMBLY: [&str; 3] = [
+    "_pdbx_struct_assembly",
+    "_pdbx_struct_assembly_gen",
+    "_pdbx_struct_oper_list",
+];
+
+/// Which items name a chain: `Some(true)` a label chain (asym), `Some(false)`
+/// an author chain (strand).
+fn chain_item(category: &str, item: &str) -> Option<bool> {
+    if item.contains("auth_asym_id")
+        || item.ends_with("strand_id")
+        || item == "pdb_asym_id"
+        || item == "pdb_chain_id"
+    {
+        Some(false)
+    } else if item.contains("asym_id") || (category == "_struct_asym" && item == "id") {
+        Some(true)
+    } else {
+        None
+    }
+}
+
+/// The category of a table (lower case, `_cat` of `_cat.item`).
+fn category(t: &Table) -> &str {
+    t.tags
+        .first()
+        .and_then(|x| x.split_once('.'))
+        .map_or("", |x| x.0)
+}
+
+/// The role of each table (`None`: copied as it is).
+fn role(t: &Table) -> Option<Role> {
+    let cat = category(t);
+    let names_chains = t.tags.iter().any(|x| {
+        x.split_once('.')
+            .is_some_and(|(_, i)| chain_item(cat, i).is_some())
+    });
+    Some(match cat {
+        "_atom_site" => Role::AtomSite,
+        "_atom_site_anisotrop" => Role::Aniso,
+        c if ASSEMBLY.contains(&c) => Role::Assembly,
+        c if c.starts_with("_pdbx_struct_assembly") => Role::Drop,
+        c if PER_COPY.contains(&c) => Role::PerCopy,
+        "_entity_poly" => Role::StrandList,
+        _ if names_chains => Role::Drop,
+        _ => return None,
+    })
+}
+
+/// One category of the input that the output rewrites: its table and the
+/// byte range it takes (through the end of its last line).
+struct Region {
+    table: usize,
+    span: (usize, usize),
+    role: Role,
+}
+
+/// What the writer needs from the input.
+pub struct Source<'a> {
+    doc: Doc<'a>,
+    /// Index of the `_atom_site` table.
+    atom_site: usize,
+    /// Rows of the first model.
+    rows: Vec<u32>,
+    /// Columns to replace: id, x, y, z, label_asym_id, auth_asym_id.
+    cols: [Option<usize>; 6],
+    /// The categories rewritten, in file order.
+    regions: Vec<Region>,
+    /// The `_atom_site_anisotrop` loop, written again for the copies.
+    aniso: Option<Aniso>,
+    /// The label chains of the input.
+    labels: Vec<String>,
+    /// Per label chain: its author chain.
+    chain_auth: Vec<String>,
+}
+
+/// The end of the line at `at` (after its newline) when only spaces
+/// follow `at` on it, else `at`.
+fn line_end(text: &str, at: usize) -> usize {
+    let rest = &text[at..];
+    match rest.find('\n') {
+        Some(k) if rest[..k].trim().is_empty() => at + k + 1,
+        None if rest.trim().is_empty() => text.len(),
+        _ => at,
+    }
+}
+
+/// The regions of the tables the output rewrites, in file order; the
+/// categories left out, for a note.
+fn regions(doc: &Doc<'_>, aniso_ok: bool) -> (Vec<Region>, Vec<String>) {
+    let text = doc.text;
+    let mut out = Vec::new();
+    let mut dropped = Vec::new();
+    for (i, t) in doc.tables.iter().enumerate() {
+        let Some(mut role) = role(t) else { continue };
+        if role == Role::StrandList && t.col("pdbx_strand_id").is_none() {
+            continue;
+        }
+        // Tensors that cannot be matched to the atoms would name the
+        // input's ids: left out like the other categories.
+        if role == Role::Drop || (role == Role::Aniso && !aniso_ok) {
+            dropped.push(category(t).to_owned());
+            role = Role::Drop;
+        }
+        let end = line_end(text, t.span.1);
+        out.push(Region {
+            table: i,
+            span: (t.span.0, end),
+            role,
+        });
+    }
+    out.sort_by_key(|r| r.span.0);
+    // A category left out takes the `#` separator line before it with it
+    // (and so do the assembly categories after the first, where the new
+    // one goes), so that assembling the output again gives the same text.
+    let mut first_assembly = true;
+    let mut previous_end = 0;
+    for r in &mut out {
+        let keep = r.role != Role::Drop && (r.role != Role::Assembly || first_assembly);
+        first_assembly &= r.role != Role::Assembly;
+        let before = &text[previous_end..r.span.0];
+        if !keep && before.ends_with('\n') {
+            let line = before[..before.len() - 1].rfind('\n').map_or(0, |k| k + 1);
+            if before[line..].trim() == "#" {
+                r.span.0 = previous_end + line;
+            }
+        }
+        previous_end = r.span.1;
+    }
+    (out, dropped)
+}
+
+/// Writes the assembly as mmCIF: the input with `_atom_site` (and
+/// `_atom_site_anisotrop`) replaced by the copies, the chain-naming
+/// categories rewritten for them, the output's own assembly 1 in place of
+/// the input's assemblies, and every other category kept as it was.
 ///
 /// # Errors
 /// I/O errors.
@@ -573,102 +818,163 @@ pub fn write(
     out: &mut dyn Write,
     bar: &indicatif::ProgressBar,
 ) -> Result<()> {
-    let doc = &src.doc;
-    let t = &doc.tables[src.atom_site];
-    let text = doc.text;
-    let mut removed = src.removed.clone();
-    removed.sort_unstable();
-    write_between(out, text, 0, t.span.0, &removed)?;
-    out.write_all(b"loop_\n")?;
-    for &tag in &t.tag_toks {
-        out.write_all(doc.raw(tag).as_bytes())?;
-        out.write_all(b"\n")?;
-    }
-    let ncol = t.tags.len();
-    let [c_id, cx, cy, cz, c_label, c_auth] = src.cols;
-    let serial_start = placed.first_serials(0);
-    write_copies(placed, out, bar, |k, buf| {
-        let copy = &placed.copies[k];
-        let mut tmp = [0u8; 24];
-        for (j, &a) in placed.atoms(k).iter().enumerate() {
-            let row = src.rows[a as usize] as usize;
-            let p = placed.position(k, j);
-            for c in 0..ncol {
-                if c > 0 {
-                    buf.push(b' ');
-                }
-                if Some(c) == c_id {
-                    buf.extend_from_slice((serial_start[k] + j).to_string().as_bytes());
-                } else if let Some(axis) = [cx, cy, cz].iter().position(|x| *x == Some(c)) {
-                    let d = fixed3(p[axis], &mut tmp)
-                        .ok_or_else(|| Error::input("non-finite coordinate"))?;
-                    buf.extend_from_slice(d);
-                } else if Some(c) == c_label {
-                    buf.extend_from_slice(copy.label.as_bytes());
-                } else if Some(c) == c_auth {
-                    buf.extend_from_slice(copy.auth.as_bytes());
-                } else {
-                    let raw = doc.raw(t.values[row * ncol + c]);
-                    if raw.starts_with(';') {
-                        buf.push(b'\n');
-                        buf.extend_from_slice(raw.as_bytes());
-                        buf.push(b'\n');
-                    } else {
-                        buf.extend_from_slice(raw.as_bytes());
-                    }
+    let text = src.doc.text;
+    let mut at = 0;
+    let mut assembly = false;
+    for r in &src.regions {
+        out.write_all(&text.as_bytes()[at..r.span.0])?;
+        at = r.span.1;
+        let t = &src.doc.tables[r.table];
+        match r.role {
+            Role::AtomSite => write_atom_site(src, placed, out, bar)?,
+            Role::Aniso => {
+                if let Some(a) = &src.aniso {
+                    write_aniso(src, a, placed, out)?;
                 }
             }
-            buf.push(b'\n');
+            Role::Assembly if !assembly => {
+                write_assembly(placed, out)?;
+                assembly = true;
+            }
+            Role::PerCopy => write_per_copy(src, t, placed, out)?,
+            Role::StrandList => write_strand_list(src, t, placed, out)?,
+            Role::Assembly | Role::Drop => {}
         }
-        Ok(())
-    })?;
-    // The rows end with a newline already.
-    let rest = t.span.1
-        + text[t.span.1..].find('\n').map_or(0, |k| {
-            if text[t.span.1..t.span.1 + k].trim().is_empty() {
-                k + 1
-            } else {
-                0
-            }
-        });
-    if let Some(a) = &src.aniso {
-        write_aniso(src, a, placed, &serial_start, out, bar)?;
     }
-    write_between(out, text, rest, text.len(), &removed)?;
-    if !text.ends_with('\n') {
+    let end = src.doc.block_end;
+    out.write_all(&text.as_bytes()[at..end])?;
+    if !text[..end].ends_with('\n') {
         out.write_all(b"\n")?;
     }
+    if !assembly {
+        out.write_all(b"#\n")?;
+        write_assembly(placed, out)?;
+        out.write_all(b"#\n")?;
+    }
+    out.write_all(&text.as_bytes()[end..])?;
     Ok(())
 }
 
-/// The anisotrop loop for the copies: new ids and chains, `U' = M U Mᵀ`.
-fn write_aniso(
+/// `loop_` and the tags of `t` as written.
+fn loop_header(doc: &Doc<'_>, t: &Table, buf: &mut Vec<u8>) {
+    buf.extend_from_slice(b"loop_\n");
+    for &tag in &t.tag_toks {
+        buf.extend_from_slice(doc.raw(tag).as_bytes());
+        buf.push(b'\n');
+    }
+}
+
+/// One value of a row: a `;` text field on lines of its own.
+fn push_value(buf: &mut Vec<u8>, first: bool, raw: &str) {
+    if raw.starts_with(';') {
+        buf.push(b'\n');
+        buf.extend_from_slice(raw.as_bytes());
+        buf.push(b'\n');
+    } else {
+        if !first && buf.last() != Some(&b'\n') {
+            buf.push(b' ');
+        }
+        buf.extend_from_slice(raw.as_bytes());
+    }
+}
+
+/// One row for atom `serial` of `copy`: `row` as read, with the serial in
+/// column `ids[0]`, the copy's label and author chains in `ids[1]` and
+/// `ids[2]`, and each `(column, text)` of `values`.
+fn push_copy_row(
+    buf: &mut Vec<u8>,
+    doc: &Doc<'_>,
+    row: &[Tok],
+    ids: [Option<usize>; 3],
+    serial: usize,
+    copy: &CopyPlan,
+    values: &[(usize, std::borrow::Cow<'_, str>)],
+) {
+    let serial = serial.to_string();
+    for (c, tok) in row.iter().enumerate() {
+        let text = match ids.iter().position(|x| *x == Some(c)) {
+            Some(0) => serial.as_str(),
+            Some(1) => copy.label.as_str(),
+            Some(_) => copy.auth.as_str(),
+            None => values
+                .iter()
+                .find(|v| v.0 == c)
+                .map_or_else(|| doc.raw(*tok), |v| v.1.as_ref()),
+        };
+        push_value(buf, c == 0, text);
+    }
+    buf.push(b'\n');
+}
+
+/// The `_atom_site` loop of the copies: new ids, chains and coordinates
+/// (each with the decimals its atom had, at least 3; unchanged values
+/// keep their text).
+fn write_atom_site(
     src: &Source<'_>,
-    a: &Aniso,
     placed: &Placed<'_>,
-    serial_start: &[usize],
     out: &mut dyn Write,
     bar: &indicatif::ProgressBar,
 ) -> Result<()> {
     let doc = &src.doc;
-    let t = &doc.tables[a.table];
-    out.write_all(b"#\nloop_\n")?;
-    for &tag in &t.tag_toks {
-        out.write_all(doc.raw(tag).as_bytes())?;
-        out.write_all(b"\n")?;
-    }
+    let t = &doc.tables[src.atom_site];
+    let mut head = Vec::new();
+    loop_header(doc, t, &mut head);
+    out.write_all(&head)?;
     let ncol = t.tags.len();
+    let [c_id, cx, cy, cz, c_label, c_auth] = src.cols;
+    let xyz = [cx, cy, cz];
+    let serial_start = placed.first_serials(0);
+    write_copies(placed, out, bar, |k, buf| {
+        let copy = &placed.copies[k];
+        for (j, &a) in placed.atoms(k).iter().enumerate() {
+            let row = &t.values[src.rows[a as usize] as usize * ncol..][..ncol];
+            let (p, read) = (placed.position(k, j), placed.source(k, j));
+            let raw_xyz = xyz.map(|c| c.map_or("", |c| doc.raw(row[c])));
+            let dec = raw_xyz
+                .iter()
+                .map(|r| crate::structure::cif::decimals(r))
+                .fold(3, usize::max);
+            let mut values = Vec::with_capacity(3);
+            for (i, c) in xyz.iter().enumerate() {
+                if !p[i].is_finite() {
+                    return Err(Error::input("non-finite coordinate"));
+                }
+                if let Some(c) = *c {
+                    values.push((c, coordinate_text(p[i], read[i], doc.raw(row[c]), dec)));
+                }
+            }
+            let ids = [c_id, c_label, c_auth];
+            push_copy_row(buf, doc, row, ids, serial_start[k] + j, copy, &values);
+        }
+        Ok(())
+    })
+}
+
+/// The anisotrop loop for the copies: new ids and chains, `U' = M U Mᵀ`
+/// (the decimals of the row, at least 4; unchanged values keep their text).
+fn write_aniso(
+    src: &Source<'_>,
+    a: &Aniso,
+    placed: &Placed<'_>,
+    out: &mut dyn Write,
+) -> Result<()> {
+    let doc = &src.doc;
+    let t = &doc.tables[a.table];
+    let mut head = Vec::new();
+    loop_header(doc, t, &mut head);
+    out.write_all(&head)?;
+    let ncol = t.tags.len();
+    let serial_start = placed.first_serials(0);
     write_copies(placed, out, &indicatif::ProgressBar::hidden(), |k, buf| {
         let copy = &placed.copies[k];
-        let m = placed.matrix(k);
         for (j, &atom) in placed.atoms(k).iter().enumerate() {
             let Some(row) = a.row_of[atom as usize] else {
                 continue;
             };
-            let row = row as usize;
+            let row = &t.values[row as usize * ncol..][..ncol];
+            let raw_u = a.u.map(|c| doc.raw(row[c]));
             let mut u = [0.0; 6];
-            for (e, &c) in u.iter_mut().zip(&a.u) {
-                let v = doc.get(t, row, c).unwrap_or("?");
+            for (e, v) in u.iter_mut().zip(raw_u) {
                 *e = v
                     .split('(')
                     .next()
@@ -677,28 +983,185 @@ fn write_aniso(
                         Error::input(format!("_atom_site_anisotrop: {v:?} is not a number"))
                     })?;
             }
-            let r = crate::structure::rotate_tensor(m, u);
-            for c in 0..ncol {
-                if c > 0 {
-                    buf.push(b' ');
-                }
-                if c == a.id {
-                    buf.extend_from_slice((serial_start[k] + j).to_string().as_bytes());
-                } else if let Some(e) = a.u.iter().position(|x| *x == c) {
-                    buf.extend_from_slice(crate::structure::decimal(r[e], 4).as_bytes());
-                } else if Some(c) == a.label {
-                    buf.extend_from_slice(copy.label.as_bytes());
-                } else if Some(c) == a.auth {
-                    buf.extend_from_slice(copy.auth.as_bytes());
-                } else {
-                    buf.extend_from_slice(doc.raw(t.values[row * ncol + c]).as_bytes());
+            let dec = raw_u
+                .iter()
+                .map(|r| crate::structure::cif::decimals(r))
+                .fold(4, usize::max);
+            let r = crate::structure::rotate_tensor(placed.matrix(k), u);
+            let values: Vec<_> = (0..6)
+                .map(|e| (a.u[e], coordinate_text(r[e], u[e], raw_u[e], dec)))
+                .collect();
+            let ids = [Some(a.id), a.label, a.auth];
+            push_copy_row(buf, doc, row, ids, serial_start[k] + j, copy, &values);
+        }
+        Ok(())
+    })
+}
+
+/// The output's own assembly: number 1, every chain, the identity — so
+/// that `--assembly 1` of the output gives the output again.
+fn write_assembly(placed: &Placed<'_>, out: &mut dyn Write) -> Result<()> {
+    let mut s = String::from(
+        "_pdbx_struct_assembly.id 1\n\
+         _pdbx_struct_assembly.details software_defined_assembly\n\
+         _pdbx_struct_assembly.method_details 'rot assemble'\n\
+         _pdbx_struct_assembly.oligomeric_details ?\n\
+         _pdbx_struct_assembly.oligomeric_count ?\n#\nloop_\n\
+         _pdbx_struct_assembly_gen.assembly_id\n_pdbx_struct_assembly_gen.oper_expression\n\
+         _pdbx_struct_assembly_gen.asym_id_list\n",
+    );
+    // Rows of at most 100 chains keep lines well under CIF's 2048 columns.
+    for group in placed.copies.chunks(100) {
+        let labels: Vec<&str> = group.iter().map(|c| c.label.as_str()).collect();
+        s.push_str("1 1 ");
+        s.push_str(&labels.join(","));
+        s.push('\n');
+    }
+    s.push_str("#\nloop_\n_pdbx_struct_oper_list.id\n_pdbx_struct_oper_list.type\n");
+    s.push_str("_pdbx_struct_oper_list.name\n_pdbx_struct_oper_list.symmetry_operation\n");
+    for i in 1..=3 {
+        for j in 1..=3 {
+            s.push_str(&format!("_pdbx_struct_oper_list.matrix[{i}][{j}]\n"));
+        }
+        s.push_str(&format!("_pdbx_struct_oper_list.vector[{i}]\n"));
+    }
+    s.push_str("1 'identity operation' 1_555 x,y,z 1 0 0 0 0 1 0 0 0 0 1 0\n");
+    out.write_all(s.as_bytes())?;
+    Ok(())
+}
+
+/// The chains of the copies `group` (those of one operator): source label
+/// chain → new label chain, source author chain → new author chain.
+fn chain_maps<'p>(
+    src: &'p Source<'_>,
+    placed: &'p Placed<'_>,
+    group: &[usize],
+) -> (HashMap<&'p str, &'p str>, HashMap<&'p str, &'p str>) {
+    let (mut labels, mut auths) = (HashMap::new(), HashMap::new());
+    for &k in group {
+        let c = &placed.copies[k];
+        let chain = c.chain as usize;
+        labels.insert(src.labels[chain].as_str(), c.label.as_str());
+        auths
+            .entry(src.chain_auth[chain].as_str())
+            .or_insert(c.auth.as_str());
+    }
+    (labels, auths)
+}
+
+/// A table whose rows name chains, written once per operator: a row is
+/// written for the copies of an operator when they hold every chain it
+/// names (its label and author chains renamed; its `id` given the suffix
+/// `_n` for the n-th operator after the first). A row naming a symmetry
+/// mate (`ptnr2_symmetry` other than `1_555`) is left out.
+fn write_per_copy(
+    src: &Source<'_>,
+    t: &Table,
+    placed: &Placed<'_>,
+    out: &mut dyn Write,
+) -> Result<()> {
+    let doc = &src.doc;
+    let cat = category(t);
+    let item = |x: &String| x.split_once('.').map_or("", |p| p.1).to_owned();
+    let kinds: Vec<Option<bool>> = t.tags.iter().map(|x| chain_item(cat, &item(x))).collect();
+    let symmetry: Vec<usize> = (0..t.tags.len())
+        .filter(|&c| item(&t.tags[c]).contains("symmetry"))
+        .collect();
+    let id_col = t.col("id").filter(|&c| kinds[c].is_none());
+    let ncol = t.tags.len();
+    let mut buf = Vec::new();
+    loop_header(doc, t, &mut buf);
+    for (n, group) in placed.by_operator().iter().enumerate() {
+        let (labels, auths) = chain_maps(src, placed, group);
+        for row in t.values.chunks(ncol) {
+            if symmetry
+                .iter()
+                .any(|&c| doc.value(row[c]).is_some_and(|v| v != "1_555"))
+            {
+                continue;
+            }
+            let Some(new) = renamed(doc, row, &kinds, (&labels, &auths), n == 0) else {
+                continue;
+            };
+            for (c, v) in new.iter().enumerate() {
+                match id_col {
+                    Some(i) if i == c && n > 0 => {
+                        let id = doc.value(row[c]).unwrap_or("");
+                        push_value(&mut buf, c == 0, &cif_value(&format!("{id}_{}", n + 1)));
+                    }
+                    _ => push_value(&mut buf, c == 0, v),
                 }
             }
             buf.push(b'\n');
         }
-        Ok(())
-    })?;
-    bar.tick();
+    }
+    out.write_all(&buf)?;
+    Ok(())
+}
+
+/// A row with its chains renamed (`kinds`: which columns name label or
+/// author chains), or `None` when `maps` do not hold every chain it names
+/// (a row naming none is written with the first operator only, `first`).
+fn renamed(
+    doc: &Doc<'_>,
+    row: &[Tok],
+    kinds: &[Option<bool>],
+    maps: (&HashMap<&str, &str>, &HashMap<&str, &str>),
+    first: bool,
+) -> Option<Vec<String>> {
+    let mut refs = 0;
+    let mut new = Vec::with_capacity(row.len());
+    for (tok, kind) in row.iter().zip(kinds) {
+        match (kind, doc.value(*tok)) {
+            (Some(label), Some(v)) => {
+                refs += 1;
+                let map = if *label { maps.0 } else { maps.1 };
+                new.push((*map.get(v)?).to_owned());
+            }
+            _ => new.push(doc.raw(*tok).to_owned()),
+        }
+    }
+    (refs > 0 || first).then_some(new)
+}
+
+/// `_entity_poly` with each `pdbx_strand_id` list naming the copies of its
+/// author chains (in operator order).
+fn write_strand_list(
+    src: &Source<'_>,
+    t: &Table,
+    placed: &Placed<'_>,
+    out: &mut dyn Write,
+) -> Result<()> {
+    let doc = &src.doc;
+    let col = t.col("pdbx_strand_id");
+    let groups = placed.by_operator();
+    let maps: Vec<_> = groups
+        .iter()
+        .map(|g| chain_maps(src, placed, g).1)
+        .collect();
+    let mut buf = Vec::new();
+    loop_header(doc, t, &mut buf);
+    for row in t.values.chunks(t.tags.len()) {
+        for (c, tok) in row.iter().enumerate() {
+            if Some(c) != col {
+                push_value(&mut buf, c == 0, doc.raw(*tok));
+                continue;
+            }
+            let list = doc.value(*tok).unwrap_or("");
+            let mut new: Vec<&str> = Vec::new();
+            for m in &maps {
+                new.extend(list.split(',').filter_map(|a| m.get(a.trim()).copied()));
+            }
+            let v = if new.is_empty() {
+                "?".to_owned()
+            } else {
+                cif_value(&new.join(","))
+            };
+            push_value(&mut buf, c == 0, &v);
+        }
+        buf.push(b'\n');
+    }
+    out.write_all(&buf)?;
     Ok(())
 }
 
@@ -750,17 +1213,8 @@ fn cols(line: &str, a: usize, b: usize) -> &str {
     line.get(a..b.min(line.len())).unwrap_or("").trim()
 }
 
-/// Writes an assembly read from PDB as mmCIF.
-///
-/// # Errors
-/// I/O errors.
-pub fn write_from_pdb(
-    src: &pdb::Source<'_>,
-    model: &Model,
-    placed: &Placed<'_>,
-    out: &mut dyn Write,
-    bar: &indicatif::ProgressBar,
-) -> Result<()> {
+/// The cell and space group of a PDB input, as mmCIF items.
+fn write_pdb_header(src: &pdb::Source<'_>, model: &Model, out: &mut dyn Write) -> Result<()> {
     writeln!(out, "data_assembly\n#")?;
     if let Some(c) = &model.cell {
         let [a, b, cc] = c.lengths();
@@ -781,6 +1235,78 @@ pub fn write_from_pdb(
             writeln!(out, "_symmetry.space_group_name_H-M {}\n#", cif_value(sg))?;
         }
     }
+    Ok(())
+}
+
+/// One `_atom_site` row (the tags of [`FROM_PDB_TAGS`]) from PDB record
+/// `l`, with its new serial, chains and position (`read`: as read).
+fn pdb_row(l: &str, serial: usize, copy: &CopyPlan, p: [f64; 3], read: [f64; 3]) -> Result<String> {
+    let name = cols(l, 12, 16);
+    let element = match cols(l, 76, 78) {
+        "" => name
+            .trim_start_matches(|c: char| c.is_ascii_digit())
+            .get(..1)
+            .unwrap_or("X"),
+        e => e,
+    };
+    let charge = match cols(l, 78, 80).as_bytes() {
+        [d, b'+'] if d.is_ascii_digit() => (*d as char).to_string(),
+        [d, b'-'] if d.is_ascii_digit() => format!("-{}", *d as char),
+        _ => "?".into(),
+    };
+    let opt = |s: &str| {
+        if s.is_empty() {
+            ".".to_owned()
+        } else {
+            cif_value(s)
+        }
+    };
+    let mut xyz = String::with_capacity(40);
+    for (i, v) in p.into_iter().enumerate() {
+        if !v.is_finite() {
+            return Err(Error::input("non-finite coordinate"));
+        }
+        xyz.push_str(&coordinate_text(
+            v,
+            read[i],
+            cols(l, 30 + 8 * i, 38 + 8 * i),
+            3,
+        ));
+        xyz.push(' ');
+    }
+    let res = cif_value(cols(l, 17, 20));
+    let seq = cif_value(cols(l, 22, 26));
+    Ok(format!(
+        "{} {serial} {} {} {} {res} {} {seq} {} {xyz}{} {} {charge} {seq} {res} {} {} 1 {res}\n",
+        cols(l, 0, 6),
+        cif_value(element),
+        cif_value(name),
+        opt(cols(l, 16, 17)),
+        copy.label,
+        match cols(l, 26, 27) {
+            "" => "?".to_owned(),
+            c => cif_value(c),
+        },
+        cif_value(cols(l, 54, 60)),
+        cif_value(cols(l, 60, 66)),
+        copy.auth,
+        cif_value(name),
+    ))
+}
+
+/// Writes an assembly read from PDB as mmCIF: the cell, the copies'
+/// `_atom_site`, `_struct_asym` and the output's own assembly 1.
+///
+/// # Errors
+/// I/O errors.
+pub fn write_from_pdb(
+    src: &pdb::Source<'_>,
+    model: &Model,
+    placed: &Placed<'_>,
+    out: &mut dyn Write,
+    bar: &indicatif::ProgressBar,
+) -> Result<()> {
+    write_pdb_header(src, model, out)?;
     writeln!(out, "loop_")?;
     for t in FROM_PDB_TAGS {
         writeln!(out, "_atom_site.{t}")?;
@@ -790,60 +1316,23 @@ pub fn write_from_pdb(
     }
     let serial_start = placed.first_serials(0);
     write_copies(placed, out, bar, |k, buf| {
-        let copy = &placed.copies[k];
-        let mut tmp = [0u8; 24];
         for (j, &a) in placed.atoms(k).iter().enumerate() {
             let l = src.atoms[a as usize].line;
-            let name = cols(l, 12, 16);
-            let element = match cols(l, 76, 78) {
-                "" => name
-                    .trim_start_matches(|c: char| c.is_ascii_digit())
-                    .get(..1)
-                    .unwrap_or("X"),
-                e => e,
-            };
-            let charge = match cols(l, 78, 80).as_bytes() {
-                [d, b'+'] if d.is_ascii_digit() => (*d as char).to_string(),
-                [d, b'-'] if d.is_ascii_digit() => format!("-{}", *d as char),
-                _ => "?".into(),
-            };
-            let opt = |s: &str| {
-                if s.is_empty() {
-                    ".".to_owned()
-                } else {
-                    cif_value(s)
-                }
-            };
-            let p = placed.position(k, j);
-            let mut xyz = String::with_capacity(40);
-            for v in p {
-                let d = fixed3(v, &mut tmp).ok_or_else(|| Error::input("non-finite coordinate"))?;
-                xyz.push_str(std::str::from_utf8(d).unwrap_or("?"));
-                xyz.push(' ');
-            }
-            let res = cif_value(cols(l, 17, 20));
-            let seq = cif_value(cols(l, 22, 26));
-            let line = format!(
-                "{} {} {} {} {} {res} {} {seq} {} {xyz}{} {} {charge} {seq} {res} {} {} 1 {res}\n",
-                cols(l, 0, 6),
-                serial_start[k] + j,
-                cif_value(element),
-                cif_value(name),
-                opt(cols(l, 16, 17)),
-                copy.label,
-                match cols(l, 26, 27) {
-                    "" => "?".to_owned(),
-                    c => cif_value(c),
-                },
-                cif_value(cols(l, 54, 60)),
-                cif_value(cols(l, 60, 66)),
-                copy.auth,
-                cif_value(name),
-            );
-            buf.extend_from_slice(line.as_bytes());
+            let (p, read) = (placed.position(k, j), placed.source(k, j));
+            let row = pdb_row(l, serial_start[k] + j, &placed.copies[k], p, read)?;
+            buf.extend_from_slice(row.as_bytes());
         }
         Ok(())
     })?;
+    writeln!(out, "#\nloop_\n_struct_asym.id")?;
+    for c in placed.copies {
+        writeln!(out, "{}", c.label)?;
+    }
     writeln!(out, "#")?;
+    write_assembly(placed, out)?;
+    writeln!(out, "#")?;
+    if !src.conect.is_empty() {
+        eprintln!("note: CONECT records are not carried to mmCIF output");
+    }
     Ok(())
 }

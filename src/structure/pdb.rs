@@ -26,6 +26,25 @@ pub struct Pdb {
     frames: [CrystalRows; 2],
     /// First line of MTRIXn and of REMARK 350 BIOMTn records, if any.
     operators: [Option<usize>; 2],
+    /// What `rot assemble` builds copies from, as read.
+    pub(crate) records: Records,
+}
+
+/// The records of a PDB file that describe copies and bonds, kept as
+/// byte ranges of the text (lines without their endings) for `rot
+/// assemble`, which interprets them.
+#[derive(Default)]
+pub(crate) struct Records {
+    /// Each atom's line.
+    pub(crate) atom_lines: Vec<(usize, usize)>,
+    /// Per atom: its ANISOU line (the ANISOU record right after it that
+    /// names the same atom, columns 7–27).
+    pub(crate) anisou_lines: Vec<Option<(usize, usize)>>,
+    /// CRYST1, REMARK 350, REMARK 290 and CONECT lines, in file order,
+    /// with their line numbers.
+    pub(crate) other: Vec<(usize, (usize, usize))>,
+    /// Where the first ATOM/HETATM or MODEL record starts (the header ends).
+    pub(crate) header_end: Option<usize>,
 }
 
 /// The three SCALEn or ORIGXn records: (byte offset of column 11, line
@@ -99,6 +118,7 @@ pub fn parse(text: &str) -> Result<Pdb, String> {
         anisou: Vec::new(),
         frames: Default::default(),
         operators: [None; 2],
+        records: Records::default(),
     };
     let mut offset = 0;
     let mut model = 1;
@@ -106,35 +126,23 @@ pub fn parse(text: &str) -> Result<Pdb, String> {
         let n = i + 1;
         let b = body(line);
         let head = b.get(..6).unwrap_or(b).to_ascii_uppercase();
+        let span = (offset, offset + b.len());
         if head.starts_with("MODEL") && b.as_bytes().get(5).is_none_or(|c| *c == b' ') {
+            pdb.records.header_end.get_or_insert(offset);
             model = model_number(b, n, model)?;
         } else if is_atom(b) {
-            needs(b, 54, n, "ATOM/HETATM", "the coordinates (columns 31-54)")?;
-            let p = [
-                field(b, 30, 38, n, "x")?,
-                field(b, 38, 46, n, "y")?,
-                field(b, 46, 54, n, "z")?,
-            ];
-            pdb.idents
-                .push(identity(b, model, p, pdb.positions.len(), n));
-            pdb.positions.push(p);
-            pdb.atom_at.push(offset + 30);
-            pdb.atoms.push(AtomRef {
-                line: n,
-                name: b[12..16].trim().to_owned(),
-            });
+            pdb.push_atom(b, n, span, model)?;
         } else if head == "ANISOU" {
-            needs(b, 70, n, "ANISOU", "the six U values (columns 29-70)")?;
-            let mut u = [0.0; 6];
-            for (k, v) in u.iter_mut().enumerate() {
-                *v = field(b, 28 + 7 * k, 35 + 7 * k, n, "ANISOU")? * 1e-4;
+            pdb.push_anisou(text, b, n, span)?;
+        } else if head == "CRYST1" || head == "CONECT" || head == "REMARK" {
+            if head != "REMARK" || matches!(b.get(6..10), Some(" 350" | " 290")) {
+                pdb.records.other.push((n, span));
             }
-            pdb.anisou.push((offset + 28, n, u));
+            if head == "REMARK" && b.get(6..10) == Some(" 350") && b.contains("BIOMT") {
+                pdb.operators[1].get_or_insert(n);
+            }
         } else if head.starts_with("MTRIX") {
             pdb.operators[0].get_or_insert(n);
-        } else if head.starts_with("REMARK") && b.get(6..10) == Some(" 350") && b.contains("BIOMT")
-        {
-            pdb.operators[1].get_or_insert(n);
         } else if let Some((which, row)) = frame_record(&head) {
             let what = head.trim();
             needs(b, 55, n, what, "the matrix and vector (columns 11-55)")?;
@@ -148,6 +156,61 @@ pub fn parse(text: &str) -> Result<Pdb, String> {
         offset += line.len();
     }
     Ok(pdb)
+}
+
+impl Pdb {
+    /// An ATOM/HETATM record: line `n`, body `b` at `span` of the text.
+    fn push_atom(
+        &mut self,
+        b: &str,
+        n: usize,
+        span: (usize, usize),
+        model: i64,
+    ) -> Result<(), String> {
+        self.records.header_end.get_or_insert(span.0);
+        self.records.atom_lines.push(span);
+        self.records.anisou_lines.push(None);
+        needs(b, 54, n, "ATOM/HETATM", "the coordinates (columns 31-54)")?;
+        let p = [
+            field(b, 30, 38, n, "x")?,
+            field(b, 38, 46, n, "y")?,
+            field(b, 46, 54, n, "z")?,
+        ];
+        self.idents
+            .push(identity(b, model, p, self.positions.len(), n));
+        self.positions.push(p);
+        self.atom_at.push(span.0 + 30);
+        self.atoms.push(AtomRef {
+            line: n,
+            name: b[12..16].trim().to_owned(),
+        });
+        Ok(())
+    }
+
+    /// An ANISOU record, the last atom's when it names the same atom.
+    fn push_anisou(
+        &mut self,
+        text: &str,
+        b: &str,
+        n: usize,
+        span: (usize, usize),
+    ) -> Result<(), String> {
+        needs(b, 70, n, "ANISOU", "the six U values (columns 29-70)")?;
+        let mut u = [0.0; 6];
+        for (k, v) in u.iter_mut().enumerate() {
+            *v = field(b, 28 + 7 * k, 35 + 7 * k, n, "ANISOU")? * 1e-4;
+        }
+        self.anisou.push((span.0 + 28, n, u));
+        if let (Some(&(a, _)), Some(last)) = (
+            self.records.atom_lines.last(),
+            self.records.anisou_lines.last_mut(),
+        ) {
+            if text.get(a + 6..a + 27) == b.get(6..27) && last.is_none() {
+                *last = Some(span);
+            }
+        }
+        Ok(())
+    }
 }
 
 /// The serial of a MODEL record (blank: the one after `previous`).
