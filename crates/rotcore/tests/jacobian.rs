@@ -173,3 +173,118 @@ fn axis_chain_of_four_axes() {
         assert!(d[k].max_abs_diff(&fd) < TOL, "axis {k}");
     }
 }
+
+/// `Σₙ cₙ Kⁿ` for `K = [φ]×`, summed in f64 to 60 terms (the reference
+/// for the closed forms: `J_l = Σ Kⁿ/(n+1)!`, `exp K = Σ Kⁿ/n!`).
+fn matrix_series(phi: Vec3<f64>, coefficient: impl Fn(u32) -> f64) -> Matrix3<f64> {
+    let k = cross_matrix(phi);
+    let mut term = Matrix3::IDENTITY;
+    let mut sum = Matrix3::IDENTITY.scale(coefficient(0));
+    for n in 1..60 {
+        term = term.mul_mat(&k);
+        let c = coefficient(n);
+        for i in 0..3 {
+            for j in 0..3 {
+                sum.m[i][j] += c * term.m[i][j];
+            }
+        }
+    }
+    sum
+}
+
+fn inv_factorial(n: u32) -> f64 {
+    (1..=n).fold(1.0, |f, k| f / f64::from(k))
+}
+
+proptest! {
+    #[test]
+    fn cross_matrix_is_the_cross_product(v in vec_seed(3.0), x in vec_seed(3.0)) {
+        let (v, x) = (Vec3::from_array(v), Vec3::from_array(x));
+        prop_assert!((cross_matrix(v).mul_vec(x) - v.cross(x)).max_abs() < 1e-14);
+        // Skew: [v]×ᵀ = −[v]× = [−v]×.
+        prop_assert!(cross_matrix(v).transpose().max_abs_diff(&cross_matrix(-v)) == 0.0);
+    }
+
+    /// The left Jacobian against its power series `Σ [φ]×ⁿ/(n+1)!` at every
+    /// angle up to π (both branches of the coefficients, and across the
+    /// switch to the Taylor series at θ = 1/4); the relations between the
+    /// four matrices: `J_r(φ) = J_l(−φ) = J_l(φ)ᵀ`, `J φ = φ`, and the
+    /// same for the inverses.
+    #[test]
+    fn jacobians_against_their_series(dir in vec_seed(1.0), theta in prop_oneof![0.0f64..3.1, 0.2f64..0.3, 0.0f64..1e-3]) {
+        let Some(n) = Vec3::from_array(dir).try_normalize() else { return Ok(()) };
+        let phi = n * theta;
+        let jl = left_jacobian(phi);
+        let series = matrix_series(phi, |k| inv_factorial(k + 1));
+        prop_assert!(jl.max_abs_diff(&series) < 4e-16 * (1.0 + theta * theta), "θ = {theta}");
+        let jr = right_jacobian(phi);
+        prop_assert!(jr.max_abs_diff(&left_jacobian(-phi)) == 0.0);
+        prop_assert!(jr.max_abs_diff(&jl.transpose()) < 1e-16);
+        prop_assert!(jr.max_abs_diff(&series.transpose()) < 4e-16 * (1.0 + theta * theta));
+        let (jli, jri) = (left_jacobian_inverse(phi), right_jacobian_inverse(phi));
+        prop_assert!(jri.max_abs_diff(&left_jacobian_inverse(-phi)) == 0.0);
+        prop_assert!(jri.max_abs_diff(&jli.transpose()) < 1e-16);
+        let id = Matrix3::IDENTITY;
+        prop_assert!(jl.mul_mat(&jli).max_abs_diff(&id) < 1e-14);
+        prop_assert!(jli.mul_mat(&jl).max_abs_diff(&id) < 1e-14);
+        prop_assert!(jr.mul_mat(&jri).max_abs_diff(&id) < 1e-14);
+        // φ is the fixed axis of every one of them.
+        for m in [jl, jr, jli, jri] {
+            prop_assert!((m.mul_vec(phi) - phi).max_abs() < 1e-14);
+        }
+        // J_l(φ) = exp([φ]×) J_r(φ), and exp against its own series.
+        let r = Quaternion::exp(phi).to_matrix();
+        prop_assert!(jl.max_abs_diff(&r.mul_mat(&jr)) < 1e-14);
+        prop_assert!(r.max_abs_diff(&matrix_series(phi, inv_factorial)) < 1e-14);
+    }
+}
+
+/// Small-angle limits: at φ = 0 every Jacobian is exactly I; for tiny φ,
+/// `J_l = I + ½[φ]× + O(θ²)` and `J_l⁻¹ = I − ½[φ]× + [φ]×²/12 + O(θ⁴)`.
+#[test]
+fn jacobians_at_and_near_zero() {
+    let id = Matrix3::<f64>::IDENTITY;
+    for f in [
+        left_jacobian,
+        right_jacobian,
+        left_jacobian_inverse,
+        right_jacobian_inverse,
+    ] {
+        assert_eq!(f(Vec3::ZERO), id);
+    }
+    assert_eq!(left_jacobian(Vec3::<f32>::ZERO), Matrix3::IDENTITY);
+    for theta in [1e-12, 1e-8, 1e-6] {
+        let phi = Vec3::new(0.6, -0.8, 0.0) * theta;
+        let k = cross_matrix(phi);
+        let k2 = k.mul_mat(&k);
+        let mut first = id;
+        let mut inverse = id;
+        for i in 0..3 {
+            for j in 0..3 {
+                first.m[i][j] += 0.5 * k.m[i][j] + k2.m[i][j] / 6.0;
+                inverse.m[i][j] += -0.5 * k.m[i][j] + k2.m[i][j] / 12.0;
+            }
+        }
+        // To the rounding of the diagonal's 1 + O(θ²).
+        assert!(left_jacobian(phi).max_abs_diff(&first) < 2.5e-16, "{theta}");
+        assert!(
+            left_jacobian_inverse(phi).max_abs_diff(&inverse) < 2.5e-16,
+            "{theta}"
+        );
+        // The f32 series branch gives the same to f32 rounding.
+        let j32 = left_jacobian_inverse(phi.cast::<f32>()).cast::<f64>();
+        assert!(j32.max_abs_diff(&inverse) < 1e-7);
+    }
+}
+
+/// The inverse near its singularity (θ → 2π is singular; just below π it
+/// is still accurate), and for |φ| between π and 2π (the closed form holds
+/// there too, though `log` no longer inverts `exp`).
+#[test]
+fn jacobian_inverse_beyond_pi() {
+    for theta in [3.0, 3.14, 4.0, 5.5] {
+        let phi = Vec3::new(2.0, 1.0, -2.0) * (theta / 3.0);
+        let p = left_jacobian(phi).mul_mat(&left_jacobian_inverse(phi));
+        assert!(p.max_abs_diff(&Matrix3::IDENTITY) < 1e-13, "θ = {theta}");
+    }
+}

@@ -595,3 +595,312 @@ fn random_takes_three_uniforms_in_order() {
     let u = [d.next_f64(), d.next_f64(), d.next_f64()];
     assert_eq!(first, Quaternion::from_uniforms(u[0], u[1], u[2]));
 }
+
+/// The angle of the relative rotation from the matrices alone:
+/// `R = R_b R_aᵀ`, `cos θ = (tr R − 1)/2`, `sin θ = |vee(R − Rᵀ)|/2`.
+fn matrix_angle(a: &Quaternion<f64>, b: &Quaternion<f64>) -> f64 {
+    let r = b.to_matrix().mul_mat(&a.to_matrix().transpose());
+    let m = &r.m;
+    let v = Vec3::new(m[2][1] - m[1][2], m[0][2] - m[2][0], m[1][0] - m[0][1]);
+    (v.norm() / 2.0).atan2((r.trace() - 1.0) / 2.0)
+}
+
+fn distances_from_matrices<T: Real>(a: [f64; 4], b: [f64; 4]) -> Result<(), TestCaseError> {
+    let (a, b) = (quat::<T>(a), quat::<T>(b));
+    let (a64, b64) = (a.cast::<f64>(), b.cast::<f64>());
+    let theta = matrix_angle(&a64, &b64);
+    let tol = eps::<T>(64.0) + 1e-14;
+    prop_assert!((geodesic_distance(&a, &b).to_f64() - theta).abs() <= tol);
+    prop_assert!((b.angle_between(&a).to_f64() - theta).abs() <= tol);
+    prop_assert!((a.magnitude().to_f64() - matrix_angle(&Quaternion::IDENTITY, &a64)).abs() <= tol);
+    // Chordal = ‖R_a − R_b‖_F = 2√2 sin(θ/2); quaternion chordal = 2 sin(θ/4).
+    let fro = (a64.to_matrix() - b64.to_matrix())
+        .to_row_major()
+        .iter()
+        .map(|x| x * x)
+        .sum::<f64>()
+        .sqrt();
+    prop_assert!((chordal_distance(&a, &b).to_f64() - fro).abs() <= 4.0 * tol);
+    prop_assert!((fro - 2.0 * 2f64.sqrt() * (theta / 2.0).sin()).abs() <= 1e-14);
+    let qd = quaternion_distance(&a, &b).to_f64();
+    prop_assert!((qd - 2.0 * (theta / 4.0).sin()).abs() <= tol);
+    let (x, y) = (a64.to_array(), b64.to_array());
+    let minus = (0..4).map(|i| (x[i] - y[i]).powi(2)).sum::<f64>().sqrt();
+    let plus = (0..4).map(|i| (x[i] + y[i]).powi(2)).sum::<f64>().sqrt();
+    prop_assert!((qd - minus.min(plus)).abs() <= tol);
+    // Distances are blind to the sign of either quaternion.
+    let neg = Quaternion::try_from_array(b.to_array().map(|x| -x)).unwrap();
+    prop_assert_eq!(geodesic_distance(&a, &neg), geodesic_distance(&a, &b));
+    prop_assert_eq!(chordal_distance(&a, &neg), chordal_distance(&a, &b));
+    prop_assert_eq!(quaternion_distance(&a, &neg), quaternion_distance(&a, &b));
+    // Forms convert to the same distances.
+    let ra: Rotation3<T> = a.convert().unwrap();
+    prop_assert!((ra.chordal_distance_to(&b).to_f64() - fro).abs() <= 8.0 * tol);
+    Ok(())
+}
+
+proptest! {
+    #[test]
+    fn distances_agree_with_the_matrices(a in quat_seed(), b in quat_seed()) {
+        both!(distances_from_matrices(a, b));
+    }
+}
+
+/// Distance at the ends of its range: 0 for equal rotations (either sign),
+/// π, 2√2 and √2 for a half-turn apart, each to the last bit or two.
+#[test]
+fn distances_at_zero_and_a_half_turn() {
+    let a = Quaternion::exp(Vec3::new(0.3, -0.4, 1.1_f64));
+    let neg = Quaternion::try_from_array(a.to_array().map(|x| -x)).unwrap();
+    assert_eq!(geodesic_distance(&a, &a), 0.0);
+    assert_eq!(geodesic_distance(&a, &neg), 0.0);
+    assert_eq!(chordal_distance(&a, &neg), 0.0);
+    assert_eq!(quaternion_distance(&a, &neg), 0.0);
+    let b = a * Quaternion::try_new(0.0, 0.6, 0.8, 0.0).unwrap();
+    assert!((geodesic_distance(&a, &b) - PI).abs() < 1e-15);
+    assert!((chordal_distance(&a, &b) - 8f64.sqrt()).abs() < 4e-15);
+    assert!((quaternion_distance(&a, &b) - 2f64.sqrt()).abs() < 4e-16);
+    // Never outside the documented ranges [0, π] and [0, √2], however the
+    // rounding of the product falls.
+    assert!(
+        geodesic_distance(&a, &b) <= PI,
+        "{} > π",
+        geodesic_distance(&a, &b)
+    );
+    assert!(quaternion_distance(&a, &b) <= 2f64.sqrt());
+    assert!(b.angle_between(&a) <= PI && a.magnitude() <= PI);
+    assert!(a.approx_eq_angle(&b, PI));
+    assert!(!a.approx_eq_angle(&b, 3.14));
+    assert!(a.approx_eq_angle(&neg, 0.0));
+    // approx_eq_angle is ≤ at its edge, whatever the forms.
+    let c = Quaternion::exp(Vec3::new(0.0, 0.0, 0.5_f64));
+    let d = AxisAngle::try_new(Vec3::Z, 0.75_f64).unwrap();
+    let gap = c.angle_between(&d);
+    assert!(c.approx_eq_angle(&d, gap) && !c.approx_eq_angle(&d, gap * (1.0 - 1e-15)));
+}
+
+/// Exponential and logarithm at 0 and π, and the SE(3) power law:
+/// `X^0 = I`, `X^1 = X`, `X^2 = X X`, `(X^½)² = X`, `X^a X^b = X^(a+b)`
+/// (the same screw), interpolation from `a` at 0 to `b` at 1.
+fn rigid_powers<T: Real>(w: [f64; 3], v: [f64; 3], a: f64, b: f64) -> Result<(), TestCaseError> {
+    let (w, v) = (vec3::<T>(w), vec3::<T>(v));
+    let x = RigidTransform::exp(w, v);
+    let tol = eps::<T>(512.0) * (1.0 + v.norm().to_f64());
+    let close = |p: &RigidTransform<T>, q: &RigidTransform<T>| {
+        p.rotation.angle_between(&q.rotation).to_f64() <= tol
+            && vec_diff(p.translation, q.translation) <= tol * 4.0
+    };
+    prop_assert!(close(&x.powf(T::ZERO), &RigidTransform::IDENTITY));
+    prop_assert!(close(&x.powf(T::ONE), &x));
+    prop_assert!(close(&x.powf(T::TWO), &(x * x)));
+    let h = x.powf(T::HALF);
+    prop_assert!(close(&(h * h), &x));
+    let (ta, tb) = (T::from_f64(a), T::from_f64(b));
+    prop_assert!(close(&(x.powf(ta) * x.powf(tb)), &x.powf(ta + tb)));
+    let (wp, vp) = x.powf(ta).log();
+    prop_assert!(vec_diff(wp, w * ta) <= tol && vec_diff(vp, v * ta) <= tol * 4.0);
+    let start = RigidTransform::new(
+        Quaternion::exp(vec3::<T>([0.7, -0.2, 0.1])),
+        vec3([-1.0, 0.5, 2.0]),
+    );
+    let end = start * x;
+    prop_assert!(close(&start.interpolate(&end, T::ZERO), &start));
+    prop_assert!(close(&start.interpolate(&end, T::ONE), &end));
+    Ok(())
+}
+
+proptest! {
+    #[test]
+    fn rigid_powers_follow_the_screw(w in vec_seed(1.7), v in vec_seed(3.0), a in -1.0f64..1.0, b in -1.0f64..1.0) {
+        both!(rigid_powers(w, v, a, b));
+    }
+}
+
+#[test]
+fn exp_log_and_powers_at_the_ends() {
+    assert_eq!(Quaternion::exp(Vec3::<f64>::ZERO), Quaternion::IDENTITY);
+    assert_eq!(Quaternion::<f64>::IDENTITY.log(), Vec3::ZERO);
+    assert_eq!(Quaternion::<f64>::IDENTITY.powf(2.5), Quaternion::IDENTITY);
+    assert_eq!(Quaternion::<f64>::IDENTITY.powi(-7), Quaternion::IDENTITY);
+    let q = Quaternion::exp(Vec3::new(0.0, 0.3, 0.0_f64));
+    assert_eq!(q.powi(0), Quaternion::IDENTITY);
+    assert_eq!(q.powi(1), q);
+    // Tiny angles keep their relative accuracy through exp, log and powf.
+    let v = Vec3::new(3e-20, -4e-20, 0.0_f64);
+    let t = Quaternion::exp(v);
+    assert_eq!(t.vector(), v * 0.5);
+    assert_eq!(t.log(), v);
+    assert!((t.powf(3.0).log() - v * 3.0).max_abs() < 1e-35);
+    // log of the negated quaternion is the same rotation vector, and the
+    // half-turn has |log| = π.
+    let neg = Quaternion::try_from_array(q.to_array().map(|x| -x)).unwrap();
+    assert!((neg.log() - q.log()).max_abs() < 1e-16);
+    assert!((neg.powf(0.5).log() - q.log() * 0.5).max_abs() < 1e-16);
+    let half = Quaternion::try_new(0.0, 0.0, 1.0, 0.0_f64).unwrap();
+    assert!((half.log() - Vec3::new(0.0, 0.0, PI)).max_abs() < 1e-15);
+    assert!((half.powf(0.5).log() - Vec3::new(0.0, 0.0, PI / 2.0)).max_abs() < 1e-15);
+    // Negative integer powers are powers of the inverse.
+    let r = Quaternion::exp(Vec3::new(0.4, -0.1, 0.2_f64));
+    let cube = r.inverse() * r.inverse() * r.inverse();
+    assert!(r.powi(-3).angle_between(&cube) < 4e-15);
+    assert!(r.powi(6).angle_between(&r.powf(6.0)) < 1e-14);
+    assert!(r.powi(5).angle_between(&r.powf(5.0)) < 1e-14);
+}
+
+/// Keyframe slerp: each keyframe (the last one included), the interval
+/// chosen at and between keyframe times, constant angular rate within an
+/// interval, and the errors with their fields and messages.
+#[test]
+fn keyframe_slerp_intervals_and_errors() {
+    let times = [0.0, 0.5, 2.0, 2.25_f64];
+    let keys: Vec<Quaternion<f64>> = [0.0, 1.0, -0.5, 0.25]
+        .iter()
+        .map(|a| Quaternion::exp(Vec3::new(0.0, 0.0, *a)))
+        .collect();
+    let s = Slerp::try_new(&times, &keys).unwrap();
+    assert_eq!(s.times(), &times);
+    // About one axis the angle is piecewise linear in t.
+    let angle = |t: f64| {
+        let i = (0..3).find(|&i| t <= times[i + 1]).unwrap();
+        let f = (t - times[i]) / (times[i + 1] - times[i]);
+        let a = [0.0, 1.0, -0.5, 0.25];
+        a[i] + f * (a[i + 1] - a[i])
+    };
+    for k in 0..=90 {
+        let t = 2.25 * f64::from(k) / 90.0;
+        let got = s.at(t).unwrap().log().z;
+        assert!((got - angle(t)).abs() < 1e-15, "{t}: {got} vs {}", angle(t));
+    }
+    assert!((s.at(2.25).unwrap().log().z - 0.25).abs() < 1e-15);
+    for (t, k) in times.iter().zip(&keys) {
+        assert!(s.at(*t).unwrap().angle_between(k) < 2e-15, "at {t}");
+    }
+    assert_eq!(
+        s.at(2.5),
+        Err(InterpolationError::OutOfRange {
+            time: 2.5,
+            first: 0.0,
+            last: 2.25
+        })
+    );
+    assert!(s.at(f64::INFINITY).is_err());
+    assert_eq!(
+        Slerp::try_new(&[0.0, f64::NAN, 1.0], &keys[..3]).unwrap_err(),
+        InterpolationError::NotIncreasing { index: 1 }
+    );
+    assert_eq!(
+        Slerp::try_new(&[f64::NEG_INFINITY, 0.0], &keys[..2]).unwrap_err(),
+        InterpolationError::NotIncreasing { index: 0 }
+    );
+    assert_eq!(
+        Slerp::try_new(&[0.0, 1.0, 1.0], &keys[..3]).unwrap_err(),
+        InterpolationError::NotIncreasing { index: 2 }
+    );
+    assert_eq!(
+        Slerp::try_new(&[0.0], &keys[..1]).unwrap_err(),
+        InterpolationError::TooFewKeyframes {
+            given: 1,
+            needed: 2
+        }
+    );
+    assert_eq!(
+        Slerp::try_new(&times, &keys[..3]).unwrap_err(),
+        InterpolationError::LengthMismatch {
+            times: 4,
+            rotations: 3
+        }
+    );
+    let messages = [
+        (
+            InterpolationError::TooFewKeyframes {
+                given: 1,
+                needed: 2,
+            },
+            "1 keyframe(s) given; at least 2",
+        ),
+        (
+            InterpolationError::LengthMismatch {
+                times: 4,
+                rotations: 3,
+            },
+            "4 times but 3 rotations",
+        ),
+        (
+            InterpolationError::NotIncreasing { index: 2 },
+            "(keyframe 2 is not)",
+        ),
+        (
+            InterpolationError::OutOfRange {
+                time: 2.5,
+                first: 0.0,
+                last: 2.25,
+            },
+            "time 2.5 is outside the keyframe range [0, 2.25]",
+        ),
+        (
+            InterpolationError::NoConvergence {
+                passes: 9,
+                change: 0.25,
+            },
+            "after 9 passes (last change 2.5e-1)",
+        ),
+    ];
+    for (e, text) in messages {
+        assert!(e.to_string().contains(text), "{e}");
+    }
+}
+
+/// slerp between quaternions 90° apart on S³ (rotations a half-turn apart,
+/// dot product 0): the arc towards `other` as given, at constant angular
+/// speed, for a general pair (not only the identity), in f32 and f64.
+#[test]
+fn slerp_at_zero_dot_constant_speed() {
+    let a = Quaternion::exp(Vec3::new(0.3, -0.7, 0.2_f64));
+    let b = a * Quaternion::try_new(0.0, 0.6, 0.8, 0.0).unwrap();
+    assert!(a.dot(&b).abs() < 1e-16);
+    let axis = Vec3::new(0.0, 0.6, 0.8);
+    for k in 0..=8 {
+        let t = f64::from(k) / 8.0;
+        let m = a.slerp(&b, t);
+        let want = a * Quaternion::exp(axis * (t * PI));
+        assert!(m.approx_eq(&want, 1e-15), "{t}: {m:?} vs {want:?}");
+        assert!((a.angle_between(&m) - t * PI).abs() < 1e-15);
+    }
+    let (a32, b32) = (a.cast::<f32>(), b.cast::<f32>());
+    let m = a32.slerp(&b32, 0.25).cast::<f64>();
+    assert!(m.approx_eq(&(a * Quaternion::exp(axis * (0.25 * PI))), 1e-6));
+}
+
+/// Near and at a half-turn the rounding of unit quaternions can make
+/// `|a − b|² > 2`; the distances still stay in their documented ranges
+/// (an angle above π would be no rotation angle at all).
+fn half_turn_ranges<T: Real>(a: [f64; 4], axis: [f64; 3]) -> Result<(), TestCaseError> {
+    let Some(n) = Vec3::from_array(axis).try_normalize() else {
+        return Ok(());
+    };
+    let a = quat::<T>(a);
+    let n = n.cast::<T>();
+    let half = Quaternion::from_axis_angle_unchecked(n, T::PI);
+    let (pi, root2) = (T::PI, T::TWO.sqrt());
+    prop_assert!(half.magnitude() <= pi, "{}", half.magnitude());
+    for b in [
+        a * half,
+        half * a,
+        a * Quaternion::exp(n * (T::PI - T::EPSILON)),
+    ] {
+        prop_assert!(a.angle_between(&b) <= pi, "{} > π", a.angle_between(&b));
+        prop_assert!(b.angle_between(&a) <= pi);
+        prop_assert!(geodesic_distance(&a, &b) <= pi);
+        prop_assert!(quaternion_distance(&a, &b) <= root2);
+        prop_assert!(chordal_distance(&a, &b) <= T::TWO * root2);
+        prop_assert!((pi - a.angle_between(&b)).to_f64() <= eps::<T>(8.0));
+    }
+    Ok(())
+}
+
+proptest! {
+    #[test]
+    fn distances_stay_in_range_at_a_half_turn(a in quat_seed(), axis in vec_seed(1.0)) {
+        both!(half_turn_ranges(a, axis));
+    }
+}

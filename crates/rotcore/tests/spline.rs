@@ -140,3 +140,42 @@ fn spline_errors() {
         Err(InterpolationError::OutOfRange { .. })
     ));
 }
+
+proptest! {
+    /// At every keyframe, one-sided differences of the rotation from the
+    /// left and from the right give the same angular rate (C¹), and
+    /// one-sided differences of the rate the same acceleration (C²), both
+    /// equal to the sample reported at the keyframe; the rotation there is
+    /// the keyframe. Properties of any C² interpolating spline.
+    #[test]
+    fn one_sided_differences_agree_at_the_keyframes(gaps in prop::collection::vec(0.3f64..2.0, 2..6), steps in prop::collection::vec(vec_seed(1.0), 6), step in 0.05f64..1.5) {
+        let (times, keys) = keyframes::<f64>(&gaps, &steps, step);
+        let s = RotationSpline::try_new(&times, &keys).unwrap();
+        prop_assert_eq!(s.times(), &times[..]);
+        let h = 1e-6;
+        for (k, tk) in times.iter().enumerate() {
+            let at = s.at(*tk).unwrap();
+            prop_assert!(at.rotation.angle_between(&keys[k]) < 1e-12, "keyframe {k}");
+            let scale = 1.0 + at.angular_acceleration.norm() + at.angular_rate.norm().powi(2);
+            if k > 0 {
+                let before = s.at(tk - h).unwrap();
+                let rate = (at.rotation * before.rotation.inverse()).log() / h;
+                prop_assert!((rate - at.angular_rate).norm() < 1e-5 * scale, "left rate at {k}: {rate:?} vs {:?}", at.angular_rate);
+                let acc = (at.angular_rate - before.angular_rate) / h;
+                prop_assert!((acc - at.angular_acceleration).norm() < 1e-4 * scale, "left acceleration at {k}");
+            }
+            if k + 1 < times.len() {
+                let after = s.at(tk + h).unwrap();
+                let rate = (after.rotation * at.rotation.inverse()).log() / h;
+                prop_assert!((rate - at.angular_rate).norm() < 1e-5 * scale, "right rate at {k}: {rate:?} vs {:?}", at.angular_rate);
+                let acc = (after.angular_rate - at.angular_rate) / h;
+                prop_assert!((acc - at.angular_acceleration).norm() < 1e-4 * scale, "right acceleration at {k}");
+            }
+        }
+        // Outside the keyframes: errors at both ends.
+        let (first, last) = (times[0], times[times.len() - 1]);
+        prop_assert!(s.at(first - 1e-9).is_err());
+        prop_assert!(s.at(last + 1e-9).is_err());
+        prop_assert!(s.at(f64::NAN).is_err());
+    }
+}

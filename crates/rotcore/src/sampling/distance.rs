@@ -29,14 +29,17 @@ use crate::{Quaternion, Real, RotationForm};
 /// `(|a − b|², |a + b|²)` for `a`, `b` signed so that `a·b ≥ 0`; the
 /// second is `4 − |a − b|²` (both unit), in `[2, 4]`, so no accuracy is
 /// lost there, while the first is summed from the differences and keeps
-/// its relative accuracy for nearby rotations.
+/// its relative accuracy for nearby rotations. The first is at most 2
+/// (`a·b ≥ 0`): near a half-turn the rounding of the unit quaternions can
+/// push the sum past 2, which would give an angle above π, so it is
+/// capped there.
 #[inline]
 fn half_chords_squared<T: Real>(a: &Quaternion<T>, b: &Quaternion<T>) -> (T, T) {
     let (x, y) = (a.to_array(), b.to_array());
     let flip = if a.dot(b) < T::ZERO { -T::ONE } else { T::ONE };
     let d = |i: usize| x[i] - y[i] * flip;
-    let d2 = d(0) * d(0) + d(1) * d(1) + d(2) * d(2) + d(3) * d(3);
-    (d2, (T::TWO * T::TWO - d2).max(T::ZERO))
+    let d2 = (d(0) * d(0) + d(1) * d(1) + d(2) * d(2) + d(3) * d(3)).min(T::TWO);
+    (d2, T::TWO * T::TWO - d2)
 }
 
 /// The geodesic distance: the angle in `[0, π]` of the rotation taking `a`
