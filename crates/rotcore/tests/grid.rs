@@ -226,7 +226,11 @@ fn healpix_centres(n: usize) -> Vec<(f64, f64)> {
             (4 * ring, 1.0 - i * i / (3.0 * nf * nf), 0.5 * dphi, dphi)
         } else if ring <= 3 * n {
             // Rings N, N + 2, … start half a pixel east of φ = 0.
-            let s = if (ring - n) % 2 == 0 { 0.5 } else { 0.0 };
+            let s = if (ring - n).is_multiple_of(2) {
+                0.5
+            } else {
+                0.0
+            };
             let dphi = std::f64::consts::FRAC_PI_2 / nf;
             (
                 4 * n,

@@ -282,7 +282,7 @@ fn jacobians_at_and_near_zero() {
 /// there too, though `log` no longer inverts `exp`).
 #[test]
 fn jacobian_inverse_beyond_pi() {
-    for theta in [3.0, 3.14, 4.0, 5.5] {
+    for theta in [3.0, 3.1, 4.0, 5.5] {
         let phi = Vec3::new(2.0, 1.0, -2.0) * (theta / 3.0);
         let p = left_jacobian(phi).mul_mat(&left_jacobian_inverse(phi));
         assert!(p.max_abs_diff(&Matrix3::IDENTITY) < 1e-13, "θ = {theta}");

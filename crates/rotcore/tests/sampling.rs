@@ -670,7 +670,7 @@ fn distances_at_zero_and_a_half_turn() {
     assert!(quaternion_distance(&a, &b) <= 2f64.sqrt());
     assert!(b.angle_between(&a) <= PI && a.magnitude() <= PI);
     assert!(a.approx_eq_angle(&b, PI));
-    assert!(!a.approx_eq_angle(&b, 3.14));
+    assert!(!a.approx_eq_angle(&b, PI - 1e-3));
     assert!(a.approx_eq_angle(&neg, 0.0));
     // approx_eq_angle is ≤ at its edge, whatever the forms.
     let c = Quaternion::exp(Vec3::new(0.0, 0.0, 0.5_f64));
