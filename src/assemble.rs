@@ -348,8 +348,8 @@ fn read_model<'a>(text: &'a str, format: Format, name: &str) -> Result<(Model, S
             let (m, s) = cif::read(text).map_err(|e| Error::input(format!("{name}: {e}")))?;
             Ok((m, Source::Cif(Box::new(s))))
         }
-        Format::Xyz => Err(Error::input(format!(
-            "{name}: XYZ files have no chains or operators; use PDB or mmCIF"
+        Format::Xyz | Format::Gro => Err(Error::input(format!(
+            "{name}: XYZ and GRO files have no chains or operators; use PDB or mmCIF"
         ))),
     }
 }
@@ -419,8 +419,8 @@ fn output_format(a: &Args, input: Format) -> Result<Format> {
         return Ok(input);
     }
     match Format::from_path(&a.output) {
-        Some(Format::Xyz) => Err(Error::input(
-            "assemblies are written as PDB or mmCIF, not XYZ",
+        Some(Format::Xyz | Format::Gro) => Err(Error::input(
+            "assemblies are written as PDB or mmCIF, not XYZ or GRO",
         )),
         Some(f) => Ok(f),
         None => Ok(input),

@@ -23,6 +23,7 @@ mod slerp;
 mod structure;
 mod superpose;
 mod symop;
+mod traj;
 mod transform;
 
 use clap::{Parser, Subcommand};

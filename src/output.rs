@@ -293,6 +293,19 @@ impl Outputs {
         }
     }
 
+    /// The temporary file of `slot` as a seekable writer, for formats whose
+    /// header is completed at the end (DCD's frame count); `None` for a
+    /// stream (standard output, a FIFO) or a `.gz` name.
+    pub fn seekable(&mut self, slot: Slot) -> Option<&mut BufWriter<std::fs::File>> {
+        match &mut self.items[slot.0].sink {
+            Sink::Temp {
+                w: Some(FileWriter::Plain(w)),
+                ..
+            } => Some(w),
+            _ => None,
+        }
+    }
+
     /// Writes `bytes` to `slot`.
     ///
     /// # Errors

@@ -6,6 +6,7 @@ use crate::error::{Error, Result};
 use crate::output::Outputs;
 use crate::structure::atoms::{self, Atom, Selection};
 use crate::structure::{self, Format};
+use crate::traj::{self, FrameArgs};
 use rotcore::{RigidTransform, Trim, Vec3};
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
@@ -18,6 +19,17 @@ Examples:
   rot superpose a.pdb b.pdb --fit-on ca --score-on heavy --json
   rot superpose a.cif.gz b.cif.gz --trim 2 --cycles 5 -o a_on_b.cif.gz
   rot superpose --ensemble nmr.pdb --reference 1 -o aligned.pdb
+  rot superpose --ensemble md.xtc --top md.gro -o fitted.xtc --json
+  rot superpose --ensemble md.dcd --top md.pdb --reference-file xtal.cif --step 10
+
+Trajectories (.xtc, .dcd, with --top TOP: a PDB, mmCIF or GRO file with the
+same atoms in the same order): frames are numbered from 0; --start, --stop
+and --step select them as Python's range (stop exclusive); --reference K is
+a frame number (default 0). Each frame is fitted on --select and every atom
+of it moved by that fit; -o writes .xtc or .dcd (box, time and step kept),
+a window of frames at a time. --json prints {\"reference\": K, \"atoms\": n,
+\"frames\": [{\"frame\": i, \"time\": t_ps, \"rmsd\": r}, ...]}. A truncated or
+corrupt frame, a NaN or another atom count is status 2, and no output.
 
 Atoms are paired by (chain, residue number, insertion code, atom name); the
 first alternate location is used. The transform is active: x' = R x + t
@@ -32,12 +44,27 @@ pub struct Args {
     /// The structure to fit onto.
     #[arg(required_unless_present = "ensemble")]
     fixed: Option<PathBuf>,
-    /// Fit every model of this multi-model file onto model --reference.
+    /// Fit every model of this multi-model file (PDB, mmCIF), or every
+    /// frame of this trajectory (.xtc, .dcd, with --top), onto --reference.
     #[arg(long, value_name = "FILE")]
     ensemble: Option<PathBuf>,
-    /// The model the ensemble is fitted onto.
-    #[arg(long, default_value_t = 1, requires = "ensemble", value_name = "K")]
-    reference: i64,
+    /// What the ensemble is fitted onto: a model number of a multi-model
+    /// file (default 1), a frame number of a trajectory (from 0, default 0).
+    #[arg(long, requires = "ensemble", value_name = "K")]
+    reference: Option<i64>,
+    /// Fit a trajectory onto this structure (PDB, mmCIF or GRO) instead:
+    /// its selected atoms paired with the topology's by chain, residue
+    /// number, insertion code and name.
+    #[arg(
+        long,
+        value_name = "REF",
+        requires = "ensemble",
+        conflicts_with = "reference"
+    )]
+    reference_file: Option<PathBuf>,
+    /// Trajectory input: the topology and the frames.
+    #[command(flatten)]
+    frames: FrameArgs,
     /// Write the moved structure here (never an input).
     #[arg(short, long, value_name = "OUT")]
     output: Option<PathBuf>,
@@ -151,6 +178,17 @@ pub fn load(path: &Path, format: Option<Format>) -> Result<Loaded> {
 }
 
 impl Loaded {
+    /// The first model alone, its atoms numbered 0, 1, … in file order
+    /// (the order of a trajectory frame's positions).
+    pub fn first_model(mut self) -> Self {
+        let first = self.atoms[0].model;
+        self.atoms.retain(|a| a.model == first);
+        for (j, a) in self.atoms.iter_mut().enumerate() {
+            a.index = j;
+        }
+        self
+    }
+
     /// `model`, or the first model when `None`; an error lists the models there are.
     ///
     /// # Errors
@@ -471,6 +509,11 @@ impl Args {
     /// # Errors
     /// Status 2 for bad options or input, 1 for I/O failures.
     pub fn run(&self) -> Result {
+        if self.ensemble.is_none() && (self.frames.top.is_some() || self.frames.any_range()) {
+            return Err(Error::input(
+                "--top, --start, --stop and --step are for --ensemble TRAJ",
+            ));
+        }
         match &self.ensemble {
             Some(path) => self.run_ensemble(path),
             None => self.run_pair(),
@@ -619,10 +662,20 @@ impl Args {
     }
 
     fn run_ensemble(&self, path: &Path) -> Result {
+        if traj::is_trajectory(path, &self.frames) {
+            return self.run_trajectory(path);
+        }
+        if self.frames.any_range() || self.reference_file.is_some() {
+            return Err(Error::input(format!(
+                "{}: --start, --stop, --step and --reference-file are for trajectories \
+                 (.xtc, .dcd, with --top)",
+                path.display()
+            )));
+        }
         let mut outputs = Outputs::new(&[path]);
         let slot = outputs.open_if(self.output.as_ref(), Some(path))?;
         let e = load(path, format_for(&self.format, 0, 1, path)?)?;
-        let reference = e.model(Some(self.reference))?;
+        let reference = e.model(Some(self.reference.unwrap_or(1)))?;
         let ens = Ensemble::new(&e, reference, self.select, self.weights)?;
         if !self.allow_degenerate {
             // The reference's fit set decides every model's rotation.
@@ -840,4 +893,221 @@ fn write_models(e: &Loaded, models: &[i64], fits: &[rotgpu::FrameFit]) -> Result
         &rotcore::Matrix3::IDENTITY,
         Vec3::ZERO,
     )
+}
+
+/// The fit set of a trajectory: the frame atoms fitted on, the reference's
+/// coordinates of them, their weights and the reference as the report
+/// names it.
+struct TrajFit {
+    idx: Vec<usize>,
+    reference: Vec<[f32; 3]>,
+    weights: Option<Vec<f32>>,
+    /// JSON value of `"reference"`: the frame number or the file's path.
+    json: String,
+    /// The reference in words.
+    text: String,
+}
+
+/// One fitted frame: its number in the file, time (ps) and RMSD (Å).
+struct FrameRow {
+    frame: usize,
+    time: f64,
+    rmsd: f64,
+}
+
+impl Args {
+    /// `--ensemble TRAJ --top TOP`: every selected frame fitted on SEL
+    /// onto the reference and every atom of it moved by that fit, a
+    /// window of frames at a time (read → fit → move → write), so memory
+    /// does not grow with the number of frames.
+    fn run_trajectory(&self, path: &Path) -> Result {
+        // Parse: the outputs (refused before any work), the topology, the
+        // trajectory (atom counts checked), the frames, the fit set.
+        let top_path = self.frames.top.as_deref().ok_or_else(|| {
+            Error::input(format!(
+                "{}: a trajectory needs --top TOP (PDB, mmCIF or GRO)",
+                path.display()
+            ))
+        })?;
+        let mut inputs = vec![path, top_path];
+        inputs.extend(self.reference_file.as_deref());
+        let mut outputs = Outputs::new(&inputs);
+        let out_format = self.output.as_deref().map(traj::out_format).transpose()?;
+        let slot = outputs.open_if(self.output.as_ref(), Some(path))?;
+        let top = traj::topology(top_path)?;
+        let mut reader = traj::open(path, &top)?;
+        let range = self.frames.range()?;
+        let n_frames = reader.n_frames().map_err(|e| traj::traj_error(&e))?;
+        let total = range.indices(n_frames).count();
+        let fit = self.trajectory_fit_set(path, &top)?;
+        // The device, said on standard error.
+        let w = rotgpu::Workload::Align;
+        let (rotator, on) = crate::device::batch(self.device, fit.weights.is_some(), w)?;
+        eprintln!("{total} frames of {} fitted on {on}", path.display());
+        // The output: XTC or DCD into the temporary beside OUT.
+        let sink = match (slot, out_format, self.output.as_deref()) {
+            (Some(slot), Some(f), Some(p)) => Some(traj::Sink::new(
+                f,
+                outputs.seekable(slot).ok_or_else(|| {
+                    Error::input(format!(
+                        "{}: trajectories are written to files",
+                        p.display()
+                    ))
+                })?,
+                p,
+            )),
+            _ => None,
+        };
+        // Stream the frames through the fit.
+        let long = total * top.atoms.len() >= 5_000_000;
+        let bar = crate::device::progress_bar(total as u64, long, "frames");
+        let mut rows = Vec::with_capacity(total);
+        let mut each = |w: &mut traj::Window| {
+            self.fit_window(w, &fit, &rotator, path, &mut rows)?;
+            bar.inc(w.frames.len() as u64);
+            Ok(())
+        };
+        let sink = traj::stream(&mut reader, range, &mut each, sink)?;
+        bar.finish_and_clear();
+        if let Some(s) = sink {
+            s.finish()?;
+        }
+        // Report, then commit the output.
+        outputs.report(&self.trajectory_report(&fit, &rows));
+        outputs.commit()
+    }
+
+    /// The frame atoms fitted on and the reference: frame --reference of
+    /// the trajectory, or the paired atoms of --reference-file.
+    fn trajectory_fit_set(&self, path: &Path, top: &Loaded) -> Result<TrajFit> {
+        let (idx, reference, json, text) = if let Some(rp) = &self.reference_file {
+            let r = load(rp, None)?;
+            let p = pair(
+                top,
+                top.model(None)?,
+                &r,
+                r.model(None)?,
+                self.select,
+                "fit",
+            )?;
+            let idx: Vec<usize> = p.moving.iter().map(|a| a.index).collect();
+            #[allow(clippy::cast_possible_truncation)]
+            let reference = p.fixed.iter().map(|a| a.xyz.map(|x| x as f32)).collect();
+            let name = rp.display().to_string();
+            (idx, reference, crate::symop::json_string(&name), name)
+        } else {
+            let k = self.reference.unwrap_or(0);
+            let k = usize::try_from(k).map_err(|_| {
+                Error::input(format!("--reference {k}: frames are numbered from 0"))
+            })?;
+            let idx = traj::selected(top, self.select)?;
+            let mut reference = Vec::with_capacity(idx.len());
+            traj::gather(&traj::frame_at(path, k)?, &idx, &mut reference);
+            (idx, reference, k.to_string(), format!("frame {k}"))
+        };
+        if !self.allow_degenerate {
+            let p: Vec<[f64; 3]> = reference.iter().map(|p| p.map(f64::from)).collect();
+            determined(&p, self.select, path)?;
+        }
+        let atoms: Vec<&Atom> = idx.iter().map(|&i| &top.atoms[i]).collect();
+        #[allow(clippy::cast_possible_truncation)]
+        let weights = self
+            .weights_of(&atoms, &top.path)?
+            .map(|w| w.iter().map(|x| *x as f32).collect());
+        Ok(TrajFit {
+            idx,
+            reference,
+            weights,
+            json,
+            text,
+        })
+    }
+
+    /// Fits the frames of one window on the fit set and (with -o) moves
+    /// every atom of each by its fit; one row a frame.
+    fn fit_window(
+        &self,
+        w: &mut traj::Window,
+        fit: &TrajFit,
+        rotator: &rotgpu::Rotator,
+        path: &Path,
+        rows: &mut Vec<FrameRow>,
+    ) -> Result {
+        let n = fit.idx.len();
+        let mut sel = Vec::with_capacity(w.frames.len() * n);
+        for f in &w.frames {
+            traj::gather(f, &fit.idx, &mut sel);
+        }
+        let options = rotgpu::FitOptions::new().with_weights(fit.weights.as_deref());
+        let bad = |e: rotgpu::GpuError| crate::device::fit_error(path, &e);
+        let fits = rotator
+            .fit_trajectory_with(&sel, n, &fit.reference, &options)
+            .map_err(bad)?;
+        for ((f, &frame), r) in w.frames.iter_mut().zip(&w.index).zip(&fits) {
+            if self.output.is_some() {
+                rotator
+                    .transform_in_place(&mut f.positions, &r.transform)
+                    .map_err(bad)?;
+            }
+            rows.push(FrameRow {
+                frame,
+                time: f.time,
+                rmsd: r.rmsd,
+            });
+        }
+        Ok(())
+    }
+
+    /// The report of a trajectory fit: JSON (fixed keys) or a table.
+    fn trajectory_report(&self, fit: &TrajFit, rows: &[FrameRow]) -> String {
+        let n = fit.idx.len();
+        let mut s = String::new();
+        if self.json {
+            let items: Vec<String> = rows
+                .iter()
+                .map(|r| {
+                    format!(
+                        "{{\"frame\": {}, \"time\": {}, \"rmsd\": {}}}",
+                        r.frame,
+                        json_time(r.time),
+                        json_number(r.rmsd)
+                    )
+                })
+                .collect();
+            let _ = writeln!(
+                s,
+                "{{\"reference\": {}, \"atoms\": {n}, \"frames\": [{}]}}",
+                fit.json,
+                items.join(", ")
+            );
+            return s;
+        }
+        let sel = self.select.name();
+        let _ = writeln!(
+            s,
+            "{} frames onto {} over {n} {sel} atoms",
+            rows.len(),
+            fit.text
+        );
+        let _ = writeln!(s, "frame     time/ps   RMSD/Å");
+        for r in rows {
+            let _ = writeln!(s, "{:>5} {:>11.3} {:>8.4}", r.frame, r.time, r.rmsd);
+        }
+        if let Some(out) = &self.output {
+            let _ = writeln!(s, "wrote {} with every frame aligned", out.display());
+        }
+        s
+    }
+}
+
+/// A frame time as JSON: the shortest digits of its f32 value when it is
+/// one (XTC stores f32 times), else of the f64.
+fn json_time(t: f64) -> String {
+    #[allow(clippy::cast_possible_truncation)]
+    let f = t as f32;
+    if f64::from(f) == t && t != 0.0 {
+        format!("{f}")
+    } else {
+        json_number(t)
+    }
 }

@@ -30,7 +30,7 @@ mod output;
 mod structure;
 
 use rotcore::{Quaternion, RigidTransform, Vec3};
-use structure::{apply_edits, cif, pdb, xyz, Format, Parsed};
+use structure::{apply_edits, cif, gro, pdb, xyz, Format, Parsed};
 
 use testkit::SplitMix64 as Rng;
 
@@ -178,6 +178,7 @@ fn parse(format: Format, text: &str) -> Result<Box<dyn Parsed>, String> {
         Format::Pdb => Box::new(pdb::parse(text)?),
         Format::Cif => Box::new(cif::parse(text)?),
         Format::Xyz => Box::new(xyz::parse(text)?),
+        Format::Gro => Box::new(gro::parse(text)?),
     })
 }
 

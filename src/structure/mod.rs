@@ -7,6 +7,7 @@
 
 pub mod atoms;
 pub mod cif;
+pub mod gro;
 pub mod io;
 pub mod pdb;
 pub mod xyz;
@@ -25,6 +26,8 @@ pub enum Format {
     Cif,
     /// Plain XYZ (count, comment, then `element x y z` lines).
     Xyz,
+    /// GROMACS GRO (one frame; nm in the file, Å in memory).
+    Gro,
 }
 
 impl std::str::FromStr for Format {
@@ -34,13 +37,16 @@ impl std::str::FromStr for Format {
             "pdb" | "ent" => Ok(Self::Pdb),
             "cif" | "mmcif" => Ok(Self::Cif),
             "xyz" => Ok(Self::Xyz),
-            _ => Err(format!("unknown format {s:?}: expected pdb, cif or xyz")),
+            "gro" => Ok(Self::Gro),
+            _ => Err(format!(
+                "unknown format {s:?}: expected pdb, cif, xyz or gro"
+            )),
         }
     }
 }
 
 impl Format {
-    /// From the file name: `.pdb`/`.ent`, `.cif`/`.mmcif`, `.xyz`, each
+    /// From the file name: `.pdb`/`.ent`, `.cif`/`.mmcif`, `.xyz`, `.gro`, each
     /// optionally followed by `.gz`.
     pub fn from_path(p: &Path) -> Option<Self> {
         let name = p.file_name()?.to_str()?.to_ascii_lowercase();
@@ -230,6 +236,7 @@ impl Input {
             Format::Pdb => Box::new(pdb::parse(t).map_err(|e| self.error(e))?),
             Format::Cif => Box::new(cif::parse(t).map_err(|e| self.error(e))?),
             Format::Xyz => Box::new(xyz::parse(t).map_err(|e| self.error(e))?),
+            Format::Gro => Box::new(gro::parse(t).map_err(|e| self.error(e))?),
         })
     }
 
@@ -314,6 +321,7 @@ pub fn transform(input: &Input, job: &Job) -> Result<(String, Summary), Error> {
                 Format::Pdb => "ATOM/HETATM",
                 Format::Cif => "_atom_site.Cartn_x/y/z",
                 Format::Xyz => "XYZ",
+                Format::Gro => "GRO",
             }
         )));
     }

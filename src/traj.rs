@@ -1,0 +1,282 @@
+//! The trajectory side of `rot superpose --ensemble` and `rot rmsd-matrix`:
+//! the options that select frames, the topology (read through the one
+//! structure model: PDB, mmCIF or GRO), the trajectory readers and writers
+//! of `rottraj`, and the one streaming loop — a bounded window of frames
+//! read on one thread, fitted on the caller's, written on a third — so
+//! that memory does not grow with the number of frames.
+
+use crate::error::{Error, Result};
+use crate::structure::atoms::Selection;
+use crate::superpose::{load, Loaded};
+use rottraj::{Frame, FrameRange, Reader, TrajError};
+use std::fs::File;
+use std::io::BufWriter;
+use std::path::Path;
+use std::sync::mpsc::{sync_channel, Receiver, SyncSender};
+
+/// The options of a trajectory input.
+#[derive(clap::Args, Clone, Debug, Default)]
+pub struct FrameArgs {
+    /// The topology of a trajectory (PDB, mmCIF or GRO): the same atoms in
+    /// the same order as every frame.
+    #[arg(long, value_name = "TOP")]
+    pub top: Option<std::path::PathBuf>,
+    /// The first frame (frames are numbered from 0 in the file).
+    #[arg(long, value_name = "B")]
+    pub start: Option<usize>,
+    /// The frame to stop before (exclusive, as Python's range).
+    #[arg(long, value_name = "E")]
+    pub stop: Option<usize>,
+    /// Every S-th frame from --start.
+    #[arg(long, value_name = "S")]
+    pub step: Option<usize>,
+}
+
+/// The bytes of frames one window holds (a window is read, fitted and
+/// written while the next is read): small enough that the peak memory of
+/// a long trajectory is that of a few windows.
+const WINDOW_BYTES: usize = 4 << 20;
+
+impl FrameArgs {
+    /// The frame selection.
+    ///
+    /// # Errors
+    /// Status 2 for a zero step.
+    pub fn range(&self) -> Result<FrameRange> {
+        let i = |v: Option<usize>| v.map(|x| i64::try_from(x).unwrap_or(i64::MAX));
+        FrameRange::new(i(self.start), i(self.stop), i(self.step))
+            .map_err(|e| Error::input(e.to_string()))
+    }
+
+    /// Whether any frame option was given (they need a trajectory).
+    pub fn any_range(&self) -> bool {
+        self.start.is_some() || self.stop.is_some() || self.step.is_some()
+    }
+}
+
+/// Whether `path` names a trajectory (`.xtc`, `.dcd`) or `--top` makes it
+/// one.
+pub fn is_trajectory(path: &Path, args: &FrameArgs) -> bool {
+    args.top.is_some() || rottraj::Format::from_path(path).is_ok()
+}
+
+/// A trajectory error as a status: the operating system's refusal 1,
+/// anything about the data (truncated, corrupt, NaN, counts, format) 2.
+pub fn traj_error(e: &TrajError) -> Error {
+    match e {
+        TrajError::Io { .. } => Error::io(e.to_string()),
+        _ => Error::input(e.to_string()),
+    }
+}
+
+/// The topology: the first model of `path`, its atoms numbered 0, 1, … in
+/// file order (the order of a frame's positions).
+///
+/// # Errors
+/// As [`load`].
+pub fn topology(path: &Path) -> Result<Loaded> {
+    Ok(load(path, None)?.first_model())
+}
+
+/// The frame atoms `sel` picks of `top` (one per key, in order).
+///
+/// # Errors
+/// Status 2 for duplicate atoms or none selected.
+pub fn selected(top: &Loaded, sel: Selection) -> Result<Vec<usize>> {
+    let model = top.model(None)?;
+    let (list, _) = crate::structure::atoms::index_model(&top.atoms, model, sel)
+        .map_err(|e| Error::input(format!("{}: {e}", top.path.display())))?;
+    if list.is_empty() {
+        return Err(Error::input(format!(
+            "{}: no {} atoms to fit on",
+            top.path.display(),
+            sel.name()
+        )));
+    }
+    Ok(list.iter().map(|a| a.index).collect())
+}
+
+/// Opens trajectory `path` and checks that its frames have `atoms` atoms.
+///
+/// # Errors
+/// Status 2 for an unknown extension, a bad header or another atom count
+/// (both counts named), 1 when it cannot be read.
+pub fn open(path: &Path, top: &Loaded) -> Result<Reader> {
+    let reader = rottraj::open(path).map_err(|e| traj_error(&e))?;
+    let (n, t) = (reader.n_atoms(), top.atoms.len());
+    if n != t {
+        return Err(Error::input(format!(
+            "{}: {n} atoms a frame, but the topology {} has {t}",
+            path.display(),
+            top.path.display()
+        )));
+    }
+    Ok(reader)
+}
+
+/// Frame `k` of `path` (a reader of its own).
+///
+/// # Errors
+/// Status 2 when the file has no frame `k`, or as [`open`].
+pub fn frame_at(path: &Path, k: usize) -> Result<Frame> {
+    let mut r = rottraj::open(path).map_err(|e| traj_error(&e))?;
+    let mut f = Frame::default();
+    if !r.seek(k).map_err(|e| traj_error(&e))?
+        || !r.read_frame(&mut f).map_err(|e| traj_error(&e))?
+    {
+        let n = r.n_frames().map_err(|e| traj_error(&e))?;
+        return Err(Error::input(format!(
+            "{}: no frame {k}; the file has {n} frames (numbered from 0)",
+            path.display()
+        )));
+    }
+    Ok(f)
+}
+
+/// The positions `idx` of `frame`, appended to `out`.
+pub fn gather(frame: &Frame, idx: &[usize], out: &mut Vec<[f32; 3]>) {
+    out.extend(idx.iter().map(|&i| frame.positions[i]));
+}
+
+/// One window of selected frames: their numbers in the file and the frames.
+pub struct Window {
+    /// Frame numbers (from 0 in the file).
+    pub index: Vec<usize>,
+    /// The frames.
+    pub frames: Vec<Frame>,
+}
+
+/// A trajectory output: XTC or DCD into the temporary file of an
+/// [`crate::output::Outputs`] slot.
+pub enum Sink<'a> {
+    /// GROMACS XTC.
+    Xtc(rottraj::XtcWriter<&'a mut BufWriter<File>>),
+    /// DCD.
+    Dcd(rottraj::DcdWriter<&'a mut BufWriter<File>>),
+}
+
+/// The trajectory format of output `p`, checked before any work.
+///
+/// # Errors
+/// Status 2 for a multi-model structure name or an unknown extension.
+pub fn out_format(p: &Path) -> Result<rottraj::Format> {
+    if crate::structure::Format::from_path(p).is_some() {
+        return Err(Error::input(format!(
+            "{}: an aligned trajectory is written as .xtc or .dcd; multi-model PDB/mmCIF \
+             output of a trajectory is not supported",
+            p.display()
+        )));
+    }
+    rottraj::Format::from_path(p).map_err(|e| traj_error(&e))
+}
+
+impl<'a> Sink<'a> {
+    /// The writer of format `f` to `file` (named `p` in errors).
+    pub fn new(f: rottraj::Format, file: &'a mut BufWriter<File>, p: &Path) -> Self {
+        let o = rottraj::WriteOptions::default();
+        match f {
+            rottraj::Format::Xtc => Self::Xtc(rottraj::XtcWriter::new(file, p, o.xtc_precision)),
+            rottraj::Format::Dcd => Self::Dcd(rottraj::DcdWriter::new(file, p, o.byte_order)),
+        }
+    }
+
+    fn write(&mut self, f: &Frame) -> rottraj::Result<()> {
+        match self {
+            Self::Xtc(w) => w.write_frame(f),
+            Self::Dcd(w) => w.write_frame(f),
+        }
+    }
+
+    /// Completes the file (DCD: the header's frame count).
+    ///
+    /// # Errors
+    /// Status 1 when it cannot be written.
+    pub fn finish(self) -> Result<()> {
+        let done = match self {
+            Self::Xtc(w) => w.into_inner().map(drop),
+            Self::Dcd(w) => w.finish().map(drop),
+        };
+        done.map_err(|e| Error::io(e.to_string()))
+    }
+}
+
+/// Streams the frames of `range` through `each` a window at a time: read on
+/// one thread, `each` (fit, move, score) here, written to `sink` (when
+/// given) on a third; at most three windows are alive. Returns the sink
+/// for [`Sink::finish`] once every frame is in.
+///
+/// # Errors
+/// The first error of any stage (a damaged frame names the file and frame).
+pub fn stream<'a>(
+    reader: &mut Reader,
+    range: FrameRange,
+    each: &mut dyn FnMut(&mut Window) -> Result,
+    sink: Option<Sink<'a>>,
+) -> Result<Option<Sink<'a>>> {
+    let cap = (WINDOW_BYTES / (12 * reader.n_atoms()).max(1)).clamp(1, 512);
+    std::thread::scope(|s| {
+        let (to_fit, from_read) = sync_channel(1);
+        let reading = s.spawn(move || read_windows(reader, range, cap, &to_fit));
+        let (to_write, from_fit) = sync_channel::<Window>(1);
+        let writing = sink.map(|w| s.spawn(move || write_windows(w, &from_fit)));
+        for window in from_read {
+            let mut window = window?;
+            each(&mut window)?;
+            if writing.is_some() && to_write.send(window).is_err() {
+                break; // the writer failed: its error is below
+            }
+        }
+        drop(to_write);
+        let joined = |e| {
+            Error::io(format!(
+                "internal error: a trajectory thread panicked: {e:?}"
+            ))
+        };
+        reading.join().map_err(joined)??;
+        writing.map(|w| w.join().map_err(joined)?).transpose()
+    })
+}
+
+/// The reading stage: windows of up to `cap` frames of `range`.
+fn read_windows(
+    reader: &mut Reader,
+    range: FrameRange,
+    cap: usize,
+    out: &SyncSender<Result<Window>>,
+) -> Result {
+    let mut sel = reader.select(range);
+    loop {
+        let mut w = Window {
+            index: Vec::with_capacity(cap),
+            frames: Vec::with_capacity(cap),
+        };
+        while w.frames.len() < cap {
+            let mut f = Frame::default();
+            match sel.next_frame(&mut f) {
+                Ok(Some(i)) => {
+                    w.index.push(i);
+                    w.frames.push(f);
+                }
+                Ok(None) => break,
+                Err(e) => {
+                    let _ = out.send(Err(traj_error(&e)));
+                    return Ok(());
+                }
+            }
+        }
+        let last = w.frames.len() < cap;
+        if (w.frames.is_empty() || out.send(Ok(w)).is_err()) || last {
+            return Ok(());
+        }
+    }
+}
+
+/// The writing stage: every frame of every window, in order.
+fn write_windows<'a>(mut sink: Sink<'a>, windows: &Receiver<Window>) -> Result<Sink<'a>> {
+    for w in windows {
+        for f in &w.frames {
+            sink.write(f).map_err(|e| traj_error(&e))?;
+        }
+    }
+    Ok(sink)
+}
