@@ -1,12 +1,14 @@
 //! `rot rmsd-matrix`: the all-pairs RMSD matrix (after superposition) of
-//! the models of one file, as text, CSV, JSON or a heat map.
+//! the models of one file or the frames of a trajectory, as text, CSV,
+//! JSON, a heat map or a float32 `.npy` file.
 
 use crate::device::{self, progress_bar};
 use crate::error::{Error, Result};
 use crate::output::Outputs;
 use crate::structure::atoms::Selection;
 use crate::structure::Format;
-use crate::superpose::{json_array, load, Ensemble, WeightKind};
+use crate::superpose::{json_array, load, weight_of, Ensemble, WeightKind};
+use crate::traj::{self, FrameArgs};
 use rotgpu::RmsdMatrix;
 use std::fmt::Write as _;
 use std::path::PathBuf;
@@ -18,18 +20,29 @@ Examples:
   rot rmsd-matrix nmr.pdb                       # the matrix as a table
   rot rmsd-matrix traj.cif.gz --select backbone --csv rmsd.csv --png rmsd.png
   rot rmsd-matrix nmr.pdb --json
+  rot rmsd-matrix md.xtc --top md.gro --step 10 --npy rmsd.npy
 
 Every pair of models is superposed on the selected atoms common to all models
 (paired by chain, residue number, insertion code and name) and the RMSD after
 the fit, in Å, is reported. --json prints {\"models\": [k, ...], \"atoms\": n,
 \"rmsd\": [[...], ...]}; --csv writes a header row of model numbers and one row
-per model; --png draws a heat map with a colour bar. `-` writes standard
+per model; --png draws a heat map with a colour bar; --npy writes the F × F
+matrix as float32 .npy (numpy.load(path, mmap_mode=\"r\") maps it). Trajectories
+(.xtc, .dcd, with --top TOP: PDB, mmCIF or GRO, the same atoms in the same
+order) are read a window of frames at a time, keeping only the selected atoms
+of each; frames are numbered from 0 and --start/--stop/--step select them as
+Python's range; --json then prints {\"frames\": [i, ...], \"atoms\": n,
+\"rmsd\": [[...], ...]} and CSV labels rows by frame. `-` writes standard
 output (then the report goes to standard error); no two outputs may name
 the same file, and none is written unless all succeed.
 Exit status: 0 success, 1 I/O failure, 2 bad input or usage.")]
 pub struct Args {
-    /// The multi-model file (PDB or mmCIF, optionally .gz).
+    /// The multi-model file (PDB or mmCIF, optionally .gz) or trajectory
+    /// (.xtc, .dcd, with --top).
     input: PathBuf,
+    /// Trajectory input: the topology and the frames.
+    #[command(flatten)]
+    frames: FrameArgs,
     /// The atoms to fit and score on.
     #[arg(long, value_enum, default_value = "ca", value_name = "SEL")]
     select: Selection,
@@ -45,6 +58,9 @@ pub struct Args {
     /// Draw a heat map (PNG) here.
     #[arg(long, value_name = "OUT")]
     png: Option<PathBuf>,
+    /// Write the matrix as float32 .npy here (for numpy to memory-map).
+    #[arg(long, value_name = "OUT")]
+    npy: Option<PathBuf>,
     /// auto, cpu or gpu (auto: a hardware GPU where the job favours it,
     /// else the CPU).
     #[arg(long, default_value = "auto")]
@@ -54,17 +70,72 @@ pub struct Args {
     format: Option<Format>,
 }
 
+/// What the rows of a matrix are: model or frame numbers, and the atoms
+/// fitted on.
+struct Rows {
+    /// `"model"` or `"frame"`.
+    word: &'static str,
+    /// The model or frame numbers.
+    numbers: Vec<i64>,
+    /// Atoms a set.
+    atoms: usize,
+}
+
+/// Matrices with more rows than this are large as text: the note says to
+/// use --npy.
+const TEXT_ROWS: usize = 2000;
+
 impl Args {
     /// Runs `rot rmsd-matrix`.
     ///
     /// # Errors
     /// Status 2 for bad options or input, 1 for I/O failures.
     pub fn run(&self) -> Result {
-        // Parse: the outputs (refused before any work when they clash),
-        // the ensemble.
-        let mut outputs = Outputs::new(&[&self.input]);
+        // Parse: the outputs (refused before any work when they clash).
+        let mut inputs = vec![self.input.as_path()];
+        inputs.extend(self.frames.top.as_deref());
+        let mut outputs = Outputs::new(&inputs);
         let csv = outputs.open_if(self.csv.as_ref(), None)?;
         let png = outputs.open_if(self.png.as_ref(), None)?;
+        let npy = outputs.open_if(self.npy.as_ref(), None)?;
+        // Read and compute: the models of one file or a trajectory's frames.
+        let (m, rows) = if traj::is_trajectory(&self.input, &self.frames) {
+            self.trajectory_matrix()?
+        } else {
+            self.ensemble_matrix()?
+        };
+        let text = self.json || self.csv.is_some() || (self.png.is_none() && npy.is_none());
+        if text && rows.numbers.len() > TEXT_ROWS {
+            eprintln!(
+                "note: a {0} × {0} matrix is large as text; --npy OUT writes it as float32 \
+                 for numpy to memory-map",
+                rows.numbers.len()
+            );
+        }
+        // Write and report.
+        if let Some(slot) = csv {
+            outputs.write(slot, csv_text(&m, &rows).as_bytes())?;
+        }
+        if let (Some(slot), Some(p)) = (png, &self.png) {
+            let png = crate::heatmap::draw(&m, &rows.numbers)
+                .map_err(|x| Error::io(format!("{}: {x}", p.display())))?;
+            outputs.write(slot, &png)?;
+        }
+        if let Some(slot) = npy {
+            outputs.write(slot, &npy_bytes(&m))?;
+        }
+        outputs.report(&self.report(&m, &rows));
+        outputs.commit()
+    }
+
+    /// The matrix of the models of a multi-model file.
+    fn ensemble_matrix(&self) -> Result<(RmsdMatrix, Rows)> {
+        if self.frames.any_range() {
+            return Err(Error::input(format!(
+                "{}: --start, --stop and --step are for trajectories (.xtc, .dcd, with --top)",
+                self.input.display()
+            )));
+        }
         let e = load(&self.input, self.format)?;
         let first = e.model(None)?;
         let ens = Ensemble::new(&e, first, self.select, self.weights)?;
@@ -74,37 +145,89 @@ impl Args {
                 self.input.display()
             );
         }
-        // Compute.
-        let m = self.matrix(&ens)?;
-        // Report and write.
-        if let Some(slot) = csv {
-            outputs.write(slot, csv_text(&m, &ens.models).as_bytes())?;
-        }
-        if let (Some(slot), Some(p)) = (png, &self.png) {
-            let png = crate::heatmap::draw(&m, &ens.models)
-                .map_err(|x| Error::io(format!("{}: {x}", p.display())))?;
-            outputs.write(slot, &png)?;
-        }
-        outputs.report(&self.report(&m, &ens));
-        outputs.commit()
+        let m = self.matrix(&ens.coords, ens.atoms, ens.weights.as_deref(), "models")?;
+        let rows = Rows {
+            word: "model",
+            numbers: ens.models,
+            atoms: ens.atoms,
+        };
+        Ok((m, rows))
     }
 
-    /// The matrix on the chosen device (its line on stderr), with a
-    /// progress bar for long CPU runs.
-    fn matrix(&self, ens: &Ensemble) -> Result<RmsdMatrix> {
-        let f = ens.models.len();
+    /// The matrix of the selected frames of a trajectory: read a window at
+    /// a time, only the selected atoms of each frame kept.
+    fn trajectory_matrix(&self) -> Result<(RmsdMatrix, Rows)> {
+        // The topology, the trajectory (atom counts checked), the atoms.
+        let top_path = self.frames.top.as_deref().ok_or_else(|| {
+            Error::input(format!(
+                "{}: a trajectory needs --top TOP (PDB, mmCIF or GRO)",
+                self.input.display()
+            ))
+        })?;
+        let top = traj::topology(top_path)?;
+        let mut reader = traj::open(&self.input, &top)?;
+        let range = self.frames.range()?;
+        let idx = traj::selected(&top, self.select)?;
+        #[allow(clippy::cast_possible_truncation)]
+        let weights: Option<Vec<f32>> = match self.weights {
+            WeightKind::None => None,
+            kind => Some(
+                idx.iter()
+                    .map(|&i| weight_of(&top.atoms[i], kind, &top.path).map(|w| w as f32))
+                    .collect::<Result<_>>()?,
+            ),
+        };
+        // Read: the selected atoms of every selected frame.
+        let (mut coords, mut numbers) = (Vec::new(), Vec::new());
+        let mut each = |w: &mut traj::Window| {
+            for (f, &i) in w.frames.iter().zip(&w.index) {
+                traj::gather(f, &idx, &mut coords);
+                numbers.push(i64::try_from(i).unwrap_or(i64::MAX));
+            }
+            Ok(())
+        };
+        traj::stream(&mut reader, range, &mut each, None)?;
+        if numbers.is_empty() {
+            return Err(Error::input(format!(
+                "{}: no frames selected",
+                self.input.display()
+            )));
+        }
+        // Compute.
+        let m = self.matrix(&coords, idx.len(), weights.as_deref(), "frames")?;
+        let atoms = idx.len();
+        Ok((
+            m,
+            Rows {
+                word: "frame",
+                numbers,
+                atoms,
+            },
+        ))
+    }
+
+    /// The matrix of F sets of `atoms` points on the chosen device (its
+    /// line on stderr), with a progress bar for long CPU runs.
+    fn matrix(
+        &self,
+        coords: &[[f32; 3]],
+        atoms: usize,
+        weights: Option<&[f32]>,
+        what: &str,
+    ) -> Result<RmsdMatrix> {
+        let f = coords.len() / atoms.max(1);
         let pairs = f * f.saturating_sub(1) / 2;
         let w = rotgpu::Workload::RmsdMatrix;
         let (rotator, on) = device::batch(self.device, self.weights == WeightKind::Mass, w)?;
-        eprintln!("{pairs} pairs of {f} models on {on}");
-        let long = pairs * ens.atoms >= 200_000_000;
+        eprintln!("{pairs} pairs of {f} {what} on {on}");
+        let long = pairs * atoms >= 200_000_000;
         let bar = progress_bar(pairs as u64, long, "pairs");
         let inc = |n: usize| bar.inc(n as u64);
         let options = rotgpu::FitOptions::new()
-            .with_weights(ens.weights.as_deref())
+            .with_weights(weights)
             .with_progress(&inc);
         let m = rotator
-            .rmsd_matrix_with(&ens.coords, ens.atoms, &options)
+            .rmsd_matrix_with(coords, atoms, &options)
             .map_err(|e| device::fit_error(&self.input, &e))?;
         bar.finish_and_clear();
         Ok(m)
@@ -112,43 +235,44 @@ impl Args {
 
     /// The report: JSON, the table, or a summary when the matrix went to
     /// files.
-    fn report(&self, m: &RmsdMatrix, ens: &Ensemble) -> String {
-        let f = ens.models.len();
+    fn report(&self, m: &RmsdMatrix, rows: &Rows) -> String {
+        let (f, word) = (rows.numbers.len(), rows.word);
         if self.json {
-            let rows: Vec<String> = (0..f).map(|i| json_array(m.row(i))).collect();
-            let numbers: Vec<String> = ens.models.iter().map(ToString::to_string).collect();
+            let body: Vec<String> = (0..f).map(|i| json_array(m.row(i))).collect();
+            let numbers: Vec<String> = rows.numbers.iter().map(ToString::to_string).collect();
             return format!(
-                "{{\"models\": [{}], \"atoms\": {}, \"rmsd\": [{}]}}\n",
+                "{{\"{word}s\": [{}], \"atoms\": {}, \"rmsd\": [{}]}}\n",
                 numbers.join(", "),
-                ens.atoms,
-                rows.join(", ")
+                rows.atoms,
+                body.join(", ")
             );
         }
-        if self.csv.is_some() || self.png.is_some() {
+        if self.csv.is_some() || self.png.is_some() || self.npy.is_some() {
             let shown = |p: &Option<PathBuf>, verb: &str| {
                 p.as_ref()
                     .map_or(String::new(), |p| format!("; {verb} {}", p.display()))
             };
             return format!(
-                "{f} models, {} {} atoms, largest RMSD {:.3} Å{}{}\n",
-                ens.atoms,
+                "{f} {word}s, {} {} atoms, largest RMSD {:.3} Å{}{}{}\n",
+                rows.atoms,
                 self.select.name(),
                 m.max(),
                 shown(&self.csv, "wrote"),
                 shown(&self.png, "drew"),
+                shown(&self.npy, "wrote"),
             );
         }
         let mut s = format!(
-            "RMSD/Å after superposition on {} {} atoms, {f} models\n",
-            ens.atoms,
+            "RMSD/Å after superposition on {} {} atoms, {f} {word}s\n",
+            rows.atoms,
             self.select.name()
         );
-        let _ = write!(s, "{:>6}", "model");
-        for k in &ens.models {
+        let _ = write!(s, "{word:>6}");
+        for k in &rows.numbers {
             let _ = write!(s, " {k:>7}");
         }
         s.push('\n');
-        for (i, k) in ens.models.iter().enumerate() {
+        for (i, k) in rows.numbers.iter().enumerate() {
             let _ = write!(s, "{k:>6}");
             for v in m.row(i) {
                 let _ = write!(s, " {v:>7.3}");
@@ -159,14 +283,35 @@ impl Args {
     }
 }
 
-/// The matrix as CSV: a header row of model numbers, one row per model.
-fn csv_text(m: &RmsdMatrix, models: &[i64]) -> String {
-    let mut s = String::from("model");
-    for k in models {
+/// The matrix as a float32 `.npy` file (format 1.0: the magic, the header
+/// dictionary padded with spaces to a multiple of 64 bytes, then the
+/// values row-major, little-endian).
+fn npy_bytes(m: &RmsdMatrix) -> Vec<u8> {
+    let f = m.frames();
+    let dict = format!("{{'descr': '<f4', 'fortran_order': False, 'shape': ({f}, {f}), }}");
+    let pad = 64 - (10 + dict.len() + 1) % 64;
+    let header = format!("{dict}{}\n", " ".repeat(pad % 64));
+    let mut out = Vec::with_capacity(10 + header.len() + 4 * f * f);
+    out.extend_from_slice(b"\x93NUMPY\x01\x00");
+    let len = u16::try_from(header.len()).unwrap_or(u16::MAX);
+    out.extend_from_slice(&len.to_le_bytes());
+    out.extend_from_slice(header.as_bytes());
+    #[allow(clippy::cast_possible_truncation)]
+    for v in m.as_slice() {
+        out.extend_from_slice(&(*v as f32).to_le_bytes());
+    }
+    out
+}
+
+/// The matrix as CSV: a header row of model (frame) numbers, one row per
+/// model (frame).
+fn csv_text(m: &RmsdMatrix, rows: &Rows) -> String {
+    let mut s = String::from(rows.word);
+    for k in &rows.numbers {
         let _ = write!(s, ",{k}");
     }
     s.push('\n');
-    for (i, k) in models.iter().enumerate() {
+    for (i, k) in rows.numbers.iter().enumerate() {
         let _ = write!(s, "{k}");
         for v in m.row(i) {
             let _ = write!(s, ",{v:.6}");
