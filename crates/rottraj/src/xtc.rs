@@ -306,7 +306,7 @@ impl XtcReader {
         let (raw, scratch) = (&self.raw[4..], &mut self.scratch);
         // molly asserts on some impossible bit streams; such a panic is
         // this frame's corruption, not the program's.
-        let run = catch_unwind(AssertUnwindSafe(|| {
+        let run = quietly(|| {
             let mut bytes: &[u8] = raw;
             molly::reader::read_compressed_positions::<UnBuffered<'_>, &[u8]>(
                 &mut bytes,
@@ -317,7 +317,7 @@ impl XtcReader {
                 &AtomSelection::All,
                 magic,
             )
-        }));
+        });
         let detail = match run {
             Ok(Ok(_)) if out.iter().all(|x| !x.is_nan()) => return Ok(()),
             Ok(Ok(_)) => "the compressed coordinates end before the last atom".to_string(),
@@ -460,4 +460,28 @@ impl<W: Write> XtcWriter<W> {
             .map_err(|e| TrajError::io(&self.path, e))?;
         Ok(self.inner.file)
     }
+}
+
+thread_local! {
+    /// Set while this thread decodes: a panic then is the frame's damage.
+    static QUIET: std::cell::Cell<bool> = const { std::cell::Cell::new(false) };
+}
+
+/// Runs `f`, catching a panic without printing its message (the caller
+/// reports the damaged frame instead). The process's panic hook is wrapped
+/// once so that panics elsewhere, and on other threads, print as before.
+fn quietly<T>(f: impl FnOnce() -> T) -> std::thread::Result<T> {
+    static HOOK: std::sync::Once = std::sync::Once::new();
+    HOOK.call_once(|| {
+        let previous = std::panic::take_hook();
+        std::panic::set_hook(Box::new(move |info| {
+            if !QUIET.with(std::cell::Cell::get) {
+                previous(info);
+            }
+        }));
+    });
+    QUIET.with(|q| q.set(true));
+    let run = catch_unwind(AssertUnwindSafe(f));
+    QUIET.with(|q| q.set(false));
+    run
 }

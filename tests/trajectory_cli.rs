@@ -1,0 +1,619 @@
+//! `rot superpose --ensemble TRAJ --top TOP` and `rot rmsd-matrix TRAJ
+//! --top TOP` end to end: small XTC and DCD trajectories written with
+//! known rotations (recovered from the output), RMSDs against testkit's
+//! SVD fit, frame selection as Python's range, the JSON shapes, the `.npy`
+//! matrix read back, the bad inputs that are status 2 with no output file,
+//! and — on the real adenylate-kinase files of `mdanalysistests`
+//! (`ROT_MDA_DATA`, as `.ci/run` fetches them) — MDAnalysis' RMSD and
+//! `AlignTraj` (required under CI).
+
+mod common;
+
+use common::{rot, tmpdir, SplitMix64};
+use rottraj::{Cell, Frame};
+use std::path::{Path, PathBuf};
+use testkit::nalgebra::{Matrix3, Rotation3, Unit, Vector3};
+use testkit::{kabsch, ref_rmsd};
+
+/// Atoms of the test system: `RESIDUES` residues of CA and CB.
+const RESIDUES: usize = 20;
+const ATOMS: usize = 2 * RESIDUES;
+const FRAMES: usize = 8;
+
+/// A trajectory written with known rotations: frame k is the base turned
+/// by `rotations[k]` about its centre and shifted, with noise on the CB
+/// atoms of frames k > 0 (the CA atoms stay rigid, so the fit on them
+/// recovers the rotation).
+struct System {
+    dir: PathBuf,
+    gro: PathBuf,
+    rotations: Vec<Matrix3<f64>>,
+}
+
+fn system(name: &str) -> System {
+    let dir = tmpdir(name);
+    let mut rng = SplitMix64(7);
+    let c = [35.0, 30.0, 25.0];
+    let base: Vec<[f64; 3]> = (0..ATOMS)
+        .map(|_| {
+            let p = rng.point(12.0);
+            [p[0] + c[0], p[1] + c[1], p[2] + c[2]]
+        })
+        .collect();
+    let gro = dir.join("top.gro");
+    std::fs::write(&gro, gro_text(&base, ATOMS)).unwrap();
+    let mut rotations = vec![Matrix3::identity()];
+    for _ in 1..FRAMES {
+        let axis = Unit::new_normalize(Vector3::from(rng.point(1.0)));
+        rotations.push(Rotation3::from_axis_angle(&axis, rng.range(3.0)).into_inner());
+    }
+    let sys = System {
+        dir,
+        gro,
+        rotations,
+    };
+    for ext in ["xtc", "dcd"] {
+        sys.write(
+            &sys.dir.join(format!("md.{ext}")),
+            &base,
+            &mut SplitMix64(11),
+        );
+    }
+    sys
+}
+
+/// A GRO file of the first `n` base atoms (nm, `%8.3f`).
+fn gro_text(base: &[[f64; 3]], n: usize) -> String {
+    let mut s = format!("test system\n{n}\n");
+    for (i, p) in base.iter().take(n).enumerate() {
+        let name = if i % 2 == 0 { "CA" } else { "CB" };
+        s += &format!(
+            "{:>5}{:<5}{:>5}{:>5}{:8.3}{:8.3}{:8.3}\n",
+            i / 2 + 1,
+            "ALA",
+            name,
+            i + 1,
+            p[0] / 10.0,
+            p[1] / 10.0,
+            p[2] / 10.0
+        );
+    }
+    s + "   5.00000   5.00000   5.00000\n"
+}
+
+impl System {
+    /// Writes the frames through rottraj (time 2.5 k ps, step 100 k, a
+    /// 50 Å box).
+    fn write(&self, path: &Path, base: &[[f64; 3]], rng: &mut SplitMix64) {
+        let c = centroid(base);
+        let mut w = rottraj::create(path).unwrap();
+        for (k, r) in self.rotations.iter().enumerate() {
+            let shift = Vector3::new(k as f64, -2.0 * k as f64, 0.5);
+            let positions = base
+                .iter()
+                .enumerate()
+                .map(|(i, p)| {
+                    let x = r * (Vector3::from(*p) - c) + c + shift;
+                    let noise = if k > 0 && i % 2 == 1 {
+                        rng.point(0.4)
+                    } else {
+                        [0.0; 3]
+                    };
+                    [0, 1, 2].map(|j| (x[j] + noise[j]) as f32)
+                })
+                .collect();
+            let mut f = Frame::new(positions);
+            f.time = 2.5 * k as f64;
+            f.step = 100 * k as i64;
+            f.cell = Some(Cell::from_lengths_angles([50.0; 3], [90.0; 3]));
+            w.write_frame(&f).unwrap();
+        }
+        w.finish().unwrap();
+    }
+
+    fn path(&self, name: &str) -> String {
+        self.dir.join(name).display().to_string()
+    }
+}
+
+fn centroid(p: &[[f64; 3]]) -> Vector3<f64> {
+    p.iter().map(|x| Vector3::from(*x)).sum::<Vector3<f64>>() / p.len() as f64
+}
+
+/// Every frame of `path` as f64 points.
+fn frames(path: &str) -> Vec<Frame> {
+    let mut r = rottraj::open(path).unwrap();
+    let mut out = Vec::new();
+    let mut f = Frame::default();
+    while r.read_frame(&mut f).unwrap() {
+        out.push(f.clone());
+    }
+    out
+}
+
+fn f64s(f: &Frame, every: usize) -> Vec<[f64; 3]> {
+    f.positions
+        .iter()
+        .step_by(every)
+        .map(|p| p.map(f64::from))
+        .collect()
+}
+
+fn json(text: &str) -> serde_json::Value {
+    serde_json::from_str(text).unwrap_or_else(|e| panic!("{e}: {text}"))
+}
+
+/// The files in `dir`, sorted.
+fn listing(dir: &Path) -> Vec<String> {
+    let mut v: Vec<String> = std::fs::read_dir(dir)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .collect();
+    v.sort();
+    v
+}
+
+#[test]
+fn known_rotations_are_recovered_and_every_atom_moves() {
+    let sys = system("traj-known");
+    for (ext, tol) in [("xtc", 0.02), ("dcd", 1e-3)] {
+        let (input, out) = (
+            sys.path(&format!("md.{ext}")),
+            sys.path(&format!("fit.{ext}")),
+        );
+        let top = sys.gro.display().to_string();
+        let (code, stdout, err) = rot(
+            &[
+                "superpose",
+                "--ensemble",
+                &input,
+                "--top",
+                &top,
+                "-o",
+                &out,
+                "--json",
+            ],
+            "",
+        );
+        assert_eq!(code, 0, "{err}");
+        let report = json(&stdout);
+        assert_eq!(report["reference"], 0);
+        assert_eq!(report["atoms"], RESIDUES);
+        let (given, aligned) = (frames(&input), frames(&out));
+        assert_eq!(aligned.len(), FRAMES);
+        for (k, (g, a)) in given.iter().zip(&aligned).enumerate() {
+            // The CA fit recovers the rotation the frame was written with.
+            let (r, t, rmsd) = kabsch(&f64s(g, 2), &f64s(&given[0], 2), None);
+            let diff = Rotation3::from_matrix(&(r * sys.rotations[k])).angle();
+            assert!(diff < 2e-3, "{ext} frame {k}: rotation off by {diff} rad");
+            let row = &report["frames"][k];
+            assert_eq!(row["frame"], k);
+            assert!((row["time"].as_f64().unwrap() - 2.5 * k as f64).abs() < 1e-4);
+            assert!((row["rmsd"].as_f64().unwrap() - rmsd).abs() < 1e-4, "{row}");
+            // Every atom (the noisy CB too) moved by that fit; box, time
+            // and step kept.
+            for (p, q) in g.positions.iter().zip(&a.positions) {
+                let want = r * Vector3::from(p.map(f64::from)) + t;
+                let d = (want - Vector3::from(q.map(f64::from))).amax();
+                assert!(d < tol, "{ext} frame {k}: {d} Å from the SVD fit");
+            }
+            assert_eq!((a.time, a.step, a.cell), (g.time, g.step, g.cell));
+        }
+    }
+}
+
+#[test]
+fn rmsd_all_atoms_matches_the_svd_reference_and_frames_select_as_range() {
+    let sys = system("traj-range");
+    let (input, out) = (sys.path("md.dcd"), sys.path("some.xtc"));
+    let top = sys.gro.display().to_string();
+    let args = [
+        "superpose",
+        "--ensemble",
+        &input,
+        "--top",
+        &top,
+        "--select",
+        "all",
+        "--start",
+        "1",
+        "--stop",
+        "7",
+        "--step",
+        "2",
+        "--reference",
+        "3",
+        "-o",
+        &out,
+        "--json",
+    ];
+    let (code, stdout, err) = rot(&args, "");
+    assert_eq!(code, 0, "{err}");
+    let report = json(&stdout);
+    assert_eq!(report["reference"], 3);
+    assert_eq!(report["atoms"], ATOMS);
+    let given = frames(&input);
+    let picked: Vec<usize> = (1..7).step_by(2).collect();
+    let rows = report["frames"].as_array().unwrap();
+    assert_eq!(rows.len(), picked.len());
+    for (row, &k) in rows.iter().zip(&picked) {
+        assert_eq!(row["frame"], k);
+        let (x, y) = (f64s(&given[k], 1), f64s(&given[3], 1));
+        let (r, t, _) = kabsch(&x, &y, None);
+        let want = ref_rmsd(&r, &t, &x, &y, None);
+        assert!(
+            (row["rmsd"].as_f64().unwrap() - want).abs() < 1e-4,
+            "{row} vs {want}"
+        );
+    }
+    assert!(
+        rows[1]["rmsd"].as_f64().unwrap() < 1e-4,
+        "frame 3 onto itself"
+    );
+    let times: Vec<f64> = frames(&out).iter().map(|f| f.time).collect();
+    assert_eq!(times.len(), 3);
+    for (t, want) in times.iter().zip([2.5, 7.5, 12.5]) {
+        assert!((t - want).abs() < 1e-5, "{times:?}"); // DCD: AKMA steps
+    }
+    // A frame past the end is refused.
+    let (code, _, err) = rot(
+        &[
+            "superpose",
+            "--ensemble",
+            &input,
+            "--top",
+            &top,
+            "--reference",
+            "8",
+        ],
+        "",
+    );
+    assert_eq!(code, 2);
+    assert!(
+        err.contains("no frame 8") && err.contains("8 frames"),
+        "{err}"
+    );
+}
+
+#[test]
+fn a_reference_file_pairs_by_residue_and_name() {
+    let sys = system("traj-reffile");
+    let input = sys.path("md.xtc");
+    let top = sys.gro.display().to_string();
+    // Frame 2's CA atoms as a PDB file (no chain, as the GRO topology).
+    let f2 = &frames(&input)[2];
+    let mut pdb = String::new();
+    for (i, p) in f2.positions.iter().enumerate().step_by(2) {
+        pdb += &format!(
+            "ATOM  {:>5}  CA  ALA  {:>4}    {:8.3}{:8.3}{:8.3}  1.00  0.00           C\n",
+            i + 1,
+            i / 2 + 1,
+            p[0],
+            p[1],
+            p[2]
+        );
+    }
+    let reference = sys.path("ref.pdb");
+    std::fs::write(&reference, pdb + "END\n").unwrap();
+    let args = [
+        "superpose",
+        "--ensemble",
+        &input,
+        "--top",
+        &top,
+        "--reference-file",
+        &reference,
+        "--json",
+    ];
+    let (code, stdout, err) = rot(&args, "");
+    assert_eq!(code, 0, "{err}");
+    let report = json(&stdout);
+    assert_eq!(report["reference"], reference.as_str());
+    assert_eq!(report["atoms"], RESIDUES);
+    let given = frames(&input);
+    for (k, row) in report["frames"].as_array().unwrap().iter().enumerate() {
+        let (x, y) = (f64s(&given[k], 2), f64s(f2, 2));
+        let (_, _, want) = kabsch(&x, &y, None);
+        // The PDB file rounds to 0.001 Å.
+        assert!(
+            (row["rmsd"].as_f64().unwrap() - want).abs() < 2e-3,
+            "{row} vs {want}"
+        );
+    }
+}
+
+/// Reads a float32 C-order 2-D `.npy` file: (shape, values).
+fn read_npy(path: &str) -> ((usize, usize), Vec<f32>) {
+    let b = std::fs::read(path).unwrap();
+    assert_eq!(&b[..8], b"\x93NUMPY\x01\x00");
+    let len = u16::from_le_bytes([b[8], b[9]]) as usize;
+    assert_eq!((10 + len) % 64, 0, "the data is 64-byte aligned");
+    let header = std::str::from_utf8(&b[10..10 + len]).unwrap();
+    assert!(header.contains("'descr': '<f4'") && header.contains("'fortran_order': False"));
+    let shape = header.split("'shape': (").nth(1).unwrap();
+    let dims: Vec<usize> = shape
+        .split(')')
+        .next()
+        .unwrap()
+        .split(',')
+        .filter_map(|s| s.trim().parse().ok())
+        .collect();
+    let values = b[10 + len..]
+        .chunks_exact(4)
+        .map(|c| f32::from_le_bytes([c[0], c[1], c[2], c[3]]))
+        .collect();
+    ((dims[0], dims[1]), values)
+}
+
+#[test]
+fn rmsd_matrix_of_a_trajectory_json_and_npy() {
+    let sys = system("traj-matrix");
+    let (input, npy) = (sys.path("md.xtc"), sys.path("m.npy"));
+    let top = sys.gro.display().to_string();
+    let args = [
+        "rmsd-matrix",
+        &input,
+        "--top",
+        &top,
+        "--select",
+        "all",
+        "--step",
+        "3",
+        "--json",
+        "--npy",
+        &npy,
+    ];
+    let (code, stdout, err) = rot(&args, "");
+    assert_eq!(code, 0, "{err}");
+    let report = json(&stdout);
+    assert_eq!(report["frames"], serde_json::json!([0, 3, 6]));
+    assert_eq!(report["atoms"], ATOMS);
+    let given = frames(&input);
+    let ((rows, cols), values) = read_npy(&npy);
+    assert_eq!((rows, cols), (3, 3));
+    for (i, a) in [0, 3, 6].into_iter().enumerate() {
+        for (j, b) in [0, 3, 6].into_iter().enumerate() {
+            let (x, y) = (f64s(&given[a], 1), f64s(&given[b], 1));
+            let want = kabsch(&x, &y, None).2;
+            let got = report["rmsd"][i][j].as_f64().unwrap();
+            assert!((got - want).abs() < 1e-4, "({a}, {b}): {got} vs {want}");
+            assert!((f64::from(values[3 * i + j]) - want).abs() < 1e-4);
+        }
+    }
+    // numpy maps it, where numpy is installed.
+    let check = "import numpy, sys; m = numpy.load(sys.argv[1], mmap_mode='r'); \
+                 assert m.shape == (3, 3) and m.dtype == numpy.float32 and m[1, 1] == 0";
+    if let Ok(o) = std::process::Command::new("python3")
+        .args(["-c", check, &npy])
+        .output()
+    {
+        let numpy = o.status.success() || !String::from_utf8_lossy(&o.stderr).contains("numpy");
+        assert!(numpy, "{}", String::from_utf8_lossy(&o.stderr));
+    }
+}
+
+#[test]
+fn npy_works_for_multi_model_files_too() {
+    let dir = tmpdir("traj-npy-models");
+    let mut pdb = String::new();
+    for m in 1..=3 {
+        pdb += &format!("MODEL     {m:>4}\n");
+        for i in 0..4 {
+            let [x, y, z] = [
+                i as f64 * 1.5,
+                (i * i) as f64 * 0.7 + m as f64 * 0.1,
+                0.3 * m as f64,
+            ];
+            pdb += &format!(
+                "ATOM  {:>5}  CA  ALA A{:>4}    {x:8.3}{y:8.3}{z:8.3}  1.00  0.00           C\n",
+                i + 1,
+                i + 1
+            );
+        }
+        pdb += "ENDMDL\n";
+    }
+    let (p, npy) = (dir.join("m.pdb"), dir.join("m.npy"));
+    std::fs::write(&p, pdb).unwrap();
+    let (p, npy) = (p.display().to_string(), npy.display().to_string());
+    let (code, stdout, err) = rot(&["rmsd-matrix", &p, "--json", "--npy", &npy], "");
+    assert_eq!(code, 0, "{err}");
+    let report = json(&stdout);
+    assert_eq!(report["models"], serde_json::json!([1, 2, 3]));
+    let (shape, values) = read_npy(&npy);
+    assert_eq!(shape, (3, 3));
+    for i in 0..3 {
+        for j in 0..3 {
+            let want = report["rmsd"][i][j].as_f64().unwrap();
+            assert!((f64::from(values[3 * i + j]) - want).abs() < 1e-5);
+        }
+    }
+}
+
+/// Runs `args` (the outputs in `sys.dir`) and expects status 2 naming
+/// `needles`, with no new file left in the directory.
+fn refused(sys: &System, args: &[&str], needles: &[&str]) {
+    let before = listing(&sys.dir);
+    let (code, _, err) = rot(args, "");
+    assert_eq!(code, 2, "{args:?}: {err}");
+    for n in needles {
+        assert!(err.contains(n), "{args:?}: {n:?} not in {err}");
+    }
+    assert!(!err.contains("panicked"), "{err}");
+    assert_eq!(listing(&sys.dir), before, "{args:?} left a file");
+}
+
+#[test]
+fn bad_trajectories_are_status_2_naming_file_and_frame_with_no_output() {
+    let sys = system("traj-bad");
+    let top = sys.gro.display().to_string();
+    // Truncated: the last frame cut short.
+    let bytes = std::fs::read(sys.path("md.xtc")).unwrap();
+    let cut = sys.path("cut.xtc");
+    std::fs::write(&cut, &bytes[..bytes.len() - 40]).unwrap();
+    let out = sys.path("out.xtc");
+    let last = format!("frame {}", FRAMES - 1);
+    let needles = ["cut.xtc", last.as_str()];
+    refused(
+        &sys,
+        &["superpose", "--ensemble", &cut, "--top", &top, "-o", &out],
+        &needles,
+    );
+    let npy = sys.path("m.npy");
+    refused(
+        &sys,
+        &["rmsd-matrix", &cut, "--top", &top, "--npy", &npy],
+        &needles,
+    );
+    // A NaN in frame 4 of a DCD file (atom 5's x, found by its value).
+    let mut dcd = std::fs::read(sys.path("md.dcd")).unwrap();
+    let x = frames(&sys.path("md.dcd"))[4].positions[5][0].to_le_bytes();
+    let at = dcd.windows(4).position(|w| w == x).unwrap();
+    dcd[at..at + 4].copy_from_slice(&f32::NAN.to_le_bytes());
+    let nan = sys.path("nan.dcd");
+    std::fs::write(&nan, dcd).unwrap();
+    let out = sys.path("out.dcd");
+    refused(
+        &sys,
+        &["superpose", "--ensemble", &nan, "--top", &top, "-o", &out],
+        &["nan.dcd", "frame 4"],
+    );
+    // A topology of another atom count: both counts named.
+    let short = sys.path("short.gro");
+    let text = std::fs::read_to_string(&sys.gro).unwrap();
+    let mut lines: Vec<&str> = text.lines().collect();
+    lines.remove(ATOMS + 1);
+    let n = (ATOMS - 1).to_string();
+    lines[1] = &n;
+    std::fs::write(&short, lines.join("\n") + "\n").unwrap();
+    let input = sys.path("md.xtc");
+    let (a, b) = (ATOMS.to_string(), (ATOMS - 1).to_string());
+    refused(
+        &sys,
+        &[
+            "superpose",
+            "--ensemble",
+            &input,
+            "--top",
+            &short,
+            "-o",
+            &out,
+        ],
+        &["md.xtc", &a, &b],
+    );
+    // Unknown extensions, of the input and of the output.
+    let nc = sys.path("md.nc");
+    std::fs::copy(&input, &nc).unwrap();
+    refused(
+        &sys,
+        &["superpose", "--ensemble", &nc, "--top", &top],
+        &["md.nc"],
+    );
+    let bad_out = sys.path("out.trj");
+    refused(
+        &sys,
+        &[
+            "superpose",
+            "--ensemble",
+            &input,
+            "--top",
+            &top,
+            "-o",
+            &bad_out,
+        ],
+        &["out.trj"],
+    );
+}
+
+// ---- MDAnalysis on the real adenylate-kinase files ----------------------
+
+/// The mdanalysistests data directory with the adk topology, or `None`
+/// (a failure under CI).
+fn adk() -> Option<PathBuf> {
+    let dir = std::env::var_os("ROT_MDA_DATA").map(PathBuf::from);
+    let ok = dir
+        .as_ref()
+        .is_some_and(|d| d.join("adk_oplsaa.gro").is_file() && d.join("adk_oplsaa.xtc").is_file());
+    let mda = std::process::Command::new("python3")
+        .args(["-c", "import MDAnalysis"])
+        .output()
+        .is_ok_and(|o| o.status.success());
+    let why = "MDAnalysis and ROT_MDA_DATA (with adk_oplsaa.gro) are needed";
+    assert!(
+        (ok && mda) || std::env::var_os("CI").is_none(),
+        "{why} (required under CI)"
+    );
+    if !(ok && mda) {
+        eprintln!("skipped: {why}");
+    }
+    (ok && mda).then(|| dir.unwrap())
+}
+
+const MDA_CHECK: &str = r#"
+import sys, json, numpy as np, MDAnalysis as mda
+from MDAnalysis.analysis import align, rms
+gro, xtc, fitted, report = sys.argv[1:5]
+ours = json.loads(open(report).read())
+u = mda.Universe(gro, xtc)
+ref = mda.Universe(gro, xtc)
+r = rms.RMSD(u, ref, select="name CA", ref_frame=0).run()
+theirs = r.results.rmsd[:, 2]
+got = np.array([f["rmsd"] for f in ours["frames"]])
+assert len(got) == len(theirs), (len(got), len(theirs))
+assert np.abs(got - theirs).max() < 1e-3, (got, theirs)
+align.AlignTraj(u, ref, select="name CA", in_memory=True).run()
+v = mda.Universe(gro, fitted)
+assert len(v.trajectory) == len(u.trajectory)
+worst = 0.0
+for a, b in zip(u.trajectory, v.trajectory):
+    worst = max(worst, float(np.abs(u.atoms.positions - v.atoms.positions).max()))
+    assert np.allclose(a.dimensions, b.dimensions, atol=1e-3)
+assert worst < 0.02, worst
+print("max |rot - AlignTraj| =", worst)
+"#;
+
+#[test]
+fn matches_mdanalysis_rmsd_and_aligntraj_on_adk() {
+    let Some(data) = adk() else { return };
+    let dir = tmpdir("traj-mda");
+    let (gro, xtc) = (data.join("adk_oplsaa.gro"), data.join("adk_oplsaa.xtc"));
+    let (gro, xtc) = (gro.display().to_string(), xtc.display().to_string());
+    let fitted = dir.join("fit.xtc").display().to_string();
+    let args = [
+        "superpose",
+        "--ensemble",
+        &xtc,
+        "--top",
+        &gro,
+        "-o",
+        &fitted,
+        "--json",
+    ];
+    let (code, stdout, err) = rot(&args, "");
+    assert_eq!(code, 0, "{err}");
+    let report = dir.join("report.json");
+    std::fs::write(&report, &stdout).unwrap();
+    let o = std::process::Command::new("python3")
+        .args([
+            "-c",
+            MDA_CHECK,
+            &gro,
+            &xtc,
+            &fitted,
+            &report.display().to_string(),
+        ])
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    // The PDB topology of the same system gives the same fits.
+    let pdb = data.join("adk_oplsaa.pdb");
+    if pdb.is_file() {
+        let pdb = pdb.display().to_string();
+        let (code, out2, err) = rot(
+            &["superpose", "--ensemble", &xtc, "--top", &pdb, "--json"],
+            "",
+        );
+        assert_eq!(code, 0, "{err}");
+        let (a, b) = (json(&stdout), json(&out2));
+        assert_eq!(a["frames"], b["frames"]);
+    }
+}
