@@ -97,9 +97,11 @@ fn readme_examples() -> Vec<Example> {
 fn missing_input(command: &str, dir: &Path) -> Option<String> {
     let words: Vec<&str> = command.split_whitespace().collect();
     words.iter().enumerate().find_map(|(i, w)| {
-        let named = [".pdb", ".cif", ".xyz", ".gz", ".txt", ".json"]
-            .iter()
-            .any(|e| w.ends_with(e));
+        let named = [
+            ".pdb", ".cif", ".xyz", ".gz", ".txt", ".json", ".xtc", ".dcd", ".gro",
+        ]
+        .iter()
+        .any(|e| w.ends_with(e));
         let output =
             i > 0 && (words[i - 1] == "-o" || words[i - 1] == "--output" || words[i - 1] == ">");
         (named && !output && !dir.join(w).exists()).then(|| (*w).to_owned())

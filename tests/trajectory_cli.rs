@@ -604,6 +604,27 @@ fn matches_mdanalysis_rmsd_and_aligntraj_on_adk() {
         .output()
         .unwrap();
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    // Scrambled bytes inside frame 2's compressed coordinates: status 2
+    // naming the frame, no output, no panic message.
+    let mut bytes = std::fs::read(&xtc).unwrap();
+    let mut rng = SplitMix64(3);
+    for b in &mut bytes[400_000..400_600] {
+        *b = (rng.next_u64() & 0xff) as u8;
+    }
+    let bad = dir.join("bad.xtc").display().to_string();
+    std::fs::write(&bad, bytes).unwrap();
+    let out = dir.join("out.xtc");
+    let o = out.display().to_string();
+    let (code, _, err) = rot(
+        &["superpose", "--ensemble", &bad, "--top", &gro, "-o", &o],
+        "",
+    );
+    assert_eq!(code, 2, "{err}");
+    assert!(
+        err.contains("bad.xtc: frame 2") && !err.contains("panicked"),
+        "{err}"
+    );
+    assert!(!out.exists());
     // The PDB topology of the same system gives the same fits.
     let pdb = data.join("adk_oplsaa.pdb");
     if pdb.is_file() {
