@@ -111,6 +111,10 @@ impl System {
         w.finish().unwrap();
     }
 
+    fn top(&self) -> String {
+        self.gro.display().to_string()
+    }
+
     fn path(&self, name: &str) -> String {
         self.dir.join(name).display().to_string()
     }
@@ -143,6 +147,19 @@ fn json(text: &str) -> serde_json::Value {
     serde_json::from_str(text).unwrap_or_else(|e| panic!("{e}: {text}"))
 }
 
+/// The words of a command line (the test's paths hold no spaces).
+fn words(line: &str) -> Vec<&str> {
+    line.split_whitespace().collect()
+}
+
+/// Runs `rot` with the words of `line`, expects status 0 and returns its
+/// JSON report.
+fn ok_json(line: &str) -> serde_json::Value {
+    let (code, stdout, err) = rot(&words(line), "");
+    assert_eq!(code, 0, "{line}: {err}");
+    json(&stdout)
+}
+
 /// The files in `dir`, sorted.
 fn listing(dir: &Path) -> Vec<String> {
     let mut v: Vec<String> = std::fs::read_dir(dir)
@@ -161,22 +178,10 @@ fn known_rotations_are_recovered_and_every_atom_moves() {
             sys.path(&format!("md.{ext}")),
             sys.path(&format!("fit.{ext}")),
         );
-        let top = sys.gro.display().to_string();
-        let (code, stdout, err) = rot(
-            &[
-                "superpose",
-                "--ensemble",
-                &input,
-                "--top",
-                &top,
-                "-o",
-                &out,
-                "--json",
-            ],
-            "",
-        );
-        assert_eq!(code, 0, "{err}");
-        let report = json(&stdout);
+        let top = sys.top();
+        let report = ok_json(&format!(
+            "superpose --ensemble {input} --top {top} -o {out} --json"
+        ));
         assert_eq!(report["reference"], 0);
         assert_eq!(report["atoms"], RESIDUES);
         let (given, aligned) = (frames(&input), frames(&out));
@@ -206,30 +211,11 @@ fn known_rotations_are_recovered_and_every_atom_moves() {
 fn rmsd_all_atoms_matches_the_svd_reference_and_frames_select_as_range() {
     let sys = system("traj-range");
     let (input, out) = (sys.path("md.dcd"), sys.path("some.xtc"));
-    let top = sys.gro.display().to_string();
-    let args = [
-        "superpose",
-        "--ensemble",
-        &input,
-        "--top",
-        &top,
-        "--select",
-        "all",
-        "--start",
-        "1",
-        "--stop",
-        "7",
-        "--step",
-        "2",
-        "--reference",
-        "3",
-        "-o",
-        &out,
-        "--json",
-    ];
-    let (code, stdout, err) = rot(&args, "");
-    assert_eq!(code, 0, "{err}");
-    let report = json(&stdout);
+    let top = sys.top();
+    let report = ok_json(&format!(
+        "superpose --ensemble {input} --top {top} --select all --start 1 --stop 7 --step 2 \
+         --reference 3 -o {out} --json"
+    ));
     assert_eq!(report["reference"], 3);
     assert_eq!(report["atoms"], ATOMS);
     let given = frames(&input);
@@ -257,15 +243,9 @@ fn rmsd_all_atoms_matches_the_svd_reference_and_frames_select_as_range() {
     }
     // A frame past the end is refused.
     let (code, _, err) = rot(
-        &[
-            "superpose",
-            "--ensemble",
-            &input,
-            "--top",
-            &top,
-            "--reference",
-            "8",
-        ],
+        &words(&format!(
+            "superpose --ensemble {input} --top {top} --reference 8"
+        )),
         "",
     );
     assert_eq!(code, 2);
@@ -279,7 +259,7 @@ fn rmsd_all_atoms_matches_the_svd_reference_and_frames_select_as_range() {
 fn a_reference_file_pairs_by_residue_and_name() {
     let sys = system("traj-reffile");
     let input = sys.path("md.xtc");
-    let top = sys.gro.display().to_string();
+    let top = sys.top();
     // Frame 2's CA atoms as a PDB file (no chain, as the GRO topology).
     let f2 = &frames(&input)[2];
     let mut pdb = String::new();
@@ -295,19 +275,9 @@ fn a_reference_file_pairs_by_residue_and_name() {
     }
     let reference = sys.path("ref.pdb");
     std::fs::write(&reference, pdb + "END\n").unwrap();
-    let args = [
-        "superpose",
-        "--ensemble",
-        &input,
-        "--top",
-        &top,
-        "--reference-file",
-        &reference,
-        "--json",
-    ];
-    let (code, stdout, err) = rot(&args, "");
-    assert_eq!(code, 0, "{err}");
-    let report = json(&stdout);
+    let report = ok_json(&format!(
+        "superpose --ensemble {input} --top {top} --reference-file {reference} --json"
+    ));
     assert_eq!(report["reference"], reference.as_str());
     assert_eq!(report["atoms"], RESIDUES);
     let given = frames(&input);
@@ -349,23 +319,10 @@ fn read_npy(path: &str) -> ((usize, usize), Vec<f32>) {
 fn rmsd_matrix_of_a_trajectory_json_and_npy() {
     let sys = system("traj-matrix");
     let (input, npy) = (sys.path("md.xtc"), sys.path("m.npy"));
-    let top = sys.gro.display().to_string();
-    let args = [
-        "rmsd-matrix",
-        &input,
-        "--top",
-        &top,
-        "--select",
-        "all",
-        "--step",
-        "3",
-        "--json",
-        "--npy",
-        &npy,
-    ];
-    let (code, stdout, err) = rot(&args, "");
-    assert_eq!(code, 0, "{err}");
-    let report = json(&stdout);
+    let top = sys.top();
+    let report = ok_json(&format!(
+        "rmsd-matrix {input} --top {top} --select all --step 3 --json --npy {npy}"
+    ));
     assert_eq!(report["frames"], serde_json::json!([0, 3, 6]));
     assert_eq!(report["atoms"], ATOMS);
     let given = frames(&input);
@@ -415,7 +372,7 @@ fn npy_works_for_multi_model_files_too() {
     let (p, npy) = (dir.join("m.pdb"), dir.join("m.npy"));
     std::fs::write(&p, pdb).unwrap();
     let (p, npy) = (p.display().to_string(), npy.display().to_string());
-    let (code, stdout, err) = rot(&["rmsd-matrix", &p, "--json", "--npy", &npy], "");
+    let (code, stdout, err) = rot(&words(&format!("rmsd-matrix {p} --json --npy {npy}")), "");
     assert_eq!(code, 0, "{err}");
     let report = json(&stdout);
     assert_eq!(report["models"], serde_json::json!([1, 2, 3]));
@@ -431,21 +388,21 @@ fn npy_works_for_multi_model_files_too() {
 
 /// Runs `args` (the outputs in `sys.dir`) and expects status 2 naming
 /// `needles`, with no new file left in the directory.
-fn refused(sys: &System, args: &[&str], needles: &[&str]) {
+fn refused(sys: &System, line: &str, needles: &[&str]) {
     let before = listing(&sys.dir);
-    let (code, _, err) = rot(args, "");
-    assert_eq!(code, 2, "{args:?}: {err}");
+    let (code, _, err) = rot(&words(line), "");
+    assert_eq!(code, 2, "{line}: {err}");
     for n in needles {
-        assert!(err.contains(n), "{args:?}: {n:?} not in {err}");
+        assert!(err.contains(n), "{line}: {n:?} not in {err}");
     }
     assert!(!err.contains("panicked"), "{err}");
-    assert_eq!(listing(&sys.dir), before, "{args:?} left a file");
+    assert_eq!(listing(&sys.dir), before, "{line} left a file");
 }
 
 #[test]
 fn bad_trajectories_are_status_2_naming_file_and_frame_with_no_output() {
     let sys = system("traj-bad");
-    let top = sys.gro.display().to_string();
+    let top = sys.top();
     // Truncated: the last frame cut short.
     let bytes = std::fs::read(sys.path("md.xtc")).unwrap();
     let cut = sys.path("cut.xtc");
@@ -455,13 +412,13 @@ fn bad_trajectories_are_status_2_naming_file_and_frame_with_no_output() {
     let needles = ["cut.xtc", last.as_str()];
     refused(
         &sys,
-        &["superpose", "--ensemble", &cut, "--top", &top, "-o", &out],
+        &format!("superpose --ensemble {cut} --top {top} -o {out}"),
         &needles,
     );
     let npy = sys.path("m.npy");
     refused(
         &sys,
-        &["rmsd-matrix", &cut, "--top", &top, "--npy", &npy],
+        &format!("rmsd-matrix {cut} --top {top} --npy {npy}"),
         &needles,
     );
     // A NaN in frame 4 of a DCD file (atom 5's x, found by its value).
@@ -474,7 +431,7 @@ fn bad_trajectories_are_status_2_naming_file_and_frame_with_no_output() {
     let out = sys.path("out.dcd");
     refused(
         &sys,
-        &["superpose", "--ensemble", &nan, "--top", &top, "-o", &out],
+        &format!("superpose --ensemble {nan} --top {top} -o {out}"),
         &["nan.dcd", "frame 4"],
     );
     // A topology of another atom count: both counts named.
@@ -489,15 +446,7 @@ fn bad_trajectories_are_status_2_naming_file_and_frame_with_no_output() {
     let (a, b) = (ATOMS.to_string(), (ATOMS - 1).to_string());
     refused(
         &sys,
-        &[
-            "superpose",
-            "--ensemble",
-            &input,
-            "--top",
-            &short,
-            "-o",
-            &out,
-        ],
+        &format!("superpose --ensemble {input} --top {short} -o {out}"),
         &["md.xtc", &a, &b],
     );
     // Unknown extensions, of the input and of the output.
@@ -505,21 +454,13 @@ fn bad_trajectories_are_status_2_naming_file_and_frame_with_no_output() {
     std::fs::copy(&input, &nc).unwrap();
     refused(
         &sys,
-        &["superpose", "--ensemble", &nc, "--top", &top],
+        &format!("superpose --ensemble {nc} --top {top}"),
         &["md.nc"],
     );
     let bad_out = sys.path("out.trj");
     refused(
         &sys,
-        &[
-            "superpose",
-            "--ensemble",
-            &input,
-            "--top",
-            &top,
-            "-o",
-            &bad_out,
-        ],
+        &format!("superpose --ensemble {input} --top {top} -o {bad_out}"),
         &["out.trj"],
     );
 }
@@ -616,7 +557,7 @@ fn matches_mdanalysis_rmsd_and_aligntraj_on_adk() {
     let out = dir.join("out.xtc");
     let o = out.display().to_string();
     let (code, _, err) = rot(
-        &["superpose", "--ensemble", &bad, "--top", &gro, "-o", &o],
+        &words(&format!("superpose --ensemble {bad} --top {gro} -o {o}")),
         "",
     );
     assert_eq!(code, 2, "{err}");
@@ -630,11 +571,52 @@ fn matches_mdanalysis_rmsd_and_aligntraj_on_adk() {
     if pdb.is_file() {
         let pdb = pdb.display().to_string();
         let (code, out2, err) = rot(
-            &["superpose", "--ensemble", &xtc, "--top", &pdb, "--json"],
+            &words(&format!("superpose --ensemble {xtc} --top {pdb} --json")),
             "",
         );
         assert_eq!(code, 0, "{err}");
         let (a, b) = (json(&stdout), json(&out2));
         assert_eq!(a["frames"], b["frames"]);
     }
+}
+
+#[test]
+fn gro_files_are_read_in_angstrom_and_written_back_in_nm() {
+    let sys = system("traj-gro");
+    let out = sys.path("turned.gro");
+    let top = sys.top();
+    let line = format!("transform {top} -o {out} --rotation axis-angle:0,0,1,90 --degrees");
+    let (code, _, err) = rot(&words(&line), "");
+    assert_eq!(code, 0, "{err}");
+    let nm = |text: &str| -> Vec<[f64; 3]> {
+        let v = text.lines().skip(2).take(ATOMS);
+        v.map(|l| [0, 1, 2].map(|k| l[20 + 8 * k..28 + 8 * k].trim().parse().unwrap()))
+            .collect()
+    };
+    let before = nm(&std::fs::read_to_string(&sys.gro).unwrap());
+    let after = nm(&std::fs::read_to_string(&out).unwrap());
+    for (p, q) in before.iter().zip(&after) {
+        // 90° about z: (x, y, z) → (−y, x, z), within the 0.001 nm field.
+        assert!((q[0] + p[1]).abs() < 1.5e-3 && (q[1] - p[0]).abs() < 1.5e-3 && q[2] == p[2]);
+    }
+    // The identity keeps every byte; a short atom line is status 2 naming it.
+    let same = sys.path("same.gro");
+    let line = format!("transform {top} -o {same} --rotation axis-angle:0,0,1,0");
+    assert_eq!(rot(&words(&line), "").0, 0);
+    assert_eq!(
+        std::fs::read(&same).unwrap(),
+        std::fs::read(&sys.gro).unwrap()
+    );
+    let text = std::fs::read_to_string(&sys.gro).unwrap();
+    let bad = sys.path("bad.gro");
+    std::fs::write(&bad, text.replacen("ALA", "ALA\n", 1)).unwrap();
+    let (code, _, err) = rot(
+        &words(&format!(
+            "superpose --ensemble {} --top {bad}",
+            sys.path("md.xtc")
+        )),
+        "",
+    );
+    assert_eq!(code, 2);
+    assert!(err.contains("bad.gro: line 3"), "{err}");
 }

@@ -131,10 +131,7 @@ impl Parsed for Gro {
     }
 
     fn atom(&self, i: usize) -> AtomRef {
-        AtomRef {
-            line: self.atoms[i].line,
-            name: self.atoms[i].name.clone(),
-        }
+        AtomRef::of(&self.atoms[i])
     }
 
     fn atoms(&self) -> &[Atom] {
@@ -150,6 +147,9 @@ impl Parsed for Gro {
         let (w, d) = (self.width, self.decimals);
         let mut edits = Vec::with_capacity(new.len());
         for ((p, &start), a) in new.iter().zip(&self.starts).zip(&self.atoms) {
+            if *p == a.xyz {
+                continue; // unchanged: the text stays
+            }
             let mut text = String::with_capacity(3 * w);
             for x in p {
                 let s = super::fixed(x / 10.0, w, d).ok_or_else(|| {

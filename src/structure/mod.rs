@@ -76,6 +76,16 @@ pub struct AtomRef {
     pub name: String,
 }
 
+impl AtomRef {
+    /// Where atom `a` is: its line and name.
+    pub fn of(a: &atoms::Atom) -> Self {
+        Self {
+            line: a.line,
+            name: a.name.clone(),
+        }
+    }
+}
+
 impl std::fmt::Display for AtomRef {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         if self.name.is_empty() {
