@@ -620,3 +620,60 @@ fn gro_files_are_read_in_angstrom_and_written_back_in_nm() {
     assert_eq!(code, 2);
     assert!(err.contains("bad.gro: line 3"), "{err}");
 }
+
+#[test]
+fn device_gpu_gives_the_cpu_numbers() {
+    let sys = system("traj-gpu");
+    let (input, top) = (sys.path("md.xtc"), sys.top());
+    for (sub, extra) in [("superpose --ensemble", "-o"), ("rmsd-matrix", "--npy")] {
+        let mut runs = Vec::new();
+        for dev in ["cpu", "gpu"] {
+            let out = sys.path(&format!(
+                "{dev}.{}",
+                if extra == "-o" { "dcd" } else { "npy" }
+            ));
+            let line = format!(
+                "{sub} {input} --top {top} --select all --json {extra} {out} --device {dev}"
+            );
+            let (code, stdout, err) = common::rot_vulkan(&words(&line));
+            if code != 0 {
+                // No usable GPU: said so, and only outside CI.
+                assert!(dev == "gpu" && err.contains("--device gpu"), "{err}");
+                assert!(std::env::var_os("CI").is_none(), "{err}");
+                return;
+            }
+            runs.push((json(&stdout), out));
+        }
+        let ((cpu, cpu_out), (gpu, gpu_out)) = (&runs[0], &runs[1]);
+        let numbers = |v: &serde_json::Value| -> Vec<f64> {
+            let rows = if v["rmsd"].is_array() {
+                v["rmsd"].clone()
+            } else {
+                v["frames"].clone()
+            };
+            let flat = rows.as_array().unwrap().iter();
+            flat.flat_map(|r| match r.get("rmsd") {
+                Some(x) => vec![x.as_f64().unwrap()],
+                None => r
+                    .as_array()
+                    .unwrap()
+                    .iter()
+                    .map(|x| x.as_f64().unwrap())
+                    .collect(),
+            })
+            .collect()
+        };
+        // The device sums in f32 (the batch bound of tests/superpose.rs).
+        for (a, b) in numbers(cpu).iter().zip(numbers(gpu)) {
+            assert!((a - b).abs() < 1e-2, "{sub}: cpu {a}, gpu {b}");
+        }
+        if extra == "-o" {
+            for (f, g) in frames(cpu_out).iter().zip(frames(gpu_out)) {
+                for (p, q) in f.positions.iter().zip(&g.positions) {
+                    let d = (0..3).map(|k| (p[k] - q[k]).abs()).fold(0.0, f32::max);
+                    assert!(d < 1e-2, "{d} Å between the devices' frames");
+                }
+            }
+        }
+    }
+}
