@@ -149,8 +149,16 @@ pub struct Window {
 /// A trajectory output: XTC or DCD into the temporary file of an
 /// [`crate::output::Outputs`] slot.
 pub enum Sink<'a> {
-    /// GROMACS XTC.
-    Xtc(rottraj::XtcWriter<&'a mut BufWriter<File>>),
+    /// GROMACS XTC: the frames of a window encoded in parallel (XTC frames
+    /// stand alone), appended in order.
+    Xtc {
+        /// The temporary file.
+        file: &'a mut BufWriter<File>,
+        /// The output's name, for messages.
+        path: std::path::PathBuf,
+        /// Frames written so far.
+        frames: usize,
+    },
     /// DCD.
     Dcd(rottraj::DcdWriter<&'a mut BufWriter<File>>),
 }
@@ -175,15 +183,43 @@ impl<'a> Sink<'a> {
     pub fn new(f: rottraj::Format, file: &'a mut BufWriter<File>, p: &Path) -> Self {
         let o = rottraj::WriteOptions::default();
         match f {
-            rottraj::Format::Xtc => Self::Xtc(rottraj::XtcWriter::new(file, p, o.xtc_precision)),
+            rottraj::Format::Xtc => Self::Xtc {
+                file,
+                path: p.to_owned(),
+                frames: 0,
+            },
             rottraj::Format::Dcd => Self::Dcd(rottraj::DcdWriter::new(file, p, o.byte_order)),
         }
     }
 
-    fn write(&mut self, f: &Frame) -> rottraj::Result<()> {
+    /// Appends the frames of one window.
+    fn write(&mut self, frames: &[Frame]) -> Result {
+        use rayon::prelude::*;
+        use std::io::Write as _;
+        let bad = |e: TrajError| traj_error(&e);
         match self {
-            Self::Xtc(w) => w.write_frame(f),
-            Self::Dcd(w) => w.write_frame(f),
+            Self::Xtc {
+                file,
+                path,
+                frames: done,
+            } => {
+                let precision = rottraj::WriteOptions::default().xtc_precision;
+                let first = *done;
+                let encode = |(k, f): (usize, &Frame)| {
+                    rottraj::XtcWriter::encode(f, first + k, &*path, precision)
+                };
+                let bytes: Vec<_> = frames.par_iter().enumerate().map(encode).collect();
+                for b in bytes {
+                    let b = b.map_err(bad)?;
+                    file.write_all(&b)
+                        .map_err(|e| Error::io(format!("{}: {e}", path.display())))?;
+                }
+                *done += frames.len();
+                Ok(())
+            }
+            Self::Dcd(w) => frames
+                .iter()
+                .try_for_each(|f| w.write_frame(f).map_err(bad)),
         }
     }
 
@@ -192,11 +228,10 @@ impl<'a> Sink<'a> {
     /// # Errors
     /// Status 1 when it cannot be written.
     pub fn finish(self) -> Result<()> {
-        let done = match self {
-            Self::Xtc(w) => w.into_inner().map(drop),
-            Self::Dcd(w) => w.finish().map(drop),
-        };
-        done.map_err(|e| Error::io(e.to_string()))
+        match self {
+            Self::Xtc { .. } => Ok(()), // the Outputs slot flushes it
+            Self::Dcd(w) => w.finish().map(drop).map_err(|e| Error::io(e.to_string())),
+        }
     }
 }
 
@@ -274,9 +309,7 @@ fn read_windows(
 /// The writing stage: every frame of every window, in order.
 fn write_windows<'a>(mut sink: Sink<'a>, windows: &Receiver<Window>) -> Result<Sink<'a>> {
     for w in windows {
-        for f in &w.frames {
-            sink.write(f).map_err(|e| traj_error(&e))?;
-        }
+        sink.write(&w.frames)?;
     }
     Ok(sink)
 }

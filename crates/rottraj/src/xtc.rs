@@ -462,6 +462,32 @@ impl<W: Write> XtcWriter<W> {
     }
 }
 
+impl XtcWriter<Vec<u8>> {
+    /// The bytes of `frame` as frame `index` of an XTC file at `path` (for
+    /// errors) with `precision`: XTC frames stand alone, so a writer can
+    /// encode a batch of frames in parallel and append them in order.
+    ///
+    /// ```
+    /// let f = rottraj::Frame::new(vec![[1.0, 2.0, 3.0]; 20]);
+    /// let one = rottraj::XtcWriter::encode(&f, 0, "mem.xtc", 1000.0)?;
+    /// let mut w = rottraj::XtcWriter::new(Vec::new(), "mem.xtc", 1000.0);
+    /// w.write_frame(&f)?;
+    /// assert_eq!(one, w.into_inner()?);
+    /// # Ok::<(), rottraj::TrajError>(())
+    /// ```
+    pub fn encode(
+        frame: &Frame,
+        index: usize,
+        path: impl AsRef<Path>,
+        precision: f32,
+    ) -> Result<Vec<u8>> {
+        let mut w = Self::new(Vec::new(), path, precision);
+        w.frames = index;
+        w.write_frame(frame)?;
+        w.into_inner()
+    }
+}
+
 thread_local! {
     /// Set while this thread decodes: a panic then is the frame's damage.
     static QUIET: std::cell::Cell<bool> = const { std::cell::Cell::new(false) };
