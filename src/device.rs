@@ -60,8 +60,9 @@ pub fn fit_error(file: &std::path::Path, e: &rotgpu::GpuError) -> Error {
     }
 }
 
-/// A bar on standard error for long work (indicatif hides it when standard
-/// error is not a terminal).
+/// A bar on standard error for long work, with the rate (frames/s,
+/// pairs/s) and the time left (indicatif hides it when standard error is
+/// not a terminal).
 pub fn progress_bar(len: u64, long: bool, what: &str) -> indicatif::ProgressBar {
     if !long {
         return indicatif::ProgressBar::hidden();
@@ -69,7 +70,7 @@ pub fn progress_bar(len: u64, long: bool, what: &str) -> indicatif::ProgressBar 
     let bar = indicatif::ProgressBar::new(len);
     bar.set_style(
         indicatif::ProgressStyle::with_template(&format!(
-            "{{bar:40}} {{pos}}/{{len}} {what} [{{elapsed_precise}}, {{eta}} left]"
+            "{{bar:40}} {{pos}}/{{len}} {what} ({{per_sec}}) [{{elapsed_precise}}, {{eta}} left]"
         ))
         .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
     );

@@ -959,7 +959,7 @@ impl Args {
             _ => None,
         };
         // Stream the frames through the fit.
-        let long = total * top.atoms.len() >= 5_000_000;
+        let long = total * top.atoms.len() >= 1_000_000;
         let bar = crate::device::progress_bar(total as u64, long, "frames");
         let mut rows = Vec::with_capacity(total);
         let mut each = |w: &mut traj::Window| {

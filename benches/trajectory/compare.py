@@ -95,20 +95,28 @@ def best(cmd, repeat, stdin=None, cwd=None):
 
 
 MDA_ALIGN = """
-import sys, MDAnalysis as mda
+import sys, time, MDAnalysis as mda
 from MDAnalysis.analysis import align
 u = mda.Universe(sys.argv[1], sys.argv[2]); ref = mda.Universe(sys.argv[1], sys.argv[2])
+t = time.perf_counter()
 align.AlignTraj(u, ref, select="name CA", filename=sys.argv[3]).run()
+open(sys.argv[4], "a").write(f"{time.perf_counter() - t}\n")
 """
 
 MDTRAJ_MATRIX = """
-import sys, numpy as np, mdtraj as md
+import sys, time, numpy as np, mdtraj as md
 t = md.load(sys.argv[2], top=sys.argv[1])
+start = time.perf_counter()
 t.center_coordinates()
 m = np.empty((t.n_frames, t.n_frames), dtype=np.float32)
 for i in range(t.n_frames):
     m[i] = md.rmsd(t, t, i, precentered=True)
+open(sys.argv[3], "a").write(f"{time.perf_counter() - start}\n")
 """
+
+
+def min_time(path):
+    return min(float(x) for x in path.read_text().split())
 
 
 def max_rss_kb(cmd):
@@ -136,18 +144,24 @@ def main():
                "-fit", "rot+trans"]
         t = best(gmx, args.repeat, stdin=b"3\n0\n", cwd=work)
         rows.append(("", "gmx trjconv -fit rot+trans", t, t_rot))
-    t = best([py, "-c", MDA_ALIGN, "X.gro", "X.xtc", "Y_mda.xtc"], args.repeat, cwd=work)
+    t = best([py, "-c", MDA_ALIGN, "X.gro", "X.xtc", "Y_mda.xtc", "mda.t"], args.repeat, cwd=work)
     rows.append(("", "MDAnalysis AlignTraj", t, t_rot))
+    inner = {"MDAnalysis AlignTraj": min_time(work / "mda.t")}
     rot_m = [str(ROT), "rmsd-matrix", "ca1000.xtc", "--top", "ca.gro", "--npy", "m.npy",
              "--device", "cpu"]
     t_m = best(rot_m, args.repeat, cwd=work)
     rows.append(("RMSD matrix, 1,000 × 214 Cα", "rot rmsd-matrix", t_m, t_m))
-    t = best([py, "-c", MDTRAJ_MATRIX, "ca.gro", "ca1000.xtc"], args.repeat, cwd=work)
+    t = best([py, "-c", MDTRAJ_MATRIX, "ca.gro", "ca1000.xtc", "mdtraj.t"], args.repeat, cwd=work)
     rows.append(("", "mdtraj md.rmsd (row by row)", t, t_m))
+    inner["mdtraj md.rmsd (row by row)"] = min_time(work / "mdtraj.t")
     print(f"| job | tool | wall (best of {args.repeat}) | × rot | CPU (user+sys) | × rot |")
     print("|---|---|---:|---:|---:|---:|")
     for job, tool, (t, c), (bt, bc) in rows:
         print(f"| {job} | {tool} | {t:.3f} s | {t / bt:.2f} | {c:.3f} s | {c / bc:.2f} |")
+    print("\nin-process time of the Python peers' call alone (no interpreter start, imports "
+          "or topology/trajectory load), best of the same runs:")
+    for tool, t in inner.items():
+        print(f"  {tool}: {t:.3f} s")
     rss100 = max_rss_kb([str(ROT), "superpose", "--ensemble", str(work / "X.xtc"), "--top",
                          str(work / "X.gro"), "-o", str(work / "Y100.xtc"), "--device", "cpu"])
     rss10 = max_rss_kb([str(ROT), "superpose", "--ensemble", str(work / "X10.xtc"), "--top",
