@@ -54,10 +54,20 @@ impl FrameArgs {
     }
 }
 
-/// Whether `path` names a trajectory (`.xtc`, `.dcd`) or `--top` makes it
-/// one.
+/// Whether `path` is read as a trajectory: a `.xtc` or `.dcd` name, or
+/// any name that is not a structure file's when `--top` is given (so that
+/// an unknown extension is refused as a trajectory format). A multi-model
+/// PDB or mmCIF file is read as before, with a warning for a `--top` it
+/// does not need.
 pub fn is_trajectory(path: &Path, args: &FrameArgs) -> bool {
-    args.top.is_some() || rottraj::Format::from_path(path).is_ok()
+    let structure = crate::structure::Format::from_path(path).is_some();
+    if structure && args.top.is_some() {
+        eprintln!(
+            "warning: {} is a multi-model structure file; --top is not needed and is ignored",
+            path.display()
+        );
+    }
+    rottraj::Format::from_path(path).is_ok() || (args.top.is_some() && !structure)
 }
 
 /// A trajectory error as a status: the operating system's refusal 1,

@@ -471,14 +471,22 @@ fn bad_trajectories_are_status_2_naming_file_and_frame_with_no_output() {
 /// (a failure under CI).
 fn adk() -> Option<PathBuf> {
     let dir = std::env::var_os("ROT_MDA_DATA").map(PathBuf::from);
+    let files = [
+        "adk_oplsaa.gro",
+        "adk_oplsaa.xtc",
+        "adk_oplsaa.pdb",
+        "adk_open.pdb",
+        "adk.psf",
+    ];
     let ok = dir
         .as_ref()
-        .is_some_and(|d| d.join("adk_oplsaa.gro").is_file() && d.join("adk_oplsaa.xtc").is_file());
+        .is_some_and(|d| files.iter().all(|f| d.join(f).is_file()));
     let mda = std::process::Command::new("python3")
         .args(["-c", "import MDAnalysis"])
         .output()
         .is_ok_and(|o| o.status.success());
-    let why = "MDAnalysis and ROT_MDA_DATA (with adk_oplsaa.gro) are needed";
+    let why =
+        "MDAnalysis and ROT_MDA_DATA (with the adk topologies, as .ci/run unpacks) are needed";
     assert!(
         (ok && mda) || std::env::var_os("CI").is_none(),
         "{why} (required under CI)"
@@ -507,44 +515,46 @@ assert len(v.trajectory) == len(u.trajectory)
 worst = 0.0
 for a, b in zip(u.trajectory, v.trajectory):
     worst = max(worst, float(np.abs(u.atoms.positions - v.atoms.positions).max()))
-    assert np.allclose(a.dimensions, b.dimensions, atol=1e-3)
+    if a.dimensions is None or b.dimensions is None:
+        assert a.dimensions is None and b.dimensions is None
+    else:
+        assert np.allclose(a.dimensions, b.dimensions, atol=1e-3)
 assert worst < 0.02, worst
 print("max |rot - AlignTraj| =", worst)
 "#;
+
+/// rot's fit of `traj` (topology `top`) against MDAnalysis' RMSD and
+/// `AlignTraj` (topology `mda_top`) of the same file; rot's JSON report.
+fn against_mdanalysis(dir: &Path, top: &str, mda_top: &str, traj: &str, ext: &str) -> String {
+    let fitted = dir.join(format!("fit.{ext}")).display().to_string();
+    let report = ok_json(&format!(
+        "superpose --ensemble {traj} --top {top} -o {fitted} --json"
+    ));
+    let path = dir.join(format!("report-{ext}.json"));
+    std::fs::write(&path, report.to_string()).unwrap();
+    let o = std::process::Command::new("python3")
+        .args(["-c", MDA_CHECK, mda_top, traj, &fitted])
+        .arg(&path)
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    report.to_string()
+}
 
 #[test]
 fn matches_mdanalysis_rmsd_and_aligntraj_on_adk() {
     let Some(data) = adk() else { return };
     let dir = tmpdir("traj-mda");
-    let (gro, xtc) = (data.join("adk_oplsaa.gro"), data.join("adk_oplsaa.xtc"));
-    let (gro, xtc) = (gro.display().to_string(), xtc.display().to_string());
-    let fitted = dir.join("fit.xtc").display().to_string();
-    let args = [
-        "superpose",
-        "--ensemble",
-        &xtc,
-        "--top",
-        &gro,
-        "-o",
-        &fitted,
-        "--json",
-    ];
-    let (code, stdout, err) = rot(&args, "");
-    assert_eq!(code, 0, "{err}");
-    let report = dir.join("report.json");
-    std::fs::write(&report, &stdout).unwrap();
-    let o = std::process::Command::new("python3")
-        .args([
-            "-c",
-            MDA_CHECK,
-            &gro,
-            &xtc,
-            &fitted,
-            &report.display().to_string(),
-        ])
-        .output()
-        .unwrap();
-    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let file = |name: &str| data.join(name).display().to_string();
+    let (gro, xtc) = (file("adk_oplsaa.gro"), file("adk_oplsaa.xtc"));
+    let report = against_mdanalysis(&dir, &gro, &gro, &xtc, "xtc");
+    // CHARMM DCD with a PDB topology (MDAnalysis reads it with the PSF).
+    let (pdb, psf, dcd) = (file("adk_open.pdb"), file("adk.psf"), file("adk_dims.dcd"));
+    against_mdanalysis(&dir, &pdb, &psf, &dcd, "dcd");
+    // The PDB topology of the XTC's system gives the same fits as its GRO.
+    let pdb = file("adk_oplsaa.pdb");
+    let other = ok_json(&format!("superpose --ensemble {xtc} --top {pdb} --json"));
+    assert_eq!(json(&report)["frames"], other["frames"]);
     // Scrambled bytes inside frame 2's compressed coordinates: status 2
     // naming the frame, no output, no panic message.
     let mut bytes = std::fs::read(&xtc).unwrap();
@@ -556,28 +566,14 @@ fn matches_mdanalysis_rmsd_and_aligntraj_on_adk() {
     std::fs::write(&bad, bytes).unwrap();
     let out = dir.join("out.xtc");
     let o = out.display().to_string();
-    let (code, _, err) = rot(
-        &words(&format!("superpose --ensemble {bad} --top {gro} -o {o}")),
-        "",
-    );
+    let line = format!("superpose --ensemble {bad} --top {gro} -o {o}");
+    let (code, _, err) = rot(&words(&line), "");
     assert_eq!(code, 2, "{err}");
     assert!(
         err.contains("bad.xtc: frame 2") && !err.contains("panicked"),
         "{err}"
     );
     assert!(!out.exists());
-    // The PDB topology of the same system gives the same fits.
-    let pdb = data.join("adk_oplsaa.pdb");
-    if pdb.is_file() {
-        let pdb = pdb.display().to_string();
-        let (code, out2, err) = rot(
-            &words(&format!("superpose --ensemble {xtc} --top {pdb} --json")),
-            "",
-        );
-        assert_eq!(code, 0, "{err}");
-        let (a, b) = (json(&stdout), json(&out2));
-        assert_eq!(a["frames"], b["frames"]);
-    }
 }
 
 #[test]
