@@ -100,7 +100,7 @@ from MDAnalysis.analysis import align
 u = mda.Universe(sys.argv[1], sys.argv[2]); ref = mda.Universe(sys.argv[1], sys.argv[2])
 t = time.perf_counter()
 align.AlignTraj(u, ref, select="name CA", filename=sys.argv[3]).run()
-open(sys.argv[4], "a").write(f"{time.perf_counter() - t}\n")
+open(sys.argv[4], "a").write(f"{time.perf_counter() - t} ")
 """
 
 MDTRAJ_MATRIX = """
@@ -111,7 +111,7 @@ t.center_coordinates()
 m = np.empty((t.n_frames, t.n_frames), dtype=np.float32)
 for i in range(t.n_frames):
     m[i] = md.rmsd(t, t, i, precentered=True)
-open(sys.argv[3], "a").write(f"{time.perf_counter() - start}\n")
+open(sys.argv[3], "a").write(f"{time.perf_counter() - start} ")
 """
 
 
