@@ -26,8 +26,9 @@ Trajectories (.xtc, .dcd, with --top TOP: a PDB, mmCIF or GRO file with the
 same atoms in the same order): frames are numbered from 0; --start, --stop
 and --step select them as Python's range (stop exclusive); --reference K is
 a frame number (default 0). Each frame is fitted on --select and every atom
-of it moved by that fit; -o writes .xtc or .dcd (box, time and step kept),
-a window of frames at a time. --json prints {\"reference\": K, \"atoms\": n,
+of it moved by that fit; -o writes .xtc or .dcd (box, time and step kept)
+or, from a PDB topology, multi-model .pdb (frame k as MODEL k+1), a window
+of frames at a time. --json prints {\"reference\": K, \"atoms\": n,
 \"frames\": [{\"frame\": i, \"time\": t_ps, \"rmsd\": r}, ...]}. A truncated or
 corrupt frame, a NaN or another atom count is status 2, and no output.
 
@@ -178,6 +179,46 @@ pub fn load(path: &Path, format: Option<Format>) -> Result<Loaded> {
 }
 
 impl Loaded {
+    /// A PDB topology's records before its first atom or model (written
+    /// once at the top of a multi-model output).
+    pub fn pdb_header(&self) -> String {
+        let atoms = ["ATOM", "HETATM", "MODEL", "TER", "ANISOU", "END"];
+        let lines = self.input.text.split_inclusive('\n');
+        lines
+            .take_while(|l| !atoms.iter().any(|r| l.starts_with(r)))
+            .collect()
+    }
+
+    /// Frame `f` (number `k`, written as MODEL k + 1) as one model of this
+    /// PDB topology: its first model's ATOM, HETATM and TER records with
+    /// the frame's positions, through the topology's own edit path
+    /// (ANISOU records are left out: each frame moves differently).
+    ///
+    /// # Errors
+    /// Status 2 for a position that does not fit its field.
+    pub fn pdb_model(&self, f: &rottraj::Frame, k: usize) -> Result<String> {
+        let mut new = self.parsed.positions().to_vec();
+        for (p, q) in new.iter_mut().zip(&f.positions) {
+            *p = q.map(f64::from);
+        }
+        let i = rotcore::Matrix3::IDENTITY;
+        let text = self
+            .input
+            .rewrite(self.parsed.as_ref(), &new, &i, Vec3::ZERO)?;
+        let mut s = format!("MODEL     {:>4}\n", k + 1);
+        let mut seen = false;
+        for l in text.split_inclusive('\n') {
+            if ["ATOM", "HETATM", "TER"].iter().any(|r| l.starts_with(r)) {
+                s.push_str(l);
+                seen = true;
+            } else if seen && (l.starts_with("ENDMDL") || l.starts_with("MODEL")) {
+                break; // the first model only
+            }
+        }
+        s.push_str("ENDMDL\n");
+        Ok(s)
+    }
+
     /// The first model alone, its atoms numbered 0, 1, … in file order
     /// (the order of a trajectory frame's positions).
     pub fn first_model(mut self) -> Self {
@@ -932,9 +973,11 @@ impl Args {
         let mut inputs = vec![path, top_path];
         inputs.extend(self.reference_file.as_deref());
         let mut outputs = Outputs::new(&inputs);
-        let out_format = self.output.as_deref().map(traj::out_format).transpose()?;
-        let slot = outputs.open_if(self.output.as_ref(), Some(path))?;
         let top = traj::topology(top_path)?;
+        let out_format = self.output.as_deref();
+        let out_format = out_format.map(|p| traj::out_format(p, top.input.format));
+        let out_format = out_format.transpose()?;
+        let slot = outputs.open_if(self.output.as_ref(), Some(path))?;
         let mut reader = traj::open(path, &top)?;
         let range = self.frames.range()?;
         let n_frames = reader.n_frames().map_err(|e| traj::traj_error(&e))?;
@@ -944,26 +987,24 @@ impl Args {
         let w = rotgpu::Workload::Align;
         let (rotator, on) = crate::device::batch(self.device, fit.weights.is_some(), w)?;
         eprintln!("{total} frames of {} fitted on {on}", path.display());
-        // The output: XTC or DCD into the temporary beside OUT.
-        let sink = match (slot, out_format, self.output.as_deref()) {
-            (Some(slot), Some(f), Some(p)) => Some(traj::Sink::new(
-                f,
-                outputs.seekable(slot).ok_or_else(|| {
-                    Error::input(format!(
-                        "{}: trajectories are written to files",
-                        p.display()
-                    ))
-                })?,
-                p,
-            )),
+        // The output: XTC, DCD or PDB into the temporary beside OUT.
+        let sink = match (slot, out_format) {
+            (Some(slot), Some(f)) => Some(self.trajectory_sink(&mut outputs, slot, f, &top)?),
             _ => None,
         };
+        let pdb = out_format == Some(traj::OutFormat::Pdb);
         // Stream the frames through the fit.
         let long = total * top.atoms.len() >= 1_000_000;
         let bar = crate::device::progress_bar(total as u64, long, "frames");
         let mut rows = Vec::with_capacity(total);
         let mut each = |w: &mut traj::Window| {
             self.fit_window(w, &fit, &rotator, path, &mut rows)?;
+            if pdb {
+                let models = w.frames.iter().zip(&w.index);
+                w.text = models
+                    .map(|(f, &k)| top.pdb_model(f, k))
+                    .collect::<Result<_>>()?;
+            }
             bar.inc(w.frames.len() as u64);
             Ok(())
         };
@@ -975,6 +1016,29 @@ impl Args {
         // Report, then commit the output.
         outputs.report(&self.trajectory_report(&fit, &rows));
         outputs.commit()
+    }
+
+    /// The writer of `-o` into `slot`'s temporary (a PDB output starts
+    /// with the topology's header).
+    fn trajectory_sink<'a>(
+        &self,
+        outputs: &'a mut Outputs,
+        slot: crate::output::Slot,
+        f: traj::OutFormat,
+        top: &Loaded,
+    ) -> Result<traj::Sink<'a>> {
+        let p = self.output.as_deref().unwrap_or(Path::new("-"));
+        let file = outputs.seekable(slot).ok_or_else(|| {
+            Error::input(format!(
+                "{}: trajectories are written to files",
+                p.display()
+            ))
+        })?;
+        let mut sink = traj::Sink::new(f, file, p);
+        if f == traj::OutFormat::Pdb {
+            sink.put(&top.pdb_header())?;
+        }
+        Ok(sink)
     }
 
     /// The frame atoms fitted on and the reference: frame --reference of

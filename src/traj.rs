@@ -154,6 +154,9 @@ pub struct Window {
     pub index: Vec<usize>,
     /// The frames.
     pub frames: Vec<Frame>,
+    /// The frames as text, for a multi-model PDB output (filled by the
+    /// fitting stage, which holds the topology).
+    pub text: Vec<String>,
 }
 
 /// A trajectory output: XTC or DCD into the temporary file of an
@@ -171,39 +174,81 @@ pub enum Sink<'a> {
     },
     /// DCD.
     Dcd(rottraj::DcdWriter<&'a mut BufWriter<File>>),
+    /// Multi-model PDB: the window's text, as the fitting stage wrote it.
+    Pdb {
+        /// The temporary file.
+        file: &'a mut BufWriter<File>,
+        /// The output's name, for messages.
+        path: std::path::PathBuf,
+    },
 }
 
-/// The trajectory format of output `p`, checked before any work.
+/// What `-o` writes: a trajectory format, or multi-model PDB.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum OutFormat {
+    /// XTC or DCD.
+    Traj(rottraj::Format),
+    /// One MODEL a frame (the topology must be PDB).
+    Pdb,
+}
+
+/// The format of output `p` for a topology of format `top`, checked
+/// before any work.
 ///
 /// # Errors
-/// Status 2 for a multi-model structure name or an unknown extension.
-pub fn out_format(p: &Path) -> Result<rottraj::Format> {
-    if crate::structure::Format::from_path(p).is_some() {
-        return Err(Error::input(format!(
-            "{}: an aligned trajectory is written as .xtc or .dcd; multi-model PDB/mmCIF \
-             output of a trajectory is not supported",
+/// Status 2 for mmCIF, a `.gz` name, PDB from a non-PDB topology or an
+/// unknown extension.
+pub fn out_format(p: &Path, top: crate::structure::Format) -> Result<OutFormat> {
+    use crate::structure::Format as S;
+    let gz = p.extension().is_some_and(|e| e.eq_ignore_ascii_case("gz"));
+    match S::from_path(p) {
+        Some(S::Pdb) if !gz && top == S::Pdb => Ok(OutFormat::Pdb),
+        Some(_) => Err(Error::input(format!(
+            "{}: an aligned trajectory is written as .xtc, .dcd or (from a PDB topology) \
+             multi-model .pdb; multi-model mmCIF, other structure formats and .gz are not \
+             supported",
             p.display()
-        )));
+        ))),
+        None => rottraj::Format::from_path(p)
+            .map(OutFormat::Traj)
+            .map_err(|e| traj_error(&e)),
     }
-    rottraj::Format::from_path(p).map_err(|e| traj_error(&e))
 }
 
 impl<'a> Sink<'a> {
     /// The writer of format `f` to `file` (named `p` in errors).
-    pub fn new(f: rottraj::Format, file: &'a mut BufWriter<File>, p: &Path) -> Self {
+    pub fn new(f: OutFormat, file: &'a mut BufWriter<File>, p: &Path) -> Self {
         let o = rottraj::WriteOptions::default();
+        let path = p.to_owned();
         match f {
-            rottraj::Format::Xtc => Self::Xtc {
+            OutFormat::Traj(rottraj::Format::Xtc) => Self::Xtc {
                 file,
-                path: p.to_owned(),
+                path,
                 frames: 0,
             },
-            rottraj::Format::Dcd => Self::Dcd(rottraj::DcdWriter::new(file, p, o.byte_order)),
+            OutFormat::Traj(rottraj::Format::Dcd) => {
+                Self::Dcd(rottraj::DcdWriter::new(file, p, o.byte_order))
+            }
+            OutFormat::Pdb => Self::Pdb { file, path },
+        }
+    }
+
+    /// Writes `text` (PDB only: the header, the final `END`).
+    ///
+    /// # Errors
+    /// Status 1 naming the output.
+    pub fn put(&mut self, text: &str) -> Result {
+        use std::io::Write as _;
+        match self {
+            Self::Pdb { file, path } => file
+                .write_all(text.as_bytes())
+                .map_err(|e| Error::io(format!("{}: {e}", path.display()))),
+            _ => Ok(()),
         }
     }
 
     /// Appends the frames of one window.
-    fn write(&mut self, frames: &[Frame]) -> Result {
+    fn write(&mut self, frames: &[Frame], text: &[String]) -> Result {
         use rayon::prelude::*;
         use std::io::Write as _;
         let bad = |e: TrajError| traj_error(&e);
@@ -230,6 +275,7 @@ impl<'a> Sink<'a> {
             Self::Dcd(w) => frames
                 .iter()
                 .try_for_each(|f| w.write_frame(f).map_err(bad)),
+            Self::Pdb { .. } => text.iter().try_for_each(|t| self.put(t)),
         }
     }
 
@@ -241,6 +287,7 @@ impl<'a> Sink<'a> {
         match self {
             Self::Xtc { .. } => Ok(()), // the Outputs slot flushes it
             Self::Dcd(w) => w.finish().map(drop).map_err(|e| Error::io(e.to_string())),
+            mut pdb @ Self::Pdb { .. } => pdb.put("END\n"),
         }
     }
 }
@@ -294,6 +341,7 @@ fn read_windows(
         let mut w = Window {
             index: Vec::with_capacity(cap),
             frames: Vec::with_capacity(cap),
+            text: Vec::new(),
         };
         while w.frames.len() < cap {
             let mut f = Frame::default();
@@ -319,7 +367,7 @@ fn read_windows(
 /// The writing stage: every frame of every window, in order.
 fn write_windows<'a>(mut sink: Sink<'a>, windows: &Receiver<Window>) -> Result<Sink<'a>> {
     for w in windows {
-        sink.write(&w.frames)?;
+        sink.write(&w.frames, &w.text)?;
     }
     Ok(sink)
 }

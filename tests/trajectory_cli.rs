@@ -673,3 +673,66 @@ fn device_gpu_gives_the_cpu_numbers() {
         }
     }
 }
+
+#[test]
+fn multi_model_pdb_output_from_a_pdb_topology() {
+    let sys = system("traj-pdb-out");
+    // The GRO topology as PDB (no chain), with a header record.
+    let gro = std::fs::read_to_string(&sys.gro).unwrap();
+    let mut pdb = String::from("REMARK   1 TEST SYSTEM\n");
+    for (i, l) in gro.lines().skip(2).take(ATOMS).enumerate() {
+        let nm = |k: usize| l[20 + 8 * k..28 + 8 * k].trim().parse::<f64>().unwrap() * 10.0;
+        let name = if i % 2 == 0 { "CA" } else { "CB" };
+        pdb += &format!(
+            "ATOM  {:>5}  {name:<3} ALA  {:>4}    {:8.3}{:8.3}{:8.3}  1.00  0.00           C\n",
+            i + 1,
+            i / 2 + 1,
+            nm(0),
+            nm(1),
+            nm(2)
+        );
+    }
+    let top = sys.path("top.pdb");
+    std::fs::write(&top, pdb + "END\n").unwrap();
+    let (input, dcd, out) = (sys.path("md.dcd"), sys.path("fit.dcd"), sys.path("fit.pdb"));
+    for o in [&dcd, &out] {
+        ok_json(&format!(
+            "superpose --ensemble {input} --top {top} -o {o} --json"
+        ));
+    }
+    let text = std::fs::read_to_string(&out).unwrap();
+    assert!(
+        text.starts_with("REMARK   1 TEST SYSTEM\nMODEL        1\n"),
+        "{text}"
+    );
+    assert_eq!(text.matches("\nMODEL ").count(), FRAMES);
+    assert_eq!(text.matches("\nENDMDL\n").count(), FRAMES);
+    assert!(text.ends_with("ENDMDL\nEND\n"));
+    let atoms = testkit::pdb_atoms(&text);
+    let frames = frames(&dcd);
+    assert_eq!(atoms.len(), FRAMES * ATOMS);
+    for (k, f) in frames.iter().enumerate() {
+        for (i, p) in f.positions.iter().enumerate() {
+            let q = atoms[k * ATOMS + i].1;
+            let d = (0..3)
+                .map(|j| (f64::from(p[j]) - q[j]).abs())
+                .fold(0.0, f64::max);
+            assert!(
+                d < 1e-3,
+                "model {} atom {i}: {d} Å from the DCD output",
+                k + 1
+            );
+        }
+    }
+    // From a GRO topology, or as mmCIF: refused before any work.
+    let cif = sys.path("fit.cif");
+    let gro = sys.top();
+    for (t, o) in [(gro.as_str(), out.as_str()), (top.as_str(), cif.as_str())] {
+        let (code, _, err) = rot(
+            &words(&format!("superpose --ensemble {input} --top {t} -o {o}")),
+            "",
+        );
+        assert_eq!(code, 2, "{err}");
+        assert!(err.contains("multi-model"), "{err}");
+    }
+}
