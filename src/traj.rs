@@ -329,7 +329,8 @@ pub fn stream<'a>(
     })
 }
 
-/// The reading stage: windows of up to `cap` frames of `range`.
+/// The reading stage: windows of up to `cap` frames of `range` (an XTC
+/// window's frames decoded in parallel).
 fn read_windows(
     reader: &mut Reader,
     range: FrameRange,
@@ -343,19 +344,9 @@ fn read_windows(
             frames: Vec::with_capacity(cap),
             text: Vec::new(),
         };
-        while w.frames.len() < cap {
-            let mut f = Frame::default();
-            match sel.next_frame(&mut f) {
-                Ok(Some(i)) => {
-                    w.index.push(i);
-                    w.frames.push(f);
-                }
-                Ok(None) => break,
-                Err(e) => {
-                    let _ = out.send(Err(traj_error(&e)));
-                    return Ok(());
-                }
-            }
+        if let Err(e) = sel.next_window(cap, &mut w.index, &mut w.frames) {
+            let _ = out.send(Err(traj_error(&e)));
+            return Ok(());
         }
         let last = w.frames.len() < cap;
         if (w.frames.is_empty() || out.send(Ok(w)).is_err()) || last {

@@ -53,4 +53,4 @@ pub use open::{
     create, create_as, create_with, open, open_as, Format, Reader, Selection, WriteOptions, Writer,
 };
 pub use range::FrameRange;
-pub use xtc::{XtcReader, XtcWriter};
+pub use xtc::{XtcRaw, XtcReader, XtcWriter};

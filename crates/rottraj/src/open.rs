@@ -10,7 +10,8 @@ use crate::dcd::{ByteOrder, DcdReader, DcdWriter};
 use crate::error::{Result, TrajError};
 use crate::frame::Frame;
 use crate::range::FrameRange;
-use crate::xtc::{XtcReader, XtcWriter};
+use crate::xtc::{XtcRaw, XtcReader, XtcWriter};
+use rayon::prelude::*;
 
 /// A trajectory format.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -166,16 +167,89 @@ impl Selection<'_> {
     /// Reads the next selected frame into `frame`; its frame number, or
     /// `None` once the selection (or the file) ends.
     pub fn next_frame(&mut self, frame: &mut Frame) -> Result<Option<usize>> {
+        let Some(idx) = self.locate()? else {
+            return Ok(None);
+        };
+        if !self.reader.read_frame(frame)? {
+            return Ok(None);
+        }
+        self.k += 1;
+        Ok(Some(idx))
+    }
+
+    /// Reads up to `cap` next selected frames into `frames` and their
+    /// numbers into `index` (both cleared first); fewer than `cap` once the
+    /// selection (or the file) ends. XTC frames are read on this thread and
+    /// decoded in parallel (rayon); the frames and the error are those of
+    /// [`Selection::next_frame`] called `cap` times: that of the first
+    /// damaged frame.
+    ///
+    /// ```no_run
+    /// let mut traj = rottraj::open("md.xtc")?;
+    /// let mut sel = traj.select(rottraj::FrameRange::default());
+    /// let (mut index, mut frames) = (Vec::new(), Vec::new());
+    /// sel.next_window(64, &mut index, &mut frames)?;
+    /// # Ok::<(), rottraj::TrajError>(())
+    /// ```
+    pub fn next_window(
+        &mut self,
+        cap: usize,
+        index: &mut Vec<usize>,
+        frames: &mut Vec<Frame>,
+    ) -> Result<()> {
+        index.clear();
+        if !matches!(self.reader, Reader::Xtc(_)) {
+            frames.clear();
+            let mut f = Frame::default();
+            while index.len() < cap {
+                match self.next_frame(&mut f)? {
+                    Some(i) => index.push(i),
+                    None => break,
+                }
+                frames.push(std::mem::take(&mut f));
+            }
+            return Ok(());
+        }
+        let mut raws = Vec::with_capacity(cap);
+        let failed = self.read_raws(cap, &mut raws).err();
+        index.extend(raws.iter().map(XtcRaw::index));
+        frames.resize_with(raws.len(), Frame::default);
+        let path = self.reader.path();
+        let decoded: Vec<Result<()>> = raws
+            .par_iter_mut()
+            .zip(frames.par_iter_mut())
+            .map(|(raw, f)| raw.decode(path, f))
+            .collect();
+        decoded.into_iter().collect::<Result<()>>()?;
+        failed.map_or(Ok(()), Err)
+    }
+
+    /// Reads the bytes of up to `cap` next selected XTC frames into `raws`,
+    /// those read kept when an error stops it.
+    fn read_raws(&mut self, cap: usize, raws: &mut Vec<XtcRaw>) -> Result<()> {
+        while raws.len() < cap && self.locate()?.is_some() {
+            let Reader::Xtc(r) = &mut *self.reader else {
+                unreachable!("only an XTC reader reads raw frames")
+            };
+            let mut raw = XtcRaw::default();
+            if !r.read_raw(&mut raw)? {
+                break;
+            }
+            raws.push(raw);
+            self.k += 1;
+        }
+        Ok(())
+    }
+
+    /// Moves the reader to the next selected frame; its number, or `None`
+    /// once the selection (or the file) ends.
+    fn locate(&mut self) -> Result<Option<usize>> {
         let Some(idx) = self.range.nth(self.k) else {
             return Ok(None);
         };
         if self.reader.position() != idx && !self.reader.seek(idx)? {
             return Ok(None);
         }
-        if !self.reader.read_frame(frame)? {
-            return Ok(None);
-        }
-        self.k += 1;
         Ok(Some(idx))
     }
 }

@@ -29,12 +29,25 @@ const NM: f32 = 10.0;
 const MAX_INT: f64 = (i32::MAX / 2 - 2) as f64;
 
 /// One frame's header, checked.
+#[derive(Clone, Copy)]
 struct Header {
     magic: Magic,
     natoms: usize,
     step: u32,
     time: f32,
     boxvec: [f32; 9],
+}
+
+impl Default for Header {
+    fn default() -> Self {
+        Self {
+            magic: Magic::Xtc1995,
+            natoms: 0,
+            step: 0,
+            time: 0.0,
+            boxvec: [0.0; 9],
+        }
+    }
 }
 
 /// Big-endian 32-bit word `i` of `b`.
@@ -71,8 +84,8 @@ pub struct XtcReader {
     next: usize,
     /// The frame count, once the end has been reached.
     n_frames: Option<usize>,
-    raw: Vec<u8>,
-    scratch: Vec<u8>,
+    /// The frame being read by [`XtcReader::read_frame`], its buffers reused.
+    raw: XtcRaw,
 }
 
 impl XtcReader {
@@ -100,8 +113,7 @@ impl XtcReader {
             offsets: vec![0],
             next: 0,
             n_frames: None,
-            raw: Vec::new(),
-            scratch: Vec::new(),
+            raw: XtcRaw::default(),
         };
         this.n_atoms = match this.header(0) {
             Ok(h) => h.map_or(0, |h| h.natoms),
@@ -131,25 +143,43 @@ impl XtcReader {
     /// the end of the file. A file that ends inside a frame, a damaged frame
     /// or a NaN coordinate is an error naming the frame.
     pub fn read_frame(&mut self, frame: &mut Frame) -> Result<bool> {
+        let mut raw = std::mem::take(&mut self.raw);
+        let got = self.read_raw(&mut raw);
+        let done = match got {
+            Ok(true) => raw.decode(self.src.path(), frame).map(|()| true),
+            other => other,
+        };
+        self.raw = raw;
+        done
+    }
+
+    /// Reads the next frame's bytes into `raw` (its buffers reused), its
+    /// header and block lengths checked but its coordinates not decoded;
+    /// `false` at the end of the file. [`XtcRaw::decode`] finishes the
+    /// frame, on any thread, so the frames of a batch decode in parallel
+    /// (XTC frames stand alone). `read_raw` then `decode` is
+    /// [`XtcReader::read_frame`], errors included.
+    pub fn read_raw(&mut self, raw: &mut XtcRaw) -> Result<bool> {
         let idx = self.next;
         let Some(h) = self.header(idx)? else {
             return Ok(false);
         };
-        frame.positions.resize(h.natoms, [f32::NAN; 3]);
+        raw.bytes.clear();
         if h.natoms <= PLAIN_MAX {
-            self.read_plain(idx, frame)?;
+            self.append(idx, &mut raw.bytes, 12 * h.natoms, "coordinates")?;
+            raw.precision = 0.0;
         } else {
-            let (precision, nbytes) = self.read_prelude(idx, &h)?;
-            self.read_compressed(idx, &h, precision, nbytes, frame)?;
+            let (precision, nbytes) = self.read_prelude(idx, &h, &mut raw.bytes)?;
+            self.append(
+                idx,
+                &mut raw.bytes,
+                padded(nbytes),
+                "compressed coordinates",
+            )?;
+            raw.precision = precision;
         }
-        for p in &mut frame.positions {
-            *p = p.map(|x| x * NM);
-        }
-        check_finite(self.src.path(), idx, &frame.positions)?;
-        let v = h.boxvec.map(|x| x * NM);
-        frame.cell = Cell::nonzero([[v[0], v[1], v[2]], [v[3], v[4], v[5]], [v[6], v[7], v[8]]]);
-        frame.time = f64::from(h.time);
-        frame.step = i64::from(h.step);
+        raw.index = idx;
+        raw.header = h;
         self.passed(idx);
         Ok(true)
     }
@@ -191,7 +221,7 @@ impl XtcReader {
         let rest = if h.natoms <= PLAIN_MAX {
             12 * h.natoms as u64
         } else {
-            let (_, nbytes) = self.read_prelude(idx, &h)?;
+            let (_, nbytes) = self.read_prelude(idx, &h, &mut Vec::new())?;
             padded(nbytes) as u64
         };
         let end = self.src.pos() + rest;
@@ -234,27 +264,31 @@ impl XtcReader {
         Ok(Some(h))
     }
 
-    /// Reads the plain floats (nm) of a frame of at most 9 atoms.
-    fn read_plain(&mut self, idx: usize, frame: &mut Frame) -> Result<()> {
-        self.raw.resize(12 * frame.n_atoms(), 0);
-        if self.src.fill(&mut self.raw)? != Fill::Full {
-            return Err(self.truncated(idx, "the file ends inside the coordinates"));
+    /// Appends the next `n` bytes to `buf`: the frame's `what`, which the
+    /// file must hold in full.
+    fn append(&mut self, idx: usize, buf: &mut Vec<u8>, n: usize, what: &str) -> Result<()> {
+        let ends = || format!("the file ends inside the {what}");
+        if self.src.pos() + n as u64 > self.src.len() {
+            return Err(self.truncated(idx, &ends()));
         }
-        for (x, b) in frame.flat_mut().iter_mut().zip(self.raw.chunks_exact(4)) {
-            *x = f32::from_be_bytes([b[0], b[1], b[2], b[3]]);
+        let start = buf.len();
+        buf.resize(start + n, 0);
+        if self.src.fill(&mut buf[start..])? != Fill::Full {
+            return Err(self.truncated(idx, &ends()));
         }
         Ok(())
     }
 
     /// Reads and checks precision, integer bounds, first run size and the
-    /// compressed length into `raw`; returns (precision, compressed bytes).
-    fn read_prelude(&mut self, idx: usize, h: &Header) -> Result<(f32, usize)> {
+    /// compressed length into `raw` (cleared); returns (precision,
+    /// compressed bytes).
+    fn read_prelude(&mut self, idx: usize, h: &Header, raw: &mut Vec<u8>) -> Result<(f32, usize)> {
         let wide = h.magic == Magic::Xtc2023;
-        self.raw.resize(PRELUDE + if wide { 8 } else { 4 }, 0);
-        if self.src.fill(&mut self.raw)? != Fill::Full {
+        raw.resize(PRELUDE + if wide { 8 } else { 4 }, 0);
+        if self.src.fill(raw)? != Fill::Full {
             return Err(self.truncated(idx, "the file ends inside the coordinate block header"));
         }
-        let r = &self.raw;
+        let r = &raw[..];
         let int = |i: usize| i64::from(i32::from_be_bytes(word(r, i)));
         let precision = f32::from_be_bytes(word(r, 0));
         let nbytes = if wide {
@@ -281,29 +315,80 @@ impl XtcReader {
         }
     }
 
-    /// Reads `nbytes` compressed bytes after the prelude in `raw` and
-    /// decodes them with molly into `frame` (nm).
-    fn read_compressed(
-        &mut self,
-        idx: usize,
-        h: &Header,
-        precision: f32,
-        nbytes: usize,
-        frame: &mut Frame,
-    ) -> Result<()> {
-        if self.src.pos() + padded(nbytes) as u64 > self.src.len() {
-            return Err(self.truncated(idx, "the file ends inside the compressed coordinates"));
+    fn truncated(&self, frame: usize, detail: &str) -> TrajError {
+        TrajError::Truncated {
+            path: self.src.path().to_path_buf(),
+            frame,
+            detail: detail.to_string(),
         }
-        let start = self.raw.len();
-        self.raw.resize(start + padded(nbytes), 0);
-        if self.src.fill(&mut self.raw[start..])? != Fill::Full {
-            return Err(self.truncated(idx, "the file ends inside the compressed coordinates"));
+    }
+
+    fn corrupt(&self, frame: usize, detail: String) -> TrajError {
+        corrupt(self.src.path(), frame, detail)
+    }
+}
+
+/// One XTC frame's bytes as [`XtcReader::read_raw`] read them: header and
+/// block lengths checked, coordinates not yet decoded.
+#[derive(Default)]
+pub struct XtcRaw {
+    index: usize,
+    header: Header,
+    /// 0 for plain floats (at most 9 atoms), else the block's precision.
+    precision: f32,
+    /// Plain floats, or the block (prelude, compressed bytes).
+    bytes: Vec<u8>,
+    /// molly's decoding buffer, reused.
+    scratch: Vec<u8>,
+}
+
+impl XtcRaw {
+    /// The frame's number in the file.
+    pub fn index(&self) -> usize {
+        self.index
+    }
+
+    /// Decodes the frame into `frame` (Å; its buffers reused); a damaged
+    /// block or a NaN coordinate is an error naming `path` and the frame.
+    ///
+    /// ```no_run
+    /// let mut r = rottraj::XtcReader::open("md.xtc")?;
+    /// let (mut raw, mut frame) = (rottraj::XtcRaw::default(), rottraj::Frame::default());
+    /// while r.read_raw(&mut raw)? {
+    ///     raw.decode(r.path(), &mut frame)?;
+    /// }
+    /// # Ok::<(), rottraj::TrajError>(())
+    /// ```
+    pub fn decode(&mut self, path: &Path, frame: &mut Frame) -> Result<()> {
+        let (idx, h) = (self.index, self.header);
+        frame.positions.resize(h.natoms, [f32::NAN; 3]);
+        if self.precision == 0.0 {
+            for (x, b) in frame.flat_mut().iter_mut().zip(self.bytes.chunks_exact(4)) {
+                *x = f32::from_be_bytes([b[0], b[1], b[2], b[3]]);
+            }
+        } else {
+            self.decode_compressed(frame)
+                .map_err(|detail| corrupt(path, idx, detail))?;
         }
+        for p in &mut frame.positions {
+            *p = p.map(|x| x * NM);
+        }
+        check_finite(path, idx, &frame.positions)?;
+        let v = h.boxvec.map(|x| x * NM);
+        frame.cell = Cell::nonzero([[v[0], v[1], v[2]], [v[3], v[4], v[5]], [v[6], v[7], v[8]]]);
+        frame.time = f64::from(h.time);
+        frame.step = i64::from(h.step);
+        Ok(())
+    }
+
+    /// Decodes the compressed block with molly into `frame` (nm); what is
+    /// wrong with it otherwise.
+    fn decode_compressed(&mut self, frame: &mut Frame) -> std::result::Result<(), String> {
         let out = frame.flat_mut();
         // NaN marks what the decoder did not reach.
         out.fill(f32::NAN);
-        let (natoms, magic) = (h.natoms, h.magic);
-        let (raw, scratch) = (&self.raw[4..], &mut self.scratch);
+        let (natoms, magic, precision) = (self.header.natoms, self.header.magic, self.precision);
+        let (raw, scratch) = (&self.bytes[4..], &mut self.scratch);
         // molly asserts on some impossible bit streams; such a panic is
         // this frame's corruption, not the program's.
         let run = quietly(|| {
@@ -318,29 +403,20 @@ impl XtcReader {
                 magic,
             )
         });
-        let detail = match run {
-            Ok(Ok(_)) if out.iter().all(|x| !x.is_nan()) => return Ok(()),
-            Ok(Ok(_)) => "the compressed coordinates end before the last atom".to_string(),
-            Ok(Err(e)) => e.to_string(),
-            Err(_) => "the compressed coordinates do not decode".to_string(),
-        };
-        Err(self.corrupt(idx, detail))
-    }
-
-    fn truncated(&self, frame: usize, detail: &str) -> TrajError {
-        TrajError::Truncated {
-            path: self.src.path().to_path_buf(),
-            frame,
-            detail: detail.to_string(),
+        match run {
+            Ok(Ok(_)) if out.iter().all(|x| !x.is_nan()) => Ok(()),
+            Ok(Ok(_)) => Err("the compressed coordinates end before the last atom".to_string()),
+            Ok(Err(e)) => Err(e.to_string()),
+            Err(_) => Err("the compressed coordinates do not decode".to_string()),
         }
     }
+}
 
-    fn corrupt(&self, frame: usize, detail: String) -> TrajError {
-        TrajError::Corrupt {
-            path: self.src.path().to_path_buf(),
-            frame,
-            detail,
-        }
+fn corrupt(path: &Path, frame: usize, detail: String) -> TrajError {
+    TrajError::Corrupt {
+        path: path.to_path_buf(),
+        frame,
+        detail,
     }
 }
 

@@ -8,7 +8,9 @@ mod common;
 use std::io::Cursor;
 use std::path::Path;
 
-use common::{chain, max_diff, read_range, read_until_error, temp_dir, write_all, write_in};
+use common::{
+    chain, max_diff, read_range, read_until_error, read_windows, temp_dir, write_all, write_in,
+};
 use rottraj::{ByteOrder, DcdWriter, Frame, FrameRange, TrajError, XtcWriter};
 
 /// The bytes of each frame written alone by rottraj's XTC writer.
@@ -223,6 +225,18 @@ fn a_damaged_xtc_header_or_block_is_an_error_naming_the_frame() {
     );
 }
 
+/// `whole` with the bits of one byte flipped, where and which drawn from
+/// the xorshift state `s` (advanced).
+fn flip_one(whole: &[u8], s: &mut u64) -> Vec<u8> {
+    *s ^= *s << 13;
+    *s ^= *s >> 7;
+    *s ^= *s << 17;
+    let mut bytes = whole.to_vec();
+    let i = (*s % bytes.len() as u64) as usize;
+    bytes[i] ^= (*s >> 40) as u8 | 1;
+    bytes
+}
+
 #[test]
 fn random_damage_to_xtc_bytes_never_panics() {
     let dir = temp_dir("xtc-fuzz");
@@ -231,16 +245,64 @@ fn random_damage_to_xtc_bytes_never_panics() {
     let path = dir.join("fuzz.xtc");
     let mut s = 0x2545_F491_4F6C_DD1Du64;
     for _ in 0..300 {
-        s ^= s << 13;
-        s ^= s >> 7;
-        s ^= s << 17;
-        let mut bytes = whole.clone();
-        let i = (s % bytes.len() as u64) as usize;
-        bytes[i] ^= (s >> 40) as u8 | 1;
+        let bytes = flip_one(&whole, &mut s);
         std::fs::write(&path, &bytes).unwrap();
         // Ok (a flip the format cannot see) or a typed error; never a panic.
         let _ = read_until_error(&path);
     }
+}
+
+/// `path` read in windows of `cap` frames (XTC: decoded in parallel) gives
+/// the sequential reader's frames bit for bit up to the window of its first
+/// error, and that error.
+fn assert_windows_read_as_frames(path: &Path, cap: usize) -> Option<TrajError> {
+    let (seq, seq_err) = read_until_error(path);
+    let (win, win_err) = read_windows(path, cap);
+    let detail = |e: &Option<TrajError>| e.as_ref().map(TrajError::to_string);
+    assert_eq!(detail(&win_err), detail(&seq_err));
+    let whole = match seq_err {
+        Some(_) => seq.len() / cap * cap,
+        None => seq.len(),
+    };
+    assert_eq!(win.len(), whole);
+    for (a, b) in win.iter().zip(&seq) {
+        let bits = |f: &Frame| f.flat().iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+        assert_eq!(bits(a), bits(b));
+        assert_eq!((a.cell, a.time, a.step), (b.cell, b.time, b.step));
+    }
+    seq_err
+}
+
+#[test]
+fn xtc_windows_decoded_in_parallel_are_the_sequential_frames_and_errors() {
+    let dir = temp_dir("xtc-window");
+    let path = dir.join("w.xtc");
+    let whole = xtc_frame_bytes(&chain(11, 400, 8)).concat();
+    std::fs::write(&path, &whole).unwrap();
+    for cap in [1, 4, 16] {
+        assert!(assert_windows_read_as_frames(&path, cap).is_none());
+    }
+    // Flipped bytes anywhere: header, bounds and decoding errors alike.
+    let mut s = 0x9E37_79B9_7F4A_7C15u64;
+    let mut decoded = 0;
+    for _ in 0..150 {
+        let mut bytes = flip_one(&whole, &mut s);
+        bytes.truncate(bytes.len() - (s >> 20) as usize % 3 * 97);
+        std::fs::write(&path, &bytes).unwrap();
+        let err = assert_windows_read_as_frames(&path, 4);
+        decoded += usize::from(err.is_some_and(|e| e.to_string().contains("decode")));
+    }
+    assert!(decoded > 0, "no case failed in the decoder");
+    // Frames of at most 9 atoms (plain floats): a NaN in frame 2 of a file
+    // cut in frame 5 fails at frame 2, though frame 5 is read first.
+    let parts = xtc_frame_bytes(&chain(7, 5, 9));
+    let mut bytes = parts.concat();
+    let at = parts[0].len() * 2 + 56 + 4;
+    bytes[at..at + 4].copy_from_slice(&f32::NAN.to_be_bytes());
+    bytes.truncate(parts[0].len() * 5 + 30);
+    std::fs::write(&path, &bytes).unwrap();
+    let err = assert_windows_read_as_frames(&path, 8);
+    assert_eq!(err.as_ref().and_then(TrajError::frame), Some(2), "{err:?}");
 }
 
 /// A DCD of `frames` as bytes.

@@ -98,6 +98,31 @@ pub fn read_until_error(path: &Path) -> (Vec<Frame>, Option<TrajError>) {
     }
 }
 
+/// Every frame of `path` read `cap` at a time by `Selection::next_window`
+/// (XTC: decoded in parallel), or the first error, with the frames of the
+/// windows before it.
+pub fn read_windows(path: &Path, cap: usize) -> (Vec<Frame>, Option<TrajError>) {
+    let mut r = match rottraj::open(path) {
+        Ok(r) => r,
+        Err(e) => return (Vec::new(), Some(e)),
+    };
+    let mut sel = r.select(FrameRange::default());
+    let (mut out, mut index, mut frames) = (Vec::new(), Vec::new(), Vec::new());
+    loop {
+        if let Err(e) = sel.next_window(cap, &mut index, &mut frames) {
+            return (out, Some(e));
+        }
+        assert_eq!(
+            index,
+            (out.len()..out.len() + frames.len()).collect::<Vec<_>>()
+        );
+        out.append(&mut frames);
+        if index.len() < cap {
+            return (out, None);
+        }
+    }
+}
+
 /// The largest |a − b| over two frames' positions.
 pub fn max_diff(a: &Frame, b: &Frame) -> f32 {
     assert_eq!(a.n_atoms(), b.n_atoms());
