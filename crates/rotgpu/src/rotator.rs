@@ -761,14 +761,7 @@ impl Rotator {
                 (options.progress())(f * f.saturating_sub(1) / 2);
                 Ok(m)
             }
-            None => {
-                use rayon::prelude::*;
-                let sets: Vec<CentredSet> = frames
-                    .par_chunks(atoms)
-                    .map(|c| CentredSet::centre(c, &w))
-                    .collect();
-                Ok(kernels::rmsd_matrix(&sets, options.progress()))
-            }
+            None => Ok(kernels::rmsd_matrix(frames, atoms, &w, options.progress())),
         }
     }
 

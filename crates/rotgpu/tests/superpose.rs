@@ -174,6 +174,46 @@ fn near_perfect_fits_of_large_sets_are_rescored_under_their_rounding_model() {
 }
 
 #[test]
+fn the_matrix_product_keeps_every_pair_within_its_bound_of_the_f64_fit() {
+    // Protein-sized frames 1e3 Å from the origin, 0.3 to 1.5 Å apart: the
+    // pairs the trust rule lets stand come straight from the f32 blocks of
+    // X·Xᵀ (16 atoms a block, blocks summed in f64), and every one must lie
+    // within the documented 5e-6 Å of rotcore's f64 fit of the same input;
+    // f64 frames (f64 blocks) within 1e-9 Å.
+    let mut rng = Rng(35);
+    let atoms = 3341;
+    let reference = rng.chain(atoms, [1e3, -7e2, 4e2]);
+    let frames: Vec<[f32; 3]> = (0..21)
+        .flat_map(|k| {
+            moved(
+                &reference,
+                &rng.rigid(30.0),
+                0.3 + 0.06 * f64::from(k),
+                &mut rng,
+            )
+        })
+        .collect();
+    let frames64: Vec<[f64; 3]> = frames.iter().map(|p| p.map(f64::from)).collect();
+    let cpu = Rotator::cpu();
+    let m = cpu.rmsd_matrix(&frames, atoms).unwrap();
+    let m64 = cpu.rmsd_matrix(&frames64, atoms).unwrap();
+    let (mut worst, mut worst64) = (0.0f64, 0.0f64);
+    for i in 0..21 {
+        for j in i + 1..21 {
+            let (_, want) = f64_fit(
+                &frames[i * atoms..][..atoms],
+                &frames[j * atoms..][..atoms],
+                None,
+            );
+            worst = worst.max((m.get(i, j) - want).abs());
+            worst64 = worst64.max((m64.get(i, j) - want).abs());
+        }
+    }
+    assert!(worst < 5e-6, "f32: largest error {worst:e} Å");
+    assert!(worst64 < 1e-9, "f64: largest error {worst64:e} Å");
+}
+
+#[test]
 fn progress_counts_every_frame_and_pair() {
     let mut rng = Rng(33);
     let (frames, reference) = trajectory(&mut rng, 100, 9, [0.0; 3]);

@@ -58,16 +58,15 @@ impl CentredSet {
             let (xs, rest) = xyz.split_at_mut(padded);
             let (ys, zs) = rest.split_at_mut(padded);
             let dst = xs.iter_mut().zip(ys.iter_mut()).zip(zs.iter_mut());
-            let one = |p: &[T; 3], s: f64, k: usize| T::from_f64(s * (p[k].to_f64() - c[k]));
             match &w.sqrt {
                 None => {
                     for (((x, y), z), p) in dst.zip(points) {
-                        (*x, *y, *z) = (one(p, 1.0, 0), one(p, 1.0, 1), one(p, 1.0, 2));
+                        [*x, *y, *z] = centred(p, 1.0, &c);
                     }
                 }
                 Some(sq) => {
                     for ((((x, y), z), p), s) in dst.zip(points).zip(sq) {
-                        (*x, *y, *z) = (one(p, *s, 0), one(p, *s, 1), one(p, *s, 2));
+                        [*x, *y, *z] = centred(p, *s, &c);
                     }
                 }
             }
@@ -178,9 +177,16 @@ pub enum Stored {
     F64(Vec<f64>),
 }
 
+/// The one centring of a point: √w (p − x̄) formed in f64 and rounded
+/// once to the input's type (`s` = √w).
+#[inline]
+pub(crate) fn centred<T: Element>(p: &[T; 3], s: f64, c: &[f64; 3]) -> [T; 3] {
+    [0, 1, 2].map(|k| T::from_f64(s * (p[k].to_f64() - c[k])))
+}
+
 /// The (weighted) centroid in f64, four points a step into independent
 /// partial sums so the adds overlap.
-fn centroid<T: Element>(points: &[[T; 3]], w: &Weights) -> [f64; 3] {
+pub(crate) fn centroid<T: Element>(points: &[[T; 3]], w: &Weights) -> [f64; 3] {
     let mut acc = [[0.0f64; 4]; 3];
     match &w.sqrt {
         None => {
@@ -233,10 +239,21 @@ pub(crate) fn score_pair(
     corr: &Correlation,
     rounding: Rounding,
 ) -> f64 {
+    score_with(corr, rounding, || (a, b))
+}
+
+/// [`score_pair`] with the two sets asked for (`sets()`) only when the
+/// fit is rescored.
+pub(crate) fn score_with<'s>(
+    corr: &Correlation,
+    rounding: Rounding,
+    sets: impl FnOnce() -> (&'s CentredSet, &'s CentredSet),
+) -> f64 {
     let (msd, _) = corr.msd();
     if corr.trusts(msd, rounding) {
         msd
     } else {
+        let (a, b) = sets();
         rescore(a, b, &corr.fit().rotation)
     }
 }

@@ -1,15 +1,17 @@
 //! The CPU kernels of the superposition jobs, on all cores through rayon:
 //! the correlation sums of two centred sets (AVX2 + FMA chosen at run
-//! time, a portable loop otherwise) and the four jobs built on them. The
+//! time, a portable loop otherwise), the four jobs built on them, and the
+//! RMSD matrix as one matrix product X·Xᵀ (matrixmultiply's GEMM). The
 //! inputs are checked by the caller ([`crate::Rotator`]).
 #![allow(unsafe_code)]
 
-use super::centred::{fit_pair, score_pair, CentredSet, Stored};
+use super::centred::{centred, centroid, fit_pair, score_pair, score_with, CentredSet, Stored};
 use super::input::{Element, Weights};
 use super::{FrameFit, Progress, RmsdMatrix};
 use crate::affine::affine_rows;
 use rayon::prelude::*;
-use rotcore::Rounding;
+use rotcore::{Correlation, Rounding};
+use std::sync::OnceLock;
 
 /// Atoms per `f32` block before its sums are added into `f64`.
 const BLOCK: usize = 512;
@@ -238,30 +240,259 @@ pub(crate) fn rmsd_to_reference<T: Element>(
     })
 }
 
-/// The all-pairs RMSD matrix of `sets` (one QCP eigenvalue per pair of
-/// the upper triangle); `progress(k)` as each row of k pairs is done.
-pub(crate) fn rmsd_matrix(sets: &[CentredSet], progress: Progress<'_>) -> RmsdMatrix {
-    let f = sets.len();
-    let row = |i: usize| {
-        let a = &sets[i];
-        let values: Vec<f64> = sets[i + 1..]
-            .iter()
-            .map(|b| {
-                let (m, rounding) = cross(a, b);
-                score_pair(a, b, &a.correlation(b, m), rounding).sqrt()
-            })
-            .collect();
-        progress(values.len());
-        (i, values)
+/// Atoms per block of the matrix product before its partial products are
+/// added into `f64` (each block's sums: `GRAM_BLOCK` f32 FMAs in order).
+/// 16 keeps every RMSD of 3,341-atom frames within 3.4e-6 Å of the f64
+/// fit (half the error of the pair kernel's 8 lanes × 64); 64 reached
+/// 1.1e-5 Å, 32 6.3e-6 Å, for about 10 % more speed.
+const GRAM_BLOCK: usize = 16;
+
+/// Frames per band of rows of the matrix product (one task).
+const BAND_FRAMES: usize = 16;
+
+/// The rounding model of the matrix product: each element of X·Xᵀ (M
+/// and the inner products alike) carries at most [`GRAM_BLOCK`]
+/// roundings of ε32 (a block's in-order sums in the GEMM) before the
+/// blocks are added in f64 (one ε64 a block, far below one ε32, folded
+/// in); f64 frames carry `GRAM_BLOCK` + one a block roundings of ε64.
+#[allow(clippy::cast_precision_loss)]
+fn gram_rounding<T: Element>(atoms: usize) -> Rounding {
+    if T::IS_F32 {
+        Rounding::f32_sums(GRAM_BLOCK as f64)
+    } else {
+        Rounding {
+            roundings: (GRAM_BLOCK + atoms.div_ceil(GRAM_BLOCK)) as f64,
+            ..Rounding::F64
+        }
+    }
+}
+
+/// Atoms a task when the frames are stacked.
+const STACK_ROWS: usize = 64;
+
+/// The F frames (checked, `atoms` points each) centred and stacked as
+/// Xᵀ: `atoms` rows of F points (row i: point i of every frame, centred
+/// on its frame's weighted centroid by the one centring, √w folded in),
+/// so that both operands of X·Xᵀ are read in unit strides; with each
+/// frame's G = Σ w|x̃|² in f64 from the stored values. Centroids first
+/// (frames in parallel), then blocks of atoms in parallel.
+fn stack<T: Element>(frames: &[[T; 3]], atoms: usize, w: &Weights) -> (Vec<[T; 3]>, Vec<f64>) {
+    let f = frames.len() / atoms;
+    let centroids: Vec<[f64; 3]> = frames.par_chunks(atoms).map(|fr| centroid(fr, w)).collect();
+    let mut xt = vec![[T::from_f64(0.0); 3]; atoms * f];
+    let inner = xt
+        .par_chunks_mut(STACK_ROWS * f)
+        .enumerate()
+        .map(|(b, out)| {
+            let (a0, na) = (b * STACK_ROWS, out.len() / f);
+            let mut inner = vec![0.0f64; f];
+            for (k, (c, g)) in centroids.iter().zip(&mut inner).enumerate() {
+                let src = &frames[k * atoms + a0..][..na];
+                let mut sum = [0.0f64; 3];
+                for (i, p) in src.iter().enumerate() {
+                    let s = w.sqrt.as_ref().map_or(1.0, |sq| sq[a0 + i]);
+                    let v = centred(p, s, c);
+                    for (e, x) in sum.iter_mut().zip(v) {
+                        *e += x.to_f64() * x.to_f64();
+                    }
+                    out[i * f + k] = v;
+                }
+                *g = (sum[0] + sum[1]) + sum[2];
+            }
+            inner
+        })
+        .reduce(
+            || vec![0.0; f],
+            |a, b| a.iter().zip(&b).map(|(x, y)| x + y).collect(),
+        );
+    (xt, inner)
+}
+
+/// Xᵀ in the type the GEMM takes.
+#[derive(Clone, Copy)]
+enum Gram<'a> {
+    F32(&'a [f32]),
+    F64(&'a [f64]),
+}
+
+impl<'a> Gram<'a> {
+    fn of<T: Element>(xt: &'a [[T; 3]]) -> Self {
+        match (T::as_f32(xt), T::as_f64(xt)) {
+            (Some(v), _) => Self::F32(v.as_flattened()),
+            (None, Some(v)) => Self::F64(v.as_flattened()),
+            (None, None) => unreachable!("an Element is f32 or f64"),
+        }
+    }
+    /// [`band_products`] in the stored type.
+    fn band(self, atoms: usize, rows: core::ops::Range<usize>) -> Vec<f64> {
+        match self {
+            Self::F32(v) => band_products(v, atoms, rows),
+            Self::F64(v) => band_products(v, atoms, rows),
+        }
+    }
+}
+
+/// A type matrixmultiply multiplies in: C = A·B (C overwritten).
+trait Gemm: Copy + Default + Into<f64> {
+    /// C (m × n, row stride `rsc`) = A (m × k) · B (k × n), strides in
+    /// elements.
+    ///
+    /// # Safety
+    /// Every element the strides reach must lie in the allocations of
+    /// `a`, `b` and `c`.
+    #[allow(clippy::too_many_arguments)]
+    unsafe fn gemm(
+        mkn: [usize; 3],
+        a: *const Self,
+        sa: [isize; 2],
+        b: *const Self,
+        sb: [isize; 2],
+        c: *mut Self,
+        rsc: isize,
+    );
+}
+
+impl Gemm for f32 {
+    unsafe fn gemm(
+        mkn: [usize; 3],
+        a: *const f32,
+        sa: [isize; 2],
+        b: *const f32,
+        sb: [isize; 2],
+        c: *mut f32,
+        rsc: isize,
+    ) {
+        let [m, k, n] = mkn;
+        // SAFETY: the caller's promise.
+        unsafe {
+            matrixmultiply::sgemm(
+                m, k, n, 1.0, a, sa[0], sa[1], b, sb[0], sb[1], 0.0, c, rsc, 1,
+            )
+        }
+    }
+}
+
+impl Gemm for f64 {
+    unsafe fn gemm(
+        mkn: [usize; 3],
+        a: *const f64,
+        sa: [isize; 2],
+        b: *const f64,
+        sb: [isize; 2],
+        c: *mut f64,
+        rsc: isize,
+    ) {
+        let [m, k, n] = mkn;
+        // SAFETY: the caller's promise.
+        unsafe {
+            matrixmultiply::dgemm(
+                m, k, n, 1.0, a, sa[0], sa[1], b, sb[0], sb[1], 0.0, c, rsc, 1,
+            )
+        }
+    }
+}
+
+/// The products of columns `rows` of Xᵀ (`atoms` rows of `w` values)
+/// with columns `rows.start..w`: a (rows.len() × cols) row-major block of
+/// X·Xᵀ in f64, summed over the atoms [`GRAM_BLOCK`] at a time by the
+/// GEMM in `T`, the blocks added in f64.
+fn band_products<T: Gemm>(xt: &[T], atoms: usize, rows: core::ops::Range<usize>) -> Vec<f64> {
+    let w = xt.len() / atoms;
+    let (h, cols) = (rows.len(), w - rows.start);
+    let mut acc = vec![0.0f64; h * cols];
+    let mut part = vec![T::default(); h * cols];
+    let ws = isize::try_from(w).unwrap_or(isize::MAX);
+    let out_rs = isize::try_from(cols).unwrap_or(isize::MAX);
+    for k0 in (0..atoms).step_by(GRAM_BLOCK) {
+        let kb = GRAM_BLOCK.min(atoms - k0);
+        // A (h × kb): A[i][k] = Xᵀ[k0 + k][rows.start + i]; B (kb × cols):
+        // B[k][j] = Xᵀ[k0 + k][rows.start + j]; both start here.
+        let p = xt[k0 * w + rows.start..].as_ptr();
+        // SAFETY: every element read, Xᵀ[k0 + k][rows.start + j] for
+        // k < kb ≤ atoms − k0 and j < cols = w − rows.start, lies in `xt`
+        // (atoms × w); C is `part`, h × cols row-major.
+        unsafe {
+            T::gemm(
+                [h, kb, cols],
+                p,
+                [1, ws],
+                p,
+                [ws, 1],
+                part.as_mut_ptr(),
+                out_rs,
+            )
+        };
+        acc.iter_mut()
+            .zip(&part)
+            .for_each(|(s, p)| *s += (*p).into());
+    }
+    acc
+}
+
+/// The all-pairs RMSD matrix of the F frames (checked, `atoms` points
+/// each): every pair's M is a 3 × 3 block of X·Xᵀ (X the stacked centred
+/// frames), formed a band of [`BAND_FRAMES`] frames' rows at a time, upper triangle only;
+/// then one QCP eigenvalue per pair, rescored (from the two frames
+/// centred again by the one centring, on demand) where the trust rule
+/// under [`gram_rounding`] does not let it stand. `progress(k)` as each
+/// row of k pairs is done.
+///
+/// **Accuracy.** Each element of M (and G) is within 16 ε32 Σ|x̃||ỹ| of
+/// the exact sums of the stored f32 values (the rounding model), so a
+/// trusted RMSD is within 2 % of itself in the worst case; in practice
+/// the block sums' errors are random: protein-sized frames (3,341 atoms,
+/// 1e3 Å from the origin, 0.3 to 1.5 Å apart) are within 5e-6 Å of
+/// rotcore's f64 fit of the same input (3.4e-6 measured; tested), f64
+/// frames within 1e-9 Å.
+pub(crate) fn rmsd_matrix<T: Element>(
+    frames: &[[T; 3]],
+    atoms: usize,
+    w: &Weights,
+    progress: Progress<'_>,
+) -> RmsdMatrix {
+    let f = frames.len() / atoms;
+    let (xt, inner) = stack(frames, atoms, w);
+    let x = Gram::of(&xt);
+    let rounding = gram_rounding::<T>(atoms);
+    let sets: Vec<OnceLock<CentredSet>> = (0..f).map(|_| OnceLock::new()).collect();
+    let set = |i: usize| {
+        sets[i].get_or_init(|| CentredSet::centre(&frames[i * atoms..(i + 1) * atoms], w))
     };
-    // Rows i and F − 1 − i together make equal work: one task.
-    let rows: Vec<(usize, Vec<f64>)> = (0..f.div_ceil(2))
+    // One band: its products, then its rows of pairs solved.
+    let band = |t: usize| {
+        let first = t * BAND_FRAMES;
+        let last = (first + BAND_FRAMES).min(f);
+        let g = x.band(atoms, 3 * first..3 * last);
+        let cols = 3 * (f - first);
+        let at = |i: usize, j: usize, p: usize, q: usize| {
+            g[(3 * (i - first) + p) * cols + 3 * (j - first) + q]
+        };
+        (first..last)
+            .map(|i| {
+                let values: Vec<f64> = (i + 1..f)
+                    .map(|j| {
+                        let corr = Correlation {
+                            m: [0, 1, 2].map(|p| [0, 1, 2].map(|q| at(i, j, p, q))),
+                            inner: inner[i] + inner[j],
+                            weight_sum: w.sum,
+                        };
+                        score_with(&corr, rounding, || (set(i), set(j))).sqrt()
+                    })
+                    .collect();
+                progress(values.len());
+                (i, values)
+            })
+            .collect::<Vec<_>>()
+    };
+    // Bands t and T − 1 − t together make about equal work: one task.
+    let bands = f.div_ceil(BAND_FRAMES);
+    let rows: Vec<(usize, Vec<f64>)> = (0..bands.div_ceil(2))
         .into_par_iter()
-        .flat_map_iter(|i| {
-            let other = f - 1 - i;
-            let first = row(i);
-            let second = (other != i).then(|| row(other));
-            core::iter::once(first).chain(second)
+        .flat_map_iter(|t| {
+            let other = bands - 1 - t;
+            let first = band(t);
+            let second = (other != t).then(|| band(other));
+            first.into_iter().chain(second.into_iter().flatten())
         })
         .collect();
     let mut values = vec![0.0; f * f];

@@ -37,6 +37,8 @@ pub trait Element: Real + Send + Sync + sealed::Sealed + 'static {
     fn as_f32(points: &[[Self; 3]]) -> Option<&[[f32; 3]]>;
     /// The points as mutable f32 when `Self` is f32.
     fn as_f32_mut(points: &mut [[Self; 3]]) -> Option<&mut [[f32; 3]]>;
+    /// The points as f64 when `Self` is f64.
+    fn as_f64(points: &[[Self; 3]]) -> Option<&[[f64; 3]]>;
 }
 
 /// Points moved at a time in place (a copy of them stays in L1).
@@ -59,6 +61,9 @@ impl Element for f32 {
     fn as_f32_mut(points: &mut [[f32; 3]]) -> Option<&mut [[f32; 3]]> {
         Some(points)
     }
+    fn as_f64(_: &[[f32; 3]]) -> Option<&[[f64; 3]]> {
+        None
+    }
 }
 
 impl Element for f64 {
@@ -76,6 +81,9 @@ impl Element for f64 {
     }
     fn as_f32_mut(_: &mut [[f64; 3]]) -> Option<&mut [[f32; 3]]> {
         None
+    }
+    fn as_f64(points: &[[f64; 3]]) -> Option<&[[f64; 3]]> {
+        Some(points)
     }
 }
 

@@ -10,7 +10,10 @@
 //!   centroid in f64, √w folded in, rounded once to f32 (padded x, y, z
 //!   arrays; Σ w|x̃|² kept in f64); the one rescore of near-perfect fits;
 //! * `cpu.rs` — the CPU kernels: M = Σ x̃ ỹᵀ by nine f32 FMAs an atom in
-//!   blocks of 512 added in f64, and the four jobs, on all cores;
+//!   blocks of 512 added in f64, and the four jobs, on all cores; the RMSD
+//!   matrix as one product X·Xᵀ of the stacked centred frames (every
+//!   pair's M a 3 × 3 block; matrixmultiply's GEMM over blocks of 16
+//!   atoms, the blocks added in f64), the upper triangle a band at a time;
 //! * `results.rs` — [`FrameFit`] and [`RmsdMatrix`].
 //!
 //! The GPU jobs (`gpu/align.rs`, `gpu/rmsd_matrix.rs`) form the same sums
@@ -19,7 +22,8 @@
 //!
 //! **The trust rule.** Each path's sums come with a rounding model
 //! ([`rotcore::Rounding`]: at most k roundings of ε32 per sum — 64 for the
-//! CPU blocks, 68 for the GPU alignment, 32 + N/32 for the GPU matrix);
+//! CPU pair blocks, 16 for the CPU matrix product, 68 for the GPU
+//! alignment, 32 + N/32 for the GPU matrix);
 //! [`rotcore::Correlation::trusts`] lets the RMSD from λ₁ stand only where
 //! it lies 100 times above the noise 4 k ε32 G/W it can carry, so a
 //! trusted RMSD is within 2 % of the fit of the same f32 values in f64
