@@ -323,6 +323,19 @@ impl Correlation {
         !self.trusts(msd, Rounding::F64)
     }
 
+    /// Whether the sums and the centroids `cx`, `cy` are all finite (a
+    /// non-finite coordinate anywhere makes them not).
+    fn is_finite(&self, cx: &[f64; 3], cy: &[f64; 3]) -> bool {
+        self.m
+            .iter()
+            .flatten()
+            .chain(cx)
+            .chain(cy)
+            .all(|v| v.is_finite())
+            && self.inner.is_finite()
+            && self.weight_sum.is_finite()
+    }
+
     /// Whether `msd` (from λ₁ of these sums) can stand, under the rounding
     /// model of the sums: `true` when msd·W ≥ margin · k · u · G (see
     /// [`Rounding`] for the bound this guarantees). The one trust rule of
@@ -454,7 +467,7 @@ fn det4(b: &[[f64; 4]; 4]) -> f64 {
     (0..4).map(|j| b[0][j] * cofactor(b, 0, j)).sum()
 }
 
-/// Pairs a step of the unweighted pass ([`Accumulator::add_all`]).
+/// Pairs a step of the unweighted pass ([`unweighted_sums`]).
 const LANES: usize = 4;
 
 /// Weighted sums about the first pair, then centred (one pass).
@@ -464,10 +477,59 @@ struct Accumulator {
     w: f64,
     sx: [f64; 3],
     sy: [f64; 3],
-    sxx: f64,
-    syy: f64,
+    /// Σ w (|dx|² + |dy|²): G needs only the sum.
+    sg: f64,
     sxy: [[f64; 3]; 3],
     count: usize,
+}
+
+/// The unweighted sums of a run of pairs about (x0, y0), `LANES` pairs a
+/// step into independent partial sums, folded at the end.
+#[derive(Default)]
+struct Sums {
+    sx: [f64; 3],
+    sy: [f64; 3],
+    sg: f64,
+    sxy: [[f64; 3]; 3],
+    n: usize,
+}
+
+/// The unweighted one-pass sums of `moving` and `fixed` (whole steps of
+/// [`LANES`] pairs; the tail is left to [`Accumulator::add`]) about
+/// (`x0`, `y0`): [`LANES`] pairs a step into independent partial sums (so
+/// the compiler keeps them in vector registers), folded at the end.
+#[allow(clippy::needless_range_loop)]
+fn unweighted_sums<P: Point3>(moving: &[P], fixed: &[P], x0: [f64; 3], y0: [f64; 3]) -> Sums {
+    let (xs, _) = moving.as_chunks::<LANES>();
+    let (ys, _) = fixed.as_chunks::<LANES>();
+    let mut sx = [[0.0f64; LANES]; 3];
+    let mut sy = [[0.0f64; LANES]; 3];
+    let mut sg = [0.0f64; LANES];
+    let mut sxy = [[[0.0f64; LANES]; 3]; 3];
+    for (xc, yc) in xs.iter().zip(ys) {
+        let dx: [[f64; LANES]; 3] =
+            core::array::from_fn(|k| core::array::from_fn(|l| xc[l].xyz()[k] - x0[k]));
+        let dy: [[f64; LANES]; 3] =
+            core::array::from_fn(|k| core::array::from_fn(|l| yc[l].xyz()[k] - y0[k]));
+        for l in 0..LANES {
+            for a in 0..3 {
+                sx[a][l] += dx[a][l];
+                sy[a][l] += dy[a][l];
+                sg[l] += dx[a][l] * dx[a][l] + dy[a][l] * dy[a][l];
+                for b in 0..3 {
+                    sxy[a][b][l] += dx[a][l] * dy[b][l];
+                }
+            }
+        }
+    }
+    let fold = |v: &[f64; LANES]| (v[0] + v[1]) + (v[2] + v[3]);
+    Sums {
+        sx: sx.each_ref().map(fold),
+        sy: sy.each_ref().map(fold),
+        sg: fold(&sg),
+        sxy: sxy.each_ref().map(|r| r.each_ref().map(fold)),
+        n: xs.len() * LANES,
+    }
 }
 
 impl Accumulator {
@@ -478,8 +540,7 @@ impl Accumulator {
             w: 0.0,
             sx: [0.0; 3],
             sy: [0.0; 3],
-            sxx: 0.0,
-            syy: 0.0,
+            sg: 0.0,
             sxy: [[0.0; 3]; 3],
             count: 0,
         }
@@ -495,8 +556,7 @@ impl Accumulator {
         for a in 0..3 {
             self.sx[a] += w * dx[a];
             self.sy[a] += w * dy[a];
-            self.sxx += w * dx[a] * dx[a];
-            self.syy += w * dy[a] * dy[a];
+            self.sg += w * dx[a] * dx[a] + w * dy[a] * dy[a];
             for b in 0..3 {
                 self.sxy[a][b] += w * dx[a] * dy[b];
             }
@@ -504,50 +564,22 @@ impl Accumulator {
     }
 
     /// Every pair with weight 1, in the same single pass as [`Self::add`]:
-    /// [`LANES`] pairs a step into independent partial sums (so the
-    /// compiler keeps them in vector registers), added into `self` at the
-    /// end.
-    #[allow(clippy::needless_range_loop)]
+    /// [`unweighted_sums`] added into `self`, then the tail.
     fn add_all<P: Point3>(&mut self, moving: &[P], fixed: &[P]) {
-        let (xs, x_tail) = moving.as_chunks::<LANES>();
-        let (ys, y_tail) = fixed.as_chunks::<LANES>();
-        let mut sx = [[0.0f64; LANES]; 3];
-        let mut sy = [[0.0f64; LANES]; 3];
-        let mut sxx = [0.0f64; LANES];
-        let mut syy = [0.0f64; LANES];
-        let mut sxy = [[[0.0f64; LANES]; 3]; 3];
-        for (xc, yc) in xs.iter().zip(ys) {
-            let dx: [[f64; LANES]; 3] =
-                core::array::from_fn(|k| core::array::from_fn(|l| xc[l].xyz()[k] - self.x0[k]));
-            let dy: [[f64; LANES]; 3] =
-                core::array::from_fn(|k| core::array::from_fn(|l| yc[l].xyz()[k] - self.y0[k]));
-            for l in 0..LANES {
-                for a in 0..3 {
-                    sx[a][l] += dx[a][l];
-                    sy[a][l] += dy[a][l];
-                    sxx[l] += dx[a][l] * dx[a][l];
-                    syy[l] += dy[a][l] * dy[a][l];
-                    for b in 0..3 {
-                        sxy[a][b][l] += dx[a][l] * dy[b][l];
-                    }
-                }
-            }
-        }
-        let fold = |v: &[f64; LANES]| (v[0] + v[1]) + (v[2] + v[3]);
+        let sums = unweighted_sums(moving, fixed, self.x0, self.y0);
         for a in 0..3 {
-            self.sx[a] += fold(&sx[a]);
-            self.sy[a] += fold(&sy[a]);
+            self.sx[a] += sums.sx[a];
+            self.sy[a] += sums.sy[a];
             for b in 0..3 {
-                self.sxy[a][b] += fold(&sxy[a][b]);
+                self.sxy[a][b] += sums.sxy[a][b];
             }
         }
-        self.sxx += fold(&sxx);
-        self.syy += fold(&syy);
+        self.sg += sums.sg;
         #[allow(clippy::cast_precision_loss)]
-        let n = (xs.len() * LANES) as f64;
+        let n = sums.n as f64;
         self.w += n;
-        self.count += xs.len() * LANES;
-        for (x, y) in x_tail.iter().zip(y_tail) {
+        self.count += sums.n;
+        for (x, y) in moving[sums.n..].iter().zip(&fixed[sums.n..]) {
             self.add(x.xyz(), y.xyz(), 1.0);
         }
     }
@@ -559,14 +591,16 @@ impl Accumulator {
         let my: [f64; 3] = core::array::from_fn(|k| self.sy[k] / w);
         let m =
             core::array::from_fn(|a| core::array::from_fn(|b| self.sxy[a][b] - self.sx[a] * my[b]));
-        let gx = (self.sxx - (0..3).map(|k| self.sx[k] * mx[k]).sum::<f64>()).max(0.0);
-        let gy = (self.syy - (0..3).map(|k| self.sy[k] * my[k]).sum::<f64>()).max(0.0);
+        let g = self.sg
+            - (0..3)
+                .map(|k| self.sx[k] * mx[k] + self.sy[k] * my[k])
+                .sum::<f64>();
         let cx = core::array::from_fn(|k| self.x0[k] + mx[k]);
         let cy = core::array::from_fn(|k| self.y0[k] + my[k]);
         (
             Correlation {
                 m,
-                inner: gx + gy,
+                inner: g.max(0.0),
                 weight_sum: w,
             },
             cx,
@@ -581,6 +615,13 @@ fn validate<P: Point3>(
     fixed: &[P],
     weights: Option<&[P::Scalar]>,
 ) -> Result<(), SuperposeError> {
+    check_lengths(moving, fixed)?;
+    check_finite(moving, fixed)?;
+    check_weights(moving.len(), weights)
+}
+
+/// The sets pair up and are not empty.
+fn check_lengths<P: Point3>(moving: &[P], fixed: &[P]) -> Result<(), SuperposeError> {
     if fixed.len() != moving.len() {
         return Err(SuperposeError::LengthMismatch {
             what: "fixed",
@@ -591,6 +632,11 @@ fn validate<P: Point3>(
     if moving.is_empty() {
         return Err(SuperposeError::Empty);
     }
+    Ok(())
+}
+
+/// Every coordinate finite (the first bad one named, moving set first).
+fn check_finite<P: Point3>(moving: &[P], fixed: &[P]) -> Result<(), SuperposeError> {
     for (what, set) in [("moving", moving), ("fixed", fixed)] {
         if let Some(index) = set
             .iter()
@@ -599,11 +645,16 @@ fn validate<P: Point3>(
             return Err(SuperposeError::NonFinite { what, index });
         }
     }
+    Ok(())
+}
+
+/// One weight a pair, each finite and ≥ 0.
+fn check_weights<T: Real>(n: usize, weights: Option<&[T]>) -> Result<(), SuperposeError> {
     if let Some(w) = weights {
-        if w.len() != moving.len() {
+        if w.len() != n {
             return Err(SuperposeError::LengthMismatch {
                 what: "weights",
-                expected: moving.len(),
+                expected: n,
                 found: w.len(),
             });
         }
@@ -621,6 +672,32 @@ fn validate<P: Point3>(
         }
     }
     Ok(())
+}
+
+/// The checks of [`validate`] and the sums of [`correlate`] in one pass
+/// over the points: a non-finite coordinate makes the sums non-finite, so
+/// the points are scanned for it only then (the same error, the same
+/// order of checks, without a second pass over valid input).
+fn checked_correlate<P: Point3>(
+    moving: &[P],
+    fixed: &[P],
+    weights: Option<&[P::Scalar]>,
+) -> Result<(Correlation, [f64; 3], [f64; 3], usize), SuperposeError> {
+    check_lengths(moving, fixed)?;
+    if weights.is_some_and(|w| w.len() != moving.len()) {
+        // Nothing to sum: the errors in their order (the last one fails).
+        check_finite(moving, fixed)?;
+        check_weights(moving.len(), weights)?;
+    }
+    let sums = correlate(moving, fixed, weights, None);
+    if sums
+        .as_ref()
+        .is_none_or(|(c, cx, cy, _)| !c.is_finite(cx, cy))
+    {
+        check_finite(moving, fixed)?;
+    }
+    check_weights(moving.len(), weights)?;
+    sums.ok_or(SuperposeError::ZeroWeight)
 }
 
 #[inline]
@@ -687,8 +764,19 @@ fn fit_masked<P: Point3>(
     weights: Option<&[P::Scalar]>,
     mask: Option<&[bool]>,
 ) -> Result<(Fit, f64), SuperposeError> {
-    let (corr, cx, cy, count) =
-        correlate(moving, fixed, weights, mask).ok_or(SuperposeError::ZeroWeight)?;
+    let sums = correlate(moving, fixed, weights, mask).ok_or(SuperposeError::ZeroWeight)?;
+    Ok(solve(sums, moving, fixed, weights, mask))
+}
+
+/// The fit from the sums of [`correlate`], and its mean square (from λ₁,
+/// or from the points where λ₁ lies near the rounding noise).
+fn solve<P: Point3>(
+    (corr, cx, cy, count): (Correlation, [f64; 3], [f64; 3], usize),
+    moving: &[P],
+    fixed: &[P],
+    weights: Option<&[P::Scalar]>,
+    mask: Option<&[bool]>,
+) -> (Fit, f64) {
     let solution = corr.fit();
     let fit = Fit {
         corr,
@@ -702,7 +790,7 @@ fn fit_masked<P: Point3>(
     } else {
         solution.msd
     };
-    Ok((fit, msd))
+    (fit, msd)
 }
 
 /// Σ wᵢ |R(xᵢ − x̄) − (yᵢ − ȳ)|² / W, evaluated from the points.
@@ -805,8 +893,8 @@ pub fn superpose<P: Point3>(
     fixed: &[P],
     weights: Option<&[P::Scalar]>,
 ) -> Result<Superposition<P::Scalar>, SuperposeError> {
-    validate(moving, fixed, weights)?;
-    let (fit, msd) = fit_masked(moving, fixed, weights, None)?;
+    let sums = checked_correlate(moving, fixed, weights)?;
+    let (fit, msd) = solve(sums, moving, fixed, weights, None);
     Ok(fit.into_superposition(msd))
 }
 
@@ -829,13 +917,12 @@ pub fn superposed_rmsd<P: Point3>(
     fixed: &[P],
     weights: Option<&[P::Scalar]>,
 ) -> Result<P::Scalar, SuperposeError> {
-    validate(moving, fixed, weights)?;
-    let (corr, ..) = correlate(moving, fixed, weights, None).ok_or(SuperposeError::ZeroWeight)?;
-    let (msd, trusted) = corr.msd();
+    let sums = checked_correlate(moving, fixed, weights)?;
+    let (msd, trusted) = sums.0.msd();
     if trusted {
         return Ok(P::Scalar::from_f64(msd.sqrt()));
     }
-    let (_, msd) = fit_masked(moving, fixed, weights, None)?;
+    let (_, msd) = solve(sums, moving, fixed, weights, None);
     Ok(P::Scalar::from_f64(msd.sqrt()))
 }
 
