@@ -5,7 +5,10 @@
 //! inputs are checked by the caller ([`crate::Rotator`]).
 #![allow(unsafe_code)]
 
-use super::centred::{centred, centroid, fit_pair, score_pair, score_with, CentredSet, Stored};
+use super::centred::{
+    centred, centroid, fit_pair, frame_fit, rescore, score_pair, score_with, trusted_msd,
+    CentredSet, Stored,
+};
 use super::input::{Element, Weights};
 use super::{FrameFit, Progress, RmsdMatrix};
 use crate::affine::affine_rows;
@@ -106,10 +109,11 @@ fn cross_f64(x: &[f64], y: &[f64], padded: usize) -> [[f64; 3]; 3] {
 
 #[cfg(target_arch = "x86_64")]
 mod avx2 {
-    use super::{axis, BLOCK};
+    use super::{axis, FrameSums, BLOCK};
     use core::arch::x86_64::{
-        __m256, _mm256_add_pd, _mm256_castps256_ps128, _mm256_cvtps_pd, _mm256_extractf128_ps,
-        _mm256_fmadd_ps, _mm256_loadu_ps, _mm256_setzero_ps, _mm256_storeu_pd,
+        __m256, _mm256_add_pd, _mm256_add_ps, _mm256_castps256_ps128, _mm256_cvtps_pd,
+        _mm256_extractf128_ps, _mm256_fmadd_ps, _mm256_loadu_ps, _mm256_setzero_ps,
+        _mm256_storeu_pd, _mm256_storeu_ps, _mm256_sub_ps,
     };
 
     /// The eight lanes of `v` summed in f64.
@@ -166,6 +170,65 @@ mod avx2 {
         }
         m
     }
+    /// The direct sums of an f32 frame (`f`: whole steps of eight points,
+    /// x, y, z interleaved) against the interleaved reference streams `r`:
+    /// three vectors (eight points) a step, the lane at position p of a
+    /// step holding axis p mod 3, five f32 sums per vector (d·r₀, d·r₁,
+    /// d·r₂, d, d²) flushed into f64 every [`BLOCK`] points.
+    #[target_feature(enable = "avx2,fma")]
+    pub(super) fn direct(f: &[f32], pattern: &[f32; 24], r: [&[f32]; 3], out: &mut FrameSums) {
+        let steps = f.len() / 24;
+        // SAFETY: `pattern` is 24 readable f32s.
+        let shift = [0, 8, 16].map(|o| unsafe { _mm256_loadu_ps(pattern[o..].as_ptr()) });
+        let mut lanes = [[[0.0f64; 8]; 5]; 3];
+        let mut s = 0;
+        while s < steps {
+            let end = (s + BLOCK / 8).min(steps);
+            let mut acc = [[_mm256_setzero_ps(); 5]; 3];
+            for k in s..end {
+                for (j, a) in acc.iter_mut().enumerate() {
+                    let o = 24 * k + 8 * j;
+                    // SAFETY: o + 8 ≤ 24 · steps ≤ f.len(), and each stream
+                    // is at least as long as `f` (padded to 24).
+                    let (x, u, v, w) = unsafe {
+                        (
+                            _mm256_loadu_ps(f[o..o + 8].as_ptr()),
+                            _mm256_loadu_ps(r[0][o..o + 8].as_ptr()),
+                            _mm256_loadu_ps(r[1][o..o + 8].as_ptr()),
+                            _mm256_loadu_ps(r[2][o..o + 8].as_ptr()),
+                        )
+                    };
+                    let d = _mm256_sub_ps(x, shift[j]);
+                    a[0] = _mm256_fmadd_ps(d, u, a[0]);
+                    a[1] = _mm256_fmadd_ps(d, v, a[1]);
+                    a[2] = _mm256_fmadd_ps(d, w, a[2]);
+                    a[3] = _mm256_add_ps(d, a[3]);
+                    a[4] = _mm256_fmadd_ps(d, d, a[4]);
+                }
+            }
+            for (l, a) in lanes.iter_mut().zip(&acc) {
+                for (lk, ak) in l.iter_mut().zip(a) {
+                    let mut v = [0.0f32; 8];
+                    // SAFETY: `v` is eight writable f32s.
+                    unsafe { _mm256_storeu_ps(v.as_mut_ptr(), *ak) };
+                    for (e, x) in lk.iter_mut().zip(v) {
+                        *e += f64::from(x);
+                    }
+                }
+            }
+            s = end;
+        }
+        for (j, l) in lanes.iter().enumerate() {
+            for lane in 0..8 {
+                let a = (8 * j + lane) % 3;
+                for (t, sums) in l.iter().enumerate().take(3) {
+                    out.s[a][(a + t) % 3] += sums[lane];
+                }
+                out.sd[a] += l[3][lane];
+                out.sq += l[4][lane];
+            }
+        }
+    }
 }
 
 /// The fit of one frame (centred here) onto the centred reference.
@@ -173,6 +236,181 @@ fn fit_frame<T: Element>(frame: &[[T; 3]], reference: &CentredSet, w: &Weights) 
     let f = CentredSet::centre(frame, w);
     let (m, rounding) = cross(&f, reference);
     fit_pair(&f, reference, &f.correlation(reference, m), rounding)
+}
+
+/// The frame-side sums of a fit onto a centred reference, read straight
+/// from an f32 frame (no centred copy): the frame shifted by `shift` (a
+/// point near its centroid) as d = x − shift, then S = Σ d ỹᵀ, Σ d and
+/// Σ |d|²; since Σ ỹ = 0 (up to its rounding, kept), the centred
+/// M = S − d̄ (Σ ỹ)ᵀ and G = Σ |d|² − n |d̄|².
+struct FrameSums {
+    shift: [f64; 3],
+    s: [[f64; 3]; 3],
+    sd: [f64; 3],
+    sq: f64,
+}
+
+/// The reference laid out for [`FrameSums`]: the centred reference
+/// values interleaved like the frame's points (x, y, z, x, …), three
+/// times, stream s holding axis (a + s) mod 3 where the frame holds axis
+/// a, so one elementwise product per stream gives three of M's nine sums.
+pub(crate) struct DirectReference<'a> {
+    reference: &'a CentredSet,
+    streams: [Vec<f32>; 3],
+    /// Σ ỹ of the stored values.
+    sum: [f64; 3],
+}
+
+impl<'a> DirectReference<'a> {
+    /// The layout of `reference` where the direct sums apply: f32 frames,
+    /// unweighted, a CPU with AVX2 and FMA; `None` otherwise.
+    pub(crate) fn new<T: Element>(reference: &'a CentredSet, w: &Weights) -> Option<Self> {
+        if !T::IS_F32 || w.sqrt.is_some() || !avx2_fma() {
+            return None;
+        }
+        let Stored::F32(v) = reference.stored() else {
+            return None;
+        };
+        let (n, padded) = (reference.len(), reference.padded());
+        let len = (3 * n).next_multiple_of(24);
+        let streams = [0, 1, 2].map(|s| {
+            let mut r = vec![0.0f32; len];
+            for i in 0..n {
+                for a in 0..3 {
+                    r[3 * i + a] = v[((a + s) % 3) * padded + i];
+                }
+            }
+            r
+        });
+        let sum = reference.sum();
+        Some(Self {
+            reference,
+            streams,
+            sum,
+        })
+    }
+
+    /// The sums of `frame` (f32 points, as many as the reference's).
+    fn sums(&self, frame: &[[f32; 3]]) -> FrameSums {
+        // The shift: the mean of up to 64 points spread over the frame,
+        // within a few Å of the centroid (so |d̄| ≪ the frame's spread).
+        let step = (frame.len() / 64).max(1);
+        let picks = frame.iter().step_by(step);
+        #[allow(clippy::cast_precision_loss)]
+        let k = picks.len() as f64;
+        let mean = [0, 1, 2].map(|a| {
+            frame
+                .iter()
+                .step_by(step)
+                .map(|p| f64::from(p[a]))
+                .sum::<f64>()
+                / k
+        });
+        #[allow(clippy::cast_possible_truncation)]
+        let shift32 = mean.map(|c| c as f32);
+        let shift = shift32.map(f64::from);
+        let chunks = frame.len() / 8;
+        let mut out = FrameSums {
+            shift,
+            s: [[0.0; 3]; 3],
+            sd: [0.0; 3],
+            sq: 0.0,
+        };
+        #[cfg(target_arch = "x86_64")]
+        {
+            let pattern: [f32; 24] = core::array::from_fn(|p| shift32[p % 3]);
+            let r = [0, 1, 2].map(|s| self.streams[s].as_slice());
+            // SAFETY: `new` checked that the CPU has AVX2 and FMA.
+            unsafe { avx2::direct(frame[..8 * chunks].as_flattened(), &pattern, r, &mut out) };
+        }
+        // The last atoms (fewer than eight) in f64.
+        let v = |a: usize, i: usize| f64::from(self.streams[0][3 * i + a]);
+        for (i, p) in frame.iter().enumerate().skip(8 * chunks) {
+            let d = [0, 1, 2].map(|a| f64::from(p[a] - shift32[a]));
+            for (a, da) in d.iter().enumerate() {
+                out.sd[a] += da;
+                out.sq += da * da;
+                for b in 0..3 {
+                    out.s[a][b] += da * v(b, i);
+                }
+            }
+        }
+        out
+    }
+
+    /// The correlation of `frame` onto the reference, the frame's centroid
+    /// and the rounding model of its sums: 64 roundings of ε32 a lane (as
+    /// [`ROUNDING`]) scaled by Σ|d|²/G, the size of the shifted values
+    /// against the centred ones.
+    fn correlation(&self, frame: &[[f32; 3]]) -> (Correlation, [f64; 3], Rounding) {
+        let f = self.sums(frame);
+        #[allow(clippy::cast_precision_loss)]
+        let n = frame.len() as f64;
+        let mean = f.sd.map(|x| x / n);
+        let ysum = self.sum;
+        let m = [0, 1, 2].map(|a| [0, 1, 2].map(|b| f.s[a][b] - mean[a] * ysum[b]));
+        let g = (f.sq - n * (mean[0] * mean[0] + mean[1] * mean[1] + mean[2] * mean[2])).max(0.0);
+        let scale = if g > 0.0 { (f.sq / g).max(1.0) } else { 1.0 };
+        let corr = Correlation {
+            m,
+            inner: g + self.reference.inner(),
+            weight_sum: n,
+        };
+        let centroid = [0, 1, 2].map(|a| f.shift[a] + mean[a]);
+        let rounding = Rounding {
+            roundings: ROUNDING.roundings * scale,
+            ..ROUNDING
+        };
+        (corr, centroid, rounding)
+    }
+
+    /// The fit of `frame` onto the reference; a fit the trust rule does not
+    /// let stand is rescored from the frame centred by the one centring.
+    fn fit(&self, frame: &[[f32; 3]], w: &Weights) -> FrameFit {
+        let (corr, centroid, rounding) = self.correlation(frame);
+        let s = corr.fit();
+        let msd = trusted_msd(&s, &corr, rounding)
+            .unwrap_or_else(|| rescore(&CentredSet::centre(frame, w), self.reference, &s.rotation));
+        frame_fit(&s, centroid, self.reference.centroid(), msd)
+    }
+
+    /// The RMSD of `frame` after the fit (λ₁ alone unless rescored).
+    fn rmsd(&self, frame: &[[f32; 3]], w: &Weights) -> f64 {
+        let (corr, _, rounding) = self.correlation(frame);
+        let set = OnceLock::new();
+        score_with(&corr, rounding, || {
+            (
+                set.get_or_init(|| CentredSet::centre(frame, w)),
+                self.reference,
+            )
+        })
+        .sqrt()
+    }
+}
+
+/// Whether the CPU has AVX2 and FMA.
+fn avx2_fma() -> bool {
+    #[cfg(target_arch = "x86_64")]
+    {
+        std::is_x86_feature_detected!("avx2") && std::is_x86_feature_detected!("fma")
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    {
+        false
+    }
+}
+
+/// The fit of one frame: the direct sums where they apply, else centred.
+fn fit_one<T: Element>(
+    frame: &[[T; 3]],
+    reference: &CentredSet,
+    direct: Option<&DirectReference<'_>>,
+    w: &Weights,
+) -> FrameFit {
+    match (direct, T::as_f32(frame)) {
+        (Some(d), Some(f)) => d.fit(f, w),
+        _ => fit_frame(frame, reference, w),
+    }
 }
 
 /// `job` on every frame (F × `atoms` points), frames in parallel, with
@@ -201,11 +439,15 @@ pub(crate) fn fit_trajectory<T: Element>(
     w: &Weights,
     progress: Progress<'_>,
 ) -> Vec<FrameFit> {
-    each_frame(frames, atoms, progress, |f| fit_frame(f, reference, w))
+    let direct = DirectReference::new::<T>(reference, w);
+    each_frame(frames, atoms, progress, |f| {
+        fit_one(f, reference, direct.as_ref(), w)
+    })
 }
 
 /// [`fit_trajectory`], each frame then moved onto the reference in place
-/// in its own type.
+/// in its own type: one read of the frame to fit (no centred copy where
+/// the direct sums apply), one to move.
 pub(crate) fn align_trajectory<T: Element>(
     frames: &mut [[T; 3]],
     atoms: usize,
@@ -213,10 +455,11 @@ pub(crate) fn align_trajectory<T: Element>(
     w: &Weights,
     progress: Progress<'_>,
 ) -> Vec<FrameFit> {
+    let direct = DirectReference::new::<T>(reference, w);
     frames
         .par_chunks_mut(atoms)
         .map(|f| {
-            let fit = fit_frame(f, reference, w);
+            let fit = fit_one(f, reference, direct.as_ref(), w);
             T::move_in_place(&affine_rows(&fit.transform), f);
             progress(1);
             fit
@@ -233,10 +476,14 @@ pub(crate) fn rmsd_to_reference<T: Element>(
     w: &Weights,
     progress: Progress<'_>,
 ) -> Vec<f64> {
-    each_frame(frames, atoms, progress, |f| {
-        let f = CentredSet::centre(f, w);
-        let (m, rounding) = cross(&f, reference);
-        score_pair(&f, reference, &f.correlation(reference, m), rounding).sqrt()
+    let direct = DirectReference::new::<T>(reference, w);
+    each_frame(frames, atoms, progress, |f| match (&direct, T::as_f32(f)) {
+        (Some(d), Some(f32s)) => d.rmsd(f32s, w),
+        _ => {
+            let f = CentredSet::centre(f, w);
+            let (m, rounding) = cross(&f, reference);
+            score_pair(&f, reference, &f.correlation(reference, m), rounding).sqrt()
+        }
     })
 }
 
@@ -518,6 +765,43 @@ mod tests {
                 ]
             })
             .collect()
+    }
+
+    #[test]
+    fn direct_sums_match_the_centred_ones() {
+        // Frames far from the origin, every tail length: the sums read
+        // straight from the frame equal those of its centred copy.
+        for n in [3, 7, 8, 9, 511, 513, 2000] {
+            let w = Weights::new::<f32>(n, None).unwrap();
+            let reference = CentredSet::centre(&set(n, 1), &w);
+            let Some(direct) = DirectReference::new::<f32>(&reference, &w) else {
+                return; // no AVX2 + FMA: the centred path is the only one
+            };
+            let frame: Vec<[f32; 3]> = set(n, 2)
+                .iter()
+                .map(|p| [p[0] + 2e3, p[1] - 1e3, p[2]])
+                .collect();
+            let centred = CentredSet::centre(&frame, &w);
+            let (m, _) = cross(&centred, &reference);
+            let (corr, centroid, _) = direct.correlation(&frame);
+            let scale = centred.inner().max(reference.inner());
+            for i in 0..3 {
+                assert!(
+                    (0..3).all(|j| (corr.m[i][j] - m[i][j]).abs() <= 1e-5 * scale),
+                    "n {n}"
+                );
+                assert!((centroid[i] - centred.centroid()[i]).abs() < 1e-4, "n {n}");
+            }
+            let inner = centred.inner() + reference.inner();
+            assert!((corr.inner - inner).abs() <= 1e-5 * inner, "n {n}");
+            let (a, b) = (direct.fit(&frame, &w), centred.fit(&reference));
+            assert!(
+                (a.rmsd - b.rmsd).abs() < 1e-4,
+                "n {n}: {} vs {}",
+                a.rmsd,
+                b.rmsd
+            );
+        }
     }
 
     #[test]

@@ -4,6 +4,7 @@
 use crate::affine::AffineRows;
 use crate::checks::frame_count;
 use crate::GpuError;
+use rayon::prelude::*;
 use rotcore::{Real, SuperposeError};
 
 mod sealed {
@@ -146,13 +147,45 @@ pub(crate) fn check_frames<T: Element>(
         return Err(SuperposeError::Empty.into());
     }
     let f = frame_count(frames.len(), atoms)?;
-    match frames.iter().position(|p| !p.iter().all(|c| c.is_finite())) {
-        None => Ok(f),
-        Some(i) => Err(GpuError::NonFinite {
-            what,
-            frame: i / atoms,
-            atom: i % atoms,
-        }),
+    // Frames in parallel, each in one branch-free (vectorised) pass; the
+    // first bad frame then searched for its atom.
+    let Some(k) = frames
+        .par_chunks(atoms)
+        .position_first(|fr| !all_finite(fr))
+    else {
+        return Ok(f);
+    };
+    let frame = &frames[k * atoms..(k + 1) * atoms];
+    let atom = frame
+        .iter()
+        .position(|p| !p.iter().all(|c| c.is_finite()))
+        .unwrap_or(0);
+    Err(GpuError::NonFinite {
+        what,
+        frame: k,
+        atom,
+    })
+}
+
+/// Whether every coordinate is finite: the exponent bits of each value
+/// tested without a branch (vectorised), in the points' own type.
+fn all_finite<T: Element>(frame: &[[T; 3]]) -> bool {
+    if let Some(v) = T::as_f32(frame) {
+        const E: u32 = 0x7f80_0000;
+        let bad = v
+            .as_flattened()
+            .iter()
+            .fold(0u32, |acc, x| acc | u32::from(x.to_bits() & E == E));
+        bad == 0
+    } else if let Some(v) = T::as_f64(frame) {
+        const E: u64 = 0x7ff0_0000_0000_0000;
+        let bad = v
+            .as_flattened()
+            .iter()
+            .fold(0u32, |acc, x| acc | u32::from(x.to_bits() & E == E));
+        bad == 0
+    } else {
+        frame.iter().all(|p| p.iter().all(|c| c.is_finite()))
     }
 }
 
