@@ -6,12 +6,14 @@
 //! * `naive_kabsch_f64`: the textbook fit — centroids, M in f64, nalgebra's
 //!   SVD, the RMSD from the moved points — one thread.
 //!
-//! Groups: `pair_fit` (atoms/s, one pair), `trajectory` (atoms/s, 98
+//! Groups: `pair_fit` (atoms/s, one pair; `rotcore_superpose` on f32 and
+//! `rotcore_superpose_f64` on f64 uncentred sets), `trajectory` (atoms/s, 98
 //! frames onto frame 0 through `Rotator::cpu()`: `fit`, `rmsd_to_reference`
 //! (λ₁ only), `align` (moves the coordinates), `fit_f64` (f64 input, f64
-//! sums)), `rmsd_matrix` (atom-pairs/s: pairs × atoms).
+//! sums)), `rmsd_matrix` (atom-pairs/s: pairs × atoms; the CPU job is one
+//! matrix product X·Xᵀ).
 //!
-//! `cargo bench --bench superpose -- --warm-up-time 1 --measurement-time 3`
+//! `cargo bench --bench superpose -- --warm-up-time 0.5 --measurement-time 2`
 
 #![allow(missing_docs)] // criterion_group! generates an undocumented fn
 
@@ -107,6 +109,13 @@ fn bench(c: &mut Criterion) {
     });
     g.bench_function("rotcore_superpose", |t| {
         t.iter(|| superpose(black_box(a), black_box(b), None).expect("fits"));
+    });
+    let (a64, b64): (Vec<[f64; 3]>, Vec<[f64; 3]>) = (
+        a.iter().map(|p| p.map(f64::from)).collect(),
+        b.iter().map(|p| p.map(f64::from)).collect(),
+    );
+    g.bench_function("rotcore_superpose_f64", |t| {
+        t.iter(|| superpose(black_box(&a64), black_box(&b64), None).expect("fits"));
     });
     g.bench_function("rotcore_rmsd_only", |t| {
         t.iter(|| superposed_rmsd(black_box(a), black_box(b), None).expect("fits"));
