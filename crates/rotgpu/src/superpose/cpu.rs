@@ -1,15 +1,20 @@
 //! The CPU kernels of the superposition jobs, on all cores through rayon:
 //! the correlation sums of two centred sets (AVX2 + FMA chosen at run
-//! time, a portable loop otherwise) and the four jobs built on them. The
+//! time, a portable loop otherwise), the four jobs built on them, and the
+//! RMSD matrix as one matrix product X·Xᵀ (matrixmultiply's GEMM). The
 //! inputs are checked by the caller ([`crate::Rotator`]).
 #![allow(unsafe_code)]
 
-use super::centred::{fit_pair, score_pair, CentredSet, Stored};
+use super::centred::{
+    centred, centroid, fit_pair, frame_fit, rescore, score_pair, score_with, trusted_msd,
+    CentredSet, Stored,
+};
 use super::input::{Element, Weights};
 use super::{FrameFit, Progress, RmsdMatrix};
 use crate::affine::affine_rows;
 use rayon::prelude::*;
-use rotcore::Rounding;
+use rotcore::{Correlation, Rounding};
+use std::sync::OnceLock;
 
 /// Atoms per `f32` block before its sums are added into `f64`.
 const BLOCK: usize = 512;
@@ -104,10 +109,11 @@ fn cross_f64(x: &[f64], y: &[f64], padded: usize) -> [[f64; 3]; 3] {
 
 #[cfg(target_arch = "x86_64")]
 mod avx2 {
-    use super::{axis, BLOCK};
+    use super::{axis, FrameSums, BLOCK};
     use core::arch::x86_64::{
-        __m256, _mm256_add_pd, _mm256_castps256_ps128, _mm256_cvtps_pd, _mm256_extractf128_ps,
-        _mm256_fmadd_ps, _mm256_loadu_ps, _mm256_setzero_ps, _mm256_storeu_pd,
+        __m256, _mm256_add_pd, _mm256_add_ps, _mm256_castps256_ps128, _mm256_cvtps_pd,
+        _mm256_extractf128_ps, _mm256_fmadd_ps, _mm256_loadu_ps, _mm256_setzero_ps,
+        _mm256_storeu_pd, _mm256_storeu_ps, _mm256_sub_ps,
     };
 
     /// The eight lanes of `v` summed in f64.
@@ -164,6 +170,65 @@ mod avx2 {
         }
         m
     }
+    /// The direct sums of an f32 frame (`f`: whole steps of eight points,
+    /// x, y, z interleaved) against the interleaved reference streams `r`:
+    /// three vectors (eight points) a step, the lane at position p of a
+    /// step holding axis p mod 3, five f32 sums per vector (d·r₀, d·r₁,
+    /// d·r₂, d, d²) flushed into f64 every [`BLOCK`] points.
+    #[target_feature(enable = "avx2,fma")]
+    pub(super) fn direct(f: &[f32], pattern: &[f32; 24], r: [&[f32]; 3], out: &mut FrameSums) {
+        let steps = f.len() / 24;
+        // SAFETY: `pattern` is 24 readable f32s.
+        let shift = [0, 8, 16].map(|o| unsafe { _mm256_loadu_ps(pattern[o..].as_ptr()) });
+        let mut lanes = [[[0.0f64; 8]; 5]; 3];
+        let mut s = 0;
+        while s < steps {
+            let end = (s + BLOCK / 8).min(steps);
+            let mut acc = [[_mm256_setzero_ps(); 5]; 3];
+            for k in s..end {
+                for (j, a) in acc.iter_mut().enumerate() {
+                    let o = 24 * k + 8 * j;
+                    // SAFETY: o + 8 ≤ 24 · steps ≤ f.len(), and each stream
+                    // is at least as long as `f` (padded to 24).
+                    let (x, u, v, w) = unsafe {
+                        (
+                            _mm256_loadu_ps(f[o..o + 8].as_ptr()),
+                            _mm256_loadu_ps(r[0][o..o + 8].as_ptr()),
+                            _mm256_loadu_ps(r[1][o..o + 8].as_ptr()),
+                            _mm256_loadu_ps(r[2][o..o + 8].as_ptr()),
+                        )
+                    };
+                    let d = _mm256_sub_ps(x, shift[j]);
+                    a[0] = _mm256_fmadd_ps(d, u, a[0]);
+                    a[1] = _mm256_fmadd_ps(d, v, a[1]);
+                    a[2] = _mm256_fmadd_ps(d, w, a[2]);
+                    a[3] = _mm256_add_ps(d, a[3]);
+                    a[4] = _mm256_fmadd_ps(d, d, a[4]);
+                }
+            }
+            for (l, a) in lanes.iter_mut().zip(&acc) {
+                for (lk, ak) in l.iter_mut().zip(a) {
+                    let mut v = [0.0f32; 8];
+                    // SAFETY: `v` is eight writable f32s.
+                    unsafe { _mm256_storeu_ps(v.as_mut_ptr(), *ak) };
+                    for (e, x) in lk.iter_mut().zip(v) {
+                        *e += f64::from(x);
+                    }
+                }
+            }
+            s = end;
+        }
+        for (j, l) in lanes.iter().enumerate() {
+            for lane in 0..8 {
+                let a = (8 * j + lane) % 3;
+                for (t, sums) in l.iter().enumerate().take(3) {
+                    out.s[a][(a + t) % 3] += sums[lane];
+                }
+                out.sd[a] += l[3][lane];
+                out.sq += l[4][lane];
+            }
+        }
+    }
 }
 
 /// The fit of one frame (centred here) onto the centred reference.
@@ -171,6 +236,181 @@ fn fit_frame<T: Element>(frame: &[[T; 3]], reference: &CentredSet, w: &Weights) 
     let f = CentredSet::centre(frame, w);
     let (m, rounding) = cross(&f, reference);
     fit_pair(&f, reference, &f.correlation(reference, m), rounding)
+}
+
+/// The frame-side sums of a fit onto a centred reference, read straight
+/// from an f32 frame (no centred copy): the frame shifted by `shift` (a
+/// point near its centroid) as d = x − shift, then S = Σ d ỹᵀ, Σ d and
+/// Σ |d|²; since Σ ỹ = 0 (up to its rounding, kept), the centred
+/// M = S − d̄ (Σ ỹ)ᵀ and G = Σ |d|² − n |d̄|².
+struct FrameSums {
+    shift: [f64; 3],
+    s: [[f64; 3]; 3],
+    sd: [f64; 3],
+    sq: f64,
+}
+
+/// The reference laid out for [`FrameSums`]: the centred reference
+/// values interleaved like the frame's points (x, y, z, x, …), three
+/// times, stream s holding axis (a + s) mod 3 where the frame holds axis
+/// a, so one elementwise product per stream gives three of M's nine sums.
+pub(crate) struct DirectReference<'a> {
+    reference: &'a CentredSet,
+    streams: [Vec<f32>; 3],
+    /// Σ ỹ of the stored values.
+    sum: [f64; 3],
+}
+
+impl<'a> DirectReference<'a> {
+    /// The layout of `reference` where the direct sums apply: f32 frames,
+    /// unweighted, a CPU with AVX2 and FMA; `None` otherwise.
+    pub(crate) fn new<T: Element>(reference: &'a CentredSet, w: &Weights) -> Option<Self> {
+        if !T::IS_F32 || w.sqrt.is_some() || !avx2_fma() {
+            return None;
+        }
+        let Stored::F32(v) = reference.stored() else {
+            return None;
+        };
+        let (n, padded) = (reference.len(), reference.padded());
+        let len = (3 * n).next_multiple_of(24);
+        let streams = [0, 1, 2].map(|s| {
+            let mut r = vec![0.0f32; len];
+            for i in 0..n {
+                for a in 0..3 {
+                    r[3 * i + a] = v[((a + s) % 3) * padded + i];
+                }
+            }
+            r
+        });
+        let sum = reference.sum();
+        Some(Self {
+            reference,
+            streams,
+            sum,
+        })
+    }
+
+    /// The sums of `frame` (f32 points, as many as the reference's).
+    fn sums(&self, frame: &[[f32; 3]]) -> FrameSums {
+        // The shift: the mean of up to 64 points spread over the frame,
+        // within a few Å of the centroid (so |d̄| ≪ the frame's spread).
+        let step = (frame.len() / 64).max(1);
+        let picks = frame.iter().step_by(step);
+        #[allow(clippy::cast_precision_loss)]
+        let k = picks.len() as f64;
+        let mean = [0, 1, 2].map(|a| {
+            frame
+                .iter()
+                .step_by(step)
+                .map(|p| f64::from(p[a]))
+                .sum::<f64>()
+                / k
+        });
+        #[allow(clippy::cast_possible_truncation)]
+        let shift32 = mean.map(|c| c as f32);
+        let shift = shift32.map(f64::from);
+        let chunks = frame.len() / 8;
+        let mut out = FrameSums {
+            shift,
+            s: [[0.0; 3]; 3],
+            sd: [0.0; 3],
+            sq: 0.0,
+        };
+        #[cfg(target_arch = "x86_64")]
+        {
+            let pattern: [f32; 24] = core::array::from_fn(|p| shift32[p % 3]);
+            let r = [0, 1, 2].map(|s| self.streams[s].as_slice());
+            // SAFETY: `new` checked that the CPU has AVX2 and FMA.
+            unsafe { avx2::direct(frame[..8 * chunks].as_flattened(), &pattern, r, &mut out) };
+        }
+        // The last atoms (fewer than eight) in f64.
+        let v = |a: usize, i: usize| f64::from(self.streams[0][3 * i + a]);
+        for (i, p) in frame.iter().enumerate().skip(8 * chunks) {
+            let d = [0, 1, 2].map(|a| f64::from(p[a] - shift32[a]));
+            for (a, da) in d.iter().enumerate() {
+                out.sd[a] += da;
+                out.sq += da * da;
+                for b in 0..3 {
+                    out.s[a][b] += da * v(b, i);
+                }
+            }
+        }
+        out
+    }
+
+    /// The correlation of `frame` onto the reference, the frame's centroid
+    /// and the rounding model of its sums: 64 roundings of ε32 a lane (as
+    /// [`ROUNDING`]) scaled by Σ|d|²/G, the size of the shifted values
+    /// against the centred ones.
+    fn correlation(&self, frame: &[[f32; 3]]) -> (Correlation, [f64; 3], Rounding) {
+        let f = self.sums(frame);
+        #[allow(clippy::cast_precision_loss)]
+        let n = frame.len() as f64;
+        let mean = f.sd.map(|x| x / n);
+        let ysum = self.sum;
+        let m = [0, 1, 2].map(|a| [0, 1, 2].map(|b| f.s[a][b] - mean[a] * ysum[b]));
+        let g = (f.sq - n * (mean[0] * mean[0] + mean[1] * mean[1] + mean[2] * mean[2])).max(0.0);
+        let scale = if g > 0.0 { (f.sq / g).max(1.0) } else { 1.0 };
+        let corr = Correlation {
+            m,
+            inner: g + self.reference.inner(),
+            weight_sum: n,
+        };
+        let centroid = [0, 1, 2].map(|a| f.shift[a] + mean[a]);
+        let rounding = Rounding {
+            roundings: ROUNDING.roundings * scale,
+            ..ROUNDING
+        };
+        (corr, centroid, rounding)
+    }
+
+    /// The fit of `frame` onto the reference; a fit the trust rule does not
+    /// let stand is rescored from the frame centred by the one centring.
+    fn fit(&self, frame: &[[f32; 3]], w: &Weights) -> FrameFit {
+        let (corr, centroid, rounding) = self.correlation(frame);
+        let s = corr.fit();
+        let msd = trusted_msd(&s, &corr, rounding)
+            .unwrap_or_else(|| rescore(&CentredSet::centre(frame, w), self.reference, &s.rotation));
+        frame_fit(&s, centroid, self.reference.centroid(), msd)
+    }
+
+    /// The RMSD of `frame` after the fit (λ₁ alone unless rescored).
+    fn rmsd(&self, frame: &[[f32; 3]], w: &Weights) -> f64 {
+        let (corr, _, rounding) = self.correlation(frame);
+        let set = OnceLock::new();
+        score_with(&corr, rounding, || {
+            (
+                set.get_or_init(|| CentredSet::centre(frame, w)),
+                self.reference,
+            )
+        })
+        .sqrt()
+    }
+}
+
+/// Whether the CPU has AVX2 and FMA.
+fn avx2_fma() -> bool {
+    #[cfg(target_arch = "x86_64")]
+    {
+        std::is_x86_feature_detected!("avx2") && std::is_x86_feature_detected!("fma")
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    {
+        false
+    }
+}
+
+/// The fit of one frame: the direct sums where they apply, else centred.
+fn fit_one<T: Element>(
+    frame: &[[T; 3]],
+    reference: &CentredSet,
+    direct: Option<&DirectReference<'_>>,
+    w: &Weights,
+) -> FrameFit {
+    match (direct, T::as_f32(frame)) {
+        (Some(d), Some(f)) => d.fit(f, w),
+        _ => fit_frame(frame, reference, w),
+    }
 }
 
 /// `job` on every frame (F × `atoms` points), frames in parallel, with
@@ -199,11 +439,15 @@ pub(crate) fn fit_trajectory<T: Element>(
     w: &Weights,
     progress: Progress<'_>,
 ) -> Vec<FrameFit> {
-    each_frame(frames, atoms, progress, |f| fit_frame(f, reference, w))
+    let direct = DirectReference::new::<T>(reference, w);
+    each_frame(frames, atoms, progress, |f| {
+        fit_one(f, reference, direct.as_ref(), w)
+    })
 }
 
 /// [`fit_trajectory`], each frame then moved onto the reference in place
-/// in its own type.
+/// in its own type: one read of the frame to fit (no centred copy where
+/// the direct sums apply), one to move.
 pub(crate) fn align_trajectory<T: Element>(
     frames: &mut [[T; 3]],
     atoms: usize,
@@ -211,10 +455,11 @@ pub(crate) fn align_trajectory<T: Element>(
     w: &Weights,
     progress: Progress<'_>,
 ) -> Vec<FrameFit> {
+    let direct = DirectReference::new::<T>(reference, w);
     frames
         .par_chunks_mut(atoms)
         .map(|f| {
-            let fit = fit_frame(f, reference, w);
+            let fit = fit_one(f, reference, direct.as_ref(), w);
             T::move_in_place(&affine_rows(&fit.transform), f);
             progress(1);
             fit
@@ -231,37 +476,270 @@ pub(crate) fn rmsd_to_reference<T: Element>(
     w: &Weights,
     progress: Progress<'_>,
 ) -> Vec<f64> {
-    each_frame(frames, atoms, progress, |f| {
-        let f = CentredSet::centre(f, w);
-        let (m, rounding) = cross(&f, reference);
-        score_pair(&f, reference, &f.correlation(reference, m), rounding).sqrt()
+    let direct = DirectReference::new::<T>(reference, w);
+    each_frame(frames, atoms, progress, |f| match (&direct, T::as_f32(f)) {
+        (Some(d), Some(f32s)) => d.rmsd(f32s, w),
+        _ => {
+            let f = CentredSet::centre(f, w);
+            let (m, rounding) = cross(&f, reference);
+            score_pair(&f, reference, &f.correlation(reference, m), rounding).sqrt()
+        }
     })
 }
 
-/// The all-pairs RMSD matrix of `sets` (one QCP eigenvalue per pair of
-/// the upper triangle); `progress(k)` as each row of k pairs is done.
-pub(crate) fn rmsd_matrix(sets: &[CentredSet], progress: Progress<'_>) -> RmsdMatrix {
-    let f = sets.len();
-    let row = |i: usize| {
-        let a = &sets[i];
-        let values: Vec<f64> = sets[i + 1..]
-            .iter()
-            .map(|b| {
-                let (m, rounding) = cross(a, b);
-                score_pair(a, b, &a.correlation(b, m), rounding).sqrt()
-            })
-            .collect();
-        progress(values.len());
-        (i, values)
+/// Atoms per block of the matrix product before its partial products are
+/// added into `f64` (each block's sums: `GRAM_BLOCK` f32 FMAs in order).
+/// 16 keeps every RMSD of 3,341-atom frames within 3.4e-6 Å of the f64
+/// fit (half the error of the pair kernel's 8 lanes × 64); 64 reached
+/// 1.1e-5 Å, 32 6.3e-6 Å, for about 10 % more speed.
+const GRAM_BLOCK: usize = 16;
+
+/// Frames per band of rows of the matrix product (one task).
+const BAND_FRAMES: usize = 16;
+
+/// The rounding model of the matrix product: each element of X·Xᵀ (M
+/// and the inner products alike) carries at most [`GRAM_BLOCK`]
+/// roundings of ε32 (a block's in-order sums in the GEMM) before the
+/// blocks are added in f64 (one ε64 a block, far below one ε32, folded
+/// in); f64 frames carry `GRAM_BLOCK` + one a block roundings of ε64.
+#[allow(clippy::cast_precision_loss)]
+fn gram_rounding<T: Element>(atoms: usize) -> Rounding {
+    if T::IS_F32 {
+        Rounding::f32_sums(GRAM_BLOCK as f64)
+    } else {
+        Rounding {
+            roundings: (GRAM_BLOCK + atoms.div_ceil(GRAM_BLOCK)) as f64,
+            ..Rounding::F64
+        }
+    }
+}
+
+/// Atoms a task when the frames are stacked.
+const STACK_ROWS: usize = 64;
+
+/// The F frames (checked, `atoms` points each) centred and stacked as
+/// Xᵀ: `atoms` rows of F points (row i: point i of every frame, centred
+/// on its frame's weighted centroid by the one centring, √w folded in),
+/// so that both operands of X·Xᵀ are read in unit strides; with each
+/// frame's G = Σ w|x̃|² in f64 from the stored values. Centroids first
+/// (frames in parallel), then blocks of atoms in parallel.
+fn stack<T: Element>(frames: &[[T; 3]], atoms: usize, w: &Weights) -> (Vec<[T; 3]>, Vec<f64>) {
+    let f = frames.len() / atoms;
+    let centroids: Vec<[f64; 3]> = frames.par_chunks(atoms).map(|fr| centroid(fr, w)).collect();
+    let mut xt = vec![[T::from_f64(0.0); 3]; atoms * f];
+    let inner = xt
+        .par_chunks_mut(STACK_ROWS * f)
+        .enumerate()
+        .map(|(b, out)| {
+            let (a0, na) = (b * STACK_ROWS, out.len() / f);
+            let mut inner = vec![0.0f64; f];
+            for (k, (c, g)) in centroids.iter().zip(&mut inner).enumerate() {
+                let src = &frames[k * atoms + a0..][..na];
+                let mut sum = [0.0f64; 3];
+                for (i, p) in src.iter().enumerate() {
+                    let s = w.sqrt.as_ref().map_or(1.0, |sq| sq[a0 + i]);
+                    let v = centred(p, s, c);
+                    for (e, x) in sum.iter_mut().zip(v) {
+                        *e += x.to_f64() * x.to_f64();
+                    }
+                    out[i * f + k] = v;
+                }
+                *g = (sum[0] + sum[1]) + sum[2];
+            }
+            inner
+        })
+        .reduce(
+            || vec![0.0; f],
+            |a, b| a.iter().zip(&b).map(|(x, y)| x + y).collect(),
+        );
+    (xt, inner)
+}
+
+/// Xᵀ in the type the GEMM takes.
+#[derive(Clone, Copy)]
+enum Gram<'a> {
+    F32(&'a [f32]),
+    F64(&'a [f64]),
+}
+
+impl<'a> Gram<'a> {
+    fn of<T: Element>(xt: &'a [[T; 3]]) -> Self {
+        match (T::as_f32(xt), T::as_f64(xt)) {
+            (Some(v), _) => Self::F32(v.as_flattened()),
+            (None, Some(v)) => Self::F64(v.as_flattened()),
+            (None, None) => unreachable!("an Element is f32 or f64"),
+        }
+    }
+    /// [`band_products`] in the stored type.
+    fn band(self, atoms: usize, rows: core::ops::Range<usize>) -> Vec<f64> {
+        match self {
+            Self::F32(v) => band_products(v, atoms, rows),
+            Self::F64(v) => band_products(v, atoms, rows),
+        }
+    }
+}
+
+/// A type matrixmultiply multiplies in: C = A·B (C overwritten).
+trait Gemm: Copy + Default + Into<f64> {
+    /// C (m × n, row stride `rsc`) = A (m × k) · B (k × n), strides in
+    /// elements.
+    ///
+    /// # Safety
+    /// Every element the strides reach must lie in the allocations of
+    /// `a`, `b` and `c`.
+    #[allow(clippy::too_many_arguments)]
+    unsafe fn gemm(
+        mkn: [usize; 3],
+        a: *const Self,
+        sa: [isize; 2],
+        b: *const Self,
+        sb: [isize; 2],
+        c: *mut Self,
+        rsc: isize,
+    );
+}
+
+impl Gemm for f32 {
+    unsafe fn gemm(
+        mkn: [usize; 3],
+        a: *const f32,
+        sa: [isize; 2],
+        b: *const f32,
+        sb: [isize; 2],
+        c: *mut f32,
+        rsc: isize,
+    ) {
+        let [m, k, n] = mkn;
+        // SAFETY: the caller's promise.
+        unsafe {
+            matrixmultiply::sgemm(
+                m, k, n, 1.0, a, sa[0], sa[1], b, sb[0], sb[1], 0.0, c, rsc, 1,
+            )
+        }
+    }
+}
+
+impl Gemm for f64 {
+    unsafe fn gemm(
+        mkn: [usize; 3],
+        a: *const f64,
+        sa: [isize; 2],
+        b: *const f64,
+        sb: [isize; 2],
+        c: *mut f64,
+        rsc: isize,
+    ) {
+        let [m, k, n] = mkn;
+        // SAFETY: the caller's promise.
+        unsafe {
+            matrixmultiply::dgemm(
+                m, k, n, 1.0, a, sa[0], sa[1], b, sb[0], sb[1], 0.0, c, rsc, 1,
+            )
+        }
+    }
+}
+
+/// The products of columns `rows` of Xᵀ (`atoms` rows of `w` values)
+/// with columns `rows.start..w`: a (rows.len() × cols) row-major block of
+/// X·Xᵀ in f64, summed over the atoms [`GRAM_BLOCK`] at a time by the
+/// GEMM in `T`, the blocks added in f64.
+fn band_products<T: Gemm>(xt: &[T], atoms: usize, rows: core::ops::Range<usize>) -> Vec<f64> {
+    let w = xt.len() / atoms;
+    let (h, cols) = (rows.len(), w - rows.start);
+    let mut acc = vec![0.0f64; h * cols];
+    let mut part = vec![T::default(); h * cols];
+    let ws = isize::try_from(w).unwrap_or(isize::MAX);
+    let out_rs = isize::try_from(cols).unwrap_or(isize::MAX);
+    for k0 in (0..atoms).step_by(GRAM_BLOCK) {
+        let kb = GRAM_BLOCK.min(atoms - k0);
+        // A (h × kb): A[i][k] = Xᵀ[k0 + k][rows.start + i]; B (kb × cols):
+        // B[k][j] = Xᵀ[k0 + k][rows.start + j]; both start here.
+        let p = xt[k0 * w + rows.start..].as_ptr();
+        // SAFETY: every element read, Xᵀ[k0 + k][rows.start + j] for
+        // k < kb ≤ atoms − k0 and j < cols = w − rows.start, lies in `xt`
+        // (atoms × w); C is `part`, h × cols row-major.
+        unsafe {
+            T::gemm(
+                [h, kb, cols],
+                p,
+                [1, ws],
+                p,
+                [ws, 1],
+                part.as_mut_ptr(),
+                out_rs,
+            )
+        };
+        acc.iter_mut()
+            .zip(&part)
+            .for_each(|(s, p)| *s += (*p).into());
+    }
+    acc
+}
+
+/// The all-pairs RMSD matrix of the F frames (checked, `atoms` points
+/// each): every pair's M is a 3 × 3 block of X·Xᵀ (X the stacked centred
+/// frames), formed a band of [`BAND_FRAMES`] frames' rows at a time, upper triangle only;
+/// then one QCP eigenvalue per pair, rescored (from the two frames
+/// centred again by the one centring, on demand) where the trust rule
+/// under [`gram_rounding`] does not let it stand. `progress(k)` as each
+/// row of k pairs is done.
+///
+/// **Accuracy.** Each element of M (and G) is within 16 ε32 Σ|x̃||ỹ| of
+/// the exact sums of the stored f32 values (the rounding model), so a
+/// trusted RMSD is within 2 % of itself in the worst case; in practice
+/// the block sums' errors are random: protein-sized frames (3,341 atoms,
+/// 1e3 Å from the origin, 0.3 to 1.5 Å apart) are within 5e-6 Å of
+/// rotcore's f64 fit of the same input (3.4e-6 measured; tested), f64
+/// frames within 1e-9 Å.
+pub(crate) fn rmsd_matrix<T: Element>(
+    frames: &[[T; 3]],
+    atoms: usize,
+    w: &Weights,
+    progress: Progress<'_>,
+) -> RmsdMatrix {
+    let f = frames.len() / atoms;
+    let (xt, inner) = stack(frames, atoms, w);
+    let x = Gram::of(&xt);
+    let rounding = gram_rounding::<T>(atoms);
+    let sets: Vec<OnceLock<CentredSet>> = (0..f).map(|_| OnceLock::new()).collect();
+    let set = |i: usize| {
+        sets[i].get_or_init(|| CentredSet::centre(&frames[i * atoms..(i + 1) * atoms], w))
     };
-    // Rows i and F − 1 − i together make equal work: one task.
-    let rows: Vec<(usize, Vec<f64>)> = (0..f.div_ceil(2))
+    // One band: its products, then its rows of pairs solved.
+    let band = |t: usize| {
+        let first = t * BAND_FRAMES;
+        let last = (first + BAND_FRAMES).min(f);
+        let g = x.band(atoms, 3 * first..3 * last);
+        let cols = 3 * (f - first);
+        let at = |i: usize, j: usize, p: usize, q: usize| {
+            g[(3 * (i - first) + p) * cols + 3 * (j - first) + q]
+        };
+        (first..last)
+            .map(|i| {
+                let values: Vec<f64> = (i + 1..f)
+                    .map(|j| {
+                        let corr = Correlation {
+                            m: [0, 1, 2].map(|p| [0, 1, 2].map(|q| at(i, j, p, q))),
+                            inner: inner[i] + inner[j],
+                            weight_sum: w.sum,
+                        };
+                        score_with(&corr, rounding, || (set(i), set(j))).sqrt()
+                    })
+                    .collect();
+                progress(values.len());
+                (i, values)
+            })
+            .collect::<Vec<_>>()
+    };
+    // Bands t and T − 1 − t together make about equal work: one task.
+    let bands = f.div_ceil(BAND_FRAMES);
+    let rows: Vec<(usize, Vec<f64>)> = (0..bands.div_ceil(2))
         .into_par_iter()
-        .flat_map_iter(|i| {
-            let other = f - 1 - i;
-            let first = row(i);
-            let second = (other != i).then(|| row(other));
-            core::iter::once(first).chain(second)
+        .flat_map_iter(|t| {
+            let other = bands - 1 - t;
+            let first = band(t);
+            let second = (other != t).then(|| band(other));
+            first.into_iter().chain(second.into_iter().flatten())
         })
         .collect();
     let mut values = vec![0.0; f * f];
@@ -287,6 +765,43 @@ mod tests {
                 ]
             })
             .collect()
+    }
+
+    #[test]
+    fn direct_sums_match_the_centred_ones() {
+        // Frames far from the origin, every tail length: the sums read
+        // straight from the frame equal those of its centred copy.
+        for n in [3, 7, 8, 9, 511, 513, 2000] {
+            let w = Weights::new::<f32>(n, None).unwrap();
+            let reference = CentredSet::centre(&set(n, 1), &w);
+            let Some(direct) = DirectReference::new::<f32>(&reference, &w) else {
+                return; // no AVX2 + FMA: the centred path is the only one
+            };
+            let frame: Vec<[f32; 3]> = set(n, 2)
+                .iter()
+                .map(|p| [p[0] + 2e3, p[1] - 1e3, p[2]])
+                .collect();
+            let centred = CentredSet::centre(&frame, &w);
+            let (m, _) = cross(&centred, &reference);
+            let (corr, centroid, _) = direct.correlation(&frame);
+            let scale = centred.inner().max(reference.inner());
+            for i in 0..3 {
+                assert!(
+                    (0..3).all(|j| (corr.m[i][j] - m[i][j]).abs() <= 1e-5 * scale),
+                    "n {n}"
+                );
+                assert!((centroid[i] - centred.centroid()[i]).abs() < 1e-4, "n {n}");
+            }
+            let inner = centred.inner() + reference.inner();
+            assert!((corr.inner - inner).abs() <= 1e-5 * inner, "n {n}");
+            let (a, b) = (direct.fit(&frame, &w), centred.fit(&reference));
+            assert!(
+                (a.rmsd - b.rmsd).abs() < 1e-4,
+                "n {n}: {} vs {}",
+                a.rmsd,
+                b.rmsd
+            );
+        }
     }
 
     #[test]
