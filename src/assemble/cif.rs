@@ -1,5 +1,5 @@
-//! mmCIF for `rot assemble`: a small reader of the first data block
-//! (categories as tables of value tokens, loops and single items), the
+//! mmCIF for `rot assemble`, on the one reader
+//! ([`crate::structure::cif::Document`], first data block): the
 //! atoms (first model), `_pdbx_struct_assembly_gen` +
 //! `_pdbx_struct_oper_list`, `_space_group_symop.operation_xyz` /
 //! `_symmetry_equiv.pos_as_xyz` with `_cell`; writers that replace the
@@ -11,232 +11,10 @@ use super::{
     coordinate_text, expr, write_copies, Assembly, CopyPlan, Model, Names, Operator, Part, Placed,
 };
 use crate::error::{Error, Result};
+use crate::structure::cif::{Document as Doc, Table, Tok};
 use rotcore::{SymOp, UnitCell};
 use std::collections::HashMap;
 use std::io::Write;
-
-/// A token: byte range in the text (quotes and `;` fields included).
-#[derive(Clone, Copy, Debug)]
-struct Tok {
-    start: u32,
-    end: u32,
-}
-
-/// One category: its tags (lower case) and values, row-major.
-struct Table {
-    tags: Vec<String>,
-    /// The tags as written.
-    tag_toks: Vec<Tok>,
-    values: Vec<Tok>,
-    is_loop: bool,
-    /// Byte range from `loop_` (or the first tag) to the end of the last value.
-    span: (usize, usize),
-}
-
-impl Table {
-    fn rows(&self) -> usize {
-        self.values.len() / self.tags.len().max(1)
-    }
-    /// The column of `_category.name`.
-    fn col(&self, name: &str) -> Option<usize> {
-        self.tags
-            .iter()
-            .position(|t| t.split_once('.').map(|x| x.1) == Some(name))
-    }
-}
-
-/// What a token is: a tag, a reserved word (`loop_`, `data_`, …) or a value.
-#[derive(Clone, Copy, PartialEq, Eq)]
-enum Kind {
-    Tag,
-    Reserved,
-    Value,
-}
-
-fn kind(raw: &str) -> Kind {
-    if raw.starts_with('_') {
-        Kind::Tag
-    } else if crate::structure::cif::is_reserved(raw) {
-        Kind::Reserved
-    } else {
-        Kind::Value
-    }
-}
-
-/// The tables of the first data block.
-struct Doc<'a> {
-    text: &'a str,
-    tables: Vec<Table>,
-    /// Where the first data block ends (the start of the second, or the
-    /// end of the text).
-    block_end: usize,
-}
-
-fn tokenize(text: &str) -> std::result::Result<Vec<Tok>, String> {
-    if u32::try_from(text.len()).is_err() {
-        return Err("file too large for the mmCIF reader (4 GiB)".into());
-    }
-    let toks = crate::structure::cif::tokenize(text)?;
-    #[allow(clippy::cast_possible_truncation)]
-    Ok(toks
-        .into_iter()
-        .map(|(t, _)| Tok {
-            start: t.start as u32,
-            end: t.end as u32,
-        })
-        .collect())
-}
-
-impl<'a> Doc<'a> {
-    fn raw(&self, t: Tok) -> &'a str {
-        &self.text[t.start as usize..t.end as usize]
-    }
-    /// The value: quotes and `;` delimiters removed; `None` for `.` and `?`.
-    fn value(&self, t: Tok) -> Option<&'a str> {
-        let r = self.raw(t);
-        let b = r.as_bytes();
-        if r == "." || r == "?" {
-            return None;
-        }
-        Some(match b[0] {
-            b'\'' | b'"' if b.len() >= 2 => &r[1..r.len() - 1],
-            b';' => r[1..r.len() - 2].trim_matches(['\r', '\n']),
-            _ => r,
-        })
-    }
-
-    fn parse(text: &'a str) -> std::result::Result<Self, String> {
-        let toks = tokenize(text)?;
-        let mut doc = Doc {
-            text,
-            tables: Vec::new(),
-            block_end: text.len(),
-        };
-        let mut blocks = 0;
-        let mut single: Vec<(String, Table)> = Vec::new();
-        let mut i = 0;
-        while i < toks.len() {
-            let r = doc.raw(toks[i]);
-            match kind(r) {
-                Kind::Reserved if r.get(..5).is_some_and(|p| p.eq_ignore_ascii_case("data_")) => {
-                    blocks += 1;
-                    if blocks > 1 {
-                        doc.block_end = toks[i].start as usize;
-                        break;
-                    }
-                    i += 1;
-                }
-                Kind::Reserved if r.eq_ignore_ascii_case("loop_") => {
-                    let (table, next) = doc.read_loop(&toks, i)?;
-                    doc.tables.push(table);
-                    i = next;
-                }
-                Kind::Tag => {
-                    doc.add_single(&toks, i, &mut single)?;
-                    i += 2;
-                }
-                _ => i += 1,
-            }
-        }
-        doc.tables.extend(single.into_iter().map(|(_, t)| t));
-        Ok(doc)
-    }
-
-    /// The loop whose `loop_` is token `i`, and the token after it.
-    fn read_loop(&self, toks: &[Tok], i: usize) -> std::result::Result<(Table, usize), String> {
-        let start = toks[i].start as usize;
-        let t0 = i + 1;
-        let mut i = t0;
-        while i < toks.len() && kind(self.raw(toks[i])) == Kind::Tag {
-            i += 1;
-        }
-        let tags: Vec<String> = toks[t0..i]
-            .iter()
-            .map(|t| self.raw(*t).to_ascii_lowercase())
-            .collect();
-        let v0 = i;
-        while i < toks.len() && kind(self.raw(toks[i])) == Kind::Value {
-            i += 1;
-        }
-        if tags.is_empty() || !(i - v0).is_multiple_of(tags.len()) {
-            return Err(format!(
-                "loop of {} has {} values, not a multiple of its {} tags",
-                tags.first().map_or("?", String::as_str),
-                i - v0,
-                tags.len()
-            ));
-        }
-        let end = if i > v0 {
-            toks[i - 1].end as usize
-        } else {
-            start
-        };
-        let table = Table {
-            tags,
-            tag_toks: toks[t0..v0].to_vec(),
-            values: toks[v0..i].to_vec(),
-            is_loop: true,
-            span: (start, end),
-        };
-        Ok((table, i))
-    }
-
-    /// The single item whose tag is token `i`, added to its category's table.
-    fn add_single(
-        &self,
-        toks: &[Tok],
-        i: usize,
-        single: &mut Vec<(String, Table)>,
-    ) -> std::result::Result<(), String> {
-        let tag = self.raw(toks[i]).to_ascii_lowercase();
-        let v = toks
-            .get(i + 1)
-            .filter(|t| kind(self.raw(**t)) == Kind::Value)
-            .ok_or_else(|| format!("{tag} has no value"))?;
-        let cat = tag.split('.').next().unwrap_or(&tag).to_owned();
-        let span = (toks[i].start as usize, v.end as usize);
-        match single.iter_mut().find(|(c, _)| *c == cat) {
-            Some((_, t)) => {
-                t.tags.push(tag);
-                t.tag_toks.push(toks[i]);
-                t.values.push(*v);
-                t.span.1 = span.1;
-            }
-            None => single.push((
-                cat,
-                Table {
-                    tags: vec![tag],
-                    tag_toks: vec![toks[i]],
-                    values: vec![*v],
-                    is_loop: false,
-                    span,
-                },
-            )),
-        }
-        Ok(())
-    }
-
-    /// The table holding `tag` (either `_cat.item` or `_cat_item` spelling)
-    /// and the column.
-    fn find(&self, tag: &str) -> Option<(&Table, usize)> {
-        let norm = |s: &str| s.to_ascii_lowercase().replace('.', "_");
-        let want = norm(tag);
-        self.tables
-            .iter()
-            .find_map(|t| t.tags.iter().position(|x| norm(x) == want).map(|c| (t, c)))
-    }
-    fn table(&self, tag: &str) -> Option<&Table> {
-        self.find(tag).map(|(t, _)| t)
-    }
-    fn get(&self, t: &Table, row: usize, col: usize) -> Option<&'a str> {
-        self.value(t.values[row * t.tags.len() + col])
-    }
-    fn number(&self, tag: &str) -> Option<f64> {
-        let (t, c) = self.find(tag)?;
-        let v = self.get(t, 0, c)?;
-        v.split('(').next()?.parse().ok()
-    }
-}
 
 /// The `_atom_site_anisotrop` loop: which of its rows belongs to each atom
 /// (by `id`), and the columns that change.
@@ -577,13 +355,29 @@ fn atom_rows(
     Ok(a)
 }
 
+/// The first data block of `text`, every loop with tags and every single
+/// item with a value.
+fn first_block(text: &str) -> std::result::Result<Doc<'_>, String> {
+    let doc = Doc::parse(text)?.first_block();
+    if let Some(t) = doc.tables.iter().find(|t| t.tags.is_empty()) {
+        return Err(format!(
+            "loop of ? has {} values, not a multiple of its 0 tags",
+            t.values.len()
+        ));
+    }
+    if let Some((tag, _)) = doc.missing.first() {
+        return Err(format!("{tag} has no value"));
+    }
+    Ok(doc)
+}
+
 /// Reads the file.
 ///
 /// # Errors
 /// A message for malformed CIF, a missing or bad `_atom_site`, bad
 /// operators.
 pub fn read(text: &str) -> std::result::Result<(Model, Source<'_>), String> {
-    let doc = Doc::parse(text)?;
+    let doc = first_block(text)?;
     let (atom_site, cols, model_col) = atom_site_columns(&doc)?;
     let t = &doc.tables[atom_site];
     let [id_col, cx, cy, cz, label, auth] = cols;
@@ -841,7 +635,7 @@ pub fn write(
             Role::Assembly | Role::Drop => {}
         }
     }
-    let end = src.doc.block_end;
+    let end = src.doc.block_end();
     out.write_all(&text.as_bytes()[at..end])?;
     if !text[..end].ends_with('\n') {
         out.write_all(b"\n")?;

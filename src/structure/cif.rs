@@ -1,16 +1,20 @@
 //! mmCIF: `_atom_site.Cartn_x/y/z`, `_atom_site_anisotrop.U[i][j]` (or
 //! `B[i][j]`), and in every data block `_atom_sites.fract_transf_matrix[i][j]`
 //! / `_vector[i]` and `_atom_sites.Cartn_transf_matrix[i][j]` / `_vector[i]`.
-//! A small tokenizer (quotes, `;` text fields, comments) finds the value
-//! tokens; each is rewritten in its own place, padded to keep the columns
-//! aligned. Coordinates are written with the most decimals any of the
+//! The one mmCIF reader: [`Document`] holds every category of every data
+//! block (loops and single items) with the byte span of each value, on a
+//! small tokenizer (quotes, `;` text fields, comments); [`parse`] builds
+//! the structure model on it and `rot assemble` rewrites its categories.
+//! Each changed value is rewritten in its own place, padded to keep the
+//! columns aligned. Coordinates are written with the most decimals any of the
 //! atom's three had, and at least 3; tensor elements with at least 4.
 
 use super::atoms::{element_from_name, is_polymer, Atom};
 use super::{finite, reframe, rotate_tensor, AtomRef, Edit, Parsed};
 use rotcore::{Matrix3, Vec3};
 
-/// A value token: byte range, the run of spaces after it and its line.
+/// A token: byte range (quotes and `;` fields included), the run of
+/// spaces after it and its line.
 #[derive(Clone, Copy, Debug)]
 pub struct Tok {
     /// Byte offset of the token.
@@ -20,7 +24,7 @@ pub struct Tok {
     /// Spaces (not newlines) after the token.
     pad: usize,
     /// Line number (from 1).
-    pub(crate) line: usize,
+    pub line: usize,
 }
 
 /// A parsed mmCIF file.
@@ -78,78 +82,89 @@ const fn is_space(c: u8) -> bool {
     matches!(c, b' ' | b'\t' | b'\r' | 0x0b | 0x0c)
 }
 
+/// The end of the `;` text field that starts at `i` (after its closing `;`).
+fn text_field_end(text: &str, i: usize, line: usize) -> Result<usize, String> {
+    let close = text[i + 1..]
+        .find("\n;")
+        .ok_or_else(|| format!("line {line}: a text field (;) that is never closed"))?;
+    Ok(i + 1 + close + 2)
+}
+
+/// The end of the quoted value that starts at `i`: after the closing quote
+/// that is followed by whitespace, or the line end (which is kept).
+fn quoted_end(b: &[u8], i: usize) -> usize {
+    let c = b[i];
+    let mut j = i + 1;
+    while j < b.len()
+        && !(b[j] == c && (j + 1 == b.len() || b[j + 1].is_ascii_whitespace()))
+        && b[j] != b'\n'
+    {
+        j += 1;
+    }
+    let end = (j + 1).min(b.len());
+    if b.get(end - 1) == Some(&b'\n') {
+        end - 1
+    } else {
+        end
+    }
+}
+
+/// The end of the token that starts at `i` (not a space, newline or `#`).
+fn token_end(text: &str, i: usize, line_start: bool, line: usize) -> Result<usize, String> {
+    let b = text.as_bytes();
+    Ok(match b[i] {
+        b';' if line_start => text_field_end(text, i, line)?,
+        b'\'' | b'"' => quoted_end(b, i),
+        _ => {
+            let mut j = i;
+            while j < b.len() && !is_space(b[j]) && b[j] != b'\n' {
+                j += 1;
+            }
+            j
+        }
+    })
+}
+
 /// The tokens of a CIF text (quotes and `;` text fields included in each
 /// token's range; comments dropped).
 ///
 /// # Errors
-/// A message for an unterminated quote or text field.
-pub fn tokenize(text: &str) -> Result<Vec<(Tok, &str)>, String> {
+/// A message for an unterminated text field.
+pub fn tokenize(text: &str) -> Result<Vec<Tok>, String> {
     let b = text.as_bytes();
     let mut out = Vec::new();
-    let mut i = 0;
-    let mut line = 1;
-    let mut line_start = true;
+    let (mut i, mut line, mut line_start) = (0, 1, true);
     while i < b.len() {
-        let c = b[i];
-        if c == b'\n' {
-            line_start = true;
-            line += 1;
-            i += 1;
-            continue;
-        }
-        if is_space(c) {
-            line_start = false;
-            i += 1;
-            continue;
-        }
-        let start = i;
-        let first_line = line;
-        if line_start && c == b';' {
-            // Text field: up to a line that starts with ';'.
-            let close = text[i + 1..]
-                .find("\n;")
-                .ok_or_else(|| format!("line {line}: a text field (;) that is never closed"))?;
-            let end = i + 1 + close + 2;
-            line += text[i..end].matches('\n').count();
-            i = end;
-        } else if c == b'#' {
-            while i < b.len() && b[i] != b'\n' {
+        match b[i] {
+            b'\n' => {
+                line_start = true;
+                line += 1;
                 i += 1;
             }
-            continue;
-        } else if c == b'\'' || c == b'"' {
-            let mut j = i + 1;
-            while j < b.len()
-                && !(b[j] == c && (j + 1 == b.len() || b[j + 1].is_ascii_whitespace()))
-                && b[j] != b'\n'
-            {
-                j += 1;
-            }
-            i = (j + 1).min(b.len());
-            if b.get(i - 1) == Some(&b'\n') {
-                // An unterminated quote ends at the line end, which is kept.
-                i -= 1;
-            }
-        } else {
-            while i < b.len() && !is_space(b[i]) && b[i] != b'\n' {
+            c if is_space(c) => {
+                line_start = false;
                 i += 1;
             }
+            b'#' => {
+                while i < b.len() && b[i] != b'\n' {
+                    i += 1;
+                }
+            }
+            _ => {
+                let start = i;
+                i = token_end(text, i, line_start, line)?;
+                line_start = false;
+                // Spaces only: a tab after a value is kept as it is.
+                let pad = b[i..].iter().take_while(|&&c| c == b' ').count();
+                out.push(Tok {
+                    start,
+                    end: i,
+                    pad,
+                    line,
+                });
+                line += text[start..i].matches('\n').count();
+            }
         }
-        line_start = false;
-        // Spaces only: a tab after a value is kept as it is.
-        let mut pad = 0;
-        while i + pad < b.len() && b[i + pad] == b' ' {
-            pad += 1;
-        }
-        out.push((
-            Tok {
-                start,
-                end: i,
-                pad,
-                line: first_line,
-            },
-            &text[start..i],
-        ));
     }
     Ok(out)
 }
@@ -161,6 +176,242 @@ pub(crate) fn is_reserved(t: &str) -> bool {
         || l.starts_with("save_")
         || l == "global_"
         || l == "stop_"
+}
+
+/// What a token is: a tag, a reserved word (`loop_`, `data_`, …) or a value.
+#[derive(Clone, Copy, PartialEq, Eq)]
+enum Kind {
+    Tag,
+    Reserved,
+    Value,
+}
+
+fn kind(raw: &str) -> Kind {
+    if raw.starts_with('_') {
+        Kind::Tag
+    } else if is_reserved(raw) {
+        Kind::Reserved
+    } else {
+        Kind::Value
+    }
+}
+
+/// One category of a data block: a loop, or the single items of one
+/// category gathered; its tags (lower case) and value tokens, row-major.
+pub struct Table {
+    /// The tags, lower case.
+    pub tags: Vec<String>,
+    /// The tags as written.
+    pub tag_toks: Vec<Tok>,
+    /// The values, row-major.
+    pub values: Vec<Tok>,
+    /// Whether it is a `loop_`.
+    pub is_loop: bool,
+    /// Byte range from `loop_` (or the first tag) to the end of the last value.
+    pub span: (usize, usize),
+    /// Its data block: the number of `data_` headers before it.
+    pub block: usize,
+}
+
+impl Table {
+    /// The number of rows.
+    pub fn rows(&self) -> usize {
+        self.values.len() / self.tags.len().max(1)
+    }
+    /// The column of `_category.name`.
+    pub fn col(&self, name: &str) -> Option<usize> {
+        self.tags
+            .iter()
+            .position(|t| t.split_once('.').map(|x| x.1) == Some(name))
+    }
+    /// The column of the full tag `tag` (lower case).
+    fn tag_col(&self, tag: &str) -> Option<usize> {
+        self.tags.iter().position(|t| t == tag)
+    }
+    /// The line of its first tag.
+    fn line(&self) -> usize {
+        self.tag_toks.first().map_or(0, |t| t.line)
+    }
+}
+
+/// A parsed CIF text: every category of every data block, each value with
+/// its byte span. Per data block, its loops in file order, then its
+/// single-item categories.
+pub struct Document<'a> {
+    /// The text.
+    pub text: &'a str,
+    /// The categories.
+    pub tables: Vec<Table>,
+    /// The byte offset of each `data_` header.
+    block_starts: Vec<usize>,
+    /// Single items with no value: the tag (lower case) and its block.
+    pub missing: Vec<(String, usize)>,
+}
+
+impl<'a> Document<'a> {
+    /// Reads every category of `text`.
+    ///
+    /// # Errors
+    /// A message naming the line for an unclosed text field or a loop whose
+    /// values do not fill its rows.
+    pub fn parse(text: &'a str) -> Result<Self, String> {
+        let toks = tokenize(text)?;
+        let mut doc = Document {
+            text,
+            tables: Vec::new(),
+            block_starts: Vec::new(),
+            missing: Vec::new(),
+        };
+        let mut single: Vec<(String, Table)> = Vec::new();
+        let mut i = 0;
+        while i < toks.len() {
+            let r = doc.raw(toks[i]);
+            match kind(r) {
+                Kind::Reserved if r.get(..5).is_some_and(|p| p.eq_ignore_ascii_case("data_")) => {
+                    doc.tables.extend(single.drain(..).map(|(_, t)| t));
+                    doc.block_starts.push(toks[i].start);
+                    i += 1;
+                }
+                Kind::Reserved if r.eq_ignore_ascii_case("loop_") => {
+                    let (table, next) = doc.read_loop(&toks, i)?;
+                    doc.tables.push(table);
+                    i = next;
+                }
+                Kind::Tag => i = doc.add_single(&toks, i, &mut single),
+                _ => i += 1,
+            }
+        }
+        doc.tables.extend(single.into_iter().map(|(_, t)| t));
+        Ok(doc)
+    }
+
+    /// The loop whose `loop_` is token `i`, and the token after it.
+    fn read_loop(&self, toks: &[Tok], i: usize) -> Result<(Table, usize), String> {
+        let start = toks[i].start;
+        let t0 = i + 1;
+        let mut i = t0;
+        while i < toks.len() && kind(self.raw(toks[i])) == Kind::Tag {
+            i += 1;
+        }
+        let tags: Vec<String> = toks[t0..i]
+            .iter()
+            .map(|t| self.raw(*t).to_ascii_lowercase())
+            .collect();
+        let v0 = i;
+        while i < toks.len() && kind(self.raw(toks[i])) == Kind::Value {
+            i += 1;
+        }
+        if !tags.is_empty() && !(i - v0).is_multiple_of(tags.len()) {
+            return Err(format!(
+                "line {}: loop of {} has {} values, not a multiple of its {} tags",
+                toks[t0].line,
+                tags[0],
+                i - v0,
+                tags.len()
+            ));
+        }
+        let end = if i > v0 { toks[i - 1].end } else { start };
+        let table = Table {
+            tags,
+            tag_toks: toks[t0..v0].to_vec(),
+            values: toks[v0..i].to_vec(),
+            is_loop: true,
+            span: (start, end),
+            block: self.block_starts.len(),
+        };
+        Ok((table, i))
+    }
+
+    /// Adds the single item whose tag is token `i` to its category's table
+    /// (or to `missing`); the token after it.
+    fn add_single(&mut self, toks: &[Tok], i: usize, single: &mut Vec<(String, Table)>) -> usize {
+        let tag = self.raw(toks[i]).to_ascii_lowercase();
+        let Some(v) = toks
+            .get(i + 1)
+            .filter(|t| kind(self.raw(**t)) == Kind::Value)
+        else {
+            self.missing.push((tag, self.block_starts.len()));
+            return i + 1;
+        };
+        let cat = tag.split('.').next().unwrap_or(&tag).to_owned();
+        match single.iter_mut().find(|(c, _)| *c == cat) {
+            Some((_, t)) => {
+                t.tags.push(tag);
+                t.tag_toks.push(toks[i]);
+                t.values.push(*v);
+                t.span.1 = v.end;
+            }
+            None => single.push((
+                cat,
+                Table {
+                    tags: vec![tag],
+                    tag_toks: vec![toks[i]],
+                    values: vec![*v],
+                    is_loop: false,
+                    span: (toks[i].start, v.end),
+                    block: self.block_starts.len(),
+                },
+            )),
+        }
+        i + 2
+    }
+
+    /// Only the first data block (and anything before its header).
+    #[must_use]
+    pub fn first_block(mut self) -> Self {
+        self.tables.retain(|t| t.block <= 1);
+        self.missing.retain(|m| m.1 <= 1);
+        self
+    }
+
+    /// Where the first data block ends (the start of the second, or the
+    /// end of the text).
+    pub fn block_end(&self) -> usize {
+        self.block_starts.get(1).copied().unwrap_or(self.text.len())
+    }
+
+    /// The token's text as written.
+    pub fn raw(&self, t: Tok) -> &'a str {
+        &self.text[t.start..t.end]
+    }
+
+    /// The value: quotes and `;` delimiters removed; `None` for `.` and `?`.
+    pub fn value(&self, t: Tok) -> Option<&'a str> {
+        let r = self.raw(t);
+        let b = r.as_bytes();
+        if r == "." || r == "?" {
+            return None;
+        }
+        Some(match b[0] {
+            b'\'' | b'"' if b.len() >= 2 => &r[1..r.len() - 1],
+            b';' => r[1..r.len() - 2].trim_matches(['\r', '\n']),
+            _ => r,
+        })
+    }
+
+    /// The table holding `tag` (either `_cat.item` or `_cat_item` spelling)
+    /// and the column.
+    pub fn find(&self, tag: &str) -> Option<(&Table, usize)> {
+        let norm = |s: &str| s.to_ascii_lowercase().replace('.', "_");
+        let want = norm(tag);
+        self.tables
+            .iter()
+            .find_map(|t| t.tags.iter().position(|x| norm(x) == want).map(|c| (t, c)))
+    }
+    /// The table holding `tag`.
+    pub fn table(&self, tag: &str) -> Option<&Table> {
+        self.find(tag).map(|(t, _)| t)
+    }
+    /// The value at `row`, `col` of `t`.
+    pub fn get(&self, t: &Table, row: usize, col: usize) -> Option<&'a str> {
+        self.value(t.values[row * t.tags.len() + col])
+    }
+    /// The number in the first row of `tag`.
+    pub fn number(&self, tag: &str) -> Option<f64> {
+        let (t, c) = self.find(tag)?;
+        let v = self.get(t, 0, c)?;
+        v.split('(').next()?.parse().ok()
+    }
 }
 
 /// The value of a numeric token (a standard uncertainty `(n)` ignored).
@@ -198,6 +449,14 @@ fn indices(rest: &str) -> Vec<usize> {
         .collect()
 }
 
+/// A fresh pair of crystal frames for a data block.
+const fn new_frames() -> [CrystalFrame; 2] {
+    [
+        CrystalFrame::new(FrameKind::Fractional),
+        CrystalFrame::new(FrameKind::Cartesian),
+    ]
+}
+
 /// Finds every value the transform changes.
 ///
 /// # Errors
@@ -205,7 +464,14 @@ fn indices(rest: &str) -> Vec<usize> {
 /// non-looped atom table, non-numeric or non-finite values, an unclosed
 /// text field.
 pub fn parse(text: &str) -> Result<Cif, String> {
-    let toks = tokenize(text)?;
+    let doc = Document::parse(text)?;
+    if let Some((tag, _)) = doc
+        .missing
+        .iter()
+        .find(|(t, _)| t.starts_with("_atom_sites.") || t.starts_with("_atom_site.cartn_"))
+    {
+        return Err(format!("{tag} has no value"));
+    }
     let mut cif = Cif {
         positions: Vec::new(),
         coords: Vec::new(),
@@ -214,85 +480,59 @@ pub fn parse(text: &str) -> Result<Cif, String> {
         frames: Vec::new(),
         operators: Vec::new(),
     };
-    let mut block = [
-        CrystalFrame::new(FrameKind::Fractional),
-        CrystalFrame::new(FrameKind::Cartesian),
-    ];
-    let mut k = 0;
-    while k < toks.len() {
-        let (tok, t) = toks[k];
-        if t.as_bytes()
-            .get(..5)
-            .is_some_and(|p| p.eq_ignore_ascii_case(b"data_"))
-        {
+    let mut block = new_frames();
+    let mut current = 0;
+    for t in &doc.tables {
+        if t.block != current {
             cif.frames.extend(block.iter().filter(|f| f.complete()));
-            block = [
-                CrystalFrame::new(FrameKind::Fractional),
-                CrystalFrame::new(FrameKind::Cartesian),
-            ];
-            k += 1;
+            block = new_frames();
+            current = t.block;
+        }
+        if t.tags.is_empty() {
             continue;
         }
-        if t.eq_ignore_ascii_case("loop_") {
-            let mut tags = Vec::new();
-            k += 1;
-            while k < toks.len() && toks[k].1.starts_with('_') {
-                tags.push(toks[k].1.to_ascii_lowercase());
-                k += 1;
-            }
-            let vstart = k;
-            while k < toks.len() && !toks[k].1.starts_with('_') && !is_reserved(toks[k].1) {
-                k += 1;
-            }
-            let values = &toks[vstart..k];
-            if tags.is_empty() {
-                continue;
-            }
-            let head_line = toks[vstart - tags.len()].0.line;
-            if !values.len().is_multiple_of(tags.len()) {
-                return Err(format!(
-                    "line {head_line}: loop has {} values for {} tags",
-                    values.len(),
-                    tags.len()
-                ));
-            }
-            loop_values(&mut cif, &tags, values, head_line)?;
-            note_operators(&mut cif, &tags, head_line);
-            continue;
+        if t.is_loop {
+            loop_values(&mut cif, &doc, t)?;
+            note_operators(&mut cif, &t.tags, t.line());
+        } else {
+            single_values(&mut cif, &mut block, &doc, t)?;
         }
-        if t.starts_with('_') {
-            let tag = t.to_ascii_lowercase();
-            if tag.starts_with("_atom_site.cartn_") {
-                return Err(format!(
-                    "line {}: {t} is not in a loop; the atom table (_atom_site) must be looped",
-                    tok.line
-                ));
-            }
-            note_operators(&mut cif, std::slice::from_ref(&tag), tok.line);
-            let Some(&(vtok, v)) = toks.get(k + 1) else {
-                break;
-            };
-            for (f, name) in block.iter_mut().zip(["fract_transf", "cartn_transf"]) {
-                if let Some(rest) = tag.strip_prefix(&format!("_atom_sites.{name}_matrix[")) {
-                    if let [i, j] = indices(rest)[..] {
-                        f.m.m[i - 1][j - 1] = value(vtok, v, t)?;
-                        f.m_tok[i - 1][j - 1] = Some((vtok, decimals(v)));
-                    }
-                } else if let Some(rest) = tag.strip_prefix(&format!("_atom_sites.{name}_vector["))
-                {
-                    if let [i] = indices(rest)[..] {
-                        f.v[i - 1] = value(vtok, v, t)?;
-                        f.v_tok[i - 1] = Some((vtok, decimals(v)));
-                    }
-                }
-            }
-            k += 2;
-            continue;
-        }
-        k += 1;
     }
     cif.frames.extend(block.iter().filter(|f| f.complete()));
     Ok(cif)
+}
+
+/// Reads the crystal-frame items of one single-item category.
+fn single_values(
+    cif: &mut Cif,
+    block: &mut [CrystalFrame; 2],
+    doc: &Document<'_>,
+    t: &Table,
+) -> Result<(), String> {
+    for ((tag, tag_tok), &vtok) in t.tags.iter().zip(&t.tag_toks).zip(&t.values) {
+        let (raw, v) = (doc.raw(*tag_tok), doc.raw(vtok));
+        if tag.starts_with("_atom_site.cartn_") {
+            return Err(format!(
+                "line {}: {raw} is not in a loop; the atom table (_atom_site) must be looped",
+                tag_tok.line
+            ));
+        }
+        note_operators(cif, std::slice::from_ref(tag), tag_tok.line);
+        for (f, name) in block.iter_mut().zip(["fract_transf", "cartn_transf"]) {
+            if let Some(rest) = tag.strip_prefix(&format!("_atom_sites.{name}_matrix[")) {
+                if let [i, j] = indices(rest)[..] {
+                    f.m.m[i - 1][j - 1] = value(vtok, v, raw)?;
+                    f.m_tok[i - 1][j - 1] = Some((vtok, decimals(v)));
+                }
+            } else if let Some(rest) = tag.strip_prefix(&format!("_atom_sites.{name}_vector[")) {
+                if let [i] = indices(rest)[..] {
+                    f.v[i - 1] = value(vtok, v, raw)?;
+                    f.v_tok[i - 1] = Some((vtok, decimals(v)));
+                }
+            }
+        }
+    }
+    Ok(())
 }
 
 /// Records an operator category (NCS or assembly) that is not rewritten.
@@ -310,83 +550,79 @@ fn note_operators(cif: &mut Cif, tags: &[String], line: usize) {
 }
 
 /// Reads the coordinates and tensors of one loop.
-fn loop_values(
-    cif: &mut Cif,
-    tags: &[String],
-    values: &[(Tok, &str)],
-    head_line: usize,
-) -> Result<(), String> {
-    let col = |name: &str| tags.iter().position(|t| t == name);
-    let xyz = ["x", "y", "z"].map(|c| col(&format!("_atom_site.cartn_{c}")));
-    if tags.iter().any(|t| t.starts_with("_atom_site.")) {
+fn loop_values(cif: &mut Cif, doc: &Document<'_>, t: &Table) -> Result<(), String> {
+    let xyz = ["x", "y", "z"].map(|c| t.tag_col(&format!("_atom_site.cartn_{c}")));
+    if t.tags.iter().any(|t| t.starts_with("_atom_site.")) {
         if let Some(c) = xyz.iter().position(Option::is_none) {
             return Err(format!(
-                "line {head_line}: the _atom_site loop has no _atom_site.Cartn_{} column",
+                "line {}: the _atom_site loop has no _atom_site.Cartn_{} column",
+                t.line(),
                 ["x", "y", "z"][c]
             ));
         }
     }
     if let [Some(x), Some(y), Some(z)] = xyz {
-        let ident = Columns::new(&col);
-        cif.positions.reserve(values.len() / tags.len());
-        for row in values.chunks(tags.len()) {
-            let mut p = [0.0; 3];
-            let mut tk = [row[0].0; 3];
-            let mut dec = 3;
-            for (i, c) in [x, y, z].into_iter().enumerate() {
-                let (tok, s) = row[c];
-                p[i] = value(tok, s, "coordinate")?;
-                tk[i] = tok;
-                dec = dec.max(decimals(s));
-            }
-            let atom = ident.atom(row, p, cif.positions.len())?;
-            cif.idents.push(atom);
-            cif.positions.push(p);
-            cif.coords.push((tk, dec));
-        }
+        atom_rows(cif, doc, t, [x, y, z])?;
     }
+    aniso_rows(cif, doc, t)
+}
+
+/// Reads the atoms of an `_atom_site` loop whose coordinates are in
+/// columns `xyz`.
+fn atom_rows(cif: &mut Cif, doc: &Document<'_>, t: &Table, xyz: [usize; 3]) -> Result<(), String> {
+    let ident = Columns::new(t);
+    cif.positions.reserve(t.rows());
+    for row in t.values.chunks(t.tags.len()) {
+        let mut p = [0.0; 3];
+        let mut tk = [row[0]; 3];
+        let mut dec = 3;
+        for (i, c) in xyz.into_iter().enumerate() {
+            let s = doc.raw(row[c]);
+            p[i] = value(row[c], s, "coordinate")?;
+            tk[i] = row[c];
+            dec = dec.max(decimals(s));
+        }
+        let atom = ident.atom(doc, row, p, cif.positions.len())?;
+        cif.idents.push(atom);
+        cif.positions.push(p);
+        cif.coords.push((tk, dec));
+    }
+    Ok(())
+}
+
+/// Reads the tensors of an `_atom_site_anisotrop` loop (none in another).
+fn aniso_rows(cif: &mut Cif, doc: &Document<'_>, t: &Table) -> Result<(), String> {
     let aniso: Vec<Option<usize>> = ANISO
         .iter()
         .map(|s| {
-            col(&format!("_atom_site_anisotrop.u{s}"))
-                .or_else(|| col(&format!("_atom_site_anisotrop.b{s}")))
+            t.tag_col(&format!("_atom_site_anisotrop.u{s}"))
+                .or_else(|| t.tag_col(&format!("_atom_site_anisotrop.b{s}")))
         })
         .collect();
     let present = aniso.iter().filter(|c| c.is_some()).count();
     if present > 0 && present < 6 {
         return Err(format!(
-            "line {head_line}: the _atom_site_anisotrop loop has {present} of the six tensor \
-             elements U[i][j] (or B[i][j]); all six are needed to rotate it"
+            "line {}: the _atom_site_anisotrop loop has {present} of the six tensor \
+             elements U[i][j] (or B[i][j]); all six are needed to rotate it",
+            t.line()
         ));
     }
     if present == 6 {
         let cols: Vec<usize> = aniso.into_iter().flatten().collect();
-        for row in values.chunks(tags.len()) {
+        for row in t.values.chunks(t.tags.len()) {
             let mut u = [0.0; 6];
-            let mut tk = [row[0].0; 6];
+            let mut tk = [row[0]; 6];
             let mut dec = 4;
             for (i, c) in cols.iter().enumerate() {
-                let (tok, s) = row[*c];
-                u[i] = value(tok, s, "tensor element")?;
-                tk[i] = tok;
+                let s = doc.raw(row[*c]);
+                u[i] = value(row[*c], s, "tensor element")?;
+                tk[i] = row[*c];
                 dec = dec.max(decimals(s));
             }
             cif.aniso.push((tk, dec, u));
         }
     }
     Ok(())
-}
-
-/// A CIF value without its quotes; `.` and `?` are empty.
-fn unquote(v: &str) -> &str {
-    let b = v.as_bytes();
-    if b.len() >= 2 && (b[0] == b'\'' || b[0] == b'"') && b[b.len() - 1] == b[0] {
-        &v[1..v.len() - 1]
-    } else if v == "." || v == "?" {
-        ""
-    } else {
-        v
-    }
 }
 
 /// The identity columns of an `_atom_site` loop: the author's items where
@@ -404,8 +640,8 @@ struct Columns {
 }
 
 impl Columns {
-    fn new(col: &dyn Fn(&str) -> Option<usize>) -> Self {
-        let item = |n: &str| col(&format!("_atom_site.{n}"));
+    fn new(t: &Table) -> Self {
+        let item = |n: &str| t.tag_col(&format!("_atom_site.{n}"));
         let pick = |a: &str, b: &str| item(a).or_else(|| item(b));
         Self {
             chain: pick("auth_asym_id", "label_asym_id"),
@@ -421,21 +657,31 @@ impl Columns {
     }
 
     /// The atom of one row.
-    fn atom(&self, row: &[(Tok, &str)], xyz: [f64; 3], index: usize) -> Result<Atom, String> {
-        let line = row[0].0.line;
-        let get = |c: Option<usize>| c.map_or("", |c| unquote(row[c].1)).to_owned();
+    fn atom(
+        &self,
+        doc: &Document<'_>,
+        row: &[Tok],
+        xyz: [f64; 3],
+        index: usize,
+    ) -> Result<Atom, String> {
+        let line = row[0].line;
+        let text = |c: usize| doc.value(row[c]).unwrap_or("");
+        let get = |c: Option<usize>| c.map_or("", text).to_owned();
         let model = match self.model {
             None => 1,
-            Some(c) => unquote(row[c].1)
-                .parse()
-                .map_err(|_| format!("line {line}: model number {:?} is not a number", row[c].1))?,
+            Some(c) => text(c).parse().map_err(|_| {
+                format!(
+                    "line {line}: model number {:?} is not a number",
+                    doc.raw(row[c])
+                )
+            })?,
         };
         let (resname, name) = (get(self.resname), get(self.name));
         let element = match get(self.element) {
             e if e.is_empty() => element_from_name(&format!(" {name}"), &resname),
             e => e.to_ascii_uppercase(),
         };
-        let record = self.record.map(|c| unquote(row[c].1));
+        let record = self.record.map(text);
         Ok(Atom {
             model,
             chain: get(self.chain),
