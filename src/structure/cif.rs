@@ -804,3 +804,103 @@ fn non_finite(tok: Tok) -> String {
         tok.line
     )
 }
+
+#[cfg(test)]
+mod tests {
+    use super::Document;
+    use std::process::Command;
+
+    /// A second data block that mixes loops and single items of one
+    /// category, quotes, a text field, `.`/`?` and comments.
+    const EXTRA: &str = "\ndata_second\n_cell.length_a 7.0 # a comment\nloop_\n_x.id\n_x.name\n\
+        1 'it''s a' 2 \"b c\"\n3 .\n4 ?\n_cell.length_b 8\n_note.text\n;line one\nline two\n;\n";
+
+    /// `(block, tag, value)` of every value, grouped by block and tag in
+    /// file order, newlines shown as `\n`.
+    fn ours(text: &str) -> Vec<String> {
+        let doc = Document::parse(text).unwrap();
+        let mut out: Vec<(usize, String, String)> = Vec::new();
+        for t in &doc.tables {
+            for (c, tag) in t.tags.iter().enumerate() {
+                for r in 0..t.rows() {
+                    let v = doc.get(t, r, c).unwrap_or("").replace('\n', "\\n");
+                    out.push((t.block, tag.clone(), v));
+                }
+            }
+        }
+        out.sort_by(|a, b| (a.0, &a.1).cmp(&(b.0, &b.1)));
+        out.into_iter()
+            .map(|(b, t, v)| format!("{b}\t{t}\t{v}"))
+            .collect()
+    }
+
+    const GEMMI: &str = r#"
+import sys, gemmi
+doc = gemmi.cif.read_string(sys.stdin.read())
+out = []
+for b, block in enumerate(doc):
+    for item in block:
+        if item.pair is not None:
+            tags, rows = [item.pair[0]], [[item.pair[1]]]
+        elif item.loop is not None:
+            l = item.loop
+            tags = list(l.tags)
+            rows = [[l[r, c] for c in range(l.width())] for r in range(l.length())]
+        else:
+            continue
+        for c, tag in enumerate(tags):
+            for row in rows:
+                v = gemmi.cif.as_string(row[c]).replace("\n", "\\n")
+                out.append((b + 1, tag.lower(), v))
+out.sort(key=lambda x: (x[0], x[1]))
+for b, t, v in out:
+    print(f"{b}\t{t}\t{v}")
+"#;
+
+    /// Every value of a real wwPDB entry and of a block of odd syntax, as
+    /// the one reader sees it, equals gemmi's reading.
+    #[test]
+    fn every_value_matches_gemmi() {
+        let path = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/data/5i55.cif");
+        let text = std::fs::read_to_string(path).unwrap() + EXTRA;
+        let run = Command::new("python3")
+            .args(["-c", GEMMI])
+            .stdin(std::process::Stdio::piped())
+            .stdout(std::process::Stdio::piped())
+            .spawn();
+        let Ok(mut child) = run else {
+            assert!(
+                std::env::var_os("CI").is_none(),
+                "python3 is required under CI"
+            );
+            return;
+        };
+        std::io::Write::write_all(&mut child.stdin.take().unwrap(), text.as_bytes()).unwrap();
+        let out = child.wait_with_output().unwrap();
+        if !out.status.success() {
+            assert!(
+                std::env::var_os("CI").is_none(),
+                "gemmi is required under CI"
+            );
+            eprintln!("skipped: gemmi is not installed");
+            return;
+        }
+        let theirs: Vec<String> = String::from_utf8(out.stdout)
+            .unwrap()
+            .lines()
+            .map(str::to_owned)
+            .collect();
+        let ours = ours(&text);
+        assert!(ours.len() > 1000, "{} values", ours.len());
+        assert_eq!(ours, theirs);
+    }
+
+    /// A loop whose values do not fill its rows is an error naming its line.
+    #[test]
+    fn a_short_loop_names_its_line() {
+        let e = Document::parse("data_a\n\nloop_\n_x.a\n_x.b\n1 2 3\n")
+            .err()
+            .unwrap();
+        assert!(e.starts_with("line 4: loop of _x.a has 3 values"), "{e}");
+    }
+}
