@@ -11,7 +11,7 @@ use super::{
     coordinate_text, expr, write_copies, Assembly, CopyPlan, Model, Names, Operator, Part, Placed,
 };
 use crate::error::{Error, Result};
-use crate::structure::cif::{Document as Doc, Table, Tok};
+use crate::structure::cif::{Document, Table, Tok};
 use rotcore::{SymOp, UnitCell};
 use std::collections::HashMap;
 use std::io::Write;
@@ -32,7 +32,12 @@ struct Aniso {
 const TENSOR: [&str; 6] = ["[1][1]", "[2][2]", "[3][3]", "[1][2]", "[1][3]", "[2][3]"];
 
 /// Finds the anisotrop loop and matches its rows to the atoms.
-fn aniso_of(doc: &Doc<'_>, atom_site: usize, rows: &[u32], id_col: Option<usize>) -> Option<Aniso> {
+fn aniso_of(
+    doc: &Document<'_>,
+    atom_site: usize,
+    rows: &[u32],
+    id_col: Option<usize>,
+) -> Option<Aniso> {
     let table = doc
         .tables
         .iter()
@@ -73,7 +78,7 @@ fn aniso_of(doc: &Doc<'_>, atom_site: usize, rows: &[u32], id_col: Option<usize>
     })
 }
 
-fn cell_of(doc: &Doc<'_>) -> std::result::Result<Option<UnitCell<f64>>, String> {
+fn cell_of(doc: &Document<'_>) -> std::result::Result<Option<UnitCell<f64>>, String> {
     let names = [
         "length_a",
         "length_b",
@@ -101,7 +106,7 @@ fn cell_of(doc: &Doc<'_>) -> std::result::Result<Option<UnitCell<f64>>, String> 
         .map_err(|e| format!("_cell: {e}"))
 }
 
-fn oper_list(doc: &Doc<'_>) -> std::result::Result<Vec<Operator>, String> {
+fn oper_list(doc: &Document<'_>) -> std::result::Result<Vec<Operator>, String> {
     let Some(t) = doc.table("_pdbx_struct_oper_list.id") else {
         return Ok(Vec::new());
     };
@@ -142,7 +147,7 @@ fn oper_list(doc: &Doc<'_>) -> std::result::Result<Vec<Operator>, String> {
     Ok(ops)
 }
 
-fn assemblies(doc: &Doc<'_>) -> std::result::Result<Vec<Assembly>, String> {
+fn assemblies(doc: &Document<'_>) -> std::result::Result<Vec<Assembly>, String> {
     let Some(t) = doc.table("_pdbx_struct_assembly_gen.oper_expression") else {
         return Ok(Vec::new());
     };
@@ -184,7 +189,7 @@ fn assemblies(doc: &Doc<'_>) -> std::result::Result<Vec<Assembly>, String> {
 /// The space-group operators: the file's list (`_space_group_symop`,
 /// `_symmetry_equiv`), else the group named by its H-M or Hall symbol.
 fn symmetry(
-    doc: &Doc<'_>,
+    doc: &Document<'_>,
     cell: Option<&UnitCell<f64>>,
 ) -> std::result::Result<Vec<Operator>, String> {
     let list = [
@@ -238,7 +243,7 @@ fn auth_of_chains(n: usize, chain: &[u32], auth_of: &[u32], names: &[String]) ->
 }
 
 /// [`regions`], with notes on what the output leaves out or keeps as it is.
-fn regions_noted(doc: &Doc<'_>, aniso: bool, notes: &mut Vec<String>) -> Vec<Region> {
+fn regions_noted(doc: &Document<'_>, aniso: bool, notes: &mut Vec<String>) -> Vec<Region> {
     let has_aniso = doc.tables.iter().any(|t| {
         t.tags
             .iter()
@@ -267,7 +272,7 @@ type AtomSite = (usize, [Option<usize>; 6], Option<usize>);
 /// The `_atom_site` loop and its columns: id, x, y, z, label_asym_id,
 /// auth_asym_id (x, y, z and one of the chains present), and the model
 /// number.
-fn atom_site_columns(doc: &Doc<'_>) -> std::result::Result<AtomSite, String> {
+fn atom_site_columns(doc: &Document<'_>) -> std::result::Result<AtomSite, String> {
     let atom_site = doc
         .tables
         .iter()
@@ -309,7 +314,7 @@ struct AtomRows {
 
 /// Reads the rows of the first model (`model_col` as the first row's).
 fn atom_rows(
-    doc: &Doc<'_>,
+    doc: &Document<'_>,
     t: &Table,
     xyz: [usize; 3],
     chain_col: usize,
@@ -357,8 +362,8 @@ fn atom_rows(
 
 /// The first data block of `text`, every loop with tags and every single
 /// item with a value.
-fn first_block(text: &str) -> std::result::Result<Doc<'_>, String> {
-    let doc = Doc::parse(text)?.first_block();
+fn first_block(text: &str) -> std::result::Result<Document<'_>, String> {
+    let doc = Document::parse(text)?.first_block();
     if let Some(t) = doc.tables.iter().find(|t| t.tags.is_empty()) {
         return Err(format!(
             "loop of ? has {} values, not a multiple of its 0 tags",
@@ -526,7 +531,7 @@ struct Region {
 
 /// What the writer needs from the input.
 pub struct Source<'a> {
-    doc: Doc<'a>,
+    doc: Document<'a>,
     /// Index of the `_atom_site` table.
     atom_site: usize,
     /// Rows of the first model.
@@ -556,7 +561,7 @@ fn line_end(text: &str, at: usize) -> usize {
 
 /// The regions of the tables the output rewrites, in file order; the
 /// categories left out, for a note.
-fn regions(doc: &Doc<'_>, aniso_ok: bool) -> (Vec<Region>, Vec<String>) {
+fn regions(doc: &Document<'_>, aniso_ok: bool) -> (Vec<Region>, Vec<String>) {
     let text = doc.text;
     let mut out = Vec::new();
     let mut dropped = Vec::new();
@@ -650,7 +655,7 @@ pub fn write(
 }
 
 /// `loop_` and the tags of `t` as written.
-fn loop_header(doc: &Doc<'_>, t: &Table, buf: &mut Vec<u8>) {
+fn loop_header(doc: &Document<'_>, t: &Table, buf: &mut Vec<u8>) {
     buf.extend_from_slice(b"loop_\n");
     for &tag in &t.tag_toks {
         buf.extend_from_slice(doc.raw(tag).as_bytes());
@@ -677,7 +682,7 @@ fn push_value(buf: &mut Vec<u8>, first: bool, raw: &str) {
 /// `ids[2]`, and each `(column, text)` of `values`.
 fn push_copy_row(
     buf: &mut Vec<u8>,
-    doc: &Doc<'_>,
+    doc: &Document<'_>,
     row: &[Tok],
     ids: [Option<usize>; 3],
     serial: usize,
@@ -897,7 +902,7 @@ fn write_per_copy(
 /// author chains), or `None` when `maps` do not hold every chain it names
 /// (a row naming none is written with the first operator only, `first`).
 fn renamed(
-    doc: &Doc<'_>,
+    doc: &Document<'_>,
     row: &[Tok],
     kinds: &[Option<bool>],
     maps: (&HashMap<&str, &str>, &HashMap<&str, &str>),
