@@ -14,17 +14,44 @@ use super::{finite, reframe, rotate_tensor, AtomRef, Edit, Parsed};
 use rotcore::{Matrix3, Vec3};
 
 /// A token: byte range (quotes and `;` fields included), the run of
-/// spaces after it and its line.
+/// spaces after it and its line, in 16 bytes (texts up to 4 GiB).
 #[derive(Clone, Copy, Debug)]
 pub struct Tok {
-    /// Byte offset of the token.
-    pub start: usize,
-    /// Byte offset after it.
-    pub end: usize,
+    start: u32,
+    end: u32,
     /// Spaces (not newlines) after the token.
-    pad: usize,
+    pad: u32,
     /// Line number (from 1).
-    pub line: usize,
+    line: u32,
+}
+
+impl Tok {
+    /// A token of a text under 4 GiB (so every number fits).
+    #[allow(clippy::cast_possible_truncation)]
+    const fn new(start: usize, end: usize, pad: usize, line: usize) -> Self {
+        Self {
+            start: start as u32,
+            end: end as u32,
+            pad: pad as u32,
+            line: line as u32,
+        }
+    }
+    /// Byte offset of the token.
+    pub const fn start(self) -> usize {
+        self.start as usize
+    }
+    /// Byte offset after it.
+    pub const fn end(self) -> usize {
+        self.end as usize
+    }
+    /// Spaces (not newlines) after the token.
+    const fn pad(self) -> usize {
+        self.pad as usize
+    }
+    /// Line number (from 1).
+    pub const fn line(self) -> usize {
+        self.line as usize
+    }
 }
 
 /// A parsed mmCIF file.
@@ -129,8 +156,11 @@ fn token_end(text: &str, i: usize, line_start: bool, line: usize) -> Result<usiz
 /// token's range; comments dropped).
 ///
 /// # Errors
-/// A message for an unterminated text field.
+/// A message for an unterminated text field or a text over 4 GiB.
 pub fn tokenize(text: &str) -> Result<Vec<Tok>, String> {
+    if u32::try_from(text.len()).is_err() {
+        return Err("file too large for the mmCIF reader (4 GiB)".into());
+    }
     let b = text.as_bytes();
     let mut out = Vec::new();
     let (mut i, mut line, mut line_start) = (0, 1, true);
@@ -156,12 +186,7 @@ pub fn tokenize(text: &str) -> Result<Vec<Tok>, String> {
                 line_start = false;
                 // Spaces only: a tab after a value is kept as it is.
                 let pad = b[i..].iter().take_while(|&&c| c == b' ').count();
-                out.push(Tok {
-                    start,
-                    end: i,
-                    pad,
-                    line,
-                });
+                out.push(Tok::new(start, i, pad, line));
                 line += text[start..i].matches('\n').count();
             }
         }
@@ -230,7 +255,7 @@ impl Table {
     }
     /// The line of its first tag.
     fn line(&self) -> usize {
-        self.tag_toks.first().map_or(0, |t| t.line)
+        self.tag_toks.first().map_or(0, |t| t.line())
     }
 }
 
@@ -269,7 +294,7 @@ impl<'a> Document<'a> {
             match kind(r) {
                 Kind::Reserved if r.get(..5).is_some_and(|p| p.eq_ignore_ascii_case("data_")) => {
                     doc.tables.extend(single.drain(..).map(|(_, t)| t));
-                    doc.block_starts.push(toks[i].start);
+                    doc.block_starts.push(toks[i].start());
                     i += 1;
                 }
                 Kind::Reserved if r.eq_ignore_ascii_case("loop_") => {
@@ -287,7 +312,7 @@ impl<'a> Document<'a> {
 
     /// The loop whose `loop_` is token `i`, and the token after it.
     fn read_loop(&self, toks: &[Tok], i: usize) -> Result<(Table, usize), String> {
-        let start = toks[i].start;
+        let start = toks[i].start();
         let t0 = i + 1;
         let mut i = t0;
         while i < toks.len() && kind(self.raw(toks[i])) == Kind::Tag {
@@ -304,13 +329,13 @@ impl<'a> Document<'a> {
         if !tags.is_empty() && !(i - v0).is_multiple_of(tags.len()) {
             return Err(format!(
                 "line {}: loop of {} has {} values, not a multiple of its {} tags",
-                toks[t0].line,
+                toks[t0].line(),
                 tags[0],
                 i - v0,
                 tags.len()
             ));
         }
-        let end = if i > v0 { toks[i - 1].end } else { start };
+        let end = if i > v0 { toks[i - 1].end() } else { start };
         let table = Table {
             tags,
             tag_toks: toks[t0..v0].to_vec(),
@@ -339,7 +364,7 @@ impl<'a> Document<'a> {
                 t.tags.push(tag);
                 t.tag_toks.push(toks[i]);
                 t.values.push(*v);
-                t.span.1 = v.end;
+                t.span.1 = v.end();
             }
             None => single.push((
                 cat,
@@ -348,7 +373,7 @@ impl<'a> Document<'a> {
                     tag_toks: vec![toks[i]],
                     values: vec![*v],
                     is_loop: false,
-                    span: (toks[i].start, v.end),
+                    span: (toks[i].start(), v.end()),
                     block: self.block_starts.len(),
                 },
             )),
@@ -372,7 +397,7 @@ impl<'a> Document<'a> {
 
     /// The token's text as written.
     pub fn raw(&self, t: Tok) -> &'a str {
-        &self.text[t.start..t.end]
+        &self.text[t.start()..t.end()]
     }
 
     /// The value: quotes and `;` delimiters removed; `None` for `.` and `?`.
@@ -425,14 +450,14 @@ fn value(tok: Tok, t: &str, what: &str) -> Result<f64, String> {
     let x = number(t).ok_or_else(|| {
         format!(
             "line {}: {what} {} is not a number",
-            tok.line,
+            tok.line(),
             crate::forms::show(t)
         )
     })?;
     finite(x).map_err(|()| {
         format!(
             "line {}: {what} {} is not a finite number",
-            tok.line,
+            tok.line(),
             crate::forms::show(t)
         )
     })
@@ -514,10 +539,10 @@ fn single_values(
         if tag.starts_with("_atom_site.cartn_") {
             return Err(format!(
                 "line {}: {raw} is not in a loop; the atom table (_atom_site) must be looped",
-                tag_tok.line
+                tag_tok.line()
             ));
         }
-        note_operators(cif, std::slice::from_ref(tag), tag_tok.line);
+        note_operators(cif, std::slice::from_ref(tag), tag_tok.line());
         for (f, name) in block.iter_mut().zip(["fract_transf", "cartn_transf"]) {
             if let Some(rest) = tag.strip_prefix(&format!("_atom_sites.{name}_matrix[")) {
                 if let [i, j] = indices(rest)[..] {
@@ -664,7 +689,7 @@ impl Columns {
         xyz: [f64; 3],
         index: usize,
     ) -> Result<Atom, String> {
-        let line = row[0].line;
+        let line = row[0].line();
         let text = |c: usize| doc.value(row[c]).unwrap_or("");
         let get = |c: Option<usize>| c.map_or("", text).to_owned();
         let model = match self.model {
@@ -723,17 +748,17 @@ fn edit(tok: Tok, decimals: usize, x: f64, old: f64) -> Option<Edit> {
         return None;
     }
     let s = super::decimal(x, decimals);
-    let width = tok.end - tok.start;
-    let room = width + tok.pad;
-    let keep_space = usize::from(tok.pad > 0);
+    let width = tok.end() - tok.start();
+    let room = width + tok.pad();
+    let keep_space = usize::from(tok.pad() > 0);
     let text = if s.len() + keep_space <= room {
         format!("{s:<room$}")
     } else {
         format!("{s}{}", " ".repeat(keep_space))
     };
     Some(Edit {
-        start: tok.start,
-        end: tok.end + tok.pad,
+        start: tok.start(),
+        end: tok.end() + tok.pad(),
         text,
     })
 }
@@ -745,7 +770,7 @@ impl Parsed for Cif {
 
     fn atom(&self, i: usize) -> AtomRef {
         AtomRef {
-            line: self.coords[i].0[0].line,
+            line: self.coords[i].0[0].line(),
             name: String::new(),
         }
     }
@@ -801,7 +826,7 @@ impl Parsed for Cif {
 fn non_finite(tok: Tok) -> String {
     format!(
         "line {}: the new crystal-frame value is not finite",
-        tok.line
+        tok.line()
     )
 }
 
