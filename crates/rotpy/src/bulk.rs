@@ -410,7 +410,9 @@ pub fn superpose<'py>(
     let w = weights_of::<f64>(weights, n)?;
     let (a, _) = m.as_slice()?.as_chunks::<3>();
     let (b, _) = f.as_slice()?.as_chunks::<3>();
-    let s = crate::fork::detach(py, || fit(a, b, w.as_deref())).map_err(fit_error)?;
+    // One pair is one serial pass: no pool hand-off (it costs more than
+    // the fit at protein sizes).
+    let s = py.detach(|| fit(a, b, w.as_deref())).map_err(fit_error)?;
     let r = Bound::new(py, Rotation::new(vec![s.transform.rotation], true))?.into_any();
     let t = numpy::PyArray1::from_vec(py, s.transform.translation.to_array().to_vec()).into_any();
     let rmsd = s.rmsd.into_pyobject(py)?.into_any();

@@ -219,15 +219,52 @@ pub(crate) fn centroid<T: Element>(points: &[[T; 3]], w: &Weights) -> [f64; 3] {
 /// centred sets in f64, under the fitted rotation `q` of `a` onto `b`.
 pub(crate) fn rescore(a: &CentredSet, b: &CentredSet, q: &Quaternion<f64>) -> f64 {
     let r = q.to_matrix().m;
-    let mut s = 0.0;
-    for i in 0..a.padded.min(b.padded) {
-        let x = [0, 1, 2].map(|k| a.value(k, i));
-        for (k, row) in r.iter().enumerate() {
-            let d = row[0] * x[0] + row[1] * x[1] + row[2] * x[2] - b.value(k, i);
-            s += d * d;
+    let n = a.padded.min(b.padded);
+    // The storage is matched once, outside the loop over the atoms.
+    let s = match (&a.xyz, &b.xyz) {
+        (Stored::F32(x), Stored::F32(y)) => {
+            residual(&r, axes(x, a.padded, n), axes(y, b.padded, n))
+        }
+        (Stored::F32(x), Stored::F64(y)) => {
+            residual(&r, axes(x, a.padded, n), axes(y, b.padded, n))
+        }
+        (Stored::F64(x), Stored::F32(y)) => {
+            residual(&r, axes(x, a.padded, n), axes(y, b.padded, n))
+        }
+        (Stored::F64(x), Stored::F64(y)) => {
+            residual(&r, axes(x, a.padded, n), axes(y, b.padded, n))
+        }
+    };
+    (s / a.weight_sum).max(0.0)
+}
+
+/// The first `n` values of each axis of a stored set.
+fn axes<T>(v: &[T], padded: usize, n: usize) -> [&[T]; 3] {
+    [0, 1, 2].map(|k| &v[k * padded..k * padded + n])
+}
+
+/// Σᵢ |R xᵢ − yᵢ|² in f64, in four interleaved partial sums (so that the
+/// additions of consecutive atoms do not wait on each other).
+fn residual<A: Copy + Into<f64>, B: Copy + Into<f64>>(
+    r: &[[f64; 3]; 3],
+    x: [&[A]; 3],
+    y: [&[B]; 3],
+) -> f64 {
+    const LANES: usize = 4;
+    let mut acc = [0.0_f64; LANES];
+    let n = x[0].len();
+    for start in (0..n).step_by(LANES) {
+        for (lane, i) in (start..n.min(start + LANES)).enumerate() {
+            let p: [f64; 3] = [x[0][i].into(), x[1][i].into(), x[2][i].into()];
+            let mut d2 = 0.0;
+            for (k, row) in r.iter().enumerate() {
+                let d = row[0] * p[0] + row[1] * p[1] + row[2] * p[2] - y[k][i].into();
+                d2 += d * d;
+            }
+            acc[lane] += d2;
         }
     }
-    (s / a.weight_sum).max(0.0)
+    (acc[0] + acc[1]) + (acc[2] + acc[3])
 }
 
 /// The mean square after the fit of `a` onto `b` from their sums (λ₁
