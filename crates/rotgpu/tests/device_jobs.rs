@@ -127,17 +127,7 @@ fn a_callers_buffer_is_used_without_a_copy() {
     let Some(c) = ctx() else { return };
     let mut rng = Rng(12);
     let input = rng.points(3001, 100.0);
-    // A buffer as a renderer would own it, filled through the queue.
-    let buf = c.device().create_buffer(&wgpu::BufferDescriptor {
-        label: Some("renderer atoms"),
-        size: (input.len() * 12) as u64,
-        usage: wgpu::BufferUsages::STORAGE
-            | wgpu::BufferUsages::COPY_SRC
-            | wgpu::BufferUsages::COPY_DST,
-        mapped_at_creation: false,
-    });
-    c.queue()
-        .write_buffer(&buf, 0, bytemuck::cast_slice(&input));
+    let buf = callers_buffer(c, &input);
     let id = buf.clone();
     let mut coords = c.coords_from_buffer(buf, input.len()).unwrap();
     assert_eq!(coords.buffer(), &id, "the caller's buffer itself");
@@ -166,6 +156,60 @@ fn a_callers_buffer_is_used_without_a_copy() {
         c.coords_from_buffer(uniform, 100),
         Err(GpuError::InvalidBuffer { .. })
     ));
+}
+
+/// Repeated passes reuse the previous pass's buffer (ping-pong) and run
+/// the four-points-an-invocation kernel on padded buffers, the blocks
+/// kernel on a caller's unpadded one: each pass is held to the bound of
+/// the composed transform, and a caller's buffer is never written.
+#[test]
+fn repeated_passes_stay_within_the_bound_and_spare_a_callers_buffer() {
+    let Some(c) = ctx() else { return };
+    let mut rng = Rng(13);
+    for n in [1usize, 5, 4099] {
+        let input = rng.points(n, 200.0);
+        // Uploaded (padded) and a caller's buffer of exactly 12 n bytes.
+        let theirs = callers_buffer(c, &input);
+        let kept = theirs.clone();
+        for mut coords in [
+            c.upload(&input).unwrap(),
+            c.coords_from_buffer(theirs.clone(), n).unwrap(),
+        ] {
+            // Each pass against its own input (the previous pass's result).
+            let mut before = input.clone();
+            for pass in 0..4 {
+                let t = rng.rigid(15.0);
+                coords.transform(&t);
+                coords.apply().unwrap();
+                let out = coords.download().unwrap();
+                let r = compare(&before, &out, &t, Bound::Matrix);
+                assert!(
+                    r.within_bound(),
+                    "n = {n}, pass {pass}: {:.2} of the bound",
+                    r.max_bound_ratio
+                );
+                before = out;
+            }
+        }
+        // The caller's buffer still holds the input.
+        let after = c.coords_from_buffer(kept, n).unwrap().download().unwrap();
+        assert_eq!(after, input, "a caller's buffer was written (n = {n})");
+    }
+}
+
+/// A buffer of exactly 12 bytes a point as a renderer would own it,
+/// filled through the queue.
+fn callers_buffer(c: &GpuContext, input: &[[f32; 3]]) -> wgpu::Buffer {
+    let buf = c.device().create_buffer(&wgpu::BufferDescriptor {
+        label: Some("renderer atoms"),
+        size: (input.len() * 12) as u64,
+        usage: wgpu::BufferUsages::STORAGE
+            | wgpu::BufferUsages::COPY_SRC
+            | wgpu::BufferUsages::COPY_DST,
+        mapped_at_creation: false,
+    });
+    c.queue().write_buffer(&buf, 0, bytemuck::cast_slice(input));
+    buf
 }
 
 /// Operators with translations and an improper one (an inversion centre).

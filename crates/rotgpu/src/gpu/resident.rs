@@ -7,7 +7,7 @@
 use super::buffers::{
     bind_buffers, buffer, buffer_init, check_binding, ShaderTransform, WORKGROUP_SIZE,
 };
-use super::{GpuContext, POINT_BYTES};
+use super::{GpuContext, POINTS_PER_THREAD, POINT_BYTES};
 use crate::affine::{affine_rows, compose_rows, AffineRows, IDENTITY};
 use crate::checks::{checked_bytes, ensemble_len};
 use crate::{BufferProblem, GpuError};
@@ -33,6 +33,12 @@ pub struct DeviceCoords<'a> {
     len: usize,
     /// Composed on the host, not yet applied to `points`.
     pending: AffineRows,
+    /// The buffer of the previous pass, this module's own, reused as the
+    /// next pass's output (ping-pong): a repeated transform allocates and
+    /// clears no new device memory.
+    spare: Option<wgpu::Buffer>,
+    /// `points` was created here (not a caller's buffer, never reused).
+    own_points: bool,
 }
 
 impl std::fmt::Debug for DeviceCoords<'_> {
@@ -58,16 +64,19 @@ impl GpuContext {
         let bytes = checked_bytes("resident coordinates (bytes)", &[points.len()], POINT_BYTES)?;
         check_binding(&self.limits, "resident coordinates (bytes)", bytes)?;
         // A non-empty buffer even for no points (a binding must have a size).
-        let data: &[u8] = if points.is_empty() {
-            &[0; 16]
-        } else {
-            bytemuck::cast_slice(points)
-        };
+        // Padded to whole vec4s for `transform.wgsl`.
+        let points_buf = self.coords_buffer(bytes, None);
+        if !points.is_empty() {
+            self.queue
+                .write_buffer(&points_buf, 0, bytemuck::cast_slice(points));
+        }
         Ok(DeviceCoords {
             ctx: self,
-            points: buffer_init(&self.device, "coordinates", data, COORD_USAGE),
+            points: points_buf,
             len: points.len(),
             pending: IDENTITY,
+            spare: None,
+            own_points: true,
         })
     }
 
@@ -103,23 +112,29 @@ impl GpuContext {
             points: buffer,
             len,
             pending: IDENTITY,
+            spare: None,
+            own_points: false,
         })
     }
 
     /// One dispatch of `blocks.wgsl`: `count` output points in blocks of
     /// `block`, block k moved by `ops[k]`; input block k (frames) or the
-    /// one input block (expansion) feeds it. Returns the new buffer.
+    /// one input block (expansion) feeds it. Returns the output buffer:
+    /// `reuse` when given and of the right size, else a new one.
     pub(crate) fn run_blocks(
         &self,
         input: &wgpu::Buffer,
         ops: &[AffineRows],
         block: usize,
         per_block_input: bool,
+        reuse: Option<wgpu::Buffer>,
     ) -> Result<wgpu::Buffer, GpuError> {
         let count = ensemble_len(block, ops.len())?;
         let bytes = checked_bytes("expanded coordinates (bytes)", &[count], POINT_BYTES)?;
         check_binding(&self.limits, "expanded coordinates (bytes)", bytes)?;
-        let out = buffer(&self.device, "coordinates", bytes.max(16), COORD_USAGE);
+        // The same size and usage as a new one: the binding's array length,
+        // and so the kernel's bounds, stay those of a fresh buffer.
+        let out = self.coords_buffer(bytes, reuse);
         if count == 0 {
             return Ok(out);
         }
@@ -139,6 +154,75 @@ impl GpuContext {
             u32::from(per_block_input),
             gx * WORKGROUP_SIZE,
         ];
+        let shader = &self.pipelines.blocks;
+        self.dispatch_and_wait(
+            &shader.layout,
+            &shader.pipelines[0],
+            params,
+            &packed,
+            &[input, &out],
+            (gx, gy),
+        )?;
+        Ok(out)
+    }
+}
+
+impl GpuContext {
+    /// An output buffer for `bytes` of points, padded to whole vec4s (what
+    /// `transform.wgsl` binds): `reuse` when it has that size and usage.
+    fn coords_buffer(&self, bytes: u64, reuse: Option<wgpu::Buffer>) -> wgpu::Buffer {
+        let size = padded(bytes);
+        reuse
+            .filter(|b| b.size() == size && b.usage() == COORD_USAGE)
+            .unwrap_or_else(|| buffer(&self.device, "coordinates", size, COORD_USAGE))
+    }
+
+    /// One operator on `len` resident points through the stream kernel
+    /// (`transform.wgsl`, matrix entry, four points an invocation), the
+    /// same kernel and rounding as host points. `None` when `input` is not
+    /// padded to whole vec4s (a caller's buffer): use
+    /// [`GpuContext::run_blocks`] then.
+    fn run_one(
+        &self,
+        input: &wgpu::Buffer,
+        op: &AffineRows,
+        len: usize,
+        reuse: Option<wgpu::Buffer>,
+    ) -> Result<Option<wgpu::Buffer>, GpuError> {
+        let bytes = checked_bytes("resident coordinates (bytes)", &[len], POINT_BYTES)?;
+        if len == 0 || input.size() < padded(bytes) {
+            return Ok(None);
+        }
+        let out = self.coords_buffer(bytes, reuse);
+        let (gx, gy) = self.dispatch_size(len, POINTS_PER_THREAD)?;
+        let count = u32::try_from(len).map_err(|_| too_many(len))?;
+        // count, transform index, not grouped, threads in a row.
+        let params = [count, 0, 0, gx * WORKGROUP_SIZE];
+        // The group indices are unused: `input` fills their binding.
+        let shader = &self.pipelines.stream;
+        let packed = [ShaderTransform::new(op, None)];
+        self.dispatch_and_wait(
+            &shader.layout,
+            &shader.pipelines[0],
+            params,
+            &packed,
+            &[input, &out, input],
+            (gx, gy),
+        )?;
+        Ok(Some(out))
+    }
+
+    /// Binds `params`, `ops` and then `buffers` in order, dispatches
+    /// `pipeline` over `groups` and waits for it.
+    fn dispatch_and_wait(
+        &self,
+        layout: &wgpu::BindGroupLayout,
+        pipeline: &wgpu::ComputePipeline,
+        params: [u32; 4],
+        ops: &[ShaderTransform],
+        buffers: &[&wgpu::Buffer],
+        groups: (u32, u32),
+    ) -> Result<(), GpuError> {
         use wgpu::BufferUsages as U;
         let params = buffer_init(
             &self.device,
@@ -146,24 +230,28 @@ impl GpuContext {
             bytemuck::cast_slice(&params),
             U::UNIFORM,
         );
-        let ops_buf = buffer_init(
+        let ops = buffer_init(
             &self.device,
             "operators",
-            bytemuck::cast_slice(&packed),
+            bytemuck::cast_slice(ops),
             U::STORAGE,
         );
-        // Dispatch and wait.
-        let shader = &self.pipelines.blocks;
-        let bind = bind_buffers(
-            &self.device,
-            &shader.layout,
-            "blocks",
-            &[&params, &ops_buf, input, &out],
-        );
-        let enc = self.encode_dispatch(&shader.pipelines[0], &bind, (gx, gy));
+        let mut all = vec![&params, &ops];
+        all.extend_from_slice(buffers);
+        let bind = bind_buffers(&self.device, layout, "resident", &all);
+        let enc = self.encode_dispatch(pipeline, &bind, groups);
         let submission = self.queue.submit(Some(enc.finish()));
-        self.wait(submission)?;
-        Ok(out)
+        self.wait(submission)
+    }
+}
+
+/// `bytes` rounded up to whole vec4s (at least one).
+const fn padded(bytes: u64) -> u64 {
+    let b = bytes.next_multiple_of(16);
+    if b == 0 {
+        16
+    } else {
+        b
     }
 }
 
@@ -217,12 +305,33 @@ impl<'a> DeviceCoords<'a> {
     /// Device errors.
     pub fn apply(&mut self) -> Result<(), GpuError> {
         if self.pending != IDENTITY {
-            self.points = self
-                .ctx
-                .run_blocks(&self.points, &[self.pending], self.len, false)?;
-            self.pending = IDENTITY;
+            let spare = self.spare.take();
+            let out =
+                match self
+                    .ctx
+                    .run_one(&self.points, &self.pending, self.len, spare.clone())?
+                {
+                    Some(out) => out,
+                    None => self.ctx.run_blocks(
+                        &self.points,
+                        &[self.pending],
+                        self.len,
+                        false,
+                        spare,
+                    )?,
+                };
+            self.replace_points(out);
         }
         Ok(())
+    }
+
+    /// Makes `out` (this module's own buffer) the points, keeping the
+    /// previous points as the next pass's output when they are ours too.
+    fn replace_points(&mut self, out: wgpu::Buffer) {
+        let previous = std::mem::replace(&mut self.points, out);
+        self.spare = self.own_points.then_some(previous);
+        self.own_points = true;
+        self.pending = IDENTITY;
     }
 
     /// The K·N copies: block k is `ops[k]` (after the pending transform)
@@ -236,12 +345,14 @@ impl<'a> DeviceCoords<'a> {
             ops.iter().map(|o| compose_rows(o, &self.pending)).collect();
         let points = self
             .ctx
-            .run_blocks(&self.points, &composed, self.len, false)?;
+            .run_blocks(&self.points, &composed, self.len, false, None)?;
         Ok(Self {
             ctx: self.ctx,
             points,
             len: self.len * ops.len(),
             pending: IDENTITY,
+            spare: None,
+            own_points: true,
         })
     }
 
@@ -250,8 +361,10 @@ impl<'a> DeviceCoords<'a> {
     pub(crate) fn move_blocks(&mut self, ops: &[AffineRows], block: usize) -> Result<(), GpuError> {
         let composed: Vec<AffineRows> =
             ops.iter().map(|o| compose_rows(o, &self.pending)).collect();
-        self.points = self.ctx.run_blocks(&self.points, &composed, block, true)?;
-        self.pending = IDENTITY;
+        let out = self
+            .ctx
+            .run_blocks(&self.points, &composed, block, true, self.spare.take())?;
+        self.replace_points(out);
         Ok(())
     }
 
@@ -285,13 +398,15 @@ impl<'a> DeviceCoords<'a> {
         }
         let moved = self
             .ctx
-            .run_blocks(&self.points, &[self.pending], self.len, false)?;
+            .run_blocks(&self.points, &[self.pending], self.len, false, None)?;
         self.ctx
             .download_bytes(&moved, bytemuck::cast_slice_mut(out))
     }
 
     /// The device buffer of the points, as they are before the pending
     /// transform (call [`DeviceCoords::apply`] first to hand the result on).
+    /// It holds them until the second pass after this call, which may
+    /// reuse it as its output; take [`DeviceCoords::into_buffer`] to keep it.
     #[must_use]
     pub const fn buffer(&self) -> &wgpu::Buffer {
         &self.points
