@@ -3,9 +3,13 @@
 //!
 //! * `bulk_transform` (f32 points, 12 bytes in, 12 out) at N = 10^5, 10^6,
 //!   10^7: `copy` (a memory copy of the same bytes on all cores, the
-//!   roofline), `glam_quat_naive` (one thread), `cpu_fast`, `gpu_kernel`
-//!   (one pass on resident points), `gpu_end_to_end` (upload + kernel +
-//!   download).
+//!   roofline), `glam_quat_naive` (one thread), `cpu_fast`,
+//!   `gpu_device_copy` (a device-side copy of the same bytes, the device's
+//!   roofline), `gpu_kernel` (one pass on resident points, repeated),
+//!   `gpu_end_to_end` (upload + kernel + download). `gpu_kernel` does a
+//!   subset of `gpu_end_to_end`'s work: when it is not the faster of the
+//!   two, the resident path has regressed (a slower kernel, or buffers
+//!   allocated per pass), as it once had on lavapipe (2-3x).
 //! * `bulk_transform_f64` (24 bytes in, 24 out: 48 B a point), every entry
 //!   on one 2-thread rayon pool: `copy_f64`, `glam_dmat3` (`DMat3 * DVec3 +
 //!   DVec3` over rayon), `cpu_f64`; and `gpu_f64` (SHADER_F64, end to end).
@@ -96,6 +100,21 @@ fn copy_par<T: Copy + Send + Sync>(input: &[T], out: &mut [T]) {
         .for_each(|(o, i)| o.copy_from_slice(i));
 }
 
+/// Copies `src` into `dst` on the device and waits.
+fn device_copy(ctx: &GpuContext, src: &wgpu::Buffer, dst: &wgpu::Buffer) {
+    let mut enc = ctx
+        .device()
+        .create_command_encoder(&wgpu::CommandEncoderDescriptor { label: None });
+    enc.copy_buffer_to_buffer(src, 0, dst, 0, src.size());
+    let submission = ctx.queue().submit(Some(enc.finish()));
+    ctx.device()
+        .poll(wgpu::PollType::Wait {
+            submission_index: Some(submission),
+            timeout: None,
+        })
+        .expect("device copy");
+}
+
 fn bench(c: &mut Criterion) {
     let t = transform();
     let cpu = cpu();
@@ -141,6 +160,15 @@ fn bench(c: &mut Criterion) {
         if let Some(g) = &gpu {
             let ctx = g.gpu().expect("a GPU rotator");
             if let Ok(mut res) = ctx.upload(&input) {
+                let dst = ctx.device().create_buffer(&wgpu::BufferDescriptor {
+                    label: Some("copy target"),
+                    size: res.buffer().size(),
+                    usage: wgpu::BufferUsages::COPY_DST,
+                    mapped_at_creation: false,
+                });
+                group.bench_with_input(BenchmarkId::new("gpu_device_copy", n), &n, |b, _| {
+                    b.iter(|| device_copy(ctx, res.buffer(), &dst));
+                });
                 group.bench_with_input(BenchmarkId::new("gpu_kernel", n), &n, |b, _| {
                     b.iter(|| {
                         res.transform(&t);
