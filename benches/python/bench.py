@@ -122,9 +122,15 @@ def kabsch_batch(frames, ref):
 
 def superposition_rows(rng, reps, frames=98, atoms=3341):
     base = rng.normal(scale=20, size=(atoms, 3))
-    traj = np.stack(
-        [SR.random(rng=rng).apply(base + rng.normal(scale=0.7, size=base.shape)) + rng.normal(scale=30, size=3) for _ in range(frames)]
-    ).astype(np.float32)
+    # C-ordered float32, as MDAnalysis' timeseries and mdtraj's xyz hold
+    # frames (scipy's apply returns F-ordered rows; a strided input would
+    # time numpy's copy).
+    traj = np.ascontiguousarray(
+        np.stack(
+            [SR.random(rng=rng).apply(base + rng.normal(scale=0.7, size=base.shape)) + rng.normal(scale=30, size=3) for _ in range(frames)]
+        ),
+        dtype=np.float32,
+    )
     traj64 = traj.astype(np.float64)
     rows = []
     size = f"{frames}×{atoms}"
