@@ -599,45 +599,34 @@ trait Gemm: Copy + Default + Into<f64> {
     );
 }
 
-impl Gemm for f32 {
-    unsafe fn gemm(
-        mkn: [usize; 3],
-        a: *const f32,
-        sa: [isize; 2],
-        b: *const f32,
-        sb: [isize; 2],
-        c: *mut f32,
-        rsc: isize,
-    ) {
-        let [m, k, n] = mkn;
-        // SAFETY: the caller's promise.
-        unsafe {
-            matrixmultiply::sgemm(
-                m, k, n, 1.0, a, sa[0], sa[1], b, sb[0], sb[1], 0.0, c, rsc, 1,
-            )
+/// The `Gemm` impl of one element type through matrixmultiply's routine
+/// for it (`sgemm` for f32, `dgemm` for f64).
+macro_rules! gemm_via {
+    ($t:ty, $routine:path) => {
+        impl Gemm for $t {
+            unsafe fn gemm(
+                mkn: [usize; 3],
+                a: *const $t,
+                sa: [isize; 2],
+                b: *const $t,
+                sb: [isize; 2],
+                c: *mut $t,
+                rsc: isize,
+            ) {
+                let [m, k, n] = mkn;
+                // SAFETY: the caller's promise.
+                unsafe {
+                    $routine(
+                        m, k, n, 1.0, a, sa[0], sa[1], b, sb[0], sb[1], 0.0, c, rsc, 1,
+                    )
+                }
+            }
         }
-    }
+    };
 }
 
-impl Gemm for f64 {
-    unsafe fn gemm(
-        mkn: [usize; 3],
-        a: *const f64,
-        sa: [isize; 2],
-        b: *const f64,
-        sb: [isize; 2],
-        c: *mut f64,
-        rsc: isize,
-    ) {
-        let [m, k, n] = mkn;
-        // SAFETY: the caller's promise.
-        unsafe {
-            matrixmultiply::dgemm(
-                m, k, n, 1.0, a, sa[0], sa[1], b, sb[0], sb[1], 0.0, c, rsc, 1,
-            )
-        }
-    }
-}
+gemm_via!(f32, matrixmultiply::sgemm);
+gemm_via!(f64, matrixmultiply::dgemm);
 
 /// The products of columns `rows` of Xᵀ (`atoms` rows of `w` values)
 /// with columns `rows.start..w`: a (rows.len() × cols) row-major block of
