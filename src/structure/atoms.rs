@@ -129,6 +129,17 @@ impl Selection {
     }
 }
 
+/// The element of an atom: the file's own symbol, upper-cased, unless it
+/// is missing or unknown (empty, `?`, `.`, or `X` as gemmi writes for a
+/// PDB file without element columns), then [`element_from_name`] of the
+/// name field `raw_name` (PDB columns 13–16, or the name after a space).
+pub fn element_of(given: &str, raw_name: &str, resname: &str) -> String {
+    match given {
+        "" | "?" | "." | "X" | "x" => element_from_name(raw_name, resname),
+        e => e.to_ascii_uppercase(),
+    }
+}
+
 /// The element from a PDB atom name (columns 13–16) when columns 77–78 are
 /// blank: a name starting in column 13 has a two-letter element, one
 /// starting in column 14 a one-letter element.
@@ -242,6 +253,10 @@ mod tests {
     #[test]
     fn elements_from_names() {
         assert_eq!(element_from_name(" CA ", "ALA"), "C");
+        for unknown in ["", "?", ".", "X"] {
+            assert_eq!(element_of(unknown, " CA ", "ALA"), "C");
+        }
+        assert_eq!(element_of("se", " SE ", "MSE"), "SE");
         assert_eq!(element_from_name("CA  ", "CA"), "CA");
         assert_eq!(element_from_name("HG21", "THR"), "H");
         assert_eq!(element_from_name("1HB ", "ALA"), "H");

@@ -9,7 +9,7 @@
 //! columns aligned. Coordinates are written with the most decimals any of the
 //! atom's three had, and at least 3; tensor elements with at least 4.
 
-use super::atoms::{element_from_name, is_polymer, Atom};
+use super::atoms::{element_of, is_polymer, Atom};
 use super::{finite, reframe, rotate_tensor, AtomRef, Edit, Parsed};
 use rotcore::{Matrix3, Vec3};
 
@@ -702,10 +702,7 @@ impl Columns {
             })?,
         };
         let (resname, name) = (get(self.resname), get(self.name));
-        let element = match get(self.element) {
-            e if e.is_empty() => element_from_name(&format!(" {name}"), &resname),
-            e => e.to_ascii_uppercase(),
-        };
+        let element = element_of(&get(self.element), &format!(" {name}"), &resname);
         let record = self.record.map(text);
         Ok(Atom {
             model,

@@ -7,7 +7,7 @@
 //! short to hold the fields it needs is an error: an edit never reaches a
 //! line ending.
 
-use super::atoms::{element_from_name, is_polymer, Atom};
+use super::atoms::{element_of, is_polymer, Atom};
 use super::{finite, fixed, reframe, rotate_tensor, AtomRef, Edit, Parsed};
 use rotcore::{Matrix3, Vec3};
 
@@ -232,10 +232,7 @@ fn column(b: &str, from: usize, to: usize) -> &str {
 /// The identity of the atom on line `n` (columns 1–54 checked ASCII).
 fn identity(b: &str, model: i64, xyz: [f64; 3], index: usize, n: usize) -> Atom {
     let resname = column(b, 17, 20).to_owned();
-    let element = match column(b, 76, 78) {
-        "" => element_from_name(&b[12..16], &resname),
-        e => e.to_ascii_uppercase(),
-    };
+    let element = element_of(column(b, 76, 78), &b[12..16], &resname);
     let record = if b[..4].eq_ignore_ascii_case("ATOM") {
         "ATOM"
     } else {
