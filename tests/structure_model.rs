@@ -126,3 +126,38 @@ fn without_a_record_type_standard_residues_are_the_polymer() {
     assert_eq!(json_number(&json, "atoms"), (RESIDUES * 4) as f64, "{json}");
     assert!(json_number(&json, "rmsd") < 1e-6, "{json}");
 }
+
+#[test]
+fn an_unknown_element_symbol_falls_back_to_the_atom_name() {
+    // gemmi writes `X` (and other writers `?` or `.`) as the type_symbol of
+    // a PDB file without element columns; the Cα atoms are then known by
+    // their name, as in a PDB file with blank element columns.
+    let d = fresh_dir("model-unknown-element");
+    let (still, _) = waters_moved();
+    let mut files = Vec::new();
+    for (k, unknown) in ["X", "?", "."].iter().enumerate() {
+        let cif: String = pdb_to_cif(&still)
+            .lines()
+            .map(|l| {
+                let mut f: Vec<&str> = l.split(' ').collect();
+                if f.len() > 3 && (f[0] == "ATOM" || f[0] == "HETATM") {
+                    f[2] = unknown;
+                }
+                f.join(" ") + "\n"
+            })
+            .collect();
+        let p = d.join(format!("u{k}.cif"));
+        std::fs::write(&p, cif).unwrap();
+        files.push(p);
+    }
+    let pdb = d.join("still.pdb");
+    std::fs::write(&pdb, &still).unwrap();
+    for p in &files {
+        let args = ["superpose", s(p), s(&pdb), "--select", "ca", "--json"];
+        let (code, out, err) = rot_in(&d, &args, b"");
+        assert_eq!(code, 0, "{}: {err}", p.display());
+        let json = String::from_utf8(out).unwrap();
+        assert_eq!(json_number(&json, "atoms"), RESIDUES as f64, "{json}");
+        assert!(json_number(&json, "rmsd") < 1e-6, "{json}");
+    }
+}
