@@ -18,6 +18,7 @@ mod lines;
 mod mean;
 mod output;
 mod random;
+mod report;
 mod rmsd_matrix;
 mod slerp;
 mod structure;

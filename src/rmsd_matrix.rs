@@ -5,11 +5,13 @@
 use crate::device::{self, progress_bar};
 use crate::error::{Error, Result};
 use crate::output::Outputs;
+use crate::report::{self, Floats};
 use crate::structure::atoms::Selection;
 use crate::structure::Format;
-use crate::superpose::{json_array, load, weight_of, Ensemble, WeightKind};
+use crate::superpose::{load, weight_of, Ensemble, WeightKind};
 use crate::traj::{self, FrameArgs};
 use rotgpu::RmsdMatrix;
+use serde::Serialize;
 use std::fmt::Write as _;
 use std::path::PathBuf;
 
@@ -124,7 +126,7 @@ impl Args {
         if let Some(slot) = npy {
             outputs.write(slot, &npy_bytes(&m))?;
         }
-        outputs.report(&self.report(&m, &rows));
+        outputs.report(&self.report(&m, &rows)?);
         outputs.commit()
     }
 
@@ -235,24 +237,17 @@ impl Args {
 
     /// The report: JSON, the table, or a summary when the matrix went to
     /// files.
-    fn report(&self, m: &RmsdMatrix, rows: &Rows) -> String {
+    fn report(&self, m: &RmsdMatrix, rows: &Rows) -> Result<String> {
         let (f, word) = (rows.numbers.len(), rows.word);
         if self.json {
-            let body: Vec<String> = (0..f).map(|i| json_array(m.row(i))).collect();
-            let numbers: Vec<String> = rows.numbers.iter().map(ToString::to_string).collect();
-            return format!(
-                "{{\"{word}s\": [{}], \"atoms\": {}, \"rmsd\": [{}]}}\n",
-                numbers.join(", "),
-                rows.atoms,
-                body.join(", ")
-            );
+            return report::json(&MatrixJson::new(m, rows), Floats::Shortest);
         }
         if self.csv.is_some() || self.png.is_some() || self.npy.is_some() {
             let shown = |p: &Option<PathBuf>, verb: &str| {
                 p.as_ref()
                     .map_or(String::new(), |p| format!("; {verb} {}", p.display()))
             };
-            return format!(
+            return Ok(format!(
                 "{f} {word}s, {} {} atoms, largest RMSD {:.3} Å{}{}{}\n",
                 rows.atoms,
                 self.select.name(),
@@ -260,7 +255,7 @@ impl Args {
                 shown(&self.csv, "wrote"),
                 shown(&self.png, "drew"),
                 shown(&self.npy, "wrote"),
-            );
+            ));
         }
         let mut s = format!(
             "RMSD/Å after superposition on {} {} atoms, {f} {word}s\n",
@@ -279,7 +274,32 @@ impl Args {
             }
             s.push('\n');
         }
-        s
+        Ok(s)
+    }
+}
+
+/// The JSON report of a matrix (fixed keys): `"models"` or `"frames"`
+/// (whichever the rows are), `"atoms"`, `"rmsd"` (rows of the matrix).
+#[derive(Serialize)]
+struct MatrixJson<'a> {
+    #[serde(skip_serializing_if = "Option::is_none")]
+    models: Option<&'a [i64]>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    frames: Option<&'a [i64]>,
+    atoms: usize,
+    rmsd: Vec<&'a [f64]>,
+}
+
+impl<'a> MatrixJson<'a> {
+    fn new(m: &'a RmsdMatrix, rows: &'a Rows) -> Self {
+        let numbers = Some(rows.numbers.as_slice());
+        let frames = rows.word == "frame";
+        Self {
+            models: numbers.filter(|_| !frames),
+            frames: numbers.filter(|_| frames),
+            atoms: rows.atoms,
+            rmsd: (0..rows.numbers.len()).map(|i| m.row(i)).collect(),
+        }
     }
 }
 

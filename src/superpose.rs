@@ -4,10 +4,12 @@
 
 use crate::error::{Error, Result};
 use crate::output::Outputs;
+use crate::report::{self, Floats, Time};
 use crate::structure::atoms::{self, Atom, Selection};
 use crate::structure::{self, Format};
 use crate::traj::{self, FrameArgs};
 use rotcore::{RigidTransform, Trim, Vec3};
+use serde::Serialize;
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
@@ -458,23 +460,38 @@ struct PairFit {
     fit: rotcore::Superposition<f64>,
 }
 
+/// The JSON report of a pair fit (fixed keys).
+#[derive(Serialize)]
+struct PairJson {
+    rmsd: f64,
+    atoms: usize,
+    rotation: RotationJson,
+    translation: [f64; 3],
+    kept: usize,
+}
+
+/// A rotation as its quaternion (λ, μ, ν, ρ) and its matrix in rows.
+#[derive(Serialize)]
+struct RotationJson {
+    quat: [f64; 4],
+    matrix: [[f64; 3]; 3],
+}
+
 impl PairFit {
     /// The JSON report (fixed keys).
-    fn json(&self) -> String {
+    fn json(&self) -> Result<String> {
         let t = self.fit.transform;
-        let r = matrix(&t);
-        format!(
-            "{{\"rmsd\": {}, \"atoms\": {}, \"rotation\": {{\"quat\": {}, \"matrix\": [{}, {}, {}]}}, \
-             \"translation\": {}, \"kept\": {}}}\n",
-            json_number(self.rmsd),
-            self.atoms,
-            json_array(&t.rotation.to_array()),
-            json_array(&r[0]),
-            json_array(&r[1]),
-            json_array(&r[2]),
-            json_array(&t.translation.to_array()),
-            self.kept
-        )
+        let report = PairJson {
+            rmsd: self.rmsd,
+            atoms: self.atoms,
+            rotation: RotationJson {
+                quat: t.rotation.to_array(),
+                matrix: matrix(&t),
+            },
+            translation: t.translation.to_array(),
+            kept: self.kept,
+        };
+        report::json(&report, Floats::Shortest)
     }
 }
 
@@ -529,21 +546,6 @@ fn matrix(t: &RigidTransform<f64>) -> [[f64; 3]; 3] {
     t.rotation.to_matrix().m
 }
 
-/// A JSON array of numbers.
-pub fn json_array(v: &[f64]) -> String {
-    let items: Vec<String> = v.iter().map(|x| json_number(*x)).collect();
-    format!("[{}]", items.join(", "))
-}
-
-/// A finite number as JSON (shortest round-trip digits).
-pub fn json_number(x: f64) -> String {
-    if x == 0.0 {
-        "0".to_owned() // also for -0
-    } else {
-        format!("{x}")
-    }
-}
-
 impl Args {
     /// Runs `rot superpose`.
     ///
@@ -581,7 +583,7 @@ impl Args {
             outputs.write(slot, text.as_bytes())?;
         }
         let report = if self.json {
-            fit.json()
+            fit.json()?
         } else {
             self.pair_text(&fit, mp, fp)
         };
@@ -735,23 +737,18 @@ impl Args {
         }
         let mut s = String::new();
         if self.json {
-            let items: Vec<String> = ens
-                .models
-                .iter()
-                .zip(&fits)
-                .map(|(k, f)| {
-                    format!(
-                        "{{\"model\": {k}, \"rmsd\": {}, \"atoms\": {}}}",
-                        json_number(f.rmsd),
-                        ens.atoms
-                    )
-                })
-                .collect();
-            let _ = writeln!(
-                s,
-                "{{\"reference\": {reference}, \"models\": [{}]}}",
-                items.join(", ")
-            );
+            let models = ens.models.iter().zip(&fits);
+            let report = EnsembleJson {
+                reference,
+                models: models
+                    .map(|(&model, f)| ModelJson {
+                        model,
+                        rmsd: f.rmsd,
+                        atoms: ens.atoms,
+                    })
+                    .collect(),
+            };
+            s = report::json(&report, Floats::Shortest)?;
         } else {
             let _ = writeln!(
                 s,
@@ -943,17 +940,52 @@ struct TrajFit {
     idx: Vec<usize>,
     reference: Vec<[f32; 3]>,
     weights: Option<Vec<f32>>,
-    /// JSON value of `"reference"`: the frame number or the file's path.
-    json: String,
+    /// The reference as the JSON report names it.
+    reference_json: ReferenceJson,
     /// The reference in words.
     text: String,
 }
 
-/// One fitted frame: its number in the file, time (ps) and RMSD (Å).
+/// What a trajectory was fitted onto, as the JSON report names it.
+#[derive(Serialize)]
+#[serde(untagged)]
+enum ReferenceJson {
+    /// A frame number of the trajectory.
+    Frame(usize),
+    /// The path of `--reference-file`.
+    File(String),
+}
+
+/// One fitted frame: its number in the file, time (ps) and RMSD (Å); a
+/// row of the JSON report.
+#[derive(Serialize)]
 struct FrameRow {
     frame: usize,
-    time: f64,
+    time: Time,
     rmsd: f64,
+}
+
+/// The JSON report of a trajectory fit (fixed keys).
+#[derive(Serialize)]
+struct TrajectoryJson<'a> {
+    reference: &'a ReferenceJson,
+    atoms: usize,
+    frames: &'a [FrameRow],
+}
+
+/// The JSON report of an ensemble fit (fixed keys).
+#[derive(Serialize)]
+struct EnsembleJson {
+    reference: i64,
+    models: Vec<ModelJson>,
+}
+
+/// One model of an ensemble fit.
+#[derive(Serialize)]
+struct ModelJson {
+    model: i64,
+    rmsd: f64,
+    atoms: usize,
 }
 
 impl Args {
@@ -1014,7 +1046,7 @@ impl Args {
             s.finish()?;
         }
         // Report, then commit the output.
-        outputs.report(&self.trajectory_report(&fit, &rows));
+        outputs.report(&self.trajectory_report(&fit, &rows)?);
         outputs.commit()
     }
 
@@ -1044,7 +1076,7 @@ impl Args {
     /// The frame atoms fitted on and the reference: frame --reference of
     /// the trajectory, or the paired atoms of --reference-file.
     fn trajectory_fit_set(&self, path: &Path, top: &Loaded) -> Result<TrajFit> {
-        let (idx, reference, json, text) = if let Some(rp) = &self.reference_file {
+        let (idx, reference, reference_json, text) = if let Some(rp) = &self.reference_file {
             let r = load(rp, None)?;
             let p = pair(
                 top,
@@ -1058,7 +1090,7 @@ impl Args {
             #[allow(clippy::cast_possible_truncation)]
             let reference = p.fixed.iter().map(|a| a.xyz.map(|x| x as f32)).collect();
             let name = rp.display().to_string();
-            (idx, reference, crate::symop::json_string(&name), name)
+            (idx, reference, ReferenceJson::File(name.clone()), name)
         } else {
             let k = self.reference.unwrap_or(0);
             let k = usize::try_from(k).map_err(|_| {
@@ -1067,7 +1099,12 @@ impl Args {
             let idx = traj::selected(top, self.select)?;
             let mut reference = Vec::with_capacity(idx.len());
             traj::gather(&traj::frame_at(path, k)?, &idx, &mut reference);
-            (idx, reference, k.to_string(), format!("frame {k}"))
+            (
+                idx,
+                reference,
+                ReferenceJson::Frame(k),
+                format!("frame {k}"),
+            )
         };
         if !self.allow_degenerate {
             let p: Vec<[f64; 3]> = reference.iter().map(|p| p.map(f64::from)).collect();
@@ -1082,7 +1119,7 @@ impl Args {
             idx,
             reference,
             weights,
-            json,
+            reference_json,
             text,
         })
     }
@@ -1115,7 +1152,7 @@ impl Args {
             }
             rows.push(FrameRow {
                 frame,
-                time: f.time,
+                time: Time(f.time),
                 rmsd: r.rmsd,
             });
         }
@@ -1123,29 +1160,17 @@ impl Args {
     }
 
     /// The report of a trajectory fit: JSON (fixed keys) or a table.
-    fn trajectory_report(&self, fit: &TrajFit, rows: &[FrameRow]) -> String {
+    fn trajectory_report(&self, fit: &TrajFit, rows: &[FrameRow]) -> Result<String> {
         let n = fit.idx.len();
-        let mut s = String::new();
         if self.json {
-            let items: Vec<String> = rows
-                .iter()
-                .map(|r| {
-                    format!(
-                        "{{\"frame\": {}, \"time\": {}, \"rmsd\": {}}}",
-                        r.frame,
-                        json_time(r.time),
-                        json_number(r.rmsd)
-                    )
-                })
-                .collect();
-            let _ = writeln!(
-                s,
-                "{{\"reference\": {}, \"atoms\": {n}, \"frames\": [{}]}}",
-                fit.json,
-                items.join(", ")
-            );
-            return s;
+            let report = TrajectoryJson {
+                reference: &fit.reference_json,
+                atoms: n,
+                frames: rows,
+            };
+            return report::json(&report, Floats::Shortest);
         }
+        let mut s = String::new();
         let sel = self.select.name();
         let _ = writeln!(
             s,
@@ -1155,23 +1180,11 @@ impl Args {
         );
         let _ = writeln!(s, "frame     time/ps   RMSD/Å");
         for r in rows {
-            let _ = writeln!(s, "{:>5} {:>11.3} {:>8.4}", r.frame, r.time, r.rmsd);
+            let _ = writeln!(s, "{:>5} {:>11.3} {:>8.4}", r.frame, r.time.0, r.rmsd);
         }
         if let Some(out) = &self.output {
             let _ = writeln!(s, "wrote {} with every frame aligned", out.display());
         }
-        s
-    }
-}
-
-/// A frame time as JSON: the shortest digits of its f32 value when it is
-/// one (XTC stores f32 times), else of the f64.
-fn json_time(t: f64) -> String {
-    #[allow(clippy::cast_possible_truncation)]
-    let f = t as f32;
-    if f64::from(f) == t && t != 0.0 {
-        format!("{f}")
-    } else {
-        json_number(t)
+        Ok(s)
     }
 }

@@ -2,7 +2,9 @@
 //! triplet, Seitz matrix, ITA classification and symbol).
 
 use crate::error::{Error, Result};
+use crate::report::{self, Floats};
 use rotcore::{Fraction, SymOp, SymOpGroup};
+use serde::Serialize;
 use std::fmt::Write as _;
 use std::io::Write;
 
@@ -91,59 +93,54 @@ pub fn parse_all(texts: &[String]) -> Result<Vec<SymOp>> {
         .collect()
 }
 
-fn floats(v: &[Fraction; 3]) -> String {
-    let f: Vec<String> = v.iter().map(|x| format!("{:?}", x.to_f64())).collect();
-    format!("[{}]", f.join(", "))
-}
-
 fn fractions(v: &[Fraction; 3]) -> String {
     let f: Vec<String> = v.iter().map(ToString::to_string).collect();
     f.join(" ")
 }
 
-/// A JSON string literal.
-pub fn json_string(s: &str) -> String {
-    let mut o = String::with_capacity(s.len() + 2);
-    o.push('"');
-    for c in s.chars() {
-        match c {
-            '"' => o.push_str("\\\""),
-            '\\' => o.push_str("\\\\"),
-            c if u32::from(c) < 0x20 => {
-                let _ = write!(o, "\\u{:04x}", u32::from(c));
-            }
-            c => o.push(c),
-        }
-    }
-    o.push('"');
-    o
+/// One operator, a line of the JSON report (fixed keys).
+#[derive(Serialize)]
+struct OpJson {
+    triplet: String,
+    rotation: [[i32; 3]; 3],
+    translation: [f64; 3],
+    #[serde(rename = "type")]
+    rotation_type: i32,
+    axis: [i32; 3],
+    sense: Option<&'static str>,
+    intrinsic: [f64; 3],
+    location: [f64; 3],
+    symbol: String,
 }
 
-/// One operator as a JSON object (one line).
-pub fn json(op: &SymOp) -> String {
-    let info = op.classify();
-    let rows: Vec<String> = op
-        .rotation()
-        .iter()
-        .map(|r| format!("[{}, {}, {}]", r[0], r[1], r[2]))
-        .collect();
-    let sense = info
-        .sense
-        .map_or_else(|| "null".to_owned(), |s| json_string(s.as_str()));
-    format!(
-        "{{\"triplet\": {}, \"rotation\": [{}], \"translation\": {}, \"type\": {}, \"axis\": [{}, {}, {}], \
-         \"sense\": {sense}, \"intrinsic\": {}, \"location\": {}, \"symbol\": {}}}",
-        json_string(&op.to_string()),
-        rows.join(", "),
-        floats(&op.translation()),
-        info.rotation_type.value(),
-        info.axis[0],
-        info.axis[1],
-        info.axis[2],
-        floats(&info.intrinsic),
-        floats(&info.location),
-        json_string(&info.symbol().to_string()),
-    )
+impl OpJson {
+    fn new(op: &SymOp) -> Self {
+        let info = op.classify();
+        let floats = |v: [Fraction; 3]| v.map(|x| x.to_f64());
+        Self {
+            triplet: op.to_string(),
+            rotation: op.rotation(),
+            translation: floats(op.translation()),
+            rotation_type: info.rotation_type.value(),
+            axis: info.axis,
+            sense: info.sense.map(|x| x.as_str()),
+            intrinsic: floats(info.intrinsic),
+            location: floats(info.location),
+            symbol: info.symbol().to_string(),
+        }
+    }
+}
+
+/// The closed group, the last line of the JSON report (fixed keys).
+#[derive(Serialize)]
+struct GroupJson<'a> {
+    order: usize,
+    point_group: &'a str,
+    point_group_order: usize,
+    crystal_system: &'a str,
+    centring_translations: usize,
+    centrosymmetric: bool,
+    operators: Vec<String>,
 }
 
 /// The text report of one operator.
@@ -209,8 +206,7 @@ pub fn render(texts: &[String], as_json: bool, group: bool) -> Result<String> {
     let mut s = String::new();
     for (i, op) in ops.iter().enumerate() {
         if as_json {
-            s.push_str(&json(op));
-            s.push('\n');
+            s += &report::json(&OpJson::new(op), Floats::Point)?;
         } else {
             if i > 0 {
                 s.push('\n');
@@ -227,22 +223,16 @@ pub fn render(texts: &[String], as_json: bool, group: bool) -> Result<String> {
             .map_or_else(|| "?".to_owned(), |c| format!("{c:?}").to_lowercase());
         let centring = g.centring_translations().count();
         if as_json {
-            let list: Vec<String> = g
-                .ops()
-                .iter()
-                .map(|o| json_string(&o.to_string()))
-                .collect();
-            let _ = writeln!(
-                s,
-                "{{\"order\": {}, \"point_group\": {}, \"point_group_order\": {}, \"crystal_system\": {}, \
-                 \"centring_translations\": {centring}, \"centrosymmetric\": {}, \"operators\": [{}]}}",
-                g.order(),
-                json_string(name),
-                pg.order(),
-                json_string(&system),
-                g.is_centrosymmetric(),
-                list.join(", ")
-            );
+            let report = GroupJson {
+                order: g.order(),
+                point_group: name,
+                point_group_order: pg.order(),
+                crystal_system: &system,
+                centring_translations: centring,
+                centrosymmetric: g.is_centrosymmetric(),
+                operators: g.ops().iter().map(ToString::to_string).collect(),
+            };
+            s += &report::json(&report, Floats::Point)?;
         } else {
             let _ = writeln!(
                 s,
