@@ -5,7 +5,6 @@ use rotcore::{
     AxisAngle, Diffractometer, EulerAngleSpec, EulerAngles, GibbsVector, LockedCombination,
     Matrix3, Mrp, Pqr, Quaternion, Rotation3, RotationError, RotationVector, Sign, Vec3,
 };
-use std::fmt::Write as _;
 
 /// Tolerance of the tool's checks: unit norms and orthogonality to 1e-6.
 pub const TOLERANCE: f64 = 1e-6;
@@ -231,39 +230,14 @@ fn parse_unchecked(form: Form, toks: &[&str], opt: Options) -> Result<Quaternion
     let e = |e: RotationError| e.to_string();
     let v3 = |i: usize| Vec3::new(v[i], v[i + 1], v[i + 2]);
     Ok(match form {
-        Form::Matrix => {
-            let m = Matrix3::from_row_major(v.clone().try_into().expect("nine numbers"));
-            let r = if opt.orthonormalize {
-                nearest(&m)?
-            } else {
-                Rotation3::try_from_matrix_with_tolerance(m, TOLERANCE).map_err(e)?
-            };
-            r.to_quaternion()
-        }
+        Form::Matrix => matrix_rotation(&v, opt)?.to_quaternion(),
         Form::Quat => {
             Quaternion::try_new_with_tolerance(v[0], v[1], v[2], v[3], TOLERANCE).map_err(e)?
         }
         Form::AxisAngle => AxisAngle::try_new_with_tolerance(v3(0), opt.angle_in(v[3]), TOLERANCE)
             .map_err(e)?
             .to_quaternion(),
-        Form::RotVec => {
-            let r = v3(0);
-            let scale = if opt.degrees {
-                // Whole turns removed first, as for the other angles.
-                let len = r.norm();
-                let reduced = if len >= 360.0 {
-                    (len % 360.0) / len
-                } else {
-                    1.0
-                };
-                reduced * 1f64.to_radians()
-            } else {
-                1.0
-            };
-            RotationVector::try_new(r * scale)
-                .map_err(e)?
-                .to_quaternion()
-        }
+        Form::RotVec => rotation_vector(v3(0), opt).map_err(e)?.to_quaternion(),
         Form::Gibbs => GibbsVector::try_new(v3(0)).map_err(e)?.to_quaternion(),
         Form::Mrp => Mrp::try_new(v3(0)).map_err(e)?.to_quaternion(),
         Form::Euler(spec) => {
@@ -283,6 +257,36 @@ fn parse_unchecked(form: Form, toks: &[&str], opt: Options) -> Result<Quaternion
                 .to_quaternion()
         }
     })
+}
+
+/// Nine numbers, row-major, as a rotation: checked, or projected with
+/// `--orthonormalize`.
+fn matrix_rotation(v: &[f64], opt: Options) -> Result<Rotation3<f64>, String> {
+    let mut rows = [0.0; 9];
+    rows.copy_from_slice(v);
+    let m = Matrix3::from_row_major(rows);
+    if opt.orthonormalize {
+        nearest(&m)
+    } else {
+        Rotation3::try_from_matrix_with_tolerance(m, TOLERANCE).map_err(|e| e.to_string())
+    }
+}
+
+/// A rotation vector θ·axis; in degrees, whole turns are removed first,
+/// as for the other angles.
+fn rotation_vector(r: Vec3<f64>, opt: Options) -> Result<RotationVector<f64>, RotationError> {
+    let scale = if opt.degrees {
+        let len = r.norm();
+        let reduced = if len >= 360.0 {
+            (len % 360.0) / len
+        } else {
+            1.0
+        };
+        reduced * 1f64.to_radians()
+    } else {
+        1.0
+    };
+    RotationVector::try_new(r * scale)
 }
 
 /// How far from orthogonal (max |MᵀM − I|) `--orthonormalize` accepts: the
@@ -369,59 +373,61 @@ pub fn format(
                 .to_array(),
         ),
         Form::Mrp => out.extend(Mrp::from_quaternion(&q).vector().to_array()),
-        Form::Euler(spec) => {
-            let f = EulerAngles::factorize_quaternion(spec, &q);
-            out.extend(f.angles.angles.map(|a| opt.angle_out(a)));
-            if let Some(lock) = f.gimbal_lock {
-                let name = match lock.combination {
-                    LockedCombination::Sum => "first + third",
-                    LockedCombination::Difference => "third - first",
-                };
-                let zero = match spec.frame {
-                    rotcore::EulerFrame::Extrinsic => "first",
-                    rotcore::EulerFrame::Intrinsic => "third",
-                };
-                notes.gimbal = Some(format!(
-                    "gimbal lock in {spec}: only {name} = {} is determinate; the {zero} angle \
-                     (applied first) is set to 0",
-                    fmt_num(opt.angle_out(lock.value))
-                ));
-            }
-        }
-        Form::Diffractometer => {
-            let f = Diffractometer::factorize(&q.to_rotation());
-            out.extend([f.angles.omega, f.angles.chi, f.angles.phi].map(|a| opt.angle_out(a)));
-            if f.gimbal_lock.is_some() {
-                let which = if f.angles.chi.abs() < 1.0 {
-                    "omega + phi"
-                } else {
-                    "phi - omega"
-                };
-                notes.gimbal = Some(format!(
-                    "gimbal lock (chi = {}): the omega and phi axes coincide; only {which} is \
-                     determinate and phi is set to 0",
-                    fmt_num(opt.angle_out(f.angles.chi))
-                ));
-            }
-        }
+        Form::Euler(spec) => out.extend(euler_angles(spec, &q, opt, notes)),
+        Form::Diffractometer => out.extend(diffractometer_angles(&q, opt, notes)),
         Form::Pqr => {
             let p = Pqr::from_quaternion(&q);
             out.extend(p.diagonal().to_array());
             suffix = Some(p.signs().iter().map(|s| s.to_char()).collect::<String>());
         }
     }
-    let mut s = String::new();
-    for (i, x) in out.iter().enumerate() {
-        if i > 0 {
-            s.push(' ');
-        }
-        let _ = write!(s, "{}", fmt_num(*x));
+    let mut s: Vec<String> = out.into_iter().map(fmt_num).collect();
+    s.extend(suffix);
+    Ok(s.join(" "))
+}
+
+/// The angles of `spec` reaching `q` (a gimbal lock noted in `notes`).
+fn euler_angles(
+    spec: EulerAngleSpec,
+    q: &Quaternion<f64>,
+    opt: Options,
+    notes: &mut Notes,
+) -> [f64; 3] {
+    let f = EulerAngles::factorize_quaternion(spec, q);
+    if let Some(lock) = f.gimbal_lock {
+        let name = match lock.combination {
+            LockedCombination::Sum => "first + third",
+            LockedCombination::Difference => "third - first",
+        };
+        let zero = match spec.frame {
+            rotcore::EulerFrame::Extrinsic => "first",
+            rotcore::EulerFrame::Intrinsic => "third",
+        };
+        notes.gimbal = Some(format!(
+            "gimbal lock in {spec}: only {name} = {} is determinate; the {zero} angle \
+             (applied first) is set to 0",
+            fmt_num(opt.angle_out(lock.value))
+        ));
     }
-    if let Some(w) = suffix {
-        s.push(' ');
-        s.push_str(&w);
+    f.angles.angles.map(|a| opt.angle_out(a))
+}
+
+/// ω, χ, φ reaching `q` (a gimbal lock noted in `notes`).
+fn diffractometer_angles(q: &Quaternion<f64>, opt: Options, notes: &mut Notes) -> [f64; 3] {
+    let f = Diffractometer::factorize(&q.to_rotation());
+    if f.gimbal_lock.is_some() {
+        let which = if f.angles.chi.abs() < 1.0 {
+            "omega + phi"
+        } else {
+            "phi - omega"
+        };
+        notes.gimbal = Some(format!(
+            "gimbal lock (chi = {}): the omega and phi axes coincide; only {which} is \
+             determinate and phi is set to 0",
+            fmt_num(opt.angle_out(f.angles.chi))
+        ));
     }
-    Ok(s)
+    [f.angles.omega, f.angles.chi, f.angles.phi].map(|a| opt.angle_out(a))
 }
 
 /// The shortest text that reads back as the same f64 (no `-0`).

@@ -10,6 +10,7 @@ use crate::structure::{self, Format};
 use crate::traj::{self, FrameArgs};
 use rotcore::{RigidTransform, Trim, Vec3};
 use serde::Serialize;
+use std::collections::HashMap;
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
@@ -293,6 +294,38 @@ struct Pairs<'a> {
     fixed: Vec<&'a Atom>,
 }
 
+/// One side of a pairing, for its messages: the file, the model, how
+/// many atoms the selection found there and which of them have no partner.
+struct Side<'a> {
+    path: &'a Path,
+    model: i64,
+    selected: usize,
+    unpaired: Vec<String>,
+}
+
+impl Side<'_> {
+    /// Up to five of the unpaired atoms, and how many there are in all.
+    fn sample(&self) -> String {
+        let v = &self.unpaired;
+        let mut s = v.iter().take(5).cloned().collect::<Vec<_>>().join(", ");
+        if v.len() > 5 {
+            let _ = write!(s, ", ... ({} in all)", v.len());
+        }
+        s
+    }
+
+    /// "FILE model K has N (a, b, ...)" for the no-pairs error.
+    fn has(&self) -> String {
+        let which = if self.selected == 0 {
+            "none".to_owned()
+        } else {
+            self.sample()
+        };
+        let (p, k, n) = (self.path.display(), self.model, self.selected);
+        format!("{p} model {k} has {n} ({which})")
+    }
+}
+
 /// Pairs the selected atoms of two models by key, in MOVING's order.
 fn pair<'a>(
     m: &'a Loaded,
@@ -302,10 +335,9 @@ fn pair<'a>(
     sel: Selection,
     role: &str,
 ) -> Result<Pairs<'a>> {
-    let (ml, _) = atoms::index_model(&m.atoms, mm, sel)
-        .map_err(|e| Error::input(format!("{}: {e}", m.path.display())))?;
-    let (fl, fmap) = atoms::index_model(&f.atoms, fm, sel)
-        .map_err(|e| Error::input(format!("{}: {e}", f.path.display())))?;
+    let in_file = |l: &Loaded, e: String| Error::input(format!("{}: {e}", l.path.display()));
+    let (ml, _) = atoms::index_model(&m.atoms, mm, sel).map_err(|e| in_file(m, e))?;
+    let (fl, fmap) = atoms::index_model(&f.atoms, fm, sel).map_err(|e| in_file(f, e))?;
     let mut out = Pairs {
         moving: Vec::new(),
         fixed: Vec::new(),
@@ -313,63 +345,57 @@ fn pair<'a>(
     let mut missing = Vec::new();
     let mut found = vec![false; fl.len()];
     for a in &ml {
-        match fmap.get(&a.key()) {
-            Some(&j) => {
-                out.moving.push(a);
-                out.fixed.push(fl[j]);
-                found[j] = true;
-            }
-            None => missing.push(atoms::describe(&a.key())),
+        if let Some(&j) = fmap.get(&a.key()) {
+            out.moving.push(a);
+            out.fixed.push(fl[j]);
+            found[j] = true;
+        } else {
+            missing.push(atoms::describe(&a.key()));
         }
     }
-    let extra: Vec<String> = fl
-        .iter()
-        .zip(&found)
-        .filter(|(_, f)| !**f)
-        .map(|(a, _)| atoms::describe(&a.key()))
-        .collect();
-    let sample = |v: &[String]| {
-        let mut s = v.iter().take(5).cloned().collect::<Vec<_>>().join(", ");
-        if v.len() > 5 {
-            let _ = write!(s, ", ... ({} in all)", v.len());
-        }
-        s
-    };
+    let extra = fl.iter().zip(&found).filter(|(_, f)| !**f);
+    let sides = [
+        Side {
+            path: &m.path,
+            model: mm,
+            selected: ml.len(),
+            unpaired: missing,
+        },
+        Side {
+            path: &f.path,
+            model: fm,
+            selected: fl.len(),
+            unpaired: extra.map(|(a, _)| atoms::describe(&a.key())).collect(),
+        },
+    ];
     if out.moving.is_empty() {
         return Err(Error::input(format!(
-            "no {role} atoms ({}) pair up: {} model {mm} has {} ({}), {} model {fm} has {} ({}); \
+            "no {role} atoms ({}) pair up: {}, {}; \
              atoms are paired by chain, residue number, insertion code and name",
             sel.name(),
-            m.path.display(),
-            ml.len(),
-            if ml.is_empty() {
-                "none".to_owned()
-            } else {
-                sample(&missing)
-            },
-            f.path.display(),
-            fl.len(),
-            if fl.is_empty() {
-                "none".to_owned()
-            } else {
-                sample(&extra)
-            },
+            sides[0].has(),
+            sides[1].has(),
         )));
     }
     warn_residue_names(&out, role);
-    if !missing.is_empty() || !extra.is_empty() {
-        eprintln!(
-            "warning: {} {role} atoms paired; {} of {} have no partner ({}), {} of {} have none ({})",
-            out.moving.len(),
-            missing.len(),
-            m.path.display(),
-            sample(&missing),
-            extra.len(),
-            f.path.display(),
-            sample(&extra)
-        );
-    }
+    warn_unpaired(out.moving.len(), &sides, role);
     Ok(out)
+}
+
+/// Warns when some selected atoms of either side have no partner.
+fn warn_unpaired(paired: usize, [m, f]: &[Side<'_>; 2], role: &str) {
+    if m.unpaired.is_empty() && f.unpaired.is_empty() {
+        return;
+    }
+    eprintln!(
+        "warning: {paired} {role} atoms paired; {} of {} have no partner ({}), {} of {} have none ({})",
+        m.unpaired.len(),
+        m.path.display(),
+        m.sample(),
+        f.unpaired.len(),
+        f.path.display(),
+        f.sample()
+    );
 }
 
 /// Refuses a fit set that does not determine a rotation: fewer than 3
@@ -715,58 +741,62 @@ impl Args {
                 path.display()
             )));
         }
+        // Parse: the output (refused before any work), the file, the fit set.
         let mut outputs = Outputs::new(&[path]);
         let slot = outputs.open_if(self.output.as_ref(), Some(path))?;
         let e = load(path, format_for(&self.format, 0, 1, path)?)?;
         let reference = e.model(Some(self.reference.unwrap_or(1)))?;
         let ens = Ensemble::new(&e, reference, self.select, self.weights)?;
         if !self.allow_degenerate {
-            // The reference's fit set decides every model's rotation.
-            let n = ens.atoms;
-            let r = &ens.coords[ens.reference * n..(ens.reference + 1) * n];
-            let p: Vec<[f64; 3]> = r.iter().map(|p| p.map(f64::from)).collect();
-            determined(&p, self.select, path)?;
+            ens.determined(self.select, path)?;
         }
+        // Compute: every model's fit on the device, said on standard error.
         let w = rotgpu::Workload::Align;
         let (rotator, on) = crate::device::batch(self.device, self.weights == WeightKind::Mass, w)?;
         eprintln!("{} models fitted on {on}", ens.models.len());
         let fits = ens.fit(&rotator, path)?;
+        // Write, report, commit.
         if let Some(slot) = slot {
             let text = write_models(&e, &ens.models, &fits)?;
             outputs.write(slot, text.as_bytes())?;
         }
-        let mut s = String::new();
-        if self.json {
-            let models = ens.models.iter().zip(&fits);
-            let report = EnsembleJson {
-                reference,
-                models: models
-                    .map(|(&model, f)| ModelJson {
-                        model,
-                        rmsd: f.rmsd,
-                        atoms: ens.atoms,
-                    })
-                    .collect(),
-            };
-            s = report::json(&report, Floats::Shortest)?;
-        } else {
-            let _ = writeln!(
-                s,
-                "{} models onto model {reference} over {} {} atoms",
-                ens.models.len(),
-                ens.atoms,
-                self.select.name()
-            );
-            let _ = writeln!(s, "model  RMSD/Å");
-            for (k, f) in ens.models.iter().zip(&fits) {
-                let _ = writeln!(s, "{k:>5}  {:.4}", f.rmsd);
-            }
-            if let Some(out) = &self.output {
-                let _ = writeln!(s, "wrote {} with every model aligned", out.display());
-            }
-        }
-        outputs.report(&s);
+        outputs.report(&self.ensemble_report(&ens, &fits, reference)?);
         outputs.commit()
+    }
+
+    /// The report of an ensemble fit: JSON (fixed keys) or a table.
+    fn ensemble_report(
+        &self,
+        ens: &Ensemble,
+        fits: &[rotgpu::FrameFit],
+        reference: i64,
+    ) -> Result<String> {
+        let rows = ens.models.iter().zip(fits);
+        if self.json {
+            let models = rows.map(|(&model, f)| ModelJson {
+                model,
+                rmsd: f.rmsd,
+                atoms: ens.atoms,
+            });
+            let models = models.collect();
+            return report::json(&EnsembleJson { reference, models }, Floats::Shortest);
+        }
+        let mut s = String::new();
+        let _ = writeln!(
+            s,
+            "{} models onto model {reference} over {} {} atoms",
+            ens.models.len(),
+            ens.atoms,
+            self.select.name()
+        );
+        let _ = writeln!(s, "model  RMSD/Å");
+        for (k, f) in rows {
+            let _ = writeln!(s, "{k:>5}  {:.4}", f.rmsd);
+        }
+        if let Some(out) = &self.output {
+            let _ = writeln!(s, "wrote {} with every model aligned", out.display());
+        }
+        Ok(s)
     }
 }
 
@@ -802,60 +832,14 @@ impl Ensemble {
             .iter()
             .map(|&k| atoms::index_model(&e.atoms, k, sel).map_err(in_file))
             .collect::<Result<_>>()?;
-        // The reference's atoms that every model has.
-        let common: Vec<&Atom> = rl
-            .iter()
-            .copied()
-            .filter(|a| {
-                let key = a.key();
-                maps.iter().all(|(_, m)| m.contains_key(&key))
-            })
-            .collect();
-        if common.is_empty() {
-            return Err(Error::input(format!(
-                "{file}: no {} atoms of model {reference} are present in every model \
-                 (model {reference} has {}); atoms are paired by chain, residue number, \
-                 insertion code and name",
-                sel.name(),
-                rl.len()
-            )));
-        }
-        if common.len() < rl.len() {
-            let gone: Vec<String> = rl
-                .iter()
-                .filter(|a| !common.iter().any(|c| std::ptr::eq(*c, **a)))
-                .take(5)
-                .map(|a| atoms::describe(&a.key()))
-                .collect();
-            eprintln!(
-                "warning: {} of the {} {} atoms of model {reference} are missing from some models \
-                 (e.g. {}); fitting on the {} common to all",
-                rl.len() - common.len(),
-                rl.len(),
-                sel.name(),
-                gone.join(", "),
-                common.len()
-            );
-        }
-        #[allow(clippy::cast_precision_loss)]
-        let n = common.len() as f64;
-        let origin = common.iter().fold([0.0; 3], |s, a| {
-            [
-                s[0] + a.xyz[0] / n,
-                s[1] + a.xyz[1] / n,
-                s[2] + a.xyz[2] / n,
-            ]
-        });
+        let common = common_atoms(e, &rl, &maps, reference, sel)?;
+        let origin = centroid(&common);
         let mut coords = Vec::with_capacity(models.len() * common.len());
         for (list, map) in &maps {
             for a in &common {
                 let b = list[map[&a.key()]];
                 #[allow(clippy::cast_possible_truncation)]
-                coords.push([
-                    (b.xyz[0] - origin[0]) as f32,
-                    (b.xyz[1] - origin[1]) as f32,
-                    (b.xyz[2] - origin[2]) as f32,
-                ]);
+                coords.push(std::array::from_fn(|i| (b.xyz[i] - origin[i]) as f32));
             }
         }
         let weights = match kind {
@@ -876,6 +860,15 @@ impl Ensemble {
             origin,
             weights,
         })
+    }
+
+    /// Refuses a reference whose fit set does not determine a rotation
+    /// (it decides every model's rotation).
+    fn determined(&self, sel: Selection, path: &Path) -> Result {
+        let n = self.atoms;
+        let r = &self.coords[self.reference * n..(self.reference + 1) * n];
+        let p: Vec<[f64; 3]> = r.iter().map(|p| p.map(f64::from)).collect();
+        determined(&p, sel, path)
     }
 
     /// Fits every model onto the reference through `rotator` (with a
@@ -907,6 +900,67 @@ impl Ensemble {
         }
         Ok(fits)
     }
+}
+
+/// The atoms of the reference's list `rl` that every model has (a
+/// warning names some that are missing somewhere).
+fn common_atoms<'a>(
+    e: &Loaded,
+    rl: &[&'a Atom],
+    maps: &[(Vec<&Atom>, HashMap<atoms::Key, usize>)],
+    reference: i64,
+    sel: Selection,
+) -> Result<Vec<&'a Atom>> {
+    let file = e.path.display();
+    let common: Vec<&Atom> = rl
+        .iter()
+        .copied()
+        .filter(|a| {
+            let key = a.key();
+            maps.iter().all(|(_, m)| m.contains_key(&key))
+        })
+        .collect();
+    if common.is_empty() {
+        return Err(Error::input(format!(
+            "{file}: no {} atoms of model {reference} are present in every model \
+             (model {reference} has {}); atoms are paired by chain, residue number, \
+             insertion code and name",
+            sel.name(),
+            rl.len()
+        )));
+    }
+    if common.len() < rl.len() {
+        let gone: Vec<String> = rl
+            .iter()
+            .filter(|a| !common.iter().any(|c| std::ptr::eq(*c, **a)))
+            .take(5)
+            .map(|a| atoms::describe(&a.key()))
+            .collect();
+        eprintln!(
+            "warning: {} of the {} {} atoms of model {reference} are missing from some models \
+             (e.g. {}); fitting on the {} common to all",
+            rl.len() - common.len(),
+            rl.len(),
+            sel.name(),
+            gone.join(", "),
+            common.len()
+        );
+    }
+    Ok(common)
+}
+
+/// The centroid of the atoms (each coordinate divided by the count as it
+/// is summed).
+fn centroid(atoms: &[&Atom]) -> [f64; 3] {
+    #[allow(clippy::cast_precision_loss)]
+    let n = atoms.len() as f64;
+    atoms.iter().fold([0.0; 3], |s, a| {
+        [
+            s[0] + a.xyz[0] / n,
+            s[1] + a.xyz[1] / n,
+            s[2] + a.xyz[2] / n,
+        ]
+    })
 }
 
 /// The text of `e` with every model moved by its own fit, every other
