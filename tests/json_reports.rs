@@ -82,9 +82,32 @@ fn number_tokens(text: &str) -> Vec<&str> {
     out
 }
 
+/// Every `,` and `:` outside strings is followed by one space (`", "`
+/// between items, `": "` after a key), and the text is one line.
+fn assert_spaced(text: &str) {
+    let (b, mut in_string, mut i) = (text.trim_end().as_bytes(), false, 0);
+    assert!(!text.trim_end().contains('\n'), "{text}");
+    while i < b.len() {
+        match b[i] {
+            b'\\' if in_string => i += 1,
+            b'"' => in_string = !in_string,
+            b',' | b':' if !in_string => {
+                assert!(
+                    b.get(i + 1) == Some(&b' ') && b.get(i + 2) != Some(&b' '),
+                    "{text}"
+                );
+            }
+            b' ' if !in_string => assert!(matches!(b[i - 1], b',' | b':'), "{text}"),
+            _ => {}
+        }
+        i += 1;
+    }
+}
+
 /// Each number is Rust's `{}` of the f64 it reads as (`0` for ±0), or of
 /// the f32 it reads as (frame times).
 fn assert_rust_numbers(text: &str) {
+    assert_spaced(text);
     for t in number_tokens(text) {
         let x: f64 = t.parse().unwrap();
         let f64_text = if x == 0.0 {
@@ -210,6 +233,7 @@ fn symop_reports_read_back_with_fixed_keys() {
     let out = ok(&["symop", "-y,x-y,z+1/3", "y,x,-z", "--group", "--json"]);
     let lines: Vec<&str> = out.lines().collect();
     assert_eq!(lines.len(), 3, "{out}");
+    lines.iter().for_each(|l| assert_spaced(l));
     let op_keys = [
         "triplet",
         "rotation",
