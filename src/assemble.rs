@@ -19,9 +19,10 @@ mod pdb;
 
 use crate::error::{Error, Result};
 use crate::output::Outputs;
+pub use crate::structure::crystal::{Crystal, Operator, Part};
 use crate::structure::{self, Format};
 use rayon::prelude::*;
-use rotcore::{CartesianOp, Matrix3, UnitCell, Vec3};
+use rotcore::{CartesianOp, Matrix3, Vec3};
 use std::io::Write;
 use std::path::PathBuf;
 use std::time::Instant;
@@ -85,45 +86,6 @@ pub struct Args {
     format: Option<Format>,
 }
 
-/// A named Cartesian operator `p ↦ M p + t` (`M` orthogonal, proper or
-/// improper): the name it has in the file (`1`, `X0`, `1x2`, an SMTRY
-/// serial, a triplet) and the rotcore operator.
-#[derive(Clone, Debug)]
-pub struct Operator {
-    /// Its name in the file.
-    pub name: String,
-    /// The operator, as the file writes it (not projected).
-    pub op: CartesianOp<f64>,
-}
-
-impl Operator {
-    /// From three rows `m11 m12 m13 t1` … (BIOMT, SMTRY, oper_list).
-    pub fn from_rows(name: String, m: [[f64; 4]; 3]) -> Self {
-        Self {
-            name,
-            op: CartesianOp::from_rows(m),
-        }
-    }
-}
-
-/// One line of an assembly: operators applied to a list of chains.
-#[derive(Clone, Debug)]
-pub struct Part {
-    /// The operators, in order.
-    pub ops: Vec<Operator>,
-    /// The chains (mmCIF label_asym_id, PDB chain ID); empty: every chain.
-    pub chains: Vec<String>,
-}
-
-/// An assembly of the file.
-#[derive(Clone, Debug)]
-pub struct Assembly {
-    /// Its id.
-    pub id: String,
-    /// Its parts.
-    pub parts: Vec<Part>,
-}
-
 /// What a reader finds, whatever the format.
 pub struct Model {
     /// Atom positions (first model), file order.
@@ -135,54 +97,11 @@ pub struct Model {
     /// Per atom: its author chain (PDB chain, mmCIF auth_asym_id) as an
     /// index of its own.
     pub auth: Vec<u32>,
-    /// The unit cell, when the file has one.
-    pub cell: Option<UnitCell<f64>>,
-    /// The assemblies.
-    pub assemblies: Vec<Assembly>,
-    /// The space-group operators (Cartesian), or why there are none.
-    pub symmetry: std::result::Result<Vec<Operator>, String>,
+    /// The cell, space group and assemblies, as the one reader of the
+    /// format read them.
+    pub crystal: Crystal,
     /// Things the output will not carry (for a note on standard error).
     pub notes: Vec<String>,
-}
-
-/// The Cartesian operators of symmetry operators `ops` in `cell`, each
-/// named by its triplet: the one conversion of both readers (an operator
-/// list in the file, or the space group's from its symbol).
-///
-/// # Errors
-/// The operator that `cell` cannot carry (another crystal system).
-pub fn cartesian_operators<'o>(
-    ops: impl IntoIterator<Item = &'o rotcore::SymOp>,
-    cell: &UnitCell<f64>,
-) -> std::result::Result<Vec<Operator>, String> {
-    ops.into_iter()
-        .map(|op| {
-            let co = cell
-                .cartesian_op(op)
-                .map_err(|e| format!("symmetry operator {op}: {e}"))?;
-            Ok(Operator {
-                name: op.to_string(),
-                op: co,
-            })
-        })
-        .collect()
-}
-
-/// The operators of the space group named `symbol` (H-M in either setting,
-/// or Hall) in `cell`: what `--symmetry` uses when the file carries only
-/// the symbol (CRYST1 columns 56–66, `_symmetry.space_group_name_H-M`).
-/// A bare symbol means the setting gemmi and cctbx read (origin choice 1;
-/// hexagonal or rhombohedral axes as the cell's angles say).
-///
-/// # Errors
-/// An unknown symbol, or an operator the cell cannot carry.
-pub fn space_group_operators(
-    symbol: &str,
-    cell: &UnitCell<f64>,
-) -> std::result::Result<Vec<Operator>, String> {
-    let sg = rotcore::SpaceGroup::from_symbol_for_cell(symbol, cell)
-        .map_err(|e| format!("space group {symbol:?}: {e}"))?;
-    cartesian_operators(sg.operators().ops(), cell)
 }
 
 /// Interns names in order of first appearance.
@@ -381,7 +300,7 @@ fn select_parts(model: &Model, a: &Args) -> Result<(String, Vec<Part>, bool)> {
     if let Some(path) = &a.ops {
         let text = std::fs::read_to_string(path)
             .map_err(|e| Error::io(format!("{}: {e}", path.display())))?;
-        let ops = expr::read_ops_file(&text, model.cell.as_ref())
+        let ops = expr::read_ops_file(&text, model.crystal.cell.as_ref())
             .map_err(|e| Error::input(format!("{}: {e}", path.display())))?;
         let label = format!("operators of {}", path.display());
         return Ok((
@@ -395,10 +314,11 @@ fn select_parts(model: &Model, a: &Args) -> Result<(String, Vec<Part>, bool)> {
     }
     if a.symmetry {
         let ops = model
+            .crystal
             .symmetry
             .clone()
             .map_err(|e| Error::input(format!("--symmetry: {e}")))?;
-        if model.cell.is_none() {
+        if model.crystal.cell.is_none() {
             return Err(Error::input(
                 "--symmetry: the file has no unit cell (CRYST1 or _cell)",
             ));
@@ -412,20 +332,26 @@ fn select_parts(model: &Model, a: &Args) -> Result<(String, Vec<Part>, bool)> {
             true,
         ));
     }
-    if model.assemblies.is_empty() {
+    if model.crystal.assemblies.is_empty() {
         return Err(Error::input(
             "the file has no assembly (no _pdbx_struct_assembly_gen or REMARK 350 BIOMT); \
              use --symmetry or --ops FILE",
         ));
     }
     let asm = match &a.assembly {
-        None => &model.assemblies[0],
+        None => &model.crystal.assemblies[0],
         Some(id) => model
+            .crystal
             .assemblies
             .iter()
             .find(|x| x.id == *id)
             .ok_or_else(|| {
-                let ids: Vec<&str> = model.assemblies.iter().map(|x| x.id.as_str()).collect();
+                let ids: Vec<&str> = model
+                    .crystal
+                    .assemblies
+                    .iter()
+                    .map(|x| x.id.as_str())
+                    .collect();
                 Error::input(format!(
                     "no assembly {id:?} in the file (it has {})",
                     ids.join(", ")
@@ -569,7 +495,7 @@ fn layout(job: &Job<'_>) -> Result<Layout> {
     let (copies, n_chains) = name_copies(model, &members, &plan);
     let shifts = copies
         .iter()
-        .map(|c| match (&model.cell, job.pack) {
+        .map(|c| match (&model.crystal.cell, job.pack) {
             (Some(cell), true) => {
                 let points = members[c.chain as usize]
                     .iter()

@@ -1,18 +1,15 @@
 //! mmCIF for `rot assemble`, on the one reader
 //! ([`crate::structure::cif::Document`], first data block): the
-//! atoms (first model), `_pdbx_struct_assembly_gen` +
-//! `_pdbx_struct_oper_list`, `_space_group_symop.operation_xyz` /
-//! `_symmetry_equiv.pos_as_xyz` with `_cell`; writers that replace the
+//! atoms (first model) and the crystal as the structure model interprets
+//! it ([`Crystal::from_cif`]: `_cell`, the space group,
+//! `_pdbx_struct_assembly_gen` + `_pdbx_struct_oper_list`); writers that replace the
 //! `_atom_site` loop (and `_atom_site_anisotrop`, tensors rotated) by the
 //! copies (every other category kept) or build one from PDB records.
 
 use super::pdb;
-use super::{
-    coordinate_text, expr, write_copies, Assembly, CopyPlan, Model, Names, Operator, Part, Placed,
-};
+use super::{coordinate_text, write_copies, CopyPlan, Crystal, Model, Names, Placed};
 use crate::error::{Error, Result};
 use crate::structure::cif::{Document, Table, Tok};
-use rotcore::{SymOp, UnitCell};
 use std::collections::HashMap;
 use std::io::Write;
 
@@ -76,161 +73,6 @@ fn aniso_of(
         label: col("pdbx_label_asym_id"),
         auth: col("pdbx_auth_asym_id"),
     })
-}
-
-fn cell_of(doc: &Document<'_>) -> std::result::Result<Option<UnitCell<f64>>, String> {
-    let names = [
-        "length_a",
-        "length_b",
-        "length_c",
-        "angle_alpha",
-        "angle_beta",
-        "angle_gamma",
-    ];
-    let v: Vec<Option<f64>> = names
-        .iter()
-        .map(|n| doc.number(&format!("_cell.{n}")))
-        .collect();
-    if v.iter().all(Option::is_none) {
-        return Ok(None);
-    }
-    let v: Vec<f64> = v
-        .into_iter()
-        .collect::<Option<_>>()
-        .ok_or_else(|| "_cell is incomplete".to_owned())?;
-    if v[..3] == [1.0, 1.0, 1.0] {
-        return Ok(None);
-    }
-    UnitCell::try_new(v[0], v[1], v[2], v[3], v[4], v[5])
-        .map(Some)
-        .map_err(|e| format!("_cell: {e}"))
-}
-
-fn oper_list(doc: &Document<'_>) -> std::result::Result<Vec<Operator>, String> {
-    let Some(t) = doc.table("_pdbx_struct_oper_list.id") else {
-        return Ok(Vec::new());
-    };
-    let id = t.col("id").ok_or("_pdbx_struct_oper_list.id is missing")?;
-    let mut cols = [[0usize; 4]; 3];
-    for (i, row) in cols.iter_mut().enumerate() {
-        for (j, c) in row.iter_mut().enumerate() {
-            let tag = if j < 3 {
-                format!("_pdbx_struct_oper_list.matrix[{}][{}]", i + 1, j + 1)
-            } else {
-                format!("_pdbx_struct_oper_list.vector[{}]", i + 1)
-            };
-            *c = t
-                .tags
-                .iter()
-                .position(|x| *x == tag)
-                .ok_or_else(|| format!("{tag} is missing"))?;
-        }
-    }
-    let mut ops = Vec::new();
-    for r in 0..t.rows() {
-        let name = doc.get(t, r, id).unwrap_or("?").to_owned();
-        let mut m = [[0.0; 4]; 3];
-        for i in 0..3 {
-            for j in 0..4 {
-                let v = doc.get(t, r, cols[i][j]).unwrap_or("");
-                m[i][j] = v
-                    .parse::<f64>()
-                    .ok()
-                    .filter(|x| x.is_finite())
-                    .ok_or_else(|| {
-                        format!("_pdbx_struct_oper_list {name}: {v:?} is not a number")
-                    })?;
-            }
-        }
-        ops.push(Operator::from_rows(name, m));
-    }
-    Ok(ops)
-}
-
-fn assemblies(doc: &Document<'_>) -> std::result::Result<Vec<Assembly>, String> {
-    let Some(t) = doc.table("_pdbx_struct_assembly_gen.oper_expression") else {
-        return Ok(Vec::new());
-    };
-    let table = oper_list(doc)?;
-    let (ia, ie, il) = (
-        t.col("assembly_id")
-            .ok_or("_pdbx_struct_assembly_gen.assembly_id is missing")?,
-        t.col("oper_expression")
-            .ok_or("oper_expression is missing")?,
-        t.col("asym_id_list")
-            .ok_or("_pdbx_struct_assembly_gen.asym_id_list is missing")?,
-    );
-    let mut out: Vec<Assembly> = Vec::new();
-    for r in 0..t.rows() {
-        let id = doc.get(t, r, ia).unwrap_or("?").to_owned();
-        let e = doc.get(t, r, ie).unwrap_or("");
-        let groups = expr::parse_expression(e)?;
-        let ops = expr::combine(&groups, &table).map_err(|x| format!("assembly {id}: {x}"))?;
-        let chains = doc
-            .get(t, r, il)
-            .unwrap_or("")
-            .split(',')
-            .map(str::trim)
-            .filter(|c| !c.is_empty())
-            .map(str::to_owned)
-            .collect();
-        let part = Part { ops, chains };
-        match out.iter_mut().find(|a| a.id == id) {
-            Some(a) => a.parts.push(part),
-            None => out.push(Assembly {
-                id,
-                parts: vec![part],
-            }),
-        }
-    }
-    Ok(out)
-}
-
-/// The space-group operators: the file's list (`_space_group_symop`,
-/// `_symmetry_equiv`), else the group named by its H-M or Hall symbol.
-fn symmetry(
-    doc: &Document<'_>,
-    cell: Option<&UnitCell<f64>>,
-) -> std::result::Result<Vec<Operator>, String> {
-    let list = [
-        "_space_group_symop.operation_xyz",
-        "_symmetry_equiv.pos_as_xyz",
-        "_symmetry_equiv_pos_as_xyz",
-        "_space_group_symop_operation_xyz",
-    ]
-    .iter()
-    .find_map(|tag| doc.find(tag));
-    let symbol = [
-        "_symmetry.space_group_name_H-M",
-        "_space_group.name_H-M_alt",
-        "_symmetry_space_group_name_H-M",
-        "_space_group.name_Hall",
-        "_symmetry.space_group_name_Hall",
-        "_symmetry_space_group_name_Hall",
-    ]
-    .iter()
-    .find_map(|tag| doc.find(tag).and_then(|(t, c)| doc.get(t, 0, c)))
-    .filter(|s| !s.trim().is_empty());
-    let cell = match (list, symbol, cell) {
-        (None, None, _) => {
-            return Err("the file has no _space_group_symop.operation_xyz, \
-                 _symmetry_equiv.pos_as_xyz or space-group symbol"
-                .to_owned())
-        }
-        (_, _, None) => return Err("the file has no _cell".to_owned()),
-        (_, _, Some(cell)) => cell,
-    };
-    let Some((t, c)) = list else {
-        return crate::assemble::space_group_operators(symbol.unwrap_or_default(), cell);
-    };
-    let ops = (0..t.rows())
-        .map(|r| {
-            let s = doc.get(t, r, c).unwrap_or("");
-            s.parse::<SymOp>()
-                .map_err(|e| format!("symmetry operator {s:?}: {e}"))
-        })
-        .collect::<std::result::Result<Vec<_>, _>>()?;
-    crate::assemble::cartesian_operators(&ops, cell)
 }
 
 /// Per label chain: the author chain of its first atom.
@@ -407,9 +249,7 @@ pub fn read(text: &str) -> std::result::Result<(Model, Source<'_>), String> {
     if rows.len() < t.rows() {
         notes.push("only the first model is assembled".to_owned());
     }
-    let cell = cell_of(&doc)?;
-    let assemblies = assemblies(&doc)?;
-    let symmetry = symmetry(&doc, cell.as_ref());
+    let crystal = Crystal::from_cif(&doc)?;
     let aniso = aniso_of(&doc, atom_site, &rows, id_col);
     let regions = regions_noted(&doc, aniso.is_some(), &mut notes);
     let labels = chains.into_vec();
@@ -419,9 +259,7 @@ pub fn read(text: &str) -> std::result::Result<(Model, Source<'_>), String> {
         chain,
         chains: labels.clone(),
         auth: auth_of,
-        cell,
-        assemblies,
-        symmetry,
+        crystal,
         notes,
     };
     Ok((
@@ -1015,7 +853,7 @@ fn cols(line: &str, a: usize, b: usize) -> &str {
 /// The cell and space group of a PDB input, as mmCIF items.
 fn write_pdb_header(src: &pdb::Source<'_>, model: &Model, out: &mut dyn Write) -> Result<()> {
     writeln!(out, "data_assembly\n#")?;
-    if let Some(c) = &model.cell {
+    if let Some(c) = &model.crystal.cell {
         let [a, b, cc] = c.lengths();
         let [al, be, ga] = c.angles();
         writeln!(

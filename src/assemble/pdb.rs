@@ -1,13 +1,13 @@
-//! PDB for `rot assemble`: atoms of the first model, REMARK 350 BIOMT
-//! (assemblies), REMARK 290 SMTRY (space-group operators, Cartesian) and
-//! CRYST1, CONECT; the writer copies each ATOM/HETATM (and ANISOU) record
+//! PDB for `rot assemble`: atoms of the first model, the crystal the one
+//! PDB reader interpreted (CRYST1, REMARK 350 BIOMT, REMARK 290 SMTRY:
+//! [`crate::structure::crystal`]), CONECT; the writer copies each ATOM/HETATM (and ANISOU) record
 //! with a new serial, chain and coordinates, and each CONECT record once per
 //! operator whose copies hold its atoms, with the new serials.
 
-use super::{write_copies, Assembly, Model, Names, Operator, Part, Placed};
+use super::{write_copies, Model, Names, Placed};
 use crate::error::{Error, Result};
-use crate::structure::{self, pdb::Pdb, Parsed};
-use rotcore::{Matrix3, UnitCell};
+use crate::structure::{self, Parsed};
+use rotcore::Matrix3;
 use std::io::Write;
 
 /// One atom record and its ANISOU record.
@@ -58,161 +58,6 @@ fn cols(line: &str, a: usize, b: usize) -> &str {
     line.get(a..b.min(line.len())).unwrap_or("")
 }
 
-fn number(line: &str, a: usize, b: usize, what: &str) -> std::result::Result<f64, String> {
-    let t = cols(line, a, b).trim();
-    t.parse::<f64>()
-        .ok()
-        .filter(|v| v.is_finite())
-        .ok_or_else(|| format!("{what} {t:?} (columns {}-{}) is not a number", a + 1, b))
-}
-
-/// BIOMT/SMTRY rows `TAGn serial a b c t` into operators.
-#[derive(Default)]
-struct Rows {
-    pending: Vec<(String, [[f64; 4]; 3], u8)>,
-}
-
-impl Rows {
-    /// Adds one row; returns the operator when its third row arrives.
-    fn add(&mut self, toks: &[&str], tag: &str) -> std::result::Result<Option<Operator>, String> {
-        let row = toks
-            .first()
-            .and_then(|t| t.strip_prefix(tag))
-            .and_then(|d| d.parse::<usize>().ok())
-            .filter(|d| (1..=3).contains(d))
-            .ok_or_else(|| format!("bad {tag} record"))?;
-        if toks.len() < 6 {
-            return Err(format!("{tag}{row}: expected a serial and four numbers"));
-        }
-        let serial = toks[1].to_owned();
-        let mut v = [0.0; 4];
-        for (k, t) in toks[2..6].iter().enumerate() {
-            v[k] = t
-                .parse::<f64>()
-                .ok()
-                .filter(|x| x.is_finite())
-                .ok_or_else(|| format!("{tag}{row} {serial}: {t:?} is not a number"))?;
-        }
-        let i = match self.pending.iter().position(|p| p.0 == serial) {
-            Some(i) => i,
-            None => {
-                self.pending.push((serial.clone(), [[0.0; 4]; 3], 0));
-                self.pending.len() - 1
-            }
-        };
-        let p = &mut self.pending[i];
-        p.1[row - 1] = v;
-        p.2 |= 1 << (row - 1);
-        if p.2 == 0b111 {
-            let (name, m, _) = self.pending.remove(i);
-            return Ok(Some(Operator::from_rows(name, m)));
-        }
-        Ok(None)
-    }
-}
-
-fn chain_list(s: &str) -> impl Iterator<Item = String> + '_ {
-    s.split(',')
-        .map(str::trim)
-        .filter(|c| !c.is_empty())
-        .map(str::to_owned)
-}
-
-/// What the records besides the atoms say: the cell and space group
-/// (CRYST1), the assemblies (REMARK 350), the space-group operators
-/// (REMARK 290 SMTRY), the CONECT lines.
-#[derive(Default)]
-struct Header<'a> {
-    cell: Option<UnitCell<f64>>,
-    space_group: String,
-    assemblies: Vec<Assembly>,
-    smtry: Vec<Operator>,
-    conect: Vec<&'a str>,
-}
-
-/// CRYST1: the cell (none for the PDB's 1 1 1 90 90 90 placeholder) and
-/// the space-group symbol of columns 56–66.
-fn cryst1(line: &str, h: &mut Header<'_>) -> std::result::Result<(), String> {
-    let v: Vec<f64> = [(6, 15), (15, 24), (24, 33), (33, 40), (40, 47), (47, 54)]
-        .iter()
-        .map(|&(a, b)| number(line, a, b, "CRYST1 value"))
-        .collect::<std::result::Result<_, _>>()?;
-    h.space_group = cols(line, 55, 66).trim().to_owned();
-    if v[..3] != [1.0, 1.0, 1.0] {
-        h.cell = Some(
-            UnitCell::try_new(v[0], v[1], v[2], v[3], v[4], v[5])
-                .map_err(|e| format!("CRYST1: {e}"))?,
-        );
-    }
-    Ok(())
-}
-
-/// One REMARK 350 line: a BIOMOLECULE, its chain lists and BIOMT rows.
-fn remark350(
-    body: &str,
-    assemblies: &mut Vec<Assembly>,
-    biomt: &mut Rows,
-) -> std::result::Result<(), String> {
-    if let Some(id) = body.strip_prefix("BIOMOLECULE:") {
-        assemblies.push(Assembly {
-            id: id.trim().to_owned(),
-            parts: Vec::new(),
-        });
-    } else if let Some(list) = body.strip_prefix("APPLY THE FOLLOWING TO CHAINS:") {
-        let asm = assemblies.last_mut().ok_or("APPLY before BIOMOLECULE")?;
-        asm.parts.push(Part {
-            ops: Vec::new(),
-            chains: chain_list(list).collect(),
-        });
-    } else if let Some(list) = body.strip_prefix("AND CHAINS:") {
-        if let Some(p) = assemblies.last_mut().and_then(|a| a.parts.last_mut()) {
-            p.chains.extend(chain_list(list));
-        }
-    } else if body.starts_with("BIOMT") {
-        let toks: Vec<&str> = body.split_whitespace().collect();
-        if let Some(op) = biomt.add(&toks, "BIOMT")? {
-            let asm = assemblies.last_mut().ok_or("BIOMT before BIOMOLECULE")?;
-            if asm.parts.is_empty() {
-                asm.parts.push(Part {
-                    ops: Vec::new(),
-                    chains: Vec::new(),
-                });
-            }
-            if let Some(p) = asm.parts.last_mut() {
-                p.ops.push(op);
-            }
-        }
-    }
-    Ok(())
-}
-
-/// Interprets the CRYST1, REMARK 350/290 and CONECT lines the reader kept.
-fn header<'a>(text: &'a str, pdb: &Pdb) -> std::result::Result<Header<'a>, String> {
-    let mut h = Header::default();
-    let (mut biomt, mut smtry) = (Rows::default(), Rows::default());
-    for &(n, (a, b)) in &pdb.records.other {
-        let line = &text[a..b];
-        let at = |e: String| format!("line {n}: {e}");
-        let body = cols(line, 10, line.len()).trim();
-        match (cols(line, 0, 6), cols(line, 6, 10)) {
-            ("CONECT", _) => h.conect.push(line),
-            ("CRYST1", _) => cryst1(line, &mut h).map_err(at)?,
-            ("REMARK", " 350") => remark350(body, &mut h.assemblies, &mut biomt).map_err(at)?,
-            ("REMARK", " 290") if body.starts_with("SMTRY") => {
-                let toks: Vec<&str> = body.split_whitespace().collect();
-                h.smtry.extend(smtry.add(&toks, "SMTRY").map_err(at)?);
-            }
-            _ => {}
-        }
-    }
-    h.assemblies
-        .retain(|a| a.parts.iter().any(|p| !p.ops.is_empty()));
-    for a in &mut h.assemblies {
-        a.parts.retain(|p| !p.ops.is_empty());
-    }
-    Ok(h)
-}
-
 /// Reads the file with the one PDB reader ([`crate::structure::pdb`]):
 /// the atoms of the first model, then what its other records say.
 ///
@@ -246,27 +91,25 @@ pub fn read(text: &str) -> std::result::Result<(Model, Source<'_>), String> {
             anisou: rec.anisou_lines[i].map(line),
         });
     }
-    let h = header(text, &pdb)?;
-    // REMARK 290 SMTRY, else the group named in CRYST1 columns 56–66.
-    let symmetry = match (&h.cell, h.smtry.is_empty(), h.space_group.is_empty()) {
-        (_, false, _) => Ok(h.smtry),
-        (Some(c), true, false) => crate::assemble::space_group_operators(&h.space_group, c),
-        _ => Err("the file has no REMARK 290 SMTRY records or CRYST1 space group".to_owned()),
-    };
+    let crystal = pdb.crystal.clone()?;
     let model = Model {
         coords,
         auth: chain.clone(),
         chain,
         chains: chain_names.into_vec(),
-        cell: h.cell,
-        assemblies: h.assemblies,
-        symmetry,
+        crystal,
         notes,
     };
     let header_lines = text[..rec.header_end.unwrap_or(text.len())]
         .lines()
         .collect();
-    let conect = resolve_conect(&h.conect, &serial);
+    let conect_lines: Vec<&str> = rec
+        .other
+        .iter()
+        .map(|&(_, span)| line(span))
+        .filter(|l| l.starts_with("CONECT"))
+        .collect();
+    let conect = resolve_conect(&conect_lines, &serial);
     Ok((
         model,
         Source {

@@ -7,6 +7,7 @@
 
 pub mod atoms;
 pub mod cif;
+pub mod crystal;
 pub mod gro;
 pub mod io;
 pub mod pdb;

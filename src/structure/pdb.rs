@@ -8,6 +8,7 @@
 //! line ending.
 
 use super::atoms::{element_of, is_polymer, Atom};
+use super::crystal::Crystal;
 use super::{finite, fixed, reframe, rotate_tensor, AtomRef, Edit, Parsed};
 use rotcore::{Matrix3, Vec3};
 
@@ -28,6 +29,9 @@ pub struct Pdb {
     operators: [Option<usize>; 2],
     /// What `rot assemble` builds copies from, as read.
     pub(crate) records: Records,
+    /// The cell, space group and assemblies (CRYST1, REMARK 290 and 350),
+    /// or why they cannot be read (only `rot assemble` needs them).
+    pub crystal: Result<Crystal, String>,
 }
 
 /// The records of a PDB file that describe copies and bonds, kept as
@@ -119,6 +123,7 @@ pub fn parse(text: &str) -> Result<Pdb, String> {
         frames: Default::default(),
         operators: [None; 2],
         records: Records::default(),
+        crystal: Err(String::new()),
     };
     let mut offset = 0;
     let mut model = 1;
@@ -155,6 +160,7 @@ pub fn parse(text: &str) -> Result<Pdb, String> {
         }
         offset += line.len();
     }
+    pdb.crystal = Crystal::from_pdb(text, &pdb.records);
     Ok(pdb)
 }
 
@@ -292,6 +298,18 @@ impl Parsed for Pdb {
 
     fn edits(&self, new: &[[f64; 3]], r: &Matrix3<f64>, t: Vec3<f64>) -> Result<Vec<Edit>, String> {
         let mut edits = Vec::with_capacity(new.len() + self.anisou.len() + 6);
+        self.coordinate_edits(new, &mut edits)?;
+        self.anisou_edits(r, &mut edits)?;
+        for frame in &self.frames {
+            frame.edits(r, t, &mut edits)?;
+        }
+        Ok(edits)
+    }
+}
+
+impl Pdb {
+    /// The `%8.3f` fields of the atoms whose coordinates change.
+    fn coordinate_edits(&self, new: &[[f64; 3]], edits: &mut Vec<Edit>) -> Result<(), String> {
         for (k, (p, at)) in new.iter().zip(&self.atom_at).enumerate() {
             for (i, x) in p.iter().enumerate() {
                 if *x == self.positions[k][i] {
@@ -312,6 +330,11 @@ impl Parsed for Pdb {
                 });
             }
         }
+        Ok(())
+    }
+
+    /// The ANISOU values that change under rotation `r`.
+    fn anisou_edits(&self, r: &Matrix3<f64>, edits: &mut Vec<Edit>) -> Result<(), String> {
         for (at, n, u) in &self.anisou {
             let u2 = rotate_tensor(r, *u);
             for (i, v) in u2.iter().enumerate() {
@@ -332,41 +355,47 @@ impl Parsed for Pdb {
                 });
             }
         }
-        for frame in &self.frames {
-            let rows: Vec<_> = frame.rows.iter().flatten().collect();
-            if rows.len() != 3 {
-                continue; // absent (or incomplete) records are left alone
-            }
-            let s = Matrix3::from_rows(core::array::from_fn(|i| {
-                [rows[i].2[0], rows[i].2[1], rows[i].2[2]]
-            }));
-            let u = Vec3::new(rows[0].2[3], rows[1].2[3], rows[2].2[3]);
-            let (s2, u2) = reframe(&s, u, r, t);
-            for (i, (at, n, old)) in rows.iter().enumerate() {
-                let new_row = [s2.m[i][0], s2.m[i][1], s2.m[i][2], u2[i]];
-                if new_row == *old {
-                    continue; // an unchanged row keeps its text
-                }
-                let too_large = |x: f64| {
-                    format!(
-                        "line {n}: SCALE/ORIGX value {} does not fit its 10 columns",
-                        crate::forms::fmt_msg(x)
-                    )
-                };
-                let mut text = String::with_capacity(45);
-                for j in 0..3 {
-                    let x = s2.m[i][j];
-                    text.push_str(&fixed(x, 10, 6).ok_or_else(|| too_large(x))?);
-                }
-                text.push_str("     ");
-                text.push_str(&fixed(u2[i], 10, 5).ok_or_else(|| too_large(u2[i]))?);
-                edits.push(Edit {
-                    start: *at,
-                    end: at + 45,
-                    text,
-                });
-            }
+        Ok(())
+    }
+}
+
+impl CrystalRows {
+    /// The rows of a complete SCALEn/ORIGXn set that change when the
+    /// coordinates move by x' = R x + t (absent or incomplete sets are left
+    /// alone).
+    fn edits(&self, r: &Matrix3<f64>, t: Vec3<f64>, edits: &mut Vec<Edit>) -> Result<(), String> {
+        let rows: Vec<_> = self.rows.iter().flatten().collect();
+        if rows.len() != 3 {
+            return Ok(());
         }
-        Ok(edits)
+        let s = Matrix3::from_rows(core::array::from_fn(|i| {
+            [rows[i].2[0], rows[i].2[1], rows[i].2[2]]
+        }));
+        let u = Vec3::new(rows[0].2[3], rows[1].2[3], rows[2].2[3]);
+        let (s2, u2) = reframe(&s, u, r, t);
+        for (i, (at, n, old)) in rows.iter().enumerate() {
+            let new_row = [s2.m[i][0], s2.m[i][1], s2.m[i][2], u2[i]];
+            if new_row == *old {
+                continue; // an unchanged row keeps its text
+            }
+            let too_large = |x: f64| {
+                format!(
+                    "line {n}: SCALE/ORIGX value {} does not fit its 10 columns",
+                    crate::forms::fmt_msg(x)
+                )
+            };
+            let mut text = String::with_capacity(45);
+            for x in &new_row[..3] {
+                text.push_str(&fixed(*x, 10, 6).ok_or_else(|| too_large(*x))?);
+            }
+            text.push_str("     ");
+            text.push_str(&fixed(u2[i], 10, 5).ok_or_else(|| too_large(u2[i]))?);
+            edits.push(Edit {
+                start: *at,
+                end: at + 45,
+                text,
+            });
+        }
+        Ok(())
     }
 }

@@ -58,50 +58,52 @@ pub fn parse(text: &str) -> Result<Xyz, String> {
             let (at, line) = *lines
                 .get(i)
                 .ok_or_else(|| format!("line {}: file ends inside a frame", i + 1))?;
-            let body = line.strip_suffix('\n').unwrap_or(line);
-            let body = body.strip_suffix('\r').unwrap_or(body);
-            if body.contains(['\r', '\n']) {
-                return Err(format!("line {}: a carriage return inside the line", i + 1));
-            }
-            let fields: Vec<(usize, &str)> = body
-                .split_ascii_whitespace()
-                .map(|f| (f.as_ptr() as usize - body.as_ptr() as usize, f))
-                .collect();
-            if fields.len() < 4 {
-                return Err(format!("line {}: expected `element x y z`", i + 1));
-            }
-            let mut p = [0.0; 3];
-            let mut decimals = 3;
-            for k in 0..3 {
-                let f = fields[k + 1].1;
-                let v: f64 = f.parse().map_err(|_| {
-                    format!("line {}: {} is not a number", i + 1, crate::forms::show(f))
-                })?;
-                p[k] = finite(v).map_err(|()| {
-                    format!(
-                        "line {}: {} is not a finite number",
-                        i + 1,
-                        crate::forms::show(f)
-                    )
-                })?;
-                decimals = decimals.max(f.split_once('.').map_or(0, |(_, d)| d.len()));
-            }
-            let start = at + fields[1].0;
-            let end = at + fields[3].0 + fields[3].1.len();
-            let sep = body[fields[1].0 + fields[1].1.len()..fields[2].0].to_owned();
-            xyz.positions.push(p);
-            xyz.names.push(fields[0].1.to_owned());
-            xyz.spans.push(Span {
-                start,
-                end,
-                decimals,
-                sep,
-                line: i + 1,
-            });
+            xyz.push_atom(at, line, i + 1)?;
             i += 1;
         }
     }
     Ok(xyz)
+}
+
+impl Xyz {
+    /// One `element x y z` line (`line`, number `n`, at byte `at`).
+    fn push_atom(&mut self, at: usize, line: &str, n: usize) -> Result<(), String> {
+        let body = line.strip_suffix('\n').unwrap_or(line);
+        let body = body.strip_suffix('\r').unwrap_or(body);
+        if body.contains(['\r', '\n']) {
+            return Err(format!("line {n}: a carriage return inside the line"));
+        }
+        let fields: Vec<(usize, &str)> = body
+            .split_ascii_whitespace()
+            .map(|f| (f.as_ptr() as usize - body.as_ptr() as usize, f))
+            .collect();
+        if fields.len() < 4 {
+            return Err(format!("line {n}: expected `element x y z`"));
+        }
+        let mut p = [0.0; 3];
+        let mut decimals = 3;
+        for k in 0..3 {
+            let f = fields[k + 1].1;
+            let v: f64 = f
+                .parse()
+                .map_err(|_| format!("line {n}: {} is not a number", crate::forms::show(f)))?;
+            p[k] = finite(v).map_err(|()| {
+                format!("line {n}: {} is not a finite number", crate::forms::show(f))
+            })?;
+            decimals = decimals.max(f.split_once('.').map_or(0, |(_, d)| d.len()));
+        }
+        let sep = body[fields[1].0 + fields[1].1.len()..fields[2].0].to_owned();
+        self.positions.push(p);
+        self.names.push(fields[0].1.to_owned());
+        self.spans.push(Span {
+            start: at + fields[1].0,
+            end: at + fields[3].0 + fields[3].1.len(),
+            decimals,
+            sep,
+            line: n,
+        });
+        Ok(())
+    }
 }
 
 impl Parsed for Xyz {
