@@ -8,7 +8,7 @@
 
 mod common;
 
-use common::{rot, tmpdir};
+use common::{have_gemmi, rot, tmpdir};
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
@@ -16,22 +16,6 @@ fn data(name: &str) -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR"))
         .join("tests/data")
         .join(name)
-}
-
-/// Whether python3 with gemmi is there (required under CI).
-fn have_gemmi() -> bool {
-    let ok = Command::new("python3")
-        .args(["-c", "import gemmi"])
-        .output()
-        .is_ok_and(|o| o.status.success());
-    assert!(
-        ok || std::env::var_os("CI").is_none(),
-        "gemmi is not installed (required under CI)"
-    );
-    if !ok {
-        eprintln!("skipped: gemmi is not installed");
-    }
-    ok
 }
 
 fn assemble(args: &[&str]) -> String {

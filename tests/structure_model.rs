@@ -3,10 +3,12 @@
 //! residues), so waters and ligands whose atoms are named N, CA, C or O
 //! never enter a fit. The reference is the construction: the files differ
 //! only in their HETATM waters and ligand, so the polymer RMSD is 0.
+//! In mmCIF the entities decide (`_entity.type`, `_entity_poly` and
+//! `label_entity_id`): checked against gemmi's reading of a real entry.
 
 mod common;
 
-use common::{fresh_dir, pdb_to_cif, protein_pdb, rot_in};
+use common::{fresh_dir, have_gemmi, pdb_to_cif, protein_pdb, rot_in};
 use std::path::Path;
 
 fn s(p: &Path) -> &str {
@@ -159,5 +161,101 @@ fn an_unknown_element_symbol_falls_back_to_the_atom_name() {
         let json = String::from_utf8(out).unwrap();
         assert_eq!(json_number(&json, "atoms"), RESIDUES as f64, "{json}");
         assert!(json_number(&json, "rmsd") < 1e-6, "{json}");
+    }
+}
+
+/// gemmi's count of the `ca` and `backbone` atoms of `path`: atoms of
+/// residues whose entity is a polymer, one per (chain, residue, insertion
+/// code, name), the first alternate location kept.
+const GEMMI_POLYMER: &str = r#"
+import sys, gemmi
+st = gemmi.read_structure(sys.argv[1])
+st.setup_entities()
+for sel in ("ca", "backbone"):
+    keys = set()
+    for ch in st[0]:
+        for r in ch:
+            if r.entity_type != gemmi.EntityType.Polymer:
+                continue
+            for a in r:
+                el = a.element.name.upper()
+                if sel == "ca":
+                    ok = a.name == "CA" and el == "C"
+                else:
+                    ok = a.name in ("N", "CA", "C", "O") and not a.is_hydrogen() and el != "CA"
+                if ok:
+                    keys.add((ch.name, r.seqid.num, r.seqid.icode, a.name))
+    print(sel, len(keys))
+"#;
+
+fn gemmi_polymer_counts(path: &Path) -> Vec<(String, usize)> {
+    let out = std::process::Command::new("python3")
+        .args(["-c", GEMMI_POLYMER, s(path)])
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    String::from_utf8(out.stdout)
+        .unwrap()
+        .lines()
+        .map(|l| {
+            let (sel, n) = l.split_once(' ').unwrap();
+            (sel.to_owned(), n.parse().unwrap())
+        })
+        .collect()
+}
+
+/// 1PFE: echinomycin (a polymer entity) is mostly HETATM residues (DSN,
+/// N2C, NCY, MVA), and its quinoxaline ligands (QUI, a non-polymer entity
+/// of the same author chain) are here rewritten as ATOM records with an
+/// atom renamed CA. The entities decide: the peptide's Cα atoms count, the
+/// ligand's never; gemmi agrees atom for atom. (The record type once
+/// decided: 2 Cα atoms, and 4 in the rewritten file.)
+#[test]
+fn mmcif_entities_decide_the_polymer() {
+    if !have_gemmi() {
+        return;
+    }
+    let d = fresh_dir("model-entities");
+    let raw = std::fs::read(Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/1pfe.cif.gz"))
+        .unwrap();
+    let mut text = String::new();
+    std::io::Read::read_to_string(&mut flate2::read::GzDecoder::new(&raw[..]), &mut text).unwrap();
+    let ligand_as_atom: String = text
+        .lines()
+        .map(|l| {
+            let mut f: Vec<&str> = l.split_whitespace().collect();
+            if f.first() == Some(&"HETATM") && f.get(5) == Some(&"QUI") {
+                f[0] = "ATOM";
+                if f[3] == "C2" {
+                    (f[3], f[19]) = ("CA", "CA");
+                }
+                return f.join(" ") + "\n";
+            }
+            l.to_owned() + "\n"
+        })
+        .collect();
+    assert!(ligand_as_atom.contains("ATOM 240 C CA . QUI"));
+    let (orig, edited) = (d.join("1pfe.cif"), d.join("1pfe-ligand-atom.cif"));
+    std::fs::write(&orig, &text).unwrap();
+    std::fs::write(&edited, &ligand_as_atom).unwrap();
+    for p in [&orig, &edited] {
+        let reference = gemmi_polymer_counts(p);
+        assert_eq!(reference.len(), 2);
+        for (sel, n) in reference {
+            let args = ["superpose", s(p), s(p), "--select", &sel, "--json"];
+            let (code, out, err) = rot_in(&d, &args, b"");
+            assert_eq!(code, 0, "{sel}: {err}");
+            let json = String::from_utf8(out).unwrap();
+            assert_eq!(
+                json_number(&json, "atoms"),
+                n as f64,
+                "{}: {sel}: {json}",
+                p.display()
+            );
+        }
     }
 }

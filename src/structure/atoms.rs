@@ -9,10 +9,13 @@
 //! (`auth_asym_id`, `auth_seq_id`, `auth_atom_id`) where present, as the
 //! PDB format does, and the label items otherwise.
 //!
-//! Selections: `ca` and `backbone` take polymer atoms only — ATOM records
-//! (PDB columns 1–4, mmCIF `_atom_site.group_PDB`), or, where the file
-//! does not say, the standard amino-acid residues and MSE — so that waters
-//! and ligands with atoms named N, CA, C or O are never counted.
+//! Selections: `ca` and `backbone` take polymer atoms only — in mmCIF
+//! with entities, the atoms whose `label_entity_id` is a polymer entity
+//! (`_entity.type` `polymer`, or listed in `_entity_poly`), modified
+//! residues written HETATM included; otherwise ATOM records (PDB columns
+//! 1–4, mmCIF `_atom_site.group_PDB`), or, where the file does not say,
+//! the standard amino-acid residues and MSE — so that waters and ligands
+//! with atoms named N, CA, C or O are never counted.
 
 use std::collections::HashMap;
 
@@ -41,8 +44,8 @@ pub struct Atom {
     pub index: usize,
     /// Line number, for messages.
     pub line: usize,
-    /// A polymer atom: an ATOM record, or a standard residue where the
-    /// file has no record type.
+    /// A polymer atom: of a polymer entity (mmCIF with entities), else an
+    /// ATOM record, or a standard residue where the file has no record type.
     pub polymer: bool,
 }
 
@@ -93,7 +96,8 @@ pub fn is_polymer(record: Option<&str>, resname: &str) -> bool {
 /// Which atoms take part: `ca`, `backbone` (N CA C O), `heavy` (no H/D), `all`.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
 pub enum Selection {
-    /// Cα atoms (name CA, element C) of the polymer.
+    /// Cα atoms (name CA, element C) of the polymer (mmCIF: polymer
+    /// entities; else ATOM records or standard residues).
     Ca,
     /// N, CA, C and O of the polymer (not waters or ligands).
     Backbone,

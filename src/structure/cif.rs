@@ -414,16 +414,17 @@ impl<'a> Document<'a> {
         })
     }
 
-    /// The table holding `tag` (either `_cat.item` or `_cat_item` spelling)
-    /// and the column.
+    /// The table of the first data block holding `tag` (either `_cat.item`
+    /// or `_cat_item` spelling) and the column.
     pub fn find(&self, tag: &str) -> Option<(&Table, usize)> {
         let norm = |s: &str| s.to_ascii_lowercase().replace('.', "_");
         let want = norm(tag);
         self.tables
             .iter()
+            .filter(|t| t.block <= 1)
             .find_map(|t| t.tags.iter().position(|x| norm(x) == want).map(|c| (t, c)))
     }
-    /// The table holding `tag`.
+    /// The table of the first data block holding `tag`.
     pub fn table(&self, tag: &str) -> Option<&Table> {
         self.find(tag).map(|(t, _)| t)
     }
@@ -505,6 +506,7 @@ pub fn parse(text: &str) -> Result<Cif, String> {
         frames: Vec::new(),
         operators: Vec::new(),
     };
+    let polymers = polymer_entities(&doc);
     let mut block = new_frames();
     let mut current = 0;
     for t in &doc.tables {
@@ -517,7 +519,7 @@ pub fn parse(text: &str) -> Result<Cif, String> {
             continue;
         }
         if t.is_loop {
-            loop_values(&mut cif, &doc, t)?;
+            loop_values(&mut cif, &doc, t, polymers.as_deref())?;
             note_operators(&mut cif, &t.tags, t.line());
         } else {
             single_values(&mut cif, &mut block, &doc, t)?;
@@ -575,7 +577,12 @@ fn note_operators(cif: &mut Cif, tags: &[String], line: usize) {
 }
 
 /// Reads the coordinates and tensors of one loop.
-fn loop_values(cif: &mut Cif, doc: &Document<'_>, t: &Table) -> Result<(), String> {
+fn loop_values(
+    cif: &mut Cif,
+    doc: &Document<'_>,
+    t: &Table,
+    polymers: Option<&[&str]>,
+) -> Result<(), String> {
     let xyz = ["x", "y", "z"].map(|c| t.tag_col(&format!("_atom_site.cartn_{c}")));
     if t.tags.iter().any(|t| t.starts_with("_atom_site.")) {
         if let Some(c) = xyz.iter().position(Option::is_none) {
@@ -587,15 +594,21 @@ fn loop_values(cif: &mut Cif, doc: &Document<'_>, t: &Table) -> Result<(), Strin
         }
     }
     if let [Some(x), Some(y), Some(z)] = xyz {
-        atom_rows(cif, doc, t, [x, y, z])?;
+        atom_rows(cif, doc, t, [x, y, z], polymers)?;
     }
     aniso_rows(cif, doc, t)
 }
 
 /// Reads the atoms of an `_atom_site` loop whose coordinates are in
 /// columns `xyz`.
-fn atom_rows(cif: &mut Cif, doc: &Document<'_>, t: &Table, xyz: [usize; 3]) -> Result<(), String> {
-    let ident = Columns::new(t);
+fn atom_rows(
+    cif: &mut Cif,
+    doc: &Document<'_>,
+    t: &Table,
+    xyz: [usize; 3],
+    polymers: Option<&[&str]>,
+) -> Result<(), String> {
+    let ident = Columns::new(t, polymers);
     cif.positions.reserve(t.rows());
     for row in t.values.chunks(t.tags.len()) {
         let mut p = [0.0; 3];
@@ -652,7 +665,7 @@ fn aniso_rows(cif: &mut Cif, doc: &Document<'_>, t: &Table) -> Result<(), String
 
 /// The identity columns of an `_atom_site` loop: the author's items where
 /// present, else the label items.
-struct Columns {
+struct Columns<'p> {
     chain: Option<usize>,
     resnum: Option<usize>,
     name: Option<usize>,
@@ -662,10 +675,13 @@ struct Columns {
     element: Option<usize>,
     model: Option<usize>,
     record: Option<usize>,
+    /// `label_entity_id` and the polymer entities, when the file lists
+    /// its entities.
+    entity: Option<(usize, &'p [&'p str])>,
 }
 
-impl Columns {
-    fn new(t: &Table) -> Self {
+impl<'p> Columns<'p> {
+    fn new(t: &Table, polymers: Option<&'p [&'p str]>) -> Self {
         let item = |n: &str| t.tag_col(&format!("_atom_site.{n}"));
         let pick = |a: &str, b: &str| item(a).or_else(|| item(b));
         Self {
@@ -678,6 +694,7 @@ impl Columns {
             element: item("type_symbol"),
             model: item("pdbx_pdb_model_num"),
             record: item("group_pdb"),
+            entity: item("label_entity_id").zip(polymers),
         }
     }
 
@@ -703,14 +720,17 @@ impl Columns {
         };
         let (resname, name) = (get(self.resname), get(self.name));
         let element = element_of(&get(self.element), &format!(" {name}"), &resname);
-        let record = self.record.map(text);
+        let polymer = match self.entity {
+            Some((c, polymers)) => polymers.contains(&text(c)),
+            None => is_polymer(self.record.map(text), &resname),
+        };
         Ok(Atom {
             model,
             chain: get(self.chain),
             resnum: get(self.resnum),
             icode: get(self.icode),
             altloc: get(self.altloc),
-            polymer: is_polymer(record, &resname),
+            polymer,
             name,
             resname,
             element,
@@ -719,6 +739,31 @@ impl Columns {
             line,
         })
     }
+}
+
+/// The polymer entities of the first data block: `_entity.id` whose
+/// `_entity.type` is `polymer`, and every `_entity_poly.entity_id`; `None`
+/// when the file lists neither (then the record type or the residue name
+/// decides, [`is_polymer`]).
+fn polymer_entities<'a>(doc: &Document<'a>) -> Option<Vec<&'a str>> {
+    let column = |tag: &str| {
+        let (t, c) = doc.find(tag)?;
+        Some((0..t.rows()).map(move |r| doc.get(t, r, c)))
+    };
+    let types = column("_entity.type");
+    let poly = column("_entity_poly.entity_id");
+    if types.is_none() && poly.is_none() {
+        return None;
+    }
+    let mut out: Vec<&str> = poly.into_iter().flatten().flatten().collect();
+    if let (Some(ids), Some(types)) = (column("_entity.id"), types) {
+        out.extend(
+            ids.zip(types)
+                .filter(|(_, ty)| ty.is_some_and(|ty| ty.eq_ignore_ascii_case("polymer")))
+                .filter_map(|(id, _)| id),
+        );
+    }
+    Some(out)
 }
 
 /// The decimal places a number token is written with: digits after the

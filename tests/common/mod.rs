@@ -220,3 +220,19 @@ pub fn pdb_to_cif(pdb: &str) -> String {
     }
     s + "#\n"
 }
+
+/// Whether python3 with gemmi is there (required under CI).
+pub fn have_gemmi() -> bool {
+    let ok = Command::new("python3")
+        .args(["-c", "import gemmi"])
+        .output()
+        .is_ok_and(|o| o.status.success());
+    assert!(
+        ok || std::env::var_os("CI").is_none(),
+        "gemmi is not installed (required under CI)"
+    );
+    if !ok {
+        eprintln!("skipped: gemmi is not installed");
+    }
+    ok
+}
