@@ -28,19 +28,30 @@ use crate::{DeviceFailure, GpuError};
 use buffers::{build_shader, chunk_limit, uniform_then_storage, ChunkPool, Shader, WORKGROUP_SIZE};
 use std::sync::{mpsc, Mutex};
 
-/// The WGSL sources, each validated by naga in this module's tests.
+/// The WGSL sources, each validated by naga in this module's tests; the
+/// structs several of them share (`Transform`, `StreamParams`) are in
+/// `shaders/prologue.wgsl`, prepended to each.
 mod wgsl {
+    /// The source of `shaders/$name`, after the prologue.
+    macro_rules! shader {
+        ($name:literal) => {
+            concat!(
+                include_str!("shaders/prologue.wgsl"),
+                include_str!(concat!("shaders/", $name))
+            )
+        };
+    }
     /// `transform_matrix` and `transform_ss`: chunks of packed f32 points.
-    pub const TRANSFORM: &str = include_str!("shaders/transform.wgsl");
+    pub const TRANSFORM: &str = shader!("transform.wgsl");
     /// `transform_f64`: chunks of packed f64 points (`SHADER_F64`).
-    pub const TRANSFORM_F64: &str = include_str!("shaders/transform_f64.wgsl");
+    pub const TRANSFORM_F64: &str = shader!("transform_f64.wgsl");
     /// `blocks`: block k of the output is operator k of the input (expansion)
     /// or of block k of the input (moving frames).
-    pub const BLOCKS: &str = include_str!("shaders/blocks.wgsl");
+    pub const BLOCKS: &str = shader!("blocks.wgsl");
     /// `frame_sums`: per-frame correlation sums against a reference.
-    pub const ALIGN: &str = include_str!("shaders/align.wgsl");
+    pub const ALIGN: &str = shader!("align.wgsl");
     /// `pair_sums`: correlation matrices of all pairs of frames, by tiles.
-    pub const RMSD: &str = include_str!("shaders/rmsd.wgsl");
+    pub const RMSD: &str = shader!("rmsd.wgsl");
 }
 
 /// Which kernel computes `R p + t`.

@@ -6,14 +6,7 @@
 // One output point per invocation, packed xyz f32 in and out; 2-D dispatch
 // as in transform.wgsl.
 
-struct Transform {
-    // (λ, μ, ν, ρ): unused here (any affine operator, proper or not).
-    q: vec4<f32>,
-    // Rows of the operator with the translation in .w.
-    row0: vec4<f32>,
-    row1: vec4<f32>,
-    row2: vec4<f32>,
-}
+// Transform: prologue.wgsl.
 
 struct Params {
     // Output points (K blocks of `block`).

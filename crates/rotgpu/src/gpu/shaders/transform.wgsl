@@ -8,27 +8,9 @@
 // Points are addressed through a 2-D dispatch so that more than 65535
 // workgroups can run: index = gid.x + gid.y * row_threads.
 
-struct Transform {
-    // (λ, μ, ν, ρ), scalar last.
-    q: vec4<f32>,
-    // Rows of R with the translation in .w.
-    row0: vec4<f32>,
-    row1: vec4<f32>,
-    row2: vec4<f32>,
-}
+// Transform and StreamParams: prologue.wgsl.
 
-struct Params {
-    // Points in this dispatch.
-    count: u32,
-    // Transform used by every point when `grouped` is 0.
-    transform_index: u32,
-    // 1: the transform of point i is transforms[groups[i]].
-    grouped: u32,
-    // Threads in one row of the 2-D dispatch.
-    row_threads: u32,
-}
-
-@group(0) @binding(0) var<uniform> params: Params;
+@group(0) @binding(0) var<uniform> params: StreamParams;
 @group(0) @binding(1) var<storage, read> transforms: array<Transform>;
 @group(0) @binding(2) var<storage, read> input: array<vec4<f32>>;
 @group(0) @binding(3) var<storage, read_write> output: array<vec4<f32>>;

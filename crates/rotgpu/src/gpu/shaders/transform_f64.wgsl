@@ -10,18 +10,9 @@ struct Transform64 {
     row2: vec4<f64>,
 }
 
-struct Params {
-    // Points in this dispatch.
-    count: u32,
-    // Transform used by every point when `grouped` is 0.
-    transform_index: u32,
-    // 1: the transform of point i is transforms[groups[i]].
-    grouped: u32,
-    // Threads in one row of the 2-D dispatch.
-    row_threads: u32,
-}
+// StreamParams: prologue.wgsl.
 
-@group(0) @binding(0) var<uniform> params: Params;
+@group(0) @binding(0) var<uniform> params: StreamParams;
 @group(0) @binding(1) var<storage, read> transforms: array<Transform64>;
 @group(0) @binding(2) var<storage, read> input: array<f64>;
 @group(0) @binding(3) var<storage, read_write> output: array<f64>;
