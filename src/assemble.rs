@@ -297,10 +297,11 @@ fn read_model<'a>(text: &'a str, format: Format, name: &str) -> Result<(Model, S
 
 /// The operators and chains to apply.
 fn select_parts(model: &Model, a: &Args) -> Result<(String, Vec<Part>, bool)> {
+    let crystal = &model.crystal;
     if let Some(path) = &a.ops {
         let text = std::fs::read_to_string(path)
             .map_err(|e| Error::io(format!("{}: {e}", path.display())))?;
-        let ops = expr::read_ops_file(&text, model.crystal.cell.as_ref())
+        let ops = expr::read_ops_file(&text, crystal.cell.as_ref())
             .map_err(|e| Error::input(format!("{}: {e}", path.display())))?;
         let label = format!("operators of {}", path.display());
         return Ok((
@@ -313,12 +314,11 @@ fn select_parts(model: &Model, a: &Args) -> Result<(String, Vec<Part>, bool)> {
         ));
     }
     if a.symmetry {
-        let ops = model
-            .crystal
+        let ops = crystal
             .symmetry
             .clone()
             .map_err(|e| Error::input(format!("--symmetry: {e}")))?;
-        if model.crystal.cell.is_none() {
+        if crystal.cell.is_none() {
             return Err(Error::input(
                 "--symmetry: the file has no unit cell (CRYST1 or _cell)",
             ));
@@ -332,26 +332,20 @@ fn select_parts(model: &Model, a: &Args) -> Result<(String, Vec<Part>, bool)> {
             true,
         ));
     }
-    if model.crystal.assemblies.is_empty() {
+    if crystal.assemblies.is_empty() {
         return Err(Error::input(
             "the file has no assembly (no _pdbx_struct_assembly_gen or REMARK 350 BIOMT); \
              use --symmetry or --ops FILE",
         ));
     }
     let asm = match &a.assembly {
-        None => &model.crystal.assemblies[0],
-        Some(id) => model
-            .crystal
+        None => &crystal.assemblies[0],
+        Some(id) => crystal
             .assemblies
             .iter()
             .find(|x| x.id == *id)
             .ok_or_else(|| {
-                let ids: Vec<&str> = model
-                    .crystal
-                    .assemblies
-                    .iter()
-                    .map(|x| x.id.as_str())
-                    .collect();
+                let ids: Vec<&str> = crystal.assemblies.iter().map(|x| x.id.as_str()).collect();
                 Error::input(format!(
                     "no assembly {id:?} in the file (it has {})",
                     ids.join(", ")
