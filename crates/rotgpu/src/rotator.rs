@@ -657,10 +657,7 @@ impl Rotator {
                 let (points, reference) = f32_pair(frames, reference)?;
                 let mut coords = g.upload(points)?;
                 let fits = g.align_frames(&mut coords, atoms, reference)?;
-                let out = T::as_f32_mut(frames).ok_or(GpuError::GpuUnsupported {
-                    job: "f64 superposition",
-                })?;
-                coords.download_into(out)?;
+                coords.download_into(f32_out(frames)?)?;
                 (options.progress())(f);
                 Ok(fits)
             }
@@ -669,6 +666,76 @@ impl Rotator {
                 let progress = options.progress();
                 Ok(kernels::align_trajectory(
                     frames, atoms, &reference, &w, progress,
+                ))
+            }
+        }
+    }
+
+    /// [`Rotator::align_trajectory`] out of place: `frames` are left as
+    /// they are and the moved frames written to `out` (as long as
+    /// `frames`), each frame read to fit and again, from cache, to move —
+    /// no copying pass first (what a caller keeping its input needs).
+    ///
+    /// # Errors
+    /// As [`Rotator::align_trajectory_into_with`].
+    pub fn align_trajectory_into<T: Element>(
+        &self,
+        frames: &[[T; 3]],
+        atoms: usize,
+        reference: &[[T; 3]],
+        out: &mut [[T; 3]],
+    ) -> Result<Vec<FrameFit>, GpuError> {
+        self.align_trajectory_into_with(frames, atoms, reference, &FitOptions::new(), out)
+    }
+
+    /// [`Rotator::align_trajectory_into`] with `options` (weights,
+    /// progress).
+    ///
+    /// # Errors
+    /// [`GpuError::LengthMismatch`] for an `out` of another length; as
+    /// [`Rotator::fit_trajectory_with`] otherwise. On error `out` is not
+    /// written.
+    ///
+    /// # Examples
+    ///
+    /// ```
+    /// use rotgpu::{FitOptions, Rotator};
+    /// let reference = [[0.0f32, 0.0, 0.0], [1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]];
+    /// let frames: Vec<[f32; 3]> = reference.iter().map(|p| [p[1], -p[0], p[2] + 5.0]).collect();
+    /// let mut out = vec![[0.0f32; 3]; 4];
+    /// let options = FitOptions::new();
+    /// let fits = Rotator::cpu().align_trajectory_into_with(&frames, 4, &reference, &options, &mut out)?;
+    /// assert!(fits[0].rmsd < 1e-6 && (out[1][0] - 1.0).abs() < 1e-6);
+    /// # Ok::<(), rotgpu::GpuError>(())
+    /// ```
+    pub fn align_trajectory_into_with<T: Element>(
+        &self,
+        frames: &[[T; 3]],
+        atoms: usize,
+        reference: &[[T; 3]],
+        options: &FitOptions<'_, T>,
+        out: &mut [[T; 3]],
+    ) -> Result<Vec<FrameFit>, GpuError> {
+        let (f, w) = superpose::check_fit(frames, atoms, reference, options.weights())?;
+        crate::checks::check_len("output", frames.len(), out.len())?;
+        match self.superpose_device(Workload::Align, options)? {
+            Some(g) => {
+                let (points, reference) = f32_pair(frames, reference)?;
+                let mut coords = g.upload(points)?;
+                let fits = g.align_frames(&mut coords, atoms, reference)?;
+                coords.download_into(f32_out(out)?)?;
+                (options.progress())(f);
+                Ok(fits)
+            }
+            None => {
+                let reference = CentredSet::centre(reference, &w);
+                Ok(kernels::align_trajectory_into(
+                    frames,
+                    out,
+                    atoms,
+                    &reference,
+                    &w,
+                    options.progress(),
                 ))
             }
         }
@@ -815,4 +882,11 @@ fn f32_pair<'a, T: Element>(
         (Some(f), Some(r)) => Ok((f, r)),
         _ => Err(unsupported),
     }
+}
+
+/// The output of a job routed to the GPU as f32 (see [`f32_pair`]).
+fn f32_out<T: Element>(out: &mut [[T; 3]]) -> Result<&mut [[f32; 3]], GpuError> {
+    T::as_f32_mut(out).ok_or(GpuError::GpuUnsupported {
+        job: "f64 superposition",
+    })
 }

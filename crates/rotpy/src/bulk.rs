@@ -7,7 +7,6 @@
 
 use crate::rotation::Rotation;
 use numpy::ndarray::IxDyn;
-use numpy::IntoPyArray;
 use numpy::{
     Element, PyArrayDescrMethods, PyArrayDyn, PyArrayMethods, PyReadonlyArrayDyn, PyUntypedArray,
     PyUntypedArrayMethods,
@@ -65,15 +64,29 @@ fn coord_shape(shape: &[usize], name: &str) -> PyResult<(usize, usize, bool)> {
 /// `points` as a C-contiguous float32 or float64 array: used in place when
 /// it is one, converted once otherwise (other dtypes go to float64).
 fn coords<'py>(points: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyUntypedArray>> {
-    let np = points.py().import("numpy")?;
+    let py = points.py();
     let dtype = match points.cast::<PyUntypedArray>() {
-        Ok(a) if a.dtype().is_equiv_to(&numpy::dtype::<f32>(points.py())) => "float32",
+        Ok(a) if usable(a) && a.dtype().is_equiv_to(&numpy::dtype::<f32>(py)) => {
+            return Ok(a.clone());
+        }
+        Ok(a) if usable(a) && a.dtype().is_equiv_to(&numpy::dtype::<f64>(py)) => {
+            return Ok(a.clone());
+        }
+        Ok(a) if a.dtype().is_equiv_to(&numpy::dtype::<f32>(py)) => "float32",
         _ => "float64",
     };
+    let np = py.import("numpy")?;
     Ok(np
         .getattr("require")?
         .call1((points, dtype, "CA"))?
         .cast_into::<PyUntypedArray>()?)
+}
+
+/// Whether `a` can be read in place: C-contiguous and aligned (a buffer
+/// unpickled by Dask may not be), the test `numpy.require(a, dtype, "CA")`
+/// makes, here without a Python call.
+fn usable(a: &Bound<'_, PyUntypedArray>) -> bool {
+    a.is_c_contiguous() && a.is_aligned()
 }
 
 /// One rigid transform per frame (a single rotation/translation is shared).
@@ -271,7 +284,7 @@ fn frames64<'py>(
     obj: &Bound<'py, PyAny>,
     name: &str,
 ) -> PyResult<(PyReadonlyArrayDyn<'py, f64>, usize, usize, bool)> {
-    let a = crate::array::f64_array(obj)?;
+    let a = typed::<f64>(obj)?.try_readonly().map_err(crate::array::borrow_error)?;
     let (f, n, single) = coord_shape(a.shape(), name)?;
     Ok((a, f, n, single))
 }
@@ -288,8 +301,14 @@ fn gpu_error(e: rotgpu::GpuError) -> PyErr {
     }
 }
 
-/// `obj` as a C-contiguous array of `T` (converted once when it is not).
+/// `obj` as a C-contiguous array of `T`: itself when it is one (no Python
+/// call), converted once when it is not.
 fn typed<'py, T: Element>(obj: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyArrayDyn<T>>> {
+    if let Ok(a) = obj.cast::<PyArrayDyn<T>>() {
+        if usable(a.as_untyped()) {
+            return Ok(a.clone());
+        }
+    }
     let np = obj.py().import("numpy")?;
     let dtype = numpy::dtype::<T>(obj.py());
     Ok(np
@@ -397,7 +416,11 @@ pub fn superpose<'py>(
     weights: Option<&Bound<'py, PyAny>>,
     device: &str,
 ) -> PyResult<Bound<'py, PyTuple>> {
-    rotator(device)?;
+    // One pair runs on the CPU whatever the device: "gpu" is still
+    // checked (an error where there is none); "auto" needs no probe.
+    if !matches!(device, "auto" | "cpu") {
+        rotator(device)?;
+    }
     let (m, _, n, s1) = frames64(moving, "moving")?;
     let (f, _, n2, s2) = frames64(fixed, "fixed")?;
     if !s1 || !s2 || n != n2 {
@@ -440,14 +463,23 @@ pub fn align<'py>(
         let input = arr.cast::<PyArrayDyn<T>>()?;
         let (_, n) = frames_shape(input)?;
         let (reference, w) = (reference_of(input, reference)?, weights_of::<T>(weights, n)?);
-        // The output starts as a copy of the frames, aligned in place.
-        let out = input.to_owned_array().into_pyarray(py);
+        // Out of place into a new (uninitialised) array: each frame is
+        // read to fit and again, from cache, to move; no copying pass.
+        let out = py
+            .import("numpy")?
+            .getattr("empty_like")?
+            .call1((input,))?
+            .cast_into::<PyArrayDyn<T>>()?;
         let fits = {
+            let ro = input.readonly();
+            let (pts, _) = ro.as_slice()?.as_chunks::<3>();
             let mut rw = out.readwrite();
-            let (pts, _) = rw.as_slice_mut()?.as_chunks_mut::<3>();
+            let (moved, _) = rw.as_slice_mut()?.as_chunks_mut::<3>();
             let options = rotgpu::FitOptions::new().with_weights(w.as_deref());
-            crate::fork::detach(py, || rot.align_trajectory_with(pts, n, &reference, &options))
-                .map_err(gpu_error)?
+            crate::fork::detach(py, || {
+                rot.align_trajectory_into_with(pts, n, &reference, &options, moved)
+            })
+            .map_err(gpu_error)?
         };
         let rmsds: Vec<f64> = fits.iter().map(|f| f.rmsd).collect();
         PyTuple::new(py, [out.into_any(), numpy::PyArray1::from_vec(py, rmsds).into_any()])
@@ -598,6 +630,48 @@ pub fn _rust_transform_seconds(
             best = best.min(start.elapsed().as_secs_f64());
         }
         std::hint::black_box(&out);
+        Ok(best)
+    })
+}
+
+/// The benchmark's baseline for the trajectory jobs: the best of `reps`
+/// wall times (seconds) of `Rotator::cpu()`'s `job` — `"align"` (in
+/// place, the frames moved onto frame 0 again each time), `"align_into"`
+/// (into a Rust-owned output) or `"rmsd"` — on `frames` (float32
+/// `(F, N, 3)`, copied once into Rust memory), each call handed to the
+/// pool as a Rust caller's would be: the Rust path with no Python in it.
+#[pyfunction]
+pub fn _rust_superpose_seconds(
+    py: Python<'_>,
+    frames: &Bound<'_, PyAny>,
+    job: &str,
+    reps: usize,
+) -> PyResult<f64> {
+    let input = typed::<f32>(frames)?;
+    let (_, n) = frames_shape(&input)?;
+    let mut pts: Vec<[f32; 3]> = input.readonly().as_slice()?.as_chunks::<3>().0.to_vec();
+    let reference = reference_of(&input, None)?;
+    let cpu = rotator("cpu")?;
+    let mut out = vec![[0f32; 3]; pts.len()];
+    let mut run = || -> Result<(), rotgpu::GpuError> {
+        match job {
+            "align" => cpu.align_trajectory(&mut pts, n, &reference).map(drop),
+            "align_into" => cpu
+                .align_trajectory_into(&pts, n, &reference, &mut out)
+                .map(drop),
+            _ => cpu.rmsd_to_reference(&pts, n, &reference).map(drop),
+        }
+    };
+    if !matches!(job, "align" | "align_into" | "rmsd") {
+        return Err(PyValueError::new_err(format!("unknown job {job:?}")));
+    }
+    py.detach(|| {
+        let mut best = f64::INFINITY;
+        for _ in 0..reps.max(1) {
+            let start = std::time::Instant::now();
+            crate::fork::install(&mut run).map_err(gpu_error)?;
+            best = best.min(start.elapsed().as_secs_f64());
+        }
         Ok(best)
     })
 }

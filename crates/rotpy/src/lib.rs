@@ -32,6 +32,7 @@ fn _rot(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(bulk::_rmsd_to, m)?)?;
     m.add_function(wrap_pyfunction!(bulk::_rmsd_cross, m)?)?;
     m.add_function(wrap_pyfunction!(bulk::_rust_transform_seconds, m)?)?;
+    m.add_function(wrap_pyfunction!(bulk::_rust_superpose_seconds, m)?)?;
     m.add_function(wrap_pyfunction!(forms::compose_gibbs, m)?)?;
     m.add_function(wrap_pyfunction!(forms::factorize, m)?)?;
     m.add_function(wrap_pyfunction!(forms::kappa_axes, m)?)?;

@@ -467,6 +467,30 @@ pub(crate) fn align_trajectory<T: Element>(
         .collect()
 }
 
+/// [`align_trajectory`] out of place: each frame of `frames` read to fit
+/// and again (from cache) to be moved into its place in `out` (as long),
+/// so a moved copy costs no separate copying pass.
+pub(crate) fn align_trajectory_into<T: Element>(
+    frames: &[[T; 3]],
+    out: &mut [[T; 3]],
+    atoms: usize,
+    reference: &CentredSet,
+    w: &Weights,
+    progress: Progress<'_>,
+) -> Vec<FrameFit> {
+    let direct = DirectReference::new::<T>(reference, w);
+    frames
+        .par_chunks(atoms)
+        .zip(out.par_chunks_mut(atoms))
+        .map(|(f, o)| {
+            let fit = fit_one(f, reference, direct.as_ref(), w);
+            T::move_into(&affine_rows(&fit.transform), f, o);
+            progress(1);
+            fit
+        })
+        .collect()
+}
+
 /// The RMSD of every frame onto `reference` after the fit (λ₁ alone; no
 /// rotation formed unless a near-perfect fit is rescored).
 pub(crate) fn rmsd_to_reference<T: Element>(

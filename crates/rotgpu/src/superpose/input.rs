@@ -33,7 +33,17 @@ pub trait Element: Real + Send + Sync + sealed::Sealed + 'static {
     /// `true` for f32 (the type the GPU jobs take).
     const IS_F32: bool;
     /// Moves `points` by `rows` in place with this type's CPU kernel.
-    fn move_in_place(rows: &AffineRows, points: &mut [[Self; 3]]);
+    fn move_in_place(rows: &AffineRows, points: &mut [[Self; 3]]) {
+        let mut aside = [[Self::default(); 3]; MOVE_BLOCK];
+        for block in points.chunks_mut(MOVE_BLOCK) {
+            let src = &mut aside[..block.len()];
+            src.copy_from_slice(block);
+            Self::move_into(rows, src, block);
+        }
+    }
+    /// `points` moved by `rows` into `out` (as long) with this type's CPU
+    /// kernel.
+    fn move_into(rows: &AffineRows, points: &[[Self; 3]], out: &mut [[Self; 3]]);
     /// The points as f32 when `Self` is f32.
     fn as_f32(points: &[[Self; 3]]) -> Option<&[[f32; 3]]>;
     /// The points as mutable f32 when `Self` is f32.
@@ -47,14 +57,9 @@ const MOVE_BLOCK: usize = 512;
 
 impl Element for f32 {
     const IS_F32: bool = true;
-    fn move_in_place(rows: &AffineRows, points: &mut [[f32; 3]]) {
+    fn move_into(rows: &AffineRows, points: &[[f32; 3]], out: &mut [[f32; 3]]) {
         let r = crate::affine::round_rows(rows);
-        let mut aside = [[0.0f32; 3]; MOVE_BLOCK];
-        for block in points.chunks_mut(MOVE_BLOCK) {
-            let src = &mut aside[..block.len()];
-            src.copy_from_slice(block);
-            crate::cpu::simd_f32::apply(r, src, block, false);
-        }
+        crate::cpu::simd_f32::apply(r, points, out, false);
     }
     fn as_f32(points: &[[f32; 3]]) -> Option<&[[f32; 3]]> {
         Some(points)
@@ -69,13 +74,8 @@ impl Element for f32 {
 
 impl Element for f64 {
     const IS_F32: bool = false;
-    fn move_in_place(rows: &AffineRows, points: &mut [[f64; 3]]) {
-        let mut aside = [[0.0f64; 3]; MOVE_BLOCK];
-        for block in points.chunks_mut(MOVE_BLOCK) {
-            let src = &mut aside[..block.len()];
-            src.copy_from_slice(block);
-            crate::cpu::simd_f64::apply(rows, src, block, false);
-        }
+    fn move_into(rows: &AffineRows, points: &[[f64; 3]], out: &mut [[f64; 3]]) {
+        crate::cpu::simd_f64::apply(rows, points, out, false);
     }
     fn as_f32(_: &[[f64; 3]]) -> Option<&[[f32; 3]]> {
         None
