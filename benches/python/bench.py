@@ -37,6 +37,18 @@ def best(f, reps):
     return t
 
 
+def best_alternating(fs, reps):
+    """The best of ``reps`` wall times of each of ``fs``, the calls
+    alternated (f, g, f, g, …) so that a change of load hits both."""
+    ts = [float("inf")] * len(fs)
+    for _ in range(reps):
+        for i, f in enumerate(fs):
+            s = time.perf_counter()
+            f()
+            ts[i] = min(ts[i], time.perf_counter() - s)
+    return ts
+
+
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--quick", action="store_true")
@@ -134,11 +146,20 @@ def superposition_rows(rng, reps, frames=98, atoms=3341):
     traj64 = traj.astype(np.float64)
     rows = []
     size = f"{frames}×{atoms}"
-    t_align = best(lambda: rot.align(traj, device="cpu"), reps)
-    t_rmsd = best(lambda: rot.rmsd(traj, device="cpu"), reps)
+    # The Rust path (Rotator::cpu() on Rust-owned frames, no Python; in
+    # place for align, as a Rust caller holding its frames would),
+    # alternated with the Python call.
+    t_align = t_rmsd = t_rust_align = t_rust_rmsd = float("inf")
+    for _ in range(reps):
+        t_align = min(t_align, best(lambda: rot.align(traj, device="cpu"), 1))
+        t_rust_align = min(t_rust_align, _rot._rust_superpose_seconds(traj, "align", 1))
+        t_rmsd = min(t_rmsd, best(lambda: rot.rmsd(traj, device="cpu"), 1))
+        t_rust_rmsd = min(t_rust_rmsd, _rot._rust_superpose_seconds(traj, "rmsd", 1))
     t_mat = best(lambda: rot.rmsd_matrix(traj, device="cpu"), max(2, reps // 2))
     t_np = best(lambda: kabsch_batch(traj64, traj64[0]), reps)
     np.testing.assert_allclose(rot.rmsd(traj), kabsch_batch(traj64, traj64[0]), atol=1e-4)
+    rows.append((f"rmsd to frame 0, {size}", t_rmsd, "Rust path (Rotator::rmsd_to_reference, no Python)", t_rust_rmsd))
+    rows.append((f"align (moved), {size}", t_align, "Rust path (Rotator::align_trajectory in place, no Python)", t_rust_align))
     rows.append((f"rmsd to frame 0, {size}", t_rmsd, "numpy batched SVD (f64)", t_np))
     rows.append((f"align (moved), {size}", t_align, "numpy batched SVD (f64, not moved)", t_np))
     try:
@@ -149,8 +170,10 @@ def superposition_rows(rng, reps, frames=98, atoms=3341):
         for _ in range(atoms):
             top.add_atom("CA", mdtraj.element.carbon, top.add_residue("ALA", chain))
         t = mdtraj.Trajectory(traj / 10, top)
-        rows.append((f"rmsd to frame 0, {size}", t_rmsd, "mdtraj.rmsd", best(lambda: mdtraj.rmsd(t, t, 0), reps)))
-        rows.append((f"align (moved), {size}", t_align, "mdtraj superpose", best(lambda: t.superpose(t, 0), reps)))
+        t_ours, t_peer = best_alternating([lambda: rot.rmsd(traj, device="cpu"), lambda: mdtraj.rmsd(t, t, 0)], reps)
+        rows.append((f"rmsd to frame 0, {size}", t_ours, "mdtraj.rmsd", t_peer))
+        t_ours, t_peer = best_alternating([lambda: rot.align(traj, device="cpu"), lambda: t.superpose(t, 0)], reps)
+        rows.append((f"align (moved), {size}", t_ours, "mdtraj superpose", t_peer))
 
         def loop():
             return np.stack([mdtraj.rmsd(t, t, i) for i in range(frames)])
@@ -172,7 +195,8 @@ def superposition_rows(rng, reps, frames=98, atoms=3341):
             for _ in range(100):
                 rot.superpose(a, b)
 
-        rows.append(("superpose f64 ×100, precentred", best(ours, reps), "MDAnalysis qcprot", best(qcp, reps)))
+        t_ours, t_peer = best_alternating([ours, qcp], reps)
+        rows.append(("superpose f64 ×100, precentred", t_ours, "MDAnalysis qcprot", t_peer))
     except ImportError:
         pass
     return rows

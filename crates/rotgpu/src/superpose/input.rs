@@ -167,9 +167,31 @@ pub(crate) fn check_frames<T: Element>(
     })
 }
 
+/// Whether every coordinate is finite ([`finite_bits`]), with AVX2's
+/// 256-bit lanes where the CPU has them (twice SSE2's values a step: this
+/// pass reads every frame before the fit reads it again).
+fn all_finite<T: Element>(frame: &[[T; 3]]) -> bool {
+    #[cfg(target_arch = "x86_64")]
+    if std::is_x86_feature_detected!("avx2") {
+        // SAFETY: the CPU has AVX2 (detected just above), the one target
+        // feature `finite_avx2` is compiled with.
+        #[allow(unsafe_code)]
+        return unsafe { finite_avx2(frame) };
+    }
+    finite_bits(frame)
+}
+
+/// [`finite_bits`] compiled for AVX2.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+fn finite_avx2<T: Element>(frame: &[[T; 3]]) -> bool {
+    finite_bits(frame)
+}
+
 /// Whether every coordinate is finite: the exponent bits of each value
 /// tested without a branch (vectorised), in the points' own type.
-fn all_finite<T: Element>(frame: &[[T; 3]]) -> bool {
+#[inline(always)]
+fn finite_bits<T: Element>(frame: &[[T; 3]]) -> bool {
     if let Some(v) = T::as_f32(frame) {
         const E: u32 = 0x7f80_0000;
         let bad = v
