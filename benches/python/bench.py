@@ -2,6 +2,7 @@
 
     python benches/python/bench.py            # 10^7 points, 10^6 rotations
     python benches/python/bench.py --quick    # 10^6 / 10^5 (a smoke test)
+    python benches/python/bench.py --superposition   # only the superposition rows
 
 Each figure is the best of several repetitions (wall time, all cores).
 Ratios compare numbers taken in this same run, on this machine:
@@ -53,7 +54,11 @@ def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--quick", action="store_true")
     ap.add_argument("--reps", type=int, default=7)
+    ap.add_argument("--superposition", action="store_true", help="only the superposition rows")
     args = ap.parse_args()
+    if args.superposition:
+        print_rows(superposition_rows(np.random.default_rng(0), args.reps), args.reps)
+        return
     n_pts = 10**6 if args.quick else 10**7
     n_rot = 10**5 if args.quick else 10**6
     reps = args.reps
@@ -106,17 +111,20 @@ def main():
         rows.append((f"Rotation.{name}, {n_rot:.0e}", best(fr, reps), "scipy", best(fs, reps)))
 
     rows.extend(superposition_rows(rng, reps))
+    print_rows(rows, reps)
+    print(f"rot.transform f32: {mp / t_rot32:.0f} M points/s; numpy {mp / t_np32:.0f}; Rust path {mp / t_rust32:.0f}")
+    print(f"rot.transform f64: {mp / t_rot64:.0f} M points/s; scipy apply {mp / t_sp64:.0f}")
 
+
+def print_rows(rows, reps):
     import scipy
 
-    print(f"numpy {np.__version__}, scipy {scipy.__version__}; best of {reps}\n")
+    print(f"numpy {np.__version__}, scipy {scipy.__version__}; best of {reps}; load average {os.getloadavg()[0]:.1f}\n")
     print("| operation | rot | baseline | baseline time | rot speed-up |")
     print("|---|---|---|---|---|")
     for name, tr, base, tb in rows:
-        print(f"| {name} | {tr * 1e3:.1f} ms | {base} | {tb * 1e3:.1f} ms | {tb / tr:.2f}× |")
+        print(f"| {name} | {tr * 1e3:.2f} ms | {base} | {tb * 1e3:.2f} ms | {tb / tr:.2f}× |")
     print()
-    print(f"rot.transform f32: {mp / t_rot32:.0f} M points/s; numpy {mp / t_np32:.0f}; Rust path {mp / t_rust32:.0f}")
-    print(f"rot.transform f64: {mp / t_rot64:.0f} M points/s; scipy apply {mp / t_sp64:.0f}")
 
 
 def kabsch_batch(frames, ref):

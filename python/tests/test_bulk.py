@@ -176,6 +176,51 @@ def test_rmsd_matches_svd_without_moving_anything(rng, dtype):
     assert rot.rmsd(frames, device="cpu")[0] < tol
 
 
+def _misaligned(a):
+    """A copy of ``a`` whose buffer starts one byte past an aligned one
+    (numpy's ALIGNED flag unset), as Dask may unpickle it."""
+    raw = np.zeros(a.nbytes + 1, np.uint8)
+    out = np.frombuffer(raw.data, dtype=a.dtype, count=a.size, offset=1).reshape(a.shape)
+    out[...] = a
+    return out
+
+
+@pytest.mark.parametrize("dtype", [np.float32, np.float64])
+def test_bulk_inputs_read_in_place_or_converted(rng, dtype):
+    """Arrays used in place (C-contiguous, aligned, float32/float64) and
+    every layout that is converted first (Fortran order, strided,
+    byte-swapped, misaligned, read-only, integer) give the same results,
+    and align leaves its input as it was (it writes a new array)."""
+    frames = _trajectory(rng, frames=6, atoms=80, dtype=dtype)
+    aligned, rmsds = rot.align(frames)
+    rmsd = rot.rmsd(frames)
+    pair = rot.superpose(frames[1].astype(np.float64), frames[0].astype(np.float64))
+    readonly = frames.copy()
+    readonly.flags.writeable = False
+    layouts = [
+        np.asfortranarray(frames),
+        np.repeat(frames, 2, axis=1)[:, ::2],
+        frames.astype(frames.dtype.newbyteorder(">")),
+        _misaligned(frames),
+        readonly,
+    ]
+    for other in layouts:
+        before = np.array(other, copy=True)
+        a, r = rot.align(other)
+        assert a.dtype == dtype and a.flags.c_contiguous and not np.shares_memory(a, other)
+        np.testing.assert_array_equal(a, aligned)
+        np.testing.assert_array_equal(r, rmsds)
+        np.testing.assert_array_equal(rot.rmsd(other), rmsd)
+        np.testing.assert_array_equal(other, before)
+        q, t, d = rot.superpose(other[1], other[0])
+        assert d == pytest.approx(pair[2], abs=1e-9 if dtype == np.float64 else 1e-5)
+    # Integer coordinates go to float64.
+    ints = np.rint(frames * 10).astype(np.int32)
+    a, r = rot.align(ints)
+    assert a.dtype == np.float64
+    np.testing.assert_allclose(r, rot.rmsd(ints.astype(np.float64)), atol=1e-12)
+
+
 def test_bulk_device_is_keyword_only_and_checked(rng):
     frames = _trajectory(rng, frames=4, atoms=50)
     for f in (rot.align, rot.rmsd):

@@ -116,6 +116,30 @@ fn fits_match_the_f64_fit_for_f32_and_f64_input_weighted_or_not() {
             &FitOptions::new().with_weights(w64),
         )
         .unwrap();
+        // Out of place: the same points bit for bit as in place (one fit,
+        // one move kernel), the input left as it was.
+        let mut o32 = vec![[f32::NAN; 3]; frames.len()];
+        let mut o64 = vec![[f64::NAN; 3]; frames.len()];
+        let fits_into = cpu
+            .align_trajectory_into_with(
+                &frames,
+                atoms,
+                &reference,
+                &FitOptions::new().with_weights(w),
+                &mut o32,
+            )
+            .unwrap();
+        cpu.align_trajectory_into_with(
+            &frames64,
+            atoms,
+            &reference64,
+            &FitOptions::new().with_weights(w64),
+            &mut o64,
+        )
+        .unwrap();
+        assert_eq!(o32, a32);
+        assert_eq!(o64, a64);
+        assert!(fits_into.iter().zip(&fits).all(|(a, b)| a.rmsd == b.rmsd));
         for k in 0..frames.len() / atoms {
             let frame = &a64[k * atoms..(k + 1) * atoms];
             let s: f64 = frame
@@ -274,4 +298,26 @@ fn every_job_checks_its_input_the_same_way() {
         cpu.rmsd_matrix(&frames[..0], 0),
         Err(GpuError::Superpose(rotcore::SuperposeError::Empty))
     ));
+    // The out-of-place alignment: an output of another length, a NaN
+    // frame named; on either error nothing is written.
+    let mut out = vec![[7.0f64; 3]; 12];
+    assert!(matches!(
+        cpu.align_trajectory_into(&frames, 4, &reference, &mut out[..8]),
+        Err(GpuError::LengthMismatch {
+            what: "output",
+            expected: 12,
+            got: 8
+        })
+    ));
+    let mut nan_frames = frames.clone();
+    nan_frames[9][2] = f64::INFINITY;
+    assert!(matches!(
+        cpu.align_trajectory_into(&nan_frames, 4, &reference, &mut out),
+        Err(GpuError::NonFinite {
+            what: "frames",
+            frame: 2,
+            atom: 1
+        })
+    ));
+    assert!(out.iter().all(|p| *p == [7.0; 3]));
 }

@@ -61,8 +61,9 @@ fn coord_shape(shape: &[usize], name: &str) -> PyResult<(usize, usize, bool)> {
     }
 }
 
-/// `points` as a C-contiguous float32 or float64 array: used in place when
-/// it is one, converted once otherwise (other dtypes go to float64).
+/// `points` as a C-contiguous, aligned float32 or float64 array of native
+/// byte order: used in place when it is one, converted once otherwise
+/// (float32 of the other byte order to float32, other dtypes to float64).
 fn coords<'py>(points: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyUntypedArray>> {
     let py = points.py();
     let dtype = match points.cast::<PyUntypedArray>() {
@@ -72,7 +73,8 @@ fn coords<'py>(points: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyUntypedArray
         Ok(a) if usable(a) && a.dtype().is_equiv_to(&numpy::dtype::<f64>(py)) => {
             return Ok(a.clone());
         }
-        Ok(a) if a.dtype().is_equiv_to(&numpy::dtype::<f32>(py)) => "float32",
+        // float32 of either byte order stays float32.
+        Ok(a) if a.dtype().kind() == b'f' && a.dtype().itemsize() == 4 => "float32",
         _ => "float64",
     };
     let np = py.import("numpy")?;
