@@ -286,7 +286,9 @@ fn frames64<'py>(
     obj: &Bound<'py, PyAny>,
     name: &str,
 ) -> PyResult<(PyReadonlyArrayDyn<'py, f64>, usize, usize, bool)> {
-    let a = typed::<f64>(obj)?.try_readonly().map_err(crate::array::borrow_error)?;
+    let a = typed::<f64>(obj)?
+        .try_readonly()
+        .map_err(crate::array::borrow_error)?;
     let (f, n, single) = coord_shape(a.shape(), name)?;
     Ok((a, f, n, single))
 }
