@@ -549,19 +549,22 @@ impl Rotator {
             &CentredSet,
             &superpose::Weights,
             superpose::Progress<'_>,
-        ) -> R,
+        ) -> Option<R>,
     ) -> Result<R, GpuError> {
-        let (f, w) = superpose::check_fit(frames, atoms, reference, options.weights())?;
+        let (f, w) = superpose::check_fit_shape(frames, atoms, reference, options.weights())?;
         match self.superpose_device(Workload::Align, options)? {
             Some(g) => {
+                superpose::check_frames("frames", frames, atoms)?;
                 let (frames, reference) = f32_pair(frames, reference)?;
                 let fits = g.fit_frames(&mut g.upload(frames)?, atoms, reference)?;
                 (options.progress())(f);
                 Ok(from_fits(fits))
             }
             None => {
+                // The kernel tests each frame as it reads it.
                 let reference = CentredSet::centre(reference, &w);
-                Ok(cpu(frames, atoms, &reference, &w, options.progress()))
+                cpu(frames, atoms, &reference, &w, options.progress())
+                    .ok_or_else(|| non_finite(frames, atoms))
             }
         }
     }
@@ -662,11 +665,11 @@ impl Rotator {
                 Ok(fits)
             }
             None => {
+                // Checked before (no frame is moved on error).
                 let reference = CentredSet::centre(reference, &w);
                 let progress = options.progress();
-                Ok(kernels::align_trajectory(
-                    frames, atoms, &reference, &w, progress,
-                ))
+                kernels::align_trajectory(frames, atoms, &reference, &w, progress)
+                    .ok_or_else(|| non_finite(frames, atoms))
             }
         }
     }
@@ -693,8 +696,9 @@ impl Rotator {
     ///
     /// # Errors
     /// [`GpuError::LengthMismatch`] for an `out` of another length; as
-    /// [`Rotator::fit_trajectory_with`] otherwise. On error `out` is not
-    /// written.
+    /// [`Rotator::fit_trajectory_with`] otherwise. Each frame is tested for
+    /// NaN and infinity as it is fitted, not in a pass before: on that
+    /// error `out` is partly written (on any other, not at all).
     ///
     /// # Examples
     ///
@@ -716,10 +720,11 @@ impl Rotator {
         options: &FitOptions<'_, T>,
         out: &mut [[T; 3]],
     ) -> Result<Vec<FrameFit>, GpuError> {
-        let (f, w) = superpose::check_fit(frames, atoms, reference, options.weights())?;
+        let (f, w) = superpose::check_fit_shape(frames, atoms, reference, options.weights())?;
         crate::checks::check_len("output", frames.len(), out.len())?;
         match self.superpose_device(Workload::Align, options)? {
             Some(g) => {
+                superpose::check_frames("frames", frames, atoms)?;
                 let (points, reference) = f32_pair(frames, reference)?;
                 let mut coords = g.upload(points)?;
                 let fits = g.align_frames(&mut coords, atoms, reference)?;
@@ -728,15 +733,11 @@ impl Rotator {
                 Ok(fits)
             }
             None => {
+                // The kernel tests each frame as it reads it.
                 let reference = CentredSet::centre(reference, &w);
-                Ok(kernels::align_trajectory_into(
-                    frames,
-                    out,
-                    atoms,
-                    &reference,
-                    &w,
-                    options.progress(),
-                ))
+                let progress = options.progress();
+                kernels::align_trajectory_into(frames, out, atoms, &reference, &w, progress)
+                    .ok_or_else(|| non_finite(frames, atoms))
             }
         }
     }
@@ -889,4 +890,17 @@ fn f32_out<T: Element>(out: &mut [[T; 3]]) -> Result<&mut [[f32; 3]], GpuError> 
     T::as_f32_mut(out).ok_or(GpuError::GpuUnsupported {
         job: "f64 superposition",
     })
+}
+
+/// The error for frames a CPU kernel found not finite as it read them:
+/// the one check's, naming the first bad frame and atom.
+fn non_finite<T: Element>(frames: &[[T; 3]], atoms: usize) -> GpuError {
+    match superpose::check_frames("frames", frames, atoms) {
+        Err(e) => e,
+        Ok(_) => GpuError::NonFinite {
+            what: "frames",
+            frame: 0,
+            atom: 0,
+        },
+    }
 }

@@ -309,6 +309,7 @@ fn every_job_checks_its_input_the_same_way() {
             got: 8
         })
     ));
+    assert!(out.iter().all(|p| *p == [7.0; 3]));
     let mut nan_frames = frames.clone();
     nan_frames[9][2] = f64::INFINITY;
     assert!(matches!(
@@ -319,5 +320,50 @@ fn every_job_checks_its_input_the_same_way() {
             atom: 1
         })
     ));
-    assert!(out.iter().all(|p| *p == [7.0; 3]));
+}
+
+/// The CPU kernels test each f32 frame as they read it (the direct sums'
+/// Σ|d|² is finite only if every coordinate is): a NaN or an infinity
+/// anywhere — in the SIMD body, in the scalar tail, both infinities in one
+/// frame — is named by every job, and a finite frame whose f32 sums
+/// overflow is fitted, not refused.
+#[test]
+fn a_bad_coordinate_anywhere_is_named_and_a_huge_finite_one_is_not() {
+    let mut rng = Rng(35);
+    let atoms = 37; // four SIMD steps of eight and a tail of five
+    let (frames, reference) = trajectory(&mut rng, atoms, 5, [10.0, -4.0, 2.0]);
+    let cpu = Rotator::cpu();
+    let cases: [&[(usize, usize, f32)]; 5] = [
+        &[(0, 0, f32::NAN)],
+        &[(13, 1, f32::INFINITY)],
+        &[(36, 2, f32::NAN)],
+        &[(20, 0, f32::INFINITY), (21, 0, f32::NEG_INFINITY)],
+        &[(33, 1, f32::NEG_INFINITY)],
+    ];
+    for bad in cases {
+        let mut f = frames.clone();
+        for &(atom, axis, v) in bad {
+            f[3 * atoms + atom][axis] = v;
+        }
+        let atom = bad[0].0;
+        let named = |e: Result<(), GpuError>| matches!(e, Err(GpuError::NonFinite { what: "frames", frame: 3, atom: a }) if a == atom);
+        let mut out = vec![[0.0f32; 3]; f.len()];
+        assert!(named(
+            cpu.rmsd_to_reference(&f, atoms, &reference).map(drop)
+        ));
+        assert!(named(cpu.fit_trajectory(&f, atoms, &reference).map(drop)));
+        assert!(named(
+            cpu.align_trajectory_into(&f, atoms, &reference, &mut out)
+                .map(drop)
+        ));
+        assert!(named(
+            cpu.align_trajectory(&mut f.clone(), atoms, &reference)
+                .map(drop)
+        ));
+    }
+    let mut huge = frames.clone();
+    huge[2 * atoms + 5] = [3e19, -3e19, 1e19];
+    let rmsd = cpu.rmsd_to_reference(&huge, atoms, &reference).unwrap();
+    let fits = cpu.fit_trajectory(&huge, atoms, &reference).unwrap();
+    assert!(rmsd[1] < 1e3 && fits[1].rmsd < 1e3, "{rmsd:?}");
 }

@@ -9,7 +9,7 @@ use super::centred::{
     centred, centroid, fit_pair, frame_fit, rescore, score_pair, score_with, trusted_msd,
     CentredSet, Stored,
 };
-use super::input::{Element, Weights};
+use super::input::{all_finite, Element, Weights};
 use super::{FrameFit, Progress, RmsdMatrix};
 use crate::affine::affine_rows;
 use rayon::prelude::*;
@@ -342,8 +342,15 @@ impl<'a> DirectReference<'a> {
     /// and the rounding model of its sums: 64 roundings of ε32 a lane (as
     /// [`ROUNDING`]) scaled by Σ|d|²/G, the size of the shifted values
     /// against the centred ones.
-    fn correlation(&self, frame: &[[f32; 3]]) -> (Correlation, [f64; 3], Rounding) {
+    /// `None` if the frame holds a NaN or an infinity: Σ|d|² is finite
+    /// only if every coordinate is, so the check rides on the sums and the
+    /// frame is scanned only when they come out non-finite (an overflow of
+    /// a finite frame's f32 sums then goes on as before).
+    fn correlation(&self, frame: &[[f32; 3]]) -> Option<(Correlation, [f64; 3], Rounding)> {
         let f = self.sums(frame);
+        if !f.sq.is_finite() && !all_finite(frame) {
+            return None;
+        }
         #[allow(clippy::cast_precision_loss)]
         let n = frame.len() as f64;
         let mean = f.sd.map(|x| x / n);
@@ -361,30 +368,30 @@ impl<'a> DirectReference<'a> {
             roundings: ROUNDING.roundings * scale,
             ..ROUNDING
         };
-        (corr, centroid, rounding)
+        Some((corr, centroid, rounding))
     }
 
     /// The fit of `frame` onto the reference; a fit the trust rule does not
     /// let stand is rescored from the frame centred by the one centring.
-    fn fit(&self, frame: &[[f32; 3]], w: &Weights) -> FrameFit {
-        let (corr, centroid, rounding) = self.correlation(frame);
+    fn fit(&self, frame: &[[f32; 3]], w: &Weights) -> Option<FrameFit> {
+        let (corr, centroid, rounding) = self.correlation(frame)?;
         let s = corr.fit();
         let msd = trusted_msd(&s, &corr, rounding)
             .unwrap_or_else(|| rescore(&CentredSet::centre(frame, w), self.reference, &s.rotation));
-        frame_fit(&s, centroid, self.reference.centroid(), msd)
+        Some(frame_fit(&s, centroid, self.reference.centroid(), msd))
     }
 
     /// The RMSD of `frame` after the fit (λ₁ alone unless rescored).
-    fn rmsd(&self, frame: &[[f32; 3]], w: &Weights) -> f64 {
-        let (corr, _, rounding) = self.correlation(frame);
+    fn rmsd(&self, frame: &[[f32; 3]], w: &Weights) -> Option<f64> {
+        let (corr, _, rounding) = self.correlation(frame)?;
         let set = OnceLock::new();
-        score_with(&corr, rounding, || {
+        let msd = score_with(&corr, rounding, || {
             (
                 set.get_or_init(|| CentredSet::centre(frame, w)),
                 self.reference,
             )
-        })
-        .sqrt()
+        });
+        Some(msd.sqrt())
     }
 }
 
@@ -400,27 +407,29 @@ fn avx2_fma() -> bool {
     }
 }
 
-/// The fit of one frame: the direct sums where they apply, else centred.
+/// The fit of one frame: the direct sums where they apply, else centred;
+/// `None` if the frame is not finite (tested as it is read: no pass over
+/// the frames before the kernels).
 fn fit_one<T: Element>(
     frame: &[[T; 3]],
     reference: &CentredSet,
     direct: Option<&DirectReference<'_>>,
     w: &Weights,
-) -> FrameFit {
+) -> Option<FrameFit> {
     match (direct, T::as_f32(frame)) {
         (Some(d), Some(f)) => d.fit(f, w),
-        _ => fit_frame(frame, reference, w),
+        _ => all_finite(frame).then(|| fit_frame(frame, reference, w)),
     }
 }
 
 /// `job` on every frame (F × `atoms` points), frames in parallel, with
-/// `progress(1)` as each is done.
+/// `progress(1)` as each is done; `None` if `job` found a frame not finite.
 fn each_frame<T: Element, R: Send>(
     frames: &[[T; 3]],
     atoms: usize,
     progress: Progress<'_>,
-    job: impl Fn(&[[T; 3]]) -> R + Sync,
-) -> Vec<R> {
+    job: impl Fn(&[[T; 3]]) -> Option<R> + Sync,
+) -> Option<Vec<R>> {
     frames
         .par_chunks(atoms)
         .map(|f| {
@@ -431,14 +440,15 @@ fn each_frame<T: Element, R: Send>(
         .collect()
 }
 
-/// Fits every frame (F × `atoms` points) onto `reference`.
+/// Fits every frame (F × `atoms` points) onto `reference`; `None` if a
+/// frame is not finite.
 pub(crate) fn fit_trajectory<T: Element>(
     frames: &[[T; 3]],
     atoms: usize,
     reference: &CentredSet,
     w: &Weights,
     progress: Progress<'_>,
-) -> Vec<FrameFit> {
+) -> Option<Vec<FrameFit>> {
     let direct = DirectReference::new::<T>(reference, w);
     each_frame(frames, atoms, progress, |f| {
         fit_one(f, reference, direct.as_ref(), w)
@@ -454,22 +464,23 @@ pub(crate) fn align_trajectory<T: Element>(
     reference: &CentredSet,
     w: &Weights,
     progress: Progress<'_>,
-) -> Vec<FrameFit> {
+) -> Option<Vec<FrameFit>> {
     let direct = DirectReference::new::<T>(reference, w);
     frames
         .par_chunks_mut(atoms)
         .map(|f| {
-            let fit = fit_one(f, reference, direct.as_ref(), w);
+            let fit = fit_one(f, reference, direct.as_ref(), w)?;
             T::move_in_place(&affine_rows(&fit.transform), f);
             progress(1);
-            fit
+            Some(fit)
         })
         .collect()
 }
 
 /// [`align_trajectory`] out of place: each frame of `frames` read to fit
 /// and again (from cache) to be moved into its place in `out` (as long),
-/// so a moved copy costs no separate copying pass.
+/// so a moved copy costs no separate copying pass; `None` if a frame is
+/// not finite (`out` then partly written).
 pub(crate) fn align_trajectory_into<T: Element>(
     frames: &[[T; 3]],
     out: &mut [[T; 3]],
@@ -477,37 +488,38 @@ pub(crate) fn align_trajectory_into<T: Element>(
     reference: &CentredSet,
     w: &Weights,
     progress: Progress<'_>,
-) -> Vec<FrameFit> {
+) -> Option<Vec<FrameFit>> {
     let direct = DirectReference::new::<T>(reference, w);
     frames
         .par_chunks(atoms)
         .zip(out.par_chunks_mut(atoms))
         .map(|(f, o)| {
-            let fit = fit_one(f, reference, direct.as_ref(), w);
+            let fit = fit_one(f, reference, direct.as_ref(), w)?;
             T::move_into(&affine_rows(&fit.transform), f, o);
             progress(1);
-            fit
+            Some(fit)
         })
         .collect()
 }
 
 /// The RMSD of every frame onto `reference` after the fit (λ₁ alone; no
-/// rotation formed unless a near-perfect fit is rescored).
+/// rotation formed unless a near-perfect fit is rescored); `None` if a
+/// frame is not finite.
 pub(crate) fn rmsd_to_reference<T: Element>(
     frames: &[[T; 3]],
     atoms: usize,
     reference: &CentredSet,
     w: &Weights,
     progress: Progress<'_>,
-) -> Vec<f64> {
+) -> Option<Vec<f64>> {
     let direct = DirectReference::new::<T>(reference, w);
     each_frame(frames, atoms, progress, |f| match (&direct, T::as_f32(f)) {
         (Some(d), Some(f32s)) => d.rmsd(f32s, w),
-        _ => {
+        _ => all_finite(f).then(|| {
             let f = CentredSet::centre(f, w);
             let (m, rounding) = cross(&f, reference);
             score_pair(&f, reference, &f.correlation(reference, m), rounding).sqrt()
-        }
+        }),
     })
 }
 

@@ -170,7 +170,7 @@ pub(crate) fn check_frames<T: Element>(
 /// Whether every coordinate is finite ([`finite_bits`]), with AVX2's
 /// 256-bit lanes where the CPU has them (twice SSE2's values a step: this
 /// pass reads every frame before the fit reads it again).
-fn all_finite<T: Element>(frame: &[[T; 3]]) -> bool {
+pub(crate) fn all_finite<T: Element>(frame: &[[T; 3]]) -> bool {
     #[cfg(target_arch = "x86_64")]
     if std::is_x86_feature_detected!("avx2") {
         // SAFETY: the CPU has AVX2 (detected just above), the one target
@@ -219,7 +219,23 @@ pub(crate) fn check_fit<T: Element>(
     reference: &[[T; 3]],
     weights: Option<&[T]>,
 ) -> Result<(usize, Weights), GpuError> {
-    let f = check_frames("frames", frames, atoms)?;
+    check_frames("frames", frames, atoms)?;
+    check_fit_shape(frames, atoms, reference, weights)
+}
+
+/// [`check_fit`] less the finiteness of the frames, for the CPU kernels,
+/// which test each frame as they read it (`None` for a bad one, then named
+/// by [`check_frames`]).
+pub(crate) fn check_fit_shape<T: Element>(
+    frames: &[[T; 3]],
+    atoms: usize,
+    reference: &[[T; 3]],
+    weights: Option<&[T]>,
+) -> Result<(usize, Weights), GpuError> {
+    if atoms == 0 {
+        return Err(SuperposeError::Empty.into());
+    }
+    let f = frame_count(frames.len(), atoms)?;
     crate::checks::check_len("reference", atoms, reference.len())?;
     check_frames("reference", reference, atoms)?;
     Ok((f, Weights::new(atoms, weights)?))
