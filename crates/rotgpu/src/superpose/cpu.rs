@@ -808,7 +808,7 @@ mod tests {
                 .collect();
             let centred = CentredSet::centre(&frame, &w);
             let (m, _) = cross(&centred, &reference);
-            let (corr, centroid, _) = direct.correlation(&frame);
+            let (corr, centroid, _) = direct.correlation(&frame).expect("a finite frame");
             let scale = centred.inner().max(reference.inner());
             for i in 0..3 {
                 assert!(
@@ -819,7 +819,10 @@ mod tests {
             }
             let inner = centred.inner() + reference.inner();
             assert!((corr.inner - inner).abs() <= 1e-5 * inner, "n {n}");
-            let (a, b) = (direct.fit(&frame, &w), centred.fit(&reference));
+            let (a, b) = (
+                direct.fit(&frame, &w).expect("finite"),
+                centred.fit(&reference),
+            );
             assert!(
                 (a.rmsd - b.rmsd).abs() < 1e-4,
                 "n {n}: {} vs {}",
