@@ -116,6 +116,30 @@ fn fits_match_the_f64_fit_for_f32_and_f64_input_weighted_or_not() {
             &FitOptions::new().with_weights(w64),
         )
         .unwrap();
+        // Out of place: the same points bit for bit as in place (one fit,
+        // one move kernel), the input left as it was.
+        let mut o32 = vec![[f32::NAN; 3]; frames.len()];
+        let mut o64 = vec![[f64::NAN; 3]; frames.len()];
+        let fits_into = cpu
+            .align_trajectory_into_with(
+                &frames,
+                atoms,
+                &reference,
+                &FitOptions::new().with_weights(w),
+                &mut o32,
+            )
+            .unwrap();
+        cpu.align_trajectory_into_with(
+            &frames64,
+            atoms,
+            &reference64,
+            &FitOptions::new().with_weights(w64),
+            &mut o64,
+        )
+        .unwrap();
+        assert_eq!(o32, a32);
+        assert_eq!(o64, a64);
+        assert!(fits_into.iter().zip(&fits).all(|(a, b)| a.rmsd == b.rmsd));
         for k in 0..frames.len() / atoms {
             let frame = &a64[k * atoms..(k + 1) * atoms];
             let s: f64 = frame
@@ -274,4 +298,72 @@ fn every_job_checks_its_input_the_same_way() {
         cpu.rmsd_matrix(&frames[..0], 0),
         Err(GpuError::Superpose(rotcore::SuperposeError::Empty))
     ));
+    // The out-of-place alignment: an output of another length, a NaN
+    // frame named; on either error nothing is written.
+    let mut out = vec![[7.0f64; 3]; 12];
+    assert!(matches!(
+        cpu.align_trajectory_into(&frames, 4, &reference, &mut out[..8]),
+        Err(GpuError::LengthMismatch {
+            what: "output",
+            expected: 12,
+            got: 8
+        })
+    ));
+    assert!(out.iter().all(|p| *p == [7.0; 3]));
+    let mut nan_frames = frames.clone();
+    nan_frames[9][2] = f64::INFINITY;
+    assert!(matches!(
+        cpu.align_trajectory_into(&nan_frames, 4, &reference, &mut out),
+        Err(GpuError::NonFinite {
+            what: "frames",
+            frame: 2,
+            atom: 1
+        })
+    ));
+}
+
+/// The CPU kernels test each f32 frame as they read it (the direct sums'
+/// Σ|d|² is finite only if every coordinate is): a NaN or an infinity
+/// anywhere — in the SIMD body, in the scalar tail, both infinities in one
+/// frame — is named by every job, and a finite frame whose f32 sums
+/// overflow is fitted, not refused.
+#[test]
+fn a_bad_coordinate_anywhere_is_named_and_a_huge_finite_one_is_not() {
+    let mut rng = Rng(35);
+    let atoms = 37; // four SIMD steps of eight and a tail of five
+    let (frames, reference) = trajectory(&mut rng, atoms, 5, [10.0, -4.0, 2.0]);
+    let cpu = Rotator::cpu();
+    let cases: [&[(usize, usize, f32)]; 5] = [
+        &[(0, 0, f32::NAN)],
+        &[(13, 1, f32::INFINITY)],
+        &[(36, 2, f32::NAN)],
+        &[(20, 0, f32::INFINITY), (21, 0, f32::NEG_INFINITY)],
+        &[(33, 1, f32::NEG_INFINITY)],
+    ];
+    for bad in cases {
+        let mut f = frames.clone();
+        for &(atom, axis, v) in bad {
+            f[3 * atoms + atom][axis] = v;
+        }
+        let atom = bad[0].0;
+        let named = |e: Result<(), GpuError>| matches!(e, Err(GpuError::NonFinite { what: "frames", frame: 3, atom: a }) if a == atom);
+        let mut out = vec![[0.0f32; 3]; f.len()];
+        assert!(named(
+            cpu.rmsd_to_reference(&f, atoms, &reference).map(drop)
+        ));
+        assert!(named(cpu.fit_trajectory(&f, atoms, &reference).map(drop)));
+        assert!(named(
+            cpu.align_trajectory_into(&f, atoms, &reference, &mut out)
+                .map(drop)
+        ));
+        assert!(named(
+            cpu.align_trajectory(&mut f.clone(), atoms, &reference)
+                .map(drop)
+        ));
+    }
+    let mut huge = frames.clone();
+    huge[2 * atoms + 5] = [3e19, -3e19, 1e19];
+    let rmsd = cpu.rmsd_to_reference(&huge, atoms, &reference).unwrap();
+    let fits = cpu.fit_trajectory(&huge, atoms, &reference).unwrap();
+    assert!(rmsd[1] < 1e3 && fits[1].rmsd < 1e3, "{rmsd:?}");
 }

@@ -33,7 +33,17 @@ pub trait Element: Real + Send + Sync + sealed::Sealed + 'static {
     /// `true` for f32 (the type the GPU jobs take).
     const IS_F32: bool;
     /// Moves `points` by `rows` in place with this type's CPU kernel.
-    fn move_in_place(rows: &AffineRows, points: &mut [[Self; 3]]);
+    fn move_in_place(rows: &AffineRows, points: &mut [[Self; 3]]) {
+        let mut aside = [[Self::default(); 3]; MOVE_BLOCK];
+        for block in points.chunks_mut(MOVE_BLOCK) {
+            let src = &mut aside[..block.len()];
+            src.copy_from_slice(block);
+            Self::move_into(rows, src, block);
+        }
+    }
+    /// `points` moved by `rows` into `out` (as long) with this type's CPU
+    /// kernel.
+    fn move_into(rows: &AffineRows, points: &[[Self; 3]], out: &mut [[Self; 3]]);
     /// The points as f32 when `Self` is f32.
     fn as_f32(points: &[[Self; 3]]) -> Option<&[[f32; 3]]>;
     /// The points as mutable f32 when `Self` is f32.
@@ -47,14 +57,9 @@ const MOVE_BLOCK: usize = 512;
 
 impl Element for f32 {
     const IS_F32: bool = true;
-    fn move_in_place(rows: &AffineRows, points: &mut [[f32; 3]]) {
+    fn move_into(rows: &AffineRows, points: &[[f32; 3]], out: &mut [[f32; 3]]) {
         let r = crate::affine::round_rows(rows);
-        let mut aside = [[0.0f32; 3]; MOVE_BLOCK];
-        for block in points.chunks_mut(MOVE_BLOCK) {
-            let src = &mut aside[..block.len()];
-            src.copy_from_slice(block);
-            crate::cpu::simd_f32::apply(r, src, block, false);
-        }
+        crate::cpu::simd_f32::apply(r, points, out, false);
     }
     fn as_f32(points: &[[f32; 3]]) -> Option<&[[f32; 3]]> {
         Some(points)
@@ -69,13 +74,8 @@ impl Element for f32 {
 
 impl Element for f64 {
     const IS_F32: bool = false;
-    fn move_in_place(rows: &AffineRows, points: &mut [[f64; 3]]) {
-        let mut aside = [[0.0f64; 3]; MOVE_BLOCK];
-        for block in points.chunks_mut(MOVE_BLOCK) {
-            let src = &mut aside[..block.len()];
-            src.copy_from_slice(block);
-            crate::cpu::simd_f64::apply(rows, src, block, false);
-        }
+    fn move_into(rows: &AffineRows, points: &[[f64; 3]], out: &mut [[f64; 3]]) {
+        crate::cpu::simd_f64::apply(rows, points, out, false);
     }
     fn as_f32(_: &[[f64; 3]]) -> Option<&[[f32; 3]]> {
         None
@@ -167,9 +167,31 @@ pub(crate) fn check_frames<T: Element>(
     })
 }
 
+/// Whether every coordinate is finite ([`finite_bits`]), with AVX2's
+/// 256-bit lanes where the CPU has them (twice SSE2's values a step: this
+/// pass reads every frame before the fit reads it again).
+pub(crate) fn all_finite<T: Element>(frame: &[[T; 3]]) -> bool {
+    #[cfg(target_arch = "x86_64")]
+    if std::is_x86_feature_detected!("avx2") {
+        // SAFETY: the CPU has AVX2 (detected just above), the one target
+        // feature `finite_avx2` is compiled with.
+        #[allow(unsafe_code)]
+        return unsafe { finite_avx2(frame) };
+    }
+    finite_bits(frame)
+}
+
+/// [`finite_bits`] compiled for AVX2.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+fn finite_avx2<T: Element>(frame: &[[T; 3]]) -> bool {
+    finite_bits(frame)
+}
+
 /// Whether every coordinate is finite: the exponent bits of each value
 /// tested without a branch (vectorised), in the points' own type.
-fn all_finite<T: Element>(frame: &[[T; 3]]) -> bool {
+#[inline(always)]
+fn finite_bits<T: Element>(frame: &[[T; 3]]) -> bool {
     if let Some(v) = T::as_f32(frame) {
         const E: u32 = 0x7f80_0000;
         let bad = v
@@ -197,7 +219,23 @@ pub(crate) fn check_fit<T: Element>(
     reference: &[[T; 3]],
     weights: Option<&[T]>,
 ) -> Result<(usize, Weights), GpuError> {
-    let f = check_frames("frames", frames, atoms)?;
+    check_frames("frames", frames, atoms)?;
+    check_fit_shape(frames, atoms, reference, weights)
+}
+
+/// [`check_fit`] less the finiteness of the frames, for the CPU kernels,
+/// which test each frame as they read it (`None` for a bad one, then named
+/// by [`check_frames`]).
+pub(crate) fn check_fit_shape<T: Element>(
+    frames: &[[T; 3]],
+    atoms: usize,
+    reference: &[[T; 3]],
+    weights: Option<&[T]>,
+) -> Result<(usize, Weights), GpuError> {
+    if atoms == 0 {
+        return Err(SuperposeError::Empty.into());
+    }
+    let f = frame_count(frames.len(), atoms)?;
     crate::checks::check_len("reference", atoms, reference.len())?;
     check_frames("reference", reference, atoms)?;
     Ok((f, Weights::new(atoms, weights)?))
