@@ -98,6 +98,8 @@ pub struct DcdReader {
     complete: usize,
     next: usize,
     raw: Vec<u8>,
+    /// Keep only atoms `0..k` of each frame (see [`DcdReader::set_needed`]).
+    needed: Option<usize>,
 }
 
 impl DcdReader {
@@ -122,6 +124,7 @@ impl DcdReader {
             complete,
             next: 0,
             raw: Vec::new(),
+            needed: None,
         })
     }
 
@@ -138,6 +141,13 @@ impl DcdReader {
     /// The frame the next [`DcdReader::read_frame`] reads.
     pub fn position(&self) -> usize {
         self.next
+    }
+
+    /// Frames read from now on hold only atoms `0..k` (`None`: every
+    /// atom); the record lengths are still checked, the values past the
+    /// cut are not (a reader that needs every atom checks them).
+    pub fn set_needed(&mut self, k: Option<usize>) {
+        self.needed = k;
     }
 
     /// The byte order of the file.
@@ -192,7 +202,9 @@ impl DcdReader {
             frame.cell = unit_cell(std::array::from_fn(|i| l.order.f64(&rec[8 * i..])));
         }
         let n = l.n_atoms;
-        frame.positions.resize(n, [0.0; 3]);
+        frame
+            .positions
+            .resize(self.needed.map_or(n, |k| k.min(n)), [0.0; 3]);
         let decode = match l.order {
             ByteOrder::Little => f32::from_le_bytes,
             ByteOrder::Big => f32::from_be_bytes,

@@ -119,6 +119,28 @@ impl Reader {
         }
     }
 
+    /// Frames read from now on hold only atoms `0..k`, decoded no further
+    /// (`None`, the default: every atom). For jobs that use atoms below `k`
+    /// only — the fit set of a Cα selection at the start of a solvated
+    /// system's atoms — this skips decoding the rest; headers and block
+    /// lengths are still checked, damage to the atoms past the cut is
+    /// not seen.
+    ///
+    /// ```no_run
+    /// let mut traj = rottraj::open("md.xtc")?;
+    /// traj.set_needed(Some(3341));
+    /// let mut frame = rottraj::Frame::default();
+    /// traj.read_frame(&mut frame)?;
+    /// assert_eq!(frame.n_atoms(), 3341);
+    /// # Ok::<(), rottraj::TrajError>(())
+    /// ```
+    pub fn set_needed(&mut self, k: Option<usize>) {
+        match self {
+            Self::Xtc(r) => r.set_needed(k),
+            Self::Dcd(r) => r.set_needed(k),
+        }
+    }
+
     /// Reads the next frame into `frame`, reusing its buffer; `false` at
     /// the end of the file, an error naming the frame for damage or NaN.
     pub fn read_frame(&mut self, frame: &mut Frame) -> Result<bool> {

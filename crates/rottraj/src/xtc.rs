@@ -86,6 +86,8 @@ pub struct XtcReader {
     n_frames: Option<usize>,
     /// The frame being read by [`XtcReader::read_frame`], its buffers reused.
     raw: XtcRaw,
+    /// Decode only atoms `0..k` of each frame (see [`XtcReader::set_needed`]).
+    needed: Option<usize>,
 }
 
 impl XtcReader {
@@ -114,6 +116,7 @@ impl XtcReader {
             next: 0,
             n_frames: None,
             raw: XtcRaw::default(),
+            needed: None,
         };
         this.n_atoms = match this.header(0) {
             Ok(h) => h.map_or(0, |h| h.natoms),
@@ -137,6 +140,15 @@ impl XtcReader {
     /// The frame the next [`XtcReader::read_frame`] reads.
     pub fn position(&self) -> usize {
         self.next
+    }
+
+    /// Frames read from now on hold only atoms `0..k` (`None`: every
+    /// atom): XTC stores a frame as one bit stream in atom order, so the
+    /// decoder stops after atom `k - 1`. Every header and block length is
+    /// still checked, but damage to the bits of atoms past the cut is not
+    /// seen (a reader that needs every atom reports it).
+    pub fn set_needed(&mut self, k: Option<usize>) {
+        self.needed = k;
     }
 
     /// Reads the next frame into `frame` (its buffers reused); `false` at
@@ -180,6 +192,7 @@ impl XtcReader {
         }
         raw.index = idx;
         raw.header = h;
+        raw.needed = self.needed.map_or(h.natoms, |k| k.min(h.natoms));
         self.passed(idx);
         Ok(true)
     }
@@ -336,6 +349,8 @@ pub struct XtcRaw {
     header: Header,
     /// 0 for plain floats (at most 9 atoms), else the block's precision.
     precision: f32,
+    /// The atoms decoded: `0..needed` (at most the frame's count).
+    needed: usize,
     /// Plain floats, or the block (prelude, compressed bytes).
     bytes: Vec<u8>,
     /// molly's decoding buffer, reused.
@@ -348,8 +363,9 @@ impl XtcRaw {
         self.index
     }
 
-    /// Decodes the frame into `frame` (Å; its buffers reused); a damaged
-    /// block or a NaN coordinate is an error naming `path` and the frame.
+    /// Decodes the frame into `frame` (Å; its buffers reused): its first
+    /// [`XtcReader::set_needed`] atoms, else all of them. A damaged block
+    /// or a NaN coordinate is an error naming `path` and the frame.
     ///
     /// ```no_run
     /// let mut r = rottraj::XtcReader::open("md.xtc")?;
@@ -361,7 +377,7 @@ impl XtcRaw {
     /// ```
     pub fn decode(&mut self, path: &Path, frame: &mut Frame) -> Result<()> {
         let (idx, h) = (self.index, self.header);
-        frame.positions.resize(h.natoms, [f32::NAN; 3]);
+        frame.positions.resize(self.needed, [f32::NAN; 3]);
         if self.precision == 0.0 {
             for (x, b) in frame.flat_mut().iter_mut().zip(self.bytes.chunks_exact(4)) {
                 *x = f32::from_be_bytes([b[0], b[1], b[2], b[3]]);
@@ -389,18 +405,17 @@ impl XtcRaw {
         out.fill(f32::NAN);
         let (natoms, magic, precision) = (self.header.natoms, self.header.magic, self.precision);
         let (raw, scratch) = (&self.bytes[4..], &mut self.scratch);
+        let atoms = if self.needed < natoms {
+            AtomSelection::Until(u32::try_from(self.needed).unwrap_or(u32::MAX))
+        } else {
+            AtomSelection::All
+        };
         // molly asserts on some impossible bit streams; such a panic is
         // this frame's corruption, not the program's.
         let run = quietly(|| {
             let mut bytes: &[u8] = raw;
             molly::reader::read_compressed_positions::<UnBuffered<'_>, &[u8]>(
-                &mut bytes,
-                natoms,
-                out,
-                precision,
-                scratch,
-                &AtomSelection::All,
-                magic,
+                &mut bytes, natoms, out, precision, scratch, &atoms, magic,
             )
         });
         match run {

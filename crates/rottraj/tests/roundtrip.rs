@@ -453,3 +453,88 @@ fn writers_refuse_what_the_format_cannot_hold_and_leave_no_file() {
         );
     }
 }
+
+/// The frames of `path` read with only atoms `0..k` needed, one at a time
+/// and in windows of 2 (XTC: decoded in parallel); the first error.
+fn read_needed(path: &Path, k: usize) -> (Vec<Frame>, Vec<Frame>, Option<TrajError>) {
+    let mut r = rottraj::open(path).unwrap();
+    r.set_needed(Some(k));
+    let (mut one, mut f) = (Vec::new(), Frame::default());
+    let err = loop {
+        match r.read_frame(&mut f) {
+            Ok(true) => one.push(f.clone()),
+            Ok(false) => break None,
+            Err(e) => break Some(e),
+        }
+    };
+    let mut r = rottraj::open(path).unwrap();
+    r.set_needed(Some(k));
+    let mut sel = r.select(FrameRange::ALL);
+    let (mut index, mut windows, mut w) = (Vec::new(), Vec::new(), Vec::new());
+    while sel.next_window(2, &mut index, &mut w).is_ok() && !w.is_empty() {
+        windows.append(&mut w);
+    }
+    (one, windows, err)
+}
+
+/// `frame` is `full` cut to its first `k` atoms, bit for bit.
+fn assert_first_atoms(frame: &Frame, full: &Frame, k: usize) {
+    let bits = |p: &[[f32; 3]]| p.iter().flatten().map(|x| x.to_bits()).collect::<Vec<_>>();
+    assert_eq!(frame.n_atoms(), k.min(full.n_atoms()));
+    assert_eq!(
+        bits(&frame.positions),
+        bits(&full.positions[..frame.n_atoms()])
+    );
+    assert_eq!(
+        (frame.cell, frame.time, frame.step),
+        (full.cell, full.time, full.step)
+    );
+}
+
+#[test]
+fn reading_only_the_first_atoms_gives_those_of_the_full_frames() {
+    let dir = temp_dir("needed");
+    let frames = chain(5, 300, 10);
+    let xtc = dir.join("n.xtc");
+    std::fs::write(&xtc, xtc_frame_bytes(&frames).concat()).unwrap();
+    let dcd = dir.join("n.dcd");
+    std::fs::write(&dcd, dcd_bytes(&frames)).unwrap();
+    for path in [&xtc, &dcd] {
+        let (full, err) = read_until_error(path);
+        assert!(err.is_none() && full.len() == 5, "{err:?}");
+        for k in [0, 1, 37, 299, 300, 1000] {
+            let (one, windows, err) = read_needed(path, k);
+            assert!(err.is_none(), "{k}: {err:?}");
+            assert_eq!((one.len(), windows.len()), (5, 5), "{k}");
+            for ((a, b), f) in one.iter().zip(&windows).zip(&full) {
+                assert_first_atoms(a, f, k);
+                assert_first_atoms(b, f, k);
+            }
+        }
+    }
+    // Frame 2's compressed block cut to its first quarter (the length word
+    // says so): a reader of every atom finds the damage, one of the first
+    // 10 atoms does not need those bytes and reads them as written.
+    let mut parts = xtc_frame_bytes(&frames);
+    let p = &mut parts[2];
+    let nbytes = u32::from_be_bytes([p[88], p[89], p[90], p[91]]) as usize;
+    let keep = nbytes / 16 * 4;
+    p.truncate(92 + keep);
+    p[88..92].copy_from_slice(&(keep as u32).to_be_bytes());
+    let cut = dir.join("cut.xtc");
+    std::fs::write(&cut, parts.concat()).unwrap();
+    let (read, err) = read_until_error(&cut);
+    assert_eq!(read.len(), 2);
+    assert!(
+        matches!(err, Some(TrajError::Corrupt { frame: 2, .. })),
+        "{err:?}"
+    );
+    let (one, windows, err) = read_needed(&cut, 10);
+    assert!(err.is_none(), "{err:?}");
+    let (whole, _) = read_until_error(&xtc);
+    assert_eq!((one.len(), windows.len()), (5, 5));
+    for ((a, b), f) in one.iter().zip(&windows).zip(&whole) {
+        assert_first_atoms(a, f, 10);
+        assert_first_atoms(b, f, 10);
+    }
+}
