@@ -177,7 +177,9 @@ impl Args {
                     .collect::<Result<_>>()?,
             ),
         };
-        // Read: the selected atoms of every selected frame.
+        // Read: the selected atoms of every selected frame (each frame
+        // decoded up to the last of them only).
+        reader.set_needed(idx.iter().max().map(|&last| last + 1));
         let (mut coords, mut numbers) = (Vec::new(), Vec::new());
         let mut each = |w: &mut traj::Window| {
             for (f, &i) in w.frames.iter().zip(&w.index) {

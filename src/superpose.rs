@@ -983,6 +983,10 @@ impl Args {
         let n_frames = reader.n_frames().map_err(|e| traj::traj_error(&e))?;
         let total = range.indices(n_frames).count();
         let fit = self.trajectory_fit_set(path, &top)?;
+        if self.output.is_none() {
+            // Fit only: each frame decoded up to the last atom fitted on.
+            reader.set_needed(fit.idx.iter().max().map(|&last| last + 1));
+        }
         // The device, said on standard error.
         let w = rotgpu::Workload::Align;
         let (rotator, on) = crate::device::batch(self.device, fit.weights.is_some(), w)?;

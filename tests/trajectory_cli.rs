@@ -184,6 +184,10 @@ fn known_rotations_are_recovered_and_every_atom_moves() {
         ));
         assert_eq!(report["reference"], 0);
         assert_eq!(report["atoms"], RESIDUES);
+        // Without -o each frame is decoded only up to its last CA: the
+        // same report.
+        let fit_only = ok_json(&format!("superpose --ensemble {input} --top {top} --json"));
+        assert_eq!(fit_only, report, "{ext}");
         let (given, aligned) = (frames(&input), frames(&out));
         assert_eq!(aligned.len(), FRAMES);
         for (k, (g, a)) in given.iter().zip(&aligned).enumerate() {
@@ -240,6 +244,17 @@ fn rmsd_all_atoms_matches_the_svd_reference_and_frames_select_as_range() {
     assert_eq!(times.len(), 3);
     for (t, want) in times.iter().zip([2.5, 7.5, 12.5]) {
         assert!((t - want).abs() < 1e-5, "{times:?}"); // DCD: AKMA steps
+    }
+    // --start past the end selects no frames, as Python's range: status 0,
+    // with a warning giving the file's frame count (none for --start 7).
+    for (start, rows) in [(7, 1), (8, 0), (50, 0)] {
+        let line = format!("superpose --ensemble {input} --top {top} --start {start} --json");
+        let (code, stdout, err) = rot(&words(&line), "");
+        assert_eq!(code, 0, "{line}: {err}");
+        assert_eq!(json(&stdout)["frames"].as_array().unwrap().len(), rows);
+        let warned = err.contains("warning") && err.contains("md.dcd");
+        assert_eq!(warned, rows == 0, "{line}: {err}");
+        assert!(rows > 0 || err.contains("no frames selected") && err.contains("8 frames"));
     }
     // A frame past the end is refused.
     let (code, _, err) = rot(
