@@ -386,10 +386,20 @@ impl XtcRaw {
             self.decode_compressed(frame)
                 .map_err(|detail| corrupt(path, idx, detail))?;
         }
-        for p in &mut frame.positions {
-            *p = p.map(|x| x * NM);
+        // nm → Å and the finiteness check in one pass; a NaN left in a
+        // compressed frame marks an atom the decoder did not reach.
+        let mut finite = true;
+        for x in frame.flat_mut() {
+            *x *= NM;
+            finite &= x.is_finite();
         }
-        check_finite(path, idx, &frame.positions)?;
+        if !finite {
+            if self.precision != 0.0 && frame.flat().iter().any(|x| x.is_nan()) {
+                let detail = "the compressed coordinates end before the last atom";
+                return Err(corrupt(path, idx, detail.to_string()));
+            }
+            check_finite(path, idx, &frame.positions)?;
+        }
         let v = h.boxvec.map(|x| x * NM);
         frame.cell = Cell::nonzero([[v[0], v[1], v[2]], [v[3], v[4], v[5]], [v[6], v[7], v[8]]]);
         frame.time = f64::from(h.time);
@@ -397,8 +407,8 @@ impl XtcRaw {
         Ok(())
     }
 
-    /// Decodes the compressed block with molly into `frame` (nm); what is
-    /// wrong with it otherwise.
+    /// Decodes the compressed block with molly into `frame` (nm, NaN where
+    /// it did not reach); what is wrong with it otherwise.
     fn decode_compressed(&mut self, frame: &mut Frame) -> std::result::Result<(), String> {
         let out = frame.flat_mut();
         // NaN marks what the decoder did not reach.
@@ -419,8 +429,8 @@ impl XtcRaw {
             )
         });
         match run {
-            Ok(Ok(_)) if out.iter().all(|x| !x.is_nan()) => Ok(()),
-            Ok(Ok(_)) => Err("the compressed coordinates end before the last atom".to_string()),
+            // Atoms not reached stay NaN: `decode` reports them.
+            Ok(Ok(_)) => Ok(()),
             Ok(Err(e)) => Err(e.to_string()),
             Err(_) => Err("the compressed coordinates do not decode".to_string()),
         }
@@ -484,10 +494,17 @@ impl<W: Write> XtcWriter<W> {
     /// Appends `frame`: its positions (Å), cell, time and step.
     pub fn write_frame(&mut self, frame: &Frame) -> Result<()> {
         let idx = self.frames;
-        self.check(idx, frame)?;
+        // Å → nm and the range check (NaN fails it) in one pass.
+        let limit = self.limit();
         let b = &mut self.buf;
         b.positions.clear();
-        b.positions.extend(frame.flat().iter().map(|x| x / NM));
+        let mut fits = true;
+        b.positions.extend(frame.flat().iter().map(|&x| {
+            fits &= f64::from(x.abs()) <= limit;
+            x / NM
+        }));
+        self.check(idx, frame, fits)?;
+        let b = &mut self.buf;
         let v = frame.cell.map_or([[0.0; 3]; 3], |c| c.vectors);
         b.boxvec = std::array::from_fn(|i| v[i / 3][i % 3] / NM);
         b.time = frame.time as f32;
@@ -499,8 +516,15 @@ impl<W: Write> XtcWriter<W> {
         Ok(())
     }
 
-    /// Checks that `frame` fits the format and the frames before it.
-    fn check(&mut self, idx: usize, frame: &Frame) -> Result<()> {
+    /// The largest |coordinate| in Å that the precision lets XTC store.
+    fn limit(&self) -> f64 {
+        MAX_INT / f64::from(self.buf.precision) * f64::from(NM)
+    }
+
+    /// Checks that `frame` fits the format and the frames before it;
+    /// `fits`: every coordinate is finite and within [`Self::limit`] (the
+    /// coordinates are looked at only when not).
+    fn check(&mut self, idx: usize, frame: &Frame, fits: bool) -> Result<()> {
         let n = frame.n_atoms();
         let expected = *self.n_atoms.get_or_insert(n);
         if n != expected {
@@ -511,8 +535,10 @@ impl<W: Write> XtcWriter<W> {
                 found: n,
             });
         }
-        check_finite(&self.path, idx, &frame.positions)?;
-        let limit = MAX_INT / f64::from(self.buf.precision) * f64::from(NM);
+        if !fits {
+            check_finite(&self.path, idx, &frame.positions)?;
+        }
+        let limit = self.limit();
         let unwritable = |detail: String| TrajError::Unwritable {
             path: self.path.clone(),
             frame: idx,
@@ -521,7 +547,8 @@ impl<W: Write> XtcWriter<W> {
         if n > molly::XTC_1995_MAX_NATOMS {
             return Err(unwritable(format!("{n} atoms is more than XTC stores")));
         }
-        if let Some(atom) = frame.flat().iter().position(|x| f64::from(x.abs()) > limit) {
+        let far = (!fits).then(|| frame.flat().iter().position(|x| f64::from(x.abs()) > limit));
+        if let Some(atom) = far.flatten() {
             return Err(unwritable(format!(
                 "atom {} lies {:.3e} Å out, past XTC's range of {limit:.3e} Å at precision {}",
                 atom / 3,
