@@ -86,6 +86,8 @@ pub struct XtcReader {
     n_frames: Option<usize>,
     /// The frame being read by [`XtcReader::read_frame`], its buffers reused.
     raw: XtcRaw,
+    /// Decode only atoms `0..k` of each frame (see [`XtcReader::set_needed`]).
+    needed: Option<usize>,
 }
 
 impl XtcReader {
@@ -114,6 +116,7 @@ impl XtcReader {
             next: 0,
             n_frames: None,
             raw: XtcRaw::default(),
+            needed: None,
         };
         this.n_atoms = match this.header(0) {
             Ok(h) => h.map_or(0, |h| h.natoms),
@@ -137,6 +140,15 @@ impl XtcReader {
     /// The frame the next [`XtcReader::read_frame`] reads.
     pub fn position(&self) -> usize {
         self.next
+    }
+
+    /// Frames read from now on hold only atoms `0..k` (`None`: every
+    /// atom): XTC stores a frame as one bit stream in atom order, so the
+    /// decoder stops after atom `k - 1`. Every header and block length is
+    /// still checked, but damage to the bits of atoms past the cut is not
+    /// seen (a reader that needs every atom reports it).
+    pub fn set_needed(&mut self, k: Option<usize>) {
+        self.needed = k;
     }
 
     /// Reads the next frame into `frame` (its buffers reused); `false` at
@@ -180,6 +192,7 @@ impl XtcReader {
         }
         raw.index = idx;
         raw.header = h;
+        raw.needed = self.needed.map_or(h.natoms, |k| k.min(h.natoms));
         self.passed(idx);
         Ok(true)
     }
@@ -336,6 +349,8 @@ pub struct XtcRaw {
     header: Header,
     /// 0 for plain floats (at most 9 atoms), else the block's precision.
     precision: f32,
+    /// The atoms decoded: `0..needed` (at most the frame's count).
+    needed: usize,
     /// Plain floats, or the block (prelude, compressed bytes).
     bytes: Vec<u8>,
     /// molly's decoding buffer, reused.
@@ -348,8 +363,9 @@ impl XtcRaw {
         self.index
     }
 
-    /// Decodes the frame into `frame` (Å; its buffers reused); a damaged
-    /// block or a NaN coordinate is an error naming `path` and the frame.
+    /// Decodes the frame into `frame` (Å; its buffers reused): its first
+    /// [`XtcReader::set_needed`] atoms, else all of them. A damaged block
+    /// or a NaN coordinate is an error naming `path` and the frame.
     ///
     /// ```no_run
     /// let mut r = rottraj::XtcReader::open("md.xtc")?;
@@ -361,7 +377,7 @@ impl XtcRaw {
     /// ```
     pub fn decode(&mut self, path: &Path, frame: &mut Frame) -> Result<()> {
         let (idx, h) = (self.index, self.header);
-        frame.positions.resize(h.natoms, [f32::NAN; 3]);
+        frame.positions.resize(self.needed, [f32::NAN; 3]);
         if self.precision == 0.0 {
             for (x, b) in frame.flat_mut().iter_mut().zip(self.bytes.chunks_exact(4)) {
                 *x = f32::from_be_bytes([b[0], b[1], b[2], b[3]]);
@@ -370,10 +386,20 @@ impl XtcRaw {
             self.decode_compressed(frame)
                 .map_err(|detail| corrupt(path, idx, detail))?;
         }
-        for p in &mut frame.positions {
-            *p = p.map(|x| x * NM);
+        // nm → Å and the finiteness check in one pass; a NaN left in a
+        // compressed frame marks an atom the decoder did not reach.
+        let mut finite = true;
+        for x in frame.flat_mut() {
+            *x *= NM;
+            finite &= x.is_finite();
         }
-        check_finite(path, idx, &frame.positions)?;
+        if !finite {
+            if self.precision != 0.0 && frame.flat().iter().any(|x| x.is_nan()) {
+                let detail = "the compressed coordinates end before the last atom";
+                return Err(corrupt(path, idx, detail.to_string()));
+            }
+            check_finite(path, idx, &frame.positions)?;
+        }
         let v = h.boxvec.map(|x| x * NM);
         frame.cell = Cell::nonzero([[v[0], v[1], v[2]], [v[3], v[4], v[5]], [v[6], v[7], v[8]]]);
         frame.time = f64::from(h.time);
@@ -381,31 +407,30 @@ impl XtcRaw {
         Ok(())
     }
 
-    /// Decodes the compressed block with molly into `frame` (nm); what is
-    /// wrong with it otherwise.
+    /// Decodes the compressed block with molly into `frame` (nm, NaN where
+    /// it did not reach); what is wrong with it otherwise.
     fn decode_compressed(&mut self, frame: &mut Frame) -> std::result::Result<(), String> {
         let out = frame.flat_mut();
         // NaN marks what the decoder did not reach.
         out.fill(f32::NAN);
         let (natoms, magic, precision) = (self.header.natoms, self.header.magic, self.precision);
         let (raw, scratch) = (&self.bytes[4..], &mut self.scratch);
+        let atoms = if self.needed < natoms {
+            AtomSelection::Until(u32::try_from(self.needed).unwrap_or(u32::MAX))
+        } else {
+            AtomSelection::All
+        };
         // molly asserts on some impossible bit streams; such a panic is
         // this frame's corruption, not the program's.
         let run = quietly(|| {
             let mut bytes: &[u8] = raw;
             molly::reader::read_compressed_positions::<UnBuffered<'_>, &[u8]>(
-                &mut bytes,
-                natoms,
-                out,
-                precision,
-                scratch,
-                &AtomSelection::All,
-                magic,
+                &mut bytes, natoms, out, precision, scratch, &atoms, magic,
             )
         });
         match run {
-            Ok(Ok(_)) if out.iter().all(|x| !x.is_nan()) => Ok(()),
-            Ok(Ok(_)) => Err("the compressed coordinates end before the last atom".to_string()),
+            // Atoms not reached stay NaN: `decode` reports them.
+            Ok(Ok(_)) => Ok(()),
             Ok(Err(e)) => Err(e.to_string()),
             Err(_) => Err("the compressed coordinates do not decode".to_string()),
         }
@@ -469,10 +494,17 @@ impl<W: Write> XtcWriter<W> {
     /// Appends `frame`: its positions (Å), cell, time and step.
     pub fn write_frame(&mut self, frame: &Frame) -> Result<()> {
         let idx = self.frames;
-        self.check(idx, frame)?;
+        // Å → nm and the range check (NaN fails it) in one pass.
+        let limit = self.limit();
         let b = &mut self.buf;
         b.positions.clear();
-        b.positions.extend(frame.flat().iter().map(|x| x / NM));
+        let mut fits = true;
+        b.positions.extend(frame.flat().iter().map(|&x| {
+            fits &= f64::from(x.abs()) <= limit;
+            x / NM
+        }));
+        self.check(idx, frame, fits)?;
+        let b = &mut self.buf;
         let v = frame.cell.map_or([[0.0; 3]; 3], |c| c.vectors);
         b.boxvec = std::array::from_fn(|i| v[i / 3][i % 3] / NM);
         b.time = frame.time as f32;
@@ -484,8 +516,15 @@ impl<W: Write> XtcWriter<W> {
         Ok(())
     }
 
-    /// Checks that `frame` fits the format and the frames before it.
-    fn check(&mut self, idx: usize, frame: &Frame) -> Result<()> {
+    /// The largest |coordinate| in Å that the precision lets XTC store.
+    fn limit(&self) -> f64 {
+        MAX_INT / f64::from(self.buf.precision) * f64::from(NM)
+    }
+
+    /// Checks that `frame` fits the format and the frames before it;
+    /// `fits`: every coordinate is finite and within [`Self::limit`] (the
+    /// coordinates are looked at only when not).
+    fn check(&mut self, idx: usize, frame: &Frame, fits: bool) -> Result<()> {
         let n = frame.n_atoms();
         let expected = *self.n_atoms.get_or_insert(n);
         if n != expected {
@@ -496,8 +535,10 @@ impl<W: Write> XtcWriter<W> {
                 found: n,
             });
         }
-        check_finite(&self.path, idx, &frame.positions)?;
-        let limit = MAX_INT / f64::from(self.buf.precision) * f64::from(NM);
+        if !fits {
+            check_finite(&self.path, idx, &frame.positions)?;
+        }
+        let limit = self.limit();
         let unwritable = |detail: String| TrajError::Unwritable {
             path: self.path.clone(),
             frame: idx,
@@ -506,7 +547,8 @@ impl<W: Write> XtcWriter<W> {
         if n > molly::XTC_1995_MAX_NATOMS {
             return Err(unwritable(format!("{n} atoms is more than XTC stores")));
         }
-        if let Some(atom) = frame.flat().iter().position(|x| f64::from(x.abs()) > limit) {
+        let far = (!fits).then(|| frame.flat().iter().position(|x| f64::from(x.abs()) > limit));
+        if let Some(atom) = far.flatten() {
             return Err(unwritable(format!(
                 "atom {} lies {:.3e} Å out, past XTC's range of {limit:.3e} Å at precision {}",
                 atom / 3,
