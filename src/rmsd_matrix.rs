@@ -167,6 +167,7 @@ impl Args {
         let top = traj::topology(top_path)?;
         let mut reader = traj::open(&self.input, &top)?;
         let range = self.frames.range()?;
+        traj::frames_selected(&self.input, &mut reader, range)?;
         let idx = traj::selected(&top, self.select)?;
         #[allow(clippy::cast_possible_truncation)]
         let weights: Option<Vec<f32>> = match self.weights {
@@ -187,12 +188,6 @@ impl Args {
             Ok(())
         };
         traj::stream(&mut reader, range, &mut each, None)?;
-        if numbers.is_empty() {
-            return Err(Error::input(format!(
-                "{}: no frames selected",
-                self.input.display()
-            )));
-        }
         // Compute.
         let m = self.matrix(&coords, idx.len(), weights.as_deref(), "frames")?;
         let atoms = idx.len();

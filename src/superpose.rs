@@ -980,8 +980,7 @@ impl Args {
         let slot = outputs.open_if(self.output.as_ref(), Some(path))?;
         let mut reader = traj::open(path, &top)?;
         let range = self.frames.range()?;
-        let n_frames = reader.n_frames().map_err(|e| traj::traj_error(&e))?;
-        let total = range.indices(n_frames).count();
+        let total = traj::frames_selected(path, &mut reader, range)?;
         let fit = self.trajectory_fit_set(path, &top)?;
         // The device, said on standard error.
         let w = rotgpu::Workload::Align;

@@ -124,6 +124,23 @@ pub fn open(path: &Path, top: &Loaded) -> Result<Reader> {
     Ok(reader)
 }
 
+/// How many frames of `path` (open in `reader`) `range` selects.
+///
+/// # Errors
+/// Status 2 when it selects none (an empty aligned file or matrix would
+/// pass for a result), naming the file's frame count; 1 or 2 as [`open`]
+/// when the frames cannot be counted.
+pub fn frames_selected(path: &Path, reader: &mut Reader, range: FrameRange) -> Result<usize> {
+    let n = reader.n_frames().map_err(|e| traj_error(&e))?;
+    match range.indices(n).count() {
+        0 => Err(Error::input(format!(
+            "{}: no frames selected (the file has {n} frames, numbered from 0)",
+            path.display()
+        ))),
+        k => Ok(k),
+    }
+}
+
 /// Frame `k` of `path` (a reader of its own).
 ///
 /// # Errors

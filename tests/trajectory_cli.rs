@@ -465,6 +465,25 @@ fn bad_trajectories_are_status_2_naming_file_and_frame_with_no_output() {
     );
 }
 
+#[test]
+fn a_frame_selection_that_picks_no_frame_is_status_2_with_no_output() {
+    // Python's range(50, 8) is empty: an aligned file of no frames with
+    // status 0 would be a wrong file; both commands refuse it alike.
+    let sys = system("traj-empty-range");
+    let (top, input) = (sys.top(), sys.path("md.xtc"));
+    let count = format!("{FRAMES} frames");
+    for (range, out) in [("--start 50", "out.xtc"), ("--start 5 --stop 2", "out.dcd")] {
+        let out = sys.path(out);
+        let line = format!("superpose --ensemble {input} --top {top} {range} -o {out}");
+        refused(&sys, &line, &["md.xtc", "no frames selected", &count]);
+        let line = format!("superpose --ensemble {input} --top {top} {range} --json");
+        refused(&sys, &line, &["md.xtc", "no frames selected", &count]);
+        let npy = sys.path("m.npy");
+        let line = format!("rmsd-matrix {input} --top {top} {range} --npy {npy}");
+        refused(&sys, &line, &["md.xtc", "no frames selected", &count]);
+    }
+}
+
 // ---- MDAnalysis on the real adenylate-kinase files ----------------------
 
 /// The mdanalysistests data directory with the adk topology, or `None`
