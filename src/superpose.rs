@@ -716,6 +716,9 @@ impl Args {
         let mut outputs = Outputs::new(&[path]);
         let slot = outputs.open_if(self.output.as_ref(), Some(path))?;
         let e = load(path, format_for(&self.format, 0, 1, path)?)?;
+        if let Some(out) = &self.output {
+            e.input.format.check_output(out)?;
+        }
         let reference = e.model(Some(self.reference.unwrap_or(1)))?;
         let ens = Ensemble::new(&e, reference, self.select, self.weights)?;
         if !self.allow_degenerate {

@@ -496,3 +496,78 @@ fn cartn_transf_operators_uncertainties_tabs_and_padded_gzip() {
     assert_eq!(code, 0, "{err}");
     assert!(stdout.contains(" -11.104  -6.134  -6.504"), "{stdout}");
 }
+
+#[test]
+fn an_output_named_for_another_format_is_refused_not_mislabelled() {
+    // `transform` and `superpose -o` keep the input's format: a PDB written
+    // into `out.cif` (or an mmCIF into `out.pdb`) is a wrong file that a
+    // reader of the name misreads, so such a name is status 2 and nothing
+    // is written; the input's own format (also gzip'd), a name of no
+    // format and `-` still work.
+    let dir = tmpdir("transform-format-names");
+    let src = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data");
+    let (pdb, cif) = (src.join("1orc.pdb"), src.join("5i55.cif"));
+    let rotation = ["--rotation", "quat:0,0,1,0", "--device=cpu"];
+    let cases = [
+        (&pdb, "out.cif", "mmCIF"),
+        (&pdb, "out.xyz.gz", "XYZ"),
+        (&cif, "out.pdb", "PDB"),
+        (&cif, "out.gro", "GRO"),
+    ];
+    for (input, name, said) in cases {
+        let out = dir.join(name);
+        let (i, o) = (input.to_str().unwrap(), out.to_str().unwrap());
+        for args in [
+            vec!["transform", i, "-o", o],
+            vec!["superpose", i, i, "-o", o],
+        ] {
+            let mut args = args;
+            args.extend_from_slice(&rotation[usize::from(args[0] == "superpose") * 2..]);
+            let (code, _, err) = rot(&args);
+            assert_eq!(code, 2, "{args:?}: {err}");
+            assert!(err.contains(name) && err.contains(said), "{args:?}: {err}");
+            assert!(!out.exists(), "{args:?} wrote {name}");
+        }
+    }
+    // The aligned models of a multi-model file, likewise.
+    let text = std::fs::read_to_string(&pdb).unwrap();
+    let atoms: String = text
+        .lines()
+        .filter(|l| l.starts_with("ATOM"))
+        .map(|l| format!("{l}\n"))
+        .collect();
+    let nmr = dir.join("nmr.pdb");
+    std::fs::write(
+        &nmr,
+        format!("MODEL        1\n{atoms}ENDMDL\nMODEL        2\n{atoms}ENDMDL\nEND\n"),
+    )
+    .unwrap();
+    let out = dir.join("models.cif");
+    let args = [
+        "superpose",
+        "--ensemble",
+        nmr.to_str().unwrap(),
+        "-o",
+        out.to_str().unwrap(),
+        "--device=cpu",
+    ];
+    let (code, _, err) = rot(&args);
+    assert_eq!(code, 2, "{args:?}: {err}");
+    assert!(err.contains("models.cif") && err.contains("mmCIF"), "{err}");
+    assert!(!out.exists(), "{args:?} wrote models.cif");
+    for (input, name, first) in [
+        (&pdb, "ok.pdb.gz", None),
+        (&pdb, "ok.txt", Some("HEADER")),
+        (&cif, "ok.cif", Some("data_5I55")),
+    ] {
+        let out = dir.join(name);
+        let (i, o) = (input.to_str().unwrap(), out.to_str().unwrap());
+        let mut args = vec!["transform", i, "-o", o];
+        args.extend_from_slice(&rotation);
+        let (code, _, err) = rot(&args);
+        assert_eq!(code, 0, "{args:?}: {err}");
+        if let Some(first) = first {
+            assert!(std::fs::read_to_string(&out).unwrap().starts_with(first));
+        }
+    }
+}

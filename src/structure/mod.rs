@@ -53,6 +53,37 @@ impl Format {
         let name = name.strip_suffix(".gz").unwrap_or(&name);
         name.rsplit_once('.').and_then(|(_, ext)| ext.parse().ok())
     }
+
+    /// The format's name in messages.
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::Pdb => "PDB",
+            Self::Cif => "mmCIF",
+            Self::Xyz => "XYZ",
+            Self::Gro => "GRO",
+        }
+    }
+
+    /// Refuses an output `out` whose name says another format than this
+    /// one, the format written (an edit keeps the input's format; it never
+    /// converts, and a PDB file named `.cif` would be misread). `-` and
+    /// names of no known format pass.
+    ///
+    /// # Errors
+    /// Status 2 naming both formats.
+    pub fn check_output(self, out: &Path) -> Result<(), Error> {
+        match Self::from_path(out) {
+            Some(named) if named != self => Err(Error::input(format!(
+                "{}: the name says {} but the output keeps the input's format, {} \
+                 (rot does not convert between formats); name it for {}",
+                out.display(),
+                named.name(),
+                self.name(),
+                self.name()
+            ))),
+            _ => Ok(()),
+        }
+    }
 }
 
 /// One replacement of `input[start..end]` by `text`.
@@ -321,6 +352,7 @@ pub fn run(job: &Job) -> Result<Summary, Error> {
 /// # Errors
 /// As [`run`].
 pub fn transform(input: &Input, job: &Job) -> Result<(String, Summary), Error> {
+    input.format.check_output(&job.output)?;
     let parsed = input.parse()?;
     let positions = parsed.positions();
     let file = shown(&input.path);
