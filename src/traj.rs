@@ -213,10 +213,16 @@ pub enum OutFormat {
 /// before any work.
 ///
 /// # Errors
-/// Status 2 for mmCIF, a `.gz` name, PDB from a non-PDB topology or an
-/// unknown extension.
+/// Status 2 for `-`, mmCIF, a `.gz` name, PDB from a non-PDB topology or
+/// an unknown extension.
 pub fn out_format(p: &Path, top: crate::structure::Format) -> Result<OutFormat> {
     use crate::structure::Format as S;
+    if crate::output::is_std(p) {
+        return Err(Error::input(
+            "-o -: an aligned trajectory is written to a file (.xtc, .dcd or, from a PDB \
+             topology, multi-model .pdb), not to standard output",
+        ));
+    }
     let gz = p.extension().is_some_and(|e| e.eq_ignore_ascii_case("gz"));
     match S::from_path(p) {
         Some(S::Pdb) if !gz && top == S::Pdb => Ok(OutFormat::Pdb),

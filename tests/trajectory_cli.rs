@@ -457,6 +457,12 @@ fn bad_trajectories_are_status_2_naming_file_and_frame_with_no_output() {
         &format!("superpose --ensemble {nc} --top {top}"),
         &["md.nc"],
     );
+    // Standard output: said so (the writers need a file), not "unknown format".
+    refused(
+        &sys,
+        &format!("superpose --ensemble {input} --top {top} -o -"),
+        &["standard output", ".xtc"],
+    );
     let bad_out = sys.path("out.trj");
     refused(
         &sys,
