@@ -26,7 +26,7 @@ mod symop;
 mod traj;
 mod transform;
 
-use clap::{Parser, Subcommand};
+use clap::{CommandFactory, FromArgMatches, Parser, Subcommand};
 use std::process::ExitCode;
 
 /// Rotations for crystallography (ITC Vol. B §3.3.1.2): convert between
@@ -125,10 +125,26 @@ fn private_runtime_dir() {
     }
 }
 
+/// The command line, where a negative number is always an option's value
+/// (`--start -1`, `--reference -1`, as `--about -1,2,3`): refused by that
+/// option's own check with its reason, never "unexpected argument '-1'"
+/// with a tip to write `-- -1` (which would make it an input file).
+fn parse() -> Cli {
+    let negative = |a: clap::Arg| {
+        if a.get_action().takes_values() {
+            a.allow_negative_numbers(true)
+        } else {
+            a
+        }
+    };
+    let cmd = Cli::command().mut_subcommands(|s| s.mut_args(negative));
+    Cli::from_arg_matches(&cmd.get_matches()).unwrap_or_else(|e| e.exit())
+}
+
 fn main() -> ExitCode {
     private_runtime_dir();
     output::install_signal_handlers();
-    let cli = Cli::parse();
+    let cli = parse();
     match cli.command.run() {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => e.report(),

@@ -208,3 +208,34 @@ fn every_device_using_command_names_its_device_on_stderr() {
         assert!(!String::from_utf8(out).unwrap().contains(line), "{args:?}");
     }
 }
+
+#[test]
+fn a_negative_number_is_an_options_value_in_every_subcommand() {
+    // As `--about -1,2,3`: `--count -1` or `--reference -1` is the option's
+    // value, refused by the option's own check (status 2 naming it), not
+    // "unexpected argument '-1'" with a tip to write `-- -1` (which would
+    // pass -1 as an input file).
+    let d = fresh_dir("negative-values");
+    let pdb = d.join("p.pdb");
+    std::fs::write(
+        &pdb,
+        protein_pdb(2, 8, |m, a| [0.01 * (m * a) as f64, 0.0, 0.0]),
+    )
+    .unwrap();
+    let p = s(&pdb);
+    let cases: [(&[&str], &str); 4] = [
+        (&["random", "--count", "-1"], "--count"),
+        (&["demo", "--atoms", "-5", "--device", "cpu"], "--atoms"),
+        (
+            &["superpose", "--ensemble", p, "--reference", "-1"],
+            "model -1",
+        ),
+        (&["superpose", p, p, "--trim", "-2"], "-2"),
+    ];
+    for (args, needle) in cases {
+        let (code, _, err) = rot_in(&d, args, b"");
+        assert_eq!(code, 2, "{args:?}: {err}");
+        assert!(err.contains(needle), "{args:?}: {needle:?} not in {err}");
+        assert!(!err.contains("unexpected argument"), "{args:?}: {err}");
+    }
+}
