@@ -745,6 +745,9 @@ impl Args {
         let mut outputs = Outputs::new(&[path]);
         let slot = outputs.open_if(self.output.as_ref(), Some(path))?;
         let e = load(path, format_for(&self.format, 0, 1, path)?)?;
+        if let Some(out) = &self.output {
+            e.input.format.check_output(out)?;
+        }
         let reference = e.model(Some(self.reference.unwrap_or(1)))?;
         let ens = Ensemble::new(&e, reference, self.select, self.weights)?;
         if !self.allow_degenerate {
@@ -1066,8 +1069,7 @@ impl Args {
         let slot = outputs.open_if(self.output.as_ref(), Some(path))?;
         let mut reader = traj::open(path, &top)?;
         let range = self.frames.range()?;
-        let n_frames = reader.n_frames().map_err(|e| traj::traj_error(&e))?;
-        let total = range.indices(n_frames).count();
+        let total = traj::frames_selected(path, &mut reader, range)?;
         let fit = self.trajectory_fit_set(path, &top)?;
         if self.output.is_none() {
             // Fit only: each frame decoded up to the last atom fitted on.

@@ -124,6 +124,23 @@ pub fn open(path: &Path, top: &Loaded) -> Result<Reader> {
     Ok(reader)
 }
 
+/// How many frames of `path` (open in `reader`) `range` selects.
+///
+/// # Errors
+/// Status 2 when it selects none (an empty aligned file or matrix would
+/// pass for a result), naming the file's frame count; 1 or 2 as [`open`]
+/// when the frames cannot be counted.
+pub fn frames_selected(path: &Path, reader: &mut Reader, range: FrameRange) -> Result<usize> {
+    let n = reader.n_frames().map_err(|e| traj_error(&e))?;
+    match range.indices(n).count() {
+        0 => Err(Error::input(format!(
+            "{}: no frames selected (the file has {n} frames, numbered from 0)",
+            path.display()
+        ))),
+        k => Ok(k),
+    }
+}
+
 /// Frame `k` of `path` (a reader of its own).
 ///
 /// # Errors
@@ -196,10 +213,16 @@ pub enum OutFormat {
 /// before any work.
 ///
 /// # Errors
-/// Status 2 for mmCIF, a `.gz` name, PDB from a non-PDB topology or an
-/// unknown extension.
+/// Status 2 for `-`, mmCIF, a `.gz` name, PDB from a non-PDB topology or
+/// an unknown extension.
 pub fn out_format(p: &Path, top: crate::structure::Format) -> Result<OutFormat> {
     use crate::structure::Format as S;
+    if crate::output::is_std(p) {
+        return Err(Error::input(
+            "-o -: an aligned trajectory is written to a file (.xtc, .dcd or, from a PDB \
+             topology, multi-model .pdb), not to standard output",
+        ));
+    }
     let gz = p.extension().is_some_and(|e| e.eq_ignore_ascii_case("gz"));
     match S::from_path(p) {
         Some(S::Pdb) if !gz && top == S::Pdb => Ok(OutFormat::Pdb),
