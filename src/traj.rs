@@ -329,7 +329,6 @@ pub fn stream<'a>(
     sink: Option<Sink<'a>>,
 ) -> Result<Option<Sink<'a>>> {
     let cap = (WINDOW_BYTES / (12 * reader.n_atoms()).max(1)).clamp(1, 512);
-    let mut seen = 0;
     let sink = std::thread::scope(|s| {
         let (to_fit, from_read) = sync_channel(1);
         let r = &mut *reader;
@@ -338,7 +337,6 @@ pub fn stream<'a>(
         let writing = sink.map(|w| s.spawn(move || write_windows(w, &from_fit)));
         for window in from_read {
             let mut window = window?;
-            seen += window.frames.len();
             each(&mut window)?;
             if writing.is_some() && to_write.send(window).is_err() {
                 break; // the writer failed: its error is below
@@ -353,29 +351,7 @@ pub fn stream<'a>(
         reading.join().map_err(joined)??;
         writing.map(|w| w.join().map_err(joined)?).transpose()
     })?;
-    if seen == 0 {
-        warn_none_selected(reader, range);
-    }
     Ok(sink)
-}
-
-/// The warning for a selection of no frames (a --start past the end, as
-/// Python's `range` gives an empty one): the file's frame count.
-fn warn_none_selected(reader: &mut Reader, range: FrameRange) {
-    let n = reader
-        .n_frames()
-        .map_or_else(|_| "?".to_string(), |n| n.to_string());
-    let stop = range
-        .stop
-        .map_or_else(|| "the end".to_string(), |s| s.to_string());
-    eprintln!(
-        "warning: {}: no frames selected (start {}, stop {}, step {}); the file has {n} \
-         frames, numbered from 0",
-        reader.path().display(),
-        range.start,
-        stop,
-        range.step
-    );
 }
 
 /// The reading stage: windows of up to `cap` frames of `range` (an XTC

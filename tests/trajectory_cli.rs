@@ -245,16 +245,19 @@ fn rmsd_all_atoms_matches_the_svd_reference_and_frames_select_as_range() {
     for (t, want) in times.iter().zip([2.5, 7.5, 12.5]) {
         assert!((t - want).abs() < 1e-5, "{times:?}"); // DCD: AKMA steps
     }
-    // --start past the end selects no frames, as Python's range: status 0,
-    // with a warning giving the file's frame count (none for --start 7).
+    // --start past the end selects no frames: status 2 naming the file's
+    // frame count (an empty table would pass for a result).
     for (start, rows) in [(7, 1), (8, 0), (50, 0)] {
         let line = format!("superpose --ensemble {input} --top {top} --start {start} --json");
         let (code, stdout, err) = rot(&words(&line), "");
-        assert_eq!(code, 0, "{line}: {err}");
-        assert_eq!(json(&stdout)["frames"].as_array().unwrap().len(), rows);
-        let warned = err.contains("warning") && err.contains("md.dcd");
-        assert_eq!(warned, rows == 0, "{line}: {err}");
-        assert!(rows > 0 || err.contains("no frames selected") && err.contains("8 frames"));
+        if rows == 0 {
+            assert_eq!(code, 2, "{line}: {err}");
+            assert!(stdout.is_empty(), "{line}: {stdout}");
+            assert!(err.contains("no frames selected") && err.contains("8 frames"), "{err}");
+        } else {
+            assert_eq!(code, 0, "{line}: {err}");
+            assert_eq!(json(&stdout)["frames"].as_array().unwrap().len(), rows);
+        }
     }
     // A frame past the end is refused.
     let (code, _, err) = rot(
