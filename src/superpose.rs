@@ -6,6 +6,7 @@ use crate::error::{Error, Result};
 use crate::output::Outputs;
 use crate::report::{self, Floats, Time};
 use crate::structure::atoms::{self, Atom, Selection};
+use crate::structure::hierarchy::Structure;
 use crate::structure::{self, Format};
 use crate::traj::{self, FrameArgs};
 use rotcore::{RigidTransform, Trim, Vec3};
@@ -225,8 +226,11 @@ impl Loaded {
     /// The first model alone, its atoms numbered 0, 1, … in file order
     /// (the order of a trajectory frame's positions).
     pub fn first_model(mut self) -> Self {
-        let first = self.atoms[0].model;
-        self.atoms.retain(|a| a.model == first);
+        let first = Structure::new(&self.atoms)
+            .models()
+            .next()
+            .map_or(0, |m| m.atoms().len());
+        self.atoms.truncate(first);
         for (j, a) in self.atoms.iter_mut().enumerate() {
             a.index = j;
         }

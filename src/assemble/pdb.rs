@@ -6,6 +6,7 @@
 
 use super::{write_copies, Model, Names, Placed};
 use crate::error::{Error, Result};
+use crate::structure::hierarchy::Structure;
 use crate::structure::{self, Parsed};
 use rotcore::Matrix3;
 use std::io::Write;
@@ -65,31 +66,28 @@ fn cols(line: &str, a: usize, b: usize) -> &str {
 /// `line N: …` for a bad record.
 pub fn read(text: &str) -> std::result::Result<(Model, Source<'_>), String> {
     let pdb = crate::structure::pdb::parse(text)?;
-    let idents = pdb.atoms();
-    let first_model = idents.first().ok_or("no ATOM or HETATM records")?.model;
+    let mut models = Structure::new(pdb.atoms()).models();
+    let first = models.next().ok_or("no ATOM or HETATM records")?;
     let rec = &pdb.records;
     let line = |(a, b): (usize, usize)| &text[a..b];
     let mut notes = Vec::new();
-    if idents.iter().any(|a| a.model != first_model) {
+    if models.next().is_some() {
         notes.push("only the first MODEL is assembled".to_owned());
     }
     let (mut atoms, mut coords, mut chain) = (Vec::new(), Vec::new(), Vec::new());
     let mut chain_names = Names::default();
     let mut serial = std::collections::HashMap::new();
-    for (i, id) in idents
-        .iter()
-        .enumerate()
-        .filter(|(_, a)| a.model == first_model)
-    {
-        let l = line(rec.atom_lines[i]);
-        #[allow(clippy::cast_possible_truncation)]
-        serial.insert(cols(l, 6, 11).trim(), atoms.len() as u32);
-        coords.push(pdb.positions()[i]);
-        chain.push(chain_names.get(&id.chain));
-        atoms.push(AtomLine {
-            line: l,
-            anisou: rec.anisou_lines[i].map(line),
-        });
+    for ch in first.chains() {
+        let c = chain_names.get(ch.id());
+        for id in ch.atoms() {
+            let (i, l) = (id.index, line(rec.atom_lines[id.index]));
+            #[allow(clippy::cast_possible_truncation)]
+            serial.insert(id.serial.as_str(), atoms.len() as u32);
+            coords.push(pdb.positions()[i]);
+            chain.push(c);
+            let anisou = rec.anisou_lines[i].map(line);
+            atoms.push(AtomLine { line: l, anisou });
+        }
     }
     let crystal = pdb.crystal.clone()?;
     let model = Model {

@@ -24,6 +24,13 @@ use std::collections::HashMap;
 pub struct Atom {
     /// Model number (1 when the file has no models).
     pub model: i64,
+    /// Record type: `ATOM` or `HETATM` (PDB columns 1–6, mmCIF
+    /// `_atom_site.group_PDB`); empty where the file has none (GRO, or an
+    /// mmCIF without `group_PDB`).
+    pub record: String,
+    /// Atom serial number, as written (PDB columns 7–11, mmCIF
+    /// `_atom_site.id`, GRO columns 16–20).
+    pub serial: String,
     /// Chain identifier.
     pub chain: String,
     /// Residue number, as written.
@@ -40,6 +47,13 @@ pub struct Atom {
     pub element: String,
     /// Coordinates, Å.
     pub xyz: [f64; 3],
+    /// Occupancy (PDB columns 55–60, mmCIF `_atom_site.occupancy`);
+    /// `None` where the file has none or it is not a finite number.
+    pub occupancy: Option<f64>,
+    /// Isotropic displacement B, Å² (PDB columns 61–66, mmCIF
+    /// `_atom_site.B_iso_or_equiv`); `None` where the file has none or it
+    /// is not a finite number.
+    pub b_iso: Option<f64>,
     /// Position among the file's atoms (the order of its coordinate edits).
     pub index: usize,
     /// Line number, for messages.
@@ -168,15 +182,22 @@ pub fn element_from_name(raw: &str, resname: &str) -> String {
     }
 }
 
-/// The model numbers present, in file order.
+/// The model numbers present, in file order (each once, though a
+/// model's records may be split: [`super::hierarchy::Structure::models`]).
 pub fn models(atoms: &[Atom]) -> Vec<i64> {
     let mut out: Vec<i64> = Vec::new();
-    for a in atoms {
-        if !out.contains(&a.model) {
-            out.push(a.model);
+    for m in super::hierarchy::Structure::new(atoms).models() {
+        if !out.contains(&m.number()) {
+            out.push(m.number());
         }
     }
     out
+}
+
+/// A number field: `Some` for a finite number, `None` for an empty,
+/// unknown (`?`, `.`) or malformed one.
+pub fn number(field: &str) -> Option<f64> {
+    field.trim().parse::<f64>().ok().filter(|x| x.is_finite())
 }
 
 /// The selected atoms of one model, one per key (the first alternate

@@ -675,6 +675,9 @@ struct Columns<'p> {
     element: Option<usize>,
     model: Option<usize>,
     record: Option<usize>,
+    serial: Option<usize>,
+    occupancy: Option<usize>,
+    b_iso: Option<usize>,
     /// `label_entity_id` and the polymer entities, when the file lists
     /// its entities.
     entity: Option<(usize, &'p [&'p str])>,
@@ -694,6 +697,9 @@ impl<'p> Columns<'p> {
             element: item("type_symbol"),
             model: item("pdbx_pdb_model_num"),
             record: item("group_pdb"),
+            serial: item("id"),
+            occupancy: item("occupancy"),
+            b_iso: item("b_iso_or_equiv"),
             entity: item("label_entity_id").zip(polymers),
         }
     }
@@ -726,6 +732,14 @@ impl<'p> Columns<'p> {
         };
         Ok(Atom {
             model,
+            record: get(self.record).to_ascii_uppercase(),
+            serial: get(self.serial),
+            occupancy: self
+                .occupancy
+                .and_then(|c| number(text(c)).filter(|x| x.is_finite())),
+            b_iso: self
+                .b_iso
+                .and_then(|c| number(text(c)).filter(|x| x.is_finite())),
             chain: get(self.chain),
             resnum: get(self.resnum),
             icode: get(self.icode),

@@ -110,6 +110,10 @@ fn atom_line(line: &str, n: usize, w: usize, k: usize) -> Result<(Atom, [f64; 3]
     }
     let atom = Atom {
         model: 1,
+        record: String::new(),
+        serial: field(15, 20).unwrap_or("").to_owned(),
+        occupancy: None,
+        b_iso: None,
         chain: String::new(),
         resnum: resnum.to_owned(),
         icode: String::new(),

@@ -9,6 +9,7 @@ pub mod atoms;
 pub mod cif;
 pub mod crystal;
 pub mod gro;
+pub mod hierarchy;
 pub mod io;
 pub mod pdb;
 pub mod xyz;

@@ -7,7 +7,7 @@
 //! short to hold the fields it needs is an error: an edit never reaches a
 //! line ending.
 
-use super::atoms::{element_of, is_polymer, Atom};
+use super::atoms::{element_of, is_polymer, number, Atom};
 use super::crystal::Crystal;
 use super::{finite, fixed, reframe, rotate_tensor, AtomRef, Edit, Parsed};
 use rotcore::{Matrix3, Vec3};
@@ -246,6 +246,10 @@ fn identity(b: &str, model: i64, xyz: [f64; 3], index: usize, n: usize) -> Atom 
     };
     Atom {
         model,
+        record: record.to_owned(),
+        serial: column(b, 6, 11).to_owned(),
+        occupancy: number(column(b, 54, 60)),
+        b_iso: number(column(b, 60, 66)),
         chain: column(b, 21, 22).to_owned(),
         resnum: column(b, 22, 26).to_owned(),
         icode: column(b, 26, 27).to_owned(),
