@@ -105,7 +105,8 @@ impl<'a> Chain<'a> {
 
 #[cfg_attr(not(test), allow(dead_code))]
 impl<'a> Residue<'a> {
-    /// The residue name.
+    /// The residue name (the atoms' `resname`, not their `name`).
+    #[allow(clippy::misnamed_getters)]
     pub fn name(self) -> &'a str {
         &self.atoms[0].resname
     }
