@@ -115,9 +115,11 @@
 //! assert!((y - Vec3::Y).norm() < 1e-15);
 //! ```
 #![no_std]
-// `unsafe` is denied except in two modules, each block with its safety
-// argument: src/sse.rs (the f32 quaternion product in SSE registers) and
-// the `bytemuck` feature's marker impls (src/interop/bytemuck.rs).
+// `unsafe` is denied except in three modules, each block with its safety
+// argument: src/linalg/sse.rs (the f32 quaternion product in SSE
+// registers), src/fit/avx.rs (the superposition sums in AVX2, chosen at
+// run time) and the `bytemuck` feature's marker impls
+// (src/interop/bytemuck.rs).
 #![deny(unsafe_code)]
 #![cfg_attr(docsrs, feature(doc_cfg))]
 

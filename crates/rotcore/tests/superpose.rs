@@ -359,6 +359,46 @@ fn huge_offsets_lose_no_digits() {
 }
 
 #[test]
+fn sets_far_from_the_origin_match_the_reference() {
+    // Coordinates 1e3 Å out, f64 and f32 (the reference in f64 from the
+    // f32 values): the sums about the first pair keep their digits
+    // whatever the length (the vector loop's start, its whole steps and
+    // the pairs after them). The f32 results are the f64 ones rounded.
+    let mut rng = Rng(13);
+    for n in (3..=30).chain([257, 3341]) {
+        let q = rng.rotation();
+        let offset = Vec3::new(1e3, -1e3, 5e2);
+        let (mut moving, mut fixed) = make_pair(&mut rng, n, &q, offset, 0.4);
+        for p in moving.iter_mut().chain(&mut fixed) {
+            // f32-representable, so both types fit the same sets.
+            #[allow(clippy::cast_possible_truncation)]
+            let rounded = p.map(|c| f64::from((c - 1e3) as f32));
+            *p = rounded;
+        }
+        let (r, _, rmsd) = kabsch(&moving, &fixed, None);
+        let fit = superpose(&moving, &fixed, None).unwrap();
+        assert!(
+            (fit.rmsd - rmsd).abs() < 1e-9,
+            "n {n}: {} vs {rmsd}",
+            fit.rmsd
+        );
+        assert!((to_nalgebra(&fit.transform.rotation) - r).abs().max() < 1e-9);
+        let fast = superposed_rmsd(&moving, &fixed, None).unwrap();
+        assert!((fast - rmsd).abs() < 1e-9, "n {n}");
+        #[allow(clippy::cast_possible_truncation)]
+        let f =
+            |v: &[[f64; 3]]| -> Vec<[f32; 3]> { v.iter().map(|p| p.map(|c| c as f32)).collect() };
+        let fit32 = superpose(&f(&moving), &f(&fixed), None).unwrap();
+        #[allow(clippy::cast_possible_truncation)]
+        let rounded = rmsd as f32;
+        assert!(
+            (fit32.rmsd - rounded).abs() <= f32::EPSILON * rounded,
+            "n {n}"
+        );
+    }
+}
+
+#[test]
 fn qcp_and_jacobi_agree_on_the_key_matrix() {
     let mut rng = Rng(13);
     for _ in 0..200 {

@@ -2,6 +2,7 @@
 //! rotation and translation, and the RMSD after the fit. The method and
 //! its accuracy are documented on [`superpose`].
 
+use crate::linalg::real::Interleaved;
 use crate::{Matrix3, Quaternion, Real, RigidTransform, Rotation3, Vec3};
 use core::fmt;
 
@@ -11,6 +12,14 @@ pub trait Point3: Copy {
     type Scalar: Real;
     /// The coordinates in `f64` (exact for `f32` and `f64`).
     fn xyz(&self) -> [f64; 3];
+    /// The points' coordinates x, y, z interleaved where they are stored
+    /// so (`[f32; 3]`, `[f64; 3]`), for the vector kernels.
+    #[doc(hidden)]
+    #[must_use]
+    fn interleaved(points: &[Self]) -> Interleaved<'_> {
+        let _ = points;
+        Interleaved::Other
+    }
 }
 
 impl<T: Real> Point3 for [T; 3] {
@@ -19,6 +28,10 @@ impl<T: Real> Point3 for [T; 3] {
     fn xyz(&self) -> [f64; 3] {
         [self[0].to_f64(), self[1].to_f64(), self[2].to_f64()]
     }
+    #[inline]
+    fn interleaved(points: &[Self]) -> Interleaved<'_> {
+        T::interleaved(points.as_flattened())
+    }
 }
 
 impl<T: Real> Point3 for Vec3<T> {
@@ -26,6 +39,11 @@ impl<T: Real> Point3 for Vec3<T> {
     #[inline]
     fn xyz(&self) -> [f64; 3] {
         [self.x.to_f64(), self.y.to_f64(), self.z.to_f64()]
+    }
+    #[cfg(all(feature = "std", target_arch = "x86_64"))]
+    #[inline]
+    fn interleaved(points: &[Self]) -> Interleaved<'_> {
+        T::interleaved(super::avx::flatten(points))
     }
 }
 
@@ -486,20 +504,35 @@ struct Accumulator {
 /// The unweighted sums of a run of pairs about (x0, y0), `LANES` pairs a
 /// step into independent partial sums, folded at the end.
 #[derive(Default)]
-struct Sums {
-    sx: [f64; 3],
-    sy: [f64; 3],
-    sg: f64,
-    sxy: [[f64; 3]; 3],
-    n: usize,
+pub(super) struct Sums {
+    pub(super) sx: [f64; 3],
+    pub(super) sy: [f64; 3],
+    pub(super) sg: f64,
+    pub(super) sxy: [[f64; 3]; 3],
+    /// How many pairs (the first ones) the sums cover.
+    pub(super) n: usize,
 }
 
-/// The unweighted one-pass sums of `moving` and `fixed` (whole steps of
-/// [`LANES`] pairs; the tail is left to [`Accumulator::add`]) about
-/// (`x0`, `y0`): [`LANES`] pairs a step into independent partial sums (so
-/// the compiler keeps them in vector registers), folded at the end.
-#[allow(clippy::needless_range_loop)]
+/// The unweighted one-pass sums of the first [`Sums::n`] pairs of
+/// `moving` and `fixed` (the rest is left to [`Accumulator::add`]) about
+/// (`x0`, `y0`), the first pair: the AVX2 + FMA kernel on interleaved
+/// f32 or f64 coordinates where the CPU has it, [`lane_sums`] otherwise.
 fn unweighted_sums<P: Point3>(moving: &[P], fixed: &[P], x0: [f64; 3], y0: [f64; 3]) -> Sums {
+    #[cfg(all(feature = "std", target_arch = "x86_64"))]
+    if let Some(sums) =
+        super::avx::unweighted_sums(P::interleaved(moving), P::interleaved(fixed), x0, y0)
+    {
+        return sums;
+    }
+    lane_sums(moving, fixed, x0, y0)
+}
+
+/// The sums of [`unweighted_sums`]: [`LANES`] pairs a step into
+/// independent partial sums (one vector register each), folded at the
+/// end. Each step adds one term into each partial sum (Σ|d|² as a tree
+/// over the six squares first), so no sum waits on another within a step.
+#[allow(clippy::needless_range_loop)]
+fn lane_sums<P: Point3>(moving: &[P], fixed: &[P], x0: [f64; 3], y0: [f64; 3]) -> Sums {
     let (xs, _) = moving.as_chunks::<LANES>();
     let (ys, _) = fixed.as_chunks::<LANES>();
     let mut sx = [[0.0f64; LANES]; 3];
@@ -507,15 +540,19 @@ fn unweighted_sums<P: Point3>(moving: &[P], fixed: &[P], x0: [f64; 3], y0: [f64;
     let mut sg = [0.0f64; LANES];
     let mut sxy = [[[0.0f64; LANES]; 3]; 3];
     for (xc, yc) in xs.iter().zip(ys) {
+        let px = xc.map(|p| p.xyz());
+        let py = yc.map(|p| p.xyz());
         let dx: [[f64; LANES]; 3] =
-            core::array::from_fn(|k| core::array::from_fn(|l| xc[l].xyz()[k] - x0[k]));
+            core::array::from_fn(|k| core::array::from_fn(|l| px[l][k] - x0[k]));
         let dy: [[f64; LANES]; 3] =
-            core::array::from_fn(|k| core::array::from_fn(|l| yc[l].xyz()[k] - y0[k]));
+            core::array::from_fn(|k| core::array::from_fn(|l| py[l][k] - y0[k]));
         for l in 0..LANES {
+            let gx = dx[0][l] * dx[0][l] + (dx[1][l] * dx[1][l] + dx[2][l] * dx[2][l]);
+            let gy = dy[0][l] * dy[0][l] + (dy[1][l] * dy[1][l] + dy[2][l] * dy[2][l]);
+            sg[l] += gx + gy;
             for a in 0..3 {
                 sx[a][l] += dx[a][l];
                 sy[a][l] += dy[a][l];
-                sg[l] += dx[a][l] * dx[a][l] + dy[a][l] * dy[a][l];
                 for b in 0..3 {
                     sxy[a][b][l] += dx[a][l] * dy[b][l];
                 }

@@ -141,6 +141,15 @@ pub trait Real:
         portable_quaternion_product(a, b)
     }
 
+    /// `values` as the slice of `f32` or `f64` they are (for the vector
+    /// kernels of the fits); [`Interleaved::Other`] for any other type.
+    #[doc(hidden)]
+    #[must_use]
+    fn interleaved(values: &[Self]) -> Interleaved<'_> {
+        let _ = values;
+        Interleaved::Other
+    }
+
     /// `self` reduced to (−π, π]. The remainder by 2π is exact (IEEE
     /// `fmod`), so the reduction is right for angles of any size, 1e300
     /// included (where `a − 2π·round(a/2π)` would lose every digit).
@@ -157,6 +166,19 @@ pub trait Real:
         }
         a
     }
+}
+
+/// Coordinates x, y, z interleaved, in the type they are stored in (see
+/// [`Real::interleaved`]).
+#[doc(hidden)]
+#[derive(Clone, Copy, Debug)]
+pub enum Interleaved<'a> {
+    /// `f32` values.
+    F32(&'a [f32]),
+    /// `f64` values.
+    F64(&'a [f64]),
+    /// Another scalar type.
+    Other,
 }
 
 /// The Hamilton product `a · b` of `[x, y, z, w]` quaternions, lane by
@@ -280,9 +302,29 @@ impl_real!(
     #[inline]
     fn quaternion_product(a: [f32; 4], b: [f32; 4]) -> [f32; 4] {
         crate::linalg::sse::quaternion_product(a, b)
+    },
+    #[inline]
+    fn interleaved(values: &[f32]) -> Interleaved<'_> {
+        Interleaved::F32(values)
     }
 );
-impl_real!(f64, 1e-9, sqrt, sin, cos, tan, atan2, atan, fabs, hypot, round);
+impl_real!(
+    f64,
+    1e-9,
+    sqrt,
+    sin,
+    cos,
+    tan,
+    atan2,
+    atan,
+    fabs,
+    hypot,
+    round,
+    #[inline]
+    fn interleaved(values: &[f64]) -> Interleaved<'_> {
+        Interleaved::F64(values)
+    }
+);
 
 /// The math backend: `std` when enabled, otherwise `libm`.
 #[allow(clippy::inline_always)]
