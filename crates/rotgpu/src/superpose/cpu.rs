@@ -658,11 +658,36 @@ fn band_products<T: Gemm>(xt: &[T], atoms: usize, rows: core::ops::Range<usize>)
                 out_rs,
             )
         };
-        acc.iter_mut()
-            .zip(&part)
-            .for_each(|(s, p)| *s += (*p).into());
+        add_into(&mut acc, &part);
     }
     acc
+}
+
+/// `acc[i] += part[i]` in f64: the AVX2 build where the CPU has it (four
+/// f64 lanes a step instead of two: a tenth of the GEMM's own time).
+fn add_into<T: Gemm>(acc: &mut [f64], part: &[T]) {
+    #[cfg(target_arch = "x86_64")]
+    if avx2_fma() {
+        // SAFETY: the CPU has AVX2 (detected in `avx2_fma`), the feature
+        // `add_into_avx2` is compiled with.
+        unsafe { add_into_avx2(acc, part) };
+        return;
+    }
+    add_into_lanes(acc, part);
+}
+
+#[inline(always)]
+#[allow(clippy::inline_always)]
+fn add_into_lanes<T: Gemm>(acc: &mut [f64], part: &[T]) {
+    acc.iter_mut()
+        .zip(part)
+        .for_each(|(s, p)| *s += (*p).into());
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+fn add_into_avx2<T: Gemm>(acc: &mut [f64], part: &[T]) {
+    add_into_lanes(acc, part);
 }
 
 /// The all-pairs RMSD matrix of the F frames (checked, `atoms` points
