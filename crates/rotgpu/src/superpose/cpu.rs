@@ -664,7 +664,7 @@ fn band_products<T: Gemm>(xt: &[T], atoms: usize, rows: core::ops::Range<usize>)
 }
 
 /// `acc[i] += part[i]` in f64: the AVX2 build where the CPU has it (four
-/// f64 lanes a step instead of two: a tenth of the GEMM's own time).
+/// f64 lanes a step instead of the baseline's two).
 fn add_into<T: Gemm>(acc: &mut [f64], part: &[T]) {
     #[cfg(target_arch = "x86_64")]
     if avx2_fma() {
