@@ -232,3 +232,23 @@ pub fn check_out(out: &Bound<'_, PyAny>, input: &Bound<'_, PyAny>) -> PyResult<b
          (in place) or a separate array",
     ))
 }
+
+/// `f(k, block)` over the blocks of `block` items of `data` (the last may
+/// be shorter), on all cores with the GIL released when there are several
+/// blocks (on this thread otherwise).
+pub fn for_blocks<T: Send>(
+    py: Python<'_>,
+    data: &mut [T],
+    block: usize,
+    f: impl Fn(usize, &mut [T]) + Sync + Send,
+) {
+    if data.len() <= block {
+        f(0, data);
+        return;
+    }
+    crate::fork::detach(py, || {
+        data.par_chunks_mut(block)
+            .enumerate()
+            .for_each(|(k, b)| f(k, b));
+    });
+}

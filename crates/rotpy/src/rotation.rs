@@ -12,9 +12,10 @@ use numpy::{PyArrayMethods, PyReadonlyArrayDyn, PyUntypedArrayMethods};
 use pyo3::exceptions::{PyMemoryError, PyTypeError, PyValueError};
 use pyo3::prelude::*;
 use pyo3::types::PyTuple;
+use rand::SeedableRng;
 use rotcore::{
     chordal_mean, Axis, AxisAngle, DiamondS, DiamondT, Diffractometer, EulerFrame, GibbsVector,
-    Matrix3, Mrp, Pqr, Quaternion, RotationError, RotationVector, Vec3,
+    Matrix3, Mrp, Pqr, Quaternion, RotationError, RotationVector, UniformSource, Vec3,
 };
 
 /// A rotation, or a stack of rotations, in three dimensions — a stand-in for
@@ -452,9 +453,12 @@ impl Rotation {
     /// Uniformly distributed random rotation(s): ``num=None`` gives one,
     /// an int a stack. ``rng`` is a ``numpy.random.Generator``, a seed, or
     /// ``None`` (fresh entropy); ``random_state`` is scipy's old name for it.
-    /// Three uniforms per rotation are drawn from ``rng`` and mapped by
-    /// Shoemake's method (rotcore), so a seed reproduces a stack here, but
-    /// not scipy's stack for the same seed (scipy draws four normals).
+    /// One 64-bit seed is drawn from ``rng``; the rotations come from
+    /// xoshiro256++ streams seeded by it (one per block of 16384, so the
+    /// stack does not depend on the number of cores), by Marsaglia's
+    /// method (points in two discs, no trigonometry). A seed reproduces a
+    /// stack here, but not scipy's stack for the same seed (scipy draws
+    /// four normals from ``rng`` itself).
     #[staticmethod]
     #[pyo3(signature = (num = None, rng = None, *, shape = None, random_state = None))]
     fn random(
@@ -475,10 +479,19 @@ impl Rotation {
         };
         let shape = num_or_shape(num, shape)?;
         let n: usize = shape.iter().product();
-        let u = gen.call_method1("random", ((n, 3),))?;
-        let u = array::f64_array(&u)?;
-        let (u, _) = u.as_slice()?.as_chunks::<3>();
-        let q = map(u, |u| Quaternion::from_uniforms(u[0], u[1], u[2]));
+        // Two uniforms (53 random bits each, `random` of a Generator or a
+        // RandomState) make the seed.
+        let u: [f64; 2] = gen.call_method1("random", (2,))?.extract()?;
+        let bits = |x: f64| (x * (1u64 << 53) as f64) as u64;
+        let seed = (bits(u[0]) << 11) ^ bits(u[1]);
+        let mut q = vec![Quaternion::IDENTITY; n];
+        array::for_blocks(py, &mut q, RANDOM_BLOCK, |k, block| {
+            let stream = rand::rngs::Xoshiro256PlusPlus::seed_from_u64(seed ^ k as u64);
+            let mut src = rotcore::RandSource(stream);
+            for r in block {
+                *r = marsaglia(&mut src);
+            }
+        });
         Ok(Self::with_shape(q, shape))
     }
 
@@ -1207,6 +1220,34 @@ impl Rotation {
         crate::shape::indices(py, &self.shape, index)
     }
 }
+
+/// A uniform random rotation by Marsaglia's method (1972) for the unit
+/// 3-sphere, without trigonometry (Shoemake's, rotcore's
+/// `Quaternion::random`, spends most of its time in two `sin_cos`): a
+/// point `(a, b)` uniform in the unit disc (s = a² + b² < 1) and another
+/// `(c, d)` (t < 1), by rejection; then `(a, b, c k, d k)` with
+/// `k = √((1 − s)/t)` is uniform on S³ (|q|² = s + (1 − s) = 1).
+fn marsaglia(src: &mut impl UniformSource<f64>) -> Quaternion<f64> {
+    let mut disc = || loop {
+        let a = 2.0 * src.next_uniform() - 1.0;
+        let b = 2.0 * src.next_uniform() - 1.0;
+        let s = a * a + b * b;
+        // s = 0 is excluded too: t divides below.
+        if s < 1.0 && s > 0.0 {
+            return (a, b, s);
+        }
+    };
+    let (a, b, s) = disc();
+    let (c, d, t) = disc();
+    let k = ((1.0 - s) / t).sqrt();
+    // Unit to rounding: rotcore's checked constructor keeps it as it is
+    // (or rescales it; it cannot fail, every component is finite).
+    Quaternion::try_new(a, b, c * k, d * k).unwrap_or(Quaternion::IDENTITY)
+}
+
+/// Rotations per random stream of [`Rotation::random`] (fixed: the stack
+/// for a seed is the same on any number of cores).
+const RANDOM_BLOCK: usize = 1 << 14;
 
 /// `shape` from scipy's `num` (an int: a 1-D stack) or `shape` (an int or
 /// a tuple); neither: a single element.
