@@ -127,6 +127,45 @@ pub fn fill_with<'py, const K: usize, X: Send + Clone + Default>(
     Ok((out.into_any(), side))
 }
 
+/// A new float64 array of `shape` whose rows of `K` are `f` of the rows
+/// of `input` (one output row per input row), filled on all cores with
+/// the GIL released. Blocks of rows are plain loops over two slices, `f`
+/// inlined into them: for cheap `f` (a matrix times a vector) the per-row
+/// index and call of [`fill`] cost as much as the work.
+pub fn fill_map<'py, const J: usize, const K: usize>(
+    py: Python<'py>,
+    shape: &[usize],
+    input: &[[f64; J]],
+    f: impl Fn(&[f64; J]) -> [f64; K] + Sync + Send,
+) -> PyResult<Bound<'py, PyAny>> {
+    let out = fresh(py, shape)?;
+    {
+        let mut rw = out.readwrite();
+        let (rows, rest) = rw.as_slice_mut()?.as_chunks_mut::<K>();
+        if !rest.is_empty() || rows.len() != input.len() {
+            return Err(pyo3::exceptions::PyRuntimeError::new_err(format!(
+                "internal: shape {shape:?} is not {} rows of {K}",
+                input.len()
+            )));
+        }
+        let block = |(o, x): (&mut [[f64; K]], &[[f64; J]])| {
+            for (o, x) in o.iter_mut().zip(x) {
+                *o = f(x);
+            }
+        };
+        if rows.len() >= PAR_MIN {
+            crate::fork::detach(py, || {
+                rows.par_chunks_mut(PAR_MIN / 2)
+                    .zip(input.par_chunks(PAR_MIN / 2))
+                    .for_each(block);
+            });
+        } else {
+            block((rows, input));
+        }
+    }
+    Ok(out.into_any())
+}
+
 /// `f` over `input` on all cores (one core for short inputs).
 pub fn map<I: Sync, O: Send>(input: &[I], f: impl Fn(&I) -> O + Sync + Send) -> Vec<O> {
     if input.len() >= PAR_MIN {

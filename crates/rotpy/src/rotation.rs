@@ -877,6 +877,11 @@ impl Rotation {
         }
         // One matrix per rotation: cheaper than the quaternion sandwich
         // when a rotation meets several vectors.
+        if let ([q], Pick::Same) = (&self.q[..], &pv) {
+            // One rotation, the vectors in order: a loop over the rows.
+            let m = turn(q).to_matrix();
+            return array::fill_map(py, &out, v, |x| m.mul_vec(v3(*x)).to_array());
+        }
         let m = map(&self.q, |q| turn(q).to_matrix());
         fill(py, &out, |i| {
             m[pr.at(i)].mul_vec(v3(v[pv.at(i)])).to_array()
