@@ -1,5 +1,6 @@
 """Davenport angles, random, mean and align_vectors against scipy."""
 
+import os
 import warnings
 
 import numpy as np
@@ -71,6 +72,31 @@ def test_random_is_uniform_and_seeded():
     v = a.apply([0.0, 0.0, 1.0])
     assert np.abs(v.mean(axis=0)).max() < 0.02
     np.testing.assert_allclose(v.T @ v / len(v), np.eye(3) / 3, atol=0.02)
+
+
+def test_random_is_haar_by_kolmogorov_smirnov():
+    # 10^5 rotations over several random streams (blocks of 16384): the
+    # angle's CDF (θ − sin θ)/π and the axis's z uniform on [−1, 1].
+    from scipy import stats
+
+    rv = R.random(100_000, rng=11).as_rotvec()
+    theta = np.linalg.norm(rv, axis=1)
+    assert stats.kstest(theta, lambda t: (t - np.sin(t)) / np.pi).pvalue > 1e-3
+    assert stats.kstest(rv[:, 2] / theta, stats.uniform(-1, 2).cdf).pvalue > 1e-3
+    q = R.random(100_000, rng=12).as_quat()
+    np.testing.assert_allclose(np.linalg.norm(q, axis=1), 1.0, rtol=0, atol=4e-16)
+    # Uniform on S³: each component's square has mean 1/4.
+    np.testing.assert_allclose((q**2).mean(axis=0), 0.25, atol=5e-3)
+
+
+def test_random_stack_does_not_depend_on_the_number_of_cores():
+    import subprocess
+    import sys
+
+    code = "import rot, sys; sys.stdout.buffer.write(rot.Rotation.random(70_000, rng=5).as_quat().tobytes())"
+    env = dict(os.environ, RAYON_NUM_THREADS="1")
+    one = subprocess.run([sys.executable, "-c", code], env=env, capture_output=True, check=True).stdout
+    np.testing.assert_array_equal(np.frombuffer(one).reshape(-1, 4), R.random(70_000, rng=5).as_quat())
 
 
 def test_mean_matches_scipy(quats, rng):

@@ -132,6 +132,24 @@ def test_nd_apply_and_compose_broadcast_like_scipy(rs, vs):
     np.testing.assert_array_equal(r.approx_equal(R.from_quat(q2)), s.approx_equal(SR.from_quat(q2)))
 
 
+@pytest.mark.parametrize("rs", [(), (1,), (1, 1)])
+@pytest.mark.parametrize("vs", [(20_001, 3), (3, 7, 3), (3,)])
+def test_one_rotation_applied_to_a_stack_like_scipy(rs, vs):
+    # Past the one-core threshold (8192 rows) and a block size, and small.
+    rng = np.random.default_rng(8)
+    q = rng.normal(size=(*rs, 4))
+    v = rng.normal(size=vs)
+    r, s = R.from_quat(q), SR.from_quat(q)
+    for inverse in (False, True):
+        a, b = r.apply(v, inverse=inverse), s.apply(v, inverse=inverse)
+        assert a.shape == b.shape
+        np.testing.assert_allclose(a, b, atol=1e-12, rtol=0)
+    # F-ordered and strided vectors give the same rows.
+    np.testing.assert_allclose(r.apply(np.asfortranarray(v)), s.apply(v), atol=1e-12, rtol=0)
+    w = np.repeat(v, 2, axis=-1)[..., ::2]
+    np.testing.assert_allclose(r.apply(w), s.apply(v), atol=1e-12, rtol=0)
+
+
 def test_concatenate_like_scipy():
     a, b = R.random(shape=(2, 3), rng=0), R.random(shape=(1, 3), rng=1)
     sa, sb = SR.from_quat(a.as_quat()), SR.from_quat(b.as_quat())
