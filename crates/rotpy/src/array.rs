@@ -108,20 +108,22 @@ pub fn fill_with<'py, const K: usize, X: Send + Clone + Default>(
             )));
         }
         let mut side = vec![X::default(); rows.len()];
-        crate::fork::detach(py, || {
-            let one = |(i, (r, x)): (usize, (&mut [f64; K], &mut X))| (*r, *x) = f(i);
-            if rows.len() >= PAR_MIN {
+        let one = |(i, (r, x)): (usize, (&mut [f64; K], &mut X))| (*r, *x) = f(i);
+        if rows.len() >= PAR_MIN {
+            crate::fork::detach(py, || {
                 rows.par_iter_mut()
                     .zip(side.par_iter_mut())
                     .enumerate()
                     .for_each(one);
-            } else {
-                rows.iter_mut()
-                    .zip(side.iter_mut())
-                    .enumerate()
-                    .for_each(one);
-            }
-        });
+            });
+        } else {
+            // On this thread: waking the pool for a few rows costs tens
+            // of microseconds (more on a busy machine).
+            rows.iter_mut()
+                .zip(side.iter_mut())
+                .enumerate()
+                .for_each(one);
+        }
         side
     };
     Ok((out.into_any(), side))
