@@ -29,8 +29,8 @@ class Rotation:
     matrix, ...); a *stack* from 2-D input, even of length 1.
 
     Stacks are N-d (``shape``), combined by numpy's broadcasting, as
-    scipy 1.17. Differences from scipy, all documented where they arise: ``random`` draws from the same Generator but
-    with Shoemake's method, so a seed gives other rotations than scipy's;
+    scipy 1.17. Differences from scipy, all documented where they arise: ``random`` draws one seed from the same Generator
+    and samples in Rust (Marsaglia's method), so a seed gives other rotations than scipy's;
     ``from_matrix`` stores the canonical quaternion (w ≥ 0); gimbal lock is reported only at rounding level
     (scipy: within 1e-7 rad), and can be returned as a value.
     """
@@ -84,8 +84,9 @@ class Rotation:
         num: Optional[int] = None, rng: Any = None, *, shape: Union[int, Tuple[int, ...], None] = None, random_state: Any = None
     ) -> "Rotation":
         """Uniform (Haar) random rotation(s). ``rng``: a numpy Generator, a
-        seed or None. Three uniforms per rotation from ``rng``, mapped by
-        Shoemake's method (rotcore)."""
+        seed or None. One 64-bit seed is drawn from ``rng``; xoshiro256++
+        streams (one per 16384 rotations, the same on any number of cores)
+        feed Marsaglia's sampler of the unit 3-sphere."""
     @staticmethod
     def align_vectors(
         a: ArrayLike, b: ArrayLike, weights: Optional[ArrayLike] = None, return_sensitivity: bool = False
