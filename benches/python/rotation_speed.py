@@ -2,6 +2,7 @@
 
     python benches/python/rotation_speed.py              # N = 10^6, 7 rounds
     python benches/python/rotation_speed.py --n 100000 --rounds 3
+    python benches/python/rotation_speed.py --only from_quat,as_quat
     RAYON_NUM_THREADS=1 python benches/python/rotation_speed.py --clock cpu
 
 Both libraries run in this one process, interleaved: each round times
@@ -60,9 +61,12 @@ def main():
     ap.add_argument("--n", type=int, default=10**6)
     ap.add_argument("--rounds", type=int, default=7)
     ap.add_argument("--clock", choices=["wall", "cpu"], default="wall")
+    ap.add_argument("--only", help="comma-separated operations (default: all)")
     args = ap.parse_args()
     clock = time.perf_counter if args.clock == "wall" else time.process_time
     table = cases(args.n, np.random.default_rng(0))
+    if args.only:
+        table = {k: table[k] for k in args.only.split(",")}
     times = {k: ([], []) for k in table}
     for k in range(args.rounds):
         for name, (f_rot, f_sp) in table.items():

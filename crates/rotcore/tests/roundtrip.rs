@@ -337,6 +337,83 @@ fn normalising_constructors_do_not_overflow() {
     ));
 }
 
+/// `v` normalised by plain f64 arithmetic after exact scaling by a power of
+/// two that puts its largest component in [1, 2) (the reference for
+/// `try_from_unnormalized` at any magnitude).
+fn normalised_by_power_of_two(v: [f64; 4]) -> [f64; 4] {
+    let big = v.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+    let mut e = 0i32;
+    let mut b = big;
+    while b >= 2.0 {
+        b *= 0.5;
+        e -= 1;
+    }
+    while b < 1.0 {
+        b *= 2.0;
+        e += 1;
+    }
+    // Two steps so that 2^e itself stays representable.
+    let (h, r) = (e / 2, e - e / 2);
+    let w = v.map(|x| x * 2f64.powi(h) * 2f64.powi(r));
+    let k = w.iter().map(|x| x * x).sum::<f64>().sqrt();
+    w.map(|x| x / k)
+}
+
+#[test]
+fn normalising_a_quaternion_is_right_at_every_magnitude() {
+    let unit = [0.3, -0.5, 0.7, 0.4];
+    // Across the fast path's range edges (norm² 2^-918 and 2^1022 for f64),
+    // tiny, huge and subnormal.
+    let scales = [
+        1.0, 1e-200, 1e200, 1e-150, 1e-138, 1e-137, 1e153, 1e154, 1e-300, 1e-310, 3e-322, 1e307,
+        1.7e308,
+    ];
+    for s in scales {
+        for v in [
+            unit,
+            [unit[0], 0.0, 0.0, unit[3]],
+            [1e-30, 0.0, -1.0, 1e-20],
+        ] {
+            let v = v.map(|x| x * s);
+            let q = Quaternion::try_from_unnormalized(v[0], v[1], v[2], v[3]).unwrap();
+            let want = normalised_by_power_of_two(v);
+            for (i, (a, b)) in q.to_array().into_iter().zip(want).enumerate() {
+                assert!(
+                    (a - b).abs() <= 4.0 * EPS,
+                    "scale {s:e}, {v:?}: [{i}] {a} vs {b}"
+                );
+            }
+            assert!(is_unit(&q), "scale {s:e}: {q:?}");
+        }
+    }
+    let (inf, nan) = (f64::INFINITY, f64::NAN);
+    for v in [
+        [inf, 0.0, 0.0, 1.0],
+        [0.0, -inf, 0.0, 0.0],
+        [nan, 0.0, 0.0, 1.0],
+        [1e300, 1e300, 0.0, nan],
+    ] {
+        let e = Quaternion::try_from_unnormalized(v[0], v[1], v[2], v[3]).unwrap_err();
+        assert!(matches!(e, RotationError::NonFinite { .. }), "{v:?}: {e:?}");
+    }
+    for z in [0.0, -0.0] {
+        let e = Quaternion::try_from_unnormalized(z, 0.0, -0.0, z).unwrap_err();
+        assert!(matches!(e, RotationError::Zero { .. }), "{e:?}");
+    }
+    // f32: the same edges of its range.
+    for s in [1e-30f32, 1e-20, 1e-19, 1e18, 1e19, 1e-40, 3e38] {
+        let v = [0.3f32 * s, -0.5 * s, 0.7 * s, 0.4 * s];
+        let q = Quaternion::try_from_unnormalized(v[0], v[1], v[2], v[3]).unwrap();
+        let want = normalised_by_power_of_two(v.map(f64::from));
+        for (a, b) in q.to_array().into_iter().zip(want) {
+            assert!(
+                (f64::from(a) - b).abs() <= 4.0 * f64::from(f32::EPSILON),
+                "f32 {s:e}: {a} vs {b}"
+            );
+        }
+    }
+}
+
 #[test]
 fn checked_axis_angle_normalises_the_axis() {
     // The user's input: axis (1, 1, 1), 120°. |q|² must be 1 (not 2.5), and

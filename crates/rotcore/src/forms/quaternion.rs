@@ -106,9 +106,24 @@ impl<T: Real> Quaternion<T> {
     /// # Errors
     /// [`RotationError::NonFinite`] or [`RotationError::Zero`].
     pub fn try_from_unnormalized(lambda: T, mu: T, nu: T, rho: T) -> Result<Self, RotationError> {
+        let n2 = (lambda * lambda + mu * mu) + (nu * nu + rho * rho);
+        // Fast path: a finite norm² well inside the normal range. Above the
+        // lower bound the largest component's square is 1/ε² above the
+        // smallest normal, so squares that underflow weigh nothing; NaN,
+        // infinite, tiny and huge input take the scaled path below.
+        let low = T::MIN_POSITIVE / (T::EPSILON * T::EPSILON);
+        if n2 >= low && n2 <= T::MIN_POSITIVE.recip() {
+            let k = n2.sqrt();
+            return Ok(Self::from_raw(Vec3::new(lambda, mu, nu) / k, rho / k));
+        }
+        Self::from_unnormalized_scaled(lambda, mu, nu, rho)
+    }
+
+    /// [`Quaternion::try_from_unnormalized`] for any input: divides by the
+    /// largest component first (the norm of four components near the top of
+    /// the range overflows, near the bottom it underflows).
+    fn from_unnormalized_scaled(lambda: T, mu: T, nu: T, rho: T) -> Result<Self, RotationError> {
         check_finite("quaternion", &[lambda, mu, nu, rho])?;
-        // Divide by the largest component first: the norm of four
-        // components near the top of the range overflows.
         let big = lambda.abs().max(mu.abs()).max(nu.abs()).max(rho.abs());
         if crate::linalg::real::at_most(big, T::ZERO) {
             return Err(RotationError::Zero { what: "quaternion" });
