@@ -171,7 +171,10 @@ pub fn fill_map<'py, const J: usize, const K: usize>(
 /// `f` over `input` on all cores (one core for short inputs).
 pub fn map<I: Sync, O: Send>(input: &[I], f: impl Fn(&I) -> O + Sync + Send) -> Vec<O> {
     if input.len() >= PAR_MIN {
-        crate::fork::install(|| input.par_iter().map(f).collect())
+        // Allocated on this thread (see `try_map`).
+        let mut out = Vec::with_capacity(input.len());
+        crate::fork::install(|| out.par_extend(input.par_iter().map(f)));
+        out
     } else {
         input.iter().map(f).collect()
     }
@@ -197,7 +200,13 @@ pub fn try_map<I: Sync, O: Send + Default, E: Send>(
         })
     };
     let out: Vec<O> = if input.len() >= PAR_MIN {
-        crate::fork::install(|| input.par_iter().enumerate().map(one).collect())
+        // Allocated here, not on a worker: a large block that the worker's
+        // malloc arena takes and this thread frees is fresh pages (one page
+        // fault per 4 KiB) on every call; from this thread's arena it is
+        // memory reused.
+        let mut out = Vec::with_capacity(input.len());
+        crate::fork::install(|| out.par_extend(input.par_iter().enumerate().map(one)));
+        out
     } else {
         input.iter().enumerate().map(one).collect()
     };
