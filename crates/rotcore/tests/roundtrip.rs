@@ -415,6 +415,54 @@ fn normalising_a_quaternion_is_right_at_every_magnitude() {
 }
 
 #[test]
+fn rotation_vector_exponential_matches_libm_sine_and_cosine() {
+    // θ over [0, 3π] densely, and at the branch points θ = π/2 and π: each
+    // component of q against sin(θ/2)/θ · v and cos(θ/2) from libm.
+    let axis = Vec3::new(0.36f64, -0.48, 0.8);
+    let mut thetas: Vec<f64> = (0..=30_000)
+        .map(|i| f64::from(i) * 3.0 * std::f64::consts::PI / 30_000.0)
+        .collect();
+    for t in [std::f64::consts::FRAC_PI_2, std::f64::consts::PI] {
+        let mut x = t;
+        for _ in 0..4 {
+            thetas.extend([x, -x + 2.0 * t]);
+            x = x.next_up();
+        }
+    }
+    thetas.extend([1e-300, 1e-8, 5e-324]);
+    for theta in thetas {
+        let v = axis * theta;
+        let q = RotationVector::try_new(v).unwrap().to_quaternion();
+        let n = v.norm();
+        let (s, c) = ((n / 2.0).sin(), (n / 2.0).cos());
+        let k = if n > 0.0 { s / n } else { 0.5 };
+        let want = [v.x * k, v.y * k, v.z * k, c];
+        for (i, (a, b)) in q.to_array().into_iter().zip(want).enumerate() {
+            assert!(
+                (a - b).abs() <= 3.0 * EPS,
+                "θ = {theta:e}: [{i}] {a} vs {b}"
+            );
+        }
+    }
+    // f32 against the f64 exponential of the same vector; f32's own |v|
+    // is off by up to ~1.5 ε θ, which moves q by ~θ ε (|dq/dθ| ≤ 1/2).
+    for i in 0..=3000 {
+        let theta = f64::from(i) * 3.0 * std::f64::consts::PI / 3000.0;
+        let v = Vec3::new(0.36f32, -0.48, 0.8) * theta as f32;
+        let q = RotationVector::try_new(v).unwrap().to_quaternion();
+        let w = RotationVector::try_new(v.cast::<f64>())
+            .unwrap()
+            .to_quaternion();
+        for (a, b) in q.to_array().into_iter().zip(w.to_array()) {
+            assert!(
+                (f64::from(a) - b).abs() <= (3.0 + theta) * f64::from(f32::EPSILON),
+                "θ = {theta}: {a} vs {b}"
+            );
+        }
+    }
+}
+
+#[test]
 fn checked_axis_angle_normalises_the_axis() {
     // The user's input: axis (1, 1, 1), 120°. |q|² must be 1 (not 2.5), and
     // the rotation takes X to Y.

@@ -51,8 +51,7 @@ impl<T: Real> RotationVector<T> {
     #[must_use]
     pub fn to_quaternion(&self) -> Quaternion<T> {
         let theta = self.v.norm();
-        let half = theta * T::HALF;
-        let (s, c) = half.sin_cos();
+        let (s, c) = sin_cos_first_quadrant(theta * T::HALF);
         // sin(θ/2)/θ is accurate for every θ > 0 (both factors carry
         // relative error only); θ = 0 is the identity.
         let k = if theta > T::ZERO { s / theta } else { T::HALF };
@@ -80,5 +79,28 @@ impl<T: Real> RotationVector<T> {
     #[must_use]
     pub fn rotate(&self, d: Vec3<T>) -> Vec3<T> {
         crate::compose::series::rotate_by_series(self.v, d).value
+    }
+}
+
+/// `(sin h, cos h)` for `h ≥ 0` with one trigonometric call where
+/// `h ≤ π/2`: the smaller of the two as `sin x` (x = h, or π/2 − h, exact by
+/// Sterbenz, off by the rounding of π/2 only: ≤ 0.4 ε of the value), the
+/// larger (≥ 1/√2) as `√((1 − a)(1 + a))`, within 2.5 ε of the exact value
+/// (the derived one's error is at most the computed one's, times
+/// a²/(1 − a²) ≤ 1, plus four roundings halved by the root). No branch on
+/// which of the two is smaller (random angles would mispredict it). Beyond
+/// π/2 both from libm.
+fn sin_cos_first_quadrant<T: Real>(h: T) -> (T, T) {
+    if h <= T::FRAC_PI_2 {
+        let far = h > T::FRAC_PI_2 * T::HALF;
+        let a = if far { T::FRAC_PI_2 - h } else { h }.sin();
+        let b = ((T::ONE - a) * (T::ONE + a)).sqrt();
+        if far {
+            (b, a)
+        } else {
+            (a, b)
+        }
+    } else {
+        h.sin_cos()
     }
 }
