@@ -142,8 +142,8 @@ impl Rotation {
             return Ok(r.clone());
         }
         if obj.hasattr("as_quat").unwrap_or(false) && obj.hasattr("single").unwrap_or(false) {
-            let q = obj.call_method0("as_quat")?;
-            return Self::from_quat(&q, false);
+            // As `from_scipy`: its quaternions are unit, kept bit for bit.
+            return Self::from_scipy(obj);
         }
         Err(PyTypeError::new_err(format!(
             "expected a Rotation (rot's or scipy's), got {}",
