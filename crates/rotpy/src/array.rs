@@ -108,29 +108,73 @@ pub fn fill_with<'py, const K: usize, X: Send + Clone + Default>(
             )));
         }
         let mut side = vec![X::default(); rows.len()];
-        crate::fork::detach(py, || {
-            let one = |(i, (r, x)): (usize, (&mut [f64; K], &mut X))| (*r, *x) = f(i);
-            if rows.len() >= PAR_MIN {
+        let one = |(i, (r, x)): (usize, (&mut [f64; K], &mut X))| (*r, *x) = f(i);
+        if rows.len() >= PAR_MIN {
+            crate::fork::detach(py, || {
                 rows.par_iter_mut()
                     .zip(side.par_iter_mut())
                     .enumerate()
                     .for_each(one);
-            } else {
-                rows.iter_mut()
-                    .zip(side.iter_mut())
-                    .enumerate()
-                    .for_each(one);
-            }
-        });
+            });
+        } else {
+            // On this thread: waking the pool for a few rows costs tens
+            // of microseconds (more on a busy machine).
+            rows.iter_mut()
+                .zip(side.iter_mut())
+                .enumerate()
+                .for_each(one);
+        }
         side
     };
     Ok((out.into_any(), side))
 }
 
+/// A new float64 array of `shape` whose rows of `K` are `f` of the rows
+/// of `input` (one output row per input row), filled on all cores with
+/// the GIL released. Blocks of rows are plain loops over two slices, `f`
+/// inlined into them: for cheap `f` (a matrix times a vector) the per-row
+/// index and call of [`fill`] cost as much as the work.
+pub fn fill_map<'py, const J: usize, const K: usize>(
+    py: Python<'py>,
+    shape: &[usize],
+    input: &[[f64; J]],
+    f: impl Fn(&[f64; J]) -> [f64; K] + Sync + Send,
+) -> PyResult<Bound<'py, PyAny>> {
+    let out = fresh(py, shape)?;
+    {
+        let mut rw = out.readwrite();
+        let (rows, rest) = rw.as_slice_mut()?.as_chunks_mut::<K>();
+        if !rest.is_empty() || rows.len() != input.len() {
+            return Err(pyo3::exceptions::PyRuntimeError::new_err(format!(
+                "internal: shape {shape:?} is not {} rows of {K}",
+                input.len()
+            )));
+        }
+        let block = |(o, x): (&mut [[f64; K]], &[[f64; J]])| {
+            for (o, x) in o.iter_mut().zip(x) {
+                *o = f(x);
+            }
+        };
+        if rows.len() >= PAR_MIN {
+            crate::fork::detach(py, || {
+                rows.par_chunks_mut(PAR_MIN / 2)
+                    .zip(input.par_chunks(PAR_MIN / 2))
+                    .for_each(block);
+            });
+        } else {
+            block((rows, input));
+        }
+    }
+    Ok(out.into_any())
+}
+
 /// `f` over `input` on all cores (one core for short inputs).
 pub fn map<I: Sync, O: Send>(input: &[I], f: impl Fn(&I) -> O + Sync + Send) -> Vec<O> {
     if input.len() >= PAR_MIN {
-        crate::fork::install(|| input.par_iter().map(f).collect())
+        // Allocated on this thread (see `try_map`).
+        let mut out = Vec::with_capacity(input.len());
+        crate::fork::install(|| out.par_extend(input.par_iter().map(f)));
+        out
     } else {
         input.iter().map(f).collect()
     }
@@ -156,7 +200,13 @@ pub fn try_map<I: Sync, O: Send + Default, E: Send>(
         })
     };
     let out: Vec<O> = if input.len() >= PAR_MIN {
-        crate::fork::install(|| input.par_iter().enumerate().map(one).collect())
+        // Allocated here, not on a worker: a large block that the worker's
+        // malloc arena takes and this thread frees is fresh pages (one page
+        // fault per 4 KiB) on every call; from this thread's arena it is
+        // memory reused.
+        let mut out = Vec::with_capacity(input.len());
+        crate::fork::install(|| out.par_extend(input.par_iter().enumerate().map(one)));
+        out
     } else {
         input.iter().enumerate().map(one).collect()
     };
@@ -231,4 +281,24 @@ pub fn check_out(out: &Bound<'_, PyAny>, input: &Bound<'_, PyAny>) -> PyResult<b
         "`out` overlaps the input without being the same memory: give the input itself \
          (in place) or a separate array",
     ))
+}
+
+/// `f(k, block)` over the blocks of `block` items of `data` (the last may
+/// be shorter), on all cores with the GIL released when there are several
+/// blocks (on this thread otherwise).
+pub fn for_blocks<T: Send>(
+    py: Python<'_>,
+    data: &mut [T],
+    block: usize,
+    f: impl Fn(usize, &mut [T]) + Sync + Send,
+) {
+    if data.len() <= block {
+        f(0, data);
+        return;
+    }
+    crate::fork::detach(py, || {
+        data.par_chunks_mut(block)
+            .enumerate()
+            .for_each(|(k, b)| f(k, b));
+    });
 }
