@@ -253,7 +253,10 @@ fn rmsd_all_atoms_matches_the_svd_reference_and_frames_select_as_range() {
         if rows == 0 {
             assert_eq!(code, 2, "{line}: {err}");
             assert!(stdout.is_empty(), "{line}: {stdout}");
-            assert!(err.contains("no frames selected") && err.contains("8 frames"), "{err}");
+            assert!(
+                err.contains("no frames selected") && err.contains("8 frames"),
+                "{err}"
+            );
         } else {
             assert_eq!(code, 0, "{line}: {err}");
             assert_eq!(json(&stdout)["frames"].as_array().unwrap().len(), rows);
