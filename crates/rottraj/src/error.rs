@@ -7,7 +7,7 @@ use std::path::{Path, PathBuf};
 #[derive(Debug, thiserror::Error)]
 pub enum TrajError {
     /// The extension names no format this crate reads or writes.
-    #[error("{}: unknown trajectory format (expected a .xtc or .dcd file)", path.display())]
+    #[error("{}: unknown trajectory format (expected a .xtc, .trr or .dcd file)", path.display())]
     UnknownFormat {
         /// The file.
         path: PathBuf,
@@ -26,7 +26,7 @@ pub enum TrajError {
     BadHeader {
         /// The file.
         path: PathBuf,
-        /// `"XTC"` or `"DCD"`.
+        /// `"XTC"`, `"TRR"` or `"DCD"`.
         format: &'static str,
         /// What is wrong.
         detail: String,
@@ -50,6 +50,16 @@ pub enum TrajError {
         frame: usize,
         /// What is wrong.
         detail: String,
+    },
+    /// A frame stores no positions (a TRR frame of only velocities or
+    /// forces).
+    #[error("{}: frame {frame} has no positions (only velocities or forces); \
+             write the trajectory with positions in every frame (gmx trjconv -o)", path.display())]
+    NoPositions {
+        /// The file.
+        path: PathBuf,
+        /// The frame.
+        frame: usize,
     },
     /// A coordinate is NaN or infinite (read, or handed to a writer).
     #[error("{}: frame {frame}: atom {atom} has a non-finite coordinate {value:?}", path.display())]
@@ -113,6 +123,7 @@ impl TrajError {
         match self {
             Self::Truncated { frame, .. }
             | Self::Corrupt { frame, .. }
+            | Self::NoPositions { frame, .. }
             | Self::NonFinite { frame, .. }
             | Self::AtomCount { frame, .. }
             | Self::Unwritable { frame, .. } => Some(*frame),

@@ -1,15 +1,16 @@
 //! Streaming readers and writers of molecular-dynamics trajectories for
-//! `rot`: GROMACS XTC (through the `molly` crate's codec) and CHARMM / NAMD /
-//! LAMMPS DCD (either byte order).
+//! `rot`: GROMACS XTC (through the `molly` crate's codec), GROMACS TRR
+//! (single or double precision) and CHARMM / NAMD / LAMMPS DCD (either byte
+//! order).
 //!
 //! * Units: positions in Å (`f32`), time in ps, as MDAnalysis reports them;
-//!   XTC's nm are converted on the way in and out.
+//!   XTC's and TRR's nm are converted on the way in and out.
 //! * Streaming: a reader fills one [`Frame`] in place, so memory does not
 //!   grow with the number of frames; [`FrameRange`] selects frames as
 //!   Python's `range(start, stop, step)`, skipping the others without
 //!   decoding them.
-//! * Random access: [`Reader::seek`] (DCD by offset; XTC by skipping
-//!   headers once, then by the offsets kept).
+//! * Random access: [`Reader::seek`] (DCD by offset; XTC and TRR by
+//!   skipping headers once, then by the offsets kept).
 //! * Errors ([`TrajError`]) name the file and, for a frame, the frame: a
 //!   truncated or damaged file, a NaN coordinate, a change of atom count.
 //!   A trajectory is never read silently shorter, and [`create`] writes
@@ -44,6 +45,7 @@ mod frame;
 mod open;
 mod range;
 mod source;
+mod trr;
 mod xtc;
 
 pub use dcd::{ByteOrder, DcdReader, DcdWriter, AKMA_PS};
@@ -53,4 +55,5 @@ pub use open::{
     create, create_as, create_with, open, open_as, Format, Reader, Selection, WriteOptions, Writer,
 };
 pub use range::FrameRange;
+pub use trr::{TrrReader, TrrWriter};
 pub use xtc::{XtcRaw, XtcReader, XtcWriter};

@@ -10,6 +10,7 @@ use crate::dcd::{ByteOrder, DcdReader, DcdWriter};
 use crate::error::{Result, TrajError};
 use crate::frame::Frame;
 use crate::range::FrameRange;
+use crate::trr::{TrrReader, TrrWriter};
 use crate::xtc::{XtcRaw, XtcReader, XtcWriter};
 use rayon::prelude::*;
 
@@ -18,6 +19,8 @@ use rayon::prelude::*;
 pub enum Format {
     /// GROMACS XTC (compressed, nm, ps).
     Xtc,
+    /// GROMACS TRR (uncompressed, nm, ps; single or double precision).
+    Trr,
     /// CHARMM / NAMD / LAMMPS DCD.
     Dcd,
 }
@@ -39,6 +42,7 @@ impl Format {
             .map(str::to_ascii_lowercase);
         match ext.as_deref() {
             Some("xtc") => Ok(Self::Xtc),
+            Some("trr") => Ok(Self::Trr),
             Some("dcd") => Ok(Self::Dcd),
             _ => Err(TrajError::UnknownFormat {
                 path: path.to_path_buf(),
@@ -74,6 +78,7 @@ pub fn open_as(path: impl AsRef<Path>, format: Format) -> Result<Reader> {
     let path = path.as_ref();
     Ok(match format {
         Format::Xtc => Reader::Xtc(XtcReader::open(path)?),
+        Format::Trr => Reader::Trr(TrrReader::open(path)?),
         Format::Dcd => Reader::Dcd(DcdReader::open(path)?),
     })
 }
@@ -82,6 +87,8 @@ pub fn open_as(path: impl AsRef<Path>, format: Format) -> Result<Reader> {
 pub enum Reader {
     /// An XTC file.
     Xtc(XtcReader),
+    /// A TRR file.
+    Trr(TrrReader),
     /// A DCD file.
     Dcd(DcdReader),
 }
@@ -91,6 +98,7 @@ impl Reader {
     pub fn format(&self) -> Format {
         match self {
             Self::Xtc(_) => Format::Xtc,
+            Self::Trr(_) => Format::Trr,
             Self::Dcd(_) => Format::Dcd,
         }
     }
@@ -99,6 +107,7 @@ impl Reader {
     pub fn n_atoms(&self) -> usize {
         match self {
             Self::Xtc(r) => r.n_atoms(),
+            Self::Trr(r) => r.n_atoms(),
             Self::Dcd(r) => r.n_atoms(),
         }
     }
@@ -107,6 +116,7 @@ impl Reader {
     pub fn path(&self) -> &Path {
         match self {
             Self::Xtc(r) => r.path(),
+            Self::Trr(r) => r.path(),
             Self::Dcd(r) => r.path(),
         }
     }
@@ -115,6 +125,7 @@ impl Reader {
     pub fn position(&self) -> usize {
         match self {
             Self::Xtc(r) => r.position(),
+            Self::Trr(r) => r.position(),
             Self::Dcd(r) => r.position(),
         }
     }
@@ -137,6 +148,7 @@ impl Reader {
     pub fn set_needed(&mut self, k: Option<usize>) {
         match self {
             Self::Xtc(r) => r.set_needed(k),
+            Self::Trr(r) => r.set_needed(k),
             Self::Dcd(r) => r.set_needed(k),
         }
     }
@@ -146,23 +158,26 @@ impl Reader {
     pub fn read_frame(&mut self, frame: &mut Frame) -> Result<bool> {
         match self {
             Self::Xtc(r) => r.read_frame(frame),
+            Self::Trr(r) => r.read_frame(frame),
             Self::Dcd(r) => r.read_frame(frame),
         }
     }
 
     /// Moves to frame `index`; `false` when the file has fewer frames.
-    /// DCD seeks directly; XTC skips headers the first time, then seeks.
+    /// DCD seeks directly; XTC and TRR skip headers the first time, then seek.
     pub fn seek(&mut self, index: usize) -> Result<bool> {
         match self {
             Self::Xtc(r) => r.seek(index),
+            Self::Trr(r) => r.seek(index),
             Self::Dcd(r) => r.seek(index),
         }
     }
 
-    /// The number of frames (for XTC a pass over the headers, once).
+    /// The number of frames (for XTC and TRR a pass over the headers, once).
     pub fn n_frames(&mut self) -> Result<usize> {
         match self {
             Self::Xtc(r) => r.n_frames(),
+            Self::Trr(r) => r.n_frames(),
             Self::Dcd(r) => r.n_frames(),
         }
     }
@@ -340,6 +355,7 @@ pub fn create_as(path: impl AsRef<Path>, format: Format, options: WriteOptions) 
     let sink = BufWriter::with_capacity(1 << 20, file);
     let inner = match format {
         Format::Xtc => Sink::Xtc(XtcWriter::new(sink, &path, options.xtc_precision)),
+        Format::Trr => Sink::Trr(TrrWriter::new(sink, &path)),
         Format::Dcd => Sink::Dcd(DcdWriter::new(sink, &path, options.byte_order)),
     };
     Ok(Writer {
@@ -351,6 +367,7 @@ pub fn create_as(path: impl AsRef<Path>, format: Format, options: WriteOptions) 
 
 enum Sink {
     Xtc(XtcWriter<BufWriter<File>>),
+    Trr(TrrWriter<BufWriter<File>>),
     Dcd(DcdWriter<BufWriter<File>>),
 }
 
@@ -366,6 +383,7 @@ impl Writer {
     pub fn write_frame(&mut self, frame: &Frame) -> Result<()> {
         match self.inner.as_mut() {
             Some(Sink::Xtc(w)) => w.write_frame(frame),
+            Some(Sink::Trr(w)) => w.write_frame(frame),
             Some(Sink::Dcd(w)) => w.write_frame(frame),
             None => unreachable!("a finished writer is consumed"),
         }
@@ -375,6 +393,7 @@ impl Writer {
     pub fn frames(&self) -> usize {
         match self.inner.as_ref() {
             Some(Sink::Xtc(w)) => w.frames(),
+            Some(Sink::Trr(w)) => w.frames(),
             Some(Sink::Dcd(w)) => w.frames(),
             None => 0,
         }
@@ -389,6 +408,7 @@ impl Writer {
     pub fn finish(mut self) -> Result<()> {
         let sink = match self.inner.take() {
             Some(Sink::Xtc(w)) => w.into_inner()?,
+            Some(Sink::Trr(w)) => w.into_inner()?,
             Some(Sink::Dcd(w)) => w.finish()?,
             None => unreachable!("a finished writer is consumed"),
         };

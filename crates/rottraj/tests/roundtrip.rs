@@ -11,7 +11,7 @@ use std::path::Path;
 use common::{
     chain, max_diff, read_range, read_until_error, read_windows, temp_dir, write_all, write_in,
 };
-use rottraj::{ByteOrder, DcdWriter, Frame, FrameRange, TrajError, XtcWriter};
+use rottraj::{ByteOrder, DcdWriter, Frame, FrameRange, TrajError, TrrWriter, XtcWriter};
 
 /// The bytes of each frame written alone by rottraj's XTC writer.
 fn xtc_frame_bytes(frames: &[Frame]) -> Vec<Vec<u8>> {
@@ -98,7 +98,7 @@ fn dcd_round_trip_in_both_byte_orders_is_exact_for_positions() {
 fn selections_follow_python_range_and_random_access_goes_both_ways() {
     let dir = temp_dir("select");
     let frames = chain(17, 40, 4);
-    for ext in ["xtc", "dcd"] {
+    for ext in ["xtc", "dcd", "trr"] {
         let path = dir.join(format!("s.{ext}"));
         write_all(&path, &frames);
         let all = read_range(&path, FrameRange::ALL).unwrap();
@@ -426,12 +426,14 @@ fn writers_refuse_what_the_format_cannot_hold_and_leave_no_file() {
     far.positions[3][0] = 2e7;
     let mut late = good[2].clone();
     late.time += 1.0;
-    let cases: [(&str, &Frame, &str); 5] = [
+    let cases: [(&str, &Frame, &str); 7] = [
         ("xtc", &nan, "non-finite"),
         ("dcd", &fewer, "atoms"),
         ("xtc", &far, "range"),
         ("dcd", &nan, "non-finite"),
         ("dcd", &late, "evenly spaced"),
+        ("trr", &nan, "non-finite"),
+        ("trr", &fewer, "atoms"),
     ];
     for (ext, bad, what) in cases {
         let path = dir.join(format!("out.{ext}"));
@@ -499,7 +501,9 @@ fn reading_only_the_first_atoms_gives_those_of_the_full_frames() {
     std::fs::write(&xtc, xtc_frame_bytes(&frames).concat()).unwrap();
     let dcd = dir.join("n.dcd");
     std::fs::write(&dcd, dcd_bytes(&frames)).unwrap();
-    for path in [&xtc, &dcd] {
+    let trr = dir.join("n.trr");
+    std::fs::write(&trr, trr_bytes(&frames)).unwrap();
+    for path in [&xtc, &dcd, &trr] {
         let (full, err) = read_until_error(path);
         assert!(err.is_none() && full.len() == 5, "{err:?}");
         for k in [0, 1, 37, 299, 300, 1000] {
@@ -537,4 +541,115 @@ fn reading_only_the_first_atoms_gives_those_of_the_full_frames() {
         assert_first_atoms(a, f, 10);
         assert_first_atoms(b, f, 10);
     }
+}
+
+/// The bytes of `frames` written by rottraj's TRR writer.
+fn trr_bytes(frames: &[Frame]) -> Vec<u8> {
+    let mut w = TrrWriter::new(Vec::new(), "mem.trr");
+    frames.iter().for_each(|f| w.write_frame(f).unwrap());
+    w.into_inner().unwrap()
+}
+
+#[test]
+fn trr_round_trip_keeps_positions_to_one_rounding_and_the_rest_exactly() {
+    let dir = temp_dir("trr-rt");
+    let frames = chain(6, 120, 21);
+    let path = dir.join("a.trr");
+    write_all(&path, &frames);
+    // Header 84 bytes, box 36, x 12 per atom: nothing else is written.
+    let frame_len = 84 + 36 + 12 * 120;
+    assert_eq!(std::fs::metadata(&path).unwrap().len(), 6 * frame_len);
+    let (back, err) = read_until_error(&path);
+    assert!(err.is_none() && back.len() == 6, "{err:?}");
+    for (a, b) in back.iter().zip(&frames) {
+        // Å → nm → Å in f32: within two roundings of the value.
+        let tol = 2.0 * f32::EPSILON * 200.0;
+        assert!(max_diff(a, b) <= tol, "{}", max_diff(a, b));
+        assert_eq!((a.time, a.step), (b.time, b.step));
+        let (la, aa) = a.cell.unwrap().lengths_angles();
+        let (lb, ab) = b.cell.unwrap().lengths_angles();
+        for k in 0..3 {
+            assert!((la[k] - lb[k]).abs() < 1e-4 && (aa[k] - ab[k]).abs() < 1e-3);
+        }
+    }
+    let (win, err) = read_windows(&path, 4);
+    assert!(err.is_none());
+    assert_eq!(win, back);
+}
+
+#[test]
+fn a_truncated_or_damaged_trr_is_an_error_naming_the_file_and_frame() {
+    let dir = temp_dir("trr-bad");
+    let n = 30;
+    let bytes = trr_bytes(&chain(4, n, 8));
+    let frame_len = 84 + 36 + 12 * n;
+    let path = dir.join("bad.trr");
+    // Cut inside frame 2's header, its time, its box and its positions.
+    for at in [2, 40, 80, 84 + 10, 84 + 36 + 7, frame_len - 1] {
+        cut(&path, &bytes, 2 * frame_len + at);
+        let (read, err) = read_until_error(&path);
+        assert_eq!(read.len(), 2, "cut {at}");
+        let err = err.unwrap_or_else(|| panic!("cut {at}: read as a shorter file"));
+        assert!(
+            matches!(err, TrajError::Truncated { frame: 2, .. }),
+            "cut {at}: {err:?}"
+        );
+        let msg = err.to_string();
+        assert!(msg.contains("bad.trr") && msg.contains("frame 2"), "{msg}");
+        let mut r = rottraj::open(&path).unwrap();
+        assert!(matches!(
+            r.n_frames(),
+            Err(TrajError::Truncated { frame: 2, .. })
+        ));
+    }
+    // Cut inside the first frame: an error at open or at frame 0.
+    for at in [0, 3, 50, 100] {
+        cut(&path, &bytes, at);
+        let (read, err) = read_until_error(&path);
+        assert!(read.is_empty() && err.is_some(), "cut {at}");
+    }
+    // Bad magic in frame 0 (the header) and in frame 2.
+    let mut bad = bytes.clone();
+    bad[3] = 0;
+    std::fs::write(&path, &bad).unwrap();
+    assert!(matches!(
+        rottraj::open(&path),
+        Err(TrajError::BadHeader { format: "TRR", .. })
+    ));
+    let mut bad = bytes.clone();
+    bad[2 * frame_len + 3] = 0;
+    std::fs::write(&path, &bad).unwrap();
+    let (read, err) = read_until_error(&path);
+    assert_eq!(read.len(), 2);
+    assert!(
+        matches!(err, Some(TrajError::Corrupt { frame: 2, .. })),
+        "{err:?}"
+    );
+    // An x block size that fits no precision (frame 1), and a NaN (frame 3).
+    let mut bad = bytes.clone();
+    let x_size = frame_len + 24 + 7 * 4;
+    bad[x_size + 3] ^= 4;
+    std::fs::write(&path, &bad).unwrap();
+    let (_, err) = read_until_error(&path);
+    assert!(
+        matches!(err, Some(TrajError::Corrupt { frame: 1, .. })),
+        "{err:?}"
+    );
+    let mut nan = bytes.clone();
+    let at = 3 * frame_len + 84 + 36 + 12 * 5 + 4;
+    nan[at..at + 4].copy_from_slice(&f32::NAN.to_be_bytes());
+    std::fs::write(&path, &nan).unwrap();
+    let (read, err) = read_until_error(&path);
+    assert_eq!(read.len(), 3);
+    assert!(
+        matches!(
+            err,
+            Some(TrajError::NonFinite {
+                frame: 3,
+                atom: 5,
+                ..
+            })
+        ),
+        "{err:?}"
+    );
 }
