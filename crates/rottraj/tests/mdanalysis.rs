@@ -14,6 +14,10 @@ use std::process::Command;
 use common::{chain, read_range, read_until_error, temp_dir, write_all, write_in};
 use rottraj::{ByteOrder, Frame, FrameRange};
 
+/// Å → nm → Å in f32 moves a coordinate below 100 Å by at most two
+/// roundings.
+const TRR_TOL: f32 = 2.0 * 100.0 * f32::EPSILON;
+
 /// What MDAnalysis read: positions, times, steps, dimensions per frame.
 struct Reference {
     positions: Vec<[f32; 3]>,
@@ -175,7 +179,7 @@ fn check_real(dir: &Path, name: &str, lammps: bool) {
     let (frames, err) = read_until_error(&copy);
     assert!(err.is_none(), "{name}: {err:?}");
     let all: Vec<usize> = (0..reference.times.len()).collect();
-    let steps = name.ends_with(".xtc");
+    let steps = name.ends_with(".xtc") || name.ends_with(".trr");
     assert_matches(&frames, &all, &reference, 0.0, steps);
     eprintln!(
         "{name}: {} frames × {} atoms as MDAnalysis reads them",
@@ -220,6 +224,90 @@ fn real_dcd_files_of_charmm_namd_and_lammps_read_as_mdanalysis_reads_them() {
 }
 
 #[test]
+fn real_trr_files_read_bit_for_bit_as_mdanalysis_reads_them() {
+    let Some(dir) = data_dir().filter(|_| have_mdanalysis()) else {
+        return;
+    };
+    for name in [
+        "adk_oplsaa.trr",
+        "cobrotoxin.trr",
+        "surface.trr",
+        "coordinates/test.trr",
+        "trr_test_only_10_frame_10_atoms.trr",
+    ] {
+        check_real(&dir, name, false);
+    }
+}
+
+/// `src` rewritten by `tests/mda_reference.py trr` with `flags`, at `out`.
+fn respell_trr(src: &Path, out: &Path, flags: &[&str]) {
+    let script = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/mda_reference.py");
+    let (s, o) = (src.to_str().unwrap(), out.to_str().unwrap());
+    let run = Command::new(python())
+        .arg(script)
+        .args([&["trr", s, o][..], flags].concat())
+        .output()
+        .unwrap();
+    assert!(
+        run.status.success(),
+        "{}",
+        String::from_utf8_lossy(&run.stderr)
+    );
+}
+
+#[test]
+fn a_double_precision_trr_reads_as_mdanalysis_reads_it() {
+    let Some(dir) = data_dir().filter(|_| have_mdanalysis()) else {
+        return;
+    };
+    // mdanalysistests has no double-precision TRR: adk_oplsaa.trr with
+    // every real widened to a double (struct, not rottraj).
+    let tmp = temp_dir("real-trr-double");
+    let path = tmp.join("adk_double.trr");
+    respell_trr(&dir.join("adk_oplsaa.trr"), &path, &["--double"]);
+    let reference = mda_read(&path, false);
+    let (frames, err) = read_until_error(&path);
+    assert!(err.is_none(), "{err:?}");
+    let all: Vec<usize> = (0..reference.times.len()).collect();
+    assert_eq!(all.len(), 10);
+    assert_matches(&frames, &all, &reference, 0.0, true);
+    // The same numbers as the single-precision file, read apart.
+    let (single, _) = read_until_error(&dir.join("adk_oplsaa.trr"));
+    assert_eq!(single, frames);
+    let mut r = rottraj::open(&path).unwrap();
+    assert_eq!(r.n_frames().unwrap(), 10);
+    let mut f = Frame::default();
+    assert!(r.seek(7).unwrap() && r.read_frame(&mut f).unwrap());
+    assert_eq!(f, frames[7]);
+}
+
+#[test]
+fn a_trr_frame_without_positions_is_refused_naming_it() {
+    let Some(dir) = data_dir().filter(|_| have_mdanalysis()) else {
+        return;
+    };
+    let tmp = temp_dir("real-trr-nox");
+    let path = tmp.join("nox.trr");
+    respell_trr(&dir.join("cobrotoxin.trr"), &path, &["--drop-x", "1"]);
+    // MDAnalysis reads the frame but has no positions for it.
+    let (read, err) = read_until_error(&path);
+    assert_eq!(read.len(), 1);
+    let err = err.unwrap();
+    assert!(
+        matches!(err, rottraj::TrajError::NoPositions { frame: 1, .. }),
+        "{err:?}"
+    );
+    assert!(err.to_string().contains("nox.trr"), "{err}");
+    // Counting and seeking pass over it: frame 2 is the file's frame 2.
+    let mut r = rottraj::open(&path).unwrap();
+    assert_eq!(r.n_frames().unwrap(), 3);
+    let (whole, _) = read_until_error(&dir.join("cobrotoxin.trr"));
+    let mut f = Frame::default();
+    assert!(r.seek(2).unwrap() && r.read_frame(&mut f).unwrap());
+    assert_eq!(f, whole[2]);
+}
+
+#[test]
 fn a_selection_of_a_real_xtc_matches_mdanalysis_frames() {
     let Some(dir) = data_dir().filter(|_| have_mdanalysis()) else {
         return;
@@ -239,7 +327,7 @@ fn files_written_by_mdanalysis_read_as_mdanalysis_reads_them() {
         return;
     }
     let dir = temp_dir("mda-written");
-    for ext in ["xtc", "dcd"] {
+    for ext in ["xtc", "dcd", "trr"] {
         let path = dir.join(format!("mda.{ext}"));
         let truth_out = dir.join(format!("truth-{ext}"));
         let p = path.to_str().unwrap();
@@ -251,10 +339,16 @@ fn files_written_by_mdanalysis_read_as_mdanalysis_reads_them() {
         let (frames, err) = read_until_error(&path);
         assert!(err.is_none(), "{ext}: {err:?}");
         let all: Vec<usize> = (0..12).collect();
-        assert_matches(&frames, &all, &reference, 0.0, ext == "xtc");
-        // And against what MDAnalysis was given: 0.001 nm rounding for XTC.
-        let tol = if ext == "xtc" { 0.005 + 1e-4 } else { 0.0 };
-        assert_matches(&frames, &all, &truth, tol, ext == "xtc");
+        let steps = ext != "dcd";
+        assert_matches(&frames, &all, &reference, 0.0, steps);
+        // And against what MDAnalysis was given: 0.001 nm rounding for XTC,
+        // Å → nm → Å in f32 for TRR.
+        let tol = match ext {
+            "xtc" => 0.005 + 1e-4,
+            "trr" => TRR_TOL,
+            _ => 0.0,
+        };
+        assert_matches(&frames, &all, &truth, tol, steps);
     }
 }
 
@@ -271,6 +365,7 @@ fn files_written_by_rottraj_read_in_mdanalysis_as_written() {
         ("rot.xtc", ByteOrder::Little),
         ("rot.dcd", ByteOrder::Little),
         ("big.dcd", ByteOrder::Big),
+        ("rot.trr", ByteOrder::Little),
     ] {
         let path = dir.join(name);
         write_in(&path, &frames, order);
@@ -283,7 +378,9 @@ fn files_written_by_rottraj_read_in_mdanalysis_as_written() {
         }
         le_times.clone_from(&reference.times);
         let xtc = name.ends_with(".xtc");
-        // MDAnalysis has the truth to XTC's precision; DCD exactly.
+        let steps = !name.ends_with(".dcd");
+        // MDAnalysis has the truth to XTC's precision; DCD exactly; TRR to
+        // the f32 rounding of Å → nm → Å.
         let truth = Reference {
             positions: frames.iter().flat_map(|f| f.positions.clone()).collect(),
             n_atoms: 3000,
@@ -292,14 +389,13 @@ fn files_written_by_rottraj_read_in_mdanalysis_as_written() {
             dims: reference.dims.clone(),
         };
         let (back, _) = read_until_error(&path);
-        assert_matches(&back, &all, &reference, 0.0, xtc);
-        assert_matches(
-            &back,
-            &all,
-            &truth,
-            if xtc { 0.005 + 1e-4 } else { 0.0 },
-            xtc,
-        );
+        assert_matches(&back, &all, &reference, 0.0, steps);
+        let tol = match () {
+            _ if xtc => 0.005 + 1e-4,
+            _ if steps => TRR_TOL,
+            _ => 0.0,
+        };
+        assert_matches(&back, &all, &truth, tol, steps);
         for (f, t) in frames.iter().zip(&reference.times) {
             assert!(
                 (f.time - t).abs() <= 1e-5 * t.max(1.0),
