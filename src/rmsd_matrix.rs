@@ -30,7 +30,7 @@ the fit, in Å, is reported. --json prints {\"models\": [k, ...], \"atoms\": n,
 \"rmsd\": [[...], ...]}; --csv writes a header row of model numbers and one row
 per model; --png draws a heat map with a colour bar; --npy writes the F × F
 matrix as float32 .npy (numpy.load(path, mmap_mode=\"r\") maps it). Trajectories
-(.xtc, .dcd, with --top TOP: PDB, mmCIF or GRO, the same atoms in the same
+(.xtc, .trr, .dcd, with --top TOP: PDB, mmCIF or GRO, the same atoms in the same
 order) are read a window of frames at a time, keeping only the selected atoms
 of each; frames are numbered from 0 and --start/--stop/--step select them as
 Python's range; --json then prints {\"frames\": [i, ...], \"atoms\": n,
@@ -40,7 +40,7 @@ the same file, and none is written unless all succeed.
 Exit status: 0 success, 1 I/O failure, 2 bad input or usage.")]
 pub struct Args {
     /// The multi-model file (PDB or mmCIF, optionally .gz) or trajectory
-    /// (.xtc, .dcd, with --top).
+    /// (.xtc, .trr, .dcd, with --top).
     input: PathBuf,
     /// Trajectory input: the topology and the frames.
     #[command(flatten)]
@@ -134,7 +134,7 @@ impl Args {
     fn ensemble_matrix(&self) -> Result<(RmsdMatrix, Rows)> {
         if self.frames.any_range() {
             return Err(Error::input(format!(
-                "{}: --start, --stop and --step are for trajectories (.xtc, .dcd, with --top)",
+                "{}: --start, --stop and --step are for trajectories (.xtc, .trr, .dcd, with --top)",
                 self.input.display()
             )));
         }

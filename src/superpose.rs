@@ -26,11 +26,11 @@ Examples:
   rot superpose --ensemble md.xtc --top md.gro -o fitted.xtc --json
   rot superpose --ensemble md.dcd --top md.pdb --reference-file xtal.cif --step 10
 
-Trajectories (.xtc, .dcd, with --top TOP: a PDB, mmCIF or GRO file with the
+Trajectories (.xtc, .trr, .dcd, with --top TOP: a PDB, mmCIF or GRO file with the
 same atoms in the same order): frames are numbered from 0; --start, --stop
 and --step select them as Python's range (stop exclusive); --reference K is
 a frame number (default 0). Each frame is fitted on --select and every atom
-of it moved by that fit; -o writes .xtc or .dcd (box, time and step kept)
+of it moved by that fit; -o writes .xtc, .trr or .dcd (box, time, step kept)
 or, from a PDB topology, multi-model .pdb (frame k as MODEL k+1), a window
 of frames at a time. --json prints {\"reference\": K, \"atoms\": n,
 \"frames\": [{\"frame\": i, \"time\": t_ps, \"rmsd\": r}, ...]}. A truncated or
@@ -50,7 +50,7 @@ pub struct Args {
     #[arg(required_unless_present = "ensemble")]
     fixed: Option<PathBuf>,
     /// Fit every model of this multi-model file (PDB, mmCIF), or every
-    /// frame of this trajectory (.xtc, .dcd, with --top), onto --reference.
+    /// frame of this trajectory (.xtc, .trr, .dcd, with --top), onto --reference.
     #[arg(long, value_name = "FILE")]
     ensemble: Option<PathBuf>,
     /// What the ensemble is fitted onto: a model number of a multi-model
@@ -741,7 +741,7 @@ impl Args {
         if self.frames.any_range() || self.reference_file.is_some() {
             return Err(Error::input(format!(
                 "{}: --start, --stop, --step and --reference-file are for trajectories \
-                 (.xtc, .dcd, with --top)",
+                 (.xtc, .trr, .dcd, with --top)",
                 path.display()
             )));
         }

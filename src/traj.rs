@@ -54,7 +54,7 @@ impl FrameArgs {
     }
 }
 
-/// Whether `path` is read as a trajectory: a `.xtc` or `.dcd` name, or
+/// Whether `path` is read as a trajectory: a `.xtc`, `.trr` or `.dcd` name, or
 /// any name that is not a structure file's when `--top` is given (so that
 /// an unknown extension is refused as a trajectory format). A multi-model
 /// PDB or mmCIF file is read as before, with a warning for a `--top` it
@@ -191,6 +191,8 @@ pub enum Sink<'a> {
     },
     /// DCD.
     Dcd(rottraj::DcdWriter<&'a mut BufWriter<File>>),
+    /// GROMACS TRR (single precision, positions and box).
+    Trr(rottraj::TrrWriter<&'a mut BufWriter<File>>),
     /// Multi-model PDB: the window's text, as the fitting stage wrote it.
     Pdb {
         /// The temporary file.
@@ -203,7 +205,7 @@ pub enum Sink<'a> {
 /// What `-o` writes: a trajectory format, or multi-model PDB.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum OutFormat {
-    /// XTC or DCD.
+    /// XTC, TRR or DCD.
     Traj(rottraj::Format),
     /// One MODEL a frame (the topology must be PDB).
     Pdb,
@@ -219,7 +221,7 @@ pub fn out_format(p: &Path, top: crate::structure::Format) -> Result<OutFormat> 
     use crate::structure::Format as S;
     if crate::output::is_std(p) {
         return Err(Error::input(
-            "-o -: an aligned trajectory is written to a file (.xtc, .dcd or, from a PDB \
+            "-o -: an aligned trajectory is written to a file (.xtc, .trr, .dcd or, from a PDB \
              topology, multi-model .pdb), not to standard output",
         ));
     }
@@ -227,7 +229,7 @@ pub fn out_format(p: &Path, top: crate::structure::Format) -> Result<OutFormat> 
     match S::from_path(p) {
         Some(S::Pdb) if !gz && top == S::Pdb => Ok(OutFormat::Pdb),
         Some(_) => Err(Error::input(format!(
-            "{}: an aligned trajectory is written as .xtc, .dcd or (from a PDB topology) \
+            "{}: an aligned trajectory is written as .xtc, .trr, .dcd or (from a PDB topology) \
              multi-model .pdb; multi-model mmCIF, other structure formats and .gz are not \
              supported",
             p.display()
@@ -252,6 +254,7 @@ impl<'a> Sink<'a> {
             OutFormat::Traj(rottraj::Format::Dcd) => {
                 Self::Dcd(rottraj::DcdWriter::new(file, p, o.byte_order))
             }
+            OutFormat::Traj(rottraj::Format::Trr) => Self::Trr(rottraj::TrrWriter::new(file, p)),
             OutFormat::Pdb => Self::Pdb { file, path },
         }
     }
@@ -298,6 +301,9 @@ impl<'a> Sink<'a> {
             Self::Dcd(w) => frames
                 .iter()
                 .try_for_each(|f| w.write_frame(f).map_err(bad)),
+            Self::Trr(w) => frames
+                .iter()
+                .try_for_each(|f| w.write_frame(f).map_err(bad)),
             Self::Pdb { .. } => text.iter().try_for_each(|t| self.put(t)),
         }
     }
@@ -308,7 +314,8 @@ impl<'a> Sink<'a> {
     /// Status 1 when it cannot be written.
     pub fn finish(self) -> Result<()> {
         match self {
-            Self::Xtc { .. } => Ok(()), // the Outputs slot flushes it
+            // The Outputs slot flushes these.
+            Self::Xtc { .. } | Self::Trr(_) => Ok(()),
             Self::Dcd(w) => w.finish().map(drop).map_err(|e| Error::io(e.to_string())),
             mut pdb @ Self::Pdb { .. } => pdb.put("END\n"),
         }

@@ -1,5 +1,5 @@
 //! `rot superpose --ensemble TRAJ --top TOP` and `rot rmsd-matrix TRAJ
-//! --top TOP` end to end: small XTC and DCD trajectories written with
+//! --top TOP` end to end: small XTC, DCD and TRR trajectories written with
 //! known rotations (recovered from the output), RMSDs against testkit's
 //! SVD fit, frame selection as Python's range, the JSON shapes, the `.npy`
 //! matrix read back, the bad inputs that are status 2 with no output file,
@@ -52,7 +52,7 @@ fn system(name: &str) -> System {
         gro,
         rotations,
     };
-    for ext in ["xtc", "dcd"] {
+    for ext in ["xtc", "dcd", "trr"] {
         sys.write(
             &sys.dir.join(format!("md.{ext}")),
             &base,
@@ -173,7 +173,7 @@ fn listing(dir: &Path) -> Vec<String> {
 #[test]
 fn known_rotations_are_recovered_and_every_atom_moves() {
     let sys = system("traj-known");
-    for (ext, tol) in [("xtc", 0.02), ("dcd", 1e-3)] {
+    for (ext, tol) in [("xtc", 0.02), ("dcd", 1e-3), ("trr", 1e-3)] {
         let (input, out) = (
             sys.path(&format!("md.{ext}")),
             sys.path(&format!("fit.{ext}")),
@@ -253,7 +253,10 @@ fn rmsd_all_atoms_matches_the_svd_reference_and_frames_select_as_range() {
         if rows == 0 {
             assert_eq!(code, 2, "{line}: {err}");
             assert!(stdout.is_empty(), "{line}: {stdout}");
-            assert!(err.contains("no frames selected") && err.contains("8 frames"), "{err}");
+            assert!(
+                err.contains("no frames selected") && err.contains("8 frames"),
+                "{err}"
+            );
         } else {
             assert_eq!(code, 0, "{line}: {err}");
             assert_eq!(json(&stdout)["frames"].as_array().unwrap().len(), rows);
@@ -616,6 +619,62 @@ fn matches_mdanalysis_rmsd_and_aligntraj_on_adk() {
         err.contains("bad.xtc: frame 2") && !err.contains("panicked"),
         "{err}"
     );
+    assert!(!out.exists());
+}
+
+#[test]
+fn the_adk_trr_fits_as_its_xtc_and_aligns_as_mdanalysis_does() {
+    let Some(data) = adk() else { return };
+    let dir = tmpdir("traj-trr");
+    let file = |name: &str| data.join(name).display().to_string();
+    let (gro, xtc, trr) = (
+        file("adk_oplsaa.gro"),
+        file("adk_oplsaa.xtc"),
+        file("adk_oplsaa.trr"),
+    );
+    // The TRR read, fitted, written as TRR and read back by MDAnalysis.
+    let report = json(&against_mdanalysis(&dir, &gro, &gro, &trr, "trr"));
+    let from_xtc = ok_json(&format!("superpose --ensemble {xtc} --top {gro} --json"));
+    // The XTC holds the same frames rounded to 0.001 nm: each atom within
+    // √3·0.005 Å, so each RMSD (frame and reference) within twice that.
+    let bound = 2.0 * 3f64.sqrt() * 0.00502;
+    let (a, b) = (
+        report["frames"].as_array().unwrap(),
+        from_xtc["frames"].as_array().unwrap(),
+    );
+    assert_eq!(a.len(), 10);
+    assert_eq!(a.len(), b.len());
+    for (x, y) in a.iter().zip(b) {
+        assert_eq!(x["frame"], y["frame"]);
+        let (tx, ty) = (x["time"].as_f64().unwrap(), y["time"].as_f64().unwrap());
+        assert!((tx - ty).abs() < 1e-4, "{tx} vs {ty}");
+        let (rx, ry) = (x["rmsd"].as_f64().unwrap(), y["rmsd"].as_f64().unwrap());
+        assert!(
+            (rx - ry).abs() <= bound,
+            "frame {}: {rx} vs {ry}",
+            x["frame"]
+        );
+    }
+    assert_eq!(report["atoms"], from_xtc["atoms"]);
+    // The matrix reads the TRR too, 0 on its diagonal.
+    let m = ok_json(&format!("rmsd-matrix {trr} --top {gro} --json"));
+    let rows = m["rmsd"].as_array().unwrap();
+    assert_eq!(rows.len(), 10);
+    assert!((0..10).all(|i| rows[i][i].as_f64().unwrap().abs() < 1e-4));
+    // Cut inside frame 4: status 2 naming the file and frame, no output.
+    let bytes = std::fs::read(&trr).unwrap();
+    let cut = dir.join("cut.trr");
+    let frame_len = bytes.len() / 10;
+    std::fs::write(&cut, &bytes[..4 * frame_len + 1000]).unwrap();
+    let out = dir.join("out.trr");
+    let line = format!(
+        "superpose --ensemble {} --top {gro} -o {}",
+        cut.display(),
+        out.display()
+    );
+    let (code, _, err) = rot(&words(&line), "");
+    assert_eq!(code, 2, "{err}");
+    assert!(err.contains("cut.trr: frame 4"), "{err}");
     assert!(!out.exists());
 }
 
