@@ -403,52 +403,31 @@ fn warn_unpaired(paired: usize, [m, f]: &[Side<'_>; 2], role: &str) {
 }
 
 /// Refuses a fit set that does not determine a rotation: fewer than 3
-/// points, or points on one line (their spread off the line through the
-/// centroid and the farthest point below 1e-3 of their spread).
+/// points, or points on one line (rotcore's [`rotcore::determined`]).
 fn determined(p: &[[f64; 3]], sel: Selection, path: &Path) -> Result<()> {
-    let n = p.len();
-    let why = if n < 3 {
-        format!(
-            "only {n} paired {} atom{}",
-            sel.name(),
-            if n == 1 { "" } else { "s" }
-        )
-    } else if collinear(p) {
-        format!(
+    let why = match rotcore::determined(p, None) {
+        Ok(()) => return Ok(()),
+        Err(rotcore::SuperposeError::Undetermined {
+            count: n,
+            collinear: true,
+        }) => format!(
             "the {n} paired {} atoms of {} are (nearly) collinear",
             sel.name(),
             path.display()
-        )
-    } else {
-        return Ok(());
+        ),
+        Err(_) => {
+            let n = p.len();
+            format!(
+                "only {n} paired {} atom{}",
+                sel.name(),
+                if n == 1 { "" } else { "s" }
+            )
+        }
     };
     Err(Error::input(format!(
         "cannot fit: {why}; a rigid fit needs at least 3 atoms not on one line, else the \
          rotation is arbitrary (--allow-degenerate fits anyway)"
     )))
-}
-
-/// Whether the points lie on one line to 1e-3 of their extent (RMS).
-fn collinear(p: &[[f64; 3]]) -> bool {
-    #[allow(clippy::cast_precision_loss)]
-    let n = p.len() as f64;
-    let c = p.iter().fold(Vec3::ZERO, |s, x| s + Vec3::from_array(*x)) / n;
-    let d: Vec<Vec3<f64>> = p.iter().map(|x| Vec3::from_array(*x) - c).collect();
-    let far = d
-        .iter()
-        .copied()
-        .max_by(|a, b| a.dot(*a).total_cmp(&b.dot(*b)))
-        .unwrap_or(Vec3::ZERO);
-    let total: f64 = d.iter().map(|v| v.dot(*v)).sum();
-    if total == 0.0 {
-        return true;
-    }
-    let u = far / far.dot(far).sqrt();
-    let off: f64 = d
-        .iter()
-        .map(|v| (*v - u * v.dot(u)).dot(*v - u * v.dot(u)))
-        .sum();
-    off <= 1e-6 * total
 }
 
 /// Warns about paired atoms whose residue names differ (VAL against ILE

@@ -115,6 +115,42 @@ def test_superpose_matches_kabsch(cloud, rng):
         rot.superpose(cloud, fixed, -w)
 
 
+def test_superpose_refuses_sets_that_do_not_determine_a_rotation(rng):
+    def flat(p, w=None):
+        # Independent reference: the second singular value of the centred
+        # points of non-zero weight, relative to their RMS extent.
+        q = p if w is None else p[w != 0]
+        if len(q) < 3:
+            return True
+        s = np.linalg.svd(q - q.mean(axis=0), compute_uv=False)
+        return np.sqrt((s[1:] ** 2).sum()) <= 1e-3 * np.sqrt((s**2).sum())
+
+    line = np.outer(rng.normal(size=8), rng.normal(size=3)) + rng.normal(size=3)
+    plane = rng.normal(size=(8, 3))
+    cases = [
+        (rng.normal(size=(2, 3)), None, "only 2 points"),
+        (line, None, "the 8 points are \\(nearly\\) collinear"),
+        (line + rng.normal(scale=1e-6, size=line.shape), None, "collinear"),
+        (plane[:3], np.array([1.0, 2.0, 0.0]), "only 2 points"),
+        (line + rng.normal(scale=0.1, size=line.shape), None, None),
+        (plane, None, None),
+    ]
+    other = rng.normal(size=(8, 3))
+    for p, w, err in cases:
+        assert flat(p, w) == (err is not None)
+        q = other[: len(p)]
+        for moving, fixed, which in ((p, q, "moving"), (q, p, "fixed")):
+            if err is None:
+                rot.superpose(moving, fixed, w)
+                continue
+            named = which if not flat(q, w) else "moving"  # (moving is checked first)
+            with pytest.raises(ValueError, match=f"cannot fit `{named}`: .*{err}.*allow_degenerate"):
+                rot.superpose(moving, fixed, w)
+            # allow_degenerate fits anyway: the least-squares RMSD is still Kabsch's.
+            _, _, rmsd = rot.superpose(moving, fixed, w, allow_degenerate=True)
+            assert abs(rmsd - kabsch(moving, fixed, w)[2]) < 1e-9
+
+
 @pytest.mark.parametrize("dtype", [np.float32, np.float64])
 def test_align_and_rmsd_matrix(rng, dtype):
     base = rng.normal(scale=10, size=(300, 3))

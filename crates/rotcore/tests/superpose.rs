@@ -4,7 +4,7 @@
 //! by point).
 
 use rotcore::{
-    rmsd_with, superpose, superpose_trimmed, superposed_rmsd, Correlation, Quaternion,
+    determined, rmsd_with, superpose, superpose_trimmed, superposed_rmsd, Correlation, Quaternion,
     RigidTransform, Solver, SuperposeError, Trim, Vec3,
 };
 use testkit::nalgebra::{Matrix3 as NMatrix3, Vector3};
@@ -278,6 +278,81 @@ fn collinear_sets_fall_back_and_still_fit() {
         let (_, _, rmsd) = kabsch(&moving, &fixed, None);
         assert!((fit.rmsd - rmsd).abs() < 1e-9);
     }
+}
+
+/// The share of the centred points' spread off their best line (the
+/// smaller eigenvalues of the scatter matrix Σ d dᵀ, by nalgebra), as an
+/// RMS ratio: the reference for [`determined`]'s collinearity test.
+fn off_line(p: &[[f64; 3]]) -> f64 {
+    let n = p.len() as f64;
+    let c = p
+        .iter()
+        .fold(Vector3::zeros(), |s, x| s + Vector3::from(*x))
+        / n;
+    let scatter = p.iter().fold(NMatrix3::zeros(), |s, x| {
+        let d = Vector3::from(*x) - c;
+        s + d * d.transpose()
+    });
+    let mut e: Vec<f64> = scatter.symmetric_eigenvalues().iter().copied().collect();
+    e.sort_by(f64::total_cmp);
+    ((e[0] + e[1]) / (e[0] + e[1] + e[2])).sqrt()
+}
+
+#[test]
+fn determined_refuses_fewer_than_three_points_and_lines_as_the_reference() {
+    let mut rng = Rng(31);
+    for noise in [0.0, 1e-6, 1e-5, 0.05, 1.0] {
+        let dir = Vec3::from_array(rng.point(1.0)).try_normalize().unwrap();
+        let base = Vec3::from_array(rng.point(30.0));
+        let p: Vec<[f64; 3]> = (0..20)
+            .map(|_| {
+                let along = dir * (rng.unit() * 40.0 - 20.0);
+                (base + along + Vec3::from_array(rng.point(noise))).to_array()
+            })
+            .collect();
+        let line = off_line(&p) <= 1e-3;
+        assert_eq!(line, noise <= 1e-5, "noise {noise}: {}", off_line(&p));
+        let want = if line {
+            Err(SuperposeError::Undetermined {
+                count: 20,
+                collinear: true,
+            })
+        } else {
+            Ok(())
+        };
+        assert_eq!(determined(&p, None), want, "noise {noise}");
+        let p32: Vec<[f32; 3]> = p.iter().map(|x| x.map(|v| v as f32)).collect();
+        assert_eq!(determined(&p32, None), want, "f32, noise {noise}");
+        // One point off the line decides it, unless its weight is zero.
+        let mut q = p.clone();
+        q.push((base + Vec3::from_array(rng.point(1.0)) * 20.0).to_array());
+        let mut w = vec![1.0; 21];
+        assert_eq!(determined(&q, Some(&w)), Ok(()));
+        w[20] = 0.0;
+        assert_eq!(determined(&q, Some(&w)), want, "weight 0, noise {noise}");
+    }
+    for n in 0..3 {
+        let p: Vec<[f64; 3]> = (0..n).map(|_| rng.point(10.0)).collect();
+        let e = determined(&p, None).unwrap_err();
+        assert_eq!(
+            e,
+            SuperposeError::Undetermined {
+                count: n,
+                collinear: false
+            }
+        );
+        assert!(e.to_string().starts_with(&format!("only {n} point")), "{e}");
+    }
+    // Weights are checked as for a fit.
+    let tri = [[0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [0.0, 1.0, 0.0]];
+    assert!(matches!(
+        determined(&tri, Some(&[1.0, -1.0, 1.0])),
+        Err(SuperposeError::NegativeWeight { index: 1, .. })
+    ));
+    assert!(matches!(
+        determined(&tri, Some(&[1.0])),
+        Err(SuperposeError::LengthMismatch { .. })
+    ));
 }
 
 #[test]

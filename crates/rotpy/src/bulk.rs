@@ -411,14 +411,18 @@ fn fit_error(e: rotcore::SuperposeError) -> PyErr {
 /// ``(rotation, translation, rmsd)`` with ``R·moving + t ≈ fixed``
 /// (rotcore's QCP superposition in f64; the best proper rotation). One
 /// pair is one pass on the CPU on every ``device`` (checked all the same).
+/// A set that does not determine a rotation (fewer than 3 points of
+/// non-zero weight, or all on one line: rotcore's ``determined``, the
+/// CLI's rule) is a ``ValueError`` unless ``allow_degenerate``.
 #[pyfunction]
-#[pyo3(signature = (moving, fixed, weights = None, *, device = "auto"))]
+#[pyo3(signature = (moving, fixed, weights = None, *, device = "auto", allow_degenerate = false))]
 pub fn superpose<'py>(
     py: Python<'py>,
     moving: &Bound<'py, PyAny>,
     fixed: &Bound<'py, PyAny>,
     weights: Option<&Bound<'py, PyAny>>,
     device: &str,
+    allow_degenerate: bool,
 ) -> PyResult<Bound<'py, PyTuple>> {
     // One pair runs on the CPU whatever the device: "gpu" is still
     // checked (an error where there is none); "auto" needs no probe.
@@ -437,6 +441,15 @@ pub fn superpose<'py>(
     let w = weights_of::<f64>(weights, n)?;
     let (a, _) = m.as_slice()?.as_chunks::<3>();
     let (b, _) = f.as_slice()?.as_chunks::<3>();
+    if !allow_degenerate {
+        for (what, p) in [("moving", a), ("fixed", b)] {
+            rotcore::determined(p, w.as_deref()).map_err(|e| {
+                PyValueError::new_err(format!(
+                    "cannot fit `{what}`: {e} (allow_degenerate=True fits anyway)"
+                ))
+            })?;
+        }
+    }
     // One pair is one serial pass: no pool hand-off (it costs more than
     // the fit at protein sizes).
     let s = py.detach(|| fit(a, b, w.as_deref())).map_err(fit_error)?;

@@ -335,12 +335,19 @@ def transform(
     a hardware GPU under ``auto`` when one is present."""
 
 def superpose(
-    moving: ArrayLike, fixed: ArrayLike, weights: Optional[ArrayLike] = None, *, device: str = "auto"
+    moving: ArrayLike,
+    fixed: ArrayLike,
+    weights: Optional[ArrayLike] = None,
+    *,
+    device: str = "auto",
+    allow_degenerate: bool = False,
 ) -> Tuple[Rotation, F64, float]:
     """Least-squares rigid fit of ``(N, 3)`` ``moving`` onto ``fixed``:
     ``(rotation, translation, rmsd)`` with ``R·moving + t ≈ fixed`` (rotcore's
     QCP superposition in f64; best proper rotation). One pair runs on the CPU
-    on every ``device``."""
+    on every ``device``. Fewer than 3 points of non-zero weight, or points on
+    one line, are a ``ValueError`` (the rotation would be arbitrary) unless
+    ``allow_degenerate``."""
 
 def align(
     frames: Coords, reference: Union[int, ArrayLike] = 0, weights: Optional[ArrayLike] = None, *, device: str = "auto"

@@ -83,6 +83,14 @@ pub enum SuperposeError {
         /// The cutoff given.
         cutoff: f64,
     },
+    /// The points do not determine a rotation (see [`determined`]): fewer
+    /// than 3 of them, or all on one line.
+    Undetermined {
+        /// How many points count (those of non-zero weight).
+        count: usize,
+        /// Whether there are 3 or more, but on one line.
+        collinear: bool,
+    },
 }
 
 impl fmt::Display for SuperposeError {
@@ -109,6 +117,19 @@ impl fmt::Display for SuperposeError {
                 f,
                 "trimming cutoff {cutoff} must be a positive finite multiple of the RMSD"
             ),
+            Self::Undetermined { count, collinear } => {
+                if collinear {
+                    write!(f, "the {count} points are (nearly) collinear")?;
+                } else {
+                    let s = if count == 1 { "" } else { "s" };
+                    write!(f, "only {count} point{s}")?;
+                }
+                write!(
+                    f,
+                    "; a rigid fit needs at least 3 points not on one line, else the \
+                     rotation is arbitrary"
+                )
+            }
         }
     }
 }
@@ -644,6 +665,76 @@ impl Accumulator {
             cy,
         )
     }
+}
+
+/// Refuses a fit set that does not determine a rotation: fewer than 3
+/// points, or points on one line (their RMS distance from the line through
+/// the centroid and the farthest point at most 1e-3 of their RMS distance
+/// from the centroid). With `weights`, only points of non-zero weight
+/// count (they are unweighted for the test). Any fit of such a set still
+/// succeeds, but the rotation about the line (or all of it) is arbitrary.
+///
+/// # Errors
+///
+/// [`SuperposeError::Undetermined`], or the weight errors of
+/// [`superpose`] (a length mismatch, a negative or non-finite weight).
+///
+/// # Examples
+///
+/// ```
+/// use rotcore::{determined, SuperposeError};
+///
+/// let tri = [[0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [0.0, 1.0, 0.0]];
+/// assert!(determined(&tri, None).is_ok());
+/// let line = [[0.0_f32, 0.0, 0.0], [1.0, 1.0, 1.0], [2.0, 2.0, 2.0]];
+/// assert_eq!(
+///     determined(&line, None),
+///     Err(SuperposeError::Undetermined { count: 3, collinear: true })
+/// );
+/// // The third point has no weight: two points remain.
+/// assert_eq!(
+///     determined(&tri, Some(&[1.0, 2.0, 0.0][..])),
+///     Err(SuperposeError::Undetermined { count: 2, collinear: false })
+/// );
+/// ```
+pub fn determined<P: Point3>(
+    points: &[P],
+    weights: Option<&[P::Scalar]>,
+) -> Result<(), SuperposeError> {
+    check_weights(points.len(), weights)?;
+    let counted = |i: usize| weights.is_none_or(|w| w[i].to_f64() != 0.0);
+    let count = (0..points.len()).filter(|&i| counted(i)).count();
+    let p = || {
+        (0..points.len())
+            .filter(move |&i| counted(i))
+            .map(|i| points[i].xyz())
+    };
+    if count >= 3 && !collinear(p, count) {
+        return Ok(());
+    }
+    Err(SuperposeError::Undetermined {
+        count,
+        collinear: count >= 3,
+    })
+}
+
+/// Whether the `count` (≥ 1) points of `p` lie on one line to 1e-3 of
+/// their extent (RMS), in f64.
+#[allow(clippy::cast_precision_loss)]
+fn collinear<I: Iterator<Item = [f64; 3]>>(p: impl Fn() -> I, count: usize) -> bool {
+    let n = count as f64;
+    let c = p().fold(Vec3::ZERO, |s, x| s + Vec3::from_array(x)) / n;
+    let d = || p().map(move |x| Vec3::from_array(x) - c);
+    let far = d()
+        .max_by(|a, b| a.dot(*a).total_cmp(&b.dot(*b)))
+        .unwrap_or(Vec3::ZERO);
+    let total: f64 = d().map(|v| v.dot(v)).sum();
+    if total == 0.0 {
+        return true;
+    }
+    let u = far / Real::sqrt(far.dot(far));
+    let off: f64 = d().map(|v| (v - u * v.dot(u)).dot(v - u * v.dot(u))).sum();
+    off <= 1e-6 * total
 }
 
 /// Checks lengths, finiteness and weights.
