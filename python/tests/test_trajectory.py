@@ -118,6 +118,34 @@ def test_a_truncated_file_is_a_value_error_naming_the_frame(tmp_path, rng):
         rot.read_dcd(dcd)
 
 
+def test_a_truncated_real_xtc_says_truncated_in_the_cli_s_words(tmp_path):
+    # The frame count fails on the damage; reading must then start from
+    # frame 0 again, not from where the count stopped (a bogus magic number).
+    cut = tmp_path / "t.xtc"
+    cut.write_bytes(data_file("adk_oplsaa.xtc").read_bytes()[:100000])
+    with pytest.raises(ValueError) as e:
+        rot.read_xtc(cut)
+    msg = str(e.value)
+    assert "frame 0 is truncated (the file ends inside the compressed coordinates)" in msg, msg
+    assert "magic" not in msg
+
+
+# (MDAnalysis's reader, failing in its constructor, then fails again in its
+# destructor.)
+@pytest.mark.filterwarnings("ignore::pytest.PytestUnraisableExceptionWarning")
+def test_an_xtc_of_no_frames_is_refused_as_mdanalysis_refuses_to_read_one(tmp_path, rng):
+    empty = tmp_path / "empty.xtc"
+    empty.write_bytes(b"")
+    with pytest.raises(OSError):
+        XTCReader(str(empty))
+    with pytest.raises(ValueError):
+        rot.read_xtc(empty)
+    out = tmp_path / "none.xtc"
+    with pytest.raises(ValueError, match="no frames"):
+        rot.write_xtc(out, np.zeros((0, 5, 3), np.float32))
+    assert not out.exists()
+
+
 def test_bad_input_is_a_clear_error_and_leaves_no_file(tmp_path, rng):
     frames = chain(rng, 3, 20)
     with pytest.raises(FileNotFoundError, match="missing.xtc"):

@@ -119,6 +119,13 @@ fn write(
 ) -> PyResult<()> {
     let frames = frames_array(frames)?;
     let (f, n) = (frames.shape()[0], frames.shape()[1]);
+    if f == 0 && format == Format::Xtc {
+        return Err(PyValueError::new_err(format!(
+            "{}: `frames` holds no frames; an XTC file of none would be 0 bytes, which \
+             no reader opens (rot, MDAnalysis, GROMACS)",
+            path.display()
+        )));
+    }
     let times: Vec<f64> = match times {
         None => (0..f).map(|i| i as f64).collect(),
         Some(t) => {

@@ -214,14 +214,17 @@ impl XtcReader {
     }
 
     /// The number of frames (every header visited once, then kept), the
-    /// reading position left as it was.
+    /// reading position left as it was, also when the count fails (a
+    /// damaged frame): reading then goes on from where it was and reports
+    /// the damage when it reaches it.
     pub fn n_frames(&mut self) -> Result<usize> {
         if let Some(n) = self.n_frames {
             return Ok(n);
         }
         let here = self.next;
-        self.seek(usize::MAX)?;
+        let scan = self.seek(usize::MAX);
         self.seek(here)?;
+        scan?;
         Ok(self.n_frames.unwrap_or(self.next))
     }
 
@@ -239,7 +242,12 @@ impl XtcReader {
         };
         let end = self.src.pos() + rest;
         if end > self.src.len() {
-            return Err(self.truncated(idx, "the file ends inside the coordinates"));
+            let what = if h.natoms <= PLAIN_MAX {
+                "the file ends inside the coordinates"
+            } else {
+                "the file ends inside the compressed coordinates"
+            };
+            return Err(self.truncated(idx, what));
         }
         self.src.seek_to(end)?;
         self.passed(idx);

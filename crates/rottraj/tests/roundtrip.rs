@@ -163,10 +163,18 @@ fn a_truncated_xtc_is_an_error_naming_the_first_damaged_frame() {
         }
         let msg = err.unwrap().to_string();
         assert!(msg.contains("cut.xtc") && msg.contains("frame 4"), "{msg}");
-        assert!(matches!(
-            rottraj::open(&path).unwrap().n_frames(),
-            Err(TrajError::Truncated { frame: 4, .. })
-        ));
+        // A failed count leaves the reader where it was: reading goes on
+        // from frame 0 and meets the same truncation, in the same words.
+        let mut r = rottraj::open(&path).unwrap();
+        let counted = r.n_frames().unwrap_err();
+        assert!(matches!(counted, TrajError::Truncated { frame: 4, .. }));
+        let mut f = Frame::default();
+        for (k, want) in read.iter().enumerate() {
+            assert!(r.read_frame(&mut f).unwrap(), "cut {into}: frame {k}");
+            assert_eq!(&f, want, "cut {into}: frame {k}");
+        }
+        let failed = r.read_frame(&mut f).unwrap_err();
+        assert_eq!(failed.to_string(), counted.to_string(), "cut {into}");
         let sel = read_range(&path, FrameRange::new(Some(1), None, Some(3)).unwrap());
         assert!(
             matches!(sel, Err(TrajError::Truncated { frame: 4, .. })),
