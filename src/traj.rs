@@ -23,13 +23,13 @@ pub struct FrameArgs {
     pub top: Option<std::path::PathBuf>,
     /// The first frame (frames are numbered from 0 in the file).
     #[arg(long, value_name = "B")]
-    pub start: Option<usize>,
+    pub start: Option<i64>,
     /// The frame to stop before (exclusive, as Python's range).
     #[arg(long, value_name = "E")]
-    pub stop: Option<usize>,
+    pub stop: Option<i64>,
     /// Every S-th frame from --start.
     #[arg(long, value_name = "S")]
-    pub step: Option<usize>,
+    pub step: Option<i64>,
 }
 
 /// The bytes of frames one window holds (a window is read, fitted and
@@ -41,11 +41,11 @@ impl FrameArgs {
     /// The frame selection.
     ///
     /// # Errors
-    /// Status 2 for a zero step.
+    /// Status 2 for a negative frame number or a step below 1, in
+    /// rottraj's words (the options are parsed as `i64` so that a `-1`
+    /// reaches them).
     pub fn range(&self) -> Result<FrameRange> {
-        let i = |v: Option<usize>| v.map(|x| i64::try_from(x).unwrap_or(i64::MAX));
-        FrameRange::new(i(self.start), i(self.stop), i(self.step))
-            .map_err(|e| Error::input(e.to_string()))
+        FrameRange::new(self.start, self.stop, self.step).map_err(|e| Error::input(e.to_string()))
     }
 
     /// Whether any frame option was given (they need a trajectory).

@@ -253,11 +253,29 @@ fn rmsd_all_atoms_matches_the_svd_reference_and_frames_select_as_range() {
         if rows == 0 {
             assert_eq!(code, 2, "{line}: {err}");
             assert!(stdout.is_empty(), "{line}: {stdout}");
-            assert!(err.contains("no frames selected") && err.contains("8 frames"), "{err}");
+            assert!(
+                err.contains("no frames selected") && err.contains("8 frames"),
+                "{err}"
+            );
         } else {
             assert_eq!(code, 0, "{line}: {err}");
             assert_eq!(json(&stdout)["frames"].as_array().unwrap().len(), rows);
         }
+    }
+    // A negative frame number or a step below 1 is refused in rottraj's
+    // words (not clap's "unexpected argument '-1'" or "invalid digit").
+    for (opt, want) in [
+        ("--start -1", "start = -1 must be 0 or more"),
+        ("--start=-3", "start = -3 must be 0 or more"),
+        ("--stop -2", "stop = -2 must be 0 or more"),
+        ("--step 0", "step = 0 must be 1 or more"),
+    ] {
+        let line = format!("superpose --ensemble {input} --top {top} {opt}");
+        let (code, stdout, err) = rot(&words(&line), "");
+        assert_eq!(code, 2, "{line}: {err}");
+        assert!(stdout.is_empty(), "{line}: {stdout}");
+        let clap = err.contains("unexpected argument") || err.contains("invalid digit");
+        assert!(err.contains(want) && !clap, "{line}: {err}");
     }
     // A frame past the end is refused.
     let (code, _, err) = rot(
