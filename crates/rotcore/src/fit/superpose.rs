@@ -719,22 +719,53 @@ pub fn determined<P: Point3>(
 }
 
 /// Whether the `count` (≥ 1) points of `p` lie on one line to 1e-3 of
-/// their extent (RMS), in f64.
-#[allow(clippy::cast_precision_loss)]
+/// their extent (RMS), in f64: the spread off their best line (the two
+/// smaller eigenvalues of the centred scatter matrix C, `tr C − λmax`) is
+/// at most 1e-6 of their whole spread (`tr C`). One pass of sums about
+/// the first point, then λmax by Newton's method on C's characteristic
+/// cubic from `tr C` (an upper bound; the cubic is convex and increasing
+/// there, so the steps fall monotonically onto λmax).
+#[allow(clippy::cast_precision_loss, clippy::many_single_char_names)]
 fn collinear<I: Iterator<Item = [f64; 3]>>(p: impl Fn() -> I, count: usize) -> bool {
+    let mut points = p();
+    let Some(o) = points.next() else {
+        return true;
+    };
+    // Σd and the six sums of d dᵀ (xx, yy, zz, xy, xz, yz), d = x − o.
+    let (mut s, mut m) = ([0.0_f64; 3], [0.0_f64; 6]);
+    for x in points {
+        let d = [x[0] - o[0], x[1] - o[1], x[2] - o[2]];
+        for k in 0..3 {
+            s[k] += d[k];
+        }
+        m[0] += d[0] * d[0];
+        m[1] += d[1] * d[1];
+        m[2] += d[2] * d[2];
+        m[3] += d[0] * d[1];
+        m[4] += d[0] * d[2];
+        m[5] += d[1] * d[2];
+    }
     let n = count as f64;
-    let c = p().fold(Vec3::ZERO, |s, x| s + Vec3::from_array(x)) / n;
-    let d = || p().map(move |x| Vec3::from_array(x) - c);
-    let far = d()
-        .max_by(|a, b| a.dot(*a).total_cmp(&b.dot(*b)))
-        .unwrap_or(Vec3::ZERO);
-    let total: f64 = d().map(|v| v.dot(v)).sum();
-    if total == 0.0 {
+    let c = |i: usize, a: usize, b: usize| m[i] - s[a] * s[b] / n;
+    let (xx, yy, zz) = (c(0, 0, 0), c(1, 1, 1), c(2, 2, 2));
+    let (xy, xz, yz) = (c(3, 0, 1), c(4, 0, 2), c(5, 1, 2));
+    let tr = xx + yy + zz;
+    if tr.is_nan() || tr <= 0.0 {
         return true;
     }
-    let u = far / Real::sqrt(far.dot(far));
-    let off: f64 = d().map(|v| (v - u * v.dot(u)).dot(v - u * v.dot(u))).sum();
-    off <= 1e-6 * total
+    let i2 = xx * yy - xy * xy + xx * zz - xz * xz + yy * zz - yz * yz;
+    let i3 = xx * (yy * zz - yz * yz) - xy * (xy * zz - yz * xz) + xz * (xy * yz - yy * xz);
+    let mut l = tr;
+    for _ in 0..100 {
+        let f = ((l - tr) * l + i2) * l - i3;
+        let df = (3.0 * l - 2.0 * tr) * l + i2;
+        let next = l - f / df;
+        if df.is_nan() || df <= 0.0 || next.is_nan() || next >= l {
+            break;
+        }
+        l = next;
+    }
+    tr - l <= 1e-6 * tr
 }
 
 /// Checks lengths, finiteness and weights.
