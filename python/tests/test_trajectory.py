@@ -1,4 +1,4 @@
-"""rot.read_xtc / write_xtc / read_dcd / write_dcd against MDAnalysis."""
+"""rot.read_xtc / write_xtc / read_dcd / write_dcd / read_trr / write_trr against MDAnalysis."""
 
 import os
 import pathlib
@@ -12,6 +12,7 @@ import rot
 mda = pytest.importorskip("MDAnalysis")
 from MDAnalysis.coordinates.DCD import DCDReader, DCDWriter  # noqa: E402
 from MDAnalysis.coordinates.XTC import XTCReader, XTCWriter  # noqa: E402
+from MDAnalysis.coordinates.TRR import TRRReader  # noqa: E402
 
 warnings.filterwarnings("ignore", category=DeprecationWarning)
 
@@ -185,3 +186,29 @@ def test_frames_of_no_atoms_keep_their_count_and_times(tmp_path, ext):
     frames, times = getattr(rot, f"read_{ext}")(path)
     assert frames.shape == (3, 0, 3)
     np.testing.assert_allclose(times, [5.0, 6.0, 7.0], rtol=1e-6)
+
+
+def test_a_real_trr_reads_bit_for_bit_as_in_mdanalysis():
+    path = data_file("adk_oplsaa.trr")
+    r = TRRReader(str(path))
+    theirs = np.array([ts.positions.copy() for ts in r if ts.has_positions], dtype=np.float32)
+    their_times = np.array([ts.time for ts in r if ts.has_positions])
+    ours, times = rot.read_trr(path)
+    np.testing.assert_array_equal(ours, theirs)
+    np.testing.assert_allclose(times, their_times, rtol=1e-6, atol=1e-9)
+    np.testing.assert_array_equal(rot.read_trr(path, start=2, step=3)[0], theirs[2::3])
+
+
+def test_write_trr_is_read_by_mdanalysis_exactly(tmp_path, rng):
+    frames = chain(rng, 5, 300)
+    times = np.arange(5) * 2.5
+    path = tmp_path / "a.trr"
+    rot.write_trr(path, frames, times)
+    r = TRRReader(str(path))
+    got = np.array([ts.positions.copy() for ts in r], dtype=np.float32)
+    # TRR holds nm: Å → nm → Å in float32 moves a coordinate by an ulp or so.
+    np.testing.assert_allclose(got, frames, rtol=3e-7, atol=0)
+    np.testing.assert_allclose([ts.time for ts in r], times, rtol=1e-6)
+    np.testing.assert_array_equal(rot.read_trr(path)[0], got)
+    with pytest.raises(ValueError):
+        rot.write_trr(tmp_path / "e.trr", np.zeros((0, 5, 3), np.float32))

@@ -43,5 +43,7 @@ fn _rot(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(trajectory::write_xtc, m)?)?;
     m.add_function(wrap_pyfunction!(trajectory::read_dcd, m)?)?;
     m.add_function(wrap_pyfunction!(trajectory::write_dcd, m)?)?;
+    m.add_function(wrap_pyfunction!(trajectory::read_trr, m)?)?;
+    m.add_function(wrap_pyfunction!(trajectory::write_trr, m)?)?;
     Ok(())
 }

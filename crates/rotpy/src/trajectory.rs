@@ -119,9 +119,14 @@ fn write(
 ) -> PyResult<()> {
     let frames = frames_array(frames)?;
     let (f, n) = (frames.shape()[0], frames.shape()[1]);
-    if f == 0 && format == Format::Xtc {
+    let headerless = match format {
+        Format::Xtc => Some("an XTC"),
+        Format::Trr => Some("a TRR"),
+        _ => None,
+    };
+    if let (0, Some(what)) = (f, headerless) {
         return Err(PyValueError::new_err(format!(
-            "{}: `frames` holds no frames; an XTC file of none would be 0 bytes, which \
+            "{}: `frames` holds no frames; {what} file of none would be 0 bytes, which \
              no reader opens (rot, MDAnalysis, GROMACS)",
             path.display()
         )));
@@ -200,4 +205,11 @@ format_functions!(
     write_dcd,
     "DCD",
     "evenly spaced times"
+);
+format_functions!(
+    Format::Trr,
+    read_trr,
+    write_trr,
+    "TRR",
+    "single precision, positions and box only"
 );

@@ -17,7 +17,8 @@ Tables for Crystallography Vol. B §3.3.1.2, after R. Diamond) and ``rotgpu``
 * :class:`SymOp`, :func:`space_group`, :class:`UnitCell` — crystallographic
   symmetry operators (exact), the operators of the 564 space-group settings
   of cctbx/gemmi by H-M or Hall symbol, and unit-cell orthogonalisation.
-* :func:`read_xtc`, :func:`write_xtc`, :func:`read_dcd`, :func:`write_dcd`
+* :func:`read_xtc`, :func:`write_xtc`, :func:`read_dcd`, :func:`write_dcd`,
+  :func:`read_trr`, :func:`write_trr`
   — MD trajectories as ``(F, N, 3)`` float32 Å frames and times in ps
   (Rust readers, no MDAnalysis needed).
 * :mod:`rot.goniometer` — factorisation about designated axes.
@@ -37,6 +38,7 @@ from ._rot import (
     align,
     compose_gibbs,
     read_dcd,
+    read_trr,
     read_xtc,
     rmsd,
     rmsd_matrix,
@@ -44,6 +46,7 @@ from ._rot import (
     superpose,
     transform,
     write_dcd,
+    write_trr,
     write_xtc,
 )
 from . import goniometer
@@ -59,6 +62,7 @@ __all__ = [
     "compose_gibbs",
     "goniometer",
     "read_dcd",
+    "read_trr",
     "read_xtc",
     "rmsd",
     "rmsd_matrix",
@@ -66,5 +70,6 @@ __all__ = [
     "superpose",
     "transform",
     "write_dcd",
+    "write_trr",
     "write_xtc",
 ]

@@ -472,3 +472,13 @@ def write_dcd(path: Union[str, "os.PathLike[str]"], frames: ArrayLike, times: Op
     """As :func:`write_xtc` for a DCD file (CHARMM/NAMD layout, exact
     float32 positions); the times must be evenly spaced, as DCD stores
     them."""
+
+def read_trr(path: Union[str, "os.PathLike[str]"], start: Optional[int] = None, stop: Optional[int] = None, step: Optional[int] = None) -> Tuple[npt.NDArray[np.float32], F64]:
+    """As :func:`read_xtc` for a GROMACS TRR file (single or double
+    precision, read as float32 Å; velocities and forces are skipped; a
+    frame without positions is a ``ValueError`` naming it)."""
+
+def write_trr(path: Union[str, "os.PathLike[str]"], frames: ArrayLike, times: Optional[ArrayLike] = None) -> None:
+    """As :func:`write_xtc` for a TRR file (single precision, positions in
+    nm as float32, so within about an ulp of the Å given; box, no
+    velocities or forces)."""
