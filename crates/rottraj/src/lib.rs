@@ -42,6 +42,7 @@
 mod dcd;
 mod error;
 mod frame;
+mod offsets;
 mod open;
 mod range;
 mod source;

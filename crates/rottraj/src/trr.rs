@@ -22,6 +22,7 @@ use std::path::{Path, PathBuf};
 
 use crate::error::{Result, TrajError};
 use crate::frame::{check_finite, Cell, Frame};
+use crate::offsets::{Indexed, Offsets};
 use crate::source::{Fill, Source};
 
 /// The magic number that opens every frame.
@@ -111,10 +112,8 @@ impl Header {
 pub struct TrrReader {
     src: Source,
     n_atoms: usize,
-    /// `offsets[i]`: where frame `i` starts, for every frame reached so far.
-    offsets: Vec<u64>,
-    next: usize,
-    n_frames: Option<usize>,
+    /// The frames' offsets, the next frame and the count.
+    at: Offsets,
     raw: Vec<u8>,
     /// Keep only atoms `0..k` of each frame (see [`TrrReader::set_needed`]).
     needed: Option<usize>,
@@ -136,9 +135,7 @@ impl TrrReader {
         let mut this = Self {
             src,
             n_atoms: 0,
-            offsets: vec![0],
-            next: 0,
-            n_frames: None,
+            at: Offsets::new(),
             raw: Vec::new(),
             needed: None,
         };
@@ -154,7 +151,7 @@ impl TrrReader {
             Err(e) => return Err(e),
         };
         this.src.seek_to(0)?;
-        this.n_frames = None;
+        this.at.count = None;
         Ok(this)
     }
 
@@ -170,7 +167,7 @@ impl TrrReader {
 
     /// The frame the next [`TrrReader::read_frame`] reads.
     pub fn position(&self) -> usize {
-        self.next
+        self.at.next
     }
 
     /// Frames read from now on hold only atoms `0..k` (`None`: every
@@ -184,7 +181,7 @@ impl TrrReader {
     /// A frame without positions, a file that ends inside a frame, a
     /// damaged header or a NaN coordinate is an error naming the frame.
     pub fn read_frame(&mut self, frame: &mut Frame) -> Result<bool> {
-        let idx = self.next;
+        let idx = self.at.next;
         let Some(h) = self.header(idx)? else {
             return Ok(false);
         };
@@ -213,32 +210,20 @@ impl TrrReader {
     /// has fewer frames. Frames before it are skipped by their headers and
     /// their offsets kept, so going back is one seek.
     pub fn seek(&mut self, index: usize) -> Result<bool> {
-        let from = index.min(self.offsets.len() - 1);
-        self.src.seek_to(self.offsets[from])?;
-        self.next = from;
-        while self.next < index {
-            if !self.skip_frame()? {
-                return Ok(false);
-            }
-        }
-        Ok(true)
+        self.seek_frame(index)
     }
 
     /// The number of frames (every header visited once, then kept), the
-    /// reading position left as it was.
+    /// reading position left as it was, also when the count fails (a
+    /// damaged frame): reading then goes on from where it was and reports
+    /// the damage when it reaches it.
     pub fn n_frames(&mut self) -> Result<usize> {
-        if let Some(n) = self.n_frames {
-            return Ok(n);
-        }
-        let here = self.next;
-        self.seek(usize::MAX)?;
-        self.seek(here)?;
-        Ok(self.n_frames.unwrap_or(self.next))
+        self.count_frames()
     }
 
     /// Skips the next frame; `false` at the end of the file.
-    fn skip_frame(&mut self) -> Result<bool> {
-        let idx = self.next;
+    fn skip_one(&mut self) -> Result<bool> {
+        let idx = self.at.next;
         let Some(h) = self.header(idx)? else {
             return Ok(false);
         };
@@ -249,10 +234,8 @@ impl TrrReader {
 
     /// Notes that frame `idx` was passed and the next one starts here.
     fn passed(&mut self, idx: usize) {
-        self.next = idx + 1;
-        if self.offsets.len() == idx + 1 {
-            self.offsets.push(self.src.pos());
-        }
+        let pos = self.src.pos();
+        self.at.passed(idx, pos);
     }
 
     /// Reads frame `idx`'s header (t included); `None` at a clean end of
@@ -262,7 +245,7 @@ impl TrrReader {
         match self.src.fill(&mut b)? {
             Fill::Full => {}
             Fill::Eof => {
-                self.n_frames = Some(idx);
+                self.at.count = Some(idx);
                 return Ok(None);
             }
             Fill::Short(_) => return Err(self.truncated(idx, "the file ends inside the header")),
@@ -418,5 +401,17 @@ impl<W: Write> TrrWriter<W> {
             .flush()
             .map_err(|e| TrajError::io(&self.path, e))?;
         Ok(self.sink)
+    }
+}
+
+impl Indexed for TrrReader {
+    fn offsets(&mut self) -> &mut Offsets {
+        &mut self.at
+    }
+    fn source(&mut self) -> &mut Source {
+        &mut self.src
+    }
+    fn skip_frame(&mut self) -> Result<bool> {
+        self.skip_one()
     }
 }

@@ -14,6 +14,7 @@ use molly::Magic;
 
 use crate::error::{Result, TrajError};
 use crate::frame::{check_finite, Cell, Frame};
+use crate::offsets::{Indexed, Offsets};
 use crate::source::{Fill, Source};
 
 /// Bytes of a frame header: magic, natoms, step, time, box (9), natoms.
@@ -78,12 +79,8 @@ impl Header {
 pub struct XtcReader {
     src: Source,
     n_atoms: usize,
-    /// `offsets[i]`: where frame `i` starts, for every frame reached so far.
-    offsets: Vec<u64>,
-    /// The frame that starts at the source's position.
-    next: usize,
-    /// The frame count, once the end has been reached.
-    n_frames: Option<usize>,
+    /// The frames' offsets, the next frame and the count.
+    at: Offsets,
     /// The frame being read by [`XtcReader::read_frame`], its buffers reused.
     raw: XtcRaw,
     /// Decode only atoms `0..k` of each frame (see [`XtcReader::set_needed`]).
@@ -112,9 +109,7 @@ impl XtcReader {
         let mut this = Self {
             src,
             n_atoms: 0,
-            offsets: vec![0],
-            next: 0,
-            n_frames: None,
+            at: Offsets::new(),
             raw: XtcRaw::default(),
             needed: None,
         };
@@ -139,7 +134,7 @@ impl XtcReader {
 
     /// The frame the next [`XtcReader::read_frame`] reads.
     pub fn position(&self) -> usize {
-        self.next
+        self.at.next
     }
 
     /// Frames read from now on hold only atoms `0..k` (`None`: every
@@ -172,7 +167,7 @@ impl XtcReader {
     /// (XTC frames stand alone). `read_raw` then `decode` is
     /// [`XtcReader::read_frame`], errors included.
     pub fn read_raw(&mut self, raw: &mut XtcRaw) -> Result<bool> {
-        let idx = self.next;
+        let idx = self.at.next;
         let Some(h) = self.header(idx)? else {
             return Ok(false);
         };
@@ -201,16 +196,7 @@ impl XtcReader {
     /// has fewer frames. Frames before it are skipped by their headers, not
     /// decoded, and their offsets kept, so going back is one seek.
     pub fn seek(&mut self, index: usize) -> Result<bool> {
-        let known = self.offsets.len() - 1;
-        let from = index.min(known);
-        self.src.seek_to(self.offsets[from])?;
-        self.next = from;
-        while self.next < index {
-            if !self.skip_frame()? {
-                return Ok(false);
-            }
-        }
-        Ok(true)
+        self.seek_frame(index)
     }
 
     /// The number of frames (every header visited once, then kept), the
@@ -218,19 +204,12 @@ impl XtcReader {
     /// damaged frame): reading then goes on from where it was and reports
     /// the damage when it reaches it.
     pub fn n_frames(&mut self) -> Result<usize> {
-        if let Some(n) = self.n_frames {
-            return Ok(n);
-        }
-        let here = self.next;
-        let scan = self.seek(usize::MAX);
-        self.seek(here)?;
-        scan?;
-        Ok(self.n_frames.unwrap_or(self.next))
+        self.count_frames()
     }
 
     /// Skips the next frame; `false` at the end of the file.
-    fn skip_frame(&mut self) -> Result<bool> {
-        let idx = self.next;
+    fn skip_one(&mut self) -> Result<bool> {
+        let idx = self.at.next;
         let Some(h) = self.header(idx)? else {
             return Ok(false);
         };
@@ -256,10 +235,8 @@ impl XtcReader {
 
     /// Notes that frame `idx` was passed and the next one starts here.
     fn passed(&mut self, idx: usize) {
-        self.next = idx + 1;
-        if self.offsets.len() == idx + 1 {
-            self.offsets.push(self.src.pos());
-        }
+        let pos = self.src.pos();
+        self.at.passed(idx, pos);
     }
 
     /// Reads frame `idx`'s header; `None` at a clean end of file.
@@ -268,7 +245,7 @@ impl XtcReader {
         match self.src.fill(&mut b)? {
             Fill::Full => {}
             Fill::Eof => {
-                self.n_frames = Some(idx);
+                self.at.count = Some(idx);
                 return Ok(None);
             }
             Fill::Short(_) => return Err(self.truncated(idx, "the file ends inside the header")),
@@ -636,4 +613,16 @@ fn quietly<T>(f: impl FnOnce() -> T) -> std::thread::Result<T> {
     let run = catch_unwind(AssertUnwindSafe(f));
     QUIET.with(|q| q.set(false));
     run
+}
+
+impl Indexed for XtcReader {
+    fn offsets(&mut self) -> &mut Offsets {
+        &mut self.at
+    }
+    fn source(&mut self) -> &mut Source {
+        &mut self.src
+    }
+    fn skip_frame(&mut self) -> Result<bool> {
+        self.skip_one()
+    }
 }

@@ -390,10 +390,12 @@ fn files_written_by_rottraj_read_in_mdanalysis_as_written() {
         };
         let (back, _) = read_until_error(&path);
         assert_matches(&back, &all, &reference, 0.0, steps);
-        let tol = match () {
-            _ if xtc => 0.005 + 1e-4,
-            _ if steps => TRR_TOL,
-            _ => 0.0,
+        let tol = if xtc {
+            0.005 + 1e-4
+        } else if steps {
+            TRR_TOL
+        } else {
+            0.0
         };
         assert_matches(&back, &all, &truth, tol, steps);
         for (f, t) in frames.iter().zip(&reference.times) {

@@ -609,6 +609,12 @@ fn a_truncated_or_damaged_trr_is_an_error_naming_the_file_and_frame() {
             r.n_frames(),
             Err(TrajError::Truncated { frame: 2, .. })
         ));
+        // The failed count leaves the reader at frame 0, as XTC's.
+        let mut f = Frame::default();
+        for (k, want) in read.iter().enumerate() {
+            assert!(r.read_frame(&mut f).unwrap(), "cut {at}: frame {k}");
+            assert_eq!(&f, want, "cut {at}: frame {k}");
+        }
     }
     // Cut inside the first frame: an error at open or at frame 0.
     for at in [0, 3, 50, 100] {
