@@ -6,6 +6,7 @@
 
 use super::{write_copies, Model, Names, Placed};
 use crate::error::{Error, Result};
+use crate::structure::atoms::Conect;
 use crate::structure::hierarchy::Structure;
 use crate::structure::{self, Parsed};
 use rotcore::Matrix3;
@@ -15,8 +16,8 @@ use std::io::Write;
 pub struct AtomLine<'a> {
     /// The ATOM/HETATM line.
     pub line: &'a str,
-    /// Its ANISOU line, if any.
-    pub anisou: Option<&'a str>,
+    /// Its ANISOU line, if any, and the model's U of the atom (Å²).
+    pub anisou: Option<(&'a str, [f64; 6])>,
 }
 
 /// What the writer needs from the input.
@@ -26,33 +27,9 @@ pub struct Source<'a> {
     /// The atoms of the first model.
     pub atoms: Vec<AtomLine<'a>>,
     /// CONECT records: the atom (index into `atoms`) and those bonded to
-    /// it, as the file lists them (a serial not among the atoms of the
-    /// first model drops that bond).
+    /// it, as the model resolved them ([`structure::atoms::Conect`]; an
+    /// atom not of the first model drops that bond).
     pub conect: Vec<(u32, Vec<u32>)>,
-}
-
-/// The serial fields of a CONECT record (columns 7-11, then 12-31 in
-/// fields of five).
-fn conect_serials(line: &str) -> impl Iterator<Item = &str> {
-    (0..5)
-        .map(move |i| cols(line, 6 + 5 * i, 11 + 5 * i).trim())
-        .filter(|s| !s.is_empty())
-}
-
-/// The CONECT records resolved to atom indices by `serial`.
-fn resolve_conect(
-    lines: &[&str],
-    serial: &std::collections::HashMap<&str, u32>,
-) -> Vec<(u32, Vec<u32>)> {
-    lines
-        .iter()
-        .filter_map(|l| {
-            let mut it = conect_serials(l);
-            let centre = *serial.get(it.next()?)?;
-            let bonded: Vec<u32> = it.filter_map(|s| serial.get(s).copied()).collect();
-            (!bonded.is_empty()).then_some((centre, bonded))
-        })
-        .collect()
 }
 
 fn cols(line: &str, a: usize, b: usize) -> &str {
@@ -76,16 +53,13 @@ pub fn read(text: &str) -> std::result::Result<(Model, Source<'_>), String> {
     }
     let (mut atoms, mut coords, mut chain) = (Vec::new(), Vec::new(), Vec::new());
     let mut chain_names = Names::default();
-    let mut serial = std::collections::HashMap::new();
     for ch in first.chains() {
         let c = chain_names.get(ch.id());
         for id in ch.atoms() {
             let (i, l) = (id.index, line(rec.atom_lines[id.index]));
-            #[allow(clippy::cast_possible_truncation)]
-            serial.insert(id.serial.as_str(), atoms.len() as u32);
             coords.push(pdb.positions()[i]);
             chain.push(c);
-            let anisou = rec.anisou_lines[i].map(line);
+            let anisou = rec.anisou_lines[i].map(line).zip(id.aniso);
             atoms.push(AtomLine { line: l, anisou });
         }
     }
@@ -101,13 +75,7 @@ pub fn read(text: &str) -> std::result::Result<(Model, Source<'_>), String> {
     let header_lines = text[..rec.header_end.unwrap_or(text.len())]
         .lines()
         .collect();
-    let conect_lines: Vec<&str> = rec
-        .other
-        .iter()
-        .map(|&(_, span)| line(span))
-        .filter(|l| l.starts_with("CONECT"))
-        .collect();
-    let conect = resolve_conect(&conect_lines, &serial);
+    let conect = first_model_conect(pdb.conect(), first.atoms().len());
     Ok((
         model,
         Source {
@@ -116,6 +84,21 @@ pub fn read(text: &str) -> std::result::Result<(Model, Source<'_>), String> {
             conect,
         },
     ))
+}
+
+/// The CONECT records among the first `n` atoms (the first model's, the
+/// file's first atoms): bonds to other atoms left out, and records left
+/// with none.
+fn first_model_conect(conect: &[Conect], n: usize) -> Vec<(u32, Vec<u32>)> {
+    #[allow(clippy::cast_possible_truncation)]
+    let index = |a: usize| (a < n).then_some(a as u32);
+    conect
+        .iter()
+        .filter_map(|c| {
+            let bonded: Vec<u32> = c.bonded.iter().filter_map(|&b| index(b)).collect();
+            Some((index(c.atom)?, bonded)).filter(|(_, b)| !b.is_empty())
+        })
+        .collect()
 }
 
 /// Hybrid-36 serial in five columns (decimal up to 99999, then A0000…).
@@ -176,8 +159,8 @@ pub fn write(
                     k + 1
                 ))
             })?;
-            if let Some(an) = atom.anisou {
-                write_anisou(buf, an, &sn, chain, m)?;
+            if let Some((an, u)) = atom.anisou {
+                write_anisou(buf, an, u, &sn, chain, m)?;
             }
             serial += 1;
             last = line;
@@ -290,22 +273,18 @@ fn write_conect(
     Ok(())
 }
 
-/// An ANISOU record with a new serial and chain and `U' = M U Mᵀ`.
+/// An ANISOU record with a new serial and chain and `U' = M U Mᵀ` (U in
+/// Å² from the model; written × 10⁴ as integers).
 fn write_anisou(
     buf: &mut Vec<u8>,
     line: &str,
+    u: [f64; 6],
     sn: &str,
     chain: u8,
     m: &Matrix3<f64>,
 ) -> Result<()> {
-    let mut u = [0.0; 6];
-    for (i, ui) in u.iter_mut().enumerate() {
-        let a = 28 + 7 * i;
-        *ui = cols(line, a, a + 7)
-            .trim()
-            .parse::<f64>()
-            .map_err(|_| Error::input(format!("ANISOU of atom {}: bad value", sn.trim())))?;
-    }
+    // The record's integers exactly as written (the model holds them × 10⁻⁴).
+    let u = u.map(|x| (x * 1e4).round());
     let r = crate::structure::rotate_tensor(m, u);
     buf.extend_from_slice(b"ANISOU");
     buf.extend_from_slice(sn.as_bytes());

@@ -54,6 +54,11 @@ pub struct Atom {
     /// `_atom_site.B_iso_or_equiv`); `None` where the file has none or it
     /// is not a finite number.
     pub b_iso: Option<f64>,
+    /// Anisotropic displacement U11, U22, U33, U12, U13, U23, Å² (PDB
+    /// ANISOU record right after the atom naming it, columns 29–70 × 10⁻⁴;
+    /// mmCIF `_atom_site_anisotrop` row of the atom's `id`, `U[i][j]`, or
+    /// `B[i][j]` / 8π²); `None` where the file has none.
+    pub aniso: Option<[f64; 6]>,
     /// Position among the file's atoms (the order of its coordinate edits).
     pub index: usize,
     /// Line number, for messages.
@@ -61,6 +66,22 @@ pub struct Atom {
     /// A polymer atom: of a polymer entity (mmCIF with entities), else an
     /// ATOM record, or a standard residue where the file has no record type.
     pub polymer: bool,
+}
+
+/// One CONECT record (PDB) resolved to atoms: the atom and those bonded
+/// to it, as indices into the file's atoms ([`Atom::index`]), in the
+/// record's order. A serial resolves to the first atom with that serial
+/// (in a file of models, the first model's); a bonded serial that names
+/// no atom is left out, and a record whose first serial names none, or
+/// whose bonded serials all name none, is not kept.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Conect {
+    /// The atom the record is about (columns 7–11).
+    pub atom: usize,
+    /// The atoms bonded to it (columns 12–31, five columns each).
+    pub bonded: Vec<usize>,
+    /// The record's line, for messages.
+    pub line: usize,
 }
 
 /// The identity atoms are paired by: (chain, residue number, insertion

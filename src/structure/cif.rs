@@ -63,6 +63,8 @@ pub struct Cif {
     idents: Vec<Atom>,
     /// The six tensor tokens, the decimals to write, and U11..U23.
     aniso: Vec<([Tok; 6], usize, [f64; 6])>,
+    /// Each `_atom_site_anisotrop` row's `id` and U (Å²), for the atoms.
+    aniso_ids: Vec<(String, [f64; 6])>,
     /// The crystal frames of every data block.
     frames: Vec<CrystalFrame>,
     /// Operator categories left untouched, with their first line.
@@ -503,6 +505,7 @@ pub fn parse(text: &str) -> Result<Cif, String> {
         coords: Vec::new(),
         idents: Vec::new(),
         aniso: Vec::new(),
+        aniso_ids: Vec::new(),
         frames: Vec::new(),
         operators: Vec::new(),
     };
@@ -526,7 +529,25 @@ pub fn parse(text: &str) -> Result<Cif, String> {
         }
     }
     cif.frames.extend(block.iter().filter(|f| f.complete()));
+    attach_aniso(&mut cif);
     Ok(cif)
+}
+
+/// Gives each atom the U of the `_atom_site_anisotrop` row whose `id` is
+/// its `_atom_site.id` (the first atom of that id).
+fn attach_aniso(cif: &mut Cif) {
+    if cif.aniso_ids.is_empty() {
+        return;
+    }
+    let mut by_id = std::collections::HashMap::new();
+    for (k, a) in cif.idents.iter().enumerate() {
+        by_id.entry(a.serial.clone()).or_insert(k);
+    }
+    for (id, u) in std::mem::take(&mut cif.aniso_ids) {
+        if let Some(&k) = by_id.get(&id) {
+            cif.idents[k].aniso.get_or_insert(u);
+        }
+    }
 }
 
 /// Reads the crystal-frame items of one single-item category.
@@ -630,12 +651,11 @@ fn atom_rows(
 
 /// Reads the tensors of an `_atom_site_anisotrop` loop (none in another).
 fn aniso_rows(cif: &mut Cif, doc: &Document<'_>, t: &Table) -> Result<(), String> {
+    let col = |letter: &str, s: &str| t.tag_col(&format!("_atom_site_anisotrop.{letter}{s}"));
+    let is_b = ANISO.iter().all(|s| col("u", s).is_none());
     let aniso: Vec<Option<usize>> = ANISO
         .iter()
-        .map(|s| {
-            t.tag_col(&format!("_atom_site_anisotrop.u{s}"))
-                .or_else(|| t.tag_col(&format!("_atom_site_anisotrop.b{s}")))
-        })
+        .map(|s| col("u", s).or_else(|| col("b", s)))
         .collect();
     let present = aniso.iter().filter(|c| c.is_some()).count();
     if present > 0 && present < 6 {
@@ -647,6 +667,13 @@ fn aniso_rows(cif: &mut Cif, doc: &Document<'_>, t: &Table) -> Result<(), String
     }
     if present == 6 {
         let cols: Vec<usize> = aniso.into_iter().flatten().collect();
+        let id = t.tag_col("_atom_site_anisotrop.id");
+        // B = 8π² U.
+        let scale = if is_b {
+            1.0 / (8.0 * std::f64::consts::PI * std::f64::consts::PI)
+        } else {
+            1.0
+        };
         for row in t.values.chunks(t.tags.len()) {
             let mut u = [0.0; 6];
             let mut tk = [row[0]; 6];
@@ -656,6 +683,9 @@ fn aniso_rows(cif: &mut Cif, doc: &Document<'_>, t: &Table) -> Result<(), String
                 u[i] = value(row[*c], s, "tensor element")?;
                 tk[i] = row[*c];
                 dec = dec.max(decimals(s));
+            }
+            if let Some(v) = id.and_then(|c| doc.value(row[c])) {
+                cif.aniso_ids.push((v.to_owned(), u.map(|x| x * scale)));
             }
             cif.aniso.push((tk, dec, u));
         }
@@ -740,6 +770,7 @@ impl<'p> Columns<'p> {
             b_iso: self
                 .b_iso
                 .and_then(|c| number(text(c)).filter(|x| x.is_finite())),
+            aniso: None,
             chain: get(self.chain),
             resnum: get(self.resnum),
             icode: get(self.icode),

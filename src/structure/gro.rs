@@ -114,6 +114,7 @@ fn atom_line(line: &str, n: usize, w: usize, k: usize) -> Result<(Atom, [f64; 3]
         serial: field(15, 20).unwrap_or("").to_owned(),
         occupancy: None,
         b_iso: None,
+        aniso: None,
         chain: String::new(),
         resnum: resnum.to_owned(),
         icode: String::new(),

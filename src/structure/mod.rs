@@ -153,6 +153,11 @@ pub trait Parsed {
     fn atoms(&self) -> &[atoms::Atom] {
         &[]
     }
+    /// The bonds the file lists (PDB CONECT records), resolved to atoms;
+    /// none for formats without them.
+    fn conect(&self) -> &[atoms::Conect] {
+        &[]
+    }
     /// Operators the file holds that are left as they were (MTRIX, BIOMT,
     /// `_pdbx_struct_oper_list`), with their first line, for a warning.
     fn untouched(&self) -> Vec<(String, usize)> {

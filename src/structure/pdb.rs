@@ -7,7 +7,7 @@
 //! short to hold the fields it needs is an error: an edit never reaches a
 //! line ending.
 
-use super::atoms::{element_of, is_polymer, number, Atom};
+use super::atoms::{element_of, is_polymer, number, Atom, Conect};
 use super::crystal::Crystal;
 use super::{finite, fixed, reframe, rotate_tensor, AtomRef, Edit, Parsed};
 use rotcore::{Matrix3, Vec3};
@@ -21,6 +21,8 @@ pub struct Pdb {
     atoms: Vec<AtomRef>,
     /// The identity of each atom (model, chain, residue, name, ...).
     idents: Vec<Atom>,
+    /// The CONECT records, resolved to atoms.
+    conect: Vec<Conect>,
     /// (byte offset of column 29, line number, U11..U23) of each ANISOU record.
     anisou: Vec<(usize, usize, [f64; 6])>,
     /// SCALE1..3 and ORIGX1..3.
@@ -44,8 +46,8 @@ pub(crate) struct Records {
     /// Per atom: its ANISOU line (the ANISOU record right after it that
     /// names the same atom, columns 7–27).
     pub(crate) anisou_lines: Vec<Option<(usize, usize)>>,
-    /// CRYST1, REMARK 350, REMARK 290 and CONECT lines, in file order,
-    /// with their line numbers.
+    /// CRYST1, REMARK 350 and REMARK 290 lines, in file order, with their
+    /// line numbers.
     pub(crate) other: Vec<(usize, (usize, usize))>,
     /// Where the first ATOM/HETATM or MODEL record starts (the header ends).
     pub(crate) header_end: Option<usize>,
@@ -119,6 +121,7 @@ pub fn parse(text: &str) -> Result<Pdb, String> {
         atom_at: Vec::new(),
         atoms: Vec::new(),
         idents: Vec::new(),
+        conect: Vec::new(),
         anisou: Vec::new(),
         frames: Default::default(),
         operators: [None; 2],
@@ -127,6 +130,7 @@ pub fn parse(text: &str) -> Result<Pdb, String> {
     };
     let mut offset = 0;
     let mut model = 1;
+    let mut conect = Vec::new();
     for (i, line) in text.split_inclusive('\n').enumerate() {
         let n = i + 1;
         let b = body(line);
@@ -139,7 +143,9 @@ pub fn parse(text: &str) -> Result<Pdb, String> {
             pdb.push_atom(b, n, span, model)?;
         } else if head == "ANISOU" {
             pdb.push_anisou(text, b, n, span)?;
-        } else if head == "CRYST1" || head == "CONECT" || head == "REMARK" {
+        } else if head == "CONECT" {
+            conect.push((n, b));
+        } else if head == "CRYST1" || head == "REMARK" {
             if head != "REMARK" || matches!(b.get(6..10), Some(" 350" | " 290")) {
                 pdb.records.other.push((n, span));
             }
@@ -161,7 +167,37 @@ pub fn parse(text: &str) -> Result<Pdb, String> {
         offset += line.len();
     }
     pdb.crystal = Crystal::from_pdb(text, &pdb.records);
+    pdb.conect = resolve_conect(&conect, &pdb.idents);
     Ok(pdb)
+}
+
+/// The serial fields of a CONECT record body (columns 7–11, then 12–31 in
+/// fields of five), blank ones skipped.
+fn conect_serials(b: &str) -> impl Iterator<Item = &str> {
+    (0..5)
+        .map(move |i| column(b, 6 + 5 * i, 11 + 5 * i))
+        .filter(|s| !s.is_empty())
+}
+
+/// The CONECT records (line number, body) resolved to atoms by serial
+/// (the first atom with each serial), as [`Conect`] describes.
+fn resolve_conect(records: &[(usize, &str)], atoms: &[Atom]) -> Vec<Conect> {
+    if records.is_empty() {
+        return Vec::new();
+    }
+    let mut by_serial = std::collections::HashMap::new();
+    for a in atoms {
+        by_serial.entry(a.serial.as_str()).or_insert(a.index);
+    }
+    records
+        .iter()
+        .filter_map(|&(line, b)| {
+            let mut it = conect_serials(b);
+            let atom = *by_serial.get(it.next()?)?;
+            let bonded: Vec<usize> = it.filter_map(|s| by_serial.get(s).copied()).collect();
+            (!bonded.is_empty()).then_some(Conect { atom, bonded, line })
+        })
+        .collect()
 }
 
 impl Pdb {
@@ -207,12 +243,14 @@ impl Pdb {
             *v = field(b, 28 + 7 * k, 35 + 7 * k, n, "ANISOU")? * 1e-4;
         }
         self.anisou.push((span.0 + 28, n, u));
-        if let (Some(&(a, _)), Some(last)) = (
+        if let (Some(&(a, _)), Some(last), Some(atom)) = (
             self.records.atom_lines.last(),
             self.records.anisou_lines.last_mut(),
+            self.idents.last_mut(),
         ) {
             if text.get(a + 6..a + 27) == b.get(6..27) && last.is_none() {
                 *last = Some(span);
+                atom.aniso = Some(u);
             }
         }
         Ok(())
@@ -250,6 +288,7 @@ fn identity(b: &str, model: i64, xyz: [f64; 3], index: usize, n: usize) -> Atom 
         serial: column(b, 6, 11).to_owned(),
         occupancy: number(column(b, 54, 60)),
         b_iso: number(column(b, 60, 66)),
+        aniso: None,
         chain: column(b, 21, 22).to_owned(),
         resnum: column(b, 22, 26).to_owned(),
         icode: column(b, 26, 27).to_owned(),
@@ -290,6 +329,10 @@ impl Parsed for Pdb {
 
     fn atoms(&self) -> &[Atom] {
         &self.idents
+    }
+
+    fn conect(&self) -> &[Conect] {
+        &self.conect
     }
 
     fn untouched(&self) -> Vec<(String, usize)> {

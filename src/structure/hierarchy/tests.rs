@@ -1,5 +1,6 @@
-//! The hierarchy and the occupancy and B fields against gemmi's reading
-//! of the same files (gemmi's chain parts not merged: a chain is a run).
+//! The hierarchy, the occupancy, B and ANISOU fields and the CONECT bonds
+//! against gemmi's reading of the same files (gemmi's chain parts not
+//! merged: a chain is a run).
 
 use super::Structure;
 use crate::structure::atoms::Atom;
@@ -25,8 +26,14 @@ for m in st:
 "#;
 
 fn gemmi(path: &Path) -> Option<String> {
+    run_gemmi(GEMMI, path)
+}
+
+/// The output of gemmi's `script` on `path` (`None` when gemmi is not
+/// installed, outside CI).
+fn run_gemmi(script: &str, path: &Path) -> Option<String> {
     let out = std::process::Command::new("python3")
-        .args(["-c", GEMMI])
+        .args(["-c", script])
         .arg(path)
         .output()
         .ok()?;
@@ -141,5 +148,116 @@ HETATM    5  O   HOH A   2       4.000   0.000   0.000                       O
     assert_eq!(
         (atoms[4].record.as_str(), atoms[4].serial.as_str()),
         ("HETATM", "5")
+    );
+}
+
+/// Per atom `serial U11 U22 U33 U12 U13 U23` (Å², as gemmi keeps them:
+/// f32; zeros for an atom without a tensor), then per CONECT'd atom
+/// `conect serial: bonded serials`.
+const GEMMI_ANISO_CONECT: &str = r#"
+import sys, gemmi
+st = gemmi.read_structure(sys.argv[1], merge_chain_parts=False)
+for m in st:
+    for ch in m:
+        for r in ch:
+            for a in r:
+                u = a.aniso
+                print(a.serial, *(f"{x:.9f}" for x in (u.u11, u.u22, u.u33, u.u12, u.u13, u.u23)))
+for k, v in sorted(st.conect_map.items()):
+    print(f"conect {k}:", *v)
+"#;
+
+/// The same lines from our model.
+fn ours_aniso_conect(atoms: &[Atom], conect: &[crate::structure::atoms::Conect]) -> String {
+    let mut s = String::new();
+    for a in atoms {
+        write!(s, "{}", a.serial).unwrap();
+        for x in a.aniso.unwrap_or([0.0; 6]) {
+            write!(s, " {x:.9}").unwrap();
+        }
+        s.push('\n');
+    }
+    let mut bonds: std::collections::BTreeMap<i64, Vec<&str>> = Default::default();
+    for c in conect {
+        let entry = bonds
+            .entry(atoms[c.atom].serial.parse().unwrap())
+            .or_default();
+        entry.extend(c.bonded.iter().map(|&b| atoms[b].serial.as_str()));
+    }
+    for (k, v) in bonds {
+        writeln!(s, "conect {k}: {}", v.join(" ")).unwrap();
+    }
+    s
+}
+
+/// The two readings agree: the same words, numbers within 1e-7 Å² (gemmi
+/// computes U in f32; the files' steps are 1e-4 and 1e-5).
+fn assert_same(ours: &str, theirs: &str, name: &str) {
+    let (a, b): (Vec<_>, Vec<_>) = (ours.lines().collect(), theirs.lines().collect());
+    assert_eq!(a.len(), b.len(), "{name}");
+    for (x, y) in a.iter().zip(&b) {
+        let (wx, wy): (Vec<_>, Vec<_>) = (x.split(' ').collect(), y.split(' ').collect());
+        let same = wx.len() == wy.len()
+            && wx.iter().zip(&wy).all(|(p, q)| {
+                p == q
+                    || (p.contains('.')
+                        && (p.parse::<f64>().unwrap() - q.parse::<f64>().unwrap()).abs() < 1e-7)
+            });
+        assert!(same, "{name}: ours {x:?}, gemmi {y:?}");
+    }
+}
+
+/// Each atom's ANISOU U and the CONECT bonds equal gemmi's: 5E5Z (PDB,
+/// ANISOU records), 1PFE (mmCIF, `_atom_site_anisotrop`), 4OZ7 (PDB,
+/// CONECT records of its ligands).
+#[test]
+fn aniso_and_conect_equal_gemmi() {
+    for (name, tensors, records) in [
+        ("5e5z.pdb", 47, 0),
+        ("1pfe.cif.gz", 342, 0),
+        ("4oz7.pdb", 0, 68),
+    ] {
+        let path = data(name);
+        let parsed = Input::load(&path, None).unwrap().parse().unwrap();
+        let (atoms, conect) = (parsed.atoms(), parsed.conect());
+        assert_eq!(
+            atoms.iter().filter(|a| a.aniso.is_some()).count(),
+            tensors,
+            "{name}"
+        );
+        assert_eq!(conect.len(), records, "{name}");
+        if let Some(reference) = run_gemmi(GEMMI_ANISO_CONECT, &path) {
+            assert_same(&ours_aniso_conect(atoms, conect), &reference, name);
+        }
+    }
+}
+
+/// A PDB ANISOU record is the atom's only when it follows it and names
+/// it (columns 7–27); a CONECT serial naming no atom drops that bond.
+#[test]
+fn aniso_follows_its_atom_and_conect_names_atoms() {
+    let text = "\
+ATOM      1  N   ALA A   1       0.000   0.000   0.000  1.00 10.00           N
+ANISOU    1  N   ALA A   1      100    200    300     -1      2     -3       N
+ATOM      2  CA  ALA A   1       1.000   0.000   0.000  1.00 10.00           C
+ANISOU    1  N   ALA A   1      100    200    300     -1      2     -3       N
+CONECT    1    2    9
+CONECT    9    1
+CONECT    2    9
+";
+    let p = crate::structure::pdb::parse(text).unwrap();
+    let atoms = crate::structure::Parsed::atoms(&p);
+    let u = atoms[0].aniso.unwrap();
+    let want = [0.01, 0.02, 0.03, -0.0001, 0.0002, -0.0003];
+    assert!(
+        u.iter().zip(want).all(|(a, b)| (a - b).abs() < 1e-15),
+        "{u:?}"
+    );
+    assert_eq!(atoms[1].aniso, None);
+    let conect = crate::structure::Parsed::conect(&p);
+    assert_eq!(conect.len(), 1);
+    assert_eq!(
+        (conect[0].atom, conect[0].bonded.clone(), conect[0].line),
+        (0, vec![1], 5)
     );
 }
