@@ -9,7 +9,9 @@
 use super::pdb;
 use super::{coordinate_text, write_copies, CopyPlan, Crystal, Model, Names, Placed};
 use crate::error::{Error, Result};
+use crate::structure::atoms::Atom;
 use crate::structure::cif::{Document, Table, Tok};
+use crate::structure::Parsed;
 use std::collections::HashMap;
 use std::io::Write;
 
@@ -107,13 +109,13 @@ fn regions_noted(doc: &Document<'_>, aniso: bool, notes: &mut Vec<String>) -> Ve
     regions
 }
 
-/// The `_atom_site` table, its columns (id, x, y, z, label_asym_id,
-/// auth_asym_id) and its model-number column.
-type AtomSite = (usize, [Option<usize>; 6], Option<usize>);
+/// The `_atom_site` table and its columns: id, x, y, z, label_asym_id,
+/// auth_asym_id.
+type AtomSite = (usize, [Option<usize>; 6]);
 
-/// The `_atom_site` loop and its columns: id, x, y, z, label_asym_id,
-/// auth_asym_id (x, y, z and one of the chains present), and the model
-/// number.
+/// The `_atom_site` loop and the columns the writer replaces: id, x, y,
+/// z, label_asym_id, auth_asym_id (x, y, z and one of the chains
+/// present).
 fn atom_site_columns(doc: &Document<'_>) -> std::result::Result<AtomSite, String> {
     let atom_site = doc
         .tables
@@ -140,11 +142,11 @@ fn atom_site_columns(doc: &Document<'_>) -> std::result::Result<AtomSite, String
         label,
         auth,
     ];
-    Ok((atom_site, cols, col("pdbx_pdb_model_num")))
+    Ok((atom_site, cols))
 }
 
-/// The atoms of the first model of `_atom_site` (table `t`): positions,
-/// rows, label and author chains.
+/// The atoms of the first model, from the structure model: positions,
+/// `_atom_site` rows, label and author chains.
 struct AtomRows {
     coords: Vec<[f64; 3]>,
     rows: Vec<u32>,
@@ -154,16 +156,11 @@ struct AtomRows {
     auth_of: Vec<u32>,
 }
 
-/// Reads the rows of the first model (`model_col` as the first row's).
-fn atom_rows(
-    doc: &Document<'_>,
-    t: &Table,
-    xyz: [usize; 3],
-    chain_col: usize,
-    auth_col: usize,
-    model_col: Option<usize>,
-) -> std::result::Result<AtomRows, String> {
-    let first_model = model_col.and_then(|m| doc.get(t, 0, m));
+/// The atoms of the first model (the first atom's) as the one mmCIF
+/// reader read them ([`crate::structure::cif::from_document`]: `index`
+/// is the `_atom_site` row); a chain without a value is `.`.
+fn atom_rows(atoms: &[Atom]) -> std::result::Result<AtomRows, String> {
+    let first = atoms.first().ok_or("_atom_site has no atoms")?.model;
     let mut a = AtomRows {
         coords: Vec::new(),
         rows: Vec::new(),
@@ -172,32 +169,13 @@ fn atom_rows(
         chain: Vec::new(),
         auth_of: Vec::new(),
     };
-    for r in 0..t.rows() {
-        if model_col.is_some_and(|m| doc.get(t, r, m) != first_model) {
-            continue;
-        }
-        let mut p = [0.0; 3];
-        for (k, &c) in xyz.iter().enumerate() {
-            let v = doc.get(t, r, c).unwrap_or("?");
-            p[k] = v
-                .split('(')
-                .next()
-                .and_then(|s| s.parse::<f64>().ok())
-                .filter(|x| x.is_finite())
-                .ok_or_else(|| {
-                    format!("_atom_site row {}: coordinate {v:?} is not a number", r + 1)
-                })?;
-        }
-        a.coords.push(p);
-        a.chain
-            .push(a.chains.get(doc.get(t, r, chain_col).unwrap_or(".")));
-        a.auth_of
-            .push(a.auths.get(doc.get(t, r, auth_col).unwrap_or(".")));
+    let name = |s: &str| if s.is_empty() { "." } else { s }.to_owned();
+    for atom in atoms.iter().filter(|x| x.model == first) {
+        a.coords.push(atom.xyz);
+        a.chain.push(a.chains.get(&name(&atom.label_chain)));
+        a.auth_of.push(a.auths.get(&name(&atom.chain)));
         #[allow(clippy::cast_possible_truncation)]
-        a.rows.push(r as u32);
-    }
-    if a.coords.is_empty() {
-        return Err("_atom_site has no atoms".into());
+        a.rows.push(atom.index as u32);
     }
     Ok(a)
 }
@@ -225,11 +203,10 @@ fn first_block(text: &str) -> std::result::Result<Document<'_>, String> {
 /// operators.
 pub fn read(text: &str) -> std::result::Result<(Model, Source<'_>), String> {
     let doc = first_block(text)?;
-    let (atom_site, cols, model_col) = atom_site_columns(&doc)?;
+    let (atom_site, cols) = atom_site_columns(&doc)?;
     let t = &doc.tables[atom_site];
-    let [id_col, cx, cy, cz, label, auth] = cols;
-    let xyz = [cx, cy, cz].map(|c| c.unwrap_or_default());
-    let chain_col = label.or(auth).unwrap_or_default();
+    let id_col = cols[0];
+    let cif = crate::structure::cif::from_document(&doc)?;
     let AtomRows {
         coords,
         rows,
@@ -237,14 +214,7 @@ pub fn read(text: &str) -> std::result::Result<(Model, Source<'_>), String> {
         auths,
         chain,
         auth_of,
-    } = atom_rows(
-        &doc,
-        t,
-        xyz,
-        chain_col,
-        auth.unwrap_or(chain_col),
-        model_col,
-    )?;
+    } = atom_rows(Parsed::atoms(&cif))?;
     let mut notes = Vec::new();
     if rows.len() < t.rows() {
         notes.push("only the first model is assembled".to_owned());

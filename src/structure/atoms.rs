@@ -31,8 +31,12 @@ pub struct Atom {
     /// Atom serial number, as written (PDB columns 7–11, mmCIF
     /// `_atom_site.id`, GRO columns 16–20).
     pub serial: String,
-    /// Chain identifier.
+    /// Chain identifier: the author's (PDB columns 22, mmCIF
+    /// `auth_asym_id`, else `label_asym_id`).
     pub chain: String,
+    /// The label chain (mmCIF `label_asym_id`, else `auth_asym_id`; the
+    /// chain identifier in PDB, empty in GRO).
+    pub label_chain: String,
     /// Residue number, as written.
     pub resnum: String,
     /// Insertion code (empty when none).
@@ -173,10 +177,17 @@ impl Selection {
 /// PDB file without element columns), then [`element_from_name`] of the
 /// name field `raw_name` (PDB columns 13–16, or the name after a space).
 pub fn element_of(given: &str, raw_name: &str, resname: &str) -> String {
-    match given {
-        "" | "?" | "." | "X" | "x" => element_from_name(raw_name, resname),
-        e => e.to_ascii_uppercase(),
+    if is_known_element(given) {
+        given.to_ascii_uppercase()
+    } else {
+        element_from_name(raw_name, resname)
     }
+}
+
+/// Whether the file's element symbol `given` is one (not empty, `?`, `.`,
+/// `X`), so that [`element_of`] takes it as it is.
+pub fn is_known_element(given: &str) -> bool {
+    !matches!(given, "" | "?" | "." | "X" | "x")
 }
 
 /// The element from a PDB atom name (columns 13–16) when columns 77–78 are

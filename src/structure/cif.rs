@@ -9,7 +9,7 @@
 //! columns aligned. Coordinates are written with the most decimals any of the
 //! atom's three had, and at least 3; tensor elements with at least 4.
 
-use super::atoms::{element_of, is_polymer, Atom};
+use super::atoms::{element_of, is_known_element, is_polymer, Atom};
 use super::{finite, reframe, rotate_tensor, AtomRef, Edit, Parsed};
 use rotcore::{Matrix3, Vec3};
 
@@ -492,7 +492,15 @@ const fn new_frames() -> [CrystalFrame; 2] {
 /// non-looped atom table, non-numeric or non-finite values, an unclosed
 /// text field.
 pub fn parse(text: &str) -> Result<Cif, String> {
-    let doc = Document::parse(text)?;
+    from_document(&Document::parse(text)?)
+}
+
+/// [`parse`] of a document already read (every data block of it, or the
+/// blocks a caller kept: `rot assemble` reads the first).
+///
+/// # Errors
+/// As [`parse`].
+pub fn from_document(doc: &Document<'_>) -> Result<Cif, String> {
     if let Some((tag, _)) = doc
         .missing
         .iter()
@@ -509,7 +517,7 @@ pub fn parse(text: &str) -> Result<Cif, String> {
         frames: Vec::new(),
         operators: Vec::new(),
     };
-    let polymers = polymer_entities(&doc);
+    let polymers = polymer_entities(doc);
     let mut block = new_frames();
     let mut current = 0;
     for t in &doc.tables {
@@ -522,10 +530,10 @@ pub fn parse(text: &str) -> Result<Cif, String> {
             continue;
         }
         if t.is_loop {
-            loop_values(&mut cif, &doc, t, polymers.as_deref())?;
+            loop_values(&mut cif, doc, t, polymers.as_deref())?;
             note_operators(&mut cif, &t.tags, t.line());
         } else {
-            single_values(&mut cif, &mut block, &doc, t)?;
+            single_values(&mut cif, &mut block, doc, t)?;
         }
     }
     cif.frames.extend(block.iter().filter(|f| f.complete()));
@@ -631,6 +639,8 @@ fn atom_rows(
 ) -> Result<(), String> {
     let ident = Columns::new(t, polymers);
     cif.positions.reserve(t.rows());
+    cif.idents.reserve(t.rows());
+    cif.coords.reserve(t.rows());
     for row in t.values.chunks(t.tags.len()) {
         let mut p = [0.0; 3];
         let mut tk = [row[0]; 3];
@@ -697,6 +707,7 @@ fn aniso_rows(cif: &mut Cif, doc: &Document<'_>, t: &Table) -> Result<(), String
 /// present, else the label items.
 struct Columns<'p> {
     chain: Option<usize>,
+    label_chain: Option<usize>,
     resnum: Option<usize>,
     name: Option<usize>,
     resname: Option<usize>,
@@ -719,6 +730,7 @@ impl<'p> Columns<'p> {
         let pick = |a: &str, b: &str| item(a).or_else(|| item(b));
         Self {
             chain: pick("auth_asym_id", "label_asym_id"),
+            label_chain: pick("label_asym_id", "auth_asym_id"),
             resnum: pick("auth_seq_id", "label_seq_id"),
             name: pick("auth_atom_id", "label_atom_id"),
             resname: pick("auth_comp_id", "label_comp_id"),
@@ -755,14 +767,19 @@ impl<'p> Columns<'p> {
             })?,
         };
         let (resname, name) = (get(self.resname), get(self.name));
-        let element = element_of(&get(self.element), &format!(" {name}"), &resname);
+        let given = self.element.map_or("", text);
+        let element = if is_known_element(given) {
+            given.to_ascii_uppercase()
+        } else {
+            element_of(given, &format!(" {name}"), &resname)
+        };
         let polymer = match self.entity {
             Some((c, polymers)) => polymers.contains(&text(c)),
             None => is_polymer(self.record.map(text), &resname),
         };
         Ok(Atom {
             model,
-            record: get(self.record).to_ascii_uppercase(),
+            record: self.record.map_or("", text).to_ascii_uppercase(),
             serial: get(self.serial),
             occupancy: self
                 .occupancy
@@ -772,6 +789,7 @@ impl<'p> Columns<'p> {
                 .and_then(|c| number(text(c)).filter(|x| x.is_finite())),
             aniso: None,
             chain: get(self.chain),
+            label_chain: get(self.label_chain),
             resnum: get(self.resnum),
             icode: get(self.icode),
             altloc: get(self.altloc),

@@ -116,6 +116,7 @@ fn atom_line(line: &str, n: usize, w: usize, k: usize) -> Result<(Atom, [f64; 3]
         b_iso: None,
         aniso: None,
         chain: String::new(),
+        label_chain: String::new(),
         resnum: resnum.to_owned(),
         icode: String::new(),
         name: name.to_owned(),

@@ -290,6 +290,7 @@ fn identity(b: &str, model: i64, xyz: [f64; 3], index: usize, n: usize) -> Atom 
         b_iso: number(column(b, 60, 66)),
         aniso: None,
         chain: column(b, 21, 22).to_owned(),
+        label_chain: column(b, 21, 22).to_owned(),
         resnum: column(b, 22, 26).to_owned(),
         icode: column(b, 26, 27).to_owned(),
         name: column(b, 12, 16).to_owned(),

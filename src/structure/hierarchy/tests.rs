@@ -261,3 +261,34 @@ CONECT    2    9
         (0, vec![1], 5)
     );
 }
+
+/// Per atom `auth_asym_id label_asym_id` as gemmi reads an mmCIF file
+/// (the chain's name and the residue's subchain).
+const GEMMI_CHAINS: &str = r#"
+import sys, gemmi
+st = gemmi.read_structure(sys.argv[1], merge_chain_parts=False)
+for m in st:
+    for ch in m:
+        for r in ch:
+            for a in r:
+                print(ch.name, r.subchain)
+"#;
+
+/// Each atom's author and label chain (`rot assemble` renames the label
+/// chains of the model) equal gemmi's on 1PFE and 5I55.
+#[test]
+fn author_and_label_chains_equal_gemmi() {
+    for name in ["1pfe.cif.gz", "5i55.cif"] {
+        let path = data(name);
+        let parsed = Input::load(&path, None).unwrap().parse().unwrap();
+        let ours: String = parsed
+            .atoms()
+            .iter()
+            .map(|a| format!("{} {}\n", a.chain, a.label_chain))
+            .collect();
+        assert!(parsed.atoms().iter().any(|a| a.chain != a.label_chain));
+        if let Some(reference) = run_gemmi(GEMMI_CHAINS, &path) {
+            assert_eq!(ours, reference, "{name}");
+        }
+    }
+}
