@@ -324,7 +324,10 @@ fn select_parts(model: &Model, a: &Args) -> Result<(String, Vec<Part>, bool)> {
             ));
         }
         return Ok((
-            format!("unit cell ({} operators)", ops.len()),
+            match crystal.space_group.symbol() {
+                Some(name) => format!("unit cell of {name} ({} operators)", ops.len()),
+                None => format!("unit cell ({} operators)", ops.len()),
+            },
             vec![Part {
                 ops,
                 chains: Vec::new(),
@@ -373,7 +376,9 @@ fn output_format(a: &Args, input: Format) -> Result<Format> {
 struct Job<'a> {
     model: Model,
     source: Source<'a>,
-    /// What is assembled, for messages (`assembly 1`, `unit cell (4 operators)`).
+    /// What is assembled, for messages (`assembly 1`, `unit cell of P 1 21 1
+    /// (2 operators)`, `unit cell (4 operators)` when the file names no
+    /// group).
     what: String,
     parts: Vec<Part>,
     /// Move each copy by a lattice vector so its centroid lies in the cell.

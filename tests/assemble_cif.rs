@@ -239,3 +239,33 @@ fn pdb_coordinates_round_from_f64() {
         assert_eq!(&l[30..54], want, "{l}");
     }
 }
+
+/// The `--symmetry` report names the space group the file gives (CRYST1
+/// columns 56–66; `_symmetry.space_group_name_H-M`) with the number of
+/// its operators (the group's order: 2 for P 1 21 1, 8 for I 2 2 2, 12
+/// for P 63 2 2).
+#[test]
+fn the_unit_cell_report_names_the_space_group() {
+    let dir = tmpdir("asm-sg-name");
+    for (input, name, ops) in [
+        ("5e5z.pdb", "P 1 21 1", 2),
+        ("4oz7.pdb", "I 2 2 2", 8),
+        ("1pfe.cif.gz", "P 63 2 2", 12),
+    ] {
+        let out = dir.join(format!(
+            "{input}.cell.{}",
+            if input.contains(".cif") { "cif" } else { "pdb" }
+        ));
+        let err = assemble(&[
+            data(input).to_str().unwrap(),
+            "--symmetry",
+            "-o",
+            out.to_str().unwrap(),
+        ]);
+        assert!(
+            err.contains(&format!("unit cell of {name} ({ops} operators): ")),
+            "{input}: {err}"
+        );
+    }
+    std::fs::remove_dir_all(&dir).unwrap();
+}

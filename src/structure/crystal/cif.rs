@@ -6,7 +6,7 @@
 
 use super::{
     cartesian_operators, combine, parse_expression, space_group_operators, Assembly, Crystal,
-    Operator, Part,
+    Operator, Part, SpaceGroupName,
 };
 use crate::structure::cif::Document;
 use rotcore::{SymOp, UnitCell};
@@ -119,24 +119,44 @@ fn assemblies(doc: &Document<'_>) -> Result<Vec<Assembly>, String> {
     Ok(out)
 }
 
-/// The space-group symbol: H-M (either spelling), else Hall.
-fn symbol<'a>(doc: &Document<'a>) -> Option<&'a str> {
-    [
-        "_symmetry.space_group_name_H-M",
-        "_space_group.name_H-M_alt",
-        "_symmetry_space_group_name_H-M",
-        "_space_group.name_Hall",
-        "_symmetry.space_group_name_Hall",
-        "_symmetry_space_group_name_Hall",
-    ]
-    .iter()
-    .find_map(|tag| doc.find(tag).and_then(|(t, c)| doc.get(t, 0, c)))
-    .filter(|s| !s.trim().is_empty())
+/// The first of `tags` with a value, trimmed (`None` when blank).
+fn first_value(doc: &Document<'_>, tags: &[&str]) -> Option<String> {
+    tags.iter()
+        .find_map(|tag| doc.find(tag).and_then(|(t, c)| doc.get(t, 0, c)))
+        .map(str::trim)
+        .filter(|s| !s.is_empty())
+        .map(str::to_owned)
+}
+
+/// The space-group symbols: H-M (either spelling) and Hall.
+fn space_group_name(doc: &Document<'_>) -> SpaceGroupName {
+    SpaceGroupName {
+        hm: first_value(
+            doc,
+            &[
+                "_symmetry.space_group_name_H-M",
+                "_space_group.name_H-M_alt",
+                "_symmetry_space_group_name_H-M",
+            ],
+        ),
+        hall: first_value(
+            doc,
+            &[
+                "_space_group.name_Hall",
+                "_symmetry.space_group_name_Hall",
+                "_symmetry_space_group_name_Hall",
+            ],
+        ),
+    }
 }
 
 /// The space-group operators: the file's list (`_space_group_symop`,
 /// `_symmetry_equiv`), else the group named by its H-M or Hall symbol.
-fn symmetry(doc: &Document<'_>, cell: Option<&UnitCell<f64>>) -> Result<Vec<Operator>, String> {
+fn symmetry(
+    doc: &Document<'_>,
+    name: &SpaceGroupName,
+    cell: Option<&UnitCell<f64>>,
+) -> Result<Vec<Operator>, String> {
     let list = [
         "_space_group_symop.operation_xyz",
         "_symmetry_equiv.pos_as_xyz",
@@ -145,7 +165,7 @@ fn symmetry(doc: &Document<'_>, cell: Option<&UnitCell<f64>>) -> Result<Vec<Oper
     ]
     .iter()
     .find_map(|tag| doc.find(tag));
-    let symbol = symbol(doc);
+    let symbol = name.symbol();
     let cell = match (list, symbol, cell) {
         (None, None, _) => {
             return Err("the file has no _space_group_symop.operation_xyz, \
@@ -177,9 +197,11 @@ impl Crystal {
     pub fn from_cif(doc: &Document<'_>) -> Result<Self, String> {
         let cell = cell_of(doc)?;
         let assemblies = assemblies(doc)?;
-        let symmetry = symmetry(doc, cell.as_ref());
+        let space_group = space_group_name(doc);
+        let symmetry = symmetry(doc, &space_group, cell.as_ref());
         Ok(Self {
             cell,
+            space_group,
             assemblies,
             symmetry,
         })

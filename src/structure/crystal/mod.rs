@@ -54,12 +54,36 @@ pub struct Assembly {
     pub parts: Vec<Part>,
 }
 
+/// The space-group symbols a file writes, trimmed (`None` where absent or
+/// blank): Hermann–Mauguin (PDB CRYST1 columns 56–66; mmCIF
+/// `_symmetry.space_group_name_H-M`, `_space_group.name_H-M_alt`,
+/// `_symmetry_space_group_name_H-M`) and Hall (mmCIF
+/// `_space_group.name_Hall`, `_symmetry.space_group_name_Hall`,
+/// `_symmetry_space_group_name_Hall`).
+#[derive(Clone, Debug, Default, PartialEq, Eq)]
+pub struct SpaceGroupName {
+    /// The H-M symbol, as written (either setting's spelling).
+    pub hm: Option<String>,
+    /// The Hall symbol, as written.
+    pub hall: Option<String>,
+}
+
+impl SpaceGroupName {
+    /// The symbol the group is named and looked up by: H-M, else Hall.
+    pub fn symbol(&self) -> Option<&str> {
+        self.hm.as_deref().or(self.hall.as_deref())
+    }
+}
+
 /// What a file says about its crystal and its assemblies.
 #[derive(Clone, Debug)]
 pub struct Crystal {
     /// The unit cell, when the file has one (none for the 1 1 1 90 90 90
     /// placeholder).
     pub cell: Option<UnitCell<f64>>,
+    /// The space group's symbols, as the file writes them (kept whether
+    /// or not its operators come from them).
+    pub space_group: SpaceGroupName,
     /// The assemblies, in file order.
     pub assemblies: Vec<Assembly>,
     /// The space-group operators (Cartesian): the file's list, else those
@@ -103,3 +127,6 @@ pub fn space_group_operators(symbol: &str, cell: &UnitCell<f64>) -> Result<Vec<O
         .map_err(|e| format!("space group {symbol:?}: {e}"))?;
     cartesian_operators(sg.operators().ops(), cell)
 }
+
+#[cfg(test)]
+mod tests;

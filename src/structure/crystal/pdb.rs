@@ -2,7 +2,7 @@
 //! chain lists, BIOMT rows) and REMARK 290 SMTRY rows, from the lines the
 //! PDB reader keeps ([`crate::structure::pdb::Records`]).
 
-use super::{space_group_operators, Assembly, Crystal, Operator, Part};
+use super::{space_group_operators, Assembly, Crystal, Operator, Part, SpaceGroupName};
 use crate::structure::pdb::Records;
 use rotcore::UnitCell;
 
@@ -171,8 +171,10 @@ impl Crystal {
             (Some(c), true, false) => space_group_operators(&h.space_group, c),
             _ => Err("the file has no REMARK 290 SMTRY records or CRYST1 space group".to_owned()),
         };
+        let hm = Some(h.space_group).filter(|s| !s.is_empty());
         Ok(Self {
             cell: h.cell,
+            space_group: SpaceGroupName { hm, hall: None },
             assemblies: h.assemblies,
             symmetry,
         })
