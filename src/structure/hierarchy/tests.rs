@@ -151,27 +151,32 @@ HETATM    5  O   HOH A   2       4.000   0.000   0.000                       O
     );
 }
 
-/// Per atom `serial U11 U22 U33 U12 U13 U23` (Å², as gemmi keeps them:
-/// f32; zeros for an atom without a tensor), then per CONECT'd atom
+/// Per atom `serial auth_asym_id label_asym_id U11 U22 U33 U12 U13 U23`
+/// (the chain's name, the residue's subchain — in mmCIF files; a PDB
+/// file's label chain is its chain, where gemmi makes up subchain names —
+/// and U in Å², as gemmi keeps it:
+/// f32, zeros for an atom without a tensor), then per CONECT'd atom
 /// `conect serial: bonded serials`.
-const GEMMI_ANISO_CONECT: &str = r#"
+const GEMMI_ATOMS: &str = r#"
 import sys, gemmi
 st = gemmi.read_structure(sys.argv[1], merge_chain_parts=False)
+cif = ".cif" in sys.argv[1]
 for m in st:
     for ch in m:
         for r in ch:
             for a in r:
                 u = a.aniso
-                print(a.serial, *(f"{x:.9f}" for x in (u.u11, u.u22, u.u33, u.u12, u.u13, u.u23)))
+                print(a.serial, ch.name, r.subchain if cif else ch.name,
+                      *(f"{x:.9f}" for x in (u.u11, u.u22, u.u33, u.u12, u.u13, u.u23)))
 for k, v in sorted(st.conect_map.items()):
     print(f"conect {k}:", *v)
 "#;
 
 /// The same lines from our model.
-fn ours_aniso_conect(atoms: &[Atom], conect: &[crate::structure::atoms::Conect]) -> String {
+fn ours_atoms(atoms: &[Atom], conect: &[crate::structure::atoms::Conect]) -> String {
     let mut s = String::new();
     for a in atoms {
-        write!(s, "{}", a.serial).unwrap();
+        write!(s, "{} {} {}", a.serial, a.chain, a.label_chain).unwrap();
         for x in a.aniso.unwrap_or([0.0; 6]) {
             write!(s, " {x:.9}").unwrap();
         }
@@ -207,27 +212,29 @@ fn assert_same(ours: &str, theirs: &str, name: &str) {
     }
 }
 
-/// Each atom's ANISOU U and the CONECT bonds equal gemmi's: 5E5Z (PDB,
-/// ANISOU records), 1PFE (mmCIF, `_atom_site_anisotrop`), 4OZ7 (PDB,
-/// CONECT records of its ligands).
+/// Each atom's ANISOU U, author and label chains (`rot assemble`
+/// renames the label chains of the model) and the CONECT bonds equal
+/// gemmi's: 5E5Z (PDB, ANISOU records), 1PFE (mmCIF,
+/// `_atom_site_anisotrop`, label chains other than the author's), 5I55
+/// (mmCIF), 4OZ7 (PDB, CONECT records of its ligands).
 #[test]
-fn aniso_and_conect_equal_gemmi() {
+fn aniso_chains_and_conect_equal_gemmi() {
     for (name, tensors, records) in [
         ("5e5z.pdb", 47, 0),
         ("1pfe.cif.gz", 342, 0),
+        ("5i55.cif", 0, 0),
         ("4oz7.pdb", 0, 68),
     ] {
         let path = data(name);
         let parsed = Input::load(&path, None).unwrap().parse().unwrap();
         let (atoms, conect) = (parsed.atoms(), parsed.conect());
-        assert_eq!(
-            atoms.iter().filter(|a| a.aniso.is_some()).count(),
-            tensors,
-            "{name}"
-        );
-        assert_eq!(conect.len(), records, "{name}");
-        if let Some(reference) = run_gemmi(GEMMI_ANISO_CONECT, &path) {
-            assert_same(&ours_aniso_conect(atoms, conect), &reference, name);
+        let with_u = atoms.iter().filter(|a| a.aniso.is_some()).count();
+        assert_eq!((with_u, conect.len()), (tensors, records), "{name}");
+        if name.ends_with(".cif") || name.ends_with(".cif.gz") {
+            assert!(atoms.iter().any(|a| a.chain != a.label_chain), "{name}");
+        }
+        if let Some(reference) = run_gemmi(GEMMI_ATOMS, &path) {
+            assert_same(&ours_atoms(atoms, conect), &reference, name);
         }
     }
 }
@@ -260,35 +267,4 @@ CONECT    2    9
         (conect[0].atom, conect[0].bonded.clone(), conect[0].line),
         (0, vec![1], 5)
     );
-}
-
-/// Per atom `auth_asym_id label_asym_id` as gemmi reads an mmCIF file
-/// (the chain's name and the residue's subchain).
-const GEMMI_CHAINS: &str = r#"
-import sys, gemmi
-st = gemmi.read_structure(sys.argv[1], merge_chain_parts=False)
-for m in st:
-    for ch in m:
-        for r in ch:
-            for a in r:
-                print(ch.name, r.subchain)
-"#;
-
-/// Each atom's author and label chain (`rot assemble` renames the label
-/// chains of the model) equal gemmi's on 1PFE and 5I55.
-#[test]
-fn author_and_label_chains_equal_gemmi() {
-    for name in ["1pfe.cif.gz", "5i55.cif"] {
-        let path = data(name);
-        let parsed = Input::load(&path, None).unwrap().parse().unwrap();
-        let ours: String = parsed
-            .atoms()
-            .iter()
-            .map(|a| format!("{} {}\n", a.chain, a.label_chain))
-            .collect();
-        assert!(parsed.atoms().iter().any(|a| a.chain != a.label_chain));
-        if let Some(reference) = run_gemmi(GEMMI_CHAINS, &path) {
-            assert_eq!(ours, reference, "{name}");
-        }
-    }
 }
