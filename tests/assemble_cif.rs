@@ -269,3 +269,57 @@ fn the_unit_cell_report_names_the_space_group() {
     }
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+/// gemmi's reading of the input and of the assembled PDB: every CONECT
+/// bond of the output joins two atoms of one copy that the input bonds
+/// (same residue number, residue and atom names), at the input's length
+/// (to the 3 decimals written);
+/// each of the `ops` operators carries every input bond.
+const CONECT_CHECK: &str = r#"
+import sys, gemmi
+def bonds(path):
+    st = gemmi.read_structure(path)
+    at = {a.serial: (ch.name, r.seqid.num, r.name, a.name, a.pos)
+          for ch in st[0] for r in ch for a in r}
+    return [(at[k], at[v]) for k, vs in st.conect_map.items() for v in vs]
+src, out, ops = bonds(sys.argv[1]), bonds(sys.argv[2]), int(sys.argv[3])
+key = lambda a: a[1:4]
+length = {}
+for a, b in src:  # both chains' ligands: the same names, their own lengths
+    length.setdefault((key(a), key(b)), []).append(a[4].dist(b[4]))
+assert len(out) == ops * len(src), (len(out), len(src))
+for a, b in out:
+    assert a[0] == b[0], ("bond across copies", a, b)
+    d = length[(key(a), key(b))]
+    assert min(abs(a[4].dist(b[4]) - x) for x in d) < 2e-3, (a, b, d)
+print("ok", len(out))
+"#;
+
+/// 4OZ7's CONECT records (its ligands) through the model to each copy of
+/// the unit cell, checked by gemmi.
+#[test]
+fn conect_bonds_follow_every_copy_of_a_real_file() {
+    if !have_gemmi() {
+        return;
+    }
+    let dir = tmpdir("asm-conect");
+    let (src, out) = (data("4oz7.pdb"), dir.join("cell.pdb"));
+    assemble(&[
+        src.to_str().unwrap(),
+        "--symmetry",
+        "-o",
+        out.to_str().unwrap(),
+    ]);
+    let check = Command::new("python3")
+        .args(["-c", CONECT_CHECK])
+        .args([src.to_str().unwrap(), out.to_str().unwrap(), "8"])
+        .output()
+        .unwrap();
+    assert!(
+        check.status.success(),
+        "{}",
+        String::from_utf8_lossy(&check.stderr)
+    );
+    assert!(String::from_utf8_lossy(&check.stdout).starts_with("ok "));
+    std::fs::remove_dir_all(&dir).unwrap();
+}
