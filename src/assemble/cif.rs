@@ -156,6 +156,15 @@ struct AtomRows {
     auth_of: Vec<u32>,
 }
 
+/// `s`, or `.` for a chain without a value.
+fn or_dot(s: &str) -> &str {
+    if s.is_empty() {
+        "."
+    } else {
+        s
+    }
+}
+
 /// The atoms of the first model (the first atom's) as the one mmCIF
 /// reader read them ([`crate::structure::cif::from_document`]: `index`
 /// is the `_atom_site` row); a chain without a value is `.`.
@@ -169,11 +178,10 @@ fn atom_rows(atoms: &[Atom]) -> std::result::Result<AtomRows, String> {
         chain: Vec::new(),
         auth_of: Vec::new(),
     };
-    let name = |s: &str| if s.is_empty() { "." } else { s }.to_owned();
     for atom in atoms.iter().filter(|x| x.model == first) {
         a.coords.push(atom.xyz);
-        a.chain.push(a.chains.get(&name(&atom.label_chain)));
-        a.auth_of.push(a.auths.get(&name(&atom.chain)));
+        a.chain.push(a.chains.get(or_dot(&atom.label_chain)));
+        a.auth_of.push(a.auths.get(or_dot(&atom.chain)));
         #[allow(clippy::cast_possible_truncation)]
         a.rows.push(atom.index as u32);
     }
