@@ -14,6 +14,7 @@
 //! file renamed into place).
 
 mod cif;
+pub(crate) use cif::{cif_value, FROM_PDB_TAGS};
 mod expr;
 mod pdb;
 

@@ -1062,23 +1062,22 @@ impl Args {
         let w = rotgpu::Workload::Align;
         let (rotator, on) = crate::device::batch(self.device, fit.weights.is_some(), w)?;
         eprintln!("{total} frames of {} fitted on {on}", path.display());
-        // The output: XTC, DCD or PDB into the temporary beside OUT.
+        // The output: XTC, DCD, TRR, PDB or mmCIF into the temporary beside OUT.
+        let models = out_format.and_then(|f| traj::Models::new(f, &top));
         let sink = match (slot, out_format) {
-            (Some(slot), Some(f)) => Some(self.trajectory_sink(&mut outputs, slot, f, &top)?),
+            (Some(slot), Some(f)) => {
+                Some(self.trajectory_sink(&mut outputs, slot, f, models.as_ref())?)
+            }
             _ => None,
         };
-        let pdb = out_format == Some(traj::OutFormat::Pdb);
         // Stream the frames through the fit.
         let long = total * top.atoms.len() >= 1_000_000;
         let bar = crate::device::progress_bar(total as u64, long, "frames");
         let mut rows = Vec::with_capacity(total);
         let mut each = |w: &mut traj::Window| {
             self.fit_window(w, &fit, &rotator, path, &mut rows)?;
-            if pdb {
-                let models = w.frames.iter().zip(&w.index);
-                w.text = models
-                    .map(|(f, &k)| top.pdb_model(f, k))
-                    .collect::<Result<_>>()?;
+            if let Some(m) = &models {
+                m.fill(w)?;
             }
             bar.inc(w.frames.len() as u64);
             Ok(())
@@ -1093,14 +1092,14 @@ impl Args {
         outputs.commit()
     }
 
-    /// The writer of `-o` into `slot`'s temporary (a PDB output starts
-    /// with the topology's header).
+    /// The writer of `-o` into `slot`'s temporary (a PDB or mmCIF output
+    /// starts with its `models`' header).
     fn trajectory_sink<'a>(
         &self,
         outputs: &'a mut Outputs,
         slot: crate::output::Slot,
         f: traj::OutFormat,
-        top: &Loaded,
+        models: Option<&traj::Models<'_>>,
     ) -> Result<traj::Sink<'a>> {
         let p = self.output.as_deref().unwrap_or(Path::new("-"));
         let file = outputs.seekable(slot).ok_or_else(|| {
@@ -1110,8 +1109,8 @@ impl Args {
             ))
         })?;
         let mut sink = traj::Sink::new(f, file, p);
-        if f == traj::OutFormat::Pdb {
-            sink.put(&top.pdb_header())?;
+        if let Some(m) = models {
+            sink.put(&m.header())?;
         }
         Ok(sink)
     }

@@ -171,8 +171,8 @@ pub struct Window {
     pub index: Vec<usize>,
     /// The frames.
     pub frames: Vec<Frame>,
-    /// The frames as text, for a multi-model PDB output (filled by the
-    /// fitting stage, which holds the topology).
+    /// The frames as text, for a multi-model PDB or mmCIF output (filled
+    /// by the fitting stage, which holds the topology: [`Models::fill`]).
     pub text: Vec<String>,
 }
 
@@ -193,46 +193,54 @@ pub enum Sink<'a> {
     Dcd(rottraj::DcdWriter<&'a mut BufWriter<File>>),
     /// GROMACS TRR (single precision, positions and box).
     Trr(rottraj::TrrWriter<&'a mut BufWriter<File>>),
-    /// Multi-model PDB: the window's text, as the fitting stage wrote it.
-    Pdb {
+    /// Multi-model PDB or mmCIF: the window's text, as the fitting stage
+    /// wrote it ([`Models`]).
+    Text {
         /// The temporary file.
         file: &'a mut BufWriter<File>,
         /// The output's name, for messages.
         path: std::path::PathBuf,
+        /// What ends the file (PDB `END`, the mmCIF loop's `#`).
+        end: &'static str,
     },
 }
 
-/// What `-o` writes: a trajectory format, or multi-model PDB.
+/// What `-o` writes: a trajectory format, or multi-model PDB or mmCIF.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum OutFormat {
     /// XTC, TRR or DCD.
     Traj(rottraj::Format),
     /// One MODEL a frame (the topology must be PDB).
     Pdb,
+    /// One `_atom_site` model a frame (`pdbx_PDB_model_num`), from any
+    /// topology.
+    Cif,
 }
 
 /// The format of output `p` for a topology of format `top`, checked
 /// before any work.
 ///
 /// # Errors
-/// Status 2 for `-`, mmCIF, a `.gz` name, PDB from a non-PDB topology or
-/// an unknown extension.
+/// Status 2 for `-`, a `.gz` name, PDB from a non-PDB topology, another
+/// structure format or an unknown extension.
 pub fn out_format(p: &Path, top: crate::structure::Format) -> Result<OutFormat> {
     use crate::structure::Format as S;
     if crate::output::is_std(p) {
         return Err(Error::input(
-            "-o -: an aligned trajectory is written to a file (.xtc, .trr, .dcd or, from a PDB \
-             topology, multi-model .pdb), not to standard output",
+            "-o -: an aligned trajectory is written to a file (.xtc, .trr, .dcd, multi-model \
+             .cif or, from a PDB topology, multi-model .pdb), not to standard output",
         ));
     }
     let gz = p.extension().is_some_and(|e| e.eq_ignore_ascii_case("gz"));
     match S::from_path(p) {
         Some(S::Pdb) if !gz && top == S::Pdb => Ok(OutFormat::Pdb),
+        Some(S::Cif) if !gz => Ok(OutFormat::Cif),
         Some(_) => Err(Error::input(format!(
-            "{}: an aligned trajectory is written as .xtc, .trr, .dcd or (from a PDB topology) \
-             multi-model .pdb; multi-model mmCIF, other structure formats and .gz are not \
-             supported",
-            p.display()
+            "{}: an aligned trajectory is written as .xtc, .trr, .dcd, multi-model .cif or \
+             (from a PDB topology) multi-model .pdb; other structure formats, multi-model PDB \
+             from a {} topology and .gz are not supported",
+            p.display(),
+            top.name()
         ))),
         None => rottraj::Format::from_path(p)
             .map(OutFormat::Traj)
@@ -255,18 +263,27 @@ impl<'a> Sink<'a> {
                 Self::Dcd(rottraj::DcdWriter::new(file, p, o.byte_order))
             }
             OutFormat::Traj(rottraj::Format::Trr) => Self::Trr(rottraj::TrrWriter::new(file, p)),
-            OutFormat::Pdb => Self::Pdb { file, path },
+            OutFormat::Pdb => Self::Text {
+                file,
+                path,
+                end: "END\n",
+            },
+            OutFormat::Cif => Self::Text {
+                file,
+                path,
+                end: "#\n",
+            },
         }
     }
 
-    /// Writes `text` (PDB only: the header, the final `END`).
+    /// Writes `text` (multi-model text only: the header, the end).
     ///
     /// # Errors
     /// Status 1 naming the output.
     pub fn put(&mut self, text: &str) -> Result {
         use std::io::Write as _;
         match self {
-            Self::Pdb { file, path } => file
+            Self::Text { file, path, .. } => file
                 .write_all(text.as_bytes())
                 .map_err(|e| Error::io(format!("{}: {e}", path.display()))),
             _ => Ok(()),
@@ -304,11 +321,12 @@ impl<'a> Sink<'a> {
             Self::Trr(w) => frames
                 .iter()
                 .try_for_each(|f| w.write_frame(f).map_err(bad)),
-            Self::Pdb { .. } => text.iter().try_for_each(|t| self.put(t)),
+            Self::Text { .. } => text.iter().try_for_each(|t| self.put(t)),
         }
     }
 
-    /// Completes the file (DCD: the header's frame count).
+    /// Completes the file (DCD: the header's frame count; PDB and mmCIF:
+    /// their end).
     ///
     /// # Errors
     /// Status 1 when it cannot be written.
@@ -317,8 +335,146 @@ impl<'a> Sink<'a> {
             // The Outputs slot flushes these.
             Self::Xtc { .. } | Self::Trr(_) => Ok(()),
             Self::Dcd(w) => w.finish().map(drop).map_err(|e| Error::io(e.to_string())),
-            mut pdb @ Self::Pdb { .. } => pdb.put("END\n"),
+            mut text @ Self::Text { end, .. } => text.put(end),
         }
+    }
+}
+
+/// The text of a multi-model output, one model a frame, made by the
+/// fitting stage: PDB through the topology's own edit path
+/// ([`Loaded::pdb_model`]), mmCIF as [`AtomSite`] rows.
+pub enum Models<'a> {
+    /// MODEL records of a PDB topology.
+    Pdb(&'a Loaded),
+    /// `_atom_site` models of any topology.
+    Cif(AtomSite),
+}
+
+impl<'a> Models<'a> {
+    /// The models of output format `f` (`None` for a trajectory format).
+    pub fn new(f: OutFormat, top: &'a Loaded) -> Option<Self> {
+        match f {
+            OutFormat::Pdb => Some(Self::Pdb(top)),
+            OutFormat::Cif => Some(Self::Cif(AtomSite::new(top))),
+            OutFormat::Traj(_) => None,
+        }
+    }
+
+    /// What the file starts with: the PDB topology's header records, or
+    /// the mmCIF data block and its `_atom_site` loop header.
+    pub fn header(&self) -> String {
+        match self {
+            Self::Pdb(top) => top.pdb_header(),
+            Self::Cif(a) => a.header(),
+        }
+    }
+
+    /// Each frame of `w` (moved) as one model of the output, into `w.text`
+    /// (mmCIF frames formatted in parallel).
+    ///
+    /// # Errors
+    /// Status 2 for a position the format cannot hold.
+    pub fn fill(&self, w: &mut Window) -> Result {
+        use rayon::prelude::*;
+        let frames = w.frames.iter().zip(&w.index);
+        w.text = match self {
+            Self::Pdb(top) => frames.map(|(f, &k)| top.pdb_model(f, k)).collect(),
+            Self::Cif(a) => (w.frames.par_iter().zip(&w.index))
+                .map(|(f, &k)| a.model(f, k))
+                .collect::<Result<_>>(),
+        }?;
+        Ok(())
+    }
+}
+
+/// A multi-model mmCIF of a trajectory: one `_atom_site` loop (the items
+/// `rot assemble` writes from PDB), each frame
+/// a model (`pdbx_PDB_model_num` k + 1 for frame k) of every topology atom,
+/// its identity from the one structure model (PDB, mmCIF or GRO: chain,
+/// residue, name, alternate location, element, occupancy, B; label items
+/// as the author's, as `rot assemble` builds mmCIF from PDB) and its
+/// position at 0.001 Å. Each row's text but the position and the model is
+/// made once.
+pub struct AtomSite {
+    /// The data block's name (the topology's file stem).
+    name: String,
+    /// Each atom's row before its coordinates, after them up to the
+    /// model number, and after that.
+    rows: Vec<[String; 3]>,
+}
+
+impl AtomSite {
+    /// The rows of the atoms of topology `top`, in frame order.
+    pub fn new(top: &Loaded) -> Self {
+        use crate::assemble::cif_value as v;
+        let stem = top.path.file_stem().map(|s| s.to_string_lossy());
+        let name = stem
+            .unwrap_or_default()
+            .replace(|c: char| !c.is_ascii_graphic(), "_");
+        let or = |s: &str, none: &'static str| if s.is_empty() { none.into() } else { v(s) };
+        let num = |x: Option<f64>| x.map_or("?".into(), |x| crate::structure::decimal(x, 2));
+        let rows = top.atoms.iter().enumerate().map(|(j, a)| {
+            let group = match (a.record.as_str(), a.polymer) {
+                ("", true) => "ATOM",
+                ("", false) => "HETATM",
+                (r, _) => r,
+            };
+            let (chain, res) = (or(&a.chain, "."), or(&a.resnum, "."));
+            let name = or(&a.name, "?");
+            let comp = or(&a.resname, "?");
+            let head = format!(
+                "{group} {} {} {name} {} {comp} {chain} {res} {} ",
+                j + 1,
+                or(&a.element, "?"),
+                or(&a.altloc, "."),
+                or(&a.icode, "?"),
+            );
+            let (occupancy, b) = (num(a.occupancy), num(a.b_iso));
+            let tail = format!(" {occupancy} {b} ? {res} {comp} {chain} {name} ");
+            [head, tail, format!(" {comp}\n")]
+        });
+        Self {
+            name: if name.is_empty() {
+                "trajectory".into()
+            } else {
+                name
+            },
+            rows: rows.collect(),
+        }
+    }
+
+    /// The data block and the loop's header.
+    fn header(&self) -> String {
+        let mut s = format!("data_{}\n#\nloop_\n", self.name);
+        for t in crate::assemble::FROM_PDB_TAGS {
+            s += &format!("_atom_site.{t}\n");
+        }
+        s
+    }
+
+    /// Frame `f` (number `k`) as model k + 1.
+    ///
+    /// # Errors
+    /// Status 2 for a coordinate that is not finite.
+    fn model(&self, f: &Frame, k: usize) -> Result<String> {
+        let model = (k + 1).to_string();
+        let mut b = Vec::with_capacity(self.rows.len() * 100);
+        for (j, ([head, tail, end], p)) in self.rows.iter().zip(&f.positions).enumerate() {
+            b.extend_from_slice(head.as_bytes());
+            for (i, &x) in p.iter().enumerate() {
+                if !x.is_finite() {
+                    return Err(Error::input(format!("frame {k}: atom {j} is not finite")));
+                }
+                if i > 0 {
+                    b.push(b' ');
+                }
+                crate::structure::push_decimal(&mut b, f64::from(x), 3);
+            }
+            b.extend_from_slice(tail.as_bytes());
+            b.extend_from_slice(model.as_bytes());
+            b.extend_from_slice(end.as_bytes());
+        }
+        String::from_utf8(b).map_err(|e| Error::io(format!("internal error: {e}")))
     }
 }
 

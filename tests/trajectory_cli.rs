@@ -792,7 +792,7 @@ fn device_gpu_gives_the_cpu_numbers() {
 }
 
 #[test]
-fn multi_model_pdb_output_from_a_pdb_topology() {
+fn multi_model_pdb_and_mmcif_output() {
     let sys = system("traj-pdb-out");
     // The GRO topology as PDB (no chain), with a header record.
     let gro = std::fs::read_to_string(&sys.gro).unwrap();
@@ -841,15 +841,89 @@ fn multi_model_pdb_output_from_a_pdb_topology() {
             );
         }
     }
-    // From a GRO topology, or as mmCIF: refused before any work.
-    let cif = sys.path("fit.cif");
+    // PDB from a GRO topology, or gzipped mmCIF: refused before any work.
     let gro = sys.top();
-    for (t, o) in [(gro.as_str(), out.as_str()), (top.as_str(), cif.as_str())] {
+    let gz = sys.path("fit.cif.gz");
+    for (t, o) in [(gro.as_str(), out.as_str()), (top.as_str(), gz.as_str())] {
         let (code, _, err) = rot(
             &words(&format!("superpose --ensemble {input} --top {t} -o {o}")),
             "",
         );
         assert_eq!(code, 2, "{err}");
         assert!(err.contains("multi-model"), "{err}");
+    }
+    assert!(!Path::new(&gz).exists());
+    multi_model_cif_output(&sys, &top, &frames);
+}
+
+/// Every model of `path` as gemmi reads it: `[[number, [[chain, residue
+/// number, residue name, atom name, x, y, z], ...]], ...]`.
+const GEMMI_MODELS: &str = r#"
+import sys, json, gemmi
+st = gemmi.read_structure(sys.argv[1])
+print(json.dumps([[m.num, [[ch.name, r.seqid.num, r.name, a.name, a.pos.x, a.pos.y, a.pos.z]
+                           for ch in m for r in ch for a in r]] for m in st]))
+"#;
+
+fn gemmi_models(path: &str) -> serde_json::Value {
+    let o = std::process::Command::new("python3")
+        .args(["-c", GEMMI_MODELS, path])
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    json(&String::from_utf8_lossy(&o.stdout))
+}
+
+/// Multi-model mmCIF output (`pdbx_PDB_model_num`) from a PDB, a GRO and
+/// an mmCIF topology, read back by gemmi: one model a frame, numbered from
+/// 1, every atom, the PDB output's atoms and coordinates (from the PDB
+/// topology), the fitted DCD frames' positions within the 0.001 Å written.
+fn multi_model_cif_output(sys: &System, pdb_top: &str, fitted: &[Frame]) {
+    if !common::have_gemmi() {
+        return;
+    }
+    let input = sys.path("md.dcd");
+    let pdb = gemmi_models(&sys.path("fit.pdb"));
+    let gro = sys.top();
+    let from_pdb = sys.path("fit.cif");
+    // An mmCIF topology: the first model of the mmCIF written from PDB.
+    let tops = [(pdb_top, from_pdb.clone()), (&gro, sys.path("fit-gro.cif"))];
+    let tops = tops
+        .into_iter()
+        .chain([(&*from_pdb, sys.path("fit-cif.cif"))]);
+    for (top, out) in tops {
+        ok_json(&format!(
+            "superpose --ensemble {input} --top {top} -o {out} --json"
+        ));
+        let models = gemmi_models(&out);
+        let models = models.as_array().unwrap();
+        assert_eq!(models.len(), FRAMES, "{out}");
+        for (k, (m, f)) in models.iter().zip(fitted).enumerate() {
+            assert_eq!(m[0], k + 1, "{out}");
+            let atoms = m[1].as_array().unwrap();
+            assert_eq!(atoms.len(), ATOMS, "{out} model {}", k + 1);
+            for (i, (a, p)) in atoms.iter().zip(&f.positions).enumerate() {
+                let name = if i % 2 == 0 { "CA" } else { "CB" };
+                assert_eq!(
+                    (&a[1], &a[2], &a[3]),
+                    (&(i / 2 + 1).into(), &"ALA".into(), &name.into())
+                );
+                let d = (0..3)
+                    .map(|j| (f64::from(p[j]) - a[4 + j].as_f64().unwrap()).abs())
+                    .fold(0.0, f64::max);
+                assert!(
+                    d < 1e-3,
+                    "{out} model {} atom {i}: {d} Å from the DCD output",
+                    k + 1
+                );
+            }
+        }
+        if top == pdb_top {
+            assert_eq!(
+                &models[..],
+                pdb.as_array().unwrap(),
+                "{out} and the PDB output"
+            );
+        }
     }
 }

@@ -803,7 +803,7 @@ fn write_strand_list(
 }
 
 /// A CIF value: bare when it can be, quoted otherwise.
-fn cif_value(s: &str) -> String {
+pub(crate) fn cif_value(s: &str) -> String {
     let s = s.trim();
     if s.is_empty() {
         return "?".into();
@@ -822,7 +822,8 @@ fn cif_value(s: &str) -> String {
     }
 }
 
-const FROM_PDB_TAGS: [&str; 21] = [
+/// The `_atom_site` items of an mmCIF built from atom records, in row order.
+pub(crate) const FROM_PDB_TAGS: [&str; 21] = [
     "group_PDB",
     "id",
     "type_symbol",
