@@ -15,7 +15,9 @@ trajectory repeats them, each copy turned by a random rotation and jittered,
 so that every frame needs its own fit. Times are the best of REPEAT runs,
 wall clock, each tool as its own process, with the CPU time (user + system
 of all its threads) of that run beside it; ratios are to rot in the same
-run. Usage: python3 benches/trajectory/compare.py [--repeat N]
+run, with the load average before and after (on a loaded machine the
+wall-clock ratios follow the CPU ones). Usage: python3
+benches/trajectory/compare.py [--repeat N]
 (build `cargo build --release` first; OMP_WAIT_POLICY=PASSIVE for mdtraj).
 """
 
@@ -133,6 +135,7 @@ def main():
         sys.exit(f"{ROT} missing: cargo build --release")
     work = Path(tempfile.mkdtemp(prefix="rot-traj-bench-"))
     make_inputs(data_dir(), work)
+    load_before = os.getloadavg()
     py = sys.executable
     rot_align = [str(ROT), "superpose", "--ensemble", "X.xtc", "--top", "X.gro",
                  "-o", "Y_rot.xtc", "--device", "cpu"]
@@ -154,6 +157,8 @@ def main():
     t = best([py, "-c", MDTRAJ_MATRIX, "ca.gro", "ca1000.xtc", "mdtraj.t"], args.repeat, cwd=work)
     rows.append(("", "mdtraj md.rmsd (row by row)", t, t_m))
     inner["mdtraj md.rmsd (row by row)"] = min_time(work / "mdtraj.t")
+    load = ", ".join(f"{a[0]:.1f}" for a in (load_before, os.getloadavg()))
+    print(f"load average (1 min) before and after the timed runs, {os.cpu_count()} CPUs: {load}\n")
     print(f"| job | tool | wall (best of {args.repeat}) | × rot | CPU (user+sys) | × rot |")
     print("|---|---|---:|---:|---:|---:|")
     for job, tool, (t, c), (bt, bc) in rows:
