@@ -451,6 +451,13 @@ fn bad_trajectories_are_status_2_naming_file_and_frame_with_no_output() {
         &format!("superpose --ensemble {cut} --top {top} -o {out}"),
         &needles,
     );
+    // Nor a multi-model mmCIF of the frames before the damage.
+    let cif = sys.path("out.cif");
+    refused(
+        &sys,
+        &format!("superpose --ensemble {cut} --top {top} -o {cif}"),
+        &needles,
+    );
     let npy = sys.path("m.npy");
     refused(
         &sys,
