@@ -16,6 +16,8 @@ use rayon::prelude::*;
 use rotcore::{Correlation, Rounding};
 use std::sync::OnceLock;
 
+mod gram;
+
 /// Atoms per `f32` block before its sums are added into `f64`.
 const BLOCK: usize = 512;
 
@@ -591,26 +593,31 @@ fn stack<T: Element>(frames: &[[T; 3]], atoms: usize, w: &Weights) -> (Vec<[T; 3
     (xt, inner)
 }
 
-/// Xᵀ in the type the GEMM takes.
-#[derive(Clone, Copy)]
+/// Xᵀ in the type the GEMM takes: f32 in panels for the AVX2 kernel
+/// where the CPU has it, else as stacked for matrixmultiply.
 enum Gram<'a> {
     F32(&'a [f32]),
     F64(&'a [f64]),
+    Panels(gram::Panels),
 }
 
 impl<'a> Gram<'a> {
-    fn of<T: Element>(xt: &'a [[T; 3]]) -> Self {
+    fn of<T: Element>(xt: &'a [[T; 3]], atoms: usize) -> Self {
         match (T::as_f32(xt), T::as_f64(xt)) {
-            (Some(v), _) => Self::F32(v.as_flattened()),
+            (Some(v), _) => {
+                let v = v.as_flattened();
+                gram::Panels::new(v, atoms).map_or(Self::F32(v), Self::Panels)
+            }
             (None, Some(v)) => Self::F64(v.as_flattened()),
             (None, None) => unreachable!("an Element is f32 or f64"),
         }
     }
     /// [`band_products`] in the stored type.
-    fn band(self, atoms: usize, rows: core::ops::Range<usize>) -> Vec<f64> {
+    fn band(&self, atoms: usize, rows: core::ops::Range<usize>) -> Vec<f64> {
         match self {
             Self::F32(v) => band_products(v, atoms, rows),
             Self::F64(v) => band_products(v, atoms, rows),
+            Self::Panels(p) => p.band(rows),
         }
     }
 }
@@ -749,7 +756,7 @@ pub(crate) fn rmsd_matrix<T: Element>(
 ) -> RmsdMatrix {
     let f = frames.len() / atoms;
     let (xt, inner) = stack(frames, atoms, w);
-    let x = Gram::of(&xt);
+    let x = Gram::of(&xt, atoms);
     let rounding = gram_rounding::<T>(atoms);
     let sets: Vec<OnceLock<CentredSet>> = (0..f).map(|_| OnceLock::new()).collect();
     let set = |i: usize| {

@@ -1,0 +1,140 @@
+//! The f32 matrix product X·Xᵀ of the RMSD matrix on AVX2 + FMA: Xᵀ
+//! repacked once into panels of [`NR`] columns, then 4 × 16 tiles of the
+//! product in eight vector accumulators, each element summed in f32 over
+//! [`GRAM_BLOCK`] atoms in order (one fused rounding an atom) and the
+//! block added into the tile's f64 sums in registers' reach — the rounding
+//! model of `band_products` (matrixmultiply's GEMM a block, the blocks
+//! added in f64, which stays the portable path), without a GEMM call, its
+//! packing and an f64 pass over the whole band every block.
+
+use super::GRAM_BLOCK;
+use core::ops::Range;
+use rayon::prelude::*;
+
+/// Columns of X·Xᵀ a tile and a panel (two vectors of eight f32).
+const NR: usize = 16;
+/// Rows of X·Xᵀ a tile (one broadcast each); divides [`NR`], so a tile's
+/// rows starting at a multiple of `MR` lie in one panel.
+const MR: usize = 4;
+/// Atoms a pass over one column panel (its 8 KiB stay in L1 while every
+/// row group of the band reads them); a multiple of [`GRAM_BLOCK`], so the
+/// blocks start at multiples of it as in `band_products`.
+const KC: usize = 8 * GRAM_BLOCK;
+
+/// Xᵀ (`atoms` rows of w = 3F values) in panels of [`NR`] columns: panel
+/// p holds, atom after atom, columns NR·p..NR·p + NR (zeros past w).
+pub(super) struct Panels {
+    v: Vec<f32>,
+    atoms: usize,
+    w: usize,
+}
+
+impl Panels {
+    /// The panels of `xt` where the CPU has AVX2 and FMA; `None` otherwise.
+    pub(super) fn new(xt: &[f32], atoms: usize) -> Option<Self> {
+        if !super::avx2_fma() || atoms == 0 {
+            return None;
+        }
+        let w = xt.len() / atoms;
+        let mut v = vec![0.0f32; w.div_ceil(NR) * atoms * NR];
+        v.par_chunks_mut(atoms * NR)
+            .enumerate()
+            .for_each(|(p, panel)| {
+                let (c0, n) = (p * NR, NR.min(w - p * NR));
+                for (a, row) in panel.chunks_exact_mut(NR).enumerate() {
+                    row[..n].copy_from_slice(&xt[a * w + c0..][..n]);
+                }
+            });
+        Some(Self { v, atoms, w })
+    }
+
+    /// The values of column `c` of Xᵀ from atom `k0` on, `NR` apart.
+    fn column(&self, c: usize, k0: usize) -> &[f32] {
+        &self.v[((c / NR) * self.atoms + k0) * NR + c % NR..]
+    }
+
+    /// The products of columns `rows` of Xᵀ with columns `rows.start..w`,
+    /// row-major f64 as `band_products` (`rows.start` a multiple of
+    /// [`MR`]).
+    pub(super) fn band(&self, rows: Range<usize>) -> Vec<f64> {
+        debug_assert_eq!(rows.start % MR, 0);
+        let (h, cols) = (rows.len(), self.w - rows.start);
+        let p0 = rows.start / NR;
+        let panels = self.w.div_ceil(NR) - p0;
+        let groups = h.div_ceil(MR);
+        let mut tiles = vec![[0.0f64; MR * NR]; groups * panels];
+        for k0 in (0..self.atoms).step_by(KC) {
+            let len = KC.min(self.atoms - k0);
+            for p in 0..panels {
+                let b = &self.column((p0 + p) * NR, k0)[..NR * len];
+                for g in 0..groups {
+                    let a = &self.column(rows.start + g * MR, k0)[..NR * (len - 1) + MR];
+                    // SAFETY: `new` found AVX2 and FMA; `a` and `b` hold
+                    // the values `tile` reads for `len` atoms.
+                    unsafe { tile(a, b, len, &mut tiles[g * panels + p]) };
+                }
+            }
+        }
+        let skip = rows.start - p0 * NR;
+        let mut out = vec![0.0; h * cols];
+        for (i, row) in out.chunks_exact_mut(cols).enumerate() {
+            for (j, e) in row.iter_mut().enumerate() {
+                let c = skip + j;
+                *e = tiles[(i / MR) * panels + c / NR][(i % MR) * NR + c % NR];
+            }
+        }
+        out
+    }
+}
+
+/// `c` (MR × NR, row-major f64) += Σ over `len` atoms of a[..MR] b[..NR]ᵀ
+/// (atom s: `a[NR s..]`, `b[NR s..]`), each element summed in f32 over
+/// [`GRAM_BLOCK`] atoms in order, then added in f64.
+///
+/// # Safety
+/// The CPU has AVX2 and FMA; `a.len() ≥ NR (len − 1) + MR`,
+/// `b.len() ≥ NR len`.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2,fma")]
+unsafe fn tile(a: &[f32], b: &[f32], len: usize, c: &mut [f64; MR * NR]) {
+    use core::arch::x86_64::{
+        _mm256_add_pd, _mm256_broadcast_ss, _mm256_castps256_ps128, _mm256_cvtps_pd,
+        _mm256_extractf128_ps, _mm256_fmadd_ps, _mm256_loadu_pd, _mm256_loadu_ps,
+        _mm256_setzero_ps, _mm256_storeu_pd,
+    };
+    debug_assert!(len > 0 && a.len() >= NR * (len - 1) + MR && b.len() >= NR * len);
+    let (pa, pb) = (a.as_ptr(), b.as_ptr());
+    let mut k = 0;
+    while k < len {
+        let end = (k + GRAM_BLOCK).min(len);
+        let mut acc = [_mm256_setzero_ps(); 2 * MR];
+        for s in k..end {
+            // SAFETY: s < len, so NR s + 16 ≤ b.len() and NR s + MR ≤ a.len().
+            let (b0, b1) = unsafe { (_mm256_loadu_ps(pb.add(NR * s)), _mm256_loadu_ps(pb.add(NR * s + 8))) };
+            for i in 0..MR {
+                // SAFETY: as above.
+                let x = unsafe { _mm256_broadcast_ss(&*pa.add(NR * s + i)) };
+                acc[2 * i] = _mm256_fmadd_ps(x, b0, acc[2 * i]);
+                acc[2 * i + 1] = _mm256_fmadd_ps(x, b1, acc[2 * i + 1]);
+            }
+        }
+        for (j, v) in acc.iter().enumerate() {
+            let lo = _mm256_cvtps_pd(_mm256_castps256_ps128(*v));
+            let hi = _mm256_cvtps_pd(_mm256_extractf128_ps::<1>(*v));
+            let out = &mut c[8 * j..8 * j + 8];
+            // SAFETY: `out` is eight f64s, the two unaligned stores' span.
+            unsafe {
+                let p = out.as_mut_ptr();
+                _mm256_storeu_pd(p, _mm256_add_pd(_mm256_loadu_pd(p), lo));
+                _mm256_storeu_pd(p.add(4), _mm256_add_pd(_mm256_loadu_pd(p.add(4)), hi));
+            }
+        }
+        k = end;
+    }
+}
+
+/// No vector kernel off x86-64 ([`Panels::new`] returns `None` there).
+#[cfg(not(target_arch = "x86_64"))]
+unsafe fn tile(_: &[f32], _: &[f32], _: usize, _: &mut [f64; MR * NR]) {
+    unreachable!("Panels::new needs AVX2 and FMA")
+}
