@@ -286,7 +286,18 @@ pub(crate) fn score_with<'s>(
     rounding: Rounding,
     sets: impl FnOnce() -> (&'s CentredSet, &'s CentredSet),
 ) -> f64 {
-    let (msd, _) = corr.msd();
+    settle(corr, corr.msd().0, rounding, sets)
+}
+
+/// [`score_with`] from the mean square `msd` of `corr`'s λ₁: it stands
+/// where the trust rule under `rounding` lets it, else the pair is
+/// rescored from its sets.
+pub(crate) fn settle<'s>(
+    corr: &Correlation,
+    msd: f64,
+    rounding: Rounding,
+    sets: impl FnOnce() -> (&'s CentredSet, &'s CentredSet),
+) -> f64 {
     if corr.trusts(msd, rounding) {
         msd
     } else {

@@ -6,7 +6,7 @@
 #![allow(unsafe_code)]
 
 use super::centred::{
-    centred, centroid, fit_pair, frame_fit, rescore, score_pair, score_with, trusted_msd,
+    centred, centroid, fit_pair, frame_fit, rescore, score_pair, score_with, settle, trusted_msd,
     CentredSet, Stored,
 };
 use super::input::{all_finite, Element, Weights};
@@ -17,6 +17,7 @@ use rotcore::{Correlation, Rounding};
 use std::sync::OnceLock;
 
 mod gram;
+mod qcp;
 
 /// Atoms per `f32` block before its sums are added into `f64`.
 const BLOCK: usize = 512;
@@ -773,15 +774,18 @@ pub(crate) fn rmsd_matrix<T: Element>(
         };
         (first..last)
             .map(|i| {
-                let values: Vec<f64> = (i + 1..f)
-                    .map(|j| {
-                        let corr = Correlation {
-                            m: [0, 1, 2].map(|p| [0, 1, 2].map(|q| at(i, j, p, q))),
-                            inner: inner[i] + inner[j],
-                            weight_sum: w.sum,
-                        };
-                        score_with(&corr, rounding, || (set(i), set(j))).sqrt()
+                let corrs: Vec<Correlation> = (i + 1..f)
+                    .map(|j| Correlation {
+                        m: [0, 1, 2].map(|p| [0, 1, 2].map(|q| at(i, j, p, q))),
+                        inner: inner[i] + inner[j],
+                        weight_sum: w.sum,
                     })
+                    .collect();
+                let values: Vec<f64> = corrs
+                    .iter()
+                    .zip(qcp::msds(&corrs))
+                    .zip(i + 1..f)
+                    .map(|((c, msd), j)| settle(c, msd, rounding, || (set(i), set(j))).sqrt())
                     .collect();
                 progress(values.len());
                 (i, values)

@@ -110,7 +110,12 @@ unsafe fn tile(a: &[f32], b: &[f32], len: usize, c: &mut [f64; MR * NR]) {
         let mut acc = [_mm256_setzero_ps(); 2 * MR];
         for s in k..end {
             // SAFETY: s < len, so NR s + 16 ≤ b.len() and NR s + MR ≤ a.len().
-            let (b0, b1) = unsafe { (_mm256_loadu_ps(pb.add(NR * s)), _mm256_loadu_ps(pb.add(NR * s + 8))) };
+            let (b0, b1) = unsafe {
+                (
+                    _mm256_loadu_ps(pb.add(NR * s)),
+                    _mm256_loadu_ps(pb.add(NR * s + 8)),
+                )
+            };
             for i in 0..MR {
                 // SAFETY: as above.
                 let x = unsafe { _mm256_broadcast_ss(&*pa.add(NR * s + i)) };
@@ -137,4 +142,59 @@ unsafe fn tile(a: &[f32], b: &[f32], len: usize, c: &mut [f64; MR * NR]) {
 #[cfg(not(target_arch = "x86_64"))]
 unsafe fn tile(_: &[f32], _: &[f32], _: usize, _: &mut [f64; MR * NR]) {
     unreachable!("Panels::new needs AVX2 and FMA")
+}
+
+#[cfg(test)]
+mod tests {
+    use super::super::band_products;
+    use super::*;
+
+    #[test]
+    fn tiles_give_the_blocked_gemms_sums() {
+        // Xᵀ of 7 frames (21 columns: a partial last panel) over atom
+        // counts around the block and pass sizes: every band, from every
+        // row start a multiple of MR, equals matrixmultiply's blocked GEMM
+        // (the same f32 sums of 16 atoms in order, added in f64) to the
+        // last bits, and the f64 product of the stored values within the
+        // rounding model (16 ε32 Σ|x||y| an element).
+        let mut x = 0x2545_f491_4f6c_dd1du64;
+        for atoms in [1, 15, 16, 17, 127, 128, 129, 300] {
+            let w = 21;
+            #[allow(clippy::cast_precision_loss, clippy::cast_possible_truncation)]
+            let xt: Vec<f32> = (0..atoms * w)
+                .map(|_| {
+                    x ^= x << 13;
+                    x ^= x >> 7;
+                    x ^= x << 17;
+                    ((x >> 40) as f32 / (1u32 << 24) as f32 - 0.5) * 40.0
+                })
+                .collect();
+            let Some(panels) = Panels::new(&xt, atoms) else {
+                return; // no AVX2 + FMA: matrixmultiply is the only path
+            };
+            for start in (0..w).step_by(MR) {
+                for end in [start + 1, (start + 6).min(w), w] {
+                    let (got, want) = (
+                        panels.band(start..end),
+                        band_products(&xt, atoms, start..end),
+                    );
+                    let cols = w - start;
+                    for (e, (g, m)) in got.iter().zip(&want).enumerate() {
+                        let (r, c) = (start + e / cols, start + e % cols);
+                        let (exact, size) = (0..atoms).fold((0.0, 0.0), |(s, a), k| {
+                            let p = f64::from(xt[k * w + r]) * f64::from(xt[k * w + c]);
+                            (s + p, a + p.abs())
+                        });
+                        let bound = 16.0 * f64::from(f32::EPSILON) * size;
+                        assert!(
+                            (g - m).abs() <= 1e-12 * size,
+                            "atoms {atoms} ({r}, {c}): {g} vs {m}"
+                        );
+                        assert!((g - exact).abs() <= bound, "atoms {atoms} ({r}, {c})");
+                    }
+                    assert_eq!(got.len(), want.len());
+                }
+            }
+        }
+    }
 }

@@ -1,0 +1,240 @@
+//! λ₁ of four pairs at once: rotcore's QCP Newton on the characteristic
+//! quartic of the key matrix (`Correlation::msd`), the same operations in
+//! the same order lane by lane (so the same bits; tested against it),
+//! written over four lanes for the compiler to vectorise (AVX2: four f64
+//! a vector, one division for four pairs a step). A lane it cannot settle
+//! — a trivial pair, a Newton step that is not finite or that does not
+//! settle — takes rotcore's scalar path (its Jacobi fallback).
+
+use core::ops::{Add, Div, Mul, Neg, Sub};
+use rotcore::Correlation;
+
+/// Pairs a step.
+const LANES: usize = 4;
+/// Newton steps before a lane is left to the scalar path (rotcore's).
+const NEWTON_STEPS: usize = 24;
+
+/// Four f64 lanes.
+#[derive(Clone, Copy)]
+struct V([f64; LANES]);
+
+/// The arithmetic the quartic needs, on one value or on four lanes.
+trait Lane:
+    Copy + Add<Output = Self> + Sub<Output = Self> + Mul<Output = Self> + Neg<Output = Self>
+{
+    fn splat(x: f64) -> Self;
+}
+
+impl Lane for f64 {
+    fn splat(x: f64) -> Self {
+        x
+    }
+}
+
+impl Lane for V {
+    #[inline(always)]
+    fn splat(x: f64) -> Self {
+        Self([x; LANES])
+    }
+}
+
+macro_rules! lanewise {
+    ($tr:ident, $f:ident, $op:tt) => {
+        impl $tr for V {
+            type Output = Self;
+            #[inline(always)]
+            fn $f(self, o: Self) -> Self {
+                Self(core::array::from_fn(|k| self.0[k] $op o.0[k]))
+            }
+        }
+    };
+}
+lanewise!(Add, add, +);
+lanewise!(Sub, sub, -);
+lanewise!(Mul, mul, *);
+lanewise!(Div, div, /);
+
+impl Neg for V {
+    type Output = Self;
+    #[inline(always)]
+    fn neg(self) -> Self {
+        Self(self.0.map(|x| -x))
+    }
+}
+
+/// rotcore's `det3`, term for term.
+#[inline(always)]
+fn det3<T: Lane>(m: &[[T; 3]; 3]) -> T {
+    m[0][0] * (m[1][1] * m[2][2] - m[1][2] * m[2][1])
+        - m[0][1] * (m[1][0] * m[2][2] - m[1][2] * m[2][0])
+        + m[0][2] * (m[1][0] * m[2][1] - m[1][1] * m[2][0])
+}
+
+/// rotcore's key matrix K(M) (ρ, λ, μ, ν) and `det4` by cofactors of
+/// the first row, term for term.
+#[inline(always)]
+fn det_key<T: Lane>(s: &[[T; 3]; 3]) -> T {
+    let (xx, xy, xz) = (s[0][0], s[0][1], s[0][2]);
+    let (yx, yy, yz) = (s[1][0], s[1][1], s[1][2]);
+    let (zx, zy, zz) = (s[2][0], s[2][1], s[2][2]);
+    let b = [
+        [xx + yy + zz, yz - zy, zx - xz, xy - yx],
+        [yz - zy, xx - yy - zz, xy + yx, zx + xz],
+        [zx - xz, xy + yx, -xx + yy - zz, yz + zy],
+        [xy - yx, zx + xz, yz + zy, -xx - yy + zz],
+    ];
+    let cofactor = |j: usize| {
+        let cols: [usize; 3] = core::array::from_fn(|k| if k < j { k } else { k + 1 });
+        let minor: [[T; 3]; 3] =
+            core::array::from_fn(|r| core::array::from_fn(|c| b[r + 1][cols[c]]));
+        let d = det3(&minor);
+        if j % 2 == 0 {
+            d
+        } else {
+            -d
+        }
+    };
+    b[0][0] * cofactor(0) + b[0][1] * cofactor(1) + b[0][2] * cofactor(2) + b[0][3] * cofactor(3)
+}
+
+/// The mean squares after the fit (λ₁ alone, as `Correlation::msd().0`)
+/// of every correlation, [`LANES`] at a time.
+pub(super) fn msds(c: &[Correlation]) -> Vec<f64> {
+    let (quads, rest) = c.as_chunks::<LANES>();
+    let mut out = Vec::with_capacity(c.len());
+    for q in quads {
+        out.extend(msd4(q));
+    }
+    out.extend(rest.iter().map(|c| c.msd().0));
+    out
+}
+
+/// Four mean squares: the vector Newton's, rotcore's where it left a lane.
+fn msd4(c: &[Correlation; LANES]) -> [f64; LANES] {
+    let lanes = newton4(c);
+    core::array::from_fn(|k| lanes[k].unwrap_or_else(|| c[k].msd().0))
+}
+
+/// The vector Newton's mean squares (`None`: a lane left to rotcore); the
+/// AVX2 build where the CPU has it.
+fn newton4(c: &[Correlation; LANES]) -> [Option<f64>; LANES] {
+    #[cfg(target_arch = "x86_64")]
+    if super::avx2_fma() {
+        // SAFETY: the CPU has AVX2 and FMA (detected in `avx2_fma`), the
+        // features `newton4_avx2` is compiled with.
+        return unsafe { newton4_avx2(c) };
+    }
+    newton4_lanes(c)
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2,fma")]
+fn newton4_avx2(c: &[Correlation; LANES]) -> [Option<f64>; LANES] {
+    newton4_lanes(c)
+}
+
+/// The lanes' Newton: each lane steps until its step is within 1e-9 of λ,
+/// takes one more (as rotcore does) and then stands still.
+#[inline(always)]
+#[allow(clippy::inline_always)]
+fn newton4_lanes(c: &[Correlation; LANES]) -> [Option<f64>; LANES] {
+    let m: [[V; 3]; 3] =
+        core::array::from_fn(|p| core::array::from_fn(|q| V(c.each_ref().map(|c| c.m[p][q]))));
+    let frob = V(c
+        .each_ref()
+        .map(|c| c.m.iter().flatten().map(|e| e * e).sum::<f64>()));
+    let c2 = V::splat(-2.0) * frob;
+    let c1 = V::splat(-8.0) * det3(&m);
+    let c0 = det_key(&m);
+    let inner = V(c.each_ref().map(|c| c.inner));
+    let mut l = V::splat(0.5) * inner;
+    // 0: stepping; 1: one last step; 2: λ found; 3: left to rotcore.
+    let mut state = [0u8; LANES];
+    let mut lambda = [0.0f64; LANES];
+    for it in 0..=NEWTON_STEPS {
+        let l2 = l * l;
+        let p = (l2 + c2) * l2 + c1 * l + c0;
+        let dp = (V::splat(4.0) * l2 + V::splat(2.0) * c2) * l + c1;
+        let step = p / dp;
+        for k in 0..LANES {
+            let s = step.0[k];
+            match state[k] {
+                0 if it == NEWTON_STEPS || !s.is_finite() => state[k] = 3,
+                0 => {
+                    l.0[k] -= s;
+                    if s.abs() <= 1e-9 * l.0[k].abs() {
+                        state[k] = 1;
+                    }
+                }
+                1 => {
+                    lambda[k] = if s.is_finite() { l.0[k] - s } else { l.0[k] };
+                    state[k] = 2;
+                }
+                _ => {}
+            }
+        }
+        if state.iter().all(|s| *s >= 2) {
+            break;
+        }
+    }
+    core::array::from_fn(|k| {
+        let trivial = c[k].inner <= 0.0 || c[k].m.iter().flatten().all(|e| *e == 0.0);
+        (state[k] == 2 && !trivial)
+            .then(|| ((c[k].inner - 2.0 * lambda[k]) / c[k].weight_sum).max(0.0))
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn four_lanes_give_rotcores_bits() {
+        // Correlations of random sets (good, poor and near-perfect fits,
+        // a trivial one, a NaN): every lane equals rotcore's scalar msd.
+        let mut x = 0x9e37_79b9_7f4a_7c15u64;
+        let mut next = || {
+            x ^= x << 13;
+            x ^= x >> 7;
+            x ^= x << 17;
+            #[allow(clippy::cast_precision_loss)]
+            let u = (x >> 11) as f64 / (1u64 << 53) as f64;
+            2.0 * u - 1.0
+        };
+        let mut corrs = Vec::new();
+        for k in 0..203 {
+            let scale = [1.0, 1e3, 1e-3][k % 3];
+            let m = [0; 3].map(|_| [0; 3].map(|_| scale * next()));
+            // G ≥ 2 Σ|M| keeps λ₁ ≤ G/2, as for real sets; near-equality
+            // gives near-perfect fits.
+            let bound: f64 = 2.0 * m.iter().flatten().map(|e: &f64| e.abs()).sum::<f64>();
+            let inner = bound * (1.0 + [0.5, 1e-6, 0.0][k % 3] * next().abs());
+            corrs.push(Correlation {
+                m,
+                inner,
+                weight_sum: 50.0,
+            });
+        }
+        corrs[5].m = [[0.0; 3]; 3];
+        corrs[9].m[1][2] = f64::NAN;
+        let settled = corrs
+            .as_chunks::<LANES>()
+            .0
+            .iter()
+            .flat_map(newton4)
+            .filter(Option::is_some)
+            .count();
+        assert!(
+            settled >= 190,
+            "{settled} of 200 lanes settled by the vector Newton"
+        );
+        let got = msds(&corrs);
+        for (c, g) in corrs.iter().zip(&got) {
+            let want = c.msd().0;
+            assert!(
+                g.to_bits() == want.to_bits() || (g.is_nan() && want.is_nan()),
+                "{g} vs {want}"
+            );
+        }
+    }
+}
