@@ -75,12 +75,16 @@ impl Panels {
                 }
             }
         }
+        // Row-major, a tile row (16 columns) a copy.
         let skip = rows.start - p0 * NR;
         let mut out = vec![0.0; h * cols];
-        for (i, row) in out.chunks_exact_mut(cols).enumerate() {
-            for (j, e) in row.iter_mut().enumerate() {
-                let c = skip + j;
-                *e = tiles[(i / MR) * panels + c / NR][(i % MR) * NR + c % NR];
+        for (t, tile) in tiles.iter().enumerate() {
+            let (g, c0) = (t / panels, (t % panels) * NR);
+            let (lo, hi) = (c0.max(skip), (c0 + NR).min(skip + cols));
+            for i in 0..MR.min(h - g * MR) {
+                let r = g * MR + i;
+                out[r * cols + lo - skip..r * cols + hi - skip]
+                    .copy_from_slice(&tile[i * NR + lo - c0..i * NR + hi - c0]);
             }
         }
         out

@@ -115,8 +115,8 @@ fn msd4(c: &[Correlation; LANES]) -> [f64; LANES] {
     core::array::from_fn(|k| lanes[k].unwrap_or_else(|| c[k].msd().0))
 }
 
-/// The vector Newton's mean squares (`None`: a lane left to rotcore); the
-/// AVX2 build where the CPU has it.
+/// The vector Newton's mean squares (`None`: a lane left to rotcore):
+/// AVX2 where the CPU has it, else every lane to rotcore.
 fn newton4(c: &[Correlation; LANES]) -> [Option<f64>; LANES] {
     #[cfg(target_arch = "x86_64")]
     if super::avx2_fma() {
@@ -124,62 +124,84 @@ fn newton4(c: &[Correlation; LANES]) -> [Option<f64>; LANES] {
         // features `newton4_avx2` is compiled with.
         return unsafe { newton4_avx2(c) };
     }
-    newton4_lanes(c)
+    [None; LANES]
 }
 
+/// The quartic's coefficients of four pairs and the lanes' Newton: each
+/// lane steps until its step is within 1e-9 of λ, takes one more (as
+/// rotcore does) and then stands still; a lane whose step is not finite
+/// or that has not settled in [`NEWTON_STEPS`] is left to rotcore, as is
+/// a trivial pair.
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2,fma")]
 fn newton4_avx2(c: &[Correlation; LANES]) -> [Option<f64>; LANES] {
-    newton4_lanes(c)
-}
-
-/// The lanes' Newton: each lane steps until its step is within 1e-9 of λ,
-/// takes one more (as rotcore does) and then stands still.
-#[inline(always)]
-#[allow(clippy::inline_always)]
-fn newton4_lanes(c: &[Correlation; LANES]) -> [Option<f64>; LANES] {
+    use core::arch::x86_64::{
+        __m256d, _mm256_add_pd, _mm256_and_pd, _mm256_andnot_pd, _mm256_blendv_pd, _mm256_cmp_pd,
+        _mm256_div_pd, _mm256_movemask_pd, _mm256_mul_pd, _mm256_or_pd, _mm256_set1_pd,
+        _mm256_setzero_pd, _mm256_sub_pd, _CMP_EQ_OQ, _CMP_LE_OQ, _CMP_LT_OQ,
+    };
     let m: [[V; 3]; 3] =
         core::array::from_fn(|p| core::array::from_fn(|q| V(c.each_ref().map(|c| c.m[p][q]))));
     let frob = V(c
         .each_ref()
         .map(|c| c.m.iter().flatten().map(|e| e * e).sum::<f64>()));
-    let c2 = V::splat(-2.0) * frob;
-    let c1 = V::splat(-8.0) * det3(&m);
-    let c0 = det_key(&m);
-    let inner = V(c.each_ref().map(|c| c.inner));
-    let mut l = V::splat(0.5) * inner;
-    // 0: stepping; 1: one last step; 2: λ found; 3: left to rotcore.
-    let mut state = [0u8; LANES];
-    let mut lambda = [0.0f64; LANES];
+    // SAFETY: [f64; 4] and __m256d have the same size, any bits valid.
+    let v = |x: V| unsafe { core::mem::transmute::<[f64; LANES], __m256d>(x.0) };
+    let (c2, c1, c0) = (
+        v(V::splat(-2.0) * frob),
+        v(V::splat(-8.0) * det3(&m)),
+        v(det_key(&m)),
+    );
+    let sign = _mm256_set1_pd(-0.0);
+    let abs = |x: __m256d| _mm256_andnot_pd(sign, x);
+    let (zero, inf) = (_mm256_setzero_pd(), _mm256_set1_pd(f64::INFINITY));
+    let mut l = _mm256_mul_pd(_mm256_set1_pd(0.5), v(V(c.each_ref().map(|c| c.inner))));
+    let (mut stepping, mut last) = (_mm256_cmp_pd::<_CMP_EQ_OQ>(zero, zero), zero);
+    let (mut lambda, mut settled) = (zero, zero);
     for it in 0..=NEWTON_STEPS {
-        let l2 = l * l;
-        let p = (l2 + c2) * l2 + c1 * l + c0;
-        let dp = (V::splat(4.0) * l2 + V::splat(2.0) * c2) * l + c1;
-        let step = p / dp;
-        for k in 0..LANES {
-            let s = step.0[k];
-            match state[k] {
-                0 if it == NEWTON_STEPS || !s.is_finite() => state[k] = 3,
-                0 => {
-                    l.0[k] -= s;
-                    if s.abs() <= 1e-9 * l.0[k].abs() {
-                        state[k] = 1;
-                    }
-                }
-                1 => {
-                    lambda[k] = if s.is_finite() { l.0[k] - s } else { l.0[k] };
-                    state[k] = 2;
-                }
-                _ => {}
-            }
-        }
-        if state.iter().all(|s| *s >= 2) {
+        let l2 = _mm256_mul_pd(l, l);
+        let p = _mm256_add_pd(
+            _mm256_add_pd(
+                _mm256_mul_pd(_mm256_add_pd(l2, c2), l2),
+                _mm256_mul_pd(c1, l),
+            ),
+            c0,
+        );
+        let four_l2 = _mm256_mul_pd(_mm256_set1_pd(4.0), l2);
+        let two_c2 = _mm256_mul_pd(_mm256_set1_pd(2.0), c2);
+        let dp = _mm256_add_pd(_mm256_mul_pd(_mm256_add_pd(four_l2, two_c2), l), c1);
+        let s = _mm256_div_pd(p, dp);
+        let finite = _mm256_cmp_pd::<_CMP_LT_OQ>(abs(s), inf);
+        // The lanes taking their last step: λ = l − s where s is finite.
+        let end = _mm256_blendv_pd(l, _mm256_sub_pd(l, s), finite);
+        lambda = _mm256_blendv_pd(lambda, end, last);
+        settled = _mm256_or_pd(settled, last);
+        // The stepping lanes: a bad step leaves the lane to rotcore.
+        stepping = if it == NEWTON_STEPS {
+            zero
+        } else {
+            _mm256_and_pd(stepping, finite)
+        };
+        l = _mm256_blendv_pd(l, _mm256_sub_pd(l, s), stepping);
+        let small =
+            _mm256_cmp_pd::<_CMP_LE_OQ>(abs(s), _mm256_mul_pd(_mm256_set1_pd(1e-9), abs(l)));
+        last = _mm256_and_pd(stepping, small);
+        stepping = _mm256_andnot_pd(small, stepping);
+        if _mm256_movemask_pd(_mm256_or_pd(stepping, last)) == 0 {
             break;
         }
     }
+    // SAFETY: __m256d and [f64; 4] have the same size; every bit pattern
+    // is a valid f64.
+    let (lambda, settled) = unsafe {
+        (
+            core::mem::transmute::<__m256d, [f64; LANES]>(lambda),
+            _mm256_movemask_pd(settled),
+        )
+    };
     core::array::from_fn(|k| {
         let trivial = c[k].inner <= 0.0 || c[k].m.iter().flatten().all(|e| *e == 0.0);
-        (state[k] == 2 && !trivial)
+        (settled & (1 << k) != 0 && !trivial)
             .then(|| ((c[k].inner - 2.0 * lambda[k]) / c[k].weight_sum).max(0.0))
     })
 }
