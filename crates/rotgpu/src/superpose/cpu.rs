@@ -734,6 +734,30 @@ fn add_into_avx2<T: Gemm>(acc: &mut [f64], part: &[T]) {
     add_into_lanes(acc, part);
 }
 
+/// The correlations of frame i with the frames after it from its three
+/// rows of the band's products (`rows[p]`: row 3i + p of X·Xᵀ from the
+/// band's first column, whose 3 × 3 blocks are the frames'; the frames
+/// after i from block `skip`), `gi` its G and `inner` theirs.
+fn row_correlations(
+    rows: [&[f64]; 3],
+    skip: usize,
+    gi: f64,
+    inner: &[f64],
+    weight_sum: f64,
+) -> Vec<Correlation> {
+    let [r0, r1, r2] = rows.map(|r| &r.as_chunks::<3>().0[skip..]);
+    r0.iter()
+        .zip(r1)
+        .zip(r2)
+        .zip(inner)
+        .map(|(((a, b), c), g)| Correlation {
+            m: [*a, *b, *c],
+            inner: gi + g,
+            weight_sum,
+        })
+        .collect()
+}
+
 /// The all-pairs RMSD matrix of the F frames (checked, `atoms` points
 /// each): every pair's M is a 3 × 3 block of X·Xᵀ (X the stacked centred
 /// frames), formed a band of [`BAND_FRAMES`] frames' rows at a time, upper triangle only;
@@ -769,23 +793,18 @@ pub(crate) fn rmsd_matrix<T: Element>(
         let last = (first + BAND_FRAMES).min(f);
         let g = x.band(atoms, 3 * first..3 * last);
         let cols = 3 * (f - first);
-        let at = |i: usize, j: usize, p: usize, q: usize| {
-            g[(3 * (i - first) + p) * cols + 3 * (j - first) + q]
-        };
         (first..last)
             .map(|i| {
-                let corrs: Vec<Correlation> = (i + 1..f)
-                    .map(|j| Correlation {
-                        m: [0, 1, 2].map(|p| [0, 1, 2].map(|q| at(i, j, p, q))),
-                        inner: inner[i] + inner[j],
-                        weight_sum: w.sum,
-                    })
-                    .collect();
+                let r = 3 * (i - first);
+                let rows = [0, 1, 2].map(|p| &g[(r + p) * cols..(r + p + 1) * cols]);
+                let corrs = row_correlations(rows, i + 1 - first, inner[i], &inner[i + 1..], w.sum);
                 let values: Vec<f64> = corrs
                     .iter()
                     .zip(qcp::msds(&corrs))
-                    .zip(i + 1..f)
-                    .map(|((c, msd), j)| settle(c, msd, rounding, || (set(i), set(j))).sqrt())
+                    .enumerate()
+                    .map(|(k, (c, msd))| {
+                        settle(c, msd, rounding, || (set(i), set(i + 1 + k))).sqrt()
+                    })
                     .collect();
                 progress(values.len());
                 (i, values)
