@@ -564,7 +564,7 @@ const STACK_ROWS: usize = 64;
 /// (frames in parallel), then blocks of atoms in parallel.
 fn stack<T: Element>(frames: &[[T; 3]], atoms: usize, w: &Weights) -> (Vec<[T; 3]>, Vec<f64>) {
     let f = frames.len() / atoms;
-    let centroids: Vec<[f64; 3]> = frames.par_chunks(atoms).map(|fr| centroid(fr, w)).collect();
+    let centroids = centroids(frames, atoms, w);
     let mut xt = vec![[T::from_f64(0.0); 3]; atoms * f];
     let inner = xt
         .par_chunks_mut(STACK_ROWS * f)
@@ -594,8 +594,15 @@ fn stack<T: Element>(frames: &[[T; 3]], atoms: usize, w: &Weights) -> (Vec<[T; 3
     (xt, inner)
 }
 
-/// Xᵀ in the type the GEMM takes: f32 in panels for the AVX2 kernel
-/// where the CPU has it, else as stacked for matrixmultiply.
+/// The (weighted) centroid of each of the frames (`atoms` points each),
+/// frames in parallel.
+fn centroids<T: Element>(frames: &[[T; 3]], atoms: usize, w: &Weights) -> Vec<[f64; 3]> {
+    frames.par_chunks(atoms).map(|fr| centroid(fr, w)).collect()
+}
+
+/// Xᵀ in the type the GEMM takes: f32 frames stacked in panels for the
+/// AVX2 kernel where the CPU has it, else as [`stack`] lays them out for
+/// matrixmultiply.
 enum Gram<'a> {
     F32(&'a [f32]),
     F64(&'a [f64]),
@@ -603,12 +610,9 @@ enum Gram<'a> {
 }
 
 impl<'a> Gram<'a> {
-    fn of<T: Element>(xt: &'a [[T; 3]], atoms: usize) -> Self {
+    fn of<T: Element>(xt: &'a [[T; 3]]) -> Self {
         match (T::as_f32(xt), T::as_f64(xt)) {
-            (Some(v), _) => {
-                let v = v.as_flattened();
-                gram::Panels::new(v, atoms).map_or(Self::F32(v), Self::Panels)
-            }
+            (Some(v), _) => Self::F32(v.as_flattened()),
             (None, Some(v)) => Self::F64(v.as_flattened()),
             (None, None) => unreachable!("an Element is f32 or f64"),
         }
@@ -780,8 +784,15 @@ pub(crate) fn rmsd_matrix<T: Element>(
     progress: Progress<'_>,
 ) -> RmsdMatrix {
     let f = frames.len() / atoms;
-    let (xt, inner) = stack(frames, atoms, w);
-    let x = Gram::of(&xt, atoms);
+    let xt;
+    let (x, inner) = match T::as_f32(frames).and_then(|v| gram::Panels::stack(v, atoms, w)) {
+        Some((panels, inner)) => (Gram::Panels(panels), inner),
+        None => {
+            let (stacked, inner) = stack(frames, atoms, w);
+            xt = stacked;
+            (Gram::of(&xt), inner)
+        }
+    };
     let rounding = gram_rounding::<T>(atoms);
     let sets: Vec<OnceLock<CentredSet>> = (0..f).map(|_| OnceLock::new()).collect();
     let set = |i: usize| {

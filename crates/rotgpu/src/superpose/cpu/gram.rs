@@ -1,5 +1,5 @@
-//! The f32 matrix product X·Xᵀ of the RMSD matrix on AVX2 + FMA: Xᵀ
-//! repacked once into panels of [`NR`] columns, then 4 × 16 tiles of the
+//! The f32 matrix product X·Xᵀ of the RMSD matrix on AVX2 + FMA: the
+//! frames centred straight into panels of [`NR`] columns of Xᵀ, then 4 × 16 tiles of the
 //! product in eight vector accumulators, each element summed in f32 over
 //! [`GRAM_BLOCK`] atoms in order (one fused rounding an atom) and the
 //! block added into the tile's f64 sums in registers' reach — the rounding
@@ -7,7 +7,7 @@
 //! added in f64, which stays the portable path), without a GEMM call, its
 //! packing and an f64 pass over the whole band every block.
 
-use super::GRAM_BLOCK;
+use super::{centred, Weights, GRAM_BLOCK};
 use core::ops::Range;
 use rayon::prelude::*;
 
@@ -30,22 +30,53 @@ pub(super) struct Panels {
 }
 
 impl Panels {
-    /// The panels of `xt` where the CPU has AVX2 and FMA; `None` otherwise.
-    pub(super) fn new(xt: &[f32], atoms: usize) -> Option<Self> {
+    /// The F frames (checked, `atoms` points each) centred by the one
+    /// centring on their (weighted) centroids, √w folded in, straight into
+    /// the panels (a panel a task: the frames whose columns it holds), with
+    /// each frame's G = Σ w|x̃|² in f64 from the stored values, as `stack`;
+    /// `None` without AVX2 and FMA.
+    pub(super) fn stack(
+        frames: &[[f32; 3]],
+        atoms: usize,
+        w: &Weights,
+    ) -> Option<(Self, Vec<f64>)> {
         if !super::avx2_fma() || atoms == 0 {
             return None;
         }
-        let w = xt.len() / atoms;
-        let mut v = vec![0.0f32; w.div_ceil(NR) * atoms * NR];
-        v.par_chunks_mut(atoms * NR)
+        let f = frames.len() / atoms;
+        let centroids = super::centroids(frames, atoms, w);
+        let wc = 3 * f;
+        let mut v = vec![0.0f32; wc.div_ceil(NR) * atoms * NR];
+        let inner: Vec<Vec<(usize, f64)>> = v
+            .par_chunks_mut(atoms * NR)
             .enumerate()
-            .for_each(|(p, panel)| {
-                let (c0, n) = (p * NR, NR.min(w - p * NR));
-                for (a, row) in panel.chunks_exact_mut(NR).enumerate() {
-                    row[..n].copy_from_slice(&xt[a * w + c0..][..n]);
+            .map(|(p, panel)| {
+                let (c0, c1) = (p * NR, (p * NR + NR).min(wc));
+                let mut inner = Vec::new();
+                for k in c0 / 3..c1.div_ceil(3) {
+                    let mut sum = [0.0f64; 3];
+                    for (a, q) in frames[k * atoms..(k + 1) * atoms].iter().enumerate() {
+                        let s = w.sqrt.as_ref().map_or(1.0, |sq| sq[a]);
+                        let x = centred(q, s, &centroids[k]);
+                        for (axis, (e, x)) in sum.iter_mut().zip(x).enumerate() {
+                            *e += f64::from(x) * f64::from(x);
+                            if (c0..c1).contains(&(3 * k + axis)) {
+                                panel[a * NR + 3 * k + axis - c0] = x;
+                            }
+                        }
+                    }
+                    if 3 * k >= c0 {
+                        inner.push((k, (sum[0] + sum[1]) + sum[2]));
+                    }
                 }
-            });
-        Some(Self { v, atoms, w })
+                inner
+            })
+            .collect();
+        let mut g = vec![0.0; f];
+        for (k, x) in inner.into_iter().flatten() {
+            g[k] = x;
+        }
+        Some((Self { v, atoms, w: wc }, g))
     }
 
     /// The values of column `c` of Xᵀ from atom `k0` on, `NR` apart.
@@ -155,33 +186,54 @@ mod tests {
 
     #[test]
     fn tiles_give_the_blocked_gemms_sums() {
-        // Xᵀ of 7 frames (21 columns: a partial last panel) over atom
-        // counts around the block and pass sizes: every band, from every
-        // row start a multiple of MR, equals matrixmultiply's blocked GEMM
-        // (the same f32 sums of 16 atoms in order, added in f64) to the
-        // last bits, and the f64 product of the stored values within the
-        // rounding model (16 ε32 Σ|x||y| an element).
+        // 7 frames (21 columns of Xᵀ: a partial last panel) far from the
+        // origin, weighted or not, over atom counts around the block and
+        // pass sizes: the panels hold the values `stack` centres, and every
+        // band, from every row start a multiple of MR, equals
+        // matrixmultiply's blocked GEMM over `stack`'s Xᵀ (the same f32 sums
+        // of 16 atoms in order, added in f64) to the last bits, and the f64
+        // product of the stored values within the rounding model (16 ε32
+        // Σ|x||y| an element).
         let mut x = 0x2545_f491_4f6c_dd1du64;
-        for atoms in [1, 15, 16, 17, 127, 128, 129, 300] {
-            let w = 21;
-            #[allow(clippy::cast_precision_loss, clippy::cast_possible_truncation)]
-            let xt: Vec<f32> = (0..atoms * w)
-                .map(|_| {
-                    x ^= x << 13;
-                    x ^= x >> 7;
-                    x ^= x << 17;
-                    ((x >> 40) as f32 / (1u32 << 24) as f32 - 0.5) * 40.0
-                })
+        let mut next = move || {
+            x ^= x << 13;
+            x ^= x >> 7;
+            x ^= x << 17;
+            #[allow(clippy::cast_precision_loss)]
+            let u = (x >> 40) as f32 / (1u32 << 24) as f32;
+            u
+        };
+        for (atoms, weighted) in [
+            (1, false),
+            (15, true),
+            (16, false),
+            (17, false),
+            (127, true),
+            (128, false),
+            (129, false),
+            (300, true),
+        ] {
+            let frames: Vec<[f32; 3]> = (0..7 * atoms)
+                .map(|_| [0; 3].map(|_| (next() - 0.5) * 40.0 + 500.0))
                 .collect();
-            let Some(panels) = Panels::new(&xt, atoms) else {
+            let weights: Vec<f32> = (0..atoms).map(|_| next() + 0.1).collect();
+            let w = Weights::new(atoms, weighted.then_some(&weights[..])).unwrap();
+            let Some((panels, g)) = Panels::stack(&frames, atoms, &w) else {
                 return; // no AVX2 + FMA: matrixmultiply is the only path
             };
+            let (xt, want_g) = super::super::stack(&frames, atoms, &w);
+            let xt = xt.as_flattened();
+            for (a, b) in g.iter().zip(&want_g) {
+                assert!((a - b).abs() <= 1e-12 * b, "atoms {atoms}: G {a} vs {b}");
+            }
+            let w = 21;
             for start in (0..w).step_by(MR) {
                 for end in [start + 1, (start + 6).min(w), w] {
                     let (got, want) = (
                         panels.band(start..end),
-                        band_products(&xt, atoms, start..end),
+                        band_products(xt, atoms, start..end),
                     );
+                    assert_eq!(got.len(), want.len());
                     let cols = w - start;
                     for (e, (g, m)) in got.iter().zip(&want).enumerate() {
                         let (r, c) = (start + e / cols, start + e % cols);
@@ -191,12 +243,11 @@ mod tests {
                         });
                         let bound = 16.0 * f64::from(f32::EPSILON) * size;
                         assert!(
-                            (g - m).abs() <= 1e-12 * size,
+                            g.to_bits() == m.to_bits(),
                             "atoms {atoms} ({r}, {c}): {g} vs {m}"
                         );
                         assert!((g - exact).abs() <= bound, "atoms {atoms} ({r}, {c})");
                     }
-                    assert_eq!(got.len(), want.len());
                 }
             }
         }
