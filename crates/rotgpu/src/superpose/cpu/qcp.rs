@@ -145,17 +145,19 @@ fn newton4_avx2(c: &[Correlation; LANES]) -> [Option<f64>; LANES] {
     let frob = V(c
         .each_ref()
         .map(|c| c.m.iter().flatten().map(|e| e * e).sum::<f64>()));
+    let inner = V(c.each_ref().map(|c| c.inner));
+    let lanes = [
+        V::splat(-2.0) * frob,
+        V::splat(-8.0) * det3(&m),
+        det_key(&m),
+        inner,
+    ];
     // SAFETY: [f64; 4] and __m256d have the same size, any bits valid.
-    let v = |x: V| unsafe { core::mem::transmute::<[f64; LANES], __m256d>(x.0) };
-    let (c2, c1, c0) = (
-        v(V::splat(-2.0) * frob),
-        v(V::splat(-8.0) * det3(&m)),
-        v(det_key(&m)),
-    );
+    let [c2, c1, c0, inner] =
+        lanes.map(|x| unsafe { core::mem::transmute::<[f64; LANES], __m256d>(x.0) });
     let sign = _mm256_set1_pd(-0.0);
-    let abs = |x: __m256d| _mm256_andnot_pd(sign, x);
     let (zero, inf) = (_mm256_setzero_pd(), _mm256_set1_pd(f64::INFINITY));
-    let mut l = _mm256_mul_pd(_mm256_set1_pd(0.5), v(V(c.each_ref().map(|c| c.inner))));
+    let mut l = _mm256_mul_pd(_mm256_set1_pd(0.5), inner);
     let (mut stepping, mut last) = (_mm256_cmp_pd::<_CMP_EQ_OQ>(zero, zero), zero);
     let (mut lambda, mut settled) = (zero, zero);
     for it in 0..=NEWTON_STEPS {
@@ -171,7 +173,8 @@ fn newton4_avx2(c: &[Correlation; LANES]) -> [Option<f64>; LANES] {
         let two_c2 = _mm256_mul_pd(_mm256_set1_pd(2.0), c2);
         let dp = _mm256_add_pd(_mm256_mul_pd(_mm256_add_pd(four_l2, two_c2), l), c1);
         let s = _mm256_div_pd(p, dp);
-        let finite = _mm256_cmp_pd::<_CMP_LT_OQ>(abs(s), inf);
+        let abs_s = _mm256_andnot_pd(sign, s);
+        let finite = _mm256_cmp_pd::<_CMP_LT_OQ>(abs_s, inf);
         // The lanes taking their last step: λ = l − s where s is finite.
         let end = _mm256_blendv_pd(l, _mm256_sub_pd(l, s), finite);
         lambda = _mm256_blendv_pd(lambda, end, last);
@@ -183,8 +186,10 @@ fn newton4_avx2(c: &[Correlation; LANES]) -> [Option<f64>; LANES] {
             _mm256_and_pd(stepping, finite)
         };
         l = _mm256_blendv_pd(l, _mm256_sub_pd(l, s), stepping);
-        let small =
-            _mm256_cmp_pd::<_CMP_LE_OQ>(abs(s), _mm256_mul_pd(_mm256_set1_pd(1e-9), abs(l)));
+        let small = _mm256_cmp_pd::<_CMP_LE_OQ>(
+            abs_s,
+            _mm256_mul_pd(_mm256_set1_pd(1e-9), _mm256_andnot_pd(sign, l)),
+        );
         last = _mm256_and_pd(stepping, small);
         stepping = _mm256_andnot_pd(small, stepping);
         if _mm256_movemask_pd(_mm256_or_pd(stepping, last)) == 0 {
