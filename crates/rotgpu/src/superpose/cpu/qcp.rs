@@ -88,7 +88,7 @@ fn det_key<T: Lane>(s: &[[T; 3]; 3]) -> T {
         let minor: [[T; 3]; 3] =
             core::array::from_fn(|r| core::array::from_fn(|c| b[r + 1][cols[c]]));
         let d = det3(&minor);
-        if j % 2 == 0 {
+        if j.is_multiple_of(2) {
             d
         } else {
             -d
