@@ -6,7 +6,7 @@
 #![allow(unsafe_code)]
 
 use super::centred::{
-    centred, centroid, fit_pair, frame_fit, rescore, score_pair, score_with, trusted_msd,
+    centred, centroid, fit_pair, frame_fit, rescore, score_pair, score_with, settle, trusted_msd,
     CentredSet, Stored,
 };
 use super::input::{all_finite, Element, Weights};
@@ -15,6 +15,9 @@ use crate::affine::affine_rows;
 use rayon::prelude::*;
 use rotcore::{Correlation, Rounding};
 use std::sync::OnceLock;
+
+mod gram;
+mod qcp;
 
 /// Atoms per `f32` block before its sums are added into `f64`.
 const BLOCK: usize = 512;
@@ -561,7 +564,7 @@ const STACK_ROWS: usize = 64;
 /// (frames in parallel), then blocks of atoms in parallel.
 fn stack<T: Element>(frames: &[[T; 3]], atoms: usize, w: &Weights) -> (Vec<[T; 3]>, Vec<f64>) {
     let f = frames.len() / atoms;
-    let centroids: Vec<[f64; 3]> = frames.par_chunks(atoms).map(|fr| centroid(fr, w)).collect();
+    let centroids = centroids(frames, atoms, w);
     let mut xt = vec![[T::from_f64(0.0); 3]; atoms * f];
     let inner = xt
         .par_chunks_mut(STACK_ROWS * f)
@@ -591,11 +594,19 @@ fn stack<T: Element>(frames: &[[T; 3]], atoms: usize, w: &Weights) -> (Vec<[T; 3
     (xt, inner)
 }
 
-/// Xᵀ in the type the GEMM takes.
-#[derive(Clone, Copy)]
+/// The (weighted) centroid of each of the frames (`atoms` points each),
+/// frames in parallel.
+fn centroids<T: Element>(frames: &[[T; 3]], atoms: usize, w: &Weights) -> Vec<[f64; 3]> {
+    frames.par_chunks(atoms).map(|fr| centroid(fr, w)).collect()
+}
+
+/// Xᵀ in the type the GEMM takes: f32 frames stacked in panels for the
+/// AVX2 kernel where the CPU has it, else as [`stack`] lays them out for
+/// matrixmultiply.
 enum Gram<'a> {
     F32(&'a [f32]),
     F64(&'a [f64]),
+    Panels(gram::Panels),
 }
 
 impl<'a> Gram<'a> {
@@ -607,10 +618,11 @@ impl<'a> Gram<'a> {
         }
     }
     /// [`band_products`] in the stored type.
-    fn band(self, atoms: usize, rows: core::ops::Range<usize>) -> Vec<f64> {
+    fn band(&self, atoms: usize, rows: core::ops::Range<usize>) -> Vec<f64> {
         match self {
             Self::F32(v) => band_products(v, atoms, rows),
             Self::F64(v) => band_products(v, atoms, rows),
+            Self::Panels(p) => p.band(rows),
         }
     }
 }
@@ -726,6 +738,30 @@ fn add_into_avx2<T: Gemm>(acc: &mut [f64], part: &[T]) {
     add_into_lanes(acc, part);
 }
 
+/// The correlations of frame i with the frames after it from its three
+/// rows of the band's products (`rows[p]`: row 3i + p of X·Xᵀ from the
+/// band's first column, whose 3 × 3 blocks are the frames'; the frames
+/// after i from block `skip`), `gi` its G and `inner` theirs.
+fn row_correlations(
+    rows: [&[f64]; 3],
+    skip: usize,
+    gi: f64,
+    inner: &[f64],
+    weight_sum: f64,
+) -> Vec<Correlation> {
+    let [r0, r1, r2] = rows.map(|r| &r.as_chunks::<3>().0[skip..]);
+    r0.iter()
+        .zip(r1)
+        .zip(r2)
+        .zip(inner)
+        .map(|(((a, b), c), g)| Correlation {
+            m: [*a, *b, *c],
+            inner: gi + g,
+            weight_sum,
+        })
+        .collect()
+}
+
 /// The all-pairs RMSD matrix of the F frames (checked, `atoms` points
 /// each): every pair's M is a 3 × 3 block of X·Xᵀ (X the stacked centred
 /// frames), formed a band of [`BAND_FRAMES`] frames' rows at a time, upper triangle only;
@@ -748,8 +784,15 @@ pub(crate) fn rmsd_matrix<T: Element>(
     progress: Progress<'_>,
 ) -> RmsdMatrix {
     let f = frames.len() / atoms;
-    let (xt, inner) = stack(frames, atoms, w);
-    let x = Gram::of(&xt);
+    let xt;
+    let (x, inner) = match T::as_f32(frames).and_then(|v| gram::Panels::stack(v, atoms, w)) {
+        Some((panels, inner)) => (Gram::Panels(panels), inner),
+        None => {
+            let (stacked, inner) = stack(frames, atoms, w);
+            xt = stacked;
+            (Gram::of(&xt), inner)
+        }
+    };
     let rounding = gram_rounding::<T>(atoms);
     let sets: Vec<OnceLock<CentredSet>> = (0..f).map(|_| OnceLock::new()).collect();
     let set = |i: usize| {
@@ -761,19 +804,17 @@ pub(crate) fn rmsd_matrix<T: Element>(
         let last = (first + BAND_FRAMES).min(f);
         let g = x.band(atoms, 3 * first..3 * last);
         let cols = 3 * (f - first);
-        let at = |i: usize, j: usize, p: usize, q: usize| {
-            g[(3 * (i - first) + p) * cols + 3 * (j - first) + q]
-        };
         (first..last)
             .map(|i| {
-                let values: Vec<f64> = (i + 1..f)
-                    .map(|j| {
-                        let corr = Correlation {
-                            m: [0, 1, 2].map(|p| [0, 1, 2].map(|q| at(i, j, p, q))),
-                            inner: inner[i] + inner[j],
-                            weight_sum: w.sum,
-                        };
-                        score_with(&corr, rounding, || (set(i), set(j))).sqrt()
+                let r = 3 * (i - first);
+                let rows = [0, 1, 2].map(|p| &g[(r + p) * cols..(r + p + 1) * cols]);
+                let corrs = row_correlations(rows, i + 1 - first, inner[i], &inner[i + 1..], w.sum);
+                let values: Vec<f64> = corrs
+                    .iter()
+                    .zip(qcp::msds(&corrs))
+                    .enumerate()
+                    .map(|(k, (c, msd))| {
+                        settle(c, msd, rounding, || (set(i), set(i + 1 + k))).sqrt()
                     })
                     .collect();
                 progress(values.len());

@@ -1,0 +1,255 @@
+//! The f32 matrix product X·Xᵀ of the RMSD matrix on AVX2 + FMA: the
+//! frames centred straight into panels of [`NR`] columns of Xᵀ, then 4 × 16 tiles of the
+//! product in eight vector accumulators, each element summed in f32 over
+//! [`GRAM_BLOCK`] atoms in order (one fused rounding an atom) and the
+//! block added into the tile's f64 sums in registers' reach — the rounding
+//! model of `band_products` (matrixmultiply's GEMM a block, the blocks
+//! added in f64, which stays the portable path), without a GEMM call, its
+//! packing and an f64 pass over the whole band every block.
+
+use super::{centred, Weights, GRAM_BLOCK};
+use core::ops::Range;
+use rayon::prelude::*;
+
+/// Columns of X·Xᵀ a tile and a panel (two vectors of eight f32).
+const NR: usize = 16;
+/// Rows of X·Xᵀ a tile (one broadcast each); divides [`NR`], so a tile's
+/// rows starting at a multiple of `MR` lie in one panel.
+const MR: usize = 4;
+/// Atoms a pass over one column panel (its 8 KiB stay in L1 while every
+/// row group of the band reads them); a multiple of [`GRAM_BLOCK`], so the
+/// blocks start at multiples of it as in `band_products`.
+const KC: usize = 8 * GRAM_BLOCK;
+
+/// Xᵀ (`atoms` rows of w = 3F values) in panels of [`NR`] columns: panel
+/// p holds, atom after atom, columns NR·p..NR·p + NR (zeros past w).
+pub(super) struct Panels {
+    v: Vec<f32>,
+    atoms: usize,
+    w: usize,
+}
+
+impl Panels {
+    /// The F frames (checked, `atoms` points each) centred by the one
+    /// centring on their (weighted) centroids, √w folded in, straight into
+    /// the panels (a panel a task: the frames whose columns it holds), with
+    /// each frame's G = Σ w|x̃|² in f64 from the stored values, as `stack`;
+    /// `None` without AVX2 and FMA.
+    pub(super) fn stack(
+        frames: &[[f32; 3]],
+        atoms: usize,
+        w: &Weights,
+    ) -> Option<(Self, Vec<f64>)> {
+        if !super::avx2_fma() || atoms == 0 {
+            return None;
+        }
+        let f = frames.len() / atoms;
+        let centroids = super::centroids(frames, atoms, w);
+        let wc = 3 * f;
+        let mut v = vec![0.0f32; wc.div_ceil(NR) * atoms * NR];
+        let inner: Vec<Vec<(usize, f64)>> = v
+            .par_chunks_mut(atoms * NR)
+            .enumerate()
+            .map(|(p, panel)| {
+                let (c0, c1) = (p * NR, (p * NR + NR).min(wc));
+                let mut inner = Vec::new();
+                for k in c0 / 3..c1.div_ceil(3) {
+                    let mut sum = [0.0f64; 3];
+                    for (a, q) in frames[k * atoms..(k + 1) * atoms].iter().enumerate() {
+                        let s = w.sqrt.as_ref().map_or(1.0, |sq| sq[a]);
+                        let x = centred(q, s, &centroids[k]);
+                        for (axis, (e, x)) in sum.iter_mut().zip(x).enumerate() {
+                            *e += f64::from(x) * f64::from(x);
+                            if (c0..c1).contains(&(3 * k + axis)) {
+                                panel[a * NR + 3 * k + axis - c0] = x;
+                            }
+                        }
+                    }
+                    if 3 * k >= c0 {
+                        inner.push((k, (sum[0] + sum[1]) + sum[2]));
+                    }
+                }
+                inner
+            })
+            .collect();
+        let mut g = vec![0.0; f];
+        for (k, x) in inner.into_iter().flatten() {
+            g[k] = x;
+        }
+        Some((Self { v, atoms, w: wc }, g))
+    }
+
+    /// The values of column `c` of Xᵀ from atom `k0` on, `NR` apart.
+    fn column(&self, c: usize, k0: usize) -> &[f32] {
+        &self.v[((c / NR) * self.atoms + k0) * NR + c % NR..]
+    }
+
+    /// The products of columns `rows` of Xᵀ with columns `rows.start..w`,
+    /// row-major f64 as `band_products` (`rows.start` a multiple of
+    /// [`MR`]).
+    pub(super) fn band(&self, rows: Range<usize>) -> Vec<f64> {
+        debug_assert_eq!(rows.start % MR, 0);
+        let (h, cols) = (rows.len(), self.w - rows.start);
+        let p0 = rows.start / NR;
+        let panels = self.w.div_ceil(NR) - p0;
+        let groups = h.div_ceil(MR);
+        let mut tiles = vec![[0.0f64; MR * NR]; groups * panels];
+        for k0 in (0..self.atoms).step_by(KC) {
+            let len = KC.min(self.atoms - k0);
+            for p in 0..panels {
+                let b = &self.column((p0 + p) * NR, k0)[..NR * len];
+                for g in 0..groups {
+                    let a = &self.column(rows.start + g * MR, k0)[..NR * (len - 1) + MR];
+                    // SAFETY: `new` found AVX2 and FMA; `a` and `b` hold
+                    // the values `tile` reads for `len` atoms.
+                    unsafe { tile(a, b, len, &mut tiles[g * panels + p]) };
+                }
+            }
+        }
+        // Row-major, a tile row (16 columns) a copy.
+        let skip = rows.start - p0 * NR;
+        let mut out = vec![0.0; h * cols];
+        for (t, tile) in tiles.iter().enumerate() {
+            let (g, c0) = (t / panels, (t % panels) * NR);
+            let (lo, hi) = (c0.max(skip), (c0 + NR).min(skip + cols));
+            for i in 0..MR.min(h - g * MR) {
+                let r = g * MR + i;
+                out[r * cols + lo - skip..r * cols + hi - skip]
+                    .copy_from_slice(&tile[i * NR + lo - c0..i * NR + hi - c0]);
+            }
+        }
+        out
+    }
+}
+
+/// `c` (MR × NR, row-major f64) += Σ over `len` atoms of a[..MR] b[..NR]ᵀ
+/// (atom s: `a[NR s..]`, `b[NR s..]`), each element summed in f32 over
+/// [`GRAM_BLOCK`] atoms in order, then added in f64.
+///
+/// # Safety
+/// The CPU has AVX2 and FMA; `a.len() ≥ NR (len − 1) + MR`,
+/// `b.len() ≥ NR len`.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2,fma")]
+unsafe fn tile(a: &[f32], b: &[f32], len: usize, c: &mut [f64; MR * NR]) {
+    use core::arch::x86_64::{
+        _mm256_add_pd, _mm256_broadcast_ss, _mm256_castps256_ps128, _mm256_cvtps_pd,
+        _mm256_extractf128_ps, _mm256_fmadd_ps, _mm256_loadu_pd, _mm256_loadu_ps,
+        _mm256_setzero_ps, _mm256_storeu_pd,
+    };
+    debug_assert!(len > 0 && a.len() >= NR * (len - 1) + MR && b.len() >= NR * len);
+    let (pa, pb) = (a.as_ptr(), b.as_ptr());
+    let mut k = 0;
+    while k < len {
+        let end = (k + GRAM_BLOCK).min(len);
+        let mut acc = [_mm256_setzero_ps(); 2 * MR];
+        for s in k..end {
+            // SAFETY: s < len, so NR s + 16 ≤ b.len() and NR s + MR ≤ a.len().
+            let (b0, b1) = unsafe {
+                (
+                    _mm256_loadu_ps(pb.add(NR * s)),
+                    _mm256_loadu_ps(pb.add(NR * s + 8)),
+                )
+            };
+            for i in 0..MR {
+                // SAFETY: as above.
+                let x = unsafe { _mm256_broadcast_ss(&*pa.add(NR * s + i)) };
+                acc[2 * i] = _mm256_fmadd_ps(x, b0, acc[2 * i]);
+                acc[2 * i + 1] = _mm256_fmadd_ps(x, b1, acc[2 * i + 1]);
+            }
+        }
+        for (j, v) in acc.iter().enumerate() {
+            let lo = _mm256_cvtps_pd(_mm256_castps256_ps128(*v));
+            let hi = _mm256_cvtps_pd(_mm256_extractf128_ps::<1>(*v));
+            let out = &mut c[8 * j..8 * j + 8];
+            // SAFETY: `out` is eight f64s, the two unaligned stores' span.
+            unsafe {
+                let p = out.as_mut_ptr();
+                _mm256_storeu_pd(p, _mm256_add_pd(_mm256_loadu_pd(p), lo));
+                _mm256_storeu_pd(p.add(4), _mm256_add_pd(_mm256_loadu_pd(p.add(4)), hi));
+            }
+        }
+        k = end;
+    }
+}
+
+/// No vector kernel off x86-64 ([`Panels::new`] returns `None` there).
+#[cfg(not(target_arch = "x86_64"))]
+unsafe fn tile(_: &[f32], _: &[f32], _: usize, _: &mut [f64; MR * NR]) {
+    unreachable!("Panels::new needs AVX2 and FMA")
+}
+
+#[cfg(test)]
+mod tests {
+    use super::super::band_products;
+    use super::*;
+
+    #[test]
+    fn tiles_give_the_blocked_gemms_sums() {
+        // 7 frames (21 columns of Xᵀ: a partial last panel) far from the
+        // origin, weighted or not, over atom counts around the block and
+        // pass sizes: the panels hold the values `stack` centres, and every
+        // band, from every row start a multiple of MR, equals
+        // matrixmultiply's blocked GEMM over `stack`'s Xᵀ (the same f32 sums
+        // of 16 atoms in order, added in f64) to the last bits, and the f64
+        // product of the stored values within the rounding model (16 ε32
+        // Σ|x||y| an element).
+        let mut x = 0x2545_f491_4f6c_dd1du64;
+        let mut next = move || {
+            x ^= x << 13;
+            x ^= x >> 7;
+            x ^= x << 17;
+            #[allow(clippy::cast_precision_loss)]
+            let u = (x >> 40) as f32 / (1u32 << 24) as f32;
+            u
+        };
+        for (atoms, weighted) in [
+            (1, false),
+            (15, true),
+            (16, false),
+            (17, false),
+            (127, true),
+            (128, false),
+            (129, false),
+            (300, true),
+        ] {
+            let frames: Vec<[f32; 3]> = (0..7 * atoms)
+                .map(|_| [0; 3].map(|_| (next() - 0.5) * 40.0 + 500.0))
+                .collect();
+            let weights: Vec<f32> = (0..atoms).map(|_| next() + 0.1).collect();
+            let w = Weights::new(atoms, weighted.then_some(&weights[..])).unwrap();
+            let Some((panels, g)) = Panels::stack(&frames, atoms, &w) else {
+                return; // no AVX2 + FMA: matrixmultiply is the only path
+            };
+            let (xt, want_g) = super::super::stack(&frames, atoms, &w);
+            let xt = xt.as_flattened();
+            for (a, b) in g.iter().zip(&want_g) {
+                assert!((a - b).abs() <= 1e-12 * b, "atoms {atoms}: G {a} vs {b}");
+            }
+            let w = 21;
+            for start in (0..w).step_by(MR) {
+                for end in [start + 1, (start + 6).min(w), w] {
+                    let (got, want) = (
+                        panels.band(start..end),
+                        band_products(xt, atoms, start..end),
+                    );
+                    assert_eq!(got.len(), want.len());
+                    let cols = w - start;
+                    for (e, (g, m)) in got.iter().zip(&want).enumerate() {
+                        let (r, c) = (start + e / cols, start + e % cols);
+                        let (exact, size) = (0..atoms).fold((0.0, 0.0), |(s, a), k| {
+                            let p = f64::from(xt[k * w + r]) * f64::from(xt[k * w + c]);
+                            (s + p, a + p.abs())
+                        });
+                        let bound = 16.0 * f64::from(f32::EPSILON) * size;
+                        assert!(
+                            g.to_bits() == m.to_bits(),
+                            "atoms {atoms} ({r}, {c}): {g} vs {m}"
+                        );
+                        assert!((g - exact).abs() <= bound, "atoms {atoms} ({r}, {c})");
+                    }
+                }
+            }
+        }
+    }
+}
