@@ -71,12 +71,20 @@ pub(crate) fn bind_buffers(
     label: &str,
     buffers: &[&wgpu::Buffer],
 ) -> wgpu::BindGroup {
+    let resources: Vec<_> = buffers.iter().map(|b| b.as_entire_binding()).collect();
+    bind_resources(device, layout, label, resources)
+}
+
+/// A bind group binding `resources[i]` at binding `i`.
+pub(crate) fn bind_resources(
+    device: &wgpu::Device,
+    layout: &wgpu::BindGroupLayout,
+    label: &str,
+    resources: Vec<wgpu::BindingResource<'_>>,
+) -> wgpu::BindGroup {
     let entries: Vec<wgpu::BindGroupEntry<'_>> = (0u32..)
-        .zip(buffers)
-        .map(|(binding, b)| wgpu::BindGroupEntry {
-            binding,
-            resource: b.as_entire_binding(),
-        })
+        .zip(resources)
+        .map(|(binding, resource)| wgpu::BindGroupEntry { binding, resource })
         .collect();
     device.create_bind_group(&wgpu::BindGroupDescriptor {
         label: Some(label),
@@ -91,13 +99,13 @@ pub(crate) struct Shader<const N: usize> {
     pub pipelines: [wgpu::ComputePipeline; N],
 }
 
-/// Builds a bind-group layout whose binding `i` is a buffer of type
-/// `bindings[i]`, and one compute pipeline per entry point of `source`.
+/// Builds a bind-group layout whose binding `i` is of type `bindings[i]`,
+/// and one compute pipeline per entry point of `source`.
 pub(crate) fn build_shader<const N: usize>(
     device: &wgpu::Device,
     label: &str,
     source: &str,
-    bindings: &[wgpu::BufferBindingType],
+    bindings: &[wgpu::BindingType],
     entries: [&str; N],
 ) -> Shader<N> {
     let layout_entries: Vec<wgpu::BindGroupLayoutEntry> = (0u32..)
@@ -105,11 +113,7 @@ pub(crate) fn build_shader<const N: usize>(
         .map(|(binding, ty)| wgpu::BindGroupLayoutEntry {
             binding,
             visibility: wgpu::ShaderStages::COMPUTE,
-            ty: wgpu::BindingType::Buffer {
-                ty: *ty,
-                has_dynamic_offset: false,
-                min_binding_size: None,
-            },
+            ty: *ty,
             count: None,
         })
         .collect();
@@ -141,14 +145,133 @@ pub(crate) fn build_shader<const N: usize>(
 
 /// Binding types of `n` buffers: a uniform first, then storage buffers
 /// (`true` = read-write).
-pub(crate) fn uniform_then_storage(writable: &[bool]) -> Vec<wgpu::BufferBindingType> {
+pub(crate) fn uniform_then_storage(writable: &[bool]) -> Vec<wgpu::BindingType> {
     std::iter::once(wgpu::BufferBindingType::Uniform)
         .chain(
             writable
                 .iter()
                 .map(|w| wgpu::BufferBindingType::Storage { read_only: !w }),
         )
+        .map(|ty| wgpu::BindingType::Buffer {
+            ty,
+            has_dynamic_offset: false,
+            min_binding_size: None,
+        })
         .collect()
+}
+
+/// `bindings` with binding `i` an unfilterable float 2-D texture (the
+/// streamed input, [`InputTexture`]).
+pub(crate) fn texture_input(
+    mut bindings: Vec<wgpu::BindingType>,
+    i: usize,
+) -> Vec<wgpu::BindingType> {
+    bindings[i] = wgpu::BindingType::Texture {
+        sample_type: wgpu::TextureSampleType::Float { filterable: false },
+        view_dimension: wgpu::TextureViewDimension::D2,
+        multisampled: false,
+    };
+    bindings
+}
+
+/// Texels a row of [`InputTexture`] (`INPUT_WIDTH` of
+/// `transform_input_texture.wgsl`).
+pub(crate) const INPUT_WIDTH: u32 = 4096;
+
+/// Bytes of one texel (rgba32float: four packed floats).
+const TEXEL_BYTES: u64 = 16;
+
+/// The input of a streamed chunk as `transform_input_texture.wgsl` reads
+/// it: the chunk's packed floats, four to a texel, `INPUT_WIDTH` texels a
+/// row, copied from the upload buffer on the device.
+pub(crate) struct InputTexture {
+    texture: wgpu::Texture,
+    pub view: wgpu::TextureView,
+}
+
+impl InputTexture {
+    /// A texture holding `bytes` (a multiple of 16) of packed floats.
+    fn new(device: &wgpu::Device, bytes: u64) -> Self {
+        let texels = bytes.div_ceil(TEXEL_BYTES).max(1);
+        #[allow(clippy::cast_possible_truncation)] // rows ≤ the chunk's texels
+        let rows = texels.div_ceil(u64::from(INPUT_WIDTH)) as u32;
+        let texture = device.create_texture(&wgpu::TextureDescriptor {
+            label: Some("input texture"),
+            size: wgpu::Extent3d {
+                width: INPUT_WIDTH,
+                height: rows,
+                depth_or_array_layers: 1,
+            },
+            mip_level_count: 1,
+            sample_count: 1,
+            dimension: wgpu::TextureDimension::D2,
+            format: wgpu::TextureFormat::Rgba32Float,
+            usage: wgpu::TextureUsages::TEXTURE_BINDING | wgpu::TextureUsages::COPY_DST,
+            view_formats: &[],
+        });
+        let view = texture.create_view(&wgpu::TextureViewDescriptor::default());
+        Self { texture, view }
+    }
+
+    /// Records the copy of the first `bytes` of `src` into the texture:
+    /// the whole rows, then the part of the last one.
+    pub(crate) fn record_fill(
+        &self,
+        enc: &mut wgpu::CommandEncoder,
+        src: &wgpu::Buffer,
+        bytes: u64,
+    ) {
+        let texels = bytes.div_ceil(TEXEL_BYTES);
+        let width = u64::from(INPUT_WIDTH);
+        let row_bytes = width * TEXEL_BYTES;
+        let (rows, rest) = (texels / width, texels % width);
+        #[allow(clippy::cast_possible_truncation)] // both within the texture
+        let mut copy = |row: u64, width: u64, height: u64| {
+            enc.copy_buffer_to_texture(
+                wgpu::TexelCopyBufferInfo {
+                    buffer: src,
+                    layout: wgpu::TexelCopyBufferLayout {
+                        offset: row * row_bytes,
+                        bytes_per_row: Some(row_bytes as u32),
+                        rows_per_image: None,
+                    },
+                },
+                wgpu::TexelCopyTextureInfo {
+                    texture: &self.texture,
+                    mip_level: 0,
+                    origin: wgpu::Origin3d {
+                        x: 0,
+                        y: row as u32,
+                        z: 0,
+                    },
+                    aspect: wgpu::TextureAspect::All,
+                },
+                wgpu::Extent3d {
+                    width: width as u32,
+                    height: height as u32,
+                    depth_or_array_layers: 1,
+                },
+            );
+        };
+        if rows > 0 {
+            copy(0, width, rows);
+        }
+        if rest > 0 {
+            copy(rows, rest, 1);
+        }
+    }
+}
+
+/// f32 points one [`InputTexture`] may hold on a device (a whole number of
+/// workgroups; zero when the device's 2-D textures are narrower than a row).
+pub(crate) fn texture_points(limits: &wgpu::Limits) -> usize {
+    let dim = u64::from(limits.max_texture_dimension_2d);
+    if dim < u64::from(INPUT_WIDTH) {
+        return 0;
+    }
+    let points = u64::from(INPUT_WIDTH) * dim * TEXEL_BYTES / 12;
+    let wg = u64::from(WORKGROUP_SIZE);
+    usize::try_from(points / wg * wg).unwrap_or(usize::MAX)
 }
 
 /// Workgroup counts (x, y) of a 2-D dispatch covering `n` items at
@@ -231,10 +354,19 @@ pub(crate) struct ChunkBuffers {
     pub output: wgpu::Buffer,
     pub staging: wgpu::Buffer,
     pub groups: wgpu::Buffer,
+    /// The input as the f32 kernels read it (`None` for f64 points, which
+    /// read `input` itself).
+    pub texture: Option<InputTexture>,
 }
 
 impl ChunkBuffers {
-    fn new(device: &wgpu::Device, cap: usize, point_bytes: u64, mapped: bool) -> Self {
+    fn new(
+        device: &wgpu::Device,
+        cap: usize,
+        point_bytes: u64,
+        mapped: bool,
+        texture: bool,
+    ) -> Self {
         let bytes = cap as u64 * point_bytes;
         use wgpu::BufferUsages as U;
         let (input_use, output_use, staging_bytes) = if mapped {
@@ -242,9 +374,15 @@ impl ChunkBuffers {
         } else {
             (U::STORAGE | U::COPY_DST, U::STORAGE | U::COPY_SRC, bytes)
         };
+        let input_use = if texture {
+            input_use | U::COPY_SRC
+        } else {
+            input_use
+        };
         Self {
             cap,
             mapped,
+            texture: texture.then(|| InputTexture::new(device, bytes)),
             params: buffer(device, "params", 16, U::UNIFORM | U::COPY_DST),
             input: buffer(device, "input", bytes, input_use),
             output: buffer(device, "output", bytes, output_use),
@@ -268,14 +406,17 @@ impl ChunkBuffers {
 /// a larger chunk comes), and the transforms of the current call.
 pub(crate) struct ChunkPool {
     point_bytes: u64,
+    /// The kernels read the input through an [`InputTexture`].
+    texture: bool,
     pairs: [Option<ChunkBuffers>; 2],
     transforms: Option<wgpu::Buffer>,
 }
 
 impl ChunkPool {
-    pub(crate) const fn new(point_bytes: u64) -> Self {
+    pub(crate) const fn new(point_bytes: u64, texture: bool) -> Self {
         Self {
             point_bytes,
+            texture,
             pairs: [None, None],
             transforms: None,
         }
@@ -319,7 +460,13 @@ impl ChunkPool {
             .as_ref()
             .is_some_and(|b| b.cap >= cap && b.mapped == mapped);
         if !fits {
-            self.pairs[s] = Some(ChunkBuffers::new(device, cap, self.point_bytes, mapped));
+            self.pairs[s] = Some(ChunkBuffers::new(
+                device,
+                cap,
+                self.point_bytes,
+                mapped,
+                self.texture,
+            ));
         }
         self.pairs[s]
             .as_ref()

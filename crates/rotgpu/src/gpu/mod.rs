@@ -34,15 +34,18 @@ use std::sync::{mpsc, Mutex};
 mod wgsl {
     /// The source of `shaders/$name`, after the prologue.
     macro_rules! shader {
-        ($name:literal) => {
+        ($($name:literal),+) => {
             concat!(
                 include_str!("shaders/prologue.wgsl"),
-                include_str!(concat!("shaders/", $name))
+                $(include_str!(concat!("shaders/", $name))),+
             )
         };
     }
-    /// `transform_matrix` and `transform_ss`: chunks of packed f32 points.
-    pub const TRANSFORM: &str = shader!("transform.wgsl");
+    /// `transform_matrix` and `transform_ss` on resident packed f32 points
+    /// (a storage buffer).
+    pub const TRANSFORM: &str = shader!("transform_input_buffer.wgsl", "transform.wgsl");
+    /// The same kernels on streamed chunks, read through a texture.
+    pub const TRANSFORM_STREAM: &str = shader!("transform_input_texture.wgsl", "transform.wgsl");
     /// `transform_f64`: chunks of packed f64 points (`SHADER_F64`).
     pub const TRANSFORM_F64: &str = shader!("transform_f64.wgsl");
     /// `blocks`: block k of the output is operator k of the input (expansion)
@@ -95,8 +98,10 @@ const POINT64_BYTES: u64 = 24;
 
 /// Every pipeline of the crate, compiled once.
 struct Pipelines {
-    /// `transform_matrix`, `transform_ss`.
+    /// `transform_matrix`, `transform_ss` on resident points.
     stream: Shader<2>,
+    /// The same on streamed chunks, their input a texture.
+    stream_texture: Shader<2>,
     /// `transform_f64`, on devices with `SHADER_F64`.
     stream_f64: Option<Shader<1>>,
     blocks: Shader<1>,
@@ -114,6 +119,13 @@ impl Pipelines {
                 "transform.wgsl",
                 wgsl::TRANSFORM,
                 &stream_bindings,
+                ["transform_matrix", "transform_ss"],
+            ),
+            stream_texture: build_shader(
+                device,
+                "transform.wgsl (texture input)",
+                wgsl::TRANSFORM_STREAM,
+                &buffers::texture_input(stream_bindings.clone(), 2),
                 ["transform_matrix", "transform_ss"],
             ),
             stream_f64: device
@@ -273,15 +285,15 @@ impl GpuContext {
                 wgpu::DeviceType::Cpu | wgpu::DeviceType::IntegratedGpu
             );
         Self {
-            chunk_points: chunk_limit(&limits, POINT_BYTES),
+            chunk_points: stream_chunk_limit(&limits),
             max_row_groups: limits.max_compute_workgroups_per_dimension,
             device,
             queue,
             info,
             limits,
             pipelines,
-            pool: Mutex::new(ChunkPool::new(POINT_BYTES)),
-            pool_f64: Mutex::new(ChunkPool::new(POINT64_BYTES)),
+            pool: Mutex::new(ChunkPool::new(POINT_BYTES, true)),
+            pool_f64: Mutex::new(ChunkPool::new(POINT64_BYTES, false)),
             mapped_io,
         }
     }
@@ -293,7 +305,7 @@ impl GpuContext {
     pub fn with_chunk_points(mut self, points: usize) -> Self {
         let wg = WORKGROUP_SIZE as usize;
         let p = (points / wg).max(1) * wg;
-        self.chunk_points = p.min(chunk_limit(&self.limits, POINT_BYTES));
+        self.chunk_points = p.min(stream_chunk_limit(&self.limits));
         self
     }
 
@@ -391,15 +403,7 @@ impl GpuContext {
         let mut enc = self
             .device
             .create_command_encoder(&wgpu::CommandEncoderDescriptor { label: None });
-        {
-            let mut pass = enc.begin_compute_pass(&wgpu::ComputePassDescriptor {
-                label: pipeline_label(),
-                timestamp_writes: None,
-            });
-            pass.set_pipeline(pipeline);
-            pass.set_bind_group(0, bind, &[]);
-            pass.dispatch_workgroups(groups.0, groups.1, 1);
-        }
+        record_dispatch(&mut enc, pipeline, bind, groups);
         enc
     }
 
@@ -515,6 +519,31 @@ const fn pipeline_label() -> Option<&'static str> {
     Some("rotgpu")
 }
 
+/// f32 points per streamed chunk: one storage binding and one input
+/// texture hold it.
+fn stream_chunk_limit(limits: &wgpu::Limits) -> usize {
+    let wg = WORKGROUP_SIZE as usize;
+    chunk_limit(limits, POINT_BYTES)
+        .min(buffers::texture_points(limits))
+        .max(wg)
+}
+
+/// Records one dispatch of `pipeline` into `enc`.
+fn record_dispatch(
+    enc: &mut wgpu::CommandEncoder,
+    pipeline: &wgpu::ComputePipeline,
+    bind: &wgpu::BindGroup,
+    groups: (u32, u32),
+) {
+    let mut pass = enc.begin_compute_pass(&wgpu::ComputePassDescriptor {
+        label: pipeline_label(),
+        timestamp_writes: None,
+    });
+    pass.set_pipeline(pipeline);
+    pass.set_bind_group(0, bind, &[]);
+    pass.dispatch_workgroups(groups.0, groups.1, 1);
+}
+
 #[cfg(test)]
 mod tests {
     use super::{wgsl, WORKGROUP_SIZE};
@@ -536,6 +565,10 @@ mod tests {
         let none = naga::valid::Capabilities::empty();
         for (source, entries) in [
             (wgsl::TRANSFORM, &["transform_matrix", "transform_ss"][..]),
+            (
+                wgsl::TRANSFORM_STREAM,
+                &["transform_matrix", "transform_ss"][..],
+            ),
             (wgsl::BLOCKS, &["blocks"][..]),
             (wgsl::ALIGN, &["frame_sums"][..]),
             (wgsl::RMSD, &["pair_sums"][..]),

@@ -3,10 +3,11 @@
 //! Two chunk-buffer sets alternate: while the device works on chunk k + 1,
 //! the host copies chunk k out. The buffers are kept in the context and
 //! reused by later calls. f32 points (`transform.wgsl`, four points an
-//! invocation) and f64 points (`transform_f64.wgsl`, `SHADER_F64`) share
-//! this one path.
+//! invocation, reading the chunk through a texture it is copied into on the
+//! device) and f64 points (`transform_f64.wgsl`, `SHADER_F64`) share this
+//! one path.
 
-use super::buffers::{bind_buffers, ChunkPool, ShaderTransform, WORKGROUP_SIZE};
+use super::buffers::{bind_resources, ChunkPool, ShaderTransform, WORKGROUP_SIZE};
 use super::{GpuContext, Kernel, POINT64_BYTES, POINTS_PER_THREAD, POINT_BYTES};
 use crate::affine::{affine_rows, AffineRows};
 use crate::checks::{check_groups, check_len, ensemble_len};
@@ -45,7 +46,7 @@ struct Path<'a> {
 
 impl GpuContext {
     fn path32(&self, kernel: Kernel) -> Path<'_> {
-        let s = &self.pipelines.stream;
+        let s = &self.pipelines.stream_texture;
         Path {
             pipeline: &s.pipelines[usize::from(kernel == Kernel::DiamondSS)],
             layout: &s.layout,
@@ -276,14 +277,31 @@ impl GpuContext {
         ];
         self.queue
             .write_buffer(&bufs.params, 0, bytemuck::cast_slice(&params));
-        // Dispatch, then copy the result where the host can map it.
-        let bind = bind_buffers(
+        // Dispatch (f32 points first copied into the input texture), then
+        // copy the result where the host can map it.
+        let mut enc = self
+            .device
+            .create_command_encoder(&wgpu::CommandEncoderDescriptor { label: None });
+        let input = match &bufs.texture {
+            Some(tex) => {
+                tex.record_fill(&mut enc, &bufs.input, bytes);
+                wgpu::BindingResource::TextureView(&tex.view)
+            }
+            None => bufs.input.as_entire_binding(),
+        };
+        let bind = bind_resources(
             &self.device,
             path.layout,
             "transform",
-            &[&bufs.params, tbuf, &bufs.input, &bufs.output, &bufs.groups],
+            vec![
+                bufs.params.as_entire_binding(),
+                tbuf.as_entire_binding(),
+                input,
+                bufs.output.as_entire_binding(),
+                bufs.groups.as_entire_binding(),
+            ],
         );
-        let mut enc = self.encode_dispatch(path.pipeline, &bind, (gx, gy));
+        super::record_dispatch(&mut enc, path.pipeline, &bind, (gx, gy));
         if !bufs.mapped {
             enc.copy_buffer_to_buffer(&bufs.output, 0, &bufs.staging, 0, bytes);
         }

@@ -8,11 +8,13 @@
 // Points are addressed through a 2-D dispatch so that more than 65535
 // workgroups can run: index = gid.x + gid.y * row_threads.
 
-// Transform and StreamParams: prologue.wgsl.
+// Transform and StreamParams: prologue.wgsl. The input (binding 2) and
+// `in4(k)`, its k-th vec4 of packed floats, come from the file prepended
+// before this one: transform_input_texture.wgsl (the streamed chunks) or
+// transform_input_buffer.wgsl (resident points).
 
 @group(0) @binding(0) var<uniform> params: StreamParams;
 @group(0) @binding(1) var<storage, read> transforms: array<Transform>;
-@group(0) @binding(2) var<storage, read> input: array<vec4<f32>>;
 @group(0) @binding(3) var<storage, read_write> output: array<vec4<f32>>;
 @group(0) @binding(4) var<storage, read> groups: array<u32>;
 
@@ -47,7 +49,7 @@ fn diamond_s(q: vec4<f32>, x: vec4<f32>) -> vec4<f32> {
 
 fn load_point(j: u32) -> vec3<f32> {
     let f = 3u * j;
-    return vec3<f32>(input[f / 4u][f % 4u], input[(f + 1u) / 4u][(f + 1u) % 4u], input[(f + 2u) / 4u][(f + 2u) % 4u]);
+    return vec3<f32>(in4(f / 4u)[f % 4u], in4((f + 1u) / 4u)[(f + 1u) % 4u], in4((f + 2u) / 4u)[(f + 2u) % 4u]);
 }
 
 fn store_point(j: u32, v: vec3<f32>) {
@@ -82,9 +84,9 @@ fn run(gid: vec3<u32>, ss: bool) {
     }
     if (first + 4u <= params.count && params.grouped == 0u) {
         let t = transforms[params.transform_index];
-        let a = input[3u * quad];
-        let b = input[3u * quad + 1u];
-        let c = input[3u * quad + 2u];
+        let a = in4(3u * quad);
+        let b = in4(3u * quad + 1u);
+        let c = in4(3u * quad + 2u);
         let p0 = apply(t, a.xyz, ss);
         let p1 = apply(t, vec3<f32>(a.w, b.xy), ss);
         let p2 = apply(t, vec3<f32>(b.zw, c.x), ss);
