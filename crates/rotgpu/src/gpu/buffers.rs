@@ -34,6 +34,16 @@ impl ShaderTransform {
     }
 }
 
+/// The uniform parameters of the stream kernels (`StreamParams` of
+/// `shaders/prologue.wgsl`): count, transform index, grouped, threads a
+/// row, and the transform every point uses when not grouped.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, PartialEq, Pod, Zeroable)]
+pub(crate) struct StreamParams {
+    pub counts: [u32; 4],
+    pub transform: ShaderTransform,
+}
+
 /// An uninitialised buffer of `size` bytes.
 pub(crate) fn buffer(
     device: &wgpu::Device,
@@ -383,7 +393,12 @@ impl ChunkBuffers {
             cap,
             mapped,
             texture: texture.then(|| InputTexture::new(device, bytes)),
-            params: buffer(device, "params", 16, U::UNIFORM | U::COPY_DST),
+            params: buffer(
+                device,
+                "params",
+                size_of::<StreamParams>() as u64,
+                U::UNIFORM | U::COPY_DST,
+            ),
             input: buffer(device, "input", bytes, input_use),
             output: buffer(device, "output", bytes, output_use),
             staging: buffer(device, "staging", staging_bytes, U::MAP_READ | U::COPY_DST),

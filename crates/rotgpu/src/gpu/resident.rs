@@ -5,7 +5,7 @@
 //! chain of k transforms costs one pass, not k.
 
 use super::buffers::{
-    bind_buffers, buffer, buffer_init, check_binding, ShaderTransform, WORKGROUP_SIZE,
+    bind_buffers, buffer, buffer_init, check_binding, ShaderTransform, StreamParams, WORKGROUP_SIZE,
 };
 use super::{GpuContext, POINTS_PER_THREAD, POINT_BYTES};
 use crate::affine::{affine_rows, compose_rows, AffineRows, IDENTITY};
@@ -158,7 +158,7 @@ impl GpuContext {
         self.dispatch_and_wait(
             &shader.layout,
             &shader.pipelines[0],
-            params,
+            bytemuck::cast_slice(&params),
             &packed,
             &[input, &out],
             (gx, gy),
@@ -196,15 +196,18 @@ impl GpuContext {
         let out = self.coords_buffer(bytes, reuse);
         let (gx, gy) = self.dispatch_size(len, POINTS_PER_THREAD)?;
         let count = u32::try_from(len).map_err(|_| too_many(len))?;
+        let packed = [ShaderTransform::new(op, None)];
         // count, transform index, not grouped, threads in a row.
-        let params = [count, 0, 0, gx * WORKGROUP_SIZE];
+        let params = StreamParams {
+            counts: [count, 0, 0, gx * WORKGROUP_SIZE],
+            transform: packed[0],
+        };
         // The group indices are unused: `input` fills their binding.
         let shader = &self.pipelines.stream;
-        let packed = [ShaderTransform::new(op, None)];
         self.dispatch_and_wait(
             &shader.layout,
             &shader.pipelines[0],
-            params,
+            bytemuck::bytes_of(&params),
             &packed,
             &[input, &out, input],
             (gx, gy),
@@ -218,18 +221,13 @@ impl GpuContext {
         &self,
         layout: &wgpu::BindGroupLayout,
         pipeline: &wgpu::ComputePipeline,
-        params: [u32; 4],
+        params: &[u8],
         ops: &[ShaderTransform],
         buffers: &[&wgpu::Buffer],
         groups: (u32, u32),
     ) -> Result<(), GpuError> {
         use wgpu::BufferUsages as U;
-        let params = buffer_init(
-            &self.device,
-            "params",
-            bytemuck::cast_slice(&params),
-            U::UNIFORM,
-        );
+        let params = buffer_init(&self.device, "params", params, U::UNIFORM);
         let ops = buffer_init(
             &self.device,
             "operators",

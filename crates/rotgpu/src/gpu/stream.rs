@@ -7,7 +7,7 @@
 //! device) and f64 points (`transform_f64.wgsl`, `SHADER_F64`) share this
 //! one path.
 
-use super::buffers::{bind_resources, ChunkPool, ShaderTransform, WORKGROUP_SIZE};
+use super::buffers::{bind_resources, ChunkPool, ShaderTransform, StreamParams, WORKGROUP_SIZE};
 use super::{GpuContext, Kernel, POINT64_BYTES, POINTS_PER_THREAD, POINT_BYTES};
 use crate::affine::{affine_rows, AffineRows};
 use crate::checks::{check_groups, check_len, ensemble_len};
@@ -91,7 +91,7 @@ impl GpuContext {
         let packed = [shader_transform(t)];
         let path = self.path32(kernel);
         let chunks = chunked(input, output, path.chunk_points, 0);
-        self.run(&path, bytemuck::cast_slice(&packed), chunks)
+        self.run(&path, bytemuck::cast_slice(&packed), &packed, chunks)
     }
 
     /// Ensemble: block m of `output` is `ops[m]` applied to every input
@@ -123,7 +123,7 @@ impl GpuContext {
                 #[allow(clippy::cast_possible_truncation)]
                 chunked(input, block, cp, m as u32)
             });
-        self.run(&path, bytemuck::cast_slice(&packed), chunks)
+        self.run(&path, bytemuck::cast_slice(&packed), &packed, chunks)
     }
 
     /// Grouped: point i moves by `transforms[groups[i]]`.
@@ -153,7 +153,7 @@ impl GpuContext {
                 output: o,
                 transform_index: 0,
             });
-        self.run(&path, bytemuck::cast_slice(&packed), chunks)
+        self.run(&path, bytemuck::cast_slice(&packed), &packed, chunks)
     }
 
     /// `output[i] = R input[i] + t` in f64 on the device (`SHADER_F64`).
@@ -166,7 +166,7 @@ impl GpuContext {
         check_len("output", input.len(), output.len())?;
         let path = self.path64()?;
         let chunks = chunked(input, output, path.chunk_points, 0);
-        self.run(&path, bytemuck::cast_slice(rows), chunks)
+        self.run(&path, bytemuck::cast_slice(rows), &[], chunks)
     }
 
     /// Packs operators, checking they fit one storage binding.
@@ -197,11 +197,14 @@ impl GpuContext {
 
     /// Runs the chunks through the two buffer sets: upload, dispatch, copy
     /// to staging, map; the previous chunk of the same set is copied out
-    /// first.
+    /// first. `transforms` is the transforms buffer's contents; `records`
+    /// the f32 records, of which each chunk's goes into its uniform
+    /// parameters (empty for f64 points).
     fn run<'a, P: Pod>(
         &self,
         path: &Path<'_>,
         transforms: &[u8],
+        records: &[ShaderTransform],
         chunks: impl Iterator<Item = Chunk<'a, P>>,
     ) -> Result<(), GpuError> {
         let mut pool = path
@@ -219,7 +222,7 @@ impl GpuContext {
                     break;
                 }
             }
-            match self.submit(path, &mut pool, s, &tbuf, chunk) {
+            match self.submit(path, &mut pool, (s, &tbuf, records), chunk) {
                 Ok(p) => in_flight[s] = p,
                 Err(e) => {
                     result = Err(e);
@@ -242,8 +245,7 @@ impl GpuContext {
         &self,
         path: &Path<'_>,
         pool: &mut ChunkPool,
-        s: usize,
-        tbuf: &wgpu::Buffer,
+        (s, tbuf, records): (usize, &wgpu::Buffer, &[ShaderTransform]),
         chunk: Chunk<'a, P>,
     ) -> Result<Option<InFlight<'a, P>>, GpuError> {
         let n = chunk.input.len();
@@ -269,14 +271,20 @@ impl GpuContext {
                 .write_buffer(&bufs.groups, 0, bytemuck::cast_slice(g));
         }
         #[allow(clippy::cast_possible_truncation)]
-        let params = [
-            n as u32,
-            chunk.transform_index,
-            grouped,
-            gx * WORKGROUP_SIZE,
-        ];
+        let params = StreamParams {
+            counts: [
+                n as u32,
+                chunk.transform_index,
+                grouped,
+                gx * WORKGROUP_SIZE,
+            ],
+            transform: records
+                .get(chunk.transform_index as usize)
+                .copied()
+                .unwrap_or_else(bytemuck::Zeroable::zeroed),
+        };
         self.queue
-            .write_buffer(&bufs.params, 0, bytemuck::cast_slice(&params));
+            .write_buffer(&bufs.params, 0, bytemuck::bytes_of(&params));
         // Dispatch (f32 points first copied into the input texture), then
         // copy the result where the host can map it.
         let mut enc = self

@@ -24,5 +24,8 @@ struct StreamParams {
     grouped: u32,
     // Threads in one row of the 2-D dispatch.
     row_threads: u32,
+    // transforms[transform_index] (f32 points), so that every invocation
+    // reads it from uniform memory: one load, not one a lane.
+    transform: Transform,
 }
 

@@ -26,7 +26,7 @@ fn transform_of(i: u32) -> Transform {
     if (params.grouped == 1u) {
         return transforms[groups[i]];
     }
-    return transforms[params.transform_index];
+    return params.transform;
 }
 
 // S x for S of q (docs/SPEC.md §6), x homogeneous.
@@ -83,7 +83,7 @@ fn run(gid: vec3<u32>, ss: bool) {
         return;
     }
     if (first + 4u <= params.count && params.grouped == 0u) {
-        let t = transforms[params.transform_index];
+        let t = params.transform;
         let a = in4(3u * quad);
         let b = in4(3u * quad + 1u);
         let c = in4(3u * quad + 2u);
