@@ -7,7 +7,9 @@
 //! device) and f64 points (`transform_f64.wgsl`, `SHADER_F64`) share this
 //! one path.
 
-use super::buffers::{bind_resources, ChunkPool, ShaderTransform, StreamParams, WORKGROUP_SIZE};
+use super::buffers::{
+    bind_resources, ChunkBuffers, ChunkPool, ShaderTransform, StreamParams, WORKGROUP_SIZE,
+};
 use super::{GpuContext, Kernel, POINT64_BYTES, POINTS_PER_THREAD, POINT_BYTES};
 use crate::affine::{affine_rows, AffineRows};
 use crate::checks::{check_groups, check_len, ensemble_len};
@@ -285,8 +287,29 @@ impl GpuContext {
         };
         self.queue
             .write_buffer(&bufs.params, 0, bytemuck::bytes_of(&params));
-        // Dispatch (f32 points first copied into the input texture), then
-        // copy the result where the host can map it.
+        let enc = self.encode_chunk(path, bufs, tbuf, bytes, (gx, gy));
+        let submission = self.queue.submit(Some(enc.finish()));
+        let done = super::buffers::map_read(bufs.readback(), bytes);
+        Ok(Some(InFlight {
+            set: s,
+            output: chunk.output,
+            bytes,
+            done,
+            submission,
+        }))
+    }
+
+    /// The commands of one uploaded chunk: f32 points copied into the input
+    /// texture, the dispatch, and the copy of the result where the host can
+    /// map it (when the output is not mapped itself).
+    fn encode_chunk(
+        &self,
+        path: &Path<'_>,
+        bufs: &ChunkBuffers,
+        tbuf: &wgpu::Buffer,
+        bytes: u64,
+        groups: (u32, u32),
+    ) -> wgpu::CommandEncoder {
         let mut enc = self
             .device
             .create_command_encoder(&wgpu::CommandEncoderDescriptor { label: None });
@@ -309,19 +332,11 @@ impl GpuContext {
                 bufs.groups.as_entire_binding(),
             ],
         );
-        super::record_dispatch(&mut enc, path.pipeline, &bind, (gx, gy));
+        super::record_dispatch(&mut enc, path.pipeline, &bind, groups);
         if !bufs.mapped {
             enc.copy_buffer_to_buffer(&bufs.output, 0, &bufs.staging, 0, bytes);
         }
-        let submission = self.queue.submit(Some(enc.finish()));
-        let done = super::buffers::map_read(bufs.readback(), bytes);
-        Ok(Some(InFlight {
-            set: s,
-            output: chunk.output,
-            bytes,
-            done,
-            submission,
-        }))
+        enc
     }
 
     /// Download: waits for a chunk, copies it out and unmaps.
