@@ -3,10 +3,13 @@
 //! Two chunk-buffer sets alternate: while the device works on chunk k + 1,
 //! the host copies chunk k out. The buffers are kept in the context and
 //! reused by later calls. f32 points (`transform.wgsl`, four points an
-//! invocation) and f64 points (`transform_f64.wgsl`, `SHADER_F64`) share
-//! this one path.
+//! invocation, reading the chunk through a texture it is copied into on the
+//! device) and f64 points (`transform_f64.wgsl`, `SHADER_F64`) share this
+//! one path.
 
-use super::buffers::{bind_buffers, ChunkPool, ShaderTransform, WORKGROUP_SIZE};
+use super::buffers::{
+    bind_resources, ChunkBuffers, ChunkPool, ShaderTransform, StreamParams, WORKGROUP_SIZE,
+};
 use super::{GpuContext, Kernel, POINT64_BYTES, POINTS_PER_THREAD, POINT_BYTES};
 use crate::affine::{affine_rows, AffineRows};
 use crate::checks::{check_groups, check_len, ensemble_len};
@@ -45,7 +48,7 @@ struct Path<'a> {
 
 impl GpuContext {
     fn path32(&self, kernel: Kernel) -> Path<'_> {
-        let s = &self.pipelines.stream;
+        let s = &self.pipelines.stream_texture;
         Path {
             pipeline: &s.pipelines[usize::from(kernel == Kernel::DiamondSS)],
             layout: &s.layout,
@@ -90,7 +93,7 @@ impl GpuContext {
         let packed = [shader_transform(t)];
         let path = self.path32(kernel);
         let chunks = chunked(input, output, path.chunk_points, 0);
-        self.run(&path, bytemuck::cast_slice(&packed), chunks)
+        self.run(&path, bytemuck::cast_slice(&packed), &packed, chunks)
     }
 
     /// Ensemble: block m of `output` is `ops[m]` applied to every input
@@ -122,7 +125,7 @@ impl GpuContext {
                 #[allow(clippy::cast_possible_truncation)]
                 chunked(input, block, cp, m as u32)
             });
-        self.run(&path, bytemuck::cast_slice(&packed), chunks)
+        self.run(&path, bytemuck::cast_slice(&packed), &packed, chunks)
     }
 
     /// Grouped: point i moves by `transforms[groups[i]]`.
@@ -152,7 +155,7 @@ impl GpuContext {
                 output: o,
                 transform_index: 0,
             });
-        self.run(&path, bytemuck::cast_slice(&packed), chunks)
+        self.run(&path, bytemuck::cast_slice(&packed), &packed, chunks)
     }
 
     /// `output[i] = R input[i] + t` in f64 on the device (`SHADER_F64`).
@@ -165,7 +168,7 @@ impl GpuContext {
         check_len("output", input.len(), output.len())?;
         let path = self.path64()?;
         let chunks = chunked(input, output, path.chunk_points, 0);
-        self.run(&path, bytemuck::cast_slice(rows), chunks)
+        self.run(&path, bytemuck::cast_slice(rows), &[], chunks)
     }
 
     /// Packs operators, checking they fit one storage binding.
@@ -196,11 +199,14 @@ impl GpuContext {
 
     /// Runs the chunks through the two buffer sets: upload, dispatch, copy
     /// to staging, map; the previous chunk of the same set is copied out
-    /// first.
+    /// first. `transforms` is the transforms buffer's contents; `records`
+    /// the f32 records, of which each chunk's goes into its uniform
+    /// parameters (empty for f64 points).
     fn run<'a, P: Pod>(
         &self,
         path: &Path<'_>,
         transforms: &[u8],
+        records: &[ShaderTransform],
         chunks: impl Iterator<Item = Chunk<'a, P>>,
     ) -> Result<(), GpuError> {
         let mut pool = path
@@ -218,7 +224,7 @@ impl GpuContext {
                     break;
                 }
             }
-            match self.submit(path, &mut pool, s, &tbuf, chunk) {
+            match self.submit(path, &mut pool, (s, &tbuf, records), chunk) {
                 Ok(p) => in_flight[s] = p,
                 Err(e) => {
                     result = Err(e);
@@ -241,8 +247,7 @@ impl GpuContext {
         &self,
         path: &Path<'_>,
         pool: &mut ChunkPool,
-        s: usize,
-        tbuf: &wgpu::Buffer,
+        (s, tbuf, records): (usize, &wgpu::Buffer, &[ShaderTransform]),
         chunk: Chunk<'a, P>,
     ) -> Result<Option<InFlight<'a, P>>, GpuError> {
         let n = chunk.input.len();
@@ -268,25 +273,21 @@ impl GpuContext {
                 .write_buffer(&bufs.groups, 0, bytemuck::cast_slice(g));
         }
         #[allow(clippy::cast_possible_truncation)]
-        let params = [
-            n as u32,
-            chunk.transform_index,
-            grouped,
-            gx * WORKGROUP_SIZE,
-        ];
+        let params = StreamParams {
+            counts: [
+                n as u32,
+                chunk.transform_index,
+                grouped,
+                gx * WORKGROUP_SIZE,
+            ],
+            transform: records
+                .get(chunk.transform_index as usize)
+                .copied()
+                .unwrap_or_else(bytemuck::Zeroable::zeroed),
+        };
         self.queue
-            .write_buffer(&bufs.params, 0, bytemuck::cast_slice(&params));
-        // Dispatch, then copy the result where the host can map it.
-        let bind = bind_buffers(
-            &self.device,
-            path.layout,
-            "transform",
-            &[&bufs.params, tbuf, &bufs.input, &bufs.output, &bufs.groups],
-        );
-        let mut enc = self.encode_dispatch(path.pipeline, &bind, (gx, gy));
-        if !bufs.mapped {
-            enc.copy_buffer_to_buffer(&bufs.output, 0, &bufs.staging, 0, bytes);
-        }
+            .write_buffer(&bufs.params, 0, bytemuck::bytes_of(&params));
+        let enc = self.encode_chunk(path, bufs, tbuf, bytes, (gx, gy));
         let submission = self.queue.submit(Some(enc.finish()));
         let done = super::buffers::map_read(bufs.readback(), bytes);
         Ok(Some(InFlight {
@@ -296,6 +297,46 @@ impl GpuContext {
             done,
             submission,
         }))
+    }
+
+    /// The commands of one uploaded chunk: f32 points copied into the input
+    /// texture, the dispatch, and the copy of the result where the host can
+    /// map it (when the output is not mapped itself).
+    fn encode_chunk(
+        &self,
+        path: &Path<'_>,
+        bufs: &ChunkBuffers,
+        tbuf: &wgpu::Buffer,
+        bytes: u64,
+        groups: (u32, u32),
+    ) -> wgpu::CommandEncoder {
+        let mut enc = self
+            .device
+            .create_command_encoder(&wgpu::CommandEncoderDescriptor { label: None });
+        let input = match &bufs.texture {
+            Some(tex) => {
+                tex.record_fill(&mut enc, &bufs.input, bytes);
+                wgpu::BindingResource::TextureView(&tex.view)
+            }
+            None => bufs.input.as_entire_binding(),
+        };
+        let bind = bind_resources(
+            &self.device,
+            path.layout,
+            "transform",
+            vec![
+                bufs.params.as_entire_binding(),
+                tbuf.as_entire_binding(),
+                input,
+                bufs.output.as_entire_binding(),
+                bufs.groups.as_entire_binding(),
+            ],
+        );
+        super::record_dispatch(&mut enc, path.pipeline, &bind, groups);
+        if !bufs.mapped {
+            enc.copy_buffer_to_buffer(&bufs.output, 0, &bufs.staging, 0, bytes);
+        }
+        enc
     }
 
     /// Download: waits for a chunk, copies it out and unmaps.
