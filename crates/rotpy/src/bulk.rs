@@ -18,6 +18,20 @@ use rayon::prelude::*;
 use rotcore::{superpose as fit, Quaternion, RigidTransform, Vec3};
 use rotgpu::{DeviceChoice, Rotator};
 
+/// Calls `$body` with `$t` the element type of the C-contiguous array
+/// `$arr` (float32 or float64): the one generic path of the bulk jobs.
+macro_rules! by_dtype {
+    ($arr:expr, $t:ident => $body:expr) => {{
+        if $arr.dtype().is_equiv_to(&numpy::dtype::<f32>($arr.py())) {
+            type $t = f32;
+            $body
+        } else {
+            type $t = f64;
+            $body
+        }
+    }};
+}
+
 /// One rotator per device choice and process, built on first use and kept
 /// (a forked child builds its own: its parent's GPU device is unusable
 /// there). `auto` is rotgpu's: a hardware GPU where the job's shape
@@ -187,98 +201,109 @@ pub fn transform<'py>(
     let shape = arr.shape().to_vec();
     let (frames, n, _) = coord_shape(&shape, "points")?;
     let ts = transforms(rotation, translation, frames)?;
-    let is_f32 = arr.dtype().is_equiv_to(&numpy::dtype::<f32>(py));
-    // The output: the caller's array (checked), or a new one.
-    let out = match out {
-        Some(o) if !o.is_none() => {
-            let oa = o
-                .cast::<PyUntypedArray>()
-                .map_err(|_| PyTypeError::new_err("`out` must be a numpy array"))?;
-            let want = if is_f32 { "float32" } else { "float64" };
-            if oa.shape() != shape.as_slice()
-                || !oa.is_c_contiguous()
-                || !oa.dtype().is_equiv_to(&if is_f32 {
-                    numpy::dtype::<f32>(py)
-                } else {
-                    numpy::dtype::<f64>(py)
-                })
-            {
-                return Err(PyValueError::new_err(format!(
-                    "`out` must be a C-contiguous {want} array of shape {}, got {} {} ({})",
-                    crate::array::shape_text(&shape),
-                    oa.dtype(),
-                    crate::array::shape_text(oa.shape()),
-                    if oa.is_c_contiguous() {
-                        "contiguous"
-                    } else {
-                        "not contiguous"
-                    }
-                )));
-            }
-            oa.clone()
-        }
-        _ => {
-            if is_f32 {
-                PyArrayDyn::<f32>::zeros(py, IxDyn(&shape), false)
-                    .as_untyped()
-                    .clone()
-            } else {
-                PyArrayDyn::<f64>::zeros(py, IxDyn(&shape), false)
-                    .as_untyped()
-                    .clone()
-            }
-        }
+    by_dtype!(arr, T => transform_as::<T>(py, rot, &arr, &shape, n, &ts, out))
+}
+
+/// The element types `rot.transform` moves, each through its `Rotator`
+/// entry point.
+trait Moved: Element + Copy + Send + Sync {
+    fn apply(
+        rot: &Rotator,
+        input: &[[Self; 3]],
+        t: &RigidTransform<f64>,
+        output: &mut [[Self; 3]],
+    ) -> Result<(), rotgpu::GpuError>;
+}
+
+impl Moved for f32 {
+    fn apply(
+        rot: &Rotator,
+        input: &[[f32; 3]],
+        t: &RigidTransform<f64>,
+        output: &mut [[f32; 3]],
+    ) -> Result<(), rotgpu::GpuError> {
+        rot.transform(input, t, output)
+    }
+}
+
+impl Moved for f64 {
+    fn apply(
+        rot: &Rotator,
+        input: &[[f64; 3]],
+        t: &RigidTransform<f64>,
+        output: &mut [[f64; 3]],
+    ) -> Result<(), rotgpu::GpuError> {
+        rot.transform_f64(input, t, output)
+    }
+}
+
+/// `out`, checked to receive `shape` of `T` (C-contiguous), or a new array.
+fn output_for<'py, T: Element>(
+    py: Python<'py>,
+    shape: &[usize],
+    out: Option<&Bound<'py, PyAny>>,
+) -> PyResult<Bound<'py, PyArrayDyn<T>>> {
+    let Some(o) = out.filter(|o| !o.is_none()) else {
+        return Ok(PyArrayDyn::<T>::zeros(py, IxDyn(shape), false));
     };
+    let oa = o
+        .cast::<PyUntypedArray>()
+        .map_err(|_| PyTypeError::new_err("`out` must be a numpy array"))?;
+    let want = numpy::dtype::<T>(py);
+    if oa.shape() != shape || !oa.is_c_contiguous() || !oa.dtype().is_equiv_to(&want) {
+        return Err(PyValueError::new_err(format!(
+            "`out` must be a C-contiguous {want} array of shape {}, got {} {} ({})",
+            crate::array::shape_text(shape),
+            oa.dtype(),
+            crate::array::shape_text(oa.shape()),
+            if oa.is_c_contiguous() {
+                "contiguous"
+            } else {
+                "not contiguous"
+            }
+        )));
+    }
+    Ok(oa.cast::<PyArrayDyn<T>>()?.clone())
+}
+
+/// [`transform`] of `arr` (of element type `T`) into `out` or a new array.
+fn transform_as<'py, T: Moved>(
+    py: Python<'py>,
+    rot: &Rotator,
+    arr: &Bound<'py, PyUntypedArray>,
+    shape: &[usize],
+    n: usize,
+    ts: &[RigidTransform<f64>],
+    out: Option<&Bound<'py, PyAny>>,
+) -> PyResult<Bound<'py, PyAny>> {
+    let o = output_for::<T>(py, shape, out)?;
     // In place (out is points, or a view of the same memory): the input
     // is copied once first. A read-only or partly overlapping `out` is a
     // ValueError (numpy's borrow checker would panic on it).
-    let aliased = crate::array::check_out(&out.clone().into_any(), &arr.clone().into_any())?;
-    if is_f32 {
-        let o = out.cast::<PyArrayDyn<f32>>()?;
-        let src: Vec<f32>;
-        let ro;
-        let input: &[f32] = if aliased {
-            src = o
-                .try_readonly()
-                .map_err(crate::array::borrow_error)?
-                .as_slice()?
-                .to_vec();
-            &src
-        } else {
-            ro = arr
-                .cast::<PyArrayDyn<f32>>()?
-                .try_readonly()
-                .map_err(crate::array::borrow_error)?;
-            ro.as_slice()?
-        };
-        let mut rw = o.try_readwrite().map_err(crate::array::borrow_error)?;
-        run(py, input, rw.as_slice_mut()?, n, &ts, |i, o, t| {
-            rot.transform(i, t, o)
-        })?;
+    let aliased = crate::array::check_out(o.as_any(), arr.as_any())?;
+    let src: Vec<T>;
+    let ro;
+    let input: &[T] = if aliased {
+        src = o
+            .try_readonly()
+            .map_err(crate::array::borrow_error)?
+            .as_slice()?
+            .to_vec();
+        &src
     } else {
-        let o = out.cast::<PyArrayDyn<f64>>()?;
-        let src: Vec<f64>;
-        let ro;
-        let input: &[f64] = if aliased {
-            src = o
-                .try_readonly()
-                .map_err(crate::array::borrow_error)?
-                .as_slice()?
-                .to_vec();
-            &src
-        } else {
-            ro = arr
-                .cast::<PyArrayDyn<f64>>()?
-                .try_readonly()
-                .map_err(crate::array::borrow_error)?;
-            ro.as_slice()?
-        };
+        ro = arr
+            .cast::<PyArrayDyn<T>>()?
+            .try_readonly()
+            .map_err(crate::array::borrow_error)?;
+        ro.as_slice()?
+    };
+    {
         let mut rw = o.try_readwrite().map_err(crate::array::borrow_error)?;
-        run(py, input, rw.as_slice_mut()?, n, &ts, |i, o, t| {
-            rot.transform_f64(i, t, o)
+        run(py, input, rw.as_slice_mut()?, n, ts, |i, o, t| {
+            T::apply(rot, i, t, o)
         })?;
     }
-    Ok(out.into_any())
+    Ok(o.into_any())
 }
 
 /// Frames as float64 `(F, N, 3)` (or one `(N, 3)`) rows.
@@ -387,20 +412,6 @@ fn weights_of<T: Element + Copy>(
         )));
     }
     Ok(Some(a.readonly().as_slice()?.to_vec()))
-}
-
-/// Calls `$body` with `$t` the element type of the C-contiguous array
-/// `$arr` (float32 or float64): the one generic path of the bulk jobs.
-macro_rules! by_dtype {
-    ($arr:expr, $t:ident => $body:expr) => {{
-        if $arr.dtype().is_equiv_to(&numpy::dtype::<f32>($arr.py())) {
-            type $t = f32;
-            $body
-        } else {
-            type $t = f64;
-            $body
-        }
-    }};
 }
 
 fn fit_error(e: rotcore::SuperposeError) -> PyErr {
