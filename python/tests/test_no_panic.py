@@ -27,6 +27,8 @@ BAD = [
     np.zeros((0, 3)),
     np.zeros((0, 4)),
     np.zeros((2, 0, 3)),
+    np.zeros((0, 6, 3)),
+    np.zeros((0, 6, 3), dtype=np.float32),
     np.zeros((2, 5)),
     np.full((2, 3), np.nan),
     np.full((2, 4), np.inf),
@@ -86,6 +88,7 @@ def test_module_functions_on_bad_input():
         for args in itertools.product(BAD[:12], repeat=min(n, 2)):
             _call(f, *args, *([R.identity()] * (n - 2)))
         for b in BAD:
+            _call(f, b)
             _call(f, b, R.identity())
             _call(f, np.ones((5, 3)), b)
 

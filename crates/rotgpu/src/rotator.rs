@@ -820,6 +820,10 @@ impl Rotator {
     ) -> Result<RmsdMatrix, GpuError> {
         let f = superpose::check_frames("frames", frames, atoms)?;
         let w = superpose::Weights::new(atoms, options.weights())?;
+        if f == 0 {
+            // The empty matrix, on every device (no job to run).
+            return Ok(RmsdMatrix::from_upper(0, Vec::new()));
+        }
         match self.superpose_device(Workload::RmsdMatrix, options)? {
             Some(g) => {
                 let points = T::as_f32(frames).ok_or(GpuError::GpuUnsupported {

@@ -298,6 +298,12 @@ fn every_job_checks_its_input_the_same_way() {
         cpu.rmsd_matrix(&frames[..0], 0),
         Err(GpuError::Superpose(rotcore::SuperposeError::Empty))
     ));
+    // No frames of 4 atoms: the empty matrix (it panicked in the CPU
+    // kernel's stacking, chunks of zero frames).
+    for frames in [&frames[..0], &[]] {
+        let m = cpu.rmsd_matrix(frames, 4).unwrap();
+        assert_eq!((m.frames(), m.as_slice().len()), (0, 0));
+    }
     // The out-of-place alignment: an output of another length, a NaN
     // frame named; on either error nothing is written.
     let mut out = vec![[7.0f64; 3]; 12];
