@@ -151,6 +151,45 @@ def test_superpose_refuses_sets_that_do_not_determine_a_rotation(rng):
             assert abs(rmsd - kabsch(moving, fixed, w)[2]) < 1e-9
 
 
+def test_align_and_rmsd_refuse_a_reference_that_determines_no_rotation(rng):
+    # The one determinacy rule of rot.superpose and the CLI, on the
+    # reference of a trajectory (before, any rotation was returned).
+    line = np.outer(rng.normal(size=8), rng.normal(size=3)) + rng.normal(size=3)
+    frames = np.stack([line, line @ SR.random(random_state=1).as_matrix().T])
+    for f in (rot.align, rot.rmsd):
+        with pytest.raises(ValueError, match="cannot fit `reference`: .*collinear.*allow_degenerate"):
+            f(frames)
+        with pytest.raises(ValueError, match="only 2 points"):
+            f(frames[:, :2])
+        with pytest.raises(ValueError, match="only 2 points"):
+            f(frames, weights=np.r_[1.0, 1.0, np.zeros(6)])
+        f(frames, allow_degenerate=True)  # fits anyway
+    # A NaN is named as such, with no advice to fit anyway.
+    bad = rng.normal(size=(50, 3))
+    bad[7, 1] = np.nan
+    with pytest.raises(ValueError, match="entry 7 contains a NaN") as e:
+        rot.superpose(bad, rng.normal(size=(50, 3)))
+    assert "allow_degenerate" not in str(e.value)
+
+
+@pytest.mark.parametrize("scale", [1e-320, 1e-200, 1e-30, 3.0, 1e30, 1e150, 1e300])
+def test_weights_of_any_scale_fit_alike(rng, scale):
+    # Uniform or not, weights times any factor give the reference fit
+    # (before: 1e-200 gave a half-turn and RMSD 9.8, 1e300 a NaN).
+    a = rng.normal(scale=5, size=(50, 3))
+    b = a @ SR.from_euler("z", 90, degrees=True).as_matrix().T + rng.normal(scale=0.1, size=(50, 3))
+    shape = 0.5 + rng.random(50)
+    w = shape * scale
+    r, _, want = kabsch(a, b, w / w.max())
+    got_r, _, got = rot.superpose(a, b, w)
+    assert abs(got - want) < 1e-9 * want
+    assert np.abs(got_r.as_matrix() - r).max() < 1e-9
+    frames = np.stack([b, a])
+    assert abs(rot.rmsd(frames, 0, w)[1] - want) < 1e-9 * want
+    assert abs(rot.align(frames, 0, w)[1][1] - want) < 1e-9 * want
+    assert abs(rot.rmsd_matrix(frames, w)[0, 1] - want) < 1e-9 * want
+
+
 @pytest.mark.parametrize("dtype", [np.float32, np.float64])
 def test_align_and_rmsd_matrix(rng, dtype):
     base = rng.normal(scale=10, size=(300, 3))

@@ -142,6 +142,59 @@ fn weights_match_the_weighted_reference() {
     }
 }
 
+/// The weights' scale changes no fit: weights times 2⁻¹⁰⁷⁴…2¹⁰²³ (and
+/// non-powers of two) give the unit-weight reference's rotation and RMSD,
+/// and the weight sum in the caller's units. Before the weights were
+/// divided by their `weight_unit`, 1e-200 gave a half-turn and RMSD 9.8
+/// and 1e308 a NaN RMSD.
+#[test]
+fn weights_of_any_scale_fit_alike() {
+    let mut rng = Rng(41);
+    let q = rng.rotation();
+    let (moving, fixed) = make_pair(&mut rng, 50, &q, Vec3::new(1.0, 2.0, -3.0), 0.1);
+    let shape: Vec<f64> = (0..50).map(|_| 0.5 + rng.unit().abs()).collect();
+    let top = shape.iter().copied().fold(0.0, f64::max);
+    for scale in [
+        1e-320,
+        1e-300,
+        1e-200,
+        1e-30,
+        1.0,
+        7.0,
+        1e30,
+        1e150,
+        1e300,
+        f64::MAX / top,
+    ] {
+        let w: Vec<f64> = shape.iter().map(|v| v * scale).collect();
+        // The reference on the weights as stored (subnormal ones carry
+        // few digits), brought near 1 for the SVD's sums.
+        let big = w.iter().copied().fold(0.0, f64::max);
+        let near_one: Vec<f64> = w.iter().map(|v| v / big).collect();
+        let (r, _, want) = kabsch(&moving, &fixed, Some(&near_one));
+        let fit = superpose(&moving, &fixed, Some(&w)).unwrap();
+        assert!(
+            (fit.rmsd - want).abs() < 1e-9 * want,
+            "{scale}: {} vs {want}",
+            fit.rmsd
+        );
+        assert!(
+            (to_nalgebra(&fit.transform.rotation) - r).abs().max() < 1e-9,
+            "{scale}"
+        );
+        let sum: f64 = w.iter().sum();
+        if sum.is_finite() {
+            assert!((fit.weight_sum - sum).abs() <= 1e-12 * sum, "{scale}");
+        } else {
+            assert_eq!(fit.weight_sum, f64::INFINITY); // as Σ w in f64
+        }
+        let score = superposed_rmsd(&moving, &fixed, Some(&w)).unwrap();
+        assert!((score - want).abs() < 1e-9 * want, "{scale}");
+        let again = rmsd_with(&fit.transform, &moving, &fixed, Some(&w)).unwrap();
+        assert!((again - want).abs() < 1e-9 * want, "{scale}");
+    }
+}
+
 #[test]
 fn fit_on_a_subset_scored_on_all() {
     let mut rng = Rng(5);

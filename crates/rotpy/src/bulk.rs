@@ -414,6 +414,27 @@ fn weights_of<T: Element + Copy>(
     Ok(Some(a.readonly().as_slice()?.to_vec()))
 }
 
+/// The one determinacy rule (rotcore's `determined`, the CLI's): a set
+/// `what` that does not determine a rotation (fewer than 3 points of
+/// non-zero weight, or all on one line) is a `ValueError` unless `allow`;
+/// a NaN or an infinity in it always is.
+fn check_determined<T: Element + rotcore::Real>(
+    what: &str,
+    points: &[[T; 3]],
+    w: Option<&[T]>,
+    allow: bool,
+) -> PyResult<()> {
+    match rotcore::determined(points, w) {
+        Err(e @ rotcore::SuperposeError::Undetermined { .. }) if !allow => {
+            Err(PyValueError::new_err(format!(
+                "cannot fit `{what}`: {e} (allow_degenerate=True fits anyway)"
+            )))
+        }
+        Err(rotcore::SuperposeError::Undetermined { .. }) | Ok(()) => Ok(()),
+        Err(e) => Err(PyValueError::new_err(format!("cannot fit `{what}`: {e}"))),
+    }
+}
+
 fn fit_error(e: rotcore::SuperposeError) -> PyErr {
     PyValueError::new_err(e.to_string())
 }
@@ -452,14 +473,8 @@ pub fn superpose<'py>(
     let w = weights_of::<f64>(weights, n)?;
     let (a, _) = m.as_slice()?.as_chunks::<3>();
     let (b, _) = f.as_slice()?.as_chunks::<3>();
-    if !allow_degenerate {
-        for (what, p) in [("moving", a), ("fixed", b)] {
-            rotcore::determined(p, w.as_deref()).map_err(|e| {
-                PyValueError::new_err(format!(
-                    "cannot fit `{what}`: {e} (allow_degenerate=True fits anyway)"
-                ))
-            })?;
-        }
+    for (what, p) in [("moving", a), ("fixed", b)] {
+        check_determined(what, p, w.as_deref(), allow_degenerate)?;
     }
     // One pair is one serial pass: no pool hand-off (it costs more than
     // the fit at protein sizes).
@@ -477,13 +492,14 @@ pub fn superpose<'py>(
 /// ``device``: as for :func:`transform` (``"auto"``: a hardware GPU for
 /// unweighted float32 trajectories, the CPU otherwise).
 #[pyfunction]
-#[pyo3(signature = (frames, reference = None, weights = None, *, device = "auto"), text_signature = "(frames, reference=0, weights=None, *, device='auto')")]
+#[pyo3(signature = (frames, reference = None, weights = None, *, device = "auto", allow_degenerate = false), text_signature = "(frames, reference=0, weights=None, *, device='auto', allow_degenerate=False)")]
 pub fn align<'py>(
     py: Python<'py>,
     frames: &Bound<'py, PyAny>,
     reference: Option<&Bound<'py, PyAny>>,
     weights: Option<&Bound<'py, PyAny>>,
     device: &str,
+    allow_degenerate: bool,
 ) -> PyResult<Bound<'py, PyTuple>> {
     let rot = rotator(device)?;
     let arr = coords(frames)?;
@@ -491,6 +507,7 @@ pub fn align<'py>(
         let input = arr.cast::<PyArrayDyn<T>>()?;
         let (_, n) = frames_shape(input)?;
         let (reference, w) = (reference_of(input, reference)?, weights_of::<T>(weights, n)?);
+        check_determined("reference", &reference, w.as_deref(), allow_degenerate)?;
         // Out of place into a new (uninitialised) array: each frame is
         // read to fit and again, from cache, to move; no copying pass.
         let out = py
@@ -520,16 +537,17 @@ pub fn align<'py>(
 /// ``(F,)`` float64. ``weights``: ``(N,)``, ≥ 0. ``device`` as for
 /// :func:`align`.
 #[pyfunction]
-#[pyo3(signature = (frames, reference = None, weights = None, *, device = "auto"), text_signature = "(frames, reference=0, weights=None, *, device='auto')")]
+#[pyo3(signature = (frames, reference = None, weights = None, *, device = "auto", allow_degenerate = false), text_signature = "(frames, reference=0, weights=None, *, device='auto', allow_degenerate=False)")]
 pub fn rmsd<'py>(
     py: Python<'py>,
     frames: &Bound<'py, PyAny>,
     reference: Option<&Bound<'py, PyAny>>,
     weights: Option<&Bound<'py, PyAny>>,
     device: &str,
+    allow_degenerate: bool,
 ) -> PyResult<Bound<'py, PyAny>> {
     let rot = rotator(device)?;
-    rmsd_on(py, rot, frames, reference, weights)
+    rmsd_on(py, rot, frames, reference, weights, allow_degenerate)
 }
 
 /// [`rmsd`] on `rot`: the generic path shared with the Dask blocks.
@@ -539,12 +557,14 @@ fn rmsd_on<'py>(
     frames: &Bound<'py, PyAny>,
     reference: Option<&Bound<'py, PyAny>>,
     weights: Option<&Bound<'py, PyAny>>,
+    allow_degenerate: bool,
 ) -> PyResult<Bound<'py, PyAny>> {
     let arr = coords(frames)?;
     by_dtype!(arr, T => {
         let input = arr.cast::<PyArrayDyn<T>>()?;
         let (_, n) = frames_shape(input)?;
         let (reference, w) = (reference_of(input, reference)?, weights_of::<T>(weights, n)?);
+        check_determined("reference", &reference, w.as_deref(), allow_degenerate)?;
         let ro = input.readonly();
         let (pts, _) = ro.as_slice()?.as_chunks::<3>();
         let options = rotgpu::FitOptions::new().with_weights(w.as_deref());
@@ -592,7 +612,7 @@ pub fn _rmsd_to<'py>(
     reference: &Bound<'py, PyAny>,
     weights: Option<&Bound<'py, PyAny>>,
 ) -> PyResult<Bound<'py, PyAny>> {
-    rmsd_on(py, rotator("cpu")?, frames, Some(reference), weights)
+    rmsd_on(py, rotator("cpu")?, frames, Some(reference), weights, false)
 }
 
 /// The `(Fa, Fb)` superposed RMSDs between the frames of `a` and of `b`

@@ -351,19 +351,32 @@ def superpose(
     ``allow_degenerate``."""
 
 def align(
-    frames: Coords, reference: Union[int, ArrayLike] = 0, weights: Optional[ArrayLike] = None, *, device: str = "auto"
+    frames: Coords,
+    reference: Union[int, ArrayLike] = 0,
+    weights: Optional[ArrayLike] = None,
+    *,
+    device: str = "auto",
+    allow_degenerate: bool = False,
 ) -> Tuple[Coords, F64]:
     """Superpose every frame of ``(F, N, 3)`` on ``reference`` (a frame index
     or an ``(N, 3)`` array): ``(aligned_frames, rmsds)``, aligned in the
     input's dtype, frames in parallel. ``device``: ``"auto"`` (a hardware
     GPU for unweighted float32 trajectories, the CPU otherwise), ``"cpu"``,
-    ``"gpu"``."""
+    ``"gpu"``. A reference that determines no rotation (fewer than 3
+    weighted points, or collinear) is a ``ValueError`` unless
+    ``allow_degenerate``, as in :func:`superpose`."""
 
 def rmsd(
-    frames: Coords, reference: Union[int, ArrayLike] = 0, weights: Optional[ArrayLike] = None, *, device: str = "auto"
+    frames: Coords,
+    reference: Union[int, ArrayLike] = 0,
+    weights: Optional[ArrayLike] = None,
+    *,
+    device: str = "auto",
+    allow_degenerate: bool = False,
 ) -> F64:
     """The ``(F,)`` RMSDs of every frame of ``(F, N, 3)`` to ``reference``
-    after the best superposition, no coordinates moved (``mdtraj.rmsd``)."""
+    after the best superposition, no coordinates moved (``mdtraj.rmsd``);
+    ``allow_degenerate`` as for :func:`align`."""
 
 def rmsd_matrix(frames: Coords, weights: Optional[ArrayLike] = None, *, device: str = "auto") -> F64:
     """The ``(F, F)`` symmetric matrix of RMSDs after optimal superposition

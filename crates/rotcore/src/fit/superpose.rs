@@ -712,6 +712,17 @@ pub fn determined<P: Point3>(
     if count >= 3 && !collinear(p, count) {
         return Ok(());
     }
+    // Sums that are not finite: a NaN or an infinity is named, not read
+    // as a line (the scan runs only on this path).
+    if let Some(index) = points
+        .iter()
+        .position(|p| !p.xyz().iter().all(|c| c.is_finite()))
+    {
+        return Err(SuperposeError::NonFinite {
+            what: "points",
+            index,
+        });
+    }
     Err(SuperposeError::Undetermined {
         count,
         collinear: count >= 3,
@@ -864,6 +875,35 @@ fn weight<T: Real>(weights: Option<&[T]>, i: usize) -> f64 {
     weights.map_or(1.0, |w| w[i].to_f64())
 }
 
+/// The power of two by which every superposition divides its weights
+/// before it sums them: the largest power of two not above the largest
+/// weight (1 for no weights). Weights scaled by it lie in (0, 2), so the
+/// sums and the key matrix's polynomial neither overflow nor underflow
+/// whatever the weights' units — a uniform scaling of the weights changes
+/// no fit, and a division by a power of two rounds nothing.
+///
+/// ```
+/// use rotcore::weight_unit;
+/// assert_eq!(weight_unit::<f64>(None), 1.0);
+/// assert_eq!(weight_unit(Some(&[1.0, 3.0, 2.5][..])), 2.0);
+/// let u = weight_unit(Some(&[3e-310_f64][..])); // subnormal
+/// assert!(u <= 3e-310 && 2.0 * u > 3e-310 && u.to_bits().count_ones() == 1);
+/// ```
+#[must_use]
+pub fn weight_unit<T: Real>(weights: Option<&[T]>) -> f64 {
+    let max = weights.map_or(0.0, |w| w.iter().map(|v| v.to_f64()).fold(0.0, f64::max));
+    if !(max > 0.0 && max.is_finite()) {
+        return 1.0;
+    }
+    let bits = max.to_bits();
+    if bits >> 52 == 0 {
+        // Subnormal: the power of two of its highest set bit.
+        f64::from_bits(1u64 << (63 - bits.leading_zeros()))
+    } else {
+        f64::from_bits(bits & 0x7ff0_0000_0000_0000)
+    }
+}
+
 /// A fit in f64: the solution plus the centroids.
 struct Fit {
     corr: Correlation,
@@ -871,6 +911,8 @@ struct Fit {
     cx: [f64; 3],
     cy: [f64; 3],
     count: usize,
+    /// The weights' [`weight_unit`]: `corr` sums the weights divided by it.
+    unit: f64,
 }
 
 impl Fit {
@@ -882,7 +924,7 @@ impl Fit {
         Superposition {
             transform: RigidTransform::new(self.solution.rotation.cast(), t.cast()),
             rmsd: T::from_f64(msd.sqrt()),
-            weight_sum: T::from_f64(self.corr.weight_sum),
+            weight_sum: T::from_f64(self.corr.weight_sum * self.unit),
             count: self.count,
             det_sign: self.corr.det_sign(),
             solver: self.solution.solver,
@@ -900,13 +942,14 @@ fn correlate<P: Point3>(
 ) -> Option<(Correlation, [f64; 3], [f64; 3], usize)> {
     let used = |i: usize| mask.is_none_or(|m| m[i]);
     let first = (0..moving.len()).find(|&i| used(i))?;
+    let unit = weight_unit(weights);
     let mut acc = Accumulator::new(moving[first].xyz(), fixed[first].xyz());
     if weights.is_none() && mask.is_none() {
         acc.add_all(moving, fixed);
     } else {
         for (i, (x, y)) in moving.iter().zip(fixed).enumerate() {
             if used(i) {
-                acc.add(x.xyz(), y.xyz(), weight(weights, i));
+                acc.add(x.xyz(), y.xyz(), weight(weights, i) / unit);
             }
         }
     }
@@ -943,6 +986,7 @@ fn solve<P: Point3>(
         cx,
         cy,
         count,
+        unit: weight_unit(weights),
     };
     let msd = if corr.near_noise(solution.msd) {
         direct_msd(&fit, moving, fixed, weights, mask)
@@ -962,11 +1006,12 @@ fn direct_msd<P: Point3>(
 ) -> f64 {
     let r = fit.solution.rotation.to_matrix();
     let (cx, cy) = (Vec3::from_array(fit.cx), Vec3::from_array(fit.cy));
+    let unit = weight_unit(weights);
     let mut s = 0.0;
     for (i, (x, y)) in moving.iter().zip(fixed).enumerate() {
         if mask.is_none_or(|m| m[i]) {
             let d = r.mul_vec(Vec3::from_array(x.xyz()) - cx) - (Vec3::from_array(y.xyz()) - cy);
-            s += weight(weights, i) * d.norm_squared();
+            s += weight(weights, i) / unit * d.norm_squared();
         }
     }
     s / fit.corr.weight_sum
@@ -1111,9 +1156,9 @@ pub fn rmsd_with<P: Point3>(
     validate(a, b, weights)?;
     let r = transform.rotation.cast::<f64>().to_matrix();
     let t = transform.translation.cast::<f64>();
-    let (mut s, mut w) = (0.0, 0.0);
+    let (mut s, mut w, unit) = (0.0, 0.0, weight_unit(weights));
     for (i, (x, y)) in a.iter().zip(b).enumerate() {
-        let wi = weight(weights, i);
+        let wi = weight(weights, i) / unit;
         let d = r.mul_vec(Vec3::from_array(x.xyz())) + t - Vec3::from_array(y.xyz());
         s += wi * d.norm_squared();
         w += wi;

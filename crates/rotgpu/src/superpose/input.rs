@@ -123,12 +123,15 @@ impl Weights {
                 return Err(SuperposeError::NegativeWeight { index, weight: v }.into());
             }
         }
-        let sum: f64 = w.iter().map(|v| v.to_f64()).sum();
+        // Divided by rotcore's weight unit (a power of two, exact), as
+        // every superposition does: weights of any scale fit alike.
+        let unit = rotcore::weight_unit(Some(w));
+        let sum: f64 = w.iter().map(|v| v.to_f64() / unit).sum();
         if sum <= 0.0 {
             return Err(SuperposeError::ZeroWeight.into());
         }
         Ok(Self {
-            sqrt: Some(w.iter().map(|v| v.to_f64().sqrt()).collect()),
+            sqrt: Some(w.iter().map(|v| (v.to_f64() / unit).sqrt()).collect()),
             sum,
         })
     }
