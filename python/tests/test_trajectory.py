@@ -4,6 +4,8 @@ import os
 import pathlib
 import warnings
 
+import stat
+
 import numpy as np
 import pytest
 
@@ -179,13 +181,78 @@ def test_float64_frames_are_written_as_float32(tmp_path, rng):
     np.testing.assert_allclose(times, [0.0, 1.0], atol=1e-6)
 
 
-@pytest.mark.parametrize("ext", ["xtc", "dcd"])
-def test_frames_of_no_atoms_keep_their_count_and_times(tmp_path, ext):
-    path = tmp_path / f"empty.{ext}"
-    getattr(rot, f"write_{ext}")(path, np.zeros((3, 0, 3), np.float32), [5.0, 6.0, 7.0])
-    frames, times = getattr(rot, f"read_{ext}")(path)
+def test_frames_of_no_atoms_keep_their_count_and_times(tmp_path):
+    path = tmp_path / "empty.dcd"
+    rot.write_dcd(path, np.zeros((3, 0, 3), np.float32), [5.0, 6.0, 7.0])
+    frames, times = rot.read_dcd(path)
     assert frames.shape == (3, 0, 3)
     np.testing.assert_allclose(times, [5.0, 6.0, 7.0], rtol=1e-6)
+
+
+@pytest.mark.parametrize("ext", ["xtc", "trr", "dcd"])
+def test_files_no_reader_opens_are_not_written(tmp_path, ext):
+    # XTC/TRR of no atoms: MDAnalysis cannot open them ("Couldn't read
+    # number of atoms"); a DCD of no frames loses its atom count (read back
+    # as (0, 0, 3)). Each was written with no error before.
+    write = getattr(rot, f"write_{ext}")
+    with pytest.raises(ValueError, match="no frames"):
+        write(tmp_path / f"none.{ext}", np.zeros((0, 5, 3), np.float32))
+    if ext != "dcd":
+        with pytest.raises(ValueError, match="no atoms"):
+            write(tmp_path / f"atomless.{ext}", np.zeros((2, 0, 3), np.float32))
+    assert list(tmp_path.iterdir()) == []
+
+
+@pytest.mark.parametrize("ext", ["xtc", "trr", "dcd"])
+@pytest.mark.parametrize("bad", [np.nan, np.inf, 1e40])
+def test_a_time_no_format_can_store_is_refused(tmp_path, rng, ext, bad):
+    # NaN was written to TRR and read back silently; 1e40 ps became inf in
+    # XTC and TRR, and an infinite DCD time step.
+    frames = chain(rng, 3, 10)
+    with pytest.raises(ValueError, match="frame 1 cannot be written: its time"):
+        getattr(rot, f"write_{ext}")(tmp_path / f"t.{ext}", frames, [0.0, bad, 2.0])
+    assert list(tmp_path.iterdir()) == []
+
+
+def test_a_nan_time_in_a_file_is_a_corrupt_frame(tmp_path, rng):
+    path = tmp_path / "nan.trr"
+    rot.write_trr(path, chain(rng, 2, 4), [0.0, 1.0])
+    raw = bytearray(path.read_bytes())
+    size = len(raw) // 2
+    # The second frame's time: the single-precision float after the header
+    # ints of its frame (the same offset as in the first frame).
+    t1 = raw.index(np.float32(1.0).byteswap().tobytes(), size)
+    raw[t1 : t1 + 4] = np.float32(np.nan).byteswap().tobytes()
+    path.write_bytes(bytes(raw))
+    with pytest.raises(ValueError, match="frame 1 is corrupt: its time is NaN"):
+        rot.read_trr(path)
+
+
+def test_writers_go_through_links_and_refuse_what_is_not_a_file(tmp_path, rng):
+    # As the CLI writes its outputs. Before, a FIFO or a link was replaced
+    # by a regular file and a failed rename left a `.partial` file.
+    frames = chain(rng, 2, 6)
+    real = tmp_path / "real.xtc"
+    link = tmp_path / "link.xtc"
+    real.write_bytes(b"old")
+    link.symlink_to(real.name)
+    rot.write_xtc(link, frames)
+    assert link.is_symlink() and real.is_file()
+    np.testing.assert_allclose(rot.read_xtc(real)[0], frames, atol=1e-3)
+    dangling = tmp_path / "dangling.xtc"
+    dangling.symlink_to("nowhere/x.xtc")
+    with pytest.raises(FileNotFoundError):
+        rot.write_xtc(dangling, frames)
+    fifo = tmp_path / "pipe.xtc"
+    os.mkfifo(fifo)
+    for target in (fifo, tmp_path / "sub"):
+        if target.name == "sub":
+            target.mkdir()
+        with pytest.raises(OSError, match="trajectories are written to regular files"):
+            rot.write_dcd(target, frames)
+    assert stat.S_ISFIFO(os.lstat(fifo).st_mode)
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["dangling.xtc", "link.xtc", "pipe.xtc", "real.xtc", "sub"]
+    assert list((tmp_path / "sub").iterdir()) == []
 
 
 def test_a_real_trr_reads_bit_for_bit_as_in_mdanalysis():

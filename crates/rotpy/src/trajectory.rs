@@ -119,17 +119,23 @@ fn write(
 ) -> PyResult<()> {
     let frames = frames_array(frames)?;
     let (f, n) = (frames.shape()[0], frames.shape()[1]);
-    let headerless = match format {
-        Format::Xtc => Some("an XTC"),
-        Format::Trr => Some("a TRR"),
+    // Files that no reader opens, or that lose what they were given.
+    let empty = match (f, n, format) {
+        (0, _, Format::Xtc | Format::Trr) => Some(
+            "`frames` holds no frames; an XTC or TRR file of none would be 0 bytes, which \
+             no reader opens (rot, MDAnalysis, GROMACS)",
+        ),
+        (0, _, _) => Some(
+            "`frames` holds no frames; a DCD file of none would not keep the atom count \
+             (MDAnalysis reads it as an empty file)",
+        ),
+        (_, 0, Format::Xtc | Format::Trr) => {
+            Some("the frames have no atoms; MDAnalysis and GROMACS open no XTC or TRR file of none")
+        }
         _ => None,
     };
-    if let (0, Some(what)) = (f, headerless) {
-        return Err(PyValueError::new_err(format!(
-            "{}: `frames` holds no frames; {what} file of none would be 0 bytes, which \
-             no reader opens (rot, MDAnalysis, GROMACS)",
-            path.display()
-        )));
+    if let Some(why) = empty {
+        return Err(PyValueError::new_err(format!("{}: {why}", path.display())));
     }
     let times: Vec<f64> = match times {
         None => (0..f).map(|i| i as f64).collect(),

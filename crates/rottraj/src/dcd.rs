@@ -15,7 +15,7 @@ use std::io::{Seek, SeekFrom, Write};
 use std::path::{Path, PathBuf};
 
 use crate::error::{Result, TrajError};
-use crate::frame::{check_finite, Cell, Frame};
+use crate::frame::{check_finite, check_read_time, check_time, Cell, Frame};
 use crate::source::{Fill, Source};
 
 /// One AKMA time unit (CHARMM's) in ps.
@@ -220,6 +220,7 @@ impl DcdReader {
         check_finite(self.src.path(), idx, &frame.positions)?;
         frame.step = l.istart + idx as i64 * l.nsavc;
         frame.time = frame.step as f64 * l.delta_ps;
+        check_read_time(self.src.path(), idx, frame.time)?;
         self.next = idx + 1;
         Ok(true)
     }
@@ -513,6 +514,7 @@ impl<W: Write + Seek> DcdWriter<W> {
             });
         }
         check_finite(&self.path, idx, &frame.positions)?;
+        check_time(&self.path, idx, frame.time)?;
         self.times
             .add(idx, frame.time, frame.step)
             .map_err(|detail| TrajError::Unwritable {

@@ -135,3 +135,33 @@ pub(crate) fn check_finite(path: &Path, frame: usize, positions: &[[f32; 3]]) ->
         }),
     }
 }
+
+/// A frame's time as the formats store it (single precision, ps): finite
+/// in f32, or why not — one rule for every writer (a NaN, an infinity or
+/// a time past f32's range would be written as a time no reader can
+/// use).
+pub(crate) fn check_time(path: &Path, frame: usize, time: f64) -> Result<()> {
+    #[allow(clippy::cast_possible_truncation)]
+    let stored = time as f32;
+    if stored.is_finite() {
+        return Ok(());
+    }
+    Err(TrajError::Unwritable {
+        path: path.to_path_buf(),
+        frame,
+        detail: format!("its time {time} ps is not a finite single-precision number"),
+    })
+}
+
+/// A time read from frame `frame` of `path`: a NaN or an infinity is a
+/// corrupt frame, not a time.
+pub(crate) fn check_read_time(path: &Path, frame: usize, time: f64) -> Result<()> {
+    if time.is_finite() {
+        return Ok(());
+    }
+    Err(TrajError::Corrupt {
+        path: path.to_path_buf(),
+        frame,
+        detail: format!("its time is {time}"),
+    })
+}

@@ -346,7 +346,7 @@ pub fn create_with(path: impl AsRef<Path>, options: WriteOptions) -> Result<Writ
 /// # Ok::<(), rottraj::TrajError>(())
 /// ```
 pub fn create_as(path: impl AsRef<Path>, format: Format, options: WriteOptions) -> Result<Writer> {
-    let path = path.as_ref().to_path_buf();
+    let path = target(path.as_ref())?;
     let name = path
         .file_name()
         .map_or_else(Default::default, |n| n.to_string_lossy());
@@ -363,6 +363,33 @@ pub fn create_as(path: impl AsRef<Path>, format: Format, options: WriteOptions) 
         path,
         temp,
     })
+}
+
+/// The file a trajectory named `path` is written to, as the `rot` tool
+/// writes its outputs: a symbolic link is written through to its target
+/// (a dangling one is an error), and the target must be a regular file or
+/// not exist — a directory, a FIFO or a device is refused before anything
+/// is created (a trajectory is renamed into place, so it cannot stream).
+fn target(path: &Path) -> Result<PathBuf> {
+    let refuse = |what: &str| {
+        TrajError::io(
+            path,
+            std::io::Error::other(format!(
+                "is {what}; trajectories are written to regular files"
+            )),
+        )
+    };
+    let link = std::fs::symlink_metadata(path).is_ok_and(|m| m.file_type().is_symlink());
+    let path = if link {
+        std::fs::canonicalize(path).map_err(|e| TrajError::io(path, e))?
+    } else {
+        path.to_path_buf()
+    };
+    match std::fs::metadata(&path) {
+        Ok(m) if m.is_dir() => Err(refuse("a directory")),
+        Ok(m) if !m.is_file() => Err(refuse("not a regular file (a FIFO or a device)")),
+        _ => Ok(path),
+    }
 }
 
 enum Sink {
@@ -415,8 +442,15 @@ impl Writer {
         let file = sink
             .into_inner()
             .map_err(|e| TrajError::io(&self.path, e.into_error()))?;
-        file.sync_all().map_err(|e| TrajError::io(&self.path, e))?;
-        std::fs::rename(&self.temp, &self.path).map_err(|e| TrajError::io(&self.path, e))
+        let done = file
+            .sync_all()
+            .and_then(|()| std::fs::rename(&self.temp, &self.path));
+        if let Err(e) = done {
+            // Not renamed into place: the partial file is not an output.
+            let _ = std::fs::remove_file(&self.temp);
+            return Err(TrajError::io(&self.path, e));
+        }
+        Ok(())
     }
 }
 

@@ -21,7 +21,7 @@ use std::io::Write;
 use std::path::{Path, PathBuf};
 
 use crate::error::{Result, TrajError};
-use crate::frame::{check_finite, Cell, Frame};
+use crate::frame::{check_finite, check_read_time, check_time, Cell, Frame};
 use crate::offsets::{Indexed, Offsets};
 use crate::source::{Fill, Source};
 
@@ -202,6 +202,7 @@ impl TrrReader {
         decode(&h, &raw, self.needed, frame);
         self.raw = raw;
         check_finite(self.src.path(), idx, &frame.positions)?;
+        check_read_time(self.src.path(), idx, frame.time)?;
         self.passed(idx);
         Ok(true)
     }
@@ -362,6 +363,7 @@ impl<W: Write> TrrWriter<W> {
             });
         }
         check_finite(&self.path, idx, &frame.positions)?;
+        check_time(&self.path, idx, frame.time)?;
         let unwritable = |detail: String| TrajError::Unwritable {
             path: self.path.clone(),
             frame: idx,

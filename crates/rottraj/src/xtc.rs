@@ -13,7 +13,7 @@ use molly::selection::AtomSelection;
 use molly::Magic;
 
 use crate::error::{Result, TrajError};
-use crate::frame::{check_finite, Cell, Frame};
+use crate::frame::{check_finite, check_read_time, check_time, Cell, Frame};
 use crate::offsets::{Indexed, Offsets};
 use crate::source::{Fill, Source};
 
@@ -389,7 +389,7 @@ impl XtcRaw {
         frame.cell = Cell::nonzero([[v[0], v[1], v[2]], [v[3], v[4], v[5]], [v[6], v[7], v[8]]]);
         frame.time = f64::from(h.time);
         frame.step = i64::from(h.step);
-        Ok(())
+        check_read_time(path, idx, frame.time)
     }
 
     /// Decodes the compressed block with molly into `frame` (nm, NaN where
@@ -523,6 +523,7 @@ impl<W: Write> XtcWriter<W> {
         if !fits {
             check_finite(&self.path, idx, &frame.positions)?;
         }
+        check_time(&self.path, idx, frame.time)?;
         let limit = self.limit();
         let unwritable = |detail: String| TrajError::Unwritable {
             path: self.path.clone(),
