@@ -227,7 +227,7 @@ fn parse_unchecked(form: Form, toks: &[&str], opt: Options) -> Result<Quaternion
         (toks, None)
     };
     let v = numbers(num_toks)?;
-    let e = |e: RotationError| e.to_string();
+    let e = reason;
     let v3 = |i: usize| Vec3::new(v[i], v[i + 1], v[i + 2]);
     Ok(match form {
         Form::Matrix => matrix_rotation(&v, opt)?.to_quaternion(),
@@ -259,6 +259,38 @@ fn parse_unchecked(form: Form, toks: &[&str], opt: Options) -> Result<Quaternion
     })
 }
 
+/// A rotcore error in the tool's words: its advice names the tool's
+/// options, not the library's constructors, and a norm far from 1 is
+/// written in exponent form (not 309 digits).
+fn reason(e: RotationError) -> String {
+    match e {
+        RotationError::NotUnit {
+            what,
+            norm,
+            tolerance,
+        } => {
+            let shown = if (1e-4..1e6).contains(&norm) {
+                format!("{norm}")
+            } else {
+                format!("{norm:e}")
+            };
+            format!(
+                "{what} must be unit but its norm is {shown} (|norm - 1| exceeds {tolerance:e}); \
+                 give it normalised"
+            )
+        }
+        RotationError::NotOrthogonal {
+            deviation,
+            tolerance,
+        } => format!(
+            "matrix is not orthogonal: max |M^T M - I| = {deviation:e} exceeds {tolerance:e} \
+             (rot convert and rot transform project it to the nearest rotation with \
+             --orthonormalize)"
+        ),
+        other => other.to_string(),
+    }
+}
+
 /// Nine numbers, row-major, as a rotation: checked, or projected with
 /// `--orthonormalize`.
 fn matrix_rotation(v: &[f64], opt: Options) -> Result<Rotation3<f64>, String> {
@@ -268,7 +300,7 @@ fn matrix_rotation(v: &[f64], opt: Options) -> Result<Rotation3<f64>, String> {
     if opt.orthonormalize {
         nearest(&m)
     } else {
-        Rotation3::try_from_matrix_with_tolerance(m, TOLERANCE).map_err(|e| e.to_string())
+        Rotation3::try_from_matrix_with_tolerance(m, TOLERANCE).map_err(reason)
     }
 }
 

@@ -81,3 +81,30 @@ def test_dunders_and_pickle(pair):
         T.from_matrix(np.ones((4, 4)))
     with pytest.raises(TypeError):
         T.identity()[0]
+
+
+def test_nan_in_a_transform_is_a_value_error_not_a_nan_transform():
+    # Before: from_translation/from_matrix/from_components kept a NaN
+    # translation, `** nan` gave NaN quaternions, and rot.transform's NaN
+    # translation was a RuntimeError (the device errors' type).
+    r = rot.Rotation.from_euler("z", 30, degrees=True)
+    bad_m = np.eye(4)
+    bad_m[0, 3] = np.nan
+    for make in (
+        lambda: rot.RigidTransform.from_translation([np.nan, 0, 0]),
+        lambda: rot.RigidTransform.from_translation([[0, 0, 0], [0, np.inf, 0]]),
+        lambda: rot.RigidTransform.from_matrix(bad_m),
+        lambda: rot.RigidTransform.from_components([0, 0, -np.inf], r),
+    ):
+        with pytest.raises(ValueError, match="not finite"):
+            make()
+    t = rot.RigidTransform.from_components([1.0, 2.0, 3.0], r)
+    for x in (np.nan, np.inf):
+        with pytest.raises(ValueError, match="exponent"):
+            t**x
+        with pytest.raises(ValueError, match="exponent"):
+            r**x
+    with pytest.raises(ValueError, match="translation"):
+        rot.transform(np.ones((2, 3)), r, [np.nan, 0, 0])
+    # Finite values are untouched.
+    np.testing.assert_allclose((t**0.5 * t**0.5).as_matrix(), t.as_matrix(), atol=1e-12)

@@ -126,6 +126,12 @@ fn transforms(
         Some(t) if t.is_none() => vec![Vec3::ZERO],
         Some(t) => {
             let (rows, _) = crate::array::rows::<3>(t, "translation")?;
+            if let Some(k) = rows.iter().position(|a| !a.iter().all(|x| x.is_finite())) {
+                return Err(PyValueError::new_err(format!(
+                    "`translation` row {k} is not finite: {:?}",
+                    rows[k]
+                )));
+            }
             rows.iter().map(|a| Vec3::from_array(*a)).collect()
         }
     };
@@ -163,7 +169,7 @@ fn run<T: Element + Copy + Send + Sync>(
         }
         Ok(())
     })
-    .map_err(|e: rotgpu::GpuError| PyRuntimeError::new_err(e.to_string()))
+    .map_err(gpu_error)
 }
 
 /// ``R·p + t`` for every point of ``(N, 3)`` or ``(F, N, 3)`` float32 /
@@ -323,7 +329,7 @@ fn frames64<'py>(
 fn gpu_error(e: rotgpu::GpuError) -> PyErr {
     use rotgpu::GpuError as G;
     match e {
-        G::NonFinite { .. } | G::Superpose(_) | G::LengthMismatch { .. } => {
+        G::NonFinite { .. } | G::Superpose(_) | G::LengthMismatch { .. } | G::NotRigid { .. } => {
             PyValueError::new_err(e.to_string())
         }
         _ => PyRuntimeError::new_err(e.to_string()),

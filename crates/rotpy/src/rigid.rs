@@ -43,6 +43,19 @@ impl RigidTransform {
         Self { t, shape }
     }
 
+    /// [`Self::with_shape`] of transforms built from the caller's numbers:
+    /// a NaN or an infinite translation is a `ValueError` naming it, as a
+    /// rotation's is (never a transform that moves points to NaN).
+    fn checked(t: Vec<Rigid<f64>>, shape: Vec<usize>) -> PyResult<Self> {
+        if let Some(k) = t.iter().position(|x| !x.translation.is_finite()) {
+            return Err(PyValueError::new_err(format!(
+                "translation {k} is not finite: {:?}",
+                t[k].translation.to_array()
+            )));
+        }
+        Ok(Self::with_shape(t, shape))
+    }
+
     /// A rot or scipy `RigidTransform` (anything with `as_matrix` and
     /// `single`, read through its 4×4 matrices).
     fn coerce(obj: &Bound<'_, PyAny>) -> PyResult<Self> {
@@ -90,7 +103,7 @@ impl RigidTransform {
             .zip(&r.q)
             .map(|(m, q)| Rigid::new(*q, Vec3::new(m[3], m[7], m[11])))
             .collect();
-        Ok(Self::with_shape(t, shape[..n - 2].to_vec()))
+        Self::checked(t, shape[..n - 2].to_vec())
     }
 
     fn translations<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
@@ -131,12 +144,12 @@ impl RigidTransform {
     fn from_translation(translation: &Bound<'_, PyAny>) -> PyResult<Self> {
         let (v, shape) = stack::<3>(translation, "translation")?;
         let v = &*v;
-        Ok(Self::with_shape(
+        Self::checked(
             map(v, |t| {
                 Rigid::new(Quaternion::IDENTITY, Vec3::from_array(*t))
             }),
             shape,
-        ))
+        )
     }
 
     /// ``x ↦ R x + t`` from ``translation`` ``(..., 3)`` and ``rotation``
@@ -155,7 +168,7 @@ impl RigidTransform {
         let t = map(&idx, |&i| {
             Rigid::new(r.q[pr.at(i)], Vec3::from_array(v[pv.at(i)]))
         });
-        Ok(Self::with_shape(t, shape))
+        Self::checked(t, shape)
     }
 
     /// From exponential coordinates ``(..., 6)``: the rotation vector, then
@@ -340,6 +353,11 @@ impl RigidTransform {
     fn __pow__(&self, n: f64, modulus: &Bound<'_, PyAny>) -> PyResult<Self> {
         if !modulus.is_none() {
             return Err(PyValueError::new_err("modular power is not supported"));
+        }
+        if !n.is_finite() {
+            return Err(PyValueError::new_err(format!(
+                "the exponent {n} is not finite"
+            )));
         }
         Ok(Self::with_shape(
             map(&self.t, |x| x.powf(n)),

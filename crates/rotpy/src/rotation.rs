@@ -996,6 +996,11 @@ impl Rotation {
         let n: f64 = n
             .extract()
             .map_err(|_| PyTypeError::new_err("Array exponent must be a scalar"))?;
+        if !n.is_finite() {
+            return Err(PyValueError::new_err(format!(
+                "the exponent {n} is not finite"
+            )));
+        }
         let q = map(&self.q, |q| q.powf(n));
         Ok(Self::with_shape(q, self.shape.clone()))
     }
