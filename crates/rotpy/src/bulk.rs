@@ -18,6 +18,20 @@ use rayon::prelude::*;
 use rotcore::{superpose as fit, Quaternion, RigidTransform, Vec3};
 use rotgpu::{DeviceChoice, Rotator};
 
+/// Calls `$body` with `$t` the element type of the C-contiguous array
+/// `$arr` (float32 or float64): the one generic path of the bulk jobs.
+macro_rules! by_dtype {
+    ($arr:expr, $t:ident => $body:expr) => {{
+        if $arr.dtype().is_equiv_to(&numpy::dtype::<f32>($arr.py())) {
+            type $t = f32;
+            $body
+        } else {
+            type $t = f64;
+            $body
+        }
+    }};
+}
+
 /// One rotator per device choice and process, built on first use and kept
 /// (a forked child builds its own: its parent's GPU device is unusable
 /// there). `auto` is rotgpu's: a hardware GPU where the job's shape
@@ -112,6 +126,12 @@ fn transforms(
         Some(t) if t.is_none() => vec![Vec3::ZERO],
         Some(t) => {
             let (rows, _) = crate::array::rows::<3>(t, "translation")?;
+            if let Some(k) = rows.iter().position(|a| !a.iter().all(|x| x.is_finite())) {
+                return Err(PyValueError::new_err(format!(
+                    "`translation` row {k} is not finite: {:?}",
+                    rows[k]
+                )));
+            }
             rows.iter().map(|a| Vec3::from_array(*a)).collect()
         }
     };
@@ -149,7 +169,7 @@ fn run<T: Element + Copy + Send + Sync>(
         }
         Ok(())
     })
-    .map_err(|e: rotgpu::GpuError| PyRuntimeError::new_err(e.to_string()))
+    .map_err(gpu_error)
 }
 
 /// ``R·p + t`` for every point of ``(N, 3)`` or ``(F, N, 3)`` float32 /
@@ -187,98 +207,109 @@ pub fn transform<'py>(
     let shape = arr.shape().to_vec();
     let (frames, n, _) = coord_shape(&shape, "points")?;
     let ts = transforms(rotation, translation, frames)?;
-    let is_f32 = arr.dtype().is_equiv_to(&numpy::dtype::<f32>(py));
-    // The output: the caller's array (checked), or a new one.
-    let out = match out {
-        Some(o) if !o.is_none() => {
-            let oa = o
-                .cast::<PyUntypedArray>()
-                .map_err(|_| PyTypeError::new_err("`out` must be a numpy array"))?;
-            let want = if is_f32 { "float32" } else { "float64" };
-            if oa.shape() != shape.as_slice()
-                || !oa.is_c_contiguous()
-                || !oa.dtype().is_equiv_to(&if is_f32 {
-                    numpy::dtype::<f32>(py)
-                } else {
-                    numpy::dtype::<f64>(py)
-                })
-            {
-                return Err(PyValueError::new_err(format!(
-                    "`out` must be a C-contiguous {want} array of shape {}, got {} {} ({})",
-                    crate::array::shape_text(&shape),
-                    oa.dtype(),
-                    crate::array::shape_text(oa.shape()),
-                    if oa.is_c_contiguous() {
-                        "contiguous"
-                    } else {
-                        "not contiguous"
-                    }
-                )));
-            }
-            oa.clone()
-        }
-        _ => {
-            if is_f32 {
-                PyArrayDyn::<f32>::zeros(py, IxDyn(&shape), false)
-                    .as_untyped()
-                    .clone()
-            } else {
-                PyArrayDyn::<f64>::zeros(py, IxDyn(&shape), false)
-                    .as_untyped()
-                    .clone()
-            }
-        }
+    by_dtype!(arr, T => transform_as::<T>(py, rot, &arr, &shape, n, &ts, out))
+}
+
+/// The element types `rot.transform` moves, each through its `Rotator`
+/// entry point.
+trait Moved: Element + Copy + Send + Sync {
+    fn apply(
+        rot: &Rotator,
+        input: &[[Self; 3]],
+        t: &RigidTransform<f64>,
+        output: &mut [[Self; 3]],
+    ) -> Result<(), rotgpu::GpuError>;
+}
+
+impl Moved for f32 {
+    fn apply(
+        rot: &Rotator,
+        input: &[[f32; 3]],
+        t: &RigidTransform<f64>,
+        output: &mut [[f32; 3]],
+    ) -> Result<(), rotgpu::GpuError> {
+        rot.transform(input, t, output)
+    }
+}
+
+impl Moved for f64 {
+    fn apply(
+        rot: &Rotator,
+        input: &[[f64; 3]],
+        t: &RigidTransform<f64>,
+        output: &mut [[f64; 3]],
+    ) -> Result<(), rotgpu::GpuError> {
+        rot.transform_f64(input, t, output)
+    }
+}
+
+/// `out`, checked to receive `shape` of `T` (C-contiguous), or a new array.
+fn output_for<'py, T: Element>(
+    py: Python<'py>,
+    shape: &[usize],
+    out: Option<&Bound<'py, PyAny>>,
+) -> PyResult<Bound<'py, PyArrayDyn<T>>> {
+    let Some(o) = out.filter(|o| !o.is_none()) else {
+        return Ok(PyArrayDyn::<T>::zeros(py, IxDyn(shape), false));
     };
+    let oa = o
+        .cast::<PyUntypedArray>()
+        .map_err(|_| PyTypeError::new_err("`out` must be a numpy array"))?;
+    let want = numpy::dtype::<T>(py);
+    if oa.shape() != shape || !oa.is_c_contiguous() || !oa.dtype().is_equiv_to(&want) {
+        return Err(PyValueError::new_err(format!(
+            "`out` must be a C-contiguous {want} array of shape {}, got {} {} ({})",
+            crate::array::shape_text(shape),
+            oa.dtype(),
+            crate::array::shape_text(oa.shape()),
+            if oa.is_c_contiguous() {
+                "contiguous"
+            } else {
+                "not contiguous"
+            }
+        )));
+    }
+    Ok(oa.cast::<PyArrayDyn<T>>()?.clone())
+}
+
+/// [`transform`] of `arr` (of element type `T`) into `out` or a new array.
+fn transform_as<'py, T: Moved>(
+    py: Python<'py>,
+    rot: &Rotator,
+    arr: &Bound<'py, PyUntypedArray>,
+    shape: &[usize],
+    n: usize,
+    ts: &[RigidTransform<f64>],
+    out: Option<&Bound<'py, PyAny>>,
+) -> PyResult<Bound<'py, PyAny>> {
+    let o = output_for::<T>(py, shape, out)?;
     // In place (out is points, or a view of the same memory): the input
     // is copied once first. A read-only or partly overlapping `out` is a
     // ValueError (numpy's borrow checker would panic on it).
-    let aliased = crate::array::check_out(&out.clone().into_any(), &arr.clone().into_any())?;
-    if is_f32 {
-        let o = out.cast::<PyArrayDyn<f32>>()?;
-        let src: Vec<f32>;
-        let ro;
-        let input: &[f32] = if aliased {
-            src = o
-                .try_readonly()
-                .map_err(crate::array::borrow_error)?
-                .as_slice()?
-                .to_vec();
-            &src
-        } else {
-            ro = arr
-                .cast::<PyArrayDyn<f32>>()?
-                .try_readonly()
-                .map_err(crate::array::borrow_error)?;
-            ro.as_slice()?
-        };
-        let mut rw = o.try_readwrite().map_err(crate::array::borrow_error)?;
-        run(py, input, rw.as_slice_mut()?, n, &ts, |i, o, t| {
-            rot.transform(i, t, o)
-        })?;
+    let aliased = crate::array::check_out(o.as_any(), arr.as_any())?;
+    let src: Vec<T>;
+    let ro;
+    let input: &[T] = if aliased {
+        src = o
+            .try_readonly()
+            .map_err(crate::array::borrow_error)?
+            .as_slice()?
+            .to_vec();
+        &src
     } else {
-        let o = out.cast::<PyArrayDyn<f64>>()?;
-        let src: Vec<f64>;
-        let ro;
-        let input: &[f64] = if aliased {
-            src = o
-                .try_readonly()
-                .map_err(crate::array::borrow_error)?
-                .as_slice()?
-                .to_vec();
-            &src
-        } else {
-            ro = arr
-                .cast::<PyArrayDyn<f64>>()?
-                .try_readonly()
-                .map_err(crate::array::borrow_error)?;
-            ro.as_slice()?
-        };
+        ro = arr
+            .cast::<PyArrayDyn<T>>()?
+            .try_readonly()
+            .map_err(crate::array::borrow_error)?;
+        ro.as_slice()?
+    };
+    {
         let mut rw = o.try_readwrite().map_err(crate::array::borrow_error)?;
-        run(py, input, rw.as_slice_mut()?, n, &ts, |i, o, t| {
-            rot.transform_f64(i, t, o)
+        run(py, input, rw.as_slice_mut()?, n, ts, |i, o, t| {
+            T::apply(rot, i, t, o)
         })?;
     }
-    Ok(out.into_any())
+    Ok(o.into_any())
 }
 
 /// Frames as float64 `(F, N, 3)` (or one `(N, 3)`) rows.
@@ -298,7 +329,7 @@ fn frames64<'py>(
 fn gpu_error(e: rotgpu::GpuError) -> PyErr {
     use rotgpu::GpuError as G;
     match e {
-        G::NonFinite { .. } | G::Superpose(_) | G::LengthMismatch { .. } => {
+        G::NonFinite { .. } | G::Superpose(_) | G::LengthMismatch { .. } | G::NotRigid { .. } => {
             PyValueError::new_err(e.to_string())
         }
         _ => PyRuntimeError::new_err(e.to_string()),
@@ -389,18 +420,25 @@ fn weights_of<T: Element + Copy>(
     Ok(Some(a.readonly().as_slice()?.to_vec()))
 }
 
-/// Calls `$body` with `$t` the element type of the C-contiguous array
-/// `$arr` (float32 or float64): the one generic path of the bulk jobs.
-macro_rules! by_dtype {
-    ($arr:expr, $t:ident => $body:expr) => {{
-        if $arr.dtype().is_equiv_to(&numpy::dtype::<f32>($arr.py())) {
-            type $t = f32;
-            $body
-        } else {
-            type $t = f64;
-            $body
+/// The one determinacy rule (rotcore's `determined`, the CLI's): a set
+/// `what` that does not determine a rotation (fewer than 3 points of
+/// non-zero weight, or all on one line) is a `ValueError` unless `allow`;
+/// a NaN or an infinity in it always is.
+fn check_determined<T: Element + rotcore::Real>(
+    what: &str,
+    points: &[[T; 3]],
+    w: Option<&[T]>,
+    allow: bool,
+) -> PyResult<()> {
+    match rotcore::determined(points, w) {
+        Err(e @ rotcore::SuperposeError::Undetermined { .. }) if !allow => {
+            Err(PyValueError::new_err(format!(
+                "cannot fit `{what}`: {e} (allow_degenerate=True fits anyway)"
+            )))
         }
-    }};
+        Err(rotcore::SuperposeError::Undetermined { .. }) | Ok(()) => Ok(()),
+        Err(e) => Err(PyValueError::new_err(format!("cannot fit `{what}`: {e}"))),
+    }
 }
 
 fn fit_error(e: rotcore::SuperposeError) -> PyErr {
@@ -441,14 +479,8 @@ pub fn superpose<'py>(
     let w = weights_of::<f64>(weights, n)?;
     let (a, _) = m.as_slice()?.as_chunks::<3>();
     let (b, _) = f.as_slice()?.as_chunks::<3>();
-    if !allow_degenerate {
-        for (what, p) in [("moving", a), ("fixed", b)] {
-            rotcore::determined(p, w.as_deref()).map_err(|e| {
-                PyValueError::new_err(format!(
-                    "cannot fit `{what}`: {e} (allow_degenerate=True fits anyway)"
-                ))
-            })?;
-        }
+    for (what, p) in [("moving", a), ("fixed", b)] {
+        check_determined(what, p, w.as_deref(), allow_degenerate)?;
     }
     // One pair is one serial pass: no pool hand-off (it costs more than
     // the fit at protein sizes).
@@ -466,13 +498,14 @@ pub fn superpose<'py>(
 /// ``device``: as for :func:`transform` (``"auto"``: a hardware GPU for
 /// unweighted float32 trajectories, the CPU otherwise).
 #[pyfunction]
-#[pyo3(signature = (frames, reference = None, weights = None, *, device = "auto"), text_signature = "(frames, reference=0, weights=None, *, device='auto')")]
+#[pyo3(signature = (frames, reference = None, weights = None, *, device = "auto", allow_degenerate = false), text_signature = "(frames, reference=0, weights=None, *, device='auto', allow_degenerate=False)")]
 pub fn align<'py>(
     py: Python<'py>,
     frames: &Bound<'py, PyAny>,
     reference: Option<&Bound<'py, PyAny>>,
     weights: Option<&Bound<'py, PyAny>>,
     device: &str,
+    allow_degenerate: bool,
 ) -> PyResult<Bound<'py, PyTuple>> {
     let rot = rotator(device)?;
     let arr = coords(frames)?;
@@ -480,6 +513,7 @@ pub fn align<'py>(
         let input = arr.cast::<PyArrayDyn<T>>()?;
         let (_, n) = frames_shape(input)?;
         let (reference, w) = (reference_of(input, reference)?, weights_of::<T>(weights, n)?);
+        check_determined("reference", &reference, w.as_deref(), allow_degenerate)?;
         // Out of place into a new (uninitialised) array: each frame is
         // read to fit and again, from cache, to move; no copying pass.
         let out = py
@@ -509,16 +543,17 @@ pub fn align<'py>(
 /// ``(F,)`` float64. ``weights``: ``(N,)``, ≥ 0. ``device`` as for
 /// :func:`align`.
 #[pyfunction]
-#[pyo3(signature = (frames, reference = None, weights = None, *, device = "auto"), text_signature = "(frames, reference=0, weights=None, *, device='auto')")]
+#[pyo3(signature = (frames, reference = None, weights = None, *, device = "auto", allow_degenerate = false), text_signature = "(frames, reference=0, weights=None, *, device='auto', allow_degenerate=False)")]
 pub fn rmsd<'py>(
     py: Python<'py>,
     frames: &Bound<'py, PyAny>,
     reference: Option<&Bound<'py, PyAny>>,
     weights: Option<&Bound<'py, PyAny>>,
     device: &str,
+    allow_degenerate: bool,
 ) -> PyResult<Bound<'py, PyAny>> {
     let rot = rotator(device)?;
-    rmsd_on(py, rot, frames, reference, weights)
+    rmsd_on(py, rot, frames, reference, weights, allow_degenerate)
 }
 
 /// [`rmsd`] on `rot`: the generic path shared with the Dask blocks.
@@ -528,12 +563,14 @@ fn rmsd_on<'py>(
     frames: &Bound<'py, PyAny>,
     reference: Option<&Bound<'py, PyAny>>,
     weights: Option<&Bound<'py, PyAny>>,
+    allow_degenerate: bool,
 ) -> PyResult<Bound<'py, PyAny>> {
     let arr = coords(frames)?;
     by_dtype!(arr, T => {
         let input = arr.cast::<PyArrayDyn<T>>()?;
         let (_, n) = frames_shape(input)?;
         let (reference, w) = (reference_of(input, reference)?, weights_of::<T>(weights, n)?);
+        check_determined("reference", &reference, w.as_deref(), allow_degenerate)?;
         let ro = input.readonly();
         let (pts, _) = ro.as_slice()?.as_chunks::<3>();
         let options = rotgpu::FitOptions::new().with_weights(w.as_deref());
@@ -581,7 +618,7 @@ pub fn _rmsd_to<'py>(
     reference: &Bound<'py, PyAny>,
     weights: Option<&Bound<'py, PyAny>>,
 ) -> PyResult<Bound<'py, PyAny>> {
-    rmsd_on(py, rotator("cpu")?, frames, Some(reference), weights)
+    rmsd_on(py, rotator("cpu")?, frames, Some(reference), weights, false)
 }
 
 /// The `(Fa, Fb)` superposed RMSDs between the frames of `a` and of `b`
