@@ -1062,8 +1062,8 @@ impl Args {
         // The device, said on standard error.
         let w = rotgpu::Workload::Align;
         let (rotator, on) = crate::device::batch(self.device, fit.weights.is_some(), w)?;
-        eprintln!("{total} frames of {} fitted on {on}", path.display());
-        // The output: XTC, DCD, TRR, PDB or mmCIF into the temporary beside OUT.
+        // The output: XTC, DCD, TRR, PDB or mmCIF into the temporary beside OUT
+        // (refused, as a FIFO is, before the device line and any work).
         let models = out_format.and_then(|f| traj::Models::new(f, &top));
         let sink = match (slot, out_format) {
             (Some(slot), Some(f)) => {
@@ -1071,6 +1071,7 @@ impl Args {
             }
             _ => None,
         };
+        eprintln!("{total} frames of {} fitted on {on}", path.display());
         // Stream the frames through the fit.
         let long = total * top.atoms.len() >= 1_000_000;
         let bar = crate::device::progress_bar(total as u64, long, "frames");

@@ -533,6 +533,25 @@ fn a_frame_selection_that_picks_no_frame_is_status_2_with_no_output() {
     }
 }
 
+#[test]
+fn an_output_that_is_not_a_file_is_refused_before_the_device_line() {
+    // A FIFO named as -o: before, the success-sounding "8 frames of md.xtc
+    // fitted on cpu" came first and the refusal only after reading.
+    let sys = system("traj-fifo-out");
+    let fifo = sys.path("pipe.xtc");
+    let made = std::process::Command::new("mkfifo")
+        .arg(&fifo)
+        .status()
+        .unwrap();
+    assert!(made.success());
+    let (top, input) = (sys.top(), sys.path("md.xtc"));
+    let line = format!("superpose --ensemble {input} --top {top} -o {fifo}");
+    let (code, _, err) = rot(&words(&line), "");
+    assert_eq!(code, 2, "{err}");
+    assert!(err.contains("trajectories are written to files"), "{err}");
+    assert!(!err.contains("fitted on"), "{err}");
+}
+
 // ---- MDAnalysis on the real adenylate-kinase files ----------------------
 
 /// The mdanalysistests data directory with the adk topology, or `None`
@@ -933,4 +952,40 @@ fn multi_model_cif_output(sys: &System, pdb_top: &str, fitted: &[Frame]) {
             );
         }
     }
+}
+
+/// The f32 RMSD matrix of a real protein within its stated bound: on
+/// `adk_dims.dcd` Cα (98 frames × 214 atoms), every pair within 5e-5 Å of
+/// an f64 SVD fit of the same f32 coordinates (3.7e-5 measured; mdtraj's
+/// float32 kernel is 1.5e-4 on the same pairs).
+#[test]
+fn the_matrix_of_a_real_protein_keeps_its_bound() {
+    let Some(d) = adk() else { return };
+    let (dcd, pdb) = (d.join("adk_dims.dcd"), d.join("adk_open.pdb"));
+    let (dcd, pdb) = (dcd.to_str().unwrap(), pdb.to_str().unwrap());
+    let (code, out, err) = rot(&["rmsd-matrix", dcd, "--top", pdb, "--json"], "");
+    assert_eq!(code, 0, "{err}");
+    let m = json(&out);
+    let ca: Vec<usize> = std::fs::read_to_string(pdb)
+        .unwrap()
+        .lines()
+        .filter(|l| l.starts_with("ATOM"))
+        .enumerate()
+        .filter(|(_, l)| l[12..16].trim() == "CA")
+        .map(|(i, _)| i)
+        .collect();
+    assert_eq!((m["atoms"].as_u64(), ca.len()), (Some(214), 214));
+    let sets: Vec<Vec<[f64; 3]>> = frames(dcd)
+        .iter()
+        .map(|f| ca.iter().map(|&i| f.positions[i].map(f64::from)).collect())
+        .collect();
+    let mut worst = 0.0f64;
+    for (i, a) in sets.iter().enumerate() {
+        for (j, b) in sets.iter().enumerate().skip(i + 1) {
+            let want = kabsch(a, b, None).2;
+            let got = m["rmsd"][i][j].as_f64().unwrap();
+            worst = worst.max((got - want).abs());
+        }
+    }
+    assert!(worst < 5e-5, "{worst}");
 }
