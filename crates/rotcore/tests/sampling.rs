@@ -904,3 +904,48 @@ proptest! {
         both!(half_turn_ranges(a, axis));
     }
 }
+
+/// A `rand_core` generator that replays fixed words, for `RandSource`.
+#[cfg(feature = "rand")]
+struct Replay(Vec<u64>);
+
+#[cfg(feature = "rand")]
+impl rand_core::TryRng for Replay {
+    type Error = core::convert::Infallible;
+    fn try_next_u32(&mut self) -> Result<u32, Self::Error> {
+        Ok((self.0.remove(0) >> 32) as u32)
+    }
+    fn try_next_u64(&mut self) -> Result<u64, Self::Error> {
+        Ok(self.0.remove(0))
+    }
+    fn try_fill_bytes(&mut self, _: &mut [u8]) -> Result<(), Self::Error> {
+        unimplemented!("RandSource draws words only")
+    }
+}
+
+/// `RandSource` maps the top 53 (f64) or 24 (f32) bits of each word to
+/// k / 2⁵³ or k / 2²⁴: every value in [0, 1), the low bits ignored, and
+/// `Quaternion::random` is `from_uniforms` of three such draws.
+#[cfg(feature = "rand")]
+#[test]
+fn rand_source_uses_the_top_bits_of_each_word() {
+    let two53 = 9_007_199_254_740_992.0_f64;
+    let words = [0, 0x7ff, 1 << 11, 1 << 63, (1 << 63) | 0x7ff, u64::MAX];
+    let want64 = [0.0, 0.0, 1.0 / two53, 0.5, 0.5, 1.0 - 1.0 / two53];
+    let mut src = RandSource(Replay(words.to_vec()));
+    for w in want64 {
+        assert_eq!(UniformSource::<f64>::next_uniform(&mut src), w);
+    }
+    // next_u32 is the word's high half here: its top 24 bits are used.
+    let two24 = 16_777_216.0_f32;
+    let words32 = [0u64, 0xff << 32, 0x100 << 32, 1 << 63, u64::MAX];
+    let want32 = [0.0, 0.0, 1.0 / two24, 0.5, 1.0 - 1.0 / two24];
+    let mut src = RandSource(Replay(words32.to_vec()));
+    for w in want32 {
+        assert_eq!(UniformSource::<f32>::next_uniform(&mut src), w);
+    }
+    let u = [0.25, 0.5, 0.875];
+    let words: Vec<u64> = u.iter().map(|x| (x * 2f64.powi(64)) as u64).collect();
+    let q = Quaternion::<f64>::random(&mut RandSource(Replay(words)));
+    assert_eq!(q, Quaternion::from_uniforms(u[0], u[1], u[2]));
+}
