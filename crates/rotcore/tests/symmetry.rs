@@ -958,6 +958,18 @@ fn decimal_tolerances_at_their_edges() {
         seitz(1e12, 1.0),
         Err(SymmetryError::Translation { .. })
     ));
+    // The bound that keeps the 24ths well inside i32: fewer than 10⁹ of
+    // them are read, 10⁹ (either sign) refused.
+    assert_eq!(
+        seitz((1e9 - 1.0) / 24.0, 1.0).unwrap().translation_24ths(),
+        [0, 0, 999_999_999]
+    );
+    for t in [1e9 / 24.0, -1e9 / 24.0] {
+        assert!(
+            matches!(seitz(t, 1.0), Err(SymmetryError::Translation { .. })),
+            "{t}"
+        );
+    }
     assert_eq!(seitz(0.0, 1.0 + 0.9e-6).unwrap(), SymOp::IDENTITY);
     assert_eq!(seitz(0.0, 1.0 - 0.9e-6).unwrap(), SymOp::IDENTITY);
     assert!(matches!(
