@@ -584,6 +584,7 @@ fn random_takes_three_uniforms_in_order() {
     let mut b = SplitMix(5);
     let mut src = || a.next_f64();
     let it: Vec<Quaternion<f64>> = random_rotations(&mut src).take(5).collect();
+    assert_eq!(it.len(), 5, "an endless iterator");
     for q in it {
         let u = [b.next_f64(), b.next_f64(), b.next_f64()];
         assert_eq!(q, Quaternion::from_uniforms(u[0], u[1], u[2]));
