@@ -709,7 +709,10 @@ fn trivial_and_noise_level_correlations() {
         inner: 6.0,
         weight_sum: 2.0,
     };
-    assert_eq!(c.fit().msd, 3.0);
+    let s = c.fit();
+    assert_eq!((s.msd, s.lambda), (3.0, 0.0));
+    assert_eq!(s.solver, Solver::Trivial);
+    assert_eq!(s.rotation, Quaternion::IDENTITY);
     assert_eq!(c.msd(), (3.0, true));
     // near_noise: below 10⁸ · 16 ε · G / W.
     let c = Correlation {
