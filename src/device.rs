@@ -3,6 +3,41 @@
 //! error, and the progress bars of long jobs.
 
 use crate::error::{Error, Result};
+use std::sync::Mutex;
+use std::thread::JoinHandle;
+
+/// A device probe started before the job reads its inputs.
+type Early = (
+    rotgpu::DeviceChoice,
+    JoinHandle<std::result::Result<rotgpu::Rotator, rotgpu::GpuError>>,
+);
+
+static EARLY: Mutex<Option<Early>> = Mutex::new(None);
+
+/// Starts building `choice`'s rotator on its own thread, for a command
+/// that will call [`batch`] after reading its inputs: a GPU probe loads
+/// the drivers (0.1–0.2 s here, lavapipe's included), which then overlaps
+/// the reading instead of following it. `--device cpu` starts nothing.
+pub fn probe_early(choice: rotgpu::DeviceChoice) {
+    if choice == rotgpu::DeviceChoice::Cpu {
+        return;
+    }
+    let handle = std::thread::spawn(move || rotgpu::Rotator::new(choice));
+    if let Ok(mut slot) = EARLY.lock() {
+        *slot = Some((choice, handle));
+    }
+}
+
+/// `choice`'s rotator: the early probe's when one was started for it.
+fn rotator(choice: rotgpu::DeviceChoice) -> std::result::Result<rotgpu::Rotator, rotgpu::GpuError> {
+    let early = EARLY.lock().ok().and_then(|mut slot| slot.take());
+    match early {
+        Some((c, handle)) if c == choice => handle
+            .join()
+            .unwrap_or_else(|_| rotgpu::Rotator::new(choice)),
+        _ => rotgpu::Rotator::new(choice),
+    }
+}
 
 /// The rotator of a superposition job (fits, RMSDs, matrices) and the
 /// line that says where workload `w` runs. `rotgpu::Rotator` routes the
@@ -25,7 +60,7 @@ pub fn batch(
             "--device gpu: weighted fits run on the CPU only; use --device cpu or --weights none",
         )),
         (c, false) => {
-            let r = rotgpu::Rotator::new(c).map_err(|e| {
+            let r = rotator(c).map_err(|e| {
                 Error::io(format!(
                     "--device {}: {e}",
                     if c == rotgpu::DeviceChoice::Gpu {

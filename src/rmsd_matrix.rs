@@ -93,6 +93,9 @@ impl Args {
     /// # Errors
     /// Status 2 for bad options or input, 1 for I/O failures.
     pub fn run(&self) -> Result {
+        if self.weights != WeightKind::Mass {
+            device::probe_early(self.device); // overlaps the reading
+        }
         // Parse: the outputs (refused before any work when they clash).
         let mut inputs = vec![self.input.as_path()];
         inputs.extend(self.frames.top.as_deref());

@@ -568,7 +568,12 @@ impl Args {
             ));
         }
         match &self.ensemble {
-            Some(path) => self.run_ensemble(path),
+            Some(path) => {
+                if self.weights != WeightKind::Mass {
+                    crate::device::probe_early(self.device); // overlaps the reading
+                }
+                self.run_ensemble(path)
+            }
             None => self.run_pair(),
         }
     }
