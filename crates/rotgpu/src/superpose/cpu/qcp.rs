@@ -140,12 +140,21 @@ fn newton4_avx2(c: &[Correlation; LANES]) -> [Option<f64>; LANES] {
         _mm256_div_pd, _mm256_movemask_pd, _mm256_mul_pd, _mm256_or_pd, _mm256_set1_pd,
         _mm256_setzero_pd, _mm256_sub_pd, _CMP_EQ_OQ, _CMP_LE_OQ, _CMP_LT_OQ,
     };
-    let m: [[V; 3]; 3] =
-        core::array::from_fn(|p| core::array::from_fn(|q| V(c.each_ref().map(|c| c.m[p][q]))));
-    let frob = V(c
-        .each_ref()
-        .map(|c| c.m.iter().flatten().map(|e| e * e).sum::<f64>()));
-    let inner = V(c.each_ref().map(|c| c.inner));
+    // Plain loops, no closures: a closure inside a `target_feature`
+    // function is not inlined into it (perf showed a call per element,
+    // 10 % of the matrix's time). The same sums in the same order.
+    let mut m = [[V([0.0; LANES]); 3]; 3];
+    let (mut frob, mut inner) = ([0.0; LANES], [0.0; LANES]);
+    for (k, c) in c.iter().enumerate() {
+        for p in 0..3 {
+            for q in 0..3 {
+                m[p][q].0[k] = c.m[p][q];
+                frob[k] += c.m[p][q] * c.m[p][q];
+            }
+        }
+        inner[k] = c.inner;
+    }
+    let (frob, inner) = (V(frob), V(inner));
     let lanes = [
         V::splat(-2.0) * frob,
         V::splat(-8.0) * det3(&m),
