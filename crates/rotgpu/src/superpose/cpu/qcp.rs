@@ -146,10 +146,10 @@ fn newton4_avx2(c: &[Correlation; LANES]) -> [Option<f64>; LANES] {
     let mut m = [[V([0.0; LANES]); 3]; 3];
     let (mut frob, mut inner) = ([0.0; LANES], [0.0; LANES]);
     for (k, c) in c.iter().enumerate() {
-        for p in 0..3 {
-            for q in 0..3 {
-                m[p][q].0[k] = c.m[p][q];
-                frob[k] += c.m[p][q] * c.m[p][q];
+        for (lanes, row) in m.iter_mut().zip(&c.m) {
+            for (lane, &e) in lanes.iter_mut().zip(row) {
+                lane.0[k] = e;
+                frob[k] += e * e;
             }
         }
         inner[k] = c.inner;
