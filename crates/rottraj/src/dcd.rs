@@ -15,7 +15,7 @@ use std::io::{Seek, SeekFrom, Write};
 use std::path::{Path, PathBuf};
 
 use crate::error::{Result, TrajError};
-use crate::frame::{check_finite, check_read_time, check_time, Cell, Frame};
+use crate::frame::{check_finite, check_read_time, check_to_write, Cell, Frame};
 use crate::source::{Fill, Source};
 
 /// One AKMA time unit (CHARMM's) in ps.
@@ -503,18 +503,7 @@ impl<W: Write + Seek> DcdWriter<W> {
     pub fn write_frame(&mut self, frame: &Frame) -> Result<()> {
         let idx = self.frames;
         let n = frame.n_atoms();
-        let expected = *self.n_atoms.get_or_insert(n);
-        if n != expected {
-            let path = self.path.clone();
-            return Err(TrajError::AtomCount {
-                path,
-                frame: idx,
-                expected,
-                found: n,
-            });
-        }
-        check_finite(&self.path, idx, &frame.positions)?;
-        check_time(&self.path, idx, frame.time)?;
+        check_to_write(&self.path, idx, &mut self.n_atoms, frame, true)?;
         self.times
             .add(idx, frame.time, frame.step)
             .map_err(|detail| TrajError::Unwritable {

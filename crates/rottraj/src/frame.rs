@@ -136,20 +136,44 @@ pub(crate) fn check_finite(path: &Path, frame: usize, positions: &[[f32; 3]]) ->
     }
 }
 
-/// A frame's time as the formats store it (single precision, ps): finite
-/// in f32, or why not — one rule for every writer (a NaN, an infinity or
-/// a time past f32's range would be written as a time no reader can
-/// use).
-pub(crate) fn check_time(path: &Path, frame: usize, time: f64) -> Result<()> {
+/// The checks every writer makes of frame `idx` before it encodes it, in
+/// this order: its atom count is the first frame's (`n_atoms`, set by the
+/// first frame); its positions are finite (scanned only when `scan`: the
+/// XTC writer knows it from its own pass); its time is finite as the
+/// formats store it, in single precision (a NaN, an infinity or a time
+/// past f32's range would be written as a time no reader can use).
+pub(crate) fn check_to_write(
+    path: &Path,
+    idx: usize,
+    n_atoms: &mut Option<usize>,
+    frame: &Frame,
+    scan: bool,
+) -> Result<()> {
+    let n = frame.n_atoms();
+    let expected = *n_atoms.get_or_insert(n);
+    if n != expected {
+        return Err(TrajError::AtomCount {
+            path: path.to_path_buf(),
+            frame: idx,
+            expected,
+            found: n,
+        });
+    }
+    if scan {
+        check_finite(path, idx, &frame.positions)?;
+    }
     #[allow(clippy::cast_possible_truncation)]
-    let stored = time as f32;
+    let stored = frame.time as f32;
     if stored.is_finite() {
         return Ok(());
     }
     Err(TrajError::Unwritable {
         path: path.to_path_buf(),
-        frame,
-        detail: format!("its time {time} ps is not a finite single-precision number"),
+        frame: idx,
+        detail: format!(
+            "its time {} ps is not a finite single-precision number",
+            frame.time
+        ),
     })
 }
 

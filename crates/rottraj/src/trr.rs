@@ -21,7 +21,7 @@ use std::io::Write;
 use std::path::{Path, PathBuf};
 
 use crate::error::{Result, TrajError};
-use crate::frame::{check_finite, check_read_time, check_time, Cell, Frame};
+use crate::frame::{check_finite, check_read_time, check_to_write, Cell, Frame};
 use crate::offsets::{Indexed, Offsets};
 use crate::source::{Fill, Source};
 
@@ -352,18 +352,7 @@ impl<W: Write> TrrWriter<W> {
     /// Appends `frame` (its step must fit the header's 32-bit integer).
     pub fn write_frame(&mut self, frame: &Frame) -> Result<()> {
         let (idx, n) = (self.frames, frame.n_atoms());
-        let expected = *self.n_atoms.get_or_insert(n);
-        if n != expected {
-            let path = self.path.clone();
-            return Err(TrajError::AtomCount {
-                path,
-                frame: idx,
-                expected,
-                found: n,
-            });
-        }
-        check_finite(&self.path, idx, &frame.positions)?;
-        check_time(&self.path, idx, frame.time)?;
+        check_to_write(&self.path, idx, &mut self.n_atoms, frame, true)?;
         let unwritable = |detail: String| TrajError::Unwritable {
             path: self.path.clone(),
             frame: idx,

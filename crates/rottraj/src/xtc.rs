@@ -13,7 +13,7 @@ use molly::selection::AtomSelection;
 use molly::Magic;
 
 use crate::error::{Result, TrajError};
-use crate::frame::{check_finite, check_read_time, check_time, Cell, Frame};
+use crate::frame::{check_finite, check_read_time, check_to_write, Cell, Frame};
 use crate::offsets::{Indexed, Offsets};
 use crate::source::{Fill, Source};
 
@@ -511,19 +511,7 @@ impl<W: Write> XtcWriter<W> {
     /// coordinates are looked at only when not).
     fn check(&mut self, idx: usize, frame: &Frame, fits: bool) -> Result<()> {
         let n = frame.n_atoms();
-        let expected = *self.n_atoms.get_or_insert(n);
-        if n != expected {
-            return Err(TrajError::AtomCount {
-                path: self.path.clone(),
-                frame: idx,
-                expected,
-                found: n,
-            });
-        }
-        if !fits {
-            check_finite(&self.path, idx, &frame.positions)?;
-        }
-        check_time(&self.path, idx, frame.time)?;
+        check_to_write(&self.path, idx, &mut self.n_atoms, frame, !fits)?;
         let limit = self.limit();
         let unwritable = |detail: String| TrajError::Unwritable {
             path: self.path.clone(),
@@ -542,10 +530,10 @@ impl<W: Write> XtcWriter<W> {
                 self.buf.precision
             )));
         }
-        if u32::try_from(frame.step).is_err() || !frame.time.is_finite() {
+        if u32::try_from(frame.step).is_err() {
             return Err(unwritable(format!(
-                "step {} or time {} outside XTC's unsigned 32-bit step and finite time",
-                frame.step, frame.time
+                "step {} outside XTC's unsigned 32-bit step",
+                frame.step
             )));
         }
         Ok(())

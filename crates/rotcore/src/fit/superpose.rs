@@ -852,7 +852,7 @@ fn checked_correlate<P: Point3>(
     moving: &[P],
     fixed: &[P],
     weights: Option<&[P::Scalar]>,
-) -> Result<(Correlation, [f64; 3], [f64; 3], usize), SuperposeError> {
+) -> Result<PairSums, SuperposeError> {
     check_lengths(moving, fixed)?;
     if weights.is_some_and(|w| w.len() != moving.len()) {
         // Nothing to sum: the errors in their order (the last one fails).
@@ -862,7 +862,7 @@ fn checked_correlate<P: Point3>(
     let sums = correlate(moving, fixed, weights, None);
     if sums
         .as_ref()
-        .is_none_or(|(c, cx, cy, _)| !c.is_finite(cx, cy))
+        .is_none_or(|s| !s.corr.is_finite(&s.cx, &s.cy))
     {
         check_finite(moving, fixed)?;
     }
@@ -904,6 +904,16 @@ pub fn weight_unit<T: Real>(weights: Option<&[T]>) -> f64 {
     }
 }
 
+/// One pass of sums ([`correlate`]): the correlation, the centroids, the
+/// pairs counted, and the [`weight_unit`] the weights were divided by.
+struct PairSums {
+    corr: Correlation,
+    cx: [f64; 3],
+    cy: [f64; 3],
+    count: usize,
+    unit: f64,
+}
+
 /// A fit in f64: the solution plus the centroids.
 struct Fit {
     corr: Correlation,
@@ -939,7 +949,7 @@ fn correlate<P: Point3>(
     fixed: &[P],
     weights: Option<&[P::Scalar]>,
     mask: Option<&[bool]>,
-) -> Option<(Correlation, [f64; 3], [f64; 3], usize)> {
+) -> Option<PairSums> {
     let used = |i: usize| mask.is_none_or(|m| m[i]);
     let first = (0..moving.len()).find(|&i| used(i))?;
     let unit = weight_unit(weights);
@@ -956,8 +966,14 @@ fn correlate<P: Point3>(
     if acc.w <= 0.0 {
         return None;
     }
-    let (c, cx, cy) = acc.finish();
-    Some((c, cx, cy, acc.count))
+    let (corr, cx, cy) = acc.finish();
+    Some(PairSums {
+        corr,
+        cx,
+        cy,
+        count: acc.count,
+        unit,
+    })
 }
 
 fn fit_masked<P: Point3>(
@@ -973,7 +989,13 @@ fn fit_masked<P: Point3>(
 /// The fit from the sums of [`correlate`], and its mean square (from λ₁,
 /// or from the points where λ₁ lies near the rounding noise).
 fn solve<P: Point3>(
-    (corr, cx, cy, count): (Correlation, [f64; 3], [f64; 3], usize),
+    PairSums {
+        corr,
+        cx,
+        cy,
+        count,
+        unit,
+    }: PairSums,
     moving: &[P],
     fixed: &[P],
     weights: Option<&[P::Scalar]>,
@@ -986,7 +1008,7 @@ fn solve<P: Point3>(
         cx,
         cy,
         count,
-        unit: weight_unit(weights),
+        unit,
     };
     let msd = if corr.near_noise(solution.msd) {
         direct_msd(&fit, moving, fixed, weights, mask)
@@ -1006,7 +1028,7 @@ fn direct_msd<P: Point3>(
 ) -> f64 {
     let r = fit.solution.rotation.to_matrix();
     let (cx, cy) = (Vec3::from_array(fit.cx), Vec3::from_array(fit.cy));
-    let unit = weight_unit(weights);
+    let unit = fit.unit;
     let mut s = 0.0;
     for (i, (x, y)) in moving.iter().zip(fixed).enumerate() {
         if mask.is_none_or(|m| m[i]) {
@@ -1122,7 +1144,7 @@ pub fn superposed_rmsd<P: Point3>(
     weights: Option<&[P::Scalar]>,
 ) -> Result<P::Scalar, SuperposeError> {
     let sums = checked_correlate(moving, fixed, weights)?;
-    let (msd, trusted) = sums.0.msd();
+    let (msd, trusted) = sums.corr.msd();
     if trusted {
         return Ok(P::Scalar::from_f64(msd.sqrt()));
     }
