@@ -24,6 +24,7 @@ pub use crate::structure::crystal::{Crystal, Operator, Part};
 use crate::structure::{self, Format};
 use rayon::prelude::*;
 use rotcore::{CartesianOp, Matrix3, Vec3};
+use std::fmt::Write as _;
 use std::io::Write;
 use std::path::PathBuf;
 use std::time::Instant;
@@ -534,6 +535,42 @@ fn write_output(
     }
 }
 
+/// What `rot assemble` did: its report (on standard error).
+#[derive(serde::Serialize)]
+struct Summary<'a> {
+    /// The assembly or unit cell, in words.
+    what: &'a str,
+    copies: usize,
+    chains: usize,
+    atoms: usize,
+    seconds: f64,
+    /// The notes of the reading (categories left out, ...).
+    notes: &'a [String],
+    /// The `--device` asked for when it is not the CPU (the copies are
+    /// computed on the CPU whatever it is).
+    device: Option<&'static str>,
+}
+
+impl crate::report::Report for Summary<'_> {
+    fn text(&self, s: &mut String) {
+        for n in self.notes {
+            let _ = writeln!(s, "note: {n}");
+        }
+        if let Some(d) = self.device {
+            let _ = writeln!(
+                s,
+                "note: --device {d}: copies are computed as M x + t in f64 on the CPU \
+                 (the file's operators as written), so that every coordinate is rounded from f64"
+            );
+        }
+        let _ = writeln!(
+            s,
+            "{}: {} copies, {} chains, {} atoms in f64 on the cpu in {:.3} s",
+            self.what, self.copies, self.chains, self.atoms, self.seconds,
+        );
+    }
+}
+
 impl Args {
     /// Runs `rot assemble`: parse (read the input, pick the operators),
     /// compute (lay out the copies), write.
@@ -564,28 +601,20 @@ impl Args {
         )?;
         outputs.commit()?;
         bar.finish_and_clear();
-        for n in &model.notes {
-            eprintln!("note: {n}");
-        }
-        if self.device != rotgpu::DeviceChoice::Cpu {
-            eprintln!(
-                "note: --device {}: copies are computed as M x + t in f64 on the CPU \
-                 (the file's operators as written), so that every coordinate is rounded from f64",
-                if self.device == rotgpu::DeviceChoice::Gpu {
-                    "gpu"
-                } else {
-                    "auto"
-                }
-            );
-        }
-        eprintln!(
-            "{}: {} copies, {} chains, {total} atoms in f64 on the cpu in {:.3} s",
-            job.what,
-            layout.copies.len(),
-            layout.n_chains,
-            start.elapsed().as_secs_f64(),
-        );
-        Ok(())
+        let device = match self.device {
+            rotgpu::DeviceChoice::Cpu => None,
+            rotgpu::DeviceChoice::Gpu => Some("gpu"),
+            rotgpu::DeviceChoice::Auto => Some("auto"),
+        };
+        crate::output::summary(&Summary {
+            what: &job.what,
+            copies: layout.copies.len(),
+            chains: layout.n_chains,
+            atoms: total,
+            seconds: start.elapsed().as_secs_f64(),
+            notes: &model.notes,
+            device,
+        })
     }
 
     /// The parse step: the model of the input and the operators to apply.

@@ -23,6 +23,7 @@
 //!   error when an output of the run is standard output.
 
 use crate::error::{Error, Result};
+use crate::report::Report;
 use std::io::{BufWriter, Write};
 use std::path::{Path, PathBuf};
 use std::sync::Mutex;
@@ -317,9 +318,16 @@ impl Outputs {
             .map_err(|e| Error::io(format!("{}: {e}", name.display())))
     }
 
-    /// Adds `text` to the report printed after the outputs are committed.
-    pub fn report(&mut self, text: &str) {
+    /// Adds `report` (its JSON when `json`, else its text) to what is
+    /// printed after the outputs are committed: the one place every
+    /// report of a run is written.
+    ///
+    /// # Errors
+    /// As [`crate::report::render`].
+    pub fn report(&mut self, report: &impl Report, json: bool) -> Result<()> {
+        let text = crate::report::render(report, json)?;
         self.report.extend_from_slice(text.as_bytes());
+        Ok(())
     }
 
     /// Commits every output: finishes and fsyncs each temporary, then (only
@@ -359,6 +367,18 @@ impl Outputs {
         }
         Ok(())
     }
+}
+
+/// Prints the text of `report` on standard error: the summary of a
+/// command whose product is a structure file (`transform`, `assemble`),
+/// after its outputs are committed.
+///
+/// # Errors
+/// As [`crate::report::render`], or status 1 on I/O.
+pub fn summary(report: &impl Report) -> Result<()> {
+    let text = crate::report::render(report, false)?;
+    std::io::stderr().lock().write_all(text.as_bytes())?;
+    Ok(())
 }
 
 /// Prints `bytes` on standard output.

@@ -5,7 +5,8 @@
 use crate::device::{self, progress_bar};
 use crate::error::{Error, Result};
 use crate::output::Outputs;
-use crate::report::{self, Floats};
+use crate::report::text::{self, Cell, Column, Table};
+use crate::report::Report;
 use crate::structure::atoms::Selection;
 use crate::structure::Format;
 use crate::superpose::{load, weight_of, Ensemble, WeightKind};
@@ -13,7 +14,7 @@ use crate::traj::{self, FrameArgs};
 use rotgpu::RmsdMatrix;
 use serde::Serialize;
 use std::fmt::Write as _;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
 /// The options of `rot rmsd-matrix`.
 #[derive(clap::Args)]
@@ -129,7 +130,7 @@ impl Args {
         if let Some(slot) = npy {
             outputs.write(slot, &npy_bytes(&m))?;
         }
-        outputs.report(&self.report(&m, &rows)?);
+        outputs.report(&self.report(&m, &rows), self.json)?;
         outputs.commit()
     }
 
@@ -235,70 +236,76 @@ impl Args {
         Ok(m)
     }
 
-    /// The report: JSON, the table, or a summary when the matrix went to
-    /// files.
-    fn report(&self, m: &RmsdMatrix, rows: &Rows) -> Result<String> {
-        let (f, word) = (rows.numbers.len(), rows.word);
-        if self.json {
-            return report::json(&MatrixJson::new(m, rows), Floats::Shortest);
+    /// The report of the matrix: the table, or a summary naming the files
+    /// the matrix went to.
+    fn report<'a>(&'a self, m: &'a RmsdMatrix, rows: &'a Rows) -> MatrixReport<'a> {
+        let numbers = Some(rows.numbers.as_slice());
+        let frames = rows.word == "frame";
+        let files = [("wrote", &self.csv), ("drew", &self.png), ("wrote", &self.npy)];
+        let files = files.into_iter().filter_map(|(verb, p)| Some((verb, p.as_deref()?)));
+        MatrixReport {
+            models: numbers.filter(|_| !frames),
+            frames: numbers.filter(|_| frames),
+            atoms: rows.atoms,
+            rmsd: (0..rows.numbers.len()).map(|i| m.row(i)).collect(),
+            rows,
+            select: self.select,
+            largest: m.max(),
+            files: files.collect(),
         }
-        if self.csv.is_some() || self.png.is_some() || self.npy.is_some() {
-            let shown = |p: &Option<PathBuf>, verb: &str| {
-                p.as_ref()
-                    .map_or(String::new(), |p| format!("; {verb} {}", p.display()))
-            };
-            return Ok(format!(
-                "{f} {word}s, {} {} atoms, largest RMSD {:.3} Å{}{}{}\n",
-                rows.atoms,
-                self.select.name(),
-                m.max(),
-                shown(&self.csv, "wrote"),
-                shown(&self.png, "drew"),
-                shown(&self.npy, "wrote"),
-            ));
-        }
-        let mut s = format!(
-            "RMSD/Å after superposition on {} {} atoms, {f} {word}s\n",
-            rows.atoms,
-            self.select.name()
-        );
-        let _ = write!(s, "{word:>6}");
-        for k in &rows.numbers {
-            let _ = write!(s, " {k:>7}");
-        }
-        s.push('\n');
-        for (i, k) in rows.numbers.iter().enumerate() {
-            let _ = write!(s, "{k:>6}");
-            for v in m.row(i) {
-                let _ = write!(s, " {v:>7.3}");
-            }
-            s.push('\n');
-        }
-        Ok(s)
     }
 }
 
-/// The JSON report of a matrix (fixed keys): `"models"` or `"frames"`
-/// (whichever the rows are), `"atoms"`, `"rmsd"` (rows of the matrix).
+/// The report of a matrix: its JSON (fixed keys: `"models"` or `"frames"`,
+/// whichever the rows are, `"atoms"`, `"rmsd"`, the rows of the matrix)
+/// and, skipped there, what the text adds.
 #[derive(Serialize)]
-struct MatrixJson<'a> {
+struct MatrixReport<'a> {
     #[serde(skip_serializing_if = "Option::is_none")]
     models: Option<&'a [i64]>,
     #[serde(skip_serializing_if = "Option::is_none")]
     frames: Option<&'a [i64]>,
     atoms: usize,
     rmsd: Vec<&'a [f64]>,
+    #[serde(skip)]
+    rows: &'a Rows,
+    #[serde(skip)]
+    select: Selection,
+    #[serde(skip)]
+    largest: f64,
+    /// The files written (verb, path); none: the matrix is the text.
+    #[serde(skip)]
+    files: Vec<(&'static str, &'a Path)>,
 }
 
-impl<'a> MatrixJson<'a> {
-    fn new(m: &'a RmsdMatrix, rows: &'a Rows) -> Self {
-        let numbers = Some(rows.numbers.as_slice());
-        let frames = rows.word == "frame";
-        Self {
-            models: numbers.filter(|_| !frames),
-            frames: numbers.filter(|_| frames),
-            atoms: rows.atoms,
-            rmsd: (0..rows.numbers.len()).map(|i| m.row(i)).collect(),
+impl Report for MatrixReport<'_> {
+    fn text(&self, s: &mut String) {
+        let (f, word, sel) = (self.rows.numbers.len(), self.rows.word, self.select.name());
+        if !self.files.is_empty() {
+            let _ = write!(
+                s,
+                "{f} {word}s, {} {sel} atoms, largest RMSD {:.3} Å",
+                self.atoms, self.largest
+            );
+            for (verb, p) in &self.files {
+                s.push_str("; ");
+                text::output(s, verb, p);
+            }
+            s.push('\n');
+            return;
+        }
+        let _ = writeln!(s, "RMSD/Å after superposition on {} {sel} atoms, {f} {word}s", self.atoms);
+        let mut columns = vec![Column::right("", 6, 0)];
+        columns.resize(f + 1, Column::right(" ", 7, 3));
+        let table = Table::new(columns);
+        let mut cells: Vec<Cell<'_>> = vec![Cell::Text(word)];
+        cells.extend(self.rows.numbers.iter().map(|&k| Cell::Int(k)));
+        table.row(s, &cells);
+        for (&k, row) in self.rows.numbers.iter().zip(&self.rmsd) {
+            cells.clear();
+            cells.push(Cell::Int(k));
+            cells.extend(row.iter().map(|&v| Cell::Real(v)));
+            table.row(s, &cells);
         }
     }
 }

@@ -4,7 +4,8 @@
 
 use crate::error::{Error, Result};
 use crate::output::Outputs;
-use crate::report::{self, Floats, Time};
+use crate::report::text::{self, RmsdRow};
+use crate::report::{Report, Time};
 use crate::structure::atoms::{self, Atom, Selection};
 use crate::structure::hierarchy::Structure;
 use crate::structure::{self, Format};
@@ -470,14 +471,29 @@ struct PairFit {
     fit: rotcore::Superposition<f64>,
 }
 
-/// The JSON report of a pair fit (fixed keys).
+/// The report of a pair fit: its JSON (fixed keys) and, skipped there,
+/// what the text adds.
 #[derive(Serialize)]
-struct PairJson {
+struct PairReport<'a> {
     rmsd: f64,
     atoms: usize,
     rotation: RotationJson,
     translation: [f64; 3],
     kept: usize,
+    #[serde(skip)]
+    words: PairWords<'a>,
+}
+
+/// What the text report of a pair fit says beyond the JSON.
+struct PairWords<'a> {
+    /// The atoms scored and fitted on, in words.
+    how: String,
+    /// det M < 0: a mirror image would fit better.
+    mirror: bool,
+    transform: RigidTransform<f64>,
+    moving: &'a Path,
+    fixed: &'a Path,
+    output: Option<&'a Path>,
 }
 
 /// A rotation as its quaternion (λ, μ, ν, ρ) and its matrix in rows.
@@ -488,47 +504,56 @@ struct RotationJson {
 }
 
 impl PairFit {
-    /// The JSON report (fixed keys).
-    fn json(&self) -> Result<String> {
+    /// The report of this fit of `moving` onto `fixed`.
+    fn report<'a>(&self, a: &'a Args, moving: &'a Path, fixed: &'a Path) -> PairReport<'a> {
         let t = self.fit.transform;
-        let report = PairJson {
+        let (fit, score) = (self.fit_sel.name(), self.score_sel.name());
+        let how = if a.trim.is_some() {
+            format!("{} {fit} atoms kept of {} after trimming", self.kept, self.fitted)
+        } else if self.score_sel == self.fit_sel {
+            format!("{fit} atoms, fitted on the same")
+        } else {
+            format!("{score} atoms, fitted on {} {fit} atoms", self.fitted)
+        };
+        PairReport {
             rmsd: self.rmsd,
             atoms: self.atoms,
             rotation: RotationJson {
                 quat: t.rotation.to_array(),
-                matrix: matrix(&t),
+                matrix: t.rotation.to_matrix().m,
             },
             translation: t.translation.to_array(),
             kept: self.kept,
-        };
-        report::json(&report, Floats::Shortest)
+            words: PairWords {
+                how,
+                mirror: self.fit.det_sign < 0,
+                transform: t,
+                moving,
+                fixed,
+                output: a.output.as_deref(),
+            },
+        }
     }
 }
 
-/// `R`, `t`, the quaternion and the axis and angle of `t`, as text.
-fn transform_text(t: &RigidTransform<f64>) -> String {
-    let (q, r, tr) = (t.rotation.to_array(), matrix(t), t.translation.to_array());
-    let mut s = String::new();
-    for row in &r {
-        let _ = writeln!(s, "  R  {:12.8} {:12.8} {:12.8}", row[0], row[1], row[2]);
+impl Report for PairReport<'_> {
+    fn text(&self, s: &mut String) {
+        let w = &self.words;
+        let _ = writeln!(s, "RMSD {:.4} Å over {} atoms ({})", self.rmsd, self.atoms, w.how);
+        if w.mirror {
+            s.push_str("note: det M < 0: a mirror image would fit better than any proper rotation\n");
+        }
+        let _ = writeln!(
+            s,
+            "transform x' = R x + t, taking {} onto {}:",
+            w.moving.display(),
+            w.fixed.display()
+        );
+        text::rigid(s, &w.transform);
+        if let Some(out) = w.output {
+            text::wrote(s, out, &format!("moved onto {}", w.fixed.display()));
+        }
     }
-    let _ = writeln!(s, "  t  {:12.6} {:12.6} {:12.6} Å", tr[0], tr[1], tr[2]);
-    let _ = writeln!(
-        s,
-        "  quaternion (λ μ ν ρ)  {:.10} {:.10} {:.10} {:.10}",
-        q[0], q[1], q[2], q[3]
-    );
-    let aa = t.rotation.to_rotation().to_axis_angle();
-    let axis = aa.axis();
-    let _ = writeln!(
-        s,
-        "  rotation  {:.6}° about ({:.6}, {:.6}, {:.6})",
-        aa.angle().to_degrees(),
-        axis.x,
-        axis.y,
-        axis.z
-    );
-    s
 }
 
 /// The coordinates of paired atoms.
@@ -549,11 +574,6 @@ fn moved_text(m: &Loaded, t: &RigidTransform<f64>, out: &Path) -> Result<String>
         device: rotgpu::DeviceChoice::Cpu,
     };
     structure::transform(&m.input, &job).map(|(text, _)| text)
-}
-
-/// The rotation matrix of `t` in rows.
-fn matrix(t: &RigidTransform<f64>) -> [[f64; 3]; 3] {
-    t.rotation.to_matrix().m
 }
 
 impl Args {
@@ -597,12 +617,7 @@ impl Args {
             let text = moved_text(&m, &fit.fit.transform, out)?;
             outputs.write(slot, text.as_bytes())?;
         }
-        let report = if self.json {
-            fit.json()?
-        } else {
-            self.pair_text(&fit, mp, fp)
-        };
-        outputs.report(&report);
+        outputs.report(&fit.report(self, mp, fp), self.json)?;
         outputs.commit()
     }
 
@@ -682,43 +697,6 @@ impl Args {
         Ok(fit)
     }
 
-    /// The text report of a pair fit.
-    fn pair_text(&self, p: &PairFit, mp: &Path, fp: &Path) -> String {
-        let (fit_sel, score_sel) = (p.fit_sel, p.score_sel);
-        let how = if self.trim.is_some() {
-            format!(
-                "{} {} atoms kept of {} after trimming",
-                p.kept,
-                fit_sel.name(),
-                p.fitted
-            )
-        } else if score_sel == fit_sel {
-            format!("{} atoms, fitted on the same", fit_sel.name())
-        } else {
-            format!(
-                "{} atoms, fitted on {} {} atoms",
-                score_sel.name(),
-                p.fitted,
-                fit_sel.name()
-            )
-        };
-        let mut s = format!("RMSD {:.4} Å over {} atoms ({how})\n", p.rmsd, p.atoms);
-        if p.fit.det_sign < 0 {
-            s += "note: det M < 0: a mirror image would fit better than any proper rotation\n";
-        }
-        let _ = writeln!(
-            s,
-            "transform x' = R x + t, taking {} onto {}:",
-            mp.display(),
-            fp.display()
-        );
-        s += &transform_text(&p.fit.transform);
-        if let Some(out) = &self.output {
-            let _ = writeln!(s, "wrote {} moved onto {}", out.display(), fp.display());
-        }
-        s
-    }
-
     fn run_ensemble(&self, path: &Path) -> Result {
         if traj::is_trajectory(path, &self.frames) {
             return self.run_trajectory(path);
@@ -752,43 +730,29 @@ impl Args {
             let text = write_models(&e, &ens.models, &fits)?;
             outputs.write(slot, text.as_bytes())?;
         }
-        outputs.report(&self.ensemble_report(&ens, &fits, reference)?);
+        outputs.report(&self.ensemble_report(&ens, &fits, reference), self.json)?;
         outputs.commit()
     }
 
-    /// The report of an ensemble fit: JSON (fixed keys) or a table.
-    fn ensemble_report(
-        &self,
+    /// The report of an ensemble fit.
+    fn ensemble_report<'a>(
+        &'a self,
         ens: &Ensemble,
         fits: &[rotgpu::FrameFit],
         reference: i64,
-    ) -> Result<String> {
-        let rows = ens.models.iter().zip(fits);
-        if self.json {
-            let models = rows.map(|(&model, f)| ModelJson {
-                model,
-                rmsd: f.rmsd,
-                atoms: ens.atoms,
-            });
-            let models = models.collect();
-            return report::json(&EnsembleJson { reference, models }, Floats::Shortest);
+    ) -> EnsembleReport<'a> {
+        let models = ens.models.iter().zip(fits).map(|(&model, f)| ModelJson {
+            model,
+            rmsd: f.rmsd,
+            atoms: ens.atoms,
+        });
+        EnsembleReport {
+            reference,
+            models: models.collect(),
+            atoms: ens.atoms,
+            select: self.select,
+            output: self.output.as_deref(),
         }
-        let mut s = String::new();
-        let _ = writeln!(
-            s,
-            "{} models onto model {reference} over {} {} atoms",
-            ens.models.len(),
-            ens.atoms,
-            self.select.name()
-        );
-        let _ = writeln!(s, "model  RMSD/Å");
-        for (k, f) in rows {
-            let _ = writeln!(s, "{k:>5}  {:.4}", f.rmsd);
-        }
-        if let Some(out) = &self.output {
-            let _ = writeln!(s, "wrote {} with every model aligned", out.display());
-        }
-        Ok(s)
     }
 }
 
@@ -1011,19 +975,78 @@ struct FrameRow {
     rmsd: f64,
 }
 
-/// The JSON report of a trajectory fit (fixed keys).
+/// The report of a trajectory fit: its JSON (fixed keys) and, skipped
+/// there, what the text adds.
 #[derive(Serialize)]
-struct TrajectoryJson<'a> {
+struct TrajectoryReport<'a> {
     reference: &'a ReferenceJson,
     atoms: usize,
     frames: &'a [FrameRow],
+    /// The reference in words.
+    #[serde(skip)]
+    onto: &'a str,
+    #[serde(skip)]
+    select: Selection,
+    #[serde(skip)]
+    output: Option<&'a Path>,
 }
 
-/// The JSON report of an ensemble fit (fixed keys).
+impl Report for TrajectoryReport<'_> {
+    fn text(&self, s: &mut String) {
+        let _ = writeln!(
+            s,
+            "{} frames onto {} over {} {} atoms",
+            self.frames.len(),
+            self.onto,
+            self.atoms,
+            self.select.name()
+        );
+        let rows = self.frames.iter().map(|r| RmsdRow {
+            number: i64::try_from(r.frame).unwrap_or(i64::MAX),
+            time: Some(r.time.0),
+            rmsd: r.rmsd,
+        });
+        text::rmsd_table(s, "frame", &rows.collect::<Vec<_>>());
+        if let Some(out) = self.output {
+            text::wrote(s, out, "with every frame aligned");
+        }
+    }
+}
+
+/// The report of an ensemble fit: its JSON (fixed keys) and, skipped
+/// there, what the text adds.
 #[derive(Serialize)]
-struct EnsembleJson {
+struct EnsembleReport<'a> {
     reference: i64,
     models: Vec<ModelJson>,
+    #[serde(skip)]
+    atoms: usize,
+    #[serde(skip)]
+    select: Selection,
+    #[serde(skip)]
+    output: Option<&'a Path>,
+}
+
+impl Report for EnsembleReport<'_> {
+    fn text(&self, s: &mut String) {
+        let _ = writeln!(
+            s,
+            "{} models onto model {} over {} {} atoms",
+            self.models.len(),
+            self.reference,
+            self.atoms,
+            self.select.name()
+        );
+        let rows = self.models.iter().map(|m| RmsdRow {
+            number: m.model,
+            time: None,
+            rmsd: m.rmsd,
+        });
+        text::rmsd_table(s, "model", &rows.collect::<Vec<_>>());
+        if let Some(out) = self.output {
+            text::wrote(s, out, "with every model aligned");
+        }
+    }
 }
 
 /// One model of an ensemble fit.
@@ -1095,7 +1118,7 @@ impl Args {
             s.finish()?;
         }
         // Report, then commit the output.
-        outputs.report(&self.trajectory_report(&fit, &rows)?);
+        outputs.report(&self.trajectory_report(&fit, &rows), self.json)?;
         outputs.commit()
     }
 
@@ -1208,32 +1231,15 @@ impl Args {
         Ok(())
     }
 
-    /// The report of a trajectory fit: JSON (fixed keys) or a table.
-    fn trajectory_report(&self, fit: &TrajFit, rows: &[FrameRow]) -> Result<String> {
-        let n = fit.idx.len();
-        if self.json {
-            let report = TrajectoryJson {
-                reference: &fit.reference_json,
-                atoms: n,
-                frames: rows,
-            };
-            return report::json(&report, Floats::Shortest);
+    /// The report of a trajectory fit.
+    fn trajectory_report<'a>(&'a self, fit: &'a TrajFit, rows: &'a [FrameRow]) -> TrajectoryReport<'a> {
+        TrajectoryReport {
+            reference: &fit.reference_json,
+            atoms: fit.idx.len(),
+            frames: rows,
+            onto: &fit.text,
+            select: self.select,
+            output: self.output.as_deref(),
         }
-        let mut s = String::new();
-        let sel = self.select.name();
-        let _ = writeln!(
-            s,
-            "{} frames onto {} over {n} {sel} atoms",
-            rows.len(),
-            fit.text
-        );
-        let _ = writeln!(s, "frame     time/ps   RMSD/Å");
-        for r in rows {
-            let _ = writeln!(s, "{:>5} {:>11.3} {:>8.4}", r.frame, r.time.0, r.rmsd);
-        }
-        if let Some(out) = &self.output {
-            let _ = writeln!(s, "wrote {} with every frame aligned", out.display());
-        }
-        Ok(s)
     }
 }

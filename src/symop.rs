@@ -2,11 +2,12 @@
 //! triplet, Seitz matrix, ITA classification and symbol).
 
 use crate::error::{Error, Result};
-use crate::report::{self, Floats};
+use crate::output::Outputs;
+use crate::report::text::{self, Cell, Column, Table};
+use crate::report::{self, Floats, Report};
 use rotcore::{Fraction, SymOp, SymOpGroup};
 use serde::Serialize;
 use std::fmt::Write as _;
-use std::io::Write;
 
 /// The options of `rot symop`.
 #[derive(clap::Args)]
@@ -70,11 +71,10 @@ impl Args {
         } else {
             operators
         };
-        let mut out = std::io::BufWriter::new(std::io::stdout().lock());
-        let text = render(&texts, json, group)?;
-        out.write_all(text.as_bytes())?;
-        out.flush()?;
-        Ok(())
+        let report = compute(&texts, group)?;
+        let mut outputs = Outputs::new(&[]);
+        outputs.report(&report, json)?;
+        outputs.commit()
     }
 }
 
@@ -98,7 +98,8 @@ fn fractions(v: &[Fraction; 3]) -> String {
     f.join(" ")
 }
 
-/// One operator, a line of the JSON report (fixed keys).
+/// One operator: a line of the JSON report (fixed keys), and the operator
+/// itself for the text.
 #[derive(Serialize)]
 struct OpJson {
     triplet: String,
@@ -111,6 +112,8 @@ struct OpJson {
     intrinsic: [f64; 3],
     location: [f64; 3],
     symbol: String,
+    #[serde(skip)]
+    op: SymOp,
 }
 
 impl OpJson {
@@ -127,129 +130,173 @@ impl OpJson {
             intrinsic: floats(info.intrinsic),
             location: floats(info.location),
             symbol: info.symbol().to_string(),
+            op: *op,
         }
+    }
+
+    /// The text report of the operator: triplet, Seitz matrix, (R|t),
+    /// type, axis and sense, intrinsic and location parts, symbol.
+    fn text(&self, s: &mut String) {
+        let (op, info) = (&self.op, self.op.classify());
+        let _ = writeln!(s, "{op}");
+        let cells: Vec<[String; 4]> = op
+            .rotation()
+            .iter()
+            .zip(op.translation())
+            .map(|(r, ti)| {
+                [
+                    r[0].to_string(),
+                    r[1].to_string(),
+                    r[2].to_string(),
+                    ti.to_string(),
+                ]
+            })
+            .chain(std::iter::once(["0", "0", "0", "1"].map(str::to_owned)))
+            .collect();
+        let w = cells.iter().flatten().map(String::len).max().unwrap_or(1);
+        let entry = Column::right(" ", w, 0);
+        let seitz = Table::new(vec![
+            Column::left("", 15),
+            Column::right("| ", w, 0),
+            entry,
+            entry,
+            Column::right(" | ", w, 0),
+        ])
+        .ending(" |");
+        for (i, row) in cells.iter().enumerate() {
+            let label = if i == 0 { "  Seitz matrix" } else { "" };
+            let mut c = [Cell::Text(label); 5];
+            for (k, x) in row.iter().enumerate() {
+                c[k + 1] = Cell::Text(x);
+            }
+            seitz.row(s, &c);
+        }
+        text::field(s, "(R|t)", op.seitz());
+        let _ = writeln!(
+            s,
+            "  type {}  axis [{} {} {}]  sense {}",
+            self.rotation_type,
+            info.axis[0],
+            info.axis[1],
+            info.axis[2],
+            info.sense.map_or("none", |x| x.as_str())
+        );
+        text::field(s, "intrinsic", fractions(&info.intrinsic));
+        text::field(s, "location", fractions(&info.location));
+        text::field(s, "symbol", &self.symbol);
     }
 }
 
 /// The closed group, the last line of the JSON report (fixed keys).
 #[derive(Serialize)]
-struct GroupJson<'a> {
+struct GroupJson {
     order: usize,
-    point_group: &'a str,
+    point_group: &'static str,
     point_group_order: usize,
-    crystal_system: &'a str,
+    crystal_system: String,
     centring_translations: usize,
     centrosymmetric: bool,
     operators: Vec<String>,
+    /// The ITA symbol of each operator, for the text.
+    #[serde(skip)]
+    symbols: Vec<String>,
 }
 
-/// The text report of one operator.
-pub fn text(op: &SymOp) -> String {
-    let info = op.classify();
-    let mut s = String::new();
-    let _ = writeln!(s, "{op}");
-    let t = op.translation();
-    let cells: Vec<[String; 4]> = op
-        .rotation()
-        .iter()
-        .zip(t)
-        .map(|(r, ti)| {
-            [
-                r[0].to_string(),
-                r[1].to_string(),
-                r[2].to_string(),
-                ti.to_string(),
-            ]
+impl GroupJson {
+    /// The group closed from `ops`.
+    ///
+    /// # Errors
+    /// Status 2 for a set that does not close within 192 operators.
+    fn new(ops: &[SymOp]) -> Result<Self> {
+        let g = SymOpGroup::<192>::generate(ops).map_err(|e| Error::input(e.to_string()))?;
+        let pg = g.point_group();
+        let crystal_system = pg
+            .crystal_system()
+            .map_or_else(|| "?".to_owned(), |c| format!("{c:?}").to_lowercase());
+        Ok(Self {
+            order: g.order(),
+            point_group: pg.name().unwrap_or("?"),
+            point_group_order: pg.order(),
+            crystal_system,
+            centring_translations: g.centring_translations().count(),
+            centrosymmetric: g.is_centrosymmetric(),
+            operators: g.ops().iter().map(ToString::to_string).collect(),
+            symbols: g.ops().iter().map(|o| o.classify().symbol().to_string()).collect(),
         })
-        .chain(std::iter::once(["0", "0", "0", "1"].map(str::to_owned)))
-        .collect();
-    let w = cells.iter().flatten().map(String::len).max().unwrap_or(1);
-    for (i, row) in cells.iter().enumerate() {
-        let label = if i == 0 {
-            "  Seitz matrix "
-        } else {
-            "               "
-        };
+    }
+
+    fn text(&self, s: &mut String) {
         let _ = writeln!(
             s,
-            "{label}| {:>w$} {:>w$} {:>w$} | {:>w$} |",
-            row[0], row[1], row[2], row[3]
+            "\ngroup: order {} modulo lattice translations; point group {} (order {}), {}, \
+             {} centring translation(s){}",
+            self.order,
+            self.point_group,
+            self.point_group_order,
+            self.crystal_system,
+            self.centring_translations,
+            if self.centrosymmetric {
+                ", centrosymmetric"
+            } else {
+                ""
+            }
         );
+        let list = Table::new(vec![Column::left("  ", 24), Column::left(" ", 0)]);
+        for (o, sym) in self.operators.iter().zip(&self.symbols) {
+            list.row(s, &[Cell::Text(o), Cell::Text(sym)]);
+        }
     }
-    let _ = writeln!(s, "  (R|t)        {}", op.seitz());
-    let _ = writeln!(
-        s,
-        "  type {}  axis [{} {} {}]  sense {}",
-        info.rotation_type.value(),
-        info.axis[0],
-        info.axis[1],
-        info.axis[2],
-        info.sense.map_or("none", |x| x.as_str())
-    );
-    let _ = writeln!(
-        s,
-        "  intrinsic    {}\n  location     {}",
-        fractions(&info.intrinsic),
-        fractions(&info.location)
-    );
-    let _ = writeln!(s, "  symbol       {}", info.symbol());
-    s
 }
 
-/// The whole output for a list of operator texts.
+/// The report of `rot symop`: each operator and, with `--group`, the
+/// group they close to. Its JSON is one object a line (each operator,
+/// then the group), not one object.
+#[derive(Serialize)]
+struct SymopReport {
+    ops: Vec<OpJson>,
+    group: Option<GroupJson>,
+}
+
+impl Report for SymopReport {
+    const FLOATS: Floats = Floats::Point;
+
+    fn text(&self, s: &mut String) {
+        for (i, op) in self.ops.iter().enumerate() {
+            if i > 0 {
+                s.push('\n');
+            }
+            op.text(s);
+        }
+        if let Some(g) = &self.group {
+            g.text(s);
+        }
+    }
+
+    fn json(&self) -> Result<String> {
+        let mut s = String::new();
+        for op in &self.ops {
+            s += &report::json(op, Self::FLOATS)?;
+        }
+        if let Some(g) = &self.group {
+            s += &report::json(g, Self::FLOATS)?;
+        }
+        Ok(s)
+    }
+}
+
+/// The report of a list of operator texts (closed to a group with
+/// `group`); prints nothing.
 ///
 /// # Errors
 /// Status 2 for an operator that cannot be read or a set that does not
 /// close within 192 operators.
-pub fn render(texts: &[String], as_json: bool, group: bool) -> Result<String> {
+fn compute(texts: &[String], group: bool) -> Result<SymopReport> {
     let ops = parse_all(texts)?;
-    let mut s = String::new();
-    for (i, op) in ops.iter().enumerate() {
-        if as_json {
-            s += &report::json(&OpJson::new(op), Floats::Point)?;
-        } else {
-            if i > 0 {
-                s.push('\n');
-            }
-            s.push_str(&text(op));
-        }
-    }
-    if group {
-        let g = SymOpGroup::<192>::generate(&ops).map_err(|e| Error::input(e.to_string()))?;
-        let pg = g.point_group();
-        let name = pg.name().unwrap_or("?");
-        let system = pg
-            .crystal_system()
-            .map_or_else(|| "?".to_owned(), |c| format!("{c:?}").to_lowercase());
-        let centring = g.centring_translations().count();
-        if as_json {
-            let report = GroupJson {
-                order: g.order(),
-                point_group: name,
-                point_group_order: pg.order(),
-                crystal_system: &system,
-                centring_translations: centring,
-                centrosymmetric: g.is_centrosymmetric(),
-                operators: g.ops().iter().map(ToString::to_string).collect(),
-            };
-            s += &report::json(&report, Floats::Point)?;
-        } else {
-            let _ = writeln!(
-                s,
-                "\ngroup: order {} modulo lattice translations; point group {name} (order {}), {system}, \
-                 {centring} centring translation(s){}",
-                g.order(),
-                pg.order(),
-                if g.is_centrosymmetric() {
-                    ", centrosymmetric"
-                } else {
-                    ""
-                }
-            );
-            for o in g.ops() {
-                let _ = writeln!(s, "  {:<24} {}", o.to_string(), o.classify().symbol());
-            }
-        }
-    }
-    Ok(s)
+    let group = if group {
+        Some(GroupJson::new(&ops)?)
+    } else {
+        None
+    };
+    let ops = ops.iter().map(OpJson::new).collect();
+    Ok(SymopReport { ops, group })
 }

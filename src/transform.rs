@@ -95,11 +95,6 @@ impl Args {
     /// Status 2 for bad options or input, 1 for I/O or device failures.
     pub fn run(&self) -> Result {
         let job = self.job()?;
-        let s = structure::run(&job)?;
-        eprintln!(
-            "{} atoms transformed on {} in {:.3} s",
-            s.atoms, s.device, s.seconds
-        );
-        Ok(())
+        crate::output::summary(&structure::run(&job)?)
     }
 }

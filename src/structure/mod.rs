@@ -202,7 +202,8 @@ pub struct Job {
     pub device: rotgpu::DeviceChoice,
 }
 
-/// What was done.
+/// What was done: the report of `rot transform` (on standard error).
+#[derive(serde::Serialize)]
 pub struct Summary {
     /// Atoms moved.
     pub atoms: usize,
@@ -210,6 +211,14 @@ pub struct Summary {
     pub device: String,
     /// Seconds taken.
     pub seconds: f64,
+}
+
+impl crate::report::Report for Summary {
+    fn text(&self, out: &mut String) {
+        use std::fmt::Write as _;
+        let (atoms, device, seconds) = (self.atoms, &self.device, self.seconds);
+        let _ = writeln!(out, "{atoms} atoms transformed on {device} in {seconds:.3} s");
+    }
 }
 
 /// A structure file read once: its path, format and text.

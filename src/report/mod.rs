@@ -1,8 +1,13 @@
-//! The one JSON renderer of every `--json` report: a report is a
-//! `#[derive(Serialize)]` type, written by serde_json through [`Style`], a
-//! formatter that keeps the tool's bytes (`": "` after a key, `", "`
-//! between items, one object on one line, numbers as Rust prints them,
-//! control characters as `\u00XX`).
+//! The one renderer of every report: a report is a `#[derive(Serialize)]`
+//! type of its command that implements [`Report`]; [`render`] writes it
+//! as JSON (`--json`) by serde_json through [`Style`], a formatter that
+//! keeps the tool's bytes (`": "` after a key, `", "` between items, one
+//! object on one line, numbers as Rust prints them, control characters as
+//! `\u00XX`), or as text by its [`Report::text`], built from the blocks
+//! of [`text`] (aligned tables, labelled fields, a rigid transform, the
+//! "wrote" line) that every command shares.
+
+pub mod text;
 
 use crate::error::{Error, Result};
 use serde::{Serialize, Serializer};
@@ -71,6 +76,38 @@ impl Formatter for Style {
     fn begin_object_value<W: ?Sized + Write>(&mut self, w: &mut W) -> io::Result<()> {
         w.write_all(b": ")
     }
+}
+
+/// The report of a command: serialised as its JSON (`--json`; fields the
+/// text alone needs are `#[serde(skip)]`), or written as text.
+pub trait Report: Serialize {
+    /// How the JSON writes floats.
+    const FLOATS: Floats = Floats::Shortest;
+
+    /// Appends the text form to `out`.
+    fn text(&self, out: &mut String);
+
+    /// The JSON form: one line (a report of one object per line, as
+    /// `rot symop`'s, writes each).
+    ///
+    /// # Errors
+    /// As [`json`].
+    fn json(&self) -> Result<String> {
+        json(self, Self::FLOATS)
+    }
+}
+
+/// `report` as JSON (`as_json`) or as its text: what every command prints.
+///
+/// # Errors
+/// As [`json`].
+pub fn render<R: Report + ?Sized>(report: &R, as_json: bool) -> Result<String> {
+    if as_json {
+        return report.json();
+    }
+    let mut out = String::new();
+    report.text(&mut out);
+    Ok(out)
 }
 
 /// `value` as one line of JSON (with its newline).
