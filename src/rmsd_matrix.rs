@@ -241,8 +241,14 @@ impl Args {
     fn report<'a>(&'a self, m: &'a RmsdMatrix, rows: &'a Rows) -> MatrixReport<'a> {
         let numbers = Some(rows.numbers.as_slice());
         let frames = rows.word == "frame";
-        let files = [("wrote", &self.csv), ("drew", &self.png), ("wrote", &self.npy)];
-        let files = files.into_iter().filter_map(|(verb, p)| Some((verb, p.as_deref()?)));
+        let files = [
+            ("wrote", &self.csv),
+            ("drew", &self.png),
+            ("wrote", &self.npy),
+        ];
+        let files = files
+            .into_iter()
+            .filter_map(|(verb, p)| Some((verb, p.as_deref()?)));
         MatrixReport {
             models: numbers.filter(|_| !frames),
             frames: numbers.filter(|_| frames),
@@ -294,7 +300,11 @@ impl Report for MatrixReport<'_> {
             s.push('\n');
             return;
         }
-        let _ = writeln!(s, "RMSD/Å after superposition on {} {sel} atoms, {f} {word}s", self.atoms);
+        let _ = writeln!(
+            s,
+            "RMSD/Å after superposition on {} {sel} atoms, {f} {word}s",
+            self.atoms
+        );
         let mut columns = vec![Column::right("", 6, 0)];
         columns.resize(f + 1, Column::right(" ", 7, 3));
         let table = Table::new(columns);

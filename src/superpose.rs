@@ -509,7 +509,10 @@ impl PairFit {
         let t = self.fit.transform;
         let (fit, score) = (self.fit_sel.name(), self.score_sel.name());
         let how = if a.trim.is_some() {
-            format!("{} {fit} atoms kept of {} after trimming", self.kept, self.fitted)
+            format!(
+                "{} {fit} atoms kept of {} after trimming",
+                self.kept, self.fitted
+            )
         } else if self.score_sel == self.fit_sel {
             format!("{fit} atoms, fitted on the same")
         } else {
@@ -539,9 +542,15 @@ impl PairFit {
 impl Report for PairReport<'_> {
     fn text(&self, s: &mut String) {
         let w = &self.words;
-        let _ = writeln!(s, "RMSD {:.4} Å over {} atoms ({})", self.rmsd, self.atoms, w.how);
+        let _ = writeln!(
+            s,
+            "RMSD {:.4} Å over {} atoms ({})",
+            self.rmsd, self.atoms, w.how
+        );
         if w.mirror {
-            s.push_str("note: det M < 0: a mirror image would fit better than any proper rotation\n");
+            s.push_str(
+                "note: det M < 0: a mirror image would fit better than any proper rotation\n",
+            );
         }
         let _ = writeln!(
             s,
@@ -1232,7 +1241,11 @@ impl Args {
     }
 
     /// The report of a trajectory fit.
-    fn trajectory_report<'a>(&'a self, fit: &'a TrajFit, rows: &'a [FrameRow]) -> TrajectoryReport<'a> {
+    fn trajectory_report<'a>(
+        &'a self,
+        fit: &'a TrajFit,
+        rows: &'a [FrameRow],
+    ) -> TrajectoryReport<'a> {
         TrajectoryReport {
             reference: &fit.reference_json,
             atoms: fit.idx.len(),

@@ -221,7 +221,11 @@ impl GroupJson {
             centring_translations: g.centring_translations().count(),
             centrosymmetric: g.is_centrosymmetric(),
             operators: g.ops().iter().map(ToString::to_string).collect(),
-            symbols: g.ops().iter().map(|o| o.classify().symbol().to_string()).collect(),
+            symbols: g
+                .ops()
+                .iter()
+                .map(|o| o.classify().symbol().to_string())
+                .collect(),
         })
     }
 

@@ -26,6 +26,8 @@ mod error;
 mod forms;
 #[path = "../src/output.rs"]
 mod output;
+#[path = "../src/report/mod.rs"]
+mod report;
 #[path = "../src/structure/mod.rs"]
 mod structure;
 

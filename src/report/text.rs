@@ -131,7 +131,12 @@ pub fn rigid(out: &mut String, t: &RigidTransform<f64>) {
         Table::new(cols)
     };
     let reals = |label, v: [f64; 3]| {
-        [Cell::Text(label), Cell::Real(v[0]), Cell::Real(v[1]), Cell::Real(v[2])]
+        [
+            Cell::Text(label),
+            Cell::Real(v[0]),
+            Cell::Real(v[1]),
+            Cell::Real(v[2]),
+        ]
     };
     let matrix = row(8);
     for v in r {
@@ -177,7 +182,10 @@ pub fn rmsd_table(out: &mut String, word: &str, rows: &[RmsdRow]) {
         table.header(out, &[word, "time/ps", "RMSD/Å"]);
         for r in rows {
             let t = r.time.unwrap_or(f64::NAN);
-            table.row(out, &[Cell::Int(r.number), Cell::Real(t), Cell::Real(r.rmsd)]);
+            table.row(
+                out,
+                &[Cell::Int(r.number), Cell::Real(t), Cell::Real(r.rmsd)],
+            );
         }
     } else {
         let table = Table::new(vec![Column::right("", 5, 0), Column::right("  ", 0, 4)]);

@@ -217,7 +217,10 @@ impl crate::report::Report for Summary {
     fn text(&self, out: &mut String) {
         use std::fmt::Write as _;
         let (atoms, device, seconds) = (self.atoms, &self.device, self.seconds);
-        let _ = writeln!(out, "{atoms} atoms transformed on {device} in {seconds:.3} s");
+        let _ = writeln!(
+            out,
+            "{atoms} atoms transformed on {device} in {seconds:.3} s"
+        );
     }
 }
 

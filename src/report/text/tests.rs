@@ -1,4 +1,4 @@
-use super::{field, rigid, wrote, Cell, Column, Table};
+use super::{field, rigid, rmsd_table, wrote, Cell, Column, RmsdRow, Table};
 use rotcore::{Quaternion, RigidTransform, Vec3};
 use std::path::Path;
 
@@ -7,11 +7,64 @@ fn chars(line: &str, from: usize, to: usize) -> String {
     line.chars().skip(from).take(to - from).collect()
 }
 
+/// (sep, width, right-aligned, decimals) of each column of the test table.
+type Spec = (&'static str, usize, bool, usize);
+
+const SPEC: [Spec; 4] = [
+    ("", 6, true, 0),
+    (" ", 11, true, 3),
+    ("  ", 8, true, 4),
+    (" | ", 9, false, 0),
+];
+
+/// A row of the test table: an integer, two reals, a text.
+type Row = (i64, f64, f64, &'static str);
+
+/// Each column's span of characters, from the separators and widths alone.
+fn spans() -> Vec<(usize, usize)> {
+    let mut at = 0;
+    SPEC.iter()
+        .map(|&(sep, w, ..)| {
+            at += sep.chars().count();
+            at += w;
+            (at - w, at)
+        })
+        .collect()
+}
+
+/// Checks one line: the separators where the spans put them, each cell
+/// padded on its alignment's side, the numbers read back to their
+/// decimals.
+fn check_line(line: &str, row: Option<Row>) {
+    let spans = spans();
+    assert_eq!(line.chars().count(), spans[3].1 + 2, "{line:?}");
+    assert!(line.ends_with(" |"));
+    for (k, (&(sep, _, right, d), &(a, b))) in SPEC.iter().zip(&spans).enumerate() {
+        assert_eq!(chars(line, a - sep.chars().count(), a), sep);
+        let cell = chars(line, a, b);
+        let text = cell.trim();
+        if right {
+            assert!(cell.ends_with(text), "{cell:?}");
+        } else {
+            assert!(cell.starts_with(text), "{cell:?}");
+        }
+        let Some(row) = row else { continue };
+        match k {
+            0 => assert_eq!(text.parse::<i64>().unwrap(), row.0),
+            1 | 2 => {
+                let want = if k == 1 { row.1 } else { row.2 };
+                let got: f64 = text.parse().unwrap();
+                assert!((got - want).abs() <= 0.5 * 10f64.powi(-(d as i32)) + 1e-12);
+                assert_eq!(text.split('.').nth(1).map(str::len), Some(d));
+            }
+            _ => assert_eq!(text, row.3),
+        }
+    }
+}
+
 #[test]
 fn columns_line_up_at_the_widths_summed_from_the_specification() {
-    // (sep, width, right-aligned, decimals) of each column.
-    let spec = [("", 6, true, 0), (" ", 11, true, 3), ("  ", 8, true, 4), (" | ", 9, false, 0)];
-    let columns = spec
+    let columns = SPEC
         .iter()
         .map(|&(sep, w, right, d)| {
             if right {
@@ -22,54 +75,25 @@ fn columns_line_up_at_the_widths_summed_from_the_specification() {
         })
         .collect();
     let table = Table::new(columns).ending(" |");
-    let rows: [(i64, f64, f64, &str); 3] = [
+    let rows: [Row; 3] = [
         (0, 0.0, 1.5e-5, "x,y,z"),
-        (-12_345, 99_999.999_4, -2.718_281_8, "-y,x-y,z"),
+        (-12_345, 99_999.999_4, -2.706_281_8, "-y,x-y,z"),
         (7, -0.000_4, 123.456_78, "Å é"),
     ];
     let mut out = String::new();
     table.header(&mut out, &["frame", "time/ps", "RMSD/Å", "op"]);
     for &(k, t, r, op) in &rows {
-        table.row(&mut out, &[Cell::Int(k), Cell::Real(t), Cell::Real(r), Cell::Text(op)]);
+        table.row(
+            &mut out,
+            &[Cell::Int(k), Cell::Real(t), Cell::Real(r), Cell::Text(op)],
+        );
     }
     let lines: Vec<&str> = out.lines().collect();
     assert_eq!(lines.len(), 4);
-    // Each column's span, from the separators and widths alone.
-    let mut spans = Vec::new();
-    let mut at = 0;
-    for &(sep, w, ..) in &spec {
-        at += sep.chars().count();
-        spans.push((at, at + w));
-        at += w;
-    }
-    for (n, line) in lines.iter().enumerate() {
-        assert_eq!(line.chars().count(), at + 2, "{line:?}");
-        assert!(line.ends_with(" |"));
-        let mut prev = 0;
-        for (&(sep, _, right, d), &(a, b)) in spec.iter().zip(&spans) {
-            assert_eq!(chars(line, a - sep.chars().count(), a), sep);
-            assert_eq!(prev + sep.chars().count(), a);
-            prev = b;
-            let cell = chars(line, a, b);
-            let text = cell.trim();
-            // The padding is on the side the alignment says.
-            if right {
-                assert!(cell.ends_with(text), "{cell:?}");
-            } else {
-                assert!(cell.starts_with(text), "{cell:?}");
-            }
-            if n > 0 && right && d > 0 {
-                let (_, t, r, _) = rows[n - 1];
-                let want = if a == spans[1].0 { t } else { r };
-                let got: f64 = text.parse().unwrap();
-                assert!((got - want).abs() <= 0.5 * 10f64.powi(-(d as i32)) + 1e-12);
-                assert_eq!(text.split('.').nth(1).map(str::len), Some(d));
-            }
-        }
-        if n > 0 {
-            let got: i64 = chars(line, spans[0].0, spans[0].1).trim().parse().unwrap();
-            assert_eq!(got, rows[n - 1].0);
-        }
+    check_line(lines[0], None);
+    assert_eq!(chars(lines[0], spans()[2].0, spans()[2].1), "  RMSD/Å");
+    for (line, row) in lines[1..].iter().zip(rows) {
+        check_line(line, Some(row));
     }
 }
 
@@ -112,9 +136,21 @@ fn a_rigid_transform_reads_back_as_its_matrix_translation_quaternion_and_angle()
     };
     // R from the quaternion (scalar last), written out independently.
     let r = [
-        [1.0 - 2.0 * (y * y + z * z), 2.0 * (x * y - z * w), 2.0 * (x * z + y * w)],
-        [2.0 * (x * y + z * w), 1.0 - 2.0 * (x * x + z * z), 2.0 * (y * z - x * w)],
-        [2.0 * (x * z - y * w), 2.0 * (y * z + x * w), 1.0 - 2.0 * (x * x + y * y)],
+        [
+            1.0 - 2.0 * (y * y + z * z),
+            2.0 * (x * y - z * w),
+            2.0 * (x * z + y * w),
+        ],
+        [
+            2.0 * (x * y + z * w),
+            1.0 - 2.0 * (x * x + z * z),
+            2.0 * (y * z - x * w),
+        ],
+        [
+            2.0 * (x * z - y * w),
+            2.0 * (y * z + x * w),
+            1.0 - 2.0 * (x * x + y * y),
+        ],
     ];
     for (i, row) in r.iter().enumerate() {
         assert!(lines[i].starts_with("  R  "));
@@ -132,7 +168,12 @@ fn a_rigid_transform_reads_back_as_its_matrix_translation_quaternion_and_angle()
     }
     let aa = nums(lines[5], 0);
     let half = w.acos();
-    let want = [2.0 * half.to_degrees(), x / half.sin(), y / half.sin(), z / half.sin()];
+    let want = [
+        2.0 * half.to_degrees(),
+        x / half.sin(),
+        y / half.sin(),
+        z / half.sin(),
+    ];
     for (g, w) in aa.iter().zip(want) {
         assert!((g - w).abs() <= 5e-7, "{g} {w}");
     }
@@ -144,4 +185,46 @@ fn the_wrote_line_names_the_output_as_given() {
     let mut out = String::new();
     wrote(&mut out, Path::new("dir/x y.pdb"), "moved onto b.pdb");
     assert_eq!(out, "wrote dir/x y.pdb moved onto b.pdb\n");
+}
+
+#[test]
+fn rmsd_tables_put_numbers_under_their_headers_with_their_decimals() {
+    for timed in [false, true] {
+        let rows: Vec<RmsdRow> = (0..3_i32)
+            .map(|k| RmsdRow {
+                number: i64::from(k) * 1000,
+                time: timed.then_some(f64::from(k) * 12.5),
+                rmsd: 0.5 + f64::from(k) / 3.0,
+            })
+            .collect();
+        let mut out = String::new();
+        rmsd_table(&mut out, "frame", &rows);
+        let lines: Vec<&str> = out.lines().collect();
+        assert_eq!(lines.len(), 1 + rows.len());
+        let head: Vec<&str> = lines[0].split_whitespace().collect();
+        let want = if timed {
+            vec!["frame", "time/ps", "RMSD/Å"]
+        } else {
+            vec!["frame", "RMSD/Å"]
+        };
+        assert_eq!(head, want);
+        // The frame number's last digit under the header's last letter.
+        let end = lines[0].find("frame").unwrap() + 5;
+        for (line, r) in lines[1..].iter().zip(&rows) {
+            assert_eq!(chars(line, end - 1, end), (r.number % 10).to_string());
+            assert_eq!(chars(line, end, end + 1), " ");
+            let v: Vec<&str> = line.split_whitespace().collect();
+            assert_eq!(v[0].parse::<i64>().unwrap(), r.number);
+            let rmsd = v.last().unwrap();
+            assert!((rmsd.parse::<f64>().unwrap() - r.rmsd).abs() <= 5e-5);
+            assert_eq!(rmsd.split('.').nth(1).map(str::len), Some(4));
+            if let Some(t) = r.time {
+                assert!((v[1].parse::<f64>().unwrap() - t).abs() <= 5e-4);
+                assert_eq!(v[1].split('.').nth(1).map(str::len), Some(3));
+                // The time right-aligned under `time/ps`.
+                let t_end = lines[0].find("time/ps").unwrap() + 7;
+                assert_eq!(line.find(v[1]).unwrap() + v[1].len(), t_end);
+            }
+        }
+    }
 }
