@@ -759,8 +759,10 @@ impl Args {
             reference,
             models: models.collect(),
             atoms: ens.atoms,
-            select: self.select,
-            output: self.output.as_deref(),
+            aligned: Aligned {
+                select: self.select,
+                output: self.output.as_deref(),
+            },
         }
     }
 }
@@ -995,30 +997,32 @@ struct TrajectoryReport<'a> {
     #[serde(skip)]
     onto: &'a str,
     #[serde(skip)]
+    aligned: Aligned<'a>,
+}
+
+/// What the text of a report of many fits adds to its JSON: the atoms
+/// fitted on and the aligned output.
+struct Aligned<'a> {
     select: Selection,
-    #[serde(skip)]
     output: Option<&'a Path>,
 }
 
 impl Report for TrajectoryReport<'_> {
     fn text(&self, s: &mut String) {
-        let _ = writeln!(
-            s,
-            "{} frames onto {} over {} {} atoms",
-            self.frames.len(),
-            self.onto,
-            self.atoms,
-            self.select.name()
-        );
         let rows = self.frames.iter().map(|r| RmsdRow {
             number: i64::try_from(r.frame).unwrap_or(i64::MAX),
             time: Some(r.time.0),
             rmsd: r.rmsd,
         });
-        text::rmsd_table(s, "frame", &rows.collect::<Vec<_>>());
-        if let Some(out) = self.output {
-            text::wrote(s, out, "with every frame aligned");
+        text::Fits {
+            word: "frame",
+            onto: self.onto,
+            atoms: self.atoms,
+            select: self.aligned.select.name(),
+            rows: &rows.collect::<Vec<_>>(),
+            output: self.aligned.output,
         }
+        .write(s);
     }
 }
 
@@ -1031,30 +1035,25 @@ struct EnsembleReport<'a> {
     #[serde(skip)]
     atoms: usize,
     #[serde(skip)]
-    select: Selection,
-    #[serde(skip)]
-    output: Option<&'a Path>,
+    aligned: Aligned<'a>,
 }
 
 impl Report for EnsembleReport<'_> {
     fn text(&self, s: &mut String) {
-        let _ = writeln!(
-            s,
-            "{} models onto model {} over {} {} atoms",
-            self.models.len(),
-            self.reference,
-            self.atoms,
-            self.select.name()
-        );
         let rows = self.models.iter().map(|m| RmsdRow {
             number: m.model,
             time: None,
             rmsd: m.rmsd,
         });
-        text::rmsd_table(s, "model", &rows.collect::<Vec<_>>());
-        if let Some(out) = self.output {
-            text::wrote(s, out, "with every model aligned");
+        text::Fits {
+            word: "model",
+            onto: &format!("model {}", self.reference),
+            atoms: self.atoms,
+            select: self.aligned.select.name(),
+            rows: &rows.collect::<Vec<_>>(),
+            output: self.aligned.output,
         }
+        .write(s);
     }
 }
 
@@ -1251,8 +1250,10 @@ impl Args {
             atoms: fit.idx.len(),
             frames: rows,
             onto: &fit.text,
-            select: self.select,
-            output: self.output.as_deref(),
+            aligned: Aligned {
+                select: self.select,
+                output: self.output.as_deref(),
+            },
         }
     }
 }

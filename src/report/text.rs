@@ -196,6 +196,35 @@ pub fn rmsd_table(out: &mut String, word: &str, rows: &[RmsdRow]) {
     }
 }
 
+/// The report of many fits onto one reference (the models of an
+/// ensemble, the frames of a trajectory).
+pub struct Fits<'a> {
+    /// `"model"` or `"frame"`.
+    pub word: &'a str,
+    /// The reference, in words (`model 1`, `frame 0`, a path).
+    pub onto: &'a str,
+    /// The atoms fitted on, and their selection's name.
+    pub atoms: usize,
+    pub select: &'a str,
+    pub rows: &'a [RmsdRow],
+    /// The aligned output written, if any.
+    pub output: Option<&'a Path>,
+}
+
+impl Fits<'_> {
+    /// Appends `N WORDs onto ONTO over A SEL atoms`, the RMSD table and
+    /// the line naming the aligned output.
+    pub fn write(&self, out: &mut String) {
+        let (n, word, onto) = (self.rows.len(), self.word, self.onto);
+        let (atoms, select) = (self.atoms, self.select);
+        let _ = writeln!(out, "{n} {word}s onto {onto} over {atoms} {select} atoms");
+        rmsd_table(out, word, self.rows);
+        if let Some(p) = self.output {
+            wrote(out, p, &format!("with every {word} aligned"));
+        }
+    }
+}
+
 /// Appends `VERB PATH` (`wrote out.csv`, `drew map.png`): how every report
 /// names an output it wrote.
 pub fn output(out: &mut String, verb: &str, path: &Path) {
