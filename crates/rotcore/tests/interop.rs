@@ -101,6 +101,70 @@ mod glam_tests {
             Err(RotationError::NonFinite { .. })
         ));
     }
+
+    #[test]
+    fn a_non_finite_value_anywhere_in_a_4x4_is_refused_as_such() {
+        // Every one of the 16 places, the last row's included (a NaN there
+        // would slip through the last-row tolerance test, since max
+        // ignores NaN): NonFinite, by glam and by mint.
+        let rt = RigidTransform::new(
+            Quaternion::<f64>::from_axis_angle_unchecked(
+                Vec3::new(1.0, 2.0, 2.0) * (1.0 / 3.0),
+                0.7,
+            ),
+            Vec3::new(1.0, -2.0, 3.0),
+        );
+        for bad in [f64::NAN, f64::INFINITY] {
+            for (r, c) in (0..4).flat_map(|r| (0..4).map(move |c| (r, c))) {
+                let mut m = rt.to_matrix4();
+                m.m[r][c] = bad;
+                let g = glam::DMat4::from(m);
+                assert!(
+                    matches!(
+                        RigidTransform::<f64>::try_from(g),
+                        Err(RotationError::NonFinite { .. })
+                    ),
+                    "glam: {bad} at ({r}, {c})"
+                );
+                #[cfg(feature = "mint")]
+                {
+                    let mi = mint::RowMatrix4::from(m.m);
+                    assert!(
+                        matches!(
+                            RigidTransform::<f64>::try_from(mi),
+                            Err(RotationError::NonFinite { .. })
+                        ),
+                        "mint: {bad} at ({r}, {c})"
+                    );
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn the_last_row_is_held_to_the_stated_tolerance_inclusive() {
+        // "(0, 0, 0, 1) within Real::TOLERANCE": a deviation of exactly the
+        // tolerance passes, the next value up does not, in every place.
+        let tol = <f64 as rotcore::Real>::TOLERANCE;
+        // (In the w place 1 + tol is not exact: half and twice it there.)
+        let edge = [
+            (tol, true),
+            (tol * (1.0 + f64::EPSILON), false),
+            (-tol, true),
+        ];
+        let w = [(tol / 2.0, true), (-tol / 2.0, true), (2.0 * tol, false)];
+        for c in 0..4 {
+            for (dev, ok) in if c < 3 { edge } else { w } {
+                let mut m = glam::DMat4::IDENTITY;
+                m.col_mut(c).w += dev;
+                let got = RigidTransform::<f64>::try_from(m);
+                assert_eq!(got.is_ok(), ok, "deviation {dev:e} at column {c}: {got:?}");
+                if !ok {
+                    assert!(matches!(got, Err(RotationError::NotRigid { .. })));
+                }
+            }
+        }
+    }
 }
 
 #[cfg(feature = "nalgebra")]
