@@ -160,6 +160,52 @@ fn fits_match_the_f64_fit_for_f32_and_f64_input_weighted_or_not() {
 }
 
 #[test]
+fn every_atom_count_far_from_the_origin_matches_the_f64_fit() {
+    // The unweighted f32 kernels read whole steps of eight atoms and the
+    // last few alone: every tail length, frames hundreds of Å from the
+    // reference and thousands from the origin. RMSDs (fit, RMSD only,
+    // out-of-place alignment) agree with rotcore's f64 fit of the same
+    // f32 input, and the aligned points with the f64 fit's move of them.
+    let mut rng = Rng(36);
+    let cpu = Rotator::cpu();
+    for atoms in [
+        1, 2, 3, 7, 8, 9, 15, 16, 17, 23, 24, 25, 511, 512, 513, 3341,
+    ] {
+        let reference = rng.chain(atoms, [2e3, -1.5e3, 8e2]);
+        let frames: Vec<[f32; 3]> = (0..5)
+            .flat_map(|k| moved(&reference, &rng.rigid(300.0), 0.1 * f64::from(k), &mut rng))
+            .collect();
+        let fits = cpu.fit_trajectory(&frames, atoms, &reference).unwrap();
+        let rmsd = cpu.rmsd_to_reference(&frames, atoms, &reference).unwrap();
+        let mut out = vec![[f32::NAN; 3]; frames.len()];
+        let moved_fits = cpu
+            .align_trajectory_into(&frames, atoms, &reference, &mut out)
+            .unwrap();
+        for (k, frame) in frames.chunks(atoms).enumerate() {
+            let (t, want) = f64_fit(frame, &reference, None);
+            for got in [fits[k].rmsd, rmsd[k], moved_fits[k].rmsd] {
+                assert!(
+                    (got - want).abs() < 2e-5,
+                    "{atoms} atoms, frame {k}: {got} vs {want}"
+                );
+            }
+            for (p, o) in frame.iter().zip(&out[k * atoms..]) {
+                let [x, y, z] = p.map(f64::from);
+                let q = t.transform_point(rotcore::Vec3::new(x, y, z));
+                let q = [q.x, q.y, q.z];
+                let d = (0..3)
+                    .map(|c| (f64::from(o[c]) - q[c]).abs())
+                    .fold(0.0, f64::max);
+                assert!(
+                    d < 1e-3,
+                    "{atoms} atoms, frame {k}: moved {d} Å from the f64 move"
+                );
+            }
+        }
+    }
+}
+
+#[test]
 fn near_perfect_fits_of_large_sets_are_rescored_under_their_rounding_model() {
     // 200,000 atoms turned, with 0 to 0.06 Å of noise: the f32 block sums'
     // noise in G − 2λ₁ reaches ~1e-3 Å², as large as these mean squares.

@@ -115,8 +115,8 @@ mod avx2 {
     use super::{axis, FrameSums, BLOCK};
     use core::arch::x86_64::{
         __m256, _mm256_add_pd, _mm256_add_ps, _mm256_castps256_ps128, _mm256_cvtps_pd,
-        _mm256_extractf128_ps, _mm256_fmadd_ps, _mm256_loadu_ps, _mm256_setzero_ps,
-        _mm256_storeu_pd, _mm256_storeu_ps, _mm256_sub_ps,
+        _mm256_extractf128_ps, _mm256_fmadd_ps, _mm256_loadu_pd, _mm256_loadu_ps, _mm256_mul_ps,
+        _mm256_setzero_ps, _mm256_storeu_pd, _mm256_sub_ps,
     };
 
     /// The eight lanes of `v` summed in f64.
@@ -176,60 +176,81 @@ mod avx2 {
     /// The direct sums of an f32 frame (`f`: whole steps of eight points,
     /// x, y, z interleaved) against the interleaved reference streams `r`:
     /// three vectors (eight points) a step, the lane at position p of a
-    /// step holding axis p mod 3, five f32 sums per vector (d·r₀, d·r₁,
-    /// d·r₂, d, d²) flushed into f64 every [`BLOCK`] points.
+    /// step holding axis p mod 3, the frame shifted by `pattern`; per
+    /// vector three f32 sums d·r₀, d·r₁, d·r₂ and d, and one Σ d² of all
+    /// three (their squares added in the step, then into the sum): 13
+    /// accumulators, named so that they stay in registers, flushed into f64
+    /// every [`BLOCK`] points.
     #[target_feature(enable = "avx2,fma")]
     pub(super) fn direct(f: &[f32], pattern: &[f32; 24], r: [&[f32]; 3], out: &mut FrameSums) {
         let steps = f.len() / 24;
+        assert!(
+            r.iter().all(|s| s.len() >= 24 * steps),
+            "streams as long as the frame"
+        );
         // SAFETY: `pattern` is 24 readable f32s.
         let shift = [0, 8, 16].map(|o| unsafe { _mm256_loadu_ps(pattern[o..].as_ptr()) });
-        let mut lanes = [[[0.0f64; 8]; 5]; 3];
+        let (fp, [r0, r1, r2]) = (f.as_ptr(), r.map(<[f32]>::as_ptr));
+        // SAFETY (every load below): o + 24 ≤ 24 · steps ≤ the length of
+        // `f` and of each stream (asserted above).
+        let load = |p: *const f32, o: usize| unsafe { _mm256_loadu_ps(p.add(o)) };
+        let mut lanes = [[0.0f64; 8]; 13];
         let mut s = 0;
         while s < steps {
             let end = (s + BLOCK / 8).min(steps);
-            let mut acc = [[_mm256_setzero_ps(); 5]; 3];
+            let z = _mm256_setzero_ps();
+            let [mut a0, mut a1, mut a2, mut a3, mut a4, mut a5, mut a6, mut a7, mut a8] = [z; 9];
+            let [mut d0, mut d1, mut d2, mut q] = [z; 4];
             for k in s..end {
-                for (j, a) in acc.iter_mut().enumerate() {
-                    let o = 24 * k + 8 * j;
-                    // SAFETY: o + 8 ≤ 24 · steps ≤ f.len(), and each stream
-                    // is at least as long as `f` (padded to 24).
-                    let (x, u, v, w) = unsafe {
-                        (
-                            _mm256_loadu_ps(f[o..o + 8].as_ptr()),
-                            _mm256_loadu_ps(r[0][o..o + 8].as_ptr()),
-                            _mm256_loadu_ps(r[1][o..o + 8].as_ptr()),
-                            _mm256_loadu_ps(r[2][o..o + 8].as_ptr()),
-                        )
-                    };
-                    let d = _mm256_sub_ps(x, shift[j]);
-                    a[0] = _mm256_fmadd_ps(d, u, a[0]);
-                    a[1] = _mm256_fmadd_ps(d, v, a[1]);
-                    a[2] = _mm256_fmadd_ps(d, w, a[2]);
-                    a[3] = _mm256_add_ps(d, a[3]);
-                    a[4] = _mm256_fmadd_ps(d, d, a[4]);
-                }
+                let o = 24 * k;
+                let x = _mm256_sub_ps(load(fp, o), shift[0]);
+                a0 = _mm256_fmadd_ps(x, load(r0, o), a0);
+                a1 = _mm256_fmadd_ps(x, load(r1, o), a1);
+                a2 = _mm256_fmadd_ps(x, load(r2, o), a2);
+                d0 = _mm256_add_ps(x, d0);
+                let t = _mm256_mul_ps(x, x);
+                let x = _mm256_sub_ps(load(fp, o + 8), shift[1]);
+                a3 = _mm256_fmadd_ps(x, load(r0, o + 8), a3);
+                a4 = _mm256_fmadd_ps(x, load(r1, o + 8), a4);
+                a5 = _mm256_fmadd_ps(x, load(r2, o + 8), a5);
+                d1 = _mm256_add_ps(x, d1);
+                let t = _mm256_fmadd_ps(x, x, t);
+                let x = _mm256_sub_ps(load(fp, o + 16), shift[2]);
+                a6 = _mm256_fmadd_ps(x, load(r0, o + 16), a6);
+                a7 = _mm256_fmadd_ps(x, load(r1, o + 16), a7);
+                a8 = _mm256_fmadd_ps(x, load(r2, o + 16), a8);
+                d2 = _mm256_add_ps(x, d2);
+                q = _mm256_add_ps(q, _mm256_fmadd_ps(x, x, t));
             }
-            for (l, a) in lanes.iter_mut().zip(&acc) {
-                for (lk, ak) in l.iter_mut().zip(a) {
-                    let mut v = [0.0f32; 8];
-                    // SAFETY: `v` is eight writable f32s.
-                    unsafe { _mm256_storeu_ps(v.as_mut_ptr(), *ak) };
-                    for (e, x) in lk.iter_mut().zip(v) {
-                        *e += f64::from(x);
-                    }
-                }
+            let a = [a0, a1, a2, a3, a4, a5, a6, a7, a8, d0, d1, d2, q];
+            for (l, v) in lanes.iter_mut().zip(a) {
+                add_lanes(l, v);
             }
             s = end;
         }
-        for (j, l) in lanes.iter().enumerate() {
-            for lane in 0..8 {
-                let a = (8 * j + lane) % 3;
-                for (t, sums) in l.iter().enumerate().take(3) {
-                    out.s[a][(a + t) % 3] += sums[lane];
+        for j in 0..3 {
+            for (lane, p) in (8 * j..8 * j + 8).enumerate() {
+                let a = p % 3;
+                for t in 0..3 {
+                    out.s[a][(a + t) % 3] += lanes[3 * j + t][lane];
                 }
-                out.sd[a] += l[3][lane];
-                out.sq += l[4][lane];
+                out.sd[a] += lanes[9 + j][lane];
             }
+        }
+        out.sq += lanes[12].iter().sum::<f64>();
+    }
+
+    /// The eight f32 lanes of `v` added into the f64 `l`.
+    #[inline]
+    #[target_feature(enable = "avx2,fma")]
+    fn add_lanes(l: &mut [f64; 8], v: __m256) {
+        let lo = _mm256_cvtps_pd(_mm256_castps256_ps128(v));
+        let hi = _mm256_cvtps_pd(_mm256_extractf128_ps::<1>(v));
+        // SAFETY: `l` is eight f64s: two unaligned loads and stores of four.
+        unsafe {
+            let p = l.as_mut_ptr();
+            _mm256_storeu_pd(p, _mm256_add_pd(_mm256_loadu_pd(p), lo));
+            _mm256_storeu_pd(p.add(4), _mm256_add_pd(_mm256_loadu_pd(p.add(4)), hi));
         }
     }
 }
@@ -277,11 +298,10 @@ impl<'a> DirectReference<'a> {
         let (n, padded) = (reference.len(), reference.padded());
         let len = (3 * n).next_multiple_of(24);
         let streams = [0, 1, 2].map(|s| {
+            let [x, y, z] = [0, 1, 2].map(|a| &v[((a + s) % 3) * padded..][..n]);
             let mut r = vec![0.0f32; len];
-            for i in 0..n {
-                for a in 0..3 {
-                    r[3 * i + a] = v[((a + s) % 3) * padded + i];
-                }
+            for (o, ((x, y), z)) in r.chunks_exact_mut(3).zip(x.iter().zip(y).zip(z)) {
+                o.copy_from_slice(&[*x, *y, *z]);
             }
             r
         });
@@ -295,20 +315,19 @@ impl<'a> DirectReference<'a> {
 
     /// The sums of `frame` (f32 points, as many as the reference's).
     fn sums(&self, frame: &[[f32; 3]]) -> FrameSums {
-        // The shift: the mean of up to 64 points spread over the frame,
-        // within a few Å of the centroid (so |d̄| ≪ the frame's spread).
-        let step = (frame.len() / 64).max(1);
-        let picks = frame.iter().step_by(step);
-        #[allow(clippy::cast_precision_loss)]
-        let k = picks.len() as f64;
-        let mean = [0, 1, 2].map(|a| {
-            frame
-                .iter()
-                .step_by(step)
-                .map(|p| f64::from(p[a]))
-                .sum::<f64>()
-                / k
-        });
+        // The shift: the mean of up to 16 points spread evenly over the
+        // frame, near its centroid (|d̄| ≪ the frame's spread; what remains
+        // is in the rounding model's Σ|d|²/G). One pass: each pick is a
+        // cache line the kernel has not yet read.
+        let step = (frame.len() / 16).max(1);
+        let (mut sum, mut k) = ([0.0f64; 3], 0.0f64);
+        for p in frame.iter().step_by(step) {
+            for (s, x) in sum.iter_mut().zip(p) {
+                *s += f64::from(*x);
+            }
+            k += 1.0;
+        }
+        let mean = sum.map(|s| s / k);
         #[allow(clippy::cast_possible_truncation)]
         let shift32 = mean.map(|c| c as f32);
         let shift = shift32.map(f64::from);
@@ -343,8 +362,9 @@ impl<'a> DirectReference<'a> {
 
     /// The correlation of `frame` onto the reference, the frame's centroid
     /// and the rounding model of its sums: 64 roundings of ε32 a lane (as
-    /// [`ROUNDING`]) scaled by Σ|d|²/G, the size of the shifted values
-    /// against the centred ones.
+    /// [`ROUNDING`]), two more for Σ|d|² (a step's three squares are added
+    /// before they join the lane's sum), scaled by Σ|d|²/G, the size of the
+    /// shifted values against the centred ones.
     /// `None` if the frame holds a NaN or an infinity: Σ|d|² is finite
     /// only if every coordinate is, so the check rides on the sums and the
     /// frame is scanned only when they come out non-finite (an overflow of
@@ -368,7 +388,7 @@ impl<'a> DirectReference<'a> {
         };
         let centroid = [0, 1, 2].map(|a| f.shift[a] + mean[a]);
         let rounding = Rounding {
-            roundings: ROUNDING.roundings * scale,
+            roundings: (ROUNDING.roundings + 2.0) * scale,
             ..ROUNDING
         };
         Some((corr, centroid, rounding))
