@@ -22,6 +22,13 @@ mod qcp;
 /// Atoms per `f32` block before its sums are added into `f64`.
 const BLOCK: usize = 512;
 
+/// Atoms per `f32` sum of squares of the direct sums before it is added
+/// into `f64`: one accumulator holds the squares of all three vectors of
+/// a step, so it is flushed four times as often as the others (each term
+/// then sees at most 16 + 2 roundings, within [`ROUNDING`]'s 64, and the
+/// sum's error stays below that of three accumulators over [`BLOCK`]).
+const SQUARES: usize = 128;
+
 /// The rounding model of [`cross`]: each of the eight lanes adds
 /// `BLOCK / 8` products in f32 (one rounding each, fused) before the block
 /// is added in f64.
@@ -112,7 +119,7 @@ fn cross_f64(x: &[f64], y: &[f64], padded: usize) -> [[f64; 3]; 3] {
 
 #[cfg(target_arch = "x86_64")]
 mod avx2 {
-    use super::{axis, FrameSums, BLOCK};
+    use super::{axis, FrameSums, BLOCK, SQUARES};
     use core::arch::x86_64::{
         __m256, _mm256_add_pd, _mm256_add_ps, _mm256_castps256_ps128, _mm256_cvtps_pd,
         _mm256_extractf128_ps, _mm256_fmadd_ps, _mm256_loadu_pd, _mm256_loadu_ps, _mm256_mul_ps,
@@ -177,10 +184,10 @@ mod avx2 {
     /// x, y, z interleaved) against the interleaved reference streams `r`:
     /// three vectors (eight points) a step, the lane at position p of a
     /// step holding axis p mod 3, the frame shifted by `pattern`; per
-    /// vector three f32 sums d·r₀, d·r₁, d·r₂ and d, and one Σ d² of all
-    /// three (their squares added in the step, then into the sum): 13
-    /// accumulators, named so that they stay in registers, flushed into f64
-    /// every [`BLOCK`] points.
+    /// vector three f32 sums d·r₀, d·r₁, d·r₂ and d, flushed into f64
+    /// every [`BLOCK`] points, and one Σ d² of all three (a step's three
+    /// squares added, then into the sum), flushed every [`SQUARES`]
+    /// points: 13 accumulators, named so that they stay in registers.
     #[target_feature(enable = "avx2,fma")]
     pub(super) fn direct(f: &[f32], pattern: &[f32; 24], r: [&[f32]; 3], out: &mut FrameSums) {
         let steps = f.len() / 24;
@@ -200,34 +207,47 @@ mod avx2 {
             let end = (s + BLOCK / 8).min(steps);
             let z = _mm256_setzero_ps();
             let [mut a0, mut a1, mut a2, mut a3, mut a4, mut a5, mut a6, mut a7, mut a8] = [z; 9];
-            let [mut d0, mut d1, mut d2, mut q] = [z; 4];
-            for k in s..end {
-                let o = 24 * k;
-                let x = _mm256_sub_ps(load(fp, o), shift[0]);
-                a0 = _mm256_fmadd_ps(x, load(r0, o), a0);
-                a1 = _mm256_fmadd_ps(x, load(r1, o), a1);
-                a2 = _mm256_fmadd_ps(x, load(r2, o), a2);
-                d0 = _mm256_add_ps(x, d0);
-                let t = _mm256_mul_ps(x, x);
-                let x = _mm256_sub_ps(load(fp, o + 8), shift[1]);
-                a3 = _mm256_fmadd_ps(x, load(r0, o + 8), a3);
-                a4 = _mm256_fmadd_ps(x, load(r1, o + 8), a4);
-                a5 = _mm256_fmadd_ps(x, load(r2, o + 8), a5);
-                d1 = _mm256_add_ps(x, d1);
-                let t = _mm256_fmadd_ps(x, x, t);
-                let x = _mm256_sub_ps(load(fp, o + 16), shift[2]);
-                a6 = _mm256_fmadd_ps(x, load(r0, o + 16), a6);
-                a7 = _mm256_fmadd_ps(x, load(r1, o + 16), a7);
-                a8 = _mm256_fmadd_ps(x, load(r2, o + 16), a8);
-                d2 = _mm256_add_ps(x, d2);
-                q = _mm256_add_ps(q, _mm256_fmadd_ps(x, x, t));
+            let [mut d0, mut d1, mut d2] = [z; 3];
+            let mut k = s;
+            while k < end {
+                let sub = (k + SQUARES / 8).min(end);
+                let mut q = z;
+                for k in k..sub {
+                    let o = 24 * k;
+                    let x = _mm256_sub_ps(load(fp, o), shift[0]);
+                    a0 = _mm256_fmadd_ps(x, load(r0, o), a0);
+                    a1 = _mm256_fmadd_ps(x, load(r1, o), a1);
+                    a2 = _mm256_fmadd_ps(x, load(r2, o), a2);
+                    d0 = _mm256_add_ps(x, d0);
+                    let t = _mm256_mul_ps(x, x);
+                    let x = _mm256_sub_ps(load(fp, o + 8), shift[1]);
+                    a3 = _mm256_fmadd_ps(x, load(r0, o + 8), a3);
+                    a4 = _mm256_fmadd_ps(x, load(r1, o + 8), a4);
+                    a5 = _mm256_fmadd_ps(x, load(r2, o + 8), a5);
+                    d1 = _mm256_add_ps(x, d1);
+                    let t = _mm256_fmadd_ps(x, x, t);
+                    let x = _mm256_sub_ps(load(fp, o + 16), shift[2]);
+                    a6 = _mm256_fmadd_ps(x, load(r0, o + 16), a6);
+                    a7 = _mm256_fmadd_ps(x, load(r1, o + 16), a7);
+                    a8 = _mm256_fmadd_ps(x, load(r2, o + 16), a8);
+                    d2 = _mm256_add_ps(x, d2);
+                    q = _mm256_add_ps(q, _mm256_fmadd_ps(x, x, t));
+                }
+                add_lanes(&mut lanes[12], q);
+                k = sub;
             }
-            let a = [a0, a1, a2, a3, a4, a5, a6, a7, a8, d0, d1, d2, q];
+            let a = [a0, a1, a2, a3, a4, a5, a6, a7, a8, d0, d1, d2];
             for (l, v) in lanes.iter_mut().zip(a) {
                 add_lanes(l, v);
             }
             s = end;
         }
+        gather(&lanes, out);
+    }
+
+    /// The f64 lane sums of [`direct`] added into `out` by the axis each
+    /// lane holds.
+    fn gather(lanes: &[[f64; 8]; 13], out: &mut FrameSums) {
         for j in 0..3 {
             for (lane, p) in (8 * j..8 * j + 8).enumerate() {
                 let a = p % 3;
@@ -362,9 +382,8 @@ impl<'a> DirectReference<'a> {
 
     /// The correlation of `frame` onto the reference, the frame's centroid
     /// and the rounding model of its sums: 64 roundings of ε32 a lane (as
-    /// [`ROUNDING`]), two more for Σ|d|² (a step's three squares are added
-    /// before they join the lane's sum), scaled by Σ|d|²/G, the size of the
-    /// shifted values against the centred ones.
+    /// [`ROUNDING`]; Σ|d|² sees fewer, [`SQUARES`]) scaled by Σ|d|²/G, the
+    /// size of the shifted values against the centred ones.
     /// `None` if the frame holds a NaN or an infinity: Σ|d|² is finite
     /// only if every coordinate is, so the check rides on the sums and the
     /// frame is scanned only when they come out non-finite (an overflow of
@@ -388,7 +407,7 @@ impl<'a> DirectReference<'a> {
         };
         let centroid = [0, 1, 2].map(|a| f.shift[a] + mean[a]);
         let rounding = Rounding {
-            roundings: (ROUNDING.roundings + 2.0) * scale,
+            roundings: ROUNDING.roundings * scale,
             ..ROUNDING
         };
         Some((corr, centroid, rounding))
