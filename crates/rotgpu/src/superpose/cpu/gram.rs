@@ -7,7 +7,7 @@
 //! added in f64, which stays the portable path), without a GEMM call, its
 //! packing and an f64 pass over the whole band every block.
 
-use super::{centred, Weights, GRAM_BLOCK};
+use super::{Weights, GRAM_BLOCK};
 use core::ops::Range;
 use rayon::prelude::*;
 
@@ -47,29 +47,24 @@ impl Panels {
         let centroids = super::centroids(frames, atoms, w);
         let wc = 3 * f;
         let mut v = vec![0.0f32; wc.div_ceil(NR) * atoms * NR];
+        let sqrt = w.sqrt.as_deref();
         let inner: Vec<Vec<(usize, f64)>> = v
             .par_chunks_mut(atoms * NR)
             .enumerate()
             .map(|(p, panel)| {
-                let (c0, c1) = (p * NR, (p * NR + NR).min(wc));
-                let mut inner = Vec::new();
-                for k in c0 / 3..c1.div_ceil(3) {
-                    let mut sum = [0.0f64; 3];
-                    for (a, q) in frames[k * atoms..(k + 1) * atoms].iter().enumerate() {
-                        let s = w.sqrt.as_ref().map_or(1.0, |sq| sq[a]);
-                        let x = centred(q, s, &centroids[k]);
-                        for (axis, (e, x)) in sum.iter_mut().zip(x).enumerate() {
-                            *e += f64::from(x) * f64::from(x);
-                            if (c0..c1).contains(&(3 * k + axis)) {
-                                panel[a * NR + 3 * k + axis - c0] = x;
-                            }
-                        }
-                    }
-                    if 3 * k >= c0 {
-                        inner.push((k, (sum[0] + sum[1]) + sum[2]));
-                    }
-                }
-                inner
+                let cols = p * NR..(p * NR + NR).min(wc);
+                (cols.start / 3..cols.end.div_ceil(3))
+                    .map(|k| {
+                        let frame = &frames[k * atoms..(k + 1) * atoms];
+                        // SAFETY: AVX2 found above; `cols` is panel p's,
+                        // holding one to three of frame k's columns.
+                        let g = unsafe {
+                            centre_frame(frame, sqrt, &centroids[k], 3 * k, &cols, panel)
+                        };
+                        (k, g)
+                    })
+                    .filter(|&(k, _)| 3 * k >= cols.start)
+                    .collect()
             })
             .collect();
         let mut g = vec![0.0; f];
@@ -120,6 +115,82 @@ impl Panels {
         }
         out
     }
+}
+
+/// Frame `frame`'s columns `col..col + 3` of Xᵀ that lie in `cols` (the
+/// panel's) centred on `c` by the one centring (√w `sqrt` folded in) into
+/// `panel`, and the frame's G = Σ w|x̃|² in f64 from the stored values
+/// (axis sums in atom order, as `stack`): a point a step in f64 lanes,
+/// (p − c)·√w rounded once to f32 as `centred`. A frame wholly in the panel
+/// with a column to spare is stored four lanes at once (the fourth a zero,
+/// into the next frame's column, written after, or the padding); a frame
+/// split between panels lane by lane.
+///
+/// # Safety
+/// The CPU has AVX2; `cols` is a panel's (`cols.start` ≤ `col` + 2,
+/// `col` < `cols.end` ≤ `cols.start` + NR), `panel.len() ≥ NR frame.len()`.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2,fma")]
+unsafe fn centre_frame(
+    frame: &[[f32; 3]],
+    sqrt: Option<&[f64]>,
+    c: &[f64; 3],
+    col: usize,
+    cols: &Range<usize>,
+    panel: &mut [f32],
+) -> f64 {
+    use core::arch::x86_64::{
+        _mm256_add_pd, _mm256_cvtpd_ps, _mm256_cvtps_pd, _mm256_mul_pd, _mm256_set1_pd,
+        _mm256_setr_pd, _mm256_setzero_pd, _mm256_storeu_pd, _mm256_sub_pd, _mm_maskload_ps,
+        _mm_setr_epi32, _mm_storeu_ps,
+    };
+    debug_assert!(col + 3 > cols.start && col < cols.end && cols.end <= cols.start + NR);
+    debug_assert!(panel.len() >= NR * frame.len());
+    let lanes = cols.start.saturating_sub(col)..(cols.end - col).min(3);
+    let wide = col >= cols.start && col + 3 < cols.start + NR;
+    let mask = _mm_setr_epi32(-1, -1, -1, 0);
+    let centre = _mm256_setr_pd(c[0], c[1], c[2], 0.0);
+    let mut sum = _mm256_setzero_pd();
+    for (a, q) in frame.iter().enumerate() {
+        // SAFETY: the masked load reads the point's three values only.
+        let p = _mm256_cvtps_pd(unsafe { _mm_maskload_ps(q.as_ptr(), mask) });
+        let mut d = _mm256_sub_pd(p, centre);
+        if let Some(sq) = sqrt {
+            d = _mm256_mul_pd(_mm256_set1_pd(sq[a]), d);
+        }
+        let x = _mm256_cvtpd_ps(d);
+        let row = &mut panel[a * NR..(a + 1) * NR];
+        if wide {
+            // SAFETY: col − start + 4 ≤ NR: the four lanes lie in `row`.
+            unsafe { _mm_storeu_ps(row.as_mut_ptr().add(col - cols.start), x) };
+        } else {
+            let mut t = [0.0f32; 4];
+            // SAFETY: four f32s.
+            unsafe { _mm_storeu_ps(t.as_mut_ptr(), x) };
+            for axis in lanes.clone() {
+                row[col + axis - cols.start] = t[axis];
+            }
+        }
+        let x = _mm256_cvtps_pd(x);
+        sum = _mm256_add_pd(sum, _mm256_mul_pd(x, x));
+    }
+    let mut s = [0.0f64; 4];
+    // SAFETY: four f64s.
+    unsafe { _mm256_storeu_pd(s.as_mut_ptr(), sum) };
+    (s[0] + s[1]) + s[2]
+}
+
+/// No vector kernel off x86-64 ([`Panels::stack`] returns `None` there).
+#[cfg(not(target_arch = "x86_64"))]
+unsafe fn centre_frame(
+    _: &[[f32; 3]],
+    _: Option<&[f64]>,
+    _: &[f64; 3],
+    _: usize,
+    _: &Range<usize>,
+    _: &mut [f32],
+) -> f64 {
+    unreachable!("Panels::stack needs AVX2 and FMA")
 }
 
 /// `c` (MR × NR, row-major f64) += Σ over `len` atoms of a[..MR] b[..NR]ᵀ
