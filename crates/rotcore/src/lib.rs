@@ -149,8 +149,9 @@ pub use sampling::jacobian;
 pub use error::RotationError;
 pub use fit::align_vectors::{align_vectors, AlignError, Alignment};
 pub use fit::superpose::{
-    determined, rmsd_with, superpose, superpose_trimmed, superposed_rmsd, weight_unit, Correlation,
-    KeySolution, Point3, Rounding, Solver, SuperposeError, Superposition, Trim,
+    determined, rmsd_with, superpose, superpose_determined, superpose_trimmed, superposed_rmsd,
+    weight_unit, Correlation, KeySolution, Point3, Rounding, Solver, SuperposeError, Superposition,
+    Trim,
 };
 pub use forms::axis_angle::AxisAngle;
 pub use forms::diamond::{t_chain, DiamondS, DiamondT};

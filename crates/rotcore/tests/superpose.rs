@@ -4,8 +4,8 @@
 //! by point).
 
 use rotcore::{
-    determined, rmsd_with, superpose, superpose_trimmed, superposed_rmsd, Correlation, Quaternion,
-    RigidTransform, Solver, SuperposeError, Trim, Vec3,
+    determined, rmsd_with, superpose, superpose_determined, superpose_trimmed, superposed_rmsd,
+    Correlation, Quaternion, RigidTransform, Solver, SuperposeError, Trim, Vec3,
 };
 use testkit::nalgebra::{Matrix3 as NMatrix3, Vector3};
 use testkit::{kabsch, ref_rmsd, SplitMix64 as Rng};
@@ -406,6 +406,106 @@ fn determined_refuses_fewer_than_three_points_and_lines_as_the_reference() {
         determined(&tri, Some(&[1.0])),
         Err(SuperposeError::LengthMismatch { .. })
     ));
+}
+
+/// A set of `n` points of a random kind for the determinacy property:
+/// a cloud, a plane or a line with noise from far below to far above the
+/// rule's 1e-3 (RMS), a line at the rule's threshold to a few digits, a
+/// line with one point off it, or one point repeated; at any scale, far
+/// from the origin or not.
+fn determinacy_set(rng: &mut Rng, n: usize) -> Vec<[f64; 3]> {
+    let scale = 10f64.powf(6.0 * rng.next_f64() - 3.0);
+    let far = 1e4 * scale * rng.next_f64();
+    let origin = Vec3::from_array(rng.point(far));
+    let dir = Vec3::from_array(rng.point(1.0)).try_normalize().unwrap();
+    let across = dir
+        .cross(Vec3::from_array(rng.point(1.0)))
+        .try_normalize()
+        .unwrap();
+    let noise = 20.0 * 10f64.powf(5.0 * rng.next_f64() - 5.0);
+    let kind = rng.below(6);
+    let mut p: Vec<Vec3<f64>> = (0..n)
+        .map(|i| {
+            let t = rng.unit() * 20.0;
+            match kind {
+                0 => Vec3::from_array(rng.point(20.0)),
+                1 => {
+                    dir * t
+                        + across * (rng.unit() * 20.0)
+                        + dir.cross(across) * (rng.unit() * noise)
+                }
+                2 | 3 => dir * t + Vec3::from_array(rng.point(noise)),
+                // Off the line by ±c, c² = 1e-6 (1 ± δ) of the spread along it.
+                4 => dir * t + across * if i % 2 == 0 { 1.0 } else { -1.0 },
+                _ => Vec3::from_array(rng.point(noise * 1e-9)),
+            }
+        })
+        .collect();
+    if kind == 4 && n > 1 {
+        let mean = p.iter().fold(Vec3::ZERO, |s, x| s + *x) * (1.0 / n as f64);
+        let along: f64 = p.iter().map(|x| (*x - mean).dot(dir).powi(2)).sum();
+        let off: f64 = p.iter().map(|x| (*x - mean).dot(across).powi(2)).sum();
+        let delta = 10f64.powf(-1.0 - 7.0 * rng.next_f64()) * rng.unit().signum();
+        let c = (1e-6 * (1.0 + delta) * along / off).sqrt();
+        for x in &mut p {
+            *x = mean + dir * (*x - mean).dot(dir) + across * ((*x - mean).dot(across) * c);
+        }
+    }
+    if kind == 3 && n > 0 {
+        let i = rng.below(n);
+        p[i] += Vec3::from_array(rng.point(5.0));
+    }
+    p.iter().map(|x| (origin + *x * scale).to_array()).collect()
+}
+
+#[test]
+fn superpose_determined_gives_determined_verdicts_and_the_same_fit() {
+    let mut rng = Rng(1219);
+    let mut certified = 0;
+    for case in 0..3000 {
+        let n = if case % 3 == 0 {
+            rng.below(9)
+        } else {
+            1 + rng.below(4000)
+        };
+        let mut moving = determinacy_set(&mut rng, n);
+        let fixed = determinacy_set(&mut rng, n);
+        if n > 0 && rng.below(40) == 0 {
+            moving[rng.below(n)][rng.below(3)] = f64::NAN;
+        }
+        let w: Option<Vec<f64>> = (rng.below(4) == 0).then(|| {
+            (0..n)
+                .map(|_| {
+                    if rng.below(3) == 0 {
+                        0.0
+                    } else {
+                        rng.next_f64()
+                    }
+                })
+                .collect()
+        });
+        let want = superpose(&moving, &fixed, w.as_deref());
+        match superpose_determined(&moving, &fixed, w.as_deref()) {
+            Ok((fit, verdicts)) => {
+                assert_eq!(Ok(fit), want, "case {case}");
+                let reference = [&moving, &fixed].map(|p| determined(p, w.as_deref()));
+                assert_eq!(verdicts, reference, "case {case}, n {n}");
+                certified += usize::from(n > 1000 && verdicts == [Ok(()), Ok(())]);
+            }
+            Err(e) => assert_eq!(Err(e), want, "case {case}"),
+        }
+        // f32 input: the same rule on the same (rounded) points.
+        let m32: Vec<[f32; 3]> = moving.iter().map(|x| x.map(|v| v as f32)).collect();
+        let f32s: Vec<[f32; 3]> = fixed.iter().map(|x| x.map(|v| v as f32)).collect();
+        if let Ok((_, verdicts)) = superpose_determined(&m32, &f32s, None) {
+            assert_eq!(
+                verdicts,
+                [determined(&m32, None), determined(&f32s, None)],
+                "f32 case {case}"
+            );
+        }
+    }
+    assert!(certified > 100, "{certified} large determined pairs");
 }
 
 #[test]

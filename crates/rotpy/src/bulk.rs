@@ -15,7 +15,7 @@ use pyo3::exceptions::{PyRuntimeError, PyTypeError, PyValueError};
 use pyo3::prelude::*;
 use pyo3::types::PyTuple;
 use rayon::prelude::*;
-use rotcore::{superpose as fit, Quaternion, RigidTransform, Vec3};
+use rotcore::{superpose_determined, Quaternion, RigidTransform, Vec3};
 use rotgpu::{DeviceChoice, Rotator};
 
 /// Calls `$body` with `$t` the element type of the C-contiguous array
@@ -430,7 +430,13 @@ fn check_determined<T: Element + rotcore::Real>(
     w: Option<&[T]>,
     allow: bool,
 ) -> PyResult<()> {
-    match rotcore::determined(points, w) {
+    verdict(what, rotcore::determined(points, w), allow)
+}
+
+/// A verdict of the determinacy rule on set `what` as [`check_determined`]
+/// reports it.
+fn verdict(what: &str, v: Result<(), rotcore::SuperposeError>, allow: bool) -> PyResult<()> {
+    match v {
         Err(e @ rotcore::SuperposeError::Undetermined { .. }) if !allow => {
             Err(PyValueError::new_err(format!(
                 "cannot fit `{what}`: {e} (allow_degenerate=True fits anyway)"
@@ -479,12 +485,23 @@ pub fn superpose<'py>(
     let w = weights_of::<f64>(weights, n)?;
     let (a, _) = m.as_slice()?.as_chunks::<3>();
     let (b, _) = f.as_slice()?.as_chunks::<3>();
-    for (what, p) in [("moving", a), ("fixed", b)] {
-        check_determined(what, p, w.as_deref(), allow_degenerate)?;
-    }
     // One pair is one serial pass: no pool hand-off (it costs more than
-    // the fit at protein sizes).
-    let s = py.detach(|| fit(a, b, w.as_deref())).map_err(fit_error)?;
+    // the fit at protein sizes). The verdicts on both sets come with the
+    // fit, from its own sums; a fit that fails reports as the checks
+    // before it would (the set named).
+    let sets = [("moving", a), ("fixed", b)];
+    let (s, verdicts) = match py.detach(|| superpose_determined(a, b, w.as_deref())) {
+        Ok(fit) => fit,
+        Err(e) => {
+            for (what, p) in sets {
+                check_determined(what, p, w.as_deref(), allow_degenerate)?;
+            }
+            return Err(fit_error(e));
+        }
+    };
+    for ((what, _), v) in sets.into_iter().zip(verdicts) {
+        verdict(what, v, allow_degenerate)?;
+    }
     let r = Bound::new(py, Rotation::new(vec![s.transform.rotation], true))?.into_any();
     let t = numpy::PyArray1::from_vec(py, s.transform.translation.to_array().to_vec()).into_any();
     let rmsd = s.rmsd.into_pyobject(py)?.into_any();

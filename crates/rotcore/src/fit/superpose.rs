@@ -729,19 +729,32 @@ pub fn determined<P: Point3>(
     })
 }
 
+/// The collinearity rule of [`determined`]: points lie on one line when
+/// their spread off their best line is at most this fraction of their
+/// whole spread (`tr C − λmax ≤ COLLINEAR · tr C`; 1e-3 in RMS distance).
+const COLLINEAR: f64 = 1e-6;
+
 /// Whether the `count` (≥ 1) points of `p` lie on one line to 1e-3 of
-/// their extent (RMS), in f64: the spread off their best line (the two
-/// smaller eigenvalues of the centred scatter matrix C, `tr C − λmax`) is
-/// at most 1e-6 of their whole spread (`tr C`). One pass of sums about
-/// the first point, then λmax by Newton's method on C's characteristic
-/// cubic from `tr C` (an upper bound; the cubic is convex and increasing
-/// there, so the steps fall monotonically onto λmax).
-#[allow(clippy::cast_precision_loss, clippy::many_single_char_names)]
+/// their extent (RMS): [`line_spread`] at most [`COLLINEAR`] of `tr C`.
 fn collinear<I: Iterator<Item = [f64; 3]>>(p: impl Fn() -> I, count: usize) -> bool {
+    line_spread(p, count).is_none_or(|(tr, off)| off <= COLLINEAR * tr)
+}
+
+/// `(tr C, tr C − λmax)` of the `count` (≥ 1) points of `p`, in f64: their
+/// whole spread Σ |x − x̄|² and their spread off their best line (the two
+/// smaller eigenvalues of the centred scatter matrix C, the least Σ dist²
+/// to any line); `None` when `tr C` is zero or NaN. One pass of sums
+/// about the first point, then λmax by Newton's method on C's
+/// characteristic cubic from `tr C` (an upper bound; the cubic is convex
+/// and increasing there, so the steps fall monotonically onto λmax and
+/// the spread off the line is never overstated).
+#[allow(clippy::cast_precision_loss, clippy::many_single_char_names)]
+fn line_spread<I: Iterator<Item = [f64; 3]>>(
+    p: impl Fn() -> I,
+    count: usize,
+) -> Option<(f64, f64)> {
     let mut points = p();
-    let Some(o) = points.next() else {
-        return true;
-    };
+    let o = points.next()?;
     // Σd and the six sums of d dᵀ (xx, yy, zz, xy, xz, yz), d = x − o.
     let (mut s, mut m) = ([0.0_f64; 3], [0.0_f64; 6]);
     for x in points {
@@ -762,7 +775,7 @@ fn collinear<I: Iterator<Item = [f64; 3]>>(p: impl Fn() -> I, count: usize) -> b
     let (xy, xz, yz) = (c(3, 0, 1), c(4, 0, 2), c(5, 1, 2));
     let tr = xx + yy + zz;
     if tr.is_nan() || tr <= 0.0 {
-        return true;
+        return None;
     }
     let i2 = xx * yy - xy * xy + xx * zz - xz * xz + yy * zz - yz * yz;
     let i3 = xx * (yy * zz - yz * yz) - xy * (xy * zz - yz * xz) + xz * (xy * yz - yy * xz);
@@ -776,7 +789,32 @@ fn collinear<I: Iterator<Item = [f64; 3]>>(p: impl Fn() -> I, count: usize) -> b
         }
         l = next;
     }
-    tr - l <= 1e-6 * tr
+    Some((tr, tr - l))
+}
+
+/// The verdict of [`determined`] on the unweighted `points` of a fit whose
+/// sums are known, settled without a pass over the whole set where a
+/// sample certifies it. `bound` is at least the set's own `tr C` (the
+/// fit's G = tr Cₓ + tr C_y). The spread off the best line can only grow
+/// as points are added (any line's Σ dist² does), so if a sample of
+/// about 16 + √n/8 points spread through the set is already off every line
+/// by more than `2 · COLLINEAR · bound`, the whole set is off by more
+/// than `COLLINEAR · tr C` and is not collinear. The factor 2 leaves the
+/// roundings of both computations (relative to tr C, far below it) no
+/// say; where the sample does not certify — fewer than 3 points, a line,
+/// a near-line, a set much smaller than its partner — the full rule runs.
+fn determined_unweighted_given<P: Point3>(points: &[P], bound: f64) -> Result<(), SuperposeError> {
+    let n = points.len();
+    if n >= 3 {
+        let stride = n / (16 + n.isqrt() / 8).min(n);
+        let sample = || points.iter().step_by(stride).map(Point3::xyz);
+        if line_spread(sample, n.div_ceil(stride))
+            .is_some_and(|(_, off)| off > 2.0 * COLLINEAR * bound)
+        {
+            return Ok(());
+        }
+    }
+    determined(points, None)
 }
 
 /// Checks lengths, finiteness and weights.
@@ -1122,6 +1160,40 @@ pub fn superpose<P: Point3>(
     let sums = checked_correlate(moving, fixed, weights)?;
     let (fit, msd) = solve(sums, moving, fixed, weights, None);
     Ok(fit.into_superposition(msd))
+}
+
+/// [`superpose`] and the verdict of [`determined`] on each set,
+/// `[moving, fixed]` (`Ok(())` or [`SuperposeError::Undetermined`]): for
+/// callers that refuse a fit whose rotation is arbitrary. Unweighted, the
+/// verdicts come from the fit's own sums and a sample of each set (see
+/// [`determined`]; the same verdict on every input), not from two more
+/// passes over each set; weighted, [`determined`] runs as it stands.
+///
+/// ```
+/// use rotcore::{superpose_determined, SuperposeError};
+/// let tri = [[0.0_f64, 0.0, 0.0], [1.0, 0.0, 0.0], [0.0, 1.0, 0.0]];
+/// let line = [[0.0, 0.0, 0.0], [1.0, 1.0, 1.0], [2.0, 2.0, 2.0]];
+/// let (fit, [moving, fixed]) = superpose_determined(&tri, &line, None).unwrap();
+/// assert_eq!(fit.count, 3);
+/// assert_eq!(moving, Ok(()));
+/// assert_eq!(fixed, Err(SuperposeError::Undetermined { count: 3, collinear: true }));
+/// ```
+///
+/// # Errors
+/// As [`superpose`]; the verdicts are only formed for a fit that succeeds.
+#[allow(clippy::type_complexity)]
+pub fn superpose_determined<P: Point3>(
+    moving: &[P],
+    fixed: &[P],
+    weights: Option<&[P::Scalar]>,
+) -> Result<(Superposition<P::Scalar>, [Result<(), SuperposeError>; 2]), SuperposeError> {
+    let sums = checked_correlate(moving, fixed, weights)?;
+    let verdicts = [moving, fixed].map(|set| match weights {
+        None => determined_unweighted_given(set, sums.corr.inner),
+        Some(_) => determined(set, weights),
+    });
+    let (fit, msd) = solve(sums, moving, fixed, weights, None);
+    Ok((fit.into_superposition(msd), verdicts))
 }
 
 /// The weighted RMSD after the best superposition, without forming the
