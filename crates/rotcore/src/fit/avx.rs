@@ -2,21 +2,25 @@
 //! at run time (std builds on x86-64), on the coordinates as they are
 //! stored: x, y, z interleaved, f32 or f64.
 //!
-//! Four consecutive values of a set make one register, so the lane at
-//! stream position p holds axis c = p mod 3 of its point, and three
-//! registers (twelve values) hold four points. The partner set is read
-//! three ways at each position: as it is (axis c of the same point), and
-//! blended from the loads one and two positions either side so that each
-//! lane holds axis c + 1 and c + 2 (mod 3) of the same point; one fused
-//! multiply-add each then gives three of the nine cross sums a lane. Every
-//! register position (of the three) keeps its own six partial sums (the
-//! three cross sums, Σ dx, Σ dy and Σ |dx|² + |dy|²), folded by axis at
-//! the end: no transposes, no dependency between the sums of a step.
+//! A step takes four points (twelve values) of each set. For the nine
+//! cross sums they are turned into one register an axis, (x₀ x₁ x₂ x₃),
+//! (y₀ …), (z₀ …) — two 128-bit halves a register, one shuffle an axis
+//! ([`soa`]) — centred, and multiplied pairwise by fused multiply-adds:
+//! Σ dxₐ dy_b four lanes wide, nothing to fold by axis. Σ dx, Σ dy and
+//! Σ |d|² are taken on the values as stored, four consecutive values a
+//! register, so the lane at stream position p holds axis p mod 3 of its
+//! point; the three registers of a step keep their own partial sums, folded
+//! by axis at the end.
+//!
+//! The nine cross sums and the six partial sums with their Σ |d|² do not fit
+//! the sixteen vector registers together, so each block of [`BLOCK`] steps
+//! is read by two loops, the second from L1: one pass over memory, no
+//! spilled accumulator, no dependency between the sums of a step.
 //!
 //! The sums are taken about the first pair (x0, y0), whose own terms are
-//! zero, so the vector loop starts at the second point (the loads reach
-//! two values back) and stops where the last loads would pass the end
-//! (two values ahead); the caller adds the remaining pairs one by one.
+//! zero, so the vector loop starts at the second point and stops before
+//! the last whole step would pass the end; the caller adds the remaining
+//! pairs one by one.
 //!
 //! The one module of the fits with `unsafe`: the calls into functions
 //! compiled with `target_feature(enable = "avx2,fma")` once the CPU is
@@ -28,8 +32,9 @@ use super::superpose::Sums;
 use crate::linalg::real::Interleaved;
 use crate::{Real, Vec3};
 use core::arch::x86_64::{
-    __m256d, _mm256_add_pd, _mm256_blend_pd, _mm256_cvtps_pd, _mm256_fmadd_pd, _mm256_loadu_pd,
-    _mm256_mul_pd, _mm256_setzero_pd, _mm256_storeu_pd, _mm256_sub_pd, _mm_loadu_ps,
+    __m256d, _mm256_add_pd, _mm256_blend_pd, _mm256_cvtps_pd, _mm256_fmadd_pd, _mm256_loadu2_m128d,
+    _mm256_loadu_pd, _mm256_permute2f128_pd, _mm256_setzero_pd, _mm256_shuffle_pd,
+    _mm256_storeu_pd, _mm256_sub_pd, _mm_loadu_ps,
 };
 
 /// The coordinates of `points`, x, y, z interleaved.
@@ -61,102 +66,179 @@ pub(super) fn unweighted_sums(
     }
 }
 
-/// The partial sums of the three register positions: Σ dxₐ dy_b for
-/// b = a, a + 1, a + 2 (mod 3), a the lane's axis, Σ dx and Σ dy a
-/// position; Σ |dx|² + |dy|² over all three (it needs no axis).
+/// The partial sums: Σ dxₐ dy_b a lane (four points a step); Σ dx and
+/// Σ dy of the three register positions of the values as stored (lane
+/// axes [0 1 2 0], [1 2 0 1], [2 0 1 2]); Σ |d|² in any lanes, six
+/// registers so that no sum waits on another within a step.
 struct Partial {
     m: [[__m256d; 3]; 3],
     sx: [__m256d; 3],
     sy: [__m256d; 3],
-    g: __m256d,
+    g: [__m256d; 6],
 }
 
+/// Steps a block: the second loop over a block reads it from L1 (12 · 64
+/// values a set, 6 KiB of f64).
+const BLOCK: usize = 64;
+
 /// Whole steps of twelve values from position 3 on: step s reads
-/// positions 1 + 12 s to 16 + 12 s, so 17 + 12 s ≤ `len`.
+/// positions 3 + 12 s to 14 + 12 s, so 15 + 12 s ≤ `len`.
 fn steps(len: usize) -> usize {
-    if len < 17 {
+    if len < 15 {
         0
     } else {
-        (len - 17) / 12 + 1
+        (len - 15) / 12 + 1
     }
 }
 
-/// The shift of each lane of register position `j` for the axis `k`
-/// places after the lane's own: `c[(4 j + lane + k) mod 3]`, which
-/// depends on (j + k) mod 3 alone.
-fn pattern(c: [f64; 3], jk: usize) -> [f64; 4] {
-    core::array::from_fn(|lane| c[(jk + lane) % 3])
+/// The shift of each lane of register position `j` of a step:
+/// `c[(4 j + lane) mod 3]`, the lane's axis.
+fn pattern(c: [f64; 3], j: usize) -> [f64; 4] {
+    core::array::from_fn(|lane| c[(j + lane) % 3])
 }
 
 /// The kernel for one element type; `$load(p)` reads the four values at
-/// `p` as f64.
+/// `p` as f64, `$halves(p)` the halves of [`soa`] of the twelve from `p`.
+/// Each block of steps is read twice, the second time from L1, so that
+/// the accumulators of each loop fit the sixteen vector registers: once
+/// for the nine cross sums, once for Σ dx, Σ dy and Σ |d|².
 macro_rules! kernel {
-    ($name:ident, $t:ty, $load:expr) => {
+    ($name:ident, $t:ty, $load:expr, $halves:ident) => {
         #[target_feature(enable = "avx2,fma")]
         fn $name(x: &[$t], y: &[$t], x0: [f64; 3], y0: [f64; 3]) -> Sums {
             let n = steps(x.len().min(y.len()));
             let (xp, yp) = (x.as_ptr(), y.as_ptr());
-            // Values i..i + 4 of `v` for 1 ≤ i ≤ 13 + 12 (n − 1): within
-            // both sets, since 17 + 12 (n − 1) ≤ their lengths (`steps`).
+            // Values i..i + 4 of `v` for 3 ≤ i ≤ 11 + 12 (n − 1): within
+            // both sets, since 15 + 12 (n − 1) ≤ their lengths (`steps`).
             let load = |v: *const $t, i: usize| -> __m256d {
-                // SAFETY: `i` is such a position (the callers below read
-                // p − 2 ..= p + 10 for p = 3 + 12 s, s < n), so the four
-                // values lie in the set `v` points into.
+                // SAFETY: `i` is such a position (the second loop reads
+                // p + 4 j ..= p + 4 j + 3, j < 3, for p = 3 + 12 s, s < n),
+                // so the four values lie in the set `v` points into.
                 unsafe { $load(v.add(i)) }
             };
-            let vec = |a: [f64; 4]| -> __m256d {
+            // The halves of the four points from value p on.
+            let halves = |v: *const $t, p: usize| -> [__m256d; 3] {
+                // SAFETY: the twelve values p ..= p + 11 lie in the set, as
+                // for `load`; the CPU has AVX2 and FMA (the caller's check).
+                unsafe { $halves(v.add(p)) }
+            };
+            let cx: [[f64; 4]; 3] = core::array::from_fn(|j| pattern(x0, j));
+            let cy: [[f64; 4]; 3] = core::array::from_fn(|j| pattern(y0, j));
+            let (bx, by) = (x0.map(|v| [v; 4]), y0.map(|v| [v; 4]));
+            let c = |a: &[f64; 4]| -> __m256d {
                 // SAFETY: `a` is four readable f64s.
                 unsafe { _mm256_loadu_pd(a.as_ptr()) }
             };
-            let cx: [__m256d; 3] = core::array::from_fn(|jk| vec(pattern(x0, jk)));
-            let cy: [__m256d; 3] = core::array::from_fn(|jk| vec(pattern(y0, jk)));
             let zero = _mm256_setzero_pd();
             let mut acc = Partial {
                 m: [[zero; 3]; 3],
                 sx: [zero; 3],
                 sy: [zero; 3],
-                g: zero,
+                g: [zero; 6],
             };
-            // One register position: `b1` selects the loads two back where
-            // the lane's axis is z (axis + 1 wraps), `b2` the loads one back
-            // where it is y or z (axis + 2 wraps). Returns Σ |d|² of it.
-            macro_rules! position {
-                ($p:expr, $j:expr, $b1:expr, $b2:expr) => {{
-                    let p = $p;
-                    let dx = _mm256_sub_pd(load(xp, p), cx[$j]);
-                    let dy = _mm256_sub_pd(load(yp, p), cy[$j]);
-                    let y1 = _mm256_blend_pd::<$b1>(load(yp, p + 1), load(yp, p - 2));
-                    let y2 = _mm256_blend_pd::<$b2>(load(yp, p + 2), load(yp, p - 1));
-                    let (d1, d2) = (
-                        _mm256_sub_pd(y1, cy[($j + 1) % 3]),
-                        _mm256_sub_pd(y2, cy[($j + 2) % 3]),
-                    );
-                    let m = &mut acc.m[$j];
-                    m[0] = _mm256_fmadd_pd(dx, dy, m[0]);
-                    m[1] = _mm256_fmadd_pd(dx, d1, m[1]);
-                    m[2] = _mm256_fmadd_pd(dx, d2, m[2]);
-                    acc.sx[$j] = _mm256_add_pd(acc.sx[$j], dx);
-                    acc.sy[$j] = _mm256_add_pd(acc.sy[$j], dy);
-                    _mm256_fmadd_pd(dx, dx, _mm256_mul_pd(dy, dy))
-                }};
-            }
-            for s in 0..n {
-                let p = 3 + 12 * s;
-                // Lane axes: [0 1 2 0], [1 2 0 1], [2 0 1 2].
-                let g0 = position!(p, 0, 0b0100, 0b0110);
-                let g1 = position!(p + 4, 1, 0b0010, 0b1011);
-                let g2 = position!(p + 8, 2, 0b1001, 0b1101);
-                acc.g = _mm256_add_pd(acc.g, _mm256_add_pd(g0, _mm256_add_pd(g1, g2)));
+            let mut start = 0;
+            while start < n {
+                let end = n.min(start + BLOCK);
+                // The cross sums, four points a step turned into one
+                // register an axis (`soa`) and centred.
+                let mut m = acc.m;
+                for s in start..end {
+                    let p = 3 + 12 * s;
+                    let dx = soa(halves(xp, p));
+                    let dx = core::array::from_fn::<_, 3, _>(|a| _mm256_sub_pd(dx[a], c(&bx[a])));
+                    let dy = soa(halves(yp, p));
+                    for b in 0..3 {
+                        let e = _mm256_sub_pd(dy[b], c(&by[b]));
+                        for a in 0..3 {
+                            m[a][b] = _mm256_fmadd_pd(dx[a], e, m[a][b]);
+                        }
+                    }
+                }
+                acc.m = m;
+                // Σ dx, Σ dy and Σ |d|² on the block again, now in L1.
+                let (mut sx, mut sy, mut g) = (acc.sx, acc.sy, acc.g);
+                for s in start..end {
+                    let p = 3 + 12 * s;
+                    for j in 0..3 {
+                        let dx = _mm256_sub_pd(load(xp, p + 4 * j), c(&cx[j]));
+                        let dy = _mm256_sub_pd(load(yp, p + 4 * j), c(&cy[j]));
+                        sx[j] = _mm256_add_pd(sx[j], dx);
+                        sy[j] = _mm256_add_pd(sy[j], dy);
+                        g[2 * j] = _mm256_fmadd_pd(dx, dx, g[2 * j]);
+                        g[2 * j + 1] = _mm256_fmadd_pd(dy, dy, g[2 * j + 1]);
+                    }
+                }
+                (acc.sx, acc.sy, acc.g) = (sx, sy, g);
+                start = end;
             }
             fold(&acc, 1 + 4 * n)
         }
     };
 }
 
-kernel!(sums_f64, f64, |p: *const f64| _mm256_loadu_pd(p));
-kernel!(sums_f32, f32, |p: *const f32| _mm256_cvtps_pd(
-    _mm_loadu_ps(p)
-));
+kernel!(
+    sums_f64,
+    f64,
+    |p: *const f64| _mm256_loadu_pd(p),
+    halves_f64
+);
+kernel!(
+    sums_f32,
+    f32,
+    |p: *const f32| _mm256_cvtps_pd(_mm_loadu_ps(p)),
+    halves_f32
+);
+
+/// The halves (x₀ y₀ | x₂ y₂), (z₀ x₁ | z₂ x₃), (y₁ z₁ | y₃ z₃) of the
+/// twelve values x₀ y₀ z₀ x₁ y₁ z₁ x₂ y₂ z₂ x₃ y₃ z₃ from `p` on.
+///
+/// # Safety
+/// The CPU has AVX2 and FMA; `p .. p + 12` is readable.
+#[target_feature(enable = "avx2,fma")]
+unsafe fn halves_f64(p: *const f64) -> [__m256d; 3] {
+    // SAFETY: the twelve values are readable (the caller's promise).
+    unsafe {
+        [
+            _mm256_loadu2_m128d(p.add(6), p),
+            _mm256_loadu2_m128d(p.add(8), p.add(2)),
+            _mm256_loadu2_m128d(p.add(10), p.add(4)),
+        ]
+    }
+}
+
+/// [`halves_f64`] of f32 values: three registers of four, widened, then
+/// recombined.
+///
+/// # Safety
+/// As for [`halves_f64`].
+#[target_feature(enable = "avx2,fma")]
+unsafe fn halves_f32(p: *const f32) -> [__m256d; 3] {
+    // SAFETY: the twelve values are readable (the caller's promise).
+    let (r0, r1, r2) = unsafe {
+        (
+            _mm256_cvtps_pd(_mm_loadu_ps(p)),
+            _mm256_cvtps_pd(_mm_loadu_ps(p.add(4))),
+            _mm256_cvtps_pd(_mm_loadu_ps(p.add(8))),
+        )
+    };
+    [
+        _mm256_blend_pd::<0b1100>(r0, r1),
+        _mm256_permute2f128_pd::<0x21>(r0, r2),
+        _mm256_blend_pd::<0b1100>(r1, r2),
+    ]
+}
+
+/// Four points' coordinates from the halves `a` = (x₀ y₀ | x₂ y₂),
+/// `b` = (z₀ x₁ | z₂ x₃), `c` = (y₁ z₁ | y₃ z₃) of their twelve values:
+/// one register an axis, (x₀ x₁ x₂ x₃), (y₀ …), (z₀ …).
+#[target_feature(enable = "avx2,fma")]
+fn soa([a, b, c]: [__m256d; 3]) -> [__m256d; 3] {
+    [
+        _mm256_shuffle_pd::<0b1010>(a, b),
+        _mm256_shuffle_pd::<0b0101>(a, c),
+        _mm256_shuffle_pd::<0b1010>(b, c),
+    ]
+}
 
 /// The partial sums folded by axis: the sums of the first `n` pairs.
 fn fold(acc: &Partial, n: usize) -> Sums {
@@ -166,19 +248,22 @@ fn fold(acc: &Partial, n: usize) -> Sums {
         unsafe { _mm256_storeu_pd(out.as_mut_ptr(), v) };
         out
     };
-    let g = lanes(acc.g);
+    let g = acc.g.map(lanes);
     let mut sums = Sums {
         n,
-        sg: (g[0] + g[1]) + (g[2] + g[3]),
+        sg: g.iter().map(|g| (g[0] + g[1]) + (g[2] + g[3])).sum(),
         ..Sums::default()
     };
+    for a in 0..3 {
+        for b in 0..3 {
+            let m = lanes(acc.m[a][b]);
+            sums.sxy[a][b] = (m[0] + m[1]) + (m[2] + m[3]);
+        }
+    }
     for j in 0..3 {
-        let (m, sx, sy) = (acc.m[j].map(lanes), lanes(acc.sx[j]), lanes(acc.sy[j]));
+        let (sx, sy) = (lanes(acc.sx[j]), lanes(acc.sy[j]));
         for lane in 0..4 {
             let c = (4 * j + lane) % 3;
-            for (k, mk) in m.iter().enumerate() {
-                sums.sxy[c][(c + k) % 3] += mk[lane];
-            }
             sums.sx[c] += sx[lane];
             sums.sy[c] += sy[lane];
         }
