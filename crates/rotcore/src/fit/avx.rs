@@ -240,7 +240,9 @@ fn soa([a, b, c]: [__m256d; 3]) -> [__m256d; 3] {
     ]
 }
 
-/// The partial sums folded by axis: the sums of the first `n` pairs.
+/// The partial sums folded by axis: the sums of the first `n` pairs
+/// (compiled for AVX2 like the kernels, so that its stores inline).
+#[target_feature(enable = "avx2,fma")]
 fn fold(acc: &Partial, n: usize) -> Sums {
     let lanes = |v: __m256d| -> [f64; 4] {
         let mut out = [0.0f64; 4];
