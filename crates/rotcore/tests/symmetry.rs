@@ -1020,6 +1020,63 @@ fn decimal_tolerances_at_their_edges() {
     );
 }
 
+/// The text forms keep the bounds of the numeric constructors: a
+/// rotation entry that is not an integer is refused in the `(R|t)` form as
+/// in the Seitz form (not rounded to the nearest integer), and a decimal
+/// translation is read exactly when `try_from_seitz` reads the same value,
+/// at the edge of its 10⁹ 24ths too.
+#[test]
+fn text_and_numeric_forms_share_their_bounds() {
+    for r in ["0.6", "1.4", "-0.5", "1.5", "-1.0002"] {
+        for s in [
+            format!("({r} 0 0; 0 1 0; 0 0 1 | 0 0 0)"),
+            format!("{r} 0 0 0 0 1 0 0 0 0 1 0"),
+        ] {
+            assert!(
+                matches!(
+                    SymOp::parse(&s),
+                    Err(SymmetryError::NonIntegerRotation { .. })
+                ),
+                "{s}: {:?}",
+                SymOp::parse(&s)
+            );
+        }
+    }
+    let seitz_z = |t: f64| {
+        SymOp::try_from_seitz([
+            [1.0, 0.0, 0.0, 0.0],
+            [0.0, 1.0, 0.0, 0.0],
+            [0.0, 0.0, 1.0, t],
+            [0.0, 0.0, 0.0, 1.0],
+        ])
+    };
+    for (text, twenty_fourths) in [
+        ("41666666.625", Some(999_999_999)),
+        ("41666666.6249", Some(999_999_999)),
+        ("41666666.6666667", None),
+        ("41666666.66662", None),
+        ("41666666.7083333", None),
+    ] {
+        let v: f64 = text.parse().unwrap();
+        let reference = seitz_z(v).ok().map(|o| o.translation_24ths()[2]);
+        assert_eq!(reference, twenty_fourths, "try_from_seitz({text})");
+        for s in [
+            format!("x,y,z+{text}"),
+            format!("(x,y,z | 0 0 {text})"),
+            format!("1 0 0 0 0 1 0 0 0 0 1 {text}"),
+        ] {
+            let got = SymOp::parse(&s).map(|o| o.translation_24ths()[2]);
+            match twenty_fourths {
+                Some(n) => assert_eq!(got, Ok(n), "{s}"),
+                None => assert!(
+                    matches!(got, Err(SymmetryError::Translation { .. })),
+                    "{s}: {got:?}"
+                ),
+            }
+        }
+    }
+}
+
 #[test]
 fn trivial_and_empty_groups() {
     let g = SymOpGroup::<192>::trivial();
