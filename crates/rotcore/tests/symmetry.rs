@@ -1042,6 +1042,16 @@ fn text_and_numeric_forms_share_their_bounds() {
             );
         }
     }
+    // Decimals past the fifteenth are skipped: a long tail reads as the
+    // number's first fifteen decimals (24ths counted here by hand).
+    for (s, z) in [
+        ("x,y,z+0.33333333333333333333333333", 8),
+        ("x,y,z+0.125000000000000999999999999", 3),
+        ("x,y,z+1000.1250000000000001", 24_003),
+        ("x,y,z-2.7500000000000000000000001", -66),
+    ] {
+        assert_eq!(op(s).translation_24ths(), [0, 0, z], "{s}");
+    }
     let seitz_z = |t: f64| {
         SymOp::try_from_seitz([
             [1.0, 0.0, 0.0, 0.0],
@@ -1173,6 +1183,15 @@ fn operator_and_group_errors_say_what_is_wrong() {
         text(SymOp::parse("x+y,y,z").unwrap_err()),
         "rotation part (trace 3, determinant 1) has infinite order; it is not a crystallographic rotation"
     );
+    // A missing denominator and a zero one are told apart, each at the
+    // byte where the denominator should be.
+    let syntax = |s: &str| match SymOp::parse(s) {
+        Err(SymmetryError::Syntax { position, reason }) => (position, reason),
+        other => panic!("{s}: {other:?}"),
+    };
+    assert_eq!(syntax("x,y,z+1/"), (8, "expected a denominator after '/'"));
+    assert_eq!(syntax("x,y,z+1/ q"), (9, "expected a denominator after '/'"));
+    assert_eq!(syntax("x,y,z+1/0"), (8, "zero denominator"));
     assert!(text(SymmetryError::NonIntegerRotation { value: 0.5 })
         .starts_with("rotation part entry 0.5 is not an integer"));
     assert_eq!(
