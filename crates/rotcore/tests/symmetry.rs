@@ -693,9 +693,19 @@ fn other_spellings_read_the_same() {
         "[[-1,0,0,0.5],[0,1,0,0],[0,0,-1,0.25],[0,0,0,1]]",
         "-1 0 0 1/2 0 1 0 0 0 0 -1 1/4",
         "-1*x+1/2,y,-1*z+1/4",
+        "(-1 +0 0; 0 +1 0; 0 0 -1 | +1/2 0 +0.25)",
+        "-1 0 0 +1/2 +0 +1 +0 0 0 0 -1 +1/4",
+        "[ + 1/2 - x , y , - z + 1/4 ]",
     ] {
         assert_eq!(op(s), want, "{s}");
     }
+    // Numerators up to 10⁹ are read, so 10⁹/10⁹ is 1; one more is too long.
+    assert_eq!(op("x,y,z+1000000000/1000000000"), op("x,y,z+1"));
+    assert_eq!(op("1000000000/1000000000 0 0 0 0 1 0 0 0 0 1 0"), SymOp::IDENTITY);
+    assert!(matches!(
+        SymOp::parse("x,y,z+1000000001/1000000001"),
+        Err(SymmetryError::Syntax { position: 6, .. })
+    ));
 }
 
 #[test]
