@@ -699,6 +699,29 @@ fn other_spellings_read_the_same() {
     ] {
         assert_eq!(op(s), want, "{s}");
     }
+    // Triplet coefficients: exact integers only (no tolerance, unlike the
+    // numeric forms), summed over repeated terms, entries up to 1000 as in
+    // the matrix form; a '*' needs a variable after it.
+    assert_eq!(op("x,1000x-y,z"), op("1 0 0 0 1000 -1 0 0 0 0 1 0"));
+    assert_eq!(op("x,600x+400x-y,z"), op("x,1000x-y,z"));
+    assert_eq!(op("x,y,1.0z"), SymOp::IDENTITY);
+    for bad in ["x,1001x-y,z", "x,600x+401x-y,z", "x,y,1.0000001z", "x,y,0.9999999z"] {
+        assert!(
+            matches!(
+                SymOp::parse(bad),
+                Err(SymmetryError::NonIntegerRotation { .. })
+            ),
+            "{bad}: {:?}",
+            SymOp::parse(bad)
+        );
+    }
+    for bad in ["x,y,z+1/2*", "x,y,2*", "x,y,z*1/2"] {
+        assert!(
+            matches!(SymOp::parse(bad), Err(SymmetryError::Syntax { .. })),
+            "{bad}: {:?}",
+            SymOp::parse(bad)
+        );
+    }
     // Numerators up to 10⁹ are read, so 10⁹/10⁹ is 1; one more is too long.
     assert_eq!(op("x,y,z+1000000000/1000000000"), op("x,y,z+1"));
     assert_eq!(op("1000000000/1000000000 0 0 0 0 1 0 0 0 0 1 0"), SymOp::IDENTITY);
