@@ -1414,6 +1414,9 @@ fn syntax_positions_count_brackets_and_leading_spaces() {
         "  {x,y,z | 0,0,q}",
         "   (1 0 0; 0 1 0; 0 0 1 | 0 0 q)",
         "  [x,y,q]",
+        "  x,y,q",
+        "   1 0 0 0 0 1 0 0 0 0 1 q",
+        " -x,y,-z | 0,0,q",
     ] {
         match SymOp::parse(s) {
             Err(SymmetryError::Syntax { position, .. }) => {
