@@ -1425,4 +1425,18 @@ fn syntax_positions_count_brackets_and_leading_spaces() {
             other => panic!("{s}: {other:?}"),
         }
     }
+    // Too few translation numbers: reported just after the '|'.
+    for s in [
+        "(1 0 0; 0 1 0; 0 0 1 | 0 0)",
+        "  {-x,y,-z | 1/2}",
+        "x,y,z|",
+    ] {
+        match SymOp::parse(s) {
+            Err(SymmetryError::Syntax { position, reason }) => {
+                assert_eq!(position, s.find('|').unwrap() + 1, "{s}");
+                assert!(reason.contains("three translation numbers"), "{s}");
+            }
+            other => panic!("{s}: {other:?}"),
+        }
+    }
 }
