@@ -705,7 +705,12 @@ fn other_spellings_read_the_same() {
     assert_eq!(op("x,1000x-y,z"), op("1 0 0 0 1000 -1 0 0 0 0 1 0"));
     assert_eq!(op("x,600x+400x-y,z"), op("x,1000x-y,z"));
     assert_eq!(op("x,y,1.0z"), SymOp::IDENTITY);
-    for bad in ["x,1001x-y,z", "x,600x+401x-y,z", "x,y,1.0000001z", "x,y,0.9999999z"] {
+    for bad in [
+        "x,1001x-y,z",
+        "x,600x+401x-y,z",
+        "x,y,1.0000001z",
+        "x,y,0.9999999z",
+    ] {
         assert!(
             matches!(
                 SymOp::parse(bad),
@@ -724,7 +729,10 @@ fn other_spellings_read_the_same() {
     }
     // Numerators up to 10⁹ are read, so 10⁹/10⁹ is 1; one more is too long.
     assert_eq!(op("x,y,z+1000000000/1000000000"), op("x,y,z+1"));
-    assert_eq!(op("1000000000/1000000000 0 0 0 0 1 0 0 0 0 1 0"), SymOp::IDENTITY);
+    assert_eq!(
+        op("1000000000/1000000000 0 0 0 0 1 0 0 0 0 1 0"),
+        SymOp::IDENTITY
+    );
     assert!(matches!(
         SymOp::parse("x,y,z+1000000001/1000000001"),
         Err(SymmetryError::Syntax { position: 6, .. })
@@ -1223,7 +1231,10 @@ fn operator_and_group_errors_say_what_is_wrong() {
         other => panic!("{s}: {other:?}"),
     };
     assert_eq!(syntax("x,y,z+1/"), (8, "expected a denominator after '/'"));
-    assert_eq!(syntax("x,y,z+1/ q"), (9, "expected a denominator after '/'"));
+    assert_eq!(
+        syntax("x,y,z+1/ q"),
+        (9, "expected a denominator after '/'")
+    );
     assert_eq!(syntax("x,y,z+1/0"), (8, "zero denominator"));
     assert!(text(SymmetryError::NonIntegerRotation { value: 0.5 })
         .starts_with("rotation part entry 0.5 is not an integer"));
@@ -1426,11 +1437,7 @@ fn syntax_positions_count_brackets_and_leading_spaces() {
         }
     }
     // Too few translation numbers: reported just after the '|'.
-    for s in [
-        "(1 0 0; 0 1 0; 0 0 1 | 0 0)",
-        "  {-x,y,-z | 1/2}",
-        "x,y,z|",
-    ] {
+    for s in ["(1 0 0; 0 1 0; 0 0 1 | 0 0)", "  {-x,y,-z | 1/2}", "x,y,z|"] {
         match SymOp::parse(s) {
             Err(SymmetryError::Syntax { position, reason }) => {
                 assert_eq!(position, s.find('|').unwrap() + 1, "{s}");
