@@ -594,6 +594,25 @@ fn cartesian_forms_are_orthogonal_for_the_cell() {
                 }
             }
         }
+        // Composition: `c1.after(&c2)` maps p to c1(c2(p)) and is the
+        // Cartesian form of the product s1 · s2.
+        let ops = full_list(g);
+        let p = Vec3::new(3.1, -7.2, 11.5);
+        for (s1, s2) in ops.iter().zip(ops.iter().cycle().skip(1)) {
+            let (c1, c2) = (
+                cell.cartesian_op(s1).unwrap(),
+                cell.cartesian_op(s2).unwrap(),
+            );
+            let both = c1.after(&c2);
+            let want = c1.transform_point(c2.transform_point(p));
+            assert!((both.transform_point(p) - want).norm() < 1e-10, "{s1} {s2}");
+            let prod = cell.cartesian_op(&s1.after(s2)).unwrap();
+            assert!(both.matrix.max_abs_diff(&prod.matrix) < 1e-12, "{s1} {s2}");
+            assert!(
+                (both.translation - prod.translation).norm() < 1e-10,
+                "{s1} {s2}"
+            );
+        }
     }
 }
 
@@ -1266,6 +1285,21 @@ fn operator_and_group_errors_say_what_is_wrong() {
         tolerance: 1e-6
     })
     .contains("deviates from orthogonal by 5e-1 (tolerance 1e-6)"));
+}
+
+/// A point on a lattice plane (an integer fractional coordinate, exact
+/// here: a power-of-two edge along x) moves by minus that integer, so it
+/// lands on the face at 0, not at 1.
+#[test]
+fn points_on_lattice_planes_land_on_the_cell_face_at_zero() {
+    let cell = UnitCell::try_new(8.0, 16.0, 32.0, 90.0, 90.0, 90.0).unwrap();
+    for k in -3i32..=3 {
+        let p = Vec3::new(8.0 * f64::from(k), 0.0, 0.0);
+        let n = cell.lattice_translation_into_cell(p).unwrap();
+        assert_eq!(n, Vec3::new(-f64::from(k), 0.0, 0.0), "{k}");
+        let f = cell.to_fractional(p + cell.shift_into_cell(p).unwrap());
+        assert_eq!(f, Vec3::ZERO, "{k}");
+    }
 }
 
 #[test]
