@@ -594,6 +594,25 @@ fn cartesian_forms_are_orthogonal_for_the_cell() {
                 }
             }
         }
+        // Composition: `c1.after(&c2)` maps p to c1(c2(p)) and is the
+        // Cartesian form of the product s1 · s2.
+        let ops = full_list(g);
+        let p = Vec3::new(3.1, -7.2, 11.5);
+        for (s1, s2) in ops.iter().zip(ops.iter().cycle().skip(1)) {
+            let (c1, c2) = (
+                cell.cartesian_op(s1).unwrap(),
+                cell.cartesian_op(s2).unwrap(),
+            );
+            let both = c1.after(&c2);
+            let want = c1.transform_point(c2.transform_point(p));
+            assert!((both.transform_point(p) - want).norm() < 1e-10, "{s1} {s2}");
+            let prod = cell.cartesian_op(&s1.after(s2)).unwrap();
+            assert!(both.matrix.max_abs_diff(&prod.matrix) < 1e-12, "{s1} {s2}");
+            assert!(
+                (both.translation - prod.translation).norm() < 1e-10,
+                "{s1} {s2}"
+            );
+        }
     }
 }
 
@@ -693,9 +712,50 @@ fn other_spellings_read_the_same() {
         "[[-1,0,0,0.5],[0,1,0,0],[0,0,-1,0.25],[0,0,0,1]]",
         "-1 0 0 1/2 0 1 0 0 0 0 -1 1/4",
         "-1*x+1/2,y,-1*z+1/4",
+        "(-1 +0 0; 0 +1 0; 0 0 -1 | +1/2 0 +0.25)",
+        "-1 0 0 +1/2 +0 +1 +0 0 0 0 -1 +1/4",
+        "[ + 1/2 - x , y , - z + 1/4 ]",
     ] {
         assert_eq!(op(s), want, "{s}");
     }
+    // Triplet coefficients: exact integers only (no tolerance, unlike the
+    // numeric forms), summed over repeated terms, entries up to 1000 as in
+    // the matrix form; a '*' needs a variable after it.
+    assert_eq!(op("x,1000x-y,z"), op("1 0 0 0 1000 -1 0 0 0 0 1 0"));
+    assert_eq!(op("x,600x+400x-y,z"), op("x,1000x-y,z"));
+    assert_eq!(op("x,y,1.0z"), SymOp::IDENTITY);
+    for bad in [
+        "x,1001x-y,z",
+        "x,600x+401x-y,z",
+        "x,y,1.0000001z",
+        "x,y,0.9999999z",
+    ] {
+        assert!(
+            matches!(
+                SymOp::parse(bad),
+                Err(SymmetryError::NonIntegerRotation { .. })
+            ),
+            "{bad}: {:?}",
+            SymOp::parse(bad)
+        );
+    }
+    for bad in ["x,y,z+1/2*", "x,y,2*", "x,y,z*1/2"] {
+        assert!(
+            matches!(SymOp::parse(bad), Err(SymmetryError::Syntax { .. })),
+            "{bad}: {:?}",
+            SymOp::parse(bad)
+        );
+    }
+    // Numerators up to 10⁹ are read, so 10⁹/10⁹ is 1; one more is too long.
+    assert_eq!(op("x,y,z+1000000000/1000000000"), op("x,y,z+1"));
+    assert_eq!(
+        op("1000000000/1000000000 0 0 0 0 1 0 0 0 0 1 0"),
+        SymOp::IDENTITY
+    );
+    assert!(matches!(
+        SymOp::parse("x,y,z+1000000001/1000000001"),
+        Err(SymmetryError::Syntax { position: 6, .. })
+    ));
 }
 
 #[test]
@@ -1020,6 +1080,73 @@ fn decimal_tolerances_at_their_edges() {
     );
 }
 
+/// The text forms keep the bounds of the numeric constructors: a
+/// rotation entry that is not an integer is refused in the `(R|t)` form as
+/// in the Seitz form (not rounded to the nearest integer), and a decimal
+/// translation is read exactly when `try_from_seitz` reads the same value,
+/// at the edge of its 10⁹ 24ths too.
+#[test]
+fn text_and_numeric_forms_share_their_bounds() {
+    for r in ["0.6", "1.4", "-0.5", "1.5", "-1.0002"] {
+        for s in [
+            format!("({r} 0 0; 0 1 0; 0 0 1 | 0 0 0)"),
+            format!("{r} 0 0 0 0 1 0 0 0 0 1 0"),
+        ] {
+            assert!(
+                matches!(
+                    SymOp::parse(&s),
+                    Err(SymmetryError::NonIntegerRotation { .. })
+                ),
+                "{s}: {:?}",
+                SymOp::parse(&s)
+            );
+        }
+    }
+    // Decimals past the fifteenth are skipped: a long tail reads as the
+    // number's first fifteen decimals (24ths counted here by hand).
+    for (s, z) in [
+        ("x,y,z+0.33333333333333333333333333", 8),
+        ("x,y,z+0.125000000000000999999999999", 3),
+        ("x,y,z+1000.1250000000000001", 24_003),
+        ("x,y,z-2.7500000000000000000000001", -66),
+    ] {
+        assert_eq!(op(s).translation_24ths(), [0, 0, z], "{s}");
+    }
+    let seitz_z = |t: f64| {
+        SymOp::try_from_seitz([
+            [1.0, 0.0, 0.0, 0.0],
+            [0.0, 1.0, 0.0, 0.0],
+            [0.0, 0.0, 1.0, t],
+            [0.0, 0.0, 0.0, 1.0],
+        ])
+    };
+    for (text, twenty_fourths) in [
+        ("41666666.625", Some(999_999_999)),
+        ("41666666.6249", Some(999_999_999)),
+        ("41666666.6666667", None),
+        ("41666666.66662", None),
+        ("41666666.7083333", None),
+    ] {
+        let v: f64 = text.parse().unwrap();
+        let reference = seitz_z(v).ok().map(|o| o.translation_24ths()[2]);
+        assert_eq!(reference, twenty_fourths, "try_from_seitz({text})");
+        for s in [
+            format!("x,y,z+{text}"),
+            format!("(x,y,z | 0 0 {text})"),
+            format!("1 0 0 0 0 1 0 0 0 0 1 {text}"),
+        ] {
+            let got = SymOp::parse(&s).map(|o| o.translation_24ths()[2]);
+            match twenty_fourths {
+                Some(n) => assert_eq!(got, Ok(n), "{s}"),
+                None => assert!(
+                    matches!(got, Err(SymmetryError::Translation { .. })),
+                    "{s}: {got:?}"
+                ),
+            }
+        }
+    }
+}
+
 #[test]
 fn trivial_and_empty_groups() {
     let g = SymOpGroup::<192>::trivial();
@@ -1116,6 +1243,18 @@ fn operator_and_group_errors_say_what_is_wrong() {
         text(SymOp::parse("x+y,y,z").unwrap_err()),
         "rotation part (trace 3, determinant 1) has infinite order; it is not a crystallographic rotation"
     );
+    // A missing denominator and a zero one are told apart, each at the
+    // byte where the denominator should be.
+    let syntax = |s: &str| match SymOp::parse(s) {
+        Err(SymmetryError::Syntax { position, reason }) => (position, reason),
+        other => panic!("{s}: {other:?}"),
+    };
+    assert_eq!(syntax("x,y,z+1/"), (8, "expected a denominator after '/'"));
+    assert_eq!(
+        syntax("x,y,z+1/ q"),
+        (9, "expected a denominator after '/'")
+    );
+    assert_eq!(syntax("x,y,z+1/0"), (8, "zero denominator"));
     assert!(text(SymmetryError::NonIntegerRotation { value: 0.5 })
         .starts_with("rotation part entry 0.5 is not an integer"));
     assert_eq!(
@@ -1146,6 +1285,21 @@ fn operator_and_group_errors_say_what_is_wrong() {
         tolerance: 1e-6
     })
     .contains("deviates from orthogonal by 5e-1 (tolerance 1e-6)"));
+}
+
+/// A point on a lattice plane (an integer fractional coordinate, exact
+/// here: a power-of-two edge along x) moves by minus that integer, so it
+/// lands on the face at 0, not at 1.
+#[test]
+fn points_on_lattice_planes_land_on_the_cell_face_at_zero() {
+    let cell = UnitCell::try_new(8.0, 16.0, 32.0, 90.0, 90.0, 90.0).unwrap();
+    for k in -3i32..=3 {
+        let p = Vec3::new(8.0 * f64::from(k), 0.0, 0.0);
+        let n = cell.lattice_translation_into_cell(p).unwrap();
+        assert_eq!(n, Vec3::new(-f64::from(k), 0.0, 0.0), "{k}");
+        let f = cell.to_fractional(p + cell.shift_into_cell(p).unwrap());
+        assert_eq!(f, Vec3::ZERO, "{k}");
+    }
 }
 
 #[test]
@@ -1305,10 +1459,23 @@ fn syntax_positions_count_brackets_and_leading_spaces() {
         "  {x,y,z | 0,0,q}",
         "   (1 0 0; 0 1 0; 0 0 1 | 0 0 q)",
         "  [x,y,q]",
+        "  x,y,q",
+        "   1 0 0 0 0 1 0 0 0 0 1 q",
+        " -x,y,-z | 0,0,q",
     ] {
         match SymOp::parse(s) {
             Err(SymmetryError::Syntax { position, .. }) => {
                 assert_eq!(position, s.find('q').unwrap(), "{s}");
+            }
+            other => panic!("{s}: {other:?}"),
+        }
+    }
+    // Too few translation numbers: reported just after the '|'.
+    for s in ["(1 0 0; 0 1 0; 0 0 1 | 0 0)", "  {-x,y,-z | 1/2}", "x,y,z|"] {
+        match SymOp::parse(s) {
+            Err(SymmetryError::Syntax { position, reason }) => {
+                assert_eq!(position, s.find('|').unwrap() + 1, "{s}");
+                assert!(reason.contains("three translation numbers"), "{s}");
             }
             other => panic!("{s}: {other:?}"),
         }
