@@ -1112,6 +1112,28 @@ fn text_and_numeric_forms_share_their_bounds() {
     ] {
         assert_eq!(op(s).translation_24ths(), [0, 0, z], "{s}");
     }
+    // A long integer part with a long tail: the decimals that count
+    // shrink so the exact sum fits (it overflowed: a panic in debug, a
+    // wrapped value in the error in release).
+    for (s, z) in [
+        ("x,y,z+100000.500000000000000001", 2_400_012),
+        ("x,y,z-1000000.25000000000000000001", -24_000_006),
+        ("x,y,z+41666666.6250000000000000001", 999_999_999),
+    ] {
+        assert_eq!(op(s).translation_24ths(), [0, 0, z], "{s}");
+    }
+    for s in [
+        "x,y,z+100000.123456789012345",
+        "x,y,z+999999999.123456789012345",
+    ] {
+        let want: f64 = s[6..].parse().unwrap();
+        match SymOp::parse(s) {
+            Err(SymmetryError::Translation { value }) => {
+                assert!((value - want).abs() < 1e-6 * want, "{s}: {value}");
+            }
+            other => panic!("{s}: {other:?}"),
+        }
+    }
     let seitz_z = |t: f64| {
         SymOp::try_from_seitz([
             [1.0, 0.0, 0.0, 0.0],

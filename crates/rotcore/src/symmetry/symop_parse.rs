@@ -98,14 +98,24 @@ impl<'a> Cursor<'a> {
         } else {
             self.digits().ok_or(too_long)?.0
         };
+        if int > 1_000_000_000 {
+            return Err(too_long);
+        }
         let mut exact = Fraction::from_integer(int);
         let decimal = self.peek() == Some(b'.');
         if decimal {
             self.i += 1;
-            // Up to 15 decimals count; further digits are below any
-            // tolerance that matters here.
+            // Up to 15 decimals count, fewer after a long integer part
+            // (int · 10ⁿ within 10¹⁷, so the sum below, and it times 24,
+            // fit an i64); further digits are below any tolerance that
+            // matters here.
             let start = self.i;
-            while self.peek().is_some_and(|c| c.is_ascii_digit()) && self.i - start < 15 {
+            let mut most = 15;
+            while int.saturating_mul(10_i64.pow(most)) > 100_000_000_000_000_000 {
+                most -= 1;
+            }
+            while self.peek().is_some_and(|c| c.is_ascii_digit()) && self.i - start < most as usize
+            {
                 self.i += 1;
             }
             let (frac, n) = Cursor::new(
@@ -136,9 +146,6 @@ impl<'a> Cursor<'a> {
             } else {
                 self.i = save;
             }
-        }
-        if int > 1_000_000_000 {
-            return Err(too_long);
         }
         Ok(Some(Number {
             exact,
