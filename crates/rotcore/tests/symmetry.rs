@@ -1503,3 +1503,83 @@ fn syntax_positions_count_brackets_and_leading_spaces() {
         }
     }
 }
+
+#[test]
+fn fractional_ops_hold_their_bounds_at_the_edges() {
+    // O⁻¹ M O entries are read as integers up to 1000 in size, inclusive
+    // (then judged as an operator's rotation), and O⁻¹ t as up to 10⁹
+    // 24ths, inclusive; past either the error names the value read.
+    let cell = UnitCell::try_new(40.0f64, 50.0, 60.0, 90.0, 90.0, 90.0).unwrap();
+    let identity = [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]];
+    let with_entry = |e: f64| {
+        let mut m = identity;
+        m[0][1] = e * 40.0 / 50.0; // (O⁻¹ M O)₀₁ = e
+        cell.fractional_op(&rotcore::Matrix3::from_rows(m), Vec3::new(0.0, 0.0, 0.0))
+    };
+    // 1000 is read: the shear it makes has infinite order, as the integer
+    // constructor says of the same matrix.
+    let shear = [[1, 1000, 0], [0, 1, 0], [0, 0, 1]];
+    assert_eq!(
+        with_entry(1000.0).unwrap_err(),
+        SymOp::try_from_parts(shear, [0, 0, 0]).unwrap_err()
+    );
+    match with_entry(1001.0) {
+        Err(SymmetryError::NonIntegerRotation { value }) => {
+            assert!((value - 1001.0).abs() < 1e-9, "{value}");
+        }
+        other => panic!("{other:?}"),
+    }
+    let with_24ths = |k: f64| {
+        let m = rotcore::Matrix3::from_rows(identity);
+        cell.fractional_op(&m, Vec3::new(0.0, 0.0, k / 24.0 * 60.0))
+    };
+    assert_eq!(
+        with_24ths(1e9).unwrap().translation_24ths(),
+        [0, 0, 1_000_000_000]
+    );
+    for k in [1e9 + 1.0, 3e9, -3e9] {
+        match with_24ths(k) {
+            Err(SymmetryError::Translation { value }) => {
+                assert!(
+                    (value - k / 24.0).abs() < 1e-6 * value.abs(),
+                    "{k}: {value}"
+                );
+            }
+            other => panic!("{k}: {other:?}"),
+        }
+    }
+}
+
+#[test]
+fn a_copy_is_shifted_by_its_centroid_into_the_cell() {
+    // The shift is the lattice translation that takes the centroid of the
+    // moved points (computed here point by point) into [0, 1)³; no points,
+    // no shift.
+    let cell = UnitCell::try_new(31.2f64, 41.7, 52.3, 77.1, 83.4, 69.9).unwrap();
+    let co = cell.cartesian_op(&op("-x,-y,-z+1")).unwrap();
+    let pts: Vec<Vec3<f64>> = [
+        [70.0, -90.0, 130.0],
+        [75.5, -88.0, 128.0],
+        [68.0, -95.5, 141.0],
+        [80.25, -70.0, 120.5],
+        [66.0, -99.0, 133.0],
+    ]
+    .iter()
+    .map(|p| Vec3::new(p[0], p[1], p[2]))
+    .collect();
+    let moved: Vec<Vec3<f64>> = pts.iter().map(|p| co.transform_point(*p)).collect();
+    let n = moved.len() as f64;
+    let centroid = moved.iter().fold(Vec3::new(0.0, 0.0, 0.0), |s, p| s + *p) * (1.0 / n);
+    let shift = cell.shift_copy_into_cell(&co, pts.iter().copied()).unwrap();
+    let f = cell.to_fractional(centroid + shift);
+    for k in 0..3 {
+        assert!((0.0..1.0).contains(&f[k]), "{f:?}");
+    }
+    // The shift is a lattice translation, and not the zero one here.
+    let s = cell.to_fractional(shift);
+    for k in 0..3 {
+        assert!((s[k] - s[k].round()).abs() < 1e-9, "{s:?}");
+    }
+    assert!(s.norm() > 0.5, "{s:?}");
+    assert!(cell.shift_copy_into_cell(&co, std::iter::empty()).is_none());
+}
