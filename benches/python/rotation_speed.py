@@ -8,7 +8,9 @@
 Both libraries run in this one process, interleaved: each round times
 every operation once with rot and once with scipy (alternating which goes
 first), and the table reports the median over rounds of each time and the
-ratio scipy time / rot time (> 1: rot is faster). Prints a Markdown table.
+ratio scipy time / rot time (> 1: rot is faster). Before the timed pair,
+each operation runs once untimed in both libraries, so neither pays for
+the heap the previous operation left. Prints a Markdown table.
 OPENBLAS_NUM_THREADS defaults to 1 (see below). `--clock cpu` times the
 process's CPU time (all its threads) instead of the wall clock: the work
 each call does, blind to waiting for a core on a busy machine (with
@@ -71,6 +73,13 @@ def main():
     for k in range(args.rounds):
         for name, (f_rot, f_sp) in table.items():
             order = [(0, f_rot), (1, f_sp)] if k % 2 == 0 else [(1, f_sp), (0, f_rot)]
+            # One untimed call of each first, so the heap is this
+            # operation's: the one before may have handed memory back to
+            # the system (scipy's from_euler does), and the next large
+            # allocation, whichever library makes it, then pays for fresh
+            # pages (115 page faults for as_quat's 32 MB after it).
+            for _, f in order:
+                f()
             for which, f in order:
                 t = clock()
                 f()
