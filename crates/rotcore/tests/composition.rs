@@ -335,3 +335,58 @@ fn composition_half_turn_threshold_is_scaled_at_its_edge() {
         GibbsComposition::Finite(_)
     ));
 }
+
+/// exp of the 4×4 twist matrix [[ [ω]×, v ], [0, 0]] as its Taylor series
+/// Σ Mᵏ/k! (60 terms): the translation column, independent of the closed
+/// form's coefficients.
+fn twist_exp_series(w: [f64; 3], v: [f64; 3]) -> [f64; 3] {
+    let m = [
+        [0.0, -w[2], w[1], v[0]],
+        [w[2], 0.0, -w[0], v[1]],
+        [-w[1], w[0], 0.0, v[2]],
+        [0.0, 0.0, 0.0, 0.0],
+    ];
+    let mut term = [[0.0; 4]; 4];
+    for (i, row) in term.iter_mut().enumerate() {
+        row[i] = 1.0;
+    }
+    let mut sum = term;
+    for k in 1..60 {
+        let mut next = [[0.0; 4]; 4];
+        for i in 0..4 {
+            for j in 0..4 {
+                next[i][j] = (0..4).map(|l| term[i][l] * m[l][j]).sum::<f64>() / f64::from(k);
+            }
+        }
+        term = next;
+        for i in 0..4 {
+            for j in 0..4 {
+                sum[i][j] += term[i][j];
+            }
+        }
+    }
+    [sum[0][3], sum[1][3], sum[2][3]]
+}
+
+#[test]
+fn the_twist_exponential_is_the_matrix_exponential() {
+    // At and near zero, either side of the closed form's switch to its
+    // series at θ = 1/4, and at large angles; a pure translation is itself.
+    let axis = [0.36, -0.48, 0.8];
+    let v = [0.7, -1.3, 2.1];
+    for theta in [
+        0.0, 1e-8, 1e-3, 0.1, 0.2, 0.2499, 0.25, 0.2501, 0.5, 1.0, 2.5,
+    ] {
+        let w = axis.map(|a| a * theta);
+        let got = RigidTransform::exp(vec3::<f64>(w), vec3::<f64>(v)).translation;
+        let want = twist_exp_series(w, v);
+        for k in 0..3 {
+            assert!(
+                (got[k] - want[k]).abs() < 1e-14 * 4.0,
+                "θ = {theta}: {got:?} against {want:?}"
+            );
+        }
+    }
+    let pure = RigidTransform::exp(Vec3::new(0.0, 0.0, 0.0), vec3::<f64>(v));
+    assert_eq!(pure.translation, vec3::<f64>(v));
+}

@@ -389,10 +389,27 @@ mod serde_tests {
             "mixed case",
             serde_json::from_str::<EulerAngleSpec>(r#""ZyX""#).map(drop),
         );
-        refuse(
+        let e = refuse(
             "bad frame",
             serde_json::from_str::<EulerFrame>(r#""sideways""#).map(drop),
         );
+        // The message says what was expected.
+        assert!(e.contains("\"extrinsic\" or \"intrinsic\""), "{e}");
+        // So does the message for a value of the wrong type.
+        let e = refuse(
+            "frame of the wrong type",
+            serde_json::from_str::<EulerFrame>("3").map(drop),
+        );
+        assert!(e.contains("\"extrinsic\" or \"intrinsic\""), "{e}");
+        // Both frames read back as written.
+        for f in [EulerFrame::Extrinsic, EulerFrame::Intrinsic] {
+            let text = serde_json::to_string(&f).unwrap();
+            assert_eq!(
+                serde_json::from_str::<EulerFrame>(&text).unwrap(),
+                f,
+                "{text}"
+            );
+        }
         refuse(
             "bad rigid rotation",
             serde_json::from_str::<RigidTransform<f64>>(
