@@ -460,34 +460,9 @@ fn screw<T: Real>(w: [f64; 3], v: [f64; 3], t: f64) -> Result<(), TestCaseError>
     );
     // exp agrees with the f64 matrix exponential of the 4×4 twist (series).
     let (w64, v64) = (w.cast::<f64>(), v.cast::<f64>());
-    let mut term = [[0.0f64; 4]; 4];
-    let xi = [
-        [0.0, -w64.z, w64.y, v64.x],
-        [w64.z, 0.0, -w64.x, v64.y],
-        [-w64.y, w64.x, 0.0, v64.z],
-        [0.0, 0.0, 0.0, 0.0],
-    ];
-    let mut sum = [[0.0f64; 4]; 4];
-    for i in 0..4 {
-        term[i][i] = 1.0;
-        sum[i][i] = 1.0;
-    }
-    for n in 1..60 {
-        let mut next = [[0.0f64; 4]; 4];
-        for i in 0..4 {
-            for j in 0..4 {
-                next[i][j] = (0..4).map(|k| term[i][k] * xi[k][j]).sum::<f64>() / f64::from(n);
-            }
-        }
-        term = next;
-        for i in 0..4 {
-            for j in 0..4 {
-                sum[i][j] += term[i][j];
-            }
-        }
-    }
+    let want = twist_exp_series(w64.to_array(), v64.to_array());
     let tr = x.translation.cast::<f64>();
-    prop_assert!((tr - Vec3::new(sum[0][3], sum[1][3], sum[2][3])).max_abs() <= tol * 4.0);
+    prop_assert!((tr - Vec3::new(want[0], want[1], want[2])).max_abs() <= tol * 4.0);
     // Screw interpolation: ends exact, constant twist in between.
     let a = RigidTransform::new(
         Quaternion::exp(vec3::<T>([0.3, 0.1, -0.2])),

@@ -83,3 +83,35 @@ macro_rules! both {
         $f::<f64>($($a),*)?;
     }};
 }
+
+/// exp of the 4×4 twist matrix [[ [ω]×, v ], [0, 0]] as its Taylor series
+/// Σ Mᵏ/k! (60 terms): the translation column, independent of the closed
+/// form's coefficients.
+pub fn twist_exp_series(w: [f64; 3], v: [f64; 3]) -> [f64; 3] {
+    let m = [
+        [0.0, -w[2], w[1], v[0]],
+        [w[2], 0.0, -w[0], v[1]],
+        [-w[1], w[0], 0.0, v[2]],
+        [0.0, 0.0, 0.0, 0.0],
+    ];
+    let mut term = [[0.0; 4]; 4];
+    for (i, row) in term.iter_mut().enumerate() {
+        row[i] = 1.0;
+    }
+    let mut sum = term;
+    for k in 1..60 {
+        let mut next = [[0.0; 4]; 4];
+        for i in 0..4 {
+            for j in 0..4 {
+                next[i][j] = (0..4).map(|l| term[i][l] * m[l][j]).sum::<f64>() / f64::from(k);
+            }
+        }
+        term = next;
+        for i in 0..4 {
+            for j in 0..4 {
+                sum[i][j] += term[i][j];
+            }
+        }
+    }
+    [sum[0][3], sum[1][3], sum[2][3]]
+}
