@@ -265,15 +265,9 @@ mod tests {
         // of 16 atoms in order, added in f64) to the last bits, and the f64
         // product of the stored values within the rounding model (16 ε32
         // Σ|x||y| an element).
-        let mut x = 0x2545_f491_4f6c_dd1du64;
-        let mut next = move || {
-            x ^= x << 13;
-            x ^= x >> 7;
-            x ^= x << 17;
-            #[allow(clippy::cast_precision_loss)]
-            let u = (x >> 40) as f32 / (1u32 << 24) as f32;
-            u
-        };
+        let mut rng = testkit::SplitMix64(0x2545_f491_4f6c_dd1d);
+        #[allow(clippy::cast_possible_truncation)]
+        let mut next = move || rng.next_f64() as f32;
         for (atoms, weighted) in [
             (1, false),
             (15, true),

@@ -228,15 +228,8 @@ mod tests {
     fn four_lanes_give_rotcores_bits() {
         // Correlations of random sets (good, poor and near-perfect fits,
         // a trivial one, a NaN): every lane equals rotcore's scalar msd.
-        let mut x = 0x9e37_79b9_7f4a_7c15u64;
-        let mut next = || {
-            x ^= x << 13;
-            x ^= x >> 7;
-            x ^= x << 17;
-            #[allow(clippy::cast_precision_loss)]
-            let u = (x >> 11) as f64 / (1u64 << 53) as f64;
-            2.0 * u - 1.0
-        };
+        let mut rng = testkit::SplitMix64(0x9e37_79b9_7f4a_7c15);
+        let mut next = || rng.unit();
         let mut corrs = Vec::new();
         for k in 0..203 {
             let scale = [1.0, 1e3, 1e-3][k % 3];
