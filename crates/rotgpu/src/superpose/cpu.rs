@@ -263,7 +263,7 @@ mod avx2 {
     /// The eight f32 lanes of `v` added into the f64 `l`.
     #[inline]
     #[target_feature(enable = "avx2,fma")]
-    fn add_lanes(l: &mut [f64; 8], v: __m256) {
+    pub(super) fn add_lanes(l: &mut [f64; 8], v: __m256) {
         let lo = _mm256_cvtps_pd(_mm256_castps256_ps128(v));
         let hi = _mm256_cvtps_pd(_mm256_extractf128_ps::<1>(v));
         // SAFETY: `l` is eight f64s: two unaligned loads and stores of four.

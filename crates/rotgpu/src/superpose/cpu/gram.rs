@@ -204,9 +204,7 @@ unsafe fn centre_frame(
 #[target_feature(enable = "avx2,fma")]
 unsafe fn tile(a: &[f32], b: &[f32], len: usize, c: &mut [f64; MR * NR]) {
     use core::arch::x86_64::{
-        _mm256_add_pd, _mm256_broadcast_ss, _mm256_castps256_ps128, _mm256_cvtps_pd,
-        _mm256_extractf128_ps, _mm256_fmadd_ps, _mm256_loadu_pd, _mm256_loadu_ps,
-        _mm256_setzero_ps, _mm256_storeu_pd,
+        _mm256_broadcast_ss, _mm256_fmadd_ps, _mm256_loadu_ps, _mm256_setzero_ps,
     };
     debug_assert!(len > 0 && a.len() >= NR * (len - 1) + MR && b.len() >= NR * len);
     let (pa, pb) = (a.as_ptr(), b.as_ptr());
@@ -229,25 +227,17 @@ unsafe fn tile(a: &[f32], b: &[f32], len: usize, c: &mut [f64; MR * NR]) {
                 acc[2 * i + 1] = _mm256_fmadd_ps(x, b1, acc[2 * i + 1]);
             }
         }
-        for (j, v) in acc.iter().enumerate() {
-            let lo = _mm256_cvtps_pd(_mm256_castps256_ps128(*v));
-            let hi = _mm256_cvtps_pd(_mm256_extractf128_ps::<1>(*v));
-            let out = &mut c[8 * j..8 * j + 8];
-            // SAFETY: `out` is eight f64s, the two unaligned stores' span.
-            unsafe {
-                let p = out.as_mut_ptr();
-                _mm256_storeu_pd(p, _mm256_add_pd(_mm256_loadu_pd(p), lo));
-                _mm256_storeu_pd(p.add(4), _mm256_add_pd(_mm256_loadu_pd(p.add(4)), hi));
-            }
+        for (l, v) in c.as_chunks_mut::<8>().0.iter_mut().zip(&acc) {
+            super::avx2::add_lanes(l, *v);
         }
         k = end;
     }
 }
 
-/// No vector kernel off x86-64 ([`Panels::new`] returns `None` there).
+/// No vector kernel off x86-64 ([`Panels::stack`] returns `None` there).
 #[cfg(not(target_arch = "x86_64"))]
 unsafe fn tile(_: &[f32], _: &[f32], _: usize, _: &mut [f64; MR * NR]) {
-    unreachable!("Panels::new needs AVX2 and FMA")
+    unreachable!("Panels::stack needs AVX2 and FMA")
 }
 
 #[cfg(test)]

@@ -6,7 +6,7 @@
 //! — a trivial pair, a Newton step that is not finite or that does not
 //! settle — takes rotcore's scalar path (its Jacobi fallback).
 
-use core::ops::{Add, Div, Mul, Neg, Sub};
+use core::ops::{Add, Mul, Neg, Sub};
 use rotcore::Correlation;
 
 /// Pairs a step.
@@ -18,17 +18,11 @@ const NEWTON_STEPS: usize = 24;
 #[derive(Clone, Copy)]
 struct V([f64; LANES]);
 
-/// The arithmetic the quartic needs, on one value or on four lanes.
+/// The arithmetic the quartic needs, on four lanes.
 trait Lane:
     Copy + Add<Output = Self> + Sub<Output = Self> + Mul<Output = Self> + Neg<Output = Self>
 {
     fn splat(x: f64) -> Self;
-}
-
-impl Lane for f64 {
-    fn splat(x: f64) -> Self {
-        x
-    }
 }
 
 impl Lane for V {
@@ -52,7 +46,6 @@ macro_rules! lanewise {
 lanewise!(Add, add, +);
 lanewise!(Sub, sub, -);
 lanewise!(Mul, mul, *);
-lanewise!(Div, div, /);
 
 impl Neg for V {
     type Output = Self;
@@ -253,10 +246,13 @@ mod tests {
             .flat_map(newton4)
             .filter(Option::is_some)
             .count();
-        assert!(
-            settled >= 190,
-            "{settled} of 200 lanes settled by the vector Newton"
-        );
+        // (No vector Newton without AVX2 and FMA: every lane falls back.)
+        if super::super::avx2_fma() {
+            assert!(
+                settled >= 190,
+                "{settled} of 200 lanes settled by the vector Newton"
+            );
+        }
         let got = msds(&corrs);
         for (c, g) in corrs.iter().zip(&got) {
             let want = c.msd().0;
