@@ -714,10 +714,7 @@ pub fn determined<P: Point3>(
     }
     // Sums that are not finite: a NaN or an infinity is named, not read
     // as a line (the scan runs only on this path).
-    if let Some(index) = points
-        .iter()
-        .position(|p| !p.xyz().iter().all(|c| c.is_finite()))
-    {
+    if let Some(index) = first_non_finite(points) {
         return Err(SuperposeError::NonFinite {
             what: "points",
             index,
@@ -846,14 +843,17 @@ fn check_lengths<P: Point3>(moving: &[P], fixed: &[P]) -> Result<(), SuperposeEr
 /// Every coordinate finite (the first bad one named, moving set first).
 fn check_finite<P: Point3>(moving: &[P], fixed: &[P]) -> Result<(), SuperposeError> {
     for (what, set) in [("moving", moving), ("fixed", fixed)] {
-        if let Some(index) = set
-            .iter()
-            .position(|p| !p.xyz().iter().all(|c| c.is_finite()))
-        {
+        if let Some(index) = first_non_finite(set) {
             return Err(SuperposeError::NonFinite { what, index });
         }
     }
     Ok(())
+}
+
+/// The index of the first point with a NaN or infinite coordinate.
+fn first_non_finite<P: Point3>(set: &[P]) -> Option<usize> {
+    set.iter()
+        .position(|p| !p.xyz().iter().all(|c| c.is_finite()))
 }
 
 /// One weight a pair, each finite and ≥ 0.
