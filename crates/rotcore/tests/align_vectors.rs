@@ -178,3 +178,65 @@ fn align_errors_say_what_is_wrong() {
         "at most one weight may be infinite (the primary vector)"
     );
 }
+
+/// `mean(w) · H⁻¹` with `H = Σ wᵢ (I − âᵢ âᵢᵀ)`, the Hessian of the cost at an
+/// exact fit, written out here (independently of the solver's `tr(S) I − sym(S)`).
+fn exact_fit_hessian(a: &[Vec3<f64>], w: &[f64]) -> Matrix3<f64> {
+    let mut h = Matrix3::from_rows([[0.0; 3]; 3]);
+    for (a, w) in a.iter().zip(w) {
+        let u = a.try_normalize().unwrap().to_array();
+        for i in 0..3 {
+            for j in 0..3 {
+                h.m[i][j] += w * (f64::from(u8::from(i == j)) - u[i] * u[j]);
+            }
+        }
+    }
+    h
+}
+
+/// The sensitivity matrix is `mean(w) · H⁻¹`, and H and `mean(w)` scale
+/// alike with the weights, so scaling every weight changes neither the
+/// matrix nor whether it exists: directions that span space have one at any
+/// scale, directions within 1e-8 rad of one line have none at any scale.
+#[test]
+fn sensitivity_is_unchanged_by_the_scale_of_the_weights() {
+    let c = Quaternion::exp(Vec3::new(0.3, -0.2, 0.5));
+    let spread = |e: f64| {
+        let b = [
+            Vec3::Z,
+            Vec3::new(e, 0.0, 1.0),
+            Vec3::new(0.0, e, 1.0),
+            Vec3::new(-e, -e, 1.0),
+        ];
+        let a: Vec<Vec3<f64>> = b.iter().map(|v| c.rotate(*v)).collect();
+        (a, b)
+    };
+    let w = [1.0, 2.0, 0.5, 1.5];
+    let mean_w = w.iter().sum::<f64>() / 4.0;
+    for e in [1.0, 1e-3] {
+        let (a, b) = spread(e);
+        let h = exact_fit_hessian(&a, &w);
+        let base = align_vectors(&a, &b, Some(&w)).unwrap().sensitivity;
+        let base = base.unwrap_or_else(|| panic!("spread {e}: directions span space"));
+        let prod = base.mul_mat(&h).scale(1.0 / mean_w);
+        // H's condition number grows as 1/e².
+        let tol = 1e-12 / (e * e);
+        assert!(
+            prod.max_abs_diff(&Matrix3::IDENTITY) < tol,
+            "spread {e}: {prod:?}"
+        );
+        for k in [1e-9, 1e-3, 1e3, 1e9] {
+            let wk = w.map(|w| w * k);
+            let s = align_vectors(&a, &b, Some(&wk)).unwrap().sensitivity;
+            let s = s.unwrap_or_else(|| panic!("spread {e}, weights × {k}: none"));
+            let scale = base.m.iter().flatten().fold(0.0f64, |m, x| m.max(x.abs()));
+            assert!(s.max_abs_diff(&base) < tol * scale, "spread {e}, × {k}");
+        }
+    }
+    let (a, b) = spread(1e-8);
+    for k in [1e-9, 1.0, 1e9] {
+        let wk = w.map(|w| w * k);
+        let s = align_vectors(&a, &b, Some(&wk)).unwrap().sensitivity;
+        assert!(s.is_none(), "a line's directions, weights × {k}: {s:?}");
+    }
+}
