@@ -57,6 +57,20 @@ def test_rmsd_matrix_on_cluster_matches_in_process(client, frames):
     np.testing.assert_allclose(got, rot.rmsd_matrix(frames), atol=1e-4)
 
 
+def test_rmsd_matrix_graph_builds_without_warnings(frames):
+    # Ten frame chunks make 100 blocks: dask's chunk alignment warned
+    # "Increasing number of chunks by factor of 10" (a PerformanceWarning),
+    # although both operands are the same array, chunked alike.
+    import warnings
+
+    d = da.from_array(frames, chunks=(3, 200, 3))
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        m = rd.rmsd_matrix(d)
+    assert m.numblocks == (10, 10)
+    np.testing.assert_allclose(m.compute(scheduler="sync"), rot.rmsd_matrix(frames.astype(np.float64)), atol=1e-9)
+
+
 def test_reference_array_and_rechunk(client, frames):
     # Chunked along the points too: rechunked to whole frames.
     d = da.from_array(frames, chunks=(10, 50, 3))

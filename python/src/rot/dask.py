@@ -80,4 +80,7 @@ def rmsd_matrix(frames):
         "jab",
         dtype=np.float64,
         concatenate=True,
+        # Both operands are `frames`, chunked alike: nothing to align (and
+        # aligning warns that the i × j blocks outnumber the frame chunks).
+        align_arrays=False,
     )
