@@ -10,8 +10,8 @@
 #![allow(clippy::needless_range_loop)] // indices pair parts of one operator
 
 use rotcore::{
-    CrystalSystem, Element, Fraction, RotationType, Sense, SymOp, SymOpGroup, SymmetryError,
-    UnitCell, Vec3,
+    CartesianOp, CrystalSystem, Element, Fraction, RotationType, Sense, SymOp, SymOpGroup,
+    SymmetryError, UnitCell, Vec3,
 };
 
 struct Group {
@@ -1582,4 +1582,59 @@ fn a_copy_is_shifted_by_its_centroid_into_the_cell() {
     }
     assert!(s.norm() > 0.5, "{s:?}");
     assert!(cell.shift_copy_into_cell(&co, std::iter::empty()).is_none());
+}
+
+/// `to_rigid` moves rigid bodies only: a singular, scaled, sheared or NaN
+/// matrix is refused with its deviation max |MᵀM − I| (written out here),
+/// and a rotation off by the rounding of cell parameters is projected.
+#[test]
+fn to_rigid_refuses_what_is_no_isometry() {
+    let deviation = |m: [[f64; 3]; 3]| {
+        let mut d = 0.0f64;
+        for i in 0..3 {
+            for j in 0..3 {
+                let mtm: f64 = (0..3).map(|k| m[k][i] * m[k][j]).sum();
+                d = d.max((mtm - f64::from(u8::from(i == j))).abs());
+            }
+        }
+        d
+    };
+    let op = |m: [[f64; 3]; 3]| {
+        CartesianOp::from_rows(core::array::from_fn(|i| [m[i][0], m[i][1], m[i][2], 1.5]))
+    };
+    let refused = [
+        [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 0.0]],
+        [[2.0, 0.0, 0.0], [0.0, 2.0, 0.0], [0.0, 0.0, 2.0]],
+        [[1.0, 0.1, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]],
+        [[0.0, -1.0, 0.0], [1.0, 0.0, 0.0], [0.0, 0.0, 0.9]],
+    ];
+    for m in refused {
+        match op(m).to_rigid() {
+            Err(SymmetryError::NotIsometry {
+                deviation: d,
+                tolerance,
+            }) => {
+                assert_eq!(tolerance, 1e-3);
+                assert!((d - deviation(m)).abs() < 1e-15, "{m:?}: {d}");
+                assert!(d > tolerance);
+            }
+            other => panic!("{m:?}: {other:?}"),
+        }
+    }
+    let nan = [[f64::NAN, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]];
+    assert!(matches!(
+        op(nan).to_rigid(),
+        Err(SymmetryError::NotIsometry { .. })
+    ));
+    // Within the tolerance: a quarter turn about z read with 4 decimals.
+    let (c, s) = (1e-4, 1.0 - 1e-4);
+    let near = [[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]];
+    assert!(deviation(near) < 1e-3);
+    let rt = op(near).to_rigid().expect("an isometry to rounding");
+    let p = Vec3::new(1.0, 2.0, 3.0);
+    let want = Vec3::new(-2.0, 1.0, 3.0) + Vec3::new(1.5, 1.5, 1.5);
+    assert!((rt.transform_point(p) - want).norm() < 1e-3);
+    // An improper isometry is an isometry, but no rigid motion.
+    let mirror = [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, -1.0]];
+    assert_eq!(op(mirror).to_rigid(), Err(SymmetryError::Improper));
 }

@@ -94,14 +94,41 @@ impl<T: Real> CartesianOp<T> {
     /// the nearest rotation, removing the rounding of the cell parameters).
     ///
     /// # Errors
+    /// [`SymmetryError::NotIsometry`] when the matrix is not orthogonal to
+    /// [`UnitCell::isometry_tolerance`] (max |MᵀM − I|, as
+    /// [`UnitCell::cartesian_op`] checks): a singular, scaled or sheared
+    /// matrix moves no rigid body, and projecting it would hide that;
     /// [`SymmetryError::Improper`] for det = −1.
+    ///
+    /// ```
+    /// use rotcore::{CartesianOp, SymmetryError};
+    /// let flat = CartesianOp::from_rows([[1.0, 0.0, 0.0, 0.0], [0.0, 1.0, 0.0, 0.0], [0.0, 0.0, 0.0, 0.0]]);
+    /// assert!(matches!(flat.to_rigid(), Err(SymmetryError::NotIsometry { .. })));
+    /// ```
     pub fn to_rigid(&self) -> Result<RigidTransform<T>, SymmetryError> {
+        check_isometry(&self.matrix, UnitCell::<T>::isometry_tolerance())?;
         if self.matrix.determinant() < T::ZERO {
             return Err(SymmetryError::Improper);
         }
         let r = Rotation3::try_nearest(&self.matrix).map_err(|_| SymmetryError::Improper)?;
         Ok(RigidTransform::new(r.to_quaternion(), self.translation))
     }
+}
+
+/// `Ok` when max |MᵀM − I| ≤ `tolerance`, else
+/// [`SymmetryError::NotIsometry`] (NaN fails too).
+fn check_isometry<T: Real>(m: &Matrix3<T>, tolerance: T) -> Result<(), SymmetryError> {
+    let deviation = m.orthogonality_deviation();
+    if deviation
+        .partial_cmp(&tolerance)
+        .is_none_or(core::cmp::Ordering::is_gt)
+    {
+        return Err(SymmetryError::NotIsometry {
+            deviation: deviation.to_f64(),
+            tolerance: tolerance.to_f64(),
+        });
+    }
+    Ok(())
 }
 
 /// ⌊x⌋ from `round` (which [`Real`] has on both math back ends).
@@ -314,17 +341,7 @@ impl<T: Real> UnitCell<T> {
                 .map(|row| row.map(|e| T::from_f64(f64::from(e)))),
         );
         let matrix = self.o.mul_mat(&r).mul_mat(&self.o_inv);
-        let deviation = matrix.orthogonality_deviation();
-        // NaN fails too.
-        if deviation
-            .partial_cmp(&tolerance)
-            .is_none_or(core::cmp::Ordering::is_gt)
-        {
-            return Err(SymmetryError::NotIsometry {
-                deviation: deviation.to_f64(),
-                tolerance: tolerance.to_f64(),
-            });
-        }
+        check_isometry(&matrix, tolerance)?;
         let t = op.translation_f64().map(T::from_f64);
         Ok(CartesianOp {
             matrix,
