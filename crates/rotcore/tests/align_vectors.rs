@@ -240,3 +240,27 @@ fn sensitivity_is_unchanged_by_the_scale_of_the_weights() {
         assert!(s.is_none(), "a line's directions, weights × {k}: {s:?}");
     }
 }
+
+/// With the primary pair fixed, the turn about it is exact where one of its
+/// two sums vanishes exactly: a quarter turn (Σ cos = 0) and a half turn
+/// (Σ sin = 0, Σ cos < 0) about the primary direction.
+#[test]
+fn primary_vector_with_exact_quarter_and_half_turns() {
+    let w = [f64::INFINITY, 1.0];
+    for (b1, a1, angle) in [
+        (Vec3::X, Vec3::Y, core::f64::consts::FRAC_PI_2),
+        (Vec3::X, -Vec3::Y, -core::f64::consts::FRAC_PI_2),
+        (Vec3::X, -Vec3::X, core::f64::consts::PI),
+        (Vec3::X, Vec3::X, 0.0),
+    ] {
+        let fit = align_vectors(&[Vec3::Z, a1], &[Vec3::Z, b1], Some(&w)).unwrap();
+        let want = Quaternion::from_axis_angle_unchecked(Vec3::Z, angle);
+        assert!(
+            (fit.rotation.rotate(b1) - a1).max_abs() < 1e-15,
+            "{b1:?} → {a1:?}"
+        );
+        let diff = fit.rotation.to_matrix().max_abs_diff(&want.to_matrix());
+        assert!(diff < 1e-15, "{angle}: {:?}", fit.rotation);
+        assert!(fit.rssd < 1e-15);
+    }
+}
