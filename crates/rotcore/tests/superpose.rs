@@ -394,7 +394,8 @@ fn determined_refuses_fewer_than_three_points_and_lines_as_the_reference() {
                 collinear: false
             }
         );
-        assert!(e.to_string().starts_with(&format!("only {n} point")), "{e}");
+        let noun = if n == 1 { "point" } else { "points" };
+        assert!(e.to_string().starts_with(&format!("only {n} {noun}; ")), "{e}");
     }
     // Weights are checked as for a fit.
     let tri = [[0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [0.0, 1.0, 0.0]];
