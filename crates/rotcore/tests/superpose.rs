@@ -395,7 +395,10 @@ fn determined_refuses_fewer_than_three_points_and_lines_as_the_reference() {
             }
         );
         let noun = if n == 1 { "point" } else { "points" };
-        assert!(e.to_string().starts_with(&format!("only {n} {noun}; ")), "{e}");
+        assert!(
+            e.to_string().starts_with(&format!("only {n} {noun}; ")),
+            "{e}"
+        );
     }
     // Weights are checked as for a fit.
     let tri = [[0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [0.0, 1.0, 0.0]];
@@ -978,5 +981,32 @@ fn trimming_scales_with_the_units() {
             "×{scale}: kept {}",
             fit.count
         );
+    }
+}
+
+/// QCP's Newton iteration settles from G/2 at every scale of the
+/// coordinates (it does not fall back to the Jacobi solver), and its fit is
+/// the SVD reference's, relative to the scale.
+#[test]
+fn qcp_settles_at_every_scale() {
+    let mut rng = Rng(41);
+    for scale in [1e-6, 1e-3, 1.0, 1e3, 1e6] {
+        for n in [4, 25, 300] {
+            let q = rng.rotation();
+            let t = Vec3::from_array(rng.point(30.0));
+            let (moving, fixed) = make_pair(&mut rng, n, &q, t, 0.5);
+            let s = |p: &Vec<[f64; 3]>| -> Vec<[f64; 3]> {
+                p.iter().map(|x| x.map(|v| v * scale)).collect()
+            };
+            let (moving, fixed) = (s(&moving), s(&fixed));
+            let (r, _, rmsd) = kabsch(&moving, &fixed, None);
+            let fit = superpose(&moving, &fixed, None).unwrap();
+            assert_eq!(fit.solver, Solver::Qcp, "scale {scale}, n {n}");
+            assert!(
+                (fit.rmsd - rmsd).abs() < 1e-9 * scale,
+                "scale {scale}, n {n}"
+            );
+            assert!((to_nalgebra(&fit.transform.rotation) - r).abs().max() < 1e-9);
+        }
     }
 }
