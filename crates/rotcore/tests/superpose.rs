@@ -5,7 +5,7 @@
 
 use rotcore::{
     determined, rmsd_with, superpose, superpose_determined, superpose_trimmed, superposed_rmsd,
-    Correlation, Quaternion, RigidTransform, Solver, SuperposeError, Trim, Vec3,
+    Correlation, Point3, Quaternion, RigidTransform, Solver, SuperposeError, Trim, Vec3,
 };
 use testkit::nalgebra::{Matrix3 as NMatrix3, Vector3};
 use testkit::{kabsch, ref_rmsd, SplitMix64 as Rng};
@@ -1007,6 +1007,72 @@ fn qcp_settles_at_every_scale() {
                 "scale {scale}, n {n}"
             );
             assert!((to_nalgebra(&fit.transform.rotation) - r).abs().max() < 1e-9);
+        }
+    }
+}
+
+/// A caller's own point type: `Point3` with only `xyz`, so its coordinates
+/// are not known to be stored interleaved and the sums take the portable
+/// four-lane loop instead of the vector kernel.
+#[derive(Clone, Copy)]
+struct Atom {
+    _serial: u32,
+    pos: [f64; 3],
+}
+
+impl Point3 for Atom {
+    type Scalar = f64;
+    fn xyz(&self) -> [f64; 3] {
+        self.pos
+    }
+}
+
+/// Fits of a caller's point type (the portable sums) are the SVD
+/// reference's at every length (tails of the four-lane steps included) and
+/// far from the origin, weighted or not.
+#[test]
+fn own_point_types_fit_as_the_reference() {
+    let mut rng = Rng(43);
+    let atoms = |p: &[[f64; 3]]| -> Vec<Atom> {
+        p.iter()
+            .enumerate()
+            .map(|(i, &pos)| Atom {
+                _serial: i as u32,
+                pos,
+            })
+            .collect()
+    };
+    for n in (3..=13).chain([64, 3341]) {
+        for far in [0.0, 1e4] {
+            let q = rng.rotation();
+            let t = Vec3::from_array(rng.point(30.0));
+            let (mut moving, fixed) = make_pair(&mut rng, n, &q, t, 0.3);
+            let shift = rng.point(far);
+            for p in &mut moving {
+                *p = [p[0] + shift[0], p[1] + shift[1], p[2] + shift[2]];
+            }
+            let w: Vec<f64> = (0..n).map(|i| 0.5 + (i % 3) as f64).collect();
+            for weights in [None, Some(&w[..])] {
+                let (r, tr, rmsd) = kabsch(&moving, &fixed, weights);
+                let fit = superpose(&atoms(&moving), &atoms(&fixed), weights).unwrap();
+                let tol = 1e-9 * (1.0 + far);
+                assert!(
+                    (fit.rmsd - rmsd).abs() < tol,
+                    "n {n} far {far}: {} vs {rmsd}",
+                    fit.rmsd
+                );
+                assert!(
+                    (to_nalgebra(&fit.transform.rotation) - r).abs().max() < 1e-9,
+                    "n {n} far {far}"
+                );
+                let tt = fit.transform.translation;
+                assert!(
+                    (Vector3::new(tt.x, tt.y, tt.z) - tr).norm() < tol,
+                    "n {n} far {far}"
+                );
+                let fast = superposed_rmsd(&atoms(&moving), &atoms(&fixed), weights).unwrap();
+                assert!((fast - rmsd).abs() < tol, "n {n} far {far}");
+            }
         }
     }
 }
