@@ -41,8 +41,8 @@ mod wgsl {
             )
         };
     }
-    /// `transform_matrix` and `transform_ss` on resident packed f32 points
-    /// (a storage buffer).
+    /// `transform_matrix`, `transform_ss` and their `_grouped` twins on
+    /// resident packed f32 points (a storage buffer).
     pub const TRANSFORM: &str = shader!("transform_input_buffer.wgsl", "transform.wgsl");
     /// The same kernels on streamed chunks, read through a texture.
     pub const TRANSFORM_STREAM: &str = shader!("transform_input_texture.wgsl", "transform.wgsl");
@@ -89,8 +89,23 @@ impl Kernel {
 }
 
 /// Points one invocation of `transform.wgsl` moves (three vec4 loads hold
-/// four packed points).
+/// four packed points). Its plain entry points move whole quads: input and
+/// output hold a multiple of four points.
 const POINTS_PER_THREAD: usize = 4;
+
+/// The entry points of `transform.wgsl`, in pipeline order: index
+/// `kernel + 2 · grouped` ([`transform_pipeline`]).
+const TRANSFORM_ENTRIES: [&str; 4] = [
+    "transform_matrix",
+    "transform_ss",
+    "transform_matrix_grouped",
+    "transform_ss_grouped",
+];
+
+/// Index in [`TRANSFORM_ENTRIES`] of `kernel`, grouped or not.
+fn transform_pipeline(kernel: Kernel, grouped: bool) -> usize {
+    usize::from(kernel == Kernel::DiamondSS) + 2 * usize::from(grouped)
+}
 
 /// Bytes of one packed xyz f32 / f64 point.
 const POINT_BYTES: u64 = 12;
@@ -98,10 +113,10 @@ const POINT64_BYTES: u64 = 24;
 
 /// Every pipeline of the crate, compiled once.
 struct Pipelines {
-    /// `transform_matrix`, `transform_ss` on resident points.
-    stream: Shader<2>,
+    /// [`TRANSFORM_ENTRIES`] on resident points.
+    stream: Shader<4>,
     /// The same on streamed chunks, their input a texture.
-    stream_texture: Shader<2>,
+    stream_texture: Shader<4>,
     /// `transform_f64`, on devices with `SHADER_F64`.
     stream_f64: Option<Shader<1>>,
     blocks: Shader<1>,
@@ -119,14 +134,14 @@ impl Pipelines {
                 "transform.wgsl",
                 wgsl::TRANSFORM,
                 &stream_bindings,
-                ["transform_matrix", "transform_ss"],
+                TRANSFORM_ENTRIES,
             ),
             stream_texture: build_shader(
                 device,
                 "transform.wgsl (texture input)",
                 wgsl::TRANSFORM_STREAM,
                 &buffers::texture_input(stream_bindings.clone(), 2),
-                ["transform_matrix", "transform_ss"],
+                TRANSFORM_ENTRIES,
             ),
             stream_f64: device
                 .features()
@@ -546,7 +561,7 @@ fn record_dispatch(
 
 #[cfg(test)]
 mod tests {
-    use super::{wgsl, WORKGROUP_SIZE};
+    use super::{wgsl, TRANSFORM_ENTRIES, WORKGROUP_SIZE};
     use wgpu::naga;
 
     fn validate(source: &str, caps: naga::valid::Capabilities) -> Result<naga::Module, String> {
@@ -564,11 +579,8 @@ mod tests {
     fn shaders_validate_with_naga() {
         let none = naga::valid::Capabilities::empty();
         for (source, entries) in [
-            (wgsl::TRANSFORM, &["transform_matrix", "transform_ss"][..]),
-            (
-                wgsl::TRANSFORM_STREAM,
-                &["transform_matrix", "transform_ss"][..],
-            ),
+            (wgsl::TRANSFORM, &TRANSFORM_ENTRIES[..]),
+            (wgsl::TRANSFORM_STREAM, &TRANSFORM_ENTRIES[..]),
             (wgsl::BLOCKS, &["blocks"][..]),
             (wgsl::ALIGN, &["frame_sums"][..]),
             (wgsl::RMSD, &["pair_sums"][..]),

@@ -64,7 +64,7 @@ impl GpuContext {
         let bytes = checked_bytes("resident coordinates (bytes)", &[points.len()], POINT_BYTES)?;
         check_binding(&self.limits, "resident coordinates (bytes)", bytes)?;
         // A non-empty buffer even for no points (a binding must have a size).
-        // Padded to whole vec4s for `transform.wgsl`.
+        // Padded to whole quads of points for `transform.wgsl`.
         let points_buf = self.coords_buffer(bytes, None);
         if !points.is_empty() {
             self.queue
@@ -168,8 +168,9 @@ impl GpuContext {
 }
 
 impl GpuContext {
-    /// An output buffer for `bytes` of points, padded to whole vec4s (what
-    /// `transform.wgsl` binds): `reuse` when it has that size and usage.
+    /// An output buffer for `bytes` of points, padded to whole quads of
+    /// points (what `transform.wgsl` moves): `reuse` when it has that size
+    /// and usage.
     fn coords_buffer(&self, bytes: u64, reuse: Option<wgpu::Buffer>) -> wgpu::Buffer {
         let size = padded(bytes);
         reuse
@@ -180,7 +181,7 @@ impl GpuContext {
     /// One operator on `len` resident points through the stream kernel
     /// (`transform.wgsl`, matrix entry, four points an invocation), the
     /// same kernel and rounding as host points. `None` when `input` is not
-    /// padded to whole vec4s (a caller's buffer): use
+    /// padded to whole quads (a caller's buffer): use
     /// [`GpuContext::run_blocks`] then.
     fn run_one(
         &self,
@@ -243,11 +244,15 @@ impl GpuContext {
     }
 }
 
-/// `bytes` rounded up to whole vec4s (at least one).
+/// Bytes of four packed points (three vec4s): `transform.wgsl` moves whole
+/// quads.
+const QUAD_BYTES: u64 = 4 * POINT_BYTES;
+
+/// `bytes` rounded up to whole quads of points (at least one).
 const fn padded(bytes: u64) -> u64 {
-    let b = bytes.next_multiple_of(16);
+    let b = bytes.next_multiple_of(QUAD_BYTES);
     if b == 0 {
-        16
+        QUAD_BYTES
     } else {
         b
     }

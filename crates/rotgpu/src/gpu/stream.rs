@@ -10,7 +10,9 @@
 use super::buffers::{
     bind_resources, ChunkBuffers, ChunkPool, ShaderTransform, StreamParams, WORKGROUP_SIZE,
 };
-use super::{GpuContext, Kernel, POINT64_BYTES, POINTS_PER_THREAD, POINT_BYTES};
+use super::{
+    transform_pipeline, GpuContext, Kernel, POINT64_BYTES, POINTS_PER_THREAD, POINT_BYTES,
+};
 use crate::affine::{affine_rows, AffineRows};
 use crate::checks::{check_groups, check_len, ensemble_len};
 use crate::GpuError;
@@ -47,10 +49,10 @@ struct Path<'a> {
 }
 
 impl GpuContext {
-    fn path32(&self, kernel: Kernel) -> Path<'_> {
+    fn path32(&self, kernel: Kernel, grouped: bool) -> Path<'_> {
         let s = &self.pipelines.stream_texture;
         Path {
-            pipeline: &s.pipelines[usize::from(kernel == Kernel::DiamondSS)],
+            pipeline: &s.pipelines[transform_pipeline(kernel, grouped)],
             layout: &s.layout,
             pool: &self.pool,
             point_bytes: POINT_BYTES,
@@ -91,7 +93,7 @@ impl GpuContext {
     ) -> Result<(), GpuError> {
         check_len("output", input.len(), output.len())?;
         let packed = [shader_transform(t)];
-        let path = self.path32(kernel);
+        let path = self.path32(kernel, false);
         let chunks = chunked(input, output, path.chunk_points, 0);
         self.run(&path, bytemuck::cast_slice(&packed), &packed, chunks)
     }
@@ -116,7 +118,7 @@ impl GpuContext {
         if input.is_empty() {
             return Ok(());
         }
-        let path = self.path32(kernel);
+        let path = self.path32(kernel, false);
         let cp = path.chunk_points;
         let chunks = output
             .chunks_mut(input.len())
@@ -143,7 +145,7 @@ impl GpuContext {
         let rows: Vec<AffineRows> = transforms.iter().map(affine_rows).collect();
         let quats: Vec<[f64; 4]> = transforms.iter().map(|t| t.rotation.to_array()).collect();
         let packed = self.pack(&rows, Some(&quats))?;
-        let path = self.path32(kernel);
+        let path = self.path32(kernel, true);
         let cp = path.chunk_points;
         let chunks = input
             .chunks(cp)
@@ -256,7 +258,8 @@ impl GpuContext {
         }
         let (gx, gy) = self.dispatch_size(n, path.per_thread)?;
         // Capacity: this chunk rounded up to a workgroup (never above the
-        // chunk limit), so the vec4 loads of a last partial quad stay inside.
+        // chunk limit), so the loads and stores of a last partial quad (the
+        // kernel moves whole quads) stay inside.
         let wg = WORKGROUP_SIZE as usize;
         let bufs = pool.ensure(&self.device, s, n.div_ceil(wg) * wg, self.mapped_io);
         let bytes = crate::checks::checked_bytes("chunk (bytes)", &[n], path.point_bytes)?;

@@ -1,10 +1,11 @@
 // Bulk rigid transform of packed xyz points (12 bytes a point, not padded).
 //
-// Two entry points compute the same map p -> R p + t:
+// Two kernels compute the same map p -> R p + t:
 //   * `transform_matrix`: R = S·S formed once per dispatch (on the CPU, in
 //     f64, rounded to f32) and applied as a 3x4 matrix: 9 multiply-adds.
 //   * `transform_ss`: Diamond's S applied twice to (x, y, z, 1), as in
 //     docs/SPEC.md §6 (S entries are ±λ, ±μ, ±ν, ±ρ): 32 multiply-adds.
+// Each has a `_grouped` twin: point i moves by transforms[groups[i]].
 // Points are addressed through a 2-D dispatch so that more than 65535
 // workgroups can run: index = gid.x + gid.y * row_threads.
 
@@ -22,13 +23,6 @@ fn point_index(gid: vec3<u32>) -> u32 {
     return gid.x + gid.y * params.row_threads;
 }
 
-fn transform_of(i: u32) -> Transform {
-    if (params.grouped == 1u) {
-        return transforms[groups[i]];
-    }
-    return params.transform;
-}
-
 // S x for S of q (docs/SPEC.md §6), x homogeneous.
 fn diamond_s(q: vec4<f32>, x: vec4<f32>) -> vec4<f32> {
     let l = q.x;
@@ -44,8 +38,13 @@ fn diamond_s(q: vec4<f32>, x: vec4<f32>) -> vec4<f32> {
 }
 
 // Each invocation moves four points: three vec4 loads hold
-// x0 y0 z0 x1 | y1 z1 x2 y2 | z2 x3 y3 z3. A final partial quad is
-// handled component by component.
+// x0 y0 z0 x1 | y1 z1 x2 y2 | z2 x3 y3 z3. The plain entry points move
+// whole quads only, with no branch but the end of the dispatch: the host
+// pads input and output to whole quads (the points past `count` in the last
+// one are computed and never read back). Software adapters (llvmpipe) run
+// every side of a branch under a lane mask, so the component-by-component
+// path of a partial quad, or of grouped points, would cost every
+// invocation; it is in the `_grouped` entry points alone.
 
 fn load_point(j: u32) -> vec3<f32> {
     let f = 3u * j;
@@ -76,29 +75,31 @@ fn apply(t: Transform, p: vec3<f32>, ss: bool) -> vec3<f32> {
     return apply_matrix(t, p);
 }
 
+// One transform (the uniform one) for the whole quad.
 fn run(gid: vec3<u32>, ss: bool) {
     let quad = point_index(gid);
-    let first = 4u * quad;
-    if (first >= params.count) {
+    if (4u * quad >= params.count) {
         return;
     }
-    if (first + 4u <= params.count && params.grouped == 0u) {
-        let t = params.transform;
-        let a = in4(3u * quad);
-        let b = in4(3u * quad + 1u);
-        let c = in4(3u * quad + 2u);
-        let p0 = apply(t, a.xyz, ss);
-        let p1 = apply(t, vec3<f32>(a.w, b.xy), ss);
-        let p2 = apply(t, vec3<f32>(b.zw, c.x), ss);
-        let p3 = apply(t, c.yzw, ss);
-        output[3u * quad] = vec4<f32>(p0, p1.x);
-        output[3u * quad + 1u] = vec4<f32>(p1.yz, p2.xy);
-        output[3u * quad + 2u] = vec4<f32>(p2.z, p3);
-        return;
-    }
+    let t = params.transform;
+    let a = in4(3u * quad);
+    let b = in4(3u * quad + 1u);
+    let c = in4(3u * quad + 2u);
+    let p0 = apply(t, a.xyz, ss);
+    let p1 = apply(t, vec3<f32>(a.w, b.xy), ss);
+    let p2 = apply(t, vec3<f32>(b.zw, c.x), ss);
+    let p3 = apply(t, c.yzw, ss);
+    output[3u * quad] = vec4<f32>(p0, p1.x);
+    output[3u * quad + 1u] = vec4<f32>(p1.yz, p2.xy);
+    output[3u * quad + 2u] = vec4<f32>(p2.z, p3);
+}
+
+// Point j of the quad moves by transforms[groups[j]], point by point.
+fn run_grouped(gid: vec3<u32>, ss: bool) {
+    let first = 4u * point_index(gid);
     let last = min(first + 4u, params.count);
     for (var j = first; j < last; j = j + 1u) {
-        store_point(j, apply(transform_of(j), load_point(j), ss));
+        store_point(j, apply(transforms[groups[j]], load_point(j), ss));
     }
 }
 
@@ -110,4 +111,14 @@ fn transform_matrix(@builtin(global_invocation_id) gid: vec3<u32>) {
 @compute @workgroup_size(256)
 fn transform_ss(@builtin(global_invocation_id) gid: vec3<u32>) {
     run(gid, true);
+}
+
+@compute @workgroup_size(256)
+fn transform_matrix_grouped(@builtin(global_invocation_id) gid: vec3<u32>) {
+    run_grouped(gid, false);
+}
+
+@compute @workgroup_size(256)
+fn transform_ss_grouped(@builtin(global_invocation_id) gid: vec3<u32>) {
+    run_grouped(gid, true);
 }
