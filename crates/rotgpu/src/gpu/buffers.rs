@@ -201,7 +201,7 @@ pub(crate) struct InputTexture {
 
 impl InputTexture {
     /// A texture holding `bytes` (a multiple of 16) of packed floats.
-    fn new(device: &wgpu::Device, bytes: u64) -> Self {
+    pub(crate) fn new(device: &wgpu::Device, bytes: u64) -> Self {
         let texels = bytes.div_ceil(TEXEL_BYTES).max(1);
         #[allow(clippy::cast_possible_truncation)] // rows ≤ the chunk's texels
         let rows = texels.div_ceil(u64::from(INPUT_WIDTH)) as u32;
@@ -221,6 +221,12 @@ impl InputTexture {
         });
         let view = texture.create_view(&wgpu::TextureViewDescriptor::default());
         Self { texture, view }
+    }
+
+    /// Bytes of packed floats the texture holds.
+    pub(crate) fn capacity(&self) -> u64 {
+        let size = self.texture.size();
+        u64::from(size.width) * u64::from(size.height) * TEXEL_BYTES
     }
 
     /// Records the copy of the first `bytes` of `src` into the texture:

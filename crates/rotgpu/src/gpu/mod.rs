@@ -191,6 +191,9 @@ pub struct GpuContext {
     max_row_groups: u32,
     pool: Mutex<ChunkPool>,
     pool_f64: Mutex<ChunkPool>,
+    /// The input texture of resident passes on software adapters (see
+    /// `resident.rs`), kept and grown like the chunk buffers.
+    resident_texture: Mutex<Option<buffers::InputTexture>>,
     /// Map the storage buffers themselves (host-visible memory: CPU and
     /// integrated adapters with `MAPPABLE_PRIMARY_BUFFERS`) instead of
     /// copying through staging buffers.
@@ -309,6 +312,7 @@ impl GpuContext {
             pipelines,
             pool: Mutex::new(ChunkPool::new(POINT_BYTES, true)),
             pool_f64: Mutex::new(ChunkPool::new(POINT64_BYTES, false)),
+            resident_texture: Mutex::new(None),
             mapped_io,
         }
     }

@@ -5,12 +5,13 @@
 //! chain of k transforms costs one pass, not k.
 
 use super::buffers::{
-    bind_buffers, buffer, buffer_init, check_binding, ShaderTransform, StreamParams, WORKGROUP_SIZE,
+    bind_resources, buffer, buffer_init, check_binding, texture_points, InputTexture,
+    ShaderTransform, StreamParams, WORKGROUP_SIZE,
 };
 use super::{GpuContext, POINTS_PER_THREAD, POINT_BYTES};
 use crate::affine::{affine_rows, compose_rows, AffineRows, IDENTITY};
 use crate::checks::{checked_bytes, ensemble_len};
-use crate::{BufferProblem, GpuError};
+use crate::{BufferProblem, DeviceFailure, GpuError};
 use rotcore::RigidTransform;
 
 /// A set of packed f32 xyz points on the device (12 bytes a point, one
@@ -156,12 +157,11 @@ impl GpuContext {
         ];
         let shader = &self.pipelines.blocks;
         self.dispatch_and_wait(
-            &shader.layout,
-            &shader.pipelines[0],
-            bytemuck::cast_slice(&params),
-            &packed,
-            &[input, &out],
+            (&shader.layout, &shader.pipelines[0]),
+            (bytemuck::cast_slice(&params), &packed),
+            vec![input.as_entire_binding(), out.as_entire_binding()],
             (gx, gy),
+            None,
         )?;
         Ok(out)
     }
@@ -182,7 +182,9 @@ impl GpuContext {
     /// (`transform.wgsl`, matrix entry, four points an invocation), the
     /// same kernel and rounding as host points. `None` when `input` is not
     /// padded to whole quads (a caller's buffer): use
-    /// [`GpuContext::run_blocks`] then.
+    /// [`GpuContext::run_blocks`] then. On a software adapter the points
+    /// are first copied on the device into an input texture, as streamed
+    /// chunks are ([`GpuContext::resident_input`]).
     fn run_one(
         &self,
         input: &wgpu::Buffer,
@@ -203,29 +205,66 @@ impl GpuContext {
             counts: [count, 0, 0, gx * WORKGROUP_SIZE],
             transform: packed[0],
         };
+        let mut cached = self
+            .resident_texture
+            .lock()
+            .map_err(|_| DeviceFailure::PoolPoisoned)?;
+        let texture = self.resident_input(&mut cached, input, len, bytes);
+        let (shader, points) = match texture {
+            Some(t) => (
+                &self.pipelines.stream_texture,
+                wgpu::BindingResource::TextureView(&t.view),
+            ),
+            None => (&self.pipelines.stream, input.as_entire_binding()),
+        };
         // The group indices are unused: `input` fills their binding.
-        let shader = &self.pipelines.stream;
         self.dispatch_and_wait(
-            &shader.layout,
-            &shader.pipelines[0],
-            bytemuck::bytes_of(&params),
-            &packed,
-            &[input, &out, input],
+            (&shader.layout, &shader.pipelines[0]),
+            (bytemuck::bytes_of(&params), &packed),
+            vec![points, out.as_entire_binding(), input.as_entire_binding()],
             (gx, gy),
+            texture.map(|t| (t, input, bytes)),
         )?;
         Ok(Some(out))
     }
 
-    /// Binds `params`, `ops` and then `buffers` in order, dispatches
+    /// The input texture a resident pass over `input` reads, filled from it
+    /// on the device: on software adapters only, where a storage-buffer
+    /// load is one scalar load a lane and component and the copy costs far
+    /// less than those loads (on a GPU it would be a second pass over the
+    /// points). `None` elsewhere, or when `input` cannot be copied from or
+    /// is larger than a texture.
+    fn resident_input<'t>(
+        &self,
+        cached: &'t mut Option<InputTexture>,
+        input: &wgpu::Buffer,
+        len: usize,
+        bytes: u64,
+    ) -> Option<&'t InputTexture> {
+        let usable = self.is_software()
+            && input.usage().contains(wgpu::BufferUsages::COPY_SRC)
+            && len <= texture_points(&self.limits);
+        if !usable {
+            return None;
+        }
+        // Whole quads: the kernel reads the last one whole.
+        let need = padded(bytes);
+        if cached.as_ref().is_none_or(|t| t.capacity() < need) {
+            *cached = Some(InputTexture::new(&self.device, need));
+        }
+        cached.as_ref()
+    }
+
+    /// Binds `params`, `ops` and then `resources` in order, records the
+    /// copy of `fill`'s bytes of its buffer into its texture, dispatches
     /// `pipeline` over `groups` and waits for it.
     fn dispatch_and_wait(
         &self,
-        layout: &wgpu::BindGroupLayout,
-        pipeline: &wgpu::ComputePipeline,
-        params: &[u8],
-        ops: &[ShaderTransform],
-        buffers: &[&wgpu::Buffer],
+        (layout, pipeline): (&wgpu::BindGroupLayout, &wgpu::ComputePipeline),
+        (params, ops): (&[u8], &[ShaderTransform]),
+        resources: Vec<wgpu::BindingResource<'_>>,
         groups: (u32, u32),
+        fill: Option<(&InputTexture, &wgpu::Buffer, u64)>,
     ) -> Result<(), GpuError> {
         use wgpu::BufferUsages as U;
         let params = buffer_init(&self.device, "params", params, U::UNIFORM);
@@ -235,10 +274,16 @@ impl GpuContext {
             bytemuck::cast_slice(ops),
             U::STORAGE,
         );
-        let mut all = vec![&params, &ops];
-        all.extend_from_slice(buffers);
-        let bind = bind_buffers(&self.device, layout, "resident", &all);
-        let enc = self.encode_dispatch(pipeline, &bind, groups);
+        let mut all = vec![params.as_entire_binding(), ops.as_entire_binding()];
+        all.extend(resources);
+        let bind = bind_resources(&self.device, layout, "resident", all);
+        let mut enc = self
+            .device
+            .create_command_encoder(&wgpu::CommandEncoderDescriptor { label: None });
+        if let Some((texture, src, bytes)) = fill {
+            texture.record_fill(&mut enc, src, bytes);
+        }
+        super::record_dispatch(&mut enc, pipeline, &bind, groups);
         let submission = self.queue.submit(Some(enc.finish()));
         self.wait(submission)
     }
@@ -309,23 +354,25 @@ impl<'a> DeviceCoords<'a> {
     pub fn apply(&mut self) -> Result<(), GpuError> {
         if self.pending != IDENTITY {
             let spare = self.spare.take();
-            let out =
-                match self
-                    .ctx
-                    .run_one(&self.points, &self.pending, self.len, spare.clone())?
-                {
-                    Some(out) => out,
-                    None => self.ctx.run_blocks(
-                        &self.points,
-                        &[self.pending],
-                        self.len,
-                        false,
-                        spare,
-                    )?,
-                };
+            let out = self.moved(spare)?;
             self.replace_points(out);
         }
         Ok(())
+    }
+
+    /// The points with the pending transform applied, in `reuse` (when of
+    /// the right size) or a new buffer: by the transform kernel where the
+    /// buffer allows it, else by `blocks.wgsl`.
+    fn moved(&self, reuse: Option<wgpu::Buffer>) -> Result<wgpu::Buffer, GpuError> {
+        match self
+            .ctx
+            .run_one(&self.points, &self.pending, self.len, reuse.clone())?
+        {
+            Some(out) => Ok(out),
+            None => self
+                .ctx
+                .run_blocks(&self.points, &[self.pending], self.len, false, reuse),
+        }
     }
 
     /// Makes `out` (this module's own buffer) the points, keeping the
@@ -399,9 +446,7 @@ impl<'a> DeviceCoords<'a> {
                 .ctx
                 .download_bytes(&self.points, bytemuck::cast_slice_mut(out));
         }
-        let moved = self
-            .ctx
-            .run_blocks(&self.points, &[self.pending], self.len, false, None)?;
+        let moved = self.moved(None)?;
         self.ctx
             .download_bytes(&moved, bytemuck::cast_slice_mut(out))
     }
