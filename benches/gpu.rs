@@ -9,10 +9,11 @@
 //!   `gpu_end_to_end` (upload + kernel + download). `gpu_kernel` does a
 //!   subset of `gpu_end_to_end`'s work: when it is not the faster of the
 //!   two, the resident path has regressed (a slower kernel, or buffers
-//!   allocated per pass), as it once had on lavapipe (2-3x). Both far
-//!   below `gpu_device_copy` (on lavapipe 9 M against 250 M points/s, from
-//!   storage-buffer loads that the driver runs one lane and component at a
-//!   time) is what the texture input of the streamed chunks closed to 3x.
+//!   allocated per pass), as it had on lavapipe until resident passes read
+//!   through a texture too (3-4x). Both far below `gpu_device_copy` is
+//!   what lavapipe's storage-buffer loads (one lane and component at a
+//!   time: the texture input) and a masked partial-quad path that every
+//!   invocation ran (the whole-quad kernel) had done to them.
 //! * `bulk_transform_f64` (24 bytes in, 24 out: 48 B a point), every entry
 //!   on one 2-thread rayon pool: `copy_f64`, `glam_dmat3` (`DMat3 * DVec3 +
 //!   DVec3` over rayon), `cpu_f64`; and `gpu_f64` (SHADER_F64, end to end).
