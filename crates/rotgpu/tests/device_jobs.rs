@@ -159,14 +159,16 @@ fn a_callers_buffer_is_used_without_a_copy() {
 }
 
 /// Repeated passes reuse the previous pass's buffer (ping-pong) and run
-/// the four-points-an-invocation kernel on padded buffers, the blocks
-/// kernel on a caller's unpadded one: each pass is held to the bound of
-/// the composed transform, and a caller's buffer is never written.
+/// the four-points-an-invocation kernel on padded buffers and on a
+/// caller's buffer of whole quads (4096 points; through the input texture
+/// on a software adapter), the blocks kernel on a caller's unpadded one:
+/// each pass is held to the bound of the composed transform, and a
+/// caller's buffer is never written.
 #[test]
 fn repeated_passes_stay_within_the_bound_and_spare_a_callers_buffer() {
     let Some(c) = ctx() else { return };
     let mut rng = Rng(13);
-    for n in [1usize, 5, 4099] {
+    for n in [1usize, 5, 4096, 4099] {
         let input = rng.points(n, 200.0);
         // Uploaded (padded) and a caller's buffer of exactly 12 n bytes.
         let theirs = callers_buffer(c, &input);
