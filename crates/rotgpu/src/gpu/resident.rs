@@ -5,12 +5,13 @@
 //! chain of k transforms costs one pass, not k.
 
 use super::buffers::{
-    bind_buffers, buffer, buffer_init, check_binding, ShaderTransform, StreamParams, WORKGROUP_SIZE,
+    bind_resources, buffer, buffer_init, check_binding, texture_points, InputTexture,
+    ShaderTransform, StreamParams, WORKGROUP_SIZE,
 };
 use super::{GpuContext, POINTS_PER_THREAD, POINT_BYTES};
 use crate::affine::{affine_rows, compose_rows, AffineRows, IDENTITY};
 use crate::checks::{checked_bytes, ensemble_len};
-use crate::{BufferProblem, GpuError};
+use crate::{BufferProblem, DeviceFailure, GpuError};
 use rotcore::RigidTransform;
 
 /// A set of packed f32 xyz points on the device (12 bytes a point, one
@@ -64,7 +65,7 @@ impl GpuContext {
         let bytes = checked_bytes("resident coordinates (bytes)", &[points.len()], POINT_BYTES)?;
         check_binding(&self.limits, "resident coordinates (bytes)", bytes)?;
         // A non-empty buffer even for no points (a binding must have a size).
-        // Padded to whole vec4s for `transform.wgsl`.
+        // Padded to whole quads of points for `transform.wgsl`.
         let points_buf = self.coords_buffer(bytes, None);
         if !points.is_empty() {
             self.queue
@@ -156,20 +157,20 @@ impl GpuContext {
         ];
         let shader = &self.pipelines.blocks;
         self.dispatch_and_wait(
-            &shader.layout,
-            &shader.pipelines[0],
-            bytemuck::cast_slice(&params),
-            &packed,
-            &[input, &out],
+            (&shader.layout, &shader.pipelines[0]),
+            (bytemuck::cast_slice(&params), &packed),
+            vec![input.as_entire_binding(), out.as_entire_binding()],
             (gx, gy),
+            None,
         )?;
         Ok(out)
     }
 }
 
 impl GpuContext {
-    /// An output buffer for `bytes` of points, padded to whole vec4s (what
-    /// `transform.wgsl` binds): `reuse` when it has that size and usage.
+    /// An output buffer for `bytes` of points, padded to whole quads of
+    /// points (what `transform.wgsl` moves): `reuse` when it has that size
+    /// and usage.
     fn coords_buffer(&self, bytes: u64, reuse: Option<wgpu::Buffer>) -> wgpu::Buffer {
         let size = padded(bytes);
         reuse
@@ -180,8 +181,10 @@ impl GpuContext {
     /// One operator on `len` resident points through the stream kernel
     /// (`transform.wgsl`, matrix entry, four points an invocation), the
     /// same kernel and rounding as host points. `None` when `input` is not
-    /// padded to whole vec4s (a caller's buffer): use
-    /// [`GpuContext::run_blocks`] then.
+    /// padded to whole quads (a caller's buffer): use
+    /// [`GpuContext::run_blocks`] then. On a software adapter the points
+    /// are first copied on the device into an input texture, as streamed
+    /// chunks are ([`GpuContext::resident_input`]).
     fn run_one(
         &self,
         input: &wgpu::Buffer,
@@ -202,29 +205,66 @@ impl GpuContext {
             counts: [count, 0, 0, gx * WORKGROUP_SIZE],
             transform: packed[0],
         };
+        let mut cached = self
+            .resident_texture
+            .lock()
+            .map_err(|_| DeviceFailure::PoolPoisoned)?;
+        let texture = self.resident_input(&mut cached, input, len, bytes);
+        let (shader, points) = match texture {
+            Some(t) => (
+                &self.pipelines.stream_texture,
+                wgpu::BindingResource::TextureView(&t.view),
+            ),
+            None => (&self.pipelines.stream, input.as_entire_binding()),
+        };
         // The group indices are unused: `input` fills their binding.
-        let shader = &self.pipelines.stream;
         self.dispatch_and_wait(
-            &shader.layout,
-            &shader.pipelines[0],
-            bytemuck::bytes_of(&params),
-            &packed,
-            &[input, &out, input],
+            (&shader.layout, &shader.pipelines[0]),
+            (bytemuck::bytes_of(&params), &packed),
+            vec![points, out.as_entire_binding(), input.as_entire_binding()],
             (gx, gy),
+            texture.map(|t| (t, input, bytes)),
         )?;
         Ok(Some(out))
     }
 
-    /// Binds `params`, `ops` and then `buffers` in order, dispatches
+    /// The input texture a resident pass over `input` reads, filled from it
+    /// on the device: on software adapters only, where a storage-buffer
+    /// load is one scalar load a lane and component and the copy costs far
+    /// less than those loads (on a GPU it would be a second pass over the
+    /// points). `None` elsewhere, or when `input` cannot be copied from or
+    /// is larger than a texture.
+    fn resident_input<'t>(
+        &self,
+        cached: &'t mut Option<InputTexture>,
+        input: &wgpu::Buffer,
+        len: usize,
+        bytes: u64,
+    ) -> Option<&'t InputTexture> {
+        let usable = self.is_software()
+            && input.usage().contains(wgpu::BufferUsages::COPY_SRC)
+            && len <= texture_points(&self.limits);
+        if !usable {
+            return None;
+        }
+        // Whole quads: the kernel reads the last one whole.
+        let need = padded(bytes);
+        if cached.as_ref().is_none_or(|t| t.capacity() < need) {
+            *cached = Some(InputTexture::new(&self.device, need));
+        }
+        cached.as_ref()
+    }
+
+    /// Binds `params`, `ops` and then `resources` in order, records the
+    /// copy of `fill`'s bytes of its buffer into its texture, dispatches
     /// `pipeline` over `groups` and waits for it.
     fn dispatch_and_wait(
         &self,
-        layout: &wgpu::BindGroupLayout,
-        pipeline: &wgpu::ComputePipeline,
-        params: &[u8],
-        ops: &[ShaderTransform],
-        buffers: &[&wgpu::Buffer],
+        (layout, pipeline): (&wgpu::BindGroupLayout, &wgpu::ComputePipeline),
+        (params, ops): (&[u8], &[ShaderTransform]),
+        resources: Vec<wgpu::BindingResource<'_>>,
         groups: (u32, u32),
+        fill: Option<(&InputTexture, &wgpu::Buffer, u64)>,
     ) -> Result<(), GpuError> {
         use wgpu::BufferUsages as U;
         let params = buffer_init(&self.device, "params", params, U::UNIFORM);
@@ -234,20 +274,30 @@ impl GpuContext {
             bytemuck::cast_slice(ops),
             U::STORAGE,
         );
-        let mut all = vec![&params, &ops];
-        all.extend_from_slice(buffers);
-        let bind = bind_buffers(&self.device, layout, "resident", &all);
-        let enc = self.encode_dispatch(pipeline, &bind, groups);
+        let mut all = vec![params.as_entire_binding(), ops.as_entire_binding()];
+        all.extend(resources);
+        let bind = bind_resources(&self.device, layout, "resident", all);
+        let mut enc = self
+            .device
+            .create_command_encoder(&wgpu::CommandEncoderDescriptor { label: None });
+        if let Some((texture, src, bytes)) = fill {
+            texture.record_fill(&mut enc, src, bytes);
+        }
+        super::record_dispatch(&mut enc, pipeline, &bind, groups);
         let submission = self.queue.submit(Some(enc.finish()));
         self.wait(submission)
     }
 }
 
-/// `bytes` rounded up to whole vec4s (at least one).
+/// Bytes of four packed points (three vec4s): `transform.wgsl` moves whole
+/// quads.
+const QUAD_BYTES: u64 = 4 * POINT_BYTES;
+
+/// `bytes` rounded up to whole quads of points (at least one).
 const fn padded(bytes: u64) -> u64 {
-    let b = bytes.next_multiple_of(16);
+    let b = bytes.next_multiple_of(QUAD_BYTES);
     if b == 0 {
-        16
+        QUAD_BYTES
     } else {
         b
     }
@@ -304,23 +354,25 @@ impl<'a> DeviceCoords<'a> {
     pub fn apply(&mut self) -> Result<(), GpuError> {
         if self.pending != IDENTITY {
             let spare = self.spare.take();
-            let out =
-                match self
-                    .ctx
-                    .run_one(&self.points, &self.pending, self.len, spare.clone())?
-                {
-                    Some(out) => out,
-                    None => self.ctx.run_blocks(
-                        &self.points,
-                        &[self.pending],
-                        self.len,
-                        false,
-                        spare,
-                    )?,
-                };
+            let out = self.moved(spare)?;
             self.replace_points(out);
         }
         Ok(())
+    }
+
+    /// The points with the pending transform applied, in `reuse` (when of
+    /// the right size) or a new buffer: by the transform kernel where the
+    /// buffer allows it, else by `blocks.wgsl`.
+    fn moved(&self, reuse: Option<wgpu::Buffer>) -> Result<wgpu::Buffer, GpuError> {
+        match self
+            .ctx
+            .run_one(&self.points, &self.pending, self.len, reuse.clone())?
+        {
+            Some(out) => Ok(out),
+            None => self
+                .ctx
+                .run_blocks(&self.points, &[self.pending], self.len, false, reuse),
+        }
     }
 
     /// Makes `out` (this module's own buffer) the points, keeping the
@@ -394,9 +446,7 @@ impl<'a> DeviceCoords<'a> {
                 .ctx
                 .download_bytes(&self.points, bytemuck::cast_slice_mut(out));
         }
-        let moved = self
-            .ctx
-            .run_blocks(&self.points, &[self.pending], self.len, false, None)?;
+        let moved = self.moved(None)?;
         self.ctx
             .download_bytes(&moved, bytemuck::cast_slice_mut(out))
     }
