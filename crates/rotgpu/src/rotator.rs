@@ -654,9 +654,10 @@ impl Rotator {
         reference: &[[T; 3]],
         options: &FitOptions<'_, T>,
     ) -> Result<Vec<FrameFit>, GpuError> {
-        let (f, w) = superpose::check_fit(frames, atoms, reference, options.weights())?;
+        let (f, w) = superpose::check_fit_shape(frames, atoms, reference, options.weights())?;
         match self.superpose_device(Workload::Align, options)? {
             Some(g) => {
+                superpose::check_frames("frames", frames, atoms)?;
                 let (points, reference) = f32_pair(frames, reference)?;
                 let mut coords = g.upload(points)?;
                 let fits = g.align_frames(&mut coords, atoms, reference)?;
@@ -665,7 +666,8 @@ impl Rotator {
                 Ok(fits)
             }
             None => {
-                // Checked before (no frame is moved on error).
+                // The kernel fits (and so tests) every frame before it
+                // moves any: on error no frame is moved.
                 let reference = CentredSet::centre(reference, &w);
                 let progress = options.progress();
                 kernels::align_trajectory(frames, atoms, &reference, &w, progress)

@@ -181,6 +181,13 @@ fn every_atom_count_far_from_the_origin_matches_the_f64_fit() {
         let moved_fits = cpu
             .align_trajectory_into(&frames, atoms, &reference, &mut out)
             .unwrap();
+        // In place: the same fits and points, bit for bit.
+        let mut in_place = frames.clone();
+        let in_place_fits = cpu
+            .align_trajectory(&mut in_place, atoms, &reference)
+            .unwrap();
+        assert_eq!(in_place, out, "{atoms} atoms");
+        assert_eq!(in_place_fits, moved_fits, "{atoms} atoms");
         for (k, frame) in frames.chunks(atoms).enumerate() {
             let (t, want) = f64_fit(frame, &reference, None);
             for got in [fits[k].rmsd, rmsd[k], moved_fits[k].rmsd] {
@@ -377,8 +384,9 @@ fn every_job_checks_its_input_the_same_way() {
 /// The CPU kernels test each f32 frame as they read it (the direct sums'
 /// Σ|d|² is finite only if every coordinate is): a NaN or an infinity
 /// anywhere — in the SIMD body, in the scalar tail, both infinities in one
-/// frame — is named by every job, and a finite frame whose f32 sums
-/// overflow is fitted, not refused.
+/// frame — is named by every job (the in-place alignment then moves no
+/// frame), and a finite frame whose f32 sums overflow is fitted, not
+/// refused.
 #[test]
 fn a_bad_coordinate_anywhere_is_named_and_a_huge_finite_one_is_not() {
     let mut rng = Rng(35);
@@ -408,10 +416,15 @@ fn a_bad_coordinate_anywhere_is_named_and_a_huge_finite_one_is_not() {
             cpu.align_trajectory_into(&f, atoms, &reference, &mut out)
                 .map(drop)
         ));
+        let mut moved = f.clone();
         assert!(named(
-            cpu.align_trajectory(&mut f.clone(), atoms, &reference)
+            cpu.align_trajectory(&mut moved, atoms, &reference)
                 .map(drop)
         ));
+        // No frame moved, before the bad one or after it.
+        let bits =
+            |v: &[[f32; 3]]| -> Vec<u32> { v.iter().flatten().map(|x| x.to_bits()).collect() };
+        assert_eq!(bits(&moved), bits(&f), "no frame moved on error");
     }
     let mut huge = frames.clone();
     huge[2 * atoms + 5] = [3e19, -3e19, 1e19];

@@ -53,13 +53,27 @@ fn drive<T: Copy, const B: usize>(
     }
 }
 
+/// [`drive`] in place: whole blocks of `B` points through `step` (which
+/// reads a block whole before writing it), then a scalar tail.
+#[cfg(target_arch = "x86_64")]
+#[inline(always)]
+fn drive_in_place<T: Copy, const B: usize>(
+    one: impl Fn([T; 3]) -> [T; 3],
+    points: &mut [[T; 3]],
+    mut step: impl FnMut(&mut [[T; 3]; B]),
+) {
+    let (blocks, tail) = points.as_chunks_mut::<B>();
+    for b in blocks {
+        step(b);
+    }
+    for p in tail {
+        *p = one(*p);
+    }
+}
+
 /// Points per rayon task: large enough to amortise scheduling, small enough
 /// to balance two to many cores.
 const TASK_POINTS: usize = 1 << 14;
-
-/// Points copied aside at a time by the in-place transform (12 KB: stays in
-/// the first-level cache).
-const IN_PLACE_BLOCK: usize = 1024;
 
 /// `output[i] = R input[i] + t` over a task's slice (the rows are a copy,
 /// held in registers).
@@ -83,18 +97,13 @@ pub(crate) fn transform(
     Ok(())
 }
 
-/// `points[i] = R points[i] + t` in place: each block is copied aside (in
-/// cache) and transformed back into its place.
+/// `points[i] = R points[i] + t` in place (each block of the vector kernel
+/// read whole, then written back: no copy aside).
 pub(crate) fn transform_in_place(points: &mut [[f32; 3]], rows: &AffineRows) {
     let m = round_rows(rows);
-    points.par_chunks_mut(TASK_POINTS).for_each(move |task| {
-        let mut aside = [[0.0f32; 3]; IN_PLACE_BLOCK];
-        for block in task.chunks_mut(IN_PLACE_BLOCK) {
-            let src = &mut aside[..block.len()];
-            src.copy_from_slice(block);
-            apply_rows(m, src, block, false);
-        }
-    });
+    points
+        .par_chunks_mut(TASK_POINTS)
+        .for_each(move |task| simd_f32::apply_in_place(m, task));
 }
 
 /// Ensemble: block m of `output` is `ops[m]` applied to every input point.

@@ -55,10 +55,31 @@ pub(crate) fn apply(r: Rows, input: &[[f32; 3]], out: &mut [[f32; 3]], stream: b
     }
 }
 
+/// `points = R points + t` in place with the kernels of [`apply`]: each
+/// block of points is loaded whole before it is stored back, so nothing
+/// is copied aside (the results are those of [`apply`], bit for bit).
+pub(crate) fn apply_in_place(r: Rows, points: &mut [[f32; 3]]) {
+    #[cfg(target_arch = "x86_64")]
+    {
+        if std::is_x86_feature_detected!("avx2") && std::is_x86_feature_detected!("fma") {
+            // SAFETY: the CPU has AVX2 and FMA (detected just above), the
+            // features `avx2::apply_in_place` is compiled with.
+            unsafe { avx2::apply_in_place(r, points) };
+        } else {
+            // SAFETY: SSE is part of the x86-64 baseline.
+            unsafe { sse::apply_in_place(r, points) };
+        }
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    for p in points.iter_mut() {
+        *p = one(&r, *p);
+    }
+}
+
 #[cfg(target_arch = "x86_64")]
 mod sse {
     use super::{one, Rows};
-    use crate::cpu::drive;
+    use crate::cpu::{drive, drive_in_place};
     use core::arch::x86_64::{
         __m128, _mm_add_ps, _mm_loadu_ps, _mm_mul_ps, _mm_set_ps, _mm_sfence, _mm_shuffle_ps,
         _mm_storeu_ps, _mm_stream_ps,
@@ -171,6 +192,32 @@ mod sse {
             _mm_sfence();
         }
     }
+
+    /// [`apply`] in place: four points loaded, moved, stored back.
+    #[target_feature(enable = "sse")]
+    pub(super) fn apply_in_place(r: Rows, points: &mut [[f32; 3]]) {
+        let k = Coeffs::new(&r);
+        drive_in_place::<f32, 4>(
+            |p| one(&r, p),
+            points,
+            |b| {
+                let s = bytemuck::cast_mut::<[[f32; 3]; 4], [f32; 12]>(b).as_mut_ptr();
+                // SAFETY: `b` is four points = 12 f32s at `s`: the three
+                // unaligned 16-byte loads read them all before the three
+                // stores write them back.
+                unsafe {
+                    let [oa, ob, oc] = k.quad(
+                        _mm_loadu_ps(s),
+                        _mm_loadu_ps(s.add(4)),
+                        _mm_loadu_ps(s.add(8)),
+                    );
+                    _mm_storeu_ps(s, oa);
+                    _mm_storeu_ps(s.add(4), ob);
+                    _mm_storeu_ps(s.add(8), oc);
+                }
+            },
+        );
+    }
 }
 
 /// Eight points (three 32-byte vectors) per step with AVX2 and FMA, chosen
@@ -181,7 +228,7 @@ mod sse {
 #[cfg(target_arch = "x86_64")]
 mod avx2 {
     use super::{one, Rows};
-    use crate::cpu::drive;
+    use crate::cpu::{drive, drive_in_place};
     use core::arch::x86_64::{
         __m256, __m256i, _mm256_blend_ps, _mm256_fmadd_ps, _mm256_loadu_ps,
         _mm256_permutevar8x32_ps, _mm256_setr_epi32, _mm256_setr_ps, _mm256_storeu_ps,
@@ -304,6 +351,33 @@ mod avx2 {
             _mm_sfence();
         }
     }
+
+    /// [`apply`] in place: eight points loaded, moved, stored back.
+    #[target_feature(enable = "avx2,fma")]
+    pub(super) fn apply_in_place(r: Rows, points: &mut [[f32; 3]]) {
+        let k = Coeffs::new(&r);
+        drive_in_place::<f32, 8>(
+            |p| one(&r, p),
+            points,
+            |b| {
+                let s = bytemuck::cast_mut::<[[f32; 3]; 8], [f32; 24]>(b).as_mut_ptr();
+                // SAFETY: `b` is eight points = 24 f32s at `s`: the three
+                // unaligned 32-byte loads read them all before the three
+                // stores write them back.
+                unsafe {
+                    let (a, b, c) = (
+                        _mm256_loadu_ps(s),
+                        _mm256_loadu_ps(s.add(8)),
+                        _mm256_loadu_ps(s.add(16)),
+                    );
+                    let [oa, ob, oc] = k.oct(a, b, c);
+                    _mm256_storeu_ps(s, oa);
+                    _mm256_storeu_ps(s.add(8), ob);
+                    _mm256_storeu_ps(s.add(16), oc);
+                }
+            },
+        );
+    }
 }
 
 #[cfg(test)]
@@ -323,7 +397,7 @@ mod tests {
             .map(|i| [i as f32, -(i as f32) * 0.5, 7.0 - i as f32])
             .collect();
         for start in 0..4 {
-            for len in [0usize, 1, 3, 4, 5, 7, 8, 9, 16, 17, 23, 99] {
+            for len in [0usize, 1, 3, 4, 5, 7, 8, 9, 15, 16, 17, 23, 24, 25, 99] {
                 let src = &input[start..start + len];
                 let mut want = vec![[0.0f32; 3]; len];
                 apply_portable(r, src, &mut want);
@@ -344,8 +418,22 @@ mod tests {
                         }
                     }
                 }
+                // In place: the same kernel, so the same bits as out of place.
+                let mut moved = vec![[0.0f32; 3]; len];
+                apply(r, src, &mut moved, false);
+                let mut inplace = input[..start + len].to_vec();
+                apply_in_place(r, &mut inplace[start..]);
+                assert_eq!(&inplace[start..], &moved[..], "start {start}, len {len}");
+                assert_eq!(&inplace[..start], &input[..start], "only the slice moves");
                 #[cfg(target_arch = "x86_64")]
                 {
+                    let mut sse_in_place = src.to_vec();
+                    // SAFETY: SSE is part of the x86-64 baseline.
+                    unsafe { sse::apply_in_place(r, &mut sse_in_place) };
+                    assert_eq!(
+                        sse_in_place, want,
+                        "SSE in place rounds as the portable loop"
+                    );
                     for stream in [false, true] {
                         let mut sse_out = vec![[0.0f32; 3]; len + 4];
                         // SAFETY: SSE is part of the x86-64 baseline.

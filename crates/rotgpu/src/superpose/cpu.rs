@@ -497,9 +497,10 @@ pub(crate) fn fit_trajectory<T: Element>(
     })
 }
 
-/// [`fit_trajectory`], each frame then moved onto the reference in place
-/// in its own type: one read of the frame to fit (no centred copy where
-/// the direct sums apply), one to move.
+/// [`fit_trajectory`], then every frame moved onto the reference in place
+/// in its own type: all frames are fitted first (each read once, tested
+/// for NaN and infinity as it is summed), so none is moved when one is
+/// not finite (`None`); then each is moved (read once more).
 pub(crate) fn align_trajectory<T: Element>(
     frames: &mut [[T; 3]],
     atoms: usize,
@@ -507,16 +508,15 @@ pub(crate) fn align_trajectory<T: Element>(
     w: &Weights,
     progress: Progress<'_>,
 ) -> Option<Vec<FrameFit>> {
-    let direct = DirectReference::new::<T>(reference, w);
+    let fits = fit_trajectory(frames, atoms, reference, w, &|_| {})?;
     frames
         .par_chunks_mut(atoms)
-        .map(|f| {
-            let fit = fit_one(f, reference, direct.as_ref(), w)?;
+        .zip(&fits)
+        .for_each(|(f, fit)| {
             T::move_in_place(&affine_rows(&fit.transform), f);
             progress(1);
-            Some(fit)
-        })
-        .collect()
+        });
+    Some(fits)
 }
 
 /// [`align_trajectory`] out of place: each frame of `frames` read to fit

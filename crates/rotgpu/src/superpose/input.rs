@@ -33,14 +33,7 @@ pub trait Element: Real + Send + Sync + sealed::Sealed + 'static {
     /// `true` for f32 (the type the GPU jobs take).
     const IS_F32: bool;
     /// Moves `points` by `rows` in place with this type's CPU kernel.
-    fn move_in_place(rows: &AffineRows, points: &mut [[Self; 3]]) {
-        let mut aside = [[Self::default(); 3]; MOVE_BLOCK];
-        for block in points.chunks_mut(MOVE_BLOCK) {
-            let src = &mut aside[..block.len()];
-            src.copy_from_slice(block);
-            Self::move_into(rows, src, block);
-        }
-    }
+    fn move_in_place(rows: &AffineRows, points: &mut [[Self; 3]]);
     /// `points` moved by `rows` into `out` (as long) with this type's CPU
     /// kernel.
     fn move_into(rows: &AffineRows, points: &[[Self; 3]], out: &mut [[Self; 3]]);
@@ -52,11 +45,15 @@ pub trait Element: Real + Send + Sync + sealed::Sealed + 'static {
     fn as_f64(points: &[[Self; 3]]) -> Option<&[[f64; 3]]>;
 }
 
-/// Points moved at a time in place (a copy of them stays in L1).
+/// f64 points moved at a time in place (a copy of them stays in L1).
 const MOVE_BLOCK: usize = 512;
 
 impl Element for f32 {
     const IS_F32: bool = true;
+    fn move_in_place(rows: &AffineRows, points: &mut [[f32; 3]]) {
+        // The transform's kernel in place (no copy aside).
+        crate::cpu::simd_f32::apply_in_place(crate::affine::round_rows(rows), points);
+    }
     fn move_into(rows: &AffineRows, points: &[[f32; 3]], out: &mut [[f32; 3]]) {
         let r = crate::affine::round_rows(rows);
         crate::cpu::simd_f32::apply(r, points, out, false);
@@ -74,6 +71,14 @@ impl Element for f32 {
 
 impl Element for f64 {
     const IS_F32: bool = false;
+    fn move_in_place(rows: &AffineRows, points: &mut [[f64; 3]]) {
+        let mut aside = [[0.0; 3]; MOVE_BLOCK];
+        for block in points.chunks_mut(MOVE_BLOCK) {
+            let src = &mut aside[..block.len()];
+            src.copy_from_slice(block);
+            Self::move_into(rows, src, block);
+        }
+    }
     fn move_into(rows: &AffineRows, points: &[[f64; 3]], out: &mut [[f64; 3]]) {
         crate::cpu::simd_f64::apply(rows, points, out, false);
     }
@@ -214,21 +219,11 @@ fn finite_bits<T: Element>(frame: &[[T; 3]]) -> bool {
     }
 }
 
-/// The checks of a fit onto a reference: whole frames, a finite reference
-/// of `atoms` points, valid weights. Returns the frame count and weights.
-pub(crate) fn check_fit<T: Element>(
-    frames: &[[T; 3]],
-    atoms: usize,
-    reference: &[[T; 3]],
-    weights: Option<&[T]>,
-) -> Result<(usize, Weights), GpuError> {
-    check_frames("frames", frames, atoms)?;
-    check_fit_shape(frames, atoms, reference, weights)
-}
-
-/// [`check_fit`] less the finiteness of the frames, for the CPU kernels,
-/// which test each frame as they read it (`None` for a bad one, then named
-/// by [`check_frames`]).
+/// The checks of a fit onto a reference but the finiteness of the frames:
+/// whole frames, a finite reference of `atoms` points, valid weights.
+/// Returns the frame count and weights. The CPU kernels test each frame
+/// as they read it (`None` for a bad one, then named by
+/// [`check_frames`]); the GPU jobs call [`check_frames`] first.
 pub(crate) fn check_fit_shape<T: Element>(
     frames: &[[T; 3]],
     atoms: usize,
