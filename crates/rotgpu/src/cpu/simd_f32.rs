@@ -7,7 +7,10 @@
 //! coefficient vectors `C_j` hold the matrix entries in the output's lane
 //! pattern (built once per call) and `broadcast_j` gathers the matching
 //! input coordinates with one or two shuffles. SSE is part of the x86-64
-//! baseline, so no run-time detection is needed.
+//! baseline, so no run-time detection is needed. With AVX2 (detected at
+//! run time) two such quads go side by side, one in each 128-bit half,
+//! through the same shuffles. [`apply_in_place`] runs the same kernels in
+//! place.
 //!
 //! With [`super::simd_f64`], the only modules with `unsafe` code: the
 //! unaligned loads and the (streaming) stores, each with its safety
@@ -76,20 +79,52 @@ pub(crate) fn apply_in_place(r: Rows, points: &mut [[f32; 3]]) {
     }
 }
 
+/// `_MM_SHUFFLE`-style immediate: lanes 0, 1 from the first operand,
+/// 2, 3 from the second.
+#[cfg(target_arch = "x86_64")]
+const fn sh(l0: i32, l1: i32, l2: i32, l3: i32) -> i32 {
+    l0 | (l1 << 2) | (l2 << 4) | (l3 << 6)
+}
+
+/// The x, y, z broadcasts of four packed points held in three 4-lane
+/// vectors `a`, `b`, `c` (`x0 y0 z0 x1 | y1 z1 x2 y2 | z2 x3 y3 z3`), in
+/// each output vector's lane pattern (rows 0 1 2 0 | 1 2 0 1 | 2 0 1 2),
+/// by `$shuffle` (`_mm_shuffle_ps`, or `_mm256_shuffle_ps` on two such
+/// quads side by side, one in each 128-bit half): 13 in-lane shuffles.
+#[cfg(target_arch = "x86_64")]
+macro_rules! broadcasts {
+    ($shuffle:ident, $a:expr, $b:expr, $c:expr) => {{
+        let (a, b, c) = ($a, $b, $c);
+        let xa = $shuffle::<{ sh(0, 0, 0, 3) }>(a, a);
+        let t = $shuffle::<{ sh(1, 1, 0, 0) }>(a, b);
+        let ya = $shuffle::<{ sh(0, 0, 0, 2) }>(t, t);
+        let t = $shuffle::<{ sh(2, 2, 1, 1) }>(a, b);
+        let za = $shuffle::<{ sh(0, 0, 0, 2) }>(t, t);
+        let xb = $shuffle::<{ sh(3, 3, 2, 2) }>(a, b);
+        let yb = $shuffle::<{ sh(0, 0, 3, 3) }>(b, b);
+        let zb = $shuffle::<{ sh(1, 1, 0, 0) }>(b, c);
+        let t = $shuffle::<{ sh(2, 2, 1, 1) }>(b, c);
+        let xc = $shuffle::<{ sh(0, 2, 2, 2) }>(t, t);
+        let t = $shuffle::<{ sh(3, 3, 2, 2) }>(b, c);
+        let yc = $shuffle::<{ sh(0, 2, 2, 2) }>(t, t);
+        let zc = $shuffle::<{ sh(0, 3, 3, 3) }>(c, c);
+        [[xa, ya, za], [xb, yb, zb], [xc, yc, zc]]
+    }};
+}
+
+/// The lane pattern of the three output vectors of four points: the row
+/// each lane computes.
+#[cfg(target_arch = "x86_64")]
+const QUAD_ROWS: [[usize; 4]; 3] = [[0, 1, 2, 0], [1, 2, 0, 1], [2, 0, 1, 2]];
+
 #[cfg(target_arch = "x86_64")]
 mod sse {
-    use super::{one, Rows};
+    use super::{one, sh, Rows, QUAD_ROWS};
     use crate::cpu::{drive, drive_in_place};
     use core::arch::x86_64::{
         __m128, _mm_add_ps, _mm_loadu_ps, _mm_mul_ps, _mm_set_ps, _mm_sfence, _mm_shuffle_ps,
         _mm_storeu_ps, _mm_stream_ps,
     };
-
-    /// `_MM_SHUFFLE`-style immediate: lanes 0, 1 from the first operand,
-    /// 2, 3 from the second.
-    const fn sh(l0: i32, l1: i32, l2: i32, l3: i32) -> i32 {
-        l0 | (l1 << 2) | (l2 << 4) | (l3 << 6)
-    }
 
     /// The coefficient vectors of the three output vectors: for output
     /// vector v and coordinate j, lane L holds `R[row][j]` of the row that
@@ -101,9 +136,8 @@ mod sse {
     impl Coeffs {
         #[target_feature(enable = "sse")]
         fn new(r: &Rows) -> Self {
-            const ROWS: [[usize; 4]; 3] = [[0, 1, 2, 0], [1, 2, 0, 1], [2, 0, 1, 2]];
             let lane = |v: usize, j: usize| {
-                let [a, b, c, d] = ROWS[v].map(|row| r[row][j]);
+                let [a, b, c, d] = QUAD_ROWS[v].map(|row| r[row][j]);
                 _mm_set_ps(d, c, b, a)
             };
             Self {
@@ -116,20 +150,7 @@ mod sse {
         #[target_feature(enable = "sse")]
         fn quad(&self, a: __m128, b: __m128, c: __m128) -> [__m128; 3] {
             let k = &self.c;
-            // x, y, z broadcasts in each output vector's lane pattern.
-            let xa = _mm_shuffle_ps::<{ sh(0, 0, 0, 3) }>(a, a);
-            let t = _mm_shuffle_ps::<{ sh(1, 1, 0, 0) }>(a, b);
-            let ya = _mm_shuffle_ps::<{ sh(0, 0, 0, 2) }>(t, t);
-            let t = _mm_shuffle_ps::<{ sh(2, 2, 1, 1) }>(a, b);
-            let za = _mm_shuffle_ps::<{ sh(0, 0, 0, 2) }>(t, t);
-            let xb = _mm_shuffle_ps::<{ sh(3, 3, 2, 2) }>(a, b);
-            let yb = _mm_shuffle_ps::<{ sh(0, 0, 3, 3) }>(b, b);
-            let zb = _mm_shuffle_ps::<{ sh(1, 1, 0, 0) }>(b, c);
-            let t = _mm_shuffle_ps::<{ sh(2, 2, 1, 1) }>(b, c);
-            let xc = _mm_shuffle_ps::<{ sh(0, 2, 2, 2) }>(t, t);
-            let t = _mm_shuffle_ps::<{ sh(3, 3, 2, 2) }>(b, c);
-            let yc = _mm_shuffle_ps::<{ sh(0, 2, 2, 2) }>(t, t);
-            let zc = _mm_shuffle_ps::<{ sh(0, 3, 3, 3) }>(c, c);
+            let [[xa, ya, za], [xb, yb, zb], [xc, yc, zc]] = broadcasts!(_mm_shuffle_ps, a, b, c);
             // ((r0 x + r1 y) + r2 z) + t: the portable loop's order, so both
             // paths round identically.
             let row = |k: &[__m128; 4], x, y, z| {
@@ -220,75 +241,54 @@ mod sse {
     }
 }
 
-/// Eight points (three 32-byte vectors) per step with AVX2 and FMA, chosen
-/// at run time. Output vector v, lane L holds float `8v + L`: point
-/// `(8v + L) / 3`, row `(8v + L) % 3`. Each coordinate broadcast gathers
-/// its floats with one lane permute per input vector it draws on (15 in
-/// all) and immediate blends (6), then three fused multiply-adds per vector.
+/// Eight points per step with AVX2 and FMA, chosen at run time: two
+/// quads of [`sse`]'s layout side by side, points 0–3 in the low 128-bit
+/// halves and 4–7 in the high ones (each vector loaded and stored as two
+/// 16-byte halves), so the coordinate broadcasts are [`broadcasts!`]'s 13
+/// in-lane shuffles, then three fused multiply-adds per vector. (Lane
+/// permutes of the three whole 32-byte vectors took 15 permutes and 6
+/// blends, slower on these cores, with the same results bit for bit.)
 #[cfg(target_arch = "x86_64")]
 mod avx2 {
-    use super::{one, Rows};
+    use super::{one, sh, Rows, QUAD_ROWS};
     use crate::cpu::{drive, drive_in_place};
     use core::arch::x86_64::{
-        __m256, __m256i, _mm256_blend_ps, _mm256_fmadd_ps, _mm256_loadu_ps,
-        _mm256_permutevar8x32_ps, _mm256_setr_epi32, _mm256_setr_ps, _mm256_storeu_ps,
-        _mm256_stream_ps, _mm_sfence,
+        __m256, _mm256_castps256_ps128, _mm256_extractf128_ps, _mm256_fmadd_ps, _mm256_loadu2_m128,
+        _mm256_setr_ps, _mm256_shuffle_ps, _mm256_storeu2_m128, _mm_sfence, _mm_stream_ps,
     };
 
-    /// Coefficients `[v][j]` (j = 3: translation) in each vector's row pattern.
+    /// Coefficients `[v][j]` (j = 3: translation) in each vector's row
+    /// pattern, the same in both halves.
     struct Coeffs {
         c: [[__m256; 4]; 3],
-        idx: [__m256i; 15],
     }
 
     impl Coeffs {
         #[target_feature(enable = "avx2,fma")]
         fn new(r: &Rows) -> Self {
             let lane = |v: usize, j: usize| {
-                let e: [f32; 8] = core::array::from_fn(|l| r[(8 * v + l) % 3][j]);
-                _mm256_setr_ps(e[0], e[1], e[2], e[3], e[4], e[5], e[6], e[7])
+                let [a, b, c, d] = QUAD_ROWS[v].map(|row| r[row][j]);
+                _mm256_setr_ps(a, b, c, d, a, b, c, d)
             };
-            let i = |a: [i32; 8]| _mm256_setr_epi32(a[0], a[1], a[2], a[3], a[4], a[5], a[6], a[7]);
             Self {
                 c: core::array::from_fn(|v| core::array::from_fn(|j| lane(v, j))),
-                // Lane permutes, in the order `oct` uses them (unused lanes 0).
-                idx: [
-                    i([0, 0, 0, 3, 3, 3, 6, 6]), // v0 x: a
-                    i([1, 1, 1, 4, 4, 4, 7, 7]), // v0 y: a
-                    i([2, 2, 2, 5, 5, 5, 0, 0]), // v0 z: a (lanes 0-5)
-                    i([0, 0, 0, 0, 0, 0, 0, 0]), // v0 z: b (lanes 6-7)
-                    i([6, 0, 0, 0, 0, 0, 0, 0]), // v1 x: a (lane 0)
-                    i([0, 1, 1, 1, 4, 4, 4, 7]), // v1 x: b (lanes 1-7)
-                    i([7, 0, 0, 0, 0, 0, 0, 0]), // v1 y: a (lane 0)
-                    i([0, 2, 2, 2, 5, 5, 5, 0]), // v1 y: b (lanes 1-6)
-                    i([0, 0, 0, 0, 0, 0, 0, 0]), // v1 y: c (lane 7)
-                    i([0, 3, 3, 3, 6, 6, 6, 0]), // v1 z: b (lanes 0-6)
-                    i([0, 0, 0, 0, 0, 0, 0, 1]), // v1 z: c (lane 7)
-                    i([7, 7, 0, 0, 0, 0, 0, 0]), // v2 x: b (lanes 0-1)
-                    i([0, 0, 2, 2, 2, 5, 5, 5]), // v2 x: c (lanes 2-7)
-                    i([0, 0, 3, 3, 3, 6, 6, 6]), // v2 y: c
-                    i([1, 1, 4, 4, 4, 7, 7, 7]), // v2 z: c
-                ],
             }
         }
 
-        /// Moves eight points held in `a`, `b`, `c`.
+        /// Moves the eight points at `s` (24 f32s): the three output
+        /// vectors, halves as loaded.
+        ///
+        /// # Safety
+        /// `s` points to 24 readable f32s.
         #[inline]
         #[target_feature(enable = "avx2,fma")]
-        fn oct(&self, a: __m256, b: __m256, c: __m256) -> [__m256; 3] {
-            let p = |v: __m256, k: usize| _mm256_permutevar8x32_ps(v, self.idx[k]);
-            let x0 = p(a, 0);
-            let y0 = p(a, 1);
-            let z0 = _mm256_blend_ps::<0b1100_0000>(p(a, 2), p(b, 3));
-            let x1 = _mm256_blend_ps::<0b1111_1110>(p(a, 4), p(b, 5));
-            let y1 = _mm256_blend_ps::<0b1000_0000>(
-                _mm256_blend_ps::<0b0111_1110>(p(a, 6), p(b, 7)),
-                p(c, 8),
-            );
-            let z1 = _mm256_blend_ps::<0b1000_0000>(p(b, 9), p(c, 10));
-            let x2 = _mm256_blend_ps::<0b1111_1100>(p(b, 11), p(c, 12));
-            let y2 = p(c, 13);
-            let z2 = p(c, 14);
+        unsafe fn oct(&self, s: *const f32) -> [__m256; 3] {
+            // SAFETY: the caller's promise: floats 0..24 are readable; half
+            // v of quad q is floats 12q + 4v .. + 4.
+            let [a, b, c] =
+                [0, 4, 8].map(|o| unsafe { _mm256_loadu2_m128(s.add(12 + o), s.add(o)) });
+            let [[xa, ya, za], [xb, yb, zb], [xc, yc, zc]] =
+                broadcasts!(_mm256_shuffle_ps, a, b, c);
             let row = |k: &[__m256; 4], x, y, z| {
                 _mm256_fmadd_ps(
                     k[2],
@@ -297,10 +297,32 @@ mod avx2 {
                 )
             };
             [
-                row(&self.c[0], x0, y0, z0),
-                row(&self.c[1], x1, y1, z1),
-                row(&self.c[2], x2, y2, z2),
+                row(&self.c[0], xa, ya, za),
+                row(&self.c[1], xb, yb, zb),
+                row(&self.c[2], xc, yc, zc),
             ]
+        }
+    }
+
+    /// Stores the output vectors of [`Coeffs::oct`] at `d` (24 f32s),
+    /// streaming when `stream`.
+    ///
+    /// # Safety
+    /// `d` points to 24 writable f32s, 16-byte aligned when `stream`.
+    #[inline]
+    #[target_feature(enable = "avx2,fma")]
+    unsafe fn store(d: *mut f32, v: [__m256; 3], stream: bool) {
+        for (o, v) in [0, 4, 8].into_iter().zip(v) {
+            // SAFETY: the caller's promise; half v of quad q goes to floats
+            // 12q + 4v .. + 4, offsets that keep 16-byte alignment.
+            unsafe {
+                if stream {
+                    _mm_stream_ps(d.add(o), _mm256_castps256_ps128(v));
+                    _mm_stream_ps(d.add(12 + o), _mm256_extractf128_ps::<1>(v));
+                } else {
+                    _mm256_storeu2_m128(d.add(12 + o), d.add(o), v);
+                }
+            }
         }
     }
 
@@ -316,34 +338,10 @@ mod avx2 {
             |p, o| {
                 let s = bytemuck::cast_ref::<[[f32; 3]; 8], [f32; 24]>(p).as_ptr();
                 let d = bytemuck::cast_mut::<[[f32; 3]; 8], [f32; 24]>(o).as_mut_ptr();
-                // SAFETY: `p` is eight points = 24 readable f32s at `s`; the
-                // unaligned 32-byte loads at offsets 0, 8, 16 stay inside it.
-                let (a, b, c) = unsafe {
-                    (
-                        _mm256_loadu_ps(s),
-                        _mm256_loadu_ps(s.add(8)),
-                        _mm256_loadu_ps(s.add(16)),
-                    )
-                };
-                let [oa, ob, oc] = k.oct(a, b, c);
-                if stream {
-                    // SAFETY: `o` is 24 writable f32s at `d`; `drive` aligned the
-                    // output to 32 bytes and each block advances 96 bytes, so
-                    // `d`, `d + 8`, `d + 16` are aligned and the three stores
-                    // cover exactly `o`.
-                    unsafe {
-                        _mm256_stream_ps(d, oa);
-                        _mm256_stream_ps(d.add(8), ob);
-                        _mm256_stream_ps(d.add(16), oc);
-                    }
-                } else {
-                    // SAFETY: as above, without the alignment requirement.
-                    unsafe {
-                        _mm256_storeu_ps(d, oa);
-                        _mm256_storeu_ps(d.add(8), ob);
-                        _mm256_storeu_ps(d.add(16), oc);
-                    }
-                }
+                // SAFETY: `p` is eight points = 24 readable f32s at `s`, `o`
+                // 24 writable ones at `d`, which `drive` aligned to 32 bytes
+                // when streaming.
+                unsafe { store(d, k.oct(s), stream) };
             },
         );
         if stream {
@@ -361,20 +359,9 @@ mod avx2 {
             points,
             |b| {
                 let s = bytemuck::cast_mut::<[[f32; 3]; 8], [f32; 24]>(b).as_mut_ptr();
-                // SAFETY: `b` is eight points = 24 f32s at `s`: the three
-                // unaligned 32-byte loads read them all before the three
-                // stores write them back.
-                unsafe {
-                    let (a, b, c) = (
-                        _mm256_loadu_ps(s),
-                        _mm256_loadu_ps(s.add(8)),
-                        _mm256_loadu_ps(s.add(16)),
-                    );
-                    let [oa, ob, oc] = k.oct(a, b, c);
-                    _mm256_storeu_ps(s, oa);
-                    _mm256_storeu_ps(s.add(8), ob);
-                    _mm256_storeu_ps(s.add(16), oc);
-                }
+                // SAFETY: `b` is eight points = 24 f32s at `s`: `oct` reads
+                // them all before `store` writes them back.
+                unsafe { store(s, k.oct(s), false) };
             },
         );
     }
