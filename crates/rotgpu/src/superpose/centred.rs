@@ -71,7 +71,7 @@ impl CentredSet {
                 }
             }
         }
-        let inner = xyz.iter().map(|v| v.to_f64() * v.to_f64()).sum();
+        let inner = lane_sum(&xyz, |v| v * v);
         Self {
             xyz: T::stored(xyz),
             atoms: points.len(),
@@ -164,8 +164,29 @@ impl CentredSet {
     }
     /// Σ x̃ of the stored values (zero up to their rounding).
     pub(crate) fn sum(&self) -> [f64; 3] {
-        [0, 1, 2].map(|k| (0..self.padded).map(|i| self.value(k, i)).sum())
+        let p = self.padded;
+        match &self.xyz {
+            Stored::F32(v) => [0, 1, 2].map(|k| lane_sum(&v[k * p..(k + 1) * p], |x| x)),
+            Stored::F64(v) => [0, 1, 2].map(|k| lane_sum(&v[k * p..(k + 1) * p], |x| x)),
+        }
     }
+}
+
+/// Σ f(vᵢ) in f64 over four independent partial sums (the additions of
+/// consecutive values do not wait on each other; the compiler vectorises
+/// them).
+fn lane_sum<T: Element>(v: &[T], f: impl Fn(f64) -> f64) -> f64 {
+    let (chunks, tail) = v.as_chunks::<4>();
+    let mut acc = [0.0f64; 4];
+    for c in chunks {
+        for (a, x) in acc.iter_mut().zip(c) {
+            *a += f(x.to_f64());
+        }
+    }
+    for (a, x) in acc.iter_mut().zip(tail) {
+        *a += f(x.to_f64());
+    }
+    (acc[0] + acc[1]) + (acc[2] + acc[3])
 }
 
 /// The centred values, x then y then z, in the input's type.
@@ -244,7 +265,9 @@ fn axes<T>(v: &[T], padded: usize, n: usize) -> [&[T]; 3] {
 }
 
 /// Σᵢ |R xᵢ − yᵢ|² in f64, in four interleaved partial sums (so that the
-/// additions of consecutive atoms do not wait on each other).
+/// additions of consecutive atoms do not wait on each other): atom i into
+/// sum i mod 4, whole steps of four atoms written so that the compiler
+/// vectorises them.
 fn residual<A: Copy + Into<f64>, B: Copy + Into<f64>>(
     r: &[[f64; 3]; 3],
     x: [&[A]; 3],
@@ -252,17 +275,36 @@ fn residual<A: Copy + Into<f64>, B: Copy + Into<f64>>(
 ) -> f64 {
     const LANES: usize = 4;
     let mut acc = [0.0_f64; LANES];
-    let n = x[0].len();
-    for start in (0..n).step_by(LANES) {
-        for (lane, i) in (start..n.min(start + LANES)).enumerate() {
-            let p: [f64; 3] = [x[0][i].into(), x[1][i].into(), x[2][i].into()];
-            let mut d2 = 0.0;
-            for (k, row) in r.iter().enumerate() {
-                let d = row[0] * p[0] + row[1] * p[1] + row[2] * p[2] - y[k][i].into();
-                d2 += d * d;
-            }
-            acc[lane] += d2;
+    let [(x0, x0t), (x1, x1t), (x2, x2t)] = x.map(<[A]>::as_chunks::<LANES>);
+    let [(y0, y0t), (y1, y1t), (y2, y2t)] = y.map(<[B]>::as_chunks::<LANES>);
+    // |R p − q|² of one atom, the rows' squares added in order.
+    let d2 = |p: [f64; 3], q: [f64; 3]| {
+        let mut d2 = 0.0;
+        for (row, qk) in r.iter().zip(q) {
+            let d = row[0] * p[0] + row[1] * p[1] + row[2] * p[2] - qk;
+            d2 += d * d;
         }
+        d2
+    };
+    let steps = x0.iter().zip(x1).zip(x2).zip(y0.iter().zip(y1).zip(y2));
+    for (((a, b), c), ((u, v), w)) in steps {
+        for l in 0..LANES {
+            acc[l] += d2(
+                [a[l].into(), b[l].into(), c[l].into()],
+                [u[l].into(), v[l].into(), w[l].into()],
+            );
+        }
+    }
+    let tail = x0t
+        .iter()
+        .zip(x1t)
+        .zip(x2t)
+        .zip(y0t.iter().zip(y1t).zip(y2t));
+    for (s, (((a, b), c), ((u, v), w))) in acc.iter_mut().zip(tail) {
+        *s += d2(
+            [(*a).into(), (*b).into(), (*c).into()],
+            [(*u).into(), (*v).into(), (*w).into()],
+        );
     }
     (acc[0] + acc[1]) + (acc[2] + acc[3])
 }
