@@ -243,18 +243,19 @@ mod sse {
 
 /// Eight points per step with AVX2 and FMA, chosen at run time: two
 /// quads of [`sse`]'s layout side by side, points 0–3 in the low 128-bit
-/// halves and 4–7 in the high ones (each vector loaded and stored as two
-/// 16-byte halves), so the coordinate broadcasts are [`broadcasts!`]'s 13
-/// in-lane shuffles, then three fused multiply-adds per vector. (Lane
-/// permutes of the three whole 32-byte vectors took 15 permutes and 6
-/// blends, slower on these cores, with the same results bit for bit.)
+/// halves and 4–7 in the high ones (three 128-bit lane swaps after the
+/// three 32-byte loads, three before the stores), so the coordinate
+/// broadcasts are [`broadcasts!`]'s 13 in-lane shuffles, then three fused
+/// multiply-adds per vector. (Lane permutes of the three whole 32-byte
+/// vectors took 15 permutes and 6 blends, slower on these cores, with the
+/// same results bit for bit.)
 #[cfg(target_arch = "x86_64")]
 mod avx2 {
     use super::{one, sh, Rows, QUAD_ROWS};
     use crate::cpu::{drive, drive_in_place};
     use core::arch::x86_64::{
-        __m256, _mm256_castps256_ps128, _mm256_extractf128_ps, _mm256_fmadd_ps, _mm256_loadu2_m128,
-        _mm256_setr_ps, _mm256_shuffle_ps, _mm256_storeu2_m128, _mm_sfence, _mm_stream_ps,
+        __m256, _mm256_fmadd_ps, _mm256_loadu_ps, _mm256_permute2f128_ps, _mm256_setr_ps,
+        _mm256_shuffle_ps, _mm256_storeu_ps, _mm256_stream_ps, _mm_sfence,
     };
 
     /// Coefficients `[v][j]` (j = 3: translation) in each vector's row
@@ -276,17 +277,20 @@ mod avx2 {
         }
 
         /// Moves the eight points at `s` (24 f32s): the three output
-        /// vectors, halves as loaded.
+        /// vectors in the quads' layout (see [`store`]).
         ///
         /// # Safety
         /// `s` points to 24 readable f32s.
         #[inline]
         #[target_feature(enable = "avx2,fma")]
         unsafe fn oct(&self, s: *const f32) -> [__m256; 3] {
-            // SAFETY: the caller's promise: floats 0..24 are readable; half
-            // v of quad q is floats 12q + 4v .. + 4.
-            let [a, b, c] =
-                [0, 4, 8].map(|o| unsafe { _mm256_loadu2_m128(s.add(12 + o), s.add(o)) });
+            // SAFETY: the caller's promise: floats 0..24 are readable.
+            let [n0, n1, n2] = [0, 8, 16].map(|o| unsafe { _mm256_loadu_ps(s.add(o)) });
+            // Quad 0 (floats 0..12) in the low halves, quad 1 (12..24) in
+            // the high ones.
+            let a = _mm256_permute2f128_ps::<0x30>(n0, n1);
+            let b = _mm256_permute2f128_ps::<0x21>(n0, n2);
+            let c = _mm256_permute2f128_ps::<0x30>(n1, n2);
             let [[xa, ya, za], [xb, yb, zb], [xc, yc, zc]] =
                 broadcasts!(_mm256_shuffle_ps, a, b, c);
             let row = |k: &[__m256; 4], x, y, z| {
@@ -304,23 +308,27 @@ mod avx2 {
         }
     }
 
-    /// Stores the output vectors of [`Coeffs::oct`] at `d` (24 f32s),
-    /// streaming when `stream`.
+    /// Stores the output vectors of [`Coeffs::oct`] at `d` (24 f32s), back
+    /// in the points' order, streaming when `stream`.
     ///
     /// # Safety
-    /// `d` points to 24 writable f32s, 16-byte aligned when `stream`.
+    /// `d` points to 24 writable f32s, 32-byte aligned when `stream`.
     #[inline]
     #[target_feature(enable = "avx2,fma")]
-    unsafe fn store(d: *mut f32, v: [__m256; 3], stream: bool) {
-        for (o, v) in [0, 4, 8].into_iter().zip(v) {
-            // SAFETY: the caller's promise; half v of quad q goes to floats
-            // 12q + 4v .. + 4, offsets that keep 16-byte alignment.
+    unsafe fn store(d: *mut f32, [a, b, c]: [__m256; 3], stream: bool) {
+        let v = [
+            _mm256_permute2f128_ps::<0x20>(a, b),
+            _mm256_permute2f128_ps::<0x30>(c, a),
+            _mm256_permute2f128_ps::<0x31>(b, c),
+        ];
+        for (o, v) in [0, 8, 16].into_iter().zip(v) {
+            // SAFETY: the caller's promise (offsets of 32 bytes keep the
+            // alignment).
             unsafe {
                 if stream {
-                    _mm_stream_ps(d.add(o), _mm256_castps256_ps128(v));
-                    _mm_stream_ps(d.add(12 + o), _mm256_extractf128_ps::<1>(v));
+                    _mm256_stream_ps(d.add(o), v);
                 } else {
-                    _mm256_storeu2_m128(d.add(12 + o), d.add(o), v);
+                    _mm256_storeu_ps(d.add(o), v);
                 }
             }
         }
