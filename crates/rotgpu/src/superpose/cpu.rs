@@ -572,7 +572,8 @@ pub(crate) fn rmsd_to_reference<T: Element>(
 /// 1.1e-5 Å, 32 6.3e-6 Å, for about 10 % more speed.
 const GRAM_BLOCK: usize = 16;
 
-/// Frames per band of rows of the matrix product (one task).
+/// Frames per band of rows of the matrix product (one task) through
+/// matrixmultiply (the panels' kernel has its own, [`Gram::band_frames`]).
 const BAND_FRAMES: usize = 16;
 
 /// The rounding model of the matrix product: each element of X·Xᵀ (M
@@ -654,6 +655,14 @@ impl<'a> Gram<'a> {
             (Some(v), _) => Self::F32(v.as_flattened()),
             (None, Some(v)) => Self::F64(v.as_flattened()),
             (None, None) => unreachable!("an Element is f32 or f64"),
+        }
+    }
+    /// Frames a band (a task): the panels' kernel forms only the tiles a
+    /// band needs, so its bands are small and its tasks even.
+    fn band_frames(&self) -> usize {
+        match self {
+            Self::Panels(_) => gram::BAND_FRAMES,
+            Self::F32(_) | Self::F64(_) => BAND_FRAMES,
         }
     }
     /// [`band_products`] in the stored type.
@@ -803,7 +812,7 @@ fn row_correlations(
 
 /// The all-pairs RMSD matrix of the F frames (checked, `atoms` points
 /// each): every pair's M is a 3 × 3 block of X·Xᵀ (X the stacked centred
-/// frames), formed a band of [`BAND_FRAMES`] frames' rows at a time, upper triangle only;
+/// frames), formed a band of [`Gram::band_frames`] frames' rows at a time, upper triangle only;
 /// then one QCP eigenvalue per pair, rescored (from the two frames
 /// centred again by the one centring, on demand) where the trust rule
 /// under [`gram_rounding`] does not let it stand. `progress(k)` as each
@@ -832,15 +841,15 @@ pub(crate) fn rmsd_matrix<T: Element>(
             (Gram::of(&xt), inner)
         }
     };
-    let rounding = gram_rounding::<T>(atoms);
+    let (rounding, bf) = (gram_rounding::<T>(atoms), x.band_frames());
     let sets: Vec<OnceLock<CentredSet>> = (0..f).map(|_| OnceLock::new()).collect();
     let set = |i: usize| {
         sets[i].get_or_init(|| CentredSet::centre(&frames[i * atoms..(i + 1) * atoms], w))
     };
     // One band: its products, then its rows of pairs solved.
     let band = |t: usize| {
-        let first = t * BAND_FRAMES;
-        let last = (first + BAND_FRAMES).min(f);
+        let first = t * bf;
+        let last = (first + bf).min(f);
         let g = x.band(atoms, 3 * first..3 * last);
         let cols = 3 * (f - first);
         (first..last)
@@ -862,7 +871,7 @@ pub(crate) fn rmsd_matrix<T: Element>(
             .collect::<Vec<_>>()
     };
     // Bands t and T − 1 − t together make about equal work: one task.
-    let bands = f.div_ceil(BAND_FRAMES);
+    let bands = f.div_ceil(bf);
     let rows: Vec<(usize, Vec<f64>)> = (0..bands.div_ceil(2))
         .into_par_iter()
         .flat_map_iter(|t| {

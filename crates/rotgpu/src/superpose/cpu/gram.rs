@@ -1,30 +1,59 @@
 //! The f32 matrix product X·Xᵀ of the RMSD matrix on AVX2 + FMA: the
-//! frames centred straight into panels of [`NR`] columns of Xᵀ, then 4 × 16 tiles of the
-//! product in eight vector accumulators, each element summed in f32 over
-//! [`GRAM_BLOCK`] atoms in order (one fused rounding an atom) and the
-//! block added into the tile's f64 sums in registers' reach — the rounding
-//! model of `band_products` (matrixmultiply's GEMM a block, the blocks
-//! added in f64, which stays the portable path), without a GEMM call, its
-//! packing and an f64 pass over the whole band every block.
+//! frames centred straight into 32-byte aligned panels of [`NR`] columns
+//! of Xᵀ (eight frames a panel), then tiles of [`MR`] rows × up to three
+//! vectors of eight columns in up to twelve vector accumulators, each
+//! element summed in f32 over [`GRAM_BLOCK`] atoms in order (one fused
+//! rounding an atom) and the block added into the tile's f64 sums in
+//! registers' reach — the rounding model of `band_products`
+//! (matrixmultiply's GEMM a block, the blocks added in f64, which stays
+//! the portable path), without a GEMM call, its packing and an f64 pass
+//! over the whole band every block. Only the vectors of columns some row
+//! of a tile needs (the frames after its first row's) are formed.
 
 use super::{Weights, GRAM_BLOCK};
+use bytemuck::{Pod, Zeroable};
 use core::ops::Range;
 use rayon::prelude::*;
 
-/// Columns of X·Xᵀ a tile and a panel (two vectors of eight f32).
-const NR: usize = 16;
+#[cfg(target_arch = "x86_64")]
+use core::arch::x86_64::{
+    __m256, _mm256_broadcast_ss, _mm256_fmadd_ps, _mm256_loadu_ps, _mm256_setzero_ps,
+};
+
+/// Columns of Xᵀ a panel: eight frames, three vectors of eight f32 an
+/// atom (one to three of them a tile).
+const NR: usize = 24;
+/// Vectors of eight columns a panel.
+const VECS: usize = NR / 8;
 /// Rows of X·Xᵀ a tile (one broadcast each); divides [`NR`], so a tile's
 /// rows starting at a multiple of `MR` lie in one panel.
-const MR: usize = 4;
-/// Atoms a pass over one column panel (its 8 KiB stay in L1 while every
+const MR: usize = 3;
+/// Atoms a pass over one column panel (its 12 KiB stay in L1 while every
 /// row group of the band reads them); a multiple of [`GRAM_BLOCK`], so the
 /// blocks start at multiples of it as in `band_products`.
 const KC: usize = 8 * GRAM_BLOCK;
 
+/// Frames a band of rows (a task of the matrix, bands t and T − 1 − t
+/// paired): only the tiles a band needs are formed, so its work is its
+/// share of the upper triangle, and small bands spread it evenly over
+/// the cores (98 frames: 25 bands, 13 tasks within 4 % of each other's
+/// FMAs, against 4 tasks 13 % apart at 16), each column panel's pass
+/// of [`KC`] atoms still read by four row groups from L1.
+pub(super) const BAND_FRAMES: usize = 4;
+
+/// Eight f32 on a 32-byte boundary: an atom's panel row is three of them,
+/// so no vector load crosses a cache line.
+#[derive(Clone, Copy, Pod, Zeroable)]
+#[repr(C, align(32))]
+struct Lanes([f32; 8]);
+
+/// One tile of the product: [`MR`] rows of [`VECS`] vectors of eight f64.
+type Tile = [[f64; 8]; MR * VECS];
+
 /// Xᵀ (`atoms` rows of w = 3F values) in panels of [`NR`] columns: panel
 /// p holds, atom after atom, columns NR·p..NR·p + NR (zeros past w).
 pub(super) struct Panels {
-    v: Vec<f32>,
+    v: Vec<Lanes>,
     atoms: usize,
     w: usize,
 }
@@ -32,9 +61,9 @@ pub(super) struct Panels {
 impl Panels {
     /// The F frames (checked, `atoms` points each) centred by the one
     /// centring on their (weighted) centroids, √w folded in, straight into
-    /// the panels (a panel a task: the frames whose columns it holds), with
-    /// each frame's G = Σ w|x̃|² in f64 from the stored values, as `stack`;
-    /// `None` without AVX2 and FMA.
+    /// the panels (a panel a task: its eight frames), with each frame's
+    /// G = Σ w|x̃|² in f64 from the stored values, as `stack`; `None`
+    /// without AVX2 and FMA.
     pub(super) fn stack(
         frames: &[[f32; 3]],
         atoms: usize,
@@ -46,67 +75,51 @@ impl Panels {
         let f = frames.len() / atoms;
         let centroids = super::centroids(frames, atoms, w);
         let wc = 3 * f;
-        let mut v = vec![0.0f32; wc.div_ceil(NR) * atoms * NR];
+        let mut v = vec![Lanes([0.0; 8]); wc.div_ceil(NR) * atoms * VECS];
         let sqrt = w.sqrt.as_deref();
-        let inner: Vec<Vec<(usize, f64)>> = v
-            .par_chunks_mut(atoms * NR)
+        let g = v
+            .par_chunks_mut(atoms * VECS)
             .enumerate()
-            .map(|(p, panel)| {
-                let cols = p * NR..(p * NR + NR).min(wc);
-                (cols.start / 3..cols.end.div_ceil(3))
+            .flat_map_iter(|(p, panel)| {
+                let panel: &mut [f32] = bytemuck::cast_slice_mut(panel);
+                (NR / 3 * p..(NR / 3 * (p + 1)).min(f))
                     .map(|k| {
                         let frame = &frames[k * atoms..(k + 1) * atoms];
-                        // SAFETY: AVX2 found above; `cols` is panel p's,
-                        // holding one to three of frame k's columns.
-                        let g = unsafe {
-                            centre_frame(frame, sqrt, &centroids[k], 3 * k, &cols, panel)
-                        };
-                        (k, g)
+                        let col = 3 * k - NR * p;
+                        // SAFETY: AVX2 found above; the panel holds
+                        // `atoms` rows of NR, frame k's columns at `col`.
+                        unsafe { centre_frame(frame, sqrt, &centroids[k], col, panel) }
                     })
-                    .filter(|&(k, _)| 3 * k >= cols.start)
-                    .collect()
+                    .collect::<Vec<_>>()
             })
             .collect();
-        let mut g = vec![0.0; f];
-        for (k, x) in inner.into_iter().flatten() {
-            g[k] = x;
-        }
         Some((Self { v, atoms, w: wc }, g))
     }
 
     /// The values of column `c` of Xᵀ from atom `k0` on, `NR` apart.
     fn column(&self, c: usize, k0: usize) -> &[f32] {
-        &self.v[((c / NR) * self.atoms + k0) * NR + c % NR..]
+        let v: &[f32] = bytemuck::cast_slice(&self.v);
+        &v[((c / NR) * self.atoms + k0) * NR + c % NR..]
     }
 
     /// The products of columns `rows` of Xᵀ with columns `rows.start..w`,
     /// row-major f64 as `band_products` (`rows.start` a multiple of
-    /// [`MR`]).
+    /// [`MR`]), where a row's frame pairs with a later frame: row r's
+    /// columns from 3 (⌊r/3⌋ + 1) on (the others are left zero or
+    /// formed).
     pub(super) fn band(&self, rows: Range<usize>) -> Vec<f64> {
         debug_assert_eq!(rows.start % MR, 0);
         let (h, cols) = (rows.len(), self.w - rows.start);
         let p0 = rows.start / NR;
         let panels = self.w.div_ceil(NR) - p0;
-        let groups = h.div_ceil(MR);
-        let mut tiles = vec![[0.0f64; MR * NR]; groups * panels];
-        for k0 in (0..self.atoms).step_by(KC) {
-            let len = KC.min(self.atoms - k0);
-            for p in 0..panels {
-                let b = &self.column((p0 + p) * NR, k0)[..NR * len];
-                for g in 0..groups {
-                    let a = &self.column(rows.start + g * MR, k0)[..NR * (len - 1) + MR];
-                    // SAFETY: `new` found AVX2 and FMA; `a` and `b` hold
-                    // the values `tile` reads for `len` atoms.
-                    unsafe { tile(a, b, len, &mut tiles[g * panels + p]) };
-                }
-            }
-        }
-        // Row-major, a tile row (16 columns) a copy.
+        let tiles = self.tiles(rows.start, h.div_ceil(MR), p0);
+        // Row-major, a tile row (NR columns) a copy.
         let skip = rows.start - p0 * NR;
         let mut out = vec![0.0; h * cols];
         for (t, tile) in tiles.iter().enumerate() {
             let (g, c0) = (t / panels, (t % panels) * NR);
             let (lo, hi) = (c0.max(skip), (c0 + NR).min(skip + cols));
+            let tile = tile.as_flattened();
             for i in 0..MR.min(h - g * MR) {
                 let r = g * MR + i;
                 out[r * cols + lo - skip..r * cols + hi - skip]
@@ -115,20 +128,59 @@ impl Panels {
         }
         out
     }
+
+    /// The tiles of `groups` groups of [`MR`] rows from row `r0` with
+    /// panels `p0..`, group-major: a pass of [`KC`] atoms over each panel
+    /// in turn, every group that needs some of its vectors reading it.
+    fn tiles(&self, r0: usize, groups: usize, p0: usize) -> Vec<Tile> {
+        let panels = self.w.div_ceil(NR) - p0;
+        let vecs = self.w.div_ceil(8);
+        let mut tiles = vec![[[0.0f64; 8]; MR * VECS]; groups * panels];
+        for k0 in (0..self.atoms).step_by(KC) {
+            let len = KC.min(self.atoms - k0);
+            for p in 0..panels {
+                let v_p = (p0 + p) * VECS;
+                for g in 0..groups {
+                    // The vectors of this panel holding the columns of
+                    // the frames after the group's first row's.
+                    let r = r0 + g * MR;
+                    let lo = (3 * (r / 3 + 1) / 8).max(v_p);
+                    let hi = vecs.min(v_p + VECS);
+                    if lo >= hi {
+                        continue;
+                    }
+                    let n = hi - lo;
+                    let a = &self.column(r, k0)[..NR * (len - 1) + MR];
+                    let b = &self.column(8 * lo, k0)[..NR * (len - 1) + 8 * n];
+                    let (c, v0) = (&mut tiles[g * panels + p], lo - v_p);
+                    // SAFETY: `stack` found AVX2 and FMA; `a` and `b`
+                    // hold the values `tile` reads for `len` atoms,
+                    // v0 + n ≤ VECS.
+                    unsafe {
+                        match n {
+                            1 => tile::<1>(a, b, len, c, v0),
+                            2 => tile::<2>(a, b, len, c, v0),
+                            _ => tile::<3>(a, b, len, c, v0),
+                        }
+                    }
+                }
+            }
+        }
+        tiles
+    }
 }
 
-/// Frame `frame`'s columns `col..col + 3` of Xᵀ that lie in `cols` (the
-/// panel's) centred on `c` by the one centring (√w `sqrt` folded in) into
-/// `panel`, and the frame's G = Σ w|x̃|² in f64 from the stored values
-/// (axis sums in atom order, as `stack`): a point a step in f64 lanes,
-/// (p − c)·√w rounded once to f32 as `centred`. A frame wholly in the panel
-/// with a column to spare is stored four lanes at once (the fourth a zero,
-/// into the next frame's column, written after, or the padding); a frame
-/// split between panels lane by lane.
+/// Frame `frame`'s three columns of Xᵀ, from column `col` of its panel
+/// (`panel`: `frame.len()` rows of [`NR`]), centred on `c` by the one
+/// centring (√w `sqrt` folded in), and the frame's G = Σ w|x̃|² in f64
+/// from the stored values (axis sums in atom order, as `stack`): a point
+/// a step in f64 lanes, (p − c)·√w rounded once to f32 as `centred`. A
+/// frame with a column to spare after it in the panel is stored four
+/// lanes at once (the fourth a zero, into the next frame's column,
+/// written after); the panel's last frame lane by lane.
 ///
 /// # Safety
-/// The CPU has AVX2; `cols` is a panel's (`cols.start` ≤ `col` + 2,
-/// `col` < `cols.end` ≤ `cols.start` + NR), `panel.len() ≥ NR frame.len()`.
+/// The CPU has AVX2; `col + 3 ≤ NR`, `panel.len() ≥ NR frame.len()`.
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2,fma")]
 unsafe fn centre_frame(
@@ -136,7 +188,6 @@ unsafe fn centre_frame(
     sqrt: Option<&[f64]>,
     c: &[f64; 3],
     col: usize,
-    cols: &Range<usize>,
     panel: &mut [f32],
 ) -> f64 {
     use core::arch::x86_64::{
@@ -144,10 +195,8 @@ unsafe fn centre_frame(
         _mm256_setr_pd, _mm256_setzero_pd, _mm256_storeu_pd, _mm256_sub_pd, _mm_maskload_ps,
         _mm_setr_epi32, _mm_storeu_ps,
     };
-    debug_assert!(col + 3 > cols.start && col < cols.end && cols.end <= cols.start + NR);
-    debug_assert!(panel.len() >= NR * frame.len());
-    let lanes = cols.start.saturating_sub(col)..(cols.end - col).min(3);
-    let wide = col >= cols.start && col + 3 < cols.start + NR;
+    debug_assert!(col + 3 <= NR && panel.len() >= NR * frame.len());
+    let wide = col + 4 <= NR;
     let mask = _mm_setr_epi32(-1, -1, -1, 0);
     let centre = _mm256_setr_pd(c[0], c[1], c[2], 0.0);
     let mut sum = _mm256_setzero_pd();
@@ -159,17 +208,15 @@ unsafe fn centre_frame(
             d = _mm256_mul_pd(_mm256_set1_pd(sq[a]), d);
         }
         let x = _mm256_cvtpd_ps(d);
-        let row = &mut panel[a * NR..(a + 1) * NR];
+        let row = &mut panel[a * NR + col..(a + 1) * NR];
         if wide {
-            // SAFETY: col − start + 4 ≤ NR: the four lanes lie in `row`.
-            unsafe { _mm_storeu_ps(row.as_mut_ptr().add(col - cols.start), x) };
+            // SAFETY: col + 4 ≤ NR: the four lanes lie in `row`.
+            unsafe { _mm_storeu_ps(row.as_mut_ptr(), x) };
         } else {
             let mut t = [0.0f32; 4];
             // SAFETY: four f32s.
             unsafe { _mm_storeu_ps(t.as_mut_ptr(), x) };
-            for axis in lanes.clone() {
-                row[col + axis - cols.start] = t[axis];
-            }
+            row[..3].copy_from_slice(&t[..3]);
         }
         let x = _mm256_cvtps_pd(x);
         sum = _mm256_add_pd(sum, _mm256_mul_pd(x, x));
@@ -187,56 +234,78 @@ unsafe fn centre_frame(
     _: Option<&[f64]>,
     _: &[f64; 3],
     _: usize,
-    _: &Range<usize>,
     _: &mut [f32],
 ) -> f64 {
     unreachable!("Panels::stack needs AVX2 and FMA")
 }
 
-/// `c` (MR × NR, row-major f64) += Σ over `len` atoms of a[..MR] b[..NR]ᵀ
-/// (atom s: `a[NR s..]`, `b[NR s..]`), each element summed in f32 over
-/// [`GRAM_BLOCK`] atoms in order, then added in f64.
+/// Vectors `v0..v0 + V` of `c` (MR rows of VECS vectors of eight f64)
+/// += Σ over `len` atoms of a[..MR] b[..8V]ᵀ (atom s: `a[NR s..]`,
+/// `b[NR s..]`), each element summed in f32 over [`GRAM_BLOCK`] atoms in
+/// order ([`sums`]), then added in f64.
 ///
 /// # Safety
 /// The CPU has AVX2 and FMA; `a.len() ≥ NR (len − 1) + MR`,
-/// `b.len() ≥ NR len`.
+/// `b.len() ≥ NR (len − 1) + 8 V`, `v0 + V ≤ VECS`.
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2,fma")]
-unsafe fn tile(a: &[f32], b: &[f32], len: usize, c: &mut [f64; MR * NR]) {
-    use core::arch::x86_64::{
-        _mm256_broadcast_ss, _mm256_fmadd_ps, _mm256_loadu_ps, _mm256_setzero_ps,
-    };
-    debug_assert!(len > 0 && a.len() >= NR * (len - 1) + MR && b.len() >= NR * len);
-    let (pa, pb) = (a.as_ptr(), b.as_ptr());
+unsafe fn tile<const V: usize>(a: &[f32], b: &[f32], len: usize, c: &mut Tile, v0: usize) {
+    debug_assert!(len > 0 && a.len() >= NR * (len - 1) + MR);
+    debug_assert!(b.len() >= NR * (len - 1) + 8 * V && v0 + V <= VECS);
     let mut k = 0;
     while k < len {
-        let end = (k + GRAM_BLOCK).min(len);
-        let mut acc = [_mm256_setzero_ps(); 2 * MR];
-        for s in k..end {
-            // SAFETY: s < len, so NR s + 16 ≤ b.len() and NR s + MR ≤ a.len().
-            let (b0, b1) = unsafe {
-                (
-                    _mm256_loadu_ps(pb.add(NR * s)),
-                    _mm256_loadu_ps(pb.add(NR * s + 8)),
-                )
-            };
-            for i in 0..MR {
-                // SAFETY: as above.
-                let x = unsafe { _mm256_broadcast_ss(&*pa.add(NR * s + i)) };
-                acc[2 * i] = _mm256_fmadd_ps(x, b0, acc[2 * i]);
-                acc[2 * i + 1] = _mm256_fmadd_ps(x, b1, acc[2 * i + 1]);
+        let n = GRAM_BLOCK.min(len - k);
+        // SAFETY: atoms k..k + n < len of `a` and `b`, as promised; a
+        // whole block with its count known, unrolled.
+        let acc = unsafe {
+            let (pa, pb) = (a.as_ptr().add(NR * k), b.as_ptr().add(NR * k));
+            if n == GRAM_BLOCK {
+                sums::<V>(pa, pb, GRAM_BLOCK)
+            } else {
+                sums::<V>(pa, pb, n)
+            }
+        };
+        for (row, sums) in c.chunks_exact_mut(VECS).zip(&acc) {
+            for (l, v) in row[v0..v0 + V].iter_mut().zip(sums) {
+                super::avx2::add_lanes(l, *v);
             }
         }
-        for (l, v) in c.as_chunks_mut::<8>().0.iter_mut().zip(&acc) {
-            super::avx2::add_lanes(l, *v);
-        }
-        k = end;
+        k += n;
     }
+}
+
+/// The f32 sums Σ over `n` atoms of a[..MR] b[..8V]ᵀ in order (atom s:
+/// `a[NR s..]`, `b[NR s..]`, one fused rounding an atom): MR × V vector
+/// accumulators (nine at V = 3), the V vectors of b and a broadcast.
+///
+/// # Safety
+/// The CPU has AVX2 and FMA; `a` and `b` hold `NR (n − 1) + MR` and
+/// `NR (n − 1) + 8 V` values.
+#[cfg(target_arch = "x86_64")]
+#[inline]
+#[target_feature(enable = "avx2,fma")]
+unsafe fn sums<const V: usize>(pa: *const f32, pb: *const f32, n: usize) -> [[__m256; V]; MR] {
+    let mut acc = [[_mm256_setzero_ps(); V]; MR];
+    for s in 0..n {
+        let mut bv = [_mm256_setzero_ps(); V];
+        for (j, x) in bv.iter_mut().enumerate() {
+            // SAFETY: s < n, so NR s + 8 j + 8 values lie in b.
+            *x = unsafe { _mm256_loadu_ps(pb.add(NR * s + 8 * j)) };
+        }
+        for (i, row) in acc.iter_mut().enumerate() {
+            // SAFETY: s < n and i < MR, so NR s + i lies in a.
+            let x = unsafe { _mm256_broadcast_ss(&*pa.add(NR * s + i)) };
+            for (r, y) in row.iter_mut().zip(&bv) {
+                *r = _mm256_fmadd_ps(x, *y, *r);
+            }
+        }
+    }
+    acc
 }
 
 /// No vector kernel off x86-64 ([`Panels::stack`] returns `None` there).
 #[cfg(not(target_arch = "x86_64"))]
-unsafe fn tile(_: &[f32], _: &[f32], _: usize, _: &mut [f64; MR * NR]) {
+unsafe fn tile<const V: usize>(_: &[f32], _: &[f32], _: usize, _: &mut Tile, _: usize) {
     unreachable!("Panels::stack needs AVX2 and FMA")
 }
 
@@ -247,10 +316,12 @@ mod tests {
 
     #[test]
     fn tiles_give_the_blocked_gemms_sums() {
-        // 7 frames (21 columns of Xᵀ: a partial last panel) far from the
-        // origin, weighted or not, over atom counts around the block and
-        // pass sizes: the panels hold the values `stack` centres, and every
-        // band, from every row start a multiple of MR, equals
+        // 19 frames (57 columns of Xᵀ: two full panels and a partial one
+        // of two vectors) far from the origin, weighted or not, over atom
+        // counts around the block and pass sizes: the panels hold the
+        // values `stack` centres, and every band, from every frame's first
+        // row, gives each product it promises (a row's frame with a later
+        // frame: tiles of one, two and three vectors) equal to
         // matrixmultiply's blocked GEMM over `stack`'s Xᵀ (the same f32 sums
         // of 16 atoms in order, added in f64) to the last bits, and the f64
         // product of the stored values within the rounding model (16 ε32
@@ -258,6 +329,7 @@ mod tests {
         let mut rng = testkit::SplitMix64(0x2545_f491_4f6c_dd1d);
         #[allow(clippy::cast_possible_truncation)]
         let mut next = move || rng.next_f64() as f32;
+        let (f, w) = (19, 57);
         for (atoms, weighted) in [
             (1, false),
             (15, true),
@@ -268,22 +340,21 @@ mod tests {
             (129, false),
             (300, true),
         ] {
-            let frames: Vec<[f32; 3]> = (0..7 * atoms)
+            let frames: Vec<[f32; 3]> = (0..f * atoms)
                 .map(|_| [0; 3].map(|_| (next() - 0.5) * 40.0 + 500.0))
                 .collect();
             let weights: Vec<f32> = (0..atoms).map(|_| next() + 0.1).collect();
-            let w = Weights::new(atoms, weighted.then_some(&weights[..])).unwrap();
-            let Some((panels, g)) = Panels::stack(&frames, atoms, &w) else {
+            let wt = Weights::new(atoms, weighted.then_some(&weights[..])).unwrap();
+            let Some((panels, g)) = Panels::stack(&frames, atoms, &wt) else {
                 return; // no AVX2 + FMA: matrixmultiply is the only path
             };
-            let (xt, want_g) = super::super::stack(&frames, atoms, &w);
+            let (xt, want_g) = super::super::stack(&frames, atoms, &wt);
             let xt = xt.as_flattened();
             for (a, b) in g.iter().zip(&want_g) {
                 assert!((a - b).abs() <= 1e-12 * b, "atoms {atoms}: G {a} vs {b}");
             }
-            let w = 21;
             for start in (0..w).step_by(MR) {
-                for end in [start + 1, (start + 6).min(w), w] {
+                for end in [start + 1, (start + 7).min(w), w] {
                     let (got, want) = (
                         panels.band(start..end),
                         band_products(xt, atoms, start..end),
@@ -292,6 +363,9 @@ mod tests {
                     let cols = w - start;
                     for (e, (g, m)) in got.iter().zip(&want).enumerate() {
                         let (r, c) = (start + e / cols, start + e % cols);
+                        if c < 3 * (r / 3 + 1) {
+                            continue; // not a pair with a later frame
+                        }
                         let (exact, size) = (0..atoms).fold((0.0, 0.0), |(s, a), k| {
                             let p = f64::from(xt[k * w + r]) * f64::from(xt[k * w + c]);
                             (s + p, a + p.abs())
