@@ -274,9 +274,32 @@ unsafe fn tile<const V: usize>(a: &[f32], b: &[f32], len: usize, c: &mut Tile, v
     }
 }
 
+/// One atom's FMAs into `acc`: a[..MR] (at `pa`) times b[..8V] (at `pb`).
+///
+/// # Safety
+/// The CPU has AVX2 and FMA; `pa` and `pb` point at MR and 8V values.
+#[cfg(target_arch = "x86_64")]
+#[inline]
+#[target_feature(enable = "avx2,fma")]
+unsafe fn atom<const V: usize>(acc: &mut [[__m256; V]; MR], pa: *const f32, pb: *const f32) {
+    let mut bv = [_mm256_setzero_ps(); V];
+    for (j, x) in bv.iter_mut().enumerate() {
+        // SAFETY: 8 j + 8 ≤ 8 V values at `pb`.
+        *x = unsafe { _mm256_loadu_ps(pb.add(8 * j)) };
+    }
+    for (i, row) in acc.iter_mut().enumerate() {
+        // SAFETY: i < MR values at `pa`.
+        let x = unsafe { _mm256_broadcast_ss(&*pa.add(i)) };
+        for (r, y) in row.iter_mut().zip(&bv) {
+            *r = _mm256_fmadd_ps(x, *y, *r);
+        }
+    }
+}
+
 /// The f32 sums Σ over `n` atoms of a[..MR] b[..8V]ᵀ in order (atom s:
-/// `a[NR s..]`, `b[NR s..]`, one fused rounding an atom): MR × V vector
-/// accumulators (nine at V = 3), the V vectors of b and a broadcast.
+/// `a[NR s..]`, `b[NR s..]`, one fused rounding an atom), two atoms a
+/// step: MR × V vector accumulators (nine at V = 3), the V vectors of b
+/// and a broadcast.
 ///
 /// # Safety
 /// The CPU has AVX2 and FMA; `a` and `b` hold `NR (n − 1) + MR` and
@@ -286,19 +309,16 @@ unsafe fn tile<const V: usize>(a: &[f32], b: &[f32], len: usize, c: &mut Tile, v
 #[target_feature(enable = "avx2,fma")]
 unsafe fn sums<const V: usize>(pa: *const f32, pb: *const f32, n: usize) -> [[__m256; V]; MR] {
     let mut acc = [[_mm256_setzero_ps(); V]; MR];
-    for s in 0..n {
-        let mut bv = [_mm256_setzero_ps(); V];
-        for (j, x) in bv.iter_mut().enumerate() {
-            // SAFETY: s < n, so NR s + 8 j + 8 values lie in b.
-            *x = unsafe { _mm256_loadu_ps(pb.add(NR * s + 8 * j)) };
+    for t in 0..n / 2 {
+        // SAFETY: atoms 2t and 2t + 1 < n, as promised.
+        unsafe {
+            atom(&mut acc, pa.add(2 * NR * t), pb.add(2 * NR * t));
+            atom(&mut acc, pa.add(2 * NR * t + NR), pb.add(2 * NR * t + NR));
         }
-        for (i, row) in acc.iter_mut().enumerate() {
-            // SAFETY: s < n and i < MR, so NR s + i lies in a.
-            let x = unsafe { _mm256_broadcast_ss(&*pa.add(NR * s + i)) };
-            for (r, y) in row.iter_mut().zip(&bv) {
-                *r = _mm256_fmadd_ps(x, *y, *r);
-            }
-        }
+    }
+    if n % 2 == 1 {
+        // SAFETY: atom n − 1, as promised.
+        unsafe { atom(&mut acc, pa.add(NR * (n - 1)), pb.add(NR * (n - 1))) };
     }
     acc
 }
