@@ -110,14 +110,13 @@ impl Panels {
     pub(super) fn band(&self, rows: Range<usize>) -> Vec<f64> {
         debug_assert_eq!(rows.start % MR, 0);
         let (h, cols) = (rows.len(), self.w - rows.start);
-        let p0 = rows.start / NR;
-        let panels = self.w.div_ceil(NR) - p0;
-        let tiles = self.tiles(rows.start, h.div_ceil(MR), p0);
+        let (p0, groups) = (rows.start / NR, h.div_ceil(MR));
+        let tiles = self.tiles(rows.start, groups, p0);
         // Row-major, a tile row (NR columns) a copy.
         let skip = rows.start - p0 * NR;
         let mut out = vec![0.0; h * cols];
         for (t, tile) in tiles.iter().enumerate() {
-            let (g, c0) = (t / panels, (t % panels) * NR);
+            let (g, c0) = (t % groups, (t / groups) * NR);
             let (lo, hi) = (c0.max(skip), (c0 + NR).min(skip + cols));
             let tile = tile.as_flattened();
             for i in 0..MR.min(h - g * MR) {
@@ -130,43 +129,88 @@ impl Panels {
     }
 
     /// The tiles of `groups` groups of [`MR`] rows from row `r0` with
-    /// panels `p0..`, group-major: a pass of [`KC`] atoms over each panel
-    /// in turn, every group that needs some of its vectors reading it.
+    /// panels `p0..`, panel-major: a pass of [`KC`] atoms over each panel
+    /// in turn, every group that needs some of its vectors reading it, up
+    /// to [`merged`] neighbours that need the same vectors of a panel in
+    /// one call (the same b for more rows: no tile of fewer than nine
+    /// accumulators where the rows allow).
     fn tiles(&self, r0: usize, groups: usize, p0: usize) -> Vec<Tile> {
         let panels = self.w.div_ceil(NR) - p0;
         let vecs = self.w.div_ceil(8);
         let mut tiles = vec![[[0.0f64; 8]; MR * VECS]; groups * panels];
+        // The vectors of panel p the frames after group g's first row's
+        // take: lo..hi, none if empty.
+        let need = |g: usize, p: usize| {
+            let v_p = (p0 + p) * VECS;
+            let lo = (3 * ((r0 + g * MR) / 3 + 1) / 8).max(v_p);
+            (lo, vecs.min(v_p + VECS))
+        };
         for k0 in (0..self.atoms).step_by(KC) {
             let len = KC.min(self.atoms - k0);
             for p in 0..panels {
-                let v_p = (p0 + p) * VECS;
-                for g in 0..groups {
-                    // The vectors of this panel holding the columns of
-                    // the frames after the group's first row's.
+                let mut g = 0;
+                while g < groups {
+                    let (lo, hi) = need(g, p);
                     let r = r0 + g * MR;
-                    let lo = (3 * (r / 3 + 1) / 8).max(v_p);
-                    let hi = vecs.min(v_p + VECS);
-                    if lo >= hi {
-                        continue;
+                    let mut run = 1;
+                    while g + run < groups
+                        && run < merged(hi.saturating_sub(lo))
+                        && need(g + run, p) == (lo, hi)
+                        && (r % NR) + (run + 1) * MR <= NR
+                    {
+                        run += 1;
                     }
-                    let n = hi - lo;
-                    let a = &self.column(r, k0)[..NR * (len - 1) + MR];
-                    let b = &self.column(8 * lo, k0)[..NR * (len - 1) + 8 * n];
-                    let (c, v0) = (&mut tiles[g * panels + p], lo - v_p);
-                    // SAFETY: `stack` found AVX2 and FMA; `a` and `b`
-                    // hold the values `tile` reads for `len` atoms,
-                    // v0 + n ≤ VECS.
-                    unsafe {
-                        match n {
-                            1 => tile::<1>(a, b, len, c, v0),
-                            2 => tile::<2>(a, b, len, c, v0),
-                            _ => tile::<3>(a, b, len, c, v0),
-                        }
+                    if lo < hi {
+                        let c = &mut tiles[p * groups + g..][..run];
+                        self.call(c, r, k0, len, lo, hi - lo, lo - (p0 + p) * VECS);
                     }
+                    g += run;
                 }
             }
         }
         tiles
+    }
+
+    /// [`tile`] for the `c.len()` groups of rows from `r` (in one panel)
+    /// and the `n` vectors of columns from vector `lo` (`v0` in its
+    /// panel), atoms `k0..k0 + len`.
+    #[allow(clippy::too_many_arguments)]
+    fn call(
+        &self,
+        c: &mut [Tile],
+        r: usize,
+        k0: usize,
+        len: usize,
+        lo: usize,
+        n: usize,
+        v0: usize,
+    ) {
+        let a = &self.column(r, k0)[..NR * (len - 1) + MR * c.len()];
+        let b = &self.column(8 * lo, k0)[..NR * (len - 1) + 8 * n];
+        // SAFETY: `stack` found AVX2 and FMA; `a` and `b` hold the values
+        // `tile` reads for `len` atoms, v0 + n ≤ VECS, and `tiles` merges
+        // at most `merged(n)` groups.
+        unsafe {
+            match (n, c.len()) {
+                (1, 1) => tile::<3, 1>(a, b, len, c, v0),
+                (1, 2) => tile::<6, 1>(a, b, len, c, v0),
+                (1, _) => tile::<9, 1>(a, b, len, c, v0),
+                (2, 1) => tile::<3, 2>(a, b, len, c, v0),
+                (2, _) => tile::<6, 2>(a, b, len, c, v0),
+                _ => tile::<3, 3>(a, b, len, c, v0),
+            }
+        }
+    }
+}
+
+/// Groups of [`MR`] rows one call of [`tile`] forms with `n` vectors of
+/// columns: nine to twelve accumulators (of sixteen registers, with the
+/// n vectors of b and a broadcast; twelve rows of one vector spill).
+fn merged(n: usize) -> usize {
+    match n {
+        0 | 1 => 3,
+        2 => 2,
+        _ => 1,
     }
 }
 
@@ -239,18 +283,24 @@ unsafe fn centre_frame(
     unreachable!("Panels::stack needs AVX2 and FMA")
 }
 
-/// Vectors `v0..v0 + V` of `c` (MR rows of VECS vectors of eight f64)
-/// += Σ over `len` atoms of a[..MR] b[..8V]ᵀ (atom s: `a[NR s..]`,
-/// `b[NR s..]`), each element summed in f32 over [`GRAM_BLOCK`] atoms in
-/// order ([`sums`]), then added in f64.
+/// Vectors `v0..v0 + V` of the tiles `c` (R / MR groups of MR rows of
+/// VECS vectors of eight f64) += Σ over `len` atoms of a[..R] b[..8V]ᵀ
+/// (atom s: `a[NR s..]`, `b[NR s..]`), each element summed in f32 over
+/// [`GRAM_BLOCK`] atoms in order ([`sums`]), then added in f64.
 ///
 /// # Safety
-/// The CPU has AVX2 and FMA; `a.len() ≥ NR (len − 1) + MR`,
-/// `b.len() ≥ NR (len − 1) + 8 V`, `v0 + V ≤ VECS`.
+/// The CPU has AVX2 and FMA; `a.len() ≥ NR (len − 1) + R`,
+/// `b.len() ≥ NR (len − 1) + 8 V`, `v0 + V ≤ VECS`, `c.len() = R / MR`.
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2,fma")]
-unsafe fn tile<const V: usize>(a: &[f32], b: &[f32], len: usize, c: &mut Tile, v0: usize) {
-    debug_assert!(len > 0 && a.len() >= NR * (len - 1) + MR);
+unsafe fn tile<const R: usize, const V: usize>(
+    a: &[f32],
+    b: &[f32],
+    len: usize,
+    c: &mut [Tile],
+    v0: usize,
+) {
+    debug_assert!(len > 0 && a.len() >= NR * (len - 1) + R && c.len() * MR == R);
     debug_assert!(b.len() >= NR * (len - 1) + 8 * V && v0 + V <= VECS);
     let mut k = 0;
     while k < len {
@@ -260,12 +310,13 @@ unsafe fn tile<const V: usize>(a: &[f32], b: &[f32], len: usize, c: &mut Tile, v
         let acc = unsafe {
             let (pa, pb) = (a.as_ptr().add(NR * k), b.as_ptr().add(NR * k));
             if n == GRAM_BLOCK {
-                sums::<V>(pa, pb, GRAM_BLOCK)
+                sums::<R, V>(pa, pb, GRAM_BLOCK)
             } else {
-                sums::<V>(pa, pb, n)
+                sums::<R, V>(pa, pb, n)
             }
         };
-        for (row, sums) in c.chunks_exact_mut(VECS).zip(&acc) {
+        let rows = c.iter_mut().flat_map(|t| t.chunks_exact_mut(VECS));
+        for (row, sums) in rows.zip(&acc) {
             for (l, v) in row[v0..v0 + V].iter_mut().zip(sums) {
                 super::avx2::add_lanes(l, *v);
             }
@@ -274,21 +325,25 @@ unsafe fn tile<const V: usize>(a: &[f32], b: &[f32], len: usize, c: &mut Tile, v
     }
 }
 
-/// One atom's FMAs into `acc`: a[..MR] (at `pa`) times b[..8V] (at `pb`).
+/// One atom's FMAs into `acc`: a[..R] (at `pa`) times b[..8V] (at `pb`).
 ///
 /// # Safety
-/// The CPU has AVX2 and FMA; `pa` and `pb` point at MR and 8V values.
+/// The CPU has AVX2 and FMA; `pa` and `pb` point at R and 8V values.
 #[cfg(target_arch = "x86_64")]
 #[inline]
 #[target_feature(enable = "avx2,fma")]
-unsafe fn atom<const V: usize>(acc: &mut [[__m256; V]; MR], pa: *const f32, pb: *const f32) {
+unsafe fn atom<const R: usize, const V: usize>(
+    acc: &mut [[__m256; V]; R],
+    pa: *const f32,
+    pb: *const f32,
+) {
     let mut bv = [_mm256_setzero_ps(); V];
     for (j, x) in bv.iter_mut().enumerate() {
         // SAFETY: 8 j + 8 ≤ 8 V values at `pb`.
         *x = unsafe { _mm256_loadu_ps(pb.add(8 * j)) };
     }
     for (i, row) in acc.iter_mut().enumerate() {
-        // SAFETY: i < MR values at `pa`.
+        // SAFETY: i < R values at `pa`.
         let x = unsafe { _mm256_broadcast_ss(&*pa.add(i)) };
         for (r, y) in row.iter_mut().zip(&bv) {
             *r = _mm256_fmadd_ps(x, *y, *r);
@@ -296,19 +351,23 @@ unsafe fn atom<const V: usize>(acc: &mut [[__m256; V]; MR], pa: *const f32, pb: 
     }
 }
 
-/// The f32 sums Σ over `n` atoms of a[..MR] b[..8V]ᵀ in order (atom s:
+/// The f32 sums Σ over `n` atoms of a[..R] b[..8V]ᵀ in order (atom s:
 /// `a[NR s..]`, `b[NR s..]`, one fused rounding an atom), two atoms a
-/// step: MR × V vector accumulators (nine at V = 3), the V vectors of b
+/// step: R × V vector accumulators (nine to twelve), the V vectors of b
 /// and a broadcast.
 ///
 /// # Safety
-/// The CPU has AVX2 and FMA; `a` and `b` hold `NR (n − 1) + MR` and
+/// The CPU has AVX2 and FMA; `a` and `b` hold `NR (n − 1) + R` and
 /// `NR (n − 1) + 8 V` values.
 #[cfg(target_arch = "x86_64")]
 #[inline]
 #[target_feature(enable = "avx2,fma")]
-unsafe fn sums<const V: usize>(pa: *const f32, pb: *const f32, n: usize) -> [[__m256; V]; MR] {
-    let mut acc = [[_mm256_setzero_ps(); V]; MR];
+unsafe fn sums<const R: usize, const V: usize>(
+    pa: *const f32,
+    pb: *const f32,
+    n: usize,
+) -> [[__m256; V]; R] {
+    let mut acc = [[_mm256_setzero_ps(); V]; R];
     for t in 0..n / 2 {
         // SAFETY: atoms 2t and 2t + 1 < n, as promised.
         unsafe {
@@ -325,7 +384,13 @@ unsafe fn sums<const V: usize>(pa: *const f32, pb: *const f32, n: usize) -> [[__
 
 /// No vector kernel off x86-64 ([`Panels::stack`] returns `None` there).
 #[cfg(not(target_arch = "x86_64"))]
-unsafe fn tile<const V: usize>(_: &[f32], _: &[f32], _: usize, _: &mut Tile, _: usize) {
+unsafe fn tile<const R: usize, const V: usize>(
+    _: &[f32],
+    _: &[f32],
+    _: usize,
+    _: &mut [Tile],
+    _: usize,
+) {
     unreachable!("Panels::stack needs AVX2 and FMA")
 }
 
@@ -336,12 +401,13 @@ mod tests {
 
     #[test]
     fn tiles_give_the_blocked_gemms_sums() {
-        // 19 frames (57 columns of Xᵀ: two full panels and a partial one
-        // of two vectors) far from the origin, weighted or not, over atom
-        // counts around the block and pass sizes: the panels hold the
-        // values `stack` centres, and every band, from every frame's first
-        // row, gives each product it promises (a row's frame with a later
-        // frame: tiles of one, two and three vectors) equal to
+        // 18 or 19 frames (54 or 57 columns of Xᵀ: two full panels and a
+        // partial one of one or two vectors) far from the origin, weighted
+        // or not, over atom counts around the block and pass sizes: the
+        // panels hold the values `stack` centres, and every band, from
+        // every frame's first row, gives each product it promises (a row's
+        // frame with a later frame: tiles of one, two and three vectors,
+        // one to three groups of rows a call) equal to
         // matrixmultiply's blocked GEMM over `stack`'s Xᵀ (the same f32 sums
         // of 16 atoms in order, added in f64) to the last bits, and the f64
         // product of the stored values within the rounding model (16 ε32
@@ -349,17 +415,17 @@ mod tests {
         let mut rng = testkit::SplitMix64(0x2545_f491_4f6c_dd1d);
         #[allow(clippy::cast_possible_truncation)]
         let mut next = move || rng.next_f64() as f32;
-        let (f, w) = (19, 57);
-        for (atoms, weighted) in [
-            (1, false),
-            (15, true),
-            (16, false),
-            (17, false),
-            (127, true),
-            (128, false),
-            (129, false),
-            (300, true),
+        for (atoms, weighted, f) in [
+            (1, false, 19),
+            (15, true, 18),
+            (16, false, 19),
+            (17, false, 18),
+            (127, true, 19),
+            (128, false, 18),
+            (129, false, 19),
+            (300, true, 18),
         ] {
+            let w = 3 * f;
             let frames: Vec<[f32; 3]> = (0..f * atoms)
                 .map(|_| [0; 3].map(|_| (next() - 0.5) * 40.0 + 500.0))
                 .collect();
