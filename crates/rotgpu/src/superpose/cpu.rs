@@ -657,11 +657,12 @@ impl<'a> Gram<'a> {
             (None, None) => unreachable!("an Element is f32 or f64"),
         }
     }
-    /// Frames a band (a task): the panels' kernel forms only the tiles a
-    /// band needs, so its bands are small and its tasks even.
-    fn band_frames(&self) -> usize {
+    /// Frames a band (a task) of a matrix of `frames` frames: the panels'
+    /// kernel forms only the tiles a band needs, so its bands are as small
+    /// as even tasks need ([`gram::band_frames`]).
+    fn band_frames(&self, frames: usize) -> usize {
         match self {
-            Self::Panels(_) => gram::BAND_FRAMES,
+            Self::Panels(_) => gram::band_frames(frames),
             Self::F32(_) | Self::F64(_) => BAND_FRAMES,
         }
     }
@@ -841,7 +842,7 @@ pub(crate) fn rmsd_matrix<T: Element>(
             (Gram::of(&xt), inner)
         }
     };
-    let (rounding, bf) = (gram_rounding::<T>(atoms), x.band_frames());
+    let (rounding, bf) = (gram_rounding::<T>(atoms), x.band_frames(f));
     let sets: Vec<OnceLock<CentredSet>> = (0..f).map(|_| OnceLock::new()).collect();
     let set = |i: usize| {
         sets[i].get_or_init(|| CentredSet::centre(&frames[i * atoms..(i + 1) * atoms], w))

@@ -34,12 +34,21 @@ const MR: usize = 3;
 const KC: usize = 8 * GRAM_BLOCK;
 
 /// Frames a band of rows (a task of the matrix, bands t and T − 1 − t
-/// paired): only the tiles a band needs are formed, so its work is its
-/// share of the upper triangle, and small bands spread it evenly over
-/// the cores (98 frames: 25 bands, 13 tasks within 4 % of each other's
-/// FMAs, against 4 tasks 13 % apart at 16), each column panel's pass
-/// of [`KC`] atoms still read by four row groups from L1.
-pub(super) const BAND_FRAMES: usize = 4;
+/// paired) for `frames` frames: only the tiles a band needs are formed,
+/// so a task's work is its share of the upper triangle, and the largest
+/// of 16, 8 and 4 frames that still gives six tasks a thread spreads it
+/// evenly over the cores (98 frames on two: 4, 13 tasks within 4 % of
+/// each other's FMAs, against 4 tasks 13 % apart at 16), while many
+/// frames keep bands of 16, each column panel's pass of [`KC`] atoms
+/// read from L1 by 16 row groups (a band streams the panels after it
+/// from L3).
+pub(super) fn band_frames(frames: usize) -> usize {
+    let tasks = 6 * rayon::current_num_threads();
+    [16, 8, 4]
+        .into_iter()
+        .find(|&b| frames.div_ceil(b).div_ceil(2) >= tasks)
+        .unwrap_or(4)
+}
 
 /// Eight f32 on a 32-byte boundary: an atom's panel row is three of them,
 /// so no vector load crosses a cache line.
