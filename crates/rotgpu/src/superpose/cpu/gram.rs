@@ -70,7 +70,8 @@ pub(super) struct Panels {
 impl Panels {
     /// The F frames (checked, `atoms` points each) centred by the one
     /// centring on their (weighted) centroids, √w folded in, straight into
-    /// the panels (a panel a task: its eight frames), with each frame's
+    /// the panels (a panel a task: its eight frames, each frame's centroid
+    /// taken just before it is centred, so the second read comes from L2), with each frame's
     /// G = Σ w|x̃|² in f64 from the stored values, as `stack`; `None`
     /// without AVX2 and FMA.
     pub(super) fn stack(
@@ -82,7 +83,6 @@ impl Panels {
             return None;
         }
         let f = frames.len() / atoms;
-        let centroids = super::centroids(frames, atoms, w);
         let wc = 3 * f;
         let mut v = vec![Lanes([0.0; 8]); wc.div_ceil(NR) * atoms * VECS];
         let sqrt = w.sqrt.as_deref();
@@ -94,10 +94,10 @@ impl Panels {
                 (NR / 3 * p..(NR / 3 * (p + 1)).min(f))
                     .map(|k| {
                         let frame = &frames[k * atoms..(k + 1) * atoms];
-                        let col = 3 * k - NR * p;
+                        let (c, col) = (super::centroid(frame, w), 3 * k - NR * p);
                         // SAFETY: AVX2 found above; the panel holds
                         // `atoms` rows of NR, frame k's columns at `col`.
-                        unsafe { centre_frame(frame, sqrt, &centroids[k], col, panel) }
+                        unsafe { centre_frame(frame, sqrt, &c, col, panel) }
                     })
                     .collect::<Vec<_>>()
             })
