@@ -1076,3 +1076,48 @@ fn own_point_types_fit_as_the_reference() {
         }
     }
 }
+
+/// Determinacy is a property of the shape, not of the units: a tetrahedron
+/// is determined and points on a line are not at every scale from 1e-150
+/// to 1e150 (the rule's cubic overflowed past ~1e51 and underflowed below
+/// ~1e-51, calling every set there collinear), far from the origin or not.
+#[test]
+fn determinacy_does_not_depend_on_the_scale() {
+    let tetra = [
+        [0.0, 0.0, 0.0],
+        [1.0, 0.0, 0.0],
+        [0.0, 1.0, 0.0],
+        [0.0, 0.0, 1.0],
+    ];
+    let line = [
+        [0.0, 0.0, 0.0],
+        [1.0, 2.0, 3.0],
+        [2.0, 4.0, 6.0],
+        [-1.0, -2.0, -3.0],
+    ];
+    for e in (-150..=150).step_by(10) {
+        let s = 10f64.powi(e);
+        for origin in [0.0, 3.0] {
+            let at = |p: &[[f64; 3]; 4]| -> Vec<[f64; 3]> {
+                p.iter().map(|x| x.map(|v| (v + origin) * s)).collect()
+            };
+            assert_eq!(
+                determined(&at(&tetra), None),
+                Ok(()),
+                "tetrahedron at 1e{e}, origin {origin}"
+            );
+            assert_eq!(
+                determined(&at(&line), None),
+                Err(SuperposeError::Undetermined {
+                    count: 4,
+                    collinear: true
+                }),
+                "line at 1e{e}, origin {origin}"
+            );
+            assert!(
+                superpose_determined(&at(&tetra), &at(&tetra), None).is_ok(),
+                "1e{e}"
+            );
+        }
+    }
+}

@@ -740,7 +740,7 @@ fn collinear<I: Iterator<Item = [f64; 3]>>(p: impl Fn() -> I, count: usize) -> b
 /// `(tr C, tr C − λmax)` of the `count` (≥ 1) points of `p`, in f64: their
 /// whole spread Σ |x − x̄|² and their spread off their best line (the two
 /// smaller eigenvalues of the centred scatter matrix C, the least Σ dist²
-/// to any line); `None` when `tr C` is zero or NaN. One pass of sums
+/// to any line); `None` when `tr C` is zero, infinite or NaN. One pass of sums
 /// about the first point, then λmax by Newton's method on C's
 /// characteristic cubic from `tr C` (an upper bound; the cubic is convex
 /// and increasing there, so the steps fall monotonically onto λmax and
@@ -771,22 +771,30 @@ fn line_spread<I: Iterator<Item = [f64; 3]>>(
     let (xx, yy, zz) = (c(0, 0, 0), c(1, 1, 1), c(2, 2, 2));
     let (xy, xz, yz) = (c(3, 0, 1), c(4, 0, 2), c(5, 1, 2));
     let tr = xx + yy + zz;
-    if tr.is_nan() || tr <= 0.0 {
+    if !(tr > 0.0 && tr.is_finite()) {
         return None;
     }
+    // The cubic in units of tr C: C/tr is positive semi-definite with trace
+    // 1, so its invariants lie in [0, 1] whatever the points' scale (those
+    // of C itself, ~tr² and ~tr³, overflow once the points span ~1e51 and
+    // underflow below ~1e-51, which made every such set a "line").
+    let u = tr.recip();
+    let (xx, yy, zz) = (xx * u, yy * u, zz * u);
+    let (xy, xz, yz) = (xy * u, xz * u, yz * u);
+    let t = xx + yy + zz;
     let i2 = xx * yy - xy * xy + xx * zz - xz * xz + yy * zz - yz * yz;
     let i3 = xx * (yy * zz - yz * yz) - xy * (xy * zz - yz * xz) + xz * (xy * yz - yy * xz);
-    let mut l = tr;
+    let mut l = t;
     for _ in 0..100 {
-        let f = ((l - tr) * l + i2) * l - i3;
-        let df = (3.0 * l - 2.0 * tr) * l + i2;
+        let f = ((l - t) * l + i2) * l - i3;
+        let df = (3.0 * l - 2.0 * t) * l + i2;
         let next = l - f / df;
         if df.is_nan() || df <= 0.0 || next.is_nan() || next >= l {
             break;
         }
         l = next;
     }
-    Some((tr, tr - l))
+    Some((tr, (t - l) * tr))
 }
 
 /// The verdict of [`determined`] on the unweighted `points` of a fit whose
