@@ -213,9 +213,14 @@ fn gpu_pass(
     Some(r.within_bound())
 }
 
-/// The kernel alone on resident points (one pass of the matrix form).
+/// The kernel alone on resident points (one pass of the matrix form, after
+/// one untimed pass).
 fn kernel_time(gpu: &GpuContext, input: &[[f32; 3]], t: &RigidTransform<f64>) -> Option<f64> {
     let mut res = gpu.upload(input).ok()?;
+    // One pass untimed first, as for the end-to-end time: the first pass
+    // on resident points pays for creating its pipeline and input texture.
+    res.transform(t);
+    res.apply().ok()?;
     res.transform(t);
     let k0 = Instant::now();
     res.apply().ok()?;
