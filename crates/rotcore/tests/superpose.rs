@@ -1121,3 +1121,30 @@ fn determinacy_does_not_depend_on_the_scale() {
         }
     }
 }
+
+/// On large sets (20,000 points, where the sample behind the verdict is
+/// 16 + √n/8 = 33 points) `superpose_determined` gives `determined`'s
+/// verdict: a cloud and a plane are determined, a line with noise far
+/// below the rule's threshold is not.
+#[test]
+fn large_sets_get_the_full_rules_verdict() {
+    let mut rng = Rng(47);
+    let n = 20_000;
+    let dir = Vec3::from_array(rng.point(1.0)).try_normalize().unwrap();
+    let cloud: Vec<[f64; 3]> = (0..n).map(|_| rng.point(20.0)).collect();
+    let plane: Vec<[f64; 3]> = (0..n)
+        .map(|_| {
+            let p = rng.point(20.0);
+            [p[0], p[1], 0.0]
+        })
+        .collect();
+    let line: Vec<[f64; 3]> = (0..n)
+        .map(|_| (dir * (rng.unit() * 40.0 - 20.0) + Vec3::from_array(rng.point(1e-7))).to_array())
+        .collect();
+    for (set, want) in [(&cloud, true), (&plane, true), (&line, false)] {
+        let full = determined(set, None);
+        assert_eq!(full.is_ok(), want);
+        let (_, verdicts) = superpose_determined(set, set, None).unwrap();
+        assert_eq!(verdicts, [full.clone(), full]);
+    }
+}
