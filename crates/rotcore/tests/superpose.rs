@@ -1145,6 +1145,6 @@ fn large_sets_get_the_full_rules_verdict() {
         let full = determined(set, None);
         assert_eq!(full.is_ok(), want);
         let (_, verdicts) = superpose_determined(set, set, None).unwrap();
-        assert_eq!(verdicts, [full.clone(), full]);
+        assert_eq!(verdicts, [full, full]);
     }
 }
