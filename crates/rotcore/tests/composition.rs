@@ -343,7 +343,7 @@ fn the_twist_exponential_is_the_matrix_exponential() {
     let axis = [0.36, -0.48, 0.8];
     let v = [0.7, -1.3, 2.1];
     for theta in [
-        0.0, 1e-8, 1e-3, 0.1, 0.2, 0.2499, 0.25, 0.2501, 0.5, 1.0, 2.5,
+        0.0, 1e-8, 1e-3, 0.1, 0.2, 0.2499, 0.25, 0.2501, 0.5, 0.9, 0.99, 1.0, 2.5,
     ] {
         let w = axis.map(|a| a * theta);
         let got = RigidTransform::exp(vec3::<f64>(w), vec3::<f64>(v)).translation;
@@ -357,4 +357,34 @@ fn the_twist_exponential_is_the_matrix_exponential() {
     }
     let pure = RigidTransform::exp(Vec3::new(0.0, 0.0, 0.0), vec3::<f64>(v));
     assert_eq!(pure.translation, vec3::<f64>(v));
+}
+
+#[test]
+fn the_twist_logarithm_inverts_the_matrix_exponential() {
+    // The transform is built from the series (not from `RigidTransform::exp`),
+    // so `log` is checked against an independent exponential: at and near
+    // zero, on both sides of its switch to the series at θ = 1/4, and up to
+    // just below π. The translation is large, so the coefficient's error shows.
+    let axis = [0.36, -0.48, 0.8];
+    let v = [7.0, -13.0, 21.0];
+    for theta in [
+        0.0, 1e-8, 1e-3, 0.1, 0.2, 0.2499, 0.25, 0.2501, 0.5, 0.9, 1.0, 2.5, 3.1,
+    ] {
+        let w = axis.map(|a| a * theta);
+        let x = RigidTransform::new(
+            Quaternion::exp(vec3::<f64>(w)),
+            vec3::<f64>(twist_exp_series(w, v)),
+        );
+        let (w2, v2) = x.log();
+        for k in 0..3 {
+            assert!(
+                (w2[k] - w[k]).abs() < 1e-15 * 4.0,
+                "θ = {theta}: ω {w2:?} against {w:?}"
+            );
+            assert!(
+                (v2[k] - v[k]).abs() < 1e-15 * 32.0 * 26.0,
+                "θ = {theta}: v {v2:?} against {v:?}"
+            );
+        }
+    }
 }
