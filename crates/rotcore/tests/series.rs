@@ -58,3 +58,29 @@ fn reduce_rotation_vector_keeps_short_vectors_exactly() {
         "{r:?}"
     );
 }
+
+/// A vector longer than π about a general axis (every component nonzero)
+/// reduces to the rotation vector of the same rotation: the angle taken
+/// modulo 2π, and past π the remaining angle about the opposite axis.
+#[test]
+fn reduce_rotation_vector_reduces_every_component() {
+    use core::f64::consts::{PI, TAU};
+    use rotcore::series::reduce_rotation_vector;
+    let axis = [0.36f64, -0.48, 0.8];
+    for angle in [3.5, 5.0, 7.0, 10.0, 20.0, 100.0] {
+        let v = Vec3::new(axis[0] * angle, axis[1] * angle, axis[2] * angle);
+        let a = angle % TAU;
+        let (sign, reduced) = if a > PI { (-1.0, TAU - a) } else { (1.0, a) };
+        let want = Vec3::new(
+            sign * axis[0] * reduced,
+            sign * axis[1] * reduced,
+            sign * axis[2] * reduced,
+        );
+        let got = reduce_rotation_vector(v);
+        assert!(
+            vec_diff(got, want) <= 64.0 * EPS * angle,
+            "{angle}: {got:?} against {want:?}"
+        );
+        assert!(got.norm() <= PI * (1.0 + 4.0 * EPS));
+    }
+}
