@@ -5,7 +5,8 @@
 
 use rotcore::{
     determined, rmsd_with, superpose, superpose_determined, superpose_trimmed, superposed_rmsd,
-    Correlation, Point3, Quaternion, RigidTransform, Solver, SuperposeError, Trim, Vec3,
+    weight_unit, Correlation, Point3, Quaternion, RigidTransform, Solver, SuperposeError, Trim,
+    Vec3,
 };
 use testkit::nalgebra::{Matrix3 as NMatrix3, Vector3};
 use testkit::{kabsch, ref_rmsd, SplitMix64 as Rng};
@@ -1147,4 +1148,134 @@ fn large_sets_get_the_full_rules_verdict() {
         let (_, verdicts) = superpose_determined(set, set, None).unwrap();
         assert_eq!(verdicts, [full, full]);
     }
+}
+
+/// `weight_unit` is the largest power of two not above the largest weight,
+/// for normal and subnormal weights of both scalar types, and 1 where there
+/// is no positive finite weight.
+#[test]
+fn weight_unit_is_the_power_of_two_below_the_largest_weight() {
+    let is_power_of_two = |u: f64| {
+        let b = u.to_bits();
+        if b >> 52 == 0 {
+            b.count_ones() == 1
+        } else {
+            b & ((1 << 52) - 1) == 0
+        }
+    };
+    for top in [
+        5e-324,
+        1e-322,
+        3e-310,
+        1e-315,
+        2.2e-308,
+        1e-300,
+        0.3,
+        0.75,
+        1.0,
+        1.5,
+        3.0,
+        1e300,
+        f64::MAX,
+    ] {
+        let w = [top * 0.25, top, top * 0.5];
+        let u = weight_unit(Some(&w[..]));
+        assert!(is_power_of_two(u), "{top}: {u}");
+        assert!(u <= top && top < 2.0 * u, "{top}: {u}");
+    }
+    for top in [1e-40_f32, 1e-30, 0.3, 1.0, 3.0e38] {
+        let u = weight_unit(Some(&[top][..]));
+        assert!(is_power_of_two(u), "{top}: {u}");
+        let t = f64::from(top);
+        assert!(u <= t && t < 2.0 * u, "{top}: {u}");
+    }
+    assert_eq!(weight_unit::<f64>(None), 1.0);
+    assert_eq!(weight_unit(Some(&[0.0_f64, 0.0][..])), 1.0);
+    assert_eq!(weight_unit(Some(&[f64::NAN][..])), 1.0);
+    assert_eq!(weight_unit(Some(&[f64::INFINITY, 1.0][..])), 1.0);
+}
+
+/// A fit near the rounding noise has its mean square recomputed from the
+/// points; with weights far from 1 that sum must use the same weight unit
+/// as the weight sum it is divided by: the RMSD is the SVD reference's at
+/// every scale (a mismatch gave ∞ at 1e300 and 1e-300 times the RMSD at
+/// 1e-300).
+#[test]
+fn near_noise_fits_are_rescored_in_the_weights_units() {
+    let mut rng = Rng(77);
+    let q = rng.rotation();
+    let (moving, fixed) = make_pair(&mut rng, 40, &q, Vec3::new(3.0, -1.0, 2.0), 1e-5);
+    let shape: Vec<f64> = (0..40).map(|_| 0.5 + rng.unit().abs()).collect();
+    let (_, _, want) = kabsch(&moving, &fixed, Some(&shape));
+    assert!(want > 1e-7 && want < 1e-4, "{want}");
+    for scale in [1e-300, 1e-30, 1.0, 1e30, 1e300] {
+        let w: Vec<f64> = shape.iter().map(|v| v * scale).collect();
+        let fit = superpose(&moving, &fixed, Some(&w)).unwrap();
+        assert!(
+            (fit.rmsd - want).abs() < 1e-6 * want,
+            "{scale}: {} against {want}",
+            fit.rmsd
+        );
+    }
+}
+
+/// The trimming cutoff must be positive and finite: 0, NaN and ∞ are
+/// refused as −1 is.
+#[test]
+fn trimming_refuses_a_zero_or_non_finite_cutoff() {
+    let a = [
+        [0.0, 0.0, 0.0],
+        [1.0, 0.0, 0.0],
+        [0.0, 1.0, 0.0],
+        [0.0, 0.0, 1.0],
+    ];
+    for cutoff in [0.0, -0.0, f64::NAN, f64::INFINITY] {
+        let mut kept = [true; 4];
+        let got = superpose_trimmed(&a, &a, None, Trim { cutoff, cycles: 1 }, &mut kept);
+        assert!(
+            matches!(got, Err(SuperposeError::BadCutoff { .. })),
+            "{cutoff}: {got:?}"
+        );
+    }
+}
+
+/// Trimming stops, keeping the last fit, when the pairs within the cutoff
+/// weigh nothing: here only three zero-weight pairs near the centre lie
+/// within half the RMSD (the weighted cube's eight residuals are equal), so
+/// the fit of all pairs is the answer, not a fit of no weight.
+#[test]
+fn trimming_keeps_the_fit_when_the_survivors_weigh_nothing() {
+    let mut moving = Vec::new();
+    for x in [-1.0, 1.0] {
+        for y in [-1.0, 1.0] {
+            for z in [-1.0, 1.0] {
+                moving.push([x, y, z]);
+            }
+        }
+    }
+    moving.extend([[0.0, 0.0, 0.0], [0.01, 0.0, 0.0], [0.0, 0.01, 0.0]]);
+    let fixed: Vec<[f64; 3]> = moving.iter().map(|p| p.map(|c| 1.1 * c)).collect();
+    let mut w = vec![1.0; 8];
+    w.extend([0.0; 3]);
+    let (_, _, want) = kabsch(&moving, &fixed, Some(&w));
+    let mut kept = vec![false; 11];
+    let fit = superpose_trimmed(
+        &moving,
+        &fixed,
+        Some(&w),
+        Trim {
+            cutoff: 0.5,
+            cycles: 3,
+        },
+        &mut kept,
+    )
+    .unwrap();
+    assert!(kept.iter().all(|k| *k), "{kept:?}");
+    assert_eq!(fit.count, 11);
+    assert!(
+        (fit.rmsd - want).abs() < 1e-12,
+        "{} against {want}",
+        fit.rmsd
+    );
+    assert!(fit.transform.rotation.angle_to(&Quaternion::IDENTITY) < 1e-12);
 }
