@@ -340,8 +340,10 @@ fn composition_half_turn_threshold_is_scaled_at_its_edge() {
 fn the_twist_exponential_is_the_matrix_exponential() {
     // At and near zero, either side of the closed form's switch to its
     // series at θ = 1/4, and at large angles; a pure translation is itself.
+    // v mostly across the axis, so the [ω]×² term (the series' last
+    // coefficients at θ just below 1/4) carries weight.
     let axis = [0.36, -0.48, 0.8];
-    let v = [0.7, -1.3, 2.1];
+    let v = [20.0, 15.0, 3.0];
     for theta in [
         0.0, 1e-8, 1e-3, 0.1, 0.2, 0.2499, 0.25, 0.2501, 0.5, 0.9, 0.99, 1.0, 2.5,
     ] {
@@ -350,7 +352,7 @@ fn the_twist_exponential_is_the_matrix_exponential() {
         let want = twist_exp_series(w, v);
         for k in 0..3 {
             assert!(
-                (got[k] - want[k]).abs() < 1e-14 * 4.0,
+                (got[k] - want[k]).abs() < 16.0 * EPS * 26.0,
                 "θ = {theta}: {got:?} against {want:?}"
             );
         }
@@ -364,9 +366,10 @@ fn the_twist_logarithm_inverts_the_matrix_exponential() {
     // The transform is built from the series (not from `RigidTransform::exp`),
     // so `log` is checked against an independent exponential: at and near
     // zero, on both sides of its switch to the series at θ = 1/4, and up to
-    // just below π. The translation is large, so the coefficient's error shows.
+    // just below π. The twist lies mostly across the axis and is long, so
+    // the [ω]×² coefficient's last series terms show.
     let axis = [0.36, -0.48, 0.8];
-    let v = [7.0, -13.0, 21.0];
+    let v = [20.0, 15.0, 3.0];
     for theta in [
         0.0, 1e-8, 1e-3, 0.1, 0.2, 0.2499, 0.25, 0.2501, 0.5, 0.9, 1.0, 2.5, 3.1,
     ] {
@@ -382,9 +385,78 @@ fn the_twist_logarithm_inverts_the_matrix_exponential() {
                 "θ = {theta}: ω {w2:?} against {w:?}"
             );
             assert!(
-                (v2[k] - v[k]).abs() < 1e-15 * 32.0 * 26.0,
+                (v2[k] - v[k]).abs() < 16.0 * EPS * 26.0,
                 "θ = {theta}: v {v2:?} against {v:?}"
             );
         }
     }
+}
+
+/// `RigidTransform::powf` follows the screw motion: `t` times the twist,
+/// exponentiated by the series (not by the closed form under test), and
+/// `interpolate` is `a · (a⁻¹ b)^t`, from `a` at 0 to `b` at 1.
+#[test]
+fn rigid_powers_and_interpolation_follow_the_twist() {
+    let check = |got: &RigidTransform<f64>, rot: Quaternion<f64>, tr: [f64; 3], what: &str| {
+        assert!(got.rotation.angle_to(&rot) < 1e-13, "{what}: rotation");
+        for k in 0..3 {
+            assert!(
+                (got.translation[k] - tr[k]).abs() < 1e-12,
+                "{what}: {:?} against {tr:?}",
+                got.translation
+            );
+        }
+    };
+    let x = RigidTransform::new(
+        quat::<f64>([0.2, -0.5, 0.3, 0.7]),
+        vec3::<f64>([3.0, -1.0, 4.0]),
+    );
+    let (w, v) = x.log();
+    let (w, v) = ([w[0], w[1], w[2]], [v[0], v[1], v[2]]);
+    for t in [-1.0, 0.0, 0.3, 1.0, 2.5] {
+        let (wt, vt) = (w.map(|c| c * t), v.map(|c| c * t));
+        check(
+            &x.powf(t),
+            Quaternion::exp(vec3::<f64>(wt)),
+            twist_exp_series(wt, vt),
+            &format!("x^{t}"),
+        );
+    }
+    let a = RigidTransform::new(
+        quat::<f64>([-0.1, 0.4, 0.8, 0.2]),
+        vec3::<f64>([-2.0, 5.0, 1.0]),
+    );
+    let b = x;
+    let (w, v) = (a.inverse() * b).log();
+    let (w, v) = ([w[0], w[1], w[2]], [v[0], v[1], v[2]]);
+    for t in [0.0, 0.25, 0.5, 1.0, 1.5] {
+        let (wt, vt) = (w.map(|c| c * t), v.map(|c| c * t));
+        let step = RigidTransform::new(
+            Quaternion::exp(vec3::<f64>(wt)),
+            vec3::<f64>(twist_exp_series(wt, vt)),
+        );
+        let want = a * step;
+        check(
+            &a.interpolate(&b, t),
+            want.rotation,
+            [
+                want.translation[0],
+                want.translation[1],
+                want.translation[2],
+            ],
+            &format!("t = {t}"),
+        );
+    }
+    check(
+        &a.interpolate(&b, 0.0),
+        a.rotation,
+        [-2.0, 5.0, 1.0],
+        "at 0",
+    );
+    check(
+        &a.interpolate(&b, 1.0),
+        b.rotation,
+        [3.0, -1.0, 4.0],
+        "at 1",
+    );
 }

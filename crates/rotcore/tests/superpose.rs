@@ -1279,3 +1279,64 @@ fn trimming_keeps_the_fit_when_the_survivors_weigh_nothing() {
     );
     assert!(fit.transform.rotation.angle_to(&Quaternion::IDENTITY) < 1e-12);
 }
+
+/// `determined`'s collinearity rule at its edge: sets whose RMS spread off
+/// their best line is 1e-3 of their extent times 1 ± 0.5 % (the reference's
+/// eigenvalues, `off_line`), the off-line part spread in both directions
+/// across the line and the line in a general direction (every sum of the
+/// scatter matrix in play), far from the origin and at several scales. A
+/// spread off by more than the margin, a centring on the wrong point or a
+/// λmax not converged gives the other verdict on one side. Three identical
+/// points (tr C = 0) are a line.
+#[test]
+fn the_collinearity_rule_holds_at_its_edge() {
+    let mut rng = Rng(58);
+    for scale in [1e-3, 1.0, 1e4] {
+        for _ in 0..6 {
+            let dir = Vec3::from_array(rng.point(1.0)).try_normalize().unwrap();
+            let base = Vec3::from_array(rng.point(50.0));
+            let across: Vec<(f64, Vec3<f64>)> = (0..30)
+                .map(|_| {
+                    let e = Vec3::from_array(rng.point(1.0));
+                    (rng.unit() * 40.0 - 20.0, e - dir * e.dot(dir))
+                })
+                .collect();
+            let make = |h: f64| -> Vec<[f64; 3]> {
+                across
+                    .iter()
+                    .map(|(a, e)| ((base + dir * *a + *e * h) * scale).to_array())
+                    .collect()
+            };
+            // The off-line RMS grows as h for small h: two secant steps
+            // put it at the target to well within the margin.
+            let mut h = 1e-3;
+            for _ in 0..3 {
+                h *= 1e-3 / off_line(&make(h));
+            }
+            for margin in [0.995, 1.005, 0.98, 1.02] {
+                let p = make(h * margin);
+                let ratio = off_line(&p) / 1e-3;
+                assert!((ratio - margin).abs() < 1e-3, "{ratio} against {margin}");
+                let want = if ratio <= 1.0 {
+                    Err(SuperposeError::Undetermined {
+                        count: 30,
+                        collinear: true,
+                    })
+                } else {
+                    Ok(())
+                };
+                assert_eq!(determined(&p, None), want, "scale {scale}, ratio {ratio}");
+                let w = vec![2.5; 30];
+                assert_eq!(determined(&p, Some(&w)), want, "weighted, ratio {ratio}");
+            }
+        }
+    }
+    let same = [[1.5, -2.0, 3.0]; 3];
+    assert_eq!(
+        determined(&same, None),
+        Err(SuperposeError::Undetermined {
+            count: 3,
+            collinear: true
+        })
+    );
+}
