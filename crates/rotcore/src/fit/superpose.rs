@@ -1349,3 +1349,87 @@ pub fn superpose_trimmed<P: Point3>(
     }
     Ok(fit.into_superposition(msd))
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::vec::Vec;
+    use testkit::nalgebra::{Matrix3 as NMatrix3, Vector3};
+    use testkit::SplitMix64;
+
+    /// `(tr C, λ₁ + λ₂)` of the centred scatter matrix, by nalgebra's
+    /// symmetric eigenvalues.
+    fn reference(p: &[[f64; 3]]) -> (f64, f64) {
+        #[allow(clippy::cast_precision_loss)]
+        let n = p.len() as f64;
+        let c = p
+            .iter()
+            .fold(Vector3::zeros(), |s, x| s + Vector3::from(*x))
+            / n;
+        let scatter = p.iter().fold(NMatrix3::zeros(), |s, x| {
+            let d = Vector3::from(*x) - c;
+            s + d * d.transpose()
+        });
+        let mut e: Vec<f64> = scatter.symmetric_eigenvalues().iter().copied().collect();
+        e.sort_by(f64::total_cmp);
+        (e.iter().sum(), e[0] + e[1])
+    }
+
+    /// `line_spread` is the spread off the best line to rounding (relative
+    /// to tr C), never above it, for clouds, planes, lines with spreads
+    /// off them from 1e-2 to 1e-8 of their extent, and a first point far
+    /// from the centroid. The verdicts only compare it with thresholds, so
+    /// this is where its value is checked.
+    #[test]
+    fn line_spread_is_the_spread_off_the_best_line() {
+        let mut rng = SplitMix64(90);
+        let mut sets: Vec<Vec<[f64; 3]>> = Vec::new();
+        for _ in 0..5 {
+            sets.push((0..40).map(|_| rng.point(10.0)).collect());
+        }
+        for _ in 0..5 {
+            // A tilted plane.
+            let (u, v) = (rng.point(1.0), rng.point(1.0));
+            sets.push(
+                (0..30)
+                    .map(|_| {
+                        let (a, b) = (rng.unit() * 8.0, rng.unit() * 3.0);
+                        core::array::from_fn(|k| 5.0 + a * u[k] + b * v[k])
+                    })
+                    .collect(),
+            );
+        }
+        for off in [1e-2, 1e-4, 1e-6, 1e-8] {
+            let dir = rng.point(1.0);
+            sets.push(
+                (0..25)
+                    .map(|i| {
+                        let e = rng.point(off);
+                        let a = if i == 0 { 40.0 } else { rng.unit() * 20.0 };
+                        core::array::from_fn(|k| -3.0 + a * dir[k] + e[k])
+                    })
+                    .collect(),
+            );
+        }
+        for p in &sets {
+            let (tr, spread) = line_spread(|| p.iter().copied(), p.len()).unwrap();
+            let (want_tr, want) = reference(p);
+            assert!(
+                (tr - want_tr).abs() <= 1e-12 * want_tr,
+                "{tr} against {want_tr}"
+            );
+            assert!(
+                (spread - want).abs() <= 1e-11 * want_tr,
+                "{spread} against {want} (tr {want_tr})"
+            );
+            assert!(spread <= want + 1e-11 * want_tr);
+        }
+        // tr C zero (one point repeated), infinite or NaN: no spread.
+        let same = [[1.0, 2.0, 3.0]; 4];
+        assert_eq!(line_spread(|| same.iter().copied(), 4), None);
+        let huge = [[0.0, 0.0, 0.0], [1e300, 0.0, 0.0], [0.0, -1e300, 0.0]];
+        assert_eq!(line_spread(|| huge.iter().copied(), 3), None);
+        let nan = [[0.0, 0.0, 0.0], [f64::NAN, 0.0, 0.0], [0.0, 1.0, 0.0]];
+        assert_eq!(line_spread(|| nan.iter().copied(), 3), None);
+    }
+}
