@@ -744,7 +744,10 @@ fn collinear<I: Iterator<Item = [f64; 3]>>(p: impl Fn() -> I, count: usize) -> b
 /// about the first point, then λmax by Newton's method on C's
 /// characteristic cubic from `tr C` (an upper bound; the cubic is convex
 /// and increasing there, so the steps fall monotonically onto λmax and
-/// the spread off the line is never overstated).
+/// the spread off the line is not overstated beyond rounding: to about
+/// 1e-7 · tr C where λmax is a double eigenvalue, the cubic's rounding then
+/// hiding its last digits, but such a set's spread is at least tr C / 3,
+/// far from [`COLLINEAR`]).
 #[allow(clippy::cast_precision_loss, clippy::many_single_char_names)]
 fn line_spread<I: Iterator<Item = [f64; 3]>>(
     p: impl Fn() -> I,
@@ -1357,9 +1360,9 @@ mod tests {
     use testkit::nalgebra::{Matrix3 as NMatrix3, Vector3};
     use testkit::SplitMix64;
 
-    /// `(tr C, λ₁ + λ₂)` of the centred scatter matrix, by nalgebra's
-    /// symmetric eigenvalues.
-    fn reference(p: &[[f64; 3]]) -> (f64, f64) {
+    /// `(tr C, λ₁ + λ₂, λ₃ − λ₂)` of the centred scatter matrix (λ₁ ≤ λ₂ ≤ λ₃),
+    /// by nalgebra's symmetric eigenvalues.
+    fn reference(p: &[[f64; 3]]) -> (f64, f64, f64) {
         #[allow(clippy::cast_precision_loss)]
         let n = p.len() as f64;
         let c = p
@@ -1372,11 +1375,12 @@ mod tests {
         });
         let mut e: Vec<f64> = scatter.symmetric_eigenvalues().iter().copied().collect();
         e.sort_by(f64::total_cmp);
-        (e.iter().sum(), e[0] + e[1])
+        (e.iter().sum(), e[0] + e[1], e[2] - e[1])
     }
 
     /// `line_spread` is the spread off the best line to rounding (relative
-    /// to tr C), never above it, for clouds, planes, lines with spreads
+    /// to tr C; to ~√ε at a double largest eigenvalue) for clouds, planes,
+    /// discs and regular polygons, lines with spreads
     /// off them from 1e-2 to 1e-8 of their extent, and a first point far
     /// from the centroid. The verdicts only compare it with thresholds, so
     /// this is where its value is checked.
@@ -1399,6 +1403,36 @@ mod tests {
                     .collect(),
             );
         }
+        for (sa, sb, sc) in [(8.0, 8.5, 2.5), (8.0, 8.0, 0.0), (6.0, 6.0, 6.0)] {
+            // Two (or three) near-equal large spreads: a double largest root,
+            // where Newton's method converges slowly and its guards decide.
+            let (u, v) = (rng.point(1.0), rng.point(1.0));
+            let w = rng.point(1.0);
+            sets.push(
+                (0..36)
+                    .map(|_| {
+                        let (a, b, c) = (rng.unit() * sa, rng.unit() * sb, rng.unit() * sc);
+                        core::array::from_fn(|k| 2.0 + a * u[k] + b * v[k] + c * w[k])
+                    })
+                    .collect(),
+            );
+        }
+        for radius in [7.0, 1e-3, 1e4] {
+            // A regular 12-gon in a tilted plane, ±1 % out of it: tr C has
+            // a double largest eigenvalue to rounding.
+            let (u, v) = ([0.6, 0.8, 0.0], [-0.48, 0.36, 0.8]);
+            let n = [0.64, -0.48, 0.6];
+            sets.push(
+                (0..12)
+                    .map(|i| {
+                        let phi = core::f64::consts::PI * f64::from(i) / 6.0;
+                        let (s, c) = phi.sin_cos();
+                        let z = if i % 2 == 0 { 0.01 } else { -0.01 };
+                        core::array::from_fn(|k| radius * (c * u[k] + s * v[k] + z * n[k]))
+                    })
+                    .collect(),
+            );
+        }
         for off in [1e-2, 1e-4, 1e-6, 1e-8] {
             let dir = rng.point(1.0);
             sets.push(
@@ -1413,16 +1447,18 @@ mod tests {
         }
         for p in &sets {
             let (tr, spread) = line_spread(|| p.iter().copied(), p.len()).unwrap();
-            let (want_tr, want) = reference(p);
+            let (want_tr, want, gap) = reference(p);
             assert!(
                 (tr - want_tr).abs() <= 1e-12 * want_tr,
                 "{tr} against {want_tr}"
             );
+            // A simple largest root to rounding; a double one (gap ≪ tr)
+            // to ~√ε, where the cubic's rounding hides the last digits.
+            let tol = if gap > 1e-3 * want_tr { 1e-11 } else { 3e-7 };
             assert!(
-                (spread - want).abs() <= 1e-11 * want_tr,
-                "{spread} against {want} (tr {want_tr})"
+                (spread - want).abs() <= tol * want_tr,
+                "{spread} against {want} (tr {want_tr}, gap {gap})"
             );
-            assert!(spread <= want + 1e-11 * want_tr);
         }
         // tr C zero (one point repeated), infinite or NaN: no spread.
         let same = [[1.0, 2.0, 3.0]; 4];
