@@ -124,6 +124,24 @@ fn hall_symbols_not_tabulated_are_matched_by_operators() {
     assert!(SpaceGroup::from_hall("P").is_err());
 }
 
+/// A onefold is the identity whatever axis it names, `'`, `"` and `*`
+/// included (where the other orders are refused unless 2 or 3): the group
+/// is the one without it.
+#[test]
+fn a_onefold_about_any_axis_is_the_identity() {
+    for (with, without) in [
+        ("P 2 1'", "P 2"),
+        ("P 3 1\"", "P 3"),
+        ("P 4 1*", "P 4"),
+        ("-P 2 1x", "-P 2"),
+    ] {
+        let a = SymOpGroup::<192>::from_hall(with).unwrap();
+        let b = SymOpGroup::<192>::from_hall(without).unwrap();
+        assert_eq!(a.ops(), b.ops(), "{with}");
+    }
+    assert!(SymOpGroup::<192>::from_hall("P 2 4'").is_err());
+}
+
 #[test]
 fn symbols_resolve_as_gemmis_find_spacegroup_by_name() {
     let all: Vec<SpaceGroup> = SpaceGroup::settings().collect();

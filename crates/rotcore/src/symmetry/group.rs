@@ -2,7 +2,6 @@
 //! set of generators (with a size bound), the group test, the point group
 //! and its crystal class. Fixed-capacity storage, no allocation.
 
-use crate::symmetry::symop::mat_mul;
 use crate::{RotationType, SymOp, SymmetryError};
 
 /// The largest order of a space group modulo integer translations
@@ -293,16 +292,11 @@ impl PointGroup {
     pub fn crystal_system(&self) -> Option<CrystalSystem> {
         self.class().map(|c| c.1)
     }
+    /// Every `PointGroup` is the image of a closed [`SymOpGroup`] (the only
+    /// constructor is [`SymOpGroup::point_group`]), so it is a finite group
+    /// of integer matrices, and its type counts identify its class.
     fn class(&self) -> Option<(&'static str, CrystalSystem)> {
-        if !self.is_closed() {
-            return None;
-        }
         let counts = self.type_counts();
         CLASSES.iter().find(|c| c.2 == counts).map(|c| (c.0, c.1))
-    }
-    fn is_closed(&self) -> bool {
-        let r = self.rotations();
-        r.iter()
-            .all(|a| r.iter().all(|b| r.contains(&mat_mul(a, b))))
     }
 }
