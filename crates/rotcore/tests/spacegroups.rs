@@ -125,8 +125,8 @@ fn hall_symbols_not_tabulated_are_matched_by_operators() {
 }
 
 /// A onefold is the identity whatever axis it names, `'`, `"` and `*`
-/// included (where the other orders are refused unless 2 or 3): the group
-/// is the one without it.
+/// included: the group is the one without it. Other orders along those
+/// axes are refused unless 2 (`'`, `"`) or 3 (`*`).
 #[test]
 fn a_onefold_about_any_axis_is_the_identity() {
     for (with, without) in [
@@ -139,7 +139,16 @@ fn a_onefold_about_any_axis_is_the_identity() {
         let b = SymOpGroup::<192>::from_hall(without).unwrap();
         assert_eq!(a.ops(), b.ops(), "{with}");
     }
-    assert!(SymOpGroup::<192>::from_hall("P 2 4'").is_err());
+    // Only twofolds lie along ' and ", only threefolds along *.
+    for bad in ["P 2 4'", "P 2 3\"", "P 4 6'", "P 2*", "P 4*", "P 2 2 6*"] {
+        assert!(
+            matches!(
+                SymOpGroup::<192>::from_hall(bad),
+                Err(SymmetryError::Hall { .. })
+            ),
+            "{bad}"
+        );
+    }
 }
 
 #[test]
