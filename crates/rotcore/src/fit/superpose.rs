@@ -1353,7 +1353,7 @@ pub fn superpose_trimmed<P: Point3>(
     Ok(fit.into_superposition(msd))
 }
 
-#[cfg(test)]
+#[cfg(all(test, feature = "std"))]
 mod tests {
     use super::*;
     use std::vec::Vec;
@@ -1376,6 +1376,101 @@ mod tests {
         let mut e: Vec<f64> = scatter.symmetric_eigenvalues().iter().copied().collect();
         e.sort_by(f64::total_cmp);
         (e.iter().sum(), e[0] + e[1], e[2] - e[1])
+    }
+
+    /// Pairs a sum path covers, by the rule it documents: the AVX2 + FMA
+    /// kernel takes whole steps of four pairs after the first (whose terms
+    /// are zero), `lane_sums` whole chunks of [`LANES`].
+    fn covered(len: usize, vector: bool) -> usize {
+        if vector {
+            if len < 5 {
+                1
+            } else {
+                1 + 4 * ((len - 5) / 4 + 1)
+            }
+        } else {
+            len / LANES * LANES
+        }
+    }
+
+    /// The fast paths run where they should and cover what they say: on an
+    /// x86-64 CPU with AVX2 and FMA the vector kernel for f32 and f64 sets,
+    /// stored as arrays or as [`Vec3`], elsewhere (and for other point
+    /// types) [`lane_sums`]; either way the sums are those of the pairs
+    /// they cover, one by one. (The fits' results are the same whichever
+    /// path runs, since the caller adds the rest pair by pair, so only this
+    /// test sees a fast path switched off or shortened.)
+    #[test]
+    fn the_sum_paths_cover_what_they_document() {
+        #[derive(Clone, Copy)]
+        struct Own([f64; 3]);
+        impl Point3 for Own {
+            type Scalar = f64;
+            fn xyz(&self) -> [f64; 3] {
+                self.0
+            }
+        }
+        let vector = cfg!(all(feature = "std", target_arch = "x86_64")) && {
+            #[cfg(all(feature = "std", target_arch = "x86_64"))]
+            let has = std::is_x86_feature_detected!("avx2") && std::is_x86_feature_detected!("fma");
+            #[cfg(not(all(feature = "std", target_arch = "x86_64")))]
+            let has = false;
+            has
+        };
+        #[allow(clippy::cast_precision_loss)]
+        let point = |i: usize, k: f64| {
+            let t = i as f64 * 0.731 + k;
+            [
+                100.0 + 12.0 * t.sin(),
+                -50.0 + 9.0 * (1.3 * t).cos(),
+                0.5 * t,
+            ]
+        };
+        for len in [5, 6, 8, 9, 12, 13, 16, 17, 100, 3341] {
+            let x: Vec<[f64; 3]> = (0..len).map(|i| point(i, 0.0)).collect();
+            let y: Vec<[f64; 3]> = (0..len).map(|i| point(i, 0.4)).collect();
+            let (x0, y0) = (x[0], y[0]);
+            let check = |s: &Sums, want: usize, what: &str| {
+                assert_eq!(s.n, want, "{what}, {len} pairs");
+                let mut acc = Accumulator::new(x0, y0);
+                for (a, b) in x[..want].iter().zip(&y[..want]) {
+                    acc.add(*a, *b, 1.0);
+                }
+                let tol = 1e-9 * 1e4 * f64::from(u32::try_from(len).unwrap());
+                assert!((s.sg - acc.sg).abs() <= tol, "{what}: Σ|d|²");
+                for a in 0..3 {
+                    assert!((s.sx[a] - acc.sx[a]).abs() <= tol, "{what}: Σx");
+                    assert!((s.sy[a] - acc.sy[a]).abs() <= tol, "{what}: Σy");
+                    for b in 0..3 {
+                        assert!((s.sxy[a][b] - acc.sxy[a][b]).abs() <= tol, "{what}: Σxy");
+                    }
+                }
+            };
+            let fast = covered(len, vector);
+            check(&unweighted_sums(&x, &y, x0, y0), fast, "f64 arrays");
+            let xv: Vec<Vec3<f64>> = x.iter().map(|p| Vec3::from_array(*p)).collect();
+            let yv: Vec<Vec3<f64>> = y.iter().map(|p| Vec3::from_array(*p)).collect();
+            check(&unweighted_sums(&xv, &yv, x0, y0), fast, "f64 Vec3");
+            #[allow(clippy::cast_possible_truncation)]
+            let narrow = |v: &[[f64; 3]]| -> Vec<[f32; 3]> {
+                v.iter().map(|p| p.map(|c| c as f32)).collect()
+            };
+            let (x32, y32) = (narrow(&x), narrow(&y));
+            let s32 = unweighted_sums(&x32, &y32, x32[0].map(f64::from), y32[0].map(f64::from));
+            assert_eq!(s32.n, fast, "f32 arrays, {len} pairs");
+            let xv32: Vec<Vec3<f32>> = x32.iter().map(|p| Vec3::from_array(*p)).collect();
+            let yv32: Vec<Vec3<f32>> = y32.iter().map(|p| Vec3::from_array(*p)).collect();
+            let sv32 = unweighted_sums(&xv32, &yv32, x32[0].map(f64::from), y32[0].map(f64::from));
+            assert_eq!(sv32.n, fast, "f32 Vec3, {len} pairs");
+            let xo: Vec<Own> = x.iter().map(|p| Own(*p)).collect();
+            let yo: Vec<Own> = y.iter().map(|p| Own(*p)).collect();
+            check(
+                &unweighted_sums(&xo, &yo, x0, y0),
+                covered(len, false),
+                "own points",
+            );
+            check(&lane_sums(&x, &y, x0, y0), covered(len, false), "lane_sums");
+        }
     }
 
     /// `line_spread` is the spread off the best line to rounding (relative
