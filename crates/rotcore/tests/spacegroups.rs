@@ -292,3 +292,28 @@ proptest! {
         }
     }
 }
+
+/// `'` and `"` after an x or a y axis (ITB Table A1.4.2.5: the face
+/// diagonals b − c, b + c after x and c − a, c + a after y), and the S and T
+/// lattices of Table A1.4.2.2 (rhombohedral centrings in their other
+/// settings): none of the tabulated Hall symbols uses them.
+#[test]
+fn diagonal_axes_after_x_and_y_and_the_s_and_t_lattices() {
+    let op = |s: &str| s.parse::<SymOp>().unwrap();
+    for (hall, has) in [
+        ("P 2x 2'", "-x,-z,-y"),
+        ("P 2x 2\"", "-x,z,y"),
+        ("P 2y 2'", "-z,-y,-x"),
+        ("P 2y 2\"", "z,-y,x"),
+        ("S 1", "x+1/3,y+1/3,z+2/3"),
+        ("S 1", "x+2/3,y+2/3,z+1/3"),
+        ("T 1", "x+1/3,y+2/3,z+1/3"),
+        ("T 1", "x+2/3,y+1/3,z+2/3"),
+    ] {
+        let g = SymOpGroup::<192>::from_hall(hall).unwrap();
+        assert!(g.contains(&op(has)), "{hall} lacks {has}");
+    }
+    assert_eq!(SymOpGroup::<192>::from_hall("P 2x 2'").unwrap().order(), 4);
+    assert_eq!(SymOpGroup::<192>::from_hall("S 1").unwrap().order(), 3);
+    assert_eq!(SymOpGroup::<192>::from_hall("T 3").unwrap().order(), 9);
+}
