@@ -122,6 +122,15 @@ fn hall_symbols_not_tabulated_are_matched_by_operators() {
     ));
     assert!(SpaceGroup::from_hall("P 2 (0 0 1").is_err());
     assert!(SpaceGroup::from_hall("P").is_err());
+    // The byte offset points at the offending character: after a minus
+    // sign, and inside a matrix symbol.
+    for (text, position) in [("P -5", 3), ("P 2k", 3), ("-P -3q", 5), ("P 4 2 -7", 7)] {
+        let got = SpaceGroup::from_hall(text);
+        assert!(
+            matches!(got, Err(SymmetryError::Hall { position: p, .. }) if p == position),
+            "{text}: {got:?}"
+        );
+    }
 }
 
 /// A onefold is the identity whatever axis it names, `'`, `"` and `*`
