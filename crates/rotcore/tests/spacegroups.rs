@@ -326,3 +326,29 @@ fn diagonal_axes_after_x_and_y_and_the_s_and_t_lattices() {
     assert_eq!(SymOpGroup::<192>::from_hall("S 1").unwrap().order(), 3);
     assert_eq!(SymOpGroup::<192>::from_hall("T 3").unwrap().order(), 9);
 }
+
+/// A matrix symbol's characters after the order: one screw digit right
+/// after it and below it, one axis, then translations; `z`, `'` (or `^`)
+/// and `"` (or `=`) as ITB writes them. Anything else is refused.
+#[test]
+fn matrix_symbols_take_one_screw_and_one_axis() {
+    let op = |s: &str| s.parse::<SymOp>().unwrap();
+    let g = |s: &str| SymOpGroup::<192>::from_hall(s).unwrap();
+    assert_eq!(g("P 2z").ops(), g("P 2").ops());
+    assert_eq!(g("P 4z 2x").ops(), g("P 4 2").ops());
+    assert!(g("P 3 2'").contains(&op("-y,-x,-z")));
+    assert_eq!(g("P 3 2^").ops(), g("P 3 2'").ops());
+    assert!(g("P 3 2\"").contains(&op("y,x,-z")));
+    assert_eq!(g("P 3 2=").ops(), g("P 3 2\"").ops());
+    assert!(g("P 61").contains(&op("x-y,x,z+1/6")));
+    assert!(g("P 65").contains(&op("x-y,x,z+5/6")));
+    for bad in ["P 22", "P 35", "P 44", "P 612", "P 2xy", "P 2x'", "P 31x2"] {
+        assert!(
+            matches!(
+                SymOpGroup::<192>::from_hall(bad),
+                Err(SymmetryError::Hall { .. })
+            ),
+            "{bad}"
+        );
+    }
+}
