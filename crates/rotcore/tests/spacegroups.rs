@@ -124,7 +124,14 @@ fn hall_symbols_not_tabulated_are_matched_by_operators() {
     assert!(SpaceGroup::from_hall("P").is_err());
     // The byte offset points at the offending character: after a minus
     // sign, and inside a matrix symbol.
-    for (text, position) in [("P -5", 3), ("P 2k", 3), ("-P -3q", 5), ("P 4 2 -7", 7)] {
+    for (text, position) in [
+        ("P -5", 3),
+        ("P 2k", 3),
+        ("-P -3q", 5),
+        ("P 4 2 -7", 7),
+        ("P 2 (0 0 1", 10),
+        ("P 2 (0 0)", 5),
+    ] {
         let got = SpaceGroup::from_hall(text);
         assert!(
             matches!(got, Err(SymmetryError::Hall { position: p, .. }) if p == position),
