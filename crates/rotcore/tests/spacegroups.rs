@@ -359,3 +359,20 @@ fn matrix_symbols_take_one_screw_and_one_axis() {
         );
     }
 }
+
+/// gemmi's rule for a bare R symbol, γ < 1.125 α means rhombohedral axes,
+/// at its edge (the cells of the gemmi queries are far from it).
+#[test]
+fn a_bare_r_symbol_follows_the_cell_at_the_rules_edge() {
+    for (alpha, gamma, hall) in [
+        (100.0, 112.4, "P 3*"),
+        (100.0, 112.5, "R 3"),
+        (100.0, 113.0, "R 3"),
+        (60.0, 67.4, "P 3*"),
+        (60.0, 67.6, "R 3"),
+    ] {
+        let cell = UnitCell::try_new(50.0_f64, 50.0, 50.0, alpha, alpha, gamma).unwrap();
+        let sg = SpaceGroup::from_symbol_for_cell("R 3", &cell).unwrap();
+        assert_eq!(sg.hall(), hall, "α {alpha}, γ {gamma}");
+    }
+}
