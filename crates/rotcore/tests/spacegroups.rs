@@ -376,3 +376,18 @@ fn a_bare_r_symbol_follows_the_cell_at_the_rules_edge() {
         assert_eq!(sg.hall(), hall, "α {alpha}, γ {gamma}");
     }
 }
+
+/// H-M queries are read up to 48 bytes after the lattice letter (the
+/// longest tabulated symbol has 16), inner spaces included; longer ones
+/// are no symbol.
+#[test]
+fn hm_queries_are_read_up_to_their_length_limit() {
+    let want = SpaceGroup::from_symbol("P 21 21 21").unwrap();
+    // Spaces inside the symbol (the ends are trimmed before the query).
+    let padded = |len: usize| format!("P{}21 21 21", " ".repeat(len - 9));
+    assert_eq!(SpaceGroup::from_symbol(&padded(49)), Ok(want));
+    assert_eq!(
+        SpaceGroup::from_symbol(&padded(50)),
+        Err(SymmetryError::UnknownSpaceGroup)
+    );
+}
