@@ -812,17 +812,27 @@ fn line_spread<I: Iterator<Item = [f64; 3]>>(
 /// say; where the sample does not certify — fewer than 3 points, a line,
 /// a near-line, a set much smaller than its partner — the full rule runs.
 fn determined_unweighted_given<P: Point3>(points: &[P], bound: f64) -> Result<(), SuperposeError> {
-    let n = points.len();
-    if n >= 3 {
-        let stride = n / (16 + n.isqrt() / 8).min(n);
-        let sample = || points.iter().step_by(stride).map(Point3::xyz);
-        if line_spread(sample, n.div_ceil(stride))
-            .is_some_and(|(_, off)| off > 2.0 * COLLINEAR * bound)
-        {
-            return Ok(());
-        }
+    if certifying_sample(points, bound).is_some() {
+        return Ok(());
     }
     determined(points, None)
+}
+
+/// The sample of [`determined_unweighted_given`]: every `n / (16 + √n/8)`-th
+/// point; its size when it is off every line by more than
+/// `2 · COLLINEAR · bound` (the set is then not collinear), `None` when it
+/// is not or there are fewer than 3 points.
+fn certifying_sample<P: Point3>(points: &[P], bound: f64) -> Option<usize> {
+    let n = points.len();
+    if n < 3 {
+        return None;
+    }
+    let stride = n / (16 + n.isqrt() / 8).min(n);
+    let count = n.div_ceil(stride);
+    let sample = || points.iter().step_by(stride).map(Point3::xyz);
+    line_spread(sample, count)
+        .filter(|&(_, off)| off > 2.0 * COLLINEAR * bound)
+        .map(|_| count)
 }
 
 /// Checks lengths, finiteness and weights.
@@ -1471,6 +1481,59 @@ mod tests {
             );
             check(&lane_sums(&x, &y, x0, y0), covered(len, false), "lane_sums");
         }
+    }
+
+    /// The sampled shortcut certifies what it should, from a sample of
+    /// about 16 + √n/8 points (between that and twice it): clouds and planes
+    /// of 3 to 20,000 points at scales 1e-3 to 1e3, the bound their G; not
+    /// lines, near-lines within the rule, or a set far smaller than the
+    /// bound. (A shortcut that never certifies changes no verdict, since
+    /// `determined` then runs, so only this test sees it.)
+    #[test]
+    fn the_sampled_shortcut_certifies_spread_sets() {
+        let mut rng = SplitMix64(91);
+        for n in [3usize, 4, 17, 100, 1000, 20_000] {
+            for scale in [1e-3, 1.0, 1e3] {
+                let cloud: Vec<[f64; 3]> = (0..n).map(|_| rng.point(scale)).collect();
+                let flat: Vec<[f64; 3]> = (0..n)
+                    .map(|_| {
+                        let (a, b) = (rng.unit() * scale, rng.unit() * scale);
+                        [a + 3.0 * scale, b - a, 0.5 * a]
+                    })
+                    .collect();
+                for set in [&cloud, &flat] {
+                    let (tr, _, _) = reference(set);
+                    // G of a pair of such sets: tr Cx + tr Cy.
+                    let got = certifying_sample(set, 2.0 * tr);
+                    #[allow(clippy::cast_precision_loss, clippy::cast_possible_truncation)]
+                    let about = (16.0 + (n as f64).sqrt() / 8.0).min(n as f64) as usize;
+                    let size =
+                        got.unwrap_or_else(|| panic!("{n} points at {scale}: not certified"));
+                    assert!(
+                        size >= about.min(n) && size <= 2 * about + 1,
+                        "{n} points: a sample of {size}, about {about} documented"
+                    );
+                    assert_eq!(determined_unweighted_given(set, 2.0 * tr), Ok(()));
+                    // Against a partner 1e7 times larger the sample cannot
+                    // certify (the full rule decides).
+                    assert_eq!(certifying_sample(set, 1e7 * tr), None);
+                }
+                let dir = rng.point(1.0);
+                let line: Vec<[f64; 3]> = (0..n)
+                    .map(|_| {
+                        let a = rng.unit() * scale;
+                        let e = rng.point(scale * 1e-5);
+                        core::array::from_fn(|k| a * dir[k] + e[k])
+                    })
+                    .collect();
+                let (tr, _, _) = reference(&line);
+                assert_eq!(certifying_sample(&line, 2.0 * tr), None, "{n} on a line");
+            }
+        }
+        assert_eq!(
+            certifying_sample(&[[0.0, 0.0, 0.0], [1.0, 2.0, 0.0]], 1e-9),
+            None
+        );
     }
 
     /// `line_spread` is the spread off the best line to rounding (relative
