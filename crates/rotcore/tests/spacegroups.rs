@@ -391,3 +391,21 @@ fn hm_queries_are_read_up_to_their_length_limit() {
         Err(SymmetryError::UnknownSpaceGroup)
     );
 }
+
+/// IT 1952's `3` for `-3` is read in second place only (`P m 3` is
+/// `P m -3`): in first place it names no group (`P 4 3 m` is not
+/// `P -4 3 m`, `P 6 m 2` is not `P -6 m 2`).
+#[test]
+fn a_bare_3_stands_for_minus_3_in_second_place_only() {
+    assert_eq!(
+        SpaceGroup::from_symbol("P m 3").unwrap().hm(),
+        SpaceGroup::from_symbol("P m -3").unwrap().hm()
+    );
+    for query in ["P 4 3 m", "P 6 m 2", "P 3 3", "F m 3 3"] {
+        assert_eq!(
+            SpaceGroup::from_symbol(query),
+            Err(SymmetryError::UnknownSpaceGroup),
+            "{query}"
+        );
+    }
+}
