@@ -8,7 +8,7 @@ mod common;
 
 use common::vec_seed;
 use proptest::prelude::*;
-use rotcore::{SpaceGroup, SymOp, SymOpGroup, SymmetryError, UnitCell, Vec3};
+use rotcore::{SettingPreference, SpaceGroup, SymOp, SymOpGroup, SymmetryError, UnitCell, Vec3};
 
 const DATA: &str = include_str!("data/spacegroups.txt");
 
@@ -93,6 +93,11 @@ fn every_setting_has_gemmis_operators() {
 fn hall_symbols_resolve_to_their_operators() {
     for g in settings() {
         let by_hall = SpaceGroup::from_hall(g.hall).unwrap();
+        // The (first) setting spelt with that Hall symbol, not only one
+        // with its operators (a few settings share a Hall symbol: `C m c a`
+        // and `C m c e`).
+        let spelt = SpaceGroup::settings().find(|s| s.hall() == g.hall).unwrap();
+        assert_eq!(by_hall, spelt, "{}", g.hall);
         assert_same_ops(&by_hall.operators(), &g.ops, g.hall);
         let forced = SpaceGroup::from_symbol(&format!("Hall: {}", g.hall)).unwrap();
         assert_eq!(forced, by_hall);
@@ -406,6 +411,28 @@ fn a_bare_3_stands_for_minus_3_in_second_place_only() {
             SpaceGroup::from_symbol(query),
             Err(SymmetryError::UnknownSpaceGroup),
             "{query}"
+        );
+    }
+}
+
+/// Origin choice 2 and rhombohedral axes are preferred only where a group
+/// has them: the setting after origin choice 1 or after the hexagonal
+/// axes, and no other.
+#[test]
+fn setting_preferences_step_only_where_a_group_has_the_choice() {
+    let both = SettingPreference {
+        origin_choice_2: true,
+        rhombohedral_axes: true,
+    };
+    let with = |s: &str| SpaceGroup::from_symbol_with(s, both).unwrap();
+    assert_eq!(with("F d -3 m").extension(), Some('2'));
+    assert_eq!(with("P n n n").extension(), Some('2'));
+    assert_eq!(with("R 3").extension(), Some('R'));
+    for plain in ["P 21 21 21", "P 1", "C 1 2/c 1", "P 63/m m c", "I a -3 d"] {
+        assert_eq!(
+            with(plain),
+            SpaceGroup::from_symbol(plain).unwrap(),
+            "{plain}"
         );
     }
 }

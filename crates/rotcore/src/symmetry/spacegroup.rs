@@ -512,6 +512,42 @@ fn same_group(a: &SymOpGroup, b: &SymOpGroup) -> bool {
 mod tests {
     use super::*;
 
+    /// The spelled-lookup shortcut of `from_hall` (the search by operators
+    /// finds the same setting, 27 times slower, so no public result shows
+    /// it): equal up to spacing and the `=`/`^` spellings, nothing else.
+    #[test]
+    fn same_hall_ignores_spacing_and_the_other_spellings_only() {
+        for (a, b) in [
+            ("P 2", "P  2"),
+            (" -P 2ybc", "-P   2ybc "),
+            ("P 3 2\"", "P 3 2="),
+            ("P 3* 2'", "P 3*   2^"),
+        ] {
+            assert!(same_hall(a, b), "{a:?} {b:?}");
+        }
+        for (a, b) in [
+            ("P 2", "P 21"),
+            ("P 2 2", "P 2"),
+            ("P 2", "P 2 2"),
+            ("P 2x", "P 2y"),
+            ("P 3 2\"", "P 3 2'"),
+            ("-P 2", "P 2"),
+        ] {
+            assert!(!same_hall(a, b), "{a:?} {b:?}");
+        }
+        assert!(same_hall("", "  "));
+    }
+
+    /// The centring letter `from_hall`'s search by operators filters on.
+    #[test]
+    fn lattice_letter_is_the_upper_case_centring() {
+        assert_eq!(lattice_letter("P 2"), Some(b'P'));
+        assert_eq!(lattice_letter("-C 2yc"), Some(b'C'));
+        assert_eq!(lattice_letter("  -r 3"), Some(b'R'));
+        assert_eq!(lattice_letter("f 4 2 3"), Some(b'F'));
+        assert_eq!(lattice_letter(""), None);
+    }
+
     #[test]
     fn every_tabulated_hall_symbol_reads_and_closes() {
         for sg in SpaceGroup::settings() {
