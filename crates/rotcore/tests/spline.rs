@@ -167,11 +167,19 @@ fn scipy_spline_has_chord_rates_at_the_ends_and_continuous_rates() {
     for (t, k) in times.iter().zip(&keys) {
         assert!(s.at(*t).unwrap().rotation.angle_between(k) < 1e-14);
     }
-    // The rate is continuous across the interior keyframes.
+    // The rate, and the acceleration (the interior rates are solved for
+    // it, as scipy's are), are continuous across the interior keyframes.
     let h = 1e-9;
     for tk in &times[1..n - 1] {
         let (l, r) = (s.at(tk - h).unwrap(), s.at(tk + h).unwrap());
         assert!((l.angular_rate - r.angular_rate).norm() < 1e-6);
+        let scale = 1.0 + l.angular_acceleration.norm();
+        assert!(
+            (l.angular_acceleration - r.angular_acceleration).norm() < 1e-6 * scale,
+            "acceleration jump at {tk}: {:?} {:?}",
+            l.angular_acceleration,
+            r.angular_acceleration
+        );
     }
     // Two keyframes: the constant-rate turn (slerp).
     let two = RotationSpline::try_new_scipy(&times[..2], &keys[..2]).unwrap();
