@@ -107,6 +107,19 @@ fn hall_symbols_resolve_to_their_operators() {
     }
 }
 
+/// Each text is refused as a Hall symbol (`SymmetryError::Hall`).
+fn assert_not_hall(texts: &[&str]) {
+    for bad in texts {
+        assert!(
+            matches!(
+                SymOpGroup::<192>::from_hall(bad),
+                Err(SymmetryError::Hall { .. })
+            ),
+            "{bad}"
+        );
+    }
+}
+
 #[test]
 fn hall_symbols_not_tabulated_are_matched_by_operators() {
     // P 61 2 2 with the origin moved along c by 1/12 twice over.
@@ -161,15 +174,7 @@ fn a_onefold_about_any_axis_is_the_identity() {
         assert_eq!(a.ops(), b.ops(), "{with}");
     }
     // Only twofolds lie along ' and ", only threefolds along *.
-    for bad in ["P 2 4'", "P 2 3\"", "P 4 6'", "P 2*", "P 4*", "P 2 2 6*"] {
-        assert!(
-            matches!(
-                SymOpGroup::<192>::from_hall(bad),
-                Err(SymmetryError::Hall { .. })
-            ),
-            "{bad}"
-        );
-    }
+    assert_not_hall(&["P 2 4'", "P 2 3\"", "P 4 6'", "P 2*", "P 4*", "P 2 2 6*"]);
 }
 
 #[test]
@@ -354,15 +359,7 @@ fn matrix_symbols_take_one_screw_and_one_axis() {
     assert_eq!(g("P 3 2=").ops(), g("P 3 2\"").ops());
     assert!(g("P 61").contains(&op("x-y,x,z+1/6")));
     assert!(g("P 65").contains(&op("x-y,x,z+5/6")));
-    for bad in ["P 22", "P 35", "P 44", "P 612", "P 2xy", "P 2x'", "P 31x2"] {
-        assert!(
-            matches!(
-                SymOpGroup::<192>::from_hall(bad),
-                Err(SymmetryError::Hall { .. })
-            ),
-            "{bad}"
-        );
-    }
+    assert_not_hall(&["P 22", "P 35", "P 44", "P 612", "P 2xy", "P 2x'", "P 31x2"]);
 }
 
 /// gemmi's rule for a bare R symbol, γ < 1.125 α means rhombohedral axes,

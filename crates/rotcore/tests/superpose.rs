@@ -9,7 +9,7 @@ use rotcore::{
     Vec3,
 };
 use testkit::nalgebra::{Matrix3 as NMatrix3, Vector3};
-use testkit::{kabsch, ref_rmsd, SplitMix64 as Rng};
+use testkit::{kabsch, ref_rmsd, scatter_eigenvalues, SplitMix64 as Rng};
 
 /// Random rotations from the shared generator.
 trait Rotations {
@@ -338,17 +338,7 @@ fn collinear_sets_fall_back_and_still_fit() {
 /// smaller eigenvalues of the scatter matrix Σ d dᵀ, by nalgebra), as an
 /// RMS ratio: the reference for [`determined`]'s collinearity test.
 fn off_line(p: &[[f64; 3]]) -> f64 {
-    let n = p.len() as f64;
-    let c = p
-        .iter()
-        .fold(Vector3::zeros(), |s, x| s + Vector3::from(*x))
-        / n;
-    let scatter = p.iter().fold(NMatrix3::zeros(), |s, x| {
-        let d = Vector3::from(*x) - c;
-        s + d * d.transpose()
-    });
-    let mut e: Vec<f64> = scatter.symmetric_eigenvalues().iter().copied().collect();
-    e.sort_by(f64::total_cmp);
+    let e = scatter_eigenvalues(p);
     ((e[0] + e[1]) / (e[0] + e[1] + e[2])).sqrt()
 }
 

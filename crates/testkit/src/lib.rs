@@ -277,3 +277,30 @@ pub fn ref_rmsd(
     }
     (s / total).sqrt()
 }
+
+/// The eigenvalues, ascending, of the centred scatter matrix
+/// Σ (x − x̄)(x − x̄)ᵀ of `points` (nalgebra's symmetric eigen-solver): the
+/// spreads along the principal axes; the two smaller sum to the spread off
+/// the best line.
+///
+/// ```
+/// let e = testkit::scatter_eigenvalues(&[[-1.0, 0.0, 0.0], [1.0, 0.0, 0.0], [0.0, 0.5, 0.0], [0.0, -0.5, 0.0]]);
+/// assert!(e[0].abs() < 1e-12 && (e[1] - 0.5).abs() < 1e-12 && (e[2] - 2.0).abs() < 1e-12);
+/// ```
+#[must_use]
+pub fn scatter_eigenvalues(points: &[[f64; 3]]) -> [f64; 3] {
+    #[allow(clippy::cast_precision_loss)]
+    let n = points.len() as f64;
+    let c = points
+        .iter()
+        .fold(Vector3::zeros(), |s, x| s + Vector3::from(*x))
+        / n;
+    let scatter = points.iter().fold(Matrix3::zeros(), |s, x| {
+        let d = Vector3::from(*x) - c;
+        s + d * d.transpose()
+    });
+    let e = scatter.symmetric_eigenvalues();
+    let mut e = [e[0], e[1], e[2]];
+    e.sort_by(f64::total_cmp);
+    e
+}

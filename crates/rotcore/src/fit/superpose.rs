@@ -1367,24 +1367,12 @@ pub fn superpose_trimmed<P: Point3>(
 mod tests {
     use super::*;
     use std::vec::Vec;
-    use testkit::nalgebra::{Matrix3 as NMatrix3, Vector3};
-    use testkit::SplitMix64;
+    use testkit::{scatter_eigenvalues, SplitMix64};
 
     /// `(tr C, λ₁ + λ₂, λ₃ − λ₂)` of the centred scatter matrix (λ₁ ≤ λ₂ ≤ λ₃),
     /// by nalgebra's symmetric eigenvalues.
     fn reference(p: &[[f64; 3]]) -> (f64, f64, f64) {
-        #[allow(clippy::cast_precision_loss)]
-        let n = p.len() as f64;
-        let c = p
-            .iter()
-            .fold(Vector3::zeros(), |s, x| s + Vector3::from(*x))
-            / n;
-        let scatter = p.iter().fold(NMatrix3::zeros(), |s, x| {
-            let d = Vector3::from(*x) - c;
-            s + d * d.transpose()
-        });
-        let mut e: Vec<f64> = scatter.symmetric_eigenvalues().iter().copied().collect();
-        e.sort_by(f64::total_cmp);
+        let e = scatter_eigenvalues(p);
         (e.iter().sum(), e[0] + e[1], e[2] - e[1])
     }
 
