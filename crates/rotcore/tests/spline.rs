@@ -141,6 +141,38 @@ fn spline_errors() {
     ));
 }
 
+/// Turns of about 2 rad between keyframes as close as 0.04 apart: the natural spline's
+/// rates never settle, so building stops after the documented 400 passes with the last
+/// change (well above the 1e-10 it needs), while the scipy-compatible build, which makes at
+/// most 10 plain passes whatever the motion, still returns a spline through the keyframes.
+#[test]
+fn violent_motion_is_refused_after_400_passes() {
+    let times = [0.0, 0.44, 0.48, 0.86, 0.92, 2.67];
+    let steps = [
+        [-1.19, -1.13, 1.19],
+        [-1.48, 1.02, -0.94],
+        [-1.08, -0.74, 1.55],
+        [1.44, 1.23, -0.72],
+        [-1.42, -1.29, 0.65],
+    ];
+    let mut keys = vec![Quaternion::<f64>::IDENTITY];
+    for s in steps {
+        keys.push(*keys.last().unwrap() * Quaternion::exp(Vec3::from_array(s)));
+    }
+    match RotationSpline::try_new(&times, &keys) {
+        Err(InterpolationError::NoConvergence { passes, change }) => {
+            assert_eq!(passes, 400);
+            assert!(change > 1e-8 && change.is_finite(), "{change}");
+        }
+        other => panic!("{other:?}"),
+    }
+    let scipy = RotationSpline::try_new_scipy(&times, &keys).unwrap();
+    assert!(scipy.passes() <= 10);
+    for (t, q) in times.iter().zip(&keys) {
+        assert!(scipy.at(*t).unwrap().rotation.angle_between(q) < 1e-12);
+    }
+}
+
 #[test]
 fn scipy_spline_has_chord_rates_at_the_ends_and_continuous_rates() {
     let times = [0.0, 0.7, 1.5, 2.0, 3.1_f64];

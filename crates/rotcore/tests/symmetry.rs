@@ -547,6 +547,36 @@ fn symbols_match_hand_derivations() {
     }
 }
 
+/// Operators written in a sheared (non-reduced) basis, where an axis or a plane normal has
+/// no ±1 component, and a line whose constant follows a positive variable term. Each symbol
+/// is worked out by hand below; the element's representative point is the one whose pivot
+/// coordinate (the first nonzero of the direction) is 0, as ITA writes `2x,x,1/12`.
+#[test]
+fn symbols_in_a_sheared_basis_match_hand_derivations() {
+    let cases = [
+        // (-y, -x, -z) + (1/2, 1/2, 1/2): w = (t + R t)/2 = 0; fixed points (s, 1/2 - s, 1/4).
+        ("-y+1/2,-x+1/2,-z+1/2", "2 x,-x+1/2,1/4"),
+        // Axis (2, 1, 0), t = (0, 1/24, 0), w = 0: z = 0 and 2y = x + 1/24, so the points
+        // (2s, s + 1/48, 0).
+        ("x,x-y+1/24,-z", "2 2x,x+1/48,0"),
+        // A mirror with normal (2, -5, 0): -x + 5y = x, so y = 2x/5.
+        ("-x+5y,y,z", "m x,2/5x,z"),
+        // The same with t = (0, 1/24, 0): w = (t + R t)/2 = (5/48, 1/24, 0), t - w =
+        // (-5/48, 0, 0); -x + 5y - 5/48 = x gives y = 2x/5 + 1/48.
+        ("-x+5y,y+1/24,z", "g(5/48,1/24,0) x,2/5x+1/48,z"),
+        // -3 about (4, 1, 1) (its sense is the classifier's, checked against R in
+        // classification_follows_from_r_and_t): the centre p = (5/24, -1/12, 1/12) is fixed (R p + t = p), and
+        // the line through it with x = 0 is p - (5/96)(4, 1, 1) = (0, -13/96, 1/32).
+        (
+            "-3x-y+9z,-z,-x+3z+1/24",
+            "-3- 4x,x-13/96,x+1/32; 5/24,-1/12,1/12",
+        ),
+    ];
+    for (s, want) in cases {
+        assert_eq!(op(s).classify().symbol().to_string(), want, "{s}");
+    }
+}
+
 #[test]
 fn cartesian_forms_are_orthogonal_for_the_cell() {
     for g in GROUPS {
