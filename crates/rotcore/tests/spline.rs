@@ -143,8 +143,8 @@ fn spline_errors() {
 
 /// Turns of about 2 rad between keyframes as close as 0.04 apart: the natural spline's
 /// rates never settle, so building stops after the documented 400 passes with the last
-/// change (well above the 1e-10 it needs), while the scipy-compatible build, which makes at
-/// most 10 plain passes whatever the motion, still returns a spline through the keyframes.
+/// change (well above the 1e-10 it needs), while the scipy-compatible build makes its 10
+/// plain passes (scipy's limit), unsettled, and still returns a spline through the keyframes.
 #[test]
 fn violent_motion_is_refused_after_400_passes() {
     let times = [0.0, 0.44, 0.48, 0.86, 0.92, 2.67];
@@ -167,9 +167,37 @@ fn violent_motion_is_refused_after_400_passes() {
         other => panic!("{other:?}"),
     }
     let scipy = RotationSpline::try_new_scipy(&times, &keys).unwrap();
-    assert!(scipy.passes() <= 10);
+    assert_eq!(scipy.passes(), 10);
     for (t, q) in times.iter().zip(&keys) {
         assert!(scipy.at(*t).unwrap().rotation.angle_between(q) < 1e-12);
+    }
+}
+
+/// Turns of nearly 3 rad between keyframes: the plain fixed point oscillates, so the
+/// rates need the damped update for a couple of hundred passes, and must still settle (the
+/// stopping rule measures the step actually taken) to a spline through the keyframes with
+/// continuous acceleration.
+#[test]
+fn damped_turns_of_nearly_three_radians_still_build() {
+    let times = [0.0, 1.34, 1.82, 3.8];
+    let steps = [[2.17, -1.23, 1.49], [-1.92, 1.53, 1.55], [2.73, 0.0, -1.0]];
+    let mut keys = vec![Quaternion::<f64>::IDENTITY];
+    for s in steps {
+        keys.push(*keys.last().unwrap() * Quaternion::exp(Vec3::from_array(s)));
+    }
+    let s = RotationSpline::try_new(&times, &keys).unwrap();
+    assert!(s.passes() > 50 && s.passes() < 400, "{}", s.passes());
+    for (k, (t, q)) in times.iter().zip(&keys).enumerate() {
+        assert!(s.at(*t).unwrap().rotation.angle_between(q) < 1e-12);
+        if k > 0 && k + 1 < times.len() {
+            let (a, b) = (s.at(t - 1e-9).unwrap(), s.at(t + 1e-9).unwrap());
+            let scale = 1.0 + a.angular_acceleration.norm();
+            let jump = (a.angular_acceleration - b.angular_acceleration).norm();
+            assert!(
+                jump < 1e-6 * scale,
+                "acceleration jumps by {jump} at keyframe {k}"
+            );
+        }
     }
 }
 
@@ -188,6 +216,8 @@ fn scipy_spline_has_chord_rates_at_the_ends_and_continuous_rates() {
         keys.push(q);
     }
     let s = RotationSpline::try_new_scipy(&times, &keys).unwrap();
+    // Gentle motion: the rates settle (to 1e-9) within scipy's 10 passes.
+    assert!((1..10).contains(&s.passes()), "{}", s.passes());
     // End rates (space frame) are the chord rates R θ/Δ of the end intervals.
     let n = times.len();
     for (i, k) in [(0, 0), (n - 2, n - 1)] {
@@ -257,4 +287,58 @@ proptest! {
         prop_assert!(s.at(last + 1e-9).is_err());
         prop_assert!(s.at(f64::NAN).is_err());
     }
+}
+
+/// The scipy-compatible spline against scipy's own values (`data/splines.py` writes
+/// `data/splines.txt`): rotation, body-frame rate and acceleration at every keyframe and
+/// between them, from gentle turns (settled in a few passes) to fast ones (stopped
+/// unsettled after 10), so both the pass limit and the stopping rule show in the values.
+#[test]
+fn scipy_spline_matches_scipy() {
+    let text = include_str!("data/splines.txt");
+    let nums = |f: &str| -> Vec<f64> { f.split(' ').map(|x| x.parse().unwrap()).collect() };
+    let v3 = |v: &[f64]| Vec3::from_array([v[0], v[1], v[2]]);
+    let mut spline = None;
+    let (mut cases, mut samples) = (0, 0);
+    for line in text.lines() {
+        let f: Vec<&str> = line.split('|').collect();
+        match f[0] {
+            "C" => {
+                let times = nums(f[1]);
+                let keys: Vec<_> = nums(f[2])
+                    .chunks(3)
+                    .map(|v| Quaternion::exp(v3(v)))
+                    .collect();
+                spline = Some(RotationSpline::try_new_scipy(&times, &keys).unwrap());
+                cases += 1;
+            }
+            "E" => {
+                let s = spline.as_ref().unwrap();
+                let at = s.at(nums(f[1])[0]).unwrap();
+                let (want_q, want_w, want_a) = (
+                    Quaternion::exp(v3(&nums(f[2]))),
+                    v3(&nums(f[3])),
+                    v3(&nums(f[4])),
+                );
+                let inv = at.rotation.inverse();
+                let (w, a) = (
+                    inv.rotate(at.angular_rate),
+                    inv.rotate(at.angular_acceleration),
+                );
+                let dq = at.rotation.angle_between(&want_q);
+                let dw = (w - want_w).norm() / (1.0 + want_w.norm());
+                let da = (a - want_a).norm() / (1.0 + want_a.norm());
+                // Agreement is about 1e-14; a pass more or fewer moves the rates by up to
+                // scipy's 1e-9 stopping tolerance.
+                assert!(
+                    dq.max(dw).max(da) < 1e-12,
+                    "case {cases} at {}: {dq:e} {dw:e} {da:e}",
+                    f[1]
+                );
+                samples += 1;
+            }
+            _ => panic!("{line}"),
+        }
+    }
+    assert_eq!((cases, samples), (8, 176));
 }
