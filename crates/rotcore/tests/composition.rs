@@ -60,6 +60,15 @@ proptest! {
             let lhs = (rb * ra).to_matrix4();
             let rhs = rb.to_matrix4() * ra.to_matrix4();
             prop_assert!(lhs.max_abs_diff(&rhs).to_f64() <= eps::<T>(64.0));
+            // `then` applies `self` first: ra.then(rb) = rb · ra.
+            prop_assert!(ra.then(&rb).to_matrix4().max_abs_diff(&rhs).to_f64() <= eps::<T>(64.0), "then");
+            // About a point c: T(c) · R · T(−c), which leaves c where it is.
+            let c = vec3::<T>([2.0, -1.0, 0.5]);
+            let shift = |v: Vec3<T>| RigidTransform::new(Quaternion::IDENTITY, v).to_matrix4();
+            let want = shift(c) * RigidTransform::from_rotation(q1).to_matrix4() * shift(-c);
+            let about = RigidTransform::rotation_about_point(q1, c);
+            prop_assert!(about.to_matrix4().max_abs_diff(&want).to_f64() <= eps::<T>(64.0), "about a point");
+            prop_assert!(vec_diff(about.transform_point(c), c) <= eps::<T>(32.0), "the centre moved");
             // Round trip: each rotation errs by ≤ 4 ε |d| (documented on
             // Quaternion::rotate), each sum by ½ ε of its size; with the
             // inverse's translation −Rᵀt that is ≈ ε (9|p| + 9.5|t|). An
