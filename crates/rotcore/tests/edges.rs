@@ -339,3 +339,20 @@ fn pqr_tetrahedron_vertices_faces_and_outside() {
     check::<f32>();
     check::<f64>();
 }
+
+/// Near a half-turn the exponential map's scalar part cos(θ/2) is small, and it is
+/// computed as sin(π/2 − θ/2), where the difference is exact: it is off by the rounding of
+/// π/2 only (6.1e-17), not by the rounding of a sum near π (up to 2.2e-16). The reference
+/// is libm's cos(θ/2), correct to half an ulp of a value below 0.1.
+#[test]
+fn rotation_vector_scalar_part_is_accurate_near_a_half_turn() {
+    let mut worst = 0.0_f64;
+    for k in 0..=2000 {
+        let theta = std::f64::consts::PI - 0.2 * f64::from(k) / 2000.0;
+        let q = RotationVector::try_new(Vec3::new(0.0, 0.0, theta))
+            .unwrap()
+            .to_quaternion();
+        worst = worst.max((q.rho() - (theta / 2.0).cos()).abs());
+    }
+    assert!(worst <= 1e-16, "{worst:e}");
+}
