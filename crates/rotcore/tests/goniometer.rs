@@ -435,3 +435,54 @@ fn newton_terminates_on_an_unreachable_target() {
     let t = g.solve_newton(&target, [0.0; 3], 500).unwrap();
     assert!(mat_diff(&g.rotation_at(t), &target) <= 1e-12);
 }
+
+/// Targets that carry a1 perpendicular to a3 (θ2 = ±π/2 for the Z, X, Z axes), where the
+/// projections of the third turn lie in the plane normal to a3 with nothing along it:
+/// every solution reproduces the target to rounding, for orthogonal and tilted axes.
+#[test]
+fn a1_carried_perpendicular_to_a3_is_solved_to_rounding() {
+    let tilted = Vec3::new(0.6, 0.0, 0.8f64);
+    for (a1, a2, a3) in [
+        (Vec3::Z, Vec3::X, Vec3::Z),
+        (Vec3::new(0.0, 0.6, 0.8f64), Vec3::X, tilted),
+        (tilted, Vec3::Y, Vec3::new(0.0, 0.8, 0.6)),
+    ] {
+        let g = ThreeAxes::try_new(a1, a2, a3).unwrap();
+        // θ2 where a3·R(a2, θ2) a1 = 0, by bisection on the sign change.
+        let f = |t: f64| a3.dot(goniometer::rotation_about_axis(a2, t).rotate(a1));
+        let mut roots = Vec::new();
+        for k in 0..64 {
+            let (mut lo, mut hi) = (f64::from(k) * 0.1 - 3.2, f64::from(k + 1) * 0.1 - 3.2);
+            if f(lo).signum() == f(hi).signum() {
+                continue;
+            }
+            for _ in 0..200 {
+                let mid = 0.5 * (lo + hi);
+                if f(mid).signum() == f(lo).signum() {
+                    lo = mid
+                } else {
+                    hi = mid
+                }
+            }
+            roots.push(lo);
+        }
+        assert!(!roots.is_empty());
+        for t2 in roots {
+            for (t1, t3) in [(0.3, 0.5), (-1.2, 2.0), (2.9, -0.1)] {
+                let target = g.rotation_at([t1, t2, t3]);
+                let sols = match g.solve(&target).unwrap() {
+                    AxisSolution::One(s) => vec![s],
+                    AxisSolution::Two([a, b]) => vec![a, b],
+                    other => panic!("{other:?}"),
+                };
+                for s in sols {
+                    assert!(
+                        mat_diff(&g.rotation_at(s), &target) < 1e-12,
+                        "{s:?} for {:?}",
+                        [t1, t2, t3]
+                    );
+                }
+            }
+        }
+    }
+}

@@ -2,8 +2,9 @@
 //! parsers, and the degrees constructors.
 
 use rotcore::{
-    Axis, AxisAngle, Diffractometer, EulerAngleSpec, EulerAngles, EulerFrame, EulerSequence,
-    GibbsVector, Matrix4, Pqr, Quaternion, RigidTransform, Rotation3, RotationError, Sign, Vec3,
+    Axis, AxisAngle, DiamondS, DiamondT, Diffractometer, EulerAngleSpec, EulerAngles, EulerFrame,
+    EulerSequence, GibbsVector, Handedness, Matrix4, Mrp, Orthogonal3, Pqr, Quaternion,
+    RigidTransform, Rotation3, RotationError, RotationVector, Sign, Vec3,
 };
 
 /// The numbers in a printed value, in order.
@@ -37,6 +38,38 @@ fn matrices_print_rows_in_order_aligned() {
         for (g, w) in got.iter().zip(want) {
             assert!((g - w).abs() <= tol, "{g} vs {w} in\n{text}");
         }
+    }
+    // Right-aligned columns two spaces apart: the widest entry of the first column
+    // starts right after the bracket.
+    let text = format!("{r}");
+    assert!(text.lines().any(|l| !l[1..].starts_with(' ')), "{text}");
+    // The other matrix forms print the same way: an improper orthogonal matrix (three
+    // rows) and Diamond's 4×4 S and T (four rows), every entry in row order.
+    let o = Orthogonal3::from_rotation(&r, Handedness::Improper);
+    let s4 = DiamondS::from_quaternion(q);
+    let t4 = DiamondT::from_quaternion(q);
+    for (text, want) in [
+        (o.to_string(), o.matrix().to_row_major().to_vec()),
+        (s4.to_string(), s4.matrix().m.concat()),
+        (t4.to_string(), t4.matrix().m.concat()),
+    ] {
+        let lines: Vec<&str> = text.lines().collect();
+        assert_eq!(lines.len() * lines.len(), want.len(), "{text}");
+        assert!(
+            lines
+                .iter()
+                .all(|l| l.chars().count() == lines[0].chars().count()),
+            "{text}"
+        );
+        assert_eq!(numbers(&text), want, "{text}");
+    }
+    // A cell longer than the 48-byte buffer: the rows are printed unaligned, in full.
+    let text = format!("{r:.60}");
+    assert_eq!(text.lines().count(), 3, "{text}");
+    let got = numbers(&text);
+    assert_eq!(got.len(), 9, "{text}");
+    for (g, w) in got.iter().zip(r.matrix().to_row_major()) {
+        assert_eq!(*g, w, "{text}");
     }
     let m4 = RigidTransform::new(q, Vec3::new(10.0, -200.5, 3.0)).to_matrix4();
     let text = format!("{m4:.3}");
@@ -77,6 +110,17 @@ fn forms_print_their_numbers_scalar_last_and_angles_in_degrees() {
         format!("{}", Vec3::new(1.5f32, -2.0, 0.25)),
         "(1.5, -2, 0.25)"
     );
+    let v = RotationVector::try_new(Vec3::new(0.0f64, 0.0, 1.5)).unwrap();
+    assert_eq!(v.to_string(), "θ·axis = (0, 0, 1.5) rad");
+    let m = Mrp::try_new(Vec3::new(0.0f64, -0.25, 0.5)).unwrap();
+    assert_eq!(m.to_string(), "σ = (0, -0.25, 0.5)");
+    let names: Vec<String> = [Axis::X, Axis::Y, Axis::Z]
+        .iter()
+        .map(ToString::to_string)
+        .collect();
+    assert_eq!(names, ["X", "Y", "Z"]);
+    assert_eq!(EulerFrame::Extrinsic.to_string(), "extrinsic");
+    assert_eq!(EulerFrame::Intrinsic.to_string(), "intrinsic");
 }
 
 #[test]
