@@ -486,3 +486,41 @@ fn a1_carried_perpendicular_to_a3_is_solved_to_rounding() {
         }
     }
 }
+
+/// A target 1e-6 rad off the set two axes reach: `TwoAxes::solve` refuses it when
+/// a2ᵀ R a1 differs from a2·a1 by more than the tolerance, as documented, even where the
+/// angles it would find reproduce the target to that tolerance element by element
+/// (a2ᵀ E a1 can exceed E's largest element up to threefold); with a looser tolerance the
+/// same target is solved.
+#[test]
+fn two_axes_refuse_a_target_whose_a2_a1_dot_moved_beyond_the_tolerance() {
+    let a1 = Vec3::new(0.3618095651838905, 0.8358374451782479, -0.4128796480566021);
+    let a2 = Vec3::new(
+        -0.8190446730370902,
+        0.26451736273197046,
+        -0.5091133354989726,
+    );
+    let g = TwoAxes::try_new(a1, a2).unwrap();
+    let p = Quaternion::try_new(
+        -0.5758136809791116,
+        0.021580566403118482,
+        0.7906195480959047,
+        0.20710773553789338,
+    )
+    .unwrap();
+    let w = Vec3::new(
+        8.870257891441923e-7,
+        1.988970812371793e-7,
+        -5.291502535064791e-7,
+    );
+    let target = Quaternion::exp(w).to_rotation() * p.to_rotation();
+    let moved = (a2.dot(target.rotate(a1)) - a2.dot(a1)).abs();
+    assert!(moved > 1e-7, "{moved}");
+    assert!(matches!(
+        g.solve(&target, 0.7 * moved),
+        Err(RotationError::Unreachable { .. })
+    ));
+    let loose = 10.0 * moved;
+    let angles = g.solve(&target, loose).unwrap();
+    assert!(g.rotation_at(angles).matrix().max_abs_diff(target.matrix()) <= loose);
+}
