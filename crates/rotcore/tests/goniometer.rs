@@ -241,11 +241,22 @@ fn unreachable_targets_are_reported() {
     assert!(g.solve(&ok).is_ok());
     // Kappa at α = 50° reaches |χ| ≤ 100° only.
     let k = Kappa::try_new(50f64.to_radians()).unwrap();
-    let far = Diffractometer::try_new(0.0, 120f64.to_radians(), 0.0).unwrap();
-    assert!(matches!(
-        k.kappa_settings(&far),
-        Err(RotationError::Unreachable { .. })
-    ));
+    // Beyond it the error says why (the kappa rule, not the generic three-axis one),
+    // just beyond and far beyond; just inside, both settings are found.
+    for chi in [100.01_f64, 120.0, 179.0] {
+        let far = Diffractometer::try_new(0.3, chi.to_radians(), -0.2).unwrap();
+        match k.kappa_settings(&far) {
+            Err(RotationError::Unreachable { reason }) => {
+                assert_eq!(
+                    reason, "|chi| exceeds twice the kappa tilt alpha",
+                    "χ = {chi}°"
+                );
+            }
+            other => panic!("χ = {chi}°: {other:?}"),
+        }
+    }
+    let near = Diffractometer::try_new(0.3, 99.99f64.to_radians(), -0.2).unwrap();
+    assert!(matches!(k.kappa_settings(&near), Ok(AxisSolution::Two(_))));
     // Parallel consecutive axes cannot be separated.
     assert!(ThreeAxes::try_new(Vec3::<f64>::Z, Vec3::Z, Vec3::X).is_err());
     assert!(ThreeAxes::try_new(Vec3::<f64>::Z, Vec3::ZERO, Vec3::X).is_err());
@@ -523,4 +534,36 @@ fn two_axes_refuse_a_target_whose_a2_a1_dot_moved_beyond_the_tolerance() {
     let loose = 10.0 * moved;
     let angles = g.solve(&target, loose).unwrap();
     assert!(g.rotation_at(angles).matrix().max_abs_diff(target.matrix()) <= loose);
+}
+
+/// The other half of `TwoAxes::solve`'s check: for axes 0.04 rad apart, a target 8.6e-7 rad
+/// off the reachable set can keep a2·R a1 within the tolerance (1.8e-8 moved, tolerance
+/// 2.7e-8) while no pair of angles reproduces it to that tolerance; the residual check
+/// refuses it. With a tolerance above the offset the same target is solved.
+#[test]
+fn two_axes_refuse_a_target_their_angles_do_not_reproduce() {
+    let a1 = Vec3::new(-0.5984381503714093, 0.4750792485054931, -0.64511354645481);
+    let a2 = Vec3::new(-0.5655464756432195, 0.4977953798504487, -0.6575385492023116);
+    let g = TwoAxes::try_new(a1, a2).unwrap();
+    let p = Quaternion::try_new(
+        -0.3701484450952888,
+        0.27396187494280483,
+        -0.41815754097942004,
+        0.7829937998435283,
+    )
+    .unwrap();
+    let w = Vec3::new(
+        -2.512496746940467e-7,
+        1.9071635503796623e-7,
+        8.031251282029647e-7,
+    );
+    let target = Quaternion::exp(w).to_rotation() * p.to_rotation();
+    let moved = (a2.dot(target.rotate(a1)) - a2.dot(a1)).abs();
+    assert!(moved < 2e-8, "{moved}");
+    assert!(matches!(
+        g.solve(&target, 1.5 * moved),
+        Err(RotationError::Unreachable { .. })
+    ));
+    let angles = g.solve(&target, 1e-5).unwrap();
+    assert!(g.rotation_at(angles).matrix().max_abs_diff(target.matrix()) <= 1e-5);
 }
