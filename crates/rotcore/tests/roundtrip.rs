@@ -679,3 +679,86 @@ fn renormalized_copysign_rotvec_angle_and_half_turn_sign() {
     assert!(h.lambda() > 0.0 && h.mu() < 0.0, "{h:?}");
     assert!((h.lambda() - 0.6).abs() <= 4.0 * EPS && (h.mu() + 0.8).abs() <= 4.0 * EPS);
 }
+
+/// One form through the `RotationForm` trait: built from `q`, it is the same rotation as
+/// a quaternion, as a matrix (against `q`'s matrix written out from its components) and
+/// applied to a vector; and it converts to a quaternion and back through the trait.
+fn check_form<T: Real, F: RotationForm<T>>(
+    q: Quaternion<T>,
+    name: &str,
+) -> Result<F, TestCaseError> {
+    let f = F::try_from_quaternion(&q).map_err(|e| TestCaseError::fail(format!("{name}: {e}")))?;
+    let tol = eps::<T>(256.0);
+    prop_assert!(
+        f.to_quaternion().angle_between(&q).to_f64() <= 16.0 * tol.sqrt(),
+        "{name}: quaternion"
+    );
+    let [x, y, z, w] = q.to_array().map(|c| c.to_f64());
+    let want = [
+        [
+            1.0 - 2.0 * (y * y + z * z),
+            2.0 * (x * y - z * w),
+            2.0 * (x * z + y * w),
+        ],
+        [
+            2.0 * (x * y + z * w),
+            1.0 - 2.0 * (x * x + z * z),
+            2.0 * (y * z - x * w),
+        ],
+        [
+            2.0 * (x * z - y * w),
+            2.0 * (y * z + x * w),
+            1.0 - 2.0 * (x * x + y * y),
+        ],
+    ];
+    let got = f.to_rotation();
+    let v = [0.3, -1.2, 2.0];
+    let moved = f.rotate_vector(vec3::<T>(v));
+    for i in 0..3 {
+        for j in 0..3 {
+            prop_assert!(
+                (got.matrix().m[i][j].to_f64() - want[i][j]).abs() <= tol,
+                "{name}: matrix"
+            );
+        }
+        let wv: f64 = (0..3).map(|j| want[i][j] * v[j]).sum();
+        prop_assert!(
+            (moved.to_array()[i].to_f64() - wv).abs() <= 4.0 * tol,
+            "{name}: rotate_vector"
+        );
+    }
+    let back: Quaternion<T> = f.convert().unwrap();
+    prop_assert!(
+        back.angle_between(&q).to_f64() <= 16.0 * tol.sqrt(),
+        "{name}: convert"
+    );
+    Ok(f)
+}
+
+fn check_all_forms<T: Real>(a: [f64; 4]) -> Result<(), TestCaseError> {
+    let q = quat::<T>(a);
+    check_form::<T, Quaternion<T>>(q, "Quaternion")?;
+    check_form::<T, Rotation3<T>>(q, "Rotation3")?;
+    check_form::<T, AxisAngle<T>>(q, "AxisAngle")?;
+    if q.rho().abs().to_f64() > 1e-2 {
+        check_form::<T, GibbsVector<T>>(q, "GibbsVector")?;
+    }
+    check_form::<T, Pqr<T>>(q, "Pqr")?;
+    check_form::<T, RotationVector<T>>(q, "RotationVector")?;
+    check_form::<T, Mrp<T>>(q, "Mrp")?;
+    check_form::<T, Diffractometer<T>>(q, "Diffractometer")?;
+    let e = check_form::<T, EulerAngles<T>>(q, "EulerAngles")?;
+    prop_assert_eq!(
+        e.spec,
+        EulerAngleSpec::new(EulerSequence::ZYZ, EulerFrame::Extrinsic)
+    );
+    Ok(())
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(128))]
+    #[test]
+    fn every_form_is_the_same_rotation_through_the_trait(a in quat_seed()) {
+        both!(check_all_forms(a));
+    }
+}
