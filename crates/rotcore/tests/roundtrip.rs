@@ -151,6 +151,11 @@ proptest! {
     }
 
     #[test]
+    fn every_form_is_the_same_rotation_through_the_trait(seed in quat_seed()) {
+        both!(check_all_forms(seed));
+    }
+
+    #[test]
     fn generic_convert_matches_direct(seed in quat_seed()) {
         fn check<T: Real>(seed: [f64; 4]) -> Result<(), TestCaseError> {
             let q = quat::<T>(seed);
@@ -714,16 +719,13 @@ fn check_form<T: Real, F: RotationForm<T>>(
     let got = f.to_rotation();
     let v = [0.3, -1.2, 2.0];
     let moved = f.rotate_vector(vec3::<T>(v));
-    for i in 0..3 {
-        for j in 0..3 {
-            prop_assert!(
-                (got.matrix().m[i][j].to_f64() - want[i][j]).abs() <= tol,
-                "{name}: matrix"
-            );
+    for ((row, want_row), m) in got.matrix().m.iter().zip(&want).zip(moved.to_array()) {
+        for (g, w) in row.iter().zip(want_row) {
+            prop_assert!((g.to_f64() - w).abs() <= tol, "{name}: matrix");
         }
-        let wv: f64 = (0..3).map(|j| want[i][j] * v[j]).sum();
+        let wv: f64 = want_row.iter().zip(v).map(|(a, b)| a * b).sum();
         prop_assert!(
-            (moved.to_array()[i].to_f64() - wv).abs() <= 4.0 * tol,
+            (m.to_f64() - wv).abs() <= 4.0 * tol,
             "{name}: rotate_vector"
         );
     }
@@ -753,12 +755,4 @@ fn check_all_forms<T: Real>(a: [f64; 4]) -> Result<(), TestCaseError> {
         EulerAngleSpec::new(EulerSequence::ZYZ, EulerFrame::Extrinsic)
     );
     Ok(())
-}
-
-proptest! {
-    #![proptest_config(ProptestConfig::with_cases(128))]
-    #[test]
-    fn every_form_is_the_same_rotation_through_the_trait(a in quat_seed()) {
-        both!(check_all_forms(a));
-    }
 }
