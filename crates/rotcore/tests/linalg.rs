@@ -108,3 +108,27 @@ fn vec3_helpers() {
     let back: [f64; 3] = v.into();
     assert_eq!(back, a);
 }
+
+/// The nearest rotation does not depend on the matrix's scale: s·M for s from 1e-150 to
+/// 1e150 gives M's nearest rotation (the eigen-solver's stopping rule is relative to the
+/// matrix's own size), here for a rotation perturbed by 1e-3 in every element.
+#[test]
+fn the_nearest_rotation_is_scale_free() {
+    let r = Quaternion::try_from_unnormalized(0.3f64, -0.5, 0.7, 0.4)
+        .unwrap()
+        .to_rotation();
+    let mut m = *r.matrix();
+    for (k, e) in m.m.iter_mut().flatten().enumerate() {
+        *e += 1e-3 * ((k as f64) * 0.7).sin();
+    }
+    let base = Rotation3::try_nearest(&m).unwrap();
+    for s in [1e-150, 1e-20, 1e-8, 1e8, 1e20, 1e150] {
+        let mut ms = m;
+        for e in ms.m.iter_mut().flatten() {
+            *e *= s;
+        }
+        let got = Rotation3::try_nearest(&ms).unwrap();
+        let d = got.matrix().max_abs_diff(base.matrix());
+        assert!(d < 1e-13, "scale {s}: {d:e}");
+    }
+}
