@@ -687,13 +687,15 @@ fn renormalized_copysign_rotvec_angle_and_half_turn_sign() {
 
 /// One form through the `RotationForm` trait: built from `q`, it is the same rotation as
 /// a quaternion, as a matrix (against `q`'s matrix written out from its components) and
-/// applied to a vector; and it converts to a quaternion and back through the trait.
+/// applied to a vector; and it converts to a quaternion and back through the trait. `cond`
+/// scales the tolerance where the form itself is ill-conditioned (as in `through`).
 fn check_form<T: Real, F: RotationForm<T>>(
     q: Quaternion<T>,
     name: &str,
+    cond: f64,
 ) -> Result<F, TestCaseError> {
     let f = F::try_from_quaternion(&q).map_err(|e| TestCaseError::fail(format!("{name}: {e}")))?;
-    let tol = eps::<T>(256.0);
+    let tol = eps::<T>(256.0) * cond;
     prop_assert!(
         f.to_quaternion().angle_between(&q).to_f64() <= 16.0 * tol.sqrt(),
         "{name}: quaternion"
@@ -739,17 +741,22 @@ fn check_form<T: Real, F: RotationForm<T>>(
 
 fn check_all_forms<T: Real>(a: [f64; 4]) -> Result<(), TestCaseError> {
     let q = quat::<T>(a);
-    check_form::<T, Quaternion<T>>(q, "Quaternion")?;
-    check_form::<T, Rotation3<T>>(q, "Rotation3")?;
-    check_form::<T, AxisAngle<T>>(q, "AxisAngle")?;
+    check_form::<T, Quaternion<T>>(q, "Quaternion", 1.0)?;
+    check_form::<T, Rotation3<T>>(q, "Rotation3", 1.0)?;
+    check_form::<T, AxisAngle<T>>(q, "AxisAngle", 1.0)?;
     if q.rho().abs().to_f64() > 1e-2 {
-        check_form::<T, GibbsVector<T>>(q, "GibbsVector")?;
+        check_form::<T, GibbsVector<T>>(q, "GibbsVector", 1.0)?;
     }
-    check_form::<T, Pqr<T>>(q, "Pqr")?;
-    check_form::<T, RotationVector<T>>(q, "RotationVector")?;
-    check_form::<T, Mrp<T>>(q, "Mrp")?;
-    check_form::<T, Diffractometer<T>>(q, "Diffractometer")?;
-    let e = check_form::<T, EulerAngles<T>>(q, "EulerAngles")?;
+    // Pqr's off-diagonal signs and roots lose accuracy as 1 / min |P, Q, R, S|.
+    let min = Pqr::from_quaternion(&q)
+        .pqrs()
+        .iter()
+        .fold(2.0f64, |m, x| m.min(x.to_f64().abs()));
+    check_form::<T, Pqr<T>>(q, "Pqr", 1.0 / min.max(1e-300))?;
+    check_form::<T, RotationVector<T>>(q, "RotationVector", 1.0)?;
+    check_form::<T, Mrp<T>>(q, "Mrp", 1.0)?;
+    check_form::<T, Diffractometer<T>>(q, "Diffractometer", 1.0)?;
+    let e = check_form::<T, EulerAngles<T>>(q, "EulerAngles", 1.0)?;
     prop_assert_eq!(
         e.spec,
         EulerAngleSpec::new(EulerSequence::ZYZ, EulerFrame::Extrinsic)
