@@ -132,3 +132,13 @@ fn the_nearest_rotation_is_scale_free() {
         assert!(d < 1e-13, "scale {s}: {d:e}");
     }
 }
+
+/// A rotation whose diagonal is zero (the cyclic permutation x → y → z → x, 120° about
+/// (1, 1, 1)): the 4×4 eigenproblem behind the nearest rotation then starts with a zero
+/// diagonal, and must still be diagonalised; the nearest rotation of a rotation is itself.
+#[test]
+fn the_nearest_rotation_of_a_zero_diagonal_rotation_is_itself() {
+    let m = Matrix3::from_rows([[0.0f64, 0.0, 1.0], [1.0, 0.0, 0.0], [0.0, 1.0, 0.0]]);
+    let got = Rotation3::try_nearest(&m).unwrap();
+    assert!(got.matrix().max_abs_diff(&m) < 1e-15, "{got}");
+}
