@@ -295,6 +295,12 @@ fn large_mrps_are_their_shadow_set() {
         .shadow()
         .is_none());
     assert!(Mrp::try_new(Vec3::<f64>::ZERO).unwrap().shadow().is_none());
+    // |σ| = 1 exactly (a half-turn) is below the switch: q = (2σ, 1 − σ²) / (1 + σ²) = (σ, 0)
+    // itself, not its shadow's −q.
+    for axis in [Vec3::X, Vec3::Y, Vec3::Z] {
+        let half = Mrp::try_new(axis).unwrap().to_quaternion();
+        assert_eq!(half.to_array(), [axis.x, axis.y, axis.z, 0.0], "{axis:?}");
+    }
 }
 
 #[test]
