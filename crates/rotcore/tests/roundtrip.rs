@@ -769,3 +769,28 @@ fn check_all_forms<T: Real>(a: [f64; 4]) -> Result<(), TestCaseError> {
     );
     Ok(())
 }
+
+/// A quaternion read back from its own components is the same value, bit for bit, as
+/// `try_new` documents (unit to rounding: kept, not renormalised), over 2,000 quaternions
+/// normalised from arbitrary 4-vectors, f32 and f64.
+#[test]
+fn a_quaternion_read_back_from_its_components_is_kept_bit_for_bit() {
+    fn check<T: Real>() {
+        let mut seed = 12345u64;
+        let mut next = || {
+            seed = seed
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (seed >> 11) as f64 / (1u64 << 53) as f64 - 0.5
+        };
+        for _ in 0..2000 {
+            let [a, b, c, d] = [next(), next(), next(), next()].map(T::from_f64);
+            let q = Quaternion::try_from_unnormalized(a, b, c, d).unwrap();
+            let [l, m, n, r] = q.to_array();
+            let back = Quaternion::try_new(l, m, n, r).unwrap();
+            assert_eq!(back.to_array(), q.to_array(), "{}", T::NAME);
+        }
+    }
+    check::<f32>();
+    check::<f64>();
+}
