@@ -706,24 +706,7 @@ fn check_form<T: Real, F: RotationForm<T>>(
         f.to_quaternion().angle_between(&q).to_f64() <= 16.0 * tol.sqrt(),
         "{name}: quaternion"
     );
-    let [x, y, z, w] = q.to_array().map(|c| c.to_f64());
-    let want = [
-        [
-            1.0 - 2.0 * (y * y + z * z),
-            2.0 * (x * y - z * w),
-            2.0 * (x * z + y * w),
-        ],
-        [
-            2.0 * (x * y + z * w),
-            1.0 - 2.0 * (x * x + z * z),
-            2.0 * (y * z - x * w),
-        ],
-        [
-            2.0 * (x * z - y * w),
-            2.0 * (y * z + x * w),
-            1.0 - 2.0 * (x * x + y * y),
-        ],
-    ];
+    let want = testkit::quaternion_matrix(q.to_array().map(|c| c.to_f64()));
     let got = f.to_rotation();
     let v = [0.3, -1.2, 2.0];
     let moved = f.rotate_vector(vec3::<T>(v));
@@ -776,15 +759,9 @@ fn check_all_forms<T: Real>(a: [f64; 4]) -> Result<(), TestCaseError> {
 #[test]
 fn a_quaternion_read_back_from_its_components_is_kept_bit_for_bit() {
     fn check<T: Real>() {
-        let mut seed = 12345u64;
-        let mut next = || {
-            seed = seed
-                .wrapping_mul(6364136223846793005)
-                .wrapping_add(1442695040888963407);
-            (seed >> 11) as f64 / (1u64 << 53) as f64 - 0.5
-        };
+        let mut g = testkit::SplitMix64(12345);
         for _ in 0..2000 {
-            let [a, b, c, d] = [next(), next(), next(), next()].map(T::from_f64);
+            let [a, b, c, d] = [g.unit(), g.unit(), g.unit(), g.unit()].map(T::from_f64);
             let q = Quaternion::try_from_unnormalized(a, b, c, d).unwrap();
             let [l, m, n, r] = q.to_array();
             let back = Quaternion::try_new(l, m, n, r).unwrap();

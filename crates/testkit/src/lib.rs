@@ -24,6 +24,35 @@ use std::io::Write;
 use std::path::PathBuf;
 use std::process::{Command, Stdio};
 
+/// The rotation matrix of the unit quaternion `[x, y, z, w]` (scalar last), written out
+/// from its components: the reference the tests compare the project's conversions with.
+///
+/// ```
+/// let h = 0.5f64.sqrt();
+/// let r = testkit::quaternion_matrix([0.0, 0.0, h, h]); // 90° about z
+/// assert!((r[0][1] + 1.0).abs() < 1e-15 && (r[1][0] - 1.0).abs() < 1e-15);
+/// ```
+#[must_use]
+pub fn quaternion_matrix([x, y, z, w]: [f64; 4]) -> [[f64; 3]; 3] {
+    [
+        [
+            1.0 - 2.0 * (y * y + z * z),
+            2.0 * (x * y - z * w),
+            2.0 * (x * z + y * w),
+        ],
+        [
+            2.0 * (x * y + z * w),
+            1.0 - 2.0 * (x * x + z * z),
+            2.0 * (y * z - x * w),
+        ],
+        [
+            2.0 * (x * z - y * w),
+            2.0 * (y * z + x * w),
+            1.0 - 2.0 * (x * x + y * y),
+        ],
+    ]
+}
+
 /// SplitMix64 (Steele, Lea & Flood, "Fast splittable pseudorandom number
 /// generators", OOPSLA 2014): a 64-bit state advanced by the golden-ratio
 /// increment and scrambled; a fixed, documented stream for test data.

@@ -135,23 +135,7 @@ fn a_rigid_transform_reads_back_as_its_matrix_translation_quaternion_and_angle()
             .collect()
     };
     // R from the quaternion (scalar last), written out independently.
-    let r = [
-        [
-            1.0 - 2.0 * (y * y + z * z),
-            2.0 * (x * y - z * w),
-            2.0 * (x * z + y * w),
-        ],
-        [
-            2.0 * (x * y + z * w),
-            1.0 - 2.0 * (x * x + z * z),
-            2.0 * (y * z - x * w),
-        ],
-        [
-            2.0 * (x * z - y * w),
-            2.0 * (y * z + x * w),
-            1.0 - 2.0 * (x * x + y * y),
-        ],
-    ];
+    let r = testkit::quaternion_matrix([x, y, z, w]);
     for (i, row) in r.iter().enumerate() {
         assert!(lines[i].starts_with("  R  "));
         let got = nums(lines[i], 0);
