@@ -47,6 +47,13 @@ pub enum RotationError {
         /// The tolerance that was applied.
         tolerance: f64,
     },
+    /// A singular matrix (determinant 0), accepted by a tolerance of 1/3 or
+    /// more: it has no handedness, so neither an orthogonal matrix nor a
+    /// rotation can be made of it.
+    Singular {
+        /// Largest absolute element of `MᵀM − I`.
+        deviation: f64,
+    },
     /// An improper matrix (det = −1) where a proper rotation is needed.
     Improper {
         /// Its determinant.
@@ -106,6 +113,11 @@ impl fmt::Display for RotationError {
                  a matrix written with few decimals is accepted by Rotation3::try_from_rounded \
                  (tolerance from its digits), and Rotation3::try_nearest projects any matrix \
                  to the nearest rotation"
+            ),
+            Self::Singular { deviation } => write!(
+                f,
+                "matrix is singular (determinant 0, max |M^T M - I| = {deviation:e}): it has \
+                 no handedness, so it is no orthogonal matrix at any tolerance"
             ),
             Self::Improper { determinant } => write!(
                 f,

@@ -343,6 +343,29 @@ fn composition_half_turn_threshold_is_scaled_at_its_edge() {
         zero.then_pair(&a, &b(12.0)),
         GibbsComposition::Finite(_)
     ));
+    // The triple product carrying it: r1 = 2Y, r2 = ½(1 − kε)X, r3 = Z have
+    // no dot products, r3·(r2 × r1) = 1 − kε exactly, so the denominator is
+    // kε and the scale 1 + |triple| about 2 (a scale without the triple's
+    // term called k = 6 finite).
+    let y2 = GibbsVector::try_new(Vec3::new(0.0f64, 2.0, 0.0)).unwrap();
+    let z1 = GibbsVector::try_new(Vec3::new(0.0f64, 0.0, 1.0)).unwrap();
+    match y2.then_pair(&b(6.0), &z1) {
+        GibbsComposition::HalfTurn(axis) => {
+            // The quaternions' product: the same half-turn.
+            let q = z1.to_quaternion() * b(6.0).to_quaternion() * y2.to_quaternion();
+            assert!(q.rho().abs() <= 8.0 * EPS, "{q:?}");
+            let v = q.vector() / q.vector().norm();
+            assert!(
+                (axis - v).norm().min((axis + v).norm()) <= 1e-12,
+                "{axis:?} {v:?}"
+            );
+        }
+        g => panic!("6 ε with the triple product is below the threshold: {g:?}"),
+    }
+    assert!(matches!(
+        y2.then_pair(&b(12.0), &z1),
+        GibbsComposition::Finite(_)
+    ));
 }
 
 #[test]

@@ -317,3 +317,48 @@ fn matrices_orthogonal_to_the_tolerance_are_held_projected() {
     check::<f64>(4e-10);
     check::<f32>(4e-6);
 }
+
+/// A tolerance of 1/3 or more lets singular matrices through the
+/// orthogonality test (the zero matrix is 1 from orthogonal): they have no
+/// handedness, so they are refused as singular. Before, the zero matrix and
+/// diag(1, 1, 0) at tolerance 1 became improper `Orthogonal3`s (the
+/// determinant's sign taken from `det > 0`), and `try_from_rounded` with 0
+/// decimals (tolerance 2.75) called diag(1, 1, 0) improper.
+#[test]
+fn singular_matrices_are_refused_at_any_tolerance() {
+    let zero = Matrix3::<f64>::from_row_major([0.0; 9]);
+    let flat = Matrix3::from_row_major([1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 0.0]);
+    // Rank 2 with both signs of a near-zero determinant elsewhere: still
+    // orthogonal enough at tolerance 1, and not singular.
+    let near = Matrix3::from_row_major([1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1e-300]);
+    for (m, deviation) in [(zero, 1.0), (flat, 1.0)] {
+        for tol in [1.0, 2.75, 1e300] {
+            match Orthogonal3::try_from_matrix_with_tolerance(m, tol) {
+                Err(RotationError::Singular { deviation: d }) => assert_eq!(d, deviation),
+                other => panic!("tolerance {tol}: {other:?}"),
+            }
+            assert!(matches!(
+                Rotation3::try_from_matrix_with_tolerance(m, tol),
+                Err(RotationError::Singular { .. })
+            ));
+        }
+        let e = Rotation3::try_from_rounded(m, 0).unwrap_err();
+        assert!(matches!(e, RotationError::Singular { .. }), "{e:?}");
+        assert!(e.to_string().contains("singular"), "{e}");
+        // Below 1/3 the test itself refuses them.
+        assert!(matches!(
+            Orthogonal3::try_from_matrix_with_tolerance(m, 0.3),
+            Err(RotationError::NotOrthogonal { .. })
+        ));
+    }
+    let o = Orthogonal3::try_from_matrix_with_tolerance(near, 1.0).unwrap();
+    assert_eq!(o.handedness(), Handedness::Proper);
+    let o = Orthogonal3::try_from_matrix_with_tolerance(near.scale(-1.0), 1.0).unwrap();
+    assert_eq!(o.handedness(), Handedness::Improper);
+    // f32 as well.
+    let zero32 = Matrix3::<f32>::from_row_major([0.0; 9]);
+    assert!(matches!(
+        Orthogonal3::try_from_matrix_with_tolerance(zero32, 1.0),
+        Err(RotationError::Singular { .. })
+    ));
+}

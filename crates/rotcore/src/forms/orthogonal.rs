@@ -56,7 +56,9 @@ impl<T: Real> Orthogonal3<T> {
     /// max |MᵀM − I|.
     ///
     /// # Errors
-    /// As [`Orthogonal3::try_from_matrix`].
+    /// As [`Orthogonal3::try_from_matrix`], and [`RotationError::Singular`]
+    /// for a matrix of determinant 0 (which only a tolerance of 1/3 or more
+    /// lets through).
     pub fn try_from_matrix_with_tolerance(
         m: Matrix3<T>,
         tolerance: T,
@@ -70,7 +72,15 @@ impl<T: Real> Orthogonal3<T> {
                 tolerance: tolerance.to_f64(),
             });
         }
-        let (handedness, sign) = if m.determinant() > T::ZERO {
+        // Within a tolerance below 1/3 the determinant is near ±1; a looser
+        // one admits singular matrices, which have no handedness.
+        let det = m.determinant();
+        if det == T::ZERO {
+            return Err(RotationError::Singular {
+                deviation: deviation.to_f64(),
+            });
+        }
+        let (handedness, sign) = if det > T::ZERO {
             (Handedness::Proper, T::ONE)
         } else {
             (Handedness::Improper, -T::ONE)

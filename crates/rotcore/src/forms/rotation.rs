@@ -92,7 +92,9 @@ impl<T: Real> Rotation3<T> {
     ///
     /// # Errors
     /// [`RotationError::NonFinite`], [`RotationError::NotOrthogonal`] (the
-    /// matrix is not a rounded rotation), or [`RotationError::Improper`].
+    /// matrix is not a rounded rotation), [`RotationError::Singular`] (a
+    /// singular matrix within the tolerance of 0 decimals), or
+    /// [`RotationError::Improper`].
     pub fn try_from_rounded(m: Matrix3<T>, decimals: u32) -> Result<Self, RotationError> {
         let o = crate::Orthogonal3::try_from_matrix_with_tolerance(
             m,
