@@ -771,3 +771,41 @@ fn a_quaternion_read_back_from_its_components_is_kept_bit_for_bit() {
     check::<f32>();
     check::<f64>();
 }
+
+/// `Pqr::axis_sin_cos` against the quaternion it came from, in f64: the
+/// axis v/|v| and sin θ, cos θ with θ = 2 atan2(|v|, ρ), ρ ≥ 0 (the
+/// tolerance conditioned by 1 / min |P, Q, R, S| as for the other Pqr
+/// conversions, and the axis also by 1/|v|), half-turns included; `None`
+/// for the identity only. No test called it before.
+#[test]
+fn pqr_axis_sin_cos_is_the_quaternions() {
+    fn check<T: Real>() {
+        let mut g = testkit::SplitMix64(2718);
+        for i in 0..3000 {
+            let mut a = [g.unit(), g.unit(), g.unit(), g.unit()];
+            if i % 10 == 0 {
+                a[3] = 0.0; // half-turns
+            }
+            let q = quat::<T>(a).canonical();
+            let [l, m, n, r] = q.to_array().map(Real::to_f64);
+            let s = (l * l + m * m + n * n).sqrt();
+            let p = Pqr::from_quaternion(&q);
+            let min = p.pqrs().iter().fold(2.0f64, |k, x| k.min(x.to_f64().abs()));
+            let tol = eps::<T>(64.0) / min.max(1e-300);
+            let (axis, sin, cos) = p.axis_sin_cos().expect("not the identity");
+            let theta = 2.0 * s.atan2(r);
+            assert!((sin.to_f64() - theta.sin()).abs() <= tol, "{a:?}: sin");
+            assert!((cos.to_f64() - theta.cos()).abs() <= tol, "{a:?}: cos");
+            let want = [l / s, m / s, n / s];
+            let got = [axis.x, axis.y, axis.z].map(Real::to_f64);
+            for (x, y) in got.iter().zip(want) {
+                assert!((x - y).abs() <= tol / s, "{a:?}: axis {got:?} vs {want:?}");
+            }
+        }
+        assert!(Pqr::from_quaternion(&Quaternion::<T>::IDENTITY)
+            .axis_sin_cos()
+            .is_none());
+    }
+    check::<f32>();
+    check::<f64>();
+}
