@@ -142,3 +142,42 @@ fn the_nearest_rotation_of_a_zero_diagonal_rotation_is_itself() {
     let got = Rotation3::try_nearest(&m).unwrap();
     assert!(got.matrix().max_abs_diff(&m) < 1e-15, "{got}");
 }
+
+/// Vec3's operators, each against its components written out (the compound
+/// assignments against the operators they stand for, and `[i]` / `[i] =`
+/// against x, y, z): `-=` had no test, so a `-=` that did nothing or added
+/// passed every test.
+#[test]
+fn vec3_operators_are_componentwise() {
+    fn check<T: Real>() {
+        let mut g = testkit::SplitMix64(31);
+        for _ in 0..200 {
+            let mut draw = || T::from_f64(8.0 * g.unit() - 4.0);
+            let a = Vec3::new(draw(), draw(), draw());
+            let b = Vec3::new(draw(), draw(), draw());
+            let k = T::from_f64(g.unit() + 0.5);
+            let parts = |v: Vec3<T>| [v.x, v.y, v.z];
+            let (pa, pb) = (parts(a), parts(b));
+            let each = |f: &dyn Fn(T, T) -> T| core::array::from_fn::<T, 3, _>(|i| f(pa[i], pb[i]));
+            assert_eq!(parts(a + b), each(&|x, y| x + y));
+            assert_eq!(parts(a - b), each(&|x, y| x - y));
+            assert_eq!(parts(-a), pa.map(|x| -x));
+            assert_eq!(parts(a * k), pa.map(|x| x * k));
+            assert_eq!(parts(a / k), pa.map(|x| x / k));
+            let mut c = a;
+            c += b;
+            assert_eq!(parts(c), parts(a + b));
+            let mut c = a;
+            c -= b;
+            assert_eq!(parts(c), parts(a - b));
+            let mut c = a;
+            for i in 0..3 {
+                assert_eq!(c[i], pa[i]);
+                c[i] = pb[i];
+            }
+            assert_eq!(parts(c), pb);
+        }
+    }
+    check::<f32>();
+    check::<f64>();
+}
