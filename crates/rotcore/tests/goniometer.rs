@@ -567,3 +567,36 @@ fn two_axes_refuse_a_target_their_angles_do_not_reproduce() {
     let angles = g.solve(&target, 1e-5).unwrap();
     assert!(g.rotation_at(angles).matrix().max_abs_diff(target.matrix()) <= 1e-5);
 }
+
+/// `solve_newton`'s steps move no angle by more than 1 rad, as documented:
+/// from a start 2.5 rad away along θ1 alone (the error is then exactly
+/// 2.5 rad about R3 R2 a1, and the Gauss–Newton step is 2.5 rad along θ1),
+/// two iterations leave 0.5 rad (to 0.05: the damping λ bends the step a
+/// little off θ1 where JᵀJ is less well conditioned, by up to 0.037 here),
+/// and more converge to the target's angles. Without the cap one step went
+/// all the way and every test passed.
+#[test]
+fn newton_steps_move_no_angle_by_more_than_a_radian() {
+    let tilted = Vec3::new(0.6, 0.0, 0.8f64);
+    for g in [
+        ThreeAxes::try_new(Vec3::Z, Vec3::X, Vec3::Z).unwrap(),
+        ThreeAxes::try_new(Vec3::new(0.0, 0.6, 0.8f64), Vec3::X, tilted).unwrap(),
+    ] {
+        for (start, d) in [([0.3, 0.8, 0.2], 2.5), ([-1.0, 1.1, 0.4], -2.2)] {
+            let want = [start[0] + d, start[1], start[2]];
+            let target = g.rotation_at(want);
+            for (iterations, left) in [(1, d.abs() - 1.0), (2, d.abs() - 2.0)] {
+                match g.solve_newton(&target, start, iterations) {
+                    Err(RotationError::NoConvergence { residual, .. }) if left > 0.0 => {
+                        assert!((residual - left).abs() <= 0.05, "{iterations}: {residual}");
+                    }
+                    Ok(t) if left <= 0.0 => panic!("{iterations} iterations converged: {t:?}"),
+                    other if left > 0.0 => panic!("{iterations} iterations: {other:?}"),
+                    _ => {}
+                }
+            }
+            let t = g.solve_newton(&target, start, 50).unwrap();
+            assert!(same_angles(t, want, 1e-9), "{t:?} vs {want:?}");
+        }
+    }
+}

@@ -210,6 +210,12 @@ impl<T: Real> ThreeAxes<T> {
     /// Z-X-Z axes — is crossed), accepting only steps that lower |e|; λ
     /// shrinks after a success, so the end game is Gauss–Newton.
     ///
+    /// A step moves no angle by more than 1 rad (a longer one is scaled
+    /// down whole): the linearisation holds only near θ, so a far start is
+    /// walked towards the solution its path leads to instead of jumping by
+    /// a long extrapolated step. From 2.5 rad away along θ1 alone, two
+    /// iterations leave |e| ≈ 0.5.
+    ///
     /// # Errors
     /// [`RotationError::NoConvergence`] when |e| does not fall below `64 ε`
     /// within `max_iterations`, or no step lowers it (unreachable target).
