@@ -328,8 +328,8 @@ fn matrices_orthogonal_to_the_tolerance_are_held_projected() {
 fn singular_matrices_are_refused_at_any_tolerance() {
     let zero = Matrix3::<f64>::from_row_major([0.0; 9]);
     let flat = Matrix3::from_row_major([1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 0.0]);
-    // Rank 2 with both signs of a near-zero determinant elsewhere: still
-    // orthogonal enough at tolerance 1, and not singular.
+    // Full rank with a determinant of ±1e-300: within tolerance 1 and not
+    // singular, so its handedness is the determinant's sign.
     let near = Matrix3::from_row_major([1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1e-300]);
     for (m, deviation) in [(zero, 1.0), (flat, 1.0)] {
         for tol in [1.0, 2.75, 1e300] {

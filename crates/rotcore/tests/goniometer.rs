@@ -569,11 +569,12 @@ fn two_axes_refuse_a_target_their_angles_do_not_reproduce() {
 }
 
 /// `solve_newton`'s steps move no angle by more than 1 rad, as documented:
-/// from a start 2.5 rad away along θ1 alone (the error is then exactly
-/// 2.5 rad about R3 R2 a1, and the Gauss–Newton step is 2.5 rad along θ1),
-/// two iterations leave 0.5 rad (to 0.05: the damping λ bends the step a
-/// little off θ1 where JᵀJ is less well conditioned, by up to 0.037 here),
-/// and more converge to the target's angles. Without the cap one step went
+/// from a start d = 2.5 or −2.2 rad away along θ1 alone (the error is then
+/// exactly |d| rad about R3 R2 a1, and the Gauss–Newton step is d along θ1),
+/// one and two iterations leave |d| − 1 and |d| − 2 rad (to 0.05: the
+/// damping λ bends the step a little off θ1 where JᵀJ is less well
+/// conditioned, by up to 0.037 here), and more converge to the target's
+/// angles. Without the cap one step went
 /// all the way and every test passed.
 #[test]
 fn newton_steps_move_no_angle_by_more_than_a_radian() {
@@ -587,12 +588,10 @@ fn newton_steps_move_no_angle_by_more_than_a_radian() {
             let target = g.rotation_at(want);
             for (iterations, left) in [(1, d.abs() - 1.0), (2, d.abs() - 2.0)] {
                 match g.solve_newton(&target, start, iterations) {
-                    Err(RotationError::NoConvergence { residual, .. }) if left > 0.0 => {
+                    Err(RotationError::NoConvergence { residual, .. }) => {
                         assert!((residual - left).abs() <= 0.05, "{iterations}: {residual}");
                     }
-                    Ok(t) if left <= 0.0 => panic!("{iterations} iterations converged: {t:?}"),
-                    other if left > 0.0 => panic!("{iterations} iterations: {other:?}"),
-                    _ => {}
+                    other => panic!("{iterations} iterations: {other:?}"),
                 }
             }
             let t = g.solve_newton(&target, start, 50).unwrap();

@@ -78,8 +78,7 @@ fn through<T: Real>(form: Form, q: &Quaternion<T>) -> (Quaternion<T>, Rotation3<
         }
         Form::Pqr => {
             let p = Pqr::from_quaternion(q);
-            let min = p.pqrs().iter().fold(2.0f64, |m, x| m.min(x.to_f64().abs()));
-            (p.to_quaternion(), p.to_rotation(), 1.0 / min.max(1e-300))
+            (p.to_quaternion(), p.to_rotation(), pqr_condition(&p))
         }
         Form::RotVec => {
             let v = RotationVector::from_quaternion(q);
@@ -691,6 +690,13 @@ fn renormalized_copysign_rotvec_angle_and_half_turn_sign() {
     assert!((h.lambda() - 0.6).abs() <= 4.0 * EPS && (h.mu() + 0.8).abs() <= 4.0 * EPS);
 }
 
+/// How much less accurate than ε a Pqr is: its off-diagonal signs and roots lose accuracy
+/// as 1 / min |P, Q, R, S| (capped where a component is zero).
+fn pqr_condition<T: Real>(p: &Pqr<T>) -> f64 {
+    let min = p.pqrs().iter().fold(2.0f64, |m, x| m.min(x.to_f64().abs()));
+    1.0 / min.max(1e-300)
+}
+
 /// One form through the `RotationForm` trait: built from `q`, it is the same rotation as
 /// a quaternion, as a matrix (against `q`'s matrix written out from its components) and
 /// applied to a vector; and it converts to a quaternion and back through the trait. `cond`
@@ -736,12 +742,7 @@ fn check_all_forms<T: Real>(a: [f64; 4]) -> Result<(), TestCaseError> {
     if q.rho().abs().to_f64() > 1e-2 {
         check_form::<T, GibbsVector<T>>(q, "GibbsVector", 1.0)?;
     }
-    // Pqr's off-diagonal signs and roots lose accuracy as 1 / min |P, Q, R, S|.
-    let min = Pqr::from_quaternion(&q)
-        .pqrs()
-        .iter()
-        .fold(2.0f64, |m, x| m.min(x.to_f64().abs()));
-    check_form::<T, Pqr<T>>(q, "Pqr", 1.0 / min.max(1e-300))?;
+    check_form::<T, Pqr<T>>(q, "Pqr", pqr_condition(&Pqr::from_quaternion(&q)))?;
     check_form::<T, RotationVector<T>>(q, "RotationVector", 1.0)?;
     check_form::<T, Mrp<T>>(q, "Mrp", 1.0)?;
     check_form::<T, Diffractometer<T>>(q, "Diffractometer", 1.0)?;
@@ -772,8 +773,8 @@ fn a_quaternion_read_back_from_its_components_is_kept_bit_for_bit() {
     check::<f64>();
 }
 
-/// `Pqr::axis_sin_cos` against the quaternion it came from, in f64: the
-/// axis v/|v| and sin θ, cos θ with θ = 2 atan2(|v|, ρ), ρ ≥ 0 (the
+/// `Pqr::axis_sin_cos` against the quaternion it came from, f32 and f64,
+/// the reference in f64: the axis v/|v| and sin θ, cos θ with θ = 2 atan2(|v|, ρ), ρ ≥ 0 (the
 /// tolerance conditioned by 1 / min |P, Q, R, S| as for the other Pqr
 /// conversions, and the axis also by 1/|v|), half-turns included; `None`
 /// for the identity only. No test called it before.
@@ -790,8 +791,7 @@ fn pqr_axis_sin_cos_is_the_quaternions() {
             let [l, m, n, r] = q.to_array().map(Real::to_f64);
             let s = (l * l + m * m + n * n).sqrt();
             let p = Pqr::from_quaternion(&q);
-            let min = p.pqrs().iter().fold(2.0f64, |k, x| k.min(x.to_f64().abs()));
-            let tol = eps::<T>(64.0) / min.max(1e-300);
+            let tol = eps::<T>(64.0) * pqr_condition(&p);
             let (axis, sin, cos) = p.axis_sin_cos().expect("not the identity");
             let theta = 2.0 * s.atan2(r);
             assert!((sin.to_f64() - theta.sin()).abs() <= tol, "{a:?}: sin");

@@ -23,6 +23,16 @@ fn keyframes<T: Real>(gaps: &[f64], steps: &[[f64; 3]], step: f64) -> (Vec<T>, V
     (times, keys)
 }
 
+/// Keyframe rotations from the identity, each turned by the next rotation vector
+/// (body frame): q_{k+1} = q_k · exp(s_k).
+fn walk(steps: &[[f64; 3]]) -> Vec<Quaternion<f64>> {
+    let mut keys = vec![Quaternion::<f64>::IDENTITY];
+    for s in steps {
+        keys.push(*keys.last().unwrap() * Quaternion::exp(Vec3::from_array(*s)));
+    }
+    keys
+}
+
 /// Space angular velocity from central differences of R(t): Ṙ Rᵀ = [ω]×.
 fn fd_rate(s: &RotationSpline<f64>, t: f64, h: f64) -> Vec3<f64> {
     let (p, m) = (s.at(t + h).unwrap().rotation, s.at(t - h).unwrap().rotation);
@@ -155,10 +165,7 @@ fn violent_motion_is_refused_after_400_passes() {
         [1.44, 1.23, -0.72],
         [-1.42, -1.29, 0.65],
     ];
-    let mut keys = vec![Quaternion::<f64>::IDENTITY];
-    for s in steps {
-        keys.push(*keys.last().unwrap() * Quaternion::exp(Vec3::from_array(s)));
-    }
+    let keys = walk(&steps);
     match RotationSpline::try_new(&times, &keys) {
         Err(InterpolationError::NoConvergence { passes, change }) => {
             assert_eq!(passes, 400);
@@ -181,10 +188,7 @@ fn violent_motion_is_refused_after_400_passes() {
 fn damped_turns_of_nearly_three_radians_still_build() {
     let times = [0.0, 1.34, 1.82, 3.8];
     let steps = [[2.17, -1.23, 1.49], [-1.92, 1.53, 1.55], [2.73, 0.0, -1.0]];
-    let mut keys = vec![Quaternion::<f64>::IDENTITY];
-    for s in steps {
-        keys.push(*keys.last().unwrap() * Quaternion::exp(Vec3::from_array(s)));
-    }
+    let keys = walk(&steps);
     let s = RotationSpline::try_new(&times, &keys).unwrap();
     assert!(s.passes() > 50 && s.passes() < 400, "{}", s.passes());
     for (k, (t, q)) in times.iter().zip(&keys).enumerate() {
@@ -210,11 +214,7 @@ fn scipy_spline_has_chord_rates_at_the_ends_and_continuous_rates() {
         [-0.5, 0.2, 0.1],
         [0.2, 0.2, 0.6],
     ];
-    let mut keys = vec![Quaternion::<f64>::IDENTITY];
-    for s in steps {
-        let q = *keys.last().unwrap() * Quaternion::exp(Vec3::from_array(s));
-        keys.push(q);
-    }
+    let keys = walk(&steps);
     let s = RotationSpline::try_new_scipy(&times, &keys).unwrap();
     // Gentle motion: the rates settle (to 1e-9) within scipy's 10 passes.
     assert!((1..10).contains(&s.passes()), "{}", s.passes());
