@@ -820,7 +820,7 @@ impl Rotator {
         atoms: usize,
         options: &FitOptions<'_, T>,
     ) -> Result<RmsdMatrix, GpuError> {
-        let f = superpose::check_frames("frames", frames, atoms)?;
+        let f = superpose::check_shape(frames, atoms)?;
         let w = superpose::Weights::new(atoms, options.weights())?;
         if f == 0 {
             // The empty matrix, on every device (no job to run).
@@ -828,6 +828,7 @@ impl Rotator {
         }
         match self.superpose_device(Workload::RmsdMatrix, options)? {
             Some(g) => {
+                superpose::check_frames("frames", frames, atoms)?;
                 let points = T::as_f32(frames).ok_or(GpuError::GpuUnsupported {
                     job: "f64 superposition",
                 })?;
@@ -835,7 +836,9 @@ impl Rotator {
                 (options.progress())(f * f.saturating_sub(1) / 2);
                 Ok(m)
             }
-            None => Ok(kernels::rmsd_matrix(frames, atoms, &w, options.progress())),
+            // The kernel tests each frame as it reads it.
+            None => kernels::rmsd_matrix(frames, atoms, &w, options.progress())
+                .ok_or_else(|| non_finite(frames, atoms)),
         }
     }
 

@@ -385,8 +385,8 @@ fn every_job_checks_its_input_the_same_way() {
 /// Σ|d|² is finite only if every coordinate is): a NaN or an infinity
 /// anywhere — in the SIMD body, in the scalar tail, both infinities in one
 /// frame — is named by every job (the in-place alignment then moves no
-/// frame), and a finite frame whose f32 sums overflow is fitted, not
-/// refused.
+/// frame; the matrix tells it from the frame's centroid), and a finite
+/// frame whose f32 sums overflow is fitted, not refused.
 #[test]
 fn a_bad_coordinate_anywhere_is_named_and_a_huge_finite_one_is_not() {
     let mut rng = Rng(35);
@@ -421,6 +421,15 @@ fn a_bad_coordinate_anywhere_is_named_and_a_huge_finite_one_is_not() {
             cpu.align_trajectory(&mut moved, atoms, &reference)
                 .map(drop)
         ));
+        // The matrix names it from the frame's centroid (f32 frames; f64
+        // frames and a weight of 0 at the bad atom alike: 0 · ∞ is NaN).
+        assert!(named(cpu.rmsd_matrix(&f, atoms).map(drop)));
+        let f64s: Vec<[f64; 3]> = f.iter().map(|p| p.map(f64::from)).collect();
+        assert!(named(cpu.rmsd_matrix(&f64s, atoms).map(drop)));
+        let mut w = vec![1.0f32; atoms];
+        w[atom] = 0.0;
+        let options = FitOptions::new().with_weights(Some(&w));
+        assert!(named(cpu.rmsd_matrix_with(&f, atoms, &options).map(drop)));
         // No frame moved, before the bad one or after it.
         let bits =
             |v: &[[f32; 3]]| -> Vec<u32> { v.iter().flatten().map(|x| x.to_bits()).collect() };
@@ -431,4 +440,6 @@ fn a_bad_coordinate_anywhere_is_named_and_a_huge_finite_one_is_not() {
     let rmsd = cpu.rmsd_to_reference(&huge, atoms, &reference).unwrap();
     let fits = cpu.fit_trajectory(&huge, atoms, &reference).unwrap();
     assert!(rmsd[1] < 1e3 && fits[1].rmsd < 1e3, "{rmsd:?}");
+    let m = cpu.rmsd_matrix(&huge, atoms).unwrap();
+    assert!(m.as_slice().iter().all(|x| x.is_finite()) && m.get(1, 2) > 1e3);
 }

@@ -602,9 +602,20 @@ const STACK_ROWS: usize = 64;
 /// so that both operands of X·Xᵀ are read in unit strides; with each
 /// frame's G = Σ w|x̃|² in f64 from the stored values. Centroids first
 /// (frames in parallel), then blocks of atoms in parallel.
-fn stack<T: Element>(frames: &[[T; 3]], atoms: usize, w: &Weights) -> (Vec<[T; 3]>, Vec<f64>) {
+fn stack<T: Element>(
+    frames: &[[T; 3]],
+    atoms: usize,
+    w: &Weights,
+) -> Option<(Vec<[T; 3]>, Vec<f64>)> {
     let f = frames.len() / atoms;
     let centroids = centroids(frames, atoms, w);
+    let finite = frames
+        .par_chunks(atoms)
+        .zip(&centroids)
+        .all(|(fr, c)| finite_frame(fr, c));
+    if !finite {
+        return None;
+    }
     let mut xt = vec![[T::from_f64(0.0); 3]; atoms * f];
     let inner = xt
         .par_chunks_mut(STACK_ROWS * f)
@@ -631,7 +642,17 @@ fn stack<T: Element>(frames: &[[T; 3]], atoms: usize, w: &Weights) -> (Vec<[T; 3
             || vec![0.0; f],
             |a, b| a.iter().zip(&b).map(|(x, y)| x + y).collect(),
         );
-    (xt, inner)
+    Some((xt, inner))
+}
+
+/// Whether `frame` is finite, given its (weighted) centroid `c`: a
+/// non-finite coordinate makes the centroid's sums infinite or NaN (the
+/// weights are finite, and 0 · ∞ is NaN), and f32 values summed in f64
+/// cannot overflow, so an f32 frame is finite exactly when its centroid
+/// is; only a frame whose centroid is not finite is read again (f64
+/// values can overflow the sums).
+fn finite_frame<T: Element>(frame: &[[T; 3]], c: &[f64; 3]) -> bool {
+    c.iter().all(|x| x.is_finite()) || all_finite(frame)
 }
 
 /// The (weighted) centroid of each of the frames (`atoms` points each),
@@ -817,7 +838,9 @@ fn row_correlations(
 /// then one QCP eigenvalue per pair, rescored (from the two frames
 /// centred again by the one centring, on demand) where the trust rule
 /// under [`gram_rounding`] does not let it stand. `progress(k)` as each
-/// row of k pairs is done.
+/// row of k pairs is done. `None` if a frame is not finite (its centroid
+/// tells, [`finite_frame`]: the frames are read no more than the job
+/// reads them).
 ///
 /// **Accuracy.** Each element of M (and G) is within 16 ε32 Σ|x̃||ỹ| of
 /// the exact sums of the stored f32 values (the rounding model), so a
@@ -831,13 +854,16 @@ pub(crate) fn rmsd_matrix<T: Element>(
     atoms: usize,
     w: &Weights,
     progress: Progress<'_>,
-) -> RmsdMatrix {
+) -> Option<RmsdMatrix> {
     let f = frames.len() / atoms;
     let xt;
-    let (x, inner) = match T::as_f32(frames).and_then(|v| gram::Panels::stack(v, atoms, w)) {
-        Some((panels, inner)) => (Gram::Panels(panels), inner),
+    let (x, inner) = match T::as_f32(frames).filter(|_| gram::Panels::available()) {
+        Some(v) => {
+            let (panels, inner) = gram::Panels::stack(v, atoms, w)?;
+            (Gram::Panels(panels), inner)
+        }
         None => {
-            let (stacked, inner) = stack(frames, atoms, w);
+            let (stacked, inner) = stack(frames, atoms, w)?;
             xt = stacked;
             (Gram::of(&xt), inner)
         }
@@ -886,7 +912,7 @@ pub(crate) fn rmsd_matrix<T: Element>(
     for (i, r) in rows {
         values[i * f + i + 1..(i + 1) * f].copy_from_slice(&r);
     }
-    RmsdMatrix::from_upper(f, values)
+    Some(RmsdMatrix::from_upper(f, values))
 }
 
 #[cfg(test)]

@@ -142,6 +142,17 @@ impl Weights {
     }
 }
 
+/// The number of frames of `atoms` atoms in `frames`, their values not
+/// read: [`SuperposeError::Empty`] for no atoms, [`GpuError::LengthMismatch`]
+/// for a ragged input ([`check_frames`] but the finiteness, for a CPU
+/// kernel that tests each frame as it reads it).
+pub(crate) fn check_shape<T>(frames: &[[T; 3]], atoms: usize) -> Result<usize, GpuError> {
+    if atoms == 0 {
+        return Err(SuperposeError::Empty.into());
+    }
+    frame_count(frames.len(), atoms)
+}
+
 /// The number of frames of `atoms` atoms in `frames`, every coordinate
 /// finite: [`SuperposeError::Empty`] for no atoms,
 /// [`GpuError::LengthMismatch`] for a ragged input, [`GpuError::NonFinite`]
@@ -151,10 +162,7 @@ pub(crate) fn check_frames<T: Element>(
     frames: &[[T; 3]],
     atoms: usize,
 ) -> Result<usize, GpuError> {
-    if atoms == 0 {
-        return Err(SuperposeError::Empty.into());
-    }
-    let f = frame_count(frames.len(), atoms)?;
+    let f = check_shape(frames, atoms)?;
     // Frames in parallel, each in one branch-free (vectorised) pass; the
     // first bad frame then searched for its atom.
     let Some(k) = frames

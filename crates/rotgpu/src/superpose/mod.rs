@@ -43,7 +43,7 @@ mod results;
 pub use centred::CentredSet;
 pub(crate) use centred::{frame_fit, rescore, score_pair, trusted_msd};
 pub use input::Element;
-pub(crate) use input::{check_fit_shape, check_frames, Weights};
+pub(crate) use input::{check_fit_shape, check_frames, check_shape, Weights};
 pub use results::{FrameFit, RmsdMatrix};
 
 /// A progress callback: called with the number of frames (fits) or pairs

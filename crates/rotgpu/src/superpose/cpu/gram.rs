@@ -68,41 +68,68 @@ pub(super) struct Panels {
 }
 
 impl Panels {
-    /// The F frames (checked, `atoms` points each) centred by the one
-    /// centring on their (weighted) centroids, √w folded in, straight into
-    /// the panels (a panel a task: its eight frames, each frame's centroid
-    /// taken just before it is centred, so the second read comes from L2), with each frame's
-    /// G = Σ w|x̃|² in f64 from the stored values, as `stack`; `None`
-    /// without AVX2 and FMA.
+    /// Whether the CPU has the panels' kernel (AVX2 and FMA).
+    pub(super) fn available() -> bool {
+        super::avx2_fma()
+    }
+
+    /// The F frames (`atoms` > 0 points each) centred by the one centring
+    /// on their (weighted) centroids, √w folded in, straight into the
+    /// panels (a panel a task: its eight frames' centroids, then the
+    /// panel row by row, so the second read of the frames comes from L2),
+    /// with each frame's G = Σ w|x̃|² in f64 from the stored values, as
+    /// `stack`; `None` if a frame is not finite, which its centroid tells
+    /// (`finite_frame`), so no pass of its own tests them.
+    ///
+    /// # Panics
+    /// Without AVX2 and FMA ([`Panels::available`]).
     pub(super) fn stack(
         frames: &[[f32; 3]],
         atoms: usize,
         w: &Weights,
     ) -> Option<(Self, Vec<f64>)> {
-        if !super::avx2_fma() || atoms == 0 {
-            return None;
-        }
+        assert!(
+            Self::available() && atoms > 0,
+            "Panels::stack needs AVX2 and FMA"
+        );
         let f = frames.len() / atoms;
         let wc = 3 * f;
-        let mut v = vec![Lanes([0.0; 8]); wc.div_ceil(NR) * atoms * VECS];
+        // Uninitialised: each panel's task writes every value of its
+        // panel (a whole panel's eight frames fill its NR columns; the
+        // last, partial panel is zeroed first), so no serial pass zeroes
+        // the ~40 bytes an atom-frame before the tasks start.
+        let len = wc.div_ceil(NR) * atoms * VECS;
+        let mut v: Vec<Lanes> = Vec::with_capacity(len);
         let sqrt = w.sqrt.as_deref();
-        let g = v
+        let g = v.spare_capacity_mut()[..len]
             .par_chunks_mut(atoms * VECS)
             .enumerate()
             .flat_map_iter(|(p, panel)| {
-                let panel: &mut [f32] = bytemuck::cast_slice_mut(panel);
-                (NR / 3 * p..(NR / 3 * (p + 1)).min(f))
-                    .map(|k| {
-                        let frame = &frames[k * atoms..(k + 1) * atoms];
-                        let (c, col) = (super::centroid(frame, w), 3 * k - NR * p);
-                        // SAFETY: AVX2 found above; the panel holds
-                        // `atoms` rows of NR, frame k's columns at `col`.
-                        unsafe { centre_frame(frame, sqrt, &c, col, panel) }
-                    })
-                    .collect::<Vec<_>>()
+                let frames_here = NR / 3 * p..(NR / 3 * (p + 1)).min(f);
+                let panel = panel.as_mut_ptr().cast::<f32>();
+                if frames_here.len() < NR / 3 {
+                    // SAFETY: the panel is `atoms` rows of NR f32s.
+                    unsafe { panel.write_bytes(0, atoms * NR) };
+                }
+                let here: Vec<&[[f32; 3]]> = frames_here
+                    .map(|k| &frames[k * atoms..(k + 1) * atoms])
+                    .collect();
+                let centres: Vec<[f64; 3]> = here.iter().map(|fr| super::centroid(fr, w)).collect();
+                let finite = here
+                    .iter()
+                    .zip(&centres)
+                    .all(|(fr, c)| super::finite_frame(fr, c));
+                // SAFETY: AVX2 found above; the panel holds `atoms` rows
+                // of NR, up to eight frames of `atoms` points.
+                let g = unsafe { centre_panel(&here, sqrt, &centres, panel) };
+                g.into_iter()
+                    .take(here.len())
+                    .map(move |g| finite.then_some(g))
             })
-            .collect();
-        Some((Self { v, atoms, w: wc }, g))
+            .collect::<Option<Vec<f64>>>();
+        // SAFETY: every panel's values were written above.
+        unsafe { v.set_len(len) };
+        Some((Self { v, atoms, w: wc }, g?))
     }
 
     /// The values of column `c` of Xᵀ from atom `k0` on, `NR` apart.
@@ -223,72 +250,110 @@ fn merged(n: usize) -> usize {
     }
 }
 
-/// Frame `frame`'s three columns of Xᵀ, from column `col` of its panel
-/// (`panel`: `frame.len()` rows of [`NR`]), centred on `c` by the one
-/// centring (√w `sqrt` folded in), and the frame's G = Σ w|x̃|² in f64
-/// from the stored values (axis sums in atom order, as `stack`): a point
-/// a step in f64 lanes, (p − c)·√w rounded once to f32 as `centred`. A
-/// frame with a column to spare after it in the panel is stored four
-/// lanes at once (the fourth a zero, into the next frame's column,
-/// written after); the panel's last frame lane by lane.
+/// The panel of up to eight frames (`frames`, their centroids `c`): row
+/// a (atom a, NR columns at `panel + NR a`) holds frame k's point a at
+/// columns 3k..3k + 3, centred on `c[k]` by the one centring (√w `sqrt`
+/// folded in): (p − c)·√w in f64 lanes, rounded once to f32 as
+/// `centred`; with each frame's G = Σ w|x̃|² in f64 from the stored
+/// values. A whole panel is written a row at a time (eight frames' point
+/// a, then a + 1), so each row is written once, in order; a partial one
+/// (the last) a frame at a time. Columns of absent frames are left as
+/// they are.
 ///
 /// # Safety
-/// The CPU has AVX2; `col + 3 ≤ NR`, `panel.len() ≥ NR frame.len()`.
+/// The CPU has AVX2; `frames.len() ≤ 8`, each frame as long as
+/// `frames[0]`; `panel` points at `NR frames[0].len()` f32s to write
+/// (initialised or not).
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2,fma")]
-unsafe fn centre_frame(
-    frame: &[[f32; 3]],
+unsafe fn centre_panel(
+    frames: &[&[[f32; 3]]],
     sqrt: Option<&[f64]>,
-    c: &[f64; 3],
+    c: &[[f64; 3]],
+    panel: *mut f32,
+) -> [f64; NR / 3] {
+    debug_assert!(frames.len() <= NR / 3 && c.len() == frames.len());
+    let mut g = [0.0; NR / 3];
+    if let (Ok(frames), Ok(c)) = (frames.try_into(), c.try_into()) {
+        // SAFETY: as promised.
+        g = unsafe { centre_rows::<{ NR / 3 }>(frames, sqrt, c, panel, 0) };
+    } else {
+        for (k, (frame, c)) in frames.iter().zip(c).enumerate() {
+            // SAFETY: as promised; frame k's columns from 3k.
+            g[k] = unsafe { centre_rows::<1>(&[frame], sqrt, &[*c], panel, 3 * k) }[0];
+        }
+    }
+    g
+}
+
+/// [`centre_panel`] for `K` frames from column `col`: row after row, each
+/// frame's four lanes at once (the fourth a zero into the next frame's
+/// column, written after), the panel's last column's frame lane by lane.
+///
+/// # Safety
+/// As [`centre_panel`]; `col + 3 K ≤ NR`.
+#[cfg(target_arch = "x86_64")]
+#[inline]
+#[target_feature(enable = "avx2,fma")]
+unsafe fn centre_rows<const K: usize>(
+    frames: &[&[[f32; 3]]; K],
+    sqrt: Option<&[f64]>,
+    c: &[[f64; 3]; K],
+    panel: *mut f32,
     col: usize,
-    panel: &mut [f32],
-) -> f64 {
+) -> [f64; K] {
     use core::arch::x86_64::{
         _mm256_add_pd, _mm256_cvtpd_ps, _mm256_cvtps_pd, _mm256_mul_pd, _mm256_set1_pd,
         _mm256_setr_pd, _mm256_setzero_pd, _mm256_storeu_pd, _mm256_sub_pd, _mm_maskload_ps,
         _mm_setr_epi32, _mm_storeu_ps,
     };
-    debug_assert!(col + 3 <= NR && panel.len() >= NR * frame.len());
-    let wide = col + 4 <= NR;
+    debug_assert!(col + 3 * K <= NR);
+    let atoms = frames[0].len();
     let mask = _mm_setr_epi32(-1, -1, -1, 0);
-    let centre = _mm256_setr_pd(c[0], c[1], c[2], 0.0);
-    let mut sum = _mm256_setzero_pd();
-    for (a, q) in frame.iter().enumerate() {
-        // SAFETY: the masked load reads the point's three values only.
-        let p = _mm256_cvtps_pd(unsafe { _mm_maskload_ps(q.as_ptr(), mask) });
-        let mut d = _mm256_sub_pd(p, centre);
-        if let Some(sq) = sqrt {
-            d = _mm256_mul_pd(_mm256_set1_pd(sq[a]), d);
+    let centres = c.map(|c| _mm256_setr_pd(c[0], c[1], c[2], 0.0));
+    let mut sums = [_mm256_setzero_pd(); K];
+    for a in 0..atoms {
+        // SAFETY: row a of the panel, as promised.
+        let row = unsafe { panel.add(a * NR + col) };
+        for k in 0..K {
+            // SAFETY: the masked load reads the point's three values only.
+            let p = _mm256_cvtps_pd(unsafe { _mm_maskload_ps(frames[k][a].as_ptr(), mask) });
+            let mut d = _mm256_sub_pd(p, centres[k]);
+            if let Some(sq) = sqrt {
+                d = _mm256_mul_pd(_mm256_set1_pd(sq[a]), d);
+            }
+            let x = _mm256_cvtpd_ps(d);
+            // SAFETY: columns 3k..3k + 3 (+ 1 below the row's last) of the
+            // row's NR from `col`.
+            unsafe {
+                if col + 3 * k + 4 <= NR {
+                    _mm_storeu_ps(row.add(3 * k), x);
+                } else {
+                    let mut t = [0.0f32; 4];
+                    _mm_storeu_ps(t.as_mut_ptr(), x);
+                    row.add(3 * k).copy_from_nonoverlapping(t.as_ptr(), 3);
+                }
+            }
+            let x = _mm256_cvtps_pd(x);
+            sums[k] = _mm256_add_pd(sums[k], _mm256_mul_pd(x, x));
         }
-        let x = _mm256_cvtpd_ps(d);
-        let row = &mut panel[a * NR + col..(a + 1) * NR];
-        if wide {
-            // SAFETY: col + 4 ≤ NR: the four lanes lie in `row`.
-            unsafe { _mm_storeu_ps(row.as_mut_ptr(), x) };
-        } else {
-            let mut t = [0.0f32; 4];
-            // SAFETY: four f32s.
-            unsafe { _mm_storeu_ps(t.as_mut_ptr(), x) };
-            row[..3].copy_from_slice(&t[..3]);
-        }
-        let x = _mm256_cvtps_pd(x);
-        sum = _mm256_add_pd(sum, _mm256_mul_pd(x, x));
     }
-    let mut s = [0.0f64; 4];
-    // SAFETY: four f64s.
-    unsafe { _mm256_storeu_pd(s.as_mut_ptr(), sum) };
-    (s[0] + s[1]) + s[2]
+    sums.map(|sum| {
+        let mut s = [0.0f64; 4];
+        // SAFETY: four f64s.
+        unsafe { _mm256_storeu_pd(s.as_mut_ptr(), sum) };
+        (s[0] + s[1]) + s[2]
+    })
 }
 
 /// No vector kernel off x86-64 ([`Panels::stack`] returns `None` there).
 #[cfg(not(target_arch = "x86_64"))]
-unsafe fn centre_frame(
-    _: &[[f32; 3]],
+unsafe fn centre_panel(
+    _: &[&[[f32; 3]]],
     _: Option<&[f64]>,
-    _: &[f64; 3],
-    _: usize,
-    _: &mut [f32],
-) -> f64 {
+    _: &[[f64; 3]],
+    _: *mut f32,
+) -> [f64; NR / 3] {
     unreachable!("Panels::stack needs AVX2 and FMA")
 }
 
@@ -440,10 +505,11 @@ mod tests {
                 .collect();
             let weights: Vec<f32> = (0..atoms).map(|_| next() + 0.1).collect();
             let wt = Weights::new(atoms, weighted.then_some(&weights[..])).unwrap();
-            let Some((panels, g)) = Panels::stack(&frames, atoms, &wt) else {
+            if !Panels::available() {
                 return; // no AVX2 + FMA: matrixmultiply is the only path
-            };
-            let (xt, want_g) = super::super::stack(&frames, atoms, &wt);
+            }
+            let (panels, g) = Panels::stack(&frames, atoms, &wt).expect("finite");
+            let (xt, want_g) = super::super::stack(&frames, atoms, &wt).expect("finite");
             let xt = xt.as_flattened();
             for (a, b) in g.iter().zip(&want_g) {
                 assert!((a - b).abs() <= 1e-12 * b, "atoms {atoms}: G {a} vs {b}");
