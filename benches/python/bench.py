@@ -13,14 +13,24 @@ operations against scipy 1.17; the trajectory superpositions (98 frames
 × 3,341 atoms, float32) — ``rot.align``, ``rot.rmsd``, ``rot.rmsd_matrix``
 — against numpy's batched SVD (Kabsch) and, when installed, mdtraj's
 ``superpose``/``rmsd`` (OpenMP set passive, as it must be beside other
-threads) and MDAnalysis' qcprot kernel. Prints a Markdown table.
+threads; with ``--superposition`` OpenBLAS held to one thread, see below)
+and MDAnalysis' qcprot kernel. Prints a Markdown table.
 """
 
 import argparse
 import os
+import sys
 import time
 
 os.environ.setdefault("OMP_WAIT_POLICY", "PASSIVE")
+# With --superposition, numpy's and scipy's OpenBLAS get one thread: none
+# of those rows' peers uses BLAS threads (numpy's batched SVD of 3 × 3
+# matrices, mdtraj's OpenMP, qcprot), and OpenBLAS's idle workers spin
+# after each BLAS call (the setup's scipy rotations, the SVD baseline),
+# beside rot's worker pool on a small machine (as rotation_speed.py
+# avoids). The full run keeps them for numpy's matmul baseline.
+if "--superposition" in sys.argv:
+    os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 
 import numpy as np
 from scipy.spatial.transform import Rotation as SR
