@@ -476,7 +476,8 @@ mod tests {
     #[test]
     fn tiles_give_the_blocked_gemms_sums() {
         // 18 or 19 frames (54 or 57 columns of Xᵀ: two full panels and a
-        // partial one of one or two vectors) far from the origin, weighted
+        // partial one of one or two vectors; also 16 and 8 frames, whole
+        // panels only, and 5, one partial panel) far from the origin, weighted
         // or not, over atom counts around the block and pass sizes: the
         // panels hold the values `stack` centres, and every band, from
         // every frame's first row, gives each product it promises (a row's
@@ -498,6 +499,11 @@ mod tests {
             (128, false, 18),
             (129, false, 19),
             (300, true, 18),
+            // Whole panels only (no partial one to zero), and a partial
+            // one alone.
+            (33, false, 16),
+            (40, true, 8),
+            (20, true, 5),
         ] {
             let w = 3 * f;
             let frames: Vec<[f32; 3]> = (0..f * atoms)
