@@ -5,9 +5,7 @@
 //! Every method takes its inputs first and its output last.
 
 use crate::affine::{affine_rows, AffineRows};
-use crate::superpose::{
-    self, cpu as kernels, CentredSet, Element, FitOptions, FrameFit, RmsdMatrix,
-};
+use crate::superpose::{self, cpu as kernels, Element, FitOptions, FrameFit, RmsdMatrix};
 use crate::verify::{compare, Report};
 use crate::{cpu, GpuContext, GpuError, Kernel};
 use rotcore::RigidTransform;
@@ -546,7 +544,7 @@ impl Rotator {
         cpu: impl FnOnce(
             &[[T; 3]],
             usize,
-            &CentredSet,
+            &kernels::Reference<'_, T>,
             &superpose::Weights,
             superpose::Progress<'_>,
         ) -> Option<R>,
@@ -562,7 +560,7 @@ impl Rotator {
             }
             None => {
                 // The kernel tests each frame as it reads it.
-                let reference = CentredSet::centre(reference, &w);
+                let reference = kernels::Reference::new(reference, &w);
                 cpu(frames, atoms, &reference, &w, options.progress())
                     .ok_or_else(|| non_finite(frames, atoms))
             }
@@ -668,7 +666,7 @@ impl Rotator {
             None => {
                 // The kernel fits (and so tests) every frame before it
                 // moves any: on error no frame is moved.
-                let reference = CentredSet::centre(reference, &w);
+                let reference = kernels::Reference::new(reference, &w);
                 let progress = options.progress();
                 kernels::align_trajectory(frames, atoms, &reference, &w, progress)
                     .ok_or_else(|| non_finite(frames, atoms))
@@ -736,7 +734,7 @@ impl Rotator {
             }
             None => {
                 // The kernel tests each frame as it reads it.
-                let reference = CentredSet::centre(reference, &w);
+                let reference = kernels::Reference::new(reference, &w);
                 let progress = options.progress();
                 kernels::align_trajectory_into(frames, out, atoms, &reference, &w, progress)
                     .ok_or_else(|| non_finite(frames, atoms))

@@ -4,7 +4,7 @@
 //! input checks, and the trust rule on near-perfect fits.
 
 use rotcore::{superpose, RigidTransform};
-use rotgpu::{FitOptions, GpuError, Rotator};
+use rotgpu::{FitOptions, FrameFit, GpuError, Rotator};
 use std::sync::atomic::{AtomicUsize, Ordering};
 
 mod common;
@@ -442,4 +442,64 @@ fn a_bad_coordinate_anywhere_is_named_and_a_huge_finite_one_is_not() {
     assert!(rmsd[1] < 1e3 && fits[1].rmsd < 1e3, "{rmsd:?}");
     let m = cpu.rmsd_matrix(&huge, atoms).unwrap();
     assert!(m.as_slice().iter().all(|x| x.is_finite()) && m.get(1, 2) > 1e3);
+}
+
+/// A frame that holds the reference's values (frame k of a trajectory
+/// fitted onto frame k) fits it exactly: RMSD 0 and the identity, from
+/// every CPU job, f32 and f64, weighted or not; the other frames' fits
+/// are those onto a copy of the reference (the same values elsewhere).
+#[test]
+fn a_frame_equal_to_the_reference_fits_it_exactly() {
+    let mut rng = Rng(36);
+    let atoms = 500;
+    let (frames, _) = trajectory(&mut rng, atoms, 6, [300.0, -200.0, 50.0]);
+    let k = 3;
+    let reference: Vec<[f32; 3]> = frames[k * atoms..(k + 1) * atoms].to_vec();
+    let frames64: Vec<[f64; 3]> = frames.iter().map(|p| p.map(f64::from)).collect();
+    let reference64: Vec<[f64; 3]> = reference.iter().map(|p| p.map(f64::from)).collect();
+    let w: Vec<f32> = (0..atoms).map(|i| 1.0 + (i % 7) as f32).collect();
+    let w64: Vec<f64> = w.iter().map(|x| f64::from(*x)).collect();
+    let cpu = Rotator::cpu();
+    let exact = |fit: &FrameFit| fit.rmsd == 0.0 && fit.transform == RigidTransform::IDENTITY;
+    for weights in [None, Some(&w[..])] {
+        let options = FitOptions::new().with_weights(weights);
+        let fits = cpu
+            .fit_trajectory_with(&frames, atoms, &reference, &options)
+            .unwrap();
+        let rmsd = cpu
+            .rmsd_to_reference_with(&frames, atoms, &reference, &options)
+            .unwrap();
+        let mut moved = frames.clone();
+        let aligned = cpu
+            .align_trajectory_with(&mut moved, atoms, &reference, &options)
+            .unwrap();
+        assert!(
+            exact(&fits[k]) && exact(&aligned[k]) && rmsd[k] == 0.0,
+            "{:?}",
+            fits[k]
+        );
+        assert_eq!(
+            moved[k * atoms..(k + 1) * atoms],
+            reference[..],
+            "frame k not moved"
+        );
+        // The others against the f64 fit onto the reference.
+        for j in (0..6).filter(|&j| j != k) {
+            let (_, want) = f64_fit(&frames[j * atoms..(j + 1) * atoms], &reference, weights);
+            assert!((fits[j].rmsd - want).abs() < 1e-5 && (rmsd[j] - want).abs() < 1e-5);
+        }
+    }
+    let options = FitOptions::new().with_weights(Some(&w64[..]));
+    let fits = cpu
+        .fit_trajectory_with(&frames64, atoms, &reference64, &options)
+        .unwrap();
+    let rmsd = cpu
+        .rmsd_to_reference(&frames64, atoms, &reference64)
+        .unwrap();
+    assert!(exact(&fits[k]) && rmsd[k] == 0.0);
+    // A frame that differs in one value is fitted, not taken as equal.
+    let mut near = frames.clone();
+    near[k * atoms + atoms - 1][2] += 1e-3;
+    let r = cpu.rmsd_to_reference(&near, atoms, &reference).unwrap();
+    assert!(r[k] > 0.0 && r[k] < 1e-4, "{}", r[k]);
 }

@@ -449,15 +449,49 @@ fn avx2_fma() -> bool {
     }
 }
 
+/// The reference of a fit: centred by the one centring, and as given, so
+/// that a frame equal to it value for value (frame 0 of a trajectory
+/// fitted onto its own first frame) is known to fit it exactly — the
+/// identity, RMSD 0 — without its sums, which no trust rule lets stand
+/// at an RMSD of 0 and which would be rescored in f64.
+pub(crate) struct Reference<'r, T> {
+    /// The centred reference the fits are taken onto.
+    pub(crate) centred: CentredSet,
+    raw: &'r [[T; 3]],
+}
+
+impl<'r, T: Element> Reference<'r, T> {
+    /// `raw` (checked) centred with weights `w`.
+    pub(crate) fn new(raw: &'r [[T; 3]], w: &Weights) -> Self {
+        Self {
+            centred: CentredSet::centre(raw, w),
+            raw,
+        }
+    }
+
+    /// Whether `frame` holds the reference's values, bit for bit (a frame
+    /// that differs is told by its first differing value).
+    fn is(&self, frame: &[[T; 3]]) -> bool {
+        super::input::same_values(frame, self.raw)
+    }
+}
+
 /// The fit of one frame: the direct sums where they apply, else centred;
 /// `None` if the frame is not finite (tested as it is read: no pass over
 /// the frames before the kernels).
 fn fit_one<T: Element>(
     frame: &[[T; 3]],
-    reference: &CentredSet,
+    reference: &Reference<'_, T>,
     direct: Option<&DirectReference<'_>>,
     w: &Weights,
 ) -> Option<FrameFit> {
+    if reference.is(frame) {
+        return Some(FrameFit {
+            transform: rotcore::RigidTransform::IDENTITY,
+            rmsd: 0.0,
+        });
+    }
+    let reference = &reference.centred;
     match (direct, T::as_f32(frame)) {
         (Some(d), Some(f)) => d.fit(f, w),
         _ => all_finite(frame).then(|| fit_frame(frame, reference, w)),
@@ -487,11 +521,11 @@ fn each_frame<T: Element, R: Send>(
 pub(crate) fn fit_trajectory<T: Element>(
     frames: &[[T; 3]],
     atoms: usize,
-    reference: &CentredSet,
+    reference: &Reference<'_, T>,
     w: &Weights,
     progress: Progress<'_>,
 ) -> Option<Vec<FrameFit>> {
-    let direct = DirectReference::new::<T>(reference, w);
+    let direct = DirectReference::new::<T>(&reference.centred, w);
     each_frame(frames, atoms, progress, |f| {
         fit_one(f, reference, direct.as_ref(), w)
     })
@@ -504,7 +538,7 @@ pub(crate) fn fit_trajectory<T: Element>(
 pub(crate) fn align_trajectory<T: Element>(
     frames: &mut [[T; 3]],
     atoms: usize,
-    reference: &CentredSet,
+    reference: &Reference<'_, T>,
     w: &Weights,
     progress: Progress<'_>,
 ) -> Option<Vec<FrameFit>> {
@@ -527,11 +561,11 @@ pub(crate) fn align_trajectory_into<T: Element>(
     frames: &[[T; 3]],
     out: &mut [[T; 3]],
     atoms: usize,
-    reference: &CentredSet,
+    reference: &Reference<'_, T>,
     w: &Weights,
     progress: Progress<'_>,
 ) -> Option<Vec<FrameFit>> {
-    let direct = DirectReference::new::<T>(reference, w);
+    let direct = DirectReference::new::<T>(&reference.centred, w);
     frames
         .par_chunks(atoms)
         .zip(out.par_chunks_mut(atoms))
@@ -550,12 +584,14 @@ pub(crate) fn align_trajectory_into<T: Element>(
 pub(crate) fn rmsd_to_reference<T: Element>(
     frames: &[[T; 3]],
     atoms: usize,
-    reference: &CentredSet,
+    reference: &Reference<'_, T>,
     w: &Weights,
     progress: Progress<'_>,
 ) -> Option<Vec<f64>> {
-    let direct = DirectReference::new::<T>(reference, w);
+    let direct = DirectReference::new::<T>(&reference.centred, w);
+    let (raw, reference) = (reference, &reference.centred);
     each_frame(frames, atoms, progress, |f| match (&direct, T::as_f32(f)) {
+        _ if raw.is(f) => Some(0.0),
         (Some(d), Some(f32s)) => d.rmsd(f32s, w),
         _ => all_finite(f).then(|| {
             let f = CentredSet::centre(f, w);

@@ -197,6 +197,22 @@ pub(crate) fn all_finite<T: Element>(frame: &[[T; 3]]) -> bool {
     finite_bits(frame)
 }
 
+/// Whether `a` and `b` hold the same values bit for bit (one memory
+/// comparison; −0 and 0 differ, as a NaN from itself need not: the frames
+/// compared with a checked reference are not NaN where they match it).
+pub(crate) fn same_values<T: Element>(a: &[[T; 3]], b: &[[T; 3]]) -> bool {
+    match (T::as_f32(a), T::as_f32(b), T::as_f64(a), T::as_f64(b)) {
+        (Some(x), Some(y), _, _) => bytes(x) == bytes(y),
+        (_, _, Some(x), Some(y)) => bytes(x) == bytes(y),
+        _ => false,
+    }
+}
+
+/// The bytes of a slice of points.
+fn bytes<F: bytemuck::Pod>(v: &[[F; 3]]) -> &[u8] {
+    bytemuck::cast_slice(v.as_flattened())
+}
+
 /// [`finite_bits`] compiled for AVX2.
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2")]
