@@ -303,6 +303,9 @@ fn progress_counts_every_frame_and_pair() {
     cpu.fit_trajectory_with(&frames, 100, &reference, &options)
         .unwrap();
     assert_eq!(done.swap(0, Ordering::Relaxed), 9);
+    cpu.rmsd_to_reference_with(&frames, 100, &reference, &options)
+        .unwrap();
+    assert_eq!(done.swap(0, Ordering::Relaxed), 9);
     let m = cpu.rmsd_matrix_with(&frames, 100, &options).unwrap();
     assert_eq!(done.swap(0, Ordering::Relaxed), 36);
     // The matrix against pairwise f64 fits.
