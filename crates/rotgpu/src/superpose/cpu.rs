@@ -491,10 +491,9 @@ fn fit_one<T: Element>(
             rmsd: 0.0,
         });
     }
-    let reference = &reference.centred;
     match (direct, T::as_f32(frame)) {
         (Some(d), Some(f)) => d.fit(f, w),
-        _ => all_finite(frame).then(|| fit_frame(frame, reference, w)),
+        _ => all_finite(frame).then(|| fit_frame(frame, &reference.centred, w)),
     }
 }
 
@@ -589,14 +588,14 @@ pub(crate) fn rmsd_to_reference<T: Element>(
     progress: Progress<'_>,
 ) -> Option<Vec<f64>> {
     let direct = DirectReference::new::<T>(&reference.centred, w);
-    let (raw, reference) = (reference, &reference.centred);
+    let centred = &reference.centred;
     each_frame(frames, atoms, progress, |f| match (&direct, T::as_f32(f)) {
-        _ if raw.is(f) => Some(0.0),
+        _ if reference.is(f) => Some(0.0),
         (Some(d), Some(f32s)) => d.rmsd(f32s, w),
         _ => all_finite(f).then(|| {
             let f = CentredSet::centre(f, w);
-            let (m, rounding) = cross(&f, reference);
-            score_pair(&f, reference, &f.correlation(reference, m), rounding).sqrt()
+            let (m, rounding) = cross(&f, centred);
+            score_pair(&f, centred, &f.correlation(centred, m), rounding).sqrt()
         }),
     })
 }
