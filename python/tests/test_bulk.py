@@ -334,3 +334,15 @@ def test_weighted_rmsd_matrix_matches_svd(rng, dtype):
     for i in range(7):
         for j in range(7):
             assert abs(m[i, j] - kabsch(f64[i], f64[j], w)[2]) < tol
+
+
+@pytest.mark.parametrize("dtype", [np.float32, np.float64])
+def test_the_reference_frame_fits_itself_exactly(rng, dtype):
+    # A frame equal to the reference is the identity fit, RMSD exactly 0
+    # (it was a rescored f32 sum, about 3e-7 Å), on the default CPU route.
+    frames = _trajectory(rng, frames=5, atoms=300, dtype=dtype)
+    for k in (0, 3):
+        r = rot.rmsd(frames, k, device="cpu")
+        assert r[k] == 0.0 and (np.delete(r, k) > 0.01).all()
+    w = rng.uniform(0.5, 2, size=300)
+    assert rot.rmsd(frames, 2, w, device="cpu")[2] == 0.0
