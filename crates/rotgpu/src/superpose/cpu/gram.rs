@@ -126,10 +126,11 @@ impl Panels {
                     .take(here.len())
                     .map(move |g| finite.then_some(g))
             })
-            .collect::<Option<Vec<f64>>>();
-        // SAFETY: every panel's values were written above.
+            .collect::<Option<Vec<f64>>>()?; // a frame not finite: `v` left empty
+                                             // SAFETY: every panel's values were written above (a `Some` from
+                                             // the collection means every panel's task ran to its end).
         unsafe { v.set_len(len) };
-        Some((Self { v, atoms, w: wc }, g?))
+        Some((Self { v, atoms, w: wc }, g))
     }
 
     /// The values of column `c` of Xᵀ from atom `k0` on, `NR` apart.
