@@ -585,8 +585,8 @@ impl Rotator {
 
     /// [`Rotator::fit_trajectory`] with `options` (weights, progress). The
     /// same checks on every device, before any work. On the CPU a frame
-    /// equal to the reference value for value (a trajectory fitted onto
-    /// one of its own frames) fits it exactly: the identity, RMSD 0.
+    /// equal to the reference bit for bit (a trajectory fitted onto one
+    /// of its own frames) fits it exactly: the identity, RMSD 0.
     ///
     /// # Errors
     /// [`GpuError::LengthMismatch`] (ragged frames, a reference of the

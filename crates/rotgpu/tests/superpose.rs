@@ -433,6 +433,11 @@ fn a_bad_coordinate_anywhere_is_named_and_a_huge_finite_one_is_not() {
         w[atom] = 0.0;
         let options = FitOptions::new().with_weights(Some(&w));
         assert!(named(cpu.rmsd_matrix_with(&f, atoms, &options).map(drop)));
+        let w64: Vec<f64> = w.iter().map(|x| f64::from(*x)).collect();
+        let options = FitOptions::new().with_weights(Some(&w64));
+        assert!(named(
+            cpu.rmsd_matrix_with(&f64s, atoms, &options).map(drop)
+        ));
         // No frame moved, before the bad one or after it.
         let bits =
             |v: &[[f32; 3]]| -> Vec<u32> { v.iter().flatten().map(|x| x.to_bits()).collect() };
@@ -445,6 +450,30 @@ fn a_bad_coordinate_anywhere_is_named_and_a_huge_finite_one_is_not() {
     assert!(rmsd[1] < 1e3 && fits[1].rmsd < 1e3, "{rmsd:?}");
     let m = cpu.rmsd_matrix(&huge, atoms).unwrap();
     assert!(m.as_slice().iter().all(|x| x.is_finite()) && m.get(1, 2) > 1e3);
+    // f64 values whose centroid sums overflow are finite: read again, not
+    // refused.
+    let mut huge64: Vec<[f64; 3]> = frames.iter().map(|p| p.map(f64::from)).collect();
+    for p in &mut huge64[2 * atoms..3 * atoms] {
+        *p = [1.5e308, -1.5e308, 1e308];
+    }
+    assert!(!matches!(
+        cpu.rmsd_matrix(&huge64, atoms),
+        Err(GpuError::NonFinite { .. })
+    ));
+    // A bad frame in a later panel of the matrix (eight frames a panel):
+    // the first of two is named.
+    let (many, _) = trajectory(&mut rng, atoms, 20, [10.0, -4.0, 2.0]);
+    let mut bad = many.clone();
+    bad[17 * atoms + 3][0] = f32::NAN;
+    bad[9 * atoms + 30][2] = f32::INFINITY;
+    assert!(matches!(
+        cpu.rmsd_matrix(&bad, atoms),
+        Err(GpuError::NonFinite {
+            what: "frames",
+            frame: 9,
+            atom: 30
+        })
+    ));
 }
 
 /// A frame that holds the reference's values (frame k of a trajectory

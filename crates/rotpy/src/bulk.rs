@@ -558,7 +558,7 @@ pub fn align<'py>(
 /// (a frame index, default 0, or an ``(N, 3)`` array) after the best
 /// superposition, no coordinates moved (what ``mdtraj.rmsd`` computes):
 /// ``(F,)`` float64 (on the CPU exactly 0 for a frame equal to the
-/// reference, as frame ``reference`` is). ``weights``: ``(N,)``, ≥ 0.
+/// reference bit for bit, as frame ``reference`` is). ``weights``: ``(N,)``, ≥ 0.
 /// ``device`` as for :func:`align`.
 #[pyfunction]
 #[pyo3(signature = (frames, reference = None, weights = None, *, device = "auto", allow_degenerate = false), text_signature = "(frames, reference=0, weights=None, *, device='auto', allow_degenerate=False)")]

@@ -376,8 +376,8 @@ def rmsd(
 ) -> F64:
     """The ``(F,)`` RMSDs of every frame of ``(F, N, 3)`` to ``reference``
     after the best superposition, no coordinates moved (``mdtraj.rmsd``);
-    on the CPU exactly 0 for a frame equal to the reference (as frame
-    ``reference`` is); ``allow_degenerate`` as for :func:`align`."""
+    on the CPU exactly 0 for a frame equal to the reference bit for bit
+    (as frame ``reference`` is); ``allow_degenerate`` as for :func:`align`."""
 
 def rmsd_matrix(frames: Coords, weights: Optional[ArrayLike] = None, *, device: str = "auto") -> F64:
     """The ``(F, F)`` symmetric matrix of RMSDs after optimal superposition

@@ -450,7 +450,7 @@ fn avx2_fma() -> bool {
 }
 
 /// The reference of a fit: centred by the one centring, and as given, so
-/// that a frame equal to it value for value (frame 0 of a trajectory
+/// that a frame equal to it bit for bit (frame 0 of a trajectory
 /// fitted onto its own first frame) is known to fit it exactly — the
 /// identity, RMSD 0 — without its sums, which no trust rule lets stand
 /// at an RMSD of 0 and which would be rescored in f64.
@@ -631,12 +631,13 @@ fn gram_rounding<T: Element>(atoms: usize) -> Rounding {
 /// Atoms a task when the frames are stacked.
 const STACK_ROWS: usize = 64;
 
-/// The F frames (checked, `atoms` points each) centred and stacked as
+/// The F frames (`atoms` points each) centred and stacked as
 /// Xᵀ: `atoms` rows of F points (row i: point i of every frame, centred
 /// on its frame's weighted centroid by the one centring, √w folded in),
 /// so that both operands of X·Xᵀ are read in unit strides; with each
 /// frame's G = Σ w|x̃|² in f64 from the stored values. Centroids first
-/// (frames in parallel), then blocks of atoms in parallel.
+/// (frames in parallel), then blocks of atoms in parallel; `None` if a
+/// frame is not finite ([`finite_frame`]).
 fn stack<T: Element>(
     frames: &[[T; 3]],
     atoms: usize,

@@ -88,10 +88,8 @@ impl Panels {
         atoms: usize,
         w: &Weights,
     ) -> Option<(Self, Vec<f64>)> {
-        assert!(
-            Self::available() && atoms > 0,
-            "Panels::stack needs AVX2 and FMA"
-        );
+        assert!(Self::available(), "Panels::stack needs AVX2 and FMA");
+        assert!(atoms > 0, "Panels::stack needs atoms");
         let f = frames.len() / atoms;
         let wc = 3 * f;
         // Uninitialised: each panel's task writes every value of its
@@ -126,9 +124,12 @@ impl Panels {
                     .take(here.len())
                     .map(move |g| finite.then_some(g))
             })
-            .collect::<Option<Vec<f64>>>()?; // a frame not finite: `v` left empty
-                                             // SAFETY: every panel's values were written above (a `Some` from
-                                             // the collection means every panel's task ran to its end).
+            .collect::<Option<Vec<f64>>>();
+        // A frame not finite: `v` is dropped empty (the collection may
+        // have stopped before every panel was written).
+        let g = g?;
+        // SAFETY: every panel's values were written above (a `Some` from
+        // the collection means every panel's task ran to its end).
         unsafe { v.set_len(len) };
         Some((Self { v, atoms, w: wc }, g))
     }
@@ -258,8 +259,9 @@ fn merged(n: usize) -> usize {
 /// `centred`; with each frame's G = Σ w|x̃|² in f64 from the stored
 /// values. A whole panel is written a row at a time (eight frames' point
 /// a, then a + 1), so each row is written once, in order; a partial one
-/// (the last) a frame at a time. Columns of absent frames are left as
-/// they are.
+/// (the last) a frame at a time. Columns of absent frames are written
+/// with zeros only (the last frame's spare fourth lane is (0 − 0)·√w),
+/// so the zeroed partial panel keeps zeros past the last frame.
 ///
 /// # Safety
 /// The CPU has AVX2; `frames.len() ≤ 8`, each frame as long as
@@ -347,7 +349,7 @@ unsafe fn centre_rows<const K: usize>(
     })
 }
 
-/// No vector kernel off x86-64 ([`Panels::stack`] returns `None` there).
+/// No vector kernel off x86-64 ([`Panels::available`] is false there).
 #[cfg(not(target_arch = "x86_64"))]
 unsafe fn centre_panel(
     _: &[&[[f32; 3]]],
@@ -457,7 +459,7 @@ unsafe fn sums<const R: usize, const V: usize>(
     acc
 }
 
-/// No vector kernel off x86-64 ([`Panels::stack`] returns `None` there).
+/// No vector kernel off x86-64 ([`Panels::available`] is false there).
 #[cfg(not(target_arch = "x86_64"))]
 unsafe fn tile<const R: usize, const V: usize>(
     _: &[f32],
@@ -516,6 +518,12 @@ mod tests {
                 return; // no AVX2 + FMA: matrixmultiply is the only path
             }
             let (panels, g) = Panels::stack(&frames, atoms, &wt).expect("finite");
+            // The partial panel's columns past the last frame are zeros
+            // (the tiles read them).
+            for c in w..w.div_ceil(NR) * NR {
+                let col = panels.column(c, 0);
+                assert!((0..atoms).all(|k| col[NR * k] == 0.0), "padding column {c}");
+            }
             let (xt, want_g) = super::super::stack(&frames, atoms, &wt).expect("finite");
             let xt = xt.as_flattened();
             for (a, b) in g.iter().zip(&want_g) {
