@@ -339,7 +339,7 @@ def test_weighted_rmsd_matrix_matches_svd(rng, dtype):
 @pytest.mark.parametrize("dtype", [np.float32, np.float64])
 def test_the_reference_frame_fits_itself_exactly(rng, dtype):
     # A frame equal to the reference is the identity fit, RMSD exactly 0
-    # (it was a rescored f32 sum, about 3e-7 Å), on the default CPU route.
+    # (it was a rescored f32 sum, about 3e-7 Å), on the CPU.
     frames = _trajectory(rng, frames=5, atoms=300, dtype=dtype)
     for k in (0, 3):
         r = rot.rmsd(frames, k, device="cpu")

@@ -456,10 +456,7 @@ fn a_bad_coordinate_anywhere_is_named_and_a_huge_finite_one_is_not() {
     for p in &mut huge64[2 * atoms..3 * atoms] {
         *p = [1.5e308, -1.5e308, 1e308];
     }
-    assert!(!matches!(
-        cpu.rmsd_matrix(&huge64, atoms),
-        Err(GpuError::NonFinite { .. })
-    ));
+    assert!(cpu.rmsd_matrix(&huge64, atoms).is_ok());
     // A bad frame in a later panel of the matrix (eight frames a panel):
     // the first of two is named.
     let (many, _) = trajectory(&mut rng, atoms, 20, [10.0, -4.0, 2.0]);
@@ -478,8 +475,8 @@ fn a_bad_coordinate_anywhere_is_named_and_a_huge_finite_one_is_not() {
 
 /// A frame that holds the reference's values (frame k of a trajectory
 /// fitted onto frame k) fits it exactly: RMSD 0 and the identity, from
-/// every CPU job, f32 and f64, weighted or not; the other frames' fits
-/// are those onto a copy of the reference (the same values elsewhere).
+/// every CPU job, f32 and f64, weighted or not; the other frames' RMSDs
+/// agree with the f64 fit onto the reference.
 #[test]
 fn a_frame_equal_to_the_reference_fits_it_exactly() {
     let mut rng = Rng(36);

@@ -254,10 +254,7 @@ pub(crate) fn check_fit_shape<T: Element>(
     reference: &[[T; 3]],
     weights: Option<&[T]>,
 ) -> Result<(usize, Weights), GpuError> {
-    if atoms == 0 {
-        return Err(SuperposeError::Empty.into());
-    }
-    let f = frame_count(frames.len(), atoms)?;
+    let f = check_shape(frames, atoms)?;
     crate::checks::check_len("reference", atoms, reference.len())?;
     check_frames("reference", reference, atoms)?;
     Ok((f, Weights::new(atoms, weights)?))

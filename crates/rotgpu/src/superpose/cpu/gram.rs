@@ -318,12 +318,14 @@ unsafe fn centre_rows<const K: usize>(
     for a in 0..atoms {
         // SAFETY: row a of the panel, as promised.
         let row = unsafe { panel.add(a * NR + col) };
+        // Atom a's √w, one broadcast for the row's K frames.
+        let s = sqrt.map(|sq| _mm256_set1_pd(sq[a]));
         for k in 0..K {
             // SAFETY: the masked load reads the point's three values only.
             let p = _mm256_cvtps_pd(unsafe { _mm_maskload_ps(frames[k][a].as_ptr(), mask) });
             let mut d = _mm256_sub_pd(p, centres[k]);
-            if let Some(sq) = sqrt {
-                d = _mm256_mul_pd(_mm256_set1_pd(sq[a]), d);
+            if let Some(s) = s {
+                d = _mm256_mul_pd(s, d);
             }
             let x = _mm256_cvtpd_ps(d);
             // SAFETY: columns 3k..3k + 3 (+ 1 below the row's last) of the
