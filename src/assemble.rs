@@ -8,7 +8,8 @@
 //! atoms, their chains and every operator of the file as a named
 //! [`rotcore::CartesianOp`]; `layout` makes the copies (operator × chain)
 //! and, for `--symmetry`, the lattice shift that puts each copy's centroid
-//! in the cell; the writers format copies in parallel, each position
+//! in the cell (one shift per output author chain, so a chain's ligands
+//! and waters move with it); the writers format copies in parallel, each position
 //! `M x + t` in f64 with the operator as the file writes it, rounded from
 //! f64 to the input's decimals, into the run's output slot (a temporary
 //! file renamed into place).
@@ -46,8 +47,9 @@ space-group operators instead (_space_group_symop.operation_xyz or
 _symmetry_equiv.pos_as_xyz with _cell, or REMARK 290 SMTRY with CRYST1;
 without a list, those of the space group the file names, by H-M or Hall
 symbol in _symmetry.space_group_name_H-M or CRYST1 columns 56-66) and
-moves each copy by a lattice vector so that its centroid lies in the unit
-cell. --ops FILE reads one operator per line, applied to every chain:
+moves each copy of a chain by a lattice vector so that its centroid lies
+in the unit cell (a chain with its ligands and waters: in mmCIF all label
+chains of one auth_asym_id move together). --ops FILE reads one operator per line, applied to every chain:
 an xyz triplet (fractional, needs the cell of the file) or 12 numbers
 r11 r12 r13 t1 r21 r22 r23 t2 r31 r32 r33 t3 (Cartesian, Angstrom).
 
@@ -494,19 +496,30 @@ fn layout(job: &Job<'_>) -> Result<Layout> {
         members[c as usize].push(i as u32);
     }
     let (copies, n_chains) = name_copies(model, &members, &plan);
-    let shifts = copies
-        .iter()
-        .map(|c| match (&model.crystal.cell, job.pack) {
-            (Some(cell), true) => {
-                let points = members[c.chain as usize]
-                    .iter()
-                    .map(|&i| Vec3::from_array(model.coords[i as usize]));
-                cell.shift_copy_into_cell(&ops[c.op].op, points)
-                    .unwrap_or(Vec3::ZERO)
+    let shifts = match (&model.crystal.cell, job.pack) {
+        (Some(cell), true) => {
+            // One shift per output author chain — one operator on one
+            // input author chain, with all its label chains (polymer,
+            // ligands, waters) — so that a chain moves as one rigid unit
+            // whether the file is PDB (one chain) or mmCIF (a label chain
+            // each).
+            let mut unit: std::collections::HashMap<&str, Vec3<f64>> =
+                std::collections::HashMap::new();
+            for c in &copies {
+                unit.entry(&c.auth).or_insert_with(|| {
+                    let points = copies
+                        .iter()
+                        .filter(|d| d.auth == c.auth)
+                        .flat_map(|d| &members[d.chain as usize])
+                        .map(|&i| Vec3::from_array(model.coords[i as usize]));
+                    cell.shift_copy_into_cell(&ops[c.op].op, points)
+                        .unwrap_or(Vec3::ZERO)
+                });
             }
-            _ => Vec3::ZERO,
-        })
-        .collect();
+            copies.iter().map(|c| unit[c.auth.as_str()]).collect()
+        }
+        _ => vec![Vec3::ZERO; copies.len()],
+    };
     Ok(Layout {
         ops,
         copies,

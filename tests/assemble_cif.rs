@@ -303,23 +303,100 @@ fn conect_bonds_follow_every_copy_of_a_real_file() {
         return;
     }
     let dir = tmpdir("asm-conect");
-    let (src, out) = (data("4oz7.pdb"), dir.join("cell.pdb"));
+    unit_cell_checked_by_gemmi(&dir, "4oz7.pdb", "pdb", CONECT_CHECK, 8);
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+/// `input` (tests/data) assembled with `--symmetry` into `dir` as `ext`,
+/// then the gemmi script `check` run on the input, the output and the
+/// number of operators: it must print `ok …`.
+fn unit_cell_checked_by_gemmi(dir: &Path, input: &str, ext: &str, check: &str, ops: usize) {
+    let (src, out) = (data(input), dir.join(format!("{input}.cell.{ext}")));
     assemble(&[
         src.to_str().unwrap(),
         "--symmetry",
         "-o",
         out.to_str().unwrap(),
     ]);
-    let check = Command::new("python3")
-        .args(["-c", CONECT_CHECK])
-        .args([src.to_str().unwrap(), out.to_str().unwrap(), "8"])
+    let run = Command::new("python3")
+        .args(["-c", check])
+        .args([src.to_str().unwrap(), out.to_str().unwrap()])
+        .arg(ops.to_string())
         .output()
         .unwrap();
     assert!(
-        check.status.success(),
-        "{}",
-        String::from_utf8_lossy(&check.stderr)
+        run.status.success(),
+        "{input}: {}",
+        String::from_utf8_lossy(&run.stderr)
     );
-    assert!(String::from_utf8_lossy(&check.stdout).starts_with("ok "));
+    assert!(String::from_utf8_lossy(&run.stdout).starts_with("ok "));
+}
+
+/// gemmi's reading of the input and of the unit cell: every output chain
+/// is a rigid copy of an input author chain (its atoms, matched by
+/// residue and atom, superpose onto that chain's within the written
+/// decimals), and, for mmCIF output, every connection within the
+/// asymmetric unit is carried to each of the `ops` copies at the input's
+/// length.
+const RIGID_CHECK: &str = r#"
+import sys, gemmi, numpy as np
+def chains(path):
+    st = gemmi.read_structure(path)
+    out = {}
+    for ch in st[0]:
+        for r in ch:
+            for a in r:
+                key = (r.seqid.num, r.seqid.icode, r.name, a.name, a.altloc)
+                out.setdefault(ch.name, {})[key] = a.pos.tolist()
+    return out, st
+(src, sst), (out, ost), ops = chains(sys.argv[1]), chains(sys.argv[2]), int(sys.argv[3])
+def rmsd(p, q):
+    p, q = p - p.mean(0), q - q.mean(0)
+    u, s, vt = np.linalg.svd(p.T @ q)
+    d = np.sign(np.linalg.det(u @ vt))
+    return np.sqrt(max((p**2).sum() + (q**2).sum() - 2 * (s[0] + s[1] + d * s[2]), 0) / len(p))
+assert len(out) == ops * len(src), (len(out), len(src))
+for name, atoms in out.items():
+    keys = sorted(atoms)
+    fits = [rmsd(np.array([atoms[k] for k in keys]), np.array([c[k] for k in keys]))
+            for c in src.values() if sorted(c) == keys]
+    assert fits and min(fits) < 2e-3, ("chain not a rigid copy", name, fits)
+def bond(st, c):
+    a, b = (st[0].find_cra(p) for p in (c.partner1, c.partner2))
+    return (a.residue.name, a.atom.name, b.residue.name, b.atom.name), a.atom.pos.dist(b.atom.pos)
+same = [c for c in sst.connections if c.asu == gemmi.Asu.Same]
+carried = list(ost.connections)
+if not sys.argv[2].endswith(".cif"):  # PDB: LINK records are copied once
+    same = carried = []
+assert len(carried) == ops * len(same), (len(carried), len(same))
+length = {}
+for c in same:
+    k, d = bond(sst, c)
+    length.setdefault(k, []).append(d)
+for c in carried:
+    k, d = bond(ost, c)
+    assert min(abs(d - x) for x in length[k]) < 2e-3, (c.name, k, d, length[k])
+print("ok", len(out))
+"#;
+
+/// `--symmetry` moves each copy of a chain as one unit with its ligands
+/// and waters: in mmCIF they are label chains of their own (1PFE's
+/// quinoxaline ligands are bonded to its peptide; 5I55's MPD and acetate
+/// touch it). Each label chain was once shifted into the cell on its own
+/// centroid: ligands 28–42 Å from their chain, even in the identity copy,
+/// and their covalent connections dropped. PDB input (4OZ7) alike.
+#[test]
+fn each_chain_of_the_unit_cell_moves_as_one_rigid_copy() {
+    if !have_gemmi() {
+        return;
+    }
+    let dir = tmpdir("asm-rigid");
+    for (input, ext, ops) in [
+        ("1pfe.cif.gz", "cif", 12),
+        ("5i55.cif", "cif", 2),
+        ("4oz7.pdb", "pdb", 8),
+    ] {
+        unit_cell_checked_by_gemmi(&dir, input, ext, RIGID_CHECK, ops);
+    }
     std::fs::remove_dir_all(&dir).unwrap();
 }
