@@ -694,7 +694,21 @@ impl Args {
             cycles: self.cycles.unwrap_or(5),
         };
         let mut mask = vec![true; fx.len()];
-        let fit = rotcore::superpose_trimmed(fx, fy, weights, trim, &mut mask).map_err(bad)?;
+        let fit = match rotcore::superpose_trimmed(fx, fy, weights, trim, &mut mask) {
+            Err(rotcore::SuperposeError::TrimmedAway { kept, .. }) => {
+                let of_weight = if kept > 0 {
+                    ", none of non-zero weight"
+                } else {
+                    ""
+                };
+                return Err(Error::input(format!(
+                    "cannot fit: --trim {cutoff} keeps {kept} of {} pairs{of_weight}; \
+                     raise the cutoff",
+                    fx.len()
+                )));
+            }
+            fit => fit.map_err(bad)?,
+        };
         if fit.count < 3 && !self.allow_degenerate {
             return Err(Error::input(format!(
                 "cannot fit: --trim {cutoff} keeps {} of {} pairs; a rigid fit needs at \

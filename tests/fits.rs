@@ -110,23 +110,46 @@ fn trimming_to_fewer_than_three_is_an_error() {
         })
         .collect();
     // The cutoffs at which rotcore's trimming (the reference) keeps
-    // fewer than 3 pairs, and one at which it keeps more.
+    // fewer than 3 pairs, and one at which it keeps more; a cutoff that
+    // keeps none is refused by rotcore itself (it was once answered with
+    // the untrimmed fit, "12 kept of 12", exit 0).
     let kept = |cutoff: f64| {
         let mut mask = vec![true; 12];
         let trim = rotcore::Trim { cutoff, cycles: 5 };
-        rotcore::superpose_trimmed(&moving, &fixed, None, trim, &mut mask)
-            .unwrap()
-            .count
+        match rotcore::superpose_trimmed(&moving, &fixed, None, trim, &mut mask) {
+            Ok(fit) => fit.count,
+            Err(rotcore::SuperposeError::TrimmedAway { kept, .. }) => kept,
+            Err(e) => panic!("--trim {cutoff}: {e}"),
+        }
     };
-    let few = [0.9, 0.7, 0.5, 0.4, 0.3, 0.2, 0.1]
+    let cuts = [0.9, 0.7, 0.5, 0.4, 0.3, 0.2, 0.1, 0.05, 0.01];
+    let few = cuts
         .into_iter()
-        .find(|c| kept(*c) < 3)
-        .expect("a cutoff that keeps fewer than 3");
+        .find(|c| (1..3).contains(&kept(*c)))
+        .expect("a cutoff that keeps 1 or 2");
+    let none = cuts
+        .into_iter()
+        .find(|c| kept(*c) == 0)
+        .expect("a cutoff that keeps none");
     let (a, b) = (ca_file(&moving, "ALA"), ca_file(&fixed, "ALA"));
-    let cut = few.to_string();
-    let (code, _, err) = superpose(&d, &a, &b, &["--trim", &cut, "--cycles", "5"]);
-    assert_eq!(code, 2, "--trim {cut} keeps {}: {err}", kept(few));
-    assert!(err.contains("--trim"), "{err}");
+    for cut in [few, none] {
+        for degenerate in [&[][..], &["--allow-degenerate"]] {
+            let c = cut.to_string();
+            let mut args = vec!["--trim", &c, "--cycles", "5"];
+            args.extend_from_slice(degenerate);
+            let (code, out, err) = superpose(&d, &a, &b, &args);
+            let k = kept(cut);
+            if k > 0 && !degenerate.is_empty() {
+                assert_eq!(code, 0, "--trim {c} keeps {k}, degenerate allowed: {err}");
+                continue;
+            }
+            assert_eq!(code, 2, "--trim {c} keeps {k}: {out} {err}");
+            assert!(
+                err.contains(&format!("--trim {c} keeps {k} of 12")),
+                "{err}"
+            );
+        }
+    }
     assert!(kept(3.0) >= 3);
     let (code, _, err) = superpose(&d, &a, &b, &["--trim", "3", "--cycles", "5"]);
     assert_eq!(code, 0, "{err}");

@@ -939,6 +939,14 @@ fn superpose_errors_say_what_is_wrong() {
         text(SuperposeError::BadCutoff { cutoff: -1.0 }),
         "trimming cutoff -1 must be a positive finite multiple of the RMSD"
     );
+    assert_eq!(
+        text(SuperposeError::TrimmedAway {
+            kept: 0,
+            cutoff: 0.3
+        }),
+        "trimming at 0.3 × the RMSD keeps 0 pairs, none of non-zero weight; nothing is \
+         left to fit (raise the cutoff)"
+    );
 }
 
 /// The trimming limit is cutoff² · msd in Å², so the same structure in
@@ -1229,12 +1237,13 @@ fn trimming_refuses_a_zero_or_non_finite_cutoff() {
     }
 }
 
-/// Trimming stops, keeping the last fit, when the pairs within the cutoff
-/// weigh nothing: here only three zero-weight pairs near the centre lie
-/// within half the RMSD (the weighted cube's eight residuals are equal), so
-/// the fit of all pairs is the answer, not a fit of no weight.
+/// Trimming refuses a cycle whose survivors weigh nothing: here only three
+/// zero-weight pairs near the centre lie within half the RMSD (the weighted
+/// cube's eight residuals are equal), and of the cube alone, unweighted,
+/// none at all. The fit of all pairs was once returned instead,
+/// every pair marked kept, as if the cutoff had trimmed nothing.
 #[test]
-fn trimming_keeps_the_fit_when_the_survivors_weigh_nothing() {
+fn trimming_refuses_survivors_that_weigh_nothing() {
     let mut moving = Vec::new();
     for x in [-1.0, 1.0] {
         for y in [-1.0, 1.0] {
@@ -1247,27 +1256,50 @@ fn trimming_keeps_the_fit_when_the_survivors_weigh_nothing() {
     let fixed: Vec<[f64; 3]> = moving.iter().map(|p| p.map(|c| 1.1 * c)).collect();
     let mut w = vec![1.0; 8];
     w.extend([0.0; 3]);
-    let (_, _, want) = kabsch(&moving, &fixed, Some(&w));
+    // Weighted: three pairs of weight zero within the cutoff; unweighted,
+    // the cube alone: no pair within half the RMSD.
+    for (n, weights, kept_count) in [(11, Some(&w[..]), 3), (8, None, 0)] {
+        let mut kept = vec![false; n];
+        let got = superpose_trimmed(
+            &moving[..n],
+            &fixed[..n],
+            weights,
+            Trim {
+                cutoff: 0.5,
+                cycles: 3,
+            },
+            &mut kept,
+        );
+        assert_eq!(
+            got.map(|f| f.count),
+            Err(SuperposeError::TrimmedAway {
+                kept: kept_count,
+                cutoff: 0.5
+            }),
+            "{n} pairs"
+        );
+        // The last fit made (of all pairs) is what `kept` describes.
+        assert!(kept.iter().all(|k| *k), "{n} pairs: {kept:?}");
+    }
+    // A cutoff that keeps pairs of weight still trims.
     let mut kept = vec![false; 11];
     let fit = superpose_trimmed(
         &moving,
         &fixed,
         Some(&w),
         Trim {
-            cutoff: 0.5,
+            cutoff: 2.0,
             cycles: 3,
         },
         &mut kept,
     )
     .unwrap();
-    assert!(kept.iter().all(|k| *k), "{kept:?}");
-    assert_eq!(fit.count, 11);
+    let (_, _, want) = kabsch(&moving, &fixed, Some(&w));
     assert!(
         (fit.rmsd - want).abs() < 1e-12,
         "{} against {want}",
         fit.rmsd
     );
-    assert!(fit.transform.rotation.angle_to(&Quaternion::IDENTITY) < 1e-12);
 }
 
 /// `determined`'s collinearity rule at its edge: sets whose RMS spread off

@@ -83,6 +83,14 @@ pub enum SuperposeError {
         /// The cutoff given.
         cutoff: f64,
     },
+    /// A trimming cycle of [`superpose_trimmed`] would keep no pair of
+    /// non-zero weight: the cutoff is too tight for these residuals.
+    TrimmedAway {
+        /// The pairs within the cutoff (every one of weight zero).
+        kept: usize,
+        /// The cutoff given, as a multiple of the RMSD.
+        cutoff: f64,
+    },
     /// The points do not determine a rotation (see [`determined`]): fewer
     /// than 3 of them, or all on one line.
     Undetermined {
@@ -116,6 +124,11 @@ impl fmt::Display for SuperposeError {
             Self::BadCutoff { cutoff } => write!(
                 f,
                 "trimming cutoff {cutoff} must be a positive finite multiple of the RMSD"
+            ),
+            Self::TrimmedAway { kept, cutoff } => write!(
+                f,
+                "trimming at {cutoff} × the RMSD keeps {kept} pairs, none of non-zero \
+                 weight; nothing is left to fit (raise the cutoff)"
             ),
             Self::Undetermined { count, collinear } => {
                 if collinear {
@@ -1298,7 +1311,8 @@ pub struct Trim {
 /// [`superpose`] with iterative outlier rejection ([`Trim`]). On return
 /// `kept[i]` says whether pair `i` is in the final fit, and
 /// [`Superposition::count`] is the number kept. A cycle whose survivors
-/// would weigh nothing is not made.
+/// would weigh nothing (no pair within the cutoff, or only pairs of
+/// weight zero) is an error, not a fit quietly left untrimmed.
 ///
 /// ```
 /// use rotcore::{superpose_trimmed, Trim};
@@ -1316,7 +1330,8 @@ pub struct Trim {
 ///
 /// # Errors
 /// As [`superpose`]; [`SuperposeError::LengthMismatch`] for `kept`,
-/// [`SuperposeError::BadCutoff`].
+/// [`SuperposeError::BadCutoff`], [`SuperposeError::TrimmedAway`]
+/// (`kept` then holds the pairs of the last fit made).
 pub fn superpose_trimmed<P: Point3>(
     moving: &[P],
     fixed: &[P],
@@ -1351,9 +1366,15 @@ pub fn superpose_trimmed<P: Point3>(
         let (keep_count, keep_weight) = (0..moving.len())
             .filter(|&i| kept[i] && within(i))
             .fold((0, 0.0), |(n, w), i| (n + 1, w + weight(weights, i)));
-        // Stop when nothing is dropped, or when the survivors would weigh nothing.
-        if keep_count == fit.count || keep_weight <= 0.0 {
+        // Stop when nothing is dropped; refuse survivors that weigh nothing.
+        if keep_count == fit.count {
             break;
+        }
+        if keep_weight <= 0.0 {
+            return Err(SuperposeError::TrimmedAway {
+                kept: keep_count,
+                cutoff: trim.cutoff,
+            });
         }
         for (i, k) in kept.iter_mut().enumerate() {
             *k = *k && within(i);
