@@ -57,7 +57,7 @@ enum Command {
     /// | diffractometer (ω χ φ, R = Rz(−ω) Ry(χ) Rz(−φ)) | pqr (p q r and
     /// a word of four +/- for the signs of P Q R S, e.g. `0 0 0 ++++`).
     Convert(convert::Args),
-    /// Rotate a PDB, mmCIF or XYZ file (optionally .gz); every other byte is kept.
+    /// Rotate a PDB, mmCIF, XYZ or GRO file (optionally .gz); every other byte is kept.
     Transform(transform::Args),
     /// Goniometer angles reaching target rotations read from standard input.
     ///

@@ -48,7 +48,7 @@ pub struct Args {
     /// auto, gpu or cpu (files are computed in f64: on a GPU only when it has SHADER_F64).
     #[arg(long, default_value = "auto")]
     device: rotgpu::DeviceChoice,
-    /// pdb, cif or xyz (default: from the file name).
+    /// pdb, cif, xyz or gro (default: from the file name).
     #[arg(long)]
     format: Option<structure::Format>,
 }

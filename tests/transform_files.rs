@@ -352,8 +352,11 @@ fn written_values_keep_at_least_three_decimals_and_the_inputs_precision() {
         }
     }
     // XYZ: a value moved into a column written with fewer decimals keeps
-    // the atom's precision (a quarter turn about z moves x into y).
-    let xyz = "1\nmixed\nC 0.1173 0 5\n";
+    // the atom's precision (a quarter turn about z moves x into y); the
+    // unchanged z keeps its text, and the tab and spaces between the
+    // numbers stay (z was once rewritten `5.0000`, the separators made
+    // the first one's, unlike mmCIF and PDB).
+    let xyz = "1\nmixed\nC 0.1173\t0   5\n";
     let (code, out, err) = transform(
         &d,
         "mixed.xyz",
@@ -362,8 +365,7 @@ fn written_values_keep_at_least_three_decimals_and_the_inputs_precision() {
     );
     assert_eq!(code, 0, "{err}");
     let out = out.unwrap();
-    let f: Vec<&str> = out.lines().nth(2).unwrap().split_whitespace().collect();
-    assert_eq!(f[1..], ["0.0000", "0.1173", "5.0000"], "{out}");
+    assert_eq!(out.lines().nth(2), Some("C 0.0000\t0.1173   5"), "{out}");
 }
 
 #[test]
@@ -570,4 +572,56 @@ fn an_output_named_for_another_format_is_refused_not_mislabelled() {
             assert!(std::fs::read_to_string(&out).unwrap().starts_with(first));
         }
     }
+}
+
+/// GRO velocities turn with the positions (the rotation only, no
+/// translation), written as GROMACS writes them (the positions' width,
+/// one decimal more); a line without velocities stays without, and the
+/// box line is kept. They were once left in the old frame.
+#[test]
+fn gro_velocities_turn_with_the_positions() {
+    let d = tmpdir("gro-vel");
+    let gro = "water\n    2\n    1SOL     OW    1   0.126   1.624   1.679  0.1227 -0.0580  0.0434\n    1SOL    HW1    2   0.190   1.661   1.747\n   1.86206   1.86206   1.86206\n";
+    let (code, out, err) = transform(
+        &d,
+        "v.gro",
+        gro,
+        &[
+            "--rotation",
+            "axis-angle:0.6,0,0.8,40",
+            "--degrees",
+            "--translate",
+            "5,0,0",
+        ],
+    );
+    assert_eq!(code, 0, "{err}");
+    let out = out.unwrap();
+    let lines: Vec<&str> = out.lines().collect();
+    // The f64 reference: Rodrigues' rotation about (0.6, 0, 0.8) by 40°.
+    let (s, c) = 40f64.to_radians().sin_cos();
+    let u = [0.6, 0.0, 0.8];
+    let turn = |v: [f64; 3]| -> [f64; 3] {
+        let dot = u[0] * v[0] + u[1] * v[1] + u[2] * v[2];
+        let cross = [
+            u[1] * v[2] - u[2] * v[1],
+            u[2] * v[0] - u[0] * v[2],
+            u[0] * v[1] - u[1] * v[0],
+        ];
+        [0, 1, 2].map(|k| v[k] * c + cross[k] * s + u[k] * dot * (1.0 - c))
+    };
+    let field = |l: &str, k: usize| -> f64 { l[20 + 8 * k..28 + 8 * k].trim().parse().unwrap() };
+    let p = turn([0.126, 1.624, 1.679]);
+    let v = turn([0.1227, -0.0580, 0.0434]);
+    for k in 0..3 {
+        // Å in the translation: 5 Å is 0.5 nm.
+        let want = p[k] + if k == 0 { 0.5 } else { 0.0 };
+        assert!((field(lines[2], k) - want).abs() <= 0.0005 + 1e-9, "{out}");
+        assert!(
+            (field(lines[2], 3 + k) - v[k]).abs() <= 0.00005 + 1e-9,
+            "{out}"
+        );
+    }
+    assert_eq!(lines[2].len(), 20 + 6 * 8, "{out}");
+    assert_eq!(lines[3].len(), 20 + 3 * 8, "{out}");
+    assert_eq!(lines[4], "   1.86206   1.86206   1.86206");
 }

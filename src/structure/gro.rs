@@ -6,7 +6,10 @@
 //! reported in Å (×10), as every other reader reports them; the edits
 //! write nm back with the file's field width and decimals. Only the first
 //! frame of a multi-frame file is read (a topology); GRO has no chains, so
-//! every atom's chain is empty.
+//! every atom's chain is empty. Velocities, where an atom line has them
+//! (the three fields after the positions, as wide, one decimal more, as
+//! GROMACS writes them), are turned by the rotation of an edit (no
+//! translation), so that they stay in the frame of the positions.
 
 use super::atoms::{element_from_name, is_polymer, Atom};
 use super::{finite, AtomRef, Edit, Parsed};
@@ -18,6 +21,8 @@ pub struct Gro {
     atoms: Vec<Atom>,
     /// Byte offset of each atom's x field.
     starts: Vec<usize>,
+    /// Each atom's velocity (nm/ps), where its line has one.
+    velocities: Vec<Option<[f64; 3]>>,
     /// Field width and decimals of the coordinates.
     width: usize,
     decimals: usize,
@@ -63,6 +68,7 @@ pub fn parse(text: &str) -> Result<Gro, String> {
         positions: Vec::with_capacity(count),
         atoms: Vec::with_capacity(count),
         starts: Vec::with_capacity(count),
+        velocities: Vec::with_capacity(count),
         width: 8,
         decimals: 3,
     };
@@ -76,6 +82,7 @@ pub fn parse(text: &str) -> Result<Gro, String> {
             gro.decimals = gro.width - 5;
         }
         let (atom, p) = atom_line(line, n, gro.width, k)?;
+        gro.velocities.push(velocity(line, n, gro.width)?);
         gro.positions.push(p);
         gro.atoms.push(atom);
         gro.starts.push(at + 20);
@@ -90,6 +97,27 @@ pub fn parse(text: &str) -> Result<Gro, String> {
         ));
     }
     Ok(gro)
+}
+
+/// The velocity of an atom line (`n`: its line number) with fields `w`
+/// wide: `None` where the line ends after the positions.
+fn velocity(line: &str, n: usize, w: usize) -> Result<Option<[f64; 3]>, String> {
+    let start = 20 + 3 * w;
+    if line.get(start..).is_none_or(|rest| rest.trim().is_empty()) {
+        return Ok(None);
+    }
+    let mut v = [0.0; 3];
+    for (i, x) in v.iter_mut().enumerate() {
+        let s = line
+            .get(start + i * w..start + (i + 1) * w)
+            .map(str::trim)
+            .ok_or_else(|| format!("line {n}: the line ends inside velocity {}", i + 1))?;
+        let value: f64 = s
+            .parse()
+            .map_err(|_| format!("line {n}: velocity {s:?} is not a number"))?;
+        *x = finite(value).map_err(|()| format!("line {n}: velocity {s:?} is not finite"))?;
+    }
+    Ok(Some(v))
 }
 
 /// One atom line (`n`: its line number, `k`: the atom's position).
@@ -147,27 +175,48 @@ impl Parsed for Gro {
     fn edits(
         &self,
         new: &[[f64; 3]],
-        _r: &Matrix3<f64>,
+        r: &Matrix3<f64>,
         _t: Vec3<f64>,
     ) -> Result<Vec<Edit>, String> {
         let (w, d) = (self.width, self.decimals);
-        let mut edits = Vec::with_capacity(new.len());
-        for ((p, &start), a) in new.iter().zip(&self.starts).zip(&self.atoms) {
-            if *p == a.xyz {
-                continue; // unchanged: the text stays
-            }
+        // Three fields from `start`, each `w` wide with `d` decimals.
+        let fields = |v: &[f64; 3], start: usize, d: usize, what: &str, line: usize| {
             let mut text = String::with_capacity(3 * w);
-            for x in p {
-                let s = super::fixed(x / 10.0, w, d).ok_or_else(|| {
-                    format!("line {}: {x} Å does not fit GRO's {w}-column field", a.line)
+            for x in v {
+                let s = super::fixed(*x, w, d).ok_or_else(|| {
+                    format!("line {line}: {what} {x} does not fit GRO's {w}-column field")
                 })?;
                 text.push_str(&s);
             }
-            edits.push(Edit {
+            Ok::<_, String>(Edit {
                 start,
                 end: start + 3 * w,
                 text,
-            });
+            })
+        };
+        let mut edits = Vec::with_capacity(new.len());
+        for (((p, &start), a), v) in new
+            .iter()
+            .zip(&self.starts)
+            .zip(&self.atoms)
+            .zip(&self.velocities)
+        {
+            // Unchanged values keep their text.
+            if *p != a.xyz {
+                edits.push(fields(
+                    &p.map(|x| x / 10.0),
+                    start,
+                    d,
+                    "x/y/z (nm)",
+                    a.line,
+                )?);
+            }
+            if let Some(v) = v {
+                let turned = r.mul_vec(Vec3::from_array(*v)).to_array();
+                if turned != *v {
+                    edits.push(fields(&turned, start + 3 * w, d + 1, "velocity", a.line)?);
+                }
+            }
         }
         Ok(edits)
     }

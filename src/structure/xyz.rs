@@ -1,16 +1,15 @@
 //! Plain XYZ: a count line, a comment line, then `element x y z` lines.
-//! The three numbers are rewritten with the most decimals any of them had,
-//! and at least 3, separated as the first two were.
+//! A number that changes is rewritten in place with the most decimals any
+//! of its atom's three had, and at least 3; one that does not keeps its
+//! text, and the separators stay as they were.
 
 use super::{finite, AtomRef, Edit, Parsed};
 use rotcore::{Matrix3, Vec3};
 
-/// Where one atom's numbers sit.
+/// Where one atom's numbers sit: the byte range of each.
 struct Span {
-    start: usize,
-    end: usize,
+    numbers: [(usize, usize); 3],
     decimals: usize,
-    sep: String,
     line: usize,
 }
 
@@ -92,14 +91,11 @@ impl Xyz {
             })?;
             decimals = decimals.max(f.split_once('.').map_or(0, |(_, d)| d.len()));
         }
-        let sep = body[fields[1].0 + fields[1].1.len()..fields[2].0].to_owned();
         self.positions.push(p);
         self.names.push(fields[0].1.to_owned());
         self.spans.push(Span {
-            start: at + fields[1].0,
-            end: at + fields[3].0 + fields[3].1.len(),
+            numbers: [1, 2, 3].map(|k| (at + fields[k].0, at + fields[k].0 + fields[k].1.len())),
             decimals,
-            sep,
             line: n,
         });
         Ok(())
@@ -128,15 +124,13 @@ impl Parsed for Xyz {
             .iter()
             .zip(&self.spans)
             .zip(&self.positions)
-            .filter(|((p, _), old)| p != old) // unchanged: the text stays
-            .map(|((p, s), _)| {
-                let num = |k: usize| super::decimal(p[k], s.decimals);
-                let sep = &s.sep;
-                Edit {
-                    start: s.start,
-                    end: s.end,
-                    text: format!("{}{sep}{}{sep}{}", num(0), num(1), num(2)),
-                }
+            .flat_map(|((p, s), old)| {
+                // A value unchanged keeps its text.
+                (0..3).filter(|&k| p[k] != old[k]).map(|k| Edit {
+                    start: s.numbers[k].0,
+                    end: s.numbers[k].1,
+                    text: super::decimal(p[k], s.decimals),
+                })
             })
             .collect())
     }
