@@ -954,18 +954,17 @@ fn multi_model_cif_output(sys: &System, pdb_top: &str, fitted: &[Frame]) {
     }
 }
 
-/// The f32 RMSD matrix of a real protein within its stated bound: on
-/// `adk_dims.dcd` Cα (98 frames × 214 atoms), every pair within 5e-5 Å of
-/// an f64 SVD fit of the same f32 coordinates (3.7e-5 measured; mdtraj's
-/// float32 kernel is 1.5e-4 on the same pairs).
+/// The f32 RMSD matrix of a real protein within its stated bound on each
+/// device: on `adk_dims.dcd` Cα (98 frames × 214 atoms), every pair within
+/// 5e-5 Å of an f64 SVD fit of the same f32 coordinates on the CPU (3.7e-5
+/// measured; mdtraj's float32 kernel is 1.5e-4 on the same pairs), 1e-4 Å
+/// on the GPU, whose shader sums all in f32 (6.8e-5 on lavapipe; the
+/// README once gave the CPU's bound for every device).
 #[test]
 fn the_matrix_of_a_real_protein_keeps_its_bound() {
     let Some(d) = adk() else { return };
     let (dcd, pdb) = (d.join("adk_dims.dcd"), d.join("adk_open.pdb"));
     let (dcd, pdb) = (dcd.to_str().unwrap(), pdb.to_str().unwrap());
-    let (code, out, err) = rot(&["rmsd-matrix", dcd, "--top", pdb, "--json"], "");
-    assert_eq!(code, 0, "{err}");
-    let m = json(&out);
     let ca: Vec<usize> = std::fs::read_to_string(pdb)
         .unwrap()
         .lines()
@@ -974,18 +973,32 @@ fn the_matrix_of_a_real_protein_keeps_its_bound() {
         .filter(|(_, l)| l[12..16].trim() == "CA")
         .map(|(i, _)| i)
         .collect();
-    assert_eq!((m["atoms"].as_u64(), ca.len()), (Some(214), 214));
     let sets: Vec<Vec<[f64; 3]>> = frames(dcd)
         .iter()
         .map(|f| ca.iter().map(|&i| f.positions[i].map(f64::from)).collect())
         .collect();
-    let mut worst = 0.0f64;
-    for (i, a) in sets.iter().enumerate() {
-        for (j, b) in sets.iter().enumerate().skip(i + 1) {
-            let want = kabsch(a, b, None).2;
-            let got = m["rmsd"][i][j].as_f64().unwrap();
-            worst = worst.max((got - want).abs());
+    for (device, bound) in [("cpu", 5e-5), ("gpu", 1e-4)] {
+        let args = [
+            "rmsd-matrix",
+            dcd,
+            "--top",
+            pdb,
+            "--json",
+            "--device",
+            device,
+        ];
+        let (code, out, err) = rot(&args, "");
+        assert_eq!(code, 0, "{device}: {err}");
+        let m = json(&out);
+        assert_eq!((m["atoms"].as_u64(), ca.len()), (Some(214), 214));
+        let mut worst = 0.0f64;
+        for (i, a) in sets.iter().enumerate() {
+            for (j, b) in sets.iter().enumerate().skip(i + 1) {
+                let want = kabsch(a, b, None).2;
+                let got = m["rmsd"][i][j].as_f64().unwrap();
+                worst = worst.max((got - want).abs());
+            }
         }
+        assert!(worst < bound, "{device}: {worst}");
     }
-    assert!(worst < 5e-5, "{worst}");
 }
