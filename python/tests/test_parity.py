@@ -59,6 +59,24 @@ def test_indexing_as_numpy_like_scipy(index):
     np.testing.assert_allclose(got.as_quat(), want.as_quat(), atol=TOL)
 
 
+@pytest.mark.parametrize(
+    "shape, index",
+    [((2, 3), (1, 2)), ((2, 3), (-1, 0)), ((2, 3, 4), (1, 2, 3)), ((5,), (1,)), ((2, 3), (1, None)),
+     ((2, 3), (Ellipsis, 1)), ((2, 3), (slice(None), 1))],
+)
+def test_nd_indexing_as_numpy(shape, index):
+    # scipy refuses tuple indices; numpy's on the quaternions is the
+    # reference: a tuple of ints picks one rotation (shape (), single),
+    # which was once a stack of one.
+    q = np.random.default_rng(5).normal(size=shape + (4,))
+    q /= np.linalg.norm(q, axis=-1, keepdims=True)
+    pick = np.arange(q[..., 0].size).reshape(shape)[index]
+    want = q.reshape(-1, 4)[pick]
+    for got in (R.from_quat(q)[index], rot.RigidTransform.from_rotation(R.from_quat(q))[index]):
+        assert got.shape == pick.shape and got.single == (pick.ndim == 0)
+    np.testing.assert_allclose(R.from_quat(q)[index].as_quat(canonical=False), want, atol=TOL)
+
+
 def test_setitem_from_itself_and_nd():
     q = np.random.default_rng(4).normal(size=(6, 4))
     r = R.from_quat(q)

@@ -203,12 +203,17 @@ pub fn indices(
     let all = np
         .call_method1("arange", (shape.iter().product::<usize>(),))?
         .call_method1("reshape", (PyTuple::new(py, shape)?,))?;
-    let sel = all.get_item(index)?;
-    let sel: PyReadonlyArrayDyn<'_, i64> = np
-        .call_method1("ascontiguousarray", (sel, "int64"))?
+    // The selection's shape as numpy gives it: () for a tuple of ints
+    // (one element), which `ascontiguousarray` alone would make (1,).
+    let sel = np.call_method1("asarray", (all.get_item(index)?, "int64"))?;
+    let shape: Vec<usize> = sel.getattr("shape")?.extract()?;
+    let flat: PyReadonlyArrayDyn<'_, i64> = np
+        .call_method1("ascontiguousarray", (sel.call_method0("ravel")?,))?
         .extract()?;
-    let shape = sel.shape().to_vec();
-    Ok((sel.as_slice()?.iter().map(|&i| i as usize).collect(), shape))
+    Ok((
+        flat.as_slice()?.iter().map(|&i| i as usize).collect(),
+        shape,
+    ))
 }
 
 /// Joins stacks (elements, shape) along the first axis, a single element
