@@ -311,6 +311,22 @@ def test_bulk_device_is_keyword_only_and_checked(rng):
     assert rot.superpose(frames[0], frames[1], device="cpu")[2] == rot.superpose(frames[0], frames[1])[2]
 
 
+def test_gpu_refusals_speak_python(rng):
+    # float64 frames and weights run on the CPU only: device="gpu" is a
+    # ValueError naming Python's argument (it was a RuntimeError telling
+    # the caller to "choose DeviceChoice::Cpu", a Rust name).
+    f32 = _trajectory(rng, frames=4, atoms=50)
+    for call in (
+        lambda: rot.rmsd(f32.astype(np.float64), device="gpu"),
+        lambda: rot.align(f32.astype(np.float64), device="gpu"),
+        lambda: rot.rmsd_matrix(f32.astype(np.float64), device="gpu"),
+        lambda: rot.rmsd(f32, 0, np.ones(50), device="gpu"),
+    ):
+        with pytest.raises(ValueError, match='use device="cpu" or "auto"') as e:
+            call()
+        assert "DeviceChoice" not in str(e.value)
+
+
 @pytest.mark.parametrize("dtype", [np.float32, np.float64])
 def test_bad_frames_are_named(rng, dtype):
     frames = _trajectory(rng, frames=5, atoms=60, dtype=dtype)

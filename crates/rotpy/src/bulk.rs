@@ -332,6 +332,10 @@ fn gpu_error(e: rotgpu::GpuError) -> PyErr {
         G::NonFinite { .. } | G::Superpose(_) | G::LengthMismatch { .. } | G::NotRigid { .. } => {
             PyValueError::new_err(e.to_string())
         }
+        // The Rust message names `DeviceChoice`; Python's argument is `device`.
+        G::GpuUnsupported { job } => PyValueError::new_err(format!(
+            "{job} runs on the CPU only: use device=\"cpu\" or \"auto\""
+        )),
         _ => PyRuntimeError::new_err(e.to_string()),
     }
 }
