@@ -140,3 +140,49 @@ def test_transform_out_overlap_and_readonly_are_value_errors():
         rot.transform(p, r, out=_readonly((100, 3)))
     with pytest.raises(ValueError):
         rot.transform(p.astype(np.float32), r, out=_readonly((100, 3), np.float32))
+
+
+_TOO_LARGE = r'''
+import resource, sys, numpy as np
+resource.setrlimit(resource.RLIMIT_AS, (6 << 30, 6 << 30))
+import rot
+a = rot.Rotation.random(100000, rng=1)
+t = rot.RigidTransform.identity(100000)
+frames = np.random.default_rng(0).normal(size=(40000, 3, 3)).astype(np.float32)
+calls = [
+    lambda: rot.Rotation.random(10**12),
+    lambda: rot.Rotation.random(shape=(100000, 100000)),
+    lambda: rot.Rotation.identity(10**12),
+    lambda: a[:, None] * a,
+    lambda: a.apply(np.ones((100000, 1, 3))),
+    lambda: a[:, None].approx_equal(a),
+    lambda: rot.Rotation.from_davenport(
+        np.broadcast_to(np.eye(3), (100000, 1, 3, 3)), "e", np.zeros((100000, 3))),
+    lambda: t[:, None] * t,
+    lambda: rot.rmsd_matrix(frames),
+]
+for k, call in enumerate(calls):
+    try:
+        call()
+        print(k, "no error")
+    except MemoryError:
+        print(k, "MemoryError")
+# Jobs that fit still run under the same limit.
+assert (a[:100, None] * a[:100]).shape == (100, 100)
+assert rot.rmsd_matrix(frames[:50]).shape == (50, 50)
+print("ok")
+'''
+
+
+def test_a_job_too_large_for_the_host_is_a_memory_error():
+    # Each was once an abort of the whole process (SIGABRT, "memory
+    # allocation of N bytes failed"): the rmsd matrix after all its work.
+    import subprocess
+    import sys
+
+    run = subprocess.run([sys.executable, "-c", _TOO_LARGE], capture_output=True, text=True, timeout=300)
+    assert run.returncode == 0, run.stderr[-2000:]
+    lines = run.stdout.split("\n")
+    assert lines[-2] == "ok", run.stdout
+    assert all(line.endswith("MemoryError") for line in lines[:-2]), run.stdout
+    assert len(lines) == 11, run.stdout

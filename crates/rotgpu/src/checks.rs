@@ -58,11 +58,27 @@ pub(crate) fn ensemble_len(points: usize, transforms: usize) -> Result<usize, Gp
 /// # Ok::<(), GpuError>(())
 /// ```
 pub fn try_alloc_points(len: usize) -> Result<Vec<[f32; 3]>, GpuError> {
-    let bytes = checked_bytes("result points (bytes)", &[len], POINT_BYTES)?;
+    try_alloc("result points (bytes)", &[len], [0.0; 3])
+}
+
+/// The product of `factors` copies of `fill`, the size checked
+/// ([`checked_bytes`]) and the memory reserved before anything is
+/// written: a result too large for the host is [`GpuError::TooLarge`] or
+/// [`GpuError::OutOfHostMemory`], never an abort of the process. The one
+/// way the crate allocates a result sized by its caller.
+pub(crate) fn try_alloc<T: Clone>(
+    what: &'static str,
+    factors: &[usize],
+    fill: T,
+) -> Result<Vec<T>, GpuError> {
+    let size = core::mem::size_of::<T>().max(1);
+    let bytes = checked_bytes(what, factors, size as u64)?;
+    // Below isize::MAX bytes (checked): the count fits a usize.
+    let len = usize::try_from(bytes / size as u64).unwrap_or(usize::MAX);
     let mut v = Vec::new();
     v.try_reserve_exact(len)
         .map_err(|_| GpuError::OutOfHostMemory { bytes })?;
-    v.resize(len, [0.0; 3]);
+    v.resize(len, fill);
     Ok(v)
 }
 

@@ -836,9 +836,14 @@ impl Rotator {
                 (options.progress())(f * f.saturating_sub(1) / 2);
                 Ok(m)
             }
-            // The kernel tests each frame as it reads it.
-            None => kernels::rmsd_matrix(frames, atoms, &w, options.progress())
-                .ok_or_else(|| non_finite(frames, atoms)),
+            // The F × F result reserved before any work (a matrix too
+            // large for the host is refused at once); the kernel tests
+            // each frame as it reads it.
+            None => {
+                let values = crate::checks::try_alloc("RMSD matrix entries (bytes)", &[f, f], 0.0)?;
+                kernels::rmsd_matrix(frames, atoms, &w, options.progress(), values)
+                    .ok_or_else(|| non_finite(frames, atoms))
+            }
         }
     }
 

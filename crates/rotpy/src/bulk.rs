@@ -11,7 +11,7 @@ use numpy::{
     Element, PyArrayDescrMethods, PyArrayDyn, PyArrayMethods, PyReadonlyArrayDyn, PyUntypedArray,
     PyUntypedArrayMethods,
 };
-use pyo3::exceptions::{PyRuntimeError, PyTypeError, PyValueError};
+use pyo3::exceptions::{PyMemoryError, PyRuntimeError, PyTypeError, PyValueError};
 use pyo3::prelude::*;
 use pyo3::types::PyTuple;
 use rayon::prelude::*;
@@ -333,6 +333,8 @@ fn gpu_error(e: rotgpu::GpuError) -> PyErr {
             PyValueError::new_err(e.to_string())
         }
         // The Rust message names `DeviceChoice`; Python's argument is `device`.
+        // A result too large for the host: numpy's error for the same.
+        G::OutOfHostMemory { .. } | G::TooLarge { .. } => PyMemoryError::new_err(e.to_string()),
         G::GpuUnsupported { job } => PyValueError::new_err(format!(
             "{job} runs on the CPU only: use device=\"cpu\" or \"auto\""
         )),
@@ -626,7 +628,8 @@ pub fn rmsd_matrix<'py>(
         let m = crate::fork::detach(py, || rot.rmsd_matrix_with(pts, n, &options))
             .map_err(gpu_error)?;
         let f = m.frames();
-        Ok(numpy::PyArray1::from_slice(py, m.as_slice()).reshape([f, f])?.into_any())
+        // The values handed to numpy as they are (no copy of the F² entries).
+        Ok(numpy::PyArray1::from_vec(py, m.into_values()).reshape([f, f])?.into_any())
     })
 }
 

@@ -9,7 +9,7 @@ use crate::shape::{broadcast_or_err, dims, matrix_stack, shape_arg, stack, Pick}
 use core::f64::consts::{PI, TAU};
 use numpy::ndarray::IxDyn;
 use numpy::{PyArrayMethods, PyReadonlyArrayDyn, PyUntypedArrayMethods};
-use pyo3::exceptions::{PyMemoryError, PyTypeError, PyValueError};
+use pyo3::exceptions::{PyTypeError, PyValueError};
 use pyo3::prelude::*;
 use pyo3::types::PyTuple;
 use rand::SeedableRng;
@@ -478,13 +478,12 @@ impl Rotation {
             None => np.getattr("random")?.call_method0("default_rng")?,
         };
         let shape = num_or_shape(num, shape)?;
-        let n: usize = shape.iter().product();
         // Two uniforms (53 random bits each, `random` of a Generator or a
         // RandomState) make the seed.
         let u: [f64; 2] = gen.call_method1("random", (2,))?.extract()?;
         let bits = |x: f64| (x * (1u64 << 53) as f64) as u64;
         let seed = (bits(u[0]) << 11) ^ bits(u[1]);
-        let mut q = vec![Quaternion::IDENTITY; n];
+        let mut q = crate::shape::filled(&shape, Quaternion::IDENTITY, "rotations")?;
         array::for_blocks(py, &mut q, RANDOM_BLOCK, |k, block| {
             let stream = rand::rngs::Xoshiro256PlusPlus::seed_from_u64(seed ^ k as u64);
             let mut src = rotcore::RandSource(stream);
@@ -759,11 +758,7 @@ impl Rotation {
     #[pyo3(signature = (num = None, *, shape = None))]
     pub(crate) fn identity(num: Option<i64>, shape: Option<&Bound<'_, PyAny>>) -> PyResult<Self> {
         let shape = num_or_shape(num, shape)?;
-        let n = shape.iter().product();
-        let mut q = Vec::new();
-        q.try_reserve_exact(n)
-            .map_err(|e| PyMemoryError::new_err(format!("{n} rotations: {e}")))?;
-        q.resize(n, Quaternion::IDENTITY);
+        let q = crate::shape::filled(&shape, Quaternion::IDENTITY, "rotations")?;
         Ok(Self::with_shape(q, shape))
     }
 

@@ -8,7 +8,7 @@
 use crate::array::{f64_array, shape_text, to_rows};
 use numpy::PyReadonlyArrayDyn;
 use numpy::PyUntypedArrayMethods;
-use pyo3::exceptions::{PyIndexError, PyValueError};
+use pyo3::exceptions::{PyIndexError, PyMemoryError, PyValueError};
 use pyo3::prelude::*;
 use pyo3::types::{PySlice, PyTuple};
 
@@ -81,15 +81,62 @@ pub fn broadcast_shapes(a: &[usize], b: &[usize]) -> Option<Vec<usize>> {
         .collect()
 }
 
-/// Broadcast of two shapes, or scipy's ValueError naming them.
+/// Broadcast of two shapes, or scipy's ValueError naming them; a
+/// broadcast whose buffers the host cannot hold is a `MemoryError` here,
+/// before any of them is made ([`reserve`]).
 pub fn broadcast_or_err(a: &[usize], b: &[usize], what: &str) -> PyResult<Vec<usize>> {
-    broadcast_shapes(a, b).ok_or_else(|| {
+    let out = broadcast_shapes(a, b).ok_or_else(|| {
         PyValueError::new_err(format!(
             "Cannot broadcast {} {what} to {}.",
             shape_text(a),
             shape_text(b)
         ))
-    })
+    })?;
+    reserve(&out, BROADCAST_BYTES, what)?;
+    Ok(out)
+}
+
+/// What a broadcast job holds an output element at most: the two inputs'
+/// index maps ([`Pick`]), the list of output indices and the element
+/// itself (a rigid transform, 56 bytes).
+const BROADCAST_BYTES: usize = 8 + 8 + 8 + 56;
+
+/// `MemoryError` unless `bytes` for each element of `shape` can be
+/// reserved: the count and the size are checked, and that much memory is
+/// asked of the allocator and given back, so that a job too large for the
+/// host is refused as numpy refuses one, instead of the process aborting
+/// at its first allocation. (What the operating system lends lazily is not
+/// known here; numpy is alike.)
+pub fn reserve(shape: &[usize], bytes: usize, what: &str) -> PyResult<usize> {
+    let too_big = || {
+        PyMemoryError::new_err(format!(
+            "cannot allocate {} {what}: {bytes} bytes each",
+            shape_text(shape)
+        ))
+    };
+    let n = shape
+        .iter()
+        .try_fold(1usize, |n, &d| n.checked_mul(d))
+        .ok_or_else(too_big)?;
+    let total = n.checked_mul(bytes).ok_or_else(too_big)?;
+    if total > 1 << 28 {
+        // Only large jobs are probed (256 MiB and up).
+        Vec::<u8>::new()
+            .try_reserve_exact(total)
+            .map_err(|_| too_big())?;
+    }
+    Ok(n)
+}
+
+/// `n` copies of `fill` for the elements of `shape`, the memory reserved
+/// first: `MemoryError`, not an abort, when the host cannot hold them.
+pub fn filled<T: Clone>(shape: &[usize], fill: T, what: &str) -> PyResult<Vec<T>> {
+    let n = reserve(shape, core::mem::size_of::<T>(), what)?;
+    let mut v = Vec::new();
+    v.try_reserve_exact(n)
+        .map_err(|e| PyMemoryError::new_err(format!("{} {what}: {e}", shape_text(shape))))?;
+    v.resize(n, fill);
+    Ok(v)
 }
 
 /// Where element `i` of a broadcast output comes from in one input.

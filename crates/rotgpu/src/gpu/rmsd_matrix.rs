@@ -22,7 +22,7 @@
 
 use super::buffers::{bind_buffers, binding_bytes, buffer, buffer_init};
 use super::GpuContext;
-use crate::checks::checked_bytes;
+use crate::checks::{checked_bytes, try_alloc};
 use crate::superpose::{check_frames, score_pair, CentredSet, RmsdMatrix, Weights};
 use crate::GpuError;
 use rayon::prelude::*;
@@ -53,7 +53,7 @@ impl GpuContext {
             .par_chunks(atoms)
             .map(|fr| CentredSet::centre(fr, &w))
             .collect();
-        let mut values = vec![0.0f64; checked_bytes("matrix entries", &[f, f], 1)? as usize];
+        let mut values = try_alloc("RMSD matrix entries (bytes)", &[f, f], 0.0f64)?;
         if f < 2 {
             return Ok(RmsdMatrix::from_upper(f, values));
         }

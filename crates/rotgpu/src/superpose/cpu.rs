@@ -876,7 +876,8 @@ fn row_correlations(
 /// under [`gram_rounding`] does not let it stand. `progress(k)` as each
 /// row of k pairs is done. `None` if a frame is not finite (its centroid
 /// tells, [`finite_frame`]: the frames are read no more than the job
-/// reads them).
+/// reads them). `values` is the F × F result, reserved by the caller
+/// (zeros), so that a matrix too large for the host fails before the work.
 ///
 /// **Accuracy.** Each element of M (and G) is within 16 ε32 Σ|x̃||ỹ| of
 /// the exact sums of the stored f32 values (the rounding model), so a
@@ -890,7 +891,9 @@ pub(crate) fn rmsd_matrix<T: Element>(
     atoms: usize,
     w: &Weights,
     progress: Progress<'_>,
+    mut values: Vec<f64>,
 ) -> Option<RmsdMatrix> {
+    debug_assert_eq!(values.len(), (frames.len() / atoms).pow(2));
     let f = frames.len() / atoms;
     let xt;
     let (x, inner) = match T::as_f32(frames).filter(|_| gram::Panels::available()) {
@@ -944,7 +947,6 @@ pub(crate) fn rmsd_matrix<T: Element>(
             first.into_iter().chain(second.into_iter().flatten())
         })
         .collect();
-    let mut values = vec![0.0; f * f];
     for (i, r) in rows {
         values[i * f + i + 1..(i + 1) * f].copy_from_slice(&r);
     }

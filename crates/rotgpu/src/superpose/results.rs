@@ -60,6 +60,11 @@ impl RmsdMatrix {
     pub fn as_slice(&self) -> &[f64] {
         &self.values
     }
+    /// All F² values, row-major, taken out (no copy).
+    #[must_use]
+    pub fn into_values(self) -> Vec<f64> {
+        self.values
+    }
     /// The largest value (0 for fewer than two frames).
     #[must_use]
     pub fn max(&self) -> f64 {
