@@ -245,3 +245,22 @@ def test_goniometer_factorize_takes_a_scipy_rotation():
     s = SR.from_euler("zyz", [0.3, 0.4, 0.5])
     axes = np.eye(3)[[2, 1, 2]]
     np.testing.assert_array_equal(rot.goniometer.factorize(s, axes), rot.goniometer.factorize(R.from_scipy(s), axes))
+
+
+def test_scipy_on_the_left_composes_like_rot_on_the_left():
+    # scipy's __mul__ declines rot's objects; rot's __rmul__ composes
+    # (it was a TypeError, while rot * scipy worked).
+    from scipy.spatial.transform import RigidTransform as ST
+
+    rng = np.random.default_rng(6)
+    a, b = SR.from_quat(rng.normal(size=(3, 4))), R.from_quat(rng.normal(size=(1, 4)))
+    got = a * b
+    assert isinstance(got, R) and got.shape == (3,)
+    np.testing.assert_allclose(got.as_matrix(), (a * SR.from_quat(b.as_quat())).as_matrix(), atol=TOL)
+    ta = ST.from_components(rng.normal(size=3), SR.from_quat(rng.normal(size=4)))
+    tb = rot.RigidTransform.from_components(rng.normal(size=3), R.from_quat(rng.normal(size=4)))
+    got = ta * tb
+    assert isinstance(got, rot.RigidTransform)
+    np.testing.assert_allclose(got.as_matrix(), (ta * ST.from_matrix(tb.as_matrix())).as_matrix(), atol=1e-12)
+    with pytest.raises(TypeError):
+        "x" * b

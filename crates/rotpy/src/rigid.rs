@@ -58,6 +58,15 @@ impl RigidTransform {
 
     /// A rot or scipy `RigidTransform` (anything with `as_matrix` and
     /// `single`, read through its 4×4 matrices).
+    /// ``self * o``: ``o`` first, then ``self`` (broadcast).
+    fn then_after(&self, o: &Self) -> PyResult<Self> {
+        let shape = broadcast_or_err(&self.shape, &o.shape, "transforms")?;
+        let (pa, pb) = (Pick::new(&self.shape, &shape), Pick::new(&o.shape, &shape));
+        let idx: Vec<usize> = (0..shape.iter().product()).collect();
+        let t = map(&idx, |&i| self.t[pa.at(i)].after(&o.t[pb.at(i)]));
+        Ok(Self::with_shape(t, shape))
+    }
+
     fn coerce(obj: &Bound<'_, PyAny>) -> PyResult<Self> {
         if let Ok(r) = obj.extract::<PyRef<'_, Self>>() {
             return Ok(r.clone());
@@ -339,14 +348,17 @@ impl RigidTransform {
         let Ok(o) = Self::coerce(other) else {
             return Ok(py.NotImplemented());
         };
-        let shape = broadcast_or_err(&self.shape, &o.shape, "transforms")?;
-        let (pa, pb) = (Pick::new(&self.shape, &shape), Pick::new(&o.shape, &shape));
-        let idx: Vec<usize> = (0..shape.iter().product()).collect();
-        let t = map(&idx, |&i| self.t[pa.at(i)].after(&o.t[pb.at(i)]));
-        Ok(Self::with_shape(t, shape)
-            .into_pyobject(py)?
-            .into_any()
-            .unbind())
+        Ok(self.then_after(&o)?.into_pyobject(py)?.into_any().unbind())
+    }
+
+    /// ``other * self`` with a scipy RigidTransform on the left (scipy's
+    /// ``__mul__`` declines rot's): ``self`` first, then ``other``.
+    fn __rmul__(&self, other: &Bound<'_, PyAny>) -> PyResult<Py<PyAny>> {
+        let py = other.py();
+        let Ok(o) = Self::coerce(other) else {
+            return Ok(py.NotImplemented());
+        };
+        Ok(o.then_after(self)?.into_pyobject(py)?.into_any().unbind())
     }
 
     /// ``tf ** n``: ``n`` times along the screw motion (``-1`` the inverse).

@@ -980,6 +980,18 @@ impl Rotation {
         Ok(r.into_pyobject(py)?.into_any().unbind())
     }
 
+    /// ``other * self`` with a scipy Rotation on the left (scipy's
+    /// ``__mul__`` declines rot's): ``self`` first, then ``other``, as a
+    /// rot Rotation, as ``self * other`` is.
+    fn __rmul__(&self, other: &Bound<'_, PyAny>) -> PyResult<Py<PyAny>> {
+        let py = other.py();
+        let Ok(o) = Self::coerce(other) else {
+            return Ok(py.NotImplemented());
+        };
+        let r = py.detach(|| o.zip_with(self, |a, b| a.after(b)))?;
+        Ok(r.into_pyobject(py)?.into_any().unbind())
+    }
+
     /// ``r ** n``: the rotation through n times the angle about the same axis
     /// (``n`` a float; ``n = -1`` is ``inv``, ``0`` the identity).
     fn __pow__(&self, n: &Bound<'_, PyAny>, modulus: &Bound<'_, PyAny>) -> PyResult<Self> {

@@ -8,7 +8,6 @@ right-handed axes, column vectors ``v' = R v``; quaternions **scalar last**
 """
 
 import os
-from typing import Any, Iterable, Literal, Optional, Sequence, Tuple, Union, overload
 from typing import Any, Iterable, Iterator, Literal, Optional, Sequence, Tuple, Union, overload
 
 import numpy as np
@@ -186,6 +185,8 @@ class Rotation:
         mean is a ``ValueError``."""
     def __mul__(self, other: "Rotation") -> "Rotation":
         """``p * q``: ``q`` first, then ``p``; stacks broadcast."""
+    def __rmul__(self, other: Any) -> "Rotation":
+        """``scipy_p * q``: ``q`` first, then scipy's ``p``, as a rot Rotation."""
     def __pow__(self, n: float, modulus: None = None) -> "Rotation":
         """``n`` times the angle about the same axis (shortest arc)."""
     def __bool__(self) -> bool:
@@ -252,6 +253,8 @@ class RigidTransform:
         """Chordal mean of the rotations, mean of the translations."""
     def __mul__(self, other: "RigidTransform") -> "RigidTransform":
         """``a * b``: ``b`` first."""
+    def __rmul__(self, other: Any) -> "RigidTransform":
+        """``scipy_a * b``: ``b`` first, then scipy's ``a``, as a rot RigidTransform."""
     def __pow__(self, n: float, modulus: None = None) -> "RigidTransform":
         """``n`` times along the screw motion."""
     def __bool__(self) -> bool:
