@@ -264,3 +264,23 @@ def test_scipy_on_the_left_composes_like_rot_on_the_left():
     np.testing.assert_allclose(got.as_matrix(), (ta * ST.from_matrix(tb.as_matrix())).as_matrix(), atol=1e-12)
     with pytest.raises(TypeError):
         "x" * b
+
+
+def test_complex_input_is_refused_like_scipy():
+    # numpy's cast dropped the imaginary part with only a ComplexWarning.
+    q = np.array([0, 0, 0.6 + 0.5j, 0.8])
+    with pytest.raises(ValueError):
+        SR.from_quat(q)
+    calls = [
+        lambda: R.from_quat(q),
+        lambda: R.from_rotvec(np.ones(3, complex)),
+        lambda: R.from_matrix(np.eye(3, dtype=complex)),
+        lambda: R.identity().apply(np.ones(3, complex)),
+        lambda: rot.rmsd(np.ones((2, 5, 3), complex)),
+        lambda: rot.transform(np.ones((4, 3), complex), R.identity()),
+    ]
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        for call in calls:
+            with pytest.raises(ValueError, match="complex"):
+                call()

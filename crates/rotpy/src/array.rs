@@ -15,12 +15,28 @@ const PAR_MIN: usize = 1 << 13;
 
 /// `obj` as a C-contiguous float64 array (a copy only when it is not one).
 pub fn f64_array<'py>(obj: &Bound<'py, PyAny>) -> PyResult<PyReadonlyArrayDyn<'py, f64>> {
-    let py = obj.py();
-    let np = py.import("numpy")?;
-    // C-contiguous and aligned (buffers unpickled by Dask may not be);
-    // `require` keeps scalars 0-d, unlike `ascontiguousarray`.
-    let a = np.getattr("require")?.call1((obj, "float64", "CA"))?;
-    a.extract()
+    require_real(obj, "float64")?.extract()
+}
+
+/// `obj` as a C-contiguous, aligned array of `dtype` (buffers unpickled by
+/// Dask may not be; `numpy.require` keeps scalars 0-d, unlike
+/// `ascontiguousarray`): the one conversion of the package's numeric
+/// input. Complex values are a `ValueError`, as in scipy (numpy's cast
+/// would drop their imaginary parts with only a warning).
+pub fn require_real<'py>(
+    obj: &Bound<'py, PyAny>,
+    dtype: impl IntoPyObject<'py>,
+) -> PyResult<Bound<'py, PyAny>> {
+    let np = obj.py().import("numpy")?;
+    let a = np.getattr("asarray")?.call1((obj,))?;
+    let kind: String = a.getattr("dtype")?.getattr("kind")?.extract()?;
+    if kind == "c" {
+        return Err(PyValueError::new_err(format!(
+            "expected real numbers, got complex values ({})",
+            a.getattr("dtype")?
+        )));
+    }
+    np.getattr("require")?.call1((a, dtype, "CA"))
 }
 
 /// The rows of a `(K,)` (single) or `(N, K)` (stack) input, with scipy's

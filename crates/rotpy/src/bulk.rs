@@ -91,11 +91,7 @@ fn coords<'py>(points: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyUntypedArray
         Ok(a) if a.dtype().kind() == b'f' && a.dtype().itemsize() == 4 => "float32",
         _ => "float64",
     };
-    let np = py.import("numpy")?;
-    Ok(np
-        .getattr("require")?
-        .call1((points, dtype, "CA"))?
-        .cast_into::<PyUntypedArray>()?)
+    Ok(crate::array::require_real(points, dtype)?.cast_into::<PyUntypedArray>()?)
 }
 
 /// Whether `a` can be read in place: C-contiguous and aligned (a buffer
@@ -350,12 +346,8 @@ fn typed<'py, T: Element>(obj: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyArra
             return Ok(a.clone());
         }
     }
-    let np = obj.py().import("numpy")?;
     let dtype = numpy::dtype::<T>(obj.py());
-    Ok(np
-        .getattr("require")?
-        .call1((obj, dtype, "CA"))?
-        .cast_into::<PyArrayDyn<T>>()?)
+    Ok(crate::array::require_real(obj, dtype)?.cast_into::<PyArrayDyn<T>>()?)
 }
 
 /// `(F, N)` of `(F, N, 3)` frames.

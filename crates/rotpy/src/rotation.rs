@@ -849,11 +849,13 @@ impl Rotation {
         vectors: &Bound<'py, PyAny>,
         inverse: bool,
     ) -> PyResult<Bound<'py, PyAny>> {
+        // scipy's message for a wrong shape; a conversion error as it is.
+        let a = array::f64_array(vectors)?;
         let (v, vshape) = stack::<3>(vectors, "vectors").map_err(|_| {
-            let shape = array::f64_array(vectors)
-                .map(|a| shape_text(a.shape()))
-                .unwrap_or_default();
-            PyValueError::new_err(format!("Expected input of shape (..., 3), got {shape}."))
+            PyValueError::new_err(format!(
+                "Expected input of shape (..., 3), got {}.",
+                shape_text(a.shape())
+            ))
         })?;
         let v = &*v;
         let shape = broadcast_or_err(&self.shape, &vshape, "rotations")?;

@@ -97,8 +97,7 @@ fn read(
 
 /// `frames` as a C-contiguous float32 (F, N, 3) array.
 fn frames_array<'py>(frames: &Bound<'py, PyAny>) -> PyResult<PyReadonlyArray3<'py, f32>> {
-    let np = frames.py().import("numpy")?;
-    let a = np.getattr("require")?.call1((frames, "float32", "CA"))?;
+    let a = crate::array::require_real(frames, "float32")?;
     let shape: Vec<usize> = a.getattr("shape")?.extract()?;
     match shape.as_slice() {
         [_, _, 3] => a.extract(),
