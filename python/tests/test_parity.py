@@ -284,3 +284,17 @@ def test_complex_input_is_refused_like_scipy():
         for call in calls:
             with pytest.raises(ValueError, match="complex"):
                 call()
+
+
+def test_single_results_have_scipys_types():
+    # A single rotation's magnitude is numpy's scalar and its reduce
+    # indices are arrays of shape (1,), as scipy returns them (they were a
+    # Python float and a numpy integer).
+    q = [0.1, 0.2, 0.3, 0.9]
+    r, s = R.from_quat(q), SR.from_quat(q)
+    assert type(r.magnitude()) is type(s.magnitude())
+    for sides in ((R.create_group("O"),), (R.create_group("O"), R.create_group("T"))):
+        got = r.reduce(*sides, return_indices=True)
+        want = s.reduce(*(SR.from_quat(g.as_quat()) for g in sides), return_indices=True)
+        for a, b in zip(got[1:], want[1:]):
+            assert type(a) is type(b) and np.shape(a) == np.shape(b)

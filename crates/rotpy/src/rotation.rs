@@ -185,7 +185,8 @@ impl Rotation {
     ) -> PyResult<Bound<'py, PyAny>> {
         let a = self.per_rotation(py, &[], |q| [f(q)])?;
         if self.is_single() {
-            a.call_method0("item")
+            // numpy's scalar (np.float64), as scipy returns: `a[()]`.
+            a.get_item(pyo3::types::PyTuple::empty(py))
         } else {
             Ok(a)
         }
@@ -953,13 +954,9 @@ impl Rotation {
             if !present {
                 return Ok(py.None().into_bound(py));
             }
+            // Shape (1,) for a single rotation too, as scipy returns.
             let v: Vec<i64> = red.iter().map(|x| k(x) as i64).collect();
-            let a = numpy::PyArray1::from_vec(py, v).into_any();
-            if self.is_single() {
-                a.get_item(0)
-            } else {
-                Ok(a)
-            }
+            Ok(numpy::PyArray1::from_vec(py, v).into_any())
         };
         let li = idx(l.is_some(), |x| x.1)?;
         let ri = idx(r.is_some(), |x| x.2)?;

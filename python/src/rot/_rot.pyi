@@ -110,7 +110,8 @@ class Rotation:
         (the n-fold axis ``axis``)."""
     def reduce(self, left: Any = None, right: Any = None, return_indices: bool = False) -> Any:
         """The smallest-angle ``l * p * r`` over the groups ``left`` and
-        ``right``; with ``return_indices`` also the indices (None for a
+        ``right``; with ``return_indices`` also the indices (arrays, of
+        shape ``(1,)`` for a single rotation, as scipy's; None for a
         missing side)."""
 
     # ---- constructors scipy lacks ------------------------------------------
@@ -177,7 +178,7 @@ class Rotation:
     def inv(self) -> "Rotation":
         """The inverse rotation(s)."""
     def magnitude(self) -> Any:
-        """Rotation angle(s) in [0, π]: a float or ``(N,)``."""
+        """Rotation angle(s) in [0, π]: an ``np.float64`` or ``(N,)``."""
     def approx_equal(self, other: "Rotation", atol: Optional[float] = None, degrees: bool = False) -> Any:
         """Same rotation within ``atol`` (default 1e-8 rad)."""
     def mean(self, weights: Optional[ArrayLike] = None, axis: Union[int, Tuple[int, ...], None] = None) -> "Rotation":
