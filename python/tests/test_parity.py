@@ -298,3 +298,14 @@ def test_single_results_have_scipys_types():
         want = s.reduce(*(SR.from_quat(g.as_quat()) for g in sides), return_indices=True)
         for a, b in zip(got[1:], want[1:]):
             assert type(a) is type(b) and np.shape(a) == np.shape(b)
+
+
+def test_scipys_refusals_of_ambiguous_arguments():
+    # Both seeds, or weights not 1-D, were accepted silently.
+    for M in (SR, R):
+        with pytest.raises(TypeError):
+            M.random(2, rng=1, random_state=1)
+        with pytest.raises(ValueError, match="1 dimensional"):
+            M.align_vectors(np.eye(3), np.eye(3), weights=np.ones((3, 1)))
+    assert R.random(2, random_state=1).approx_equal(R.random(2, rng=1)).all()
+    assert R.random(2, rng=None, random_state=3).approx_equal(R.random(2, rng=3)).all()

@@ -470,6 +470,13 @@ impl Rotation {
         random_state: Option<&Bound<'_, PyAny>>,
     ) -> PyResult<Self> {
         let np = py.import("numpy")?;
+        if rng.is_some_and(|g| !g.is_none()) && random_state.is_some_and(|g| !g.is_none()) {
+            // scipy's refusal: one seed, not two that may disagree.
+            return Err(PyTypeError::new_err(
+                "random() got both `rng` and `random_state` (scipy's old name for it); \
+                 specify one",
+            ));
+        }
         let src = rng.or(random_state).filter(|g| !g.is_none());
         let gen = match src {
             Some(g) if g.hasattr("random")? && !g.is_instance_of::<pyo3::types::PyInt>() => {
@@ -560,7 +567,16 @@ impl Rotation {
             )));
         }
         let w: Vec<f64> = match weights {
-            Some(w) => array::f64_array(w)?.as_slice()?.to_vec(),
+            Some(w) => {
+                let w = array::f64_array(w)?;
+                if w.shape().len() != 1 {
+                    return Err(PyValueError::new_err(format!(
+                        "Expected `weights` to be 1 dimensional, got shape {}.",
+                        shape_text(w.shape())
+                    )));
+                }
+                w.as_slice()?.to_vec()
+            }
             None => vec![1.0; a.len()],
         };
         if w.len() != a.len() {
