@@ -80,6 +80,9 @@ def test_create_group_matches_scipy(group, axis):
     # The same set of rotations (up to order and the sign of q).
     d = np.abs(g.as_quat() @ ref.as_quat().T)
     assert (d.max(axis=1) > 1 - 1e-12).all() and (d.max(axis=0) > 1 - 1e-12).all()
+    if group[0] in "CD":
+        # Cn and Dn in scipy's order too (the README's table says so).
+        assert (np.diag(d) > 1 - 1e-12).all()
     with pytest.raises(ValueError):
         R.create_group("D0")
     with pytest.raises(ValueError):
