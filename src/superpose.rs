@@ -31,7 +31,8 @@ Trajectories (.xtc, .trr, .dcd, with --top TOP: a PDB, mmCIF or GRO file with th
 same atoms in the same order): frames are numbered from 0; --start, --stop
 and --step select them as Python's range (stop exclusive); --reference K is
 a frame number (default 0). Each frame is fitted on --select and every atom
-of it moved by that fit; -o writes .xtc, .trr or .dcd (box, time, step kept),
+of it moved by that fit; -o writes .xtc, .trr or .dcd (box, time, step kept;
+positions only: a TRR's velocities and forces are not carried),
 multi-model .cif (frame k as pdbx_PDB_model_num k+1) or, from a PDB
 topology, multi-model .pdb (frame k as MODEL k+1), a window of frames at a
 time. --json prints {\"reference\": K, \"atoms\": n,

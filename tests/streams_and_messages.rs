@@ -302,3 +302,68 @@ fn sigterm_while_writing_removes_the_temporary_file() {
     assert!(!out.exists(), "an output was written");
     let _ = std::fs::remove_dir_all(&d);
 }
+
+/// A file of a format rot does not read is named as such, not answered
+/// with "use --format" (which offers no PSF, DCD, ...): a PSF topology
+/// for `--top`, a trajectory given to `transform`; a structure of an
+/// unknown extension still gets the `--format` hint.
+#[test]
+fn files_rot_does_not_read_are_named_so() {
+    let d = tmpdir("unread-formats");
+    let pdb = d.join("m.pdb");
+    std::fs::write(
+        &pdb,
+        "ATOM      1  CA  ALA A   1       0.000   0.000   0.000  1.00  0.00           C\nEND\n",
+    )
+    .unwrap();
+    let psf = d.join("t.psf");
+    std::fs::write(&psf, "PSF\n").unwrap();
+    let dcd = d.join("t.dcd");
+    std::fs::write(&dcd, [0u8; 4]).unwrap();
+    let odd = d.join("m.weird");
+    std::fs::copy(&pdb, &odd).unwrap();
+    let out = d.join("out");
+    let s = |p: &std::path::Path| p.to_str().unwrap().to_owned();
+    let cases: [(Vec<String>, &str); 3] = [
+        (
+            vec![
+                "superpose".into(),
+                "--ensemble".into(),
+                s(&dcd),
+                "--top".into(),
+                s(&psf),
+            ],
+            "a topology or molecule format rot does not read",
+        ),
+        (
+            vec![
+                "transform".into(),
+                s(&dcd),
+                "-o".into(),
+                s(&out),
+                "--rotation".into(),
+                "quat:0,0,0,1".into(),
+            ],
+            "a trajectory, not a structure",
+        ),
+        (
+            vec![
+                "transform".into(),
+                s(&odd),
+                "-o".into(),
+                "-".into(),
+                "--rotation".into(),
+                "quat:0,0,0,1".into(),
+            ],
+            "use --format (pdb, cif, xyz or gro)",
+        ),
+    ];
+    for (args, want) in cases {
+        let args: Vec<&str> = args.iter().map(String::as_str).collect();
+        let (code, _, err) = rot(&args, "");
+        assert_eq!(code, 2, "{args:?}: {err}");
+        assert!(err.contains(want), "{args:?}: {err}");
+    }
+    assert!(!out.exists());
+    std::fs::remove_dir_all(&d).unwrap();
+}

@@ -625,3 +625,27 @@ fn gro_velocities_turn_with_the_positions() {
     assert_eq!(lines[3].len(), 20 + 3 * 8, "{out}");
     assert_eq!(lines[4], "   1.86206   1.86206   1.86206");
 }
+
+/// A PDB coordinate moved past its `%8.3f` field is refused naming the
+/// field's range and what the user can do; the hint once said "write
+/// mmCIF instead", which `transform` refuses (it keeps the input's format).
+#[test]
+fn a_pdb_coordinate_past_its_field_names_what_to_do() {
+    let d = tmpdir("pdb-overflow");
+    let pdb = format!("HEADER    X\n{ATOM1}\nEND\n");
+    refused(
+        &d,
+        "far.pdb",
+        &pdb,
+        &["--rotation", "quat:0,0,0,1", "--translate", "20000,0,0"],
+        Some(2),
+        "does not fit the PDB %8.3f field (-999.999 to 9999.999 Å)",
+    );
+    let args = ["--rotation", "quat:0,0,0,1", "--translate", "20000,0,0"];
+    let (_, _, err) = transform(&d, "far.pdb", &pdb, &args);
+    assert!(
+        err.contains("less far (--translate) or give it as mmCIF")
+            && !err.contains("write mmCIF instead"),
+        "{err}"
+    );
+}

@@ -240,10 +240,30 @@ pub struct Input {
 /// Status 2 when neither tells it.
 pub fn format_of(path: &Path, format: Option<Format>) -> Result<Format, Error> {
     format.or_else(|| Format::from_path(path)).ok_or_else(|| {
-        Error::input(format!(
-            "{}: cannot tell the format from the name; use --format",
-            shown(path)
-        ))
+        let ext = path
+            .file_name()
+            .and_then(|n| n.to_str())
+            .map(|n| n.to_ascii_lowercase())
+            .and_then(|n| n.rsplit_once('.').map(|(_, e)| e.to_owned()));
+        // Files rot does not read at all, said so (no --format helps).
+        let unread = match ext.as_deref() {
+            Some("psf" | "prmtop" | "parm7" | "top" | "itp" | "tpr" | "mol2" | "sdf") => {
+                Some("a topology or molecule format rot does not read")
+            }
+            Some("xtc" | "trr" | "dcd") => Some("a trajectory, not a structure"),
+            _ => None,
+        };
+        Error::input(match unread {
+            Some(what) => format!(
+                "{}: {what}; give a PDB, mmCIF, GRO or XYZ file (for --top: one with the \
+                 trajectory's atoms in its order)",
+                shown(path)
+            ),
+            None => format!(
+                "{}: cannot tell the format from the name; use --format (pdb, cif, xyz or gro)",
+                shown(path)
+            ),
+        })
     })
 }
 

@@ -365,7 +365,9 @@ impl Pdb {
                 }
                 let text = fixed(*x, 8, 3).ok_or_else(|| {
                     format!(
-                        "{}: coordinate {} does not fit the PDB %8.3f field; write mmCIF instead",
+                        "{}: coordinate {} does not fit the PDB %8.3f field (-999.999 to \
+                         9999.999 Å); the output keeps the input's format, so move the \
+                         structure less far (--translate) or give it as mmCIF",
                         self.atoms[k],
                         crate::forms::fmt_msg(*x)
                     )

@@ -327,6 +327,13 @@ fn read_header(src: &mut Source) -> Result<Layout> {
     };
     let title = read_title(src, order).map_err(bad)?;
     let n_atoms = read_natoms(src, order).map_err(bad)?;
+    if !(0..=i64::try_from(n_atoms).unwrap_or(i64::MAX)).contains(&i64::from(ic[8])) {
+        // Not a count of these atoms: a damaged header, not fixed atoms.
+        return Err(bad(format!(
+            "the fixed-atom count is {}, not between 0 and the {n_atoms} atoms",
+            ic[8]
+        )));
+    }
     if ic[8] != 0 {
         return Err(TrajError::Unsupported {
             path,

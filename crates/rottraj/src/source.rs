@@ -30,6 +30,18 @@ pub(crate) struct Source {
 impl Source {
     /// Opens `path` for reading.
     pub fn open(path: &Path) -> Result<Self> {
+        // A pipe, socket or device is refused before it is opened: opening
+        // a FIFO waits for a writer, and the readers seek (to the first
+        // header again, to the frames' offsets), which a stream cannot.
+        let kind = std::fs::metadata(path).map_err(|e| TrajError::io(path, e))?;
+        if !kind.is_file() && !kind.is_dir() {
+            return Err(TrajError::Unsupported {
+                path: path.to_path_buf(),
+                detail: "not a regular file (a pipe, socket or device): trajectories are \
+                         read with seeks; copy it to a file first"
+                    .into(),
+            });
+        }
         let file = File::open(path).map_err(|e| TrajError::io(path, e))?;
         let meta = file.metadata().map_err(|e| TrajError::io(path, e))?;
         if meta.is_dir() {

@@ -393,6 +393,24 @@ fn dcd_headers_with_fixed_atoms_or_no_cord_are_refused_with_a_message() {
         err.to_string().contains("3 of the 10 atoms are fixed"),
         "{err}"
     );
+    // A count that is not one of these atoms (negative, or more than
+    // there are) is a damaged header, not fixed atoms ("-1207959552 of
+    // the 3341 atoms are fixed" once).
+    for count in [-1_207_959_552i32, 11] {
+        let mut damaged = bytes.clone();
+        damaged[8 + 4 * 8..8 + 4 * 9].copy_from_slice(&count.to_le_bytes());
+        std::fs::write(&path, &damaged).unwrap();
+        let err = rottraj::open(&path).err().unwrap();
+        assert!(
+            matches!(err, TrajError::BadHeader { format: "DCD", .. }),
+            "{err:?}"
+        );
+        assert!(
+            err.to_string()
+                .contains(&format!("the fixed-atom count is {count}")),
+            "{err}"
+        );
+    }
     let mut junk = bytes;
     junk[4..8].copy_from_slice(b"XXXX");
     std::fs::write(&path, &junk).unwrap();
@@ -666,4 +684,30 @@ fn a_truncated_or_damaged_trr_is_an_error_naming_the_file_and_frame() {
         ),
         "{err:?}"
     );
+}
+
+/// A FIFO named like a trajectory is refused at once, naming why: opening
+/// one waited for a writer (a hang with none), and with one the readers'
+/// seeks failed as "the file is shorter than one frame header".
+#[cfg(unix)]
+#[test]
+fn a_fifo_is_refused_without_waiting() {
+    let dir = temp_dir("fifo");
+    for name in ["t.xtc", "t.trr", "t.dcd"] {
+        let path = dir.join(name);
+        let made = std::process::Command::new("mkfifo")
+            .arg(&path)
+            .status()
+            .unwrap();
+        assert!(made.success());
+        let (tx, rx) = std::sync::mpsc::channel();
+        let p = path.clone();
+        std::thread::spawn(move || tx.send(rottraj::open(&p).err()).unwrap());
+        let err = rx
+            .recv_timeout(std::time::Duration::from_secs(20))
+            .expect("opening a FIFO with no writer returned at once");
+        let err = err.expect("a FIFO is refused");
+        assert!(matches!(err, TrajError::Unsupported { .. }), "{err:?}");
+        assert!(err.to_string().contains("not a regular file"), "{err}");
+    }
 }
