@@ -335,9 +335,9 @@ fn unit_cell_checked_by_gemmi(dir: &Path, input: &str, ext: &str, check: &str, o
 /// gemmi's reading of the input and of the unit cell: every output chain
 /// is a rigid copy of an input author chain (its atoms, matched by
 /// residue and atom, superpose onto that chain's within the written
-/// decimals), and, for mmCIF output, every connection within the
-/// asymmetric unit is carried to each of the `ops` copies at the input's
-/// length.
+/// decimals), and every connection within the asymmetric unit (mmCIF
+/// `_struct_conn`, PDB LINK and SSBOND) is carried to each of the `ops`
+/// copies at the input's length.
 const RIGID_CHECK: &str = r#"
 import sys, gemmi, numpy as np
 def chains(path):
@@ -366,8 +366,6 @@ def bond(st, c):
     return (a.residue.name, a.atom.name, b.residue.name, b.atom.name), a.atom.pos.dist(b.atom.pos)
 same = [c for c in sst.connections if c.asu == gemmi.Asu.Same]
 carried = list(ost.connections)
-if not sys.argv[2].endswith(".cif"):  # PDB: LINK records are copied once
-    same = carried = []
 assert len(carried) == ops * len(same), (len(carried), len(same))
 length = {}
 for c in same:
@@ -384,7 +382,9 @@ print("ok", len(out))
 /// quinoxaline ligands are bonded to its peptide; 5I55's MPD and acetate
 /// touch it). Each label chain was once shifted into the cell on its own
 /// centroid: ligands 28–42 Å from their chain, even in the identity copy,
-/// and their covalent connections dropped. PDB input (4OZ7) alike.
+/// and their covalent connections dropped. PDB input (4OZ7) alike, whose
+/// LINK and SSBOND records were once copied only once (naming the first
+/// copies).
 #[test]
 fn each_chain_of_the_unit_cell_moves_as_one_rigid_copy() {
     if !have_gemmi() {

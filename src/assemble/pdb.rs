@@ -1,8 +1,10 @@
 //! PDB for `rot assemble`: atoms of the first model, the crystal the one
 //! PDB reader interpreted (CRYST1, REMARK 350 BIOMT, REMARK 290 SMTRY:
 //! [`crate::structure::crystal`]), CONECT; the writer copies each ATOM/HETATM (and ANISOU) record
-//! with a new serial, chain and coordinates, and each CONECT record once per
-//! operator whose copies hold its atoms, with the new serials.
+//! with a new serial, chain and coordinates, each CONECT record once per
+//! operator whose copies hold its atoms, with the new serials, and each
+//! LINK and SSBOND record once per rigid unit that holds both its chains,
+//! with their new chain IDs (as the mmCIF writer carries `_struct_conn`).
 
 use super::{write_copies, Model, Names, Placed};
 use crate::error::{Error, Result};
@@ -135,7 +137,17 @@ pub fn write(
     out: &mut dyn Write,
     bar: &indicatif::ProgressBar,
 ) -> Result<()> {
+    let mut links_written = false;
     for l in &src.header {
+        if connection_chains(l).is_some() {
+            // Every LINK/SSBOND record, carried to each copy, where the
+            // first of them stood.
+            if !links_written {
+                write_connections(src, placed, out)?;
+                links_written = true;
+            }
+            continue;
+        }
         out.write_all(l.as_bytes())?;
         out.write_all(b"\n")?;
     }
@@ -221,6 +233,78 @@ fn ter_record(buf: &mut Vec<u8>, serial: usize, chain: u8, last: &str) {
     buf.push(chain);
     buf.extend_from_slice(cols(last, 22, 27).as_bytes());
     buf.push(b'\n');
+}
+
+/// The columns of the two chain IDs of a LINK or SSBOND record (0-based),
+/// or `None` for any other record.
+fn connection_chains(line: &str) -> Option<[usize; 2]> {
+    if line.starts_with("LINK  ") {
+        Some([21, 51])
+    } else if line.starts_with("SSBOND") {
+        Some([15, 29])
+    } else {
+        None
+    }
+}
+
+/// The LINK and SSBOND records of every copy, as the mmCIF writer carries
+/// `_struct_conn`: a record between two atoms of the asymmetric unit (no
+/// symmetry operator, or the same one on both partners) is written for
+/// each rigid unit ([`Placed::by_operator`]) that holds copies of both its
+/// chains, with their new chain IDs (SSBOND serials renumbered); a record
+/// to a symmetry mate is dropped, as its partner is another copy. They
+/// were copied once, naming only the first copies.
+fn write_connections(src: &Source<'_>, placed: &Placed<'_>, out: &mut dyn Write) -> Result<()> {
+    let original = |k: usize| {
+        let first = placed.atoms(k).first().map(|&a| src.atoms[a as usize].line);
+        first
+            .and_then(|l| l.as_bytes().get(21).copied())
+            .unwrap_or(b' ')
+    };
+    let mut ssbond = 0;
+    let mut buf = Vec::new();
+    let groups = placed.by_operator();
+    // SSBOND records first, then LINK, as the format orders them.
+    for (kind, group) in ["SSBOND", "LINK  "]
+        .into_iter()
+        .flat_map(|kind| groups.iter().map(move |g| (kind, g)))
+    {
+        let chain_of = |c: u8| {
+            group.iter().find(|&&k| original(k) == c).map(|&k| {
+                placed.copies[k]
+                    .auth
+                    .as_bytes()
+                    .first()
+                    .copied()
+                    .unwrap_or(b' ')
+            })
+        };
+        for l in src.header.iter().filter(|l| l.starts_with(kind)) {
+            let Some(cols) = connection_chains(l) else {
+                continue;
+            };
+            let b = l.as_bytes();
+            let sym = |a: usize| l.get(a..a + 6).map_or("", str::trim);
+            if sym(59) != sym(66) {
+                continue; // to a symmetry mate
+            }
+            let chains = cols.map(|c| b.get(c).copied().and_then(chain_of));
+            let [Some(c1), Some(c2)] = chains else {
+                continue;
+            };
+            let mut line = b.to_vec();
+            line[cols[0]] = c1;
+            line[cols[1]] = c2;
+            if l.starts_with("SSBOND") && line.len() >= 10 {
+                ssbond += 1;
+                line[7..10].copy_from_slice(format!("{:>3}", ssbond % 1000).as_bytes());
+            }
+            buf.extend_from_slice(&line);
+            buf.push(b'\n');
+        }
+    }
+    out.write_all(&buf)?;
+    Ok(())
 }
 
 /// The CONECT records of every operator: a record is written for the
