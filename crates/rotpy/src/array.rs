@@ -3,7 +3,9 @@
 //! released.
 
 use numpy::ndarray::IxDyn;
-use numpy::{PyArrayDyn, PyArrayMethods, PyReadonlyArrayDyn, PyUntypedArrayMethods};
+use numpy::{
+    PyArrayDescrMethods, PyArrayDyn, PyArrayMethods, PyReadonlyArrayDyn, PyUntypedArrayMethods,
+};
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use pyo3::types::PyTuple;
@@ -28,12 +30,18 @@ pub fn require_real<'py>(
     dtype: impl IntoPyObject<'py>,
 ) -> PyResult<Bound<'py, PyAny>> {
     let np = obj.py().import("numpy")?;
-    let a = np.getattr("asarray")?.call1((obj,))?;
-    let kind: String = a.getattr("dtype")?.getattr("kind")?.extract()?;
-    if kind == "c" {
+    // An array is read as it is (no Python call to inspect it).
+    let a = match obj.cast::<numpy::PyUntypedArray>() {
+        Ok(a) => a.clone(),
+        Err(_) => np
+            .getattr("asarray")?
+            .call1((obj,))?
+            .cast_into::<numpy::PyUntypedArray>()?,
+    };
+    if a.dtype().kind() == b'c' {
         return Err(PyValueError::new_err(format!(
             "expected real numbers, got complex values ({})",
-            a.getattr("dtype")?
+            a.dtype()
         )));
     }
     np.getattr("require")?.call1((a, dtype, "CA"))

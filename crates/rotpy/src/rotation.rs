@@ -868,11 +868,9 @@ impl Rotation {
     ) -> PyResult<Bound<'py, PyAny>> {
         // scipy's message for a wrong shape; a conversion error as it is.
         let a = array::f64_array(vectors)?;
-        let (v, vshape) = stack::<3>(vectors, "vectors").map_err(|_| {
-            PyValueError::new_err(format!(
-                "Expected input of shape (..., 3), got {}.",
-                shape_text(a.shape())
-            ))
+        let given = shape_text(a.shape());
+        let (v, vshape) = crate::shape::stack_of::<3>(a, "vectors").map_err(|_| {
+            PyValueError::new_err(format!("Expected input of shape (..., 3), got {given}."))
         })?;
         let v = &*v;
         let shape = broadcast_or_err(&self.shape, &vshape, "rotations")?;

@@ -32,7 +32,14 @@ pub fn stack<'py, const K: usize>(
     obj: &Bound<'py, PyAny>,
     name: &str,
 ) -> PyResult<(Rows<'py, K>, Vec<usize>)> {
-    let a = f64_array(obj)?;
+    stack_of(f64_array(obj)?, name)
+}
+
+/// [`stack`] of an array already converted.
+pub fn stack_of<'py, const K: usize>(
+    a: PyReadonlyArrayDyn<'py, f64>,
+    name: &str,
+) -> PyResult<(Rows<'py, K>, Vec<usize>)> {
     let shape = a.shape().to_vec();
     match shape.split_last() {
         Some((&k, head)) if k == K => {
