@@ -498,3 +498,69 @@ fn weighted_or_f64_jobs_are_routed_once() {
         assert!((g - c).abs() < 1e-4, "{g} vs {c}");
     }
 }
+
+/// f32 frames at scales where f32 products overflow (1e19, 1e20 Å) or
+/// underflow (1e-25, 1e-35 Å): every job, on both devices, within 1e-6
+/// (relative) of rotcore's f64 fit of the same values. Overflowed sums
+/// were once rescored under their own garbage rotation (16 % off; the
+/// device's named a NaN at atom 0), and underflowed ones trusted (28 %).
+#[test]
+fn f32_frames_at_extreme_scales_fit_as_in_f64() {
+    let mut rng = Rng(71);
+    let atoms = 50;
+    let unit: Vec<[f64; 3]> = (0..atoms)
+        .map(|_| [rng.unit(), rng.unit(), rng.unit()])
+        .collect();
+    let mut devices = vec![("cpu", cpu())];
+    devices.extend(gpu().map(|g| ("gpu", g)));
+    for scale in [1e19, 1e20, 1e-25, 1e-35] {
+        #[allow(clippy::cast_possible_truncation)]
+        let frames: Vec<[f32; 3]> = (0..4)
+            .flat_map(|_| {
+                let q = rng.rotation();
+                unit.iter()
+                    .map(|p| {
+                        let v = q.rotate(rotcore::Vec3::from_array(*p));
+                        [v.x, v.y, v.z].map(|c| ((c + 0.05 * rng.unit()) * scale) as f32)
+                    })
+                    .collect::<Vec<_>>()
+            })
+            .collect();
+        let f64s: Vec<[f64; 3]> = frames.iter().map(|p| p.map(f64::from)).collect();
+        let want = |i: usize, j: usize| {
+            let s = rotcore::superpose(
+                &f64s[i * atoms..][..atoms],
+                &f64s[j * atoms..][..atoms],
+                None,
+            );
+            s.unwrap().rmsd
+        };
+        let close = |got: f64, want: f64, what: &str| {
+            assert!(
+                (got / want - 1.0).abs() < 1e-6,
+                "{what} at {scale:e}: {got:e} against {want:e}"
+            );
+        };
+        let reference = &frames[..atoms];
+        for (name, r) in &devices {
+            let rmsd = r.rmsd_to_reference(&frames, atoms, reference).unwrap();
+            let fits = r.fit_trajectory(&frames, atoms, reference).unwrap();
+            let m = r.rmsd_matrix(&frames, atoms).unwrap();
+            for k in 1..4 {
+                close(
+                    rmsd[k],
+                    want(k, 0),
+                    &format!("{name} rmsd_to_reference {k}"),
+                );
+                close(fits[k].rmsd, want(k, 0), &format!("{name} fit {k}"));
+                for j in 0..k {
+                    close(
+                        m.get(k, j),
+                        want(k, j),
+                        &format!("{name} matrix ({k}, {j})"),
+                    );
+                }
+            }
+        }
+    }
+}

@@ -30,7 +30,7 @@ use super::{DeviceCoords, GpuContext};
 use crate::affine::{affine_rows, AffineRows};
 use crate::checks::{checked_bytes, frame_count};
 use crate::superpose::{
-    check_frames, frame_fit, rescore, trusted_msd, CentredSet, FrameFit, Weights,
+    check_frames, frame_fit, rescue, trusted_msd, CentredSet, FrameFit, Weights,
 };
 use crate::GpuError;
 use rayon::prelude::*;
@@ -166,21 +166,22 @@ impl GpuContext {
                             atom,
                         });
                     }
-                    let Solved::Rescore(s) = other else {
-                        // Non-finite sums of finite points: an overflow.
-                        return Err(GpuError::NonFinite {
-                            what: "frame sums",
-                            frame: k,
-                            atom: 0,
-                        });
+                    // Non-finite sums of finite points (an overflow of
+                    // the device's f32 sums) are fitted again in f64 on
+                    // the host, as the CPU path does (`rescue`); they were
+                    // once reported as a NaN at atom 0.
+                    let sums = match other {
+                        Solved::Rescore(s) => Some(s),
+                        _ => None,
                     };
                     let set = CentredSet::centre(&frame, &w);
-                    frame_fit(
-                        &s,
-                        centroid,
-                        reference.centroid(),
-                        rescore(&set, &reference, &s.rotation),
-                    )
+                    let from = if sums.is_some() {
+                        centroid
+                    } else {
+                        set.centroid()
+                    };
+                    let (s, msd) = rescue(sums, &set, &reference);
+                    frame_fit(&s, from, reference.centroid(), msd)
                 }
             };
             fits.push(fit);

@@ -259,6 +259,59 @@ pub(crate) fn rescore(a: &CentredSet, b: &CentredSet, q: &Quaternion<f64>) -> f6
     (s / a.weight_sum).max(0.0)
 }
 
+/// Whether the sums behind `corr` are finite: f32 block sums of huge
+/// values overflow, and their rotation is then no rotation to rescore
+/// under.
+pub(crate) fn finite_sums(corr: &Correlation) -> bool {
+    corr.m.iter().flatten().all(|x| x.is_finite()) && corr.inner.is_finite()
+}
+
+/// Whether f32 products of the two sets' values lose digits to underflow:
+/// the smaller mean square of their centred values (G/W) below 1e-30 Å²
+/// (at 1e-50 they are zero). f64 sets never do at this scale.
+fn underflows(a: &CentredSet, b: &CentredSet) -> bool {
+    let f32_sets = matches!(a.xyz, Stored::F32(_)) || matches!(b.xyz, Stored::F32(_));
+    f32_sets && a.inner.min(b.inner) / a.weight_sum < 1e-30
+}
+
+/// The fit of `a` onto `b` again, in f64 from their stored values (the
+/// products of f32 values exact in f64): its solution and mean square,
+/// rescored from the points unless the f64 trust rule lets it stand.
+fn fit_in_f64(a: &CentredSet, b: &CentredSet) -> (KeySolution, f64) {
+    let n = a.atoms.min(b.atoms);
+    let mut m = [[0.0f64; 3]; 3];
+    for i in 0..n {
+        let x = [0, 1, 2].map(|k| a.value(k, i));
+        let y = [0, 1, 2].map(|k| b.value(k, i));
+        for (row, xa) in m.iter_mut().zip(x) {
+            for (e, yb) in row.iter_mut().zip(y) {
+                *e += xa * yb;
+            }
+        }
+    }
+    let corr = a.correlation(b, m);
+    let s = corr.fit();
+    let msd = trusted_msd(&s, &corr, Rounding::F64).unwrap_or_else(|| rescore(a, b, &s.rotation));
+    (s, msd)
+}
+
+/// The one rescore of a fit of `a` onto `b` the trust rule did not let
+/// stand: from the rotation `s` of its sums (`None`: they were not
+/// finite, [`finite_sums`]) when there is one and the sets' f32 products
+/// did not underflow, else the whole fit again in f64. Values at 1e19 Å
+/// were once rescored under the overflowed sums' rotation (16 % off), and
+/// at 1e-25 Å under the rotation of underflowed ones (28 %). The solution
+/// and the mean square.
+pub(crate) fn rescue(s: Option<KeySolution>, a: &CentredSet, b: &CentredSet) -> (KeySolution, f64) {
+    match s {
+        Some(s) if !underflows(a, b) => {
+            let msd = rescore(a, b, &s.rotation);
+            (s, msd)
+        }
+        _ => fit_in_f64(a, b),
+    }
+}
+
 /// The first `n` values of each axis of a stored set.
 fn axes<T>(v: &[T], padded: usize, n: usize) -> [&[T]; 3] {
     [0, 1, 2].map(|k| &v[k * padded..k * padded + n])
@@ -340,11 +393,11 @@ pub(crate) fn settle<'s>(
     rounding: Rounding,
     sets: impl FnOnce() -> (&'s CentredSet, &'s CentredSet),
 ) -> f64 {
-    if corr.trusts(msd, rounding) {
+    if trusts(corr, msd, rounding) {
         msd
     } else {
         let (a, b) = sets();
-        rescore(a, b, &corr.fit().rotation)
+        rescue(finite_sums(corr).then(|| corr.fit()), a, b).1
     }
 }
 
@@ -357,13 +410,29 @@ pub(crate) fn fit_pair(
     rounding: Rounding,
 ) -> FrameFit {
     let s = corr.fit();
-    let msd = trusted_msd(&s, corr, rounding).unwrap_or_else(|| rescore(a, b, &s.rotation));
+    let (s, msd) = match trusted_msd(&s, corr, rounding) {
+        Some(msd) => (s, msd),
+        None => rescue(finite_sums(corr).then_some(s), a, b),
+    };
     frame_fit(&s, a.centroid, b.centroid, msd)
 }
 
 /// `Some(msd)` of a solution when the trust rule lets it stand.
 pub(crate) fn trusted_msd(s: &KeySolution, corr: &Correlation, rounding: Rounding) -> Option<f64> {
-    corr.trusts(s.msd, rounding).then_some(s.msd)
+    trusts(corr, s.msd, rounding).then_some(s.msd)
+}
+
+/// The trust rule of every fit of the subsystem: rotcore's under the
+/// sums' `rounding` model, never for sums that overflowed (an infinite
+/// mean square was once "trusted"), and never for sets so small (G/W
+/// below 1e-30 Å²) that f32 products of their values underflow, where the
+/// sums can be zero and their λ₁ "trusted" (values at 1e-25 Å were 28 %
+/// off).
+fn trusts(corr: &Correlation, msd: f64, rounding: Rounding) -> bool {
+    finite_sums(corr)
+        && msd.is_finite()
+        && corr.inner / corr.weight_sum >= 1e-30
+        && corr.trusts(msd, rounding)
 }
 
 /// The fit of a frame about centroid `from` onto a reference about `onto`.

@@ -6,8 +6,8 @@
 #![allow(unsafe_code)]
 
 use super::centred::{
-    centred, centroid, fit_pair, frame_fit, rescore, score_pair, score_with, settle, trusted_msd,
-    CentredSet, Stored,
+    centred, centroid, finite_sums, fit_pair, frame_fit, rescue, score_pair, score_with, settle,
+    trusted_msd, CentredSet, Stored,
 };
 use super::input::{all_finite, Element, Weights};
 use super::{FrameFit, Progress, RmsdMatrix};
@@ -418,8 +418,14 @@ impl<'a> DirectReference<'a> {
     fn fit(&self, frame: &[[f32; 3]], w: &Weights) -> Option<FrameFit> {
         let (corr, centroid, rounding) = self.correlation(frame)?;
         let s = corr.fit();
-        let msd = trusted_msd(&s, &corr, rounding)
-            .unwrap_or_else(|| rescore(&CentredSet::centre(frame, w), self.reference, &s.rotation));
+        let (s, msd) = match trusted_msd(&s, &corr, rounding) {
+            Some(msd) => (s, msd),
+            None => rescue(
+                finite_sums(&corr).then_some(s),
+                &CentredSet::centre(frame, w),
+                self.reference,
+            ),
+        };
         Some(frame_fit(&s, centroid, self.reference.centroid(), msd))
     }
 

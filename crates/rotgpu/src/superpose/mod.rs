@@ -41,7 +41,7 @@ mod input;
 mod results;
 
 pub use centred::CentredSet;
-pub(crate) use centred::{frame_fit, rescore, score_pair, trusted_msd};
+pub(crate) use centred::{frame_fit, rescue, score_pair, trusted_msd};
 pub use input::Element;
 pub(crate) use input::{check_fit_shape, check_frames, check_shape, Weights};
 pub use results::{FrameFit, RmsdMatrix};
