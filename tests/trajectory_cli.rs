@@ -987,7 +987,13 @@ fn the_matrix_of_a_real_protein_keeps_its_bound() {
             "--device",
             device,
         ];
-        let (code, out, err) = rot(&args, "");
+        let (code, out, err) = common::rot_vulkan(&args);
+        if code != 0 && device == "gpu" {
+            // No usable GPU: said so, and only outside CI.
+            assert!(err.contains("--device gpu"), "{err}");
+            assert!(std::env::var_os("CI").is_none(), "{err}");
+            return;
+        }
         assert_eq!(code, 0, "{device}: {err}");
         let m = json(&out);
         assert_eq!((m["atoms"].as_u64(), ca.len()), (Some(214), 214));

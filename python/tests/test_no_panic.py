@@ -186,3 +186,24 @@ def test_a_job_too_large_for_the_host_is_a_memory_error():
     assert lines[-2] == "ok", run.stdout
     assert all(line.endswith("MemoryError") for line in lines[:-2]), run.stdout
     assert len(lines) == 11, run.stdout
+
+
+_FITS = r'''
+import resource, numpy as np
+resource.setrlimit(resource.RLIMIT_AS, (3 << 30, 3 << 30))
+import rot
+r = rot.Rotation.from_quat([0, 0, 0.6, 0.8])
+out = r.apply(np.ones((30_000_000, 3)))
+print("ok", out.shape)
+'''
+
+
+def test_the_memory_check_asks_what_the_job_needs():
+    # One rotation applied to 30 million vectors needs their 720 MB out:
+    # under a 3 GiB address-space limit it runs. The check once asked 80
+    # bytes an element of every broadcast (2.4 GB here) and refused it.
+    import subprocess
+    import sys
+
+    run = subprocess.run([sys.executable, "-c", _FITS], capture_output=True, text=True, timeout=300)
+    assert run.returncode == 0 and run.stdout.startswith("ok (30000000, 3)"), run.stdout + run.stderr[-2000:]

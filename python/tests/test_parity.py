@@ -77,6 +77,20 @@ def test_nd_indexing_as_numpy(shape, index):
     np.testing.assert_allclose(R.from_quat(q)[index].as_quat(canonical=False), want, atol=TOL)
 
 
+def test_setitem_drops_leading_unit_dimensions_as_numpy():
+    # r[1, 2] is one element; a value of shape (1,) sets it, as numpy's
+    # q[1, 2] = np.ones((1, 4)) does (refused once the index was single).
+    q = np.random.default_rng(7).normal(size=(2, 3, 4))
+    q /= np.linalg.norm(q, axis=-1, keepdims=True)
+    r, new = R.from_quat(q), R.from_quat(q[0, 0][None])
+    r[1, 2] = new
+    want = q.copy()
+    want[1, 2] = q[0, 0][None]
+    np.testing.assert_allclose(r.as_quat(canonical=False), want, atol=TOL)
+    with pytest.raises(ValueError):
+        r[1, 2] = R.from_quat(q[0, :2])
+
+
 def test_setitem_from_itself_and_nd():
     q = np.random.default_rng(4).normal(size=(6, 4))
     r = R.from_quat(q)

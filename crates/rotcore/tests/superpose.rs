@@ -1281,7 +1281,8 @@ fn trimming_refuses_survivors_that_weigh_nothing() {
         // The last fit made (of all pairs) is what `kept` describes.
         assert!(kept.iter().all(|k| *k), "{n} pairs: {kept:?}");
     }
-    // A cutoff that keeps pairs of weight still trims.
+    // A cutoff every pair meets is no error: nothing is trimmed, and the
+    // fit is the weighted fit of all pairs.
     let mut kept = vec![false; 11];
     let fit = superpose_trimmed(
         &moving,
@@ -1300,6 +1301,32 @@ fn trimming_refuses_survivors_that_weigh_nothing() {
         "{} against {want}",
         fit.rmsd
     );
+    assert!(kept.iter().all(|k| *k) && fit.count == 11, "{kept:?}");
+}
+
+/// An exact copy, turned and shifted far, is not trimmed: its residuals
+/// are rounding noise, and cutting at a multiple of them once kept a
+/// random subset of the pairs (8 of 64 at cutoff 2), or none (an error).
+#[test]
+fn trimming_leaves_an_exact_copy_whole() {
+    let mut rng = Rng(41);
+    let fixed: Vec<[f64; 3]> = (0..64)
+        .map(|_| [20.0 * rng.unit(), 20.0 * rng.unit(), 20.0 * rng.unit()])
+        .collect();
+    let q = rng.rotation();
+    let shift = Vec3::new(-33.3, 7.7, 1.1);
+    let moving: Vec<[f64; 3]> = fixed
+        .iter()
+        .map(|p| (q.rotate(Vec3::from_array(*p)) + shift).to_array())
+        .collect();
+    for cutoff in [0.5, 1.0, 2.0] {
+        let mut kept = vec![false; 64];
+        let fit = superpose_trimmed(&moving, &fixed, None, Trim { cutoff, cycles: 5 }, &mut kept)
+            .unwrap();
+        assert_eq!(fit.count, 64, "cutoff {cutoff}");
+        assert!(kept.iter().all(|k| *k), "cutoff {cutoff}");
+        assert!(fit.rmsd < 1e-12, "cutoff {cutoff}: {}", fit.rmsd);
+    }
 }
 
 /// `determined`'s collinearity rule at its edge: sets whose RMS spread off

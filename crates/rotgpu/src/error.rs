@@ -9,8 +9,9 @@ pub enum GpuError {
     /// No adapter could be found.
     #[error(
         "no GPU adapter found (backends: {backends}). On Linux without a GPU, install Mesa's \
-         CPU Vulkan driver (lavapipe): `apt-get install mesa-vulkan-drivers`; or choose the CPU \
-         path explicitly (DeviceChoice::Cpu)"
+         CPU Vulkan driver (lavapipe): `apt-get install mesa-vulkan-drivers`; or use the CPU \
+         (`--device cpu` for the rot tool, `device=\"cpu\"` in Python, `DeviceChoice::Cpu` in \
+         Rust)"
     )]
     NoAdapter {
         /// The backends that were searched.

@@ -18,6 +18,10 @@ fn missing_adapter_gives_typed_errors_and_an_explicit_cpu_fallback() {
     assert!(matches!(err, GpuError::NoAdapter { .. }), "{err:?}");
     let msg = err.to_string();
     assert!(msg.contains("mesa-vulkan-drivers"), "{msg}");
+    // The way out in each front's words (it once named only the Rust one).
+    for way in ["--device cpu", "device=\"cpu\"", "DeviceChoice::Cpu"] {
+        assert!(msg.contains(way), "{msg}");
+    }
     // Gpu is an error; Auto falls back to the CPU and says why; Cpu is the CPU.
     assert!(Rotator::new(DeviceChoice::Gpu).is_err());
     let auto = Rotator::new(DeviceChoice::Auto).unwrap();

@@ -4,7 +4,7 @@
 
 use crate::array::{f64_array, fill, map, try_map};
 use crate::rotation::Rotation;
-use crate::shape::{broadcast_or_err, indices, stack, Pick};
+use crate::shape::{broadcast, indices, stack};
 use numpy::PyUntypedArrayMethods;
 use pyo3::exceptions::{PyTypeError, PyValueError};
 use pyo3::prelude::*;
@@ -56,17 +56,17 @@ impl RigidTransform {
         Ok(Self::with_shape(t, shape))
     }
 
-    /// A rot or scipy `RigidTransform` (anything with `as_matrix` and
-    /// `single`, read through its 4×4 matrices).
     /// ``self * o``: ``o`` first, then ``self`` (broadcast).
     fn then_after(&self, o: &Self) -> PyResult<Self> {
-        let shape = broadcast_or_err(&self.shape, &o.shape, "transforms")?;
-        let (pa, pb) = (Pick::new(&self.shape, &shape), Pick::new(&o.shape, &shape));
+        // The indices and a transform an element.
+        let (shape, pa, pb) = broadcast(&self.shape, &o.shape, "transforms", 8 + 56)?;
         let idx: Vec<usize> = (0..shape.iter().product()).collect();
         let t = map(&idx, |&i| self.t[pa.at(i)].after(&o.t[pb.at(i)]));
         Ok(Self::with_shape(t, shape))
     }
 
+    /// A rot or scipy `RigidTransform` (anything with `as_matrix` and
+    /// `single`, read through its 4×4 matrices).
     fn coerce(obj: &Bound<'_, PyAny>) -> PyResult<Self> {
         if let Ok(r) = obj.extract::<PyRef<'_, Self>>() {
             return Ok(r.clone());
@@ -171,8 +171,7 @@ impl RigidTransform {
         let (v, vs) = stack::<3>(translation, "translation")?;
         let v = &*v;
         let r = Rotation::coerce(rotation)?;
-        let shape = broadcast_or_err(&vs, &r.shape, "translations")?;
-        let (pv, pr) = (Pick::new(&vs, &shape), Pick::new(&r.shape, &shape));
+        let (shape, pv, pr) = broadcast(&vs, &r.shape, "translations", 8 + 56)?;
         let idx: Vec<usize> = (0..shape.iter().product()).collect();
         let t = map(&idx, |&i| {
             Rigid::new(r.q[pr.at(i)], Vec3::from_array(v[pv.at(i)]))
@@ -321,14 +320,14 @@ impl RigidTransform {
     ) -> PyResult<Bound<'py, PyAny>> {
         let (v, vs) = stack::<3>(vector, "vector")?;
         let v = &*v;
-        let shape = broadcast_or_err(&self.shape, &vs, "transforms")?;
+        // A vector out an element.
+        let (shape, pt, pv) = broadcast(&self.shape, &vs, "transforms", 24)?;
         let t = if inverse {
             map(&self.t, Rigid::inverse)
         } else {
             self.t.clone()
         };
         let m = map(&t, |x| (x.rotation.to_matrix(), x.translation));
-        let (pt, pv) = (Pick::new(&self.shape, &shape), Pick::new(&vs, &shape));
         let mut out = shape;
         out.push(3);
         fill(py, &out, |i| {

@@ -5,7 +5,7 @@
 //! moves arrays and applies scipy's shape rules, messages and conventions.
 
 use crate::array::{self, fill, map, rows, shape_text, try_map};
-use crate::shape::{broadcast_or_err, dims, matrix_stack, shape_arg, stack, Pick};
+use crate::shape::{broadcast, dims, matrix_stack, shape_arg, stack, Pick};
 use core::f64::consts::{PI, TAU};
 use numpy::ndarray::IxDyn;
 use numpy::{PyArrayMethods, PyReadonlyArrayDyn, PyUntypedArrayMethods};
@@ -158,8 +158,8 @@ impl Rotation {
         o: &Self,
         f: impl Fn(&Quaternion<f64>, &Quaternion<f64>) -> Quaternion<f64> + Sync + Send,
     ) -> PyResult<Self> {
-        let shape = broadcast_or_err(&self.shape, &o.shape, "rotations")?;
-        let (pa, pb) = (Pick::new(&self.shape, &shape), Pick::new(&o.shape, &shape));
+        // The indices and a quaternion an element.
+        let (shape, pa, pb) = broadcast(&self.shape, &o.shape, "rotations", 8 + 32)?;
         let n: usize = shape.iter().product();
         let idx: Vec<usize> = (0..n).collect();
         let q = map(&idx, |&i| f(&self.q[pa.at(i)], &o.q[pb.at(i)]));
@@ -402,8 +402,7 @@ impl Rotation {
             }
         };
         // One axis set per rotation (numpy's broadcasting) or one for all.
-        let out = broadcast_or_err(&ashape, &head, "axis sets")?;
-        let (pa, pr) = (Pick::new(&ashape, &out), Pick::new(&head, &out));
+        let (out, pa, pr) = broadcast(&ashape, &head, "axis sets", 8 + 32)?;
         let u = unit(degrees);
         let rows: Vec<&[f64]> = a.as_slice()?.chunks_exact(k).collect();
         let idx: Vec<usize> = (0..out.iter().product()).collect();
@@ -678,8 +677,7 @@ impl Rotation {
         let ang = array::f64_array(angle)?;
         let sb = ang.shape().to_vec();
         let ang = ang.as_slice()?.to_vec();
-        let shape = broadcast_or_err(&sa, &sb, "axes")?;
-        let (pa, pb) = (Pick::new(&sa, &shape), Pick::new(&sb, &shape));
+        let (shape, pa, pb) = broadcast(&sa, &sb, "axes", 8 + 32)?;
         let u = unit(degrees);
         let idx: Vec<usize> = (0..shape.iter().product()).collect();
         let q = try_map(&idx, |&i| {
@@ -873,8 +871,8 @@ impl Rotation {
             PyValueError::new_err(format!("Expected input of shape (..., 3), got {given}."))
         })?;
         let v = &*v;
-        let shape = broadcast_or_err(&self.shape, &vshape, "rotations")?;
-        let (pr, pv) = (Pick::new(&self.shape, &shape), Pick::new(&vshape, &shape));
+        // A vector out an element.
+        let (shape, pr, pv) = broadcast(&self.shape, &vshape, "rotations", 24)?;
         let n: usize = shape.iter().product();
         let mut out = shape;
         out.push(3);
@@ -1042,11 +1040,8 @@ impl Rotation {
     ) -> PyResult<Bound<'py, PyAny>> {
         let other = Self::coerce(other)?;
         let tol = atol.map_or(1e-8, |t| t * unit(degrees));
-        let shape = broadcast_or_err(&self.shape, &other.shape, "rotations")?;
-        let (pa, pb) = (
-            Pick::new(&self.shape, &shape),
-            Pick::new(&other.shape, &shape),
-        );
+        // A bool out an element.
+        let (shape, pa, pb) = broadcast(&self.shape, &other.shape, "rotations", 1)?;
         let n: usize = shape.iter().product();
         let eq: Vec<bool> = (0..n)
             .map(|i| self.q[pa.at(i)].angle_to(&other.q[pb.at(i)]) < tol)
@@ -1199,8 +1194,8 @@ impl Rotation {
         return_lock: bool,
     ) -> PyResult<Bound<'py, PyAny>> {
         let k = 1.0 / unit(degrees);
-        let out = broadcast_or_err(&self.shape, shape, "rotations")?;
-        let (pq, pp) = (Pick::new(&self.shape, &out), Pick::new(shape, &out));
+        // Three angles and a lock flag out an element.
+        let (out, pq, pp) = broadcast(&self.shape, shape, "rotations", 24 + 1)?;
         let q = &self.q;
         let mut rows = out.clone();
         rows.push(3);

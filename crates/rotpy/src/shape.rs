@@ -88,25 +88,34 @@ pub fn broadcast_shapes(a: &[usize], b: &[usize]) -> Option<Vec<usize>> {
         .collect()
 }
 
-/// Broadcast of two shapes, or scipy's ValueError naming them; a
-/// broadcast whose buffers the host cannot hold is a `MemoryError` here,
-/// before any of them is made ([`reserve`]).
+/// Broadcast of two shapes, or scipy's ValueError naming them.
 pub fn broadcast_or_err(a: &[usize], b: &[usize], what: &str) -> PyResult<Vec<usize>> {
-    let out = broadcast_shapes(a, b).ok_or_else(|| {
+    broadcast_shapes(a, b).ok_or_else(|| {
         PyValueError::new_err(format!(
             "Cannot broadcast {} {what} to {}.",
             shape_text(a),
             shape_text(b)
         ))
-    })?;
-    reserve(&out, BROADCAST_BYTES, what)?;
-    Ok(out)
+    })
 }
 
-/// What a broadcast job holds an output element at most: the two inputs'
-/// index maps ([`Pick`]), the list of output indices and the element
-/// itself (a rigid transform, 56 bytes).
-const BROADCAST_BYTES: usize = 8 + 8 + 8 + 56;
+/// The broadcast of `a` and `b` ([`broadcast_or_err`]) with where each
+/// output element comes from in each ([`Pick`]): a job that writes
+/// `bytes` an output element (its output and any list of indices) is
+/// refused with `MemoryError` here, before any buffer is made, when the
+/// host cannot hold that and the index maps ([`reserve`]).
+pub fn broadcast(
+    a: &[usize],
+    b: &[usize],
+    what: &str,
+    bytes: usize,
+) -> PyResult<(Vec<usize>, Pick, Pick)> {
+    let out = broadcast_or_err(a, b, what)?;
+    let maps = [a, b].iter().filter(|s| Pick::maps(s, &out)).count();
+    reserve(&out, bytes + maps * core::mem::size_of::<usize>(), what)?;
+    let (pa, pb) = (Pick::new(a, &out), Pick::new(b, &out));
+    Ok((out, pa, pb))
+}
 
 /// `MemoryError` unless `bytes` for each element of `shape` can be
 /// reserved: the count and the size are checked, and that much memory is
@@ -157,6 +166,12 @@ pub enum Pick {
 }
 
 impl Pick {
+    /// Whether [`Pick::new`] of these shapes builds a map (one index an
+    /// output element).
+    fn maps(src: &[usize], out: &[usize]) -> bool {
+        src != out && src.iter().product::<usize>() != 1
+    }
+
     /// The source of `src` (a shape that broadcasts to `out`).
     pub fn new(src: &[usize], out: &[usize]) -> Self {
         let len: usize = src.iter().product();
@@ -317,6 +332,14 @@ pub fn assign<T: Copy>(
     src: &[T],
     src_shape: &[usize],
 ) -> PyResult<()> {
+    // numpy's rule: leading dimensions of size 1 of the value drop away
+    // (`q[1, 2] = np.ones((1, 4))` sets one element).
+    let lead = src_shape.len().saturating_sub(shape.len());
+    let src_shape = if src_shape[..lead].iter().all(|&d| d == 1) {
+        &src_shape[lead..]
+    } else {
+        src_shape
+    };
     if broadcast_shapes(src_shape, shape).as_deref() != Some(shape) {
         return Err(PyValueError::new_err(format!(
             "Cannot set elements of shape {} from shape {}.",

@@ -1312,7 +1312,8 @@ pub struct Trim {
 /// `kept[i]` says whether pair `i` is in the final fit, and
 /// [`Superposition::count`] is the number kept. A cycle whose survivors
 /// would weigh nothing (no pair within the cutoff, or only pairs of
-/// weight zero) is an error, not a fit quietly left untrimmed.
+/// weight zero) is an error, not a fit quietly left untrimmed; a fit at
+/// the rounding floor (an exact copy) is not trimmed at all.
 ///
 /// ```
 /// use rotcore::{superpose_trimmed, Trim};
@@ -1355,6 +1356,12 @@ pub fn superpose_trimmed<P: Point3>(
     kept.fill(true);
     let (mut fit, mut msd) = fit_masked(moving, fixed, weights, None)?;
     for _ in 0..trim.cycles {
+        // A fit at the rounding floor of its sums (100 × 16 ε G/W) has
+        // nothing to trim: its residuals are rounding noise, and cutting
+        // them kept a random subset of an exact copy, or none.
+        if msd <= 1600.0 * f64::EPSILON * fit.corr.inner / fit.corr.weight_sum {
+            break;
+        }
         let limit = trim.cutoff * trim.cutoff * msd;
         let r = fit.solution.rotation.to_matrix();
         let t = fit.translation();

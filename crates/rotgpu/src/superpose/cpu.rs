@@ -918,44 +918,49 @@ pub(crate) fn rmsd_matrix<T: Element>(
     let set = |i: usize| {
         sets[i].get_or_init(|| CentredSet::centre(&frames[i * atoms..(i + 1) * atoms], w))
     };
-    // One band: its products, then its rows of pairs solved.
-    let band = |t: usize| {
+    // One band: its products, then its rows of pairs solved, each written
+    // straight into its row of the result (above the diagonal).
+    let band = |t: usize, rows: Vec<(usize, &mut [f64])>| {
         let first = t * bf;
         let last = (first + bf).min(f);
         let g = x.band(atoms, 3 * first..3 * last);
         let cols = 3 * (f - first);
-        (first..last)
-            .map(|i| {
-                let r = 3 * (i - first);
-                let rows = [0, 1, 2].map(|p| &g[(r + p) * cols..(r + p + 1) * cols]);
-                let corrs = row_correlations(rows, i + 1 - first, inner[i], &inner[i + 1..], w.sum);
-                let values: Vec<f64> = corrs
-                    .iter()
-                    .zip(qcp::msds(&corrs))
-                    .enumerate()
-                    .map(|(k, (c, msd))| {
-                        settle(c, msd, rounding, || (set(i), set(i + 1 + k))).sqrt()
-                    })
-                    .collect();
-                progress(values.len());
-                (i, values)
-            })
-            .collect::<Vec<_>>()
+        for (i, out) in rows {
+            let r = 3 * (i - first);
+            let rows = [0, 1, 2].map(|p| &g[(r + p) * cols..(r + p + 1) * cols]);
+            let corrs = row_correlations(rows, i + 1 - first, inner[i], &inner[i + 1..], w.sum);
+            for (k, ((c, msd), v)) in corrs
+                .iter()
+                .zip(qcp::msds(&corrs))
+                .zip(&mut out[i + 1..])
+                .enumerate()
+            {
+                *v = settle(c, msd, rounding, || (set(i), set(i + 1 + k))).sqrt();
+            }
+            progress(f - 1 - i);
+        }
     };
-    // Bands t and T − 1 − t together make about equal work: one task.
+    // Bands t and T − 1 − t together make about equal work: one task,
+    // given its bands' rows of the result.
     let bands = f.div_ceil(bf);
-    let rows: Vec<(usize, Vec<f64>)> = (0..bands.div_ceil(2))
-        .into_par_iter()
-        .flat_map_iter(|t| {
-            let other = bands - 1 - t;
-            let first = band(t);
-            let second = (other != t).then(|| band(other));
-            first.into_iter().chain(second.into_iter().flatten())
-        })
-        .collect();
-    for (i, r) in rows {
-        values[i * f + i + 1..(i + 1) * f].copy_from_slice(&r);
+    let mut by_band: Vec<Vec<(usize, &mut [f64])>> = (0..bands).map(|_| Vec::new()).collect();
+    for (i, row) in values.chunks_mut(f).enumerate() {
+        by_band[i / bf].push((i, row));
     }
+    let mut tasks: Vec<_> = Vec::with_capacity(bands.div_ceil(2));
+    let mut rest = by_band
+        .into_iter()
+        .enumerate()
+        .collect::<std::collections::VecDeque<_>>();
+    while let Some(low) = rest.pop_front() {
+        tasks.push((low, rest.pop_back()));
+    }
+    tasks.into_par_iter().for_each(|((t, rows), other)| {
+        band(t, rows);
+        if let Some((u, rows)) = other {
+            band(u, rows);
+        }
+    });
     Some(RmsdMatrix::from_upper(f, values))
 }
 
