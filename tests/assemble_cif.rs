@@ -391,6 +391,28 @@ fn each_chain_of_the_unit_cell_moves_as_one_rigid_copy() {
         return;
     }
     let dir = tmpdir("asm-rigid");
+    // What is not carried is said: 4OZ7's four Cu links to symmetry mates
+    // in PDB output, and all its LINK/SSBOND records in mmCIF output (they
+    // were dropped silently).
+    for (ext, note) in [
+        (
+            "pdb",
+            "note: 4 LINK/SSBOND records to a symmetry mate left out",
+        ),
+        (
+            "cif",
+            "note: LINK and SSBOND records are not carried to mmCIF output",
+        ),
+    ] {
+        let out = dir.join(format!("notes.{ext}"));
+        let err = assemble(&[
+            data("4oz7.pdb").to_str().unwrap(),
+            "--symmetry",
+            "-o",
+            out.to_str().unwrap(),
+        ]);
+        assert!(err.contains(note), "{ext}: {err}");
+    }
     for (input, ext, ops) in [
         ("1pfe.cif.gz", "cif", 12),
         ("5i55.cif", "cif", 2),

@@ -950,5 +950,15 @@ pub fn write_from_pdb(
     if !src.conect.is_empty() {
         eprintln!("note: CONECT records are not carried to mmCIF output");
     }
+    if src
+        .header
+        .iter()
+        .any(|l| l.starts_with("LINK  ") || l.starts_with("SSBOND"))
+    {
+        eprintln!(
+            "note: LINK and SSBOND records are not carried to mmCIF output (PDB output keeps \
+             them for every copy)"
+        );
+    }
     Ok(())
 }

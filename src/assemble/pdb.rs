@@ -304,6 +304,21 @@ fn write_connections(src: &Source<'_>, placed: &Placed<'_>, out: &mut dyn Write)
         }
     }
     out.write_all(&buf)?;
+    let to_mates = src
+        .header
+        .iter()
+        .filter(|l| {
+            let sym = |a: usize| l.get(a..a + 6).map_or("", str::trim);
+            connection_chains(l).is_some() && sym(59) != sym(66)
+        })
+        .count();
+    if to_mates > 0 {
+        eprintln!(
+            "note: {to_mates} LINK/SSBOND record{} to a symmetry mate left out (its partner is \
+             another copy)",
+            if to_mates == 1 { "" } else { "s" }
+        );
+    }
     Ok(())
 }
 
