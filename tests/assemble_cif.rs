@@ -392,8 +392,7 @@ fn each_chain_of_the_unit_cell_moves_as_one_rigid_copy() {
     }
     let dir = tmpdir("asm-rigid");
     // What is not carried is said: 4OZ7's four Cu links to symmetry mates
-    // in PDB output, and all its LINK/SSBOND records in mmCIF output (they
-    // were dropped silently).
+    // (they were dropped silently), in PDB and in mmCIF output.
     for (ext, note) in [
         (
             "pdb",
@@ -401,7 +400,7 @@ fn each_chain_of_the_unit_cell_moves_as_one_rigid_copy() {
         ),
         (
             "cif",
-            "note: LINK and SSBOND records are not carried to mmCIF output",
+            "note: 4 LINK/SSBOND records to a symmetry mate left out",
         ),
     ] {
         let out = dir.join(format!("notes.{ext}"));
@@ -413,10 +412,13 @@ fn each_chain_of_the_unit_cell_moves_as_one_rigid_copy() {
         ]);
         assert!(err.contains(note), "{ext}: {err}");
     }
+    // PDB in, mmCIF out: the LINK and SSBOND records as `_struct_conn`
+    // (they were left out).
     for (input, ext, ops) in [
         ("1pfe.cif.gz", "cif", 12),
         ("5i55.cif", "cif", 2),
         ("4oz7.pdb", "pdb", 8),
+        ("4oz7.pdb", "cif", 8),
     ] {
         unit_cell_checked_by_gemmi(&dir, input, ext, RIGID_CHECK, ops);
     }

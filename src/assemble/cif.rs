@@ -945,20 +945,117 @@ pub fn write_from_pdb(
         writeln!(out, "{}", c.label)?;
     }
     writeln!(out, "#")?;
+    write_struct_conn(src, placed, out)?;
     write_assembly(placed, out)?;
     writeln!(out, "#")?;
     if !src.conect.is_empty() {
         eprintln!("note: CONECT records are not carried to mmCIF output");
     }
-    if src
-        .header
-        .iter()
-        .any(|l| l.starts_with("LINK  ") || l.starts_with("SSBOND"))
-    {
-        eprintln!(
-            "note: LINK and SSBOND records are not carried to mmCIF output (PDB output keeps \
-             them for every copy)"
-        );
+    Ok(())
+}
+
+/// The `_struct_conn` tags of [`write_struct_conn`].
+const STRUCT_CONN_TAGS: [&str; 21] = [
+    "id",
+    "conn_type_id",
+    "ptnr1_label_asym_id",
+    "ptnr1_label_comp_id",
+    "ptnr1_label_seq_id",
+    "ptnr1_label_atom_id",
+    "pdbx_ptnr1_label_alt_id",
+    "pdbx_ptnr1_PDB_ins_code",
+    "ptnr1_auth_asym_id",
+    "ptnr1_auth_seq_id",
+    "ptnr1_symmetry",
+    "ptnr2_label_asym_id",
+    "ptnr2_label_comp_id",
+    "ptnr2_label_seq_id",
+    "ptnr2_label_atom_id",
+    "pdbx_ptnr2_label_alt_id",
+    "pdbx_ptnr2_PDB_ins_code",
+    "ptnr2_auth_asym_id",
+    "ptnr2_auth_seq_id",
+    "ptnr2_symmetry",
+    "pdbx_dist_value",
+];
+
+/// The LINK and SSBOND records of PDB input, carried to the copies by the
+/// one rule of both writers ([`pdb::carried_connections`]), as
+/// `_struct_conn` rows naming each partner as [`pdb_row`] writes its atom
+/// (label and auth chain of its copy, residue, sequence number, atom,
+/// alternate location): `disulf` for SSBOND (the SG atoms), `covale` for
+/// LINK. They were left out.
+fn write_struct_conn(
+    src: &pdb::Source<'_>,
+    placed: &Placed<'_>,
+    out: &mut dyn Write,
+) -> Result<()> {
+    let carried = pdb::carried_connections(src, placed);
+    if carried.is_empty() {
+        return Ok(());
     }
+    writeln!(out, "loop_")?;
+    for t in STRUCT_CONN_TAGS {
+        writeln!(out, "_struct_conn.{t}")?;
+    }
+    let or_dot = |s: &str| {
+        if s.is_empty() {
+            ".".to_owned()
+        } else {
+            cif_value(s)
+        }
+    };
+    let or_query = |s: &str| {
+        if s.is_empty() {
+            "?".to_owned()
+        } else {
+            cif_value(s)
+        }
+    };
+    let (mut covale, mut disulf) = (0, 0);
+    for (l, copies) in carried {
+        let c = |a: usize, b: usize| cols(l, a, b);
+        // (atom, alternate location, residue, sequence number, insertion
+        // code) of each partner, in the record's columns.
+        let (id, partners) = if l.starts_with("SSBOND") {
+            disulf += 1;
+            let p = |r: usize| ("SG", "", c(r, r + 3), c(r + 6, r + 10), c(r + 10, r + 11));
+            (format!("disulf{disulf}"), [p(11), p(25)])
+        } else {
+            covale += 1;
+            let p = |a: usize| {
+                (
+                    c(a, a + 4),
+                    c(a + 4, a + 5),
+                    c(a + 5, a + 8),
+                    c(a + 10, a + 14),
+                    c(a + 14, a + 15),
+                )
+            };
+            (format!("covale{covale}"), [p(12), p(42)])
+        };
+        let kind = if id.starts_with("disulf") {
+            "disulf"
+        } else {
+            "covale"
+        };
+        let mut row = format!("{id} {kind}");
+        for ((atom, alt, res, seq, icode), k) in partners.into_iter().zip(copies) {
+            let copy = &placed.copies[k];
+            row.push_str(&format!(
+                " {} {} {} {} {} {} {} {} 1_555",
+                cif_value(&copy.label),
+                cif_value(res),
+                cif_value(seq),
+                cif_value(atom),
+                or_dot(alt),
+                or_query(icode),
+                cif_value(&copy.auth),
+                cif_value(seq),
+            ));
+        }
+        writeln!(out, "{row} {}", or_query(c(73, 78)))?;
+    }
+    writeln!(out, "#")?;
     Ok(())
 }

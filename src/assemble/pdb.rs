@@ -247,70 +247,48 @@ fn connection_chains(line: &str) -> Option<[usize; 2]> {
     }
 }
 
-/// The LINK and SSBOND records of every copy, as the mmCIF writer carries
-/// `_struct_conn`: a record between two atoms of the asymmetric unit (no
-/// symmetry operator, or the same one on both partners) is written for
+/// The LINK and SSBOND records carried to the copies, as the mmCIF writer
+/// carries `_struct_conn`: a record between two atoms of the asymmetric
+/// unit (no symmetry operator, or the same one on both partners) once for
 /// each rigid unit ([`Placed::by_operator`]) that holds copies of both its
-/// chains, with their new chain IDs (SSBOND serials renumbered); a record
-/// to a symmetry mate is dropped, as its partner is another copy. They
-/// were copied once, naming only the first copies.
-fn write_connections(src: &Source<'_>, placed: &Placed<'_>, out: &mut dyn Write) -> Result<()> {
+/// chains — (the record, the two copies) in SSBOND-then-LINK order, the
+/// format's. A record to a symmetry mate is left out (its partner is
+/// another copy), and a note counts them. The one rule of both writers.
+pub(super) fn carried_connections<'s>(
+    src: &Source<'s>,
+    placed: &Placed<'_>,
+) -> Vec<(&'s str, [usize; 2])> {
     let original = |k: usize| {
         let first = placed.atoms(k).first().map(|&a| src.atoms[a as usize].line);
         first
             .and_then(|l| l.as_bytes().get(21).copied())
             .unwrap_or(b' ')
     };
-    let mut ssbond = 0;
-    let mut buf = Vec::new();
+    let sym = |l: &str, a: usize| l.get(a..a + 6).map_or("", str::trim).to_owned();
     let groups = placed.by_operator();
-    // SSBOND records first, then LINK, as the format orders them.
+    let mut carried = Vec::new();
     for (kind, group) in ["SSBOND", "LINK  "]
         .into_iter()
         .flat_map(|kind| groups.iter().map(move |g| (kind, g)))
     {
-        let chain_of = |c: u8| {
-            group.iter().find(|&&k| original(k) == c).map(|&k| {
-                placed.copies[k]
-                    .auth
-                    .as_bytes()
-                    .first()
-                    .copied()
-                    .unwrap_or(b' ')
-            })
-        };
-        for l in src.header.iter().filter(|l| l.starts_with(kind)) {
+        let copy_of = |c: u8| group.iter().copied().find(|&k| original(k) == c);
+        for &l in src.header.iter().filter(|l| l.starts_with(kind)) {
             let Some(cols) = connection_chains(l) else {
                 continue;
             };
-            let b = l.as_bytes();
-            let sym = |a: usize| l.get(a..a + 6).map_or("", str::trim);
-            if sym(59) != sym(66) {
+            if sym(l, 59) != sym(l, 66) {
                 continue; // to a symmetry mate
             }
-            let chains = cols.map(|c| b.get(c).copied().and_then(chain_of));
-            let [Some(c1), Some(c2)] = chains else {
-                continue;
-            };
-            let mut line = b.to_vec();
-            line[cols[0]] = c1;
-            line[cols[1]] = c2;
-            if l.starts_with("SSBOND") && line.len() >= 10 {
-                ssbond += 1;
-                line[7..10].copy_from_slice(format!("{:>3}", ssbond % 1000).as_bytes());
+            let copies = cols.map(|c| l.as_bytes().get(c).copied().and_then(copy_of));
+            if let [Some(k1), Some(k2)] = copies {
+                carried.push((l, [k1, k2]));
             }
-            buf.extend_from_slice(&line);
-            buf.push(b'\n');
         }
     }
-    out.write_all(&buf)?;
     let to_mates = src
         .header
         .iter()
-        .filter(|l| {
-            let sym = |a: usize| l.get(a..a + 6).map_or("", str::trim);
-            connection_chains(l).is_some() && sym(59) != sym(66)
-        })
+        .filter(|l| connection_chains(l).is_some() && sym(l, 59) != sym(l, 66))
         .count();
     if to_mates > 0 {
         eprintln!(
@@ -319,6 +297,36 @@ fn write_connections(src: &Source<'_>, placed: &Placed<'_>, out: &mut dyn Write)
             if to_mates == 1 { "" } else { "s" }
         );
     }
+    carried
+}
+
+/// [`carried_connections`] as PDB records: the copies' chain IDs in the
+/// chain columns, SSBOND serials renumbered. They were copied once,
+/// naming only the first copies.
+fn write_connections(src: &Source<'_>, placed: &Placed<'_>, out: &mut dyn Write) -> Result<()> {
+    let mut ssbond = 0;
+    let mut buf = Vec::new();
+    for (l, copies) in carried_connections(src, placed) {
+        let Some(cols) = connection_chains(l) else {
+            continue;
+        };
+        let mut line = l.as_bytes().to_vec();
+        for (c, k) in cols.into_iter().zip(copies) {
+            line[c] = placed.copies[k]
+                .auth
+                .as_bytes()
+                .first()
+                .copied()
+                .unwrap_or(b' ');
+        }
+        if l.starts_with("SSBOND") && line.len() >= 10 {
+            ssbond += 1;
+            line[7..10].copy_from_slice(format!("{:>3}", ssbond % 1000).as_bytes());
+        }
+        buf.extend_from_slice(&line);
+        buf.push(b'\n');
+    }
+    out.write_all(&buf)?;
     Ok(())
 }
 
