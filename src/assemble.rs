@@ -503,20 +503,28 @@ fn layout(job: &Job<'_>) -> Result<Layout> {
             // ligands, waters) — so that a chain moves as one rigid unit
             // whether the file is PDB (one chain) or mmCIF (a label chain
             // each).
-            let mut unit: std::collections::HashMap<&str, Vec3<f64>> =
+            // Each unit: its operator (one per author chain) and chains.
+            let mut units: std::collections::HashMap<&str, (usize, Vec<u32>)> =
                 std::collections::HashMap::new();
             for c in &copies {
-                unit.entry(&c.auth).or_insert_with(|| {
-                    let points = copies
-                        .iter()
-                        .filter(|d| d.auth == c.auth)
-                        .flat_map(|d| &members[d.chain as usize])
-                        .map(|&i| Vec3::from_array(model.coords[i as usize]));
-                    cell.shift_copy_into_cell(&ops[c.op].op, points)
-                        .unwrap_or(Vec3::ZERO)
-                });
+                units
+                    .entry(&c.auth)
+                    .or_insert((c.op, Vec::new()))
+                    .1
+                    .push(c.chain);
             }
-            copies.iter().map(|c| unit[c.auth.as_str()]).collect()
+            let shift: std::collections::HashMap<&str, Vec3<f64>> = units
+                .into_iter()
+                .map(|(auth, (op, chains))| {
+                    let points = chains
+                        .iter()
+                        .flat_map(|&ch| &members[ch as usize])
+                        .map(|&i| Vec3::from_array(model.coords[i as usize]));
+                    let s = cell.shift_copy_into_cell(&ops[op].op, points);
+                    (auth, s.unwrap_or(Vec3::ZERO))
+                })
+                .collect();
+            copies.iter().map(|c| shift[c.auth.as_str()]).collect()
         }
         _ => vec![Vec3::ZERO; copies.len()],
     };

@@ -156,7 +156,8 @@ struct AtomRows {
     auth_of: Vec<u32>,
 }
 
-/// `s`, or `.` for a chain without a value.
+/// `s`, or `.` for a value that does not apply (a chain without a name,
+/// an atom without an alternate location).
 fn or_dot(s: &str) -> &str {
     if s.is_empty() {
         "."
@@ -780,7 +781,7 @@ fn write_strand_list(
     Ok(())
 }
 
-/// A CIF value: bare when it can be, quoted otherwise.
+/// A CIF value: bare when it can be, quoted otherwise (`?` when empty).
 pub(crate) fn cif_value(s: &str) -> String {
     let s = s.trim();
     if s.is_empty() {
@@ -870,13 +871,6 @@ fn pdb_row(l: &str, serial: usize, copy: &CopyPlan, p: [f64; 3], read: [f64; 3])
         [d, b'-'] if d.is_ascii_digit() => format!("-{}", *d as char),
         _ => "?".into(),
     };
-    let opt = |s: &str| {
-        if s.is_empty() {
-            ".".to_owned()
-        } else {
-            cif_value(s)
-        }
-    };
     let mut xyz = String::with_capacity(40);
     for (i, v) in p.into_iter().enumerate() {
         if !v.is_finite() {
@@ -897,12 +891,9 @@ fn pdb_row(l: &str, serial: usize, copy: &CopyPlan, p: [f64; 3], read: [f64; 3])
         cols(l, 0, 6),
         cif_value(element),
         cif_value(name),
-        opt(cols(l, 16, 17)),
+        cif_value(or_dot(cols(l, 16, 17))),
         copy.label,
-        match cols(l, 26, 27) {
-            "" => "?".to_owned(),
-            c => cif_value(c),
-        },
+        cif_value(cols(l, 26, 27)),
         cif_value(cols(l, 54, 60)),
         cif_value(cols(l, 60, 66)),
         copy.auth,
@@ -998,20 +989,6 @@ fn write_struct_conn(
     for t in STRUCT_CONN_TAGS {
         writeln!(out, "_struct_conn.{t}")?;
     }
-    let or_dot = |s: &str| {
-        if s.is_empty() {
-            ".".to_owned()
-        } else {
-            cif_value(s)
-        }
-    };
-    let or_query = |s: &str| {
-        if s.is_empty() {
-            "?".to_owned()
-        } else {
-            cif_value(s)
-        }
-    };
     let (mut covale, mut disulf) = (0, 0);
     for (l, copies) in carried {
         let c = |a: usize, b: usize| cols(l, a, b);
@@ -1048,13 +1025,13 @@ fn write_struct_conn(
                 cif_value(res),
                 cif_value(seq),
                 cif_value(atom),
-                or_dot(alt),
-                or_query(icode),
+                cif_value(or_dot(alt)),
+                cif_value(icode),
                 cif_value(&copy.auth),
                 cif_value(seq),
             ));
         }
-        writeln!(out, "{row} {}", or_query(c(73, 78)))?;
+        writeln!(out, "{row} {}", cif_value(c(73, 78)))?;
     }
     writeln!(out, "#")?;
     Ok(())

@@ -51,9 +51,7 @@ impl Format {
     /// From the file name: `.pdb`/`.ent`, `.cif`/`.mmcif`, `.xyz`, `.gro`, each
     /// optionally followed by `.gz`.
     pub fn from_path(p: &Path) -> Option<Self> {
-        let name = p.file_name()?.to_str()?.to_ascii_lowercase();
-        let name = name.strip_suffix(".gz").unwrap_or(&name);
-        name.rsplit_once('.').and_then(|(_, ext)| ext.parse().ok())
+        extension(p)?.parse().ok()
     }
 
     /// The format's name in messages.
@@ -234,24 +232,31 @@ pub struct Input {
     pub text: String,
 }
 
+/// The last extension of `path`'s name, lower case, a final `.gz` passed
+/// over (`1ABC.cif.gz` → `cif`).
+fn extension(path: &Path) -> Option<String> {
+    let name = path.file_name()?.to_str()?.to_ascii_lowercase();
+    let name = name.strip_suffix(".gz").unwrap_or(&name);
+    name.rsplit_once('.').map(|(_, ext)| ext.to_owned())
+}
+
 /// The format of `path`: `format` when given, else from the name.
 ///
 /// # Errors
 /// Status 2 when neither tells it.
 pub fn format_of(path: &Path, format: Option<Format>) -> Result<Format, Error> {
     format.or_else(|| Format::from_path(path)).ok_or_else(|| {
-        let ext = path
-            .file_name()
-            .and_then(|n| n.to_str())
-            .map(|n| n.to_ascii_lowercase())
-            .and_then(|n| n.rsplit_once('.').map(|(_, e)| e.to_owned()));
-        // Files rot does not read at all, said so (no --format helps).
-        let unread = match ext.as_deref() {
-            Some("psf" | "prmtop" | "parm7" | "top" | "itp" | "tpr" | "mol2" | "sdf") => {
-                Some("a topology or molecule format rot does not read")
+        // Files rot does not read as structures, said so (no --format
+        // helps); trajectories by the trajectory readers' own names.
+        let unread = if rottraj::Format::from_path(path).is_ok() {
+            Some("a trajectory, not a structure")
+        } else {
+            match extension(path).as_deref() {
+                Some("psf" | "prmtop" | "parm7" | "top" | "itp" | "tpr" | "mol2" | "sdf") => {
+                    Some("a topology or molecule format rot does not read")
+                }
+                _ => None,
             }
-            Some("xtc" | "trr" | "dcd") => Some("a trajectory, not a structure"),
-            _ => None,
         };
         Error::input(match unread {
             Some(what) => format!(

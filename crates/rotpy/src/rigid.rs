@@ -56,13 +56,23 @@ impl RigidTransform {
         Ok(Self::with_shape(t, shape))
     }
 
-    /// ``self * o``: ``o`` first, then ``self`` (broadcast).
-    fn then_after(&self, o: &Self) -> PyResult<Self> {
+    /// ``self * other`` (``other`` first, then ``self``, broadcast), or
+    /// ``other * self`` when `other_left`, or ``NotImplemented`` for an
+    /// operand that is no transform: the one product behind `*`.
+    fn composed(&self, other: &Bound<'_, PyAny>, other_left: bool) -> PyResult<Py<PyAny>> {
+        let py = other.py();
+        let Ok(o) = Self::coerce(other) else {
+            return Ok(py.NotImplemented());
+        };
+        let (a, b) = if other_left { (&o, self) } else { (self, &o) };
         // The indices and a transform an element.
-        let (shape, pa, pb) = broadcast(&self.shape, &o.shape, "transforms", 8 + 56)?;
+        let (shape, pa, pb) = broadcast(&a.shape, &b.shape, "transforms", 8 + 56)?;
         let idx: Vec<usize> = (0..shape.iter().product()).collect();
-        let t = map(&idx, |&i| self.t[pa.at(i)].after(&o.t[pb.at(i)]));
-        Ok(Self::with_shape(t, shape))
+        let t = map(&idx, |&i| a.t[pa.at(i)].after(&b.t[pb.at(i)]));
+        Ok(Self::with_shape(t, shape)
+            .into_pyobject(py)?
+            .into_any()
+            .unbind())
     }
 
     /// A rot or scipy `RigidTransform` (anything with `as_matrix` and
@@ -343,21 +353,13 @@ impl RigidTransform {
 
     /// ``a * b``: ``b`` first, then ``a`` (broadcast).
     fn __mul__(&self, other: &Bound<'_, PyAny>) -> PyResult<Py<PyAny>> {
-        let py = other.py();
-        let Ok(o) = Self::coerce(other) else {
-            return Ok(py.NotImplemented());
-        };
-        Ok(self.then_after(&o)?.into_pyobject(py)?.into_any().unbind())
+        self.composed(other, false)
     }
 
     /// ``other * self`` with a scipy RigidTransform on the left (scipy's
     /// ``__mul__`` declines rot's): ``self`` first, then ``other``.
     fn __rmul__(&self, other: &Bound<'_, PyAny>) -> PyResult<Py<PyAny>> {
-        let py = other.py();
-        let Ok(o) = Self::coerce(other) else {
-            return Ok(py.NotImplemented());
-        };
-        Ok(o.then_after(self)?.into_pyobject(py)?.into_any().unbind())
+        self.composed(other, true)
     }
 
     /// ``tf ** n``: ``n`` times along the screw motion (``-1`` the inverse).

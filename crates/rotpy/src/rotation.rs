@@ -151,6 +151,19 @@ impl Rotation {
         )))
     }
 
+    /// ``self * other``, or ``other * self`` when `other_left`, or
+    /// ``NotImplemented`` for an operand that is no rotation: the one
+    /// product behind `*` from either side.
+    fn composed(&self, other: &Bound<'_, PyAny>, other_left: bool) -> PyResult<Py<PyAny>> {
+        let py = other.py();
+        let Ok(o) = Self::coerce(other) else {
+            return Ok(py.NotImplemented());
+        };
+        let (left, right) = if other_left { (&o, self) } else { (self, &o) };
+        let r = py.detach(|| left.zip_with(right, |a, b| a.after(b)))?;
+        Ok(r.into_pyobject(py)?.into_any().unbind())
+    }
+
     /// `f(a, b)` over the broadcast of two stacks (scipy's, i.e. numpy's,
     /// rules), shaped as the broadcast.
     fn zip_with(
@@ -983,24 +996,14 @@ impl Rotation {
     /// ``p * q``: the rotation that applies ``q`` first, then ``p`` (scipy's
     /// order, the matrix product ``P Q``). Stacks broadcast (1 stretches).
     fn __mul__(&self, other: &Bound<'_, PyAny>) -> PyResult<Py<PyAny>> {
-        let py = other.py();
-        let Ok(o) = Self::coerce(other) else {
-            return Ok(py.NotImplemented());
-        };
-        let r = py.detach(|| self.zip_with(&o, |a, b| a.after(b)))?;
-        Ok(r.into_pyobject(py)?.into_any().unbind())
+        self.composed(other, false)
     }
 
     /// ``other * self`` with a scipy Rotation on the left (scipy's
     /// ``__mul__`` declines rot's): ``self`` first, then ``other``, as a
     /// rot Rotation, as ``self * other`` is.
     fn __rmul__(&self, other: &Bound<'_, PyAny>) -> PyResult<Py<PyAny>> {
-        let py = other.py();
-        let Ok(o) = Self::coerce(other) else {
-            return Ok(py.NotImplemented());
-        };
-        let r = py.detach(|| o.zip_with(self, |a, b| a.after(b)))?;
-        Ok(r.into_pyobject(py)?.into_any().unbind())
+        self.composed(other, true)
     }
 
     /// ``r ** n``: the rotation through n times the angle about the same axis

@@ -124,33 +124,40 @@ pub fn broadcast(
 /// at its first allocation. (What the operating system lends lazily is not
 /// known here; numpy is alike.)
 pub fn reserve(shape: &[usize], bytes: usize, what: &str) -> PyResult<usize> {
-    let too_big = || {
-        PyMemoryError::new_err(format!(
-            "cannot allocate {} {what}: {bytes} bytes each",
-            shape_text(shape)
-        ))
-    };
-    let n = shape
-        .iter()
-        .try_fold(1usize, |n, &d| n.checked_mul(d))
-        .ok_or_else(too_big)?;
-    let total = n.checked_mul(bytes).ok_or_else(too_big)?;
+    let (n, total) = sized(shape, bytes, what)?;
     if total > 1 << 28 {
         // Only large jobs are probed (256 MiB and up).
         Vec::<u8>::new()
             .try_reserve_exact(total)
-            .map_err(|_| too_big())?;
+            .map_err(|_| too_big(shape, bytes, what))?;
     }
     Ok(n)
 }
 
+/// The element count of `shape` and its size at `bytes` each, checked.
+fn sized(shape: &[usize], bytes: usize, what: &str) -> PyResult<(usize, usize)> {
+    let n = shape.iter().try_fold(1usize, |n, &d| n.checked_mul(d));
+    n.and_then(|n| Some((n, n.checked_mul(bytes)?)))
+        .ok_or_else(|| too_big(shape, bytes, what))
+}
+
+/// The `MemoryError` of a job of `shape` at `bytes` an element.
+fn too_big(shape: &[usize], bytes: usize, what: &str) -> PyErr {
+    PyMemoryError::new_err(format!(
+        "cannot allocate {} {what}: {bytes} bytes each",
+        shape_text(shape)
+    ))
+}
+
 /// `n` copies of `fill` for the elements of `shape`, the memory reserved
-/// first: `MemoryError`, not an abort, when the host cannot hold them.
+/// before anything is written: `MemoryError`, not an abort, when the host
+/// cannot hold them (the reservation itself is the test; no probe).
 pub fn filled<T: Clone>(shape: &[usize], fill: T, what: &str) -> PyResult<Vec<T>> {
-    let n = reserve(shape, core::mem::size_of::<T>(), what)?;
+    let bytes = core::mem::size_of::<T>();
+    let (n, _) = sized(shape, bytes, what)?;
     let mut v = Vec::new();
     v.try_reserve_exact(n)
-        .map_err(|e| PyMemoryError::new_err(format!("{} {what}: {e}", shape_text(shape))))?;
+        .map_err(|_| too_big(shape, bytes, what))?;
     v.resize(n, fill);
     Ok(v)
 }
@@ -174,12 +181,8 @@ impl Pick {
 
     /// The source of `src` (a shape that broadcasts to `out`).
     pub fn new(src: &[usize], out: &[usize]) -> Self {
-        let len: usize = src.iter().product();
-        if src == out {
-            return Self::Same;
-        }
-        if len == 1 {
-            return Self::One;
+        if !Self::maps(src, out) {
+            return if src == out { Self::Same } else { Self::One };
         }
         // Row-major strides of `src` aligned right, 0 where it stretches.
         let k = out.len() - src.len();

@@ -266,12 +266,18 @@ pub(crate) fn finite_sums(corr: &Correlation) -> bool {
     corr.m.iter().flatten().all(|x| x.is_finite()) && corr.inner.is_finite()
 }
 
+/// The mean square of centred values (G/W, Å²) below which their f32
+/// products lose digits to underflow (at 1e-50 they are zero): no sums of
+/// such sets are trusted ([`trusts`]) or rescored under their rotation
+/// ([`rescue`]).
+const UNDERFLOW_MEAN_SQUARE: f64 = 1e-30;
+
 /// Whether f32 products of the two sets' values lose digits to underflow:
-/// the smaller mean square of their centred values (G/W) below 1e-30 Å²
-/// (at 1e-50 they are zero). f64 sets never do at this scale.
+/// the smaller mean square of their centred values below
+/// [`UNDERFLOW_MEAN_SQUARE`]. f64 sets never do at this scale.
 fn underflows(a: &CentredSet, b: &CentredSet) -> bool {
     let f32_sets = matches!(a.xyz, Stored::F32(_)) || matches!(b.xyz, Stored::F32(_));
-    f32_sets && a.inner.min(b.inner) / a.weight_sum < 1e-30
+    f32_sets && a.inner.min(b.inner) / a.weight_sum < UNDERFLOW_MEAN_SQUARE
 }
 
 /// The fit of `a` onto `b` again, in f64 from their stored values (the
@@ -425,13 +431,13 @@ pub(crate) fn trusted_msd(s: &KeySolution, corr: &Correlation, rounding: Roundin
 /// The trust rule of every fit of the subsystem: rotcore's under the
 /// sums' `rounding` model, never for sums that overflowed (an infinite
 /// mean square was once "trusted"), and never for sets so small (G/W
-/// below 1e-30 Å²) that f32 products of their values underflow, where the
-/// sums can be zero and their λ₁ "trusted" (values at 1e-25 Å were 28 %
-/// off).
+/// below [`UNDERFLOW_MEAN_SQUARE`]) that f32 products of their values
+/// underflow, where the sums can be zero and their λ₁ "trusted" (values at
+/// 1e-25 Å were 28 % off).
 fn trusts(corr: &Correlation, msd: f64, rounding: Rounding) -> bool {
     finite_sums(corr)
         && msd.is_finite()
-        && corr.inner / corr.weight_sum >= 1e-30
+        && corr.inner / corr.weight_sum >= UNDERFLOW_MEAN_SQUARE
         && corr.trusts(msd, rounding)
 }
 

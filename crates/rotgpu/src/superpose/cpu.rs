@@ -920,12 +920,12 @@ pub(crate) fn rmsd_matrix<T: Element>(
     };
     // One band: its products, then its rows of pairs solved, each written
     // straight into its row of the result (above the diagonal).
-    let band = |t: usize, rows: Vec<(usize, &mut [f64])>| {
+    let band = |t: usize, rows: &mut [f64]| {
         let first = t * bf;
         let last = (first + bf).min(f);
         let g = x.band(atoms, 3 * first..3 * last);
         let cols = 3 * (f - first);
-        for (i, out) in rows {
+        for (i, out) in (first..).zip(rows.chunks_mut(f)) {
             let r = 3 * (i - first);
             let rows = [0, 1, 2].map(|p| &g[(r + p) * cols..(r + p + 1) * cols]);
             let corrs = row_correlations(rows, i + 1 - first, inner[i], &inner[i + 1..], w.sum);
@@ -941,20 +941,15 @@ pub(crate) fn rmsd_matrix<T: Element>(
         }
     };
     // Bands t and T − 1 − t together make about equal work: one task,
-    // given its bands' rows of the result.
-    let bands = f.div_ceil(bf);
-    let mut by_band: Vec<Vec<(usize, &mut [f64])>> = (0..bands).map(|_| Vec::new()).collect();
-    for (i, row) in values.chunks_mut(f).enumerate() {
-        by_band[i / bf].push((i, row));
-    }
-    let mut tasks: Vec<_> = Vec::with_capacity(bands.div_ceil(2));
-    let mut rest = by_band
+    // given its bands' rows of the result (a band's rows are contiguous).
+    let mut low: Vec<(usize, &mut [f64])> = values.chunks_mut(bf * f).enumerate().collect();
+    let high = low.split_off(low.len().div_ceil(2));
+    let pairs = high
         .into_iter()
-        .enumerate()
-        .collect::<std::collections::VecDeque<_>>();
-    while let Some(low) = rest.pop_front() {
-        tasks.push((low, rest.pop_back()));
-    }
+        .rev()
+        .map(Some)
+        .chain(std::iter::repeat_with(|| None));
+    let tasks: Vec<_> = low.into_iter().zip(pairs).collect();
     tasks.into_par_iter().for_each(|((t, rows), other)| {
         band(t, rows);
         if let Some((u, rows)) = other {
